@@ -1,0 +1,89 @@
+/* aero.h: blade-element momentum (BEM) rotor of the IEA 22-MW turbine with its wind field.
+ *
+ * The rotor owns its blade elements (chord, twist, blended airfoil polar per element), the
+ * wind field (owt/wind.h) and the steady-state operating schedule. Each call of
+ * owt_aero_loads() solves Ning's single-equation BEM residual in the inflow angle on every
+ * element of every blade (Prandtl tip/hub loss, Buhl high-induction correction) by a
+ * bracketed Brent root find, which always converges. The relative velocity includes the
+ * structure's own motion (hub fore-aft/side-side, blade flap and edge) so aerodynamic
+ * damping appears. Model choices and measured accuracy: docs/model-aero.md.
+ *
+ * Frames (DESIGN.md 1.1): x downwind (fore-aft), y side-side (to the left looking
+ * downwind), z up. Blade j azimuth psi_j: 0 = pointing up, increasing with rotation; the
+ * rotor turns clockwise seen from upwind, so a blade at psi sits at
+ * y = -r sin(psi), z = z_hub + r cos(psi) (precone neglected in the position).
+ *
+ * Create/free allocate and are not RT-safe; owt_aero_loads() and owt_aero_schedule() are
+ * RT-safe (no allocation, no stdio, bounded work). */
+#ifndef OWT_AERO_H
+#define OWT_AERO_H
+
+#include <stddef.h>
+
+#include "owt/err.h"
+
+struct owt_cfg_node;
+struct owt_wind;
+
+struct owt_aero; /* BEM rotor with its wind field */
+
+/* Build the rotor from the `aero` mapping (config/aero.yaml) and the wind field from the
+ * `wind` mapping (config/wind.yaml, see owt_wind_create()). wind may be NULL: the rotor then
+ * starts in a steady uniform 10 m/s wind without shear (replace it with
+ * owt_aero_set_wind()). On failure *out is NULL and d names file, line and reason. */
+int owt_aero_create(const struct owt_cfg_node *aero, const struct owt_cfg_node *wind,
+                    struct owt_aero **out, struct owt_diag *d);
+void owt_aero_free(struct owt_aero **a); /* NULL-safe, clears *a */
+
+/* Replace the wind field (takes ownership of w; the previous one is freed). For tests and
+ * for programs that generate or read a field themselves. */
+void owt_aero_set_wind(struct owt_aero *a, struct owt_wind *w);
+const struct owt_wind *owt_aero_wind(const struct owt_aero *a); /* borrowed */
+
+/* Blade elements (the same on all three blades), ordered root to tip. Arrays are owned by
+ * the rotor and valid until owt_aero_free(). */
+size_t owt_aero_n_elements(const struct owt_aero *a);
+const double *owt_aero_element_r_m(const struct owt_aero *a); /* radius from rotor centre along the blade */
+const double *owt_aero_element_w_m(const struct owt_aero *a); /* quadrature weight: integral f dr ~ sum w_i f(r_i) */
+double owt_aero_tip_radius_m(const struct owt_aero *a);
+double owt_aero_hub_radius_m(const struct owt_aero *a);
+double owt_aero_hub_height_m(const struct owt_aero *a);
+
+struct owt_aero_in {
+    double t_s;
+    double azimuth_rad[3];       /* blade j azimuth, 0 = pointing up, increasing with rotation */
+    double pitch_rad[3];         /* positive to feather */
+    double rotor_speed_radps;
+    double hub_disp_fa_m;        /* hub x displacement (+downwind): shifts the sampled field */
+    double hub_vel_fa_mps;       /* structural velocity of the hub, +downwind */
+    double hub_vel_ss_mps;       /* structural velocity of the hub, +y */
+    const double *flap_vel_mps[3]; /* per element, out-of-plane (+downwind); NULL = rigid (0) */
+    const double *edge_vel_mps[3]; /* per element, in-plane (+ in rotation direction); NULL = 0 */
+};
+
+struct owt_aero_out {
+    double *pn_Npm[3];  /* caller-provided, n elements each: normal load per length (+downwind) */
+    double *pt_Npm[3];  /* caller-provided: tangential load per length (+ in rotation direction, driving) */
+    double thrust_N;    /* sum over blades of integral pn (along the rotor axis) */
+    double torque_Nm;   /* aerodynamic torque about the shaft, + driving */
+    double power_W;     /* torque * rotor speed */
+    double hub_wind_mps; /* undisturbed u at the hub point */
+    unsigned unconverged; /* elements whose root find failed: 0 by construction */
+};
+
+/* Loads on every element for the given state. pn/pt may be NULL (then only the totals are
+ * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc. */
+int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
+
+/* IEA-22 steady-state schedule (config table, OpenFAST steady states): pitch and rotor
+ * speed for a hub wind speed, linearly interpolated and clamped to the table's ends.
+ * Either out pointer may be NULL. RT-safe. */
+int owt_aero_schedule(const struct owt_aero *a, double wind_mps, double *pitch_rad,
+                      double *rotor_speed_radps);
+
+/* Generator torque from the configured law (for the optional rotor-speed DOF): region 2
+ * k*w^2 below rated, rated torque (aero.gen_torque_rated_Nm, 31.2 MN m) above, limited to
+ * [0, rated]. RT-safe. */
+double owt_aero_gen_torque_Nm(const struct owt_aero *a, double rotor_speed_radps);
+
+#endif

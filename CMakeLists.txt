@@ -1,0 +1,49 @@
+# owt-hil: hardware-in-the-loop CAN emulator of the IEA 22-MW monopile offshore wind turbine.
+# Each area under src/ (core, struct, aero, can, bus, analysis, app, ctl) has its own
+# CMakeLists.txt declaring a static library owt_<area> and its tests, so one area can be
+# built and tested without the others (cmake --build build --target test_<x>).
+cmake_minimum_required(VERSION 3.18)
+project(owt_hil VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(OWT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(OWT_UBSAN_ONLY "Build with UndefinedBehaviorSanitizer only (usable inside the UML guest)" OFF)
+option(OWT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
+                    -Wmissing-prototypes -Wno-unused-parameter)
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+if(OWT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(OWT_UBSAN_ONLY)
+  add_compile_options(-fsanitize=undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(SUNDIALS REQUIRED CONFIG)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+find_library(MATH_LIB m REQUIRED)
+find_package(Threads REQUIRED)
+
+set(OWT_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(OWT_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared CACHE PATH "shared/ data beside the checkout (tests only)")
+include(CTest)
+include(cmake/owt.cmake)
+
+# Areas, in dependency order (targets resolve at generate time, so order is cosmetic).
+foreach(area core struct aero can bus analysis app ctl)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
+    add_subdirectory(src/${area})
+  endif()
+endforeach()

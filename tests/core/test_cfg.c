@@ -1,0 +1,167 @@
+/* test_cfg.c: YAML configuration and CSV tables: typed getters, file:line errors, unit
+ * suffix rule, unknown keys, includes, --set overrides. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "owt/cfg.h"
+
+static struct owt_cfg *parse(const char *text, struct owt_diag *d)
+{
+    struct owt_cfg *c = NULL;
+    memset(d, 0, sizeof *d);
+    owt_cfg_parse(text, strlen(text), "t.yaml", &c, d);
+    return c;
+}
+
+static void test_getters(void)
+{
+    struct owt_diag d;
+    struct owt_cfg *c = parse("tower:\n  height_m: 150.5\n  n_count: 12\n  fixed: true\n"
+                              "  name: iea22\n  ks_m: [1, 2.5, 3e2]\n  kind: sand\n",
+                              &d);
+    CHECK(c != NULL);
+    const struct owt_cfg_node *r = owt_cfg_root(c);
+    double h = 0;
+    CHECK_OK(owt_cfg_get_double(r, "tower.height_m", OWT_CFG_REQUIRED, 0, 0, 1e3, &h, &d));
+    CHECK_NEAR(h, 150.5, 0);
+    int64_t n = 0;
+    CHECK_OK(owt_cfg_get_int(r, "tower.n_count", 1, 0, 0, 100, &n, &d));
+    CHECK_EQ_I64(n, 12);
+    int b = 0;
+    CHECK_OK(owt_cfg_get_bool(r, "tower.fixed", 1, 0, &b, &d));
+    CHECK_EQ_I64(b, 1);
+    const char *s = NULL;
+    CHECK_OK(owt_cfg_get_string(r, "tower.name", 1, NULL, &s, &d));
+    CHECK_STR(s, "iea22");
+    double v[4];
+    size_t nv = 0;
+    CHECK_OK(owt_cfg_get_doubles(r, "tower.ks_m", 1, v, 4, &nv, &d));
+    CHECK_EQ_I64(nv, 3);
+    CHECK_NEAR(v[2], 300.0, 0);
+    static const char *const kinds[] = {"soft_clay", "sand", "stiff_clay", NULL};
+    int k = -1;
+    CHECK_OK(owt_cfg_get_enum(r, "tower.kind", 1, 0, kinds, &k, &d));
+    CHECK_EQ_I64(k, 1);
+    double def = 0;
+    CHECK_OK(owt_cfg_get_double(r, "tower.missing_m", OWT_CFG_OPTIONAL, 7.0, 0, 10, &def, &d));
+    CHECK_NEAR(def, 7.0, 0);
+    CHECK_OK(owt_cfg_check_unused(c, &d));
+    owt_cfg_free(&c);
+    CHECK(c == NULL);
+}
+
+static void test_errors(void)
+{
+    struct owt_diag d;
+    struct owt_cfg *c = parse("a:\n  x_m: 1\n  y_m: abc\n  height: 3\n  z_m: 99\n", &d);
+    const struct owt_cfg_node *r = owt_cfg_root(c);
+    double v;
+    CHECK_EQ_I64(owt_cfg_get_double(r, "a.y_m", 1, 0, 0, 10, &v, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 3);
+    CHECK_STR(d.file, "t.yaml");
+    CHECK(strstr(d.msg, "not a finite number") != NULL);
+    CHECK_EQ_I64(owt_cfg_get_double(r, "a.height", 1, 0, 0, 10, &v, &d), OWT_E_UNIT);
+    CHECK_EQ_I64(owt_cfg_get_double(r, "a.z_m", 1, 0, 0, 10, &v, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 5);
+    CHECK(strstr(d.msg, "outside") != NULL);
+    CHECK_EQ_I64(owt_cfg_get_double(r, "a.q_m", 1, 0, 0, 10, &v, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "missing key 'a.q_m'") != NULL);
+    /* x_m never read: the unused check names it and its line */
+    CHECK_EQ_I64(owt_cfg_check_unused(c, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 2);
+    CHECK(strstr(d.msg, "x_m") != NULL);
+    owt_cfg_free(&c);
+
+    c = parse("a: [1, 2\nb: 3\n", &d);
+    CHECK(c == NULL);
+    CHECK(d.line >= 2);
+    CHECK(strstr(d.msg, "YAML syntax") != NULL);
+    c = parse("a: 1\na: 2\n", &d);
+    CHECK(c == NULL);
+    CHECK_EQ_I64(d.line, 2);
+    CHECK(strstr(d.msg, "duplicate key") != NULL);
+    c = parse("a: &x 1\nb: *x\n", &d);
+    CHECK(c == NULL);
+    CHECK(strstr(d.msg, "aliases") != NULL);
+    c = parse("", &d);
+    CHECK(c != NULL);
+    CHECK_EQ_I64(owt_cfg_kind(owt_cfg_root(c)), OWT_CFG_MAP);
+    owt_cfg_free(&c);
+}
+
+static void test_include_set_csv(void)
+{
+    char dir[] = "/tmp/owt_cfg_XXXXXX";
+    CHECK(mkdtemp(dir) != NULL);
+    char p1[256], p2[256], p3[256];
+    snprintf(p1, sizeof p1, "%s/main.yaml", dir);
+    snprintf(p2, sizeof p2, "%s/soil.yaml", dir);
+    snprintf(p3, sizeof p3, "%s/t.csv", dir);
+    FILE *f = fopen(p1, "w");
+    fputs("# top\nsoil: !include soil.yaml\ntable_path: t.csv\n", f);
+    fclose(f);
+    f = fopen(p2, "w");
+    fputs("cu_Pa: 70000\ndamping_ratio: 0.008\nbad_m: [\n", f);
+    fclose(f);
+    struct owt_diag d;
+    struct owt_cfg *c = NULL;
+    /* error inside the included file names that file and its line */
+    CHECK(owt_cfg_load(p1, &c, &d) == OWT_E_CONFIG);
+    CHECK(strstr(d.file, "soil.yaml") != NULL);
+    CHECK(d.line >= 3);
+    f = fopen(p2, "w");
+    fputs("cu_Pa: 70000\ndamping_ratio: 0.008\n", f);
+    fclose(f);
+    CHECK_OK(owt_cfg_load(p1, &c, &d));
+    const struct owt_cfg_node *r = owt_cfg_root(c);
+    CHECK_OK(owt_cfg_set(c, "soil.damping_ratio=0.08", &d));
+    CHECK_EQ_I64(owt_cfg_set(c, "soil.nope_ratio=1", &d), OWT_E_NOTFOUND);
+    double xi = 0, cu = 0;
+    CHECK_OK(owt_cfg_get_double(r, "soil.damping_ratio", 1, 0, 0, 1, &xi, &d));
+    CHECK_NEAR(xi, 0.08, 0);
+    CHECK_OK(owt_cfg_get_double(r, "soil.cu_Pa", 1, 0, 0, 1e7, &cu, &d));
+    CHECK_EQ_I64(owt_cfg_line(owt_cfg_child(r, "soil.cu_Pa")), 1);
+    CHECK(strstr(owt_cfg_file(owt_cfg_child(r, "soil.cu_Pa")), "soil.yaml") != NULL);
+    char path[512];
+    CHECK_OK(owt_cfg_get_path(r, "table_path", 1, path, sizeof path, &d));
+    CHECK_STR(path, p3);
+    CHECK_OK(owt_cfg_check_unused(c, &d));
+    owt_cfg_free(&c);
+
+    f = fopen(p3, "w");
+    fputs("z_m,ei_Nm2,note\n0,1.5e9,base\n10,2.5e9,\"a, b\"\n", f);
+    fclose(f);
+    struct owt_csv *t = NULL;
+    CHECK_OK(owt_csv_load(p3, &t, &d));
+    CHECK_EQ_I64(owt_csv_rows(t), 2);
+    CHECK_EQ_I64(owt_csv_cols(t), 3);
+    CHECK_EQ_I64(owt_csv_col(t, "ei_Nm2"), 1);
+    CHECK_NEAR(owt_csv_num(t, 1, 1), 2.5e9, 0);
+    CHECK_STR(owt_csv_text(t, 1, 2), "a, b");
+    double col[4];
+    CHECK_OK(owt_csv_column(t, "z_m", col, 4, &d));
+    CHECK_NEAR(col[1], 10, 0);
+    CHECK_EQ_I64(owt_csv_column(t, "note", col, 4, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 2);
+    owt_csv_free(&t);
+    f = fopen(p3, "w");
+    fputs("a,b\n1,2\n3\n", f);
+    fclose(f);
+    CHECK_EQ_I64(owt_csv_load(p3, &t, &d), OWT_E_PARSE);
+    CHECK_EQ_I64(d.line, 3);
+    unlink(p1);
+    unlink(p2);
+    unlink(p3);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    test_getters();
+    test_errors();
+    test_include_set_csv();
+    return CHECK_DONE();
+}

@@ -1,0 +1,3 @@
+# can: frames, DBC reader, signal codec, logs (candump, ASC), E2E protection.
+owt_library(can SOURCES frame.c LIBS owt_core)
+owt_test(frame ${OWT_SOURCE_DIR}/tests/can/test_frame.c LIBS owt_can)

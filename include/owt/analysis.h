@@ -69,10 +69,13 @@ int owt_fas_compute(struct owt_fas *p, const double *x, double dt_s,
 
 /* Dominant frequency (DF) of an amplitude spectrum: the largest bin with
  * f_lo_Hz <= freq <= f_hi_Hz (the DC bin is never a candidate; f_hi_Hz <= 0 means up to
- * Nyquist; ties go to the lower bin). With interp nonzero and the peak not on the band edge,
- * a parabola through the peak bin and its two neighbours refines freq_Hz and amp (the
- * vertex); on the edge, or with interp 0, the bin values are returned.
- * OWT_E_RANGE for nbins < 2, df_Hz <= 0, or an empty band. */
+ * Nyquist; ties go to the lower bin). Unless interp is OWT_FAS_INTERP_NONE or the peak is on
+ * the band edge, a parabola through the peak bin and its two neighbours refines freq_Hz and
+ * amp (its vertex): OWT_FAS_INTERP_PARABOLIC fits the amplitudes, OWT_FAS_INTERP_LOG fits
+ * their logarithms (Gaussian interpolation; about 3x less bias with a Hann window: worst
+ * 0.016 vs 0.053 bin, see docs/analysis.md). OWT_E_RANGE for nbins < 2, df_Hz <= 0, or an
+ * empty band. */
+enum { OWT_FAS_INTERP_NONE = 0, OWT_FAS_INTERP_PARABOLIC = 1, OWT_FAS_INTERP_LOG = 2 };
 struct owt_peak {
     double freq_Hz; /* dominant frequency (interpolated) */
     double amp;     /* spectral peak amplitude (the paper's PD read off a FAS curve) */
@@ -81,7 +84,8 @@ struct owt_peak {
 int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_Hz,
                      double f_hi_Hz, int interp, struct owt_peak *out);
 
-/* One call: spectrum + dominant frequency of x (plans, computes, frees; for tools).
+/* One call: spectrum + dominant frequency of x (plans, computes, frees; for tools), with
+ * OWT_FAS_INTERP_PARABOLIC.
  * amp/freq_Hz may be NULL (then scratch is used and freed); otherwise they hold n/2+1 values. */
 int owt_fas_dominant_of(const double *x, size_t n, double dt_s, const struct owt_fas_opts *opts,
                         double f_lo_Hz, double f_hi_Hz, struct owt_peak *out, double *amp,

@@ -143,4 +143,28 @@ int owt_del_cycles(const struct owt_rf_cycle *cycles, size_t n_cycles, double m,
 /* Rainflow-count x and return its DEL (allocates scratch and frees it). */
 int owt_del_signal(const double *x, size_t n, double m, double n_eq, double *del);
 
+/* ---- One signal's summary (what `owt-hil analyze` and summary.json report) ----------------
+ * stats, dominant frequency and spectral peak (mean removed first, so DC leakage cannot win),
+ * and the DEL. A zero-initialised (or NULL) options struct means: rectangular window, no
+ * interpolation, band up to Nyquist, m = 4, N_eq = 1 Hz x duration. */
+struct owt_summary_opts {
+    int hann;        /* FAS window (0: rectangular, the paper's plain FAS) */
+    int interp;      /* OWT_FAS_INTERP_*; 0 gives none, use OWT_FAS_INTERP_PARABOLIC */
+    double f_lo_Hz;  /* DF band; 0: from the first bin */
+    double f_hi_Hz;  /* 0: up to Nyquist */
+    double del_m;    /* Woehler exponent; 0: OWT_DEL_M_STEEL */
+    double del_neq;  /* equivalent cycles; 0: 1 Hz x duration, duration = (n-1) dt_s */
+};
+struct owt_summary {
+    struct owt_stats stats;
+    struct owt_peak dominant; /* DF and the FAS peak amplitude (the paper's PD of a FAS) */
+    double del;               /* damage-equivalent range, signal unit */
+    double del_m;             /* the exponent and N_eq actually used */
+    double del_neq;
+    double duration_s;        /* (n-1) dt_s */
+};
+/* n >= 2 samples at dt_s. Allocates scratch (plan, spectrum, cycles) and frees it. */
+int owt_summarize(const double *x, size_t n, double dt_s, const struct owt_summary_opts *opts,
+                  struct owt_summary *out);
+
 #endif

@@ -1,5 +1,5 @@
 # analysis: spectra (FFTW), dominant frequency / peak, statistics, rainflow, DEL. Offline only.
-owt_library(analysis SOURCES stats.c fas.c rainflow.c LIBS owt_core PkgConfig::FFTW3)
+owt_library(analysis SOURCES stats.c fas.c rainflow.c summary.c LIBS owt_core PkgConfig::FFTW3)
 owt_test(analysis_rainflow ${OWT_SOURCE_DIR}/tests/analysis/test_rainflow.c LIBS owt_analysis)
 owt_test(analysis_fas ${OWT_SOURCE_DIR}/tests/analysis/test_fas.c LIBS owt_analysis)
 owt_test(analysis_stats ${OWT_SOURCE_DIR}/tests/analysis/test_stats.c LIBS owt_analysis)

@@ -3,8 +3,47 @@
 #include "owt/analysis.h"
 #include "owt/err.h"
 
+static void test_summary(void)
+{
+    /* c + A cos(2 pi f t) over K whole periods of SPP samples (N = K SPP, so f is bin K):
+     * DF = K / (N dt) and the FAS peak = A (on-bin, rectangular window; the mean is removed);
+     * rainflow: turning points A, -A, ..., -A (2K points) and the last sample
+     * A cos(2 pi (SPP-1)/SPP); every range 2A counts as a half cycle (each contains the moving
+     * start point) and so does the final shorter range r_end = A (1 + cos(2 pi / SPP)):
+     * sum n S^m = (2K - 1)/2 (2A)^m + 1/2 r_end^m. */
+    enum { K = 30, SPP = 16, N = K * SPP };
+    static double x[N];
+    const double dt_s = 0.25, a = 3.0e6, c = 1.0e6;
+    for (size_t j = 0; j < N; j++)
+        x[j] = c + a * cos(2.0 * M_PI * (double)j / SPP);
+    const struct owt_summary_opts o = {.interp = OWT_FAS_INTERP_PARABOLIC};
+    struct owt_summary s;
+    CHECK_OK(owt_summarize(x, N, dt_s, &o, &s));
+    CHECK_REL(s.stats.mean, c, 1e-12);
+    CHECK_REL(s.stats.rms_ac, a / sqrt(2.0), 1e-12);
+    CHECK_REL(s.stats.max, c + a, 1e-15);
+    CHECK_EQ_U64(s.dominant.bin, K);
+    CHECK_REL(s.dominant.freq_Hz, K / (N * dt_s), 1e-12);
+    CHECK_REL(s.dominant.amp, a, 1e-12);
+    CHECK_NEAR(s.del_m, 4.0, 0.0);
+    CHECK_NEAR(s.duration_s, (N - 1) * dt_s, 0.0);
+    CHECK_NEAR(s.del_neq, (N - 1) * dt_s, 0.0);
+    double r_end = a * (1.0 + cos(2.0 * M_PI / SPP));
+    double sum = (2.0 * K - 1.0) / 2.0 * pow(2.0 * a, 4.0) + 0.5 * pow(r_end, 4.0);
+    /* ulp-level errors of cos() at the sampled peaks, through pow: 1e-12 */
+    CHECK_REL(s.del, pow(sum / s.del_neq, 0.25), 1e-12);
+    /* explicit m and N_eq */
+    const struct owt_summary_opts o2 = {.del_m = 3.0, .del_neq = 1e7};
+    CHECK_OK(owt_summarize(x, N, dt_s, &o2, &s));
+    sum = (2.0 * K - 1.0) / 2.0 * pow(2.0 * a, 3.0) + 0.5 * pow(r_end, 3.0);
+    CHECK_REL(s.del, cbrt(sum / 1e7), 1e-12);
+    CHECK(owt_summarize(x, 1, dt_s, NULL, &s) == OWT_E_RANGE);
+}
+
 int main(void)
 {
+    test_summary();
+
     /* small integer data: exact values */
     const double x[] = {2, -4, 4, 4, 5, 5, 7, 9};
     struct owt_stats s;

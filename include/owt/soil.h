@@ -84,6 +84,7 @@ struct owt_soil_spring {
     double kini_Npm2;    /* initial modulus: clay E_py (cap), sand k*X (tanh slope at 0) */
     double ycap_m;       /* clays: end of the linear cap branch p = kini*y (continuous) */
     double a_ratio;      /* sand A factor */
+    double exp_ratio;    /* clays: power-law exponent (1/3 soft, 1/4 stiff) */
 };
 
 struct owt_soil {

@@ -6,3 +6,8 @@ owt_test(analysis_stats ${OWT_SOURCE_DIR}/tests/analysis/test_stats.c LIBS owt_a
 # The `owt-hil analyze` command (src/app/cmd_analyze.c) on a generated CSV.
 add_test(NAME analysis_cmd_analyze
   COMMAND sh ${OWT_SOURCE_DIR}/tests/analysis/test_cmd_analyze.sh $<TARGET_FILE:owt-hil>)
+# tools/plot-spectra (gnuplot) renders a PNG from two generated cases.
+add_test(NAME analysis_plot_spectra
+  COMMAND sh ${OWT_SOURCE_DIR}/tests/analysis/test_plot_spectra.sh $<TARGET_FILE:owt-hil>)
+set_tests_properties(analysis_plot_spectra analysis_cmd_analyze PROPERTIES
+  ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR}")

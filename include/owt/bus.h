@@ -1,0 +1,110 @@
+/* bus.h: the CAN transport interface: one ops table (STYLE 5.3), backends chosen by name.
+ *
+ * Backends: "socketcan" (Linux CAN_RAW, spec = interface name, e.g. "vcan0") and "loop"
+ * (in-process, deterministic: a bounded queue per endpoint; owt_bus_loop_pair() links two
+ * endpoints so that what one sends the other receives, as two nodes on one bus).
+ *
+ * The generic layer (bus.c) owns what backends share: lookup by name, frame validation
+ * before send, statistics, and a software receive filter for backends without one.
+ *
+ * RT safety: owt_bus_open/owt_bus_close allocate and are start-up only. owt_bus_send,
+ * owt_bus_recv and owt_bus_set_filter are RT-safe (no allocation, never block: a full
+ * TX queue is counted and reported, never waited for). */
+#ifndef OWT_BUS_H
+#define OWT_BUS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "owt/err.h"
+#include "owt/frame.h"
+
+/* Counters kept by the generic layer and the backends. Monotonic over the bus's life. */
+struct owt_bus_stats {
+    uint64_t tx_frames;      /* frames handed to the medium */
+    uint64_t tx_full;        /* send refused because the TX queue was full (ENOBUFS/EAGAIN) */
+    uint64_t tx_invalid;     /* send refused by frame validation (frame_check, FD not enabled) */
+    uint64_t tx_errors;      /* other send failures (short write, interface down, ...) */
+    uint64_t rx_frames;      /* frames returned to the caller (error frames included) */
+    uint64_t rx_err_frames;  /* of which error frames (FRAME_ERR) */
+    uint64_t rx_filtered;    /* frames dropped by the software filter */
+    uint64_t rx_bad;         /* received data that was not a valid frame (wrong nbytes, ...) */
+    uint64_t rx_errors;      /* other receive failures */
+};
+
+/* Receive filter, as CAN_RAW's struct can_filter: a frame passes when
+ * (frame.id & mask) == (id & mask). The FRAME_EFF/FRAME_RTR bits take part, so
+ * {0x100, FRAME_EFF | FRAME_RTR | 0x7FF} matches only the standard data frame 0x100. */
+struct owt_bus_filter {
+    uint32_t id;
+    uint32_t mask;
+};
+#define OWT_BUS_MAX_FILTERS 32
+
+struct owt_bus;
+struct owt_bus_sys_ops; /* syscall table of the socketcan backend (src/bus/bus_impl.h) */
+
+struct owt_bus_opts {
+    int fd;                /* 1: CAN FD frames allowed (send and receive) */
+    int recv_own;          /* 1: also receive our own sent frames (socketcan loopback) */
+    int err_frames;        /* 1: receive error frames (all error classes) */
+    size_t queue_len;      /* loop backend: frames per endpoint queue (0: 256) */
+    const struct owt_bus_sys_ops *sys; /* socketcan: syscall table for tests; NULL = real; borrowed */
+};
+
+/* Backend ops (designated initializers, static const). Contract:
+ * - open fills the backend struct bus.c allocated (obj_size bytes, zeroed, base set);
+ *   on failure it leaves the object so that close() is still safe to call.
+ * - send never blocks; returns 0, -ENOBUFS/-EAGAIN when the queue is full, OWT_E_BUSDOWN
+ *   when the interface went down, or another negative code. Counting is the backend's job
+ *   for tx_full/tx_errors (it knows why), the generic layer counts tx_frames/tx_invalid.
+ * - recv returns 0 with *f filled, -EAGAIN when nothing is pending, OWT_E_BADFRAME when
+ *   what arrived was not a frame (consumed and counted), other negative codes on failure.
+ *   f->t_ns is the receive time on CLOCK_MONOTONIC. */
+struct owt_bus_ops {
+    int version;           /* 1 */
+    const char *name;
+    size_t obj_size;
+    int (*open)(struct owt_bus *b, const char *spec, const struct owt_bus_opts *o,
+                struct owt_diag *d);                                   /* required */
+    int (*send)(struct owt_bus *b, const struct frame *f);             /* required */
+    int (*recv)(struct owt_bus *b, struct frame *f);                   /* required */
+    int (*pollfd)(const struct owt_bus *b);                            /* optional */
+    int (*set_filter)(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n); /* optional */
+    void (*close)(struct owt_bus *b);                                  /* required */
+};
+
+/* The base of every backend object (first member). Read stats through owt_bus_stats(). */
+struct owt_bus {
+    const struct owt_bus_ops *ops;
+    struct owt_bus_stats stats;
+    int fd_enabled;
+    size_t nfilter;        /* software filters (used when ops->set_filter is NULL) */
+    struct owt_bus_filter filter[OWT_BUS_MAX_FILTERS];
+};
+
+/* Open backend ("socketcan", "loop") on spec. opts may be NULL (classic CAN, no own
+ * frames, no error frames). On failure *out is NULL, d (may be NULL) says why, and the
+ * return is OWT_E_NOTFOUND (unknown backend), OWT_E_BUSDOWN (interface missing or down),
+ * OWT_E_NOMEM or -errno. */
+int owt_bus_open(const char *backend, const char *spec, const struct owt_bus_opts *opts,
+                 struct owt_bus **out, struct owt_diag *d);
+void owt_bus_close(struct owt_bus **b); /* NULL-safe, clears *b */
+
+/* Two loop endpoints linked to each other: a frame sent on one is received on the other
+ * (and on the sender too when opts->recv_own). Close each with owt_bus_close(), in any order. */
+int owt_bus_loop_pair(const struct owt_bus_opts *opts, struct owt_bus **a, struct owt_bus **b);
+
+/* Validate f (frame_check; FD only when enabled) and send it. RT-safe, never blocks. */
+int owt_bus_send(struct owt_bus *b, const struct frame *f);
+/* Next frame passing the filters: 0, -EAGAIN when none is pending, or a negative code. */
+int owt_bus_recv(struct owt_bus *b, struct frame *f);
+/* Replace the receive filters (n = 0: receive everything). OWT_E_RANGE when n is above
+ * OWT_BUS_MAX_FILTERS. */
+int owt_bus_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n);
+/* A file descriptor that becomes readable when a frame may be pending, or -1. */
+int owt_bus_pollfd(const struct owt_bus *b);
+const struct owt_bus_stats *owt_bus_stats(const struct owt_bus *b);
+const char *owt_bus_backend(const struct owt_bus *b);
+
+#endif

@@ -1,0 +1,14 @@
+# bus: CAN transports (socketcan, loop), the emulator runtime and the real-time loop.
+owt_library(bus SOURCES bus.c bus_loop.c bus_socketcan.c
+  LIBS owt_can owt_core Threads::Threads)
+
+# Unit tests on the loopback backend and with injected syscall failures (run on the host,
+# also under ASan); the private header is reachable from the test sources.
+owt_test(bus_loop ${OWT_SOURCE_DIR}/tests/bus/test_bus_loop.c LIBS owt_bus)
+owt_test(bus_sys ${OWT_SOURCE_DIR}/tests/bus/test_bus_sys.c LIBS owt_bus)
+target_include_directories(test_bus_sys PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Real vcan through tools/vcan-run: the project's SocketCAN code against can-utils.
+add_executable(owt_bus_probe ${OWT_SOURCE_DIR}/tests/bus/bus_probe.c)
+target_link_libraries(owt_bus_probe PRIVATE owt_bus)
+owt_vcan_test(bus_vcan_canutils ${OWT_SOURCE_DIR}/tests/bus/vcan_canutils.sh COUNT 2 TIMEOUT 300)

@@ -1,0 +1,118 @@
+/* bus.c: the generic layer of the CAN transport: backend lookup by name, allocation of the
+ * backend object (obj_size), frame validation before send, statistics, and the software
+ * receive filter used when a backend has no set_filter op. Backends hold only what differs. */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bus_impl.h"
+
+static const struct owt_bus_ops *const backends[] = {
+    &owt_bus_socketcan_ops,
+    &owt_bus_loop_ops,
+};
+
+static const struct owt_bus_opts default_opts = {0};
+
+int owt_bus_filter_match(const struct owt_bus_filter *flt, size_t n, const struct frame *f)
+{
+    if (n == 0)
+        return 1;
+    for (size_t i = 0; i < n; i++)
+        if ((f->id & flt[i].mask) == (flt[i].id & flt[i].mask))
+            return 1;
+    return 0;
+}
+
+int owt_bus_open(const char *backend, const char *spec, const struct owt_bus_opts *opts,
+                 struct owt_bus **out, struct owt_diag *d)
+{
+    *out = NULL;
+    if (!opts)
+        opts = &default_opts;
+    const struct owt_bus_ops *ops = NULL;
+    for (size_t i = 0; i < sizeof backends / sizeof backends[0]; i++)
+        if (backend && !strcmp(backends[i]->name, backend))
+            ops = backends[i];
+    if (!ops)
+        return owt_diag_set(d, OWT_E_NOTFOUND, backend ? backend : "(null)", 0,
+                            "unknown bus backend (known: socketcan, loop)");
+    struct owt_bus *b = calloc(1, ops->obj_size);
+    if (!b)
+        return owt_diag_set(d, OWT_E_NOMEM, spec ? spec : "", 0, "out of memory");
+    b->ops = ops;
+    b->fd_enabled = opts->fd ? 1 : 0;
+    int rc = ops->open(b, spec ? spec : "", opts, d);
+    if (rc < 0) {
+        ops->close(b);
+        free(b);
+        return rc;
+    }
+    *out = b;
+    return 0;
+}
+
+void owt_bus_close(struct owt_bus **pb)
+{
+    if (!pb || !*pb)
+        return;
+    (*pb)->ops->close(*pb);
+    free(*pb);
+    *pb = NULL;
+}
+
+int owt_bus_send(struct owt_bus *b, const struct frame *f)
+{
+    if (frame_check(f) < 0 || ((f->flags & FRAME_FD) && !b->fd_enabled)) {
+        b->stats.tx_invalid++;
+        return OWT_E_BADFRAME;
+    }
+    int rc = b->ops->send(b, f);
+    if (rc == 0)
+        b->stats.tx_frames++;
+    return rc;
+}
+
+int owt_bus_recv(struct owt_bus *b, struct frame *f)
+{
+    for (;;) {
+        int rc = b->ops->recv(b, f);
+        if (rc < 0)
+            return rc;
+        if (!b->ops->set_filter && !owt_bus_filter_match(b->filter, b->nfilter, f)) {
+            b->stats.rx_filtered++;
+            continue; /* bounded: each pass consumes one queued frame */
+        }
+        b->stats.rx_frames++;
+        if (f->id & FRAME_ERR)
+            b->stats.rx_err_frames++;
+        return 0;
+    }
+}
+
+int owt_bus_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n)
+{
+    if (n > OWT_BUS_MAX_FILTERS)
+        return OWT_E_RANGE;
+    if (b->ops->set_filter)
+        return b->ops->set_filter(b, flt, n);
+    if (n)
+        memcpy(b->filter, flt, n * sizeof *flt);
+    b->nfilter = n;
+    return 0;
+}
+
+int owt_bus_pollfd(const struct owt_bus *b)
+{
+    return b->ops->pollfd ? b->ops->pollfd(b) : -1;
+}
+
+const struct owt_bus_stats *owt_bus_stats(const struct owt_bus *b)
+{
+    return &b->stats;
+}
+
+const char *owt_bus_backend(const struct owt_bus *b)
+{
+    return b->ops->name;
+}

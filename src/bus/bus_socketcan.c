@@ -1,0 +1,293 @@
+/* bus_socketcan.c: the Linux SocketCAN backend (CAN_RAW, optional CAN FD). The only file of
+ * the project that includes <linux/can.h>: struct frame <-> can_frame/canfd_frame
+ * conversion lives here. Every system call goes through struct owt_bus_sys_ops so tests
+ * can make it fail. The socket is non-blocking: a full TX queue (ENOBUFS from the qdisc,
+ * EAGAIN from the socket buffer) is counted and returned, never waited for. */
+#include <errno.h>
+#include <net/if.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/uio.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+
+#include "bus_impl.h"
+
+_Static_assert(FRAME_EFF == CAN_EFF_FLAG && FRAME_RTR == CAN_RTR_FLAG && FRAME_ERR == CAN_ERR_FLAG,
+               "struct frame id flags must equal the kernel's can_id flags");
+_Static_assert(FRAME_MAX_LEN == CANFD_MAX_DLEN, "FD payload size");
+
+static int sys_ioctl(int fd, unsigned long req, void *arg)
+{
+    return ioctl(fd, req, arg);
+}
+
+const struct owt_bus_sys_ops owt_bus_sys_real = {
+    .socket = socket,
+    .setsockopt = setsockopt,
+    .ioctl = sys_ioctl,
+    .bind = bind,
+    .write = write,
+    .recvmsg = recvmsg,
+    .close = close,
+};
+
+/* Control buffer for one SCM_TIMESTAMPNS message. */
+#define CTRL_SIZE CMSG_SPACE(sizeof(struct timespec))
+
+struct bus_socketcan {
+    struct owt_bus base; /* first */
+    const struct owt_bus_sys_ops *sys;
+    int sock;
+    char ifname[IFNAMSIZ];
+    int64_t real_minus_mono_ns; /* kernel stamps are CLOCK_REALTIME; measured at open */
+    /* recvmsg state: constant fields set once at open, out of the hot path (candump does so) */
+    union {
+        struct can_frame cc;
+        struct canfd_frame fd;
+    } rxbuf;
+    struct iovec iov;
+    struct msghdr msg;
+    _Alignas(size_t) char ctrl[CTRL_SIZE]; /* cmsghdr alignment is that of size_t */
+};
+
+static int64_t ts_ns(const struct timespec *t)
+{
+    return (int64_t)t->tv_sec * 1000000000 + t->tv_nsec;
+}
+
+static int opt_on(struct bus_socketcan *s, int level, int name, int val, const char *what,
+                  struct owt_diag *d)
+{
+    if (s->sys->setsockopt(s->sock, level, name, &val, sizeof val) < 0) {
+        int e = errno;
+        return owt_diag_set(d, -e, s->ifname, 0, "setsockopt(%s): %s", what, strerror(e));
+    }
+    return 0;
+}
+
+static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opts *o,
+                   struct owt_diag *d)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    s->sock = -1;
+    s->sys = o->sys ? o->sys : &owt_bus_sys_real;
+    if (!spec[0] || strlen(spec) >= IFNAMSIZ)
+        return owt_diag_set(d, OWT_E_CONFIG, spec, 0, "bad CAN interface name '%s'", spec);
+    snprintf(s->ifname, sizeof s->ifname, "%s", spec);
+
+    s->sock = s->sys->socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    if (s->sock < 0) {
+        int e = errno;
+        if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
+            return owt_diag_set(d, OWT_E_BUSDOWN, spec, 0,
+                                "this kernel has no SocketCAN (modprobe can-raw vcan, or run "
+                                "under tools/vcan-run): %s", strerror(e));
+        return owt_diag_set(d, -e, spec, 0, "socket(PF_CAN): %s", strerror(e));
+    }
+    struct ifreq ifr;
+    memset(&ifr, 0, sizeof ifr);
+    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", spec);
+    if (s->sys->ioctl(s->sock, SIOCGIFINDEX, &ifr) < 0) {
+        int e = errno;
+        if (e == ENODEV)
+            return owt_diag_set(d, OWT_E_BUSDOWN, spec, 0,
+                                "no CAN interface '%s' (for a virtual one: ip link add dev %s "
+                                "type vcan && ip link set up %s)", spec, spec, spec);
+        return owt_diag_set(d, -e, spec, 0, "ioctl(SIOCGIFINDEX): %s", strerror(e));
+    }
+    int ifindex = ifr.ifr_ifindex;
+    if (s->sys->ioctl(s->sock, SIOCGIFFLAGS, &ifr) < 0) {
+        int e = errno;
+        return owt_diag_set(d, -e, spec, 0, "ioctl(SIOCGIFFLAGS): %s", strerror(e));
+    }
+    if (!(ifr.ifr_flags & IFF_UP))
+        return owt_diag_set(d, OWT_E_BUSDOWN, spec, 0,
+                            "CAN interface '%s' is down (ip link set up %s)", spec, spec);
+    if (o->fd) {
+        if (s->sys->ioctl(s->sock, SIOCGIFMTU, &ifr) < 0) {
+            int e = errno;
+            return owt_diag_set(d, -e, spec, 0, "ioctl(SIOCGIFMTU): %s", strerror(e));
+        }
+        if (ifr.ifr_mtu != (int)CANFD_MTU)
+            return owt_diag_set(d, OWT_E_UNSUPPORTED, spec, 0,
+                                "'%s' is not CAN FD capable (MTU %d; ip link set %s mtu 72)",
+                                spec, ifr.ifr_mtu, spec);
+        int rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1, "CAN_RAW_FD_FRAMES", d);
+        if (rc < 0)
+            return rc;
+    }
+    int rc = opt_on(s, SOL_SOCKET, SO_TIMESTAMPNS, 1, "SO_TIMESTAMPNS", d);
+    if (rc == 0 && o->recv_own)
+        rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, 1, "CAN_RAW_RECV_OWN_MSGS", d);
+    if (rc == 0 && o->err_frames)
+        rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, (int)CAN_ERR_MASK, "CAN_RAW_ERR_FILTER", d);
+    if (rc < 0)
+        return rc;
+
+    struct sockaddr_can addr;
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = ifindex;
+    if (s->sys->bind(s->sock, (struct sockaddr *)&addr, sizeof addr) < 0) {
+        int e = errno;
+        return owt_diag_set(d, e == ENETDOWN ? OWT_E_BUSDOWN : -e, spec, 0, "bind(%s): %s",
+                            spec, strerror(e));
+    }
+    struct timespec rt, mono;
+    clock_gettime(CLOCK_REALTIME, &rt);
+    clock_gettime(CLOCK_MONOTONIC, &mono);
+    s->real_minus_mono_ns = ts_ns(&rt) - ts_ns(&mono);
+
+    s->iov.iov_base = &s->rxbuf;
+    s->iov.iov_len = sizeof s->rxbuf;
+    s->msg.msg_iov = &s->iov;
+    s->msg.msg_iovlen = 1;
+    return 0;
+}
+
+static int is_down(int e)
+{
+    return e == ENETDOWN || e == ENODEV || e == ENXIO;
+}
+
+static int sc_send(struct owt_bus *b, const struct frame *f)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    union {
+        struct can_frame cc;
+        struct canfd_frame fd;
+    } cf;
+    size_t mtu;
+    memset(&cf, 0, sizeof cf);
+    if (f->flags & FRAME_FD) {
+        mtu = CANFD_MTU;
+        cf.fd.can_id = f->id;
+        cf.fd.len = f->len;
+        cf.fd.flags = (uint8_t)(CANFD_FDF | ((f->flags & FRAME_BRS) ? CANFD_BRS : 0) |
+                                ((f->flags & FRAME_ESI) ? CANFD_ESI : 0));
+        memcpy(cf.fd.data, f->data, f->len);
+    } else {
+        mtu = CAN_MTU;
+        cf.cc.can_id = f->id;
+        cf.cc.len = f->len;
+        if (f->len == CAN_MAX_DLEN && f->len8_dlc > CAN_MAX_DLEN && f->len8_dlc <= CAN_MAX_RAW_DLC)
+            cf.cc.len8_dlc = f->len8_dlc;
+        memcpy(cf.cc.data, f->data, f->len);
+    }
+    ssize_t n = s->sys->write(s->sock, &cf, mtu);
+    if (n < 0) {
+        int e = errno;
+        if (e == ENOBUFS || e == EAGAIN || e == EWOULDBLOCK) {
+            b->stats.tx_full++;
+            return -e;
+        }
+        b->stats.tx_errors++;
+        return is_down(e) ? OWT_E_BUSDOWN : -e;
+    }
+    if ((size_t)n != mtu) {
+        b->stats.tx_errors++;
+        return -EIO;
+    }
+    return 0;
+}
+
+static int sc_recv(struct owt_bus *b, struct frame *f)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    /* recvmsg changes these; everything else was set once at open */
+    s->msg.msg_control = s->ctrl;
+    s->msg.msg_controllen = sizeof s->ctrl;
+    s->msg.msg_flags = 0;
+    ssize_t n = s->sys->recvmsg(s->sock, &s->msg, MSG_DONTWAIT);
+    if (n < 0) {
+        int e = errno;
+        if (e == EAGAIN || e == EWOULDBLOCK)
+            return -EAGAIN;
+        b->stats.rx_errors++;
+        return is_down(e) ? OWT_E_BUSDOWN : -e;
+    }
+    const struct canfd_frame *cf = &s->rxbuf.fd;
+    memset(f, 0, sizeof *f);
+    if ((size_t)n == CAN_MTU && !(s->msg.msg_flags & MSG_TRUNC) && cf->len <= CAN_MAX_DLEN) {
+        f->len = cf->len;
+        uint8_t raw_dlc = s->rxbuf.cc.len8_dlc;
+        if (f->len == CAN_MAX_DLEN && raw_dlc > CAN_MAX_DLEN && raw_dlc <= CAN_MAX_RAW_DLC)
+            f->len8_dlc = raw_dlc;
+    } else if ((size_t)n == CANFD_MTU && cf->len <= CANFD_MAX_DLEN &&
+               frame_fd_len(cf->len) == cf->len) {
+        f->len = cf->len;
+        f->flags = (uint8_t)(FRAME_FD | ((cf->flags & CANFD_BRS) ? FRAME_BRS : 0) |
+                             ((cf->flags & CANFD_ESI) ? FRAME_ESI : 0));
+    } else {
+        b->stats.rx_bad++;
+        return OWT_E_BADFRAME;
+    }
+    f->id = cf->can_id;
+    memcpy(f->data, cf->data, f->len);
+    int stamped = 0;
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(&s->msg); c; c = CMSG_NXTHDR(&s->msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+            struct timespec t;
+            memcpy(&t, CMSG_DATA(c), sizeof t);
+            f->t_ns = ts_ns(&t) - s->real_minus_mono_ns;
+            stamped = 1;
+        }
+    }
+    if (!stamped) {
+        struct timespec t;
+        clock_gettime(CLOCK_MONOTONIC, &t);
+        f->t_ns = ts_ns(&t);
+    }
+    return 0;
+}
+
+static int sc_pollfd(const struct owt_bus *b)
+{
+    return ((const struct bus_socketcan *)b)->sock;
+}
+
+static int sc_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    /* at most OWT_BUS_MAX_FILTERS (checked by the caller): on the stack, no allocation */
+    struct can_filter cf[OWT_BUS_MAX_FILTERS];
+    for (size_t i = 0; i < n; i++) {
+        cf[i].can_id = flt[i].id;
+        cf[i].can_mask = flt[i].mask;
+    }
+    if (n == 0) { /* receive everything again */
+        cf[0].can_id = 0;
+        cf[0].can_mask = 0;
+        n = 1;
+    }
+    if (s->sys->setsockopt(s->sock, SOL_CAN_RAW, CAN_RAW_FILTER, cf,
+                           (socklen_t)(n * sizeof cf[0])) < 0)
+        return -errno;
+    return 0;
+}
+
+static void sc_close(struct owt_bus *b)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    if (s->sys && s->sock >= 0)
+        s->sys->close(s->sock);
+    s->sock = -1;
+}
+
+const struct owt_bus_ops owt_bus_socketcan_ops = {
+    .version = 1,
+    .name = "socketcan",
+    .obj_size = sizeof(struct bus_socketcan),
+    .open = sc_open,
+    .send = sc_send,
+    .recv = sc_recv,
+    .pollfd = sc_pollfd,
+    .set_filter = sc_set_filter,
+    .close = sc_close,
+};

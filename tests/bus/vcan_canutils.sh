@@ -1,0 +1,65 @@
+#!/bin/bash
+# vcan_canutils.sh BUILD_DIR: the project's SocketCAN backend against can-utils on real vcan
+# (inside tools/vcan-run -n 2): frames we send are what candump sees (classic, extended, FD
+# with BRS, remote), frames cansend writes are what we receive, and the error paths
+# (missing interface, interface down, FD on a classic-MTU interface) give clear messages.
+source "$(dirname "$0")/vcan_common.sh"
+probe=$1/src/bus/owt_bus_probe
+[[ -x $probe ]] || probe=$1/owt_bus_probe
+tmp=$(mktemp -d)
+# The FD flags digit after "##" carries CANFD_FDF (4) where the kernel (>= 6.x) and
+# can-utils set it, and not on older ones: compare with that bit cleared.
+fdf() { sed -E 's/##4/##0/; s/##5/##1/; s/##6/##2/; s/##7/##3/'; }
+trap 'rm -rf "$tmp"' EXIT
+
+# 1. we send, candump receives
+sent=(123#DEADBEEF 1ABCDEF0#0102030405060708 7FF#R 321##1112233445566778899AABBCC 0F0##0 555#)
+candump -L -n ${#sent[@]} -T 20000 vcan0 >"$tmp/dump" &
+dump=$!
+wait_listeners vcan0 1
+"$probe" send vcan0 --fd "${sent[@]}"
+wait $dump || bad "candump exit $?"
+cut -d' ' -f2- "$tmp/dump" | fdf >"$tmp/got"
+printf 'vcan0 %s\n' "${sent[@]}" | fdf >"$tmp/want"
+expect_file_eq "candump of our frames" "$tmp/got" "$tmp/want"
+
+# 2. cansend sends, we receive (FD socket receives classic and FD frames)
+"$probe" recv vcan0 4 --fd --ready "$tmp/ready" >"$tmp/rx" &
+rx=$!
+wait_listeners vcan0 1
+cansend vcan0 100#11
+cansend vcan0 12345678#AABBCCDD
+cansend vcan0 200##3000102030405060708090A0B0C0D0E0F
+cansend vcan0 7FF#R
+wait $rx || bad "probe recv exit $?"
+# "##3": flags BRS|ESI, then the data
+printf '%s\n' 100#11 12345678#AABBCCDD 200##3000102030405060708090A0B0C0D0E0F 7FF#R | fdf >"$tmp/want2"
+fdf <"$tmp/rx" >"$tmp/rx.n"
+expect_file_eq "frames from cansend" "$tmp/rx.n" "$tmp/want2"
+
+# 3. a classic-only socket does not see FD frames, and refuses to send one
+"$probe" recv vcan1 1 --ready "$tmp/ready1" >"$tmp/rx1" &
+rx=$!
+wait_listeners vcan1 1
+cansend vcan1 300##1AA
+cansend vcan1 301#BB
+wait $rx || bad "probe recv vcan1 exit $?"
+expect_eq "classic socket" "$(cat "$tmp/rx1")" "301#BB"
+if "$probe" send vcan1 300##1AA 2>"$tmp/err"; then bad "FD send on classic socket succeeded"; else ok; fi
+
+# 4. error paths name the cause
+if "$probe" open vcan9 2>"$tmp/err"; then bad "open of a missing interface succeeded"; else ok; fi
+grep -q "no CAN interface 'vcan9'" "$tmp/err" && ok || bad "missing iface message: $(cat "$tmp/err")"
+ip link set vcan1 down
+if "$probe" open vcan1 2>"$tmp/err"; then bad "open of a down interface succeeded"; else ok; fi
+grep -q "is down" "$tmp/err" && ok || bad "down message: $(cat "$tmp/err")"
+ip link set vcan1 mtu 16
+ip link set vcan1 up
+ip -d link show vcan1 | grep -q "mtu 16" && ok || bad "vcan1 MTU not 16"
+if "$probe" open vcan1 --fd 2>"$tmp/err"; then bad "FD open on MTU 16 succeeded"; else ok; fi
+grep -q "not CAN FD capable" "$tmp/err" && ok || bad "FD message: $(cat "$tmp/err")"
+"$probe" open vcan1 2>/dev/null && ok || bad "classic open on MTU 16 failed"
+ip link set vcan1 down
+ip link set vcan1 mtu 72
+ip link set vcan1 up
+finish

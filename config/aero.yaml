@@ -1,0 +1,26 @@
+# aero.yaml: BEM rotor of the IEA 22-MW reference turbine (owt/aero.h, docs/model-aero.md).
+# Data: IEA-22-280-RWT, https://github.com/IEAWindSystems/IEA-22-280-RWT at commit 57979ec
+# (Apache-2.0), AeroDyn15 blade and polars and the OpenFAST/HAWC2 steady states, as CSV
+# extracts copied unchanged from ../shared/data/iea22/ (blade_aero.csv, airfoils/AFnn.csv,
+# steady_state.csv, steady_state_hawc2.csv; see that folder's README.md).
+blade_file: iea22/blade_aero.csv          # 59 AeroDyn stations: r, chord, twist, prebend, airfoil
+airfoil_dir: iea22/airfoils               # AF00..AF58.csv: alpha_deg, cl, cd, cm (360 deg)
+schedule_file: iea22/steady_state.csv     # OpenFAST steady states 3-24 m/s
+schedule_extend_file: iea22/steady_state_hawc2.csv  # rows beyond 24 m/s (the 25 m/s point)
+hub_height_m: 170.0
+hub_radius_m: 4.2
+tip_radius_m: 142.0
+precone_deg: 4.0                          # upwind cone (ElastoDyn PreCone = -4)
+prebend: true                             # BlCrvAC slope adds to the local cone angle
+air_density_kgpm3: 1.225
+tip_loss: true
+hub_loss: true
+elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
+gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2
+pitch:
+  natural_freq_Hz: 1.0                    # ROSCO IEA-22 actuator model
+  damping_ratio: 0.707
+  rate_max_degps: 2.0
+  pos_min_deg: -4.01                      # ROSCO PC_MinPit
+  pos_max_deg: 89.95                      # ROSCO PC_MaxPit
+  substep_max_s: 0.001

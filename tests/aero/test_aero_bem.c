@@ -1,0 +1,171 @@
+/* test_aero_bem: the BEM rotor on a rigid structure in steady uniform wind, against the
+ * IEA-22 steady states (OpenFAST 5-24 m/s, HAWC2 25 m/s), plus aerodynamic damping and the
+ * schedule. */
+#include <math.h>
+
+#include "check.h"
+#include "owt/aero.h"
+#include "owt/cfg.h"
+#include "owt/wind.h"
+
+static struct owt_aero *make_rotor(struct owt_cfg **cfg)
+{
+    char path[1024];
+    struct owt_diag d = {0};
+    check_source_path(path, sizeof path, "config/aero.yaml");
+    struct owt_aero *a = NULL;
+    int rc = owt_cfg_load(path, cfg, &d);
+    if (rc == 0)
+        rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
+    if (rc) {
+        char buf[1200];
+        fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
+    }
+    CHECK_OK(rc);
+    return a;
+}
+
+struct point {
+    double wind_mps, power_W, thrust_N;
+};
+
+static void run_point(struct owt_aero *a, double v, double pitch, double omega, double az0,
+                      struct owt_aero_out *o, double *pn[3], double *pt[3])
+{
+    struct owt_wind *w = NULL;
+    CHECK_OK(owt_wind_steady(v, owt_aero_hub_height_m(a), 0.0, &w));
+    owt_aero_set_wind(a, w);
+    struct owt_aero_in in = {.t_s = 0.0, .rotor_speed_radps = omega};
+    for (int j = 0; j < 3; j++) {
+        in.azimuth_rad[j] = az0 + 2.0 * M_PI * j / 3.0;
+        in.pitch_rad[j] = pitch;
+        o->pn_Npm[j] = pn[j];
+        o->pt_Npm[j] = pt[j];
+    }
+    CHECK_OK(owt_aero_loads(a, &in, o));
+}
+
+int main(void)
+{
+    struct owt_cfg *cfg = NULL;
+    struct owt_aero *a = make_rotor(&cfg);
+    if (!a)
+        return CHECK_DONE();
+    size_t n = owt_aero_n_elements(a);
+    CHECK(n >= 50);
+    static double pn_s[3][1024], pt_s[3][1024];
+    double *pn[3] = {pn_s[0], pn_s[1], pn_s[2]}, *pt[3] = {pt_s[0], pt_s[1], pt_s[2]};
+
+    /* quadrature weights integrate dr from the hub to the tip */
+    double wsum = 0.0;
+    for (size_t i = 0; i < n; i++)
+        wsum += owt_aero_element_w_m(a)[i];
+    CHECK_NEAR(wsum, 142.0 - 4.2, 1e-9);
+
+    /* Reference: OpenFAST steady states (steady_state.csv), mech power and thrust; 25 m/s
+     * from HAWC2 (steady_state_hawc2.csv). Rated: 11 m/s, the table's last point below
+     * rated pitch-up (22 MW electrical between 11 and 12 m/s). */
+    char path[1024];
+    struct owt_csv *ss = NULL, *h2 = NULL;
+    struct owt_diag d = {0};
+    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state.csv"), &ss, &d));
+    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state_hawc2.csv"), &h2, &d));
+    if (!ss || !h2)
+        return CHECK_DONE();
+    const double speeds[] = {5, 8, 11, 12, 15, 20, 24, 25};
+    for (size_t k = 0; k < sizeof speeds / sizeof speeds[0]; k++) {
+        double v = speeds[k];
+        const struct owt_csv *t = v > 24.5 ? h2 : ss;
+        size_t row = 0;
+        while (row < owt_csv_rows(t) && fabs(owt_csv_num(t, row, (size_t)owt_csv_col(t, "wind_speed_mps")) - v) > 1e-6)
+            row++;
+        CHECK(row < owt_csv_rows(t));
+        if (row >= owt_csv_rows(t))
+            continue;
+        double p_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "mech_power_W"));
+        double t_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "thrust_N"));
+        double pitch = owt_csv_num(t, row, (size_t)owt_csv_col(t, "pitch_deg")) * M_PI / 180.0;
+        double omega = owt_csv_num(t, row, (size_t)owt_csv_col(t, "rotor_speed_rpm")) * M_PI / 30.0;
+        /* the schedule reproduces the table at its nodes */
+        double sp, so;
+        CHECK_OK(owt_aero_schedule(a, v, &sp, &so));
+        CHECK_NEAR(sp, pitch, 1e-12);
+        CHECK_NEAR(so, omega, 1e-12);
+        struct owt_aero_out o;
+        run_point(a, v, pitch, omega, 0.0, &o, pn, pt);
+        printf("V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%8.1f kN (ref %8.1f, %+5.2f %%)\n",
+               v, o.power_W / 1e6, p_ref / 1e6, 100 * (o.power_W / p_ref - 1), o.thrust_N / 1e3,
+               t_ref / 1e3, 100 * (o.thrust_N / t_ref - 1));
+        /* 5 %: the brief's acceptance band; OpenFAST adds unsteady aero, tower shadow-free
+         * but dynamic inflow and blade flexibility that a rigid steady BEM leaves out. */
+        CHECK_REL(o.power_W, p_ref, 0.05);
+        CHECK_REL(o.thrust_N, t_ref, 0.05);
+        CHECK_EQ_U64(o.unconverged, 0);
+        /* power is torque times speed, and the totals are the quadrature of the loads */
+        CHECK_REL(o.power_W, o.torque_Nm * omega, 1e-12);
+        double tq = 0.0;
+        for (int j = 0; j < 3; j++)
+            for (size_t i = 0; i < n; i++)
+                tq += owt_aero_element_w_m(a)[i] * pt[j][i] * owt_aero_element_r_m(a)[i];
+        /* rplane = r cos(precone) + prebend sin(precone) differs from r by < 0.3 % */
+        CHECK_REL(tq, o.torque_Nm, 0.01);
+        /* uniform wind, rigid rotor: all blades see the same loads */
+        CHECK_NEAR(pn[1][n / 2], pn[0][n / 2], 1e-9 * fabs(pn[0][n / 2]));
+    }
+    /* DESIGN.md fact at 25 m/s: 21.92 deg, 7.061 rpm -> about 21.2 MW, 1067 kN (OpenFAST
+     * v4.1.2 run on the monopile deck). */
+    {
+        struct owt_aero_out o;
+        run_point(a, 25.0, 21.92 * M_PI / 180.0, 7.061 * M_PI / 30.0, 0.3, &o, pn, pt);
+        printf("V=25.0 DESIGN point: P=%8.3f MW (ref 21.2)  T=%8.1f kN (ref 1067)\n",
+               o.power_W / 1e6, o.thrust_N / 1e3);
+        CHECK_REL(o.power_W, 21.2e6, 0.05);
+        CHECK_REL(o.thrust_N, 1067e3, 0.05);
+        CHECK_EQ_U64(o.unconverged, 0);
+    }
+
+    /* Aerodynamic damping: a hub moving downwind at 0.5 m/s lowers thrust; the slope
+     * dT/dv_hub (N per m/s) equals -dT/dV at fixed pitch and speed, since only the
+     * relative axial velocity enters. Checked at 15 m/s by a central difference in V. */
+    {
+        double v = 15.0, pitch, omega;
+        CHECK_OK(owt_aero_schedule(a, v, &pitch, &omega));
+        struct owt_aero_out o0, op, om;
+        run_point(a, v + 0.5, pitch, omega, 0.0, &op, pn, pt);
+        run_point(a, v - 0.5, pitch, omega, 0.0, &om, pn, pt);
+        double dTdV = (op.thrust_N - om.thrust_N) / 1.0;
+        struct owt_wind *w = NULL;
+        CHECK_OK(owt_wind_steady(v, 170.0, 0.0, &w));
+        owt_aero_set_wind(a, w);
+        struct owt_aero_in in = {.rotor_speed_radps = omega, .hub_vel_fa_mps = 0.5};
+        for (int j = 0; j < 3; j++) {
+            in.azimuth_rad[j] = 2.0 * M_PI * j / 3.0;
+            in.pitch_rad[j] = pitch;
+            o0.pn_Npm[j] = o0.pt_Npm[j] = NULL;
+        }
+        CHECK_OK(owt_aero_loads(a, &in, &o0));
+        double t_plus = o0.thrust_N;
+        in.hub_vel_fa_mps = -0.5;
+        CHECK_OK(owt_aero_loads(a, &in, &o0));
+        double damp_Nspm = -(t_plus - o0.thrust_N) / 1.0;
+        printf("aero damping at 15 m/s: %.1f kN s/m (dT/dV %.1f kN s/m)\n", damp_Nspm / 1e3, dTdV / 1e3);
+        CHECK(damp_Nspm > 0.0);
+        /* identical relative inflow, so equal to round-off of the root find (1e-10 rad) */
+        CHECK_REL(damp_Nspm, dTdV, 1e-6);
+        /* flap velocity on every element has the same effect as the hub velocity */
+        static double fv[1024];
+        for (size_t i = 0; i < n; i++)
+            fv[i] = 0.5;
+        in.hub_vel_fa_mps = 0.0;
+        for (int j = 0; j < 3; j++)
+            in.flap_vel_mps[j] = fv;
+        CHECK_OK(owt_aero_loads(a, &in, &o0));
+        CHECK_REL(o0.thrust_N, t_plus, 1e-9);
+    }
+    owt_aero_free(&a);
+    CHECK(a == NULL);
+    owt_csv_free(&ss);
+    owt_csv_free(&h2);
+    owt_cfg_free(&cfg);
+    return CHECK_DONE();
+}

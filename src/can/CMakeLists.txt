@@ -1,3 +1,4 @@
 # can: frames, DBC reader, signal codec, logs (candump, ASC), E2E protection.
-owt_library(can SOURCES frame.c LIBS owt_core)
+owt_library(can SOURCES frame.c dbc.c sigcodec.c LIBS owt_core)
 owt_test(frame ${OWT_SOURCE_DIR}/tests/can/test_frame.c LIBS owt_can)
+owt_test(dbc ${OWT_SOURCE_DIR}/tests/can/test_dbc.c LIBS owt_can)

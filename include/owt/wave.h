@@ -75,7 +75,7 @@ void owt_wave_params_default(struct owt_wave_params *p);
 
 /* Read a waves document node (keys: kind none|regular|jonswap, stretching wheeler|constant,
  * depth_m, rho_kgpm3, cm_coef, cd_coef, x_m, height_m, period_s, hs_m, tp_s, gamma_ratio,
- * f_min_Hz, f_max_Hz, components_count, seed, gauss_count; all optional over the defaults).
+ * f_min_Hz, f_max_Hz, components_count, phase_seed, gauss_count; all optional over the defaults).
  * Errors: OWT_E_CONFIG / OWT_E_UNIT with d naming file:line. Not RT-safe. */
 int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_params *p,
                              struct owt_diag *d);

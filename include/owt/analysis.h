@@ -73,8 +73,9 @@ int owt_fas_compute(struct owt_fas *p, const double *x, double dt_s,
  * the band edge, a parabola through the peak bin and its two neighbours refines freq_Hz and
  * amp (its vertex): OWT_FAS_INTERP_PARABOLIC fits the amplitudes, OWT_FAS_INTERP_LOG fits
  * their logarithms (Gaussian interpolation; about 3x less bias with a Hann window: worst
- * 0.016 vs 0.053 bin, see docs/analysis.md). OWT_E_RANGE for nbins < 2, df_Hz <= 0, or an
- * empty band. */
+ * 0.016 vs 0.053 bin, see docs/analysis.md). A band holding only zeros (a constant signal
+ * with the mean removed) gives freq_Hz = 0 and amp = 0: no dominant frequency.
+ * OWT_E_RANGE for nbins < 2, df_Hz <= 0, or an empty band. */
 enum { OWT_FAS_INTERP_NONE = 0, OWT_FAS_INTERP_PARABOLIC = 1, OWT_FAS_INTERP_LOG = 2 };
 struct owt_peak {
     double freq_Hz; /* dominant frequency (interpolated) */

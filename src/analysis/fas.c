@@ -135,6 +135,10 @@ int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_
     out->bin = kb;
     out->freq_Hz = (double)kb * df_Hz;
     out->amp = amp[kb];
+    if (!(amp[kb] > 0.0)) {
+        out->freq_Hz = 0.0; /* nothing in the band (a constant signal): no dominant frequency */
+        return 0;
+    }
     if (interp != OWT_FAS_INTERP_NONE && kb > k_lo && kb < k_hi) {
         /* vertex of the parabola through (kb-1, a), (kb, b), (kb+1, c):
          * delta = (a - c) / (2 (a - 2b + c)), |delta| <= 1/2 since b is the largest */

@@ -342,6 +342,12 @@ int cmd_analyze(int argc, char **argv)
     }
     if (ret == 0 && a.json)
         printf("\n  }, \"del_neq\": %.12g}\n", neq);
+    else if (ret == 0)
+        printf("# %zu samples, dt %.6g s, t %.6g..%.6g s; del: rainflow range DEL, m = %g, "
+               "N_eq = %.6g%s\n",
+               n, dt_s, owt_csv_num(t, r0, 0), owt_csv_num(t, r1 - 1, 0),
+               a.so.del_m > 0 ? a.so.del_m : OWT_DEL_M_STEEL, neq,
+               a.so.del_neq > 0 ? "" : " (1 Hz x duration)");
     if (ret == 0 && a.fas_out)
         ret = an_write_fas(&a, data, n, a.n_cols, a.cols, dt_s);
     free(data);

@@ -64,6 +64,13 @@ static void test_on_bin(void)
     CHECK_REL(pk.amp, a2, 1e-12);
     CHECK(owt_fas_dominant(amp, NB, df_Hz, 0.4 * df_Hz, 0.6 * df_Hz, 1, &pk) == OWT_E_RANGE);
     CHECK(owt_fas_compute(p, x, 0.0, NULL, amp, NULL) == OWT_E_RANGE);
+    /* a constant signal has no dominant frequency */
+    for (size_t j = 0; j < N; j++)
+        x[j] = 2.0;
+    CHECK_OK(owt_fas_compute(p, x, dt_s, &o, amp, NULL));
+    CHECK_OK(owt_fas_dominant(amp, NB, df_Hz, 0, 0, OWT_FAS_INTERP_LOG, &pk));
+    CHECK_NEAR(pk.freq_Hz, 0.0, 0.0);
+    CHECK_NEAR(pk.amp, 0.0, 0.0);
     owt_fas_free(&p);
     CHECK(p == NULL);
 }

@@ -65,6 +65,8 @@ struct owt_wave {
     double omega_radps[OWT_WAVE_MAX_COMPONENTS];
     double k_radpm[OWT_WAVE_MAX_COMPONENTS];
     double phase_rad[OWT_WAVE_MAX_COMPONENTS];  /* includes k_i x */
+    double e2kd[OWT_WAVE_MAX_COMPONENTS];       /* exp(-2 k_i d) */
+    double inv_den[OWT_WAVE_MAX_COMPONENTS];    /* 1 / (1 - exp(-2 k_i d)) */
     double gauss_x[OWT_WAVE_MAX_GAUSS];         /* nodes on [-1, 1] */
     double gauss_w[OWT_WAVE_MAX_GAUSS];
 };
@@ -81,7 +83,7 @@ int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_pa
                              struct owt_diag *d);
 
 /* Validate p, solve the dispersion relation per component, draw phases. Returns 0 or
- * OWT_E_RANGE / OWT_E_CONFIG (d may be NULL). w is caller-allocated (about 20 kB). */
+ * OWT_E_RANGE / OWT_E_CONFIG (d may be NULL). w is caller-allocated (about 30 kB). */
 int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct owt_diag *d);
 
 /* Wave number k [rad/m] with omega^2 = g k tanh(k d): Eckart's approximation refined by

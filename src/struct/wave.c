@@ -12,6 +12,8 @@
 
 #define PI 3.14159265358979323846
 
+static void depth_consts(struct owt_wave *w);
+
 void owt_wave_params_default(struct owt_wave_params *p)
 {
     memset(p, 0, sizeof *p);
@@ -136,6 +138,7 @@ int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct ow
         w->omega_radps[0] = 2.0 * PI / p->period_s;
         w->k_radpm[0] = owt_wave_number_radpm(w->omega_radps[0], p->depth_m, p->g_mps2);
         w->phase_rad[0] = w->k_radpm[0] * p->x_m;
+        depth_consts(w);
         return 0;
     case OWT_WAVE_JONSWAP: {
         if (!(p->hs_m >= 0.0) || !(p->tp_s > 0.0) || !(p->gamma_ratio >= 1.0) ||
@@ -158,6 +161,7 @@ int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct ow
             w->phase_rad[i] = w->k_radpm[i] * p->x_m + ph;
         }
         w->n = n;
+        depth_consts(w);
         return 0;
     }
     }
@@ -199,8 +203,10 @@ static int kin(const struct owt_wave *w, const double *c, const double *s, doubl
     double uu = 0.0, aa = 0.0;
     for (size_t i = 0; i < w->n; i++) {
         const double k = w->k_radpm[i], om = w->omega_radps[i];
-        /* cosh(k s)/sinh(k d) without overflow: (e^{k(s-d)} + e^{-k(s+d)}) / (1 - e^{-2kd}) */
-        const double F = (exp(k * (sd - d)) + exp(-k * (sd + d))) / (-expm1(-2.0 * k * d));
+        /* cosh(k s)/sinh(k d) without overflow: (E + e^{-2kd}/E) / (1 - e^{-2kd}) with
+         * E = e^{k(s-d)} <= 1 (e^{-2kd}/E = e^{-k(s+d)} <= E, so E = 0 means F = 0) */
+        const double E = exp(k * (sd - d));
+        const double F = E > 0.0 ? (E + w->e2kd[i] / E) * w->inv_den[i] : 0.0;
         const double v = w->amp_m[i] * om * F;
         uu += v * c[i];
         aa += v * om * s[i];
@@ -216,6 +222,16 @@ int owt_wave_kinematics(const struct owt_wave *w, double t_s, double z_msl_m, do
     double c[OWT_WAVE_MAX_COMPONENTS], s[OWT_WAVE_MAX_COMPONENTS];
     double eta = phases(w, t_s, c, s);
     return kin(w, c, s, eta, z_msl_m, u_mps, a_mps2);
+}
+
+/* Per-component depth constants of the kinematics (after k is known). */
+static void depth_consts(struct owt_wave *w)
+{
+    for (size_t i = 0; i < w->n; i++) {
+        const double x = 2.0 * w->k_radpm[i] * w->p.depth_m;
+        w->e2kd[i] = exp(-x);
+        w->inv_den[i] = 1.0 / -expm1(-x);
+    }
 }
 
 static double morison(const struct owt_wave *w, double u, double a, double D)

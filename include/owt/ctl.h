@@ -1,0 +1,158 @@
+/* ctl.h: the control laws of the reference controller (owt-ctl, DESIGN.md 2.5): an active
+ * tower damper and a collective pitch law, independent of the bus, so that they can be unit
+ * tested and reused in process.
+ *
+ * Active damper (per axis, fore-aft and side-side). The nacelle velocity is estimated from
+ * the nacelle acceleration by a second-order band-pass
+ *     H(s) = s / (s^2 + 2 zeta wc s + wc^2),   wc = 2 pi corner_Hz,
+ * which integrates (H ~ 1/s) well above the corner and differentiates below it, so an
+ * accelerometer bias or drift cannot wind the estimate up (a "leaky", high-passed
+ * integrator). With zeta = 1/sqrt(2) the high-pass part is Butterworth:
+ * |s H(s)| = 1/sqrt(1 + (wc/w)^4). Discretised by the bilinear (Tustin) transform at dt_s.
+ * The law is velocity feedback ("skyhook"):
+ *     F = gain_Nspm * v_nacelle_est
+ * Sign convention (as OpenFAST's structural control, DESIGN.md 5): F is the actuator force
+ * on the damper mass, its reaction -F acts on the nacelle, so a positive gain puts
+ * -gain * v on the nacelle: damping. Then stroke protection and the force limit:
+ *   - when |stroke| exceeds stroke_soft_m, the part of F that pushes the mass further out
+ *     is scaled down linearly, to zero at stroke_max_m, and a centring force
+ *     -center_stiff_Npm * (|stroke| - stroke_soft_m) * sign(stroke) is added;
+ *   - finally |F| <= force_max_N.
+ * Mode OFF commands 0 N; PASSIVE commands the force of a passive dashpot between nacelle
+ * and mass, F = -passive_damp_Nspm * stroke_vel (zero when passive_damp_Nspm is 0: the
+ * plant's own spring and dashpot then make a plain tuned mass damper); ACTIVE the law above.
+ *
+ * Pitch (collective): SCHEDULE interpolates the steady-state pitch against a low-passed hub
+ * wind speed (first-order filter, time constant wind_filter_s); PI is a gain-scheduled PI on
+ * rotor speed above rated (Jonkman's NREL 5-MW recipe): e = w - w_rated,
+ *     Kp(theta) = kp_s * GK, Ki(theta) = ki * GK, GK = 1 / (1 + theta / theta_k_rad),
+ * integrator clamped so that the command stays in [pitch_min_rad, pitch_max_rad] (no
+ * windup), and the command rate limited to rate_max_radps. HOLD keeps hold_rad.
+ *
+ * Every function here is RT-safe (no allocation, no I/O) except owt_ctl_params_from_cfg(),
+ * which reads the schedule table. */
+#ifndef OWT_CTL_H
+#define OWT_CTL_H
+
+#include <stddef.h>
+
+#include "owt/err.h"
+
+struct owt_cfg_node;
+
+/* ---- biquad (direct form I) ---- */
+struct owt_ctl_biquad {
+    double b0, b1, b2, a1, a2;  /* y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 */
+    double x1, x2, y1, y2;
+};
+
+/* Design the velocity estimator H(s) above by Tustin at dt_s. OWT_E_RANGE unless
+ * 0 < corner_Hz < 0.5/dt_s, damping_ratio > 0 and dt_s > 0. State zeroed. */
+int owt_ctl_vel_filter_design(struct owt_ctl_biquad *f, double corner_Hz, double damping_ratio,
+                              double dt_s);
+double owt_ctl_biquad_step(struct owt_ctl_biquad *f, double x);
+void owt_ctl_biquad_reset(struct owt_ctl_biquad *f);
+/* Discrete frequency response H(e^{j w dt}) at freq_Hz: magnitude and phase (rad). */
+void owt_ctl_biquad_response(const struct owt_ctl_biquad *f, double freq_Hz, double dt_s,
+                             double *mag, double *phase_rad);
+
+/* ---- damper ---- */
+enum owt_ctl_damper_mode { OWT_CTL_DAMPER_OFF = 0, OWT_CTL_DAMPER_PASSIVE = 1,
+                           OWT_CTL_DAMPER_ACTIVE = 2 };
+
+struct owt_ctl_damper_params {
+    int mode;                   /* enum owt_ctl_damper_mode */
+    double gain_Nspm;           /* velocity feedback gain (> 0 damps) */
+    double passive_damp_Nspm;   /* PASSIVE mode dashpot */
+    double force_max_N;         /* |F| limit (> 0) */
+    double corner_Hz;           /* velocity estimator corner (well below 0.16 Hz) */
+    double filter_damping_ratio;
+    double stroke_soft_m;       /* start of stroke protection */
+    double stroke_max_m;        /* no outward force beyond this (> stroke_soft_m) */
+    double center_stiff_Npm;    /* centring stiffness beyond stroke_soft_m */
+};
+
+/* Force on the damper mass for one axis from the estimated nacelle velocity, the stroke and
+ * the stroke velocity (pure function: mode, law, protection, limit). */
+double owt_ctl_damper_force(const struct owt_ctl_damper_params *p, double vel_est_mps,
+                            double stroke_m, double stroke_vel_mps);
+
+/* ---- pitch ---- */
+enum owt_ctl_pitch_law { OWT_CTL_PITCH_HOLD = 0, OWT_CTL_PITCH_SCHEDULE = 1,
+                         OWT_CTL_PITCH_PI = 2 };
+
+#define OWT_CTL_MAX_SCHED 64
+
+struct owt_ctl_pitch_params {
+    int law;                    /* enum owt_ctl_pitch_law */
+    double hold_rad;
+    size_t n_sched;             /* schedule: wind (ascending) -> pitch */
+    double sched_wind_mps[OWT_CTL_MAX_SCHED];
+    double sched_pitch_rad[OWT_CTL_MAX_SCHED];
+    double wind_filter_s;       /* time constant of the hub-wind low-pass (0: none) */
+    double rated_speed_radps;   /* PI set point */
+    double kp_s;                /* rad per rad/s */
+    double ki;                  /* rad per rad */
+    double theta_k_rad;         /* gain-scheduling corner (> 0) */
+    double pitch_min_rad, pitch_max_rad;
+    double rate_max_radps;      /* command rate limit (> 0) */
+};
+
+/* Linear interpolation in the schedule, held constant beyond its ends. */
+double owt_ctl_schedule_pitch(const struct owt_ctl_pitch_params *p, double wind_mps);
+
+/* ---- the whole controller ---- */
+struct owt_ctl_params {
+    double dt_s;
+    struct owt_ctl_damper_params damper;
+    struct owt_ctl_pitch_params pitch;
+};
+
+/* What the controller reads each step (decoded from the emulator's frames). */
+struct owt_ctl_in {
+    double nacelle_accel_mps2[2];  /* fa, ss */
+    double damper_stroke_m[2];
+    double damper_vel_mps[2];
+    double hub_wind_mps;
+    double rotor_speed_radps;
+    double pitch_rad;              /* actual (mean of the blades) */
+};
+
+struct owt_ctl_out {
+    double damper_force_N[2];      /* on the damper mass (reaction -F on the nacelle) */
+    double pitch_cmd_rad;          /* collective */
+    double vel_est_mps[2];         /* the estimator's output, for logs */
+};
+
+struct owt_ctl {
+    struct owt_ctl_params p;
+    struct owt_ctl_biquad vel[2];
+    double wind_f_mps;
+    double integ_rad;              /* PI integrator state (rad) */
+    double pitch_cmd_rad;
+    int started;
+    unsigned long long steps;
+};
+
+/* Defaults (IEA-22 scale; docs/experiments.md): dt 0.05 s, active damper gain 2e5 N s/m,
+ * limit 5e5 N, corner 0.02 Hz, zeta 0.707, stroke soft 1.5 m / max 2.5 m, schedule law with
+ * an empty table (hold 0 rad until a table is loaded), PI tuning of docs/experiments.md. */
+void owt_ctl_params_default(struct owt_ctl_params *p);
+/* The `ctl` mapping of config/ctl.yaml (see that file for the keys; all optional). The
+ * schedule table (`pitch.schedule_file`, columns wind_speed_mps and pitch_deg) is read here.
+ * Errors name file and line. */
+int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_params *p,
+                            struct owt_diag *d);
+/* Validate p and start at rest (filters zeroed, pitch command = pitch0_rad; the first
+ * owt_ctl_step() takes over from the measured pitch instead when that is finite).
+ * OWT_E_RANGE on bad parameters. */
+int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch0_rad);
+/* One control step. Non-finite inputs are treated as 0 (the filter state stays finite).
+ * RT-safe. */
+void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl_out *out);
+
+/* Name <-> value of the enums, for configuration and command lines. -1 when unknown. */
+int owt_ctl_damper_mode_parse(const char *s);
+const char *owt_ctl_damper_mode_name(int mode);
+
+#endif

@@ -1,0 +1,359 @@
+/* ctl.c: control laws of the reference controller (owt/ctl.h): the velocity estimator
+ * (band-pass by Tustin), the active damper law with stroke protection and force limit, and
+ * the collective pitch law (schedule or gain-scheduled PI). Bus-independent and RT-safe;
+ * only owt_ctl_params_from_cfg() allocates (through the CSV reader). */
+#include "owt/ctl.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "owt/cfg.h"
+
+#define PI_ 3.14159265358979323846
+#define DEG_ (PI_ / 180.0)
+
+int owt_ctl_vel_filter_design(struct owt_ctl_biquad *f, double corner_Hz, double damping_ratio,
+                              double dt_s)
+{
+    if (!(dt_s > 0) || !(corner_Hz > 0) || !(corner_Hz < 0.5 / dt_s) || !(damping_ratio > 0) ||
+        !isfinite(dt_s) || !isfinite(damping_ratio))
+        return OWT_E_RANGE;
+    /* H(s) = s / (s^2 + 2 z wc s + wc^2) with s = K (1 - z^-1) / (1 + z^-1), K = 2/dt;
+     * multiplying through by (1 + z^-1)^2:
+     *   num = K (1 - z^-2)
+     *   den = (K^2 + 2 z wc K + wc^2) + 2 (wc^2 - K^2) z^-1 + (K^2 - 2 z wc K + wc^2) z^-2 */
+    double wc = 2.0 * PI_ * corner_Hz, k = 2.0 / dt_s;
+    double a0 = k * k + 2.0 * damping_ratio * wc * k + wc * wc;
+    memset(f, 0, sizeof *f);
+    f->b0 = k / a0;
+    f->b1 = 0.0;
+    f->b2 = -k / a0;
+    f->a1 = 2.0 * (wc * wc - k * k) / a0;
+    f->a2 = (k * k - 2.0 * damping_ratio * wc * k + wc * wc) / a0;
+    return 0;
+}
+
+double owt_ctl_biquad_step(struct owt_ctl_biquad *f, double x)
+{
+    double y = f->b0 * x + f->b1 * f->x1 + f->b2 * f->x2 - f->a1 * f->y1 - f->a2 * f->y2;
+    f->x2 = f->x1;
+    f->x1 = x;
+    f->y2 = f->y1;
+    f->y1 = y;
+    return y;
+}
+
+void owt_ctl_biquad_reset(struct owt_ctl_biquad *f)
+{
+    f->x1 = f->x2 = f->y1 = f->y2 = 0.0;
+}
+
+void owt_ctl_biquad_response(const struct owt_ctl_biquad *f, double freq_Hz, double dt_s,
+                             double *mag, double *phase_rad)
+{
+    /* H(z) at z = e^{j w dt}: (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2) */
+    double w = 2.0 * PI_ * freq_Hz * dt_s;
+    double c1 = cos(w), s1 = -sin(w), c2 = cos(2.0 * w), s2 = -sin(2.0 * w);
+    double nr = f->b0 + f->b1 * c1 + f->b2 * c2, ni = f->b1 * s1 + f->b2 * s2;
+    double dr = 1.0 + f->a1 * c1 + f->a2 * c2, di = f->a1 * s1 + f->a2 * s2;
+    double den = dr * dr + di * di;
+    double hr = (nr * dr + ni * di) / den, hi = (ni * dr - nr * di) / den;
+    if (mag)
+        *mag = hypot(hr, hi);
+    if (phase_rad)
+        *phase_rad = atan2(hi, hr);
+}
+
+double owt_ctl_damper_force(const struct owt_ctl_damper_params *p, double vel_est_mps,
+                            double stroke_m, double stroke_vel_mps)
+{
+    double f_N;
+    switch (p->mode) {
+    case OWT_CTL_DAMPER_ACTIVE:
+        f_N = p->gain_Nspm * vel_est_mps;
+        break;
+    case OWT_CTL_DAMPER_PASSIVE:
+        f_N = -p->passive_damp_Nspm * stroke_vel_mps;
+        break;
+    default:
+        return 0.0;
+    }
+    double as = fabs(stroke_m), dir = stroke_m >= 0 ? 1.0 : -1.0;
+    if (as > p->stroke_soft_m) {
+        if (f_N * dir > 0) {
+            double k = (p->stroke_max_m - as) / (p->stroke_max_m - p->stroke_soft_m);
+            f_N *= k > 0 ? k : 0.0;
+        }
+        f_N -= p->center_stiff_Npm * (as - p->stroke_soft_m) * dir;
+    }
+    if (f_N > p->force_max_N)
+        f_N = p->force_max_N;
+    if (f_N < -p->force_max_N)
+        f_N = -p->force_max_N;
+    return f_N;
+}
+
+double owt_ctl_schedule_pitch(const struct owt_ctl_pitch_params *p, double wind_mps)
+{
+    size_t n = p->n_sched;
+    if (n == 0)
+        return p->hold_rad;
+    if (wind_mps <= p->sched_wind_mps[0])
+        return p->sched_pitch_rad[0];
+    if (wind_mps >= p->sched_wind_mps[n - 1])
+        return p->sched_pitch_rad[n - 1];
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (p->sched_wind_mps[mid] <= wind_mps)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double t = (wind_mps - p->sched_wind_mps[lo]) / (p->sched_wind_mps[hi] - p->sched_wind_mps[lo]);
+    return p->sched_pitch_rad[lo] + t * (p->sched_pitch_rad[hi] - p->sched_pitch_rad[lo]);
+}
+
+void owt_ctl_params_default(struct owt_ctl_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->dt_s = 0.05;
+    struct owt_ctl_damper_params *d = &p->damper;
+    d->mode = OWT_CTL_DAMPER_ACTIVE;
+    d->gain_Nspm = 2.0e5;
+    d->passive_damp_Nspm = 0.0;
+    d->force_max_N = 5.0e5;
+    d->corner_Hz = 0.02;
+    d->filter_damping_ratio = 0.70710678118654752;
+    d->stroke_soft_m = 1.5;
+    d->stroke_max_m = 2.5;
+    d->center_stiff_Npm = 2.0e5;
+    struct owt_ctl_pitch_params *q = &p->pitch;
+    q->law = OWT_CTL_PITCH_SCHEDULE;
+    q->hold_rad = 0.0;
+    q->wind_filter_s = 10.0;
+    q->rated_speed_radps = 0.739;
+    /* Jonkman's recipe (NREL/TP-500-38060 sec. 7): kp = 2 I w_r zeta wn / (-dP/dtheta),
+     * ki = I w_r wn^2 / (-dP/dtheta), with wn = 0.6 rad/s, zeta = 0.7 and, for the IEA-22
+     * rotor (I ~ 1.5e8 kg m^2 with the generator, -dP/dtheta ~ 8e7 W/rad just above rated)
+     * gives kp ~ 1.2 s, ki ~ 0.5; the same order as ROSCO's IEA-22 tuning at rated. */
+    q->kp_s = 1.2;
+    q->ki = 0.5;
+    q->theta_k_rad = 6.0 * DEG_;
+    q->pitch_min_rad = -4.01 * DEG_;
+    q->pitch_max_rad = 89.95 * DEG_;
+    q->rate_max_radps = 2.0 * DEG_;
+}
+
+static const char *const damper_modes[] = {"off", "passive", "active", NULL};
+static const char *const pitch_laws[] = {"hold", "schedule", "pi", NULL};
+
+int owt_ctl_damper_mode_parse(const char *s)
+{
+    for (int i = 0; damper_modes[i]; i++)
+        if (s && !strcmp(s, damper_modes[i]))
+            return i;
+    return -1;
+}
+
+const char *owt_ctl_damper_mode_name(int mode)
+{
+    return mode >= 0 && mode <= 2 ? damper_modes[mode] : "?";
+}
+
+static int read_schedule(const struct owt_cfg_node *pitch, struct owt_ctl_pitch_params *q,
+                         struct owt_diag *d)
+{
+    char path[1024];
+    const struct owt_cfg_node *f = owt_cfg_child(pitch, "schedule_file");
+    if (!f)
+        return 0;
+    int rc = owt_cfg_get_path(pitch, "schedule_file", OWT_CFG_REQUIRED, path, sizeof path, d);
+    if (rc)
+        return rc;
+    struct owt_csv *t = NULL;
+    rc = owt_csv_load(path, &t, d);
+    if (rc)
+        return rc;
+    size_t n = owt_csv_rows(t);
+    if (n < 1 || n > OWT_CTL_MAX_SCHED) {
+        owt_csv_free(&t);
+        return owt_cfg_error(f, d, "%s: %zu rows, want 1..%d", path, n, OWT_CTL_MAX_SCHED);
+    }
+    rc = owt_csv_column(t, "wind_speed_mps", q->sched_wind_mps, OWT_CTL_MAX_SCHED, d);
+    if (!rc)
+        rc = owt_csv_column(t, "pitch_deg", q->sched_pitch_rad, OWT_CTL_MAX_SCHED, d);
+    owt_csv_free(&t);
+    if (rc)
+        return rc;
+    for (size_t i = 0; i < n; i++) {
+        q->sched_pitch_rad[i] *= DEG_;
+        if (i > 0 && !(q->sched_wind_mps[i] > q->sched_wind_mps[i - 1]))
+            return owt_cfg_error(f, d, "%s: wind_speed_mps not ascending at row %zu", path, i + 1);
+    }
+    q->n_sched = n;
+    return 0;
+}
+
+int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_params *p,
+                            struct owt_diag *d)
+{
+    int rc = 0;
+    const double big = 1e12;
+    owt_ctl_params_default(p);
+    if (!ctl)
+        return 0;
+    rc = owt_cfg_get_double(ctl, "dt_s", 0, p->dt_s, 1e-4, 10.0, &p->dt_s, d);
+    const struct owt_cfg_node *dm = owt_cfg_child(ctl, "damper");
+    if (!rc && dm) {
+        struct owt_ctl_damper_params *x = &p->damper;
+        if (!rc)
+            rc = owt_cfg_get_enum(dm, "mode", 0, x->mode, damper_modes, &x->mode, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "gain_Nspm", 0, x->gain_Nspm, -big, big, &x->gain_Nspm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "passive_damp_Nspm", 0, x->passive_damp_Nspm, 0, big,
+                                    &x->passive_damp_Nspm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "force_max_N", 0, x->force_max_N, 0, big, &x->force_max_N, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "corner_Hz", 0, x->corner_Hz, 1e-6, 100, &x->corner_Hz, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "filter_damping_ratio", 0, x->filter_damping_ratio, 1e-3, 10,
+                                    &x->filter_damping_ratio, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "stroke_soft_m", 0, x->stroke_soft_m, 0, 100,
+                                    &x->stroke_soft_m, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "stroke_max_m", 0, x->stroke_max_m, 0, 100,
+                                    &x->stroke_max_m, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "center_stiff_Npm", 0, x->center_stiff_Npm, 0, big,
+                                    &x->center_stiff_Npm, d);
+        if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
+            rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m") : dm,
+                               d, "stroke_max_m must exceed stroke_soft_m");
+    }
+    const struct owt_cfg_node *pm = owt_cfg_child(ctl, "pitch");
+    if (!rc && pm) {
+        struct owt_ctl_pitch_params *q = &p->pitch;
+        double hold_deg = q->hold_rad / DEG_, rated_rpm = q->rated_speed_radps * 30.0 / PI_;
+        double thk_deg = q->theta_k_rad / DEG_, pmin_deg = q->pitch_min_rad / DEG_;
+        double pmax_deg = q->pitch_max_rad / DEG_, rate_degps = q->rate_max_radps / DEG_;
+        if (!rc)
+            rc = owt_cfg_get_enum(pm, "law", 0, q->law, pitch_laws, &q->law, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "hold_deg", 0, hold_deg, -90, 90, &hold_deg, d);
+        if (!rc)
+            rc = read_schedule(pm, q, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "wind_filter_s", 0, q->wind_filter_s, 0, 1e4,
+                                    &q->wind_filter_s, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "rated_speed_rpm", 0, rated_rpm, 0, 100, &rated_rpm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "kp_s", 0, q->kp_s, 0, 1e3, &q->kp_s, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "ki_gain", 0, q->ki, 0, 1e3, &q->ki, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "theta_k_deg", 0, thk_deg, 1e-3, 90, &thk_deg, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "pitch_min_deg", 0, pmin_deg, -90, 90, &pmin_deg, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "pitch_max_deg", 0, pmax_deg, -90, 90, &pmax_deg, d);
+        if (!rc)
+            rc = owt_cfg_get_double(pm, "rate_max_degps", 0, rate_degps, 1e-3, 100, &rate_degps, d);
+        q->hold_rad = hold_deg * DEG_;
+        q->rated_speed_radps = rated_rpm * PI_ / 30.0;
+        q->theta_k_rad = thk_deg * DEG_;
+        q->pitch_min_rad = pmin_deg * DEG_;
+        q->pitch_max_rad = pmax_deg * DEG_;
+        q->rate_max_radps = rate_degps * DEG_;
+        if (!rc && !(q->pitch_max_rad > q->pitch_min_rad))
+            rc = owt_cfg_error(owt_cfg_child(pm, "pitch_max_deg") ? owt_cfg_child(pm, "pitch_max_deg") : pm,
+                               d, "pitch_max_deg must exceed pitch_min_deg");
+    }
+    return rc;
+}
+
+int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch0_rad)
+{
+    memset(c, 0, sizeof *c);
+    const struct owt_ctl_damper_params *d = &p->damper;
+    const struct owt_ctl_pitch_params *q = &p->pitch;
+    if (!(d->force_max_N >= 0) || !(d->stroke_max_m > d->stroke_soft_m) ||
+        !(q->pitch_max_rad > q->pitch_min_rad) || !(q->rate_max_radps > 0) ||
+        !(q->theta_k_rad > 0) || !(q->wind_filter_s >= 0) || q->n_sched > OWT_CTL_MAX_SCHED)
+        return OWT_E_RANGE;
+    for (int i = 0; i < 2; i++) {
+        int rc = owt_ctl_vel_filter_design(&c->vel[i], d->corner_Hz, d->filter_damping_ratio,
+                                           p->dt_s);
+        if (rc)
+            return rc;
+    }
+    c->p = *p;
+    if (!isfinite(pitch0_rad))
+        pitch0_rad = 0.0;
+    c->pitch_cmd_rad = pitch0_rad;
+    c->integ_rad = pitch0_rad;
+    return 0;
+}
+
+static double finite_or_0(double x)
+{
+    return isfinite(x) ? x : 0.0;
+}
+
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : x > hi ? hi : x;
+}
+
+static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
+{
+    const struct owt_ctl_pitch_params *q = &c->p.pitch;
+    double dt = c->p.dt_s;
+    double w = finite_or_0(in->hub_wind_mps);
+    if (!c->started)
+        c->wind_f_mps = w;
+    else if (q->wind_filter_s > 0)
+        c->wind_f_mps += dt / (q->wind_filter_s + dt) * (w - c->wind_f_mps);
+    else
+        c->wind_f_mps = w;
+    switch (q->law) {
+    case OWT_CTL_PITCH_SCHEDULE:
+        return owt_ctl_schedule_pitch(q, c->wind_f_mps);
+    case OWT_CTL_PITCH_PI: {
+        double e = finite_or_0(in->rotor_speed_radps) - q->rated_speed_radps;
+        double th = c->pitch_cmd_rad > 0 ? c->pitch_cmd_rad : 0.0;
+        double gk = 1.0 / (1.0 + th / q->theta_k_rad);
+        c->integ_rad = clamp(c->integ_rad + q->ki * gk * e * dt, q->pitch_min_rad, q->pitch_max_rad);
+        return c->integ_rad + q->kp_s * gk * e;
+    }
+    default:
+        return q->hold_rad;
+    }
+}
+
+void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl_out *out)
+{
+    const struct owt_ctl_pitch_params *q = &c->p.pitch;
+    if (!c->started && isfinite(in->pitch_rad)) {
+        /* Take over bumplessly from the pitch the turbine actually has. */
+        c->pitch_cmd_rad = in->pitch_rad;
+        c->integ_rad = in->pitch_rad;
+    }
+    for (int i = 0; i < 2; i++) {
+        double v = owt_ctl_biquad_step(&c->vel[i], finite_or_0(in->nacelle_accel_mps2[i]));
+        out->vel_est_mps[i] = v;
+        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, v,
+                                                      finite_or_0(in->damper_stroke_m[i]),
+                                                      finite_or_0(in->damper_vel_mps[i]));
+    }
+    double target = clamp(pitch_target(c, in), q->pitch_min_rad, q->pitch_max_rad);
+    double step = q->rate_max_radps * c->p.dt_s;
+    c->pitch_cmd_rad = clamp(target, c->pitch_cmd_rad - step, c->pitch_cmd_rad + step);
+    out->pitch_cmd_rad = c->pitch_cmd_rad;
+    c->started = 1;
+    c->steps++;
+}

@@ -1,0 +1,297 @@
+/* test_ctl.c: the reference controller's laws (owt/ctl.h) against closed forms: the
+ * velocity estimator's frequency response (discrete and analog), its rejection of a constant
+ * acceleration bias, the force limit and stroke protection, the sign convention closed
+ * through a single-DOF tower (added damping c / (2 m w)), the pitch schedule from the IEA-22
+ * table, the PI law and the rate limit, and config/ctl.yaml. */
+#include <complex.h>
+
+#include "check.h"
+#include "owt/cfg.h"
+#include "owt/ctl.h"
+
+#define PI_ 3.14159265358979323846
+
+/* Steady-state amplitude and phase of the filter driven by sin(w t): let 1000 s of transient
+ * die out (it decays as e^{-zeta wc t}), then project the output on sin/cos over an integer
+ * number of periods. */
+static void measure(struct owt_ctl_biquad *f, double f_Hz, double dt, double *mag, double *ph)
+{
+    owt_ctl_biquad_reset(f);
+    double w = 2 * PI_ * f_Hz;
+    size_t n_per = (size_t)llround(1.0 / (f_Hz * dt)); /* f chosen so this is exact */
+    size_t n_settle = 20000, n_meas = 20 * n_per;
+    double ss = 0, sc = 0;
+    for (size_t i = 0; i < n_settle + n_meas; i++) {
+        double t = (double)i * dt;
+        double y = owt_ctl_biquad_step(f, sin(w * t));
+        if (i >= n_settle) {
+            ss += y * sin(w * t);
+            sc += y * cos(w * t);
+        }
+    }
+    ss *= 2.0 / (double)n_meas;
+    sc *= 2.0 / (double)n_meas;
+    *mag = hypot(ss, sc);
+    *ph = atan2(sc, ss);
+}
+
+static void test_filter_response(void)
+{
+    struct owt_ctl_biquad f;
+    const double dt = 0.05, fc = 0.02, z = 0.70710678118654752;
+    CHECK_OK(owt_ctl_vel_filter_design(&f, fc, z, dt));
+    CHECK(owt_ctl_vel_filter_design(&f, 0.0, z, dt) == OWT_E_RANGE);
+    CHECK(owt_ctl_vel_filter_design(&f, 10.0, z, dt) == OWT_E_RANGE); /* above Nyquist */
+    CHECK_OK(owt_ctl_vel_filter_design(&f, fc, z, dt));
+    const double freqs[] = {0.01, 0.02, 0.16, 0.5, 2.0}; /* 1/(f dt) integer for each */
+    for (size_t k = 0; k < sizeof freqs / sizeof freqs[0]; k++) {
+        double fr = freqs[k], w = 2 * PI_ * fr, wc = 2 * PI_ * fc;
+        double mag, ph, mag_d, ph_d;
+        measure(&f, fr, dt, &mag, &ph);
+        owt_ctl_biquad_response(&f, fr, dt, &mag_d, &ph_d);
+        /* The simulated steady state equals the closed-form H(e^{jwT}); what is left is the
+         * transient after 1000 s, e^{-zeta wc 1000} ~ 1e-39, and rounding. */
+        CHECK_REL(mag, mag_d, 1e-9);
+        CHECK_NEAR(ph, ph_d, 1e-9);
+        /* Tustin maps the analog response at the prewarped frequency wa = (2/T) tan(wT/2)
+         * exactly onto w: equal to rounding. */
+        double wa = 2.0 / dt * tan(w * dt / 2.0);
+        double complex ha = I * wa / (-wa * wa + 2 * z * wc * I * wa + wc * wc);
+        CHECK_REL(mag_d, cabs(ha), 1e-9);
+        CHECK_NEAR(ph_d, carg(ha), 1e-9);
+        /* Against the analog H(jw) itself: wa = w (1 + (wT)^2/12 + ...), so where H ~ 1/w the
+         * relative error is (wT)^2/12 (2e-4 at 0.16 Hz, 2.1e-3 at 0.5 Hz); 10 % margin. */
+        double complex hw = I * w / (-w * w + 2 * z * wc * I * w + wc * wc);
+        CHECK_REL(mag_d, cabs(hw), 1.1 * (w * dt) * (w * dt) / 12.0 + 1e-9);
+    }
+    /* At the tower mode the estimate of velocity from acceleration: |jw H(jw)| =
+     * 1/sqrt(1 + (wc/w)^4) for the Butterworth choice z = 1/sqrt(2) (r = 0.125: 0.99988),
+     * and the phase lead atan(2 z r / (1 - r^2)) = 10.2 deg. */
+    double mag_d, ph_d, w = 2 * PI_ * 0.16, r = fc / 0.16;
+    owt_ctl_biquad_response(&f, 0.16, dt, &mag_d, &ph_d);
+    CHECK_REL(mag_d * w, 1.0 / sqrt(1.0 + r * r * r * r), 2e-3); /* warping as above */
+    /* velocity = accel / (jw): phase of H relative to -90 deg */
+    CHECK_NEAR(ph_d + PI_ / 2, atan2(2 * z * r, 1 - r * r), 2e-3);
+}
+
+static void test_bias_rejection(void)
+{
+    /* A constant accelerometer bias of 0.1 m/s^2 integrated plainly would give 60 m/s after
+     * 600 s; the band-pass has H(0) = 0, so the estimate decays as e^{-zeta wc t}
+     * (zeta wc = 0.0889 /s: e^{-53} after 600 s). */
+    struct owt_ctl_biquad f;
+    const double dt = 0.05;
+    CHECK_OK(owt_ctl_vel_filter_design(&f, 0.02, 0.70710678118654752, dt));
+    double y = 0, peak = 0;
+    for (int i = 0; i < 12000; i++) {
+        y = owt_ctl_biquad_step(&f, 0.1);
+        if (fabs(y) > peak)
+            peak = fabs(y);
+    }
+    CHECK_NEAR(y, 0.0, 1e-12);
+    double wc = 2 * PI_ * 0.02;
+    /* Closed form: y = 0.1 / (s^2 + 2 z wc s + wc^2), i.e. y(t) = 0.1 e^{-sigma t}
+     * sin(wd t) / wd with sigma = wd = wc/sqrt 2 at z = 1/sqrt 2; its peak at wd t = pi/4 is
+     * 0.1 e^{-pi/4} / wc. */
+    CHECK_REL(peak, 0.1 * exp(-PI_ / 4) / wc, 2e-3); /* Tustin + sampling of the peak */
+}
+
+static void test_force_law(void)
+{
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    struct owt_ctl_damper_params d = p.damper;
+    d.gain_Nspm = 1e5;
+    d.force_max_N = 3e5;
+    d.stroke_soft_m = 1.0;
+    d.stroke_max_m = 2.0;
+    d.center_stiff_Npm = 1e4;
+    /* sign: nacelle moving +x at 1 m/s -> +1e5 N on the damper mass, -1e5 N on the nacelle */
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0, 0), 1e5, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, -0.5, 0, 0), -5e4, 0);
+    /* force limit, both signs */
+    CHECK_NEAR(owt_ctl_damper_force(&d, 10.0, 0, 0), 3e5, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, -10.0, 0, 0), -3e5, 0);
+    /* stroke protection: at 1.5 m (half way) the outward part is halved, and the centring
+     * force -1e4 * 0.5 = -5e3 N is added */
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 1.5, 0), 0.5e5 - 5e3, 1e-9);
+    /* an inward force is not derated */
+    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 1.5, 0), -1e5 - 5e3, 1e-9);
+    /* at and beyond the end: no outward force, only centring */
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 2.0, 0), -1e4, 1e-9);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, -2.5, 0), 1e5 + 1.5e4, 1e-9); /* inward + centring */
+    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, -2.5, 0), 1.5e4, 1e-9);
+    /* modes */
+    d.mode = OWT_CTL_DAMPER_OFF;
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 1.9, 1.0), 0, 0);
+    d.mode = OWT_CTL_DAMPER_PASSIVE;
+    d.passive_damp_Nspm = 2e4;
+    CHECK_NEAR(owt_ctl_damper_force(&d, 5.0, 0, 0.5), -1e4, 0);
+    CHECK(owt_ctl_damper_mode_parse("active") == OWT_CTL_DAMPER_ACTIVE);
+    CHECK(owt_ctl_damper_mode_parse("passive") == OWT_CTL_DAMPER_PASSIVE);
+    CHECK(owt_ctl_damper_mode_parse("off") == OWT_CTL_DAMPER_OFF);
+    CHECK(owt_ctl_damper_mode_parse("on") == -1);
+}
+
+/* Free decay of m x'' + c0 x' + k x = -F (the reaction on the nacelle), F from the controller
+ * fed with the measured acceleration: the log decrement gives zeta0 + c / (2 m w) for ideal
+ * velocity feedback. Returns the measured damping ratio. */
+static double decay_ratio(double gain_Nspm, double *f_peak)
+{
+    const double m = 2.0e6, w = 2 * PI_ * 0.16, k = m * w * w, z0 = 0.01, c0 = 2 * z0 * m * w;
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    p.dt_s = 0.01;
+    p.damper.gain_Nspm = gain_Nspm;
+    p.damper.force_max_N = 1e9;
+    p.pitch.law = OWT_CTL_PITCH_HOLD;
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    /* RK4 on the plant with F held over each step (zero-order hold, as on the bus) */
+    double x = 0.5, v = 0, f = 0, a = -(c0 * v + k * x) / m;
+    double peaks[64];
+    int np = 0;
+    double xprev = x, xprev2 = x;
+    *f_peak = 0;
+    for (int i = 0; i < 100000 && np < 64; i++) {
+        struct owt_ctl_in in = {{a, 0}, {0, 0}, {0, 0}, 10, 0, 0};
+        struct owt_ctl_out out;
+        owt_ctl_step(&c, &in, &out);
+        f = out.damper_force_N[0];
+        if (fabs(f) > *f_peak)
+            *f_peak = fabs(f);
+        double h = p.dt_s;
+#define ACC(X, V) (-(c0 * (V) + k * (X) + f) / m)
+        double k1x = v, k1v = ACC(x, v);
+        double k2x = v + h / 2 * k1v, k2v = ACC(x + h / 2 * k1x, v + h / 2 * k1v);
+        double k3x = v + h / 2 * k2v, k3v = ACC(x + h / 2 * k2x, v + h / 2 * k2v);
+        double k4x = v + h * k3v, k4v = ACC(x + h * k3x, v + h * k3v);
+        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        a = ACC(x, v);
+#undef ACC
+        if (i > 2 && xprev > xprev2 && xprev > x && xprev > 0)
+            peaks[np++] = xprev;
+        xprev2 = xprev;
+        xprev = x;
+    }
+    /* skip the first cycles (estimator transient), then log decrement over 10 cycles */
+    double delta = log(peaks[5] / peaks[15]) / 10.0;
+    return delta / sqrt(4 * PI_ * PI_ + delta * delta);
+}
+
+static void test_closed_loop_sign(void)
+{
+    const double m = 2.0e6, w = 2 * PI_ * 0.16;
+    double fpk;
+    double z_off = decay_ratio(0.0, &fpk);
+    CHECK_NEAR(fpk, 0.0, 0.0);
+    CHECK_NEAR(z_off, 0.01, 2e-4); /* RK4 at 100 steps per period, peak sampling: < 2 % */
+    double c = 2.0e5; /* ideal added damping c/(2 m w) = 0.0497 */
+    double z_on = decay_ratio(c, &fpk);
+    double z_add = c / (2 * m * w);
+    /* The estimator's 10 deg lead at the mode scales the damping part by
+     * |jw H| cos(lead) = 0.985 and adds a little stiffness; the hold of F over a step adds
+     * half a step of lag (0.3 deg). Together within 3 % of the ideal added damping. */
+    CHECK_REL(z_on - 0.01, z_add * 0.985, 0.03);
+    /* a wrong sign (gain < 0) would reduce the damping: the law is sign sensitive */
+    printf("closed loop: zeta off %.5f, on %.5f (ideal add %.5f)\n", z_off, z_on, z_add);
+    double z_neg = decay_ratio(-0.5e5, &fpk);
+    CHECK(z_neg < z_off);
+}
+
+static void test_pitch(void)
+{
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    struct owt_ctl_pitch_params *q = &p.pitch;
+    q->n_sched = 3;
+    q->sched_wind_mps[0] = 10;
+    q->sched_wind_mps[1] = 12;
+    q->sched_wind_mps[2] = 20;
+    q->sched_pitch_rad[0] = 0;
+    q->sched_pitch_rad[1] = 0.1;
+    q->sched_pitch_rad[2] = 0.3;
+    CHECK_NEAR(owt_ctl_schedule_pitch(q, 5), 0, 0);
+    CHECK_NEAR(owt_ctl_schedule_pitch(q, 11), 0.05, 1e-15);
+    CHECK_NEAR(owt_ctl_schedule_pitch(q, 16), 0.2, 1e-15);
+    CHECK_NEAR(owt_ctl_schedule_pitch(q, 30), 0.3, 0);
+    /* rate limit: from 0 rad towards 0.3 rad at 2 deg/s, dt 0.05: 0.1 deg per step */
+    q->wind_filter_s = 0;
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    struct owt_ctl_in in = {{0, 0}, {0, 0}, {0, 0}, 25, 0, 0};
+    struct owt_ctl_out out;
+    for (int i = 0; i < 10; i++)
+        owt_ctl_step(&c, &in, &out);
+    CHECK_NEAR(out.pitch_cmd_rad, 10 * 0.05 * 2 * PI_ / 180, 1e-12);
+    /* PI with theta_k large (GK ~ 1) and a constant speed error 0.01 rad/s from 5 deg:
+     * theta(t_n) = theta0 + ki e n dt + kp e, while below the rate limit */
+    q->law = OWT_CTL_PITCH_PI;
+    q->theta_k_rad = 1e6;
+    q->kp_s = 0.5;
+    q->ki = 0.2;
+    q->rate_max_radps = 1.0;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    double th0 = 5 * PI_ / 180, e = 0.01;
+    in.pitch_rad = th0;
+    in.rotor_speed_radps = q->rated_speed_radps + e;
+    for (int i = 0; i < 100; i++)
+        owt_ctl_step(&c, &in, &out);
+    /* GK = 1/(1 + theta/1e6) differs from 1 by < 1e-7 relative */
+    CHECK_NEAR(out.pitch_cmd_rad, th0 + 0.2 * e * 100 * 0.05 + 0.5 * e, 1e-8);
+    /* gain scheduling halves the gains at theta = theta_k */
+    q->theta_k_rad = th0;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    owt_ctl_step(&c, &in, &out);
+    double gk = 1.0 / (1.0 + th0 / th0);
+    CHECK_NEAR(out.pitch_cmd_rad, th0 + gk * (0.2 * e * 0.05 + 0.5 * e), 1e-15);
+    /* anti-windup: far below rated the integrator stops at pitch_min */
+    in.rotor_speed_radps = 0;
+    for (int i = 0; i < 5000; i++)
+        owt_ctl_step(&c, &in, &out);
+    CHECK_NEAR(c.integ_rad, q->pitch_min_rad, 0);
+    CHECK_NEAR(out.pitch_cmd_rad, q->pitch_min_rad, 0);
+}
+
+static void test_config(void)
+{
+    char path[1024];
+    struct owt_cfg *cfg = NULL;
+    struct owt_diag d = {0};
+    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/ctl.yaml"), &cfg, &d));
+    if (!cfg) {
+        fprintf(stderr, "%s:%d: %s\n", d.file, d.line, d.msg);
+        return;
+    }
+    struct owt_ctl_params p;
+    CHECK_OK(owt_ctl_params_from_cfg(owt_cfg_child(owt_cfg_root(cfg), "ctl"), &p, &d));
+    CHECK_OK(owt_cfg_check_unused(cfg, &d));
+    CHECK_NEAR(p.dt_s, 0.05, 0);
+    CHECK(p.damper.mode == OWT_CTL_DAMPER_ACTIVE);
+    CHECK_NEAR(p.pitch.rate_max_radps, 2.0 * PI_ / 180, 1e-15);
+    /* the IEA-22 schedule: 3..25 m/s; first row 3 m/s at 0.5700208027 deg */
+    CHECK(p.pitch.n_sched >= 20);
+    CHECK_NEAR(p.pitch.sched_wind_mps[0], 3.0, 0);
+    CHECK_NEAR(p.pitch.sched_pitch_rad[0], 0.5700208027 * PI_ / 180, 1e-15);
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    owt_cfg_free(&cfg);
+    /* bad input names the line */
+    const char bad[] = "ctl:\n  damper:\n    stroke_soft_m: 3\n    stroke_max_m: 2\n";
+    CHECK_OK(owt_cfg_parse(bad, sizeof bad - 1, "bad.yaml", &cfg, &d));
+    CHECK(owt_ctl_params_from_cfg(owt_cfg_child(owt_cfg_root(cfg), "ctl"), &p, &d) == OWT_E_CONFIG);
+    CHECK(d.line == 4); /* the stroke_max_m line */
+    owt_cfg_free(&cfg);
+}
+
+int main(void)
+{
+    test_filter_response();
+    test_bias_rejection();
+    test_force_law();
+    test_closed_loop_sign();
+    test_pitch();
+    test_config();
+    return CHECK_DONE();
+}

@@ -1,3 +1,29 @@
-owt_library(struct SOURCES soil.c wave.c LIBS owt_core)
-owt_test(soil ${OWT_SOURCE_DIR}/tests/struct/test_soil.c LIBS owt_struct owt_core)
-owt_test(wave ${OWT_SOURCE_DIR}/tests/struct/test_wave.c LIBS owt_struct owt_core)
+# owt_struct: structural model, soil p-y springs, waves, integrators, modal analysis, simulator.
+set(OWT_STRUCT_SOURCES "")
+foreach(f model.c model_cfg.c integ.c modal.c sim.c sim_cfg.c soil.c wave.c)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+    list(APPEND OWT_STRUCT_SOURCES ${f})
+  endif()
+endforeach()
+set(OWT_STRUCT_LIBS owt_core SUNDIALS::arkode_shared SUNDIALS::cvode_shared
+    SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+    PkgConfig::LAPACKE PkgConfig::FFTW3)
+# The BEM rotor is optional at build time: linked when src/aero exists.
+if(EXISTS ${OWT_SOURCE_DIR}/src/aero/CMakeLists.txt)
+  list(APPEND OWT_STRUCT_LIBS owt_aero)
+endif()
+owt_library(struct SOURCES ${OWT_STRUCT_SOURCES} LIBS ${OWT_STRUCT_LIBS})
+if(EXISTS ${OWT_SOURCE_DIR}/src/aero/CMakeLists.txt)
+  target_compile_definitions(owt_struct PUBLIC OWT_HAVE_AERO=1)
+endif()
+
+foreach(t model integ modal sim)
+  if(EXISTS ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c)
+    owt_test(${t} ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c LIBS owt_struct TIMEOUT 120)
+  endif()
+endforeach()
+foreach(t soil wave)
+  if(EXISTS ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c)
+    owt_test(${t} ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c LIBS owt_struct)
+  endif()
+endforeach()

@@ -281,6 +281,58 @@ static void test_genforce_translation(void)
     CHECK_REL(Q[OWT_SOIL_Q11], -500 * cu * L * L / 2 * 1e-3, 1e-13);
 }
 
+/* Two layers (soft clay 0-10 m over sand 10-45 m), translation far past every plateau:
+ * Q9 = -(int_0^10 p_u,clay dX + int_10^45 A p_u,sand dX), Q11 likewise with z = L - X. The
+ * reference is a fine midpoint rule written here (independent of the element placement);
+ * sand p_u uses the depth below the mudline, not below the layer top (API). */
+static void test_layers(void)
+{
+    struct owt_soil_params p;
+    owt_soil_params_default(&p);
+    p.n_layers = 2;
+    p.layers[0] = soft_clay();
+    p.layers[0].bottom_m = 10;
+    memset(&p.layers[1], 0, sizeof p.layers[1]);
+    p.layers[1].kind = OWT_SOIL_SAND;
+    p.layers[1].top_m = 10;
+    p.layers[1].bottom_m = 50; /* past the tip: cut at L */
+    p.layers[1].gamma_eff_Npm3 = 10000;
+    p.layers[1].phi_rad = 35.0 * M_PI / 180.0;
+    p.layers[1].k_Npm3 = 16.3e6;
+    struct owt_diag d;
+    CHECK_OK(owt_soil_init(&p, &soil_, &d));
+    double C1 = 2.970453, C2 = 3.419176, C3 = 53.79346; /* 35 deg, from the closed forms */
+    double i0 = 0, i1 = 0;
+    const int n = 450000;
+    const double h = L / n;
+    for (int i = 0; i < n; i++) {
+        double X = (i + 0.5) * h, pl;
+        if (X < 10) {
+            pl = matlock_pu(X, 9600, 70000, 0.5);
+        } else {
+            double pus = (C1 * X + C2 * D) * 1e4 * X, pud = C3 * D * 1e4 * X;
+            pl = fmax(3 - 0.8 * X / D, 0.9) * (pus < pud ? pus : pud);
+        }
+        i0 += pl * h;
+        i1 += pl * (L - X) * h;
+    }
+    double q[4] = {20.0, 0, 0, 0}, Q[4];
+    owt_soil_genforce(&soil_, q, NULL, 1.0, Q);
+    /* midpoint rule with h = 1e-4 m across kinks: O(h^2) ~ 1e-9; C's to 7 digits: 1e-6 */
+    CHECK_REL(Q[OWT_SOIL_Q9], -i0, 2e-6);
+    CHECK_REL(Q[OWT_SOIL_Q11], -i1, 2e-6);
+    /* restoring: Q . q < 0 for any nonzero displacement */
+    double qs[][4] = {{0.01, 0, 0, 0}, {0, 0, 1e-3, 0}, {0.02, -0.01, -5e-4, 3e-4},
+                      {-0.5, 0.3, 0.01, 0.02}};
+    for (size_t k = 0; k < 4; k++) {
+        owt_soil_genforce(&soil_, qs[k], NULL, 1.0, Q);
+        CHECK(Q[0] * qs[k][0] + Q[1] * qs[k][1] + Q[2] * qs[k][2] + Q[3] * qs[k][3] < 0);
+    }
+    /* a gap in the profile is refused */
+    p.layers[1].top_m = 11;
+    CHECK(owt_soil_init(&p, &soil_, &d) == OWT_E_CONFIG);
+}
+
 static void test_tangent_and_damping(void)
 {
     struct owt_soil *s = &soil_;
@@ -395,6 +447,7 @@ int main(void)
     test_stiff_clay();
     test_sand();
     test_genforce_translation();
+    test_layers();
     test_tangent_and_damping();
     test_config();
     return CHECK_DONE();

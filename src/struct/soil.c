@@ -209,7 +209,7 @@ int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct ow
                 ne = 1;
             double he = (x1 - x0) / (double)ne;
             for (size_t e = 0; e < ne; e++) {
-                double xm = x0 + (e + 0.5) * he;
+                double xm = x0 + ((double)e + 0.5) * he;
                 for (int g = 0; g < OWT_SOIL_GAUSS_PER_ELEMENT; g++) {
                     if (s->n_springs >= OWT_SOIL_MAX_SPRINGS)
                         return owt_diag_set(d, OWT_E_RANGE, "soil", 0,

@@ -1,0 +1,388 @@
+/* app_experiment.c: experiment files (load, matrix expansion), per-case metrics from the
+ * emulator's time-series CSV (owt/analysis.h), and the metrics CSV and markdown report.
+ * See app_experiment.h and docs/experiments.md. */
+#include "app_experiment.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/analysis.h"
+#include "owt/cfg.h"
+#include "owt/ctl.h"
+
+static int errno_or_eio(void)
+{
+    return errno ? errno : EIO;
+}
+
+static int copy_str(const struct owt_cfg_node *n, char *dst, size_t size, const char *src,
+                    struct owt_diag *d)
+{
+    if (strlen(src) >= size)
+        return owt_cfg_error(n, d, "'%s' is too long (max %zu)", src, size - 1);
+    memcpy(dst, src, strlen(src) + 1);
+    return 0;
+}
+
+static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
+{
+    const char *name = NULL, *mode = NULL;
+    int rc = owt_cfg_get_string(o, "name", OWT_CFG_REQUIRED, NULL, &name, d);
+    if (!rc)
+        rc = copy_str(o, x->name, sizeof x->name, name, d);
+    if (!rc && strpbrk(x->name, " /,\t"))
+        rc = owt_cfg_error(o, d, "option name '%s' must not hold spaces, '/' or ','", x->name);
+    if (!rc)
+        rc = owt_cfg_get_string(o, "ctl_mode", OWT_CFG_OPTIONAL, NULL, &mode, d);
+    x->ctl_mode = -1;
+    if (!rc && mode) {
+        x->ctl_mode = owt_ctl_damper_mode_parse(mode);
+        if (x->ctl_mode < 0)
+            rc = owt_cfg_error(owt_cfg_child(o, "ctl_mode"), d,
+                               "ctl_mode '%s': want off, passive or active", mode);
+    }
+    if (!rc)
+        rc = owt_cfg_get_bool(o, "quick", OWT_CFG_OPTIONAL, 1, &x->quick, d);
+    const struct owt_cfg_node *set = owt_cfg_child(o, "set");
+    if (!rc && set) {
+        if (owt_cfg_kind(set) != OWT_CFG_SEQ || owt_cfg_len(set) > EXP_MAX_SETS)
+            return owt_cfg_error(set, d, "set: want a list of at most %d 'key=value'", EXP_MAX_SETS);
+        for (size_t i = 0; !rc && i < owt_cfg_len(set); i++) {
+            const struct owt_cfg_node *it = owt_cfg_item(set, i);
+            const char *v = owt_cfg_scalar(it);
+            if (!v || !strchr(v, '='))
+                return owt_cfg_error(it, d, "set: want 'dotted.key=value'");
+            rc = copy_str(it, x->set[i], sizeof x->set[i], v, d);
+            x->n_set = i + 1;
+        }
+    }
+    return rc;
+}
+
+int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
+{
+    struct owt_cfg *cfg = NULL;
+    memset(s, 0, sizeof *s);
+    int rc = owt_cfg_load(path, &cfg, d);
+    if (rc)
+        return rc;
+    snprintf(s->path, sizeof s->path, "%s", path);
+    const struct owt_cfg_node *root = owt_cfg_root(cfg);
+    const struct owt_cfg_node *e = owt_cfg_child(root, "experiment");
+    const char *title = NULL, *compare = NULL, *baseline = NULL, *cfa = NULL, *css = NULL,
+               *cmb = NULL;
+    if (!e) {
+        rc = owt_cfg_error(root, d, "no 'experiment' mapping");
+        goto out;
+    }
+    rc = owt_cfg_get_string(e, "title", OWT_CFG_OPTIONAL, "owt-hil experiment", &title, d);
+    if (!rc)
+        rc = copy_str(e, s->title, sizeof s->title, title, d);
+    if (!rc)
+        rc = owt_cfg_get_path(e, "emulator_config", OWT_CFG_REQUIRED, s->emu_config,
+                              sizeof s->emu_config, d);
+    if (!rc)
+        rc = owt_cfg_get_path(e, "controller_config", OWT_CFG_REQUIRED, s->ctl_config,
+                              sizeof s->ctl_config, d);
+    if (!rc)
+        rc = owt_cfg_get_double(e, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &s->duration_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(e, "quick_duration_s", OWT_CFG_OPTIONAL, s->duration_s, 1e-3, 1e6,
+                                &s->quick_duration_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(e, "settle_s", OWT_CFG_OPTIONAL, 0, 0, 1e6, &s->settle_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(e, "dt_s", OWT_CFG_REQUIRED, 0, 1e-4, 10, &s->dt_s, d);
+    if (!rc)
+        rc = owt_cfg_get_string(e, "compare", OWT_CFG_REQUIRED, NULL, &compare, d);
+    if (!rc)
+        rc = owt_cfg_get_string(e, "baseline", OWT_CFG_REQUIRED, NULL, &baseline, d);
+    if (!rc)
+        rc = owt_cfg_get_string(e, "column_fa", OWT_CFG_OPTIONAL, "nacelle_disp_fa_m", &cfa, d);
+    if (!rc)
+        rc = owt_cfg_get_string(e, "column_ss", OWT_CFG_OPTIONAL, "nacelle_disp_ss_m", &css, d);
+    if (!rc)
+        rc = owt_cfg_get_string(e, "column_moment", OWT_CFG_OPTIONAL, "tower_base_moment_fa_Nm",
+                                &cmb, d);
+    if (!rc)
+        rc = copy_str(e, s->col_fa, sizeof s->col_fa, cfa, d);
+    if (!rc)
+        rc = copy_str(e, s->col_ss, sizeof s->col_ss, css, d);
+    if (!rc)
+        rc = copy_str(e, s->col_moment, sizeof s->col_moment, cmb, d);
+    if (rc)
+        goto out;
+    if (s->settle_s >= s->quick_duration_s || s->settle_s >= s->duration_s) {
+        rc = owt_cfg_error(owt_cfg_child(e, "settle_s"), d,
+                           "settle_s must be shorter than duration_s and quick_duration_s");
+        goto out;
+    }
+    const struct owt_cfg_node *mx = owt_cfg_child(e, "matrix");
+    if (!mx || owt_cfg_kind(mx) != OWT_CFG_SEQ || owt_cfg_len(mx) < 1 ||
+        owt_cfg_len(mx) > EXP_MAX_DIMS) {
+        rc = owt_cfg_error(mx ? mx : e, d, "matrix: want a list of 1..%d dimensions", EXP_MAX_DIMS);
+        goto out;
+    }
+    s->compare_dim = s->baseline_opt = -1;
+    for (size_t i = 0; !rc && i < owt_cfg_len(mx); i++) {
+        const struct owt_cfg_node *dn = owt_cfg_item(mx, i), *opts;
+        struct exp_dim *x = &s->dim[i];
+        const char *name = NULL;
+        rc = owt_cfg_get_string(dn, "dimension", OWT_CFG_REQUIRED, NULL, &name, d);
+        if (!rc)
+            rc = copy_str(dn, x->name, sizeof x->name, name, d);
+        if (rc)
+            break;
+        opts = owt_cfg_child(dn, "options");
+        if (!opts || owt_cfg_kind(opts) != OWT_CFG_SEQ || owt_cfg_len(opts) < 1 ||
+            owt_cfg_len(opts) > EXP_MAX_OPTS) {
+            rc = owt_cfg_error(opts ? opts : dn, d, "options: want a list of 1..%d options",
+                               EXP_MAX_OPTS);
+            break;
+        }
+        for (size_t j = 0; !rc && j < owt_cfg_len(opts); j++) {
+            rc = load_option(owt_cfg_item(opts, j), &x->opt[j], d);
+            x->n_opt = j + 1;
+        }
+        if (!rc && !strcmp(x->name, compare)) {
+            s->compare_dim = (int)i;
+            for (size_t j = 0; j < x->n_opt; j++)
+                if (!strcmp(x->opt[j].name, baseline))
+                    s->baseline_opt = (int)j;
+        }
+        s->n_dim = i + 1;
+    }
+    if (!rc && s->compare_dim < 0)
+        rc = owt_cfg_error(owt_cfg_child(e, "compare"), d, "compare: no dimension '%s'", compare);
+    if (!rc && s->baseline_opt < 0)
+        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d, "baseline: dimension '%s' has no option '%s'",
+                           compare, baseline);
+    if (!rc && !s->dim[s->compare_dim].opt[s->baseline_opt].quick)
+        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d, "the baseline option must be part of --quick");
+    if (!rc)
+        rc = owt_cfg_check_unused(cfg, d);
+out:
+    owt_cfg_free(&cfg);
+    return rc;
+}
+
+size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, size_t max)
+{
+    size_t idx[EXP_MAX_DIMS] = {0}, n = 0;
+    for (;;) {
+        int ok = 1;
+        for (size_t k = 0; k < s->n_dim; k++)
+            if (quick && !s->dim[k].opt[idx[k]].quick)
+                ok = 0;
+        if (ok && n < max) {
+            struct exp_case *c = &out[n];
+            memset(c, 0, sizeof *c);
+            c->ctl_mode = OWT_CTL_DAMPER_ACTIVE;
+            size_t len = 0;
+            for (size_t k = 0; k < s->n_dim; k++) {
+                const struct exp_option *o = &s->dim[k].opt[idx[k]];
+                c->opt[k] = idx[k];
+                if (o->ctl_mode >= 0)
+                    c->ctl_mode = o->ctl_mode;
+                int w = snprintf(c->label + len, sizeof c->label - len, "%s%s", k ? "-" : "", o->name);
+                if (w > 0 && (size_t)w < sizeof c->label - len)
+                    len += (size_t)w;
+            }
+            n++;
+        }
+        size_t k = s->n_dim;
+        while (k > 0) {
+            k--;
+            if (++idx[k] < s->dim[k].n_opt)
+                break;
+            idx[k] = 0;
+            if (k == 0)
+                goto done;
+        }
+        if (s->n_dim == 0)
+            break;
+    }
+done:
+    for (size_t i = 0; i < n; i++) {
+        out[i].baseline = -1;
+        for (size_t j = 0; j < n; j++) {
+            int same = 1;
+            for (size_t k = 0; k < s->n_dim; k++) {
+                size_t want = (int)k == s->compare_dim ? (size_t)s->baseline_opt : out[i].opt[k];
+                if (out[j].opt[k] != want)
+                    same = 0;
+            }
+            if (same && j != i)
+                out[i].baseline = (int)j;
+        }
+    }
+    return n;
+}
+
+double exp_reduction_pct(double x, double base)
+{
+    if (!isfinite(x) || !isfinite(base) || base == 0.0)
+        return NAN;
+    return 100.0 * (1.0 - x / base);
+}
+
+static int column(const struct owt_csv *t, const char *name, size_t r0, size_t n, double *out)
+{
+    int c = owt_csv_col(t, name);
+    if (c < 0)
+        return OWT_E_NOTFOUND;
+    for (size_t i = 0; i < n; i++) {
+        out[i] = owt_csv_num(t, r0 + i, (size_t)c);
+        if (!isfinite(out[i]))
+            return OWT_E_PARSE;
+    }
+    return 0;
+}
+
+/* rms and peak of x about its mean */
+static void about_mean(double *x, size_t n, double *mean, double *rms, double *peak)
+{
+    struct owt_stats st;
+    if (owt_stats_compute(x, n, &st)) {
+        *mean = *rms = *peak = NAN;
+        return;
+    }
+    *mean = st.mean;
+    *rms = st.rms_ac;
+    *peak = fmax(st.max - st.mean, st.mean - st.min);
+}
+
+int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_metrics *m,
+                         struct owt_diag *d)
+{
+    struct owt_csv *t = NULL;
+    double *x = NULL;
+    int rc = owt_csv_load(path, &t, d);
+    if (rc)
+        return rc;
+    memset(m, 0, sizeof *m);
+    size_t rows = owt_csv_rows(t), r0 = 0;
+    while (r0 < rows && owt_csv_num(t, r0, 0) < s->settle_s)
+        r0++;
+    size_t n = rows - r0;
+    if (n < 16) {
+        rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "only %zu samples after settle_s %.6g s", n,
+                          s->settle_s);
+        goto out;
+    }
+    m->n = n;
+    m->dt_s = (owt_csv_num(t, rows - 1, 0) - owt_csv_num(t, r0, 0)) / (double)(n - 1);
+    x = malloc(n * sizeof *x);
+    if (!x) {
+        rc = OWT_E_NOMEM;
+        goto out;
+    }
+    rc = column(t, s->col_fa, r0, n, x);
+    if (rc) {
+        rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "column '%s' missing or not numeric", s->col_fa);
+        goto out;
+    }
+    about_mean(x, n, &m->mean_fa_m, &m->rms_fa_m, &m->peak_fa_m);
+    struct owt_summary_opts so = {.interp = OWT_FAS_INTERP_PARABOLIC, .f_lo_Hz = 0.05};
+    struct owt_summary sum;
+    rc = owt_summarize(x, n, m->dt_s, &so, &sum);
+    if (rc) {
+        rc = owt_diag_set(d, rc, path, 0, "spectrum of '%s': %s", s->col_fa, owt_strerror(rc));
+        goto out;
+    }
+    m->df_Hz = sum.dominant.freq_Hz;
+    double mean_ss;
+    if (column(t, s->col_ss, r0, n, x) == 0)
+        about_mean(x, n, &mean_ss, &m->rms_ss_m, &m->peak_ss_m);
+    else
+        m->rms_ss_m = m->peak_ss_m = NAN;
+    rc = column(t, s->col_moment, r0, n, x);
+    if (rc) {
+        rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "column '%s' missing or not numeric",
+                          s->col_moment);
+        goto out;
+    }
+    struct owt_stats st;
+    rc = owt_stats_compute(x, n, &st);
+    if (!rc)
+        rc = owt_del_signal(x, n, OWT_DEL_M_STEEL, owt_del_neq_1hz((double)(n - 1) * m->dt_s),
+                            &m->del_Nm);
+    m->mb_min_Nm = st.min;
+    m->mb_max_Nm = st.max;
+out:
+    free(x);
+    owt_csv_free(&t);
+    return rc;
+}
+
+int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_case *c,
+                  const struct exp_metrics *m, size_t n)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -errno_or_eio();
+    fprintf(f, "case");
+    for (size_t k = 0; k < s->n_dim; k++)
+        fprintf(f, ",%s", s->dim[k].name);
+    fprintf(f, ",ctl_mode,baseline,samples,mean_fa_m,rms_fa_m,peak_fa_m,df_Hz,rms_ss_m,peak_ss_m,"
+               "mb_fa_min_Nm,mb_fa_max_Nm,del_fa_Nm,rms_fa_reduction_pct,peak_fa_reduction_pct,"
+               "del_fa_reduction_pct,rms_ss_reduction_pct\n");
+    for (size_t i = 0; i < n; i++) {
+        const struct exp_metrics *x = &m[i];
+        const struct exp_metrics *b = c[i].baseline >= 0 ? &m[c[i].baseline] : NULL;
+        fprintf(f, "%s", c[i].label);
+        for (size_t k = 0; k < s->n_dim; k++)
+            fprintf(f, ",%s", s->dim[k].opt[c[i].opt[k]].name);
+        fprintf(f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f\n",
+                owt_ctl_damper_mode_name(c[i].ctl_mode), b ? c[c[i].baseline].label : "",
+                x->n, x->mean_fa_m, x->rms_fa_m, x->peak_fa_m, x->df_Hz, x->rms_ss_m,
+                x->peak_ss_m, x->mb_min_Nm, x->mb_max_Nm, x->del_Nm,
+                b ? exp_reduction_pct(x->rms_fa_m, b->rms_fa_m) : NAN,
+                b ? exp_reduction_pct(x->peak_fa_m, b->peak_fa_m) : NAN,
+                b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
+                b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN);
+    }
+    return fclose(f) ? -errno_or_eio() : 0;
+}
+
+int exp_write_report(const char *path, const struct exp_spec *s, const struct exp_case *c,
+                     const struct exp_metrics *m, size_t n, int quick, char (*plots)[EXP_PATH])
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -errno_or_eio();
+    fprintf(f, "# %s\n\n", s->title);
+    fprintf(f, "Experiment file `%s`%s: %zu cases, lock-step closed loop (emulator `owt-hil run "
+               "--lockstep` and `owt-ctl` over the bus), %.6g s simulated at dt %.6g s each; metrics "
+               "from t = %.6g s on. RMS and peak are about the mean (the static thrust offset "
+               "removed); DEL: rainflow, Woehler m = 4, 1 Hz equivalent. Reductions are against "
+               "the case with `%s = %s` and the same other settings (wind and wave seeds are part "
+               "of the emulator configuration, so they are the same).\n\n",
+            s->path, quick ? " (--quick)" : "", n, quick ? s->quick_duration_s : s->duration_s,
+            s->dt_s, s->settle_s, s->dim[s->compare_dim].name,
+            s->dim[s->compare_dim].opt[s->baseline_opt].name);
+    fprintf(f, "| case | ctl | RMS fa (m) | peak fa (m) | DF (Hz) | RMS ss (m) | Mb fa min (MNm) | "
+               "Mb fa max (MNm) | DEL fa (MNm) |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < n; i++)
+        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g |\n", c[i].label,
+                owt_ctl_damper_mode_name(c[i].ctl_mode), m[i].rms_fa_m, m[i].peak_fa_m, m[i].df_Hz,
+                m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6, m[i].del_Nm / 1e6);
+    fprintf(f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | DEL fa | "
+               "RMS ss | plot |\n|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < n; i++) {
+        int b = c[i].baseline;
+        if (b < 0)
+            continue;
+        fprintf(f, "| %s | %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %s%s%s |\n", c[i].label,
+                c[b].label, exp_reduction_pct(m[i].rms_fa_m, m[b].rms_fa_m),
+                exp_reduction_pct(m[i].peak_fa_m, m[b].peak_fa_m),
+                exp_reduction_pct(m[i].del_Nm, m[b].del_Nm),
+                exp_reduction_pct(m[i].rms_ss_m, m[b].rms_ss_m),
+                plots && plots[i][0] ? "![](" : "", plots && plots[i][0] ? plots[i] : "",
+                plots && plots[i][0] ? ")" : "");
+    }
+    return fclose(f) ? -errno_or_eio() : 0;
+}

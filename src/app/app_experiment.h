@@ -1,0 +1,79 @@
+/* app_experiment.h: the closed-loop experiment matrix of `owt-hil experiment` (its file
+ * format is in docs/experiments.md): loading the YAML, expanding the matrix into cases,
+ * metrics of one case from its time-series CSV, and the CSV / markdown writers. The process
+ * side (starting owt-hil run and owt-ctl) is in cmd_experiment.c. */
+#ifndef OWT_APP_EXPERIMENT_H
+#define OWT_APP_EXPERIMENT_H
+
+#include <stddef.h>
+
+#include "owt/err.h"
+
+#define EXP_MAX_DIMS 6
+#define EXP_MAX_OPTS 8
+#define EXP_MAX_SETS 8
+#define EXP_MAX_CASES 128
+#define EXP_NAME 64
+#define EXP_SET 256
+#define EXP_PATH 1024
+
+struct exp_option {
+    char name[EXP_NAME];
+    int ctl_mode;                     /* enum owt_ctl_damper_mode, -1 when not given */
+    int quick;                        /* 1: part of a --quick run */
+    size_t n_set;
+    char set[EXP_MAX_SETS][EXP_SET];  /* emulator overrides "dotted.key=value" */
+};
+
+struct exp_dim {
+    char name[EXP_NAME];
+    size_t n_opt;
+    struct exp_option opt[EXP_MAX_OPTS];
+};
+
+struct exp_spec {
+    char path[EXP_PATH];
+    char title[EXP_SET];
+    char emu_config[EXP_PATH];        /* absolute or cwd-relative */
+    char ctl_config[EXP_PATH];
+    double duration_s, quick_duration_s, settle_s, dt_s;
+    int compare_dim, baseline_opt;    /* the compared dimension and its baseline option */
+    char col_fa[EXP_NAME], col_ss[EXP_NAME], col_moment[EXP_NAME];
+    size_t n_dim;
+    struct exp_dim dim[EXP_MAX_DIMS];
+};
+
+struct exp_case {
+    char label[EXP_SET];              /* option names joined by '-' */
+    size_t opt[EXP_MAX_DIMS];
+    int ctl_mode;
+    int baseline;                     /* index of the baseline case in the list, or -1 */
+};
+
+struct exp_metrics {
+    size_t n;                         /* samples used (after settle_s) */
+    double dt_s;
+    double mean_fa_m, rms_fa_m, peak_fa_m; /* rms and peak about the mean */
+    double df_Hz;                     /* dominant frequency of the fa displacement */
+    double rms_ss_m, peak_ss_m;       /* NaN when the column is absent */
+    double mb_min_Nm, mb_max_Nm, del_Nm; /* tower-base fa moment extremes, DEL (m 4, 1 Hz) */
+};
+
+/* Load and validate the `experiment` mapping of path; errors name file and line. */
+int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d);
+/* Expand the matrix (first dimension varies slowest). quick: only options marked quick.
+ * Returns the number of cases (at most max). */
+size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, size_t max);
+/* Metrics of one case's time series (first column time in s, uniform step). */
+int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_metrics *m,
+                         struct owt_diag *d);
+/* 100 (1 - x / base): the reduction in percent (NaN when base is 0 or either is NaN). */
+double exp_reduction_pct(double x, double base);
+int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_case *c,
+                  const struct exp_metrics *m, size_t n);
+/* plots[i] (may be NULL or "") is the PNG of case i against its baseline, relative to the
+ * report's folder. */
+int exp_write_report(const char *path, const struct exp_spec *s, const struct exp_case *c,
+                     const struct exp_metrics *m, size_t n, int quick, char (*plots)[EXP_PATH]);
+
+#endif

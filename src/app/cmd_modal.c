@@ -1,0 +1,85 @@
+/* cmd_modal.c: `owt-hil modal`: natural frequencies and damping ratios of the structural
+ * model linearized at rest (fixed base or with the soil-pile springs). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app_struct.h"
+#include "owt/cfg.h"
+#include "owt/modal.h"
+#include "owt/model.h"
+#include "owt/simulator.h"
+
+const char cmd_modal_summary[] = "natural frequencies and damping of the structural model";
+
+int cmd_modal(int argc, char **argv);
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: owt-hil modal [--config FILE] [--fixed-base] [--soil-damping RATIO]\n"
+               "                     [--set key=value]... [--json]\n"
+               "Linearizes the model at rest (rotor speed from the configuration) and prints the\n"
+               "modes: name, natural frequency [Hz], damping ratio.\n");
+}
+
+int cmd_modal(int argc, char **argv)
+{
+    struct app_struct_args a;
+    int json = 0;
+    app_struct_args_init(&a);
+    for (int i = 1; i < argc; i++) {
+        int used = app_struct_parse_common(&a, argc, argv, &i);
+        if (used < 0)
+            return 2;
+        if (used)
+            continue;
+        if (!strcmp(argv[i], "--json"))
+            json = 1;
+        else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+            usage(stdout);
+            return 0;
+        } else {
+            fprintf(stderr, "owt-hil modal: unknown argument '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    struct owt_cfg *cfg = NULL;
+    struct owt_sim *sim = NULL;
+    int rc = app_struct_open(&a, "modal", &cfg, &sim);
+    if (rc)
+        return rc;
+    struct owt_modal_result *r = malloc(sizeof *r);
+    int status = 0;
+    if (!r || owt_modal_analyze(owt_sim_model(sim), 0.0, NULL, r)) {
+        fprintf(stderr, "owt-hil modal: eigenanalysis failed\n");
+        status = 1;
+        goto out;
+    }
+    const struct owt_model_params *p = owt_model_params(owt_sim_model(sim));
+    if (json) {
+        printf("{\n  \"fixed_base\": %s,\n  \"flex_base_m\": %.3f,\n  \"rotor_speed_radps\": %.6g,\n"
+               "  \"soil_omega1_radps\": %.6g,\n  \"modes\": [\n",
+               p->fixed_base ? "true" : "false", p->z_flex_base_m, p->rotor_speed_radps,
+               owt_sim_omega1_radps(sim));
+        for (size_t k = 0; k < r->n_modes; k++)
+            printf("    {\"name\": \"%s\", \"freq_Hz\": %.6f, \"damped_freq_Hz\": %.6f, "
+                   "\"damping_ratio\": %.6f}%s\n",
+                   r->mode[k].name, r->mode[k].freq_Hz, r->mode[k].damped_freq_Hz,
+                   r->mode[k].damping_ratio, k + 1 < r->n_modes ? "," : "");
+        printf("  ]\n}\n");
+    } else {
+        printf("# %s, flexible member from %.1f m, rotor %.4f rad/s\n",
+               p->fixed_base ? "fixed base" : "soil-pile interaction", p->z_flex_base_m,
+               p->rotor_speed_radps);
+        printf("%-20s %12s %12s\n", "mode", "freq_Hz", "damping");
+        for (size_t k = 0; k < r->n_modes; k++)
+            printf("%-20s %12.6f %12.6f\n", r->mode[k].name, r->mode[k].freq_Hz,
+                   r->mode[k].damping_ratio);
+    }
+out:
+    free(r);
+    owt_sim_free(&sim);
+    owt_cfg_free(&cfg);
+    return status;
+}

@@ -1,0 +1,423 @@
+/* sim.c: the simulator of owt/simulator.h: model + integrator + loads as a struct owt_plant. */
+#include "owt/simulator.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/cfg.h"
+#include "owt/integ.h"
+#include "owt/modal.h"
+#include "owt/model.h"
+#include "owt/soil.h"
+#include "owt/wave.h"
+#ifdef OWT_HAVE_AERO
+#include "owt/aero.h"
+#include "owt/pitch.h"
+#endif
+
+#define DEG (M_PI / 180.0)
+#define RPM (2.0 * M_PI / 60.0)
+
+enum force_kind { F_NONE = 0, F_CONSTANT, F_STEP, F_SINE };
+
+struct hub_force {
+    int kind;
+    double fa_N, ss_N, amp_N, freq_Hz, t_step_s, ramp_s;
+};
+
+struct owt_sim {
+    struct owt_model *model;
+    struct owt_integ *integ;
+    struct owt_integ_opts iopts;
+    struct owt_soil *soil;
+    struct owt_wave *wave;
+#ifdef OWT_HAVE_AERO
+    struct owt_aero *aero;
+    struct owt_pitch pitch;
+#endif
+    int use_aero;
+    struct hub_force hf;
+    struct owt_model_in in;
+    double dt_s, duration_s, t_s, omega1_radps;
+    double pitch0_rad;
+    uint64_t step;
+    size_t nx;
+    double x[OWT_MODEL_MAX_X], x0[OWT_MODEL_MAX_X];
+};
+
+void owt_sim_opts_default(struct owt_sim_opts *o)
+{
+    o->integrator = NULL;
+    o->fixed_base = -1;
+    o->soil_damping_ratio = -1.0;
+    o->dt_s = 0.0;
+}
+
+static int rhs_cb(double t, const double *x, double *xd, void *u)
+{
+    return owt_model_rhs(u, t, x, xd);
+}
+
+static double hub_force_at(const struct hub_force *h, double t, int axis)
+{
+    double base = axis ? h->ss_N : h->fa_N;
+    switch (h->kind) {
+    case F_CONSTANT:
+        return base * (h->ramp_s > 0 && t < h->ramp_s ? t / h->ramp_s : 1.0);
+    case F_STEP:
+        return t >= h->t_step_s ? base : 0.0;
+    case F_SINE:
+        return base + (axis ? 0.0 : h->amp_N * sin(2.0 * M_PI * h->freq_Hz * t));
+    default:
+        return 0.0;
+    }
+}
+
+void owt_sim_free(struct owt_sim **ps)
+{
+    if (!ps || !*ps)
+        return;
+    struct owt_sim *s = *ps;
+    owt_integ_free(&s->integ);
+    owt_model_free(&s->model);
+#ifdef OWT_HAVE_AERO
+    owt_aero_free(&s->aero);
+#endif
+    free(s->soil);
+    free(s->wave);
+    free(s);
+    *ps = NULL;
+}
+
+static int read_hub_force(const struct owt_cfg_node *n, struct hub_force *h, struct owt_diag *d)
+{
+    static const char *const kinds[] = {"none", "constant", "step", "sine", NULL};
+    memset(h, 0, sizeof *h);
+    if (!n)
+        return 0;
+    int rc;
+    if ((rc = owt_cfg_get_enum(n, "kind", OWT_CFG_OPTIONAL, F_NONE, kinds, &h->kind, d)) ||
+        (rc = owt_cfg_get_double(n, "fa_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->fa_N, d)) ||
+        (rc = owt_cfg_get_double(n, "ss_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->ss_N, d)) ||
+        (rc = owt_cfg_get_double(n, "amplitude_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->amp_N, d)) ||
+        (rc = owt_cfg_get_double(n, "freq_Hz", OWT_CFG_OPTIONAL, 0, 0, 100, &h->freq_Hz, d)) ||
+        (rc = owt_cfg_get_double(n, "t_step_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &h->t_step_s, d)) ||
+        (rc = owt_cfg_get_double(n, "ramp_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &h->ramp_s, d)))
+        return rc;
+    return 0;
+}
+
+/* Seg outer diameter at height z (waves). */
+static double diameter_at(const struct owt_model_params *p, double z)
+{
+    for (size_t i = 0; i < p->n_seg; i++)
+        if (z >= p->seg[i].z0_m && z <= p->seg[i].z1_m && p->seg[i].outer_diameter_m > 0)
+            return p->seg[i].outer_diameter_m;
+    return 0.0;
+}
+
+int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o,
+                   struct owt_sim **out, struct owt_diag *d)
+{
+    *out = NULL;
+    struct owt_sim_opts defo;
+    if (!o) {
+        owt_sim_opts_default(&defo);
+        o = &defo;
+    }
+    const struct owt_cfg_node *sn = owt_cfg_child(root, "simulation");
+    const struct owt_cfg_node *tn = owt_cfg_child(root, "turbine");
+    if (!sn || owt_cfg_kind(sn) != OWT_CFG_MAP)
+        return owt_cfg_error(root, d, "missing mapping 'simulation'");
+    if (!tn)
+        return owt_cfg_error(root, d, "missing mapping 'turbine'");
+    struct owt_sim *s = calloc(1, sizeof *s);
+    if (!s)
+        return OWT_E_NOMEM;
+    struct owt_model_params *mp = malloc(sizeof *mp);
+    int rc = mp ? 0 : OWT_E_NOMEM;
+    if (rc)
+        goto fail;
+    if ((rc = owt_model_params_from_cfg(tn, mp, d)))
+        goto fail;
+    /* simulation keys */
+    double rpm = 0, az_deg = 0, pitch_deg = 0, sched_wind = 0, rtol = 1e-6, atol = 1e-8, idt = 0;
+    double omega1 = 0;
+    int fixed = 0, rdof = 0, use_aero = 0, use_waves = 1, use_soil = 1;
+    const char *integ = "arkode-erk";
+    s->dt_s = 0.01;
+    s->duration_s = 600;
+    if ((rc = owt_cfg_get_double(sn, "dt_s", OWT_CFG_OPTIONAL, 0.01, 1e-5, 10, &s->dt_s, d)) ||
+        (rc = owt_cfg_get_double(sn, "duration_s", OWT_CFG_OPTIONAL, 600, 0, 1e7, &s->duration_s, d)) ||
+        (rc = owt_cfg_get_string(sn, "integrator", OWT_CFG_OPTIONAL, integ, &integ, d)) ||
+        (rc = owt_cfg_get_double(sn, "integrator_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &idt, d)) ||
+        (rc = owt_cfg_get_double(sn, "rtol_ratio", OWT_CFG_OPTIONAL, 1e-6, 1e-14, 1e-1, &rtol, d)) ||
+        (rc = owt_cfg_get_double(sn, "atol_m", OWT_CFG_OPTIONAL, 1e-8, 1e-16, 1, &atol, d)) ||
+        (rc = owt_cfg_get_bool(sn, "fixed_base", OWT_CFG_OPTIONAL, 0, &fixed, d)) ||
+        (rc = owt_cfg_get_double(sn, "rotor_speed_rpm", OWT_CFG_OPTIONAL, 0, 0, 20, &rpm, d)) ||
+        (rc = owt_cfg_get_double(sn, "azimuth0_deg", OWT_CFG_OPTIONAL, 0, -360, 360, &az_deg, d)) ||
+        (rc = owt_cfg_get_bool(sn, "rotor_speed_dof", OWT_CFG_OPTIONAL, 0, &rdof, d)) ||
+        (rc = owt_cfg_get_double(sn, "pitch_deg", OWT_CFG_OPTIONAL, 0, -10, 90, &pitch_deg, d)) ||
+        (rc = owt_cfg_get_double(sn, "schedule_wind_mps", OWT_CFG_OPTIONAL, 0, 0, 50, &sched_wind, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_aero", OWT_CFG_OPTIONAL, 0, &use_aero, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_waves", OWT_CFG_OPTIONAL, 1, &use_waves, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_soil", OWT_CFG_OPTIONAL, 1, &use_soil, d)) ||
+        (rc = owt_cfg_get_double(sn, "soil_omega1_radps", OWT_CFG_OPTIONAL, 0, 0, 100, &omega1, d)) ||
+        (rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d)))
+        goto fail;
+    if (o->integrator)
+        integ = o->integrator;
+    if (o->fixed_base >= 0)
+        fixed = o->fixed_base;
+    if (o->dt_s > 0)
+        s->dt_s = o->dt_s;
+    owt_integ_opts_default(&s->iopts);
+    if (owt_integ_method_from_name(integ, &s->iopts.method)) {
+        rc = owt_diag_set(d, OWT_E_CONFIG, owt_cfg_file(sn), owt_cfg_line(sn),
+                          "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)", integ);
+        goto fail;
+    }
+    s->iopts.dt_s = idt > 0 ? idt : s->dt_s;
+    s->iopts.rtol_ratio = rtol;
+    s->iopts.atol = atol;
+    s->iopts.max_step_s = s->dt_s;
+    mp->fixed_base = fixed;
+    mp->rotor_speed_radps = rpm * RPM;
+    mp->azimuth0_rad = az_deg * DEG;
+    mp->rotor_speed_dof = rdof;
+    s->pitch0_rad = pitch_deg * DEG;
+    s->use_aero = use_aero;
+#ifdef OWT_HAVE_AERO
+    if (use_aero) {
+        const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
+        if (!an) {
+            rc = owt_cfg_error(sn, d, "use_aero needs an 'aero' mapping");
+            goto fail;
+        }
+        if ((rc = owt_aero_create(an, owt_cfg_child(root, "wind"), &s->aero, d)))
+            goto fail;
+        if (sched_wind > 0) {
+            double pr, w;
+            owt_aero_schedule(s->aero, sched_wind, &pr, &w);
+            s->pitch0_rad = pr;
+            mp->rotor_speed_radps = w;
+        }
+        struct owt_pitch_params pp;
+        owt_pitch_defaults(&pp);
+        const struct owt_cfg_node *pn = owt_cfg_child(an, "pitch");
+        if (pn && (rc = owt_pitch_params_from_cfg(pn, &pp, d)))
+            goto fail;
+        if ((rc = owt_pitch_init(&s->pitch, &pp, s->pitch0_rad)))
+            goto fail;
+    } else if (owt_cfg_child(root, "aero")) {
+        owt_cfg_mark_used(owt_cfg_child(root, "aero"));
+        if (owt_cfg_child(root, "wind"))
+            owt_cfg_mark_used(owt_cfg_child(root, "wind"));
+    }
+#else
+    if (use_aero) {
+        rc = owt_cfg_error(sn, d, "use_aero: this build has no aerodynamics (src/aero)");
+        goto fail;
+    }
+    if (owt_cfg_child(root, "aero"))
+        owt_cfg_mark_used(owt_cfg_child(root, "aero"));
+    if (owt_cfg_child(root, "wind"))
+        owt_cfg_mark_used(owt_cfg_child(root, "wind"));
+    (void)sched_wind;
+#endif
+    if ((rc = owt_model_create(mp, &s->model, d)))
+        goto fail;
+    /* soil */
+    const struct owt_cfg_node *soiln = owt_cfg_child(root, "soil");
+    if (soiln) {
+        struct owt_soil_params sp;
+        double D = diameter_at(mp, mp->z_mudline_m - 1.0);
+        if ((rc = owt_soil_params_from_cfg(soiln, D > 0 ? D : 10.0, mp->z_mudline_m - mp->z_tip_m, &sp, d)))
+            goto fail;
+        if (o->soil_damping_ratio >= 0)
+            sp.damping_ratio = o->soil_damping_ratio;
+        if (use_soil && !fixed) {
+            s->soil = malloc(sizeof *s->soil);
+            if (!s->soil) {
+                rc = OWT_E_NOMEM;
+                goto fail;
+            }
+            if ((rc = owt_soil_init(&sp, s->soil, d)))
+                goto fail;
+        }
+    }
+    if (!fixed && !s->soil) {
+        rc = owt_cfg_error(sn, d, "the soil-pile model (fixed_base: false) needs a 'soil' mapping with use_soil");
+        goto fail;
+    }
+    /* waves */
+    const struct owt_cfg_node *wn = owt_cfg_child(root, "waves");
+    if (wn) {
+        struct owt_wave_params wp;
+        if ((rc = owt_wave_params_from_cfg(wn, &wp, d)))
+            goto fail;
+        if (use_waves && wp.kind != OWT_WAVE_NONE) {
+            s->wave = malloc(sizeof *s->wave);
+            if (!s->wave) {
+                rc = OWT_E_NOMEM;
+                goto fail;
+            }
+            if ((rc = owt_wave_init(&wp, s->wave, d)))
+                goto fail;
+        }
+    }
+    struct owt_model_loads L;
+    memset(&L, 0, sizeof L);
+    L.soil = s->soil;
+    L.wave = s->wave;
+    L.wave_diameter_m = diameter_at(mp, -1.0);
+    /* omega1 for the soil dashpots: the first fore-aft mode of the SPI model (soil springs
+     * linearized at rest, no soil damping in the linearization) */
+    if (s->soil && omega1 <= 0) {
+        if ((rc = owt_model_set_loads(s->model, &L)))
+            goto fail;
+        struct owt_modal_result *mr = malloc(sizeof *mr);
+        if (!mr) {
+            rc = OWT_E_NOMEM;
+            goto fail;
+        }
+        double xi = s->soil->p.damping_ratio;
+        s->soil->p.damping_ratio = 0.0;
+        rc = owt_modal_analyze(s->model, 0.0, NULL, mr);
+        s->soil->p.damping_ratio = xi;
+        int k = rc ? -1 : owt_modal_find(mr, "tower_fa_1");
+        if (k >= 0)
+            omega1 = 2.0 * M_PI * mr->mode[k].freq_Hz;
+        free(mr);
+        if (rc || k < 0) {
+            rc = owt_diag_set(d, rc ? rc : OWT_E_LINALG, "modal", 0,
+                              "no first fore-aft mode found for the soil damping");
+            goto fail;
+        }
+    }
+    s->omega1_radps = omega1;
+    L.omega1_radps = omega1;
+#ifdef OWT_HAVE_AERO
+    L.aero = s->aero;
+#endif
+    if ((rc = owt_model_set_loads(s->model, &L))) {
+        owt_diag_set(d, rc, "model", 0, "cannot attach the loads");
+        goto fail;
+    }
+    s->nx = owt_model_n_state(s->model);
+    owt_model_initial_state(s->model, s->x0);
+    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
+    for (int j = 0; j < 3; j++)
+        s->in.pitch_rad[j] = s->pitch0_rad;
+    s->in.hub_force_N[0] = hub_force_at(&s->hf, 0.0, 0);
+    s->in.hub_force_N[1] = hub_force_at(&s->hf, 0.0, 1);
+    owt_model_set_input(s->model, &s->in);
+    if ((rc = owt_integ_create(&s->iopts, s->nx, rhs_cb, s->model, 0.0, s->x, &s->integ))) {
+        owt_diag_set(d, rc, "integrator", 0, "cannot create integrator '%s'", integ);
+        goto fail;
+    }
+    free(mp);
+    *out = s;
+    return 0;
+fail:
+    free(mp);
+    owt_sim_free(&s);
+    return rc;
+}
+
+int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out)
+{
+    memset(out, 0, sizeof *out);
+    int rc = owt_model_output(s->model, s->t_s, s->x, out);
+    out->step = s->step;
+    for (int j = 0; j < 3; j++)
+        out->pitch_rad[j] = s->in.pitch_rad[j];
+    out->gen_torque_Nm = s->in.gen_torque_Nm;
+    return rc;
+}
+
+int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
+{
+    if (cmd) {
+        if (cmd->flags & OWT_CMD_DAMPER) {
+            s->in.damper_force_N[0] = cmd->damper_force_N[0];
+            s->in.damper_force_N[1] = cmd->damper_force_N[1];
+        }
+        if (cmd->flags & OWT_CMD_GEN_TORQUE)
+            s->in.gen_torque_Nm = cmd->gen_torque_Nm;
+#ifdef OWT_HAVE_AERO
+        if ((cmd->flags & OWT_CMD_PITCH) && s->use_aero)
+            owt_pitch_command(&s->pitch, cmd->pitch_cmd_rad);
+#endif
+        if ((cmd->flags & OWT_CMD_PITCH) && !s->use_aero)
+            for (int j = 0; j < 3; j++)
+                s->in.pitch_rad[j] = cmd->pitch_cmd_rad[j];
+    }
+    /* sample-and-hold at the start of the step */
+    s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 0);
+    s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 1);
+#ifdef OWT_HAVE_AERO
+    if (s->use_aero)
+        for (int j = 0; j < 3; j++)
+            s->in.pitch_rad[j] = s->pitch.pos_rad[j];
+#endif
+    owt_model_set_input(s->model, &s->in);
+    const double t1 = (double)(s->step + 1) * s->dt_s;
+    int rc = owt_integ_advance(s->integ, t1, s->x);
+    if (rc)
+        return rc;
+#ifdef OWT_HAVE_AERO
+    if (s->use_aero && (rc = owt_pitch_step(&s->pitch, s->dt_s)))
+        return rc;
+#endif
+    s->t_s = t1;
+    s->step++;
+    if (out)
+        return owt_sim_output(s, out);
+    return 0;
+}
+
+int owt_sim_reset(struct owt_sim *s)
+{
+    s->t_s = 0;
+    s->step = 0;
+    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
+    memset(s->in.damper_force_N, 0, sizeof s->in.damper_force_N);
+    s->in.gen_torque_Nm = 0;
+    for (int j = 0; j < 3; j++)
+        s->in.pitch_rad[j] = s->pitch0_rad;
+#ifdef OWT_HAVE_AERO
+    if (s->use_aero)
+        owt_pitch_init(&s->pitch, &s->pitch.p, s->pitch0_rad);
+#endif
+    return owt_integ_reset(s->integ, 0.0, s->x);
+}
+
+static int plant_step(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
+{
+    return owt_sim_step(ctx, cmd, out);
+}
+
+static int plant_reset(void *ctx)
+{
+    return owt_sim_reset(ctx);
+}
+
+void owt_sim_plant(struct owt_sim *s, struct owt_plant *p)
+{
+    p->ctx = s;
+    p->dt_s = s->dt_s;
+    p->step = plant_step;
+    p->reset = plant_reset;
+}
+
+double owt_sim_dt_s(const struct owt_sim *s) { return s->dt_s; }
+double owt_sim_duration_s(const struct owt_sim *s) { return s->duration_s; }
+double owt_sim_time_s(const struct owt_sim *s) { return s->t_s; }
+double owt_sim_omega1_radps(const struct owt_sim *s) { return s->omega1_radps; }
+struct owt_model *owt_sim_model(struct owt_sim *s) { return s->model; }
+const char *owt_sim_integrator_name(const struct owt_sim *s)
+{
+    return owt_integ_method_name(s->iopts.method);
+}

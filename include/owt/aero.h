@@ -75,6 +75,10 @@ struct owt_aero_out {
  * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc. */
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
 
+/* Static elastic twist of blade j (nose-up positive, rad, per element) from the last call,
+ * when aero.torsion_file is set (zeros otherwise); borrowed. See docs/model-aero.md. */
+const double *owt_aero_torsion_rad(const struct owt_aero *a, int blade);
+
 /* IEA-22 steady-state schedule (config table, OpenFAST steady states): pitch and rotor
  * speed for a hub wind speed, linearly interpolated and clamped to the table's ends.
  * Either out pointer may be NULL. RT-safe. */

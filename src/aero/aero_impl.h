@@ -11,7 +11,7 @@
 /* Airfoil polar, piecewise linear in the angle of attack (radians, increasing). */
 struct aero_polar {
     size_t n;
-    const double *alpha_rad, *cl, *cd;
+    const double *alpha_rad, *cl, *cd, *cm;
 };
 
 /* xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64. */

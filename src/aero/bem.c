@@ -26,6 +26,11 @@ struct owt_aero {
     double *r_m;         /* along the coned pitch axis, from the rotor centre */
     double *w_m;         /* quadrature weights */
     double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
+    double *pa_frac, *gj_Nm2;  /* pitch axis (fraction of chord from the LE), torsion stiffness */
+    double *tors_rad[NB];       /* static elastic twist per element, nose-up positive */
+    double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
+    double *vx_scr;             /* scratch (2n): inflow of one blade */
+    int torsion_passes;         /* 0: rigid blade */
     struct aero_polar *pol; /* one blended polar per element */
     double *pol_pool;
     double phi_prev[NB][AERO_MAX_ELEM]; /* warm start */
@@ -42,7 +47,7 @@ struct owt_aero {
 
 /* ---- polars ------------------------------------------------------------------------- */
 
-static double polar_eval(const struct aero_polar *p, double alpha_rad, double *cd)
+static double polar_eval3(const struct aero_polar *p, double alpha_rad, double *cd, double *cm)
 {
     /* wrap into [-pi, pi) as the tables span -180..180 deg */
     double a = alpha_rad;
@@ -51,10 +56,12 @@ static double polar_eval(const struct aero_polar *p, double alpha_rad, double *c
     size_t lo = 0, hi = p->n - 1;
     if (a <= p->alpha_rad[0]) {
         *cd = p->cd[0];
+        *cm = p->cm[0];
         return p->cl[0];
     }
     if (a >= p->alpha_rad[hi]) {
         *cd = p->cd[hi];
+        *cm = p->cm[hi];
         return p->cl[hi];
     }
     while (hi - lo > 1) {
@@ -66,7 +73,14 @@ static double polar_eval(const struct aero_polar *p, double alpha_rad, double *c
     }
     double f = (a - p->alpha_rad[lo]) / (p->alpha_rad[hi] - p->alpha_rad[lo]);
     *cd = p->cd[lo] + f * (p->cd[hi] - p->cd[lo]);
+    *cm = p->cm[lo] + f * (p->cm[hi] - p->cm[lo]);
     return p->cl[lo] + f * (p->cl[hi] - p->cl[lo]);
+}
+
+static double polar_eval(const struct aero_polar *p, double alpha_rad, double *cd)
+{
+    double cm;
+    return polar_eval3(p, alpha_rad, cd, &cm);
 }
 
 /* ---- Ning's residual ---------------------------------------------------------------- */
@@ -231,6 +245,71 @@ static int bem_solve(struct bem_ctx *c, double phi_guess, double *phi_out)
 
 /* ---- loads -------------------------------------------------------------------------- */
 
+/* One element: loads per length and the pitching moment per length about the pitch axis
+ * (nose-up positive: cm about the quarter chord plus the chord-normal force acting
+ * (pa - 0.25) c ahead of the axis). Returns 1 when the root find failed. */
+static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
+                         double vy, double theta, double *pn, double *pt, double *mom)
+{
+    int bad = 0;
+    double phi, wx, wy;
+    c->r_m = a->r_m[i];
+    c->theta_rad = theta;
+    c->sigma_p = a->sigma_p[i];
+    c->pol = &a->pol[i];
+    if (vx > 1e-3 && vy > 1e-3) {
+        c->vx = vx;
+        c->vy = vy;
+        double guess = a->have_prev ? a->phi_prev[j][i] : -1.0;
+        if (bem_solve(c, guess, &phi) == 0) {
+            (void)bem_residual(c, phi); /* a, ap, cn, ct at the root */
+        } else {
+            bad = 1; /* counted and reported; loads without induction */
+            phi = atan2(vx, vy);
+            (void)bem_residual(c, phi);
+            c->a = c->ap = 0.0;
+        }
+        a->phi_prev[j][i] = phi;
+        wx = vx * (1.0 - c->a);
+        wy = vy * (1.0 + c->ap);
+    } else {
+        /* no meaningful momentum balance (inflow reversed or rotor stopped): the bare
+         * airfoil in the geometric inflow, no induction */
+        phi = atan2(vx, vy);
+        wx = vx;
+        wy = vy;
+        a->phi_prev[j][i] = -1.0;
+    }
+    double cd, cm, alpha = phi - theta;
+    double cl = polar_eval3(c->pol, alpha, &cd, &cm);
+    double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy);
+    double ch = a->chord_m[i];
+    *pn = (cl * cos(phi) + cd * sin(phi)) * q * ch;
+    *pt = (cl * sin(phi) - cd * cos(phi)) * q * ch;
+    double cnc = cl * cos(alpha) + cd * sin(alpha);
+    *mom = q * ch * ch * (cm + cnc * (a->pa_frac[i] - 0.25));
+    return bad;
+}
+
+/* Static torsion of one blade from the pitching moments: torque carried at element i,
+ * T_i = sum of m w outboard (half of its own), twist = integral of T / GJ from the root. */
+static void update_torsion(struct owt_aero *a, int j)
+{
+    double outboard = 0.0, tw = 0.0;
+    double *tq = a->mom_Nmpm + a->n; /* scratch: section torque */
+    size_t n = a->n;
+    for (size_t k = n; k-- > 0;) {
+        double mw = a->mom_Nmpm[k] * a->w_m[k];
+        tq[k] = outboard + 0.5 * mw;
+        outboard += mw;
+    }
+    for (size_t k = 0; k < a->n; k++) {
+        double inc = a->w_m[k] * tq[k] / a->gj_Nm2[k];
+        a->tors_rad[j][k] = tw + 0.5 * inc;
+        tw += inc;
+    }
+}
+
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out)
 {
     if (!isfinite(in->t_s) || !isfinite(in->rotor_speed_radps) || !isfinite(in->hub_disp_fa_m) ||
@@ -247,6 +326,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);
     out->hub_wind_mps = uvw[0];
+    double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
     for (int j = 0; j < NB; j++) {
         double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
         /* unit vectors in the rotor plane (y, z): radial er, tangential et (rotation) */
@@ -256,54 +336,38 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
             double rp = a->rplane_m[i];
             owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, rp * ery,
                             a->hub_height_m + rp * erz, uvw);
-            double cone = a->cone_rad[i], cc = cos(cone), sc = sin(cone);
-            /* air velocity relative to the moving blade, in (axial, radial, tangential) */
+            double cone = a->cone_rad[i];
+            /* air velocity relative to the moving blade: axial, radial, tangential */
             double vax = uvw[0] - in->hub_vel_fa_mps - (fv ? fv[i] : 0.0);
             double vrad = uvw[1] * ery + uvw[2] * erz - in->hub_vel_ss_mps * ery;
             double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety -
                           (uvw[1] * ety + uvw[2] * etz);
             /* normal to the coned blade (downwind-ish) and tangential inflow */
-            double vx = vax * cc + vrad * sc;
-            double vy = vtan;
-            double pn = 0.0, pt = 0.0;
-            c.r_m = a->r_m[i];
-            c.theta_rad = a->twist_rad[i] + in->pitch_rad[j];
-            c.sigma_p = a->sigma_p[i];
-            c.pol = &a->pol[i];
-            if (vx > 1e-3 && vy > 1e-3) {
-                c.vx = vx;
-                c.vy = vy;
-                double phi;
-                double guess = a->have_prev ? a->phi_prev[j][i] : -1.0;
-                if (bem_solve(&c, guess, &phi) == 0) {
-                    (void)bem_residual(&c, phi); /* a, ap, cn, ct at the root */
-                } else {
-                    bad++; /* counted and reported; loads without induction */
-                    phi = atan2(vx, vy);
-                    (void)bem_residual(&c, phi);
-                    c.a = c.ap = 0.0;
-                }
-                a->phi_prev[j][i] = phi;
-                double wx = vx * (1.0 - c.a), wy = vy * (1.0 + c.ap);
-                double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy) * a->chord_m[i];
-                pn = c.cn * q;
-                pt = c.ct * q;
-            } else {
-                /* no meaningful momentum balance (inflow reversed or stalled rotor): loads
-                 * of the bare airfoil in the geometric inflow, no induction. */
-                double phi = atan2(vx, vy);
-                double cd, cl = polar_eval(c.pol, phi - c.theta_rad, &cd);
-                double q = 0.5 * a->rho_kgpm3 * (vx * vx + vy * vy) * a->chord_m[i];
-                pn = (cl * cos(phi) + cd * sin(phi)) * q;
-                pt = (cl * sin(phi) - cd * cos(phi)) * q;
-                a->phi_prev[j][i] = -1.0;
+            vxs[i] = vax * cos(cone) + vrad * sin(cone);
+            vys[i] = vtan;
+        }
+        /* Torsion passes: each solves the blade with the twist of the previous pass (the
+         * first with the previous call's), then updates the twist from the moments. */
+        int passes = a->torsion_passes > 0 ? a->torsion_passes : 1;
+        for (int ps = 0; ps < passes; ps++) {
+            int last = ps + 1 == passes;
+            for (size_t i = 0; i < a->n; i++) {
+                double pn, pt, mom;
+                double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
+                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, &pn, &pt, &mom);
+                a->mom_Nmpm[i] = mom;
+                if (!last)
+                    continue;
+                bad += (unsigned)b;
+                if (out->pn_Npm[j])
+                    out->pn_Npm[j][i] = pn;
+                if (out->pt_Npm[j])
+                    out->pt_Npm[j][i] = pt;
+                thrust += a->w_m[i] * pn * cos(a->cone_rad[i]);
+                torque += a->w_m[i] * pt * a->rplane_m[i];
             }
-            if (out->pn_Npm[j])
-                out->pn_Npm[j][i] = pn;
-            if (out->pt_Npm[j])
-                out->pt_Npm[j][i] = pt;
-            thrust += a->w_m[i] * pn * cc;
-            torque += a->w_m[i] * pt * rp;
+            if (a->torsion_passes > 0)
+                update_torsion(a, j);
         }
     }
     a->have_prev = 1;
@@ -312,6 +376,11 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     out->power_W = torque * omega;
     out->unconverged = bad;
     return 0;
+}
+
+const double *owt_aero_torsion_rad(const struct owt_aero *a, int blade)
+{
+    return (blade >= 0 && blade < NB) ? a->tors_rad[blade] : NULL;
 }
 
 /* ---- schedule, generator ------------------------------------------------------------ */
@@ -385,7 +454,7 @@ void owt_aero_free(struct owt_aero **pa)
 
 struct raw_polar {
     size_t n;
-    double *alpha_rad, *cl, *cd;
+    double *alpha_rad, *cl, *cd, *cm;
 };
 
 static int load_polar(const char *dir, const char *name, struct raw_polar *p, struct owt_diag *d)
@@ -398,15 +467,17 @@ static int load_polar(const char *dir, const char *name, struct raw_polar *p, st
         return rc;
     size_t n = owt_csv_rows(t);
     p->n = n;
-    p->alpha_rad = malloc(3 * n * sizeof(double));
+    p->alpha_rad = malloc(4 * n * sizeof(double));
     if (!p->alpha_rad) {
         owt_csv_free(&t);
         return OWT_E_NOMEM;
     }
     p->cl = p->alpha_rad + n;
     p->cd = p->cl + n;
+    p->cm = p->cd + n;
     if ((rc = owt_csv_column(t, "alpha_deg", p->alpha_rad, n, d)) ||
-        (rc = owt_csv_column(t, "cl", p->cl, n, d)) || (rc = owt_csv_column(t, "cd", p->cd, n, d)))
+        (rc = owt_csv_column(t, "cl", p->cl, n, d)) || (rc = owt_csv_column(t, "cd", p->cd, n, d)) ||
+        (rc = owt_csv_column(t, "cm", p->cm, n, d)))
         goto out;
     for (size_t i = 0; i < n; i++) {
         p->alpha_rad[i] *= M_PI / 180.0;
@@ -422,10 +493,11 @@ out:
     return rc;
 }
 
-static double raw_eval(const struct raw_polar *p, double a, double *cd)
+static double raw_eval(const struct raw_polar *p, double a, double *cd, double *cm)
 {
-    struct aero_polar q = {.n = p->n, .alpha_rad = p->alpha_rad, .cl = p->cl, .cd = p->cd};
-    return polar_eval(&q, a, cd);
+    struct aero_polar q = {.n = p->n, .alpha_rad = p->alpha_rad, .cl = p->cl, .cd = p->cd,
+                           .cm = p->cm};
+    return polar_eval3(&q, a, cd, cm);
 }
 
 /* Blend two station polars with weight f (0 = p0) on the union of their angle grids, so
@@ -449,7 +521,7 @@ static size_t blend_count(const struct raw_polar *p0, const struct raw_polar *p1
 }
 
 static void blend_fill(const struct raw_polar *p0, const struct raw_polar *p1, double f,
-                       double *al, double *cl, double *cd)
+                       double *al, double *cl, double *cd, double *cm)
 {
     size_t i = 0, j = 0, n = 0;
     while (i < p0->n || j < p1->n) {
@@ -465,11 +537,12 @@ static void blend_fill(const struct raw_polar *p0, const struct raw_polar *p1, d
             a = a1;
             j++;
         }
-        double cd0, cd1;
-        double cl0 = raw_eval(p0, a, &cd0), cl1 = raw_eval(p1, a, &cd1);
+        double cd0, cd1, cm0, cm1;
+        double cl0 = raw_eval(p0, a, &cd0, &cm0), cl1 = raw_eval(p1, a, &cd1, &cm1);
         al[n] = a;
         cl[n] = (1.0 - f) * cl0 + f * cl1;
         cd[n] = (1.0 - f) * cd0 + f * cd1;
+        cm[n] = (1.0 - f) * cm0 + f * cm1;
         n++;
     }
 }
@@ -535,6 +608,44 @@ out:
     return rc;
 }
 
+/* Torsional stiffness GJ (BeamDyn K66) against arc length, mapped onto the elements by
+ * span fraction (the arc runs along the prebent axis, 138.2 m for 137.8 m of span). */
+static int load_torsion(struct owt_aero *a, const char *path, double span_m, struct owt_diag *d)
+{
+    struct owt_csv *t = NULL;
+    int rc = owt_csv_load(path, &t, d);
+    if (rc)
+        return rc;
+    size_t n = owt_csv_rows(t);
+    double s[MAX_STATIONS], gj[MAX_STATIONS];
+    if (n < 2 || n > MAX_STATIONS) {
+        rc = owt_diag_set(d, OWT_E_CONFIG, path, 0, "need 2..%d rows", MAX_STATIONS);
+        goto out;
+    }
+    double k11[MAX_STATIONS], k16[MAX_STATIONS], ys[MAX_STATIONS];
+    if ((rc = owt_csv_column(t, "arc_length_m", s, n, d)) || (rc = owt_csv_column(t, "K66", gj, n, d)) ||
+        (rc = owt_csv_column(t, "K11", k11, n, d)) ||  (rc = owt_csv_column(t, "K16", k16, n, d)))
+        goto out;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = k11[i] > 0.0 ? -k16[i] / k11[i] : 0.0;
+    for (size_t i = 0; i < n; i++)
+        if (!(gj[i] > 0.0) || (i > 0 && !(s[i] > s[i - 1]))) {
+            rc = owt_diag_set(d, OWT_E_CONFIG, path, (int)i + 2,
+                              "K66 must be positive, arc_length_m increasing");
+            goto out;
+        }
+    for (size_t e = 0; e < a->n; e++) {
+        double arc = (a->r_m[e] - a->r_hub_m) / span_m * s[n - 1];
+        a->gj_Nm2[e] = interp(s, gj, n, arc);
+        /* torsion axis = shear centre, at y_s = -K16/K11 from the reference (pitch) axis,
+         * BeamDyn y toward the trailing edge (docs/model-aero.md) */
+        a->pa_frac[e] += interp(s, ys, n, arc) / a->chord_m[e];
+    }
+out:
+    owt_csv_free(&t);
+    return rc;
+}
+
 int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *wind,
                     struct owt_aero **out, struct owt_diag *d)
 {
@@ -546,7 +657,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     struct owt_csv *bt = NULL;
     size_t ns = 0;
     int rc;
-    char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024];
+    char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
+    int64_t tpasses;
     double precone_deg, sub_d;
     int64_t sub;
     int prebend;
@@ -563,6 +675,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_bool(cfg, "tip_loss", OWT_CFG_OPTIONAL, 1, &a->tip_loss, d)) ||
         (rc = owt_cfg_get_bool(cfg, "hub_loss", OWT_CFG_OPTIONAL, 1, &a->hub_loss, d)) ||
         (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub, d)) ||
+        (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path, d)) ||
+        (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)))
         goto fail;
@@ -590,11 +704,13 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
                           MAX_STATIONS);
         goto fail;
     }
-    double sr[MAX_STATIONS], sc[MAX_STATIONS], stw[MAX_STATIONS], spb[MAX_STATIONS];
+    double sr[MAX_STATIONS], sc[MAX_STATIONS], stw[MAX_STATIONS], spb[MAX_STATIONS],
+        spa[MAX_STATIONS];
     if ((rc = owt_csv_column(bt, "r_from_rotor_centre_m", sr, ns, d)) ||
         (rc = owt_csv_column(bt, "chord_m", sc, ns, d)) ||
         (rc = owt_csv_column(bt, "twist_deg", stw, ns, d)) ||
-        (rc = owt_csv_column(bt, "prebend_BlCrvAC_m", spb, ns, d)))
+        (rc = owt_csv_column(bt, "prebend_BlCrvAC_m", spb, ns, d)) ||
+        (rc = owt_csv_column(bt, "pitch_axis_frac_chord", spa, ns, d)))
         goto fail;
     int af_col = owt_csv_col(bt, "airfoil");
     if (af_col < 0) {
@@ -622,7 +738,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
 
     size_t n = (ns - 1) * (size_t)sub;
     a->n = n;
-    a->r_m = calloc(7 * n, sizeof(double));
+    a->r_m = calloc((9 + NB + 4) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol) {
         rc = OWT_E_NOMEM;
@@ -634,10 +750,16 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->cone_rad = a->twist_rad + n;
     a->rplane_m = a->cone_rad + n;
     a->sigma_p = a->rplane_m + n;
+    a->pa_frac = a->sigma_p + n;
+    a->gj_Nm2 = a->pa_frac + n;
+    for (int j = 0; j < NB; j++)
+        a->tors_rad[j] = a->gj_Nm2 + n + (size_t)j * n;
+    a->mom_Nmpm = a->tors_rad[NB - 1] + n;
+    a->vx_scr = a->mom_Nmpm + 2 * n;
     size_t pool = 0;
     for (size_t s = 0; s + 1 < ns; s++)
         pool += (size_t)sub * blend_count(&rp[s], &rp[s + 1]);
-    a->pol_pool = malloc(3 * pool * sizeof(double));
+    a->pol_pool = malloc(4 * pool * sizeof(double));
     if (!a->pol_pool) {
         rc = OWT_E_NOMEM;
         goto fail;
@@ -666,14 +788,20 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
             struct aero_polar *p = &a->pol[e];
             p->n = m;
             double *al = a->pol_pool + off;
-            double *cl = al + m, *cd = cl + m;
-            off += 3 * m;
-            blend_fill(&rp[s], &rp[s + 1], f, al, cl, cd);
+            double *cl = al + m, *cd = cl + m, *cm = cd + m;
+            off += 4 * m;
+            blend_fill(&rp[s], &rp[s + 1], f, al, cl, cd, cm);
             p->alpha_rad = al;
             p->cl = cl;
             p->cd = cd;
+            p->cm = cm;
+            a->pa_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]);
         }
     }
+
+    a->torsion_passes = tors_path[0] ? (int)tpasses : 0;
+    if (tors_path[0] && (rc = load_torsion(a, tors_path, sr[ns - 1] - sr[0], d)))
+        goto fail;
 
     if (wind) {
         if ((rc = owt_wind_create(wind, &a->wind, d)))

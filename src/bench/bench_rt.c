@@ -1,0 +1,265 @@
+/* bench_rt.c: lateness of the real-time loop (owt/emu.h in OWT_EMU_REALTIME mode, the loop of
+ * `owt-hil run --realtime`) with the full simulator as its plant, over the in-process loop
+ * backend or a SocketCAN interface.
+ *
+ *   owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan] [--iface vcan0]
+ *                [--period-us 1000] [-n STEPS] [--set PATH=VALUE]... [--fixed-base 0|1]
+ *                [--fifo PRIO] [--no-mlock] [--label NAME]
+ *   owt-bench-rt --timer-only [--period-us 1000] [-n STEPS]
+ *
+ * The simulator's step is forced to the loop period (--dt of owt_sim_opts). The emulator
+ * runs STEPS ticks (owt_emu_run with max_steps); its own lateness histogram (1 us bins,
+ * owt/rt.h) and overrun counter are then read back. --timer-only runs the bare
+ * owt_rt_wait() loop with no work at all: the host's timer floor, cyclictest-style.
+ *
+ * On the loop backend the peer endpoint is never read (no controller): its queue is sized
+ * for the whole run so that sends never fail; on SocketCAN the frames go to the interface
+ * (vcan delivers them to nobody).
+ *
+ * Prints one line:
+ *   bench rt label=.. bus=.. period_us=.. steps=N late_median_us=.. late_p99_us=..
+ *         late_max_us=.. overruns=.. skipped=.. tx_frames=.. tx_full=.. mlock_errno=..
+ *         fifo_errno=.. maxrss_kB=..
+ * Exit 0; 1 on a runtime error; 2 on bad arguments or input. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench_util.h"
+#include "owt/bus.h"
+#include "owt/cfg.h"
+#include "owt/dbc.h"
+#include "owt/emu.h"
+#include "owt/err.h"
+#include "owt/rt.h"
+#include "owt/sim.h"
+#include "owt/simulator.h"
+
+#define MAX_SETS 32
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(void)
+{
+    fprintf(stderr,
+            "usage: owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan]\n"
+            "                    [--iface IFACE] [--period-us US] [-n STEPS] [--set PATH=VALUE]...\n"
+            "                    [--fixed-base 0|1] [--fifo PRIO] [--no-mlock] [--label NAME]\n"
+            "       owt-bench-rt --timer-only [--period-us US] [-n STEPS]\n");
+}
+
+static void print_diag(const char *what, int rc, const struct owt_diag *d)
+{
+    char buf[1200];
+    fprintf(stderr, "owt-bench-rt: %s: %s: %s\n", what, owt_strerror(rc),
+            owt_diag_format(d, buf, sizeof buf));
+}
+
+static void print_hist(const char *label, const char *bus, long period_us, uint64_t steps,
+                       const struct owt_rt_hist *h, uint64_t overruns, uint64_t skipped,
+                       uint64_t tx_frames, uint64_t tx_full, int mlock_errno, int fifo_errno)
+{
+    printf("bench rt label=%s bus=%s period_us=%ld steps=%llu late_median_us=%.1f "
+           "late_p99_us=%.1f late_max_us=%.1f overruns=%llu skipped=%llu tx_frames=%llu "
+           "tx_full=%llu mlock_errno=%d fifo_errno=%d maxrss_kB=%ld\n",
+           label, bus, period_us, (unsigned long long)steps,
+           (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3,
+           (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3, (double)h->max_ns * 1e-3,
+           (unsigned long long)overruns, (unsigned long long)skipped,
+           (unsigned long long)tx_frames, (unsigned long long)tx_full, mlock_errno, fifo_errno,
+           bench_maxrss_kB());
+}
+
+static int timer_only(long period_us, long steps, int lock_memory, int fifo)
+{
+    struct owt_rt_opts ro = {.lock_memory = lock_memory, .fifo_priority = fifo};
+    struct owt_rt_setup_report rep;
+    owt_rt_setup(&ro, &rep);
+    static struct owt_rt_hist h;
+    owt_rt_hist_reset(&h);
+    struct owt_rt_clock c;
+    int rc = owt_rt_clock_start(&c, (int64_t)period_us * 1000);
+    for (long k = 0; k < steps && rc == 0 && !g_stop; k++)
+        rc = owt_rt_wait(&c, &h, NULL, NULL);
+    if (rc) {
+        fprintf(stderr, "owt-bench-rt: wait: %s\n", owt_strerror(rc));
+        return 1;
+    }
+    print_hist("timer-only", "none", period_us, h.count, &h, c.overruns, c.skipped, 0, 0,
+               rep.mlock_errno, rep.fifo_errno);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *cfg_path = NULL, *dbc_path = NULL, *map_path = NULL, *label = "rt";
+    const char *backend = "loop", *iface = "vcan0";
+    const char *sets[MAX_SETS];
+    size_t n_sets = 0;
+    long period_us = 1000, steps = 10000, fifo = 0;
+    int lock_memory = 1, only_timer = 0;
+    struct owt_sim_opts so;
+    owt_sim_opts_default(&so);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage();
+            return 0;
+        }
+        if (!strcmp(a, "--timer-only")) {
+            only_timer = 1;
+            continue;
+        }
+        if (!strcmp(a, "--no-mlock")) {
+            lock_memory = 0;
+            continue;
+        }
+        const char *v = i + 1 < argc ? argv[++i] : NULL;
+        if (!v) {
+            usage();
+            return 2;
+        }
+        if (!strcmp(a, "-c"))
+            cfg_path = v;
+        else if (!strcmp(a, "--dbc"))
+            dbc_path = v;
+        else if (!strcmp(a, "--busmap"))
+            map_path = v;
+        else if (!strcmp(a, "--bus"))
+            backend = v;
+        else if (!strcmp(a, "--iface"))
+            iface = v;
+        else if (!strcmp(a, "--label"))
+            label = v;
+        else if (!strcmp(a, "--fixed-base"))
+            so.fixed_base = atoi(v) != 0;
+        else if (!strcmp(a, "--set")) {
+            if (n_sets == MAX_SETS) {
+                fprintf(stderr, "owt-bench-rt: at most %d --set\n", MAX_SETS);
+                return 2;
+            }
+            sets[n_sets++] = v;
+        } else if (!strcmp(a, "--period-us")) {
+            if (bench_parse_count(v, "period", &period_us) || period_us < 1)
+                return 2;
+        } else if (!strcmp(a, "-n")) {
+            if (bench_parse_count(v, "step count", &steps) || steps < 1)
+                return 2;
+        } else if (!strcmp(a, "--fifo")) {
+            if (bench_parse_count(v, "priority", &fifo) || fifo > 99)
+                return 2;
+        } else {
+            usage();
+            return 2;
+        }
+    }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    if (only_timer)
+        return timer_only(period_us, steps, lock_memory, (int)fifo);
+    if (!cfg_path || !dbc_path || !map_path) {
+        usage();
+        return 2;
+    }
+    so.dt_s = (double)period_us * 1e-6;
+
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    struct owt_cfg *cfg = NULL, *map = NULL;
+    struct owt_dbc *dbc = NULL;
+    struct owt_sim *sim = NULL;
+    struct owt_bus *bus = NULL, *peer = NULL;
+    struct owt_emu *emu = NULL;
+    int ret = 2;
+    int rc = owt_cfg_load(cfg_path, &cfg, &d);
+    if (rc) {
+        print_diag("configuration", rc, &d);
+        goto out;
+    }
+    for (size_t k = 0; k < n_sets; k++) {
+        rc = owt_cfg_set(cfg, sets[k], &d);
+        if (rc) {
+            print_diag(sets[k], rc, &d);
+            goto out;
+        }
+    }
+    rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
+    if (rc) {
+        print_diag("simulator", rc, &d);
+        goto out;
+    }
+    rc = owt_dbc_load(dbc_path, &dbc, &d);
+    if (rc) {
+        print_diag("DBC", rc, &d);
+        goto out;
+    }
+    rc = owt_cfg_load(map_path, &map, &d);
+    if (rc) {
+        print_diag("bus mapping", rc, &d);
+        goto out;
+    }
+    struct owt_bus_opts bo;
+    memset(&bo, 0, sizeof bo);
+    bo.fd = 1;
+    if (!strcmp(backend, "loop")) {
+        bo.queue_len = (size_t)steps * 16 + 256; /* never read: room for the whole run */
+        rc = owt_bus_loop_pair(&bo, &bus, &peer);
+    } else {
+        rc = owt_bus_open(backend, iface, &bo, &bus, &d);
+    }
+    if (rc) {
+        print_diag("bus", rc, &d);
+        ret = 1;
+        goto out;
+    }
+    struct owt_plant plant;
+    owt_sim_plant(sim, &plant);
+    struct owt_emu_setup es;
+    memset(&es, 0, sizeof es);
+    es.dbc = dbc;
+    es.busmap = owt_cfg_root(map);
+    es.bus = bus;
+    es.plant = &plant;
+    owt_emu_params_default(&es.params);
+    es.params.mode = OWT_EMU_REALTIME;
+    es.params.period_s = so.dt_s;
+    es.params.lock_memory = lock_memory;
+    es.params.fifo_priority = (int)fifo;
+    rc = owt_emu_create(&es, &emu, &d);
+    if (rc) {
+        print_diag("emulator", rc, &d);
+        goto out;
+    }
+    struct owt_rt_setup_report rep;
+    memset(&rep, 0, sizeof rep);
+    rc = owt_emu_run(emu, &g_stop, (uint64_t)steps, &rep);
+    if (rc) {
+        fprintf(stderr, "owt-bench-rt: run stopped at step %llu: %s\n",
+                (unsigned long long)owt_emu_step_index(emu), owt_strerror(rc));
+        ret = 1;
+        goto out;
+    }
+    const struct owt_emu_counters *c = owt_emu_counters(emu);
+    char busname[96];
+    snprintf(busname, sizeof busname, "%s%s%s", backend, bus && strcmp(backend, "loop") ? ":" : "",
+             strcmp(backend, "loop") ? iface : "");
+    print_hist(label, busname, period_us, c->steps, owt_emu_hist(emu), c->overruns,
+               c->skipped_deadlines, c->tx_frames, c->tx_full, rep.mlock_errno, rep.fifo_errno);
+    ret = 0;
+out:
+    owt_emu_free(&emu);
+    owt_bus_close(&bus);
+    owt_bus_close(&peer);
+    owt_dbc_free(&dbc);
+    owt_cfg_free(&map);
+    owt_sim_free(&sim);
+    owt_cfg_free(&cfg);
+    return ret;
+}

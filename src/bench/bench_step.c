@@ -1,0 +1,168 @@
+/* bench_step.c: cost of one simulator step (owt/simulator.h) on one core.
+ *
+ *   owt-bench-step -c CONFIG [--set PATH=VALUE]... [--integrator NAME] [--fixed-base 0|1]
+ *                  [--dt S] [-n STEPS] [-w WARMUP] [--label NAME] [--samples 0|1]
+ *
+ * Loads the configuration (the same document owt-hil run reads), applies the overrides,
+ * creates the simulator (timed: start-up), runs WARMUP untimed steps, then STEPS steps, each
+ * timed with CLOCK_MONOTONIC into a preallocated array (sorted afterwards: exact median,
+ * p99, max). Real-time factor = simulated seconds / wall seconds over the timed steps.
+ * With -n 0 it stops after start-up: tools/bench runs it under callgrind twice (-n N and
+ * -n 0) and divides the difference by N for instructions per step.
+ *
+ * Prints one line:
+ *   bench step label=.. integrator=.. dt_s=.. steps=N sim_s=.. wall_s=.. rtf=..
+ *         step_median_us=.. step_p99_us=.. step_max_us=.. step_mean_us=.. init_s=..
+ *         maxrss_kB=.. hub_wind_mps=.. thrust_kN=.. nacelle_disp_fa_m=..
+ * (the last three are the final outputs: a sanity check that the case is the one asked for).
+ * Exit 0, 1 on a simulator error, 2 on bad arguments or configuration. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bench_util.h"
+#include "owt/cfg.h"
+#include "owt/err.h"
+#include "owt/sim.h"
+#include "owt/simulator.h"
+
+#define MAX_SETS 32
+
+static void usage(void)
+{
+    fprintf(stderr,
+            "usage: owt-bench-step -c CONFIG [--set PATH=VALUE]... [--integrator NAME]\n"
+            "                      [--fixed-base 0|1] [--dt S] [-n STEPS] [-w WARMUP] [--label NAME]\n");
+}
+
+static void print_diag(const char *what, int rc, const struct owt_diag *d)
+{
+    char buf[1200];
+    fprintf(stderr, "owt-bench-step: %s: %s: %s\n", what, owt_strerror(rc),
+            owt_diag_format(d, buf, sizeof buf));
+}
+
+int main(int argc, char **argv)
+{
+    const char *cfg_path = NULL, *label = "step";
+    const char *sets[MAX_SETS];
+    size_t n_sets = 0;
+    long steps = 1000, warmup = 10;
+    struct owt_sim_opts so;
+    owt_sim_opts_default(&so);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage();
+            return 0;
+        }
+        const char *v = i + 1 < argc ? argv[++i] : NULL;
+        if (!v) {
+            usage();
+            return 2;
+        }
+        if (!strcmp(a, "-c"))
+            cfg_path = v;
+        else if (!strcmp(a, "--set")) {
+            if (n_sets == MAX_SETS) {
+                fprintf(stderr, "owt-bench-step: at most %d --set\n", MAX_SETS);
+                return 2;
+            }
+            sets[n_sets++] = v;
+        } else if (!strcmp(a, "--integrator"))
+            so.integrator = v;
+        else if (!strcmp(a, "--fixed-base"))
+            so.fixed_base = atoi(v) != 0;
+        else if (!strcmp(a, "--dt")) {
+            so.dt_s = strtod(v, NULL);
+            if (!(so.dt_s > 0.0)) {
+                fprintf(stderr, "owt-bench-step: bad --dt '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "-n")) {
+            if (bench_parse_count(v, "step count", &steps))
+                return 2;
+        } else if (!strcmp(a, "-w")) {
+            if (bench_parse_count(v, "warm-up count", &warmup))
+                return 2;
+        } else if (!strcmp(a, "--label"))
+            label = v;
+        else {
+            usage();
+            return 2;
+        }
+    }
+    if (!cfg_path) {
+        usage();
+        return 2;
+    }
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    struct owt_cfg *cfg = NULL;
+    int rc = owt_cfg_load(cfg_path, &cfg, &d);
+    if (rc) {
+        print_diag("configuration", rc, &d);
+        return 2;
+    }
+    for (size_t k = 0; k < n_sets; k++) {
+        rc = owt_cfg_set(cfg, sets[k], &d);
+        if (rc) {
+            print_diag(sets[k], rc, &d);
+            owt_cfg_free(&cfg);
+            return 2;
+        }
+    }
+    int64_t ti0 = bench_now_ns();
+    struct owt_sim *sim = NULL;
+    rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
+    int64_t ti1 = bench_now_ns();
+    if (rc) {
+        print_diag("simulator", rc, &d);
+        owt_cfg_free(&cfg);
+        return 2;
+    }
+    int64_t *dt_ns = malloc((size_t)(steps > 0 ? steps : 1) * sizeof *dt_ns);
+    if (!dt_ns) {
+        fprintf(stderr, "owt-bench-step: out of memory\n");
+        return 1;
+    }
+    struct owt_sim_out out;
+    memset(&out, 0, sizeof out);
+    rc = 0;
+    if (steps > 0) {
+        for (long k = 0; k < warmup && rc == 0; k++)
+            rc = owt_sim_step(sim, NULL, &out);
+        int64_t t0 = bench_now_ns();
+        for (long k = 0; k < steps && rc == 0; k++) {
+            int64_t a = bench_now_ns();
+            rc = owt_sim_step(sim, NULL, &out);
+            dt_ns[k] = bench_now_ns() - a;
+        }
+        int64_t t1 = bench_now_ns();
+        if (rc) {
+            fprintf(stderr, "owt-bench-step: step failed at t = %.4f s: %s\n",
+                    owt_sim_time_s(sim), owt_strerror(rc));
+        } else {
+            struct bench_quant q;
+            bench_quantiles(dt_ns, (size_t)steps, &q);
+            double wall_s = (double)(t1 - t0) * 1e-9;
+            double sim_s = (double)steps * owt_sim_dt_s(sim);
+            printf("bench step label=%s integrator=%s dt_s=%g steps=%ld sim_s=%.3f wall_s=%.4f "
+                   "rtf=%.1f step_median_us=%.2f step_p99_us=%.2f step_max_us=%.2f "
+                   "step_mean_us=%.2f init_s=%.3f maxrss_kB=%ld hub_wind_mps=%.3f thrust_kN=%.1f "
+                   "nacelle_disp_fa_m=%.4f\n",
+                   label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim), steps, sim_s, wall_s,
+                   sim_s / wall_s, q.median_us, q.p99_us, q.max_us, q.mean_us,
+                   (double)(ti1 - ti0) * 1e-9, bench_maxrss_kB(), out.hub_wind_mps,
+                   out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m);
+        }
+    } else {
+        printf("bench step label=%s integrator=%s dt_s=%g steps=0 init_s=%.3f maxrss_kB=%ld\n",
+               label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim),
+               (double)(ti1 - ti0) * 1e-9, bench_maxrss_kB());
+    }
+    free(dt_ns);
+    owt_sim_free(&sim);
+    owt_cfg_free(&cfg);
+    return rc ? 1 : 0;
+}

@@ -77,7 +77,7 @@ int owt_wind_generate(const struct owt_wind_turb_params *p, struct owt_wind **ou
 int owt_wind_create(const struct owt_cfg_node *wind, struct owt_wind **out, struct owt_diag *d);
 void owt_wind_free(struct owt_wind **w); /* NULL-safe, clears *w */
 
-/* TurbSim full-field binary (.bts, header ID 7 = periodic, 8 = not): velocities stored as
+/* TurbSim full-field binary (.bts, header ID 7 = not periodic, 8 = periodic, as TurbSim writes): velocities stored as
  * int16 with a per-component slope/intercept, so a round trip is exact to
  * (range / 65534). The tower points are written as none (ntwr = 0) and skipped on read. */
 int owt_wind_write_bts(const struct owt_wind *w, const char *path, const char *description);

@@ -4,3 +4,8 @@ owt_library(aero SOURCES bem.c wind.c wind_gen.c bts.c rng.c pitch.c
 owt_test(aero_bem ${OWT_SOURCE_DIR}/tests/aero/test_aero_bem.c LIBS owt_aero TIMEOUT 60)
 owt_test(aero_wind ${OWT_SOURCE_DIR}/tests/aero/test_aero_wind.c LIBS owt_aero TIMEOUT 60)
 owt_test(aero_pitch ${OWT_SOURCE_DIR}/tests/aero/test_aero_pitch.c LIBS owt_aero)
+# the `owt-hil wind` command: a small field is written; bad arguments exit with status 2
+add_test(NAME aero_cmd_wind COMMAND $<TARGET_FILE:owt-hil> wind --speed 11 --seed 3 --duration 60
+         --grid 5 --size 100 --out ${CMAKE_BINARY_DIR}/aero_cmd_wind.bts)
+add_test(NAME aero_cmd_wind_bad COMMAND sh -c "\"$0\" wind --speed 11 --seed -3 --duration 60 --out /dev/null; test $? -eq 2"
+         $<TARGET_FILE:owt-hil>)

@@ -1,7 +1,7 @@
 /* bts.c: TurbSim full-field binary files (.bts), the format of TurbSim v1/v2
  * (B. J. Jonkman, TurbSim User's Guide, NREL/TP-5000-63106, and OpenFAST InflowWind's
  * reader): little-endian
- *   int16 ID (7 = periodic, 8 = not); int32 nz, ny, ntwr, nt;
+ *   int16 ID (7 = not periodic, 8 = periodic); int32 nz, ny, ntwr, nt;
  *   float32 dz, dy, dt, u_hub, z_hub, z_bottom;
  *   float32 slope_u, offset_u, slope_v, offset_v, slope_w, offset_w;
  *   int32 nchar; nchar bytes of description;
@@ -75,7 +75,7 @@ int owt_wind_write_bts(const struct owt_wind *w, const char *path, const char *d
     if (!f)
         return -errno;
     unsigned char h[70];
-    put16(h, w->periodic ? 7 : 8);
+    put16(h, w->periodic ? 8 : 7); /* TurbSim WrBinTURBSIM: 7 = not periodic, 8 = periodic */
     put32(h + 2, (uint32_t)w->nz);
     put32(h + 6, (uint32_t)w->ny);
     put32(h + 10, 0);
@@ -167,7 +167,7 @@ int owt_wind_read_bts(const char *path, double hub_height_m_override, struct owt
         rc = owt_diag_set(d, rc, path, 0, "cannot allocate the field");
         goto done;
     }
-    w->periodic = id == 7;
+    w->periodic = id == 8;
     w->dt_s = dt;
     w->dy_m = dy;
     w->dz_m = dz;

@@ -196,6 +196,16 @@ int main(void)
         CHECK(fd >= 0);
         close(fd);
         CHECK_OK(owt_wind_write_bts(w, path, "owt-hil test field"));
+        {
+            /* header: ID 8 (periodic, as TurbSim writes for a periodic record), nz, ny */
+            unsigned char h[10] = {0};
+            FILE *f = fopen(path, "rb");
+            CHECK(f && fread(h, 1, sizeof h, f) == sizeof h);
+            if (f)
+                fclose(f);
+            CHECK_EQ_I64(h[0] | h[1] << 8, 8);
+            CHECK_EQ_I64(h[2] | h[3] << 8, 5);
+        }
         struct owt_wind *r = NULL;
         struct owt_diag d = {0};
         CHECK_OK(owt_wind_read_bts(path, 0.0, &r, &d));

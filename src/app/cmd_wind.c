@@ -1,0 +1,139 @@
+/* cmd_wind.c: `owt-hil wind`: generate an IEC 61400-1 turbulent wind field (Kaimal spectra,
+ * exponential coherence, Veers' method) and write it as a TurbSim full-field .bts file that
+ * OpenFAST's InflowWind, TurbSim tools and owt-hil itself can read. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/err.h"
+#include "owt/wind.h"
+
+const char cmd_wind_summary[] = "generate a turbulent wind field (.bts)";
+
+static void wind_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-hil wind --speed V --seed N --duration S --out FILE.bts [options]\n"
+            "  --speed V        mean hub wind speed, m/s (required)\n"
+            "  --seed N         random seed (required; same seed, same field bit for bit)\n"
+            "  --duration S     record length, s (required; the field is periodic in it)\n"
+            "  --out FILE       output TurbSim .bts file (required)\n"
+            "  --class A|B|C    IEC turbulence category, I_ref 0.16/0.14/0.12 (default A)\n"
+            "  --dt S           time step, s (default 0.1)\n"
+            "  --grid N         N x N points (default 15)\n"
+            "  --size M         grid width = height, m (default 300)\n"
+            "  --hub-height M   hub height, m (default 170)\n"
+            "  --shear A        power-law exponent (default 0.14)\n");
+}
+
+static int num_arg(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(v) || v < lo || v > hi) {
+        fprintf(stderr, "owt-hil wind: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cmd_wind(int argc, char **argv);
+int cmd_wind(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"speed", required_argument, NULL, 'V'},    {"seed", required_argument, NULL, 's'},
+        {"duration", required_argument, NULL, 'T'}, {"out", required_argument, NULL, 'o'},
+        {"class", required_argument, NULL, 'c'},    {"dt", required_argument, NULL, 'd'},
+        {"grid", required_argument, NULL, 'g'},     {"size", required_argument, NULL, 'w'},
+        {"hub-height", required_argument, NULL, 'z'}, {"shear", required_argument, NULL, 'a'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+    };
+    double speed = NAN, dur = NAN, dt = 0.1, grid = 15, size = 300, zh = 170, shear = 0.14;
+    const char *out = NULL;
+    unsigned long long seed = 0;
+    int have_seed = 0, cls = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int bad = 0;
+        switch (c) {
+        case 'V': bad = num_arg("--speed", optarg, 0.5, 100, &speed); break;
+        case 'T': bad = num_arg("--duration", optarg, 1, 1e5, &dur); break;
+        case 'd': bad = num_arg("--dt", optarg, 1e-3, 10, &dt); break;
+        case 'g': bad = num_arg("--grid", optarg, 2, 64, &grid); break;
+        case 'w': bad = num_arg("--size", optarg, 1, 2000, &size); break;
+        case 'z': bad = num_arg("--hub-height", optarg, 1, 1000, &zh); break;
+        case 'a': bad = num_arg("--shear", optarg, 0, 1, &shear); break;
+        case 'o': out = optarg; break;
+        case 's': {
+            char *end;
+            errno = 0;
+            seed = strtoull(optarg, &end, 0);
+            if (end == optarg || *end || errno || optarg[0] == '-') {
+                fprintf(stderr, "owt-hil wind: --seed: '%s' is not a non-negative integer\n", optarg);
+                bad = 1;
+            }
+            have_seed = 1;
+            break;
+        }
+        case 'c':
+            if (strlen(optarg) == 1 && optarg[0] >= 'A' && optarg[0] <= 'C') {
+                cls = optarg[0] - 'A';
+            } else {
+                fprintf(stderr, "owt-hil wind: --class: '%s' is not A, B or C\n", optarg);
+                bad = 1;
+            }
+            break;
+        case 'h': wind_usage(stdout); return 0;
+        default: wind_usage(stderr); return 2;
+        }
+        if (bad)
+            return 2;
+    }
+    if (optind < argc || isnan(speed) || isnan(dur) || !out || !have_seed || grid != floor(grid)) {
+        wind_usage(stderr);
+        return 2;
+    }
+    struct owt_wind_turb_params p;
+    owt_wind_turb_defaults(&p, speed, dur, (uint64_t)seed);
+    p.turb_class = (enum owt_wind_class)cls;
+    p.dt_s = dt;
+    size_t nt = (size_t)ceil(dur / dt);
+    p.nt = nt + (nt & 1u);
+    p.ny = p.nz = (size_t)grid;
+    p.width_m = p.height_m = size;
+    p.hub_height_m = zh;
+    p.shear_exp = shear;
+    if (zh - 0.5 * size <= 0.0) {
+        fprintf(stderr, "owt-hil wind: the grid (%.1f m) reaches below the sea surface at hub height %.1f m\n",
+                size, zh);
+        return 2;
+    }
+    struct owt_wind *w = NULL;
+    int rc = owt_wind_generate(&p, &w);
+    if (rc) {
+        fprintf(stderr, "owt-hil wind: generation failed: %s\n", owt_strerror(rc));
+        return 1;
+    }
+    char desc[256];
+    snprintf(desc, sizeof desc,
+             "owt-hil wind: IEC 61400-1 NTM class %c, Kaimal, exp. coherence, Veers; V_hub %.3f m/s, "
+             "seed %llu, alpha %.3f",
+             'A' + cls, speed, seed, shear);
+    rc = owt_wind_write_bts(w, out, desc);
+    owt_wind_free(&w);
+    if (rc) {
+        fprintf(stderr, "owt-hil wind: %s: %s\n", out, owt_strerror(rc));
+        remove(out);
+        return 1;
+    }
+    printf("wrote %s: %zu x %zu points over %.0f m, %zu steps of %.3f s, V_hub %.2f m/s, class %c, "
+           "sigma1 %.3f m/s\n",
+           out, p.ny, p.nz, size, p.nt, dt, speed, 'A' + cls,
+           owt_wind_sigma1_mps(p.turb_class, speed));
+    return 0;
+}

@@ -1,5 +1,5 @@
 # bus: CAN transports (socketcan, loop), the emulator runtime and the real-time loop.
-owt_library(bus SOURCES bus.c bus_loop.c bus_socketcan.c
+owt_library(bus SOURCES bus.c bus_loop.c bus_socketcan.c rt.c emu.c emu_map.c emu_log.c
   LIBS owt_can owt_core Threads::Threads)
 
 # Unit tests on the loopback backend and with injected syscall failures (run on the host,
@@ -12,3 +12,6 @@ target_include_directories(test_bus_sys PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(owt_bus_probe ${OWT_SOURCE_DIR}/tests/bus/bus_probe.c)
 target_link_libraries(owt_bus_probe PRIVATE owt_bus)
 owt_vcan_test(bus_vcan_canutils ${OWT_SOURCE_DIR}/tests/bus/vcan_canutils.sh COUNT 2 TIMEOUT 300)
+
+owt_test(emu ${OWT_SOURCE_DIR}/tests/bus/test_emu.c LIBS owt_bus)
+owt_test(rt ${OWT_SOURCE_DIR}/tests/bus/test_rt.c LIBS owt_bus)

@@ -1,0 +1,180 @@
+/* emu.h: the emulator runtime: a struct owt_plant on a CAN bus (DESIGN.md 2).
+ *
+ * At start-up (allocates; not RT-safe) owt_emu_create() takes a DBC (owt/dbc.h), the mapping
+ * document (config/busmap.yaml: DBC signal <-> model quantity by name, docs/bus.md), a bus
+ * (owt/bus.h) and a plant (owt/sim.h), and builds every table the loop needs:
+ *  - the periodic TX table {message, period_ticks, phase} from GenMsgCycleTime (or the
+ *    mapping's period_ms), evaluated every tick in table order (mapping file order), so
+ *    what is sent at step k is a pure function of k;
+ *  - the RX table: command messages, SYNC, heartbeat, with E2E (alive counter + CRC-8
+ *    SAE J1850) where the mapping names those signals.
+ * After start-up every function marked RT-safe allocates nothing and never blocks.
+ *
+ * One tick (owt_emu_step): (1) drain at most rx_max_per_tick frames; each is checked (known
+ * id, length, CRC, alive counter, value range, finite) and either rejected and counted or
+ * latched as pending command; (2) watchdog; (3) the pending command is applied at this step
+ * boundary and recorded with its step index; (4) one plant step; (5) sensor faults (freeze,
+ * noise, bias); (6) due TX frames are encoded, passed through frame faults (drop, delay,
+ * repeat, corrupt) and sent without blocking (a full queue is counted).
+ *
+ * Watchdog (safe state): when no valid command frame was accepted for watchdog_timeout_s of
+ * simulated time (ceil(timeout / period) steps), the emulator enters the safe state:
+ * pitch commands hold the last valid pitch command (or, when none ever arrived, no pitch
+ * command is given, so the plant keeps its own schedule), damper force is 0 N on both axes,
+ * generator torque keeps its last value. OWT_EMU_F_WATCHDOG is set in the status flags of
+ * every status frame while it lasts. The first valid command frame clears it: that command
+ * is applied at the next step boundary and the flag drops in the same step's status frame.
+ *
+ * Lock-step: owt_emu_lockstep_poll() reads frames in arrival order; commands before a SYNC
+ * frame are latched; the SYNC runs one step and sends the step's due frames before any
+ * later frame is read. Nothing depends on host timing.
+ *
+ * The log ring: every frame sent and received and every applied command goes into a
+ * single-producer/single-consumer ring (no locks, no allocation; full ring = counted drop)
+ * that a non-RT thread drains (owt_emu_logger_*), writing a candump -l log. */
+#ifndef OWT_EMU_H
+#define OWT_EMU_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "owt/bus.h"
+#include "owt/err.h"
+#include "owt/frame.h"
+#include "owt/rt.h"
+#include "owt/sim.h"
+
+struct owt_dbc;
+struct owt_cfg_node;
+
+enum owt_emu_mode { OWT_EMU_REALTIME = 0, OWT_EMU_LOCKSTEP = 1, OWT_EMU_AFAP = 2 };
+enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
+
+/* Status flags (status.flags quantity). WATCHDOG and FAULT_INJ are states; the others are
+ * events latched since the previous status frame. */
+#define OWT_EMU_F_WATCHDOG  (1u << 0) /* safe state active */
+#define OWT_EMU_F_OVERRUN   (1u << 1) /* a deadline was missed (real time) */
+#define OWT_EMU_F_CRC       (1u << 2) /* a frame failed its CRC */
+#define OWT_EMU_F_COUNTER   (1u << 3) /* a frame failed its alive counter */
+#define OWT_EMU_F_LENGTH    (1u << 4) /* a frame had the wrong length */
+#define OWT_EMU_F_UNKNOWN   (1u << 5) /* an unknown id was received */
+#define OWT_EMU_F_RANGE     (1u << 6) /* a value was clamped or rejected */
+#define OWT_EMU_F_TXFULL    (1u << 7) /* a TX frame was refused by a full queue */
+#define OWT_EMU_F_FAULT_INJ (1u << 8) /* fault injection configured */
+
+enum owt_emu_fault_kind {
+    OWT_EMU_FAULT_DROP = 1, OWT_EMU_FAULT_DELAY, OWT_EMU_FAULT_REPEAT, OWT_EMU_FAULT_CORRUPT,
+    OWT_EMU_FAULT_FREEZE, OWT_EMU_FAULT_NOISE, OWT_EMU_FAULT_BIAS,
+};
+
+/* One fault, from text "KIND:TARGET[,key=value]...":
+ *   drop|delay|repeat|corrupt : TARGET is a TX message (DBC name or id, e.g. 0x101)
+ *   freeze|noise|bias         : TARGET is a model output quantity (nacelle_accel_fa_mps2)
+ * keys: p=PROB (seeded PRNG) or every=K (every K-th candidate, 1 = all; default all),
+ * ticks=N (delay), sigma=S (noise, SI units of the quantity), value=V (bias, SI),
+ * from=STEP, until=STEP (active steps, inclusive; default always). */
+#define OWT_EMU_MAX_FAULTS 16
+#define OWT_EMU_NAME_MAX 64
+struct owt_emu_fault {
+    int kind;
+    char target[OWT_EMU_NAME_MAX];
+    double prob;          /* 0: use every */
+    uint32_t every;       /* >= 1 */
+    uint32_t delay_ticks;
+    double sigma, value;
+    uint64_t from_step, until_step;
+};
+int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_diag *d);
+
+struct owt_emu_params {
+    int mode;                  /* enum owt_emu_mode */
+    double period_s;           /* tick = one plant step; must equal plant->dt_s */
+    double watchdog_timeout_s; /* > 0 */
+    uint32_t rx_max_per_tick;  /* >= 1 */
+    int range_policy;          /* enum owt_emu_range_policy */
+    uint64_t seed;             /* fault PRNG */
+    int fifo_priority;         /* real time: 0 = SCHED_OTHER */
+    int lock_memory;           /* real time: mlockall */
+    size_t n_faults;
+    struct owt_emu_fault faults[OWT_EMU_MAX_FAULTS];
+    uint32_t log_ring_len;     /* power of two; 0 = 8192 */
+};
+
+/* Read bus.yaml's keys (mode, period_s, watchdog_timeout_s, rx_max_per_tick, out_of_range,
+ * seed, fifo_priority, lock_memory, faults: [...]) into p (defaults for absent keys). */
+int owt_emu_params_from_cfg(const struct owt_cfg_node *bus, struct owt_emu_params *p,
+                            struct owt_diag *d);
+void owt_emu_params_default(struct owt_emu_params *p);
+
+struct owt_emu_counters {
+    uint64_t steps;
+    uint64_t rx_frames, rx_unknown, rx_bad_len, rx_bad_crc, rx_bad_counter;
+    uint64_t rx_range_clamped, rx_range_rejected, rx_nonfinite;
+    uint64_t rx_commands;      /* valid command frames accepted */
+    uint64_t cmd_applied;      /* step boundaries at which a new command took effect */
+    uint64_t rx_sync, rx_heartbeat, rx_bus_errors, rx_err_frames;
+    uint64_t tx_frames, tx_full, tx_errors;
+    uint64_t watchdog_trips, watchdog_clears;
+    uint64_t overruns, skipped_deadlines;
+    uint64_t fault_dropped, fault_delayed, fault_repeated, fault_corrupted, fault_delay_overflow;
+    uint64_t log_dropped;
+};
+
+struct owt_emu_setup {
+    const struct owt_dbc *dbc;           /* borrowed; must outlive the emulator */
+    const struct owt_cfg_node *busmap;   /* the mapping document's root; read at create only */
+    struct owt_bus *bus;                 /* borrowed */
+    const struct owt_plant *plant;       /* borrowed */
+    struct owt_emu_params params;
+};
+
+struct owt_emu;
+
+/* Build the tables. Errors (unknown message/signal/quantity, unit mismatch, period not equal
+ * to the plant's step, ...) name the mapping file and line: OWT_E_CONFIG; *out NULL. */
+int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct owt_diag *d);
+void owt_emu_free(struct owt_emu **e); /* NULL-safe, clears *e */
+
+/* One tick (see top). RT-safe. Returns 0, or the plant's / bus's fatal error
+ * (OWT_E_BUSDOWN, ...). */
+int owt_emu_step(struct owt_emu *e);
+/* Lock-step service: read frames until a SYNC (then step and answer) or until none is
+ * pending. *steps (may be NULL) = steps run (0 or 1). RT-safe. */
+int owt_emu_lockstep_poll(struct owt_emu *e, int *steps);
+/* Run in the configured mode until *stop becomes non-zero, max_steps steps were run
+ * (0: no limit) or a fatal error. Real time: sets up the process (owt_rt_setup) and fills
+ * *rt_report (may be NULL) first. */
+int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
+                struct owt_rt_setup_report *rt_report);
+
+const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e);
+const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e);
+const struct owt_sim_out *owt_emu_output(const struct owt_emu *e); /* after the last step */
+const struct owt_sim_cmd *owt_emu_command(const struct owt_emu *e); /* last applied */
+uint32_t owt_emu_flags(const struct owt_emu *e); /* current state flags (WATCHDOG, FAULT_INJ) */
+uint64_t owt_emu_step_index(const struct owt_emu *e); /* steps run so far */
+
+/* ---- log ring (consumer side: one non-RT thread) ---- */
+enum owt_emu_rec_kind { OWT_EMU_REC_TX = 1, OWT_EMU_REC_RX = 2, OWT_EMU_REC_CMD = 3 };
+struct owt_emu_rec {
+    uint8_t kind;
+    uint64_t step;            /* step index the frame/command belongs to */
+    int64_t t_ns;             /* log time: real time mode CLOCK_REALTIME, else step * period */
+    struct frame f;           /* TX/RX */
+    struct owt_sim_cmd cmd;   /* CMD: the command applied at the start of step `step` */
+};
+/* Move up to max records out of the ring (oldest first). Returns the count. Thread-safe
+ * against the one producer (the loop). */
+size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max);
+
+/* The writer thread: drains the ring every 10 ms and writes candump -l lines
+ * "(sec.usec) IFACE id#data" to path, and applied commands as CSV to cmd_path (may be
+ * NULL). Not RT-safe (start/stop); the thread is never the RT thread. */
+struct owt_emu_logger;
+int owt_emu_logger_start(struct owt_emu *e, const char *path, const char *cmd_path,
+                         const char *iface, struct owt_emu_logger **out, struct owt_diag *d);
+/* Drain what is left, flush, close, join. Returns the first write error or 0. NULL-safe. */
+int owt_emu_logger_stop(struct owt_emu_logger **lg);
+
+#endif

@@ -1,0 +1,567 @@
+/* emu.c: the emulator loop (emu.h): RX validation and command latching, watchdog, plant
+ * step, sensor and frame faults, periodic TX, run modes. After owt_emu_create() nothing here
+ * allocates, prints or blocks (the lock-step poll() is the only wait, and it is the mode's
+ * purpose: waiting for SYNC). */
+#include <errno.h>
+#include <math.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "emu_impl.h"
+#include "owt/cfg.h"
+
+size_t emu_output_offset(int q);
+
+/* ---- start-up ---- */
+
+int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct owt_diag *d)
+{
+    *out = NULL;
+    const struct owt_emu_params *p = &s->params;
+    if (!s->dbc || !s->busmap || !s->bus || !s->plant || !s->plant->step)
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "missing DBC, mapping, bus or plant");
+    if (fabs(p->period_s - s->plant->dt_s) > 1e-9 * s->plant->dt_s)
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0,
+                            "period %g s differs from the plant's step %g s", p->period_s,
+                            s->plant->dt_s);
+    if (p->rx_max_per_tick < 1 || p->watchdog_timeout_s <= 0 || p->period_s <= 0)
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "bad run parameters");
+    uint32_t ring = p->log_ring_len ? p->log_ring_len : 8192;
+    if (ring & (ring - 1))
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "log ring length %u is not a power of two", ring);
+    struct owt_emu *e = calloc(1, sizeof *e);
+    if (!e)
+        return owt_diag_set(d, OWT_E_NOMEM, "emu", 0, "out of memory");
+    e->ring = calloc(ring, sizeof *e->ring);
+    if (!e->ring) {
+        free(e);
+        return owt_diag_set(d, OWT_E_NOMEM, "emu", 0, "out of memory");
+    }
+    e->ring_mask = ring - 1;
+    e->p = *p;
+    e->dbc = s->dbc;
+    e->bus = s->bus;
+    e->plant = s->plant;
+    e->period_ns = llround(p->period_s * 1e9);
+    e->watchdog_steps = (uint64_t)ceil(p->watchdog_timeout_s / p->period_s - 1e-9);
+    if (e->watchdog_steps < 1)
+        e->watchdog_steps = 1;
+    e->rng = p->seed ? p->seed : 0x9E3779B97F4A7C15ull;
+    int rc = emu_build_tables(e, s->busmap, d);
+    if (rc < 0) {
+        owt_emu_free(&e);
+        return rc;
+    }
+    struct timespec rt, mono;
+    clock_gettime(CLOCK_REALTIME, &rt);
+    clock_gettime(CLOCK_MONOTONIC, &mono);
+    e->real_minus_mono_ns = ((int64_t)rt.tv_sec - mono.tv_sec) * 1000000000 + (rt.tv_nsec - mono.tv_nsec);
+    /* touch everything the loop uses before it runs (page faults now, not in the loop) */
+    memset(e->ring, 0, (size_t)ring * sizeof *e->ring);
+    *out = e;
+    return 0;
+}
+
+void owt_emu_free(struct owt_emu **pe)
+{
+    if (!pe || !*pe)
+        return;
+    free((*pe)->ring);
+    free(*pe);
+    *pe = NULL;
+}
+
+/* ---- helpers (RT-safe) ---- */
+
+static uint64_t rng_next(struct owt_emu *e)
+{
+    /* xorshift64* (Vigna 2016): seeded, reproducible, no state outside the emulator */
+    uint64_t x = e->rng;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    e->rng = x;
+    return x * 0x2545F4914F6CDD1Dull;
+}
+
+static double rng_uniform(struct owt_emu *e) /* (0, 1) */
+{
+    return ((double)(rng_next(e) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static double rng_gauss(struct owt_emu *e) /* Box-Muller, one value per call */
+{
+    double u1 = rng_uniform(e), u2 = rng_uniform(e);
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+void emu_log_push(struct owt_emu *e, int kind, const struct frame *f, const struct owt_sim_cmd *c)
+{
+    if (!atomic_load_explicit(&e->log_enabled, memory_order_relaxed))
+        return;
+    uint64_t head = atomic_load_explicit(&e->ring_head, memory_order_relaxed);
+    uint64_t tail = atomic_load_explicit(&e->ring_tail, memory_order_acquire);
+    if (head - tail > e->ring_mask) {
+        e->c.log_dropped++;
+        return;
+    }
+    struct owt_emu_rec *r = &e->ring[head & e->ring_mask];
+    r->kind = (uint8_t)kind;
+    r->step = e->step;
+    r->t_ns = e->log_t_ns;
+    if (f)
+        r->f = *f;
+    if (c)
+        r->cmd = *c;
+    atomic_store_explicit(&e->ring_head, head + 1, memory_order_release);
+}
+
+size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max)
+{
+    uint64_t tail = atomic_load_explicit(&e->ring_tail, memory_order_relaxed);
+    uint64_t head = atomic_load_explicit(&e->ring_head, memory_order_acquire);
+    size_t n = 0;
+    while (tail != head && n < max)
+        out[n++] = e->ring[tail++ & e->ring_mask];
+    atomic_store_explicit(&e->ring_tail, tail, memory_order_release);
+    return n;
+}
+
+static uint64_t rejected(const struct owt_emu *e)
+{
+    return e->c.rx_unknown + e->c.rx_bad_len + e->c.rx_bad_crc + e->c.rx_bad_counter +
+           e->c.rx_range_rejected + e->c.rx_nonfinite;
+}
+
+static uint32_t state_flags(const struct owt_emu *e)
+{
+    return (e->safe ? OWT_EMU_F_WATCHDOG : 0) | (e->p.n_faults ? OWT_EMU_F_FAULT_INJ : 0);
+}
+
+static double qval(const struct owt_emu *e, int q)
+{
+    if (q < Q_ST_T_S) {
+        double v;
+        memcpy(&v, (const char *)&e->out + emu_output_offset(q), sizeof v);
+        return v;
+    }
+    switch (q) {
+    case Q_ST_T_S: return (double)(e->step + 1) * e->p.period_s;
+    case Q_ST_STEP: return (double)e->step;
+    case Q_ST_MODE: return (double)e->p.mode;
+    case Q_ST_FLAGS: return (double)(state_flags(e) | e->events);
+    case Q_ST_OVERRUNS: return (double)e->c.overruns;
+    case Q_ST_RX_REJECTED: return (double)rejected(e);
+    case Q_ST_RX_UNKNOWN: return (double)e->c.rx_unknown;
+    case Q_ST_TX_FULL: return (double)e->c.tx_full;
+    case Q_ST_WATCHDOG: return e->safe ? 1.0 : 0.0;
+    case Q_ST_LATE_MAX_US: return (double)e->hist.max_ns * 1e-3;
+    case Q_ST_CMD_APPLIED: return (double)e->c.cmd_applied;
+    }
+    return 0;
+}
+
+/* ---- RX ---- */
+
+static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
+{
+    switch (which) {
+    case C_PITCH0: case C_PITCH1: case C_PITCH2:
+        c->pitch_cmd_rad[which - C_PITCH0] = v;
+        *flags |= OWT_CMD_PITCH;
+        break;
+    case C_PITCH_ALL:
+        c->pitch_cmd_rad[0] = c->pitch_cmd_rad[1] = c->pitch_cmd_rad[2] = v;
+        *flags |= OWT_CMD_PITCH;
+        break;
+    case C_DAMPER_FA: case C_DAMPER_SS:
+        c->damper_force_N[which - C_DAMPER_FA] = v;
+        *flags |= OWT_CMD_DAMPER;
+        break;
+    case C_GEN_TORQUE:
+        c->gen_torque_Nm = v;
+        *flags |= OWT_CMD_GEN_TORQUE;
+        break;
+    }
+}
+
+/* Validate one received frame; latch its command. Returns 1 for a valid SYNC, else 0. */
+static int handle_rx(struct owt_emu *e, const struct frame *f)
+{
+    e->c.rx_frames++;
+    emu_log_push(e, OWT_EMU_REC_RX, f, NULL);
+    if (f->id & FRAME_ERR) {
+        e->c.rx_err_frames++;
+        return 0;
+    }
+    struct emu_msg *em = NULL;
+    if (!(f->id & FRAME_RTR))
+        for (size_t i = 0; i < e->nrx; i++)
+            if (e->rx[i].m->id == f->id) {
+                em = &e->rx[i];
+                break;
+            }
+    if (!em) {
+        e->c.rx_unknown++;
+        e->events |= OWT_EMU_F_UNKNOWN;
+        return 0;
+    }
+    if (f->len != em->m->size_B) {
+        e->c.rx_bad_len++;
+        e->events |= OWT_EMU_F_LENGTH;
+        return 0;
+    }
+    if (em->has_e2e) {
+        uint8_t ctr;
+        if (owt_e2e_verify(&em->e2e, f->data, f->len, &ctr) < 0) {
+            e->c.rx_bad_crc++;
+            e->events |= OWT_EMU_F_CRC;
+            return 0;
+        }
+        enum owt_e2e_status st = owt_e2e_rx_check(&em->rx, ctr, NULL);
+        if (st == OWT_E2E_REPEATED || st == OWT_E2E_WRONG) {
+            e->c.rx_bad_counter++;
+            e->events |= OWT_EMU_F_COUNTER;
+            return 0;
+        }
+    }
+    if (em->role == ROLE_SYNC) {
+        e->c.rx_sync++;
+        return 1;
+    }
+    if (em->role == ROLE_HEARTBEAT) {
+        e->c.rx_heartbeat++;
+        return 0;
+    }
+    struct owt_sim_cmd tmp = e->pending;
+    uint32_t flags = 0;
+    int clamped = 0;
+    for (size_t i = 0; i < em->nsig; i++) {
+        const struct emu_sig *es = &em->sig[i];
+        double phys;
+        if (owt_dbc_decode(em->m, es->sig, f->data, f->len, &phys) < 0 || !isfinite(phys)) {
+            e->c.rx_nonfinite++;
+            e->events |= OWT_EMU_F_RANGE;
+            return 0;
+        }
+        double v = phys / es->k;
+        if (v < es->lo || v > es->hi) {
+            if (e->p.range_policy == OWT_EMU_REJECT) {
+                e->c.rx_range_rejected++;
+                e->events |= OWT_EMU_F_RANGE;
+                return 0;
+            }
+            v = v < es->lo ? es->lo : es->hi;
+            clamped = 1;
+        }
+        set_cmd(&tmp, &flags, es->q, v);
+    }
+    if (clamped) {
+        e->c.rx_range_clamped++;
+        e->events |= OWT_EMU_F_RANGE;
+    }
+    e->pending = tmp;
+    e->pending_flags |= flags;
+    e->c.rx_commands++;
+    e->have_valid = 1;
+    e->last_valid_step = e->step;
+    return 0;
+}
+
+/* Drain up to max frames (stop after a SYNC when stop_at_sync). Returns 1 when a SYNC was
+ * taken, 0 when the queue was empty or max was reached, or a fatal bus error. */
+static int drain(struct owt_emu *e, uint32_t max, int stop_at_sync)
+{
+    for (uint32_t i = 0; i < max; i++) {
+        struct frame f;
+        int rc = owt_bus_recv(e->bus, &f);
+        if (rc == -EAGAIN)
+            return 0;
+        if (rc == OWT_E_BUSDOWN)
+            return rc;
+        if (rc < 0) {
+            e->c.rx_bus_errors++;
+            if (rc == OWT_E_BADFRAME) {
+                e->c.rx_bad_len++;
+                e->events |= OWT_EMU_F_LENGTH;
+                continue;
+            }
+            return 0;
+        }
+        if (handle_rx(e, &f) && stop_at_sync)
+            return 1;
+    }
+    return 0;
+}
+
+/* ---- TX ---- */
+
+static int send_frame(struct owt_emu *e, const struct frame *f)
+{
+    int rc = owt_bus_send(e->bus, f);
+    if (rc == 0) {
+        e->c.tx_frames++;
+        emu_log_push(e, OWT_EMU_REC_TX, f, NULL);
+        return 0;
+    }
+    if (rc == -ENOBUFS || rc == -EAGAIN) {
+        e->c.tx_full++;
+        e->events |= OWT_EMU_F_TXFULL;
+        return 0;
+    }
+    if (rc == OWT_E_BUSDOWN)
+        return rc;
+    e->c.tx_errors++;
+    return 0;
+}
+
+static int fault_active(const struct owt_emu_fault *f, uint64_t step)
+{
+    return step >= f->from_step && step <= f->until_step;
+}
+
+static int fault_hits(struct owt_emu *e, struct emu_msg *em, size_t i)
+{
+    const struct owt_emu_fault *f = &e->p.faults[i];
+    if (f->prob > 0)
+        return rng_uniform(e) < f->prob;
+    return ++em->fault_seen[i] % f->every == 0;
+}
+
+static int tx_message(struct owt_emu *e, struct emu_msg *em)
+{
+    struct frame f;
+    memset(&f, 0, sizeof f);
+    f.id = em->m->id;
+    f.len = em->m->size_B;
+    if (em->m->is_fd)
+        f.flags = (uint8_t)(FRAME_FD | (em->m->brs ? FRAME_BRS : 0));
+    f.t_ns = e->log_t_ns;
+    int has_flags = 0;
+    for (size_t i = 0; i < em->nsig; i++) {
+        const struct emu_sig *es = &em->sig[i];
+        double v = qval(e, es->q) * es->k;
+        if (owt_dbc_encode(es->sig, f.data, f.len, v, NULL) < 0) {
+            owt_dbc_encode(es->sig, f.data, f.len, 0.0, NULL); /* non-finite output */
+            e->events |= OWT_EMU_F_RANGE;
+        }
+        has_flags |= es->q == Q_ST_FLAGS;
+    }
+    if (has_flags)
+        e->events = 0; /* latched events were reported in this frame */
+    if (em->has_e2e) {
+        owt_e2e_protect(&em->e2e, f.data, em->alive);
+        em->alive = (uint8_t)((em->alive + 1) & 0x0F);
+    }
+    int drop = 0, repeat = 0;
+    uint32_t delay = 0;
+    for (size_t i = 0; em->fault_mask && i < e->p.n_faults; i++) {
+        if (!(em->fault_mask & (1u << i)) || !fault_active(&e->p.faults[i], e->step))
+            continue;
+        if (!fault_hits(e, em, i))
+            continue;
+        switch (e->p.faults[i].kind) {
+        case OWT_EMU_FAULT_DROP: drop = 1; break;
+        case OWT_EMU_FAULT_REPEAT: repeat = 1; break;
+        case OWT_EMU_FAULT_DELAY: delay = e->p.faults[i].delay_ticks; break;
+        case OWT_EMU_FAULT_CORRUPT: {
+            uint64_t r = rng_next(e);
+            if (f.len) {
+                f.data[(r >> 8) % f.len] ^= (uint8_t)(1u << (r & 7));
+                e->c.fault_corrupted++;
+            }
+            break;
+        }
+        }
+    }
+    if (drop) {
+        e->c.fault_dropped++;
+        return 0;
+    }
+    if (delay) {
+        if (e->ndelayed == EMU_MAX_DELAYED) {
+            e->c.fault_delay_overflow++;
+            return 0;
+        }
+        e->delayed[e->ndelayed].due_step = e->step + delay;
+        e->delayed[e->ndelayed].f = f;
+        e->ndelayed++;
+        e->c.fault_delayed++;
+        return 0;
+    }
+    int rc = send_frame(e, &f);
+    if (rc == 0 && repeat) {
+        e->c.fault_repeated++;
+        rc = send_frame(e, &f);
+    }
+    return rc;
+}
+
+static int tx_delayed(struct owt_emu *e)
+{
+    size_t keep = 0;
+    int rc = 0;
+    for (size_t i = 0; i < e->ndelayed; i++) {
+        if (e->delayed[i].due_step <= e->step && rc == 0) {
+            e->delayed[i].f.t_ns = e->log_t_ns;
+            rc = send_frame(e, &e->delayed[i].f);
+        } else {
+            e->delayed[keep++] = e->delayed[i];
+        }
+    }
+    e->ndelayed = keep;
+    return rc;
+}
+
+/* ---- the step ---- */
+
+static void sensor_faults(struct owt_emu *e)
+{
+    for (size_t i = 0; i < e->p.n_faults; i++) {
+        const struct owt_emu_fault *f = &e->p.faults[i];
+        if (e->fault_q[i] < 0 || !fault_active(f, e->step))
+            continue;
+        double *v = (double *)((char *)&e->out + emu_output_offset(e->fault_q[i]));
+        if (f->kind == OWT_EMU_FAULT_FREEZE) {
+            if (!e->frozen_have[i]) {
+                e->frozen[i] = *v;
+                e->frozen_have[i] = 1;
+            }
+            *v = e->frozen[i];
+        } else if (f->kind == OWT_EMU_FAULT_NOISE) {
+            *v += f->sigma * rng_gauss(e);
+        } else if (f->kind == OWT_EMU_FAULT_BIAS) {
+            *v += f->value;
+        }
+    }
+}
+
+static int do_step(struct owt_emu *e)
+{
+    if (e->p.mode == OWT_EMU_REALTIME)
+        e->log_t_ns = owt_rt_now_ns() + e->real_minus_mono_ns;
+    else
+        e->log_t_ns = (int64_t)e->step * e->period_ns;
+
+    struct owt_sim_cmd sc = e->cmd;
+    sc.flags = 0;
+    if (e->pending_flags) {
+        /* a valid command arrived since the last boundary: it takes effect now */
+        uint32_t pf = e->pending_flags;
+        if (pf & OWT_CMD_PITCH) {
+            memcpy(e->cmd.pitch_cmd_rad, e->pending.pitch_cmd_rad, sizeof e->cmd.pitch_cmd_rad);
+            e->have_pitch_cmd = 1;
+        }
+        if (pf & OWT_CMD_DAMPER)
+            memcpy(e->cmd.damper_force_N, e->pending.damper_force_N, sizeof e->cmd.damper_force_N);
+        if (pf & OWT_CMD_GEN_TORQUE)
+            e->cmd.gen_torque_Nm = e->pending.gen_torque_Nm;
+        if (e->safe) {
+            e->safe = 0;
+            e->c.watchdog_clears++;
+        }
+        sc = e->cmd;
+        sc.flags = pf;
+        e->pending_flags = 0;
+        e->pending = e->cmd;
+        e->c.cmd_applied++;
+        emu_log_push(e, OWT_EMU_REC_CMD, NULL, &sc);
+    } else if (!e->safe && e->step - e->last_valid_step >= e->watchdog_steps) {
+        e->safe = 1;
+        e->c.watchdog_trips++;
+        e->cmd.damper_force_N[0] = e->cmd.damper_force_N[1] = 0;
+        e->pending = e->cmd;
+    }
+    if (e->safe) {
+        /* safe state: damper off, pitch held at the last valid command (if any) */
+        sc = e->cmd;
+        sc.flags = OWT_CMD_DAMPER | (e->have_pitch_cmd ? OWT_CMD_PITCH : 0);
+    }
+    e->applied = sc;
+    int rc = e->plant->step(e->plant->ctx, &sc, &e->out);
+    if (rc < 0)
+        return rc;
+    sensor_faults(e);
+    rc = tx_delayed(e);
+    for (size_t i = 0; rc == 0 && i < e->ntx; i++) {
+        struct emu_msg *em = &e->tx[i];
+        if (e->step >= em->phase && (e->step - em->phase) % em->period_ticks == 0)
+            rc = tx_message(e, em);
+    }
+    e->step++;
+    e->c.steps++;
+    return rc;
+}
+
+int owt_emu_step(struct owt_emu *e)
+{
+    int rc = drain(e, e->p.rx_max_per_tick, 0);
+    if (rc < 0)
+        return rc;
+    return do_step(e);
+}
+
+int owt_emu_lockstep_poll(struct owt_emu *e, int *steps)
+{
+    if (steps)
+        *steps = 0;
+    int rc = drain(e, e->p.rx_max_per_tick, 1);
+    if (rc <= 0)
+        return rc;
+    rc = do_step(e);
+    if (steps && rc == 0)
+        *steps = 1;
+    return rc;
+}
+
+int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
+                struct owt_rt_setup_report *rep)
+{
+    int rc = 0;
+    uint64_t end = max_steps ? e->step + max_steps : UINT64_MAX;
+    if (e->p.mode == OWT_EMU_REALTIME) {
+        struct owt_rt_opts o = {.lock_memory = e->p.lock_memory, .fifo_priority = e->p.fifo_priority};
+        struct owt_rt_setup_report r;
+        owt_rt_setup(&o, &r);
+        if (rep)
+            *rep = r;
+        owt_rt_hist_reset(&e->hist);
+        rc = owt_rt_clock_start(&e->clock, e->period_ns);
+        while (rc == 0 && !*stop && e->step < end) {
+            uint64_t skipped;
+            rc = owt_rt_wait(&e->clock, &e->hist, NULL, &skipped);
+            if (rc < 0)
+                break;
+            if (skipped) {
+                e->c.overruns++;
+                e->c.skipped_deadlines += skipped;
+                e->events |= OWT_EMU_F_OVERRUN;
+            }
+            rc = owt_emu_step(e);
+        }
+    } else if (e->p.mode == OWT_EMU_LOCKSTEP) {
+        struct pollfd pfd = {.fd = owt_bus_pollfd(e->bus), .events = POLLIN};
+        while (rc == 0 && !*stop && e->step < end) {
+            int n;
+            rc = owt_emu_lockstep_poll(e, &n);
+            if (rc < 0 || n)
+                continue;
+            /* nothing pending: wait for the bus (100 ms, so that a stop request is seen) */
+            if (pfd.fd >= 0 && poll(&pfd, 1, 100) < 0 && errno != EINTR)
+                rc = -errno;
+        }
+    } else {
+        while (rc == 0 && !*stop && e->step < end)
+            rc = owt_emu_step(e);
+    }
+    return rc;
+}
+
+const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e) { return &e->c; }
+const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e) { return &e->hist; }
+const struct owt_sim_out *owt_emu_output(const struct owt_emu *e) { return &e->out; }
+const struct owt_sim_cmd *owt_emu_command(const struct owt_emu *e) { return &e->applied; }
+uint32_t owt_emu_flags(const struct owt_emu *e) { return state_flags(e); }
+uint64_t owt_emu_step_index(const struct owt_emu *e) { return e->step; }

@@ -1,0 +1,100 @@
+/* emu_impl.h: private state of the emulator runtime (emu.h), shared by emu_map.c (tables
+ * built at start-up), emu.c (the loop) and emu_log.c (the ring's consumer). */
+#ifndef OWT_EMU_IMPL_H
+#define OWT_EMU_IMPL_H
+
+#include <stdatomic.h>
+
+#include "owt/dbc.h"
+#include "owt/e2e.h"
+#include "owt/emu.h"
+
+#define EMU_MAX_MSG 32     /* TX or RX messages in the mapping */
+#define EMU_MAX_SIG 32     /* mapped signals per message */
+#define EMU_MAX_DELAYED 256
+
+/* Quantity indices: [0, N_OUT) model outputs (doubles of struct owt_sim_out),
+ * [Q_STATUS0, ...) status quantities; commands have their own index space. */
+enum {
+    Q_ST_T_S = 1000, Q_ST_STEP, Q_ST_MODE, Q_ST_FLAGS, Q_ST_OVERRUNS, Q_ST_RX_REJECTED,
+    Q_ST_RX_UNKNOWN, Q_ST_TX_FULL, Q_ST_WATCHDOG, Q_ST_LATE_MAX_US, Q_ST_CMD_APPLIED,
+};
+enum { C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE };
+
+struct emu_sig {
+    const struct owt_dbc_signal *sig;
+    int q;                 /* quantity or command index */
+    double k;              /* DBC physical unit per SI unit */
+    double lo, hi;         /* accepted SI range (RX; -inf..inf when the DBC gives none) */
+};
+
+enum { ROLE_CMD = 1, ROLE_SYNC, ROLE_HEARTBEAT };
+
+struct emu_msg {
+    const struct owt_dbc_message *m;
+    int role;                      /* RX only */
+    uint32_t period_ticks, phase;  /* TX only */
+    size_t nsig;
+    struct emu_sig sig[EMU_MAX_SIG];
+    int has_e2e;
+    struct owt_e2e_layout e2e;
+    uint8_t alive;                 /* TX: next counter */
+    struct owt_e2e_rx rx;          /* RX: counter supervision */
+    uint32_t fault_mask;           /* TX: frame faults that target this message */
+    uint64_t fault_seen[OWT_EMU_MAX_FAULTS]; /* TX: candidates seen per fault (every=K) */
+};
+
+struct emu_delayed {
+    uint64_t due_step;
+    struct frame f;
+};
+
+struct owt_emu {
+    struct owt_emu_params p;
+    const struct owt_dbc *dbc;
+    struct owt_bus *bus;
+    const struct owt_plant *plant;
+    int64_t period_ns;
+    uint64_t watchdog_steps;
+    size_t ntx, nrx;
+    struct emu_msg tx[EMU_MAX_MSG];
+    struct emu_msg rx[EMU_MAX_MSG];
+    int sync_idx, hb_idx;          /* rx indices or -1 */
+    int fault_q[OWT_EMU_MAX_FAULTS]; /* sensor faults: quantity index */
+    double frozen[OWT_EMU_MAX_FAULTS];
+    int frozen_have[OWT_EMU_MAX_FAULTS];
+    uint64_t rng;                  /* xorshift64* state */
+
+    /* loop state */
+    uint64_t step;
+    struct owt_sim_out out;        /* plant output after the last step (faults applied) */
+    struct owt_sim_cmd cmd;        /* last applied values */
+    struct owt_sim_cmd pending;    /* latched this tick */
+    uint32_t pending_flags;
+    struct owt_sim_cmd applied;    /* what the plant got at the last step */
+    int have_pitch_cmd, have_valid;
+    int64_t log_t_ns;              /* time stamp of this step's records and frames */
+    uint64_t last_valid_step;      /* step index of the last valid command (or start) */
+    int safe;
+    uint32_t events;               /* latched since the last status frame */
+    struct owt_emu_counters c;
+    struct owt_rt_hist hist;
+    struct owt_rt_clock clock;
+    int64_t real_minus_mono_ns;
+    size_t ndelayed;
+    struct emu_delayed delayed[EMU_MAX_DELAYED];
+
+    /* SPSC log ring */
+    _Atomic int log_enabled;       /* set by the logger */
+    uint32_t ring_mask;
+    struct owt_emu_rec *ring;
+    _Atomic uint64_t ring_head;    /* written by the producer */
+    _Atomic uint64_t ring_tail;    /* written by the consumer */
+};
+
+/* emu_map.c */
+int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct owt_diag *d);
+/* emu.c */
+void emu_log_push(struct owt_emu *e, int kind, const struct frame *f, const struct owt_sim_cmd *c);
+
+#endif

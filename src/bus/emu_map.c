@@ -1,0 +1,468 @@
+/* emu_map.c: start-up half of the emulator runtime: the mapping document (busmap.yaml)
+ * resolved against the DBC into TX/RX tables, unit conversion between the DBC's units and
+ * the model's SI quantities, run parameters (bus.yaml) and fault specifications. Allocation
+ * and string work happen here only; the loop (emu.c) reads the finished tables. */
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "emu_impl.h"
+#include "owt/cfg.h"
+
+#define OUT(field) {#field, offsetof(struct owt_sim_out, field)}
+#define OUTI(field, i) {#field "[" #i "]", offsetof(struct owt_sim_out, field) + (i) * sizeof(double)}
+static const struct {
+    const char *name;
+    size_t off;
+} outputs[] = {
+    OUT(t_s),
+    OUT(nacelle_accel_fa_mps2), OUT(nacelle_accel_ss_mps2),
+    OUT(nacelle_disp_fa_m), OUT(nacelle_disp_ss_m),
+    OUT(nacelle_vel_fa_mps), OUT(nacelle_vel_ss_mps),
+    OUT(tower_base_moment_fa_Nm), OUT(tower_base_moment_ss_Nm),
+    OUT(mudline_moment_fa_Nm), OUT(mudline_moment_ss_Nm),
+    OUT(rotor_speed_radps), OUT(rotor_azimuth_rad),
+    OUTI(pitch_rad, 0), OUTI(pitch_rad, 1), OUTI(pitch_rad, 2),
+    OUT(hub_wind_mps), OUT(wave_elev_m),
+    OUTI(damper_stroke_m, 0), OUTI(damper_stroke_m, 1),
+    OUTI(damper_vel_mps, 0), OUTI(damper_vel_mps, 1),
+    OUTI(damper_force_N, 0), OUTI(damper_force_N, 1),
+    OUTI(soil_reaction_mudline_N, 0), OUTI(soil_reaction_mudline_N, 1),
+    OUT(rotor_thrust_N), OUT(rotor_torque_Nm), OUT(rotor_power_W), OUT(gen_torque_Nm),
+};
+#define N_OUT (sizeof outputs / sizeof outputs[0])
+
+static const struct {
+    const char *name;
+    int q;
+} status_q[] = {
+    {"status.t_s", Q_ST_T_S}, {"status.step_count", Q_ST_STEP}, {"status.mode_index", Q_ST_MODE},
+    {"status.flags_bits", Q_ST_FLAGS}, {"status.overruns_count", Q_ST_OVERRUNS},
+    {"status.rx_rejected_count", Q_ST_RX_REJECTED}, {"status.rx_unknown_count", Q_ST_RX_UNKNOWN},
+    {"status.tx_full_count", Q_ST_TX_FULL}, {"status.watchdog_bit", Q_ST_WATCHDOG},
+    {"status.late_max_us", Q_ST_LATE_MAX_US}, {"status.cmd_applied_count", Q_ST_CMD_APPLIED},
+};
+
+static const struct {
+    const char *name;
+    int c;
+} commands[] = {
+    {"pitch_cmd_rad[0]", C_PITCH0}, {"pitch_cmd_rad[1]", C_PITCH1}, {"pitch_cmd_rad[2]", C_PITCH2},
+    {"pitch_cmd_collective_rad", C_PITCH_ALL},
+    {"damper_force_N[0]", C_DAMPER_FA}, {"damper_force_N[1]", C_DAMPER_SS},
+    {"gen_torque_Nm", C_GEN_TORQUE},
+};
+
+const char *emu_quantity_name(int q);
+const char *emu_quantity_name(int q)
+{
+    if (q >= 0 && (size_t)q < N_OUT)
+        return outputs[q].name;
+    for (size_t i = 0; i < sizeof status_q / sizeof status_q[0]; i++)
+        if (status_q[i].q == q)
+            return status_q[i].name;
+    return "?";
+}
+
+size_t emu_output_offset(int q);
+size_t emu_output_offset(int q)
+{
+    return outputs[q].off;
+}
+
+static int find_output(const char *name)
+{
+    for (size_t i = 0; i < N_OUT; i++)
+        if (!strcmp(outputs[i].name, name))
+            return (int)i;
+    return -1;
+}
+
+static int find_quantity(const char *name)
+{
+    int q = find_output(name);
+    if (q >= 0)
+        return q;
+    for (size_t i = 0; i < sizeof status_q / sizeof status_q[0]; i++)
+        if (!strcmp(status_q[i].name, name))
+            return status_q[i].q;
+    return -1;
+}
+
+/* SI unit of a quantity from its name's suffix; "" for dimensionless status values. */
+static const char *si_of(const char *name)
+{
+    static const char *const suf[] = {"_radps", "_rad", "_Nm", "_N", "_mps2", "_mps", "_m",
+                                      "_s", "_W", "_us", NULL};
+    const char *base = strchr(name, '[') ? NULL : name;
+    char tmp[OWT_EMU_NAME_MAX];
+    if (!base) { /* "pitch_rad[0]": the unit precedes the index */
+        size_t n = (size_t)(strchr(name, '[') - name);
+        if (n >= sizeof tmp)
+            n = sizeof tmp - 1;
+        memcpy(tmp, name, n);
+        tmp[n] = 0;
+        base = tmp;
+    }
+    size_t bl = strlen(base);
+    for (const char *const *s = suf; *s; s++) {
+        size_t sl = strlen(*s);
+        if (bl > sl && !strcmp(base + bl - sl, *s))
+            return *s + 1;
+    }
+    return "";
+}
+
+/* DBC physical units per SI unit. The DBC's unit string decides; an empty DBC unit is
+ * taken as the SI unit itself. Degrees, rpm and kN·m are converted here only (STYLE 5.7). */
+static const struct {
+    const char *si, *dbc;
+    double k;
+} units[] = {
+    {"rad", "rad", 1}, {"rad", "deg", 57.29577951308232}, {"rad", "\xb0", 57.29577951308232},
+    {"radps", "rad/s", 1}, {"radps", "rpm", 9.549296585513721}, {"radps", "deg/s", 57.29577951308232},
+    {"Nm", "Nm", 1}, {"Nm", "N.m", 1}, {"Nm", "kNm", 1e-3}, {"Nm", "kN.m", 1e-3},
+    {"Nm", "MNm", 1e-6}, {"Nm", "MN.m", 1e-6},
+    {"N", "N", 1}, {"N", "kN", 1e-3}, {"N", "MN", 1e-6},
+    {"mps2", "m/s^2", 1}, {"mps2", "m/s2", 1}, {"mps2", "m/s\xc2\xb2", 1}, {"mps2", "mm/s^2", 1e3},
+    {"mps2", "g", 1.0 / 9.80665}, {"mps2", "mg", 1000.0 / 9.80665},
+    {"mps", "m/s", 1}, {"mps", "mm/s", 1e3},
+    {"m", "m", 1}, {"m", "mm", 1e3}, {"m", "cm", 1e2},
+    {"s", "s", 1}, {"s", "ms", 1e3},
+    {"W", "W", 1}, {"W", "kW", 1e-3}, {"W", "MW", 1e-6},
+    {"us", "us", 1}, {"us", "ms", 1e-3},
+};
+
+static int unit_factor(const char *qname, const char *dbc_unit, double *k)
+{
+    const char *si = si_of(qname);
+    if (!dbc_unit[0] || !si[0] || !strcmp(si, dbc_unit)) {
+        *k = 1;
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
+        if (!strcmp(units[i].si, si) && !strcmp(units[i].dbc, dbc_unit)) {
+            *k = units[i].k;
+            return 0;
+        }
+    return -1;
+}
+
+static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, struct emu_msg *em,
+                         int is_tx, struct owt_diag *d)
+{
+    const char *mname;
+    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
+    if (rc < 0)
+        return rc;
+    em->m = owt_dbc_find_message(e->dbc, mname);
+    if (!em->m)
+        return owt_cfg_error(item, d, "message '%s' is not in the DBC", mname);
+    struct owt_e2e_layout lo;
+    if (owt_e2e_layout(em->m, &lo) == 0) {
+        em->has_e2e = 1;
+        em->e2e = lo;
+    }
+    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
+    if (sigs && owt_cfg_kind(sigs) != OWT_CFG_MAP)
+        return owt_cfg_error(sigs, d, "signals: expected a mapping SIGNAL: QUANTITY");
+    size_t n = sigs ? owt_cfg_len(sigs) : 0;
+    if (n > EMU_MAX_SIG)
+        return owt_cfg_error(sigs, d, "more than %d signals", EMU_MAX_SIG);
+    for (size_t i = 0; i < n; i++) {
+        const char *sname = owt_cfg_key_at(sigs, i);
+        const struct owt_cfg_node *v = owt_cfg_item(sigs, i);
+        const char *qname = owt_cfg_scalar(v);
+        owt_cfg_mark_used(v);
+        if (!qname)
+            return owt_cfg_error(v, d, "signal '%s': expected a quantity name", sname);
+        struct emu_sig *es = &em->sig[em->nsig];
+        es->sig = owt_dbc_find_signal(em->m, sname);
+        if (!es->sig)
+            return owt_cfg_error(v, d, "signal '%s' is not in message '%s'", sname, mname);
+        if (es->sig->is_muxed || es->sig->is_mux_switch)
+            return owt_cfg_error(v, d, "signal '%s' is multiplexed: not supported in the mapping", sname);
+        es->q = -1;
+        if (is_tx) {
+            es->q = find_quantity(qname);
+        } else {
+            for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+                if (!strcmp(commands[c].name, qname))
+                    es->q = commands[c].c;
+        }
+        if (es->q < 0)
+            return owt_cfg_error(v, d, "'%s' is not a %s (see docs/bus.md)", qname,
+                                 is_tx ? "model output or status quantity" : "command input");
+        if (unit_factor(qname, es->sig->unit, &es->k) < 0)
+            return owt_cfg_error(v, d, "signal '%s' is in '%s', which does not convert to the "
+                                 "SI unit of '%s'", sname, es->sig->unit, qname);
+        es->lo = -INFINITY;
+        es->hi = INFINITY;
+        if (es->sig->min != 0 || es->sig->max != 0) {
+            es->lo = es->sig->min / es->k;
+            es->hi = es->sig->max / es->k;
+        }
+        em->nsig++;
+    }
+    if (is_tx) {
+        double period_ms = 0;
+        int64_t phase = 0;
+        rc = owt_cfg_get_double(item, "period_ms", OWT_CFG_OPTIONAL, em->m->cycle_time_ms, 0,
+                                1e7, &period_ms, d);
+        if (rc == 0)
+            rc = owt_cfg_get_int(item, "phase_ticks", OWT_CFG_OPTIONAL, 0, 0, 1000000, &phase, d);
+        if (rc < 0)
+            return rc;
+        if (period_ms <= 0)
+            return owt_cfg_error(item, d, "message '%s' has no GenMsgCycleTime: give period_ms", mname);
+        double ticks = period_ms * 1e-3 / e->p.period_s;
+        em->period_ticks = (uint32_t)llround(ticks);
+        if (em->period_ticks < 1 || fabs(ticks - (double)em->period_ticks) > 1e-6)
+            return owt_cfg_error(item, d, "message '%s': cycle %g ms is not a whole number of "
+                                 "%g ms ticks", mname, period_ms, e->p.period_s * 1e3);
+        em->phase = (uint32_t)phase % em->period_ticks;
+    }
+    return 0;
+}
+
+static int rx_role(struct owt_emu *e, const struct owt_cfg_node *map, const char *key, int role,
+                   int *idx, struct owt_diag *d)
+{
+    *idx = -1;
+    const char *name;
+    int rc = owt_cfg_get_string(map, key, OWT_CFG_OPTIONAL, NULL, &name, d);
+    if (rc < 0 || !name)
+        return rc;
+    if (e->nrx == EMU_MAX_MSG)
+        return owt_cfg_error(owt_cfg_child(map, key), d, "too many RX messages");
+    struct emu_msg *em = &e->rx[e->nrx];
+    em->m = owt_dbc_find_message(e->dbc, name);
+    if (!em->m)
+        return owt_cfg_error(owt_cfg_child(map, key), d, "message '%s' is not in the DBC", name);
+    em->role = role;
+    struct owt_e2e_layout lo;
+    if (owt_e2e_layout(em->m, &lo) == 0) {
+        em->has_e2e = 1;
+        em->e2e = lo;
+    }
+    *idx = (int)e->nrx++;
+    return 0;
+}
+
+static int resolve_faults(struct owt_emu *e, struct owt_diag *d)
+{
+    for (size_t i = 0; i < e->p.n_faults; i++) {
+        const struct owt_emu_fault *f = &e->p.faults[i];
+        e->fault_q[i] = -1;
+        if (f->kind >= OWT_EMU_FAULT_FREEZE) {
+            e->fault_q[i] = find_output(f->target);
+            if (e->fault_q[i] < 0)
+                return owt_diag_set(d, OWT_E_CONFIG, "fault", 0,
+                                    "'%s' is not a model output quantity", f->target);
+            continue;
+        }
+        const struct owt_dbc_message *m = owt_dbc_find_message(e->dbc, f->target);
+        if (!m) {
+            char *end;
+            errno = 0;
+            unsigned long id = strtoul(f->target, &end, 0);
+            if (!*end && !errno && end != f->target)
+                m = owt_dbc_find_id(e->dbc, (uint32_t)id);
+        }
+        size_t k;
+        for (k = 0; k < e->ntx; k++)
+            if (e->tx[k].m == m)
+                break;
+        if (!m || k == e->ntx)
+            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0,
+                                "'%s' is not a message the emulator sends", f->target);
+        e->tx[k].fault_mask |= 1u << i;
+    }
+    return 0;
+}
+
+int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct owt_diag *d)
+{
+    e->sync_idx = e->hb_idx = -1;
+    const struct owt_cfg_node *tx = owt_cfg_child(map, "tx"), *rx = owt_cfg_child(map, "rx");
+    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
+        return owt_cfg_error(tx ? tx : map, d, "tx: expected a list of messages");
+    if (owt_cfg_len(tx) > EMU_MAX_MSG)
+        return owt_cfg_error(tx, d, "more than %d TX messages", EMU_MAX_MSG);
+    for (size_t i = 0; i < owt_cfg_len(tx); i++) {
+        int rc = msg_from_node(e, owt_cfg_item(tx, i), &e->tx[e->ntx], 1, d);
+        if (rc < 0)
+            return rc;
+        e->ntx++;
+    }
+    if (rx) {
+        if (owt_cfg_kind(rx) != OWT_CFG_SEQ || owt_cfg_len(rx) > EMU_MAX_MSG - 2)
+            return owt_cfg_error(rx, d, "rx: expected a list of at most %d messages", EMU_MAX_MSG - 2);
+        for (size_t i = 0; i < owt_cfg_len(rx); i++) {
+            e->rx[e->nrx].role = ROLE_CMD;
+            int rc = msg_from_node(e, owt_cfg_item(rx, i), &e->rx[e->nrx], 0, d);
+            if (rc < 0)
+                return rc;
+            e->nrx++;
+        }
+    }
+    int rc = rx_role(e, map, "sync", ROLE_SYNC, &e->sync_idx, d);
+    if (rc == 0)
+        rc = rx_role(e, map, "heartbeat", ROLE_HEARTBEAT, &e->hb_idx, d);
+    if (rc < 0)
+        return rc;
+    if (e->p.mode == OWT_EMU_LOCKSTEP && e->sync_idx < 0)
+        return owt_cfg_error(map, d, "lock-step needs a 'sync' message in the mapping");
+    for (size_t i = 0; i < e->nrx; i++)
+        owt_e2e_rx_init(&e->rx[i].rx, 3);
+    return resolve_faults(e, d);
+}
+
+/* ---- parameters and faults ---- */
+
+void owt_emu_params_default(struct owt_emu_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->mode = OWT_EMU_REALTIME;
+    p->period_s = 0.01;
+    p->watchdog_timeout_s = 0.5;
+    p->rx_max_per_tick = 32;
+    p->range_policy = OWT_EMU_CLAMP;
+    p->seed = 1;
+    p->lock_memory = 1;
+}
+
+static int parse_u64(const char *s, uint64_t *v)
+{
+    char *end;
+    errno = 0;
+    unsigned long long x = strtoull(s, &end, 0);
+    if (errno || end == s || *end || s[0] == '-')
+        return -1;
+    *v = x;
+    return 0;
+}
+
+static int parse_dbl(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    return (errno || end == s || *end || !isfinite(*v)) ? -1 : 0;
+}
+
+int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_diag *d)
+{
+    static const char *const kinds[] = {NULL, "drop", "delay", "repeat", "corrupt",
+                                        "freeze", "noise", "bias"};
+    memset(f, 0, sizeof *f);
+    f->every = 1;
+    f->until_step = UINT64_MAX;
+    char buf[256];
+    if (strlen(text) >= sizeof buf)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "fault spec too long");
+    strcpy(buf, text);
+    char *colon = strchr(buf, ':');
+    if (!colon)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected KIND:TARGET[,key=value]", text);
+    *colon = 0;
+    for (int k = 1; k <= OWT_EMU_FAULT_BIAS; k++)
+        if (!strcmp(buf, kinds[k]))
+            f->kind = k;
+    if (!f->kind)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0,
+                            "'%s': unknown fault kind (drop, delay, repeat, corrupt, freeze, noise, bias)", buf);
+    char *save = NULL, *tok = strtok_r(colon + 1, ",", &save);
+    if (!tok || strlen(tok) >= sizeof f->target)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': missing or too long target", text);
+    strcpy(f->target, tok);
+    while ((tok = strtok_r(NULL, ",", &save))) {
+        char *eq = strchr(tok, '=');
+        if (!eq)
+            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected key=value", tok);
+        *eq = 0;
+        const char *val = eq + 1;
+        uint64_t u;
+        double x;
+        int bad = 0;
+        if (!strcmp(tok, "p")) {
+            bad = parse_dbl(val, &x) < 0 || x <= 0 || x > 1;
+            f->prob = x;
+        } else if (!strcmp(tok, "every")) {
+            bad = parse_u64(val, &u) < 0 || u < 1 || u > UINT32_MAX;
+            f->every = (uint32_t)u;
+        } else if (!strcmp(tok, "ticks")) {
+            bad = parse_u64(val, &u) < 0 || u < 1 || u > 1000;
+            f->delay_ticks = (uint32_t)u;
+        } else if (!strcmp(tok, "sigma")) {
+            bad = parse_dbl(val, &f->sigma) < 0 || f->sigma < 0;
+        } else if (!strcmp(tok, "value")) {
+            bad = parse_dbl(val, &f->value) < 0;
+        } else if (!strcmp(tok, "from")) {
+            bad = parse_u64(val, &f->from_step) < 0;
+        } else if (!strcmp(tok, "until")) {
+            bad = parse_u64(val, &f->until_step) < 0;
+        } else {
+            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': unknown key (p, every, ticks, "
+                                "sigma, value, from, until)", tok);
+        }
+        if (bad)
+            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s=%s': bad value", tok, val);
+    }
+    if (f->kind == OWT_EMU_FAULT_DELAY && f->delay_ticks == 0)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': delay needs ticks=N", text);
+    if (f->kind == OWT_EMU_FAULT_NOISE && f->sigma <= 0)
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': noise needs sigma=S > 0", text);
+    return 0;
+}
+
+int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params *p,
+                            struct owt_diag *d)
+{
+    static const char *const modes[] = {"realtime", "lockstep", "afap", NULL};
+    static const char *const policies[] = {"clamp", "reject", NULL};
+    int64_t v;
+    int rc = owt_cfg_get_enum(n, "mode", OWT_CFG_OPTIONAL, p->mode, modes, &p->mode, d);
+    if (rc == 0)
+        rc = owt_cfg_get_double(n, "period_s", OWT_CFG_OPTIONAL, p->period_s, 1e-5, 10, &p->period_s, d);
+    if (rc == 0)
+        rc = owt_cfg_get_double(n, "watchdog_timeout_s", OWT_CFG_OPTIONAL, p->watchdog_timeout_s,
+                                1e-4, 1e6, &p->watchdog_timeout_s, d);
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "rx_frames_per_tick_count", OWT_CFG_OPTIONAL,
+                                         p->rx_max_per_tick, 1, 4096, &v, d)) == 0)
+        p->rx_max_per_tick = (uint32_t)v;
+    if (rc == 0)
+        rc = owt_cfg_get_enum(n, "out_of_range", OWT_CFG_OPTIONAL, p->range_policy, policies,
+                              &p->range_policy, d);
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "fault_seed", OWT_CFG_OPTIONAL, (int64_t)p->seed, 0,
+                                         INT64_MAX, &v, d)) == 0)
+        p->seed = (uint64_t)v;
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "fifo_prio", OWT_CFG_OPTIONAL, p->fifo_priority, 0,
+                                         99, &v, d)) == 0)
+        p->fifo_priority = (int)v;
+    if (rc == 0)
+        rc = owt_cfg_get_bool(n, "lock_memory", OWT_CFG_OPTIONAL, p->lock_memory, &p->lock_memory, d);
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "log_ring_count", OWT_CFG_OPTIONAL, p->log_ring_len, 0,
+                                         1 << 24, &v, d)) == 0)
+        p->log_ring_len = (uint32_t)v;
+    if (rc < 0)
+        return rc;
+    const struct owt_cfg_node *fl = owt_cfg_child(n, "faults");
+    if (fl) {
+        if (owt_cfg_kind(fl) != OWT_CFG_SEQ)
+            return owt_cfg_error(fl, d, "faults: expected a list of \"KIND:TARGET[,key=value]\"");
+        for (size_t i = 0; i < owt_cfg_len(fl); i++) {
+            const struct owt_cfg_node *it = owt_cfg_item(fl, i);
+            const char *s = owt_cfg_scalar(it);
+            if (!s || p->n_faults == OWT_EMU_MAX_FAULTS)
+                return owt_cfg_error(it, d, "faults: a string each, at most %d", OWT_EMU_MAX_FAULTS);
+            struct owt_diag fd;
+            if (owt_emu_fault_parse(s, &p->faults[p->n_faults], &fd) < 0)
+                return owt_cfg_error(it, d, "%s", fd.msg);
+            p->n_faults++;
+        }
+    }
+    return 0;
+}

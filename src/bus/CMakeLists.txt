@@ -15,3 +15,5 @@ owt_vcan_test(bus_vcan_canutils ${OWT_SOURCE_DIR}/tests/bus/vcan_canutils.sh COU
 
 owt_test(emu ${OWT_SOURCE_DIR}/tests/bus/test_emu.c LIBS owt_bus)
 owt_test(rt ${OWT_SOURCE_DIR}/tests/bus/test_rt.c LIBS owt_bus)
+owt_test(emu_alloc ${OWT_SOURCE_DIR}/tests/bus/test_emu_alloc.c LIBS owt_bus)
+target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)

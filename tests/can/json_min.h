@@ -29,7 +29,7 @@ struct jdoc {
     size_t pos, len;
 };
 
-static int jnew_(struct jdoc *d)
+static inline int jnew_(struct jdoc *d)
 {
     if (d->n == d->cap) {
         d->cap = d->cap ? 2 * d->cap : 1024;
@@ -42,13 +42,13 @@ static int jnew_(struct jdoc *d)
     return d->n++;
 }
 
-static void jws_(struct jdoc *d)
+static inline void jws_(struct jdoc *d)
 {
     while (d->pos < d->len && strchr(" \t\r\n", d->s[d->pos]))
         d->pos++;
 }
 
-static char *jstr_(struct jdoc *d)
+static inline char *jstr_(struct jdoc *d)
 {
     size_t cap = 16, o = 0;
     char *out = (char *)malloc(cap);
@@ -68,7 +68,7 @@ static char *jstr_(struct jdoc *d)
     return out;
 }
 
-static int jval_(struct jdoc *d)
+static inline int jval_(struct jdoc *d)
 {
     jws_(d);
     int i = jnew_(d);
@@ -125,7 +125,7 @@ static int jval_(struct jdoc *d)
 }
 
 /* Load path; returns 0 or -1. Root is node 0. */
-static int jload(struct jdoc *d, const char *path)
+static inline int jload(struct jdoc *d, const char *path)
 {
     FILE *f = fopen(path, "rb");
     memset(d, 0, sizeof *d);
@@ -148,7 +148,7 @@ static int jload(struct jdoc *d, const char *path)
     return 0;
 }
 
-static void jfree(struct jdoc *d)
+static inline void jfree(struct jdoc *d)
 {
     for (int i = 0; i < d->n; i++) {
         free(d->v[i].text);
@@ -160,7 +160,7 @@ static void jfree(struct jdoc *d)
 }
 
 /* Member of object node i named key, or -1. */
-static int jget(const struct jdoc *d, int i, const char *key)
+static inline int jget(const struct jdoc *d, int i, const char *key)
 {
     if (i < 0 || d->v[i].kind != J_OBJ)
         return -1;
@@ -170,13 +170,13 @@ static int jget(const struct jdoc *d, int i, const char *key)
     return -1;
 }
 
-static const char *jstr(const struct jdoc *d, int i, const char *key)
+static inline const char *jstr(const struct jdoc *d, int i, const char *key)
 {
     int c = jget(d, i, key);
     return c >= 0 && (d->v[c].kind == J_STR || d->v[c].kind == J_NUM) ? d->v[c].text : NULL;
 }
 
-static int jbool(const struct jdoc *d, int i, const char *key, int def)
+static inline int jbool(const struct jdoc *d, int i, const char *key, int def)
 {
     int c = jget(d, i, key);
     return c >= 0 && d->v[c].kind == J_BOOL ? d->v[c].b : def;

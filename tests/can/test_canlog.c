@@ -55,7 +55,7 @@ static void check_rewrite(const char *path, const struct owt_canlog_rec *recs, i
         CHECK_OK(owt_canlog_write(&w, &recs[i].f, recs[i].iface, recs[i].dir));
     CHECK_OK(owt_canlog_flush(&w));
     fclose(mem);
-    size_t flen;
+    size_t flen = 0;
     char *orig = slurp(path, &flen);
     CHECK_(orig && flen == blen && !memcmp(orig, buf, blen), "%s: rewrite differs (%zu vs %zu bytes)",
            path, blen, flen);

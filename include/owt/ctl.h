@@ -155,4 +155,62 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
 int owt_ctl_damper_mode_parse(const char *s);
 const char *owt_ctl_damper_mode_name(int mode);
 
+/* ---- the bus side: the controller's view of the CAN matrix ----
+ *
+ * owt_ctl_link reads the same two documents as the emulator (owt/emu.h): the DBC and the
+ * mapping file (config/busmap.yaml: `tx` messages the emulator sends with SIGNAL: quantity,
+ * `rx` command messages, `sync`, `heartbeat`), so it decodes at run time whatever CAN matrix
+ * the mapping describes. It reads the quantities it needs (nacelle_accel_fa/ss_mps2,
+ * damper_stroke_m[i], damper_vel_mps[i], hub_wind_mps, rotor_speed_radps, pitch_rad[i]),
+ * and writes the commands it has (pitch_cmd_collective_rad or pitch_cmd_rad[i] all set to
+ * the collective command, damper_force_N[i]). Signals of the command messages that the
+ * mapping does not name keep raw 0 unless `constants` (a mapping SIGNAL: physical value,
+ * e.g. DamperCmd_Mode: 1) sets them. Every frame is E2E protected when its message has
+ * <Msg>_Counter/<Msg>_CRC (owt/e2e.h); received frames failing the CRC or length are
+ * counted and ignored.
+ *
+ * A step's answer is complete when every mapped message that carries a needed quantity and
+ * is due every step (period <= dt) has arrived since owt_ctl_link_begin_step().
+ * Create/free allocate; the rest is RT-safe. */
+struct owt_dbc;
+struct frame;
+
+struct owt_ctl_link_stats {
+    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors,
+        rx_unknown;
+};
+
+struct owt_ctl_link;
+
+/* busmap: the mapping document's root (borrowed during the call). constants may be NULL.
+ * dt_s: the step. Errors name the mapping file and line (OWT_E_CONFIG). */
+int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
+                        const struct owt_cfg_node *constants, double dt_s,
+                        struct owt_ctl_link **out, struct owt_diag *d);
+void owt_ctl_link_free(struct owt_ctl_link **l);
+
+/* Start waiting for a new step's answer (clears the "seen" marks). */
+void owt_ctl_link_begin_step(struct owt_ctl_link *l);
+/* Take one received frame. Returns 1 when the step's answer is now complete, else 0. */
+int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f);
+/* Latest decoded inputs (values hold until a new frame updates them). */
+const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l);
+/* Number of messages a step's answer needs (0: the mapping carries none of our inputs). */
+size_t owt_ctl_link_n_required(const struct owt_ctl_link *l);
+
+/* SYNC frame asking for step `step` (SYNC_Seq-like signals named in `constants` aside, the
+ * first 16-bit non-E2E signal of the message gets step & 0xFFFF). resend = 1 repeats the
+ * previous SYNC byte for byte (same alive counter: a receiver that already took it rejects
+ * the copy as repeated, so a start-up retry can never step the emulator twice).
+ * OWT_E_NOTFOUND when the mapping has no sync message. */
+int owt_ctl_link_sync_frame(struct owt_ctl_link *l, unsigned long long step, int resend,
+                            struct frame *f);
+/* Command frames for out (one per mapped command message that carries one of our commands),
+ * counters advanced. Returns the count (<= max). */
+size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_out *out,
+                                   struct frame *fr, size_t max);
+/* Heartbeat frame (first non-E2E signal = state). OWT_E_NOTFOUND when none is mapped. */
+int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f);
+const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l);
+
 #endif

@@ -1,12 +1,24 @@
-# ctl: the reference controller. owt_ctl holds the control laws (bus-independent, RT-safe);
-# owt-ctl is the separate program that closes the loop over the bus.
-owt_library(ctl SOURCES ctl.c LIBS owt_core)
+# ctl: the reference controller. owt_ctl holds the control laws (bus-independent, RT-safe)
+# and the controller's side of the CAN matrix; owt-ctl is the separate program that closes
+# the loop over the bus.
+owt_library(ctl SOURCES ctl.c ctl_link.c LIBS owt_can owt_bus owt_core)
+add_executable(owt-ctl owt_ctl_main.c)
+target_link_libraries(owt-ctl PRIVATE owt_ctl owt_can owt_bus owt_core ${MATH_LIB})
+target_compile_definitions(owt-ctl PRIVATE OWT_SOURCE_DIR_STR="${OWT_SOURCE_DIR}")
+set_target_properties(owt-ctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 owt_test(ctl_laws ${OWT_SOURCE_DIR}/tests/ctl/test_ctl.c LIBS owt_ctl owt_core)
 # The experiment file, metrics and report of `owt-hil experiment` (src/app/app_experiment.c).
 owt_test(ops_experiment ${OWT_SOURCE_DIR}/tests/ops/test_experiment.c LIBS owt_ctl owt_analysis owt_core)
 target_sources(test_ops_experiment PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experiment.c)
+
 # owt-hil's experiment/resim commands use the control laws; src/app is configured before
 # this folder, so the link is added from here.
 if(TARGET owt-hil)
   target_link_libraries(owt-hil PRIVATE owt_ctl)
+endif()
+# The bus side against the real emulator runtime on the loopback backend (the bus area's toy
+# plant, test DBC and mapping from tests/bus).
+if(TARGET owt_bus)
+  owt_test(ctl_link ${OWT_SOURCE_DIR}/tests/ctl/test_link.c LIBS owt_ctl owt_bus owt_can owt_core)
 endif()

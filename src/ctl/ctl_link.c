@@ -1,0 +1,428 @@
+/* ctl_link.c: the controller's side of the CAN matrix (owt/ctl.h, "the bus side"): the
+ * mapping document and the DBC resolved into the signals the controller reads and writes,
+ * unit conversion between DBC units and SI, E2E protection and checks, and the per-step
+ * "answer complete" bookkeeping of lock-step. Tables are built once; the per-frame functions
+ * allocate nothing. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/cfg.h"
+#include "owt/ctl.h"
+#include "owt/dbc.h"
+#include "owt/e2e.h"
+#include "owt/frame.h"
+
+#define LK_MAX_MSG 32
+#define LK_MAX_SIG 16
+
+/* What a received signal feeds (index into struct owt_ctl_in, as doubles) */
+enum {
+    IN_ACC_FA, IN_ACC_SS, IN_STROKE_FA, IN_STROKE_SS, IN_DVEL_FA, IN_DVEL_SS, IN_WIND, IN_SPEED,
+    IN_PITCH0, IN_PITCH1, IN_PITCH2, IN_N
+};
+static const char *const in_names[IN_N] = {
+    "nacelle_accel_fa_mps2", "nacelle_accel_ss_mps2", "damper_stroke_m[0]", "damper_stroke_m[1]",
+    "damper_vel_mps[0]", "damper_vel_mps[1]", "hub_wind_mps", "rotor_speed_radps",
+    "pitch_rad[0]", "pitch_rad[1]", "pitch_rad[2]",
+};
+enum { CMD_PITCH_ALL, CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_DAMP_FA, CMD_DAMP_SS, CMD_N };
+static const char *const cmd_names[CMD_N] = {
+    "pitch_cmd_collective_rad", "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]",
+    "damper_force_N[0]", "damper_force_N[1]",
+};
+
+struct lk_sig {
+    const struct owt_dbc_signal *sig;
+    int slot;     /* IN_* or CMD_*, -1 for a constant */
+    double k;     /* DBC unit per SI unit */
+    double value; /* constant (physical, DBC unit) */
+};
+
+struct lk_msg {
+    const struct owt_dbc_message *m;
+    size_t nsig;
+    struct lk_sig sig[LK_MAX_SIG];
+    int has_e2e;
+    struct owt_e2e_layout e2e;
+    uint8_t alive;
+    struct owt_e2e_rx rx;
+    int required;
+    int seen;
+};
+
+struct owt_ctl_link {
+    size_t nin, ncmd, n_required, n_seen;
+    struct lk_msg in[LK_MAX_MSG];
+    struct lk_msg cmd[LK_MAX_MSG];
+    int has_sync, has_hb;
+    struct lk_msg sync, hb;
+    const struct owt_dbc_signal *sync_seq, *hb_state;
+    struct frame last_sync;
+    int have_last_sync;
+    double vals[IN_N];
+    int have[IN_N];
+    struct owt_ctl_in input;
+    struct owt_ctl_link_stats st;
+};
+
+/* SI quantity suffix -> DBC unit factors (DBC value = SI value * k) */
+static const struct {
+    const char *suffix, *unit;
+    double k;
+} units[] = {
+    {"_mps2", "m/s^2", 1}, {"_mps2", "m/s2", 1}, {"_mps2", "mm/s^2", 1e3},
+    {"_mps2", "g", 1.0 / 9.80665}, {"_mps2", "mg", 1000.0 / 9.80665},
+    {"_mps", "m/s", 1}, {"_mps", "mm/s", 1e3}, {"_mps", "km/h", 3.6},
+    {"_radps", "rad/s", 1}, {"_radps", "rpm", 30.0 / 3.14159265358979323846},
+    {"_radps", "deg/s", 180.0 / 3.14159265358979323846},
+    {"_rad", "rad", 1}, {"_rad", "deg", 180.0 / 3.14159265358979323846},
+    {"_rad", "\xb0", 180.0 / 3.14159265358979323846},
+    {"_Nm", "N.m", 1}, {"_Nm", "Nm", 1}, {"_Nm", "kN.m", 1e-3}, {"_Nm", "kNm", 1e-3},
+    {"_Nm", "MN.m", 1e-6}, {"_Nm", "MNm", 1e-6},
+    {"_N", "N", 1}, {"_N", "kN", 1e-3}, {"_N", "MN", 1e-6},
+    {"_m", "m", 1}, {"_m", "mm", 1e3}, {"_m", "cm", 1e2},
+};
+
+static const char *base_suffix(const char *q, char *buf, size_t size)
+{
+    /* "pitch_rad[0]" -> "pitch_rad" */
+    size_t n = strcspn(q, "[");
+    if (n >= size)
+        n = size - 1;
+    memcpy(buf, q, n);
+    buf[n] = 0;
+    return buf;
+}
+
+static int unit_k(const char *quantity, const char *unit, double *k)
+{
+    char b[128];
+    const char *q = base_suffix(quantity, b, sizeof b);
+    size_t ql = strlen(q);
+    /* longest suffix first: the table lists _mps2 before _mps, _radps before _rad, _Nm before _N */
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++) {
+        size_t sl = strlen(units[i].suffix);
+        if (ql > sl && !strcmp(q + ql - sl, units[i].suffix)) {
+            int any = 0;
+            for (size_t j = i; j < sizeof units / sizeof units[0] && !strcmp(units[j].suffix, units[i].suffix); j++) {
+                any = 1;
+                if (!strcmp(units[j].unit, unit)) {
+                    *k = units[j].k;
+                    return 0;
+                }
+            }
+            return any && !unit[0] ? (*k = 1, 0) : -1; /* no unit in the DBC: take SI */
+        }
+    }
+    return -1;
+}
+
+static int is_e2e_sig(const struct lk_msg *m, const struct owt_dbc_signal *s)
+{
+    return m->has_e2e && (s == m->e2e.counter || s == m->e2e.crc);
+}
+
+static int msg_init(struct lk_msg *lm, const struct owt_dbc *dbc, const char *name,
+                    const struct owt_cfg_node *where, struct owt_diag *d)
+{
+    memset(lm, 0, sizeof *lm);
+    lm->m = owt_dbc_find_message(dbc, name);
+    if (!lm->m)
+        return owt_cfg_error(where, d, "message '%s' is not in the DBC", name);
+    if (owt_e2e_layout(lm->m, &lm->e2e) == 0)
+        lm->has_e2e = 1;
+    owt_e2e_rx_init(&lm->rx, 3);
+    return 0;
+}
+
+static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants,
+                         struct owt_diag *d)
+{
+    for (size_t i = 0; constants && i < owt_cfg_len(constants); i++) {
+        const char *sname = owt_cfg_key_at(constants, i);
+        const struct owt_dbc_signal *s = sname ? owt_dbc_find_signal(lm->m, sname) : NULL;
+        if (!s || lm->nsig >= LK_MAX_SIG)
+            continue;
+        const char *v = owt_cfg_scalar(owt_cfg_item(constants, i));
+        char *end;
+        double x = v ? strtod(v, &end) : NAN;
+        if (!v || *end || !isfinite(x))
+            return owt_cfg_error(owt_cfg_item(constants, i), d, "constant '%s': want a number",
+                                 sname);
+        owt_cfg_mark_used(owt_cfg_item(constants, i));
+        lm->sig[lm->nsig++] = (struct lk_sig){s, -1, 1, x};
+    }
+    return 0;
+}
+
+static int map_message(struct owt_ctl_link *l, const struct owt_dbc *dbc,
+                       const struct owt_cfg_node *item, int is_tx, const struct owt_cfg_node *consts,
+                       double dt_s, struct owt_diag *d)
+{
+    const char *mname = NULL;
+    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
+    if (rc)
+        return rc;
+    struct lk_msg tmp;
+    rc = msg_init(&tmp, dbc, mname, item, d);
+    if (rc)
+        return rc;
+    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
+    for (size_t i = 0; sigs && i < owt_cfg_len(sigs); i++) {
+        const char *sname = owt_cfg_key_at(sigs, i), *q = owt_cfg_scalar(owt_cfg_item(sigs, i));
+        const char *const *names = is_tx ? in_names : cmd_names;
+        int nn = is_tx ? IN_N : CMD_N, slot = -1;
+        for (int k = 0; q && k < nn; k++)
+            if (!strcmp(q, names[k]))
+                slot = k;
+        if (slot < 0)
+            continue; /* a quantity the controller does not use */
+        const struct owt_dbc_signal *s = owt_dbc_find_signal(tmp.m, sname);
+        if (!s)
+            return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
+                                 sname, mname);
+        double k;
+        if (unit_k(q, s->unit, &k))
+            return owt_cfg_error(owt_cfg_item(sigs, i), d,
+                                 "signal '%s' is in '%s', which does not convert to '%s'", sname,
+                                 s->unit, q);
+        if (tmp.nsig >= LK_MAX_SIG)
+            return owt_cfg_error(item, d, "more than %d signals", LK_MAX_SIG);
+        tmp.sig[tmp.nsig++] = (struct lk_sig){s, slot, k, 0};
+    }
+    if (tmp.nsig == 0)
+        return 0;
+    if (is_tx) {
+        double period_ms = tmp.m->cycle_time_ms;
+        const struct owt_cfg_node *pn = owt_cfg_child(item, "period_ms");
+        if (pn && owt_cfg_scalar(pn))
+            period_ms = strtod(owt_cfg_scalar(pn), NULL);
+        tmp.required = period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9);
+        if (l->nin >= LK_MAX_MSG)
+            return owt_cfg_error(item, d, "too many messages");
+        l->in[l->nin++] = tmp;
+        l->n_required += (size_t)tmp.required;
+    } else {
+        rc = add_constants(&tmp, consts, d);
+        if (rc)
+            return rc;
+        if (l->ncmd >= LK_MAX_MSG)
+            return owt_cfg_error(item, d, "too many messages");
+        l->cmd[l->ncmd++] = tmp;
+    }
+    return 0;
+}
+
+static const struct owt_dbc_signal *first_payload_sig(const struct lk_msg *m)
+{
+    for (size_t i = 0; i < m->m->n_signals; i++)
+        if (!is_e2e_sig(m, &m->m->signals[i]))
+            return &m->m->signals[i];
+    return NULL;
+}
+
+int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
+                        const struct owt_cfg_node *constants, double dt_s,
+                        struct owt_ctl_link **out, struct owt_diag *d)
+{
+    *out = NULL;
+    struct owt_ctl_link *l = calloc(1, sizeof *l);
+    if (!l)
+        return OWT_E_NOMEM;
+    const struct owt_cfg_node *tx = owt_cfg_child(busmap, "tx"), *rx = owt_cfg_child(busmap, "rx");
+    int rc = 0;
+    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
+        rc = owt_cfg_error(tx ? tx : busmap, d, "tx: expected a list of messages");
+    for (size_t i = 0; !rc && i < owt_cfg_len(tx); i++)
+        rc = map_message(l, dbc, owt_cfg_item(tx, i), 1, NULL, dt_s, d);
+    for (size_t i = 0; !rc && rx && i < owt_cfg_len(rx); i++)
+        rc = map_message(l, dbc, owt_cfg_item(rx, i), 0, constants, dt_s, d);
+    const char *name = NULL;
+    if (!rc)
+        rc = owt_cfg_get_string(busmap, "sync", OWT_CFG_OPTIONAL, NULL, &name, d);
+    if (!rc && name) {
+        rc = msg_init(&l->sync, dbc, name, owt_cfg_child(busmap, "sync"), d);
+        l->has_sync = !rc;
+        l->sync_seq = l->has_sync ? first_payload_sig(&l->sync) : NULL;
+    }
+    name = NULL;
+    if (!rc)
+        rc = owt_cfg_get_string(busmap, "heartbeat", OWT_CFG_OPTIONAL, NULL, &name, d);
+    if (!rc && name) {
+        rc = msg_init(&l->hb, dbc, name, owt_cfg_child(busmap, "heartbeat"), d);
+        l->has_hb = !rc;
+        l->hb_state = l->has_hb ? first_payload_sig(&l->hb) : NULL;
+    }
+    if (rc) {
+        free(l);
+        return rc;
+    }
+    *out = l;
+    return 0;
+}
+
+void owt_ctl_link_free(struct owt_ctl_link **l)
+{
+    if (l && *l) {
+        free(*l);
+        *l = NULL;
+    }
+}
+
+void owt_ctl_link_begin_step(struct owt_ctl_link *l)
+{
+    for (size_t i = 0; i < l->nin; i++)
+        l->in[i].seen = 0;
+    l->n_seen = 0;
+}
+
+size_t owt_ctl_link_n_required(const struct owt_ctl_link *l)
+{
+    return l->n_required;
+}
+
+static void update_input(struct owt_ctl_link *l)
+{
+    struct owt_ctl_in *in = &l->input;
+    in->nacelle_accel_mps2[0] = l->vals[IN_ACC_FA];
+    in->nacelle_accel_mps2[1] = l->vals[IN_ACC_SS];
+    in->damper_stroke_m[0] = l->vals[IN_STROKE_FA];
+    in->damper_stroke_m[1] = l->vals[IN_STROKE_SS];
+    in->damper_vel_mps[0] = l->vals[IN_DVEL_FA];
+    in->damper_vel_mps[1] = l->vals[IN_DVEL_SS];
+    in->hub_wind_mps = l->vals[IN_WIND];
+    in->rotor_speed_radps = l->vals[IN_SPEED];
+    double sum = 0;
+    int n = 0;
+    for (int k = IN_PITCH0; k <= IN_PITCH2; k++)
+        if (l->have[k]) {
+            sum += l->vals[k];
+            n++;
+        }
+    in->pitch_rad = n ? sum / n : NAN;
+}
+
+int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
+{
+    l->st.rx_frames++;
+    struct lk_msg *m = NULL;
+    if (!(f->id & (FRAME_ERR | FRAME_RTR)))
+        for (size_t i = 0; i < l->nin; i++)
+            if (l->in[i].m->id == f->id)
+                m = &l->in[i];
+    if (!m) {
+        l->st.rx_unknown++;
+        return 0;
+    }
+    if (f->len < m->m->size_B) {
+        l->st.rx_bad_len++;
+        return 0;
+    }
+    if (m->has_e2e) {
+        uint8_t ctr;
+        if (owt_e2e_verify(&m->e2e, f->data, f->len, &ctr)) {
+            l->st.rx_bad_crc++;
+            return 0;
+        }
+        enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
+        if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
+            l->st.rx_counter_errors++; /* counted; the values are still the newest we have */
+    }
+    for (size_t i = 0; i < m->nsig; i++) {
+        double phys;
+        if (owt_dbc_decode(m->m, m->sig[i].sig, f->data, f->len, &phys) == 0 && isfinite(phys)) {
+            l->vals[m->sig[i].slot] = phys / m->sig[i].k;
+            l->have[m->sig[i].slot] = 1;
+        }
+    }
+    update_input(l);
+    l->st.rx_used++;
+    if (m->required && !m->seen) {
+        m->seen = 1;
+        l->n_seen++;
+    }
+    return l->n_required > 0 && l->n_seen == l->n_required;
+}
+
+const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l)
+{
+    return &l->input;
+}
+
+static void frame_start(const struct lk_msg *m, struct frame *f)
+{
+    memset(f, 0, sizeof *f);
+    f->id = m->m->id;
+    f->len = m->m->size_B;
+    if (m->m->is_fd) {
+        f->flags = FRAME_FD | (m->m->brs ? FRAME_BRS : 0);
+        f->len = frame_fd_len(f->len);
+    }
+}
+
+static void frame_finish(struct lk_msg *m, struct frame *f)
+{
+    if (m->has_e2e) {
+        owt_e2e_protect(&m->e2e, f->data, m->alive);
+        m->alive = (uint8_t)((m->alive + 1) & 15);
+    }
+}
+
+int owt_ctl_link_sync_frame(struct owt_ctl_link *l, unsigned long long step, int resend,
+                            struct frame *f)
+{
+    if (!l->has_sync)
+        return OWT_E_NOTFOUND;
+    if (resend && l->have_last_sync) {
+        *f = l->last_sync;
+        return 0;
+    }
+    frame_start(&l->sync, f);
+    if (l->sync_seq) {
+        uint64_t mask = l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
+        owt_dbc_put_raw(l->sync_seq, f->data, f->len, (uint64_t)step & mask);
+    }
+    frame_finish(&l->sync, f);
+    l->last_sync = *f;
+    l->have_last_sync = 1;
+    return 0;
+}
+
+size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_out *out,
+                                   struct frame *fr, size_t max)
+{
+    double v[CMD_N];
+    v[CMD_PITCH_ALL] = v[CMD_PITCH0] = v[CMD_PITCH1] = v[CMD_PITCH2] = out->pitch_cmd_rad;
+    v[CMD_DAMP_FA] = out->damper_force_N[0];
+    v[CMD_DAMP_SS] = out->damper_force_N[1];
+    size_t n = 0;
+    for (size_t i = 0; i < l->ncmd && n < max; i++) {
+        struct lk_msg *m = &l->cmd[i];
+        struct frame *f = &fr[n++];
+        frame_start(m, f);
+        for (size_t k = 0; k < m->nsig; k++) {
+            const struct lk_sig *s = &m->sig[k];
+            double phys = s->slot < 0 ? s->value : v[s->slot] * s->k;
+            owt_dbc_encode(s->sig, f->data, f->len, phys, NULL);
+        }
+        frame_finish(m, f);
+    }
+    return n;
+}
+
+int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f)
+{
+    if (!l->has_hb)
+        return OWT_E_NOTFOUND;
+    frame_start(&l->hb, f);
+    if (l->hb_state)
+        owt_dbc_put_raw(l->hb_state, f->data, f->len, state);
+    frame_finish(&l->hb, f);
+    return 0;
+}
+
+const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l)
+{
+    return &l->st;
+}

@@ -1,0 +1,371 @@
+/* owt_ctl_main.c: owt-ctl, the reference controller as a separate program (DESIGN.md 2.5).
+ * It stands in for controller firmware: decodes the emulator's frames through the DBC and
+ * the mapping file at run time, runs the active tower damper and the pitch law
+ * (owt/ctl.h) and writes E2E-protected command frames and a heartbeat.
+ *
+ * Lock-step (--lockstep) makes it the master: per step it sends SYNC, waits until the
+ * emulator's answer for that step is complete, computes, sends the commands (taken by the
+ * emulator at the next step boundary) and only then the next SYNC, so the closed loop is
+ * the same whatever the timing. The first SYNC is repeated byte for byte every 0.5 s until
+ * the emulator answers (it may still be starting; a copy it already took is rejected as a
+ * repeated alive counter, so this can never step it twice). Without --lockstep it runs
+ * periodically on absolute CLOCK_MONOTONIC deadlines, using the newest frames.
+ * Exit: 0 done, 1 bus failure or no answer within --timeout, 2 bad usage or configuration. */
+#include <errno.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "owt/bus.h"
+#include "owt/cfg.h"
+#include "owt/ctl.h"
+#include "owt/dbc.h"
+#include "owt/frame.h"
+#include "owt/rt.h"
+
+#ifndef OWT_SOURCE_DIR_STR
+#define OWT_SOURCE_DIR_STR "."
+#endif
+
+static volatile sig_atomic_t stop_sig;
+static void on_signal(int sig)
+{
+    stop_sig = sig;
+}
+
+struct args {
+    const char *bus, *backend, *config, *dbc, *map, *csv;
+    int lockstep, mode, quiet;
+    unsigned long long steps;
+    double timeout_s;
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
+            "               [--steps N] [--mode off|passive|active] [--timeout S] [--csv FILE]\n"
+            "               [--backend socketcan] [-q]\n"
+            "  The reference controller: active tower damper + pitch law over CAN.\n"
+            "  --config  controller settings (default config/ctl.yaml)\n"
+            "  --dbc     CAN matrix (default can/owt.dbc); --map the emulator's mapping file\n"
+            "            (default config/busmap.yaml): signals are decoded through both at run time\n"
+            "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
+            "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
+            "  --mode    damper mode, overrides the config\n"
+            "  --timeout seconds to wait for an answer before giving up (default 30)\n"
+            "  --csv     write the controller's inputs and outputs per step\n");
+}
+
+static int parse(int argc, char **argv, struct args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->backend = "socketcan";
+    a->config = OWT_SOURCE_DIR_STR "/config/ctl.yaml";
+    a->dbc = OWT_SOURCE_DIR_STR "/can/owt.dbc";
+    a->map = OWT_SOURCE_DIR_STR "/config/busmap.yaml";
+    a->mode = -1;
+    a->timeout_s = 30;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "-h") || !strcmp(o, "--help"))
+            return 1;
+        if (!strcmp(o, "--lockstep")) {
+            a->lockstep = 1;
+            continue;
+        }
+        if (!strcmp(o, "-q")) {
+            a->quiet = 1;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "owt-ctl: %s needs a value (or is unknown)\n", o);
+            return 2;
+        }
+        i++;
+        char *end;
+        if (!strcmp(o, "--bus"))
+            a->bus = v;
+        else if (!strcmp(o, "--backend"))
+            a->backend = v;
+        else if (!strcmp(o, "--config"))
+            a->config = v;
+        else if (!strcmp(o, "--dbc"))
+            a->dbc = v;
+        else if (!strcmp(o, "--map"))
+            a->map = v;
+        else if (!strcmp(o, "--csv"))
+            a->csv = v;
+        else if (!strcmp(o, "--mode")) {
+            a->mode = owt_ctl_damper_mode_parse(v);
+            if (a->mode < 0) {
+                fprintf(stderr, "owt-ctl: --mode wants off, passive or active, not '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(o, "--steps")) {
+            errno = 0;
+            a->steps = strtoull(v, &end, 10);
+            if (errno || *end || end == v || v[0] == '-') {
+                fprintf(stderr, "owt-ctl: --steps wants a count, not '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(o, "--timeout")) {
+            errno = 0;
+            a->timeout_s = strtod(v, &end);
+            if (errno || *end || end == v || !(a->timeout_s > 0)) {
+                fprintf(stderr, "owt-ctl: --timeout wants seconds > 0, not '%s'\n", v);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "owt-ctl: unknown option '%s'\n", o);
+            return 2;
+        }
+    }
+    if (!a->bus) {
+        fprintf(stderr, "owt-ctl: --bus IFACE is required\n");
+        return 2;
+    }
+    return 0;
+}
+
+struct run {
+    struct args a;
+    struct owt_cfg *cfg, *map;
+    struct owt_dbc *dbc;
+    struct owt_bus *bus;
+    struct owt_ctl_link *link;
+    struct owt_ctl ctl;
+    FILE *csv;
+    unsigned hb_every;
+    unsigned long long tx_retry_fail;
+};
+
+static int report_diag(const char *what, int rc, const struct owt_diag *d)
+{
+    char buf[1200];
+    fprintf(stderr, "owt-ctl: %s: %s\n", what, d->msg[0] ? owt_diag_format(d, buf, sizeof buf) : owt_strerror(rc));
+    return rc;
+}
+
+static int setup(struct run *r)
+{
+    struct owt_diag d = {0};
+    struct owt_ctl_params p;
+    int rc = owt_cfg_load(r->a.config, &r->cfg, &d);
+    if (rc)
+        return report_diag("config", rc, &d), 2;
+    const struct owt_cfg_node *c = owt_cfg_child(owt_cfg_root(r->cfg), "ctl");
+    rc = owt_ctl_params_from_cfg(c, &p, &d);
+    if (rc)
+        return report_diag("config", rc, &d), 2;
+    if (r->a.mode >= 0)
+        p.damper.mode = r->a.mode;
+    rc = owt_ctl_init(&r->ctl, &p, NAN);
+    if (rc)
+        return report_diag("config", rc, &d), 2;
+    rc = owt_dbc_load(r->a.dbc, &r->dbc, &d);
+    if (rc)
+        return report_diag("DBC", rc, &d), 2;
+    rc = owt_cfg_load(r->a.map, &r->map, &d);
+    if (rc)
+        return report_diag("mapping", rc, &d), 2;
+    rc = owt_ctl_link_create(r->dbc, owt_cfg_root(r->map), c ? owt_cfg_child(c, "constants") : NULL,
+                             p.dt_s, &r->link, &d);
+    if (rc)
+        return report_diag("mapping", rc, &d), 2;
+    rc = owt_cfg_check_unused(r->cfg, &d);
+    if (rc)
+        return report_diag("config", rc, &d), 2;
+    if (r->a.lockstep && owt_ctl_link_n_required(r->link) == 0) {
+        fprintf(stderr, "owt-ctl: the mapping sends none of the controller's inputs every step "
+                        "(%.6g s): lock-step would never see a complete answer\n", p.dt_s);
+        return 2;
+    }
+    r->hb_every = 1;
+    const struct owt_dbc_message *hb = owt_dbc_find_message(r->dbc, "CtlHeartbeat");
+    if (hb && hb->cycle_time_ms > 0)
+        r->hb_every = (unsigned)fmax(1.0, floor(hb->cycle_time_ms * 1e-3 / p.dt_s + 1e-9));
+    if (r->a.csv) {
+        r->csv = fopen(r->a.csv, "w");
+        if (!r->csv) {
+            fprintf(stderr, "owt-ctl: cannot write %s: %s\n", r->a.csv, strerror(errno));
+            return 2;
+        }
+        fprintf(r->csv, "t_s,step,nacelle_accel_fa_mps2,nacelle_accel_ss_mps2,vel_est_fa_mps,"
+                        "vel_est_ss_mps,damper_stroke_fa_m,damper_stroke_ss_m,damper_cmd_fa_N,"
+                        "damper_cmd_ss_N,hub_wind_mps,rotor_speed_radps,pitch_rad,pitch_cmd_rad\n");
+    }
+    struct owt_bus_opts bo = {0};
+    rc = owt_bus_open(r->a.backend, r->a.bus, &bo, &r->bus, &d);
+    if (rc)
+        return report_diag("bus", rc, &d), rc == OWT_E_NOTFOUND ? 2 : 1;
+    return 0;
+}
+
+static int send_frame(struct run *r, const struct frame *f)
+{
+    int rc = owt_bus_send(r->bus, f);
+    for (int i = 0; (rc == -ENOBUFS || rc == -EAGAIN) && i < 1000 && !stop_sig; i++) {
+        struct timespec ts = {0, 200000};
+        nanosleep(&ts, NULL);
+        rc = owt_bus_send(r->bus, f);
+    }
+    return rc;
+}
+
+static double now_s(void)
+{
+    return (double)owt_rt_now_ns() * 1e-9;
+}
+
+/* Receive until the step's answer is complete. 0 ok, 1 timeout/stop, <0 bus error. */
+static int wait_answer(struct run *r, unsigned long long step)
+{
+    double t0 = now_s(), last_sync = t0;
+    int fd = owt_bus_pollfd(r->bus);
+    for (;;) {
+        struct frame f;
+        int rc;
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0)
+            if (owt_ctl_link_rx(r->link, &f))
+                return 0;
+        if (rc != -EAGAIN && rc != OWT_E_BADFRAME)
+            return rc;
+        if (stop_sig)
+            return 1;
+        double t = now_s();
+        if (t - t0 > r->a.timeout_s) {
+            fprintf(stderr, "owt-ctl: no complete answer to SYNC of step %llu within %.3g s\n", step,
+                    r->a.timeout_s);
+            return 1;
+        }
+        if (step == 0 && t - last_sync > 0.5) {
+            struct frame s;
+            owt_ctl_link_sync_frame(r->link, step, 1, &s);
+            rc = send_frame(r, &s);
+            if (rc)
+                return rc;
+            last_sync = t;
+        }
+        if (fd >= 0) {
+            struct pollfd p = {.fd = fd, .events = POLLIN};
+            poll(&p, 1, 50);
+        } else {
+            struct timespec ts = {0, 1000000};
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
+static int control_step(struct run *r, unsigned long long step)
+{
+    struct owt_ctl_out out;
+    const struct owt_ctl_in *in = owt_ctl_link_input(r->link);
+    owt_ctl_step(&r->ctl, in, &out);
+    struct frame fr[8];
+    size_t n = owt_ctl_link_command_frames(r->link, &out, fr, 8);
+    for (size_t i = 0; i < n; i++) {
+        int rc = send_frame(r, &fr[i]);
+        if (rc)
+            return rc;
+    }
+    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, 1, &fr[0]) == 0) {
+        int rc = send_frame(r, &fr[0]);
+        if (rc)
+            return rc;
+    }
+    if (r->csv)
+        fprintf(r->csv, "%.9g,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                (double)(step + 1) * r->ctl.p.dt_s, step, in->nacelle_accel_mps2[0],
+                in->nacelle_accel_mps2[1], out.vel_est_mps[0], out.vel_est_mps[1],
+                in->damper_stroke_m[0], in->damper_stroke_m[1], out.damper_force_N[0],
+                out.damper_force_N[1], in->hub_wind_mps, in->rotor_speed_radps, in->pitch_rad,
+                out.pitch_cmd_rad);
+    return 0;
+}
+
+static int run_lockstep(struct run *r, unsigned long long *done)
+{
+    for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
+        struct frame s;
+        owt_ctl_link_begin_step(r->link);
+        owt_ctl_link_sync_frame(r->link, k, 0, &s);
+        int rc = send_frame(r, &s);
+        if (!rc)
+            rc = wait_answer(r, k);
+        if (!rc)
+            rc = control_step(r, k);
+        if (rc)
+            return rc;
+        *done = k + 1;
+    }
+    return 0;
+}
+
+static int run_periodic(struct run *r, unsigned long long *done)
+{
+    struct owt_rt_clock clk;
+    int rc = owt_rt_clock_start(&clk, (int64_t)llround(r->ctl.p.dt_s * 1e9));
+    for (unsigned long long k = 0; !rc && !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
+        rc = owt_rt_wait(&clk, NULL, NULL, NULL);
+        struct frame f;
+        int rx;
+        while (!rc && (rx = owt_bus_recv(r->bus, &f)) == 0)
+            owt_ctl_link_rx(r->link, &f);
+        if (!rc)
+            rc = control_step(r, k);
+        if (!rc)
+            *done = k + 1;
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    struct run r;
+    memset(&r, 0, sizeof r);
+    int st = parse(argc, argv, &r.a);
+    if (st == 1) {
+        usage(stdout);
+        return 0;
+    }
+    if (st) {
+        usage(stderr);
+        return 2;
+    }
+    st = setup(&r);
+    if (!st) {
+        struct sigaction sa = {.sa_handler = on_signal};
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        unsigned long long done = 0;
+        int rc = r.a.lockstep ? run_lockstep(&r, &done) : run_periodic(&r, &done);
+        if (rc < 0) {
+            fprintf(stderr, "owt-ctl: bus: %s\n", owt_strerror(rc));
+            st = 1;
+        } else if (rc > 0) {
+            st = stop_sig ? 128 + (int)stop_sig : 1;
+        }
+        const struct owt_ctl_link_stats *ls = owt_ctl_link_stats(r.link);
+        if (!r.a.quiet)
+            fprintf(stderr, "owt-ctl: %llu steps (%s, damper %s), rx %llu frames (%llu used, %llu bad "
+                            "CRC, %llu bad length, %llu counter errors)\n",
+                    done, r.a.lockstep ? "lock-step" : "periodic",
+                    owt_ctl_damper_mode_name(r.ctl.p.damper.mode), ls->rx_frames, ls->rx_used,
+                    ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors);
+    }
+    if (r.csv && fclose(r.csv) && !st) {
+        fprintf(stderr, "owt-ctl: writing %s failed\n", r.a.csv);
+        st = 1;
+    }
+    owt_bus_close(&r.bus);
+    owt_ctl_link_free(&r.link);
+    owt_dbc_free(&r.dbc);
+    owt_cfg_free(&r.map);
+    owt_cfg_free(&r.cfg);
+    return st;
+}

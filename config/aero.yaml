@@ -17,7 +17,7 @@ tip_loss: true
 hub_loss: true
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
 torsion_file: iea22/blade_beamdyn_6x6.csv # GJ = K66: quasi-static blade torsion (see docs)
-torsion_passes_count: 3                   # twist updates per call (fixed-point passes)
+torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2
 pitch:
   natural_freq_Hz: 1.0                    # ROSCO IEA-22 actuator model

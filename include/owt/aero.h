@@ -72,8 +72,17 @@ struct owt_aero_out {
 };
 
 /* Loads on every element for the given state. pn/pt may be NULL (then only the totals are
- * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc. */
+ * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc.
+ * State carried between calls (so the result depends on the call history, deterministically):
+ * the inflow angles warm-start the root finds (the result moves by < 1e-9 rad), and the
+ * blade's static elastic twist (torsion model) is refined by aero.torsion_passes_count
+ * fixed-point passes per call starting from the previous call's twist; each pass removes
+ * about 93 % of the remaining error, so a steady state converges over a few calls.
+ * owt_aero_reset() returns to the initial state, for bit-identical re-simulation. */
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
+
+/* Forget the warm start and the carried twist (as after create). RT-safe. */
+void owt_aero_reset(struct owt_aero *a);
 
 /* Static elastic twist of blade j (nose-up positive, rad, per element) from the last call,
  * when aero.torsion_file is set (zeros otherwise); borrowed. See docs/model-aero.md. */

@@ -212,7 +212,7 @@ static int bem_solve(struct bem_ctx *c, double phi_guess, double *phi_out)
     /* Warm start: a small bracket around the previous solution, if it holds a sign change
      * on the same side of zero (the residual's branches differ across phi = 0). */
     if (phi_guess > 2.0 * eps && phi_guess < M_PI / 2) {
-        double d = 0.02;
+        double d = 0.003; /* typical change between passes and between steps */
         lo = fmax(phi_guess - d, eps);
         hi = fmin(phi_guess + d, M_PI / 2);
         flo = bem_residual(c, lo);
@@ -303,9 +303,12 @@ static void update_torsion(struct owt_aero *a, int j)
         tq[k] = outboard + 0.5 * mw;
         outboard += mw;
     }
+    /* A stalled or reversed blade far from any operating point can drive the fixed point
+     * somewhere unphysical: the twist is bounded to +-0.3 rad (17 deg). */
     for (size_t k = 0; k < a->n; k++) {
         double inc = a->w_m[k] * tq[k] / a->gj_Nm2[k];
-        a->tors_rad[j][k] = tw + 0.5 * inc;
+        double t = tw + 0.5 * inc;
+        a->tors_rad[j][k] = t > 0.3 ? 0.3 : t < -0.3 ? -0.3 : t;
         tw += inc;
     }
 }
@@ -427,11 +430,19 @@ double owt_aero_hub_radius_m(const struct owt_aero *a) { return a->r_hub_m; }
 double owt_aero_hub_height_m(const struct owt_aero *a) { return a->hub_height_m; }
 const struct owt_wind *owt_aero_wind(const struct owt_aero *a) { return a->wind; }
 
+void owt_aero_reset(struct owt_aero *a)
+{
+    a->have_prev = 0;
+    for (int j = 0; j < NB; j++)
+        for (size_t i = 0; i < a->n; i++)
+            a->tors_rad[j][i] = 0.0;
+}
+
 void owt_aero_set_wind(struct owt_aero *a, struct owt_wind *w)
 {
     owt_wind_free(&a->wind);
     a->wind = w;
-    a->have_prev = 0;
+    owt_aero_reset(a);
 }
 
 void owt_aero_free(struct owt_aero **pa)

@@ -194,6 +194,61 @@ int main(void)
         loads_conv(a, &in, &o0);
         CHECK_REL(o0.thrust_N, t_plus, 1e-9);
     }
+    /* Robustness (Ning 2014: a bracket always exists): a turbulent field and random
+     * states far from the schedule -- pitch -5..60 deg, rotor 0..0.9 rad/s, hub and blade
+     * velocities +-4 m/s -- never leave an element unconverged, and every load is finite. */
+    {
+        struct owt_wind_turb_params tp;
+        owt_wind_turb_defaults(&tp, 18.0, 60.0, 5);
+        tp.ny = tp.nz = 7;
+        struct owt_wind *w = NULL;
+        CHECK_OK(owt_wind_generate(&tp, &w));
+        owt_aero_set_wind(a, w);
+        uint64_t x = 88172645463325252u;
+        static double fv[3][1024], ev[3][1024];
+        unsigned bad = 0, nonfinite = 0;
+        double first_thrust = 0.0;
+        for (int pass = 0; pass < 2; pass++) {
+            owt_aero_reset(a);
+            x = 88172645463325252u;
+            for (int k = 0; k < 300; k++) {
+                double u[8];
+                for (int q = 0; q < 8; q++) { /* xorshift64, uniform [0, 1) */
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    u[q] = (double)(x >> 11) * 0x1.0p-53;
+                }
+                struct owt_aero_in in = {.t_s = 0.2 * k, .rotor_speed_radps = 0.9 * u[0],
+                                         .hub_vel_fa_mps = 8.0 * (u[1] - 0.5),
+                                         .hub_vel_ss_mps = 8.0 * (u[2] - 0.5)};
+                struct owt_aero_out o;
+                for (int j = 0; j < 3; j++) {
+                    in.azimuth_rad[j] = 2.0 * M_PI * (u[3] + j / 3.0);
+                    in.pitch_rad[j] = (-5.0 + 65.0 * u[4 + j]) * M_PI / 180.0;
+                    for (size_t i = 0; i < n; i++) {
+                        fv[j][i] = 8.0 * (u[7] - 0.5) * owt_aero_element_r_m(a)[i] / 142.0;
+                        ev[j][i] = -fv[j][i];
+                    }
+                    in.flap_vel_mps[j] = fv[j];
+                    in.edge_vel_mps[j] = ev[j];
+                    o.pn_Npm[j] = pn[j];
+                    o.pt_Npm[j] = pt[j];
+                }
+                CHECK_OK(owt_aero_loads(a, &in, &o));
+                bad += o.unconverged;
+                for (int j = 0; j < 3; j++)
+                    for (size_t i = 0; i < n; i++)
+                        nonfinite += !isfinite(pn[j][i]) || !isfinite(pt[j][i]);
+                if (k == 299 && pass == 0)
+                    first_thrust = o.thrust_N;
+                if (k == 299 && pass == 1) /* reset: the same history, the same bits */
+                    CHECK(o.thrust_N == first_thrust);
+            }
+        }
+        CHECK_EQ_U64(bad, 0);
+        CHECK_EQ_U64(nonfinite, 0);
+    }
     owt_aero_free(&a);
     CHECK(a == NULL);
     owt_csv_free(&ss);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "owt/cfg.h"
 #include "owt/wind.h"
 
 #define NT (1u << 15) /* 3276.8 s at 0.1 s: a long record, periodic */
@@ -50,9 +51,41 @@ static void test_steady_hub(void)
     CHECK(owt_wind_hub_series(tb, u, 2, 170.0, 0.0, &w) == OWT_E_RANGE);
 }
 
+static void test_config(void)
+{
+    static const char ok[] = "kind: turbulent\nhub_speed_mps: 12\nduration_s: 20\ngrid_points_count: 3\n"
+                             "grid_width_m: 200\ngrid_height_m: 200\nturb_class: C\nbts_file: x.bts\n";
+    struct owt_cfg *c = NULL;
+    struct owt_diag d = {0};
+    struct owt_wind *w = NULL;
+    CHECK_OK(owt_cfg_parse(ok, sizeof ok - 1, "wind.yaml", &c, &d));
+    CHECK_OK(owt_wind_create(owt_cfg_root(c), &w, &d));
+    CHECK_OK(owt_cfg_check_unused(c, &d)); /* keys of other kinds are accepted */
+    struct owt_wind_grid g;
+    CHECK_OK(owt_wind_grid(w, &g));
+    CHECK_EQ_U64(g.ny, 3);
+    CHECK_EQ_U64(g.nt, 200);
+    CHECK_NEAR(g.dy_m, 100.0, 1e-12);
+    CHECK_NEAR(owt_wind_hub_speed_mps(w), 12.0, 0.0);
+    owt_wind_free(&w);
+    owt_cfg_free(&c);
+    static const char typo[] = "kind: steady\nhub_speed_mps: 12\nshear_exponent: 0.2\n";
+    CHECK_OK(owt_cfg_parse(typo, sizeof typo - 1, "wind.yaml", &c, &d));
+    CHECK(owt_wind_create(owt_cfg_root(c), &w, &d) == OWT_E_CONFIG);
+    CHECK(w == NULL);
+    CHECK_EQ_I64(d.line, 3);
+    CHECK(strstr(d.msg, "shear_exponent") != NULL);
+    owt_cfg_free(&c);
+    static const char badkind[] = "kind: gusty\n";
+    CHECK_OK(owt_cfg_parse(badkind, sizeof badkind - 1, "wind.yaml", &c, &d));
+    CHECK(owt_wind_create(owt_cfg_root(c), &w, &d) == OWT_E_CONFIG);
+    owt_cfg_free(&c);
+}
+
 int main(void)
 {
     test_steady_hub();
+    test_config();
 
     /* IEC closed forms */
     CHECK_NEAR(owt_wind_sigma1_mps(OWT_WIND_CLASS_A, 10.0), 0.16 * 13.1, 1e-12);

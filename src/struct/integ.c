@@ -136,6 +136,15 @@ static int setup_erk(struct owt_integ *in)
         }
         f |= ERKStepSetTable(in->mem, in->table);
         f |= ERKStepSetFixedStep(in->mem, in->o.dt_s);
+        /* SUNDIALS 6.4.1 with the default Hermite interpolant reuses the last stage
+         * f(t+h, y + h k3) of the classical RK4 table as the first stage of the next step
+         * (observed: 3 RHS calls per step and a wrong second step; valid only for FSAL
+         * tables), and neither ERKStepReset nor ERKStepReInit alone cured it. With the
+         * Lagrange interpolant and an ERKStepReInit before every step, each step starts
+         * from f(t_n, y_n) with the inputs of that step: the textbook method
+         * (tests/struct/test_integ.c compares it with the in-house RK4 to round-off, and
+         * tests/struct/test_sim.c checks that the step allocates nothing). */
+        f |= ERKStepSetInterpolantType(in->mem, ARK_INTERP_LAGRANGE);
     } else {
         f |= ERKStepSetTableNum(in->mem, ARKODE_DORMAND_PRINCE_7_4_5);
         f |= ERKStepSStolerances(in->mem, in->o.rtol_ratio, in->o.atol);
@@ -292,10 +301,29 @@ int owt_integ_advance(struct owt_integ *in, double t_end_s, double *x)
             flag = CVodeSetStopTime(in->mem, t_end_s);
             if (flag >= 0)
                 flag = CVode(in->mem, t_end_s, in->y, &tret, CV_NORMAL);
-        } else {
+        } else if (in->o.method == OWT_INTEG_ARKODE_DOPRI) {
             flag = ERKStepSetStopTime(in->mem, t_end_s);
             if (flag >= 0)
                 flag = ERKStepEvolve(in->mem, t_end_s, in->y, &tret, ARK_NORMAL);
+        } else {
+            /* fixed step: one ERKStepReInit + Evolve per step (see setup_erk) */
+            const double t0 = in->t, span = t_end_s - t0;
+            long ns = (long)ceil(span / in->o.dt_s - 1e-9);
+            if (ns < 1)
+                ns = 1;
+            const double h = span / (double)ns;
+            flag = 0;
+            for (long k = 0; k < ns && flag >= 0; k++) {
+                double ta = t0 + (double)k * h, tb = k + 1 == ns ? t_end_s : t0 + (double)(k + 1) * h;
+                flag = ERKStepReInit(in->mem, sun_rhs, ta, in->y);
+                if (flag >= 0)
+                    flag = ERKStepSetFixedStep(in->mem, tb - ta);
+                if (flag >= 0)
+                    flag = ERKStepSetStopTime(in->mem, tb);
+                if (flag >= 0)
+                    flag = ERKStepEvolve(in->mem, tb, in->y, &tret, ARK_NORMAL);
+                in->st.steps++;
+            }
         }
         if ((rc = map_flag(in, flag)))
             return rc;
@@ -306,6 +334,9 @@ int owt_integ_advance(struct owt_integ *in, double t_end_s, double *x)
             CVodeGetNumSteps(in->mem, &ns);
             CVodeGetNumErrTestFails(in->mem, &nf);
             CVodeGetLastStep(in->mem, &hl);
+        } else if (in->o.method == OWT_INTEG_ARKODE_ERK) {
+            ns = in->st.steps;
+            ERKStepGetLastStep(in->mem, &hl);
         } else {
             ERKStepGetNumSteps(in->mem, &ns);
             ERKStepGetNumErrTestFails(in->mem, &nf);
@@ -325,8 +356,11 @@ int owt_integ_reset(struct owt_integ *in, double t_s, const double *x)
     in->t = t_s;
     if (in->o.method == OWT_INTEG_RK4)
         return 0;
+    /* ReInit rather than ERKStepReset: it also drops the stored f(t, y) (see setup_erk),
+     * so a first-same-as-last table (Dormand-Prince) does not reuse a stage computed with
+     * the previous inputs. Options and tables are kept; nothing is allocated. */
     int flag = in->o.method == OWT_INTEG_CVODE_BDF ? CVodeReInit(in->mem, t_s, in->y)
-                                                   : ERKStepReset(in->mem, t_s, in->y);
+                                                   : ERKStepReInit(in->mem, sun_rhs, t_s, in->y);
     return flag < 0 ? OWT_E_SOLVER : 0;
 }
 

@@ -364,7 +364,15 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
 #endif
     owt_model_set_input(s->model, &s->in);
     const double t1 = (double)(s->step + 1) * s->dt_s;
-    int rc = owt_integ_advance(s->integ, t1, s->x);
+    int rc;
+    /* Inputs are piecewise constant over steps: multistep (BDF) histories and the
+     * first-same-as-last stage of Dormand-Prince hold values from the previous inputs, so the
+     * adaptive methods restart at each step boundary (the fixed-step ones start every step
+     * from f(t_n, y_n) anyway). */
+    if (s->iopts.method == OWT_INTEG_ARKODE_DOPRI || s->iopts.method == OWT_INTEG_CVODE_BDF)
+        if ((rc = owt_integ_reset(s->integ, s->t_s, s->x)))
+            return rc;
+    rc = owt_integ_advance(s->integ, t1, s->x);
     if (rc)
         return rc;
 #ifdef OWT_HAVE_AERO

@@ -5,12 +5,23 @@
  *   owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan] [--iface vcan0]
  *                [--period-us 1000] [-n STEPS] [--set PATH=VALUE]... [--fixed-base 0|1]
  *                [--fifo PRIO] [--no-mlock] [--label NAME]
+ *                [--mode realtime|lockstep] [--plant sim|null]
  *   owt-bench-rt --timer-only [--period-us 1000] [-n STEPS]
  *
  * The simulator's step is forced to the loop period (--dt of owt_sim_opts). The emulator
  * runs STEPS ticks (owt_emu_run with max_steps); its own lateness histogram (1 us bins,
  * owt/rt.h) and overrun counter are then read back. --timer-only runs the bare
  * owt_rt_wait() loop with no work at all: the host's timer floor, cyclictest-style.
+ *
+ * --mode lockstep: the emulator in OWT_EMU_LOCKSTEP mode, served by the same poll loop as
+ * owt_emu_run() (owt_emu_lockstep_poll, then poll() on the bus), with a time stamp at the
+ * end of every step; the peer (owt-ctl --lockstep) sends SYNC and commands. Reported: steps
+ * per second from the first to the last step, and the step-to-step interval (one round trip
+ * of the peer: SYNC, step, answer frames, the peer's decode and commands) as median, p99,
+ * max, and the plant's own share of it. The run ends after STEPS steps, or with exit 1 when
+ * no SYNC comes for 30 s.
+ * --plant null: a plant that does no work (outputs stay 0), so that the runtime and the
+ * bus alone are measured; sim (default): the full simulator of CONFIG.
  *
  * On the loop backend the peer endpoint is never read (no controller): its queue is sized
  * for the whole run so that sends never fail; on SocketCAN the frames go to the interface
@@ -19,8 +30,12 @@
  * Prints one line:
  *   bench rt label=.. bus=.. period_us=.. steps=N late_median_us=.. late_p99_us=..
  *         late_max_us=.. overruns=.. skipped=.. tx_frames=.. tx_full=.. mlock_errno=..
- *         fifo_errno=.. maxrss_kB=..
+ *         fifo_errno=.. plant_median_us=.. plant_p99_us=.. maxrss_kB=..
+ *   bench lockstep label=.. bus=.. plant=.. steps=N elapsed_s=.. steps_per_s=..
+ *         rtt_median_us=.. rtt_p99_us=.. rtt_max_us=.. plant_median_us=.. maxrss_kB=..
  * Exit 0; 1 on a runtime error; 2 on bad arguments or input. */
+#include <errno.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,12 +61,65 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
+/* The plant under test, wrapped so that lock-step can tell the plant's time from the rest. */
+struct timed_plant {
+    const struct owt_plant *inner; /* NULL: the null plant */
+    double dt_s;
+    uint64_t step;
+    int64_t *plant_ns;             /* per step, preallocated */
+    size_t cap;
+};
+
+static int timed_step(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
+{
+    struct timed_plant *tp = ctx;
+    int64_t a = bench_now_ns();
+    int rc = 0;
+    if (tp->inner) {
+        rc = tp->inner->step(tp->inner->ctx, cmd, out);
+    } else {
+        out->step = tp->step + 1;
+        out->t_s = (double)(tp->step + 1) * tp->dt_s;
+    }
+    if (tp->step < tp->cap)
+        tp->plant_ns[tp->step] = bench_now_ns() - a;
+    tp->step++;
+    return rc;
+}
+
+/* owt_emu_run()'s lock-step loop with a time stamp per step. */
+static int lockstep_loop(struct owt_emu *emu, struct owt_bus *bus, long steps, int64_t *t_ns)
+{
+    struct pollfd pfd = {.fd = owt_bus_pollfd(bus), .events = POLLIN};
+    long k = 0;
+    int64_t idle_since = bench_now_ns();
+    while (k < steps && !g_stop) {
+        int n = 0;
+        int rc = owt_emu_lockstep_poll(emu, &n);
+        if (rc < 0)
+            return rc;
+        if (n) {
+            t_ns[k++] = bench_now_ns();
+            idle_since = t_ns[k - 1];
+            continue;
+        }
+        if (pfd.fd >= 0 && poll(&pfd, 1, 100) < 0 && errno != EINTR)
+            return -errno;
+        if (bench_now_ns() - idle_since > 30000000000LL) {
+            fprintf(stderr, "owt-bench-rt: no SYNC for 30 s after %ld steps\n", k);
+            return -ETIMEDOUT;
+        }
+    }
+    return k == steps ? 0 : -EINTR;
+}
+
 static void usage(void)
 {
     fprintf(stderr,
             "usage: owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan]\n"
             "                    [--iface IFACE] [--period-us US] [-n STEPS] [--set PATH=VALUE]...\n"
             "                    [--fixed-base 0|1] [--fifo PRIO] [--no-mlock] [--label NAME]\n"
+            "                    [--mode realtime|lockstep] [--plant sim|null]\n"
             "       owt-bench-rt --timer-only [--period-us US] [-n STEPS]\n");
 }
 
@@ -64,17 +132,19 @@ static void print_diag(const char *what, int rc, const struct owt_diag *d)
 
 static void print_hist(const char *label, const char *bus, long period_us, uint64_t steps,
                        const struct owt_rt_hist *h, uint64_t overruns, uint64_t skipped,
-                       uint64_t tx_frames, uint64_t tx_full, int mlock_errno, int fifo_errno)
+                       uint64_t tx_frames, uint64_t tx_full, int mlock_errno, int fifo_errno,
+                       double plant_median_us, double plant_p99_us)
 {
     printf("bench rt label=%s bus=%s period_us=%ld steps=%llu late_median_us=%.1f "
            "late_p99_us=%.1f late_max_us=%.1f overruns=%llu skipped=%llu tx_frames=%llu "
-           "tx_full=%llu mlock_errno=%d fifo_errno=%d maxrss_kB=%ld\n",
+           "tx_full=%llu mlock_errno=%d fifo_errno=%d plant_median_us=%.2f plant_p99_us=%.2f "
+           "maxrss_kB=%ld\n",
            label, bus, period_us, (unsigned long long)steps,
            (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3,
            (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3, (double)h->max_ns * 1e-3,
            (unsigned long long)overruns, (unsigned long long)skipped,
            (unsigned long long)tx_frames, (unsigned long long)tx_full, mlock_errno, fifo_errno,
-           bench_maxrss_kB());
+           plant_median_us, plant_p99_us, bench_maxrss_kB());
 }
 
 static int timer_only(long period_us, long steps, int lock_memory, int fifo)
@@ -93,14 +163,14 @@ static int timer_only(long period_us, long steps, int lock_memory, int fifo)
         return 1;
     }
     print_hist("timer-only", "none", period_us, h.count, &h, c.overruns, c.skipped, 0, 0,
-               rep.mlock_errno, rep.fifo_errno);
+               rep.mlock_errno, rep.fifo_errno, 0.0, 0.0);
     return 0;
 }
 
 int main(int argc, char **argv)
 {
     const char *cfg_path = NULL, *dbc_path = NULL, *map_path = NULL, *label = "rt";
-    const char *backend = "loop", *iface = "vcan0";
+    const char *backend = "loop", *iface = "vcan0", *mode = "realtime", *plant_kind = "sim";
     const char *sets[MAX_SETS];
     size_t n_sets = 0;
     long period_us = 1000, steps = 10000, fifo = 0;
@@ -136,6 +206,10 @@ int main(int argc, char **argv)
             backend = v;
         else if (!strcmp(a, "--iface"))
             iface = v;
+        else if (!strcmp(a, "--mode"))
+            mode = v;
+        else if (!strcmp(a, "--plant"))
+            plant_kind = v;
         else if (!strcmp(a, "--label"))
             label = v;
         else if (!strcmp(a, "--fixed-base"))
@@ -164,7 +238,9 @@ int main(int argc, char **argv)
     signal(SIGTERM, on_signal);
     if (only_timer)
         return timer_only(period_us, steps, lock_memory, (int)fifo);
-    if (!cfg_path || !dbc_path || !map_path) {
+    int lockstep = !strcmp(mode, "lockstep"), null_plant = !strcmp(plant_kind, "null");
+    if ((!lockstep && strcmp(mode, "realtime")) || (!null_plant && strcmp(plant_kind, "sim")) ||
+        (!cfg_path && !null_plant) || !dbc_path || !map_path) {
         usage();
         return 2;
     }
@@ -177,24 +253,46 @@ int main(int argc, char **argv)
     struct owt_sim *sim = NULL;
     struct owt_bus *bus = NULL, *peer = NULL;
     struct owt_emu *emu = NULL;
+    struct timed_plant tp;
+    memset(&tp, 0, sizeof tp);
+    struct owt_plant inner, plant;
+    int64_t *t_ns = NULL;
     int ret = 2;
-    int rc = owt_cfg_load(cfg_path, &cfg, &d);
-    if (rc) {
-        print_diag("configuration", rc, &d);
-        goto out;
-    }
-    for (size_t k = 0; k < n_sets; k++) {
-        rc = owt_cfg_set(cfg, sets[k], &d);
+    int rc = 0;
+    if (!null_plant) {
+        rc = owt_cfg_load(cfg_path, &cfg, &d);
         if (rc) {
-            print_diag(sets[k], rc, &d);
+            print_diag("configuration", rc, &d);
             goto out;
         }
+        for (size_t k = 0; k < n_sets; k++) {
+            rc = owt_cfg_set(cfg, sets[k], &d);
+            if (rc) {
+                print_diag(sets[k], rc, &d);
+                goto out;
+            }
+        }
+        rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
+        if (rc) {
+            print_diag("simulator", rc, &d);
+            goto out;
+        }
+        owt_sim_plant(sim, &inner);
+        tp.inner = &inner;
     }
-    rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
-    if (rc) {
-        print_diag("simulator", rc, &d);
+    tp.dt_s = so.dt_s;
+    tp.cap = (size_t)steps;
+    tp.plant_ns = calloc((size_t)steps, sizeof *tp.plant_ns);
+    t_ns = calloc((size_t)steps, sizeof *t_ns);
+    if (!tp.plant_ns || !t_ns) {
+        fprintf(stderr, "owt-bench-rt: out of memory\n");
+        ret = 1;
         goto out;
     }
+    plant.ctx = &tp;
+    plant.dt_s = so.dt_s;
+    plant.step = timed_step;
+    plant.reset = NULL;
     rc = owt_dbc_load(dbc_path, &dbc, &d);
     if (rc) {
         print_diag("DBC", rc, &d);
@@ -219,8 +317,6 @@ int main(int argc, char **argv)
         ret = 1;
         goto out;
     }
-    struct owt_plant plant;
-    owt_sim_plant(sim, &plant);
     struct owt_emu_setup es;
     memset(&es, 0, sizeof es);
     es.dbc = dbc;
@@ -228,13 +324,41 @@ int main(int argc, char **argv)
     es.bus = bus;
     es.plant = &plant;
     owt_emu_params_default(&es.params);
-    es.params.mode = OWT_EMU_REALTIME;
+    es.params.mode = lockstep ? OWT_EMU_LOCKSTEP : OWT_EMU_REALTIME;
+    es.params.watchdog_timeout_s = 3600.0; /* no safe-state transitions while measuring */
     es.params.period_s = so.dt_s;
     es.params.lock_memory = lock_memory;
     es.params.fifo_priority = (int)fifo;
     rc = owt_emu_create(&es, &emu, &d);
     if (rc) {
         print_diag("emulator", rc, &d);
+        goto out;
+    }
+    char busname[96];
+    snprintf(busname, sizeof busname, "%s%s%s", backend, strcmp(backend, "loop") ? ":" : "",
+             strcmp(backend, "loop") ? iface : "");
+    if (lockstep) {
+        rc = lockstep_loop(emu, bus, steps, t_ns);
+        if (rc) {
+            fprintf(stderr, "owt-bench-rt: lock-step stopped at step %llu: %s\n",
+                    (unsigned long long)owt_emu_step_index(emu), owt_strerror(rc));
+            ret = 1;
+            goto out;
+        }
+        /* intervals between consecutive steps: one round trip of the peer each */
+        size_t n_iv = (size_t)steps - 1;
+        double el_s = (double)(t_ns[steps - 1] - t_ns[0]) * 1e-9;
+        for (size_t k = 0; k < n_iv; k++)
+            t_ns[k] = t_ns[k + 1] - t_ns[k];
+        struct bench_quant qi, qp;
+        bench_quantiles(t_ns, n_iv, &qi);
+        bench_quantiles(tp.plant_ns, (size_t)steps, &qp);
+        printf("bench lockstep label=%s bus=%s plant=%s steps=%ld elapsed_s=%.4f steps_per_s=%.1f "
+               "rtt_median_us=%.2f rtt_p99_us=%.2f rtt_max_us=%.2f plant_median_us=%.2f "
+               "maxrss_kB=%ld\n",
+               label, busname, plant_kind, steps, el_s, el_s > 0 ? (double)n_iv / el_s : 0.0,
+               qi.median_us, qi.p99_us, qi.max_us, qp.median_us, bench_maxrss_kB());
+        ret = 0;
         goto out;
     }
     struct owt_rt_setup_report rep;
@@ -247,11 +371,11 @@ int main(int argc, char **argv)
         goto out;
     }
     const struct owt_emu_counters *c = owt_emu_counters(emu);
-    char busname[96];
-    snprintf(busname, sizeof busname, "%s%s%s", backend, bus && strcmp(backend, "loop") ? ":" : "",
-             strcmp(backend, "loop") ? iface : "");
+    struct bench_quant qp;
+    bench_quantiles(tp.plant_ns, tp.step < tp.cap ? tp.step : tp.cap, &qp);
     print_hist(label, busname, period_us, c->steps, owt_emu_hist(emu), c->overruns,
-               c->skipped_deadlines, c->tx_frames, c->tx_full, rep.mlock_errno, rep.fifo_errno);
+               c->skipped_deadlines, c->tx_frames, c->tx_full, rep.mlock_errno, rep.fifo_errno,
+               qp.median_us, qp.p99_us);
     ret = 0;
 out:
     owt_emu_free(&emu);
@@ -261,5 +385,7 @@ out:
     owt_cfg_free(&map);
     owt_sim_free(&sim);
     owt_cfg_free(&cfg);
+    free(tp.plant_ns);
+    free(t_ns);
     return ret;
 }

@@ -18,12 +18,15 @@
  * repeat, corrupt) and sent without blocking (a full queue is counted).
  *
  * Watchdog (safe state): when no valid command frame was accepted for watchdog_timeout_s of
- * simulated time (ceil(timeout / period) steps), the emulator enters the safe state:
+ * simulated time (ceil(timeout / period) steps) -- or, once a controller heartbeat has been
+ * seen, no valid heartbeat for that long -- the emulator enters the safe state:
  * pitch commands hold the last valid pitch command (or, when none ever arrived, no pitch
  * command is given, so the plant keeps its own schedule), damper force is 0 N on both axes,
  * generator torque keeps its last value. OWT_EMU_F_WATCHDOG is set in the status flags of
- * every status frame while it lasts. The first valid command frame clears it: that command
- * is applied at the next step boundary and the flag drops in the same step's status frame.
+ * every status frame while it lasts (and status.mode_code reads 4, status.damper_mode_index
+ * 3). The first valid command frame (with heartbeats being supervised: a command while
+ * heartbeats are fresh) clears it: that command is applied at the next step boundary and the
+ * flag drops in that step's status frame. Damper force stays 0 until a damper command comes. 
  *
  * Lock-step: owt_emu_lockstep_poll() reads frames in arrival order; commands before a SYNC
  * frame are latched; the SYNC runs one step and sends the step's due frames before any
@@ -51,17 +54,17 @@ struct owt_cfg_node;
 enum owt_emu_mode { OWT_EMU_REALTIME = 0, OWT_EMU_LOCKSTEP = 1, OWT_EMU_AFAP = 2 };
 enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
 
-/* Status flags (status.flags quantity). WATCHDOG and FAULT_INJ are states; the others are
- * events latched since the previous status frame. */
+/* Status flags (status.flags_bits quantity; the bits of EmuStatus_Faults in docs/bus.md).
+ * WATCHDOG and FAULT_INJ are states; the others are events latched from one status frame
+ * (a message carrying status.flags_bits) to the next. */
 #define OWT_EMU_F_WATCHDOG  (1u << 0) /* safe state active */
 #define OWT_EMU_F_OVERRUN   (1u << 1) /* a deadline was missed (real time) */
-#define OWT_EMU_F_CRC       (1u << 2) /* a frame failed its CRC */
-#define OWT_EMU_F_COUNTER   (1u << 3) /* a frame failed its alive counter */
-#define OWT_EMU_F_LENGTH    (1u << 4) /* a frame had the wrong length */
-#define OWT_EMU_F_UNKNOWN   (1u << 5) /* an unknown id was received */
-#define OWT_EMU_F_RANGE     (1u << 6) /* a value was clamped or rejected */
-#define OWT_EMU_F_TXFULL    (1u << 7) /* a TX frame was refused by a full queue */
-#define OWT_EMU_F_FAULT_INJ (1u << 8) /* fault injection configured */
+#define OWT_EMU_F_REJECTED  (1u << 2) /* a frame was rejected (unknown id, length, CRC, counter) */
+#define OWT_EMU_F_CLAMPED   (1u << 3) /* a command value was clamped or rejected as out of range */
+#define OWT_EMU_F_NONFINITE (1u << 4) /* a command value was not finite (rejected) */
+#define OWT_EMU_F_TXFULL    (1u << 5) /* a TX frame was refused by a full queue */
+#define OWT_EMU_F_FAULT_INJ (1u << 6) /* fault injection configured */
+#define OWT_EMU_F_MODEL     (1u << 7) /* the plant reported an error (the run stops) */
 
 enum owt_emu_fault_kind {
     OWT_EMU_FAULT_DROP = 1, OWT_EMU_FAULT_DELAY, OWT_EMU_FAULT_REPEAT, OWT_EMU_FAULT_CORRUPT,

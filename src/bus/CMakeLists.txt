@@ -14,6 +14,7 @@ target_link_libraries(owt_bus_probe PRIVATE owt_bus)
 owt_vcan_test(bus_vcan_canutils ${OWT_SOURCE_DIR}/tests/bus/vcan_canutils.sh COUNT 2 TIMEOUT 300)
 
 owt_test(emu ${OWT_SOURCE_DIR}/tests/bus/test_emu.c LIBS owt_bus)
+owt_test(emu_owt ${OWT_SOURCE_DIR}/tests/bus/test_emu_owt.c LIBS owt_bus)
 owt_test(rt ${OWT_SOURCE_DIR}/tests/bus/test_rt.c LIBS owt_bus)
 owt_test(emu_alloc ${OWT_SOURCE_DIR}/tests/bus/test_emu_alloc.c LIBS owt_bus)
 target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)

@@ -49,6 +49,7 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
     if (e->watchdog_steps < 1)
         e->watchdog_steps = 1;
     e->rng = p->seed ? p->seed : 0x9E3779B97F4A7C15ull;
+    e->pending_damper_mode = -1;
     int rc = emu_build_tables(e, s->busmap, d);
     if (rc < 0) {
         owt_emu_free(&e);
@@ -149,8 +150,15 @@ static double qval(const struct owt_emu *e, int q)
     }
     switch (q) {
     case Q_ST_T_S: return (double)(e->step + 1) * e->p.period_s;
-    case Q_ST_STEP: return (double)e->step;
-    case Q_ST_MODE: return (double)e->p.mode;
+    case Q_ST_STEP: return (double)(e->step & 0xFFFFFFFFu); /* wraps at 2^32 (docs/bus.md) */
+    case Q_ST_MODE: /* 1 real time, 2 lock-step, 3 as fast as possible, 4 safe state */
+        return e->safe ? 4.0 : (double)(e->p.mode + 1);
+    case Q_ST_DAMPER_MODE: return e->safe ? (double)DAMPER_SAFE : (double)e->damper_mode;
+    case Q_ST_RX_BAD_CRC: return (double)e->c.rx_bad_crc;
+    case Q_ST_RX_BAD_COUNTER: return (double)e->c.rx_bad_counter;
+    case Q_ST_RX_BAD_LEN: return (double)e->c.rx_bad_len;
+    case Q_ST_RX_CLAMPED:
+        return (double)(e->c.rx_range_clamped + e->c.rx_range_rejected + e->c.rx_nonfinite);
     case Q_ST_FLAGS: return (double)(state_flags(e) | e->events);
     case Q_ST_OVERRUNS: return (double)e->c.overruns;
     case Q_ST_RX_REJECTED: return (double)rejected(e);
@@ -205,25 +213,25 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
             }
     if (!em) {
         e->c.rx_unknown++;
-        e->events |= OWT_EMU_F_UNKNOWN;
+        e->events |= OWT_EMU_F_REJECTED;
         return 0;
     }
     if (f->len != em->m->size_B) {
         e->c.rx_bad_len++;
-        e->events |= OWT_EMU_F_LENGTH;
+        e->events |= OWT_EMU_F_REJECTED;
         return 0;
     }
     if (em->has_e2e) {
         uint8_t ctr;
         if (owt_e2e_verify(&em->e2e, f->data, f->len, &ctr) < 0) {
             e->c.rx_bad_crc++;
-            e->events |= OWT_EMU_F_CRC;
+            e->events |= OWT_EMU_F_REJECTED;
             return 0;
         }
         enum owt_e2e_status st = owt_e2e_rx_check(&em->rx, ctr, NULL);
         if (st == OWT_E2E_REPEATED || st == OWT_E2E_WRONG) {
             e->c.rx_bad_counter++;
-            e->events |= OWT_EMU_F_COUNTER;
+            e->events |= OWT_EMU_F_REJECTED;
             return 0;
         }
     }
@@ -233,36 +241,71 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
     }
     if (em->role == ROLE_HEARTBEAT) {
         e->c.rx_heartbeat++;
+        e->have_hb = 1;
+        e->last_hb_step = e->step;
         return 0;
     }
-    struct owt_sim_cmd tmp = e->pending;
-    uint32_t flags = 0;
+    /* decode every mapped signal first; the frame is taken whole or not at all */
+    double val[C_COUNT];
+    uint32_t have = 0;
     int clamped = 0;
     for (size_t i = 0; i < em->nsig; i++) {
         const struct emu_sig *es = &em->sig[i];
         double phys;
         if (owt_dbc_decode(em->m, es->sig, f->data, f->len, &phys) < 0 || !isfinite(phys)) {
             e->c.rx_nonfinite++;
-            e->events |= OWT_EMU_F_RANGE;
+            e->events |= OWT_EMU_F_NONFINITE;
             return 0;
         }
         double v = phys / es->k;
+        int is_mode = es->q == C_PITCH_MODE || es->q == C_DAMPER_MODE || es->q == C_GEN_ENABLE;
         if (v < es->lo || v > es->hi) {
-            if (e->p.range_policy == OWT_EMU_REJECT) {
+            /* a mode outside its table is never guessed at: always rejected */
+            if (e->p.range_policy == OWT_EMU_REJECT || is_mode) {
                 e->c.rx_range_rejected++;
-                e->events |= OWT_EMU_F_RANGE;
+                e->events |= OWT_EMU_F_CLAMPED;
                 return 0;
             }
             v = v < es->lo ? es->lo : es->hi;
             clamped = 1;
         }
-        set_cmd(&tmp, &flags, es->q, v);
+        val[es->q] = v;
+        have |= 1u << es->q;
     }
     if (clamped) {
         e->c.rx_range_clamped++;
-        e->events |= OWT_EMU_F_RANGE;
+        e->events |= OWT_EMU_F_CLAMPED;
     }
-    e->pending = tmp;
+#define HAVE(c) (have & (1u << (c)))
+    struct owt_sim_cmd *pc = &e->pending;
+    uint32_t flags = 0;
+    if (HAVE(C_PITCH_MODE) && val[C_PITCH_MODE] < 0.5) { /* collective: blade 1 for all */
+        if (HAVE(C_PITCH0))
+            set_cmd(pc, &flags, C_PITCH_ALL, val[C_PITCH0]);
+    } else {
+        for (int c = C_PITCH0; c <= C_PITCH2; c++)
+            if (HAVE(c))
+                set_cmd(pc, &flags, c, val[c]);
+    }
+    if (HAVE(C_PITCH_ALL))
+        set_cmd(pc, &flags, C_PITCH_ALL, val[C_PITCH_ALL]);
+    int dmode = HAVE(C_DAMPER_MODE) ? (int)lround(val[C_DAMPER_MODE]) : DAMPER_FORCE;
+    if (dmode == DAMPER_FORCE) {
+        if (HAVE(C_DAMPER_FA))
+            set_cmd(pc, &flags, C_DAMPER_FA, val[C_DAMPER_FA]);
+        if (HAVE(C_DAMPER_SS))
+            set_cmd(pc, &flags, C_DAMPER_SS, val[C_DAMPER_SS]);
+        if (HAVE(C_DAMPER_FA) || HAVE(C_DAMPER_SS))
+            e->pending_damper_mode = DAMPER_FORCE;
+    } else if (dmode == DAMPER_OFF || dmode == DAMPER_PASSIVE) {
+        e->pending_damper_mode = dmode;
+        e->pending_passive_Nspm = HAVE(C_DAMPER_DAMP) ? val[C_DAMPER_DAMP] : 0.0;
+        set_cmd(pc, &flags, C_DAMPER_FA, 0.0); /* passive: recomputed every step */
+        set_cmd(pc, &flags, C_DAMPER_SS, 0.0);
+    }
+    if (HAVE(C_GEN_TORQUE) && (!HAVE(C_GEN_ENABLE) || val[C_GEN_ENABLE] >= 0.5))
+        set_cmd(pc, &flags, C_GEN_TORQUE, val[C_GEN_TORQUE]);
+#undef HAVE
     e->pending_flags |= flags;
     e->c.rx_commands++;
     e->have_valid = 1;
@@ -285,7 +328,7 @@ static int drain(struct owt_emu *e, uint32_t max, int stop_at_sync)
             e->c.rx_bus_errors++;
             if (rc == OWT_E_BADFRAME) {
                 e->c.rx_bad_len++;
-                e->events |= OWT_EMU_F_LENGTH;
+                e->events |= OWT_EMU_F_REJECTED;
                 continue;
             }
             return 0;
@@ -345,7 +388,7 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         double v = qval(e, es->q) * es->k;
         if (owt_dbc_encode(es->sig, f.data, f.len, v, NULL) < 0) {
             owt_dbc_encode(es->sig, f.data, f.len, 0.0, NULL); /* non-finite output */
-            e->events |= OWT_EMU_F_RANGE;
+            e->events |= OWT_EMU_F_MODEL;
         }
         has_flags |= es->q == Q_ST_FLAGS;
     }
@@ -447,7 +490,10 @@ static int do_step(struct owt_emu *e)
 
     struct owt_sim_cmd sc = e->cmd;
     sc.flags = 0;
-    if (e->pending_flags) {
+    /* heartbeat supervision starts with the first heartbeat (a controller without one is
+     * supervised through its commands only) */
+    int hb_stale = e->have_hb && e->step - e->last_hb_step >= e->watchdog_steps;
+    if (e->pending_flags && !hb_stale) {
         /* a valid command arrived since the last boundary: it takes effect now */
         uint32_t pf = e->pending_flags;
         if (pf & OWT_CMD_PITCH) {
@@ -458,6 +504,11 @@ static int do_step(struct owt_emu *e)
             memcpy(e->cmd.damper_force_N, e->pending.damper_force_N, sizeof e->cmd.damper_force_N);
         if (pf & OWT_CMD_GEN_TORQUE)
             e->cmd.gen_torque_Nm = e->pending.gen_torque_Nm;
+        if (e->pending_damper_mode >= 0) {
+            e->damper_mode = e->pending_damper_mode;
+            e->passive_Nspm = e->pending_passive_Nspm;
+            e->pending_damper_mode = -1;
+        }
         if (e->safe) {
             e->safe = 0;
             e->c.watchdog_clears++;
@@ -468,21 +519,32 @@ static int do_step(struct owt_emu *e)
         e->pending = e->cmd;
         e->c.cmd_applied++;
         emu_log_push(e, OWT_EMU_REC_CMD, NULL, &sc);
-    } else if (!e->safe && e->step - e->last_valid_step >= e->watchdog_steps) {
+    } else if (!e->safe && (e->step - e->last_valid_step >= e->watchdog_steps || hb_stale)) {
         e->safe = 1;
         e->c.watchdog_trips++;
         e->cmd.damper_force_N[0] = e->cmd.damper_force_N[1] = 0;
+        e->damper_mode = DAMPER_OFF;
         e->pending = e->cmd;
+        e->pending_flags = 0;
+        e->pending_damper_mode = -1;
     }
     if (e->safe) {
         /* safe state: damper off, pitch held at the last valid command (if any) */
         sc = e->cmd;
         sc.flags = OWT_CMD_DAMPER | (e->have_pitch_cmd ? OWT_CMD_PITCH : 0);
+    } else if (e->damper_mode == DAMPER_PASSIVE) {
+        /* passive dashpot on the previous step's stroke velocity (ctl.h convention) */
+        e->cmd.damper_force_N[0] = -e->passive_Nspm * e->out.damper_vel_mps[0];
+        e->cmd.damper_force_N[1] = -e->passive_Nspm * e->out.damper_vel_mps[1];
+        memcpy(sc.damper_force_N, e->cmd.damper_force_N, sizeof sc.damper_force_N);
+        sc.flags |= OWT_CMD_DAMPER;
     }
     e->applied = sc;
     int rc = e->plant->step(e->plant->ctx, &sc, &e->out);
-    if (rc < 0)
+    if (rc < 0) {
+        e->events |= OWT_EMU_F_MODEL;
         return rc;
+    }
     sensor_faults(e);
     rc = tx_delayed(e);
     for (size_t i = 0; rc == 0 && i < e->ntx; i++) {

@@ -18,8 +18,13 @@
 enum {
     Q_ST_T_S = 1000, Q_ST_STEP, Q_ST_MODE, Q_ST_FLAGS, Q_ST_OVERRUNS, Q_ST_RX_REJECTED,
     Q_ST_RX_UNKNOWN, Q_ST_TX_FULL, Q_ST_WATCHDOG, Q_ST_LATE_MAX_US, Q_ST_CMD_APPLIED,
+    Q_ST_DAMPER_MODE, Q_ST_RX_BAD_CRC, Q_ST_RX_BAD_COUNTER, Q_ST_RX_BAD_LEN, Q_ST_RX_CLAMPED,
 };
-enum { C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE };
+enum {
+    C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE,
+    C_PITCH_MODE, C_DAMPER_MODE, C_DAMPER_DAMP, C_GEN_ENABLE, C_COUNT
+};
+enum { DAMPER_OFF = 0, DAMPER_FORCE = 1, DAMPER_PASSIVE = 2, DAMPER_SAFE = 3 };
 
 struct emu_sig {
     const struct owt_dbc_signal *sig;
@@ -73,6 +78,10 @@ struct owt_emu {
     uint32_t pending_flags;
     struct owt_sim_cmd applied;    /* what the plant got at the last step */
     int have_pitch_cmd, have_valid;
+    int damper_mode, pending_damper_mode;   /* DAMPER_*; pending -1: none */
+    double passive_Nspm, pending_passive_Nspm;
+    int have_hb;
+    uint64_t last_hb_step;
     int64_t log_t_ns;              /* time stamp of this step's records and frames */
     uint64_t last_valid_step;      /* step index of the last valid command (or start) */
     int safe;

@@ -38,11 +38,14 @@ static const struct {
     const char *name;
     int q;
 } status_q[] = {
-    {"status.t_s", Q_ST_T_S}, {"status.step_count", Q_ST_STEP}, {"status.mode_index", Q_ST_MODE},
+    {"status.t_s", Q_ST_T_S}, {"status.step_count", Q_ST_STEP},
     {"status.flags_bits", Q_ST_FLAGS}, {"status.overruns_count", Q_ST_OVERRUNS},
     {"status.rx_rejected_count", Q_ST_RX_REJECTED}, {"status.rx_unknown_count", Q_ST_RX_UNKNOWN},
     {"status.tx_full_count", Q_ST_TX_FULL}, {"status.watchdog_bit", Q_ST_WATCHDOG},
     {"status.late_max_us", Q_ST_LATE_MAX_US}, {"status.cmd_applied_count", Q_ST_CMD_APPLIED},
+    {"status.mode_code", Q_ST_MODE}, {"status.damper_mode_index", Q_ST_DAMPER_MODE},
+    {"status.rx_bad_crc_count", Q_ST_RX_BAD_CRC}, {"status.rx_bad_counter_count", Q_ST_RX_BAD_COUNTER},
+    {"status.rx_bad_len_count", Q_ST_RX_BAD_LEN}, {"status.rx_clamped_count", Q_ST_RX_CLAMPED},
 };
 
 static const struct {
@@ -53,6 +56,10 @@ static const struct {
     {"pitch_cmd_collective_rad", C_PITCH_ALL},
     {"damper_force_N[0]", C_DAMPER_FA}, {"damper_force_N[1]", C_DAMPER_SS},
     {"gen_torque_Nm", C_GEN_TORQUE},
+    {"pitch_mode_index", C_PITCH_MODE},           /* 0 collective (blade 1 for all), 1 individual */
+    {"damper_mode_index", C_DAMPER_MODE},         /* 0 off, 1 force, 2 passive */
+    {"damper_damp_Nspm", C_DAMPER_DAMP},          /* passive mode: F = -c * stroke velocity */
+    {"gen_torque_enable_index", C_GEN_ENABLE},    /* 0: torque signal ignored */
 };
 
 const char *emu_quantity_name(int q);
@@ -94,8 +101,8 @@ static int find_quantity(const char *name)
 /* SI unit of a quantity from its name's suffix; "" for dimensionless status values. */
 static const char *si_of(const char *name)
 {
-    static const char *const suf[] = {"_radps", "_rad", "_Nm", "_N", "_mps2", "_mps", "_m",
-                                      "_s", "_W", "_us", NULL};
+    static const char *const suf[] = {"_radps", "_rad", "_Nspm", "_Nm", "_N", "_mps2", "_mps",
+                                      "_m", "_s", "_W", "_us", NULL};
     const char *base = strchr(name, '[') ? NULL : name;
     char tmp[OWT_EMU_NAME_MAX];
     if (!base) { /* "pitch_rad[0]": the unit precedes the index */
@@ -133,6 +140,7 @@ static const struct {
     {"s", "s", 1}, {"s", "ms", 1e3},
     {"W", "W", 1}, {"W", "kW", 1e-3}, {"W", "MW", 1e-6},
     {"us", "us", 1}, {"us", "ms", 1e-3},
+    {"Nspm", "N.s/m", 1}, {"Nspm", "Ns/m", 1}, {"Nspm", "kN.s/m", 1e-3},
 };
 
 static int unit_factor(const char *qname, const char *dbc_unit, double *k)

@@ -21,16 +21,16 @@ struct rig {
     uint8_t ctr[8];
 };
 
-static inline int rig_open(struct rig *r, const struct owt_emu_params *p)
+static inline int rig_open_files(struct rig *r, const struct owt_emu_params *p, const char *dbc,
+                                 const char *busmap)
 {
     memset(r, 0, sizeof *r);
     char path[512];
     struct owt_diag d;
     memset(&d, 0, sizeof d);
-    int rc = owt_dbc_load(check_source_path(path, sizeof path, "tests/bus/emu_test.dbc"), &r->db, &d);
+    int rc = owt_dbc_load(check_source_path(path, sizeof path, dbc), &r->db, &d);
     if (rc == 0)
-        rc = owt_cfg_load(check_source_path(path, sizeof path, "tests/bus/emu_test_busmap.yaml"),
-                          &r->map, &d);
+        rc = owt_cfg_load(check_source_path(path, sizeof path, busmap), &r->map, &d);
     struct owt_bus_opts o = {.fd = 1, .queue_len = 4096};
     if (rc == 0)
         rc = owt_bus_loop_pair(&o, &r->emu_bus, &r->peer);
@@ -45,6 +45,11 @@ static inline int rig_open(struct rig *r, const struct owt_emu_params *p)
     return rc;
 }
 
+static inline int rig_open(struct rig *r, const struct owt_emu_params *p)
+{
+    return rig_open_files(r, p, "tests/bus/emu_test.dbc", "tests/bus/emu_test_busmap.yaml");
+}
+
 static inline void rig_close(struct rig *r)
 {
     owt_emu_free(&r->e);
@@ -52,6 +57,24 @@ static inline void rig_close(struct rig *r)
     owt_bus_close(&r->peer);
     owt_cfg_free(&r->map);
     owt_dbc_free(&r->db);
+}
+
+/* Build a frame of message mname with up to 4 signal values (NULL name ends the list),
+ * E2E-protected with the peer's next counter for that message (slot). */
+static inline struct frame rig_frame4(struct rig *r, const char *mname, int slot, const char *const *sig,
+                                      const double *val)
+{
+    const struct owt_dbc_message *m = owt_dbc_find_message(r->db, mname);
+    struct frame f;
+    memset(&f, 0, sizeof f);
+    f.id = m->id;
+    f.len = m->size_B;
+    for (int i = 0; i < 4 && sig[i]; i++)
+        owt_dbc_encode(owt_dbc_find_signal(m, sig[i]), f.data, f.len, val[i], NULL);
+    struct owt_e2e_layout lo;
+    if (owt_e2e_layout(m, &lo) == 0)
+        owt_e2e_protect(&lo, f.data, r->ctr[slot]++ & 15);
+    return f;
 }
 
 /* Build a frame of message mname with up to 2 signal values (physical, DBC units),

@@ -173,10 +173,7 @@ static void test_commands_and_rejects(void)
         CHECK_OK(owt_emu_step(r.e));
     collect(&r, &s, NULL);
     CHECK_EQ_U64(s.n[3], 2);
-    CHECK_EQ_U64(s.last_flags & (OWT_EMU_F_CRC | OWT_EMU_F_COUNTER | OWT_EMU_F_LENGTH |
-                                 OWT_EMU_F_UNKNOWN | OWT_EMU_F_RANGE),
-                 OWT_EMU_F_CRC | OWT_EMU_F_COUNTER | OWT_EMU_F_LENGTH | OWT_EMU_F_UNKNOWN |
-                     OWT_EMU_F_RANGE);
+    CHECK_EQ_U64(s.last_flags, OWT_EMU_F_REJECTED | OWT_EMU_F_CLAMPED);
     CHECK_NEAR(decode(&r, &s.last[3], "RxRejected"), 4, 0);
     rig_close(&r);
 
@@ -213,7 +210,7 @@ static void test_watchdog(void)
     for (int k = 6; k < 11; k++)
         CHECK_OK(owt_emu_step(r.e));
     collect(&r, &s, NULL);
-    CHECK(s.last_flags & OWT_EMU_F_WATCHDOG); /* status frame of step 10 says so */
+    CHECK_EQ_U64(s.last_flags, OWT_EMU_F_WATCHDOG); /* status frame of step 10 says so */
     /* a heartbeat is not a command: the safe state stays */
     CHECK_OK(rig_send(&r, "CTL_Heartbeat", 2, NULL, 0, NULL, 0));
     CHECK_OK(owt_emu_step(r.e));

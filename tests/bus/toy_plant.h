@@ -76,6 +76,9 @@ static inline int toy_plant_step(void *ctx, const struct owt_sim_cmd *cmd, struc
     o->rotor_speed_radps = p->rotor_speed_radps;
     memcpy(o->pitch_rad, p->pitch_rad, sizeof o->pitch_rad);
     memcpy(o->damper_force_N, p->damper_N, sizeof o->damper_force_N);
+    /* stand-in damper kinematics: the stroke follows the nacelle (a damper mass held still) */
+    o->damper_stroke_m[0] = -p->x[0][0];
+    o->damper_vel_mps[0] = -p->x[0][1];
     return 0;
 }
 

@@ -42,7 +42,7 @@ include(CTest)
 include(cmake/owt.cmake)
 
 # Areas, in dependency order (targets resolve at generate time, so order is cosmetic).
-foreach(area core struct aero can bus analysis app ctl bench)
+foreach(area core struct aero can bus analysis app ctl bench paper)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     add_subdirectory(src/${area})
   endif()

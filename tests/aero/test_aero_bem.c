@@ -194,6 +194,16 @@ int main(void)
         loads_conv(a, &in, &o0);
         CHECK_REL(o0.thrust_N, t_plus, 1e-9);
     }
+    /* generator law: k w^2 with k = rated torque / rated speed^2 (schedule's last speed,
+     * 7.061 rpm), capped at the rated 31.2197 MN m */
+    {
+        double wr = 7.061099588 * M_PI / 30.0; /* HAWC2 row at 25 m/s, the schedule's last */
+        CHECK_NEAR(owt_aero_gen_torque_Nm(a, wr), 31.2197e6, 1.0);
+        CHECK_NEAR(owt_aero_gen_torque_Nm(a, 0.5 * wr), 0.25 * 31.2197e6, 1.0);
+        CHECK_NEAR(owt_aero_gen_torque_Nm(a, 2.0 * wr), 31.2197e6, 1.0);
+        CHECK_NEAR(owt_aero_gen_torque_Nm(a, -1.0), 0.0, 0.0);
+    }
+
     /* Robustness (Ning 2014: a bracket always exists): a turbulent field and random
      * states far from the schedule -- pitch -5..60 deg, rotor 0..0.9 rad/s, hub and blade
      * velocities +-4 m/s -- never leave an element unconverged, and every load is finite. */

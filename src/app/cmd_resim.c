@@ -1,0 +1,314 @@
+/* cmd_resim.c: `owt-hil resim LOG`: re-simulates a logged lock-step closed-loop run from its
+ * logged inputs and checks that the emulator's outputs match the logged ones bit for bit.
+ *
+ * The log (candump -l, as the emulator's logger writes it: every frame received and sent,
+ * in the order the emulator handled them) is split by the mapping file: frames of the `rx`
+ * command messages, `sync` and `heartbeat` (and any id the emulator does not send) are the
+ * emulator's inputs; frames of the `tx` messages are its outputs. The emulator runs
+ * in-process on the loopback backend, in lock-step, built from the same configuration
+ * (--config / --set as for `owt-hil sim`, --dbc, --map, --bus-config): inputs are fed in
+ * logged order, every SYNC runs one step, and each logged output is compared (id, flags,
+ * length, payload) with the next frame the emulator produced. The first difference is
+ * printed as step, id, expected and got. Exit 0 match, 1 divergence, 2 bad input. */
+#include <errno.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app_struct.h"
+#include "owt/bus.h"
+#include "owt/canlog.h"
+#include "owt/cfg.h"
+#include "owt/dbc.h"
+#include "owt/emu.h"
+#include "owt/frame.h"
+
+const char cmd_resim_summary[] = "re-simulate a logged lock-step run and compare outputs bit for bit";
+
+#define RS_QUEUE 8192
+
+struct rs_args {
+    struct app_struct_args s;
+    const char *log, *dbc, *map, *bus_config;
+};
+
+static void rs_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-hil resim LOG [--config FILE] [--set key=value]... [--dbc FILE]\n"
+            "                     [--map FILE] [--bus-config FILE]\n"
+            "  Feeds the logged inputs (commands, SYNC, heartbeat) of a lock-step run to an\n"
+            "  in-process emulator built from the same configuration and compares every logged\n"
+            "  output frame bit for bit. Exit 0 match, 1 divergence (first one printed), 2 bad input.\n");
+}
+
+struct rs_queue {
+    struct frame f[RS_QUEUE];
+    size_t head, n;
+};
+
+static int rs_push(struct rs_queue *q, const struct frame *f)
+{
+    if (q->n == RS_QUEUE)
+        return -1;
+    q->f[(q->head + q->n++) % RS_QUEUE] = *f;
+    return 0;
+}
+
+static int rs_pop(struct rs_queue *q, struct frame *f)
+{
+    if (!q->n)
+        return -1;
+    *f = q->f[q->head];
+    q->head = (q->head + 1) % RS_QUEUE;
+    q->n--;
+    return 0;
+}
+
+static int same_frame(const struct frame *a, const struct frame *b)
+{
+    return a->id == b->id && a->len == b->len && (a->flags & FRAME_FD) == (b->flags & FRAME_FD) &&
+           !memcmp(a->data, b->data, a->len);
+}
+
+static void fmt(const struct frame *f, char *buf, size_t size)
+{
+    if (frame_format(buf, size, f) >= (int)size)
+        snprintf(buf, size, "?");
+}
+
+/* Ids the emulator sends (the mapping's tx list). */
+static int tx_ids(const struct owt_dbc *db, const struct owt_cfg_node *map, uint32_t *ids,
+                  size_t max, size_t *n, struct owt_diag *d)
+{
+    const struct owt_cfg_node *tx = owt_cfg_child(map, "tx");
+    *n = 0;
+    for (size_t i = 0; tx && i < owt_cfg_len(tx) && *n < max; i++) {
+        const char *name = NULL;
+        const struct owt_cfg_node *it = owt_cfg_item(tx, i);
+        int rc = owt_cfg_get_string(it, "message", OWT_CFG_REQUIRED, NULL, &name, d);
+        if (rc)
+            return rc;
+        const struct owt_dbc_message *m = owt_dbc_find_message(db, name);
+        if (!m)
+            return owt_cfg_error(it, d, "message '%s' is not in the DBC", name);
+        ids[(*n)++] = m->id;
+    }
+    return 0;
+}
+
+static int rs_parse(int argc, char **argv, struct rs_args *a)
+{
+    memset(a, 0, sizeof *a);
+    app_struct_args_init(&a->s);
+    a->s.argv0 = argv[0];
+    a->dbc = "can/owt.dbc";
+    a->map = "config/busmap.yaml";
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i];
+        if (!strcmp(o, "-h") || !strcmp(o, "--help"))
+            return 1;
+        int c = app_struct_parse_common(&a->s, argc, argv, &i);
+        if (c < 0)
+            return 2;
+        if (c > 0)
+            continue;
+        if (o[0] != '-') {
+            if (a->log)
+                return 2;
+            a->log = o;
+            continue;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "resim: %s needs a value (or is unknown)\n", o);
+            return 2;
+        }
+        const char *v = argv[++i];
+        if (!strcmp(o, "--dbc"))
+            a->dbc = v;
+        else if (!strcmp(o, "--map"))
+            a->map = v;
+        else if (!strcmp(o, "--bus-config"))
+            a->bus_config = v;
+        else {
+            fprintf(stderr, "resim: unknown option '%s'\n", o);
+            return 2;
+        }
+    }
+    if (!a->log) {
+        fprintf(stderr, "resim: no LOG given\n");
+        return 2;
+    }
+    return 0;
+}
+
+struct rs {
+    struct owt_cfg *cfg, *map, *buscfg;
+    struct owt_sim *sim;
+    struct owt_dbc *db;
+    struct owt_bus *emu_bus, *peer;
+    struct owt_emu *e;
+    struct owt_canlog_reader *log;
+    struct owt_plant plant;
+    struct rs_queue got;
+    uint32_t out_ids[64];
+    size_t n_out;
+};
+
+static int rs_setup(struct rs *r, struct rs_args *a)
+{
+    struct owt_diag d;
+    char msg[1200];
+    memset(&d, 0, sizeof d);
+    int st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim);
+    if (st)
+        return st;
+    owt_sim_plant(r->sim, &r->plant);
+    struct owt_emu_params p;
+    owt_emu_params_default(&p);
+    int rc = owt_dbc_load(a->dbc, &r->db, &d);
+    if (!rc)
+        rc = owt_cfg_load(a->map, &r->map, &d);
+    if (!rc && a->bus_config) {
+        rc = owt_cfg_load(a->bus_config, &r->buscfg, &d);
+        if (!rc) {
+            const struct owt_cfg_node *b = owt_cfg_child(owt_cfg_root(r->buscfg), "bus");
+            rc = owt_emu_params_from_cfg(b ? b : owt_cfg_root(r->buscfg), &p, &d);
+        }
+    }
+    p.mode = OWT_EMU_LOCKSTEP;
+    p.period_s = r->plant.dt_s;
+    p.lock_memory = 0;
+    p.fifo_priority = 0;
+    struct owt_bus_opts o = {.fd = 1, .queue_len = RS_QUEUE};
+    if (!rc)
+        rc = owt_bus_loop_pair(&o, &r->emu_bus, &r->peer);
+    struct owt_emu_setup s = {.dbc = r->db, .busmap = r->map ? owt_cfg_root(r->map) : NULL,
+                              .bus = r->emu_bus, .plant = &r->plant, .params = p};
+    if (!rc)
+        rc = owt_emu_create(&s, &r->e, &d);
+    if (!rc)
+        rc = tx_ids(r->db, owt_cfg_root(r->map), r->out_ids, 64, &r->n_out, &d);
+    if (!rc)
+        rc = owt_canlog_open(a->log, OWT_CANLOG_AUTO, 0, &r->log, &d);
+    if (rc) {
+        fprintf(stderr, "resim: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        return rc == OWT_E_NOMEM ? 1 : 2;
+    }
+    return 0;
+}
+
+static int is_output(const struct rs *r, uint32_t id)
+{
+    for (size_t i = 0; i < r->n_out; i++)
+        if (r->out_ids[i] == id)
+            return 1;
+    return 0;
+}
+
+/* Run every step the queued inputs allow and collect the emulator's frames. */
+static int rs_pump(struct rs *r)
+{
+    int steps;
+    do {
+        int rc = owt_emu_lockstep_poll(r->e, &steps);
+        if (rc)
+            return rc;
+        struct frame f;
+        while (owt_bus_recv(r->peer, &f) == 0)
+            if (rs_push(&r->got, &f))
+                return OWT_E_OVERRUN;
+    } while (steps);
+    return 0;
+}
+
+static int rs_run(struct rs *r)
+{
+    struct owt_canlog_rec rec;
+    struct owt_diag d;
+    char msg[1200], e_txt[FRAME_TEXT_MAX], g_txt[FRAME_TEXT_MAX];
+    memset(&d, 0, sizeof d);
+    uint64_t compared = 0, inputs = 0;
+    int rc;
+    while ((rc = owt_canlog_next(r->log, &rec, &d)) == 1) {
+        rec.f.t_ns = 0;
+        if (!is_output(r, rec.f.id)) {
+            inputs++;
+            if ((rc = owt_bus_send(r->peer, &rec.f)) == 0)
+                rc = rs_pump(r);
+            if (rc) {
+                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line, owt_strerror(rc));
+                return 1;
+            }
+            continue;
+        }
+        struct frame g;
+        uint64_t step = owt_emu_step_index(r->e);
+        step = step ? step - 1 : 0;
+        fmt(&rec.f, e_txt, sizeof e_txt);
+        if (rs_pop(&r->got, &g)) {
+            printf("resim: diverged at step %" PRIu64 " (log line %d): id %03X: expected %s, got "
+                   "nothing\n", step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt);
+            return 1;
+        }
+        if (!same_frame(&rec.f, &g)) {
+            fmt(&g, g_txt, sizeof g_txt);
+            printf("resim: diverged at step %" PRIu64 " (log line %d): id %03X: expected %s, got %s\n",
+                   step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt, g_txt);
+            return 1;
+        }
+        compared++;
+    }
+    if (rc < 0) {
+        fprintf(stderr, "resim: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        return 2;
+    }
+    struct frame g;
+    if (!rs_pop(&r->got, &g)) {
+        fmt(&g, g_txt, sizeof g_txt);
+        printf("resim: diverged after the log's end (step %" PRIu64 "): the emulator also sent %s "
+               "(+%zu more)\n", owt_emu_step_index(r->e), g_txt, r->got.n);
+        return 1;
+    }
+    if (!owt_emu_step_index(r->e) || !compared) {
+        fprintf(stderr, "resim: the log holds no lock-step run (%" PRIu64 " steps, %" PRIu64
+                        " outputs)\n", owt_emu_step_index(r->e), compared);
+        return 2;
+    }
+    printf("resim: match: %" PRIu64 " steps, %" PRIu64 " output frames identical, %" PRIu64
+           " inputs replayed\n", owt_emu_step_index(r->e), compared, inputs);
+    return 0;
+}
+
+int cmd_resim(int argc, char **argv);
+int cmd_resim(int argc, char **argv)
+{
+    struct rs_args a;
+    int st = rs_parse(argc, argv, &a);
+    if (st == 1) {
+        rs_usage(stdout);
+        return 0;
+    }
+    if (st) {
+        rs_usage(stderr);
+        return 2;
+    }
+    struct rs *r = calloc(1, sizeof *r);
+    if (!r)
+        return 1;
+    st = rs_setup(r, &a);
+    if (!st)
+        st = rs_run(r);
+    owt_canlog_close(&r->log);
+    owt_emu_free(&r->e);
+    owt_bus_close(&r->emu_bus);
+    owt_bus_close(&r->peer);
+    owt_sim_free(&r->sim);
+    owt_dbc_free(&r->db);
+    owt_cfg_free(&r->map);
+    owt_cfg_free(&r->buscfg);
+    owt_cfg_free(&r->cfg);
+    free(r);
+    return st;
+}

@@ -27,3 +27,9 @@ foreach(t soil wave)
     owt_test(${t} ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c LIBS owt_struct)
   endif()
 endforeach()
+# `owt-hil modal` / `owt-hil sim` end to end (needs the app target).
+if(EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_sim.c)
+  add_test(NAME struct_cmd COMMAND sh ${OWT_SOURCE_DIR}/tests/struct/test_cmd.sh $<TARGET_FILE:owt-hil>)
+  set_tests_properties(struct_cmd PROPERTIES TIMEOUT 120
+    ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_SHARED_DIR=${OWT_SHARED_DIR}")
+endif()

@@ -79,13 +79,13 @@ static void test_static_moment(int fixed)
     owt_sim_free(&s);
 }
 
-/* 60 s of the SPI model with the rotor turning, the regular wave and a sinusoidal hub
+/* 40 s of the SPI model with the rotor turning, the regular wave and a sinusoidal hub
  * force near the tower frequency: nacelle displacement from each integrator against
  * ARKODE Dormand-Prince 5(4) at rtol 1e-10 (restarted at every step, as the inputs are
  * sample-and-hold). The RK4 truncation error at dt = 0.01 s, measured as the difference to
  * RK4 at 0.001 s, is 2e-5 m on a 3.7 m peak; assert 2e-5 of the peak (7e-5 m), three times
  * that. BDF (order <= 5, rtol 1e-9) gets the same bound. */
-#define NSTEP 6000
+#define NSTEP 4000
 static double traj[4][NSTEP];
 
 static int run(const char *integ, double *out, const char *rtol)

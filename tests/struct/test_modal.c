@@ -1,0 +1,187 @@
+/* test_modal.c: modal analysis (numerical Jacobian + LAPACK dgeev) of the structural model:
+ * a one-mode cantilever against its Rayleigh quotient, the IEA-22 first tower modes fixed
+ * at the mudline, at the transition piece, and on the paper's soil, soil stiffness and
+ * damping trends. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "check.h"
+#include "owt/cfg.h"
+#include "owt/err.h"
+#include "owt/modal.h"
+#include "owt/model.h"
+#include "owt/simulator.h"
+#include "owt/soil.h"
+
+static struct owt_modal_result R;
+
+static struct owt_sim *make_sim(const char *const *sets, int fixed, double xi)
+{
+    char path[1024], msg[1200];
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    struct owt_cfg *c = NULL;
+    check_source_path(path, sizeof path, "config/default.yaml");
+    if (owt_cfg_load(path, &c, &d)) {
+        fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
+        return NULL;
+    }
+    for (int k = 0; sets && sets[k]; k++)
+        if (owt_cfg_set(c, sets[k], &d))
+            fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = fixed;
+    o.soil_damping_ratio = xi;
+    struct owt_sim *s = NULL;
+    if (owt_sim_create(owt_cfg_root(c), &o, &s, &d))
+        fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+    owt_cfg_free(&c);
+    return s;
+}
+
+static double mode_f(struct owt_model *m, const char *name, double *zeta)
+{
+    if (owt_modal_analyze(m, 0.0, NULL, &R))
+        return NAN;
+    int k = owt_modal_find(&R, name);
+    if (k < 0)
+        return NAN;
+    if (zeta)
+        *zeta = R.mode[k].damping_ratio;
+    return R.mode[k].freq_Hz;
+}
+
+/* A clamped tower without rotor has one fore-aft coordinate: the modal frequency must be
+ * sqrt(K/M) of that coordinate (central differences of a linear RHS: 1e-7 relative). */
+static void test_single_mode(void)
+{
+    struct owt_model_params p;
+    owt_model_params_default(&p);
+    p.rotor = 0;
+    p.fixed_base = 1;
+    p.p_delta = 0;
+    p.tower_damping_fa_ratio = 0.01;
+    p.tower_damping_ss_ratio = 0.02;
+    p.z_tip_m = -20, p.z_mudline_m = -10, p.z_flex_base_m = 0;
+    p.z_tower_top_m = 100, p.z_hub_m = 100, p.z_tower_base_m = 0;
+    p.n_seg = 2;
+    p.seg[0] = (struct owt_model_seg){-20, 0, 5e3, 5e3, 1e12, 1e12, 1e12, 1e12, 0, 0};
+    p.seg[1] = (struct owt_model_seg){0, 100, 5e3, 5e3, 1e12, 1e12, 2e12, 2e12, 0, 0};
+    p.n_point = 1;
+    p.point[0] = (struct owt_model_point){3e5, 100};
+    struct owt_model *m = NULL;
+    struct owt_diag d;
+    CHECK_OK(owt_model_create(&p, &m, &d));
+    if (!m)
+        return;
+    double gm, gk, z;
+    owt_model_tower_gen(m, &gm, &gk);
+    double f = mode_f(m, "tower_fa_1", &z);
+    CHECK_REL(f, sqrt(gk / gm) / (2 * M_PI), 1e-7);
+    CHECK_NEAR(z, 0.01, 1e-7);
+    double fs = mode_f(m, "tower_ss_1", &z);
+    CHECK_REL(fs, sqrt(2.0) * f, 1e-7); /* EI_ss = 2 EI_fa */
+    CHECK_NEAR(z, 0.02, 1e-7);
+    CHECK_EQ_U64(R.n_modes, 2);
+    owt_model_free(&m);
+}
+
+/* IEA-22, parked rotor. Fixed at the mudline: published 0.16 Hz, OpenFAST 0.1555 Hz, FE
+ * beam 0.1616 Hz (0.1565 Hz with gravity). The model is a Rayleigh estimate with the
+ * paper's shape, which overestimates (cantilever test: +14 % for a uniform beam, less for
+ * the tapered tower): assert it lies above the gravity FE value and within 6 % of it. */
+static void test_iea22(void)
+{
+    const char *parked[] = {"simulation.rotor_speed_rpm=0", NULL};
+    struct owt_sim *s = make_sim(parked, 1, -1);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double zf, zs;
+    double f_fix = mode_f(owt_sim_model(s), "tower_fa_1", &zf);
+    double f_fix_ss = mode_f(owt_sim_model(s), "tower_ss_1", &zs);
+    int kf = owt_modal_find(&R, "blade_flap_coll"), ke = owt_modal_find(&R, "blade_edge_coll");
+    printf("fixed base (mudline): tower_fa_1 %.4f Hz (zeta %.4f), tower_ss_1 %.4f Hz; "
+           "flap coll %.4f, edge coll %.4f Hz\n", f_fix, zf, f_fix_ss,
+           kf >= 0 ? R.mode[kf].freq_Hz : NAN, ke >= 0 ? R.mode[ke].freq_Hz : NAN);
+    CHECK(f_fix > 0.1565 && f_fix < 0.1565 * 1.06);
+    CHECK_REL(f_fix, 0.16, 0.04);
+    CHECK(f_fix_ss > 0.1565 && f_fix_ss < 0.1587 * 1.06);
+    CHECK_NEAR(zf, 0.001, 2e-4); /* the configured 0.1 % (blade coupling shifts it slightly) */
+    owt_sim_free(&s);
+
+    /* the paper's rigid pile up to the TP, tower clamped at +15 m: FE 0.2126 Hz */
+    const char *tp[] = {"simulation.rotor_speed_rpm=0", "turbine.flex_base_m=15", NULL};
+    s = make_sim(tp, 1, -1);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double f_tp = mode_f(owt_sim_model(s), "tower_fa_1", NULL);
+    printf("fixed base (TP, +15 m): tower_fa_1 %.4f Hz\n", f_tp);
+    CHECK(f_tp > 0.2126 && f_tp < 0.2126 * 1.06);
+    owt_sim_free(&s);
+
+    /* SPI on the paper's silty clay: softer than the mudline clamp; soil damping raises the
+     * first mode's damping ratio (c = 2 xi k_t / omega1 at the mode's own frequency gives
+     * roughly xi times the share of the mode's strain energy in the soil). */
+    double z0, z8;
+    s = make_sim(parked, 0, 0.0);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double f_spi = mode_f(owt_sim_model(s), "tower_fa_1", &z0);
+    owt_sim_free(&s);
+    s = make_sim(parked, 0, 0.08);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double f_spi8 = mode_f(owt_sim_model(s), "tower_fa_1", &z8);
+    printf("SPI (silty clay): tower_fa_1 %.4f Hz zeta %.4f (xi 0), %.4f Hz zeta %.4f (xi 0.08); "
+           "omega1 %.4f rad/s\n", f_spi, z0, f_spi8, z8, owt_sim_omega1_radps(s));
+    CHECK(f_spi < f_fix);
+    CHECK(f_spi > 0.10);
+    CHECK(z8 > z0 + 0.005);
+    CHECK_REL(owt_sim_omega1_radps(s), 2 * M_PI * f_spi, 1e-6);
+    owt_sim_free(&s);
+}
+
+/* With a very stiff soil (initial p-y modulus x 1e4) the SPI frequency tends to the
+ * mudline-clamped one from below: within 1 %. */
+static void test_stiff_soil(void)
+{
+    const char *parked[] = {"simulation.rotor_speed_rpm=0", NULL};
+    struct owt_sim *s = make_sim(parked, 1, -1);
+    if (!s)
+        return;
+    double f_fix = mode_f(owt_sim_model(s), "tower_fa_1", NULL);
+    struct owt_model_params p = *owt_model_params(owt_sim_model(s));
+    owt_sim_free(&s);
+    p.fixed_base = 0;
+    struct owt_model *m = NULL;
+    struct owt_diag d;
+    CHECK_OK(owt_model_create(&p, &m, &d));
+    static struct owt_soil soil;
+    struct owt_soil_params sp;
+    owt_soil_params_default(&sp);
+    sp.n_layers = 1;
+    sp.layers[0] = (struct owt_soil_layer){OWT_SOIL_SOFT_CLAY, 0, 45, 9600, 70000, 0.007, 0.5,
+                                           500.0 * 1e4, 0, 0, 0};
+    CHECK_OK(owt_soil_init(&sp, &soil, &d));
+    struct owt_model_loads L = {&soil, 1.0, NULL, 0, NULL};
+    CHECK_OK(owt_model_set_loads(m, &L));
+    double f = mode_f(m, "tower_fa_1", NULL);
+    printf("stiff soil: tower_fa_1 %.5f Hz, mudline clamp %.5f Hz\n", f, f_fix);
+    CHECK(f <= f_fix * (1 + 1e-6));
+    CHECK_REL(f, f_fix, 0.01);
+    owt_model_free(&m);
+}
+
+int main(void)
+{
+    test_single_mode();
+    test_iea22();
+    test_stiff_soil();
+    return CHECK_DONE();
+}

@@ -178,8 +178,39 @@ static void test_stiff_soil(void)
     owt_model_free(&m);
 }
 
+/* Blade integrals against reference_results.md section 4: the Rayleigh quotient of the
+ * non-rotating blade (blade_struct.csv) with the ElastoDyn mode-shape polynomials
+ * (blade_modes.csv flap1, edge1) is 0.398 Hz flap and 0.542 Hz edge. A cyclic blade mode of
+ * the parked rotor on a fixed base does not move the hub in its own direction, so it is
+ * the isolated blade's: within 0.3 % (the reference is given to 3 digits). */
+static void test_blade_rayleigh(void)
+{
+    const char *parked[] = {"simulation.rotor_speed_rpm=0", "turbine.blade_gravity=false", NULL};
+    struct owt_sim *s = make_sim(parked, 1, -1);
+    if (!s)
+        return;
+    struct owt_model_params p = *owt_model_params(owt_sim_model(s));
+    owt_sim_free(&s);
+    const double fl[5] = {-0.0207477693, 2.58013806, -5.24715376, 6.5884824, -2.90071893};
+    const double ed[5] = {0.48056319, 1.92056694, -4.51219652, 5.43369989, -2.32263351};
+    memcpy(p.flap_shape_coef, fl, sizeof fl);
+    memcpy(p.edge_shape_coef, ed, sizeof ed);
+    struct owt_model *m = NULL;
+    struct owt_diag d;
+    CHECK_OK(owt_model_create(&p, &m, &d));
+    if (!m)
+        return;
+    double ff = mode_f(m, "blade_flap_cyc_1", NULL), fe = mode_f(m, "blade_edge_cyc_1", NULL);
+    printf("blade (ElastoDyn shapes, parked): flap %.4f Hz (ref 0.398), edge %.4f Hz (ref 0.542)\n",
+           ff, fe);
+    CHECK_REL(ff, 0.398, 0.003);
+    CHECK_REL(fe, 0.542, 0.003);
+    owt_model_free(&m);
+}
+
 int main(void)
 {
+    test_blade_rayleigh();
     test_single_mode();
     test_iea22();
     test_stiff_soil();

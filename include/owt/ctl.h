@@ -122,6 +122,8 @@ struct owt_ctl_out {
     double damper_force_N[2];      /* on the damper mass (reaction -F on the nacelle) */
     double pitch_cmd_rad;          /* collective */
     double vel_est_mps[2];         /* the estimator's output, for logs */
+    int damper_mode;               /* enum owt_ctl_damper_mode, as the bus's damper mode field */
+    double damper_damp_Nspm;       /* PASSIVE: the dashpot the emulator applies itself */
 };
 
 struct owt_ctl {
@@ -163,7 +165,8 @@ const char *owt_ctl_damper_mode_name(int mode);
  * the mapping describes. It reads the quantities it needs (nacelle_accel_fa/ss_mps2,
  * damper_stroke_m[i], damper_vel_mps[i], hub_wind_mps, rotor_speed_radps, pitch_rad[i]),
  * and writes the commands it has (pitch_cmd_collective_rad or pitch_cmd_rad[i] all set to
- * the collective command, damper_force_N[i]). Signals of the command messages that the
+ * the collective command, damper_force_N[i], damper_mode_index = 0 off / 1 force / 2 passive
+ * (the mode of owt_ctl_out), damper_damp_Nspm, pitch_mode_index = 0 collective). Signals of the command messages that the
  * mapping does not name keep raw 0 unless `constants` (a mapping SIGNAL: physical value,
  * e.g. DamperCmd_Mode: 1) sets them. Every frame is E2E protected when its message has
  * <Msg>_Counter/<Msg>_CRC (owt/e2e.h); received frames failing the CRC or length are

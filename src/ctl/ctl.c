@@ -350,6 +350,8 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
                                                       finite_or_0(in->damper_stroke_m[i]),
                                                       finite_or_0(in->damper_vel_mps[i]));
     }
+    out->damper_mode = c->p.damper.mode;
+    out->damper_damp_Nspm = c->p.damper.mode == OWT_CTL_DAMPER_PASSIVE ? c->p.damper.passive_damp_Nspm : 0.0;
     double target = clamp(pitch_target(c, in), q->pitch_min_rad, q->pitch_max_rad);
     double step = q->rate_max_radps * c->p.dt_s;
     c->pitch_cmd_rad = clamp(target, c->pitch_cmd_rad - step, c->pitch_cmd_rad + step);

@@ -26,10 +26,12 @@ static const char *const in_names[IN_N] = {
     "damper_vel_mps[0]", "damper_vel_mps[1]", "hub_wind_mps", "rotor_speed_radps",
     "pitch_rad[0]", "pitch_rad[1]", "pitch_rad[2]",
 };
-enum { CMD_PITCH_ALL, CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_DAMP_FA, CMD_DAMP_SS, CMD_N };
+enum { CMD_PITCH_ALL, CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_DAMP_FA, CMD_DAMP_SS,
+       CMD_DAMP_MODE, CMD_DAMP_C, CMD_PITCH_MODE, CMD_N };
 static const char *const cmd_names[CMD_N] = {
     "pitch_cmd_collective_rad", "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]",
-    "damper_force_N[0]", "damper_force_N[1]",
+    "damper_force_N[0]", "damper_force_N[1]", "damper_mode_index", "damper_damp_Nspm",
+    "pitch_mode_index",
 };
 
 struct lk_sig {
@@ -80,6 +82,7 @@ static const struct {
     {"_rad", "\xb0", 180.0 / 3.14159265358979323846},
     {"_Nm", "N.m", 1}, {"_Nm", "Nm", 1}, {"_Nm", "kN.m", 1e-3}, {"_Nm", "kNm", 1e-3},
     {"_Nm", "MN.m", 1e-6}, {"_Nm", "MNm", 1e-6},
+    {"_Nspm", "N.s/m", 1}, {"_Nspm", "Ns/m", 1}, {"_Nspm", "kN.s/m", 1e-3},
     {"_N", "N", 1}, {"_N", "kN", 1e-3}, {"_N", "MN", 1e-6},
     {"_m", "m", 1}, {"_m", "mm", 1e3}, {"_m", "cm", 1e2},
 };
@@ -97,6 +100,11 @@ static const char *base_suffix(const char *q, char *buf, size_t size)
 
 static int unit_k(const char *quantity, const char *unit, double *k)
 {
+    size_t qn = strlen(quantity);
+    if (qn > 6 && !strcmp(quantity + qn - 6, "_index")) { /* mode codes: dimensionless */
+        *k = 1;
+        return 0;
+    }
     char b[128];
     const char *q = base_suffix(quantity, b, sizeof b);
     size_t ql = strlen(q);
@@ -396,6 +404,12 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
     v[CMD_PITCH_ALL] = v[CMD_PITCH0] = v[CMD_PITCH1] = v[CMD_PITCH2] = out->pitch_cmd_rad;
     v[CMD_DAMP_FA] = out->damper_force_N[0];
     v[CMD_DAMP_SS] = out->damper_force_N[1];
+    /* bus damper mode: 0 off, 1 force, 2 passive (docs/bus.md) */
+    v[CMD_DAMP_MODE] = out->damper_mode == OWT_CTL_DAMPER_ACTIVE    ? 1
+                       : out->damper_mode == OWT_CTL_DAMPER_PASSIVE ? 2
+                                                                    : 0;
+    v[CMD_DAMP_C] = out->damper_damp_Nspm;
+    v[CMD_PITCH_MODE] = 0;
     size_t n = 0;
     for (size_t i = 0; i < l->ncmd && n < max; i++) {
         struct lk_msg *m = &l->cmd[i];

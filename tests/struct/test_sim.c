@@ -69,6 +69,9 @@ static void test_static_moment(int fixed)
            fixed ? "fixed base" : "SPI", o.tower_base_moment_fa_Nm, 1e6 * arm_tb,
            o.tower_base_moment_ss_Nm, 4e5 * arm_tb, o.mudline_moment_fa_Nm, 1e6 * arm_ml,
            o.nacelle_disp_fa_m, o.nacelle_accel_fa_mps2);
+    printf("  relative errors: %.2e %.2e %.2e %.2e\n",
+           fabs(o.tower_base_moment_fa_Nm / (1e6 * arm_tb) - 1), fabs(o.tower_base_moment_ss_Nm / (4e5 * arm_tb) - 1),
+           fabs(o.mudline_moment_fa_Nm / (1e6 * arm_ml) - 1), fabs(o.mudline_moment_ss_Nm / (4e5 * arm_ml) - 1));
     CHECK_REL(o.tower_base_moment_fa_Nm, 1e6 * arm_tb, 0.01);
     CHECK_REL(o.tower_base_moment_ss_Nm, 4e5 * arm_tb, 0.01);
     CHECK_REL(o.mudline_moment_fa_Nm, 1e6 * arm_ml, 0.01);

@@ -4,16 +4,17 @@ ctl:
   dt_s: 0.05                 # control step; must equal the emulator's step in lock-step
   damper:
     mode: active             # off | passive | active (owt-ctl --mode overrides)
-    gain_Nspm: 2.0e5         # velocity feedback: F on the damper mass = gain * v_nacelle
+    gain_Nspm: 1.0e5         # velocity feedback: F on the damper mass = gain * v_nacelle
     passive_damp_Nspm: 0.0   # passive mode: actuator dashpot on the stroke velocity
-    force_max_N: 5.0e5       # actuator force limit
+    force_max_N: 2.0e5       # actuator force limit
     corner_Hz: 0.02          # velocity estimator band-pass corner (8x below 0.16 Hz)
     filter_damping_ratio: 0.7071
-    stroke_soft_m: 1.5       # stroke protection starts here ...
-    stroke_max_m: 2.5        # ... and allows no outward force beyond here
-    center_stiff_Npm: 2.0e5  # centring force beyond stroke_soft_m
+    stroke_soft_m: 1.2       # stroke protection starts here ... (turbine.yaml stroke 2 m)
+    stroke_max_m: 1.8        # ... and allows no outward force beyond here
+    center_stiff_Npm: 1.0e5  # centring force beyond stroke_soft_m
   pitch:
-    law: schedule            # hold | schedule | pi (pi needs the rotor-speed DOF)
+    law: hold                # hold | schedule | pi (pi needs the rotor-speed DOF); hold keeps
+                             # the pitch found at start (the hub-force cases have no rotor)
     hold_deg: 0.0
     schedule_file: iea22/steady_state.csv
     wind_filter_s: 10.0      # low-pass of the hub wind before the schedule

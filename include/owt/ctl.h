@@ -27,7 +27,8 @@
  * rotor speed above rated (Jonkman's NREL 5-MW recipe): e = w - w_rated,
  *     Kp(theta) = kp_s * GK, Ki(theta) = ki * GK, GK = 1 / (1 + theta / theta_k_rad),
  * integrator clamped so that the command stays in [pitch_min_rad, pitch_max_rad] (no
- * windup), and the command rate limited to rate_max_radps. HOLD keeps hold_rad.
+ * windup), and the command rate limited to rate_max_radps. HOLD keeps the pitch measured at
+ * the first step (bumpless take-over; hold_rad when no pitch is measured).
  *
  * Every function here is RT-safe (no allocation, no I/O) except owt_ctl_params_from_cfg(),
  * which reads the schedule table. */
@@ -131,6 +132,7 @@ struct owt_ctl {
     struct owt_ctl_biquad vel[2];
     double wind_f_mps;
     double integ_rad;              /* PI integrator state (rad) */
+    double hold_target_rad;        /* HOLD law target */
     double pitch_cmd_rad;
     int started;
     unsigned long long steps;

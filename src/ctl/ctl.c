@@ -296,6 +296,7 @@ int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch
         pitch0_rad = 0.0;
     c->pitch_cmd_rad = pitch0_rad;
     c->integ_rad = pitch0_rad;
+    c->hold_target_rad = isfinite(p->pitch.hold_rad) ? p->pitch.hold_rad : pitch0_rad;
     return 0;
 }
 
@@ -331,7 +332,7 @@ static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
         return c->integ_rad + q->kp_s * gk * e;
     }
     default:
-        return q->hold_rad;
+        return c->hold_target_rad;
     }
 }
 
@@ -342,6 +343,7 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
         /* Take over bumplessly from the pitch the turbine actually has. */
         c->pitch_cmd_rad = in->pitch_rad;
         c->integ_rad = in->pitch_rad;
+        c->hold_target_rad = in->pitch_rad;
     }
     for (int i = 0; i < 2; i++) {
         double v = owt_ctl_biquad_step(&c->vel[i], finite_or_0(in->nacelle_accel_mps2[i]));

@@ -159,6 +159,9 @@ int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *re
         return why_set(why, whysz, "timestamp needs 6 or 9 decimal places (as canplayer)");
     if (t[1].n >= OWT_CANLOG_IFNAMSIZ)
         return why_set(why, whysz, "interface name longer than %d characters", OWT_CANLOG_IFNAMSIZ - 1);
+    for (size_t c = 0; c < t[1].n; c++)
+        if ((unsigned char)t[1].s[c] < 0x21 || t[1].s[c] == 0x7F || t[1].s[c] == '/')
+            return why_set(why, whysz, "interface name with a control character or '/'");
     memset(rec->iface, 0, sizeof rec->iface);
     memcpy(rec->iface, t[1].s, t[1].n);
     if (!frame_parse_n(t[2].s, t[2].n, &rec->f))

@@ -43,8 +43,9 @@ uint8_t frame_fd_len(uint8_t len)
 int frame_check(const struct frame *f)
 {
     if (f->id & FRAME_ERR) {
-        /* error frames are classic, never remote, and carry the 8-byte error payload */
-        if ((f->id & FRAME_RTR) || (f->flags & FRAME_FD) || f->len > 8)
+        /* error frames are classic, never remote or extended (the class bits live in the
+         * 29-bit field), and carry the 8-byte error payload */
+        if ((f->id & (FRAME_RTR | FRAME_EFF)) || (f->flags & FRAME_FD) || f->len > 8)
             return OWT_E_BADFRAME;
         return 0;
     }

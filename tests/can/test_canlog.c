@@ -228,6 +228,9 @@ static void test_errors(void)
     CHECK_EQ_I64(owt_candump_parse_line(ns9, strlen(ns9), &r, why, sizeof why), 1);
     CHECK_EQ_I64(r.f.t_ns, 1436509052249713123LL);
     CHECK_EQ_I64(r.dir, 'R');
+    /* fuzz finding: a NUL byte as interface name would be lost on rewrite */
+    static const char nulif[] = "(1.000000) \0x 123#11";
+    CHECK_EQ_I64(owt_candump_parse_line(nulif, sizeof nulif - 1, &r, why, sizeof why), OWT_E_PARSE);
     const char *longif = "(1.000000) abcdefghijklmnop 123#11";
     CHECK_EQ_I64(owt_candump_parse_line(longif, strlen(longif), &r, why, sizeof why), OWT_E_PARSE);
 

@@ -64,6 +64,13 @@ static void test_check(void)
     CHECK_OK(frame_check(&f));
     f.len = 7;
     CHECK_EQ_I64(frame_check(&f), OWT_E_BADFRAME);
+    /* fuzz finding: an 8-digit id with bits 31 and 29 set parses (as can-utils) as an error
+     * frame that also has FRAME_EFF; the writer cannot keep bit 31, so frame_check rejects it */
+    CHECK_EQ_I64(frame_parse("ACCCCCC1#", &f), FRAME_KIND_CLASSIC);
+    CHECK_EQ_I64(f.id, 0xACCCCCC1u);
+    CHECK_EQ_I64(frame_check(&f), OWT_E_BADFRAME);
+    CHECK_EQ_I64(frame_parse("20000080#0000000000000000", &f), FRAME_KIND_CLASSIC);
+    CHECK_OK(frame_check(&f));
 }
 
 static void test_vectors(void)

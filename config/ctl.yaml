@@ -4,9 +4,9 @@ ctl:
   dt_s: 0.05                 # control step; must equal the emulator's step in lock-step
   damper:
     mode: active             # off | passive | active (owt-ctl --mode overrides)
-    gain_Nspm: 1.0e5         # velocity feedback: F on the damper mass = gain * v_nacelle
+    gain_Nspm: 6.0e4         # velocity feedback: F on the damper mass = gain * v_nacelle
     passive_damp_Nspm: 0.0   # passive mode: actuator dashpot on the stroke velocity
-    force_max_N: 2.0e5       # actuator force limit
+    force_max_N: 1.5e5       # actuator force limit
     corner_Hz: 0.02          # velocity estimator band-pass corner (8x below 0.16 Hz)
     filter_damping_ratio: 0.7071
     stroke_soft_m: 1.2       # stroke protection starts here ... (turbine.yaml stroke 2 m)

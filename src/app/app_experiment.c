@@ -10,6 +10,8 @@
 #include <string.h>
 
 #include "owt/analysis.h"
+#include "owt/canlog.h"
+#include "owt/dbc.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 
@@ -25,6 +27,22 @@ static int copy_str(const struct owt_cfg_node *n, char *dst, size_t size, const 
         return owt_cfg_error(n, d, "'%s' is too long (max %zu)", src, size - 1);
     memcpy(dst, src, strlen(src) + 1);
     return 0;
+}
+
+static int load_sets(const struct owt_cfg_node *set, struct exp_option *x, struct owt_diag *d)
+{
+    int rc = 0;
+    if (owt_cfg_kind(set) != OWT_CFG_SEQ || owt_cfg_len(set) > EXP_MAX_SETS)
+        return owt_cfg_error(set, d, "set: want a list of at most %d 'key=value'", EXP_MAX_SETS);
+    for (size_t i = 0; !rc && i < owt_cfg_len(set); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(set, i);
+        const char *v = owt_cfg_scalar(it);
+        if (!v || !strchr(v, '='))
+            return owt_cfg_error(it, d, "set: want 'dotted.key=value'");
+        rc = copy_str(it, x->set[i], sizeof x->set[i], v, d);
+        x->n_set = i + 1;
+    }
+    return rc;
 }
 
 static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
@@ -47,18 +65,8 @@ static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struc
     if (!rc)
         rc = owt_cfg_get_bool(o, "quick", OWT_CFG_OPTIONAL, 1, &x->quick, d);
     const struct owt_cfg_node *set = owt_cfg_child(o, "set");
-    if (!rc && set) {
-        if (owt_cfg_kind(set) != OWT_CFG_SEQ || owt_cfg_len(set) > EXP_MAX_SETS)
-            return owt_cfg_error(set, d, "set: want a list of at most %d 'key=value'", EXP_MAX_SETS);
-        for (size_t i = 0; !rc && i < owt_cfg_len(set); i++) {
-            const struct owt_cfg_node *it = owt_cfg_item(set, i);
-            const char *v = owt_cfg_scalar(it);
-            if (!v || !strchr(v, '='))
-                return owt_cfg_error(it, d, "set: want 'dotted.key=value'");
-            rc = copy_str(it, x->set[i], sizeof x->set[i], v, d);
-            x->n_set = i + 1;
-        }
-    }
+    if (!rc && set)
+        rc = load_sets(set, x, d);
     return rc;
 }
 
@@ -87,6 +95,20 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
     if (!rc)
         rc = owt_cfg_get_path(e, "controller_config", OWT_CFG_REQUIRED, s->ctl_config,
                               sizeof s->ctl_config, d);
+    if (!rc)
+        rc = owt_cfg_get_path(e, "bus_config", OWT_CFG_REQUIRED, s->bus_config,
+                              sizeof s->bus_config, d);
+    if (!rc) {
+        /* the DBC and mapping the emulator will use: read from its bus settings */
+        struct owt_cfg *bc = NULL;
+        rc = owt_cfg_load(s->bus_config, &bc, d);
+        if (!rc)
+            rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, s->dbc, sizeof s->dbc, d);
+        if (!rc)
+            rc = owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, s->busmap,
+                                  sizeof s->busmap, d);
+        owt_cfg_free(&bc);
+    }
     if (!rc)
         rc = owt_cfg_get_double(e, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &s->duration_s, d);
     if (!rc)
@@ -120,6 +142,8 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
                            "settle_s must be shorter than duration_s and quick_duration_s");
         goto out;
     }
+    if (owt_cfg_child(e, "set") && (rc = load_sets(owt_cfg_child(e, "set"), &s->common, d)))
+        goto out;
     const struct owt_cfg_node *mx = owt_cfg_child(e, "matrix");
     if (!mx || owt_cfg_kind(mx) != OWT_CFG_SEQ || owt_cfg_len(mx) < 1 ||
         owt_cfg_len(mx) > EXP_MAX_DIMS) {
@@ -385,4 +409,121 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
                 plots && plots[i][0] ? ")" : "");
     }
     return fclose(f) ? -errno_or_eio() : 0;
+}
+
+/* ---- candump log -> time series ---- */
+
+#define LG_MAX_COL 64
+struct lg_col {
+    const struct owt_dbc_message *m;
+    const struct owt_dbc_signal *sig;
+    double k;
+    char name[EXP_NAME];
+    double v;
+};
+
+int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double dt_s,
+                   const char *csv, size_t *rows, struct owt_diag *d)
+{
+    struct owt_dbc *db = NULL;
+    struct owt_cfg *map = NULL;
+    struct owt_canlog_reader *r = NULL;
+    FILE *f = NULL;
+    static struct lg_col col[LG_MAX_COL];
+    size_t nc = 0;
+    *rows = 0;
+    int rc = owt_dbc_load(dbc, &db, d);
+    if (!rc)
+        rc = owt_cfg_load(busmap, &map, d);
+    if (rc)
+        goto out;
+    const struct owt_cfg_node *tx = owt_cfg_child(owt_cfg_root(map), "tx");
+    for (size_t i = 0; tx && i < owt_cfg_len(tx); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(tx, i), *sigs = owt_cfg_child(it, "signals");
+        const char *mname = owt_cfg_scalar(owt_cfg_child(it, "message"));
+        const struct owt_dbc_message *m = mname ? owt_dbc_find_message(db, mname) : NULL;
+        const struct owt_cfg_node *pn = owt_cfg_child(it, "period_ms");
+        double period_ms = pn && owt_cfg_scalar(pn) ? strtod(owt_cfg_scalar(pn), NULL)
+                           : m ? m->cycle_time_ms : 0;
+        if (!m || !(period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9)))
+            continue;
+        for (size_t j = 0; sigs && j < owt_cfg_len(sigs) && nc < LG_MAX_COL; j++) {
+            const char *q = owt_cfg_scalar(owt_cfg_item(sigs, j));
+            const struct owt_dbc_signal *sg = owt_dbc_find_signal(m, owt_cfg_key_at(sigs, j));
+            double k;
+            if (!q || !sg || !strncmp(q, "status.", 7) || owt_ctl_unit_factor(q, sg->unit, &k))
+                continue;
+            struct lg_col *c = &col[nc++];
+            c->m = m;
+            c->sig = sg;
+            c->k = k;
+            c->v = NAN;
+            /* "pitch_rad[0]" -> "pitch_rad0" keeps the CSV header plain */
+            size_t o = 0;
+            for (const char *p = q; *p && o + 1 < sizeof c->name; p++)
+                if (*p != '[' && *p != ']')
+                    c->name[o++] = *p;
+            c->name[o] = 0;
+        }
+    }
+    if (!nc) {
+        rc = owt_diag_set(d, OWT_E_CONFIG, busmap, 0, "no quantity is sent every %.6g s step", dt_s);
+        goto out;
+    }
+    rc = owt_canlog_open(log, OWT_CANLOG_CANDUMP, 0, &r, d);
+    if (rc)
+        goto out;
+    f = fopen(csv, "w");
+    if (!f) {
+        rc = -errno_or_eio();
+        owt_diag_set(d, rc, csv, 0, "cannot write: %s", owt_strerror(rc));
+        goto out;
+    }
+    fprintf(f, "t_s");
+    for (size_t i = 0; i < nc; i++)
+        fprintf(f, ",%s", col[i].name);
+    fputc('\n', f);
+    struct owt_canlog_rec rec;
+    int64_t cur = INT64_MIN;
+    int have = 0;
+    for (;;) {
+        rc = owt_canlog_next(r, &rec, d);
+        if (rc < 0)
+            goto out;
+        if (rc == 0 || rec.f.t_ns != cur) {
+            if (have) {
+                int all = 1;
+                for (size_t i = 0; i < nc; i++)
+                    if (isnan(col[i].v))
+                        all = 0;
+                if (all) {
+                    fprintf(f, "%.9f", (double)cur * 1e-9);
+                    for (size_t i = 0; i < nc; i++)
+                        fprintf(f, ",%.9g", col[i].v);
+                    fputc('\n', f);
+                    (*rows)++;
+                }
+            }
+            if (rc == 0)
+                break;
+            cur = rec.f.t_ns;
+            have = 0;
+        }
+        for (size_t i = 0; i < nc; i++) {
+            double phys;
+            if (col[i].m->id == rec.f.id &&
+                owt_dbc_decode(col[i].m, col[i].sig, rec.f.data, rec.f.len, &phys) == 0) {
+                col[i].v = phys / col[i].k;
+                have = 1;
+            }
+        }
+    }
+    rc = 0;
+out:
+    if (f && fclose(f) && !rc)
+        rc = -errno_or_eio();
+    owt_canlog_close(&r);
+    owt_cfg_free(&map);
+    owt_dbc_free(&db);
+    return rc;
 }

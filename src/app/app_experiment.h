@@ -36,9 +36,12 @@ struct exp_spec {
     char title[EXP_SET];
     char emu_config[EXP_PATH];        /* absolute or cwd-relative */
     char ctl_config[EXP_PATH];
+    char bus_config[EXP_PATH];        /* owt-hil run --bus-config; names the DBC and mapping */
+    char dbc[EXP_PATH], busmap[EXP_PATH]; /* from bus_config */
     double duration_s, quick_duration_s, settle_s, dt_s;
     int compare_dim, baseline_opt;    /* the compared dimension and its baseline option */
     char col_fa[EXP_NAME], col_ss[EXP_NAME], col_moment[EXP_NAME];
+    struct exp_option common;         /* `set:` of the experiment: overrides for every case */
     size_t n_dim;
     struct exp_dim dim[EXP_MAX_DIMS];
 };
@@ -64,6 +67,12 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d);
 /* Expand the matrix (first dimension varies slowest). quick: only options marked quick.
  * Returns the number of cases (at most max). */
 size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, size_t max);
+/* Decode the emulator's candump log (lock-step: log time = step * period) through the DBC
+ * and the mapping's tx list into a time-series CSV: t_s, then one column per quantity of
+ * the messages sent every step (named as in the mapping, e.g. nacelle_disp_fa_m), one row
+ * per step. *rows = rows written. */
+int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double dt_s,
+                   const char *csv, size_t *rows, struct owt_diag *d);
 /* Metrics of one case's time series (first column time in s, uniform step). */
 int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_metrics *m,
                          struct owt_diag *d);

@@ -98,7 +98,7 @@ static const char *base_suffix(const char *q, char *buf, size_t size)
     return buf;
 }
 
-static int unit_k(const char *quantity, const char *unit, double *k)
+int owt_ctl_unit_factor(const char *quantity, const char *unit, double *k)
 {
     size_t qn = strlen(quantity);
     if (qn > 6 && !strcmp(quantity + qn - 6, "_index")) { /* mode codes: dimensionless */
@@ -191,7 +191,7 @@ static int map_message(struct owt_ctl_link *l, const struct owt_dbc *dbc,
             return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
                                  sname, mname);
         double k;
-        if (unit_k(q, s->unit, &k))
+        if (owt_ctl_unit_factor(q, s->unit, &k))
             return owt_cfg_error(owt_cfg_item(sigs, i), d,
                                  "signal '%s' is in '%s', which does not convert to '%s'", sname,
                                  s->unit, q);

@@ -41,14 +41,15 @@ struct args {
     const char *bus, *backend, *config, *dbc, *map, *csv;
     int lockstep, mode, quiet;
     unsigned long long steps;
-    double timeout_s;
+    double timeout_s, dt_s;
 };
 
 static void usage(FILE *f)
 {
     fprintf(f,
             "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
-            "               [--steps N] [--mode off|passive|active] [--timeout S] [--csv FILE]\n"
+            "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
+            "               [--csv FILE]\n"
             "               [--backend socketcan] [-q]\n"
             "  The reference controller: active tower damper + pitch law over CAN.\n"
             "  --config  controller settings (default config/ctl.yaml)\n"
@@ -56,7 +57,7 @@ static void usage(FILE *f)
             "            (default config/busmap.yaml): signals are decoded through both at run time\n"
             "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
             "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
-            "  --mode    damper mode, overrides the config\n"
+            "  --mode    damper mode, overrides the config; --dt S the step, overrides the config\n"
             "  --timeout seconds to wait for an answer before giving up (default 30)\n"
             "  --csv     write the controller's inputs and outputs per step\n");
 }
@@ -113,6 +114,13 @@ static int parse(int argc, char **argv, struct args *a)
                 fprintf(stderr, "owt-ctl: --steps wants a count, not '%s'\n", v);
                 return 2;
             }
+        } else if (!strcmp(o, "--dt")) {
+            errno = 0;
+            a->dt_s = strtod(v, &end);
+            if (errno || *end || end == v || !(a->dt_s > 0)) {
+                fprintf(stderr, "owt-ctl: --dt wants seconds > 0, not '%s'\n", v);
+                return 2;
+            }
         } else if (!strcmp(o, "--timeout")) {
             errno = 0;
             a->timeout_s = strtod(v, &end);
@@ -164,6 +172,8 @@ static int setup(struct run *r)
         return report_diag("config", rc, &d), 2;
     if (r->a.mode >= 0)
         p.damper.mode = r->a.mode;
+    if (r->a.dt_s > 0)
+        p.dt_s = r->a.dt_s;
     rc = owt_ctl_init(&r->ctl, &p, NAN);
     if (rc)
         return report_diag("config", rc, &d), 2;

@@ -15,6 +15,7 @@ static const char spec_text[] =
     "  title: test matrix\n"
     "  emulator_config: emu.yaml\n"
     "  controller_config: ctl.yaml\n"
+    "  bus_config: bus.yaml\n"
     "  duration_s: 100\n"
     "  quick_duration_s: 20\n"
     "  settle_s: 10\n"
@@ -45,6 +46,9 @@ int main(void)
     CHECK(mkdtemp(dir) != NULL);
     snprintf(path, sizeof path, "%s/exp.yaml", dir);
     write_file(path, spec_text);
+    char bus[512];
+    snprintf(bus, sizeof bus, "%s/bus.yaml", dir);
+    write_file(bus, "dbc: owt.dbc\nbusmap: busmap.yaml\nmode: lockstep\n");
     static struct exp_spec s;
     struct owt_diag d = {0};
     CHECK_OK(exp_load(path, &s, &d));
@@ -54,6 +58,7 @@ int main(void)
     CHECK_EQ_I64(s.compare_dim, 0);
     CHECK_EQ_I64(s.baseline_opt, 0);
     CHECK(strstr(s.emu_config, dir) != NULL); /* relative to the experiment file */
+    CHECK(strstr(s.busmap, "busmap.yaml") != NULL && strstr(s.busmap, dir) != NULL);
     static struct exp_case c[EXP_MAX_CASES];
     size_t n = exp_expand(&s, 0, c, EXP_MAX_CASES);
     CHECK_EQ_U64(n, 6);
@@ -119,11 +124,12 @@ int main(void)
 
     /* bad input: unknown baseline names the line */
     static const char bad[] = "experiment:\n  emulator_config: a\n  controller_config: b\n"
+                              "  bus_config: bus.yaml\n"
                               "  duration_s: 10\n  dt_s: 0.05\n  compare: damper\n  baseline: none\n"
                               "  matrix:\n    - dimension: damper\n      options:\n        - {name: off}\n";
     write_file(path, bad);
     CHECK(exp_load(path, &s, &d) == OWT_E_CONFIG);
-    CHECK_EQ_I64(d.line, 7);
+    CHECK_EQ_I64(d.line, 8);
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     CHECK(system(cmd) == 0);

@@ -1,0 +1,343 @@
+/* cmd_experiment.c: `owt-hil experiment FILE`: a matrix of closed-loop cases, each run as
+ * two processes on the bus, lock-step so that the results do not depend on timing: the
+ * emulator (`owt-hil run --lockstep`, this program) and the reference controller (`owt-ctl
+ * --lockstep`, found beside this program), started with fork/exec and waited for. Per case
+ * the emulator's candump log is decoded into a time series (app_experiment.c), the metrics
+ * are computed, and a progress line is printed; then metrics.csv, the plots (time history and
+ * spectrum of each case against its baseline, tools/plot-spectra with gnuplot) and
+ * report.md are written to --out. Exit 0 done, 1 a case failed, 2 bad usage or input. */
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "app_experiment.h"
+#include "owt/ctl.h"
+
+const char cmd_experiment_summary[] = "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
+
+#define EX_ARGV 96
+
+struct ex_args {
+    const char *file, *bus, *out;
+    int quick;
+};
+
+static void ex_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-hil experiment FILE [--bus IFACE] [--out DIR] [--quick]\n"
+            "  Runs every case of the experiment FILE (docs/experiments.md) as `owt-hil run\n"
+            "  --lockstep` + `owt-ctl --lockstep` on IFACE (default vcan0), then writes DIR/metrics.csv,\n"
+            "  DIR/plots/*.png and DIR/report.md (default DIR: out/experiment). --quick runs the\n"
+            "  options marked quick for quick_duration_s.\n");
+}
+
+static void self_dir(char *buf, size_t size)
+{
+    ssize_t n = readlink("/proc/self/exe", buf, size - 1);
+    if (n <= 0) {
+        snprintf(buf, size, ".");
+        return;
+    }
+    buf[n] = 0;
+    char *s = strrchr(buf, '/');
+    if (s)
+        *s = 0;
+}
+
+static int mkdirs(const char *path)
+{
+    char tmp[EXP_PATH];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = 0;
+            if (mkdir(tmp, 0777) && errno != EEXIST)
+                return -errno;
+            *p = '/';
+        }
+    if (mkdir(tmp, 0777) && errno != EEXIST)
+        return -errno;
+    return 0;
+}
+
+/* fork/exec argv with stdout+stderr to out_path; returns the pid or -1 */
+static pid_t spawn(char *const argv[], const char *out_path)
+{
+    pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+        close(fd);
+    }
+    int nul = open("/dev/null", O_RDONLY);
+    if (nul >= 0) {
+        dup2(nul, 0);
+        close(nul);
+    }
+    execv(argv[0], argv);
+    fprintf(stderr, "exec %s: %s\n", argv[0], strerror(errno));
+    _exit(127);
+}
+
+/* Wait for pid; after grace_s seconds send SIGTERM, then SIGKILL. Returns the exit status
+ * (128 + signo when killed by a signal). */
+static int reap(pid_t pid, double grace_s)
+{
+    int status = 0;
+    struct timespec ts = {0, 20000000};
+    double waited = 0;
+    int termed = 0;
+    for (;;) {
+        pid_t r = waitpid(pid, &status, grace_s > 0 ? WNOHANG : 0);
+        if (r == pid)
+            break;
+        if (r < 0 && errno != EINTR)
+            return 127;
+        if (grace_s > 0) {
+            nanosleep(&ts, NULL);
+            waited += 0.02;
+            if (waited > grace_s && termed < 2) {
+                kill(pid, termed ? SIGKILL : SIGTERM);
+                termed++;
+                waited = grace_s - 5;
+            }
+        }
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+struct ex_ctx {
+    struct ex_args a;
+    struct exp_spec s;
+    struct exp_case c[EXP_MAX_CASES];
+    struct exp_metrics m[EXP_MAX_CASES];
+    char plots[EXP_MAX_CASES][EXP_PATH];
+    char csv[EXP_MAX_CASES][EXP_PATH];
+    char dir[PATH_MAX];
+};
+
+static int run_case(struct ex_ctx *x, size_t i, double duration_s)
+{
+    const struct exp_spec *s = &x->s;
+    const struct exp_case *c = &x->c[i];
+    char cdir[EXP_PATH], log[EXP_PATH + 16], eout[EXP_PATH + 16], cout[EXP_PATH + 16],
+        ccsv[EXP_PATH + 16], hil[PATH_MAX + 16], ctl[PATH_MAX + 16], dur[64], steps[64], dt[64],
+        per[64], dtset[96];
+    snprintf(cdir, sizeof cdir, "%s/cases/%s", x->a.out, c->label);
+    if (mkdirs(cdir)) {
+        fprintf(stderr, "experiment: cannot create %s\n", cdir);
+        return 1;
+    }
+    snprintf(log, sizeof log, "%s/emu.log", cdir);
+    snprintf(eout, sizeof eout, "%s/emu.out", cdir);
+    snprintf(cout, sizeof cout, "%s/ctl.out", cdir);
+    snprintf(ccsv, sizeof ccsv, "%s/ctl.csv", cdir);
+    if (snprintf(x->csv[i], sizeof x->csv[i], "%s/timeseries.csv", cdir) >= (int)sizeof x->csv[i]) {
+        fprintf(stderr, "experiment: output path too long\n");
+        return 1;
+    }
+    snprintf(hil, sizeof hil, "%s/owt-hil", x->dir);
+    snprintf(ctl, sizeof ctl, "%s/owt-ctl", x->dir);
+    unsigned long long n = (unsigned long long)llround(duration_s / s->dt_s);
+    snprintf(dur, sizeof dur, "%.9g", (double)n * s->dt_s);
+    snprintf(steps, sizeof steps, "%llu", n);
+    snprintf(dt, sizeof dt, "%.9g", s->dt_s);
+    snprintf(per, sizeof per, "%.9g", s->dt_s * 1e3);
+    snprintf(dtset, sizeof dtset, "simulation.dt_s=%.9g", s->dt_s);
+
+    char *ev[EX_ARGV];
+    size_t k = 0;
+    const char *fixed[] = {hil, "run", "--bus", x->a.bus, "--lockstep", "--config", s->emu_config,
+                           "--bus-config", s->bus_config, "--period-ms", per, "--duration", dur,
+                           "--log", log, "--set", dtset};
+    for (size_t j = 0; j < sizeof fixed / sizeof fixed[0]; j++)
+        ev[k++] = (char *)fixed[j];
+    for (size_t d = 0; d <= s->n_dim; d++) {
+        const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+        for (size_t j = 0; j < o->n_set && k + 3 < EX_ARGV; j++) {
+            ev[k++] = "--set";
+            ev[k++] = (char *)o->set[j];
+        }
+    }
+    ev[k] = NULL;
+    char *cv[] = {ctl, "--bus", (char *)x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
+                  "--mode", (char *)owt_ctl_damper_mode_name(c->ctl_mode), "--config",
+                  (char *)s->ctl_config, "--dbc", (char *)s->dbc, "--map", (char *)s->busmap,
+                  "--csv", ccsv, NULL};
+    pid_t pe = spawn(ev, eout);
+    if (pe < 0) {
+        fprintf(stderr, "experiment: fork: %s\n", strerror(errno));
+        return 1;
+    }
+    pid_t pc = spawn(cv, cout);
+    if (pc < 0) {
+        kill(pe, SIGTERM);
+        reap(pe, 0);
+        return 1;
+    }
+    int sc = reap(pc, 0);
+    /* the emulator stops by itself after its last step; a stuck one is terminated */
+    int se = reap(pe, sc == 0 ? 60 : 5);
+    if (sc || se) {
+        fprintf(stderr, "experiment: case %s failed: owt-ctl exit %d (%s), owt-hil run exit %d (%s)\n",
+                c->label, sc, cout, se, eout);
+        return 1;
+    }
+    struct owt_diag d = {0};
+    char msg[1200];
+    size_t rows;
+    int rc = exp_log_to_csv(log, s->dbc, s->busmap, s->dt_s, x->csv[i], &rows, &d);
+    if (!rc)
+        rc = exp_metrics_from_csv(x->csv[i], s, &x->m[i], &d);
+    if (rc) {
+        fprintf(stderr, "experiment: case %s: %s\n", c->label, owt_diag_format(&d, msg, sizeof msg));
+        return 1;
+    }
+    return 0;
+}
+
+static void plot_case(struct ex_ctx *x, size_t i)
+{
+    char tool[PATH_MAX + 64], out[EXP_PATH + 64], hil[PATH_MAX + 16], t0[64], a1[EXP_PATH + 80],
+        a2[EXP_PATH + 80], title[EXP_SET + 64];
+    const char *env = getenv("OWT_PLOT_SPECTRA");
+    if (env && *env)
+        snprintf(tool, sizeof tool, "%s", env);
+    else
+        snprintf(tool, sizeof tool, "%s/../tools/plot-spectra", x->dir);
+    x->plots[i][0] = 0;
+    int b = x->c[i].baseline;
+    if (b < 0 || access(tool, X_OK))
+        return;
+    snprintf(hil, sizeof hil, "%s/owt-hil", x->dir);
+    snprintf(out, sizeof out, "%s/plots/%s.png", x->a.out, x->c[i].label);
+    snprintf(t0, sizeof t0, "%.9g", x->s.settle_s);
+    snprintf(a1, sizeof a1, "%s=%s", x->csv[b], x->c[b].label);
+    snprintf(a2, sizeof a2, "%s=%s", x->csv[i], x->c[i].label);
+    snprintf(title, sizeof title, "nacelle fore-aft displacement: %s vs %s", x->c[i].label,
+             x->c[b].label);
+    char plog[EXP_PATH + 64];
+    snprintf(plog, sizeof plog, "%s/plots/%s.out", x->a.out, x->c[i].label);
+    char *argv[] = {"/bin/bash", tool, "-c", x->s.col_fa, "-o", out, "--t-start", t0,
+                    "--title", title, "--ylabel", "nacelle fa displacement (m)", "--owt-hil", hil,
+                    a1, a2, NULL};
+    pid_t p = spawn(argv, plog);
+    if (p > 0 && reap(p, 0) == 0)
+        snprintf(x->plots[i], sizeof x->plots[i], "plots/%s.png", x->c[i].label);
+    else
+        fprintf(stderr, "experiment: plot of %s failed (see %s)\n", x->c[i].label, plog);
+}
+
+int cmd_experiment(int argc, char **argv);
+int cmd_experiment(int argc, char **argv)
+{
+    struct ex_ctx *x = calloc(1, sizeof *x);
+    if (!x)
+        return 1;
+    int st = 0;
+    x->a.bus = "vcan0";
+    x->a.out = "out/experiment";
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i];
+        if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+            ex_usage(stdout);
+            goto done;
+        }
+        if (!strcmp(o, "--quick"))
+            x->a.quick = 1;
+        else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) && i + 1 < argc)
+            *(!strcmp(o, "--bus") ? &x->a.bus : &x->a.out) = argv[++i];
+        else if (o[0] != '-' && !x->a.file)
+            x->a.file = o;
+        else {
+            fprintf(stderr, "experiment: bad argument '%s'\n", o);
+            ex_usage(stderr);
+            st = 2;
+            goto done;
+        }
+    }
+    if (!x->a.file) {
+        ex_usage(stderr);
+        st = 2;
+        goto done;
+    }
+    struct owt_diag d = {0};
+    char msg[1200];
+    if (exp_load(x->a.file, &x->s, &d)) {
+        fprintf(stderr, "experiment: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        st = 2;
+        goto done;
+    }
+    self_dir(x->dir, sizeof x->dir);
+    char path[EXP_PATH + 32];
+    snprintf(path, sizeof path, "%s/plots", x->a.out);
+    if (mkdirs(path)) {
+        fprintf(stderr, "experiment: cannot create %s\n", path);
+        st = 1;
+        goto done;
+    }
+    size_t n = exp_expand(&x->s, x->a.quick, x->c, EXP_MAX_CASES);
+    double dur = x->a.quick ? x->s.quick_duration_s : x->s.duration_s;
+    printf("experiment: %s: %zu cases, %.6g s each at dt %.6g s, lock-step on %s\n", x->s.title, n,
+           dur, x->s.dt_s, x->a.bus);
+    fflush(stdout);
+    for (size_t i = 0; i < n; i++) {
+        time_t t0 = time(NULL);
+        if (run_case(x, i, dur)) {
+            st = 1;
+            goto done;
+        }
+        int b = x->c[i].baseline;
+        printf("[%zu/%zu] %-32s ctl %-7s rms fa %.4g m, peak fa %.4g m, DF %.4g Hz, DEL %.4g MNm",
+               i + 1, n, x->c[i].label, owt_ctl_damper_mode_name(x->c[i].ctl_mode), x->m[i].rms_fa_m,
+               x->m[i].peak_fa_m, x->m[i].df_Hz, x->m[i].del_Nm / 1e6);
+        if (b >= 0 && (size_t)b < i)
+            printf(" (rms %+.1f %% vs %s)", -exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
+                   x->c[b].label);
+        printf(" [%lds]\n", (long)(time(NULL) - t0));
+        fflush(stdout);
+    }
+    /* a baseline may come after its cases in matrix order: plots once all are done */
+    for (size_t i = 0; i < n; i++)
+        plot_case(x, i);
+    snprintf(path, sizeof path, "%s/metrics.csv", x->a.out);
+    int rc = exp_write_csv(path, &x->s, x->c, x->m, n);
+    snprintf(path, sizeof path, "%s/report.md", x->a.out);
+    if (!rc)
+        rc = exp_write_report(path, &x->s, x->c, x->m, n, x->a.quick, x->plots);
+    if (rc) {
+        fprintf(stderr, "experiment: writing results: %s\n", owt_strerror(rc));
+        st = 1;
+        goto done;
+    }
+    for (size_t i = 0; i < n; i++) {
+        int b = x->c[i].baseline;
+        if (b < 0)
+            continue;
+        printf("%s vs %s: RMS fa reduction %.1f %%, peak fa reduction %.1f %%, DEL fa reduction "
+               "%.1f %%, RMS ss reduction %.1f %%\n", x->c[i].label, x->c[b].label,
+               exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
+               exp_reduction_pct(x->m[i].peak_fa_m, x->m[b].peak_fa_m),
+               exp_reduction_pct(x->m[i].del_Nm, x->m[b].del_Nm),
+               exp_reduction_pct(x->m[i].rms_ss_m, x->m[b].rms_ss_m));
+        if (x->plots[i][0])
+            printf("  plot: %s/%s\n", x->a.out, x->plots[i]);
+    }
+    printf("metrics: %s/metrics.csv\nreport:  %s/report.md\n", x->a.out, x->a.out);
+done:
+    free(x);
+    return st;
+}

@@ -9,9 +9,10 @@
  *   owt-bench-rt --timer-only [--period-us 1000] [-n STEPS]
  *
  * The simulator's step is forced to the loop period (--dt of owt_sim_opts). The emulator
- * runs STEPS ticks (owt_emu_run with max_steps); its own lateness histogram (1 us bins,
- * owt/rt.h) and overrun counter are then read back. --timer-only runs the bare
- * owt_rt_wait() loop with no work at all: the host's timer floor, cyclictest-style.
+ * runs STEPS ticks of its REALTIME loop (owt_rt_wait on absolute deadlines, then
+ * owt_emu_step: the loop of owt_emu_run, spelled out to keep every tick's lateness exactly).
+ * --timer-only runs the bare owt_rt_wait() loop with no work at all: the host's timer
+ * floor, cyclictest-style. Overruns = wake-ups a whole period or more late (owt/rt.h).
  *
  * --mode lockstep: the emulator in OWT_EMU_LOCKSTEP mode, served by the same poll loop as
  * owt_emu_run() (owt_emu_lockstep_poll, then poll() on the bus), with a time stamp at the
@@ -29,10 +30,11 @@
  *
  * Prints one line:
  *   bench rt label=.. bus=.. period_us=.. steps=N late_median_us=.. late_p99_us=..
- *         late_max_us=.. overruns=.. skipped=.. tx_frames=.. tx_full=.. mlock_errno=..
- *         fifo_errno=.. plant_median_us=.. plant_p99_us=.. maxrss_kB=..
+ *         late_max_us=.. overruns=.. skipped=.. hist_overflow=.. tx_frames=.. tx_full=..
+ *         mlock_errno=.. fifo_errno=.. plant_median_us=.. plant_p99_us=.. maxrss_kB=..
  *   bench lockstep label=.. bus=.. plant=.. steps=N elapsed_s=.. steps_per_s=..
- *         rtt_median_us=.. rtt_p99_us=.. rtt_max_us=.. plant_median_us=.. maxrss_kB=..
+ *         rtt_median_us=.. rtt_p99_us=.. rtt_max_us=.. plant_median_us=.. tx_per_step=..
+ *         rx_per_step=.. maxrss_kB=..
  * Exit 0; 1 on a runtime error; 2 on bad arguments or input. */
 #include <errno.h>
 #include <poll.h>
@@ -73,16 +75,17 @@ struct timed_plant {
 static int timed_step(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
 {
     struct timed_plant *tp = ctx;
-    int64_t a = bench_now_ns();
     int rc = 0;
     if (tp->inner) {
+        /* timed only here: in the UML guest clock_gettime is a system call (~25 us) */
+        int64_t a = bench_now_ns();
         rc = tp->inner->step(tp->inner->ctx, cmd, out);
+        if (tp->step < tp->cap)
+            tp->plant_ns[tp->step] = bench_now_ns() - a;
     } else {
         out->step = tp->step + 1;
         out->t_s = (double)(tp->step + 1) * tp->dt_s;
     }
-    if (tp->step < tp->cap)
-        tp->plant_ns[tp->step] = bench_now_ns() - a;
     tp->step++;
     return rc;
 }
@@ -130,23 +133,6 @@ static void print_diag(const char *what, int rc, const struct owt_diag *d)
             owt_diag_format(d, buf, sizeof buf));
 }
 
-static void print_hist(const char *label, const char *bus, long period_us, uint64_t steps,
-                       const struct owt_rt_hist *h, uint64_t overruns, uint64_t skipped,
-                       uint64_t tx_frames, uint64_t tx_full, int mlock_errno, int fifo_errno,
-                       double plant_median_us, double plant_p99_us)
-{
-    printf("bench rt label=%s bus=%s period_us=%ld steps=%llu late_median_us=%.1f "
-           "late_p99_us=%.1f late_max_us=%.1f overruns=%llu skipped=%llu tx_frames=%llu "
-           "tx_full=%llu mlock_errno=%d fifo_errno=%d plant_median_us=%.2f plant_p99_us=%.2f "
-           "maxrss_kB=%ld\n",
-           label, bus, period_us, (unsigned long long)steps,
-           (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3,
-           (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3, (double)h->max_ns * 1e-3,
-           (unsigned long long)overruns, (unsigned long long)skipped,
-           (unsigned long long)tx_frames, (unsigned long long)tx_full, mlock_errno, fifo_errno,
-           plant_median_us, plant_p99_us, bench_maxrss_kB());
-}
-
 static int timer_only(long period_us, long steps, int lock_memory, int fifo)
 {
     struct owt_rt_opts ro = {.lock_memory = lock_memory, .fifo_priority = fifo};
@@ -155,15 +141,30 @@ static int timer_only(long period_us, long steps, int lock_memory, int fifo)
     static struct owt_rt_hist h;
     owt_rt_hist_reset(&h);
     struct owt_rt_clock c;
+    int64_t *late = calloc((size_t)steps, sizeof *late);
+    if (!late)
+        return 1;
     int rc = owt_rt_clock_start(&c, (int64_t)period_us * 1000);
-    for (long k = 0; k < steps && rc == 0 && !g_stop; k++)
-        rc = owt_rt_wait(&c, &h, NULL, NULL);
+    long k = 0;
+    while (k < steps && rc == 0 && !g_stop) {
+        int64_t l = 0;
+        rc = owt_rt_wait(&c, &h, &l, NULL);
+        late[k++] = l > 0 ? l : 0;
+    }
     if (rc) {
         fprintf(stderr, "owt-bench-rt: wait: %s\n", owt_strerror(rc));
+        free(late);
         return 1;
     }
-    print_hist("timer-only", "none", period_us, h.count, &h, c.overruns, c.skipped, 0, 0,
-               rep.mlock_errno, rep.fifo_errno, 0.0, 0.0);
+    struct bench_quant q;
+    bench_quantiles(late, (size_t)k, &q);
+    printf("bench rt label=timer-only bus=none period_us=%ld steps=%ld late_median_us=%.1f "
+           "late_p99_us=%.1f late_max_us=%.1f overruns=%llu skipped=%llu hist_overflow=%llu "
+           "mlock_errno=%d fifo_errno=%d maxrss_kB=%ld\n",
+           period_us, k, q.median_us, q.p99_us, q.max_us, (unsigned long long)c.overruns,
+           (unsigned long long)c.skipped, (unsigned long long)h.overflow, rep.mlock_errno,
+           rep.fifo_errno, bench_maxrss_kB());
+    free(late);
     return 0;
 }
 
@@ -353,17 +354,39 @@ int main(int argc, char **argv)
         struct bench_quant qi, qp;
         bench_quantiles(t_ns, n_iv, &qi);
         bench_quantiles(tp.plant_ns, (size_t)steps, &qp);
+        const struct owt_emu_counters *lc = owt_emu_counters(emu);
         printf("bench lockstep label=%s bus=%s plant=%s steps=%ld elapsed_s=%.4f steps_per_s=%.1f "
                "rtt_median_us=%.2f rtt_p99_us=%.2f rtt_max_us=%.2f plant_median_us=%.2f "
-               "maxrss_kB=%ld\n",
+               "tx_per_step=%.2f rx_per_step=%.2f maxrss_kB=%ld\n",
                label, busname, plant_kind, steps, el_s, el_s > 0 ? (double)n_iv / el_s : 0.0,
-               qi.median_us, qi.p99_us, qi.max_us, qp.median_us, bench_maxrss_kB());
+               qi.median_us, qi.p99_us, qi.max_us, qp.median_us,
+               (double)lc->tx_frames / (double)steps, (double)lc->rx_frames / (double)steps,
+               bench_maxrss_kB());
         ret = 0;
         goto out;
     }
+    /* Real time: owt_emu_run()'s REALTIME loop (owt_rt_setup, owt_rt_clock_start, then
+     * owt_rt_wait + owt_emu_step per tick), written out here so that every tick's lateness
+     * is kept exactly (the runtime's histogram has 1 us bins up to 1 ms, and a step of the
+     * full model at 1 kHz is late by more than that). The runtime's own histogram is filled
+     * too and its overflow count reported. */
+    struct owt_rt_opts ro = {.lock_memory = lock_memory, .fifo_priority = (int)fifo};
     struct owt_rt_setup_report rep;
-    memset(&rep, 0, sizeof rep);
-    rc = owt_emu_run(emu, &g_stop, (uint64_t)steps, &rep);
+    owt_rt_setup(&ro, &rep);
+    static struct owt_rt_hist hist;
+    owt_rt_hist_reset(&hist);
+    struct owt_rt_clock clk;
+    rc = owt_rt_clock_start(&clk, (int64_t)period_us * 1000);
+    long ticks = 0;
+    while (rc == 0 && ticks < steps && !g_stop) {
+        int64_t late_ns = 0;
+        uint64_t skipped = 0;
+        rc = owt_rt_wait(&clk, &hist, &late_ns, &skipped);
+        if (rc)
+            break;
+        t_ns[ticks++] = late_ns > 0 ? late_ns : 0;
+        rc = owt_emu_step(emu);
+    }
     if (rc) {
         fprintf(stderr, "owt-bench-rt: run stopped at step %llu: %s\n",
                 (unsigned long long)owt_emu_step_index(emu), owt_strerror(rc));
@@ -371,11 +394,18 @@ int main(int argc, char **argv)
         goto out;
     }
     const struct owt_emu_counters *c = owt_emu_counters(emu);
-    struct bench_quant qp;
+    struct bench_quant ql, qp;
+    bench_quantiles(t_ns, (size_t)ticks, &ql);
     bench_quantiles(tp.plant_ns, tp.step < tp.cap ? tp.step : tp.cap, &qp);
-    print_hist(label, busname, period_us, c->steps, owt_emu_hist(emu), c->overruns,
-               c->skipped_deadlines, c->tx_frames, c->tx_full, rep.mlock_errno, rep.fifo_errno,
-               qp.median_us, qp.p99_us);
+    printf("bench rt label=%s bus=%s period_us=%ld steps=%ld late_median_us=%.1f late_p99_us=%.1f "
+           "late_max_us=%.1f overruns=%llu skipped=%llu hist_overflow=%llu tx_frames=%llu "
+           "tx_full=%llu mlock_errno=%d fifo_errno=%d plant_median_us=%.2f plant_p99_us=%.2f "
+           "maxrss_kB=%ld\n",
+           label, busname, period_us, ticks, ql.median_us, ql.p99_us, ql.max_us,
+           (unsigned long long)clk.overruns, (unsigned long long)clk.skipped,
+           (unsigned long long)hist.overflow, (unsigned long long)c->tx_frames,
+           (unsigned long long)c->tx_full, rep.mlock_errno, rep.fifo_errno, qp.median_us,
+           qp.p99_us, bench_maxrss_kB());
     ret = 0;
 out:
     owt_emu_free(&emu);

@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""cgprof.py: where a simulator step's instructions go, from a callgrind output file.
+
+    cgprof.py CALLGRIND_OUT STEPS SRC_ROOT
+
+The run must have been made with --toggle-collect=owt_sim_step, so that every counted
+instruction belongs to a step. Costs are read from the file itself (no callgrind_annotate):
+
+* self cost per source line, with inlined code (fi=/fe=) kept on its own file and line, so
+  a static function the compiler inlined (chol_solve into owt_model_rhs, ...) still gets its
+  own cost: each line of src/ is attributed to the C function whose body contains it (a
+  scan of the source for top-level definitions);
+* inclusive cost per function name (self + calls), for the entry points of each part.
+
+Prints the parts of a step (instructions per step and share), then the top functions by
+self cost. Part names and the functions they sum are in PARTS below; a function that does
+not exist (renamed, inlined away) shows as "-" rather than being guessed."""
+import collections
+import os
+import re
+import sys
+
+
+def parse(path):
+    self_line = collections.Counter()   # (file, line) -> Ir, self only
+    self_fn = collections.Counter()     # function -> Ir, self only (by the fn= record)
+    incl_fn = collections.Counter()     # function -> Ir, self + callees (non-recursive sum)
+    edge = collections.Counter()        # (caller, callee) -> inclusive Ir of those calls
+    cfn = None
+    names = {"fl": {}, "fn": {}, "ob": {}}
+    fl = fi = fn = None
+    pending_call = False
+    last_line = 0
+    total = 0
+
+    def name(kind, text):
+        m = re.match(r"\((\d+)\)(?: (.*))?$", text)
+        if not m:
+            return text
+        key = m.group(1)
+        table = names["fn" if kind == "fn" else ("ob" if kind == "ob" else "fl")]
+        if m.group(2) is not None:
+            table[key] = m.group(2)
+        return table.get(key, "?")
+
+    with open(path) as f:
+        for raw in f:
+            line = raw.rstrip("\n")
+            if not line:
+                continue
+            c = line[0]
+            if c.isdigit() or c in "+-*":
+                parts = line.split()
+                pos = parts[0]
+                if pos == "*":
+                    ln = last_line
+                elif pos[0] in "+-":
+                    ln = last_line + int(pos)
+                else:
+                    ln = int(pos)
+                last_line = ln
+                cost = int(parts[1]) if len(parts) > 1 else 0
+                if pending_call:
+                    incl_fn[fn] += cost
+                    edge[(fn, cfn)] += cost
+                    pending_call = False
+                else:
+                    self_line[(fi or fl, ln)] += cost
+                    self_fn[fn] += cost
+                    incl_fn[fn] += cost
+                    total += cost
+                continue
+            key, _, val = line.partition("=")
+            if key == "fl":
+                fl = name("fl", val)
+                fi = None
+            elif key in ("fi", "fe"):
+                fi = name("fl", val)
+            elif key == "fn":
+                fn = name("fn", val)
+                fi = None
+            elif key in ("cfi", "cfl"):
+                name("fl", val)
+            elif key == "cfn":
+                cfn = name("fn", val)
+            elif key in ("ob", "cob"):
+                name("ob", val)
+            elif key == "calls":
+                pending_call = True
+    return self_line, self_fn, incl_fn, edge, total
+
+
+DEF = re.compile(r"^(?:static\s+)?(?:inline\s+)?(?:const\s+)?[A-Za-z_][\w\s\*]*?\b([A-Za-z_]\w*)\s*\(")
+
+
+def function_ranges(src_root):
+    """{path: [(first_line, last_line, name)]} for every .c file under src/."""
+    ranges = {}
+    for dirpath, _, files in os.walk(os.path.join(src_root, "src")):
+        for fname in files:
+            if not fname.endswith(".c"):
+                continue
+            path = os.path.join(dirpath, fname)
+            out = []
+            cur = None
+            with open(path, errors="replace") as f:
+                for i, text in enumerate(f, 1):
+                    if cur is None:
+                        m = DEF.match(text)
+                        if m and not text.rstrip().endswith(";") and m.group(1) not in ("if", "for", "while", "switch", "return"):
+                            cur = (i, m.group(1))
+                    elif text.startswith("}"):
+                        out.append((cur[0], i, cur[1]))
+                        cur = None
+            ranges[os.path.realpath(path)] = out
+    return ranges
+
+
+def by_source_function(self_line, src_root):
+    ranges = function_ranges(src_root)
+    cost = collections.Counter()
+    for (path, ln), ir in self_line.items():
+        rp = os.path.realpath(path) if path and path.startswith("/") else None
+        if rp in ranges:
+            for a, b, nm in ranges[rp]:
+                if a <= ln <= b:
+                    cost[nm] += ir
+                    break
+            else:
+                cost[os.path.basename(path) + ":?"] += ir
+    return cost
+
+
+# Parts of a step: (label, [(kind, name)]) with kind "incl" (inclusive cost of a function)
+# or "src" (self cost of the source lines of a C function, inlined copies included).
+PARTS = [
+    ("whole step (owt_sim_step)", [("incl", "owt_sim_step")]),
+    ("BEM rotor, all calls (owt_aero_loads)", [("incl", "owt_aero_loads")]),
+    ("  of which root find (brent: residual + polars + libm)", [("incl", "brent")]),
+    ("  of which airfoil polar lookup (polar_eval3)", [("incl", "polar_eval3")]),
+    ("  of which wind field interpolation (owt_wind_sample)", [("incl", "owt_wind_sample")]),
+    ("Morison waves (owt_wave_integrate, with its wave_shapes callback)", [("incl", "owt_wave_integrate")]),
+    ("soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent"), ("incl", "owt_soil_output")]),
+    ("matrix assembly M, C, K, f (assemble, blade_assemble: own lines)", [("src", "assemble"), ("src", "blade_assemble"), ("src", "blade_cols"), ("src", "add_outer"), ("src", "expand"), ("src", "rotor_state")]),
+    ("linear solve M qdd = f (chol_solve: own lines)", [("src", "chol_solve")]),
+    ("outputs at the step's end (owt_model_output)", [("incl", "owt_model_output")]),
+    ("  of which a 5th RHS evaluation (owt_model_rhs from owt_model_output)", [("incl", "output->rhs")]),
+    ("SUNDIALS ERKStep overhead (owt_integ_advance - sun_rhs)", [("incl", "owt_integ_advance"), ("neg", "sun_rhs")]),
+    ("pitch actuators (owt_pitch_step)", [("incl", "owt_pitch_step")]),
+]
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    path, steps, src_root = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    self_line, self_fn, incl_fn, edge, total = parse(path)
+    # the outputs' own right-hand side: what owt_model_output spends in calls to the RHS
+    for callee in ("owt_model_rhs", "assemble"):
+        if ("owt_model_output", callee) in edge:
+            incl_fn["output->rhs"] += edge[("owt_model_output", callee)]
+    src = by_source_function(self_line, src_root)
+    whole = incl_fn.get("owt_sim_step", total) or 1
+    print(f"instructions per step: {whole / steps:,.0f} (callgrind, {steps} steps, collection on inside owt_sim_step only)")
+    print(f"{'part':66s} {'Ir/step':>12s} {'share':>7s}")
+    for label, items in PARTS:
+        v, found = 0, False
+        for kind, nm in items:
+            table = src if kind == "src" else incl_fn
+            if nm in table:
+                found = found or kind != "neg"
+                v += -table[nm] if kind == "neg" else table[nm]
+        if found:
+            print(f"{label:66s} {v / steps:12,.0f} {100.0 * v / whole:6.1f}%")
+        else:
+            print(f"{label:66s} {'-':>12s} {'-':>7s}")
+    print()
+    print("top functions by self cost (source functions with their inlined copies; libraries by symbol)")
+    merged = collections.Counter()
+    for nm, ir in self_fn.items():
+        merged[nm] += ir
+    # replace the project's functions by their line-attributed costs
+    proj = set(src)
+    for nm in list(merged):
+        if nm in proj:
+            del merged[nm]
+    for nm, ir in src.items():
+        merged[nm] += ir
+    shown = 0
+    for nm, ir in merged.most_common():
+        if ir <= 0:
+            continue
+        print(f"  {nm:58s} {ir / steps:12,.0f} {100.0 * ir / whole:6.1f}%")
+        shown += 1
+        if shown == 20:
+            break
+
+
+if __name__ == "__main__":
+    main()

@@ -37,6 +37,7 @@ struct owt_sim {
     struct owt_pitch pitch;
 #endif
     int use_aero;
+    int torque_cmd_seen;       /* a generator torque came from the bus: stop using the law */
     struct hub_force hf;
     struct owt_model_in in;
     double dt_s, duration_s, t_s, omega1_radps;
@@ -344,8 +345,10 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
             s->in.damper_force_N[0] = cmd->damper_force_N[0];
             s->in.damper_force_N[1] = cmd->damper_force_N[1];
         }
-        if (cmd->flags & OWT_CMD_GEN_TORQUE)
+        if (cmd->flags & OWT_CMD_GEN_TORQUE) {
             s->in.gen_torque_Nm = cmd->gen_torque_Nm;
+            s->torque_cmd_seen = 1;
+        }
 #ifdef OWT_HAVE_AERO
         if ((cmd->flags & OWT_CMD_PITCH) && s->use_aero)
             owt_pitch_command(&s->pitch, cmd->pitch_cmd_rad);
@@ -358,9 +361,15 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
     s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 0);
     s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 1);
 #ifdef OWT_HAVE_AERO
-    if (s->use_aero)
+    if (s->use_aero) {
         for (int j = 0; j < 3; j++)
             s->in.pitch_rad[j] = s->pitch.pos_rad[j];
+        /* rotor-speed DOF without a torque command: the configured generator law */
+        if (!s->torque_cmd_seen && owt_model_params(s->model)->rotor_speed_dof) {
+            double w = s->x[owt_model_n_state(s->model) - 1];
+            s->in.gen_torque_Nm = owt_aero_gen_torque_Nm(s->aero, w);
+        }
+    }
 #endif
     owt_model_set_input(s->model, &s->in);
     const double t1 = (double)(s->step + 1) * s->dt_s;
@@ -393,6 +402,7 @@ int owt_sim_reset(struct owt_sim *s)
     memcpy(s->x, s->x0, s->nx * sizeof *s->x);
     memset(s->in.damper_force_N, 0, sizeof s->in.damper_force_N);
     s->in.gen_torque_Nm = 0;
+    s->torque_cmd_seen = 0;
     for (int j = 0; j < 3; j++)
         s->in.pitch_rad[j] = s->pitch0_rad;
 #ifdef OWT_HAVE_AERO

@@ -167,8 +167,53 @@ static void test_determinism(void)
     owt_sim_free(&b);
 }
 
+/* Nacelle mass damper: a constant actuator force F on the damper mass (reaction -F on the
+ * nacelle) is internal to everything above the tower base, so at rest it produces no
+ * tower-base moment, the stroke is F/k inside the end-stops and k s + k_stop (s - stroke) = F
+ * beyond them. Parked, no wind, no waves, fixed base, heavy damping. */
+static void test_damper(void)
+{
+    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
+                          "turbine.tower_damping_fa_ratio=0.7", "turbine.tower_damping_ss_ratio=0.7",
+                          "turbine.blade_flap_damping_ratio=0.7", "turbine.blade_edge_damping_ratio=0.7",
+                          "turbine.damper.enabled=true", "turbine.damper.mass_kg=20000",
+                          "turbine.damper.stiffness_Npm=20000", "turbine.damper.damping_Nspm=40000",
+                          "turbine.damper.stroke_m=2.0", "turbine.damper.stop_stiffness_Npm=1e6",
+                          "turbine.gravity_mps2=0", NULL};
+    const double F[2] = {10000.0, 100000.0};
+    for (int c = 0; c < 2; c++) {
+        struct owt_sim *s = make_sim(sets, "arkode-erk", 1);
+        CHECK(s != NULL);
+        if (!s)
+            return;
+        struct owt_sim_cmd cmd;
+        memset(&cmd, 0, sizeof cmd);
+        cmd.flags = OWT_CMD_DAMPER;
+        cmd.damper_force_N[0] = F[c];
+        cmd.damper_force_N[1] = -F[c];
+        struct owt_sim_out o;
+        int rc = 0;
+        for (int k = 0; k < 6000 && !rc; k++)
+            rc = owt_sim_step(s, &cmd, &o);
+        CHECK_OK(rc);
+        /* inside the stops: s = F/k; beyond: k s + k_stop (s - 2) = F */
+        double want = F[c] / 2e4 <= 2.0 ? F[c] / 2e4 : (F[c] + 1e6 * 2.0) / (2e4 + 1e6);
+        printf("damper F %.0f N: stroke %.5f / %.5f m (expected %.5f), tower-base M_fa %.3g Nm, "
+               "nacelle %.2e m\n", F[c], o.damper_stroke_m[0], o.damper_stroke_m[1], want,
+               o.tower_base_moment_fa_Nm, o.nacelle_disp_fa_m);
+        CHECK_REL(o.damper_stroke_m[0], want, 1e-4);
+        CHECK_REL(o.damper_stroke_m[1], -want, 1e-4);
+        /* internal force: moment at rest ~0 (vs F x 150 m = 1.5e6..1.5e7 N m) */
+        CHECK(fabs(o.tower_base_moment_fa_Nm) < 1e-3 * F[c] * 150.0);
+        CHECK(fabs(o.nacelle_disp_fa_m) < 1e-6);
+        owt_sim_free(&s);
+    }
+}
+
 int main(void)
 {
+    test_damper();
     test_static_moment(1);
     test_static_moment(0);
     test_integrators();

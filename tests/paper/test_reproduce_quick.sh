@@ -1,6 +1,6 @@
 #!/bin/bash
 # test_reproduce_quick.sh OWT_HIL: tools/reproduce-paper --quick end to end, then checks that
-# can fail: every case ran the full record (last time = 120 s to half a step), the fixed-base
+# can fail: every case ran the full record (last time = 60 s to half a step), the fixed-base
 # cases have q9..q12 identically 0 and the SPI cases do not, the case table has one finite
 # row per case with DF inside (0, 0.5] Hz (the Nyquist-free band of the FAS plots), every
 # figure is a PNG with curves (> 20 kB: an empty 1200x900 canvas is a few kB), every claim has
@@ -76,8 +76,8 @@ for f in fail:
 print("checked %d cases, %d figures, %d claims" % (len(names), len(figs), len(res["claims"])))
 sys.exit(1 if fail else 0)
 PY
-# a second run re-uses every case (same command, binary not newer)
-"$root/tools/reproduce-paper" --quick --owt-hil "$bin" --out "$dir/a" 2> "$dir/log2"
+# a second run re-uses every case (same commands; --reuse: another engineer may touch config/)
+"$root/tools/reproduce-paper" --quick --reuse --owt-hil "$bin" --out "$dir/a" 2> "$dir/log2"
 n=$(grep -c "(reused)" "$dir/log2" || true)
 m=$(grep -c "^[^#]" "$root/config/paper/cases.csv")
 [ "$n" -eq $((m - 1)) ] || { cat "$dir/log2"; echo "re-used $n of $((m - 1)) cases"; exit 1; }

@@ -4,7 +4,10 @@
 #
 #   tx:  messages the emulator sends. signals: DBC signal -> model output (owt/sim.h field
 #        name, "field[i]" for arrays) or status quantity (status.*). Optional period_ms
-#        (default: the DBC's GenMsgCycleTime) and phase_ticks (default 0).
+#        (default: the DBC's GenMsgCycleTime) and phase_ticks (default 0, taken modulo the
+#        message's period in ticks). The phases below spread the 10 ms frames over the ticks
+#        when the step is shorter than 10 ms (at a 10 ms step they all go every tick); the
+#        100 ms status frames keep phase 0.
 #   rx:  command messages. signals: DBC signal -> command input.
 #   sync, heartbeat: message names of the lock-step SYNC and of the controller heartbeat.
 # Units convert by the DBC's unit string (deg <-> rad, rpm <-> rad/s, kN.m <-> N.m, ...).
@@ -12,28 +15,39 @@
 # not mapped here.
 tx:
   - message: NacAccel
+    phase_ticks: 0
     signals: {NacAccel_FA: nacelle_accel_fa_mps2, NacAccel_SS: nacelle_accel_ss_mps2}
   - message: TwrBaseMom
+    phase_ticks: 1
     signals: {TwrBaseMom_FA: tower_base_moment_fa_Nm, TwrBaseMom_SS: tower_base_moment_ss_Nm}
   - message: MudlineMom
+    phase_ticks: 2
     signals: {MudlineMom_FA: mudline_moment_fa_Nm, MudlineMom_SS: mudline_moment_ss_Nm}
   - message: NacDisp
+    phase_ticks: 3
     signals: {NacDisp_FA: nacelle_disp_fa_m, NacDisp_SS: nacelle_disp_ss_m}
   - message: NacVel
+    phase_ticks: 4
     signals: {NacVel_FA: nacelle_vel_fa_mps, NacVel_SS: nacelle_vel_ss_mps}
   - message: Rotor
+    phase_ticks: 5
     signals: {Rotor_Speed: rotor_speed_radps, Rotor_Azimuth: rotor_azimuth_rad,
               Rotor_GenTorque: gen_torque_Nm}
   - message: PitchAct
+    phase_ticks: 6
     signals: {PitchAct_B1: "pitch_rad[0]", PitchAct_B2: "pitch_rad[1]", PitchAct_B3: "pitch_rad[2]"}
   - message: Environment
+    phase_ticks: 7
     signals: {Env_HubWind: hub_wind_mps, Env_WaveElev: wave_elev_m}
   - message: DamperPos
+    phase_ticks: 8
     signals: {DamperState_Mode: status.damper_mode_index, DamperPos_Stroke_FA: "damper_stroke_m[0]",
               DamperPos_Stroke_SS: "damper_stroke_m[1]"}
   - message: DamperVel
+    phase_ticks: 9
     signals: {DamperVel_FA: "damper_vel_mps[0]", DamperVel_SS: "damper_vel_mps[1]"}
   - message: DamperForce
+    phase_ticks: 10
     signals: {DamperForce_FA: "damper_force_N[0]", DamperForce_SS: "damper_force_N[1]"}
   - message: EmuStatus
     signals: {EmuStatus_Mode: status.mode_code, EmuStatus_SimTime: status.t_s,

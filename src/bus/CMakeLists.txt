@@ -18,3 +18,8 @@ owt_test(emu_owt ${OWT_SOURCE_DIR}/tests/bus/test_emu_owt.c LIBS owt_bus)
 owt_test(rt ${OWT_SOURCE_DIR}/tests/bus/test_rt.c LIBS owt_bus)
 owt_test(emu_alloc ${OWT_SOURCE_DIR}/tests/bus/test_emu_alloc.c LIBS owt_bus)
 target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
+
+# owt-hil run on vcan with can-utils as the peer (needs the owt-hil program)
+if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
+  owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
+endif()

@@ -1,0 +1,370 @@
+/* cmd_run.c: `owt-hil run`: the turbine simulator on a CAN bus (DESIGN.md 2): loads the
+ * turbine configuration (as `owt-hil sim`), the bus settings (config/bus.yaml), the DBC and
+ * the signal mapping it names, opens the SocketCAN interface and runs the emulator runtime
+ * (owt/emu.h) in real-time, lock-step or as-fast-as-possible mode until the duration is
+ * reached or SIGINT/SIGTERM arrives; then flushes the log and prints the summary (every
+ * policy counter, and the lateness histogram in real time).
+ * Exit status: 0 done, 1 runtime failure (bus down, model error), 2 bad usage or input,
+ * 128 + signo after a signal. */
+#include <errno.h>
+#include <inttypes.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "app_struct.h"
+#include "owt/bus.h"
+#include "owt/cfg.h"
+#include "owt/dbc.h"
+#include "owt/emu.h"
+#include "owt/simulator.h"
+
+const char cmd_run_summary[] = "run the emulator on a CAN bus (real time, lock-step, as fast as possible)";
+
+int cmd_run(int argc, char **argv);
+
+static volatile sig_atomic_t run_stop; /* the one stop flag: set by the signal handler */
+
+static void on_signal(int signo)
+{
+    run_stop = signo;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-hil run --bus IFACE [--fd] [--lockstep | --realtime | --afap]\n"
+            "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
+            "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
+            "                   [--set key=value]... [--integrator NAME] [--fixed-base]\n"
+            "  --config      turbine configuration (default config/default.yaml)\n"
+            "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
+            "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
+            "                with their step index go to FILE.cmd.csv\n"
+            "  --fault SPEC  KIND:TARGET[,key=value]..., KIND = drop delay repeat corrupt (TX\n"
+            "                message by name or id) | freeze noise bias (model output quantity);\n"
+            "                keys p= every= ticks= sigma= value= from= until= (docs/bus.md)\n"
+            "  --duration S  simulated seconds (default: until SIGINT/SIGTERM; --afap: config)\n");
+}
+
+struct run_args {
+    struct app_struct_args s;
+    const char *bus, *bus_config, *log;
+    int fd, mode, fifo;   /* mode -1: from bus.yaml */
+    double period_ms, watchdog_s;
+    size_t n_faults;
+    const char *faults[OWT_EMU_MAX_FAULTS];
+    char turbine_path[PATH_MAX], bus_path[PATH_MAX + 16];
+};
+
+static int need(int argc, char **argv, int i)
+{
+    if (i + 1 >= argc) {
+        fprintf(stderr, "owt-hil run: %s needs a value\n", argv[i]);
+        return -1;
+    }
+    return 0;
+}
+
+static int num(const char *opt, const char *s, double lo, double hi, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    if (errno || end == s || *end || !(*v >= lo && *v <= hi)) {
+        fprintf(stderr, "owt-hil run: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+/* 0 ok, 1 help shown, -1 usage error (printed) */
+static int parse(struct run_args *a, int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        int used = app_struct_parse_common(&a->s, argc, argv, &i);
+        if (used < 0)
+            return -1;
+        if (used)
+            continue;
+        const char *o = argv[i];
+        double v;
+        if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+            usage(stdout);
+            return 1;
+        } else if (!strcmp(o, "--fd")) {
+            a->fd = 1;
+        } else if (!strcmp(o, "--lockstep")) {
+            a->mode = OWT_EMU_LOCKSTEP;
+        } else if (!strcmp(o, "--realtime")) {
+            a->mode = OWT_EMU_REALTIME;
+        } else if (!strcmp(o, "--afap")) {
+            a->mode = OWT_EMU_AFAP;
+        } else if (!strcmp(o, "--bus") || !strcmp(o, "--bus-config") || !strcmp(o, "--log") ||
+                   !strcmp(o, "--fault")) {
+            if (need(argc, argv, i) < 0)
+                return -1;
+            const char *val = argv[++i];
+            if (!strcmp(o, "--bus"))
+                a->bus = val;
+            else if (!strcmp(o, "--bus-config"))
+                a->bus_config = val;
+            else if (!strcmp(o, "--log"))
+                a->log = val;
+            else if (a->n_faults == OWT_EMU_MAX_FAULTS) {
+                fprintf(stderr, "owt-hil run: at most %d --fault\n", OWT_EMU_MAX_FAULTS);
+                return -1;
+            } else
+                a->faults[a->n_faults++] = val;
+        } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") || !strcmp(o, "--fifo")) {
+            if (need(argc, argv, i) < 0)
+                return -1;
+            if (!strcmp(o, "--period-ms")) {
+                if (num(o, argv[++i], 0.01, 10000, &a->period_ms) < 0)
+                    return -1;
+            } else if (!strcmp(o, "--watchdog-s")) {
+                if (num(o, argv[++i], 1e-4, 1e6, &a->watchdog_s) < 0)
+                    return -1;
+            } else {
+                if (num(o, argv[++i], 1, 99, &v) < 0)
+                    return -1;
+                a->fifo = (int)v;
+            }
+        } else {
+            fprintf(stderr, "owt-hil run: unknown argument '%s'\n", o);
+            return -1;
+        }
+    }
+    if (!a->bus) {
+        fprintf(stderr, "owt-hil run: --bus IFACE is required\n");
+        return -1;
+    }
+    return 0;
+}
+
+static void resolve_paths(struct run_args *a)
+{
+    const char *t = a->s.config;
+    if (!t) {
+        const char *env = getenv("OWT_CONFIG");
+        t = env && *env ? env : "config/default.yaml";
+        if (!(env && *env) && access(t, R_OK) != 0) {
+            char exe[PATH_MAX];
+            ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+            if (n > 0) {
+                exe[n] = '\0';
+                char *slash = strrchr(exe, '/');
+                if (slash) {
+                    *slash = '\0';
+                    snprintf(a->turbine_path, sizeof a->turbine_path, "%.*s/../config/default.yaml",
+                             (int)(sizeof a->turbine_path - 32), exe);
+                    if (access(a->turbine_path, R_OK) == 0)
+                        t = a->turbine_path;
+                }
+            }
+        }
+    }
+    if (t != a->turbine_path)
+        snprintf(a->turbine_path, sizeof a->turbine_path, "%s", t);
+    a->s.config = a->turbine_path;
+    if (a->bus_config) {
+        snprintf(a->bus_path, sizeof a->bus_path, "%s", a->bus_config);
+    } else {
+        const char *slash = strrchr(a->turbine_path, '/');
+        int dir = slash ? (int)(slash - a->turbine_path) : 1;
+        snprintf(a->bus_path, sizeof a->bus_path, "%.*s/bus.yaml", dir, slash ? a->turbine_path : ".");
+    }
+}
+
+static int report(const char *what, const struct owt_diag *d, int rc)
+{
+    char msg[1200];
+    if (d->msg[0])
+        fprintf(stderr, "owt-hil run: %s: %s\n", what, owt_diag_format(d, msg, sizeof msg));
+    else
+        fprintf(stderr, "owt-hil run: %s: %s\n", what, owt_strerror(rc));
+    return rc;
+}
+
+struct run_ctx {
+    struct owt_cfg *turbine, *buscfg, *map;
+    struct owt_sim *sim;
+    struct owt_dbc *dbc;
+    struct owt_bus *bus;
+    struct owt_emu *emu;
+    struct owt_emu_logger *log;
+    struct owt_plant plant;
+};
+
+static void ctx_free(struct run_ctx *c)
+{
+    owt_emu_logger_stop(&c->log);
+    owt_emu_free(&c->emu);
+    owt_bus_close(&c->bus);
+    owt_sim_free(&c->sim);
+    owt_dbc_free(&c->dbc);
+    owt_cfg_free(&c->map);
+    owt_cfg_free(&c->buscfg);
+    owt_cfg_free(&c->turbine);
+}
+
+/* Everything before the loop. Returns 0, 1 (runtime failure) or 2 (bad input). */
+static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p)
+{
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    char dbc_path[PATH_MAX], map_path[PATH_MAX];
+    owt_emu_params_default(p);
+    int rc = owt_cfg_load(a->bus_path, &c->buscfg, &d);
+    const struct owt_cfg_node *root = rc == 0 ? owt_cfg_root(c->buscfg) : NULL;
+    if (rc == 0)
+        rc = owt_emu_params_from_cfg(root, p, &d);
+    if (rc == 0)
+        rc = owt_cfg_get_path(root, "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path, &d);
+    if (rc == 0)
+        rc = owt_cfg_get_path(root, "busmap", OWT_CFG_REQUIRED, map_path, sizeof map_path, &d);
+    if (rc == 0)
+        rc = owt_cfg_check_unused(c->buscfg, &d);
+    if (rc < 0)
+        return report("bus configuration", &d, rc), 2;
+    for (size_t i = 0; i < a->n_faults; i++) {
+        if (p->n_faults == OWT_EMU_MAX_FAULTS) {
+            fprintf(stderr, "owt-hil run: more than %d faults\n", OWT_EMU_MAX_FAULTS);
+            return 2;
+        }
+        if ((rc = owt_emu_fault_parse(a->faults[i], &p->faults[p->n_faults++], &d)) < 0)
+            return report("--fault", &d, rc), 2;
+    }
+    if (a->mode >= 0)
+        p->mode = a->mode;
+    if (a->watchdog_s > 0)
+        p->watchdog_timeout_s = a->watchdog_s;
+    if (a->fifo > 0)
+        p->fifo_priority = a->fifo;
+    if ((rc = owt_dbc_load(dbc_path, &c->dbc, &d)) < 0)
+        return report("DBC", &d, rc), 2;
+    if ((rc = owt_cfg_load(map_path, &c->map, &d)) < 0)
+        return report("mapping", &d, rc), 2;
+    /* the simulator's step is the tick: --period-ms overrides both, else the config's dt_s */
+    if (a->period_ms > 0)
+        a->s.opts.dt_s = a->period_ms * 1e-3;
+    if ((rc = app_struct_open(&a->s, "run", &c->turbine, &c->sim)) != 0)
+        return rc;
+    owt_sim_plant(c->sim, &c->plant);
+    p->period_s = owt_sim_dt_s(c->sim);
+    struct owt_bus_opts bo = {.fd = a->fd, .err_frames = 1};
+    if ((rc = owt_bus_open("socketcan", a->bus, &bo, &c->bus, &d)) < 0)
+        return report("bus", &d, rc), rc == OWT_E_CONFIG ? 2 : 1;
+    struct owt_emu_setup s = {.dbc = c->dbc, .busmap = owt_cfg_root(c->map), .bus = c->bus,
+                              .plant = &c->plant, .params = *p};
+    if ((rc = owt_emu_create(&s, &c->emu, &d)) == 0)
+        rc = owt_cfg_check_unused(c->map, &d);
+    if (rc < 0)
+        return report("mapping", &d, rc), rc == OWT_E_NOMEM ? 1 : 2;
+    if (a->log) {
+        char cmd_path[PATH_MAX + 16];
+        snprintf(cmd_path, sizeof cmd_path, "%s.cmd.csv", a->log);
+        if ((rc = owt_emu_logger_start(c->emu, a->log, cmd_path, a->bus, &c->log, &d)) < 0)
+            return report("log", &d, rc), 1;
+    }
+    return 0;
+}
+
+static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu_params *p, int rc)
+{
+    static const char *const modes[] = {"realtime", "lockstep", "afap"};
+    const struct owt_emu_counters *k = owt_emu_counters(c->emu);
+    const struct owt_bus_stats *b = owt_bus_stats(c->bus);
+    fprintf(f, "owt-hil run summary\n");
+    fprintf(f, "mode: %s\nperiod_s: %g\nsteps: %" PRIu64 "\nsim_time_s: %.6f\n", modes[p->mode],
+            p->period_s, k->steps, (double)k->steps * p->period_s);
+    fprintf(f, "status: %s\n", rc == 0 ? "ok" : owt_strerror(rc));
+#define P(name) fprintf(f, #name ": %" PRIu64 "\n", k->name)
+    P(tx_frames); P(tx_full); P(tx_errors);
+    P(rx_frames); P(rx_commands); P(cmd_applied); P(rx_sync); P(rx_heartbeat);
+    P(rx_unknown); P(rx_bad_len); P(rx_bad_crc); P(rx_bad_counter);
+    P(rx_range_clamped); P(rx_range_rejected); P(rx_nonfinite); P(rx_err_frames); P(rx_bus_errors);
+    P(watchdog_trips); P(watchdog_clears);
+    P(overruns); P(skipped_deadlines);
+    P(fault_dropped); P(fault_delayed); P(fault_repeated); P(fault_corrupted); P(fault_delay_overflow);
+    P(log_dropped);
+#undef P
+    fprintf(f, "bus_tx_invalid: %" PRIu64 "\nbus_rx_bad: %" PRIu64 "\n", b->tx_invalid, b->rx_bad);
+    fprintf(f, "safe_state: %s\n", (owt_emu_flags(c->emu) & OWT_EMU_F_WATCHDOG) ? "yes" : "no");
+    if (p->mode != OWT_EMU_REALTIME)
+        return;
+    const struct owt_rt_hist *h = owt_emu_hist(c->emu);
+    fprintf(f, "lateness_samples: %" PRIu64 "\nlateness_max_us: %.3f\nlateness_mean_us: %.3f\n",
+            h->count, (double)h->max_ns * 1e-3,
+            h->count ? (double)h->sum_ns / (double)h->count * 1e-3 : 0.0);
+    fprintf(f, "lateness_p50_us: %.0f\nlateness_p99_us: %.0f\nlateness_p999_us: %.0f\n",
+            (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3, (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3,
+            (double)owt_rt_hist_quantile_ns(h, 0.999) * 1e-3);
+    fprintf(f, "lateness_overflow_ge_%dus: %" PRIu64 "\n", OWT_RT_HIST_BINS, h->overflow);
+    fprintf(f, "lateness_hist_us:"); /* bin:count of the non-empty 1-us bins */
+    for (int i = 0; i < OWT_RT_HIST_BINS; i++)
+        if (h->bin[i])
+            fprintf(f, " %d:%" PRIu64, i, h->bin[i]);
+    fprintf(f, "\n");
+}
+
+int cmd_run(int argc, char **argv)
+{
+    struct run_args a;
+    memset(&a, 0, sizeof a);
+    app_struct_args_init(&a.s);
+    a.mode = -1;
+    int prc = parse(&a, argc, argv);
+    if (prc)
+        return prc > 0 ? 0 : (usage(stderr), 2);
+    resolve_paths(&a);
+    struct run_ctx c;
+    memset(&c, 0, sizeof c);
+    struct owt_emu_params p;
+    int status = setup(&a, &c, &p);
+    if (status) {
+        ctx_free(&c);
+        return status;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal; /* no SA_RESTART: poll/nanosleep return, the loop checks */
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    double dur = a.s.duration_s > 0 ? a.s.duration_s
+                 : p.mode == OWT_EMU_AFAP ? owt_sim_duration_s(c.sim) : 0;
+    uint64_t max_steps = dur > 0 ? (uint64_t)llround(dur / p.period_s) : 0;
+    struct owt_rt_setup_report rep;
+    memset(&rep, 0, sizeof rep);
+    if (p.mode == OWT_EMU_REALTIME) { /* before the loop, so the warnings come first */
+        struct owt_rt_opts ro = {.lock_memory = p.lock_memory, .fifo_priority = p.fifo_priority};
+        owt_rt_setup(&ro, &rep);
+    }
+    if (rep.mlock_errno)
+        fprintf(stderr, "owt-hil run: warning: mlockall failed (%s): memory is not locked, page "
+                        "faults may delay ticks\n", strerror(rep.mlock_errno));
+    if (rep.fifo_errno)
+        fprintf(stderr, "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
+                        "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
+                p.fifo_priority, strerror(rep.fifo_errno));
+    fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
+            p.mode == OWT_EMU_REALTIME ? "real time" : p.mode == OWT_EMU_LOCKSTEP ? "lock-step" : "as fast as possible",
+            a.bus, p.period_s, max_steps ? "until the duration" : "until SIGINT/SIGTERM");
+    int rc = owt_emu_run(c.emu, &run_stop, max_steps, NULL);
+    int log_rc = owt_emu_logger_stop(&c.log);
+    print_summary(stdout, &c, &p, rc);
+    fflush(stdout);
+    if (rc < 0)
+        fprintf(stderr, "owt-hil run: stopped: %s\n", owt_strerror(rc));
+    if (log_rc < 0)
+        fprintf(stderr, "owt-hil run: writing the log failed: %s\n", owt_strerror(log_rc));
+    ctx_free(&c);
+    if (run_stop)
+        return 128 + run_stop;
+    return rc < 0 || log_rc < 0 ? 1 : 0;
+}

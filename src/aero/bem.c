@@ -26,6 +26,7 @@ struct owt_aero {
     double *r_m;         /* along the coned pitch axis, from the rotor centre */
     double *w_m;         /* quadrature weights */
     double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
+    double *cos_cone, *sin_cone, *x_m; /* x_m: element offset along x (downwind) from the hub */
     double *pa_frac, *gj_Nm2;  /* pitch axis (fraction of chord from the LE), torsion stiffness */
     double *tors_rad[NB];       /* static elastic twist per element, nose-up positive */
     double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
@@ -337,16 +338,15 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         const double *fv = in->flap_vel_mps[j], *ev = in->edge_vel_mps[j];
         for (size_t i = 0; i < a->n; i++) {
             double rp = a->rplane_m[i];
-            owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, rp * ery,
+            owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m + a->x_m[i], rp * ery,
                             a->hub_height_m + rp * erz, uvw);
-            double cone = a->cone_rad[i];
             /* air velocity relative to the moving blade: axial, radial, tangential */
             double vax = uvw[0] - in->hub_vel_fa_mps - (fv ? fv[i] : 0.0);
             double vrad = uvw[1] * ery + uvw[2] * erz - in->hub_vel_ss_mps * ery;
             double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety -
                           (uvw[1] * ety + uvw[2] * etz);
             /* normal to the coned blade (downwind-ish) and tangential inflow */
-            vxs[i] = vax * cos(cone) + vrad * sin(cone);
+            vxs[i] = vax * a->cos_cone[i] + vrad * a->sin_cone[i];
             vys[i] = vtan;
         }
         /* Torsion passes: each solves the blade with the twist of the previous pass (the
@@ -366,7 +366,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
                     out->pn_Npm[j][i] = pn;
                 if (out->pt_Npm[j])
                     out->pt_Npm[j][i] = pt;
-                thrust += a->w_m[i] * pn * cos(a->cone_rad[i]);
+                thrust += a->w_m[i] * pn * a->cos_cone[i];
                 torque += a->w_m[i] * pt * a->rplane_m[i];
             }
             if (a->torsion_passes > 0)
@@ -749,7 +749,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
 
     size_t n = (ns - 1) * (size_t)sub;
     a->n = n;
-    a->r_m = calloc((9 + NB + 4) * n, sizeof(double));
+    a->r_m = calloc((12 + NB + 4) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol) {
         rc = OWT_E_NOMEM;
@@ -767,6 +767,9 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         a->tors_rad[j] = a->gj_Nm2 + n + (size_t)j * n;
     a->mom_Nmpm = a->tors_rad[NB - 1] + n;
     a->vx_scr = a->mom_Nmpm + 2 * n;
+    a->cos_cone = a->vx_scr + 2 * n;
+    a->sin_cone = a->cos_cone + n;
+    a->x_m = a->sin_cone + n;
     size_t pool = 0;
     for (size_t s = 0; s + 1 < ns; s++)
         pool += (size_t)sub * blend_count(&rp[s], &rp[s + 1]);
@@ -793,6 +796,10 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
                 crv = -atan((spb[s + 1] - spb[s]) / (sr[s + 1] - sr[s]));
             }
             a->cone_rad[e] = pc + crv;
+            a->cos_cone[e] = cos(a->cone_rad[e]);
+            a->sin_cone[e] = sin(a->cone_rad[e]);
+            /* upwind (negative) offset of the element: precone and prebend (Taylor shift) */
+            a->x_m[e] = -r * sin(pc) + pb * cos(pc);
             /* in-plane radius of the point r along the coned axis, offset pb normal to it */
             a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
             a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);

@@ -64,6 +64,10 @@ int main(void)
         return CHECK_DONE();
     size_t n = owt_aero_n_elements(a);
     CHECK(n >= 50);
+    {
+        struct owt_diag d0 = {0};
+        CHECK_OK(owt_cfg_check_unused(cfg, &d0)); /* every key of config/aero.yaml is read */
+    }
     static double pn_s[3][1024], pt_s[3][1024];
     double *pn[3] = {pn_s[0], pn_s[1], pn_s[2]}, *pt[3] = {pt_s[0], pt_s[1], pt_s[2]};
 

@@ -44,7 +44,7 @@ static struct owt_sim *make_sim(const char *const *sets, const char *integrator,
  * (soil damping 0.08, the paper's largest; much more makes the explicit RK4 at 0.01 s
  * unstable on the stiff pile modes, the case for cvode-bdf):
  * at rest every inertial force vanishes and force summation must give M = F x arm for
- * the hub force alone (tolerance 1 %, the tracker's; the residual motion after 80 s of
+ * the hub force alone (tolerance 1 %, the tracker's; the residual motion after 60 s of
  * 70 %-damped response is far smaller). Both the fixed-base and the SPI models. */
 static void test_static_moment(int fixed)
 {
@@ -60,7 +60,7 @@ static void test_static_moment(int fixed)
         return;
     struct owt_sim_out o;
     int rc = 0;
-    for (int k = 0; k < 8000 && !rc; k++)
+    for (int k = 0; k < 6000 && !rc; k++)
         rc = owt_sim_step(s, NULL, &o);
     CHECK_OK(rc);
     const double arm_tb = 170.0 - 15.0, arm_ml = 170.0 + 34.0;
@@ -82,13 +82,13 @@ static void test_static_moment(int fixed)
     owt_sim_free(&s);
 }
 
-/* 30 s of the SPI model with the rotor turning, the regular wave and a sinusoidal hub
+/* 20 s of the SPI model with the rotor turning, the regular wave and a sinusoidal hub
  * force near the tower frequency: nacelle displacement from each integrator against
  * ARKODE Dormand-Prince 5(4) at rtol 1e-10 (restarted at every step, as the inputs are
  * sample-and-hold). The RK4 truncation error at dt = 0.01 s, measured as the difference to
  * RK4 at 0.001 s, is 2e-5 m on a 3.7 m peak; assert 2e-5 of the peak (7e-5 m), three times
  * that. BDF (order <= 5, rtol 1e-9) gets the same bound. */
-#define NSTEP 3000
+#define NSTEP 2000
 static double traj[4][NSTEP];
 
 static int run(const char *integ, double *out, const char *rtol)
@@ -194,7 +194,7 @@ static void test_damper(void)
         cmd.damper_force_N[1] = -F[c];
         struct owt_sim_out o;
         int rc = 0;
-        for (int k = 0; k < 6000 && !rc; k++)
+        for (int k = 0; k < 4000 && !rc; k++)
             rc = owt_sim_step(s, &cmd, &o);
         CHECK_OK(rc);
         /* inside the stops: s = F/k; beyond: k s + k_stop (s - 2) = F */

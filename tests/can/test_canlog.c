@@ -276,8 +276,51 @@ static void test_errors(void)
     CHECK_STR(line, "(1699999999.123456) vcan0 123#DEADBEEF");
 }
 
+/* ASC header variants: German month with umlaut, 12 pm, decimal base, relative stamps. */
+static void test_asc_synthetic(void)
+{
+    struct owt_asc_state st;
+    struct owt_canlog_rec r;
+    char why[128];
+    owt_asc_state_init(&st);
+    static const char *const lines[] = {
+        "date Mi M\xc3\xa4r 01 12:00:00.250 pm 2023", /* 2023-03-01 12:00:00.250 UTC */
+        "base dec  timestamps relative",
+        "   1.500000 1  291             Rx   d 2 255 16",
+        "   0.250000 2  1000x           Tx   d 1 7",
+        "   0.5 3 ErrorFrame",
+    };
+    for (int i = 0; i < 2; i++)
+        CHECK_EQ_I64(owt_asc_parse_line(&st, lines[i], strlen(lines[i]), &r, why, sizeof why), 0);
+    /* days_from_civil(2023-03-01) = 19417 */
+    CHECK_EQ_I64(st.date_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL);
+    CHECK(st.base_dec && st.relative);
+    CHECK_EQ_I64(owt_asc_parse_line(&st, lines[2], strlen(lines[2]), &r, why, sizeof why), 1);
+    CHECK_EQ_I64(r.f.id, 291);
+    CHECK_EQ_I64(r.f.len, 2);
+    CHECK_EQ_I64(r.f.data[0], 255);
+    CHECK_EQ_I64(r.f.data[1], 16);
+    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1500000000LL);
+    CHECK_EQ_I64(owt_asc_parse_line(&st, lines[3], strlen(lines[3]), &r, why, sizeof why), 1);
+    CHECK_EQ_I64(r.f.id, FRAME_EFF | 1000);
+    CHECK_STR(r.iface, "can1");
+    CHECK_EQ_I64(r.dir, 'T');
+    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1750000000LL);
+    CHECK_EQ_I64(owt_asc_parse_line(&st, lines[4], strlen(lines[4]), &r, why, sizeof why), 1);
+    CHECK_EQ_I64(r.f.id, FRAME_ERR | 0x80);
+    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 2250000000LL);
+    static const char bad[] = "   1.0 1 123 Rx d 4 01 02";
+    CHECK_EQ_I64(owt_asc_parse_line(&st, bad, sizeof bad - 1, &r, why, sizeof why), OWT_E_PARSE);
+    CHECK(strstr(why, "fewer data bytes") != NULL);
+    static const char am12[] = "date Thu Jan 01 12:00:01.000 am 1970";
+    owt_asc_state_init(&st);
+    CHECK_EQ_I64(owt_asc_parse_line(&st, am12, sizeof am12 - 1, &r, why, sizeof why), 0);
+    CHECK_EQ_I64(st.date_ns, 1000000000LL); /* 12 am = midnight */
+}
+
 int main(void)
 {
+    test_asc_synthetic();
     test_candump_files();
     test_asc_vs_asc2log();
     test_log_lines();

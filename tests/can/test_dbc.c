@@ -394,6 +394,7 @@ static const char synthetic[] =
     "\tSG_ U : 7|12@0+ (0.5,-10) [-10|100] \"N\" A,B\n"
     "  SG_ S : 8|4@1- (1,0) [0|0] \"\" A\n"
     "CM_ SG_ 101 U \"say \\\"hi\\\"\n second line; with semicolon\";\n"
+    "CM_ BO_ 101 \"// not a comment\"; // a comment \"with quote\n"
     "SIG_VALTYPE_ 100 D : 2;\n"
     "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 10000;\n"
     "BA_ \"GenMsgCycleTime\" BO_ 101 20;\n"
@@ -430,6 +431,7 @@ static void test_synthetic(void)
     if (u && sg) {
         CHECK_STR(u->comment, "say \"hi\"\n second line; with semicolon");
         CHECK_STR(u->receivers, "A,B");
+        CHECK_STR(m->comment, "// not a comment");
         CHECK_EQ_I64(u->last_byte, 1);
         uint8_t data[2] = {0, 0};
         int sat = 0;

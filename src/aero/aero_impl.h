@@ -14,6 +14,43 @@ struct aero_polar {
     const double *alpha_rad, *cl, *cd, *cm;
 };
 
+#define AERO_NB 3 /* blades */
+
+struct owt_wind;
+
+/* The rotor (owt/aero.h): parameters set by owt_aero_create() (bem_build.c), the state
+ * carried between calls and the scratch of owt_aero_loads() (bem.c). */
+struct owt_aero {
+    size_t n;            /* elements per blade */
+    double *r_m;         /* along the coned pitch axis, from the rotor centre */
+    double *w_m;         /* quadrature weights */
+    double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
+    double *cos_cone, *sin_cone, *x_m; /* x_m: element offset along x (downwind) from the hub */
+    double *pa_frac, *gj_Nm2;  /* pitch axis (fraction of chord from the LE), torsion stiffness */
+    double *tors_rad[AERO_NB];       /* static elastic twist per element, nose-up positive */
+    double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
+    double *vx_scr;             /* scratch (2n): inflow of one blade */
+    int torsion_passes;         /* 0: rigid blade */
+    struct aero_polar *pol; /* one blended polar per element */
+    double *pol_pool;
+    double phi_prev[AERO_NB][AERO_MAX_ELEM]; /* warm start */
+    int have_prev;
+    double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
+    int tip_loss, hub_loss;
+    /* schedule */
+    size_t ns;
+    double *s_wind_mps, *s_pitch_rad, *s_omega_radps;
+    /* generator law */
+    double gen_rated_Nm, gen_k_Nms2;
+    struct owt_wind *wind;
+};
+
+/* Polar look-up, linear in alpha (wrapped into [-pi, pi)); cl returned, cd and cm through
+ * the pointers. */
+double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd, double *cm);
+/* Linear interpolation in a table with increasing x, clamped at the ends. */
+double aero_interp(const double *x, const double *y, size_t n, double v);
+
 /* xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64. */
 struct aero_rng {
     uint64_t s[4];

@@ -74,7 +74,8 @@ struct owt_aero_out {
 /* Loads on every element for the given state. pn/pt may be NULL (then only the totals are
  * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc.
  * State carried between calls (so the result depends on the call history, deterministically):
- * the inflow angles warm-start the root finds (the result moves by < 1e-9 rad), and the
+ * the inflow angles warm-start the root finds (same root to 1e-10 rad wherever the residual
+ * has a single root in its bracket), and the
  * blade's static elastic twist (torsion model) is refined by aero.torsion_passes_count
  * fixed-point passes per call starting from the previous call's twist; each pass removes
  * about 93 % of the remaining error, so a steady state converges over a few calls.

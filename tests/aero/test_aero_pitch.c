@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "check.h"
+#include "owt/cfg.h"
 #include "owt/pitch.h"
 
 #define DEG (M_PI / 180.0)
@@ -93,5 +94,26 @@ int main(void)
     CHECK(owt_pitch_step(&a, 0.0) == OWT_E_RANGE);
     pp.rate_max_radps = 0.0;
     CHECK(owt_pitch_init(&a, &pp, 0.0) == OWT_E_RANGE);
+
+    /* config/aero.yaml's pitch block: the ROSCO numbers, degrees converted once */
+    char path[1024];
+    struct owt_cfg *c = NULL;
+    struct owt_diag d = {0};
+    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/aero.yaml"), &c, &d));
+    if (c) {
+        struct owt_pitch_params q;
+        CHECK_OK(owt_pitch_params_from_cfg(owt_cfg_child(owt_cfg_root(c), "pitch"), &q, &d));
+        CHECK_NEAR(q.natural_freq_Hz, 1.0, 0.0);
+        CHECK_NEAR(q.damping_ratio, 0.707, 0.0);
+        CHECK_NEAR(q.rate_max_radps, 2.0 * DEG, 1e-15);
+        CHECK_NEAR(q.pos_min_rad, -4.01 * DEG, 1e-15);
+        CHECK_NEAR(q.pos_max_rad, 89.95 * DEG, 1e-15);
+        owt_cfg_free(&c);
+    }
+    static const char bad_cfg[] = "pitch:\n  pos_min_deg: 10\n  pos_max_deg: 5\n";
+    CHECK_OK(owt_cfg_parse(bad_cfg, sizeof bad_cfg - 1, "x.yaml", &c, &d));
+    struct owt_pitch_params q2;
+    CHECK(owt_pitch_params_from_cfg(owt_cfg_child(owt_cfg_root(c), "pitch"), &q2, &d) == OWT_E_CONFIG);
+    owt_cfg_free(&c);
     return CHECK_DONE();
 }

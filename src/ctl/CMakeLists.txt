@@ -22,3 +22,6 @@ endif()
 if(TARGET owt_bus)
   owt_test(ctl_link ${OWT_SOURCE_DIR}/tests/ctl/test_link.c LIBS owt_ctl owt_bus owt_can owt_core)
 endif()
+# vcan: closed loop over the bus, resim (match and divergence), canplayer + python-can on our
+# logs, owt-hil replay of the shared logs (tests/ops/closed_loop.sh), one guest boot.
+owt_vcan_test(ops_closed_loop ${OWT_SOURCE_DIR}/tests/ops/closed_loop.sh COUNT 2)

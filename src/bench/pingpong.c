@@ -1,6 +1,7 @@
 /* pingpong.c: the bare round-trip limit of a CAN interface, the reference for lock-step.
  *
  *   owt-bench-pingpong [-i IFACE] [-n ROUNDS] [-w WARMUP] [--len BYTES]
+ *                      [--sync-frames J] [--answer-frames K]
  *
  * Two processes on raw CAN_RAW sockets (minimal socket code of its own, on purpose: it is
  * the reference, not a user of owt_bus): the pinger writes one SYNC frame (id 0x080, the
@@ -10,9 +11,14 @@
  * CLOCK_MONOTONIC. This is what a lock-step exchange costs with no model, no DBC and no
  * decoding: two writes, two wake-ups, two reads.
  *
+ * --sync-frames J / --answer-frames K (default 1 / 1): the pinger writes J frames per round
+ * (the last is the SYNC), the ponger answers the SYNC with K frames and the round ends with
+ * the K-th. With J and K set to a lock-step exchange's frame counts (commands + SYNC one
+ * way, the emulator's sensor frames the other) this is the bare cost of that traffic.
+ *
  * Prints one line:
- *   bench pingpong iface=vcan0 rounds=N elapsed_s=.. rt_per_s=.. rtt_median_us=..
- *         rtt_p99_us=.. rtt_max_us=.. maxrss_kB=..
+ *   bench pingpong iface=vcan0 rounds=N sync_frames=J answer_frames=K elapsed_s=..
+ *         rt_per_s=.. rtt_median_us=.. rtt_p99_us=.. rtt_max_us=.. maxrss_kB=..
  * Exit 0; 1 on a socket error or when an answer does not come within 2 s. */
 #include <errno.h>
 #include <linux/can.h>
@@ -79,7 +85,9 @@ static uint32_t get_u32(const uint8_t *d)
     return (uint32_t)d[0] | (uint32_t)d[1] << 8 | (uint32_t)d[2] << 16 | (uint32_t)d[3] << 24;
 }
 
-/* The answering process: echo every SYNC as ANSWER until the stop mark. */
+static long g_sync_frames = 1, g_answer_frames = 1;
+
+/* The answering process: answer every SYNC (byte 4 = J-1) with K frames until the stop mark. */
 static int ponger(const char *iface, int ready_fd)
 {
     int s = open_raw(iface, SYNC_ID);
@@ -100,11 +108,17 @@ static int ponger(const char *iface, int ready_fd)
             return 1;
         }
         uint32_t round = get_u32(f.data);
+        if (round != STOP_MARK && f.data[4] != (uint8_t)(g_sync_frames - 1))
+            continue; /* not yet the SYNC of this round */
         f.can_id = ANSWER_ID;
-        if (write(s, &f, sizeof f) != (ssize_t)sizeof f) {
-            fprintf(stderr, "pingpong: ponger write: %s\n", strerror(errno));
-            close(s);
-            return 1;
+        long k_end = round == STOP_MARK ? 1 : g_answer_frames;
+        for (long k = 0; k < k_end; k++) {
+            f.data[4] = (uint8_t)k;
+            if (write(s, &f, sizeof f) != (ssize_t)sizeof f) {
+                fprintf(stderr, "pingpong: ponger write: %s\n", strerror(errno));
+                close(s);
+                return 1;
+            }
         }
         if (round == STOP_MARK)
             break;
@@ -120,10 +134,15 @@ static int one_round(int s, uint32_t round, uint8_t len)
     f.can_id = SYNC_ID;
     f.len = len;
     put_u32(f.data, round);
-    if (write(s, &f, sizeof f) != (ssize_t)sizeof f) {
-        fprintf(stderr, "pingpong: write: %s\n", strerror(errno));
-        return -1;
+    long j_end = round == STOP_MARK ? 1 : g_sync_frames;
+    for (long j = 0; j < j_end; j++) {
+        f.data[4] = (uint8_t)(round == STOP_MARK ? 0 : j);
+        if (write(s, &f, sizeof f) != (ssize_t)sizeof f) {
+            fprintf(stderr, "pingpong: write: %s\n", strerror(errno));
+            return -1;
+        }
     }
+    uint8_t last = (uint8_t)(round == STOP_MARK ? 0 : g_answer_frames - 1);
     for (;;) {
         ssize_t r = read(s, &f, sizeof f);
         if (r < 0 && errno == EINTR)
@@ -133,14 +152,15 @@ static int one_round(int s, uint32_t round, uint8_t len)
                     r < 0 ? strerror(errno) : "short read");
             return -1;
         }
-        if (get_u32(f.data) == round)
+        if (get_u32(f.data) == round && f.data[4] == last)
             return 0;
     }
 }
 
 static void usage(void)
 {
-    fprintf(stderr, "usage: owt-bench-pingpong [-i IFACE] [-n ROUNDS] [-w WARMUP] [--len BYTES]\n");
+    fprintf(stderr, "usage: owt-bench-pingpong [-i IFACE] [-n ROUNDS] [-w WARMUP] [--len BYTES]\n"
+                    "                          [--sync-frames J] [--answer-frames K]\n");
 }
 
 int main(int argc, char **argv)
@@ -167,7 +187,15 @@ int main(int argc, char **argv)
             if (bench_parse_count(v, "warm-up count", &warmup))
                 return 2;
         } else if (!strcmp(a, "--len")) {
-            if (bench_parse_count(v, "length", &len) || len < 4 || len > 8)
+            if (bench_parse_count(v, "length", &len) || len < 5 || len > 8)
+                return 2;
+        } else if (!strcmp(a, "--sync-frames")) {
+            if (bench_parse_count(v, "frame count", &g_sync_frames) || g_sync_frames < 1 ||
+                g_sync_frames > 255)
+                return 2;
+        } else if (!strcmp(a, "--answer-frames")) {
+            if (bench_parse_count(v, "frame count", &g_answer_frames) || g_answer_frames < 1 ||
+                g_answer_frames > 255)
                 return 2;
         } else {
             usage();
@@ -216,10 +244,10 @@ int main(int argc, char **argv)
     struct bench_quant q;
     bench_quantiles(rtt, (size_t)rounds, &q);
     double el_s = (double)(t1 - t0) * 1e-9;
-    printf("bench pingpong iface=%s rounds=%ld elapsed_s=%.4f rt_per_s=%.1f rtt_median_us=%.2f "
-           "rtt_p99_us=%.2f rtt_max_us=%.2f maxrss_kB=%ld\n",
-           iface, rounds, el_s, (double)rounds / el_s, q.median_us, q.p99_us, q.max_us,
-           bench_maxrss_kB());
+    printf("bench pingpong iface=%s rounds=%ld sync_frames=%ld answer_frames=%ld elapsed_s=%.4f "
+           "rt_per_s=%.1f rtt_median_us=%.2f rtt_p99_us=%.2f rtt_max_us=%.2f maxrss_kB=%ld\n",
+           iface, rounds, g_sync_frames, g_answer_frames, el_s, (double)rounds / el_s,
+           q.median_us, q.p99_us, q.max_us, bench_maxrss_kB());
     rc = 0;
 out:
     if (s >= 0)

@@ -92,7 +92,7 @@ def main():
 
     rts = [r for r in rows if r["kind"] == "rt"]
     if rts:
-        print("2. Real-time loop lateness (owt/emu.h REALTIME loop; wake-up minus deadline, 1 us bins)")
+        print("2. Real-time loop lateness (the owt/emu.h REALTIME loop; wake-up minus deadline, every tick kept)")
         body = [[r["label"], r.get("bus", "?"), r.get("period_us", "?"), r.get("steps", "?"),
                  fmt(num(r, "late_median_us")), fmt(num(r, "late_p99_us")), fmt(num(r, "late_max_us")),
                  r.get("overruns", "?"), r.get("skipped", "?"), fmt(num(r, "plant_median_us")),
@@ -106,16 +106,19 @@ def main():
         print("3. Lock-step over vcan0 (emulator in owt-bench-rt --mode lockstep, owt-ctl --lockstep as the peer)")
         body = []
         for r in pps:
-            body.append([f"bare ping-pong ({r.get('label', '')})", "1 SYNC + 1 answer", fmt(num(r, "rt_per_s")),
+            frames = f"{r.get('sync_frames', '1')} tx + {r.get('answer_frames', '1')} rx"
+            body.append([f"bare ping-pong ({r.get('label', '')})", frames, fmt(num(r, "rt_per_s")),
                          fmt(num(r, "rtt_median_us")), fmt(num(r, "rtt_p99_us")), fmt(num(r, "rtt_max_us")), "-", "-"])
-        rates = [num(r, "rt_per_s") for r in pps if num(r, "rt_per_s")]
+        rates = [num(r, "rt_per_s") for r in pps if num(r, "rt_per_s") and r.get("label") not in ("matched", "fd-matched")]
         ref = sum(rates) / len(rates) if rates else None
         for r in lss:
             sps = num(r, "steps_per_s")
             share = f"{100 * sps / ref:.0f}%" if ref and sps else "-"
-            body.append([r["label"], f"{fmt(num(r, 'tx_per_step'), '.1f')} tx + {fmt(num(r, 'rx_per_step'), '.1f')} rx",
+            body.append([r["label"], f"{fmt(num(r, 'rx_per_step'), '.1f')} tx + {fmt(num(r, 'tx_per_step'), '.1f')} rx",
                          fmt(sps), fmt(num(r, "rtt_median_us")), fmt(num(r, "rtt_p99_us")), fmt(num(r, "rtt_max_us")),
                          fmt(num(r, "plant_median_us")), share])
+        print("(frames per step as the peer sees them: SYNC + commands out, the emulator's frames back;"
+              " 'of ping-pong' = steps/s over the mean 1+1-frame ping-pong rate of the same boot)")
         table(["run", "frames per step", "steps_per_s", "rtt_med_us", "rtt_p99_us", "rtt_max_us", "plant_med_us",
                "of ping-pong"], body)
         ln = next((r for r in lss if r["label"] == "lockstep-null"), None)

@@ -350,47 +350,149 @@ static void skip_line(struct lex *lx)
 
 /* ---- the database ---- */
 
-static struct msg_build *find_msg_dbc_id(struct owt_dbc *db, uint64_t dbc_id)
+/* Name and id lookups during the parse go through one open-addressing hash table, so a
+ * large or hostile file costs O(n), not O(n^2), in its statements. */
+struct hslot {
+    uint64_t h;
+    uint32_t kind, a, b, c, v; /* kind 0 = empty; v = index of the item found */
+};
+enum { H_MSG = 1, H_SIG, H_DEF, H_ATTR };
+
+static uint64_t mix(uint64_t x)
 {
-    for (size_t i = 0; i < db->n_msgs; i++)
-        if (db->msgs[i].m.dbc_id == dbc_id)
-            return &db->msgs[i];
-    return NULL;
+    x ^= x >> 33;
+    x *= 0xff51afd7ed558ccdULL;
+    x ^= x >> 33;
+    x *= 0xc4ceb9fe1a85ec53ULL;
+    x ^= x >> 33;
+    return x;
 }
 
-static struct owt_dbc_signal *find_sig_short(struct msg_build *mb, const struct tok *t)
+static uint64_t fnv(const char *s, size_t n)
 {
-    for (size_t i = 0; i < mb->m.n_signals; i++) {
-        const char *n = mb->m.signals[i].short_name;
-        if (strlen(n) == t->n && !memcmp(n, t->s, t->n))
-            return &mb->m.signals[i];
+    uint64_t h = 1469598103934665603ULL;
+    for (size_t i = 0; i < n; i++) {
+        h ^= (uint8_t)s[i];
+        h *= 1099511628211ULL;
     }
-    return NULL;
+    return h;
+}
+
+static int ht_put(struct owt_dbc *db, uint64_t h, uint32_t kind, uint32_t a, uint32_t b,
+                  uint32_t c, uint32_t v)
+{
+    if ((db->ht_n + 1) * 2 > db->ht_cap) {
+        size_t nc = db->ht_cap ? db->ht_cap * 2 : 1024;
+        struct hslot *t = calloc(nc, sizeof *t);
+        if (!t)
+            return OWT_E_NOMEM;
+        for (size_t i = 0; i < db->ht_cap; i++) {
+            if (!db->ht[i].kind)
+                continue;
+            size_t j = (size_t)db->ht[i].h & (nc - 1);
+            while (t[j].kind)
+                j = (j + 1) & (nc - 1);
+            t[j] = db->ht[i];
+        }
+        free(db->ht);
+        db->ht = t;
+        db->ht_cap = nc;
+    }
+    size_t j = (size_t)h & (db->ht_cap - 1);
+    while (db->ht[j].kind)
+        j = (j + 1) & (db->ht_cap - 1);
+    db->ht[j] = (struct hslot){h, kind, a, b, c, v};
+    db->ht_n++;
+    return 0;
+}
+
+/* First slot index matching (h, kind, a, b, c) for which eq(v) holds, or -1. */
+#define HT_FIND(db, hh, kk, aa, bb, cc, eq_expr, out)                                       \
+    do {                                                                                   \
+        (out) = -1;                                                                        \
+        if ((db)->ht_cap) {                                                                \
+            size_t j_ = (size_t)(hh) & ((db)->ht_cap - 1);                                 \
+            while ((db)->ht[j_].kind) {                                                    \
+                const struct hslot *e_ = &(db)->ht[j_];                                    \
+                if (e_->h == (hh) && e_->kind == (kk) && e_->a == (aa) && e_->b == (bb) &&  \
+                    e_->c == (cc)) {                                                       \
+                    uint32_t v = e_->v;                                                    \
+                    if (eq_expr) {                                                         \
+                        (out) = (long)v;                                                   \
+                        break;                                                             \
+                    }                                                                      \
+                }                                                                          \
+                j_ = (j_ + 1) & ((db)->ht_cap - 1);                                        \
+            }                                                                              \
+        }                                                                                  \
+    } while (0)
+
+static uint64_t h_msg(uint64_t dbc_id)
+{
+    return mix(dbc_id ^ ((uint64_t)H_MSG << 40));
+}
+
+static struct msg_build *find_msg_dbc_id(struct owt_dbc *db, uint64_t dbc_id)
+{
+    long k;
+    if (dbc_id > UINT32_MAX)
+        return NULL;
+    HT_FIND(db, h_msg(dbc_id), H_MSG, (uint32_t)dbc_id, 0, 0, 1, k);
+    return k < 0 ? NULL : &db->msgs[k];
+}
+
+static uint64_t h_sig(size_t msg, const char *s, size_t n)
+{
+    return mix(fnv(s, n) ^ mix(msg + ((uint64_t)H_SIG << 40)));
+}
+
+static int in_msgs(const struct owt_dbc *db, const struct msg_build *mb)
+{
+    return mb >= db->msgs && mb < db->msgs + db->n_msgs;
+}
+
+static struct owt_dbc_signal *find_sig_short(struct owt_dbc *db, struct msg_build *mb,
+                                             const struct tok *t)
+{
+    if (!in_msgs(db, mb))
+        return NULL; /* the dropped orphan message is never referred to */
+    size_t mi = (size_t)(mb - db->msgs);
+    long k;
+    HT_FIND(db, h_sig(mi, t->s, t->n), H_SIG, (uint32_t)mi, 0, 0,
+            strlen(mb->m.signals[v].short_name) == t->n && !memcmp(mb->m.signals[v].short_name, t->s, t->n), k);
+    return k < 0 ? NULL : &mb->m.signals[k];
+}
+
+static uint64_t h_def(const char *name)
+{
+    return mix(fnv(name, strlen(name)) ^ ((uint64_t)H_DEF << 40));
 }
 
 static struct attr_def *find_def(const struct owt_dbc *db, const char *name)
 {
-    for (size_t i = 0; i < db->n_defs; i++)
-        if (!strcmp(db->defs[i].name, name))
-            return &db->defs[i];
-    return NULL;
+    long k;
+    HT_FIND(db, h_def(name), H_DEF, 0, 0, 0, !strcmp(db->defs[v].name, name), k);
+    return k < 0 ? NULL : &db->defs[k];
 }
 
+/* Set attribute name = value on object (obj, a, b) whose list is *arr; the last assignment
+ * wins. */
 static int add_attr(struct owt_dbc *db, struct owt_dbc_attr **arr, size_t *n, size_t *cap,
-                    const char *name, const char *value)
+                    int obj, size_t a, size_t b, const char *name, const char *value)
 {
-    for (size_t i = 0; i < *n; i++)
-        if (!strcmp((*arr)[i].name, name)) {
-            (*arr)[i].value = value; /* the last assignment wins */
-            return 0;
-        }
-    struct owt_dbc_attr *a = grow(arr, n, cap, sizeof **arr);
-    if (!a)
+    uint64_t h = mix(fnv(name, strlen(name)) ^ mix(((uint64_t)obj << 56) ^ ((uint64_t)a << 24) ^ b));
+    long k;
+    HT_FIND(db, h, H_ATTR, (uint32_t)obj, (uint32_t)a, (uint32_t)b, !strcmp((*arr)[v].name, name), k);
+    if (k >= 0) {
+        (*arr)[k].value = value;
+        return 0;
+    }
+    struct owt_dbc_attr *e = grow(arr, n, cap, sizeof **arr);
+    if (!e)
         return OWT_E_NOMEM;
-    a->name = name;
-    a->value = value;
-    (void)db;
-    return 0;
+    e->name = name;
+    e->value = value;
+    return ht_put(db, h, H_ATTR, (uint32_t)obj, (uint32_t)a, (uint32_t)b, (uint32_t)(*n - 1));
 }
 
 /* Parse "BO_ id name: size transmitter". */
@@ -456,6 +558,10 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     if (!mb->m.short_name || !tx)
         return lx->err = OWT_E_NOMEM;
     *cur = mb;
+    /* the first message with an id is the one found; duplicates are diagnosed at the end */
+    if (!find_msg_dbc_id(db, id) &&
+        ht_put(db, h_msg(id), H_MSG, (uint32_t)id, 0, 0, (uint32_t)(db->n_msgs - 1)))
+        return lx->err = OWT_E_NOMEM;
     return 0;
 }
 
@@ -481,6 +587,11 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         return fail(lx, name.line, "SG_: expected a signal name, found '%s'", name.s, name.n);
     if (!mb)
         return fail(lx, line, "SG_ %s outside a message (no BO_ before it)", name.s, name.n);
+    if (in_msgs(db, mb) && !find_sig_short(db, mb, &name)) {
+        size_t mi = (size_t)(mb - db->msgs);
+        if (ht_put(db, h_sig(mi, name.s, name.n), H_SIG, (uint32_t)mi, 0, 0, (uint32_t)mb->m.n_signals))
+            return lx->err = OWT_E_NOMEM;
+    }
     struct owt_dbc_signal *s = grow(&mb->m.signals, &mb->m.n_signals, &mb->cap_signals,
                                     sizeof *mb->m.signals);
     if (!s)
@@ -584,7 +695,7 @@ static int parse_cm(struct owt_dbc *db, struct lex *lx)
         mb = find_msg_dbc_id(db, v);
         if (sig) {
             struct tok sn = take(lx);
-            s = mb ? find_sig_short(mb, &sn) : NULL;
+            s = mb ? find_sig_short(db, mb, &sn) : NULL;
         }
         t = take(lx);
     } else if (tok_is(&t, "BU_") || tok_is(&t, "EV_")) {
@@ -632,11 +743,17 @@ static int parse_ba_def(struct owt_dbc *db, struct lex *lx)
         }
     if (t.kind != TK_STR)
         return fail(lx, t.line, "BA_DEF_: expected the attribute name string, found '%s'", t.s, t.n);
+    const char *dname = str_copy(db, &t);
+    if (!dname)
+        return lx->err = OWT_E_NOMEM;
+    int first = find_def(db, dname) == NULL;
     struct attr_def *def = grow(&db->defs, &db->n_defs, &db->cap_defs, sizeof *db->defs);
     if (!def)
         return lx->err = OWT_E_NOMEM;
-    def->name = str_copy(db, &t);
+    def->name = dname;
     def->obj = obj;
+    if (first && ht_put(db, h_def(dname), H_DEF, 0, 0, 0, (uint32_t)(db->n_defs - 1)))
+        return lx->err = OWT_E_NOMEM;
     struct tok ty = take(lx);
     if (tok_is(&ty, "ENUM")) {
         def->type = ATTR_ENUM;
@@ -709,7 +826,7 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         mb = find_msg_dbc_id(db, n);
         if (obj == OBJ_SG) {
             struct tok sn = take(lx);
-            s = mb ? find_sig_short(mb, &sn) : NULL;
+            s = mb ? find_sig_short(db, mb, &sn) : NULL;
         }
         v = take(lx);
     } else if (tok_is(&o, "BU_") || tok_is(&o, "EV_")) {
@@ -724,12 +841,14 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         return lx->err = OWT_E_NOMEM;
     int rc = 0;
     if (obj == OBJ_NET)
-        rc = add_attr(db, &db->net_attrs, &db->n_net_attrs, &db->cap_net_attrs, name, value);
+        rc = add_attr(db, &db->net_attrs, &db->n_net_attrs, &db->cap_net_attrs, OBJ_NET, 0, 0, name, value);
     else if (obj == OBJ_BO && mb)
-        rc = add_attr(db, (struct owt_dbc_attr **)&mb->m.attrs, &mb->m.n_attrs, &mb->cap_attrs, name, value);
+        rc = add_attr(db, (struct owt_dbc_attr **)&mb->m.attrs, &mb->m.n_attrs, &mb->cap_attrs, OBJ_BO,
+                      (size_t)(mb - db->msgs), 0, name, value);
     else if (obj == OBJ_SG && s) {
         struct sig_extra *x = &mb->extra[s - mb->m.signals];
-        rc = add_attr(db, (struct owt_dbc_attr **)&s->attrs, &s->n_attrs, &x->cap_attrs, name, value);
+        rc = add_attr(db, (struct owt_dbc_attr **)&s->attrs, &s->n_attrs, &x->cap_attrs, OBJ_SG,
+                      (size_t)(mb - db->msgs), (size_t)(s - mb->m.signals), name, value);
     }
     if (rc)
         return lx->err = rc;
@@ -781,7 +900,7 @@ static int parse_val(struct owt_dbc *db, struct lex *lx)
     }
     struct tok sn = take(lx);
     struct msg_build *mb = find_msg_dbc_id(db, n);
-    struct owt_dbc_signal *s = mb ? find_sig_short(mb, &sn) : NULL;
+    struct owt_dbc_signal *s = mb ? find_sig_short(db, mb, &sn) : NULL;
     struct owt_dbc_choice *arr = NULL;
     size_t cnt = 0;
     int rc = parse_pairs(db, lx, "VAL_", &arr, &cnt);
@@ -818,7 +937,7 @@ static int parse_sig_valtype(struct owt_dbc *db, struct lex *lx)
         return fail(lx, id.line, "SIG_VALTYPE_: bad message id '%s'", id.s, id.n);
     struct tok sn = take(lx);
     struct msg_build *mb = find_msg_dbc_id(db, n);
-    struct owt_dbc_signal *s = mb ? find_sig_short(mb, &sn) : NULL;
+    struct owt_dbc_signal *s = mb ? find_sig_short(db, mb, &sn) : NULL;
     if (tok_punct(peek(lx), ':'))
         take(lx);
     struct tok v = take(lx);
@@ -842,8 +961,8 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
         return fail(lx, id.line, "SG_MUL_VAL_: bad message id '%s'", id.s, id.n);
     struct tok sn = take(lx), mn = take(lx);
     struct msg_build *mb = find_msg_dbc_id(db, n);
-    struct owt_dbc_signal *s = mb ? find_sig_short(mb, &sn) : NULL;
-    struct owt_dbc_signal *mux = mb ? find_sig_short(mb, &mn) : NULL;
+    struct owt_dbc_signal *s = mb ? find_sig_short(db, mb, &sn) : NULL;
+    struct owt_dbc_signal *mux = mb ? find_sig_short(db, mb, &mn) : NULL;
     if (mb && s && !mux)
         return fail(lx, mn.line, "SG_MUL_VAL_: no multiplexer signal %s in the message", mn.s, mn.n);
     struct sig_extra *x = s ? &mb->extra[s - mb->m.signals] : NULL;
@@ -1206,6 +1325,7 @@ void owt_dbc_free(struct owt_dbc **pdb)
     free(db->tables);
     free(db->net_attrs);
     free(db->by_id);
+    free(db->ht);
     while (db->arena) {
         struct chunk *c = db->arena;
         db->arena = c->next;

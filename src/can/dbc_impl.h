@@ -47,6 +47,8 @@ struct owt_dbc {
     size_t n_net_attrs, cap_net_attrs;
     const char *comment;
     size_t *by_id;           /* message indices sorted by frame id */
+    struct hslot *ht;        /* parse-time name/id hash (dbc.c) */
+    size_t ht_cap, ht_n;
     struct chunk *arena;
 };
 

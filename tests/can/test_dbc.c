@@ -487,8 +487,52 @@ static void test_synthetic(void)
     CHECK(db == NULL);
 }
 
+/* Many messages, attributes assigned twice (the last wins), comments by id and name: the
+ * hashed lookups of the parser find the right objects. */
+static void test_many(void)
+{
+    enum { N = 5000 };
+    size_t cap = (size_t)N * 400 + 256, o = 0; /* ~280 bytes per message below */
+    char *t = malloc(cap);
+    o += (size_t)snprintf(t + o, cap - o, "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 100000;\n"
+                                          "BA_DEF_ SG_ \"SigType\" STRING;\n");
+    for (int i = 0; i < N; i++) {
+        unsigned id = i < 2048 ? (unsigned)i : (unsigned)i | 0x80000000u;
+        o += (size_t)snprintf(t + o, cap - o, "BO_ %u M%d: 8 X\n SG_ A%d : 0|8@1+ (1,0) [0|0] \"\" X\n"
+                              " SG_ B%d : 8|8@1+ (1,0) [0|0] \"\" X\n", id, i, i, i);
+    }
+    for (int i = N - 1; i >= 0; i--) {
+        unsigned id = i < 2048 ? (unsigned)i : (unsigned)i | 0x80000000u;
+        o += (size_t)snprintf(t + o, cap - o, "BA_ \"GenMsgCycleTime\" BO_ %u 1;\nBA_ \"GenMsgCycleTime\" BO_ %u %d;\n"
+                              "CM_ SG_ %u B%d \"b%d\";\nBA_ \"SigType\" SG_ %u A%d \"a%d\";\n",
+                              id, id, i + 1, id, i, i, id, i, i);
+    }
+    struct owt_dbc *db = NULL;
+    struct owt_diag d;
+    CHECK_OK(owt_dbc_parse(t, o, "many.dbc", &db, &d));
+    free(t);
+    if (!db)
+        return;
+    CHECK_EQ_I64(owt_dbc_n_messages(db), N);
+    int ok = 1;
+    for (int i = 0; i < N; i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(db, (size_t)i);
+        char b[32], a[32];
+        snprintf(b, sizeof b, "b%d", i);
+        snprintf(a, sizeof a, "a%d", i);
+        ok &= m->cycle_time_ms == i + 1 && m->n_attrs == 1;
+        ok &= m->n_signals == 2 && !strcmp(m->signals[1].comment, b) && !m->signals[0].comment[0];
+        const char *st = owt_dbc_sig_attr(db, &m->signals[0], "SigType");
+        ok &= st && !strcmp(st, a) && m->signals[1].n_attrs == 0;
+        ok &= owt_dbc_find_id(db, i < 2048 ? (uint32_t)i : FRAME_EFF | (uint32_t)i) == m;
+    }
+    CHECK(ok);
+    owt_dbc_free(&db);
+}
+
 int main(void)
 {
+    test_many();
     test_load_all();
     test_invalid_messages();
     test_vectors();

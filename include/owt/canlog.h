@@ -4,7 +4,9 @@
  * `(<sec>.<usec>) <iface> <frame>[ <T|R>]`, the frame text as frame_parse() reads it. As
  * canplayer does, a line that does not start with `(` is a comment and is skipped; the
  * fraction must have 6 or 9 digits (9 are kept to the ns); tokens after the direction are
- * ignored. Timestamps become struct frame.t_ns (ns since the epoch of the log).
+ * ignored. Timestamps become struct frame.t_ns (ns since the epoch of the log). Frames are
+ * returned as parsed (e.g. `800#11` keeps id 0x800, as can-utils): call frame_check()
+ * before sending one.
  *
  * Vector ASC: `date` header (English or German month names, am/pm, milliseconds; read as
  * UTC), `base hex|dec timestamps absolute|relative`, classic frames

@@ -140,10 +140,7 @@ int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *re
                            size_t whysz)
 {
     struct span t[5];
-    size_t i = 0;
-    while (i < n && (line[i] == ' ' || line[i] == '\t'))
-        i++;
-    if (i >= n || line[i] != '(')
+    if (n == 0 || line[0] != '(')
         return 0; /* canplayer: a line that does not start with '(' is a comment */
     size_t k = split(line, n, t, 5);
     if (k < 3)

@@ -220,6 +220,7 @@ static void test_errors(void)
     /* comments and the cantools ERROR line */
     CHECK_EQ_I64(owt_candump_parse_line("", 0, &r, why, sizeof why), 0);
     CHECK_EQ_I64(owt_candump_parse_line("DROPCOUNT: dropped 3", 20, &r, why, sizeof why), 0);
+    CHECK_EQ_I64(owt_candump_parse_line(" (1.000000) can0 123#11", 23, &r, why, sizeof why), 0); /* as canplayer */
     const char *err = "(1594172462.127684) vcan0 ERROR";
     CHECK_EQ_I64(owt_candump_parse_line(err, strlen(err), &r, why, sizeof why), OWT_E_PARSE);
     const char *dec = "(1.5) can0 123#11";

@@ -342,6 +342,20 @@ static void test_attributes(void)
             CHECK_EQ_I64(sig(foo, "Bar")->valtype, OWT_DBC_FLOAT32);
             CHECK_STR(sig(foo, "Foo")->unit, "degK");
             CHECK_STR(owt_dbc_net_attr(db, "BusType"), "CAN FD");
+            /* Motorola float32 (Bar: 24|32@0-, factor 0.1): 1.5 m -> float 15.0 = 0x41700000,
+             * MSB at sawtooth bit 24 = linear bit 31, so the bits run from byte 3 bit 0 on */
+            const struct owt_dbc_signal *bar = sig(foo, "Bar");
+            uint8_t p[8] = {0};
+            double back = 0;
+            CHECK_OK(owt_dbc_encode(bar, p, 8, 1.5, NULL));
+            uint64_t raw = 0;
+            CHECK_OK(owt_dbc_get_raw(bar, p, 8, &raw));
+            CHECK_EQ_U64(raw, 0x41700000u);
+            CHECK_EQ_I64(p[3], 0x00); /* bit 0 of byte 3 = the float's sign bit (0) */
+            CHECK_EQ_I64(p[4], 0x82); /* next 8 bits: 1000 0010 (exponent bits) */
+            CHECK_EQ_I64(p[5], 0xE0);
+            CHECK_OK(owt_dbc_decode(foo, bar, p, 8, &back));
+            CHECK_NEAR(back, 1.5, 1e-15);
             CHECK_STR(owt_dbc_net_attr(db, "DBName"), "TheBusName");
             CHECK(owt_dbc_msg_attr(db, foo, "NoSuchAttr") == NULL);
         }

@@ -23,3 +23,4 @@ target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wra
 if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
   owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
 endif()
+owt_vcan_test(bus_vcan_lockstep ${OWT_SOURCE_DIR}/tests/bus/vcan_lockstep.sh COUNT 1 TIMEOUT 900)

@@ -24,3 +24,11 @@ if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
   owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
 endif()
 owt_vcan_test(bus_vcan_lockstep ${OWT_SOURCE_DIR}/tests/bus/vcan_lockstep.sh COUNT 1 TIMEOUT 900)
+
+# 60 s of real time at 1 kHz in the guest (reports the histogram): opt-in, not in the
+# default suite (-DOWT_RT_LONG=ON; label slow, so the sanitizer pass skips it too).
+option(OWT_RT_LONG "Register the 60 s real-time vcan test" OFF)
+if(OWT_RT_LONG)
+  owt_vcan_test(bus_vcan_rt_long ${OWT_SOURCE_DIR}/tests/bus/vcan_rt_long.sh COUNT 1 TIMEOUT 900)
+  set_tests_properties(bus_vcan_rt_long PROPERTIES LABELS "vcan;slow")
+endif()

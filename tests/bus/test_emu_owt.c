@@ -161,5 +161,29 @@ int main(void)
     CHECK_EQ_U64(owt_emu_flags(r.e) & OWT_EMU_F_WATCHDOG, 0);
     CHECK_EQ_U64(owt_emu_counters(r.e)->watchdog_clears, 1);
     rig_close(&r);
+
+    /* the CAN FD matrix with its mapping: 48- and 20-byte FD frames with BRS; one command
+     * frame carries pitch and damper together */
+    CHECK_OK(rig_open_files(&r, &p, "can/owt_fd.dbc", "config/busmap_fd.yaml"));
+    CHECK_OK(owt_emu_step(r.e));
+    CHECK_EQ_I64(drain_peer(&r, last, 0x800), 3); /* phase 5 mod a 1-tick period is 0 */
+    CHECK_EQ_U64(last[0x200].len, 48);
+    CHECK_EQ_U64(last[0x200].flags, FRAME_FD | FRAME_BRS);
+    static const char *const cc[] = {"PitchCmd_Mode", "PitchCmd_B1", "DamperCmd_Mode", "DamperCmd_Force_FA"};
+    double c1[] = {0, 7.0, 1, 40000.0};
+    f = rig_frame4(&r, "CtlCmd", 4, cc, c1);
+    CHECK(f.len == 20 && owt_dbc_find_id(r.db, f.id)->is_fd);
+    f.flags = FRAME_FD | FRAME_BRS;
+    CHECK_OK(owt_bus_send(r.peer, &f));
+    for (int k = 0; k < 5; k++)
+        CHECK_OK(owt_emu_step(r.e));
+    drain_peer(&r, last, 0x800);
+    o = owt_emu_output(r.e);
+    CHECK_NEAR(o->pitch_rad[2], 7.0 * M_PI / 180, 1e-12);
+    CHECK_NEAR(o->damper_force_N[0], 40000.0, 1e-9);
+    CHECK_EQ_U64(last[0x201].len, 20);
+    CHECK_NEAR(sig_of(&r, &last[0x201], "PitchAct_B2"), 7.0, 0.001 + 1e-9);
+    CHECK_NEAR(sig_of(&r, &last[0x200], "DamperForce_FA"), 40000.0, 50 + 1e-9);
+    rig_close(&r);
     return CHECK_DONE();
 }

@@ -8,6 +8,7 @@
 #  2. cansend injects unknown, short, bad-CRC, repeated, out-of-range and bad-mode frames;
 #     the emulator survives, counts each in its summary and in EmuRxStat frames;
 #  3. SIGTERM: exit 143, summary printed, log flushed; a missing interface: exit 1;
+#  1b. the same with the CAN FD matrix (owt_fd.dbc, --fd): FD frames of the DBC sizes;
 #  4. real time at 1 kHz for 3 s: the lateness histogram is reported (no jitter assertion).
 source "$(dirname "$0")/vcan_common.sh"
 b=$1
@@ -60,6 +61,17 @@ for k, (disp, acc) in enumerate(zip(frames[0x203], frames[0x200])):
 print("max excess over half an LSB:", worst)
 sys.exit(0 if worst <= 1e-9 and len(frames[0x203]) == 200 else 1)
 PY
+
+# ---- 1b. the CAN FD matrix: 48/20-byte FD frames on an MTU-72 interface ----
+candump -L -r 8000000 -n 105 -T 30000 vcan0 >"$tmp/dumpfd" &
+dump=$!
+wait_listeners vcan0 1
+"$hil" run --bus vcan0 --fd --bus-config config/bus_fd.yaml --realtime --duration 0.5 \
+  >"$tmp/sumfd" 2>"$tmp/errfd" || bad "FD run exit $?: $(cat "$tmp/errfd")"
+wait $dump || bad "candump (FD) exit $?"
+expect_eq "EmuStruct FD frames" "$(grep -Ec ' 200##[0-9A-F]{97}$' "$tmp/dumpfd")" 50
+expect_eq "EmuRotor FD frames" "$(grep -Ec ' 201##[0-9A-F]{41}$' "$tmp/dumpfd")" 50
+expect_eq "EmuStatus FD frames" "$(grep -c ' 300##' "$tmp/dumpfd")" 5
 
 # ---- 2. malformed and hostile frames ----
 # frames built before the run (python is slow to start in the guest); the run lasts 5 s

@@ -1,0 +1,14 @@
+# bus_fd.yaml: config/bus.yaml for the CAN FD matrix (owt-hil run --fd --bus-config config/bus_fd.yaml).
+# Command-line options override these.
+dbc: ../can/owt_fd.dbc        # the CAN FD matrix (run with --fd)
+busmap: busmap_fd.yaml        # its mapping
+mode: realtime                # realtime | lockstep | afap
+period_s: 0.01                # one model step per tick; must equal the simulator's dt_s
+watchdog_timeout_s: 0.5       # no valid command (or heartbeat, once seen) this long -> safe state
+rx_frames_per_tick_count: 32  # at most this many frames drained per tick
+out_of_range: clamp           # clamp | reject (non-finite values and bad modes: always reject)
+lock_memory: true             # real time: mlockall(MCL_CURRENT | MCL_FUTURE)
+fifo_prio: 0                  # real time: SCHED_FIFO priority 1..99, 0 = SCHED_OTHER
+fault_seed: 1                 # PRNG seed of probabilistic faults
+log_ring_count: 8192          # log ring records (power of two)
+faults: []                    # e.g. ["drop:NacAccel,p=0.05", "bias:nacelle_accel_fa_mps2,value=0.01"]

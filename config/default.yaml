@@ -20,6 +20,8 @@ simulation:
   pitch_deg: 21.92           # OpenFAST 25 m/s operating point (DESIGN 5)
   schedule_wind_mps: 0.0     # > 0: pitch and speed from the aero schedule (use_aero only)
   use_aero: false
+  aero_coupling: per_step    # per_step: BEM once per integrator step, loads held (real time);
+                             # per_stage: BEM in every RK stage (offline accuracy; docs/model.md 4)
   use_waves: true
   use_soil: true
   soil_omega1_radps: 0.0     # 0: first fore-aft frequency from a modal analysis at start-up

@@ -154,9 +154,21 @@ const int *owt_model_dof_index(const struct owt_model *m); /* full index of acti
 /* Initial state: rest, q = 0, azimuth0 and the rotor speed. x: n_state. */
 void owt_model_initial_state(const struct owt_model *m, double *x);
 
-/* x' = f(t, x). Returns 0, or OWT_E_LINALG (mass matrix not positive definite),
+/* x' = f(t, x). A pure function of t, x, the inputs and the held loads: the result of the
+ * last call is reused when all of these are bit-identical (owt_model_set_loads() drops it;
+ * call it again after changing a borrowed load object's parameters). Returns 0, or OWT_E_LINALG (mass matrix not positive definite),
  * OWT_E_RANGE (non-finite load). RT-safe. */
 int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot);
+
+/* Aerodynamic coupling. per_stage (default of the model): every RHS evaluation calls the
+ * BEM rotor with the structural velocities of that stage. per_step: the RHS uses the loads
+ * of the last owt_model_update_aero() (held over the step, as OpenFAST's glue code);
+ * the simulator updates them at every integrator step start (docs/model.md 4). */
+void owt_model_set_aero_per_step(struct owt_model *m, int per_step);
+int owt_model_aero_per_step(const struct owt_model *m);
+/* Evaluate the rotor at (t, x) with the current inputs and hold the loads (a no-op when
+ * t, x and the pitch equal those of the held loads, or without a rotor). RT-safe. */
+int owt_model_update_aero(struct owt_model *m, double t_s, const double *x);
 
 /* Full matrices (NF x NF, row-major) at time t and state x: M, C (gyro + structural,
  * soil excluded), K (elastic + rotational + geometric), f (f_rot + gravity forcing). */

@@ -85,6 +85,9 @@ int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct o
     double *J = calloc(ns * ns, sizeof *J), *wr = calloc(ns, sizeof *wr), *wi = calloc(ns, sizeof *wi);
     double *vr = calloc(ns * ns, sizeof *vr);
     int rc = 0;
+    /* the Jacobian must see the aerodynamic stiffness and damping: loads per stage */
+    const int per_step = owt_model_aero_per_step(m);
+    owt_model_set_aero_per_step(m, 0);
     if (!J || !wr || !wi || !vr) {
         rc = OWT_E_NOMEM;
         goto done;
@@ -145,6 +148,7 @@ int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct o
     qsort(r->mode, r->n_modes, sizeof r->mode[0], cmp_freq);
     name_modes(r);
 done:
+    owt_model_set_aero_per_step(m, per_step);
     free(J);
     free(wr);
     free(wi);

@@ -60,6 +60,25 @@ struct owt_model {
     double pn[3][OWT_MODEL_MAX_AERO], pt[3][OWT_MODEL_MAX_AERO];
     struct owt_aero_out aout;
     int aero_valid;
+    /* per blade: sum_e w_e pn_e f_b(r_e) and sum_e w_e pt_e f_b(r_e), f_b in {1, r, phi_flap,
+     * phi_edge}: the generalized aero forces and moments need only these 8 numbers */
+    double asum_n[3][4], asum_t[3][4];
+    /* aero coupling (owt_model_set_aero_per_step): loads held from the last update */
+    int aero_per_step, aero_held;
+    double hold_t, hold_pitch[3], hold_x[OWT_MODEL_MAX_X];
+    unsigned long aero_gen;     /* bumped whenever the held loads change */
+    /* time-only wave loads (Q7, Q9, Q11, section moments) per distinct stage time */
+    struct wave_entry {
+        int valid;
+        double t_s, Q[5], eta_m;
+    } wcache[4];
+    int wcache_next;
+    /* memo of the last RHS: (t, x, inputs, held loads) -> xdot and the scratch below */
+    int memo_valid;
+    unsigned long memo_gen;
+    double memo_t, memo_wd;
+    struct owt_model_in memo_in;
+    double memo_x[OWT_MODEL_MAX_X], memo_xdot[OWT_MODEL_MAX_X];
     /* scratch */
     double Mf[NF * NF], Cf[NF * NF], Kf[NF * NF], ff[NF], Qf[NF];
     double Ma[NF * NF], ba[NF];
@@ -79,17 +98,12 @@ const char *owt_model_dof_name(int i)
 
 double owt_model_shape(const double c[5], double h, double *d1, double *d2)
 {
-    double v = 0, a = 0, b = 0;
-    for (int k = 2; k <= 6; k++) {
-        double ck = c[k - 2];
-        v += ck * pow(h, k);
-        a += ck * k * pow(h, k - 1);
-        b += ck * k * (k - 1) * pow(h, k - 2);
-    }
+    /* Horner form of sum_{k=2..6} c_{k-2} h^k (no pow() in the hot path) */
+    const double v = h * h * (c[0] + h * (c[1] + h * (c[2] + h * (c[3] + h * c[4]))));
     if (d1)
-        *d1 = a;
+        *d1 = h * (2.0 * c[0] + h * (3.0 * c[1] + h * (4.0 * c[2] + h * (5.0 * c[3] + h * 6.0 * c[4]))));
     if (d2)
-        *d2 = b;
+        *d2 = 2.0 * c[0] + h * (6.0 * c[1] + h * (12.0 * c[2] + h * (20.0 * c[3] + h * 30.0 * c[4])));
     return v;
 }
 
@@ -667,6 +681,10 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
 {
     m->loads = *l;
     m->nel = 0;
+    memset(m->wcache, 0, sizeof m->wcache);
+    m->memo_valid = 0;
+    m->aero_held = 0;
+    m->aero_gen++;
     if (l->aero) {
 #ifndef OWT_HAVE_AERO
         return OWT_E_UNSUPPORTED;
@@ -739,23 +757,56 @@ static void expand(const struct owt_model *m, const double *x, double *q, double
     }
 }
 
-struct wave_ctx {
-    const struct owt_model *m;
-    double zs[2];
-    int with_sections;
-};
-
+/* Shapes of the wave integral: the x row of the column (phi1, 1, z above the tip: Q7, Q9,
+ * Q11) and the levers above the two output sections. */
 static void wave_shapes(double z_msl, void *ctx, double *psi)
 {
-    const struct wave_ctx *c = ctx;
-    double ax[NF], ay[NF];
-    col_rows(c->m, z_msl, ax, ay);
-    psi[0] = ax[OWT_DOF_TWR_FA];
-    psi[1] = ax[OWT_DOF_PILE_X];
-    psi[2] = ax[OWT_DOF_PILE_RX];
-    if (c->with_sections) {
-        psi[3] = z_msl > c->zs[0] ? z_msl - c->zs[0] : 0.0;
-        psi[4] = z_msl > c->zs[1] ? z_msl - c->zs[1] : 0.0;
+    const struct owt_model *m = ctx;
+    psi[0] = tower_phi(m, z_msl, NULL, NULL);
+    psi[1] = 1.0;
+    psi[2] = z_msl - m->p.z_tip_m;
+    psi[3] = z_msl > m->sec_z[0] ? z_msl - m->sec_z[0] : 0.0;
+    psi[4] = z_msl > m->sec_z[1] ? z_msl - m->sec_z[1] : 0.0;
+}
+
+/* The wave loads depend on time only (undisturbed kinematics, the paper's absolute-velocity
+ * Morison form): computed once per distinct stage time (RK4: t, t + h/2, t + h, and the
+ * output) and kept in a 4-entry cache keyed by the exact time. */
+static int wave_loads(struct owt_model *m, double t, const struct wave_entry **out)
+{
+    for (int i = 0; i < 4; i++)
+        if (m->wcache[i].valid && m->wcache[i].t_s == t) {
+            *out = &m->wcache[i];
+            return 0;
+        }
+    struct wave_entry *e = &m->wcache[m->wcache_next];
+    m->wcache_next = (m->wcache_next + 1) & 3;
+    e->valid = 0;
+    int rc = owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q);
+    if (rc)
+        return rc;
+    e->eta_m = owt_wave_elevation(m->loads.wave, t);
+    e->t_s = t;
+    e->valid = 1;
+    *out = e;
+    return 0;
+}
+
+/* Per-blade load sums of the last aero evaluation (see asum_n). */
+static void aero_sums(struct owt_model *m)
+{
+    for (int j = 0; j < 3; j++) {
+        double sn[4] = {0, 0, 0, 0}, st[4] = {0, 0, 0, 0};
+        for (size_t e = 0; e < m->nel; e++) {
+            const double we = m->w_el[e], bas[4] = {1.0, m->r_el[e], m->phif_el[e], m->phie_el[e]};
+            const double fn = we * m->pn[j][e], ft = we * m->pt[j][e];
+            for (int b = 0; b < 4; b++) {
+                sn[b] += fn * bas[b];
+                st[b] += ft * bas[b];
+            }
+        }
+        memcpy(m->asum_n[j], sn, sizeof sn);
+        memcpy(m->asum_t[j], st, sizeof st);
     }
 }
 
@@ -797,6 +848,8 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
     int rc = OWT_E_UNSUPPORTED;
 #endif
     m->aero_valid = rc == 0;
+    if (rc == 0)
+        aero_sums(m);
     return rc;
 }
 
@@ -817,10 +870,17 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
         psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
     double wd = 0.0;
     int rc = 0;
+    m->memo_valid = 0;
     m->aero_valid = 0;
     if (with_loads && m->loads.aero && m->p.rotor) {
-        if ((rc = aero_eval(m, t, q, qd, psi, w)))
+        if (m->aero_per_step) {
+            /* loads held from the last owt_model_update_aero() (first use: now) */
+            if (!m->aero_held && (rc = owt_model_update_aero(m, t, x)))
+                return rc;
+            m->aero_valid = 1;
+        } else if ((rc = aero_eval(m, t, q, qd, psi, w))) {
             return rc;
+        }
     }
     if (m->p.rotor && m->p.rotor_speed_dof) {
         double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
@@ -843,29 +903,25 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
             }
         }
         if (m->aero_valid) {
+            /* Q_k = sum_e w_e (a_k f_k(r_e)) . (pn e_x + pt e_t) = (a_k . e_x) Sn[f_k] +
+             * (a_k . e_t) St[f_k] with the per-blade sums of aero_sums() */
             struct bcols bc;
             for (int j = 0; j < 3; j++) {
                 blade_cols(m, j, psi[j], w, wd, &bc);
-                for (size_t e = 0; e < m->nel; e++) {
-                    double F[3], we = m->w_el[e];
-                    for (int k = 0; k < 3; k++)
-                        F[k] = we * m->pt[j][e] * bc.et[k];
-                    F[0] += we * m->pn[j][e];
-                    double bas[4] = {1.0, m->r_el[e], m->phif_el[e], m->phie_el[e]};
-                    for (int k = 0; k < NBC; k++)
-                        f[bc.dof[k]] += dot3(bc.a[k], F) * bas[bc.bas[k]];
+                const double *sn = m->asum_n[j], *st = m->asum_t[j];
+                for (int k = 0; k < NBC; k++) {
+                    const int b = bc.bas[k];
+                    f[bc.dof[k]] += bc.a[k][0] * sn[b] + dot3(bc.a[k], bc.et) * st[b];
                 }
             }
         }
         if (m->loads.wave) {
-            struct wave_ctx wc = {m, {0, 0}, 0};
-            double Qw[3];
-            if ((rc = owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes,
-                                         &wc, 3, Qw)))
+            const struct wave_entry *we;
+            if ((rc = wave_loads(m, t, &we)))
                 return rc;
-            f[OWT_DOF_TWR_FA] += Qw[0];
-            f[OWT_DOF_PILE_X] += Qw[1];
-            f[OWT_DOF_PILE_RX] += Qw[2];
+            f[OWT_DOF_TWR_FA] += we->Q[0];
+            f[OWT_DOF_PILE_X] += we->Q[1];
+            f[OWT_DOF_PILE_RX] += we->Q[2];
         }
         if (m->loads.soil && !m->p.fixed_base) {
             double q4[4] = {q[8], q[9], q[10], q[11]}, v4[4] = {qd[8], qd[9], qd[10], qd[11]};
@@ -912,8 +968,21 @@ static int chol_solve(double *A, double *b, int n)
     return 0;
 }
 
+/* The RHS is a pure function of (t, x, inputs, held loads): ERKStep's initial setup after
+ * each ReInit and the step's first stage ask for the same (t_n, x_n), and so does the output
+ * at the end of a step (then the next step's first stage, when the inputs do not change). */
+static int memo_hit(const struct owt_model *m, double t_s, const double *x)
+{
+    return m->memo_valid && m->memo_t == t_s && m->memo_gen == m->aero_gen &&
+           !memcmp(m->memo_x, x, m->nx * sizeof *x) && !memcmp(&m->memo_in, &m->in, sizeof m->in);
+}
+
 int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot)
 {
+    if (memo_hit(m, t_s, x)) {
+        memcpy(xdot, m->memo_xdot, m->nx * sizeof *xdot);
+        return 0;
+    }
     double wd;
     int rc = assemble(m, t_s, x, 1, &wd);
     if (rc)
@@ -943,7 +1012,50 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         xdot[2 * n] = x[2 * n + 1];
         xdot[2 * n + 1] = wd;
     }
+    m->memo_valid = 1;
+    m->memo_t = t_s;
+    m->memo_gen = m->aero_gen;
+    m->memo_in = m->in;
+    m->memo_wd = wd;
+    memcpy(m->memo_x, x, m->nx * sizeof *x);
+    memcpy(m->memo_xdot, xdot, m->nx * sizeof *xdot);
     return 0;
+}
+
+int owt_model_update_aero(struct owt_model *m, double t_s, const double *x)
+{
+    if (!m->loads.aero || !m->p.rotor)
+        return 0;
+    if (m->aero_held && m->hold_t == t_s && !memcmp(m->hold_x, x, m->nx * sizeof *x) &&
+        !memcmp(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch))
+        return 0;
+    double q[NF], qd[NF], psi1, w, psi[3];
+    expand(m, x, q, qd);
+    rotor_state(m, t_s, x, &psi1, &w);
+    for (int j = 0; j < 3; j++)
+        psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
+    m->aero_held = 0;
+    m->aero_gen++;
+    int rc = aero_eval(m, t_s, q, qd, psi, w);
+    if (rc)
+        return rc;
+    m->aero_held = 1;
+    m->hold_t = t_s;
+    memcpy(m->hold_x, x, m->nx * sizeof *x);
+    memcpy(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch);
+    return 0;
+}
+
+void owt_model_set_aero_per_step(struct owt_model *m, int per_step)
+{
+    m->aero_per_step = per_step ? 1 : 0;
+    m->aero_held = 0;
+    m->aero_gen++;
+}
+
+int owt_model_aero_per_step(const struct owt_model *m)
+{
+    return m->aero_per_step;
 }
 
 int owt_model_matrices(struct owt_model *m, double t_s, const double *x, double *M, double *C,
@@ -1007,24 +1119,26 @@ static void blade_moment(struct owt_model *m, int j, double psi, double w, doubl
     for (int c = 0; c < 3; c++)
         Mv[c] -= H * t1[c] + t2[c];
     if (m->aero_valid) {
-        for (size_t e = 0; e < m->nel; e++) {
-            double F[3], we = m->w_el[e], r[3];
-            for (int c = 0; c < 3; c++) {
-                F[c] = we * m->pt[j][e] * bc.et[c];
-                r[c] = m->r_el[e] * bc.er[c];
-            }
-            F[0] += we * m->pn[j][e];
-            r[2] += H;
-            double mm[3];
-            cross3(r, F, mm);
-            for (int c = 0; c < 3; c++)
-                Mv[c] += mm[c];
+        /* sum_e (r_e e_r + H e_z) x F_e with F_e = w_e (pn e_x + pt e_t):
+         * e_r x (Sn[r] e_x + St[r] e_t) + H e_z x (Sn[1] e_x + St[1] e_t) */
+        const double *sn = m->asum_n[j], *st = m->asum_t[j];
+        double Fr[3], F1[3], m1[3], m2[3];
+        for (int c = 0; c < 3; c++) {
+            Fr[c] = st[1] * bc.et[c];
+            F1[c] = st[0] * bc.et[c];
         }
+        Fr[0] += sn[1];
+        F1[0] += sn[0];
+        cross3(bc.er, Fr, m1);
+        cross3(ez, F1, m2);
+        for (int c = 0; c < 3; c++)
+            Mv[c] += m1[c] + H * m2[c];
     }
 }
 
 int owt_model_output(struct owt_model *m, double t_s, const double *x, struct owt_sim_out *y)
 {
+    /* the quantities of the RHS at (t, x): from the memo when the last RHS was there */
     double xd[OWT_MODEL_MAX_X];
     int rc = owt_model_rhs(m, t_s, x, xd);
     if (rc)
@@ -1033,7 +1147,7 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
     double psi1, w, wd = 0;
     rotor_state(m, t_s, x, &psi1, &w);
     if (m->p.rotor && m->p.rotor_speed_dof)
-        wd = xd[2 * m->n + 1];
+        wd = m->memo_wd;
     y->t_s = t_s;
     double ux = 0, uy = 0, vx = 0, vy = 0, axv = 0, ayv = 0;
     for (int k = 0; k < NF; k++) {
@@ -1058,14 +1172,12 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
     double wave_m[2] = {0, 0};
     y->wave_elev_m = 0;
     if (m->loads.wave) {
-        struct wave_ctx wc = {m, {m->sec_z[0], m->sec_z[1]}, 1};
-        double Qw[5];
-        if ((rc = owt_wave_integrate(m->loads.wave, t_s, m->loads.wave_diameter_m, wave_shapes,
-                                     &wc, 5, Qw)))
+        const struct wave_entry *we;
+        if ((rc = wave_loads(m, t_s, &we)))
             return rc;
-        wave_m[0] = Qw[3];
-        wave_m[1] = Qw[4];
-        y->wave_elev_m = owt_wave_elevation(m->loads.wave, t_s);
+        wave_m[0] = we->Q[3];
+        wave_m[1] = we->Q[4];
+        y->wave_elev_m = we->eta_m;
     }
     double mfa[2], mss[2];
     for (int s = 0; s < 2; s++) {

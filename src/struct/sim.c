@@ -37,6 +37,7 @@ struct owt_sim {
     struct owt_pitch pitch;
 #endif
     int use_aero;
+    int aero_per_step;         /* simulation.aero_coupling: per_step (1) or per_stage (0) */
     int torque_cmd_seen;       /* a generator torque came from the bus: stop using the law */
     struct hub_force hf;
     struct owt_model_in in;
@@ -145,7 +146,8 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     /* simulation keys */
     double rpm = 0, az_deg = 0, pitch_deg = 0, sched_wind = 0, rtol = 1e-6, atol = 1e-8, idt = 0;
     double omega1 = 0;
-    int fixed = 0, rdof = 0, use_aero = 0, use_waves = 1, use_soil = 1;
+    int fixed = 0, rdof = 0, use_aero = 0, use_waves = 1, use_soil = 1, coupling = 0;
+    static const char *const couplings[] = {"per_step", "per_stage", NULL};
     const char *integ = "arkode-erk";
     s->dt_s = 0.01;
     s->duration_s = 600;
@@ -165,6 +167,7 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
         (rc = owt_cfg_get_bool(sn, "use_waves", OWT_CFG_OPTIONAL, 1, &use_waves, d)) ||
         (rc = owt_cfg_get_bool(sn, "use_soil", OWT_CFG_OPTIONAL, 1, &use_soil, d)) ||
         (rc = owt_cfg_get_double(sn, "soil_omega1_radps", OWT_CFG_OPTIONAL, 0, 0, 100, &omega1, d)) ||
+        (rc = owt_cfg_get_enum(sn, "aero_coupling", OWT_CFG_OPTIONAL, 0, couplings, &coupling, d)) ||
         (rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d)))
         goto fail;
     if (o->integrator)
@@ -189,6 +192,7 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     mp->rotor_speed_dof = rdof;
     s->pitch0_rad = pitch_deg * DEG;
     s->use_aero = use_aero;
+    s->aero_per_step = coupling == 0;
 #ifdef OWT_HAVE_AERO
     if (use_aero) {
         const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
@@ -306,6 +310,7 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
         owt_diag_set(d, rc, "model", 0, "cannot attach the loads");
         goto fail;
     }
+    owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step);
     s->nx = owt_model_n_state(s->model);
     owt_model_initial_state(s->model, s->x0);
     memcpy(s->x, s->x0, s->nx * sizeof *s->x);
@@ -374,6 +379,7 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
     owt_model_set_input(s->model, &s->in);
     const double t1 = (double)(s->step + 1) * s->dt_s;
     int rc;
+    const int held = s->use_aero && s->aero_per_step;
     /* Inputs are piecewise constant over steps: multistep (BDF) histories and the
      * first-same-as-last stage of Dormand-Prince hold values from the previous inputs, so the
      * adaptive methods restart at each step boundary (the fixed-step ones start every step
@@ -381,15 +387,41 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
     if (s->iopts.method == OWT_INTEG_ARKODE_DOPRI || s->iopts.method == OWT_INTEG_CVODE_BDF)
         if ((rc = owt_integ_reset(s->integ, s->t_s, s->x)))
             return rc;
-    rc = owt_integ_advance(s->integ, t1, s->x);
-    if (rc)
-        return rc;
+    if (held && s->iopts.method <= OWT_INTEG_ARKODE_ERK) {
+        /* aero per integrator step: the rotor is evaluated at each sub-step start (the first
+         * one was done at the end of the previous step, with the same pitch) and held */
+        long ns = (long)ceil((t1 - s->t_s) / s->iopts.dt_s - 1e-9);
+        if (ns < 1)
+            ns = 1;
+        const double h = (t1 - s->t_s) / (double)ns;
+        for (long k = 0; k < ns; k++) {
+            const double ta = s->t_s + (double)k * h, tb = k + 1 == ns ? t1 : ta + h;
+            if ((rc = owt_model_update_aero(s->model, ta, s->x)) ||
+                (rc = owt_integ_advance(s->integ, tb, s->x)))
+                return rc;
+        }
+    } else {
+        /* per stage, or an adaptive method (loads then held over the whole step) */
+        if (held && (rc = owt_model_update_aero(s->model, s->t_s, s->x)))
+            return rc;
+        if ((rc = owt_integ_advance(s->integ, t1, s->x)))
+            return rc;
+    }
 #ifdef OWT_HAVE_AERO
-    if (s->use_aero && (rc = owt_pitch_step(&s->pitch, s->dt_s)))
-        return rc;
+    if (s->use_aero) {
+        if ((rc = owt_pitch_step(&s->pitch, s->dt_s)))
+            return rc;
+        /* the pitch actuator's position at t1 holds over the next step; the outputs at t1
+         * and (per step) the loads held from t1 use it */
+        for (int j = 0; j < 3; j++)
+            s->in.pitch_rad[j] = s->pitch.pos_rad[j];
+        owt_model_set_input(s->model, &s->in);
+    }
 #endif
     s->t_s = t1;
     s->step++;
+    if (held && (rc = owt_model_update_aero(s->model, s->t_s, s->x)))
+        return rc;
     if (out)
         return owt_sim_output(s, out);
     return 0;
@@ -406,9 +438,13 @@ int owt_sim_reset(struct owt_sim *s)
     for (int j = 0; j < 3; j++)
         s->in.pitch_rad[j] = s->pitch0_rad;
 #ifdef OWT_HAVE_AERO
-    if (s->use_aero)
+    if (s->use_aero) {
         owt_pitch_init(&s->pitch, &s->pitch.p, s->pitch0_rad);
+        owt_aero_reset(s->aero); /* warm start and twist: a replay is bit-identical */
+    }
 #endif
+    owt_model_set_input(s->model, &s->in);
+    owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step); /* drops held loads */
     return owt_integ_reset(s->integ, 0.0, s->x);
 }
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """cgprof.py: where a simulator step's instructions go, from a callgrind output file.
 
-    cgprof.py CALLGRIND_OUT STEPS SRC_ROOT
+    cgprof.py CALLGRIND_OUT STEPS SRC_ROOT [BUILT_ROOT]
+
+SRC_ROOT holds the src/ the binary was built from (tools/bench keeps a copy); BUILT_ROOT is
+the root named in the debug information (default SRC_ROOT).
 
 The run must have been made with --toggle-collect=owt_sim_step, so that every counted
 instruction belongs to a step. Costs are read from the file itself (no callgrind_annotate):
@@ -116,11 +119,15 @@ def function_ranges(src_root):
     return ranges
 
 
-def by_source_function(self_line, src_root):
+def by_source_function(self_line, src_root, built_root):
     ranges = function_ranges(src_root)
     cost = collections.Counter()
+    built_src = os.path.join(os.path.realpath(built_root), "src") + os.sep
+    copy_src = os.path.join(os.path.realpath(src_root), "src") + os.sep
     for (path, ln), ir in self_line.items():
         rp = os.path.realpath(path) if path and path.startswith("/") else None
+        if rp and rp.startswith(built_src):
+            rp = copy_src + rp[len(built_src):]
         if rp in ranges:
             for a, b, nm in ranges[rp]:
                 if a <= ln <= b:
@@ -132,12 +139,15 @@ def by_source_function(self_line, src_root):
 
 
 # Parts of a step: (label, [(kind, name)]) with kind "incl" (inclusive cost of a function)
-# or "src" (self cost of the source lines of a C function, inlined copies included).
+# or "src" (self cost of the source lines of a C function, inlined copies included), "neg"
+# (subtract an inclusive cost), "max" (the largest inclusive cost among alternatives: names
+# that changed between versions, or a caller and its callee).
 PARTS = [
     ("whole step (owt_sim_step)", [("incl", "owt_sim_step")]),
     ("BEM rotor, all calls (owt_aero_loads)", [("incl", "owt_aero_loads")]),
-    ("  of which root find (brent: residual + polars + libm)", [("incl", "brent")]),
-    ("  of which airfoil polar lookup (polar_eval3)", [("incl", "polar_eval3")]),
+    ("  of which element solves (solve_element)", [("max", "solve_element")]),
+    ("  of which inflow-angle root find (bem_solve / brent)", [("max", "bem_solve"), ("max", "brent")]),
+    ("  of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval")]),
     ("  of which wind field interpolation (owt_wind_sample)", [("incl", "owt_wind_sample")]),
     ("Morison waves (owt_wave_integrate, with its wave_shapes callback)", [("incl", "owt_wave_integrate")]),
     ("soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent"), ("incl", "owt_soil_output")]),
@@ -151,25 +161,31 @@ PARTS = [
 
 
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) not in (4, 5):
         sys.exit(__doc__)
     path, steps, src_root = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    built_root = sys.argv[4] if len(sys.argv) == 5 else src_root
     self_line, self_fn, incl_fn, edge, total = parse(path)
     # the outputs' own right-hand side: what owt_model_output spends in calls to the RHS
     for callee in ("owt_model_rhs", "assemble"):
         if ("owt_model_output", callee) in edge:
             incl_fn["output->rhs"] += edge[("owt_model_output", callee)]
-    src = by_source_function(self_line, src_root)
+    src = by_source_function(self_line, src_root, built_root)
     whole = incl_fn.get("owt_sim_step", total) or 1
     print(f"instructions per step: {whole / steps:,.0f} (callgrind, {steps} steps, collection on inside owt_sim_step only)")
     print(f"{'part':66s} {'Ir/step':>12s} {'share':>7s}")
     for label, items in PARTS:
-        v, found = 0, False
+        v, found, vmax = 0, False, None
         for kind, nm in items:
             table = src if kind == "src" else incl_fn
             if nm in table:
                 found = found or kind != "neg"
-                v += -table[nm] if kind == "neg" else table[nm]
+                if kind == "max":
+                    vmax = table[nm] if vmax is None else max(vmax, table[nm])
+                else:
+                    v += -table[nm] if kind == "neg" else table[nm]
+        if vmax is not None:
+            v += vmax
         if found:
             print(f"{label:66s} {v / steps:12,.0f} {100.0 * v / whole:6.1f}%")
         else:

@@ -24,6 +24,7 @@ simulation:
   pitch_deg: 21.92
   schedule_wind_mps: 25.0    # pitch and rotor speed from the schedule at 25 m/s
   use_aero: true
+  aero_coupling: per_step    # BEM once per integrator step, loads held over its stages (real time)
   use_waves: true
   use_soil: true
   soil_omega1_radps: 0.0

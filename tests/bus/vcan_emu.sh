@@ -63,15 +63,19 @@ sys.exit(0 if worst <= 1e-9 and len(frames[0x203]) == 200 else 1)
 PY
 
 # ---- 1b. the CAN FD matrix: 48/20-byte FD frames on an MTU-72 interface ----
-candump -L -r 8000000 -n 105 -T 30000 vcan0 >"$tmp/dumpfd" &
+# with faults from the command line: every 2nd EmuRotor dropped, EmuStatus repeated
+candump -L -r 8000000 -n 85 -T 30000 vcan0 >"$tmp/dumpfd" &
 dump=$!
 wait_listeners vcan0 1
 "$hil" run --bus vcan0 --fd --bus-config config/bus_fd.yaml --realtime --duration 0.5 \
-  >"$tmp/sumfd" 2>"$tmp/errfd" || bad "FD run exit $?: $(cat "$tmp/errfd")"
+  --fault drop:EmuRotor,every=2 --fault repeat:0x300 >"$tmp/sumfd" 2>"$tmp/errfd" ||
+  bad "FD run exit $?: $(cat "$tmp/errfd")"
 wait $dump || bad "candump (FD) exit $?"
 expect_eq "EmuStruct FD frames" "$(grep -Ec ' 200##[0-9A-F]{97}$' "$tmp/dumpfd")" 50
-expect_eq "EmuRotor FD frames" "$(grep -Ec ' 201##[0-9A-F]{41}$' "$tmp/dumpfd")" 50
-expect_eq "EmuStatus FD frames" "$(grep -c ' 300##' "$tmp/dumpfd")" 5
+expect_eq "EmuRotor FD frames (half dropped)" "$(grep -Ec ' 201##[0-9A-F]{41}$' "$tmp/dumpfd")" 25
+expect_eq "EmuStatus FD frames (repeated)" "$(grep -c ' 300##' "$tmp/dumpfd")" 10
+expect_eq "fault_dropped" "$(sumval "$tmp/sumfd" fault_dropped)" 25
+expect_eq "fault_repeated" "$(sumval "$tmp/sumfd" fault_repeated)" 5
 
 # ---- 2. malformed and hostile frames ----
 # frames built before the run (python is slow to start in the guest); the run lasts 5 s

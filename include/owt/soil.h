@@ -91,6 +91,11 @@ struct owt_soil {
     struct owt_soil_params p;
     size_t n_springs;
     struct owt_soil_spring spring[OWT_SOIL_MAX_SPRINGS];
+    /* set by owt_soil_init: every spring is clay with a linear initial branch, its
+     * ycap^2, and the 4x4 (q9..q12) stiffness of the linear branches (genforce fast path) */
+    int all_clay;
+    double ycap2_m2[OWT_SOIL_MAX_SPRINGS];
+    double klin[16];
 };
 
 /* Reaction of the soil, for outputs ("soil reaction at the mudline", DESIGN 1.4). */

@@ -16,7 +16,8 @@
  * The structural model's z from the pile tip is z_tip = z_msl + (pile tip depth below MSL).
  *
  * init / config: not RT-safe. Evaluation: RT-safe (no alloc, no I/O; a few kB of stack for
- * the per-call component phases), const on the struct. */
+ * the per-call component phases), const on the struct. The struct is about 300 kB
+ * (tabulated depth factors): allocate it, do not put it on a small stack. */
 #ifndef OWT_WAVE_H
 #define OWT_WAVE_H
 
@@ -69,6 +70,9 @@ struct owt_wave {
     double inv_den[OWT_WAVE_MAX_COMPONENTS];    /* 1 / (1 - exp(-2 k_i d)) */
     double gauss_x[OWT_WAVE_MAX_GAUSS];         /* nodes on [-1, 1] */
     double gauss_w[OWT_WAVE_MAX_GAUSS];
+    /* Wheeler: depth factor cosh(k_i s_g)/sinh(k_i d) at the stretched Gauss heights
+     * s_g = d (1 + x_g)/2 (fixed for every eta), [g * n + i] */
+    double wheeler_F[OWT_WAVE_MAX_GAUSS * OWT_WAVE_MAX_COMPONENTS];
 };
 
 /* Defaults: regular H 4 m, T 12 s, d 34 m, rho 1025, C_M 1.0, C_D 0.6, g 9.80665, Wheeler,
@@ -83,7 +87,7 @@ int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_pa
                              struct owt_diag *d);
 
 /* Validate p, solve the dispersion relation per component, draw phases. Returns 0 or
- * OWT_E_RANGE / OWT_E_CONFIG (d may be NULL). w is caller-allocated (about 30 kB). */
+ * OWT_E_RANGE / OWT_E_CONFIG (d may be NULL). w is caller-allocated (about 300 kB). */
 int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct owt_diag *d);
 
 /* Wave number k [rad/m] with omega^2 = g k tanh(k d): Eckart's approximation refined by

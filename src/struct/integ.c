@@ -327,7 +327,9 @@ int owt_integ_advance(struct owt_integ *in, double t_end_s, double *x)
         }
         if ((rc = map_flag(in, flag)))
             return rc;
-        in->t = tret;
+        /* fixed step: the stop time was reached; keep the grid time exactly (tret can differ
+         * in the last bit), so the next step starts at the same t the outputs are sampled at */
+        in->t = in->o.method == OWT_INTEG_ARKODE_ERK ? t_end_s : tret;
         long ns = 0, nf = 0;
         realtype hl = 0;
         if (in->o.method == OWT_INTEG_CVODE_BDF) {

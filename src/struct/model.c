@@ -37,6 +37,7 @@ struct owt_model {
     int pos[NF];                /* active position of full index, -1 */
     size_t nx;
     double M0[NF * NF], C0[NF * NF], K0[NF * NF];
+    double Mc[NF * NF];         /* M0 + the azimuth-independent blade part (blade_const) */
     /* blade span integrals: basis 0 = 1, 1 = r, 2 = phi_flap, 3 = phi_edge */
     double I[4][4];
     double kel_flap, kel_edge, kcf_flap, kcf_edge, kg_flap, kg_edge;
@@ -357,34 +358,60 @@ static void cross3(const double *a, const double *b, double *o)
     o[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* Add blade j's contributions to the full M, C, K and forcing f. */
-static void blade_assemble(struct owt_model *m, int j, double psi, double w, double wd, double *M,
-                           double *C, double *K, double *f)
+/* Columns 0..6 of a blade's A are constant (tower, pile and flap: e_x or e_y times a
+ * constant) and their dA/dt, B, dB/dt vanish; only the edge column 7 (e_t) turns with the
+ * azimuth. So the (k, l < 7) block of M and the (7, 7) entry (e_t . e_t = 1) are constant
+ * (added once into Mc), those blocks of C and K are zero, and per evaluation only the
+ * pairs with k = 7 or l = 7 are formed. */
+static void blade_const(struct owt_model *m, double *M)
 {
     struct bcols bc;
-    blade_cols(m, j, psi, w, wd, &bc);
+    for (int j = 0; j < 3; j++) {
+        blade_cols(m, j, 0.0, 0.0, 0.0, &bc);
+        for (int k = 0; k < NBC; k++)
+            for (int l = 0; l < NBC; l++)
+                if ((k < 7 && l < 7) || (k == 7 && l == 7))
+                    M[bc.dof[k] * NF + bc.dof[l]] += dot3(bc.a[k], bc.a[l]) * m->I[bc.bas[k]][bc.bas[l]];
+    }
+}
+
+/* Add blade j's azimuth-dependent contributions to the full M, C, K and forcing f. */
+static void blade_assemble(struct owt_model *m, int j, const struct bcols *bc, double w, double *M,
+                           double *C, double *K, double *f)
+{
+    /* k < 7, l = 7 (ad_k = b_k = bd_k = 0): M a_k.a_7, C a_k.(ad_7 + b_7), K a_k.bd_7;
+     * k = 7, l < 7: M only (ad_7 = b_7 cancel in C; b_l = bd_l = 0 in K); k = l = 7: C and K
+     * in full (M constant). */
+    const int d7 = bc->dof[7];
+    for (int k = 0; k < 7; k++) {
+        const int dk = bc->dof[k];
+        const double I = m->I[bc->bas[k]][3], mk = dot3(bc->a[k], bc->a[7]) * I;
+        M[dk * NF + d7] += mk;
+        M[d7 * NF + dk] += mk;
+        C[dk * NF + d7] += (dot3(bc->a[k], bc->ad[7]) + dot3(bc->a[k], bc->b[7])) * I;
+        K[dk * NF + d7] += dot3(bc->a[k], bc->bd[7]) * I;
+    }
+    {
+        const double I = m->I[3][3];
+        C[d7 * NF + d7] += (2.0 * dot3(bc->ad[7], bc->a[7]) + dot3(bc->a[7], bc->b[7]) -
+                            dot3(bc->b[7], bc->a[7])) * I;
+        K[d7 * NF + d7] += (dot3(bc->ad[7], bc->b[7]) + dot3(bc->a[7], bc->bd[7]) -
+                            dot3(bc->b[7], bc->b[7])) * I;
+    }
     for (int k = 0; k < NBC; k++) {
-        const int dk = bc.dof[k], fk = bc.bas[k];
-        for (int l = 0; l < NBC; l++) {
-            const int dl = bc.dof[l], fl = bc.bas[l];
-            const double I = m->I[fk][fl];
-            M[dk * NF + dl] += dot3(bc.a[k], bc.a[l]) * I;
-            C[dk * NF + dl] += (dot3(bc.ad[k], bc.a[l]) + dot3(bc.a[k], bc.ad[l]) +
-                                dot3(bc.a[k], bc.b[l]) - dot3(bc.b[k], bc.a[l])) * I;
-            K[dk * NF + dl] += (dot3(bc.ad[k], bc.b[l]) + dot3(bc.a[k], bc.bd[l]) -
-                                dot3(bc.b[k], bc.b[l])) * I;
-        }
+        const int dk = bc->dof[k], fk = bc->bas[k];
         const double Ir = m->I[fk][1];
-        f[dk] -= (dot3(bc.ad[k], bc.c) + dot3(bc.a[k], bc.cd) - dot3(bc.b[k], bc.c)) * Ir;
+        f[dk] -= (dot3(bc->ad[k], bc->c) + dot3(bc->a[k], bc->cd) - dot3(bc->b[k], bc->c)) * Ir;
         if (m->p.blade_gravity)
-            f[dk] -= m->p.g_mps2 * bc.a[k][2] * m->I[fk][0];
+            f[dk] -= m->p.g_mps2 * bc->a[k][2] * m->I[fk][0];
     }
     const int fd = OWT_DOF_FLAP1 + j, ed = OWT_DOF_EDGE1 + j;
     K[fd * NF + fd] += w * w * m->kcf_flap;
     K[ed * NF + ed] += w * w * m->kcf_edge;
     if (m->p.blade_gravity) {
-        K[fd * NF + fd] -= m->p.g_mps2 * cos(psi) * m->kg_flap;
-        K[ed * NF + ed] -= m->p.g_mps2 * cos(psi) * m->kg_edge;
+        const double cp = bc->er[2]; /* cos(psi) */
+        K[fd * NF + fd] -= m->p.g_mps2 * cp * m->kg_flap;
+        K[ed * NF + ed] -= m->p.g_mps2 * cp * m->kg_edge;
     }
 }
 
@@ -647,6 +674,9 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
     if (p->p_delta)
         build_pdelta(m);
     build_sections(m);
+    memcpy(m->Mc, m->M0, sizeof m->Mc);
+    if (p->rotor)
+        blade_const(m, m->Mc);
     /* active coordinates */
     m->n = 0;
     for (int i = 0; i < NF; i++) {
@@ -861,7 +891,7 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
     expand(m, x, q, qd);
     double psi1, w;
     rotor_state(m, t, x, &psi1, &w);
-    memcpy(m->Mf, m->M0, sizeof m->Mf);
+    memcpy(m->Mf, m->Mc, sizeof m->Mf);
     memcpy(m->Cf, m->C0, sizeof m->Cf);
     memcpy(m->Kf, m->K0, sizeof m->Kf);
     memset(m->ff, 0, sizeof m->ff);
@@ -886,9 +916,12 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
         double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
         wd = (ta - m->in.gen_torque_Nm) / m->p.drivetrain_inertia_kgm2;
     }
+    struct bcols bcs[3];
     if (m->p.rotor)
-        for (int j = 0; j < 3; j++)
-            blade_assemble(m, j, psi[j], w, wd, m->Mf, m->Cf, m->Kf, m->ff);
+        for (int j = 0; j < 3; j++) {
+            blade_cols(m, j, psi[j], w, wd, &bcs[j]);
+            blade_assemble(m, j, &bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
+        }
     if (with_loads) {
         double *f = m->ff;
         for (int k = 0; k < NF; k++)
@@ -905,13 +938,12 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
         if (m->aero_valid) {
             /* Q_k = sum_e w_e (a_k f_k(r_e)) . (pn e_x + pt e_t) = (a_k . e_x) Sn[f_k] +
              * (a_k . e_t) St[f_k] with the per-blade sums of aero_sums() */
-            struct bcols bc;
             for (int j = 0; j < 3; j++) {
-                blade_cols(m, j, psi[j], w, wd, &bc);
+                const struct bcols *bc = &bcs[j];
                 const double *sn = m->asum_n[j], *st = m->asum_t[j];
                 for (int k = 0; k < NBC; k++) {
-                    const int b = bc.bas[k];
-                    f[bc.dof[k]] += bc.a[k][0] * sn[b] + dot3(bc.a[k], bc.et) * st[b];
+                    const int b = bc->bas[k];
+                    f[bc->dof[k]] += bc->a[k][0] * sn[b] + dot3(bc->a[k], bc->et) * st[b];
                 }
             }
         }

@@ -225,6 +225,22 @@ int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct ow
     if (prev < L - 1e-9)
         return owt_diag_set(d, OWT_E_CONFIG, "soil", 0,
                             "layers end at %.6g m, above the pile tip at %.6g m", prev, L);
+    /* all-clay fast path of owt_soil_genforce: while every spring is on its initial line the
+     * pile reaction is -K_lin q - c K_lin qd with the 4x4 K_lin = sum w B^T kini B */
+    s->all_clay = s->n_springs > 0;
+    memset(s->klin, 0, sizeof s->klin);
+    for (size_t i = 0; i < s->n_springs; i++) {
+        const struct owt_soil_spring *sp = &s->spring[i];
+        const double z = sp->z_m, k = sp->weight_m * sp->kini_Npm2;
+        if (sp->kind == OWT_SOIL_SAND || !(sp->ycap_m > 0.0))
+            s->all_clay = 0;
+        s->ycap2_m2[i] = sp->ycap_m * sp->ycap_m;
+        /* x: u = q9 + z q11, y: u = q10 - z q12 */
+        s->klin[0 * 4 + 0] += k, s->klin[0 * 4 + 2] += k * z;
+        s->klin[2 * 4 + 0] += k * z, s->klin[2 * 4 + 2] += k * z * z;
+        s->klin[1 * 4 + 1] += k, s->klin[1 * 4 + 3] -= k * z;
+        s->klin[3 * 4 + 1] -= k * z, s->klin[3 * 4 + 3] += k * z * z;
+    }
     return 0;
 }
 
@@ -232,7 +248,17 @@ int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct ow
 static void local(const struct owt_soil_spring *sp, double ux, double uy, double *fx, double *fy,
                   double *kxx, double *kxy, double *kyy)
 {
-    double r = hypot(ux, uy), kt, p = curve_pos(sp, r, &kt);
+    const double r2 = ux * ux + uy * uy;
+    if (sp->kind != OWT_SOIL_SAND && r2 <= sp->ycap_m * sp->ycap_m) {
+        /* clay on its initial line p = kini y: force and tangent are linear and isotropic
+         * (the general form below reduces to this; no square root, no division) */
+        *fx = -sp->kini_Npm2 * ux;
+        *fy = -sp->kini_Npm2 * uy;
+        *kxx = *kyy = sp->kini_Npm2;
+        *kxy = 0.0;
+        return;
+    }
+    double r = sqrt(r2), kt, p = curve_pos(sp, r, &kt); /* |u| << 1e150: no overflow */
     if (r > 0.0) {
         double ex = ux / r, ey = uy / r, sec = p / r;
         *fx = -p * ex;
@@ -252,6 +278,23 @@ void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *
                        double omega1_radps, double *Q)
 {
     const double cfac = (qdot && omega1_radps > 0.0) ? 2.0 * s->p.damping_ratio / omega1_radps : 0.0;
+    if (s->all_clay) {
+        int lin = 1;
+        for (size_t i = 0; i < s->n_springs && lin; i++) {
+            const double z = s->spring[i].z_m, ux = q[0] + z * q[2], uy = q[1] - z * q[3];
+            lin = ux * ux + uy * uy <= s->ycap2_m2[i];
+        }
+        if (lin) {
+            for (int r = 0; r < 4; r++) {
+                const double *k = &s->klin[r * 4];
+                double v = k[0] * q[0] + k[1] * q[1] + k[2] * q[2] + k[3] * q[3];
+                if (cfac > 0.0)
+                    v += cfac * (k[0] * qdot[0] + k[1] * qdot[1] + k[2] * qdot[2] + k[3] * qdot[3]);
+                Q[r] = -v;
+            }
+            return;
+        }
+    }
     double q9 = 0, q10 = 0, q11 = 0, q12 = 0;
     for (size_t i = 0; i < s->n_springs; i++) {
         const struct owt_soil_spring *sp = &s->spring[i];

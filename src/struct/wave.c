@@ -189,9 +189,10 @@ double owt_wave_elevation(const struct owt_wave *w, double t_s)
     return eta;
 }
 
-/* Kinematics at z (from MSL) given phases and eta; 1 (and zeros) outside the water column. */
+/* Kinematics at z (from MSL) given phases and eta; 1 (and zeros) outside the water column.
+ * Ftab: the depth factors F_i at this point when tabulated (Wheeler Gauss nodes), or NULL. */
 static int kin(const struct owt_wave *w, const double *c, const double *s, double eta, double z,
-               double *u, double *a)
+               const double *Ftab, double *u, double *a)
 {
     const double d = w->p.depth_m;
     *u = *a = 0.0;
@@ -201,6 +202,16 @@ static int kin(const struct owt_wave *w, const double *c, const double *s, doubl
     double zs = w->p.stretch == OWT_WAVE_WHEELER ? (z - eta) * d / (d + eta) : (z > 0.0 ? 0.0 : z);
     const double sd = zs + d; /* height above the bed, in [0, d] */
     double uu = 0.0, aa = 0.0;
+    if (Ftab) {
+        for (size_t i = 0; i < w->n; i++) {
+            const double om = w->omega_radps[i], v = w->amp_m[i] * om * Ftab[i];
+            uu += v * c[i];
+            aa += v * om * s[i];
+        }
+        *u = uu;
+        *a = aa;
+        return 0;
+    }
     for (size_t i = 0; i < w->n; i++) {
         const double k = w->k_radpm[i], om = w->omega_radps[i];
         /* cosh(k s)/sinh(k d) without overflow: (E + e^{-2kd}/E) / (1 - e^{-2kd}) with
@@ -221,16 +232,27 @@ int owt_wave_kinematics(const struct owt_wave *w, double t_s, double z_msl_m, do
 {
     double c[OWT_WAVE_MAX_COMPONENTS], s[OWT_WAVE_MAX_COMPONENTS];
     double eta = phases(w, t_s, c, s);
-    return kin(w, c, s, eta, z_msl_m, u_mps, a_mps2);
+    return kin(w, c, s, eta, z_msl_m, NULL, u_mps, a_mps2);
 }
 
-/* Per-component depth constants of the kinematics (after k is known). */
+/* Per-component depth constants of the kinematics (after k is known). With Wheeler
+ * stretching the Gauss nodes of [-d, eta] map to the fixed stretched heights
+ * d (1 + x_g) / 2 above the bed whatever eta is, so the depth factors there are tabulated
+ * (no exp() per node and component in the load integral). */
 static void depth_consts(struct owt_wave *w)
 {
+    const double d = w->p.depth_m;
     for (size_t i = 0; i < w->n; i++) {
-        const double x = 2.0 * w->k_radpm[i] * w->p.depth_m;
+        const double x = 2.0 * w->k_radpm[i] * d;
         w->e2kd[i] = exp(-x);
         w->inv_den[i] = 1.0 / -expm1(-x);
+    }
+    for (size_t g = 0; g < w->p.gauss_count; g++) {
+        const double sd = 0.5 * d * (1.0 + w->gauss_x[g]);
+        for (size_t i = 0; i < w->n; i++) {
+            const double E = exp(w->k_radpm[i] * (sd - d));
+            w->wheeler_F[g * w->n + i] = E > 0.0 ? (E + w->e2kd[i] / E) * w->inv_den[i] : 0.0;
+        }
     }
 }
 
@@ -249,17 +271,17 @@ double owt_wave_morison_Npm(const struct owt_wave *w, double t_s, double z_msl_m
     return morison(w, u, a, diameter_m);
 }
 
-/* Gauss sum over [z0, z1] added into out. */
+/* Gauss sum over [z0, z1] added into out (tab: the span is [-d, eta] with Wheeler). */
 static void integrate_span(const struct owt_wave *w, const double *c, const double *s, double eta,
                            double z0, double z1, double D, owt_wave_shape_fn psi, void *ctx,
-                           size_t ns, double *out)
+                           size_t ns, int tab, double *out)
 {
     const double half = 0.5 * (z1 - z0), mid = 0.5 * (z1 + z0);
     double ps[OWT_WAVE_MAX_SHAPES];
     for (size_t g = 0; g < w->p.gauss_count; g++) {
         const double z = mid + half * w->gauss_x[g];
         double u, a;
-        kin(w, c, s, eta, z, &u, &a);
+        kin(w, c, s, eta, z, tab ? &w->wheeler_F[g * w->n] : NULL, &u, &a);
         const double f = morison(w, u, a, D) * half * w->gauss_w[g];
         if (psi) {
             psi(z, ctx, ps);
@@ -286,10 +308,11 @@ int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
         return 0;
     if (w->p.stretch == OWT_WAVE_CONSTANT && eta > 0.0) {
         /* the extrapolated kinematics have a kink at MSL: integrate the two sides apart */
-        integrate_span(w, c, s, eta, -d, 0.0, diameter_m, psi, ctx, n_shapes, out);
-        integrate_span(w, c, s, eta, 0.0, eta, diameter_m, psi, ctx, n_shapes, out);
+        integrate_span(w, c, s, eta, -d, 0.0, diameter_m, psi, ctx, n_shapes, 0, out);
+        integrate_span(w, c, s, eta, 0.0, eta, diameter_m, psi, ctx, n_shapes, 0, out);
     } else {
-        integrate_span(w, c, s, eta, -d, eta, diameter_m, psi, ctx, n_shapes, out);
+        integrate_span(w, c, s, eta, -d, eta, diameter_m, psi, ctx, n_shapes,
+                       w->p.stretch == OWT_WAVE_WHEELER, out);
     }
     return 0;
 }

@@ -69,6 +69,9 @@ struct owt_aero_out {
     double power_W;     /* torque * rotor speed */
     double hub_wind_mps; /* undisturbed u at the hub point */
     unsigned unconverged; /* elements whose root find failed: 0 by construction */
+    unsigned iterations;  /* cost: BEM residual evaluations in this call, all blades, elements
+                           * and torsion passes (per element: iterations / (3 n passes);
+                           * about 2 in a turbulent run, docs/model-aero.md) */
 };
 
 /* Loads on every element for the given state. pn/pt may be NULL (then only the totals are

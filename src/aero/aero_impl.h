@@ -8,10 +8,17 @@
 /* Upper bound on blade elements (warm-start storage lives inside struct owt_aero). */
 #define AERO_MAX_ELEM 1024
 
-/* Airfoil polar, piecewise linear in the angle of attack (radians, increasing). */
+/* Airfoil polar, piecewise linear in the angle of attack (radians, increasing). The look-up
+ * index: bucket[b] is the segment holding alpha = bucket_a0_rad + b / bucket_inv_rad, on a
+ * uniform grid no coarser than the table's finest spacing, so a look-up is one index and at
+ * most a step or two (bucket NULL: binary search). Either way the segment is the same, so
+ * the values are identical. */
 struct aero_polar {
     size_t n;
     const double *alpha_rad, *cl, *cd, *cm;
+    const uint16_t *bucket;
+    size_t nbucket;
+    double bucket_a0_rad, bucket_inv_rad;
 };
 
 #define AERO_NB 3 /* blades */
@@ -33,7 +40,10 @@ struct owt_aero {
     int torsion_passes;         /* 0: rigid blade */
     struct aero_polar *pol; /* one blended polar per element */
     double *pol_pool;
+    uint16_t *bucket_pool;
+    double *c_tip, *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
     double phi_prev[AERO_NB][AERO_MAX_ELEM]; /* warm start */
+    double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
     int have_prev;
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
     int tip_loss, hub_loss;

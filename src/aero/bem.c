@@ -12,6 +12,8 @@
 #include "owt/aero.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "aero_impl.h"
 #include "owt/wind.h"
@@ -20,13 +22,43 @@
 
 /* ---- polars ------------------------------------------------------------------------- */
 
+/* Segment lo (alpha[lo] <= a < alpha[lo + 1], lo in [0, n-2]) for alpha[0] < a < alpha[n-1]:
+ * the bucket index and a step or two (exact whatever the rounding of the bucket number),
+ * else a binary search. Both give the same segment, so the same values. */
+static inline size_t polar_segment(const struct aero_polar *p, double a)
+{
+    size_t lo;
+    if (p->bucket) {
+        double u = (a - p->bucket_a0_rad) * p->bucket_inv_rad;
+        size_t b = u > 0.0 ? (size_t)u : 0;
+        if (b >= p->nbucket)
+            b = p->nbucket - 1;
+        lo = p->bucket[b];
+        while (lo > 0 && p->alpha_rad[lo] > a)
+            lo--;
+        while (lo + 2 < p->n && p->alpha_rad[lo + 1] <= a)
+            lo++;
+        return lo;
+    }
+    size_t hi = p->n - 1;
+    lo = 0;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (p->alpha_rad[mid] <= a)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd, double *cm)
 {
     /* wrap into [-pi, pi) as the tables span -180..180 deg */
     double a = alpha_rad;
     if (a < -M_PI || a >= M_PI)
         a -= 2.0 * M_PI * floor((a + M_PI) / (2.0 * M_PI));
-    size_t lo = 0, hi = p->n - 1;
+    size_t hi = p->n - 1;
     if (a <= p->alpha_rad[0]) {
         *cd = p->cd[0];
         *cm = p->cm[0];
@@ -37,52 +69,111 @@ double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd,
         *cm = p->cm[hi];
         return p->cl[hi];
     }
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (p->alpha_rad[mid] <= a)
-            lo = mid;
-        else
-            hi = mid;
-    }
+    size_t lo = polar_segment(p, a);
+    hi = lo + 1;
     double f = (a - p->alpha_rad[lo]) / (p->alpha_rad[hi] - p->alpha_rad[lo]);
     *cd = p->cd[lo] + f * (p->cd[hi] - p->cd[lo]);
     *cm = p->cm[lo] + f * (p->cm[hi] - p->cm[lo]);
     return p->cl[lo] + f * (p->cl[hi] - p->cl[lo]);
 }
 
-static double polar_eval(const struct aero_polar *p, double alpha_rad, double *cd)
-{
-    double cm;
-    return aero_polar_eval(p, alpha_rad, cd, &cm);
-}
-
 /* ---- Ning's residual ---------------------------------------------------------------- */
 
 struct bem_ctx {
     double vx, vy;       /* normal and tangential inflow without induction, > 0 */
-    double r_m, theta_rad, sigma_p, r_tip_m, r_hub_m;
+    double vx_vy;        /* vx / vy = 1 / lambda_r */
+    double theta_rad, sigma_p, c_tip, c_hub;
     int tip_loss, hub_loss;
     const struct aero_polar *pol;
     /* results of the last evaluation */
-    double a, ap, cn, ct;
+    double a, ap, cn, ct, cl, cd, cm, sin_phi, cos_phi;
+    unsigned evals; /* residual evaluations (the cost counter of owt_aero_out) */
 };
+
+/* ---- fast elementary functions for the windmill branch ----------------------------- */
+
+/* sin and cos of phi in [0, pi/2]: Taylor polynomials on |y| <= pi/4 (y = phi, or
+ * pi/2 - phi with sin and cos swapped; the subtraction is exact by Sterbenz), truncated
+ * where the first omitted term is < 1e-19: within a few ulp of libm, and the same bits on
+ * every run. About 30 instructions against libm's 80-110 (callgrind). */
+static inline void sincos_q1(double phi, double *s, double *c)
+{
+    int swap = phi > M_PI / 4;
+    /* pi/2 - phi with pi/2 to 2 doubles (6.1e-17 is pi/2 - fl(pi/2)): cos(fl(pi/2)) is
+     * 6.1e-17 as in libm, not 0, which would make the residual's k' infinite */
+    double y = swap ? (M_PI / 2 - phi) + 6.123233995736766e-17 : phi, y2 = y * y;
+    double sy = y * (1.0 + y2 * (-1.0 / 6.0 + y2 * (1.0 / 120.0 + y2 * (-1.0 / 5040.0 +
+                y2 * (1.0 / 362880.0 + y2 * (-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0 +
+                y2 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)))))))));
+    double cy = 1.0 + y2 * (-0.5 + y2 * (1.0 / 24.0 + y2 * (-1.0 / 720.0 + y2 * (1.0 / 40320.0 +
+                y2 * (-1.0 / 3628800.0 + y2 * (1.0 / 479001600.0 + y2 * (-1.0 / 87178291200.0 +
+                y2 * (1.0 / 20922789888000.0 + y2 * (-1.0 / 6402373705728000.0)))))))));
+    *s = swap ? cy : sy;
+    *c = swap ? sy : cy;
+}
+
+/* exp(x) for x in [-40, 0]: Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, Taylor to
+ * r^14 (omitted term < 4e-19), scaled by 2^k through the exponent bits. */
+static inline double exp_neg(double x)
+{
+    /* k = nearest integer to x / ln2 by the 1.5 * 2^52 shift (round to nearest, exact for
+     * |x / ln2| < 2^51; no floor() call) */
+    double kd = (x * 1.4426950408889634 + 6755399441055744.0) - 6755399441055744.0;
+    double r = (x - kd * 6.93147180369123816490e-01) - kd * 1.90821492927058770002e-10;
+    double e = 1.0 + r * (1.0 + r * (1.0 / 2.0 + r * (1.0 / 6.0 + r * (1.0 / 24.0 +
+               r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0 + r * (1.0 / 40320.0 +
+               r * (1.0 / 362880.0 + r * (1.0 / 3628800.0 + r * (1.0 / 39916800.0 +
+               r * (1.0 / 479001600.0 + r * (1.0 / 6227020800.0 + r * (1.0 / 87178291200.0))))))))))))));
+    uint64_t bits = (uint64_t)(int64_t)(kd + 1023.0) << 52;
+    double scale;
+    memcpy(&scale, &bits, sizeof scale);
+    return e * scale;
+}
+
+/* Prandtl's factor 2/pi acos(exp(-f)) for f >= 0 (NaN passes through to libm). For f > 40
+ * it is 1 - 2.7e-18, i.e. 1.0 in double; for exp(-f) < 0.1 the series of asin to x^15 (the
+ * first omitted term is < 2e-19) replaces acos: most elements are there for one of the two
+ * factors, so libm's acos is left for the few elements nearest the tip and the hub. */
+static inline double prandtl(double f)
+{
+    if (f > 40.0)
+        return 1.0;
+    if (!(f >= 0.0))
+        return 2.0 / M_PI * acos(exp(-f));
+    double x = exp_neg(-f);
+    if (x < 0.1) {
+        double x2 = x * x;
+        return 1.0 - (2.0 / M_PI) * x *
+               (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0 +
+                x2 * (63.0 / 2816.0 + x2 * (231.0 / 13312.0 + x2 * (143.0 / 10240.0))))))));
+    }
+    return 2.0 / M_PI * acos(x);
+}
 
 static double bem_residual(struct bem_ctx *c, double phi)
 {
-    double s = sin(phi), co = cos(phi);
-    double cd, cl = polar_eval(c->pol, phi - c->theta_rad, &cd);
+    c->evals++;
+    double s, co;
+    if (phi >= 0.0 && phi <= M_PI / 2) {
+        sincos_q1(phi, &s, &co);
+    } else {
+        s = sin(phi);
+        co = cos(phi);
+    }
+    double cd, cm, cl = aero_polar_eval(c->pol, phi - c->theta_rad, &cd, &cm);
+    c->sin_phi = s;
+    c->cos_phi = co;
+    c->cl = cl;
+    c->cd = cd;
+    c->cm = cm;
     c->cn = cl * co + cd * s;
     c->ct = cl * s - cd * co;
     double as = fabs(s);
     double F = 1.0;
-    if (c->tip_loss) {
-        double f = 0.5 * NB * (c->r_tip_m - c->r_m) / (c->r_m * as);
-        F *= 2.0 / M_PI * acos(exp(-f));
-    }
-    if (c->hub_loss) {
-        double f = 0.5 * NB * (c->r_m - c->r_hub_m) / (c->r_hub_m * as);
-        F *= 2.0 / M_PI * acos(exp(-f));
-    }
+    if (c->tip_loss)
+        F *= prandtl(c->c_tip / as);
+    if (c->hub_loss)
+        F *= prandtl(c->c_hub / as);
     if (F < 1e-12)
         F = 1e-12;
     double k = c->sigma_p * c->cn / (4.0 * F * s * s);
@@ -107,10 +198,9 @@ static double bem_residual(struct bem_ctx *c, double phi)
     }
     c->a = a;
     c->ap = kp / (1.0 - kp);
-    double lambda_r = c->vy / c->vx;
     if (phi > 0.0)
-        return s / (1.0 - a) - co / lambda_r * (1.0 - kp);
-    return s * (1.0 - k) - co / lambda_r * (1.0 - kp);
+        return s / (1.0 - a) - co * c->vx_vy * (1.0 - kp);
+    return s * (1.0 - k) - co * c->vx_vy * (1.0 - kp);
 }
 
 /* Brent's method (R. P. Brent 1973, zeroin) on [xa, xb] with fa*fb <= 0. Returns 0 and
@@ -216,6 +306,55 @@ static int bem_solve(struct bem_ctx *c, double phi_guess, double *phi_out)
     return brent(c, lo, hi, flo, fhi, phi_out);
 }
 
+/* Warm-started safeguarded secant (Newton with the slope carried from the previous call):
+ * from phi0 in (0, pi/2) with the residual slope of the last call (0 = unknown: a probe
+ * step of 1e-4 rad first), each step is -f/slope with the slope updated from the last two
+ * evaluations. Converged when the next step would be <= BEM_PHI_TOL_RAD: the last evaluated
+ * point is the root (error about that step) and the context holds its state, so no
+ * re-evaluation. Returns -1 (the caller falls back to the bracketed Brent) when a step
+ * would leave the windmill interval (0, pi/2), is larger than BEM_NEWTON_STEP_MAX_RAD, the
+ * residual is not finite or BEM_NEWTON_EVALS evaluations do not converge. */
+#define BEM_PHI_TOL_RAD 1e-6
+#define BEM_PHI_TOL0_RAD 1e-10
+#define BEM_NEWTON_STEP_MAX_RAD 0.05
+#define BEM_NEWTON_EVALS 6
+#define BEM_PHI_EPS 1e-6
+
+static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *phi_out,
+                        double *next_out)
+{
+    double f0 = bem_residual(c, x0), s = *slope;
+    for (int it = 1;; it++) {
+        if (f0 == 0.0) {
+            *phi_out = *next_out = x0;
+            return 0;
+        }
+        if (!isfinite(f0) || it > BEM_NEWTON_EVALS)
+            return -1;
+        double d;
+        if (s != 0.0 && isfinite(s)) {
+            d = -f0 / s;
+            if (fabs(d) <= (it == 1 ? BEM_PHI_TOL0_RAD : BEM_PHI_TOL_RAD)) {
+                *phi_out = x0;
+                *next_out = x0 + d;
+                *slope = s;
+                return 0;
+            }
+            if (fabs(d) > BEM_NEWTON_STEP_MAX_RAD)
+                return -1;
+        } else {
+            d = x0 < 0.75 ? 1e-4 : -1e-4;
+        }
+        double x1 = x0 + d;
+        if (!(x1 > BEM_PHI_EPS && x1 < M_PI / 2))
+            return -1;
+        double f1 = bem_residual(c, x1);
+        s = (f1 - f0) / (x1 - x0);
+        x0 = x1;
+        f0 = f1;
+    }
+}
+
 /* ---- loads -------------------------------------------------------------------------- */
 
 /* One element: loads per length and the pitching moment per length about the pitch axis
@@ -226,25 +365,42 @@ static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i,
 {
     int bad = 0;
     double phi, wx, wy;
-    c->r_m = a->r_m[i];
     c->theta_rad = theta;
     c->sigma_p = a->sigma_p[i];
+    c->c_tip = a->c_tip[i];
+    c->c_hub = a->c_hub[i];
     c->pol = &a->pol[i];
+    double cl, cd, cm, sp, cp;
     if (vx > 1e-3 && vy > 1e-3) {
         c->vx = vx;
         c->vy = vy;
+        c->vx_vy = vx / vy;
         double guess = a->have_prev ? a->phi_prev[j][i] : -1.0;
-        if (bem_solve(c, guess, &phi) == 0) {
+        double *slope = &a->slope_prev[j][i], next;
+        if (guess > BEM_PHI_EPS && guess < M_PI / 2 &&
+            newton_solve(c, guess, slope, &phi, &next) == 0) {
+            /* the context holds the state at phi; the next call starts from the Newton
+             * step beyond it, so repeated calls with the same input keep converging */
+            a->phi_prev[j][i] = next;
+        } else if (bem_solve(c, guess, &phi) == 0) {
             (void)bem_residual(c, phi); /* a, ap, cn, ct at the root */
+            *slope = 0.0;               /* unknown: the next call probes */
+            a->phi_prev[j][i] = phi;
         } else {
             bad = 1; /* counted and reported; loads without induction */
             phi = atan2(vx, vy);
             (void)bem_residual(c, phi);
             c->a = c->ap = 0.0;
+            *slope = 0.0;
+            a->phi_prev[j][i] = phi;
         }
-        a->phi_prev[j][i] = phi;
         wx = vx * (1.0 - c->a);
         wy = vy * (1.0 + c->ap);
+        cl = c->cl;
+        cd = c->cd;
+        cm = c->cm;
+        sp = c->sin_phi;
+        cp = c->cos_phi;
     } else {
         /* no meaningful momentum balance (inflow reversed or rotor stopped): the bare
          * airfoil in the geometric inflow, no induction */
@@ -252,15 +408,21 @@ static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i,
         wx = vx;
         wy = vy;
         a->phi_prev[j][i] = -1.0;
+        cl = aero_polar_eval(c->pol, phi - theta, &cd, &cm);
+        sp = sin(phi);
+        cp = cos(phi);
     }
-    double cd, cm, alpha = phi - theta;
-    double cl = aero_polar_eval(c->pol, alpha, &cd, &cm);
     double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy);
     double ch = a->chord_m[i];
-    *pn = (cl * cos(phi) + cd * sin(phi)) * q * ch;
-    *pt = (cl * sin(phi) - cd * cos(phi)) * q * ch;
-    double cnc = cl * cos(alpha) + cd * sin(alpha);
-    *mom = q * ch * ch * (cm + cnc * (a->pa_frac[i] - 0.25));
+    *pn = (cl * cp + cd * sp) * q * ch;
+    *pt = (cl * sp - cd * cp) * q * ch;
+    if (a->torsion_passes > 0) {
+        double alpha = phi - theta;
+        double cnc = cl * cos(alpha) + cd * sin(alpha);
+        *mom = q * ch * ch * (cm + cnc * (a->pa_frac[i] - 0.25));
+    } else {
+        *mom = 0.0;
+    }
     return bad;
 }
 
@@ -297,8 +459,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double omega = in->rotor_speed_radps;
     double thrust = 0.0, torque = 0.0;
     unsigned bad = 0;
-    struct bem_ctx c = {.r_tip_m = a->r_tip_m, .r_hub_m = a->r_hub_m, .tip_loss = a->tip_loss,
-                        .hub_loss = a->hub_loss};
+    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss};
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);
     out->hub_wind_mps = uvw[0];
@@ -350,6 +511,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     out->torque_Nm = torque;
     out->power_W = torque * omega;
     out->unconverged = bad;
+    out->iterations = c.evals;
     return 0;
 }
 
@@ -406,8 +568,11 @@ void owt_aero_reset(struct owt_aero *a)
 {
     a->have_prev = 0;
     for (int j = 0; j < NB; j++)
-        for (size_t i = 0; i < a->n; i++)
+        for (size_t i = 0; i < a->n; i++) {
             a->tors_rad[j][i] = 0.0;
+            a->phi_prev[j][i] = -1.0;
+            a->slope_prev[j][i] = 0.0;
+        }
 }
 
 void owt_aero_set_wind(struct owt_aero *a, struct owt_wind *w)

@@ -20,6 +20,7 @@ void owt_aero_free(struct owt_aero **pa)
     free(a->r_m);
     free(a->pol);
     free(a->pol_pool);
+    free(a->bucket_pool);
     free(a->s_wind_mps);
     owt_wind_free(&a->wind);
     free(a);
@@ -224,6 +225,54 @@ out:
     return rc;
 }
 
+/* Look-up index of every element polar (struct aero_polar): a uniform grid with the spacing
+ * of the table's finest interval, at most BUCKET_MAX entries (a coarser grid only means a
+ * few more steps per look-up; the result is the same). */
+#define BUCKET_MAX 8192
+static int build_buckets(struct owt_aero *a)
+{
+    size_t total = 0;
+    double h[AERO_MAX_ELEM];
+    for (size_t e = 0; e < a->n; e++) {
+        const struct aero_polar *p = &a->pol[e];
+        double span = p->alpha_rad[p->n - 1] - p->alpha_rad[0], dmin = span;
+        for (size_t i = 0; i + 1 < p->n; i++)
+            if (p->alpha_rad[i + 1] - p->alpha_rad[i] < dmin)
+                dmin = p->alpha_rad[i + 1] - p->alpha_rad[i];
+        if (dmin < span / (BUCKET_MAX - 1))
+            dmin = span / (BUCKET_MAX - 1);
+        h[e] = dmin;
+        if (p->n <= UINT16_MAX)
+            total += (size_t)(span / dmin) + 2;
+    }
+    a->bucket_pool = malloc((total ? total : 1) * sizeof *a->bucket_pool);
+    if (!a->bucket_pool)
+        return OWT_E_NOMEM;
+    size_t off = 0;
+    for (size_t e = 0; e < a->n; e++) {
+        struct aero_polar *p = &a->pol[e];
+        if (p->n > UINT16_MAX)
+            continue; /* binary search */
+        double span = p->alpha_rad[p->n - 1] - p->alpha_rad[0];
+        size_t nb = (size_t)(span / h[e]) + 2;
+        uint16_t *bk = a->bucket_pool + off;
+        size_t lo = 0;
+        for (size_t b = 0; b < nb; b++) {
+            /* largest lo <= n-2 with alpha[lo] <= the bucket's lower edge */
+            double edge = p->alpha_rad[0] + (double)b * h[e];
+            while (lo + 2 < p->n && p->alpha_rad[lo + 1] <= edge)
+                lo++;
+            bk[b] = (uint16_t)lo;
+        }
+        p->bucket = bk;
+        p->nbucket = nb;
+        p->bucket_a0_rad = p->alpha_rad[0];
+        p->bucket_inv_rad = 1.0 / h[e];
+        off += nb;
+    }
+    return 0;
+}
+
 int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *wind,
                     struct owt_aero **out, struct owt_diag *d)
 {
@@ -316,7 +365,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
 
     size_t n = (ns - 1) * (size_t)sub;
     a->n = n;
-    a->r_m = calloc((12 + NB + 4) * n, sizeof(double));
+    a->r_m = calloc((14 + NB + 4) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol) {
         rc = OWT_E_NOMEM;
@@ -337,6 +386,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->cos_cone = a->vx_scr + 2 * n;
     a->sin_cone = a->cos_cone + n;
     a->x_m = a->sin_cone + n;
+    a->c_tip = a->x_m + n;
+    a->c_hub = a->c_tip + n;
     size_t pool = 0;
     for (size_t s = 0; s + 1 < ns; s++)
         pool += (size_t)sub * blend_count(&rp[s], &rp[s + 1]);
@@ -370,6 +421,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
             /* in-plane radius of the point r along the coned axis, offset pb normal to it */
             a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
             a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);
+            a->c_tip[e] = 0.5 * NB * (a->r_tip_m - r) / r;
+            a->c_hub[e] = 0.5 * NB * (r - a->r_hub_m) / a->r_hub_m;
             struct aero_polar *p = &a->pol[e];
             p->n = m;
             double *al = a->pol_pool + off;
@@ -383,6 +436,9 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
             a->pa_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]);
         }
     }
+
+    if ((rc = build_buckets(a)))
+        goto fail;
 
     a->torsion_passes = tors_path[0] ? (int)tpasses : 0;
     if (tors_path[0] && (rc = load_torsion(a, tors_path, sr[ns - 1] - sr[0], d)))

@@ -1,0 +1,257 @@
+/* test_aero_bem_ref: the fast BEM solver (warm-started safeguarded Newton, tabulated polars,
+ * cheap tip/hub loss) against loads recorded from the original solver (Brent from a
+ * +-0.003 rad bracket, x-tolerance 1e-10 rad, binary-search polars, 2 torsion passes per
+ * call) at commit 1ba350b (src/aero unchanged up to c395c37), for the same sequence of
+ * calls: the IEA-22 steady-state points (torsion and rigid) and two turbulent runs that
+ * call the rotor as RK4 does (4 calls per 10 ms step, stages t, t+h/2, t+h/2, t+h) with
+ * moving hub and blades. Also: determinism after owt_aero_reset(), the residual-evaluation
+ * counter, and no unconverged element.
+ *
+ * Run with the argument --print to write the reference table from the code under test
+ * (how the constants below were made). */
+#include <math.h>
+#include <string.h>
+
+#include "check.h"
+#include "owt/aero.h"
+#include "owt/cfg.h"
+#include "owt/wind.h"
+
+#define NQ 4 /* recorded quantities: thrust, torque, power, blade-1 flap root moment */
+
+static struct owt_aero *make_rotor(struct owt_cfg **cfg, const char *set)
+{
+    char path[1024];
+    struct owt_diag d = {0};
+    check_source_path(path, sizeof path, "config/aero.yaml");
+    struct owt_aero *a = NULL;
+    int rc = owt_cfg_load(path, cfg, &d);
+    if (rc == 0 && set)
+        rc = owt_cfg_set(*cfg, set, &d);
+    if (rc == 0)
+        rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
+    if (rc) {
+        char buf[1200];
+        fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
+    }
+    CHECK_OK(rc);
+    return a;
+}
+
+static double pn_s[3][1024], pt_s[3][1024], fv_s[3][1024], ev_s[3][1024];
+
+static void record(const struct owt_aero *a, const struct owt_aero_out *o, double q[NQ])
+{
+    size_t n = owt_aero_n_elements(a);
+    const double *r = owt_aero_element_r_m(a), *w = owt_aero_element_w_m(a);
+    double m = 0.0;
+    for (size_t i = 0; i < n; i++)
+        m += w[i] * pn_s[0][i] * (r[i] - owt_aero_hub_radius_m(a));
+    q[0] = o->thrust_N;
+    q[1] = o->torque_Nm;
+    q[2] = o->power_W;
+    q[3] = m;
+}
+
+/* Steady uniform wind at the schedule's pitch and speed, 30 calls from a reset (the carried
+ * twist converges over the calls). */
+static unsigned steady_point(struct owt_aero *a, double v, double q[NQ], unsigned long *evals,
+                             unsigned long *calls)
+{
+    double pitch, omega;
+    CHECK_OK(owt_aero_schedule(a, v, &pitch, &omega));
+    struct owt_wind *w = NULL;
+    CHECK_OK(owt_wind_steady(v, owt_aero_hub_height_m(a), 0.0, &w));
+    owt_aero_set_wind(a, w);
+    struct owt_aero_in in = {.t_s = 0.0, .rotor_speed_radps = omega};
+    struct owt_aero_out o;
+    memset(&o, 0, sizeof o);
+    for (int j = 0; j < 3; j++) {
+        in.azimuth_rad[j] = 0.4 + 2.0 * M_PI * j / 3.0;
+        in.pitch_rad[j] = pitch;
+        o.pn_Npm[j] = pn_s[j];
+        o.pt_Npm[j] = pt_s[j];
+    }
+    unsigned bad = 0;
+    for (int k = 0; k < 30; k++) {
+        CHECK_OK(owt_aero_loads(a, &in, &o));
+        bad += o.unconverged;
+        *evals += o.iterations;
+        (*calls)++;
+    }
+    record(a, &o, q);
+    return bad;
+}
+
+/* Turbulent run: 15x15 field over 300 m (the simulator's), 4 calls per 10 ms RK4 step for
+ * nsteps steps, sinusoidal hub fore-aft/side-side and blade flap/edge velocities and a pitch
+ * wobble; recorded every 25th step at its last stage. */
+static unsigned turb_run(struct owt_aero *a, double v, uint64_t seed, int nsteps, int every,
+                         double (*q)[NQ], unsigned long *evals, unsigned long *calls)
+{
+    struct owt_wind_turb_params tp;
+    owt_wind_turb_defaults(&tp, v, 20.0, seed);
+    struct owt_wind *w = NULL;
+    CHECK_OK(owt_wind_generate(&tp, &w));
+    owt_aero_set_wind(a, w);
+    double pitch, omega;
+    CHECK_OK(owt_aero_schedule(a, v, &pitch, &omega));
+    size_t n = owt_aero_n_elements(a);
+    const double *r = owt_aero_element_r_m(a);
+    struct owt_aero_out o;
+    memset(&o, 0, sizeof o);
+    unsigned bad = 0;
+    const double h = 0.01, stage[4] = {0.0, 0.5, 0.5, 1.0};
+    int rec = 0;
+    for (int k = 0; k < nsteps; k++) {
+        for (int s = 0; s < 4; s++) {
+            double t = (k + stage[s]) * h;
+            struct owt_aero_in in = {.t_s = t, .rotor_speed_radps = omega * (1.0 + 0.02 * sin(0.9 * t)),
+                                     .hub_disp_fa_m = 0.4 * sin(1.3 * t),
+                                     .hub_vel_fa_mps = 0.52 * cos(1.3 * t),
+                                     .hub_vel_ss_mps = 0.2 * sin(2.1 * t)};
+            for (int j = 0; j < 3; j++) {
+                in.azimuth_rad[j] = omega * t + 2.0 * M_PI * j / 3.0;
+                in.pitch_rad[j] = pitch + 0.01 * sin(0.5 * t + j);
+                for (size_t i = 0; i < n; i++) {
+                    fv_s[j][i] = 1.5 * sin(4.0 * t + j) * r[i] / 142.0;
+                    ev_s[j][i] = 0.5 * cos(6.0 * t + j) * r[i] / 142.0;
+                }
+                in.flap_vel_mps[j] = fv_s[j];
+                in.edge_vel_mps[j] = ev_s[j];
+                o.pn_Npm[j] = pn_s[j];
+                o.pt_Npm[j] = pt_s[j];
+            }
+            CHECK_OK(owt_aero_loads(a, &in, &o));
+            bad += o.unconverged;
+            *evals += o.iterations;
+            (*calls)++;
+        }
+        if ((k + 1) % every == 0)
+            record(a, &o, q[rec++]);
+    }
+    return bad;
+}
+
+static const double steady_speeds[] = {5, 8, 11, 12, 15, 20, 24, 25};
+#define NSTEADY 8
+#define NRIGID 3 /* rigid rotor at 8, 11, 25 m/s */
+static const double rigid_speeds[NRIGID] = {8, 11, 25};
+#define NTURB 2
+static const double turb_speeds[NTURB] = {11.0, 25.0};
+#define TSTEPS 500 /* 5 s */
+#define TEVERY 25
+#define NTREC (TSTEPS / TEVERY)
+
+/* --- reference values (--print on the original solver, commit 1ba350b) --------------------- */
+#include "bem_ref_values.h"
+
+static void print_row(const char *pre, const double q[NQ])
+{
+    printf("%s{%.17g, %.17g, %.17g, %.17g},\n", pre, q[0], q[1], q[2], q[3]);
+}
+
+/* Relative error of a recorded quantity. The flap moment and thrust are compared to their
+ * own value; torque and power near zero (5 m/s turbulence never gets there, but the check
+ * must not blow up) relative to max(|ref|, 1 MN m / 1 MW). */
+static double rel_err(double x, double ref, double floor_abs)
+{
+    double s = fabs(ref) > floor_abs ? fabs(ref) : floor_abs;
+    return fabs(x - ref) / s;
+}
+
+static double worst[NQ];
+
+static void compare(const char *what, double v, const double q[NQ], const double ref[NQ], double tol)
+{
+    static const double floors[NQ] = {1e4, 1e5, 1e5, 1e5};
+    for (int k = 0; k < NQ; k++) {
+        double e = rel_err(q[k], ref[k], floors[k]);
+        if (e > worst[k])
+            worst[k] = e;
+        CHECK_(e <= tol, "%s V=%g quantity %d: %.10g vs ref %.10g (rel %.3g > %.3g)", what, v, k,
+               q[k], ref[k], e, tol);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    int print = argc > 1 && strcmp(argv[1], "--print") == 0;
+    struct owt_cfg *cfg = NULL, *cfg2 = NULL;
+    struct owt_aero *a = make_rotor(&cfg, NULL);
+    struct owt_aero *rigid = make_rotor(&cfg2, "torsion_passes_count=0");
+    if (!a || !rigid)
+        return CHECK_DONE();
+    unsigned long evals = 0, calls = 0, ev_steady = 0, c_steady = 0;
+    double q[NQ], tq[NTREC][NQ];
+    unsigned bad = 0;
+    size_t n = owt_aero_n_elements(a);
+
+    if (print)
+        printf("static const double ref_steady[NSTEADY][NQ] = {\n");
+    for (int k = 0; k < NSTEADY; k++) {
+        bad += steady_point(a, steady_speeds[k], q, &ev_steady, &c_steady);
+        if (print)
+            print_row("    ", q);
+        else
+            /* 0.1 %: the budget stated in docs/model-aero.md for the fast solver (the model's
+             * own error against the references is 4-8 %, table there) */
+            compare("steady", steady_speeds[k], q, ref_steady[k], 1e-3);
+    }
+    if (print)
+        printf("};\nstatic const double ref_rigid[NRIGID][NQ] = {\n");
+    for (int k = 0; k < NRIGID; k++) {
+        bad += steady_point(rigid, rigid_speeds[k], q, &ev_steady, &c_steady);
+        if (print)
+            print_row("    ", q);
+        else
+            compare("rigid", rigid_speeds[k], q, ref_rigid[k], 1e-3);
+    }
+    if (print)
+        printf("};\nstatic const double ref_turb[NTURB][NTREC][NQ] = {\n");
+    for (int k = 0; k < NTURB; k++) {
+        bad += turb_run(a, turb_speeds[k], 11u + (uint64_t)k, TSTEPS, TEVERY, tq, &evals, &calls);
+        if (print) {
+            printf("    {\n");
+            for (int s = 0; s < NTREC; s++)
+                print_row("        ", tq[s]);
+            printf("    },\n");
+        } else {
+            for (int s = 0; s < NTREC; s++)
+                compare("turbulent", turb_speeds[k], tq[s], ref_turb[k][s], 1e-3);
+        }
+    }
+    if (print) {
+        printf("};\n");
+        return 0;
+    }
+    printf("worst relative change vs the original solver: thrust %.2e torque %.2e power %.2e "
+           "flap moment %.2e\n", worst[0], worst[1], worst[2], worst[3]);
+    CHECK_EQ_U64(bad, 0);
+
+    /* cost: residual evaluations per element and call (3 blades x n elements) */
+    double per_el_turb = (double)evals / ((double)calls * 3.0 * (double)n);
+    double per_el_steady = (double)ev_steady / ((double)c_steady * 3.0 * (double)n);
+    printf("residual evaluations per element and call: turbulent %.2f, steady %.2f\n",
+           per_el_turb, per_el_steady);
+    /* torsion on: 1 pass per call, so one solve per element; Newton from the previous call's
+     * phi takes 2-3 evaluations (measured 2.1-2.4); bound 4 so a regression to bracketing
+     * every element (>= 7) fails */
+    CHECK(per_el_turb > 1.0 && per_el_turb < 4.0);
+    CHECK(per_el_steady > 0.5 && per_el_steady < 4.0);
+
+    /* determinism: the same calls after owt_aero_reset() give the same bits */
+    {
+        double t1[NTREC][NQ], t2[NTREC][NQ];
+        unsigned long e1 = 0, c1 = 0, e2 = 0, c2 = 0;
+        turb_run(a, 15.0, 5u, 100, TEVERY, t1, &e1, &c1);
+        turb_run(a, 15.0, 5u, 100, TEVERY, t2, &e2, &c2); /* set_wind resets the rotor */
+        CHECK(memcmp(t1, t2, sizeof(double) * 4 * NQ) == 0);
+        CHECK_EQ_U64(e1, e2);
+    }
+    owt_aero_free(&a);
+    owt_aero_free(&rigid);
+    owt_cfg_free(&cfg);
+    owt_cfg_free(&cfg2);
+    return CHECK_DONE();
+}

@@ -62,4 +62,18 @@ grep -q "not CAN FD capable" "$tmp/err" && ok || bad "FD message: $(cat "$tmp/er
 ip link set vcan1 down
 ip link set vcan1 mtu 72
 ip link set vcan1 up
+
+# 5. the SocketCAN paths under valgrind (ASan cannot run in the guest; valgrind can)
+if command -v valgrind >/dev/null; then
+  vg=(valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite)
+  "${vg[@]}" "$probe" recv vcan0 2 --fd --timeout-ms 120000 >"$tmp/vgrx" 2>"$tmp/vgrx.err" &
+  rx=$!
+  wait_listeners vcan0 1
+  "${vg[@]}" "$probe" send vcan0 --fd 123#11 456##1AABBCCDDEEFF001122334455 2>"$tmp/vgtx.err" && ok ||
+    bad "valgrind send: $(cat "$tmp/vgtx.err")"
+  wait $rx && ok || bad "valgrind recv: $(cat "$tmp/vgrx.err")"
+  expect_eq "frames under valgrind" "$(fdf <"$tmp/vgrx" | tr '\n' ' ')" "123#11 456##1AABBCCDDEEFF001122334455 "
+else
+  bad "valgrind missing (apt-get install valgrind)"
+fi
 finish

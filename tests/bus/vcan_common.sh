@@ -13,7 +13,7 @@ expect_file_eq() { # expect_file_eq WHAT GOT_FILE WANT_FILE
 # Wait (no fixed sleep: guest timing is unpredictable) until N raw sockets listen on IFACE.
 wait_listeners() { # wait_listeners IFACE N
   local i
-  for ((i = 0; i < 3000; i++)); do
+  for ((i = 0; i < 6000; i++)); do
     [[ $(grep -c " $1 " /proc/net/can/rcvlist_all 2>/dev/null || true) -ge $2 ]] && return 0
     sleep 0.01
   done

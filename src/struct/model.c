@@ -28,6 +28,15 @@ struct colpt {          /* one quadrature point of the column */
     double ay[NF];
 };
 
+/* Column vectors of blade j's A (and dA/dt, B, dB/dt), the dofs and span bases. */
+struct bcols {
+    int dof[NBC];
+    int bas[NBC];
+    double a[NBC][3], ad[NBC][3], b[NBC][3], bd[NBC][3];
+    double c[3], cd[3];   /* basis r */
+    double er[3], et[3];
+};
+
 struct owt_model {
     struct owt_model_params p;
     struct owt_model_loads loads;
@@ -77,13 +86,14 @@ struct owt_model {
     /* memo of the last RHS: (t, x, inputs, held loads) -> xdot and the scratch below */
     int memo_valid;
     unsigned long memo_gen;
-    double memo_t, memo_wd;
+    double memo_t;
     struct owt_model_in memo_in;
     double memo_x[OWT_MODEL_MAX_X], memo_xdot[OWT_MODEL_MAX_X];
     /* scratch */
     double Mf[NF * NF], Cf[NF * NF], Kf[NF * NF], ff[NF], Qf[NF];
     double Ma[NF * NF], ba[NF];
     double qdd_full[NF], q_full[NF], qd_full[NF];
+    struct bcols bcs[3];        /* blade columns of the last assemble (outputs reuse them) */
     double last_soil[4];
 };
 
@@ -307,14 +317,6 @@ static int blade_integrals(struct owt_model *m, struct owt_diag *d)
     return 0;
 }
 
-/* Column vectors of blade j's A (and dA/dt, B, dB/dt), the dofs and span bases. */
-struct bcols {
-    int dof[NBC];
-    int bas[NBC];
-    double a[NBC][3], ad[NBC][3], b[NBC][3], bd[NBC][3];
-    double c[3], cd[3];   /* basis r */
-    double er[3], et[3];
-};
 
 static void blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
                        struct bcols *bc)
@@ -916,7 +918,7 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
         double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
         wd = (ta - m->in.gen_torque_Nm) / m->p.drivetrain_inertia_kgm2;
     }
-    struct bcols bcs[3];
+    struct bcols *bcs = m->bcs;
     if (m->p.rotor)
         for (int j = 0; j < 3; j++) {
             blade_cols(m, j, psi[j], w, wd, &bcs[j]);
@@ -1021,14 +1023,17 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         return rc;
     const int n = m->n;
     const double *q = m->q_full, *qd = m->qd_full;
+    /* active rows and columns only (inactive q, qd are zero) */
     for (int a = 0; a < n; a++) {
         const int i = m->act[a];
-        double r = m->ff[i];
-        for (int k = 0; k < NF; k++)
-            r -= m->Cf[i * NF + k] * qd[k] + m->Kf[i * NF + k] * q[k];
+        const double *Ci = &m->Cf[i * NF], *Ki = &m->Kf[i * NF], *Mi = &m->Mf[i * NF];
+        double r = m->ff[i], *Ma = &m->Ma[a * n];
+        for (int b = 0; b < n; b++) {
+            const int k = m->act[b];
+            r -= Ci[k] * qd[k] + Ki[k] * q[k];
+            Ma[b] = Mi[k];
+        }
         m->ba[a] = r;
-        for (int b = 0; b < n; b++)
-            m->Ma[a * n + b] = m->Mf[i * NF + m->act[b]];
     }
     if ((rc = chol_solve(m->Ma, m->ba, n)))
         return rc;
@@ -1048,7 +1053,6 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
     m->memo_t = t_s;
     m->memo_gen = m->aero_gen;
     m->memo_in = m->in;
-    m->memo_wd = wd;
     memcpy(m->memo_x, x, m->nx * sizeof *x);
     memcpy(m->memo_xdot, xdot, m->nx * sizeof *xdot);
     return 0;
@@ -1121,50 +1125,51 @@ double owt_model_energy_J(struct owt_model *m, double t_s, const double *x)
     return e;
 }
 
-/* Inertial + gravity + aero moment vector of blade j about the section point (0, 0, zs). */
-static void blade_moment(struct owt_model *m, int j, double psi, double w, double wd, double zs,
-                         double *Mv)
+/* Inertial + gravity + aero moment vectors of blade j about the two section points
+ * (0, 0, zs), with the blade columns of the last RHS (m->bcs: same t, x). The span sums
+ * S0 = int m a, S1 = int m a r do not depend on the section. */
+static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
 {
-    struct bcols bc;
-    blade_cols(m, j, psi, w, wd, &bc);
+    const struct bcols *bc = &m->bcs[j];
     const double *q = m->q_full, *qd = m->qd_full, *qdd = m->qdd_full;
     double S0[3] = {0}, S1[3] = {0};
     for (int k = 0; k < NBC; k++) {
-        const int dk = bc.dof[k], fk = bc.bas[k];
+        const int dk = bc->dof[k], fk = bc->bas[k];
         for (int c = 0; c < 3; c++) {
-            double v = bc.a[k][c] * qdd[dk] + (bc.ad[k][c] + bc.b[k][c]) * qd[dk] + bc.bd[k][c] * q[dk];
+            double v = bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] + bc->bd[k][c] * q[dk];
             S0[c] += v * m->I[fk][0];
             S1[c] += v * m->I[fk][1];
         }
     }
     for (int c = 0; c < 3; c++) {
-        S0[c] += bc.cd[c] * m->I[1][0];
-        S1[c] += bc.cd[c] * m->I[1][1];
+        S0[c] += bc->cd[c] * m->I[1][0];
+        S1[c] += bc->cd[c] * m->I[1][1];
     }
     /* gravity: -g e_z per mass */
     S0[2] += m->p.g_mps2 * m->I[0][0];
     S1[2] += m->p.g_mps2 * m->I[0][1];
-    const double H = m->p.z_hub_m - zs, ez[3] = {0, 0, 1};
-    double t1[3], t2[3];
+    const double ez[3] = {0, 0, 1};
+    double t1[3], t2[3], m1[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
     cross3(ez, S0, t1);
-    cross3(bc.er, S1, t2);
-    for (int c = 0; c < 3; c++)
-        Mv[c] -= H * t1[c] + t2[c];
+    cross3(bc->er, S1, t2);
     if (m->aero_valid) {
         /* sum_e (r_e e_r + H e_z) x F_e with F_e = w_e (pn e_x + pt e_t):
          * e_r x (Sn[r] e_x + St[r] e_t) + H e_z x (Sn[1] e_x + St[1] e_t) */
         const double *sn = m->asum_n[j], *st = m->asum_t[j];
-        double Fr[3], F1[3], m1[3], m2[3];
+        double Fr[3], F1[3];
         for (int c = 0; c < 3; c++) {
-            Fr[c] = st[1] * bc.et[c];
-            F1[c] = st[0] * bc.et[c];
+            Fr[c] = st[1] * bc->et[c];
+            F1[c] = st[0] * bc->et[c];
         }
         Fr[0] += sn[1];
         F1[0] += sn[0];
-        cross3(bc.er, Fr, m1);
+        cross3(bc->er, Fr, m1);
         cross3(ez, F1, m2);
+    }
+    for (int s = 0; s < 2; s++) {
+        const double H = m->p.z_hub_m - m->sec_z[s];
         for (int c = 0; c < 3; c++)
-            Mv[c] += m1[c] + H * m2[c];
+            Mv[s][c] += m1[c] + H * m2[c] - (H * t1[c] + t2[c]);
     }
 }
 
@@ -1176,10 +1181,8 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
     if (rc)
         return rc;
     const double *q = m->q_full, *qd = m->qd_full, *qdd = m->qdd_full;
-    double psi1, w, wd = 0;
+    double psi1, w;
     rotor_state(m, t_s, x, &psi1, &w);
-    if (m->p.rotor && m->p.rotor_speed_dof)
-        wd = m->memo_wd;
     y->t_s = t_s;
     double ux = 0, uy = 0, vx = 0, vy = 0, axv = 0, ayv = 0;
     for (int k = 0; k < NF; k++) {
@@ -1211,7 +1214,10 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         wave_m[1] = we->Q[4];
         y->wave_elev_m = we->eta_m;
     }
-    double mfa[2], mss[2];
+    double mfa[2], mss[2], Mv[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    if (m->p.rotor)
+        for (int j = 0; j < 3; j++)
+            blade_moment(m, j, Mv);
     for (int s = 0; s < 2; s++) {
         const double zs = m->sec_z[s];
         double fa = 0, ss = 0;
@@ -1225,13 +1231,8 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         }
         fa += m->in.hub_force_N[0] * (m->p.z_hub_m - zs) + wave_m[s];
         ss += m->in.hub_force_N[1] * (m->p.z_hub_m - zs);
-        if (m->p.rotor) {
-            double Mv[3] = {0, 0, 0};
-            for (int j = 0; j < 3; j++)
-                blade_moment(m, j, psi1 + 2.0 * M_PI * j / 3.0, w, wd, zs, Mv);
-            fa += Mv[1];
-            ss -= Mv[0];
-        }
+        fa += Mv[s][1];
+        ss -= Mv[s][0];
         mfa[s] = fa;
         mss[s] = ss;
     }

@@ -44,6 +44,7 @@ struct owt_aero {
     double *c_tip, *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
     double phi_prev[AERO_NB][AERO_MAX_ELEM]; /* warm start */
     double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
+    double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
     int have_prev;
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
     int tip_loss, hub_loss;

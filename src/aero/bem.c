@@ -77,7 +77,35 @@ double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd,
     return p->cl[lo] + f * (p->cl[hi] - p->cl[lo]);
 }
 
+/* The residual's look-up: inside the table (no wrap, no end clamp) the bucket segment and
+ * the same interpolation as aero_polar_eval, inlined; anything else goes to it. */
+static inline double polar_lookup(const struct aero_polar *p, double a, double *cd, double *cm)
+{
+    const double *al = p->alpha_rad;
+    if (p->bucket && a > al[0] && a < al[p->n - 1]) {
+        long b = (long)((a - p->bucket_a0_rad) * p->bucket_inv_rad);
+        if (b >= (long)p->nbucket)
+            b = (long)p->nbucket - 1;
+        size_t lo = p->bucket[b];
+        while (lo > 0 && al[lo] > a)
+            lo--;
+        while (lo + 2 < p->n && al[lo + 1] <= a)
+            lo++;
+        size_t hi = lo + 1;
+        double f = (a - al[lo]) / (al[hi] - al[lo]);
+        *cd = p->cd[lo] + f * (p->cd[hi] - p->cd[lo]);
+        *cm = p->cm[lo] + f * (p->cm[hi] - p->cm[lo]);
+        return p->cl[lo] + f * (p->cl[hi] - p->cl[lo]);
+    }
+    return aero_polar_eval(p, a, cd, cm);
+}
+
 /* ---- Ning's residual ---------------------------------------------------------------- */
+
+/* What the loads of an element need from one evaluation at inflow angle phi. */
+struct bem_state {
+    double phi, a, ap, cl, cd, cm, sin_phi, cos_phi;
+};
 
 struct bem_ctx {
     double vx, vy;       /* normal and tangential inflow without induction, > 0 */
@@ -85,9 +113,9 @@ struct bem_ctx {
     double theta_rad, sigma_p, c_tip, c_hub;
     int tip_loss, hub_loss;
     const struct aero_polar *pol;
-    /* results of the last evaluation */
-    double a, ap, cn, ct, cl, cd, cm, sin_phi, cos_phi;
-    unsigned evals; /* residual evaluations (the cost counter of owt_aero_out) */
+    struct bem_state st; /* at the last evaluation */
+    double cn, ct;       /* of the last evaluation */
+    unsigned evals;      /* residual evaluations (the cost counter of owt_aero_out) */
 };
 
 /* ---- fast elementary functions for the windmill branch ----------------------------- */
@@ -160,12 +188,13 @@ static double bem_residual(struct bem_ctx *c, double phi)
         s = sin(phi);
         co = cos(phi);
     }
-    double cd, cm, cl = aero_polar_eval(c->pol, phi - c->theta_rad, &cd, &cm);
-    c->sin_phi = s;
-    c->cos_phi = co;
-    c->cl = cl;
-    c->cd = cd;
-    c->cm = cm;
+    double cd, cm, cl = polar_lookup(c->pol, phi - c->theta_rad, &cd, &cm);
+    c->st.phi = phi;
+    c->st.sin_phi = s;
+    c->st.cos_phi = co;
+    c->st.cl = cl;
+    c->st.cd = cd;
+    c->st.cm = cm;
     c->cn = cl * co + cd * s;
     c->ct = cl * s - cd * co;
     double as = fabs(s);
@@ -196,8 +225,8 @@ static double bem_residual(struct bem_ctx *c, double phi)
     } else {
         a = k > 1.0 ? k / (k - 1.0) : 0.0;
     }
-    c->a = a;
-    c->ap = kp / (1.0 - kp);
+    c->st.a = a;
+    c->st.ap = kp / (1.0 - kp);
     if (phi > 0.0)
         return s / (1.0 - a) - co * c->vx_vy * (1.0 - kp);
     return s * (1.0 - k) - co * c->vx_vy * (1.0 - kp);
@@ -309,24 +338,26 @@ static int bem_solve(struct bem_ctx *c, double phi_guess, double *phi_out)
 /* Warm-started safeguarded secant (Newton with the slope carried from the previous call):
  * from phi0 in (0, pi/2) with the residual slope of the last call (0 = unknown: a probe
  * step of 1e-4 rad first), each step is -f/slope with the slope updated from the last two
- * evaluations. Converged when the next step would be <= BEM_PHI_TOL_RAD: the last evaluated
- * point is the root (error about that step) and the context holds its state, so no
- * re-evaluation. Returns -1 (the caller falls back to the bracketed Brent) when a step
- * would leave the windmill interval (0, pi/2), is larger than BEM_NEWTON_STEP_MAX_RAD, the
- * residual is not finite or BEM_NEWTON_EVALS evaluations do not converge. */
-#define BEM_PHI_TOL_RAD 1e-6
-#define BEM_PHI_TOL0_RAD 1e-10
+ * evaluations. Converged when the next step d would be <= BEM_PHI_TOL_RAD: the context
+ * holds the state at the last evaluated point x (no re-evaluation), *d_out = d (the root is
+ * x + d to second order) and *prev the evaluation before it when there was one (*have_prev;
+ * the caller corrects the loads to x + d with their secant slope). Returns -1 (the caller
+ * falls back to the bracketed Brent) when a step would leave the windmill interval
+ * (0, pi/2), is larger than BEM_NEWTON_STEP_MAX_RAD, the residual is not finite or
+ * BEM_NEWTON_EVALS evaluations do not converge. */
+#define BEM_PHI_TOL_RAD 1e-5
 #define BEM_NEWTON_STEP_MAX_RAD 0.05
 #define BEM_NEWTON_EVALS 6
 #define BEM_PHI_EPS 1e-6
 
-static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *phi_out,
-                        double *next_out)
+static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *d_out,
+                        struct bem_state *prev, int *have_prev)
 {
     double f0 = bem_residual(c, x0), s = *slope;
+    *have_prev = 0;
     for (int it = 1;; it++) {
         if (f0 == 0.0) {
-            *phi_out = *next_out = x0;
+            *d_out = 0.0;
             return 0;
         }
         if (!isfinite(f0) || it > BEM_NEWTON_EVALS)
@@ -334,9 +365,8 @@ static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *phi
         double d;
         if (s != 0.0 && isfinite(s)) {
             d = -f0 / s;
-            if (fabs(d) <= (it == 1 ? BEM_PHI_TOL0_RAD : BEM_PHI_TOL_RAD)) {
-                *phi_out = x0;
-                *next_out = x0 + d;
+            if (fabs(d) <= BEM_PHI_TOL_RAD) {
+                *d_out = d;
                 *slope = s;
                 return 0;
             }
@@ -348,6 +378,8 @@ static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *phi
         double x1 = x0 + d;
         if (!(x1 > BEM_PHI_EPS && x1 < M_PI / 2))
             return -1;
+        *prev = c->st;
+        *have_prev = 1;
         double f1 = bem_residual(c, x1);
         s = (f1 - f0) / (x1 - x0);
         x0 = x1;
@@ -357,73 +389,95 @@ static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *phi
 
 /* ---- loads -------------------------------------------------------------------------- */
 
-/* One element: loads per length and the pitching moment per length about the pitch axis
- * (nose-up positive: cm about the quarter chord plus the chord-normal force acting
- * (pa - 0.25) c ahead of the axis). Returns 1 when the root find failed. */
+/* Loads per length of element i for a state: normal, tangential and the pitching moment
+ * per length about the torsion axis (nose-up positive: cm about the quarter chord plus the
+ * chord-normal force acting (pa - 0.25) c ahead of the axis; 0 without torsion). */
+static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy,
+                        double theta, const struct bem_state *st, double L[3])
+{
+    double wx = vx * (1.0 - st->a), wy = vy * (1.0 + st->ap);
+    double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy);
+    double ch = a->chord_m[i], cl = st->cl, cd = st->cd;
+    L[0] = (cl * st->cos_phi + cd * st->sin_phi) * q * ch;
+    L[1] = (cl * st->sin_phi - cd * st->cos_phi) * q * ch;
+    L[2] = 0.0;
+    if (a->torsion_passes > 0) {
+        double alpha = st->phi - theta, sa, ca;
+        if (fabs(alpha) <= M_PI / 2) {
+            sincos_q1(fabs(alpha), &sa, &ca);
+            sa = alpha < 0.0 ? -sa : sa;
+        } else {
+            sa = sin(alpha);
+            ca = cos(alpha);
+        }
+        double cnc = cl * ca + cd * sa;
+        L[2] = q * ch * ch * (st->cm + cnc * (a->pa_frac[i] - 0.25));
+    }
+}
+
+/* One element: loads L = {pn, pt, moment} per length. Returns 1 when the root find failed.
+ * After the secant, the loads at the last point x are moved to the root estimate x + d
+ * along their secant slope over the last two evaluations (or, when the first evaluation
+ * already converged, the slope stored by this element's previous solve): the loads are
+ * then second-order accurate in the angle tolerance, and carry no lag of one call. */
 static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
-                         double vy, double theta, double *pn, double *pt, double *mom)
+                         double vy, double theta, double L[3])
 {
     int bad = 0;
-    double phi, wx, wy;
     c->theta_rad = theta;
     c->sigma_p = a->sigma_p[i];
     c->c_tip = a->c_tip[i];
     c->c_hub = a->c_hub[i];
     c->pol = &a->pol[i];
-    double cl, cd, cm, sp, cp;
+    double *dl = a->dload_prev[j][i];
     if (vx > 1e-3 && vy > 1e-3) {
         c->vx = vx;
         c->vy = vy;
         c->vx_vy = vx / vy;
         double guess = a->have_prev ? a->phi_prev[j][i] : -1.0;
-        double *slope = &a->slope_prev[j][i], next;
+        double *slope = &a->slope_prev[j][i], d;
+        struct bem_state prev;
+        int have_prev;
         if (guess > BEM_PHI_EPS && guess < M_PI / 2 &&
-            newton_solve(c, guess, slope, &phi, &next) == 0) {
-            /* the context holds the state at phi; the next call starts from the Newton
-             * step beyond it, so repeated calls with the same input keep converging */
-            a->phi_prev[j][i] = next;
-        } else if (bem_solve(c, guess, &phi) == 0) {
-            (void)bem_residual(c, phi); /* a, ap, cn, ct at the root */
-            *slope = 0.0;               /* unknown: the next call probes */
-            a->phi_prev[j][i] = phi;
+            newton_solve(c, guess, slope, &d, &prev, &have_prev) == 0) {
+            state_loads(a, i, vx, vy, theta, &c->st, L);
+            if (have_prev && prev.phi != c->st.phi) {
+                double lp[3], inv = 1.0 / (c->st.phi - prev.phi);
+                state_loads(a, i, vx, vy, theta, &prev, lp);
+                for (int k = 0; k < 3; k++)
+                    dl[k] = (L[k] - lp[k]) * inv;
+            }
+            for (int k = 0; k < 3; k++)
+                L[k] += d * dl[k];
+            /* the next call starts from the root estimate, so repeated calls with the same
+             * input keep converging */
+            a->phi_prev[j][i] = c->st.phi + d;
+            return 0;
+        }
+        double phi;
+        if (bem_solve(c, guess, &phi) == 0) {
+            (void)bem_residual(c, phi); /* the state at the root */
         } else {
             bad = 1; /* counted and reported; loads without induction */
             phi = atan2(vx, vy);
             (void)bem_residual(c, phi);
-            c->a = c->ap = 0.0;
-            *slope = 0.0;
-            a->phi_prev[j][i] = phi;
+            c->st.a = c->st.ap = 0.0;
         }
-        wx = vx * (1.0 - c->a);
-        wy = vy * (1.0 + c->ap);
-        cl = c->cl;
-        cd = c->cd;
-        cm = c->cm;
-        sp = c->sin_phi;
-        cp = c->cos_phi;
-    } else {
-        /* no meaningful momentum balance (inflow reversed or rotor stopped): the bare
-         * airfoil in the geometric inflow, no induction */
-        phi = atan2(vx, vy);
-        wx = vx;
-        wy = vy;
-        a->phi_prev[j][i] = -1.0;
-        cl = aero_polar_eval(c->pol, phi - theta, &cd, &cm);
-        sp = sin(phi);
-        cp = cos(phi);
+        *slope = 0.0; /* unknown: the next call probes */
+        dl[0] = dl[1] = dl[2] = 0.0;
+        a->phi_prev[j][i] = phi;
+        state_loads(a, i, vx, vy, theta, &c->st, L);
+        return bad;
     }
-    double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy);
-    double ch = a->chord_m[i];
-    *pn = (cl * cp + cd * sp) * q * ch;
-    *pt = (cl * sp - cd * cp) * q * ch;
-    if (a->torsion_passes > 0) {
-        double alpha = phi - theta;
-        double cnc = cl * cos(alpha) + cd * sin(alpha);
-        *mom = q * ch * ch * (cm + cnc * (a->pa_frac[i] - 0.25));
-    } else {
-        *mom = 0.0;
-    }
-    return bad;
+    /* no meaningful momentum balance (inflow reversed or rotor stopped): the bare airfoil in
+     * the geometric inflow, no induction */
+    struct bem_state st = {.phi = atan2(vx, vy)};
+    st.cl = aero_polar_eval(c->pol, st.phi - theta, &st.cd, &st.cm);
+    st.sin_phi = sin(st.phi);
+    st.cos_phi = cos(st.phi);
+    a->phi_prev[j][i] = -1.0;
+    state_loads(a, i, vx, vy, theta, &st, L);
+    return 0;
 }
 
 /* Static torsion of one blade from the pitching moments: torque carried at element i,
@@ -488,10 +542,11 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         for (int ps = 0; ps < passes; ps++) {
             int last = ps + 1 == passes;
             for (size_t i = 0; i < a->n; i++) {
-                double pn, pt, mom;
+                double L[3];
                 double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
-                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, &pn, &pt, &mom);
-                a->mom_Nmpm[i] = mom;
+                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, L);
+                double pn = L[0], pt = L[1];
+                a->mom_Nmpm[i] = L[2];
                 if (!last)
                     continue;
                 bad += (unsigned)b;
@@ -572,6 +627,7 @@ void owt_aero_reset(struct owt_aero *a)
             a->tors_rad[j][i] = 0.0;
             a->phi_prev[j][i] = -1.0;
             a->slope_prev[j][i] = 0.0;
+            a->dload_prev[j][i][0] = a->dload_prev[j][i][1] = a->dload_prev[j][i][2] = 0.0;
         }
 }
 

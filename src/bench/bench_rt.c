@@ -5,8 +5,8 @@
  *   owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan] [--iface vcan0]
  *                [--period-us 1000] [-n STEPS] [--set PATH=VALUE]... [--fixed-base 0|1]
  *                [--fifo PRIO] [--no-mlock] [--label NAME]
- *                [--mode realtime|lockstep] [--plant sim|null]
- *   owt-bench-rt --timer-only [--period-us 1000] [-n STEPS]
+ *                [--mode realtime|lockstep] [--plant sim|null] [--timer-slack-ns NS]
+ *   owt-bench-rt --timer-only [--period-us 1000] [-n STEPS] [--timer-slack-ns NS]
  *
  * The simulator's step is forced to the loop period (--dt of owt_sim_opts). The emulator
  * runs STEPS ticks of its REALTIME loop (owt_rt_wait on absolute deadlines, then
@@ -39,6 +39,7 @@
 #include <errno.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -122,7 +123,7 @@ static void usage(void)
             "usage: owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan]\n"
             "                    [--iface IFACE] [--period-us US] [-n STEPS] [--set PATH=VALUE]...\n"
             "                    [--fixed-base 0|1] [--fifo PRIO] [--no-mlock] [--label NAME]\n"
-            "                    [--mode realtime|lockstep] [--plant sim|null]\n"
+            "                    [--mode realtime|lockstep] [--plant sim|null] [--timer-slack-ns NS]\n"
             "       owt-bench-rt --timer-only [--period-us US] [-n STEPS]\n");
 }
 
@@ -133,7 +134,7 @@ static void print_diag(const char *what, int rc, const struct owt_diag *d)
             owt_diag_format(d, buf, sizeof buf));
 }
 
-static int timer_only(long period_us, long steps, int lock_memory, int fifo)
+static int timer_only(const char *label, long period_us, long steps, int lock_memory, int fifo)
 {
     struct owt_rt_opts ro = {.lock_memory = lock_memory, .fifo_priority = fifo};
     struct owt_rt_setup_report rep;
@@ -158,10 +159,10 @@ static int timer_only(long period_us, long steps, int lock_memory, int fifo)
     }
     struct bench_quant q;
     bench_quantiles(late, (size_t)k, &q);
-    printf("bench rt label=timer-only bus=none period_us=%ld steps=%ld late_median_us=%.1f "
+    printf("bench rt label=%s bus=none period_us=%ld steps=%ld late_median_us=%.1f "
            "late_p99_us=%.1f late_max_us=%.1f overruns=%llu skipped=%llu hist_overflow=%llu "
            "mlock_errno=%d fifo_errno=%d maxrss_kB=%ld\n",
-           period_us, k, q.median_us, q.p99_us, q.max_us, (unsigned long long)c.overruns,
+           label, period_us, k, q.median_us, q.p99_us, q.max_us, (unsigned long long)c.overruns,
            (unsigned long long)c.skipped, (unsigned long long)h.overflow, rep.mlock_errno,
            rep.fifo_errno, bench_maxrss_kB());
     free(late);
@@ -176,6 +177,7 @@ int main(int argc, char **argv)
     size_t n_sets = 0;
     long period_us = 1000, steps = 10000, fifo = 0;
     int lock_memory = 1, only_timer = 0;
+    long slack_ns = -1;
     struct owt_sim_opts so;
     owt_sim_opts_default(&so);
     for (int i = 1; i < argc; i++) {
@@ -227,6 +229,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "-n")) {
             if (bench_parse_count(v, "step count", &steps) || steps < 1)
                 return 2;
+        } else if (!strcmp(a, "--timer-slack-ns")) {
+            if (bench_parse_count(v, "timer slack", &slack_ns) || slack_ns < 1)
+                return 2;
         } else if (!strcmp(a, "--fifo")) {
             if (bench_parse_count(v, "priority", &fifo) || fifo > 99)
                 return 2;
@@ -235,10 +240,15 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    /* the kernel's default timer slack for SCHED_OTHER threads is 50 us: every absolute
+     * sleep may end up to that much late; --timer-slack-ns shows what a smaller one gives */
+    if (slack_ns > 0 && prctl(PR_SET_TIMERSLACK, (unsigned long)slack_ns, 0, 0, 0) != 0)
+        fprintf(stderr, "owt-bench-rt: PR_SET_TIMERSLACK failed\n");
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     if (only_timer)
-        return timer_only(period_us, steps, lock_memory, (int)fifo);
+        return timer_only(strcmp(label, "rt") ? label : "timer-only", period_us, steps,
+                          lock_memory, (int)fifo);
     int lockstep = !strcmp(mode, "lockstep"), null_plant = !strcmp(plant_kind, "null");
     if ((!lockstep && strcmp(mode, "realtime")) || (!null_plant && strcmp(plant_kind, "sim")) ||
         (!cfg_path && !null_plant) || !dbc_path || !map_path) {

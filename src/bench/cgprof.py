@@ -145,7 +145,6 @@ def by_source_function(self_line, src_root, built_root):
 PARTS = [
     ("whole step (owt_sim_step)", [("incl", "owt_sim_step")]),
     ("BEM rotor, all calls (owt_aero_loads)", [("incl", "owt_aero_loads")]),
-    ("  of which element solves (solve_element)", [("max", "solve_element")]),
     ("  of which inflow-angle root find (bem_solve / brent)", [("max", "bem_solve"), ("max", "brent")]),
     ("  of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval")]),
     ("  of which wind field interpolation (owt_wind_sample)", [("incl", "owt_wind_sample")]),

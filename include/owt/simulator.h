@@ -8,7 +8,9 @@
  *   dt_s, duration_s, integrator (rk4 | arkode-erk | arkode-dopri | cvode-bdf),
  *   integrator_dt_s (fixed-step sub-step, default dt_s), rtol_ratio, atol_m,
  *   fixed_base, rotor_speed_rpm, azimuth0_deg, rotor_speed_dof, pitch_deg,
- *   schedule_wind_mps (> 0: pitch and speed from the aero schedule), use_aero, use_waves,
+ *   schedule_wind_mps (> 0: pitch and speed from the aero schedule), use_aero,
+ *   aero_coupling (per_step: the BEM once per integrator step, loads held, default;
+ *   per_stage: the BEM in every RK stage; docs/model.md 4), use_waves,
  *   use_soil, soil_omega1_radps (0: from a modal analysis at start-up),
  *   hub_force: {kind: none | constant | step | sine, fa_N, ss_N, amplitude_N, freq_Hz,
  *               t_step_s, ramp_s}   (the wind stand-in when use_aero is false).

@@ -10,7 +10,9 @@
  *    its logarithmic decrement gives the damping ratio, which is far above the 0.1 %
  *    structural value with both couplings and the same within a few per cent.
  * 3. Per step at dt = 0.001 s converges to per stage (measured: 10x smaller difference
- *    than at 0.01 s, first order in dt) and stays bounded. */
+ *    than at 0.01 s, first order in dt) and stays bounded.
+ * 4. Reset replays bit-identically with the BEM, and the step allocates nothing. */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -170,10 +172,42 @@ static void test_damping(void)
     CHECK(fabs(T0 - T1) < 0.01 * T1);
 }
 
+/* 4. Per step with the BEM: a reset replays bit-identically (the rotor's warm start and
+ * twist are reset too), and the step allocates nothing (glibc in-use bytes unchanged). */
+static void test_replay(void)
+{
+    const char *sets[16];
+    int k = 0;
+    for (; turb[k]; k++)
+        sets[k] = turb[k];
+    sets[k++] = "simulation.dt_s=0.01";
+    sets[k] = NULL;
+    struct owt_sim *s = make_sim(sets);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_sim_out a[200], b;
+    CHECK_OK(owt_sim_step(s, NULL, &a[0]));
+    struct mallinfo2 m0 = mallinfo2();
+    for (int i = 1; i < 200; i++)
+        owt_sim_step(s, NULL, &a[i]);
+    struct mallinfo2 m1 = mallinfo2();
+    CHECK_EQ_U64(m1.uordblks, m0.uordblks);
+    CHECK_OK(owt_sim_reset(s));
+    int same = 1;
+    for (int i = 0; i < 200; i++) {
+        owt_sim_step(s, NULL, &b);
+        same &= memcmp(&b, &a[i], sizeof b) == 0;
+    }
+    CHECK(same);
+    owt_sim_free(&s);
+}
+
 int main(void)
 {
     test_damping();
     test_turbulent();
     test_small_dt();
+    test_replay();
     return CHECK_DONE();
 }

@@ -440,6 +440,33 @@ static void test_config(void)
     }
 }
 
+/* The all-clay fast path of owt_soil_genforce (every spring on its initial line: one 4x4
+ * product with the precomputed K_lin) against the spring-by-spring sum it replaces (forced by
+ * clearing all_clay): translation, rotation and velocities in both axes, inside every cap.
+ * Only the summation order differs: 1e-12 relative. Beyond a cap the general path is taken
+ * (bit-identical results with and without the flag). */
+static void test_linear_fast_path(void)
+{
+    struct owt_soil *s = &soil_;
+    uniform_clay(s, 0.08);
+    CHECK(s->all_clay == 1);
+    const double q[4] = {2e-3, -1e-3, -3e-5, 2e-5}, v[4] = {1e-2, 5e-3, -2e-4, 1e-4};
+    double Qf[4], Qg[4];
+    owt_soil_genforce(s, q, v, 0.8, Qf);
+    s->all_clay = 0;
+    owt_soil_genforce(s, q, v, 0.8, Qg);
+    s->all_clay = 1;
+    for (int k = 0; k < 4; k++)
+        CHECK_REL(Qf[k], Qg[k], 1e-12);
+    const double qb[4] = {0.05, 0.0, 0.0, 0.0}; /* 50 mm: past the shallow caps */
+    owt_soil_genforce(s, qb, v, 0.8, Qf);
+    s->all_clay = 0;
+    owt_soil_genforce(s, qb, v, 0.8, Qg);
+    s->all_clay = 1;
+    for (int k = 0; k < 4; k++)
+        CHECK(Qf[k] == Qg[k]);
+}
+
 int main(void)
 {
     test_soft_clay();
@@ -449,6 +476,7 @@ int main(void)
     test_genforce_translation();
     test_layers();
     test_tangent_and_damping();
+    test_linear_fast_path();
     test_config();
     return CHECK_DONE();
 }

@@ -794,7 +794,10 @@ static void expand(const struct owt_model *m, const double *x, double *q, double
 static void wave_shapes(double z_msl, void *ctx, double *psi)
 {
     const struct owt_model *m = ctx;
-    psi[0] = tower_phi(m, z_msl, NULL, NULL);
+    /* phi1 without its derivatives (tower_phi computes those too) */
+    double h = (z_msl - m->p.z_flex_base_m) / m->L_flex_m;
+    h = h < 0.0 ? 0.0 : (h > 1.0 ? 1.0 : h);
+    psi[0] = owt_model_shape(m->p.tower_shape_coef, h, NULL, NULL);
     psi[1] = 1.0;
     psi[2] = z_msl - m->p.z_tip_m;
     psi[3] = z_msl > m->sec_z[0] ? z_msl - m->sec_z[0] : 0.0;

@@ -120,44 +120,45 @@ struct bem_ctx {
 
 /* ---- fast elementary functions for the windmill branch ----------------------------- */
 
-/* sin and cos of phi in [0, pi/2]: Taylor polynomials on |y| <= pi/4 (y = phi, or
- * pi/2 - phi with sin and cos swapped; the subtraction is exact by Sterbenz), truncated
- * where the first omitted term is < 1e-19: within a few ulp of libm, and the same bits on
- * every run. About 30 instructions against libm's 80-110 (callgrind). */
+/* sin and cos of phi in [0, pi/2]: y = phi, or pi/2 - phi (pi/2 to two doubles: the
+ * 6.1e-17 is pi/2 - fl(pi/2), so cos(fl(pi/2)) is 6.1e-17 as in libm, not 0, which would
+ * make k' infinite) with sin and cos swapped, then the minimax kernels of fdlibm on
+ * |y| <= pi/4 (__kernel_sin/__kernel_cos, the same coefficients): within 1 ulp of libm
+ * (checked on 1e6 points), same bits on every run, ~35 instructions against libm's 80-110. */
 static inline void sincos_q1(double phi, double *s, double *c)
 {
     int swap = phi > M_PI / 4;
-    /* pi/2 - phi with pi/2 to 2 doubles (6.1e-17 is pi/2 - fl(pi/2)): cos(fl(pi/2)) is
-     * 6.1e-17 as in libm, not 0, which would make the residual's k' infinite */
-    double y = swap ? (M_PI / 2 - phi) + 6.123233995736766e-17 : phi, y2 = y * y;
-    double sy = y * (1.0 + y2 * (-1.0 / 6.0 + y2 * (1.0 / 120.0 + y2 * (-1.0 / 5040.0 +
-                y2 * (1.0 / 362880.0 + y2 * (-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0 +
-                y2 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)))))))));
-    double cy = 1.0 + y2 * (-0.5 + y2 * (1.0 / 24.0 + y2 * (-1.0 / 720.0 + y2 * (1.0 / 40320.0 +
-                y2 * (-1.0 / 3628800.0 + y2 * (1.0 / 479001600.0 + y2 * (-1.0 / 87178291200.0 +
-                y2 * (1.0 / 20922789888000.0 + y2 * (-1.0 / 6402373705728000.0)))))))));
+    double y = swap ? (M_PI / 2 - phi) + 6.123233995736766e-17 : phi, z = y * y;
+    double sy = y + y * z * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 +
+                z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 +
+                z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+    double r = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
+               z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
+               z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+    double hz = 0.5 * z, w = 1.0 - hz;
+    double cy = w + (((1.0 - w) - hz) + z * r);
     *s = swap ? cy : sy;
     *c = swap ? sy : cy;
 }
 
-/* exp(x) for x in [-40, 0]: Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, Taylor to
- * r^14 (omitted term < 4e-19), scaled by 2^k through the exponent bits. */
+/* exp(x) for x in [-40, 0]: fdlibm's e_exp.c without its special cases: x = k ln2 + r
+ * (Cody-Waite, k rounded by the 1.5 * 2^52 shift instead of a floor() call), the degree-5
+ * minimax rational form for exp(r), scaled by 2^k through the exponent bits. Within 1 ulp
+ * of libm (checked on 1e6 points). */
 static inline double exp_neg(double x)
 {
-    /* k = nearest integer to x / ln2 by the 1.5 * 2^52 shift (round to nearest, exact for
-     * |x / ln2| < 2^51; no floor() call) */
     double kd = (x * 1.4426950408889634 + 6755399441055744.0) - 6755399441055744.0;
-    double r = (x - kd * 6.93147180369123816490e-01) - kd * 1.90821492927058770002e-10;
-    double e = 1.0 + r * (1.0 + r * (1.0 / 2.0 + r * (1.0 / 6.0 + r * (1.0 / 24.0 +
-               r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0 + r * (1.0 / 40320.0 +
-               r * (1.0 / 362880.0 + r * (1.0 / 3628800.0 + r * (1.0 / 39916800.0 +
-               r * (1.0 / 479001600.0 + r * (1.0 / 6227020800.0 + r * (1.0 / 87178291200.0))))))))))))));
+    double hi = x - kd * 6.93147180369123816490e-01, lo = kd * 1.90821492927058770002e-10;
+    double r = hi - lo, t = r * r;
+    double c = r - t * (1.66666666666666019037e-01 + t * (-2.77777777770155933842e-03 +
+               t * (6.61375632143793436117e-05 + t * (-1.65339022054652515390e-06 +
+               t * 4.13813679705723846039e-08))));
+    double e = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
     uint64_t bits = (uint64_t)(int64_t)(kd + 1023.0) << 52;
     double scale;
     memcpy(&scale, &bits, sizeof scale);
     return e * scale;
 }
-
 /* Prandtl's factor 2/pi acos(exp(-f)) for f >= 0 (NaN passes through to libm). For f > 40
  * it is 1 - 2.7e-18, i.e. 1.0 in double; for exp(-f) < 0.1 the series of asin to x^15 (the
  * first omitted term is < 2e-19) replaces acos: most elements are there for one of the two
@@ -198,11 +199,11 @@ static double bem_residual(struct bem_ctx *c, double phi)
     c->cn = cl * co + cd * s;
     c->ct = cl * s - cd * co;
     double as = fabs(s);
-    double F = 1.0;
-    if (c->tip_loss)
-        F *= prandtl(c->c_tip / as);
-    if (c->hub_loss)
-        F *= prandtl(c->c_hub / as);
+    double F = 1.0, ft = c->c_tip / as, fh = c->c_hub / as;
+    if (c->tip_loss && !(ft > 40.0)) /* else the factor is 1.0 (prandtl()) */
+        F = prandtl(ft);
+    if (c->hub_loss && !(fh > 40.0))
+        F *= prandtl(fh);
     if (F < 1e-12)
         F = 1e-12;
     double k = c->sigma_p * c->cn / (4.0 * F * s * s);

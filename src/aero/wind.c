@@ -174,7 +174,7 @@ static void locate(size_t n, double x0, double dx, double x, size_t *i, double *
         *i = n - 2;
         *f = 1.0;
     } else {
-        *i = (size_t)s;
+        *i = (size_t)(long)s; /* 0 <= s < n - 1: the signed conversion is one instruction */
         *f = s - (double)*i;
     }
 }
@@ -216,10 +216,11 @@ void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_
     double ft;
     if (w->periodic) {
         double per = (double)w->nt;
-        s -= per * floor(s / per);
+        if (s < 0.0 || s >= per) /* inside one period the wrap is the identity: no floor() */
+            s -= per * floor(s / per);
         if (!(s >= 0.0 && s < per))
             s = 0.0;
-        i0 = (size_t)s;
+        i0 = (size_t)(long)s;
         if (i0 >= w->nt)
             i0 = w->nt - 1;
         ft = s - (double)i0;

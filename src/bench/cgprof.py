@@ -146,7 +146,7 @@ PARTS = [
     ("whole step (owt_sim_step)", [("incl", "owt_sim_step")]),
     ("BEM rotor, all calls (owt_aero_loads)", [("incl", "owt_aero_loads")]),
     ("  of which inflow-angle root find (bem_solve / brent)", [("max", "bem_solve"), ("max", "brent")]),
-    ("  of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval")]),
+    ("  of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval"), ("src", "polar_lookup")]),
     ("  of which wind field interpolation (owt_wind_sample)", [("incl", "owt_wind_sample")]),
     ("Morison waves (owt_wave_integrate, with its wave_shapes callback)", [("incl", "owt_wave_integrate")]),
     ("soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent"), ("incl", "owt_soil_output")]),

@@ -1,19 +1,22 @@
 # The damper experiment matrix of DESIGN 2 (users' case 3): damper off / passive (the
-# turbine's tuned mass damper, 20 t at 0.16 Hz) / active (owt-ctl driving a 50 t reaction mass,
-# docs/experiments.md), fixed base versus soil-pile interaction with the paper's soil damping
-# 0 / 0.8 / 8 %, two mean wind speeds of an IEC class A turbulent field (the same seed in
-# every case) on the BEM rotor, the paper's regular wave. Full run: 24 cases x 300 s;
-# --quick: the three damper options at SPI 0.8 %, 11 m/s, 60 s.
+# turbine's 20 t tuned mass damper, retuned per foundation to Den Hartog's optimum) / active
+# (the same mass driven by owt-ctl, ctl_hmd.yaml: a hybrid mass damper, docs/experiments.md),
+# x fixed base / soil-pile interaction with the paper's soil damping 0 / 0.8 / 8 %, x two wind
+# cases of an IEC class A turbulent field (seed 1 in every case) on the BEM rotor with the
+# paper's regular wave: parked at 30 m/s (rotor stopped, blades at 80 deg; lightly aero-damped)
+# and operating at 11 m/s (schedule pitch; aero-damped). Full run: 24 cases x 300 s at 50 ms;
+# --quick: the three damper options, SPI 0.8 %, parked, 120 s (the ctest vcan check).
 experiment:
   title: "Tower damper matrix: IEA 22-MW monopile, turbulent wind, lock-step over the bus"
   emulator_config: ../default.yaml
-  controller_config: ctl_aero.yaml
-  bus_config: bus_lockstep.yaml
+  controller_config: ctl_hmd.yaml
+  bus_config: bus_lockstep50.yaml
   duration_s: 300
-  quick_duration_s: 60
+  quick_duration_s: 120
   settle_s: 30
-  dt_s: 0.02
-  set: [simulation.use_aero=true, wind.kind=turbulent, wind.duration_s=310, wind.dt_s=0.1]
+  dt_s: 0.05
+  set: [simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
+        wind.duration_s=310, wind.dt_s=0.1, wind.turb_seed=1]
   compare: damper
   baseline: off
   matrix:
@@ -21,16 +24,32 @@ experiment:
       options:
         - {name: off, ctl_mode: off, set: [turbine.damper.enabled=false]}
         - {name: passive, ctl_mode: off, set: [turbine.damper.enabled=true]}
-        - {name: active, ctl_mode: active,
-           set: [turbine.damper.enabled=true, turbine.damper.mass_kg=50000,
-                 turbine.damper.stiffness_Npm=5000, turbine.damper.damping_Nspm=5000]}
+        - {name: active, ctl_mode: active, set: [turbine.damper.enabled=true]}
+    # Den Hartog tuning of the 20 t mass per foundation from `owt-hil modal` (mu from the
+    # split of the two modes of an exactly tuned undamped absorber, docs/experiments.md):
+    #   fixed: f1 0.1642 Hz, mu 0.0121 -> f_d 0.1622 Hz, k 20775 N/m, zeta_d 6.62 %, c 2697 N s/m
+    #   SPI:   f1 0.1378 Hz, mu 0.0112 -> f_d 0.1363 Hz, k 14664 N/m, zeta_d 6.36 %, c 2178 N s/m
+    # (the SPI soil dashpots get omega1 explicitly: the start-up modal analysis cannot name
+    # the tower mode once a tuned absorber splits it)
     - dimension: foundation
       options:
-        - {name: fixed, quick: false, set: [simulation.fixed_base=true]}
-        - {name: spi0, quick: false, set: [soil.damping_ratio=0.0]}
-        - {name: spi0.8, set: [soil.damping_ratio=0.008]}
-        - {name: spi8, quick: false, set: [soil.damping_ratio=0.08]}
+        - {name: fixed, quick: false,
+           set: [simulation.fixed_base=true, turbine.damper.stiffness_Npm=20775,
+                 turbine.damper.damping_Nspm=2697],
+           ctl_set: [ctl.damper.band_Hz=0.1642, ctl.damper.disp_gain_Npm=2.8e4]}
+        - {name: spi0, quick: false,
+           set: [soil.damping_ratio=0.0, simulation.soil_omega1_radps=0.86582,
+                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
+        - {name: spi0.8,
+           set: [soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582,
+                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
+        - {name: spi8, quick: false,
+           set: [soil.damping_ratio=0.08, simulation.soil_omega1_radps=0.86582,
+                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
     - dimension: wind
       options:
-        - {name: 11mps, set: [wind.hub_speed_mps=11, simulation.schedule_wind_mps=11]}
-        - {name: 18mps, quick: false, set: [wind.hub_speed_mps=18, simulation.schedule_wind_mps=18]}
+        - {name: parked30, set: [wind.hub_speed_mps=30, simulation.rotor_speed_rpm=0,
+                                 simulation.pitch_deg=80, simulation.schedule_wind_mps=0]}
+        - {name: op11, quick: false,
+           set: [wind.hub_speed_mps=11, simulation.schedule_wind_mps=11],
+           ctl_set: [ctl.pitch.law=schedule]}

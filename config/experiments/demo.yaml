@@ -1,29 +1,34 @@
-# The demo (tools/demo): the emulator and the reference controller on vcan0, lock-step,
-# the IEA 22-MW monopile on silty clay (config/default.yaml) under the paper's regular wave
-# and a 20 kN fore-aft hub force oscillating at the first tower frequency (0.14 Hz with SPI):
-# a forced-resonance test, the case a tower damper is for. Damper off versus an active mass
-# damper driven by owt-ctl. Short enough for the User-Mode Linux guest (~100 lock-step steps
-# per second there): 2 x 6000 steps.
+# The demo (tools/demo): the emulator and the reference controller on vcan0, lock-step at
+# 50 ms, the IEA 22-MW monopile on the paper's silty clay (soil damping 0.8 %) with the
+# paper's regular wave (H 4 m, T 12 s) and 30 m/s IEC class A turbulence (seed 1, the same
+# field in every case) on the parked rotor (rotor stopped, blades at 80 deg): the lightly
+# aero-damped case where a tower damper matters (IEC DLC 6.x; docs/experiments.md). Damper off,
+# passive (the turbine's 20 t tuned mass damper at Den Hartog's optimum for the 0.1378 Hz
+# mode) and active (the same mass driven by owt-ctl: a hybrid mass damper). 3 x 6000 steps.
 experiment:
-  title: "Demo: active tower damper, IEA 22-MW monopile, lock-step over vcan0"
+  title: "Demo: hybrid tower damper, IEA 22-MW monopile, parked in 30 m/s turbulence, lock-step over vcan0"
   emulator_config: ../default.yaml
-  controller_config: ../ctl.yaml
-  bus_config: bus_lockstep.yaml
-  duration_s: 120
-  quick_duration_s: 40
-  settle_s: 20               # skip the start-up transient of the thrust step
-  dt_s: 0.02
-  set: [simulation.hub_force.kind=sine, simulation.hub_force.fa_N=0,
-        simulation.hub_force.amplitude_N=20000, simulation.hub_force.freq_Hz=0.14]
+  controller_config: ctl_hmd.yaml
+  bus_config: bus_lockstep50.yaml
+  duration_s: 300
+  quick_duration_s: 120
+  settle_s: 30               # skip the start-up transient
+  dt_s: 0.05
+  set: [simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
+        wind.duration_s=310, wind.dt_s=0.1, wind.turb_seed=1, wind.hub_speed_mps=30,
+        simulation.rotor_speed_rpm=0, simulation.pitch_deg=80, soil.damping_ratio=0.008,
+        simulation.soil_omega1_radps=0.86582]
   compare: damper
   baseline: off
   matrix:
     - dimension: damper
       options:
         - {name: off, ctl_mode: off, set: [turbine.damper.enabled=false]}
-        # an active mass damper: a 50 t reaction mass on a soft spring (0.05 Hz, well below the
-        # 0.14 Hz tower mode, so the actuator force, not the spring, moves it); see
-        # docs/experiments.md for why the turbine's tuned mass damper is not driven here
+        # Den Hartog for mu = 0.0112 (20 t on the 1.79e6 kg modal mass of the SPI mode):
+        # f_d = 0.1378 / (1 + mu) = 0.1363 Hz (k = 14664 N/m), zeta_d = 6.36 % (c = 2178 N s/m)
+        - {name: passive, ctl_mode: off,
+           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
+                 turbine.damper.damping_Nspm=2178]}
         - {name: active, ctl_mode: active,
-           set: [turbine.damper.enabled=true, turbine.damper.mass_kg=50000,
-                 turbine.damper.stiffness_Npm=5000, turbine.damper.damping_Nspm=5000]}
+           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
+                 turbine.damper.damping_Nspm=2178]}

@@ -9,8 +9,21 @@
  * accelerometer bias or drift cannot wind the estimate up (a "leaky", high-passed
  * integrator). With zeta = 1/sqrt(2) the high-pass part is Butterworth:
  * |s H(s)| = 1/sqrt(1 + (wc/w)^4). Discretised by the bilinear (Tustin) transform at dt_s.
- * The law is velocity feedback ("skyhook"):
- *     F = gain_Nspm * v_nacelle_est
+ * Optionally (band_Hz > 0) the estimate is band-passed around the tower mode,
+ *     B(s) = 2 zeta_b wb s / (s^2 + 2 zeta_b wb s + wb^2),   wb = 2 pi band_Hz,
+ * (unit gain and zero phase at band_Hz, -20 dB/decade on both sides), so the quasi-static
+ * response to turbulence and waves below the mode does not drive the stroke; and a band-
+ * passed displacement x_bp is formed from v_bp by a second leaky integrator like H. The law
+ * is velocity ("skyhook") plus displacement feedback:
+ *     F = gain_Nspm * v_bp + disp_gain_Npm * x_bp
+ *         + cancel_stiff_Npm * stroke + cancel_damp_Nspm * stroke_vel
+ * (v_bp = v_nacelle_est without the band-pass). The last two terms cancel part of the
+ * passive spring and dashpot of a tuned mass (k s + c s' act on the mass as -k s - c s'), so
+ * the actuator re-tunes a passive tuned mass damper into an active mass on a soft spring
+ * (k - cancel_stiff_Npm); with the actuator off the hardware stays a tuned mass damper. The displacement term is what an active
+ * force on a *tuned* mass needs: the mass answers a force at its own resonance 90 degrees
+ * late, so a force in phase with the nacelle displacement reaches the nacelle as damping
+ * (docs/experiments.md, the hybrid mass damper).
  * Sign convention (as OpenFAST's structural control, DESIGN.md 5): F is the actuator force
  * on the damper mass, its reaction -F acts on the nacelle, so a positive gain puts
  * -gain * v on the nacelle: damping. Then stroke protection and the force limit:
@@ -71,12 +84,23 @@ struct owt_ctl_damper_params {
     double stroke_soft_m;       /* start of stroke protection */
     double stroke_max_m;        /* no outward force beyond this (> stroke_soft_m) */
     double center_stiff_Npm;    /* centring stiffness beyond stroke_soft_m */
+    double band_Hz;             /* band-pass centre (0: no band-pass) */
+    double band_damping_ratio;  /* band-pass zeta_b (half-power bandwidth 2 zeta_b band_Hz) */
+    double disp_gain_Npm;       /* displacement feedback gain on x_bp */
+    double cancel_stiff_Npm;    /* part of the damper's passive spring the actuator cancels */
+    double cancel_damp_Nspm;    /* part of its passive dashpot the actuator cancels */
 };
 
-/* Force on the damper mass for one axis from the estimated nacelle velocity, the stroke and
- * the stroke velocity (pure function: mode, law, protection, limit). */
+/* Design the band-pass B(s) above by Tustin at dt_s. OWT_E_RANGE unless
+ * 0 < centre_Hz < 0.5/dt_s, damping_ratio > 0 and dt_s > 0. State zeroed. */
+int owt_ctl_band_filter_design(struct owt_ctl_biquad *f, double centre_Hz, double damping_ratio,
+                               double dt_s);
+
+/* Force on the damper mass for one axis from the (band-passed) nacelle velocity and
+ * displacement estimates, the stroke and the stroke velocity (pure function: mode, law,
+ * protection, limit). */
 double owt_ctl_damper_force(const struct owt_ctl_damper_params *p, double vel_est_mps,
-                            double stroke_m, double stroke_vel_mps);
+                            double disp_est_m, double stroke_m, double stroke_vel_mps);
 
 /* ---- pitch ---- */
 enum owt_ctl_pitch_law { OWT_CTL_PITCH_HOLD = 0, OWT_CTL_PITCH_SCHEDULE = 1,
@@ -122,7 +146,8 @@ struct owt_ctl_in {
 struct owt_ctl_out {
     double damper_force_N[2];      /* on the damper mass (reaction -F on the nacelle) */
     double pitch_cmd_rad;          /* collective */
-    double vel_est_mps[2];         /* the estimator's output, for logs */
+    double vel_est_mps[2];         /* the estimator's output (band-passed), for logs */
+    double disp_est_m[2];          /* band-passed displacement estimate, for logs */
     int damper_mode;               /* enum owt_ctl_damper_mode, as the bus's damper mode field */
     double damper_damp_Nspm;       /* PASSIVE: the dashpot the emulator applies itself */
 };
@@ -130,6 +155,8 @@ struct owt_ctl_out {
 struct owt_ctl {
     struct owt_ctl_params p;
     struct owt_ctl_biquad vel[2];
+    struct owt_ctl_biquad band[2];     /* identity when band_Hz is 0 */
+    struct owt_ctl_biquad disp[2];     /* leaky integrator v_bp -> x_bp */
     double wind_f_mps;
     double integ_rad;              /* PI integrator state (rad) */
     double hold_target_rad;        /* HOLD law target */
@@ -139,7 +166,8 @@ struct owt_ctl {
 };
 
 /* Defaults (IEA-22 scale; docs/experiments.md): dt 0.05 s, active damper gain 2e5 N s/m,
- * limit 5e5 N, corner 0.02 Hz, zeta 0.707, stroke soft 1.5 m / max 2.5 m, schedule law with
+ * limit 5e5 N, corner 0.02 Hz, zeta 0.707, no band-pass, no displacement feedback, stroke
+ * soft 1.5 m / max 2.5 m, schedule law with
  * an empty table (hold 0 rad until a table is loaded), PI tuning of docs/experiments.md. */
 void owt_ctl_params_default(struct owt_ctl_params *p);
 /* The `ctl` mapping of config/ctl.yaml (see that file for the keys; all optional). The

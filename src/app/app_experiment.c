@@ -29,7 +29,8 @@ static int copy_str(const struct owt_cfg_node *n, char *dst, size_t size, const 
     return 0;
 }
 
-static int load_sets(const struct owt_cfg_node *set, struct exp_option *x, struct owt_diag *d)
+static int load_list(const struct owt_cfg_node *set, char (*dst)[EXP_SET], size_t *n,
+                     struct owt_diag *d)
 {
     int rc = 0;
     if (owt_cfg_kind(set) != OWT_CFG_SEQ || owt_cfg_len(set) > EXP_MAX_SETS)
@@ -39,10 +40,15 @@ static int load_sets(const struct owt_cfg_node *set, struct exp_option *x, struc
         const char *v = owt_cfg_scalar(it);
         if (!v || !strchr(v, '='))
             return owt_cfg_error(it, d, "set: want 'dotted.key=value'");
-        rc = copy_str(it, x->set[i], sizeof x->set[i], v, d);
-        x->n_set = i + 1;
+        rc = copy_str(it, dst[i], EXP_SET, v, d);
+        *n = i + 1;
     }
     return rc;
+}
+
+static int load_sets(const struct owt_cfg_node *set, struct exp_option *x, struct owt_diag *d)
+{
+    return load_list(set, x->set, &x->n_set, d);
 }
 
 static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
@@ -64,9 +70,16 @@ static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struc
     }
     if (!rc)
         rc = owt_cfg_get_bool(o, "quick", OWT_CFG_OPTIONAL, 1, &x->quick, d);
+    x->ctl_config[0] = 0;
+    if (!rc && owt_cfg_child(o, "ctl_config"))
+        rc = owt_cfg_get_path(o, "ctl_config", OWT_CFG_REQUIRED, x->ctl_config,
+                              sizeof x->ctl_config, d);
     const struct owt_cfg_node *set = owt_cfg_child(o, "set");
     if (!rc && set)
         rc = load_sets(set, x, d);
+    const struct owt_cfg_node *cset = owt_cfg_child(o, "ctl_set");
+    if (!rc && cset)
+        rc = load_list(cset, x->ctl_set, &x->n_ctl_set, d);
     return rc;
 }
 
@@ -142,6 +155,9 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
                            "settle_s must be shorter than duration_s and quick_duration_s");
         goto out;
     }
+    if (owt_cfg_child(e, "ctl_set") &&
+        (rc = load_list(owt_cfg_child(e, "ctl_set"), s->common.ctl_set, &s->common.n_ctl_set, d)))
+        goto out;
     if (owt_cfg_child(e, "set") && (rc = load_sets(owt_cfg_child(e, "set"), &s->common, d)))
         goto out;
     const struct owt_cfg_node *mx = owt_cfg_child(e, "matrix");
@@ -205,12 +221,15 @@ size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, siz
             struct exp_case *c = &out[n];
             memset(c, 0, sizeof *c);
             c->ctl_mode = OWT_CTL_DAMPER_ACTIVE;
+            c->ctl_config = s->ctl_config;
             size_t len = 0;
             for (size_t k = 0; k < s->n_dim; k++) {
                 const struct exp_option *o = &s->dim[k].opt[idx[k]];
                 c->opt[k] = idx[k];
                 if (o->ctl_mode >= 0)
                     c->ctl_mode = o->ctl_mode;
+                if (o->ctl_config[0])
+                    c->ctl_config = o->ctl_config;
                 int w = snprintf(c->label + len, sizeof c->label - len, "%s%s", k ? "-" : "", o->name);
                 if (w > 0 && (size_t)w < sizeof c->label - len)
                     len += (size_t)w;
@@ -323,6 +342,12 @@ int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_
         about_mean(x, n, &mean_ss, &m->rms_ss_m, &m->peak_ss_m);
     else
         m->rms_ss_m = m->peak_ss_m = NAN;
+    m->stroke_fa_max_m = NAN;
+    if (column(t, "damper_stroke_m0", r0, n, x) == 0) {
+        m->stroke_fa_max_m = 0.0;
+        for (size_t i = 0; i < n; i++)
+            m->stroke_fa_max_m = fmax(m->stroke_fa_max_m, fabs(x[i]));
+    }
     rc = column(t, s->col_moment, r0, n, x);
     if (rc) {
         rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "column '%s' missing or not numeric",
@@ -353,21 +378,21 @@ int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_c
         fprintf(f, ",%s", s->dim[k].name);
     fprintf(f, ",ctl_mode,baseline,samples,mean_fa_m,rms_fa_m,peak_fa_m,df_Hz,rms_ss_m,peak_ss_m,"
                "mb_fa_min_Nm,mb_fa_max_Nm,del_fa_Nm,rms_fa_reduction_pct,peak_fa_reduction_pct,"
-               "del_fa_reduction_pct,rms_ss_reduction_pct\n");
+               "del_fa_reduction_pct,rms_ss_reduction_pct,stroke_fa_max_m\n");
     for (size_t i = 0; i < n; i++) {
         const struct exp_metrics *x = &m[i];
         const struct exp_metrics *b = c[i].baseline >= 0 ? &m[c[i].baseline] : NULL;
         fprintf(f, "%s", c[i].label);
         for (size_t k = 0; k < s->n_dim; k++)
             fprintf(f, ",%s", s->dim[k].opt[c[i].opt[k]].name);
-        fprintf(f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f\n",
+        fprintf(f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f,%.6g\n",
                 owt_ctl_damper_mode_name(c[i].ctl_mode), b ? c[c[i].baseline].label : "",
                 x->n, x->mean_fa_m, x->rms_fa_m, x->peak_fa_m, x->df_Hz, x->rms_ss_m,
                 x->peak_ss_m, x->mb_min_Nm, x->mb_max_Nm, x->del_Nm,
                 b ? exp_reduction_pct(x->rms_fa_m, b->rms_fa_m) : NAN,
                 b ? exp_reduction_pct(x->peak_fa_m, b->peak_fa_m) : NAN,
                 b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
-                b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN);
+                b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m);
     }
     return fclose(f) ? -errno_or_eio() : 0;
 }
@@ -389,11 +414,13 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
             s->dt_s, s->settle_s, s->dim[s->compare_dim].name,
             s->dim[s->compare_dim].opt[s->baseline_opt].name);
     fprintf(f, "| case | ctl | RMS fa (m) | peak fa (m) | DF (Hz) | RMS ss (m) | Mb fa min (MNm) | "
-               "Mb fa max (MNm) | DEL fa (MNm) |\n|---|---|---|---|---|---|---|---|---|\n");
+               "Mb fa max (MNm) | DEL fa (MNm) | max stroke fa (m) |\n"
+               "|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < n; i++)
-        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g |\n", c[i].label,
+        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.3g |\n", c[i].label,
                 owt_ctl_damper_mode_name(c[i].ctl_mode), m[i].rms_fa_m, m[i].peak_fa_m, m[i].df_Hz,
-                m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6, m[i].del_Nm / 1e6);
+                m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6, m[i].del_Nm / 1e6,
+                m[i].stroke_fa_max_m);
     fprintf(f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | DEL fa | "
                "RMS ss | plot |\n|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < n; i++) {

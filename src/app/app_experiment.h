@@ -11,7 +11,7 @@
 
 #define EXP_MAX_DIMS 6
 #define EXP_MAX_OPTS 8
-#define EXP_MAX_SETS 8
+#define EXP_MAX_SETS 16
 #define EXP_MAX_CASES 128
 #define EXP_NAME 64
 #define EXP_SET 256
@@ -21,8 +21,11 @@ struct exp_option {
     char name[EXP_NAME];
     int ctl_mode;                     /* enum owt_ctl_damper_mode, -1 when not given */
     int quick;                        /* 1: part of a --quick run */
+    char ctl_config[EXP_PATH];        /* owt-ctl --config for this option ("" = the experiment's) */
     size_t n_set;
     char set[EXP_MAX_SETS][EXP_SET];  /* emulator overrides "dotted.key=value" */
+    size_t n_ctl_set;
+    char ctl_set[EXP_MAX_SETS][EXP_SET]; /* owt-ctl --set overrides "ctl.dotted.key=value" */
 };
 
 struct exp_dim {
@@ -50,6 +53,7 @@ struct exp_case {
     char label[EXP_SET];              /* option names joined by '-' */
     size_t opt[EXP_MAX_DIMS];
     int ctl_mode;
+    const char *ctl_config;           /* borrowed from the spec: the last option that names one */
     int baseline;                     /* index of the baseline case in the list, or -1 */
 };
 
@@ -60,6 +64,7 @@ struct exp_metrics {
     double df_Hz;                     /* dominant frequency of the fa displacement */
     double rms_ss_m, peak_ss_m;       /* NaN when the column is absent */
     double mb_min_Nm, mb_max_Nm, del_Nm; /* tower-base fa moment extremes, DEL (m 4, 1 Hz) */
+    double stroke_fa_max_m;           /* max |damper stroke fa| (NaN when not logged) */
 };
 
 /* Load and validate the `experiment` mapping of path; errors name file and line. */

@@ -24,7 +24,7 @@
 
 const char cmd_experiment_summary[] = "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
 
-#define EX_ARGV 96
+#define EX_ARGV 192
 
 struct ex_args {
     const char *file, *bus, *out;
@@ -173,10 +173,25 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         }
     }
     ev[k] = NULL;
-    char *cv[] = {ctl, "--bus", (char *)x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
-                  "--mode", (char *)owt_ctl_damper_mode_name(c->ctl_mode), "--config",
-                  (char *)s->ctl_config, "--dbc", (char *)s->dbc, "--map", (char *)s->busmap,
-                  "--csv", ccsv, NULL};
+    if (k + 3 >= EX_ARGV) {
+        fprintf(stderr, "experiment: too many --set for case %s\n", c->label);
+        return 1;
+    }
+    char *cv[EX_ARGV];
+    const char *cfixed[] = {ctl, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
+                            "--mode", owt_ctl_damper_mode_name(c->ctl_mode), "--config",
+                            c->ctl_config, "--dbc", s->dbc, "--map", s->busmap, "--csv", ccsv};
+    size_t kc = 0;
+    for (size_t j = 0; j < sizeof cfixed / sizeof cfixed[0]; j++)
+        cv[kc++] = (char *)cfixed[j];
+    for (size_t d = 0; d <= s->n_dim; d++) {
+        const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+        for (size_t j = 0; j < o->n_ctl_set && kc + 3 < EX_ARGV; j++) {
+            cv[kc++] = "--set";
+            cv[kc++] = (char *)o->ctl_set[j];
+        }
+    }
+    cv[kc] = NULL;
     pid_t pe = spawn(ev, eout);
     if (pe < 0) {
         fprintf(stderr, "experiment: fork: %s\n", strerror(errno));

@@ -33,6 +33,26 @@ int owt_ctl_vel_filter_design(struct owt_ctl_biquad *f, double corner_Hz, double
     return 0;
 }
 
+int owt_ctl_band_filter_design(struct owt_ctl_biquad *f, double centre_Hz, double damping_ratio,
+                               double dt_s)
+{
+    if (!(dt_s > 0) || !(centre_Hz > 0) || !(centre_Hz < 0.5 / dt_s) || !(damping_ratio > 0) ||
+        !isfinite(dt_s) || !isfinite(damping_ratio))
+        return OWT_E_RANGE;
+    /* B(s) = 2 z wb s / (s^2 + 2 z wb s + wb^2): the velocity filter's denominator, numerator
+     * 2 z wb K (1 - z^-2). Centre prewarped (wb = K tan(w dt / 2)) so that the discrete
+     * filter has unit gain and zero phase exactly at centre_Hz. */
+    double k = 2.0 / dt_s, wb = k * tan(PI_ * centre_Hz * dt_s);
+    double a0 = k * k + 2.0 * damping_ratio * wb * k + wb * wb;
+    memset(f, 0, sizeof *f);
+    f->b0 = 2.0 * damping_ratio * wb * k / a0;
+    f->b1 = 0.0;
+    f->b2 = -f->b0;
+    f->a1 = 2.0 * (wb * wb - k * k) / a0;
+    f->a2 = (k * k - 2.0 * damping_ratio * wb * k + wb * wb) / a0;
+    return 0;
+}
+
 double owt_ctl_biquad_step(struct owt_ctl_biquad *f, double x)
 {
     double y = f->b0 * x + f->b1 * f->x1 + f->b2 * f->x2 - f->a1 * f->y1 - f->a2 * f->y2;
@@ -65,12 +85,13 @@ void owt_ctl_biquad_response(const struct owt_ctl_biquad *f, double freq_Hz, dou
 }
 
 double owt_ctl_damper_force(const struct owt_ctl_damper_params *p, double vel_est_mps,
-                            double stroke_m, double stroke_vel_mps)
+                            double disp_est_m, double stroke_m, double stroke_vel_mps)
 {
     double f_N;
     switch (p->mode) {
     case OWT_CTL_DAMPER_ACTIVE:
-        f_N = p->gain_Nspm * vel_est_mps;
+        f_N = p->gain_Nspm * vel_est_mps + p->disp_gain_Npm * disp_est_m +
+              p->cancel_stiff_Npm * stroke_m + p->cancel_damp_Nspm * stroke_vel_mps;
         break;
     case OWT_CTL_DAMPER_PASSIVE:
         f_N = -p->passive_damp_Nspm * stroke_vel_mps;
@@ -128,6 +149,11 @@ void owt_ctl_params_default(struct owt_ctl_params *p)
     d->stroke_soft_m = 1.5;
     d->stroke_max_m = 2.5;
     d->center_stiff_Npm = 2.0e5;
+    d->band_Hz = 0.0;
+    d->band_damping_ratio = 0.5;
+    d->disp_gain_Npm = 0.0;
+    d->cancel_stiff_Npm = 0.0;
+    d->cancel_damp_Nspm = 0.0;
     struct owt_ctl_pitch_params *q = &p->pitch;
     q->law = OWT_CTL_PITCH_SCHEDULE;
     q->hold_rad = 0.0;
@@ -230,6 +256,20 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
         if (!rc)
             rc = owt_cfg_get_double(dm, "center_stiff_Npm", 0, x->center_stiff_Npm, 0, big,
                                     &x->center_stiff_Npm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "band_Hz", 0, x->band_Hz, 0, 100, &x->band_Hz, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "band_damping_ratio", 0, x->band_damping_ratio, 1e-3, 10,
+                                    &x->band_damping_ratio, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "disp_gain_Npm", 0, x->disp_gain_Npm, -big, big,
+                                    &x->disp_gain_Npm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "cancel_stiff_Npm", 0, x->cancel_stiff_Npm, -big, big,
+                                    &x->cancel_stiff_Npm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "cancel_damp_Nspm", 0, x->cancel_damp_Nspm, -big, big,
+                                    &x->cancel_damp_Nspm, d);
         if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
             rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m") : dm,
                                d, "stroke_max_m must exceed stroke_soft_m");
@@ -288,6 +328,16 @@ int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch
     for (int i = 0; i < 2; i++) {
         int rc = owt_ctl_vel_filter_design(&c->vel[i], d->corner_Hz, d->filter_damping_ratio,
                                            p->dt_s);
+        if (!rc)
+            rc = owt_ctl_vel_filter_design(&c->disp[i], d->corner_Hz, d->filter_damping_ratio,
+                                           p->dt_s);
+        if (!rc && d->band_Hz > 0)
+            rc = owt_ctl_band_filter_design(&c->band[i], d->band_Hz, d->band_damping_ratio,
+                                            p->dt_s);
+        else if (!rc) {
+            memset(&c->band[i], 0, sizeof c->band[i]);
+            c->band[i].b0 = 1.0; /* identity */
+        }
         if (rc)
             return rc;
     }
@@ -347,8 +397,11 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
     }
     for (int i = 0; i < 2; i++) {
         double v = owt_ctl_biquad_step(&c->vel[i], finite_or_0(in->nacelle_accel_mps2[i]));
+        v = owt_ctl_biquad_step(&c->band[i], v);
+        double x = owt_ctl_biquad_step(&c->disp[i], v);
         out->vel_est_mps[i] = v;
-        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, v,
+        out->disp_est_m[i] = x;
+        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, v, x,
                                                       finite_or_0(in->damper_stroke_m[i]),
                                                       finite_or_0(in->damper_vel_mps[i]));
     }

@@ -42,6 +42,8 @@ struct args {
     int lockstep, mode, quiet;
     unsigned long long steps;
     double timeout_s, dt_s;
+    const char *sets[32];
+    int n_sets;
 };
 
 static void usage(FILE *f)
@@ -49,7 +51,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
             "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
-            "               [--csv FILE]\n"
+            "               [--csv FILE] [--set ctl.key=value]...\n"
             "               [--backend socketcan] [-q]\n"
             "  The reference controller: active tower damper + pitch law over CAN.\n"
             "  --config  controller settings (default config/ctl.yaml)\n"
@@ -59,7 +61,8 @@ static void usage(FILE *f)
             "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
             "  --mode    damper mode, overrides the config; --dt S the step, overrides the config\n"
             "  --timeout seconds to wait for an answer before giving up (default 30)\n"
-            "  --csv     write the controller's inputs and outputs per step\n");
+            "  --csv     write the controller's inputs and outputs per step\n"
+            "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
 }
 
 static int parse(int argc, char **argv, struct args *a)
@@ -101,6 +104,13 @@ static int parse(int argc, char **argv, struct args *a)
             a->map = v;
         else if (!strcmp(o, "--csv"))
             a->csv = v;
+        else if (!strcmp(o, "--set")) {
+            if (a->n_sets >= (int)(sizeof a->sets / sizeof a->sets[0])) {
+                fprintf(stderr, "owt-ctl: too many --set\n");
+                return 2;
+            }
+            a->sets[a->n_sets++] = v;
+        }
         else if (!strcmp(o, "--mode")) {
             a->mode = owt_ctl_damper_mode_parse(v);
             if (a->mode < 0) {
@@ -166,6 +176,9 @@ static int setup(struct run *r)
     int rc = owt_cfg_load(r->a.config, &r->cfg, &d);
     if (rc)
         return report_diag("config", rc, &d), 2;
+    for (int k = 0; k < r->a.n_sets; k++)
+        if ((rc = owt_cfg_set(r->cfg, r->a.sets[k], &d)))
+            return report_diag("--set", rc, &d), 2;
     const struct owt_cfg_node *c = owt_cfg_child(owt_cfg_root(r->cfg), "ctl");
     rc = owt_ctl_params_from_cfg(c, &p, &d);
     if (rc)

@@ -107,26 +107,26 @@ static void test_force_law(void)
     d.stroke_max_m = 2.0;
     d.center_stiff_Npm = 1e4;
     /* sign: nacelle moving +x at 1 m/s -> +1e5 N on the damper mass, -1e5 N on the nacelle */
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0, 0), 1e5, 0);
-    CHECK_NEAR(owt_ctl_damper_force(&d, -0.5, 0, 0), -5e4, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, 0, 0), 1e5, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, -0.5, 0.0, 0, 0), -5e4, 0);
     /* force limit, both signs */
-    CHECK_NEAR(owt_ctl_damper_force(&d, 10.0, 0, 0), 3e5, 0);
-    CHECK_NEAR(owt_ctl_damper_force(&d, -10.0, 0, 0), -3e5, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 10.0, 0.0, 0, 0), 3e5, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, -10.0, 0.0, 0, 0), -3e5, 0);
     /* stroke protection: at 1.5 m (half way) the outward part is halved, and the centring
      * force -1e4 * 0.5 = -5e3 N is added */
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 1.5, 0), 0.5e5 - 5e3, 1e-9);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, 1.5, 0), 0.5e5 - 5e3, 1e-9);
     /* an inward force is not derated */
-    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 1.5, 0), -1e5 - 5e3, 1e-9);
+    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 0.0, 1.5, 0), -1e5 - 5e3, 1e-9);
     /* at and beyond the end: no outward force, only centring */
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 2.0, 0), -1e4, 1e-9);
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, -2.5, 0), 1e5 + 1.5e4, 1e-9); /* inward + centring */
-    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, -2.5, 0), 1.5e4, 1e-9);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, 2.0, 0), -1e4, 1e-9);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, -2.5, 0), 1e5 + 1.5e4, 1e-9); /* inward + centring */
+    CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 0.0, -2.5, 0), 1.5e4, 1e-9);
     /* modes */
     d.mode = OWT_CTL_DAMPER_OFF;
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 1.9, 1.0), 0, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, 1.9, 1.0), 0, 0);
     d.mode = OWT_CTL_DAMPER_PASSIVE;
     d.passive_damp_Nspm = 2e4;
-    CHECK_NEAR(owt_ctl_damper_force(&d, 5.0, 0, 0.5), -1e4, 0);
+    CHECK_NEAR(owt_ctl_damper_force(&d, 5.0, 0.0, 0, 0.5), -1e4, 0);
     CHECK(owt_ctl_damper_mode_parse("active") == OWT_CTL_DAMPER_ACTIVE);
     CHECK(owt_ctl_damper_mode_parse("passive") == OWT_CTL_DAMPER_PASSIVE);
     CHECK(owt_ctl_damper_mode_parse("off") == OWT_CTL_DAMPER_OFF);

@@ -4,7 +4,9 @@
  * wind field (owt/wind.h) and the steady-state operating schedule. Each call of
  * owt_aero_loads() solves Ning's single-equation BEM residual in the inflow angle on every
  * element of every blade (Prandtl tip/hub loss, Buhl high-induction correction) by a
- * bracketed Brent root find, which always converges. The relative velocity includes the
+ * secant/Newton iteration warm-started from the previous call (tolerance 1e-5 rad, loads
+ * corrected to second order), falling back to Ning's bracketed Brent root find, which
+ * always converges. The relative velocity includes the
  * structure's own motion (hub fore-aft/side-side, blade flap and edge) so aerodynamic
  * damping appears. Model choices and measured accuracy: docs/model-aero.md.
  *
@@ -77,8 +79,8 @@ struct owt_aero_out {
 /* Loads on every element for the given state. pn/pt may be NULL (then only the totals are
  * produced). Returns 0, or OWT_E_RANGE for a non-finite input. RT-safe: no alloc.
  * State carried between calls (so the result depends on the call history, deterministically):
- * the inflow angles warm-start the root finds (same root to 1e-10 rad wherever the residual
- * has a single root in its bracket), and the
+ * the inflow angles and residual slopes warm-start the root finds (loads within ~1e-7
+ * relative of the 1e-10 rad root wherever the residual has a single root nearby), and the
  * blade's static elastic twist (torsion model) is refined by aero.torsion_passes_count
  * fixed-point passes per call starting from the previous call's twist; each pass removes
  * about 93 % of the remaining error, so a steady state converges over a few calls.

@@ -4,9 +4,11 @@
  * (S. A. Ning, "A simple solution method for the blade element momentum equations with
  * guaranteed convergence", Wind Energy 17, 2014; the CCBlade formulation): for phi in
  * (0, pi/2] (windmill), else [-pi/4, 0) (propeller brake), else (pi/2, pi), with Prandtl
- * tip and hub loss and Buhl's high-induction correction, bracketed and solved with Brent's
- * method. Precone and the blade's prebend enter as a local cone angle (CCBlade): the
- * normal velocity is Vx cos(cone), loads are resolved back along the rotor axis.
+ * tip and hub loss and Buhl's high-induction correction. Solved per element by a secant
+ * warm-started from the previous call (newton_solve), falling back to Ning's brackets with
+ * Brent's method (bem_solve) whenever it leaves the windmill branch or stalls. Precone and
+ * the blade's prebend enter as a local cone angle (CCBlade): the normal velocity is
+ * Vx cos(cone), loads are resolved back along the rotor axis.
  * Also the quasi-static blade torsion (update_torsion). Construction: bem_build.c.
  * docs/model-aero.md gives every choice and the accuracy against the IEA-22 steady states. */
 #include "owt/aero.h"

@@ -1,5 +1,6 @@
-/* test_aero_bem_ref: the fast BEM solver (warm-started safeguarded Newton, tabulated polars,
- * cheap tip/hub loss) against loads recorded from the original solver (Brent from a
+/* test_aero_bem_ref: the fast BEM solver (warm-started safeguarded secant with second-order
+ * load correction, bucket-indexed polars, inlined sin/cos/exp and tip/hub loss; Brent as the
+ * fallback) against loads recorded from the original solver (Brent from a
  * +-0.003 rad bracket, x-tolerance 1e-10 rad, binary-search polars, 2 torsion passes per
  * call) at commit 1ba350b (src/aero unchanged up to c395c37), for the same sequence of
  * calls: the IEA-22 steady-state points (torsion and rigid) and two turbulent runs that
@@ -234,9 +235,9 @@ int main(int argc, char **argv)
     double per_el_steady = (double)ev_steady / ((double)c_steady * 3.0 * (double)n);
     printf("residual evaluations per element and call: turbulent %.2f, steady %.2f\n",
            per_el_turb, per_el_steady);
-    /* torsion on: 1 pass per call, so one solve per element; Newton from the previous call's
-     * phi takes 2-3 evaluations (measured 2.1-2.4); bound 4 so a regression to bracketing
-     * every element (>= 7) fails */
+    /* torsion on, 2 passes: two solves per element and call, the floor is 2 evaluations
+     * (measured 2.54 turbulent, 2.41 steady including the cold first call; the original
+     * Brent took about 19); bound 4 so a regression to bracketing every element fails */
     CHECK(per_el_turb > 1.0 && per_el_turb < 4.0);
     CHECK(per_el_steady > 0.5 && per_el_steady < 4.0);
 

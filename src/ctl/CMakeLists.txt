@@ -25,5 +25,6 @@ endif()
 # vcan: closed loop over the bus, resim (match and divergence), canplayer + python-can on our
 # logs, owt-hil replay of the shared logs (tests/ops/closed_loop.sh), one guest boot.
 owt_vcan_test(ops_closed_loop ${OWT_SOURCE_DIR}/tests/ops/closed_loop.sh COUNT 2)
-# vcan: the demo's experiment (--quick), reduction asserted from metrics.csv.
-owt_vcan_test(ops_experiment_demo ${OWT_SOURCE_DIR}/tests/ops/experiment.sh COUNT 1)
+# vcan: the damper matrix (--quick: off/passive/active, parked rotor in 30 m/s turbulence,
+# the reduction asserted from metrics.csv) and the lock-step free decay, one guest boot.
+owt_vcan_test(ops_experiment_damper ${OWT_SOURCE_DIR}/tests/ops/experiment.sh COUNT 1)

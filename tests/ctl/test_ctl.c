@@ -4,6 +4,8 @@
  * through a single-DOF tower (added damping c / (2 m w)), the pitch schedule from the IEA-22
  * table, the PI law and the rate limit, and config/ctl.yaml. */
 #include <complex.h>
+#include <math.h>
+#include <string.h>
 
 #include "check.h"
 #include "owt/cfg.h"
@@ -200,6 +202,198 @@ static void test_closed_loop_sign(void)
     CHECK(z_neg < z_off);
 }
 
+static void test_band_filter(void)
+{
+    struct owt_ctl_biquad b;
+    const double dt = 0.05, fb = 0.1378, zb = 0.5;
+    CHECK(owt_ctl_band_filter_design(&b, 0.0, zb, dt) == OWT_E_RANGE);
+    CHECK(owt_ctl_band_filter_design(&b, 10.0, zb, dt) == OWT_E_RANGE); /* above Nyquist */
+    CHECK(owt_ctl_band_filter_design(&b, fb, 0.0, dt) == OWT_E_RANGE);
+    CHECK_OK(owt_ctl_band_filter_design(&b, fb, zb, dt));
+    double mag, ph;
+    /* the centre is prewarped: unit gain and zero phase there, to rounding */
+    owt_ctl_biquad_response(&b, fb, dt, &mag, &ph);
+    CHECK_NEAR(mag, 1.0, 1e-12);
+    CHECK_NEAR(ph, 0.0, 1e-12);
+    /* elsewhere the discrete response is the analog B(j wa) at the prewarped frequency
+     * wa = (2/T) tan(w T / 2), with wb prewarped the same way (Tustin: exact to rounding) */
+    const double freqs[] = {0.01, 0.05, 0.095, 0.2, 1.0};
+    for (size_t k = 0; k < sizeof freqs / sizeof freqs[0]; k++) {
+        double w = 2 * PI_ * freqs[k], wa = 2.0 / dt * tan(w * dt / 2.0);
+        double wb = 2.0 / dt * tan(PI_ * fb * dt);
+        double complex ba = 2 * zb * wb * I * wa / (-wa * wa + 2 * zb * wb * I * wa + wb * wb);
+        owt_ctl_biquad_response(&b, freqs[k], dt, &mag, &ph);
+        CHECK_REL(mag, cabs(ba), 1e-9);
+        CHECK_NEAR(ph, carg(ba), 1e-9);
+    }
+    /* the quasi-static response to turbulence (0.095 Hz at 11 m/s) passes at 0.64 of its
+     * amplitude, the wave frequency 0.0833 Hz at 0.52, 0.01 Hz at 0.07: a real band-pass */
+    owt_ctl_biquad_response(&b, 0.01, dt, &mag, &ph);
+    CHECK(mag < 0.08);
+    /* a constant input gives no output in steady state (B(0) = 0) */
+    owt_ctl_biquad_reset(&b);
+    double y = 0;
+    for (int i = 0; i < 20000; i++)
+        y = owt_ctl_biquad_step(&b, 1.0);
+    CHECK_NEAR(y, 0.0, 1e-9);
+}
+
+/* Tower (modal mass M, stiffness K, damping C) with a tuned mass m on k, c at the top,
+ * stroke s relative to the nacelle, actuator force F on the mass and -F on the nacelle:
+ *   M x'' = -K x - C x' + k s + c s' - F,   m (x'' + s'') = -k s - c s' + F.
+ * State z = (x, s, x', s'). */
+struct hmd_plant {
+    double M, K, C, m, k, c;
+};
+
+static void hmd_rhs(const struct hmd_plant *p, const double z[4], double f, double dz[4])
+{
+    double xa = (-p->K * z[0] - p->C * z[2] + p->k * z[1] + p->c * z[3] - f) / p->M;
+    dz[0] = z[2];
+    dz[1] = z[3];
+    dz[2] = xa;
+    dz[3] = (-p->k * z[1] - p->c * z[3] + f) / p->m - xa;
+}
+
+/* integral of x^2 over the free decay from x = x0 (RK4 at dt, F from the law held over a
+ * step as on the bus); with_ctl 0: F = 0. Also the largest |stroke|. */
+static double hmd_decay_x2(const struct hmd_plant *p, const struct owt_ctl_params *cp,
+                           int with_ctl, double x0, double t_end_s, double *stroke_max)
+{
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, cp, 0));
+    double z[4] = {x0, 0, 0, 0}, dz[4], h = cp->dt_s, sum = 0, f = 0;
+    *stroke_max = 0;
+    hmd_rhs(p, z, 0, dz);
+    size_t n = (size_t)llround(t_end_s / h);
+    for (size_t i = 0; i < n; i++) {
+        struct owt_ctl_in in = {{dz[2], 0}, {z[1], 0}, {z[3], 0}, 0, 0, 0};
+        struct owt_ctl_out out;
+        owt_ctl_step(&c, &in, &out);
+        f = with_ctl ? out.damper_force_N[0] : 0.0;
+        double k1[4], k2[4], k3[4], k4[4], t[4];
+        hmd_rhs(p, z, f, k1);
+        for (int j = 0; j < 4; j++)
+            t[j] = z[j] + h / 2 * k1[j];
+        hmd_rhs(p, t, f, k2);
+        for (int j = 0; j < 4; j++)
+            t[j] = z[j] + h / 2 * k2[j];
+        hmd_rhs(p, t, f, k3);
+        for (int j = 0; j < 4; j++)
+            t[j] = z[j] + h * k3[j];
+        hmd_rhs(p, t, f, k4);
+        double x_old = z[0];
+        for (int j = 0; j < 4; j++)
+            z[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+        /* trapezoid of x^2 over the step */
+        sum += 0.5 * h * (x_old * x_old + z[0] * z[0]);
+        *stroke_max = fmax(*stroke_max, fabs(z[1]));
+        hmd_rhs(p, z, f, dz);
+    }
+    return sum;
+}
+
+/* The closed form of the passive case: integral of x^2 = z0' P z0 with A' P + P A = -e1 e1'
+ * (Lyapunov), solved as the 16 x 16 Kronecker system by Gaussian elimination. */
+static double hmd_lyap_x2(const struct hmd_plant *p, double x0)
+{
+    double A[4][4];
+    for (int j = 0; j < 4; j++) {
+        double e[4] = {0, 0, 0, 0}, d[4];
+        e[j] = 1;
+        hmd_rhs(p, e, 0, d);
+        for (int i = 0; i < 4; i++)
+            A[i][j] = d[i];
+    }
+    double G[16][17];
+    memset(G, 0, sizeof G);
+    /* (A' P + P A)_{ab} = sum_i A_{ia} P_{ib} + P_{ai} A_{ib}; unknown P_{ab} at 4a + b */
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+            int r = 4 * a + b;
+            for (int i = 0; i < 4; i++) {
+                G[r][4 * i + b] += A[i][a];
+                G[r][4 * a + i] += A[i][b];
+            }
+            G[r][16] = (a == 0 && b == 0) ? -1.0 : 0.0;
+        }
+    for (int col = 0; col < 16; col++) {
+        int piv = col;
+        for (int r = col + 1; r < 16; r++)
+            if (fabs(G[r][col]) > fabs(G[piv][col]))
+                piv = r;
+        for (int k = 0; k < 17; k++) {
+            double t = G[col][k];
+            G[col][k] = G[piv][k];
+            G[piv][k] = t;
+        }
+        for (int r = 0; r < 16; r++)
+            if (r != col) {
+                double q = G[r][col] / G[col][col];
+                for (int k = col; k < 17; k++)
+                    G[r][k] -= q * G[col][k];
+            }
+    }
+    return x0 * x0 * G[0][16] / G[0][0];
+}
+
+/* Equivalent damping ratio of a free decay from its integral of x^2: for a single DOF from
+ * x0 at rest, integral = x0^2 (1 + 4 zeta^2) / (4 zeta w); solved for zeta. */
+static double zeta_from_x2(double x2, double x0, double w)
+{
+    double r = x0 * x0 / (4 * w * x2); /* zeta / (1 + 4 zeta^2) */
+    return (1 - sqrt(1 - 16 * r * r)) / (8 * r);
+}
+
+static void test_hybrid_mass_damper(void)
+{
+    /* The SPI tower of the demo: f1 0.1378 Hz, modal mass 1.79e6 kg (mu of 20 t = 0.0112,
+     * from the modal split, docs/experiments.md), zeta 0.3 %; 20 t at Den Hartog's optimum
+     * (f_d = f1/(1+mu), zeta_d = sqrt(3 mu / (8 (1+mu)^3))), the law of ctl_hmd.yaml. */
+    const double w1 = 2 * PI_ * 0.1378, M = 1.79e6, md = 2.0e4, mu = md / M;
+    const double wd = w1 / (1 + mu), zd = sqrt(3 * mu / (8 * pow(1 + mu, 3)));
+    struct hmd_plant none = {M, M * w1 * w1, 2 * 0.003 * M * w1, 1e-6, 0, 0};
+    struct hmd_plant tmd = {M, M * w1 * w1, 2 * 0.003 * M * w1, md, md * wd * wd, 2 * zd * md * wd};
+    CHECK_REL(tmd.k, 14664, 2e-3); /* the values written in damper_matrix.yaml */
+    CHECK_REL(tmd.c, 2178, 2e-3);
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    p.dt_s = 0.05;
+    p.pitch.law = OWT_CTL_PITCH_HOLD;
+    p.damper.band_Hz = 0.1378;
+    p.damper.band_damping_ratio = 0.5;
+    p.damper.disp_gain_Npm = 2.0e4;
+    p.damper.gain_Nspm = -2.0e4;
+    p.damper.force_max_N = 3.0e4;
+    p.damper.stroke_soft_m = 1.4;
+    p.damper.stroke_max_m = 1.8;
+    const double x0 = 0.05, t_end = 4000;
+    double smax;
+    /* no absorber: the single-DOF closed form (RK4 at 145 steps per period: 1e-6; the
+     * trapezoid 1e-4; what is left after 4000 s e^{-2 zeta w t} = 1e-9) */
+    double x2_off = hmd_decay_x2(&none, &p, 0, x0, t_end, &smax);
+    CHECK_REL(zeta_from_x2(x2_off, x0, w1), 0.003, 1e-3);
+    /* passive: the Lyapunov closed form of the 2-DOF system (same error budget) */
+    double x2_pas = hmd_decay_x2(&tmd, &p, 0, x0, t_end, &smax);
+    CHECK_REL(x2_pas, hmd_lyap_x2(&tmd, x0), 1e-3);
+    double z_pas = zeta_from_x2(x2_pas, x0, w1);
+    /* active: the law adds damping on top of the tuned absorber ... */
+    double x2_act = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &smax);
+    double z_act = zeta_from_x2(x2_act, x0, w1);
+    /* ... and with both gains of the wrong sign it takes damping away */
+    p.damper.disp_gain_Npm = -2.0e4;
+    p.damper.gain_Nspm = 2.0e4;
+    double s_neg, x2_neg = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &s_neg);
+    double z_neg = zeta_from_x2(x2_neg, x0, w1);
+    printf("hybrid mass damper free decay: zeta_eq off %.5f, passive %.5f, active %.5f "
+           "(stroke max %.3f m for x0 %.3g m), wrong sign %.5f\n",
+           zeta_from_x2(x2_off, x0, w1), z_pas, z_act, smax, x0, z_neg);
+    CHECK(z_pas > 5 * 0.003);
+    CHECK(z_act > 1.05 * z_pas); /* measured 1.12: the law adds about 0.35 % of damping */
+    CHECK(z_neg < z_pas);
+    CHECK(smax < 1.4); /* within the soft stroke limit: the law stayed linear */
+}
+
 static void test_pitch(void)
 {
     struct owt_ctl_params p;
@@ -291,6 +485,8 @@ int main(void)
     test_bias_rejection();
     test_force_law();
     test_closed_loop_sign();
+    test_band_filter();
+    test_hybrid_mass_damper();
     test_pitch();
     test_config();
     return CHECK_DONE();

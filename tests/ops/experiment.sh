@@ -1,8 +1,15 @@
 #!/bin/bash
-# experiment.sh BUILD_DIR: `owt-hil experiment config/experiments/demo.yaml --quick` on vcan0
-# (two lock-step closed-loop cases through owt-ctl), then checks from metrics.csv that the
-# active damper reduces the RMS fore-aft nacelle displacement against the undamped case under
-# the same forcing, and that the report and plots exist. Never asserts on timing.
+# experiment.sh BUILD_DIR: the closed-loop damper experiments on vcan0 in one guest boot.
+#  1. `owt-hil experiment config/experiments/damper_matrix.yaml --quick`: damper off / passive /
+#     active (hybrid mass damper, owt-ctl) on the SPI tower (soil damping 0.8 %), parked rotor in
+#     30 m/s IEC class A turbulence and the paper's 4 m / 12 s wave, the same seeds in every
+#     case, lock-step at 50 ms; from metrics.csv: the active damper reduces the RMS fore-aft
+#     nacelle displacement against the undamped case (and against the passive one), inside the
+#     stroke.
+#  2. `config/experiments/free_decay.yaml`: ring-down after a 100 kN hub force step, the sign
+#     convention end to end: log decrement off = the modal damping, passive and active add
+#     damping, the active law with its gains negated removes it.
+# Never asserts on timing.
 set -u
 B=$1
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -11,28 +18,66 @@ trap 'rm -rf "$T"' EXIT
 fail=0 pass=0
 ok() { pass=$((pass + 1)); echo "ok: $*"; }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# value of column $3 in the row whose case is $2 of metrics.csv $1
+col() { awk -F, -v k="$2" -v n="$3" 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
+                                      $c["case"] == k {print $c[n]}' "$1"; }
+# awk condition on the values a, b
+cond() { awk -v a="$1" -v b="${2:-0}" "BEGIN {exit !($3)}"; }
 
-"$B/owt-hil" experiment "$SRC/config/experiments/demo.yaml" --quick --bus vcan0 --out "$T/out"
+# 1. the quick matrix
+"$B/owt-hil" experiment "$SRC/config/experiments/damper_matrix.yaml" --quick --bus vcan0 --out "$T/m"
 rc=$?
-[ $rc -eq 0 ] && ok "experiment exit 0" || bad "experiment exit $rc"
-M=$T/out/metrics.csv
+[ $rc -eq 0 ] && ok "matrix --quick exit 0" || bad "matrix --quick exit $rc"
+M=$T/m/metrics.csv
 if [ -r "$M" ]; then
   cat "$M"
-  # columns by name: case, rms_fa_m, rms_fa_reduction_pct
-  red=$(awk -F, 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
-                 $c["case"] == "active" {print $c["rms_fa_reduction_pct"]}' "$M")
-  rms_off=$(awk -F, 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
-                     $c["case"] == "off" {print $c["rms_fa_m"]}' "$M")
-  echo "active: RMS fa reduction $red % (off: rms $rms_off m)"
-  # Expected about 21 %: in the 20-40 s window of a resonance build-up the amplitude grows as
-  # (1 - exp(-zeta w t)) / zeta, zeta 1 % undamped vs ~2.6 % with the 6e4 N s/m feedback on a
-  # ~1.5e6 kg modal mass. A reduction above 10 % shows the loop damps; a sign error amplifies.
-  awk -v r="$red" 'BEGIN {exit !(r > 10 && r < 80)}' && ok "active reduces RMS fa by $red %" || bad "RMS fa reduction $red %"
-  awk -v x="$rms_off" 'BEGIN {exit !(x > 0.01)}' && ok "baseline is excited (rms $rms_off m)" || bad "baseline rms $rms_off"
+  off=$(col "$M" off-spi0.8-parked30 rms_fa_m)
+  pas=$(col "$M" passive-spi0.8-parked30 rms_fa_m)
+  act=$(col "$M" active-spi0.8-parked30 rms_fa_m)
+  red=$(col "$M" active-spi0.8-parked30 rms_fa_reduction_pct)
+  red_p=$(col "$M" passive-spi0.8-parked30 rms_fa_reduction_pct)
+  stroke=$(col "$M" active-spi0.8-parked30 stroke_fa_max_m)
+  echo "rms fa: off $off, passive $pas (-$red_p %), active $act (-$red %), active stroke max $stroke m"
+  # Measured 35.4 % (passive 29.7 %): the tower mode of the parked rotor carries most of the
+  # response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active
+  # path removes the damping instead (free decay below) and raises the RMS.
+  cond "$red" "" 'a > 15 && a < 80' && ok "active reduces RMS fa vs off by $red %" || bad "active RMS fa reduction $red %"
+  cond "$red_p" "" 'a > 10' && ok "passive reduces RMS fa vs off by $red_p %" || bad "passive RMS fa reduction $red_p %"
+  # measured 0.0730 vs 0.0794 m: the active force adds to the tuned absorber
+  cond "$act" "$pas" 'a < b' && ok "active RMS fa $act < passive $pas" || bad "active $act >= passive $pas"
+  # inside the stroke protection (1.4 m soft, end-stops at 2 m): the law stayed linear
+  cond "$stroke" "" 'a > 0.1 && a < 1.4' && ok "active stroke max $stroke m" || bad "active stroke max $stroke m"
 else
   bad "no metrics.csv"
 fi
-grep -q "Reduction against the baseline" "$T/out/report.md" 2>/dev/null && ok "report.md written" || bad "report.md"
-[ -s "$T/out/plots/active.png" ] && ok "plot written" || bad "no plots/active.png"
+grep -q "Reduction against the baseline" "$T/m/report.md" 2>/dev/null && ok "report.md written" || bad "report.md"
+[ -s "$T/m/plots/active-spi0.8-parked30.png" ] && ok "plot written" || bad "no plot of the active case"
+
+# 2. free decay
+"$B/owt-hil" experiment "$SRC/config/experiments/free_decay.yaml" --bus vcan0 --out "$T/d"
+rc=$?
+[ $rc -eq 0 ] && ok "free decay exit 0" || bad "free decay exit $rc"
+D=$T/d
+if [ -r "$D/metrics.csv" ]; then
+  w1=0.86582  # 2 pi 0.1378 Hz, owt-hil modal
+  read -r z_off f_off _ _ < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/off/timeseries.csv" 5 $w1)
+  read -r _ _ _ ze_pas < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/passive/timeseries.csv" 5 $w1)
+  read -r _ _ _ ze_act < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/active/timeseries.csv" 5 $w1)
+  r_pas=$(col "$D/metrics.csv" passive rms_fa_m)
+  r_flip=$(col "$D/metrics.csv" flipped rms_fa_m)
+  echo "free decay: off zeta $z_off at $f_off Hz; zeta_eq passive $ze_pas, active $ze_act; rms passive $r_pas, flipped $r_flip"
+  # owt-hil modal (SPI, soil 0.8 %): 0.1378 Hz, zeta 0.3128 %; measured 0.314 %. 10 %: the
+  # regression over ~15 peaks of a signal resolved to 1e-4 m, and the soil dashpot's
+  # stiffness-proportional damping is exact only for the first mode.
+  cond "$z_off" "" 'a > 0.9 * 0.003128 && a < 1.1 * 0.003128' && ok "off: log decrement zeta $z_off = modal 0.3128 %" || bad "off zeta $z_off"
+  cond "$f_off" "" 'a > 0.1358 && a < 0.1398' && ok "off: ring-down at $f_off Hz" || bad "off frequency $f_off"
+  # Den Hartog for mu 0.0112: ~3 % (the 2-DOF closed form of tests/ctl gives 2.82 %);
+  # measured 3.02 %, active 3.24 %
+  cond "$ze_pas" "" 'a > 0.02' && ok "passive: zeta_eq $ze_pas" || bad "passive zeta_eq $ze_pas"
+  cond "$ze_act" "$ze_pas" 'a > b' && ok "active adds damping: $ze_act > $ze_pas" || bad "active zeta_eq $ze_act <= passive $ze_pas"
+  cond "$r_flip" "$r_pas" 'a > b' && ok "negated gains remove damping: rms $r_flip > $r_pas" || bad "flipped rms $r_flip <= passive $r_pas"
+else
+  bad "no free-decay metrics.csv"
+fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

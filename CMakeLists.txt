@@ -22,7 +22,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototype
 # GCC's snprintf truncation analysis depends on the optimisation level (the -O0 sanitizer
 # build sees different "may be truncated" cases than the release build); every such call is
 # bounded by its size argument, so these stay visible as warnings but do not fail the build.
-add_compile_options(-Wno-error=format-truncation)
+add_compile_options($<$<C_COMPILER_ID:GNU>:-Wno-error=format-truncation>)
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 if(OWT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

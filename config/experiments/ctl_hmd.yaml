@@ -17,6 +17,9 @@ ctl:
     force_max_N: 3.0e4         # about 10 x the largest force the law asks in the demo
     corner_Hz: 0.02            # estimator corner (leaky integrators)
     filter_damping_ratio: 0.7071
+    gain_stroke_start_m: 1.2   # stroke-aware gain: the feedback backs off when the |stroke|
+    gain_stroke_zero_m: 1.6    # envelope passes 1.2 m, none at 1.6 m (operating rotor: the
+    stroke_env_s: 30.0         # passive absorber alone reaches 1.8 m there)
     stroke_soft_m: 1.4         # stroke protection (turbine.yaml end-stops at 2 m)
     stroke_max_m: 1.8
     center_stiff_Npm: 1.0e5

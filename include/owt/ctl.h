@@ -20,7 +20,12 @@
  * (v_bp = v_nacelle_est without the band-pass). The last two terms cancel part of the
  * passive spring and dashpot of a tuned mass (k s + c s' act on the mass as -k s - c s'), so
  * the actuator re-tunes a passive tuned mass damper into an active mass on a soft spring
- * (k - cancel_stiff_Npm); with the actuator off the hardware stays a tuned mass damper. The displacement term is what an active
+ * (k - cancel_stiff_Npm); with the actuator off the hardware stays a tuned mass damper.
+ * Stroke-aware gain (owt_ctl_step): when the peak envelope of |stroke| (instant attack,
+ * exponential decay with stroke_env_s) exceeds gain_stroke_start_m, v_bp and x_bp are scaled
+ * down linearly, to 0 at gain_stroke_zero_m: where the passive absorber alone already uses
+ * the stroke (the operating rotor's large sub-resonant motion) the active part backs off
+ * before the stroke protection and the end-stops are reached. The displacement term is what an active
  * force on a *tuned* mass needs: the mass answers a force at its own resonance 90 degrees
  * late, so a force in phase with the nacelle displacement reaches the nacelle as damping
  * (docs/experiments.md, the hybrid mass damper).
@@ -89,6 +94,10 @@ struct owt_ctl_damper_params {
     double disp_gain_Npm;       /* displacement feedback gain on x_bp */
     double cancel_stiff_Npm;    /* part of the damper's passive spring the actuator cancels */
     double cancel_damp_Nspm;    /* part of its passive dashpot the actuator cancels */
+    double gain_stroke_start_m; /* stroke-aware gain: the feedback terms are scaled by      */
+    double gain_stroke_zero_m;  /* (zero - env) / (zero - start) clamped to [0, 1], env the  */
+    double stroke_env_s;        /* |stroke| peak envelope decaying with this time constant;  */
+                                /* gain_stroke_zero_m <= 0: off                             */
 };
 
 /* Design the band-pass B(s) above by Tustin at dt_s. OWT_E_RANGE unless
@@ -148,6 +157,7 @@ struct owt_ctl_out {
     double pitch_cmd_rad;          /* collective */
     double vel_est_mps[2];         /* the estimator's output (band-passed), for logs */
     double disp_est_m[2];          /* band-passed displacement estimate, for logs */
+    double gain_scale[2];          /* stroke-aware gain factor applied this step (0..1) */
     int damper_mode;               /* enum owt_ctl_damper_mode, as the bus's damper mode field */
     double damper_damp_Nspm;       /* PASSIVE: the dashpot the emulator applies itself */
 };
@@ -157,6 +167,7 @@ struct owt_ctl {
     struct owt_ctl_biquad vel[2];
     struct owt_ctl_biquad band[2];     /* identity when band_Hz is 0 */
     struct owt_ctl_biquad disp[2];     /* leaky integrator v_bp -> x_bp */
+    double stroke_env_m[2];            /* stroke-aware gain: |stroke| peak envelope */
     double wind_f_mps;
     double integ_rad;              /* PI integrator state (rad) */
     double hold_target_rad;        /* HOLD law target */

@@ -154,6 +154,9 @@ void owt_ctl_params_default(struct owt_ctl_params *p)
     d->disp_gain_Npm = 0.0;
     d->cancel_stiff_Npm = 0.0;
     d->cancel_damp_Nspm = 0.0;
+    d->gain_stroke_start_m = 0.0;
+    d->gain_stroke_zero_m = 0.0;
+    d->stroke_env_s = 30.0;
     struct owt_ctl_pitch_params *q = &p->pitch;
     q->law = OWT_CTL_PITCH_SCHEDULE;
     q->hold_rad = 0.0;
@@ -270,6 +273,18 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
         if (!rc)
             rc = owt_cfg_get_double(dm, "cancel_damp_Nspm", 0, x->cancel_damp_Nspm, -big, big,
                                     &x->cancel_damp_Nspm, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "gain_stroke_start_m", 0, x->gain_stroke_start_m, 0, 100,
+                                    &x->gain_stroke_start_m, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "gain_stroke_zero_m", 0, x->gain_stroke_zero_m, 0, 100,
+                                    &x->gain_stroke_zero_m, d);
+        if (!rc)
+            rc = owt_cfg_get_double(dm, "stroke_env_s", 0, x->stroke_env_s, 1e-3, 1e5,
+                                    &x->stroke_env_s, d);
+        if (!rc && x->gain_stroke_zero_m > 0 && !(x->gain_stroke_zero_m > x->gain_stroke_start_m))
+            rc = owt_cfg_error(owt_cfg_child(dm, "gain_stroke_zero_m") ? owt_cfg_child(dm, "gain_stroke_zero_m") : dm,
+                               d, "gain_stroke_zero_m must exceed gain_stroke_start_m");
         if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
             rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m") : dm,
                                d, "stroke_max_m must exceed stroke_soft_m");
@@ -323,7 +338,9 @@ int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch
     const struct owt_ctl_pitch_params *q = &p->pitch;
     if (!(d->force_max_N >= 0) || !(d->stroke_max_m > d->stroke_soft_m) ||
         !(q->pitch_max_rad > q->pitch_min_rad) || !(q->rate_max_radps > 0) ||
-        !(q->theta_k_rad > 0) || !(q->wind_filter_s >= 0) || q->n_sched > OWT_CTL_MAX_SCHED)
+        !(q->theta_k_rad > 0) || !(q->wind_filter_s >= 0) || q->n_sched > OWT_CTL_MAX_SCHED ||
+        !(d->stroke_env_s > 0) ||
+        (d->gain_stroke_zero_m > 0 && !(d->gain_stroke_zero_m > d->gain_stroke_start_m)))
         return OWT_E_RANGE;
     for (int i = 0; i < 2; i++) {
         int rc = owt_ctl_vel_filter_design(&c->vel[i], d->corner_Hz, d->filter_damping_ratio,
@@ -358,6 +375,18 @@ static double finite_or_0(double x)
 static double clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : x > hi ? hi : x;
+}
+
+/* The stroke-aware gain factor of axis i (owt/ctl.h); updates the envelope. */
+static double stroke_gain_scale(struct owt_ctl *c, int i, double stroke_m)
+{
+    const struct owt_ctl_damper_params *d = &c->p.damper;
+    double env = c->stroke_env_m[i] * exp(-c->p.dt_s / d->stroke_env_s);
+    c->stroke_env_m[i] = env = fmax(env, fabs(stroke_m));
+    if (!(d->gain_stroke_zero_m > 0) || env <= d->gain_stroke_start_m)
+        return 1.0;
+    return clamp((d->gain_stroke_zero_m - env) / (d->gain_stroke_zero_m - d->gain_stroke_start_m),
+                 0.0, 1.0);
 }
 
 static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
@@ -401,7 +430,9 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
         double x = owt_ctl_biquad_step(&c->disp[i], v);
         out->vel_est_mps[i] = v;
         out->disp_est_m[i] = x;
-        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, v, x,
+        double sc = stroke_gain_scale(c, i, finite_or_0(in->damper_stroke_m[i]));
+        out->gain_scale[i] = sc;
+        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, sc * v, sc * x,
                                                       finite_or_0(in->damper_stroke_m[i]),
                                                       finite_or_0(in->damper_vel_mps[i]));
     }

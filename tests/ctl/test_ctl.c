@@ -394,6 +394,50 @@ static void test_hybrid_mass_damper(void)
     CHECK(smax < 1.4); /* within the soft stroke limit: the law stayed linear */
 }
 
+static void test_stroke_aware_gain(void)
+{
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    p.dt_s = 0.05;
+    p.pitch.law = OWT_CTL_PITCH_HOLD;
+    p.damper.gain_stroke_start_m = 1.2;
+    p.damper.gain_stroke_zero_m = 1.6;
+    p.damper.stroke_env_s = 30.0;
+    p.damper.stroke_soft_m = 5.0; /* keep the stroke protection out of the way */
+    p.damper.stroke_max_m = 6.0;
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    struct owt_ctl_in in = {{0, 0}, {1.0, -1.4}, {0, 0}, 0, 0, 0};
+    struct owt_ctl_out out;
+    owt_ctl_step(&c, &in, &out);
+    CHECK_NEAR(out.gain_scale[0], 1.0, 0);           /* below the start */
+    CHECK_NEAR(out.gain_scale[1], (1.6 - 1.4) / 0.4, 1e-12); /* linear: 0.5 */
+    /* the envelope holds the peak and decays as e^{-t/tau}: after n more steps at stroke 0,
+     * env = 1.4 e^{-n dt / tau} */
+    in.damper_stroke_m[0] = in.damper_stroke_m[1] = 0;
+    for (int n = 1; n <= 100; n++) {
+        owt_ctl_step(&c, &in, &out);
+        double env = 1.4 * exp(-n * 0.05 / 30.0);
+        double want = env <= 1.2 ? 1.0 : (1.6 - env) / 0.4;
+        CHECK_NEAR(out.gain_scale[1], want, 1e-12);
+    }
+    in.damper_stroke_m[1] = 1.7; /* beyond zero: no feedback at all */
+    owt_ctl_step(&c, &in, &out);
+    CHECK_NEAR(out.gain_scale[1], 0.0, 0);
+    CHECK_NEAR(out.damper_force_N[1], 0.0, 0);
+    /* off by default */
+    owt_ctl_params_default(&p);
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    in.damper_stroke_m[1] = 3.0;
+    owt_ctl_step(&c, &in, &out);
+    CHECK_NEAR(out.gain_scale[1], 1.0, 0);
+    /* zero must exceed start */
+    owt_ctl_params_default(&p);
+    p.damper.gain_stroke_start_m = 1.6;
+    p.damper.gain_stroke_zero_m = 1.2;
+    CHECK(owt_ctl_init(&c, &p, 0) == OWT_E_RANGE);
+}
+
 static void test_pitch(void)
 {
     struct owt_ctl_params p;
@@ -487,6 +531,7 @@ int main(void)
     test_closed_loop_sign();
     test_band_filter();
     test_hybrid_mass_damper();
+    test_stroke_aware_gain();
     test_pitch();
     test_config();
     return CHECK_DONE();

@@ -60,9 +60,11 @@ rc=$?
 D=$T/d
 if [ -r "$D/metrics.csv" ]; then
   w1=0.86582  # 2 pi 0.1378 Hz, owt-hil modal
-  read -r z_off f_off _ _ < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/off/timeseries.csv" 5 $w1)
-  read -r _ _ _ ze_pas < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/passive/timeseries.csv" 5 $w1)
-  read -r _ _ _ ze_act < <(python3 "$SRC/tests/ops/decay.py" "$D/cases/active/timeseries.csv" 5 $w1)
+  # (no process substitution: the guest has no /dev/fd)
+  decay() { python3 "$SRC/tests/ops/decay.py" "$D/cases/$1/timeseries.csv" 5 $w1; }
+  set -- $(decay off); z_off=${1:-nan} f_off=${2:-nan}
+  set -- $(decay passive); ze_pas=${4:-nan}
+  set -- $(decay active); ze_act=${4:-nan}
   r_pas=$(col "$D/metrics.csv" passive rms_fa_m)
   r_flip=$(col "$D/metrics.csv" flipped rms_fa_m)
   echo "free decay: off zeta $z_off at $f_off Hz; zeta_eq passive $ze_pas, active $ze_act; rms passive $r_pas, flipped $r_flip"

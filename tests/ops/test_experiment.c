@@ -20,6 +20,7 @@ static const char spec_text[] =
     "  quick_duration_s: 20\n"
     "  settle_s: 10\n"
     "  dt_s: 0.05\n"
+    "  ctl_set: [ctl.damper.force_max_N=3e4]\n"
     "  compare: damper\n"
     "  baseline: off\n"
     "  matrix:\n"
@@ -31,7 +32,8 @@ static const char spec_text[] =
     "    - dimension: wind\n"
     "      options:\n"
     "        - {name: 8mps, set: [wind.mean_speed_mps=8]}\n"
-    "        - {name: 14mps, set: [wind.mean_speed_mps=14], quick: false}\n";
+    "        - {name: 14mps, set: [wind.mean_speed_mps=14], quick: false,\n"
+    "           ctl_set: [ctl.pitch.law=schedule], ctl_config: ctl14.yaml}\n";
 
 static void write_file(const char *path, const char *text)
 {
@@ -69,6 +71,13 @@ int main(void)
     CHECK_EQ_I64(c[0].baseline, -1);
     CHECK_EQ_I64(c[5].baseline, 1); /* off-14mps */
     CHECK_EQ_I64(c[2].baseline, 0); /* passive-8mps */
+    /* owt-ctl overrides: experiment-wide and per option; an option's ctl_config wins */
+    CHECK_EQ_U64(s.common.n_ctl_set, 1);
+    CHECK_STR(s.common.ctl_set[0], "ctl.damper.force_max_N=3e4");
+    CHECK_EQ_U64(s.dim[1].opt[1].n_ctl_set, 1);
+    CHECK_STR(s.dim[1].opt[1].ctl_set[0], "ctl.pitch.law=schedule");
+    CHECK(strstr(c[0].ctl_config, "/ctl.yaml") != NULL && strstr(c[0].ctl_config, dir) != NULL);
+    CHECK(strstr(c[5].ctl_config, "/ctl14.yaml") != NULL && strstr(c[5].ctl_config, dir) != NULL);
     n = exp_expand(&s, 1, c, EXP_MAX_CASES);
     CHECK_EQ_U64(n, 2);
     CHECK_STR(c[1].label, "active-8mps");

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "sim_fixture.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
 #include "owt/simulator.h"
@@ -68,26 +69,7 @@ static const double ref[NCASE][NSAMP][NQ] = {
 
 static struct owt_sim *make_sim(const char *const *sets)
 {
-    char path[1024], msg[1200];
-    struct owt_diag d;
-    memset(&d, 0, sizeof d);
-    struct owt_cfg *c = NULL;
-    check_source_path(path, sizeof path, "config/default.yaml");
-    if (owt_cfg_load(path, &c, &d)) {
-        fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-        return NULL;
-    }
-    for (int k = 0; sets[k]; k++)
-        if (owt_cfg_set(c, sets[k], &d)) {
-            fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-            owt_cfg_free(&c);
-            return NULL;
-        }
-    struct owt_sim *s = NULL;
-    if (owt_sim_create(owt_cfg_root(c), NULL, &s, &d))
-        fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-    owt_cfg_free(&c);
-    return s;
+    return sim_fixture(sets, NULL);
 }
 
 static int run_case(int c, double out[NSAMP][NQ], double peak[NQ])

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "sim_fixture.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
 #include "owt/modal.h"
@@ -18,27 +19,11 @@ static struct owt_modal_result R;
 
 static struct owt_sim *make_sim(const char *const *sets, int fixed, double xi)
 {
-    char path[1024], msg[1200];
-    struct owt_diag d;
-    memset(&d, 0, sizeof d);
-    struct owt_cfg *c = NULL;
-    check_source_path(path, sizeof path, "config/default.yaml");
-    if (owt_cfg_load(path, &c, &d)) {
-        fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-        return NULL;
-    }
-    for (int k = 0; sets && sets[k]; k++)
-        if (owt_cfg_set(c, sets[k], &d))
-            fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = fixed;
     o.soil_damping_ratio = xi;
-    struct owt_sim *s = NULL;
-    if (owt_sim_create(owt_cfg_root(c), &o, &s, &d))
-        fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-    owt_cfg_free(&c);
-    return s;
+    return sim_fixture(sets, &o);
 }
 
 static double mode_f(struct owt_model *m, const char *name, double *zeta)

@@ -8,36 +8,18 @@
 #include <string.h>
 
 #include "check.h"
+#include "sim_fixture.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
 #include "owt/simulator.h"
 
 static struct owt_sim *make_sim(const char *const *sets, const char *integrator, int fixed)
 {
-    char path[1024], msg[1200];
-    struct owt_diag d;
-    memset(&d, 0, sizeof d);
-    struct owt_cfg *c = NULL;
-    check_source_path(path, sizeof path, "config/default.yaml");
-    if (owt_cfg_load(path, &c, &d)) {
-        fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-        return NULL;
-    }
-    for (int k = 0; sets && sets[k]; k++)
-        if (owt_cfg_set(c, sets[k], &d)) {
-            fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-            owt_cfg_free(&c);
-            return NULL;
-        }
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.integrator = integrator;
     o.fixed_base = fixed;
-    struct owt_sim *s = NULL;
-    if (owt_sim_create(owt_cfg_root(c), &o, &s, &d))
-        fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-    owt_cfg_free(&c);
-    return s;
+    return sim_fixture(sets, &o);
 }
 
 /* Parked rotor, heavy structural damping so the response settles, no waves, no P-delta

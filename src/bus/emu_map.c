@@ -392,8 +392,8 @@ int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_di
             return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected key=value", tok);
         *eq = 0;
         const char *val = eq + 1;
-        uint64_t u;
-        double x;
+        uint64_t u = 0;
+        double x = 0.0;
         int bad = 0;
         if (!strcmp(tok, "p")) {
             bad = parse_dbl(val, &x) < 0 || x <= 0 || x > 1;

@@ -2,6 +2,7 @@
 owt_library(aero SOURCES bem.c bem_build.c wind.c wind_gen.c bts.c rng.c pitch.c
             LIBS owt_core PkgConfig::FFTW3 PkgConfig::LAPACKE)
 owt_test(aero_bem ${OWT_SOURCE_DIR}/tests/aero/test_aero_bem.c LIBS owt_aero TIMEOUT 60)
+owt_test(aero_bem_rigid ${OWT_SOURCE_DIR}/tests/aero/test_aero_bem_rigid.c LIBS owt_aero TIMEOUT 120)
 owt_test(aero_wind ${OWT_SOURCE_DIR}/tests/aero/test_aero_wind.c LIBS owt_aero TIMEOUT 60)
 owt_test(aero_pitch ${OWT_SOURCE_DIR}/tests/aero/test_aero_pitch.c LIBS owt_aero)
 # the `owt-hil wind` command: a small field is written; bad arguments exit with status 2

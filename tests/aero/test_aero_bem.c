@@ -1,6 +1,7 @@
-/* test_aero_bem: the BEM rotor on a rigid structure in steady uniform wind, against the
- * IEA-22 steady states (OpenFAST 5-24 m/s, HAWC2 25 m/s), plus aerodynamic damping and the
- * schedule. */
+/* test_aero_bem: the BEM rotor with the blade-torsion model on a rigid structure in steady
+ * uniform wind, against the aeroelastic IEA-22 steady states (OpenFAST 5-24 m/s, HAWC2
+ * 25 m/s), plus aerodynamic damping and the schedule. The rigid-blade rotor against the
+ * rigid-rotor references (WISDEM table, ROSCO surfaces): test_aero_bem_rigid. */
 #include <math.h>
 
 #include "check.h"

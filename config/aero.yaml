@@ -15,6 +15,8 @@ prebend: true                             # BlCrvAC slope adds to the local cone
 air_density_kgpm3: 1.225
 tip_loss: true
 hub_loss: true
+induction_off_tsr_ratio: 1.0                    # no induction at tip-speed ratio <= 1 (parked, idling)
+induction_full_tsr_ratio: 2.0                   # full BEM from 2 (operation: 4.2 at 25 m/s), smooth between
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
 torsion_file: iea22/blade_beamdyn_6x6.csv # GJ = K66: quasi-static blade torsion (see docs)
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)

@@ -48,6 +48,7 @@ struct owt_aero {
     int have_prev;
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
     int tip_loss, hub_loss;
+    double ind_tsr_off, ind_tsr_full; /* induction weight vs tip-speed ratio (owt_aero_loads) */
     /* schedule */
     size_t ns;
     double *s_wind_mps, *s_pitch_rad, *s_omega_radps;

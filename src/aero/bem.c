@@ -423,8 +423,18 @@ static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy
  * along their secant slope over the last two evaluations (or, when the first evaluation
  * already converged, the slope stored by this element's previous solve): the loads are
  * then second-order accurate in the angle tolerance, and carry no lag of one call. */
-static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
-                         double vy, double theta, double L[3])
+static void bare_loads(const struct owt_aero *a, const struct bem_ctx *c, size_t i, double vx,
+                       double vy, double theta, double L[3])
+{
+    struct bem_state st = {.phi = atan2(vx, vy)};
+    st.cl = aero_polar_eval(c->pol, st.phi - theta, &st.cd, &st.cm);
+    st.sin_phi = sin(st.phi);
+    st.cos_phi = cos(st.phi);
+    state_loads(a, i, vx, vy, theta, &st, L);
+}
+
+static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
+                             double vy, double theta, double L[3])
 {
     int bad = 0;
     c->theta_rad = theta;
@@ -472,15 +482,34 @@ static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i,
         state_loads(a, i, vx, vy, theta, &c->st, L);
         return bad;
     }
-    /* no meaningful momentum balance (inflow reversed or rotor stopped): the bare airfoil in
-     * the geometric inflow, no induction */
-    struct bem_state st = {.phi = atan2(vx, vy)};
-    st.cl = aero_polar_eval(c->pol, st.phi - theta, &st.cd, &st.cm);
-    st.sin_phi = sin(st.phi);
-    st.cos_phi = cos(st.phi);
+    /* no meaningful momentum balance (inflow reversed): the bare airfoil in the geometric
+     * inflow, no induction */
     a->phi_prev[j][i] = -1.0;
-    state_loads(a, i, vx, vy, theta, &st, L);
+    bare_loads(a, c, i, vx, vy, theta, L);
     return 0;
+}
+
+/* One element with the rotor's induction weight s_ind in [0, 1] (owt_aero_loads: 0 for a
+ * parked or idling rotor, 1 in operation, a smooth blend of the two load sets between). */
+static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
+                         double vy, double theta, double s_ind, double L[3])
+{
+    if (s_ind >= 1.0)
+        return solve_element_bem(a, c, j, i, vx, vy, theta, L);
+    c->pol = &a->pol[i];
+    double Lb[3];
+    bare_loads(a, c, i, vx, vy, theta, Lb);
+    if (s_ind <= 0.0) {
+        a->phi_prev[j][i] = -1.0;
+        L[0] = Lb[0];
+        L[1] = Lb[1];
+        L[2] = Lb[2];
+        return 0;
+    }
+    int bad = solve_element_bem(a, c, j, i, vx, vy, theta, L);
+    for (int k = 0; k < 3; k++)
+        L[k] = s_ind * L[k] + (1.0 - s_ind) * Lb[k];
+    return bad;
 }
 
 /* Static torsion of one blade from the pitching moments: torque carried at element i,
@@ -520,6 +549,17 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);
     out->hub_wind_mps = uvw[0];
+    /* Induction only for a turning rotor: the momentum balance is the rotor's, and with the
+     * rotor parked or idling the tangential inflow of an element is its own edgewise
+     * velocity, whose sign flips every half cycle (a per-element switch there pumped the
+     * edge mode, docs/model-aero.md). Weight by the tip-speed ratio: none at or below
+     * induction_off_tsr_ratio, all from induction_full_tsr_ratio, smoothstep between. */
+    double s_ind = 1.0;
+    {
+        double lam = fabs(in->rotor_speed_radps) * a->r_tip_m / fmax(fabs(uvw[0]), 1.0);
+        double x = (lam - a->ind_tsr_off) / (a->ind_tsr_full - a->ind_tsr_off);
+        s_ind = x <= 0.0 ? 0.0 : x >= 1.0 ? 1.0 : x * x * (3.0 - 2.0 * x);
+    }
     double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
     for (int j = 0; j < NB; j++) {
         double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
@@ -547,7 +587,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
             for (size_t i = 0; i < a->n; i++) {
                 double L[3];
                 double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
-                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, L);
+                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, s_ind, L);
                 double pn = L[0], pt = L[1];
                 a->mom_Nmpm[i] = L[2];
                 if (!last)

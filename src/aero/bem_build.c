@@ -301,6 +301,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_double(cfg, "air_density_kgpm3", OWT_CFG_OPTIONAL, 1.225, 0.1, 2, &a->rho_kgpm3, d)) ||
         (rc = owt_cfg_get_bool(cfg, "tip_loss", OWT_CFG_OPTIONAL, 1, &a->tip_loss, d)) ||
         (rc = owt_cfg_get_bool(cfg, "hub_loss", OWT_CFG_OPTIONAL, 1, &a->hub_loss, d)) ||
+        (rc = owt_cfg_get_double(cfg, "induction_off_tsr_ratio", OWT_CFG_OPTIONAL, 1.0, 0, 20, &a->ind_tsr_off, d)) ||
+        (rc = owt_cfg_get_double(cfg, "induction_full_tsr_ratio", OWT_CFG_OPTIONAL, 2.0, 0, 20, &a->ind_tsr_full, d)) ||
         (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub, d)) ||
         (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path, d)) ||
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
@@ -310,6 +312,10 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     sub_d = (double)sub;
     if (owt_cfg_child(cfg, "pitch"))
         owt_cfg_mark_used(owt_cfg_child(cfg, "pitch")); /* read by owt_pitch_params_from_cfg */
+    if (!(a->ind_tsr_full > a->ind_tsr_off)) {
+        rc = owt_cfg_error(cfg, d, "induction_full_tsr_ratio must exceed induction_off_tsr_ratio");
+        goto fail;
+    }
     if (a->r_tip_m <= a->r_hub_m) {
         rc = owt_cfg_error(cfg, d, "tip_radius_m must exceed hub_radius_m");
         goto fail;

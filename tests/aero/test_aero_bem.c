@@ -199,6 +199,68 @@ int main(void)
         loads_conv(a, &in, &o0);
         CHECK_REL(o0.thrust_N, t_plus, 1e-9);
     }
+    /* Parked rotor (stopped, blades feathered to 88 deg, 30 m/s): no induction (tip-speed
+     * ratio 0 < induction_off_tsr_ratio), so the loads are those of the bare airfoils and
+     * smooth in the blades' own edgewise velocity through zero, where the tangential inflow
+     * changes sign (a per-element switch between the momentum solution and the bare
+     * airfoil there pumped the edge mode until the run diverged). The edgewise force
+     * opposes the edgewise velocity: positive aerodynamic damping on both sides of zero. */
+    {
+        struct owt_wind *w = NULL;
+        CHECK_OK(owt_wind_steady(30.0, 170.0, 0.0, &w));
+        owt_aero_set_wind(a, w);
+        static double ev[1024];
+        const double vel[] = {-1.0, -0.1, -1e-3, 0.0, 1e-3, 0.1, 1.0};
+        double fe[7];
+        for (int k = 0; k < 7; k++) {
+            struct owt_aero_in in = {.rotor_speed_radps = 0.0};
+            struct owt_aero_out o;
+            for (size_t i = 0; i < n; i++)
+                ev[i] = vel[k] * owt_aero_element_r_m(a)[i] / 142.0;
+            for (int j = 0; j < 3; j++) {
+                in.azimuth_rad[j] = 2.0 * M_PI * j / 3.0;
+                in.pitch_rad[j] = 88.0 * M_PI / 180.0;
+                in.edge_vel_mps[j] = ev;
+                o.pn_Npm[j] = pn[j];
+                o.pt_Npm[j] = pt[j];
+            }
+            loads_conv(a, &in, &o);
+            CHECK_EQ_U64(o.unconverged, 0);
+            fe[k] = 0.0; /* edgewise force of blade 1 */
+            for (size_t i = 0; i < n; i++)
+                fe[k] += owt_aero_element_w_m(a)[i] * pt[0][i];
+        }
+        printf("parked 88 deg, 30 m/s: blade edgewise force %.1f kN at rest, damping %.1f kN s/m\n",
+               fe[3] / 1e3, -(fe[5] - fe[1]) / 0.2 / 1e3);
+        for (int k = 0; k + 1 < 7; k++)
+            CHECK(fe[k + 1] < fe[k]); /* decreasing: positive damping */
+        /* no jump at zero: the +-1e-3 m/s difference is the slope's, within 20 % */
+        double slope = (fe[5] - fe[1]) / 0.2, jump = (fe[4] - fe[2]) / 2e-3;
+        CHECK_REL(jump, slope, 0.2);
+    }
+    /* the induction weight is continuous in the tip-speed ratio at both ends of its blend
+     * (1 and 2 by default): 11 m/s, 5 deg */
+    {
+        struct owt_wind *w = NULL;
+        CHECK_OK(owt_wind_steady(11.0, 170.0, 0.0, &w));
+        owt_aero_set_wind(a, w);
+        const double lam[] = {1.0, 2.0};
+        for (int k = 0; k < 2; k++) {
+            double th[2];
+            for (int sgn = 0; sgn < 2; sgn++) {
+                struct owt_aero_in in = {.rotor_speed_radps = (lam[k] + (sgn ? 1e-7 : -1e-7)) * 11.0 / 142.0};
+                struct owt_aero_out o;
+                for (int j = 0; j < 3; j++) {
+                    in.azimuth_rad[j] = 2.0 * M_PI * j / 3.0;
+                    in.pitch_rad[j] = 5.0 * M_PI / 180.0;
+                    o.pn_Npm[j] = o.pt_Npm[j] = NULL;
+                }
+                loads_conv(a, &in, &o);
+                th[sgn] = o.thrust_N;
+            }
+            CHECK_REL(th[1], th[0], 1e-5);
+        }
+    }
     /* generator law: k w^2 with k = rated torque / rated speed^2 (schedule's last speed,
      * 7.061 rpm), capped at the rated 31.2197 MN m */
     {

@@ -166,6 +166,8 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
  * the simulator updates them at every integrator step start (docs/model.md 4). */
 void owt_model_set_aero_per_step(struct owt_model *m, int per_step);
 int owt_model_aero_per_step(const struct owt_model *m);
+/* The rotor in exact mode (owt_aero_set_exact), for linearization; a no-op without one. */
+void owt_model_set_aero_exact(struct owt_model *m, int exact);
 /* Evaluate the rotor at (t, x) with the current inputs and hold the loads (a no-op when
  * t, x and the pitch equal those of the held loads, or without a rotor). RT-safe. */
 int owt_model_update_aero(struct owt_model *m, double t_s, const double *x);

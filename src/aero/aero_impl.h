@@ -22,6 +22,9 @@ struct aero_polar {
 };
 
 #define AERO_NB 3 /* blades */
+/* torsion passes per call in exact mode: each removes ~93 % of the twist's error, so 16
+ * leave < 1e-18 of it, whatever the previous call left */
+#define AERO_EXACT_PASSES 16
 
 struct owt_wind;
 
@@ -38,6 +41,7 @@ struct owt_aero {
     double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
     double *vx_scr;             /* scratch (2n): inflow of one blade */
     int torsion_passes;         /* 0: rigid blade */
+    int exact;                  /* owt_aero_set_exact: history-free solves */
     struct aero_polar *pol; /* one blended polar per element */
     double *pol_pool;
     uint16_t *bucket_pool;

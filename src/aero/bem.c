@@ -118,6 +118,7 @@ struct bem_ctx {
     struct bem_state st; /* at the last evaluation */
     double cn, ct;       /* of the last evaluation */
     unsigned evals;      /* residual evaluations (the cost counter of owt_aero_out) */
+    double xtol;         /* Brent's angle tolerance: 1e-10 rad, 0 (to rounding) when exact */
 };
 
 /* ---- fast elementary functions for the windmill branch ----------------------------- */
@@ -239,7 +240,7 @@ static double bem_residual(struct bem_ctx *c, double phi)
  * *root, or -1 after maxit iterations (never seen: the bracket halves at worst). */
 static int brent(struct bem_ctx *c, double xa, double xb, double fa, double fb, double *root)
 {
-    const double xtol = 1e-10;
+    const double xtol = c->xtol;
     double a = xa, b = xb, fc, cc, d, e;
     cc = a;
     fc = fa;
@@ -447,7 +448,9 @@ static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_
         c->vx = vx;
         c->vy = vy;
         c->vx_vy = vx / vy;
-        double guess = a->have_prev ? a->phi_prev[j][i] : -1.0;
+        /* exact (owt_aero_set_exact): no warm start, the full bracket, Brent to rounding, so
+         * the loads are a function of this call's inputs alone */
+        double guess = a->have_prev && !a->exact ? a->phi_prev[j][i] : -1.0;
         double *slope = &a->slope_prev[j][i], d;
         struct bem_state prev;
         int have_prev;
@@ -545,7 +548,8 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double omega = in->rotor_speed_radps;
     double thrust = 0.0, torque = 0.0;
     unsigned bad = 0;
-    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss};
+    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss,
+                        .xtol = a->exact ? 0.0 : 1e-10};
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);
     out->hub_wind_mps = uvw[0];
@@ -581,7 +585,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         }
         /* Torsion passes: each solves the blade with the twist of the previous pass (the
          * first with the previous call's), then updates the twist from the moments. */
-        int passes = a->torsion_passes > 0 ? a->torsion_passes : 1;
+        int passes = a->torsion_passes > 0 ? (a->exact ? AERO_EXACT_PASSES : a->torsion_passes) : 1;
         for (int ps = 0; ps < passes; ps++) {
             int last = ps + 1 == passes;
             for (size_t i = 0; i < a->n; i++) {
@@ -611,6 +615,11 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     out->unconverged = bad;
     out->iterations = c.evals;
     return 0;
+}
+
+void owt_aero_set_exact(struct owt_aero *a, int exact)
+{
+    a->exact = exact ? 1 : 0;
 }
 
 const double *owt_aero_torsion_rad(const struct owt_aero *a, int blade)

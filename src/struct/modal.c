@@ -88,6 +88,11 @@ int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct o
     /* the Jacobian must see the aerodynamic stiffness and damping: loads per stage */
     const int per_step = owt_model_aero_per_step(m);
     owt_model_set_aero_per_step(m, 0);
+    /* and history-free rotor loads: the finite differences below take steps of 1e-6, and in
+     * normal mode the BEM's warm starts and carried twist leave ~1e-7 relative of call
+     * history in the loads, which such a difference turns into spurious stiffness (the
+     * collective flap mode at -99.6 % damping at 11 m/s; docs/model-aero.md) */
+    owt_model_set_aero_exact(m, 1);
     if (!J || !wr || !wi || !vr) {
         rc = OWT_E_NOMEM;
         goto done;
@@ -148,6 +153,7 @@ int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct o
     qsort(r->mode, r->n_modes, sizeof r->mode[0], cmp_freq);
     name_modes(r);
 done:
+    owt_model_set_aero_exact(m, 0);
     owt_model_set_aero_per_step(m, per_step);
     free(J);
     free(wr);

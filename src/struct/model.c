@@ -1097,6 +1097,18 @@ int owt_model_aero_per_step(const struct owt_model *m)
     return m->aero_per_step;
 }
 
+void owt_model_set_aero_exact(struct owt_model *m, int exact)
+{
+#ifdef OWT_HAVE_AERO
+    if (m->loads.aero)
+        owt_aero_set_exact(m->loads.aero, exact);
+#else
+    (void)exact;
+#endif
+    m->aero_held = 0;
+    m->aero_gen++; /* the memo and the held loads are of the other mode */
+}
+
 int owt_model_matrices(struct owt_model *m, double t_s, const double *x, double *M, double *C,
                        double *K, double *f)
 {

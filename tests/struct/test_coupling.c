@@ -19,6 +19,7 @@
 
 #include "check.h"
 #include "sim_fixture.h"
+#include "owt/modal.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
 #include "owt/simulator.h"
@@ -152,6 +153,36 @@ static void test_damping(void)
     CHECK(z0 > 0.02);
     CHECK(fabs(z0 - z1) < 0.05 * z1);
     CHECK(fabs(T0 - T1) < 0.01 * T1);
+
+    /* The modal analysis (numerical Jacobian, per-stage loads, the rotor in exact mode) of
+     * the same configuration gives the same mode: measured zeta 0.0987 vs the decay's
+     * 0.0993, undamped 0.1708 Hz vs the decay's damped period 5.87 s (0.1712 Hz undamped).
+     * Before the exact mode the BEM's call history (~1e-7 of the loads) reached the 1e-6
+     * finite differences: at 11 m/s the collective flap mode came out at -99.6 % damping,
+     * here the fore-aft mode in error by a factor up to 3 (docs/model-aero.md). */
+    const char *sets[16];
+    int k = 0;
+    for (; base[k]; k++)
+        sets[k] = base[k];
+    sets[k] = NULL;
+    struct owt_sim *s = make_sim(sets);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    static struct owt_modal_result r;
+    CHECK_OK(owt_modal_analyze(owt_sim_model(s), 0.0, NULL, &r));
+    int m = owt_modal_find(&r, "tower_fa_1");
+    CHECK(m >= 0);
+    if (m >= 0) {
+        double zm = r.mode[m].damping_ratio, fm = r.mode[m].freq_Hz;
+        printf("modal at the same point: tower_fa_1 %.4f Hz, zeta %.4f\n", fm, zm);
+        CHECK_REL(zm, z1, 0.05);
+        CHECK_REL(fm * sqrt(1.0 - zm * zm), 1.0 / T1, 0.01);
+    }
+    /* every mode of the operating rotor is damped */
+    for (size_t i = 0; i < r.n_modes; i++)
+        CHECK(r.mode[i].damping_ratio > 0.0);
+    owt_sim_free(&s);
 }
 
 /* 4. Per step with the BEM: a reset replays bit-identically (the rotor's warm start and

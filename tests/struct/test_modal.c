@@ -193,8 +193,41 @@ static void test_blade_rayleigh(void)
     owt_model_free(&m);
 }
 
+/* Issue 4: the aerodynamic damping of the first fore-aft mode at an operating point. 25 m/s
+ * steady wind, the schedule's pitch and speed, SPI on the paper clay (soil damping 0.8 %):
+ * measured zeta 10.7 % (docs/model.md 7: c/(2 M omega) with c = dT/dv ~ 0.29 MN s/m); the
+ * parked rotor in the same wind (blades 90 deg, stopped) keeps 0.43 %, without aero 0.31 %. */
+static void test_aero_damping(void)
+{
+    const char *op[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
+                        "simulation.schedule_wind_mps=25", NULL};
+    const char *pk[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
+                        "simulation.rotor_speed_rpm=0", "simulation.pitch_deg=90", NULL};
+    double zo = NAN, zp = NAN, fo, fp;
+    struct owt_sim *s = make_sim(op, 0, 0.008);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    fo = mode_f(owt_sim_model(s), "tower_fa_1", &zo);
+    for (size_t i = 0; i < R.n_modes; i++) /* every mode of the operating rotor is damped */
+        CHECK(R.mode[i].damping_ratio > 0.0);
+    owt_sim_free(&s);
+    s = make_sim(pk, 0, 0.008);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    fp = mode_f(owt_sim_model(s), "tower_fa_1", &zp);
+    owt_sim_free(&s);
+    printf("tower_fa_1 at 25 m/s, SPI 0.8 %%: operating %.4f Hz zeta %.4f, parked %.4f Hz zeta %.4f\n",
+           fo, zo, fp, zp);
+    CHECK(zo > 0.05 && zo < 0.20);
+    CHECK(zp > 0.0 && zp < 0.01);
+    CHECK(fo > 0.12 && fo < 0.16 && fp > 0.12 && fp < 0.16);
+}
+
 int main(void)
 {
+    test_aero_damping();
     test_blade_rayleigh();
     test_single_mode();
     test_iea22();

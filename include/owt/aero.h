@@ -90,11 +90,13 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
 /* Forget the warm start and the carried twist (as after create). RT-safe. */
 void owt_aero_reset(struct owt_aero *a);
 
-/* Exact mode (for linearization, e.g. the modal analysis's finite differences): every
+/* Exact mode 1 (for linearization, e.g. the modal analysis's finite differences): every
  * element is solved by Brent on the full bracket to rounding, without the warm start, and
  * the twist by 16 fixed-point passes, so the loads are a function of the call's inputs
  * alone (to ~1e-15), not of the call history (~1e-7 in normal mode, which a finite
- * difference with a 1e-6 step turns into spurious stiffness). About 10x the cost. */
+ * difference with a 1e-6 step turns into spurious stiffness). About 10x the cost.
+ * Mode 2: the same solves with the configured torsion passes (the twist keeps its history:
+ * the reference the fast solver is tested against). 0: normal. */
 void owt_aero_set_exact(struct owt_aero *a, int exact);
 
 /* Static elastic twist of blade j (nose-up positive, rad, per element) from the last call,

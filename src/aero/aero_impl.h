@@ -36,7 +36,10 @@ struct owt_aero {
     double *w_m;         /* quadrature weights */
     double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
     double *cos_cone, *sin_cone, *x_m; /* x_m: element offset along x (downwind) from the hub */
-    double *pa_frac, *gj_Nm2;  /* pitch axis (fraction of chord from the LE), torsion stiffness */
+    /* arm_frac: chordwise arm (fraction of chord, + toward the TE) from where lift and drag
+     * act to the torsion axis (the shear centre); gj_Nm2: torsional rigidity about it */
+    double *arm_frac, *gj_Nm2;
+    int ac_on_axis; /* aero_centre: 1 reference_axis (AeroDyn), 0 quarter_chord */
     double *tors_rad[AERO_NB];       /* static elastic twist per element, nose-up positive */
     double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
     double *vx_scr;             /* scratch (2n): inflow of one blade */

@@ -395,7 +395,7 @@ static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *d_o
 
 /* Loads per length of element i for a state: normal, tangential and the pitching moment
  * per length about the torsion axis (nose-up positive: cm about the quarter chord plus the
- * chord-normal force acting (pa - 0.25) c ahead of the axis; 0 without torsion). */
+ * chord-normal force acting arm_frac c ahead of the axis; 0 without torsion). */
 static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy,
                         double theta, const struct bem_state *st, double L[3])
 {
@@ -415,7 +415,7 @@ static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy
             ca = cos(alpha);
         }
         double cnc = cl * ca + cd * sa;
-        L[2] = q * ch * ch * (st->cm + cnc * (a->pa_frac[i] - 0.25));
+        L[2] = q * ch * ch * (st->cm + cnc * a->arm_frac[i]);
     }
 }
 
@@ -585,7 +585,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         }
         /* Torsion passes: each solves the blade with the twist of the previous pass (the
          * first with the previous call's), then updates the twist from the moments. */
-        int passes = a->torsion_passes > 0 ? (a->exact ? AERO_EXACT_PASSES : a->torsion_passes) : 1;
+        int passes = a->torsion_passes > 0 ? (a->exact == 1 ? AERO_EXACT_PASSES : a->torsion_passes) : 1;
         for (int ps = 0; ps < passes; ps++) {
             int last = ps + 1 == passes;
             for (size_t i = 0; i < a->n; i++) {
@@ -619,7 +619,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
 
 void owt_aero_set_exact(struct owt_aero *a, int exact)
 {
-    a->exact = exact ? 1 : 0;
+    a->exact = exact == 1 || exact == 2 ? exact : 0;
 }
 
 const double *owt_aero_torsion_rad(const struct owt_aero *a, int blade)

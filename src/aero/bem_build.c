@@ -201,24 +201,38 @@ static int load_torsion(struct owt_aero *a, const char *path, double span_m, str
         rc = owt_diag_set(d, OWT_E_CONFIG, path, 0, "need 2..%d rows", MAX_STATIONS);
         goto out;
     }
-    double k11[MAX_STATIONS], k16[MAX_STATIONS], ys[MAX_STATIONS];
+    double k11[MAX_STATIONS], k16[MAX_STATIONS], k22[MAX_STATIONS], k26[MAX_STATIONS], ys[MAX_STATIONS];
     if ((rc = owt_csv_column(t, "arc_length_m", s, n, d)) || (rc = owt_csv_column(t, "K66", gj, n, d)) ||
-        (rc = owt_csv_column(t, "K11", k11, n, d)) ||  (rc = owt_csv_column(t, "K16", k16, n, d)))
+        (rc = owt_csv_column(t, "K11", k11, n, d)) || (rc = owt_csv_column(t, "K16", k16, n, d)) ||
+        (rc = owt_csv_column(t, "K22", k22, n, d)) || (rc = owt_csv_column(t, "K26", k26, n, d)))
         goto out;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = k11[i] > 0.0 ? -k16[i] / k11[i] : 0.0;
-    for (size_t i = 0; i < n; i++)
-        if (!(gj[i] > 0.0) || (i > 0 && !(s[i] > s[i - 1]))) {
+    for (size_t i = 0; i < n; i++) {
+        if (!(gj[i] > 0.0) || !(k11[i] > 0.0) || !(k22[i] > 0.0) || (i > 0 && !(s[i] > s[i - 1]))) {
             rc = owt_diag_set(d, OWT_E_CONFIG, path, (int)i + 2,
-                              "K66 must be positive, arc_length_m increasing");
+                              "K11, K22, K66 must be positive, arc_length_m increasing");
             goto out;
         }
+        ys[i] = -k16[i] / k11[i];
+        /* torsional rigidity about the shear centre: K66 is about the reference axis, and
+         * moving the reference to the shear centre (x_s, y_s) = (K26/K22, -K16/K11) removes
+         * K16^2/K11 + K26^2/K22 (2-7 % outboard here) */
+        gj[i] -= k16[i] * k16[i] / k11[i] + k26[i] * k26[i] / k22[i];
+        if (!(gj[i] > 0.0)) {
+            rc = owt_diag_set(d, OWT_E_CONFIG, path, (int)i + 2,
+                              "K66 - K16^2/K11 - K26^2/K22 must be positive");
+            goto out;
+        }
+    }
     for (size_t e = 0; e < a->n; e++) {
         double arc = (a->r_m[e] - a->r_hub_m) / span_m * s[n - 1];
         a->gj_Nm2[e] = aero_interp(s, gj, n, arc);
         /* torsion axis = shear centre, at y_s = -K16/K11 from the reference (pitch) axis,
-         * BeamDyn y toward the trailing edge (docs/model-aero.md) */
-        a->pa_frac[e] += aero_interp(s, ys, n, arc) / a->chord_m[e];
+         * BeamDyn y toward the trailing edge (docs/model-aero.md). The arm is from the point
+         * where lift and drag act to that axis: the quarter chord, or the reference axis
+         * itself (AeroDyn's convention: its aerodynamic-centre line BlCrvAC/BlSwpAC, which
+         * the IEA-22 deck puts on the pitch axis) */
+        double ys_frac = aero_interp(s, ys, n, arc) / a->chord_m[e];
+        a->arm_frac[e] = a->ac_on_axis ? ys_frac : a->arm_frac[e] - 0.25 + ys_frac;
     }
 out:
     owt_csv_free(&t);
@@ -289,6 +303,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     double precone_deg, sub_d;
     int64_t sub;
     int prebend;
+    static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
     if ((rc = owt_cfg_get_path(cfg, "blade_file", OWT_CFG_REQUIRED, blade_path, sizeof blade_path, d)) ||
         (rc = owt_cfg_get_path(cfg, "airfoil_dir", OWT_CFG_REQUIRED, af_dir, sizeof af_dir, d)) ||
         (rc = owt_cfg_get_path(cfg, "schedule_file", OWT_CFG_REQUIRED, sched_path, sizeof sched_path, d)) ||
@@ -306,6 +321,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub, d)) ||
         (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path, d)) ||
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
+        (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)))
         goto fail;
@@ -383,8 +399,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->cone_rad = a->twist_rad + n;
     a->rplane_m = a->cone_rad + n;
     a->sigma_p = a->rplane_m + n;
-    a->pa_frac = a->sigma_p + n;
-    a->gj_Nm2 = a->pa_frac + n;
+    a->arm_frac = a->sigma_p + n;
+    a->gj_Nm2 = a->arm_frac + n;
     for (int j = 0; j < NB; j++)
         a->tors_rad[j] = a->gj_Nm2 + n + (size_t)j * n;
     a->mom_Nmpm = a->tors_rad[NB - 1] + n;
@@ -439,7 +455,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
             p->cl = cl;
             p->cd = cd;
             p->cm = cm;
-            a->pa_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]);
+            a->arm_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]); /* pitch axis; load_torsion */
         }
     }
 

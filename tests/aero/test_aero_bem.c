@@ -46,14 +46,14 @@ static void run_point(struct owt_aero *a, double v, double pitch, double omega, 
         o->pt_Npm[j] = pt[j];
     }
     /* the static blade twist is a fixed point carried from call to call: repeat the call
-     * so that a steady state is converged (3 passes each) */
-    for (int k = 0; k < 4; k++)
+     * so that a steady state is converged (2 passes each, ~0.05 of the error left per call) */
+    for (int k = 0; k < 12; k++)
         CHECK_OK(owt_aero_loads(a, &in, o));
 }
 
 static void loads_conv(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *o)
 {
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 12; k++) /* ~0.05 of the twist's error is left per call */
         CHECK_OK(owt_aero_loads(a, in, o));
 }
 
@@ -78,9 +78,12 @@ int main(void)
         wsum += owt_aero_element_w_m(a)[i];
     CHECK_NEAR(wsum, 142.0 - 4.2, 1e-9);
 
-    /* Reference: OpenFAST steady states (steady_state.csv), mech power and thrust; 25 m/s
-     * from HAWC2 (steady_state_hawc2.csv). Rated: 11 m/s, the table's last point below
-     * rated pitch-up (22 MW electrical between 11 and 12 m/s). */
+    /* Reference: the aeroelastic IEA-22 steady states, mechanical power and thrust, at each
+     * row's pitch and rotor speed: OpenFAST (steady_state.csv, 3-24 m/s, BeamDyn blades) and
+     * HAWC2 (steady_state_hawc2.csv, 3-25 m/s). The issue's points -- 5, 8, rated (11 m/s,
+     * the last row below 22 MW), 15, 20 and 25 m/s (OpenFAST: its last row, 24) -- within
+     * 5 % of both tables; every other row within 6 % (measured: OpenFAST -5.52 % power at
+     * 13 m/s, -5.38 % thrust at 12; docs/model-aero.md has the table). */
     char path[1024];
     struct owt_csv *ss = NULL, *h2 = NULL;
     struct owt_diag d = {0};
@@ -88,49 +91,57 @@ int main(void)
     CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state_hawc2.csv"), &h2, &d));
     if (!ss || !h2)
         return CHECK_DONE();
-    const double speeds[] = {5, 8, 11, 12, 15, 20, 24, 25};
-    for (size_t k = 0; k < sizeof speeds / sizeof speeds[0]; k++) {
-        double v = speeds[k];
-        const struct owt_csv *t = v > 24.5 ? h2 : ss;
-        size_t row = 0;
-        while (row < owt_csv_rows(t) && fabs(owt_csv_num(t, row, (size_t)owt_csv_col(t, "wind_speed_mps")) - v) > 1e-6)
-            row++;
-        CHECK(row < owt_csv_rows(t));
-        if (row >= owt_csv_rows(t))
-            continue;
-        double p_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "mech_power_W"));
-        double t_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "thrust_N"));
-        double pitch = owt_csv_num(t, row, (size_t)owt_csv_col(t, "pitch_deg")) * M_PI / 180.0;
-        double omega = owt_csv_num(t, row, (size_t)owt_csv_col(t, "rotor_speed_rpm")) * M_PI / 30.0;
-        /* the schedule reproduces the table at its nodes */
-        double sp, so;
-        CHECK_OK(owt_aero_schedule(a, v, &sp, &so));
-        CHECK_NEAR(sp, pitch, 1e-12);
-        CHECK_NEAR(so, omega, 1e-12);
-        struct owt_aero_out o;
-        run_point(a, v, pitch, omega, 0.0, &o, pn, pt);
-        printf("V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%8.1f kN (ref %8.1f, %+5.2f %%)\n",
-               v, o.power_W / 1e6, p_ref / 1e6, 100 * (o.power_W / p_ref - 1), o.thrust_N / 1e3,
-               t_ref / 1e3, 100 * (o.thrust_N / t_ref - 1));
-        /* 5 % up to 12 m/s (the acceptance band). Above, the references (BeamDyn/HAWC2
-         * flexible blades) still differ by +5..+8 %, about 0.3 deg of effective pitch: the
-         * blade's flap deflection against its prebend (geometric torsion), which the static
-         * torsion model leaves out (docs/model-aero.md, measured table); bound 9 %. */
-        double tol = v <= 12.0 ? 0.05 : 0.09;
-        CHECK_REL(o.power_W, p_ref, tol);
-        CHECK_REL(o.thrust_N, t_ref, tol);
-        CHECK_EQ_U64(o.unconverged, 0);
-        /* power is torque times speed, and the totals are the quadrature of the loads */
-        CHECK_REL(o.power_W, o.torque_Nm * omega, 1e-12);
-        double tq = 0.0;
-        for (int j = 0; j < 3; j++)
-            for (size_t i = 0; i < n; i++)
-                tq += owt_aero_element_w_m(a)[i] * pt[j][i] * owt_aero_element_r_m(a)[i];
-        /* rplane = r cos(precone) + prebend sin(precone) differs from r by < 0.3 % */
-        CHECK_REL(tq, o.torque_Nm, 0.01);
-        /* uniform wind, rigid rotor: all blades see the same loads */
-        CHECK_NEAR(pn[1][n / 2], pn[0][n / 2], 1e-9 * fabs(pn[0][n / 2]));
+    const struct owt_csv *tabs[2] = {ss, h2};
+    const char *names[2] = {"OpenFAST", "HAWC2"};
+    const double marks[] = {5, 8, 11, 15, 20, 24, 25};
+    double worst_mark = 0.0, worst_all = 0.0;
+    for (int tb = 0; tb < 2; tb++) {
+        const struct owt_csv *t = tabs[tb];
+        for (size_t row = 0; row < owt_csv_rows(t); row++) {
+            double v = owt_csv_num(t, row, (size_t)owt_csv_col(t, "wind_speed_mps"));
+            double p_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "mech_power_W"));
+            double t_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "thrust_N"));
+            double pitch = owt_csv_num(t, row, (size_t)owt_csv_col(t, "pitch_deg")) * M_PI / 180.0;
+            double omega = owt_csv_num(t, row, (size_t)owt_csv_col(t, "rotor_speed_rpm")) * M_PI / 30.0;
+            int mark = 0;
+            for (size_t m = 0; m < sizeof marks / sizeof marks[0]; m++)
+                mark |= fabs(v - marks[m]) < 1e-6 && (marks[m] != 24 || tb == 0) &&
+                        (marks[m] != 25 || tb == 1);
+            if (tb == 0 || v > 24.5) {
+                /* the schedule (OpenFAST, then the HAWC2 25 m/s row) reproduces its nodes */
+                double sp, so;
+                CHECK_OK(owt_aero_schedule(a, v, &sp, &so));
+                CHECK_NEAR(sp, pitch, 1e-12);
+                CHECK_NEAR(so, omega, 1e-12);
+            }
+            struct owt_aero_out o;
+            run_point(a, v, pitch, omega, 0.0, &o, pn, pt);
+            double ep = o.power_W / p_ref - 1, et = o.thrust_N / t_ref - 1;
+            printf("%-8s V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%8.1f kN (ref %8.1f, %+5.2f %%)%s\n",
+                   names[tb], v, o.power_W / 1e6, p_ref / 1e6, 100 * ep, o.thrust_N / 1e3,
+                   t_ref / 1e3, 100 * et, mark ? "  *" : "");
+            double tol = mark ? 0.05 : 0.06;
+            CHECK_REL(o.power_W, p_ref, tol);
+            CHECK_REL(o.thrust_N, t_ref, tol);
+            double e = fmax(fabs(ep), fabs(et));
+            if (mark)
+                worst_mark = fmax(worst_mark, e);
+            worst_all = fmax(worst_all, e);
+            CHECK_EQ_U64(o.unconverged, 0);
+            /* power is torque times speed, and the totals are the quadrature of the loads */
+            CHECK_REL(o.power_W, o.torque_Nm * omega, 1e-12);
+            double tq = 0.0;
+            for (int j = 0; j < 3; j++)
+                for (size_t i = 0; i < n; i++)
+                    tq += owt_aero_element_w_m(a)[i] * pt[j][i] * owt_aero_element_r_m(a)[i];
+            /* rplane = r cos(precone) + prebend sin(precone) differs from r by < 0.3 % */
+            CHECK_REL(tq, o.torque_Nm, 0.01);
+            /* uniform wind, rigid rotor: all blades see the same loads */
+            CHECK_NEAR(pn[1][n / 2], pn[0][n / 2], 1e-9 * fabs(pn[0][n / 2]));
+        }
     }
+    printf("largest |dP|, |dT|: %.2f %% at the issue's points (*), %.2f %% over all rows\n",
+           100 * worst_mark, 100 * worst_all);
     /* DESIGN.md facts at 25 m/s, 21.92 deg, 7.061 rpm: OpenFAST with flexible (BeamDyn)
      * blades about 21.2 MW / 1067 kN; with ElastoDyn's modal blades, which cannot twist,
      * about 39 MW. A rigid rotor (torsion off) must reproduce the latter: it is the same

@@ -1,15 +1,17 @@
 /* test_aero_bem_ref: the fast BEM solver (warm-started safeguarded secant with second-order
  * load correction, bucket-indexed polars, inlined sin/cos/exp and tip/hub loss; Brent as the
- * fallback) against loads recorded from the original solver (Brent from a
- * +-0.003 rad bracket, x-tolerance 1e-10 rad, binary-search polars, 2 torsion passes per
- * call) at commit 1ba350b (src/aero unchanged up to c395c37), for the same sequence of
- * calls: the IEA-22 steady-state points (torsion and rigid) and two turbulent runs that
- * call the rotor as RK4 does (4 calls per 10 ms step, stages t, t+h/2, t+h/2, t+h) with
- * moving hub and blades. Also: determinism after owt_aero_reset(), the residual-evaluation
- * counter, and no unconverged element.
+ * fallback) against the same rotor in exact mode (owt_aero_set_exact: Brent on the full
+ * bracket to rounding, no warm start; mode 2: with the same 2 torsion passes per call), for
+ * the same sequence of calls: the IEA-22 steady-state points (torsion and rigid) and two
+ * turbulent runs that call the rotor as RK4 does (4 calls per 10 ms step, stages t, t+h/2,
+ * t+h/2, t+h) with moving hub and blades: the two differ only in how each element's root is
+ * found. Also the default 2 passes against a converged twist (exact mode 1, 16 passes), the
+ * residual-evaluation counter, determinism after owt_aero_reset(), no unconverged element.
  *
- * Run with the argument --print to write the reference table from the code under test
- * (how the constants below were made). */
+ * (Until the aerodynamic-centre and shear-centre-rigidity changes of the second session the
+ * reference was a table recorded from the original solver at commit 1ba350b; the physics
+ * changed, the table no longer applied, and the exact mode is that original solver with
+ * a tighter tolerance.) */
 #include <math.h>
 #include <string.h>
 
@@ -19,6 +21,12 @@
 #include "owt/wind.h"
 
 #define NQ 4 /* recorded quantities: thrust, torque, power, blade-1 flap root moment */
+#define NSTEADY 8
+#define NRIGID 3 /* rigid rotor at 8, 11, 25 m/s */
+#define NTURB 2
+#define TSTEPS 500 /* 5 s */
+#define TEVERY 25
+#define NTREC (TSTEPS / TEVERY)
 
 static struct owt_aero *make_rotor(struct owt_cfg **cfg, const char *set)
 {
@@ -135,22 +143,8 @@ static unsigned turb_run(struct owt_aero *a, double v, uint64_t seed, int nsteps
 }
 
 static const double steady_speeds[] = {5, 8, 11, 12, 15, 20, 24, 25};
-#define NSTEADY 8
-#define NRIGID 3 /* rigid rotor at 8, 11, 25 m/s */
 static const double rigid_speeds[NRIGID] = {8, 11, 25};
-#define NTURB 2
 static const double turb_speeds[NTURB] = {11.0, 25.0};
-#define TSTEPS 500 /* 5 s */
-#define TEVERY 25
-#define NTREC (TSTEPS / TEVERY)
-
-/* --- reference values (--print on the original solver, commit 1ba350b) --------------------- */
-#include "bem_ref_values.h"
-
-static void print_row(const char *pre, const double q[NQ])
-{
-    printf("%s{%.17g, %.17g, %.17g, %.17g},\n", pre, q[0], q[1], q[2], q[3]);
-}
 
 /* Relative error of a recorded quantity. The flap moment and thrust are compared to their
  * own value; torque and power near zero (5 m/s turbulence never gets there, but the check
@@ -161,7 +155,7 @@ static double rel_err(double x, double ref, double floor_abs)
     return fabs(x - ref) / s;
 }
 
-static double worst[NQ];
+static double worst[NQ], worst2[NQ];
 
 static void compare(const char *what, double v, const double q[NQ], const double ref[NQ], double tol)
 {
@@ -175,69 +169,66 @@ static void compare(const char *what, double v, const double q[NQ], const double
     }
 }
 
-int main(int argc, char **argv)
+int main(void)
 {
-    int print = argc > 1 && strcmp(argv[1], "--print") == 0;
-    struct owt_cfg *cfg = NULL, *cfg2 = NULL;
+    struct owt_cfg *cfg = NULL, *cfg2 = NULL, *cfg3 = NULL, *cfg4 = NULL, *cfg5 = NULL;
     struct owt_aero *a = make_rotor(&cfg, NULL);
-    struct owt_aero *rigid = make_rotor(&cfg2, "torsion_passes_count=0");
-    if (!a || !rigid)
+    struct owt_aero *ex = make_rotor(&cfg2, NULL);
+    struct owt_aero *rigid = make_rotor(&cfg3, "torsion_passes_count=0");
+    struct owt_aero *rigid_ex = make_rotor(&cfg4, "torsion_passes_count=0");
+    struct owt_aero *conv = make_rotor(&cfg5, NULL); /* exact mode 1: converged twist */
+    if (!a || !ex || !rigid || !rigid_ex || !conv)
         return CHECK_DONE();
-    unsigned long evals = 0, calls = 0, ev_steady = 0, c_steady = 0;
-    double q[NQ], tq[NTREC][NQ];
+    owt_aero_set_exact(ex, 2);
+    owt_aero_set_exact(rigid_ex, 2);
+    owt_aero_set_exact(conv, 1);
+    unsigned long evals = 0, calls = 0, ev_steady = 0, c_steady = 0, e0 = 0, c0 = 0;
+    double q[NQ], qr[NQ], tq[NTREC][NQ], tr[NTREC][NQ];
     unsigned bad = 0;
     size_t n = owt_aero_n_elements(a);
 
-    if (print)
-        printf("static const double ref_steady[NSTEADY][NQ] = {\n");
+    /* 0.1 %: the budget stated in docs/model-aero.md for the fast solver (measured below) */
     for (int k = 0; k < NSTEADY; k++) {
         bad += steady_point(a, steady_speeds[k], q, &ev_steady, &c_steady);
-        if (print)
-            print_row("    ", q);
-        else
-            /* 0.1 %: the budget stated in docs/model-aero.md for the fast solver (the model's
-             * own error against the references is 4-8 %, table there) */
-            compare("steady", steady_speeds[k], q, ref_steady[k], 1e-3);
+        bad += steady_point(ex, steady_speeds[k], qr, &e0, &c0);
+        compare("steady", steady_speeds[k], q, qr, 1e-3);
     }
-    if (print)
-        printf("};\nstatic const double ref_rigid[NRIGID][NQ] = {\n");
     for (int k = 0; k < NRIGID; k++) {
-        bad += steady_point(rigid, rigid_speeds[k], q, &ev_steady, &c_steady);
-        if (print)
-            print_row("    ", q);
-        else
-            compare("rigid", rigid_speeds[k], q, ref_rigid[k], 1e-3);
+        bad += steady_point(rigid, rigid_speeds[k], q, &e0, &c0);
+        bad += steady_point(rigid_ex, rigid_speeds[k], qr, &e0, &c0);
+        compare("rigid", rigid_speeds[k], q, qr, 1e-3);
     }
-    if (print)
-        printf("};\nstatic const double ref_turb[NTURB][NTREC][NQ] = {\n");
+    double tc[NTREC][NQ];
     for (int k = 0; k < NTURB; k++) {
         bad += turb_run(a, turb_speeds[k], 11u + (uint64_t)k, TSTEPS, TEVERY, tq, &evals, &calls);
-        if (print) {
-            printf("    {\n");
-            for (int s = 0; s < NTREC; s++)
-                print_row("        ", tq[s]);
-            printf("    },\n");
-        } else {
-            for (int s = 0; s < NTREC; s++)
-                compare("turbulent", turb_speeds[k], tq[s], ref_turb[k][s], 1e-3);
+        bad += turb_run(ex, turb_speeds[k], 11u + (uint64_t)k, TSTEPS, TEVERY, tr, &e0, &c0);
+        bad += turb_run(conv, turb_speeds[k], 11u + (uint64_t)k, TSTEPS, TEVERY, tc, &e0, &c0);
+        for (int s = 0; s < NTREC; s++) {
+            compare("turbulent", turb_speeds[k], tq[s], tr[s], 1e-3);
+            for (int m = 0; m < NQ; m++) {
+                double e = rel_err(tq[s][m], tc[s][m], m == 0 ? 1e4 : 1e5);
+                worst2[m] = e > worst2[m] ? e : worst2[m];
+            }
         }
     }
-    if (print) {
-        printf("};\n");
-        return 0;
-    }
-    printf("worst relative change vs the original solver: thrust %.2e torque %.2e power %.2e "
+    printf("worst relative difference fast vs exact solver: thrust %.2e torque %.2e power %.2e "
            "flap moment %.2e\n", worst[0], worst[1], worst[2], worst[3]);
+    /* the twist's lag: 2 passes per call against a twist converged in every call (each pass
+     * removes ~75 % of the remaining error with the reference-axis aerodynamic centre);
+     * measured 4.9e-4 in torque and power, 4.3e-3 in the flap moment */
+    printf("turbulent, 2 torsion passes vs the converged twist: thrust %.2e torque %.2e power "
+           "%.2e flap moment %.2e\n", worst2[0], worst2[1], worst2[2], worst2[3]);
+    CHECK(worst2[0] < 1e-3 && worst2[1] < 1e-3 && worst2[2] < 1e-3 && worst2[3] < 1e-2);
     CHECK_EQ_U64(bad, 0);
 
-    /* cost: residual evaluations per element and call (3 blades x n elements) */
+    /* cost of the default rotor: residual evaluations per element and call */
     double per_el_turb = (double)evals / ((double)calls * 3.0 * (double)n);
     double per_el_steady = (double)ev_steady / ((double)c_steady * 3.0 * (double)n);
-    printf("residual evaluations per element and call: turbulent %.2f, steady %.2f\n",
+    printf("residual evaluations per element and call (2 torsion passes): turbulent %.2f, steady %.2f\n",
            per_el_turb, per_el_steady);
     /* torsion on, 2 passes: two solves per element and call, the floor is 2 evaluations
-     * (measured 2.54 turbulent, 2.41 steady including the cold first call; the original
-     * Brent took about 19); bound 4 so a regression to bracketing every element fails */
+     * (the original Brent took about 19); bound 4 so a regression to bracketing every
+     * element fails */
     CHECK(per_el_turb > 1.0 && per_el_turb < 4.0);
     CHECK(per_el_steady > 0.5 && per_el_steady < 4.0);
 
@@ -251,8 +242,14 @@ int main(int argc, char **argv)
         CHECK_EQ_U64(e1, e2);
     }
     owt_aero_free(&a);
+    owt_aero_free(&ex);
     owt_aero_free(&rigid);
+    owt_aero_free(&rigid_ex);
+    owt_aero_free(&conv);
     owt_cfg_free(&cfg);
     owt_cfg_free(&cfg2);
+    owt_cfg_free(&cfg3);
+    owt_cfg_free(&cfg4);
+    owt_cfg_free(&cfg5);
     return CHECK_DONE();
 }

@@ -147,16 +147,16 @@ static void test_damping(void)
     printf("15 m/s fore-aft free vibration: damping ratio per step %.4f (period %.2f s), per "
            "stage %.4f (%.2f s); structural 0.001\n", z0, T0, z1, T1);
     /* aerodynamic damping of the fore-aft mode at 15 m/s is several per cent (structural:
-     * 0.1 %; measured 9.9 %); holding the loads over 0.02 s (1/300 of the period) changed it
-     * by 0.6 % (measured); bound 5 %, the period to 1 % */
+     * 0.1 %; measured 9.55 %); holding the loads over 0.02 s (1/300 of the period) changed
+     * it by 0.5 % (measured); bound 5 %, the period to 1 % */
     CHECK(z1 > 0.02);
     CHECK(z0 > 0.02);
     CHECK(fabs(z0 - z1) < 0.05 * z1);
     CHECK(fabs(T0 - T1) < 0.01 * T1);
 
     /* The modal analysis (numerical Jacobian, per-stage loads, the rotor in exact mode) of
-     * the same configuration gives the same mode: measured zeta 0.0987 vs the decay's
-     * 0.0993, undamped 0.1708 Hz vs the decay's damped period 5.87 s (0.1712 Hz undamped).
+     * the same configuration gives the same mode: measured zeta 0.0950 vs the decay's
+     * 0.0955, undamped 0.1694 Hz vs the decay's damped period 5.92 s (0.1697 Hz undamped).
      * Before the exact mode the BEM's call history (~1e-7 of the loads) reached the 1e-6
      * finite differences: at 11 m/s the collective flap mode came out at -99.6 % damping,
      * here the fore-aft mode in error by a factor up to 3 (docs/model-aero.md). */

@@ -195,7 +195,7 @@ static void test_blade_rayleigh(void)
 
 /* Issue 4: the aerodynamic damping of the first fore-aft mode at an operating point. 25 m/s
  * steady wind, the schedule's pitch and speed, SPI on the paper clay (soil damping 0.8 %):
- * measured zeta 10.7 % (docs/model.md 7: c/(2 M omega) with c = dT/dv ~ 0.29 MN s/m); the
+ * measured zeta 10.1 % (docs/model.md 7: c/(2 M omega) with c = dT/dv ~ 0.27 MN s/m); the
  * parked rotor in the same wind (blades 90 deg, stopped) keeps 0.43 %, without aero 0.31 %. */
 static void test_aero_damping(void)
 {

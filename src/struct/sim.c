@@ -278,23 +278,41 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     L.wave = s->wave;
     L.wave_diameter_m = diameter_at(mp, -1.0);
     /* omega1 for the soil dashpots: the first fore-aft mode of the SPI model (soil springs
-     * linearized at rest, no soil damping in the linearization) */
+     * linearized at rest, no soil damping in the linearization). With a nacelle damper the
+     * analysis runs on a copy of the model with the damper locked (its mass riding on the
+     * nacelle: the stroke spring made rigid), else a tuned absorber splits the mode in two
+     * and neither is "the" tower mode. */
     if (s->soil && omega1 <= 0) {
-        if ((rc = owt_model_set_loads(s->model, &L)))
+        struct owt_model *mm = s->model, *locked = NULL;
+        if (mp->damper) {
+            struct owt_model_params lp = *mp;
+            /* the stroke mode at 50 Hz, 300 x the tower's: the tower mode then within
+             * ~(0.16/50)^2 = 1e-5 of a rigid attachment */
+            lp.damper_stiff_Npm = mp->damper_mass_kg * (2.0 * M_PI * 50.0) * (2.0 * M_PI * 50.0);
+            lp.damper_damp_Nspm = 0.0;
+            if ((rc = owt_model_create(&lp, &locked, d)))
+                goto fail;
+            mm = locked;
+        }
+        if ((rc = owt_model_set_loads(mm, &L))) {
+            owt_model_free(&locked);
             goto fail;
+        }
         struct owt_modal_result *mr = malloc(sizeof *mr);
         if (!mr) {
+            owt_model_free(&locked);
             rc = OWT_E_NOMEM;
             goto fail;
         }
         double xi = s->soil->p.damping_ratio;
         s->soil->p.damping_ratio = 0.0;
-        rc = owt_modal_analyze(s->model, 0.0, NULL, mr);
+        rc = owt_modal_analyze(mm, 0.0, NULL, mr);
         s->soil->p.damping_ratio = xi;
         int k = rc ? -1 : owt_modal_find(mr, "tower_fa_1");
         if (k >= 0)
             omega1 = 2.0 * M_PI * mr->mode[k].freq_Hz;
         free(mr);
+        owt_model_free(&locked);
         if (rc || k < 0) {
             rc = owt_diag_set(d, rc ? rc : OWT_E_LINALG, "modal", 0,
                               "no first fore-aft mode found for the soil damping");

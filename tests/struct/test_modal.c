@@ -225,8 +225,34 @@ static void test_aero_damping(void)
     CHECK(fo > 0.12 && fo < 0.16 && fp > 0.12 && fp < 0.16);
 }
 
+/* With a tuned nacelle absorber the start-up modal analysis for the soil dashpots' omega1
+ * runs with the damper locked (the tuned mass splits the tower mode in two otherwise, and
+ * the simulator refused to start): the 20 t on the nacelle lower omega1 a little (measured
+ * 0.8602 vs 0.8658 rad/s without the damper, i.e. -0.65 %, about the mass ratio / 2). */
+static void test_omega1_damper(void)
+{
+    const char *plain[] = {"simulation.rotor_speed_rpm=0", NULL};
+    const char *tmd[] = {"simulation.rotor_speed_rpm=0", "turbine.damper.enabled=true",
+                         "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178", NULL};
+    struct owt_sim *s = make_sim(plain, 0, 0.008);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    double w0 = owt_sim_omega1_radps(s);
+    owt_sim_free(&s);
+    s = make_sim(tmd, 0, 0.008);
+    CHECK(s != NULL); /* failed before: "no first fore-aft mode found" */
+    if (!s)
+        return;
+    double w1 = owt_sim_omega1_radps(s);
+    owt_sim_free(&s);
+    printf("soil omega1: %.5f rad/s, with the absorber locked %.5f rad/s\n", w0, w1);
+    CHECK(w1 < w0 && w1 > 0.98 * w0);
+}
+
 int main(void)
 {
+    test_omega1_damper();
     test_aero_damping();
     test_blade_rayleigh();
     test_single_mode();

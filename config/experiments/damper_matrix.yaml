@@ -3,7 +3,7 @@
 # (the same mass driven by owt-ctl, ctl_hmd.yaml: a hybrid mass damper, docs/experiments.md),
 # x fixed base / soil-pile interaction with the paper's soil damping 0 / 0.8 / 8 %, x two wind
 # cases of an IEC class A turbulent field (seed 1 in every case) on the BEM rotor with the
-# paper's regular wave: parked at 30 m/s (rotor stopped, blades at 80 deg; lightly aero-damped)
+# paper's regular wave: parked at 30 m/s (rotor stopped, blades feathered at 90 deg; lightly aero-damped)
 # and operating at 11 m/s (schedule pitch; aero-damped). Full run: 24 cases x 300 s at 50 ms;
 # --quick: the three damper options, SPI 0.8 %, parked, 120 s (the ctest vcan check).
 experiment:
@@ -49,7 +49,7 @@ experiment:
     - dimension: wind
       options:
         - {name: parked30, set: [wind.hub_speed_mps=30, simulation.rotor_speed_rpm=0,
-                                 simulation.pitch_deg=80, simulation.schedule_wind_mps=0]}
+                                 simulation.pitch_deg=90, simulation.schedule_wind_mps=0]}
         - {name: op11, quick: false,
            set: [wind.hub_speed_mps=11, simulation.schedule_wind_mps=11],
            ctl_set: [ctl.pitch.law=schedule]}

@@ -1,7 +1,7 @@
 # The demo (tools/demo): the emulator and the reference controller on vcan0, lock-step at
 # 50 ms, the IEA 22-MW monopile on the paper's silty clay (soil damping 0.8 %) with the
 # paper's regular wave (H 4 m, T 12 s) and 30 m/s IEC class A turbulence (seed 1, the same
-# field in every case) on the parked rotor (rotor stopped, blades at 80 deg): the lightly
+# field in every case) on the parked rotor (rotor stopped, blades feathered at 90 deg): the lightly
 # aero-damped case where a tower damper matters (IEC DLC 6.x; docs/experiments.md). Damper off,
 # passive (the turbine's 20 t tuned mass damper at Den Hartog's optimum for the 0.1378 Hz
 # mode) and active (the same mass driven by owt-ctl: a hybrid mass damper). 3 x 6000 steps.
@@ -16,7 +16,7 @@ experiment:
   dt_s: 0.05
   set: [simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
         wind.duration_s=310, wind.dt_s=0.1, wind.turb_seed=1, wind.hub_speed_mps=30,
-        simulation.rotor_speed_rpm=0, simulation.pitch_deg=80, soil.damping_ratio=0.008,
+        simulation.rotor_speed_rpm=0, simulation.pitch_deg=90, soil.damping_ratio=0.008,
         simulation.soil_omega1_radps=0.86582]
   compare: damper
   baseline: off

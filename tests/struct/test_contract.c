@@ -9,7 +9,9 @@
  * P-delta, the soil springs and dashpots and the nacelle damper:
  *   0 fixed base, sine hub force near the tower frequency, 300 steps of 0.01 s
  *   1 SPI (silty clay), same forcing, 300 steps
- *   2 SPI with the damper, JONSWAP sea, in-house rk4, 200 steps
+ *   2 SPI with the damper, JONSWAP sea, in-house rk4, 200 steps (re-recorded in the second
+ *     session: the soil dashpots' omega1 now comes from the model with the damper locked,
+ *     a physical change; cases 0 and 1 are still the c395c37 recordings)
  * Tolerance: only the order of floating-point operations changed (Horner instead of pow,
  * a fixed-size Cholesky, cached time-only loads), so agreement to round-off amplified by
  * the integration: 1e-9 relative to each quantity's peak over the run (the observed

@@ -19,7 +19,9 @@ static void usage(FILE *f)
     fprintf(f, "usage: owt-hil modal [--config FILE] [--fixed-base] [--soil-damping RATIO]\n"
                "                     [--set key=value]... [--json]\n"
                "Linearizes the model at rest (rotor speed from the configuration) and prints the\n"
-               "modes: name, natural frequency [Hz], damping ratio.\n");
+               "modes: name, natural frequency [Hz], damping ratio. With simulation.use_aero the\n"
+               "rotor's loads enter the linearization (aerodynamic stiffness and damping; the BEM\n"
+               "solved history-free, docs/model.md section 7).\n");
 }
 
 int cmd_modal(int argc, char **argv)

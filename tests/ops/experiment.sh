@@ -38,12 +38,12 @@ if [ -r "$M" ]; then
   red_p=$(col "$M" passive-spi0.8-parked30 rms_fa_reduction_pct)
   stroke=$(col "$M" active-spi0.8-parked30 stroke_fa_max_m)
   echo "rms fa: off $off, passive $pas (-$red_p %), active $act (-$red %), active stroke max $stroke m"
-  # Measured 35.4 % (passive 29.7 %): the tower mode of the parked rotor carries most of the
-  # response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active
+  # Measured 48.2 % (passive 40.5 %; blades at 90 deg): the tower mode of the parked rotor
+  # carries most of the response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active
   # path removes the damping instead (free decay below) and raises the RMS.
   cond "$red" "" 'a > 15 && a < 80' && ok "active reduces RMS fa vs off by $red %" || bad "active RMS fa reduction $red %"
   cond "$red_p" "" 'a > 10' && ok "passive reduces RMS fa vs off by $red_p %" || bad "passive RMS fa reduction $red_p %"
-  # measured 0.0730 vs 0.0794 m: the active force adds to the tuned absorber
+  # measured 0.0706 vs 0.0811 m: the active force adds to the tuned absorber
   cond "$act" "$pas" 'a < b' && ok "active RMS fa $act < passive $pas" || bad "active $act >= passive $pas"
   # inside the stroke protection (1.4 m soft, end-stops at 2 m): the law stayed linear
   cond "$stroke" "" 'a > 0.1 && a < 1.4' && ok "active stroke max $stroke m" || bad "active stroke max $stroke m"

@@ -36,6 +36,15 @@ struct owt_modal_result {
  * sorted by frequency. OWT_E_LINALG when dgeev fails. */
 int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct owt_modal_result *r);
 
+/* Modes of the rotating rotor in multi-blade coordinates (Coleman / MBC3, as OpenFAST's
+ * MBC3): the model linearized at the initial state at n_azimuth rotor positions over one
+ * revolution, each state matrix transformed to the collective / cosine / sine coordinates
+ * of the edge and flap families (A_mbc = T^-1 (A T - dT/dt)), averaged, and decomposed.
+ * Blade modes are then named blade_{flap,edge}_{coll,fw,bw}: collective, forward and
+ * backward whirl in the fixed frame. Needs a rotor at prescribed speed (OWT_E_RANGE with the
+ * rotor-speed DOF, without blades, or n_azimuth outside 3..360). */
+int owt_modal_analyze_mbc(struct owt_model *m, int n_azimuth, struct owt_modal_result *r);
+
 /* Index of the mode called name, or -1. */
 int owt_modal_find(const struct owt_modal_result *r, const char *name);
 

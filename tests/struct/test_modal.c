@@ -250,8 +250,88 @@ static void test_omega1_damper(void)
     CHECK(w1 < w0 && w1 > 0.98 * w0);
 }
 
+/* Multi-blade coordinates (owt_modal_analyze_mbc). (1) A stopped rotor: the same modes as the
+ * plain analysis (a similarity transform). (2) Turning at 7.06 rpm without aerodynamics: the
+ * cyclic blade modes appear in the fixed frame as backward and forward whirl at f -+ Omega/2pi
+ * (measured flap 0.3439 / 0.5794 Hz about the frozen 0.4614, edge 0.4720 / 0.7098). (3) With
+ * the rotor at 3 m/s (fixed base): the first flap family's damping against the OpenFAST
+ * rotor-only Campbell data (bw / coll / fw 26.4 / 25.1 / 23.0 %, edge 1.7 / 1.6 %): measured
+ * 31.6 / 27.4 / 28.0 %, edge 1.76 / 1.57 %; the tower fore-aft mode as in the frozen analysis. */
+static void test_mbc(void)
+{
+    static struct owt_modal_result a, b;
+    const char *parked[] = {"simulation.rotor_speed_rpm=0", NULL};
+    struct owt_sim *s = make_sim(parked, 0, 0.008);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    CHECK_OK(owt_modal_analyze(owt_sim_model(s), 0.0, NULL, &a));
+    CHECK_OK(owt_modal_analyze_mbc(owt_sim_model(s), 12, &b));
+    CHECK_EQ_U64(a.n_modes, b.n_modes);
+    for (size_t k = 0; k < a.n_modes && k < b.n_modes; k++) {
+        CHECK_REL(b.mode[k].freq_Hz, a.mode[k].freq_Hz, 1e-9);
+        CHECK_NEAR(b.mode[k].damping_ratio, a.mode[k].damping_ratio, 1e-9);
+    }
+    owt_sim_free(&s);
+
+    const char *turning[] = {"simulation.schedule_wind_mps=15", NULL};
+    s = make_sim(turning, 1, -1);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    const double fr = owt_model_params(owt_sim_model(s))->rotor_speed_radps / (2 * M_PI);
+    CHECK_OK(owt_modal_analyze(owt_sim_model(s), 0.0, NULL, &a));
+    CHECK_OK(owt_modal_analyze_mbc(owt_sim_model(s), 12, &b));
+    owt_sim_free(&s);
+    const char *fam[2] = {"blade_flap", "blade_edge"};
+    for (int f = 0; f < 2; f++) {
+        char nb[32], nf[32], nc[32];
+        snprintf(nb, sizeof nb, "%s_bw", fam[f]);
+        snprintf(nf, sizeof nf, "%s_fw", fam[f]);
+        snprintf(nc, sizeof nc, "%s_cyc_1", fam[f]);
+        int ib = owt_modal_find(&b, nb), iw = owt_modal_find(&b, nf), ic = owt_modal_find(&a, nc);
+        CHECK(ib >= 0 && iw >= 0 && ic >= 0);
+        if (ib < 0 || iw < 0 || ic < 0)
+            continue;
+        double fb = b.mode[ib].freq_Hz, fw = b.mode[iw].freq_Hz, fc = a.mode[ic].freq_Hz;
+        printf("%s at %.4f Hz rotor: bw %.4f, fw %.4f Hz (frozen cyclic %.4f)\n", fam[f], fr, fb, fw, fc);
+        CHECK_REL(fw - fb, 2.0 * fr, 0.02);
+        CHECK_REL(0.5 * (fw + fb), fc, 0.01);
+    }
+
+    const char *op3[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=3",
+                         "simulation.schedule_wind_mps=3", NULL};
+    s = make_sim(op3, 1, -1);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    CHECK_OK(owt_modal_analyze(owt_sim_model(s), 0.0, NULL, &a));
+    CHECK_OK(owt_modal_analyze_mbc(owt_sim_model(s), 12, &b));
+    owt_sim_free(&s);
+    const char *nm[5] = {"blade_flap_bw", "blade_flap_coll", "blade_flap_fw", "blade_edge_bw", "blade_edge_fw"};
+    const double of_zeta[5] = {0.264, 0.251, 0.230, 0.017, 0.016};
+    for (int k = 0; k < 5; k++) {
+        int i = owt_modal_find(&b, nm[k]);
+        CHECK(i >= 0);
+        if (i < 0)
+            continue;
+        printf("3 m/s %-16s %.4f Hz zeta %.4f (OpenFAST rotor-only %.3f)\n", nm[k], b.mode[i].freq_Hz,
+               b.mode[i].damping_ratio, of_zeta[k]);
+        /* within a third of the reference (a different structural model: one assumed shape
+         * per blade direction, a flexible tower; OpenFAST with unsteady aerodynamics) */
+        CHECK_REL(b.mode[i].damping_ratio, of_zeta[k], 0.33);
+    }
+    int t0 = owt_modal_find(&a, "tower_fa_1"), t1 = owt_modal_find(&b, "tower_fa_1");
+    CHECK(t0 >= 0 && t1 >= 0);
+    if (t0 >= 0 && t1 >= 0) {
+        CHECK_REL(b.mode[t1].freq_Hz, a.mode[t0].freq_Hz, 0.01);
+        CHECK_REL(b.mode[t1].damping_ratio, a.mode[t0].damping_ratio, 0.05);
+    }
+}
+
 int main(void)
 {
+    test_mbc();
     test_omega1_damper();
     test_aero_damping();
     test_blade_rayleigh();

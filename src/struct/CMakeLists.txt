@@ -37,3 +37,8 @@ if(EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_sim.c)
   set_tests_properties(struct_cmd PROPERTIES TIMEOUT 120
     ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_SHARED_DIR=${OWT_SHARED_DIR}")
 endif()
+# tools/campbell: the Campbell sweep (owt-hil modal --mbc over wind speeds), 3 speeds; the CSV
+# has every speed's modes, the tower fore-aft mode damped by the rotor, the plot is written
+add_test(NAME struct_campbell COMMAND sh -c "rm -rf \"$1\" && OWT_HIL=\"$0\" \"$2/tools/campbell\" --speeds 5:15:5 --out \"$1\" && test $(grep -c ',tower_fa_1,' \"$1/campbell.csv\") -eq 3 && awk -F, '$3==\"tower_fa_1\" && $5 < 0.03 {bad=1} END {exit bad}' \"$1/campbell.csv\" && { ! command -v gnuplot >/dev/null || test $(wc -c < \"$1/campbell.png\") -gt 20000; }"
+         $<TARGET_FILE:owt-hil> ${CMAKE_BINARY_DIR}/struct_campbell ${OWT_SOURCE_DIR})
+set_tests_properties(struct_campbell PROPERTIES TIMEOUT 300)

@@ -83,7 +83,8 @@ struct owt_aero_out {
  * relative of the 1e-10 rad root wherever the residual has a single root nearby), and the
  * blade's static elastic twist (torsion model) is refined by aero.torsion_passes_count
  * fixed-point passes per call starting from the previous call's twist; each pass removes
- * about 93 % of the remaining error, so a steady state converges over a few calls.
+ * about 75 % of the remaining error, so a steady state converges over a few calls. The first
+ * call after create or owt_aero_reset() runs 16 passes (the twist starts from zero).
  * owt_aero_reset() returns to the initial state, for bit-identical re-simulation. */
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
 

@@ -585,7 +585,11 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         }
         /* Torsion passes: each solves the blade with the twist of the previous pass (the
          * first with the previous call's), then updates the twist from the moments. */
-        int passes = a->torsion_passes > 0 ? (a->exact == 1 ? AERO_EXACT_PASSES : a->torsion_passes) : 1;
+        /* exact mode 1, and the first call after a reset (the twist starts from zero, not
+         * from the previous call's), converge the twist; otherwise the configured passes */
+        int passes = a->torsion_passes > 0
+                         ? (a->exact == 1 || !a->have_prev ? AERO_EXACT_PASSES : a->torsion_passes)
+                         : 1;
         for (int ps = 0; ps < passes; ps++) {
             int last = ps + 1 == passes;
             for (size_t i = 0; i < a->n; i++) {

@@ -127,12 +127,13 @@ def main():
               " 'of ping-pong' = steps/s over the mean 1+1-frame ping-pong rate of the same boot)")
         table(["run", "frames per step", "steps_per_s", "rtt_med_us", "rtt_p99_us", "rtt_max_us", "plant_med_us",
                "of ping-pong"], body)
-        ln = next((r for r in lss if r["label"] == "lockstep-null"), None)
-        if ln and ref:
-            s = num(ln, "steps_per_s") / ref
-            print(f"target: lock-step >= {100 * TARGET_LOCKSTEP_SHARE:.0f}% of the bare ping-pong rate (null plant): "
-                  f"{100 * s:.0f}% -> {'met' if s >= TARGET_LOCKSTEP_SHARE else 'MISSED'}")
-            print()
+        for lab, what in (("lockstep-null", "classic matrix"), ("lockstep-fd-null", "CAN FD matrix")):
+            ln = next((r for r in lss if r["label"] == lab), None)
+            if ln and ref and num(ln, "steps_per_s"):
+                s = num(ln, "steps_per_s") / ref
+                print(f"target: lock-step >= {100 * TARGET_LOCKSTEP_SHARE:.0f}% of the bare ping-pong rate (null plant, {what}): "
+                      f"{100 * s:.0f}% -> {'met' if s >= TARGET_LOCKSTEP_SHARE else 'MISSED'}")
+        print()
 
     rss = [(num(r, "maxrss_kB"), r.get("kind"), r.get("label")) for r in rows if num(r, "maxrss_kB")]
     if rss:

@@ -55,7 +55,8 @@ static void usage(FILE *f)
             "               [--backend socketcan] [-q]\n"
             "  The reference controller: active tower damper + pitch law over CAN.\n"
             "  --config  controller settings (default config/ctl.yaml)\n"
-            "  --dbc     CAN matrix (default can/owt.dbc); --map the emulator's mapping file\n"
+            "  --dbc     CAN matrix (default can/owt.dbc; can/owt_fd.dbc with busmap_fd.yaml is the\n"
+            "            CAN FD one, opened FD); --map the emulator's mapping file\n"
             "            (default config/busmap.yaml): signals are decoded through both at run time\n"
             "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
             "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
@@ -222,7 +223,11 @@ static int setup(struct run *r)
                         "vel_est_ss_mps,damper_stroke_fa_m,damper_stroke_ss_m,damper_cmd_fa_N,"
                         "damper_cmd_ss_N,hub_wind_mps,rotor_speed_radps,pitch_rad,pitch_cmd_rad\n");
     }
+    /* CAN FD when the matrix has FD messages (can/owt_fd.dbc): the interface must then be
+     * FD-capable (MTU 72), which owt_bus_open checks and names */
     struct owt_bus_opts bo = {0};
+    for (size_t i = 0; i < owt_dbc_n_messages(r->dbc); i++)
+        bo.fd |= owt_dbc_message_at(r->dbc, i)->is_fd;
     rc = owt_bus_open(r->a.backend, r->a.bus, &bo, &r->bus, &d);
     if (rc)
         return report_diag("bus", rc, &d), rc == OWT_E_NOTFOUND ? 2 : 1;

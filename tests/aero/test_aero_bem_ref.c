@@ -85,6 +85,8 @@ static unsigned steady_point(struct owt_aero *a, double v, double q[NQ], unsigne
     for (int k = 0; k < 30; k++) {
         CHECK_OK(owt_aero_loads(a, &in, &o));
         bad += o.unconverged;
+        if (k == 0)
+            continue; /* the first call after a reset converges the twist (16 passes, Brent) */
         *evals += o.iterations;
         (*calls)++;
     }

@@ -77,6 +77,27 @@ fi
 grep -q "200 steps" "$T/ctl.err" && ok "owt-ctl ran 200 lock-step steps" || { bad "owt-ctl steps"; cat "$T/ctl.err"; }
 [ "$(wc -l < "$T/ctl.csv")" -eq 201 ] && ok "owt-ctl csv has 200 rows" || bad "owt-ctl csv rows"
 
+# 1b. the same closed loop on the CAN FD matrix (can/owt_fd.dbc, config/busmap_fd.yaml: 2 +
+#     2 frames per step at 10 ms): owt-ctl opens the bus FD because the matrix has FD messages
+"$B/owt-hil" run --bus vcan0 --fd --lockstep --duration 2 --log "$T/fd.log" --config "$SRC/config/default.yaml" \
+  --bus-config "$SRC/config/bus_fd.yaml" --set simulation.dt_s=0.01 --set turbine.damper.enabled=true \
+  > "$T/fdemu.out" 2>&1 &
+EMU=$!
+"$B/owt-ctl" --bus vcan0 --lockstep --steps 200 --dt 0.01 --config "$SRC/config/ctl.yaml" \
+  --dbc "$SRC/can/owt_fd.dbc" --map "$SRC/config/busmap_fd.yaml" --csv "$T/fdctl.csv" 2> "$T/fdctl.err"
+rc_ctl=$?
+wait $EMU
+rc_emu=$?
+if [ $rc_ctl -eq 0 ] && [ $rc_emu -eq 0 ] && grep -q "200 steps" "$T/fdctl.err"; then
+  ok "CAN FD closed loop: 200 lock-step steps, both exit 0"
+else
+  bad "CAN FD closed loop: owt-ctl $rc_ctl, owt-hil run $rc_emu"; cat "$T/fdctl.err" "$T/fdemu.out"
+fi
+# every step: SYNC and the 20-byte CtlCmd from the controller, EmuStruct (48 B) and EmuRotor
+# (20 B) from the emulator, all FD (## in the log)
+nfd=$(awk '$3 ~ /^(080|100|200|201)##/ {n++} END {print n + 0}' "$T/fd.log")
+[ "$nfd" -ge 795 ] && ok "CAN FD log: $nfd FD frames of the 4 per-step messages" || bad "CAN FD log: $nfd FD frames"
+
 # 2. resim matches
 out=$("$B/owt-hil" resim "$T/run.log" "${RESIM[@]}"); rc=$?
 echo "$out"

@@ -1,7 +1,7 @@
 #!/bin/bash
 # closed_loop.sh BUILD_DIR: vcan checks of the ctl area in one guest boot (2 interfaces):
 #  1. a lock-step closed loop, `owt-hil run --lockstep` + `owt-ctl --lockstep` on vcan0;
-#  2. `owt-hil resim` of its log matches bit for bit (exit 0);
+#  2. `owt-hil resim` of its log matches bit for bit (exit 0), and of the CAN FD loop's (1b);
 #  3. the same log with one DamperCmd changed (valid CRC) diverges at the step that command
 #     took effect (exit 1, "step 50");
 #  4. our log replayed by can-utils canplayer onto vcan0 and captured by candump: python-can's
@@ -109,6 +109,12 @@ $CF alter "$T/run.log" "$T/altered.log" 101 49 3 2
 out=$("$B/owt-hil" resim "$T/altered.log" "${RESIM[@]}"); rc=$?
 echo "$out"
 [ $rc -eq 1 ] && echo "$out" | grep -q "diverged at step 50 " && ok "resim reports the divergence at step 50" || bad "altered resim (rc $rc)"
+# the CAN FD closed loop of 1b re-simulates bit for bit too
+out=$("$B/owt-hil" resim "$T/fd.log" --config "$SRC/config/default.yaml" --bus-config "$SRC/config/bus_fd.yaml" \
+  --dbc "$SRC/can/owt_fd.dbc" --map "$SRC/config/busmap_fd.yaml" --set simulation.dt_s=0.01 \
+  --set turbine.damper.enabled=true); rc=$?
+echo "$out"
+[ $rc -eq 0 ] && echo "$out" | grep -q "match: 200 steps" && ok "resim of the CAN FD log matches bit for bit" || bad "FD resim (rc $rc)"
 # a log that is not a log: exit 2
 echo "(garbage" > "$T/bad.log"
 "$B/owt-hil" resim "$T/bad.log" "${RESIM[@]}" > /dev/null 2>&1; rc=$?

@@ -60,38 +60,42 @@ RESIM=(--config "$SRC/config/default.yaml" --bus-config "$EXP/bus_lockstep.yaml"
        --set simulation.dt_s=0.02 --set turbine.damper.enabled=true
        --set turbine.damper.mass_kg=50000 --set turbine.damper.stiffness_Npm=5000)
 
+# A lock-step closed loop of 200 steps: `owt-hil run --lockstep` in the background, owt-ctl as
+# the master. loop TAG EMULATOR-ARGS... -- CTL-ARGS...: log $T/TAG.log, emulator output
+# $T/TAG-emu.out, owt-ctl's stderr $T/TAG-ctl.err; sets rc_ctl and rc_emu.
+loop() {
+  local tag=$1 emu_args=()
+  shift
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do emu_args+=("$1"); shift; done
+  shift
+  "$B/owt-hil" run --bus vcan0 --lockstep --log "$T/$tag.log" "${emu_args[@]}" > "$T/$tag-emu.out" 2>&1 &
+  local emu=$!
+  "$B/owt-ctl" --bus vcan0 --lockstep --steps 200 --config "$SRC/config/ctl.yaml" "$@" 2> "$T/$tag-ctl.err"
+  rc_ctl=$?
+  wait $emu
+  rc_emu=$?
+}
+
 # 1. closed loop, 200 steps
-"$B/owt-hil" run --bus vcan0 --lockstep --duration 4 --log "$T/run.log" "${RUNARGS[@]}" \
-  > "$T/emu.out" 2>&1 &
-EMU=$!
-"$B/owt-ctl" --bus vcan0 --lockstep --steps 200 --dt 0.02 --config "$SRC/config/ctl.yaml" \
-  --dbc "$SRC/can/owt.dbc" --map "$EXP/busmap_lockstep.yaml" --csv "$T/ctl.csv" 2> "$T/ctl.err"
-rc_ctl=$?
-wait $EMU
-rc_emu=$?
+loop run --duration 4 "${RUNARGS[@]}" -- --dt 0.02 --dbc "$SRC/can/owt.dbc" \
+  --map "$EXP/busmap_lockstep.yaml" --csv "$T/ctl.csv"
 if [ $rc_ctl -eq 0 ] && [ $rc_emu -eq 0 ] && [ -s "$T/run.log" ]; then
   ok "closed loop: owt-ctl and owt-hil run exit 0 ($(grep -c . "$T/run.log") log lines)"
 else
-  bad "closed loop: owt-ctl $rc_ctl, owt-hil run $rc_emu"; cat "$T/ctl.err" "$T/emu.out"
+  bad "closed loop: owt-ctl $rc_ctl, owt-hil run $rc_emu"; cat "$T/run-ctl.err" "$T/run-emu.out"
 fi
-grep -q "200 steps" "$T/ctl.err" && ok "owt-ctl ran 200 lock-step steps" || { bad "owt-ctl steps"; cat "$T/ctl.err"; }
+grep -q "200 steps" "$T/run-ctl.err" && ok "owt-ctl ran 200 lock-step steps" || { bad "owt-ctl steps"; cat "$T/run-ctl.err"; }
 [ "$(wc -l < "$T/ctl.csv")" -eq 201 ] && ok "owt-ctl csv has 200 rows" || bad "owt-ctl csv rows"
 
 # 1b. the same closed loop on the CAN FD matrix (can/owt_fd.dbc, config/busmap_fd.yaml: 2 +
 #     2 frames per step at 10 ms): owt-ctl opens the bus FD because the matrix has FD messages
-"$B/owt-hil" run --bus vcan0 --fd --lockstep --duration 2 --log "$T/fd.log" --config "$SRC/config/default.yaml" \
-  --bus-config "$SRC/config/bus_fd.yaml" --set simulation.dt_s=0.01 --set turbine.damper.enabled=true \
-  > "$T/fdemu.out" 2>&1 &
-EMU=$!
-"$B/owt-ctl" --bus vcan0 --lockstep --steps 200 --dt 0.01 --config "$SRC/config/ctl.yaml" \
-  --dbc "$SRC/can/owt_fd.dbc" --map "$SRC/config/busmap_fd.yaml" --csv "$T/fdctl.csv" 2> "$T/fdctl.err"
-rc_ctl=$?
-wait $EMU
-rc_emu=$?
-if [ $rc_ctl -eq 0 ] && [ $rc_emu -eq 0 ] && grep -q "200 steps" "$T/fdctl.err"; then
+loop fd --fd --duration 2 --config "$SRC/config/default.yaml" --bus-config "$SRC/config/bus_fd.yaml" \
+  --set simulation.dt_s=0.01 --set turbine.damper.enabled=true -- --dt 0.01 \
+  --dbc "$SRC/can/owt_fd.dbc" --map "$SRC/config/busmap_fd.yaml"
+if [ $rc_ctl -eq 0 ] && [ $rc_emu -eq 0 ] && grep -q "200 steps" "$T/fd-ctl.err"; then
   ok "CAN FD closed loop: 200 lock-step steps, both exit 0"
 else
-  bad "CAN FD closed loop: owt-ctl $rc_ctl, owt-hil run $rc_emu"; cat "$T/fdctl.err" "$T/fdemu.out"
+  bad "CAN FD closed loop: owt-ctl $rc_ctl, owt-hil run $rc_emu"; cat "$T/fd-ctl.err" "$T/fd-emu.out"
 fi
 # every step: SYNC and the 20-byte CtlCmd from the controller, EmuStruct (48 B) and EmuRotor
 # (20 B) from the emulator, all FD (## in the log)

@@ -4,29 +4,11 @@
  * rigid-rotor references (WISDEM table, ROSCO surfaces): test_aero_bem_rigid. */
 #include <math.h>
 
+#include "aero_fixture.h"
 #include "check.h"
 #include "owt/aero.h"
 #include "owt/cfg.h"
 #include "owt/wind.h"
-
-static struct owt_aero *make_rotor(struct owt_cfg **cfg, const char *set)
-{
-    char path[1024];
-    struct owt_diag d = {0};
-    check_source_path(path, sizeof path, "config/aero.yaml");
-    struct owt_aero *a = NULL;
-    int rc = owt_cfg_load(path, cfg, &d);
-    if (rc == 0 && set)
-        rc = owt_cfg_set(*cfg, set, &d);
-    if (rc == 0)
-        rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
-    if (rc) {
-        char buf[1200];
-        fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
-    }
-    CHECK_OK(rc);
-    return a;
-}
 
 struct point {
     double wind_mps, power_W, thrust_N;
@@ -60,7 +42,7 @@ static void loads_conv(struct owt_aero *a, const struct owt_aero_in *in, struct 
 int main(void)
 {
     struct owt_cfg *cfg = NULL;
-    struct owt_aero *a = make_rotor(&cfg, NULL);
+    struct owt_aero *a = aero_fixture(&cfg, NULL);
     if (!a)
         return CHECK_DONE();
     size_t n = owt_aero_n_elements(a);
@@ -158,7 +140,7 @@ int main(void)
         printf("tip elastic twist %.2f deg\n", tw[n - 1] * 180.0 / M_PI);
         CHECK(tw[n - 1] < -1.0 * M_PI / 180.0 && tw[n - 1] > -5.0 * M_PI / 180.0);
         struct owt_cfg *cfg2 = NULL;
-        struct owt_aero *rigid = make_rotor(&cfg2, "torsion_passes_count=0");
+        struct owt_aero *rigid = aero_fixture(&cfg2, "torsion_passes_count=0");
         if (rigid) {
             run_point(rigid, 25.0, 21.92 * M_PI / 180.0, 7.061 * M_PI / 30.0, 0.3, &o, pn, pt);
             printf("V=25.0 DESIGN point, rigid:   P=%8.3f MW (OpenFAST/ElastoDyn ~39)  T=%8.1f kN\n",

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "aero_fixture.h"
 #include "check.h"
 #include "owt/aero.h"
 #include "owt/cfg.h"
@@ -27,25 +28,6 @@
 #define TSTEPS 500 /* 5 s */
 #define TEVERY 25
 #define NTREC (TSTEPS / TEVERY)
-
-static struct owt_aero *make_rotor(struct owt_cfg **cfg, const char *set)
-{
-    char path[1024];
-    struct owt_diag d = {0};
-    check_source_path(path, sizeof path, "config/aero.yaml");
-    struct owt_aero *a = NULL;
-    int rc = owt_cfg_load(path, cfg, &d);
-    if (rc == 0 && set)
-        rc = owt_cfg_set(*cfg, set, &d);
-    if (rc == 0)
-        rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
-    if (rc) {
-        char buf[1200];
-        fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
-    }
-    CHECK_OK(rc);
-    return a;
-}
 
 static double pn_s[3][1024], pt_s[3][1024], fv_s[3][1024], ev_s[3][1024];
 
@@ -174,11 +156,11 @@ static void compare(const char *what, double v, const double q[NQ], const double
 int main(void)
 {
     struct owt_cfg *cfg = NULL, *cfg2 = NULL, *cfg3 = NULL, *cfg4 = NULL, *cfg5 = NULL;
-    struct owt_aero *a = make_rotor(&cfg, NULL);
-    struct owt_aero *ex = make_rotor(&cfg2, NULL);
-    struct owt_aero *rigid = make_rotor(&cfg3, "torsion_passes_count=0");
-    struct owt_aero *rigid_ex = make_rotor(&cfg4, "torsion_passes_count=0");
-    struct owt_aero *conv = make_rotor(&cfg5, NULL); /* exact mode 1: converged twist */
+    struct owt_aero *a = aero_fixture(&cfg, NULL);
+    struct owt_aero *ex = aero_fixture(&cfg2, NULL);
+    struct owt_aero *rigid = aero_fixture(&cfg3, "torsion_passes_count=0");
+    struct owt_aero *rigid_ex = aero_fixture(&cfg4, "torsion_passes_count=0");
+    struct owt_aero *conv = aero_fixture(&cfg5, NULL); /* exact mode 1: converged twist */
     if (!a || !ex || !rigid || !rigid_ex || !conv)
         return CHECK_DONE();
     owt_aero_set_exact(ex, 2);

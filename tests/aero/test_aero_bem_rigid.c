@@ -13,6 +13,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "aero_fixture.h"
 #include "check.h"
 #include "owt/aero.h"
 #include "owt/cfg.h"
@@ -61,14 +62,7 @@ int main(void)
     char path[1024];
     struct owt_diag d = {0};
     struct owt_cfg *cfg = NULL;
-    struct owt_aero *a = NULL;
-    check_source_path(path, sizeof path, "config/aero.yaml");
-    int rc = owt_cfg_load(path, &cfg, &d);
-    if (rc == 0)
-        rc = owt_cfg_set(cfg, "torsion_passes_count=0", &d); /* rigid blades */
-    if (rc == 0)
-        rc = owt_aero_create(owt_cfg_root(cfg), NULL, &a, &d);
-    CHECK_OK(rc);
+    struct owt_aero *a = aero_fixture(&cfg, "torsion_passes_count=0"); /* rigid blades */
     struct owt_csv *wis = NULL, *surf = NULL;
     CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state_wisdem.csv"), &wis, &d));
     CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/cp_ct_cq.csv"), &surf, &d));

@@ -1,0 +1,34 @@
+/* aero_fixture.h: the BEM rotor of config/aero.yaml with an optional --set style override,
+ * for the aero tests. A bad override or a failed create prints the reason, counts a failed
+ * check, and gives NULL. */
+#ifndef OWT_TEST_AERO_FIXTURE_H
+#define OWT_TEST_AERO_FIXTURE_H
+
+#include <stdio.h>
+
+#include "check.h"
+#include "owt/aero.h"
+#include "owt/cfg.h"
+
+/* *cfg receives the configuration (the caller frees it after the rotor); set: "key=value" or
+ * NULL. */
+static inline struct owt_aero *aero_fixture(struct owt_cfg **cfg, const char *set)
+{
+    char path[1024];
+    struct owt_diag d = {0};
+    check_source_path(path, sizeof path, "config/aero.yaml");
+    struct owt_aero *a = NULL;
+    int rc = owt_cfg_load(path, cfg, &d);
+    if (rc == 0 && set)
+        rc = owt_cfg_set(*cfg, set, &d);
+    if (rc == 0)
+        rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
+    if (rc) {
+        char buf[1200];
+        fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
+    }
+    CHECK_OK(rc);
+    return a;
+}
+
+#endif

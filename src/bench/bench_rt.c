@@ -44,6 +44,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench_sim.h"
 #include "bench_util.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
@@ -129,9 +130,7 @@ static void usage(void)
 
 static void print_diag(const char *what, int rc, const struct owt_diag *d)
 {
-    char buf[1200];
-    fprintf(stderr, "owt-bench-rt: %s: %s: %s\n", what, owt_strerror(rc),
-            owt_diag_format(d, buf, sizeof buf));
+    bench_print_diag("owt-bench-rt", what, rc, d);
 }
 
 static int timer_only(const char *label, long period_us, long steps, int lock_memory, int fifo)
@@ -271,23 +270,8 @@ int main(int argc, char **argv)
     int ret = 2;
     int rc = 0;
     if (!null_plant) {
-        rc = owt_cfg_load(cfg_path, &cfg, &d);
-        if (rc) {
-            print_diag("configuration", rc, &d);
+        if ((rc = bench_sim_open("owt-bench-rt", cfg_path, sets, n_sets, &so, &cfg, &sim, NULL)))
             goto out;
-        }
-        for (size_t k = 0; k < n_sets; k++) {
-            rc = owt_cfg_set(cfg, sets[k], &d);
-            if (rc) {
-                print_diag(sets[k], rc, &d);
-                goto out;
-            }
-        }
-        rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
-        if (rc) {
-            print_diag("simulator", rc, &d);
-            goto out;
-        }
         owt_sim_plant(sim, &inner);
         tp.inner = &inner;
     }

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench_sim.h"
 #include "bench_util.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
@@ -35,12 +36,6 @@ static void usage(void)
             "                      [--fixed-base 0|1] [--dt S] [-n STEPS] [-w WARMUP] [--label NAME]\n");
 }
 
-static void print_diag(const char *what, int rc, const struct owt_diag *d)
-{
-    char buf[1200];
-    fprintf(stderr, "owt-bench-step: %s: %s: %s\n", what, owt_strerror(rc),
-            owt_diag_format(d, buf, sizeof buf));
-}
 
 int main(int argc, char **argv)
 {
@@ -96,28 +91,12 @@ int main(int argc, char **argv)
         usage();
         return 2;
     }
-    struct owt_diag d;
-    memset(&d, 0, sizeof d);
     struct owt_cfg *cfg = NULL;
-    int rc = owt_cfg_load(cfg_path, &cfg, &d);
-    if (rc) {
-        print_diag("configuration", rc, &d);
-        return 2;
-    }
-    for (size_t k = 0; k < n_sets; k++) {
-        rc = owt_cfg_set(cfg, sets[k], &d);
-        if (rc) {
-            print_diag(sets[k], rc, &d);
-            owt_cfg_free(&cfg);
-            return 2;
-        }
-    }
-    int64_t ti0 = bench_now_ns();
     struct owt_sim *sim = NULL;
-    rc = owt_sim_create(owt_cfg_root(cfg), &so, &sim, &d);
-    int64_t ti1 = bench_now_ns();
+    int64_t init_ns = 0;
+    int rc = bench_sim_open("owt-bench-step", cfg_path, sets, n_sets, &so, &cfg, &sim, &init_ns);
     if (rc) {
-        print_diag("simulator", rc, &d);
+        owt_sim_free(&sim);
         owt_cfg_free(&cfg);
         return 2;
     }
@@ -153,13 +132,13 @@ int main(int argc, char **argv)
                    "nacelle_disp_fa_m=%.4f\n",
                    label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim), steps, sim_s, wall_s,
                    sim_s / wall_s, q.median_us, q.p99_us, q.max_us, q.mean_us,
-                   (double)(ti1 - ti0) * 1e-9, bench_maxrss_kB(), out.hub_wind_mps,
+                   (double)init_ns * 1e-9, bench_maxrss_kB(), out.hub_wind_mps,
                    out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m);
         }
     } else {
         printf("bench step label=%s integrator=%s dt_s=%g steps=0 init_s=%.3f maxrss_kB=%ld\n",
                label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim),
-               (double)(ti1 - ti0) * 1e-9, bench_maxrss_kB());
+               (double)init_ns * 1e-9, bench_maxrss_kB());
     }
     free(dt_ns);
     owt_sim_free(&sim);

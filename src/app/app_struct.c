@@ -89,7 +89,7 @@ int app_struct_parse_common(struct app_struct_args *a, int argc, char **argv, in
     return 1;
 }
 
-static const char *default_config(const char *argv0, char *buf, size_t size)
+const char *app_default_config(char *buf, size_t size)
 {
     const char *env = getenv("OWT_CONFIG");
     if (env && *env)
@@ -108,7 +108,6 @@ static const char *default_config(const char *argv0, char *buf, size_t size)
                 return buf;
         }
     }
-    (void)argv0;
     return "config/default.yaml";
 }
 
@@ -116,7 +115,7 @@ int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg *
                     struct owt_sim **sim)
 {
     char buf[PATH_MAX + 32], msg[1200];
-    const char *path = a->config ? a->config : default_config(a->argv0, buf, sizeof buf);
+    const char *path = a->config ? a->config : app_default_config(buf, sizeof buf);
     struct owt_diag d;
     memset(&d, 0, sizeof d);
     int rc = owt_cfg_load(path, cfg, &d);

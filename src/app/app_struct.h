@@ -18,6 +18,10 @@ struct app_struct_args {
     const char *argv0;
 };
 
+/* The configuration used without --config: $OWT_CONFIG, else config/default.yaml when it is
+ * readable here, else the one beside the executable (EXE_DIR/../config/default.yaml, written
+ * into buf), else config/default.yaml. */
+const char *app_default_config(char *buf, size_t size);
 void app_struct_args_init(struct app_struct_args *a);
 /* Consume a common option at argv[*i] (advancing *i past its value). Returns 1 when
  * consumed, 0 when not a common option, -1 on a usage error (message printed). */

@@ -148,26 +148,7 @@ static int parse(struct run_args *a, int argc, char **argv)
 
 static void resolve_paths(struct run_args *a)
 {
-    const char *t = a->s.config;
-    if (!t) {
-        const char *env = getenv("OWT_CONFIG");
-        t = env && *env ? env : "config/default.yaml";
-        if (!(env && *env) && access(t, R_OK) != 0) {
-            char exe[PATH_MAX];
-            ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-            if (n > 0) {
-                exe[n] = '\0';
-                char *slash = strrchr(exe, '/');
-                if (slash) {
-                    *slash = '\0';
-                    snprintf(a->turbine_path, sizeof a->turbine_path, "%.*s/../config/default.yaml",
-                             (int)(sizeof a->turbine_path - 32), exe);
-                    if (access(a->turbine_path, R_OK) == 0)
-                        t = a->turbine_path;
-                }
-            }
-        }
-    }
+    const char *t = a->s.config ? a->s.config : app_default_config(a->turbine_path, sizeof a->turbine_path);
     if (t != a->turbine_path)
         snprintf(a->turbine_path, sizeof a->turbine_path, "%s", t);
     a->s.config = a->turbine_path;

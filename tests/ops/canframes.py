@@ -1,9 +1,14 @@
 """canframes.py: helpers of the ops vcan tests: read CAN logs with python-can (the independent
 reader), compare frame sequences, and alter one command frame of a candump log with a valid
 CRC-8 SAE J1850 (so that the emulator accepts it and only its value differs)."""
+import os
 import sys
 
 import can
+
+# the CRC of the bus contract, from the controller-side reference of the bus tests
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bus"))
+from owtbus import crc8_j1850  # noqa: E402
 
 
 def read(path, skip_ids=()):
@@ -18,15 +23,6 @@ def read(path, skip_ids=()):
         out.append((m.arbitration_id, bool(m.is_extended_id), bool(m.is_remote_frame),
                     bool(m.is_fd), data, m.dlc if m.is_remote_frame else len(data)))
     return out
-
-
-def crc8_j1850(data):
-    crc = 0xFF
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
 
 
 def alter(src, dst, frame_id, nth, byte, delta):

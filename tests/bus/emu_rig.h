@@ -82,19 +82,18 @@ static inline struct frame rig_frame4(struct rig *r, const char *mname, int slot
 static inline struct frame rig_frame(struct rig *r, const char *mname, int slot, const char *s1,
                                      double v1, const char *s2, double v2)
 {
-    const struct owt_dbc_message *m = owt_dbc_find_message(r->db, mname);
-    struct frame f;
-    memset(&f, 0, sizeof f);
-    f.id = m->id;
-    f.len = m->size_B;
-    if (s1)
-        owt_dbc_encode(owt_dbc_find_signal(m, s1), f.data, f.len, v1, NULL);
-    if (s2)
-        owt_dbc_encode(owt_dbc_find_signal(m, s2), f.data, f.len, v2, NULL);
-    struct owt_e2e_layout lo;
-    if (owt_e2e_layout(m, &lo) == 0)
-        owt_e2e_protect(&lo, f.data, r->ctr[slot]++ & 15);
-    return f;
+    const char *sig[3] = {NULL, NULL, NULL};
+    double val[2] = {0, 0};
+    int k = 0;
+    if (s1) {
+        sig[k] = s1;
+        val[k++] = v1;
+    }
+    if (s2) {
+        sig[k] = s2;
+        val[k++] = v2;
+    }
+    return rig_frame4(r, mname, slot, sig, val);
 }
 
 /* As rig_frame, but s1 gets raw value raw1 written directly (past the DBC's [min|max], which

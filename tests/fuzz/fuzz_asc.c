@@ -5,39 +5,33 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fuzz_lines.h"
 #include "owt/canlog.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void one_line(void *ctx, const char *line, size_t n)
+{
+    struct owt_asc_state *st = ctx;
+    struct owt_canlog_rec r;
+    char why[64];
+    int rc = owt_asc_parse_line(st, line, n, &r, why, sizeof why);
+    if (rc == 1) {
+        if (r.f.len > FRAME_MAX_LEN || !memchr(r.iface, 0, sizeof r.iface))
+            abort();
+        if (!(r.f.flags & FRAME_FD) && r.f.len > 8)
+            abort();
+        if ((r.f.flags & FRAME_FD) && frame_fd_len(r.f.len) != r.f.len)
+            abort();
+    } else if (rc != 0 && rc != 2 && rc != OWT_E_PARSE) {
+        abort();
+    }
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     struct owt_asc_state st;
     owt_asc_state_init(&st);
-    size_t i = 0;
-    while (i < size) {
-        size_t e = i;
-        while (e < size && data[e] != '\n')
-            e++;
-        size_t n = e - i;
-        char *line = malloc(n ? n : 1);
-        if (!line)
-            return 0;
-        memcpy(line, data + i, n);
-        struct owt_canlog_rec r;
-        char why[64];
-        int rc = owt_asc_parse_line(&st, line, n, &r, why, sizeof why);
-        free(line);
-        if (rc == 1) {
-            if (r.f.len > FRAME_MAX_LEN || !memchr(r.iface, 0, sizeof r.iface))
-                abort();
-            if (!(r.f.flags & FRAME_FD) && r.f.len > 8)
-                abort();
-            if ((r.f.flags & FRAME_FD) && frame_fd_len(r.f.len) != r.f.len)
-                abort();
-        } else if (rc != 0 && rc != 2 && rc != OWT_E_PARSE) {
-            abort();
-        }
-        i = e + 1;
-    }
+    fuzz_each_line(data, size, one_line, &st);
     return 0;
 }

@@ -39,7 +39,6 @@ static int parse_num(const char *opt, const char *s, double *v)
 int app_struct_parse_common(struct app_struct_args *a, int argc, char **argv, int *i)
 {
     const char *o = argv[*i];
-    a->argv0 = argv[0];
     if (!strcmp(o, "--fixed-base")) {
         a->opts.fixed_base = 1;
         return 1;

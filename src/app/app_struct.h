@@ -15,7 +15,6 @@ struct app_struct_args {
     struct owt_sim_opts opts;
     double duration_s;           /* <= 0: config */
     const char *out_dir;
-    const char *argv0;
 };
 
 /* The configuration used without --config: $OWT_CONFIG, else config/default.yaml when it is

@@ -102,7 +102,6 @@ static int rs_parse(int argc, char **argv, struct rs_args *a)
 {
     memset(a, 0, sizeof *a);
     app_struct_args_init(&a->s);
-    a->s.argv0 = argv[0];
     a->dbc = "can/owt.dbc";
     a->map = "config/busmap.yaml";
     for (int i = 1; i < argc; i++) {

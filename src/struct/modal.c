@@ -288,15 +288,9 @@ int owt_modal_analyze_mbc(struct owt_model *m, int n_azimuth, struct owt_modal_r
         memset(Td, 0, ns * ns * sizeof *Td);
         for (size_t i = 0; i < ns; i++)
             T[i * ns + i] = 1.0;
-        /* the blade rows/columns are overwritten by the group blocks (their diagonal too) */
-        for (int g = 0; g < 2; g++) {
-            const int *ix = g ? iflap : ie;
-            for (int j = 0; j < 3; j++) {
-                T[(size_t)ix[j] * ns + (size_t)ix[j]] = 0.0;
-                T[(n + (size_t)ix[j]) * ns + n + (size_t)ix[j]] = 0.0;
-            }
-            mbc_group(T, Td, ns, n, ix, psi, w);
-        }
+        /* the group blocks overwrite the blade rows' entries, their diagonal included */
+        mbc_group(T, Td, ns, n, ie, psi, w);
+        mbc_group(T, Td, ns, n, iflap, psi, w);
         /* A_mbc = T^-1 (J T - Td): B = J T - Td, then solve T A_mbc = B */
         for (size_t i = 0; i < ns; i++)
             for (size_t j = 0; j < ns; j++) {

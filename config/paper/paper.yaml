@@ -1,13 +1,13 @@
 # The paper's load cases (../shared/seed/spi-owt-paper.txt, sections 3.2-3.4): the IEA 22-MW
 # monopile turbine on the paper's silty clay (gamma' 9.6 kN/m^3, c_u 70 kPa), the regular Airy
-# wave H = 4 m, T = 12 s (config/waves.yaml), the BEM rotor (config/aero.yaml) in IEC class A
+# wave H = 4 m, T = 12 s (config/paper/waves.yaml), the BEM rotor (config/aero.yaml) in IEC class A
 # turbulence. The rotor turns at the steady-state schedule's speed and the blades hold the
 # schedule's pitch for the mean wind (simulation.schedule_wind_mps), as the paper's constant
 # rotor speed; no pitch controller. Per case (config/paper/cases.csv): wind speed by --set,
 # fixed base / soil damping by --fixed-base / --soil-damping. docs/paper-reproduction.md.
 turbine: !include ../turbine.yaml
 soil: !include ../soil_silty_clay.yaml
-waves: !include ../waves.yaml
+waves: !include waves.yaml      # the paper's C_M 1.0, C_D 0.6, Wheeler stretching
 aero: !include ../aero.yaml
 wind:
   kind: turbulent          # IEC 61400-1 NTM, Kaimal + exponential coherence, Veers

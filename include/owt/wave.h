@@ -10,7 +10,8 @@
  * Morison per unit length (eq 18): f = rho C_M (pi D^2/4) a + rho/2 C_D D u|u|, with the
  * undisturbed water kinematics (the structure's own velocity is not subtracted, as in the
  * paper). Kinematics above MSL up to the instantaneous surface eta(t): Wheeler stretching
- * (default) or constant extrapolation of the z = 0 values; zero above eta.
+ * (default) or constant extrapolation of the z = 0 values; zero above eta. Or `mean`: the
+ * linear kinematics up to the mean surface only (loads integrated over [-d, 0]).
  *
  * Vertical coordinate: z_msl_m, measured upward from mean sea level (the bed is at -depth).
  * The structural model's z from the pile tip is z_tip = z_msl + (pile tip depth below MSL).
@@ -33,7 +34,10 @@ struct owt_cfg_node;
 #define OWT_WAVE_MAX_SHAPES 8
 
 enum owt_wave_kind { OWT_WAVE_NONE = 0, OWT_WAVE_REGULAR = 1, OWT_WAVE_JONSWAP = 2 };
-enum owt_wave_stretch { OWT_WAVE_WHEELER = 0, OWT_WAVE_CONSTANT = 1 };
+/* Above MSL: Wheeler stretching to eta(t), constant extrapolation of the z = 0 values to
+ * eta(t), or none: linear kinematics and loads integrated to the mean surface z = 0 only
+ * (HydroDyn's WaveStMod 0, which the IEA 22-MW OpenFAST deck uses). */
+enum owt_wave_stretch { OWT_WAVE_WHEELER = 0, OWT_WAVE_CONSTANT = 1, OWT_WAVE_MEAN = 2 };
 
 struct owt_wave_params {
     enum owt_wave_kind kind;
@@ -79,7 +83,7 @@ struct owt_wave {
  * JONSWAP fields Hs 4, Tp 12, gamma 3.3, 0.02-0.5 Hz, N 200, seed 1; 24 Gauss points. */
 void owt_wave_params_default(struct owt_wave_params *p);
 
-/* Read a waves document node (keys: kind none|regular|jonswap, stretching wheeler|constant,
+/* Read a waves document node (keys: kind none|regular|jonswap, stretching wheeler|constant|mean,
  * depth_m, rho_kgpm3, cm_coef, cd_coef, x_m, height_m, period_s, hs_m, tp_s, gamma_ratio,
  * f_min_Hz, f_max_Hz, components_count, phase_seed, gauss_count; all optional over the defaults).
  * Errors: OWT_E_CONFIG / OWT_E_UNIT with d naming file:line. Not RT-safe. */
@@ -116,7 +120,7 @@ typedef void (*owt_wave_shape_fn)(double z_msl_m, void *ctx, double *psi);
 
 /* out[j] = integral from the bed (-d) to eta(t) of f(z) psi_j(z) dz for j < n_shapes
  * (<= OWT_WAVE_MAX_SHAPES), with w->p.gauss_count Gauss-Legendre points. psi = NULL
- * means one shape psi = 1 (total force). Returns 0 or OWT_E_RANGE (n_shapes too large).
+ * means one shape psi = 1 (total force). With OWT_WAVE_MEAN the span is [-d, 0] whatever eta. Returns 0 or OWT_E_RANGE (n_shapes too large).
  * RT-safe. Example (DESIGN 1.1): psi = {1, z_msl + 79} gives Q9 and Q11. */
 int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
                        owt_wave_shape_fn psi, void *ctx, size_t n_shapes, double *out);

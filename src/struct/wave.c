@@ -196,10 +196,12 @@ static int kin(const struct owt_wave *w, const double *c, const double *s, doubl
 {
     const double d = w->p.depth_m;
     *u = *a = 0.0;
+    if (w->p.stretch == OWT_WAVE_MEAN)
+        eta = 0.0; /* linear kinematics up to the mean surface only */
     if (z > eta || z < -d || !(d + eta > 0.0))
         return 1;
     /* Wheeler (1970): map [-d, eta] onto [-d, 0]; constant: clamp to MSL above it */
-    double zs = w->p.stretch == OWT_WAVE_WHEELER ? (z - eta) * d / (d + eta) : (z > 0.0 ? 0.0 : z);
+    double zs = w->p.stretch == OWT_WAVE_CONSTANT ? (z > 0.0 ? 0.0 : z) : (z - eta) * d / (d + eta);
     const double sd = zs + d; /* height above the bed, in [0, d] */
     double uu = 0.0, aa = 0.0;
     if (Ftab) {
@@ -304,6 +306,11 @@ int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
         return 0;
     double c[OWT_WAVE_MAX_COMPONENTS], s[OWT_WAVE_MAX_COMPONENTS];
     const double eta = phases(w, t_s, c, s), d = w->p.depth_m;
+    if (w->p.stretch == OWT_WAVE_MEAN) {
+        /* [-d, 0]: the Gauss nodes sit at the tabulated heights d (1 + x_g)/2 above the bed */
+        integrate_span(w, c, s, 0.0, -d, 0.0, diameter_m, psi, ctx, n_shapes, 1, out);
+        return 0;
+    }
     if (!(d + eta > 0.0))
         return 0;
     if (w->p.stretch == OWT_WAVE_CONSTANT && eta > 0.0) {
@@ -323,7 +330,7 @@ int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_pa
                              struct owt_diag *d)
 {
     static const char *const kinds[] = {"none", "regular", "jonswap", NULL};
-    static const char *const stretches[] = {"wheeler", "constant", NULL};
+    static const char *const stretches[] = {"wheeler", "constant", "mean", NULL};
     int rc, kind, st;
     int64_t nc, seed, ng;
     owt_wave_params_default(p);

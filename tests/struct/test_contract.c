@@ -12,6 +12,9 @@
  *   2 SPI with the damper, JONSWAP sea, in-house rk4, 200 steps (re-recorded in the second
  *     session: the soil dashpots' omega1 now comes from the model with the damper locked,
  *     a physical change; cases 0 and 1 are still the c395c37 recordings)
+ * Every case runs the paper's sea (C_M 1.0, C_D 0.6, Wheeler stretching: config/paper/waves.yaml)
+ * on which it was recorded; config/waves.yaml now carries the turbine's HydroDyn coefficients
+ * (issue 15), a change of the physics, not of the step this test pins.
  * Tolerance: only the order of floating-point operations changed (Horner instead of pow,
  * a fixed-size Cholesky, cached time-only loads), so agreement to round-off amplified by
  * the integration: 1e-9 relative to each quantity's peak over the run (the observed
@@ -27,6 +30,7 @@
 #include "owt/simulator.h"
 
 #define NQ 10 /* recorded quantities */
+#define PAPER_SEA "waves.cm_coef=1.0", "waves.cd_coef=0.6", "waves.stretching=wheeler"
 #define NCASE 3
 #define NSAMP 4
 
@@ -50,17 +54,17 @@ static void pick(const struct owt_sim_out *o, double *v)
     v[9] = o->q[3];
 }
 
-static const char *const case_sets[NCASE][12] = {
+static const char *const case_sets[NCASE][16] = {
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
-     "simulation.hub_force.ss_N=2e5", "simulation.fixed_base=true", NULL},
+     "simulation.hub_force.ss_N=2e5", "simulation.fixed_base=true", PAPER_SEA, NULL},
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
-     "simulation.hub_force.ss_N=2e5", NULL},
+     "simulation.hub_force.ss_N=2e5", PAPER_SEA, NULL},
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
      "turbine.damper.enabled=true", "waves.kind=jonswap", "waves.components_count=50",
-     "simulation.integrator=rk4", NULL},
+     "simulation.integrator=rk4", PAPER_SEA, NULL},
 };
 static const int case_steps[NCASE] = {300, 300, 200};
 

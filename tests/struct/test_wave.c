@@ -168,6 +168,54 @@ static void test_morison_integral(void)
           OWT_E_RANGE);
 }
 
+/* stretching: mean (HydroDyn WaveStMod 0): linear kinematics, loads over [-d, 0] only, so at
+ * the crest and at the trough the integral is the closed form over the still-water column,
+ * and the total force has no second harmonic of the wave (the Wheeler integral to eta(t)
+ * has one). */
+static void test_mean_surface(void)
+{
+    struct owt_wave *w = &w1_;
+    regular(w, OWT_WAVE_MEAN);
+    const double H = 4, T = 12, om = 2 * M_PI / T, k = w->k_radpm[0], sh = sinh(k * DEPTH);
+    const double ci = RHO * 1.0 * M_PI * DIAM * DIAM / 4, cd = 0.5 * RHO * 0.6 * DIAM;
+    double u, a, out[1];
+    /* above MSL nothing even under the crest; at MSL the linear values */
+    CHECK(owt_wave_kinematics(w, 0.0, 1.0, &u, &a) == 1);
+    CHECK(owt_wave_kinematics(w, 0.0, 0.0, &u, &a) == 0);
+    CHECK_REL(u, M_PI * H / T / tanh(k * DEPTH), 1e-14);
+    for (int c = 0; c < 3; c++) {
+        double t = c * T / 3, th = -om * t, A = H / 2;
+        double F2 = (DEPTH / 2 + sinh(2 * k * DEPTH) / (4 * k)) / (sh * sh), F1 = 1.0 / k;
+        double uc = A * om * cos(th);
+        double want = cd * uc * fabs(uc) * F2 + ci * A * om * om * sin(th) * F1;
+        CHECK_OK(owt_wave_integrate(w, t, DIAM, NULL, NULL, 1, out));
+        CHECK_REL(out[0], want, 1e-12);
+    }
+    /* inertia only (C_D = 0): the force is a pure sine; its 2nd harmonic vanishes for mean,
+     * not for Wheeler (the wetted length d + eta(t) modulates it) */
+    for (int st = 0; st < 2; st++) {
+        struct owt_wave_params p;
+        owt_wave_params_default(&p);
+        p.stretch = st ? OWT_WAVE_MEAN : OWT_WAVE_WHEELER;
+        p.cd_coef = 0.0;
+        CHECK_OK(owt_wave_init(&p, w, NULL));
+        double c2 = 0, s2 = 0, c1 = 0, s1 = 0;
+        const int n = 240;
+        for (int i = 0; i < n; i++) {
+            double t = T * i / n;
+            CHECK_OK(owt_wave_integrate(w, t, DIAM, NULL, NULL, 1, out));
+            c1 += out[0] * cos(om * t), s1 += out[0] * sin(om * t);
+            c2 += out[0] * cos(2 * om * t), s2 += out[0] * sin(2 * om * t);
+        }
+        double r = hypot(c2, s2) / hypot(c1, s1);
+        printf("inertia force 2nd/1st harmonic, %s: %.3g\n", st ? "mean" : "wheeler", r);
+        if (st)
+            CHECK(r < 1e-12);
+        else
+            CHECK(r > 1e-3);
+    }
+}
+
 static void jonswap(struct owt_wave *w, uint64_t seed)
 {
     struct owt_wave_params p;
@@ -242,12 +290,14 @@ static void test_config(void)
     if (!c)
         return;
     CHECK_OK(owt_wave_params_from_cfg(owt_cfg_root(c), &p, &d));
-    CHECK(p.kind == OWT_WAVE_REGULAR && p.stretch == OWT_WAVE_WHEELER);
+    /* the turbine's HydroDyn deck: C_M = 1 + SimplCa = 2, C_D = SimplCd = 1, loads to the
+     * mean surface (docs/model-soil-waves.md) */
+    CHECK(p.kind == OWT_WAVE_REGULAR && p.stretch == OWT_WAVE_MEAN);
     CHECK_REL(p.height_m, 4.0, 0);
     CHECK_REL(p.period_s, 12.0, 0);
     CHECK_REL(p.depth_m, 34.0, 0);
-    CHECK_REL(p.cm_coef, 1.0, 0);
-    CHECK_REL(p.cd_coef, 0.6, 0);
+    CHECK_REL(p.cm_coef, 2.0, 0);
+    CHECK_REL(p.cd_coef, 1.0, 0);
     CHECK_EQ_U64(p.components_count, 200);
     CHECK_OK(owt_cfg_check_unused(c, &d));
     CHECK_OK(owt_wave_init(&p, &w1_, &d));
@@ -255,6 +305,15 @@ static void test_config(void)
     CHECK_OK(owt_wave_params_from_cfg(owt_cfg_root(c), &p, &d));
     CHECK(p.kind == OWT_WAVE_JONSWAP);
     owt_cfg_free(&c);
+    /* the paper's sea keeps the paper's coefficients and Wheeler stretching */
+    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/paper/waves.yaml"), &c, &d));
+    if (c) {
+        CHECK_OK(owt_wave_params_from_cfg(owt_cfg_root(c), &p, &d));
+        CHECK(p.stretch == OWT_WAVE_WHEELER);
+        CHECK_REL(p.cm_coef, 1.0, 0);
+        CHECK_REL(p.cd_coef, 0.6, 0);
+        owt_cfg_free(&c);
+    }
     static const char bad[] = "kind: jonswap\nf_min_Hz: 0.5\nf_max_Hz: 0.1\n";
     CHECK_OK(owt_cfg_parse(bad, sizeof bad - 1, "bad.yaml", &c, &d));
     if (c) {
@@ -268,6 +327,7 @@ int main(void)
     test_dispersion();
     test_kinematics();
     test_morison_integral();
+    test_mean_surface();
     test_jonswap();
     test_config();
     return CHECK_DONE();

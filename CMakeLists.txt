@@ -41,7 +41,7 @@ find_library(MATH_LIB m REQUIRED)
 find_package(Threads REQUIRED)
 
 set(OWT_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-set(OWT_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared CACHE PATH "shared/ data beside the checkout (tests only)")
+set(OWT_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/tests/data)  # test data with its manifest (tests only)
 include(CTest)
 include(cmake/owt.cmake)
 
@@ -51,3 +51,16 @@ foreach(area core struct aero can bus analysis app ctl bench paper)
     add_subdirectory(src/${area})
   endif()
 endforeach()
+
+# Installed layout: the programs in bin/, the CAN matrices and the default configuration in
+# share/owt-hil/ (can/, config/: the same relative layout as the source tree, so bus.yaml's
+# "dbc: ../can/owt.dbc" holds), found there by owt_data_find() (include/owt/paths.h).
+include(GNUInstallDirs)
+install(TARGETS owt-hil owt-ctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY can/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/can FILES_MATCHING PATTERN "*.dbc")
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/config)
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# The repository stands alone: test data listed with source and license, no path outside it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME data_manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-data)

@@ -9,7 +9,7 @@ function(owt_library name)
 endfunction()
 
 # owt_test(NAME SOURCE [LIBS ...] [LABELS ...]): a ctest target test_NAME running the executable,
-# with the shared data folder and the source tree passed in the environment.
+# with the test-data folder (tests/data) and the source tree passed in the environment.
 function(owt_test name source)
   cmake_parse_arguments(A "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   add_executable(test_${name} ${source})
@@ -17,7 +17,8 @@ function(owt_test name source)
   target_link_libraries(test_${name} PRIVATE ${A_LIBS} ${MATH_LIB})
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "OWT_SHARED_DIR=${OWT_SHARED_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   if(A_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}")
   endif()
@@ -38,6 +39,6 @@ function(owt_vcan_test name script)
   endif()
   add_test(NAME ${name}
     COMMAND ${OWT_SOURCE_DIR}/tools/vcan-run -n ${A_COUNT} -- bash ${script} ${CMAKE_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT ${A_TIMEOUT}
-    ENVIRONMENT "OWT_SHARED_DIR=${OWT_SHARED_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT ${A_TIMEOUT} SKIP_RETURN_CODE 77
+    ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endfunction()

@@ -4,11 +4,13 @@
 #ifndef OWT_TEST_CHECK_H
 #define OWT_TEST_CHECK_H
 
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static int check_pass_, check_fail_;
 
@@ -62,13 +64,28 @@ static int check_pass_, check_fail_;
 #define CHECK_DONE()                                                       \
     (printf("%d passed, %d failed\n", check_pass_, check_fail_), check_fail_ ? 1 : 0)
 
-/* Path of a file in ../shared/data (OWT_SHARED_DIR set by ctest). */
-static inline const char *check_shared_path(char *buf, size_t size, const char *rel)
+/* Path of a test-data file under tests/data (OWT_DATA_DIR set by ctest; the files and their
+ * sources are listed in tests/data/MANIFEST.tsv). A missing file ends the test at once with
+ * the reason (exit 1): a test never runs on, or crashes, without its input. */
+static inline const char *check_data_path(char *buf, size_t size, const char *rel)
 {
-    const char *d = getenv("OWT_SHARED_DIR");
-    snprintf(buf, size, "%s/%s", d ? d : "../shared", rel);
+    const char *d = getenv("OWT_DATA_DIR");
+    snprintf(buf, size, "%s/%s", d ? d : "tests/data", rel);
+    if (access(buf, R_OK) != 0) {
+        fprintf(stderr, "FAIL: test data %s: %s\n", buf, strerror(errno));
+        printf("0 passed, 1 failed\n");
+        exit(1);
+    }
     return buf;
 }
+/* Skip the whole test (exit 77, ctest SKIP_RETURN_CODE) with the reason on stdout. */
+#define CHECK_SKIP(...)                                                    \
+    do {                                                                   \
+        printf("SKIP: ");                                                  \
+        printf(__VA_ARGS__);                                               \
+        putchar('\n');                                                     \
+        exit(77);                                                          \
+    } while (0)
 /* Path of a file in the source tree (OWT_SOURCE_DIR set by ctest). */
 static inline const char *check_source_path(char *buf, size_t size, const char *rel)
 {

@@ -30,6 +30,6 @@ if(OWT_FUZZ)
     set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
     add_test(NAME fuzz_${t} COMMAND ${OWT_SOURCE_DIR}/tools/fuzz-run --no-build -t 5 -B ${CMAKE_BINARY_DIR} ${t})
     set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 120
-      ENVIRONMENT "OWT_SHARED_DIR=${OWT_SHARED_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR}")
+      ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR}")
   endforeach()
 endif()

@@ -35,7 +35,7 @@ endforeach()
 if(EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_sim.c)
   add_test(NAME struct_cmd COMMAND sh ${OWT_SOURCE_DIR}/tests/struct/test_cmd.sh $<TARGET_FILE:owt-hil>)
   set_tests_properties(struct_cmd PROPERTIES TIMEOUT 120
-    ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_SHARED_DIR=${OWT_SHARED_DIR}")
+    ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_DATA_DIR=${OWT_DATA_DIR}")
 endif()
 # tools/campbell: the Campbell sweep (owt-hil modal --mbc over wind speeds), 3 speeds; the CSV
 # has every speed's modes, the tower fore-aft mode damped by the rotor, the plot is written

@@ -69,8 +69,8 @@ int main(void)
     char path[1024];
     struct owt_csv *ss = NULL, *h2 = NULL;
     struct owt_diag d = {0};
-    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state.csv"), &ss, &d));
-    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state_hawc2.csv"), &h2, &d));
+    CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state.csv"), &ss, &d));
+    CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state_hawc2.csv"), &h2, &d));
     if (!ss || !h2)
         return CHECK_DONE();
     const struct owt_csv *tabs[2] = {ss, h2};
@@ -124,7 +124,7 @@ int main(void)
     }
     printf("largest |dP|, |dT|: %.2f %% at the issue's points (*), %.2f %% over all rows\n",
            100 * worst_mark, 100 * worst_all);
-    /* DESIGN.md facts at 25 m/s, 21.92 deg, 7.061 rpm: OpenFAST with flexible (BeamDyn)
+    /* docs/design.md facts at 25 m/s, 21.92 deg, 7.061 rpm: OpenFAST with flexible (BeamDyn)
      * blades about 21.2 MW / 1067 kN; with ElastoDyn's modal blades, which cannot twist,
      * about 39 MW. A rigid rotor (torsion off) must reproduce the latter: it is the same
      * BEM without blade torsion. The former is reported (the HAWC2 row at 21.86 deg gives

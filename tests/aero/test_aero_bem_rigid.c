@@ -64,8 +64,8 @@ int main(void)
     struct owt_cfg *cfg = NULL;
     struct owt_aero *a = aero_fixture(&cfg, "torsion_passes_count=0"); /* rigid blades */
     struct owt_csv *wis = NULL, *surf = NULL;
-    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/steady_state_wisdem.csv"), &wis, &d));
-    CHECK_OK(owt_csv_load(check_shared_path(path, sizeof path, "data/iea22/cp_ct_cq.csv"), &surf, &d));
+    CHECK_OK(owt_csv_load(check_data_path(path, sizeof path, "iea22/steady_state_wisdem.csv"), &wis, &d));
+    CHECK_OK(owt_csv_load(check_data_path(path, sizeof path, "iea22/cp_ct_cq.csv"), &surf, &d));
     if (!a || !wis || !surf)
         return CHECK_DONE();
     const double rho = 1.225, R = owt_aero_tip_radius_m(a), area = M_PI * R * R;

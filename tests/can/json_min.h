@@ -1,4 +1,4 @@
-/* json_min.h: a minimal JSON reader for the test vectors in ../shared/data/can (tests only).
+/* json_min.h: a minimal JSON reader for the test vectors in tests/data/can (tests only).
  *
  * The whole document is parsed into a flat node array; numbers keep their token text so
  * 64-bit integers above 2^53 are read exactly with strtoull. Recursion depth is that of the

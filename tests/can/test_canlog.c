@@ -1,4 +1,4 @@
-/* test_canlog.c: every log under ../shared/data/can/logs: candump logs read with the right
+/* test_canlog.c: every log under tests/data/can/logs: candump logs read with the right
  * frame counts and rewritten byte for byte by our writer; each python-can ASC file yields
  * the frames of its asc2log conversion (two documented differences); cantools log lines;
  * strict errors name file:line, lenient mode skips and counts. */
@@ -71,17 +71,17 @@ static void test_candump_files(void)
         const char *rel;
         int frames;
     } logs[] = {
-        {"data/can/logs/icsim/sample-can.log", 6158},
-        {"data/can/logs/asc2log/test_CanMessage.log", 2},
-        {"data/can/logs/asc2log/test_CanFdMessage.log", 3},
-        {"data/can/logs/asc2log/test_CanRemoteMessage.log", 1},
-        {"data/can/logs/asc2log/test_CanErrorFrames.log", 3},
-        {"data/can/logs/asc2log/issue_1299.log", 4},
+        {"can/logs/icsim/sample-can.log", 6158},
+        {"can/logs/asc2log/test_CanMessage.log", 2},
+        {"can/logs/asc2log/test_CanFdMessage.log", 3},
+        {"can/logs/asc2log/test_CanRemoteMessage.log", 1},
+        {"can/logs/asc2log/test_CanErrorFrames.log", 3},
+        {"can/logs/asc2log/issue_1299.log", 4},
     }; /* frame counts: README "Derived files" table and the ICSim row */
     for (size_t i = 0; i < sizeof logs / sizeof logs[0]; i++) {
         char path[1024];
         struct owt_diag d;
-        check_shared_path(path, sizeof path, logs[i].rel);
+        check_data_path(path, sizeof path, logs[i].rel);
         int n = read_all(path, OWT_CANLOG_AUTO, 0, recs, MAX_REC, &d, NULL);
         CHECK_(n == logs[i].frames, "%s: %d frames, expected %d", logs[i].rel, n, logs[i].frames);
         if (n > 0)
@@ -89,7 +89,7 @@ static void test_candump_files(void)
     }
     char path[1024];
     struct owt_diag d;
-    int n = read_all(check_shared_path(path, sizeof path, "data/can/logs/icsim/sample-can.log"),
+    int n = read_all(check_data_path(path, sizeof path, "can/logs/icsim/sample-can.log"),
                      OWT_CANLOG_CANDUMP, 0, recs, MAX_REC, &d, NULL);
     if (n == 6158) {
         /* first line: (1398128223.803317) can0 166#D0320009 */
@@ -126,10 +126,10 @@ static void test_asc_vs_asc2log(void)
     for (size_t i = 0; i < 5; i++) {
         char rel[256], pa[1024], pl[1024];
         struct owt_diag d;
-        snprintf(rel, sizeof rel, "data/can/logs/python-can/%s.asc", names[i]);
-        check_shared_path(pa, sizeof pa, rel);
-        snprintf(rel, sizeof rel, "data/can/logs/asc2log/%s.log", names[i]);
-        check_shared_path(pl, sizeof pl, rel);
+        snprintf(rel, sizeof rel, "can/logs/python-can/%s.asc", names[i]);
+        check_data_path(pa, sizeof pa, rel);
+        snprintf(rel, sizeof rel, "can/logs/asc2log/%s.log", names[i]);
+        check_data_path(pl, sizeof pl, rel);
         int na = read_all(pa, OWT_CANLOG_AUTO, 0, recs, MAX_REC, &d, NULL);
         int nl = read_all(pl, OWT_CANLOG_AUTO, 0, recs2, MAX_REC, &d, NULL);
         char buf[1200];
@@ -165,7 +165,7 @@ static void test_asc_vs_asc2log(void)
      * frame, bytes 00..3F, id 0x123 extended */
     char pa[1024];
     struct owt_diag d;
-    int n = read_all(check_shared_path(pa, sizeof pa, "data/can/logs/python-can/single_frame.asc"),
+    int n = read_all(check_data_path(pa, sizeof pa, "can/logs/python-can/single_frame.asc"),
                      OWT_CANLOG_AUTO, 0, recs, MAX_REC, &d, NULL);
     CHECK_EQ_I64(n, 1);
     if (n == 1) {
@@ -185,7 +185,7 @@ static void test_log_lines(void)
 {
     char path[1024];
     struct jdoc j;
-    CHECK(jload(&j, check_shared_path(path, sizeof path, "data/can/logs/candump-line-vectors.json")) == 0);
+    CHECK(jload(&j, check_data_path(path, sizeof path, "can/logs/candump-line-vectors.json")) == 0);
     int ll = jget(&j, 0, "log_lines");
     int count = 0;
     for (int v = ll >= 0 ? j.v[ll].first : -1; v >= 0; v = j.v[v].next) {

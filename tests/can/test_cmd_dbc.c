@@ -54,9 +54,9 @@ static char out[1 << 20], err[1 << 16];
 int main(void)
 {
     char dbc[1024], path[1024];
-    check_shared_path(dbc, sizeof dbc, "data/can/dbc/cantools/socialledge.dbc");
+    check_data_path(dbc, sizeof dbc, "can/dbc/cantools/socialledge.dbc");
     struct jdoc j;
-    CHECK(jload(&j, check_shared_path(path, sizeof path, "data/can/dbc/cantools/vectors.json")) == 0);
+    CHECK(jload(&j, check_data_path(path, sizeof path, "can/dbc/cantools/vectors.json")) == 0);
     int vs = jget(&j, 0, "vectors");
     int n = 0;
     for (int v = vs >= 0 ? j.v[vs].first : -1; v >= 0; v = j.v[v].next) {
@@ -117,7 +117,7 @@ int main(void)
     CHECK(strstr(out, "cycle 10 ms") != NULL);
 
     char bad[1024];
-    check_shared_path(bad, sizeof bad, "data/can/dbc/cantools/issue_199.dbc");
+    check_data_path(bad, sizeof bad, "can/dbc/cantools/issue_199.dbc");
     argv_show[2] = bad;
     CHECK_EQ_I64(run(argv_show, 3, NULL, out, sizeof out, err, sizeof err), 2);
     CHECK(strstr(err, "issue_199.dbc:45: standard frame id 0x10630000") != NULL);

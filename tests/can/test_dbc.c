@@ -1,5 +1,5 @@
 /* test_dbc.c: the DBC reader and the signal codec against the shared material:
- * every DBC under ../shared/data/can/dbc loads (the two invalid-on-purpose files are
+ * every DBC under tests/data/can/dbc loads (the two invalid-on-purpose files are
  * rejected naming their line), and every decode / decode_error / parse / parse_error vector
  * of dbc/cantools/vectors.json holds, with encode(expected) == data for round-trip vectors. */
 #include <dirent.h>
@@ -23,12 +23,12 @@ static int unhex(const char *h, uint8_t *out, size_t max)
     return (int)n;
 }
 
-static struct owt_dbc *load_shared(const char *rel)
+static struct owt_dbc *load_data(const char *rel)
 {
     char path[1024];
     struct owt_diag d;
     struct owt_dbc *db = NULL;
-    int rc = owt_dbc_load(check_shared_path(path, sizeof path, rel), &db, &d);
+    int rc = owt_dbc_load(check_data_path(path, sizeof path, rel), &db, &d);
     if (rc) {
         char buf[1200];
         fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));
@@ -37,7 +37,7 @@ static struct owt_dbc *load_shared(const char *rel)
     return db;
 }
 
-/* Is ../shared/data/can/dbc/<dir>/<name> one of the files rejected on purpose? */
+/* Is tests/data/can/dbc/<dir>/<name> one of the files rejected on purpose? */
 static int invalid_on_purpose(const char *name)
 {
     return !strcmp(name, "issue_199.dbc") || !strcmp(name, "issue_199_extended.dbc");
@@ -50,8 +50,8 @@ static void test_load_all(void)
     size_t msgs = 0, sigs = 0;
     for (size_t k = 0; k < 3; k++) {
         char dpath[1024], rel[512];
-        snprintf(rel, sizeof rel, "data/can/dbc/%s", dirs[k]);
-        DIR *dir = opendir(check_shared_path(dpath, sizeof dpath, rel));
+        snprintf(rel, sizeof rel, "can/dbc/%s", dirs[k]);
+        DIR *dir = opendir(check_data_path(dpath, sizeof dpath, rel));
         CHECK(dir != NULL);
         if (!dir)
             continue;
@@ -100,10 +100,10 @@ static void test_invalid_messages(void)
     char path[1024];
     struct owt_dbc *db = NULL;
     struct owt_diag d;
-    int rc = owt_dbc_load(check_shared_path(path, sizeof path, "data/can/dbc/cantools/issue_199.dbc"), &db, &d);
+    int rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199.dbc"), &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
     CHECK(strstr(d.msg, "standard frame id 0x10630000 is more than 11 bits in message DriverDoorStatus") != NULL);
-    rc = owt_dbc_load(check_shared_path(path, sizeof path, "data/can/dbc/cantools/issue_199_extended.dbc"), &db, &d);
+    rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199_extended.dbc"), &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
     CHECK(strstr(d.msg, "extended frame id 0x7fffffff is more than 29 bits in message DriverDoorStatus") != NULL);
     char buf[1200];
@@ -145,7 +145,7 @@ static void test_vectors(void)
 {
     char path[1024];
     struct jdoc j;
-    CHECK(jload(&j, check_shared_path(path, sizeof path, "data/can/dbc/cantools/vectors.json")) == 0);
+    CHECK(jload(&j, check_data_path(path, sizeof path, "can/dbc/cantools/vectors.json")) == 0);
     int vs = jget(&j, 0, "vectors");
     int n_decode = 0, n_err = 0, n_round = 0;
     for (int v = vs >= 0 ? j.v[vs].first : -1; v >= 0; v = j.v[v].next) {
@@ -153,8 +153,8 @@ static void test_vectors(void)
         if (strcmp(kind, "decode") && strcmp(kind, "decode_error"))
             continue;
         char rel[512];
-        snprintf(rel, sizeof rel, "data/can/dbc/cantools/%s", jstr(&j, v, "dbc"));
-        struct owt_dbc *db = load_shared(rel);
+        snprintf(rel, sizeof rel, "can/dbc/cantools/%s", jstr(&j, v, "dbc"));
+        struct owt_dbc *db = load_data(rel);
         if (!db)
             continue;
         uint32_t id = (uint32_t)strtoul(jstr(&j, v, "frame_id"), NULL, 16);
@@ -254,7 +254,7 @@ static int enabled_by(const struct owt_dbc_signal *s, uint64_t v)
 
 static void test_parse_vectors(void)
 {
-    struct owt_dbc *db = load_shared("data/can/dbc/cantools/issue_207_sig_plus.dbc");
+    struct owt_dbc *db = load_data("can/dbc/cantools/issue_207_sig_plus.dbc");
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_message_at(db, 0);
         for (size_t i = 0; i < m->n_signals; i++) {
@@ -263,7 +263,7 @@ static void test_parse_vectors(void)
         }
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/issue_184_extended_mux_multiple_values.dbc");
+    db = load_data("can/dbc/cantools/issue_184_extended_mux_multiple_values.dbc");
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_message_at(db, 0);
         const struct owt_dbc_signal *mux = sig(m, "MUX"), *a = sig(m, "muxed_0_3_4_5");
@@ -281,7 +281,7 @@ static void test_parse_vectors(void)
         }
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/issue_184_extended_mux_cascaded.dbc");
+    db = load_data("can/dbc/cantools/issue_184_extended_mux_cascaded.dbc");
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_message_at(db, 0);
         const struct owt_dbc_signal *ma = sig(m, "MUX_A"), *mb = sig(m, "muxed_A_2_MUX_B");
@@ -303,7 +303,7 @@ static void test_parse_vectors(void)
         }
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/multiplex.dbc");
+    db = load_data("can/dbc/cantools/multiplex.dbc");
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_find_message(db, "Message1");
         CHECK(m != NULL);
@@ -325,7 +325,7 @@ static void test_parse_vectors(void)
 
 static void test_attributes(void)
 {
-    struct owt_dbc *db = load_shared("data/can/dbc/cantools/foobar.dbc");
+    struct owt_dbc *db = load_data("can/dbc/cantools/foobar.dbc");
     if (db) {
         const struct owt_dbc_message *foo = owt_dbc_find_message(db, "Foo");
         const struct owt_dbc_message *fum = owt_dbc_find_message(db, "Fum");
@@ -361,7 +361,7 @@ static void test_attributes(void)
         }
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/mod_name_len_src.dbc");
+    db = load_data("can/dbc/cantools/mod_name_len_src.dbc");
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_message_at(db, 0);
         CHECK(strlen(m->name) > 32 && strlen(m->short_name) <= 32);
@@ -370,7 +370,7 @@ static void test_attributes(void)
         printf("long names: %s / %s\n", m->name, m->signals[0].name);
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/open_actuator.dbc");
+    db = load_data("can/dbc/cantools/open_actuator.dbc");
     if (db) {
         int multi = 0;
         for (size_t i = 0; i < owt_dbc_n_messages(db); i++) {
@@ -382,12 +382,12 @@ static void test_attributes(void)
         CHECK(multi > 0); /* multi-line comments with ';' inside stay one string */
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/bus_comment_bare.dbc");
+    db = load_data("can/dbc/cantools/bus_comment_bare.dbc");
     if (db) {
         CHECK(strlen(owt_dbc_comment(db)) > 0);
         owt_dbc_free(&db);
     }
-    db = load_shared("data/can/dbc/cantools/fd_test.dbc");
+    db = load_data("can/dbc/cantools/fd_test.dbc");
     if (db) {
         int brs = 0, fd = 0;
         for (size_t i = 0; i < owt_dbc_n_messages(db); i++) {

@@ -1,5 +1,5 @@
 /* test_frame.c: DLC tables, frame_check, and the candump frame text against every vector of
- * ../shared/data/can/logs/candump-line-vectors.json (results of can-utils HEAD itself). */
+ * tests/data/can/logs/candump-line-vectors.json (results of can-utils HEAD itself). */
 #include <stdint.h>
 
 #include "can/json_min.h"
@@ -77,7 +77,7 @@ static void test_vectors(void)
 {
     char path[1024];
     struct jdoc d;
-    CHECK(jload(&d, check_shared_path(path, sizeof path, "data/can/logs/candump-line-vectors.json")) == 0);
+    CHECK(jload(&d, check_data_path(path, sizeof path, "can/logs/candump-line-vectors.json")) == 0);
     if (!d.n)
         return;
     int fs = jget(&d, 0, "frame_strings");

@@ -13,7 +13,7 @@
 set -u
 B=$1
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-SH=${OWT_SHARED_DIR:-$SRC/../shared}
+DATA=${OWT_DATA_DIR:-$SRC/tests/data}
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
 CF="$PY $SRC/tests/ops/canframes.py"
@@ -139,8 +139,8 @@ fi
 #    64 data bytes (DLC 0x40): python-can keeps 8 of them, our reader makes it a 64-byte
 #    CAN FD frame, so only the id and the common prefix are compared there.
 i=0
-for log in "$SH"/data/can/logs/icsim/sample-can.log "$SH"/data/can/logs/asc2log/test_*.log \
-           "$SH"/data/can/logs/python-can/*.asc; do
+for log in "$DATA"/can/logs/icsim/sample-can.log "$DATA"/can/logs/asc2log/test_*.log \
+           "$DATA"/can/logs/python-can/*.asc; do
   name=$(basename "$log"); i=$((i + 1))
   capture vcan0 "$T/rp$i.log" || { bad "capture for $name"; continue; }
   "$B/owt-hil" replay "$log" --bus vcan0 --speed 4 2> "$T/rp.err"; rc=$?
@@ -152,7 +152,7 @@ for log in "$SH"/data/can/logs/icsim/sample-can.log "$SH"/data/can/logs/asc2log/
   echo "$log $T/rp$i.log $mode owt-hil replay $name ($(cat "$T/rp.err"))" >> "$T/manifest"
 done
 # --map: can1 of a multi-channel log to vcan1, the rest to vcan0; --ids filter
-LOG=$SH/data/can/logs/asc2log/test_CanFdMessage.log
+LOG=$DATA/can/logs/asc2log/test_CanFdMessage.log
 capture vcan1 "$T/v1.log"; P1=$CAP_PID
 capture vcan0 "$T/v0.log"; P0=$CAP_PID
 "$B/owt-hil" replay "$LOG" --bus vcan0 --map can1=vcan1 --speed 100 2> /dev/null
@@ -160,9 +160,9 @@ sleep 0.2; kill -INT $P0 $P1; wait $P0 $P1 2>/dev/null
 grep -v "7FF#EE" "$T/v1.log" | grep -q "1C4D80A7##5" && [ "$(grep -vc "7FF#EE" "$T/v1.log")" -eq 1 ] &&
   [ "$(grep -vc "7FF#EE" "$T/v0.log")" -eq 2 ] && ok "replay --map can1=vcan1 splits the channels" || bad "replay --map"
 capture vcan0 "$T/ids.log"
-"$B/owt-hil" replay "$SH/data/can/logs/icsim/sample-can.log" --bus vcan0 --speed 8 --ids 166,158 2> /dev/null
+"$B/owt-hil" replay "$DATA/can/logs/icsim/sample-can.log" --bus vcan0 --speed 8 --ids 166,158 2> /dev/null
 stop_capture "$T/ids.log"
-want=$(grep -cE " (166|158)#" "$SH/data/can/logs/icsim/sample-can.log")
+want=$(grep -cE " (166|158)#" "$DATA/can/logs/icsim/sample-can.log")
 got=$(grep -cE " (166|158)#" "$T/ids.log"); other=$(grep -vE " (166|158|7FF)#" "$T/ids.log" | grep -c .)
 [ "$got" -eq "$want" ] && [ "$other" -eq 0 ] && ok "replay --ids 166,158: $got frames, no others" || bad "replay --ids ($got of $want, $other others)"
 "$B/owt-hil" replay "$LOG" --bus nosuchcan0 2> /dev/null; rc=$?

@@ -9,6 +9,7 @@
 
 #include "owt/cfg.h"
 #include "owt/err.h"
+#include "owt/paths.h"
 
 void app_struct_args_init(struct app_struct_args *a)
 {
@@ -93,21 +94,8 @@ const char *app_default_config(char *buf, size_t size)
     const char *env = getenv("OWT_CONFIG");
     if (env && *env)
         return env;
-    if (access("config/default.yaml", R_OK) == 0)
-        return "config/default.yaml";
-    char exe[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = '\0';
-            snprintf(buf, size, "%s/../config/default.yaml", exe);
-            if (access(buf, R_OK) == 0)
-                return buf;
-        }
-    }
-    return "config/default.yaml";
+    owt_data_find("config/default.yaml", buf, size); /* on failure buf names what was sought */
+    return buf;
 }
 
 int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg,

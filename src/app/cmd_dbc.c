@@ -9,6 +9,7 @@
 
 #include "owt/canlog.h"
 #include "owt/dbc.h"
+#include "owt/paths.h"
 #include "owt/err.h"
 #include "owt/frame.h"
 
@@ -16,7 +17,7 @@ const char cmd_dbc_summary[] = "show a DBC file as a table, or decode a candump 
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil dbc show FILE\n"
+    fprintf(f, "usage: owt-hil dbc show [FILE]          (default: can/owt.dbc, see owt/paths.h)\n"
                "       owt-hil dbc decode FILE [LOG]   (LOG: candump -l file; default stdin)\n");
 }
 
@@ -189,6 +190,11 @@ int cmd_dbc(int argc, char **argv)
     if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
         usage(stdout);
         return 0;
+    }
+    if (argc == 2 && !strcmp(argv[1], "show")) { /* the default matrix (owt/paths.h) */
+        static char def[4096];
+        owt_data_find("can/owt.dbc", def, sizeof def);
+        return show(def);
     }
     if (argc == 3 && !strcmp(argv[1], "show"))
         return show(argv[2]);

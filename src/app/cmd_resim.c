@@ -21,6 +21,7 @@
 #include "owt/canlog.h"
 #include "owt/cfg.h"
 #include "owt/dbc.h"
+#include "owt/paths.h"
 #include "owt/emu.h"
 #include "owt/frame.h"
 
@@ -31,6 +32,7 @@ const char cmd_resim_summary[] = "re-simulate a logged lock-step run and compare
 struct rs_args {
     struct app_struct_args s;
     const char *log, *dbc, *map, *bus_config;
+    char dbc_buf[4096], map_buf[4096]; /* defaults found by owt_data_find() */
 };
 
 static void rs_usage(FILE *f)
@@ -102,8 +104,10 @@ static int rs_parse(int argc, char **argv, struct rs_args *a)
 {
     memset(a, 0, sizeof *a);
     app_struct_args_init(&a->s);
-    a->dbc = "can/owt.dbc";
-    a->map = "config/busmap.yaml";
+    owt_data_find("can/owt.dbc", a->dbc_buf, sizeof a->dbc_buf);
+    owt_data_find("config/busmap.yaml", a->map_buf, sizeof a->map_buf);
+    a->dbc = a->dbc_buf;
+    a->map = a->map_buf;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         if (!strcmp(o, "-h") || !strcmp(o, "--help"))

@@ -4,7 +4,6 @@
 owt_library(ctl SOURCES ctl.c ctl_link.c LIBS owt_can owt_bus owt_core)
 add_executable(owt-ctl owt_ctl_main.c)
 target_link_libraries(owt-ctl PRIVATE owt_ctl owt_can owt_bus owt_core ${MATH_LIB})
-target_compile_definitions(owt-ctl PRIVATE OWT_SOURCE_DIR_STR="${OWT_SOURCE_DIR}")
 set_target_properties(owt-ctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 owt_test(ctl_laws ${OWT_SOURCE_DIR}/tests/ctl/test_ctl.c LIBS owt_ctl owt_core)

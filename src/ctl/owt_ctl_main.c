@@ -1,4 +1,4 @@
-/* owt_ctl_main.c: owt-ctl, the reference controller as a separate program (DESIGN.md 2.5).
+/* owt_ctl_main.c: owt-ctl, the reference controller as a separate program (docs/design.md 2.5).
  * It stands in for controller firmware: decodes the emulator's frames through the DBC and
  * the mapping file at run time, runs the active tower damper and the pitch law
  * (owt/ctl.h) and writes E2E-protected command frames and a heartbeat.
@@ -24,12 +24,10 @@
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/dbc.h"
+#include "owt/paths.h"
 #include "owt/frame.h"
 #include "owt/rt.h"
 
-#ifndef OWT_SOURCE_DIR_STR
-#define OWT_SOURCE_DIR_STR "."
-#endif
 
 static volatile sig_atomic_t stop_sig;
 static void on_signal(int sig)
@@ -44,6 +42,7 @@ struct args {
     double timeout_s, dt_s;
     const char *sets[32];
     int n_sets;
+    char config_buf[4096], dbc_buf[4096], map_buf[4096]; /* defaults, see owt/paths.h */
 };
 
 static void usage(FILE *f)
@@ -70,9 +69,12 @@ static int parse(int argc, char **argv, struct args *a)
 {
     memset(a, 0, sizeof *a);
     a->backend = "socketcan";
-    a->config = OWT_SOURCE_DIR_STR "/config/ctl.yaml";
-    a->dbc = OWT_SOURCE_DIR_STR "/can/owt.dbc";
-    a->map = OWT_SOURCE_DIR_STR "/config/busmap.yaml";
+    owt_data_find("config/ctl.yaml", a->config_buf, sizeof a->config_buf);
+    owt_data_find("can/owt.dbc", a->dbc_buf, sizeof a->dbc_buf);
+    owt_data_find("config/busmap.yaml", a->map_buf, sizeof a->map_buf);
+    a->config = a->config_buf;
+    a->dbc = a->dbc_buf;
+    a->map = a->map_buf;
     a->mode = -1;
     a->timeout_s = 30;
     for (int i = 1; i < argc; i++) {

@@ -1,7 +1,7 @@
 # aero.yaml: BEM rotor of the IEA 22-MW reference turbine (owt/aero.h, docs/model-aero.md).
 # Data: IEA-22-280-RWT, https://github.com/IEAWindSystems/IEA-22-280-RWT at commit 57979ec
 # (Apache-2.0), AeroDyn15 blade and polars and the OpenFAST/HAWC2 steady states, as CSV
-# extracts copied unchanged from ../shared/data/iea22/ (blade_aero.csv, airfoils/AFnn.csv,
+# extracts of the IEA-22-280-RWT data set (sources: config/iea22/MANIFEST.tsv) (blade_aero.csv, airfoils/AFnn.csv,
 # steady_state.csv, steady_state_hawc2.csv; see that folder's README.md).
 blade_file: iea22/blade_aero.csv          # 59 AeroDyn stations: r, chord, twist, prebend, airfoil
 airfoil_dir: iea22/airfoils               # AF00..AF58.csv: alpha_deg, cl, cd, cm (360 deg)

@@ -17,7 +17,7 @@ simulation:
   rotor_speed_rpm: 7.061     # prescribed rotor speed (ROSCO rated; 25 m/s case 7.061 rpm)
   azimuth0_deg: 0.0
   rotor_speed_dof: false
-  pitch_deg: 21.92           # OpenFAST 25 m/s operating point (DESIGN 5)
+  pitch_deg: 21.92           # OpenFAST 25 m/s operating point (docs/design.md 5)
   schedule_wind_mps: 0.0     # > 0: pitch and speed from the aero schedule (use_aero only)
   use_aero: false
   aero_coupling: per_step    # per_step: BEM once per integrator step, loads held (real time);
@@ -27,7 +27,7 @@ simulation:
   soil_omega1_radps: 0.0     # 0: first fore-aft frequency from a modal analysis at start-up
   hub_force:                 # the wind stand-in when use_aero is false
     kind: constant           # none | constant | step | sine
-    fa_N: 1.067e6            # OpenFAST thrust at 25 m/s (DESIGN 5)
+    fa_N: 1.067e6            # OpenFAST thrust at 25 m/s (docs/design.md 5)
     ss_N: 0.0
     amplitude_N: 0.0
     freq_Hz: 0.0

@@ -1,5 +1,5 @@
 # IEA 22-MW monopile turbine: structural model (owt/model.h, docs/model.md).
-# Sources (copied from ../shared/data/iea22/ into config/iea22/, see its README.md):
+# Sources (IEA-22-280-RWT extracts in config/iea22/, listed in its MANIFEST.tsv and README.md):
 #   blade_table          iea22/blade_struct.csv     (ElastoDyn blade: mass/length, flap/edge EI)
 #   tower_table          iea22/tower_elastodyn.csv  (ElastoDyn tower: mass/length, FA/SS EI)
 #   monopile_table       iea22/monopile_subdyn.csv  (SubDyn members, mudline -34 m to TP +15 m)
@@ -32,7 +32,7 @@ lumped_masses:
   - {name: hub, mass_kg: 120447.7022, z_m: 170.0}
   - {name: yaw_bearing, mass_kg: 28740.99049, z_m: 164.386}
   - {name: transition_piece, mass_kg: 100000.0, z_m: 15.0}
-# Structural damping of the first tower mode (full system, DESIGN 5: ~0.1 %) and blades.
+# Structural damping of the first tower mode (full system, docs/design.md 5: ~0.1 %) and blades.
 tower_damping_fa_ratio: 0.001
 tower_damping_ss_ratio: 0.001
 blade_flap_damping_ratio: 0.005

@@ -1,4 +1,4 @@
-# Sea state (DESIGN 1.3, docs/model-soil-waves.md): the paper's regular linear wave (section
+# Sea state (docs/design.md 1.3, docs/model-soil-waves.md): the paper's regular linear wave (section
 # 3.2), H = 4 m, T = 12 s, in 34 m of water, with the IEA 22-MW monopile's own HydroDyn
 # coefficients: C_D = SimplCd = 1.0, C_M = 1 + SimplCa = 2.0 (turbine.csv morison_Cd,
 # morison_Ca; DNV-RP-C205 6.7: C_A = 1 for a circular cylinder, C_D 0.65 smooth to 1.05

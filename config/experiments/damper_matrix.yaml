@@ -1,4 +1,4 @@
-# The damper experiment matrix of DESIGN 2 (users' case 3): damper off / passive (the
+# The damper experiment matrix of docs/design.md 2 (users' case 3): damper off / passive (the
 # turbine's 20 t tuned mass damper, retuned per foundation to Den Hartog's optimum) / active
 # (the same mass driven by owt-ctl, ctl_hmd.yaml: a hybrid mass damper, docs/experiments.md),
 # x fixed base / soil-pile interaction with the paper's soil damping 0 / 0.8 / 8 %, x two wind

@@ -1,4 +1,4 @@
-# The paper's load cases (../shared/seed/spi-owt-paper.txt, sections 3.2-3.4): the IEA 22-MW
+# The paper's load cases (Xue et al., "Why pile-soil interaction matters", sections 3.2-3.4): the IEA 22-MW
 # monopile turbine on the paper's silty clay (gamma' 9.6 kN/m^3, c_u 70 kPa), the regular Airy
 # wave H = 4 m, T = 12 s (config/paper/waves.yaml), the BEM rotor (config/aero.yaml) in IEC class A
 # turbulence. The rotor turns at the steady-state schedule's speed and the blades hold the

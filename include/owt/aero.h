@@ -10,7 +10,7 @@
  * structure's own motion (hub fore-aft/side-side, blade flap and edge) so aerodynamic
  * damping appears. Model choices and measured accuracy: docs/model-aero.md.
  *
- * Frames (DESIGN.md 1.1): x downwind (fore-aft), y side-side (to the left looking
+ * Frames (docs/design.md 1.1): x downwind (fore-aft), y side-side (to the left looking
  * downwind), z up. Blade j azimuth psi_j: 0 = pointing up, increasing with rotation; the
  * rotor turns clockwise seen from upwind, so a blade at psi sits at
  * y = -r sin(psi), z = z_hub + r cos(psi) (precone neglected in the position).

@@ -1,6 +1,6 @@
 /* canlog.h: CAN log files: the candump `-l` format (read and write) and Vector ASC (read).
  *
- * candump (see ../shared/data/can/candump-log-format.md): one frame per line,
+ * candump (see can-utils lib.c/lib.h (parse_canframe, snprintf_canframe) and candump.c): one frame per line,
  * `(<sec>.<usec>) <iface> <frame>[ <T|R>]`, the frame text as frame_parse() reads it. As
  * canplayer does, a line that does not start with `(` is a comment and is skipped; the
  * fraction must have 6 or 9 digits (9 are kept to the ns); tokens after the direction are

@@ -1,4 +1,4 @@
-/* ctl.h: the control laws of the reference controller (owt-ctl, DESIGN.md 2.5): an active
+/* ctl.h: the control laws of the reference controller (owt-ctl, docs/design.md 2.5): an active
  * tower damper and a collective pitch law, independent of the bus, so that they can be unit
  * tested and reused in process.
  *
@@ -29,7 +29,7 @@
  * force on a *tuned* mass needs: the mass answers a force at its own resonance 90 degrees
  * late, so a force in phase with the nacelle displacement reaches the nacelle as damping
  * (docs/experiments.md, the hybrid mass damper).
- * Sign convention (as OpenFAST's structural control, DESIGN.md 5): F is the actuator force
+ * Sign convention (as OpenFAST's structural control, docs/design.md 5): F is the actuator force
  * on the damper mass, its reaction -F acts on the nacelle, so a positive gain puts
  * -gain * v on the nacelle: damping. Then stroke protection and the force limit:
  *   - when |stroke| exceeds stroke_soft_m, the part of F that pushes the mass further out

@@ -1,4 +1,4 @@
-/* emu.h: the emulator runtime: a struct owt_plant on a CAN bus (DESIGN.md 2).
+/* emu.h: the emulator runtime: a struct owt_plant on a CAN bus (docs/design.md 2).
  *
  * At start-up (allocates; not RT-safe) owt_emu_create() takes a DBC (owt/dbc.h), the mapping
  * document (config/busmap.yaml: DBC signal <-> model quantity by name, docs/bus.md), a bus

@@ -3,7 +3,7 @@
  * struct frame is fixed size with no pointers, so it can live in rings and tables without
  * allocation. The text form is the candump log format `(sec.usec) iface id#data`
  * (`id##Fdata` for CAN FD, `id#R` for remote frames), so traces replay with canplayer.
- * See ../shared/data/can/candump-log-format.md. */
+ * See can-utils lib.c/lib.h (parse_canframe, snprintf_canframe) and candump.c. */
 #ifndef OWT_FRAME_H
 #define OWT_FRAME_H
 

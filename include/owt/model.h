@@ -1,4 +1,4 @@
-/* model.h: the structural model of the turbine (DESIGN.md 1.1-1.2, paper section 2).
+/* model.h: the structural model of the turbine (docs/design.md 1.1-1.2, paper section 2).
  *
  * 12 generalized coordinates of the paper (full index 0..11 = q1..q12), optionally the two
  * strokes of a nacelle mass damper (full index 12, 13) and the rotor azimuth/speed:
@@ -181,7 +181,7 @@ int owt_model_matrices(struct owt_model *m, double t_s, const double *x, double 
  * geometric potential 1/2 q'K q. */
 double owt_model_energy_J(struct owt_model *m, double t_s, const double *x);
 
-/* Outputs (DESIGN 1.4) at (t, x): nacelle motion, moments by force summation, soil, wave,
+/* Outputs (docs/design.md 1.4) at (t, x): nacelle motion, moments by force summation, soil, wave,
  * damper, q/qd. Fields this module does not own (pitch, wind, ...) are left alone. */
 int owt_model_output(struct owt_model *m, double t_s, const double *x, struct owt_sim_out *y);
 

@@ -3,7 +3,7 @@
  * struct owt_plant (the real simulator, or a toy plant in bus unit tests).
  *
  * Units are SI and carried in every name (STYLE 5.7). Fore-aft (fa) is the downwind x axis,
- * side-side (ss) the horizontal y axis of DESIGN.md 1.1. */
+ * side-side (ss) the horizontal y axis of docs/design.md 1.1. */
 #ifndef OWT_SIM_H
 #define OWT_SIM_H
 
@@ -22,7 +22,7 @@ struct owt_sim_cmd {
     double gen_torque_Nm;
 };
 
-/* What one step produces (DESIGN.md 1.4), sampled at the end of the step. */
+/* What one step produces (docs/design.md 1.4), sampled at the end of the step. */
 struct owt_sim_out {
     double t_s;
     uint64_t step;
@@ -38,7 +38,7 @@ struct owt_sim_out {
     double damper_stroke_m[2], damper_vel_mps[2], damper_force_N[2];
     double soil_reaction_mudline_N[2]; /* fa, ss: soil force per unit length x... see docs/model.md */
     double rotor_thrust_N, rotor_torque_Nm, rotor_power_W, gen_torque_Nm;
-    double q[12], qd[12];      /* generalized coordinates, DESIGN.md 1.1 order (fixed base: 9..12 zero) */
+    double q[12], qd[12];      /* generalized coordinates, docs/design.md 1.1 order (fixed base: 9..12 zero) */
 };
 
 /* A steppable plant. step() must be RT-safe: no allocation, no blocking, bounded work.

@@ -2,8 +2,8 @@
  *
  * The embedded pile (length L, diameter D) is a rigid body with the paper's coordinates
  * z measured upward from the pile tip (0 <= z <= L) and depth below mudline X = L - z.
- * Its displacement is u_x(z) = q9 + z*q11, u_y(z) = q10 - z*q12 (DESIGN 1.1).
- * The soil is a layered profile (soft clay / sand / stiff clay, DESIGN 1.3), discretized at
+ * Its displacement is u_x(z) = q9 + z*q11, u_y(z) = q10 - z*q12 (docs/design.md 1.1).
+ * The soil is a layered profile (soft clay / sand / stiff clay, docs/design.md 1.3), discretized at
  * start-up into springs at composite Gauss-Legendre points; each spring stores its depth,
  * quadrature weight and precomputed curve constants (p_u, y_c, cap), so evaluation in the
  * hot path is arithmetic only.
@@ -98,7 +98,7 @@ struct owt_soil {
     double klin[16];
 };
 
-/* Reaction of the soil, for outputs ("soil reaction at the mudline", DESIGN 1.4). */
+/* Reaction of the soil, for outputs ("soil reaction at the mudline", docs/design.md 1.4). */
 struct owt_soil_out {
     double force_x_N;      /* total soil force on the pile, x (= Q9 incl. damping) */
     double force_y_N;      /* total soil force on the pile, y (= Q10 incl. damping) */

@@ -121,7 +121,7 @@ typedef void (*owt_wave_shape_fn)(double z_msl_m, void *ctx, double *psi);
 /* out[j] = integral from the bed (-d) to eta(t) of f(z) psi_j(z) dz for j < n_shapes
  * (<= OWT_WAVE_MAX_SHAPES), with w->p.gauss_count Gauss-Legendre points. psi = NULL
  * means one shape psi = 1 (total force). With OWT_WAVE_MEAN the span is [-d, 0] whatever eta. Returns 0 or OWT_E_RANGE (n_shapes too large).
- * RT-safe. Example (DESIGN 1.1): psi = {1, z_msl + 79} gives Q9 and Q11. */
+ * RT-safe. Example (docs/design.md 1.1): psi = {1, z_msl + 79} gives Q9 and Q11. */
 int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
                        owt_wave_shape_fn psi, void *ctx, size_t n_shapes, double *out);
 

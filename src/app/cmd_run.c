@@ -1,4 +1,4 @@
-/* cmd_run.c: `owt-hil run`: the turbine simulator on a CAN bus (DESIGN.md 2): loads the
+/* cmd_run.c: `owt-hil run`: the turbine simulator on a CAN bus (docs/design.md 2): loads the
  * turbine configuration (as `owt-hil sim`), the bus settings (config/bus.yaml), the DBC and
  * the signal mapping it names, opens the SocketCAN interface and runs the emulator runtime
  * (owt/emu.h) in real-time, lock-step or as-fast-as-possible mode until the duration is

@@ -1,4 +1,4 @@
-# The benchmark case: the paper's 25 m/s case with everything on (DESIGN.md 1.1-1.3):
+# The benchmark case: the paper's 25 m/s case with everything on (docs/design.md 1.1-1.3):
 # 12 DOF on the paper's silty clay (Matlock p-y, 0.8 % soil damping), BEM on three flexible
 # blades in an IEC class A turbulent field (Veers, 15 x 15 points) at 25 m/s, the paper's
 # regular wave through Morison, pitch and speed from the aero schedule at 25 m/s.

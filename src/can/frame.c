@@ -3,7 +3,7 @@
  * The text parser follows can-utils parse_canframe() (HEAD 95aae6b) character for
  * character, including its quirks (3-digit ids are not range-checked, surplus bytes are
  * cut, 8-digit ids keep their flag bits), so a log that canplayer accepts we accept with
- * the same frames; see ../shared/data/can/candump-log-format.md. The writer produces the
+ * the same frames; see can-utils lib.c/lib.h (parse_canframe, snprintf_canframe) and candump.c. The writer produces the
  * canonical HEAD spelling. Both are bounded by the caller's sizes and never allocate. */
 #include "owt/frame.h"
 

@@ -1,7 +1,7 @@
 /* model.c: the 12-DOF (+damper, +rotor speed) structural model of owt/model.h.
  *
  * Matrices are formed from the affine kinematics u' = A qd + B q + c of every material
- * point (DESIGN 1.2). The vertical column (pile, monopile, tower) and the lumped masses have
+ * point (docs/design.md 1.2). The vertical column (pile, monopile, tower) and the lumped masses have
  * constant A; each blade has 8 non-zero columns of A, each a 3-vector (function of the
  * azimuth) times one of four span functions {1, r, phi_flap(r), phi_edge(r)}, so every
  * blade integral is (vector dot vector) x I[f][g] with I[f][g] = int m f g dr precomputed.

@@ -2,7 +2,7 @@
  *
  * Owns the layered soil profile, its discretization into Gauss-point springs and the
  * evaluation of the backbone curves, generalized forces Q9..Q12, tangent and damping
- * matrices. Curves: DESIGN 1.3; choices (initial-modulus cap, biaxial rule, damping, units of
+ * matrices. Curves: docs/design.md 1.3; choices (initial-modulus cap, biaxial rule, damping, units of
  * eq 24) are in docs/model-soil-waves.md. */
 #include "owt/soil.h"
 

@@ -5,7 +5,7 @@
 # row per case with DF inside (0, 0.5] Hz (the Nyquist-free band of the FAS plots), every
 # figure is a PNG with curves (> 20 kB: an empty 1200x900 canvas is a few kB), every claim has
 # one of the three verdicts, a second invocation re-uses the runs, and a forced re-run of one
-# case is bit-identical (same seeds, DESIGN: determinism).
+# case is bit-identical (same seeds, docs/design.md: determinism).
 set -euo pipefail
 bin=$1
 root=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}

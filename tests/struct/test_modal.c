@@ -163,7 +163,7 @@ static void test_stiff_soil(void)
     owt_model_free(&m);
 }
 
-/* Blade integrals against reference_results.md section 4: the Rayleigh quotient of the
+/* Blade integrals against config/iea22/reference_results.md section 4: the Rayleigh quotient of the
  * non-rotating blade (blade_struct.csv) with the ElastoDyn mode-shape polynomials
  * (blade_modes.csv flap1, edge1) is 0.398 Hz flap and 0.542 Hz edge. A cyclic blade mode of
  * the parked rotor on a fixed base does not move the hub in its own direction, so it is

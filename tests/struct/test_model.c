@@ -1,4 +1,4 @@
-/* test_model.c: structural model checks (DESIGN 1.2): mass matrix symmetric positive definite
+/* test_model.c: structural model checks (docs/design.md 1.2): mass matrix symmetric positive definite
  * at several azimuths, energy conservation without damping/loads/rotation, uniform cantilever
  * with tip mass against the Euler-Bernoulli closed form, static hub force. */
 #include <lapacke.h>

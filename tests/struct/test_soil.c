@@ -1,4 +1,4 @@
-/* test_soil: p-y curves against hand evaluations of the formulas (DESIGN 1.3), the initial
+/* test_soil: p-y curves against hand evaluations of the formulas (docs/design.md 1.3), the initial
  * modulus cap, oddness, plateaus, generalized forces of eq (26) against closed-form
  * integrals, the tangent against finite differences, the damping dashpot, the config files. */
 #include <math.h>

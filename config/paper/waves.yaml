@@ -1,4 +1,4 @@
-# The paper's sea state (section 3.2, DESIGN 1.3): a regular linear wave, H = 4 m, T = 12 s,
+# The paper's sea state (section 3.2, docs/design.md 1.3): a regular linear wave, H = 4 m, T = 12 s,
 # in 34 m of water; Morison C_M 1.0, C_D 0.6, rho 1025 kg/m^3, integrated to the
 # instantaneous surface (Wheeler). The turbine's own coefficients: config/waves.yaml.
 # kind: none | regular | jonswap. The jonswap fields are used only with kind: jonswap

@@ -25,6 +25,12 @@ simulation:
   use_waves: true
   use_soil: true
   soil_omega1_radps: 0.0     # 0: first fore-aft frequency from a modal analysis at start-up
+  initial:                   # initial conditions (docs/model.md 4a)
+    start: rest              # rest | static: the equilibrium under the first step's loads
+    q7_tower_fa_m: 0.0       # offsets from it: any coordinate by name with _m (q11, q12: _rad),
+    q8_tower_ss_m: 0.0       # its rate with _mps (_radps); e.g. a free decay from q7 = 0.5 m
+    q7_tower_fa_mps: 0.0
+    q8_tower_ss_mps: 0.0
   hub_force:                 # the wind stand-in when use_aero is false
     kind: constant           # none | constant | step | sine
     fa_N: 1.067e6            # OpenFAST thrust at 25 m/s (docs/design.md 5)

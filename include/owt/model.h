@@ -154,6 +154,27 @@ const int *owt_model_dof_index(const struct owt_model *m); /* full index of acti
 /* Initial state: rest, q = 0, azimuth0 and the rotor speed. x: n_state. */
 void owt_model_initial_state(const struct owt_model *m, double *x);
 
+/* Initial conditions from a `simulation.initial` mapping (NULL: none, x unchanged); the
+ * values are added to x (the simulator passes zeros and adds them to the rest state, or to
+ * the static equilibrium with start: static, so a free decay starts from the equilibrium):
+ *   start: rest | static          (static: *start_static = 1, the caller then solves)
+ *   <coordinate>_m / _rad: value  (any active coordinate by owt_model_dof_name(), e.g.
+ *                                  q7_tower_fa_m, q11_pile_rot_x_rad, damper_x_m)
+ *   <coordinate>_mps / _radps     (its rate)
+ * q11 and q12 are rotations (_rad, _radps), every other coordinate a length (_m, _mps).
+ * The rotor azimuth is simulation.azimuth0_deg (owt_model_params.azimuth0_rad).
+ * OWT_E_CONFIG naming the line for an unknown or inactive coordinate. Not RT-safe. */
+int owt_model_initial_from_cfg(const struct owt_model *m, const struct owt_cfg_node *node,
+                               double *x, int *start_static, struct owt_diag *d);
+
+/* Static equilibrium at time t with the current inputs: the coordinates q of x (active, n)
+ * such that qdd = 0 with qd = 0 (Newton on the RHS, central-difference Jacobian; the
+ * rotor in exact mode meanwhile, the held loads dropped after). Rates, azimuth and rotor
+ * speed of x are kept (the rates are set to 0). Gravity, the held hub force, the rotor's
+ * loads at t, the wave load at t and the soil springs all enter. Returns 0,
+ * OWT_E_SOLVER_CONV (no convergence in 40 iterations) or an RHS error. Not RT-safe. */
+int owt_model_static_solve(struct owt_model *m, double t_s, double *x);
+
 /* x' = f(t, x). A pure function of t, x, the inputs and the held loads: the result of the
  * last call is reused when all of these are bit-identical (owt_model_set_loads() drops it;
  * call it again after changing a borrowed load object's parameters). Returns 0, or OWT_E_LINALG (mass matrix not positive definite),

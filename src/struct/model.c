@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "owt/aero.h"
+#include "owt/cfg.h"
 #include "owt/sim.h"
 #include "owt/soil.h"
 #include "owt/wave.h"
@@ -1275,4 +1276,155 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         y->qd[i] = qd[i];
     }
     return 0;
+}
+
+/* ---- initial conditions ------------------------------------------------------------------ */
+
+int owt_model_initial_from_cfg(const struct owt_model *m, const struct owt_cfg_node *node,
+                               double *x, int *start_static, struct owt_diag *d)
+{
+    *start_static = 0;
+    if (!node)
+        return 0;
+    if (owt_cfg_kind(node) != OWT_CFG_MAP)
+        return owt_cfg_error(node, d, "simulation.initial must be a mapping");
+    static const char *const starts[] = {"rest", "static", NULL};
+    int st = 0, rc;
+    if ((rc = owt_cfg_get_enum(node, "start", OWT_CFG_OPTIONAL, 0, starts, &st, d)) < 0)
+        return rc;
+    *start_static = st == 1;
+    const size_t nk = owt_cfg_len(node);
+    for (size_t i = 0; i < nk; i++) {
+        const char *key = owt_cfg_key_at(node, i);
+        if (!key || !strcmp(key, "start"))
+            continue;
+        int found = -1, rate = 0;
+        for (int k = 0; k < NF && found < 0; k++) {
+            const char *nm = dof_names[k];
+            const size_t ln = strlen(nm);
+            if (strncmp(key, nm, ln) != 0)
+                continue;
+            const int rot = k == OWT_DOF_PILE_RX || k == OWT_DOF_PILE_RY;
+            const char *suf = key + ln;
+            if (!strcmp(suf, rot ? "_rad" : "_m"))
+                found = k, rate = 0;
+            else if (!strcmp(suf, rot ? "_radps" : "_mps"))
+                found = k, rate = 1;
+        }
+        const struct owt_cfg_node *v = owt_cfg_item(node, i);
+        if (found < 0)
+            return owt_cfg_error(v, d, "initial: '%s' is not a coordinate with its unit "
+                                 "(q1_edge1_m .. q12_pile_rot_y_rad, damper_x_m; rates _mps / _radps)", key);
+        double val;
+        if ((rc = owt_cfg_get_double(node, key, OWT_CFG_REQUIRED, 0, -1e3, 1e3, &val, d)) < 0)
+            return rc;
+        if (m->pos[found] < 0) {
+            if (val == 0.0)
+                continue; /* e.g. a pile coordinate of the file under --fixed-base */
+            return owt_cfg_error(v, d, "initial: coordinate '%s' is not active in this model", key);
+        }
+        x[(rate ? m->n : 0) + m->pos[found]] += val;
+    }
+    return 0;
+}
+
+/* Solve A y = b in place (n x n, partial pivoting); OWT_E_LINALG when singular. */
+static int lu_solve(double *A, double *b, int n)
+{
+    for (int c = 0; c < n; c++) {
+        int pr = c;
+        for (int r = c + 1; r < n; r++)
+            if (fabs(A[r * n + c]) > fabs(A[pr * n + c]))
+                pr = r;
+        if (!(fabs(A[pr * n + c]) > 0.0))
+            return OWT_E_LINALG;
+        if (pr != c) {
+            for (int k = 0; k < n; k++) {
+                double t = A[c * n + k];
+                A[c * n + k] = A[pr * n + k];
+                A[pr * n + k] = t;
+            }
+            double t = b[c];
+            b[c] = b[pr];
+            b[pr] = t;
+        }
+        for (int r = c + 1; r < n; r++) {
+            const double f = A[r * n + c] / A[c * n + c];
+            for (int k = c; k < n; k++)
+                A[r * n + k] -= f * A[c * n + k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int r = n; r-- > 0;) {
+        double t = b[r];
+        for (int k = r + 1; k < n; k++)
+            t -= A[r * n + k] * b[k];
+        b[r] = t / A[r * n + r];
+    }
+    return 0;
+}
+
+/* qdd of the active coordinates at (t, x) */
+static int static_residual(struct owt_model *m, double t, const double *x, double *g)
+{
+    double xd[OWT_MODEL_MAX_X];
+    int rc;
+    if (m->aero_per_step && (rc = owt_model_update_aero(m, t, x)))
+        return rc;
+    if ((rc = owt_model_rhs(m, t, x, xd)))
+        return rc;
+    memcpy(g, xd + m->n, (size_t)m->n * sizeof *g);
+    return 0;
+}
+
+int owt_model_static_solve(struct owt_model *m, double t_s, double *x)
+{
+    const int n = m->n;
+    double g[NF], gp[NF], gm[NF], J[NF * NF], xp[OWT_MODEL_MAX_X];
+    int rc = 0, conv = 0;
+    for (int k = 0; k < n; k++)
+        x[n + k] = 0.0;
+    if (m->loads.aero)
+        owt_model_set_aero_exact(m, 1);
+    for (int it = 0; it < 40 && !rc && !conv; it++) {
+        if ((rc = static_residual(m, t_s, x, g)))
+            break;
+        memcpy(xp, x, m->nx * sizeof *xp);
+        for (int k = 0; k < n && !rc; k++) {
+            /* rotations are ~1e-3 of the translations */
+            const int full = m->act[k];
+            const double sc = (full == OWT_DOF_PILE_RX || full == OWT_DOF_PILE_RY) ? 1e-3 : 1.0;
+            const double h = 1e-6 * (sc + fabs(x[k]));
+            xp[k] = x[k] + h;
+            if ((rc = static_residual(m, t_s, xp, gp)))
+                break;
+            xp[k] = x[k] - h;
+            if ((rc = static_residual(m, t_s, xp, gm)))
+                break;
+            xp[k] = x[k];
+            for (int i = 0; i < n; i++)
+                J[i * n + k] = (gp[i] - gm[i]) / (2.0 * h);
+        }
+        if (rc)
+            break;
+        for (int i = 0; i < n; i++)
+            g[i] = -g[i];
+        if ((rc = lu_solve(J, g, n)))
+            break;
+        double dmax = 0.0, qmax = 0.0;
+        for (int k = 0; k < n; k++) {
+            const int full = m->act[k];
+            const double sc = (full == OWT_DOF_PILE_RX || full == OWT_DOF_PILE_RY) ? 1e3 : 1.0;
+            x[k] += g[k];
+            dmax = fmax(dmax, fabs(g[k]) * sc);
+            qmax = fmax(qmax, fabs(x[k]) * sc);
+        }
+        conv = dmax <= 1e-12 * (1.0 + qmax);
+    }
+    if (m->loads.aero)
+        owt_model_set_aero_exact(m, 0);
+    m->memo_valid = 0;
+    if (rc)
+        return rc;
+    return conv ? 0 : OWT_E_SOLVER_CONV;
 }

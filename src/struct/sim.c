@@ -331,12 +331,30 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step);
     s->nx = owt_model_n_state(s->model);
     owt_model_initial_state(s->model, s->x0);
-    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
     for (int j = 0; j < 3; j++)
         s->in.pitch_rad[j] = s->pitch0_rad;
-    s->in.hub_force_N[0] = hub_force_at(&s->hf, 0.0, 0);
-    s->in.hub_force_N[1] = hub_force_at(&s->hf, 0.0, 1);
+    /* as owt_sim_step: no stand-in force with the rotor (it entered the outputs at t = 0) */
+    s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 0);
+    s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 1);
     owt_model_set_input(s->model, &s->in);
+    /* initial conditions (simulation.initial; start: static solves the equilibrium under the
+     * first step's loads, docs/model.md) */
+    int start_static = 0;
+    double dx0[OWT_MODEL_MAX_X] = {0};
+    if ((rc = owt_model_initial_from_cfg(s->model, owt_cfg_child(sn, "initial"), dx0,
+                                         &start_static, d)))
+        goto fail;
+    if (start_static && (rc = owt_model_static_solve(s->model, 0.0, s->x0))) {
+        owt_diag_set(d, rc, "model", 0, "no static equilibrium found (start: static)");
+        goto fail;
+    }
+    for (size_t i = 0; i < s->nx; i++)
+        s->x0[i] += dx0[i]; /* offsets from the equilibrium (or from rest) */
+#ifdef OWT_HAVE_AERO
+    if (start_static && s->aero)
+        owt_aero_reset(s->aero); /* the solve's calls leave no history: reset replays it */
+#endif
+    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
     if ((rc = owt_integ_create(&s->iopts, s->nx, rhs_cb, s->model, 0.0, s->x, &s->integ))) {
         owt_diag_set(d, rc, "integrator", 0, "cannot create integrator '%s'", integ);
         goto fail;

@@ -2,7 +2,11 @@
  *
  * A document is parsed once into a tree of nodes that remember their file and line, so
  * every error can name both. A mapping value tagged `!include other.yaml` is replaced by the
- * root of that file (path relative to the including file). Numeric keys must end in a unit
+ * root of that file (path relative to the including file). An included file must resolve
+ * (symbolic links followed) below the top file's directory or below the configured root
+ * ($OWT_CONFIG_ROOT, else the project's config/ as built); anything else, and an include
+ * loop, is an error naming the including file and line. Error messages quote values only
+ * through owt_cfg_quote() (short, printable), never a file's contents. Numeric keys must end in a unit
  * suffix (STYLE 5.7: `_m`, `_s`, `_Hz`, `_Nm`, `_kgpm`, `_ratio`, ...); the getters enforce it.
  * Every lookup marks the node used; owt_cfg_check_unused() then reports the first key that no
  * module read (a typo in a key must not pass silently).
@@ -47,6 +51,10 @@ void owt_cfg_mark_used(const struct owt_cfg_node *n);                  /* whole 
 int owt_cfg_error(const struct owt_cfg_node *n, struct owt_diag *d, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Text s fit for an error message (at most 40 bytes, printable ASCII, "..." when cut) in
+ * buf; returns buf. Values from a file are never echoed whole. */
+const char *owt_cfg_quote(const char *s, char *buf, size_t size);
+
 /* True when key ends in a recognised unit suffix (or a dimensionless one). */
 int owt_cfg_key_has_unit(const char *key);
 
@@ -75,7 +83,8 @@ int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int requir
                      char *buf, size_t size, struct owt_diag *d);
 
 /* Override a scalar by dotted path ("soil.damping_ratio=0.08"), as from --set. Creates no
- * new keys: an unknown path is OWT_E_NOTFOUND. */
+ * new keys: an unknown path is OWT_E_NOTFOUND. Errors about the new value then name
+ * "--set soil.damping_ratio=0.08" (owt_cfg_file(), line 0) instead of the file. */
 int owt_cfg_set(struct owt_cfg *c, const char *assignment, struct owt_diag *d);
 
 /* OWT_E_CONFIG naming the first mapping key never looked up, 0 when all were used. */

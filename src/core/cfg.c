@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <yaml.h>
 
 /* Nesting and include limits: inputs are bounded so that a hostile file cannot exhaust the
@@ -30,12 +31,18 @@ struct owt_cfg_node {
     struct owt_cfg_node **kids; /* map values or seq items */
     size_t n, cap;
     int used;                   /* mutable through const pointers: lookups mark usage */
+    char *origin;               /* set by owt_cfg_set(): "--set key=value", named in errors */
 };
 
 struct owt_cfg {
     struct owt_cfg_node *root;
     char **files;
     size_t n_files, cap_files;
+    /* includes: the directories a file may be included from (resolved), and the chain of
+     * files being parsed (resolved), for loops */
+    char *roots[2];
+    const char *chain[CFG_MAX_INCLUDE_DEPTH + 1];
+    char *chain_real[CFG_MAX_INCLUDE_DEPTH + 1];
 };
 
 static char *dup_str(const char *s)
@@ -60,6 +67,7 @@ static void node_free(struct owt_cfg_node *n)
     free(n->keys);
     free(n->key_lines);
     free(n->text);
+    free(n->origin);
     free(n);
 }
 
@@ -71,6 +79,10 @@ void owt_cfg_free(struct owt_cfg **c)
     for (size_t i = 0; i < (*c)->n_files; i++)
         free((*c)->files[i]);
     free((*c)->files);
+    for (int i = 0; i < 2; i++)
+        free((*c)->roots[i]);
+    for (int i = 0; i <= CFG_MAX_INCLUDE_DEPTH; i++)
+        free((*c)->chain_real[i]);
     free(*c);
     *c = NULL;
 }
@@ -155,6 +167,11 @@ static int read_file(const char *path, char **text, size_t *len)
     FILE *f = fopen(path, "rb");
     if (!f)
         return -errno;
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(f);
+        return -EISDIR;
+    }
     size_t cap = 4096, n = 0;
     char *buf = malloc(cap);
     if (!buf) {
@@ -193,9 +210,88 @@ static int read_file(const char *path, char **text, size_t *len)
     return 0;
 }
 
-static int load_file(struct owt_cfg *doc, const char *path, int include_depth,
+const char *owt_cfg_quote(const char *s, char *buf, size_t size)
+{
+    if (!size)
+        return buf;
+    size_t o = 0, max = size - 1 < 40 ? size - 1 : 40;
+    const char *p = s ? s : "";
+    for (; *p && o < max; p++)
+        buf[o++] = (*p >= 0x20 && *p < 0x7f) ? *p : '?';
+    if (*p && size > 4 && o >= 3)
+        memcpy(buf + o - 3, "...", 3);
+    buf[o] = '\0';
+    return buf;
+}
+
+/* The directories includes may come from, resolved: the top file's and the configured root
+ * ($OWT_CONFIG_ROOT, else the build's OWT_CONFIG_ROOT: the project's config/). */
+static void set_roots(struct owt_cfg *doc, const char *top_dir)
+{
+    doc->roots[0] = realpath(top_dir[0] ? top_dir : ".", NULL);
+    const char *env = getenv("OWT_CONFIG_ROOT");
+#ifdef OWT_CONFIG_ROOT
+    const char *root = env && *env ? env : OWT_CONFIG_ROOT;
+#else
+    const char *root = env && *env ? env : NULL;
+#endif
+    doc->roots[1] = root ? realpath(root, NULL) : NULL;
+}
+
+static int below(const char *real, const char *root)
+{
+    if (!root)
+        return 0;
+    size_t n = strlen(root);
+    if (n == 1 && root[0] == '/')
+        return 1;
+    return !strncmp(real, root, n) && real[n] == '/';
+}
+
+/* Resolve an include named val in a file of directory base_dir (at include depth depth)
+ * into *real (malloc'ed). Errors name the including file and line, never the contents. */
+static int resolve_include(struct owt_cfg *doc, const char *base_dir, const char *val, int depth,
+                           char **real, const char *file, int line, struct owt_diag *d)
+{
+    char q[48], path[2048];
+    *real = NULL;
+    owt_cfg_quote(val, q, sizeof q);
+    if (!val[0])
+        return owt_diag_set(d, OWT_E_CONFIG, file, line, "empty !include path");
+    int w = val[0] == '/' ? snprintf(path, sizeof path, "%s", val)
+                          : snprintf(path, sizeof path, "%s%s", base_dir, val);
+    if (w < 0 || (size_t)w >= sizeof path)
+        return owt_diag_set(d, OWT_E_CONFIG, file, line, "!include path too long");
+    char *r = realpath(path, NULL);
+    if (!r) {
+        int err = errno;
+        return owt_diag_set(d, OWT_E_CONFIG, file, line, "!include '%s': %s", q, strerror(err));
+    }
+    if (!below(r, doc->roots[0]) && !below(r, doc->roots[1])) {
+        free(r);
+        return owt_diag_set(d, OWT_E_CONFIG, file, line,
+                            "!include '%s' is outside the configuration's directory (includes "
+                            "must stay below it or below $OWT_CONFIG_ROOT)",
+                            q);
+    }
+    for (int i = 0; i <= depth; i++)
+        if (doc->chain_real[i] && !strcmp(doc->chain_real[i], r)) {
+            free(r);
+            return owt_diag_set(d, OWT_E_CONFIG, file, line,
+                                "include loop: '%s' is already being read (from %s)", q,
+                                doc->chain[i] ? doc->chain[i] : "the top file");
+        }
+    *real = r;
+    return 0;
+}
+
+/* Parse path at include depth include_depth; real is its resolved path (taken over). */
+static int load_file(struct owt_cfg *doc, const char *path, char *real, int include_depth,
                      struct owt_cfg_node **out, struct owt_diag *d)
 {
+    free(doc->chain_real[include_depth]);
+    doc->chain_real[include_depth] = real;
+    doc->chain[include_depth] = NULL;
     char *text = NULL;
     size_t len = 0;
     int rc = read_file(path, &text, &len);
@@ -206,6 +302,7 @@ static int load_file(struct owt_cfg *doc, const char *path, int include_depth,
         free(text);
         return OWT_E_NOMEM;
     }
+    doc->chain[include_depth] = file;
     char dir[1024];
     dir_of(path, dir, sizeof dir);
     rc = parse_text(doc, text, len, file, dir, include_depth, out, d);
@@ -265,10 +362,12 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
                     break;
                 }
                 struct owt_cfg_node *m = stack[depth - 1].node;
+                char q[48];
                 for (size_t i = 0; i < m->n; i++)
                     if (!strcmp(m->keys[i], val)) {
                         rc = owt_diag_set(d, OWT_E_CONFIG, file, line,
-                                          "duplicate key '%s' (first at line %d)", val, m->key_lines[i]);
+                                          "duplicate key '%s' (first at line %d)",
+                                          owt_cfg_quote(val, q, sizeof q), m->key_lines[i]);
                         break;
                     }
                 if (rc)
@@ -284,27 +383,30 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
                     rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "includes nested too deeply");
                     break;
                 }
-                char path[2048];
-                if (val[0] == '/')
-                    snprintf(path, sizeof path, "%s", val);
-                else
-                    snprintf(path, sizeof path, "%s%s", base_dir, val);
+                char *real = NULL;
+                if ((rc = resolve_include(doc, base_dir, val, include_depth, &real, file, line, d)))
+                    break;
+                char path[2048], q[48];
+                snprintf(path, sizeof path, "%s%s", val[0] == '/' ? "" : base_dir, val);
                 struct owt_diag sub;
                 memset(&sub, 0, sizeof sub);
-                rc = load_file(doc, path, include_depth + 1, &made, &sub);
+                rc = load_file(doc, path, real, include_depth + 1, &made, &sub);
                 if (rc) {
                     if (sub.line > 0) {
                         if (d)
                             *d = sub;
                     } else {
-                        owt_diag_set(d, OWT_E_CONFIG, file, line, "!include %s: %s", val, sub.msg);
+                        owt_diag_set(d, OWT_E_CONFIG, file, line, "!include '%s': %s",
+                                     owt_cfg_quote(val, q, sizeof q), sub.msg);
                     }
                     rc = OWT_E_CONFIG;
                 }
                 break;
             }
             if (tag && strcmp(tag, "tag:yaml.org,2002:str") != 0) {
-                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "unsupported tag '%s'", tag);
+                char q[48];
+                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "unsupported tag '%s'",
+                                  owt_cfg_quote(tag, q, sizeof q));
                 break;
             }
             made = node_new(OWT_CFG_SCALAR, file, line);
@@ -381,7 +483,10 @@ int owt_cfg_load(const char *path, struct owt_cfg **out, struct owt_diag *d)
     struct owt_cfg *c = calloc(1, sizeof *c);
     if (!c)
         return OWT_E_NOMEM;
-    int rc = load_file(c, path, 0, &c->root, d);
+    char dir[1024];
+    dir_of(path, dir, sizeof dir);
+    set_roots(c, dir);
+    int rc = load_file(c, path, realpath(path, NULL), 0, &c->root, d);
     if (rc) {
         owt_cfg_free(&c);
         return rc < 0 && rc > -4096 ? rc : OWT_E_CONFIG;
@@ -398,6 +503,7 @@ int owt_cfg_parse(const char *text, size_t len, const char *name, struct owt_cfg
     if (!c)
         return OWT_E_NOMEM;
     const char *file = doc_add_file(c, name ? name : "<string>");
+    set_roots(c, "");
     int rc = file ? parse_text(c, text, len, file, "", 0, &c->root, d) : OWT_E_NOMEM;
     if (rc) {
         owt_cfg_free(&c);
@@ -441,8 +547,11 @@ const struct owt_cfg_node *owt_cfg_child(const struct owt_cfg_node *map, const c
 
 enum owt_cfg_kind owt_cfg_kind(const struct owt_cfg_node *n) { return n ? n->kind : 0; }
 size_t owt_cfg_len(const struct owt_cfg_node *n) { return n && n->kind != OWT_CFG_SCALAR ? n->n : 0; }
-int owt_cfg_line(const struct owt_cfg_node *n) { return n ? n->line : 0; }
-const char *owt_cfg_file(const struct owt_cfg_node *n) { return n ? n->file : "<none>"; }
+int owt_cfg_line(const struct owt_cfg_node *n) { return n ? (n->origin ? 0 : n->line) : 0; }
+const char *owt_cfg_file(const struct owt_cfg_node *n)
+{
+    return n ? (n->origin ? n->origin : n->file) : "<none>";
+}
 
 const struct owt_cfg_node *owt_cfg_item(const struct owt_cfg_node *n, size_t i)
 {
@@ -537,8 +646,10 @@ static int parse_double(const struct owt_cfg_node *n, const char *key, double *v
     *v = strtod(n->text, &end);
     while (*end == ' ' || *end == '\t')
         end++;
+    char q[48];
     if (end == n->text || *end != '\0' || errno == ERANGE || !isfinite(*v))
-        return owt_cfg_error(n, d, "'%s': '%s' is not a finite number", key, n->text);
+        return owt_cfg_error(n, d, "'%s': '%s' is not a finite number", key,
+                             owt_cfg_quote(n->text, q, sizeof q));
     return 0;
 }
 
@@ -576,8 +687,10 @@ int owt_cfg_get_int(const struct owt_cfg_node *map, const char *key, int require
     char *end;
     errno = 0;
     long long v = strtoll(n->text, &end, 0);
+    char q[48];
     if (end == n->text || *end != '\0' || errno == ERANGE)
-        return owt_cfg_error(n, d, "'%s': '%s' is not an integer", key, n->text);
+        return owt_cfg_error(n, d, "'%s': '%s' is not an integer", key,
+                             owt_cfg_quote(n->text, q, sizeof q));
     if (v < lo || v > hi)
         return owt_cfg_error(n, d, "'%s' = %lld is outside [%lld, %lld]", key, v, (long long)lo,
                              (long long)hi);
@@ -608,7 +721,9 @@ int owt_cfg_get_bool(const struct owt_cfg_node *map, const char *key, int requir
             return 0;
         }
     }
-    return owt_cfg_error(n, d, "'%s': '%s' is not a boolean (true/false)", key, n->text);
+    char q[48];
+    return owt_cfg_error(n, d, "'%s': '%s' is not a boolean (true/false)", key,
+                         owt_cfg_quote(n->text, q, sizeof q));
 }
 
 int owt_cfg_get_string(const struct owt_cfg_node *map, const char *key, int required,
@@ -642,7 +757,9 @@ int owt_cfg_get_enum(const struct owt_cfg_node *map, const char *key, int requir
         size_t l = strlen(list);
         snprintf(list + l, sizeof list - l, "%s%s", i ? ", " : "", choices[i]);
     }
-    return owt_cfg_error(n, d, "'%s': '%s' is not one of: %s", key, n->text, list);
+    char q[48];
+    return owt_cfg_error(n, d, "'%s': '%s' is not one of: %s", key,
+                         owt_cfg_quote(n->text, q, sizeof q), list);
 }
 
 int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required,
@@ -686,7 +803,7 @@ int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int requir
     }
     const struct owt_cfg_node *n = owt_cfg_child(map, key);
     char dir[1024];
-    dir_of(owt_cfg_file(n), dir, sizeof dir);
+    dir_of(n->file, dir, sizeof dir); /* a --set value: relative to the file that had the key */
     int w = rel[0] == '/' ? snprintf(buf, size, "%s", rel) : snprintf(buf, size, "%s%s", dir, rel);
     if (w < 0 || (size_t)w >= size)
         return owt_cfg_error(n, d, "'%s': path too long", key);
@@ -696,8 +813,10 @@ int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int requir
 int owt_cfg_set(struct owt_cfg *c, const char *assignment, struct owt_diag *d)
 {
     const char *eq = strchr(assignment, '=');
+    char q[48];
     if (!eq || eq == assignment)
-        return owt_diag_set(d, OWT_E_CONFIG, "--set", 0, "'%s' is not key=value", assignment);
+        return owt_diag_set(d, OWT_E_CONFIG, "--set", 0, "'%s' is not key=value",
+                            owt_cfg_quote(assignment, q, sizeof q));
     char key[256];
     size_t kl = (size_t)(eq - assignment);
     if (kl >= sizeof key)
@@ -706,15 +825,26 @@ int owt_cfg_set(struct owt_cfg *c, const char *assignment, struct owt_diag *d)
     key[kl] = '\0';
     struct owt_cfg_node *n = (struct owt_cfg_node *)owt_cfg_child(c->root, key);
     if (!n)
-        return owt_diag_set(d, OWT_E_NOTFOUND, "--set", 0, "no configuration key '%s'", key);
+        return owt_diag_set(d, OWT_E_NOTFOUND, "--set", 0, "no configuration key '%s'",
+                            owt_cfg_quote(key, q, sizeof q));
     if (n->kind != OWT_CFG_SCALAR)
-        return owt_diag_set(d, OWT_E_CONFIG, "--set", 0, "'%s' is not a single value", key);
+        return owt_diag_set(d, OWT_E_CONFIG, "--set", 0, "'%s' is not a single value",
+                            owt_cfg_quote(key, q, sizeof q));
     n->used = 0; /* the module that reads it marks it again */
     char *v = dup_str(eq + 1);
-    if (!v)
+    /* errors about the value name the --set argument, not the file it replaced */
+    char origin[200];
+    snprintf(origin, sizeof origin, "--set %s", assignment);
+    char *org = dup_str(origin);
+    if (!v || !org) {
+        free(v);
+        free(org);
         return OWT_E_NOMEM;
+    }
     free(n->text);
     n->text = v;
+    free(n->origin);
+    n->origin = org;
     return 0;
 }
 
@@ -724,9 +854,10 @@ static int find_unused(const struct owt_cfg_node *n, struct owt_diag *d)
         return 0;
     for (size_t i = 0; i < n->n; i++) {
         const struct owt_cfg_node *k = n->kids[i];
+        char q[48];
         if (n->kind == OWT_CFG_MAP && !k->used)
             return owt_diag_set(d, OWT_E_CONFIG, n->file, n->key_lines[i], "unknown key '%s'",
-                                n->keys[i]);
+                                owt_cfg_quote(n->keys[i], q, sizeof q));
         if (k->used) {
             int rc = find_unused(k, d);
             if (rc)

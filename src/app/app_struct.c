@@ -1,7 +1,9 @@
 /* app_struct.c: shared option parsing and set-up of `owt-hil sim` and `owt-hil modal`. */
 #include "app_struct.h"
 
+#include <errno.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,14 +28,27 @@ static int need_value(int argc, char **argv, int i)
     return 0;
 }
 
-static int parse_num(const char *opt, const char *s, double *v)
+/* A finite number in [lo, hi]; the message names the option and the range. */
+int app_parse_num(const char *prog, const char *opt, const char *s, double lo, double hi,
+                  const char *unit, double *v)
 {
     char *end;
-    *v = strtod(s, &end);
+    errno = 0;
+    double x = strtod(s, &end);
     if (end == s || *end) {
-        fprintf(stderr, "owt-hil: %s: '%s' is not a number\n", opt, s);
+        fprintf(stderr, "%s: %s: '%.40s' is not a number\n", prog, opt, s);
         return -1;
     }
+    if (!isfinite(x) || errno == ERANGE) {
+        fprintf(stderr, "%s: %s: '%.40s' is not a finite number\n", prog, opt, s);
+        return -1;
+    }
+    if (!(x >= lo && x <= hi)) {
+        fprintf(stderr, "%s: %s %.40s is outside [%g, %g]%s%s\n", prog, opt, s, lo, hi,
+                unit ? " " : "", unit ? unit : "");
+        return -1;
+    }
+    *v = x;
     return 0;
 }
 
@@ -44,12 +59,20 @@ int app_struct_parse_common(struct app_struct_args *a, int argc, char **argv, in
         a->opts.fixed_base = 1;
         return 1;
     }
+    if (!strcmp(o, "--force")) {
+        a->force = 1;
+        return 1;
+    }
     if (strcmp(o, "--config") && strcmp(o, "--soil-damping") && strcmp(o, "--integrator") &&
         strcmp(o, "--set") && strcmp(o, "--duration") && strcmp(o, "--out") && strcmp(o, "--dt"))
         return 0;
     if (need_value(argc, argv, *i))
         return -1;
     const char *v = argv[++*i];
+    if (!*v) {
+        fprintf(stderr, "owt-hil: option %s needs a value (got an empty one)\n", o);
+        return -1;
+    }
     double x;
     if (!strcmp(o, "--config"))
         a->config = v;
@@ -59,32 +82,24 @@ int app_struct_parse_common(struct app_struct_args *a, int argc, char **argv, in
         a->out_dir = v;
     else if (!strcmp(o, "--set")) {
         if (a->n_sets >= APP_STRUCT_MAX_SETS) {
-            fprintf(stderr, "owt-hil: too many --set\n");
+            fprintf(stderr, "owt-hil: too many --set (at most %d)\n", APP_STRUCT_MAX_SETS);
             return -1;
         }
         a->sets[a->n_sets++] = v;
-    } else {
-        if (parse_num(o, v, &x))
+    } else if (!strcmp(o, "--soil-damping")) {
+        if (app_parse_num("owt-hil", o, v, 0, 1, "(a ratio)", &x))
             return -1;
-        if (!strcmp(o, "--soil-damping")) {
-            if (x < 0 || x > 1) {
-                fprintf(stderr, "owt-hil: --soil-damping must be a ratio in [0, 1]\n");
-                return -1;
-            }
-            a->opts.soil_damping_ratio = x;
-        } else if (!strcmp(o, "--duration")) {
-            if (!(x > 0)) {
-                fprintf(stderr, "owt-hil: --duration must be > 0\n");
-                return -1;
-            }
-            a->duration_s = x;
-        } else {
-            if (!(x > 0)) {
-                fprintf(stderr, "owt-hil: --dt must be > 0\n");
-                return -1;
-            }
-            a->opts.dt_s = x;
-        }
+        a->opts.soil_damping_ratio = x;
+    } else if (!strcmp(o, "--duration")) {
+        /* the configuration's bound (simulation.duration_s) */
+        if (app_parse_num("owt-hil", o, v, 1e-6, APP_MAX_DURATION_S, "s", &x))
+            return -1;
+        a->duration_s = x;
+    } else {
+        /* the configuration's bounds of simulation.dt_s */
+        if (app_parse_num("owt-hil", o, v, APP_MIN_DT_S, APP_MAX_DT_S, "s", &x))
+            return -1;
+        a->opts.dt_s = x;
     }
     return 1;
 }
@@ -98,8 +113,7 @@ const char *app_default_config(char *buf, size_t size)
     return buf;
 }
 
-int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg,
-                    struct owt_sim **sim)
+int app_struct_load(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg)
 {
     char buf[PATH_MAX + 32], msg[1200];
     const char *path = a->config ? a->config : app_default_config(buf, sizeof buf);
@@ -116,7 +130,16 @@ int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg *
             owt_cfg_free(cfg);
             return 2;
         }
-    rc = owt_sim_create(owt_cfg_root(*cfg), &a->opts, sim, &d);
+    return 0;
+}
+
+int app_struct_build(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg,
+                     struct owt_sim **sim)
+{
+    char msg[1200];
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    int rc = owt_sim_create(owt_cfg_root(*cfg), &a->opts, sim, &d);
     if (!rc)
         rc = owt_cfg_check_unused(*cfg, &d);
     if (rc) {
@@ -128,4 +151,11 @@ int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg *
         return bad_input ? 2 : 1;
     }
     return 0;
+}
+
+int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg,
+                    struct owt_sim **sim)
+{
+    int rc = app_struct_load(a, cmd, cfg);
+    return rc ? rc : app_struct_build(a, cmd, cfg, sim);
 }

@@ -7,12 +7,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "app_struct.h"
 #include "owt/analysis.h"
 #include "owt/cfg.h"
 #include "owt/model.h"
+#include "owt/out.h"
 #include "owt/simulator.h"
 
 const char cmd_sim_summary[] = "run the turbine model offline, write time series and summary";
@@ -23,8 +23,16 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: owt-hil sim [--config FILE] [--duration S] [--fixed-base]\n"
                "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
-               "                   [--set key=value]... --out DIR\n"
-               "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n");
+               "                   [--set key=value]... [--force] --out DIR\n"
+               "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
+               "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
+               "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
+               "  --out DIR     writes DIR/timeseries.csv and DIR/summary.json; DIR is created, or\n"
+               "                must be empty\n"
+               "  --force       write into a non-empty DIR, replacing its timeseries.csv and\n"
+               "                summary.json (never through a symbolic link)\n"
+               "If the model diverges, the rows up to the last finite state are kept in\n"
+               "timeseries.csv, no summary.json is written and the exit status is 1.\n");
 }
 
 struct col {
@@ -124,27 +132,45 @@ int cmd_sim(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    const unsigned oflags = a.force ? OWT_OUT_FORCE : 0;
+    char path[4096], spath[4096], msg[1200];
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    if (snprintf(path, sizeof path, "%s/timeseries.csv", a.out_dir) >= (int)sizeof path ||
+        snprintf(spath, sizeof spath, "%s/summary.json", a.out_dir) >= (int)sizeof spath) {
+        fprintf(stderr, "owt-hil sim: --out: path too long\n");
+        return 2;
+    }
     struct owt_cfg *cfg = NULL;
     struct owt_sim *sim = NULL;
     int rc = app_struct_open(&a, "sim", &cfg, &sim);
     if (rc)
         return rc;
-    int status = 1;
-    char path[4096], tmp[4200];
-    FILE *f = NULL;
+    int status = 2;
+    struct owt_out ts = {0}, sj = {0};
     struct series s = {0};
-    if (mkdir(a.out_dir, 0777) && errno != EEXIST) {
-        fprintf(stderr, "owt-hil sim: cannot create %s: %s\n", a.out_dir, strerror(errno));
-        goto out;
-    }
     const double dt = owt_sim_dt_s(sim);
     const double dur = a.duration_s > 0 ? a.duration_s : owt_sim_duration_s(sim);
-    const size_t nsteps = (size_t)llround(dur / dt);
-    if (nsteps < 2) {
-        fprintf(stderr, "owt-hil sim: duration %.3g s is shorter than two steps of %.3g s\n", dur, dt);
-        status = 2;
+    const char *dur_from = a.duration_s > 0 ? "--duration" : "simulation.duration_s";
+    const double steps = dur / dt;
+    if (!(steps <= APP_MAX_STEPS)) {
+        fprintf(stderr, "owt-hil sim: %s %.6g s at dt %.6g s is %.6g steps; at most %.0f\n",
+                dur_from, dur, dt, steps, APP_MAX_STEPS);
         goto out;
     }
+    const size_t nsteps = (size_t)llround(steps);
+    if (nsteps < 2) {
+        fprintf(stderr, "owt-hil sim: %s %.3g s is shorter than two steps of %.3g s\n", dur_from,
+                dur, dt);
+        goto out;
+    }
+    /* refuse before any work: the directory, then each output */
+    if ((rc = owt_out_dir(a.out_dir, oflags, &d)) || (rc = owt_out_check(path, oflags, &d)) ||
+        (rc = owt_out_check(spath, oflags, &d))) {
+        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        goto out;
+    }
+    status = 1;
     s.fa = malloc((nsteps + 1) * sizeof *s.fa);
     s.ss = malloc((nsteps + 1) * sizeof *s.ss);
     s.mfa = malloc((nsteps + 1) * sizeof *s.mfa);
@@ -154,21 +180,31 @@ int cmd_sim(int argc, char **argv)
         fprintf(stderr, "owt-hil sim: out of memory\n");
         goto out;
     }
-    snprintf(path, sizeof path, "%s/timeseries.csv", a.out_dir);
-    snprintf(tmp, sizeof tmp, "%s.part", path);
-    if (!(f = fopen(tmp, "w"))) {
-        fprintf(stderr, "owt-hil sim: cannot write %s: %s\n", tmp, strerror(errno));
+    if ((rc = owt_out_open(&ts, path, oflags, &d))) {
+        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        status = rc == -EEXIST || rc == -EISDIR ? 2 : 1;
         goto out;
     }
-    write_header(f);
+    write_header(ts.f);
     struct owt_sim_out o;
     for (size_t k = 0; k <= nsteps; k++) {
+        const double t0 = owt_sim_time_s(sim);
         rc = k == 0 ? owt_sim_output(sim, &o) : owt_sim_step(sim, NULL, &o);
         if (rc) {
-            fprintf(stderr, "owt-hil sim: step %zu (t = %.3f s): %s\n", k, o.t_s, owt_strerror(rc));
+            const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
+            if (diverged)
+                fprintf(stderr, "owt-hil sim: model diverged at t = %.6g s (step %zu of %zu: %s)",
+                        t0, k, nsteps, owt_strerror(rc));
+            else
+                fprintf(stderr, "owt-hil sim: step %zu (t = %.6g s): %s", k, t0, owt_strerror(rc));
+            /* the rows up to the last finite state are a complete file */
+            if (k > 0 && owt_out_commit(&ts, &d) == 0)
+                fprintf(stderr, "; the last finite state (t = %.6g s) ends %s\n", t0, path);
+            else
+                fputc('\n', stderr);
             goto out;
         }
-        write_row(f, &o);
+        write_row(ts.f, &o);
         s.fa[s.n] = o.nacelle_disp_fa_m;
         s.ss[s.n] = o.nacelle_disp_ss_m;
         s.mfa[s.n] = o.tower_base_moment_fa_Nm;
@@ -176,26 +212,19 @@ int cmd_sim(int argc, char **argv)
         s.mlfa[s.n] = o.mudline_moment_fa_Nm;
         s.n++;
     }
-    if (fclose(f)) {
-        f = NULL;
-        fprintf(stderr, "owt-hil sim: writing %s failed\n", tmp);
-        goto out;
-    }
-    f = NULL;
-    if (rename(tmp, path)) {
-        fprintf(stderr, "owt-hil sim: rename %s: %s\n", tmp, strerror(errno));
+    if ((rc = owt_out_commit(&ts, &d))) {
+        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
     /* summary */
     struct owt_fas_opts fo = {1, 0};
     struct owt_peak pk = {0, 0, 0};
     int dfrc = owt_fas_dominant_of(s.fa, s.n, dt, &fo, 0.02, 0.5 / dt, &pk, NULL, NULL);
-    snprintf(path, sizeof path, "%s/summary.json", a.out_dir);
-    snprintf(tmp, sizeof tmp, "%s.part", path);
-    if (!(f = fopen(tmp, "w"))) {
-        fprintf(stderr, "owt-hil sim: cannot write %s: %s\n", tmp, strerror(errno));
+    if ((rc = owt_out_open(&sj, spath, oflags, &d))) {
+        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
+    FILE *f = sj.f;
     const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
     fprintf(f, "{\n  \"duration_s\": %.6g,\n  \"dt_s\": %.6g,\n  \"integrator\": \"%s\",\n"
                "  \"fixed_base\": %s,\n  \"flex_base_m\": %.6g,\n  \"soil_omega1_radps\": %.6g,\n",
@@ -212,22 +241,14 @@ int cmd_sim(int argc, char **argv)
     json_stats(f, "tower_base_moment_ss_Nm", s.mss, s.n, 0);
     json_stats(f, "mudline_moment_fa_Nm", s.mlfa, s.n, 1);
     fprintf(f, "}\n");
-    if (fclose(f)) {
-        f = NULL;
-        fprintf(stderr, "owt-hil sim: writing %s failed\n", tmp);
-        goto out;
-    }
-    f = NULL;
-    if (rename(tmp, path)) {
-        fprintf(stderr, "owt-hil sim: rename %s: %s\n", tmp, strerror(errno));
+    if ((rc = owt_out_commit(&sj, &d))) {
+        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
     status = 0;
 out:
-    if (f) {
-        fclose(f);
-        remove(tmp);
-    }
+    owt_out_abort(&ts);
+    owt_out_abort(&sj);
     free(s.fa);
     free(s.ss);
     free(s.mfa);

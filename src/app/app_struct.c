@@ -21,7 +21,8 @@ void app_struct_args_init(struct app_struct_args *a)
 
 static int need_value(int argc, char **argv, int i)
 {
-    if (i + 1 >= argc) {
+    /* "--out" after "--duration" is the next option, not a missing value's stand-in */
+    if (i + 1 >= argc || (argv[i + 1][0] == '-' && argv[i + 1][1] == '-' && argv[i + 1][2])) {
         fprintf(stderr, "owt-hil: option %s needs a value\n", argv[i]);
         return -1;
     }

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define CSV_MAX_COLS 256
 #define CSV_MAX_LINE 65536
@@ -96,6 +97,11 @@ int owt_csv_load(const char *path, struct owt_csv **out, struct owt_diag *d)
     FILE *f = fopen(path, "r");
     if (!f)
         return owt_diag_set(d, -errno, path, 0, "cannot open: %s", strerror(errno));
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(f);
+        return owt_diag_set(d, -EISDIR, path, 0, "cannot read: %s", strerror(EISDIR));
+    }
     struct owt_csv *t = calloc(1, sizeof *t);
     char *line = malloc(CSV_MAX_LINE);
     char **cells = malloc(sizeof *cells * (CSV_MAX_COLS + 1));
@@ -189,6 +195,8 @@ done:
 }
 
 size_t owt_csv_rows(const struct owt_csv *t) { return t ? t->rows : 0; }
+int owt_csv_line(const struct owt_csv *t, size_t row) { return t && row < t->rows ? t->line[row] : 0; }
+const char *owt_csv_path(const struct owt_csv *t) { return t ? t->path : "<none>"; }
 size_t owt_csv_cols(const struct owt_csv *t) { return t ? t->cols : 0; }
 
 int owt_csv_col(const struct owt_csv *t, const char *name)

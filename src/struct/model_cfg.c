@@ -9,8 +9,31 @@
 
 #define MAXROWS 128
 
+/* Physical checks of a table column, each failure naming the file and line. */
+enum col_rule {
+    COL_ANY = 0,
+    COL_POS,   /* > 0: mass per length, stiffness, diameter, wall thickness */
+    COL_INCR,  /* strictly increasing: stations */
+};
+
+static int check_col(const struct owt_csv *t, const char *name, const double *v, size_t rows,
+                     enum col_rule rule, struct owt_diag *d)
+{
+    for (size_t i = 0; i < rows; i++) {
+        if (rule == COL_POS && !(v[i] > 0))
+            return owt_diag_set(d, OWT_E_CONFIG, owt_csv_path(t), owt_csv_line(t, i),
+                                "column '%s' = %g: must be > 0", name, v[i]);
+        if (rule == COL_INCR && i > 0 && !(v[i] > v[i - 1]))
+            return owt_diag_set(d, OWT_E_CONFIG, owt_csv_path(t), owt_csv_line(t, i),
+                                "column '%s' = %g: stations must increase (previous row %g)",
+                                name, v[i], v[i - 1]);
+    }
+    return 0;
+}
+
 static int load_cols(const struct owt_cfg_node *n, const char *key, const char *const *names,
-                     int ncols, double out[][MAXROWS], size_t *rows, struct owt_diag *d)
+                     const enum col_rule *rules, int ncols, double out[][MAXROWS], size_t *rows,
+                     struct owt_diag *d)
 {
     char path[1024];
     int rc = owt_cfg_get_path(n, key, OWT_CFG_REQUIRED, path, sizeof path, d);
@@ -24,9 +47,24 @@ static int load_cols(const struct owt_cfg_node *n, const char *key, const char *
         owt_csv_free(&t);
         return owt_cfg_error(owt_cfg_child(n, key), d, "%s: needs 2..%d rows", path, MAXROWS);
     }
-    for (int c = 0; c < ncols; c++)
-        if ((rc = owt_csv_column(t, names[c], out[c], MAXROWS, d)))
-            break;
+    for (int c = 0; c < ncols && !rc; c++)
+        if (!(rc = owt_csv_column(t, names[c], out[c], MAXROWS, d)))
+            rc = check_col(t, names[c], out[c], *rows, rules[c], d);
+    /* SubDyn members (z_bottom_m, z_top_m): positive lengths */
+    if (!rc && ncols > 1 && !strcmp(names[0], "z_bottom_m") && !strcmp(names[1], "z_top_m"))
+        for (size_t i = 0; i < *rows && !rc; i++)
+            if (!(out[1][i] > out[0][i]))
+                rc = owt_diag_set(d, OWT_E_CONFIG, owt_csv_path(t), owt_csv_line(t, i),
+                                  "member from %g m to %g m: z_top_m must be above z_bottom_m",
+                                  out[0][i], out[1][i]);
+    /* tubes: the wall thinner than the radius */
+    for (int c = 0; !rc && c + 1 < ncols; c++)
+        if (!strcmp(names[c], "outer_diameter_m") && !strcmp(names[c + 1], "wall_thickness_m"))
+            for (size_t i = 0; i < *rows && !rc; i++)
+                if (!(out[c + 1][i] <= 0.5 * out[c][i]))
+                    rc = owt_diag_set(d, OWT_E_CONFIG, owt_csv_path(t), owt_csv_line(t, i),
+                                      "wall_thickness_m %g is more than the radius (%g m)",
+                                      out[c + 1][i], 0.5 * out[c][i]);
     owt_csv_free(&t);
     return rc;
 }
@@ -107,7 +145,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     /* blade */
     if (owt_cfg_child(n, "blade_table")) {
         const char *bn[] = {"span_from_root_m", "mass_per_length_kg_per_m", "flap_EI_Nm2", "edge_EI_Nm2"};
-        if ((rc = load_cols(n, "blade_table", bn, 4, cols, &rows, d)))
+        static const enum col_rule br[] = {COL_INCR, COL_POS, COL_POS, COL_POS};
+        if ((rc = load_cols(n, "blade_table", bn, br, 4, cols, &rows, d)))
             return rc;
         if (rows > OWT_MODEL_MAX_BLADE)
             return owt_cfg_error(owt_cfg_child(n, "blade_table"), d, "blade table too long");
@@ -126,7 +165,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     {
         const char *en[] = {"z_above_msl_m", "mass_per_length_kg_per_m", "EI_Nm2",
                             "outer_diameter_m", "wall_thickness_m"};
-        if ((rc = load_cols(n, "embedded_pile_table", en, 5, cols, &rows, d)))
+        static const enum col_rule er[] = {COL_INCR, COL_POS, COL_POS, COL_POS, COL_POS};
+        if ((rc = load_cols(n, "embedded_pile_table", en, er, 5, cols, &rows, d)))
             return rc;
         for (size_t i = 0; i + 1 < rows; i++) {
             if (cols[0][i + 1] > p->z_mudline_m + 1e-6)
@@ -142,7 +182,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     {
         const char *mn[] = {"z_bottom_m", "z_top_m", "mass_per_length_kg_per_m", "EI_Nm2",
                             "outer_diameter_m", "wall_thickness_m"};
-        if ((rc = load_cols(n, "monopile_table", mn, 6, cols, &rows, d)))
+        static const enum col_rule mr[] = {COL_INCR, COL_INCR, COL_POS, COL_POS, COL_POS, COL_POS};
+        if ((rc = load_cols(n, "monopile_table", mn, mr, 6, cols, &rows, d)))
             return rc;
         for (size_t i = 0; i < rows; i++) {
             struct owt_model_seg s = {cols[0][i], cols[1][i], cols[2][i], cols[2][i],
@@ -155,7 +196,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     /* tower: ElastoDyn stations, linear between stations */
     {
         const char *tn[] = {"z_above_msl_m", "mass_per_length_kg_per_m", "fa_EI_Nm2", "ss_EI_Nm2"};
-        if ((rc = load_cols(n, "tower_table", tn, 4, cols, &rows, d)))
+        static const enum col_rule tr[] = {COL_INCR, COL_POS, COL_POS, COL_POS};
+        if ((rc = load_cols(n, "tower_table", tn, tr, 4, cols, &rows, d)))
             return rc;
         for (size_t i = 0; i + 1 < rows; i++) {
             struct owt_model_seg s = {cols[0][i], cols[0][i + 1], cols[1][i], cols[1][i + 1],

@@ -178,9 +178,24 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
         s->dt_s = o->dt_s;
     owt_integ_opts_default(&s->iopts);
     if (owt_integ_method_from_name(integ, &s->iopts.method)) {
-        rc = owt_diag_set(d, OWT_E_CONFIG, owt_cfg_file(sn), owt_cfg_line(sn),
-                          "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)", integ);
+        char q[48];
+        const struct owt_cfg_node *in = owt_cfg_child(sn, "integrator");
+        rc = owt_diag_set(d, OWT_E_CONFIG, o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
+                          o->integrator ? 0 : owt_cfg_line(in ? in : sn),
+                          "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)",
+                          owt_cfg_quote(integ, q, sizeof q));
         goto fail;
+    }
+    if (idt > 0) {
+        /* a whole number of integrator steps per plant step (docs: "a divisor of dt_s") */
+        const double ratio = s->dt_s / idt, nsub = floor(ratio + 0.5);
+        if (nsub < 1 || fabs(ratio - nsub) > 1e-9 * nsub) {
+            rc = owt_cfg_error(owt_cfg_child(sn, "integrator_dt_s"), d,
+                               "integrator_dt_s = %g s does not divide the step dt = %g s%s "
+                               "(%.6g sub-steps)",
+                               idt, s->dt_s, o->dt_s > 0 ? " (from the command line)" : "", ratio);
+            goto fail;
+        }
     }
     s->iopts.dt_s = idt > 0 ? idt : s->dt_s;
     s->iopts.rtol_ratio = rtol;

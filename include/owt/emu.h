@@ -177,6 +177,14 @@ size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max)
 struct owt_emu_logger;
 int owt_emu_logger_start(struct owt_emu *e, const char *path, const char *cmd_path,
                          const char *iface, struct owt_emu_logger **out, struct owt_diag *d);
+/* The same with the output flags of owt/out.h (OWT_OUT_FORCE: replace existing files).
+ * Both files are created O_EXCL|O_NOFOLLOW; without OWT_OUT_FORCE an existing file or a
+ * symbolic link is refused (-EEXIST), with it the file (or the link, never its target) is
+ * replaced; a device such as /dev/null is written. owt_emu_logger_start() is
+ * owt_emu_logger_open() with OWT_OUT_FORCE. */
+int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_path,
+                        const char *iface, unsigned out_flags, struct owt_emu_logger **out,
+                        struct owt_diag *d);
 /* Drain what is left, flush, close, join. Returns the first write error or 0. NULL-safe. */
 int owt_emu_logger_stop(struct owt_emu_logger **lg);
 

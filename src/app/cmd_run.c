@@ -21,6 +21,7 @@
 #include "owt/cfg.h"
 #include "owt/dbc.h"
 #include "owt/emu.h"
+#include "owt/out.h"
 #include "owt/simulator.h"
 
 const char cmd_run_summary[] = "run the emulator on a CAN bus (real time, lock-step, as fast as possible)";
@@ -40,11 +41,13 @@ static void usage(FILE *f)
             "usage: owt-hil run --bus IFACE [--fd] [--lockstep | --realtime | --afap]\n"
             "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
             "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
-            "                   [--set key=value]... [--integrator NAME] [--fixed-base]\n"
+            "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
             "  --config      turbine configuration (default config/default.yaml)\n"
             "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
             "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
-            "                with their step index go to FILE.cmd.csv\n"
+            "                with their step index go to FILE.cmd.csv (both refused if they exist)\n"
+            "  --force       replace an existing --log FILE and FILE.cmd.csv (never through a\n"
+            "                symbolic link)\n"
             "  --fault SPEC  KIND:TARGET[,key=value]..., KIND = drop delay repeat corrupt (TX\n"
             "                message by name or id) | freeze noise bias (model output quantity);\n"
             "                keys p= every= ticks= sigma= value= from= until= (docs/bus.md)\n"
@@ -198,9 +201,21 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
 {
     struct owt_diag d;
     memset(&d, 0, sizeof d);
-    char dbc_path[PATH_MAX], map_path[PATH_MAX];
+    char dbc_path[PATH_MAX], map_path[PATH_MAX], cmd_path[PATH_MAX + 16];
     owt_emu_params_default(p);
-    int rc = owt_cfg_load(a->bus_path, &c->buscfg, &d);
+    const unsigned oflags = OWT_OUT_DIRECT | (a->s.force ? OWT_OUT_FORCE : 0);
+    int rc;
+    /* inputs and outputs checked before anything is built or opened: the turbine
+     * configuration first (an error names the path given), the outputs, the bus
+     * configuration, DBC and mapping; then the model, the bus, the emulator */
+    if ((rc = app_struct_load(&a->s, "run", &c->turbine)) != 0)
+        return rc;
+    if (a->log) {
+        snprintf(cmd_path, sizeof cmd_path, "%s.cmd.csv", a->log);
+        if ((rc = owt_out_check(a->log, oflags, &d)) < 0 || (rc = owt_out_check(cmd_path, oflags, &d)) < 0)
+            return report("--log", &d, rc), 2;
+    }
+    rc = owt_cfg_load(a->bus_path, &c->buscfg, &d);
     const struct owt_cfg_node *root = rc == 0 ? owt_cfg_root(c->buscfg) : NULL;
     if (rc == 0)
         rc = owt_emu_params_from_cfg(root, p, &d);
@@ -233,7 +248,7 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
     /* the simulator's step is the tick: --period-ms overrides both, else the config's dt_s */
     if (a->period_ms > 0)
         a->s.opts.dt_s = a->period_ms * 1e-3;
-    if ((rc = app_struct_open(&a->s, "run", &c->turbine, &c->sim)) != 0)
+    if ((rc = app_struct_build(&a->s, "run", &c->turbine, &c->sim)) != 0)
         return rc;
     owt_sim_plant(c->sim, &c->plant);
     p->period_s = owt_sim_dt_s(c->sim);
@@ -246,12 +261,9 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         rc = owt_cfg_check_unused(c->map, &d);
     if (rc < 0)
         return report("mapping", &d, rc), rc == OWT_E_NOMEM ? 1 : 2;
-    if (a->log) {
-        char cmd_path[PATH_MAX + 16];
-        snprintf(cmd_path, sizeof cmd_path, "%s.cmd.csv", a->log);
-        if ((rc = owt_emu_logger_start(c->emu, a->log, cmd_path, a->bus, &c->log, &d)) < 0)
-            return report("log", &d, rc), 1;
-    }
+    if (a->log &&
+        (rc = owt_emu_logger_open(c->emu, a->log, cmd_path, a->bus, oflags & ~OWT_OUT_DIRECT, &c->log, &d)) < 0)
+        return report("log", &d, rc), rc == -EEXIST ? 2 : 1;
     return 0;
 }
 

@@ -12,12 +12,14 @@
 #include <time.h>
 
 #include "emu_impl.h"
+#include "owt/out.h"
 
 #define DRAIN_BATCH 256
 
 struct owt_emu_logger {
     struct owt_emu *e;
     FILE *log, *cmd;
+    struct owt_out log_out, cmd_out; /* created O_EXCL|O_NOFOLLOW, written in place */
     char iface[32];
     pthread_t th;
     atomic_int stop;
@@ -66,26 +68,38 @@ static void *logger_main(void *arg)
 int owt_emu_logger_start(struct owt_emu *e, const char *path, const char *cmd_path,
                          const char *iface, struct owt_emu_logger **out, struct owt_diag *d)
 {
+    return owt_emu_logger_open(e, path, cmd_path, iface, OWT_OUT_FORCE, out, d);
+}
+
+int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_path,
+                        const char *iface, unsigned out_flags, struct owt_emu_logger **out,
+                        struct owt_diag *d)
+{
     *out = NULL;
     struct owt_emu_logger *lg = calloc(1, sizeof *lg);
     if (!lg)
         return owt_diag_set(d, OWT_E_NOMEM, path, 0, "out of memory");
     lg->e = e;
     snprintf(lg->iface, sizeof lg->iface, "%s", iface);
-    lg->log = fopen(path, "w");
-    if (!lg->log) {
-        int err = errno;
+    /* both checked before either is created: a refused command log leaves no empty log */
+    const unsigned fl = out_flags | OWT_OUT_DIRECT;
+    int orc = owt_out_check(path, fl, d);
+    if (orc == 0 && cmd_path)
+        orc = owt_out_check(cmd_path, fl, d);
+    if (orc == 0)
+        orc = owt_out_open(&lg->log_out, path, fl, d);
+    if (orc < 0) {
         free(lg);
-        return owt_diag_set(d, -err, path, 0, "cannot write log: %s", strerror(err));
+        return orc;
     }
+    lg->log = lg->log_out.f;
     if (cmd_path) {
-        lg->cmd = fopen(cmd_path, "w");
-        if (!lg->cmd) {
-            int err = errno;
+        if ((orc = owt_out_open(&lg->cmd_out, cmd_path, fl, d)) < 0) {
             fclose(lg->log);
             free(lg);
-            return owt_diag_set(d, -err, cmd_path, 0, "cannot write command log: %s", strerror(err));
+            return orc;
         }
+        lg->cmd = lg->cmd_out.f;
         fprintf(lg->cmd, "step,flags,pitch_cmd_rad_0,pitch_cmd_rad_1,pitch_cmd_rad_2,"
                          "damper_force_N_0,damper_force_N_1,gen_torque_Nm\n");
     }

@@ -453,8 +453,12 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
     if (rc == 0)
         rc = owt_cfg_get_bool(n, "lock_memory", OWT_CFG_OPTIONAL, p->lock_memory, &p->lock_memory, d);
     if (rc == 0 && (rc = owt_cfg_get_int(n, "log_ring_count", OWT_CFG_OPTIONAL, p->log_ring_len, 0,
-                                         1 << 24, &v, d)) == 0)
+                                         1 << 24, &v, d)) == 0) {
+        if (v & (v - 1)) /* checked here, with its line, before the bus opens */
+            return owt_cfg_error(owt_cfg_child(n, "log_ring_count"), d,
+                                 "log_ring_count %lld is not a power of two (or 0: 8192)", (long long)v);
         p->log_ring_len = (uint32_t)v;
+    }
     if (rc < 0)
         return rc;
     const struct owt_cfg_node *fl = owt_cfg_child(n, "faults");

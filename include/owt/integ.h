@@ -7,6 +7,7 @@
  *   "arkode-dopri" ARKODE ERKStep, Dormand-Prince 5(4) with adaptive steps (MATLAB's ode45)
  *   "cvode-bdf"    CVODE variable-order BDF with a dense direct linear solver and a
  *                  difference-quotient Jacobian (stiff soil settings)
+ * Each method is a backend behind an ops table (src/struct/integ_impl.h), one file each.
  * SUNDIALS is hidden behind this header (no SUNDIALS types here); its error flags become
  * OWT_E_SOLVER (or OWT_E_SOLVER_CONV for convergence failures) at this boundary, and
  * SUNDIALS' own error printing is replaced by a silent handler.
@@ -55,6 +56,8 @@ void owt_integ_opts_default(struct owt_integ_opts *o);
 /* Method by name ("rk4", "arkode-erk", "arkode-dopri", "cvode-bdf"); OWT_E_NOTFOUND. */
 int owt_integ_method_from_name(const char *name, enum owt_integ_method *m);
 const char *owt_integ_method_name(enum owt_integ_method m);
+/* 1 when the method takes fixed steps (constant work per step: real time, lock-step). */
+int owt_integ_method_fixed_step(enum owt_integ_method m);
 
 /* n states; f and user borrowed (must outlive the integrator). x0 copied. */
 int owt_integ_create(const struct owt_integ_opts *o, size_t n, owt_integ_rhs_fn f, void *user,

@@ -1,10 +1,6 @@
 # owt_struct: structural model, soil p-y springs, waves, integrators, modal analysis, simulator.
-set(OWT_STRUCT_SOURCES "")
-foreach(f model.c model_cfg.c integ.c modal.c sim.c sim_cfg.c soil.c wave.c)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-    list(APPEND OWT_STRUCT_SOURCES ${f})
-  endif()
-endforeach()
+set(OWT_STRUCT_SOURCES model.c model_cfg.c modal.c sim.c soil.c wave.c
+    integ.c integ_rk4.c integ_sun.c integ_arkode.c integ_cvode.c)
 set(OWT_STRUCT_LIBS owt_core SUNDIALS::arkode_shared SUNDIALS::cvode_shared
     SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
     PkgConfig::LAPACKE PkgConfig::FFTW3)

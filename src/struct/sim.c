@@ -435,10 +435,11 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
      * first-same-as-last stage of Dormand-Prince hold values from the previous inputs, so the
      * adaptive methods restart at each step boundary (the fixed-step ones start every step
      * from f(t_n, y_n) anyway). */
-    if (s->iopts.method == OWT_INTEG_ARKODE_DOPRI || s->iopts.method == OWT_INTEG_CVODE_BDF)
+    const int fixed = owt_integ_method_fixed_step(s->iopts.method);
+    if (!fixed)
         if ((rc = owt_integ_reset(s->integ, s->t_s, s->x)))
             return rc;
-    if (held && s->iopts.method <= OWT_INTEG_ARKODE_ERK) {
+    if (held && fixed) {
         /* aero per integrator step: the rotor is evaluated at each sub-step start (the first
          * one was done at the end of the previous step, with the same pitch) and held */
         long ns = (long)ceil((t1 - s->t_s) / s->iopts.dt_s - 1e-9);

@@ -1,0 +1,183 @@
+/* integ_arkode.c: the ARKODE ERKStep backends: "arkode-erk" (fixed step, classical RK4
+ * Butcher table unless opts.table names another ARKODE explicit table; the real-time
+ * integrator) and "arkode-dopri" (Dormand-Prince 5(4), adaptive: MATLAB's ode45). */
+#include <string.h>
+
+#include <arkode/arkode_erkstep.h>
+
+#include "integ_sun.h"
+
+static int erk_map(const struct sun *s, int flag)
+{
+    if (flag >= 0)
+        return 0;
+    if (s->last_rhs_rc < 0)
+        return s->last_rhs_rc;
+    return (flag == ARK_CONV_FAILURE || flag == ARK_ERR_FAILURE || flag == ARK_TOO_MUCH_WORK)
+               ? OWT_E_SOLVER_CONV : OWT_E_SOLVER;
+}
+
+static int erk_common(struct owt_integ *in, const double *x0)
+{
+    int rc = owt_integ_sun_new(in, x0);
+    if (rc)
+        return rc;
+    struct sun *s = in->impl;
+    s->mem = ERKStepCreate(owt_integ_sun_rhs, in->t, s->y, s->ctx);
+    if (!s->mem)
+        return OWT_E_SOLVER;
+    int f = 0;
+    f |= ERKStepSetUserData(s->mem, in);
+    f |= ERKStepSetErrHandlerFn(s->mem, owt_integ_sun_silent, NULL);
+    f |= ERKStepSetMaxNumSteps(s->mem, in->o.max_steps);
+    return f ? OWT_E_SOLVER : 0;
+}
+
+static int erk_fixed_create(struct owt_integ *in, const double *x0)
+{
+    int rc = erk_common(in, x0);
+    if (rc)
+        return rc;
+    struct sun *s = in->impl;
+    ARKodeButcherTable tab;
+    if (in->o.table) {
+        tab = ARKodeButcherTable_LoadERKByName(in->o.table);
+        if (!tab)
+            return OWT_E_NOTFOUND;
+    } else { /* classical RK4 */
+        const sunrealtype c[4] = {0.0, 0.5, 0.5, 1.0};
+        const sunrealtype A[16] = {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1.0, 0};
+        const sunrealtype b[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+        tab = ARKodeButcherTable_Create(4, 4, 0, (sunrealtype *)c, (sunrealtype *)A,
+                                        (sunrealtype *)b, NULL);
+        if (!tab)
+            return OWT_E_NOMEM;
+    }
+    s->table = tab;
+    int f = 0;
+    f |= ERKStepSetTable(s->mem, tab);
+    f |= ERKStepSetFixedStep(s->mem, in->o.dt_s);
+    /* SUNDIALS 6.4.1 with the default Hermite interpolant reuses the last stage
+     * f(t+h, y + h k3) of the classical RK4 table as the first stage of the next step
+     * (observed: 3 RHS calls per step and a wrong second step; valid only for FSAL
+     * tables), and neither ERKStepReset nor ERKStepReInit alone cured it. With the
+     * Lagrange interpolant and an ERKStepReInit before every step, each step starts
+     * from f(t_n, y_n) with the inputs of that step: the textbook method
+     * (tests/struct/test_integ.c compares it with the in-house RK4 to round-off, and
+     * tests/struct/test_sim.c checks that the step allocates nothing). */
+    f |= ERKStepSetInterpolantType(s->mem, ARK_INTERP_LAGRANGE);
+    return f ? OWT_E_SOLVER : 0;
+}
+
+static int dopri_create(struct owt_integ *in, const double *x0)
+{
+    int rc = erk_common(in, x0);
+    if (rc)
+        return rc;
+    struct sun *s = in->impl;
+    int f = 0;
+    f |= ERKStepSetTableNum(s->mem, ARKODE_DORMAND_PRINCE_7_4_5);
+    f |= ERKStepSStolerances(s->mem, in->o.rtol_ratio, in->o.atol);
+    if (in->o.dt_s > 0)
+        f |= ERKStepSetInitStep(s->mem, in->o.dt_s);
+    if (in->o.max_step_s > 0)
+        f |= ERKStepSetMaxStep(s->mem, in->o.max_step_s);
+    return f ? OWT_E_SOLVER : 0;
+}
+
+/* Fixed step: one ERKStepReInit + Evolve per step (see erk_fixed_create). */
+static int erk_fixed_advance(struct owt_integ *in, double t_end_s)
+{
+    struct sun *s = in->impl;
+    s->last_rhs_rc = 0;
+    const double t0 = in->t, span = t_end_s - t0;
+    const long ns = owt_integ_fixed_count(span, in->o.dt_s);
+    const double h = span / (double)ns;
+    sunrealtype tret = in->t;
+    int flag = 0;
+    for (long k = 0; k < ns && flag >= 0; k++) {
+        double ta = t0 + (double)k * h, tb = k + 1 == ns ? t_end_s : t0 + (double)(k + 1) * h;
+        flag = ERKStepReInit(s->mem, owt_integ_sun_rhs, ta, s->y);
+        if (flag >= 0)
+            flag = ERKStepSetFixedStep(s->mem, tb - ta);
+        if (flag >= 0)
+            flag = ERKStepSetStopTime(s->mem, tb);
+        if (flag >= 0)
+            flag = ERKStepEvolve(s->mem, tb, s->y, &tret, ARK_NORMAL);
+        in->st.steps++;
+    }
+    int rc = erk_map(s, flag);
+    if (rc)
+        return rc;
+    /* the stop time was reached; keep the grid time exactly (tret can differ in the last
+     * bit), so the next step starts at the same t the outputs are sampled at */
+    in->t = t_end_s;
+    sunrealtype hl = 0;
+    ERKStepGetLastStep(s->mem, &hl);
+    in->st.failed_steps = 0;
+    in->st.last_step_s = hl;
+    return 0;
+}
+
+static int dopri_advance(struct owt_integ *in, double t_end_s)
+{
+    struct sun *s = in->impl;
+    s->last_rhs_rc = 0;
+    sunrealtype tret = in->t;
+    int flag = ERKStepSetStopTime(s->mem, t_end_s);
+    if (flag >= 0)
+        flag = ERKStepEvolve(s->mem, t_end_s, s->y, &tret, ARK_NORMAL);
+    int rc = erk_map(s, flag);
+    if (rc)
+        return rc;
+    in->t = tret;
+    long ns = 0, nf = 0;
+    sunrealtype hl = 0;
+    ERKStepGetNumSteps(s->mem, &ns);
+    ERKStepGetNumErrTestFails(s->mem, &nf);
+    ERKStepGetLastStep(s->mem, &hl);
+    in->st.steps = ns;
+    in->st.failed_steps = nf;
+    in->st.last_step_s = hl;
+    return 0;
+}
+
+/* ReInit rather than ERKStepReset: it also drops the stored f(t, y) (see erk_fixed_create),
+ * so a first-same-as-last table (Dormand-Prince) does not reuse a stage computed with the
+ * previous inputs. Options and tables are kept; nothing is allocated. */
+static int erk_reset(struct owt_integ *in, double t_s, const double *x)
+{
+    struct sun *s = in->impl;
+    memcpy(N_VGetArrayPointer(s->y), x, in->n * sizeof *x);
+    return ERKStepReInit(s->mem, owt_integ_sun_rhs, t_s, s->y) < 0 ? OWT_E_SOLVER : 0;
+}
+
+static void erk_free(struct owt_integ *in)
+{
+    struct sun *s = in->impl;
+    if (s && s->mem)
+        ERKStepFree(&s->mem);
+    if (s && s->table)
+        ARKodeButcherTable_Free((ARKodeButcherTable)s->table);
+    owt_integ_sun_free(in);
+}
+
+const struct owt_integ_ops owt_integ_arkode_erk_ops = {
+    .name = "arkode-erk",
+    .fixed_step = 1,
+    .create = erk_fixed_create,
+    .advance = erk_fixed_advance,
+    .reset = erk_reset,
+    .state = owt_integ_sun_state,
+    .free = erk_free,
+};
+
+const struct owt_integ_ops owt_integ_arkode_dopri_ops = {
+    .name = "arkode-dopri",
+    .fixed_step = 0,
+    .create = dopri_create,
+    .advance = dopri_advance,
+    .reset = erk_reset,
+    .state = owt_integ_sun_state,
+    .free = erk_free,
+};

@@ -14,6 +14,14 @@
 #include "owt/dbc.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
+#include "owt/out.h"
+
+/* Outputs inside the experiment's directory (checked empty, or --force): a temporary moved
+ * onto path at the end, an existing file replaced but never through a symbolic link. */
+static FILE *out_open(struct owt_out *o, const char *path)
+{
+    return owt_out_open(o, path, OWT_OUT_FORCE, NULL) == 0 ? o->f : NULL;
+}
 
 static int errno_or_eio(void)
 {
@@ -370,7 +378,8 @@ out:
 int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_case *c,
                   const struct exp_metrics *m, size_t n)
 {
-    FILE *f = fopen(path, "w");
+    struct owt_out o;
+    FILE *f = out_open(&o, path);
     if (!f)
         return -errno_or_eio();
     fprintf(f, "case");
@@ -394,13 +403,14 @@ int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_c
                 b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
                 b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m);
     }
-    return fclose(f) ? -errno_or_eio() : 0;
+    return owt_out_commit(&o, NULL);
 }
 
 int exp_write_report(const char *path, const struct exp_spec *s, const struct exp_case *c,
                      const struct exp_metrics *m, size_t n, int quick, char (*plots)[EXP_PATH])
 {
-    FILE *f = fopen(path, "w");
+    struct owt_out o;
+    FILE *f = out_open(&o, path);
     if (!f)
         return -errno_or_eio();
     fprintf(f, "# %s\n\n", s->title);
@@ -435,7 +445,7 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
                 plots && plots[i][0] ? "![](" : "", plots && plots[i][0] ? plots[i] : "",
                 plots && plots[i][0] ? ")" : "");
     }
-    return fclose(f) ? -errno_or_eio() : 0;
+    return owt_out_commit(&o, NULL);
 }
 
 /* ---- candump log -> time series ---- */
@@ -456,6 +466,7 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
     struct owt_cfg *map = NULL;
     struct owt_canlog_reader *r = NULL;
     FILE *f = NULL;
+    struct owt_out fo = {0};
     static struct lg_col col[LG_MAX_COL];
     size_t nc = 0;
     *rows = 0;
@@ -500,7 +511,7 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
     rc = owt_canlog_open(log, OWT_CANLOG_CANDUMP, 0, &r, d);
     if (rc)
         goto out;
-    f = fopen(csv, "w");
+    f = out_open(&fo, csv);
     if (!f) {
         rc = -errno_or_eio();
         owt_diag_set(d, rc, csv, 0, "cannot write: %s", owt_strerror(rc));
@@ -545,10 +556,10 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
             }
         }
     }
-    rc = 0;
+    f = NULL;
+    rc = owt_out_commit(&fo, d);
 out:
-    if (f && fclose(f) && !rc)
-        rc = -errno_or_eio();
+    owt_out_abort(&fo); /* a failed conversion leaves no half-written CSV */
     owt_canlog_close(&r);
     owt_cfg_free(&map);
     owt_dbc_free(&db);

@@ -11,6 +11,7 @@
 #include "owt/analysis.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
+#include "owt/out.h"
 
 const char cmd_analyze_summary[] = "statistics, spectra, dominant frequency and DEL of a CSV time series";
 
@@ -24,6 +25,7 @@ struct an_args {
     double t_start_s, t_end_s; /* NAN: not given */
     struct owt_summary_opts so;
     const char *fas_out;
+    int force;
 };
 
 static void an_usage(FILE *f)
@@ -31,13 +33,14 @@ static void an_usage(FILE *f)
     fprintf(f,
             "usage: owt-hil analyze FILE.csv [--column NAME]... [--json] [--t-start S] [--t-end S]\n"
             "                       [--m M] [--neq N] [--hann] [--interp none|parabolic|log]\n"
-            "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv]\n"
+            "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv] [--force]\n"
             "  The first CSV column is time in s (uniform step). Without --column every other\n"
             "  column is analysed. Per column: mean, rms, rms_ac, std, min, max, peak (max|x|),\n"
             "  p2p (max-min), df_Hz (dominant frequency, mean removed, parabolic interpolation),\n"
             "  fas_peak (FAS amplitude at df), del (rainflow DEL, Woehler m = 4, N_eq = 1 Hz x\n"
             "  duration unless --m/--neq). --t-start/--t-end cut the record (e.g. skip a transient).\n"
-            "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column.\n");
+            "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column;\n"
+            "  an existing OUT.csv is replaced only with --force (never through a symbolic link).\n");
 }
 
 static int an_num(const char *s, double *out)
@@ -69,6 +72,10 @@ static int an_parse(int argc, char **argv, struct an_args *a)
         }
         if (!strcmp(o, "--hann")) {
             a->so.hann = 1;
+            continue;
+        }
+        if (!strcmp(o, "--force")) {
+            a->force = 1;
             continue;
         }
         if (o[0] != '-') {
@@ -223,6 +230,9 @@ static int an_write_fas(const struct an_args *a, const double *data, size_t n, s
     double *amp = NULL, *freq = NULL;
     FILE *f = NULL;
     int ret = 1;
+    struct owt_out o = {0};
+    struct owt_diag d;
+    char msg[1200];
     if (owt_fas_create(n, &p) != 0)
         goto out;
     size_t nb = owt_fas_bins(p);
@@ -234,11 +244,12 @@ static int an_write_fas(const struct an_args *a, const double *data, size_t n, s
     for (size_t c = 0; c < nc; c++)
         if (owt_fas_compute(p, data + c * n, dt_s, &fo, amp + c * nb, freq) != 0)
             goto out;
-    f = fopen(a->fas_out, "w");
-    if (!f) {
-        fprintf(stderr, "analyze: %s: %s\n", a->fas_out, strerror(errno));
+    if (owt_out_open(&o, a->fas_out, a->force ? OWT_OUT_FORCE : 0, &d)) {
+        fprintf(stderr, "analyze: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        ret = 2;
         goto out;
     }
+    f = o.f;
     fprintf(f, "freq_Hz");
     for (size_t c = 0; c < nc; c++)
         fprintf(f, ",%s", names[c]);
@@ -249,12 +260,15 @@ static int an_write_fas(const struct an_args *a, const double *data, size_t n, s
             fprintf(f, ",%.10g", amp[c * nb + k]);
         fputc('\n', f);
     }
-    ret = ferror(f) ? 1 : 0;
+    if (owt_out_commit(&o, &d)) {
+        fprintf(stderr, "analyze: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        goto out;
+    }
+    ret = 0;
 out:
-    if (f && fclose(f) != 0)
-        ret = 1;
-    if (ret)
-        fprintf(stderr, "analyze: cannot write the spectra to %s\n", a->fas_out);
+    owt_out_abort(&o); /* nothing left when committed */
+    if (ret == 1 && !f)
+        fprintf(stderr, "analyze: cannot compute the spectra for %s\n", a->fas_out);
     free(amp);
     free(freq);
     owt_fas_free(&p);
@@ -310,6 +324,11 @@ int cmd_analyze(int argc, char **argv)
     struct owt_diag d = {0};
     struct owt_csv *t = NULL;
     char msg[1200];
+    /* an output that would be refused is refused before any work */
+    if (a.fas_out && owt_out_check(a.fas_out, a.force ? OWT_OUT_FORCE : 0, &d)) {
+        fprintf(stderr, "analyze: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        return 2;
+    }
     if ((rc = owt_csv_load(a.path, &t, &d)) != 0) {
         fprintf(stderr, "analyze: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg)
                                                    : owt_strerror(rc));

@@ -21,6 +21,7 @@
 
 #include "app_experiment.h"
 #include "owt/ctl.h"
+#include "owt/out.h"
 
 const char cmd_experiment_summary[] = "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
 
@@ -28,17 +29,19 @@ const char cmd_experiment_summary[] = "run a matrix of closed-loop damper cases 
 
 struct ex_args {
     const char *file, *bus, *out;
-    int quick;
+    int quick, force;
 };
 
 static void ex_usage(FILE *f)
 {
     fprintf(f,
-            "usage: owt-hil experiment FILE [--bus IFACE] [--out DIR] [--quick]\n"
+            "usage: owt-hil experiment FILE [--bus IFACE] [--out DIR] [--quick] [--force]\n"
             "  Runs every case of the experiment FILE (docs/experiments.md) as `owt-hil run\n"
             "  --lockstep` + `owt-ctl --lockstep` on IFACE (default vcan0), then writes DIR/metrics.csv,\n"
             "  DIR/plots/*.png and DIR/report.md (default DIR: out/experiment). --quick runs the\n"
-            "  options marked quick for quick_duration_s.\n");
+            "  options marked quick for quick_duration_s. DIR is created, or must be empty;\n"
+            "  --force writes into a non-empty DIR, replacing the files of an earlier run (never\n"
+            "  through a symbolic link).\n");
 }
 
 static void self_dir(char *buf, size_t size)
@@ -76,7 +79,8 @@ static pid_t spawn(char *const argv[], const char *out_path)
     pid_t pid = fork();
     if (pid != 0)
         return pid;
-    int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    /* inside the output directory (empty or --force): replaced, never through a link */
+    int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0666);
     if (fd >= 0) {
         dup2(fd, 1);
         dup2(fd, 2);
@@ -162,7 +166,7 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
     size_t k = 0;
     const char *fixed[] = {hil, "run", "--bus", x->a.bus, "--lockstep", "--config", s->emu_config,
                            "--bus-config", s->bus_config, "--period-ms", per, "--duration", dur,
-                           "--log", log, "--set", dtset};
+                           "--log", log, "--force", "--set", dtset};
     for (size_t j = 0; j < sizeof fixed / sizeof fixed[0]; j++)
         ev[k++] = (char *)fixed[j];
     for (size_t d = 0; d <= s->n_dim; d++) {
@@ -273,6 +277,8 @@ int cmd_experiment(int argc, char **argv)
         }
         if (!strcmp(o, "--quick"))
             x->a.quick = 1;
+        else if (!strcmp(o, "--force"))
+            x->a.force = 1;
         else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) && i + 1 < argc)
             *(!strcmp(o, "--bus") ? &x->a.bus : &x->a.out) = argv[++i];
         else if (o[0] != '-' && !x->a.file)
@@ -298,6 +304,21 @@ int cmd_experiment(int argc, char **argv)
     }
     self_dir(x->dir, sizeof x->dir);
     char path[EXP_PATH + 32];
+    /* the parents as needed; the output directory itself empty or --force, not a link */
+    const char *slash = strrchr(x->a.out, '/');
+    if (slash && slash != x->a.out) {
+        snprintf(path, sizeof path, "%.*s", (int)(slash - x->a.out), x->a.out);
+        if (mkdirs(path)) {
+            fprintf(stderr, "experiment: cannot create %s\n", path);
+            st = 1;
+            goto done;
+        }
+    }
+    if (owt_out_dir(x->a.out, x->a.force ? OWT_OUT_FORCE : 0, &d)) {
+        fprintf(stderr, "experiment: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        st = 2;
+        goto done;
+    }
     snprintf(path, sizeof path, "%s/plots", x->a.out);
     if (mkdirs(path)) {
         fprintf(stderr, "experiment: cannot create %s\n", path);

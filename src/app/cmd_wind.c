@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "owt/err.h"
+#include "owt/out.h"
 #include "owt/wind.h"
 
 const char cmd_wind_summary[] = "generate a turbulent wind field (.bts)";
@@ -20,7 +21,9 @@ static void wind_usage(FILE *f)
             "  --speed V        mean hub wind speed, m/s (required)\n"
             "  --seed N         random seed (required; same seed, same field bit for bit)\n"
             "  --duration S     record length, s (required; the field is periodic in it)\n"
-            "  --out FILE       output TurbSim .bts file (required)\n"
+            "  --out FILE       output TurbSim .bts file (required; an existing one is replaced\n"
+            "                   only with --force, never through a symbolic link)\n"
+            "  --force          replace an existing --out FILE\n"
             "  --class A|B|C    IEC turbulence category, I_ref 0.16/0.14/0.12 (default A)\n"
             "  --dt S           time step, s (default 0.1)\n"
             "  --grid N         N x N points (default 15)\n"
@@ -51,12 +54,13 @@ int cmd_wind(int argc, char **argv)
         {"class", required_argument, NULL, 'c'},    {"dt", required_argument, NULL, 'd'},
         {"grid", required_argument, NULL, 'g'},     {"size", required_argument, NULL, 'w'},
         {"hub-height", required_argument, NULL, 'z'}, {"shear", required_argument, NULL, 'a'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+        {"help", no_argument, NULL, 'h'},           {"force", no_argument, NULL, 'f'},
+        {NULL, 0, NULL, 0},
     };
     double speed = NAN, dur = NAN, dt = 0.1, grid = 15, size = 300, zh = 170, shear = 0.14;
     const char *out = NULL;
     unsigned long long seed = 0;
-    int have_seed = 0, cls = 0, c;
+    int have_seed = 0, cls = 0, c, force = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         int bad = 0;
@@ -69,6 +73,7 @@ int cmd_wind(int argc, char **argv)
         case 'z': bad = num_arg("--hub-height", optarg, 1, 1000, &zh); break;
         case 'a': bad = num_arg("--shear", optarg, 0, 1, &shear); break;
         case 'o': out = optarg; break;
+        case 'f': force = 1; break;
         case 's': {
             char *end;
             errno = 0;
@@ -113,10 +118,20 @@ int cmd_wind(int argc, char **argv)
                 size, zh);
         return 2;
     }
+    /* the output's temporary is created (O_EXCL|O_NOFOLLOW) before the work; the field is
+     * written to it and moved onto --out at the end */
+    struct owt_out of;
+    struct owt_diag d;
+    char msg[1200];
+    if (owt_out_open(&of, out, force ? OWT_OUT_FORCE : 0, &d)) {
+        fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        return 2;
+    }
     struct owt_wind *w = NULL;
     int rc = owt_wind_generate(&p, &w);
     if (rc) {
         fprintf(stderr, "owt-hil wind: generation failed: %s\n", owt_strerror(rc));
+        owt_out_abort(&of);
         return 1;
     }
     char desc[256];
@@ -124,11 +139,15 @@ int cmd_wind(int argc, char **argv)
              "owt-hil wind: IEC 61400-1 NTM class %c, Kaimal, exp. coherence, Veers; V_hub %.3f m/s, "
              "seed %llu, alpha %.3f",
              'A' + cls, speed, seed, shear);
-    rc = owt_wind_write_bts(w, out, desc);
+    rc = owt_wind_write_bts(w, of.tmp[0] ? of.tmp : out, desc);
     owt_wind_free(&w);
     if (rc) {
         fprintf(stderr, "owt-hil wind: %s: %s\n", out, owt_strerror(rc));
-        remove(out);
+        owt_out_abort(&of);
+        return 1;
+    }
+    if (owt_out_commit(&of, &d)) {
+        fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 1;
     }
     printf("wrote %s: %zu x %zu points over %.0f m, %zu steps of %.3f s, V_hub %.2f m/s, class %c, "

@@ -27,19 +27,26 @@
     X(OWT_E_UNSUPPORTED, "not supported")                                            \
     X(OWT_E_NOMEM,     "out of memory")
 
-/* Codes count down: OWT_E_CONFIG = -4096, OWT_E_PARSE = -4097, ... */
-enum {
+/* Codes count down: OWT_E_CONFIG = -4096, OWT_E_PARSE = -4097, ... An enum, so a switch on a
+ * return code compiles and the compiler can check it. */
+enum owt_err_idx_ {
 #define OWT_ERR_IDX_(name, text) name##_IDX_,
     OWT_ERR_LIST(OWT_ERR_IDX_)
 #undef OWT_ERR_IDX_
     OWT_E_COUNT_
 };
-#define OWT_ERR_VAL_(name, text) static const int name = -4096 - name##_IDX_;
-OWT_ERR_LIST(OWT_ERR_VAL_)
+enum owt_err {
+    OWT_OK = 0,
+#define OWT_ERR_VAL_(name, text) name = -4096 - name##_IDX_,
+    OWT_ERR_LIST(OWT_ERR_VAL_)
 #undef OWT_ERR_VAL_
+};
 
 /* Text for any return code: project codes, -errno, or 0. Never NULL. */
 const char *owt_strerror(int code);
+/* Symbolic name of a return code: "OWT_E_CONFIG", "ENOENT" (for -ENOENT), "OK" for 0, "?"
+ * for anything else. Never NULL. For logs and tests, where the text may change. */
+const char *owt_err_name(int code);
 
 /* Where and why an input was rejected: filled by every parser (config, DBC, logs, CSV).
  * file is the path as given, line is 1-based (0 when not applicable). */

@@ -1,6 +1,7 @@
 /* err.c: text of error codes and the diagnostic record shared by all parsers. */
 #include "owt/err.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,6 +11,31 @@ static const char *const err_text[] = {
     OWT_ERR_LIST(OWT_ERR_TEXT_)
 #undef OWT_ERR_TEXT_
 };
+
+static const char *const err_name[] = {
+#define OWT_ERR_NAME_(name, text) #name,
+    OWT_ERR_LIST(OWT_ERR_NAME_)
+#undef OWT_ERR_NAME_
+};
+
+const char *owt_err_name(int code)
+{
+    if (code == 0)
+        return "OK";
+    if (code <= -4096 && code > -4096 - OWT_E_COUNT_)
+        return err_name[-4096 - code];
+    switch (-code) { /* the errno values the library returns */
+#define E_(x) case x: return #x;
+    E_(EPERM) E_(ENOENT) E_(EINTR) E_(EIO) E_(ENXIO) E_(E2BIG) E_(EBADF) E_(EAGAIN)
+    E_(ENOMEM) E_(EACCES) E_(EFAULT) E_(EBUSY) E_(EEXIST) E_(ENODEV) E_(ENOTDIR)
+    E_(EISDIR) E_(EINVAL) E_(ENFILE) E_(EMFILE) E_(EFBIG) E_(ENOSPC) E_(EPIPE)
+    E_(ERANGE) E_(ENAMETOOLONG) E_(ELOOP) E_(ENOBUFS) E_(ENETDOWN) E_(ETIMEDOUT)
+    E_(EMSGSIZE) E_(EOVERFLOW) E_(ENOTSUP) E_(EADDRNOTAVAIL)
+#undef E_
+    default:
+        return "?";
+    }
+}
 
 const char *owt_strerror(int code)
 {

@@ -20,3 +20,9 @@ foreach(lib owt_analysis owt_bus owt_can owt_aero owt_struct owt_core)
 endforeach()
 target_link_libraries(owt-hil PRIVATE ${MATH_LIB} Threads::Threads)
 set_target_properties(owt-hil PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The table of hostile inputs (issue 13): >= 100 malformed configurations, tables, DBCs,
+# logs, command lines and output paths, each with its exit status, a phrase of its message
+# and no output left half-written (tests/app/malformed.py; -v lists every row).
+add_test(NAME app_malformed COMMAND ${Python3_EXECUTABLE} ${OWT_SOURCE_DIR}/tests/app/malformed.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_malformed PROPERTIES TIMEOUT 900)

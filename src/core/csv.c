@@ -233,9 +233,11 @@ int owt_csv_column(const struct owt_csv *t, const char *name, double *out, size_
                             t->rows, max);
     for (size_t r = 0; r < t->rows; r++) {
         double v = t->num[r * t->cols + (size_t)c];
+        char q[48];
         if (!isfinite(v))
             return owt_diag_set(d, OWT_E_CONFIG, t->path, t->line[r],
-                                "column '%s': '%s' is not a number", name, t->text[r * t->cols + (size_t)c]);
+                                "column '%s': '%s' is not a number", name,
+                                owt_cfg_quote(t->text[r * t->cols + (size_t)c], q, sizeof q));
         out[r] = v;
     }
     return 0;

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "aero_impl.h"
+#include "owt/interp.h"
 #include "owt/wind.h"
 
 #define NB AERO_NB
@@ -42,16 +43,7 @@ static inline size_t polar_segment(const struct aero_polar *p, double a)
             lo++;
         return lo;
     }
-    size_t hi = p->n - 1;
-    lo = 0;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (p->alpha_rad[mid] <= a)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
+    return owt_interp_segment(p->alpha_rad, p->n, a);
 }
 
 double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd, double *cm)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "owt/cfg.h"
+#include "owt/interp.h"
 #include "wind_impl.h"
 
 static const double iref_by_class[3] = {0.16, 0.14, 0.12}; /* IEC 61400-1 ed.3 categories A, B, C */
@@ -189,23 +190,7 @@ void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_
     }
     if (w->kind == OWT_WIND_HUB) {
         const double *t = w->h_t_s, *u = w->h_u_mps;
-        size_t n = w->nh;
-        double uh;
-        if (n == 1 || t_s <= t[0]) {
-            uh = u[0];
-        } else if (t_s >= t[n - 1]) {
-            uh = u[n - 1];
-        } else {
-            size_t lo = 0, hi = n - 1;
-            while (hi - lo > 1) {
-                size_t mid = (lo + hi) / 2;
-                if (t[mid] <= t_s)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            uh = u[lo] + (t_s - t[lo]) / (t[hi] - t[lo]) * (u[hi] - u[lo]);
-        }
+        double uh = owt_interp_linear(t, u, w->nh, t_s);
         uvw_mps[0] = uh * shear_factor(w, z_m);
         return;
     }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "owt/cfg.h"
+#include "owt/interp.h"
 
 #define PI_ 3.14159265358979323846
 #define DEG_ (PI_ / 180.0)
@@ -119,20 +120,7 @@ double owt_ctl_schedule_pitch(const struct owt_ctl_pitch_params *p, double wind_
     size_t n = p->n_sched;
     if (n == 0)
         return p->hold_rad;
-    if (wind_mps <= p->sched_wind_mps[0])
-        return p->sched_pitch_rad[0];
-    if (wind_mps >= p->sched_wind_mps[n - 1])
-        return p->sched_pitch_rad[n - 1];
-    size_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (p->sched_wind_mps[mid] <= wind_mps)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double t = (wind_mps - p->sched_wind_mps[lo]) / (p->sched_wind_mps[hi] - p->sched_wind_mps[lo]);
-    return p->sched_pitch_rad[lo] + t * (p->sched_pitch_rad[hi] - p->sched_pitch_rad[lo]);
+    return owt_interp_linear(p->sched_wind_mps, p->sched_pitch_rad, n, wind_mps);
 }
 
 void owt_ctl_params_default(struct owt_ctl_params *p)

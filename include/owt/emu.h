@@ -137,6 +137,12 @@ struct owt_emu;
 /* Build the tables. Errors (unknown message/signal/quantity, unit mismatch, period not equal
  * to the plant's step, ...) name the mapping file and line: OWT_E_CONFIG; *out NULL. */
 int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct owt_diag *d);
+/* The checks owt_emu_create() makes of the mapping against the DBC and p (messages and
+ * signals exist, units convert, every TX cycle a whole number of p->period_s ticks, the
+ * lock-step SYNC, fault targets), without a bus or a plant: a program checks its bus
+ * configuration before it builds the model. 0 or OWT_E_CONFIG naming the mapping's line. */
+int owt_emu_check_map(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
+                      const struct owt_emu_params *p, struct owt_diag *d);
 void owt_emu_free(struct owt_emu **e); /* NULL-safe, clears *e */
 
 /* One tick (see top). RT-safe. Returns 0, or the plant's / bus's fatal error

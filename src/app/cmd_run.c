@@ -248,6 +248,17 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
     /* the simulator's step is the tick: --period-ms overrides both, else the config's dt_s */
     if (a->period_ms > 0)
         a->s.opts.dt_s = a->period_ms * 1e-3;
+    /* the mapping against the DBC and the tick, before the model is built */
+    {
+        struct owt_emu_params cp = *p;
+        cp.period_s = a->s.opts.dt_s;
+        if (!(cp.period_s > 0) &&
+            (rc = owt_cfg_get_double(owt_cfg_child(owt_cfg_root(c->turbine), "simulation"), "dt_s",
+                                     OWT_CFG_OPTIONAL, 0.01, 1e-5, 10, &cp.period_s, &d)) < 0)
+            return report("configuration", &d, rc), 2;
+        if ((rc = owt_emu_check_map(c->dbc, owt_cfg_root(c->map), &cp, &d)) < 0)
+            return report("mapping", &d, rc), rc == OWT_E_NOMEM ? 1 : 2;
+    }
     if ((rc = app_struct_build(&a->s, "run", &c->turbine, &c->sim)) != 0)
         return rc;
     owt_sim_plant(c->sim, &c->plant);

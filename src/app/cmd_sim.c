@@ -193,13 +193,15 @@ int cmd_sim(int argc, char **argv)
         if (rc) {
             const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
             if (diverged)
-                fprintf(stderr, "owt-hil sim: model diverged at t = %.6g s (step %zu of %zu: %s)",
-                        t0, k, nsteps, owt_strerror(rc));
+                fprintf(stderr, "owt-hil sim: model diverged at t = %.6g s (in step %zu of %zu, "
+                                "from t = %.6g s: %s)",
+                        t0 + dt, k, nsteps, t0, owt_strerror(rc));
             else
                 fprintf(stderr, "owt-hil sim: step %zu (t = %.6g s): %s", k, t0, owt_strerror(rc));
             /* the rows up to the last finite state are a complete file */
             if (k > 0 && owt_out_commit(&ts, &d) == 0)
-                fprintf(stderr, "; the last finite state (t = %.6g s) ends %s\n", t0, path);
+                fprintf(stderr, "; the rows up to the last finite state (t = %.6g s) are in %s\n",
+                        t0, path);
             else
                 fputc('\n', stderr);
             goto out;

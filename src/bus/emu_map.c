@@ -328,6 +328,21 @@ int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct o
     return resolve_faults(e, d);
 }
 
+int owt_emu_check_map(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
+                      const struct owt_emu_params *p, struct owt_diag *d)
+{
+    if (!dbc || !map || !p || !(p->period_s > 0))
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "missing DBC, mapping or tick");
+    struct owt_emu *e = calloc(1, sizeof *e); /* tables only: no bus, plant or ring */
+    if (!e)
+        return owt_diag_set(d, OWT_E_NOMEM, "emu", 0, "out of memory");
+    e->p = *p;
+    e->dbc = dbc;
+    int rc = emu_build_tables(e, map, d);
+    free(e);
+    return rc;
+}
+
 /* ---- parameters and faults ---- */
 
 void owt_emu_params_default(struct owt_emu_params *p)

@@ -10,7 +10,7 @@ created no file at all (nothing half-written), that the message is short and nev
 the contents of a file outside the configuration (the planted TOPSECRET marker).
 
 Usage: malformed.py OWT_HIL SOURCE_DIR [-v] [-k SUBSTRING] [--calibrate]
-Rows named in XFAIL_UNTIL_FIXED are defects another change fixes (issue 13 items 1 and 8, in
+Rows named in XFAIL_UNTIL_FIXED are defects another change fixes (issue 13 items 1, 8, 10, in
 src/can): they are reported as XFAIL while they fail and as XPASS (a reminder to remove them
 from the list) once they pass; neither fails the test.
 """
@@ -21,8 +21,9 @@ import subprocess
 import sys
 import tempfile
 
-# Issue 13 items 1 (format string in the DBC reader's duplicate-id message) and 8 (DBC factor
-# 0/NaN/Inf, a signal outside its message): being fixed in src/can by another change.
+# Issue 13 items 1 (format string in the DBC reader's duplicate-id message), 8 (DBC factor
+# 0/NaN/Inf, a signal outside its message) and 10 for DBC and log readers (a directory): in
+# src/can, being fixed by another change.
 XFAIL_UNTIL_FIXED = {
     "dbc_name_percent_s",
     "dbc_name_percent_n",
@@ -32,6 +33,10 @@ XFAIL_UNTIL_FIXED = {
     "dbc_factor_inf",
     "dbc_signal_outside",
     "dbc_signal_outside_be",
+    # item 10 in src/can: a directory read as a DBC or a log says "read error"
+    "dbc_directory",
+    "replay_directory",
+    "run_dbc_directory",
 }
 
 # Issue 13 item 12: `owt-hil replay`'s error path leaks its frame array (src/app/cmd_replay.c,
@@ -152,6 +157,9 @@ row("sim_force_planted_part", SIMO + ["--duration", "0.05", "--force"], 0, "",
 row("sim_force_symlink_target", SIMO + ["--duration", "0.05", "--force"], 0, "",
     files={"victim.txt": "victim\n"}, links={"o/summary.json": "../victim.txt"},
     new_ok=("o/timeseries.csv", "o/summary.json"), replaced=("o/summary.json",))
+row("sim_diverged", SIMO + ["--duration", "2", "--set", "turbine.damper.enabled=true", "--set",
+                             "turbine.damper.mass_kg=1", "--set", "turbine.damper.stiffness_Npm=1e12"], 1,
+    "model diverged at t = 0.22 s (in step 22 of 200, from t = 0.21 s", new_ok=("o/timeseries.csv",))
 row("sim_ok", SIMO + ["--duration", "0.05"], 0, "", new_ok=("o/timeseries.csv", "o/summary.json"))
 
 # ---- command lines: run (all rejected before a bus is opened) -----------------------------
@@ -173,6 +181,13 @@ row("run_cmdcsv_symlink", RUN + ["--log", "L"], 2, "L.cmd.csv: exists as a symbo
     files={"victim.txt": "victim\n"}, links={"L.cmd.csv": "victim.txt"})
 row("run_log_ring_size", RUN, 2, "bus.yaml:13: log_ring_count 1000 is not a power of two",
     subs=[("c/bus.yaml", "log_ring_count: 8192", "log_ring_count: 1000")])
+row("run_cycle_vs_tick", RUN + ["--period-ms", "3"], 2,
+    "busmap.yaml:17: message 'NacAccel': cycle 10 ms is not a whole number of 3 ms ticks")
+row("run_map_unknown_message", RUN, 2, "busmap.yaml:17: message 'NoSuchMsg' is not in the DBC",
+    subs=[("c/busmap.yaml", "  - message: NacAccel", "  - message: NoSuchMsg")])
+row("run_map_missing", RUN, 2, "nope.yaml: cannot read", subs=[("c/bus.yaml", "busmap: busmap.yaml", "busmap: nope.yaml")])
+row("run_dbc_directory", RUN, 2, "DBC: {C}/../can: is a directory", subs=[("c/bus.yaml", "dbc: ../can/owt.dbc", "dbc: ../can")])
+row("run_dbc_binary", RUN, 2, "DBC", files={"can/owt.dbc": b"BO_ " + bytes(range(1, 256)) * 4})
 row("run_bus_yaml_unknown_key", RUN, 2, "unknown key 'bogus_key'",
     files={"c/bus.yaml.extra": ""}, subs=[("c/bus.yaml", "log_ring_count: 8192", "log_ring_count: 8192\nbogus_key: 1")])
 
@@ -314,6 +329,7 @@ dbc("dbc_truncated", "BO_ 100 A: ", 2, "f.dbc:1:")
 dbc("dbc_truncated_signal", 'BO_ 100 A: 8 X\n SG_ S : 0|8@1+ (1,', 2, "f.dbc:2:")
 dbc("dbc_signal_outside_message", ' SG_ S : 0|8@1+ (1,0) [0|1] "" X\n', 2, "f.dbc:1:")
 row("dbc_nonexistent", ["dbc", "show", "nope.dbc"], 2, "nope.dbc")
+row("dbc_directory", ["dbc", "show", "d"], 2, "d: is a directory", dirs=["d"])
 
 # ---- candump and ASC logs (owt-hil replay --backend loop) ------------------------------------
 def log(name, text, rc, phrase, asc=False):
@@ -339,6 +355,8 @@ log("asc_bad_header", "date Mon\nbase hex timestamps absolute\n 0.1 1 123 Tx d 2
 log("asc_bad_line", ASC_HEAD + " 0.100000 1 123 Tx d 2 01 02\n 0.200000 1 zz Tx d 9\n", 2, "x.asc:4:", asc=True)
 log("asc_binary", b"date " + bytes(range(1, 256)) * 8, 2, "x.asc:1:", asc=True)
 log("asc_dlc_mismatch", ASC_HEAD + " 0.100000 1 123 Tx d 8 01 02\n", 2, "x.asc:3:", asc=True)
+row("replay_directory", ["replay", "d", "--backend", "loop", "--bus", "x0"], 2, "d: is a directory",
+    dirs=["d"])
 row("replay_speed_nan", REPLAY[:-1] + ["nan"], 2, "--speed", files={"x.log": "(1.000000) vcan0 123#00\n"})
 row("replay_loop_text", REPLAY + ["--loop", "x"], 2, "--loop wants a count", files={"x.log": "(1.000000) vcan0 123#00\n"})
 row("replay_unknown_option", REPLAY + ["--bogus"], 2, "--bogus", files={"x.log": "(1.000000) vcan0 123#00\n"})
@@ -415,8 +433,9 @@ def run_row(r, hil, src, cfg_master, base, calibrate):
         r["leaked"] = True
     if rc != r["rc"]:
         bad.append("exit %d, expected %d" % (rc, r["rc"]))
-    if r["phrase"] and r["phrase"] not in err:
-        bad.append("message lacks '%s'" % r["phrase"])
+    phrase = r["phrase"].replace("{C}", os.path.join(work, "c"))
+    if phrase and phrase not in err:
+        bad.append("message lacks '%s'" % phrase)
     if SECRET in err or SECRET in out:
         bad.append("a file's contents reached the output")
     if len(err) > MAX_STDERR:
@@ -488,7 +507,7 @@ def main():
     if calibrate:
         return 0
     print("malformed inputs: %d rows, %d passed, %d failed, %d expected failures (XFAIL_UNTIL_FIXED: "
-          "src/can, issue 13 items 1 and 8; XFAIL_LEAK_UNTIL_FIXED: replay, item 12)%s" % (
+          "src/can, issue 13 items 1, 8 and 10; XFAIL_LEAK_UNTIL_FIXED: replay, item 12)%s" % (
               n, n - len(failed) - len(xfail), len(failed), len(xfail),
               "" if not xpass else "; XPASS (remove from XFAIL_UNTIL_FIXED): " + ", ".join(xpass)))
     return 1 if failed else 0

@@ -812,6 +812,8 @@ int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int requir
 
 int owt_cfg_set(struct owt_cfg *c, const char *assignment, struct owt_diag *d)
 {
+    if (!c || !assignment)
+        return owt_diag_set(d, OWT_E_CONFIG, "--set", 0, "no document or assignment");
     const char *eq = strchr(assignment, '=');
     char q[48];
     if (!eq || eq == assignment)

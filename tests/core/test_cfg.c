@@ -1,8 +1,10 @@
 /* test_cfg.c: YAML configuration and CSV tables: typed getters, file:line errors, unit
  * suffix rule, unknown keys, includes, --set overrides. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -158,10 +160,112 @@ static void test_include_set_csv(void)
     rmdir(dir);
 }
 
+static void put_file(const char *dir, const char *name, const char *text)
+{
+    char p[512];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "w");
+    CHECK(f != NULL);
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+/* load dir/top.yaml; returns the code, d filled */
+static int load_top(const char *dir, struct owt_diag *d)
+{
+    char p[512];
+    snprintf(p, sizeof p, "%s/top.yaml", dir);
+    struct owt_cfg *c = NULL;
+    memset(d, 0, sizeof *d);
+    int rc = owt_cfg_load(p, &c, d);
+    owt_cfg_free(&c);
+    return rc;
+}
+
+/* issue 13 item 6: includes stay below the top file's directory, loops are errors, no
+ * contents in messages; --set values are blamed on the --set argument */
+static void test_include_rules(void)
+{
+    char top[] = "/tmp/owt_cfg_inc_XXXXXX";
+    CHECK(mkdtemp(top) != NULL);
+    char dir[300], sub[320], cmd[400];
+    snprintf(dir, sizeof dir, "%s/cfg", top);
+    snprintf(sub, sizeof sub, "%s/cfg/sub", top);
+    CHECK(mkdir(dir, 0777) == 0 && mkdir(sub, 0777) == 0);
+    put_file(top, "secret.yaml", "TOPSECRET_line: 1\n");
+    struct owt_diag d;
+    /* below: fine, also ../ back into the directory from a nested file */
+    put_file(dir, "top.yaml", "a: !include sub/a.yaml\n");
+    put_file(sub, "a.yaml", "b: !include ../b.yaml\n");
+    put_file(dir, "b.yaml", "x_m: 1\n");
+    CHECK_OK(load_top(dir, &d));
+    /* escapes: .., absolute, a symbolic link out */
+    put_file(dir, "top.yaml", "a: !include ../secret.yaml\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "outside") != NULL && d.line == 1);
+    CHECK(strstr(d.msg, "TOPSECRET") == NULL);
+    put_file(dir, "top.yaml", "a: !include /etc/passwd\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "outside") != NULL);
+    char lnk[400], tgt[400];
+    snprintf(lnk, sizeof lnk, "%s/leak.yaml", dir);
+    snprintf(tgt, sizeof tgt, "%s/secret.yaml", top);
+    CHECK(symlink(tgt, lnk) == 0);
+    put_file(dir, "top.yaml", "a: !include leak.yaml\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "outside") != NULL);
+    CHECK(strstr(d.msg, "TOPSECRET") == NULL);
+    /* loops: direct and through another file; a diamond (twice the same file) is fine */
+    put_file(dir, "top.yaml", "a: !include top.yaml\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "include loop") != NULL);
+    put_file(dir, "top.yaml", "a: !include sub/l1.yaml\n");
+    put_file(sub, "l1.yaml", "k: !include l2.yaml\n");
+    put_file(sub, "l2.yaml", "k: !include l1.yaml\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "include loop") != NULL);
+    CHECK(strstr(d.file, "l2.yaml") != NULL && d.line == 1);
+    put_file(dir, "top.yaml", "a: !include b.yaml\nc: !include b.yaml\n");
+    CHECK_OK(load_top(dir, &d));
+    /* a directory */
+    put_file(dir, "top.yaml", "a: !include sub\n");
+    CHECK_EQ_I64(load_top(dir, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "directory") != NULL);
+    char tp[400];
+    snprintf(tp, sizeof tp, "%s", dir);
+    struct owt_cfg *c = NULL;
+    CHECK(owt_cfg_load(tp, &c, &d) == -EISDIR);
+    CHECK(strstr(d.msg, "directory") != NULL);
+    /* a long value is quoted short, printable */
+    char big[3000];
+    memset(big, 'A', sizeof big);
+    memcpy(big, "v_m: \"\\x01", 10); /* a YAML escape: the value starts with byte 1 */
+    memcpy(big + sizeof big - 3, "\"\n", 3);
+    struct owt_cfg *pc = NULL;
+    CHECK_OK(owt_cfg_parse(big, sizeof big - 1, "big.yaml", &pc, &d));
+    if (!pc)
+        return;
+    double v;
+    CHECK_EQ_I64(owt_cfg_get_double(owt_cfg_root(pc), "v_m", 1, 0, 0, 1, &v, &d), OWT_E_CONFIG);
+    CHECK(strlen(d.msg) < 120);
+    CHECK(strstr(d.msg, "...") != NULL && strchr(d.msg, '\x01') == NULL);
+    /* --set: an error about the new value names the argument, not the file */
+    CHECK_OK(owt_cfg_set(pc, "v_m=nan", &d));
+    CHECK_EQ_I64(owt_cfg_get_double(owt_cfg_root(pc), "v_m", 1, 0, 0, 1, &v, &d), OWT_E_CONFIG);
+    CHECK_STR(d.file, "--set v_m=nan");
+    CHECK_EQ_I64(d.line, 0);
+    owt_cfg_free(&pc);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", top);
+    CHECK(system(cmd) == 0);
+}
+
 int main(void)
 {
     test_getters();
     test_errors();
     test_include_set_csv();
+    test_include_rules();
     return CHECK_DONE();
 }

@@ -4,6 +4,7 @@
  * id is not in the DBC are passed through unchanged). Bad DBC: "file:line: reason", exit 2. */
 #include <errno.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -98,7 +99,13 @@ static void print_value(FILE *f, const struct owt_dbc_signal *s, uint64_t raw)
         else
             fprintf(f, "%" PRIu64, raw);
     } else {
-        fprintf(f, "%.10g", owt_dbc_raw_to_phys(s, raw));
+        /* a float signal can carry NaN/Inf bits, and raw * factor + offset can overflow:
+         * name the raw bits instead of printing nan/inf */
+        double phys = owt_dbc_raw_to_phys(s, raw);
+        if (isfinite(phys))
+            fprintf(f, "%.10g", phys);
+        else
+            fprintf(f, "not finite (raw 0x%" PRIX64 ")", raw);
     }
     if (s->unit[0])
         fprintf(f, " %s", s->unit);

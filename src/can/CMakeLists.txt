@@ -2,12 +2,25 @@
 owt_library(can SOURCES frame.c dbc.c dbc_lex.c dbc_db.c sigcodec.c e2e.c canlog.c LIBS owt_core)
 owt_test(frame ${OWT_SOURCE_DIR}/tests/can/test_frame.c LIBS owt_can)
 owt_test(dbc ${OWT_SOURCE_DIR}/tests/can/test_dbc.c LIBS owt_can)
+owt_test(dbc_hostile ${OWT_SOURCE_DIR}/tests/can/test_dbc_hostile.c LIBS owt_can)
 owt_test(e2e ${OWT_SOURCE_DIR}/tests/can/test_e2e.c LIBS owt_can)
 owt_test(canlog ${OWT_SOURCE_DIR}/tests/can/test_canlog.c LIBS owt_can)
 owt_test(matrix ${OWT_SOURCE_DIR}/tests/can/test_matrix.c LIBS owt_can)
 # the `owt-hil dbc` command, compiled into its test so it runs without the whole program
 owt_test(cmd_dbc ${OWT_SOURCE_DIR}/tests/can/test_cmd_dbc.c LIBS owt_can)
 target_sources(test_cmd_dbc PRIVATE ${OWT_SOURCE_DIR}/src/app/cmd_dbc.c)
+
+# The fuzz corpus kept in the repository (tests/fuzz/corpus/<target>/: crash inputs found
+# once, hand-written hostile inputs) replayed through each fuzz target's entry point with an
+# ordinary main() (tests/fuzz/replay.c), in every build: a crash input that comes back fails.
+foreach(t frame candump asc dbc cfg)
+  file(GLOB corpus_files ${OWT_SOURCE_DIR}/tests/fuzz/corpus/${t}/*)
+  if(corpus_files)
+    add_executable(replay_${t} ${OWT_SOURCE_DIR}/tests/fuzz/fuzz_${t}.c ${OWT_SOURCE_DIR}/tests/fuzz/replay.c)
+    target_link_libraries(replay_${t} PRIVATE owt_can owt_core)
+    add_test(NAME fuzz_corpus_${t} COMMAND replay_${t} ${OWT_SOURCE_DIR}/tests/fuzz/corpus/${t})
+  endif()
+endforeach()
 
 # libFuzzer targets (tests/fuzz/), only with -DOWT_FUZZ=ON and CC=clang; tools/fuzz-run
 # builds them in build-fuzz and runs each with a seed corpus from the shared DBCs and logs.

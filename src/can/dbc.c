@@ -8,6 +8,7 @@
 #include "owt/dbc.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,17 +22,17 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     struct tok t = owt_dbci_take(lx);
     uint64_t id;
     if (owt_dbci_u64(&t, &id) || id > UINT32_MAX)
-        return owt_dbci_fail(lx, t.line, "BO_: bad message id '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "BO_: bad message id '%.*s'", TOKA(t));
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "BO_: expected a message name, found '%s'", name.s, name.n);
+        return owt_dbci_fail(lx, name.line, "BO_: expected a message name, found '%.*s'", TOKA(name));
     /* "Name:" and "Name :" both occur */
     if (owt_dbci_expect(lx, ':', "BO_"))
         return lx->err;
     t = owt_dbci_take(lx);
     uint64_t size;
     if (owt_dbci_u64(&t, &size) || size > 64)
-        return owt_dbci_fail(lx, t.line, "BO_: bad message size '%s' (0..64 bytes)", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "BO_: bad message size '%.*s' (0..64 bytes)", TOKA(t));
     const char *tx = "";
     if (!owt_dbci_peek(lx)->nl_before && owt_dbci_peek(lx)->kind == TK_WORD) {
         struct tok w = owt_dbci_take(lx);
@@ -41,7 +42,6 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     owt_dbci_skip_line(lx);
 
     uint32_t fid;
-    char idtxt[64];
     if (id & 0x80000000u) {
         if ((id & 0x7FFFFFFFu) > FRAME_EFF_MASK) {
             if (id == 0xC0000000u && name.n == 27 && !memcmp(name.s, "VECTOR__INDEPENDENT_SIG_MSG", 27)) {
@@ -50,18 +50,14 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
                 db->orphan.m.dbc_id = (uint32_t)id;
                 return 0;
             }
-            snprintf(idtxt, sizeof idtxt, "0x%llx", (unsigned long long)(id & 0x7FFFFFFFu));
-            char msg[160];
-            snprintf(msg, sizeof msg, "extended frame id %s is more than 29 bits in message %%s", idtxt);
-            return owt_dbci_fail(lx, line, msg, name.s, name.n);
+            return owt_dbci_fail(lx, line, "extended frame id 0x%llx is more than 29 bits in message %.*s",
+                                 (unsigned long long)(id & 0x7FFFFFFFu), TOKA(name));
         }
         fid = FRAME_EFF | (uint32_t)(id & FRAME_EFF_MASK);
     } else {
         if (id > FRAME_SFF_MASK) {
-            snprintf(idtxt, sizeof idtxt, "0x%llx", (unsigned long long)id);
-            char msg[160];
-            snprintf(msg, sizeof msg, "standard frame id %s is more than 11 bits in message %%s", idtxt);
-            return owt_dbci_fail(lx, line, msg, name.s, name.n);
+            return owt_dbci_fail(lx, line, "standard frame id 0x%llx is more than 11 bits in message %.*s",
+                                 (unsigned long long)id, TOKA(name));
         }
         fid = (uint32_t)id;
     }
@@ -89,10 +85,9 @@ static int parse_number(struct lex *lx, const char *ctx, double *v)
     if (lx->err)
         return lx->err;
     if (owt_dbci_double(&t, v)) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "%s: expected a number, found '%%s'", ctx);
-        return owt_dbci_fail(lx, t.line, msg, t.kind == TK_EOF ? "end of file" : t.s,
-                    t.kind == TK_EOF ? 11 : t.n);
+        if (t.kind == TK_EOF)
+            return owt_dbci_fail(lx, t.line, "%s: expected a number, found end of file", ctx);
+        return owt_dbci_fail(lx, t.line, "%s: expected a number, found '%.*s'", ctx, TOKA(t));
     }
     return 0;
 }
@@ -102,9 +97,9 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
 {
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "SG_: expected a signal name, found '%s'", name.s, name.n);
+        return owt_dbci_fail(lx, name.line, "SG_: expected a signal name, found '%.*s'", TOKA(name));
     if (!mb)
-        return owt_dbci_fail(lx, line, "SG_ %s outside a message (no BO_ before it)", name.s, name.n);
+        return owt_dbci_fail(lx, line, "SG_ %.*s outside a message (no BO_ before it)", TOKA(name));
     if (owt_dbci_in_msgs(db, mb) && !owt_dbci_find_sig(db, mb, &name)) {
         size_t mi = (size_t)(mb - db->msgs);
         if (owt_dbci_index_sig(db, mi, name.s, name.n, mb->m.n_signals))
@@ -129,7 +124,7 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
             while (i < t.n && t.s[i] >= '0' && t.s[i] <= '9' && v < (1ull << 59))
                 v = v * 10 + (uint64_t)(t.s[i++] - '0');
             if (i == 1 || (i < t.n && !(i + 1 == t.n && t.s[i] == 'M')))
-                return owt_dbci_fail(lx, t.line, "SG_: bad multiplexer indicator '%s'", t.s, t.n);
+                return owt_dbci_fail(lx, t.line, "SG_: bad multiplexer indicator '%.*s'", TOKA(t));
             s->is_muxed = 1;
             s->is_mux_switch = i < t.n;
             struct owt_dbc_range *r = malloc(sizeof *r);
@@ -139,12 +134,12 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
             s->mux_ranges = r;
             s->n_mux_ranges = 1;
         } else {
-            return owt_dbci_fail(lx, t.line, "SG_: bad multiplexer indicator '%s'", t.s, t.n);
+            return owt_dbci_fail(lx, t.line, "SG_: bad multiplexer indicator '%.*s'", TOKA(t));
         }
         t = owt_dbci_take(lx);
     }
     if (!owt_dbci_punct(&t, ':'))
-        return owt_dbci_fail(lx, t.line, "SG_: expected ':' after the signal name, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "SG_: expected ':' after the signal name, found '%.*s'", TOKA(t));
     double start, len, order;
     if (parse_number(lx, "SG_ start bit", &start) || owt_dbci_expect(lx, '|', "SG_") ||
         parse_number(lx, "SG_ length", &len) || owt_dbci_expect(lx, '@', "SG_"))
@@ -152,7 +147,7 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     /* "1+" / "0-" lex as one word; "1 +" as two */
     t = owt_dbci_take(lx);
     if (t.kind != TK_WORD || (t.s[0] != '0' && t.s[0] != '1'))
-        return owt_dbci_fail(lx, t.line, "SG_: byte order must be @0 or @1, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "SG_: byte order must be @0 or @1, found '%.*s'", TOKA(t));
     order = t.s[0] - '0';
     char sign;
     if (t.n == 2) {
@@ -164,11 +159,11 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         sign = '?';
     }
     if (sign != '+' && sign != '-')
-        return owt_dbci_fail(lx, t.line, "SG_ %s: value type must be + or -", name.s, name.n);
+        return owt_dbci_fail(lx, t.line, "SG_ %.*s: value type must be + or -", TOKA(name));
     if (start < 0 || start > 511 || start != (double)(int)start)
-        return owt_dbci_fail(lx, line, "SG_ %s: start bit out of range 0..511", name.s, name.n);
+        return owt_dbci_fail(lx, line, "SG_ %.*s: start bit out of range 0..511", TOKA(name));
     if (len < 1 || len > 64 || len != (double)(int)len)
-        return owt_dbci_fail(lx, line, "SG_ %s: length out of range 1..64 bits", name.s, name.n);
+        return owt_dbci_fail(lx, line, "SG_ %.*s: length out of range 1..64 bits", TOKA(name));
     s->start_bit = (uint16_t)start;
     s->length_bit = (uint8_t)len;
     s->order = (uint8_t)order;
@@ -179,9 +174,17 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         parse_number(lx, "SG_ minimum", &s->min) || owt_dbci_expect(lx, '|', "SG_") ||
         parse_number(lx, "SG_ maximum", &s->max) || owt_dbci_expect(lx, ']', "SG_"))
         return lx->err;
+    /* a factor of 0 maps every raw value to the offset (nothing can be encoded), NaN or Inf
+     * to no number at all: both are errors, as are non-finite offsets and limits */
+    if (!isfinite(s->factor) || s->factor == 0.0)
+        return owt_dbci_fail(lx, line, "SG_ %.*s: factor must be a finite number other than 0", TOKA(name));
+    if (!isfinite(s->offset))
+        return owt_dbci_fail(lx, line, "SG_ %.*s: offset must be a finite number", TOKA(name));
+    if (!isfinite(s->min) || !isfinite(s->max))
+        return owt_dbci_fail(lx, line, "SG_ %.*s: [minimum|maximum] must be finite numbers", TOKA(name));
     t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "SG_ %s: expected the unit string", name.s, name.n);
+        return owt_dbci_fail(lx, t.line, "SG_ %.*s: expected the unit string", TOKA(name));
     s->unit = owt_dbci_strcopy(db, &t);
     /* receivers: the rest of the line */
     const char *rx0 = NULL, *rx1 = NULL;
@@ -209,7 +212,7 @@ static int parse_cm(struct owt_dbc *db, struct lex *lx)
         struct tok id = owt_dbci_take(lx);
         uint64_t v;
         if (owt_dbci_u64(&id, &v))
-            return owt_dbci_fail(lx, id.line, "CM_: bad message id '%s'", id.s, id.n);
+            return owt_dbci_fail(lx, id.line, "CM_: bad message id '%.*s'", TOKA(id));
         mb = owt_dbci_find_msg(db, v);
         if (sig) {
             struct tok sn = owt_dbci_take(lx);
@@ -223,7 +226,7 @@ static int parse_cm(struct owt_dbc *db, struct lex *lx)
         net = 1;
     }
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "CM_: expected a string, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "CM_: expected a string, found '%.*s'", TOKA(t));
     const char *text = owt_dbci_strcopy(db, &t);
     if (!text)
         return lx->err = OWT_E_NOMEM;
@@ -260,7 +263,7 @@ static int parse_ba_def(struct owt_dbc *db, struct lex *lx)
             t = owt_dbci_take(lx);
         }
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_DEF_: expected the attribute name string, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "BA_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
     const char *dname = owt_dbci_strcopy(db, &t);
     if (!dname)
         return lx->err = OWT_E_NOMEM;
@@ -291,7 +294,7 @@ static int parse_ba_def(struct owt_dbc *db, struct lex *lx)
     } else if (owt_dbci_is(&ty, "STRING")) {
         def->type = ATTR_STRING;
     } else {
-        return owt_dbci_fail(lx, ty.line, "BA_DEF_: unknown attribute type '%s'", ty.s, ty.n);
+        return owt_dbci_fail(lx, ty.line, "BA_DEF_: unknown attribute type '%.*s'", TOKA(ty));
     }
     if (!def->name)
         return lx->err = OWT_E_NOMEM;
@@ -304,10 +307,10 @@ static int parse_ba_def_def(struct owt_dbc *db, struct lex *lx)
 {
     struct tok t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_DEF_DEF_: expected the attribute name string, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "BA_DEF_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
     struct tok v = owt_dbci_take(lx);
     if (v.kind != TK_STR && v.kind != TK_WORD)
-        return owt_dbci_fail(lx, v.line, "BA_DEF_DEF_: expected a value, found '%s'", v.s, v.n);
+        return owt_dbci_fail(lx, v.line, "BA_DEF_DEF_: expected a value, found '%.*s'", TOKA(v));
     char name[256];
     size_t n = t.n < sizeof name - 1 ? t.n : sizeof name - 1;
     memcpy(name, t.s, n);
@@ -326,7 +329,7 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
 {
     struct tok t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_: expected the attribute name string, found '%s'", t.s, t.n);
+        return owt_dbci_fail(lx, t.line, "BA_: expected the attribute name string, found '%.*s'", TOKA(t));
     const char *name = owt_dbci_strcopy(db, &t);
     if (!name)
         return lx->err = OWT_E_NOMEM;
@@ -340,7 +343,7 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         struct tok id = owt_dbci_take(lx);
         uint64_t n;
         if (owt_dbci_u64(&id, &n))
-            return owt_dbci_fail(lx, id.line, "BA_: bad message id '%s'", id.s, id.n);
+            return owt_dbci_fail(lx, id.line, "BA_: bad message id '%.*s'", TOKA(id));
         mb = owt_dbci_find_msg(db, n);
         if (obj == OBJ_SG) {
             struct tok sn = owt_dbci_take(lx);
@@ -353,7 +356,7 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         v = owt_dbci_take(lx);
     }
     if (v.kind != TK_STR && v.kind != TK_WORD)
-        return owt_dbci_fail(lx, v.line, "BA_: expected a value, found '%s'", v.s, v.n);
+        return owt_dbci_fail(lx, v.line, "BA_: expected a value, found '%.*s'", TOKA(v));
     const char *value = owt_dbci_tokcopy(db, &v);
     if (!value)
         return lx->err = OWT_E_NOMEM;
@@ -388,15 +391,13 @@ static int parse_pairs(struct owt_dbc *db, struct lex *lx, const char *ctx,
         double dv;
         if (owt_dbci_i64(&t, &v)) {
             if (owt_dbci_double(&t, &dv) || !(dv > -9.2e18 && dv < 9.2e18)) {
-                char msg[96];
-                snprintf(msg, sizeof msg, "%s: expected a value, found '%%s'", ctx);
-                return owt_dbci_fail(lx, t.line, msg, t.s, t.n);
+                return owt_dbci_fail(lx, t.line, "%s: expected a value, found '%.*s'", ctx, TOKA(t));
             }
             v = (int64_t)dv;
         }
         struct tok l = owt_dbci_take(lx);
         if (l.kind != TK_STR)
-            return owt_dbci_fail(lx, l.line, "value table: expected a label string, found '%s'", l.s, l.n);
+            return owt_dbci_fail(lx, l.line, "value table: expected a label string, found '%.*s'", TOKA(l));
         struct owt_dbc_choice *c = owt_dbci_grow(arr, n, &cap, sizeof **arr);
         if (!c)
             return lx->err = OWT_E_NOMEM;
@@ -436,7 +437,7 @@ static int parse_val_table(struct owt_dbc *db, struct lex *lx)
 {
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "VAL_TABLE_: expected a table name, found '%s'", name.s, name.n);
+        return owt_dbci_fail(lx, name.line, "VAL_TABLE_: expected a table name, found '%.*s'", TOKA(name));
     struct val_table *vt = owt_dbci_grow(&db->tables, &db->n_tables, &db->cap_tables, sizeof *db->tables);
     if (!vt)
         return lx->err = OWT_E_NOMEM;
@@ -452,7 +453,7 @@ static int parse_sig_valtype(struct owt_dbc *db, struct lex *lx)
     struct tok id = owt_dbci_take(lx);
     uint64_t n, vt;
     if (owt_dbci_u64(&id, &n))
-        return owt_dbci_fail(lx, id.line, "SIG_VALTYPE_: bad message id '%s'", id.s, id.n);
+        return owt_dbci_fail(lx, id.line, "SIG_VALTYPE_: bad message id '%.*s'", TOKA(id));
     struct tok sn = owt_dbci_take(lx);
     struct msg_build *mb = owt_dbci_find_msg(db, n);
     struct owt_dbc_signal *s = mb ? owt_dbci_find_sig(db, mb, &sn) : NULL;
@@ -460,12 +461,11 @@ static int parse_sig_valtype(struct owt_dbc *db, struct lex *lx)
         owt_dbci_take(lx);
     struct tok v = owt_dbci_take(lx);
     if (owt_dbci_u64(&v, &vt) || vt > 2)
-        return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: value type must be 0, 1 or 2, found '%s'", v.s, v.n);
+        return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: value type must be 0, 1 or 2, found '%.*s'", TOKA(v));
     if (s) {
         s->valtype = (uint8_t)vt;
         if ((vt == 1 && s->length_bit != 32) || (vt == 2 && s->length_bit != 64))
-            return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: signal %s: float needs 32 bits, double 64",
-                        sn.s, sn.n);
+            return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: signal %.*s: float needs 32 bits, double 64", TOKA(sn));
     }
     return owt_dbci_expect(lx, ';', "SIG_VALTYPE_");
 }
@@ -476,13 +476,13 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
     struct tok id = owt_dbci_take(lx);
     uint64_t n;
     if (owt_dbci_u64(&id, &n))
-        return owt_dbci_fail(lx, id.line, "SG_MUL_VAL_: bad message id '%s'", id.s, id.n);
+        return owt_dbci_fail(lx, id.line, "SG_MUL_VAL_: bad message id '%.*s'", TOKA(id));
     struct tok sn = owt_dbci_take(lx), mn = owt_dbci_take(lx);
     struct msg_build *mb = owt_dbci_find_msg(db, n);
     struct owt_dbc_signal *s = mb ? owt_dbci_find_sig(db, mb, &sn) : NULL;
     struct owt_dbc_signal *mux = mb ? owt_dbci_find_sig(db, mb, &mn) : NULL;
     if (mb && s && !mux)
-        return owt_dbci_fail(lx, mn.line, "SG_MUL_VAL_: no multiplexer signal %s in the message", mn.s, mn.n);
+        return owt_dbci_fail(lx, mn.line, "SG_MUL_VAL_: no multiplexer signal %.*s in the message", TOKA(mn));
     struct sig_extra *x = s ? &mb->extra[s - mb->m.signals] : NULL;
     for (;;) {
         struct tok t = owt_dbci_take(lx);
@@ -493,18 +493,18 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
         if (owt_dbci_punct(&t, ','))
             continue;
         if (t.kind != TK_WORD)
-            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%s'", t.s, t.n);
+            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'", TOKA(t));
         /* "3-5" is one word; "3 - 5" / "3 -5" are not written by any tool we know */
         const char *dash = memchr(t.s, '-', t.n);
         if (!dash)
-            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%s'", t.s, t.n);
+            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'", TOKA(t));
         struct tok a = t, b = t;
         a.n = (size_t)(dash - t.s);
         b.s = dash + 1;
         b.n = t.n - a.n - 1;
         uint64_t lo, hi;
         if (owt_dbci_u64(&a, &lo) || owt_dbci_u64(&b, &hi) || lo > hi)
-            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: bad range '%s'", t.s, t.n);
+            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: bad range '%.*s'", TOKA(t));
         if (!s)
             continue;
         if (!x->mul_val_seen) {
@@ -553,8 +553,8 @@ static int parse_statements(struct owt_dbc *db, struct lex *lx)
         if (owt_dbci_punct(&t, ';'))
             continue;
         if (t.kind != TK_WORD)
-            return owt_dbci_fail(lx, t.line, "unexpected '%s' at the start of a statement",
-                        t.s, t.kind == TK_STR ? 0 : t.n);
+            return owt_dbci_fail(lx, t.line, "unexpected '%.*s' at the start of a statement",
+                                 t.kind == TK_STR ? 0 : owt_dbci_tokw(t.n), t.s);
         int rc = 0;
         if (owt_dbci_is(&t, "BO_")) {
             rc = parse_bo(db, lx, t.line, &cur);
@@ -610,16 +610,24 @@ static int parse_statements(struct owt_dbc *db, struct lex *lx)
     return lx->err;
 }
 
-/* Heap sort of the message indices by frame id (no recursion, no global context). */
+/* Order by frame id, then by line: of messages sharing an id, the first in the file comes
+ * first (so a duplicate is always reported against its first definition). */
+static int id_before(const struct owt_dbc *db, size_t x, size_t y)
+{
+    const struct owt_dbc_message *a = &db->msgs[x].m, *b = &db->msgs[y].m;
+    return a->id < b->id || (a->id == b->id && a->line < b->line);
+}
+
+/* Heap sort of the message indices by (frame id, line) (no recursion, no global context). */
 static void sift(const struct owt_dbc *db, size_t *a, size_t root, size_t n)
 {
     for (;;) {
         size_t c = 2 * root + 1;
         if (c >= n)
             return;
-        if (c + 1 < n && db->msgs[a[c + 1]].m.id > db->msgs[a[c]].m.id)
+        if (c + 1 < n && id_before(db, a[c], a[c + 1]))
             c++;
-        if (db->msgs[a[c]].m.id <= db->msgs[a[root]].m.id)
+        if (!id_before(db, a[root], a[c]))
             return;
         size_t t = a[c];
         a[c] = a[root];
@@ -676,21 +684,25 @@ static int finish(struct owt_dbc *db, struct lex *lx)
                 s->name = v;
             if (s->is_muxed && s->mux_parent < 0) {
                 if (top < 0)
-                    return owt_dbci_fail(lx, s->line, "signal %s is multiplexed but its message has no multiplexer (M)",
-                                s->short_name, strlen(s->short_name));
+                    return owt_dbci_fail(lx, s->line, "signal %.63s is multiplexed but its message has no multiplexer (M)",
+                                s->short_name);
                 s->mux_parent = top;
             }
             if (s->mux_parent == (int)k)
-                return owt_dbci_fail(lx, s->line, "signal %s is its own multiplexer", s->short_name,
-                            strlen(s->short_name));
+                return owt_dbci_fail(lx, s->line, "signal %.63s is its own multiplexer", s->short_name);
             unsigned msb = s->order == OWT_DBC_MOTOROLA ? (s->start_bit / 8u) * 8u + (7u - s->start_bit % 8u) : 0;
             unsigned last = s->order == OWT_DBC_MOTOROLA ? msb + s->length_bit - 1u
                                                          : s->start_bit + s->length_bit - 1u;
             if (last > 511)
-                return owt_dbci_fail(lx, s->line, "signal %s runs past byte 63", s->short_name,
-                            strlen(s->short_name));
+                return owt_dbci_fail(lx, s->line, "signal %.63s runs past byte 63", s->short_name);
             s->first_byte = (uint16_t)(s->start_bit / 8u);
             s->last_byte = (uint16_t)(last / 8u);
+            /* every bit inside the message's length (the BO_ size: DLC, or CAN FD length) */
+            if (s->last_byte >= m->size_B)
+                return owt_dbci_fail(lx, s->line, "signal %.63s (start bit %u, %u bits, %s) lies outside "
+                                     "message %.63s of %u bytes",
+                                     s->short_name, s->start_bit, s->length_bit,
+                                     s->order == OWT_DBC_MOTOROLA ? "@0" : "@1", m->short_name, m->size_B);
         }
         /* a multiplexer chain must end: walk at most n_signals steps */
         for (size_t k = 0; k < m->n_signals; k++) {
@@ -701,8 +713,8 @@ static int finish(struct owt_dbc *db, struct lex *lx)
                 steps++;
             }
             if (p >= 0)
-                return owt_dbci_fail(lx, m->signals[k].line, "signal %s: multiplexer cycle",
-                            m->signals[k].short_name, strlen(m->signals[k].short_name));
+                return owt_dbci_fail(lx, m->signals[k].line, "signal %.63s: multiplexer cycle",
+                            m->signals[k].short_name);
         }
     }
     db->by_id = malloc((db->n_msgs ? db->n_msgs : 1) * sizeof *db->by_id);
@@ -714,11 +726,9 @@ static int finish(struct owt_dbc *db, struct lex *lx)
     for (size_t i = 1; i < db->n_msgs; i++) {
         const struct owt_dbc_message *a = &db->msgs[db->by_id[i - 1]].m, *b = &db->msgs[db->by_id[i]].m;
         if (a->id == b->id) {
-            const struct owt_dbc_message *late = a->line > b->line ? a : b, *early = a->line > b->line ? b : a;
-            char msg[160];
-            snprintf(msg, sizeof msg, "message %%s: frame id %lu already used by %s (line %d)",
-                     (unsigned long)late->dbc_id, early->short_name, early->line);
-            return owt_dbci_fail(lx, late->line, msg, late->short_name, strlen(late->short_name));
+            const struct owt_dbc_message *early = a, *late = b;
+            return owt_dbci_fail(lx, late->line, "message %.63s: frame id %lu already used by %.63s (line %d)",
+                                 late->short_name, (unsigned long)late->dbc_id, early->short_name, early->line);
         }
     }
     return 0;

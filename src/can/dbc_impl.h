@@ -95,8 +95,16 @@ const struct tok *owt_dbci_peek(struct lex *lx);
 struct tok owt_dbci_take(struct lex *lx);
 int owt_dbci_is(const struct tok *t, const char *w);        /* the word w */
 int owt_dbci_punct(const struct tok *t, char c);            /* the punctuation c */
-/* Record the first error (fmt has one %s, filled with what[0..n)); returns lx->err. */
-int owt_dbci_fail(struct lex *lx, int line, const char *fmt, const char *what, size_t n);
+/* Record the first error (printf-style; control bytes in the result become '?'); returns
+ * lx->err. Token text, which is not NUL-terminated, goes in as "%.*s" with TOKA(tok): at
+ * most OWT_DBCI_TOK_SHOWN bytes of it. Input text is only ever an argument, never the format. */
+int owt_dbci_fail(struct lex *lx, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+#define OWT_DBCI_TOK_SHOWN 63
+static inline int owt_dbci_tokw(size_t n)
+{
+    return n < OWT_DBCI_TOK_SHOWN ? (int)n : OWT_DBCI_TOK_SHOWN;
+}
+#define TOKA(t) owt_dbci_tokw((t).n), (t).s
 int owt_dbci_expect(struct lex *lx, char c, const char *ctx);
 int owt_dbci_double(const struct tok *t, double *v);        /* 0 or -1 */
 int owt_dbci_u64(const struct tok *t, uint64_t *v);

@@ -4,6 +4,7 @@
  * their \\" escapes until copied; `//` starts a comment outside strings. No recursion, no
  * allocation per token. */
 #include <errno.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -168,14 +169,19 @@ int owt_dbci_punct(const struct tok *t, char c)
     return t->kind == TK_PUNCT && t->s[0] == c;
 }
 
-int owt_dbci_fail(struct lex *lx, int line, const char *fmt, const char *what, size_t n)
+int owt_dbci_fail(struct lex *lx, int line, const char *fmt, ...)
 {
-    char buf[64];
-    size_t k = n < sizeof buf - 1 ? n : sizeof buf - 1;
-    memcpy(buf, what ? what : "", what ? k : 0);
-    buf[what ? k : 0] = 0;
-    if (!lx->err)
-        lx->err = owt_diag_set(lx->d, OWT_E_PARSE, lx->file, line, fmt, buf);
+    if (lx->err)
+        return lx->err;
+    char msg[sizeof lx->d->msg];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    for (char *p = msg; *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f)
+            *p = '?';
+    lx->err = owt_diag_set(lx->d, OWT_E_PARSE, lx->file, line, "%s", msg);
     return lx->err;
 }
 
@@ -185,10 +191,9 @@ int owt_dbci_expect(struct lex *lx, char c, const char *ctx)
     if (lx->err)
         return lx->err;
     if (!owt_dbci_punct(&t, c)) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "%s: expected '%c', found '%%s'", ctx, c);
-        return owt_dbci_fail(lx, t.line, msg, t.kind == TK_EOF ? "end of file" : t.s,
-                    t.kind == TK_EOF ? 11 : t.n);
+        if (t.kind == TK_EOF)
+            return owt_dbci_fail(lx, t.line, "%s: expected '%c', found end of file", ctx, c);
+        return owt_dbci_fail(lx, t.line, "%s: expected '%c', found '%.*s'", ctx, c, TOKA(t));
     }
     return 0;
 }

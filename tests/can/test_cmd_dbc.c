@@ -124,6 +124,25 @@ int main(void)
     CHECK_EQ_I64(out[0], 0); /* no partial output presented as a result */
     char *argv_dec[] = {"dbc", "decode", bad, NULL};
     CHECK_EQ_I64(run(argv_dec, 3, "", out, sizeof out, err, sizeof err), 2);
+    /* never nan/inf: a float32 signal holding NaN or Inf bits, and an integer signal whose
+     * raw * factor overflows a double, print their raw bits (issue 13 item 8) */
+    char tmp_dbc[] = "/tmp/owt_dbc_nan_XXXXXX";
+    int fd = mkstemp(tmp_dbc);
+    static const char nan_dbc[] = "BO_ 291 F: 8 X\n SG_ Fl : 0|32@1- (1,0) [0|0] \"m\" X\n"
+                                  " SG_ Big : 32|32@1+ (1e300,0) [0|0] \"\" X\n"
+                                  "SIG_VALTYPE_ 291 Fl : 1;\n";
+    CHECK(fd >= 0 && write(fd, nan_dbc, sizeof nan_dbc - 1) == (ssize_t)(sizeof nan_dbc - 1));
+    close(fd);
+    char *argv_nan[] = {"dbc", "decode", tmp_dbc, NULL};
+    CHECK_EQ_I64(run(argv_nan, 3, "(1.000000) vcan0 123#0000C07FFFFFFFFF\n(1.000000) vcan0 123#0000807F00000001\n"
+                                  "(1.000000) vcan0 123#0000803F02000000\n", out, sizeof out, err, sizeof err), 0);
+    CHECK_(!strstr(out, "nan") && !strstr(out, "inf") && !strstr(out, "NAN") && !strstr(out, "INF"), "%s", out);
+    CHECK_(strstr(out, "Fl: not finite (raw 0x7FC00000)") != NULL, "%s", out);
+    CHECK_(strstr(out, "Fl: not finite (raw 0x7F800000)") != NULL, "%s", out);
+    CHECK_(strstr(out, "Big: not finite (raw 0xFFFFFFFF)") != NULL, "%s", out); /* 4.3e9 * 1e300 */
+    CHECK_(strstr(out, "Fl: 1 m, Big: 2e+300") != NULL, "%s", out);
+    remove(tmp_dbc);
+
     char *argv_usage[] = {"dbc", "frobnicate", NULL};
     CHECK_EQ_I64(run(argv_usage, 2, NULL, out, sizeof out, err, sizeof err), 2);
     return CHECK_DONE();

@@ -1,5 +1,5 @@
 /* test_dbc.c: the DBC reader and the signal codec against the shared material:
- * every DBC under tests/data/can/dbc loads (the two invalid-on-purpose files are
+ * every DBC under tests/data/can/dbc loads (the three invalid-on-purpose files are
  * rejected naming their line), and every decode / decode_error / parse / parse_error vector
  * of dbc/cantools/vectors.json holds, with encode(expected) == data for round-trip vectors. */
 #include <dirent.h>
@@ -37,10 +37,13 @@ static struct owt_dbc *load_data(const char *rel)
     return db;
 }
 
-/* Is tests/data/can/dbc/<dir>/<name> one of the files rejected on purpose? */
+/* Is tests/data/can/dbc/<dir>/<name> one of the files rejected on purpose? vw_pq.dbc
+ * (opendbc) has a signal outside its message (Lenkhilfe_1, 2 bytes, LH1_EPS_Diagmode at
+ * bit 16 and on), which the reader refuses as cantools' strict mode does. */
 static int invalid_on_purpose(const char *name)
 {
-    return !strcmp(name, "issue_199.dbc") || !strcmp(name, "issue_199_extended.dbc");
+    return !strcmp(name, "issue_199.dbc") || !strcmp(name, "issue_199_extended.dbc") ||
+           !strcmp(name, "vw_pq.dbc");
 }
 
 static void test_load_all(void)
@@ -89,10 +92,11 @@ static void test_load_all(void)
     }
     CHECK_EQ_I64(files, 58); /* README: 50 cantools + 6 opendbc + 2 savvycan */
     /* message and signal totals: the sum of the README's per-file "N msg/M sig" notes over
-     * the 56 valid files (vehicle 217/462, gm 367/3210, vw_pq 86/1331, tesla 44/572, ...) */
+     * the 55 files that load (vehicle 217/462, gm 367/3210, tesla 44/572, ...; not vw_pq
+     * 86/1331, see invalid_on_purpose()) */
     printf("loaded %zu messages, %zu signals\n", msgs, sigs);
-    CHECK_EQ_I64(msgs, 893);
-    CHECK_EQ_I64(sigs, 6160);
+    CHECK_EQ_I64(msgs, 893 - 86);
+    CHECK_EQ_I64(sigs, 6160 - 1331);
 }
 
 static void test_invalid_messages(void)
@@ -106,6 +110,10 @@ static void test_invalid_messages(void)
     rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199_extended.dbc"), &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
     CHECK(strstr(d.msg, "extended frame id 0x7fffffff is more than 29 bits in message DriverDoorStatus") != NULL);
+    rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/opendbc/vw_pq.dbc"), &db, &d);
+    CHECK_EQ_I64(rc, OWT_E_PARSE);
+    CHECK_EQ_I64(d.line, 553);
+    CHECK(strstr(d.msg, "signal LH1_EPS_Diagmode (start bit 16, 1 bits, @1) lies outside message Lenkhilfe_1 of 2 bytes") != NULL);
     char buf[1200];
     printf("%s\n", owt_diag_format(&d, buf, sizeof buf));
 }
@@ -489,7 +497,7 @@ static void test_synthetic(void)
     static const char bad3[] = "CM_ \"open string\n\n";
     CHECK_EQ_I64(owt_dbc_parse(bad3, sizeof bad3 - 1, "bad3.dbc", &db, &d), OWT_E_PARSE);
     CHECK_EQ_I64(d.line, 1);
-    static const char bad4[] = "BO_ 1 A: 8 X\n SG_ a : 60|8@1+ (1,0) [0|0] \"\" X\nBO_ 1 B: 8 X\n";
+    static const char bad4[] = "BO_ 1 A: 8 X\n SG_ a : 60|4@1+ (1,0) [0|0] \"\" X\nBO_ 1 B: 8 X\n";
     CHECK_EQ_I64(owt_dbc_parse(bad4, sizeof bad4 - 1, "bad4.dbc", &db, &d), OWT_E_PARSE);
     CHECK_EQ_I64(d.line, 3); /* duplicate id */
     static const char bad5[] = "BO_ 1 A: 8 X\n SG_ a : 506|8@1+ (1,0) [0|0] \"\" X\n";

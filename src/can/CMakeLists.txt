@@ -5,6 +5,7 @@ owt_test(dbc ${OWT_SOURCE_DIR}/tests/can/test_dbc.c LIBS owt_can)
 owt_test(dbc_hostile ${OWT_SOURCE_DIR}/tests/can/test_dbc_hostile.c LIBS owt_can)
 owt_test(e2e ${OWT_SOURCE_DIR}/tests/can/test_e2e.c LIBS owt_can)
 owt_test(canlog ${OWT_SOURCE_DIR}/tests/can/test_canlog.c LIBS owt_can)
+owt_test(canlog_hostile ${OWT_SOURCE_DIR}/tests/can/test_canlog_hostile.c LIBS owt_can)
 owt_test(matrix ${OWT_SOURCE_DIR}/tests/can/test_matrix.c LIBS owt_can)
 # the `owt-hil dbc` command, compiled into its test so it runs without the whole program
 owt_test(cmd_dbc ${OWT_SOURCE_DIR}/tests/can/test_cmd_dbc.c LIBS owt_can)

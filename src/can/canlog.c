@@ -6,7 +6,9 @@
 #include "owt/canlog.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdarg.h>
+#include <strings.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -43,6 +45,10 @@ static int why_set(char *why, size_t whysz, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(why, whysz, fmt, ap);
         va_end(ap);
+        /* echoed log text must not reach a terminal as control sequences */
+        for (char *p = why; *p; p++)
+            if ((unsigned char)*p < 0x20 || *p == 0x7f)
+                *p = '?';
     }
     return OWT_E_PARSE;
 }
@@ -256,7 +262,8 @@ static int asc_date(const struct span *t, size_t k, int64_t *ns)
         hh = hh % 12 + (span_ieq(t[5], "pm") ? 12 : 0);
         yi = 6;
     }
-    if (yi >= k || span_udec(t[yi], 9999, &year) || year < 1970)
+    /* int64 nanoseconds end in April 2262: later years would overflow */
+    if (yi >= k || span_udec(t[yi], 2261, &year) || year < 1970)
         return -1;
     int64_t days = days_from_civil((int64_t)year, (unsigned)mon, (unsigned)day);
     *ns = ((days * 86400 + (int64_t)(hh * 3600 + mm * 60 + ss)) * 1000 + (int64_t)ms) * 1000000;
@@ -286,19 +293,21 @@ static int asc_id(struct span t, int dec, uint32_t *id)
     return 0;
 }
 
+/* Frame time: date + offset (absolute) or previous + offset (relative); -1 when the sum
+ * leaves int64 nanoseconds (year 2262), which a hostile file reaches in a few lines. */
 static int asc_time(struct owt_asc_state *st, struct span t, int64_t *out)
 {
     int64_t ns;
     if (span_time_ns(t, &ns, NULL))
         return -1;
-    if (st->relative) {
-        if (!st->last_ns)
-            st->last_ns = st->date_ns;
-        st->last_ns += ns;
-        *out = st->last_ns;
-    } else {
-        *out = st->date_ns + ns;
-    }
+    int64_t base = st->date_ns;
+    if (st->relative && st->last_ns)
+        base = st->last_ns;
+    if (ns > INT64_MAX - base)
+        return -1;
+    if (st->relative)
+        st->last_ns = base + ns;
+    *out = base + ns;
     return 0;
 }
 
@@ -369,7 +378,7 @@ static int asc_canfd(struct owt_asc_state *st, const struct span *t, size_t k,
     (void)brs;
     (void)esi;
     if (asc_time(st, t[0], &rec->f.t_ns))
-        return why_set(why, whysz, "bad timestamp");
+        return why_set(why, whysz, "bad timestamp (or later than the year 2262)");
     asc_iface(rec, ch);
     rec->dir = t[3].s[0] == 'R' ? 'R' : 'T';
     return 1;
@@ -413,7 +422,7 @@ int owt_asc_parse_line(struct owt_asc_state *st, const char *line, size_t n,
         rec->f.id = FRAME_ERR | 0x80u; /* CAN_ERR_BUSERROR: all ASC tells is "error" */
         rec->f.len = 8;
         if (asc_time(st, t[0], &rec->f.t_ns))
-            return why_set(why, whysz, "bad timestamp");
+            return why_set(why, whysz, "bad timestamp (or later than the year 2262)");
         asc_iface(rec, ch);
         rec->dir = 0;
         return 1;
@@ -459,7 +468,7 @@ int owt_asc_parse_line(struct owt_asc_state *st, const char *line, size_t n,
         return why_set(why, whysz, "expected 'd' (data) or 'r' (remote)");
     }
     if (asc_time(st, t[0], &rec->f.t_ns))
-        return why_set(why, whysz, "bad timestamp");
+        return why_set(why, whysz, "bad timestamp (or later than the year 2262)");
     asc_iface(rec, ch);
     rec->dir = t[3].s[0];
     return 1;
@@ -499,8 +508,7 @@ int owt_canlog_open(const char *path, enum owt_canlog_format fmt, int flags,
     }
     if (fmt == OWT_CANLOG_AUTO) {
         size_t n = strlen(path);
-        fmt = n >= 4 && (!strcmp(path + n - 4, ".asc") || !strcmp(path + n - 4, ".ASC"))
-                  ? OWT_CANLOG_ASC : OWT_CANLOG_CANDUMP;
+        fmt = n >= 4 && !strcasecmp(path + n - 4, ".asc") ? OWT_CANLOG_ASC : OWT_CANLOG_CANDUMP;
     }
     r->fmt = fmt;
     r->flags = flags;
@@ -511,7 +519,8 @@ int owt_canlog_open(const char *path, enum owt_canlog_format fmt, int flags,
 }
 
 /* Read one line into r->buf; returns its length, -1 at EOF, -2 when longer than the
- * buffer (the rest of the line is consumed). */
+ * buffer. In lenient mode the rest of the line is consumed (reading goes on after it); in
+ * strict mode reading stops there, so an endless line (/dev/zero, a pipe) ends too. */
 static long read_line(struct owt_canlog_reader *r)
 {
     size_t n = 0;
@@ -520,10 +529,13 @@ static long read_line(struct owt_canlog_reader *r)
     while ((c = getc(r->f)) != EOF) {
         if (c == '\n')
             break;
-        if (n < OWT_CANLOG_LINE_MAX)
+        if (n < OWT_CANLOG_LINE_MAX) {
             r->buf[n++] = (char)c;
-        else
+        } else {
             too_long = 1;
+            if (!(r->flags & OWT_CANLOG_LENIENT))
+                break;
+        }
     }
     if (c == EOF && n == 0 && !too_long)
         return -1;
@@ -541,6 +553,8 @@ int owt_canlog_next(struct owt_canlog_reader *r, struct owt_canlog_rec *rec, str
                 return owt_diag_set(d, -EIO, r->name, r->line, "read error");
             return 0;
         }
+        if (r->line == INT_MAX)
+            return owt_diag_set(d, OWT_E_PARSE, r->name, r->line, "more than %d lines", INT_MAX - 1);
         r->line++;
         int rc;
         if (n == -2) {

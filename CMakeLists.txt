@@ -19,6 +19,11 @@ option(OWT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
                     -Wmissing-prototypes -Wno-unused-parameter)
+# No user-controlled text ever reaches a format string: every format is a literal, checked
+# against its arguments; a function that takes a format says so with
+# __attribute__((format(printf, i, j))) (issue 13).
+add_compile_options(-Wformat=2 -Wformat-nonliteral -Wformat-security -Werror=format-nonliteral
+                    -Werror=format-security)
 # GCC's snprintf truncation analysis depends on the optimisation level (the -O0 sanitizer
 # build sees different "may be truncated" cases than the release build); every such call is
 # bounded by its size argument, so these stay visible as warnings but do not fail the build.

@@ -167,7 +167,7 @@ int main(int argc, char **argv)
 {
     const char *iface = "vcan0";
     long rounds = 20000, warmup = 200, len = 8;
-    for (int i = 1; i < argc; i++) {
+    for (int i = 1; i < argc; i += 2) { /* every option takes a value */
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -201,7 +201,6 @@ int main(int argc, char **argv)
             usage();
             return 2;
         }
-        i++;
     }
     int64_t *rtt = malloc((size_t)rounds * sizeof *rtt);
     int pfd[2];

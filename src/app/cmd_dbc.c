@@ -168,6 +168,7 @@ static int decode(const char *dbc, const char *log)
         }
     }
     static char buf[OWT_CANLOG_LINE_MAX + 2];
+    int in_long = 0; /* inside an over-long line: its later pieces are no frame lines either */
     while (fgets(buf, sizeof buf, f)) {
         size_t n = strlen(buf);
         int nl = n && buf[n - 1] == '\n';
@@ -178,6 +179,13 @@ static int decode(const char *dbc, const char *log)
         if (!nl && n == sizeof buf - 1) {
             /* over-long line: echo it in pieces, it is no frame line */
             fwrite(buf, 1, n, stdout);
+            in_long = 1;
+            continue;
+        }
+        if (in_long) {
+            fwrite(buf, 1, n, stdout);
+            fputc('\n', stdout);
+            in_long = 0;
             continue;
         }
         decode_line(db, buf, n);

@@ -6,7 +6,12 @@
 #include "can/json_min.h"
 #include "check.h"
 
+#include "owt/canlog.h"
+
 int cmd_dbc(int argc, char **argv);
+
+/* bytes of an over-long line that fill cmd_dbc's line buffer exactly (OWT_CANLOG_LINE_MAX + 1) */
+#define OWT_TEST_LONG (OWT_CANLOG_LINE_MAX + 1)
 
 /* Run cmd_dbc with stdin from in_text (may be NULL), stdout/stderr captured in out/err. */
 static int run(char **argv, int argc, const char *in_text, char *out, size_t outsz, char *err, size_t errsz)
@@ -141,6 +146,13 @@ int main(void)
     CHECK_(strstr(out, "Fl: not finite (raw 0x7F800000)") != NULL, "%s", out);
     CHECK_(strstr(out, "Big: not finite (raw 0xFFFFFFFF)") != NULL, "%s", out); /* 4.3e9 * 1e300 */
     CHECK_(strstr(out, "Fl: 1 m, Big: 2e+300") != NULL, "%s", out);
+    /* the tail of an over-long line is no frame line, even when it looks like one */
+    static char longline[OWT_TEST_LONG + 64];
+    memset(longline, 'x', OWT_TEST_LONG);
+    strcpy(longline + OWT_TEST_LONG, "(1.000000) vcan0 123#0000803F02000000\n");
+    CHECK_EQ_I64(run(argv_nan, 3, longline, out, sizeof out, err, sizeof err), 0);
+    CHECK_(!strstr(out, ":: F("), "tail of a long line decoded: %s", out + OWT_TEST_LONG);
+    CHECK(strlen(out) == strlen(longline));
     remove(tmp_dbc);
 
     char *argv_usage[] = {"dbc", "frobnicate", NULL};

@@ -13,7 +13,9 @@
  * `t ch id[x] Rx|Tx d dlc bytes...`, remote frames `... r [dlc]`, `t ch ErrorFrame` (an
  * error frame 0x20000080 with 8 zero bytes, as asc2log writes), and `t CANFD ch Rx|Tx id
  * [name] brs esi dlc len bytes... dur bitlen flags ...` whose flags word (FDF 0x1000, BRS
- * 0x2000, ESI 0x4000, RTR 0x10) decides FD-ness. Channel N is reported as interface
+ * 0x2000, ESI 0x4000, RTR 0x10) decides FD-ness (an FD record's DLC and length must agree).
+ * Times that pass int64 nanoseconds (a date after 2261, or offsets summing past April
+ * 2262) are errors, never wrapped. Channel N is reported as interface
  * `can<N-1>`. Other event lines (Start of measurement, statistics, CAN FD error events)
  * are skipped and counted. Two documented differences from can-utils asc2log: a fraction
  * with fewer than 6 digits is read as a decimal fraction ("2.5010" = 2.501 s; asc2log
@@ -21,7 +23,9 @@
  * DLC are returned (length 0) where asc2log drops them.
  *
  * Reading is line by line with a fixed line buffer (OWT_CANLOG_LINE_MAX): no allocation per
- * line, errors name file and line. Lenient mode skips bad lines and counts them. Not RT-safe
+ * line, errors name file and line, control bytes of an echoed token shown as '?'. A line
+ * longer than the buffer is an error (strict mode stops there, so an endless line ends the
+ * read). Lenient mode skips bad lines and counts them. Not RT-safe
  * (stdio); the *_parse_line / *_format_line functions are pure and RT-safe. */
 #ifndef OWT_CANLOG_H
 #define OWT_CANLOG_H

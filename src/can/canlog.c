@@ -356,6 +356,10 @@ static int asc_canfd(struct owt_asc_state *st, const struct span *t, size_t k,
     if (span_uhex(t[i + 2], 0xFFFFFFFFu, &flags))
         return why_set(why, whysz, "CANFD: bad flags word");
     if (flags & 0x1000u) {
+        /* the DLC and the length are both written: a file where they disagree is not read
+         * by picking one of them */
+        if (frame_dlc2len((uint8_t)dlc) != len)
+            return why_set(why, whysz, "CANFD: DLC %u does not give length %u", (unsigned)dlc, (unsigned)len);
         rec->f.flags = FRAME_FD;
         if (flags & 0x2000u)
             rec->f.flags |= FRAME_BRS;

@@ -132,8 +132,12 @@ static int an_parse(int argc, char **argv, struct an_args *a)
             fprintf(stderr, "analyze: unknown option '%s'\n", o);
             return 2;
         }
-        if (an_num(v, num) != 0 || (num != &a->t_start_s && num != &a->t_end_s && *num < 0.0)) {
-            fprintf(stderr, "analyze: bad value '%s' for %s\n", v, o);
+        /* a Woehler exponent past 30 overflows the damage sum; 0: the default */
+        const double hi = num == &a->so.del_m ? 30.0 : 1e15;
+        if (an_num(v, num) != 0 || (num != &a->t_start_s && num != &a->t_end_s && *num < 0.0) ||
+            *num > hi || *num < -1e15) {
+            fprintf(stderr, "analyze: bad value '%.40s' for %s (a finite number%s, at most %g)\n",
+                    v, o, num == &a->t_start_s || num == &a->t_end_s ? "" : " >= 0", hi);
             return 2;
         }
     }

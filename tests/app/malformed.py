@@ -208,6 +208,14 @@ row("analyze_directory", ["analyze", "d"], 2, "directory", dirs=["d"])
 row("analyze_binary", ["analyze", "b.csv"], 2, "b.csv", files={"b.csv": bytes(range(256)) * 8})
 row("analyze_t_start_nan", ["analyze", "t.csv", "--t-start", "nan"], 2, "usage",
     files={"t.csv": "t_s,x_m\n0,1\n0.1,2\n0.2,3\n0.3,4\n"})
+TCSV = {"t.csv": "t_s,x_m\n0,1\n0.1,2\n0.2,3\n0.3,4\n"}
+row("analyze_m_huge", ["analyze", "t.csv", "--m", "1e300"], 2, "bad value '1e300' for --m", files=TCSV)
+row("analyze_m_negative", ["analyze", "t.csv", "--m", "-4"], 2, "bad value '-4' for --m", files=TCSV)
+row("analyze_neq_inf", ["analyze", "t.csv", "--neq", "inf"], 2, "bad value 'inf' for --neq", files=TCSV)
+row("analyze_t_window_empty", ["analyze", "t.csv", "--t-start", "100"], 2, "fewer than 2 samples", files=TCSV)
+row("analyze_text_time", ["analyze", "t.csv"], 2, "row 1: time is not a number",
+    files={"t.csv": "t_s,x_m\nzero,1\n0.1,2\n"})
+row("analyze_unknown_option", ["analyze", "t.csv", "--bogus", "1"], 2, "unknown option '--bogus'", files=TCSV)
 row("analyze_fas_out_exists", ["analyze", "t.csv", "--fas-out", "f.csv"], 2, "f.csv: exists",
     files={"t.csv": "t_s,x_m\n0,1\n0.1,2\n0.2,3\n0.3,4\n", "f.csv": "old\n"})
 row("experiment_out_not_empty", ["experiment", "{SRC}/config/experiments/demo.yaml", "--out", "ex"], 2,

@@ -133,6 +133,25 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         (rc = get_shape(n, "flap_shape_coef", p->flap_shape_coef, d)) ||
         (rc = get_shape(n, "edge_shape_coef", p->edge_shape_coef, d)))
         return rc;
+    /* the heights in order: the pile's tip below the mudline, the tower's base below its top,
+     * the flexible member starting inside the structure */
+    {
+        const struct {
+            const char *lo_key, *hi_key;
+            double lo, hi;
+        } ord[] = {
+            {"pile_tip_m", "mudline_m", p->z_tip_m, p->z_mudline_m},
+            {"tower_base_m", "tower_top_m", p->z_tower_base_m, p->z_tower_top_m},
+            {"flex_base_m", "tower_top_m", p->z_flex_base_m, p->z_tower_top_m},
+            {"pile_tip_m", "flex_base_m", p->z_tip_m, p->z_flex_base_m + 1e-9},
+        };
+        for (size_t i = 0; i < sizeof ord / sizeof ord[0]; i++)
+            if (!(ord[i].lo < ord[i].hi)) {
+                const struct owt_cfg_node *k = owt_cfg_child(n, ord[i].hi_key);
+                return owt_cfg_error(k ? k : n, d, "%s = %g m must be above %s = %g m", ord[i].hi_key,
+                                     ord[i].hi, ord[i].lo_key, ord[i].lo);
+            }
+    }
     int64_t g1 = p->gauss_per_seg, g2 = p->gauss_per_blade_seg;
     if ((rc = owt_cfg_get_int(n, "gauss_per_segment_count", OWT_CFG_OPTIONAL, g1, 1, 16, &g1, d)) ||
         (rc = owt_cfg_get_int(n, "gauss_per_blade_interval_count", OWT_CFG_OPTIONAL, g2, 1, 16, &g2, d)))

@@ -312,6 +312,10 @@ row("blade_span_not_increasing", SIMO, 2, "column 'span_from_root_m' = 0: statio
     subs=[(BLADE, "0.01724137931,2.375862069,", "0.01724137931,0,")])
 row("turbine_hub_height_negative", SIMO, 2, "'hub_height_m' = -5 is outside",
     subs=[(TURB, "hub_height_m: 170.0", "hub_height_m: -5")])
+row("turbine_mudline_below_tip", SIMO, 2, "turbine.yaml:10: mudline_m = -90 m must be above pile_tip_m",
+    subs=[(TURB, "mudline_m: -34.0", "mudline_m: -90")])
+row("turbine_tower_top_below_base", SIMO, 2, "tower_top_m = 10 m must be above tower_base_m = 15 m",
+    subs=[(TURB, "tower_top_m: 164.386", "tower_top_m: 10")])
 row("turbine_table_directory", SIMO, 2, "directory", subs=[(TURB, "tower_table: iea22/tower_elastodyn.csv", "tower_table: iea22")])
 row("turbine_table_missing", SIMO, 2, "nope.csv", subs=[(TURB, "tower_table: iea22/tower_elastodyn.csv", "tower_table: nope.csv")])
 row("turbine_damper_mass_zero", SIMO + ["--set", "turbine.damper.enabled=true", "--set",

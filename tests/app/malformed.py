@@ -10,7 +10,7 @@ created no file at all (nothing half-written), that the message is short and nev
 the contents of a file outside the configuration (the planted TOPSECRET marker).
 
 Usage: malformed.py OWT_HIL SOURCE_DIR [-v] [-k SUBSTRING] [--calibrate]
-Rows named in XFAIL_UNTIL_FIXED are defects another change fixes (issue 13 items 1, 8, 10, in
+Rows named in XFAIL_UNTIL_FIXED are defects another change fixes (issue 13 item 10, in
 src/can): they are reported as XFAIL while they fail and as XPASS (a reminder to remove them
 from the list) once they pass; neither fails the test.
 """
@@ -21,19 +21,10 @@ import subprocess
 import sys
 import tempfile
 
-# Issue 13 items 1 (format string in the DBC reader's duplicate-id message), 8 (DBC factor
-# 0/NaN/Inf, a signal outside its message) and 10 for DBC and log readers (a directory): in
-# src/can, being fixed by another change.
+# Issue 13 item 10 for the DBC and log readers (src/can, another change): a directory read
+# as a DBC or a log says "read error", not "is a directory". (Items 1 and 8, the DBC format
+# string and factor/extent checks, were listed here until fixed on main.)
 XFAIL_UNTIL_FIXED = {
-    "dbc_name_percent_s",
-    "dbc_name_percent_n",
-    "dbc_name_percent_x",
-    "dbc_factor_zero",
-    "dbc_factor_nan",
-    "dbc_factor_inf",
-    "dbc_signal_outside",
-    "dbc_signal_outside_be",
-    # item 10 in src/can: a directory read as a DBC or a log says "read error"
     "dbc_directory",
     "replay_directory",
     "run_dbc_directory",
@@ -519,7 +510,7 @@ def main():
     if calibrate:
         return 0
     print("malformed inputs: %d rows, %d passed, %d failed, %d expected failures (XFAIL_UNTIL_FIXED: "
-          "src/can, issue 13 items 1, 8 and 10; XFAIL_LEAK_UNTIL_FIXED: replay, item 12)%s" % (
+          "src/can, issue 13 item 10; XFAIL_LEAK_UNTIL_FIXED: replay, item 12)%s" % (
               n, n - len(failed) - len(xfail), len(failed), len(xfail),
               "" if not xpass else "; XPASS (remove from XFAIL_UNTIL_FIXED): " + ", ".join(xpass)))
     return 1 if failed else 0

@@ -279,7 +279,12 @@ int cmd_experiment(int argc, char **argv)
             x->a.quick = 1;
         else if (!strcmp(o, "--force"))
             x->a.force = 1;
-        else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) && i + 1 < argc)
+        else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) &&
+                 (i + 1 >= argc || !argv[i + 1][0] || !strncmp(argv[i + 1], "--", 2))) {
+            fprintf(stderr, "experiment: %s needs a value\n", o);
+            st = 2;
+            goto done;
+        } else if (!strcmp(o, "--bus") || !strcmp(o, "--out"))
             *(!strcmp(o, "--bus") ? &x->a.bus : &x->a.out) = argv[++i];
         else if (o[0] != '-' && !x->a.file)
             x->a.file = o;

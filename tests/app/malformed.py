@@ -211,6 +211,15 @@ row("analyze_fas_out_exists", ["analyze", "t.csv", "--fas-out", "f.csv"], 2, "f.
     files={"t.csv": "t_s,x_m\n0,1\n0.1,2\n0.2,3\n0.3,4\n", "f.csv": "old\n"})
 row("experiment_out_not_empty", ["experiment", "{SRC}/config/experiments/demo.yaml", "--out", "ex"], 2,
     "exists and is not empty", files={"ex/x": "x"})
+row("experiment_out_missing_value", ["experiment", "{SRC}/config/experiments/demo.yaml", "--out"], 2,
+    "--out needs a value")
+row("experiment_unknown_option", ["experiment", "{SRC}/config/experiments/demo.yaml", "--bogus"], 2,
+    "bad argument '--bogus'")
+row("wind_out_missing_value", WIND + ["--out"], 2, "'--out' requires an argument")
+row("wind_unknown_option", WIND + ["--bogus", "--out", "w.bts"], 2, "unrecognized option")
+row("analyze_fas_out_missing_value", ["analyze", "t.csv", "--fas-out"], 2, "--fas-out needs a value", files=TCSV)
+row("replay_speed_missing_value", ["replay", "x.log", "--speed"], 2, "--speed needs a value",
+    files={"x.log": "(1.000000) vcan0 123#00\n"})
 row("experiment_nonexistent", ["experiment", "nope.yaml"], 2, "nope.yaml")
 
 # ---- configurations -------------------------------------------------------------------------
@@ -330,6 +339,7 @@ dbc("dbc_syntax_paren", 'BO_ 100 A: 8 X\n SG_ S : 0|8@1+ (1,0 [0|1] "" X\n', 2, 
 dbc("dbc_binary", b"BO_ " + bytes(range(1, 256)) * 8, 2, "f.dbc:1:")
 dbc("dbc_truncated", "BO_ 100 A: ", 2, "f.dbc:1:")
 dbc("dbc_truncated_signal", 'BO_ 100 A: 8 X\n SG_ S : 0|8@1+ (1,', 2, "f.dbc:2:")
+dbc("dbc_overlong_name", "BO_ 100 " + "A" * 100000 + ": 8 X\n", 0, "")  # no crash, no sanitizer report
 dbc("dbc_signal_outside_message", ' SG_ S : 0|8@1+ (1,0) [0|1] "" X\n', 2, "f.dbc:1:")
 row("dbc_nonexistent", ["dbc", "show", "nope.dbc"], 2, "nope.dbc")
 row("dbc_directory", ["dbc", "show", "d"], 2, "d: is a directory", dirs=["d"])
@@ -357,6 +367,8 @@ log("candump_nul", "(1.000000) vcan0 123#00\x00\n", 2, "x.log:1:")
 log("asc_bad_header", "date Mon\nbase hex timestamps absolute\n 0.1 1 123 Tx d 2 01 02\n", 2, "x.asc:1:", asc=True)
 log("asc_bad_line", ASC_HEAD + " 0.100000 1 123 Tx d 2 01 02\n 0.200000 1 zz Tx d 9\n", 2, "x.asc:4:", asc=True)
 log("asc_binary", b"date " + bytes(range(1, 256)) * 8, 2, "x.asc:1:", asc=True)
+log("asc_overlong_line", ASC_HEAD + " 0.100000 1 123 Tx d 2 " + "01 " * 40000 + "\n", 2,
+    "x.asc:3: line longer than", asc=True)
 log("asc_dlc_mismatch", ASC_HEAD + " 0.100000 1 123 Tx d 8 01 02\n", 2, "x.asc:3:", asc=True)
 row("replay_directory", ["replay", "d", "--backend", "loop", "--bus", "x0"], 2, "d: is a directory",
     dirs=["d"])

@@ -30,6 +30,11 @@ struct owt_bus_stats {
     uint64_t rx_filtered;    /* frames dropped by the software filter */
     uint64_t rx_bad;         /* received data that was not a valid frame (wrong nbytes, ...) */
     uint64_t rx_errors;      /* other receive failures */
+    uint64_t rx_dropped;     /* frames the receive queue dropped before we could read them
+                              * (socketcan: the kernel's SO_RXQ_OVFL count, brought up to date
+                              * by every frame read and by owt_bus_update_stats(); loop: the
+                              * test drop hook). Offered to this endpoint = rx_frames + rx_bad +
+                              * rx_filtered + rx_dropped. */
 };
 
 /* Receive filter, as CAN_RAW's struct can_filter: a frame passes when
@@ -72,6 +77,7 @@ struct owt_bus_ops {
     int (*pollfd)(const struct owt_bus *b);                            /* optional */
     int (*set_filter)(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n); /* optional */
     void (*close)(struct owt_bus *b);                                  /* required */
+    int (*update_stats)(struct owt_bus *b);                            /* optional */
 };
 
 /* The base of every backend object (first member). Read stats through owt_bus_stats(). */
@@ -81,6 +87,7 @@ struct owt_bus {
     int fd_enabled;
     size_t nfilter;        /* software filters (used when ops->set_filter is NULL) */
     struct owt_bus_filter filter[OWT_BUS_MAX_FILTERS];
+    uint64_t rx_drop_mark; /* receive-queue drops counted before the last frame read was queued */
 };
 
 /* Open backend ("socketcan", "loop") on spec. opts may be NULL (classic CAN, no own
@@ -105,6 +112,21 @@ int owt_bus_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, size
 /* A file descriptor that becomes readable when a frame may be pending, or -1. */
 int owt_bus_pollfd(const struct owt_bus *b);
 const struct owt_bus_stats *owt_bus_stats(const struct owt_bus *b);
+/* Receive-queue drops that had happened when the last frame returned by owt_bus_recv() was
+ * queued (socketcan: SO_RXQ_OVFL of that frame; monotonic). A receiver that compares the
+ * mark of two frames knows whether anything was lost between them. RT-safe. */
+uint64_t owt_bus_rx_drop_mark(const struct owt_bus *b);
+/* Bring kernel-side counters up to date (socketcan: the socket's total drop count through
+ * SO_MEMINFO, which also covers drops after the last frame read). One non-blocking system
+ * call; 0 or -errno (backends without kernel counters: 0). */
+int owt_bus_update_stats(struct owt_bus *b);
+
+/* Loop backend, tests only: drop(ctx, f, index) is asked for every frame arriving at
+ * endpoint b (index counts them from 0); returning 1 drops it as a full receive queue would
+ * (counted in rx_dropped, visible in the drop mark of the next frame). NULL removes the hook.
+ * OWT_E_UNSUPPORTED on other backends. */
+int owt_bus_loop_set_drop(struct owt_bus *b, int (*drop)(void *ctx, const struct frame *f,
+                                                          uint64_t index), void *ctx);
 const char *owt_bus_backend(const struct owt_bus *b);
 
 #endif

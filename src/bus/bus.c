@@ -112,6 +112,16 @@ const struct owt_bus_stats *owt_bus_stats(const struct owt_bus *b)
     return &b->stats;
 }
 
+uint64_t owt_bus_rx_drop_mark(const struct owt_bus *b)
+{
+    return b->rx_drop_mark;
+}
+
+int owt_bus_update_stats(struct owt_bus *b)
+{
+    return b->ops->update_stats ? b->ops->update_stats(b) : 0;
+}
+
 const char *owt_bus_backend(const struct owt_bus *b)
 {
     return b->ops->name;

@@ -18,6 +18,7 @@ extern const struct owt_bus_ops owt_bus_loop_ops;
 struct owt_bus_sys_ops {
     int (*socket)(int domain, int type, int protocol);
     int (*setsockopt)(int fd, int level, int name, const void *val, socklen_t len);
+    int (*getsockopt)(int fd, int level, int name, void *val, socklen_t *len); /* may be NULL */
     int (*ioctl)(int fd, unsigned long req, void *arg);
     int (*bind)(int fd, const struct sockaddr *addr, socklen_t len);
     ssize_t (*write)(int fd, const void *buf, size_t n);

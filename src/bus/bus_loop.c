@@ -15,6 +15,10 @@ struct bus_loop {
     int recv_own;
     size_t cap, head, count;
     struct frame *q;
+    uint64_t *mark;      /* per slot: drops counted before that frame was queued */
+    int (*drop)(void *ctx, const struct frame *f, uint64_t index);
+    void *drop_ctx;
+    uint64_t arrived;    /* frames offered to this endpoint (drop hook index) */
 };
 
 static int loop_open(struct owt_bus *b, const char *spec, const struct owt_bus_opts *o,
@@ -24,7 +28,8 @@ static int loop_open(struct owt_bus *b, const char *spec, const struct owt_bus_o
     l->cap = o->queue_len ? o->queue_len : 256;
     l->recv_own = o->recv_own ? 1 : 0;
     l->q = calloc(l->cap, sizeof *l->q);
-    if (!l->q)
+    l->mark = calloc(l->cap, sizeof *l->mark);
+    if (!l->q || !l->mark)
         return owt_diag_set(d, OWT_E_NOMEM, spec, 0, "loop queue: out of memory");
     return 0;
 }
@@ -33,7 +38,13 @@ static int push(struct bus_loop *l, const struct frame *f)
 {
     if (l->count == l->cap)
         return -ENOBUFS;
-    l->q[(l->head + l->count) % l->cap] = *f;
+    if (l->drop && l->drop(l->drop_ctx, f, l->arrived++)) {
+        l->base.stats.rx_dropped++; /* lost in the receive queue: the sender cannot tell */
+        return 0;
+    }
+    size_t slot = (l->head + l->count) % l->cap;
+    l->q[slot] = *f;
+    l->mark[slot] = l->base.stats.rx_dropped;
     l->count++;
     return 0;
 }
@@ -64,6 +75,7 @@ static int loop_recv(struct owt_bus *b, struct frame *f)
     if (l->count == 0)
         return -EAGAIN;
     *f = l->q[l->head];
+    b->rx_drop_mark = l->mark[l->head];
     l->head = (l->head + 1) % l->cap;
     l->count--;
     return 0;
@@ -76,7 +88,20 @@ static void loop_close(struct owt_bus *b)
         l->peer->peer = NULL;
     l->peer = NULL;
     free(l->q);
+    free(l->mark);
     l->q = NULL;
+    l->mark = NULL;
+}
+
+int owt_bus_loop_set_drop(struct owt_bus *b, int (*drop)(void *ctx, const struct frame *f,
+                                                          uint64_t index), void *ctx)
+{
+    if (b->ops != &owt_bus_loop_ops)
+        return OWT_E_UNSUPPORTED;
+    struct bus_loop *l = (struct bus_loop *)b;
+    l->drop = drop;
+    l->drop_ctx = ctx;
+    return 0;
 }
 
 const struct owt_bus_ops owt_bus_loop_ops = {

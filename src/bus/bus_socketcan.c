@@ -27,9 +27,19 @@ static int sys_ioctl(int fd, unsigned long req, void *arg)
     return ioctl(fd, req, arg);
 }
 
+#ifndef SO_RXQ_OVFL
+#define SO_RXQ_OVFL 40
+#endif
+#ifndef SO_MEMINFO
+#define SO_MEMINFO 55
+#endif
+#define MEMINFO_VARS 9  /* SK_MEMINFO_VARS of linux/sock_diag.h (Linux 4.6 on) */
+#define MEMINFO_DROPS 8 /* SK_MEMINFO_DROPS */
+
 const struct owt_bus_sys_ops owt_bus_sys_real = {
     .socket = socket,
     .setsockopt = setsockopt,
+    .getsockopt = getsockopt,
     .ioctl = sys_ioctl,
     .bind = bind,
     .write = write,
@@ -37,8 +47,8 @@ const struct owt_bus_sys_ops owt_bus_sys_real = {
     .close = close,
 };
 
-/* Control buffer for one SCM_TIMESTAMPNS message. */
-#define CTRL_SIZE CMSG_SPACE(sizeof(struct timespec))
+/* Control buffer for one SCM_TIMESTAMPNS and one SO_RXQ_OVFL message. */
+#define CTRL_SIZE (CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t)))
 
 struct bus_socketcan {
     struct owt_bus base; /* first */
@@ -46,6 +56,7 @@ struct bus_socketcan {
     int sock;
     char ifname[IFNAMSIZ];
     int64_t real_minus_mono_ns; /* kernel stamps are CLOCK_REALTIME; measured at open */
+    uint32_t drops_raw;         /* the kernel's 32-bit drop count as last seen (wraps) */
     /* recvmsg state: constant fields set once at open, out of the hot path (candump does so) */
     union {
         struct can_frame cc;
@@ -123,6 +134,9 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
             return rc;
     }
     int rc = opt_on(s, SOL_SOCKET, SO_TIMESTAMPNS, 1, "SO_TIMESTAMPNS", d);
+    /* every frame then carries the socket's receive-queue drop count (Linux 2.6.33 on) */
+    if (rc == 0)
+        rc = opt_on(s, SOL_SOCKET, SO_RXQ_OVFL, 1, "SO_RXQ_OVFL", d);
     if (rc == 0 && o->recv_own)
         rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, 1, "CAN_RAW_RECV_OWN_MSGS", d);
     if (rc == 0 && o->err_frames)
@@ -149,6 +163,16 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
     s->msg.msg_iov = &s->iov;
     s->msg.msg_iovlen = 1;
     return 0;
+}
+
+/* The kernel's drop count is a wrapping u32: add what it grew by since last seen. */
+static void take_drops(struct bus_socketcan *s, uint32_t raw)
+{
+    uint32_t grew = raw - s->drops_raw;
+    if (grew && grew < 0x80000000u) {
+        s->base.stats.rx_dropped += grew;
+        s->drops_raw = raw;
+    }
 }
 
 static int is_down(int e)
@@ -212,6 +236,23 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
         b->stats.rx_errors++;
         return is_down(e) ? OWT_E_BUSDOWN : -e;
     }
+    /* the drop count first: it also covers a frame that turns out malformed below. The
+     * kernel attaches it only when non-zero (sock_recv_drops). */
+    uint32_t raw_drops = 0;
+    struct timespec stamp = {0, 0};
+    int stamped = 0;
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(&s->msg); c; c = CMSG_NXTHDR(&s->msg, c)) {
+        if (c->cmsg_level != SOL_SOCKET)
+            continue;
+        if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof raw_drops)) {
+            memcpy(&raw_drops, CMSG_DATA(c), sizeof raw_drops);
+        } else if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof stamp)) {
+            memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+            stamped = 1;
+        }
+    }
+    take_drops(s, raw_drops);
+    b->rx_drop_mark = b->stats.rx_dropped;
     const struct canfd_frame *cf = &s->rxbuf.fd;
     memset(f, 0, sizeof *f);
     if ((size_t)n == CAN_MTU && !(s->msg.msg_flags & MSG_TRUNC) && cf->len <= CAN_MAX_DLEN) {
@@ -230,16 +271,9 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
     }
     f->id = cf->can_id;
     memcpy(f->data, cf->data, f->len);
-    int stamped = 0;
-    for (struct cmsghdr *c = CMSG_FIRSTHDR(&s->msg); c; c = CMSG_NXTHDR(&s->msg, c)) {
-        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-            struct timespec t;
-            memcpy(&t, CMSG_DATA(c), sizeof t);
-            f->t_ns = ts_ns(&t) - s->real_minus_mono_ns;
-            stamped = 1;
-        }
-    }
-    if (!stamped) {
+    if (stamped) {
+        f->t_ns = ts_ns(&stamp) - s->real_minus_mono_ns;
+    } else {
         struct timespec t;
         clock_gettime(CLOCK_MONOTONIC, &t);
         f->t_ns = ts_ns(&t);
@@ -272,6 +306,21 @@ static int sc_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, si
     return 0;
 }
 
+static int sc_update_stats(struct owt_bus *b)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    if (s->sock < 0 || !s->sys->getsockopt)
+        return 0;
+    uint32_t mi[MEMINFO_VARS];
+    memset(mi, 0, sizeof mi);
+    socklen_t len = sizeof mi;
+    if (s->sys->getsockopt(s->sock, SOL_SOCKET, SO_MEMINFO, mi, &len) < 0)
+        return -errno;
+    if (len > MEMINFO_DROPS * sizeof mi[0])
+        take_drops(s, mi[MEMINFO_DROPS]);
+    return 0;
+}
+
 static void sc_close(struct owt_bus *b)
 {
     struct bus_socketcan *s = (struct bus_socketcan *)b;
@@ -290,4 +339,5 @@ const struct owt_bus_ops owt_bus_socketcan_ops = {
     .pollfd = sc_pollfd,
     .set_filter = sc_set_filter,
     .close = sc_close,
+    .update_stats = sc_update_stats,
 };

@@ -94,7 +94,11 @@ struct owt_emu_params {
     int mode;                  /* enum owt_emu_mode */
     double period_s;           /* tick = one plant step; must equal plant->dt_s */
     double watchdog_timeout_s; /* > 0 */
-    uint32_t rx_max_per_tick;  /* >= 1 */
+    uint32_t rx_max_per_tick;  /* hard cap on frames read per tick; 0 = none (the budget rules) */
+    double rx_budget_fraction; /* real time / afap: reads of a tick stop when the queue is empty
+                                * or this fraction of the tick has passed (0 < f <= 1) */
+    uint32_t lockstep_retries; /* lock-step: a step re-requested more often stops the run */
+    double lockstep_timeout_s; /* lock-step: no SYNC this long (after the first) stops the run */
     int range_policy;          /* enum owt_emu_range_policy */
     uint64_t seed;             /* fault PRNG */
     int fifo_priority;         /* real time: 0 = SCHED_OTHER */
@@ -115,9 +119,17 @@ struct owt_emu_counters {
     uint64_t rx_frames, rx_unknown, rx_bad_len, rx_bad_crc, rx_bad_counter;
     uint64_t rx_range_clamped, rx_range_rejected, rx_nonfinite;
     uint64_t rx_commands;      /* valid command frames accepted */
+    uint64_t rx_duplicates;    /* lock-step: command/heartbeat frames seen twice (not applied) */
+    uint64_t rx_sync_dup;      /* lock-step: SYNC of the last step again: its answer re-sent */
+    uint64_t rx_sync_deferred; /* lock-step: SYNC not taken, frames were lost before it */
+    uint64_t rx_sync_late;     /* valid SYNC read after the end of the run (no step) */
+    uint64_t rx_budget_stops;  /* ticks whose RX budget ran out with frames still queued */
     uint64_t cmd_applied;      /* step boundaries at which a new command took effect */
     uint64_t rx_sync, rx_heartbeat, rx_bus_errors, rx_err_frames;
     uint64_t tx_frames, tx_full, tx_errors;
+    uint64_t tx_resent;        /* lock-step: answer frames sent again for a duplicate SYNC */
+    uint64_t tx_withheld;      /* messages not sent because a model output was not finite */
+    uint64_t lockstep_stops;   /* lock-step gave up (retries or silence): the run stopped */
     uint64_t watchdog_trips, watchdog_clears;
     uint64_t overruns, skipped_deadlines;
     uint64_t fault_dropped, fault_delayed, fault_repeated, fault_corrupted, fault_delay_overflow;
@@ -157,6 +169,19 @@ int owt_emu_lockstep_poll(struct owt_emu *e, int *steps);
 int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
                 struct owt_rt_setup_report *rt_report);
 
+/* After the loop (not RT): read and classify every frame still queued (no step runs; a SYNC
+ * is counted as rx_sync_late) and bring the bus's kernel counters up to date, so that the
+ * counters cover every frame offered. Returns 0 or a bus error. */
+int owt_emu_finish(struct owt_emu *e);
+
+/* Why the run stopped, for the message (valid after owt_emu_run returned an error):
+ * OWT_EMU_STOP_DIVERGED: a model output was not finite at step *step (its frames were not
+ * sent; owt_emu_output() is the last finite output); OWT_EMU_STOP_RETRIES: lock-step step
+ * *step was re-requested more than lockstep_retries times; OWT_EMU_STOP_SILENT: no SYNC for
+ * lockstep_timeout_s while waiting for step *step. 0: none of these. */
+enum { OWT_EMU_STOP_DIVERGED = 1, OWT_EMU_STOP_RETRIES, OWT_EMU_STOP_SILENT };
+int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step);
+
 const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e);
 const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e);
 const struct owt_sim_out *owt_emu_output(const struct owt_emu *e); /* after the last step */
@@ -165,7 +190,11 @@ uint32_t owt_emu_flags(const struct owt_emu *e); /* current state flags (WATCHDO
 uint64_t owt_emu_step_index(const struct owt_emu *e); /* steps run so far */
 
 /* ---- log ring (consumer side: one non-RT thread) ---- */
-enum owt_emu_rec_kind { OWT_EMU_REC_TX = 1, OWT_EMU_REC_RX = 2, OWT_EMU_REC_CMD = 3 };
+/* RX_DEFERRED: a lock-step SYNC that was read but not taken (frames were lost before it);
+ * the logger writes it as a comment line, so that a log reader (owt-hil resim) sees the
+ * inputs the emulator acted on. */
+enum owt_emu_rec_kind { OWT_EMU_REC_TX = 1, OWT_EMU_REC_RX = 2, OWT_EMU_REC_CMD = 3,
+                        OWT_EMU_REC_RX_DEFERRED = 4 };
 struct owt_emu_rec {
     uint8_t kind;
     uint64_t step;            /* step index the frame/command belongs to */

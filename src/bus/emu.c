@@ -26,7 +26,8 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
         return owt_diag_set(d, OWT_E_CONFIG, "emu", 0,
                             "period %g s differs from the plant's step %g s", p->period_s,
                             s->plant->dt_s);
-    if (p->rx_max_per_tick < 1 || p->watchdog_timeout_s <= 0 || p->period_s <= 0)
+    if (p->watchdog_timeout_s <= 0 || p->period_s <= 0 || !(p->rx_budget_fraction > 0) ||
+        p->rx_budget_fraction > 1 || p->lockstep_retries < 1 || !(p->lockstep_timeout_s > 0))
         return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "bad run parameters");
     uint32_t ring = p->log_ring_len ? p->log_ring_len : 8192;
     if (ring & (ring - 1))
@@ -54,6 +55,11 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
     if (rc < 0) {
         owt_emu_free(&e);
         return rc;
+    }
+    for (size_t i = 0; i < e->ntx; i++) {
+        e->tx[i].status_only = 1;
+        for (size_t k = 0; k < e->tx[i].nsig; k++)
+            e->tx[i].status_only &= e->tx[i].sig[k].q >= Q_ST_T_S;
     }
     struct timespec rt, mono;
     clock_gettime(CLOCK_REALTIME, &rt);
@@ -195,14 +201,82 @@ static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
     }
 }
 
-/* Validate one received frame; latch its command. Returns 1 for a valid SYNC, else 0. */
-static int handle_rx(struct owt_emu *e, const struct frame *f)
+/* ---- lock-step: SYNC requests, duplicates and the stored answer (docs/bus.md 4.5) ---- */
+
+enum { RX_NONE = 0, RX_STEP = 1, RX_RESEND = 2, RX_DEFER = 3 };
+
+/* A SYNC that asks for a new step (or repeats one that was deferred): step, unless the
+ * receive queue dropped frames since the previous SYNC -- one of them may have been a command
+ * of this step, and stepping without it would make the run depend on the loss. Then the SYNC
+ * is deferred: the master re-sends the step's frames and the SYNC after its timeout. */
+static int sync_request(struct owt_emu *e)
+{
+    uint64_t mark = owt_bus_rx_drop_mark(e->bus);
+    int lost = mark != e->sync_drop_mark;
+    e->sync_drop_mark = mark;
+    if (e->closing) {
+        e->c.rx_sync_late++;
+        return RX_NONE;
+    }
+    e->last_sync_ns = owt_rt_now_ns();
+    if (e->p.mode == OWT_EMU_LOCKSTEP && lost) {
+        e->c.rx_sync_deferred++;
+        e->sync_stepped = 0;
+        e->step_retries++;
+        return RX_DEFER;
+    }
+    e->c.rx_sync++;
+    e->sync_seen = e->sync_stepped = 1;
+    e->step_retries = 0;
+    return RX_STEP;
+}
+
+/* The same SYNC again (same counter, same bytes, so the same sequence number). */
+static int sync_duplicate(struct owt_emu *e)
+{
+    if (!e->sync_stepped || e->closing)
+        return sync_request(e);
+    e->sync_drop_mark = owt_bus_rx_drop_mark(e->bus);
+    e->last_sync_ns = owt_rt_now_ns();
+    e->c.rx_sync_dup++;
+    e->step_retries++;
+    return RX_RESEND;
+}
+
+static int send_frame(struct owt_emu *e, const struct frame *f);
+
+/* The last step's answer again, byte for byte (same counters: a receiver that has a frame
+ * already recognises the copy), without frame faults. The model does not advance. */
+static int resend_answer(struct owt_emu *e)
+{
+    int rc = 0;
+    for (size_t i = 0; rc == 0 && i < e->nanswer; i++) {
+        rc = send_frame(e, &e->answer[i]);
+        e->c.tx_resent++;
+    }
+    return rc;
+}
+
+static int same_as_last(const struct emu_msg *em, const struct frame *f)
+{
+    return em->last_len == f->len && !memcmp(em->last_data, f->data, f->len);
+}
+
+static void keep_last(struct emu_msg *em, const struct frame *f)
+{
+    em->last_len = f->len;
+    memcpy(em->last_data, f->data, f->len);
+}
+
+/* Validate one received frame; latch its command. Returns RX_STEP for a SYNC that runs a
+ * step, RX_RESEND for a duplicate SYNC (the caller re-sends the answer), RX_DEFER for a SYNC
+ * not taken, else RX_NONE. */
+static int classify_rx(struct owt_emu *e, const struct frame *f)
 {
     e->c.rx_frames++;
-    emu_log_push(e, OWT_EMU_REC_RX, f, NULL);
     if (f->id & FRAME_ERR) {
         e->c.rx_err_frames++;
-        return 0;
+        return RX_NONE;
     }
     struct emu_msg *em = NULL;
     if (!(f->id & FRAME_RTR))
@@ -214,36 +288,44 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
     if (!em) {
         e->c.rx_unknown++;
         e->events |= OWT_EMU_F_REJECTED;
-        return 0;
+        return RX_NONE;
     }
     if (f->len != em->m->size_B) {
         e->c.rx_bad_len++;
         e->events |= OWT_EMU_F_REJECTED;
-        return 0;
+        return RX_NONE;
     }
     if (em->has_e2e) {
         uint8_t ctr;
         if (owt_e2e_verify(&em->e2e, f->data, f->len, &ctr) < 0) {
             e->c.rx_bad_crc++;
             e->events |= OWT_EMU_F_REJECTED;
-            return 0;
+            return RX_NONE;
         }
         enum owt_e2e_status st = owt_e2e_rx_check(&em->rx, ctr, NULL);
+        if (st == OWT_E2E_REPEATED && e->p.mode == OWT_EMU_LOCKSTEP && same_as_last(em, f)) {
+            /* a re-sent frame (the master retried a step): recognised, never applied twice */
+            if (em->role == ROLE_SYNC)
+                return sync_duplicate(e);
+            e->c.rx_duplicates++;
+            return RX_NONE;
+        }
         if (st == OWT_E2E_REPEATED || st == OWT_E2E_WRONG) {
             e->c.rx_bad_counter++;
             e->events |= OWT_EMU_F_REJECTED;
-            return 0;
+            return RX_NONE;
         }
     }
     if (em->role == ROLE_SYNC) {
-        e->c.rx_sync++;
-        return 1;
+        keep_last(em, f);
+        return sync_request(e);
     }
     if (em->role == ROLE_HEARTBEAT) {
+        keep_last(em, f);
         e->c.rx_heartbeat++;
         e->have_hb = 1;
         e->last_hb_step = e->step;
-        return 0;
+        return RX_NONE;
     }
     /* decode every mapped signal first; the frame is taken whole or not at all */
     double val[C_COUNT];
@@ -255,7 +337,7 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
         if (owt_dbc_decode(em->m, es->sig, f->data, f->len, &phys) < 0 || !isfinite(phys)) {
             e->c.rx_nonfinite++;
             e->events |= OWT_EMU_F_NONFINITE;
-            return 0;
+            return RX_NONE;
         }
         double v = phys / es->k;
         int is_mode = es->q == C_PITCH_MODE || es->q == C_DAMPER_MODE || es->q == C_GEN_ENABLE;
@@ -264,7 +346,7 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
             if (e->p.range_policy == OWT_EMU_REJECT || is_mode) {
                 e->c.rx_range_rejected++;
                 e->events |= OWT_EMU_F_CLAMPED;
-                return 0;
+                return RX_NONE;
             }
             v = v < es->lo ? es->lo : es->hi;
             clamped = 1;
@@ -306,18 +388,35 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
     if (HAVE(C_GEN_TORQUE) && (!HAVE(C_GEN_ENABLE) || val[C_GEN_ENABLE] >= 0.5))
         set_cmd(pc, &flags, C_GEN_TORQUE, val[C_GEN_TORQUE]);
 #undef HAVE
+    keep_last(em, f);
     e->pending_flags |= flags;
     e->c.rx_commands++;
     e->have_valid = 1;
     e->last_valid_step = e->step;
-    return 0;
+    return RX_NONE;
 }
 
-/* Drain up to max frames (stop after a SYNC when stop_at_sync). Returns 1 when a SYNC was
- * taken, 0 when the queue was empty or max was reached, or a fatal bus error. */
-static int drain(struct owt_emu *e, uint32_t max, int stop_at_sync)
+/* One frame: classified, logged (in arrival order, before any frame it causes), acted on.
+ * Returns 1 when it is a SYNC that runs a step now, 0 otherwise, or a fatal bus error. */
+static int handle_rx(struct owt_emu *e, const struct frame *f)
 {
-    for (uint32_t i = 0; i < max; i++) {
+    int act = classify_rx(e, f);
+    emu_log_push(e, act == RX_DEFER ? OWT_EMU_REC_RX_DEFERRED : OWT_EMU_REC_RX, f, NULL);
+    if (act == RX_RESEND)
+        return resend_answer(e);
+    return act == RX_STEP;
+}
+
+/* Read frames until the queue is empty, max frames were read, the clock passed end_ns
+ * (0: no time bound) or -- with stop_at_sync -- a SYNC runs a step. Returns 1 for that SYNC,
+ * 0 otherwise, or a fatal bus error. */
+static int drain(struct owt_emu *e, uint32_t max, int64_t end_ns, int stop_at_sync)
+{
+    for (uint32_t i = 0; max == 0 || i < max; i++) {
+        if (end_ns && owt_rt_now_ns() >= end_ns) {
+            e->c.rx_budget_stops++; /* the rest waits for the next tick (or is dropped) */
+            return 0;
+        }
         struct frame f;
         int rc = owt_bus_recv(e->bus, &f);
         if (rc == -EAGAIN)
@@ -326,14 +425,18 @@ static int drain(struct owt_emu *e, uint32_t max, int stop_at_sync)
             return rc;
         if (rc < 0) {
             e->c.rx_bus_errors++;
-            if (rc == OWT_E_BADFRAME) {
+            if (rc == OWT_E_BADFRAME) { /* read, but not a frame: counted as read and rejected */
+                e->c.rx_frames++;
                 e->c.rx_bad_len++;
                 e->events |= OWT_EMU_F_REJECTED;
                 continue;
             }
             return 0;
         }
-        if (handle_rx(e, &f) && stop_at_sync)
+        rc = handle_rx(e, &f);
+        if (rc < 0)
+            return rc;
+        if (rc && stop_at_sync)
             return 1;
     }
     return 0;
@@ -387,8 +490,10 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         const struct emu_sig *es = &em->sig[i];
         double v = qval(e, es->q) * es->k;
         if (owt_dbc_encode(es->sig, f.data, f.len, v, NULL) < 0) {
-            owt_dbc_encode(es->sig, f.data, f.len, 0.0, NULL); /* non-finite output */
+            /* not finite: never on the bus as some other number; the message is withheld */
             e->events |= OWT_EMU_F_MODEL;
+            e->c.tx_withheld++;
+            return 0;
         }
         has_flags |= es->q == Q_ST_FLAGS;
     }
@@ -398,6 +503,8 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         owt_e2e_protect(&em->e2e, f.data, em->alive);
         em->alive = (uint8_t)((em->alive + 1) & 0x0F);
     }
+    if (e->nanswer < EMU_MAX_ANSWER)
+        e->answer[e->nanswer++] = f; /* as encoded: a re-send carries no frame fault */
     int drop = 0, repeat = 0;
     uint32_t delay = 0;
     for (size_t i = 0; em->fault_mask && i < e->p.n_faults; i++) {
@@ -481,6 +588,25 @@ static void sensor_faults(struct owt_emu *e)
     }
 }
 
+/* Every model output the TX table carries is finite. */
+static int outputs_finite(const struct owt_emu *e)
+{
+    for (size_t i = 0; i < e->ntx; i++)
+        for (size_t k = 0; k < e->tx[i].nsig; k++)
+            if (e->tx[i].sig[k].q < Q_ST_T_S && !isfinite(qval(e, e->tx[i].sig[k].q)))
+                return 0;
+    return 1;
+}
+
+/* The status messages now, due or not (a final word before the run stops). */
+static void send_status(struct owt_emu *e)
+{
+    e->nanswer = 0;
+    for (size_t i = 0; i < e->ntx; i++)
+        if (e->tx[i].status_only && tx_message(e, &e->tx[i]) < 0)
+            break;
+}
+
 static int do_step(struct owt_emu *e)
 {
     if (e->p.mode == OWT_EMU_REALTIME)
@@ -540,12 +666,24 @@ static int do_step(struct owt_emu *e)
         sc.flags |= OWT_CMD_DAMPER;
     }
     e->applied = sc;
+    e->prev_out = e->out;
     int rc = e->plant->step(e->plant->ctx, &sc, &e->out);
     if (rc < 0) {
         e->events |= OWT_EMU_F_MODEL;
         return rc;
     }
     sensor_faults(e);
+    if (!outputs_finite(e)) {
+        /* the model diverged: nothing of this step goes on the bus but the status (with the
+         * model flag); the last finite output stays the emulator's output */
+        e->out = e->prev_out;
+        e->events |= OWT_EMU_F_MODEL;
+        e->stop_reason = OWT_EMU_STOP_DIVERGED;
+        e->stop_step = e->step;
+        send_status(e);
+        return OWT_E_DIVERGE;
+    }
+    e->nanswer = 0;
     rc = tx_delayed(e);
     for (size_t i = 0; rc == 0 && i < e->ntx; i++) {
         struct emu_msg *em = &e->tx[i];
@@ -559,23 +697,60 @@ static int do_step(struct owt_emu *e)
 
 int owt_emu_step(struct owt_emu *e)
 {
-    int rc = drain(e, e->p.rx_max_per_tick, 0);
+    /* reads are bounded by time, not by a count a flood exceeds: up to the budget of the
+     * tick, the rest waits in the queue (counted as dropped there if it overflows) */
+    int64_t budget_ns = (int64_t)((double)e->period_ns * e->p.rx_budget_fraction);
+    int rc = drain(e, e->p.rx_max_per_tick, owt_rt_now_ns() + (budget_ns > 0 ? budget_ns : 1), 0);
     if (rc < 0)
         return rc;
     return do_step(e);
 }
 
+#define LOCKSTEP_READS_PER_POLL 256u /* then the caller looks at its stop flag and timeouts */
+
 int owt_emu_lockstep_poll(struct owt_emu *e, int *steps)
 {
     if (steps)
         *steps = 0;
-    int rc = drain(e, e->p.rx_max_per_tick, 1);
+    uint32_t max = e->p.rx_max_per_tick && e->p.rx_max_per_tick < LOCKSTEP_READS_PER_POLL
+                       ? e->p.rx_max_per_tick : LOCKSTEP_READS_PER_POLL;
+    int rc = drain(e, max, 0, 1);
     if (rc <= 0)
         return rc;
     rc = do_step(e);
     if (steps && rc == 0)
         *steps = 1;
     return rc;
+}
+
+/* Lock-step lost its master: safe state (watchdog's), announced in the status frames. */
+static int lockstep_give_up(struct owt_emu *e, int why)
+{
+    e->stop_reason = why;
+    e->stop_step = e->step;
+    e->c.lockstep_stops++;
+    if (!e->safe) {
+        e->safe = 1;
+        e->cmd.damper_force_N[0] = e->cmd.damper_force_N[1] = 0;
+        e->damper_mode = DAMPER_OFF;
+    }
+    send_status(e);
+    return -ETIMEDOUT;
+}
+
+int owt_emu_finish(struct owt_emu *e)
+{
+    e->closing = 1;
+    int rc = drain(e, 1u << 24, 0, 0); /* bounded: nobody should still be sending */
+    int urc = owt_bus_update_stats(e->bus);
+    return rc < 0 ? rc : urc;
+}
+
+int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step)
+{
+    if (step)
+        *step = e->stop_step;
+    return e->stop_reason;
 }
 
 int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
@@ -605,11 +780,20 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
         }
     } else if (e->p.mode == OWT_EMU_LOCKSTEP) {
         struct pollfd pfd = {.fd = owt_bus_pollfd(e->bus), .events = POLLIN};
+        int64_t silent_ns = llround(e->p.lockstep_timeout_s * 1e9);
         while (rc == 0 && !*stop && e->step < end) {
             int n;
             rc = owt_emu_lockstep_poll(e, &n);
             if (rc < 0 || n)
                 continue;
+            if (e->step_retries > e->p.lockstep_retries) {
+                rc = lockstep_give_up(e, OWT_EMU_STOP_RETRIES);
+                break;
+            }
+            if (e->sync_seen && owt_rt_now_ns() - e->last_sync_ns > silent_ns) {
+                rc = lockstep_give_up(e, OWT_EMU_STOP_SILENT);
+                break;
+            }
             /* nothing pending: wait for the bus (100 ms, so that a stop request is seen) */
             if (pfd.fd >= 0 && poll(&pfd, 1, 100) < 0 && errno != EINTR)
                 rc = -errno;

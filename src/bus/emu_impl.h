@@ -12,6 +12,7 @@
 #define EMU_MAX_MSG 32     /* TX or RX messages in the mapping */
 #define EMU_MAX_SIG 32     /* mapped signals per message */
 #define EMU_MAX_DELAYED 256
+#define EMU_MAX_ANSWER 64  /* frames of one step's answer kept for a re-send */
 
 /* Quantity indices: [0, N_OUT) model outputs (doubles of struct owt_sim_out),
  * [Q_STATUS0, ...) status quantities; commands have their own index space. */
@@ -46,6 +47,9 @@ struct emu_msg {
     uint8_t alive;                 /* TX: next counter */
     struct owt_e2e_rx rx;          /* RX: counter supervision */
     uint32_t fault_mask;           /* TX: frame faults that target this message */
+    int status_only;               /* TX: every signal is a status quantity */
+    uint8_t last_len;              /* RX: last accepted frame (duplicate recognition) */
+    uint8_t last_data[FRAME_MAX_LEN];
     uint64_t fault_seen[OWT_EMU_MAX_FAULTS]; /* TX: candidates seen per fault (every=K) */
 };
 
@@ -92,6 +96,18 @@ struct owt_emu {
     int64_t real_minus_mono_ns;
     size_t ndelayed;
     struct emu_delayed delayed[EMU_MAX_DELAYED];
+
+    /* lock-step retries (docs/bus.md 4.5) */
+    int closing;                   /* owt_emu_finish(): no more steps */
+    int sync_seen, sync_stepped;   /* a SYNC was taken; the last one ran a step (else deferred) */
+    uint64_t sync_drop_mark;       /* the bus's drop mark at the last SYNC */
+    uint32_t step_retries;         /* duplicate/deferred SYNCs since the last step */
+    int64_t last_sync_ns;          /* CLOCK_MONOTONIC of the last SYNC read */
+    size_t nanswer;
+    struct frame answer[EMU_MAX_ANSWER]; /* the last step's frames as encoded, before faults */
+    int stop_reason;
+    uint64_t stop_step;
+    struct owt_sim_out prev_out;   /* output before the current step (the last finite one) */
 
     /* SPSC log ring */
     _Atomic int log_enabled;       /* set by the logger */

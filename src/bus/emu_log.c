@@ -43,7 +43,9 @@ static void write_recs(struct owt_emu_logger *lg, size_t n)
         }
         char text[FRAME_TEXT_MAX];
         frame_format(text, sizeof text, &r->f);
-        if (fprintf(lg->log, "(%010" PRId64 ".%06" PRId64 ") %s %s\n", t / 1000000000,
+        /* a SYNC read but not taken: a comment line, which log readers skip (docs/bus.md 4.5) */
+        const char *note = r->kind == OWT_EMU_REC_RX_DEFERRED ? "# SYNC deferred (frames lost before it): " : "";
+        if (fprintf(lg->log, "%s(%010" PRId64 ".%06" PRId64 ") %s %s\n", note, t / 1000000000,
                     (t % 1000000000) / 1000, lg->iface, text) < 0)
             lg->err = lg->err ? lg->err : -errno;
     }

@@ -351,7 +351,10 @@ void owt_emu_params_default(struct owt_emu_params *p)
     p->mode = OWT_EMU_REALTIME;
     p->period_s = 0.01;
     p->watchdog_timeout_s = 0.5;
-    p->rx_max_per_tick = 32;
+    p->rx_max_per_tick = 0;
+    p->rx_budget_fraction = 0.5;
+    p->lockstep_retries = 20;
+    p->lockstep_timeout_s = 5;
     p->range_policy = OWT_EMU_CLAMP;
     p->seed = 1;
     p->lock_memory = 1;
@@ -454,8 +457,17 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
         rc = owt_cfg_get_double(n, "watchdog_timeout_s", OWT_CFG_OPTIONAL, p->watchdog_timeout_s,
                                 1e-4, 1e6, &p->watchdog_timeout_s, d);
     if (rc == 0 && (rc = owt_cfg_get_int(n, "rx_frames_per_tick_count", OWT_CFG_OPTIONAL,
-                                         p->rx_max_per_tick, 1, 4096, &v, d)) == 0)
+                                         p->rx_max_per_tick, 0, 1 << 24, &v, d)) == 0)
         p->rx_max_per_tick = (uint32_t)v;
+    if (rc == 0)
+        rc = owt_cfg_get_double(n, "rx_budget_ratio", OWT_CFG_OPTIONAL, p->rx_budget_fraction,
+                                0.01, 1, &p->rx_budget_fraction, d);
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "lockstep_retries_count", OWT_CFG_OPTIONAL,
+                                         p->lockstep_retries, 1, 1000000000, &v, d)) == 0)
+        p->lockstep_retries = (uint32_t)v;
+    if (rc == 0)
+        rc = owt_cfg_get_double(n, "lockstep_timeout_s", OWT_CFG_OPTIONAL, p->lockstep_timeout_s,
+                                0.01, 1e6, &p->lockstep_timeout_s, d);
     if (rc == 0)
         rc = owt_cfg_get_enum(n, "out_of_range", OWT_CFG_OPTIONAL, p->range_policy, policies,
                               &p->range_policy, d);

@@ -222,6 +222,8 @@ struct frame;
 struct owt_ctl_link_stats {
     unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors,
         rx_unknown;
+    unsigned long long rx_duplicates; /* same counter and bytes as the last one: a re-sent
+                                       * answer frame, ignored (lock-step retries) */
 };
 
 struct owt_ctl_link;
@@ -235,7 +237,9 @@ void owt_ctl_link_free(struct owt_ctl_link **l);
 
 /* Start waiting for a new step's answer (clears the "seen" marks). */
 void owt_ctl_link_begin_step(struct owt_ctl_link *l);
-/* Take one received frame. Returns 1 when the step's answer is now complete, else 0. */
+/* Take one received frame. Returns 1 when the step's answer is now complete, else 0. A frame
+ * with the same alive counter and bytes as the last one of its message is a duplicate (the
+ * emulator re-sent a step's answer): counted, neither decoded nor counted for completeness. */
 int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f);
 /* Latest decoded inputs (values hold until a new frame updates them). */
 const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l);

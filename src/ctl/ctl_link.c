@@ -51,6 +51,8 @@ struct lk_msg {
     struct owt_e2e_rx rx;
     int required;
     int seen;
+    uint8_t last_len;
+    uint8_t last_data[FRAME_MAX_LEN];
 };
 
 struct owt_ctl_link {
@@ -334,8 +336,14 @@ int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
             return 0;
         }
         enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
+        if (s == OWT_E2E_REPEATED && m->last_len == f->len && !memcmp(m->last_data, f->data, f->len)) {
+            l->st.rx_duplicates++;
+            return 0;
+        }
         if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
             l->st.rx_counter_errors++; /* counted; the values are still the newest we have */
+        m->last_len = f->len;
+        memcpy(m->last_data, f->data, f->len);
     }
     for (size_t i = 0; i < m->nsig; i++) {
         double phys;

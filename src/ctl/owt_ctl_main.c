@@ -6,11 +6,14 @@
  * Lock-step (--lockstep) makes it the master: per step it sends SYNC, waits until the
  * emulator's answer for that step is complete, computes, sends the commands (taken by the
  * emulator at the next step boundary) and only then the next SYNC, so the closed loop is
- * the same whatever the timing. The first SYNC is repeated byte for byte every 0.5 s until
- * the emulator answers (it may still be starting; a copy it already took is rejected as a
- * repeated alive counter, so this can never step it twice). Without --lockstep it runs
+ * the same whatever the timing. Loss (docs/bus.md 4.5): when a step's answer is not complete
+ * within --retry-ms, the step's frames (commands, heartbeat, SYNC) are sent again byte for
+ * byte; the emulator recognises the copies, re-sends its answer without stepping, and never
+ * applies a command twice. After --retries re-sends of one step it gives up: the safe state
+ * (damper off, pitch held, heartbeat "fault") is sent and it exits 1. Step 0 is re-sent for
+ * --timeout seconds instead (the emulator may still be starting). Without --lockstep it runs
  * periodically on absolute CLOCK_MONOTONIC deadlines, using the newest frames.
- * Exit: 0 done, 1 bus failure or no answer within --timeout, 2 bad usage or configuration. */
+ * Exit: 0 done, 1 bus failure or no answer, 2 bad usage or configuration. */
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
@@ -39,7 +42,8 @@ struct args {
     const char *bus, *backend, *config, *dbc, *map, *csv;
     int lockstep, mode, quiet;
     unsigned long long steps;
-    double timeout_s, dt_s;
+    double timeout_s, dt_s, retry_ms;
+    unsigned long long retries;
     const char *sets[32];
     int n_sets;
     char config_buf[4096], dbc_buf[4096], map_buf[4096]; /* defaults, see owt/paths.h */
@@ -50,7 +54,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
             "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
-            "               [--csv FILE] [--set ctl.key=value]...\n"
+            "               [--csv FILE] [--set ctl.key=value]... [--retry-ms MS] [--retries N]\n"
             "               [--backend socketcan] [-q]\n"
             "  The reference controller: active tower damper + pitch law over CAN.\n"
             "  --config  controller settings (default config/ctl.yaml)\n"
@@ -60,7 +64,9 @@ static void usage(FILE *f)
             "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
             "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
             "  --mode    damper mode, overrides the config; --dt S the step, overrides the config\n"
-            "  --timeout seconds to wait for an answer before giving up (default 30)\n"
+            "  --timeout seconds to wait for the first answer (the emulator starting; default 30)\n"
+            "  --retry-ms lock-step: re-send a step's frames after MS ms without a complete answer\n"
+            "            (default 100); --retries N: give up after N re-sends of one step (default 20)\n"
             "  --csv     write the controller's inputs and outputs per step\n"
             "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
 }
@@ -77,6 +83,8 @@ static int parse(int argc, char **argv, struct args *a)
     a->map = a->map_buf;
     a->mode = -1;
     a->timeout_s = 30;
+    a->retry_ms = 100;
+    a->retries = 20;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(o, "-h") || !strcmp(o, "--help"))
@@ -134,6 +142,20 @@ static int parse(int argc, char **argv, struct args *a)
                 fprintf(stderr, "owt-ctl: --dt wants seconds > 0, not '%s'\n", v);
                 return 2;
             }
+        } else if (!strcmp(o, "--retry-ms")) {
+            errno = 0;
+            a->retry_ms = strtod(v, &end);
+            if (errno || *end || end == v || !(a->retry_ms >= 1 && a->retry_ms <= 1e6)) {
+                fprintf(stderr, "owt-ctl: --retry-ms wants milliseconds in [1, 1e6], not '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(o, "--retries")) {
+            errno = 0;
+            a->retries = strtoull(v, &end, 10);
+            if (errno || *end || end == v || v[0] == '-') {
+                fprintf(stderr, "owt-ctl: --retries wants a count, not '%s'\n", v);
+                return 2;
+            }
         } else if (!strcmp(o, "--timeout")) {
             errno = 0;
             a->timeout_s = strtod(v, &end);
@@ -163,6 +185,11 @@ struct run {
     FILE *csv;
     unsigned hb_every;
     unsigned long long tx_retry_fail;
+    /* lock-step: this step's frames in sending order (commands, heartbeat, SYNC), re-sent
+     * as they are when the answer does not complete */
+    size_t n_step;
+    struct frame step_fr[16];
+    unsigned long long tx_frames, retries, startup_resends;
 };
 
 static int report_diag(const char *what, int rc, const struct owt_diag *d)
@@ -244,7 +271,19 @@ static int send_frame(struct run *r, const struct frame *f)
         nanosleep(&ts, NULL);
         rc = owt_bus_send(r->bus, f);
     }
+    if (rc == 0)
+        r->tx_frames++;
     return rc;
+}
+
+static int send_step(struct run *r)
+{
+    for (size_t i = 0; i < r->n_step; i++) {
+        int rc = send_frame(r, &r->step_fr[i]);
+        if (rc)
+            return rc;
+    }
+    return 0;
 }
 
 static double now_s(void)
@@ -252,38 +291,53 @@ static double now_s(void)
     return (double)owt_rt_now_ns() * 1e-9;
 }
 
-/* Receive until the step's answer is complete. 0 ok, 1 timeout/stop, <0 bus error. */
+/* Receive until the step's answer is complete, re-sending the step's frames after each
+ * --retry-ms without it. 0 ok, 1 stop or no answer to step 0, 2 retries exhausted, <0 bus
+ * error. */
 static int wait_answer(struct run *r, unsigned long long step)
 {
-    double t0 = now_s(), last_sync = t0;
+    double t0 = now_s(), attempt = t0, retry_s = r->a.retry_ms * 1e-3;
+    unsigned long long step_retries = 0;
     int fd = owt_bus_pollfd(r->bus);
     for (;;) {
         struct frame f;
         int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0)
-            if (owt_ctl_link_rx(r->link, &f))
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME)
+            if (rc == 0 && owt_ctl_link_rx(r->link, &f))
                 return 0;
-        if (rc != -EAGAIN && rc != OWT_E_BADFRAME)
+        if (rc != -EAGAIN)
             return rc;
         if (stop_sig)
             return 1;
         double t = now_s();
-        if (t - t0 > r->a.timeout_s) {
-            fprintf(stderr, "owt-ctl: no complete answer to SYNC of step %llu within %.3g s\n", step,
-                    r->a.timeout_s);
-            return 1;
-        }
-        if (step == 0 && t - last_sync > 0.5) {
-            struct frame s;
-            owt_ctl_link_sync_frame(r->link, step, 1, &s);
-            rc = send_frame(r, &s);
+        if (t - attempt >= retry_s) {
+            if (step == 0 && t - t0 > r->a.timeout_s) {
+                fprintf(stderr, "owt-ctl: no answer to SYNC of step 0 within %.3g s (is owt-hil run "
+                                "--lockstep on this bus?)\n", r->a.timeout_s);
+                return 1;
+            }
+            if (step > 0 && step_retries >= r->a.retries) {
+                fprintf(stderr, "owt-ctl: lock-step: no complete answer to step %llu after %llu "
+                                "re-sends of %.6g ms: giving up\n", step, step_retries, r->a.retry_ms);
+                return 2;
+            }
+            if (step == 0) {
+                r->startup_resends++; /* the emulator may still be starting */
+            } else {
+                step_retries++;
+                r->retries++;
+            }
+            rc = send_step(r); /* the same bytes: recognised as copies, never applied twice */
             if (rc)
                 return rc;
-            last_sync = t;
+            attempt = t;
         }
+        int wait_ms = (int)ceil((attempt + retry_s - t) * 1e3);
+        if (wait_ms < 1)
+            wait_ms = 1;
         if (fd >= 0) {
             struct pollfd p = {.fd = fd, .events = POLLIN};
-            poll(&p, 1, 50);
+            poll(&p, 1, wait_ms > 50 ? 50 : wait_ms);
         } else {
             struct timespec ts = {0, 1000000};
             nanosleep(&ts, NULL);
@@ -291,23 +345,37 @@ static int wait_answer(struct run *r, unsigned long long step)
     }
 }
 
+/* The safe state, sent once when lock-step gives up: damper off (0 N), pitch held at the
+ * last command, heartbeat state 3 (fault). */
+static void send_safe_state(struct run *r)
+{
+    struct owt_ctl_out safe;
+    memset(&safe, 0, sizeof safe);
+    safe.damper_mode = OWT_CTL_DAMPER_OFF;
+    safe.pitch_cmd_rad = r->ctl.pitch_cmd_rad;
+    struct frame fr[8];
+    size_t n = owt_ctl_link_command_frames(r->link, &safe, fr, 8);
+    for (size_t i = 0; i < n; i++)
+        send_frame(r, &fr[i]);
+    if (owt_ctl_link_heartbeat_frame(r->link, 3, &fr[0]) == 0)
+        send_frame(r, &fr[0]);
+}
+
+/* Compute and send the commands (and the heartbeat when due). Lock-step: they are also
+ * kept as the first frames of the next step (re-sent with its SYNC on a retry). */
 static int control_step(struct run *r, unsigned long long step)
 {
     struct owt_ctl_out out;
     const struct owt_ctl_in *in = owt_ctl_link_input(r->link);
     owt_ctl_step(&r->ctl, in, &out);
-    struct frame fr[8];
+    struct frame *fr = r->step_fr;
     size_t n = owt_ctl_link_command_frames(r->link, &out, fr, 8);
-    for (size_t i = 0; i < n; i++) {
-        int rc = send_frame(r, &fr[i]);
-        if (rc)
-            return rc;
-    }
-    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, 1, &fr[0]) == 0) {
-        int rc = send_frame(r, &fr[0]);
-        if (rc)
-            return rc;
-    }
+    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, 1, &fr[n]) == 0)
+        n++;
+    r->n_step = n;
+    int rc = send_step(r);
+    if (rc)
+        return rc;
     if (r->csv)
         fprintf(r->csv, "%.9g,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                 (double)(step + 1) * r->ctl.p.dt_s, step, in->nacelle_accel_mps2[0],
@@ -320,13 +388,22 @@ static int control_step(struct run *r, unsigned long long step)
 
 static int run_lockstep(struct run *r, unsigned long long *done)
 {
+    r->n_step = 0;
     for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
-        struct frame s;
         owt_ctl_link_begin_step(r->link);
-        owt_ctl_link_sync_frame(r->link, k, 0, &s);
-        int rc = send_frame(r, &s);
+        /* the commands of control_step() went out already; the SYNC completes the step's frames */
+        struct frame *s = &r->step_fr[r->n_step];
+        owt_ctl_link_sync_frame(r->link, k, 0, s);
+        int rc = send_frame(r, s);
+        r->n_step++;
         if (!rc)
             rc = wait_answer(r, k);
+        if (rc == 2) {
+            send_safe_state(r);
+            fprintf(stderr, "owt-ctl: lock-step stopped at step %llu: safe state sent (damper off, "
+                            "pitch held, heartbeat fault)\n", k);
+            return 1;
+        }
         if (!rc)
             rc = control_step(r, k);
         if (rc)
@@ -383,10 +460,12 @@ int main(int argc, char **argv)
         const struct owt_ctl_link_stats *ls = owt_ctl_link_stats(r.link);
         if (!r.a.quiet)
             fprintf(stderr, "owt-ctl: %llu steps (%s, damper %s), rx %llu frames (%llu used, %llu bad "
-                            "CRC, %llu bad length, %llu counter errors)\n",
+                            "CRC, %llu bad length, %llu counter errors, %llu duplicates ignored), "
+                            "tx %llu frames, %llu retries, %llu start-up re-sends\n",
                     done, r.a.lockstep ? "lock-step" : "periodic",
                     owt_ctl_damper_mode_name(r.ctl.p.damper.mode), ls->rx_frames, ls->rx_used,
-                    ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors);
+                    ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates,
+                    r.tx_frames, r.retries, r.startup_resends);
     }
     if (r.csv && fclose(r.csv) && !st) {
         fprintf(stderr, "owt-ctl: writing %s failed\n", r.a.csv);

@@ -90,7 +90,9 @@ static double run(int mode, int n, int tail, int *bad)
     CHECK_EQ_I64(val_mismatch, 0);
     CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_crc, 0);
     CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync, (uint64_t)n);
-    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_counter, 1); /* the one repeated SYNC */
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_counter, 0);
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync_dup, 1); /* the start-up retry: answer re-sent */
+    CHECK_EQ_U64(owt_ctl_link_stats(l)->rx_duplicates, 1); /* its NacAcc frame, recognised */
     CHECK_EQ_U64(owt_emu_counters(r.e)->steps, (uint64_t)n);
     CHECK_EQ_U64(owt_ctl_link_stats(l)->rx_bad_crc, 0);
     CHECK(!(owt_emu_flags(r.e) & OWT_EMU_F_WATCHDOG));

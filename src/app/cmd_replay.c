@@ -267,8 +267,10 @@ int cmd_replay(int argc, char **argv)
     size_t n = 0, n_err = 0;
     int need_fd = 0;
     st = rp_load(&a, &fr, &n, &n_err, &need_fd);
-    if (st)
+    if (st) {
+        free(fr); /* what was read before the bad line */
         return st;
+    }
     struct owt_bus *def = NULL;
     struct owt_bus_opts opts = {.fd = need_fd};
     struct owt_diag d = {0};

@@ -42,6 +42,7 @@ static void usage(FILE *f)
             "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
             "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
             "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
+            "                   [--lockstep-retries N] [--lockstep-timeout-s S]\n"
             "  --config      turbine configuration (default config/default.yaml)\n"
             "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
             "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
@@ -51,14 +52,17 @@ static void usage(FILE *f)
             "  --fault SPEC  KIND:TARGET[,key=value]..., KIND = drop delay repeat corrupt (TX\n"
             "                message by name or id) | freeze noise bias (model output quantity);\n"
             "                keys p= every= ticks= sigma= value= from= until= (docs/bus.md)\n"
-            "  --duration S  simulated seconds (default: until SIGINT/SIGTERM; --afap: config)\n");
+            "  --duration S  simulated seconds, at least one step (default: until SIGINT/SIGTERM;\n"
+            "                --afap: simulation.duration_s, which must then be > 0)\n"
+            "  --lockstep-retries N    stop when one step is re-requested more than N times\n"
+            "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n");
 }
 
 struct run_args {
     struct app_struct_args s;
     const char *bus, *bus_config, *log;
     int fd, mode, fifo;   /* mode -1: from bus.yaml */
-    double period_ms, watchdog_s;
+    double period_ms, watchdog_s, ls_timeout_s, ls_retries;
     size_t n_faults;
     const char *faults[OWT_EMU_MAX_FAULTS];
     char turbine_path[PATH_MAX], bus_path[PATH_MAX + 16];
@@ -123,10 +127,17 @@ static int parse(struct run_args *a, int argc, char **argv)
                 return -1;
             } else
                 a->faults[a->n_faults++] = val;
-        } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") || !strcmp(o, "--fifo")) {
+        } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") || !strcmp(o, "--fifo") ||
+                   !strcmp(o, "--lockstep-retries") || !strcmp(o, "--lockstep-timeout-s")) {
             if (need(argc, argv, i) < 0)
                 return -1;
-            if (!strcmp(o, "--period-ms")) {
+            if (!strcmp(o, "--lockstep-retries")) {
+                if (num(o, argv[++i], 1, 1e9, &a->ls_retries) < 0)
+                    return -1;
+            } else if (!strcmp(o, "--lockstep-timeout-s")) {
+                if (num(o, argv[++i], 0.01, 1e6, &a->ls_timeout_s) < 0)
+                    return -1;
+            } else if (!strcmp(o, "--period-ms")) {
                 if (num(o, argv[++i], 0.01, 10000, &a->period_ms) < 0)
                     return -1;
             } else if (!strcmp(o, "--watchdog-s")) {
@@ -196,8 +207,35 @@ static void ctx_free(struct run_ctx *c)
     owt_cfg_free(&c->turbine);
 }
 
+/* Steps to run: 0 = until SIGINT/SIGTERM, only when no duration applies (real time or
+ * lock-step without --duration). A positive duration is at least one step, never 0 by
+ * rounding. Returns 0, or 2 after printing why. */
+static int steps_for(const struct run_args *a, const struct run_ctx *c,
+                     const struct owt_emu_params *p, uint64_t *max_steps)
+{
+    *max_steps = 0;
+    if (!(a->s.duration_s > 0) && p->mode != OWT_EMU_AFAP)
+        return 0;
+    double dur = a->s.duration_s > 0 ? a->s.duration_s : owt_sim_duration_s(c->sim);
+    if (!(dur > 0)) {
+        fprintf(stderr, "owt-hil run: --afap needs a duration > 0: give --duration S or "
+                        "simulation.duration_s (it is %g, and as fast as possible would never end)\n",
+                dur);
+        return 2;
+    }
+    double n = dur / p->period_s;
+    if (!(n <= 1e15)) {
+        fprintf(stderr, "owt-hil run: --duration %g s is %g steps of %g s: too many\n", dur, n,
+                p->period_s);
+        return 2;
+    }
+    *max_steps = n < 1 ? 1 : (uint64_t)llround(n);
+    return 0;
+}
+
 /* Everything before the loop. Returns 0, 1 (runtime failure) or 2 (bad input). */
-static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p)
+static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p,
+                 uint64_t *max_steps)
 {
     struct owt_diag d;
     memset(&d, 0, sizeof d);
@@ -241,6 +279,10 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         p->watchdog_timeout_s = a->watchdog_s;
     if (a->fifo > 0)
         p->fifo_priority = a->fifo;
+    if (a->ls_retries > 0)
+        p->lockstep_retries = (uint32_t)a->ls_retries;
+    if (a->ls_timeout_s > 0)
+        p->lockstep_timeout_s = a->ls_timeout_s;
     if ((rc = owt_dbc_load(dbc_path, &c->dbc, &d)) < 0)
         return report("DBC", &d, rc), 2;
     if ((rc = owt_cfg_load(map_path, &c->map, &d)) < 0)
@@ -263,6 +305,8 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         return rc;
     owt_sim_plant(c->sim, &c->plant);
     p->period_s = owt_sim_dt_s(c->sim);
+    if ((rc = steps_for(a, c, p, max_steps)) != 0)
+        return rc;
     struct owt_bus_opts bo = {.fd = a->fd, .err_frames = 1};
     if ((rc = owt_bus_open("socketcan", a->bus, &bo, &c->bus, &d)) < 0)
         return report("bus", &d, rc), rc == OWT_E_CONFIG ? 2 : 1;
@@ -288,8 +332,10 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
             p->period_s, k->steps, (double)k->steps * p->period_s);
     fprintf(f, "status: %s\n", rc == 0 ? "ok" : owt_strerror(rc));
 #define P(name) fprintf(f, #name ": %" PRIu64 "\n", k->name)
-    P(tx_frames); P(tx_full); P(tx_errors);
+    P(tx_frames); P(tx_full); P(tx_errors); P(tx_resent); P(tx_withheld);
     P(rx_frames); P(rx_commands); P(cmd_applied); P(rx_sync); P(rx_heartbeat);
+    P(rx_duplicates); P(rx_sync_dup); P(rx_sync_deferred); P(rx_sync_late); P(rx_budget_stops);
+    P(lockstep_stops);
     P(rx_unknown); P(rx_bad_len); P(rx_bad_crc); P(rx_bad_counter);
     P(rx_range_clamped); P(rx_range_rejected); P(rx_nonfinite); P(rx_err_frames); P(rx_bus_errors);
     P(watchdog_trips); P(watchdog_clears);
@@ -298,6 +344,30 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     P(log_dropped);
 #undef P
     fprintf(f, "bus_tx_invalid: %" PRIu64 "\nbus_rx_bad: %" PRIu64 "\n", b->tx_invalid, b->rx_bad);
+    /* the flood figure: every frame offered to the socket is read or dropped by the kernel,
+     * and every frame read is accepted, a duplicate, deferred, rejected for one reason,
+     * of an unknown id or an error frame (each counted once) */
+    uint64_t accepted = k->rx_commands + k->rx_sync + k->rx_heartbeat;
+    uint64_t lockstep = k->rx_duplicates + k->rx_sync_dup + k->rx_sync_deferred + k->rx_sync_late;
+    uint64_t rejected = k->rx_bad_len + k->rx_bad_crc + k->rx_bad_counter + k->rx_range_rejected +
+                        k->rx_nonfinite;
+    fprintf(f, "rx_kernel_dropped: %" PRIu64 "\nrx_offered: %" PRIu64 "\nrx_accepted: %" PRIu64
+               "\nrx_rejected: %" PRIu64 "\n",
+            b->rx_dropped, k->rx_frames + b->rx_dropped, accepted, rejected);
+    fprintf(f, "flood: offered %" PRIu64 " = read %" PRIu64 " + dropped by the kernel %" PRIu64
+               "; read = accepted %" PRIu64 " (commands %" PRIu64 ", sync %" PRIu64
+               ", heartbeat %" PRIu64 ") + lock-step repeats %" PRIu64 " (duplicates %" PRIu64
+               ", sync again %" PRIu64 ", sync deferred %" PRIu64 ", sync after the end %" PRIu64
+               ") + rejected %" PRIu64 " (length %" PRIu64 ", crc %" PRIu64 ", counter %" PRIu64
+               ", range %" PRIu64 ", non-finite %" PRIu64 ") + unknown id %" PRIu64
+               " + error frames %" PRIu64 "%s\n",
+            k->rx_frames + b->rx_dropped, k->rx_frames, b->rx_dropped, accepted, k->rx_commands,
+            k->rx_sync, k->rx_heartbeat, lockstep, k->rx_duplicates, k->rx_sync_dup,
+            k->rx_sync_deferred, k->rx_sync_late, rejected, k->rx_bad_len, k->rx_bad_crc,
+            k->rx_bad_counter, k->rx_range_rejected, k->rx_nonfinite, k->rx_unknown,
+            k->rx_err_frames,
+            accepted + lockstep + rejected + k->rx_unknown + k->rx_err_frames == k->rx_frames
+                ? "" : " (MISMATCH)");
     fprintf(f, "safe_state: %s\n", (owt_emu_flags(c->emu) & OWT_EMU_F_WATCHDOG) ? "yes" : "no");
     if (p->mode != OWT_EMU_REALTIME)
         return;
@@ -326,23 +396,31 @@ int cmd_run(int argc, char **argv)
     if (prc)
         return prc > 0 ? 0 : (usage(stderr), 2);
     resolve_paths(&a);
-    struct run_ctx c;
-    memset(&c, 0, sizeof c);
-    struct owt_emu_params p;
-    int status = setup(&a, &c, &p);
-    if (status) {
-        ctx_free(&c);
-        return status;
-    }
+    /* the stop signals are caught from here on, start-up included: a signal before the loop
+     * lets start-up finish (logs created with their headers), skips the loop and still
+     * prints the summary. They are unblocked in case the parent left them blocked. */
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal; /* no SA_RESTART: poll/nanosleep return, the loop checks */
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    double dur = a.s.duration_s > 0 ? a.s.duration_s
-                 : p.mode == OWT_EMU_AFAP ? owt_sim_duration_s(c.sim) : 0;
-    uint64_t max_steps = dur > 0 ? (uint64_t)llround(dur / p.period_s) : 0;
+    sigset_t ss;
+    sigemptyset(&ss);
+    sigaddset(&ss, SIGINT);
+    sigaddset(&ss, SIGTERM);
+    sigprocmask(SIG_UNBLOCK, &ss, NULL);
+    struct run_ctx c;
+    memset(&c, 0, sizeof c);
+    struct owt_emu_params p;
+    uint64_t max_steps = 0;
+    int status = setup(&a, &c, &p, &max_steps);
+    if (status) {
+        ctx_free(&c);
+        if (run_stop)
+            fprintf(stderr, "owt-hil run: stopped by signal %d during start-up\n", (int)run_stop);
+        return status;
+    }
     struct owt_rt_setup_report rep;
     memset(&rep, 0, sizeof rep);
     if (p.mode == OWT_EMU_REALTIME) { /* before the loop, so the warnings come first */
@@ -359,12 +437,33 @@ int cmd_run(int argc, char **argv)
     fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
             p.mode == OWT_EMU_REALTIME ? "real time" : p.mode == OWT_EMU_LOCKSTEP ? "lock-step" : "as fast as possible",
             a.bus, p.period_s, max_steps ? "until the duration" : "until SIGINT/SIGTERM");
-    int rc = owt_emu_run(c.emu, &run_stop, max_steps, NULL);
+    int rc = run_stop ? 0 : owt_emu_run(c.emu, &run_stop, max_steps, NULL);
+    int frc = owt_emu_finish(c.emu); /* what is still queued is read and counted */
+    if (frc < 0 && frc != OWT_E_BUSDOWN)
+        fprintf(stderr, "owt-hil run: warning: reading the bus's final counters: %s\n",
+                owt_strerror(frc));
     int log_rc = owt_emu_logger_stop(&c.log);
     print_summary(stdout, &c, &p, rc);
     fflush(stdout);
-    if (rc < 0)
+    uint64_t at;
+    int why = owt_emu_stop_reason(c.emu, &at);
+    if (rc < 0 && why == OWT_EMU_STOP_DIVERGED)
+        fprintf(stderr, "owt-hil run: model diverged at t = %.6f s (step %" PRIu64 "): a model "
+                        "output is not finite; nothing of that step was sent but the status, the "
+                        "logs end with the last finite state\n",
+                (double)(at + 1) * p.period_s, at);
+    else if (rc < 0 && why == OWT_EMU_STOP_RETRIES)
+        fprintf(stderr, "owt-hil run: lock-step: step %" PRIu64 " was re-requested more than %u "
+                        "times without completing: stopped in the safe state\n", at,
+                p.lockstep_retries);
+    else if (rc < 0 && why == OWT_EMU_STOP_SILENT)
+        fprintf(stderr, "owt-hil run: lock-step: no SYNC for %g s while waiting for step %" PRIu64
+                        ": the master is gone; stopped in the safe state\n",
+                p.lockstep_timeout_s, at);
+    else if (rc < 0)
         fprintf(stderr, "owt-hil run: stopped: %s\n", owt_strerror(rc));
+    else if (run_stop && owt_emu_counters(c.emu)->steps == 0)
+        fprintf(stderr, "owt-hil run: stopped by signal %d before the first step\n", (int)run_stop);
     if (log_rc < 0)
         fprintf(stderr, "owt-hil run: writing the log failed: %s\n", owt_strerror(log_rc));
     ctx_free(&c);

@@ -20,6 +20,8 @@ endif()
 # plant, test DBC and mapping from tests/bus).
 if(TARGET owt_bus)
   owt_test(ctl_link ${OWT_SOURCE_DIR}/tests/ctl/test_link.c LIBS owt_ctl owt_bus owt_can owt_core)
+  # lock-step over a lossy loopback bus: retries, duplicates, bit-identical outputs
+  owt_test(ctl_link_loss ${OWT_SOURCE_DIR}/tests/ctl/test_link_loss.c LIBS owt_ctl owt_bus owt_can owt_core)
 endif()
 # vcan: closed loop over the bus, resim (match and divergence), canplayer + python-can on our
 # logs, owt-hil replay of the shared logs (tests/ops/closed_loop.sh), one guest boot.

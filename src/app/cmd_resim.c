@@ -8,7 +8,10 @@
  * in-process on the loopback backend, in lock-step, built from the same configuration
  * (--config / --set as for `owt-hil sim`, --dbc, --map, --bus-config): inputs are fed in
  * logged order, every SYNC runs one step, and each logged output is compared (id, flags,
- * length, payload) with the next frame the emulator produced. The first difference is
+ * length, payload) with the next frame the emulator produced. A frame of an output id while
+ * no answer is pending is a received one (flood, other node) and is fed as an input; SYNCs
+ * the emulator deferred are comment lines, skipped like every comment; a duplicate SYNC
+ * makes the in-process emulator re-send its answer as the logged one did. The first difference is
  * printed as step, id, expected and got. Exit 0 match, 1 divergence, 2 bad input. */
 #include <errno.h>
 #include <inttypes.h>
@@ -236,7 +239,10 @@ static int rs_run(struct rs *r)
     int rc;
     while ((rc = owt_canlog_next(r->log, &rec, &d)) == 1) {
         rec.f.t_ns = 0;
-        if (!is_output(r, rec.f.id)) {
+        /* a frame of an output id with no answer pending is a foreign frame the emulator
+         * received (a flood, another node): the logger writes a step's answer right after the
+         * SYNC that caused it, with no received frame in between */
+        if (!is_output(r, rec.f.id) || r->got.n == 0) {
             inputs++;
             if ((rc = owt_bus_send(r->peer, &rec.f)) == 0)
                 rc = rs_pump(r);

@@ -24,6 +24,12 @@ if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
   owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
 endif()
 owt_vcan_test(bus_vcan_lockstep ${OWT_SOURCE_DIR}/tests/bus/vcan_lockstep.sh COUNT 1 TIMEOUT 900)
+# lock-step under a 100 000-frame flood with owt-ctl: retries, exact frame accounting,
+# the same closed loop as without the flood (issue 13)
+owt_vcan_test(bus_vcan_flood ${OWT_SOURCE_DIR}/tests/bus/vcan_flood.sh COUNT 1 TIMEOUT 900)
+# hostile command lines and signals: durations under a tick, a signal during start-up,
+# a diverging model (issue 13)
+owt_vcan_test(bus_vcan_hostile ${OWT_SOURCE_DIR}/tests/bus/vcan_hostile.sh COUNT 1 TIMEOUT 600)
 
 # 60 s of real time at 1 kHz in the guest (reports the histogram): opt-in, not in the
 # default suite (-DOWT_RT_LONG=ON; label slow, so the sanitizer pass skips it too).

@@ -60,6 +60,9 @@ tx:
   - message: EmuRxStat2
     signals: {EmuRxStat2_BadLength: status.rx_bad_len_count, EmuRxStat2_Clamped: status.rx_clamped_count,
               EmuRxStat2_TxDropped: status.tx_full_count}
+  - message: EmuRxStat3
+    signals: {EmuRxStat3_KernelDropped: status.rx_kernel_dropped_count,
+              EmuRxStat3_Read: status.rx_read_count, EmuRxStat3_Repeats: status.rx_repeats_count}
 rx:
   - message: PitchCmd
     signals: {PitchCmd_Mode: pitch_mode_index, PitchCmd_B1: "pitch_cmd_rad[0]",

@@ -24,7 +24,9 @@ tx:
               EmuStep_Overruns: status.overruns_count, EmuRxStat_Unknown: status.rx_unknown_count,
               EmuRxStat_BadCrc: status.rx_bad_crc_count, EmuRxStat_BadCounter: status.rx_bad_counter_count,
               EmuRxStat2_BadLength: status.rx_bad_len_count, EmuRxStat2_Clamped: status.rx_clamped_count,
-              EmuRxStat2_TxDropped: status.tx_full_count}
+              EmuRxStat2_TxDropped: status.tx_full_count,
+              EmuRxStat3_KernelDropped: status.rx_kernel_dropped_count,
+              EmuRxStat3_Read: status.rx_read_count, EmuRxStat3_Repeats: status.rx_repeats_count}
 rx:
   - message: CtlCmd
     signals: {PitchCmd_Mode: pitch_mode_index, PitchCmd_B1: "pitch_cmd_rad[0]",

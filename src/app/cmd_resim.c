@@ -11,7 +11,9 @@
  * length, payload) with the next frame the emulator produced. A frame of an output id while
  * no answer is pending is a received one (flood, other node) and is fed as an input; SYNCs
  * the emulator deferred are comment lines, skipped like every comment; a duplicate SYNC
- * makes the in-process emulator re-send its answer as the logged one did. The first difference is
+ * makes the in-process emulator re-send its answer as the logged one did. The kernel's
+ * receive figures (status.rx_kernel_dropped_count, rx_read_count, rx_repeats_count) cannot be
+ * re-simulated: those signals (and their message's CRC) are left out of the comparison. The first difference is
  * printed as step, id, expected and got. Exit 0 match, 1 divergence, 2 bad input. */
 #include <errno.h>
 #include <inttypes.h>
@@ -24,6 +26,7 @@
 #include "owt/canlog.h"
 #include "owt/cfg.h"
 #include "owt/dbc.h"
+#include "owt/e2e.h"
 #include "owt/paths.h"
 #include "owt/emu.h"
 #include "owt/frame.h"
@@ -160,7 +163,56 @@ struct rs {
     struct rs_queue got;
     uint32_t out_ids[64];
     size_t n_out;
+    /* signals a re-simulation cannot reproduce: the kernel's receive figures (drops, and
+     * read and repeats, which count the SYNCs deferred after drops); compared as zero, with
+     * the CRC byte of their message */
+    size_t n_kf;
+    struct {
+        const struct owt_dbc_message *m;
+        const struct owt_dbc_signal *sig;
+    } kf[16];
 };
+
+static int is_kernel_figure(const char *q)
+{
+    return q && (!strcmp(q, "status.rx_kernel_dropped_count") || !strcmp(q, "status.rx_read_count") ||
+                 !strcmp(q, "status.rx_repeats_count"));
+}
+
+static void kernel_figures(struct rs *r)
+{
+    const struct owt_cfg_node *tx = owt_cfg_child(owt_cfg_root(r->map), "tx");
+    for (size_t i = 0; tx && i < owt_cfg_len(tx); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(tx, i), *sigs = owt_cfg_child(it, "signals");
+        const char *name = owt_cfg_scalar(owt_cfg_child(it, "message"));
+        const struct owt_dbc_message *m = name ? owt_dbc_find_message(r->db, name) : NULL;
+        for (size_t k = 0; m && sigs && k < owt_cfg_len(sigs); k++) {
+            const struct owt_dbc_signal *sg = owt_dbc_find_signal(m, owt_cfg_key_at(sigs, k));
+            if (sg && is_kernel_figure(owt_cfg_scalar(owt_cfg_item(sigs, k))) &&
+                r->n_kf < sizeof r->kf / sizeof r->kf[0]) {
+                r->kf[r->n_kf].m = m;
+                r->kf[r->n_kf++].sig = sg;
+            }
+        }
+    }
+}
+
+/* a and b as compared: the kernel figures and then the CRC of their message zeroed */
+static int same_output(const struct rs *r, const struct frame *a, const struct frame *b)
+{
+    struct frame x = *a, y = *b;
+    const struct owt_dbc_message *m = NULL;
+    for (size_t i = 0; i < r->n_kf; i++)
+        if (r->kf[i].m->id == x.id && x.len >= r->kf[i].m->size_B && y.len >= r->kf[i].m->size_B) {
+            owt_dbc_put_raw(r->kf[i].sig, x.data, x.len, 0);
+            owt_dbc_put_raw(r->kf[i].sig, y.data, y.len, 0);
+            m = r->kf[i].m;
+        }
+    struct owt_e2e_layout lo;
+    if (m && owt_e2e_layout(m, &lo) == 0)
+        x.data[lo.crc_byte] = y.data[lo.crc_byte] = 0;
+    return same_frame(&x, &y);
+}
 
 static int rs_setup(struct rs *r, struct rs_args *a)
 {
@@ -196,6 +248,8 @@ static int rs_setup(struct rs *r, struct rs_args *a)
         rc = owt_emu_create(&s, &r->e, &d);
     if (!rc)
         rc = tx_ids(r->db, owt_cfg_root(r->map), r->out_ids, 64, &r->n_out, &d);
+    if (!rc)
+        kernel_figures(r);
     if (!rc)
         rc = owt_canlog_open(a->log, OWT_CANLOG_AUTO, 0, &r->log, &d);
     if (rc) {
@@ -261,7 +315,7 @@ static int rs_run(struct rs *r)
                    "nothing\n", step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt);
             return 1;
         }
-        if (!same_frame(&rec.f, &g)) {
+        if (!same_output(r, &rec.f, &g)) {
             fmt(&g, g_txt, sizeof g_txt);
             printf("resim: diverged at step %" PRIu64 " (log line %d): id %03X: expected %s, got %s\n",
                    step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt, g_txt);

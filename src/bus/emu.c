@@ -173,6 +173,11 @@ static double qval(const struct owt_emu *e, int q)
     case Q_ST_WATCHDOG: return e->safe ? 1.0 : 0.0;
     case Q_ST_LATE_MAX_US: return (double)e->hist.max_ns * 1e-3;
     case Q_ST_CMD_APPLIED: return (double)e->c.cmd_applied;
+    /* the receive figure (docs/bus.md 4.7): kernel drops as of the last frame read */
+    case Q_ST_RX_KERNEL_DROPPED: return (double)owt_bus_stats(e->bus)->rx_dropped;
+    case Q_ST_RX_READ: return (double)e->c.rx_frames;
+    case Q_ST_RX_REPEATS:
+        return (double)(e->c.rx_duplicates + e->c.rx_sync_dup + e->c.rx_sync_deferred);
     }
     return 0;
 }

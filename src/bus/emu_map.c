@@ -46,6 +46,8 @@ static const struct {
     {"status.mode_code", Q_ST_MODE}, {"status.damper_mode_index", Q_ST_DAMPER_MODE},
     {"status.rx_bad_crc_count", Q_ST_RX_BAD_CRC}, {"status.rx_bad_counter_count", Q_ST_RX_BAD_COUNTER},
     {"status.rx_bad_len_count", Q_ST_RX_BAD_LEN}, {"status.rx_clamped_count", Q_ST_RX_CLAMPED},
+    {"status.rx_kernel_dropped_count", Q_ST_RX_KERNEL_DROPPED}, {"status.rx_read_count", Q_ST_RX_READ},
+    {"status.rx_repeats_count", Q_ST_RX_REPEATS},
 };
 
 static const struct {

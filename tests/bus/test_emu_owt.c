@@ -47,9 +47,10 @@ int main(void)
     struct rig r;
     struct owt_emu_params p = params();
     CHECK_OK(open_owt(&r, &p));
-    /* step 0: 11 sensor frames (10 ms) + 4 status frames (100 ms); step 1: the 11 only */
+    /* step 0: 11 sensor frames (10 ms) + 5 status frames (100 ms); step 1: the 11 only */
     CHECK_OK(owt_emu_step(r.e));
-    CHECK_EQ_I64(drain_peer(&r, last, 0x800), 15);
+    CHECK_EQ_I64(drain_peer(&r, last, 0x800), 16);
+    CHECK_NEAR(sig_of(&r, &last[0x304], "EmuRxStat3_KernelDropped"), 0, 0);
     CHECK_OK(owt_emu_step(r.e));
     CHECK_EQ_I64(drain_peer(&r, last, 0x800), 11);
     CHECK_NEAR(sig_of(&r, &last[0x300], "EmuStatus_Mode"), 3, 0); /* as fast as possible */

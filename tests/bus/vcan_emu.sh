@@ -21,7 +21,7 @@ py() { python3 "$src/tests/bus/owtbus.py" "$@"; }
 sumval() { sed -n "s/^$2: //p" "$1"; }
 
 # ---- 1. periodic frames at the DBC's cycle times ----
-n_expect=$((200 * 11 + 20 * 4))
+n_expect=$((200 * 11 + 20 * 5))
 # -r: a large receive buffer, so that a descheduled candump loses nothing
 candump -L -r 8000000 -n $n_expect -T 30000 vcan0 >"$tmp/dump" &
 dump=$!
@@ -34,6 +34,7 @@ expect_eq "NacAccel frames" "$(grep -c ' 200#' "$tmp/dump")" 200
 expect_eq "DamperForce frames" "$(grep -c ' 20A#' "$tmp/dump")" 200
 expect_eq "EmuStatus frames" "$(grep -c ' 300#' "$tmp/dump")" 20
 expect_eq "EmuRxStat2 frames" "$(grep -c ' 303#' "$tmp/dump")" 20
+expect_eq "EmuRxStat3 frames" "$(grep -c ' 304#' "$tmp/dump")" 20
 cut -d' ' -f3 "$tmp/dump" >"$tmp/wire"
 cut -d' ' -f3 "$tmp/run.log" >"$tmp/logged"
 expect_file_eq "on the wire == logged" "$tmp/wire" "$tmp/logged"

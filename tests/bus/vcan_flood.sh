@@ -80,6 +80,10 @@ unknown=$(sumval "$S" rx_unknown) badlen=$(sumval "$S" rx_bad_len) badcrc=$(sumv
 expect_eq "rejected: wrong length + bad CRC + unknown id + dropped >= the flood" \
   $((unknown + badlen + badcrc + drop_n >= 100000)) 1
 expect_eq "no command rejected for its counter" "$(sumval "$S" rx_bad_counter)" 0
+# the drops are on the bus too: the last EmuRxStat3 of the run (every 100 ms) carries them
+st3=$(grep ' 304#' "$tmp/flood.log" | tail -n 1 | sed 's/.*#//')
+kd=$((16#${st3:6:2}${st3:4:2}))
+[[ -n $st3 ]] && ((kd > 0 && kd <= drop_n)) && ok || bad "EmuRxStat3_KernelDropped: '$st3' ($kd of $drop_n)"
 # determinism: the closed loop saw the same plant and gave the same commands
 expect_file_eq "owt-ctl per-step CSV, flooded vs clean" "$tmp/flood.csv" "$tmp/clean.csv"
 expect_file_eq "applied commands, flooded vs clean" "$tmp/flood.log.cmd.csv" "$tmp/clean.log.cmd.csv"

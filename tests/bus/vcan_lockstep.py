@@ -65,7 +65,7 @@ def run(tag, damper_on, pause, tmp):
                                  data=tx.damper(force)))
             # (the damper is switched on with --set turbine.damper.enabled=true)
         bus.send(can.Message(arbitration_id=0x080, is_extended_id=False, data=tx.sync(k)))
-        last = 0x303 if k % 10 == 0 else 0x20A  # the step's answer ends with this frame
+        last = 0x304 if k % 10 == 0 else 0x20A  # the step's answer ends with this frame
         while True:
             m = bus.recv(timeout=30)
             if m is None:

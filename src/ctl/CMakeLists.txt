@@ -29,3 +29,10 @@ owt_vcan_test(ops_closed_loop ${OWT_SOURCE_DIR}/tests/ops/closed_loop.sh COUNT 2
 # vcan: the damper matrix (--quick: off/passive/active, parked rotor in 30 m/s turbulence,
 # the reduction asserted from metrics.csv) and the lock-step free decay, one guest boot.
 owt_vcan_test(ops_experiment_damper ${OWT_SOURCE_DIR}/tests/ops/experiment.sh COUNT 1)
+# owt-hil replay of a log whose third line is malformed: exit 2, and (under ASan) no leak of
+# the frames read before it (issue 13, item 12)
+if(TARGET owt-hil)
+  add_test(NAME ops_replay_bad_log
+    COMMAND bash -c "\"$0\" replay \"$1\" --bus vcan0 --backend loop; test $? -eq 2"
+            $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR}/tests/ops/replay_bad.log)
+endif()

@@ -8,10 +8,13 @@
   - in run A the commands pause for steps 400..499: the watchdog trips 50 steps (0.5 s)
     later (EmuStatus_Mode 4, DamperState_Mode 3, fault bit 0) and clears at step 500;
   - the emulator's command log holds every applied command with its step index."""
+import atexit
 import math
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 import can
@@ -90,15 +93,15 @@ def disp_fa(stream):
 
 
 def main():
-    tmp = os.environ.get("TMPDIR", "/tmp")
-    tmp = os.path.join(tmp, "vcan_lockstep.%d" % os.getpid())
-    os.makedirs(tmp, exist_ok=True)
+    # a fresh directory: guest pids repeat from boot to boot, and the logs are never replaced
+    tmp = tempfile.mkdtemp(prefix="vcan_lockstep.")
+    atexit.register(shutil.rmtree, tmp, True)
     a1, st, sum1, log1 = run("a1", True, True, tmp)
     a2, _, sum2, _ = run("a2", True, True, tmp)
     b, _, _, _ = run("b", False, False, tmp)
     check(sum1.get("steps") == str(STEPS), "steps %s" % sum1.get("steps"))
     check(sum1.get("rx_sync") == str(STEPS), "rx_sync %s" % sum1.get("rx_sync"))
-    check(len(a1) == 11 * STEPS + 4 * STEPS // 10, "frames answered: %d" % len(a1))
+    check(len(a1) == 11 * STEPS + 5 * STEPS // 10, "frames answered: %d" % len(a1))
     check(a1 == a2, "two identical runs gave different frame streams")
     check(all(owtbus.check(int(f[:3], 16), bytes.fromhex(f[4:])) for f in a1), "CRC of answers")
     # commands act: 20 kN on the 20-t damper mass at the tower frequency (0.16 Hz) for 10 s

@@ -27,9 +27,20 @@ water_density_kgpm3: 1025.0
 added_mass_coef: 1.0          # turbine.csv morison_Ca (HydroDyn); on the column mudline..MSL
 flooded_to_m: 0.0             # turbine.csv monopile_flooded_to
 drivetrain_inertia_kgm2: 707394892.2   # rotor + generator about the shaft (turbine.csv)
+# The RNA as a rigid body on the tower top (docs/model.md 2a): the points above the top
+# translate and rotate with the tower-top slope, with their CM offsets from the yaw axis
+# (x downwind, y to the left) and inertias about their CM; the rotor apex sits hub_x_m
+# from the yaw axis. false: the paper's point masses on the tower axis (config/paper/).
+rna_rigid: true
+hub_x_m: -14.0                # turbine.csv overhang_horizontal (upwind); apex 5.614 m above the top
 lumped_masses:
-  - {name: nacelle, mass_kg: 821239.8005, z_m: 168.6508}   # nacelle_mass at tower top + nacelle_cm_z
-  - {name: hub, mass_kg: 120447.7022, z_m: 170.0}
+  # turbine.csv nacelle_mass, nacelle_cm_x / _y / _z (ElastoDyn NacCMxn/yn/zn above the top),
+  # nacelle_inertia_cm_xx / _yy (windIO system_inertia about the nacelle CM)
+  - {name: nacelle, mass_kg: 821239.8005, z_m: 168.6508, x_m: -5.847042766, y_m: -0.1665313909,
+     inertia_xx_kgm2: 11242533.97, inertia_yy_kgm2: 14539734.27}
+  # turbine.csv hub_mass at the apex, hub_inertia_transverse (its spin inertia is part of
+  # drivetrain_inertia_kgm2, which rides the roll)
+  - {name: hub, mass_kg: 120447.7022, z_m: 170.0, x_m: -14.0, inertia_yy_kgm2: 1198002.426}
   - {name: yaw_bearing, mass_kg: 28740.99049, z_m: 164.386}
   - {name: transition_piece, mass_kg: 100000.0, z_m: 15.0}
 # Structural damping of the first tower mode (full system, docs/design.md 5: ~0.1 %) and blades.

@@ -5,7 +5,7 @@
 # schedule's pitch for the mean wind (simulation.schedule_wind_mps), as the paper's constant
 # rotor speed; no pitch controller. Per case (config/paper/cases.csv): wind speed by --set,
 # fixed base / soil damping by --fixed-base / --soil-damping. docs/paper-reproduction.md.
-turbine: !include ../turbine.yaml
+turbine: !include turbine.yaml    # the paper's point-mass RNA
 soil: !include ../soil_silty_clay_weak.yaml
 waves: !include waves.yaml      # the paper's C_M 1.0, C_D 0.6, Wheeler stretching
 aero: !include ../aero.yaml

@@ -57,9 +57,14 @@ struct owt_model_seg {
     double wall_thickness_m;
 };
 
-struct owt_model_point {             /* lumped mass on the column axis */
+struct owt_model_point {             /* lumped mass (a rigid body above the tower top) */
     double mass_kg;
     double z_m;                      /* above MSL */
+    /* With rna_rigid, a point above the tower top is a rigid body on it: its CM offset from
+     * the yaw axis (x downwind, y; z is z_m) and its inertia about its CM (tower-top axes:
+     * xx roll, yy pitch). Ignored (on the axis, no inertia) otherwise. */
+    double x_m, y_m;
+    double inertia_xx_kgm2, inertia_yy_kgm2;
 };
 
 struct owt_model_params {
@@ -91,6 +96,13 @@ struct owt_model_params {
     double azimuth0_rad;
     int rotor_speed_dof;
     double drivetrain_inertia_kgm2;              /* rotor + generator about the shaft */
+    /* The RNA as a rigid body on the tower top (docs/model.md 2a): the points above the
+     * top and the rotor translate and rotate with the tower-top slope (CM offsets, the
+     * overhang, their inertias, the overhang's gravity moment), the rotor's transverse and
+     * polar inertia ride the slope, and the aero torque reaches the side-side coordinates.
+     * 0: the paper's point masses on the tower axis. */
+    int rna_rigid;
+    double hub_x_m;          /* rotor apex from the yaw axis, + downwind (upwind overhang < 0) */
     /* lumped masses (nacelle, hub, yaw bearing, transition piece) */
     size_t n_point;
     struct owt_model_point point[OWT_MODEL_MAX_POINTS];

@@ -19,7 +19,8 @@
 #include "owt/wave.h"
 
 #define NF OWT_MODEL_NF
-#define NBC 8 /* non-zero A columns per blade */
+#define NBC 8 /* non-zero A columns per blade (the paper's kinematics) */
+#define NBC_RNA 12 /* with the RNA rotation: + r cos(psi) e_x (q7, q11), -/+ r e_t (q8, q12) */
 
 struct colpt {          /* one quadrature point of the column */
     double z_m;         /* above MSL */
@@ -31,9 +32,10 @@ struct colpt {          /* one quadrature point of the column */
 
 /* Column vectors of blade j's A (and dA/dt, B, dB/dt), the dofs and span bases. */
 struct bcols {
-    int dof[NBC];
-    int bas[NBC];
-    double a[NBC][3], ad[NBC][3], b[NBC][3], bd[NBC][3];
+    int n;                /* columns in use: NBC or NBC_RNA */
+    int dof[NBC_RNA];
+    int bas[NBC_RNA];
+    double a[NBC_RNA][3], ad[NBC_RNA][3], b[NBC_RNA][3], bd[NBC_RNA][3];
     double c[3], cd[3];   /* basis r */
     double er[3], et[3];
 };
@@ -54,6 +56,14 @@ struct owt_model {
     double phi_tip;             /* phi1 at the top of the flexible member */
     double h_hub_m;             /* hub above the pile tip */
     double ax_hub[NF], ay_hub[NF];
+    /* rigid RNA (p.rna_rigid): tower-top slope rows (dx/dz, dy/dz at the top), the rotor
+     * apex offset from the tower top, the overhang's constant gravity force and section
+     * moments, the spin inertia besides the blades (hub, generator) riding the roll */
+    double sx[NF], sy[NF];
+    double hub_dx_m, hub_dz_m;
+    double f_grav0[NF];
+    double sec_M0[2][2];
+    double j_spin_extra_kgm2;
     double L_flex_m, L_blade_m;
     double k77_el, k88_el, m77_tot, m88_tot;
     /* column quadrature (for outputs) */
@@ -330,6 +340,7 @@ static void blade_cols(const struct owt_model *m, int j, double psi, double w, d
     const int dofs[NBC] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_X, OWT_DOF_PILE_RX, OWT_DOF_TWR_SS,
                            OWT_DOF_PILE_Y, OWT_DOF_PILE_RY, OWT_DOF_FLAP1 + j, OWT_DOF_EDGE1 + j};
     memcpy(bc->dof, dofs, sizeof dofs);
+    bc->n = NBC;
     bc->a[0][0] = ph;
     bc->a[1][0] = 1.0;
     bc->a[2][0] = h;
@@ -346,6 +357,37 @@ static void blade_cols(const struct owt_model *m, int j, double psi, double w, d
         bc->bd[7][k] = -wd * er[k] - w * w * et[k];
         bc->c[k] = w * et[k];
         bc->cd[k] = wd * et[k] - w * w * er[k];
+    }
+    if (!m->p.rna_rigid)
+        return;
+    /* the rotor rotates with the tower-top slope: a point at (dx, 0, dz) + r e_r from the
+     * top moves s_x (dz + r cos psi, 0, -dx) + s_y (0, dz, 0) - s_y r e_t (docs/model.md 2a);
+     * the pile-rotation rows already carry the full height (h) */
+    const double s7 = m->sx[OWT_DOF_TWR_FA], s8 = m->sy[OWT_DOF_TWR_SS];
+    const double dx = m->hub_dx_m, dz = m->hub_dz_m;
+    bc->a[0][0] += s7 * dz;
+    bc->a[0][2] = -s7 * dx;
+    bc->a[2][2] = -dx;           /* q11: s_x = 1 */
+    bc->a[3][1] += s8 * dz;
+    bc->n = NBC_RNA;
+    const int rd[4] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_RX, OWT_DOF_TWR_SS, OWT_DOF_PILE_RY};
+    const double sc[4] = {s7, 1.0, -s8, 1.0}; /* q12: s_y = -1, times -e_t */
+    for (int c = 0; c < 4; c++) {
+        const int k = 8 + c;
+        bc->dof[k] = rd[c];
+        bc->bas[k] = 1;
+        const double f = sc[c];
+        if (c < 2) { /* f cos(psi) e_x */
+            bc->a[k][0] = f * cp;
+            bc->ad[k][0] = bc->b[k][0] = -f * w * sp;
+            bc->bd[k][0] = -f * (wd * sp + w * w * cp);
+        } else {     /* f e_t */
+            for (int i = 0; i < 3; i++) {
+                bc->a[k][i] = f * et[i];
+                bc->ad[k][i] = bc->b[k][i] = -f * w * er[i];
+                bc->bd[k][i] = -f * (wd * er[i] + w * w * et[i]);
+            }
+        }
     }
 }
 
@@ -379,9 +421,34 @@ static void blade_const(struct owt_model *m, double *M)
 }
 
 /* Add blade j's azimuth-dependent contributions to the full M, C, K and forcing f. */
+/* With the RNA rotation: every pair with a turning column (7..11), in full. */
+static void blade_assemble_rna(struct owt_model *m, const struct bcols *bc, double *M, double *C,
+                               double *K)
+{
+    for (int k = 0; k < bc->n; k++) {
+        const int dk = bc->dof[k];
+        for (int l = 0; l < bc->n; l++) {
+            if (k < 7 && l < 7)
+                continue; /* constant pair: M in Mc, no C, K */
+            const int dl = bc->dof[l];
+            const double I = m->I[bc->bas[k]][bc->bas[l]];
+            if (!(k == 7 && l == 7))
+                M[dk * NF + dl] += dot3(bc->a[k], bc->a[l]) * I;
+            C[dk * NF + dl] += (dot3(bc->ad[k], bc->a[l]) + dot3(bc->a[k], bc->ad[l]) +
+                                dot3(bc->a[k], bc->b[l]) - dot3(bc->b[k], bc->a[l])) * I;
+            K[dk * NF + dl] += (dot3(bc->ad[k], bc->b[l]) + dot3(bc->a[k], bc->bd[l]) -
+                                dot3(bc->b[k], bc->b[l])) * I;
+        }
+    }
+}
+
 static void blade_assemble(struct owt_model *m, int j, const struct bcols *bc, double w, double *M,
                            double *C, double *K, double *f)
 {
+    if (m->p.rna_rigid) {
+        blade_assemble_rna(m, bc, M, C, K);
+        goto forcing;
+    }
     /* k < 7, l = 7 (ad_k = b_k = bd_k = 0): M a_k.a_7, C a_k.(ad_7 + b_7), K a_k.bd_7;
      * k = 7, l < 7: M only (ad_7 = b_7 cancel in C; b_l = bd_l = 0 in K); k = l = 7: C and K
      * in full (M constant). */
@@ -401,7 +468,8 @@ static void blade_assemble(struct owt_model *m, int j, const struct bcols *bc, d
         K[d7 * NF + d7] += (dot3(bc->ad[7], bc->b[7]) + dot3(bc->a[7], bc->bd[7]) -
                             dot3(bc->b[7], bc->b[7])) * I;
     }
-    for (int k = 0; k < NBC; k++) {
+forcing:
+    for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k], fk = bc->bas[k];
         const double Ir = m->I[fk][1];
         f[dk] -= (dot3(bc->ad[k], bc->c) + dot3(bc->a[k], bc->cd) - dot3(bc->b[k], bc->c)) * Ir;
@@ -556,6 +624,27 @@ static void point_rows(const struct owt_model *m, double z, double *ax, double *
     ay[OWT_DOF_PILE_RY] = -zt;
 }
 
+/* Rows of a lumped point: on the axis (point_rows), or with the rigid RNA a body on the
+ * tower top when above it: offset (x, y, dz) from the top, so x and y rows gain dz times
+ * the slope and the vertical row is -x s_x - y s_y. az may be NULL. Returns 1 for a rigid
+ * body on the top. */
+static int rigid_rows(const struct owt_model *m, const struct owt_model_point *pt, double *ax,
+                      double *ay, double *az)
+{
+    point_rows(m, pt->z_m, ax, ay);
+    if (az)
+        memset(az, 0, NF * sizeof *az);
+    if (!m->p.rna_rigid || pt->z_m < m->p.z_tower_top_m - 1e-9)
+        return 0;
+    const double dz = pt->z_m - m->p.z_tower_top_m;
+    ax[OWT_DOF_TWR_FA] += dz * m->sx[OWT_DOF_TWR_FA];
+    ay[OWT_DOF_TWR_SS] += dz * m->sy[OWT_DOF_TWR_SS];
+    if (az)
+        for (int k = 0; k < NF; k++)
+            az[k] = -pt->x_m * m->sx[k] - pt->y_m * m->sy[k];
+    return 1;
+}
+
 static void build_sections(struct owt_model *m)
 {
     const struct owt_model_params *p = &m->p;
@@ -581,19 +670,29 @@ static void build_sections(struct owt_model *m)
                 PY[k] += c->wsteel_kg * (c->ay[k] - ays[k]);
             }
         }
-        double ax[NF], ay[NF];
+        double ax[NF], ay[NF], az[NF];
+        m->sec_M0[s][0] = m->sec_M0[s][1] = 0.0;
         for (size_t i = 0; i < p->n_point; i++) {
             const struct owt_model_point *pt = &p->point[i];
             if (pt->z_m <= zs)
                 continue;
-            point_rows(m, pt->z_m, ax, ay);
+            const int rb = rigid_rows(m, pt, ax, ay, az);
+            const double x = rb ? pt->x_m : 0.0, y = rb ? pt->y_m : 0.0;
+            const double jxx = rb ? pt->inertia_xx_kgm2 : 0.0, jyy = rb ? pt->inertia_yy_kgm2 : 0.0;
+            /* M_fa = sum (z - zs) F_x - x F_z, M_ss = sum (z - zs) F_y - y F_z with the
+             * inertial forces -m a, the weight -m g e_z and the body's -J (rotation)'' */
             for (int k = 0; k < NF; k++) {
-                SX[k] += pt->mass_kg * (pt->z_m - zs) * ax[k];
-                SY[k] += pt->mass_kg * (pt->z_m - zs) * ay[k];
+                SX[k] += pt->mass_kg * ((pt->z_m - zs) * ax[k] - x * az[k]) + jyy * m->sx[k];
+                SY[k] += pt->mass_kg * ((pt->z_m - zs) * ay[k] - y * az[k]) + jxx * m->sy[k];
                 PX[k] += pt->mass_kg * (ax[k] - axs[k]);
                 PY[k] += pt->mass_kg * (ay[k] - ays[k]);
             }
+            m->sec_M0[s][0] += pt->mass_kg * p->g_mps2 * x;
+            m->sec_M0[s][1] += pt->mass_kg * p->g_mps2 * y;
         }
+        if (p->rna_rigid && p->rotor) /* the hub and generator spin inertia rides the roll */
+            for (int k = 0; k < NF; k++)
+                SY[k] += m->j_spin_extra_kgm2 * m->sy[k];
         if (p->damper && p->damper_z_m > zs) {
             point_rows(m, p->damper_z_m, ax, ay);
             ax[OWT_DOF_DAMPER_X] = 1.0;
@@ -635,6 +734,19 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
     m->h_hub_m = p->z_hub_m - p->z_tip_m;
     m->phi_tip = owt_model_shape(p->tower_shape_coef, 1.0, NULL, NULL);
     point_rows(m, p->z_hub_m, m->ax_hub, m->ay_hub);
+    if (p->rna_rigid) {
+        double d1;
+        owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL);
+        m->sx[OWT_DOF_TWR_FA] = d1 / m->L_flex_m;
+        m->sx[OWT_DOF_PILE_RX] = 1.0;
+        m->sy[OWT_DOF_TWR_SS] = d1 / m->L_flex_m;
+        m->sy[OWT_DOF_PILE_RY] = -1.0;
+        m->hub_dx_m = p->hub_x_m;
+        m->hub_dz_m = p->z_hub_m - p->z_tower_top_m;
+        /* the hub (apex) point: outputs, hub force, aero hub velocity */
+        m->ax_hub[OWT_DOF_TWR_FA] += m->hub_dz_m * m->sx[OWT_DOF_TWR_FA];
+        m->ay_hub[OWT_DOF_TWR_SS] += m->hub_dz_m * m->sy[OWT_DOF_TWR_SS];
+    }
     int rc;
     if (p->rotor && (rc = blade_integrals(m, d)))
         goto fail;
@@ -642,11 +754,38 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
         goto fail;
     m->k77_el = m->K0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA];
     m->k88_el = m->K0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS];
-    double ax[NF], ay[NF];
+    double ax[NF], ay[NF], az[NF];
     for (size_t i = 0; i < p->n_point; i++) {
-        point_rows(m, p->point[i].z_m, ax, ay);
-        add_outer(m->M0, ax, ax, p->point[i].mass_kg);
-        add_outer(m->M0, ay, ay, p->point[i].mass_kg);
+        const struct owt_model_point *pt = &p->point[i];
+        const int rb = rigid_rows(m, pt, ax, ay, az);
+        add_outer(m->M0, ax, ax, pt->mass_kg);
+        add_outer(m->M0, ay, ay, pt->mass_kg);
+        if (!rb)
+            continue;
+        /* rigid body on the top: vertical motion of the offset CM, rotary inertia, the
+         * overhang's weight (Q = m g (x s_x + y s_y)) and, with P-delta, the pendulum
+         * -m g dz (s_x s_x' + s_y s_y') of a CM dz above the top */
+        add_outer(m->M0, az, az, pt->mass_kg);
+        add_outer(m->M0, m->sx, m->sx, pt->inertia_yy_kgm2);
+        add_outer(m->M0, m->sy, m->sy, pt->inertia_xx_kgm2);
+        for (int k = 0; k < NF; k++)
+            m->f_grav0[k] += pt->mass_kg * p->g_mps2 * (pt->x_m * m->sx[k] + pt->y_m * m->sy[k]);
+        if (p->p_delta) {
+            const double w = pt->mass_kg * p->g_mps2 * (pt->z_m - p->z_tower_top_m);
+            add_outer(m->K0, m->sx, m->sx, -w);
+            add_outer(m->K0, m->sy, m->sy, -w);
+        }
+    }
+    if (p->rna_rigid && p->rotor) {
+        /* the spin inertia besides the blades' own (hub, generator: the drivetrain total
+         * minus 3 int m r^2) rides the roll like the blades; the blades' pendulum */
+        m->j_spin_extra_kgm2 = fmax(0.0, p->drivetrain_inertia_kgm2 - 3.0 * m->I[1][1]);
+        add_outer(m->M0, m->sy, m->sy, m->j_spin_extra_kgm2);
+        if (p->p_delta) {
+            const double w = 3.0 * m->I[0][0] * p->g_mps2 * m->hub_dz_m;
+            add_outer(m->K0, m->sx, m->sx, -w);
+            add_outer(m->K0, m->sy, m->sy, -w);
+        }
     }
     if (p->damper) {
         point_rows(m, p->damper_z_m, ax, ay);
@@ -922,6 +1061,10 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
         double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
         wd = (ta - m->in.gen_torque_Nm) / m->p.drivetrain_inertia_kgm2;
     }
+    if (m->p.rna_rigid)
+        for (int k = 0; k < NF; k++) /* the overhang's weight; the spin-up of the hub and
+                                       * generator inertia reacting on the roll */
+            m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
     struct bcols *bcs = m->bcs;
     if (m->p.rotor)
         for (int j = 0; j < 3; j++) {
@@ -947,7 +1090,7 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
             for (int j = 0; j < 3; j++) {
                 const struct bcols *bc = &bcs[j];
                 const double *sn = m->asum_n[j], *st = m->asum_t[j];
-                for (int k = 0; k < NBC; k++) {
+                for (int k = 0; k < bc->n; k++) {
                     const int b = bc->bas[k];
                     f[bc->dof[k]] += bc->a[k][0] * sn[b] + dot3(bc->a[k], bc->et) * st[b];
                 }
@@ -1149,7 +1292,7 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
     const struct bcols *bc = &m->bcs[j];
     const double *q = m->q_full, *qd = m->qd_full, *qdd = m->qdd_full;
     double S0[3] = {0}, S1[3] = {0};
-    for (int k = 0; k < NBC; k++) {
+    for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k], fk = bc->bas[k];
         for (int c = 0; c < 3; c++) {
             double v = bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] + bc->bd[k][c] * q[dk];
@@ -1182,10 +1325,25 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
         cross3(bc->er, Fr, m1);
         cross3(ez, F1, m2);
     }
+    /* with the rigid RNA the rotor apex sits hub_dx_m along x: (dx e_x) x (F - S0) */
+    double t3[3] = {0, 0, 0};
+    if (m->p.rna_rigid && m->hub_dx_m != 0.0) {
+        const double ex[3] = {1, 0, 0};
+        double F1[3] = {0, 0, 0}, D[3];
+        if (m->aero_valid) {
+            const double *sn = m->asum_n[j], *st = m->asum_t[j];
+            for (int c = 0; c < 3; c++)
+                F1[c] = st[0] * bc->et[c];
+            F1[0] += sn[0];
+        }
+        for (int c = 0; c < 3; c++)
+            D[c] = m->hub_dx_m * (F1[c] - S0[c]);
+        cross3(ex, D, t3);
+    }
     for (int s = 0; s < 2; s++) {
         const double H = m->p.z_hub_m - m->sec_z[s];
         for (int c = 0; c < 3; c++)
-            Mv[s][c] += m1[c] + H * m2[c] - (H * t1[c] + t2[c]);
+            Mv[s][c] += m1[c] + H * m2[c] - (H * t1[c] + t2[c]) + t3[c];
     }
 }
 
@@ -1249,6 +1407,13 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         ss += m->in.hub_force_N[1] * (m->p.z_hub_m - zs);
         fa += Mv[s][1];
         ss -= Mv[s][0];
+        if (m->p.rna_rigid) {
+            double wd = 0.0;
+            if (m->p.rotor && m->p.rotor_speed_dof)
+                wd = xd[2 * m->n + 1];
+            fa += m->sec_M0[s][0];
+            ss += m->sec_M0[s][1] + m->j_spin_extra_kgm2 * wd;
+        }
         mfa[s] = fa;
         mss[s] = ss;
     }

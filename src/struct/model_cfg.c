@@ -129,6 +129,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         (rc = get_bool_opt(n, "blade_gravity", &p->blade_gravity, d)) ||
         (rc = get_bool_opt(n, "p_delta", &p->p_delta, d)) ||
         (rc = get_bool_opt(n, "rotor", &p->rotor, d)) ||
+        (rc = get_bool_opt(n, "rna_rigid", &p->rna_rigid, d)) ||
+        (rc = get_d(n, "hub_x_m", &p->hub_x_m, -100, 100, d)) ||
         (rc = get_shape(n, "tower_shape_coef", p->tower_shape_coef, d)) ||
         (rc = get_shape(n, "flap_shape_coef", p->flap_shape_coef, d)) ||
         (rc = get_shape(n, "edge_shape_coef", p->edge_shape_coef, d)))
@@ -240,7 +242,11 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
             struct owt_model_point *pt = &p->point[p->n_point++];
             if ((rc = owt_cfg_get_string(it, "name", OWT_CFG_OPTIONAL, "", &nm, d)) ||
                 (rc = owt_cfg_get_double(it, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e9, &pt->mass_kg, d)) ||
-                (rc = owt_cfg_get_double(it, "z_m", OWT_CFG_REQUIRED, 0, -1e3, 1e3, &pt->z_m, d)))
+                (rc = owt_cfg_get_double(it, "z_m", OWT_CFG_REQUIRED, 0, -1e3, 1e3, &pt->z_m, d)) ||
+                (rc = get_d(it, "x_m", &pt->x_m, -100, 100, d)) ||
+                (rc = get_d(it, "y_m", &pt->y_m, -100, 100, d)) ||
+                (rc = get_d(it, "inertia_xx_kgm2", &pt->inertia_xx_kgm2, 0, 1e12, d)) ||
+                (rc = get_d(it, "inertia_yy_kgm2", &pt->inertia_yy_kgm2, 0, 1e12, d)))
                 return rc;
         }
     }

@@ -9,6 +9,7 @@
 #include "check.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
+#include "owt/model.h"
 #include "owt/simulator.h"
 
 /* sets: NULL-terminated "key=value" list (or NULL); o: NULL for the defaults. */
@@ -34,6 +35,28 @@ static inline struct owt_sim *sim_fixture(const char *const *sets, const struct 
         fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
     owt_cfg_free(&c);
     return s;
+}
+
+/* The static moment of the overhanging RNA's weight about a section below the tower top
+ * (docs/model.md 2a): g sum m x (fore-aft) and g sum m y (side-side, M_ss = -M_x) of the
+ * points above the top and the blades at the apex; 0 without turbine.rna_rigid. */
+static inline void sim_fixture_overhang(const struct owt_model_params *p, double *mfa_Nm,
+                                        double *mss_Nm)
+{
+    double mx = 0, my = 0, mb = 0;
+    if (p->rna_rigid) {
+        for (size_t i = 0; i < p->n_point; i++)
+            if (p->point[i].z_m > p->z_tower_top_m - 1e-9) {
+                mx += p->point[i].mass_kg * p->point[i].x_m;
+                my += p->point[i].mass_kg * p->point[i].y_m;
+            }
+        for (size_t i = 0; p->rotor && i + 1 < p->n_blade; i++) /* piecewise linear m */
+            mb += 0.5 * (p->blade_m_kgpm[i] + p->blade_m_kgpm[i + 1]) *
+                  (p->blade_span_m[i + 1] - p->blade_span_m[i]);
+        mx += 3.0 * mb * p->hub_x_m;
+    }
+    *mfa_Nm = p->g_mps2 * mx;
+    *mss_Nm = p->g_mps2 * my;
 }
 
 #endif

@@ -15,8 +15,9 @@ f = {m["name"]: m for m in json.load(open(sys.argv[1]))["modes"]}
 s = {m["name"]: m for m in json.load(open(sys.argv[2]))["modes"]}
 ff, fs = f["tower_fa_1"]["freq_Hz"], s["tower_fa_1"]["freq_Hz"]
 print("modal tower_fa_1: fixed %.4f Hz, SPI %.4f Hz" % (ff, fs))
-# Rayleigh estimate above the FE-with-gravity 0.1565 Hz, within 6 %; SPI softer
-assert 0.1565 < ff < 0.1565 * 1.06, ff
+# the rigid RNA on the tower top: OpenFAST 0.1555 Hz within 2 % (was the point-mass
+# Rayleigh estimate 0.1642, asserted above the FE 0.1565 Hz); SPI softer
+assert abs(ff / 0.1555 - 1) < 0.02, ff
 assert 0.10 < fs < ff, fs
 PY
 # sim: 60 s, files written, summary consistent with the time series
@@ -32,11 +33,11 @@ s = json.load(open(d + "/summary.json"))
 x = [float(r["nacelle_disp_fa_m"]) for r in rows]
 assert len(rows) == 6001, len(rows)
 assert abs(max(abs(v) for v in x) - s["nacelle_disp_fa_m"]["peak_abs"]) < 1e-6
-# a step load rings at the first fore-aft frequency (fixed base ~0.164 Hz; 60 s record:
+# a step load rings at the first fore-aft frequency (fixed base ~0.156 Hz; 60 s record:
 # bin width 1/60 Hz, interpolated peak within half a bin)
 df = s["nacelle_disp_fa_dominant_freq_Hz"]
 print("sim step response: peak %.3f m, DF %.4f Hz" % (s["nacelle_disp_fa_m"]["peak_abs"], df))
-assert abs(df - 0.164) < 0.5 / 60, df
+assert abs(df - 0.156) < 0.5 / 60, df
 PY
 # bad configuration: file:line: reason, exit status 2, no output directory content
 printf 'turbine: !include %s/config/turbine.yaml\nsimulation:\n  dt_s: -1\n' "$OWT_SOURCE_DIR" > "$T/bad.yaml"

@@ -30,7 +30,7 @@
 #include "owt/simulator.h"
 
 #define NQ 10 /* recorded quantities */
-#define PAPER_SEA "waves.cm_coef=1.0", "waves.cd_coef=0.6", "waves.stretching=wheeler"
+#define PAPER_SEA "waves.cm_coef=1.0", "waves.cd_coef=0.6", "waves.stretching=wheeler", "turbine.rna_rigid=false"
 #define NCASE 3
 #define NSAMP 4
 

@@ -93,10 +93,16 @@ static void free_decay(int fixed, int ss)
                100 * (f / r->mode[k].freq_Hz - 1), y0);
         CHECK_REL(f, r->mode[k].freq_Hz, 0.01);
     }
-    CHECK(fabs(y0) > 0.45); /* it started displaced (phi1(1) q7 and the pile) */
+    double lo = 1e9, hi = -1e9;
+    for (int i = 0; i < 700; i++)
+        lo = fmin(lo, ybuf[i]), hi = fmax(hi, ybuf[i]);
+    CHECK(hi - lo > 0.9); /* it rang with the 0.5 m offset from the equilibrium */
+    (void)y0;
     free(r);
     owt_sim_free(&s);
 }
+
+static double overhang_fa;
 
 static double max_vel(int start_static, double *moment, double *disp)
 {
@@ -114,6 +120,8 @@ static double max_vel(int start_static, double *moment, double *disp)
     double v = 0;
     int rc = owt_sim_output(s, &o);
     *moment = o.tower_base_moment_fa_Nm;
+    double oss;
+    sim_fixture_overhang(owt_model_params(owt_sim_model(s)), &overhang_fa, &oss);
     *disp = o.nacelle_disp_fa_m;
     for (int i = 0; i < 1000 && !rc; i++) {
         rc = owt_sim_step(s, NULL, &o);
@@ -132,8 +140,8 @@ static void static_start(void)
            "M_tb %.6g (F arm %.6g)\n", v1, v0, d1, m1, 1e6 * 155.0);
     CHECK(v1 < 1e-6);
     CHECK(v0 > 0.01);
-    CHECK(d1 > 0.1);
-    CHECK_REL(m1, 1e6 * 155.0, 1e-6);
+    CHECK(d1 > -0.2); /* 1 MN downwind against the overhang's upwind tilt */
+    CHECK_REL(m1, 1e6 * 155.0 + overhang_fa, 1e-6); /* + the RNA's weight moment */
 }
 
 static double swing(int start_static)

@@ -55,7 +55,7 @@ static void test_single_mode(void)
     p.seg[0] = (struct owt_model_seg){-20, 0, 5e3, 5e3, 1e12, 1e12, 1e12, 1e12, 0, 0};
     p.seg[1] = (struct owt_model_seg){0, 100, 5e3, 5e3, 1e12, 1e12, 2e12, 2e12, 0, 0};
     p.n_point = 1;
-    p.point[0] = (struct owt_model_point){3e5, 100};
+    p.point[0] = (struct owt_model_point){.mass_kg = 3e5, .z_m = 100};
     struct owt_model *m = NULL;
     struct owt_diag d;
     CHECK_OK(owt_model_create(&p, &m, &d));
@@ -73,10 +73,14 @@ static void test_single_mode(void)
     owt_model_free(&m);
 }
 
-/* IEA-22, parked rotor. Fixed at the mudline: published 0.16 Hz, OpenFAST 0.1555 Hz, FE
- * beam 0.1616 Hz (0.1565 Hz with gravity). The model is a Rayleigh estimate with the
- * paper's shape, which overestimates (cantilever test: +14 % for a uniform beam, less for
- * the tapered tower): assert it lies above the gravity FE value and within 6 % of it. */
+/* IEA-22, parked rotor, the RNA a rigid body on the tower top (config/turbine.yaml
+ * rna_rigid). Fixed at the mudline: OpenFAST free decays 0.1555 Hz FA / 0.1564 Hz SS
+ * (issue 15), asserted within 2 %; published 0.16 Hz; FE beam with the rigid RNA and gravity
+ * 0.1565 Hz FA, SS 0.1555 Hz with the rotor locked (the rotor's polar inertia rides the
+ * roll here, as with a prescribed rotor speed). Before the RNA rotated with the tower-top
+ * slope (point masses on the axis) the one-shape Rayleigh estimate gave 0.1642 / 0.1647 Hz,
+ * above the FE value; the rotary inertia of the RNA brings it to 0.1560 / 0.1553 Hz. The
+ * paper's point-mass RNA (rna_rigid false, config/paper/turbine.yaml) keeps 0.1642. */
 static void test_iea22(void)
 {
     const char *parked[] = {"simulation.rotor_speed_rpm=0", NULL};
@@ -91,13 +95,15 @@ static void test_iea22(void)
     printf("fixed base (mudline): tower_fa_1 %.4f Hz (zeta %.4f), tower_ss_1 %.4f Hz; "
            "flap coll %.4f, edge coll %.4f Hz\n", f_fix, zf, f_fix_ss,
            kf >= 0 ? R.mode[kf].freq_Hz : NAN, ke >= 0 ? R.mode[ke].freq_Hz : NAN);
-    CHECK(f_fix > 0.1565 && f_fix < 0.1565 * 1.06);
-    CHECK_REL(f_fix, 0.16, 0.04);
-    CHECK(f_fix_ss > 0.1565 && f_fix_ss < 0.1587 * 1.06);
+    CHECK_REL(f_fix, 0.1555, 0.02);
+    CHECK_REL(f_fix_ss, 0.1564, 0.02);
+    CHECK_REL(f_fix, 0.1565, 0.02);    /* FE, rigid RNA, gravity */
+    CHECK_REL(f_fix_ss, 0.1555, 0.02); /* FE, rotor locked */
     CHECK_NEAR(zf, 0.001, 2e-4); /* the configured 0.1 % (blade coupling shifts it slightly) */
     owt_sim_free(&s);
 
-    /* the paper's rigid pile up to the TP, tower clamped at +15 m: FE 0.2126 Hz */
+    /* the paper's rigid pile up to the TP, tower clamped at +15 m: OpenFAST 0.2053 Hz (issue
+     * 15, asserted within 3 %), FE 0.2126 Hz (0.2224 Hz with the point-mass RNA) */
     const char *tp[] = {"simulation.rotor_speed_rpm=0", "turbine.flex_base_m=15", NULL};
     s = make_sim(tp, 1, -1);
     CHECK(s != NULL);
@@ -105,7 +111,7 @@ static void test_iea22(void)
         return;
     double f_tp = mode_f(owt_sim_model(s), "tower_fa_1", NULL);
     printf("fixed base (TP, +15 m): tower_fa_1 %.4f Hz\n", f_tp);
-    CHECK(f_tp > 0.2126 && f_tp < 0.2126 * 1.06);
+    CHECK_REL(f_tp, 0.2053, 0.03);
     owt_sim_free(&s);
 
     /* SPI on the paper's silty clay: softer than the mudline clamp; soil damping raises the

@@ -205,7 +205,7 @@ static void test_cantilever(void)
             p.seg[0] = (struct owt_model_seg){-20, 0, mpl, mpl, EI, EI, EI, EI, 0, 0};
             p.seg[1] = (struct owt_model_seg){0, len, mpl, mpl, EI, EI, EI, EI, 0, 0};
             p.n_point = 1;
-            p.point[0] = (struct owt_model_point){mus[c] * mpl * len, len};
+            p.point[0] = (struct owt_model_point){.mass_kg = mus[c] * mpl * len, .z_m = len};
             p.gauss_per_seg = 8;
             struct owt_model *m = NULL;
             struct owt_diag d;

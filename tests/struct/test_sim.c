@@ -46,19 +46,27 @@ static void test_static_moment(int fixed)
         rc = owt_sim_step(s, NULL, &o);
     CHECK_OK(rc);
     const double arm_tb = 170.0 - 15.0, arm_ml = 170.0 + 34.0;
+    /* plus the overhanging RNA's weight (rigid RNA: g sum m x, g sum m y; docs/model.md 2a) */
+    double ofa, oss;
+    sim_fixture_overhang(owt_model_params(owt_sim_model(s)), &ofa, &oss);
     printf("%s: tower-base M_fa %.6g (F*arm %.6g), M_ss %.6g (%.6g); mudline M_fa %.6g (%.6g); "
            "nacelle %.4f m, accel %.2e m/s^2\n",
            fixed ? "fixed base" : "SPI", o.tower_base_moment_fa_Nm, 1e6 * arm_tb,
            o.tower_base_moment_ss_Nm, 4e5 * arm_tb, o.mudline_moment_fa_Nm, 1e6 * arm_ml,
            o.nacelle_disp_fa_m, o.nacelle_accel_fa_mps2);
     printf("  relative errors: %.2e %.2e %.2e %.2e\n",
-           fabs(o.tower_base_moment_fa_Nm / (1e6 * arm_tb) - 1), fabs(o.tower_base_moment_ss_Nm / (4e5 * arm_tb) - 1),
-           fabs(o.mudline_moment_fa_Nm / (1e6 * arm_ml) - 1), fabs(o.mudline_moment_ss_Nm / (4e5 * arm_ml) - 1));
-    CHECK_REL(o.tower_base_moment_fa_Nm, 1e6 * arm_tb, 0.01);
-    CHECK_REL(o.tower_base_moment_ss_Nm, 4e5 * arm_tb, 0.01);
-    CHECK_REL(o.mudline_moment_fa_Nm, 1e6 * arm_ml, 0.01);
-    CHECK_REL(o.mudline_moment_ss_Nm, 4e5 * arm_ml, 0.01);
-    CHECK(o.nacelle_disp_fa_m > 0.1); /* it did bend */
+           fabs(o.tower_base_moment_fa_Nm / (1e6 * arm_tb + ofa) - 1),
+           fabs(o.tower_base_moment_ss_Nm / (4e5 * arm_tb + oss) - 1),
+           fabs(o.mudline_moment_fa_Nm / (1e6 * arm_ml + ofa) - 1),
+           fabs(o.mudline_moment_ss_Nm / (4e5 * arm_ml + oss) - 1));
+    CHECK_REL(o.tower_base_moment_fa_Nm, 1e6 * arm_tb + ofa, 0.01);
+    CHECK_REL(o.tower_base_moment_ss_Nm, 4e5 * arm_tb + oss, 0.01);
+    CHECK_REL(o.mudline_moment_fa_Nm, 1e6 * arm_ml + ofa, 0.01);
+    CHECK_REL(o.mudline_moment_ss_Nm, 4e5 * arm_ml + oss, 0.01);
+    /* it did bend: 1 MN at the hub alone gives +0.64 m fixed base, the overhanging RNA's
+     * weight -0.58 m (test_rna), so the sum is +0.065 m (fixed) / +0.176 m (SPI); before the
+     * rigid RNA (no overhang) the check was > 0.1 */
+    CHECK(o.nacelle_disp_fa_m > 0.03);
     if (!fixed) /* the soil carries the whole hub force at rest */
         CHECK_REL(-o.soil_reaction_mudline_N[0], 1e6, 0.01);
     owt_sim_free(&s);

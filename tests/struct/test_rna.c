@@ -1,0 +1,162 @@
+/* test_rna.c: the RNA as a rigid body on the tower top (turbine.rna_rigid, docs/model.md 2a).
+ * 1. A uniform cantilever with the shape phi1 = h^2 (the exact deflection under a tip
+ *    moment) and a tip mass overhanging by d: its weight's static moment m g d reaches the
+ *    tower base (force summation) and bends the top to the closed-form slope M L / EI and
+ *    deflection M L^2 / (2 EI) (1e-9).
+ * 2. The IEA 22-MW RNA under gravity (fixed base, parked, start: static, no P-delta): the
+ *    tower-base fore-aft moment is g sum m x of the nacelle (CM 5.85 m upwind), the hub and
+ *    the blades (14 m upwind), and the side-side one g m_nac y_nac (1e-6); q7 equals that
+ *    moment's generalized force over the model's K77 (1e-9).
+ * 3. A generator-torque step of 20 MN m (rotor-speed DOF, rotor at 7.06 rpm, gravity off,
+ *    tower side-side damping 30 % so it settles): the side-side tower-base moment goes from 0
+ *    to -T (the reaction T e_x on the nacelle; M_ss = -M_x) within 1 %, and the nacelle's
+ *    side-side displacement to the static closed form -T s8 a8 / K88 (s8 the tower-top slope
+ *    per q8, a8 the hub row) within 2 %; it moves to -y (clockwise seen from upwind).
+ * The frequencies (fixed base 0.1560 / 0.1553 Hz against OpenFAST 0.1555 / 0.1564 Hz, TP
+ * clamp 0.2057 against 0.2053 Hz) are asserted in test_modal; M symmetric positive definite
+ * at 8 azimuths and energy conservation with the RNA terms on in test_model. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "check.h"
+#include "sim_fixture.h"
+#include "owt/model.h"
+#include "owt/sim.h"
+#include "owt/simulator.h"
+
+#define NF OWT_MODEL_NF
+
+static void test_cantilever_moment(void)
+{
+    const double len = 150.0, mpl = 10000.0, EI = 5e12, mt = 1e6, dx = -8.0, g = 9.80665;
+    struct owt_model_params p;
+    owt_model_params_default(&p);
+    const double h2[5] = {1, 0, 0, 0, 0};
+    memcpy(p.tower_shape_coef, h2, sizeof h2);
+    p.rotor = 0;
+    p.fixed_base = 1;
+    p.p_delta = 0;
+    p.rna_rigid = 1;
+    p.z_tip_m = -20, p.z_mudline_m = -10, p.z_flex_base_m = 0;
+    p.z_tower_top_m = len, p.z_hub_m = len, p.z_tower_base_m = 0;
+    p.n_seg = 2;
+    p.seg[0] = (struct owt_model_seg){-20, 0, mpl, mpl, EI, EI, EI, EI, 0, 0};
+    p.seg[1] = (struct owt_model_seg){0, len, mpl, mpl, EI, EI, EI, EI, 0, 0};
+    p.n_point = 1;
+    p.point[0] = (struct owt_model_point){.mass_kg = mt, .z_m = len, .x_m = dx,
+                                          .inertia_yy_kgm2 = 2e7};
+    p.gauss_per_seg = 8;
+    struct owt_model *m = NULL;
+    struct owt_diag d;
+    CHECK_OK(owt_model_create(&p, &m, &d));
+    if (!m)
+        return;
+    double x[OWT_MODEL_MAX_X] = {0};
+    CHECK_OK(owt_model_static_solve(m, 0.0, x));
+    struct owt_sim_out y;
+    memset(&y, 0, sizeof y);
+    CHECK_OK(owt_model_output(m, 0.0, x, &y));
+    const double M = mt * g * dx;
+    const double slope = x[0] * 2.0 / len; /* phi1' = 2 h / L at the top */
+    printf("cantilever: M_base %.9g (m g d %.9g), top slope %.9g (M L/EI %.9g), top %.9g m "
+           "(M L^2/2EI %.9g)\n", y.tower_base_moment_fa_Nm, M, slope, M * len / EI,
+           y.nacelle_disp_fa_m, M * len * len / (2 * EI));
+    CHECK_REL(y.tower_base_moment_fa_Nm, M, 1e-9);
+    CHECK_REL(slope, M * len / EI, 1e-9);
+    CHECK_REL(x[0], M * len * len / (2 * EI), 1e-9);
+    owt_model_free(&m);
+}
+
+static void test_iea_overhang(void)
+{
+    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
+                          "simulation.initial.start=static", NULL};
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    struct owt_sim *s = sim_fixture(sets, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    const struct owt_model_params *p = owt_model_params(m);
+    CHECK(p->rna_rigid == 1);
+    double mfa, mss;
+    sim_fixture_overhang(p, &mfa, &mss);
+    const double mx = mfa / p->g_mps2, my = mss / p->g_mps2;
+    struct owt_sim_out y;
+    CHECK_OK(owt_sim_output(s, &y));
+    const double g = p->g_mps2;
+    printf("IEA 22-MW overhang: M_fa tower base %.6g N m (g sum m x %.6g), M_ss %.6g (%.6g); "
+           "nacelle fa %.4f m\n", y.tower_base_moment_fa_Nm, g * mx, y.tower_base_moment_ss_Nm,
+           g * my, y.nacelle_disp_fa_m);
+    CHECK_REL(y.tower_base_moment_fa_Nm, g * mx, 1e-6);
+    CHECK_REL(y.tower_base_moment_ss_Nm, g * my, 1e-6);
+    CHECK_REL(y.mudline_moment_fa_Nm, g * mx, 1e-6);
+    /* q7 = Q7 / K77 with Q7 = g sum m x * s7 */
+    double K[NF * NF], xs[OWT_MODEL_MAX_X] = {0}, d1;
+    CHECK_OK(owt_model_matrices(m, 0.0, xs, NULL, NULL, K, NULL));
+    owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL);
+    const double s7 = d1 / (p->z_tower_top_m - p->z_flex_base_m);
+    CHECK_REL(y.q[6], g * mx * s7 / K[6 * NF + 6], 1e-9);
+    CHECK(y.nacelle_disp_fa_m < -0.05); /* the overhang tips the top upwind */
+    owt_sim_free(&s);
+}
+
+static void test_gen_torque(void)
+{
+    const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
+                          "simulation.rotor_speed_dof=true", "simulation.rotor_speed_rpm=7.061",
+                          "turbine.gravity_mps2=0", "turbine.tower_damping_ss_ratio=0.3",
+                          "turbine.blade_edge_damping_ratio=0.3", NULL};
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    struct owt_sim *s = sim_fixture(sets, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    const struct owt_model_params *p = owt_model_params(m);
+    const double T = 20e6;
+    struct owt_sim_cmd cmd;
+    memset(&cmd, 0, sizeof cmd);
+    struct owt_sim_out y;
+    double before = NAN;
+    int rc = 0;
+    for (int k = 0; k < 2500 && !rc; k++) {
+        if (k == 100) {
+            cmd.flags = OWT_CMD_GEN_TORQUE;
+            cmd.gen_torque_Nm = T;
+        }
+        rc = owt_sim_step(s, k >= 100 ? &cmd : NULL, &y);
+        if (k == 99)
+            before = y.tower_base_moment_ss_Nm;
+    }
+    CHECK_OK(rc);
+    double K[NF * NF], xs[OWT_MODEL_MAX_X] = {0}, d1;
+    CHECK_OK(owt_model_matrices(m, 0.0, xs, NULL, NULL, K, NULL));
+    const double L = p->z_tower_top_m - p->z_flex_base_m;
+    const double ph = owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL), s8 = d1 / L;
+    const double a8 = ph + (p->z_hub_m - p->z_tower_top_m) * s8;
+    const double uss = -T * s8 * a8 / K[7 * NF + 7];
+    printf("generator torque %.3g N m: M_ss tower base %.6g before, %.6g after 24 s (-T %.6g); "
+           "nacelle ss %.5f m (closed form %.5f), rotor %.4f rad/s\n", T, before,
+           y.tower_base_moment_ss_Nm, -T, y.nacelle_disp_ss_m, uss, y.rotor_speed_radps);
+    CHECK(fabs(before) < 1e-3 * T);
+    CHECK_REL(y.tower_base_moment_ss_Nm, -T, 0.01);
+    CHECK_REL(y.mudline_moment_ss_Nm, -T, 0.01);
+    CHECK_REL(y.nacelle_disp_ss_m, uss, 0.02);
+    CHECK(y.nacelle_disp_ss_m < 0);
+    owt_sim_free(&s);
+}
+
+int main(void)
+{
+    test_cantilever_moment();
+    test_iea_overhang();
+    test_gen_torque();
+    return CHECK_DONE();
+}

@@ -15,7 +15,12 @@ experiment:
   quick_duration_s: 120
   settle_s: 30
   dt_s: 0.05
-  set: [simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
+  # pinned to the plant the dampers below were tuned on (point-mass RNA, the paper's sea,
+  # untilted rotor without tower shadow); issue 15's full plant (SPI tower_fa_1 0.1329 Hz,
+  # not 0.1378) needs a retune before these pins go (docs/model.md 2a)
+  set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
+        aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
+        simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
         wind.duration_s=310, wind.dt_s=0.1, wind.turb_seed=1]
   compare: damper
   baseline: off

@@ -14,7 +14,12 @@ experiment:
   quick_duration_s: 120
   settle_s: 5
   dt_s: 0.05
-  set: [simulation.integrator_dt_s=0.01, simulation.use_aero=false, simulation.use_waves=false,
+  # pinned to the plant the dampers below were tuned on (point-mass RNA, the paper's sea,
+  # untilted rotor without tower shadow); issue 15's full plant (SPI tower_fa_1 0.1329 Hz,
+  # not 0.1378) needs a retune before these pins go (docs/model.md 2a)
+  set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
+        aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
+        simulation.integrator_dt_s=0.01, simulation.use_aero=false, simulation.use_waves=false,
         simulation.hub_force.kind=step, simulation.hub_force.fa_N=1.0e5,
         simulation.hub_force.t_step_s=5, simulation.rotor_speed_rpm=0,
         soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582]

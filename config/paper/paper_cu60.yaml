@@ -8,7 +8,7 @@
 turbine: !include turbine.yaml    # the paper's point-mass RNA
 soil: !include ../soil_silty_clay_weak.yaml
 waves: !include waves.yaml      # the paper's C_M 1.0, C_D 0.6, Wheeler stretching
-aero: !include ../aero.yaml
+aero: !include aero.yaml        # no tilt, no tower shadow, rigid blade geometry
 wind:
   kind: turbulent          # IEC 61400-1 NTM, Kaimal + exponential coherence, Veers
   hub_speed_mps: 25.0      # set per case

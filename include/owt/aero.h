@@ -13,7 +13,11 @@
  * Frames (docs/design.md 1.1): x downwind (fore-aft), y side-side (to the left looking
  * downwind), z up. Blade j azimuth psi_j: 0 = pointing up, increasing with rotation; the
  * rotor turns clockwise seen from upwind, so a blade at psi sits at
- * y = -r sin(psi), z = z_hub + r cos(psi) (precone neglected in the position).
+ * y = -r sin(psi), z = z_hub + r cos(psi) (precone neglected in the position). With
+ * aero.shaft_tilt_deg the rotor axis is n = (cos t, 0, -sin t) (nose up) and the blade's radial
+ * direction (sin t cos psi, -sin psi, cos t cos psi); pn acts along n (thrust_N: along n).
+ * aero.tower_shadow adds AeroDyn's potential-flow tower influence (TwrPotent = 1) to the
+ * inflow of elements below the tower top (docs/model-aero.md).
  *
  * Create/free allocate and are not RT-safe; owt_aero_loads() and owt_aero_schedule() are
  * RT-safe (no allocation, no stdio, bounded work). */
@@ -61,6 +65,11 @@ struct owt_aero_in {
     double hub_vel_ss_mps;       /* structural velocity of the hub, +y */
     const double *flap_vel_mps[3]; /* per element, out-of-plane (+downwind); NULL = rigid (0) */
     const double *edge_vel_mps[3]; /* per element, in-plane (+ in rotation direction); NULL = 0 */
+    /* The blade's own deflection in the geometry (NULL = rigid): flap displacement per
+     * element (+downwind: shifts the element along the rotor axis, for the tower distance)
+     * and its slope d(flap)/dr (+ reduces the upwind cone of the element's normal). */
+    const double *flap_disp_m[3];
+    const double *flap_slope_rad[3];
 };
 
 struct owt_aero_out {

@@ -5,6 +5,7 @@ owt_test(aero_bem ${OWT_SOURCE_DIR}/tests/aero/test_aero_bem.c LIBS owt_aero TIM
 owt_test(aero_bem_rigid ${OWT_SOURCE_DIR}/tests/aero/test_aero_bem_rigid.c LIBS owt_aero TIMEOUT 120)
 owt_test(aero_wind ${OWT_SOURCE_DIR}/tests/aero/test_aero_wind.c LIBS owt_aero TIMEOUT 60)
 owt_test(aero_pitch ${OWT_SOURCE_DIR}/tests/aero/test_aero_pitch.c LIBS owt_aero)
+owt_test(aero_shadow ${OWT_SOURCE_DIR}/tests/aero/test_aero_shadow.c LIBS owt_aero TIMEOUT 60)
 # the `owt-hil wind` command: a small field is written; bad arguments exit with status 2
 add_test(NAME aero_cmd_wind COMMAND $<TARGET_FILE:owt-hil> wind --speed 11 --seed 3 --duration 60
          --grid 5 --size 100 --force --out ${CMAKE_BINARY_DIR}/aero_cmd_wind.bts)

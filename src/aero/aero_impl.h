@@ -7,6 +7,7 @@
 
 /* Upper bound on blade elements (warm-start storage lives inside struct owt_aero). */
 #define AERO_MAX_ELEM 1024
+#define AERO_TWR_MAX 512 /* tower radius table (0.5 m steps over 150 m: 300) */
 
 /* Airfoil polar, piecewise linear in the angle of attack (radians, increasing). The look-up
  * index: bucket[b] is the segment holding alpha = bucket_a0_rad + b / bucket_inv_rad, on a
@@ -54,6 +55,15 @@ struct owt_aero {
     double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
     int have_prev;
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
+    /* shaft tilt (nose up > 0) and the tower influence (AeroDyn TwrPotent = 1: potential
+     * flow round the tower, radius at the element's height, docs/model-aero.md) */
+    double cos_tilt, sin_tilt;
+    int twr_shadow;
+    int defl_geom;                    /* use owt_aero_in.flap_disp_m / flap_slope_rad */
+    double hub_x_m;                   /* apex from the tower axis, + downwind */
+    double twr_z0_m, twr_dz_m;        /* uniform radius table: z0 + k dz, k < twr_n */
+    size_t twr_n;
+    double twr_R_m[AERO_TWR_MAX];
     int tip_loss, hub_loss;
     double ind_tsr_off, ind_tsr_full; /* induction weight vs tip-speed ratio (owt_aero_loads) */
     /* schedule */
@@ -69,6 +79,10 @@ struct owt_aero {
 double aero_polar_eval(const struct aero_polar *p, double alpha_rad, double *cd, double *cm);
 /* Linear interpolation in a table with increasing x, clamped at the ends. */
 double aero_interp(const double *x, const double *y, size_t n, double v);
+/* Tower influence (AeroDyn TwrPotent = 1): the velocity change (du, dv) per unit free-stream
+ * u at (x, y) from the axis of a cylinder of radius R (x downwind): u (-xb^2 + yb^2)/(xb^2 +
+ * yb^2)^2, u (-2 xb yb)/(xb^2 + yb^2)^2 with xb = x/R, yb = y/R; 0 inside the cylinder. */
+void aero_tower_potential(double x_m, double y_m, double r_m, double *du, double *dv);
 
 /* xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64. */
 struct aero_rng {

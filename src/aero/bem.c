@@ -557,22 +557,51 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         s_ind = x <= 0.0 ? 0.0 : x >= 1.0 ? 1.0 : x * x * (3.0 - 2.0 * x);
     }
     double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
+    const double ct = a->cos_tilt, st = a->sin_tilt;
     for (int j = 0; j < NB; j++) {
         double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
-        /* unit vectors in the rotor plane (y, z): radial er, tangential et (rotation) */
-        double ery = -sp, erz = cp, ety = -cp, etz = -sp;
+        /* rotor axis n = (ct, 0, -st) (tilt nose up), radial er and tangential et (rotation)
+         * in the rotor plane; without tilt er = (0, -sin, cos), et = (0, -cos, -sin) */
+        double erx = st * cp, ery = -sp, erz = ct * cp;
+        double etx = -st * sp, ety = -cp, etz = -ct * sp;
         const double *fv = in->flap_vel_mps[j], *ev = in->edge_vel_mps[j];
+        const double *fd = a->defl_geom ? in->flap_disp_m[j] : NULL;
+        const double *fs = a->defl_geom ? in->flap_slope_rad[j] : NULL;
         for (size_t i = 0; i < a->n; i++) {
             double rp = a->rplane_m[i];
-            owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m + a->x_m[i], rp * ery,
-                            a->hub_height_m + rp * erz, uvw);
-            /* air velocity relative to the moving blade: axial, radial, tangential */
-            double vax = uvw[0] - in->hub_vel_fa_mps - (fv ? fv[i] : 0.0);
-            double vrad = uvw[1] * ery + uvw[2] * erz - in->hub_vel_ss_mps * ery;
-            double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety -
-                          (uvw[1] * ety + uvw[2] * etz);
-            /* normal to the coned blade (downwind-ish) and tangential inflow */
-            vxs[i] = vax * a->cos_cone[i] + vrad * a->sin_cone[i];
+            /* element: apex + (x_m + flap) n + rp er, from the tower axis (hub_x_m) */
+            double xa = a->x_m[i] + (fd ? fd[i] : 0.0);
+            double px = xa * ct + rp * erx, py = rp * ery, pz = a->hub_height_m - xa * st + rp * erz;
+            owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m + px, py, pz, uvw);
+            if (a->twr_shadow) {
+                /* potential flow round the tower at the element's height (undeformed tower
+                 * axis; the free-stream u there scales the change) */
+                double zk = (pz - a->twr_z0_m) / a->twr_dz_m;
+                if (zk >= 0.0 && zk <= (double)(a->twr_n - 1)) {
+                    size_t k = (size_t)zk;
+                    if (k + 1 >= a->twr_n)
+                        k = a->twr_n - 2;
+                    double f = zk - (double)k, R = a->twr_R_m[k] + f * (a->twr_R_m[k + 1] - a->twr_R_m[k]);
+                    double du, dv;
+                    aero_tower_potential(a->hub_x_m + px, py, R, &du, &dv);
+                    uvw[1] += dv * uvw[0];
+                    uvw[0] += du * uvw[0];
+                }
+            }
+            /* air velocity relative to the moving blade: axial (along n), radial, tangential */
+            double vax = uvw[0] * ct - uvw[2] * st - in->hub_vel_fa_mps * ct - (fv ? fv[i] : 0.0);
+            double vrad = uvw[0] * erx + uvw[1] * ery + uvw[2] * erz - in->hub_vel_fa_mps * erx -
+                          in->hub_vel_ss_mps * ery;
+            double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety +
+                          in->hub_vel_fa_mps * etx - (uvw[0] * etx + uvw[1] * ety + uvw[2] * etz);
+            /* normal to the coned blade (downwind-ish) and tangential inflow; the flap slope
+             * turns the normal back toward n (first order in the slope) */
+            double cc = a->cos_cone[i], sc = a->sin_cone[i];
+            if (fs) {
+                double c2 = cc + fs[i] * sc, s2 = sc - fs[i] * cc;
+                cc = c2, sc = s2;
+            }
+            vxs[i] = vax * cc + vrad * sc;
             vys[i] = vtan;
         }
         /* Torsion passes: each solves the blade with the twist of the previous pass (the
@@ -684,4 +713,16 @@ void owt_aero_set_wind(struct owt_aero *a, struct owt_wind *w)
     owt_wind_free(&a->wind);
     a->wind = w;
     owt_aero_reset(a);
+}
+
+void aero_tower_potential(double x_m, double y_m, double r_m, double *du, double *dv)
+{
+    const double xb = x_m / r_m, yb = y_m / r_m, q = xb * xb + yb * yb;
+    if (!(q > 1.0)) { /* inside the tower: no potential-flow value */
+        *du = *dv = 0.0;
+        return;
+    }
+    const double den = q * q;
+    *du = (-xb * xb + yb * yb) / den;
+    *dv = (-2.0 * xb * yb) / den;
 }

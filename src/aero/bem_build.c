@@ -300,7 +300,9 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     int rc;
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
     int64_t tpasses;
-    double precone_deg, sub_d;
+    double precone_deg, sub_d, tilt_deg = 0.0;
+    double twr_z[AERO_TWR_MAX], twr_d[AERO_TWR_MAX];
+    size_t twr_nz = 0, twr_nd = 0;
     int64_t sub;
     int prebend;
     static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
@@ -323,8 +325,44 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
         (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)))
+        (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)) ||
+        (rc = owt_cfg_get_double(cfg, "shaft_tilt_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &tilt_deg, d)) ||
+        (rc = owt_cfg_get_bool(cfg, "tower_shadow", OWT_CFG_OPTIONAL, 0, &a->twr_shadow, d)) ||
+        (rc = owt_cfg_get_bool(cfg, "blade_deflection_geometry", OWT_CFG_OPTIONAL, 0, &a->defl_geom, d)) ||
+        (rc = owt_cfg_get_double(cfg, "hub_x_m", OWT_CFG_OPTIONAL, 0, -100, 100, &a->hub_x_m, d)))
         goto fail;
+    a->cos_tilt = cos(tilt_deg * M_PI / 180.0);
+    a->sin_tilt = sin(tilt_deg * M_PI / 180.0);
+    if (a->twr_shadow) {
+        /* tower outer diameter against height (piecewise linear), resampled at 0.5 m */
+        if ((rc = owt_cfg_get_doubles(cfg, "tower_diameter_z_m", OWT_CFG_REQUIRED, twr_z,
+                                      AERO_TWR_MAX, &twr_nz, d)) ||
+            (rc = owt_cfg_get_doubles(cfg, "tower_diameter_m", OWT_CFG_REQUIRED, twr_d,
+                                      AERO_TWR_MAX, &twr_nd, d)))
+            goto fail;
+        int ok = twr_nz >= 2 && twr_nz == twr_nd;
+        for (size_t k = 1; ok && k < twr_nz; k++)
+            ok = twr_z[k] > twr_z[k - 1] && twr_d[k] > 0 && twr_d[0] > 0;
+        if (!ok) {
+            rc = owt_cfg_error(owt_cfg_child(cfg, "tower_diameter_m"), d,
+                               "tower_diameter_z_m / tower_diameter_m: equal lengths >= 2, heights "
+                               "increasing, diameters > 0");
+            goto fail;
+        }
+        a->twr_z0_m = twr_z[0];
+        a->twr_dz_m = 0.5;
+        size_t nt = (size_t)floor((twr_z[twr_nz - 1] - twr_z[0]) / a->twr_dz_m) + 1;
+        if (nt > AERO_TWR_MAX)
+            nt = AERO_TWR_MAX, a->twr_dz_m = (twr_z[twr_nz - 1] - twr_z[0]) / (double)(nt - 1);
+        a->twr_n = nt;
+        for (size_t k = 0; k < nt; k++)
+            a->twr_R_m[k] = 0.5 * aero_interp(twr_z, twr_d, twr_nz, a->twr_z0_m + (double)k * a->twr_dz_m);
+    } else {
+        if (owt_cfg_child(cfg, "tower_diameter_z_m"))
+            owt_cfg_mark_used(owt_cfg_child(cfg, "tower_diameter_z_m"));
+        if (owt_cfg_child(cfg, "tower_diameter_m"))
+            owt_cfg_mark_used(owt_cfg_child(cfg, "tower_diameter_m"));
+    }
     sub_d = (double)sub;
     if (owt_cfg_child(cfg, "pitch"))
         owt_cfg_mark_used(owt_cfg_child(cfg, "pitch")); /* read by owt_pitch_params_from_cfg */

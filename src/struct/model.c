@@ -77,6 +77,8 @@ struct owt_model {
     size_t nel;
     const double *r_el, *w_el;
     double phif_el[OWT_MODEL_MAX_AERO], phie_el[OWT_MODEL_MAX_AERO];
+    double phif_d1_el[OWT_MODEL_MAX_AERO];  /* d phi_flap / dr */
+    double flapd[3][OWT_MODEL_MAX_AERO], flaps[3][OWT_MODEL_MAX_AERO];
     double flapv[3][OWT_MODEL_MAX_AERO], edgev[3][OWT_MODEL_MAX_AERO];
     double pn[3][OWT_MODEL_MAX_AERO], pt[3][OWT_MODEL_MAX_AERO];
     struct owt_aero_out aout;
@@ -872,7 +874,9 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
         for (size_t e = 0; e < n; e++) {
             double h = (m->r_el[e] - m->p.hub_radius_m) / m->L_blade_m;
             h = h < 0 ? 0 : (h > 1 ? 1 : h);
-            m->phif_el[e] = owt_model_shape(m->p.flap_shape_coef, h, NULL, NULL);
+            double d1;
+            m->phif_el[e] = owt_model_shape(m->p.flap_shape_coef, h, &d1, NULL);
+            m->phif_d1_el[e] = d1 / m->L_blade_m;
             m->phie_el[e] = owt_model_shape(m->p.edge_shape_coef, h, NULL, NULL);
         }
 #endif
@@ -998,9 +1002,13 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
         for (size_t e = 0; e < m->nel; e++) {
             m->flapv[j][e] = m->phif_el[e] * qd[OWT_DOF_FLAP1 + j];
             m->edgev[j][e] = m->phie_el[e] * qd[OWT_DOF_EDGE1 + j];
+            m->flapd[j][e] = m->phif_el[e] * q[OWT_DOF_FLAP1 + j];
+            m->flaps[j][e] = m->phif_d1_el[e] * q[OWT_DOF_FLAP1 + j];
         }
         ai.flap_vel_mps[j] = m->flapv[j];
         ai.edge_vel_mps[j] = m->edgev[j];
+        ai.flap_disp_m[j] = m->flapd[j]; /* used with aero.blade_deflection_geometry */
+        ai.flap_slope_rad[j] = m->flaps[j];
     }
     ai.rotor_speed_radps = w;
     double hx = 0, hvx = 0, hvy = 0;

@@ -218,6 +218,15 @@ double owt_model_energy_J(struct owt_model *m, double t_s, const double *x);
  * damper, q/qd. Fields this module does not own (pitch, wind, ...) are left alone. */
 int owt_model_output(struct owt_model *m, double t_s, const double *x, struct owt_sim_out *y);
 
+/* The moment vector (x, y, z; N m) about the tower top (yaw axis) of the blades' d'Alembert
+ * forces -m a at (t, x) with qdd = 0: the velocity and displacement terms of the blade
+ * kinematics only (gyroscopic, Coriolis, centripetal; no gravity, no aero). With the rigid
+ * RNA a tower-top pitch rate theta' under the spin Omega gives the gyroscopic
+ * moment I_x Omega theta' about z (I_x = 3 int m r^2), the reaction the tower carries in
+ * yaw (docs/model.md 2a). Not for the hot path. */
+int owt_model_rotor_inertial_moment(struct owt_model *m, double t_s, const double *x,
+                                    double moment_Nm[3]);
+
 /* Name of full coordinate i ("q7_tower_fa", ...). */
 const char *owt_model_dof_name(int full_index);
 

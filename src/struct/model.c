@@ -1601,3 +1601,38 @@ int owt_model_static_solve(struct owt_model *m, double t_s, double *x)
         return rc;
     return conv ? 0 : OWT_E_SOLVER_CONV;
 }
+
+int owt_model_rotor_inertial_moment(struct owt_model *m, double t_s, const double *x,
+                                    double moment_Nm[3])
+{
+    moment_Nm[0] = moment_Nm[1] = moment_Nm[2] = 0.0;
+    if (!m->p.rotor)
+        return 0;
+    int rc = assemble(m, t_s, x, 0, NULL);
+    if (rc)
+        return rc;
+    const double *q = m->q_full, *qd = m->qd_full;
+    const double dx = m->p.rna_rigid ? m->hub_dx_m : 0.0;
+    const double ph[3] = {dx, 0.0, m->p.z_hub_m - m->p.z_tower_top_m};
+    for (int j = 0; j < 3; j++) {
+        const struct bcols *bc = &m->bcs[j];
+        double S0[3] = {0, 0, 0}, S1[3] = {0, 0, 0}, t0[3], t1[3];
+        for (int k = 0; k < bc->n; k++) {
+            const int dk = bc->dof[k], fk = bc->bas[k];
+            for (int c = 0; c < 3; c++) {
+                const double v = (bc->ad[k][c] + bc->b[k][c]) * qd[dk] + bc->bd[k][c] * q[dk];
+                S0[c] += v * m->I[fk][0];
+                S1[c] += v * m->I[fk][1];
+            }
+        }
+        for (int c = 0; c < 3; c++) {
+            S0[c] += bc->cd[c] * m->I[1][0];
+            S1[c] += bc->cd[c] * m->I[1][1];
+        }
+        cross3(ph, S0, t0);
+        cross3(bc->er, S1, t1);
+        for (int c = 0; c < 3; c++)
+            moment_Nm[c] -= t0[c] + t1[c];
+    }
+    return 0;
+}

@@ -153,8 +153,58 @@ static void test_gen_torque(void)
     owt_sim_free(&s);
 }
 
+/* 4. Gyroscopic moment: the rotor spinning at 0.74 rad/s under a prescribed tower-top pitch
+ *    rate theta' = 0.01 rad/s (q7' = theta' / s7, nothing else moving): the blades' inertial
+ *    forces put I_x Omega theta' about z on the tower top (I_x = 3 int m r^2; 1e-9), nothing
+ *    about x, and the moment flips with the rate; without the rate it is zero. */
+static void test_gyro(void)
+{
+    const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
+                          "simulation.rotor_speed_rpm=7.061", "turbine.gravity_mps2=0", NULL};
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    struct owt_sim *s = sim_fixture(sets, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    const struct owt_model_params *p = owt_model_params(m);
+    const size_t n = owt_model_n_dof(m);
+    double d1;
+    owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL);
+    const double s7 = d1 / (p->z_tower_top_m - p->z_flex_base_m), th = 0.01;
+    double x[OWT_MODEL_MAX_X] = {0}, M0[3], M1[3], M2[3];
+    CHECK_OK(owt_model_rotor_inertial_moment(m, 0.3, x, M0));
+    x[n + 6] = th / s7; /* active index 6 = q7 (fixed base, rotor on) */
+    CHECK_OK(owt_model_rotor_inertial_moment(m, 0.3, x, M1));
+    x[n + 6] = -th / s7;
+    CHECK_OK(owt_model_rotor_inertial_moment(m, 0.3, x, M2));
+    /* I_x from the blade table, piecewise-linear m, r = hub radius + span */
+    double ix = 0;
+    for (size_t i = 0; i + 1 < p->n_blade; i++) {
+        const double a = p->blade_span_m[i], b = p->blade_span_m[i + 1];
+        for (int g = 0; g < 3; g++) { /* 3-point Gauss: exact for the cubic m r^2 */
+            const double xg[3] = {-sqrt(0.6), 0, sqrt(0.6)}, wg[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+            const double sv = 0.5 * (a + b) + 0.5 * (b - a) * xg[g], r = p->hub_radius_m + sv;
+            const double mv = p->blade_m_kgpm[i] + (sv - a) / (b - a) * (p->blade_m_kgpm[i + 1] - p->blade_m_kgpm[i]);
+            ix += 3.0 * 0.5 * (b - a) * wg[g] * mv * r * r;
+        }
+    }
+    const double w = p->rotor_speed_radps, want = ix * w * th;
+    printf("gyroscopic: I_x %.6g kg m^2, Omega %.4f rad/s, theta' %.3g rad/s: M_z %.6g N m "
+           "(I_x Omega theta' %.6g), M_x %.3g, at rest %.3g\n", ix, w, th, M1[2], want, M1[0],
+           M0[2]);
+    CHECK_REL(M1[2], want, 1e-9);
+    CHECK_REL(M2[2], -want, 1e-9);
+    CHECK(fabs(M1[0]) < 1e-9 * want);
+    CHECK(fabs(M0[2]) < 1e-9 * want);
+    owt_sim_free(&s);
+}
+
 int main(void)
 {
+    test_gyro();
     test_cantilever_moment();
     test_iea_overhang();
     test_gen_torque();

@@ -165,7 +165,8 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
     return 0;
 }
 
-/* The kernel's drop count is a wrapping u32: add what it grew by since last seen. */
+/* The kernel's drop count is a wrapping u32: add what it grew by since last seen (a figure
+ * older than the one we have, from SO_MEMINFO, is not a wrap: less than 2^31 apart). */
 static void take_drops(struct bus_socketcan *s, uint32_t raw)
 {
     uint32_t grew = raw - s->drops_raw;
@@ -240,18 +241,20 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
      * kernel attaches it only when non-zero (sock_recv_drops). */
     uint32_t raw_drops = 0;
     struct timespec stamp = {0, 0};
-    int stamped = 0;
+    int stamped = 0, have_drops = 0;
     for (struct cmsghdr *c = CMSG_FIRSTHDR(&s->msg); c; c = CMSG_NXTHDR(&s->msg, c)) {
         if (c->cmsg_level != SOL_SOCKET)
             continue;
         if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof raw_drops)) {
             memcpy(&raw_drops, CMSG_DATA(c), sizeof raw_drops);
+            have_drops = 1;
         } else if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof stamp)) {
             memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
             stamped = 1;
         }
     }
-    take_drops(s, raw_drops);
+    if (have_drops)
+        take_drops(s, raw_drops);
     b->rx_drop_mark = b->stats.rx_dropped;
     const struct canfd_frame *cf = &s->rxbuf.fd;
     memset(f, 0, sizeof *f);

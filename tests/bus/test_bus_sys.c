@@ -27,7 +27,9 @@ static struct {
     ssize_t rx_n;             /* -1: EAGAIN */
     int rx_errno;
     int64_t rx_stamp_real_ns; /* 0: no timestamp cmsg */
-    int closed, opts_set;
+    uint32_t rx_drops;        /* SO_RXQ_OVFL value attached (0: none, as the kernel does) */
+    uint32_t meminfo_drops;   /* SO_MEMINFO's SK_MEMINFO_DROPS */
+    int closed, opts_set, ovfl_set;
 } fk;
 
 static int f_socket(int dom, int type, int proto)
@@ -41,6 +43,19 @@ static int f_socket(int dom, int type, int proto)
 static int f_setsockopt(int fd, int level, int name, const void *v, socklen_t l)
 {
     fk.opts_set++;
+    fk.ovfl_set += level == SOL_SOCKET && name == 40 /* SO_RXQ_OVFL */ && *(const int *)v == 1;
+    return 0;
+}
+static int f_getsockopt(int fd, int level, int name, void *v, socklen_t *l)
+{
+    if (level != SOL_SOCKET || name != 55 /* SO_MEMINFO */ || *l < 9 * sizeof(uint32_t)) {
+        errno = ENOPROTOOPT;
+        return -1;
+    }
+    uint32_t mi[9] = {0};
+    mi[8] = fk.meminfo_drops; /* SK_MEMINFO_DROPS */
+    memcpy(v, mi, sizeof mi);
+    *l = sizeof mi;
     return 0;
 }
 static int f_ioctl(int fd, unsigned long req, void *arg)
@@ -84,17 +99,25 @@ static ssize_t f_recvmsg(int fd, struct msghdr *m, int flags)
         return -1;
     }
     memcpy(m->msg_iov[0].iov_base, fk.rx, (size_t)fk.rx_n);
+    size_t used = 0;
+    struct cmsghdr *c = CMSG_FIRSTHDR(m);
     if (fk.rx_stamp_real_ns) {
-        struct cmsghdr *c = CMSG_FIRSTHDR(m);
         c->cmsg_level = SOL_SOCKET;
         c->cmsg_type = SCM_TIMESTAMPNS;
         c->cmsg_len = CMSG_LEN(sizeof(struct timespec));
         struct timespec t = {fk.rx_stamp_real_ns / 1000000000, fk.rx_stamp_real_ns % 1000000000};
         memcpy(CMSG_DATA(c), &t, sizeof t);
-        m->msg_controllen = CMSG_SPACE(sizeof t);
-    } else {
-        m->msg_controllen = 0;
+        used += CMSG_SPACE(sizeof t);
+        c = (struct cmsghdr *)((char *)m->msg_control + used);
     }
+    if (fk.rx_drops) {
+        c->cmsg_level = SOL_SOCKET;
+        c->cmsg_type = 40; /* SO_RXQ_OVFL */
+        c->cmsg_len = CMSG_LEN(sizeof(uint32_t));
+        memcpy(CMSG_DATA(c), &fk.rx_drops, sizeof fk.rx_drops);
+        used += CMSG_SPACE(sizeof(uint32_t));
+    }
+    m->msg_controllen = used;
     ssize_t n = fk.rx_n;
     fk.rx_n = -1; /* one frame per setup */
     return n;
@@ -106,7 +129,8 @@ static int f_close(int fd)
 }
 
 static const struct owt_bus_sys_ops fake = {
-    .socket = f_socket, .setsockopt = f_setsockopt, .ioctl = f_ioctl, .bind = f_bind,
+    .socket = f_socket, .setsockopt = f_setsockopt, .getsockopt = f_getsockopt,
+    .ioctl = f_ioctl, .bind = f_bind,
     .write = f_write, .recvmsg = f_recvmsg, .close = f_close,
 };
 
@@ -254,8 +278,57 @@ static void test_recv_paths(void)
     owt_bus_close(&b);
 }
 
+/* Receive-queue drops: the SO_RXQ_OVFL count on each frame (a wrapping u32, cumulative) and
+ * SO_MEMINFO at the end; the drop mark is the count when the frame read was queued. */
+static void test_drops(void)
+{
+    reset();
+    struct owt_bus_opts o = {.sys = &fake};
+    struct owt_bus *b = NULL;
+    CHECK_OK(owt_bus_open("socketcan", "vcan0", &o, &b, NULL));
+    CHECK_EQ_I64(fk.ovfl_set, 1);
+    struct frame f;
+    put_rx(0x123, 2, 0, MTU_CLASSIC); /* no drops yet: no cmsg */
+    CHECK_OK(owt_bus_recv(b, &f));
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 0);
+    CHECK_EQ_U64(owt_bus_rx_drop_mark(b), 0);
+    fk.rx_drops = 5;
+    put_rx(0x124, 2, 0, MTU_CLASSIC);
+    CHECK_OK(owt_bus_recv(b, &f));
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 5);
+    CHECK_EQ_U64(owt_bus_rx_drop_mark(b), 5);
+    fk.rx_drops = 9; /* also taken from a frame that turns out malformed */
+    put_rx(0x125, 2, 0, 10);
+    CHECK_EQ_I64(owt_bus_recv(b, &f), OWT_E_BADFRAME);
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 9);
+    fk.meminfo_drops = 12; /* dropped after the last frame read */
+    CHECK_OK(owt_bus_update_stats(b));
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 12);
+    CHECK_EQ_U64(owt_bus_rx_drop_mark(b), 9);
+    fk.meminfo_drops = 11; /* an older figure never goes back */
+    CHECK_OK(owt_bus_update_stats(b));
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 12);
+    owt_bus_close(&b);
+
+    /* the kernel's u32 wraps: counted on across it */
+    reset();
+    CHECK_OK(owt_bus_open("socketcan", "vcan0", &o, &b, NULL));
+    fk.rx_drops = 0x7FFFFFF0u;
+    put_rx(0x123, 2, 0, MTU_CLASSIC);
+    CHECK_OK(owt_bus_recv(b, &f));
+    fk.rx_drops = 0xEFFFFFF0u;
+    put_rx(0x123, 2, 0, MTU_CLASSIC);
+    CHECK_OK(owt_bus_recv(b, &f));
+    fk.rx_drops = 0x10;
+    put_rx(0x123, 2, 0, MTU_CLASSIC);
+    CHECK_OK(owt_bus_recv(b, &f));
+    CHECK_EQ_U64(owt_bus_stats(b)->rx_dropped, 0x100000010ull);
+    owt_bus_close(&b);
+}
+
 int main(void)
 {
+    test_drops();
     test_open_errors();
     test_send_paths();
     test_recv_paths();

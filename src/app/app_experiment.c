@@ -12,6 +12,7 @@
 #include "owt/analysis.h"
 #include "owt/canlog.h"
 #include "owt/dbc.h"
+#include "owt/quantities.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/out.h"
@@ -351,7 +352,7 @@ int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_
     else
         m->rms_ss_m = m->peak_ss_m = NAN;
     m->stroke_fa_max_m = NAN;
-    if (column(t, "damper_stroke_m0", r0, n, x) == 0) {
+    if (column(t, "damper_stroke_fa_m", r0, n, x) == 0) {
         m->stroke_fa_max_m = 0.0;
         for (size_t i = 0; i < n; i++)
             m->stroke_fa_max_m = fmax(m->stroke_fa_max_m, fabs(x[i]));
@@ -496,12 +497,10 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
             c->sig = sg;
             c->k = k;
             c->v = NAN;
-            /* "pitch_rad[0]" -> "pitch_rad0" keeps the CSV header plain */
-            size_t o = 0;
-            for (const char *p = q; *p && o + 1 < sizeof c->name; p++)
-                if (*p != '[' && *p != ']')
-                    c->name[o++] = *p;
-            c->name[o] = 0;
+            /* the column is the quantity's name in owt/quantities.h ("pitch_rad[0]" in a
+             * mapping is "pitch1_rad"), as in `owt-hil sim`'s time series */
+            const struct owt_quantity *oq = owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
+            snprintf(c->name, sizeof c->name, "%s", oq ? oq->name : q);
         }
     }
     if (!nc) {

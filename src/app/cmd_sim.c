@@ -35,30 +35,7 @@ static void usage(FILE *f)
                "timeseries.csv, no summary.json is written and the exit status is 1.\n");
 }
 
-struct col {
-    const char *name;
-    size_t off;
-};
-
-#define C(field, name) {name, offsetof(struct owt_sim_out, field)}
-static const struct col cols[] = {
-    C(nacelle_disp_fa_m, "nacelle_disp_fa_m"), C(nacelle_disp_ss_m, "nacelle_disp_ss_m"),
-    C(nacelle_vel_fa_mps, "nacelle_vel_fa_mps"), C(nacelle_vel_ss_mps, "nacelle_vel_ss_mps"),
-    C(nacelle_accel_fa_mps2, "nacelle_accel_fa_mps2"), C(nacelle_accel_ss_mps2, "nacelle_accel_ss_mps2"),
-    C(tower_base_moment_fa_Nm, "tower_base_moment_fa_Nm"), C(tower_base_moment_ss_Nm, "tower_base_moment_ss_Nm"),
-    C(mudline_moment_fa_Nm, "mudline_moment_fa_Nm"), C(mudline_moment_ss_Nm, "mudline_moment_ss_Nm"),
-    C(rotor_speed_radps, "rotor_speed_radps"), C(rotor_azimuth_rad, "rotor_azimuth_rad"),
-    C(pitch_rad[0], "pitch1_rad"), C(pitch_rad[1], "pitch2_rad"), C(pitch_rad[2], "pitch3_rad"),
-    C(hub_wind_mps, "hub_wind_mps"), C(wave_elev_m, "wave_elev_m"),
-    C(damper_stroke_m[0], "damper_stroke_fa_m"), C(damper_stroke_m[1], "damper_stroke_ss_m"),
-    C(damper_vel_mps[0], "damper_vel_fa_mps"), C(damper_vel_mps[1], "damper_vel_ss_mps"),
-    C(damper_force_N[0], "damper_force_fa_N"), C(damper_force_N[1], "damper_force_ss_N"),
-    C(soil_reaction_mudline_N[0], "soil_force_fa_N"), C(soil_reaction_mudline_N[1], "soil_force_ss_N"),
-    C(rotor_thrust_N, "rotor_thrust_N"), C(rotor_torque_Nm, "rotor_torque_Nm"),
-    C(rotor_power_W, "rotor_power_W"), C(gen_torque_Nm, "gen_torque_Nm"),
-};
-#undef C
-
+/* CSV columns: every output of owt/quantities.h after t_s (written first, %.6f), then q, qd. */
 static const char *const q_units[12] = {"m", "m", "m", "m", "m", "m", "m", "m", "m", "m", "rad", "rad"};
 
 static double field(const struct owt_sim_out *o, size_t off)
@@ -71,8 +48,8 @@ static double field(const struct owt_sim_out *o, size_t off)
 static void write_row(FILE *f, const struct owt_sim_out *o)
 {
     fprintf(f, "%.6f", o->t_s);
-    for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
-        fprintf(f, ",%.9g", field(o, cols[c].off));
+    for (size_t c = 1; c < owt_sim_outputs_count; c++)
+        fprintf(f, ",%.9g", field(o, owt_sim_outputs[c].offset));
     for (int i = 0; i < 12; i++)
         fprintf(f, ",%.9g", o->q[i]);
     for (int i = 0; i < 12; i++)
@@ -82,9 +59,9 @@ static void write_row(FILE *f, const struct owt_sim_out *o)
 
 static void write_header(FILE *f)
 {
-    fprintf(f, "t_s");
-    for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
-        fprintf(f, ",%s", cols[c].name);
+    fprintf(f, "%s", owt_sim_outputs[0].name); /* t_s */
+    for (size_t c = 1; c < owt_sim_outputs_count; c++)
+        fprintf(f, ",%s", owt_sim_outputs[c].name);
     for (int i = 0; i < 12; i++)
         fprintf(f, ",q%d_%s", i + 1, q_units[i]);
     for (int i = 0; i < 12; i++)

@@ -11,28 +11,8 @@
 #include "emu_impl.h"
 #include "owt/cfg.h"
 
-#define OUT(field) {#field, offsetof(struct owt_sim_out, field)}
-#define OUTI(field, i) {#field "[" #i "]", offsetof(struct owt_sim_out, field) + (i) * sizeof(double)}
-static const struct {
-    const char *name;
-    size_t off;
-} outputs[] = {
-    OUT(t_s),
-    OUT(nacelle_accel_fa_mps2), OUT(nacelle_accel_ss_mps2),
-    OUT(nacelle_disp_fa_m), OUT(nacelle_disp_ss_m),
-    OUT(nacelle_vel_fa_mps), OUT(nacelle_vel_ss_mps),
-    OUT(tower_base_moment_fa_Nm), OUT(tower_base_moment_ss_Nm),
-    OUT(mudline_moment_fa_Nm), OUT(mudline_moment_ss_Nm),
-    OUT(rotor_speed_radps), OUT(rotor_azimuth_rad),
-    OUTI(pitch_rad, 0), OUTI(pitch_rad, 1), OUTI(pitch_rad, 2),
-    OUT(hub_wind_mps), OUT(wave_elev_m),
-    OUTI(damper_stroke_m, 0), OUTI(damper_stroke_m, 1),
-    OUTI(damper_vel_mps, 0), OUTI(damper_vel_mps, 1),
-    OUTI(damper_force_N, 0), OUTI(damper_force_N, 1),
-    OUTI(soil_reaction_mudline_N, 0), OUTI(soil_reaction_mudline_N, 1),
-    OUT(rotor_thrust_N), OUT(rotor_torque_Nm), OUT(rotor_power_W), OUT(gen_torque_Nm),
-};
-#define N_OUT (sizeof outputs / sizeof outputs[0])
+/* Model outputs: the list of owt/quantities.h (index q = row of owt_sim_outputs). */
+#define N_OUT owt_sim_outputs_count
 
 static const struct {
     const char *name;
@@ -50,25 +30,47 @@ static const struct {
     {"status.rx_repeats_count", Q_ST_RX_REPEATS},
 };
 
+/* Commands: the struct owt_sim_cmd ones by the list of owt/quantities.h (name or C form),
+ * their element mapped to the runtime's command index here; then the runtime's own. */
+static const struct {
+    size_t off;
+    int c;
+} cmd_fields[] = {
+    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[0]), C_PITCH0},
+    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[1]), C_PITCH1},
+    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[2]), C_PITCH2},
+    {offsetof(struct owt_sim_cmd, damper_force_N[0]), C_DAMPER_FA},
+    {offsetof(struct owt_sim_cmd, damper_force_N[1]), C_DAMPER_SS},
+    {offsetof(struct owt_sim_cmd, gen_torque_Nm), C_GEN_TORQUE},
+};
 static const struct {
     const char *name;
     int c;
 } commands[] = {
-    {"pitch_cmd_rad[0]", C_PITCH0}, {"pitch_cmd_rad[1]", C_PITCH1}, {"pitch_cmd_rad[2]", C_PITCH2},
     {"pitch_cmd_collective_rad", C_PITCH_ALL},
-    {"damper_force_N[0]", C_DAMPER_FA}, {"damper_force_N[1]", C_DAMPER_SS},
-    {"gen_torque_Nm", C_GEN_TORQUE},
     {"pitch_mode_index", C_PITCH_MODE},           /* 0 collective (blade 1 for all), 1 individual */
     {"damper_mode_index", C_DAMPER_MODE},         /* 0 off, 1 force, 2 passive */
     {"damper_damp_Nspm", C_DAMPER_DAMP},          /* passive mode: F = -c * stroke velocity */
     {"gen_torque_enable_index", C_GEN_ENABLE},    /* 0: torque signal ignored */
 };
 
+static int find_command(const char *name)
+{
+    const struct owt_quantity *q = owt_quantity_find(owt_sim_commands, owt_sim_commands_count, name);
+    for (size_t k = 0; q && k < sizeof cmd_fields / sizeof cmd_fields[0]; k++)
+        if (cmd_fields[k].off == q->offset)
+            return cmd_fields[k].c;
+    for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+        if (!strcmp(commands[c].name, name))
+            return commands[c].c;
+    return -1;
+}
+
 const char *emu_quantity_name(int q);
 const char *emu_quantity_name(int q)
 {
     if (q >= 0 && (size_t)q < N_OUT)
-        return outputs[q].name;
+        return owt_sim_outputs[q].name;
     for (size_t i = 0; i < sizeof status_q / sizeof status_q[0]; i++)
         if (status_q[i].q == q)
             return status_q[i].name;
@@ -78,15 +80,13 @@ const char *emu_quantity_name(int q)
 size_t emu_output_offset(int q);
 size_t emu_output_offset(int q)
 {
-    return outputs[q].off;
+    return owt_sim_outputs[q].offset;
 }
 
 static int find_output(const char *name)
 {
-    for (size_t i = 0; i < N_OUT; i++)
-        if (!strcmp(outputs[i].name, name))
-            return (int)i;
-    return -1;
+    const struct owt_quantity *o = owt_quantity_find(owt_sim_outputs, N_OUT, name);
+    return o ? (int)(o - owt_sim_outputs) : -1;
 }
 
 static int find_quantity(const char *name)
@@ -198,9 +198,7 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
         if (is_tx) {
             es->q = find_quantity(qname);
         } else {
-            for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
-                if (!strcmp(commands[c].name, qname))
-                    es->q = commands[c].c;
+            es->q = find_command(qname);
         }
         if (es->q < 0)
             return owt_cfg_error(v, d, "'%s' is not a %s (see docs/bus.md)", qname,

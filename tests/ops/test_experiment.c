@@ -108,7 +108,7 @@ int main(void)
     CHECK_REL(m[0].peak_fa_m, 0.2, 1e-3);  /* sampled peak: cos(2 pi f dt / 2) > 0.9992 */
     CHECK_NEAR(m[0].df_Hz, f, 1e-9);
     CHECK_REL(m[0].rms_ss_m, 0.2 / sqrt(2.0), 1e-9);
-    CHECK(isnan(m[0].stroke_fa_max_m)); /* no damper_stroke_m0 column */
+    CHECK(isnan(m[0].stroke_fa_max_m)); /* no damper_stroke_fa_m column */
     CHECK_REL(m[0].mb_max_Nm, mm, 1e-3);
     CHECK_REL(m[0].mb_min_Nm, -mm, 1e-3);
     double dur = 1599 * 0.05;

@@ -5,6 +5,5 @@ owt_test(interp ${OWT_SOURCE_DIR}/tests/core/test_interp.c LIBS owt_core)
 owt_test(quantities ${OWT_SOURCE_DIR}/tests/core/test_quantities.c LIBS owt_core)
 owt_test(out ${OWT_SOURCE_DIR}/tests/core/test_out.c LIBS owt_core)
 # Includes may also come from the project's configuration directory (paper/ and bench
-# configurations include ../turbine.yaml); $OWT_CONFIG_ROOT overrides it at run time.
-set(OWT_CONFIG_ROOT "${OWT_SOURCE_DIR}/config" CACHE PATH "directory !include may always read from")
-target_compile_definitions(owt_core PRIVATE OWT_CONFIG_ROOT="${OWT_CONFIG_ROOT}")
+# configurations include ../turbine.yaml): found at run time (owt/paths.h), $OWT_CONFIG_ROOT
+# overrides it; nothing is compiled in, so the installed tree works the same.

@@ -5,6 +5,7 @@
  * event; the schema layer (typed getters, unit-suffix rule, unused-key check) is ours
  * because libcyaml's schema errors do not carry the line of the offending key. */
 #include "owt/cfg.h"
+#include "owt/paths.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -225,16 +226,24 @@ const char *owt_cfg_quote(const char *s, char *buf, size_t size)
 }
 
 /* The directories includes may come from, resolved: the top file's and the configured root
- * ($OWT_CONFIG_ROOT, else the build's OWT_CONFIG_ROOT: the project's config/). */
+ * ($OWT_CONFIG_ROOT, else the project's config/ folder as owt_data_find() finds it: the source
+ * tree's or the installed share/owt-hil/config, so an installed paper case may include
+ * ../turbine.yaml). No path is compiled in. */
 static void set_roots(struct owt_cfg *doc, const char *top_dir)
 {
     doc->roots[0] = realpath(top_dir[0] ? top_dir : ".", NULL);
     const char *env = getenv("OWT_CONFIG_ROOT");
-#ifdef OWT_CONFIG_ROOT
-    const char *root = env && *env ? env : OWT_CONFIG_ROOT;
-#else
+    char found[4096];
     const char *root = env && *env ? env : NULL;
-#endif
+    if (!root && owt_data_find("config/default.yaml", found, sizeof found) == 0) {
+        char *slash = strrchr(found, '/');
+        if (slash) {
+            *slash = '\0';
+            root = found;
+        } else {
+            root = ".";
+        }
+    }
     doc->roots[1] = root ? realpath(root, NULL) : NULL;
 }
 

@@ -103,6 +103,8 @@ struct owt_model_params {
      * 0: the paper's point masses on the tower axis. */
     int rna_rigid;
     double hub_x_m;          /* rotor apex from the yaw axis, + downwind (upwind overhang < 0) */
+    double shaft_tilt_rad;   /* rotor axis nose up (IEA-22: 6 deg); with rna_rigid only */
+    double precone_rad;      /* blades coned upwind (IEA-22: 4 deg); with rna_rigid only */
     /* lumped masses (nacelle, hub, yaw bearing, transition piece) */
     size_t n_point;
     struct owt_model_point point[OWT_MODEL_MAX_POINTS];

@@ -37,7 +37,8 @@ struct bcols {
     int bas[NBC_RNA];
     double a[NBC_RNA][3], ad[NBC_RNA][3], b[NBC_RNA][3], bd[NBC_RNA][3];
     double c[3], cd[3];   /* basis r */
-    double er[3], et[3];
+    double er[3], et[3];  /* blade axis (e_r, coned and tilted with the rigid RNA), in-plane e_t */
+    double nrm[3];        /* the aerodynamic normal load's direction (flap direction) */
 };
 
 struct owt_model {
@@ -331,6 +332,80 @@ static int blade_integrals(struct owt_model *m, struct owt_diag *d)
 }
 
 
+/* One column as A + B cos(psi) + C sin(psi) with constant vectors: a, and from psi' = w
+ * a' = w da/dpsi (= B, the kinematic rate), B' = w' da/dpsi + w^2 d2a/dpsi2. */
+static void col_abc(struct bcols *bc, int k, int dof, int bas, const double *A, const double *B,
+                    const double *C, double cp, double sp, double w, double wd)
+{
+    bc->dof[k] = dof;
+    bc->bas[k] = bas;
+    for (int i = 0; i < 3; i++) {
+        const double d1 = -B[i] * sp + C[i] * cp, d2 = -B[i] * cp - C[i] * sp;
+        bc->a[k][i] = A[i] + B[i] * cp + C[i] * sp;
+        bc->ad[k][i] = bc->b[k][i] = w * d1;
+        bc->bd[k][i] = wd * d1 + w * w * d2;
+    }
+}
+
+/* The rigid RNA's rotor (docs/model.md 2a): shaft tilt t (nose up) and precone b (upwind).
+ * Rotor axis n = (cos t, 0, -sin t), e_r = Rc cos psi + Rs sin psi, e_t = de_r/dpsi with
+ * Rc = (sin t, 0, cos t), Rs = (0, -1, 0); the blade axis e_b = cos b e_r - sin b n, its
+ * flap direction f = cos b n + sin b e_r, edge e_t. A blade point apex + r e_b moves with the
+ * tower top, the pile, the slope (s_x e_y x (ph + r e_b), -s_y e_x x (ph + r e_b)), flap and
+ * edge; its spin velocity is w r de_b/dpsi. */
+static void blade_cols_rna(const struct owt_model *m, double psi, double w, double wd,
+                           struct bcols *bc)
+{
+    const double ct = cos(m->p.shaft_tilt_rad), st = sin(m->p.shaft_tilt_rad);
+    const double cb = cos(m->p.precone_rad), sb = sin(m->p.precone_rad);
+    const double cp = cos(psi), sp = sin(psi), ph = m->phi_tip, h = m->h_hub_m;
+    const double s7 = m->sx[OWT_DOF_TWR_FA], s8 = m->sy[OWT_DOF_TWR_SS];
+    const double dx = m->hub_dx_m, dz = m->hub_dz_m;
+    const double N[3] = {ct, 0, -st}, Rc[3] = {st, 0, ct}, Rs[3] = {0, -1, 0}, Z[3] = {0, 0, 0};
+    double Ab[3], Bb[3], Cb[3], Af[3], Bf[3], Cf[3], Bt[3], Ct[3];
+    for (int i = 0; i < 3; i++) {
+        Ab[i] = -sb * N[i], Bb[i] = cb * Rc[i], Cb[i] = cb * Rs[i];
+        Af[i] = cb * N[i], Bf[i] = sb * Rc[i], Cf[i] = sb * Rs[i];
+        Bt[i] = Rs[i], Ct[i] = -Rc[i];
+    }
+    /* e_y x v = (v_z, 0, -v_x), e_x x v = (0, -v_z, v_y) */
+#define EYX(v, o) (o[0] = v[2], o[1] = 0.0, o[2] = -v[0])
+#define EXX(v, o) (o[0] = 0.0, o[1] = -v[2], o[2] = v[1])
+    double yA[3], yB[3], yC[3], xA[3], xB[3], xC[3];
+    EYX(Ab, yA), EYX(Bb, yB), EYX(Cb, yC), EXX(Ab, xA), EXX(Bb, xB), EXX(Cb, xC);
+#undef EYX
+#undef EXX
+    const int j = bc->dof[6] - OWT_DOF_FLAP1;
+    const double c0[3] = {ph + s7 * dz, 0, -s7 * dx}, c1[3] = {1, 0, 0}, c2[3] = {h, 0, -dx};
+    const double c3[3] = {0, ph + s8 * dz, 0}, c4[3] = {0, 1, 0}, c5[3] = {0, -h, 0};
+    col_abc(bc, 0, OWT_DOF_TWR_FA, 0, c0, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 1, OWT_DOF_PILE_X, 0, c1, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 2, OWT_DOF_PILE_RX, 0, c2, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 3, OWT_DOF_TWR_SS, 0, c3, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 4, OWT_DOF_PILE_Y, 0, c4, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 5, OWT_DOF_PILE_RY, 0, c5, Z, Z, cp, sp, w, wd);
+    col_abc(bc, 6, OWT_DOF_FLAP1 + j, 2, Af, Bf, Cf, cp, sp, w, wd);
+    col_abc(bc, 7, OWT_DOF_EDGE1 + j, 3, Z, Bt, Ct, cp, sp, w, wd);
+    double sA[3], sB[3], sC[3];
+    for (int i = 0; i < 3; i++)
+        sA[i] = s7 * yA[i], sB[i] = s7 * yB[i], sC[i] = s7 * yC[i];
+    col_abc(bc, 8, OWT_DOF_TWR_FA, 1, sA, sB, sC, cp, sp, w, wd);
+    col_abc(bc, 9, OWT_DOF_PILE_RX, 1, yA, yB, yC, cp, sp, w, wd);
+    for (int i = 0; i < 3; i++)
+        sA[i] = -s8 * xA[i], sB[i] = -s8 * xB[i], sC[i] = -s8 * xC[i];
+    col_abc(bc, 10, OWT_DOF_TWR_SS, 1, sA, sB, sC, cp, sp, w, wd);
+    col_abc(bc, 11, OWT_DOF_PILE_RY, 1, xA, xB, xC, cp, sp, w, wd); /* s_y = -q12 */
+    bc->n = NBC_RNA;
+    for (int i = 0; i < 3; i++) {
+        const double d1 = -Bb[i] * sp + Cb[i] * cp, d2 = -Bb[i] * cp - Cb[i] * sp;
+        bc->er[i] = Ab[i] + Bb[i] * cp + Cb[i] * sp;
+        bc->et[i] = Bt[i] * cp + Ct[i] * sp;
+        bc->nrm[i] = bc->a[6][i];
+        bc->c[i] = w * d1;
+        bc->cd[i] = wd * d1 + w * w * d2;
+    }
+}
+
 static void blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
                        struct bcols *bc)
 {
@@ -339,6 +414,7 @@ static void blade_cols(const struct owt_model *m, int j, double psi, double w, d
     double er[3] = {0, -sp, cp}, et[3] = {0, -cp, -sp};
     memcpy(bc->er, er, sizeof er);
     memcpy(bc->et, et, sizeof et);
+    bc->nrm[0] = 1.0;
     const int dofs[NBC] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_X, OWT_DOF_PILE_RX, OWT_DOF_TWR_SS,
                            OWT_DOF_PILE_Y, OWT_DOF_PILE_RY, OWT_DOF_FLAP1 + j, OWT_DOF_EDGE1 + j};
     memcpy(bc->dof, dofs, sizeof dofs);
@@ -362,35 +438,7 @@ static void blade_cols(const struct owt_model *m, int j, double psi, double w, d
     }
     if (!m->p.rna_rigid)
         return;
-    /* the rotor rotates with the tower-top slope: a point at (dx, 0, dz) + r e_r from the
-     * top moves s_x (dz + r cos psi, 0, -dx) + s_y (0, dz, 0) - s_y r e_t (docs/model.md 2a);
-     * the pile-rotation rows already carry the full height (h) */
-    const double s7 = m->sx[OWT_DOF_TWR_FA], s8 = m->sy[OWT_DOF_TWR_SS];
-    const double dx = m->hub_dx_m, dz = m->hub_dz_m;
-    bc->a[0][0] += s7 * dz;
-    bc->a[0][2] = -s7 * dx;
-    bc->a[2][2] = -dx;           /* q11: s_x = 1 */
-    bc->a[3][1] += s8 * dz;
-    bc->n = NBC_RNA;
-    const int rd[4] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_RX, OWT_DOF_TWR_SS, OWT_DOF_PILE_RY};
-    const double sc[4] = {s7, 1.0, -s8, 1.0}; /* q12: s_y = -1, times -e_t */
-    for (int c = 0; c < 4; c++) {
-        const int k = 8 + c;
-        bc->dof[k] = rd[c];
-        bc->bas[k] = 1;
-        const double f = sc[c];
-        if (c < 2) { /* f cos(psi) e_x */
-            bc->a[k][0] = f * cp;
-            bc->ad[k][0] = bc->b[k][0] = -f * w * sp;
-            bc->bd[k][0] = -f * (wd * sp + w * w * cp);
-        } else {     /* f e_t */
-            for (int i = 0; i < 3; i++) {
-                bc->a[k][i] = f * et[i];
-                bc->ad[k][i] = bc->b[k][i] = -f * w * er[i];
-                bc->bd[k][i] = -f * (wd * er[i] + w * w * et[i]);
-            }
-        }
-    }
+    blade_cols_rna(m, psi, w, wd, bc);
 }
 
 static double dot3(const double *a, const double *b)
@@ -417,7 +465,7 @@ static void blade_const(struct owt_model *m, double *M)
         blade_cols(m, j, 0.0, 0.0, 0.0, &bc);
         for (int k = 0; k < NBC; k++)
             for (int l = 0; l < NBC; l++)
-                if ((k < 7 && l < 7) || (k == 7 && l == 7))
+                if (m->p.rna_rigid ? (k < 6 && l < 6) : ((k < 7 && l < 7) || (k == 7 && l == 7)))
                     M[bc.dof[k] * NF + bc.dof[l]] += dot3(bc.a[k], bc.a[l]) * m->I[bc.bas[k]][bc.bas[l]];
     }
 }
@@ -430,12 +478,11 @@ static void blade_assemble_rna(struct owt_model *m, const struct bcols *bc, doub
     for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k];
         for (int l = 0; l < bc->n; l++) {
-            if (k < 7 && l < 7)
-                continue; /* constant pair: M in Mc, no C, K */
+            if (k < 6 && l < 6)
+                continue; /* constant pair (translations): M in Mc, no C, K */
             const int dl = bc->dof[l];
             const double I = m->I[bc->bas[k]][bc->bas[l]];
-            if (!(k == 7 && l == 7))
-                M[dk * NF + dl] += dot3(bc->a[k], bc->a[l]) * I;
+            M[dk * NF + dl] += dot3(bc->a[k], bc->a[l]) * I;
             C[dk * NF + dl] += (dot3(bc->ad[k], bc->a[l]) + dot3(bc->a[k], bc->ad[l]) +
                                 dot3(bc->a[k], bc->b[l]) - dot3(bc->b[k], bc->a[l])) * I;
             K[dk * NF + dl] += (dot3(bc->ad[k], bc->b[l]) + dot3(bc->a[k], bc->bd[l]) -
@@ -482,7 +529,7 @@ forcing:
     K[fd * NF + fd] += w * w * m->kcf_flap;
     K[ed * NF + ed] += w * w * m->kcf_edge;
     if (m->p.blade_gravity) {
-        const double cp = bc->er[2]; /* cos(psi) */
+        const double cp = bc->er[2]; /* vertical part of the blade axis: cos(psi) untilted */
         K[fd * NF + fd] -= m->p.g_mps2 * cp * m->kg_flap;
         K[ed * NF + ed] -= m->p.g_mps2 * cp * m->kg_edge;
     }
@@ -1100,7 +1147,7 @@ static int assemble(struct owt_model *m, double t, const double *x, int with_loa
                 const double *sn = m->asum_n[j], *st = m->asum_t[j];
                 for (int k = 0; k < bc->n; k++) {
                     const int b = bc->bas[k];
-                    f[bc->dof[k]] += bc->a[k][0] * sn[b] + dot3(bc->a[k], bc->et) * st[b];
+                    f[bc->dof[k]] += dot3(bc->a[k], bc->nrm) * sn[b] + dot3(bc->a[k], bc->et) * st[b];
                 }
             }
         }
@@ -1325,11 +1372,9 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
         const double *sn = m->asum_n[j], *st = m->asum_t[j];
         double Fr[3], F1[3];
         for (int c = 0; c < 3; c++) {
-            Fr[c] = st[1] * bc->et[c];
-            F1[c] = st[0] * bc->et[c];
+            Fr[c] = st[1] * bc->et[c] + sn[1] * bc->nrm[c];
+            F1[c] = st[0] * bc->et[c] + sn[0] * bc->nrm[c];
         }
-        Fr[0] += sn[1];
-        F1[0] += sn[0];
         cross3(bc->er, Fr, m1);
         cross3(ez, F1, m2);
     }
@@ -1341,8 +1386,7 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
         if (m->aero_valid) {
             const double *sn = m->asum_n[j], *st = m->asum_t[j];
             for (int c = 0; c < 3; c++)
-                F1[c] = st[0] * bc->et[c];
-            F1[0] += sn[0];
+                F1[c] = st[0] * bc->et[c] + sn[0] * bc->nrm[c];
         }
         for (int c = 0; c < 3; c++)
             D[c] = m->hub_dx_m * (F1[c] - S0[c]);

@@ -131,6 +131,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         (rc = get_bool_opt(n, "rotor", &p->rotor, d)) ||
         (rc = get_bool_opt(n, "rna_rigid", &p->rna_rigid, d)) ||
         (rc = get_d(n, "hub_x_m", &p->hub_x_m, -100, 100, d)) ||
+        (rc = get_d(n, "shaft_tilt_deg", &p->shaft_tilt_rad, -20, 20, d)) ||
+        (rc = get_d(n, "precone_deg", &p->precone_rad, -20, 20, d)) ||
         (rc = get_shape(n, "tower_shape_coef", p->tower_shape_coef, d)) ||
         (rc = get_shape(n, "flap_shape_coef", p->flap_shape_coef, d)) ||
         (rc = get_shape(n, "edge_shape_coef", p->edge_shape_coef, d)))
@@ -158,6 +160,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     if ((rc = owt_cfg_get_int(n, "gauss_per_segment_count", OWT_CFG_OPTIONAL, g1, 1, 16, &g1, d)) ||
         (rc = owt_cfg_get_int(n, "gauss_per_blade_interval_count", OWT_CFG_OPTIONAL, g2, 1, 16, &g2, d)))
         return rc;
+    p->shaft_tilt_rad *= M_PI / 180.0; /* read in degrees */
+    p->precone_rad *= M_PI / 180.0;
     p->gauss_per_seg = (int)g1;
     p->gauss_per_blade_seg = (int)g2;
 

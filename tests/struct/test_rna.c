@@ -15,12 +15,14 @@
  * The frequencies (fixed base 0.1560 / 0.1553 Hz against OpenFAST 0.1555 / 0.1564 Hz, TP
  * clamp 0.2057 against 0.2053 Hz) are asserted in test_modal; M symmetric positive definite
  * at 8 azimuths and energy conservation with the RNA terms on in test_model. */
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "check.h"
 #include "sim_fixture.h"
+#include "owt/integ.h"
 #include "owt/model.h"
 #include "owt/sim.h"
 #include "owt/simulator.h"
@@ -202,8 +204,120 @@ static void test_gyro(void)
     owt_sim_free(&s);
 }
 
+/* 5. Shaft tilt 6 deg and precone 4 deg in the structure (turbine.shaft_tilt_deg,
+ *    precone_deg): the coned blades' CM sits sin(b) cos(t) int m r / int m upwind of the apex,
+ *    so the static tower-base moment is g (sum m x + 3 (m_b x_apex - sin b cos t int m r))
+ *    (1e-6); M symmetric positive definite at 8 azimuths with the rotor turning; without
+ *    rotation, damping and loads the energy is conserved over 100 s (Dormand-Prince, 1e-9). */
+static int rhs_cb(double t, const double *x, double *xd, void *u)
+{
+    return owt_model_rhs(u, t, x, xd);
+}
+
+static void test_tilt_cone(void)
+{
+    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
+                          "turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
+                          "simulation.initial.start=static", NULL};
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    struct owt_sim *s = sim_fixture(sets, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    const struct owt_model_params *p = owt_model_params(m);
+    double mfa, mss, mb = 0, mr = 0;
+    sim_fixture_overhang(p, &mfa, &mss);
+    for (size_t i = 0; i + 1 < p->n_blade; i++) { /* int m, int m r (m linear: exact) */
+        const double a = p->blade_span_m[i], b = p->blade_span_m[i + 1], L = b - a;
+        const double m0 = p->blade_m_kgpm[i], m1 = p->blade_m_kgpm[i + 1];
+        const double r0 = p->hub_radius_m + a;
+        mb += 0.5 * (m0 + m1) * L;
+        mr += r0 * 0.5 * (m0 + m1) * L + L * L * (m0 / 6.0 + m1 / 3.0);
+    }
+    const double want = mfa - 3.0 * p->g_mps2 * sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr;
+    struct owt_sim_out y;
+    CHECK_OK(owt_sim_output(s, &y));
+    printf("tilt 6, cone 4: M_fa tower base %.6g N m (closed form %.6g; untilted, uncone %.6g), "
+           "blade CM %.3f m upwind of the apex\n", y.tower_base_moment_fa_Nm, want, mfa,
+           sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr / mb);
+    CHECK_REL(y.tower_base_moment_fa_Nm, want, 1e-6);
+    owt_sim_free(&s);
+
+    /* M SPD at 8 azimuths, rotor turning, SPI with the damper */
+    const char *sets2[] = {"turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
+                           "turbine.damper.enabled=true", "simulation.use_waves=false", NULL};
+    owt_sim_opts_default(&o);
+    s = sim_fixture(sets2, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    m = owt_sim_model(s);
+    const size_t n = owt_model_n_dof(m);
+    const int *act = owt_model_dof_index(m);
+    static double M[NF * NF], A[NF * NF];
+    double x[OWT_MODEL_MAX_X] = {0};
+    CHECK_EQ_U64(n, 14);
+    for (int k = 0; k < 8; k++) {
+        CHECK_OK(owt_model_matrices(m, 0.1 + k * 1.06, x, M, NULL, NULL, NULL));
+        double asym = 0, mx = 0;
+        for (size_t i = 0; i < n; i++)
+            for (size_t jj = 0; jj < n; jj++) {
+                A[i * n + jj] = M[act[i] * NF + act[jj]];
+                asym = fmax(asym, fabs(M[act[i] * NF + act[jj]] - M[act[jj] * NF + act[i]]));
+                mx = fmax(mx, fabs(A[i * n + jj]));
+            }
+        CHECK(asym <= 1e-12 * mx);
+        CHECK_EQ_I64(LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n), 0);
+    }
+    owt_sim_free(&s);
+
+    /* energy: fixed base, parked, no damping, gravity and P-delta on */
+    const char *sets3[] = {"turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
+                           "simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
+                           "simulation.hub_force.kind=none", "turbine.tower_damping_fa_ratio=0",
+                           "turbine.tower_damping_ss_ratio=0", "turbine.blade_flap_damping_ratio=0",
+                           "turbine.blade_edge_damping_ratio=0", NULL};
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    s = sim_fixture(sets3, &o);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    m = owt_sim_model(s);
+    const size_t n3 = owt_model_n_dof(m), nx = owt_model_n_state(m);
+    double x3[OWT_MODEL_MAX_X] = {0};
+    x3[6] = 0.5, x3[3] = 1.0, x3[0] = 0.3, x3[n3 + 7] = 0.05;
+    struct owt_integ_opts io;
+    owt_integ_opts_default(&io);
+    io.method = OWT_INTEG_ARKODE_DOPRI;
+    io.rtol_ratio = 1e-11;
+    io.atol = 1e-13;
+    io.dt_s = 1e-3;
+    io.max_steps = 1000000;
+    struct owt_integ *in = NULL;
+    CHECK_OK(owt_integ_create(&io, nx, rhs_cb, m, 0.0, x3, &in));
+    double e0 = owt_model_energy_J(m, 0.0, x3), emax = 0;
+    for (int k = 1; k <= 100 && in; k++) {
+        if (owt_integ_advance(in, (double)k, x3)) {
+            CHECK(0);
+            break;
+        }
+        emax = fmax(emax, fabs(owt_model_energy_J(m, (double)k, x3) - e0));
+    }
+    printf("tilt 6, cone 4: energy %.6g J, max drift %.3g (rel %.3g) over 100 s\n", e0, emax,
+           emax / fabs(e0));
+    CHECK(emax <= 1e-9 * fabs(e0));
+    owt_integ_free(&in);
+    owt_sim_free(&s);
+}
+
 int main(void)
 {
+    test_tilt_cone();
     test_gyro();
     test_cantilever_moment();
     test_iea_overhang();

@@ -10,12 +10,16 @@
  *    SAE J1850) where the mapping names those signals.
  * After start-up every function marked RT-safe allocates nothing and never blocks.
  *
- * One tick (owt_emu_step): (1) drain at most rx_max_per_tick frames; each is checked (known
+ * One tick (owt_emu_step): (1) read frames until the queue is empty or rx_budget_fraction of
+ * the tick has passed (a time budget, not a count a flood exceeds; frames the kernel's
+ * queue drops meanwhile are counted through the bus, owt/bus.h); each is checked (known
  * id, length, CRC, alive counter, value range, finite) and either rejected and counted or
  * latched as pending command; (2) watchdog; (3) the pending command is applied at this step
  * boundary and recorded with its step index; (4) one plant step; (5) sensor faults (freeze,
  * noise, bias); (6) due TX frames are encoded, passed through frame faults (drop, delay,
- * repeat, corrupt) and sent without blocking (a full queue is counted).
+ * repeat, corrupt) and sent without blocking (a full queue is counted). A model output the
+ * TX table carries that is not finite is never sent: that step sends only the status
+ * messages (OWT_EMU_F_MODEL) and the run stops (OWT_EMU_STOP_DIVERGED).
  *
  * Watchdog (safe state): when no valid command frame was accepted for watchdog_timeout_s of
  * simulated time (ceil(timeout / period) steps) -- or, once a controller heartbeat has been
@@ -30,7 +34,12 @@
  *
  * Lock-step: owt_emu_lockstep_poll() reads frames in arrival order; commands before a SYNC
  * frame are latched; the SYNC runs one step and sends the step's due frames before any
- * later frame is read. Nothing depends on host timing.
+ * later frame is read. Nothing depends on host timing. Loss (docs/bus.md 4.5): a frame
+ * repeated byte for byte with the same alive counter is a duplicate, never applied twice;
+ * a duplicate of the last step's SYNC re-sends that step's answer without stepping; a SYNC
+ * after receive-queue drops is deferred until the master re-sends the step's frames.
+ * owt_emu_run() stops after lockstep_retries re-requests of one step or lockstep_timeout_s
+ * without a SYNC, in the safe state.
  *
  * The log ring: every frame sent and received and every applied command goes into a
  * single-producer/single-consumer ring (no locks, no allocation; full ring = counted drop)

@@ -392,8 +392,35 @@ static void test_log_ring(void)
     rig_close(&r);
 }
 
+/* Reads per tick are bounded by time, not by a count below a flood's rate (the old limit was
+ * 32 frames a tick): a tick stops reading only when the queue is empty or its budget is
+ * spent, so 3000 queued frames take exactly one tick more than the ticks whose budget ran
+ * out (normally one tick in all; a host that is slow enough to run out is still exact). */
+static void test_rx_not_capped(void)
+{
+    struct owt_emu_params p = params(OWT_EMU_AFAP);
+    p.watchdog_timeout_s = 10;
+    p.rx_budget_fraction = 1.0;
+    struct rig r;
+    CHECK_OK(rig_open(&r, &p));
+    struct frame f = {.id = 0x555, .len = 2};
+    for (int i = 0; i < 3000; i++)
+        CHECK_OK(owt_bus_send(r.peer, &f));
+    const struct owt_emu_counters *k = owt_emu_counters(r.e);
+    uint64_t ticks = 0;
+    while (k->rx_frames < 3000 && ticks < 3000) {
+        CHECK_OK(owt_emu_step(r.e));
+        ticks++;
+    }
+    CHECK_EQ_U64(k->rx_frames, 3000);
+    CHECK_EQ_U64(k->rx_unknown, 3000);
+    CHECK(ticks >= 1 && ticks <= k->rx_budget_stops + 1);
+    rig_close(&r);
+}
+
 int main(void)
 {
+    test_rx_not_capped();
     test_periodic_tx();
     test_commands_and_rejects();
     test_watchdog();

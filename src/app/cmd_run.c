@@ -330,7 +330,12 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     fprintf(f, "owt-hil run summary\n");
     fprintf(f, "mode: %s\nperiod_s: %g\nsteps: %" PRIu64 "\nsim_time_s: %.6f\n", modes[p->mode],
             p->period_s, k->steps, (double)k->steps * p->period_s);
-    fprintf(f, "status: %s\n", rc == 0 ? "ok" : owt_strerror(rc));
+    int why = owt_emu_stop_reason(c->emu, NULL);
+    fprintf(f, "status: %s\n", rc == 0 ? "ok"
+                               : why == OWT_EMU_STOP_DIVERGED ? "model diverged"
+                               : why == OWT_EMU_STOP_RETRIES ? "lock-step: step re-requested too often"
+                               : why == OWT_EMU_STOP_SILENT ? "lock-step: no SYNC (master gone)"
+                               : owt_strerror(rc));
 #define P(name) fprintf(f, #name ": %" PRIu64 "\n", k->name)
     P(tx_frames); P(tx_full); P(tx_errors); P(tx_resent); P(tx_withheld);
     P(rx_frames); P(rx_commands); P(cmd_applied); P(rx_sync); P(rx_heartbeat);

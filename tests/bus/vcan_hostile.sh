@@ -58,6 +58,7 @@ rc=0
 timeout 300 "$hil" run --bus vcan0 --afap --duration 2 --log "$tmp/m.log" --set turbine.damper.enabled=true \
   --set turbine.damper.mass_kg=1 --set turbine.damper.stiffness_Npm=1e12 >"$tmp/m.sum" 2>"$tmp/m.err" || rc=$?
 expect_eq "diverging model: exit" $rc 1
+expect_eq "diverging model: summary status" "$(sumval "$tmp/m.sum" status)" "model diverged"
 t=$(sed -n 's/.*model diverged at t = \([0-9.]*\) s (step \([0-9]*\)).*/\1 \2/p' "$tmp/m.err")
 [[ -n $t ]] && ok || bad "divergence message: $(cat "$tmp/m.err")"
 k=${t#* }

@@ -187,8 +187,10 @@ int owt_emu_finish(struct owt_emu *e);
  * OWT_EMU_STOP_DIVERGED: a model output was not finite at step *step (its frames were not
  * sent; owt_emu_output() is the last finite output); OWT_EMU_STOP_RETRIES: lock-step step
  * *step was re-requested more than lockstep_retries times; OWT_EMU_STOP_SILENT: no SYNC for
- * lockstep_timeout_s while waiting for step *step. 0: none of these. */
-enum { OWT_EMU_STOP_DIVERGED = 1, OWT_EMU_STOP_RETRIES, OWT_EMU_STOP_SILENT };
+ * lockstep_timeout_s while waiting for step *step; OWT_EMU_STOP_MODEL: the plant's step *step
+ * failed (its error is owt_emu_run's return; nothing of that step was sent but the status).
+ * 0: none of these. */
+enum { OWT_EMU_STOP_DIVERGED = 1, OWT_EMU_STOP_RETRIES, OWT_EMU_STOP_SILENT, OWT_EMU_STOP_MODEL };
 int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step);
 
 const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e);

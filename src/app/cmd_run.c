@@ -322,6 +322,13 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
     return 0;
 }
 
+/* The plant's own divergence errors, worded as `owt-hil sim` words them. */
+static int model_diverged(int why, int rc)
+{
+    return why == OWT_EMU_STOP_MODEL &&
+           (rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV);
+}
+
 static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu_params *p, int rc)
 {
     static const char *const modes[] = {"realtime", "lockstep", "afap"};
@@ -332,7 +339,7 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
             p->period_s, k->steps, (double)k->steps * p->period_s);
     int why = owt_emu_stop_reason(c->emu, NULL);
     fprintf(f, "status: %s\n", rc == 0 ? "ok"
-                               : why == OWT_EMU_STOP_DIVERGED ? "model diverged"
+                               : why == OWT_EMU_STOP_DIVERGED || model_diverged(why, rc) ? "model diverged"
                                : why == OWT_EMU_STOP_RETRIES ? "lock-step: step re-requested too often"
                                : why == OWT_EMU_STOP_SILENT ? "lock-step: no SYNC (master gone)"
                                : owt_strerror(rc));
@@ -457,6 +464,11 @@ int cmd_run(int argc, char **argv)
                         "output is not finite; nothing of that step was sent but the status, the "
                         "logs end with the last finite state\n",
                 (double)(at + 1) * p.period_s, at);
+    else if (rc < 0 && why == OWT_EMU_STOP_MODEL)
+        fprintf(stderr, "owt-hil run: model %s at t = %.6f s (step %" PRIu64 "): %s; nothing of "
+                        "that step was sent but the status, the logs end with the last finite "
+                        "state\n", model_diverged(why, rc) ? "diverged" : "failed",
+                (double)(at + 1) * p.period_s, at, owt_strerror(rc));
     else if (rc < 0 && why == OWT_EMU_STOP_RETRIES)
         fprintf(stderr, "owt-hil run: lock-step: step %" PRIu64 " was re-requested more than %u "
                         "times without completing: stopped in the safe state\n", at,

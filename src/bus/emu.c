@@ -674,7 +674,12 @@ static int do_step(struct owt_emu *e)
     e->prev_out = e->out;
     int rc = e->plant->step(e->plant->ctx, &sc, &e->out);
     if (rc < 0) {
+        /* the plant failed (diverged, solver): as a non-finite output below */
+        e->out = e->prev_out;
         e->events |= OWT_EMU_F_MODEL;
+        e->stop_reason = OWT_EMU_STOP_MODEL;
+        e->stop_step = e->step;
+        send_status(e);
         return rc;
     }
     sensor_faults(e);

@@ -161,10 +161,18 @@ int owt_out_commit(struct owt_out *o, struct owt_diag *d)
     return 0;
 }
 
-int owt_out_dir(const char *dir, unsigned flags, struct owt_diag *d)
+int owt_out_dir(const char *path, unsigned flags, struct owt_diag *d)
 {
-    if (!dir || !*dir)
+    if (!path || !*path)
         return owt_diag_set(d, -EINVAL, "output", 0, "empty output directory");
+    /* "link/" would make lstat() follow the link: trailing slashes dropped */
+    char dir[OWT_OUT_PATH_MAX];
+    size_t n = strlen(path);
+    if (n >= sizeof dir)
+        return fail(d, ENAMETOOLONG, "output", "path too long");
+    memcpy(dir, path, n + 1);
+    while (n > 1 && dir[n - 1] == '/')
+        dir[--n] = '\0';
     if (mkdir(dir, 0777) == 0)
         return 0;
     if (errno != EEXIST)

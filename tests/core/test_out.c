@@ -140,6 +140,7 @@ static void test_dirs(void)
     CHECK_OK(owt_out_dir(at("o1"), OWT_OUT_FORCE, &d));
     CHECK(symlink(at("o1"), at("o2")) == 0);
     CHECK_EQ_I64(owt_out_dir(at("o2"), OWT_OUT_FORCE, &d), -ELOOP);
+    CHECK_EQ_I64(owt_out_dir(at("o2/"), OWT_OUT_FORCE, &d), -ELOOP);
     CHECK_EQ_I64(owt_out_dir(at("victim"), 0, &d), -ENOTDIR);
 }
 

@@ -42,7 +42,22 @@ int owt_out_check(const char *path, unsigned flags, struct owt_diag *d)
     if (strlen(path) >= OWT_OUT_PATH_MAX)
         return fail(d, ENAMETOOLONG, "output", "path too long");
     int rc = probe(path, flags, d);
-    return rc < 0 ? rc : 0;
+    if (rc != 0)
+        return rc < 0 ? rc : 0;
+    /* a new file: its directory must exist */
+    char dir[OWT_OUT_PATH_MAX];
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        return 0;
+    size_t n = slash == path ? 1 : (size_t)(slash - path);
+    memcpy(dir, path, n);
+    dir[n] = '\0';
+    struct stat st;
+    if (stat(dir, &st) != 0)
+        return fail(d, errno, path, "cannot write: its directory");
+    if (!S_ISDIR(st.st_mode))
+        return fail(d, ENOTDIR, path, "cannot write: its directory");
+    return 0;
 }
 
 static int open_excl(const char *path)

@@ -170,6 +170,7 @@ row("run_log_symlink", RUN + ["--log", "L"], 2, "exists as a symbolic link",
     files={"victim.txt": "victim\n"}, links={"L": "victim.txt"})
 row("run_cmdcsv_symlink", RUN + ["--log", "L"], 2, "L.cmd.csv: exists as a symbolic link",
     files={"victim.txt": "victim\n"}, links={"L.cmd.csv": "victim.txt"})
+row("run_log_no_directory", RUN + ["--log", "nodir/L"], 2, "nodir/L: cannot write: its directory")
 row("run_log_ring_size", RUN, 2, "bus.yaml:13: log_ring_count 1000 is not a power of two",
     subs=[("c/bus.yaml", "log_ring_count: 8192", "log_ring_count: 1000")])
 row("run_cycle_vs_tick", RUN + ["--period-ms", "3"], 2,

@@ -125,8 +125,10 @@ static void test_special(void)
     CHECK_OK(owt_out_commit(&o, &d));
     CHECK_EQ_I64(owt_out_open(&o, dir, OWT_OUT_FORCE, &d), -EISDIR);
     CHECK(strstr(d.msg, "directory") != NULL);
-    CHECK_EQ_I64(owt_out_check(at("nodir/x.csv"), 0, &d), 0);
+    CHECK_EQ_I64(owt_out_check(at("nodir/x.csv"), 0, &d), -ENOENT);
+    CHECK(strstr(d.msg, "directory") != NULL);
     CHECK(owt_out_open(&o, at("nodir/x.csv"), 0, &d) == -ENOENT);
+    CHECK_EQ_I64(owt_out_check(at("victim/x.csv"), 0, &d), -ENOTDIR);
 }
 
 static void test_dirs(void)

@@ -50,6 +50,15 @@ set(OWT_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/tests/data)  # test data with its m
 include(CTest)
 include(cmake/owt.cmake)
 
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Tests that use python-can run the distribution's interpreter, which has python3-can
+# (tools/deps); another python3 earlier on PATH may not.
+if(EXISTS /usr/bin/python3)
+  set(OWT_PYTHON /usr/bin/python3)
+else()
+  set(OWT_PYTHON ${Python3_EXECUTABLE})
+endif()
+
 # Areas, in dependency order (targets resolve at generate time, so order is cosmetic).
 foreach(area core struct aero can bus analysis app ctl bench paper)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
@@ -67,5 +76,4 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/config)
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The repository stands alone: test data listed with source and license, no path outside it.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME data_manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-data)

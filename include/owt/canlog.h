@@ -64,6 +64,12 @@ int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *re
 int owt_candump_format_line(char *buf, size_t size, const struct frame *f, const char *iface,
                             char dir);
 
+/* candump console output (candump without -l/-L, with or without -t): parse one line.
+ * Returns 1 and fills rec (time 0 when the line has none), 0 for a line that is not in this
+ * format, OWT_E_PARSE with why for a line that is but is malformed. */
+int owt_candump_console_parse_line(const char *line, size_t n, struct owt_canlog_rec *rec,
+                                   char *why, size_t whysz);
+
 /* ASC parser state (header information carried from line to line). */
 struct owt_asc_state {
     int base_dec;        /* `base dec` seen: ids and bytes in decimal */

@@ -26,3 +26,7 @@ set_target_properties(owt-hil PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 add_test(NAME app_malformed COMMAND ${Python3_EXECUTABLE} ${OWT_SOURCE_DIR}/tests/app/malformed.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_malformed PROPERTIES TIMEOUT 900)
+# dbc show/encode/decode against can-utils formats, python-can's ASC writer and csv (issue 19)
+add_test(NAME app_dbc_cli COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/app/dbc_cli.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_dbc_cli PROPERTIES TIMEOUT 300)

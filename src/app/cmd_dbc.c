@@ -1,15 +1,17 @@
-/* cmd_dbc.c: `owt-hil dbc show FILE` (the CAN matrix as a table) and
- * `owt-hil dbc decode FILE [LOG]` (a candump log, or stdin, decoded to physical values, one
- * line per frame, like `cantools decode --single-line`; lines that are not frames or whose
- * id is not in the DBC are passed through unchanged). Bad DBC: "file:line: reason", exit 2. */
+/* cmd_dbc.c: `owt-hil dbc show [FILE] [--json]` (the CAN matrix as a table or JSON: value
+ * tables, comments, receivers, multiplexing), `owt-hil dbc encode` (physical values -> a
+ * cansend-ready frame, E2E counter and CRC filled) and the dispatch to `dbc decode`
+ * (dbc_decode.c). Bad DBC: "file:line: reason", exit 2. */
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "owt/canlog.h"
 #include "owt/dbc.h"
+#include "owt/e2e.h"
 #include "owt/paths.h"
 #include "owt/err.h"
 #include "owt/frame.h"
@@ -18,8 +20,23 @@ const char cmd_dbc_summary[] = "show a DBC file as a table, or decode a candump 
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil dbc show [FILE]          (default: can/owt.dbc, see owt/paths.h)\n"
-               "       owt-hil dbc decode FILE [LOG]   (LOG: candump -l file; default stdin)\n");
+    fprintf(f,
+            "usage: owt-hil dbc show [FILE] [--json]\n"
+            "         the matrix as a table (value tables, comments, receivers, multiplexers)\n"
+            "         or as JSON; FILE defaults to can/owt.dbc (installed or in the tree)\n"
+            "       owt-hil dbc decode FILE [LOG|-] [--csv | --wide] [--raw] [--lenient]\n"
+            "         decode a log (default stdin) read in any candump format (-l/-L log lines,\n"
+            "         the console output with or without -t, the _N raw-DLC suffix) or Vector\n"
+            "         ASC; line-buffered. Default: each line echoed with ' :: Msg(sig: value\n"
+            "         unit, ...)'; --csv: time_s,interface,id,message,signal,value,unit, one row\n"
+            "         per signal; --wide: one row per time stamp, a column per signal (empty\n"
+            "         where the signal was not received at that time); --raw: raw integers.\n"
+            "         A malformed frame line is an error (file:line, exit 2); --lenient skips\n"
+            "         and counts it.\n"
+            "       owt-hil dbc encode FILE MESSAGE SIGNAL=VALUE...\n"
+            "         a cansend-ready frame (ID#DATA, CAN FD ID##FDATA); values physical or a\n"
+            "         value-table label, others raw 0; the E2E counter (given or 0) and CRC\n"
+            "         are filled when the message has <Msg>_Counter and <Msg>_CRC\n");
 }
 
 static int load(const char *path, struct owt_dbc **db)
@@ -43,6 +60,32 @@ static void print_id(FILE *f, uint32_t id)
         fprintf(f, "0x%03" PRIX32, id);
 }
 
+/* Receivers, comment, value table and multiplexer of one signal, indented under its row. */
+static void show_signal_details(const struct owt_dbc_message *m, const struct owt_dbc_signal *s)
+{
+    if (s->receivers && s->receivers[0] && strcmp(s->receivers, "Vector__XXX"))
+        printf("        receivers: %s\n", s->receivers);
+    if (s->comment && s->comment[0])
+        printf("        comment: \"%s\"\n", s->comment);
+    if (s->n_choices) {
+        printf("        values:");
+        for (size_t c = 0; c < s->n_choices; c++)
+            printf("%s %" PRId64 " \"%s\"", c ? "," : "", s->choices[c].value, s->choices[c].label);
+        printf("\n");
+    }
+    if (s->mux_parent >= 0 && (size_t)s->mux_parent < m->n_signals) {
+        printf("        multiplexed by: %s =", m->signals[s->mux_parent].name);
+        for (size_t r = 0; r < s->n_mux_ranges; r++) {
+            if (s->mux_ranges[r].lo == s->mux_ranges[r].hi)
+                printf("%s %" PRIu64, r ? "," : "", s->mux_ranges[r].lo);
+            else
+                printf("%s %" PRIu64 "..%" PRIu64, r ? "," : "", s->mux_ranges[r].lo,
+                       s->mux_ranges[r].hi);
+        }
+        printf("\n");
+    }
+}
+
 static int show(const char *path)
 {
     struct owt_dbc *db = NULL;
@@ -60,6 +103,8 @@ static int show(const char *path)
         else
             printf("-");
         printf("  tx %s\n", m->transmitter[0] ? m->transmitter : "-");
+        if (m->comment && m->comment[0])
+            printf("    comment: \"%s\"\n", m->comment);
         if (!m->n_signals)
             continue;
         printf("    %-28s %5s %3s %-8s %-4s %12s %12s %14s %14s  %s\n", "signal", "start", "len",
@@ -79,142 +124,246 @@ static int show(const char *path)
                    s->start_bit, s->length_bit, s->order == OWT_DBC_INTEL ? "intel" : "motorola",
                    sign, s->factor, s->offset, s->min, s->max, s->unit[0] || mux[0] ? "  " : "",
                    s->unit, mux);
+            show_signal_details(m, s);
         }
     }
     owt_dbc_free(&db);
     return 0;
 }
 
-/* One signal value as text: the VAL_ label, an exact 64-bit integer, or a %g double. */
-static void print_value(FILE *f, const struct owt_dbc_signal *s, uint64_t raw)
+/* A JSON string: quotes, backslashes and control bytes escaped; bytes >= 0x80 (latin-1 in
+ * many DBC files) written as \u00XX so the output is always valid UTF-8. */
+static void json_str(FILE *f, const char *s)
 {
-    const char *label = owt_dbc_choice(s, raw);
-    if (label) {
-        fprintf(f, "%s", label);
-        return;
-    }
-    if (s->valtype == OWT_DBC_INTEGER && s->factor == 1.0 && s->offset == 0.0) {
-        if (s->is_signed)
-            fprintf(f, "%" PRId64, owt_dbc_raw_signed(s, raw));
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20 || *p >= 0x80)
+            fprintf(f, "\\u%04x", *p);
         else
-            fprintf(f, "%" PRIu64, raw);
-    } else {
-        /* a float signal can carry NaN/Inf bits, and raw * factor + offset can overflow:
-         * name the raw bits instead of printing nan/inf */
-        double phys = owt_dbc_raw_to_phys(s, raw);
-        if (isfinite(phys))
-            fprintf(f, "%.10g", phys);
-        else
-            fprintf(f, "not finite (raw 0x%" PRIX64 ")", raw);
+            fputc(*p, f);
     }
-    if (s->unit[0])
-        fprintf(f, " %s", s->unit);
+    fputc('"', f);
 }
 
-static void decode_line(const struct owt_dbc *db, const char *line, size_t n)
+static void json_num(FILE *f, double v)
 {
-    struct owt_canlog_rec rec;
-    char why[128];
-    fwrite(line, 1, n, stdout);
-    if (owt_candump_parse_line(line, n, &rec, why, sizeof why) != 1 || (rec.f.id & FRAME_ERR)) {
-        fputc('\n', stdout);
-        return;
-    }
-    const struct owt_dbc_message *m = owt_dbc_find_id(db, rec.f.id);
-    if (!m || (rec.f.id & FRAME_RTR)) {
-        fputc('\n', stdout);
-        return;
-    }
-    /* can-utils silently cuts classic data after 8 bytes; say so instead of decoding it */
-    const char *hash = memchr(line, '#', n);
-    size_t digits = 0;
-    for (const char *p = hash ? hash + 1 : line + n; p < line + n && *p != ' ' && *p != '\t'; p++)
-        digits += (*p != '.' && *p != '#');
-    if (!(rec.f.flags & FRAME_FD) && digits > 16 && !(rec.f.id & FRAME_RTR)) {
-        printf(" :: %s: wrong data size: %zu bytes (classic CAN carries at most 8)\n", m->name,
-               digits / 2);
-        return;
-    }
-    if (rec.f.len < m->size_B) {
-        printf(" :: %s: wrong data size: %u instead of %u bytes\n", m->name, rec.f.len, m->size_B);
-        return;
-    }
-    printf(" :: %s(", m->name);
-    int first = 1;
-    for (size_t k = 0; k < m->n_signals; k++) {
-        const struct owt_dbc_signal *s = &m->signals[k];
-        uint64_t raw;
-        if (owt_dbc_get_raw(s, rec.f.data, rec.f.len, &raw) || !owt_dbc_signal_active(m, s, rec.f.data, rec.f.len))
-            continue;
-        printf("%s%s: ", first ? "" : ", ", s->name);
-        print_value(stdout, s, raw);
-        first = 0;
-    }
-    printf(")\n");
+    if (isfinite(v))
+        fprintf(f, "%.17g", v);
+    else
+        fputs("null", f);
 }
 
-static int decode(const char *dbc, const char *log)
+static int show_json(const char *path)
 {
     struct owt_dbc *db = NULL;
-    if (load(dbc, &db))
+    if (load(path, &db))
         return 2;
-    FILE *f = stdin;
-    if (log && strcmp(log, "-")) {
-        f = fopen(log, "rb");
-        if (!f) {
-            fprintf(stderr, "%s: cannot open: %s\n", log, strerror(errno));
-            owt_dbc_free(&db);
-            return 2;
+    FILE *f = stdout;
+    fputs("{\"file\": ", f);
+    json_str(f, path);
+    fputs(", \"comment\": ", f);
+    json_str(f, owt_dbc_comment(db));
+    fputs(", \"messages\": [", f);
+    for (size_t i = 0; i < owt_dbc_n_messages(db); i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(db, i);
+        fprintf(f, "%s\n {\"name\": ", i ? "," : "");
+        json_str(f, m->name);
+        fprintf(f, ", \"id\": %" PRIu32 ", \"extended\": %s, \"size_B\": %u, \"fd\": %s, "
+                   "\"brs\": %s, \"cycle_time_ms\": %d, \"transmitter\": ",
+                m->id & FRAME_EFF_MASK, (m->id & FRAME_EFF) ? "true" : "false", m->size_B,
+                m->is_fd ? "true" : "false", m->brs ? "true" : "false", m->cycle_time_ms);
+        json_str(f, m->transmitter);
+        fputs(", \"comment\": ", f);
+        json_str(f, m->comment);
+        fputs(", \"signals\": [", f);
+        for (size_t k = 0; k < m->n_signals; k++) {
+            const struct owt_dbc_signal *s = &m->signals[k];
+            fprintf(f, "%s\n  {\"name\": ", k ? "," : "");
+            json_str(f, s->name);
+            fprintf(f, ", \"start_bit\": %u, \"length_bit\": %u, \"byte_order\": \"%s\", "
+                       "\"signed\": %s, \"type\": \"%s\", \"factor\": ",
+                    s->start_bit, s->length_bit, s->order == OWT_DBC_INTEL ? "little_endian" : "big_endian",
+                    s->is_signed ? "true" : "false",
+                    s->valtype == OWT_DBC_FLOAT32 ? "float32" : s->valtype == OWT_DBC_FLOAT64 ? "float64" : "integer");
+            json_num(f, s->factor);
+            fputs(", \"offset\": ", f);
+            json_num(f, s->offset);
+            fputs(", \"minimum\": ", f);
+            json_num(f, s->min);
+            fputs(", \"maximum\": ", f);
+            json_num(f, s->max);
+            fputs(", \"unit\": ", f);
+            json_str(f, s->unit);
+            fputs(", \"comment\": ", f);
+            json_str(f, s->comment);
+            fputs(", \"receivers\": ", f);
+            json_str(f, s->receivers);
+            fprintf(f, ", \"is_multiplexer\": %s, \"multiplexer\": ", s->is_mux_switch ? "true" : "false");
+            if (s->mux_parent >= 0 && (size_t)s->mux_parent < m->n_signals)
+                json_str(f, m->signals[s->mux_parent].name);
+            else
+                fputs("null", f);
+            fputs(", \"multiplexer_values\": [", f);
+            for (size_t r = 0; r < s->n_mux_ranges; r++)
+                fprintf(f, "%s[%" PRIu64 ", %" PRIu64 "]", r ? ", " : "", s->mux_ranges[r].lo,
+                        s->mux_ranges[r].hi);
+            fputs("], \"choices\": {", f);
+            for (size_t c = 0; c < s->n_choices; c++) {
+                fprintf(f, "%s\"%" PRId64 "\": ", c ? ", " : "", s->choices[c].value);
+                json_str(f, s->choices[c].label);
+            }
+            fputs("}}", f);
         }
+        fputs("]}", f);
     }
-    static char buf[OWT_CANLOG_LINE_MAX + 2];
-    int in_long = 0; /* inside an over-long line: its later pieces are no frame lines either */
-    while (fgets(buf, sizeof buf, f)) {
-        size_t n = strlen(buf);
-        int nl = n && buf[n - 1] == '\n';
-        if (nl)
-            buf[--n] = 0;
-        if (n && buf[n - 1] == '\r')
-            buf[--n] = 0;
-        if (!nl && n == sizeof buf - 1) {
-            /* over-long line: echo it in pieces, it is no frame line */
-            fwrite(buf, 1, n, stdout);
-            in_long = 1;
-            continue;
-        }
-        if (in_long) {
-            fwrite(buf, 1, n, stdout);
-            fputc('\n', stdout);
-            in_long = 0;
-            continue;
-        }
-        decode_line(db, buf, n);
-    }
-    int rc = ferror(f) ? 1 : 0;
-    if (f != stdin)
-        fclose(f);
+    fputs("\n]}\n", f);
     owt_dbc_free(&db);
-    if (fflush(stdout) != 0)
+    return fflush(stdout) ? 1 : 0;
+}
+
+/* `dbc encode DBC MESSAGE SIGNAL=VALUE...`: a cansend-ready frame on stdout. Values are
+ * physical (or a VAL_ label); signals not given are raw 0; multiplexers are set first. When
+ * the message carries the project's E2E (<Msg>_Counter, <Msg>_CRC) the counter is the value
+ * given for it (default 0) and the CRC is computed. Exit 2 on an unknown message or signal,
+ * a value that is not a number or label, or a signal its multiplexer does not select. */
+static int encode(int argc, char **argv)
+{
+    if (argc < 4) {
+        fprintf(stderr, "owt-hil dbc encode: usage: dbc encode DBC MESSAGE SIGNAL=VALUE...\n");
+        return 2;
+    }
+    struct owt_dbc *db = NULL;
+    if (load(argv[2], &db))
+        return 2;
+    int rc = 2;
+    const struct owt_dbc_message *m = owt_dbc_find_message(db, argv[3]);
+    if (!m) {
+        fprintf(stderr, "owt-hil dbc encode: no message '%s' in %s\n", argv[3], argv[2]);
+        goto out;
+    }
+    struct frame fr;
+    memset(&fr, 0, sizeof fr);
+    fr.id = m->id;
+    fr.len = m->size_B;
+    fr.flags = m->is_fd ? (uint8_t)(FRAME_FD | (m->brs ? FRAME_BRS : 0)) : 0;
+    struct owt_e2e_layout lo;
+    int e2e = owt_e2e_layout(m, &lo) == 0;
+    uint8_t counter = 0;
+    /* two passes: multiplexer switches first, then the rest */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 4; i < argc; i++) {
+            const char *eq = strchr(argv[i], '=');
+            char name[256];
+            size_t nl = eq ? (size_t)(eq - argv[i]) : 0;
+            if (!eq || nl == 0 || nl >= sizeof name) {
+                fprintf(stderr, "owt-hil dbc encode: '%s' is not SIGNAL=VALUE\n", argv[i]);
+                goto out;
+            }
+            memcpy(name, argv[i], nl);
+            name[nl] = 0;
+            const struct owt_dbc_signal *s = owt_dbc_find_signal(m, name);
+            if (!s) {
+                fprintf(stderr, "owt-hil dbc encode: message %s has no signal '%s'\n", m->name, name);
+                goto out;
+            }
+            if ((pass == 0) != (s->is_mux_switch != 0))
+                continue;
+            const char *val = eq + 1;
+            char *end = NULL;
+            double phys = strtod(val, &end);
+            int is_label = 0;
+            if (!*val || *end) { /* a VAL_ label? */
+                for (size_t c = 0; c < s->n_choices && !is_label; c++)
+                    if (!strcmp(s->choices[c].label, val)) {
+                        uint64_t raw = (uint64_t)s->choices[c].value;
+                        if (owt_dbc_put_raw(s, fr.data, fr.len, raw) == 0)
+                            is_label = 1;
+                    }
+                if (!is_label) {
+                    fprintf(stderr, "owt-hil dbc encode: %s=%s: not a number nor a value of its table\n",
+                            name, val);
+                    goto out;
+                }
+            }
+            if (pass == 1 && !owt_dbc_signal_active(m, s, fr.data, fr.len)) {
+                fprintf(stderr, "owt-hil dbc encode: %s is not selected by its multiplexer's value\n", name);
+                goto out;
+            }
+            if (e2e && s == lo.counter) {
+                counter = (uint8_t)phys;
+                continue;
+            }
+            if (e2e && s == lo.crc) {
+                fprintf(stderr, "owt-hil dbc encode: warning: %s is computed, the value given is ignored\n", name);
+                continue;
+            }
+            if (is_label)
+                continue;
+            int sat = 0;
+            if (!isfinite(phys) || owt_dbc_encode(s, fr.data, fr.len, phys, &sat)) {
+                fprintf(stderr, "owt-hil dbc encode: %s=%s does not encode (not finite, or outside the message)\n",
+                        name, val);
+                goto out;
+            }
+            if (sat)
+                fprintf(stderr, "owt-hil dbc encode: warning: %s=%s saturated to its range [%g|%g]\n",
+                        name, val, s->min, s->max);
+        }
+    }
+    if (e2e)
+        owt_e2e_protect(&lo, fr.data, counter);
+    char text[FRAME_TEXT_MAX];
+    if (frame_format(text, sizeof text, &fr) < 0) {
+        fprintf(stderr, "owt-hil dbc encode: frame could not be formatted\n");
         rc = 1;
+        goto out;
+    }
+    printf("%s\n", text);
+    rc = fflush(stdout) ? 1 : 0;
+out:
+    owt_dbc_free(&db);
     return rc;
 }
+
+int cmd_dbc_decode(int argc, char **argv); /* dbc_decode.c */
 
 int cmd_dbc(int argc, char **argv);
 int cmd_dbc(int argc, char **argv)
 {
-    if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
-        usage(stdout);
-        return 0;
+    if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
     }
-    if (argc == 2 && !strcmp(argv[1], "show")) { /* the default matrix (owt/paths.h) */
+    for (int i = 2; i < argc; i++)
+        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+            usage(stdout);
+            return 0;
+        }
+    if (!strcmp(argv[1], "show")) {
+        int json = 0;
+        const char *file = NULL;
+        for (int i = 2; i < argc; i++) {
+            if (!strcmp(argv[i], "--json"))
+                json = 1;
+            else if (argv[i][0] == '-' || file) {
+                fprintf(stderr, "owt-hil dbc show: unexpected argument '%s'\n", argv[i]);
+                return 2;
+            } else
+                file = argv[i];
+        }
         static char def[4096];
-        owt_data_find("can/owt.dbc", def, sizeof def);
-        return show(def);
+        if (!file) { /* the default matrix (owt/paths.h) */
+            owt_data_find("can/owt.dbc", def, sizeof def);
+            file = def;
+        }
+        return json ? show_json(file) : show(file);
     }
-    if (argc == 3 && !strcmp(argv[1], "show"))
-        return show(argv[2]);
-    if ((argc == 3 || argc == 4) && !strcmp(argv[1], "decode"))
-        return decode(argv[2], argc == 4 ? argv[3] : NULL);
+    if (!strcmp(argv[1], "decode"))
+        return cmd_dbc_decode(argc, argv);
+    if (!strcmp(argv[1], "encode"))
+        return encode(argc, argv);
     usage(stderr);
     return 2;
 }

@@ -1,5 +1,5 @@
 # can: frames, DBC reader, signal codec, logs (candump, ASC), E2E protection.
-owt_library(can SOURCES frame.c dbc.c dbc_lex.c dbc_db.c sigcodec.c e2e.c canlog.c LIBS owt_core)
+owt_library(can SOURCES frame.c dbc.c dbc_lex.c dbc_db.c sigcodec.c e2e.c canlog.c candump_console.c LIBS owt_core)
 owt_test(frame ${OWT_SOURCE_DIR}/tests/can/test_frame.c LIBS owt_can)
 owt_test(dbc ${OWT_SOURCE_DIR}/tests/can/test_dbc.c LIBS owt_can)
 owt_test(dbc_hostile ${OWT_SOURCE_DIR}/tests/can/test_dbc_hostile.c LIBS owt_can)
@@ -9,7 +9,8 @@ owt_test(canlog_hostile ${OWT_SOURCE_DIR}/tests/can/test_canlog_hostile.c LIBS o
 owt_test(matrix ${OWT_SOURCE_DIR}/tests/can/test_matrix.c LIBS owt_can)
 # the `owt-hil dbc` command, compiled into its test so it runs without the whole program
 owt_test(cmd_dbc ${OWT_SOURCE_DIR}/tests/can/test_cmd_dbc.c LIBS owt_can)
-target_sources(test_cmd_dbc PRIVATE ${OWT_SOURCE_DIR}/src/app/cmd_dbc.c)
+target_sources(test_cmd_dbc PRIVATE ${OWT_SOURCE_DIR}/src/app/cmd_dbc.c ${OWT_SOURCE_DIR}/src/app/app_dbc_decode.c)
+target_link_libraries(test_cmd_dbc PRIVATE owt_core)
 
 # The fuzz corpus kept in the repository (tests/fuzz/corpus/<target>/: crash inputs found
 # once, hand-written hostile inputs) replayed through each fuzz target's entry point with an

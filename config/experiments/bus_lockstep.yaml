@@ -5,7 +5,7 @@ busmap: busmap_lockstep.yaml
 mode: lockstep
 period_s: 0.02                # must equal simulation.dt_s of the cases
 watchdog_timeout_s: 1.0       # simulated seconds without a valid command -> safe state
-rx_budget_ratio: 0.5         # reads of a tick stop when the queue is empty or after this part of the tick
+rx_budget_ratio: 0.5          # reads of a tick stop when the queue is empty or after this part of the tick
 out_of_range: clamp
 lock_memory: false
 fifo_prio: 0

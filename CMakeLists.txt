@@ -28,7 +28,7 @@ add_compile_options(-Wformat=2 -Wformat-nonliteral -Wformat-security -Werror=for
 # build sees different "may be truncated" cases than the release build); every such call is
 # bounded by its size argument, so these stay visible as warnings but do not fail the build.
 add_compile_options($<$<C_COMPILER_ID:GNU>:-Wno-error=format-truncation>)
-add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE OWT_VERSION="${PROJECT_VERSION}")
 if(OWT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

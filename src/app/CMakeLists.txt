@@ -30,3 +30,6 @@ set_tests_properties(app_malformed PROPERTIES TIMEOUT 900)
 add_test(NAME app_dbc_cli COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/app/dbc_cli.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_dbc_cli PROPERTIES TIMEOUT 300)
+# --help on every subcommand, help CMD, --version from project(VERSION) (issue 19)
+add_test(NAME app_cli COMMAND sh ${OWT_SOURCE_DIR}/tests/app/cli.sh $<TARGET_FILE:owt-hil>
+         ${CMAKE_BINARY_DIR}/owt-ctl ${OWT_SOURCE_DIR})

@@ -1,6 +1,10 @@
 /* cmd_version.c: `owt-hil version`: program version and the versions of the libraries linked. */
 #include <stdio.h>
 
+#ifndef OWT_VERSION /* from project(VERSION) in CMakeLists.txt */
+#error "OWT_VERSION must be defined by the build"
+#endif
+
 const char cmd_version_summary[] = "print the version";
 
 int cmd_version(int argc, char **argv);
@@ -8,6 +12,6 @@ int cmd_version(int argc, char **argv)
 {
     (void)argc;
     (void)argv;
-    printf("owt-hil 0.1.0\n");
+    printf("owt-hil %s\n", OWT_VERSION);
     return 0;
 }

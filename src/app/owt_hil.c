@@ -22,7 +22,8 @@ static const struct command commands[] = {
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil COMMAND [ARGS...]   (owt-hil COMMAND --help for details)\n\n"
+    fprintf(f, "usage: owt-hil COMMAND [ARGS...]   (owt-hil help COMMAND, or COMMAND --help)\n"
+               "       owt-hil --version\n\n"
                "A hardware-in-the-loop CAN emulator of the IEA 22-MW monopile offshore wind turbine.\n\n"
                "commands:\n");
     for (const struct command *c = commands; c->name; c++)
@@ -32,6 +33,18 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V"))
+        return cmd_version(1, argv + 1);
+    if (!strcmp(argv[1], "help") && argc >= 3) { /* help CMD = CMD --help */
+        for (const struct command *c = commands; c->name; c++)
+            if (!strcmp(c->name, argv[2])) {
+                char *av[] = {argv[2], "--help", NULL};
+                return c->run(2, av);
+            }
+        fprintf(stderr, "owt-hil: unknown command '%s'\n", argv[2]);
         usage(stderr);
         return 2;
     }

@@ -87,6 +87,10 @@ static int parse(int argc, char **argv, struct args *a)
     a->retries = 20;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--version") || !strcmp(o, "-V")) {
+            printf("owt-ctl %s\n", OWT_VERSION);
+            exit(0);
+        }
         if (!strcmp(o, "-h") || !strcmp(o, "--help"))
             return 1;
         if (!strcmp(o, "--lockstep")) {

@@ -6,8 +6,6 @@ mode: realtime                # realtime | lockstep | afap
 period_s: 0.01                # one model step per tick; must equal the simulator's dt_s
 watchdog_timeout_s: 0.5       # no valid command (or heartbeat, once seen) this long -> safe state
 rx_budget_ratio: 0.5          # reads of a tick stop when the queue is empty or after this part of the tick
-lockstep_retries_count: 20    # lock-step: one step re-requested more often -> stop, safe state
-lockstep_timeout_s: 5         # lock-step: no SYNC this long (after the first) -> stop, safe state
 out_of_range: clamp           # clamp | reject (non-finite values and bad modes: always reject)
 lock_memory: true             # real time: mlockall(MCL_CURRENT | MCL_FUTURE)
 fifo_prio: 0                  # real time: SCHED_FIFO priority 1..99, 0 = SCHED_OTHER

@@ -5,6 +5,9 @@
 set -euo pipefail
 build=$1 side=$2
 src=$(cd "$(dirname "$0")/../.." && pwd)
+# the bench programs live in build/bench/: the project data (configuration includes) is
+# found through OWT_DATA_ROOT (include/owt/paths.h)
+export OWT_DATA_ROOT=${OWT_DATA_ROOT:-$src}
 bin=$build/bench
 case_cfg=$src/src/bench/full_25mps.yaml
 dbc=$src/can/owt.dbc

@@ -41,7 +41,7 @@ struct owt_cfg {
     size_t n_files, cap_files;
     /* includes: the directories a file may be included from (resolved), and the chain of
      * files being parsed (resolved), for loops */
-    char *roots[2];
+    char *roots[3];
     const char *chain[CFG_MAX_INCLUDE_DEPTH + 1];
     char *chain_real[CFG_MAX_INCLUDE_DEPTH + 1];
 };
@@ -80,7 +80,7 @@ void owt_cfg_free(struct owt_cfg **c)
     for (size_t i = 0; i < (*c)->n_files; i++)
         free((*c)->files[i]);
     free((*c)->files);
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < 3; i++)
         free((*c)->roots[i]);
     for (int i = 0; i <= CFG_MAX_INCLUDE_DEPTH; i++)
         free((*c)->chain_real[i]);
@@ -225,7 +225,7 @@ const char *owt_cfg_quote(const char *s, char *buf, size_t size)
     return buf;
 }
 
-/* The directories includes may come from, resolved: the top file's and the configured root
+/* The directories includes may come from, resolved: the top file's, the configured root
  * ($OWT_CONFIG_ROOT, else the project's config/ folder as owt_data_find() finds it: the source
  * tree's or the installed share/owt-hil/config, so an installed paper case may include
  * ../turbine.yaml). No path is compiled in. */
@@ -245,6 +245,19 @@ static void set_roots(struct owt_cfg *doc, const char *top_dir)
         }
     }
     doc->roots[1] = root ? realpath(root, NULL) : NULL;
+    /* the nearest folder named config/ above the top file: a project tree's own configuration
+     * (config/paper/paper.yaml including ../turbine.yaml) whatever the working directory */
+    doc->roots[2] = NULL;
+    if (doc->roots[0]) {
+        char *c = strdup(doc->roots[0]);
+        for (char *slash; c && (slash = strrchr(c, '/')) && slash != c; *slash = '\0')
+            if (!strcmp(slash, "/config"))
+                break;
+        if (c && strcmp(c, "/") && strlen(c) >= 7 && !strcmp(c + strlen(c) - 7, "/config"))
+            doc->roots[2] = c;
+        else
+            free(c);
+    }
 }
 
 static int below(const char *real, const char *root)
@@ -276,7 +289,7 @@ static int resolve_include(struct owt_cfg *doc, const char *base_dir, const char
         int err = errno;
         return owt_diag_set(d, OWT_E_CONFIG, file, line, "!include '%s': %s", q, strerror(err));
     }
-    if (!below(r, doc->roots[0]) && !below(r, doc->roots[1])) {
+    if (!below(r, doc->roots[0]) && !below(r, doc->roots[1]) && !below(r, doc->roots[2])) {
         free(r);
         return owt_diag_set(d, OWT_E_CONFIG, file, line,
                             "!include '%s' is outside the configuration's directory (includes "

@@ -1,4 +1,4 @@
-/* test_canlog_hostile.c: the candump and ASC readers on hostile input (issue 13), no shared
+/* test_canlog_hostile.c: the candump and ASC readers on hostile input (issue 13), no test
  * data needed: control bytes of a bad line never come back in the reason; ASC dates after
  * 2261 and timestamps whose sum leaves int64 nanoseconds are errors, not wrapped (negative)
  * times; a `.Asc` name is read as ASC ("any case"); in strict mode an endless line ends the

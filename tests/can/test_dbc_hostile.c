@@ -1,4 +1,4 @@
-/* test_dbc_hostile.c: the DBC reader on hostile text (issue 13, items 1 and 8), no shared data
+/* test_dbc_hostile.c: the DBC reader on hostile text (issue 13, items 1 and 8), no test data
  * needed. Names with printf conversions (%s %n %x) come back literally in the error message
  * and never act as a format (the duplicate-id path used to build a format from the earlier
  * message's name and crashed); control bytes in an echoed token become '?'; a factor of 0,

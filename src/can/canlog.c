@@ -94,6 +94,15 @@ static int span_udec(struct span t, uint64_t max, uint64_t *v)
     return 0;
 }
 
+/* 1 when the span is one or more decimal digits (of any size) */
+static int span_digits(struct span t)
+{
+    for (size_t i = 0; i < t.n; i++)
+        if (t.s[i] < '0' || t.s[i] > '9')
+            return 0;
+    return t.n > 0;
+}
+
 static int hexval(char c)
 {
     if (c >= '0' && c <= '9')
@@ -419,6 +428,8 @@ int owt_asc_parse_line(struct owt_asc_state *st, const char *line, size_t n,
     if (k >= 2 && span_is(t[1], "CANFD"))
         return asc_canfd(st, t, k, rec, why, whysz);
     uint64_t ch;
+    if (k >= 3 && span_digits(t[1]) && span_udec(t[1], 1000000, &ch))
+        return why_set(why, whysz, "channel %.*s out of range 0..1000000", (int)(t[1].n > 20 ? 20 : t[1].n), t[1].s);
     if (k < 3 || span_udec(t[1], 1000000, &ch))
         return 2; /* an event without a channel (Start of measurement, statistics, ...) */
     if (span_is(t[2], "ErrorFrame")) {

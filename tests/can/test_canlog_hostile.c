@@ -91,6 +91,11 @@ static void test_asc_fd_dlc(void)
     /* without FDF (classic content) a DLC above 8 with 8 bytes is the raw DLC, as before */
     CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 0 0 f 8 00 01 02 03 04 05 06 07 0 0 0", &r, why), 1);
     CHECK_EQ_I64(r.f.len8_dlc, 15);
+    /* a frame line on a channel out of range is an error, not a skipped "event" */
+    CHECK_EQ_I64(asc(&st, "1.000000 99999999999999999999 123 Rx d 1 00", &r, why), OWT_E_PARSE);
+    CHECK_(strstr(why, "channel 99999999999999999999 out of range") != NULL, "%s", why);
+    CHECK_EQ_I64(asc(&st, "1.000000 1000001 123 Rx d 1 00", &r, why), OWT_E_PARSE);
+    CHECK_EQ_I64(asc(&st, "1.000000 Start of measurement", &r, why), 2);
 }
 
 static void write_file(const char *path, const char *text)

@@ -12,11 +12,10 @@ hub_radius_m: 4.2
 tip_radius_m: 142.0
 precone_deg: 4.0                          # upwind cone (ElastoDyn PreCone = -4)
 prebend: true                             # BlCrvAC slope adds to the local cone angle
-shaft_tilt_deg: 0.0                       # IEA-22: 6 (ElastoDyn ShftTilt = -6), nose up; 0 until the
-                                          # structure has the tilt too (issue 15 part 4, docs/model-aero.md)
+shaft_tilt_deg: 6.0                       # rotor axis nose up (ElastoDyn ShftTilt = -6; = turbine.shaft_tilt_deg)
 hub_x_m: -14.0                            # apex from the tower axis (turbine.csv overhang_horizontal, upwind)
-blade_deflection_geometry: false          # true: flap displacement and slope move the element and its normal
-tower_shadow: false                       # true: AeroDyn TwrPotent = 1, potential flow round the tower
+blade_deflection_geometry: true           # flap displacement and slope move the element and its normal
+tower_shadow: true                        # AeroDyn TwrPotent = 1: potential flow round the tower
 # tower outer diameter (the IEA-22 data set tower.csv, windIO: z_above_msl_m, outer_diameter_m)
 tower_diameter_z_m: [15, 18.19, 23.23, 28.27, 33.31, 38.35, 43.39, 48.44, 53.48, 58.52, 63.56, 68.6, 73.64, 78.68, 83.72, 88.77, 93.81, 98.85, 103.9, 108.9, 114, 119, 124.1, 129.1, 134.1, 139.2, 144.2, 149.3, 154.3, 159.3, 164.4]
 tower_diameter_m: [10, 10, 10, 9.912, 9.799, 9.683, 9.565, 9.444, 9.32, 9.194, 9.064, 8.931, 8.794, 8.654, 8.51, 8.361, 8.207, 8.049, 7.885, 7.715, 7.538, 7.353, 7.161, 6.954, 6.747, 6.494, 6.171, 6, 6, 6, 6]

@@ -33,9 +33,8 @@ drivetrain_inertia_kgm2: 707394892.2   # rotor + generator about the shaft (turb
 # from the yaw axis. false: the paper's point masses on the tower axis (config/paper/).
 rna_rigid: true
 hub_x_m: -14.0                # turbine.csv overhang_horizontal (upwind); apex 5.614 m above the top
-shaft_tilt_deg: 0.0           # IEA-22: 6 (turbine.csv shaft_tilt, nose up); with rna_rigid only.
-precone_deg: 0.0              # IEA-22: 4 (turbine.csv precone, upwind). Both 0 until the aero's
-                              # (config/aero.yaml) are switched with them (docs/model.md 2a)
+shaft_tilt_deg: 6.0           # turbine.csv shaft_tilt (nose up); with rna_rigid only
+precone_deg: 4.0              # turbine.csv precone (upwind); the same as config/aero.yaml
 lumped_masses:
   # turbine.csv nacelle_mass, nacelle_cm_x / _y / _z (ElastoDyn NacCMxn/yn/zn above the top),
   # nacelle_inertia_cm_xx / _yy (windIO system_inertia about the nacelle CM)

@@ -19,6 +19,13 @@ static inline struct owt_aero *aero_fixture(struct owt_cfg **cfg, const char *se
     check_source_path(path, sizeof path, "config/aero.yaml");
     struct owt_aero *a = NULL;
     int rc = owt_cfg_load(path, cfg, &d);
+    /* the rotor the references were computed for (the IEA-22 steady states, CCBlade, WISDEM:
+     * no shaft tilt, no tower): the aero tests switch config/aero.yaml's tilt, tower shadow
+     * and deflected geometry off; a test's own set comes after (test_aero_shadow) */
+    static const char *const ref[] = {"shaft_tilt_deg=0", "tower_shadow=false",
+                                      "blade_deflection_geometry=false"};
+    for (int k = 0; k < 3 && rc == 0; k++)
+        rc = owt_cfg_set(*cfg, ref[k], &d);
     if (rc == 0 && set)
         rc = owt_cfg_set(*cfg, set, &d);
     if (rc == 0)

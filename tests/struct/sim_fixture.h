@@ -3,6 +3,7 @@
 #ifndef OWT_TEST_SIM_FIXTURE_H
 #define OWT_TEST_SIM_FIXTURE_H
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -39,21 +40,25 @@ static inline struct owt_sim *sim_fixture(const char *const *sets, const struct 
 
 /* The static moment of the overhanging RNA's weight about a section below the tower top
  * (docs/model.md 2a): g sum m x (fore-aft) and g sum m y (side-side, M_ss = -M_x) of the
- * points above the top and the blades at the apex; 0 without turbine.rna_rigid. */
+ * points above the top and the coned blades at the apex; 0 without turbine.rna_rigid. */
 static inline void sim_fixture_overhang(const struct owt_model_params *p, double *mfa_Nm,
                                         double *mss_Nm)
 {
-    double mx = 0, my = 0, mb = 0;
+    double mx = 0, my = 0, mb = 0, mr = 0;
     if (p->rna_rigid) {
         for (size_t i = 0; i < p->n_point; i++)
             if (p->point[i].z_m > p->z_tower_top_m - 1e-9) {
                 mx += p->point[i].mass_kg * p->point[i].x_m;
                 my += p->point[i].mass_kg * p->point[i].y_m;
             }
-        for (size_t i = 0; p->rotor && i + 1 < p->n_blade; i++) /* piecewise linear m */
-            mb += 0.5 * (p->blade_m_kgpm[i] + p->blade_m_kgpm[i + 1]) *
-                  (p->blade_span_m[i + 1] - p->blade_span_m[i]);
-        mx += 3.0 * mb * p->hub_x_m;
+        for (size_t i = 0; p->rotor && i + 1 < p->n_blade; i++) { /* piecewise linear m */
+            const double a = p->blade_span_m[i], L = p->blade_span_m[i + 1] - a;
+            const double m0 = p->blade_m_kgpm[i], m1 = p->blade_m_kgpm[i + 1];
+            mb += 0.5 * (m0 + m1) * L;
+            mr += (p->hub_radius_m + a) * 0.5 * (m0 + m1) * L + L * L * (m0 / 6.0 + m1 / 3.0);
+        }
+        /* the blades at the apex, their CM coned sin(b) cos(t) int m r / int m upwind */
+        mx += 3.0 * (mb * p->hub_x_m - sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr);
     }
     *mfa_Nm = p->g_mps2 * mx;
     *mss_Nm = p->g_mps2 * my;

@@ -3,10 +3,10 @@
  * waves, start: static, 200 s at 0.01 s; the amplitude spectrum of the last 160 s (bins of
  * 1/160 Hz) by direct DFT from 0.1 to 1.0 Hz. With the tower shadow (aero.tower_shadow) the
  * spectrum has peaks at 3P and 6P of the rotor speed: the largest bin within 3 bins of each
- * is within one bin of it and stands 10x above the median bin. The shear alone already gives
- * a 3P line (the same run without the shadow: 0.0109 m/s^2, 6P 6.5e-4); the shadow's 3P is
- * in opposite phase to it at this pitch (0.0031 m/s^2 with both), and it raises 6P (6.0e-3):
- * asserted only that it changes both lines by more than 30 %. */
+ * is within one bin of it and stands 10x above the median bin (3P 0.0050 m/s^2, 60x; 6P
+ * 0.0044, 52x). The shear and the tilt alone already give a 3P line (the same run without
+ * the shadow: 0.0102 m/s^2, 6P 8.7e-4); the shadow's 3P opposes it at this pitch and its 6P
+ * adds: asserted only that the shadow changes both lines by more than 30 %. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

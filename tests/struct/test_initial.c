@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* setenv */
 /* test_initial.c: initial conditions from the configuration (simulation.initial).
  * 1. A free decay started from an initial tower-top displacement (q7 or q8 = 0.5 m, from
  *    the static equilibrium so the blades' gravity sag does not ring too) oscillates at the
@@ -11,6 +12,7 @@
  * 4. An unknown or inactive coordinate is a configuration error naming the key. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
@@ -182,8 +184,12 @@ static void bad_keys(void)
         "  initial:\n    start: rest\n    %s: 0.1\n";
     /* wrong unit, inactive (fixed base) with a value, rotation with a length unit, good */
     const char *keys[] = {"q7_tower_fa_rad", "q9_pile_x_m", "q11_pile_rot_x_m", "q7_tower_fa_m"};
-    char src[1024], text[2048];
+    char src[1024], text[2048], croot[1100];
     const char *root = check_source_path(src, sizeof src, ".");
+    /* the in-memory document includes the project's turbine.yaml: allow that root (the
+     * includes are confined to the top file's folder and the configuration root) */
+    snprintf(croot, sizeof croot, "%s/config", root);
+    setenv("OWT_CONFIG_ROOT", croot, 1);
     for (int k = 0; k < 4; k++) {
         snprintf(text, sizeof text, doc, root, keys[k]);
         struct owt_cfg *c = NULL;

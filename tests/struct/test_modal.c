@@ -79,7 +79,8 @@ static void test_single_mode(void)
  * 0.1565 Hz FA, SS 0.1555 Hz with the rotor locked (the rotor's polar inertia rides the
  * roll here, as with a prescribed rotor speed). Before the RNA rotated with the tower-top
  * slope (point masses on the axis) the one-shape Rayleigh estimate gave 0.1642 / 0.1647 Hz,
- * above the FE value; the rotary inertia of the RNA brings it to 0.1560 / 0.1553 Hz. The
+ * above the FE value; the rotary inertia of the RNA brings it to 0.1558 / 0.1553 Hz (with
+ * the 6 deg tilt and 4 deg cone; 0.1560 / 0.1553 untilted). The
  * paper's point-mass RNA (rna_rigid false, config/paper/turbine.yaml) keeps 0.1642. */
 static void test_iea22(void)
 {

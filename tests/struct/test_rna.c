@@ -112,7 +112,8 @@ static void test_gen_torque(void)
     const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
                           "simulation.rotor_speed_dof=true", "simulation.rotor_speed_rpm=7.061",
                           "turbine.gravity_mps2=0", "turbine.tower_damping_ss_ratio=0.3",
-                          "turbine.blade_edge_damping_ratio=0.3", NULL};
+                          "turbine.blade_edge_damping_ratio=0.3", "turbine.shaft_tilt_deg=0",
+                          "turbine.precone_deg=0", NULL}; /* the roll is the spin axis untilted */
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
@@ -162,7 +163,8 @@ static void test_gen_torque(void)
 static void test_gyro(void)
 {
     const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
-                          "simulation.rotor_speed_rpm=7.061", "turbine.gravity_mps2=0", NULL};
+                          "simulation.rotor_speed_rpm=7.061", "turbine.gravity_mps2=0",
+                          "turbine.shaft_tilt_deg=0", "turbine.precone_deg=0", NULL}; /* I_x Omega theta' is the untilted form */
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
@@ -238,11 +240,11 @@ static void test_tilt_cone(void)
         mb += 0.5 * (m0 + m1) * L;
         mr += r0 * 0.5 * (m0 + m1) * L + L * L * (m0 / 6.0 + m1 / 3.0);
     }
-    const double want = mfa - 3.0 * p->g_mps2 * sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr;
+    const double want = mfa; /* the helper includes the coned blades' CM */
     struct owt_sim_out y;
     CHECK_OK(owt_sim_output(s, &y));
-    printf("tilt 6, cone 4: M_fa tower base %.6g N m (closed form %.6g; untilted, uncone %.6g), "
-           "blade CM %.3f m upwind of the apex\n", y.tower_base_moment_fa_Nm, want, mfa,
+    printf("tilt 6, cone 4: M_fa tower base %.6g N m (closed form %.6g), blade CM %.3f m "
+           "upwind of the apex\n", y.tower_base_moment_fa_Nm, want,
            sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr / mb);
     CHECK_REL(y.tower_base_moment_fa_Nm, want, 1e-6);
     owt_sim_free(&s);

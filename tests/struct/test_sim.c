@@ -63,10 +63,11 @@ static void test_static_moment(int fixed)
     CHECK_REL(o.tower_base_moment_ss_Nm, 4e5 * arm_tb + oss, 0.01);
     CHECK_REL(o.mudline_moment_fa_Nm, 1e6 * arm_ml + ofa, 0.01);
     CHECK_REL(o.mudline_moment_ss_Nm, 4e5 * arm_ml + oss, 0.01);
-    /* it did bend: 1 MN at the hub alone gives +0.64 m fixed base, the overhanging RNA's
-     * weight -0.58 m (test_rna), so the sum is +0.065 m (fixed) / +0.176 m (SPI); before the
-     * rigid RNA (no overhang) the check was > 0.1 */
-    CHECK(o.nacelle_disp_fa_m > 0.03);
+    /* it did bend: the tower coordinate moved. Before the rigid RNA this read
+     * nacelle_disp_fa > 0.1 m; now 1 MN at the hub (+0.64 m fixed base) and the overhanging
+     * RNA's weight with the coned blades (-0.62 m, test_rna) nearly cancel at the nacelle,
+     * while the moments above carry the check */
+    CHECK(fabs(o.q[6]) > 1e-3 || fabs(o.q[8]) > 1e-3);
     if (!fixed) /* the soil carries the whole hub force at rest */
         CHECK_REL(-o.soil_reaction_mudline_N[0], 1e6, 0.01);
     owt_sim_free(&s);

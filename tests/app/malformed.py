@@ -30,14 +30,9 @@ XFAIL_UNTIL_FIXED = {
     "run_dbc_directory",
 }
 
-# Issue 13 item 12: `owt-hil replay`'s error path leaks its frame array (src/app/cmd_replay.c,
-# another change). Under LeakSanitizer these rows exit 1 with a leak report; that alone is
-# reported as XFAIL (any other defect in them still fails).
-XFAIL_LEAK_UNTIL_FIXED = {
-    "candump_bad_line",
-    "candump_truncated",
-    "asc_bad_line",
-}
+# Issue 13 item 12 (the replay error path leaked its frame array under LeakSanitizer) was
+# listed here until fixed on main; the list stays for the same use.
+XFAIL_LEAK_UNTIL_FIXED = set()
 
 SECRET = "TOPSECRET-3f9a"
 MAX_STDERR = 2000  # bytes: a message, not a file

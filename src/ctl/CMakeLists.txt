@@ -25,10 +25,10 @@ if(TARGET owt_bus)
 endif()
 # vcan: closed loop over the bus, resim (match and divergence), canplayer + python-can on our
 # logs, owt-hil replay of the shared logs (tests/ops/closed_loop.sh), one guest boot.
-owt_vcan_test(ops_closed_loop ${OWT_SOURCE_DIR}/tests/ops/closed_loop.sh COUNT 2)
+owt_vcan_test(ops_closed_loop ${OWT_SOURCE_DIR}/tests/ops/closed_loop.sh COUNT 2 TIMEOUT 900)
 # vcan: the damper matrix (--quick: off/passive/active, parked rotor in 30 m/s turbulence,
 # the reduction asserted from metrics.csv) and the lock-step free decay, one guest boot.
-owt_vcan_test(ops_experiment_damper ${OWT_SOURCE_DIR}/tests/ops/experiment.sh COUNT 1)
+owt_vcan_test(ops_experiment_damper ${OWT_SOURCE_DIR}/tests/ops/experiment.sh COUNT 1 TIMEOUT 1500)
 # owt-hil replay of a log whose third line is malformed: exit 2, and (under ASan) no leak of
 # the frames read before it (issue 13, item 12)
 if(TARGET owt-hil)

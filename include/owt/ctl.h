@@ -261,10 +261,5 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
 int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f);
 const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l);
 
-/* DBC unit -> SI factor k for a quantity named with its unit suffix (DBC value = SI * k):
- * "deg" for a _rad quantity gives 57.3, "rpm" for _radps 9.55, "kN.m" for _Nm 1e-3, ...;
- * an empty unit is taken as SI; *_index quantities are dimensionless. -1 when the unit does
- * not convert. */
-int owt_ctl_unit_factor(const char *quantity, const char *unit, double *k);
 
 #endif

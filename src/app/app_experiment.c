@@ -13,6 +13,7 @@
 #include "owt/canlog.h"
 #include "owt/dbc.h"
 #include "owt/quantities.h"
+#include "owt/units.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/out.h"
@@ -490,7 +491,7 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
             const char *q = owt_cfg_scalar(owt_cfg_item(sigs, j));
             const struct owt_dbc_signal *sg = owt_dbc_find_signal(m, owt_cfg_key_at(sigs, j));
             double k;
-            if (!q || !sg || !strncmp(q, "status.", 7) || owt_ctl_unit_factor(q, sg->unit, &k))
+            if (!q || !sg || !strncmp(q, "status.", 7) || owt_unit_factor(q, sg->unit, &k))
                 continue;
             struct lg_col *c = &col[nc++];
             c->m = m;

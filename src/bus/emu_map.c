@@ -10,6 +10,7 @@
 
 #include "emu_impl.h"
 #include "owt/cfg.h"
+#include "owt/units.h"
 
 /* Model outputs: the list of owt/quantities.h (index q = row of owt_sim_outputs). */
 #define N_OUT owt_sim_outputs_count
@@ -100,66 +101,6 @@ static int find_quantity(const char *name)
     return -1;
 }
 
-/* SI unit of a quantity from its name's suffix; "" for dimensionless status values. */
-static const char *si_of(const char *name)
-{
-    static const char *const suf[] = {"_radps", "_rad", "_Nspm", "_Nm", "_N", "_mps2", "_mps",
-                                      "_m", "_s", "_W", "_us", NULL};
-    const char *base = strchr(name, '[') ? NULL : name;
-    char tmp[OWT_EMU_NAME_MAX];
-    if (!base) { /* "pitch_rad[0]": the unit precedes the index */
-        size_t n = (size_t)(strchr(name, '[') - name);
-        if (n >= sizeof tmp)
-            n = sizeof tmp - 1;
-        memcpy(tmp, name, n);
-        tmp[n] = 0;
-        base = tmp;
-    }
-    size_t bl = strlen(base);
-    for (const char *const *s = suf; *s; s++) {
-        size_t sl = strlen(*s);
-        if (bl > sl && !strcmp(base + bl - sl, *s))
-            return *s + 1;
-    }
-    return "";
-}
-
-/* DBC physical units per SI unit. The DBC's unit string decides; an empty DBC unit is
- * taken as the SI unit itself. Degrees, rpm and kN·m are converted here only (STYLE 5.7). */
-static const struct {
-    const char *si, *dbc;
-    double k;
-} units[] = {
-    {"rad", "rad", 1}, {"rad", "deg", 57.29577951308232}, {"rad", "\xb0", 57.29577951308232},
-    {"radps", "rad/s", 1}, {"radps", "rpm", 9.549296585513721}, {"radps", "deg/s", 57.29577951308232},
-    {"Nm", "Nm", 1}, {"Nm", "N.m", 1}, {"Nm", "kNm", 1e-3}, {"Nm", "kN.m", 1e-3},
-    {"Nm", "MNm", 1e-6}, {"Nm", "MN.m", 1e-6},
-    {"N", "N", 1}, {"N", "kN", 1e-3}, {"N", "MN", 1e-6},
-    {"mps2", "m/s^2", 1}, {"mps2", "m/s2", 1}, {"mps2", "m/s\xc2\xb2", 1}, {"mps2", "mm/s^2", 1e3},
-    {"mps2", "g", 1.0 / 9.80665}, {"mps2", "mg", 1000.0 / 9.80665},
-    {"mps", "m/s", 1}, {"mps", "mm/s", 1e3},
-    {"m", "m", 1}, {"m", "mm", 1e3}, {"m", "cm", 1e2},
-    {"s", "s", 1}, {"s", "ms", 1e3},
-    {"W", "W", 1}, {"W", "kW", 1e-3}, {"W", "MW", 1e-6},
-    {"us", "us", 1}, {"us", "ms", 1e-3},
-    {"Nspm", "N.s/m", 1}, {"Nspm", "Ns/m", 1}, {"Nspm", "kN.s/m", 1e-3},
-};
-
-static int unit_factor(const char *qname, const char *dbc_unit, double *k)
-{
-    const char *si = si_of(qname);
-    if (!dbc_unit[0] || !si[0] || !strcmp(si, dbc_unit)) {
-        *k = 1;
-        return 0;
-    }
-    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
-        if (!strcmp(units[i].si, si) && !strcmp(units[i].dbc, dbc_unit)) {
-            *k = units[i].k;
-            return 0;
-        }
-    return -1;
-}
-
 static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, struct emu_msg *em,
                          int is_tx, struct owt_diag *d)
 {
@@ -203,7 +144,7 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
         if (es->q < 0)
             return owt_cfg_error(v, d, "'%s' is not a %s (see docs/bus.md)", qname,
                                  is_tx ? "model output or status quantity" : "command input");
-        if (unit_factor(qname, es->sig->unit, &es->k) < 0)
+        if (owt_unit_factor(qname, es->sig->unit, &es->k) < 0)
             return owt_cfg_error(v, d, "signal '%s' is in '%s', which does not convert to the "
                                  "SI unit of '%s'", sname, es->sig->unit, qname);
         es->lo = -INFINITY;

@@ -10,6 +10,8 @@
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/dbc.h"
+#include "owt/units.h"
+#include "owt/wire.h"
 #include "owt/e2e.h"
 #include "owt/frame.h"
 
@@ -70,63 +72,6 @@ struct owt_ctl_link {
     struct owt_ctl_link_stats st;
 };
 
-/* SI quantity suffix -> DBC unit factors (DBC value = SI value * k) */
-static const struct {
-    const char *suffix, *unit;
-    double k;
-} units[] = {
-    {"_mps2", "m/s^2", 1}, {"_mps2", "m/s2", 1}, {"_mps2", "mm/s^2", 1e3},
-    {"_mps2", "g", 1.0 / 9.80665}, {"_mps2", "mg", 1000.0 / 9.80665},
-    {"_mps", "m/s", 1}, {"_mps", "mm/s", 1e3}, {"_mps", "km/h", 3.6},
-    {"_radps", "rad/s", 1}, {"_radps", "rpm", 30.0 / 3.14159265358979323846},
-    {"_radps", "deg/s", 180.0 / 3.14159265358979323846},
-    {"_rad", "rad", 1}, {"_rad", "deg", 180.0 / 3.14159265358979323846},
-    {"_rad", "\xb0", 180.0 / 3.14159265358979323846},
-    {"_Nm", "N.m", 1}, {"_Nm", "Nm", 1}, {"_Nm", "kN.m", 1e-3}, {"_Nm", "kNm", 1e-3},
-    {"_Nm", "MN.m", 1e-6}, {"_Nm", "MNm", 1e-6},
-    {"_Nspm", "N.s/m", 1}, {"_Nspm", "Ns/m", 1}, {"_Nspm", "kN.s/m", 1e-3},
-    {"_N", "N", 1}, {"_N", "kN", 1e-3}, {"_N", "MN", 1e-6},
-    {"_m", "m", 1}, {"_m", "mm", 1e3}, {"_m", "cm", 1e2},
-};
-
-static const char *base_suffix(const char *q, char *buf, size_t size)
-{
-    /* "pitch_rad[0]" -> "pitch_rad" */
-    size_t n = strcspn(q, "[");
-    if (n >= size)
-        n = size - 1;
-    memcpy(buf, q, n);
-    buf[n] = 0;
-    return buf;
-}
-
-int owt_ctl_unit_factor(const char *quantity, const char *unit, double *k)
-{
-    size_t qn = strlen(quantity);
-    if (qn > 6 && !strcmp(quantity + qn - 6, "_index")) { /* mode codes: dimensionless */
-        *k = 1;
-        return 0;
-    }
-    char b[128];
-    const char *q = base_suffix(quantity, b, sizeof b);
-    size_t ql = strlen(q);
-    /* longest suffix first: the table lists _mps2 before _mps, _radps before _rad, _Nm before _N */
-    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++) {
-        size_t sl = strlen(units[i].suffix);
-        if (ql > sl && !strcmp(q + ql - sl, units[i].suffix)) {
-            int any = 0;
-            for (size_t j = i; j < sizeof units / sizeof units[0] && !strcmp(units[j].suffix, units[i].suffix); j++) {
-                any = 1;
-                if (!strcmp(units[j].unit, unit)) {
-                    *k = units[j].k;
-                    return 0;
-                }
-            }
-            return any && !unit[0] ? (*k = 1, 0) : -1; /* no unit in the DBC: take SI */
-        }
-    }
-    return -1;
-}
 
 static int is_e2e_sig(const struct lk_msg *m, const struct owt_dbc_signal *s)
 {
@@ -193,7 +138,7 @@ static int map_message(struct owt_ctl_link *l, const struct owt_dbc *dbc,
             return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
                                  sname, mname);
         double k;
-        if (owt_ctl_unit_factor(q, s->unit, &k))
+        if (owt_unit_factor(q, s->unit, &k))
             return owt_cfg_error(owt_cfg_item(sigs, i), d,
                                  "signal '%s' is in '%s', which does not convert to '%s'", sname,
                                  s->unit, q);
@@ -412,12 +357,12 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
     v[CMD_PITCH_ALL] = v[CMD_PITCH0] = v[CMD_PITCH1] = v[CMD_PITCH2] = out->pitch_cmd_rad;
     v[CMD_DAMP_FA] = out->damper_force_N[0];
     v[CMD_DAMP_SS] = out->damper_force_N[1];
-    /* bus damper mode: 0 off, 1 force, 2 passive (docs/bus.md) */
-    v[CMD_DAMP_MODE] = out->damper_mode == OWT_CTL_DAMPER_ACTIVE    ? 1
-                       : out->damper_mode == OWT_CTL_DAMPER_PASSIVE ? 2
-                                                                    : 0;
+    /* the controller's damper modes on the wire (owt/wire.h) */
+    v[CMD_DAMP_MODE] = out->damper_mode == OWT_CTL_DAMPER_ACTIVE    ? OWT_WIRE_DAMPER_FORCE
+                       : out->damper_mode == OWT_CTL_DAMPER_PASSIVE ? OWT_WIRE_DAMPER_PASSIVE
+                                                                    : OWT_WIRE_DAMPER_OFF;
     v[CMD_DAMP_C] = out->damper_damp_Nspm;
-    v[CMD_PITCH_MODE] = 0;
+    v[CMD_PITCH_MODE] = OWT_WIRE_PITCH_COLLECTIVE;
     size_t n = 0;
     for (size_t i = 0; i < l->ncmd && n < max; i++) {
         struct lk_msg *m = &l->cmd[i];

@@ -157,8 +157,11 @@ static double qval(const struct owt_emu *e, int q)
     switch (q) {
     case Q_ST_T_S: return (double)(e->step + 1) * e->p.period_s;
     case Q_ST_STEP: return (double)(e->step & 0xFFFFFFFFu); /* wraps at 2^32 (docs/bus.md) */
-    case Q_ST_MODE: /* 1 real time, 2 lock-step, 3 as fast as possible, 4 safe state */
-        return e->safe ? 4.0 : (double)(e->p.mode + 1);
+    case Q_ST_MODE: /* EmuStatus_Mode (owt/wire.h) */
+        return e->safe ? (double)OWT_WIRE_EMU_SAFE
+               : e->p.mode == OWT_EMU_REALTIME ? (double)OWT_WIRE_EMU_REALTIME
+               : e->p.mode == OWT_EMU_LOCKSTEP ? (double)OWT_WIRE_EMU_LOCKSTEP
+                                               : (double)OWT_WIRE_EMU_AFAP;
     case Q_ST_DAMPER_MODE: return e->safe ? (double)DAMPER_SAFE : (double)e->damper_mode;
     case Q_ST_RX_BAD_CRC: return (double)e->c.rx_bad_crc;
     case Q_ST_RX_BAD_COUNTER: return (double)e->c.rx_bad_counter;

@@ -8,6 +8,7 @@
 #include "owt/dbc.h"
 #include "owt/e2e.h"
 #include "owt/emu.h"
+#include "owt/wire.h"
 
 #define EMU_MAX_MSG 32     /* TX or RX messages in the mapping */
 #define EMU_MAX_SIG 32     /* mapped signals per message */
@@ -26,7 +27,11 @@ enum {
     C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE,
     C_PITCH_MODE, C_DAMPER_MODE, C_DAMPER_DAMP, C_GEN_ENABLE, C_COUNT
 };
-enum { DAMPER_OFF = 0, DAMPER_FORCE = 1, DAMPER_PASSIVE = 2, DAMPER_SAFE = 3 };
+/* damper modes on the wire (owt/wire.h) */
+enum {
+    DAMPER_OFF = OWT_WIRE_DAMPER_OFF, DAMPER_FORCE = OWT_WIRE_DAMPER_FORCE,
+    DAMPER_PASSIVE = OWT_WIRE_DAMPER_PASSIVE, DAMPER_SAFE = OWT_WIRE_DAMPER_SAFE
+};
 
 struct emu_sig {
     const struct owt_dbc_signal *sig;

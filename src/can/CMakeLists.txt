@@ -8,6 +8,7 @@ owt_test(canlog ${OWT_SOURCE_DIR}/tests/can/test_canlog.c LIBS owt_can)
 owt_test(canlog_hostile ${OWT_SOURCE_DIR}/tests/can/test_canlog_hostile.c LIBS owt_can)
 owt_test(matrix ${OWT_SOURCE_DIR}/tests/can/test_matrix.c LIBS owt_can)
 # the `owt-hil dbc` command, compiled into its test so it runs without the whole program
+owt_test(wire ${OWT_SOURCE_DIR}/tests/can/test_wire.c LIBS owt_can)
 owt_test(cmd_dbc ${OWT_SOURCE_DIR}/tests/can/test_cmd_dbc.c LIBS owt_can)
 target_sources(test_cmd_dbc PRIVATE ${OWT_SOURCE_DIR}/src/app/cmd_dbc.c ${OWT_SOURCE_DIR}/src/app/app_dbc_decode.c)
 target_link_libraries(test_cmd_dbc PRIVATE owt_core)

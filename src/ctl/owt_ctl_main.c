@@ -28,6 +28,7 @@
 #include "owt/ctl.h"
 #include "owt/dbc.h"
 #include "owt/paths.h"
+#include "owt/wire.h"
 #include "owt/frame.h"
 #include "owt/rt.h"
 
@@ -361,7 +362,7 @@ static void send_safe_state(struct run *r)
     size_t n = owt_ctl_link_command_frames(r->link, &safe, fr, 8);
     for (size_t i = 0; i < n; i++)
         send_frame(r, &fr[i]);
-    if (owt_ctl_link_heartbeat_frame(r->link, 3, &fr[0]) == 0)
+    if (owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_FAULT, &fr[0]) == 0)
         send_frame(r, &fr[0]);
 }
 
@@ -374,7 +375,7 @@ static int control_step(struct run *r, unsigned long long step)
     owt_ctl_step(&r->ctl, in, &out);
     struct frame *fr = r->step_fr;
     size_t n = owt_ctl_link_command_frames(r->link, &out, fr, 8);
-    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, 1, &fr[n]) == 0)
+    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
         n++;
     r->n_step = n;
     int rc = send_step(r);

@@ -27,6 +27,7 @@
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/dbc.h"
+#include "owt/out.h"
 #include "owt/paths.h"
 #include "owt/wire.h"
 #include "owt/frame.h"
@@ -41,7 +42,7 @@ static void on_signal(int sig)
 
 struct args {
     const char *bus, *backend, *config, *dbc, *map, *csv;
-    int lockstep, mode, quiet;
+    int lockstep, mode, quiet, force;
     unsigned long long steps;
     double timeout_s, dt_s, retry_ms;
     unsigned long long retries;
@@ -55,7 +56,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
             "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
-            "               [--csv FILE] [--set ctl.key=value]... [--retry-ms MS] [--retries N]\n"
+            "               [--csv FILE [--force]] [--set ctl.key=value]... [--retry-ms MS] [--retries N]\n"
             "               [--backend socketcan] [-q]\n"
             "  The reference controller: active tower damper + pitch law over CAN.\n"
             "  --config  controller settings (default config/ctl.yaml)\n"
@@ -68,7 +69,8 @@ static void usage(FILE *f)
             "  --timeout seconds to wait for the first answer (the emulator starting; default 30)\n"
             "  --retry-ms lock-step: re-send a step's frames after MS ms without a complete answer\n"
             "            (default 100); --retries N: give up after N re-sends of one step (default 20)\n"
-            "  --csv     write the controller's inputs and outputs per step\n"
+            "  --csv     write the controller's inputs and outputs per step (never through a\n"
+            "            symbolic link; an existing FILE is replaced only with --force)\n"
             "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
 }
 
@@ -96,6 +98,10 @@ static int parse(int argc, char **argv, struct args *a)
             return 1;
         if (!strcmp(o, "--lockstep")) {
             a->lockstep = 1;
+            continue;
+        }
+        if (!strcmp(o, "--force")) {
+            a->force = 1;
             continue;
         }
         if (!strcmp(o, "-q")) {
@@ -188,6 +194,7 @@ struct run {
     struct owt_ctl_link *link;
     struct owt_ctl ctl;
     FILE *csv;
+    struct owt_out csv_out;
     unsigned hb_every;
     unsigned long long tx_retry_fail;
     /* lock-step: this step's frames in sending order (commands, heartbeat, SYNC), re-sent
@@ -248,9 +255,14 @@ static int setup(struct run *r)
     if (hb && hb->cycle_time_ms > 0)
         r->hb_every = (unsigned)fmax(1.0, floor(hb->cycle_time_ms * 1e-3 / p.dt_s + 1e-9));
     if (r->a.csv) {
-        r->csv = fopen(r->a.csv, "w");
+        struct owt_diag od;
+        memset(&od, 0, sizeof od);
+        /* written as the run goes (survives a crash): the file itself, created O_EXCL|O_NOFOLLOW */
+        r->csv = owt_out_open(&r->csv_out, r->a.csv, OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0), &od)
+                     ? NULL : r->csv_out.f;
         if (!r->csv) {
-            fprintf(stderr, "owt-ctl: cannot write %s: %s\n", r->a.csv, strerror(errno));
+            char ob[1200];
+            fprintf(stderr, "owt-ctl: --csv: %s\n", owt_diag_format(&od, ob, sizeof ob));
             return 2;
         }
         fprintf(r->csv, "t_s,step,nacelle_accel_fa_mps2,nacelle_accel_ss_mps2,vel_est_fa_mps,"
@@ -472,7 +484,7 @@ int main(int argc, char **argv)
                     ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates,
                     r.tx_frames, r.retries, r.startup_resends);
     }
-    if (r.csv && fclose(r.csv) && !st) {
+    if (r.csv && owt_out_commit(&r.csv_out, NULL) && !st) {
         fprintf(stderr, "owt-ctl: writing %s failed\n", r.a.csv);
         st = 1;
     }

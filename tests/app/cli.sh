@@ -22,5 +22,13 @@ done
 "$H" dbc show --help | grep -q "usage: owt-hil dbc show" && ok || bad "dbc show --help"
 "$H" frobnicate >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "unknown command exit"
 "$H" help frobnicate >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "help of an unknown command"
+# owt-ctl --csv never writes through a symbolic link nor replaces a file without --force
+t=$(mktemp -d)
+echo keep > "$t/target"; ln -s "$t/target" "$t/link.csv"; echo old > "$t/old.csv"
+"$C" --bus vcan0 --csv "$t/link.csv" --steps 1 >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && [ "$(cat "$t/target")" = keep ] && ok || bad "owt-ctl --csv through a link: rc $rc"
+"$C" --bus vcan0 --csv "$t/old.csv" --steps 1 2>"$t/err" >/dev/null; rc=$?
+[ $rc -eq 2 ] && [ "$(cat "$t/old.csv")" = old ] && grep -q -- --force "$t/err" && ok || bad "owt-ctl --csv over a file: rc $rc"
+rm -rf "$t"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -10,6 +10,7 @@
 #include <stdarg.h>
 #include <strings.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <string.h>
 
 #define MAX_TOK 96 /* an FD line: ~12 fields + 64 data bytes + trailing statistics */
@@ -518,6 +519,12 @@ int owt_canlog_open(const char *path, enum owt_canlog_format fmt, int flags,
             int e = -errno;
             free(r);
             return owt_diag_set(d, e, path, 0, "cannot open: %s", strerror(-e));
+        }
+        struct stat st;
+        if (fstat(fileno(r->f), &st) == 0 && S_ISDIR(st.st_mode)) { /* not "read error" */
+            fclose(r->f);
+            free(r);
+            return owt_diag_set(d, -EISDIR, path, 0, "is a directory");
         }
         r->own = 1;
     }

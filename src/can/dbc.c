@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <string.h>
 
 #include "dbc_impl.h"
@@ -767,6 +768,11 @@ int owt_dbc_load(const char *path, struct owt_dbc **out, struct owt_diag *d)
         int e = -errno;
         owt_diag_set(d, e, path, 0, "cannot open: %s", strerror(-e));
         return e;
+    }
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) { /* not "read error" (issue 13) */
+        fclose(f);
+        return owt_diag_set(d, -EISDIR, path, 0, "is a directory");
     }
     size_t cap = 65536, n = 0;
     char *buf = malloc(cap);

@@ -21,14 +21,10 @@ import subprocess
 import sys
 import tempfile
 
-# Issue 13 item 10 for the DBC and log readers (src/can, another change): a directory read
-# as a DBC or a log says "read error", not "is a directory". (Items 1 and 8, the DBC format
-# string and factor/extent checks, were listed here until fixed on main.)
-XFAIL_UNTIL_FIXED = {
-    "dbc_directory",
-    "replay_directory",
-    "run_dbc_directory",
-}
+# Defects another change fixes: rows named here are reported as XFAIL while they fail and as
+# XPASS (a reminder to remove them) once they pass. (Items 1, 8 and 10 of issue 13 for the
+# DBC and log readers were listed here until fixed on main.)
+XFAIL_UNTIL_FIXED = set()
 
 # Issue 13 item 12 (the replay error path leaked its frame array under LeakSanitizer) was
 # listed here until fixed on main; the list stays for the same use.

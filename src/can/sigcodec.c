@@ -74,6 +74,8 @@ int64_t owt_dbc_raw_signed(const struct owt_dbc_signal *s, uint64_t raw)
     unsigned n = s->length_bit;
     if (!s->is_signed || n >= 64)
         return (int64_t)raw;
+    if (n == 0) /* no bits (a loaded DBC has 1..64; a caller's own struct may not): 1 << -1 is UB */
+        return 0;
     uint64_t sign = 1ull << (n - 1u);
     raw &= (sign << 1) - 1u;
     /* two's complement sign extension without signed overflow */

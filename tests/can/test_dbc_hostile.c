@@ -99,8 +99,24 @@ static void test_layout(void)
                  "signal x (start bit 24, 16 bits, @1) lies outside message A of 4 bytes");
 }
 
+/* owt_dbc_raw_signed of a 0-bit signed signal: 0, not a shift by 2^32 - 1 (clang-tidy's
+ * analyzer found it; UBSan aborts on the old code) */
+static void test_zero_length_signed(void)
+{
+    struct owt_dbc_signal s;
+    memset(&s, 0, sizeof s);
+    s.is_signed = 1;
+    s.length_bit = 0;
+    CHECK_EQ_I64(owt_dbc_raw_signed(&s, 0xFFu), 0);
+    s.length_bit = 8;
+    CHECK_EQ_I64(owt_dbc_raw_signed(&s, 0xFFu), -1);
+    s.length_bit = 64;
+    CHECK_EQ_I64(owt_dbc_raw_signed(&s, UINT64_MAX), -1);
+}
+
 int main(void)
 {
+    test_zero_length_signed();
     test_format_strings();
     test_factor();
     test_layout();

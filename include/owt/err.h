@@ -25,7 +25,8 @@
     X(OWT_E_BUSDOWN,   "CAN interface missing or down")                              \
     X(OWT_E_DIVERGE,   "re-simulation diverged from the log")                        \
     X(OWT_E_UNSUPPORTED, "not supported")                                            \
-    X(OWT_E_NOMEM,     "out of memory")
+    X(OWT_E_NOMEM,     "out of memory")                                              \
+    X(OWT_E_CONTROLLER, "the controller stopped the run")
 
 /* Codes count down: OWT_E_CONFIG = -4096, OWT_E_PARSE = -4097, ... An enum, so a switch on a
  * return code compiles and the compiler can check it. */

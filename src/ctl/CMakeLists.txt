@@ -36,3 +36,16 @@ if(TARGET owt-hil)
     COMMAND bash -c "\"$0\" replay \"$1\" --bus vcan0 --backend loop; test $? -eq 2"
             $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR}/tests/ops/replay_bad.log)
 endif()
+
+# The Bladed-interface (DISCON) host: the avrSWAP binding shared by `owt-hil sim --discon`
+# and owt-discon (owt/discon.h), and the test controller library it is tested with.
+add_library(owt_discon STATIC discon.c)
+target_include_directories(owt_discon PUBLIC ${OWT_SOURCE_DIR}/include)
+target_link_libraries(owt_discon PUBLIC owt_core ${CMAKE_DL_LIBS} ${MATH_LIB})
+add_library(discon_test SHARED ${OWT_SOURCE_DIR}/tests/ctl/discon_test_lib.c)
+target_link_libraries(discon_test PRIVATE ${MATH_LIB})
+set_target_properties(discon_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      C_VISIBILITY_PRESET hidden)
+owt_test(discon ${OWT_SOURCE_DIR}/tests/ctl/test_discon.c LIBS owt_discon owt_core)
+target_compile_definitions(test_discon PRIVATE DISCON_TEST_LIB="$<TARGET_FILE:discon_test>")
+add_dependencies(test_discon discon_test)

@@ -107,4 +107,53 @@ unsigned long long owt_discon_calls(const struct owt_discon *h);
  * for tests and logs. */
 double owt_discon_record(const struct owt_discon *h, int record);
 
+/* ---- the bus side: the host's view of the CAN matrix ----
+ *
+ * owt_discon_link reads the same two documents as the emulator (owt/emu.h): the DBC and
+ * the mapping (config/busmap.yaml). Every plant output of owt/quantities.h that a `tx`
+ * message carries is decoded (SI, by the DBC unit); the demands go into the `rx` messages
+ * whose signals name pitch_cmd_rad[i], pitch_cmd_collective_rad, pitch_mode_index (0
+ * collective / 1 individual, from params.individual_pitch), gen_torque_Nm,
+ * gen_torque_enable_index (1) or yaw_rate_cmd_radps; rx messages with none of these
+ * (DamperCmd) are not sent. E2E (<Msg>_Counter/<Msg>_CRC) on every frame that has it;
+ * received frames failing CRC or length are counted and ignored; a frame repeating the
+ * last one's counter and bytes is a duplicate (lock-step re-send), ignored.
+ *
+ * In process (`owt-hil sim --discon`) the same link talks to the emulator runtime over the
+ * in-process loopback bus, so the controller sees the plant through the same DBC scales,
+ * offsets and ranges as over CAN (docs/controllers.md): the two paths are bit-identical.
+ * Create/free allocate; the rest is RT-safe. */
+struct owt_dbc;
+struct owt_cfg_node;
+struct frame;
+struct owt_discon_link;
+
+struct owt_discon_link_stats {
+    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors,
+        rx_unknown, rx_duplicates;
+};
+
+int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
+                           double dt_s, struct owt_discon_link **out, struct owt_diag *d);
+void owt_discon_link_free(struct owt_discon_link **l);
+void owt_discon_link_begin_step(struct owt_discon_link *l);
+/* 1 when the step's answer (every mapped message due every dt_s) is complete, else 0. */
+int owt_discon_link_rx(struct owt_discon_link *l, const struct frame *f);
+size_t owt_discon_link_n_required(const struct owt_discon_link *l);
+/* Latest decoded value of a plant output by name; OWT_E_NOTFOUND when none arrived. */
+int owt_discon_link_value(const struct owt_discon_link *l, const char *quantity, double *v);
+/* 1 when the mapping carries that output (tx) / that demand (rx). */
+int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity);
+int owt_discon_link_can_command(const struct owt_discon_link *l, const char *command);
+/* The controller's inputs from the latest values (t_s the controller time; substitutes for
+ * outputs the mapping does not carry: docs/controllers.md). */
+void owt_discon_link_input(const struct owt_discon_link *l, double t_s,
+                           struct owt_discon_in *in);
+int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long step, int resend,
+                               struct frame *f);
+size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct owt_discon_out *o,
+                                      int individual, struct frame *fr, size_t max);
+int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f);
+const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l);
+
 #endif

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_discon.h"
 #include "app_struct.h"
 #include "owt/analysis.h"
 #include "owt/cfg.h"
@@ -24,6 +25,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: owt-hil sim [--config FILE] [--duration S] [--fixed-base]\n"
                "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
                "                   [--set key=value]... [--force] --out DIR\n"
+               "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
+               "                    [--discon-collective] [--dbc FILE] [--map FILE]]\n"
                "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
                "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
                "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
@@ -31,6 +34,13 @@ static void usage(FILE *f)
                "                must be empty\n"
                "  --force       write into a non-empty DIR, replacing its timeseries.csv and\n"
                "                summary.json (never through a symbolic link)\n"
+               "  --discon LIB  close the loop with a Bladed-interface controller library (DISCON),\n"
+               "                called every --discon-dt seconds (a whole multiple of the plant\n"
+               "                step; default the plant step) with the parameter file\n"
+               "                --discon-infile, through the DBC and mapping of the bus (default\n"
+               "                can/owt.dbc, config/busmap.yaml) as owt-discon on CAN\n"
+               "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
+               "                the run in the emulator's safe state, exit status 1.\n"
                "If the model diverges, the rows up to the last finite state are kept in\n"
                "timeseries.csv, no summary.json is written and the exit status is 1.\n");
 }
@@ -90,8 +100,15 @@ int cmd_sim(int argc, char **argv)
 {
     struct app_struct_args a;
     app_struct_args_init(&a);
+    struct app_discon_opts dopt = {.prog = "owt-hil sim", .individual_pitch = 1};
+    struct app_discon *ad = NULL;
     for (int i = 1; i < argc; i++) {
-        int used = app_struct_parse_common(&a, argc, argv, &i);
+        int used = app_discon_parse(&dopt, argc, argv, &i);
+        if (used < 0)
+            return 2;
+        if (used)
+            continue;
+        used = app_struct_parse_common(&a, argc, argv, &i);
         if (used < 0)
             return 2;
         if (used)
@@ -102,6 +119,12 @@ int cmd_sim(int argc, char **argv)
         }
         fprintf(stderr, "owt-hil sim: unknown argument '%s'\n", argv[i]);
         usage(stderr);
+        return 2;
+    }
+    if ((dopt.lib || dopt.infile || dopt.dt_s > 0 || dopt.dbc || dopt.map) &&
+        !(dopt.lib && dopt.infile)) {
+        fprintf(stderr, "owt-hil sim: --discon LIB and --discon-infile FILE go together (and "
+                        "--discon-dt, --dbc, --map need them)\n");
         return 2;
     }
     if (!a.out_dir) {
@@ -147,6 +170,10 @@ int cmd_sim(int argc, char **argv)
         fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
+    if (dopt.lib && (rc = app_discon_open(&dopt, sim, &ad))) {
+        status = rc;
+        goto out;
+    }
     status = 1;
     s.fa = malloc((nsteps + 1) * sizeof *s.fa);
     s.ss = malloc((nsteps + 1) * sizeof *s.ss);
@@ -166,7 +193,16 @@ int cmd_sim(int argc, char **argv)
     struct owt_sim_out o;
     for (size_t k = 0; k <= nsteps; k++) {
         const double t0 = owt_sim_time_s(sim);
-        rc = k == 0 ? owt_sim_output(sim, &o) : owt_sim_step(sim, NULL, &o);
+        rc = k == 0 ? owt_sim_output(sim, &o) : ad ? app_discon_step(ad, &o) : owt_sim_step(sim, NULL, &o);
+        if (rc == 1 && ad) {
+            /* the controller failed: the emulator is now in its safe state */
+            write_row(ts.f, &o);
+            fprintf(stderr, "owt-hil sim: safe state (emulator watchdog: damper off, pitch held) "
+                            "at t = %.6g s; the rows up to it are in %s\n", o.t_s, path);
+            if (owt_out_commit(&ts, &d))
+                fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+            goto out;
+        }
         if (rc) {
             const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
             if (diverged)
@@ -226,6 +262,7 @@ int cmd_sim(int argc, char **argv)
     }
     status = 0;
 out:
+    app_discon_close(&ad, 0);
     owt_out_abort(&ts);
     owt_out_abort(&sj);
     free(s.fa);

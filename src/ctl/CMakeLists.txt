@@ -14,7 +14,7 @@ target_sources(test_ops_experiment PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experim
 # owt-hil's experiment/resim commands use the control laws; src/app is configured before
 # this folder, so the link is added from here.
 if(TARGET owt-hil)
-  target_link_libraries(owt-hil PRIVATE owt_ctl)
+  target_link_libraries(owt-hil PRIVATE owt_ctl owt_discon)
 endif()
 # The bus side against the real emulator runtime on the loopback backend (the bus area's toy
 # plant, test DBC and mapping from tests/bus).
@@ -39,9 +39,9 @@ endif()
 
 # The Bladed-interface (DISCON) host: the avrSWAP binding shared by `owt-hil sim --discon`
 # and owt-discon (owt/discon.h), and the test controller library it is tested with.
-add_library(owt_discon STATIC discon.c)
+add_library(owt_discon STATIC discon.c discon_link.c)
 target_include_directories(owt_discon PUBLIC ${OWT_SOURCE_DIR}/include)
-target_link_libraries(owt_discon PUBLIC owt_core ${CMAKE_DL_LIBS} ${MATH_LIB})
+target_link_libraries(owt_discon PUBLIC owt_can owt_core ${CMAKE_DL_LIBS} ${MATH_LIB})
 add_library(discon_test SHARED ${OWT_SOURCE_DIR}/tests/ctl/discon_test_lib.c)
 target_link_libraries(discon_test PRIVATE ${MATH_LIB})
 set_target_properties(discon_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
@@ -49,3 +49,11 @@ set_target_properties(discon_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BI
 owt_test(discon ${OWT_SOURCE_DIR}/tests/ctl/test_discon.c LIBS owt_discon owt_core)
 target_compile_definitions(test_discon PRIVATE DISCON_TEST_LIB="$<TARGET_FILE:discon_test>")
 add_dependencies(test_discon discon_test)
+# owt-hil sim --discon with the test library: settling at 15 m/s, the controller period,
+# warning and failure modes (safe state, exit 1)
+if(TARGET owt-hil)
+  add_test(NAME discon_sim COMMAND bash ${OWT_SOURCE_DIR}/tests/ctl/discon_sim.sh
+           $<TARGET_FILE:owt-hil> $<TARGET_FILE:discon_test>)
+  set_tests_properties(discon_sim PROPERTIES TIMEOUT 600
+    ENVIRONMENT "OWT_DATA_ROOT=${OWT_SOURCE_DIR}")
+endif()

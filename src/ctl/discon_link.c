@@ -1,0 +1,419 @@
+/* discon_link.c: the DISCON host's side of the CAN matrix (owt/discon.h, "the bus side"):
+ * every plant output of owt/quantities.h that the mapping's tx messages carry is decoded by
+ * name (so signals added to the matrix reach the controller without code here), the
+ * demands are encoded into the mapping's rx messages, with E2E protection and checks and
+ * the lock-step "answer complete" bookkeeping. Tables are built once; the per-frame
+ * functions allocate nothing. Built like the reference controller's link (ctl_link.c) so
+ * that both move to the one binder of owt/busmap.h together. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/cfg.h"
+#include "owt/dbc.h"
+#include "owt/discon.h"
+#include "owt/e2e.h"
+#include "owt/frame.h"
+#include "owt/quantities.h"
+#include "owt/units.h"
+#include "owt/wire.h"
+
+#define DL_MAX_MSG 32
+#define DL_MAX_SIG 16
+#define DL_MAX_OUT 96
+
+/* Commands the host writes: the struct owt_sim_cmd ones it has, then the runtime's own */
+enum { CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_PITCH_ALL, CMD_PITCH_MODE, CMD_TORQUE,
+       CMD_TORQUE_EN, CMD_YAW_RATE, CMD_N };
+static const char *const cmd_names[CMD_N] = {
+    "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]", "pitch_cmd_collective_rad",
+    "pitch_mode_index", "gen_torque_Nm", "gen_torque_enable_index", "yaw_rate_cmd_radps",
+};
+
+struct dl_sig {
+    const struct owt_dbc_signal *sig;
+    int slot;     /* index into owt_sim_outputs (rx) or CMD_* (tx) */
+    double k;     /* DBC unit per SI unit */
+};
+
+struct dl_msg {
+    const struct owt_dbc_message *m;
+    size_t nsig;
+    struct dl_sig sig[DL_MAX_SIG];
+    int has_e2e;
+    struct owt_e2e_layout e2e;
+    uint8_t alive;
+    struct owt_e2e_rx rx;
+    int required, seen;
+    uint8_t last_len;
+    uint8_t last_data[FRAME_MAX_LEN];
+};
+
+struct owt_discon_link {
+    size_t nin, ncmd, n_required, n_seen;
+    struct dl_msg in[DL_MAX_MSG];
+    struct dl_msg cmd[DL_MAX_MSG];
+    int has_sync, has_hb;
+    struct dl_msg sync, hb;
+    const struct owt_dbc_signal *sync_seq, *hb_state;
+    struct frame last_sync;
+    int have_last_sync;
+    double vals[DL_MAX_OUT];
+    int have[DL_MAX_OUT];
+    struct owt_discon_link_stats st;
+};
+
+static int is_cmd_name(const char *q)
+{
+    for (int k = 0; k < CMD_N; k++)
+        if (!strcmp(q, cmd_names[k]))
+            return k;
+    /* the per-blade demands by their list names too (pitch1_cmd_rad, ...) */
+    const struct owt_quantity *c = owt_quantity_find(owt_sim_commands, owt_sim_commands_count, q);
+    if (c && !strcmp(c->field, "pitch_cmd_rad"))
+        return CMD_PITCH0 + c->index;
+    if (c && !strcmp(c->field, "gen_torque_Nm"))
+        return CMD_TORQUE;
+    if (c && !strcmp(c->field, "yaw_rate_cmd_radps"))
+        return CMD_YAW_RATE;
+    return -1;
+}
+
+static int is_e2e_sig(const struct dl_msg *m, const struct owt_dbc_signal *s)
+{
+    return m->has_e2e && (s == m->e2e.counter || s == m->e2e.crc);
+}
+
+static int msg_init(struct dl_msg *lm, const struct owt_dbc *dbc, const char *name,
+                    const struct owt_cfg_node *where, struct owt_diag *d)
+{
+    memset(lm, 0, sizeof *lm);
+    lm->m = owt_dbc_find_message(dbc, name);
+    if (!lm->m)
+        return owt_cfg_error(where, d, "message '%s' is not in the DBC", name);
+    if (owt_e2e_layout(lm->m, &lm->e2e) == 0)
+        lm->has_e2e = 1;
+    owt_e2e_rx_init(&lm->rx, 3);
+    return 0;
+}
+
+static int map_message(struct owt_discon_link *l, const struct owt_dbc *dbc,
+                       const struct owt_cfg_node *item, int is_tx, double dt_s, struct owt_diag *d)
+{
+    const char *mname = NULL;
+    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
+    if (rc)
+        return rc;
+    struct dl_msg tmp;
+    if ((rc = msg_init(&tmp, dbc, mname, item, d)))
+        return rc;
+    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
+    for (size_t i = 0; sigs && i < owt_cfg_len(sigs); i++) {
+        const char *sname = owt_cfg_key_at(sigs, i), *q = owt_cfg_scalar(owt_cfg_item(sigs, i));
+        int slot = -1;
+        if (q && is_tx) {
+            const struct owt_quantity *oq =
+                owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
+            if (oq)
+                slot = (int)(oq - owt_sim_outputs);
+        } else if (q) {
+            slot = is_cmd_name(q);
+        }
+        if (slot < 0 || slot >= DL_MAX_OUT)
+            continue; /* a quantity the host does not use (status.*, damper commands) */
+        const struct owt_dbc_signal *s = owt_dbc_find_signal(tmp.m, sname);
+        if (!s)
+            return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
+                                 sname, mname);
+        double k = 1;
+        if (owt_unit_factor(q, s->unit, &k))
+            return owt_cfg_error(owt_cfg_item(sigs, i), d,
+                                 "signal '%s' is in '%s', which does not convert to '%s'", sname,
+                                 s->unit, q);
+        if (tmp.nsig >= DL_MAX_SIG)
+            return owt_cfg_error(item, d, "more than %d signals", DL_MAX_SIG);
+        tmp.sig[tmp.nsig++] = (struct dl_sig){s, slot, k};
+    }
+    if (tmp.nsig == 0)
+        return 0;
+    struct dl_msg *dst;
+    if (is_tx) {
+        double period_ms = tmp.m->cycle_time_ms;
+        const struct owt_cfg_node *pn = owt_cfg_child(item, "period_ms");
+        if (pn && owt_cfg_scalar(pn))
+            period_ms = strtod(owt_cfg_scalar(pn), NULL);
+        tmp.required = period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9);
+        if (l->nin >= DL_MAX_MSG)
+            return owt_cfg_error(item, d, "too many messages");
+        dst = &l->in[l->nin++];
+        l->n_required += (size_t)tmp.required;
+    } else {
+        if (l->ncmd >= DL_MAX_MSG)
+            return owt_cfg_error(item, d, "too many messages");
+        dst = &l->cmd[l->ncmd++];
+    }
+    *dst = tmp;
+    return 0;
+}
+
+static const struct owt_dbc_signal *first_payload_sig(const struct dl_msg *m)
+{
+    for (size_t i = 0; i < m->m->n_signals; i++)
+        if (!is_e2e_sig(m, &m->m->signals[i]))
+            return &m->m->signals[i];
+    return NULL;
+}
+
+int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
+                           double dt_s, struct owt_discon_link **out, struct owt_diag *d)
+{
+    *out = NULL;
+    if (owt_sim_outputs_count > DL_MAX_OUT)
+        return owt_diag_set(d, OWT_E_RANGE, "discon_link", 0, "too many plant outputs");
+    struct owt_discon_link *l = calloc(1, sizeof *l);
+    if (!l)
+        return OWT_E_NOMEM;
+    const struct owt_cfg_node *tx = owt_cfg_child(busmap, "tx"), *rx = owt_cfg_child(busmap, "rx");
+    int rc = 0;
+    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
+        rc = owt_cfg_error(tx ? tx : busmap, d, "tx: expected a list of messages");
+    for (size_t i = 0; !rc && i < owt_cfg_len(tx); i++)
+        rc = map_message(l, dbc, owt_cfg_item(tx, i), 1, dt_s, d);
+    for (size_t i = 0; !rc && rx && i < owt_cfg_len(rx); i++)
+        rc = map_message(l, dbc, owt_cfg_item(rx, i), 0, dt_s, d);
+    const char *name = NULL;
+    if (!rc)
+        rc = owt_cfg_get_string(busmap, "sync", OWT_CFG_OPTIONAL, NULL, &name, d);
+    if (!rc && name) {
+        rc = msg_init(&l->sync, dbc, name, owt_cfg_child(busmap, "sync"), d);
+        l->has_sync = !rc;
+        l->sync_seq = l->has_sync ? first_payload_sig(&l->sync) : NULL;
+    }
+    name = NULL;
+    if (!rc)
+        rc = owt_cfg_get_string(busmap, "heartbeat", OWT_CFG_OPTIONAL, NULL, &name, d);
+    if (!rc && name) {
+        rc = msg_init(&l->hb, dbc, name, owt_cfg_child(busmap, "heartbeat"), d);
+        l->has_hb = !rc;
+        l->hb_state = l->has_hb ? first_payload_sig(&l->hb) : NULL;
+    }
+    if (rc) {
+        free(l);
+        return rc;
+    }
+    *out = l;
+    return 0;
+}
+
+void owt_discon_link_free(struct owt_discon_link **l)
+{
+    if (l && *l) {
+        free(*l);
+        *l = NULL;
+    }
+}
+
+void owt_discon_link_begin_step(struct owt_discon_link *l)
+{
+    for (size_t i = 0; i < l->nin; i++)
+        l->in[i].seen = 0;
+    l->n_seen = 0;
+}
+
+size_t owt_discon_link_n_required(const struct owt_discon_link *l)
+{
+    return l->n_required;
+}
+
+int owt_discon_link_rx(struct owt_discon_link *l, const struct frame *f)
+{
+    l->st.rx_frames++;
+    struct dl_msg *m = NULL;
+    if (!(f->id & (FRAME_ERR | FRAME_RTR)))
+        for (size_t i = 0; i < l->nin; i++)
+            if (l->in[i].m->id == f->id)
+                m = &l->in[i];
+    if (!m) {
+        l->st.rx_unknown++;
+        return 0;
+    }
+    if (f->len < m->m->size_B) {
+        l->st.rx_bad_len++;
+        return 0;
+    }
+    if (m->has_e2e) {
+        uint8_t ctr;
+        if (owt_e2e_verify(&m->e2e, f->data, f->len, &ctr)) {
+            l->st.rx_bad_crc++;
+            return 0;
+        }
+        enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
+        if (s == OWT_E2E_REPEATED && m->last_len == f->len && !memcmp(m->last_data, f->data, f->len)) {
+            l->st.rx_duplicates++;
+            return 0;
+        }
+        if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
+            l->st.rx_counter_errors++;
+        m->last_len = f->len;
+        memcpy(m->last_data, f->data, f->len);
+    }
+    for (size_t i = 0; i < m->nsig; i++) {
+        double phys;
+        if (owt_dbc_decode(m->m, m->sig[i].sig, f->data, f->len, &phys) == 0 && isfinite(phys)) {
+            l->vals[m->sig[i].slot] = phys / m->sig[i].k;
+            l->have[m->sig[i].slot] = 1;
+        }
+    }
+    l->st.rx_used++;
+    if (m->required && !m->seen) {
+        m->seen = 1;
+        l->n_seen++;
+    }
+    return l->n_required > 0 && l->n_seen == l->n_required;
+}
+
+int owt_discon_link_value(const struct owt_discon_link *l, const char *quantity, double *v)
+{
+    const struct owt_quantity *q = owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count,
+                                                     quantity);
+    size_t i = q ? (size_t)(q - owt_sim_outputs) : DL_MAX_OUT;
+    if (i >= DL_MAX_OUT || !l->have[i])
+        return OWT_E_NOTFOUND;
+    *v = l->vals[i];
+    return 0;
+}
+
+int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity)
+{
+    for (size_t i = 0; i < l->nin; i++)
+        for (size_t k = 0; k < l->in[i].nsig; k++)
+            if (owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, quantity) ==
+                &owt_sim_outputs[l->in[i].sig[k].slot])
+                return 1;
+    return 0;
+}
+
+int owt_discon_link_can_command(const struct owt_discon_link *l, const char *command)
+{
+    int c = is_cmd_name(command);
+    for (size_t i = 0; c >= 0 && i < l->ncmd; i++)
+        for (size_t k = 0; k < l->cmd[i].nsig; k++)
+            if (l->cmd[i].sig[k].slot == c)
+                return 1;
+    return 0;
+}
+
+static void frame_start(const struct dl_msg *m, struct frame *f)
+{
+    memset(f, 0, sizeof *f);
+    f->id = m->m->id;
+    f->len = m->m->size_B;
+    if (m->m->is_fd) {
+        f->flags = FRAME_FD | (m->m->brs ? FRAME_BRS : 0);
+        f->len = frame_fd_len(f->len);
+    }
+}
+
+static void frame_finish(struct dl_msg *m, struct frame *f)
+{
+    if (m->has_e2e) {
+        owt_e2e_protect(&m->e2e, f->data, m->alive);
+        m->alive = (uint8_t)((m->alive + 1) & 15);
+    }
+}
+
+int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long step, int resend,
+                               struct frame *f)
+{
+    if (!l->has_sync)
+        return OWT_E_NOTFOUND;
+    if (resend && l->have_last_sync) {
+        *f = l->last_sync;
+        return 0;
+    }
+    frame_start(&l->sync, f);
+    if (l->sync_seq) {
+        uint64_t mask = l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
+        owt_dbc_put_raw(l->sync_seq, f->data, f->len, (uint64_t)step & mask);
+    }
+    frame_finish(&l->sync, f);
+    l->last_sync = *f;
+    l->have_last_sync = 1;
+    return 0;
+}
+
+size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct owt_discon_out *o,
+                                      int individual, struct frame *fr, size_t max)
+{
+    double v[CMD_N];
+    for (int j = 0; j < 3; j++)
+        v[CMD_PITCH0 + j] = o->pitch_cmd_rad[j];
+    v[CMD_PITCH_ALL] = o->pitch_cmd_rad[0];
+    v[CMD_PITCH_MODE] = individual ? OWT_WIRE_PITCH_INDIVIDUAL : OWT_WIRE_PITCH_COLLECTIVE;
+    v[CMD_TORQUE] = o->gen_torque_Nm;
+    v[CMD_TORQUE_EN] = 1;
+    v[CMD_YAW_RATE] = o->yaw_rate_radps;
+    size_t n = 0;
+    for (size_t i = 0; i < l->ncmd && n < max; i++) {
+        struct dl_msg *m = &l->cmd[i];
+        struct frame *f = &fr[n++];
+        frame_start(m, f);
+        for (size_t k = 0; k < m->nsig; k++) {
+            const struct dl_sig *s = &m->sig[k];
+            owt_dbc_encode(s->sig, f->data, f->len, v[s->slot] * s->k, NULL);
+        }
+        frame_finish(m, f);
+    }
+    return n;
+}
+
+int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f)
+{
+    if (!l->has_hb)
+        return OWT_E_NOTFOUND;
+    frame_start(&l->hb, f);
+    if (l->hb_state)
+        owt_dbc_put_raw(l->hb_state, f->data, f->len, state);
+    frame_finish(&l->hb, f);
+    return 0;
+}
+
+const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l)
+{
+    return &l->st;
+}
+
+static double val_or(const struct owt_discon_link *l, const char *q, double dflt)
+{
+    double v;
+    return owt_discon_link_value(l, q, &v) == 0 ? v : dflt;
+}
+
+void owt_discon_link_input(const struct owt_discon_link *l, double t_s, struct owt_discon_in *in)
+{
+    static const char *const moop[3] = {"blade_root_moop_Nm[0]", "blade_root_moop_Nm[1]",
+                                        "blade_root_moop_Nm[2]"};
+    static const char *const mip[3] = {"blade_root_mip_Nm[0]", "blade_root_mip_Nm[1]",
+                                       "blade_root_mip_Nm[2]"};
+    static const char *const pitch[3] = {"pitch_rad[0]", "pitch_rad[1]", "pitch_rad[2]"};
+    memset(in, 0, sizeof *in);
+    in->t_s = t_s;
+    const double p0 = val_or(l, pitch[0], 0);
+    for (int j = 0; j < 3; j++) {
+        in->pitch_rad[j] = val_or(l, pitch[j], p0);
+        in->root_moop_Nm[j] = val_or(l, moop[j], 0);
+        in->root_mip_Nm[j] = val_or(l, mip[j], 0);
+    }
+    in->rotor_speed_radps = val_or(l, "rotor_speed_radps", 0);
+    /* direct drive: the generator turns with the rotor */
+    in->gen_speed_radps = val_or(l, "gen_speed_radps", in->rotor_speed_radps);
+    in->gen_torque_Nm = val_or(l, "gen_torque_Nm", 0);
+    in->power_mech_W = val_or(l, "gen_power_mech_W", in->gen_torque_Nm * in->gen_speed_radps);
+    in->power_elec_W = val_or(l, "gen_power_elec_W", in->power_mech_W);
+    in->hub_wind_mps = val_or(l, "nacelle_wind_mps", val_or(l, "hub_wind_mps", 0));
+    in->yaw_error_rad = val_or(l, "nacelle_wind_dir_rad", 0);
+    in->accel_fa_mps2 = val_or(l, "nacelle_accel_fa_mps2", 0);
+    in->accel_ss_mps2 = val_or(l, "nacelle_accel_ss_mps2", 0);
+    in->azimuth_rad = val_or(l, "rotor_azimuth_rad", 0);
+    in->nacelle_yaw_rad = 0;
+}

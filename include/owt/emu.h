@@ -74,6 +74,7 @@ enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
 #define OWT_EMU_F_TXFULL    (1u << 5) /* a TX frame was refused by a full queue */
 #define OWT_EMU_F_FAULT_INJ (1u << 6) /* fault injection configured */
 #define OWT_EMU_F_MODEL     (1u << 7) /* the plant reported an error (the run stops) */
+#define OWT_EMU_F_SATURATED (1u << 8) /* a model output sent was clamped to its signal's range */
 
 enum owt_emu_fault_kind {
     OWT_EMU_FAULT_DROP = 1, OWT_EMU_FAULT_DELAY, OWT_EMU_FAULT_REPEAT, OWT_EMU_FAULT_CORRUPT,
@@ -138,6 +139,9 @@ struct owt_emu_counters {
     uint64_t tx_frames, tx_full, tx_errors;
     uint64_t tx_resent;        /* lock-step: answer frames sent again for a duplicate SYNC */
     uint64_t tx_withheld;      /* messages not sent because a model output was not finite */
+    uint64_t tx_saturated;     /* model output values clamped to their signal's DBC range (one
+                                * per signal per frame; status counters are not counted: they
+                                * saturate by design, docs/bus.md 1.3) */
     uint64_t lockstep_stops;   /* lock-step gave up (retries or silence): the run stopped */
     uint64_t watchdog_trips, watchdog_clears;
     uint64_t overruns, skipped_deadlines;
@@ -192,6 +196,38 @@ int owt_emu_finish(struct owt_emu *e);
  * 0: none of these. */
 enum { OWT_EMU_STOP_DIVERGED = 1, OWT_EMU_STOP_RETRIES, OWT_EMU_STOP_SILENT, OWT_EMU_STOP_MODEL };
 int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step);
+
+/* Saturation (docs/bus.md 4.7): a model output whose value lies outside its TX signal's
+ * [min|max] is sent clamped to the range, counted per signal (owt_emu_counters()->
+ * tx_saturated in all) and flagged (OWT_EMU_F_SATURATED in the next status frame). An angle
+ * of a full turn (rotor azimuth) is taken modulo the turn and never saturates.
+ * owt_emu_saturated_count() is the number of signals saturated so far, each once, in the
+ * order of their first saturation; it may be called from another thread while the loop runs,
+ * and so may owt_emu_saturated() for i below that count, whose signal, message, unit, range,
+ * first_step and first_value are then fixed; count and the extremes are final after the
+ * loop. */
+struct owt_emu_saturation {
+    const char *message, *signal, *unit, *quantity; /* unit: the DBC's, of the values below */
+    double range_min_dbc, range_max_dbc; /* the signal's [min|max] */
+    uint64_t first_step;     /* step index of the first clamped frame */
+    double first_dbc;        /* the value then (before clamping) */
+    uint64_t count;          /* frames clamped */
+    double lowest_dbc, highest_dbc; /* extremes of the clamped values (before clamping) */
+};
+size_t owt_emu_saturated_count(const struct owt_emu *e);
+int owt_emu_saturated(const struct owt_emu *e, size_t i, struct owt_emu_saturation *out);
+
+/* A consistent copy of the figures a status display shows, published by the loop after
+ * every step (a seqlock of atomic words: no lock, no allocation); owt_emu_snapshot() may be
+ * called from another thread at any time. Lateness figures: real time only, updated about
+ * once a second of run time (0 before). */
+struct owt_emu_snapshot {
+    uint64_t steps, rx_frames, rx_rejected, rx_commands, tx_frames, tx_saturated;
+    uint64_t watchdog_trips, overruns, rx_sync;
+    uint32_t flags;          /* state flags (OWT_EMU_F_WATCHDOG, ...) */
+    double late_p99_us, late_max_us;
+};
+void owt_emu_snapshot(const struct owt_emu *e, struct owt_emu_snapshot *out);
 
 const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e);
 const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e);

@@ -252,6 +252,7 @@ static int sync_duplicate(struct owt_emu *e)
 }
 
 static int send_frame(struct owt_emu *e, const struct frame *f);
+static void publish_snapshot(struct owt_emu *e);
 
 /* The last step's answer again, byte for byte (same counters: a receiver that has a frame
  * already recognises the copy), without frame faults. The model does not advance. */
@@ -484,6 +485,41 @@ static int fault_hits(struct owt_emu *e, struct emu_msg *em, size_t i)
     return ++em->fault_seen[i] % f->every == 0;
 }
 
+/* An angle of a full turn into [min, min + turn), then onto the nearer end of the signal's
+ * range when it lies in the gap between max and a full turn (359.99..360 deg is 0). */
+static double wrap_turn(const struct emu_sig *es, double v)
+{
+    double lo = es->sig->min, hi = es->sig->max;
+    v = lo + fmod(v - lo, es->turn);
+    if (v < lo)
+        v += es->turn;
+    if (v > hi)
+        v = v - hi < lo + es->turn - v ? hi : lo;
+    return v;
+}
+
+static void count_saturation(struct owt_emu *e, struct emu_msg *em, size_t i)
+{
+    struct emu_sig *es = &em->sig[i];
+    double v = qval(e, es->q);
+    e->c.tx_saturated++;
+    e->events |= OWT_EMU_F_SATURATED;
+    if (es->sat_count++ == 0) {
+        es->sat_first_step = e->step;
+        es->sat_first_v = es->sat_lo_v = es->sat_hi_v = v;
+        uint32_t n = atomic_load_explicit(&e->nsat, memory_order_relaxed);
+        if (n < EMU_MAX_SAT) {
+            e->sat_order[n] = (uint16_t)(((size_t)(em - e->tx) << 8) | i);
+            atomic_store_explicit(&e->nsat, n + 1, memory_order_release);
+        }
+        return;
+    }
+    if (v < es->sat_lo_v)
+        es->sat_lo_v = v;
+    if (v > es->sat_hi_v)
+        es->sat_hi_v = v;
+}
+
 static int tx_message(struct owt_emu *e, struct emu_msg *em)
 {
     struct frame f;
@@ -494,10 +530,14 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         f.flags = (uint8_t)(FRAME_FD | (em->m->brs ? FRAME_BRS : 0));
     f.t_ns = e->log_t_ns;
     int has_flags = 0;
+    int sat[EMU_MAX_SIG];
     for (size_t i = 0; i < em->nsig; i++) {
         const struct emu_sig *es = &em->sig[i];
         double v = qval(e, es->q) * es->k;
-        if (owt_dbc_encode(es->sig, f.data, f.len, v, NULL) < 0) {
+        if (es->turn > 0 && isfinite(v))
+            v = wrap_turn(es, v);
+        sat[i] = 0;
+        if (owt_dbc_encode(es->sig, f.data, f.len, v, &sat[i]) < 0) {
             /* not finite: never on the bus as some other number; the message is withheld */
             e->events |= OWT_EMU_F_MODEL;
             e->c.tx_withheld++;
@@ -507,6 +547,11 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
     }
     if (has_flags)
         e->events = 0; /* latched events were reported in this frame */
+    /* counted once the frame is certain to be built (a withheld one carries no value); one
+     * in this very frame is reported by the next status frame */
+    for (size_t i = 0; i < em->nsig; i++)
+        if (sat[i] && em->sig[i].counts_sat)
+            count_saturation(e, em, i);
     if (em->has_e2e) {
         owt_e2e_protect(&em->e2e, f.data, em->alive);
         em->alive = (uint8_t)((em->alive + 1) & 0x0F);
@@ -705,6 +750,7 @@ static int do_step(struct owt_emu *e)
     }
     e->step++;
     e->c.steps++;
+    publish_snapshot(e);
     return rc;
 }
 
@@ -816,6 +862,96 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
             rc = owt_emu_step(e);
     }
     return rc;
+}
+
+size_t owt_emu_saturated_count(const struct owt_emu *e)
+{
+    return atomic_load_explicit(&((struct owt_emu *)e)->nsat, memory_order_acquire);
+}
+
+const char *emu_quantity_name(int q);
+
+int owt_emu_saturated(const struct owt_emu *e, size_t i, struct owt_emu_saturation *out)
+{
+    if (i >= owt_emu_saturated_count(e))
+        return OWT_E_RANGE;
+    const struct emu_msg *em = &e->tx[e->sat_order[i] >> 8];
+    const struct emu_sig *es = &em->sig[e->sat_order[i] & 0xFF];
+    out->message = em->m->name;
+    out->signal = es->sig->name;
+    out->unit = es->sig->unit;
+    out->quantity = emu_quantity_name(es->q);
+    out->range_min_dbc = es->sig->min;
+    out->range_max_dbc = es->sig->max;
+    out->first_step = es->sat_first_step;
+    out->first_dbc = es->sat_first_v * es->k;
+    out->count = es->sat_count;
+    out->lowest_dbc = es->sat_lo_v * es->k;
+    out->highest_dbc = es->sat_hi_v * es->k;
+    return 0;
+}
+
+static uint64_t dbits(double v)
+{
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+static double bitsd(uint64_t b)
+{
+    double v;
+    memcpy(&v, &b, sizeof v);
+    return v;
+}
+
+/* After every step (RT-safe: a dozen relaxed stores; the lateness quantile, a scan of the
+ * histogram's bins, about once a second of run time in real time). */
+static void publish_snapshot(struct owt_emu *e)
+{
+    if (e->p.mode == OWT_EMU_REALTIME && e->hist.count &&
+        (double)(e->step - e->snap_late_step) * e->p.period_s >= 1.0) {
+        e->snap_late_step = e->step;
+        e->snap_late_p99_bits = dbits((double)owt_rt_hist_quantile_ns(&e->hist, 0.99) * 1e-3);
+        e->snap_late_max_bits = dbits((double)e->hist.max_ns * 1e-3);
+    }
+    uint64_t w[12] = {e->c.steps, e->c.rx_frames, rejected(e), e->c.rx_commands, e->c.tx_frames,
+                      e->c.tx_saturated, e->c.watchdog_trips, e->c.overruns, e->c.rx_sync,
+                      state_flags(e), e->snap_late_p99_bits, e->snap_late_max_bits};
+    uint32_t s = atomic_load_explicit(&e->snap_seq, memory_order_relaxed);
+    atomic_store_explicit(&e->snap_seq, s + 1, memory_order_relaxed);
+    atomic_thread_fence(memory_order_release);
+    for (size_t i = 0; i < 12; i++)
+        atomic_store_explicit(&e->snap_w[i], w[i], memory_order_relaxed);
+    atomic_store_explicit(&e->snap_seq, s + 2, memory_order_release);
+}
+
+void owt_emu_snapshot(const struct owt_emu *ce, struct owt_emu_snapshot *out)
+{
+    struct owt_emu *e = (struct owt_emu *)ce; /* atomics are read, never written */
+    uint64_t w[12];
+    for (;;) {
+        uint32_t s1 = atomic_load_explicit(&e->snap_seq, memory_order_acquire);
+        if (s1 & 1u)
+            continue;
+        for (size_t i = 0; i < 12; i++)
+            w[i] = atomic_load_explicit(&e->snap_w[i], memory_order_relaxed);
+        atomic_thread_fence(memory_order_acquire);
+        if (atomic_load_explicit(&e->snap_seq, memory_order_relaxed) == s1)
+            break;
+    }
+    out->steps = w[0];
+    out->rx_frames = w[1];
+    out->rx_rejected = w[2];
+    out->rx_commands = w[3];
+    out->tx_frames = w[4];
+    out->tx_saturated = w[5];
+    out->watchdog_trips = w[6];
+    out->overruns = w[7];
+    out->rx_sync = w[8];
+    out->flags = (uint32_t)w[9];
+    out->late_p99_us = bitsd(w[10]);
+    out->late_max_us = bitsd(w[11]);
 }
 
 const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e) { return &e->c; }

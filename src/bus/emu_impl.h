@@ -14,6 +14,7 @@
 #define EMU_MAX_SIG 32     /* mapped signals per message */
 #define EMU_MAX_DELAYED 256
 #define EMU_MAX_ANSWER 64  /* frames of one step's answer kept for a re-send */
+#define EMU_MAX_SAT (EMU_MAX_MSG * EMU_MAX_SIG)
 
 /* Quantity indices: [0, N_OUT) model outputs (doubles of struct owt_sim_out),
  * [Q_STATUS0, ...) status quantities; commands have their own index space. */
@@ -38,6 +39,13 @@ struct emu_sig {
     int q;                 /* quantity or command index */
     double k;              /* DBC physical unit per SI unit */
     double lo, hi;         /* accepted SI range (RX; -inf..inf when the DBC gives none) */
+    /* TX saturation (docs/bus.md 4.7): a model output clamped to the signal's range */
+    int counts_sat;        /* a model output that is not an angle of a full turn */
+    double turn;           /* > 0: the quantity is an angle taken modulo this (DBC units) */
+    uint64_t sat_count;    /* frames in which the value was clamped */
+    uint64_t sat_first_step;
+    double sat_first_v;    /* SI value at the first saturation */
+    double sat_lo_v, sat_hi_v; /* SI extremes of the clamped values */
 };
 
 enum { ROLE_CMD = 1, ROLE_SYNC, ROLE_HEARTBEAT };
@@ -114,6 +122,18 @@ struct owt_emu {
     int stop_reason;
     uint64_t stop_step;
     struct owt_sim_out prev_out;   /* output before the current step (the last finite one) */
+
+    /* saturated TX signals in the order of their first saturation (each once): tx index << 8
+     * | signal index; nsat published with release order after the entry and its first_*
+     * fields, so another thread may read entries below an acquired nsat (emu.h) */
+    uint16_t sat_order[EMU_MAX_SAT];
+    _Atomic uint32_t nsat;
+
+    /* the status snapshot (owt_emu_snapshot): a seqlock over atomic words */
+    _Atomic uint32_t snap_seq;
+    _Atomic uint64_t snap_w[12];
+    uint64_t snap_late_step;       /* step of the last lateness update */
+    uint64_t snap_late_p99_bits, snap_late_max_bits;
 
     /* SPSC log ring */
     _Atomic int log_enabled;       /* set by the logger */

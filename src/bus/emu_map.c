@@ -153,6 +153,15 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
             es->lo = es->sig->min / es->k;
             es->hi = es->sig->max / es->k;
         }
+        if (is_tx && es->q < Q_ST_T_S) {
+            /* status counters saturate by design (docs/bus.md 1.3); model outputs are counted */
+            size_t ln = strlen(owt_sim_outputs[es->q].name);
+            es->counts_sat = 1;
+            if (ln >= 11 && !strcmp(owt_sim_outputs[es->q].name + ln - 11, "azimuth_rad")) {
+                es->turn = 2.0 * M_PI * es->k; /* a full turn in the DBC's unit */
+                es->counts_sat = 0;
+            }
+        }
         em->nsig++;
     }
     if (is_tx) {

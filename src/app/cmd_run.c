@@ -5,7 +5,8 @@
  * reached or SIGINT/SIGTERM arrives; then flushes the log and prints the summary (every
  * policy counter, and the lateness histogram in real time).
  * Exit status: 0 done, 1 runtime failure (bus down, model error), 2 bad usage or input,
- * 128 + signo after a signal. */
+ * 3 done but model outputs were sent clamped to their DBC range (saturated), 128 + signo
+ * after a signal. */
 #include <errno.h>
 #include <inttypes.h>
 #include <limits.h>
@@ -16,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "app_run_watch.h"
 #include "app_struct.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
@@ -42,7 +44,7 @@ static void usage(FILE *f)
             "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
             "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
             "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
-            "                   [--lockstep-retries N] [--lockstep-timeout-s S]\n"
+            "                   [--lockstep-retries N] [--lockstep-timeout-s S] [-q]\n"
             "  --config      turbine configuration (default config/default.yaml)\n"
             "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
             "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
@@ -55,13 +57,18 @@ static void usage(FILE *f)
             "  --duration S  simulated seconds, at least one step (default: until SIGINT/SIGTERM;\n"
             "                --afap: simulation.duration_s, which must then be > 0)\n"
             "  --lockstep-retries N    stop when one step is re-requested more than N times\n"
-            "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n");
+            "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n"
+            "  -q            no status line (on a terminal, stderr shows one, updated every second)\n"
+            "Exit status: 0 done, 1 runtime failure, 2 bad usage or input, 3 done but a model\n"
+            "output was sent clamped to its DBC range (warned at its first time, counted per\n"
+            "signal in the summary), 128 + N after signal N.\n");
 }
 
 struct run_args {
     struct app_struct_args s;
     const char *bus, *bus_config, *log;
     int fd, mode, fifo;   /* mode -1: from bus.yaml */
+    int quiet;
     double period_ms, watchdog_s, ls_timeout_s, ls_retries;
     size_t n_faults;
     const char *faults[OWT_EMU_MAX_FAULTS];
@@ -105,6 +112,8 @@ static int parse(struct run_args *a, int argc, char **argv)
             return 1;
         } else if (!strcmp(o, "--fd")) {
             a->fd = 1;
+        } else if (!strcmp(o, "-q") || !strcmp(o, "--quiet")) {
+            a->quiet = 1;
         } else if (!strcmp(o, "--lockstep")) {
             a->mode = OWT_EMU_LOCKSTEP;
         } else if (!strcmp(o, "--realtime")) {
@@ -338,13 +347,15 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     fprintf(f, "mode: %s\nperiod_s: %g\nsteps: %" PRIu64 "\nsim_time_s: %.6f\n", modes[p->mode],
             p->period_s, k->steps, (double)k->steps * p->period_s);
     int why = owt_emu_stop_reason(c->emu, NULL);
-    fprintf(f, "status: %s\n", rc == 0 ? "ok"
+    size_t nsat = owt_emu_saturated_count(c->emu);
+    fprintf(f, "status: %s\n", rc == 0 && nsat ? "saturated (model outputs sent clamped to their DBC range)"
+                               : rc == 0 ? "ok"
                                : why == OWT_EMU_STOP_DIVERGED || model_diverged(why, rc) ? "model diverged"
                                : why == OWT_EMU_STOP_RETRIES ? "lock-step: step re-requested too often"
                                : why == OWT_EMU_STOP_SILENT ? "lock-step: no SYNC (master gone)"
                                : owt_strerror(rc));
 #define P(name) fprintf(f, #name ": %" PRIu64 "\n", k->name)
-    P(tx_frames); P(tx_full); P(tx_errors); P(tx_resent); P(tx_withheld);
+    P(tx_frames); P(tx_full); P(tx_errors); P(tx_resent); P(tx_withheld); P(tx_saturated);
     P(rx_frames); P(rx_commands); P(cmd_applied); P(rx_sync); P(rx_heartbeat);
     P(rx_duplicates); P(rx_sync_dup); P(rx_sync_deferred); P(rx_sync_late); P(rx_budget_stops);
     P(lockstep_stops);
@@ -355,6 +366,17 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     P(fault_dropped); P(fault_delayed); P(fault_repeated); P(fault_corrupted); P(fault_delay_overflow);
     P(log_dropped);
 #undef P
+    /* one line per saturated signal, in the order of their first saturation */
+    fprintf(f, "saturated_signals: %zu\n", nsat);
+    for (size_t i = 0; i < nsat; i++) {
+        struct owt_emu_saturation s;
+        if (owt_emu_saturated(c->emu, i, &s) == 0)
+            fprintf(f, "saturated: %s.%s %s frames %" PRIu64 " first_t_s %.6f lowest %.9g highest %.9g "
+                       "range [%.9g|%.9g] unit %s\n",
+                    s.message, s.signal, s.quantity, s.count, (double)(s.first_step + 1) * p->period_s,
+                    s.lowest_dbc, s.highest_dbc, s.range_min_dbc, s.range_max_dbc,
+                    s.unit[0] ? s.unit : "-");
+    }
     fprintf(f, "bus_tx_invalid: %" PRIu64 "\nbus_rx_bad: %" PRIu64 "\n", b->tx_invalid, b->rx_bad);
     /* the flood figure: every frame offered to the socket is read or dropped by the kernel,
      * and every frame read is accepted, a duplicate, deferred, rejected for one reason,
@@ -449,12 +471,23 @@ int cmd_run(int argc, char **argv)
     fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
             p.mode == OWT_EMU_REALTIME ? "real time" : p.mode == OWT_EMU_LOCKSTEP ? "lock-step" : "as fast as possible",
             a.bus, p.period_s, max_steps ? "until the duration" : "until SIGINT/SIGTERM");
+    struct app_watch *watch = NULL;
+    struct app_watch_opts wo = {.period_s = p.period_s, .mode = p.mode,
+                                .status_line = !a.quiet && isatty(STDERR_FILENO)};
+    int watching = app_watch_start(c.emu, &wo, &watch) == 0;
     int rc = run_stop ? 0 : owt_emu_run(c.emu, &run_stop, max_steps, NULL);
+    app_watch_stop(&watch); /* prints the warnings still due */
+    for (size_t i = 0; !watching && i < owt_emu_saturated_count(c.emu); i++) {
+        struct owt_emu_saturation s; /* no thread: the warnings after the loop */
+        if (owt_emu_saturated(c.emu, i, &s) == 0)
+            app_watch_warn_saturation(&s, p.period_s);
+    }
     int frc = owt_emu_finish(c.emu); /* what is still queued is read and counted */
     if (frc < 0 && frc != OWT_E_BUSDOWN)
         fprintf(stderr, "owt-hil run: warning: reading the bus's final counters: %s\n",
                 owt_strerror(frc));
     int log_rc = owt_emu_logger_stop(&c.log);
+    size_t nsat = owt_emu_saturated_count(c.emu);
     print_summary(stdout, &c, &p, rc);
     fflush(stdout);
     uint64_t at;
@@ -486,5 +519,5 @@ int cmd_run(int argc, char **argv)
     ctx_free(&c);
     if (run_stop)
         return 128 + run_stop;
-    return rc < 0 || log_rc < 0 ? 1 : 0;
+    return rc < 0 || log_rc < 0 ? 1 : nsat ? 3 : 0;
 }

@@ -1,0 +1,53 @@
+#!/bin/bash
+# vcan_saturation.sh BUILD_DIR: saturation is data (issue 19), `owt-hil run` on vcan0:
+#  1. a model output pushed past its signal's DBC range (a +2e9 N.m bias on the tower base
+#     fore-aft moment from step 100 to 149, TwrBaseMom every tick at 10 ms): exit 3, summary
+#     `status: saturated ...`, `tx_saturated: 50`, one `saturated:` line naming
+#     TwrBaseMom.TwrBaseMom_FA with 50 frames, first at t = 1.01 s, one warning on stderr
+#     (not one per frame); candump sees the clamped raw value and EmuStatus_Faults bit 8;
+#  2. the issue's case (config/paper/paper.yaml, 11 m/s, soil damping 0.8 %; its first 60 s) on
+#     the default matrix: exit 0, status ok, nothing saturated (the rotor azimuth passes
+#     359.99 deg every turn and wraps, it does not count), no warning.
+source "$(dirname "$0")/vcan_common.sh"
+b=$1
+hil=$b/owt-hil
+src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$src"
+sumval() { sed -n "s/^$2: //p" "$1"; }
+
+# ---- 1. a saturating output ----
+rc=0
+timeout 300 "$hil" run --bus vcan0 --afap --duration 2 --period-ms 10 --log "$tmp/s.log" \
+  --fault "bias:tower_base_moment_fa_Nm,value=2e9,from=100,until=149" >"$tmp/s.sum" 2>"$tmp/s.err" || rc=$?
+expect_eq "saturating run: exit" $rc 3
+grep -q "^status: saturated" "$tmp/s.sum" && ok || bad "status: $(grep ^status "$tmp/s.sum")"
+expect_eq "tx_saturated" "$(sumval "$tmp/s.sum" tx_saturated)" 50
+expect_eq "saturated_signals" "$(sumval "$tmp/s.sum" saturated_signals)" 1
+line=$(grep "^saturated: " "$tmp/s.sum" || true)
+[[ $line == "saturated: TwrBaseMom.TwrBaseMom_FA tower_base_moment_fa_Nm frames 50 first_t_s 1.010000 "* ]] \
+  && ok || bad "saturated line: [$line]"
+[[ $line == *"range [-"*"] unit N.m" ]] && ok || bad "saturated line range/unit: [$line]"
+expect_eq "warnings" "$(grep -c "warning: TwrBaseMom.TwrBaseMom_FA (tower_base_moment_fa_Nm) saturated at t = 1.010 s" "$tmp/s.err")" 1
+expect_eq "warning lines in all" "$(grep -c "saturated at" "$tmp/s.err")" 1
+# on the bus: the 50 clamped frames hold the range's end (the DBC's max, below the raw field's
+# 0x7FFF); EmuStatus (0x300) has bit 8 set after step 100
+n=$(awk '$3 ~ /^201#/' "$tmp/s.log" | "$hil" dbc decode --csv can/owt.dbc 2>/dev/null |
+    awk -F, -v max="$(sed -n 's/.*range \[[^|]*|\([^]]*\)\].*/\1/p' <<<"$line")" \
+      '$5 == "TwrBaseMom_FA" && $6 + 0 == max + 0 { n++ } END { print n + 0 }')
+expect_eq "frames at the range's end" "$n" 50
+bit=$(awk '$3 ~ /^300#/' "$tmp/s.log" | "$hil" dbc decode --csv can/owt.dbc 2>/dev/null |
+      awk -F, '$5 == "EmuStatus_Faults" && int($6 / 256) % 2 == 1 { n++ } END { print n + 0 }')
+[[ $bit -ge 1 ]] && ok || bad "no EmuStatus_Faults frame with bit 8 ($bit)"
+
+# ---- 2. the issue's case: nothing saturates ----
+rc=0
+timeout 600 "$hil" run --bus vcan0 --afap --config config/paper/paper.yaml --bus-config config/bus.yaml \
+  --period-ms 10 --set wind.hub_speed_mps=11 --set simulation.schedule_wind_mps=11 \
+  --set soil.damping_ratio=0.008 --duration 60 >"$tmp/p.sum" 2>"$tmp/p.err" || rc=$?
+expect_eq "paper 11 m/s: exit" $rc 0
+expect_eq "paper 11 m/s: status" "$(sumval "$tmp/p.sum" status)" ok
+expect_eq "paper 11 m/s: tx_saturated" "$(sumval "$tmp/p.sum" tx_saturated)" 0
+grep -q "saturated at" "$tmp/p.err" && bad "paper 11 m/s warned: $(cat "$tmp/p.err")" || ok
+finish

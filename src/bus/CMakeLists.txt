@@ -14,6 +14,7 @@ target_link_libraries(owt_bus_probe PRIVATE owt_bus)
 owt_vcan_test(bus_vcan_canutils ${OWT_SOURCE_DIR}/tests/bus/vcan_canutils.sh COUNT 2 TIMEOUT 300)
 
 owt_test(emu ${OWT_SOURCE_DIR}/tests/bus/test_emu.c LIBS owt_bus)
+owt_test(emu_sat ${OWT_SOURCE_DIR}/tests/bus/test_emu_sat.c LIBS owt_bus)
 owt_test(emu_owt ${OWT_SOURCE_DIR}/tests/bus/test_emu_owt.c LIBS owt_bus)
 owt_test(rt ${OWT_SOURCE_DIR}/tests/bus/test_rt.c LIBS owt_bus)
 owt_test(emu_alloc ${OWT_SOURCE_DIR}/tests/bus/test_emu_alloc.c LIBS owt_bus)
@@ -22,7 +23,12 @@ target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wra
 # owt-hil run on vcan with can-utils as the peer (needs the owt-hil program)
 if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
   owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
+  # saturation is data: counted, warned once, exit 3, status bit; the issue's case fits (issue 19)
+  owt_vcan_test(bus_vcan_saturation ${OWT_SOURCE_DIR}/tests/bus/vcan_saturation.sh COUNT 1 TIMEOUT 900)
 endif()
+# every mapped signal of both matrices holds the extremes of every shipped case (issue 19)
+add_test(NAME bus_signal_ranges COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/bus/signal_ranges.py
+         ${CMAKE_BINARY_DIR}/owt-hil ${OWT_SOURCE_DIR})
 owt_vcan_test(bus_vcan_lockstep ${OWT_SOURCE_DIR}/tests/bus/vcan_lockstep.sh COUNT 1 TIMEOUT 900)
 # lock-step under a 100 000-frame flood with owt-ctl: retries, exact frame accounting,
 # the same closed loop as without the flood (issue 13)

@@ -97,9 +97,10 @@ static void check_matrix(const char *rel, int fd)
     CHECK_EQ_I64(min_id, 0x080);
     for (const char *const *r = required; *r; r++)
         CHECK_(find_any(db, *r) != NULL, "%s: no signal %s", rel, *r);
-    /* tower-base moments: +-650 MN.m fits (22-MW machine, several hundred MN.m) */
+    /* tower-base moments: the 728 MN.m of the paper's cases fit (tests/bus/signal_ranges.py
+     * checks every signal against every case) */
     const struct owt_dbc_signal *tb = find_any(db, "TwrBaseMom_FA");
-    CHECK(tb && tb->max >= 6.0e8 && !strcmp(tb->unit, "N.m"));
+    CHECK(tb && tb->max >= 7.3e8 && !strcmp(tb->unit, "N.m"));
     printf("%s: %zu messages\n", rel, owt_dbc_n_messages(db));
     owt_dbc_free(&db);
 }

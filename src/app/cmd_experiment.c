@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "app_experiment.h"
+#include "app_progress.h"
 #include "owt/ctl.h"
 #include "owt/out.h"
 
@@ -36,12 +37,14 @@ static void ex_usage(FILE *f)
 {
     fprintf(f,
             "usage: owt-hil experiment FILE [--bus IFACE] [--out DIR] [--quick] [--force]\n"
+            "                          [--progress]\n"
             "  Runs every case of the experiment FILE (docs/experiments.md) as `owt-hil run\n"
             "  --lockstep` + `owt-ctl --lockstep` on IFACE (default vcan0), then writes DIR/metrics.csv,\n"
             "  DIR/plots/*.png and DIR/report.md (default DIR: out/experiment). --quick runs the\n"
             "  options marked quick for quick_duration_s. DIR is created, or must be empty;\n"
             "  --force writes into a non-empty DIR, replacing the files of an earlier run (never\n"
-            "  through a symbolic link).\n");
+            "  through a symbolic link). Progress and ETA go to stderr on a terminal, or with\n"
+            "  --progress.\n");
 }
 
 static void self_dir(char *buf, size_t size)
@@ -267,7 +270,7 @@ int cmd_experiment(int argc, char **argv)
     struct ex_ctx *x = calloc(1, sizeof *x);
     if (!x)
         return 1;
-    int st = 0;
+    int st = 0, progress = 0;
     x->a.bus = "vcan0";
     x->a.out = "out/experiment";
     for (int i = 1; i < argc; i++) {
@@ -278,6 +281,8 @@ int cmd_experiment(int argc, char **argv)
         }
         if (!strcmp(o, "--quick"))
             x->a.quick = 1;
+        else if (!strcmp(o, "--progress"))
+            progress = 1;
         else if (!strcmp(o, "--force"))
             x->a.force = 1;
         else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) &&
@@ -336,9 +341,17 @@ int cmd_experiment(int argc, char **argv)
     printf("experiment: %s: %zu cases, %.6g s each at dt %.6g s, lock-step on %s\n", x->s.title, n,
            dur, x->s.dt_s, x->a.bus);
     fflush(stdout);
+    struct app_progress pg; /* stderr: on a terminal or with --progress (ETA from cases done) */
+    app_progress_init(&pg, "owt-hil experiment", "cases", (double)n, progress);
     for (size_t i = 0; i < n; i++) {
         time_t t0 = time(NULL);
-        if (run_case(x, i, dur)) {
+        pg.last_s = -1e9; /* one line per case */
+        app_progress_update(&pg, (double)i, x->c[i].label);
+        int crc = run_case(x, i, dur);
+        app_progress_clear(&pg); /* the case's line on stdout follows */
+        if (crc || i + 1 == n)
+            app_progress_end(&pg);
+        if (crc) {
             st = 1;
             goto done;
         }

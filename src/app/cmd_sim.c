@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "app_discon.h"
+#include "app_progress.h"
 #include "app_struct.h"
 #include "owt/analysis.h"
 #include "owt/cfg.h"
@@ -24,7 +25,7 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: owt-hil sim [--config FILE] [--duration S] [--fixed-base]\n"
                "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
-               "                   [--set key=value]... [--force] --out DIR\n"
+               "                   [--set key=value]... [--force] [--progress] --out DIR\n"
                "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
                "                    [--discon-collective] [--dbc FILE] [--map FILE]]\n"
                "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
@@ -34,6 +35,8 @@ static void usage(FILE *f)
                "                must be empty\n"
                "  --force       write into a non-empty DIR, replacing its timeseries.csv and\n"
                "                summary.json (never through a symbolic link)\n"
+               "  --progress    show progress and ETA on stderr even when it is not a terminal\n"
+               "                (on a terminal it is shown anyway)\n"
                "  --discon LIB  close the loop with a Bladed-interface controller library (DISCON),\n"
                "                called every --discon-dt seconds (a whole multiple of the plant\n"
                "                step; default the plant step) with the parameter file\n"
@@ -102,7 +105,12 @@ int cmd_sim(int argc, char **argv)
     app_struct_args_init(&a);
     struct app_discon_opts dopt = {.prog = "owt-hil sim", .individual_pitch = 1};
     struct app_discon *ad = NULL;
+    int progress = 0;
     for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--progress")) {
+            progress = 1;
+            continue;
+        }
         int used = app_discon_parse(&dopt, argc, argv, &i);
         if (used < 0)
             return 2;
@@ -191,9 +199,17 @@ int cmd_sim(int argc, char **argv)
     }
     write_header(ts.f);
     struct owt_sim_out o;
+    struct app_progress pg;
+    app_progress_init(&pg, "owt-hil sim", "s", (double)nsteps * dt, progress);
     for (size_t k = 0; k <= nsteps; k++) {
         const double t0 = owt_sim_time_s(sim);
+        if (k % 64 == 0)
+            app_progress_update(&pg, (double)k * dt, NULL);
+        if (k == nsteps)
+            app_progress_end(&pg);
         rc = k == 0 ? owt_sim_output(sim, &o) : ad ? app_discon_step(ad, &o) : owt_sim_step(sim, NULL, &o);
+        if (rc)
+            app_progress_end(&pg); /* before any message */
         if (rc == 1 && ad) {
             /* the controller failed: the emulator is now in its safe state */
             write_row(ts.f, &o);

@@ -33,3 +33,7 @@ set_tests_properties(app_dbc_cli PROPERTIES TIMEOUT 300)
 # --help on every subcommand, help CMD, --version from project(VERSION) (issue 19)
 add_test(NAME app_cli COMMAND sh ${OWT_SOURCE_DIR}/tests/app/cli.sh $<TARGET_FILE:owt-hil>
          ${CMAKE_BINARY_DIR}/owt-ctl ${OWT_SOURCE_DIR})
+# one row per line of issue 19's "found" list (done rows must pass, open rows must still fail)
+add_test(NAME app_found19 COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/app/found19.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_found19 PROPERTIES TIMEOUT 300)

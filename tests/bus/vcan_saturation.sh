@@ -7,7 +7,9 @@
 #     (not one per frame); candump sees the clamped raw value and EmuStatus_Faults bit 8;
 #  2. the issue's case (config/paper/paper.yaml, 11 m/s, soil damping 0.8 %; its first 60 s) on
 #     the default matrix: exit 0, status ok, nothing saturated (the rotor azimuth passes
-#     359.99 deg every turn and wraps, it does not count), no warning.
+#     359.99 deg every turn and wraps, it does not count), no warning, no status line in a file;
+#  3. on a pseudo-terminal the status line is drawn (time, speed, rx/tx/rejected, saturated,
+#     watchdog: SAFE STATE without a controller); -q draws none.
 source "$(dirname "$0")/vcan_common.sh"
 b=$1
 hil=$b/owt-hil
@@ -50,4 +52,38 @@ expect_eq "paper 11 m/s: exit" $rc 0
 expect_eq "paper 11 m/s: status" "$(sumval "$tmp/p.sum" status)" ok
 expect_eq "paper 11 m/s: tx_saturated" "$(sumval "$tmp/p.sum" tx_saturated)" 0
 grep -q "saturated at" "$tmp/p.err" && bad "paper 11 m/s warned: $(cat "$tmp/p.err")" || ok
+grep -q $'\r' "$tmp/p.err" && bad "status line written to a file" || ok
+
+# ---- 3. the status line: on a terminal (a pty) once a second, not with -q ----
+PY=/usr/bin/python3
+[[ -x $PY ]] || PY=python3
+onpty() { # onpty OUT ARGS...: owt-hil with stdout and stderr on a pseudo-terminal
+  "$PY" -c '
+import os, pty, sys
+pid, fd = pty.fork()
+if pid == 0:
+    os.execv(sys.argv[2], sys.argv[2:])
+out = b""
+while True:
+    try:
+        b = os.read(fd, 65536)
+    except OSError:
+        break
+    if not b:
+        break
+    out += b
+open(sys.argv[1], "wb").write(out)
+sys.exit(os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]))' "$@"
+}
+args=(run --bus vcan0 --afap --config config/paper/paper.yaml --bus-config config/bus.yaml --period-ms 10
+      --set wind.hub_speed_mps=11 --set simulation.schedule_wind_mps=11 --duration 40)
+rc=0; onpty "$tmp/tty" "$hil" "${args[@]}" || rc=$?
+expect_eq "pty run: exit" $rc 0
+n=$(grep -ao $'\r\e\[Kt [0-9.]* s | x[0-9.]* real time | rx [0-9]* tx [0-9]* rejected [0-9]* | saturated 0 | watchdog' "$tmp/tty" | wc -l)
+[[ $n -ge 1 ]] && ok || bad "no status line on the pty: $(tr '\r' '\n' <"$tmp/tty" | tail -n 5)"
+grep -aq "SAFE STATE" "$tmp/tty" && ok || bad "status line: no SAFE STATE without a controller"
+rc=0; onpty "$tmp/ttyq" "$hil" "${args[@]}" -q || rc=$?
+expect_eq "pty run -q: exit" $rc 0
+grep -aq $'\r\e\[K' "$tmp/ttyq" && bad "-q: a status line was drawn" || ok
+echo "status lines seen on the pty: $n"
 finish

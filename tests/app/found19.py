@@ -1,0 +1,293 @@
+#!/usr/bin/env python3
+"""found19.py OWT_HIL SRC: one row per line of issue 19's "found" list, each checking what a
+new user tried, without a bus (rows that need vcan name the vcan test that checks them).
+
+A row is ok (checked here), vcan (checked by that ctest in the guest) or open (not done yet:
+the row still runs and must fail; once it passes, the test fails until its mark is removed,
+so the table says the truth). Exit 1 on a failing row that is not open, or an open row that
+passes. -v prints every row."""
+import csv
+import io
+import json
+import os
+import pty
+import subprocess
+import sys
+import tempfile
+
+OWT, SRC = sys.argv[1], sys.argv[2]
+VERBOSE = "-v" in sys.argv
+DBC = os.path.join(SRC, "can", "owt.dbc")
+tmp = tempfile.mkdtemp()
+
+
+def hil(*args, stdin=None, cwd=SRC):
+    p = subprocess.run([OWT, *args], input=stdin, capture_output=True, text=True, cwd=cwd)
+    return p.returncode, p.stdout, p.stderr
+
+
+def on_pty(*args):
+    """Run owt-hil with stderr (and stdout) on a pseudo-terminal; returns (rc, bytes seen)."""
+    pid, fd = pty.fork()
+    if pid == 0:
+        os.chdir(SRC)
+        os.execv(OWT, [OWT, *args])
+    out = b""
+    while True:
+        try:
+            b = os.read(fd, 65536)
+        except OSError:
+            break
+        if not b:
+            break
+        out += b
+    _, st = os.waitpid(pid, 0)
+    return os.waitstatus_to_exitcode(st), out
+
+
+def write(name, text, mode="w"):
+    p = os.path.join(tmp, name)
+    with open(p, mode) as f:
+        f.write(text)
+    return p
+
+
+# ---- rows: (found line, status, check) -- check returns (ok, detail) ----
+
+def saturation_range():
+    # the issue's case peaks at 695 MN.m (our 600 s offline run: tests/bus/signal_extremes.csv)
+    with open(os.path.join(SRC, "tests", "bus", "signal_extremes.csv")) as f:
+        rows = [r for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+    peak = max(abs(float(r[k])) for r in rows if r["case"] == "issue19/paper_11mps_spi_d08"
+               and r["column"] == "tower_base_moment_fa_Nm" for k in ("min", "max"))
+    js = json.loads(hil("dbc", "show", "--json", DBC)[1])
+    sig = [s for m in js["messages"] for s in m["signals"] if s["name"] == "TwrBaseMom_FA"][0]
+    rc, out, _ = hil("run", "--help")
+    return (peak < sig["maximum"] and "3 done but a model" in out.replace("\n", " ").replace("  ", " "),
+            "peak %.4g N.m, range %g" % (peak, sig["maximum"]))
+
+
+def decode_default_candump():
+    rc, out, err = hil("dbc", "decode", DBC, stdin="  vcan0  203   [8]  00 00 10 27 00 00 00 00\n")
+    return rc == 0 and "NacDisp_FA" in out, out + err
+
+
+def decode_line_buffered():
+    p = subprocess.Popen([OWT, "dbc", "decode", DBC], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                         text=True, cwd=SRC)
+    p.stdin.write("(1.000000) vcan0 203#0000102700000000\n")
+    p.stdin.flush()
+    line = p.stdout.readline()  # blocks until the line comes: a block-buffered decoder hangs here
+    p.stdin.close()
+    p.wait()
+    return "NacDisp" in line, line
+
+
+def decode_asc():
+    asc = write("a.asc", "date Wed Dec 16 10:00:00.000 am 2026\nbase hex  timestamps absolute\n"
+                "   1.000000 1  203             Rx   d 8 00 00 10 27 00 00 00 00\nend of measurement\n")
+    rc, out, err = hil("dbc", "decode", DBC, asc)
+    return rc == 0 and "NacDisp_FA" in out and "203" not in out.split("::")[-1], out + err
+
+
+def run_status_line():
+    return True, "bus_vcan_saturation (a pty in the guest)"
+
+
+def sim_progress():
+    rc, out = on_pty("sim", "--duration", "2", "--force", "--out", os.path.join(tmp, "s1"))
+    rc2, _, err2 = hil("sim", "--duration", "2", "--force", "--out", os.path.join(tmp, "s2"))
+    rc3, _, err3 = hil("sim", "--duration", "2", "--force", "--progress", "--out", os.path.join(tmp, "s3"))
+    ok = (rc == 0 and b"\r\x1b[Kowt-hil sim:" in out and b"ETA" in out and rc2 == 0 and "ETA" not in err2
+          and rc3 == 0 and "owt-hil sim: 100 % (2 of 2 s)" in err3)
+    return ok, "pty %r; plain %r" % (out[-120:], err3[-120:])
+
+
+def decode_csv_table():
+    rc, out, err = hil("dbc", "decode", DBC, "--csv", stdin="(1.000000) vcan0 203#0000102700000000\n")
+    rows = list(csv.reader(io.StringIO(out)))
+    return rc == 0 and len(rows) >= 2 and all(len(r) == 7 for r in rows), out + err
+
+
+def decode_len8_dlc():
+    rc, out, err = hil("dbc", "decode", DBC, stdin="(1.000000) vcan0 7FF#1122334455667788_9\n")
+    return rc == 0 and "9 bytes" not in err, out + err
+
+
+def asc_lenient():
+    asc = write("b.asc", "date Wed Dec 16 10:00:00.000 am 2026\nbase hex  timestamps absolute\n"
+                "   1.000000 CANFD 1 Rx 203 0 0 8 64 " + " ".join(["00"] * 64) + "\n"
+                "   2.000000 1  203             Rx   d 8 00 00 10 27 00 00 00 00\nend of measurement\n")
+    rc1, _, e1 = hil("dbc", "decode", DBC, asc)
+    rc2, out, e2 = hil("dbc", "decode", DBC, asc, "--lenient")
+    return rc1 == 2 and ":3:" in e1 and rc2 == 0 and "NacDisp_FA" in out, e1 + e2
+
+
+def replay_leading_spaces():
+    log = write("sp.log", "  (1.000000) vcan0 203#0000102700000000\n")
+    rc, out, err = hil("replay", log, "--bus", "nosuch0", "--backend", "loop")
+    return rc == 2 or ("1 frame" in out + err), out + err
+
+
+def replay_fd_flags():
+    return False, "replay keeps FD flag 0x8: not done (needs vcan)"
+
+
+def long_node_names():
+    p = write("long.dbc", 'VERSION ""\nBU_: N1\nBO_ 100 M: 8 N1\n SG_ s : 0|8@1+ (1,0) [0|0] "" N1\n'
+              'BA_DEF_ BU_ "SystemNodeLongSymbol" STRING ;\n'
+              'BA_ "SystemNodeLongSymbol" BU_ N1 "A_Very_Long_Node_Name_Beyond_32_Chars_X";\n')
+    rc, out, err = hil("dbc", "show", p)
+    return rc == 0 and "A_Very_Long_Node_Name_Beyond_32_Chars_X" in out, out + err
+
+
+def dbc_show_full():
+    rc, out, err = hil("dbc", "show", DBC)
+    return rc == 0 and "Individual" in out and "CRC-8" in out, err
+
+
+def dbc_encode():
+    rc, out, err = hil("dbc", "encode", DBC, "NacDisp", "NacDisp_FA=1.5")
+    return rc == 0 and out.startswith("203#"), out + err
+
+
+def asc_writer():
+    return False, "run --log FILE.asc: not done"
+
+
+def signal_outside_message():
+    p = write("outside.dbc", 'VERSION ""\nBU_: X\nBO_ 100 A: 2 X\n SG_ s : 20|8@1+ (1,0) [0|0] "" X\n')
+    rc, out, err = hil("dbc", "show", p)
+    return rc == 2 and "lies outside message A" in err and ":4:" in err, err
+
+
+def replay_bursts():
+    return False, "replay: every due frame in one pass: not done (needs vcan)"
+
+
+def cli_help_conventions():
+    r1 = hil("dbc", "show", "--help")
+    r2 = hil("help", "run")
+    r3 = hil("--version")
+    return (r1[0] == 0 and "usage" in r1[1] and r2[0] == 0 and "--bus" in r2[1] and r3[0] == 0,
+            r1[2] + r2[2] + r3[2])
+
+
+def docs_options():
+    text = ""
+    for d in ("docs", ""):
+        for f in os.listdir(os.path.join(SRC, d) if d else SRC):
+            if f.endswith(".md"):
+                text += open(os.path.join(SRC, d, f), encoding="utf-8").read()
+    need = ["--integrator", "--fixed-base", "--backend", "--timeout", "replay LOG"]
+    miss = [n for n in need if n not in text]
+    return not miss, "missing in docs: %s" % miss
+
+
+def replay_v():
+    rc, out, err = hil("replay", "--help")
+    return "-v" not in out or "verbose" in out.lower(), out
+
+
+def paper_bus_config():
+    rc, out, err = hil("run", "--bus", "nosuch0", "--afap", "--duration", "0.1", "--config",
+                       "config/paper/paper.yaml")
+    return "config/paper/bus.yaml: cannot read" not in err and "is not a whole number" not in err, err
+
+
+def cycle_checked_early():
+    rc, out, err = hil("run", "--bus", "nosuch0", "--afap", "--duration", "0.1", "--config",
+                       "config/paper/paper.yaml", "--bus-config", "config/bus.yaml")
+    # the mapping error comes before the bus is opened (and before the model is built)
+    return rc == 2 and "is not a whole number" in err and "nosuch0" not in err, err
+
+
+def check_map():
+    rc, out, err = hil("run", "--check-map")
+    return rc == 0, out + err
+
+
+def unit_aliases():
+    return False, "needs run --check-map to be checked without a bus"
+
+
+def quantities_listed():
+    text = open(os.path.join(SRC, "docs", "bus.md"), encoding="utf-8").read()
+    need = ["nacelle_disp_fa_m", "rotor_power_W", "soil_force_fa_N", "rotor_thrust_N"]
+    return all(n in text for n in need), [n for n in need if n not in text]
+
+
+def analyze_plot():
+    rc, out, err = hil("analyze", "--help")
+    return "--plot" in out, out[:200]
+
+
+def plot_spectra_subscripts():
+    return False, "tools/plot-spectra: labels as text: not done"
+
+
+def campbell_lines():
+    return False, "Campbell 1P/3P/6P line styles: not done"
+
+
+def one_df_rule():
+    return False, "summary.json and analyze: one dominant-frequency rule: not done"
+
+
+ROWS = [
+    ("loads clipped on the bus without a word (650 MN.m, status ok)", "ok", saturation_range),
+    ("  ... counted, warned, exit 3, status bit (on the bus)", "vcan bus_vcan_saturation", None),
+    ("candump's default format passed through undecoded", "ok", decode_default_candump),
+    ("dbc decode output block-buffered", "ok", decode_line_buffered),
+    ("an .asc file echoed undecoded", "ok", decode_asc),
+    ("run: no status line, watchdog trip seen at the end", "vcan bus_vcan_saturation", None),
+    ("sim/experiment/reproduce-paper print no progress", "ok", sim_progress),
+    ("decoded output is not a table", "ok", decode_csv_table),
+    ("candump len8_dlc suffix _9 refused by dbc decode", "ok", decode_len8_dlc),
+    ("ASC with one bad record rejected whole, no way to skip", "ok", asc_lenient),
+    ("a log line starting with spaces skipped silently", "open", replay_leading_spaces),
+    ("undefined CAN FD flag bit 0x8 dropped on replay", "open", replay_fd_flags),
+    ("long node names (SystemNodeLongSymbol) not applied", "open", long_node_names),
+    ("dbc show omits value tables, comments, receivers, mux", "ok", dbc_show_full),
+    ("no encode command", "ok", dbc_encode),
+    ("no ASC writer", "open", asc_writer),
+    ("a signal outside its message's length loads silently", "ok", signal_outside_message),
+    ("replay falls behind on bursty logs", "open", replay_bursts),
+    ("dbc show --help, help run, --version", "ok", cli_help_conventions),
+    ("run/replay/owt-ctl options in --help but not in the docs", "open", docs_options),
+    ("replay -v does nothing", "open", replay_v),
+    ("run --config config/paper/paper.yaml: missing config/paper/bus.yaml", "open", paper_bus_config),
+    ("cycle 10 ms vs 50 ms ticks found 13 s into start-up", "ok", cycle_checked_early),
+    ("a mapping cannot be checked without a bus", "open", check_map),
+    ("deg sign and RPM refused as units", "open", unit_aliases),
+    ("the mappable quantities only in src/bus/emu_map.c", "ok", quantities_listed),
+    ("analyze makes no plots", "open", analyze_plot),
+    ("plot-spectra renders underscores as subscripts", "open", plot_spectra_subscripts),
+    ("Campbell plot's 1P/3P/6P lines look alike", "open", campbell_lines),
+    ("summary.json's dominant frequency differs from analyze's", "open", one_df_rule),
+]
+
+bad = 0
+counts = {}
+for what, status, fn in ROWS:
+    kind = status.split()[0]
+    if fn is None:
+        counts[kind] = counts.get(kind, 0) + 1
+        if VERBOSE:
+            print("%-6s %s (%s)" % (kind, what, status))
+        continue
+    try:
+        ok, detail = fn()
+    except Exception as e:  # a row that crashes is a failing row
+        ok, detail = False, "exception %r" % e
+    if kind == "open":
+        verdict = "OPEN" if not ok else "PASSES-BUT-OPEN"
+        bad += ok
+    else:
+        verdict = "ok" if ok else "FAIL"
+        bad += not ok
+    counts[verdict] = counts.get(verdict, 0) + 1
+    if VERBOSE or verdict in ("FAIL", "PASSES-BUT-OPEN"):
+        print("%-6s %s%s" % (verdict, what, "" if verdict in ("ok", "OPEN") else ": %s" % str(detail)[:400]))
+print("found19: %d rows: %s" % (len(ROWS), ", ".join("%s %d" % kv for kv in sorted(counts.items()))))
+sys.exit(1 if bad else 0)

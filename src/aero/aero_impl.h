@@ -44,6 +44,7 @@ struct owt_aero {
     double *tors_rad[AERO_NB];       /* static elastic twist per element, nose-up positive */
     double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
     double *vx_scr;             /* scratch (2n): inflow of one blade */
+    double *cone_c_scr;         /* scratch (n): cos of the deflected local cone of one blade */
     int torsion_passes;         /* 0: rigid blade */
     int exact;                  /* owt_aero_set_exact: history-free solves */
     struct aero_polar *pol; /* one blended polar per element */

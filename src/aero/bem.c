@@ -556,7 +556,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         double x = (lam - a->ind_tsr_off) / (a->ind_tsr_full - a->ind_tsr_off);
         s_ind = x <= 0.0 ? 0.0 : x >= 1.0 ? 1.0 : x * x * (3.0 - 2.0 * x);
     }
-    double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
+    double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr;
     const double ct = a->cos_tilt, st = a->sin_tilt;
     for (int j = 0; j < NB; j++) {
         double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
@@ -595,12 +595,16 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
             double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety +
                           in->hub_vel_fa_mps * etx - (uvw[0] * etx + uvw[1] * ety + uvw[2] * etz);
             /* normal to the coned blade (downwind-ish) and tangential inflow; the flap slope
-             * turns the normal back toward n (first order in the slope) */
+             * s turns the element and its normal back toward n by atan(s): the local cone
+             * becomes cone - atan(s), exactly (the blade straightens under load: at rated the
+             * IEA-22 tip deflects ~21 m downwind, more than its 17 m of cone and prebend) */
             double cc = a->cos_cone[i], sc = a->sin_cone[i];
             if (fs) {
-                double c2 = cc + fs[i] * sc, s2 = sc - fs[i] * cc;
+                const double inv = 1.0 / sqrt(1.0 + fs[i] * fs[i]);
+                double c2 = (cc + fs[i] * sc) * inv, s2 = (sc - fs[i] * cc) * inv;
                 cc = c2, sc = s2;
             }
+            cone_c[i] = cc;
             vxs[i] = vax * cc + vrad * sc;
             vys[i] = vtan;
         }
@@ -626,7 +630,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
                     out->pn_Npm[j][i] = pn;
                 if (out->pt_Npm[j])
                     out->pt_Npm[j][i] = pt;
-                thrust += a->w_m[i] * pn * a->cos_cone[i];
+                thrust += a->w_m[i] * pn * cone_c[i]; /* along n, from the deflected normal */
                 torque += a->w_m[i] * pt * a->rplane_m[i];
             }
             if (a->torsion_passes > 0)

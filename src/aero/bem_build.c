@@ -425,7 +425,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
 
     size_t n = (ns - 1) * (size_t)sub;
     a->n = n;
-    a->r_m = calloc((14 + NB + 4) * n, sizeof(double));
+    a->r_m = calloc((14 + NB + 5) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol) {
         rc = OWT_E_NOMEM;
@@ -448,6 +448,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->x_m = a->sin_cone + n;
     a->c_tip = a->x_m + n;
     a->c_hub = a->c_tip + n;
+    a->cone_c_scr = a->c_hub + n;
     size_t pool = 0;
     for (size_t s = 0; s + 1 < ns; s++)
         pool += (size_t)sub * blend_count(&rp[s], &rp[s + 1]);

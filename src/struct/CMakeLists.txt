@@ -13,7 +13,7 @@ if(EXISTS ${OWT_SOURCE_DIR}/src/aero/CMakeLists.txt)
   target_compile_definitions(owt_struct PUBLIC OWT_HAVE_AERO=1)
 endif()
 
-foreach(t model integ modal sim contract initial rna harmonics)
+foreach(t model integ modal sim contract initial rna harmonics steady)
   if(EXISTS ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c)
     owt_test(${t} ${OWT_SOURCE_DIR}/tests/struct/test_${t}.c LIBS owt_struct TIMEOUT 120)
   endif()

@@ -37,3 +37,11 @@ add_test(NAME app_cli COMMAND sh ${OWT_SOURCE_DIR}/tests/app/cli.sh $<TARGET_FIL
 add_test(NAME app_found19 COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/app/found19.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_found19 PROPERTIES TIMEOUT 300)
+# owt-hil sweep (issue 17): aggregation against closed forms (rainflow DEL of a sine and of the
+# ASTM E1049 example, Rayleigh weights, a lifetime DEL by hand), and the 12-case table with
+# --jobs 1 / --jobs 2 / case by case, bit for bit (tests/app/sweep.sh)
+owt_test(app_sweep_agg ${OWT_SOURCE_DIR}/tests/app/test_sweep_agg.c LIBS owt_analysis owt_core)
+target_sources(test_app_sweep_agg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app_sweep.c)
+add_test(NAME app_sweep COMMAND bash ${OWT_SOURCE_DIR}/tests/app/sweep.sh $<TARGET_FILE:owt-hil>
+         ${OWT_SOURCE_DIR})
+set_tests_properties(app_sweep PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

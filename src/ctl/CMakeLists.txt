@@ -1,7 +1,7 @@
 # ctl: the reference controller. owt_ctl holds the control laws (bus-independent, RT-safe)
 # and the controller's side of the CAN matrix; owt-ctl is the separate program that closes
 # the loop over the bus.
-owt_library(ctl SOURCES ctl.c ctl_link.c LIBS owt_can owt_bus owt_core)
+owt_library(ctl SOURCES ctl.c ctl_link.c ctl_loop.c LIBS owt_can owt_bus owt_core)
 add_executable(owt-ctl owt_ctl_main.c)
 target_link_libraries(owt-ctl PRIVATE owt_ctl owt_can owt_bus owt_core ${MATH_LIB})
 set_target_properties(owt-ctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

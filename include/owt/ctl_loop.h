@@ -1,0 +1,70 @@
+/* ctl_loop.h: the closed loop in one process: the emulator runtime (owt/emu.h) with its plant
+ * on one endpoint of the loop backend (owt/bus.h), a controller on the other, stepped in
+ * lock-step exactly as `owt-ctl --lockstep` steps `owt-hil run --lockstep` over SocketCAN.
+ *
+ * Per step k the controller side does what owt-ctl's lock-step loop does, frame for frame
+ * and in the same order: begin the step, send SYNC(k) (after the commands of step k-1,
+ * already sent), let the emulator take its frames (commands latched, the SYNC runs one plant
+ * step and sends the step's due frames), read the answer through owt_ctl_link until it is
+ * complete, run the law on the decoded inputs, send the command frames and, every hb_every
+ * steps (the DBC cycle of CtlHeartbeat over dt), the heartbeat. Every value crosses the
+ * loop as an encoded CAN frame (DBC scaling, E2E counter and CRC), so the plant sees the
+ * same quantised commands, and the controller the same quantised measurements, as over a
+ * bus: a run equals a vcan lock-step run bit for bit. Nothing depends on time.
+ *
+ * The law is a hook (struct owt_ctl_law): the reference law of owt/ctl.h
+ * (owt_ctl_loop_law_ref), or any other controller with the same inputs and outputs (a
+ * DISCON library host, issue 16). Create/free allocate; owt_ctl_loop_step() is RT-safe
+ * when the law's step is. */
+#ifndef OWT_CTL_LOOP_H
+#define OWT_CTL_LOOP_H
+
+#include <stdint.h>
+
+#include "owt/ctl.h"
+#include "owt/emu.h"
+#include "owt/err.h"
+
+struct owt_dbc;
+struct owt_cfg_node;
+
+/* A controller: one step from the decoded inputs to the commands. Returns 0, or a negative
+ * code that stops the loop (returned by owt_ctl_loop_step). */
+struct owt_ctl_law {
+    void *ctx;
+    int (*step)(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out);
+};
+
+/* The reference law (owt_ctl_step) on an initialised struct owt_ctl (borrowed). */
+void owt_ctl_loop_law_ref(struct owt_ctl *c, struct owt_ctl_law *law);
+
+struct owt_ctl_loop_setup {
+    const struct owt_dbc *dbc;          /* borrowed; outlives the loop */
+    const struct owt_cfg_node *busmap;  /* the mapping document's root; read at create */
+    const struct owt_cfg_node *constants; /* ctl.constants (may be NULL) */
+    const struct owt_plant *plant;      /* borrowed */
+    struct owt_emu_params params;       /* mode is forced to OWT_EMU_LOCKSTEP */
+    struct owt_ctl_law law;             /* law.step NULL: no controller (no frames sent) */
+};
+
+struct owt_ctl_loop;
+
+/* Build the loop-backend pair, the emulator and the controller's link. Errors of the
+ * mapping name its file and line (OWT_E_CONFIG). */
+int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop **out,
+                        struct owt_diag *d);
+void owt_ctl_loop_free(struct owt_ctl_loop **l); /* NULL-safe, clears *l */
+
+/* One lock-step step (see top). 0, OWT_E_PROTO when the emulator did not run exactly one
+ * step or its answer was incomplete, the emulator's error (the plant failed or diverged:
+ * owt_emu_stop_reason), or the law's error. */
+int owt_ctl_loop_step(struct owt_ctl_loop *l);
+/* After the last step: the emulator reads what is still queued (owt_emu_finish). */
+int owt_ctl_loop_finish(struct owt_ctl_loop *l);
+
+struct owt_emu *owt_ctl_loop_emu(struct owt_ctl_loop *l);
+const struct owt_ctl_link *owt_ctl_loop_link(const struct owt_ctl_loop *l);
+/* The last step's law output (zeroed before the first step). */
+const struct owt_ctl_out *owt_ctl_loop_out(const struct owt_ctl_loop *l);
+
+#endif

@@ -1,0 +1,955 @@
+/* app_sweep.c: sweep files and cases, the effective-configuration writer, per-case metrics
+ * and the aggregation of `owt-hil sweep` (app_sweep.h, docs/sweeps.md). */
+#include "app_sweep.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "owt/analysis.h"
+#include "owt/cfg.h"
+#include "owt/out.h"
+#include "owt/paths.h"
+
+const char *const sw_channels[SW_N_CHANNELS] = {
+    "tower_base_moment_fa_Nm", "tower_base_moment_ss_Nm", "mudline_moment_fa_Nm",
+    "mudline_moment_ss_Nm",    "nacelle_accel_fa_mps2",   "nacelle_accel_ss_mps2",
+};
+const double sw_del_m[SW_N_M] = {3.0, 4.0, 10.0};
+
+/* ---------------------------------------------------------------- the sweep file ---- */
+
+struct sw_level { /* one level of a factor: a name and its overrides */
+    char name[SW_NAME];
+    int controller;                   /* -1: not given */
+    size_t n_set, n_ctl_set;
+    char set[SW_MAX_SETS][SW_SET];
+    char ctl_set[SW_MAX_SETS][SW_SET];
+};
+
+struct sw_factor {
+    char name[SW_NAME];
+    int is_speed, is_seed;
+    size_t n;
+    struct sw_level lv[SW_MAX_LEVELS];
+};
+
+static int copy_s(const struct owt_cfg_node *n, char *dst, size_t size, const char *src,
+                  struct owt_diag *d)
+{
+    if (strlen(src) >= size)
+        return owt_cfg_error(n, d, "value is too long (max %zu)", size - 1);
+    memcpy(dst, src, strlen(src) + 1);
+    return 0;
+}
+
+static int ctl_parse(const char *s)
+{
+    if (!strcmp(s, "none"))
+        return SW_CTL_NONE;
+    if (!strcmp(s, "owt-ctl"))
+        return SW_CTL_REF;
+    return -1;
+}
+
+static int load_list(const struct owt_cfg_node *l, char (*dst)[SW_SET], size_t *n,
+                     struct owt_diag *d)
+{
+    *n = 0;
+    if (!l)
+        return 0;
+    if (owt_cfg_kind(l) != OWT_CFG_SEQ || owt_cfg_len(l) > SW_MAX_SETS)
+        return owt_cfg_error(l, d, "want a list of at most %d 'dotted.key=value'", SW_MAX_SETS);
+    for (size_t i = 0; i < owt_cfg_len(l); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(l, i);
+        const char *v = owt_cfg_scalar(it);
+        if (!v || !strchr(v, '=') || v[0] == '=')
+            return owt_cfg_error(it, d, "want 'dotted.key=value'");
+        int rc = copy_s(it, dst[i], SW_SET, v, d);
+        if (rc)
+            return rc;
+        *n = i + 1;
+    }
+    return 0;
+}
+
+static int name_ok(const char *s)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '.' || *s == '_' || *s == '+' || *s == '-'))
+            return 0;
+    return 1;
+}
+
+/* "wind.hub_speed_mps" + "12" -> "hub_speed_mps12"-like short level names: the key's last
+ * component without its unit, then the value */
+static void value_label(const char *fname, const char *value, char *out, size_t size)
+{
+    char v[SW_NAME];
+    size_t k = 0;
+    for (const char *p = value; *p && k + 1 < sizeof v; p++)
+        v[k++] = name_ok((char[]){*p, 0}) ? *p : '_';
+    v[k] = 0;
+    snprintf(out, size, "%s%s", fname, v);
+}
+
+static int add_case(struct sw_spec *s, const struct owt_cfg_node *where, struct owt_diag *d)
+{
+    if (s->n_cases == SW_MAX_CASES)
+        return owt_cfg_error(where, d, "more than %d cases", SW_MAX_CASES);
+    struct sw_case *c = &s->cases[s->n_cases];
+    memset(c, 0, sizeof *c);
+    c->set = calloc(SW_MAX_SETS * (SW_MAX_FACTORS + 1), sizeof *c->set);
+    c->ctl_set = calloc(SW_MAX_SETS * (SW_MAX_FACTORS + 1), sizeof *c->ctl_set);
+    if (!c->set || !c->ctl_set) {
+        free(c->set);
+        free(c->ctl_set);
+        return OWT_E_NOMEM;
+    }
+    c->controller = s->controller;
+    s->n_cases++;
+    return 0;
+}
+
+static void push_set(char (*dst)[SW_SET], size_t *n, size_t cap, const char *v)
+{
+    if (*n < cap)
+        snprintf(dst[(*n)++], SW_SET, "%s", v);
+}
+
+#define CASE_SETS (SW_MAX_SETS * (SW_MAX_FACTORS + 1))
+
+static int unique_labels(const struct sw_spec *s, const struct owt_cfg_node *where,
+                         struct owt_diag *d)
+{
+    for (size_t i = 0; i < s->n_cases; i++)
+        for (size_t j = 0; j < i; j++)
+            if (!strcmp(s->cases[i].label, s->cases[j].label))
+                return owt_diag_set(d, OWT_E_CONFIG, s->path, where ? owt_cfg_line(where) : 0,
+                                    "cases %zu and %zu have the same name '%s'", j, i,
+                                    s->cases[i].label);
+    return 0;
+}
+
+/* The CSV case table: column `name` (the case folder), `controller` (none | owt-ctl),
+ * `ctl.*` controller options, every other column an emulator key. */
+static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_level *common,
+                      struct owt_diag *d)
+{
+    struct owt_csv *t = NULL;
+    int rc = owt_csv_load(csv_path, &t, d);
+    if (rc)
+        return rc;
+    size_t rows = owt_csv_rows(t), cols = owt_csv_cols(t);
+    int cname = owt_csv_col(t, "name"), cctl = owt_csv_col(t, "controller");
+    s->cases = calloc(rows ? rows : 1, sizeof *s->cases);
+    if (!s->cases) {
+        owt_csv_free(&t);
+        return OWT_E_NOMEM;
+    }
+    for (size_t r = 0; r < rows && !rc; r++) {
+        if ((rc = add_case(s, NULL, d)))
+            break;
+        struct sw_case *c = &s->cases[r];
+        for (size_t j = 0; j < common->n_set; j++)
+            push_set(c->set, &c->n_set, CASE_SETS, common->set[j]);
+        for (size_t j = 0; j < common->n_ctl_set; j++)
+            push_set(c->ctl_set, &c->n_ctl_set, CASE_SETS, common->ctl_set[j]);
+        char group[SW_NAME] = "";
+        for (size_t k = 0; k < cols; k++) {
+            const char *col = owt_csv_col_name(t, k), *v = owt_csv_text(t, r, k);
+            if (!v || !*v)
+                continue; /* an empty cell: the configuration's value */
+            if ((int)k == cname) {
+                if (!name_ok(v) || strlen(v) >= SW_NAME) {
+                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
+                                      "name: want letters, digits, '.', '_', '+', '-'");
+                    break;
+                }
+                snprintf(c->label, sizeof c->label, "%s", v);
+                continue;
+            }
+            if ((int)k == cctl) {
+                if ((c->controller = ctl_parse(v)) < 0) {
+                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
+                                      "controller: want none or owt-ctl");
+                    break;
+                }
+            } else {
+                char a[SW_SET];
+                if (snprintf(a, sizeof a, "%s=%s", col, v) >= (int)sizeof a) {
+                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r), "cell too long");
+                    break;
+                }
+                if (!strncmp(col, "ctl.", 4))
+                    push_set(c->ctl_set, &c->n_ctl_set, CASE_SETS, a);
+                else
+                    push_set(c->set, &c->n_set, CASE_SETS, a);
+            }
+            if (!strcmp(col, s->speed_key) || !strcmp(col, s->seed_key))
+                continue;
+            char lv[SW_NAME];
+            value_label("", v, lv, sizeof lv);
+            size_t gl = strlen(group);
+            if (snprintf(group + gl, sizeof group - gl, "%s%s", gl ? "-" : "", lv) >=
+                (int)(sizeof group - gl)) {
+                rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r), "case group too long");
+                break;
+            }
+        }
+        if (!c->label[0])
+            snprintf(c->label, sizeof c->label, "case%03zu", r);
+        snprintf(c->group, sizeof c->group, "%s", group[0] ? group : "all");
+    }
+    owt_csv_free(&t);
+    return rc ? rc : unique_labels(s, NULL, d);
+}
+
+static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct owt_diag *d)
+{
+    const char *name = NULL, *ctl = NULL, *mode = NULL;
+    int rc = owt_cfg_get_string(o, "name", OWT_CFG_REQUIRED, NULL, &name, d);
+    if (!rc && (!name_ok(name) || strlen(name) >= SW_NAME))
+        rc = owt_cfg_error(o, d, "name: want letters, digits, '.', '_', '+', '-'");
+    if (!rc)
+        snprintf(x->name, sizeof x->name, "%s", name);
+    x->controller = -1;
+    if (!rc)
+        rc = owt_cfg_get_string(o, "controller", OWT_CFG_OPTIONAL, NULL, &ctl, d);
+    if (!rc && ctl && (x->controller = ctl_parse(ctl)) < 0)
+        rc = owt_cfg_error(owt_cfg_child(o, "controller"), d, "controller: want none or owt-ctl");
+    if (!rc)
+        rc = load_list(owt_cfg_child(o, "set"), x->set, &x->n_set, d);
+    if (!rc)
+        rc = load_list(owt_cfg_child(o, "ctl_set"), x->ctl_set, &x->n_ctl_set, d);
+    if (!rc)
+        rc = owt_cfg_get_string(o, "ctl_mode", OWT_CFG_OPTIONAL, NULL, &mode, d);
+    if (!rc && mode) {
+        if (x->n_ctl_set == SW_MAX_SETS)
+            return owt_cfg_error(o, d, "too many ctl_set");
+        snprintf(x->ctl_set[x->n_ctl_set++], SW_SET, "ctl.damper.mode=%s", mode);
+    }
+    return rc;
+}
+
+static int load_factor(const struct owt_cfg_node *f, const struct sw_spec *s, struct sw_factor *x,
+                       struct owt_diag *d)
+{
+    const char *name = NULL, *key = NULL;
+    int rc = owt_cfg_get_string(f, "name", OWT_CFG_REQUIRED, NULL, &name, d);
+    if (!rc && (!name_ok(name) || strlen(name) >= SW_NAME / 4))
+        rc = owt_cfg_error(f, d, "name: want a short name of letters, digits, '.', '_', '-'");
+    if (rc)
+        return rc;
+    snprintf(x->name, sizeof x->name, "%s", name);
+    if ((rc = owt_cfg_get_string(f, "key", OWT_CFG_OPTIONAL, NULL, &key, d)))
+        return rc;
+    const struct owt_cfg_node *vals = owt_cfg_child(f, "values"), *opts = owt_cfg_child(f, "options");
+    if (!!key != !!vals || !!vals == !!opts)
+        return owt_cfg_error(f, d, "a factor has either key and values, or options");
+    if (key && strlen(key) >= SW_NAME)
+        return owt_cfg_error(f, d, "key too long");
+    const struct owt_cfg_node *l = vals ? vals : opts;
+    if (owt_cfg_kind(l) != OWT_CFG_SEQ || owt_cfg_len(l) == 0 || owt_cfg_len(l) > SW_MAX_LEVELS)
+        return owt_cfg_error(l, d, "want a list of 1 to %d levels", SW_MAX_LEVELS);
+    x->n = owt_cfg_len(l);
+    x->is_speed = key && !strcmp(key, s->speed_key);
+    x->is_seed = key && !strcmp(key, s->seed_key);
+    size_t ks = strlen(s->speed_key), kd = strlen(s->seed_key);
+    for (size_t i = 0; i < x->n; i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(l, i);
+        struct sw_level *lv = &x->lv[i];
+        memset(lv, 0, sizeof *lv);
+        lv->controller = -1;
+        if (vals) {
+            const char *v = owt_cfg_scalar(it);
+            if (!v || !*v || strlen(v) > 40)
+                return owt_cfg_error(it, d, "values: want a list of scalars");
+            snprintf(lv->set[0], SW_SET, "%s=%s", key, v);
+            if (!strncmp(key, "ctl.", 4)) {
+                memcpy(lv->ctl_set[0], lv->set[0], SW_SET);
+                lv->n_ctl_set = 1;
+            } else {
+                lv->n_set = 1;
+            }
+            value_label(name, v, lv->name, sizeof lv->name);
+        } else if ((rc = load_level(it, lv, d))) {
+            return rc;
+        }
+        /* a factor whose levels set the speed (or seed) key is the speed (seed) factor */
+        for (size_t j = 0; j < lv->n_set; j++) {
+            x->is_speed |= !strncmp(lv->set[j], s->speed_key, ks) && lv->set[j][ks] == '=';
+            x->is_seed |= !strncmp(lv->set[j], s->seed_key, kd) && lv->set[j][kd] == '=';
+        }
+    }
+    return 0;
+}
+
+/* The product of the factors, the first varying slowest. */
+static int expand(struct sw_spec *s, const struct sw_factor *f, size_t nf,
+                  const struct sw_level *common, const struct owt_cfg_node *where,
+                  struct owt_diag *d)
+{
+    size_t total = 1;
+    for (size_t i = 0; i < nf; i++) {
+        total *= f[i].n;
+        if (total > SW_MAX_CASES)
+            return owt_cfg_error(where, d, "more than %d cases", SW_MAX_CASES);
+    }
+    s->cases = calloc(total, sizeof *s->cases);
+    if (!s->cases)
+        return OWT_E_NOMEM;
+    for (size_t k = 0; k < total; k++) {
+        int rc = add_case(s, where, d);
+        if (rc)
+            return rc;
+        struct sw_case *c = &s->cases[k];
+        for (size_t j = 0; j < common->n_set; j++)
+            push_set(c->set, &c->n_set, CASE_SETS, common->set[j]);
+        for (size_t j = 0; j < common->n_ctl_set; j++)
+            push_set(c->ctl_set, &c->n_ctl_set, CASE_SETS, common->ctl_set[j]);
+        size_t rest = k, stride = total;
+        char label[SW_NAME * 2] = "", group[SW_NAME * 2] = "";
+        for (size_t i = 0; i < nf; i++) {
+            stride /= f[i].n;
+            const struct sw_level *lv = &f[i].lv[rest / stride];
+            rest %= stride;
+            for (size_t j = 0; j < lv->n_set; j++)
+                push_set(c->set, &c->n_set, CASE_SETS, lv->set[j]);
+            for (size_t j = 0; j < lv->n_ctl_set; j++)
+                push_set(c->ctl_set, &c->n_ctl_set, CASE_SETS, lv->ctl_set[j]);
+            if (lv->controller >= 0)
+                c->controller = lv->controller;
+            size_t ll = strlen(label);
+            snprintf(label + ll, sizeof label - ll, "%s%s", ll ? "-" : "", lv->name);
+            if (!f[i].is_speed && !f[i].is_seed) {
+                size_t gl = strlen(group);
+                snprintf(group + gl, sizeof group - gl, "%s%s", gl ? "-" : "", lv->name);
+            }
+        }
+        if (strlen(label) >= SW_NAME || strlen(group) >= SW_NAME)
+            return owt_cfg_error(where, d, "case name '%s' too long", label);
+        memcpy(c->label, nf ? label : "case", strlen(nf ? label : "case") + 1);
+        memcpy(c->group, group[0] ? group : "all", strlen(group[0] ? group : "all") + 1);
+    }
+    return unique_labels(s, where, d);
+}
+
+void sw_spec_free(struct sw_spec *s)
+{
+    for (size_t i = 0; i < s->n_cases; i++) {
+        free(s->cases[i].set);
+        free(s->cases[i].ctl_set);
+    }
+    free(s->cases);
+    s->cases = NULL;
+    s->n_cases = 0;
+}
+
+static void defaults(struct sw_spec *s)
+{
+    s->controller = SW_CTL_NONE;
+    s->mean_speed_mps = 10.0; /* IEC class I: V_ave = 0.2 V_ref = 10 m/s (the IEA 22-MW, 1B) */
+    snprintf(s->speed_key, sizeof s->speed_key, "wind.hub_speed_mps");
+    snprintf(s->seed_key, sizeof s->seed_key, "wind.turb_seed");
+    owt_data_find("config/default.yaml", s->emu_config, sizeof s->emu_config);
+    owt_data_find("config/ctl.yaml", s->ctl_config, sizeof s->ctl_config);
+    owt_data_find("config/experiments/bus_lockstep50.yaml", s->bus_config, sizeof s->bus_config);
+}
+
+static int ends_with(const char *s, const char *tail)
+{
+    size_t a = strlen(s), b = strlen(tail);
+    return a >= b && !strcmp(s + a - b, tail);
+}
+
+int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
+{
+    memset(s, 0, sizeof *s);
+    if (strlen(path) >= sizeof s->path)
+        return owt_diag_set(d, OWT_E_CONFIG, "sweep", 0, "path too long");
+    snprintf(s->path, sizeof s->path, "%s", path);
+    defaults(s);
+    struct sw_level *common = calloc(1, sizeof *common);
+    struct sw_factor *f = calloc(SW_MAX_FACTORS, sizeof *f);
+    struct owt_cfg *cfg = NULL;
+    int rc = 0;
+    if (!common || !f) {
+        rc = OWT_E_NOMEM;
+        goto out;
+    }
+    if (ends_with(path, ".csv")) {
+        snprintf(s->title, sizeof s->title, "owt-hil sweep %s", path);
+        rc = load_table(s, path, common, d);
+        goto out;
+    }
+    if ((rc = owt_cfg_load(path, &cfg, d)))
+        goto out;
+    const struct owt_cfg_node *root = owt_cfg_root(cfg), *w = owt_cfg_child(root, "sweep");
+    if (!w) {
+        rc = owt_cfg_error(root, d, "no 'sweep' mapping");
+        goto out;
+    }
+    const char *title = NULL, *ctl = NULL, *sk = NULL, *dk = NULL, *cls = NULL;
+    rc = owt_cfg_get_string(w, "title", OWT_CFG_OPTIONAL, "owt-hil sweep", &title, d);
+    if (!rc)
+        rc = copy_s(w, s->title, sizeof s->title, title, d);
+    if (!rc && owt_cfg_child(w, "emulator_config"))
+        rc = owt_cfg_get_path(w, "emulator_config", OWT_CFG_REQUIRED, s->emu_config, sizeof s->emu_config, d);
+    if (!rc && owt_cfg_child(w, "controller_config"))
+        rc = owt_cfg_get_path(w, "controller_config", OWT_CFG_REQUIRED, s->ctl_config, sizeof s->ctl_config, d);
+    if (!rc && owt_cfg_child(w, "bus_config"))
+        rc = owt_cfg_get_path(w, "bus_config", OWT_CFG_REQUIRED, s->bus_config, sizeof s->bus_config, d);
+    if (!rc)
+        rc = owt_cfg_get_string(w, "controller", OWT_CFG_OPTIONAL, "none", &ctl, d);
+    if (!rc && (s->controller = ctl_parse(ctl)) < 0)
+        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d, "controller: want none or owt-ctl");
+    if (!rc)
+        rc = owt_cfg_get_double(w, "duration_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->duration_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(w, "dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &s->dt_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(w, "settle_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->settle_s, d);
+    if (!rc)
+        rc = owt_cfg_get_string(w, "iec_class", OWT_CFG_OPTIONAL, NULL, &cls, d);
+    if (!rc && cls) { /* IEC 61400-1 table 1: V_ave = 0.2 V_ref, V_ref 50 / 42.5 / 37.5 m/s */
+        s->mean_speed_mps = !strcmp(cls, "I") ? 10.0 : !strcmp(cls, "II") ? 8.5
+                          : !strcmp(cls, "III") ? 7.5 : -1;
+        if (s->mean_speed_mps < 0)
+            rc = owt_cfg_error(owt_cfg_child(w, "iec_class"), d, "iec_class: want I, II or III");
+    }
+    if (!rc)
+        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_OPTIONAL, s->mean_speed_mps, 0.1, 100,
+                                &s->mean_speed_mps, d);
+    if (!rc)
+        rc = owt_cfg_get_string(w, "speed_key", OWT_CFG_OPTIONAL, s->speed_key, &sk, d);
+    if (!rc)
+        rc = copy_s(w, s->speed_key, sizeof s->speed_key, sk, d);
+    if (!rc)
+        rc = owt_cfg_get_string(w, "seed_key", OWT_CFG_OPTIONAL, s->seed_key, &dk, d);
+    if (!rc)
+        rc = copy_s(w, s->seed_key, sizeof s->seed_key, dk, d);
+    if (!rc)
+        rc = load_list(owt_cfg_child(w, "set"), common->set, &common->n_set, d);
+    if (!rc)
+        rc = load_list(owt_cfg_child(w, "ctl_set"), common->ctl_set, &common->n_ctl_set, d);
+    if (rc)
+        goto out;
+    const struct owt_cfg_node *cases = owt_cfg_child(w, "cases"), *fac = owt_cfg_child(w, "factors");
+    if (!!cases == !!fac) {
+        rc = owt_cfg_error(w, d, "want either 'cases: TABLE.csv' or 'factors:'");
+        goto out;
+    }
+    if (cases) {
+        char tp[SW_PATH];
+        if ((rc = owt_cfg_get_path(w, "cases", OWT_CFG_REQUIRED, tp, sizeof tp, d)))
+            goto out;
+        rc = load_table(s, tp, common, d);
+        goto out;
+    }
+    if (owt_cfg_kind(fac) != OWT_CFG_SEQ || owt_cfg_len(fac) > SW_MAX_FACTORS) {
+        rc = owt_cfg_error(fac, d, "factors: want a list of at most %d factors", SW_MAX_FACTORS);
+        goto out;
+    }
+    size_t nf = owt_cfg_len(fac);
+    for (size_t i = 0; i < nf && !rc; i++)
+        rc = load_factor(owt_cfg_item(fac, i), s, &f[i], d);
+    if (!rc)
+        rc = expand(s, f, nf, common, fac, d);
+    if (!rc)
+        rc = owt_cfg_check_unused(cfg, d);
+out:
+    owt_cfg_free(&cfg);
+    free(common);
+    free(f);
+    if (rc)
+        sw_spec_free(s);
+    return rc;
+}
+
+/* ------------------------------------------------------- effective configuration ---- */
+
+static int plain_ok(const char *s)
+{
+    if (!*s || strlen(s) > 200 || s[0] == '-' || s[0] == '!' || s[0] == '&' || s[0] == '*')
+        return 0;
+    for (const char *p = s; *p; p++)
+        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||
+              *p == '.' || *p == '_' || *p == '+' || *p == '-' || *p == '/'))
+            return 0;
+    return 1;
+}
+
+static void put_scalar(FILE *f, const char *s)
+{
+    if (plain_ok(s) || (s[0] == '-' && s[1] >= '0' && s[1] <= '9' && plain_ok(s + 1))) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20)
+            fprintf(f, "\\x%02x", *p);
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+/* A relative scalar naming an existing file or directory beside the file it came from. */
+static int as_path(const struct owt_cfg_node *n, const char *v, char *out, size_t size)
+{
+    if (!v[0] || v[0] == '/' || strlen(v) > 900 || !owt_cfg_file(n) || strchr(v, '\n'))
+        return 0;
+    char dir[SW_PATH], p[SW_PATH * 2];
+    snprintf(dir, sizeof dir, "%s", owt_cfg_file(n));
+    char *sl = strrchr(dir, '/');
+    if (sl)
+        sl[1] = 0;
+    else
+        snprintf(dir, sizeof dir, "./");
+    snprintf(p, sizeof p, "%s%s", dir, v);
+    struct stat st;
+    if (stat(p, &st) || !(S_ISREG(st.st_mode) || S_ISDIR(st.st_mode)))
+        return 0;
+    char real[PATH_MAX];
+    if (!realpath(p, real) || strlen(real) >= size)
+        return 0;
+    snprintf(out, size, "%s", real);
+    return 1;
+}
+
+static void write_node(FILE *f, const struct owt_cfg_node *n, int indent);
+
+static void write_value(FILE *f, const struct owt_cfg_node *v, int indent)
+{
+    const char *s = owt_cfg_scalar(v);
+    if (s) {
+        char abs[SW_PATH];
+        fputc(' ', f);
+        put_scalar(f, as_path(v, s, abs, sizeof abs) ? abs : s);
+        fputc('\n', f);
+    } else if (owt_cfg_len(v) == 0) {
+        fputs(owt_cfg_kind(v) == OWT_CFG_SEQ ? " []\n" : " {}\n", f);
+    } else {
+        fputc('\n', f);
+        write_node(f, v, indent + 2);
+    }
+}
+
+static void write_node(FILE *f, const struct owt_cfg_node *n, int indent)
+{
+    size_t len = owt_cfg_len(n);
+    for (size_t i = 0; i < len; i++) {
+        const struct owt_cfg_node *v = owt_cfg_item(n, i);
+        fprintf(f, "%*s", indent, "");
+        if (owt_cfg_kind(n) == OWT_CFG_MAP) {
+            put_scalar(f, owt_cfg_key_at(n, i));
+            fputc(':', f);
+        } else {
+            fputc('-', f);
+        }
+        write_value(f, v, indent);
+    }
+}
+
+int sw_cfg_write(FILE *f, const struct owt_cfg_node *n)
+{
+    if (owt_cfg_kind(n) == OWT_CFG_SCALAR) {
+        put_scalar(f, owt_cfg_scalar(n));
+        fputc('\n', f);
+    } else {
+        write_node(f, n, 0);
+    }
+    return ferror(f) ? -EIO : 0;
+}
+
+/* ------------------------------------------------------------------- metrics ---- */
+
+int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m,
+                        struct owt_diag *d)
+{
+    struct owt_csv *t = NULL;
+    int rc = owt_csv_load(csv, &t, d);
+    if (rc)
+        return rc;
+    size_t rows = owt_csv_rows(t), i0 = 0;
+    double *x = rows ? malloc(rows * sizeof *x) : NULL;
+    if (!x || rows < 3) {
+        owt_csv_free(&t);
+        free(x);
+        return rows < 3 ? owt_diag_set(d, OWT_E_RANGE, csv, 0, "fewer than 3 rows") : OWT_E_NOMEM;
+    }
+    double t0 = owt_csv_num(t, 0, 0), dt = owt_csv_num(t, 1, 0) - t0;
+    while (i0 < rows && owt_csv_num(t, i0, 0) < t0 + settle_s - 0.5 * dt)
+        i0++;
+    size_t n = rows - i0;
+    if (n < 3) {
+        owt_csv_free(&t);
+        free(x);
+        return owt_diag_set(d, OWT_E_RANGE, csv, 0, "fewer than 3 rows after settle_s");
+    }
+    m->duration_s = (double)(n - 1) * dt;
+    for (size_t c = 0; c < SW_N_CHANNELS && !rc; c++) {
+        struct sw_channel_metrics *cm = &m->ch[c];
+        memset(cm, 0, sizeof *cm);
+        int col = owt_csv_col(t, sw_channels[c]);
+        if (col < 0)
+            continue;
+        for (size_t i = 0; i < n; i++)
+            x[i] = owt_csv_num(t, i0 + i, (size_t)col);
+        struct owt_stats st;
+        if ((rc = owt_stats_compute(x, n, &st))) {
+            rc = owt_diag_set(d, rc, csv, 0, "column %s: not finite", sw_channels[c]);
+            break;
+        }
+        cm->present = 1;
+        cm->mean = st.mean;
+        cm->std = st.std;
+        cm->min = st.min;
+        cm->max = st.max;
+        for (size_t k = 0; k < SW_N_M && !rc; k++)
+            rc = owt_del_signal(x, n, sw_del_m[k], owt_del_neq_1hz(m->duration_s), &cm->del[k]);
+    }
+    owt_csv_free(&t);
+    free(x);
+    return rc;
+}
+
+static const char *const stat_names[4 + SW_N_M] = {"mean", "std", "min", "max", "del3", "del4", "del10"};
+
+void sw_metrics_header(FILE *f)
+{
+    fprintf(f, "index,case,group,speed_mps,seed,duration_s");
+    for (size_t c = 0; c < SW_N_CHANNELS; c++)
+        for (size_t k = 0; k < 4 + SW_N_M; k++)
+            fprintf(f, ",%s_%s", sw_channels[c], stat_names[k]);
+    fputc('\n', f);
+}
+
+void sw_metrics_row(FILE *f, const struct sw_metrics *m)
+{
+    fprintf(f, "%zu,%s,%s,%.9g,%.9g,%.9g", m->index, m->label, m->group, m->speed_mps, m->seed,
+            m->duration_s);
+    for (size_t c = 0; c < SW_N_CHANNELS; c++) {
+        const struct sw_channel_metrics *cm = &m->ch[c];
+        double v[4 + SW_N_M] = {cm->mean, cm->std, cm->min, cm->max, cm->del[0], cm->del[1], cm->del[2]};
+        for (size_t k = 0; k < 4 + SW_N_M; k++)
+            if (cm->present)
+                fprintf(f, ",%.9g", v[k]);
+            else
+                fputs(",", f);
+    }
+    fputc('\n', f);
+}
+
+int sw_metrics_write(const char *path, const struct sw_metrics *m)
+{
+    struct owt_out o;
+    int rc = owt_out_open(&o, path, OWT_OUT_FORCE, NULL);
+    if (rc)
+        return rc;
+    sw_metrics_header(o.f);
+    sw_metrics_row(o.f, m);
+    return owt_out_commit(&o, NULL);
+}
+
+int sw_metrics_read(const char *path, struct sw_metrics *m, struct owt_diag *d)
+{
+    struct owt_csv *t = NULL;
+    memset(m, 0, sizeof *m);
+    int rc = owt_csv_load(path, &t, d);
+    if (rc)
+        return rc;
+    if (owt_csv_rows(t) != 1 || owt_csv_cols(t) != 6 + SW_N_CHANNELS * (4 + SW_N_M)) {
+        owt_csv_free(&t);
+        return owt_diag_set(d, OWT_E_PARSE, path, 0, "not a case metrics file");
+    }
+    m->index = (size_t)owt_csv_num(t, 0, 0);
+    snprintf(m->label, sizeof m->label, "%s", owt_csv_text(t, 0, 1));
+    snprintf(m->group, sizeof m->group, "%s", owt_csv_text(t, 0, 2));
+    m->speed_mps = owt_csv_num(t, 0, 3);
+    m->seed = owt_csv_num(t, 0, 4);
+    m->duration_s = owt_csv_num(t, 0, 5);
+    for (size_t c = 0; c < SW_N_CHANNELS; c++) {
+        struct sw_channel_metrics *cm = &m->ch[c];
+        size_t b = 6 + c * (4 + SW_N_M);
+        const char *first = owt_csv_text(t, 0, b);
+        cm->present = first && *first;
+        if (!cm->present)
+            continue;
+        /* the values as written (%.9g) */
+        cm->mean = owt_csv_num(t, 0, b);
+        cm->std = owt_csv_num(t, 0, b + 1);
+        cm->min = owt_csv_num(t, 0, b + 2);
+        cm->max = owt_csv_num(t, 0, b + 3);
+        for (size_t k = 0; k < SW_N_M; k++)
+            cm->del[k] = owt_csv_num(t, 0, b + 4 + k);
+    }
+    owt_csv_free(&t);
+    return 0;
+}
+
+/* --------------------------------------------------------------- aggregation ---- */
+
+double sw_rayleigh_cdf(double v_mps, double mean_mps)
+{
+    if (!(v_mps > 0))
+        return 0;
+    double r = v_mps / (2.0 * mean_mps);
+    return 1.0 - exp(-M_PI * r * r);
+}
+
+int sw_rayleigh_weights(const double *v, size_t n, double mean_mps, double *w)
+{
+    if (n == 0 || !(mean_mps > 0))
+        return OWT_E_RANGE;
+    for (size_t i = 1; i < n; i++)
+        if (!(v[i] > v[i - 1]))
+            return OWT_E_RANGE;
+    if (n == 1) {
+        w[0] = 1.0;
+        return 0;
+    }
+    double sum = 0;
+    for (size_t i = 0; i < n; i++) {
+        double lo = i == 0 ? v[0] - 0.5 * (v[1] - v[0]) : 0.5 * (v[i - 1] + v[i]);
+        double hi = i == n - 1 ? v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]) : 0.5 * (v[i] + v[i + 1]);
+        w[i] = sw_rayleigh_cdf(hi, mean_mps) - sw_rayleigh_cdf(lo < 0 ? 0 : lo, mean_mps);
+        sum += w[i];
+    }
+    if (!(sum > 0))
+        return OWT_E_RANGE;
+    for (size_t i = 0; i < n; i++)
+        w[i] /= sum;
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+int sw_lifetime_del(const double *speed, const double *del, size_t n, double m, double mean_mps,
+                    double *del_life)
+{
+    if (n == 0 || !(m > 0))
+        return OWT_E_RANGE;
+    double *v = malloc(2 * n * sizeof *v);
+    if (!v)
+        return OWT_E_NOMEM;
+    double *w = v + n;
+    memcpy(v, speed, n * sizeof *v);
+    qsort(v, n, sizeof *v, cmp_double);
+    size_t nb = 0;
+    for (size_t i = 0; i < n; i++)
+        if (nb == 0 || v[i] != v[nb - 1])
+            v[nb++] = v[i];
+    int rc = sw_rayleigh_weights(v, nb, mean_mps, w);
+    double sum = 0;
+    for (size_t b = 0; !rc && b < nb; b++) {
+        double s = 0;
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++)
+            if (speed[i] == v[b]) {
+                s += pow(del[i], m);
+                k++;
+            }
+        sum += w[b] * s / (double)k;
+    }
+    if (!rc)
+        *del_life = pow(sum, 1.0 / m);
+    free(v);
+    return rc;
+}
+
+/* The run file written by `owt-hil sweep` (dir/sweep.yaml): title, mean speed, case labels. */
+struct sw_run {
+    char title[SW_SET];
+    double mean_speed_mps;
+    size_t n;
+    char (*label)[SW_NAME];
+};
+
+static int read_run(const char *dir, struct sw_run *r, struct owt_diag *d)
+{
+    char p[SW_PATH + 32];
+    snprintf(p, sizeof p, "%s/sweep.yaml", dir);
+    struct owt_cfg *cfg = NULL;
+    int rc = owt_cfg_load(p, &cfg, d);
+    if (rc)
+        return rc;
+    const struct owt_cfg_node *w = owt_cfg_child(owt_cfg_root(cfg), "sweep_run"), *l;
+    const char *title = NULL;
+    if (!w || !(l = owt_cfg_child(w, "cases")) || owt_cfg_kind(l) != OWT_CFG_SEQ) {
+        owt_cfg_free(&cfg);
+        return owt_diag_set(d, OWT_E_CONFIG, p, 0, "not a sweep run file (sweep_run: cases:)");
+    }
+    rc = owt_cfg_get_string(w, "title", OWT_CFG_OPTIONAL, "", &title, d);
+    if (!rc)
+        snprintf(r->title, sizeof r->title, "%s", title);
+    if (!rc)
+        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_REQUIRED, 0, 0.1, 100, &r->mean_speed_mps, d);
+    r->n = owt_cfg_len(l);
+    r->label = calloc(r->n ? r->n : 1, sizeof *r->label);
+    if (!rc && !r->label)
+        rc = OWT_E_NOMEM;
+    for (size_t i = 0; !rc && i < r->n; i++) {
+        const char *s = owt_cfg_scalar(owt_cfg_item(l, i));
+        if (!s || !name_ok(s) || strlen(s) >= SW_NAME)
+            rc = owt_cfg_error(owt_cfg_item(l, i), d, "case name");
+        else
+            snprintf(r->label[i], SW_NAME, "%s", s);
+    }
+    owt_cfg_free(&cfg);
+    return rc;
+}
+
+static void plot_channel(const char *dir, size_t c, const struct sw_metrics *m, size_t n,
+                         char (*groups)[SW_NAME], size_t ng, FILE *report)
+{
+    char dat[SW_PATH + 64], png[SW_PATH + 64], gp[SW_PATH + 64];
+    snprintf(dat, sizeof dat, "%s/plots/del4_%s.dat", dir, sw_channels[c]);
+    snprintf(png, sizeof png, "%s/plots/del4_%s.png", dir, sw_channels[c]);
+    snprintf(gp, sizeof gp, "%s/plots/del4_%s.gp", dir, sw_channels[c]);
+    struct owt_out o;
+    if (owt_out_open(&o, dat, OWT_OUT_FORCE, NULL))
+        return;
+    for (size_t g = 0; g < ng; g++) { /* one gnuplot data block per group, cases in order */
+        fprintf(o.f, "# %s\n", groups[g]);
+        for (size_t i = 0; i < n; i++)
+            if (!strcmp(m[i].group, groups[g]))
+                fprintf(o.f, "%.9g %.9g\n", m[i].speed_mps, m[i].ch[c].del[1]);
+        fprintf(o.f, "\n\n");
+    }
+    if (owt_out_commit(&o, NULL))
+        return;
+    if (owt_out_open(&o, gp, OWT_OUT_FORCE, NULL))
+        return;
+    fprintf(o.f, "set terminal pngcairo size 800,500 noenhanced\nset output '%s'\n", png);
+    fprintf(o.f, "set xlabel 'hub wind speed (m/s)'\nset ylabel 'DEL m=4, 1 Hz (%s)'\n", sw_channels[c]);
+    fprintf(o.f, "set key outside right\nset grid\nplot ");
+    for (size_t g = 0; g < ng; g++)
+        fprintf(o.f, "%s'%s' index %zu with linespoints title '%s'", g ? ", " : "", dat, g, groups[g]);
+    fprintf(o.f, "\n");
+    if (owt_out_commit(&o, NULL))
+        return;
+    char cmd[3 * SW_PATH];
+    snprintf(cmd, sizeof cmd, "gnuplot '%s' >/dev/null 2>&1", gp);
+    if (strchr(gp, '\'') == NULL && system(cmd) == 0)
+        fprintf(report, "![DEL m=4 of %s](plots/del4_%s.png)\n\n", sw_channels[c], sw_channels[c]);
+}
+
+int sw_aggregate(const char *dir, struct owt_diag *d)
+{
+    struct sw_run r;
+    memset(&r, 0, sizeof r);
+    int rc = read_run(dir, &r, d);
+    struct sw_metrics *m = rc ? NULL : calloc(r.n ? r.n : 1, sizeof *m);
+    char (*groups)[SW_NAME] = rc ? NULL : calloc(r.n ? r.n : 1, sizeof *groups);
+    double *sp = rc ? NULL : calloc(2 * (r.n ? r.n : 1), sizeof *sp);
+    size_t ng = 0;
+    char p[SW_PATH + 64];
+    if (!rc && (!m || !groups || !sp))
+        rc = OWT_E_NOMEM;
+    for (size_t i = 0; !rc && i < r.n; i++) {
+        snprintf(p, sizeof p, "%s/cases/%s/metrics.csv", dir, r.label[i]);
+        if ((rc = sw_metrics_read(p, &m[i], d)))
+            break;
+        size_t g = 0;
+        while (g < ng && strcmp(groups[g], m[i].group))
+            g++;
+        if (g == ng)
+            snprintf(groups[ng++], SW_NAME, "%s", m[i].group);
+    }
+    struct owt_out o, ol, orp;
+    memset(&ol, 0, sizeof ol);
+    memset(&orp, 0, sizeof orp);
+    if (!rc) {
+        snprintf(p, sizeof p, "%s/metrics.csv", dir);
+        rc = owt_out_open(&o, p, OWT_OUT_FORCE, d);
+    }
+    if (!rc) {
+        sw_metrics_header(o.f);
+        for (size_t i = 0; i < r.n; i++)
+            sw_metrics_row(o.f, &m[i]);
+        rc = owt_out_commit(&o, d);
+    }
+    if (!rc) {
+        snprintf(p, sizeof p, "%s/lifetime.csv", dir);
+        rc = owt_out_open(&ol, p, OWT_OUT_FORCE, d);
+    }
+    if (!rc) {
+        snprintf(p, sizeof p, "%s/report.md", dir);
+        rc = owt_out_open(&orp, p, OWT_OUT_FORCE, d);
+    }
+    if (!rc) {
+        FILE *rp = orp.f;
+        fprintf(ol.f, "group,channel,m,cases,del_life_1Hz,del_20y_1e7\n");
+        fprintf(rp, "# %s\n\n%zu cases, %zu groups; lifetime DELs weighted by the IEC 61400-1 "
+                    "Rayleigh distribution of V_ave = %.4g m/s (docs/sweeps.md).\n\n",
+                r.title, r.n, ng, r.mean_speed_mps);
+        fprintf(rp, "## Lifetime damage-equivalent loads (1 Hz equivalent; 20 years at N_eq = 1e7)\n\n"
+                    "| group | channel | m | DEL 1 Hz | DEL 20 y, 1e7 |\n|---|---|---|---|---|\n");
+        for (size_t g = 0; g < ng && !rc; g++)
+            for (size_t c = 0; c < SW_N_CHANNELS && !rc; c++)
+                for (size_t k = 0; k < SW_N_M && !rc; k++) {
+                    size_t n = 0;
+                    for (size_t i = 0; i < r.n; i++)
+                        if (!strcmp(m[i].group, groups[g]) && m[i].ch[c].present) {
+                            sp[n] = m[i].speed_mps;
+                            sp[r.n + n] = m[i].ch[c].del[k];
+                            n++;
+                        }
+                    if (!n)
+                        continue;
+                    double life;
+                    if ((rc = sw_lifetime_del(sp, sp + r.n, n, sw_del_m[k], r.mean_speed_mps, &life))) {
+                        owt_diag_set(d, rc, p, 0, "group %s: wind speeds not usable for the "
+                                     "Rayleigh bins", groups[g]);
+                        break;
+                    }
+                    /* 20 years of 1 Hz cycles expressed as 1e7 cycles: (T 1 Hz / 1e7)^(1/m) */
+                    double life_1e7 = life * pow(20.0 * 365.25 * 86400.0 / 1e7, 1.0 / sw_del_m[k]);
+                    fprintf(ol.f, "%s,%s,%g,%zu,%.9g,%.9g\n", groups[g], sw_channels[c], sw_del_m[k],
+                            n, life, life_1e7);
+                    fprintf(rp, "| %s | %s | %g | %.4g | %.4g |\n", groups[g], sw_channels[c],
+                            sw_del_m[k], life, life_1e7);
+                }
+        fprintf(rp, "\nBlade-root moments are not outputs of the plant (owt/quantities.h): not "
+                    "reported.\n\n## Cases (m = 4 DELs, 1 Hz)\n\n| case | group | speed (m/s) | "
+                    "seed | tower base fa | mudline fa | nacelle accel fa |\n|---|---|---|---|---|---|---|\n");
+        for (size_t i = 0; i < r.n; i++)
+            fprintf(rp, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g |\n", m[i].label, m[i].group,
+                    m[i].speed_mps, m[i].seed, m[i].ch[0].del[1], m[i].ch[2].del[1], m[i].ch[4].del[1]);
+        fprintf(rp, "\n## DEL vs wind speed\n\n");
+        snprintf(p, sizeof p, "%s/plots", dir);
+        if (!rc && (mkdir(p, 0777) == 0 || errno == EEXIST))
+            for (size_t c = 0; c < SW_N_CHANNELS; c++)
+                if (m[0].ch[c].present)
+                    plot_channel(dir, c, m, r.n, groups, ng, rp);
+    }
+    if (!rc)
+        rc = owt_out_commit(&ol, d);
+    else
+        owt_out_abort(&ol);
+    if (!rc)
+        rc = owt_out_commit(&orp, d);
+    else
+        owt_out_abort(&orp);
+    free(m);
+    free(groups);
+    free(sp);
+    free(r.label);
+    return rc;
+}

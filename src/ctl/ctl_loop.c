@@ -1,0 +1,149 @@
+/* ctl_loop.c: the closed loop in one process (owt/ctl_loop.h): emulator and controller on
+ * the two endpoints of a loop-backend pair, stepped in owt-ctl's lock-step order. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "owt/bus.h"
+#include "owt/ctl_loop.h"
+#include "owt/dbc.h"
+#include "owt/wire.h"
+
+#define LOOP_MAX_CMD_FRAMES 8
+
+struct owt_ctl_loop {
+    struct owt_bus *emu_bus, *ctl_bus;
+    struct owt_emu *emu;
+    struct owt_ctl_link *link;
+    struct owt_ctl_law law;
+    struct owt_ctl_out out;
+    unsigned hb_every;
+    unsigned long long step;
+};
+
+static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
+{
+    owt_ctl_step(ctx, in, out);
+    return 0;
+}
+
+void owt_ctl_loop_law_ref(struct owt_ctl *c, struct owt_ctl_law *law)
+{
+    law->ctx = c;
+    law->step = law_ref_step;
+}
+
+void owt_ctl_loop_free(struct owt_ctl_loop **lp)
+{
+    if (!lp || !*lp)
+        return;
+    struct owt_ctl_loop *l = *lp;
+    owt_ctl_link_free(&l->link);
+    owt_emu_free(&l->emu);
+    owt_bus_close(&l->emu_bus);
+    owt_bus_close(&l->ctl_bus);
+    free(l);
+    *lp = NULL;
+}
+
+int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop **out,
+                        struct owt_diag *d)
+{
+    *out = NULL;
+    struct owt_ctl_loop *l = calloc(1, sizeof *l);
+    if (!l)
+        return owt_diag_set(d, OWT_E_NOMEM, "loop", 0, "out of memory");
+    /* CAN FD when the matrix has FD messages, as owt-ctl and `run --fd` open the bus */
+    struct owt_bus_opts bo = {0};
+    for (size_t i = 0; i < owt_dbc_n_messages(s->dbc); i++)
+        bo.fd |= owt_dbc_message_at(s->dbc, i)->is_fd;
+    bo.queue_len = 1024;
+    int rc = owt_bus_loop_pair(&bo, &l->emu_bus, &l->ctl_bus);
+    if (rc < 0) {
+        free(l);
+        return owt_diag_set(d, rc, "loop", 0, "loop bus: cannot open");
+    }
+    struct owt_emu_setup es = {.dbc = s->dbc, .busmap = s->busmap, .bus = l->emu_bus,
+                               .plant = s->plant, .params = s->params};
+    es.params.mode = OWT_EMU_LOCKSTEP;
+    if ((rc = owt_emu_create(&es, &l->emu, d)) < 0)
+        goto fail;
+    if ((rc = owt_ctl_link_create(s->dbc, s->busmap, s->constants, s->params.period_s, &l->link,
+                                  d)) < 0)
+        goto fail;
+    if (s->law.step && owt_ctl_link_n_required(l->link) == 0) {
+        rc = owt_diag_set(d, OWT_E_CONFIG, "mapping", 0,
+                          "the mapping sends none of the controller's inputs every step");
+        goto fail;
+    }
+    l->law = s->law;
+    /* the heartbeat at its DBC cycle, as owt-ctl computes it */
+    l->hb_every = 1;
+    const struct owt_dbc_message *hb = owt_dbc_find_message(s->dbc, "CtlHeartbeat");
+    if (hb && hb->cycle_time_ms > 0)
+        l->hb_every = (unsigned)fmax(1.0, floor(hb->cycle_time_ms * 1e-3 / s->params.period_s + 1e-9));
+    *out = l;
+    return 0;
+fail:
+    owt_ctl_loop_free(&l);
+    return rc;
+}
+
+int owt_ctl_loop_step(struct owt_ctl_loop *l)
+{
+    struct frame f;
+    owt_ctl_link_begin_step(l->link);
+    int rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &f);
+    if (rc == 0)
+        rc = owt_bus_send(l->ctl_bus, &f);
+    if (rc < 0)
+        return rc;
+    int steps = 0, total = 0;
+    do {
+        if ((rc = owt_emu_lockstep_poll(l->emu, &steps)) < 0)
+            return rc;
+        total += steps;
+    } while (steps);
+    int complete = 0;
+    while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
+        complete |= owt_ctl_link_rx(l->link, &f);
+    if (rc != -EAGAIN)
+        return rc;
+    if (total != 1 || (l->law.step && !complete))
+        return -EPROTO;
+    if (l->law.step) {
+        if ((rc = l->law.step(l->law.ctx, owt_ctl_link_input(l->link), &l->out)) < 0)
+            return rc;
+        struct frame fr[LOOP_MAX_CMD_FRAMES + 1];
+        size_t n = owt_ctl_link_command_frames(l->link, &l->out, fr, LOOP_MAX_CMD_FRAMES);
+        if (l->step % l->hb_every == 0 &&
+            owt_ctl_link_heartbeat_frame(l->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
+            n++;
+        for (size_t i = 0; i < n; i++)
+            if ((rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
+                return rc;
+    }
+    l->step++;
+    return 0;
+}
+
+int owt_ctl_loop_finish(struct owt_ctl_loop *l)
+{
+    return owt_emu_finish(l->emu);
+}
+
+struct owt_emu *owt_ctl_loop_emu(struct owt_ctl_loop *l)
+{
+    return l->emu;
+}
+
+const struct owt_ctl_link *owt_ctl_loop_link(const struct owt_ctl_loop *l)
+{
+    return l->link;
+}
+
+const struct owt_ctl_out *owt_ctl_loop_out(const struct owt_ctl_loop *l)
+{
+    return &l->out;
+}

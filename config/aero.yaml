@@ -30,6 +30,7 @@ torsion_passes_count: 2                   # twist updates per call (the twist ca
 aero_centre: reference_axis               # lift/drag act on the pitch axis, as AeroDyn's AC line in
                                           # the IEA-22 deck (quarter_chord: 1/4 c; docs/model-aero.md)
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2
+gen_efficiency_ratio: 0.954               # electrical / shaft power (IEA-22 DISCON.IN VS_GenEff)
 pitch:
   natural_freq_Hz: 1.0                    # ROSCO IEA-22 actuator model
   damping_ratio: 0.707

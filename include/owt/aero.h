@@ -123,5 +123,8 @@ int owt_aero_schedule(const struct owt_aero *a, double wind_mps, double *pitch_r
  * k*w^2 below rated, rated torque (aero.gen_torque_rated_Nm, 31.2 MN m) above, limited to
  * [0, rated]. RT-safe. */
 double owt_aero_gen_torque_Nm(const struct owt_aero *a, double rotor_speed_radps);
+/* Generator efficiency, electrical over shaft power (aero.gen_efficiency_ratio, default
+ * 0.954: VS_GenEff 95.4 % of the IEA-22 DISCON.IN). */
+double owt_aero_gen_efficiency_ratio(const struct owt_aero *a);
 
 #endif

@@ -47,7 +47,16 @@
     S(rotor_thrust_N, "N", "aerodynamic rotor thrust")                                            \
     S(rotor_torque_Nm, "N.m", "aerodynamic rotor torque")                                         \
     S(rotor_power_W, "W", "aerodynamic rotor power")                                              \
-    S(gen_torque_Nm, "N.m", "generator torque applied")
+    S(gen_torque_Nm, "N.m", "generator torque applied")                                           \
+    S(gen_speed_radps, "rad/s", "generator speed (direct drive: the rotor speed)")                \
+    S(gen_power_mech_W, "W", "generator shaft (mechanical) power, torque applied * speed")        \
+    S(gen_power_elec_W, "W", "generator electrical power, aero.gen_efficiency_ratio * shaft power")\
+    V(blade_root_moop_Nm, 3, "blade1_root_moop_Nm", "blade2_root_moop_Nm", "blade3_root_moop_Nm", \
+      "N.m", "blade-root out-of-plane bending moment, aerodynamic part, +downwind")               \
+    V(blade_root_mip_Nm, 3, "blade1_root_mip_Nm", "blade2_root_mip_Nm", "blade3_root_mip_Nm",     \
+      "N.m", "blade-root in-plane bending moment, aerodynamic part, + driving the rotor")         \
+    S(nacelle_wind_mps, "m/s", "nacelle anemometer wind speed (the free hub wind)")               \
+    S(nacelle_wind_dir_rad, "rad", "nacelle vane: wind direction relative to the rotor axis (0)")
 
 /* Commands a step takes (struct owt_sim_cmd; which are valid: OWT_CMD_* flags). */
 #define OWT_SIM_CMD_LIST(S, V)                                                                     \
@@ -55,7 +64,8 @@
       "blade pitch demand per blade, positive to feather")                                        \
     V(damper_force_N, 2, "damper_force_fa_N", "damper_force_ss_N", NULL, "N",                     \
       "damper actuator force demand on the damper mass (reaction -F on the nacelle)")             \
-    S(gen_torque_Nm, "N.m", "generator torque demand")
+    S(gen_torque_Nm, "N.m", "generator torque demand")                                           \
+    S(yaw_rate_cmd_radps, "rad/s", "nacelle yaw rate demand (accepted; the plant has no yaw DOF)")
 
 /* One element of a list: a scalar or one element of an array field. */
 struct owt_quantity {

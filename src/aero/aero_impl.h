@@ -72,6 +72,7 @@ struct owt_aero {
     double *s_wind_mps, *s_pitch_rad, *s_omega_radps;
     /* generator law */
     double gen_rated_Nm, gen_k_Nms2;
+    double gen_eff; /* electrical / shaft power */
     struct owt_wind *wind;
 };
 

@@ -683,6 +683,11 @@ int owt_aero_schedule(const struct owt_aero *a, double wind_mps, double *pitch_r
     return 0;
 }
 
+double owt_aero_gen_efficiency_ratio(const struct owt_aero *a)
+{
+    return a->gen_eff;
+}
+
 double owt_aero_gen_torque_Nm(const struct owt_aero *a, double rotor_speed_radps)
 {
     double w = rotor_speed_radps > 0.0 ? rotor_speed_radps : 0.0;

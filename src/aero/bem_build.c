@@ -325,6 +325,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
         (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
+        (rc = owt_cfg_get_double(cfg, "gen_efficiency_ratio", OWT_CFG_OPTIONAL, 0.954, 0.01, 1, &a->gen_eff, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)) ||
         (rc = owt_cfg_get_double(cfg, "shaft_tilt_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &tilt_deg, d)) ||
         (rc = owt_cfg_get_bool(cfg, "tower_shadow", OWT_CFG_OPTIONAL, 0, &a->twr_shadow, d)) ||

@@ -206,6 +206,10 @@ static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
         c->gen_torque_Nm = v;
         *flags |= OWT_CMD_GEN_TORQUE;
         break;
+    case C_YAW_RATE:
+        c->yaw_rate_cmd_radps = v;
+        *flags |= OWT_CMD_YAW_RATE;
+        break;
     }
 }
 
@@ -396,6 +400,8 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
     }
     if (HAVE(C_GEN_TORQUE) && (!HAVE(C_GEN_ENABLE) || val[C_GEN_ENABLE] >= 0.5))
         set_cmd(pc, &flags, C_GEN_TORQUE, val[C_GEN_TORQUE]);
+    if (HAVE(C_YAW_RATE))
+        set_cmd(pc, &flags, C_YAW_RATE, val[C_YAW_RATE]);
 #undef HAVE
     keep_last(em, f);
     e->pending_flags |= flags;
@@ -683,6 +689,8 @@ static int do_step(struct owt_emu *e)
             memcpy(e->cmd.damper_force_N, e->pending.damper_force_N, sizeof e->cmd.damper_force_N);
         if (pf & OWT_CMD_GEN_TORQUE)
             e->cmd.gen_torque_Nm = e->pending.gen_torque_Nm;
+        if (pf & OWT_CMD_YAW_RATE)
+            e->cmd.yaw_rate_cmd_radps = e->pending.yaw_rate_cmd_radps;
         if (e->pending_damper_mode >= 0) {
             e->damper_mode = e->pending_damper_mode;
             e->passive_Nspm = e->pending_passive_Nspm;

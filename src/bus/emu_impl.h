@@ -26,7 +26,7 @@ enum {
 };
 enum {
     C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE,
-    C_PITCH_MODE, C_DAMPER_MODE, C_DAMPER_DAMP, C_GEN_ENABLE, C_COUNT
+    C_PITCH_MODE, C_DAMPER_MODE, C_DAMPER_DAMP, C_GEN_ENABLE, C_YAW_RATE, C_COUNT
 };
 /* damper modes on the wire (owt/wire.h) */
 enum {

@@ -43,6 +43,7 @@ static const struct {
     {offsetof(struct owt_sim_cmd, damper_force_N[0]), C_DAMPER_FA},
     {offsetof(struct owt_sim_cmd, damper_force_N[1]), C_DAMPER_SS},
     {offsetof(struct owt_sim_cmd, gen_torque_Nm), C_GEN_TORQUE},
+    {offsetof(struct owt_sim_cmd, yaw_rate_cmd_radps), C_YAW_RATE},
 };
 static const struct {
     const char *name;

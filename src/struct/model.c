@@ -1487,6 +1487,18 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         y->rotor_torque_Nm = m->aout.torque_Nm;
         y->rotor_power_W = m->aout.power_W;
         y->hub_wind_mps = m->aout.hub_wind_mps;
+        /* blade-root moments of the aerodynamic loads (the blade's weight and inertia not
+         * included): out of plane from pn, in plane from pt, arm from the blade root */
+        for (int j = 0; j < 3; j++) {
+            double moop = 0, mip = 0;
+            for (size_t e = 0; e < m->nel; e++) {
+                const double arm = (m->r_el[e] - m->p.hub_radius_m) * m->w_el[e];
+                moop += m->pn[j][e] * arm;
+                mip += m->pt[j][e] * arm;
+            }
+            y->blade_root_moop_Nm[j] = moop;
+            y->blade_root_mip_Nm[j] = mip;
+        }
     }
     for (int i = 0; i < 12; i++) {
         y->q[i] = q[i];

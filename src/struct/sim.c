@@ -391,6 +391,17 @@ int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out)
     for (int j = 0; j < 3; j++)
         out->pitch_rad[j] = s->in.pitch_rad[j];
     out->gen_torque_Nm = s->in.gen_torque_Nm;
+    /* the controller's view of the drivetrain: direct drive (gearbox ratio 1) */
+    out->gen_speed_radps = out->rotor_speed_radps;
+    out->gen_power_mech_W = out->gen_torque_Nm * out->gen_speed_radps;
+    double eff = 1.0;
+#ifdef OWT_HAVE_AERO
+    if (s->aero)
+        eff = owt_aero_gen_efficiency_ratio(s->aero);
+#endif
+    out->gen_power_elec_W = eff * out->gen_power_mech_W;
+    out->nacelle_wind_mps = out->hub_wind_mps;
+    out->nacelle_wind_dir_rad = 0.0; /* the wind field blows along the rotor axis, no yaw */
     return rc;
 }
 

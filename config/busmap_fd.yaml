@@ -33,6 +33,7 @@ rx:
               PitchCmd_B2: "pitch_cmd_rad[1]", PitchCmd_B3: "pitch_cmd_rad[2]",
               DamperCmd_Mode: damper_mode_index, DamperCmd_Force_FA: "damper_force_N[0]",
               DamperCmd_Force_SS: "damper_force_N[1]", DamperCmd_Damping: damper_damp_Nspm,
-              GenTorqueCmd_Enable: gen_torque_enable_index, GenTorqueCmd_Torque: gen_torque_Nm}
+              GenTorqueCmd_Enable: gen_torque_enable_index, GenTorqueCmd_Torque: gen_torque_Nm,
+              YawCmd_Rate: yaw_rate_cmd_radps}
 sync: SYNC
 heartbeat: CtlHeartbeat

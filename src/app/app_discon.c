@@ -105,7 +105,7 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
     if (!o->dbc)
         owt_data_find("can/owt.dbc", a->dbc_buf, sizeof a->dbc_buf);
     if (!o->map)
-        owt_data_find("config/busmap.yaml", a->map_buf, sizeof a->map_buf);
+        owt_data_find("config/busmap_discon.yaml", a->map_buf, sizeof a->map_buf);
     const char *dbc = o->dbc ? o->dbc : a->dbc_buf, *map = o->map ? o->map : a->map_buf;
     int rc, st = 2;
     if ((rc = owt_dbc_load(dbc, &a->dbc, &d))) {

@@ -41,7 +41,7 @@ static void usage(FILE *f)
                "                called every --discon-dt seconds (a whole multiple of the plant\n"
                "                step; default the plant step) with the parameter file\n"
                "                --discon-infile, through the DBC and mapping of the bus (default\n"
-               "                can/owt.dbc, config/busmap.yaml) as owt-discon on CAN\n"
+               "                can/owt.dbc, config/busmap_discon.yaml) as owt-discon\n"
                "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
                "                the run in the emulator's safe state, exit status 1.\n"
                "If the model diverges, the rows up to the last finite state are kept in\n"

@@ -19,7 +19,11 @@ static const char *const required[] = {
     "EmuRxStat_Unknown", "EmuRxStat_BadCrc", "EmuRxStat_BadCounter", "EmuRxStat2_BadLength",
     "PitchCmd_Mode", "PitchCmd_B1", "PitchCmd_B2", "PitchCmd_B3", "DamperCmd_Mode",
     "DamperCmd_Force_FA", "DamperCmd_Force_SS", "DamperCmd_Damping", "GenTorqueCmd_Torque",
-    "GenTorqueCmd_Enable", "CtlHeartbeat_State", "SYNC_Seq", NULL,
+    "GenTorqueCmd_Enable", "CtlHeartbeat_State", "SYNC_Seq",
+    /* what a turbine controller (DISCON) reads and demands (docs/controllers.md) */
+    "GenState_Speed", "GenState_PowerMech", "GenState_PowerElec", "BladeRootOOP_B1",
+    "BladeRootOOP_B2", "BladeRootOOP_B3", "BladeRootIP_B1", "BladeRootIP_B2", "BladeRootIP_B3",
+    "NacWind_Speed", "NacWind_Dir", "YawCmd_Rate", NULL,
 };
 
 static const struct owt_dbc_signal *find_any(const struct owt_dbc *db, const char *name)

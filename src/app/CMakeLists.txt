@@ -45,3 +45,12 @@ target_sources(test_app_sweep_agg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app_sweep.
 add_test(NAME app_sweep COMMAND bash ${OWT_SOURCE_DIR}/tests/app/sweep.sh $<TARGET_FILE:owt-hil>
          ${OWT_SOURCE_DIR})
 set_tests_properties(app_sweep PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# the in-process closed loop equals the two-process lock-step run over vcan0 (issue 17)
+owt_vcan_test(app_sweep_vcan ${OWT_SOURCE_DIR}/tests/app/sweep_vcan.sh COUNT 1 TIMEOUT 900)
+# --slurm on a one-node cluster started from a temporary folder (munged, slurmctld, slurmd):
+# the array + afterok aggregation equals --jobs 2 byte for byte; skipped without Slurm/MUNGE
+add_test(NAME app_sweep_slurm COMMAND bash ${OWT_SOURCE_DIR}/tests/app/sweep_slurm.sh
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_sweep_slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+# SIGINT/SIGTERM of sim and wind leave no .part (issue 17)
+add_test(NAME app_signal_part COMMAND bash ${OWT_SOURCE_DIR}/tests/app/signal_part.sh $<TARGET_FILE:owt-hil>)

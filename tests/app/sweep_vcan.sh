@@ -1,0 +1,47 @@
+#!/bin/bash
+# sweep_vcan.sh BUILD_DIR (inside tools/vcan-run): one closed-loop case of `owt-hil sweep`
+# (tests/app/sweep_vcan.yaml: parked rotor in 30 m/s turbulence, hybrid mass damper, owt-ctl's
+# law, 20 s at 50 ms) run in process through the loop backend and over vcan0 as the two
+# processes `owt-hil run --lockstep` + `owt-ctl --lockstep`: the emulator's frames decoded
+# from both logs (bus.csv: every quantity the mapping sends, every step) are the same bit for
+# bit, and so are the per-case metrics computed from them. Never asserts on timing.
+set -u
+B=$1
+SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+"$B/owt-hil" sweep "$SRC/tests/app/sweep_vcan.yaml" --out "$T/in" || bad "in process: exit $?"
+"$B/owt-hil" sweep "$SRC/tests/app/sweep_vcan.yaml" --bus vcan0 --out "$T/bus" || {
+  bad "over vcan0: exit $?"; cat "$T"/bus/cases/*/emu.out "$T"/bus/cases/*/ctl.out "$T"/bus/logs/* 2>/dev/null; }
+c=ctlactive
+rows=$(($(wc -l <"$T/in/cases/$c/bus.csv") - 1))
+echo "in process: $rows steps decoded from the emulator's frames"
+[[ $rows == 400 ]] || bad "in process: $rows rows, want 400"
+if cmp "$T/in/cases/$c/bus.csv" "$T/bus/cases/$c/bus.csv"; then
+  echo "ok: bus.csv in process = over vcan0 (bit for bit, $rows steps)"
+else
+  bad "bus.csv differs"; diff "$T/in/cases/$c/bus.csv" "$T/bus/cases/$c/bus.csv" | head -5
+fi
+# the command frames the emulator applied: the same damper force sequence
+grep -c . "$T/bus/cases/$c/emu.log" >/dev/null || bad "no vcan log"
+n_in=$(wc -l <"$T/in/cases/$c/emu.log") n_bus=$(wc -l <"$T/bus/cases/$c/emu.log")
+echo "frames logged: in process $n_in, vcan0 $n_bus"
+# same frames step for step, the interface name aside. Two differences are the protocol's,
+# not the loop's: owt-ctl re-sends the first SYNC every 0.5 s until the (slowly starting)
+# emulator answers, and the emulator answers each copy again without stepping (docs/bus.md
+# 4.5), so step 0's lines are compared without repeats; the last step's commands may reach
+# the bus emulator after it stopped, so the comparison ends with the last SYNC's answer.
+last=$(awk '{print $1}' "$T/in/cases/$c/emu.log" | tail -1)
+norm() { sed "s/ $1 / IF /" "$2" | awk -v l="$last" '$1 == l { next }
+  $1 == "(0000000000.000000)" { if (seen[$0]++) next } { print }'; }
+norm loop "$T/in/cases/$c/emu.log" >"$T/a.log"
+norm vcan0 "$T/bus/cases/$c/emu.log" >"$T/b.log"
+if cmp -s "$T/a.log" "$T/b.log"; then
+  echo "ok: every frame of steps 0..398 equal"
+else
+  bad "emu.log frames differ"; diff "$T/a.log" "$T/b.log" | head -20
+fi
+[[ $fail == 0 ]] && echo "sweep_vcan: ok"
+exit $((fail > 0))

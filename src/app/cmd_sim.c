@@ -3,6 +3,7 @@
  * frequency of the fore-aft nacelle displacement, tower-base moment extremes). */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +21,15 @@
 const char cmd_sim_summary[] = "run the turbine model offline, write time series and summary";
 
 int cmd_sim(int argc, char **argv);
+
+/* SIGINT/SIGTERM during the steps: the loop stops at the next step, the rows so far are
+ * committed as timeseries.csv (no summary.json), exit 128 + signo; never a .part left. */
+static volatile sig_atomic_t sim_stop;
+
+static void sim_on_signal(int signo)
+{
+    sim_stop = signo;
+}
 
 static void usage(FILE *f)
 {
@@ -44,6 +54,8 @@ static void usage(FILE *f)
                "                can/owt.dbc, config/busmap_discon.yaml) as owt-discon\n"
                "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
                "                the run in the emulator's safe state, exit status 1.\n"
+               "SIGINT/SIGTERM stop at the next step: the rows so far are kept in timeseries.csv,\n"
+               "no summary.json is written and the exit status is 128 + the signal.\n"
                "If the model diverges, the rows up to the last finite state are kept in\n"
                "timeseries.csv, no summary.json is written and the exit status is 1.\n");
 }
@@ -198,6 +210,14 @@ int cmd_sim(int argc, char **argv)
         goto out;
     }
     write_header(ts.f);
+    {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = sim_on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+    }
     struct owt_sim_out o;
     struct app_progress pg;
     app_progress_init(&pg, "owt-hil sim", "s", (double)nsteps * dt, progress);
@@ -236,6 +256,18 @@ int cmd_sim(int argc, char **argv)
             goto out;
         }
         write_row(ts.f, &o);
+        if (sim_stop) {
+            app_progress_end(&pg);
+            int cr = owt_out_commit(&ts, &d);
+            fflush(stderr);
+            fprintf(stderr, "owt-hil sim: stopped by signal %d at t = %.6g s; ", (int)sim_stop, o.t_s);
+            if (cr == 0)
+                fprintf(stderr, "the rows up to it are in %s (no summary.json)\n", path);
+            else
+                fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
+            status = 128 + (int)sim_stop;
+            goto out;
+        }
         s.fa[s.n] = o.nacelle_disp_fa_m;
         s.ss[s.n] = o.nacelle_disp_ss_m;
         s.mfa[s.n] = o.tower_base_moment_fa_Nm;

@@ -4,9 +4,11 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "owt/err.h"
 #include "owt/out.h"
@@ -29,7 +31,8 @@ static void wind_usage(FILE *f)
             "  --grid N         N x N points (default 15)\n"
             "  --size M         grid width = height, m (default 300)\n"
             "  --hub-height M   hub height, m (default 170)\n"
-            "  --shear A        power-law exponent (default 0.14)\n");
+            "  --shear A        power-law exponent (default 0.14)\n"
+            "SIGINT/SIGTERM remove the partial output (FILE.part) and exit 128 + the signal.\n");
 }
 
 static int num_arg(const char *opt, const char *s, double lo, double hi, double *out)
@@ -46,6 +49,18 @@ static int num_arg(const char *opt, const char *s, double lo, double hi, double 
 }
 
 int cmd_wind(int argc, char **argv);
+
+/* SIGINT/SIGTERM while the field is generated or written: a partial field is of no use, so
+ * the temporary is removed (unlink and _exit are async-signal-safe) and the status is
+ * 128 + signo; --out is never created or touched. */
+static const char *wind_part;
+
+static void wind_on_signal(int signo)
+{
+    if (wind_part)
+        unlink(wind_part);
+    _exit(128 + signo);
+}
 int cmd_wind(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -127,6 +142,13 @@ int cmd_wind(int argc, char **argv)
         fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 2;
     }
+    wind_part = of.tmp[0] ? of.tmp : NULL;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = wind_on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     struct owt_wind *w = NULL;
     int rc = owt_wind_generate(&p, &w);
     if (rc) {
@@ -146,7 +168,15 @@ int cmd_wind(int argc, char **argv)
         owt_out_abort(&of);
         return 1;
     }
-    if (owt_out_commit(&of, &d)) {
+    sigset_t ss, old_ss; /* the move onto --out is not interrupted half-way */
+    sigemptyset(&ss);
+    sigaddset(&ss, SIGINT);
+    sigaddset(&ss, SIGTERM);
+    sigprocmask(SIG_BLOCK, &ss, &old_ss);
+    int crc = owt_out_commit(&of, &d);
+    wind_part = NULL;
+    sigprocmask(SIG_SETMASK, &old_ss, NULL);
+    if (crc) {
         fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 1;
     }

@@ -19,6 +19,13 @@ foreach(lib owt_analysis owt_bus owt_can owt_aero owt_struct owt_core)
   endif()
 endforeach()
 target_link_libraries(owt-hil PRIVATE ${MATH_LIB} Threads::Threads)
+# owt-hil monitor's screen (libncurses-dev); without it monitor prints plain text only
+find_package(Curses QUIET)
+if(CURSES_FOUND)
+  target_compile_definitions(owt-hil PRIVATE OWT_HAVE_CURSES=1)
+  target_include_directories(owt-hil PRIVATE ${CURSES_INCLUDE_DIRS})
+  target_link_libraries(owt-hil PRIVATE ${CURSES_LIBRARIES})
+endif()
 set_target_properties(owt-hil PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The table of hostile inputs (issue 13): >= 100 malformed configurations, tables, DBCs,
 # logs, command lines and output paths, each with its exit status, a phrase of its message

@@ -25,6 +25,8 @@ if(TARGET owt-hil OR EXISTS ${OWT_SOURCE_DIR}/src/app/cmd_run.c)
   owt_vcan_test(bus_vcan_emu ${OWT_SOURCE_DIR}/tests/bus/vcan_emu.sh COUNT 1 TIMEOUT 600)
   # saturation is data: counted, warned once, exit 3, status bit; the issue's case fits (issue 19)
   owt_vcan_test(bus_vcan_saturation ${OWT_SOURCE_DIR}/tests/bus/vcan_saturation.sh COUNT 1 TIMEOUT 900)
+  # owt-hil monitor under tmux in the guest: every message at its cycle's rate (issue 19)
+  owt_vcan_test(bus_vcan_monitor ${OWT_SOURCE_DIR}/tests/bus/vcan_monitor.sh COUNT 1 TIMEOUT 600)
 endif()
 # every mapped signal of both matrices holds the extremes of every shipped case (issue 19)
 add_test(NAME bus_signal_ranges COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tests/bus/signal_ranges.py

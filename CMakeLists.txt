@@ -70,7 +70,7 @@ endforeach()
 # share/owt-hil/ (can/, config/: the same relative layout as the source tree, so bus.yaml's
 # "dbc: ../can/owt.dbc" holds), found there by owt_data_find() (include/owt/paths.h).
 include(GNUInstallDirs)
-install(TARGETS owt-hil owt-ctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS owt-hil owt-ctl owt-discon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY can/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/can FILES_MATCHING PATTERN "*.dbc")
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/config)
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

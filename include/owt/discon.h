@@ -153,6 +153,9 @@ int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long ste
                                struct frame *f);
 size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct owt_discon_out *o,
                                       int individual, struct frame *fr, size_t max);
+/* The emulator's status flags (status.flags_bits, owt/emu.h OWT_EMU_F_*) of the last status
+ * frame; OWT_E_NOTFOUND when none arrived or the mapping has none. */
+int owt_discon_link_emu_flags(const struct owt_discon_link *l, unsigned *flags);
 int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f);
 const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l);
 

@@ -16,6 +16,7 @@
 #include "owt/discon.h"
 #include "owt/emu.h"
 #include "owt/frame.h"
+#include "owt/out.h"
 #include "owt/paths.h"
 #include "owt/simulator.h"
 #include "owt/wire.h"
@@ -33,6 +34,8 @@ struct app_discon {
     unsigned long long k, every, ctl_calls, warnings;
     int failed;
     double fail_t_s;
+    struct owt_out log_out;
+    FILE *log;
     char dbc_buf[4096], map_buf[4096];
 };
 
@@ -43,9 +46,10 @@ int app_discon_parse(struct app_discon_opts *o, int argc, char **argv, int *i)
         o->individual_pitch = 0;
         return 1;
     }
-    const char *const with_value[] = {"--discon", "--discon-infile", "--discon-dt", "--dbc", "--map"};
+    const char *const with_value[] = {"--discon", "--discon-infile", "--discon-dt", "--dbc", "--map",
+                                      "--discon-log"};
     int which = -1;
-    for (int k = 0; k < 5; k++)
+    for (int k = 0; k < 6; k++)
         if (!strcmp(a, with_value[k]))
             which = k;
     if (which < 0)
@@ -64,6 +68,7 @@ int app_discon_parse(struct app_discon_opts *o, int argc, char **argv, int *i)
         break;
     case 3: o->dbc = v; break;
     case 4: o->map = v; break;
+    case 5: o->log = v; break;
     }
     return 1;
 }
@@ -156,6 +161,14 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
         diag_fail(prog, "--discon", rc, &d);
         goto fail;
     }
+    if (o->log) {
+        if ((rc = owt_out_open(&a->log_out, o->log, OWT_OUT_DIRECT | (o->force ? OWT_OUT_FORCE : 0), &d))) {
+            char buf[1200];
+            fprintf(stderr, "%s: --discon-log: %s\n", prog, owt_diag_format(&d, buf, sizeof buf));
+            goto fail;
+        }
+        a->log = a->log_out.f;
+    }
     *out = a;
     return 0;
 fail:
@@ -163,14 +176,21 @@ fail:
     return st;
 }
 
-static int send_all(struct app_discon *a, const struct frame *fr, size_t n)
+static void log_frame(struct app_discon *a, char dir, const struct frame *f)
 {
-    for (size_t i = 0; i < n; i++) {
-        int rc = owt_bus_send(a->peer, &fr[i]);
-        if (rc)
-            return rc;
-    }
-    return 0;
+    if (!a->log)
+        return;
+    char t[FRAME_TEXT_MAX];
+    frame_format(t, sizeof t, f);
+    fprintf(a->log, "%c %s\n", dir, t);
+}
+
+static int send_logged(struct app_discon *a, const struct frame *f)
+{
+    int rc = owt_bus_send(a->peer, f);
+    if (rc == 0)
+        log_frame(a, 'T', f);
+    return rc;
 }
 
 int app_discon_step(struct app_discon *a, struct owt_sim_out *out)
@@ -180,7 +200,7 @@ int app_discon_step(struct app_discon *a, struct owt_sim_out *out)
     owt_discon_link_begin_step(a->link);
     int rc = owt_discon_link_sync_frame(a->link, a->k, 0, &f);
     if (!rc)
-        rc = owt_bus_send(a->peer, &f);
+        rc = send_logged(a, &f);
     int steps = 0, total = 0;
     do {
         if (!rc)
@@ -196,8 +216,10 @@ int app_discon_step(struct app_discon *a, struct owt_sim_out *out)
         return OWT_E_CONFIG;
     }
     int complete = 0;
-    while (owt_bus_recv(a->peer, &f) == 0)
+    while (owt_bus_recv(a->peer, &f) == 0) {
         complete |= owt_discon_link_rx(a->link, &f);
+        log_frame(a, 'R', &f);
+    }
     *out = *owt_emu_output(a->emu);
     if (!complete) {
         fprintf(stderr, "%s: the emulator's answer to step %llu is incomplete\n", prog, a->k);
@@ -221,7 +243,7 @@ int app_discon_step(struct app_discon *a, struct owt_sim_out *out)
         a->failed = 1;
         a->fail_t_s = in.t_s;
         if (owt_discon_link_heartbeat_frame(a->link, OWT_WIRE_HB_FAULT, &f) == 0)
-            owt_bus_send(a->peer, &f);
+            send_logged(a, &f);
         return 0;
     }
     if (rc) {
@@ -237,10 +259,11 @@ int app_discon_step(struct app_discon *a, struct owt_sim_out *out)
     size_t n = owt_discon_link_command_frames(a->link, &o, a->hp.individual_pitch, fr, 15);
     if (owt_discon_link_heartbeat_frame(a->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
         n++;
-    if ((rc = send_all(a, fr, n))) {
-        fprintf(stderr, "%s: loopback bus: %s\n", prog, owt_strerror(rc));
-        return rc;
-    }
+    for (size_t i = 0; i < n; i++)
+        if ((rc = send_logged(a, &fr[i]))) {
+            fprintf(stderr, "%s: loopback bus: %s\n", prog, owt_strerror(rc));
+            return rc;
+        }
     return 0;
 }
 
@@ -264,6 +287,9 @@ void app_discon_close(struct app_discon **ap, int quiet)
                 a->failed ? ", failed" : "", (unsigned long long)c->steps,
                 (unsigned long long)c->cmd_applied, (unsigned long long)c->rx_range_clamped);
     }
+    if (a->log && owt_out_commit(&a->log_out, NULL))
+        fprintf(stderr, "%s: writing %s failed\n", a->o.prog, a->o.log);
+    owt_out_abort(&a->log_out);
     owt_discon_close(&a->host);
     owt_discon_link_free(&a->link);
     owt_emu_free(&a->emu);

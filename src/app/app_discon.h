@@ -15,13 +15,15 @@ struct app_discon_opts {
     const char *dbc, *map;      /* NULL: can/owt.dbc, config/busmap_discon.yaml */
     double dt_s;                /* controller period; <= 0: the plant step */
     int individual_pitch;       /* record 28 */
+    const char *log;            /* --discon-log: frames received (R) and sent (T) */
+    int force;                  /* replace an existing --discon-log */
     const char *prog;           /* for messages */
 };
 
 struct app_discon;
 
 /* Parse --discon PATH, --discon-infile FILE, --discon-dt S, --dbc FILE, --map FILE,
- * --discon-collective at argv[*i]: 1 consumed, 0 not ours, -1 usage error (printed). */
+ * --discon-log FILE, --discon-collective at argv[*i]: 1 consumed, 0 not ours, -1 usage error (printed). */
 int app_discon_parse(struct app_discon_opts *o, int argc, char **argv, int *i);
 
 /* Build the loop around sim (borrowed). Messages are printed; returns 0 or the exit status

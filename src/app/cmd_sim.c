@@ -37,7 +37,8 @@ static void usage(FILE *f)
                "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
                "                   [--set key=value]... [--force] [--progress] --out DIR\n"
                "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
-               "                    [--discon-collective] [--dbc FILE] [--map FILE]]\n"
+               "                    [--discon-collective] [--dbc FILE] [--map FILE]\n"
+               "                    [--discon-log FILE]]\n"
                "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
                "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
                "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
@@ -54,6 +55,8 @@ static void usage(FILE *f)
                "                can/owt.dbc, config/busmap_discon.yaml) as owt-discon\n"
                "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
                "                the run in the emulator's safe state, exit status 1.\n"
+               "  --discon-log FILE  the frames the controller received (R) and sent (T), as\n"
+               "                owt-discon --log writes them\n"
                "SIGINT/SIGTERM stop at the next step: the rows so far are kept in timeseries.csv,\n"
                "no summary.json is written and the exit status is 128 + the signal.\n"
                "If the model diverges, the rows up to the last finite state are kept in\n"
@@ -141,7 +144,7 @@ int cmd_sim(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    if ((dopt.lib || dopt.infile || dopt.dt_s > 0 || dopt.dbc || dopt.map) &&
+    if ((dopt.lib || dopt.infile || dopt.dt_s > 0 || dopt.dbc || dopt.map || dopt.log) &&
         !(dopt.lib && dopt.infile)) {
         fprintf(stderr, "owt-hil sim: --discon LIB and --discon-infile FILE go together (and "
                         "--discon-dt, --dbc, --map need them)\n");
@@ -190,6 +193,7 @@ int cmd_sim(int argc, char **argv)
         fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
+    dopt.force = a.force;
     if (dopt.lib && (rc = app_discon_open(&dopt, sim, &ad))) {
         status = rc;
         goto out;

@@ -57,3 +57,10 @@ if(TARGET owt-hil)
   set_tests_properties(discon_sim PROPERTIES TIMEOUT 600
     ENVIRONMENT "OWT_DATA_ROOT=${OWT_SOURCE_DIR}")
 endif()
+# owt-discon: a DISCON library as a virtual controller ECU on CAN (docs/controllers.md)
+add_executable(owt-discon owt_discon_main.c)
+target_link_libraries(owt-discon PRIVATE owt_discon owt_can owt_bus owt_core ${MATH_LIB})
+set_target_properties(owt-discon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# vcan: owt-discon in lock-step, bit-identical with sim --discon (classic and FD), resim,
+# the failure mode's safe state (tests/ctl/vcan_discon.sh), one guest boot
+owt_vcan_test(ctl_vcan_discon ${OWT_SOURCE_DIR}/tests/ctl/vcan_discon.sh COUNT 1 TIMEOUT 900)

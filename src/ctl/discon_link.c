@@ -21,6 +21,7 @@
 #define DL_MAX_MSG 32
 #define DL_MAX_SIG 16
 #define DL_MAX_OUT 96
+#define DL_SLOT_FLAGS (DL_MAX_OUT - 1) /* status.flags_bits (no plant output has this index) */
 
 /* Commands the host writes: the struct owt_sim_cmd ones it has, then the runtime's own */
 enum { CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_PITCH_ALL, CMD_PITCH_MODE, CMD_TORQUE,
@@ -111,7 +112,9 @@ static int map_message(struct owt_discon_link *l, const struct owt_dbc *dbc,
     for (size_t i = 0; sigs && i < owt_cfg_len(sigs); i++) {
         const char *sname = owt_cfg_key_at(sigs, i), *q = owt_cfg_scalar(owt_cfg_item(sigs, i));
         int slot = -1;
-        if (q && is_tx) {
+        if (q && is_tx && !strcmp(q, "status.flags_bits")) {
+            slot = DL_SLOT_FLAGS; /* the emulator's state (watchdog) */
+        } else if (q && is_tx) {
             const struct owt_quantity *oq =
                 owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
             if (oq)
@@ -126,7 +129,7 @@ static int map_message(struct owt_discon_link *l, const struct owt_dbc *dbc,
             return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
                                  sname, mname);
         double k = 1;
-        if (owt_unit_factor(q, s->unit, &k))
+        if (slot != DL_SLOT_FLAGS && owt_unit_factor(q, s->unit, &k))
             return owt_cfg_error(owt_cfg_item(sigs, i), d,
                                  "signal '%s' is in '%s', which does not convert to '%s'", sname,
                                  s->unit, q);
@@ -168,7 +171,7 @@ int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node 
                            double dt_s, struct owt_discon_link **out, struct owt_diag *d)
 {
     *out = NULL;
-    if (owt_sim_outputs_count > DL_MAX_OUT)
+    if (owt_sim_outputs_count >= DL_SLOT_FLAGS)
         return owt_diag_set(d, OWT_E_RANGE, "discon_link", 0, "too many plant outputs");
     struct owt_discon_link *l = calloc(1, sizeof *l);
     if (!l)
@@ -416,4 +419,12 @@ void owt_discon_link_input(const struct owt_discon_link *l, double t_s, struct o
     in->accel_ss_mps2 = val_or(l, "nacelle_accel_ss_mps2", 0);
     in->azimuth_rad = val_or(l, "rotor_azimuth_rad", 0);
     in->nacelle_yaw_rad = 0;
+}
+
+int owt_discon_link_emu_flags(const struct owt_discon_link *l, unsigned *flags)
+{
+    if (!l->have[DL_SLOT_FLAGS])
+        return OWT_E_NOTFOUND;
+    *flags = (unsigned)l->vals[DL_SLOT_FLAGS];
+    return 0;
 }

@@ -1,0 +1,533 @@
+/* owt_discon_main.c: owt-discon, a Bladed-interface controller library (DISCON: ROSCO, an
+ * OEM DLL) as a virtual controller ECU on the bus (docs/controllers.md). It decodes the
+ * emulator's frames through the DBC and the mapping at run time (owt/discon.h, the bus
+ * side), fills avrSWAP, calls DISCON once per controller step (status 0, 1, ..., -1 at the
+ * end) and sends the demands (pitch per blade or collective, generator torque, yaw rate)
+ * E2E-protected, with a heartbeat.
+ *
+ * Lock-step (--lockstep): the master, as owt-ctl --lockstep: per plant step SYNC, wait for
+ * the complete answer (re-sending the step's frames after --retry-ms, giving up after
+ * --retries), and on controller steps (every --dt / --plant-dt plant steps) call DISCON and
+ * send the demands before the next SYNC. The frame order is that of `owt-hil sim --discon`,
+ * so both give the same plant outputs bit for bit. Without --lockstep it runs periodically
+ * on CLOCK_MONOTONIC deadlines with the newest frames.
+ *
+ * aviFAIL > 0: avcMSG as a warning. aviFAIL < 0: avcMSG, no more demands, heartbeat
+ * "fault"; in lock-step the SYNCs go on until the emulator reports its watchdog safe state
+ * (EmuStatus_Faults bit 0) or --safe-timeout simulated seconds passed; exit 1.
+ * Exit: 0 done, 1 controller failure, bus failure or no answer, 2 bad usage/configuration. */
+#include <errno.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "owt/bus.h"
+#include "owt/cfg.h"
+#include "owt/dbc.h"
+#include "owt/discon.h"
+#include "owt/emu.h"
+#include "owt/frame.h"
+#include "owt/out.h"
+#include "owt/paths.h"
+#include "owt/rt.h"
+#include "owt/wire.h"
+
+static volatile sig_atomic_t stop_sig;
+static void on_signal(int sig)
+{
+    stop_sig = sig;
+}
+
+struct args {
+    const char *bus, *backend, *lib, *infile, *outname, *dbc, *map, *log;
+    int lockstep, quiet, force, individual;
+    unsigned long long steps, retries;
+    double timeout_s, dt_s, plant_dt_s, retry_ms, safe_timeout_s;
+    char dbc_buf[4096], map_buf[4096];
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: owt-discon --bus IFACE --lib PATH --infile FILE [--lockstep] [--dt S]\n"
+            "                  [--plant-dt S] [--dbc FILE] [--map FILE] [--steps N] [--collective]\n"
+            "                  [--outname NAME] [--log FILE [--force]] [--timeout S] [--retry-ms MS]\n"
+            "                  [--retries N] [--safe-timeout S] [--backend socketcan|loop] [-q]\n"
+            "  A Bladed-interface controller library (DISCON) as a controller ECU on CAN.\n"
+            "  --lib      the shared library exporting DISCON (a bare name is in the working\n"
+            "             directory); --infile its parameter file (accINFILE, e.g. ROSCO's\n"
+            "             DISCON.IN); --outname the root name passed in avcOUTNAME (default owt)\n"
+            "  --dt       controller period (default the plant step); --plant-dt the emulator's\n"
+            "             step (default --dt); --dt must be a whole multiple of it\n"
+            "  --dbc      CAN matrix (default can/owt.dbc); --map the emulator's mapping\n"
+            "             (default config/busmap_discon.yaml)\n"
+            "  --lockstep be the lock-step master (SYNC, answer, DISCON, demands, next SYNC)\n"
+            "  --steps N  stop after N plant steps (0: until SIGINT/SIGTERM)\n"
+            "  --collective  record 28 = 0: the collective demand (record 45) for all blades\n"
+            "  --log FILE every frame received (R) and sent (T, re-sends and duplicates left\n"
+            "             out), candump frame text (compare with `owt-hil sim --discon-log`)\n"
+            "  --safe-timeout S  after a controller failure: SYNCs until the emulator reports\n"
+            "             its safe state, at most S simulated seconds (default 5)\n");
+}
+
+static int num(const char *o, const char *v, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(v, &end);
+    if (errno || *end || end == v || !isfinite(x) || x < lo || x > hi) {
+        fprintf(stderr, "owt-discon: %s wants a number in [%g, %g], not '%s'\n", o, lo, hi, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+static int count(const char *o, const char *v, unsigned long long *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long x = strtoull(v, &end, 10);
+    if (errno || *end || end == v || v[0] == '-') {
+        fprintf(stderr, "owt-discon: %s wants a count, not '%s'\n", o, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+static int parse(int argc, char **argv, struct args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->backend = "socketcan";
+    owt_data_find("can/owt.dbc", a->dbc_buf, sizeof a->dbc_buf);
+    owt_data_find("config/busmap_discon.yaml", a->map_buf, sizeof a->map_buf);
+    a->dbc = a->dbc_buf;
+    a->map = a->map_buf;
+    a->individual = 1;
+    a->timeout_s = 30;
+    a->retry_ms = 100;
+    a->retries = 20;
+    a->safe_timeout_s = 5;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--version") || !strcmp(o, "-V")) {
+            printf("owt-discon %s\n", OWT_VERSION);
+            exit(0);
+        }
+        if (!strcmp(o, "-h") || !strcmp(o, "--help"))
+            return 1;
+        if (!strcmp(o, "--lockstep")) {
+            a->lockstep = 1;
+            continue;
+        }
+        if (!strcmp(o, "--force")) {
+            a->force = 1;
+            continue;
+        }
+        if (!strcmp(o, "--collective")) {
+            a->individual = 0;
+            continue;
+        }
+        if (!strcmp(o, "-q")) {
+            a->quiet = 1;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "owt-discon: %s needs a value (or is unknown)\n", o);
+            return 2;
+        }
+        i++;
+        int bad = 0;
+        if (!strcmp(o, "--bus"))
+            a->bus = v;
+        else if (!strcmp(o, "--backend"))
+            a->backend = v;
+        else if (!strcmp(o, "--lib"))
+            a->lib = v;
+        else if (!strcmp(o, "--infile"))
+            a->infile = v;
+        else if (!strcmp(o, "--outname"))
+            a->outname = v;
+        else if (!strcmp(o, "--dbc"))
+            a->dbc = v;
+        else if (!strcmp(o, "--map"))
+            a->map = v;
+        else if (!strcmp(o, "--log"))
+            a->log = v;
+        else if (!strcmp(o, "--dt"))
+            bad = num(o, v, 1e-5, 10, &a->dt_s);
+        else if (!strcmp(o, "--plant-dt"))
+            bad = num(o, v, 1e-5, 10, &a->plant_dt_s);
+        else if (!strcmp(o, "--timeout"))
+            bad = num(o, v, 1e-3, 1e6, &a->timeout_s);
+        else if (!strcmp(o, "--retry-ms"))
+            bad = num(o, v, 1, 1e6, &a->retry_ms);
+        else if (!strcmp(o, "--safe-timeout"))
+            bad = num(o, v, 0, 1e6, &a->safe_timeout_s);
+        else if (!strcmp(o, "--steps"))
+            bad = count(o, v, &a->steps);
+        else if (!strcmp(o, "--retries"))
+            bad = count(o, v, &a->retries);
+        else {
+            fprintf(stderr, "owt-discon: unknown option '%s'\n", o);
+            return 2;
+        }
+        if (bad)
+            return 2;
+    }
+    if (!a->bus || !a->lib || !a->infile) {
+        fprintf(stderr, "owt-discon: --bus IFACE, --lib PATH and --infile FILE are required\n");
+        return 2;
+    }
+    return 0;
+}
+
+struct run {
+    struct args a;
+    struct owt_cfg *map;
+    struct owt_dbc *dbc;
+    struct owt_bus *bus;
+    struct owt_discon_link *link;
+    struct owt_discon *host;
+    struct owt_discon_params hp;
+    struct owt_out log_out;
+    FILE *log;
+    unsigned long long every, calls, warnings, step; /* step: the plant step being answered */
+    int failed;
+    size_t n_step;
+    struct frame step_fr[20];
+    unsigned long long tx_frames, retries, startup_resends;
+};
+
+static void log_frame(struct run *r, char dir, const struct frame *f)
+{
+    if (!r->log)
+        return;
+    char t[FRAME_TEXT_MAX];
+    frame_format(t, sizeof t, f);
+    fprintf(r->log, "%c %s\n", dir, t);
+}
+
+static int report_diag(const char *what, int rc, const struct owt_diag *d)
+{
+    char buf[1200];
+    fprintf(stderr, "owt-discon: %s: %s\n", what,
+            d->msg[0] ? owt_diag_format(d, buf, sizeof buf) : owt_strerror(rc));
+    return rc;
+}
+
+static int setup(struct run *r)
+{
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    const double cdt = r->a.dt_s > 0 ? r->a.dt_s : (r->a.plant_dt_s > 0 ? r->a.plant_dt_s : 0.01);
+    const double pdt = r->a.plant_dt_s > 0 ? r->a.plant_dt_s : cdt;
+    const double ratio = cdt / pdt;
+    r->every = (unsigned long long)llround(ratio);
+    if (r->every < 1 || fabs(ratio - (double)r->every) > 1e-9 * ratio) {
+        fprintf(stderr, "owt-discon: --dt %.9g s is not a whole multiple of the plant step %.9g s\n",
+                cdt, pdt);
+        return 2;
+    }
+    int rc = owt_dbc_load(r->a.dbc, &r->dbc, &d);
+    if (rc)
+        return report_diag("DBC", rc, &d), 2;
+    if ((rc = owt_cfg_load(r->a.map, &r->map, &d)))
+        return report_diag("mapping", rc, &d), 2;
+    if ((rc = owt_discon_link_create(r->dbc, owt_cfg_root(r->map), pdt, &r->link, &d)))
+        return report_diag("mapping", rc, &d), 2;
+    if (r->a.lockstep && owt_discon_link_n_required(r->link) == 0) {
+        fprintf(stderr, "owt-discon: the mapping sends none of the controller's inputs every step "
+                        "(%.6g s): lock-step would never see a complete answer\n", pdt);
+        return 2;
+    }
+    owt_discon_params_default(&r->hp);
+    r->hp.dt_s = cdt;
+    r->hp.individual_pitch = r->a.individual;
+    if ((rc = owt_discon_open(r->a.lib, r->a.infile, r->a.outname, &r->hp, &r->host, &d)))
+        return report_diag("--lib", rc, &d), 2;
+    if (r->a.log) {
+        struct owt_diag od;
+        memset(&od, 0, sizeof od);
+        if (owt_out_open(&r->log_out, r->a.log, OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0), &od)) {
+            char ob[1200];
+            fprintf(stderr, "owt-discon: --log: %s\n", owt_diag_format(&od, ob, sizeof ob));
+            return 2;
+        }
+        r->log = r->log_out.f;
+    }
+    struct owt_bus_opts bo = {0};
+    for (size_t i = 0; i < owt_dbc_n_messages(r->dbc); i++)
+        bo.fd |= owt_dbc_message_at(r->dbc, i)->is_fd;
+    if ((rc = owt_bus_open(r->a.backend, r->a.bus, &bo, &r->bus, &d)))
+        return report_diag("bus", rc, &d), rc == OWT_E_NOTFOUND ? 2 : 1;
+    return 0;
+}
+
+static int send_frame(struct run *r, const struct frame *f)
+{
+    int rc = owt_bus_send(r->bus, f);
+    for (int i = 0; (rc == -ENOBUFS || rc == -EAGAIN) && i < 1000 && !stop_sig; i++) {
+        struct timespec ts = {0, 200000};
+        nanosleep(&ts, NULL);
+        rc = owt_bus_send(r->bus, f);
+    }
+    if (rc == 0)
+        r->tx_frames++;
+    return rc;
+}
+
+static int send_step(struct run *r, int first)
+{
+    for (size_t i = 0; i < r->n_step; i++) {
+        int rc = send_frame(r, &r->step_fr[i]);
+        if (rc)
+            return rc;
+        if (first)
+            log_frame(r, 'T', &r->step_fr[i]);
+    }
+    return 0;
+}
+
+static double now_s(void)
+{
+    return (double)owt_rt_now_ns() * 1e-9;
+}
+
+/* As owt-ctl: receive until the step's answer is complete, re-sending the step's frames
+ * after each --retry-ms. 0 ok, 1 stop / no answer to step 0, 2 retries exhausted, <0 bus. */
+static int wait_answer(struct run *r, unsigned long long step)
+{
+    double t0 = now_s(), attempt = t0, retry_s = r->a.retry_ms * 1e-3;
+    unsigned long long step_retries = 0;
+    int fd = owt_bus_pollfd(r->bus);
+    for (;;) {
+        struct frame f;
+        int rc;
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
+            if (rc != 0)
+                continue;
+            unsigned long long dup = owt_discon_link_stats(r->link)->rx_duplicates;
+            int done = owt_discon_link_rx(r->link, &f);
+            if (owt_discon_link_stats(r->link)->rx_duplicates == dup)
+                log_frame(r, 'R', &f); /* a re-sent answer frame is not logged */
+            if (done)
+                return 0;
+        }
+        if (rc != -EAGAIN)
+            return rc;
+        if (stop_sig)
+            return 1;
+        double t = now_s();
+        if (t - attempt >= retry_s) {
+            if (step == 0 && t - t0 > r->a.timeout_s) {
+                fprintf(stderr, "owt-discon: no answer to SYNC of step 0 within %.3g s (is owt-hil "
+                                "run --lockstep on this bus?)\n", r->a.timeout_s);
+                return 1;
+            }
+            if (step > 0 && step_retries >= r->a.retries) {
+                fprintf(stderr, "owt-discon: lock-step: no complete answer to step %llu after %llu "
+                                "re-sends of %.6g ms: giving up\n", step, step_retries, r->a.retry_ms);
+                return 2;
+            }
+            if (step == 0) {
+                /* the emulator may still be starting: back off to 1 s, so that copies queued
+                 * before it reads do not count as retries of its first step */
+                r->startup_resends++;
+                retry_s = fmin(2 * retry_s, fmax(1.0, r->a.retry_ms * 1e-3));
+            } else {
+                step_retries++;
+                r->retries++;
+            }
+            if ((rc = send_step(r, 0)))
+                return rc;
+            attempt = t;
+        }
+        int wait_ms = (int)ceil((attempt + retry_s - t) * 1e3);
+        if (wait_ms < 1)
+            wait_ms = 1;
+        if (fd >= 0) {
+            struct pollfd p = {.fd = fd, .events = POLLIN};
+            poll(&p, 1, wait_ms > 50 ? 50 : wait_ms);
+        } else {
+            struct timespec ts = {0, 1000000};
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
+/* A controller step when due: DISCON, the demands and the heartbeat into step_fr (sent by
+ * the caller with the next SYNC). 0, or 1 when the controller failed now. */
+static int control_step(struct run *r, unsigned long long k)
+{
+    r->n_step = 0;
+    if (r->failed || k % r->every)
+        return 0;
+    struct owt_discon_in in;
+    struct owt_discon_out o;
+    owt_discon_link_input(r->link, (double)r->calls * r->hp.dt_s, &in);
+    int rc = owt_discon_step(r->host, &in, &o);
+    r->calls++;
+    if (rc == OWT_E_CONTROLLER) {
+        fprintf(stderr, "owt-discon: controller failed at t = %.6g s: %s\n", in.t_s,
+                o.msg[0] ? o.msg : "(no message)");
+        r->failed = 1;
+        if (owt_discon_link_heartbeat_frame(r->link, OWT_WIRE_HB_FAULT, &r->step_fr[0]) == 0)
+            r->n_step = 1;
+        return 1;
+    }
+    if (rc) {
+        /* a non-finite demand: treated as a failure (nothing sent) */
+        fprintf(stderr, "owt-discon: controller at t = %.6g s: %s\n", in.t_s, owt_strerror(rc));
+        r->failed = 1;
+        return 1;
+    }
+    if (o.fail > 0) {
+        r->warnings++;
+        fprintf(stderr, "owt-discon: controller warning at t = %.6g s: %s\n", in.t_s,
+                o.msg[0] ? o.msg : "(no message)");
+    }
+    size_t n = owt_discon_link_command_frames(r->link, &o, r->hp.individual_pitch, r->step_fr, 16);
+    if (owt_discon_link_heartbeat_frame(r->link, OWT_WIRE_HB_RUNNING, &r->step_fr[n]) == 0)
+        n++;
+    r->n_step = n;
+    return 0;
+}
+
+static int run_lockstep(struct run *r, unsigned long long *done)
+{
+    r->n_step = 0;
+    unsigned long long safe_steps = 0, safe_max = 0;
+    for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
+        r->step = k;
+        owt_discon_link_begin_step(r->link);
+        /* the demands of the last controller step, then the SYNC of this one */
+        struct frame *s = &r->step_fr[r->n_step];
+        owt_discon_link_sync_frame(r->link, k, 0, s);
+        r->n_step++;
+        int rc = send_step(r, 1);
+        if (!rc)
+            rc = wait_answer(r, k);
+        if (rc == 2) {
+            fprintf(stderr, "owt-discon: lock-step stopped at step %llu\n", k);
+            return 1;
+        }
+        if (rc)
+            return rc;
+        *done = k + 1;
+        if (r->failed) {
+            unsigned flags = 0;
+            if (owt_discon_link_emu_flags(r->link, &flags) == 0 && (flags & OWT_EMU_F_WATCHDOG)) {
+                fprintf(stderr, "owt-discon: the emulator reports its safe state (watchdog) at "
+                                "step %llu\n", k);
+                return 3;
+            }
+            if (++safe_steps > safe_max) {
+                fprintf(stderr, "owt-discon: no safe state reported within %.6g s after the failure\n",
+                        r->a.safe_timeout_s);
+                return 3;
+            }
+            r->n_step = 0;
+            continue;
+        }
+        if (control_step(r, k) == 1)
+            safe_max = (unsigned long long)ceil(r->a.safe_timeout_s / (r->hp.dt_s / (double)r->every));
+    }
+    /* the demands of the last controller step go out too (as in process): taken by nobody
+     * when the emulator stopped, but the frame streams of both paths stay alike */
+    if (!stop_sig && r->n_step)
+        (void)send_step(r, 1);
+    return 0;
+}
+
+static int run_periodic(struct run *r, unsigned long long *done)
+{
+    struct owt_rt_clock clk;
+    const double pdt = r->hp.dt_s / (double)r->every;
+    int rc = owt_rt_clock_start(&clk, (int64_t)llround(pdt * 1e9));
+    for (unsigned long long k = 0; !rc && !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
+        r->step = k;
+        rc = owt_rt_wait(&clk, NULL, NULL, NULL);
+        struct frame f;
+        while (!rc && owt_bus_recv(r->bus, &f) == 0) {
+            owt_discon_link_rx(r->link, &f);
+            log_frame(r, 'R', &f);
+        }
+        if (rc)
+            break;
+        if (control_step(r, k) == 1) {
+            send_step(r, 1);
+            return 3;
+        }
+        if ((rc = send_step(r, 1)))
+            break;
+        *done = k + 1;
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    struct run r;
+    memset(&r, 0, sizeof r);
+    int st = parse(argc, argv, &r.a);
+    if (st == 1) {
+        usage(stdout);
+        return 0;
+    }
+    if (st) {
+        usage(stderr);
+        return 2;
+    }
+    st = setup(&r);
+    if (!st) {
+        struct sigaction sa = {.sa_handler = on_signal};
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        unsigned long long done = 0;
+        int rc = r.a.lockstep ? run_lockstep(&r, &done) : run_periodic(&r, &done);
+        if (rc < 0) {
+            fprintf(stderr, "owt-discon: bus: %s\n", owt_strerror(rc));
+            st = 1;
+        } else if (rc == 3) {
+            st = 1; /* the controller failed */
+        } else if (rc > 0) {
+            st = stop_sig ? 128 + (int)stop_sig : 1;
+        }
+        if (!r.failed) {
+            struct owt_discon_in in;
+            struct owt_discon_out o;
+            owt_discon_link_input(r.link, (double)r.calls * r.hp.dt_s, &in);
+            if (owt_discon_finish(r.host, &in, &o) == OWT_E_CONTROLLER) {
+                fprintf(stderr, "owt-discon: controller, last call: %s\n", o.msg);
+                st = st ? st : 1;
+            }
+        }
+        const struct owt_discon_link_stats *ls = owt_discon_link_stats(r.link);
+        if (!r.a.quiet)
+            fprintf(stderr, "owt-discon: %llu plant steps (%s), %llu controller calls every %llu "
+                            "steps, %llu warnings%s; rx %llu frames (%llu used, %llu bad CRC, %llu "
+                            "bad length, %llu counter errors, %llu duplicates ignored), tx %llu "
+                            "frames, %llu retries, %llu start-up re-sends\n",
+                    done, r.a.lockstep ? "lock-step" : "periodic",
+                    (unsigned long long)owt_discon_calls(r.host), r.every, r.warnings,
+                    r.failed ? ", failed" : "", ls->rx_frames, ls->rx_used, ls->rx_bad_crc,
+                    ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates, r.tx_frames,
+                    r.retries, r.startup_resends);
+    }
+    if (r.log && owt_out_commit(&r.log_out, NULL) && !st) {
+        fprintf(stderr, "owt-discon: writing %s failed\n", r.a.log);
+        st = 1;
+    }
+    owt_bus_close(&r.bus);
+    owt_discon_close(&r.host);
+    owt_discon_link_free(&r.link);
+    owt_dbc_free(&r.dbc);
+    owt_cfg_free(&r.map);
+    return st;
+}

@@ -1,7 +1,7 @@
 # owt-hil: hardware-in-the-loop CAN emulator of the IEA 22-MW monopile offshore wind turbine.
-# Each area under src/ (core, struct, aero, can, bus, analysis, app, ctl) has its own
-# CMakeLists.txt declaring a static library owt_<area> and its tests, so one area can be
-# built and tested without the others (cmake --build build --target test_<x>).
+# Each area under src/ (core, struct, aero, can, bus, runtime, analysis, app, ctl) has its own
+# CMakeLists.txt declaring a static library owt_<area> (or a program); its tests are
+# registered in tests/<area>/CMakeLists.txt (cmake --build build --target test_<x>).
 cmake_minimum_required(VERSION 3.18)
 project(owt_hil VERSION 0.1.0 LANGUAGES C)
 
@@ -59,12 +59,13 @@ else()
   set(OWT_PYTHON ${Python3_EXECUTABLE})
 endif()
 
-# Areas, in dependency order (targets resolve at generate time, so order is cosmetic).
-foreach(area core struct aero can bus analysis app ctl bench paper)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
-    add_subdirectory(src/${area})
-  endif()
+# Areas, in dependency order (targets resolve at generate time, so order is cosmetic). Every
+# area is always there: the build graph has one shape.
+foreach(area core struct aero can bus runtime analysis ctl app bench)
+  add_subdirectory(src/${area})
 endforeach()
+# Tests: tests/CMakeLists.txt and tests/<area>/CMakeLists.txt, beside their sources.
+add_subdirectory(tests)
 
 # Installed layout: the programs in bin/, the CAN matrices and the default configuration in
 # share/owt-hil/ (can/, config/: the same relative layout as the source tree, so bus.yaml's
@@ -75,5 +76,3 @@ install(DIRECTORY can/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/can FILES_MA
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/owt-hil/config)
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
-# The repository stands alone: test data listed with source and license, no path outside it.
-add_test(NAME data_manifest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-data)

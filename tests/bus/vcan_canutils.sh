@@ -4,7 +4,7 @@
 # with BRS, remote), frames cansend writes are what we receive, and the error paths
 # (missing interface, interface down, FD on a classic-MTU interface) give clear messages.
 source "$(dirname "$0")/vcan_common.sh"
-probe=$1/src/bus/owt_bus_probe
+probe=$1/tests/bus/owt_bus_probe
 [[ -x $probe ]] || probe=$1/owt_bus_probe
 tmp=$(mktemp -d)
 # The FD flags digit after "##" carries CANFD_FDF (4) where the kernel (>= 6.x) and

@@ -1,0 +1,35 @@
+# app: the owt-hil program end to end (src/app).
+# The table of hostile inputs (issue 13): >= 100 malformed configurations, tables, DBCs,
+# logs, command lines and output paths, each with its exit status, a phrase of its message
+# and no output left half-written (tests/app/malformed.py; -v lists every row).
+add_test(NAME app_malformed COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/malformed.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_malformed PROPERTIES TIMEOUT 900)
+# dbc show/encode/decode against can-utils formats, python-can's ASC writer and csv (issue 19)
+add_test(NAME app_dbc_cli COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dbc_cli.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_dbc_cli PROPERTIES TIMEOUT 300)
+# --help on every subcommand, help CMD, --version from project(VERSION) (issue 19)
+add_test(NAME app_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:owt-hil>
+         $<TARGET_FILE:owt-ctl> ${OWT_SOURCE_DIR})
+# one row per line of issue 19's "found" list (done rows must pass, open rows must still fail)
+add_test(NAME app_found19 COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/found19.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_found19 PROPERTIES TIMEOUT 300)
+# owt-hil sweep (issue 17): aggregation against closed forms (rainflow DEL of a sine and of the
+# ASTM E1049 example, Rayleigh weights, a lifetime DEL by hand), and the 12-case table with
+# --jobs 1 / --jobs 2 / case by case, bit for bit (tests/app/sweep.sh)
+owt_test(app_sweep_agg test_sweep_agg.c LIBS owt_analysis owt_core)
+target_sources(test_app_sweep_agg PRIVATE ${OWT_SOURCE_DIR}/src/app/app_sweep.c)
+add_test(NAME app_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:owt-hil>
+         ${OWT_SOURCE_DIR})
+set_tests_properties(app_sweep PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# the in-process closed loop equals the two-process lock-step run over vcan0 (issue 17)
+owt_vcan_test(app_sweep_vcan ${CMAKE_CURRENT_SOURCE_DIR}/sweep_vcan.sh COUNT 1 TIMEOUT 900)
+# --slurm on a one-node cluster started from a temporary folder (munged, slurmctld, slurmd):
+# the array + afterok aggregation equals --jobs 2 byte for byte; skipped without Slurm/MUNGE
+add_test(NAME app_sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm.sh
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_sweep_slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+# SIGINT/SIGTERM of sim and wind leave no .part (issue 17)
+add_test(NAME app_signal_part COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_part.sh $<TARGET_FILE:owt-hil>)

@@ -1,0 +1,45 @@
+# bus: the transports (src/bus) and the emulator runtime on top of them (src/runtime).
+
+# Unit tests on the loopback backend and with injected syscall failures (run on the host,
+# also under ASan); the private header is reachable from the test sources.
+owt_test(bus_loop test_bus_loop.c LIBS owt_bus)
+owt_test(bus_sys test_bus_sys.c LIBS owt_bus)
+target_include_directories(test_bus_sys PRIVATE ${OWT_SOURCE_DIR}/src/bus)
+
+# Real vcan through tools/vcan-run: the project's SocketCAN code against can-utils.
+add_executable(owt_bus_probe bus_probe.c)
+target_link_libraries(owt_bus_probe PRIVATE owt_bus)
+owt_vcan_test(bus_vcan_canutils ${CMAKE_CURRENT_SOURCE_DIR}/vcan_canutils.sh COUNT 2 TIMEOUT 300)
+
+# The emulator runtime (src/runtime) on the loopback backend with the toy plant.
+owt_test(emu test_emu.c LIBS owt_runtime)
+owt_test(emu_sat test_emu_sat.c LIBS owt_runtime)
+owt_test(emu_owt test_emu_owt.c LIBS owt_runtime)
+owt_test(rt test_rt.c LIBS owt_runtime)
+owt_test(emu_alloc test_emu_alloc.c LIBS owt_runtime)
+target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
+
+# owt-hil run on vcan with can-utils as the peer
+owt_vcan_test(bus_vcan_emu ${CMAKE_CURRENT_SOURCE_DIR}/vcan_emu.sh COUNT 1 TIMEOUT 600)
+# saturation is data: counted, warned once, exit 3, status bit; the issue's case fits (issue 19)
+owt_vcan_test(bus_vcan_saturation ${CMAKE_CURRENT_SOURCE_DIR}/vcan_saturation.sh COUNT 1 TIMEOUT 900)
+# owt-hil monitor under tmux in the guest: every message at its cycle's rate (issue 19)
+owt_vcan_test(bus_vcan_monitor ${CMAKE_CURRENT_SOURCE_DIR}/vcan_monitor.sh COUNT 1 TIMEOUT 600)
+# every mapped signal of both matrices holds the extremes of every shipped case (issue 19)
+add_test(NAME bus_signal_ranges COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/signal_ranges.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+owt_vcan_test(bus_vcan_lockstep ${CMAKE_CURRENT_SOURCE_DIR}/vcan_lockstep.sh COUNT 1 TIMEOUT 900)
+# lock-step under a 100 000-frame flood with owt-ctl: retries, exact frame accounting,
+# the same closed loop as without the flood (issue 13)
+owt_vcan_test(bus_vcan_flood ${CMAKE_CURRENT_SOURCE_DIR}/vcan_flood.sh COUNT 1 TIMEOUT 900)
+# hostile command lines and signals: durations under a tick, a signal during start-up,
+# a diverging model (issue 13)
+owt_vcan_test(bus_vcan_hostile ${CMAKE_CURRENT_SOURCE_DIR}/vcan_hostile.sh COUNT 1 TIMEOUT 600)
+
+# 60 s of real time at 1 kHz in the guest (reports the histogram): opt-in, not in the
+# default suite (-DOWT_RT_LONG=ON; label slow, so the sanitizer pass skips it too).
+option(OWT_RT_LONG "Register the 60 s real-time vcan test" OFF)
+if(OWT_RT_LONG)
+  owt_vcan_test(bus_vcan_rt_long ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rt_long.sh COUNT 1 TIMEOUT 900)
+  set_tests_properties(bus_vcan_rt_long PROPERTIES LABELS "vcan;slow")
+endif()

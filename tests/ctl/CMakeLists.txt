@@ -1,0 +1,25 @@
+# ctl: the control laws and the controller's side of the bus (src/ctl).
+owt_test(ctl_laws test_ctl.c LIBS owt_ctl owt_core)
+# The bus side against the real emulator runtime on the loopback backend (the bus area's toy
+# plant, test DBC and mapping from tests/bus).
+owt_test(ctl_link test_link.c LIBS owt_ctl owt_runtime owt_bus owt_can owt_core)
+# lock-step over a lossy loopback bus: retries, duplicates, bit-identical outputs
+owt_test(ctl_link_loss test_link_loss.c LIBS owt_ctl owt_runtime owt_bus owt_can owt_core)
+
+# The DISCON host (owt/discon.h) with the test controller library it is tested with.
+add_library(discon_test SHARED discon_test_lib.c)
+target_link_libraries(discon_test PRIVATE ${MATH_LIB})
+set_target_properties(discon_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      C_VISIBILITY_PRESET hidden)
+owt_test(discon test_discon.c LIBS owt_discon owt_core)
+target_compile_definitions(test_discon PRIVATE DISCON_TEST_LIB="$<TARGET_FILE:discon_test>")
+add_dependencies(test_discon discon_test)
+# owt-hil sim --discon with the test library: settling at 15 m/s, the controller period,
+# warning and failure modes (safe state, exit 1)
+add_test(NAME discon_sim COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discon_sim.sh
+         $<TARGET_FILE:owt-hil> $<TARGET_FILE:discon_test>)
+set_tests_properties(discon_sim PROPERTIES TIMEOUT 600
+  ENVIRONMENT "OWT_DATA_ROOT=${OWT_SOURCE_DIR}")
+# vcan: owt-discon in lock-step, bit-identical with sim --discon (classic and FD), resim,
+# the failure mode's safe state (tests/ctl/vcan_discon.sh), one guest boot
+owt_vcan_test(ctl_vcan_discon ${CMAKE_CURRENT_SOURCE_DIR}/vcan_discon.sh COUNT 1 TIMEOUT 900)

@@ -1,0 +1,15 @@
+# ops: the closed loop of owt-hil and owt-ctl, experiments, replay (src/app, src/ctl).
+# The experiment file, metrics and report of `owt-hil experiment` (src/app/app_experiment.c).
+owt_test(ops_experiment test_experiment.c LIBS owt_ctl owt_analysis owt_core)
+target_sources(test_ops_experiment PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experiment.c)
+# vcan: closed loop over the bus, resim (match and divergence), canplayer + python-can on our
+# logs, owt-hil replay of the shared logs (tests/ops/closed_loop.sh), one guest boot.
+owt_vcan_test(ops_closed_loop ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.sh COUNT 2 TIMEOUT 900)
+# vcan: the damper matrix (--quick: off/passive/active, parked rotor in 30 m/s turbulence,
+# the reduction asserted from metrics.csv) and the lock-step free decay, one guest boot.
+owt_vcan_test(ops_experiment_damper ${CMAKE_CURRENT_SOURCE_DIR}/experiment.sh COUNT 1 TIMEOUT 1500)
+# owt-hil replay of a log whose third line is malformed: exit 2, and (under ASan) no leak of
+# the frames read before it (issue 13, item 12)
+add_test(NAME ops_replay_bad_log
+  COMMAND bash -c "\"$0\" replay \"$1\" --bus vcan0 --backend loop; test $? -eq 2"
+          $<TARGET_FILE:owt-hil> ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad.log)

@@ -4,4 +4,3 @@ owt_library(struct SOURCES model.c model_cfg.c modal.c sim.c soil.c wave.c
   LIBS owt_aero owt_core SUNDIALS::arkode_shared SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   PkgConfig::LAPACKE PkgConfig::FFTW3)
-target_compile_definitions(owt_struct PUBLIC OWT_HAVE_AERO=1)

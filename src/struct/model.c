@@ -907,9 +907,6 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
     m->aero_held = 0;
     m->aero_gen++;
     if (l->aero) {
-#ifndef OWT_HAVE_AERO
-        return OWT_E_UNSUPPORTED;
-#else
         if (!m->p.rotor)
             return OWT_E_CONFIG;
         size_t n = owt_aero_n_elements(l->aero);
@@ -926,7 +923,6 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
             m->phif_d1_el[e] = d1 / m->L_blade_m;
             m->phie_el[e] = owt_model_shape(m->p.edge_shape_coef, h, NULL, NULL);
         }
-#endif
     }
     return 0;
 }
@@ -1072,11 +1068,7 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
         m->aout.pn_Npm[j] = m->pn[j];
         m->aout.pt_Npm[j] = m->pt[j];
     }
-#ifdef OWT_HAVE_AERO
     int rc = owt_aero_loads(m->loads.aero, &ai, &m->aout);
-#else
-    int rc = OWT_E_UNSUPPORTED;
-#endif
     m->aero_valid = rc == 0;
     if (rc == 0)
         aero_sums(m);
@@ -1298,12 +1290,8 @@ int owt_model_aero_per_step(const struct owt_model *m)
 
 void owt_model_set_aero_exact(struct owt_model *m, int exact)
 {
-#ifdef OWT_HAVE_AERO
     if (m->loads.aero)
         owt_aero_set_exact(m->loads.aero, exact);
-#else
-    (void)exact;
-#endif
     m->aero_held = 0;
     m->aero_gen++; /* the memo and the held loads are of the other mode */
 }

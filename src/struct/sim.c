@@ -11,10 +11,8 @@
 #include "owt/model.h"
 #include "owt/soil.h"
 #include "owt/wave.h"
-#ifdef OWT_HAVE_AERO
 #include "owt/aero.h"
 #include "owt/pitch.h"
-#endif
 
 #define DEG (M_PI / 180.0)
 #define RPM (2.0 * M_PI / 60.0)
@@ -32,10 +30,8 @@ struct owt_sim {
     struct owt_integ_opts iopts;
     struct owt_soil *soil;
     struct owt_wave *wave;
-#ifdef OWT_HAVE_AERO
     struct owt_aero *aero;
     struct owt_pitch pitch;
-#endif
     int use_aero;
     int aero_per_step;         /* simulation.aero_coupling: per_step (1) or per_stage (0) */
     int torque_cmd_seen;       /* a generator torque came from the bus: stop using the law */
@@ -83,9 +79,7 @@ void owt_sim_free(struct owt_sim **ps)
     struct owt_sim *s = *ps;
     owt_integ_free(&s->integ);
     owt_model_free(&s->model);
-#ifdef OWT_HAVE_AERO
     owt_aero_free(&s->aero);
-#endif
     free(s->soil);
     free(s->wave);
     free(s);
@@ -208,7 +202,6 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     s->pitch0_rad = pitch_deg * DEG;
     s->use_aero = use_aero;
     s->aero_per_step = coupling == 0;
-#ifdef OWT_HAVE_AERO
     if (use_aero) {
         const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
         if (!an) {
@@ -235,17 +228,6 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
         if (owt_cfg_child(root, "wind"))
             owt_cfg_mark_used(owt_cfg_child(root, "wind"));
     }
-#else
-    if (use_aero) {
-        rc = owt_cfg_error(sn, d, "use_aero: this build has no aerodynamics (src/aero)");
-        goto fail;
-    }
-    if (owt_cfg_child(root, "aero"))
-        owt_cfg_mark_used(owt_cfg_child(root, "aero"));
-    if (owt_cfg_child(root, "wind"))
-        owt_cfg_mark_used(owt_cfg_child(root, "wind"));
-    (void)sched_wind;
-#endif
     if ((rc = owt_model_create(mp, &s->model, d)))
         goto fail;
     /* soil */
@@ -336,9 +318,7 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     }
     s->omega1_radps = omega1;
     L.omega1_radps = omega1;
-#ifdef OWT_HAVE_AERO
     L.aero = s->aero;
-#endif
     if ((rc = owt_model_set_loads(s->model, &L))) {
         owt_diag_set(d, rc, "model", 0, "cannot attach the loads");
         goto fail;
@@ -365,10 +345,8 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     }
     for (size_t i = 0; i < s->nx; i++)
         s->x0[i] += dx0[i]; /* offsets from the equilibrium (or from rest) */
-#ifdef OWT_HAVE_AERO
     if (start_static && s->aero)
         owt_aero_reset(s->aero); /* the solve's calls leave no history: reset replays it */
-#endif
     memcpy(s->x, s->x0, s->nx * sizeof *s->x);
     if ((rc = owt_integ_create(&s->iopts, s->nx, rhs_cb, s->model, 0.0, s->x, &s->integ))) {
         owt_diag_set(d, rc, "integrator", 0, "cannot create integrator '%s'", integ);
@@ -395,10 +373,8 @@ int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out)
     out->gen_speed_radps = out->rotor_speed_radps;
     out->gen_power_mech_W = out->gen_torque_Nm * out->gen_speed_radps;
     double eff = 1.0;
-#ifdef OWT_HAVE_AERO
     if (s->aero)
         eff = owt_aero_gen_efficiency_ratio(s->aero);
-#endif
     out->gen_power_elec_W = eff * out->gen_power_mech_W;
     out->nacelle_wind_mps = out->hub_wind_mps;
     out->nacelle_wind_dir_rad = 0.0; /* the wind field blows along the rotor axis, no yaw */
@@ -416,10 +392,8 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
             s->in.gen_torque_Nm = cmd->gen_torque_Nm;
             s->torque_cmd_seen = 1;
         }
-#ifdef OWT_HAVE_AERO
         if ((cmd->flags & OWT_CMD_PITCH) && s->use_aero)
             owt_pitch_command(&s->pitch, cmd->pitch_cmd_rad);
-#endif
         if ((cmd->flags & OWT_CMD_PITCH) && !s->use_aero)
             for (int j = 0; j < 3; j++)
                 s->in.pitch_rad[j] = cmd->pitch_cmd_rad[j];
@@ -427,7 +401,6 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
     /* sample-and-hold at the start of the step */
     s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 0);
     s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 1);
-#ifdef OWT_HAVE_AERO
     if (s->use_aero) {
         for (int j = 0; j < 3; j++)
             s->in.pitch_rad[j] = s->pitch.pos_rad[j];
@@ -437,7 +410,6 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
             s->in.gen_torque_Nm = owt_aero_gen_torque_Nm(s->aero, w);
         }
     }
-#endif
     owt_model_set_input(s->model, &s->in);
     const double t1 = (double)(s->step + 1) * s->dt_s;
     int rc;
@@ -470,7 +442,6 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
         if ((rc = owt_integ_advance(s->integ, t1, s->x)))
             return rc;
     }
-#ifdef OWT_HAVE_AERO
     if (s->use_aero) {
         if ((rc = owt_pitch_step(&s->pitch, s->dt_s)))
             return rc;
@@ -480,7 +451,6 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
             s->in.pitch_rad[j] = s->pitch.pos_rad[j];
         owt_model_set_input(s->model, &s->in);
     }
-#endif
     s->t_s = t1;
     s->step++;
     if (held && (rc = owt_model_update_aero(s->model, s->t_s, s->x)))
@@ -500,12 +470,10 @@ int owt_sim_reset(struct owt_sim *s)
     s->torque_cmd_seen = 0;
     for (int j = 0; j < 3; j++)
         s->in.pitch_rad[j] = s->pitch0_rad;
-#ifdef OWT_HAVE_AERO
     if (s->use_aero) {
         owt_pitch_init(&s->pitch, &s->pitch.p, s->pitch0_rad);
         owt_aero_reset(s->aero); /* warm start and twist: a replay is bit-identical */
     }
-#endif
     owt_model_set_input(s->model, &s->in);
     owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step); /* drops held loads */
     return owt_integ_reset(s->integ, 0.0, s->x);

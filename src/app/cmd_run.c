@@ -45,6 +45,7 @@ static void usage(FILE *f)
             "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
             "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
             "                   [--lockstep-retries N] [--lockstep-timeout-s S] [-q]\n"
+            "       owt-hil run --check-map [--config FILE] [--bus-config FILE] [--period-ms P]\n"
             "  --config      turbine configuration (default config/default.yaml)\n"
             "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
             "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
@@ -58,6 +59,8 @@ static void usage(FILE *f)
             "                --afap: simulation.duration_s, which must then be > 0)\n"
             "  --lockstep-retries N    stop when one step is re-requested more than N times\n"
             "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n"
+            "  --check-map   check the bus configuration, DBC and mapping against the tick (no\n"
+            "                bus, no model) and exit: 0 ok, 2 with file:line: reason\n"
             "  -q            no status line (on a terminal, stderr shows one, updated every second)\n"
             "Exit status: 0 done, 1 runtime failure, 2 bad usage or input, 3 done but a model\n"
             "output was sent clamped to its DBC range (warned at its first time, counted per\n"
@@ -68,7 +71,7 @@ struct run_args {
     struct app_struct_args s;
     const char *bus, *bus_config, *log;
     int fd, mode, fifo;   /* mode -1: from bus.yaml */
-    int quiet;
+    int quiet, check_map;
     double period_ms, watchdog_s, ls_timeout_s, ls_retries;
     size_t n_faults;
     const char *faults[OWT_EMU_MAX_FAULTS];
@@ -114,6 +117,8 @@ static int parse(struct run_args *a, int argc, char **argv)
             a->fd = 1;
         } else if (!strcmp(o, "-q") || !strcmp(o, "--quiet")) {
             a->quiet = 1;
+        } else if (!strcmp(o, "--check-map")) {
+            a->check_map = 1;
         } else if (!strcmp(o, "--lockstep")) {
             a->mode = OWT_EMU_LOCKSTEP;
         } else if (!strcmp(o, "--realtime")) {
@@ -162,7 +167,7 @@ static int parse(struct run_args *a, int argc, char **argv)
             return -1;
         }
     }
-    if (!a->bus) {
+    if (!a->bus && !a->check_map) {
         fprintf(stderr, "owt-hil run: --bus IFACE is required\n");
         return -1;
     }
@@ -242,7 +247,10 @@ static int steps_for(const struct run_args *a, const struct run_ctx *c,
     return 0;
 }
 
-/* Everything before the loop. Returns 0, 1 (runtime failure) or 2 (bad input). */
+enum { RUN_CHECKED = 10 }; /* --check-map: the checks passed, nothing was built */
+
+/* Everything before the loop. Returns 0, 1 (runtime failure), 2 (bad input) or
+ * RUN_CHECKED. */
 static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p,
                  uint64_t *max_steps)
 {
@@ -309,6 +317,13 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
             return report("configuration", &d, rc), 2;
         if ((rc = owt_emu_check_map(c->dbc, owt_cfg_root(c->map), &cp, &d)) < 0)
             return report("mapping", &d, rc), rc == OWT_E_NOMEM ? 1 : 2;
+        if (a->check_map) {
+            const struct owt_cfg_node *mr = owt_cfg_root(c->map);
+            printf("mapping ok: %s against %s at a %g ms tick: %zu TX and %zu RX messages\n",
+                   map_path, dbc_path, cp.period_s * 1e3, owt_cfg_len(owt_cfg_child(mr, "tx")),
+                   owt_cfg_len(owt_cfg_child(mr, "rx")));
+            return RUN_CHECKED;
+        }
     }
     if ((rc = app_struct_build(&a->s, "run", &c->turbine, &c->sim)) != 0)
         return rc;
@@ -449,6 +464,10 @@ int cmd_run(int argc, char **argv)
     struct owt_emu_params p;
     uint64_t max_steps = 0;
     int status = setup(&a, &c, &p, &max_steps);
+    if (status == RUN_CHECKED) {
+        ctx_free(&c);
+        return 0;
+    }
     if (status) {
         ctx_free(&c);
         if (run_stop)

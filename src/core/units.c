@@ -2,6 +2,7 @@
 #include "owt/units.h"
 
 #include <string.h>
+#include <strings.h>
 
 #include "owt/err.h"
 
@@ -57,5 +58,19 @@ int owt_unit_factor(const char *quantity, const char *dbc_unit, double *k)
             *k = units[i].k;
             return 0;
         }
+    /* words, not prefixed symbols (mN and MN differ): any case */
+    if (!strcmp(si, "radps") && !strcasecmp(dbc_unit, "rpm")) {
+        *k = 30.0 / PI_;
+        return 0;
+    }
+    if (!strcmp(si, "rad") && (!strcasecmp(dbc_unit, "deg") || !strcasecmp(dbc_unit, "degree") ||
+                               !strcasecmp(dbc_unit, "degrees"))) {
+        *k = DEG_PER_RAD;
+        return 0;
+    }
+    if (!strcmp(si, "radps") && !strcasecmp(dbc_unit, "deg/s")) {
+        *k = DEG_PER_RAD;
+        return 0;
+    }
     return OWT_E_UNIT;
 }

@@ -127,9 +127,28 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
         const char *sname = owt_cfg_key_at(sigs, i);
         const struct owt_cfg_node *v = owt_cfg_item(sigs, i);
         const char *qname = owt_cfg_scalar(v);
+        double factor = 0; /* {quantity: Q, factor: K}: K DBC units per SI unit, given */
+        if (!qname && owt_cfg_kind(v) == OWT_CFG_MAP) {
+            rc = owt_cfg_get_string(v, "quantity", OWT_CFG_REQUIRED, NULL, &qname, d);
+            if (rc < 0)
+                return rc;
+            /* `factor` is the DBC's word (physical per raw), so it has no unit suffix: read
+             * here, not through owt_cfg_get_double's suffix rule */
+            const struct owt_cfg_node *fn = owt_cfg_child(v, "factor");
+            if (fn) {
+                const char *ft = owt_cfg_scalar(fn);
+                char *end = NULL;
+                errno = 0;
+                factor = ft ? strtod(ft, &end) : 0;
+                if (!ft || errno || end == ft || *end || !(factor != 0 && isfinite(factor)))
+                    return owt_cfg_error(fn, d, "signal '%s': factor must be a finite number other "
+                                         "than 0 (DBC units per SI unit)", sname);
+            }
+        }
         owt_cfg_mark_used(v);
         if (!qname)
-            return owt_cfg_error(v, d, "signal '%s': expected a quantity name", sname);
+            return owt_cfg_error(v, d, "signal '%s': expected a quantity name or {quantity: Q, "
+                                 "factor: K}", sname);
         struct emu_sig *es = &em->sig[em->nsig];
         es->sig = owt_dbc_find_signal(em->m, sname);
         if (!es->sig)
@@ -145,7 +164,9 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
         if (es->q < 0)
             return owt_cfg_error(v, d, "'%s' is not a %s (see docs/bus.md)", qname,
                                  is_tx ? "model output or status quantity" : "command input");
-        if (owt_unit_factor(qname, es->sig->unit, &es->k) < 0)
+        if (factor != 0)
+            es->k = factor;
+        else if (owt_unit_factor(qname, es->sig->unit, &es->k) < 0)
             return owt_cfg_error(v, d, "signal '%s' is in '%s', which does not convert to the "
                                  "SI unit of '%s'", sname, es->sig->unit, qname);
         es->lo = -INFINITY;

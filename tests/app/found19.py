@@ -204,11 +204,28 @@ def cycle_checked_early():
 
 def check_map():
     rc, out, err = hil("run", "--check-map")
-    return rc == 0, out + err
+    rc2, out2, err2 = hil("run", "--check-map", "--config", "config/paper/paper.yaml", "--bus-config",
+                          "config/bus.yaml")
+    return (rc == 0 and "mapping ok" in out and rc2 == 2 and "busmap.yaml:" in err2
+            and "not a whole number of 50 ms ticks" in err2), out + err + err2
 
 
 def unit_aliases():
-    return False, "needs run --check-map to be checked without a bus"
+    """A firmware's DBC in degree sign, deg, rPm, and an explicit factor: in the mapping."""
+    dbc = write("units.dbc", 'VERSION ""\nBU_: EMU CTL\n'
+                'BO_ 512 A: 8 EMU\n SG_ Az : 0|16@1+ (0.01,0) [0|360] "\u00b0" CTL\n'
+                ' SG_ P1 : 16|16@1+ (0.01,0) [0|100] "deg" CTL\n'
+                ' SG_ Spd : 32|16@1+ (0.01,0) [0|20] "rPm" CTL\n'
+                ' SG_ Odd : 48|16@1+ (1,0) [0|60000] "furlong" CTL\n'
+                'BA_DEF_ BO_ "GenMsgCycleTime" INT 0 10000;\nBA_ "GenMsgCycleTime" BO_ 512 10;\n', "w")
+    m = write("units_map.yaml", "tx:\n  - message: A\n    signals: {Az: rotor_azimuth_rad, P1: \"pitch_rad[0]\", "
+              "Spd: rotor_speed_radps, Odd: {quantity: tower_base_moment_fa_Nm, factor: 1.0e-5}}\n")
+    b = write("units_bus.yaml", "dbc: %s\nbusmap: %s\nmode: afap\nperiod_s: 0.01\n" % (dbc, m))
+    rc, out, err = hil("run", "--check-map", "--bus-config", b)
+    m2 = write("units_map2.yaml", "tx:\n  - message: A\n    signals: {Odd: tower_base_moment_fa_Nm}\n")
+    b2 = write("units_bus2.yaml", "dbc: %s\nbusmap: %s\nmode: afap\nperiod_s: 0.01\n" % (dbc, m2))
+    rc2, _, err2 = hil("run", "--check-map", "--bus-config", b2)
+    return rc == 0 and rc2 == 2 and "furlong" in err2, out + err + err2
 
 
 def quantities_listed():
@@ -256,10 +273,10 @@ ROWS = [
     ("dbc show --help, help run, --version", "ok", cli_help_conventions),
     ("run/replay/owt-ctl options in --help but not in the docs", "open", docs_options),
     ("replay -v does nothing", "open", replay_v),
-    ("run --config config/paper/paper.yaml: missing config/paper/bus.yaml", "open", paper_bus_config),
+    ("run --config config/paper/paper.yaml: missing config/paper/bus.yaml", "ok", paper_bus_config),
     ("cycle 10 ms vs 50 ms ticks found 13 s into start-up", "ok", cycle_checked_early),
-    ("a mapping cannot be checked without a bus", "open", check_map),
-    ("deg sign and RPM refused as units", "open", unit_aliases),
+    ("a mapping cannot be checked without a bus", "ok", check_map),
+    ("deg sign and RPM refused as units", "ok", unit_aliases),
     ("the mappable quantities only in src/bus/emu_map.c", "ok", quantities_listed),
     ("analyze makes no plots", "open", analyze_plot),
     ("plot-spectra renders underscores as subscripts", "open", plot_spectra_subscripts),

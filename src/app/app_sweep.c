@@ -53,6 +53,8 @@ static int ctl_parse(const char *s)
         return SW_CTL_NONE;
     if (!strcmp(s, "owt-ctl"))
         return SW_CTL_REF;
+    if (!strcmp(s, "discon"))
+        return SW_CTL_DISCON;
     return -1;
 }
 
@@ -179,7 +181,7 @@ static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_l
             if ((int)k == cctl) {
                 if ((c->controller = ctl_parse(v)) < 0) {
                     rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
-                                      "controller: want none or owt-ctl");
+                                      "controller: want none, owt-ctl or discon");
                     break;
                 }
             } else {
@@ -224,7 +226,7 @@ static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct o
     if (!rc)
         rc = owt_cfg_get_string(o, "controller", OWT_CFG_OPTIONAL, NULL, &ctl, d);
     if (!rc && ctl && (x->controller = ctl_parse(ctl)) < 0)
-        rc = owt_cfg_error(owt_cfg_child(o, "controller"), d, "controller: want none or owt-ctl");
+        rc = owt_cfg_error(owt_cfg_child(o, "controller"), d, "controller: want none, owt-ctl or discon");
     if (!rc)
         rc = load_list(owt_cfg_child(o, "set"), x->set, &x->n_set, d);
     if (!rc)
@@ -407,10 +409,16 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         rc = owt_cfg_get_path(w, "controller_config", OWT_CFG_REQUIRED, s->ctl_config, sizeof s->ctl_config, d);
     if (!rc && owt_cfg_child(w, "bus_config"))
         rc = owt_cfg_get_path(w, "bus_config", OWT_CFG_REQUIRED, s->bus_config, sizeof s->bus_config, d);
+    if (!rc && owt_cfg_child(w, "discon_library"))
+        rc = owt_cfg_get_path(w, "discon_library", OWT_CFG_REQUIRED, s->discon_lib, sizeof s->discon_lib, d);
+    if (!rc && owt_cfg_child(w, "discon_infile"))
+        rc = owt_cfg_get_path(w, "discon_infile", OWT_CFG_REQUIRED, s->discon_infile, sizeof s->discon_infile, d);
+    if (!rc)
+        rc = owt_cfg_get_double(w, "discon_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &s->discon_dt_s, d);
     if (!rc)
         rc = owt_cfg_get_string(w, "controller", OWT_CFG_OPTIONAL, "none", &ctl, d);
     if (!rc && (s->controller = ctl_parse(ctl)) < 0)
-        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d, "controller: want none or owt-ctl");
+        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d, "controller: want none, owt-ctl or discon");
     if (!rc)
         rc = owt_cfg_get_double(w, "duration_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->duration_s, d);
     if (!rc)
@@ -465,6 +473,10 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         rc = expand(s, f, nf, common, fac, d);
     if (!rc)
         rc = owt_cfg_check_unused(cfg, d);
+    for (size_t i = 0; !rc && i < s->n_cases; i++)
+        if (s->cases[i].controller == SW_CTL_DISCON && (!s->discon_lib[0] || !s->discon_infile[0]))
+            rc = owt_cfg_error(w, d, "case %s: controller discon needs discon_library and "
+                               "discon_infile", s->cases[i].label);
 out:
     owt_cfg_free(&cfg);
     free(common);

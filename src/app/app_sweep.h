@@ -21,7 +21,7 @@ struct owt_cfg_node;
 #define SW_MAX_FACTORS 8
 #define SW_MAX_LEVELS 32
 
-enum sw_controller { SW_CTL_NONE = 0, SW_CTL_REF = 1 };
+enum sw_controller { SW_CTL_NONE = 0, SW_CTL_REF = 1, SW_CTL_DISCON = 2 };
 
 struct sw_case {
     char label[SW_NAME];              /* folder name under cases/ */
@@ -36,6 +36,8 @@ struct sw_spec {
     char path[SW_PATH];               /* the sweep file as given */
     char title[SW_SET];
     char emu_config[SW_PATH], ctl_config[SW_PATH], bus_config[SW_PATH];
+    char discon_lib[SW_PATH], discon_infile[SW_PATH]; /* controller discon (owt/discon.h) */
+    double discon_dt_s;               /* <= 0: the plant step */
     int controller;                   /* default of the cases */
     double duration_s, dt_s, settle_s; /* duration/dt <= 0: the configuration's */
     double mean_speed_mps;            /* IEC class annual mean wind speed V_ave */

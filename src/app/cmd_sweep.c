@@ -344,6 +344,9 @@ static int run_bus(const struct sw_case_files *cf, const char *iface, const char
     return rc ? diag_fail(cf->log, &d, rc, 1) : 0;
 }
 
+static const char *x_discon_lib, *x_discon_in; /* the sweep's DISCON controller */
+static double x_discon_dt;
+
 static int write_command(const struct sw_case_files *cf, const struct sw_args *x, size_t i,
                          int controller, const char *dbc, const char *map, double dur, double dt)
 {
@@ -360,6 +363,12 @@ static int write_command(const struct sw_case_files *cf, const struct sw_args *x
             file, i, out, x->bus ? " --bus " : "", x->bus ? x->bus : "");
     if (controller == SW_CTL_NONE) {
         fprintf(o.f, "# the same from this folder alone:\n%s sim --config %s --out DIR\n", exe, cf->yaml);
+    } else if (controller == SW_CTL_DISCON) {
+        fprintf(o.f, "# the same from this folder alone:\n%s sim --config %s --out DIR --discon %s "
+                     "--discon-infile %s", exe, cf->yaml, x_discon_lib, x_discon_in);
+        if (x_discon_dt > 0)
+            fprintf(o.f, " --discon-dt %.17g", x_discon_dt);
+        fputc('\n', o.f);
     } else {
         fprintf(o.f, "# the same as two processes on a bus (lock-step):\n"
                      "%s run --lockstep --bus vcan0 --config %s --bus-config %s --duration %.9g "
@@ -426,7 +435,10 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     double dur = cfg_num(eff, "simulation.duration_s"), dt = cfg_num(eff, "simulation.dt_s");
     owt_cfg_free(&eff);
     char dbc[SW_PATH] = "", map[SW_PATH] = "";
-    if (c->controller != SW_CTL_NONE) {
+    x_discon_lib = s->discon_lib;
+    x_discon_in = s->discon_infile;
+    x_discon_dt = s->discon_dt_s;
+    if (c->controller == SW_CTL_REF) {
         snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the controller", i, c->label);
         if ((rc = effective(s->ctl_config, c->ctl_set, c->n_ctl_set, cf.ctl, comment, NULL, &d)))
             return diag_fail(c->label, &d, rc, 2);
@@ -448,6 +460,17 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
         char *av[] = {"sim", "--config", cf.yaml, "--out", cf.dir, "--force", NULL};
         fflush(stdout);
         st = cmd_sim(6, av);
+    } else if (c->controller == SW_CTL_DISCON) {
+        /* the DISCON host's own in-process loop (app_discon.c), as `owt-hil sim --discon` */
+        char ddt[64];
+        snprintf(ddt, sizeof ddt, "%.17g", s->discon_dt_s);
+        char *av[] = {"sim", "--config", cf.yaml, "--out", cf.dir, "--force", "--discon",
+                      (char *)s->discon_lib, "--discon-infile", (char *)s->discon_infile,
+                      "--discon-dt", ddt, NULL};
+        if (!(s->discon_dt_s > 0))
+            av[10] = NULL; /* the plant step */
+        fflush(stdout);
+        st = cmd_sim(s->discon_dt_s > 0 ? 12 : 10, av);
     } else if (x->bus) {
         st = run_bus(&cf, x->bus, dbc, map, dur, dt);
     } else {
@@ -455,7 +478,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     }
     if (st)
         return st;
-    if (c->controller != SW_CTL_NONE) { /* the emulator's frames decoded, in both paths */
+    if (c->controller == SW_CTL_REF) { /* the emulator's frames decoded, in both paths */
         size_t rows;
         if ((rc = exp_log_to_csv(cf.log, dbc, map, dt, cf.bus_csv, &rows, &d)))
             return diag_fail(cf.log, &d, rc, 1);

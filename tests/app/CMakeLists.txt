@@ -33,3 +33,7 @@ add_test(NAME app_sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slu
 set_tests_properties(app_sweep_slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # SIGINT/SIGTERM of sim and wind leave no .part (issue 17)
 add_test(NAME app_signal_part COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_part.sh $<TARGET_FILE:owt-hil>)
+# controller: discon (the DISCON host of issue 16) in a sweep: --jobs independent, case.yaml re-run
+add_test(NAME app_sweep_discon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_discon.sh
+         $<TARGET_FILE:owt-hil> $<TARGET_FILE:discon_test>)
+set_tests_properties(app_sweep_discon PROPERTIES TIMEOUT 600)

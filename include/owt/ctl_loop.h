@@ -39,12 +39,12 @@ struct owt_ctl_law {
 void owt_ctl_loop_law_ref(struct owt_ctl *c, struct owt_ctl_law *law);
 
 struct owt_ctl_loop_setup {
-    const struct owt_dbc *dbc;          /* borrowed; outlives the loop */
-    const struct owt_cfg_node *busmap;  /* the mapping document's root; read at create */
+    const struct owt_dbc *dbc;            /* borrowed; outlives the loop */
+    const struct owt_cfg_node *busmap;    /* the mapping document's root; read at create */
     const struct owt_cfg_node *constants; /* ctl.constants (may be NULL) */
-    const struct owt_plant *plant;      /* borrowed */
-    struct owt_emu_params params;       /* mode is forced to OWT_EMU_LOCKSTEP */
-    struct owt_ctl_law law;             /* law.step NULL: no controller (no frames sent) */
+    const struct owt_plant *plant;        /* borrowed */
+    struct owt_emu_params params;         /* mode is forced to OWT_EMU_LOCKSTEP */
+    struct owt_ctl_law law;               /* law.step NULL: no controller (no frames sent) */
 };
 
 struct owt_ctl_loop;

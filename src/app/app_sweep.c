@@ -25,7 +25,7 @@ const double sw_del_m[SW_N_M] = {3.0, 4.0, 10.0};
 
 struct sw_level { /* one level of a factor: a name and its overrides */
     char name[SW_NAME];
-    int controller;                   /* -1: not given */
+    int controller; /* -1: not given */
     size_t n_set, n_ctl_set;
     char set[SW_MAX_SETS][SW_SET];
     char ctl_set[SW_MAX_SETS][SW_SET];
@@ -187,7 +187,8 @@ static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_l
             } else {
                 char a[SW_SET];
                 if (snprintf(a, sizeof a, "%s=%s", col, v) >= (int)sizeof a) {
-                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r), "cell too long");
+                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
+                                      "cell too long");
                     break;
                 }
                 if (!strncmp(col, "ctl.", 4))
@@ -202,7 +203,8 @@ static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_l
             size_t gl = strlen(group);
             if (snprintf(group + gl, sizeof group - gl, "%s%s", gl ? "-" : "", lv) >=
                 (int)(sizeof group - gl)) {
-                rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r), "case group too long");
+                rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
+                                  "case group too long");
                 break;
             }
         }
@@ -226,7 +228,8 @@ static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct o
     if (!rc)
         rc = owt_cfg_get_string(o, "controller", OWT_CFG_OPTIONAL, NULL, &ctl, d);
     if (!rc && ctl && (x->controller = ctl_parse(ctl)) < 0)
-        rc = owt_cfg_error(owt_cfg_child(o, "controller"), d, "controller: want none, owt-ctl or discon");
+        rc = owt_cfg_error(owt_cfg_child(o, "controller"), d,
+                           "controller: want none, owt-ctl or discon");
     if (!rc)
         rc = load_list(owt_cfg_child(o, "set"), x->set, &x->n_set, d);
     if (!rc)
@@ -253,7 +256,8 @@ static int load_factor(const struct owt_cfg_node *f, const struct sw_spec *s, st
     snprintf(x->name, sizeof x->name, "%s", name);
     if ((rc = owt_cfg_get_string(f, "key", OWT_CFG_OPTIONAL, NULL, &key, d)))
         return rc;
-    const struct owt_cfg_node *vals = owt_cfg_child(f, "values"), *opts = owt_cfg_child(f, "options");
+    const struct owt_cfg_node *vals = owt_cfg_child(f, "values"),
+                              *opts = owt_cfg_child(f, "options");
     if (!!key != !!vals || !!vals == !!opts)
         return owt_cfg_error(f, d, "a factor has either key and values, or options");
     if (key && strlen(key) >= SW_NAME)
@@ -404,21 +408,27 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
     if (!rc)
         rc = copy_s(w, s->title, sizeof s->title, title, d);
     if (!rc && owt_cfg_child(w, "emulator_config"))
-        rc = owt_cfg_get_path(w, "emulator_config", OWT_CFG_REQUIRED, s->emu_config, sizeof s->emu_config, d);
+        rc = owt_cfg_get_path(w, "emulator_config", OWT_CFG_REQUIRED, s->emu_config,
+                              sizeof s->emu_config, d);
     if (!rc && owt_cfg_child(w, "controller_config"))
-        rc = owt_cfg_get_path(w, "controller_config", OWT_CFG_REQUIRED, s->ctl_config, sizeof s->ctl_config, d);
+        rc = owt_cfg_get_path(w, "controller_config", OWT_CFG_REQUIRED, s->ctl_config,
+                              sizeof s->ctl_config, d);
     if (!rc && owt_cfg_child(w, "bus_config"))
-        rc = owt_cfg_get_path(w, "bus_config", OWT_CFG_REQUIRED, s->bus_config, sizeof s->bus_config, d);
+        rc = owt_cfg_get_path(w, "bus_config", OWT_CFG_REQUIRED, s->bus_config,
+                              sizeof s->bus_config, d);
     if (!rc && owt_cfg_child(w, "discon_library"))
-        rc = owt_cfg_get_path(w, "discon_library", OWT_CFG_REQUIRED, s->discon_lib, sizeof s->discon_lib, d);
+        rc = owt_cfg_get_path(w, "discon_library", OWT_CFG_REQUIRED, s->discon_lib,
+                              sizeof s->discon_lib, d);
     if (!rc && owt_cfg_child(w, "discon_infile"))
-        rc = owt_cfg_get_path(w, "discon_infile", OWT_CFG_REQUIRED, s->discon_infile, sizeof s->discon_infile, d);
+        rc = owt_cfg_get_path(w, "discon_infile", OWT_CFG_REQUIRED, s->discon_infile,
+                              sizeof s->discon_infile, d);
     if (!rc)
         rc = owt_cfg_get_double(w, "discon_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &s->discon_dt_s, d);
     if (!rc)
         rc = owt_cfg_get_string(w, "controller", OWT_CFG_OPTIONAL, "none", &ctl, d);
     if (!rc && (s->controller = ctl_parse(ctl)) < 0)
-        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d, "controller: want none, owt-ctl or discon");
+        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d,
+                           "controller: want none, owt-ctl or discon");
     if (!rc)
         rc = owt_cfg_get_double(w, "duration_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->duration_s, d);
     if (!rc)
@@ -428,8 +438,10 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
     if (!rc)
         rc = owt_cfg_get_string(w, "iec_class", OWT_CFG_OPTIONAL, NULL, &cls, d);
     if (!rc && cls) { /* IEC 61400-1 table 1: V_ave = 0.2 V_ref, V_ref 50 / 42.5 / 37.5 m/s */
-        s->mean_speed_mps = !strcmp(cls, "I") ? 10.0 : !strcmp(cls, "II") ? 8.5
-                          : !strcmp(cls, "III") ? 7.5 : -1;
+        s->mean_speed_mps = !strcmp(cls, "I")     ? 10.0
+                            : !strcmp(cls, "II")  ? 8.5
+                            : !strcmp(cls, "III") ? 7.5
+                                                  : -1;
         if (s->mean_speed_mps < 0)
             rc = owt_cfg_error(owt_cfg_child(w, "iec_class"), d, "iec_class: want I, II or III");
     }
@@ -450,7 +462,8 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         rc = load_list(owt_cfg_child(w, "ctl_set"), common->ctl_set, &common->n_ctl_set, d);
     if (rc)
         goto out;
-    const struct owt_cfg_node *cases = owt_cfg_child(w, "cases"), *fac = owt_cfg_child(w, "factors");
+    const struct owt_cfg_node *cases = owt_cfg_child(w, "cases"),
+                              *fac = owt_cfg_child(w, "factors");
     if (!!cases == !!fac) {
         rc = owt_cfg_error(w, d, "want either 'cases: TABLE.csv' or 'factors:'");
         goto out;
@@ -475,8 +488,10 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         rc = owt_cfg_check_unused(cfg, d);
     for (size_t i = 0; !rc && i < s->n_cases; i++)
         if (s->cases[i].controller == SW_CTL_DISCON && (!s->discon_lib[0] || !s->discon_infile[0]))
-            rc = owt_cfg_error(w, d, "case %s: controller discon needs discon_library and "
-                               "discon_infile", s->cases[i].label);
+            rc = owt_cfg_error(w, d,
+                               "case %s: controller discon needs discon_library and "
+                               "discon_infile",
+                               s->cases[i].label);
 out:
     owt_cfg_free(&cfg);
     free(common);
@@ -587,8 +602,7 @@ int sw_cfg_write(FILE *f, const struct owt_cfg_node *n)
 
 /* ------------------------------------------------------------------- metrics ---- */
 
-int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m,
-                        struct owt_diag *d)
+int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m, struct owt_diag *d)
 {
     struct owt_csv *t = NULL;
     int rc = owt_csv_load(csv, &t, d);
@@ -637,7 +651,8 @@ int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m,
     return rc;
 }
 
-static const char *const stat_names[4 + SW_N_M] = {"mean", "std", "min", "max", "del3", "del4", "del10"};
+static const char *const stat_names[4 + SW_N_M] = {"mean", "std",  "min",  "max",
+                                                   "del3", "del4", "del10"};
 
 void sw_metrics_header(FILE *f)
 {
@@ -654,7 +669,8 @@ void sw_metrics_row(FILE *f, const struct sw_metrics *m)
             m->duration_s);
     for (size_t c = 0; c < SW_N_CHANNELS; c++) {
         const struct sw_channel_metrics *cm = &m->ch[c];
-        double v[4 + SW_N_M] = {cm->mean, cm->std, cm->min, cm->max, cm->del[0], cm->del[1], cm->del[2]};
+        double v[4 + SW_N_M] = {cm->mean,   cm->std,    cm->min,   cm->max,
+                                cm->del[0], cm->del[1], cm->del[2]};
         for (size_t k = 0; k < 4 + SW_N_M; k++)
             if (cm->present)
                 fprintf(f, ",%.9g", v[k]);
@@ -811,7 +827,8 @@ static int read_run(const char *dir, struct sw_run *r, struct owt_diag *d)
     if (!rc)
         snprintf(r->title, sizeof r->title, "%s", title);
     if (!rc)
-        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_REQUIRED, 0, 0.1, 100, &r->mean_speed_mps, d);
+        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_REQUIRED, 0, 0.1, 100,
+                                &r->mean_speed_mps, d);
     r->n = owt_cfg_len(l);
     r->label = calloc(r->n ? r->n : 1, sizeof *r->label);
     if (!rc && !r->label)
@@ -849,10 +866,12 @@ static void plot_channel(const char *dir, size_t c, const struct sw_metrics *m, 
     if (owt_out_open(&o, gp, OWT_OUT_FORCE, NULL))
         return;
     fprintf(o.f, "set terminal pngcairo size 800,500 noenhanced\nset output '%s'\n", png);
-    fprintf(o.f, "set xlabel 'hub wind speed (m/s)'\nset ylabel 'DEL m=4, 1 Hz (%s)'\n", sw_channels[c]);
+    fprintf(o.f, "set xlabel 'hub wind speed (m/s)'\nset ylabel 'DEL m=4, 1 Hz (%s)'\n",
+            sw_channels[c]);
     fprintf(o.f, "set key outside right\nset grid\nplot ");
     for (size_t g = 0; g < ng; g++)
-        fprintf(o.f, "%s'%s' index %zu with linespoints title '%s'", g ? ", " : "", dat, g, groups[g]);
+        fprintf(o.f, "%s'%s' index %zu with linespoints title '%s'", g ? ", " : "", dat, g,
+                groups[g]);
     fprintf(o.f, "\n");
     if (owt_out_commit(&o, NULL))
         return;
@@ -868,7 +887,7 @@ int sw_aggregate(const char *dir, struct owt_diag *d)
     memset(&r, 0, sizeof r);
     int rc = read_run(dir, &r, d);
     struct sw_metrics *m = rc ? NULL : calloc(r.n ? r.n : 1, sizeof *m);
-    char (*groups)[SW_NAME] = rc ? NULL : calloc(r.n ? r.n : 1, sizeof *groups);
+    char(*groups)[SW_NAME] = rc ? NULL : calloc(r.n ? r.n : 1, sizeof *groups);
     double *sp = rc ? NULL : calloc(2 * (r.n ? r.n : 1), sizeof *sp);
     size_t ng = 0;
     char p[SW_PATH + 64];
@@ -908,11 +927,13 @@ int sw_aggregate(const char *dir, struct owt_diag *d)
     if (!rc) {
         FILE *rp = orp.f;
         fprintf(ol.f, "group,channel,m,cases,del_life_1Hz,del_20y_1e7\n");
-        fprintf(rp, "# %s\n\n%zu cases, %zu groups; lifetime DELs weighted by the IEC 61400-1 "
-                    "Rayleigh distribution of V_ave = %.4g m/s (docs/sweeps.md).\n\n",
+        fprintf(rp,
+                "# %s\n\n%zu cases, %zu groups; lifetime DELs weighted by the IEC 61400-1 "
+                "Rayleigh distribution of V_ave = %.4g m/s (docs/sweeps.md).\n\n",
                 r.title, r.n, ng, r.mean_speed_mps);
-        fprintf(rp, "## Lifetime damage-equivalent loads (1 Hz equivalent; 20 years at N_eq = 1e7)\n\n"
-                    "| group | channel | m | DEL 1 Hz | DEL 20 y, 1e7 |\n|---|---|---|---|---|\n");
+        fprintf(rp,
+                "## Lifetime damage-equivalent loads (1 Hz equivalent; 20 years at N_eq = 1e7)\n\n"
+                "| group | channel | m | DEL 1 Hz | DEL 20 y, 1e7 |\n|---|---|---|---|---|\n");
         for (size_t g = 0; g < ng && !rc; g++)
             for (size_t c = 0; c < SW_N_CHANNELS && !rc; c++)
                 for (size_t k = 0; k < SW_N_M && !rc; k++) {
@@ -926,24 +947,29 @@ int sw_aggregate(const char *dir, struct owt_diag *d)
                     if (!n)
                         continue;
                     double life;
-                    if ((rc = sw_lifetime_del(sp, sp + r.n, n, sw_del_m[k], r.mean_speed_mps, &life))) {
-                        owt_diag_set(d, rc, p, 0, "group %s: wind speeds not usable for the "
-                                     "Rayleigh bins", groups[g]);
+                    if ((rc = sw_lifetime_del(sp, sp + r.n, n, sw_del_m[k], r.mean_speed_mps,
+                                              &life))) {
+                        owt_diag_set(d, rc, p, 0,
+                                     "group %s: wind speeds not usable for the "
+                                     "Rayleigh bins",
+                                     groups[g]);
                         break;
                     }
                     /* 20 years of 1 Hz cycles expressed as 1e7 cycles: (T 1 Hz / 1e7)^(1/m) */
                     double life_1e7 = life * pow(20.0 * 365.25 * 86400.0 / 1e7, 1.0 / sw_del_m[k]);
-                    fprintf(ol.f, "%s,%s,%g,%zu,%.9g,%.9g\n", groups[g], sw_channels[c], sw_del_m[k],
-                            n, life, life_1e7);
+                    fprintf(ol.f, "%s,%s,%g,%zu,%.9g,%.9g\n", groups[g], sw_channels[c],
+                            sw_del_m[k], n, life, life_1e7);
                     fprintf(rp, "| %s | %s | %g | %.4g | %.4g |\n", groups[g], sw_channels[c],
                             sw_del_m[k], life, life_1e7);
                 }
         fprintf(rp, "\nBlade-root moments are not outputs of the plant (owt/quantities.h): not "
                     "reported.\n\n## Cases (m = 4 DELs, 1 Hz)\n\n| case | group | speed (m/s) | "
-                    "seed | tower base fa | mudline fa | nacelle accel fa |\n|---|---|---|---|---|---|---|\n");
+                    "seed | tower base fa | mudline fa | nacelle accel fa "
+                    "|\n|---|---|---|---|---|---|---|\n");
         for (size_t i = 0; i < r.n; i++)
             fprintf(rp, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g |\n", m[i].label, m[i].group,
-                    m[i].speed_mps, m[i].seed, m[i].ch[0].del[1], m[i].ch[2].del[1], m[i].ch[4].del[1]);
+                    m[i].speed_mps, m[i].seed, m[i].ch[0].del[1], m[i].ch[2].del[1],
+                    m[i].ch[4].del[1]);
         fprintf(rp, "\n## DEL vs wind speed\n\n");
         snprintf(p, sizeof p, "%s/plots", dir);
         if (!rc && (mkdir(p, 0777) == 0 || errno == EEXIST))

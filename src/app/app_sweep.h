@@ -24,23 +24,23 @@ struct owt_cfg_node;
 enum sw_controller { SW_CTL_NONE = 0, SW_CTL_REF = 1, SW_CTL_DISCON = 2 };
 
 struct sw_case {
-    char label[SW_NAME];              /* folder name under cases/ */
-    char group[SW_NAME];              /* the factors other than speed and seed ("all") */
-    int controller;                   /* enum sw_controller */
+    char label[SW_NAME]; /* folder name under cases/ */
+    char group[SW_NAME]; /* the factors other than speed and seed ("all") */
+    int controller;      /* enum sw_controller */
     size_t n_set, n_ctl_set;
-    char (*set)[SW_SET];              /* emulator overrides, in order (common first) */
-    char (*ctl_set)[SW_SET];          /* controller overrides */
+    char (*set)[SW_SET];     /* emulator overrides, in order (common first) */
+    char (*ctl_set)[SW_SET]; /* controller overrides */
 };
 
 struct sw_spec {
-    char path[SW_PATH];               /* the sweep file as given */
+    char path[SW_PATH]; /* the sweep file as given */
     char title[SW_SET];
     char emu_config[SW_PATH], ctl_config[SW_PATH], bus_config[SW_PATH];
     char discon_lib[SW_PATH], discon_infile[SW_PATH]; /* controller discon (owt/discon.h) */
-    double discon_dt_s;               /* <= 0: the plant step */
-    int controller;                   /* default of the cases */
-    double duration_s, dt_s, settle_s; /* duration/dt <= 0: the configuration's */
-    double mean_speed_mps;            /* IEC class annual mean wind speed V_ave */
+    double discon_dt_s;                               /* <= 0: the plant step */
+    int controller;                                   /* default of the cases */
+    double duration_s, dt_s, settle_s;                /* duration/dt <= 0: the configuration's */
+    double mean_speed_mps;                            /* IEC class annual mean wind speed V_ave */
     char speed_key[SW_NAME], seed_key[SW_NAME];
     size_t n_cases;
     struct sw_case *cases;
@@ -65,7 +65,7 @@ extern const double sw_del_m[SW_N_M];                /* Woehler exponents 3, 4, 
 struct sw_channel_metrics {
     int present;
     double mean, std, min, max;
-    double del[SW_N_M];               /* 1 Hz equivalent ranges, N_eq = (n - 1) dt */
+    double del[SW_N_M]; /* 1 Hz equivalent ranges, N_eq = (n - 1) dt */
 };
 
 struct sw_metrics {
@@ -76,8 +76,7 @@ struct sw_metrics {
 };
 
 /* Metrics of a time series (first column t_s, uniform step) from settle_s on. */
-int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m,
-                        struct owt_diag *d);
+int sw_metrics_from_csv(const char *csv, double settle_s, struct sw_metrics *m, struct owt_diag *d);
 /* One case's metrics file: a header and one row (write), and back (read). */
 int sw_metrics_write(const char *path, const struct sw_metrics *m);
 int sw_metrics_read(const char *path, struct sw_metrics *m, struct owt_diag *d);
@@ -85,7 +84,7 @@ void sw_metrics_header(FILE *f);
 void sw_metrics_row(FILE *f, const struct sw_metrics *m);
 
 /* ---- aggregation ---- */
-/* IEC 61400-1 (ed. 4, 6.3.2.1, eq. 9) Rayleigh CDF of the hub-height 10-min mean speed:
+/* IEC 61400-1 (normal wind conditions) Rayleigh CDF of the hub-height 10-min mean speed:
  * P(V < v) = 1 - exp(-pi (v / (2 V_ave))^2). */
 double sw_rayleigh_cdf(double v_mps, double mean_mps);
 /* Weights of n sorted distinct speeds: bin i spans the midpoints to its neighbours (the
@@ -95,8 +94,8 @@ int sw_rayleigh_weights(const double *speed_mps, size_t n, double mean_mps, doub
 /* Lifetime (1 Hz equivalent) DEL of one group and channel:
  *     DEL_life = ( sum_b w_b (1/n_b) sum_{s in b} DEL_{b,s}^m )^(1/m)
  * speeds[i], dels[i] of n cases; the bins are the distinct speeds. */
-int sw_lifetime_del(const double *speed_mps, const double *del, size_t n, double m,
-                    double mean_mps, double *del_life);
+int sw_lifetime_del(const double *speed_mps, const double *del, size_t n, double m, double mean_mps,
+                    double *del_life);
 
 /* Read every case's metrics under dir (cases/<label>/metrics.csv, in spec order) and write
  * dir/metrics.csv, dir/lifetime.csv, dir/report.md and (with gnuplot) dir/plots/. */

@@ -32,7 +32,8 @@
 #include "owt/rt.h"
 #include "owt/simulator.h"
 
-const char cmd_sweep_summary[] = "run a design-load-case sweep (in process, on --jobs workers, or on Slurm) and aggregate DELs";
+const char cmd_sweep_summary[] =
+    "run a design-load-case sweep (in process, on --jobs workers, or on Slurm) and aggregate DELs";
 
 int cmd_sweep(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
@@ -45,22 +46,23 @@ struct sw_args {
 
 static void sw_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-hil sweep FILE [--jobs N] [--out DIR] [--force] [--bus IFACE]\n"
-            "       owt-hil sweep FILE --case-index I [--out DIR] [--force] [--bus IFACE]\n"
-            "       owt-hil sweep FILE --slurm [--out DIR] [--partition P] [--time T] [--array-max K]\n"
-            "       owt-hil sweep --aggregate DIR\n"
-            "  FILE: a sweep (YAML, `sweep:` with factors or a case table) or a CSV case table\n"
-            "  (docs/sweeps.md). Each case gets DIR/cases/NAME/ (case.yaml, command.txt, time\n"
-            "  series, metrics.csv); then DIR/metrics.csv, lifetime.csv, report.md, plots/.\n"
-            "  --jobs N       N worker processes (default 1); results do not depend on N\n"
-            "  --out DIR      default out/sweep; created, or must be empty unless --force\n"
-            "  --case-index I run case I only (what a Slurm array task runs)\n"
-            "  --bus IFACE    cases with a controller run as owt-hil run + owt-ctl on IFACE\n"
-            "                 (lock-step, two processes; one case at a time)\n"
-            "  --slurm        write DIR/slurm/*.sbatch, submit the array (sbatch, or $OWT_SBATCH)\n"
-            "                 and the aggregation with --dependency=afterok\n"
-            "  --aggregate DIR  aggregate the cases of an earlier run\n");
+    fprintf(
+        f,
+        "usage: owt-hil sweep FILE [--jobs N] [--out DIR] [--force] [--bus IFACE]\n"
+        "       owt-hil sweep FILE --case-index I [--out DIR] [--force] [--bus IFACE]\n"
+        "       owt-hil sweep FILE --slurm [--out DIR] [--partition P] [--time T] [--array-max K]\n"
+        "       owt-hil sweep --aggregate DIR\n"
+        "  FILE: a sweep (YAML, `sweep:` with factors or a case table) or a CSV case table\n"
+        "  (docs/sweeps.md). Each case gets DIR/cases/NAME/ (case.yaml, command.txt, time\n"
+        "  series, metrics.csv); then DIR/metrics.csv, lifetime.csv, report.md, plots/.\n"
+        "  --jobs N       N worker processes (default 1); results do not depend on N\n"
+        "  --out DIR      default out/sweep; created, or must be empty unless --force\n"
+        "  --case-index I run case I only (what a Slurm array task runs)\n"
+        "  --bus IFACE    cases with a controller run as owt-hil run + owt-ctl on IFACE\n"
+        "                 (lock-step, two processes; one case at a time)\n"
+        "  --slurm        write DIR/slurm/*.sbatch, submit the array (sbatch, or $OWT_SBATCH)\n"
+        "                 and the aggregation with --dependency=afterok\n"
+        "  --aggregate DIR  aggregate the cases of an earlier run\n");
 }
 
 static void self_exe(char *buf, size_t size)
@@ -253,7 +255,8 @@ static int run_inproc(const struct sw_case_files *cf, char *dbc_path, char *map_
     if (!rc)
         rc = owt_cfg_check_unused(ctlc, &d);
     if (!rc)
-        rc = owt_emu_logger_open(owt_ctl_loop_emu(loop), cf->log, NULL, "loop", OWT_OUT_FORCE, &lg, &d);
+        rc = owt_emu_logger_open(owt_ctl_loop_emu(loop), cf->log, NULL, "loop", OWT_OUT_FORCE, &lg,
+                                 &d);
     struct owt_out o;
     memset(&o, 0, sizeof o);
     if (!rc)
@@ -270,6 +273,11 @@ static int run_inproc(const struct sw_case_files *cf, char *dbc_path, char *map_
     }
     owt_ctl_loop_finish(loop);
     int lrc = owt_emu_logger_stop(&lg);
+    if (owt_emu_saturated_count(owt_ctl_loop_emu(loop)))
+        fprintf(stderr,
+                "owt-hil sweep: %s: warning: %zu model output signals were sent saturated "
+                "(clamped to their DBC range), as owt-hil run reports with exit 3\n",
+                cf->dir, owt_emu_saturated_count(owt_ctl_loop_emu(loop)));
     if (rc || lrc) {
         /* the rows up to the last finite state are kept, as `owt-hil sim` keeps them */
         owt_out_commit(&o, NULL);
@@ -313,12 +321,30 @@ static int run_bus(const struct sw_case_files *cf, const char *iface, const char
     snprintf(dt, sizeof dt, "%.9g", dt_s);
     snprintf(eout, sizeof eout, "%s/emu.out", cf->dir);
     snprintf(cout, sizeof cout, "%s/ctl.out", cf->dir);
-    char *ev[] = {hil, "run", "--bus", (char *)iface, "--lockstep", "--config", (char *)cf->yaml,
-                  "--bus-config", (char *)cf->bus, "--duration", dur, "--log", (char *)cf->log,
-                  "--force", NULL};
-    char *cv[] = {ctl, "--bus", (char *)iface, "--lockstep", "--steps", steps, "--dt", dt,
-                  "--config", (char *)cf->ctl, "--dbc", (char *)dbc_path, "--map", (char *)map_path,
-                  "--csv", (char *)cf->ctl_csv, "--force", NULL};
+    char *ev[] = {hil,
+                  "run",
+                  "--bus",
+                  (char *)iface,
+                  "--lockstep",
+                  "--config",
+                  (char *)cf->yaml,
+                  "--bus-config",
+                  (char *)cf->bus,
+                  "--duration",
+                  dur,
+                  "--log",
+                  (char *)cf->log,
+                  "--force",
+                  NULL};
+    char *cv[] = {ctl,           "--bus",
+                  (char *)iface, "--lockstep",
+                  "--steps",     steps,
+                  "--dt",        dt,
+                  "--config",    (char *)cf->ctl,
+                  "--dbc",       (char *)dbc_path,
+                  "--map",       (char *)map_path,
+                  "--csv",       (char *)cf->ctl_csv,
+                  "--force",     NULL};
     pid_t pe = spawn(ev, eout);
     if (pe < 0)
         return 1;
@@ -332,6 +358,11 @@ static int run_bus(const struct sw_case_files *cf, const char *iface, const char
     if (sc)
         kill(pe, SIGTERM);
     int se = wait_status(pe);
+    if (se == 3) { /* done; some outputs went out clamped to their DBC range (emu.out) */
+        fprintf(stderr, "owt-hil sweep: %s: warning: model outputs were sent saturated (see %s)\n",
+                cf->dir, eout);
+        se = 0;
+    }
     if (sc || se) {
         fprintf(stderr, "owt-hil sweep: %s: owt-ctl exit %d (%s), owt-hil run exit %d (%s)\n",
                 cf->dir, sc, cout, se, eout);
@@ -359,22 +390,29 @@ static int write_command(const struct sw_case_files *cf, const struct sw_args *x
         snprintf(file, sizeof file, "%s", x->file);
     if (!realpath(x->out, out))
         snprintf(out, sizeof out, "%s", x->out);
-    fprintf(o.f, "# this case, as the sweep ran it:\n%s sweep %s --case-index %zu --out %s%s%s\n", exe,
-            file, i, out, x->bus ? " --bus " : "", x->bus ? x->bus : "");
+    fprintf(o.f, "# this case, as the sweep ran it:\n%s sweep %s --case-index %zu --out %s%s%s\n",
+            exe, file, i, out, x->bus ? " --bus " : "", x->bus ? x->bus : "");
     if (controller == SW_CTL_NONE) {
-        fprintf(o.f, "# the same from this folder alone:\n%s sim --config %s --out DIR\n", exe, cf->yaml);
+        fprintf(o.f, "# the same from this folder alone:\n%s sim --config %s --out DIR\n", exe,
+                cf->yaml);
     } else if (controller == SW_CTL_DISCON) {
-        fprintf(o.f, "# the same from this folder alone:\n%s sim --config %s --out DIR --discon %s "
-                     "--discon-infile %s", exe, cf->yaml, x_discon_lib, x_discon_in);
+        fprintf(o.f,
+                "# the same from this folder alone:\n%s sim --config %s --out DIR --discon %s "
+                "--discon-infile %s",
+                exe, cf->yaml, x_discon_lib, x_discon_in);
         if (x_discon_dt > 0)
             fprintf(o.f, " --discon-dt %.17g", x_discon_dt);
         fputc('\n', o.f);
     } else {
-        fprintf(o.f, "# the same as two processes on a bus (lock-step):\n"
-                     "%s run --lockstep --bus vcan0 --config %s --bus-config %s --duration %.9g "
-                     "--log emu.log &\n", exe, cf->yaml, cf->bus, dur);
-        fprintf(o.f, "%.*sowt-ctl --lockstep --bus vcan0 --steps %llu --dt %.9g --config %s --dbc %s "
-                     "--map %s\n", (int)(strrchr(exe, '/') ? strrchr(exe, '/') - exe + 1 : 0), exe,
+        fprintf(o.f,
+                "# the same as two processes on a bus (lock-step):\n"
+                "%s run --lockstep --bus vcan0 --config %s --bus-config %s --duration %.9g "
+                "--log emu.log &\n",
+                exe, cf->yaml, cf->bus, dur);
+        fprintf(o.f,
+                "%.*sowt-ctl --lockstep --bus vcan0 --steps %llu --dt %.9g --config %s --dbc %s "
+                "--map %s\n",
+                (int)(strrchr(exe, '/') ? strrchr(exe, '/') - exe + 1 : 0), exe,
                 (unsigned long long)llround(dur / dt), dt, cf->ctl, dbc, map);
     }
     return owt_out_commit(&o, NULL) ? 1 : 0;
@@ -407,7 +445,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     F(ctl_csv, "ctl.csv");
 #undef F
     /* the sweep's step and duration first, then the case's overrides */
-    char (*sets)[SW_SET] = calloc(c->n_set + 2, sizeof *sets);
+    char(*sets)[SW_SET] = calloc(c->n_set + 2, sizeof *sets);
     if (!sets)
         return 1;
     size_t ns = 0;
@@ -439,16 +477,19 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     x_discon_in = s->discon_infile;
     x_discon_dt = s->discon_dt_s;
     if (c->controller == SW_CTL_REF) {
-        snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the controller", i, c->label);
+        snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the controller", i,
+                 c->label);
         if ((rc = effective(s->ctl_config, c->ctl_set, c->n_ctl_set, cf.ctl, comment, NULL, &d)))
             return diag_fail(c->label, &d, rc, 2);
-        snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the bus settings", i, c->label);
+        snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the bus settings", i,
+                 c->label);
         struct owt_cfg *bc = NULL;
         if ((rc = effective(s->bus_config, NULL, 0, cf.bus, comment, &bc, &d)))
             return diag_fail(c->label, &d, rc, 2);
         rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, dbc, sizeof dbc, &d);
         if (!rc)
-            rc = owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, map, sizeof map, &d);
+            rc =
+                owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, map, sizeof map, &d);
         owt_cfg_free(&bc);
         if (rc)
             return diag_fail(cf.bus, &d, rc, 2);
@@ -464,9 +505,19 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
         /* the DISCON host's own in-process loop (app_discon.c), as `owt-hil sim --discon` */
         char ddt[64];
         snprintf(ddt, sizeof ddt, "%.17g", s->discon_dt_s);
-        char *av[] = {"sim", "--config", cf.yaml, "--out", cf.dir, "--force", "--discon",
-                      (char *)s->discon_lib, "--discon-infile", (char *)s->discon_infile,
-                      "--discon-dt", ddt, NULL};
+        char *av[] = {"sim",
+                      "--config",
+                      cf.yaml,
+                      "--out",
+                      cf.dir,
+                      "--force",
+                      "--discon",
+                      (char *)s->discon_lib,
+                      "--discon-infile",
+                      (char *)s->discon_infile,
+                      "--discon-dt",
+                      ddt,
+                      NULL};
         if (!(s->discon_dt_s > 0))
             av[10] = NULL; /* the plant step */
         fflush(stdout);
@@ -501,7 +552,8 @@ static int write_run(const struct sw_spec *s, const char *out, unsigned flags)
     int rc = owt_out_open(&o, p, flags, NULL);
     if (rc)
         return rc;
-    fprintf(o.f, "# written by owt-hil sweep; read by owt-hil sweep --aggregate\nsweep_run:\n  title: ");
+    fprintf(o.f,
+            "# written by owt-hil sweep; read by owt-hil sweep --aggregate\nsweep_run:\n  title: ");
     char t[SW_SET];
     size_t k = 0;
     for (const char *c = s->title; *c && k + 1 < sizeof t; c++)
@@ -541,7 +593,8 @@ static int run_all(const struct sw_spec *s, const struct sw_args *x)
             char idx[32], lp[SW_PATH + 160];
             snprintf(idx, sizeof idx, "%zu", next);
             snprintf(lp, sizeof lp, "%s/%s.log", logs, s->cases[next].label);
-            char *av[12] = {exe, "sweep", (char *)x->file, "--case-index", idx, "--out", (char *)x->out};
+            char *av[12] = {exe, "sweep", (char *)x->file, "--case-index",
+                            idx, "--out", (char *)x->out};
             int ac = 7;
             if (x->force)
                 av[ac++] = "--force";
@@ -583,8 +636,8 @@ static int run_all(const struct sw_spec *s, const struct sw_args *x)
         }
         double el = now_s() - t0, eta = el / (double)done * (double)(n - done);
         if (tty)
-            fprintf(stderr, "\r[%zu/%zu] %zu running, %zu failed, %.0f s elapsed, ETA %.0f s   ", done,
-                    n, running, failed, el, eta);
+            fprintf(stderr, "\r[%zu/%zu] %zu running, %zu failed, %.0f s elapsed, ETA %.0f s   ",
+                    done, n, running, failed, el, eta);
         else
             fprintf(stderr, "[%zu/%zu] %s %s (%.1f s elapsed, ETA %.0f s)\n", done, n,
                     s->cases[i].label, code ? "FAILED" : "done", el, eta);
@@ -657,17 +710,23 @@ static int submit(const struct sw_spec *s, const struct sw_args *x)
     fprintf(o.f, "#!/bin/sh\n#SBATCH --job-name=owt-sweep\n#SBATCH --array=0-%zu", s->n_cases - 1);
     if (x->array_max > 0)
         fprintf(o.f, "%%%ld", x->array_max);
-    fprintf(o.f, "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output='%s/case-%%a.out'\n", dir);
+    fprintf(o.f,
+            "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output='%s/case-%%a.out'\n",
+            dir);
     if (x->partition)
         fprintf(o.f, "#SBATCH --partition=%s\n", x->partition);
     if (x->time_limit)
         fprintf(o.f, "#SBATCH --time=%s\n", x->time_limit);
-    fprintf(o.f, "# one case per array task; the shared folder is the only contract\n"
-                 "exec '%s' sweep '%s' --out '%s' --case-index \"$SLURM_ARRAY_TASK_ID\"\n", exe, file, out);
+    fprintf(o.f,
+            "# one case per array task; the shared folder is the only contract\n"
+            "exec '%s' sweep '%s' --out '%s' --case-index \"$SLURM_ARRAY_TASK_ID\"\n",
+            exe, file, out);
     if (owt_out_commit(&o, NULL) || owt_out_open(&o, p2, OWT_OUT_FORCE, NULL))
         return 1;
-    fprintf(o.f, "#!/bin/sh\n#SBATCH --job-name=owt-sweep-aggregate\n#SBATCH --ntasks=1\n"
-                 "#SBATCH --output='%s/aggregate.out'\n", dir);
+    fprintf(o.f,
+            "#!/bin/sh\n#SBATCH --job-name=owt-sweep-aggregate\n#SBATCH --ntasks=1\n"
+            "#SBATCH --output='%s/aggregate.out'\n",
+            dir);
     if (x->partition)
         fprintf(o.f, "#SBATCH --partition=%s\n", x->partition);
     if (x->time_limit)
@@ -685,7 +744,9 @@ static int submit(const struct sw_spec *s, const struct sw_args *x)
     snprintf(dep, sizeof dep, "--dependency=afterok:%s", id1);
     char *a2[] = {(char *)sb, "--parsable", dep, p2, NULL};
     if (sbatch(a2, id2, sizeof id2))
-        return fprintf(stderr, "owt-hil sweep: %s %s failed (array job %s is queued)\n", sb, p2, id1), 1;
+        return fprintf(stderr, "owt-hil sweep: %s %s failed (array job %s is queued)\n", sb, p2,
+                       id1),
+               1;
     printf("cases: job %s (array 0-%zu)\naggregate: job %s (afterok:%s)\nresults: %s/metrics.csv\n",
            id1, s->n_cases - 1, id2, id1, out);
     return 0;

@@ -64,8 +64,11 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
         free(l);
         return owt_diag_set(d, rc, "loop", 0, "loop bus: cannot open");
     }
-    struct owt_emu_setup es = {.dbc = s->dbc, .busmap = s->busmap, .bus = l->emu_bus,
-                               .plant = s->plant, .params = s->params};
+    struct owt_emu_setup es = {.dbc = s->dbc,
+                               .busmap = s->busmap,
+                               .bus = l->emu_bus,
+                               .plant = s->plant,
+                               .params = s->params};
     es.params.mode = OWT_EMU_LOCKSTEP;
     if ((rc = owt_emu_create(&es, &l->emu, d)) < 0)
         goto fail;
@@ -82,7 +85,8 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
     l->hb_every = 1;
     const struct owt_dbc_message *hb = owt_dbc_find_message(s->dbc, "CtlHeartbeat");
     if (hb && hb->cycle_time_ms > 0)
-        l->hb_every = (unsigned)fmax(1.0, floor(hb->cycle_time_ms * 1e-3 / s->params.period_s + 1e-9));
+        l->hb_every =
+            (unsigned)fmax(1.0, floor(hb->cycle_time_ms * 1e-3 / s->params.period_s + 1e-9));
     *out = l;
     return 0;
 fail:

@@ -114,7 +114,8 @@ int main(void)
         double w8 = p8 / (p8 + p12), w12 = p12 / (p8 + p12);
         double want = pow(w8 * pow(1e7, 4) + w12 * (pow(2e7, 4) + pow(3e7, 4)) / 2, 0.25), got;
         CHECK_OK(sw_lifetime_del(sp, del, 3, 4.0, 10.0, &got));
-        printf("lifetime DEL of 3 cases: %.9g (by hand %.9g; w8 %.6f, w12 %.6f)\n", got, want, w8, w12);
+        printf("lifetime DEL of 3 cases: %.9g (by hand %.9g; w8 %.6f, w12 %.6f)\n", got, want, w8,
+               w12);
         CHECK_REL(got, want, 1e-13);
         /* one speed: the mean damage of the seeds */
         const double s1[2] = {11, 11}, d1[2] = {1, 2};

@@ -17,6 +17,16 @@ add_test(NAME aero_parked_sim COMMAND $<TARGET_FILE:owt-hil> sim --config ${OWT_
          --set wind.dt_s=0.1 --set wind.turb_seed=1 --set wind.hub_speed_mps=30
          --set simulation.rotor_speed_rpm=0 --set simulation.pitch_deg=84
          --set simulation.soil_omega1_radps=0.86582 --force --out ${CMAKE_BINARY_DIR}/aero_parked_sim)
+# its output folder left over from an earlier (interrupted) run must not fail it: the setup
+# leaves a stale summary.json and timeseries.csv.part there, the check after it finds both
+# replaced (issue 17)
+add_test(NAME aero_parked_sim_leftover COMMAND sh -c "mkdir -p \"$0\" && echo stale > \"$0/summary.json\" && echo stale > \"$0/timeseries.csv.part\""
+         ${CMAKE_BINARY_DIR}/aero_parked_sim)
+add_test(NAME aero_parked_sim_replaced COMMAND sh -c "grep -q duration_s \"$0/summary.json\" && test ! -e \"$0/timeseries.csv.part\" && tail -n 1 \"$0/timeseries.csv\" | grep -q '^60[,.]'"
+         ${CMAKE_BINARY_DIR}/aero_parked_sim)
+set_tests_properties(aero_parked_sim_leftover PROPERTIES FIXTURES_SETUP aero_parked_dir)
+set_tests_properties(aero_parked_sim_replaced PROPERTIES FIXTURES_CLEANUP aero_parked_dir)
+set_tests_properties(aero_parked_sim PROPERTIES FIXTURES_REQUIRED aero_parked_dir)
 # issue 4: a 600 s run at 25 m/s, IEC class A turbulence, H = 4 m / T = 12 s wave, SPI on the
 # paper's clay (soil damping 0.8 %) completes and its summary holds the whole record
 add_test(NAME aero_sim_25mps_600s COMMAND sh -c "rm -rf \"$1\" && \"$0\" sim --config \"$2/config/paper/paper.yaml\" --duration 600 --soil-damping 0.008 --set wind.hub_speed_mps=25 --set simulation.schedule_wind_mps=25 --set wind.duration_s=600 --out \"$1\" && grep -q '\"duration_s\": 600,' \"$1/summary.json\" && tail -n 1 \"$1/timeseries.csv\" | grep -q '^600[,.]'"

@@ -213,6 +213,24 @@ row("analyze_fas_out_missing_value", ["analyze", "t.csv", "--fas-out"], 2, "--fa
 row("replay_speed_missing_value", ["replay", "x.log", "--speed"], 2, "--speed needs a value",
     files={"x.log": "(1.000000) vcan0 123#00\n"})
 row("experiment_nonexistent", ["experiment", "nope.yaml"], 2, "nope.yaml")
+# owt-hil sweep (issue 17)
+SWEEP = "{SRC}/config/sweeps/dlc12.yaml"
+row("sweep_nonexistent", ["sweep", "nope.yaml"], 2, "nope.yaml")
+row("sweep_out_not_empty", ["sweep", SWEEP, "--out", "sw"], 2, "exists and is not empty",
+    files={"sw/x": "x"})
+row("sweep_jobs_zero", ["sweep", SWEEP, "--jobs", "0"], 2, "--jobs wants an integer in [1, 1024]")
+row("sweep_case_index_range", ["sweep", SWEEP, "--case-index", "12", "--out", "sw"], 2,
+    "--case-index 12: the sweep has 12 cases (0-11)")
+row("sweep_no_mapping", ["sweep", "s.yaml"], 2, "no 'sweep' mapping", files={"s.yaml": "x: 1\n"})
+row("sweep_bad_controller", ["sweep", "s.yaml"], 2, "controller: want none, owt-ctl or discon",
+    files={"s.yaml": "sweep:\n  controller: bogus\n  factors: []\n"})
+row("sweep_factor_both", ["sweep", "s.yaml"], 2, "either key and values, or options",
+    files={"s.yaml": "sweep:\n  factors:\n    - {name: a, key: wind.turb_seed}\n"})
+row("sweep_table_bad_name", ["sweep", "t.csv"], 2, "name: want letters",
+    files={"t.csv": "name,wind.turb_seed\na b,1\n"})
+row("sweep_table_duplicate", ["sweep", "t.csv"], 2, "have the same name",
+    files={"t.csv": "name,wind.turb_seed\na,1\na,2\n"})
+row("sweep_aggregate_missing", ["sweep", "--aggregate", "nodir"], 2, "sweep.yaml")
 
 # ---- configurations -------------------------------------------------------------------------
 simcfg("cfg_dt_text", "simulation:\n  dt_s: abc\n", 2, "x.yaml:7: 'dt_s': 'abc' is not a finite number")

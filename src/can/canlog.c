@@ -152,12 +152,33 @@ static int span_time_ns(struct span t, int64_t *ns, size_t *frac_digits)
 
 /* ---- candump ---- */
 
+/* Data bytes written in a frame token (after '#', or '##' and the flags nibble; '.'
+ * separators and a classic frame's _N raw-DLC suffix not counted): frame_parse_n() takes
+ * the first 64 of a CAN FD frame as can-utils does, a log reader refuses a longer one. */
+static size_t data_bytes(struct span t)
+{
+    const char *h = memchr(t.s, '#', t.n);
+    if (!h)
+        return 0;
+    size_t i = (size_t)(h - t.s) + 1, digits = 0;
+    if (i < t.n && t.s[i] == '#')
+        i += 2;
+    for (; i < t.n && t.s[i] != '_'; i++)
+        digits += t.s[i] != '.';
+    return digits / 2;
+}
+
 int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *rec, char *why,
                            size_t whysz)
 {
     struct span t[5];
-    if (n == 0 || line[0] != '(')
-        return 0; /* canplayer: a line that does not start with '(' is a comment */
+    /* canplayer: a line that does not start with '(' is a comment; one indented by blanks
+     * is a frame line all the same (never skipped without a word) */
+    size_t lead = 0;
+    while (lead < n && (line[lead] == ' ' || line[lead] == '\t'))
+        lead++;
+    if (lead == n || line[lead] != '(')
+        return 0;
     size_t k = split(line, n, t, 5);
     if (k < 3)
         return why_set(why, whysz, "expected '(time) interface frame'");
@@ -177,8 +198,15 @@ int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *re
             return why_set(why, whysz, "interface name with a control character or '/'");
     memset(rec->iface, 0, sizeof rec->iface);
     memcpy(rec->iface, t[1].s, t[1].n);
-    if (!frame_parse_n(t[2].s, t[2].n, &rec->f))
+    int kind = frame_parse_n(t[2].s, t[2].n, &rec->f);
+    if (!kind)
         return why_set(why, whysz, "bad frame '%.*s'", (int)(t[2].n > 40 ? 40 : t[2].n), t[2].s);
+    /* (a classic frame's extra bytes stay can-utils' truncation, which dbc decode reports
+     * against the message's size, as cantools does) */
+    size_t nb = kind == FRAME_KIND_FD ? data_bytes(t[2]) : 0;
+    if (nb > FRAME_MAX_LEN)
+        return why_set(why, whysz, "%zu data bytes: more than the %d of a CAN FD frame", nb,
+                       FRAME_MAX_LEN);
     rec->f.t_ns = ns;
     rec->dir = 0;
     if (k >= 4 && t[3].n == 1 && (t[3].s[0] == 'T' || t[3].s[0] == 'R'))

@@ -741,6 +741,15 @@ int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc
     *out = NULL;
     if (len > OWT_DBC_MAX_FILE_B)
         return owt_diag_set(d, OWT_E_PARSE, name, 0, "file larger than %u bytes", OWT_DBC_MAX_FILE_B);
+    /* a NUL byte is not text: never silently the end of a token or of the file */
+    const char *nul = memchr(text, '\0', len);
+    if (nul) {
+        int line = 1;
+        for (const char *c = text; c < nul; c++)
+            line += *c == '\n';
+        return owt_diag_set(d, OWT_E_PARSE, name, line, "NUL byte at offset %zu: not a text file",
+                            (size_t)(nul - text));
+    }
     struct owt_dbc *db = calloc(1, sizeof *db);
     if (!db)
         return OWT_E_NOMEM;

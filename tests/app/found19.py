@@ -129,6 +129,16 @@ def replay_leading_spaces():
     return rc == 2 or ("1 frame" in out + err), out + err
 
 
+def fd65_and_nul():
+    log = write("fd65.log", "(1.000000) vcan0 123##0" + "11" * 65 + "\n")
+    rc1, _, e1 = hil("replay", log, "--bus", "vcan0", "--backend", "loop")
+    rc2, _, e2 = hil("dbc", "decode", DBC, log)
+    dbc = write("nul.dbc", 'VERSION ""\nBU_: X\nBO_ 100 A: 2 X\n SG_ s : 0|8@1+ (1,0) [0|0] "" X\x00\n')
+    rc3, _, e3 = hil("dbc", "show", dbc)
+    return (rc1 == 2 and "fd65.log:1: 65 data bytes" in e1 and rc2 == 2 and "fd65.log:1:" in e2
+            and rc3 == 2 and "nul.dbc:4: NUL byte" in e3), e1 + e2 + e3
+
+
 def replay_fd_flags():
     return False, "replay keeps FD flag 0x8: not done (needs vcan)"
 
@@ -262,7 +272,8 @@ ROWS = [
     ("decoded output is not a table", "ok", decode_csv_table),
     ("candump len8_dlc suffix _9 refused by dbc decode", "ok", decode_len8_dlc),
     ("ASC with one bad record rejected whole, no way to skip", "ok", asc_lenient),
-    ("a log line starting with spaces skipped silently", "open", replay_leading_spaces),
+    ("a log line starting with spaces skipped silently", "ok", replay_leading_spaces),
+    ("a 65-byte CAN FD candump frame, a DBC with a NUL byte (file:line, exit 2)", "ok", fd65_and_nul),
     ("undefined CAN FD flag bit 0x8 dropped on replay", "open", replay_fd_flags),
     ("long node names (SystemNodeLongSymbol) not applied", "open", long_node_names),
     ("dbc show omits value tables, comments, receivers, mux", "ok", dbc_show_full),

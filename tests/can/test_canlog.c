@@ -220,7 +220,21 @@ static void test_errors(void)
     /* comments and the cantools ERROR line */
     CHECK_EQ_I64(owt_candump_parse_line("", 0, &r, why, sizeof why), 0);
     CHECK_EQ_I64(owt_candump_parse_line("DROPCOUNT: dropped 3", 20, &r, why, sizeof why), 0);
-    CHECK_EQ_I64(owt_candump_parse_line(" (1.000000) can0 123#11", 23, &r, why, sizeof why), 0); /* as canplayer */
+    /* canplayer takes an indented line for a comment; it is a frame here (issue 19: a log
+     * of indented lines played "0 frames" without a word) */
+    CHECK_EQ_I64(owt_candump_parse_line(" (1.000000) can0 123#11", 23, &r, why, sizeof why), 1);
+    CHECK_EQ_I64(r.f.id, 0x123);
+    /* a CAN FD frame of 65 data bytes is an error, not the first 64 (can-utils truncates) */
+    {
+        char l65[200] = "(1.000000) can0 123##0";
+        for (int i = 0; i < 65; i++)
+            strcat(l65, "AB");
+        CHECK_EQ_I64(owt_candump_parse_line(l65, strlen(l65), &r, why, sizeof why), OWT_E_PARSE);
+        CHECK(strstr(why, "65 data bytes") != NULL);
+        l65[strlen(l65) - 2] = 0; /* 64: fine */
+        CHECK_EQ_I64(owt_candump_parse_line(l65, strlen(l65), &r, why, sizeof why), 1);
+        CHECK_EQ_I64(r.f.len, 64);
+    }
     const char *err = "(1594172462.127684) vcan0 ERROR";
     CHECK_EQ_I64(owt_candump_parse_line(err, strlen(err), &r, why, sizeof why), OWT_E_PARSE);
     const char *dec = "(1.5) can0 123#11";

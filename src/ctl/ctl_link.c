@@ -1,12 +1,13 @@
 /* ctl_link.c: the controller's side of the CAN matrix (owt/ctl.h, "the bus side"): the
- * mapping document and the DBC resolved into the signals the controller reads and writes,
- * unit conversion between DBC units and SI, E2E protection and checks, and the per-step
+ * mapping document bound to the DBC by the one binder (owt/busmap.h), keeping the signals
+ * the controller reads and writes with their unit factors, E2E protection and checks, and the per-step
  * "answer complete" bookkeeping of lock-step. Tables are built once; the per-frame functions
  * allocate nothing. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "owt/busmap.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/dbc.h"
@@ -15,8 +16,8 @@
 #include "owt/e2e.h"
 #include "owt/frame.h"
 
-#define LK_MAX_MSG 32
-#define LK_MAX_SIG 16
+#define LK_MAX_MSG OWT_BUSMAP_MAX_MSG
+#define LK_MAX_SIG OWT_BUSMAP_MAX_SIG
 
 /* What a received signal feeds (index into struct owt_ctl_in, as doubles) */
 enum {
@@ -78,17 +79,39 @@ static int is_e2e_sig(const struct lk_msg *m, const struct owt_dbc_signal *s)
     return m->has_e2e && (s == m->e2e.counter || s == m->e2e.crc);
 }
 
-static int msg_init(struct lk_msg *lm, const struct owt_dbc *dbc, const char *name,
-                    const struct owt_cfg_node *where, struct owt_diag *d)
+/* The binder's slot of a quantity: the controller's input (IN_*) or command (CMD_*). */
+static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_busmap_quantity *q,
+                         const char *name)
+{
+    (void)ctx;
+    (void)q;
+    const char *const *names = dir == OWT_BUSMAP_TX ? in_names : cmd_names;
+    int nn = dir == OWT_BUSMAP_TX ? IN_N : CMD_N;
+    for (int k = 0; k < nn; k++)
+        if (!strcmp(name, names[k]))
+            return k;
+    return -1; /* a quantity the controller does not use */
+}
+
+static void msg_from_bound(struct lk_msg *lm, const struct owt_busmap_message *bm)
 {
     memset(lm, 0, sizeof *lm);
-    lm->m = owt_dbc_find_message(dbc, name);
-    if (!lm->m)
-        return owt_cfg_error(where, d, "message '%s' is not in the DBC", name);
-    if (owt_e2e_layout(lm->m, &lm->e2e) == 0)
+    lm->m = bm->m;
+    lm->has_e2e = bm->has_e2e;
+    lm->e2e = bm->e2e;
+    owt_e2e_rx_init(&lm->rx, 3);
+    for (size_t i = 0; i < bm->nsig && lm->nsig < LK_MAX_SIG; i++)
+        lm->sig[lm->nsig++] = (struct lk_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k, 0};
+}
+
+static int role_init(struct lk_msg *lm, const struct owt_dbc_message *m)
+{
+    memset(lm, 0, sizeof *lm);
+    lm->m = m;
+    if (owt_e2e_layout(m, &lm->e2e) == 0)
         lm->has_e2e = 1;
     owt_e2e_rx_init(&lm->rx, 3);
-    return 0;
+    return m != NULL;
 }
 
 static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants,
@@ -111,64 +134,6 @@ static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants
     return 0;
 }
 
-static int map_message(struct owt_ctl_link *l, const struct owt_dbc *dbc,
-                       const struct owt_cfg_node *item, int is_tx, const struct owt_cfg_node *consts,
-                       double dt_s, struct owt_diag *d)
-{
-    const char *mname = NULL;
-    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
-    if (rc)
-        return rc;
-    struct lk_msg tmp;
-    rc = msg_init(&tmp, dbc, mname, item, d);
-    if (rc)
-        return rc;
-    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
-    for (size_t i = 0; sigs && i < owt_cfg_len(sigs); i++) {
-        const char *sname = owt_cfg_key_at(sigs, i), *q = owt_cfg_scalar(owt_cfg_item(sigs, i));
-        const char *const *names = is_tx ? in_names : cmd_names;
-        int nn = is_tx ? IN_N : CMD_N, slot = -1;
-        for (int k = 0; q && k < nn; k++)
-            if (!strcmp(q, names[k]))
-                slot = k;
-        if (slot < 0)
-            continue; /* a quantity the controller does not use */
-        const struct owt_dbc_signal *s = owt_dbc_find_signal(tmp.m, sname);
-        if (!s)
-            return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
-                                 sname, mname);
-        double k;
-        if (owt_unit_factor(q, s->unit, &k))
-            return owt_cfg_error(owt_cfg_item(sigs, i), d,
-                                 "signal '%s' is in '%s', which does not convert to '%s'", sname,
-                                 s->unit, q);
-        if (tmp.nsig >= LK_MAX_SIG)
-            return owt_cfg_error(item, d, "more than %d signals", LK_MAX_SIG);
-        tmp.sig[tmp.nsig++] = (struct lk_sig){s, slot, k, 0};
-    }
-    if (tmp.nsig == 0)
-        return 0;
-    if (is_tx) {
-        double period_ms = tmp.m->cycle_time_ms;
-        const struct owt_cfg_node *pn = owt_cfg_child(item, "period_ms");
-        if (pn && owt_cfg_scalar(pn))
-            period_ms = strtod(owt_cfg_scalar(pn), NULL);
-        tmp.required = period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9);
-        if (l->nin >= LK_MAX_MSG)
-            return owt_cfg_error(item, d, "too many messages");
-        l->in[l->nin++] = tmp;
-        l->n_required += (size_t)tmp.required;
-    } else {
-        rc = add_constants(&tmp, consts, d);
-        if (rc)
-            return rc;
-        if (l->ncmd >= LK_MAX_MSG)
-            return owt_cfg_error(item, d, "too many messages");
-        l->cmd[l->ncmd++] = tmp;
-    }
-    return 0;
-}
-
 static const struct owt_dbc_signal *first_payload_sig(const struct lk_msg *m)
 {
     for (size_t i = 0; i < m->m->n_signals; i++)
@@ -182,33 +147,32 @@ int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *bu
                         struct owt_ctl_link **out, struct owt_diag *d)
 {
     *out = NULL;
+    const struct owt_busmap_opts opts = {.take = take_quantity, .drop_empty = 1};
+    struct owt_busmap *bm;
+    int rc = owt_busmap_bind(dbc, busmap, &opts, &bm, d);
+    if (rc < 0)
+        return rc;
     struct owt_ctl_link *l = calloc(1, sizeof *l);
-    if (!l)
+    if (!l) {
+        owt_busmap_free(&bm);
         return OWT_E_NOMEM;
-    const struct owt_cfg_node *tx = owt_cfg_child(busmap, "tx"), *rx = owt_cfg_child(busmap, "rx");
-    int rc = 0;
-    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
-        rc = owt_cfg_error(tx ? tx : busmap, d, "tx: expected a list of messages");
-    for (size_t i = 0; !rc && i < owt_cfg_len(tx); i++)
-        rc = map_message(l, dbc, owt_cfg_item(tx, i), 1, NULL, dt_s, d);
-    for (size_t i = 0; !rc && rx && i < owt_cfg_len(rx); i++)
-        rc = map_message(l, dbc, owt_cfg_item(rx, i), 0, constants, dt_s, d);
-    const char *name = NULL;
-    if (!rc)
-        rc = owt_cfg_get_string(busmap, "sync", OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (!rc && name) {
-        rc = msg_init(&l->sync, dbc, name, owt_cfg_child(busmap, "sync"), d);
-        l->has_sync = !rc;
-        l->sync_seq = l->has_sync ? first_payload_sig(&l->sync) : NULL;
     }
-    name = NULL;
-    if (!rc)
-        rc = owt_cfg_get_string(busmap, "heartbeat", OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (!rc && name) {
-        rc = msg_init(&l->hb, dbc, name, owt_cfg_child(busmap, "heartbeat"), d);
-        l->has_hb = !rc;
-        l->hb_state = l->has_hb ? first_payload_sig(&l->hb) : NULL;
+    for (size_t i = 0; i < bm->ntx && l->nin < LK_MAX_MSG; i++) {
+        struct lk_msg *m = &l->in[l->nin++];
+        msg_from_bound(m, &bm->tx[i]);
+        m->required = bm->tx[i].period_ms > 0 && bm->tx[i].period_ms <= dt_s * 1e3 * (1 + 1e-9);
+        l->n_required += (size_t)m->required;
     }
+    for (size_t i = 0; rc == 0 && i < bm->nrx && l->ncmd < LK_MAX_MSG; i++) {
+        struct lk_msg *m = &l->cmd[l->ncmd++];
+        msg_from_bound(m, &bm->rx[i]);
+        rc = add_constants(m, constants, d);
+    }
+    if (rc == 0 && bm->sync && (l->has_sync = role_init(&l->sync, bm->sync)))
+        l->sync_seq = first_payload_sig(&l->sync);
+    if (rc == 0 && bm->heartbeat && (l->has_hb = role_init(&l->hb, bm->heartbeat)))
+        l->hb_state = first_payload_sig(&l->hb);
+    owt_busmap_free(&bm);
     if (rc) {
         free(l);
         return rc;
@@ -313,13 +277,7 @@ const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l)
 
 static void frame_start(const struct lk_msg *m, struct frame *f)
 {
-    memset(f, 0, sizeof *f);
-    f->id = m->m->id;
-    f->len = m->m->size_B;
-    if (m->m->is_fd) {
-        f->flags = FRAME_FD | (m->m->brs ? FRAME_BRS : 0);
-        f->len = frame_fd_len(f->len);
-    }
+    owt_busmap_frame_init(m->m, f);
 }
 
 static void frame_finish(struct lk_msg *m, struct frame *f)

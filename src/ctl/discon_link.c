@@ -3,12 +3,13 @@
  * name (so signals added to the matrix reach the controller without code here), the
  * demands are encoded into the mapping's rx messages, with E2E protection and checks and
  * the lock-step "answer complete" bookkeeping. Tables are built once; the per-frame
- * functions allocate nothing. Built like the reference controller's link (ctl_link.c) so
- * that both move to the one binder of owt/busmap.h together. */
+ * functions allocate nothing. The mapping is bound by the one binder of owt/busmap.h (as
+ * the emulator's and the reference controller's). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "owt/busmap.h"
 #include "owt/cfg.h"
 #include "owt/dbc.h"
 #include "owt/discon.h"
@@ -18,8 +19,8 @@
 #include "owt/units.h"
 #include "owt/wire.h"
 
-#define DL_MAX_MSG 32
-#define DL_MAX_SIG 16
+#define DL_MAX_MSG OWT_BUSMAP_MAX_MSG
+#define DL_MAX_SIG OWT_BUSMAP_MAX_SIG
 #define DL_MAX_OUT 96
 #define DL_SLOT_FLAGS (DL_MAX_OUT - 1) /* status.flags_bits (no plant output has this index) */
 
@@ -85,78 +86,40 @@ static int is_e2e_sig(const struct dl_msg *m, const struct owt_dbc_signal *s)
     return m->has_e2e && (s == m->e2e.counter || s == m->e2e.crc);
 }
 
-static int msg_init(struct dl_msg *lm, const struct owt_dbc *dbc, const char *name,
-                    const struct owt_cfg_node *where, struct owt_diag *d)
+/* The binder's slot of a quantity: a plant output by its row (or the emulator's flags), a
+ * command by CMD_*; -1 for what the host does not use (other status quantities, damper
+ * commands). */
+static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_busmap_quantity *q,
+                         const char *name)
 {
-    memset(lm, 0, sizeof *lm);
-    lm->m = owt_dbc_find_message(dbc, name);
-    if (!lm->m)
-        return owt_cfg_error(where, d, "message '%s' is not in the DBC", name);
-    if (owt_e2e_layout(lm->m, &lm->e2e) == 0)
-        lm->has_e2e = 1;
-    owt_e2e_rx_init(&lm->rx, 3);
-    return 0;
+    (void)ctx;
+    if (dir == OWT_BUSMAP_TX) {
+        if (q->kind == OWT_BUSMAP_STATUS && q->index == OWT_BUSMAP_ST_FLAGS)
+            return DL_SLOT_FLAGS; /* the emulator's state (watchdog) */
+        return q->kind == OWT_BUSMAP_OUTPUT && q->index < DL_SLOT_FLAGS ? q->index : -1;
+    }
+    return is_cmd_name(name);
 }
 
-static int map_message(struct owt_discon_link *l, const struct owt_dbc *dbc,
-                       const struct owt_cfg_node *item, int is_tx, double dt_s, struct owt_diag *d)
+static void msg_from_bound(struct dl_msg *lm, const struct owt_busmap_message *bm)
 {
-    const char *mname = NULL;
-    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
-    if (rc)
-        return rc;
-    struct dl_msg tmp;
-    if ((rc = msg_init(&tmp, dbc, mname, item, d)))
-        return rc;
-    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
-    for (size_t i = 0; sigs && i < owt_cfg_len(sigs); i++) {
-        const char *sname = owt_cfg_key_at(sigs, i), *q = owt_cfg_scalar(owt_cfg_item(sigs, i));
-        int slot = -1;
-        if (q && is_tx && !strcmp(q, "status.flags_bits")) {
-            slot = DL_SLOT_FLAGS; /* the emulator's state (watchdog) */
-        } else if (q && is_tx) {
-            const struct owt_quantity *oq =
-                owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
-            if (oq)
-                slot = (int)(oq - owt_sim_outputs);
-        } else if (q) {
-            slot = is_cmd_name(q);
-        }
-        if (slot < 0 || slot >= DL_MAX_OUT)
-            continue; /* a quantity the host does not use (status.*, damper commands) */
-        const struct owt_dbc_signal *s = owt_dbc_find_signal(tmp.m, sname);
-        if (!s)
-            return owt_cfg_error(owt_cfg_item(sigs, i), d, "signal '%s' is not in message '%s'",
-                                 sname, mname);
-        double k = 1;
-        if (slot != DL_SLOT_FLAGS && owt_unit_factor(q, s->unit, &k))
-            return owt_cfg_error(owt_cfg_item(sigs, i), d,
-                                 "signal '%s' is in '%s', which does not convert to '%s'", sname,
-                                 s->unit, q);
-        if (tmp.nsig >= DL_MAX_SIG)
-            return owt_cfg_error(item, d, "more than %d signals", DL_MAX_SIG);
-        tmp.sig[tmp.nsig++] = (struct dl_sig){s, slot, k};
-    }
-    if (tmp.nsig == 0)
-        return 0;
-    struct dl_msg *dst;
-    if (is_tx) {
-        double period_ms = tmp.m->cycle_time_ms;
-        const struct owt_cfg_node *pn = owt_cfg_child(item, "period_ms");
-        if (pn && owt_cfg_scalar(pn))
-            period_ms = strtod(owt_cfg_scalar(pn), NULL);
-        tmp.required = period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9);
-        if (l->nin >= DL_MAX_MSG)
-            return owt_cfg_error(item, d, "too many messages");
-        dst = &l->in[l->nin++];
-        l->n_required += (size_t)tmp.required;
-    } else {
-        if (l->ncmd >= DL_MAX_MSG)
-            return owt_cfg_error(item, d, "too many messages");
-        dst = &l->cmd[l->ncmd++];
-    }
-    *dst = tmp;
-    return 0;
+    memset(lm, 0, sizeof *lm);
+    lm->m = bm->m;
+    lm->has_e2e = bm->has_e2e;
+    lm->e2e = bm->e2e;
+    owt_e2e_rx_init(&lm->rx, 3);
+    for (size_t i = 0; i < bm->nsig && lm->nsig < DL_MAX_SIG; i++)
+        lm->sig[lm->nsig++] = (struct dl_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k};
+}
+
+static int role_init(struct dl_msg *lm, const struct owt_dbc_message *m)
+{
+    memset(lm, 0, sizeof *lm);
+    lm->m = m;
+    if (owt_e2e_layout(m, &lm->e2e) == 0)
+        lm->has_e2e = 1;
+    owt_e2e_rx_init(&lm->rx, 3);
+    return 1;
 }
 
 static const struct owt_dbc_signal *first_payload_sig(const struct dl_msg *m)
@@ -173,37 +136,29 @@ int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node 
     *out = NULL;
     if (owt_sim_outputs_count >= DL_SLOT_FLAGS)
         return owt_diag_set(d, OWT_E_RANGE, "discon_link", 0, "too many plant outputs");
-    struct owt_discon_link *l = calloc(1, sizeof *l);
-    if (!l)
-        return OWT_E_NOMEM;
-    const struct owt_cfg_node *tx = owt_cfg_child(busmap, "tx"), *rx = owt_cfg_child(busmap, "rx");
-    int rc = 0;
-    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
-        rc = owt_cfg_error(tx ? tx : busmap, d, "tx: expected a list of messages");
-    for (size_t i = 0; !rc && i < owt_cfg_len(tx); i++)
-        rc = map_message(l, dbc, owt_cfg_item(tx, i), 1, dt_s, d);
-    for (size_t i = 0; !rc && rx && i < owt_cfg_len(rx); i++)
-        rc = map_message(l, dbc, owt_cfg_item(rx, i), 0, dt_s, d);
-    const char *name = NULL;
-    if (!rc)
-        rc = owt_cfg_get_string(busmap, "sync", OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (!rc && name) {
-        rc = msg_init(&l->sync, dbc, name, owt_cfg_child(busmap, "sync"), d);
-        l->has_sync = !rc;
-        l->sync_seq = l->has_sync ? first_payload_sig(&l->sync) : NULL;
-    }
-    name = NULL;
-    if (!rc)
-        rc = owt_cfg_get_string(busmap, "heartbeat", OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (!rc && name) {
-        rc = msg_init(&l->hb, dbc, name, owt_cfg_child(busmap, "heartbeat"), d);
-        l->has_hb = !rc;
-        l->hb_state = l->has_hb ? first_payload_sig(&l->hb) : NULL;
-    }
-    if (rc) {
-        free(l);
+    const struct owt_busmap_opts opts = {.take = take_quantity, .drop_empty = 1};
+    struct owt_busmap *bm;
+    int rc = owt_busmap_bind(dbc, busmap, &opts, &bm, d);
+    if (rc < 0)
         return rc;
+    struct owt_discon_link *l = calloc(1, sizeof *l);
+    if (!l) {
+        owt_busmap_free(&bm);
+        return OWT_E_NOMEM;
     }
+    for (size_t i = 0; i < bm->ntx && l->nin < DL_MAX_MSG; i++) {
+        struct dl_msg *m = &l->in[l->nin++];
+        msg_from_bound(m, &bm->tx[i]);
+        m->required = bm->tx[i].period_ms > 0 && bm->tx[i].period_ms <= dt_s * 1e3 * (1 + 1e-9);
+        l->n_required += (size_t)m->required;
+    }
+    for (size_t i = 0; i < bm->nrx && l->ncmd < DL_MAX_MSG; i++)
+        msg_from_bound(&l->cmd[l->ncmd++], &bm->rx[i]);
+    if (bm->sync && (l->has_sync = role_init(&l->sync, bm->sync)))
+        l->sync_seq = first_payload_sig(&l->sync);
+    if (bm->heartbeat && (l->has_hb = role_init(&l->hb, bm->heartbeat)))
+        l->hb_state = first_payload_sig(&l->hb);
+    owt_busmap_free(&bm);
     *out = l;
     return 0;
 }
@@ -308,13 +263,7 @@ int owt_discon_link_can_command(const struct owt_discon_link *l, const char *com
 
 static void frame_start(const struct dl_msg *m, struct frame *f)
 {
-    memset(f, 0, sizeof *f);
-    f->id = m->m->id;
-    f->len = m->m->size_B;
-    if (m->m->is_fd) {
-        f->flags = FRAME_FD | (m->m->brs ? FRAME_BRS : 0);
-        f->len = frame_fd_len(f->len);
-    }
+    owt_busmap_frame_init(m->m, f);
 }
 
 static void frame_finish(struct dl_msg *m, struct frame *f)

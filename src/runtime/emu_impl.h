@@ -5,28 +5,48 @@
 
 #include <stdatomic.h>
 
+#include "owt/busmap.h"
 #include "owt/dbc.h"
 #include "owt/e2e.h"
 #include "owt/emu.h"
 #include "owt/wire.h"
 
-#define EMU_MAX_MSG 32     /* TX or RX messages in the mapping */
-#define EMU_MAX_SIG 32     /* mapped signals per message */
+#define EMU_MAX_MSG OWT_BUSMAP_MAX_MSG /* TX or RX messages in the mapping */
+#define EMU_MAX_SIG OWT_BUSMAP_MAX_SIG /* mapped signals per message */
 #define EMU_MAX_DELAYED 256
 #define EMU_MAX_ANSWER 64  /* frames of one step's answer kept for a re-send */
 #define EMU_MAX_SAT (EMU_MAX_MSG * EMU_MAX_SIG)
 
 /* Quantity indices: [0, N_OUT) model outputs (doubles of struct owt_sim_out),
- * [Q_STATUS0, ...) status quantities; commands have their own index space. */
+ * [Q_ST_T_S, ...) status quantities in the order of enum owt_busmap_status (owt/busmap.h);
+ * commands have their own index space. */
+#define Q_ST0 1000
 enum {
-    Q_ST_T_S = 1000, Q_ST_STEP, Q_ST_MODE, Q_ST_FLAGS, Q_ST_OVERRUNS, Q_ST_RX_REJECTED,
-    Q_ST_RX_UNKNOWN, Q_ST_TX_FULL, Q_ST_WATCHDOG, Q_ST_LATE_MAX_US, Q_ST_CMD_APPLIED,
-    Q_ST_DAMPER_MODE, Q_ST_RX_BAD_CRC, Q_ST_RX_BAD_COUNTER, Q_ST_RX_BAD_LEN, Q_ST_RX_CLAMPED,
-    Q_ST_RX_KERNEL_DROPPED, Q_ST_RX_READ, Q_ST_RX_REPEATS,
+    Q_ST_T_S = Q_ST0 + OWT_BUSMAP_ST_T_S, Q_ST_STEP = Q_ST0 + OWT_BUSMAP_ST_STEP,
+    Q_ST_MODE = Q_ST0 + OWT_BUSMAP_ST_MODE, Q_ST_FLAGS = Q_ST0 + OWT_BUSMAP_ST_FLAGS,
+    Q_ST_OVERRUNS = Q_ST0 + OWT_BUSMAP_ST_OVERRUNS,
+    Q_ST_RX_REJECTED = Q_ST0 + OWT_BUSMAP_ST_RX_REJECTED,
+    Q_ST_RX_UNKNOWN = Q_ST0 + OWT_BUSMAP_ST_RX_UNKNOWN, Q_ST_TX_FULL = Q_ST0 + OWT_BUSMAP_ST_TX_FULL,
+    Q_ST_WATCHDOG = Q_ST0 + OWT_BUSMAP_ST_WATCHDOG,
+    Q_ST_LATE_MAX_US = Q_ST0 + OWT_BUSMAP_ST_LATE_MAX_US,
+    Q_ST_CMD_APPLIED = Q_ST0 + OWT_BUSMAP_ST_CMD_APPLIED,
+    Q_ST_DAMPER_MODE = Q_ST0 + OWT_BUSMAP_ST_DAMPER_MODE,
+    Q_ST_RX_BAD_CRC = Q_ST0 + OWT_BUSMAP_ST_RX_BAD_CRC,
+    Q_ST_RX_BAD_COUNTER = Q_ST0 + OWT_BUSMAP_ST_RX_BAD_COUNTER,
+    Q_ST_RX_BAD_LEN = Q_ST0 + OWT_BUSMAP_ST_RX_BAD_LEN,
+    Q_ST_RX_CLAMPED = Q_ST0 + OWT_BUSMAP_ST_RX_CLAMPED,
+    Q_ST_RX_KERNEL_DROPPED = Q_ST0 + OWT_BUSMAP_ST_RX_KERNEL_DROPPED,
+    Q_ST_RX_READ = Q_ST0 + OWT_BUSMAP_ST_RX_READ, Q_ST_RX_REPEATS = Q_ST0 + OWT_BUSMAP_ST_RX_REPEATS,
 };
+/* Command indices: first the rows of owt_sim_commands (owt/quantities.h) in the list's order
+ * (a command's index is its row), then the runtime's controls in the order of enum
+ * owt_busmap_control (C_PITCH_ALL + control). */
 enum {
-    C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_PITCH_ALL, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE,
-    C_PITCH_MODE, C_DAMPER_MODE, C_DAMPER_DAMP, C_GEN_ENABLE, C_YAW_RATE, C_COUNT
+    C_PITCH0 = 0, C_PITCH1, C_PITCH2, C_DAMPER_FA, C_DAMPER_SS, C_GEN_TORQUE, C_YAW_RATE,
+    C_PITCH_ALL, C_PITCH_MODE = C_PITCH_ALL + OWT_BUSMAP_CTL_PITCH_MODE,
+    C_DAMPER_MODE = C_PITCH_ALL + OWT_BUSMAP_CTL_DAMPER_MODE,
+    C_DAMPER_DAMP = C_PITCH_ALL + OWT_BUSMAP_CTL_DAMPER_DAMP,
+    C_GEN_ENABLE = C_PITCH_ALL + OWT_BUSMAP_CTL_GEN_ENABLE, C_COUNT = C_PITCH_ALL + OWT_BUSMAP_CTL_COUNT
 };
 /* damper modes on the wire (owt/wire.h) */
 enum {

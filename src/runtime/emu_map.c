@@ -1,7 +1,8 @@
 /* emu_map.c: start-up half of the emulator runtime: the mapping document (busmap.yaml)
- * resolved against the DBC into TX/RX tables, unit conversion between the DBC's units and
- * the model's SI quantities, run parameters (bus.yaml) and fault specifications. Allocation
- * and string work happen here only; the loop (emu.c) reads the finished tables. */
+ * bound to the DBC by the one binder of owt/busmap.h and turned into the runtime's TX/RX
+ * tables (ranges, saturation counting, ticks), run parameters (bus.yaml) and fault
+ * specifications. Allocation and string work happen here only; the loop (emu.c) reads the
+ * finished tables. */
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
@@ -10,73 +11,19 @@
 
 #include "emu_impl.h"
 #include "owt/cfg.h"
-#include "owt/units.h"
 
 /* Model outputs: the list of owt/quantities.h (index q = row of owt_sim_outputs). */
 #define N_OUT owt_sim_outputs_count
 
-static const struct {
-    const char *name;
-    int q;
-} status_q[] = {
-    {"status.t_s", Q_ST_T_S}, {"status.step_count", Q_ST_STEP},
-    {"status.flags_bits", Q_ST_FLAGS}, {"status.overruns_count", Q_ST_OVERRUNS},
-    {"status.rx_rejected_count", Q_ST_RX_REJECTED}, {"status.rx_unknown_count", Q_ST_RX_UNKNOWN},
-    {"status.tx_full_count", Q_ST_TX_FULL}, {"status.watchdog_bit", Q_ST_WATCHDOG},
-    {"status.late_max_us", Q_ST_LATE_MAX_US}, {"status.cmd_applied_count", Q_ST_CMD_APPLIED},
-    {"status.mode_code", Q_ST_MODE}, {"status.damper_mode_index", Q_ST_DAMPER_MODE},
-    {"status.rx_bad_crc_count", Q_ST_RX_BAD_CRC}, {"status.rx_bad_counter_count", Q_ST_RX_BAD_COUNTER},
-    {"status.rx_bad_len_count", Q_ST_RX_BAD_LEN}, {"status.rx_clamped_count", Q_ST_RX_CLAMPED},
-    {"status.rx_kernel_dropped_count", Q_ST_RX_KERNEL_DROPPED}, {"status.rx_read_count", Q_ST_RX_READ},
-    {"status.rx_repeats_count", Q_ST_RX_REPEATS},
-};
-
-/* Commands: the struct owt_sim_cmd ones by the list of owt/quantities.h (name or C form),
- * their element mapped to the runtime's command index here; then the runtime's own. */
-static const struct {
-    size_t off;
-    int c;
-} cmd_fields[] = {
-    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[0]), C_PITCH0},
-    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[1]), C_PITCH1},
-    {offsetof(struct owt_sim_cmd, pitch_cmd_rad[2]), C_PITCH2},
-    {offsetof(struct owt_sim_cmd, damper_force_N[0]), C_DAMPER_FA},
-    {offsetof(struct owt_sim_cmd, damper_force_N[1]), C_DAMPER_SS},
-    {offsetof(struct owt_sim_cmd, gen_torque_Nm), C_GEN_TORQUE},
-    {offsetof(struct owt_sim_cmd, yaw_rate_cmd_radps), C_YAW_RATE},
-};
-static const struct {
-    const char *name;
-    int c;
-} commands[] = {
-    {"pitch_cmd_collective_rad", C_PITCH_ALL},
-    {"pitch_mode_index", C_PITCH_MODE},           /* 0 collective (blade 1 for all), 1 individual */
-    {"damper_mode_index", C_DAMPER_MODE},         /* 0 off, 1 force, 2 passive */
-    {"damper_damp_Nspm", C_DAMPER_DAMP},          /* passive mode: F = -c * stroke velocity */
-    {"gen_torque_enable_index", C_GEN_ENABLE},    /* 0: torque signal ignored */
-};
-
-static int find_command(const char *name)
-{
-    const struct owt_quantity *q = owt_quantity_find(owt_sim_commands, owt_sim_commands_count, name);
-    for (size_t k = 0; q && k < sizeof cmd_fields / sizeof cmd_fields[0]; k++)
-        if (cmd_fields[k].off == q->offset)
-            return cmd_fields[k].c;
-    for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
-        if (!strcmp(commands[c].name, name))
-            return commands[c].c;
-    return -1;
-}
-
 const char *emu_quantity_name(int q);
 const char *emu_quantity_name(int q)
 {
-    if (q >= 0 && (size_t)q < N_OUT)
-        return owt_sim_outputs[q].name;
-    for (size_t i = 0; i < sizeof status_q / sizeof status_q[0]; i++)
-        if (status_q[i].q == q)
-            return status_q[i].name;
-    return "?";
+    struct owt_busmap_quantity bq = {OWT_BUSMAP_OUTPUT, q};
+    if (q >= Q_ST0) {
+        bq.kind = OWT_BUSMAP_STATUS;
+        bq.index = q - Q_ST0;
+    }
+    return owt_busmap_quantity_name(&bq);
 }
 
 size_t emu_output_offset(int q);
@@ -91,84 +38,35 @@ static int find_output(const char *name)
     return o ? (int)(o - owt_sim_outputs) : -1;
 }
 
-static int find_quantity(const char *name)
+/* The runtime's index of a bound quantity: outputs by their row, status quantities from
+ * Q_ST0; commands by their row of owt_sim_commands, controls from C_PITCH_ALL. */
+static int emu_index(const struct owt_busmap_quantity *q)
 {
-    int q = find_output(name);
-    if (q >= 0)
-        return q;
-    for (size_t i = 0; i < sizeof status_q / sizeof status_q[0]; i++)
-        if (!strcmp(status_q[i].name, name))
-            return status_q[i].q;
+    switch (q->kind) {
+    case OWT_BUSMAP_OUTPUT: return q->index;
+    case OWT_BUSMAP_STATUS: return Q_ST0 + q->index;
+    case OWT_BUSMAP_COMMAND: return q->index;
+    case OWT_BUSMAP_CONTROL: return C_PITCH_ALL + q->index;
+    case OWT_BUSMAP_NONE: break;
+    }
     return -1;
 }
 
-static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, struct emu_msg *em,
-                         int is_tx, struct owt_diag *d)
+/* One bound message into the runtime's table: ranges, saturation counting, the tick. */
+static int msg_from_bound(struct owt_emu *e, const struct owt_busmap_message *bm,
+                          struct emu_msg *em, int is_tx, struct owt_diag *d)
 {
-    const char *mname;
-    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
-    if (rc < 0)
-        return rc;
-    em->m = owt_dbc_find_message(e->dbc, mname);
-    if (!em->m)
-        return owt_cfg_error(item, d, "message '%s' is not in the DBC", mname);
-    struct owt_e2e_layout lo;
-    if (owt_e2e_layout(em->m, &lo) == 0) {
+    em->m = bm->m;
+    if (bm->has_e2e) {
         em->has_e2e = 1;
-        em->e2e = lo;
+        em->e2e = bm->e2e;
     }
-    const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
-    if (sigs && owt_cfg_kind(sigs) != OWT_CFG_MAP)
-        return owt_cfg_error(sigs, d, "signals: expected a mapping SIGNAL: QUANTITY");
-    size_t n = sigs ? owt_cfg_len(sigs) : 0;
-    if (n > EMU_MAX_SIG)
-        return owt_cfg_error(sigs, d, "more than %d signals", EMU_MAX_SIG);
-    for (size_t i = 0; i < n; i++) {
-        const char *sname = owt_cfg_key_at(sigs, i);
-        const struct owt_cfg_node *v = owt_cfg_item(sigs, i);
-        const char *qname = owt_cfg_scalar(v);
-        double factor = 0; /* {quantity: Q, factor: K}: K DBC units per SI unit, given */
-        if (!qname && owt_cfg_kind(v) == OWT_CFG_MAP) {
-            rc = owt_cfg_get_string(v, "quantity", OWT_CFG_REQUIRED, NULL, &qname, d);
-            if (rc < 0)
-                return rc;
-            /* `factor` is the DBC's word (physical per raw), so it has no unit suffix: read
-             * here, not through owt_cfg_get_double's suffix rule */
-            const struct owt_cfg_node *fn = owt_cfg_child(v, "factor");
-            if (fn) {
-                const char *ft = owt_cfg_scalar(fn);
-                char *end = NULL;
-                errno = 0;
-                factor = ft ? strtod(ft, &end) : 0;
-                if (!ft || errno || end == ft || *end || !(factor != 0 && isfinite(factor)))
-                    return owt_cfg_error(fn, d, "signal '%s': factor must be a finite number other "
-                                         "than 0 (DBC units per SI unit)", sname);
-            }
-        }
-        owt_cfg_mark_used(v);
-        if (!qname)
-            return owt_cfg_error(v, d, "signal '%s': expected a quantity name or {quantity: Q, "
-                                 "factor: K}", sname);
+    for (size_t i = 0; i < bm->nsig; i++) {
+        const struct owt_busmap_signal *bs = &bm->sig[i];
         struct emu_sig *es = &em->sig[em->nsig];
-        es->sig = owt_dbc_find_signal(em->m, sname);
-        if (!es->sig)
-            return owt_cfg_error(v, d, "signal '%s' is not in message '%s'", sname, mname);
-        if (es->sig->is_muxed || es->sig->is_mux_switch)
-            return owt_cfg_error(v, d, "signal '%s' is multiplexed: not supported in the mapping", sname);
-        es->q = -1;
-        if (is_tx) {
-            es->q = find_quantity(qname);
-        } else {
-            es->q = find_command(qname);
-        }
-        if (es->q < 0)
-            return owt_cfg_error(v, d, "'%s' is not a %s (see docs/bus.md)", qname,
-                                 is_tx ? "model output or status quantity" : "command input");
-        if (factor != 0)
-            es->k = factor;
-        else if (owt_unit_factor(qname, es->sig->unit, &es->k) < 0)
-            return owt_cfg_error(v, d, "signal '%s' is in '%s', which does not convert to the "
-                                 "SI unit of '%s'", sname, es->sig->unit, qname);
+        es->sig = bs->sig;
+        es->q = emu_index(&bs->q);
+        es->k = bs->k;
         es->lo = -INFINITY;
         es->hi = INFINITY;
         if (es->sig->min != 0 || es->sig->max != 0) {
@@ -187,40 +85,26 @@ static int msg_from_node(struct owt_emu *e, const struct owt_cfg_node *item, str
         em->nsig++;
     }
     if (is_tx) {
-        double period_ms = 0;
-        int64_t phase = 0;
-        rc = owt_cfg_get_double(item, "period_ms", OWT_CFG_OPTIONAL, em->m->cycle_time_ms, 0,
-                                1e7, &period_ms, d);
-        if (rc == 0)
-            rc = owt_cfg_get_int(item, "phase_ticks", OWT_CFG_OPTIONAL, 0, 0, 1000000, &phase, d);
-        if (rc < 0)
-            return rc;
-        if (period_ms <= 0)
-            return owt_cfg_error(item, d, "message '%s' has no GenMsgCycleTime: give period_ms", mname);
-        double ticks = period_ms * 1e-3 / e->p.period_s;
+        if (bm->period_ms <= 0)
+            return owt_cfg_error(bm->node, d, "message '%s' has no GenMsgCycleTime: give period_ms",
+                                 bm->m->name);
+        double ticks = bm->period_ms * 1e-3 / e->p.period_s;
         em->period_ticks = (uint32_t)llround(ticks);
         if (em->period_ticks < 1 || fabs(ticks - (double)em->period_ticks) > 1e-6)
-            return owt_cfg_error(item, d, "message '%s': cycle %g ms is not a whole number of "
-                                 "%g ms ticks", mname, period_ms, e->p.period_s * 1e3);
-        em->phase = (uint32_t)phase % em->period_ticks;
+            return owt_cfg_error(bm->node, d, "message '%s': cycle %g ms is not a whole number of "
+                                 "%g ms ticks", bm->m->name, bm->period_ms, e->p.period_s * 1e3);
+        em->phase = (uint32_t)bm->phase_ticks % em->period_ticks;
     }
     return 0;
 }
 
-static int rx_role(struct owt_emu *e, const struct owt_cfg_node *map, const char *key, int role,
-                   int *idx, struct owt_diag *d)
+static void rx_role(struct owt_emu *e, const struct owt_dbc_message *m, int role, int *idx)
 {
     *idx = -1;
-    const char *name;
-    int rc = owt_cfg_get_string(map, key, OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (rc < 0 || !name)
-        return rc;
-    if (e->nrx == EMU_MAX_MSG)
-        return owt_cfg_error(owt_cfg_child(map, key), d, "too many RX messages");
+    if (!m)
+        return;
     struct emu_msg *em = &e->rx[e->nrx];
-    em->m = owt_dbc_find_message(e->dbc, name);
-    if (!em->m)
-        return owt_cfg_error(owt_cfg_child(map, key), d, "message '%s' is not in the DBC", name);
+    em->m = m;
     em->role = role;
     struct owt_e2e_layout lo;
     if (owt_e2e_layout(em->m, &lo) == 0) {
@@ -228,7 +112,6 @@ static int rx_role(struct owt_emu *e, const struct owt_cfg_node *map, const char
         em->e2e = lo;
     }
     *idx = (int)e->nrx++;
-    return 0;
 }
 
 static int resolve_faults(struct owt_emu *e, struct owt_diag *d)
@@ -266,31 +149,25 @@ static int resolve_faults(struct owt_emu *e, struct owt_diag *d)
 int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct owt_diag *d)
 {
     e->sync_idx = e->hb_idx = -1;
-    const struct owt_cfg_node *tx = owt_cfg_child(map, "tx"), *rx = owt_cfg_child(map, "rx");
-    if (!tx || owt_cfg_kind(tx) != OWT_CFG_SEQ)
-        return owt_cfg_error(tx ? tx : map, d, "tx: expected a list of messages");
-    if (owt_cfg_len(tx) > EMU_MAX_MSG)
-        return owt_cfg_error(tx, d, "more than %d TX messages", EMU_MAX_MSG);
-    for (size_t i = 0; i < owt_cfg_len(tx); i++) {
-        int rc = msg_from_node(e, owt_cfg_item(tx, i), &e->tx[e->ntx], 1, d);
-        if (rc < 0)
-            return rc;
-        e->ntx++;
-    }
-    if (rx) {
-        if (owt_cfg_kind(rx) != OWT_CFG_SEQ || owt_cfg_len(rx) > EMU_MAX_MSG - 2)
-            return owt_cfg_error(rx, d, "rx: expected a list of at most %d messages", EMU_MAX_MSG - 2);
-        for (size_t i = 0; i < owt_cfg_len(rx); i++) {
-            e->rx[e->nrx].role = ROLE_CMD;
-            int rc = msg_from_node(e, owt_cfg_item(rx, i), &e->rx[e->nrx], 0, d);
-            if (rc < 0)
-                return rc;
+    if (owt_sim_commands_count != C_PITCH_ALL) /* the command rows come first (emu_impl.h) */
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "command list and runtime disagree");
+    struct owt_busmap *bm;
+    int rc = owt_busmap_bind(e->dbc, map, NULL, &bm, d); /* strict: every signal binds */
+    if (rc < 0)
+        return rc;
+    for (size_t i = 0; rc == 0 && i < bm->ntx; i++)
+        if ((rc = msg_from_bound(e, &bm->tx[i], &e->tx[e->ntx], 1, d)) == 0)
+            e->ntx++;
+    for (size_t i = 0; rc == 0 && i < bm->nrx; i++) {
+        e->rx[e->nrx].role = ROLE_CMD;
+        if ((rc = msg_from_bound(e, &bm->rx[i], &e->rx[e->nrx], 0, d)) == 0)
             e->nrx++;
-        }
     }
-    int rc = rx_role(e, map, "sync", ROLE_SYNC, &e->sync_idx, d);
-    if (rc == 0)
-        rc = rx_role(e, map, "heartbeat", ROLE_HEARTBEAT, &e->hb_idx, d);
+    if (rc == 0) {
+        rx_role(e, bm->sync, ROLE_SYNC, &e->sync_idx);
+        rx_role(e, bm->heartbeat, ROLE_HEARTBEAT, &e->hb_idx);
+    }
+    owt_busmap_free(&bm);
     if (rc < 0)
         return rc;
     if (e->p.mode == OWT_EMU_LOCKSTEP && e->sync_idx < 0)

@@ -25,7 +25,8 @@ const double sw_del_m[SW_N_M] = {3.0, 4.0, 10.0};
 
 struct sw_level { /* one level of a factor: a name and its overrides */
     char name[SW_NAME];
-    int controller; /* -1: not given */
+    int controller;           /* -1: not given */
+    char emu_config[SW_PATH]; /* "": the sweep's */
     size_t n_set, n_ctl_set;
     char set[SW_MAX_SETS][SW_SET];
     char ctl_set[SW_MAX_SETS][SW_SET];
@@ -116,6 +117,7 @@ static int add_case(struct sw_spec *s, const struct owt_cfg_node *where, struct 
         return OWT_E_NOMEM;
     }
     c->controller = s->controller;
+    memcpy(c->emu_config, s->emu_config, sizeof c->emu_config);
     s->n_cases++;
     return 0;
 }
@@ -178,7 +180,17 @@ static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_l
                 snprintf(c->label, sizeof c->label, "%s", v);
                 continue;
             }
-            if ((int)k == cctl) {
+            if (!strcmp(col, "emulator_config")) { /* relative to the table's folder */
+                const char *sl = strrchr(csv_path, '/');
+                int w = v[0] == '/' || !sl ? snprintf(c->emu_config, sizeof c->emu_config, "%s", v)
+                                           : snprintf(c->emu_config, sizeof c->emu_config,
+                                                      "%.*s/%s", (int)(sl - csv_path), csv_path, v);
+                if (w < 0 || (size_t)w >= sizeof c->emu_config) {
+                    rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
+                                      "path too long");
+                    break;
+                }
+            } else if ((int)k == cctl) {
                 if ((c->controller = ctl_parse(v)) < 0) {
                     rc = owt_diag_set(d, OWT_E_CONFIG, csv_path, owt_csv_line(t, r),
                                       "controller: want none, owt-ctl or discon");
@@ -230,6 +242,9 @@ static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct o
     if (!rc && ctl && (x->controller = ctl_parse(ctl)) < 0)
         rc = owt_cfg_error(owt_cfg_child(o, "controller"), d,
                            "controller: want none, owt-ctl or discon");
+    if (!rc && owt_cfg_child(o, "emulator_config"))
+        rc = owt_cfg_get_path(o, "emulator_config", OWT_CFG_REQUIRED, x->emu_config,
+                              sizeof x->emu_config, d);
     if (!rc)
         rc = load_list(owt_cfg_child(o, "set"), x->set, &x->n_set, d);
     if (!rc)
@@ -333,6 +348,8 @@ static int expand(struct sw_spec *s, const struct sw_factor *f, size_t nf,
                 push_set(c->ctl_set, &c->n_ctl_set, CASE_SETS, lv->ctl_set[j]);
             if (lv->controller >= 0)
                 c->controller = lv->controller;
+            if (lv->emu_config[0])
+                memcpy(c->emu_config, lv->emu_config, sizeof c->emu_config);
             size_t ll = strlen(label);
             snprintf(label + ll, sizeof label - ll, "%s%s", ll ? "-" : "", lv->name);
             if (!f[i].is_speed && !f[i].is_seed) {

@@ -24,9 +24,10 @@ struct owt_cfg_node;
 enum sw_controller { SW_CTL_NONE = 0, SW_CTL_REF = 1, SW_CTL_DISCON = 2 };
 
 struct sw_case {
-    char label[SW_NAME]; /* folder name under cases/ */
-    char group[SW_NAME]; /* the factors other than speed and seed ("all") */
-    int controller;      /* enum sw_controller */
+    char label[SW_NAME];      /* folder name under cases/ */
+    char group[SW_NAME];      /* the factors other than speed and seed ("all") */
+    int controller;           /* enum sw_controller */
+    char emu_config[SW_PATH]; /* the turbine configuration (a level may choose it) */
     size_t n_set, n_ctl_set;
     char (*set)[SW_SET];     /* emulator overrides, in order (common first) */
     char (*ctl_set)[SW_SET]; /* controller overrides */

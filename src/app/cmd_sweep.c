@@ -459,7 +459,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     char comment[SW_SET + 64];
     snprintf(comment, sizeof comment, "owt-hil sweep case %zu (%s): the effective configuration", i,
              c->label);
-    rc = effective(s->emu_config, sets, ns, cf.yaml, comment, &eff, &d);
+    rc = effective(c->emu_config, sets, ns, cf.yaml, comment, &eff, &d);
     free(sets);
     if (rc)
         return diag_fail(c->label, &d, rc, 2);

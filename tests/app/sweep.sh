@@ -19,17 +19,18 @@ cmp "$t/j1/metrics.csv" "$t/j2/metrics.csv" || fail "metrics.csv differs between
 cmp "$t/j1/lifetime.csv" "$t/j2/lifetime.csv" || fail "lifetime.csv differs between --jobs 1 and 2"
 rows=$(($(wc -l <"$t/j2/metrics.csv") - 1))
 [[ $rows == 12 ]] || fail "metrics.csv has $rows cases, want 12"
-# 2 groups (spi, fixed) x 6 channels x 3 exponents
+# 2 groups (the soils cu70, cu60) x 6 channels x 3 exponents
 life=$(($(wc -l <"$t/j2/lifetime.csv") - 1))
 [[ $life == 36 ]] || fail "lifetime.csv has $life rows, want 36"
-# the numbers: every DEL positive and finite; the fixed base's tower-base fa DEL (m = 4) differs
-# from the SPI one
+# the numbers: every DEL positive and finite; the softer clay (c_u 60 kPa) gives a larger
+# tower-base fa lifetime DEL (m = 4) than the c_u 70 kPa clay
 awk -F, 'NR > 1 && !($5 > 0 && $5 < 1e12) { print "bad DEL: " $0; bad = 1 } END { exit bad }' \
   "$t/j2/lifetime.csv" || fail "lifetime DEL not positive"
-spi=$(awk -F, '$1 == "spi" && $2 == "tower_base_moment_fa_Nm" && $3 == 4 { print $5 }' "$t/j2/lifetime.csv")
-fix=$(awk -F, '$1 == "fixed" && $2 == "tower_base_moment_fa_Nm" && $3 == 4 { print $5 }' "$t/j2/lifetime.csv")
-echo "lifetime DEL tower base fa (m 4, 1 Hz): spi $spi N m, fixed $fix N m"
-[[ -n $spi && -n $fix && $spi != "$fix" ]] || fail "lifetime DELs of the two foundations"
+c70=$(awk -F, '$1 == "cu70" && $2 == "tower_base_moment_fa_Nm" && $3 == 4 { print $5 }' "$t/j2/lifetime.csv")
+c60=$(awk -F, '$1 == "cu60" && $2 == "tower_base_moment_fa_Nm" && $3 == 4 { print $5 }' "$t/j2/lifetime.csv")
+echo "lifetime DEL tower base fa (m 4, 1 Hz): c_u 70 kPa $c70 N m, c_u 60 kPa $c60 N m"
+awk -v a="$c70" -v b="$c60" 'BEGIN { exit !(a > 0 && b > a) }' || fail "lifetime DELs of the two soils"
+grep -q "cu_Pa: 60000" "$t/j2/cases/v12-seed1-cu60/case.yaml" || fail "cu60 case.yaml: not the weak clay"
 
 # every case alone from its case.yaml: the same time series, bit for bit
 n=0

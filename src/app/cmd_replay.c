@@ -63,7 +63,9 @@ static void rp_usage(FILE *f)
             "  timing on absolute CLOCK_MONOTONIC deadlines. --bus is the interface for every\n"
             "  logged interface not named by a --map; --speed 2 plays twice as fast, 0 as fast as\n"
             "  possible; --loop N plays N times (0: until interrupted); --ids keeps only these hex\n"
-            "  ids (e.g. 123,18FEF100). Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
+            "  ids (e.g. 123,18FEF100). Every frame already due goes out at once (no sleep per\n"
+            "  frame when late); the lateness (max, mean, frames > 1 ms late) is reported at the\n"
+            "  end; -v adds one line per pass. Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
 }
 
 static int rp_parse_ids(const char *s, struct rp_args *a)
@@ -292,13 +294,33 @@ int cmd_replay(int argc, char **argv)
     uint64_t sent = 0, dropped = 0, invalid = 0;
     int64_t span_ns = n ? fr[n - 1].f.t_ns - fr[0].f.t_ns : 0;
     int64_t start_ns = rp_now_ns() + 1000000; /* 1 ms lead: the first frame is not late */
+    /* every frame that is due goes out in one loop: the clock is read again only when the
+     * next frame is not due as of the last reading (no sleep, no clock call per frame when
+     * late); lateness = that reading - the frame's due time, a lower bound */
+    int64_t late_max_ns = 0, late_sum_ns = 0, now_ns = rp_now_ns();
+    uint64_t late_n = 0, timed = 0;
     for (long pass = 0; !rp_stop && (a.loops == 0 || pass < a.loops) && n; pass++) {
+        int64_t pass_late_max_ns = 0;
         for (size_t i = 0; i < n && !rp_stop; i++) {
             if (a.speed > 0) {
                 double off_ns = (double)(fr[i].f.t_ns - fr[0].f.t_ns) / a.speed;
-                rp_sleep_until(start_ns + (int64_t)llround(off_ns));
+                int64_t due_ns = start_ns + (int64_t)llround(off_ns);
+                if (due_ns > now_ns)
+                    now_ns = rp_now_ns();
+                if (due_ns > now_ns) {
+                    rp_sleep_until(due_ns);
+                    now_ns = rp_now_ns();
+                }
                 if (rp_stop)
                     break;
+                int64_t late = now_ns - due_ns;
+                timed++;
+                late_sum_ns += late > 0 ? late : 0;
+                if (late > late_max_ns)
+                    late_max_ns = late;
+                if (late > pass_late_max_ns)
+                    pass_late_max_ns = late;
+                late_n += late > 1000000;
             }
             struct owt_bus *b = fr[i].target == RP_MAX_MAP ? def : a.map[fr[i].target].bus;
             rc = rp_send(b, &fr[i].f);
@@ -314,6 +336,9 @@ int cmd_replay(int argc, char **argv)
                 goto report;
             }
         }
+        if (a.verbose)
+            fprintf(stderr, "replay: pass %ld: %zu frames, lateness max %.3f ms\n", pass + 1, n,
+                    (double)pass_late_max_ns * 1e-6);
         /* the next pass starts one mean frame gap after this one's last frame */
         int64_t gap_ns = n > 1 ? span_ns / (int64_t)(n - 1) : 0;
         start_ns += a.speed > 0 ? (int64_t)llround((double)(span_ns + gap_ns) / a.speed) : 0;
@@ -322,6 +347,10 @@ report:
     fprintf(stderr, "replay: %" PRIu64 " frames sent, %" PRIu64 " dropped (TX queue full), %" PRIu64
                     " invalid, %zu error frames not sent%s\n",
             sent, dropped, invalid, n_err, rp_stop ? " (interrupted)" : "");
+    if (timed)
+        fprintf(stderr, "replay: lateness max %.3f ms, mean %.3f ms, %" PRIu64 " frames more than "
+                        "1 ms late\n",
+                (double)late_max_ns * 1e-6, (double)late_sum_ns / (double)timed * 1e-6, late_n);
     if (rp_stop && !st)
         st = 128 + (int)rp_stop;
 close:

@@ -195,8 +195,11 @@ def docs_options():
 
 
 def replay_v():
-    rc, out, err = hil("replay", "--help")
-    return "-v" not in out or "verbose" in out.lower(), out
+    log = write("v.log", "(1.000000) vcan0 123#11\n(1.000100) vcan0 123#22\n")
+    rc, out, err = hil("replay", log, "--bus", "vcan0", "--backend", "loop", "-v")
+    rc2, _, err2 = hil("replay", log, "--bus", "vcan0", "--backend", "loop")
+    return (rc == 0 and "replay: pass 1: 2 frames, lateness max" in err and "lateness max" in err2
+            and "pass 1" not in err2), err + err2
 
 
 def paper_bus_config():
@@ -280,10 +283,10 @@ ROWS = [
     ("no encode command", "ok", dbc_encode),
     ("no ASC writer", "open", asc_writer),
     ("a signal outside its message's length loads silently", "ok", signal_outside_message),
-    ("replay falls behind on bursty logs", "open", replay_bursts),
+    ("replay falls behind on bursty logs", "vcan bus_vcan_replay_burst", None),
     ("dbc show --help, help run, --version", "ok", cli_help_conventions),
     ("run/replay/owt-ctl options in --help but not in the docs", "open", docs_options),
-    ("replay -v does nothing", "open", replay_v),
+    ("replay -v does nothing", "ok", replay_v),
     ("run --config config/paper/paper.yaml: missing config/paper/bus.yaml", "ok", paper_bus_config),
     ("cycle 10 ms vs 50 ms ticks found 13 s into start-up", "ok", cycle_checked_early),
     ("a mapping cannot be checked without a bus", "ok", check_map),

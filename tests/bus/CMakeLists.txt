@@ -23,6 +23,8 @@ target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wra
 owt_vcan_test(bus_vcan_emu ${CMAKE_CURRENT_SOURCE_DIR}/vcan_emu.sh COUNT 1 TIMEOUT 600)
 # saturation is data: counted, warned once, exit 3, status bit; the issue's case fits (issue 19)
 owt_vcan_test(bus_vcan_saturation ${CMAKE_CURRENT_SOURCE_DIR}/vcan_saturation.sh COUNT 1 TIMEOUT 900)
+# replay of a bursty log: every frame, lateness reported (issue 19)
+owt_vcan_test(bus_vcan_replay_burst ${CMAKE_CURRENT_SOURCE_DIR}/vcan_replay_burst.sh COUNT 1 TIMEOUT 300)
 # owt-hil monitor under tmux in the guest: every message at its cycle's rate (issue 19)
 owt_vcan_test(bus_vcan_monitor ${CMAKE_CURRENT_SOURCE_DIR}/vcan_monitor.sh COUNT 1 TIMEOUT 600)
 # every mapped signal of both matrices holds the extremes of every shipped case (issue 19)

@@ -285,7 +285,7 @@ ROWS = [
     ("a signal outside its message's length loads silently", "ok", signal_outside_message),
     ("replay falls behind on bursty logs", "vcan bus_vcan_replay_burst", None),
     ("dbc show --help, help run, --version", "ok", cli_help_conventions),
-    ("run/replay/owt-ctl options in --help but not in the docs", "open", docs_options),
+    ("run/replay/owt-ctl options in --help but not in the docs", "ok", docs_options),
     ("replay -v does nothing", "ok", replay_v),
     ("run --config config/paper/paper.yaml: missing config/paper/bus.yaml", "ok", paper_bus_config),
     ("cycle 10 ms vs 50 ms ticks found 13 s into start-up", "ok", cycle_checked_early),

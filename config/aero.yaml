@@ -20,6 +20,7 @@ tower_shadow: true                        # AeroDyn TwrPotent = 1: potential flo
 tower_diameter_z_m: [15, 18.19, 23.23, 28.27, 33.31, 38.35, 43.39, 48.44, 53.48, 58.52, 63.56, 68.6, 73.64, 78.68, 83.72, 88.77, 93.81, 98.85, 103.9, 108.9, 114, 119, 124.1, 129.1, 134.1, 139.2, 144.2, 149.3, 154.3, 159.3, 164.4]
 tower_diameter_m: [10, 10, 10, 9.912, 9.799, 9.683, 9.565, 9.444, 9.32, 9.194, 9.064, 8.931, 8.794, 8.654, 8.51, 8.361, 8.207, 8.049, 7.885, 7.715, 7.538, 7.353, 7.161, 6.954, 6.747, 6.494, 6.171, 6, 6, 6, 6]
 air_density_kgpm3: 1.225
+bem_model: legacy                         # legacy: CCBlade (AeroDyn BEM_Mod 1); polar: AeroDyn BEM_Mod 2
 tip_loss: true
 hub_loss: true
 induction_off_tsr_ratio: 1.0                    # no induction at tip-speed ratio <= 1 (parked, idling)

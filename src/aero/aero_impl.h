@@ -66,6 +66,7 @@ struct owt_aero {
     size_t twr_n;
     double twr_R_m[AERO_TWR_MAX];
     int tip_loss, hub_loss;
+    int bem_polar;  /* bem_model: 1 polar (AeroDyn BEM_Mod 2, the IEA-22 deck), 0 legacy (CCBlade) */
     double ind_tsr_off, ind_tsr_full; /* induction weight vs tip-speed ratio (owt_aero_loads) */
     /* schedule */
     size_t ns;

@@ -106,6 +106,9 @@ struct bem_ctx {
     double vx_vy;        /* vx / vy = 1 / lambda_r */
     double theta_rad, sigma_p, c_tip, c_hub;
     int tip_loss, hub_loss;
+    int polar;           /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
+    double cos_cant;     /* polar: cos of the element's local cone (deflected) */
+    double k_fac, kp_fac; /* polar: k and k' of the legacy form times these */
     const struct aero_polar *pol;
     struct bem_state st; /* at the last evaluation */
     double cn, ct;       /* of the last evaluation */
@@ -174,6 +177,10 @@ static inline double prandtl(double f)
     return 2.0 / M_PI * acos(x);
 }
 
+/* AeroDyn's a0 = 0.5 cos 45 deg (no skew) and k0 = a0 / (1 - a0) */
+#define BEM_A0 0.35355339059327373
+#define BEM_K0 (BEM_A0 / (1.0 - BEM_A0))
+
 static double bem_residual(struct bem_ctx *c, double phi)
 {
     c->evals++;
@@ -194,6 +201,8 @@ static double bem_residual(struct bem_ctx *c, double phi)
     c->cn = cl * co + cd * s;
     c->ct = cl * s - cd * co;
     double as = fabs(s);
+    if (c->polar) /* Prandtl with the inflow angle to the rotor plane: tan phiN = tan phi / cos(cant) */
+        as = fabs(s) / sqrt(s * s + co * co * c->cos_cant * c->cos_cant);
     double F = 1.0, ft = c->c_tip / as, fh = c->c_hub / as;
     if (c->tip_loss && !(ft > 40.0)) /* else the factor is 1.0 (prandtl()) */
         F = prandtl(ft);
@@ -204,7 +213,25 @@ static double bem_residual(struct bem_ctx *c, double phi)
     double k = c->sigma_p * c->cn / (4.0 * F * s * s);
     double kp = c->sigma_p * c->ct / (4.0 * F * s * co);
     double a;
-    if (phi > 0.0) {
+    if (c->polar && phi > 0.0) {
+        k *= c->k_fac;
+        kp *= c->kp_fac;
+        if (k <= BEM_K0) {
+            a = k / (1.0 + k);
+        } else { /* AeroDyn's empirical thrust for a > a0 (no skew), H scales k' */
+            const double ct1 = fmax(1.0, 1.99995 * F), den = (1.0 - BEM_A0) * (1.0 - BEM_A0);
+            const double c2 = (ct1 - 4.0 * F * den) / den;
+            const double c1 = 2.0 * (2.0 * F * BEM_A0 * BEM_A0 - ct1 * BEM_A0 - 4.0 * F * BEM_A0 + 2.0 * F) / den;
+            const double c0 = ct1 * BEM_A0 * BEM_A0 / den;
+            const double A = 4.0 * F * k, y1 = 2.0 * A + c1, y3 = 2.0 * (A - c2);
+            double y2 = 4.0 * A * (c2 + c1 + c0) + c1 * c1 - 4.0 * c0 * c2;
+            if (y2 < 0.0)
+                y2 = 0.0;
+            a = fabs(y3) < 1e-12 ? 1.0 - 1.0 / (2.0 * sqrt(y2)) : (y1 - sqrt(y2)) / y3;
+            if (a > BEM_A0 && a <= 1.0)
+                kp *= 4.0 * a * (1.0 - a) * F / (c0 + c1 * a + c2 * a * a);
+        }
+    } else if (phi > 0.0) {
         if (k <= 2.0 / 3.0) {
             a = k / (1.0 + k);
         } else { /* Buhl (2005) high-induction correction, Ning's form */
@@ -432,6 +459,14 @@ static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_
     int bad = 0;
     c->theta_rad = theta;
     c->sigma_p = a->sigma_p[i];
+    if (c->polar) {
+        /* AeroDyn's polar BEM: solidity on the in-plane radius, k from the force along the
+         * rotor axis (cn cos(cant)) times dr_plane/dr (cos(cant)), k' from the in-plane force */
+        const double cc = a->cone_c_scr[i], rr = a->r_m[i] / a->rplane_m[i];
+        c->cos_cant = cc;
+        c->k_fac = cc * cc * rr;
+        c->kp_fac = rr;
+    }
     c->c_tip = a->c_tip[i];
     c->c_hub = a->c_hub[i];
     c->pol = &a->pol[i];
@@ -540,7 +575,7 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double omega = in->rotor_speed_radps;
     double thrust = 0.0, torque = 0.0;
     unsigned bad = 0;
-    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss,
+    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss, .polar = a->bem_polar,
                         .xtol = a->exact ? 0.0 : 1e-10};
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);

@@ -306,6 +306,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     int64_t sub;
     int prebend;
     static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
+    static const char *const bem_choices[] = {"legacy", "polar", NULL};
     if ((rc = owt_cfg_get_path(cfg, "blade_file", OWT_CFG_REQUIRED, blade_path, sizeof blade_path, d)) ||
         (rc = owt_cfg_get_path(cfg, "airfoil_dir", OWT_CFG_REQUIRED, af_dir, sizeof af_dir, d)) ||
         (rc = owt_cfg_get_path(cfg, "schedule_file", OWT_CFG_REQUIRED, sched_path, sizeof sched_path, d)) ||
@@ -324,6 +325,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path, d)) ||
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
         (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis, d)) ||
+        (rc = owt_cfg_get_enum(cfg, "bem_model", OWT_CFG_OPTIONAL, 0, bem_choices, &a->bem_polar, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_efficiency_ratio", OWT_CFG_OPTIONAL, 0.954, 0.01, 1, &a->gen_eff, d)) ||
         (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)) ||

@@ -119,6 +119,8 @@ row("sim_set_integrator_dt", SIMO + ["--set", "simulation.integrator_dt_s=0.003"
     "--set simulation.integrator_dt_s=0.003: integrator_dt_s = 0.003 s does not divide")
 row("sim_set_integrator", SIMO + ["--set", "simulation.integrator=foo"], 2,
     "--set simulation.integrator=foo: unknown integrator")
+row("sim_set_bem_model", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_model=foo"], 2,
+    "'bem_model': 'foo' is not one of: legacy, polar")
 row("sim_config_nonexistent", ["sim", "--config", "/nonexistent/x.yaml", "--out", "o"], 2,
     "/nonexistent/x.yaml: cannot read: No such file or directory")
 row("sim_config_directory", ["sim", "--config", "{C}", "--out", "o"], 2, "Is a directory")

@@ -1,7 +1,9 @@
 # struct: model, integrators, modal analysis, simulator, soil, waves (src/struct).
-foreach(t model integ modal sim contract initial rna harmonics steady)
+foreach(t model integ modal sim contract initial rna harmonics)
   owt_test(${t} test_${t}.c LIBS owt_struct TIMEOUT 120)
 endforeach()
+# the coupled plant's steady states against the OpenFAST table (44 simulators, ~30 s alone)
+owt_test(steady test_steady.c LIBS owt_struct TIMEOUT 600)
 # aero coupling per step vs per stage
 owt_test(coupling test_coupling.c LIBS owt_struct TIMEOUT 600)
 foreach(t soil wave)

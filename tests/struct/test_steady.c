@@ -8,11 +8,15 @@
  * element moved along the axis, local cone reduced by atan of the flap slope). One step; the
  * rotor's mechanical power and thrust against the row's mech_power_W and thrust_N.
  *
- * Measured (docs/model-aero.md "Aeroelastic steady state"): largest |error| 3.58 % (thrust
- * at 12 m/s), power -3.53 % at 13 m/s; with the first-order slope rotation this replaced,
- * 3.92 % (thrust at 12 m/s). Asserted: every row within 3.75 %. The issue's 3 % is not yet
- * reached (causes in the doc: the paper's flap mode shape is twice as stiff as the IEA-22
- * blade's, the quasi-static twist falls 0.4 deg short of BeamDyn's above 18 m/s). */
+ * Both BEM formulations (aero.bem_model): legacy (CCBlade, the default) and polar (AeroDyn's
+ * BEM_Mod 2, as the IEA-22 deck).
+ *
+ * Measured (docs/model-aero.md "Aeroelastic steady state"): largest |error| 3.58 % legacy
+ * (thrust at 12 m/s; power -3.53 % at 13 m/s), 3.60 % polar; with the first-order slope
+ * rotation this replaced, 3.92 % (thrust at 12 m/s). Asserted: every row within 3.75 %. The
+ * issue's 3 % is not yet reached (causes in the doc: the paper's flap mode shape is twice as
+ * stiff as the IEA-22 blade's, the quasi-static twist falls 0.4 deg short of BeamDyn's above
+ * 18 m/s and exceeds it by 0.3-0.5 deg at 11-13 m/s). */
 #include <math.h>
 #include <stdio.h>
 
@@ -33,50 +37,55 @@ int main(void)
     const size_t cv = (size_t)owt_csv_col(t, "wind_speed_mps"),
                  cp = (size_t)owt_csv_col(t, "mech_power_W"),
                  ct = (size_t)owt_csv_col(t, "thrust_N");
-    double worst = 0.0, worst_v = 0.0;
-    for (size_t row = 0; row < owt_csv_rows(t); row++) {
-        const double v = owt_csv_num(t, row, cv), p_ref = owt_csv_num(t, row, cp),
-                     t_ref = owt_csv_num(t, row, ct);
-        char s_wind[64], s_sched[64];
-        snprintf(s_wind, sizeof s_wind, "wind.hub_speed_mps=%.17g", v);
-        snprintf(s_sched, sizeof s_sched, "simulation.schedule_wind_mps=%.17g", v);
-        const char *sets[] = {"simulation.use_aero=true",
-                              "wind.kind=steady",
-                              s_wind,
-                              s_sched,
-                              "wind.shear_exp=0",
-                              "simulation.use_waves=false",
-                              "simulation.initial.start=static",
-                              "aero.tower_shadow=false",
-                              "aero.shaft_tilt_deg=0",
-                              "turbine.shaft_tilt_deg=0",
-                              "aero.blade_deflection_geometry=true",
-                              NULL};
-        struct owt_sim_opts o;
-        owt_sim_opts_default(&o);
-        o.fixed_base = 1;
-        struct owt_sim *s = sim_fixture(sets, &o);
-        CHECK(s != NULL);
-        if (!s)
-            break;
-        struct owt_sim_out y;
-        CHECK_OK(owt_sim_step(s, NULL, &y));
-        const double ep = y.rotor_power_W / p_ref - 1.0, et = y.rotor_thrust_N / t_ref - 1.0;
-        printf("V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%7.1f kN (ref %7.1f, %+5.2f %%)  "
-               "flap tip %.2f m\n",
-               v, y.rotor_power_W / 1e6, p_ref / 1e6, 100.0 * ep, y.rotor_thrust_N / 1e3,
-               t_ref / 1e3, 100.0 * et, y.q[3]);
-        CHECK_REL(y.rotor_power_W, p_ref, 0.0375);
-        CHECK_REL(y.rotor_thrust_N, t_ref, 0.0375);
-        /* the blades deflect downwind under the thrust */
-        CHECK(y.q[3] > 0.5 && y.q[4] > 0.5 && y.q[5] > 0.5);
-        if (fmax(fabs(ep), fabs(et)) > worst) {
-            worst = fmax(fabs(ep), fabs(et));
-            worst_v = v;
+    static const char *const models[2] = {"aero.bem_model=legacy", "aero.bem_model=polar"};
+    for (int mdl = 0; mdl < 2; mdl++) {
+        double worst = 0.0, worst_v = 0.0;
+        for (size_t row = 0; row < owt_csv_rows(t); row++) {
+            const double v = owt_csv_num(t, row, cv), p_ref = owt_csv_num(t, row, cp),
+                         t_ref = owt_csv_num(t, row, ct);
+            char s_wind[64], s_sched[64];
+            snprintf(s_wind, sizeof s_wind, "wind.hub_speed_mps=%.17g", v);
+            snprintf(s_sched, sizeof s_sched, "simulation.schedule_wind_mps=%.17g", v);
+            const char *sets[] = {"simulation.use_aero=true",
+                                  "wind.kind=steady",
+                                  s_wind,
+                                  s_sched,
+                                  "wind.shear_exp=0",
+                                  "simulation.use_waves=false",
+                                  "simulation.initial.start=static",
+                                  "aero.tower_shadow=false",
+                                  "aero.shaft_tilt_deg=0",
+                                  "turbine.shaft_tilt_deg=0",
+                                  "aero.blade_deflection_geometry=true",
+                                  models[mdl],
+                                  NULL};
+            struct owt_sim_opts o;
+            owt_sim_opts_default(&o);
+            o.fixed_base = 1;
+            struct owt_sim *s = sim_fixture(sets, &o);
+            CHECK(s != NULL);
+            if (!s)
+                break;
+            struct owt_sim_out y;
+            CHECK_OK(owt_sim_step(s, NULL, &y));
+            const double ep = y.rotor_power_W / p_ref - 1.0, et = y.rotor_thrust_N / t_ref - 1.0;
+            printf("V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%7.1f kN (ref %7.1f, %+5.2f %%)  "
+                   "flap tip %.2f m\n",
+                   v, y.rotor_power_W / 1e6, p_ref / 1e6, 100.0 * ep, y.rotor_thrust_N / 1e3,
+                   t_ref / 1e3, 100.0 * et, y.q[3]);
+            CHECK_REL(y.rotor_power_W, p_ref, 0.0375);
+            CHECK_REL(y.rotor_thrust_N, t_ref, 0.0375);
+            /* the blades deflect downwind under the thrust */
+            CHECK(y.q[3] > 0.5 && y.q[4] > 0.5 && y.q[5] > 0.5);
+            if (fmax(fabs(ep), fabs(et)) > worst) {
+                worst = fmax(fabs(ep), fabs(et));
+                worst_v = v;
+            }
+            owt_sim_free(&s);
         }
-        owt_sim_free(&s);
+        printf("%s: largest |dP|, |dT|: %.2f %% (at %.0f m/s)\n", models[mdl], 100.0 * worst,
+               worst_v);
     }
-    printf("largest |dP|, |dT|: %.2f %% (at %.0f m/s)\n", 100.0 * worst, worst_v);
     owt_csv_free(&t);
     return CHECK_DONE();
 }

@@ -1,0 +1,385 @@
+/* model_rhs.c: the right-hand side of the structural model (model.c): rotor state, wave and
+ * aerodynamic loads, assembly of M, C, K and f, the solve and its memo. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_impl.h"
+#include "owt/cfg.h"
+#include "owt/soil.h"
+#include "owt/wave.h"
+
+/* ---- evaluation -------------------------------------------------------------------------- */
+
+void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1,
+                        double *w)
+{
+    if (m->p.rotor && m->p.rotor_speed_dof) {
+        *psi1 = x[2 * m->n];
+        *w = x[2 * m->n + 1];
+    } else {
+        *w = m->p.rotor_speed_radps;
+        *psi1 = m->p.azimuth0_rad + *w * t;
+    }
+}
+
+static void expand(const struct owt_model *m, const double *x, double *q, double *qd)
+{
+    memset(q, 0, NF * sizeof *q);
+    memset(qd, 0, NF * sizeof *qd);
+    for (int k = 0; k < m->n; k++) {
+        q[m->act[k]] = x[k];
+        qd[m->act[k]] = x[m->n + k];
+    }
+}
+
+/* Shapes of the wave integral: the x row of the column (phi1, 1, z above the tip: Q7, Q9,
+ * Q11) and the levers above the two output sections. */
+static void wave_shapes(double z_msl, void *ctx, double *psi)
+{
+    const struct owt_model *m = ctx;
+    /* phi1 without its derivatives (tower_phi computes those too) */
+    double h = (z_msl - m->p.z_flex_base_m) / m->L_flex_m;
+    h = h < 0.0 ? 0.0 : (h > 1.0 ? 1.0 : h);
+    psi[0] = owt_model_shape(m->p.tower_shape_coef, h, NULL, NULL);
+    psi[1] = 1.0;
+    psi[2] = z_msl - m->p.z_tip_m;
+    psi[3] = z_msl > m->sec_z[0] ? z_msl - m->sec_z[0] : 0.0;
+    psi[4] = z_msl > m->sec_z[1] ? z_msl - m->sec_z[1] : 0.0;
+}
+
+/* The wave loads depend on time only (undisturbed kinematics, the paper's absolute-velocity
+ * Morison form): computed once per distinct stage time (RK4: t, t + h/2, t + h, and the
+ * output) and kept in a 4-entry cache keyed by the exact time. */
+int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out)
+{
+    for (int i = 0; i < 4; i++)
+        if (m->wcache[i].valid && m->wcache[i].t_s == t) {
+            *out = &m->wcache[i];
+            return 0;
+        }
+    struct wave_entry *e = &m->wcache[m->wcache_next];
+    m->wcache_next = (m->wcache_next + 1) & 3;
+    e->valid = 0;
+    int rc = owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q);
+    if (rc)
+        return rc;
+    e->eta_m = owt_wave_elevation(m->loads.wave, t);
+    e->t_s = t;
+    e->valid = 1;
+    *out = e;
+    return 0;
+}
+
+/* Per-blade load sums of the last aero evaluation (see asum_n). */
+static void aero_sums(struct owt_model *m)
+{
+    for (int j = 0; j < 3; j++) {
+        double sn[4] = {0, 0, 0, 0}, st[4] = {0, 0, 0, 0};
+        for (size_t e = 0; e < m->nel; e++) {
+            const double we = m->w_el[e], bas[4] = {1.0, m->r_el[e], m->phif_el[e], m->phie_el[e]};
+            const double fn = we * m->pn[j][e], ft = we * m->pt[j][e];
+            for (int b = 0; b < 4; b++) {
+                sn[b] += fn * bas[b];
+                st[b] += ft * bas[b];
+            }
+        }
+        memcpy(m->asum_n[j], sn, sizeof sn);
+        memcpy(m->asum_t[j], st, sizeof st);
+    }
+}
+
+/* Aero loads for the current state (fills m->pn/pt, m->aout). */
+static int aero_eval(struct owt_model *m, double t, const double *q, const double *qd,
+                     const double *psi, double w)
+{
+    struct owt_aero_in ai;
+    memset(&ai, 0, sizeof ai);
+    ai.t_s = t;
+    for (int j = 0; j < 3; j++) {
+        ai.azimuth_rad[j] = psi[j];
+        ai.pitch_rad[j] = m->in.pitch_rad[j];
+        for (size_t e = 0; e < m->nel; e++) {
+            m->flapv[j][e] = m->phif_el[e] * qd[OWT_DOF_FLAP1 + j];
+            m->edgev[j][e] = m->phie_el[e] * qd[OWT_DOF_EDGE1 + j];
+            m->flapd[j][e] = m->phif_el[e] * q[OWT_DOF_FLAP1 + j];
+            m->flaps[j][e] = m->phif_d1_el[e] * q[OWT_DOF_FLAP1 + j];
+        }
+        ai.flap_vel_mps[j] = m->flapv[j];
+        ai.edge_vel_mps[j] = m->edgev[j];
+        ai.flap_disp_m[j] = m->flapd[j]; /* used with aero.blade_deflection_geometry */
+        ai.flap_slope_rad[j] = m->flaps[j];
+    }
+    ai.rotor_speed_radps = w;
+    double hx = 0, hvx = 0, hvy = 0;
+    for (int k = 0; k < NF; k++) {
+        hx += m->ax_hub[k] * q[k];
+        hvx += m->ax_hub[k] * qd[k];
+        hvy += m->ay_hub[k] * qd[k];
+    }
+    ai.hub_disp_fa_m = hx;
+    ai.hub_vel_fa_mps = hvx;
+    ai.hub_vel_ss_mps = hvy;
+    memset(&m->aout, 0, sizeof m->aout);
+    for (int j = 0; j < 3; j++) {
+        m->aout.pn_Npm[j] = m->pn[j];
+        m->aout.pt_Npm[j] = m->pt[j];
+    }
+    int rc = owt_aero_loads(m->loads.aero, &ai, &m->aout);
+    m->aero_valid = rc == 0;
+    if (rc == 0)
+        aero_sums(m);
+    return rc;
+}
+
+/* Assemble full M, C, K, f (f: every force not proportional to q, qd: rotation, gravity,
+ * external loads, soil). Also returns the rotor acceleration. */
+int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out)
+{
+    double *q = m->q_full, *qd = m->qd_full;
+    expand(m, x, q, qd);
+    double psi1, w;
+    mdl_rotor_state(m, t, x, &psi1, &w);
+    memcpy(m->Mf, m->Mc, sizeof m->Mf);
+    memcpy(m->Cf, m->C0, sizeof m->Cf);
+    memcpy(m->Kf, m->K0, sizeof m->Kf);
+    memset(m->ff, 0, sizeof m->ff);
+    double psi[3];
+    for (int j = 0; j < 3; j++)
+        psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
+    double wd = 0.0;
+    int rc = 0;
+    m->memo_valid = 0;
+    m->aero_valid = 0;
+    if (with_loads && m->loads.aero && m->p.rotor) {
+        if (m->aero_per_step) {
+            /* loads held from the last owt_model_update_aero() (first use: now) */
+            if (!m->aero_held && (rc = owt_model_update_aero(m, t, x)))
+                return rc;
+            m->aero_valid = 1;
+        } else if ((rc = aero_eval(m, t, q, qd, psi, w))) {
+            return rc;
+        }
+    }
+    if (m->p.rotor && m->p.rotor_speed_dof) {
+        double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
+        wd = (ta - m->in.gen_torque_Nm) / m->p.drivetrain_inertia_kgm2;
+    }
+    if (m->p.rna_rigid)
+        for (int k = 0; k < NF; k++) /* the overhang's weight; the spin-up of the hub and
+                                       * generator inertia reacting on the roll */
+            m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
+    struct bcols *bcs = m->bcs;
+    if (m->p.rotor)
+        for (int j = 0; j < 3; j++) {
+            mdl_blade_cols(m, j, psi[j], w, wd, &bcs[j]);
+            mdl_blade_assemble(m, j, &bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
+        }
+    if (with_loads) {
+        double *f = m->ff;
+        for (int k = 0; k < NF; k++)
+            f[k] += m->ax_hub[k] * m->in.hub_force_N[0] + m->ay_hub[k] * m->in.hub_force_N[1];
+        if (m->p.damper) {
+            f[OWT_DOF_DAMPER_X] += m->in.damper_force_N[0];
+            f[OWT_DOF_DAMPER_Y] += m->in.damper_force_N[1];
+            for (int k = 0; k < 2; k++) {
+                double s = q[OWT_DOF_DAMPER_X + k], ex = fabs(s) - m->p.damper_stroke_m;
+                if (m->p.damper_stroke_m > 0 && ex > 0)
+                    f[OWT_DOF_DAMPER_X + k] -= m->p.damper_stop_stiff_Npm * ex * (s > 0 ? 1 : -1);
+            }
+        }
+        if (m->aero_valid) {
+            /* Q_k = sum_e w_e (a_k f_k(r_e)) . (pn e_x + pt e_t) = (a_k . e_x) Sn[f_k] +
+             * (a_k . e_t) St[f_k] with the per-blade sums of aero_sums() */
+            for (int j = 0; j < 3; j++) {
+                const struct bcols *bc = &bcs[j];
+                const double *sn = m->asum_n[j], *st = m->asum_t[j];
+                for (int k = 0; k < bc->n; k++) {
+                    const int b = bc->bas[k];
+                    f[bc->dof[k]] += mdl_dot3(bc->a[k], bc->nrm) * sn[b] + mdl_dot3(bc->a[k], bc->et) * st[b];
+                }
+            }
+        }
+        if (m->loads.wave) {
+            const struct wave_entry *we;
+            if ((rc = mdl_wave_loads(m, t, &we)))
+                return rc;
+            f[OWT_DOF_TWR_FA] += we->Q[0];
+            f[OWT_DOF_PILE_X] += we->Q[1];
+            f[OWT_DOF_PILE_RX] += we->Q[2];
+        }
+        if (m->loads.soil && !m->p.fixed_base) {
+            double q4[4] = {q[8], q[9], q[10], q[11]}, v4[4] = {qd[8], qd[9], qd[10], qd[11]};
+            owt_soil_genforce(m->loads.soil, q4, v4, m->loads.omega1_radps, m->last_soil);
+            for (int k = 0; k < 4; k++)
+                f[8 + k] += m->last_soil[k];
+        }
+    }
+    if (wd_out)
+        *wd_out = wd;
+    return 0;
+}
+
+/* Solve the active system in place: Ma (n x n) SPD, ba rhs -> solution. */
+static int chol_solve(double *A, double *b, int n)
+{
+    for (int j = 0; j < n; j++) {
+        double s = A[j * n + j];
+        for (int k = 0; k < j; k++)
+            s -= A[j * n + k] * A[j * n + k];
+        if (!(s > 0.0))
+            return OWT_E_LINALG;
+        double l = sqrt(s);
+        A[j * n + j] = l;
+        for (int i = j + 1; i < n; i++) {
+            double t = A[i * n + j];
+            for (int k = 0; k < j; k++)
+                t -= A[i * n + k] * A[j * n + k];
+            A[i * n + j] = t / l;
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        double t = b[i];
+        for (int k = 0; k < i; k++)
+            t -= A[i * n + k] * b[k];
+        b[i] = t / A[i * n + i];
+    }
+    for (int i = n; i-- > 0;) {
+        double t = b[i];
+        for (int k = i + 1; k < n; k++)
+            t -= A[k * n + i] * b[k];
+        b[i] = t / A[i * n + i];
+    }
+    return 0;
+}
+
+/* The RHS is a pure function of (t, x, inputs, held loads): ERKStep's initial setup after
+ * each ReInit and the step's first stage ask for the same (t_n, x_n), and so does the output
+ * at the end of a step (then the next step's first stage, when the inputs do not change). */
+static int memo_hit(const struct owt_model *m, double t_s, const double *x)
+{
+    return m->memo_valid && m->memo_t == t_s && m->memo_gen == m->aero_gen &&
+           !memcmp(m->memo_x, x, m->nx * sizeof *x) && !memcmp(&m->memo_in, &m->in, sizeof m->in);
+}
+
+int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot)
+{
+    if (memo_hit(m, t_s, x)) {
+        memcpy(xdot, m->memo_xdot, m->nx * sizeof *xdot);
+        return 0;
+    }
+    double wd;
+    int rc = mdl_assemble(m, t_s, x, 1, &wd);
+    if (rc)
+        return rc;
+    const int n = m->n;
+    const double *q = m->q_full, *qd = m->qd_full;
+    /* active rows and columns only (inactive q, qd are zero) */
+    for (int a = 0; a < n; a++) {
+        const int i = m->act[a];
+        const double *Ci = &m->Cf[i * NF], *Ki = &m->Kf[i * NF], *Mi = &m->Mf[i * NF];
+        double r = m->ff[i], *Ma = &m->Ma[a * n];
+        for (int b = 0; b < n; b++) {
+            const int k = m->act[b];
+            r -= Ci[k] * qd[k] + Ki[k] * q[k];
+            Ma[b] = Mi[k];
+        }
+        m->ba[a] = r;
+    }
+    if ((rc = chol_solve(m->Ma, m->ba, n)))
+        return rc;
+    memset(m->qdd_full, 0, sizeof m->qdd_full);
+    for (int a = 0; a < n; a++) {
+        xdot[a] = x[n + a];
+        xdot[n + a] = m->ba[a];
+        m->qdd_full[m->act[a]] = m->ba[a];
+        if (!isfinite(m->ba[a]))
+            return OWT_E_RANGE;
+    }
+    if (m->p.rotor && m->p.rotor_speed_dof) {
+        xdot[2 * n] = x[2 * n + 1];
+        xdot[2 * n + 1] = wd;
+    }
+    m->memo_valid = 1;
+    m->memo_t = t_s;
+    m->memo_gen = m->aero_gen;
+    m->memo_in = m->in;
+    memcpy(m->memo_x, x, m->nx * sizeof *x);
+    memcpy(m->memo_xdot, xdot, m->nx * sizeof *xdot);
+    return 0;
+}
+
+int owt_model_update_aero(struct owt_model *m, double t_s, const double *x)
+{
+    if (!m->loads.aero || !m->p.rotor)
+        return 0;
+    if (m->aero_held && m->hold_t == t_s && !memcmp(m->hold_x, x, m->nx * sizeof *x) &&
+        !memcmp(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch))
+        return 0;
+    double q[NF], qd[NF], psi1, w, psi[3];
+    expand(m, x, q, qd);
+    mdl_rotor_state(m, t_s, x, &psi1, &w);
+    for (int j = 0; j < 3; j++)
+        psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
+    m->aero_held = 0;
+    m->aero_gen++;
+    int rc = aero_eval(m, t_s, q, qd, psi, w);
+    if (rc)
+        return rc;
+    m->aero_held = 1;
+    m->hold_t = t_s;
+    memcpy(m->hold_x, x, m->nx * sizeof *x);
+    memcpy(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch);
+    return 0;
+}
+
+void owt_model_set_aero_per_step(struct owt_model *m, int per_step)
+{
+    m->aero_per_step = per_step ? 1 : 0;
+    m->aero_held = 0;
+    m->aero_gen++;
+}
+
+int owt_model_aero_per_step(const struct owt_model *m)
+{
+    return m->aero_per_step;
+}
+
+void owt_model_set_aero_exact(struct owt_model *m, int exact)
+{
+    if (m->loads.aero)
+        owt_aero_set_exact(m->loads.aero, exact);
+    m->aero_held = 0;
+    m->aero_gen++; /* the memo and the held loads are of the other mode */
+}
+
+int owt_model_matrices(struct owt_model *m, double t_s, const double *x, double *M, double *C,
+                       double *K, double *f)
+{
+    int rc = mdl_assemble(m, t_s, x, 0, NULL);
+    if (rc)
+        return rc;
+    if (M)
+        memcpy(M, m->Mf, sizeof m->Mf);
+    if (C)
+        memcpy(C, m->Cf, sizeof m->Cf);
+    if (K)
+        memcpy(K, m->Kf, sizeof m->Kf);
+    if (f)
+        memcpy(f, m->ff, sizeof m->ff);
+    return 0;
+}
+
+double owt_model_energy_J(struct owt_model *m, double t_s, const double *x)
+{
+    if (mdl_assemble(m, t_s, x, 0, NULL))
+        return NAN;
+    const double *q = m->q_full, *qd = m->qd_full;
+    double e = 0;
+    for (int i = 0; i < NF; i++) {
+        for (int k = 0; k < NF; k++)
+            e += 0.5 * (qd[i] * m->Mf[i * NF + k] * qd[k] + q[i] * m->Kf[i * NF + k] * q[k]);
+        e -= m->ff[i] * q[i];
+    }
+    return e;
+}

@@ -353,8 +353,16 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         v = owt_dbci_take(lx);
     } else if (owt_dbci_is(&o, "BU_") || owt_dbci_is(&o, "EV_")) {
         obj = OBJ_BU;
-        owt_dbci_take(lx);
+        struct tok node = owt_dbci_take(lx);
         v = owt_dbci_take(lx);
+        if (owt_dbci_is(&o, "BU_") && node.kind == TK_WORD && v.kind == TK_STR &&
+            !strcmp(name, "SystemNodeLongSymbol")) {
+            /* a node's long name (Vector: BU_ names are at most 32 characters) */
+            struct owt_dbc_attr *a = owt_dbci_grow(&db->node_long, &db->n_node_long,
+                                                   &db->cap_node_long, sizeof *a);
+            if (!a || !(a->name = owt_dbci_tokcopy(db, &node)) || !(a->value = owt_dbci_strcopy(db, &v)))
+                return lx->err = OWT_E_NOMEM;
+        }
     }
     if (v.kind != TK_STR && v.kind != TK_WORD)
         return owt_dbci_fail(lx, v.line, "BA_: expected a value, found '%.*s'", TOKA(v));
@@ -649,8 +657,54 @@ static void sort_ids(const struct owt_dbc *db, size_t *a, size_t n)
     }
 }
 
+/* The long name of node n (n bytes at s), or NULL. */
+static const char *node_long(const struct owt_dbc *db, const char *s, size_t n)
+{
+    for (size_t i = 0; i < db->n_node_long; i++)
+        if (strlen(db->node_long[i].name) == n && !strncmp(db->node_long[i].name, s, n) &&
+            db->node_long[i].value[0])
+            return db->node_long[i].value;
+    return NULL;
+}
+
+/* A comma-separated receiver list with every node that has a long name renamed. */
+static const char *receivers_long(struct owt_dbc *db, const char *r)
+{
+    size_t need = 1;
+    for (const char *p = r; *p;) {
+        size_t n = strcspn(p, ",");
+        const char *l = node_long(db, p, n);
+        need += (l ? strlen(l) : n) + 1;
+        p += n + (p[n] == ',');
+    }
+    char *out = owt_dbci_alloc(db, need), *w = out;
+    if (!out)
+        return NULL;
+    for (const char *p = r; *p;) {
+        size_t n = strcspn(p, ",");
+        const char *l = node_long(db, p, n);
+        size_t ln = l ? strlen(l) : n;
+        memcpy(w, l ? l : p, ln);
+        w += ln;
+        if (p[n] == ',')
+            *w++ = ',';
+        p += n + (p[n] == ',');
+    }
+    *w = 0;
+    return out;
+}
+
 static int finish(struct owt_dbc *db, struct lex *lx)
 {
+    for (size_t i = 0; db->n_node_long && i < db->n_msgs; i++) {
+        struct owt_dbc_message *m = &db->msgs[i].m;
+        const char *l = node_long(db, m->transmitter, strlen(m->transmitter));
+        if (l)
+            m->transmitter = l;
+        for (size_t k = 0; k < m->n_signals; k++)
+            if (!(m->signals[k].receivers = receivers_long(db, m->signals[k].receivers)))
+                return lx->err = OWT_E_NOMEM;
+    }
     for (size_t i = 0; i < db->n_msgs; i++) {
         struct msg_build *mb = &db->msgs[i];
         struct owt_dbc_message *m = &mb->m;

@@ -217,6 +217,7 @@ void owt_dbc_free(struct owt_dbc **pdb)
         free(db->tables[i].choices);
     free(db->tables);
     free(db->net_attrs);
+    free(db->node_long);
     free(db->by_id);
     free(db->ht);
     owt_dbci_arena_free(db);

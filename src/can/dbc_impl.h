@@ -49,6 +49,8 @@ struct owt_dbc {
     size_t n_tables, cap_tables;
     struct owt_dbc_attr *net_attrs;
     size_t n_net_attrs, cap_net_attrs;
+    struct owt_dbc_attr *node_long; /* BA_ "SystemNodeLongSymbol" BU_: name = BU_ name, value */
+    size_t n_node_long, cap_node_long;
     const char *comment;
     size_t *by_id;           /* message indices sorted by frame id */
     struct hslot *ht;        /* parse-time name/id hash (dbc.c) */

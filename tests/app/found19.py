@@ -278,7 +278,7 @@ ROWS = [
     ("a log line starting with spaces skipped silently", "ok", replay_leading_spaces),
     ("a 65-byte CAN FD candump frame, a DBC with a NUL byte (file:line, exit 2)", "ok", fd65_and_nul),
     ("undefined CAN FD flag bit 0x8 dropped on replay", "open", replay_fd_flags),
-    ("long node names (SystemNodeLongSymbol) not applied", "open", long_node_names),
+    ("long node names (SystemNodeLongSymbol) not applied", "ok", long_node_names),
     ("dbc show omits value tables, comments, receivers, mux", "ok", dbc_show_full),
     ("no encode command", "ok", dbc_encode),
     ("no ASC writer", "open", asc_writer),

@@ -61,6 +61,56 @@ static int load_sets(const struct owt_cfg_node *set, struct exp_option *x, struc
     return load_list(set, x->set, &x->n_set, d);
 }
 
+/* A file name of the experiment: "$NAME" from the environment, else relative to the file. */
+static int get_path_env(const struct owt_cfg_node *o, const char *key, char *dst, size_t size,
+                        struct owt_diag *d)
+{
+    const char *v = owt_cfg_scalar(owt_cfg_child(o, key));
+    if (v && v[0] == '$') {
+        const char *e = getenv(v + 1);
+        owt_cfg_mark_used(owt_cfg_child(o, key));
+        char qb[64];
+        if (!e || !e[0])
+            return owt_cfg_error(owt_cfg_child(o, key), d, "%s: environment variable %s is not set",
+                                 key, owt_cfg_quote(v + 1, qb, sizeof qb));
+        if (strlen(e) >= size)
+            return owt_cfg_error(owt_cfg_child(o, key), d, "%s: path too long", key);
+        memcpy(dst, e, strlen(e) + 1);
+        return 0;
+    }
+    return owt_cfg_get_path(o, key, OWT_CFG_REQUIRED, dst, size, d);
+}
+
+static int load_discon(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
+{
+    x->discon[0] = x->discon_infile[0] = 0;
+    int rc = 0;
+    if (owt_cfg_child(o, "discon"))
+        rc = get_path_env(o, "discon", x->discon, sizeof x->discon, d);
+    if (!rc && owt_cfg_child(o, "discon_infile"))
+        rc = get_path_env(o, "discon_infile", x->discon_infile, sizeof x->discon_infile, d);
+    if (!rc && !x->discon[0] != !x->discon_infile[0])
+        rc = owt_cfg_error(o, d, "discon and discon_infile go together");
+    const struct owt_cfg_node *ds = owt_cfg_child(o, "discon_set");
+    if (!rc && ds) {
+        if (!x->discon[0])
+            return owt_cfg_error(ds, d, "discon_set needs discon and discon_infile");
+        if (owt_cfg_kind(ds) != OWT_CFG_MAP || owt_cfg_len(ds) > EXP_MAX_SETS)
+            return owt_cfg_error(ds, d, "discon_set: want a mapping of at most %d KEY: value",
+                                 EXP_MAX_SETS);
+        for (size_t i = 0; i < owt_cfg_len(ds); i++) {
+            const char *k = owt_cfg_key_at(ds, i), *v = owt_cfg_scalar(owt_cfg_item(ds, i));
+            if (!k || !v || !k[0] || strpbrk(k, " \t=!") || strpbrk(v, "\n!"))
+                return owt_cfg_error(owt_cfg_item(ds, i), d, "discon_set: want KEY: value");
+            owt_cfg_mark_used(owt_cfg_item(ds, i));
+            if (snprintf(x->discon_set[i], EXP_SET, "%s=%s", k, v) >= EXP_SET)
+                return owt_cfg_error(owt_cfg_item(ds, i), d, "discon_set: too long");
+            x->n_discon_set = i + 1;
+        }
+    }
+    return rc;
+}
+
 static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
 {
     const char *name = NULL, *mode = NULL;
@@ -90,7 +140,79 @@ static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struc
     const struct owt_cfg_node *cset = owt_cfg_child(o, "ctl_set");
     if (!rc && cset)
         rc = load_list(cset, x->ctl_set, &x->n_ctl_set, d);
+    if (!rc)
+        rc = load_discon(o, x, d);
     return rc;
+}
+
+static int is_path_key(const char *k)
+{
+    static const char *const keys[] = {"PerfFileName", "OL_Filename", "DLL_FileName", "DLL_InFile"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+        if (!strcmp(k, keys[i]))
+            return 1;
+    return 0;
+}
+
+int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET],
+                            size_t n, struct owt_diag *d)
+{
+    FILE *in = fopen(src, "r");
+    if (!in)
+        return owt_diag_set(d, -errno, src, 0, "cannot open the controller's parameter file");
+    char dir[EXP_PATH];
+    snprintf(dir, sizeof dir, "%s", src);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[1] = 0;
+    else
+        snprintf(dir, sizeof dir, "./");
+    struct owt_out out = {0};
+    int rc = owt_out_open(&out, dst, OWT_OUT_FORCE, d);
+    if (rc) {
+        fclose(in);
+        return rc;
+    }
+    int used[EXP_MAX_SETS] = {0};
+    char line[4096];
+    int lineno = 0;
+    while (!rc && fgets(line, sizeof line, in)) {
+        lineno++;
+        /* "value(s)   ! KEY  - comment": the key is the first word after the '!' */
+        char *bang = strchr(line, '!');
+        char key[128] = "";
+        if (bang)
+            sscanf(bang + 1, " %127[A-Za-z0-9_]", key);
+        int done = 0;
+        for (size_t i = 0; key[0] && i < n; i++) {
+            size_t kl = strcspn(sets[i], "=");
+            if (kl == strlen(key) && !strncmp(sets[i], key, kl)) {
+                fprintf(out.f, "%-19s ", sets[i] + kl + 1);
+                fputs(bang, out.f);
+                used[i] = done = 1;
+            }
+        }
+        if (!done && key[0] && is_path_key(key) && line[0] == '"' && line[1] != '/') {
+            char *q = strchr(line + 1, '"');
+            if (q && q < bang) {
+                fprintf(out.f, "\"%s%.*s\"", dir, (int)(q - line - 1), line + 1);
+                fputs(q + 1, out.f);
+                done = 1;
+            }
+        }
+        if (!done)
+            fputs(line, out.f);
+    }
+    fclose(in);
+    for (size_t i = 0; !rc && i < n; i++)
+        if (!used[i])
+            rc = owt_diag_set(d, OWT_E_CONFIG, src, 0, "discon_set: no line with key '%.*s'",
+                              (int)strcspn(sets[i], "="), sets[i]);
+    if (rc) {
+        owt_out_abort(&out);
+        return rc;
+    }
+    return owt_out_commit(&out, d);
 }
 
 int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
@@ -240,6 +362,10 @@ size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, siz
                     c->ctl_mode = o->ctl_mode;
                 if (o->ctl_config[0])
                     c->ctl_config = o->ctl_config;
+                if (o->discon[0]) {
+                    c->discon = o->discon;
+                    c->discon_infile = o->discon_infile;
+                }
                 int w = snprintf(c->label + len, sizeof c->label - len, "%s%s", k ? "-" : "", o->name);
                 if (w > 0 && (size_t)w < sizeof c->label - len)
                     len += (size_t)w;

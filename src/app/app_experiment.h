@@ -26,6 +26,13 @@ struct exp_option {
     char set[EXP_MAX_SETS][EXP_SET];  /* emulator overrides "dotted.key=value" */
     size_t n_ctl_set;
     char ctl_set[EXP_MAX_SETS][EXP_SET]; /* owt-ctl --set overrides "ctl.dotted.key=value" */
+    /* a Bladed-interface controller instead of owt-ctl (docs/controllers.md): `discon` the
+     * library, `discon_infile` its parameter file (a value "$NAME" is taken from the
+     * environment variable NAME), `discon_set: {KEY: value}` lines of the parameter file
+     * replaced in the case folder's copy */
+    char discon[EXP_PATH], discon_infile[EXP_PATH];
+    size_t n_discon_set;
+    char discon_set[EXP_MAX_SETS][EXP_SET]; /* "KEY=value" */
 };
 
 struct exp_dim {
@@ -54,6 +61,7 @@ struct exp_case {
     size_t opt[EXP_MAX_DIMS];
     int ctl_mode;
     const char *ctl_config;           /* borrowed from the spec: the last option that names one */
+    const char *discon, *discon_infile; /* borrowed: the last option naming a library, or NULL */
     int baseline;                     /* index of the baseline case in the list, or -1 */
 };
 
@@ -67,6 +75,12 @@ struct exp_metrics {
     double stroke_fa_max_m;           /* max |damper stroke fa| (NaN when not logged) */
 };
 
+/* Copy a DISCON parameter file (ROSCO's DISCON.IN layout: "value ! KEY - comment") from src
+ * to dst with the value of each KEY of sets ("KEY=value") replaced; quoted relative file
+ * names (PerfFileName, OL_Filename, DLL_FileName, DLL_InFile) are made absolute against src's
+ * folder, so the copy reads the same tables. A KEY not in the file is an error. */
+int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET],
+                            size_t n, struct owt_diag *d);
 /* Load and validate the `experiment` mapping of path; errors name file and line. */
 int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d);
 /* Expand the matrix (first dimension varies slowest). quick: only options marked quick.

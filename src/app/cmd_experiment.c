@@ -77,11 +77,13 @@ static int mkdirs(const char *path)
 }
 
 /* fork/exec argv with stdout+stderr to out_path; returns the pid or -1 */
-static pid_t spawn(char *const argv[], const char *out_path)
+static pid_t spawn(char *const argv[], const char *out_path, const char *cwd)
 {
     pid_t pid = fork();
     if (pid != 0)
         return pid;
+    if (cwd && chdir(cwd) != 0)
+        _exit(127);
     /* inside the output directory (empty or --force): replaced, never through a link */
     int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0666);
     if (fd >= 0) {
@@ -200,12 +202,50 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         }
     }
     cv[kc] = NULL;
-    pid_t pe = spawn(ev, eout);
+    /* a DISCON library instead of owt-ctl: owt-discon in the case folder (the library's own
+     * files go there), with the parameter file's discon_set copy when there is one */
+    char dexe[PATH_MAX + 16], dinf[EXP_PATH + 16], ainf[PATH_MAX], alib[PATH_MAX], adbc[PATH_MAX],
+        amap[PATH_MAX];
+    if (c->discon) {
+        char(*all)[EXP_SET] = calloc(EXP_MAX_SETS * (EXP_MAX_DIMS + 1), EXP_SET);
+        size_t ns = 0;
+        for (size_t d = 0; all && d <= s->n_dim; d++) {
+            const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+            for (size_t j = 0; j < o->n_discon_set; j++)
+                memcpy(all[ns++], o->discon_set[j], EXP_SET);
+        }
+        snprintf(dinf, sizeof dinf, "%s", c->discon_infile);
+        if (all && ns) {
+            struct owt_diag dd = {0};
+            char m2[1200];
+            snprintf(dinf, sizeof dinf, "%s/DISCON.IN", cdir);
+            if (exp_discon_infile_write(c->discon_infile, dinf, (const char(*)[EXP_SET])all, ns, &dd)) {
+                fprintf(stderr, "experiment: case %s: %s\n", c->label, owt_diag_format(&dd, m2, sizeof m2));
+                free(all);
+                return 1;
+            }
+        }
+        free(all);
+        /* owt-discon runs in the case folder: every path absolute */
+        if (!realpath(dinf, ainf) || !realpath(c->discon, alib) || !realpath(s->dbc, adbc) ||
+            !realpath(s->busmap, amap)) {
+            fprintf(stderr, "experiment: case %s: %s: %s\n", c->label, c->discon, strerror(errno));
+            return 1;
+        }
+        snprintf(dexe, sizeof dexe, "%s/owt-discon", x->dir);
+        kc = 0;
+        const char *dfixed[] = {dexe, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
+                                "--lib", alib, "--infile", ainf, "--dbc", adbc, "--map", amap};
+        for (size_t j = 0; j < sizeof dfixed / sizeof dfixed[0]; j++)
+            cv[kc++] = (char *)dfixed[j];
+        cv[kc] = NULL;
+    }
+    pid_t pe = spawn(ev, eout, NULL);
     if (pe < 0) {
         fprintf(stderr, "experiment: fork: %s\n", strerror(errno));
         return 1;
     }
-    pid_t pc = spawn(cv, cout);
+    pid_t pc = spawn(cv, cout, c->discon ? cdir : NULL);
     if (pc < 0) {
         kill(pe, SIGTERM);
         reap(pe, 0);
@@ -215,8 +255,8 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
     /* the emulator stops by itself after its last step; a stuck one is terminated */
     int se = reap(pe, sc == 0 ? 60 : 5);
     if (sc || se) {
-        fprintf(stderr, "experiment: case %s failed: owt-ctl exit %d (%s), owt-hil run exit %d (%s)\n",
-                c->label, sc, cout, se, eout);
+        fprintf(stderr, "experiment: case %s failed: %s exit %d (%s), owt-hil run exit %d (%s)\n",
+                c->label, c->discon ? "owt-discon" : "owt-ctl", sc, cout, se, eout);
         return 1;
     }
     struct owt_diag d = {0};
@@ -257,7 +297,7 @@ static void plot_case(struct ex_ctx *x, size_t i)
     char *argv[] = {"/bin/bash", tool, "-c", x->s.col_fa, "-o", out, "--t-start", t0,
                     "--title", title, "--ylabel", "nacelle fa displacement (m)", "--owt-hil", hil,
                     a1, a2, NULL};
-    pid_t p = spawn(argv, plog);
+    pid_t p = spawn(argv, plog, NULL);
     if (p > 0 && reap(p, 0) == 0)
         snprintf(x->plots[i], sizeof x->plots[i], "plots/%s.png", x->c[i].label);
     else

@@ -13,3 +13,6 @@ owt_vcan_test(ops_experiment_damper ${CMAKE_CURRENT_SOURCE_DIR}/experiment.sh CO
 add_test(NAME ops_replay_bad_log
   COMMAND bash -c "\"$0\" replay \"$1\" --bus vcan0 --backend loop; test $? -eq 2"
           $<TARGET_FILE:owt-hil> ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad.log)
+# discon_set: the case folder's DISCON.IN copy, DISCON options of an experiment (issue 16)
+owt_test(ops_discon_infile test_discon_infile.c LIBS owt_ctl owt_analysis owt_core)
+target_sources(test_ops_discon_infile PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experiment.c)

@@ -29,22 +29,27 @@ experiment:
   set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
         aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
         simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
-        wind.duration_s=610, wind.dt_s=0.1, wind.turb_seed=1, wind.turb_class=A,
-        wind.hub_speed_mps=18, simulation.schedule_wind_mps=18,
-        soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582]
+        wind.duration_s=610, wind.dt_s=0.1, wind.turb_seed=1, wind.turb_class=A]
   compare: controller
   baseline: rosco
+  # 18 m/s on SPI with 0.8 % soil damping: in every option (16 sets at most per list)
   matrix:
     - dimension: controller
       options:
         - {name: rosco, discon: $OWT_ROSCO_LIB, discon_infile: $OWT_ROSCO_DISCON_IN,
            discon_set: {LoggingLevel: 0},
-           set: [turbine.damper.enabled=false, simulation.rotor_speed_dof=true]}
+           set: [turbine.damper.enabled=false, simulation.rotor_speed_dof=true,
+                 wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
+                 simulation.soil_omega1_radps=0.86582]}
         - {name: rosco_td, discon: $OWT_ROSCO_LIB, discon_infile: $OWT_ROSCO_DISCON_IN,
            discon_set: {LoggingLevel: 0, TD_Mode: 1, FA_KI: 0.005, FA_HPFCornerFreq: 0.1,
                         FA_IntSat: 0.087},
-           set: [turbine.damper.enabled=false, simulation.rotor_speed_dof=true]}
+           set: [turbine.damper.enabled=false, simulation.rotor_speed_dof=true,
+                 wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
+                 simulation.soil_omega1_radps=0.86582]}
         - {name: owtctl_hmd, ctl_mode: active,
            set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-                 turbine.damper.damping_Nspm=2178, simulation.rotor_speed_dof=false],
+                 turbine.damper.damping_Nspm=2178, simulation.rotor_speed_dof=false,
+                 wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
+                 simulation.soil_omega1_radps=0.86582],
            ctl_set: [ctl.pitch.law=schedule]}

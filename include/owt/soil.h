@@ -143,6 +143,10 @@ double owt_soil_curve_Npm(const struct owt_soil_spring *sp, double y_m, double *
 void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *qdot,
                        double omega1_radps, double *Q);
 
+/* Set the soil damping ratio xi_soil of an initialized model (>= 0; a start-up analysis
+ * runs without the dashpots and puts the ratio back) and return the previous one. */
+double owt_soil_set_damping_ratio(struct owt_soil *s, double damping_ratio);
+
 /* Tangent stiffness K = -dQ/dq (4x4, row-major, symmetric, >= 0) of the springs at q, and,
  * if C is not NULL, the damping matrix C = -dQ/dqdot = 2*xi/omega1 * K. RT-safe. */
 void owt_soil_tangent(const struct owt_soil *s, const double *q, double omega1_radps,

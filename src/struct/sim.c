@@ -113,6 +113,234 @@ static double diameter_at(const struct owt_model_params *p, double z)
     return 0.0;
 }
 
+/* The simulation keys read by sim_read() for the build and start-up. */
+struct sim_keys {
+    double rpm, az_deg, pitch_deg, sched_wind, omega1;
+    int fixed, use_waves, use_soil;
+    const char *integ;
+};
+
+/* Reading: the `simulation` keys and the command-line options into s, mp and k. */
+static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o, struct owt_sim *s,
+                    struct owt_model_params *mp, struct sim_keys *k, struct owt_diag *d)
+{
+    double rtol = 1e-6, atol = 1e-8, idt = 0;
+    int rdof = 0, use_aero = 0, coupling = 0, rc;
+    static const char *const couplings[] = {"per_step", "per_stage", NULL};
+    memset(k, 0, sizeof *k);
+    k->use_waves = k->use_soil = 1;
+    k->integ = "arkode-erk";
+    s->dt_s = 0.01;
+    s->duration_s = 600;
+    if ((rc = owt_cfg_get_double(sn, "dt_s", OWT_CFG_OPTIONAL, 0.01, 1e-5, 10, &s->dt_s, d)) ||
+        (rc = owt_cfg_get_double(sn, "duration_s", OWT_CFG_OPTIONAL, 600, 0, 1e7, &s->duration_s, d)) ||
+        (rc = owt_cfg_get_string(sn, "integrator", OWT_CFG_OPTIONAL, k->integ, &k->integ, d)) ||
+        (rc = owt_cfg_get_double(sn, "integrator_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &idt, d)) ||
+        (rc = owt_cfg_get_double(sn, "rtol_ratio", OWT_CFG_OPTIONAL, 1e-6, 1e-14, 1e-1, &rtol, d)) ||
+        (rc = owt_cfg_get_double(sn, "atol_m", OWT_CFG_OPTIONAL, 1e-8, 1e-16, 1, &atol, d)) ||
+        (rc = owt_cfg_get_bool(sn, "fixed_base", OWT_CFG_OPTIONAL, 0, &k->fixed, d)) ||
+        (rc = owt_cfg_get_double(sn, "rotor_speed_rpm", OWT_CFG_OPTIONAL, 0, 0, 20, &k->rpm, d)) ||
+        (rc = owt_cfg_get_double(sn, "azimuth0_deg", OWT_CFG_OPTIONAL, 0, -360, 360, &k->az_deg, d)) ||
+        (rc = owt_cfg_get_bool(sn, "rotor_speed_dof", OWT_CFG_OPTIONAL, 0, &rdof, d)) ||
+        (rc = owt_cfg_get_double(sn, "pitch_deg", OWT_CFG_OPTIONAL, 0, -10, 90, &k->pitch_deg, d)) ||
+        (rc = owt_cfg_get_double(sn, "schedule_wind_mps", OWT_CFG_OPTIONAL, 0, 0, 50, &k->sched_wind, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_aero", OWT_CFG_OPTIONAL, 0, &use_aero, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_waves", OWT_CFG_OPTIONAL, 1, &k->use_waves, d)) ||
+        (rc = owt_cfg_get_bool(sn, "use_soil", OWT_CFG_OPTIONAL, 1, &k->use_soil, d)) ||
+        (rc = owt_cfg_get_double(sn, "soil_omega1_radps", OWT_CFG_OPTIONAL, 0, 0, 100, &k->omega1, d)) ||
+        (rc = owt_cfg_get_enum(sn, "aero_coupling", OWT_CFG_OPTIONAL, 0, couplings, &coupling, d)) ||
+        (rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d)))
+        return rc;
+    if (o->integrator)
+        k->integ = o->integrator;
+    if (o->fixed_base >= 0)
+        k->fixed = o->fixed_base;
+    if (o->dt_s > 0)
+        s->dt_s = o->dt_s;
+    owt_integ_opts_default(&s->iopts);
+    if (owt_integ_method_from_name(k->integ, &s->iopts.method)) {
+        char q[48];
+        const struct owt_cfg_node *in = owt_cfg_child(sn, "integrator");
+        return owt_diag_set(d, OWT_E_CONFIG, o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
+                            o->integrator ? 0 : owt_cfg_line(in ? in : sn),
+                            "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)",
+                            owt_cfg_quote(k->integ, q, sizeof q));
+    }
+    if (idt > 0) {
+        /* a whole number of integrator steps per plant step (docs: "a divisor of dt_s") */
+        const double ratio = s->dt_s / idt, nsub = floor(ratio + 0.5);
+        if (nsub < 1 || fabs(ratio - nsub) > 1e-9 * nsub)
+            return owt_cfg_error(owt_cfg_child(sn, "integrator_dt_s"), d,
+                                 "integrator_dt_s = %g s does not divide the step dt = %g s%s "
+                                 "(%.6g sub-steps)",
+                                 idt, s->dt_s, o->dt_s > 0 ? " (from the command line)" : "", ratio);
+    }
+    s->iopts.dt_s = idt > 0 ? idt : s->dt_s;
+    s->iopts.rtol_ratio = rtol;
+    s->iopts.atol = atol;
+    s->iopts.max_step_s = s->dt_s;
+    mp->fixed_base = k->fixed;
+    mp->rotor_speed_radps = k->rpm * RPM;
+    mp->azimuth0_rad = k->az_deg * DEG;
+    mp->rotor_speed_dof = rdof;
+    s->pitch0_rad = k->pitch_deg * DEG;
+    s->use_aero = use_aero;
+    s->aero_per_step = coupling == 0;
+    return 0;
+}
+
+/* Building: the rotor and pitch actuators, the model, the soil and the waves; L gets the
+ * loads (without omega1 and the rotor, attached at start-up). */
+static int sim_build(const struct owt_cfg_node *root, const struct owt_cfg_node *sn,
+                     const struct owt_sim_opts *o, const struct sim_keys *k, struct owt_sim *s,
+                     struct owt_model_params *mp, struct owt_model_loads *L, struct owt_diag *d)
+{
+    int rc;
+    if (s->use_aero) {
+        const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
+        if (!an)
+            return owt_cfg_error(sn, d, "use_aero needs an 'aero' mapping");
+        if ((rc = owt_aero_create(an, owt_cfg_child(root, "wind"), &s->aero, d)))
+            return rc;
+        if (k->sched_wind > 0) {
+            double pr, w;
+            owt_aero_schedule(s->aero, k->sched_wind, &pr, &w);
+            s->pitch0_rad = pr;
+            mp->rotor_speed_radps = w;
+        }
+        struct owt_pitch_params pp;
+        owt_pitch_defaults(&pp);
+        const struct owt_cfg_node *pn = owt_cfg_child(an, "pitch");
+        if (pn && (rc = owt_pitch_params_from_cfg(pn, &pp, d)))
+            return rc;
+        if ((rc = owt_pitch_init(&s->pitch, &pp, s->pitch0_rad)))
+            return rc;
+    } else if (owt_cfg_child(root, "aero")) {
+        owt_cfg_mark_used(owt_cfg_child(root, "aero"));
+        if (owt_cfg_child(root, "wind"))
+            owt_cfg_mark_used(owt_cfg_child(root, "wind"));
+    }
+    if ((rc = owt_model_create(mp, &s->model, d)))
+        return rc;
+    /* soil */
+    const struct owt_cfg_node *soiln = owt_cfg_child(root, "soil");
+    if (soiln) {
+        struct owt_soil_params sp;
+        double D = diameter_at(mp, mp->z_mudline_m - 1.0);
+        if ((rc = owt_soil_params_from_cfg(soiln, D > 0 ? D : 10.0, mp->z_mudline_m - mp->z_tip_m, &sp, d)))
+            return rc;
+        if (o->soil_damping_ratio >= 0)
+            sp.damping_ratio = o->soil_damping_ratio;
+        if (k->use_soil && !k->fixed) {
+            s->soil = malloc(sizeof *s->soil);
+            if (!s->soil)
+                return OWT_E_NOMEM;
+            if ((rc = owt_soil_init(&sp, s->soil, d)))
+                return rc;
+        }
+    }
+    if (!k->fixed && !s->soil)
+        return owt_cfg_error(sn, d, "the soil-pile model (fixed_base: false) needs a 'soil' mapping with use_soil");
+    /* waves */
+    const struct owt_cfg_node *wn = owt_cfg_child(root, "waves");
+    if (wn) {
+        struct owt_wave_params wp;
+        if ((rc = owt_wave_params_from_cfg(wn, &wp, d)))
+            return rc;
+        if (k->use_waves && wp.kind != OWT_WAVE_NONE) {
+            s->wave = malloc(sizeof *s->wave);
+            if (!s->wave)
+                return OWT_E_NOMEM;
+            if ((rc = owt_wave_init(&wp, s->wave, d)))
+                return rc;
+        }
+    }
+    memset(L, 0, sizeof *L);
+    L->soil = s->soil;
+    L->wave = s->wave;
+    L->wave_diameter_m = diameter_at(mp, -1.0);
+    return 0;
+}
+
+/* Start-up analysis: omega1 for the soil dashpots, the first fore-aft mode of the SPI model
+ * (soil springs linearized at rest, no soil damping in the linearization). With a nacelle
+ * damper the analysis runs on a copy of the model with the damper locked (its mass riding
+ * on the nacelle: the stroke spring made rigid), else a tuned absorber splits the mode in
+ * two and neither is "the" tower mode. */
+static int sim_omega1(struct owt_sim *s, const struct owt_model_params *mp,
+                      const struct owt_model_loads *L, double *omega1, struct owt_diag *d)
+{
+    struct owt_model *mm = s->model, *locked = NULL;
+    int rc;
+    if (mp->damper) {
+        struct owt_model_params lp = *mp;
+        /* the stroke mode at 50 Hz, 300 x the tower's: the tower mode then within
+         * ~(0.16/50)^2 = 1e-5 of a rigid attachment */
+        lp.damper_stiff_Npm = mp->damper_mass_kg * (2.0 * M_PI * 50.0) * (2.0 * M_PI * 50.0);
+        lp.damper_damp_Nspm = 0.0;
+        if ((rc = owt_model_create(&lp, &locked, d)))
+            return rc;
+        mm = locked;
+    }
+    if ((rc = owt_model_set_loads(mm, L))) {
+        owt_model_free(&locked);
+        return rc;
+    }
+    struct owt_modal_result *mr = malloc(sizeof *mr);
+    if (!mr) {
+        owt_model_free(&locked);
+        return OWT_E_NOMEM;
+    }
+    double xi = owt_soil_set_damping_ratio(s->soil, 0.0);
+    rc = owt_modal_analyze(mm, 0.0, NULL, mr);
+    owt_soil_set_damping_ratio(s->soil, xi);
+    int k = rc ? -1 : owt_modal_find(mr, "tower_fa_1");
+    if (k >= 0)
+        *omega1 = 2.0 * M_PI * mr->mode[k].freq_Hz;
+    free(mr);
+    owt_model_free(&locked);
+    if (rc || k < 0)
+        return owt_diag_set(d, rc ? rc : OWT_E_LINALG, "modal", 0,
+                            "no first fore-aft mode found for the soil damping");
+    return 0;
+}
+
+/* Start-up: the loads attached, the inputs and initial state (simulation.initial; start:
+ * static solves the equilibrium under the first step's loads, docs/model.md), the
+ * integrator. */
+static int sim_start(const struct owt_cfg_node *sn, const char *integ, struct owt_sim *s,
+                     struct owt_model_loads *L, struct owt_diag *d)
+{
+    int rc;
+    L->aero = s->aero;
+    if ((rc = owt_model_set_loads(s->model, L)))
+        return owt_diag_set(d, rc, "model", 0, "cannot attach the loads");
+    owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step);
+    s->nx = owt_model_n_state(s->model);
+    owt_model_initial_state(s->model, s->x0);
+    for (int j = 0; j < 3; j++)
+        s->in.pitch_rad[j] = s->pitch0_rad;
+    /* as owt_sim_step: no stand-in force with the rotor (it entered the outputs at t = 0) */
+    s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 0);
+    s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 1);
+    owt_model_set_input(s->model, &s->in);
+    int start_static = 0;
+    double dx0[OWT_MODEL_MAX_X] = {0};
+    if ((rc = owt_model_initial_from_cfg(s->model, owt_cfg_child(sn, "initial"), dx0,
+                                         &start_static, d)))
+        return rc;
+    if (start_static && (rc = owt_model_static_solve(s->model, 0.0, s->x0)))
+        return owt_diag_set(d, rc, "model", 0, "no static equilibrium found (start: static)");
+    for (size_t i = 0; i < s->nx; i++)
+        s->x0[i] += dx0[i]; /* offsets from the equilibrium (or from rest) */
+    if (start_static && s->aero)
+        owt_aero_reset(s->aero); /* the solve's calls leave no history: reset replays it */
+    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
+    if ((rc = owt_integ_create(&s->iopts, s->nx, rhs_cb, s->model, 0.0, s->x, &s->integ)))
+        return owt_diag_set(d, rc, "integrator", 0, "cannot create integrator '%s'", integ);
+    return 0;
+}
+
 int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o,
                    struct owt_sim **out, struct owt_diag *d)
 {
@@ -132,233 +360,29 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     if (!s)
         return OWT_E_NOMEM;
     struct owt_model_params *mp = malloc(sizeof *mp);
-    int rc = mp ? 0 : OWT_E_NOMEM;
-    if (rc)
-        goto fail;
-    if ((rc = owt_model_params_from_cfg(tn, mp, d)))
-        goto fail;
-    /* simulation keys */
-    double rpm = 0, az_deg = 0, pitch_deg = 0, sched_wind = 0, rtol = 1e-6, atol = 1e-8, idt = 0;
-    double omega1 = 0;
-    int fixed = 0, rdof = 0, use_aero = 0, use_waves = 1, use_soil = 1, coupling = 0;
-    static const char *const couplings[] = {"per_step", "per_stage", NULL};
-    const char *integ = "arkode-erk";
-    s->dt_s = 0.01;
-    s->duration_s = 600;
-    if ((rc = owt_cfg_get_double(sn, "dt_s", OWT_CFG_OPTIONAL, 0.01, 1e-5, 10, &s->dt_s, d)) ||
-        (rc = owt_cfg_get_double(sn, "duration_s", OWT_CFG_OPTIONAL, 600, 0, 1e7, &s->duration_s, d)) ||
-        (rc = owt_cfg_get_string(sn, "integrator", OWT_CFG_OPTIONAL, integ, &integ, d)) ||
-        (rc = owt_cfg_get_double(sn, "integrator_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &idt, d)) ||
-        (rc = owt_cfg_get_double(sn, "rtol_ratio", OWT_CFG_OPTIONAL, 1e-6, 1e-14, 1e-1, &rtol, d)) ||
-        (rc = owt_cfg_get_double(sn, "atol_m", OWT_CFG_OPTIONAL, 1e-8, 1e-16, 1, &atol, d)) ||
-        (rc = owt_cfg_get_bool(sn, "fixed_base", OWT_CFG_OPTIONAL, 0, &fixed, d)) ||
-        (rc = owt_cfg_get_double(sn, "rotor_speed_rpm", OWT_CFG_OPTIONAL, 0, 0, 20, &rpm, d)) ||
-        (rc = owt_cfg_get_double(sn, "azimuth0_deg", OWT_CFG_OPTIONAL, 0, -360, 360, &az_deg, d)) ||
-        (rc = owt_cfg_get_bool(sn, "rotor_speed_dof", OWT_CFG_OPTIONAL, 0, &rdof, d)) ||
-        (rc = owt_cfg_get_double(sn, "pitch_deg", OWT_CFG_OPTIONAL, 0, -10, 90, &pitch_deg, d)) ||
-        (rc = owt_cfg_get_double(sn, "schedule_wind_mps", OWT_CFG_OPTIONAL, 0, 0, 50, &sched_wind, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_aero", OWT_CFG_OPTIONAL, 0, &use_aero, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_waves", OWT_CFG_OPTIONAL, 1, &use_waves, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_soil", OWT_CFG_OPTIONAL, 1, &use_soil, d)) ||
-        (rc = owt_cfg_get_double(sn, "soil_omega1_radps", OWT_CFG_OPTIONAL, 0, 0, 100, &omega1, d)) ||
-        (rc = owt_cfg_get_enum(sn, "aero_coupling", OWT_CFG_OPTIONAL, 0, couplings, &coupling, d)) ||
-        (rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d)))
-        goto fail;
-    if (o->integrator)
-        integ = o->integrator;
-    if (o->fixed_base >= 0)
-        fixed = o->fixed_base;
-    if (o->dt_s > 0)
-        s->dt_s = o->dt_s;
-    owt_integ_opts_default(&s->iopts);
-    if (owt_integ_method_from_name(integ, &s->iopts.method)) {
-        char q[48];
-        const struct owt_cfg_node *in = owt_cfg_child(sn, "integrator");
-        rc = owt_diag_set(d, OWT_E_CONFIG, o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
-                          o->integrator ? 0 : owt_cfg_line(in ? in : sn),
-                          "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)",
-                          owt_cfg_quote(integ, q, sizeof q));
-        goto fail;
-    }
-    if (idt > 0) {
-        /* a whole number of integrator steps per plant step (docs: "a divisor of dt_s") */
-        const double ratio = s->dt_s / idt, nsub = floor(ratio + 0.5);
-        if (nsub < 1 || fabs(ratio - nsub) > 1e-9 * nsub) {
-            rc = owt_cfg_error(owt_cfg_child(sn, "integrator_dt_s"), d,
-                               "integrator_dt_s = %g s does not divide the step dt = %g s%s "
-                               "(%.6g sub-steps)",
-                               idt, s->dt_s, o->dt_s > 0 ? " (from the command line)" : "", ratio);
-            goto fail;
-        }
-    }
-    s->iopts.dt_s = idt > 0 ? idt : s->dt_s;
-    s->iopts.rtol_ratio = rtol;
-    s->iopts.atol = atol;
-    s->iopts.max_step_s = s->dt_s;
-    mp->fixed_base = fixed;
-    mp->rotor_speed_radps = rpm * RPM;
-    mp->azimuth0_rad = az_deg * DEG;
-    mp->rotor_speed_dof = rdof;
-    s->pitch0_rad = pitch_deg * DEG;
-    s->use_aero = use_aero;
-    s->aero_per_step = coupling == 0;
-    if (use_aero) {
-        const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
-        if (!an) {
-            rc = owt_cfg_error(sn, d, "use_aero needs an 'aero' mapping");
-            goto fail;
-        }
-        if ((rc = owt_aero_create(an, owt_cfg_child(root, "wind"), &s->aero, d)))
-            goto fail;
-        if (sched_wind > 0) {
-            double pr, w;
-            owt_aero_schedule(s->aero, sched_wind, &pr, &w);
-            s->pitch0_rad = pr;
-            mp->rotor_speed_radps = w;
-        }
-        struct owt_pitch_params pp;
-        owt_pitch_defaults(&pp);
-        const struct owt_cfg_node *pn = owt_cfg_child(an, "pitch");
-        if (pn && (rc = owt_pitch_params_from_cfg(pn, &pp, d)))
-            goto fail;
-        if ((rc = owt_pitch_init(&s->pitch, &pp, s->pitch0_rad)))
-            goto fail;
-    } else if (owt_cfg_child(root, "aero")) {
-        owt_cfg_mark_used(owt_cfg_child(root, "aero"));
-        if (owt_cfg_child(root, "wind"))
-            owt_cfg_mark_used(owt_cfg_child(root, "wind"));
-    }
-    if ((rc = owt_model_create(mp, &s->model, d)))
-        goto fail;
-    /* soil */
-    const struct owt_cfg_node *soiln = owt_cfg_child(root, "soil");
-    if (soiln) {
-        struct owt_soil_params sp;
-        double D = diameter_at(mp, mp->z_mudline_m - 1.0);
-        if ((rc = owt_soil_params_from_cfg(soiln, D > 0 ? D : 10.0, mp->z_mudline_m - mp->z_tip_m, &sp, d)))
-            goto fail;
-        if (o->soil_damping_ratio >= 0)
-            sp.damping_ratio = o->soil_damping_ratio;
-        if (use_soil && !fixed) {
-            s->soil = malloc(sizeof *s->soil);
-            if (!s->soil) {
-                rc = OWT_E_NOMEM;
-                goto fail;
-            }
-            if ((rc = owt_soil_init(&sp, s->soil, d)))
-                goto fail;
-        }
-    }
-    if (!fixed && !s->soil) {
-        rc = owt_cfg_error(sn, d, "the soil-pile model (fixed_base: false) needs a 'soil' mapping with use_soil");
-        goto fail;
-    }
-    /* waves */
-    const struct owt_cfg_node *wn = owt_cfg_child(root, "waves");
-    if (wn) {
-        struct owt_wave_params wp;
-        if ((rc = owt_wave_params_from_cfg(wn, &wp, d)))
-            goto fail;
-        if (use_waves && wp.kind != OWT_WAVE_NONE) {
-            s->wave = malloc(sizeof *s->wave);
-            if (!s->wave) {
-                rc = OWT_E_NOMEM;
-                goto fail;
-            }
-            if ((rc = owt_wave_init(&wp, s->wave, d)))
-                goto fail;
-        }
-    }
+    struct sim_keys k;
     struct owt_model_loads L;
-    memset(&L, 0, sizeof L);
-    L.soil = s->soil;
-    L.wave = s->wave;
-    L.wave_diameter_m = diameter_at(mp, -1.0);
-    /* omega1 for the soil dashpots: the first fore-aft mode of the SPI model (soil springs
-     * linearized at rest, no soil damping in the linearization). With a nacelle damper the
-     * analysis runs on a copy of the model with the damper locked (its mass riding on the
-     * nacelle: the stroke spring made rigid), else a tuned absorber splits the mode in two
-     * and neither is "the" tower mode. */
-    if (s->soil && omega1 <= 0) {
-        struct owt_model *mm = s->model, *locked = NULL;
-        if (mp->damper) {
-            struct owt_model_params lp = *mp;
-            /* the stroke mode at 50 Hz, 300 x the tower's: the tower mode then within
-             * ~(0.16/50)^2 = 1e-5 of a rigid attachment */
-            lp.damper_stiff_Npm = mp->damper_mass_kg * (2.0 * M_PI * 50.0) * (2.0 * M_PI * 50.0);
-            lp.damper_damp_Nspm = 0.0;
-            if ((rc = owt_model_create(&lp, &locked, d)))
-                goto fail;
-            mm = locked;
-        }
-        if ((rc = owt_model_set_loads(mm, &L))) {
-            owt_model_free(&locked);
-            goto fail;
-        }
-        struct owt_modal_result *mr = malloc(sizeof *mr);
-        if (!mr) {
-            owt_model_free(&locked);
-            rc = OWT_E_NOMEM;
-            goto fail;
-        }
-        double xi = s->soil->p.damping_ratio;
-        s->soil->p.damping_ratio = 0.0;
-        rc = owt_modal_analyze(mm, 0.0, NULL, mr);
-        s->soil->p.damping_ratio = xi;
-        int k = rc ? -1 : owt_modal_find(mr, "tower_fa_1");
-        if (k >= 0)
-            omega1 = 2.0 * M_PI * mr->mode[k].freq_Hz;
-        free(mr);
-        owt_model_free(&locked);
-        if (rc || k < 0) {
-            rc = owt_diag_set(d, rc ? rc : OWT_E_LINALG, "modal", 0,
-                              "no first fore-aft mode found for the soil damping");
-            goto fail;
-        }
-    }
-    s->omega1_radps = omega1;
-    L.omega1_radps = omega1;
-    L.aero = s->aero;
-    if ((rc = owt_model_set_loads(s->model, &L))) {
-        owt_diag_set(d, rc, "model", 0, "cannot attach the loads");
-        goto fail;
-    }
-    owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step);
-    s->nx = owt_model_n_state(s->model);
-    owt_model_initial_state(s->model, s->x0);
-    for (int j = 0; j < 3; j++)
-        s->in.pitch_rad[j] = s->pitch0_rad;
-    /* as owt_sim_step: no stand-in force with the rotor (it entered the outputs at t = 0) */
-    s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 0);
-    s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, 0.0, 1);
-    owt_model_set_input(s->model, &s->in);
-    /* initial conditions (simulation.initial; start: static solves the equilibrium under the
-     * first step's loads, docs/model.md) */
-    int start_static = 0;
-    double dx0[OWT_MODEL_MAX_X] = {0};
-    if ((rc = owt_model_initial_from_cfg(s->model, owt_cfg_child(sn, "initial"), dx0,
-                                         &start_static, d)))
-        goto fail;
-    if (start_static && (rc = owt_model_static_solve(s->model, 0.0, s->x0))) {
-        owt_diag_set(d, rc, "model", 0, "no static equilibrium found (start: static)");
-        goto fail;
-    }
-    for (size_t i = 0; i < s->nx; i++)
-        s->x0[i] += dx0[i]; /* offsets from the equilibrium (or from rest) */
-    if (start_static && s->aero)
-        owt_aero_reset(s->aero); /* the solve's calls leave no history: reset replays it */
-    memcpy(s->x, s->x0, s->nx * sizeof *s->x);
-    if ((rc = owt_integ_create(&s->iopts, s->nx, rhs_cb, s->model, 0.0, s->x, &s->integ))) {
-        owt_diag_set(d, rc, "integrator", 0, "cannot create integrator '%s'", integ);
-        goto fail;
+    int rc = mp ? 0 : OWT_E_NOMEM;
+    if (rc == 0)
+        rc = owt_model_params_from_cfg(tn, mp, d);
+    if (rc == 0)
+        rc = sim_read(sn, o, s, mp, &k, d);
+    if (rc == 0)
+        rc = sim_build(root, sn, o, &k, s, mp, &L, d);
+    if (rc == 0 && s->soil && k.omega1 <= 0)
+        rc = sim_omega1(s, mp, &L, &k.omega1, d);
+    if (rc == 0) {
+        s->omega1_radps = k.omega1;
+        L.omega1_radps = k.omega1;
+        rc = sim_start(sn, k.integ, s, &L, d);
     }
     free(mp);
+    if (rc) {
+        owt_sim_free(&s);
+        return rc;
+    }
     *out = s;
     return 0;
-fail:
-    free(mp);
-    owt_sim_free(&s);
-    return rc;
 }
 
 int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out)

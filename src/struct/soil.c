@@ -168,6 +168,13 @@ static size_t kinks(const struct owt_soil_layer *L, double D, double a, double b
     return n;
 }
 
+double owt_soil_set_damping_ratio(struct owt_soil *s, double damping_ratio)
+{
+    const double old = s->p.damping_ratio;
+    s->p.damping_ratio = damping_ratio;
+    return old;
+}
+
 int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct owt_diag *d)
 {
     memset(s, 0, sizeof *s);

@@ -36,6 +36,53 @@ static int bind_text(const struct owt_dbc *db, const char *yaml, const struct ow
     return rc;
 }
 
+/* errors: strict refuses what selective leaves out; each names its line */
+static void check_errors(const struct owt_dbc *db, const struct owt_busmap_opts *sel, int *calls)
+{
+    struct owt_diag d;
+    struct owt_busmap *bm = NULL;
+    const char *unknown = "tx:\n  - message: OWT_NacAcc\n    signals: {NacAccFA: no_such_q}\n";
+    CHECK(bind_text(db, unknown, NULL, &d) == OWT_E_CONFIG);
+    CHECK(d.line == 3 && strstr(d.msg, "'no_such_q' is not a model output or status quantity"));
+    *calls = 0;
+    CHECK_OK(bind_text(db, unknown, sel, &d));
+    const char *nosig = "tx:\n  - message: OWT_State\n    signals: {Nope: \"pitch_rad[0]\"}\n";
+    CHECK(bind_text(db, nosig, sel, &d) == OWT_E_CONFIG);
+    CHECK(d.line == 3 && strstr(d.msg, "signal 'Nope' is not in message 'OWT_State'"));
+    const char *unit = "tx:\n  - message: OWT_State\n    signals: {PitchAct1: rotor_speed_radps}\n";
+    CHECK(bind_text(db, unit, NULL, &d) == OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "does not convert to the SI unit of 'rotor_speed_radps'") != NULL);
+    const char *nomsg = "tx:\n  - message: OWT_NacAcc\nsync: NoSuch\n";
+    CHECK(bind_text(db, nomsg, NULL, &d) == OWT_E_CONFIG);
+    CHECK(d.line == 3 && strstr(d.msg, "message 'NoSuch' is not in the DBC"));
+    CHECK(bind_text(db, "rx: []\n", NULL, &d) == OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "tx: expected a list of messages") != NULL);
+    const char *dir = "tx: []\nrx:\n  - message: CTL_Pitch\n    signals: {PitchCmd: status.t_s}\n";
+    CHECK(bind_text(db, dir, NULL, &d) == OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "'status.t_s' is not a command input") != NULL);
+
+    /* a unit the table does not know: the factor given, for every client */
+    const char *fac = "tx:\n  - message: OWT_State\n    signals:\n"
+                      "      PitchAct1: {quantity: \"pitch_rad[0]\", factor: 2.5}\n";
+    struct owt_cfg *fc = NULL;
+    CHECK_OK(owt_cfg_parse(fac, strlen(fac), "fac.yaml", &fc, &d));
+    for (int strict = 1; fc && strict >= 0; strict--) {
+        *calls = 0;
+        CHECK_OK(owt_busmap_bind(db, owt_cfg_root(fc), strict ? NULL : sel, &bm, &d));
+        if (bm) {
+            CHECK(bm->ntx == 1 && bm->tx[0].nsig == 1);
+            CHECK_NEAR(bm->tx[0].sig[0].k, 2.5, 0);
+        }
+        owt_busmap_free(&bm);
+    }
+    owt_cfg_free(&fc);
+    const char *badf = "tx:\n  - message: OWT_State\n    signals:\n"
+                       "      PitchAct1: {quantity: \"pitch_rad[0]\", factor: 0}\n";
+    CHECK(bind_text(db, badf, NULL, &d) == OWT_E_CONFIG);
+    CHECK(d.line == 4 && strstr(d.msg, "factor must be a finite number") != NULL);
+
+}
+
 int main(void)
 {
     char path[4096];
@@ -113,46 +160,7 @@ int main(void)
     }
     owt_busmap_free(&bm);
 
-    /* errors: strict refuses what selective leaves out; each names its line */
-    const char *unknown = "tx:\n  - message: OWT_NacAcc\n    signals: {NacAccFA: no_such_q}\n";
-    CHECK(bind_text(db, unknown, NULL, &d) == OWT_E_CONFIG);
-    CHECK(d.line == 3 && strstr(d.msg, "'no_such_q' is not a model output or status quantity"));
-    calls = 0;
-    CHECK_OK(bind_text(db, unknown, &sel, &d));
-    const char *nosig = "tx:\n  - message: OWT_State\n    signals: {Nope: \"pitch_rad[0]\"}\n";
-    CHECK(bind_text(db, nosig, &sel, &d) == OWT_E_CONFIG);
-    CHECK(d.line == 3 && strstr(d.msg, "signal 'Nope' is not in message 'OWT_State'"));
-    const char *unit = "tx:\n  - message: OWT_State\n    signals: {PitchAct1: rotor_speed_radps}\n";
-    CHECK(bind_text(db, unit, NULL, &d) == OWT_E_CONFIG);
-    CHECK(strstr(d.msg, "does not convert to the SI unit of 'rotor_speed_radps'") != NULL);
-    const char *nomsg = "tx:\n  - message: OWT_NacAcc\nsync: NoSuch\n";
-    CHECK(bind_text(db, nomsg, NULL, &d) == OWT_E_CONFIG);
-    CHECK(d.line == 3 && strstr(d.msg, "message 'NoSuch' is not in the DBC"));
-    CHECK(bind_text(db, "rx: []\n", NULL, &d) == OWT_E_CONFIG);
-    CHECK(strstr(d.msg, "tx: expected a list of messages") != NULL);
-    const char *dir = "tx: []\nrx:\n  - message: CTL_Pitch\n    signals: {PitchCmd: status.t_s}\n";
-    CHECK(bind_text(db, dir, NULL, &d) == OWT_E_CONFIG);
-    CHECK(strstr(d.msg, "'status.t_s' is not a command input") != NULL);
-
-    /* a unit the table does not know: the factor given, for every client */
-    const char *fac = "tx:\n  - message: OWT_State\n    signals:\n"
-                      "      PitchAct1: {quantity: \"pitch_rad[0]\", factor: 2.5}\n";
-    struct owt_cfg *fc = NULL;
-    CHECK_OK(owt_cfg_parse(fac, strlen(fac), "fac.yaml", &fc, &d));
-    for (int strict = 1; fc && strict >= 0; strict--) {
-        calls = 0;
-        CHECK_OK(owt_busmap_bind(db, owt_cfg_root(fc), strict ? NULL : &sel, &bm, &d));
-        if (bm) {
-            CHECK(bm->ntx == 1 && bm->tx[0].nsig == 1);
-            CHECK_NEAR(bm->tx[0].sig[0].k, 2.5, 0);
-        }
-        owt_busmap_free(&bm);
-    }
-    owt_cfg_free(&fc);
-    const char *badf = "tx:\n  - message: OWT_State\n    signals:\n"
-                       "      PitchAct1: {quantity: \"pitch_rad[0]\", factor: 0}\n";
-    CHECK(bind_text(db, badf, NULL, &d) == OWT_E_CONFIG);
-    CHECK(d.line == 4 && strstr(d.msg, "factor must be a finite number") != NULL);
+    check_errors(db, &sel, &calls);
 
     owt_cfg_free(&map);
     owt_dbc_free(&db);

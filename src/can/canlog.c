@@ -82,13 +82,13 @@ static int span_udec(struct span t, uint64_t max, uint64_t *v)
 {
     uint64_t r = 0;
     if (!t.n)
-        return -1;
+        return OWT_E_PARSE;
     for (size_t i = 0; i < t.n; i++) {
         if (t.s[i] < '0' || t.s[i] > '9')
-            return -1;
+            return OWT_E_PARSE;
         unsigned d = (unsigned)(t.s[i] - '0');
         if (r > (max - d) / 10)
-            return -1;
+            return OWT_E_RANGE;
         r = r * 10 + d;
     }
     *v = r;
@@ -119,15 +119,15 @@ static int span_uhex(struct span t, uint64_t max, uint64_t *v)
 {
     uint64_t r = 0;
     if (!t.n || t.n > 16)
-        return -1;
+        return OWT_E_PARSE;
     for (size_t i = 0; i < t.n; i++) {
         int h = hexval(t.s[i]);
         if (h < 0 || r > (max >> 4))
-            return -1;
+            return OWT_E_RANGE;
         r = (r << 4) | (unsigned)h;
     }
     if (r > max)
-        return -1;
+        return OWT_E_RANGE;
     *v = r;
     return 0;
 }
@@ -137,11 +137,11 @@ static int span_time_ns(struct span t, int64_t *ns, size_t *frac_digits)
 {
     const char *dot = memchr(t.s, '.', t.n);
     if (!dot)
-        return -1;
+        return OWT_E_PARSE;
     struct span a = {t.s, (size_t)(dot - t.s)}, b = {dot + 1, t.n - a.n - 1};
     uint64_t sec, frac;
     if (b.n < 1 || b.n > 9 || span_udec(a, 9000000000ull, &sec) || span_udec(b, 999999999ull, &frac))
-        return -1;
+        return OWT_E_PARSE;
     for (size_t i = b.n; i < 9; i++)
         frac *= 10;
     *ns = (int64_t)sec * 1000000000 + (int64_t)frac;
@@ -277,32 +277,32 @@ static int month_of(struct span t)
 static int asc_date(const struct span *t, size_t k, int64_t *ns)
 {
     if (k < 6)
-        return -1;
+        return OWT_E_PARSE;
     int mon = month_of(t[2]);
     uint64_t day, year, hh, mm, ss, ms = 0;
     if (!mon || span_udec(t[3], 31, &day) || day < 1)
-        return -1;
+        return OWT_E_PARSE;
     struct span c = t[4];
     if (c.n < 8 || c.s[2] != ':' || c.s[5] != ':')
-        return -1;
+        return OWT_E_PARSE;
     struct span h = {c.s, 2}, mi = {c.s + 3, 2}, s = {c.s + 6, 2};
     if (span_udec(h, 23, &hh) || span_udec(mi, 59, &mm) || span_udec(s, 60, &ss))
-        return -1;
+        return OWT_E_PARSE;
     if (c.n > 8) {
         struct span f = {c.s + 9, c.n - 9};
         if (c.s[8] != '.' || f.n != 3 || span_udec(f, 999, &ms))
-            return -1;
+            return OWT_E_PARSE;
     }
     size_t yi = 5;
     if (span_ieq(t[5], "am") || span_ieq(t[5], "pm")) {
         if (hh < 1 || hh > 12)
-            return -1;
+            return OWT_E_PARSE;
         hh = hh % 12 + (span_ieq(t[5], "pm") ? 12 : 0);
         yi = 6;
     }
     /* int64 nanoseconds end in April 2262: later years would overflow */
     if (yi >= k || span_udec(t[yi], 2261, &year) || year < 1970)
-        return -1;
+        return OWT_E_RANGE;
     int64_t days = days_from_civil((int64_t)year, (unsigned)mon, (unsigned)day);
     *ns = ((days * 86400 + (int64_t)(hh * 3600 + mm * 60 + ss)) * 1000 + (int64_t)ms) * 1000000;
     return 0;
@@ -324,9 +324,9 @@ static int asc_id(struct span t, int dec, uint32_t *id)
     struct span v = {t.s, t.n - (size_t)ext};
     uint64_t x;
     if ((dec ? span_udec(v, FRAME_EFF_MASK, &x) : span_uhex(v, FRAME_EFF_MASK, &x)))
-        return -1;
+        return OWT_E_PARSE;
     if (!ext && x > FRAME_SFF_MASK)
-        return -1;
+        return OWT_E_RANGE;
     *id = (uint32_t)x | (ext ? FRAME_EFF : 0);
     return 0;
 }
@@ -337,12 +337,12 @@ static int asc_time(struct owt_asc_state *st, struct span t, int64_t *out)
 {
     int64_t ns;
     if (span_time_ns(t, &ns, NULL))
-        return -1;
+        return OWT_E_PARSE;
     int64_t base = st->date_ns;
     if (st->relative && st->last_ns)
         base = st->last_ns;
     if (ns > INT64_MAX - base)
-        return -1;
+        return OWT_E_RANGE;
     if (st->relative)
         st->last_ns = base + ns;
     *out = base + ns;
@@ -568,8 +568,10 @@ int owt_canlog_open(const char *path, enum owt_canlog_format fmt, int flags,
     return 0;
 }
 
-/* Read one line into r->buf; returns its length, -1 at EOF, -2 when longer than the
- * buffer. In lenient mode the rest of the line is consumed (reading goes on after it); in
+enum { LINE_EOF = -1, LINE_TOO_LONG = -2 }; /* read_line's results besides a length */
+
+/* Read one line into r->buf; returns its length, LINE_EOF, or LINE_TOO_LONG when longer
+ * than the buffer. In lenient mode the rest of the line is consumed (reading goes on after it); in
  * strict mode reading stops there, so an endless line (/dev/zero, a pipe) ends too. */
 static long read_line(struct owt_canlog_reader *r)
 {
@@ -588,9 +590,9 @@ static long read_line(struct owt_canlog_reader *r)
         }
     }
     if (c == EOF && n == 0 && !too_long)
-        return -1;
+        return LINE_EOF;
     r->buf[n] = 0;
-    return too_long ? -2 : (long)n;
+    return too_long ? LINE_TOO_LONG : (long)n;
 }
 
 int owt_canlog_next(struct owt_canlog_reader *r, struct owt_canlog_rec *rec, struct owt_diag *d)
@@ -598,7 +600,7 @@ int owt_canlog_next(struct owt_canlog_reader *r, struct owt_canlog_rec *rec, str
     char why[256];
     for (;;) {
         long n = read_line(r);
-        if (n == -1) {
+        if (n == LINE_EOF) {
             if (ferror(r->f))
                 return owt_diag_set(d, -EIO, r->name, r->line, "read error");
             return 0;
@@ -607,7 +609,7 @@ int owt_canlog_next(struct owt_canlog_reader *r, struct owt_canlog_rec *rec, str
             return owt_diag_set(d, OWT_E_PARSE, r->name, r->line, "more than %d lines", INT_MAX - 1);
         r->line++;
         int rc;
-        if (n == -2) {
+        if (n == LINE_TOO_LONG) {
             snprintf(why, sizeof why, "line longer than %d bytes", OWT_CANLOG_LINE_MAX);
             rc = OWT_E_PARSE;
         } else if (memchr(r->buf, '\0', (size_t)n)) {

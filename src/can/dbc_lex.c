@@ -203,14 +203,14 @@ int owt_dbci_double(const struct tok *t, double *v)
 {
     char buf[80];
     if (t->kind != TK_WORD || t->n == 0 || t->n >= sizeof buf)
-        return -1;
+        return OWT_E_PARSE;
     memcpy(buf, t->s, t->n);
     buf[t->n] = 0;
     char *end;
     errno = 0;
     *v = strtod(buf, &end);
     if (end != buf + t->n || end == buf)
-        return -1;
+        return OWT_E_PARSE;
     return 0;
 }
 
@@ -218,19 +218,19 @@ int owt_dbci_u64(const struct tok *t, uint64_t *v)
 {
     char buf[32];
     if (t->kind != TK_WORD || t->n == 0 || t->n >= sizeof buf)
-        return -1;
+        return OWT_E_PARSE;
     size_t i = 0;
     if (t->s[0] == '+')
         i = 1;
     if (i >= t->n)
-        return -1;
+        return OWT_E_PARSE;
     uint64_t r = 0;
     for (; i < t->n; i++) {
         char c = t->s[i];
         if (c < '0' || c > '9')
-            return -1;
+            return OWT_E_PARSE;
         if (r > (UINT64_MAX - (uint64_t)(c - '0')) / 10)
-            return -1;
+            return OWT_E_RANGE;
         r = r * 10 + (uint64_t)(c - '0');
     }
     *v = r;
@@ -248,14 +248,14 @@ int owt_dbci_i64(const struct tok *t, int64_t *v)
     }
     uint64_t m;
     if (owt_dbci_u64(&u, &m))
-        return -1;
+        return OWT_E_PARSE;
     if (neg) {
         if (m > (uint64_t)INT64_MAX + 1)
-            return -1;
+            return OWT_E_RANGE;
         *v = m == (uint64_t)INT64_MAX + 1 ? INT64_MIN : -(int64_t)m;
     } else {
         if (m > (uint64_t)INT64_MAX)
-            return -1;
+            return OWT_E_RANGE;
         *v = (int64_t)m;
     }
     return 0;

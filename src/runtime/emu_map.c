@@ -49,7 +49,7 @@ static int emu_index(const struct owt_busmap_quantity *q)
     case OWT_BUSMAP_CONTROL: return C_PITCH_ALL + q->index;
     case OWT_BUSMAP_NONE: break;
     }
-    return -1;
+    return -1; /* not a quantity (an index, not an error code) */
 }
 
 /* One bound message into the runtime's table: ranges, saturation counting, the tick. */
@@ -215,7 +215,7 @@ static int parse_u64(const char *s, uint64_t *v)
     errno = 0;
     unsigned long long x = strtoull(s, &end, 0);
     if (errno || end == s || *end || s[0] == '-')
-        return -1;
+        return OWT_E_PARSE;
     *v = x;
     return 0;
 }
@@ -225,7 +225,7 @@ static int parse_dbl(const char *s, double *v)
     char *end;
     errno = 0;
     *v = strtod(s, &end);
-    return (errno || end == s || *end || !isfinite(*v)) ? -1 : 0;
+    return (errno || end == s || *end || !isfinite(*v)) ? OWT_E_PARSE : 0;
 }
 
 int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_diag *d)

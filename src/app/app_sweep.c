@@ -18,6 +18,8 @@
 const char *const sw_channels[SW_N_CHANNELS] = {
     "tower_base_moment_fa_Nm", "tower_base_moment_ss_Nm", "mudline_moment_fa_Nm",
     "mudline_moment_ss_Nm",    "nacelle_accel_fa_mps2",   "nacelle_accel_ss_mps2",
+    "blade1_root_moop_Nm",     "blade2_root_moop_Nm",     "blade3_root_moop_Nm",
+    "blade1_root_mip_Nm",      "blade2_root_mip_Nm",      "blade3_root_mip_Nm",
 };
 const double sw_del_m[SW_N_M] = {3.0, 4.0, 10.0};
 

@@ -58,7 +58,7 @@ void sw_spec_free(struct sw_spec *s);
 int sw_cfg_write(FILE *f, const struct owt_cfg_node *n);
 
 /* ---- metrics ---- */
-#define SW_N_CHANNELS 6
+#define SW_N_CHANNELS 12
 #define SW_N_M 3
 extern const char *const sw_channels[SW_N_CHANNELS]; /* time-series column names */
 extern const double sw_del_m[SW_N_M];                /* Woehler exponents 3, 4, 10 */

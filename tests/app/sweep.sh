@@ -19,9 +19,12 @@ cmp "$t/j1/metrics.csv" "$t/j2/metrics.csv" || fail "metrics.csv differs between
 cmp "$t/j1/lifetime.csv" "$t/j2/lifetime.csv" || fail "lifetime.csv differs between --jobs 1 and 2"
 rows=$(($(wc -l <"$t/j2/metrics.csv") - 1))
 [[ $rows == 12 ]] || fail "metrics.csv has $rows cases, want 12"
-# 2 groups (the soils cu70, cu60) x 6 channels x 3 exponents
+# 2 groups (the soils cu70, cu60) x 12 channels (6 support, 6 blade root) x 3 exponents
 life=$(($(wc -l <"$t/j2/lifetime.csv") - 1))
-[[ $life == 36 ]] || fail "lifetime.csv has $life rows, want 36"
+[[ $life == 72 ]] || fail "lifetime.csv has $life rows, want 72"
+for b in 1 2 3; do for k in moop mip; do
+  grep -q "^cu70,blade${b}_root_${k}_Nm,10," "$t/j2/lifetime.csv" || fail "no blade $b root $k DEL"
+done; done
 # the numbers: every DEL positive and finite; the softer clay (c_u 60 kPa) gives a larger
 # tower-base fa lifetime DEL (m = 4) than the c_u 70 kPa clay
 awk -F, 'NR > 1 && !($5 > 0 && $5 < 1e12) { print "bad DEL: " $0; bad = 1 } END { exit bad }' \

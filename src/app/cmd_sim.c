@@ -187,15 +187,16 @@ int cmd_sim(int argc, char **argv)
                 dur, dt);
         goto out;
     }
+    /* a controller that cannot be loaded is refused before any output exists */
+    dopt.force = a.force;
+    if (dopt.lib && (rc = app_discon_open(&dopt, sim, &ad))) {
+        status = rc;
+        goto out;
+    }
     /* refuse before any work: the directory, then each output */
     if ((rc = owt_out_dir(a.out_dir, oflags, &d)) || (rc = owt_out_check(path, oflags, &d)) ||
         (rc = owt_out_check(spath, oflags, &d))) {
         fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        goto out;
-    }
-    dopt.force = a.force;
-    if (dopt.lib && (rc = app_discon_open(&dopt, sim, &ad))) {
-        status = rc;
         goto out;
     }
     status = 1;

@@ -115,6 +115,15 @@ row("sim_set_not_assignment", SIMO + ["--set", "noequals"], 2, "'noequals' is no
 row("sim_set_empty_key", SIMO + ["--set", "=5"], 2, "is not key=value")
 row("sim_set_mapping", SIMO + ["--set", "simulation=3"], 2, "'simulation' is not a single value")
 row("sim_set_bool", SIMO + ["--set", "simulation.fixed_base=maybe"], 2, "is not a boolean")
+# owt-hil sim --discon (issue 16): refused before any output is written
+row("sim_discon_no_infile", SIMO + ["--discon", "x.so"], 2,
+    "--discon LIB and --discon-infile FILE go together")
+row("sim_discon_dt_nan", SIMO + ["--discon", "x.so", "--discon-infile", "x.in", "--discon-dt", "nan"], 2,
+    "--discon-dt: 'nan' is not")
+row("sim_discon_dt_not_multiple", SIMO + ["--discon", "x.so", "--discon-infile", "x.in",
+    "--discon-dt", "0.015"], 2, "is not a whole multiple of the plant step")
+row("sim_discon_lib_missing", SIMO + ["--discon", "/nonexistent/libx.so", "--discon-infile", "x.in"], 2,
+    "cannot load the controller library")
 row("sim_set_integrator_dt", SIMO + ["--set", "simulation.integrator_dt_s=0.003"], 2,
     "--set simulation.integrator_dt_s=0.003: integrator_dt_s = 0.003 s does not divide")
 row("sim_set_integrator", SIMO + ["--set", "simulation.integrator=foo"], 2,

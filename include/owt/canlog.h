@@ -109,4 +109,22 @@ int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const 
 /* fflush; returns 0 or the first error. */
 int owt_canlog_flush(struct owt_canlog_writer *w);
 
+/* Vector ASC writer (the layout python-can's ASCWriter writes and its ASCReader and ours
+ * read): a header (`date` of the first frame's whole second, UTC; `base hex  timestamps
+ * absolute`; `Begin Triggerblock`) before the first frame, each frame's time as seconds after
+ * that date; classic frames `T CH  ID Rx|Tx d|r DLC DATA`, CAN FD frames as `CANFD` records
+ * with BRS/ESI and the FDF/BRS/ESI flags word; extended ids with an `x`; error frames are
+ * not written (counted in n_skipped). owt_asc_finish() writes the header if no frame came,
+ * and `End TriggerBlock`. Borrows f; returns 0 or -errno (latched in err). */
+struct owt_asc_writer {
+    FILE *f;
+    int64_t date_ns;
+    int started;
+    uint64_t n_frames, n_skipped;
+    int err;
+};
+void owt_asc_writer_init(struct owt_asc_writer *w, FILE *f);
+int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned channel, char dir);
+int owt_asc_finish(struct owt_asc_writer *w);
+
 #endif

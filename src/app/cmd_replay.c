@@ -16,12 +16,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 
 #include "owt/bus.h"
 #include "owt/canlog.h"
 #include "owt/err.h"
 #include "owt/frame.h"
+#include "owt/out.h"
 
 const char cmd_replay_summary[] = "play a candump/ASC log onto CAN interfaces with its timing";
 
@@ -47,11 +49,15 @@ struct rp_args {
     uint32_t ids[RP_MAX_IDS];
     struct rp_map map[RP_MAX_MAP];
     int verbose;
+    const char *out; /* --out FILE: convert (candump <-> ASC by FILE's name), send nothing */
+    int force;
 };
 
 struct rp_frame {
     struct frame f;
     int target; /* index in the map, RP_MAX_MAP = the default bus */
+    char iface[OWT_CANLOG_IFNAMSIZ]; /* as logged (for --out) */
+    char dir;
 };
 
 static void rp_usage(FILE *f)
@@ -59,13 +65,16 @@ static void rp_usage(FILE *f)
     fprintf(f,
             "usage: owt-hil replay LOG [--bus IFACE] [--speed X] [--loop N] [--ids ID,ID...]\n"
             "                      [--map LOGIFACE=IFACE]... [--backend socketcan|loop] [-v]\n"
+            "       owt-hil replay LOG --out FILE [--ids ID,ID...] [--force]\n"
             "  Plays LOG (candump -l; Vector ASC when the name ends in .asc) with its original\n"
             "  timing on absolute CLOCK_MONOTONIC deadlines. --bus is the interface for every\n"
             "  logged interface not named by a --map; --speed 2 plays twice as fast, 0 as fast as\n"
             "  possible; --loop N plays N times (0: until interrupted); --ids keeps only these hex\n"
             "  ids (e.g. 123,18FEF100). Every frame already due goes out at once (no sleep per\n"
             "  frame when late); the lateness (max, mean, frames > 1 ms late) is reported at the\n"
-            "  end; -v adds one line per pass. Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
+            "  end; -v adds one line per pass. --out FILE converts instead of sending: Vector ASC\n"
+            "  when FILE ends in .asc, else candump -l (an existing FILE only with --force).\n"
+            "  Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
 }
 
 static int rp_parse_ids(const char *s, struct rp_args *a)
@@ -101,6 +110,10 @@ static int rp_parse(int argc, char **argv, struct rp_args *a)
             a->verbose = 1;
             continue;
         }
+        if (!strcmp(o, "--force")) {
+            a->force = 1;
+            continue;
+        }
         if (o[0] != '-') {
             if (a->log)
                 return 2;
@@ -113,7 +126,9 @@ static int rp_parse(int argc, char **argv, struct rp_args *a)
         }
         i++;
         char *end;
-        if (!strcmp(o, "--bus")) {
+        if (!strcmp(o, "--out")) {
+            a->out = v;
+        } else if (!strcmp(o, "--bus")) {
             a->bus = v;
         } else if (!strcmp(o, "--backend")) {
             a->backend = v;
@@ -155,7 +170,7 @@ static int rp_parse(int argc, char **argv, struct rp_args *a)
             return 2;
         }
     }
-    if (!a->log || (!a->bus && !a->n_map)) {
+    if (!a->log || (!a->bus && !a->n_map && !a->out)) {
         fprintf(stderr, "replay: need LOG and --bus (or --map)\n");
         return 2;
     }
@@ -200,7 +215,7 @@ static int rp_load(const struct rp_args *a, struct rp_frame **out, size_t *n, si
         for (size_t i = 0; i < a->n_map; i++)
             if (!strcmp(rec.iface, a->map[i].from))
                 target = (int)i;
-        if (target == RP_MAX_MAP && !a->bus)
+        if (target == RP_MAX_MAP && !a->bus && !a->out)
             continue; /* an interface nobody asked for */
         if (*n == cap) {
             cap = cap ? 2 * cap : 4096;
@@ -214,6 +229,8 @@ static int rp_load(const struct rp_args *a, struct rp_frame **out, size_t *n, si
         }
         (*out)[*n].f = rec.f;
         (*out)[*n].target = target;
+        memcpy((*out)[*n].iface, rec.iface, sizeof rec.iface);
+        (*out)[*n].dir = rec.dir;
         if (rec.f.flags & FRAME_FD)
             *need_fd = 1;
         (*n)++;
@@ -252,6 +269,55 @@ static int rp_send(struct owt_bus *b, const struct frame *f)
     return rc;
 }
 
+/* --out: the frames read (error frames counted, not written) in the format FILE's name
+ * says: ASC for *.asc (interfaces numbered 1, 2, ... in order of appearance), else candump
+ * -l (interface names as logged; an ASC channel N reads as canN-1... as our reader names it). */
+static int rp_convert(const struct rp_args *a, const struct rp_frame *fr, size_t n, size_t n_err)
+{
+    struct owt_out o = {0};
+    struct owt_diag d = {0};
+    char msg[1200];
+    if (owt_out_open(&o, a->out, a->force ? OWT_OUT_FORCE : 0, &d) < 0) {
+        fprintf(stderr, "replay: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        return 2;
+    }
+    size_t len = strlen(a->out);
+    int asc = len >= 4 && !strcasecmp(a->out + len - 4, ".asc");
+    char names[16][OWT_CANLOG_IFNAMSIZ];
+    size_t nn = 0;
+    int rc = 0;
+    struct owt_asc_writer aw;
+    struct owt_canlog_writer cw;
+    owt_asc_writer_init(&aw, o.f);
+    owt_canlog_writer_init(&cw, o.f);
+    for (size_t i = 0; i < n && rc == 0; i++) {
+        if (!asc) {
+            rc = owt_canlog_write(&cw, &fr[i].f, fr[i].iface, fr[i].dir);
+            continue;
+        }
+        size_t ch;
+        for (ch = 0; ch < nn && strcmp(names[ch], fr[i].iface); ch++)
+            ;
+        if (ch == nn && nn < 16)
+            memcpy(names[nn++], fr[i].iface, OWT_CANLOG_IFNAMSIZ);
+        rc = owt_asc_write(&aw, &fr[i].f, (unsigned)(ch < 16 ? ch + 1 : 16), fr[i].dir);
+    }
+    if (rc == 0)
+        rc = asc ? owt_asc_finish(&aw) : owt_canlog_flush(&cw);
+    if (rc < 0) {
+        owt_out_abort(&o);
+        fprintf(stderr, "replay: writing %s: %s\n", a->out, owt_strerror(rc));
+        return 1;
+    }
+    if (owt_out_commit(&o, &d) < 0) {
+        fprintf(stderr, "replay: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        return 1;
+    }
+    fprintf(stderr, "replay: %zu frames written to %s (%s), %zu error frames not written\n", n, a->out,
+            asc ? "Vector ASC" : "candump -l", n_err);
+    return 0;
+}
+
 int cmd_replay(int argc, char **argv);
 int cmd_replay(int argc, char **argv)
 {
@@ -271,6 +337,11 @@ int cmd_replay(int argc, char **argv)
     st = rp_load(&a, &fr, &n, &n_err, &need_fd);
     if (st) {
         free(fr); /* what was read before the bad line */
+        return st;
+    }
+    if (a.out) {
+        st = rp_convert(&a, fr, n, n_err);
+        free(fr);
         return st;
     }
     struct owt_bus *def = NULL;

@@ -6,6 +6,7 @@
 #include "owt/canlog.h"
 
 #include <errno.h>
+#include <inttypes.h>
 #include <limits.h>
 #include <stdarg.h>
 #include <strings.h>
@@ -685,6 +686,97 @@ int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const 
     }
     w->n_frames++;
     return 0;
+}
+
+void owt_asc_writer_init(struct owt_asc_writer *w, FILE *f)
+{
+    memset(w, 0, sizeof *w);
+    w->f = f;
+}
+
+static int asc_put(struct owt_asc_writer *w, int n)
+{
+    if (n < 0 && !w->err)
+        w->err = errno ? -errno : -EIO;
+    return n < 0 ? w->err : 0;
+}
+
+static int asc_header(struct owt_asc_writer *w, int64_t t_ns)
+{
+    static const char *const wd[] = {"Thu", "Fri", "Sat", "Sun", "Mon", "Tue", "Wed"};
+    static const char *const mo[] = {"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                     "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+    int64_t s = t_ns >= 0 ? t_ns / 1000000000 : 0;
+    w->date_ns = s * 1000000000;
+    /* civil date from days since 1970-01-01 (Hinnant), no locale, no time zone */
+    int64_t z = s / 86400 + 719468, era = z / 146097, doe = z - era * 146097;
+    int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100), mp = (5 * doy + 2) / 153;
+    int d = (int)(doy - (153 * mp + 2) / 5 + 1), m = (int)(mp < 10 ? mp + 3 : mp - 9);
+    int64_t y = yoe + era * 400 + (m <= 2);
+    int sod = (int)(s % 86400), h = sod / 3600, h12 = h % 12 ? h % 12 : 12;
+    w->started = 1;
+    return asc_put(w, fprintf(w->f, "date %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
+                                    "base hex  timestamps absolute\n"
+                                    "internal events logged\n"
+                                    "// version 9.0.0\n"
+                                    "Begin Triggerblock %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
+                                    "   0.000000 Start of measurement\n",
+                              wd[(s / 86400) % 7], mo[m - 1], d, h12, sod / 60 % 60, sod % 60,
+                              h < 12 ? "am" : "pm", y, wd[(s / 86400) % 7], mo[m - 1], d, h12,
+                              sod / 60 % 60, sod % 60, h < 12 ? "am" : "pm", y));
+}
+
+int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned channel, char dir)
+{
+    if (w->err)
+        return w->err;
+    if (!w->started && asc_header(w, fr->t_ns) < 0)
+        return w->err;
+    if (fr->id & FRAME_ERR) {
+        w->n_skipped++;
+        return 0;
+    }
+    int64_t off = fr->t_ns - w->date_ns;
+    if (off < 0)
+        off = 0;
+    char id[16], data[3 * FRAME_MAX_LEN + 1];
+    int ext = (fr->id & FRAME_EFF) != 0;
+    snprintf(id, sizeof id, ext ? "%" PRIX32 "x" : "%" PRIX32, fr->id & (ext ? FRAME_EFF_MASK : 0x7FFu));
+    size_t k = 0;
+    for (unsigned i = 0; i < fr->len && i < FRAME_MAX_LEN; i++)
+        k += (size_t)snprintf(data + k, sizeof data - k, " %02X", fr->data[i]);
+    data[k] = 0;
+    const char *d = dir == 'T' ? "Tx" : "Rx";
+    int n;
+    if (fr->flags & FRAME_FD) {
+        unsigned flags = 0x1000u | ((fr->flags & FRAME_BRS) ? 0x2000u : 0) | ((fr->flags & FRAME_ESI) ? 0x4000u : 0);
+        n = fprintf(w->f, "%11.6f CANFD %3u %-4s %8s %d %d %x %2u%s %8d %4d %8X %8d %8d %8d %8d %8d\n",
+                    (double)(off / 1000) * 1e-6, channel, d, id, (fr->flags & FRAME_BRS) ? 1 : 0,
+                    (fr->flags & FRAME_ESI) ? 1 : 0, frame_len2dlc(fr->len), fr->len, data, 0, 0, flags,
+                    0, 0, 0, 0, 0);
+    } else if (fr->id & FRAME_RTR) {
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s r %x\n", (double)(off / 1000) * 1e-6, channel, id, d,
+                    fr->len8_dlc ? fr->len8_dlc : fr->len);
+    } else {
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s d %x%s\n", (double)(off / 1000) * 1e-6, channel, id, d,
+                    fr->len8_dlc ? fr->len8_dlc : fr->len, data);
+    }
+    if (asc_put(w, n) < 0)
+        return w->err;
+    w->n_frames++;
+    return 0;
+}
+
+int owt_asc_finish(struct owt_asc_writer *w)
+{
+    if (!w->started && !w->err)
+        asc_header(w, 0);
+    if (!w->err)
+        asc_put(w, fprintf(w->f, "End TriggerBlock\n"));
+    if (fflush(w->f) != 0 && !w->err)
+        w->err = errno ? -errno : -EIO;
+    return w->err;
 }
 
 int owt_canlog_flush(struct owt_canlog_writer *w)

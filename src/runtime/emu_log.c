@@ -9,9 +9,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 
 #include "emu_impl.h"
+#include "owt/canlog.h"
 #include "owt/out.h"
 
 #define DRAIN_BATCH 256
@@ -21,6 +23,8 @@ struct owt_emu_logger {
     FILE *log, *cmd;
     struct owt_out log_out, cmd_out; /* created O_EXCL|O_NOFOLLOW, written in place */
     char iface[32];
+    int asc;                       /* the log is Vector ASC (its name ends in .asc) */
+    struct owt_asc_writer aw;
     pthread_t th;
     atomic_int stop;
     int err;
@@ -39,6 +43,19 @@ static void write_recs(struct owt_emu_logger *lg, size_t n)
                                    r->cmd.damper_force_N[0], r->cmd.damper_force_N[1],
                                    r->cmd.gen_torque_Nm) < 0)
                 lg->err = lg->err ? lg->err : -errno;
+            continue;
+        }
+        if (lg->asc) {
+            /* a deferred SYNC: a comment line, as in the candump log */
+            if (r->kind == OWT_EMU_REC_RX_DEFERRED) {
+                if (lg->aw.started && fprintf(lg->log, "// SYNC deferred (frames lost before it)\n") < 0)
+                    lg->err = lg->err ? lg->err : -errno;
+                continue;
+            }
+            struct frame f = r->f;
+            f.t_ns = t;
+            if (owt_asc_write(&lg->aw, &f, 1, r->kind == OWT_EMU_REC_TX ? 'T' : 'R') < 0)
+                lg->err = lg->err ? lg->err : lg->aw.err;
             continue;
         }
         char text[FRAME_TEXT_MAX];
@@ -95,6 +112,9 @@ int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_pat
         return orc;
     }
     lg->log = lg->log_out.f;
+    size_t pl = strlen(path);
+    lg->asc = pl >= 4 && !strcasecmp(path + pl - 4, ".asc");
+    owt_asc_writer_init(&lg->aw, lg->log);
     if (cmd_path) {
         if ((orc = owt_out_open(&lg->cmd_out, cmd_path, fl, d)) < 0) {
             fclose(lg->log);
@@ -127,6 +147,8 @@ int owt_emu_logger_stop(struct owt_emu_logger **plg)
     atomic_store(&lg->stop, 1);
     pthread_join(lg->th, NULL);
     atomic_store(&lg->e->log_enabled, 0);
+    if (lg->asc && owt_asc_finish(&lg->aw) < 0 && !lg->err)
+        lg->err = lg->aw.err;
     int err = lg->err;
     if (fclose(lg->log) != 0 && !err)
         err = -errno;

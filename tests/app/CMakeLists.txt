@@ -37,3 +37,7 @@ add_test(NAME app_signal_part COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_pa
 add_test(NAME app_sweep_discon COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_discon.sh
          $<TARGET_FILE:owt-hil> $<TARGET_FILE:discon_test>)
 set_tests_properties(app_sweep_discon PROPERTIES TIMEOUT 600)
+# the ASC writer (replay --out FILE.asc, run --log FILE.asc) read back by python-can (issue 19)
+add_test(NAME app_asc_log COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/asc_log.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_asc_log PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

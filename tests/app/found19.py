@@ -162,7 +162,11 @@ def dbc_encode():
 
 
 def asc_writer():
-    return False, "run --log FILE.asc: not done"
+    log = write("w.log", "(1.000000) vcan0 203#0000102700000000\n")
+    out = os.path.join(tmp, "w.asc")
+    rc, _, err = hil("replay", log, "--out", out)
+    text = open(out).read() if os.path.exists(out) else ""
+    return rc == 0 and "Begin Triggerblock" in text and " 203 " in text, err
 
 
 def signal_outside_message():
@@ -281,7 +285,7 @@ ROWS = [
     ("long node names (SystemNodeLongSymbol) not applied", "ok", long_node_names),
     ("dbc show omits value tables, comments, receivers, mux", "ok", dbc_show_full),
     ("no encode command", "ok", dbc_encode),
-    ("no ASC writer", "open", asc_writer),
+    ("no ASC writer", "ok", asc_writer),
     ("a signal outside its message's length loads silently", "ok", signal_outside_message),
     ("replay falls behind on bursty logs", "vcan bus_vcan_replay_burst", None),
     ("dbc show --help, help run, --version", "ok", cli_help_conventions),

@@ -9,7 +9,9 @@
 #     the default matrix: exit 0, status ok, nothing saturated (the rotor azimuth passes
 #     359.99 deg every turn and wraps, it does not count), no warning, no status line in a file;
 #  3. on a pseudo-terminal the status line is drawn (time, speed, rx/tx/rejected, saturated,
-#     watchdog: SAFE STATE without a controller); -q draws none.
+#     watchdog: SAFE STATE without a controller); -q draws none;
+#  4. run --log FILE.asc: python-can's ASCReader reads the frames of a candump log of the same
+#     (deterministic, --afap) run: same times, ids and data.
 source "$(dirname "$0")/vcan_common.sh"
 b=$1
 hil=$b/owt-hil
@@ -86,4 +88,20 @@ rc=0; onpty "$tmp/ttyq" "$hil" "${args[@]}" -q || rc=$?
 expect_eq "pty run -q: exit" $rc 0
 grep -aq $'\r\e\[K' "$tmp/ttyq" && bad "-q: a status line was drawn" || ok
 echo "status lines seen on the pty: $n"
+
+# ---- 4. run --log FILE.asc: python-can reads the same frames as the candump log of a twin run ----
+for ext in log asc; do
+  "$hil" run --bus vcan0 --afap --duration 0.5 -q --log "$tmp/twin.$ext" >/dev/null 2>&1 || bad "twin run ($ext)"
+done
+"$PY" -c '
+import sys, can
+a = [(round(m.timestamp, 6), m.arbitration_id, bytes(m.data)) for m in can.ASCReader(sys.argv[1], relative_timestamp=False)]
+b = []
+for line in open(sys.argv[2]):
+    if line.startswith("("):
+        t, _, fr = line.split()[:3]
+        fid, data = fr.split("#")
+        b.append((round(float(t.strip("()")), 6), int(fid, 16), bytes.fromhex(data)))
+sys.exit(0 if a == b and len(a) > 100 else 1)' "$tmp/twin.asc" "$tmp/twin.log" && ok ||
+  bad "run --log .asc: python-can differs from the candump log ($(wc -l <"$tmp/twin.log") lines)"
 finish

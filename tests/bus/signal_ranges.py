@@ -36,16 +36,23 @@ def read_extremes(path):
     return ext
 
 
+def vector_names():
+    """C form field[i] -> element name, from the V(...) rows of include/owt/quantities.h."""
+    import re
+    text = open(os.path.join(src, "include", "owt", "quantities.h")).read()
+    out = {}
+    for m in re.finditer(r'V\((\w+),\s*(\d+),((?:\s*"\w+",)+)', text.replace("\\\n", " ")):
+        for i, n in enumerate(re.findall(r'"(\w+)"', m.group(3))[:int(m.group(2))]):
+            out["%s[%d]" % (m.group(1), i)] = n
+    return out
+
+
+VEC = vector_names()
+
+
 def column_of(q):
     """busmap quantity -> timeseries.csv column (owt/quantities.h names; C form field[i])."""
-    if "[" not in q:
-        return q
-    base, idx = q[:-1].split("[")
-    i = int(idx)
-    stem, unit = base.rsplit("_", 1)
-    if stem == "pitch":
-        return "pitch%d_%s" % (i + 1, unit)
-    return "%s_%s_%s" % (stem, ("fa", "ss")[i], unit)
+    return VEC.get(q, q)
 
 
 def unit_factor(col, unit):
@@ -54,7 +61,8 @@ def unit_factor(col, unit):
         return {"deg": 180.0 / math.pi, "rad": 1.0}[unit]
     if col.endswith("_radps"):
         return {"rad/s": 1.0, "rpm": 30.0 / math.pi}[unit]
-    si = {"_Nm": ("N.m",), "_N": ("N",), "_m": ("m",), "_mps": ("m/s",), "_mps2": ("m/s^2",)}
+    si = {"_Nm": ("N.m",), "_N": ("N",), "_m": ("m",), "_mps": ("m/s",), "_mps2": ("m/s^2",),
+          "_W": ("W",)}
     for suf, units in si.items():
         if col.endswith(suf) and unit in units:
             return 1.0
@@ -79,7 +87,12 @@ for must in ("paper/c25_fixed", "experiments/damper_matrix/off_spi0.8_parked30",
 import yaml  # noqa: E402
 
 checked = 0
-for dbc, busmap in (("can/owt.dbc", "config/busmap.yaml"), ("can/owt_fd.dbc", "config/busmap_fd.yaml")):
+MAPS = [("can/owt.dbc", "config/busmap.yaml"), ("can/owt_fd.dbc", "config/busmap_fd.yaml")]
+for extra in (("can/owt.dbc", "config/busmap_discon.yaml"), ("can/owt_fd.dbc", "config/busmap_discon_fd.yaml"),
+              ("can/owt.dbc", "config/paper/busmap.yaml")):
+    if os.path.exists(os.path.join(src, extra[1])):
+        MAPS.append(extra)
+for dbc, busmap in MAPS:
     js = json.loads(subprocess.run([hil, "dbc", "show", "--json", os.path.join(src, dbc)],
                                    stdout=subprocess.PIPE, check=True).stdout)
     sigs = {s["name"]: s for m in js["messages"] for s in m["signals"]}
@@ -87,6 +100,8 @@ for dbc, busmap in (("can/owt.dbc", "config/busmap.yaml"), ("can/owt_fd.dbc", "c
         bm = yaml.safe_load(f)
     for m in bm["tx"]:
         for sname, q in m["signals"].items():
+            if isinstance(q, dict):
+                q = q["quantity"]
             if q.startswith("status.") or "azimuth" in q:
                 continue
             s = sigs[sname]
@@ -99,10 +114,16 @@ for dbc, busmap in (("can/owt.dbc", "config/busmap.yaml"), ("can/owt_fd.dbc", "c
             lo, hi = s["minimum"], s["maximum"]
             margin = HEADROOM * (hi - lo) / 2
             worst_lo, worst_hi = math.inf, -math.inf
+            ncases = 0
             for case, cols in ext.items():
                 if col not in cols:
-                    fail("%s: case %s has no column %s" % (table, case, col))
+                    # the primary matrices' quantities are in every case; an output added to
+                    # the plant later (blade roots, generator, nacelle wind) only in the cases
+                    # simulated since: checked against those
+                    if busmap in ("config/busmap.yaml", "config/busmap_fd.yaml"):
+                        fail("%s: case %s has no column %s" % (table, case, col))
                     continue
+                ncases += 1
                 vlo, vhi = cols[col][0] * k, cols[col][1] * k
                 worst_lo, worst_hi = min(worst_lo, vlo), max(worst_hi, vhi)
                 # a range starting at 0 (speeds, torque) holds values that are never negative
@@ -110,9 +131,12 @@ for dbc, busmap in (("can/owt.dbc", "config/busmap.yaml"), ("can/owt_fd.dbc", "c
                 if vlo < floor or vhi > hi - margin:
                     fail("%s %s (%s): case %s spans [%.6g, %.6g] %s, range [%g|%g] with %.0f %% headroom"
                          % (dbc, sname, q, case, vlo, vhi, s["unit"], lo, hi, HEADROOM * 100))
+            if not ncases:
+                fail("%s %s (%s): no case of the table has column %s" % (busmap, sname, q, col))
+                continue
             checked += 1
-            print("%-14s %-22s %-26s cases [%.5g, %.5g] in [%g|%g] %s (%.0f %% of the range used)"
-                  % (dbc, sname, q, worst_lo, worst_hi, lo, hi, s["unit"],
+            print("%-26s %-22s %-26s %2d cases [%.5g, %.5g] in [%g|%g] %s (%.0f %% of the range used)"
+                  % (busmap, sname, q, ncases, worst_lo, worst_hi, lo, hi, s["unit"],
                      100 * max(abs(worst_lo), abs(worst_hi)) / max(abs(lo), abs(hi))))
 print("%d signal(s) checked against %d case(s)" % (checked, len(ext)))
 if not checked:

@@ -41,3 +41,6 @@ set_tests_properties(app_sweep_discon PROPERTIES TIMEOUT 600)
 add_test(NAME app_asc_log COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/asc_log.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_asc_log PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# every option of the docs' synopses (docs/*.md, README.md) is known to that command's --help (issue 19)
+add_test(NAME app_synopses COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/synopses.py
+         $<TARGET_FILE:owt-hil> ${CMAKE_BINARY_DIR}/owt-ctl ${OWT_SOURCE_DIR})

@@ -62,6 +62,10 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l);
 /* After the last step: the emulator reads what is still queued (owt_emu_finish). */
 int owt_ctl_loop_finish(struct owt_ctl_loop *l);
 
+/* Test procedures (owt-hil test): from the next step on, send (1) or withhold (0) the
+ * command frames and the heartbeat (the SYNC is always sent). Both are sent after create. */
+void owt_ctl_loop_set_tx(struct owt_ctl_loop *l, int commands, int heartbeat);
+
 struct owt_emu *owt_ctl_loop_emu(struct owt_ctl_loop *l);
 const struct owt_ctl_link *owt_ctl_loop_link(const struct owt_ctl_loop *l);
 /* The last step's law output (zeroed before the first step). */

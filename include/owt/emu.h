@@ -252,6 +252,9 @@ struct owt_emu_rec {
 /* Move up to max records out of the ring (oldest first). Returns the count. Thread-safe
  * against the one producer (the loop). */
 size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max);
+/* Fill the ring without a logger thread, for a caller that drains it itself in the loop's
+ * thread (owt-hil test decodes every frame). Not together with a logger. */
+void owt_emu_log_enable(struct owt_emu *e, int on);
 
 /* The writer thread: drains the ring every 10 ms and writes candump -l lines
  * "(sec.usec) IFACE id#data" to path, and applied commands as CSV to cmd_path (may be

@@ -29,6 +29,7 @@ struct node {
     size_t head, fill;
     uint64_t n;
     double mean, m2, lo, hi, sumsq, prev;
+    double last;        /* the value of the last evaluation */
 };
 
 struct owt_expr {
@@ -55,7 +56,7 @@ static int fail(struct parser *ps, int code, const char *at, const char *what)
         return -1;
     ps->rc = code;
     int col = ps->col0 + (int)(at - ps->s);
-    owt_diag_set(ps->d, code, ps->file, ps->line, "column %d: %s", col, what);
+    owt_diag_set(ps->d, code, ps->file, ps->line, "%s (column %d)", what, col);
     if (ps->d)
         ps->d->column = col;
     return -1;
@@ -462,7 +463,16 @@ static double agg_ring(const struct node *n)
     }
 }
 
+static double ev1(struct owt_expr *e, int i, const double *slots);
+
 static double ev(struct owt_expr *e, int i, const double *slots)
+{
+    double r = ev1(e, i, slots);
+    e->nodes[i].last = r;
+    return r;
+}
+
+static double ev1(struct owt_expr *e, int i, const double *slots)
 {
     struct node *n = &e->nodes[i];
     double a = n->a >= 0 ? ev(e, n->a, slots) : 0;
@@ -526,4 +536,12 @@ static double ev(struct owt_expr *e, int i, const double *slots)
 void owt_expr_eval(struct owt_expr *e, const double *slots, double *value)
 {
     *value = ev(e, e->root, slots);
+}
+
+double owt_expr_lhs(const struct owt_expr *e)
+{
+    const struct node *r = &e->nodes[e->root];
+    if (r->op >= OP_LT && r->op <= OP_NE)
+        return e->nodes[r->a].last;
+    return r->last;
 }

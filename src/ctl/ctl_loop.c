@@ -20,6 +20,7 @@ struct owt_ctl_loop {
     struct owt_ctl_out out;
     unsigned hb_every;
     unsigned long long step;
+    int no_commands, no_heartbeat; /* owt_ctl_loop_set_tx */
 };
 
 static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
@@ -120,8 +121,10 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         if ((rc = l->law.step(l->law.ctx, owt_ctl_link_input(l->link), &l->out)) < 0)
             return rc;
         struct frame fr[LOOP_MAX_CMD_FRAMES + 1];
-        size_t n = owt_ctl_link_command_frames(l->link, &l->out, fr, LOOP_MAX_CMD_FRAMES);
-        if (l->step % l->hb_every == 0 &&
+        size_t n = l->no_commands
+                       ? 0
+                       : owt_ctl_link_command_frames(l->link, &l->out, fr, LOOP_MAX_CMD_FRAMES);
+        if (!l->no_heartbeat && l->step % l->hb_every == 0 &&
             owt_ctl_link_heartbeat_frame(l->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
             n++;
         for (size_t i = 0; i < n; i++)
@@ -135,6 +138,12 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
 int owt_ctl_loop_finish(struct owt_ctl_loop *l)
 {
     return owt_emu_finish(l->emu);
+}
+
+void owt_ctl_loop_set_tx(struct owt_ctl_loop *l, int commands, int heartbeat)
+{
+    l->no_commands = !commands;
+    l->no_heartbeat = !heartbeat;
 }
 
 struct owt_emu *owt_ctl_loop_emu(struct owt_ctl_loop *l)

@@ -158,3 +158,8 @@ int owt_emu_logger_stop(struct owt_emu_logger **plg)
     *plg = NULL;
     return err;
 }
+
+void owt_emu_log_enable(struct owt_emu *e, int on)
+{
+    atomic_store(&e->log_enabled, on ? 1 : 0);
+}

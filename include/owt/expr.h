@@ -35,7 +35,7 @@ typedef int (*owt_expr_resolve_fn)(void *ctx, const char *name, size_t len, size
 struct owt_expr;
 
 /* Parse text. file/line/col0 say where the text starts in its file (for the message: the
- * error's column is col0 + the offset in text; d->line = line, d->column set). dt_s > 0 is
+ * error's column, d->column, is col0 + the offset in text; d->line = line). dt_s > 0 is
  * the step of the evaluation. OWT_E_PARSE (syntax, unknown unit or function, bad window) or
  * OWT_E_NOTFOUND (unknown name); *out NULL then. */
 int owt_expr_parse(const char *text, const char *file, int line, int col0, double dt_s,

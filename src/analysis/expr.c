@@ -56,7 +56,7 @@ static int fail(struct parser *ps, int code, const char *at, const char *what)
         return -1;
     ps->rc = code;
     int col = ps->col0 + (int)(at - ps->s);
-    owt_diag_set(ps->d, code, ps->file, ps->line, "%s (column %d)", what, col);
+    owt_diag_set(ps->d, code, ps->file, ps->line, "%s", what);
     if (ps->d)
         ps->d->column = col;
     return -1;
@@ -455,9 +455,14 @@ static double agg_ring(const struct node *n)
     case OP_MEAN: return m;
     case OP_RMS: return sqrt(sq / (double)n->fill);
     default: {
-        double ss = 0;
+        /* about the first value, so that equal values give exactly 0 */
+        double x0 = n->ring[0], sd = 0, ss = 0;
         for (size_t i = 0; i < n->fill; i++)
-            ss += (n->ring[i] - m) * (n->ring[i] - m);
+            sd += n->ring[i] - x0;
+        double md = sd / (double)n->fill;
+        for (size_t i = 0; i < n->fill; i++)
+            ss += (n->ring[i] - x0 - md) * (n->ring[i] - x0 - md);
+        (void)m;
         return sqrt(ss / (double)n->fill);
     }
     }

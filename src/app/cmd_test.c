@@ -331,6 +331,7 @@ static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep,
         if (when && owt_cfg_child(sn, "at_s"))
             return owt_cfg_error(sn, d, "a step has at_s or when, not both");
         if (when) {
+            s->line = owt_cfg_line(when);
             if ((rc = copy_text(when, s->when_text, sizeof s->when_text, d)))
                 return rc;
             s->at_s = -1;
@@ -473,6 +474,26 @@ static void fire(struct t_step *s, double t_s, struct owt_ctl_loop *loop, int *c
     owt_ctl_loop_set_tx(loop, *cmd_on, *hb_on);
 }
 
+/* The column in the file of an expression's column: the text is found on its line (a YAML
+ * scalar written plainly or in quotes); else the column within the expression. */
+static int file_column(const char *path, int line, const char *text, int col)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return col;
+    char buf[4096];
+    int l = 0, out = col;
+    while (fgets(buf, sizeof buf, f))
+        if (++l == line) {
+            const char *at = strstr(buf, text);
+            if (at && text[0])
+                out = (int)(at - buf) + col;
+            break;
+        }
+    fclose(f);
+    return out;
+}
+
 static int diag_msg(struct t_proc *p, const struct owt_diag *d, int rc)
 {
     char msg[1200];
@@ -567,12 +588,14 @@ static int run_proc(struct t_proc *p, struct owt_cfg *pcfg)
         rc = names_init(&nm, dbc);
     /* expressions, parsed once (column: the text starts at the item's value) */
     for (size_t i = 0; !rc && i < p->n_ex; i++)
-        rc = owt_expr_parse(p->ex[i].cond, p->path, p->ex[i].line, 1, dt_s, resolve, &nm,
-                            &p->ex[i].e, &d);
+        if ((rc = owt_expr_parse(p->ex[i].cond, p->path, p->ex[i].line, 1, dt_s, resolve, &nm,
+                                 &p->ex[i].e, &d)))
+            d.column = file_column(p->path, d.line, p->ex[i].cond, d.column);
     for (size_t i = 0; !rc && i < p->n_steps; i++)
-        if (p->steps[i].at_s < 0)
-            rc = owt_expr_parse(p->steps[i].when_text, p->path, p->steps[i].line, 1, dt_s,
-                                resolve, &nm, &p->steps[i].when, &d);
+        if (p->steps[i].at_s < 0 &&
+            (rc = owt_expr_parse(p->steps[i].when_text, p->path, p->steps[i].line, 1, dt_s,
+                                 resolve, &nm, &p->steps[i].when, &d)))
+            d.column = file_column(p->path, d.line, p->steps[i].when_text, d.column);
     if (rc) {
         diag_msg(p, &d, rc);
         goto out;

@@ -136,6 +136,16 @@ int main(void)
     owt_expr_free(&nest);
     CHECK(mx == NULL);
 
+    /* a window of equal values has a standard deviation of exactly 0 */
+    struct owt_expr *wsd = NULL;
+    CHECK_OK(owt_expr_parse("std(x, 0.3 s)", "f", 1, 1, 0.1, resolve, NULL, &wsd, &d));
+    for (int k = 0; k < 5; k++) {
+        double s[4] = {k < 2 ? 1.0 : 0.044, 0, 0, 0};
+        owt_expr_eval(wsd, s, &r[0]);
+    }
+    CHECK_NEAR(r[0], 0, 0);
+    owt_expr_free(&wsd);
+
     /* errors: file, line, column (col0 10 + offset) */
     parse_error("x > ", OWT_E_PARSE, 14);
     parse_error("x > 2 furlong", OWT_E_PARSE, 16);

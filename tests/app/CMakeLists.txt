@@ -44,3 +44,8 @@ set_tests_properties(app_asc_log PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # every option of the docs' synopses (docs/*.md, README.md) is known to that command's --help (issue 19)
 add_test(NAME app_synopses COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/synopses.py
          $<TARGET_FILE:owt-hil> ${CMAKE_BINARY_DIR}/owt-ctl ${OWT_SOURCE_DIR})
+# owt-hil test (issue 21): procedures built to pass and to fail, deciding times and values,
+# JUnit through xml.etree, a parse error's file:line:column, the shipped config/tests/ procedure
+add_test(NAME app_procedure COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/procedure.py
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_procedure PROPERTIES TIMEOUT 300)

@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""owt-hil test (issue 21): every expectation kind passes on a procedure built to pass and
+fails on one built to fail (a broken controller configuration, a safe state demanded too
+fast), with the deciding time and value; JUnit XML parsed with xml.etree with the right
+counts; the markdown report; a parse error names file:line:column and exits 2; the shipped
+procedure config/tests/watchdog_command_loss.yaml passes against owt-ctl in process.
+usage: procedure.py OWT_HIL SOURCE_DIR"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+hil, src = sys.argv[1], sys.argv[2]
+procs = os.path.join(src, "tests", "app", "procs")
+bad = []
+
+
+def check(cond, what):
+    if not cond:
+        bad.append(what)
+        print("FAIL:", what)
+
+
+def run(yaml, *extra):
+    p = subprocess.run([hil, "test", yaml, "--in-process", *extra], cwd=src,
+                       capture_output=True, text=True, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+LINE = re.compile(r"^(\S+): (pass|fail): (.*) \((.*) at t=(\S+) s, value (\S+)\)$")
+
+
+def verdicts(out):
+    v = {}
+    for line in out.splitlines():
+        m = LINE.match(line)
+        if m:
+            v[m.group(3)] = (m.group(2), float(m.group(5)), float(m.group(6)), m.group(4))
+    return v
+
+
+def expect(v, text, verdict, t_s, value):
+    got = v.get(text)
+    check(got is not None, "no verdict line for %r" % text)
+    if got is None:
+        return
+    check(got[0] == verdict, "%r: verdict %s, want %s" % (text, got[0], verdict))
+    check(abs(got[1] - t_s) < 1e-9, "%r: deciding time %g, want %g" % (text, got[1], t_s))
+    if value != value:  # NaN
+        check(got[2] != got[2], "%r: value %g, want nan" % (text, got[2]))
+    else:
+        check(abs(got[2] - value) < 1e-9, "%r: value %g, want %g" % (text, got[2], value))
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # built to pass
+    junit = os.path.join(tmp, "pass.xml")
+    rc, out, err = run(os.path.join(procs, "pass.yaml"), "--junit", junit,
+                       "--out", os.path.join(tmp, "pass"))
+    check(rc == 0, "pass.yaml: exit %d, want 0 (%s)" % (rc, err.strip()))
+    check("procedure built_to_pass: pass" in out, "pass.yaml: procedure verdict")
+    v = verdicts(out)
+    check(len(v) == 7, "pass.yaml: %d verdict lines, want 7" % len(v))
+    expect(v, "watchdog == 0 over 0.1..0.8", "pass", 0.8, 0)
+    expect(v, "DamperState_Mode == 1 within 0.2 s", "pass", 0.02, 1)
+    expect(v, "std(NacAccel_FA, 0.1 s) == 0 over 0.15..0.5", "pass", 0.8, 0)
+    expect(v, "watchdog == 1 within 0.52 s", "pass", 1.42, 1)   # last heartbeat + 0.5 s
+    expect(v, "DamperState_Mode == 3 within 0.05 s", "pass", 1.43, 3)
+    expect(v, "damper_force_fa_N == 0 over 0.1..0.5", "pass", 1.92, 0)
+    check(v.get("max(abs(NacAccel_FA)) < 1 m/s^2 always", ("",))[0] == "pass", "always passes")
+    s = ET.parse(junit).getroot().find("testsuite")
+    check(s is not None and s.get("tests") == "7" and s.get("failures") == "0"
+          and s.get("errors") == "0", "pass.xml: counts %s" % (s.attrib if s is not None else None))
+    check(len(s.findall("testcase")) == 7 and not s.findall("testcase/failure"),
+          "pass.xml: 7 testcases, no failure")
+    rep = open(os.path.join(tmp, "pass", "report.md")).read()
+    check("built_to_pass`: pass" in rep and rep.count("| pass |") == 7, "pass report.md")
+
+    # built to fail
+    junit = os.path.join(tmp, "fail.xml")
+    rc, out, err = run(os.path.join(procs, "fail.yaml"), "--junit", junit,
+                       "--out", os.path.join(tmp, "fail"))
+    check(rc == 1, "fail.yaml: exit %d, want 1" % rc)
+    check("procedure built_to_fail: fail" in out, "fail.yaml: procedure verdict")
+    v = verdicts(out)
+    expect(v, "DamperState_Mode == 1 within 0.2 s", "fail", 0.2, 0)
+    expect(v, "DamperState_Mode == 1 over 0.1..0.5", "fail", 0.3, 0)
+    expect(v, "watchdog == 1 within 0.3 s", "fail", 1.3, 0)
+    expect(v, "watchdog == 0 always", "fail", 1.42, 1)
+    expect(v, "watchdog == 1 within 0.1 s", "fail", 2.0, float("nan"))  # never triggered
+    check(v.get("max(abs(NacAccel_FA)) < 1 m/s^2 always", ("",))[0] == "pass", "fail.yaml: always")
+    s = ET.parse(junit).getroot().find("testsuite")
+    check(s.get("tests") == "6" and s.get("failures") == "5" and s.get("errors") == "0",
+          "fail.xml: counts %s" % s.attrib)
+    fails = s.findall("testcase/failure")
+    check(len(fails) == 5, "fail.xml: 5 failures")
+    check(any("at t=1.42 s, value 1" in f.get("message") for f in fails),
+          "fail.xml: deciding time and value in the message")
+    rep = open(os.path.join(tmp, "fail", "report.md")).read()
+    check(rep.count("| fail |") == 5 and "| 1.42 | 1 |" in rep, "fail report.md")
+
+    # a parse error: file:line:column, exit 2, no JUnit written
+    junit = os.path.join(tmp, "bad.xml")
+    rc, out, err = run(os.path.join(procs, "bad_expr.yaml"), "--junit", junit)
+    check(rc == 2, "bad_expr.yaml: exit %d, want 2" % rc)
+    check("bad_expr.yaml:8:33: unknown unit" in err, "bad_expr.yaml: message %r" % err)
+    check(not os.path.exists(junit), "bad_expr.yaml: no JUnit file")
+
+    # the shipped procedure
+    rc, out, err = run(os.path.join(src, "config", "tests", "watchdog_command_loss.yaml"))
+    check(rc == 0 and "procedure watchdog_command_loss: pass" in out,
+          "config/tests/watchdog_command_loss.yaml: exit %d\n%s%s" % (rc, out, err))
+
+print("procedure: %d failed checks" % len(bad))
+sys.exit(1 if bad else 0)

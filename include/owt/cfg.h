@@ -82,6 +82,29 @@ int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int req
 int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required,
                      char *buf, size_t size, struct owt_diag *d);
 
+/* Field tables: one reader for the keys of a mapping. Each row names a key, its kind, the
+ * offset of its value in the struct read into (double; int64_t for INT; int for BOOL and
+ * ENUM, the choice's index; const char * for STRING, borrowed from the document), the
+ * bounds (DOUBLE, INT) and the default (def, or def_s for STRING; with keep, the value
+ * already in the struct). Rows are read in order with the typed getters above, so the
+ * messages are theirs; the first error stops the reading. */
+enum owt_cfg_field_kind {
+    OWT_CFG_F_DOUBLE = 1, OWT_CFG_F_INT, OWT_CFG_F_BOOL, OWT_CFG_F_STRING, OWT_CFG_F_ENUM
+};
+struct owt_cfg_field {
+    const char *key;
+    enum owt_cfg_field_kind kind;
+    size_t offset;
+    double lo, hi;
+    double def;
+    const char *def_s;
+    const char *const *choices; /* ENUM: NULL-terminated */
+    int required;               /* OWT_CFG_REQUIRED or OWT_CFG_OPTIONAL */
+    int keep;                   /* 1: the default is the struct's current value */
+};
+int owt_cfg_read_fields(const struct owt_cfg_node *map, const struct owt_cfg_field *fields,
+                        size_t n, void *base, struct owt_diag *d);
+
 /* Override a scalar by dotted path ("soil.damping_ratio=0.08"), as from --set. Creates no
  * new keys: an unknown path is OWT_E_NOTFOUND. Errors about the new value then name
  * "--set soil.damping_ratio=0.08" (owt_cfg_file(), line 0) instead of the file. */

@@ -784,6 +784,45 @@ int owt_cfg_get_enum(const struct owt_cfg_node *map, const char *key, int requir
                          owt_cfg_quote(n->text, q, sizeof q), list);
 }
 
+int owt_cfg_read_fields(const struct owt_cfg_node *map, const struct owt_cfg_field *fields,
+                        size_t n, void *base, struct owt_diag *d)
+{
+    int rc = 0;
+    for (size_t i = 0; rc == 0 && i < n; i++) {
+        const struct owt_cfg_field *f = &fields[i];
+        void *v = (char *)base + f->offset;
+        switch (f->kind) {
+        case OWT_CFG_F_DOUBLE: {
+            double def = f->keep ? *(double *)v : f->def;
+            rc = owt_cfg_get_double(map, f->key, f->required, def, f->lo, f->hi, v, d);
+            break;
+        }
+        case OWT_CFG_F_INT: {
+            int64_t def = f->keep ? *(int64_t *)v : (int64_t)f->def;
+            rc = owt_cfg_get_int(map, f->key, f->required, def, (int64_t)f->lo, (int64_t)f->hi, v,
+                                 d);
+            break;
+        }
+        case OWT_CFG_F_BOOL:
+            rc = owt_cfg_get_bool(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def, v,
+                                  d);
+            break;
+        case OWT_CFG_F_STRING:
+            rc = owt_cfg_get_string(map, f->key, f->required,
+                                    f->keep ? *(const char **)v : f->def_s, v, d);
+            break;
+        case OWT_CFG_F_ENUM:
+            rc = owt_cfg_get_enum(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def,
+                                  f->choices, v, d);
+            break;
+        default:
+            rc = owt_diag_set(d, OWT_E_CONFIG, owt_cfg_file(map), owt_cfg_line(map),
+                              "'%s': unknown field kind", f->key);
+        }
+    }
+    return rc;
+}
+
 int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required,
                         double *out, size_t max, size_t *count, struct owt_diag *d)
 {

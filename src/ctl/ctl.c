@@ -5,6 +5,7 @@
 #include "owt/ctl.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "owt/cfg.h"
@@ -212,11 +213,38 @@ static int read_schedule(const struct owt_cfg_node *pitch, struct owt_ctl_pitch_
     return 0;
 }
 
+/* The `damper` keys: defaults are owt_ctl_params_default()'s (the value in the struct). */
+#define DF(key, field, lo, hi) \
+    {key, OWT_CFG_F_DOUBLE, offsetof(struct owt_ctl_damper_params, field), lo, hi, 0, NULL, NULL, \
+     OWT_CFG_OPTIONAL, 1}
+#define BIG_ 1e12
+static const struct owt_cfg_field damper_fields[] = {
+    {"mode", OWT_CFG_F_ENUM, offsetof(struct owt_ctl_damper_params, mode), 0, 0, 0, NULL,
+     damper_modes, OWT_CFG_OPTIONAL, 1},
+    DF("gain_Nspm", gain_Nspm, -BIG_, BIG_),
+    DF("passive_damp_Nspm", passive_damp_Nspm, 0, BIG_),
+    DF("force_max_N", force_max_N, 0, BIG_),
+    DF("corner_Hz", corner_Hz, 1e-6, 100),
+    DF("filter_damping_ratio", filter_damping_ratio, 1e-3, 10),
+    DF("stroke_soft_m", stroke_soft_m, 0, 100),
+    DF("stroke_max_m", stroke_max_m, 0, 100),
+    DF("center_stiff_Npm", center_stiff_Npm, 0, BIG_),
+    DF("band_Hz", band_Hz, 0, 100),
+    DF("band_damping_ratio", band_damping_ratio, 1e-3, 10),
+    DF("disp_gain_Npm", disp_gain_Npm, -BIG_, BIG_),
+    DF("cancel_stiff_Npm", cancel_stiff_Npm, -BIG_, BIG_),
+    DF("cancel_damp_Nspm", cancel_damp_Nspm, -BIG_, BIG_),
+    DF("gain_stroke_start_m", gain_stroke_start_m, 0, 100),
+    DF("gain_stroke_zero_m", gain_stroke_zero_m, 0, 100),
+    DF("stroke_env_s", stroke_env_s, 1e-3, 1e5),
+};
+#undef DF
+#undef BIG_
+
 int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_params *p,
                             struct owt_diag *d)
 {
     int rc = 0;
-    const double big = 1e12;
     owt_ctl_params_default(p);
     if (!ctl)
         return 0;
@@ -224,52 +252,8 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
     const struct owt_cfg_node *dm = owt_cfg_child(ctl, "damper");
     if (!rc && dm) {
         struct owt_ctl_damper_params *x = &p->damper;
-        if (!rc)
-            rc = owt_cfg_get_enum(dm, "mode", 0, x->mode, damper_modes, &x->mode, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "gain_Nspm", 0, x->gain_Nspm, -big, big, &x->gain_Nspm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "passive_damp_Nspm", 0, x->passive_damp_Nspm, 0, big,
-                                    &x->passive_damp_Nspm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "force_max_N", 0, x->force_max_N, 0, big, &x->force_max_N, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "corner_Hz", 0, x->corner_Hz, 1e-6, 100, &x->corner_Hz, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "filter_damping_ratio", 0, x->filter_damping_ratio, 1e-3, 10,
-                                    &x->filter_damping_ratio, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "stroke_soft_m", 0, x->stroke_soft_m, 0, 100,
-                                    &x->stroke_soft_m, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "stroke_max_m", 0, x->stroke_max_m, 0, 100,
-                                    &x->stroke_max_m, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "center_stiff_Npm", 0, x->center_stiff_Npm, 0, big,
-                                    &x->center_stiff_Npm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "band_Hz", 0, x->band_Hz, 0, 100, &x->band_Hz, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "band_damping_ratio", 0, x->band_damping_ratio, 1e-3, 10,
-                                    &x->band_damping_ratio, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "disp_gain_Npm", 0, x->disp_gain_Npm, -big, big,
-                                    &x->disp_gain_Npm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "cancel_stiff_Npm", 0, x->cancel_stiff_Npm, -big, big,
-                                    &x->cancel_stiff_Npm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "cancel_damp_Nspm", 0, x->cancel_damp_Nspm, -big, big,
-                                    &x->cancel_damp_Nspm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "gain_stroke_start_m", 0, x->gain_stroke_start_m, 0, 100,
-                                    &x->gain_stroke_start_m, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "gain_stroke_zero_m", 0, x->gain_stroke_zero_m, 0, 100,
-                                    &x->gain_stroke_zero_m, d);
-        if (!rc)
-            rc = owt_cfg_get_double(dm, "stroke_env_s", 0, x->stroke_env_s, 1e-3, 1e5,
-                                    &x->stroke_env_s, d);
+        rc = owt_cfg_read_fields(dm, damper_fields, sizeof damper_fields / sizeof damper_fields[0],
+                                 x, d);
         if (!rc && x->gain_stroke_zero_m > 0 && !(x->gain_stroke_zero_m > x->gain_stroke_start_m))
             rc = owt_cfg_error(owt_cfg_child(dm, "gain_stroke_zero_m") ? owt_cfg_child(dm, "gain_stroke_zero_m") : dm,
                                d, "gain_stroke_zero_m must exceed gain_stroke_start_m");

@@ -2,6 +2,7 @@
 #include "owt/simulator.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -120,37 +121,73 @@ struct sim_keys {
     const char *integ;
 };
 
-/* Reading: the `simulation` keys and the command-line options into s, mp and k. */
+/* The `simulation` keys as read (sim_fields), before the options apply. */
+struct sim_cfg {
+    double dt_s, duration_s;
+    const char *integ;
+    double idt_s, rtol, atol;
+    int fixed;
+    double rpm, az_deg;
+    int rdof;
+    double pitch_deg, sched_wind;
+    int use_aero, use_waves, use_soil;
+    double omega1;
+    int coupling;
+};
+
+static const char *const couplings[] = {"per_step", "per_stage", NULL};
+
+#define SF(key, kind, field, lo, hi, def) \
+    {key, kind, offsetof(struct sim_cfg, field), lo, hi, def, NULL, NULL, OWT_CFG_OPTIONAL, 0}
+static const struct owt_cfg_field sim_fields[] = {
+    SF("dt_s", OWT_CFG_F_DOUBLE, dt_s, 1e-5, 10, 0.01),
+    SF("duration_s", OWT_CFG_F_DOUBLE, duration_s, 0, 1e7, 600),
+    {"integrator", OWT_CFG_F_STRING, offsetof(struct sim_cfg, integ), 0, 0, 0, "arkode-erk", NULL,
+     OWT_CFG_OPTIONAL, 0},
+    SF("integrator_dt_s", OWT_CFG_F_DOUBLE, idt_s, 0, 10, 0),
+    SF("rtol_ratio", OWT_CFG_F_DOUBLE, rtol, 1e-14, 1e-1, 1e-6),
+    SF("atol_m", OWT_CFG_F_DOUBLE, atol, 1e-16, 1, 1e-8),
+    SF("fixed_base", OWT_CFG_F_BOOL, fixed, 0, 0, 0),
+    SF("rotor_speed_rpm", OWT_CFG_F_DOUBLE, rpm, 0, 20, 0),
+    SF("azimuth0_deg", OWT_CFG_F_DOUBLE, az_deg, -360, 360, 0),
+    SF("rotor_speed_dof", OWT_CFG_F_BOOL, rdof, 0, 0, 0),
+    SF("pitch_deg", OWT_CFG_F_DOUBLE, pitch_deg, -10, 90, 0),
+    SF("schedule_wind_mps", OWT_CFG_F_DOUBLE, sched_wind, 0, 50, 0),
+    SF("use_aero", OWT_CFG_F_BOOL, use_aero, 0, 0, 0),
+    SF("use_waves", OWT_CFG_F_BOOL, use_waves, 0, 0, 1),
+    SF("use_soil", OWT_CFG_F_BOOL, use_soil, 0, 0, 1),
+    SF("soil_omega1_radps", OWT_CFG_F_DOUBLE, omega1, 0, 100, 0),
+    {"aero_coupling", OWT_CFG_F_ENUM, offsetof(struct sim_cfg, coupling), 0, 0, 0, NULL, couplings,
+     OWT_CFG_OPTIONAL, 0},
+};
+#undef SF
+
+/* Reading: the `simulation` keys (sim_fields) and the command-line options into s, mp and
+ * k. */
 static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o, struct owt_sim *s,
                     struct owt_model_params *mp, struct sim_keys *k, struct owt_diag *d)
 {
-    double rtol = 1e-6, atol = 1e-8, idt = 0;
-    int rdof = 0, use_aero = 0, coupling = 0, rc;
-    static const char *const couplings[] = {"per_step", "per_stage", NULL};
+    struct sim_cfg c;
+    memset(&c, 0, sizeof c);
     memset(k, 0, sizeof *k);
-    k->use_waves = k->use_soil = 1;
-    k->integ = "arkode-erk";
-    s->dt_s = 0.01;
-    s->duration_s = 600;
-    if ((rc = owt_cfg_get_double(sn, "dt_s", OWT_CFG_OPTIONAL, 0.01, 1e-5, 10, &s->dt_s, d)) ||
-        (rc = owt_cfg_get_double(sn, "duration_s", OWT_CFG_OPTIONAL, 600, 0, 1e7, &s->duration_s, d)) ||
-        (rc = owt_cfg_get_string(sn, "integrator", OWT_CFG_OPTIONAL, k->integ, &k->integ, d)) ||
-        (rc = owt_cfg_get_double(sn, "integrator_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &idt, d)) ||
-        (rc = owt_cfg_get_double(sn, "rtol_ratio", OWT_CFG_OPTIONAL, 1e-6, 1e-14, 1e-1, &rtol, d)) ||
-        (rc = owt_cfg_get_double(sn, "atol_m", OWT_CFG_OPTIONAL, 1e-8, 1e-16, 1, &atol, d)) ||
-        (rc = owt_cfg_get_bool(sn, "fixed_base", OWT_CFG_OPTIONAL, 0, &k->fixed, d)) ||
-        (rc = owt_cfg_get_double(sn, "rotor_speed_rpm", OWT_CFG_OPTIONAL, 0, 0, 20, &k->rpm, d)) ||
-        (rc = owt_cfg_get_double(sn, "azimuth0_deg", OWT_CFG_OPTIONAL, 0, -360, 360, &k->az_deg, d)) ||
-        (rc = owt_cfg_get_bool(sn, "rotor_speed_dof", OWT_CFG_OPTIONAL, 0, &rdof, d)) ||
-        (rc = owt_cfg_get_double(sn, "pitch_deg", OWT_CFG_OPTIONAL, 0, -10, 90, &k->pitch_deg, d)) ||
-        (rc = owt_cfg_get_double(sn, "schedule_wind_mps", OWT_CFG_OPTIONAL, 0, 0, 50, &k->sched_wind, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_aero", OWT_CFG_OPTIONAL, 0, &use_aero, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_waves", OWT_CFG_OPTIONAL, 1, &k->use_waves, d)) ||
-        (rc = owt_cfg_get_bool(sn, "use_soil", OWT_CFG_OPTIONAL, 1, &k->use_soil, d)) ||
-        (rc = owt_cfg_get_double(sn, "soil_omega1_radps", OWT_CFG_OPTIONAL, 0, 0, 100, &k->omega1, d)) ||
-        (rc = owt_cfg_get_enum(sn, "aero_coupling", OWT_CFG_OPTIONAL, 0, couplings, &coupling, d)) ||
-        (rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d)))
+    int rc = owt_cfg_read_fields(sn, sim_fields, sizeof sim_fields / sizeof sim_fields[0], &c, d);
+    if (rc == 0)
+        rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d);
+    if (rc)
         return rc;
+    s->dt_s = c.dt_s;
+    s->duration_s = c.duration_s;
+    k->integ = c.integ;
+    k->fixed = c.fixed;
+    k->rpm = c.rpm;
+    k->az_deg = c.az_deg;
+    k->pitch_deg = c.pitch_deg;
+    k->sched_wind = c.sched_wind;
+    k->use_waves = c.use_waves;
+    k->use_soil = c.use_soil;
+    k->omega1 = c.omega1;
+    const double idt = c.idt_s, rtol = c.rtol, atol = c.atol;
+    const int rdof = c.rdof, use_aero = c.use_aero, coupling = c.coupling;
     if (o->integrator)
         k->integ = o->integrator;
     if (o->fixed_base >= 0)

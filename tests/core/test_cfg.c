@@ -2,6 +2,7 @@
  * suffix rule, unknown keys, includes, --set overrides. */
 #include <errno.h>
 #include <stdio.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -261,11 +262,54 @@ static void test_include_rules(void)
     CHECK(system(cmd) == 0);
 }
 
+/* field tables: each kind, defaults given or kept, bounds and the first error's line */
+struct fields_t {
+    double a_m, b_s;
+    int64_t n_count;
+    int on, mode;
+    const char *name;
+};
+
+static void test_fields(void)
+{
+    static const char *const modes[] = {"off", "on", NULL};
+    static const struct owt_cfg_field f[] = {
+        {"a_m", OWT_CFG_F_DOUBLE, offsetof(struct fields_t, a_m), 0, 10, 2.5, NULL, NULL, 0, 0},
+        {"b_s", OWT_CFG_F_DOUBLE, offsetof(struct fields_t, b_s), 0, 10, 0, NULL, NULL, 0, 1},
+        {"n_count", OWT_CFG_F_INT, offsetof(struct fields_t, n_count), 1, 9, 3, NULL, NULL, 0, 0},
+        {"on", OWT_CFG_F_BOOL, offsetof(struct fields_t, on), 0, 0, 1, NULL, NULL, 0, 0},
+        {"mode", OWT_CFG_F_ENUM, offsetof(struct fields_t, mode), 0, 0, 0, NULL, modes, 0, 0},
+        {"name", OWT_CFG_F_STRING, offsetof(struct fields_t, name), 0, 0, 0, "x", NULL, 1, 0},
+    };
+    struct owt_diag d;
+    struct owt_cfg *c = parse("n_count: 7\nmode: on\nname: pile\n", &d);
+    struct fields_t v = {.b_s = 4.0};
+    CHECK_OK(owt_cfg_read_fields(owt_cfg_root(c), f, 6, &v, &d));
+    CHECK_NEAR(v.a_m, 2.5, 0);  /* the table's default */
+    CHECK_NEAR(v.b_s, 4.0, 0);  /* kept */
+    CHECK_EQ_I64(v.n_count, 7);
+    CHECK_EQ_I64(v.on, 1);
+    CHECK_EQ_I64(v.mode, 1);
+    CHECK_STR(v.name, "pile");
+    CHECK_OK(owt_cfg_check_unused(c, &d));
+    owt_cfg_free(&c);
+    c = parse("a_m: 1\nn_count: 12\nname: p\n", &d);
+    CHECK_EQ_I64(owt_cfg_read_fields(owt_cfg_root(c), f, 6, &v, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 2); /* n_count out of [1, 9] */
+    CHECK_NEAR(v.a_m, 1, 0);
+    owt_cfg_free(&c);
+    c = parse("a_m: 1\n", &d);
+    CHECK_EQ_I64(owt_cfg_read_fields(owt_cfg_root(c), f, 6, &v, &d), OWT_E_CONFIG);
+    CHECK(strstr(d.msg, "name") != NULL); /* the required key */
+    owt_cfg_free(&c);
+}
+
 int main(void)
 {
     test_getters();
     test_errors();
     test_include_set_csv();
     test_include_rules();
+    test_fields();
     return CHECK_DONE();
 }

@@ -3,11 +3,11 @@
 # The fuzz corpus kept in the repository (tests/fuzz/corpus/<target>/: crash inputs found
 # once, hand-written hostile inputs) replayed through each fuzz target's entry point with an
 # ordinary main() (tests/fuzz/replay.c), in every build: a crash input that comes back fails.
-foreach(t frame candump asc dbc cfg)
+foreach(t frame candump asc dbc cfg expr)
   file(GLOB corpus_files ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}/*)
   if(corpus_files)
     add_executable(replay_${t} fuzz_${t}.c replay.c)
-    target_link_libraries(replay_${t} PRIVATE owt_can owt_core)
+    target_link_libraries(replay_${t} PRIVATE owt_can owt_analysis owt_core)
     add_test(NAME fuzz_corpus_${t} COMMAND replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   endif()
 endforeach()
@@ -25,11 +25,11 @@ if(OWT_FUZZ)
   if(NOT CMAKE_C_FLAGS MATCHES "fuzzer-no-link")
     message(STATUS "OWT_FUZZ: libraries built without -fsanitize=fuzzer-no-link (use tools/fuzz-run)")
   endif()
-  foreach(t frame candump asc dbc cfg)
+  foreach(t frame candump asc dbc cfg expr)
     add_executable(fuzz_${t} fuzz_${t}.c)
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(fuzz_${t} PRIVATE owt_can owt_core)
+    target_link_libraries(fuzz_${t} PRIVATE owt_can owt_analysis owt_core)
     set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
     add_test(NAME fuzz_${t} COMMAND ${OWT_SOURCE_DIR}/tools/fuzz-run --no-build -t 5 -B ${CMAKE_BINARY_DIR} ${t})
     set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 120

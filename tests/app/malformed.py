@@ -243,6 +243,27 @@ row("sweep_table_duplicate", ["sweep", "t.csv"], 2, "have the same name",
     files={"t.csv": "name,wind.turb_seed\na,1\na,2\n"})
 row("sweep_aggregate_missing", ["sweep", "--aggregate", "nodir"], 2, "sweep.yaml")
 
+# owt-hil test (issue 21): procedures (docs/testing-firmware.md)
+PROC = "procedure:\n  name: p\n  duration_s: 0.1\n  steps:\n"
+row("test_nonexistent", ["test", "nope.yaml"], 2, "nope.yaml")
+row("test_no_mapping", ["test", "p.yaml"], 2, "no 'procedure' mapping", files={"p.yaml": "x: 1\n"})
+row("test_expect_form", ["test", "p.yaml"], 2, "an expectation ends in 'within T'",
+    files={"p.yaml": PROC + '    - expect: ["watchdog == 0"]\n'})
+row("test_expect_within_zero", ["test", "p.yaml"], 2, "within: want a positive time",
+    files={"p.yaml": PROC + '    - expect: ["watchdog == 0 within 0 s"]\n'})
+row("test_expect_over_reversed", ["test", "p.yaml"], 2, "over: want T1..T2 with T2 > T1",
+    files={"p.yaml": PROC + '    - expect: ["watchdog == 0 over 2..1"]\n'})
+row("test_expr_unit", ["test", "p.yaml"], 2, "p.yaml:5:30: unknown unit",
+    files={"p.yaml": PROC + '    - expect: ["watchdog < 1 furlong always"]\n'})
+row("test_expr_name", ["test", "p.yaml"], 2, "p.yaml:5:17: unknown signal or quantity name",
+    files={"p.yaml": PROC + '    - expect: ["nosuch < 1 always"]\n'})
+row("test_step_key", ["test", "p.yaml"], 2, "unknown key in a step",
+    files={"p.yaml": PROC + "    - at_s: 0\n      bogus: 1\n"})
+row("test_action_unknown", ["test", "p.yaml"], 2, "unknown action",
+    files={"p.yaml": PROC + "    - actions: [explode]\n"})
+row("test_fault_on_when", ["test", "p.yaml"], 2, "not supported yet",
+    files={"p.yaml": PROC + '    - when: "t_s > 0"\n      actions: [{fault: "drop:NacAccel"}]\n'})
+
 # ---- configurations -------------------------------------------------------------------------
 simcfg("cfg_dt_text", "simulation:\n  dt_s: abc\n", 2, "x.yaml:7: 'dt_s': 'abc' is not a finite number")
 simcfg("cfg_dt_list", "simulation:\n  dt_s: [1, 2]\n", 2, "x.yaml:7: 'dt_s' must be a single value")

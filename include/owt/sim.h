@@ -16,6 +16,9 @@
 #define OWT_CMD_DAMPER     (1u << 1) /* damper_force_N[0..1] */
 #define OWT_CMD_GEN_TORQUE (1u << 2) /* gen_torque_Nm */
 #define OWT_CMD_YAW_RATE   (1u << 3) /* yaw_rate_cmd_radps (no yaw DOF: recorded, not applied) */
+/* The plant's own generator torque law again (GenTorqueCmd_Enable = 0): a torque command
+ * given before no longer holds; with both bits set this one wins. */
+#define OWT_CMD_GEN_TORQUE_INTERNAL (1u << 4)
 
 /* The fields of both structs are generated from the lists in owt/quantities.h. */
 #define OWT_SIM_FIELD_S_(field, unit, desc) double field;

@@ -245,17 +245,22 @@ static int sim_build(const struct owt_cfg_node *root, const struct owt_cfg_node 
             s->pitch0_rad = pr;
             mp->rotor_speed_radps = w;
         }
-        struct owt_pitch_params pp;
-        owt_pitch_defaults(&pp);
-        const struct owt_cfg_node *pn = owt_cfg_child(an, "pitch");
-        if (pn && (rc = owt_pitch_params_from_cfg(pn, &pp, d)))
-            return rc;
-        if ((rc = owt_pitch_init(&s->pitch, &pp, s->pitch0_rad)))
-            return rc;
     } else if (owt_cfg_child(root, "aero")) {
         owt_cfg_mark_used(owt_cfg_child(root, "aero"));
         if (owt_cfg_child(root, "wind"))
             owt_cfg_mark_used(owt_cfg_child(root, "wind"));
+    }
+    {
+        /* the pitch actuator (rate and position limits) with or without the rotor's
+         * aerodynamics: a pitch command never jumps (docs/bus.md, actuators) */
+        struct owt_pitch_params pp;
+        owt_pitch_defaults(&pp);
+        const struct owt_cfg_node *an = owt_cfg_child(root, "aero");
+        const struct owt_cfg_node *pn = an ? owt_cfg_child(an, "pitch") : NULL;
+        if (pn && (rc = owt_pitch_params_from_cfg(pn, &pp, d)))
+            return rc;
+        if ((rc = owt_pitch_init(&s->pitch, &pp, s->pitch0_rad)))
+            return rc;
     }
     if ((rc = owt_model_create(mp, &s->model, d)))
         return rc;
@@ -453,23 +458,25 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
             s->in.gen_torque_Nm = cmd->gen_torque_Nm;
             s->torque_cmd_seen = 1;
         }
-        if ((cmd->flags & OWT_CMD_PITCH) && s->use_aero)
+        if (cmd->flags & OWT_CMD_GEN_TORQUE_INTERNAL) {
+            /* back to the internal law (below; without the rotor's aerodynamics: 0 N.m) */
+            s->torque_cmd_seen = 0;
+            s->in.gen_torque_Nm = 0;
+        }
+        if (cmd->flags & OWT_CMD_PITCH)
             owt_pitch_command(&s->pitch, cmd->pitch_cmd_rad);
-        if ((cmd->flags & OWT_CMD_PITCH) && !s->use_aero)
-            for (int j = 0; j < 3; j++)
-                s->in.pitch_rad[j] = cmd->pitch_cmd_rad[j];
     }
     /* sample-and-hold at the start of the step */
     s->in.hub_force_N[0] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 0);
     s->in.hub_force_N[1] = s->use_aero ? 0.0 : hub_force_at(&s->hf, s->t_s, 1);
-    if (s->use_aero) {
-        for (int j = 0; j < 3; j++)
-            s->in.pitch_rad[j] = s->pitch.pos_rad[j];
-        /* rotor-speed DOF without a torque command: the configured generator law */
-        if (!s->torque_cmd_seen && owt_model_params(s->model)->rotor_speed_dof) {
-            double w = s->x[owt_model_n_state(s->model) - 1];
-            s->in.gen_torque_Nm = owt_aero_gen_torque_Nm(s->aero, w);
-        }
+    for (int j = 0; j < 3; j++)
+        s->in.pitch_rad[j] = s->pitch.pos_rad[j];
+    if (s->use_aero && !s->torque_cmd_seen) {
+        /* without a torque command: the configured generator law, at the rotor-speed DOF or
+         * the prescribed speed (there the torque is reported only) */
+        const struct owt_model_params *mp = owt_model_params(s->model);
+        double w = mp->rotor_speed_dof ? s->x[owt_model_n_state(s->model) - 1] : mp->rotor_speed_radps;
+        s->in.gen_torque_Nm = owt_aero_gen_torque_Nm(s->aero, w);
     }
     owt_model_set_input(s->model, &s->in);
     const double t1 = (double)(s->step + 1) * s->dt_s;
@@ -503,15 +510,13 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
         if ((rc = owt_integ_advance(s->integ, t1, s->x)))
             return rc;
     }
-    if (s->use_aero) {
-        if ((rc = owt_pitch_step(&s->pitch, s->dt_s)))
-            return rc;
-        /* the pitch actuator's position at t1 holds over the next step; the outputs at t1
-         * and (per step) the loads held from t1 use it */
-        for (int j = 0; j < 3; j++)
-            s->in.pitch_rad[j] = s->pitch.pos_rad[j];
-        owt_model_set_input(s->model, &s->in);
-    }
+    if ((rc = owt_pitch_step(&s->pitch, s->dt_s)))
+        return rc;
+    /* the pitch actuator's position at t1 holds over the next step; the outputs at t1
+     * and (per step) the loads held from t1 use it */
+    for (int j = 0; j < 3; j++)
+        s->in.pitch_rad[j] = s->pitch.pos_rad[j];
+    owt_model_set_input(s->model, &s->in);
     s->t_s = t1;
     s->step++;
     if (held && (rc = owt_model_update_aero(s->model, s->t_s, s->x)))
@@ -531,10 +536,9 @@ int owt_sim_reset(struct owt_sim *s)
     s->torque_cmd_seen = 0;
     for (int j = 0; j < 3; j++)
         s->in.pitch_rad[j] = s->pitch0_rad;
-    if (s->use_aero) {
-        owt_pitch_init(&s->pitch, &s->pitch.p, s->pitch0_rad);
+    owt_pitch_init(&s->pitch, &s->pitch.p, s->pitch0_rad);
+    if (s->use_aero)
         owt_aero_reset(s->aero); /* warm start and twist: a replay is bit-identical */
-    }
     owt_model_set_input(s->model, &s->in);
     owt_model_set_aero_per_step(s->model, s->use_aero && s->aero_per_step); /* drops held loads */
     return owt_integ_reset(s->integ, 0.0, s->x);

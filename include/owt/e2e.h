@@ -69,6 +69,13 @@ void owt_e2e_rx_init(struct owt_e2e_rx *st, uint8_t max_delta);
  * new counter as reference (WRONG resynchronises, so the next in-sequence frame is OK again);
  * REPEATED leaves st unchanged. *lost (may be NULL) = frames missing for LOST, else 0. */
 enum owt_e2e_status owt_e2e_rx_check(struct owt_e2e_rx *st, uint8_t counter, unsigned *lost);
+/* The same after gap frames of this message were received and rejected (their CRC failed)
+ * since the last accepted one: each of them carried a counter, so the accepted jump grows to
+ * max_delta + gap (resynchronisation: after 15 - max_delta or more bad frames any new counter
+ * is accepted, as AUTOSAR E2E receivers accept the first good frame after an error run). A
+ * repeated counter stays REPEATED. gap 0 is owt_e2e_rx_check(). */
+enum owt_e2e_status owt_e2e_rx_check_gap(struct owt_e2e_rx *st, uint8_t counter, unsigned gap,
+                                         unsigned *lost);
 const char *owt_e2e_status_name(enum owt_e2e_status s);
 
 #endif

@@ -68,7 +68,8 @@ enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
  * (a message carrying status.flags_bits) to the next. */
 #define OWT_EMU_F_WATCHDOG  (1u << 0) /* safe state active */
 #define OWT_EMU_F_OVERRUN   (1u << 1) /* a deadline was missed (real time) */
-#define OWT_EMU_F_REJECTED  (1u << 2) /* a frame was rejected (unknown id, length, CRC, counter) */
+#define OWT_EMU_F_REJECTED  (1u << 2) /* a frame was rejected (unknown id, length or CAN format,
+                                       * CRC, counter, a mode or state outside its table) */
 #define OWT_EMU_F_CLAMPED   (1u << 3) /* a command value was clamped or rejected as out of range */
 #define OWT_EMU_F_NONFINITE (1u << 4) /* a command value was not finite (rejected) */
 #define OWT_EMU_F_TXFULL    (1u << 5) /* a TX frame was refused by a full queue */
@@ -89,7 +90,9 @@ enum owt_emu_fault_kind {
  * from=STEP, until=STEP (active steps, inclusive; default always). */
 #define OWT_EMU_MAX_FAULTS 16
 #define OWT_EMU_NAME_MAX 64
+#define OWT_EMU_FAULT_TEXT_MAX 256
 struct owt_emu_fault {
+    char text[OWT_EMU_FAULT_TEXT_MAX]; /* the specification as parsed (for the log header) */
     int kind;
     char target[OWT_EMU_NAME_MAX];
     double prob;          /* 0: use every */
@@ -128,6 +131,9 @@ struct owt_emu_counters {
     uint64_t steps;
     uint64_t rx_frames, rx_unknown, rx_bad_len, rx_bad_crc, rx_bad_counter;
     uint64_t rx_range_clamped, rx_range_rejected, rx_nonfinite;
+    uint64_t rx_bad_mode;      /* a mode or state value outside its VAL_ table (rejected) */
+    uint64_t hb_trips;         /* safe state entered because the heartbeat said Init or Fault */
+    uint64_t cmd_ignored;      /* step boundaries whose commands were not applied (Init/Fault) */
     uint64_t rx_commands;      /* valid command frames accepted */
     uint64_t rx_duplicates;    /* lock-step: command/heartbeat frames seen twice (not applied) */
     uint64_t rx_sync_dup;      /* lock-step: SYNC of the last step again: its answer re-sent */
@@ -270,6 +276,12 @@ int owt_emu_logger_start(struct owt_emu *e, const char *path, const char *cmd_pa
 int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_path,
                         const char *iface, unsigned out_flags, struct owt_emu_logger **out,
                         struct owt_diag *d);
+/* The same, the log starting with header (may be NULL): comment lines ("# key: value\n",
+ * each beginning with '#', which candump readers and canplayer skip) written before any
+ * frame, e.g. the run's configuration for owt-hil resim. */
+int owt_emu_logger_open_header(struct owt_emu *e, const char *path, const char *cmd_path,
+                               const char *iface, unsigned out_flags, const char *header,
+                               struct owt_emu_logger **out, struct owt_diag *d);
 /* Drain what is left, flush, close, join. Returns the first write error or 0. NULL-safe. */
 int owt_emu_logger_stop(struct owt_emu_logger **lg);
 

@@ -14,7 +14,14 @@
  * makes the in-process emulator re-send its answer as the logged one did. The kernel's
  * receive figures (status.rx_kernel_dropped_count, rx_read_count, rx_repeats_count) cannot be
  * re-simulated: those signals (and their message's CRC) are left out of the comparison. The first difference is
- * printed as step, id, expected and got. Exit 0 match, 1 divergence, 2 bad input. */
+ * printed as step, id, expected and got. Exit 0 match, 1 divergence, 2 bad input.
+ *
+ * The log's header (comment lines `# key: value` that `owt-hil run --log` writes first)
+ * names the run's turbine configuration and --set overrides, bus configuration, DBC,
+ * mapping, step, watchdog, range policy, fault seed and faults; resim takes each from there
+ * unless its own option gives it (--config/--set, --bus-config, --dbc, --map, --dt), and
+ * replays the faults (frame and sensor faults are seeded, so they recur bit for bit). A log
+ * without a header (older runs) uses the defaults and the options as before. */
 #include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -38,8 +45,77 @@ const char cmd_resim_summary[] = "re-simulate a logged lock-step run and compare
 struct rs_args {
     struct app_struct_args s;
     const char *log, *dbc, *map, *bus_config;
+    int dbc_given, map_given;
     char dbc_buf[4096], map_buf[4096]; /* defaults found by owt_data_find() */
+    char bus_dbc[4096], bus_map[4096]; /* named by the bus configuration */
 };
+
+/* The log's header (see top). */
+#define RS_HDR_VAL 1100
+struct rs_hdr {
+    int have;                          /* a header was found */
+    char config[RS_HDR_VAL], bus_config[RS_HDR_VAL], dbc[RS_HDR_VAL], busmap[RS_HDR_VAL];
+    char sets[APP_STRUCT_MAX_SETS][RS_HDR_VAL];
+    int n_sets;
+    double period_s, watchdog_s;
+    int reject, have_policy, have_seed;
+    uint64_t seed;
+    char faults[OWT_EMU_MAX_FAULTS][OWT_EMU_FAULT_TEXT_MAX];
+    size_t n_faults;
+};
+static struct rs_hdr rs_hdr;
+
+/* Read the leading comment lines of path. Unknown keys are ignored. 0, or 2 after printing
+ * why (unreadable file, too many sets or faults). */
+static int rs_read_header(const char *path, struct rs_hdr *h)
+{
+    memset(h, 0, sizeof *h);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0; /* owt_canlog_open reports it */
+    char line[RS_HDR_VAL + 64];
+    int rc = 0;
+    while (rc == 0 && fgets(line, sizeof line, f) && line[0] == '#') {
+        size_t n = strlen(line);
+        while (n && (line[n - 1] == '\n' || line[n - 1] == '\r'))
+            line[--n] = 0;
+        char *colon = strstr(line, ": ");
+        if (strncmp(line, "# ", 2) || !colon)
+            continue;
+        *colon = 0;
+        const char *k = line + 2, *v = colon + 2;
+        char *dst = !strcmp(k, "config") ? h->config : !strcmp(k, "bus_config") ? h->bus_config
+                  : !strcmp(k, "dbc") ? h->dbc : !strcmp(k, "busmap") ? h->busmap : NULL;
+        if (dst) {
+            snprintf(dst, RS_HDR_VAL, "%s", v);
+            h->have = 1;
+        } else if (!strcmp(k, "set")) {
+            if (h->n_sets == APP_STRUCT_MAX_SETS)
+                rc = 2;
+            else
+                snprintf(h->sets[h->n_sets++], RS_HDR_VAL, "%s", v);
+        } else if (!strcmp(k, "fault")) {
+            if (h->n_faults == OWT_EMU_MAX_FAULTS)
+                rc = 2;
+            else
+                snprintf(h->faults[h->n_faults++], OWT_EMU_FAULT_TEXT_MAX, "%s", v);
+        } else if (!strcmp(k, "period_s")) {
+            h->period_s = strtod(v, NULL);
+        } else if (!strcmp(k, "watchdog_timeout_s")) {
+            h->watchdog_s = strtod(v, NULL);
+        } else if (!strcmp(k, "out_of_range")) {
+            h->have_policy = 1;
+            h->reject = !strcmp(v, "reject");
+        } else if (!strcmp(k, "fault_seed")) {
+            h->have_seed = 1;
+            h->seed = strtoull(v, NULL, 10);
+        }
+    }
+    fclose(f);
+    if (rc)
+        fprintf(stderr, "resim: %s: the header has too many set or fault lines\n", path);
+    return rc;
+}
 
 static void rs_usage(FILE *f)
 {
@@ -135,9 +211,9 @@ static int rs_parse(int argc, char **argv, struct rs_args *a)
         }
         const char *v = argv[++i];
         if (!strcmp(o, "--dbc"))
-            a->dbc = v;
+            a->dbc = v, a->dbc_given = 1;
         else if (!strcmp(o, "--map"))
-            a->map = v;
+            a->map = v, a->map_given = 1;
         else if (!strcmp(o, "--bus-config"))
             a->bus_config = v;
         else {
@@ -219,22 +295,65 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     struct owt_diag d;
     char msg[1200];
     memset(&d, 0, sizeof d);
-    int st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim);
+    const struct rs_hdr *h = &rs_hdr;
+    int st = rs_read_header(a->log, &rs_hdr);
+    if (st)
+        return st;
+    /* the run's own configuration, unless an option says otherwise */
+    if (!a->s.config && h->config[0]) {
+        a->s.config = h->config;
+        for (int i = 0; i < h->n_sets && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+            a->s.sets[a->s.n_sets++] = h->sets[i];
+    }
+    if (!(a->s.opts.dt_s > 0) && h->period_s > 0)
+        a->s.opts.dt_s = h->period_s;
+    if (!a->bus_config && h->bus_config[0])
+        a->bus_config = h->bus_config;
+    st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim);
     if (st)
         return st;
     owt_sim_plant(r->sim, &r->plant);
     struct owt_emu_params p;
     owt_emu_params_default(&p);
-    int rc = owt_dbc_load(a->dbc, &r->db, &d);
+    int rc = 0;
+    if (a->bus_config) {
+        rc = owt_cfg_load(a->bus_config, &r->buscfg, &d);
+        const struct owt_cfg_node *root = rc ? NULL : owt_cfg_root(r->buscfg);
+        if (!rc) {
+            const struct owt_cfg_node *b = owt_cfg_child(root, "bus");
+            rc = owt_emu_params_from_cfg(b ? b : root, &p, &d);
+        }
+        /* the bus configuration names its DBC and mapping (an FD run's are FD ones) */
+        if (!rc && !a->dbc_given &&
+            owt_cfg_get_path(root, "dbc", OWT_CFG_OPTIONAL, a->bus_dbc, sizeof a->bus_dbc, &d) == 0 &&
+            a->bus_dbc[0])
+            a->dbc = a->bus_dbc;
+        if (!rc && !a->map_given &&
+            owt_cfg_get_path(root, "busmap", OWT_CFG_OPTIONAL, a->bus_map, sizeof a->bus_map, &d) == 0 &&
+            a->bus_map[0])
+            a->map = a->bus_map;
+    }
+    if (!a->dbc_given && h->dbc[0])
+        a->dbc = h->dbc;
+    if (!a->map_given && h->busmap[0])
+        a->map = h->busmap;
+    if (!rc && h->have) {
+        /* the faults the run had (the header lists them all, bus.yaml's included), seeded as
+         * they were */
+        p.n_faults = 0;
+        for (size_t i = 0; !rc && i < h->n_faults; i++)
+            rc = owt_emu_fault_parse(h->faults[i], &p.faults[p.n_faults++], &d);
+        if (h->have_seed)
+            p.seed = h->seed;
+        if (h->watchdog_s > 0)
+            p.watchdog_timeout_s = h->watchdog_s;
+        if (h->have_policy)
+            p.range_policy = h->reject ? OWT_EMU_REJECT : OWT_EMU_CLAMP;
+    }
+    if (!rc)
+        rc = owt_dbc_load(a->dbc, &r->db, &d);
     if (!rc)
         rc = owt_cfg_load(a->map, &r->map, &d);
-    if (!rc && a->bus_config) {
-        rc = owt_cfg_load(a->bus_config, &r->buscfg, &d);
-        if (!rc) {
-            const struct owt_cfg_node *b = owt_cfg_child(owt_cfg_root(r->buscfg), "bus");
-            rc = owt_emu_params_from_cfg(b ? b : owt_cfg_root(r->buscfg), &p, &d);
-        }
-    }
     p.mode = OWT_EMU_LOCKSTEP;
     p.period_s = r->plant.dt_s;
     p.lock_memory = 0;

@@ -247,6 +247,42 @@ static int steps_for(const struct run_args *a, const struct run_ctx *c,
     return 0;
 }
 
+/* The log's header (docs/bus.md 4.7): what `owt-hil resim LOG` needs to rebuild this run
+ * -- the turbine configuration and its --set overrides, the bus configuration, DBC and
+ * mapping (absolute paths), the CAN format, mode, step, watchdog, fault seed and every
+ * fault. Comment lines, skipped by candump readers. Returns a malloc'ed string or NULL. */
+static char *log_header(const struct run_args *a, const struct owt_emu_params *p,
+                        const char *dbc_path, const char *map_path)
+{
+    static const char *const modes[] = {"realtime", "lockstep", "afap"};
+    size_t cap = 4096 + (size_t)a->s.n_sets * 1100 + p->n_faults * (OWT_EMU_FAULT_TEXT_MAX + 16);
+    char *h = malloc(cap);
+    if (!h)
+        return NULL;
+    char rp[PATH_MAX];
+    size_t n = 0;
+#define ADD(...) (n += (size_t)snprintf(h + n, n < cap ? cap - n : 0, __VA_ARGS__))
+    ADD("# owt-hil run log: the run's configuration, read by owt-hil resim (docs/bus.md 4.7)\n");
+    ADD("# config: %s\n", realpath(a->s.config, rp) ? rp : a->s.config);
+    for (int i = 0; i < a->s.n_sets; i++)
+        ADD("# set: %.1024s\n", a->s.sets[i]);
+    ADD("# bus_config: %s\n", realpath(a->bus_path, rp) ? rp : a->bus_path);
+    ADD("# dbc: %s\n", realpath(dbc_path, rp) ? rp : dbc_path);
+    ADD("# busmap: %s\n", realpath(map_path, rp) ? rp : map_path);
+    ADD("# fd: %d\n# mode: %s\n# period_s: %.17g\n# watchdog_timeout_s: %.17g\n", a->fd,
+        modes[p->mode], p->period_s, p->watchdog_timeout_s);
+    ADD("# out_of_range: %s\n# fault_seed: %" PRIu64 "\n",
+        p->range_policy == OWT_EMU_REJECT ? "reject" : "clamp", p->seed);
+    for (size_t i = 0; i < p->n_faults; i++)
+        ADD("# fault: %s\n", p->faults[i].text);
+#undef ADD
+    if (n >= cap) {
+        free(h);
+        return NULL;
+    }
+    return h;
+}
+
 enum { RUN_CHECKED = 10 }; /* --check-map: the checks passed, nothing was built */
 
 /* Everything before the loop. Returns 0, 1 (runtime failure), 2 (bad input) or
@@ -340,9 +376,16 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         rc = owt_cfg_check_unused(c->map, &d);
     if (rc < 0)
         return report("mapping", &d, rc), rc == OWT_E_NOMEM ? 1 : 2;
-    if (a->log &&
-        (rc = owt_emu_logger_open(c->emu, a->log, cmd_path, a->bus, oflags & ~OWT_OUT_DIRECT, &c->log, &d)) < 0)
-        return report("log", &d, rc), rc == -EEXIST ? 2 : 1;
+    if (a->log) {
+        char *hdr = log_header(a, p, dbc_path, map_path);
+        if (!hdr)
+            return fprintf(stderr, "owt-hil run: log header: out of memory\n"), 1;
+        rc = owt_emu_logger_open_header(c->emu, a->log, cmd_path, a->bus, oflags & ~OWT_OUT_DIRECT,
+                                        hdr, &c->log, &d);
+        free(hdr);
+        if (rc < 0)
+            return report("log", &d, rc), rc == -EEXIST ? 2 : 1;
+    }
     return 0;
 }
 
@@ -375,8 +418,9 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     P(rx_duplicates); P(rx_sync_dup); P(rx_sync_deferred); P(rx_sync_late); P(rx_budget_stops);
     P(lockstep_stops);
     P(rx_unknown); P(rx_bad_len); P(rx_bad_crc); P(rx_bad_counter);
-    P(rx_range_clamped); P(rx_range_rejected); P(rx_nonfinite); P(rx_err_frames); P(rx_bus_errors);
-    P(watchdog_trips); P(watchdog_clears);
+    P(rx_range_clamped); P(rx_range_rejected); P(rx_nonfinite); P(rx_bad_mode); P(rx_err_frames);
+    P(rx_bus_errors);
+    P(watchdog_trips); P(watchdog_clears); P(hb_trips); P(cmd_ignored);
     P(overruns); P(skipped_deadlines);
     P(fault_dropped); P(fault_delayed); P(fault_repeated); P(fault_corrupted); P(fault_delay_overflow);
     P(log_dropped);
@@ -399,7 +443,7 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     uint64_t accepted = k->rx_commands + k->rx_sync + k->rx_heartbeat;
     uint64_t lockstep = k->rx_duplicates + k->rx_sync_dup + k->rx_sync_deferred + k->rx_sync_late;
     uint64_t rejected = k->rx_bad_len + k->rx_bad_crc + k->rx_bad_counter + k->rx_range_rejected +
-                        k->rx_nonfinite;
+                        k->rx_nonfinite + k->rx_bad_mode;
     fprintf(f, "rx_kernel_dropped: %" PRIu64 "\nrx_offered: %" PRIu64 "\nrx_accepted: %" PRIu64
                "\nrx_rejected: %" PRIu64 "\n",
             b->rx_dropped, k->rx_frames + b->rx_dropped, accepted, rejected);
@@ -408,12 +452,12 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
                ", heartbeat %" PRIu64 ") + lock-step repeats %" PRIu64 " (duplicates %" PRIu64
                ", sync again %" PRIu64 ", sync deferred %" PRIu64 ", sync after the end %" PRIu64
                ") + rejected %" PRIu64 " (length %" PRIu64 ", crc %" PRIu64 ", counter %" PRIu64
-               ", range %" PRIu64 ", non-finite %" PRIu64 ") + unknown id %" PRIu64
+               ", range %" PRIu64 ", non-finite %" PRIu64 ", mode %" PRIu64 ") + unknown id %" PRIu64
                " + error frames %" PRIu64 "%s\n",
             k->rx_frames + b->rx_dropped, k->rx_frames, b->rx_dropped, accepted, k->rx_commands,
             k->rx_sync, k->rx_heartbeat, lockstep, k->rx_duplicates, k->rx_sync_dup,
             k->rx_sync_deferred, k->rx_sync_late, rejected, k->rx_bad_len, k->rx_bad_crc,
-            k->rx_bad_counter, k->rx_range_rejected, k->rx_nonfinite, k->rx_unknown,
+            k->rx_bad_counter, k->rx_range_rejected, k->rx_nonfinite, k->rx_bad_mode, k->rx_unknown,
             k->rx_err_frames,
             accepted + lockstep + rejected + k->rx_unknown + k->rx_err_frames == k->rx_frames
                 ? "" : " (MISMATCH)");

@@ -132,6 +132,12 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
         int rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1, "CAN_RAW_FD_FRAMES", d);
         if (rc < 0)
             return rc;
+    } else {
+        /* a classic run still reads CAN FD frames (on an FD-capable interface), so that a
+         * receiver sees and counts them instead of the kernel filtering them out unseen;
+         * sending stays classic. A kernel without the option: as before. */
+        int one = 1;
+        (void)s->sys->setsockopt(s->sock, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one);
     }
     int rc = opt_on(s, SOL_SOCKET, SO_TIMESTAMPNS, 1, "SO_TIMESTAMPNS", d);
     /* every frame then carries the socket's receive-queue drop count (Linux 2.6.33 on) */

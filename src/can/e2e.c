@@ -144,6 +144,29 @@ enum owt_e2e_status owt_e2e_rx_check(struct owt_e2e_rx *st, uint8_t counter, uns
     return OWT_E2E_WRONG;
 }
 
+enum owt_e2e_status owt_e2e_rx_check_gap(struct owt_e2e_rx *st, uint8_t counter, unsigned gap,
+                                         unsigned *lost)
+{
+    if (!gap || !st->have)
+        return owt_e2e_rx_check(st, counter, lost);
+    counter &= 0x0Fu;
+    if (lost)
+        *lost = 0;
+    unsigned delta = (unsigned)(counter - st->last) & 0x0Fu;
+    unsigned maxd = st->max_delta ? st->max_delta : 1u;
+    if (delta == 0)
+        return OWT_E2E_REPEATED; /* most likely the frame again (a re-send) */
+    st->last = counter;
+    if (delta == 1)
+        return OWT_E2E_OK;
+    if (delta <= maxd + gap) { /* the gap frames carried counters too */
+        if (lost)
+            *lost = delta - 1;
+        return OWT_E2E_LOST;
+    }
+    return OWT_E2E_WRONG;
+}
+
 const char *owt_e2e_status_name(enum owt_e2e_status s)
 {
     switch (s) {

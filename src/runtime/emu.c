@@ -51,6 +51,7 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
         e->watchdog_steps = 1;
     e->rng = p->seed ? p->seed : 0x9E3779B97F4A7C15ull;
     e->pending_damper_mode = -1;
+    e->torque_internal = 1;
     int rc = emu_build_tables(e, s->busmap, d);
     if (rc < 0) {
         owt_emu_free(&e);
@@ -139,7 +140,7 @@ size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max)
 static uint64_t rejected(const struct owt_emu *e)
 {
     return e->c.rx_unknown + e->c.rx_bad_len + e->c.rx_bad_crc + e->c.rx_bad_counter +
-           e->c.rx_range_rejected + e->c.rx_nonfinite;
+           e->c.rx_range_rejected + e->c.rx_nonfinite + e->c.rx_bad_mode;
 }
 
 static uint32_t state_flags(const struct owt_emu *e)
@@ -155,8 +156,9 @@ static double qval(const struct owt_emu *e, int q)
         return v;
     }
     switch (q) {
-    case Q_ST_T_S: return (double)(e->step + 1) * e->p.period_s;
-    case Q_ST_STEP: return (double)(e->step & 0xFFFFFFFFu); /* wraps at 2^32 (docs/bus.md) */
+    /* the state the frames carry is the one after answer_steps steps, at that time */
+    case Q_ST_T_S: return (double)e->answer_steps * e->p.period_s;
+    case Q_ST_STEP: return (double)(e->answer_steps & 0xFFFFFFFFu); /* wraps at 2^32 */
     case Q_ST_MODE: /* EmuStatus_Mode (owt/wire.h) */
         return e->safe ? (double)OWT_WIRE_EMU_SAFE
                : e->p.mode == OWT_EMU_REALTIME ? (double)OWT_WIRE_EMU_REALTIME
@@ -303,7 +305,9 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
         e->events |= OWT_EMU_F_REJECTED;
         return RX_NONE;
     }
-    if (f->len != em->m->size_B) {
+    /* the DBC's length and CAN format: a CAN FD frame on a classic message (or a classic
+     * frame on an FD one) is rejected as a length error */
+    if (f->len != em->m->size_B || !(f->flags & FRAME_FD) != !em->m->is_fd) {
         e->c.rx_bad_len++;
         e->events |= OWT_EMU_F_REJECTED;
         return RX_NONE;
@@ -312,10 +316,15 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
         uint8_t ctr;
         if (owt_e2e_verify(&em->e2e, f->data, f->len, &ctr) < 0) {
             e->c.rx_bad_crc++;
+            em->crc_run++;
             e->events |= OWT_EMU_F_REJECTED;
             return RX_NONE;
         }
-        enum owt_e2e_status st = owt_e2e_rx_check(&em->rx, ctr, NULL);
+        /* frames lost to bad CRCs carried counters: the first good frame after them is
+         * accepted (resynchronisation), not rejected for its jump */
+        enum owt_e2e_status st = owt_e2e_rx_check_gap(&em->rx, ctr, em->crc_run, NULL);
+        if (st != OWT_E2E_REPEATED)
+            em->crc_run = 0;
         if (st == OWT_E2E_REPEATED && e->p.mode == OWT_EMU_LOCKSTEP && same_as_last(em, f)) {
             /* a re-sent frame (the master retried a step): recognised, never applied twice */
             if (em->role == ROLE_SYNC)
@@ -334,6 +343,15 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
         return sync_request(e);
     }
     if (em->role == ROLE_HEARTBEAT) {
+        double hs = OWT_WIRE_HB_RUNNING;
+        if (em->state_sig && owt_dbc_decode(em->m, em->state_sig, f->data, f->len, &hs) < 0)
+            hs = -1;
+        if (!(hs >= OWT_WIRE_HB_INIT && hs <= OWT_WIRE_HB_FAULT)) {
+            e->c.rx_bad_mode++; /* a state outside the table: not a heartbeat */
+            e->events |= OWT_EMU_F_REJECTED;
+            return RX_NONE;
+        }
+        e->hb_state = (int)hs;
         keep_last(em, f);
         e->c.rx_heartbeat++;
         e->have_hb = 1;
@@ -355,8 +373,13 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
         double v = phys / es->k;
         int is_mode = es->q == C_PITCH_MODE || es->q == C_DAMPER_MODE || es->q == C_GEN_ENABLE;
         if (v < es->lo || v > es->hi) {
-            /* a mode outside its table is never guessed at: always rejected */
-            if (e->p.range_policy == OWT_EMU_REJECT || is_mode) {
+            /* a mode outside its table is never guessed at: always rejected, as a bad frame */
+            if (is_mode) {
+                e->c.rx_bad_mode++;
+                e->events |= OWT_EMU_F_REJECTED;
+                return RX_NONE;
+            }
+            if (e->p.range_policy == OWT_EMU_REJECT) {
                 e->c.rx_range_rejected++;
                 e->events |= OWT_EMU_F_CLAMPED;
                 return RX_NONE;
@@ -398,12 +421,18 @@ static int classify_rx(struct owt_emu *e, const struct frame *f)
         set_cmd(pc, &flags, C_DAMPER_FA, 0.0); /* passive: recomputed every step */
         set_cmd(pc, &flags, C_DAMPER_SS, 0.0);
     }
-    if (HAVE(C_GEN_TORQUE) && (!HAVE(C_GEN_ENABLE) || val[C_GEN_ENABLE] >= 0.5))
+    if (HAVE(C_GEN_ENABLE) && val[C_GEN_ENABLE] < 0.5)
+        flags |= OWT_CMD_GEN_TORQUE_INTERNAL; /* Enable = 0: the plant's own torque law */
+    else if (HAVE(C_GEN_TORQUE))
         set_cmd(pc, &flags, C_GEN_TORQUE, val[C_GEN_TORQUE]);
     if (HAVE(C_YAW_RATE))
         set_cmd(pc, &flags, C_YAW_RATE, val[C_YAW_RATE]);
 #undef HAVE
     keep_last(em, f);
+    if (flags & OWT_CMD_GEN_TORQUE) /* the later of two torque frames in one tick wins */
+        e->pending_flags &= ~OWT_CMD_GEN_TORQUE_INTERNAL;
+    if (flags & OWT_CMD_GEN_TORQUE_INTERNAL)
+        e->pending_flags &= ~OWT_CMD_GEN_TORQUE;
     e->pending_flags |= flags;
     e->c.rx_commands++;
     e->have_valid = 1;
@@ -678,6 +707,15 @@ static int do_step(struct owt_emu *e)
     /* heartbeat supervision starts with the first heartbeat (a controller without one is
      * supervised through its commands only) */
     int hb_stale = e->have_hb && e->step - e->last_hb_step >= e->watchdog_steps;
+    /* a controller whose heartbeat says Init or Fault is not in control: safe state, its
+     * commands are read and checked but not applied until it says Running or Degraded */
+    int hb_off = e->have_hb && (e->hb_state == OWT_WIRE_HB_INIT || e->hb_state == OWT_WIRE_HB_FAULT);
+    if (hb_off && e->pending_flags) {
+        e->c.cmd_ignored++;
+        e->pending = e->cmd;
+        e->pending_flags = 0;
+        e->pending_damper_mode = -1;
+    }
     if (e->pending_flags && !hb_stale) {
         /* a valid command arrived since the last boundary: it takes effect now */
         uint32_t pf = e->pending_flags;
@@ -687,8 +725,12 @@ static int do_step(struct owt_emu *e)
         }
         if (pf & OWT_CMD_DAMPER)
             memcpy(e->cmd.damper_force_N, e->pending.damper_force_N, sizeof e->cmd.damper_force_N);
-        if (pf & OWT_CMD_GEN_TORQUE)
+        if (pf & OWT_CMD_GEN_TORQUE) {
             e->cmd.gen_torque_Nm = e->pending.gen_torque_Nm;
+            e->torque_internal = 0;
+        }
+        if (pf & OWT_CMD_GEN_TORQUE_INTERNAL)
+            e->torque_internal = 1;
         if (pf & OWT_CMD_YAW_RATE)
             e->cmd.yaw_rate_cmd_radps = e->pending.yaw_rate_cmd_radps;
         if (e->pending_damper_mode >= 0) {
@@ -706,9 +748,12 @@ static int do_step(struct owt_emu *e)
         e->pending = e->cmd;
         e->c.cmd_applied++;
         emu_log_push(e, OWT_EMU_REC_CMD, NULL, &sc);
-    } else if (!e->safe && (e->step - e->last_valid_step >= e->watchdog_steps || hb_stale)) {
+    } else if (!e->safe && (e->step - e->last_valid_step >= e->watchdog_steps || hb_stale || hb_off)) {
         e->safe = 1;
-        e->c.watchdog_trips++;
+        if (hb_off && !hb_stale && e->step - e->last_valid_step < e->watchdog_steps)
+            e->c.hb_trips++;
+        else
+            e->c.watchdog_trips++;
         e->cmd.damper_force_N[0] = e->cmd.damper_force_N[1] = 0;
         e->damper_mode = DAMPER_OFF;
         e->pending = e->cmd;
@@ -732,6 +777,7 @@ static int do_step(struct owt_emu *e)
     if (rc < 0) {
         /* the plant failed (diverged, solver): as a non-finite output below */
         e->out = e->prev_out;
+        e->answer_steps = e->step; /* this step did not complete */
         e->events |= OWT_EMU_F_MODEL;
         e->stop_reason = OWT_EMU_STOP_MODEL;
         e->stop_step = e->step;
@@ -743,6 +789,7 @@ static int do_step(struct owt_emu *e)
         /* the model diverged: nothing of this step goes on the bus but the status (with the
          * model flag); the last finite output stays the emulator's output */
         e->out = e->prev_out;
+        e->answer_steps = e->step;
         e->events |= OWT_EMU_F_MODEL;
         e->stop_reason = OWT_EMU_STOP_DIVERGED;
         e->stop_step = e->step;
@@ -750,6 +797,7 @@ static int do_step(struct owt_emu *e)
         return OWT_E_DIVERGE;
     }
     e->nanswer = 0;
+    e->answer_steps = e->step + 1; /* the answer carries the state after this step */
     rc = tx_delayed(e);
     for (size_t i = 0; rc == 0 && i < e->ntx; i++) {
         struct emu_msg *em = &e->tx[i];
@@ -796,6 +844,7 @@ static int lockstep_give_up(struct owt_emu *e, int why)
     e->stop_reason = why;
     e->stop_step = e->step;
     e->c.lockstep_stops++;
+    e->answer_steps = e->step;
     if (!e->safe) {
         e->safe = 1;
         e->cmd.damper_force_N[0] = e->cmd.damper_force_N[1] = 0;

@@ -82,6 +82,8 @@ struct emu_msg {
     struct owt_e2e_rx rx;          /* RX: counter supervision */
     uint32_t fault_mask;           /* TX: frame faults that target this message */
     int status_only;               /* TX: every signal is a status quantity */
+    uint32_t crc_run;              /* RX: frames with a bad CRC since the last accepted one */
+    const struct owt_dbc_signal *state_sig; /* RX heartbeat: <Msg>_State (NULL: none) */
     uint8_t last_len;              /* RX: last accepted frame (duplicate recognition) */
     uint8_t last_data[FRAME_MAX_LEN];
     uint64_t fault_seen[OWT_EMU_MAX_FAULTS]; /* TX: candidates seen per fault (every=K) */
@@ -119,6 +121,9 @@ struct owt_emu {
     int damper_mode, pending_damper_mode;   /* DAMPER_*; pending -1: none */
     double passive_Nspm, pending_passive_Nspm;
     int have_hb;
+    int hb_state;                  /* the last heartbeat's CtlHeartbeat_State (owt/wire.h) */
+    int torque_internal;           /* generator torque from the plant's own law (no Enable=1) */
+    uint64_t answer_steps;         /* steps completed as the frames being sent report them */
     uint64_t last_hb_step;
     int64_t log_t_ns;              /* time stamp of this step's records and frames */
     uint64_t last_valid_step;      /* step index of the last valid command (or start) */

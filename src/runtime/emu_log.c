@@ -94,6 +94,13 @@ int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_pat
                         const char *iface, unsigned out_flags, struct owt_emu_logger **out,
                         struct owt_diag *d)
 {
+    return owt_emu_logger_open_header(e, path, cmd_path, iface, out_flags, NULL, out, d);
+}
+
+int owt_emu_logger_open_header(struct owt_emu *e, const char *path, const char *cmd_path,
+                               const char *iface, unsigned out_flags, const char *header,
+                               struct owt_emu_logger **out, struct owt_diag *d)
+{
     *out = NULL;
     struct owt_emu_logger *lg = calloc(1, sizeof *lg);
     if (!lg)
@@ -115,6 +122,9 @@ int owt_emu_logger_open(struct owt_emu *e, const char *path, const char *cmd_pat
     size_t pl = strlen(path);
     lg->asc = pl >= 4 && !strcasecmp(path + pl - 4, ".asc");
     owt_asc_writer_init(&lg->aw, lg->log);
+    /* the header as '#' comment lines (candump -l logs; an ASC log has its own header) */
+    if (header && !lg->asc && fputs(header, lg->log) < 0)
+        lg->err = -errno;
     if (cmd_path) {
         if ((orc = owt_out_open(&lg->cmd_out, cmd_path, fl, d)) < 0) {
             fclose(lg->log);

@@ -4,6 +4,7 @@
  * specifications. Allocation and string work happen here only; the loop (emu.c) reads the
  * finished tables. */
 #include <errno.h>
+#include <stdio.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -106,6 +107,11 @@ static void rx_role(struct owt_emu *e, const struct owt_dbc_message *m, int role
     struct emu_msg *em = &e->rx[e->nrx];
     em->m = m;
     em->role = role;
+    if (role == ROLE_HEARTBEAT) {
+        char sn[OWT_EMU_NAME_MAX + 8];
+        snprintf(sn, sizeof sn, "%s_State", em->m->short_name ? em->m->short_name : em->m->name);
+        em->state_sig = owt_dbc_find_signal(em->m, sn);
+    }
     struct owt_e2e_layout lo;
     if (owt_e2e_layout(em->m, &lo) == 0) {
         em->has_e2e = 1;
@@ -239,6 +245,7 @@ int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_di
     if (strlen(text) >= sizeof buf)
         return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "fault spec too long");
     strcpy(buf, text);
+    snprintf(f->text, sizeof f->text, "%s", text);
     char *colon = strchr(buf, ':');
     if (!colon)
         return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected KIND:TARGET[,key=value]", text);

@@ -15,6 +15,7 @@ owt_vcan_test(bus_vcan_canutils ${CMAKE_CURRENT_SOURCE_DIR}/vcan_canutils.sh COU
 owt_test(emu test_emu.c LIBS owt_runtime)
 owt_test(emu_sat test_emu_sat.c LIBS owt_runtime)
 owt_test(emu_owt test_emu_owt.c LIBS owt_runtime)
+owt_test(emu_contract test_emu_contract.c LIBS owt_runtime)
 owt_test(rt test_rt.c LIBS owt_runtime)
 owt_test(emu_alloc test_emu_alloc.c LIBS owt_runtime)
 target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
@@ -37,6 +38,9 @@ owt_vcan_test(bus_vcan_flood ${CMAKE_CURRENT_SOURCE_DIR}/vcan_flood.sh COUNT 1 T
 # hostile command lines and signals: durations under a tick, a signal during start-up,
 # a diverging model (issue 13)
 owt_vcan_test(bus_vcan_hostile ${CMAKE_CURRENT_SOURCE_DIR}/vcan_hostile.sh COUNT 1 TIMEOUT 600)
+# the bus contract (issue 20): resim of faulted and FD runs from the log header, FD frames
+# on a classic run counted
+owt_vcan_test(bus_vcan_contract ${CMAKE_CURRENT_SOURCE_DIR}/vcan_contract.sh COUNT 1 TIMEOUT 600)
 
 # 60 s of real time at 1 kHz in the guest (reports the histogram): opt-in, not in the
 # default suite (-DOWT_RT_LONG=ON; label slow, so the sanitizer pass skips it too).

@@ -87,7 +87,8 @@ int main(void)
     }
     CHECK_OK(owt_bus_send(r.peer, &f));
     CHECK_OK(owt_emu_step(r.e));
-    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_range_rejected, 1);
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_mode, 1);
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_range_rejected, 0);
     CHECK_NEAR(o->pitch_rad[0], 1.0 * M_PI / 180, 1e-12);
 
     /* damper: force mode, then passive (F = -c v of the previous step), then off */

@@ -37,14 +37,15 @@ printf '%s\n' 100#11 12345678#AABBCCDD 200##3000102030405060708090A0B0C0D0E0F 7F
 fdf <"$tmp/rx" >"$tmp/rx.n"
 expect_file_eq "frames from cansend" "$tmp/rx.n" "$tmp/want2"
 
-# 3. a classic-only socket does not see FD frames, and refuses to send one
-"$probe" recv vcan1 1 --ready "$tmp/ready1" >"$tmp/rx1" &
+# 3. a classic socket reads FD frames too (so that the emulator counts a foreign FD frame
+#    instead of the kernel hiding it, docs/bus.md 4.3), and refuses to send one
+"$probe" recv vcan1 2 --ready "$tmp/ready1" >"$tmp/rx1" &
 rx=$!
 wait_listeners vcan1 1
 cansend vcan1 300##1AA
 cansend vcan1 301#BB
 wait $rx || bad "probe recv vcan1 exit $?"
-expect_eq "classic socket" "$(cat "$tmp/rx1")" "301#BB"
+expect_eq "classic socket" "$(cat "$tmp/rx1" | tr '\n' ' ')" "300##5AA 301#BB "
 if "$probe" send vcan1 300##1AA 2>"$tmp/err"; then bad "FD send on classic socket succeeded"; else ok; fi
 
 # 4. error paths name the cause

@@ -36,7 +36,7 @@ expect_eq "EmuStatus frames" "$(grep -c ' 300#' "$tmp/dump")" 20
 expect_eq "EmuRxStat2 frames" "$(grep -c ' 303#' "$tmp/dump")" 20
 expect_eq "EmuRxStat3 frames" "$(grep -c ' 304#' "$tmp/dump")" 20
 cut -d' ' -f3 "$tmp/dump" >"$tmp/wire"
-cut -d' ' -f3 "$tmp/run.log" >"$tmp/logged"
+grep -v '^#' "$tmp/run.log" | cut -d' ' -f3 >"$tmp/logged"
 expect_file_eq "on the wire == logged" "$tmp/wire" "$tmp/logged"
 grep -q "lateness_hist_us:" "$tmp/sum1" && ok || bad "no lateness histogram in the summary"
 "$hil" sim --duration 2 --out "$tmp/sim" >/dev/null 2>&1 || bad "owt-hil sim failed"
@@ -106,7 +106,8 @@ expect_eq "rx_bad_len" "$(sumval "$tmp/sum2" rx_bad_len)" 1
 expect_eq "rx_bad_crc" "$(sumval "$tmp/sum2" rx_bad_crc)" 1
 expect_eq "rx_bad_counter" "$(sumval "$tmp/sum2" rx_bad_counter)" 2
 expect_eq "rx_range_clamped" "$(sumval "$tmp/sum2" rx_range_clamped)" 1
-expect_eq "rx_range_rejected" "$(sumval "$tmp/sum2" rx_range_rejected)" 1
+expect_eq "rx_range_rejected" "$(sumval "$tmp/sum2" rx_range_rejected)" 0
+expect_eq "rx_bad_mode (a mode outside its table)" "$(sumval "$tmp/sum2" rx_bad_mode)" 1
 expect_eq "rx_commands" "$(sumval "$tmp/sum2" rx_commands)" 2
 
 # ---- 3. SIGTERM and a missing interface ----

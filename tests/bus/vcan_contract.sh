@@ -1,0 +1,60 @@
+#!/bin/bash
+# vcan_contract.sh BUILD_DIR: the bus contract's run-level promises (issue 20), one guest boot.
+#  1. a lock-step run with frame and sensor faults, logged: `owt-hil resim LOG` with no other
+#     argument rebuilds the run from the log's header (configuration, faults, seed) and
+#     matches bit for bit;
+#  2. the same for a CAN FD run (--fd --bus-config config/bus_fd.yaml): resim finds the FD
+#     matrix, its mapping and bus configuration in the header;
+#  3. a CAN FD frame on a classic run is read and counted (rx_bad_len), not filtered unseen.
+# Nothing here asserts timing.
+source "$(dirname "$0")/vcan_common.sh"
+b=$1
+src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$src"
+sumval() { sed -n "s/^$2: //p" "$1"; }
+STEPS=300
+FAULTS=(--fault "bias:nacelle_accel_fa_mps2,value=0.05" --fault "noise:tower_base_moment_fa_Nm,sigma=1e6"
+        --fault "drop:EmuRxStat,every=2" --fault "delay:EmuStep,ticks=3,every=2")
+
+# ---- 1. classic, faults ----
+"$b/owt-hil" run --bus vcan0 --lockstep --duration 3 "${FAULTS[@]}" --log "$tmp/c.log" \
+  >"$tmp/c.sum" 2>"$tmp/c.err" &
+emu=$!
+wait_listeners vcan0 1
+"$b/owt-ctl" --bus vcan0 --lockstep --steps $STEPS --dt 0.01 -q 2>"$tmp/c.ctl" || bad "owt-ctl: $(cat "$tmp/c.ctl")"
+rc=0; wait $emu || rc=$?
+expect_eq "classic: owt-hil exit" $rc 0
+grep -q '^# fault: bias:nacelle_accel_fa_mps2,value=0.05$' "$tmp/c.log" && ok || bad "no fault line in the log header"
+grep -q '^# dbc: /.*can/owt.dbc$' "$tmp/c.log" && ok || bad "no dbc line in the log header"
+out=$("$b/owt-hil" resim "$tmp/c.log" 2>&1) && rc=0 || rc=$?
+expect_eq "classic: resim of the faulted log (header only)" "$rc $(echo "$out" | grep -c "match: $STEPS steps")" "0 1"
+[[ $rc == 0 ]] || echo "$out" >&2
+
+# ---- 2. CAN FD ----
+"$b/owt-hil" run --bus vcan0 --fd --bus-config config/bus_fd.yaml --lockstep --duration 3 \
+  --fault "noise:nacelle_accel_ss_mps2,sigma=0.01" --log "$tmp/f.log" >"$tmp/f.sum" 2>"$tmp/f.err" &
+emu=$!
+wait_listeners vcan0 1
+"$b/owt-ctl" --bus vcan0 --dbc can/owt_fd.dbc --map config/busmap_fd.yaml --lockstep --steps $STEPS \
+  --dt 0.01 -q 2>"$tmp/f.ctl" || bad "owt-ctl FD: $(cat "$tmp/f.ctl")"
+rc=0; wait $emu || rc=$?
+expect_eq "FD: owt-hil exit" $rc 0
+out=$("$b/owt-hil" resim "$tmp/f.log" 2>&1) && rc=0 || rc=$?
+expect_eq "FD: resim from the header" "$rc $(echo "$out" | grep -c "match: $STEPS steps")" "0 1"
+[[ $rc == 0 ]] || echo "$out" >&2
+
+# ---- 3. an FD frame on a classic run ----
+"$b/owt-hil" run --bus vcan0 --lockstep >"$tmp/x.sum" 2>"$tmp/x.err" &
+emu=$!
+wait_listeners vcan0 1
+cansend vcan0 '100##0.0011223344556677' || bad "cansend FD"
+cansend vcan0 '123##0.00112233445566778899AABB' || bad "cansend FD 12"
+sleep 0.5
+kill -TERM $emu
+rc=0; wait $emu || rc=$?
+expect_eq "FD frames on classic: exit (SIGTERM)" $rc 143
+expect_eq "FD frames on classic: rx_bad_len" "$(sumval "$tmp/x.sum" rx_bad_len)" 1
+expect_eq "FD frames on classic: rx_unknown" "$(sumval "$tmp/x.sum" rx_unknown)" 1
+finish

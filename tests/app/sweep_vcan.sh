@@ -34,7 +34,8 @@ echo "frames logged: in process $n_in, vcan0 $n_bus"
 # 4.5), so step 0's lines are compared without repeats; the last step's commands may reach
 # the bus emulator after it stopped, so the comparison ends with the last SYNC's answer.
 last=$(awk '{print $1}' "$T/in/cases/$c/emu.log" | tail -1)
-norm() { sed "s/ $1 / IF /" "$2" | awk -v l="$last" '$1 == l { next }
+# (owt-hil run's log starts with its configuration as comment lines, docs/bus.md 4.7: not frames)
+norm() { sed "s/ $1 / IF /" "$2" | grep -v '^#' | awk -v l="$last" '$1 == l { next }
   $1 == "(0000000000.000000)" { if (seen[$0]++) next } { print }'; }
 norm loop "$T/in/cases/$c/emu.log" >"$T/a.log"
 norm vcan0 "$T/bus/cases/$c/emu.log" >"$T/b.log"

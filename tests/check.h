@@ -14,54 +14,54 @@
 
 static int check_pass_, check_fail_;
 
-#define CHECK_(cond, ...)                                                  \
-    do {                                                                   \
-        if (cond) {                                                        \
-            check_pass_++;                                                 \
-        } else {                                                           \
-            check_fail_++;                                                 \
-            fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);          \
-            fprintf(stderr, __VA_ARGS__);                                  \
-            fputc('\n', stderr);                                           \
-        }                                                                  \
+#define CHECK_(cond, ...)                                                                          \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            check_pass_++;                                                                         \
+        } else {                                                                                   \
+            check_fail_++;                                                                         \
+            fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);                                  \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fputc('\n', stderr);                                                                   \
+        }                                                                                          \
     } while (0)
 
 #define CHECK(cond) CHECK_((cond), "%s", #cond)
-#define CHECK_OK(expr)                                                     \
-    do {                                                                   \
-        int rc_ = (expr);                                                  \
-        CHECK_(rc_ == 0, "%s returned %d (%s)", #expr, rc_, owt_strerror(rc_)); \
+#define CHECK_OK(expr)                                                                             \
+    do {                                                                                           \
+        int rc_ = (expr);                                                                          \
+        CHECK_(rc_ == 0, "%s returned %d (%s)", #expr, rc_, owt_strerror(rc_));                    \
     } while (0)
-#define CHECK_EQ_I64(a, b)                                                 \
-    do {                                                                   \
-        int64_t a_ = (int64_t)(a), b_ = (int64_t)(b);                      \
-        CHECK_(a_ == b_, "%s == %s: %" PRId64 " != %" PRId64, #a, #b, a_, b_); \
+#define CHECK_EQ_I64(a, b)                                                                         \
+    do {                                                                                           \
+        int64_t a_ = (int64_t)(a), b_ = (int64_t)(b);                                              \
+        CHECK_(a_ == b_, "%s == %s: %" PRId64 " != %" PRId64, #a, #b, a_, b_);                     \
     } while (0)
-#define CHECK_EQ_U64(a, b)                                                 \
-    do {                                                                   \
-        uint64_t a_ = (uint64_t)(a), b_ = (uint64_t)(b);                   \
-        CHECK_(a_ == b_, "%s == %s: %" PRIu64 " != %" PRIu64, #a, #b, a_, b_); \
+#define CHECK_EQ_U64(a, b)                                                                         \
+    do {                                                                                           \
+        uint64_t a_ = (uint64_t)(a), b_ = (uint64_t)(b);                                           \
+        CHECK_(a_ == b_, "%s == %s: %" PRIu64 " != %" PRIu64, #a, #b, a_, b_);                     \
     } while (0)
-#define CHECK_NEAR(a, b, tol)                                              \
-    do {                                                                   \
-        double a_ = (double)(a), b_ = (double)(b), t_ = (double)(tol);     \
-        CHECK_(fabs(a_ - b_) <= t_, "%s ~ %s: %.12g vs %.12g (|diff| %.3g > tol %.3g)", \
-               #a, #b, a_, b_, fabs(a_ - b_), t_);                         \
+#define CHECK_NEAR(a, b, tol)                                                                      \
+    do {                                                                                           \
+        double a_ = (double)(a), b_ = (double)(b), t_ = (double)(tol);                             \
+        CHECK_(fabs(a_ - b_) <= t_, "%s ~ %s: %.12g vs %.12g (|diff| %.3g > tol %.3g)", #a, #b,    \
+               a_, b_, fabs(a_ - b_), t_);                                                         \
     } while (0)
-#define CHECK_REL(a, b, rel)                                               \
-    do {                                                                   \
-        double a_ = (double)(a), b_ = (double)(b), r_ = (double)(rel);     \
-        CHECK_(fabs(a_ - b_) <= r_ * fabs(b_), "%s ~ %s: %.12g vs %.12g (rel %.3g > %.3g)", \
-               #a, #b, a_, b_, fabs(a_ - b_) / (fabs(b_) > 0 ? fabs(b_) : 1), r_); \
+#define CHECK_REL(a, b, rel)                                                                       \
+    do {                                                                                           \
+        double a_ = (double)(a), b_ = (double)(b), r_ = (double)(rel);                             \
+        CHECK_(fabs(a_ - b_) <= r_ * fabs(b_), "%s ~ %s: %.12g vs %.12g (rel %.3g > %.3g)", #a,    \
+               #b, a_, b_, fabs(a_ - b_) / (fabs(b_) > 0 ? fabs(b_) : 1), r_);                     \
     } while (0)
-#define CHECK_STR(a, b)                                                    \
-    do {                                                                   \
-        const char *a_ = (a), *b_ = (b);                                   \
-        CHECK_(a_ && b_ && strcmp(a_, b_) == 0, "%s == %s: \"%s\" != \"%s\"", #a, #b, \
-               a_ ? a_ : "(null)", b_ ? b_ : "(null)");                    \
+#define CHECK_STR(a, b)                                                                            \
+    do {                                                                                           \
+        const char *a_ = (a), *b_ = (b);                                                           \
+        CHECK_(a_ &&b_ &&strcmp(a_, b_) == 0, "%s == %s: \"%s\" != \"%s\"", #a, #b,                \
+               a_ ? a_ : "(null)", b_ ? b_ : "(null)");                                            \
     } while (0)
 
-#define CHECK_DONE()                                                       \
+#define CHECK_DONE()                                                                               \
     (printf("%d passed, %d failed\n", check_pass_, check_fail_), check_fail_ ? 1 : 0)
 
 /* Path of a test-data file under tests/data (OWT_DATA_DIR set by ctest; the files and their
@@ -79,12 +79,12 @@ static inline const char *check_data_path(char *buf, size_t size, const char *re
     return buf;
 }
 /* Skip the whole test (exit 77, ctest SKIP_RETURN_CODE) with the reason on stdout. */
-#define CHECK_SKIP(...)                                                    \
-    do {                                                                   \
-        printf("SKIP: ");                                                  \
-        printf(__VA_ARGS__);                                               \
-        putchar('\n');                                                     \
-        exit(77);                                                          \
+#define CHECK_SKIP(...)                                                                            \
+    do {                                                                                           \
+        printf("SKIP: ");                                                                          \
+        printf(__VA_ARGS__);                                                                       \
+        putchar('\n');                                                                             \
+        exit(77);                                                                                  \
     } while (0)
 /* Path of a file in the source tree (OWT_SOURCE_DIR set by ctest). */
 static inline const char *check_source_path(char *buf, size_t size, const char *rel)

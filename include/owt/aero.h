@@ -49,20 +49,22 @@ const struct owt_wind *owt_aero_wind(const struct owt_aero *a); /* borrowed */
 /* Blade elements (the same on all three blades), ordered root to tip. Arrays are owned by
  * the rotor and valid until owt_aero_free(). */
 size_t owt_aero_n_elements(const struct owt_aero *a);
-const double *owt_aero_element_r_m(const struct owt_aero *a); /* radius from rotor centre along the blade */
-const double *owt_aero_element_w_m(const struct owt_aero *a); /* quadrature weight: integral f dr ~ sum w_i f(r_i) */
+const double *
+owt_aero_element_r_m(const struct owt_aero *a); /* radius from rotor centre along the blade */
+const double *owt_aero_element_w_m(
+    const struct owt_aero *a); /* quadrature weight: integral f dr ~ sum w_i f(r_i) */
 double owt_aero_tip_radius_m(const struct owt_aero *a);
 double owt_aero_hub_radius_m(const struct owt_aero *a);
 double owt_aero_hub_height_m(const struct owt_aero *a);
 
 struct owt_aero_in {
     double t_s;
-    double azimuth_rad[3];       /* blade j azimuth, 0 = pointing up, increasing with rotation */
-    double pitch_rad[3];         /* positive to feather */
+    double azimuth_rad[3]; /* blade j azimuth, 0 = pointing up, increasing with rotation */
+    double pitch_rad[3];   /* positive to feather */
     double rotor_speed_radps;
-    double hub_disp_fa_m;        /* hub x displacement (+downwind): shifts the sampled field */
-    double hub_vel_fa_mps;       /* structural velocity of the hub, +downwind */
-    double hub_vel_ss_mps;       /* structural velocity of the hub, +y */
+    double hub_disp_fa_m;          /* hub x displacement (+downwind): shifts the sampled field */
+    double hub_vel_fa_mps;         /* structural velocity of the hub, +downwind */
+    double hub_vel_ss_mps;         /* structural velocity of the hub, +y */
     const double *flap_vel_mps[3]; /* per element, out-of-plane (+downwind); NULL = rigid (0) */
     const double *edge_vel_mps[3]; /* per element, in-plane (+ in rotation direction); NULL = 0 */
     /* The blade's own deflection in the geometry (NULL = rigid): flap displacement per
@@ -73,12 +75,13 @@ struct owt_aero_in {
 };
 
 struct owt_aero_out {
-    double *pn_Npm[3];  /* caller-provided, n elements each: normal load per length (+downwind) */
-    double *pt_Npm[3];  /* caller-provided: tangential load per length (+ in rotation direction, driving) */
-    double thrust_N;    /* sum over blades of integral pn (along the rotor axis) */
-    double torque_Nm;   /* aerodynamic torque about the shaft, + driving */
-    double power_W;     /* torque * rotor speed */
-    double hub_wind_mps; /* undisturbed u at the hub point */
+    double *pn_Npm[3]; /* caller-provided, n elements each: normal load per length (+downwind) */
+    double *pt_Npm
+        [3]; /* caller-provided: tangential load per length (+ in rotation direction, driving) */
+    double thrust_N;      /* sum over blades of integral pn (along the rotor axis) */
+    double torque_Nm;     /* aerodynamic torque about the shaft, + driving */
+    double power_W;       /* torque * rotor speed */
+    double hub_wind_mps;  /* undisturbed u at the hub point */
     unsigned unconverged; /* elements whose root find failed: 0 by construction */
     unsigned iterations;  /* cost: BEM residual evaluations in this call, all blades, elements
                            * and torsion passes (per element: iterations / (3 n passes);

@@ -29,8 +29,8 @@ struct owt_stats {
     double max;
     double peak_abs;
     double peak_to_peak;
-    size_t i_min;  /* first index of min */
-    size_t i_max;  /* first index of max */
+    size_t i_min; /* first index of min */
+    size_t i_max; /* first index of max */
 };
 
 /* OWT_E_RANGE when n == 0 or a sample is not finite (out untouched). */
@@ -57,7 +57,7 @@ struct owt_fas_opts {
 /* Plan for length n >= 2 (FFTW r2c, FFTW_ESTIMATE, created once and reused for every call
  * with this length). *out NULL on failure: OWT_E_RANGE (n < 2), OWT_E_NOMEM. */
 int owt_fas_create(size_t n, struct owt_fas **out);
-void owt_fas_free(struct owt_fas **p); /* NULL-safe, clears *p */
+void owt_fas_free(struct owt_fas **p);        /* NULL-safe, clears *p */
 size_t owt_fas_len(const struct owt_fas *p);  /* n */
 size_t owt_fas_bins(const struct owt_fas *p); /* n/2 + 1 */
 
@@ -82,8 +82,8 @@ struct owt_peak {
     double amp;     /* spectral peak amplitude (the paper's PD read off a FAS curve) */
     size_t bin;     /* index of the largest bin */
 };
-int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_Hz,
-                     double f_hi_Hz, int interp, struct owt_peak *out);
+int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_Hz, double f_hi_Hz,
+                     int interp, struct owt_peak *out);
 
 /* One call: spectrum + dominant frequency of x (plans, computes, frees; for tools), with
  * OWT_FAS_INTERP_PARABOLIC.
@@ -100,10 +100,10 @@ int owt_fas_dominant_of(const double *x, size_t n, double dt_s, const struct owt
  * then moves on); at the end every remaining range is a half cycle. Cycles are reported in the
  * order they are counted. */
 struct owt_rf_cycle {
-    double range;   /* |from - to|, same unit as the signal */
-    double mean;    /* (from + to) / 2 */
-    double count;   /* 1.0 full cycle, 0.5 half cycle */
-    size_t i_from;  /* sample indices of the range's two ends */
+    double range;  /* |from - to|, same unit as the signal */
+    double mean;   /* (from + to) / 2 */
+    double count;  /* 1.0 full cycle, 0.5 half cycle */
+    size_t i_from; /* sample indices of the range's two ends */
     size_t i_to;
 };
 
@@ -116,8 +116,8 @@ size_t owt_rainflow_max_cycles(size_t n);
 /* Count x[0..n-1] into cycles[0..*n_cycles-1] (capacity max_cycles; owt_rainflow_max_cycles(n)
  * always suffices). Allocates scratch for n indices and frees it. OWT_E_RANGE when a sample is
  * not finite or max_cycles is too small, OWT_E_NOMEM. n < 2 gives no cycles. */
-int owt_rainflow_count(const double *x, size_t n, struct owt_rf_cycle *cycles,
-                       size_t max_cycles, size_t *n_cycles);
+int owt_rainflow_count(const double *x, size_t n, struct owt_rf_cycle *cycles, size_t max_cycles,
+                       size_t *n_cycles);
 
 /* Range histogram: nbins bins of width range_max/nbins over [0, range_max]; bin b holds the
  * summed counts of cycles with b*w <= range < (b+1)*w (range == range_max goes in the last
@@ -149,12 +149,12 @@ int owt_del_signal(const double *x, size_t n, double m, double n_eq, double *del
  * and the DEL. A zero-initialised (or NULL) options struct means: rectangular window, no
  * interpolation, band up to Nyquist, m = 4, N_eq = 1 Hz x duration. */
 struct owt_summary_opts {
-    int hann;        /* FAS window (0: rectangular, the paper's plain FAS) */
-    int interp;      /* OWT_FAS_INTERP_*; 0 gives none, use OWT_FAS_INTERP_PARABOLIC */
-    double f_lo_Hz;  /* DF band; 0: from the first bin */
-    double f_hi_Hz;  /* 0: up to Nyquist */
-    double del_m;    /* Woehler exponent; 0: OWT_DEL_M_STEEL */
-    double del_neq;  /* equivalent cycles; 0: 1 Hz x duration, duration = (n-1) dt_s */
+    int hann;       /* FAS window (0: rectangular, the paper's plain FAS) */
+    int interp;     /* OWT_FAS_INTERP_*; 0 gives none, use OWT_FAS_INTERP_PARABOLIC */
+    double f_lo_Hz; /* DF band; 0: from the first bin */
+    double f_hi_Hz; /* 0: up to Nyquist */
+    double del_m;   /* Woehler exponent; 0: OWT_DEL_M_STEEL */
+    double del_neq; /* equivalent cycles; 0: 1 Hz x duration, duration = (n-1) dt_s */
 };
 struct owt_summary {
     struct owt_stats stats;
@@ -162,7 +162,7 @@ struct owt_summary {
     double del;               /* damage-equivalent range, signal unit */
     double del_m;             /* the exponent and N_eq actually used */
     double del_neq;
-    double duration_s;        /* (n-1) dt_s */
+    double duration_s; /* (n-1) dt_s */
 };
 /* n >= 2 samples at dt_s. Allocates scratch (plan, spectrum, cycles) and frees it. */
 int owt_summarize(const double *x, size_t n, double dt_s, const struct owt_summary_opts *opts,

@@ -21,16 +21,16 @@
 
 /* Counters kept by the generic layer and the backends. Monotonic over the bus's life. */
 struct owt_bus_stats {
-    uint64_t tx_frames;      /* frames handed to the medium */
-    uint64_t tx_full;        /* send refused because the TX queue was full (ENOBUFS/EAGAIN) */
-    uint64_t tx_invalid;     /* send refused by frame validation (frame_check, FD not enabled) */
-    uint64_t tx_errors;      /* other send failures (short write, interface down, ...) */
-    uint64_t rx_frames;      /* frames returned to the caller (error frames included) */
-    uint64_t rx_err_frames;  /* of which error frames (FRAME_ERR) */
-    uint64_t rx_filtered;    /* frames dropped by the software filter */
-    uint64_t rx_bad;         /* received data that was not a valid frame (wrong nbytes, ...) */
-    uint64_t rx_errors;      /* other receive failures */
-    uint64_t rx_dropped;     /* frames the receive queue dropped before we could read them
+    uint64_t tx_frames;     /* frames handed to the medium */
+    uint64_t tx_full;       /* send refused because the TX queue was full (ENOBUFS/EAGAIN) */
+    uint64_t tx_invalid;    /* send refused by frame validation (frame_check, FD not enabled) */
+    uint64_t tx_errors;     /* other send failures (short write, interface down, ...) */
+    uint64_t rx_frames;     /* frames returned to the caller (error frames included) */
+    uint64_t rx_err_frames; /* of which error frames (FRAME_ERR) */
+    uint64_t rx_filtered;   /* frames dropped by the software filter */
+    uint64_t rx_bad;        /* received data that was not a valid frame (wrong nbytes, ...) */
+    uint64_t rx_errors;     /* other receive failures */
+    uint64_t rx_dropped;    /* frames the receive queue dropped before we could read them
                               * (socketcan: the kernel's SO_RXQ_OVFL count, brought up to date
                               * by every frame read and by owt_bus_update_stats(); loop: the
                               * test drop hook). Offered to this endpoint = rx_frames + rx_bad +
@@ -50,11 +50,12 @@ struct owt_bus;
 struct owt_bus_sys_ops; /* syscall table of the socketcan backend (src/bus/bus_impl.h) */
 
 struct owt_bus_opts {
-    int fd;                /* 1: CAN FD frames allowed (send and receive) */
-    int recv_own;          /* 1: also receive our own sent frames (socketcan loopback) */
-    int err_frames;        /* 1: receive error frames (all error classes) */
-    size_t queue_len;      /* loop backend: frames per endpoint queue (0: 256) */
-    const struct owt_bus_sys_ops *sys; /* socketcan: syscall table for tests; NULL = real; borrowed */
+    int fd;           /* 1: CAN FD frames allowed (send and receive) */
+    int recv_own;     /* 1: also receive our own sent frames (socketcan loopback) */
+    int err_frames;   /* 1: receive error frames (all error classes) */
+    size_t queue_len; /* loop backend: frames per endpoint queue (0: 256) */
+    const struct owt_bus_sys_ops
+        *sys; /* socketcan: syscall table for tests; NULL = real; borrowed */
 };
 
 /* Backend ops (designated initializers, static const). Contract:
@@ -67,17 +68,17 @@ struct owt_bus_opts {
  *   what arrived was not a frame (consumed and counted), other negative codes on failure.
  *   f->t_ns is the receive time on CLOCK_MONOTONIC. */
 struct owt_bus_ops {
-    int version;           /* 1 */
+    int version; /* 1 */
     const char *name;
     size_t obj_size;
     int (*open)(struct owt_bus *b, const char *spec, const struct owt_bus_opts *o,
-                struct owt_diag *d);                                   /* required */
-    int (*send)(struct owt_bus *b, const struct frame *f);             /* required */
-    int (*recv)(struct owt_bus *b, struct frame *f);                   /* required */
-    int (*pollfd)(const struct owt_bus *b);                            /* optional */
+                struct owt_diag *d);                                                  /* required */
+    int (*send)(struct owt_bus *b, const struct frame *f);                            /* required */
+    int (*recv)(struct owt_bus *b, struct frame *f);                                  /* required */
+    int (*pollfd)(const struct owt_bus *b);                                           /* optional */
     int (*set_filter)(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n); /* optional */
-    void (*close)(struct owt_bus *b);                                  /* required */
-    int (*update_stats)(struct owt_bus *b);                            /* optional */
+    void (*close)(struct owt_bus *b);                                                 /* required */
+    int (*update_stats)(struct owt_bus *b);                                           /* optional */
 };
 
 /* The base of every backend object (first member). Read stats through owt_bus_stats(). */
@@ -85,7 +86,7 @@ struct owt_bus {
     const struct owt_bus_ops *ops;
     struct owt_bus_stats stats;
     int fd_enabled;
-    size_t nfilter;        /* software filters (used when ops->set_filter is NULL) */
+    size_t nfilter; /* software filters (used when ops->set_filter is NULL) */
     struct owt_bus_filter filter[OWT_BUS_MAX_FILTERS];
     uint64_t rx_drop_mark; /* receive-queue drops counted before the last frame read was queued */
 };
@@ -125,8 +126,8 @@ int owt_bus_update_stats(struct owt_bus *b);
  * endpoint b (index counts them from 0); returning 1 drops it as a full receive queue would
  * (counted in rx_dropped, visible in the drop mark of the next frame). NULL removes the hook.
  * OWT_E_UNSUPPORTED on other backends. */
-int owt_bus_loop_set_drop(struct owt_bus *b, int (*drop)(void *ctx, const struct frame *f,
-                                                          uint64_t index), void *ctx);
+int owt_bus_loop_set_drop(struct owt_bus *b,
+                          int (*drop)(void *ctx, const struct frame *f, uint64_t index), void *ctx);
 const char *owt_bus_backend(const struct owt_bus *b);
 
 #endif

@@ -48,12 +48,25 @@ enum owt_busmap_kind {
 
 /* The emulator's status quantities (`status.<name>`, docs/bus.md 1.3), tx only. */
 enum owt_busmap_status {
-    OWT_BUSMAP_ST_T_S, OWT_BUSMAP_ST_STEP, OWT_BUSMAP_ST_MODE, OWT_BUSMAP_ST_FLAGS,
-    OWT_BUSMAP_ST_OVERRUNS, OWT_BUSMAP_ST_RX_REJECTED, OWT_BUSMAP_ST_RX_UNKNOWN,
-    OWT_BUSMAP_ST_TX_FULL, OWT_BUSMAP_ST_WATCHDOG, OWT_BUSMAP_ST_LATE_MAX_US,
-    OWT_BUSMAP_ST_CMD_APPLIED, OWT_BUSMAP_ST_DAMPER_MODE, OWT_BUSMAP_ST_RX_BAD_CRC,
-    OWT_BUSMAP_ST_RX_BAD_COUNTER, OWT_BUSMAP_ST_RX_BAD_LEN, OWT_BUSMAP_ST_RX_CLAMPED,
-    OWT_BUSMAP_ST_RX_KERNEL_DROPPED, OWT_BUSMAP_ST_RX_READ, OWT_BUSMAP_ST_RX_REPEATS,
+    OWT_BUSMAP_ST_T_S,
+    OWT_BUSMAP_ST_STEP,
+    OWT_BUSMAP_ST_MODE,
+    OWT_BUSMAP_ST_FLAGS,
+    OWT_BUSMAP_ST_OVERRUNS,
+    OWT_BUSMAP_ST_RX_REJECTED,
+    OWT_BUSMAP_ST_RX_UNKNOWN,
+    OWT_BUSMAP_ST_TX_FULL,
+    OWT_BUSMAP_ST_WATCHDOG,
+    OWT_BUSMAP_ST_LATE_MAX_US,
+    OWT_BUSMAP_ST_CMD_APPLIED,
+    OWT_BUSMAP_ST_DAMPER_MODE,
+    OWT_BUSMAP_ST_RX_BAD_CRC,
+    OWT_BUSMAP_ST_RX_BAD_COUNTER,
+    OWT_BUSMAP_ST_RX_BAD_LEN,
+    OWT_BUSMAP_ST_RX_CLAMPED,
+    OWT_BUSMAP_ST_RX_KERNEL_DROPPED,
+    OWT_BUSMAP_ST_RX_READ,
+    OWT_BUSMAP_ST_RX_REPEATS,
     OWT_BUSMAP_ST_COUNT
 };
 
@@ -81,8 +94,8 @@ const char *owt_busmap_quantity_name(const struct owt_busmap_quantity *q);
 struct owt_busmap_signal {
     const struct owt_dbc_signal *sig;
     struct owt_busmap_quantity q;
-    double k;  /* DBC physical unit per SI unit */
-    int slot;  /* what the client's take() returned (strict binding without take(): -1) */
+    double k; /* DBC physical unit per SI unit */
+    int slot; /* what the client's take() returned (strict binding without take(): -1) */
 };
 
 struct owt_busmap_message {

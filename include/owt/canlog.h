@@ -37,8 +37,8 @@
 #include "owt/err.h"
 #include "owt/frame.h"
 
-#define OWT_CANLOG_IFNAMSIZ 16       /* as the kernel's IFNAMSIZ, NUL included */
-#define OWT_CANLOG_LINE_MAX 8192     /* longest line accepted (a 64-byte ASC FD line ~ 450) */
+#define OWT_CANLOG_IFNAMSIZ 16   /* as the kernel's IFNAMSIZ, NUL included */
+#define OWT_CANLOG_LINE_MAX 8192 /* longest line accepted (a 64-byte ASC FD line ~ 450) */
 /* Worst case of a candump log line: "(" 20 digits "." 9 digits ") " + iface 15 + " " +
  * FRAME_TEXT_MAX + " T" + "\n" + NUL. */
 #define OWT_CANLOG_TEXT_MAX (1 + 20 + 1 + 9 + 2 + 15 + 1 + FRAME_TEXT_MAX + 2 + 2)
@@ -72,10 +72,10 @@ int owt_candump_console_parse_line(const char *line, size_t n, struct owt_canlog
 
 /* ASC parser state (header information carried from line to line). */
 struct owt_asc_state {
-    int base_dec;        /* `base dec` seen: ids and bytes in decimal */
-    int relative;        /* `timestamps relative` */
-    int64_t date_ns;     /* from the `date` header, 0 if none */
-    int64_t last_ns;     /* previous frame's time (relative mode) */
+    int base_dec;    /* `base dec` seen: ids and bytes in decimal */
+    int relative;    /* `timestamps relative` */
+    int64_t date_ns; /* from the `date` header, 0 if none */
+    int64_t last_ns; /* previous frame's time (relative mode) */
 };
 void owt_asc_state_init(struct owt_asc_state *st);
 /* ASC: parse one line: 1 = frame in rec, 0 = header/event/comment line (consumed, maybe
@@ -105,7 +105,8 @@ struct owt_canlog_writer {
 };
 void owt_canlog_writer_init(struct owt_canlog_writer *w, FILE *f);
 /* Append one line; returns 0 or -errno (also latched in w->err). */
-int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const char *iface, char dir);
+int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const char *iface,
+                     char dir);
 /* fflush; returns 0 or the first error. */
 int owt_canlog_flush(struct owt_canlog_writer *w);
 

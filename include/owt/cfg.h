@@ -39,13 +39,14 @@ const struct owt_cfg_node *owt_cfg_root(const struct owt_cfg *c);
  * when map is not a mapping. Marks the node (and its key) used. */
 const struct owt_cfg_node *owt_cfg_child(const struct owt_cfg_node *map, const char *key);
 enum owt_cfg_kind owt_cfg_kind(const struct owt_cfg_node *n);
-size_t owt_cfg_len(const struct owt_cfg_node *n);                      /* entries or items */
-const struct owt_cfg_node *owt_cfg_item(const struct owt_cfg_node *n, size_t i); /* seq item, or map value i */
-const char *owt_cfg_key_at(const struct owt_cfg_node *map, size_t i);  /* NULL if not a map */
-const char *owt_cfg_scalar(const struct owt_cfg_node *n);              /* NULL if not a scalar */
+size_t owt_cfg_len(const struct owt_cfg_node *n); /* entries or items */
+const struct owt_cfg_node *owt_cfg_item(const struct owt_cfg_node *n,
+                                        size_t i);                    /* seq item, or map value i */
+const char *owt_cfg_key_at(const struct owt_cfg_node *map, size_t i); /* NULL if not a map */
+const char *owt_cfg_scalar(const struct owt_cfg_node *n);             /* NULL if not a scalar */
 int owt_cfg_line(const struct owt_cfg_node *n);
 const char *owt_cfg_file(const struct owt_cfg_node *n);
-void owt_cfg_mark_used(const struct owt_cfg_node *n);                  /* whole subtree */
+void owt_cfg_mark_used(const struct owt_cfg_node *n); /* whole subtree */
 
 /* Record an error about node n in d ("file:line: msg"); returns OWT_E_CONFIG. */
 int owt_cfg_error(const struct owt_cfg_node *n, struct owt_diag *d, const char *fmt, ...)
@@ -76,11 +77,11 @@ int owt_cfg_get_string(const struct owt_cfg_node *map, const char *key, int requ
 int owt_cfg_get_enum(const struct owt_cfg_node *map, const char *key, int required, int def,
                      const char *const *choices, int *out, struct owt_diag *d);
 /* A flow or block sequence of numbers, at most max of them; *n = count. */
-int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required,
-                        double *out, size_t max, size_t *n, struct owt_diag *d);
+int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required, double *out,
+                        size_t max, size_t *n, struct owt_diag *d);
 /* A path relative to the file that holds the key, made absolute (or cwd-relative). */
-int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required,
-                     char *buf, size_t size, struct owt_diag *d);
+int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required, char *buf,
+                     size_t size, struct owt_diag *d);
 
 /* Field tables: one reader for the keys of a mapping. Each row names a key, its kind, the
  * offset of its value in the struct read into (double; int64_t for INT; int for BOOL and
@@ -89,7 +90,11 @@ int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int requir
  * already in the struct). Rows are read in order with the typed getters above, so the
  * messages are theirs; the first error stops the reading. */
 enum owt_cfg_field_kind {
-    OWT_CFG_F_DOUBLE = 1, OWT_CFG_F_INT, OWT_CFG_F_BOOL, OWT_CFG_F_STRING, OWT_CFG_F_ENUM
+    OWT_CFG_F_DOUBLE = 1,
+    OWT_CFG_F_INT,
+    OWT_CFG_F_BOOL,
+    OWT_CFG_F_STRING,
+    OWT_CFG_F_ENUM
 };
 struct owt_cfg_field {
     const char *key;
@@ -120,9 +125,9 @@ int owt_csv_load(const char *path, struct owt_csv **out, struct owt_diag *d);
 void owt_csv_free(struct owt_csv **t);
 size_t owt_csv_rows(const struct owt_csv *t);
 size_t owt_csv_cols(const struct owt_csv *t);
-int owt_csv_line(const struct owt_csv *t, size_t row);                 /* source line, 0 if none */
+int owt_csv_line(const struct owt_csv *t, size_t row); /* source line, 0 if none */
 const char *owt_csv_path(const struct owt_csv *t);
-int owt_csv_col(const struct owt_csv *t, const char *name);            /* index or -1 */
+int owt_csv_col(const struct owt_csv *t, const char *name); /* index or -1 */
 const char *owt_csv_col_name(const struct owt_csv *t, size_t col);
 double owt_csv_num(const struct owt_csv *t, size_t row, size_t col);
 const char *owt_csv_text(const struct owt_csv *t, size_t row, size_t col);

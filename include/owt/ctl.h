@@ -61,7 +61,7 @@ struct owt_cfg_node;
 
 /* ---- biquad (direct form I) ---- */
 struct owt_ctl_biquad {
-    double b0, b1, b2, a1, a2;  /* y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 */
+    double b0, b1, b2, a1, a2; /* y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 */
     double x1, x2, y1, y2;
 };
 
@@ -76,15 +76,18 @@ void owt_ctl_biquad_response(const struct owt_ctl_biquad *f, double freq_Hz, dou
                              double *mag, double *phase_rad);
 
 /* ---- damper ---- */
-enum owt_ctl_damper_mode { OWT_CTL_DAMPER_OFF = 0, OWT_CTL_DAMPER_PASSIVE = 1,
-                           OWT_CTL_DAMPER_ACTIVE = 2 };
+enum owt_ctl_damper_mode {
+    OWT_CTL_DAMPER_OFF = 0,
+    OWT_CTL_DAMPER_PASSIVE = 1,
+    OWT_CTL_DAMPER_ACTIVE = 2
+};
 
 struct owt_ctl_damper_params {
-    int mode;                   /* enum owt_ctl_damper_mode */
-    double gain_Nspm;           /* velocity feedback gain (> 0 damps) */
-    double passive_damp_Nspm;   /* PASSIVE mode dashpot */
-    double force_max_N;         /* |F| limit (> 0) */
-    double corner_Hz;           /* velocity estimator corner (well below 0.16 Hz) */
+    int mode;                 /* enum owt_ctl_damper_mode */
+    double gain_Nspm;         /* velocity feedback gain (> 0 damps) */
+    double passive_damp_Nspm; /* PASSIVE mode dashpot */
+    double force_max_N;       /* |F| limit (> 0) */
+    double corner_Hz;         /* velocity estimator corner (well below 0.16 Hz) */
     double filter_damping_ratio;
     double stroke_soft_m;       /* start of stroke protection */
     double stroke_max_m;        /* no outward force beyond this (> stroke_soft_m) */
@@ -112,24 +115,23 @@ double owt_ctl_damper_force(const struct owt_ctl_damper_params *p, double vel_es
                             double disp_est_m, double stroke_m, double stroke_vel_mps);
 
 /* ---- pitch ---- */
-enum owt_ctl_pitch_law { OWT_CTL_PITCH_HOLD = 0, OWT_CTL_PITCH_SCHEDULE = 1,
-                         OWT_CTL_PITCH_PI = 2 };
+enum owt_ctl_pitch_law { OWT_CTL_PITCH_HOLD = 0, OWT_CTL_PITCH_SCHEDULE = 1, OWT_CTL_PITCH_PI = 2 };
 
 #define OWT_CTL_MAX_SCHED 64
 
 struct owt_ctl_pitch_params {
-    int law;                    /* enum owt_ctl_pitch_law */
+    int law; /* enum owt_ctl_pitch_law */
     double hold_rad;
-    size_t n_sched;             /* schedule: wind (ascending) -> pitch */
+    size_t n_sched; /* schedule: wind (ascending) -> pitch */
     double sched_wind_mps[OWT_CTL_MAX_SCHED];
     double sched_pitch_rad[OWT_CTL_MAX_SCHED];
-    double wind_filter_s;       /* time constant of the hub-wind low-pass (0: none) */
-    double rated_speed_radps;   /* PI set point */
-    double kp_s;                /* rad per rad/s */
-    double ki;                  /* rad per rad */
-    double theta_k_rad;         /* gain-scheduling corner (> 0) */
+    double wind_filter_s;     /* time constant of the hub-wind low-pass (0: none) */
+    double rated_speed_radps; /* PI set point */
+    double kp_s;              /* rad per rad/s */
+    double ki;                /* rad per rad */
+    double theta_k_rad;       /* gain-scheduling corner (> 0) */
     double pitch_min_rad, pitch_max_rad;
-    double rate_max_radps;      /* command rate limit (> 0) */
+    double rate_max_radps; /* command rate limit (> 0) */
 };
 
 /* Linear interpolation in the schedule, held constant beyond its ends. */
@@ -144,33 +146,33 @@ struct owt_ctl_params {
 
 /* What the controller reads each step (decoded from the emulator's frames). */
 struct owt_ctl_in {
-    double nacelle_accel_mps2[2];  /* fa, ss */
+    double nacelle_accel_mps2[2]; /* fa, ss */
     double damper_stroke_m[2];
     double damper_vel_mps[2];
     double hub_wind_mps;
     double rotor_speed_radps;
-    double pitch_rad;              /* actual (mean of the blades) */
+    double pitch_rad; /* actual (mean of the blades) */
 };
 
 struct owt_ctl_out {
-    double damper_force_N[2];      /* on the damper mass (reaction -F on the nacelle) */
-    double pitch_cmd_rad;          /* collective */
-    double vel_est_mps[2];         /* the estimator's output (band-passed), for logs */
-    double disp_est_m[2];          /* band-passed displacement estimate, for logs */
-    double gain_scale[2];          /* stroke-aware gain factor applied this step (0..1) */
-    int damper_mode;               /* enum owt_ctl_damper_mode, as the bus's damper mode field */
-    double damper_damp_Nspm;       /* PASSIVE: the dashpot the emulator applies itself */
+    double damper_force_N[2]; /* on the damper mass (reaction -F on the nacelle) */
+    double pitch_cmd_rad;     /* collective */
+    double vel_est_mps[2];    /* the estimator's output (band-passed), for logs */
+    double disp_est_m[2];     /* band-passed displacement estimate, for logs */
+    double gain_scale[2];     /* stroke-aware gain factor applied this step (0..1) */
+    int damper_mode;          /* enum owt_ctl_damper_mode, as the bus's damper mode field */
+    double damper_damp_Nspm;  /* PASSIVE: the dashpot the emulator applies itself */
 };
 
 struct owt_ctl {
     struct owt_ctl_params p;
     struct owt_ctl_biquad vel[2];
-    struct owt_ctl_biquad band[2];     /* identity when band_Hz is 0 */
-    struct owt_ctl_biquad disp[2];     /* leaky integrator v_bp -> x_bp */
-    double stroke_env_m[2];            /* stroke-aware gain: |stroke| peak envelope */
+    struct owt_ctl_biquad band[2]; /* identity when band_Hz is 0 */
+    struct owt_ctl_biquad disp[2]; /* leaky integrator v_bp -> x_bp */
+    double stroke_env_m[2];        /* stroke-aware gain: |stroke| peak envelope */
     double wind_f_mps;
-    double integ_rad;              /* PI integrator state (rad) */
-    double hold_target_rad;        /* HOLD law target */
+    double integ_rad;       /* PI integrator state (rad) */
+    double hold_target_rad; /* HOLD law target */
     double pitch_cmd_rad;
     int started;
     unsigned long long steps;
@@ -220,8 +222,7 @@ struct owt_dbc;
 struct frame;
 
 struct owt_ctl_link_stats {
-    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors,
-        rx_unknown;
+    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors, rx_unknown;
     unsigned long long rx_duplicates; /* same counter and bytes as the last one: a re-sent
                                        * answer frame, ignored (lock-step retries) */
 };
@@ -260,6 +261,5 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
 /* Heartbeat frame (first non-E2E signal = state). OWT_E_NOTFOUND when none is mapped. */
 int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f);
 const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l);
-
 
 #endif

@@ -43,36 +43,36 @@ struct owt_dbc_attr {
 };
 
 struct owt_dbc_signal {
-    const char *name;        /* SystemSignalLongSymbol when given, else the SG_ name */
-    const char *short_name;  /* the SG_ name as written (<= 32 chars in Vector files) */
-    uint16_t start_bit;      /* as written in the DBC (see numbering above) */
-    uint8_t length_bit;      /* 1..64 */
-    uint8_t order;           /* enum owt_dbc_order */
-    uint8_t is_signed;       /* `-` in the SG_ line */
-    uint8_t valtype;         /* enum owt_dbc_valtype (SIG_VALTYPE_) */
-    uint8_t is_mux_switch;   /* `M` or `mNM`: this signal selects others */
-    uint8_t is_muxed;        /* `mN` / `mNM`, or named in SG_MUL_VAL_ */
-    int mux_parent;          /* index (in the message) of the selecting signal, -1 if none */
+    const char *name;       /* SystemSignalLongSymbol when given, else the SG_ name */
+    const char *short_name; /* the SG_ name as written (<= 32 chars in Vector files) */
+    uint16_t start_bit;     /* as written in the DBC (see numbering above) */
+    uint8_t length_bit;     /* 1..64 */
+    uint8_t order;          /* enum owt_dbc_order */
+    uint8_t is_signed;      /* `-` in the SG_ line */
+    uint8_t valtype;        /* enum owt_dbc_valtype (SIG_VALTYPE_) */
+    uint8_t is_mux_switch;  /* `M` or `mNM`: this signal selects others */
+    uint8_t is_muxed;       /* `mN` / `mNM`, or named in SG_MUL_VAL_ */
+    int mux_parent;         /* index (in the message) of the selecting signal, -1 if none */
     const struct owt_dbc_range *mux_ranges; /* parent values that enable this signal */
     size_t n_mux_ranges;
-    double factor, offset;   /* phys = raw * factor + offset */
-    double min, max;         /* [min|max] as written; both 0 means "no range given" */
-    const char *unit;        /* "" when none */
-    const char *comment;     /* CM_ SG_, "" when none */
-    const char *receivers;   /* comma-separated node names as written */
+    double factor, offset;                /* phys = raw * factor + offset */
+    double min, max;                      /* [min|max] as written; both 0 means "no range given" */
+    const char *unit;                     /* "" when none */
+    const char *comment;                  /* CM_ SG_, "" when none */
+    const char *receivers;                /* comma-separated node names as written */
     const struct owt_dbc_choice *choices; /* VAL_ table (or none) */
     size_t n_choices;
     const struct owt_dbc_attr *attrs;
     size_t n_attrs;
-    int line;                /* line of the SG_ in the file */
+    int line; /* line of the SG_ in the file */
     /* codec helpers, computed at load */
     uint16_t first_byte, last_byte; /* bytes the signal touches */
 };
 
 struct owt_dbc_message {
-    uint32_t id;             /* frame id; | FRAME_EFF (0x80000000) when extended */
-    uint32_t dbc_id;         /* number after BO_ as written (bit 31 = extended) */
-    const char *name;        /* SystemMessageLongSymbol when given, else the BO_ name */
+    uint32_t id;      /* frame id; | FRAME_EFF (0x80000000) when extended */
+    uint32_t dbc_id;  /* number after BO_ as written (bit 31 = extended) */
+    const char *name; /* SystemMessageLongSymbol when given, else the BO_ name */
     const char *short_name;
     const char *transmitter; /* "" when Vector__XXX or none */
     const char *comment;     /* CM_ BO_, "" when none */
@@ -102,8 +102,9 @@ int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc
 void owt_dbc_free(struct owt_dbc **db); /* NULL-safe, clears *db */
 
 size_t owt_dbc_n_messages(const struct owt_dbc *db);
-const struct owt_dbc_message *owt_dbc_message_at(const struct owt_dbc *db, size_t i); /* file order */
-const char *owt_dbc_comment(const struct owt_dbc *db); /* network CM_, "" when none */
+const struct owt_dbc_message *owt_dbc_message_at(const struct owt_dbc *db,
+                                                 size_t i); /* file order */
+const char *owt_dbc_comment(const struct owt_dbc *db);      /* network CM_, "" when none */
 
 /* Lookup by frame id (with FRAME_EFF for extended ids, as in struct frame; RTR/ERR bits are
  * ignored): binary search, RT-safe. NULL when absent. */

@@ -32,47 +32,47 @@
 
 #include "owt/err.h"
 
-#define OWT_DISCON_MSG_LEN 1024   /* avcMSG buffer, NUL included (record 49) */
-#define OWT_DISCON_SWAP_LEN 2048  /* avrSWAP records allocated (record 129 says so) */
-#define OWT_DISCON_PATH_LEN 4096  /* accINFILE / avcOUTNAME buffers */
+#define OWT_DISCON_MSG_LEN 1024  /* avcMSG buffer, NUL included (record 49) */
+#define OWT_DISCON_SWAP_LEN 2048 /* avrSWAP records allocated (record 129 says so) */
+#define OWT_DISCON_PATH_LEN 4096 /* accINFILE / avcOUTNAME buffers */
 
 /* Fixed settings of a run (records written on every call). */
 struct owt_discon_params {
-    double dt_s;                  /* controller period, record 3 (> 0) */
-    double pitch_min_rad;         /* records 5 (fine pitch) and 6 */
-    double pitch_max_rad;         /* record 7 */
-    double pitch_rate_min_radps;  /* record 8 (negative) */
-    double pitch_rate_max_radps;  /* record 9 */
-    int individual_pitch;         /* record 28: 1 per-blade demands 42..44 read, 0 the
+    double dt_s;                 /* controller period, record 3 (> 0) */
+    double pitch_min_rad;        /* records 5 (fine pitch) and 6 */
+    double pitch_max_rad;        /* record 7 */
+    double pitch_rate_min_radps; /* record 8 (negative) */
+    double pitch_rate_max_radps; /* record 9 */
+    int individual_pitch;        /* record 28: 1 per-blade demands 42..44 read, 0 the
                                    * collective demand 45 (all blades) */
-    double gen_efficiency;        /* electrical / mechanical power (records 14, 15) */
+    double gen_efficiency;       /* electrical / mechanical power (records 14, 15) */
 };
 
 /* What the controller measures (SI; angles in rad). */
 struct owt_discon_in {
-    double t_s;                      /* record 2 */
-    double pitch_rad[3];             /* records 4, 33, 34 */
-    double gen_speed_radps;          /* record 20 (direct drive: the rotor speed) */
-    double rotor_speed_radps;        /* record 21 */
-    double gen_torque_Nm;            /* record 23 (measured, applied) */
-    double power_mech_W;             /* record 14 (shaft power) */
-    double power_elec_W;             /* record 15 */
-    double yaw_error_rad;            /* record 24 (nacelle vane) */
-    double hub_wind_mps;             /* record 27 */
-    double root_moop_Nm[3];          /* records 30..32, blade-root out-of-plane moments */
-    double root_mip_Nm[3];           /* records 69..71, blade-root in-plane moments */
-    double nacelle_yaw_rad;          /* record 37 (from north) */
-    double accel_fa_mps2;            /* record 53, tower-top fore-aft acceleration */
-    double accel_ss_mps2;            /* record 54, tower-top side-side acceleration */
-    double azimuth_rad;              /* record 60 */
+    double t_s;               /* record 2 */
+    double pitch_rad[3];      /* records 4, 33, 34 */
+    double gen_speed_radps;   /* record 20 (direct drive: the rotor speed) */
+    double rotor_speed_radps; /* record 21 */
+    double gen_torque_Nm;     /* record 23 (measured, applied) */
+    double power_mech_W;      /* record 14 (shaft power) */
+    double power_elec_W;      /* record 15 */
+    double yaw_error_rad;     /* record 24 (nacelle vane) */
+    double hub_wind_mps;      /* record 27 */
+    double root_moop_Nm[3];   /* records 30..32, blade-root out-of-plane moments */
+    double root_mip_Nm[3];    /* records 69..71, blade-root in-plane moments */
+    double nacelle_yaw_rad;   /* record 37 (from north) */
+    double accel_fa_mps2;     /* record 53, tower-top fore-aft acceleration */
+    double accel_ss_mps2;     /* record 54, tower-top side-side acceleration */
+    double azimuth_rad;       /* record 60 */
 };
 
 struct owt_discon_out {
-    double pitch_cmd_rad[3];         /* records 42..44 (individual) or 45 (collective) */
-    double gen_torque_Nm;            /* record 47 */
-    double yaw_rate_radps;           /* record 48 */
-    int fail;                        /* aviFAIL of the last call */
-    char msg[OWT_DISCON_MSG_LEN];    /* avcMSG of the last call, NUL-terminated */
+    double pitch_cmd_rad[3];      /* records 42..44 (individual) or 45 (collective) */
+    double gen_torque_Nm;         /* record 47 */
+    double yaw_rate_radps;        /* record 48 */
+    int fail;                     /* aviFAIL of the last call */
+    char msg[OWT_DISCON_MSG_LEN]; /* avcMSG of the last call, NUL-terminated */
 };
 
 struct owt_discon;
@@ -87,8 +87,7 @@ void owt_discon_params_default(struct owt_discon_params *p);
  * it; NULL: "owt"). Errors (OWT_E_CONFIG for dlopen/dlsym, OWT_E_RANGE for a bad dt or a
  * path too long) name the library in d. */
 int owt_discon_open(const char *lib_path, const char *infile, const char *outname,
-                    const struct owt_discon_params *p, struct owt_discon **out,
-                    struct owt_diag *d);
+                    const struct owt_discon_params *p, struct owt_discon **out, struct owt_diag *d);
 void owt_discon_close(struct owt_discon **h); /* NULL-safe; clears *h */
 
 /* One controller call: status 0 on the first call, 1 after. 0 (out->fail >= 0) or
@@ -129,8 +128,8 @@ struct frame;
 struct owt_discon_link;
 
 struct owt_discon_link_stats {
-    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors,
-        rx_unknown, rx_duplicates;
+    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors, rx_unknown,
+        rx_duplicates;
 };
 
 int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
@@ -147,8 +146,7 @@ int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity);
 int owt_discon_link_can_command(const struct owt_discon_link *l, const char *command);
 /* The controller's inputs from the latest values (t_s the controller time; substitutes for
  * outputs the mapping does not carry: docs/controllers.md). */
-void owt_discon_link_input(const struct owt_discon_link *l, double t_s,
-                           struct owt_discon_in *in);
+void owt_discon_link_input(const struct owt_discon_link *l, double t_s, struct owt_discon_in *in);
 int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long step, int resend,
                                struct frame *f);
 size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct owt_discon_out *o,

@@ -48,15 +48,16 @@ int owt_e2e_layout(const struct owt_dbc_message *m, struct owt_e2e_layout *lo);
 void owt_e2e_protect(const struct owt_e2e_layout *lo, uint8_t *data, uint8_t counter);
 /* 0 when the CRC matches (then *counter, may be NULL, is the frame's counter), OWT_E_CRC
  * when it does not, OWT_E_RANGE when len < lo->len. */
-int owt_e2e_verify(const struct owt_e2e_layout *lo, const uint8_t *data, size_t len, uint8_t *counter);
+int owt_e2e_verify(const struct owt_e2e_layout *lo, const uint8_t *data, size_t len,
+                   uint8_t *counter);
 
 /* Alive-counter supervision on the receiving side. */
 enum owt_e2e_status {
-    OWT_E2E_INITIAL = 0,  /* first frame seen: nothing to compare with */
-    OWT_E2E_OK,           /* counter advanced by 1 */
-    OWT_E2E_REPEATED,     /* same counter as the last accepted frame */
-    OWT_E2E_LOST,         /* advanced by 2..max_delta: *lost = delta - 1 frames missing */
-    OWT_E2E_WRONG,        /* advanced by more than max_delta (or went back) */
+    OWT_E2E_INITIAL = 0, /* first frame seen: nothing to compare with */
+    OWT_E2E_OK,          /* counter advanced by 1 */
+    OWT_E2E_REPEATED,    /* same counter as the last accepted frame */
+    OWT_E2E_LOST,        /* advanced by 2..max_delta: *lost = delta - 1 frames missing */
+    OWT_E2E_WRONG,       /* advanced by more than max_delta (or went back) */
 };
 struct owt_e2e_rx {
     uint8_t last;      /* last accepted counter */

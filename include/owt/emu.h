@@ -66,20 +66,26 @@ enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
 /* Status flags (status.flags_bits quantity; the bits of EmuStatus_Faults in docs/bus.md).
  * WATCHDOG and FAULT_INJ are states; the others are events latched from one status frame
  * (a message carrying status.flags_bits) to the next. */
-#define OWT_EMU_F_WATCHDOG  (1u << 0) /* safe state active */
-#define OWT_EMU_F_OVERRUN   (1u << 1) /* a deadline was missed (real time) */
-#define OWT_EMU_F_REJECTED  (1u << 2) /* a frame was rejected (unknown id, length or CAN format,
+#define OWT_EMU_F_WATCHDOG (1u << 0) /* safe state active */
+#define OWT_EMU_F_OVERRUN (1u << 1)  /* a deadline was missed (real time) */
+#define OWT_EMU_F_REJECTED                                                                         \
+    (1u << 2)                         /* a frame was rejected (unknown id, length or CAN format,
                                        * CRC, counter, a mode or state outside its table) */
-#define OWT_EMU_F_CLAMPED   (1u << 3) /* a command value was clamped or rejected as out of range */
+#define OWT_EMU_F_CLAMPED (1u << 3)   /* a command value was clamped or rejected as out of range */
 #define OWT_EMU_F_NONFINITE (1u << 4) /* a command value was not finite (rejected) */
-#define OWT_EMU_F_TXFULL    (1u << 5) /* a TX frame was refused by a full queue */
+#define OWT_EMU_F_TXFULL (1u << 5)    /* a TX frame was refused by a full queue */
 #define OWT_EMU_F_FAULT_INJ (1u << 6) /* fault injection configured */
-#define OWT_EMU_F_MODEL     (1u << 7) /* the plant reported an error (the run stops) */
+#define OWT_EMU_F_MODEL (1u << 7)     /* the plant reported an error (the run stops) */
 #define OWT_EMU_F_SATURATED (1u << 8) /* a model output sent was clamped to its signal's range */
 
 enum owt_emu_fault_kind {
-    OWT_EMU_FAULT_DROP = 1, OWT_EMU_FAULT_DELAY, OWT_EMU_FAULT_REPEAT, OWT_EMU_FAULT_CORRUPT,
-    OWT_EMU_FAULT_FREEZE, OWT_EMU_FAULT_NOISE, OWT_EMU_FAULT_BIAS,
+    OWT_EMU_FAULT_DROP = 1,
+    OWT_EMU_FAULT_DELAY,
+    OWT_EMU_FAULT_REPEAT,
+    OWT_EMU_FAULT_CORRUPT,
+    OWT_EMU_FAULT_FREEZE,
+    OWT_EMU_FAULT_NOISE,
+    OWT_EMU_FAULT_BIAS,
 };
 
 /* One fault, from text "KIND:TARGET[,key=value]...":
@@ -95,8 +101,8 @@ struct owt_emu_fault {
     char text[OWT_EMU_FAULT_TEXT_MAX]; /* the specification as parsed (for the log header) */
     int kind;
     char target[OWT_EMU_NAME_MAX];
-    double prob;          /* 0: use every */
-    uint32_t every;       /* >= 1 */
+    double prob;    /* 0: use every */
+    uint32_t every; /* >= 1 */
     uint32_t delay_ticks;
     double sigma, value;
     uint64_t from_step, until_step;
@@ -118,7 +124,7 @@ struct owt_emu_params {
     int lock_memory;           /* real time: mlockall */
     size_t n_faults;
     struct owt_emu_fault faults[OWT_EMU_MAX_FAULTS];
-    uint32_t log_ring_len;     /* power of two; 0 = 8192 */
+    uint32_t log_ring_len; /* power of two; 0 = 8192 */
 };
 
 /* Read bus.yaml's keys (mode, period_s, watchdog_timeout_s, rx_max_per_tick, out_of_range,
@@ -143,12 +149,12 @@ struct owt_emu_counters {
     uint64_t cmd_applied;      /* step boundaries at which a new command took effect */
     uint64_t rx_sync, rx_heartbeat, rx_bus_errors, rx_err_frames;
     uint64_t tx_frames, tx_full, tx_errors;
-    uint64_t tx_resent;        /* lock-step: answer frames sent again for a duplicate SYNC */
-    uint64_t tx_withheld;      /* messages not sent because a model output was not finite */
-    uint64_t tx_saturated;     /* model output values clamped to their signal's DBC range (one
+    uint64_t tx_resent;      /* lock-step: answer frames sent again for a duplicate SYNC */
+    uint64_t tx_withheld;    /* messages not sent because a model output was not finite */
+    uint64_t tx_saturated;   /* model output values clamped to their signal's DBC range (one
                                 * per signal per frame; status counters are not counted: they
                                 * saturate by design, docs/bus.md 1.3) */
-    uint64_t lockstep_stops;   /* lock-step gave up (retries or silence): the run stopped */
+    uint64_t lockstep_stops; /* lock-step gave up (retries or silence): the run stopped */
     uint64_t watchdog_trips, watchdog_clears;
     uint64_t overruns, skipped_deadlines;
     uint64_t fault_dropped, fault_delayed, fault_repeated, fault_corrupted, fault_delay_overflow;
@@ -156,10 +162,10 @@ struct owt_emu_counters {
 };
 
 struct owt_emu_setup {
-    const struct owt_dbc *dbc;           /* borrowed; must outlive the emulator */
-    const struct owt_cfg_node *busmap;   /* the mapping document's root; read at create only */
-    struct owt_bus *bus;                 /* borrowed */
-    const struct owt_plant *plant;       /* borrowed */
+    const struct owt_dbc *dbc;         /* borrowed; must outlive the emulator */
+    const struct owt_cfg_node *busmap; /* the mapping document's root; read at create only */
+    struct owt_bus *bus;               /* borrowed */
+    const struct owt_plant *plant;     /* borrowed */
     struct owt_emu_params params;
 };
 
@@ -214,10 +220,10 @@ int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step);
  * loop. */
 struct owt_emu_saturation {
     const char *message, *signal, *unit, *quantity; /* unit: the DBC's, of the values below */
-    double range_min_dbc, range_max_dbc; /* the signal's [min|max] */
-    uint64_t first_step;     /* step index of the first clamped frame */
-    double first_dbc;        /* the value then (before clamping) */
-    uint64_t count;          /* frames clamped */
+    double range_min_dbc, range_max_dbc;            /* the signal's [min|max] */
+    uint64_t first_step;                            /* step index of the first clamped frame */
+    double first_dbc;                               /* the value then (before clamping) */
+    uint64_t count;                                 /* frames clamped */
     double lowest_dbc, highest_dbc; /* extremes of the clamped values (before clamping) */
 };
 size_t owt_emu_saturated_count(const struct owt_emu *e);
@@ -230,14 +236,14 @@ int owt_emu_saturated(const struct owt_emu *e, size_t i, struct owt_emu_saturati
 struct owt_emu_snapshot {
     uint64_t steps, rx_frames, rx_rejected, rx_commands, tx_frames, tx_saturated;
     uint64_t watchdog_trips, overruns, rx_sync;
-    uint32_t flags;          /* state flags (OWT_EMU_F_WATCHDOG, ...) */
+    uint32_t flags; /* state flags (OWT_EMU_F_WATCHDOG, ...) */
     double late_p99_us, late_max_us;
 };
 void owt_emu_snapshot(const struct owt_emu *e, struct owt_emu_snapshot *out);
 
 const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e);
 const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e);
-const struct owt_sim_out *owt_emu_output(const struct owt_emu *e); /* after the last step */
+const struct owt_sim_out *owt_emu_output(const struct owt_emu *e);  /* after the last step */
 const struct owt_sim_cmd *owt_emu_command(const struct owt_emu *e); /* last applied */
 uint32_t owt_emu_flags(const struct owt_emu *e); /* current state flags (WATCHDOG, FAULT_INJ) */
 uint64_t owt_emu_step_index(const struct owt_emu *e); /* steps run so far */
@@ -246,14 +252,18 @@ uint64_t owt_emu_step_index(const struct owt_emu *e); /* steps run so far */
 /* RX_DEFERRED: a lock-step SYNC that was read but not taken (frames were lost before it);
  * the logger writes it as a comment line, so that a log reader (owt-hil resim) sees the
  * inputs the emulator acted on. */
-enum owt_emu_rec_kind { OWT_EMU_REC_TX = 1, OWT_EMU_REC_RX = 2, OWT_EMU_REC_CMD = 3,
-                        OWT_EMU_REC_RX_DEFERRED = 4 };
+enum owt_emu_rec_kind {
+    OWT_EMU_REC_TX = 1,
+    OWT_EMU_REC_RX = 2,
+    OWT_EMU_REC_CMD = 3,
+    OWT_EMU_REC_RX_DEFERRED = 4
+};
 struct owt_emu_rec {
     uint8_t kind;
-    uint64_t step;            /* step index the frame/command belongs to */
-    int64_t t_ns;             /* log time: real time mode CLOCK_REALTIME, else step * period */
-    struct frame f;           /* TX/RX */
-    struct owt_sim_cmd cmd;   /* CMD: the command applied at the start of step `step` */
+    uint64_t step;          /* step index the frame/command belongs to */
+    int64_t t_ns;           /* log time: real time mode CLOCK_REALTIME, else step * period */
+    struct frame f;         /* TX/RX */
+    struct owt_sim_cmd cmd; /* CMD: the command applied at the start of step `step` */
 };
 /* Move up to max records out of the ring (oldest first). Returns the count. Thread-safe
  * against the one producer (the loop). */

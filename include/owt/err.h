@@ -9,23 +9,23 @@
 
 #include <stddef.h>
 
-#define OWT_ERR_LIST(X)                                                              \
-    X(OWT_E_CONFIG,    "invalid configuration")                                      \
-    X(OWT_E_PARSE,     "malformed input")                                            \
-    X(OWT_E_RANGE,     "value out of range")                                         \
-    X(OWT_E_UNIT,      "configuration key without a unit suffix")                    \
-    X(OWT_E_NOTFOUND,  "no such item")                                               \
-    X(OWT_E_SOLVER,    "integrator failed")                                          \
-    X(OWT_E_SOLVER_CONV, "integrator did not converge")                              \
-    X(OWT_E_LINALG,    "linear algebra failure (singular or not positive definite)") \
-    X(OWT_E_BADFRAME,  "malformed CAN frame")                                        \
-    X(OWT_E_CRC,       "CRC mismatch")                                               \
-    X(OWT_E_COUNTER,   "alive counter error")                                        \
-    X(OWT_E_OVERRUN,   "deadline missed")                                            \
-    X(OWT_E_BUSDOWN,   "CAN interface missing or down")                              \
-    X(OWT_E_DIVERGE,   "re-simulation diverged from the log")                        \
-    X(OWT_E_UNSUPPORTED, "not supported")                                            \
-    X(OWT_E_NOMEM,     "out of memory")                                              \
+#define OWT_ERR_LIST(X)                                                                            \
+    X(OWT_E_CONFIG, "invalid configuration")                                                       \
+    X(OWT_E_PARSE, "malformed input")                                                              \
+    X(OWT_E_RANGE, "value out of range")                                                           \
+    X(OWT_E_UNIT, "configuration key without a unit suffix")                                       \
+    X(OWT_E_NOTFOUND, "no such item")                                                              \
+    X(OWT_E_SOLVER, "integrator failed")                                                           \
+    X(OWT_E_SOLVER_CONV, "integrator did not converge")                                            \
+    X(OWT_E_LINALG, "linear algebra failure (singular or not positive definite)")                  \
+    X(OWT_E_BADFRAME, "malformed CAN frame")                                                       \
+    X(OWT_E_CRC, "CRC mismatch")                                                                   \
+    X(OWT_E_COUNTER, "alive counter error")                                                        \
+    X(OWT_E_OVERRUN, "deadline missed")                                                            \
+    X(OWT_E_BUSDOWN, "CAN interface missing or down")                                              \
+    X(OWT_E_DIVERGE, "re-simulation diverged from the log")                                        \
+    X(OWT_E_UNSUPPORTED, "not supported")                                                          \
+    X(OWT_E_NOMEM, "out of memory")                                                                \
     X(OWT_E_CONTROLLER, "the controller stopped the run")
 
 /* Codes count down: OWT_E_CONFIG = -4096, OWT_E_PARSE = -4097, ... An enum, so a switch on a
@@ -34,7 +34,7 @@ enum owt_err_idx_ {
 #define OWT_ERR_IDX_(name, text) name##_IDX_,
     OWT_ERR_LIST(OWT_ERR_IDX_)
 #undef OWT_ERR_IDX_
-    OWT_E_COUNT_
+        OWT_E_COUNT_
 };
 enum owt_err {
     OWT_OK = 0,

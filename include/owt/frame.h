@@ -10,15 +10,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define FRAME_EFF 0x80000000u   /* id flag: 29-bit extended identifier */
-#define FRAME_RTR 0x40000000u   /* id flag: remote transmission request */
-#define FRAME_ERR 0x20000000u   /* id flag: error frame */
+#define FRAME_EFF 0x80000000u /* id flag: 29-bit extended identifier */
+#define FRAME_RTR 0x40000000u /* id flag: remote transmission request */
+#define FRAME_ERR 0x20000000u /* id flag: error frame */
 #define FRAME_SFF_MASK 0x000007FFu
 #define FRAME_EFF_MASK 0x1FFFFFFFu
 
-#define FRAME_FD  0x01u         /* flags: CAN FD frame */
-#define FRAME_BRS 0x02u         /* flags: bit-rate switch (FD) */
-#define FRAME_ESI 0x04u         /* flags: error state indicator (FD) */
+#define FRAME_FD 0x01u  /* flags: CAN FD frame */
+#define FRAME_BRS 0x02u /* flags: bit-rate switch (FD) */
+#define FRAME_ESI 0x04u /* flags: error state indicator (FD) */
 
 #define FRAME_MAX_LEN 64
 
@@ -29,7 +29,7 @@ struct frame {
     uint8_t flags;    /* FRAME_FD | FRAME_BRS | FRAME_ESI */
     uint8_t len8_dlc; /* classic only: raw DLC 9..15 when len == 8 (candump `_X`), else 0 */
     uint8_t pad;
-    int64_t t_ns;     /* CLOCK_MONOTONIC rx/tx time, or log time */
+    int64_t t_ns; /* CLOCK_MONOTONIC rx/tx time, or log time */
     uint8_t data[FRAME_MAX_LEN];
 };
 _Static_assert(sizeof(struct frame) == 80, "frame layout changed: bump the UDP wire version");

@@ -34,12 +34,13 @@ enum owt_integ_method {
 
 struct owt_integ_opts {
     enum owt_integ_method method;
-    double dt_s;          /* fixed step; initial step hint for adaptive methods (0: auto) */
-    double rtol_ratio;    /* adaptive: relative tolerance (default 1e-6) */
-    double atol;          /* adaptive: absolute tolerance, state units (default 1e-9) */
-    double max_step_s;    /* adaptive: step limit (0: none) */
-    long max_steps;       /* per advance call (default 100000) */
-    const char *table;    /* arkode-erk: ARKODE table name (e.g. "ARKODE_ZONNEVELD_5_3_4"); NULL = RK4 */
+    double dt_s;       /* fixed step; initial step hint for adaptive methods (0: auto) */
+    double rtol_ratio; /* adaptive: relative tolerance (default 1e-6) */
+    double atol;       /* adaptive: absolute tolerance, state units (default 1e-9) */
+    double max_step_s; /* adaptive: step limit (0: none) */
+    long max_steps;    /* per advance call (default 100000) */
+    const char
+        *table; /* arkode-erk: ARKODE table name (e.g. "ARKODE_ZONNEVELD_5_3_4"); NULL = RK4 */
 };
 
 struct owt_integ_stats {

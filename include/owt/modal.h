@@ -20,8 +20,8 @@
 #include "owt/model.h"
 
 struct owt_modal_mode {
-    double freq_Hz;          /* undamped natural frequency */
-    double damped_freq_Hz;   /* Im(lambda) / 2 pi */
+    double freq_Hz;        /* undamped natural frequency */
+    double damped_freq_Hz; /* Im(lambda) / 2 pi */
     double damping_ratio;
     char name[32];
     double energy_frac[OWT_MODEL_NF]; /* kinetic-energy share per full coordinate */

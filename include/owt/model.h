@@ -38,28 +38,35 @@ struct owt_cfg_node;
 #define OWT_MODEL_MAX_SEG 64
 #define OWT_MODEL_MAX_BLADE 96
 #define OWT_MODEL_MAX_POINTS 8
-#define OWT_MODEL_MAX_COLQ 512                 /* column quadrature points */
-#define OWT_MODEL_MAX_AERO 128                 /* aero elements per blade */
+#define OWT_MODEL_MAX_COLQ 512 /* column quadrature points */
+#define OWT_MODEL_MAX_AERO 128 /* aero elements per blade */
 
 enum owt_dof {
-    OWT_DOF_EDGE1 = 0, OWT_DOF_FLAP1 = 3, OWT_DOF_TWR_FA = 6, OWT_DOF_TWR_SS = 7,
-    OWT_DOF_PILE_X = 8, OWT_DOF_PILE_Y = 9, OWT_DOF_PILE_RX = 10, OWT_DOF_PILE_RY = 11,
-    OWT_DOF_DAMPER_X = 12, OWT_DOF_DAMPER_Y = 13
+    OWT_DOF_EDGE1 = 0,
+    OWT_DOF_FLAP1 = 3,
+    OWT_DOF_TWR_FA = 6,
+    OWT_DOF_TWR_SS = 7,
+    OWT_DOF_PILE_X = 8,
+    OWT_DOF_PILE_Y = 9,
+    OWT_DOF_PILE_RX = 10,
+    OWT_DOF_PILE_RY = 11,
+    OWT_DOF_DAMPER_X = 12,
+    OWT_DOF_DAMPER_Y = 13
 };
 
 /* One segment of the vertical column (pile + monopile + tower), properties linear from
  * the bottom (0) to the top (1) value. Heights above MSL. */
 struct owt_model_seg {
     double z0_m, z1_m;
-    double m0_kgpm, m1_kgpm;         /* steel (structural) mass per length */
+    double m0_kgpm, m1_kgpm; /* steel (structural) mass per length */
     double ei_fa0_Nm2, ei_fa1_Nm2, ei_ss0_Nm2, ei_ss1_Nm2;
-    double outer_diameter_m;         /* for added mass and flooded water (0: none) */
+    double outer_diameter_m; /* for added mass and flooded water (0: none) */
     double wall_thickness_m;
 };
 
-struct owt_model_point {             /* lumped mass (a rigid body above the tower top) */
+struct owt_model_point { /* lumped mass (a rigid body above the tower top) */
     double mass_kg;
-    double z_m;                      /* above MSL */
+    double z_m; /* above MSL */
     /* With rna_rigid, a point above the tower top is a rigid body on it: its CM offset from
      * the yaw axis (x downwind, y; z is z_m) and its inertia about its CM (tower-top axes:
      * xx roll, yy pitch). Ignored (on the axis, no inertia) otherwise. */
@@ -69,42 +76,42 @@ struct owt_model_point {             /* lumped mass (a rigid body above the towe
 
 struct owt_model_params {
     /* geometry, heights above MSL */
-    double z_tip_m;          /* pile tip, -79 */
-    double z_mudline_m;      /* -34 */
-    double z_flex_base_m;    /* bottom of the flexible member: -34 (mudline) or 15 (paper) */
-    double z_tower_top_m;    /* top of the flexible member, 164.386 */
-    double z_hub_m;          /* 170 */
-    double z_tower_base_m;   /* output section of the tower-base moment, 15 */
+    double z_tip_m;        /* pile tip, -79 */
+    double z_mudline_m;    /* -34 */
+    double z_flex_base_m;  /* bottom of the flexible member: -34 (mudline) or 15 (paper) */
+    double z_tower_top_m;  /* top of the flexible member, 164.386 */
+    double z_hub_m;        /* 170 */
+    double z_tower_base_m; /* output section of the tower-base moment, 15 */
     size_t n_seg;
     struct owt_model_seg seg[OWT_MODEL_MAX_SEG]; /* from the tip up, contiguous */
     double tower_shape_coef[5];                  /* phi1 = sum c_k h^k, k = 2..6 */
     /* water */
     double rho_water_kgpm3;
-    double added_mass_coef;  /* Ca on the submerged column (mudline to MSL) */
-    double flooded_to_m;     /* interior water from the mudline up to this height (0 = MSL) */
+    double added_mass_coef; /* Ca on the submerged column (mudline to MSL) */
+    double flooded_to_m;    /* interior water from the mudline up to this height (0 = MSL) */
     /* rotor */
-    int rotor;               /* 0: no blades (tests) */
+    int rotor; /* 0: no blades (tests) */
     double hub_radius_m;
-    size_t n_blade;          /* blade table rows */
-    double blade_span_m[OWT_MODEL_MAX_BLADE];    /* from the root */
+    size_t n_blade;                           /* blade table rows */
+    double blade_span_m[OWT_MODEL_MAX_BLADE]; /* from the root */
     double blade_m_kgpm[OWT_MODEL_MAX_BLADE];
     double blade_ei_flap_Nm2[OWT_MODEL_MAX_BLADE];
     double blade_ei_edge_Nm2[OWT_MODEL_MAX_BLADE];
-    double flap_shape_coef[5];                   /* phi2x */
-    double edge_shape_coef[5];                   /* phi2y */
-    double rotor_speed_radps;                    /* prescribed (or initial) speed */
+    double flap_shape_coef[5]; /* phi2x */
+    double edge_shape_coef[5]; /* phi2y */
+    double rotor_speed_radps;  /* prescribed (or initial) speed */
     double azimuth0_rad;
     int rotor_speed_dof;
-    double drivetrain_inertia_kgm2;              /* rotor + generator about the shaft */
+    double drivetrain_inertia_kgm2; /* rotor + generator about the shaft */
     /* The RNA as a rigid body on the tower top (docs/model.md 2a): the points above the
      * top and the rotor translate and rotate with the tower-top slope (CM offsets, the
      * overhang, their inertias, the overhang's gravity moment), the rotor's transverse and
      * polar inertia ride the slope, and the aero torque reaches the side-side coordinates.
      * 0: the paper's point masses on the tower axis. */
     int rna_rigid;
-    double hub_x_m;          /* rotor apex from the yaw axis, + downwind (upwind overhang < 0) */
-    double shaft_tilt_rad;   /* rotor axis nose up (IEA-22: 6 deg); with rna_rigid only */
-    double precone_rad;      /* blades coned upwind (IEA-22: 4 deg); with rna_rigid only */
+    double hub_x_m;        /* rotor apex from the yaw axis, + downwind (upwind overhang < 0) */
+    double shaft_tilt_rad; /* rotor axis nose up (IEA-22: 6 deg); with rna_rigid only */
+    double precone_rad;    /* blades coned upwind (IEA-22: 4 deg); with rna_rigid only */
     /* lumped masses (nacelle, hub, yaw bearing, transition piece) */
     size_t n_point;
     struct owt_model_point point[OWT_MODEL_MAX_POINTS];
@@ -113,8 +120,8 @@ struct owt_model_params {
     double blade_flap_damping_ratio, blade_edge_damping_ratio;
     /* gravity */
     double g_mps2;
-    int blade_gravity;       /* k_b3 cos(psi) geometric stiffness and edge gravity forcing */
-    int p_delta;             /* column geometric (gravity) softening */
+    int blade_gravity; /* k_b3 cos(psi) geometric stiffness and edge gravity forcing */
+    int p_delta;       /* column geometric (gravity) softening */
     /* foundation */
     int fixed_base;
     /* nacelle mass damper */
@@ -128,16 +135,16 @@ struct owt_model_params {
 
 /* Inputs held between steps (sample-and-hold). */
 struct owt_model_in {
-    double hub_force_N[2];       /* external force at the hub, x / y (stand-in for aero) */
-    double damper_force_N[2];    /* actuator force on the damper mass */
-    double gen_torque_Nm;        /* rotor-speed DOF */
-    double pitch_rad[3];         /* passed to aero */
+    double hub_force_N[2];    /* external force at the hub, x / y (stand-in for aero) */
+    double damper_force_N[2]; /* actuator force on the damper mass */
+    double gen_torque_Nm;     /* rotor-speed DOF */
+    double pitch_rad[3];      /* passed to aero */
 };
 
 /* Loads the model evaluates; all borrowed (NULL = absent) and must outlive the model. */
 struct owt_model_loads {
     const struct owt_soil *soil;
-    double omega1_radps;         /* for soil damping c = 2 xi k_t / omega1 */
+    double omega1_radps; /* for soil damping c = 2 xi k_t / omega1 */
     const struct owt_wave *wave;
     double wave_diameter_m;
     struct owt_aero *aero;
@@ -153,8 +160,7 @@ void owt_model_params_default(struct owt_model_params *p);
 int owt_model_params_from_cfg(const struct owt_cfg_node *turbine, struct owt_model_params *p,
                               struct owt_diag *d);
 
-int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
-                     struct owt_diag *d);
+int owt_model_create(const struct owt_model_params *p, struct owt_model **out, struct owt_diag *d);
 void owt_model_free(struct owt_model **m);
 
 /* Loads are attached after creation (aero element shapes are precomputed here). */
@@ -163,7 +169,7 @@ void owt_model_set_input(struct owt_model *m, const struct owt_model_in *in);
 
 const struct owt_model_params *owt_model_params(const struct owt_model *m);
 size_t owt_model_n_state(const struct owt_model *m);
-size_t owt_model_n_dof(const struct owt_model *m);    /* active coordinates n */
+size_t owt_model_n_dof(const struct owt_model *m);         /* active coordinates n */
 const int *owt_model_dof_index(const struct owt_model *m); /* full index of active k */
 /* Initial state: rest, q = 0, azimuth0 and the rotor speed. x: n_state. */
 void owt_model_initial_state(const struct owt_model *m, double *x);

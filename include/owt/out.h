@@ -23,9 +23,9 @@
 #define OWT_OUT_PATH_MAX 4096
 
 struct owt_out {
-    FILE *f;          /* write through this; NULL when not open */
+    FILE *f; /* write through this; NULL when not open */
     unsigned flags;
-    int special;      /* an existing device or FIFO, written in place */
+    int special; /* an existing device or FIFO, written in place */
     char path[OWT_OUT_PATH_MAX];
     char tmp[OWT_OUT_PATH_MAX + 8];
 };

@@ -19,19 +19,19 @@
 struct owt_cfg_node;
 
 struct owt_pitch_params {
-    double natural_freq_Hz;   /* 1.0 */
-    double damping_ratio;     /* 0.707 */
-    double rate_max_radps;    /* 2 deg/s */
-    double pos_min_rad;       /* ROSCO PC_MinPit -4.01 deg */
-    double pos_max_rad;       /* ROSCO PC_MaxPit 89.95 deg */
-    double substep_max_s;     /* RK4 sub-step bound, 1e-3 */
+    double natural_freq_Hz; /* 1.0 */
+    double damping_ratio;   /* 0.707 */
+    double rate_max_radps;  /* 2 deg/s */
+    double pos_min_rad;     /* ROSCO PC_MinPit -4.01 deg */
+    double pos_max_rad;     /* ROSCO PC_MaxPit 89.95 deg */
+    double substep_max_s;   /* RK4 sub-step bound, 1e-3 */
 };
 
 struct owt_pitch {
     struct owt_pitch_params p;
     double pos_rad[3];
     double rate_radps[3];
-    double cmd_rad[3];        /* held command */
+    double cmd_rad[3]; /* held command */
 };
 
 void owt_pitch_defaults(struct owt_pitch_params *p);

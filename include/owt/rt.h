@@ -29,21 +29,21 @@ struct owt_rt_hist {
 
 struct owt_rt_clock {
     int64_t period_ns;
-    int64_t deadline_ns;  /* next absolute deadline, CLOCK_MONOTONIC */
-    uint64_t overruns;    /* wake-ups that were >= one period late */
-    uint64_t skipped;     /* deadlines skipped in total */
+    int64_t deadline_ns; /* next absolute deadline, CLOCK_MONOTONIC */
+    uint64_t overruns;   /* wake-ups that were >= one period late */
+    uint64_t skipped;    /* deadlines skipped in total */
 };
 
 struct owt_rt_opts {
-    int lock_memory;      /* 1: mlockall(MCL_CURRENT | MCL_FUTURE) */
-    int fifo_priority;    /* 0: keep SCHED_OTHER; 1..99: SCHED_FIFO at this priority */
+    int lock_memory;   /* 1: mlockall(MCL_CURRENT | MCL_FUTURE) */
+    int fifo_priority; /* 0: keep SCHED_OTHER; 1..99: SCHED_FIFO at this priority */
 };
 
 /* What owt_rt_setup() achieved; failures of the optional tunings are reported here (the
  * program prints them as warnings), not as errors. */
 struct owt_rt_setup_report {
-    int mlock_errno;      /* 0 when memory is locked (or not asked) */
-    int fifo_errno;       /* 0 when SCHED_FIFO is set (or not asked) */
+    int mlock_errno; /* 0 when memory is locked (or not asked) */
+    int fifo_errno;  /* 0 when SCHED_FIFO is set (or not asked) */
 };
 
 /* Apply opts to the calling thread/process. Always returns 0; see report. Start-up only. */

@@ -12,10 +12,10 @@
 #include "owt/quantities.h"
 
 /* Which fields of struct owt_sim_cmd are valid this step (others keep their last value). */
-#define OWT_CMD_PITCH      (1u << 0) /* pitch_cmd_rad[0..2] */
-#define OWT_CMD_DAMPER     (1u << 1) /* damper_force_N[0..1] */
+#define OWT_CMD_PITCH (1u << 0)      /* pitch_cmd_rad[0..2] */
+#define OWT_CMD_DAMPER (1u << 1)     /* damper_force_N[0..1] */
 #define OWT_CMD_GEN_TORQUE (1u << 2) /* gen_torque_Nm */
-#define OWT_CMD_YAW_RATE   (1u << 3) /* yaw_rate_cmd_radps (no yaw DOF: recorded, not applied) */
+#define OWT_CMD_YAW_RATE (1u << 3)   /* yaw_rate_cmd_radps (no yaw DOF: recorded, not applied) */
 /* The plant's own generator torque law again (GenTorqueCmd_Enable = 0): a torque command
  * given before no longer holds; with both bits set this one wins. */
 #define OWT_CMD_GEN_TORQUE_INTERNAL (1u << 4)
@@ -34,7 +34,8 @@ struct owt_sim_cmd {
 struct owt_sim_out {
     uint64_t step;
     OWT_SIM_OUT_LIST(OWT_SIM_FIELD_S_, OWT_SIM_FIELD_V_)
-    double q[12], qd[12];      /* generalized coordinates, docs/design.md 1.1 order (fixed base: 9..12 zero) */
+    double q[12],
+        qd[12]; /* generalized coordinates, docs/design.md 1.1 order (fixed base: 9..12 zero) */
 };
 
 #undef OWT_SIM_FIELD_S_
@@ -43,8 +44,8 @@ struct owt_sim_out {
 /* A steppable plant. step() must be RT-safe: no allocation, no blocking, bounded work.
  * Returns 0, or a negative OWT_E_* / -errno (the runtime stops and reports it). */
 struct owt_plant {
-    void *ctx;                 /* borrowed */
-    double dt_s;               /* fixed step */
+    void *ctx;   /* borrowed */
+    double dt_s; /* fixed step */
     int (*step)(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out);
     /* Optional: reset to the initial state (for re-simulation); NULL when unsupported. */
     int (*reset)(void *ctx);

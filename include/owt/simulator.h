@@ -31,9 +31,9 @@ struct owt_model;
 /* Command-line overrides (negative / NULL = take the configuration's value). */
 struct owt_sim_opts {
     const char *integrator;
-    int fixed_base;             /* -1, 0, 1 */
-    double soil_damping_ratio;  /* < 0: config */
-    double dt_s;                /* <= 0: config */
+    int fixed_base;            /* -1, 0, 1 */
+    double soil_damping_ratio; /* < 0: config */
+    double dt_s;               /* <= 0: config */
 };
 
 void owt_sim_opts_default(struct owt_sim_opts *o);
@@ -58,7 +58,7 @@ double owt_sim_dt_s(const struct owt_sim *s);
 double owt_sim_duration_s(const struct owt_sim *s);
 double owt_sim_time_s(const struct owt_sim *s);
 double owt_sim_omega1_radps(const struct owt_sim *s); /* used for the soil dashpots */
-struct owt_model *owt_sim_model(struct owt_sim *s);  /* borrowed */
+struct owt_model *owt_sim_model(struct owt_sim *s);   /* borrowed */
 const char *owt_sim_integrator_name(const struct owt_sim *s);
 
 #endif

@@ -51,23 +51,23 @@ enum owt_soil_q { OWT_SOIL_Q9 = 0, OWT_SOIL_Q10 = 1, OWT_SOIL_Q11 = 2, OWT_SOIL_
 
 struct owt_soil_layer {
     enum owt_soil_kind kind;
-    double top_m;           /* depth below mudline of the layer top, >= 0 */
-    double bottom_m;        /* depth below mudline of the layer bottom, > top_m */
-    double gamma_eff_Npm3;  /* effective (submerged) unit weight gamma' */
-    double cu_Pa;           /* undrained shear strength c_u (clays) */
-    double eps50_ratio;     /* strain at half the peak deviator stress (clays) */
-    double J_ratio;         /* Matlock's empirical J (clays), 0.25..0.5 */
-    double epy_cu_ratio;    /* clay initial modulus E_py = epy_cu_ratio * c_u [N/m^2] */
-    double phi_rad;         /* friction angle phi' (sand) */
-    double k_Npm3;          /* sand initial modulus of subgrade reaction k (E_py = k*X) */
-    int cyclic;             /* 1: cyclic sand curve (A = 0.9); clays support static only */
+    double top_m;          /* depth below mudline of the layer top, >= 0 */
+    double bottom_m;       /* depth below mudline of the layer bottom, > top_m */
+    double gamma_eff_Npm3; /* effective (submerged) unit weight gamma' */
+    double cu_Pa;          /* undrained shear strength c_u (clays) */
+    double eps50_ratio;    /* strain at half the peak deviator stress (clays) */
+    double J_ratio;        /* Matlock's empirical J (clays), 0.25..0.5 */
+    double epy_cu_ratio;   /* clay initial modulus E_py = epy_cu_ratio * c_u [N/m^2] */
+    double phi_rad;        /* friction angle phi' (sand) */
+    double k_Npm3;         /* sand initial modulus of subgrade reaction k (E_py = k*X) */
+    int cyclic;            /* 1: cyclic sand curve (A = 0.9); clays support static only */
 };
 
 struct owt_soil_params {
-    double diameter_m;        /* pile outer diameter D */
-    double embed_length_m;    /* embedded length L (tip to mudline) */
-    double damping_ratio;     /* xi_soil: the paper's 0, 0.008, 0.08 */
-    size_t elements_count;    /* target number of Gauss elements over L (each has 4 points) */
+    double diameter_m;     /* pile outer diameter D */
+    double embed_length_m; /* embedded length L (tip to mudline) */
+    double damping_ratio;  /* xi_soil: the paper's 0, 0.008, 0.08 */
+    size_t elements_count; /* target number of Gauss elements over L (each has 4 points) */
     size_t n_layers;
     struct owt_soil_layer layers[OWT_SOIL_MAX_LAYERS];
 };
@@ -75,16 +75,16 @@ struct owt_soil_params {
 /* One spring: the 1-D backbone curve at one depth, with its constants precomputed. */
 struct owt_soil_spring {
     enum owt_soil_kind kind;
-    double z_m;          /* height above the pile tip */
-    double depth_m;      /* X = L - z */
-    double weight_m;     /* quadrature weight (length) */
-    double pu_Npm;       /* ultimate resistance p_u (sand: p_u, the plateau is A*p_u) */
-    double yref_m;       /* y_c (soft clay), y50 (stiff clay); unused for sand */
-    double ymax_m;       /* start of the plateau: 8 y_c, 16 y50; unused for sand */
-    double kini_Npm2;    /* initial modulus: clay E_py (cap), sand k*X (tanh slope at 0) */
-    double ycap_m;       /* clays: end of the linear cap branch p = kini*y (continuous) */
-    double a_ratio;      /* sand A factor */
-    double exp_ratio;    /* clays: power-law exponent (1/3 soft, 1/4 stiff) */
+    double z_m;       /* height above the pile tip */
+    double depth_m;   /* X = L - z */
+    double weight_m;  /* quadrature weight (length) */
+    double pu_Npm;    /* ultimate resistance p_u (sand: p_u, the plateau is A*p_u) */
+    double yref_m;    /* y_c (soft clay), y50 (stiff clay); unused for sand */
+    double ymax_m;    /* start of the plateau: 8 y_c, 16 y50; unused for sand */
+    double kini_Npm2; /* initial modulus: clay E_py (cap), sand k*X (tanh slope at 0) */
+    double ycap_m;    /* clays: end of the linear cap branch p = kini*y (continuous) */
+    double a_ratio;   /* sand A factor */
+    double exp_ratio; /* clays: power-law exponent (1/3 soft, 1/4 stiff) */
 };
 
 struct owt_soil {
@@ -100,13 +100,13 @@ struct owt_soil {
 
 /* Reaction of the soil, for outputs ("soil reaction at the mudline", docs/design.md 1.4). */
 struct owt_soil_out {
-    double force_x_N;      /* total soil force on the pile, x (= Q9 incl. damping) */
-    double force_y_N;      /* total soil force on the pile, y (= Q10 incl. damping) */
-    double moment_x_Nm;    /* soil moment on the pile about the mudline point, about x */
-    double moment_y_Nm;    /* soil moment on the pile about the mudline point, about y */
-    double disp_x_m;       /* pile displacement at the mudline, x */
-    double disp_y_m;       /* pile displacement at the mudline, y */
-    double p_top_Npm;      /* |p| at the shallowest spring (magnitude, N/m) */
+    double force_x_N;   /* total soil force on the pile, x (= Q9 incl. damping) */
+    double force_y_N;   /* total soil force on the pile, y (= Q10 incl. damping) */
+    double moment_x_Nm; /* soil moment on the pile about the mudline point, about x */
+    double moment_y_Nm; /* soil moment on the pile about the mudline point, about y */
+    double disp_x_m;    /* pile displacement at the mudline, x */
+    double disp_y_m;    /* pile displacement at the mudline, y */
+    double p_top_Npm;   /* |p| at the shallowest spring (magnitude, N/m) */
 };
 
 /* IEA-22 monopile (D 10 m, L 45 m), xi 0, 12 elements, no layers. */
@@ -119,8 +119,7 @@ void owt_soil_params_default(struct owt_soil_params *p);
  * caller (the structure config): diameter_m, embed_length_m. On error d names file:line and
  * OWT_E_CONFIG (or OWT_E_UNIT) is returned; *p is then unspecified. Not RT-safe. */
 int owt_soil_params_from_cfg(const struct owt_cfg_node *node, double diameter_m,
-                             double embed_length_m, struct owt_soil_params *p,
-                             struct owt_diag *d);
+                             double embed_length_m, struct owt_soil_params *p, struct owt_diag *d);
 
 /* Validate p and discretize into springs (layers must cover [0, L] without gaps/overlap;
  * element boundaries are placed at layer boundaries and at Matlock's transition depth X_r
@@ -149,8 +148,8 @@ double owt_soil_set_damping_ratio(struct owt_soil *s, double damping_ratio);
 
 /* Tangent stiffness K = -dQ/dq (4x4, row-major, symmetric, >= 0) of the springs at q, and,
  * if C is not NULL, the damping matrix C = -dQ/dqdot = 2*xi/omega1 * K. RT-safe. */
-void owt_soil_tangent(const struct owt_soil *s, const double *q, double omega1_radps,
-                      double *K, double *C);
+void owt_soil_tangent(const struct owt_soil *s, const double *q, double omega1_radps, double *K,
+                      double *C);
 
 /* Soil reaction at the mudline for outputs (forces include damping if qdot given). RT-safe. */
 void owt_soil_output(const struct owt_soil *s, const double *q, const double *qdot,

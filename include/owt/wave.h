@@ -42,37 +42,37 @@ enum owt_wave_stretch { OWT_WAVE_WHEELER = 0, OWT_WAVE_CONSTANT = 1, OWT_WAVE_ME
 struct owt_wave_params {
     enum owt_wave_kind kind;
     enum owt_wave_stretch stretch;
-    double depth_m;         /* still-water depth d (IEA-22: 34) */
-    double g_mps2;          /* 9.80665 */
-    double rho_kgpm3;       /* 1025 */
-    double cm_coef;         /* inertia coefficient C_M (paper 1.0) */
-    double cd_coef;         /* drag coefficient C_D (paper 0.6) */
-    double x_m;             /* pile position along the wave direction (phase reference) */
+    double depth_m;   /* still-water depth d (IEA-22: 34) */
+    double g_mps2;    /* 9.80665 */
+    double rho_kgpm3; /* 1025 */
+    double cm_coef;   /* inertia coefficient C_M (paper 1.0) */
+    double cd_coef;   /* drag coefficient C_D (paper 0.6) */
+    double x_m;       /* pile position along the wave direction (phase reference) */
     /* regular */
-    double height_m;        /* H (crest to trough), eta = H/2 cos(kx - omega t) */
-    double period_s;        /* T */
+    double height_m; /* H (crest to trough), eta = H/2 cos(kx - omega t) */
+    double period_s; /* T */
     /* JONSWAP */
-    double hs_m;            /* significant wave height */
-    double tp_s;            /* peak period */
-    double gamma_ratio;     /* peak enhancement factor (3.3) */
-    double f_min_Hz;        /* discretization band */
+    double hs_m;        /* significant wave height */
+    double tp_s;        /* peak period */
+    double gamma_ratio; /* peak enhancement factor (3.3) */
+    double f_min_Hz;    /* discretization band */
     double f_max_Hz;
-    size_t components_count;/* N <= OWT_WAVE_MAX_COMPONENTS */
-    uint64_t seed;          /* phases and in-bin frequency offsets */
+    size_t components_count; /* N <= OWT_WAVE_MAX_COMPONENTS */
+    uint64_t seed;           /* phases and in-bin frequency offsets */
     /* Morison integration */
-    size_t gauss_count;     /* Gauss-Legendre points over [-d, eta] <= OWT_WAVE_MAX_GAUSS */
+    size_t gauss_count; /* Gauss-Legendre points over [-d, eta] <= OWT_WAVE_MAX_GAUSS */
 };
 
 struct owt_wave {
     struct owt_wave_params p;
-    size_t n;                                   /* components in use (0 for NONE) */
-    double amp_m[OWT_WAVE_MAX_COMPONENTS];      /* a_i */
+    size_t n;                              /* components in use (0 for NONE) */
+    double amp_m[OWT_WAVE_MAX_COMPONENTS]; /* a_i */
     double omega_radps[OWT_WAVE_MAX_COMPONENTS];
     double k_radpm[OWT_WAVE_MAX_COMPONENTS];
-    double phase_rad[OWT_WAVE_MAX_COMPONENTS];  /* includes k_i x */
-    double e2kd[OWT_WAVE_MAX_COMPONENTS];       /* exp(-2 k_i d) */
-    double inv_den[OWT_WAVE_MAX_COMPONENTS];    /* 1 / (1 - exp(-2 k_i d)) */
-    double gauss_x[OWT_WAVE_MAX_GAUSS];         /* nodes on [-1, 1] */
+    double phase_rad[OWT_WAVE_MAX_COMPONENTS]; /* includes k_i x */
+    double e2kd[OWT_WAVE_MAX_COMPONENTS];      /* exp(-2 k_i d) */
+    double inv_den[OWT_WAVE_MAX_COMPONENTS];   /* 1 / (1 - exp(-2 k_i d)) */
+    double gauss_x[OWT_WAVE_MAX_GAUSS];        /* nodes on [-1, 1] */
     double gauss_w[OWT_WAVE_MAX_GAUSS];
     /* Wheeler: depth factor cosh(k_i s_g)/sinh(k_i d) at the stretched Gauss heights
      * s_g = d (1 + x_g)/2 (fixed for every eta), [g * n + i] */

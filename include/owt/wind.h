@@ -36,8 +36,8 @@ enum owt_wind_kind { OWT_WIND_STEADY = 1, OWT_WIND_HUB, OWT_WIND_GRID };
 enum owt_wind_class { OWT_WIND_CLASS_A = 0, OWT_WIND_CLASS_B, OWT_WIND_CLASS_C };
 
 struct owt_wind_turb_params {
-    double hub_speed_mps;     /* mean u at the hub */
-    double hub_height_m;      /* 170 for the IEA-22 */
+    double hub_speed_mps; /* mean u at the hub */
+    double hub_height_m;  /* 170 for the IEA-22 */
     enum owt_wind_class turb_class;
     double shear_exp;         /* power-law exponent alpha (0.14 offshore) */
     size_t ny, nz;            /* grid points (>= 2 each) */
@@ -45,12 +45,12 @@ struct owt_wind_turb_params {
     double dt_s;              /* time step of the record */
     size_t nt;                /* time samples (even; the record is periodic with nt*dt) */
     uint64_t seed;
-    double lambda1_m;         /* IEC turbulence scale parameter; <= 0: 0.7*min(z_hub, 60) = 42 m */
+    double lambda1_m; /* IEC turbulence scale parameter; <= 0: 0.7*min(z_hub, 60) = 42 m */
 };
 
 /* Defaults: class A, alpha 0.14, 15 x 15 points over 300 m x 300 m at 170 m, dt 0.1 s. */
-void owt_wind_turb_defaults(struct owt_wind_turb_params *p, double hub_speed_mps,
-                            double duration_s, uint64_t seed);
+void owt_wind_turb_defaults(struct owt_wind_turb_params *p, double hub_speed_mps, double duration_s,
+                            uint64_t seed);
 /* sigma_1 of the normal turbulence model: I_ref (0.75 V_hub + 5.6). */
 double owt_wind_sigma1_mps(enum owt_wind_class c, double hub_speed_mps);
 
@@ -89,7 +89,7 @@ void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_
                      double uvw_mps[3]);
 
 enum owt_wind_kind owt_wind_kind(const struct owt_wind *w);
-double owt_wind_hub_speed_mps(const struct owt_wind *w);  /* mean u at the hub */
+double owt_wind_hub_speed_mps(const struct owt_wind *w); /* mean u at the hub */
 double owt_wind_hub_height_m(const struct owt_wind *w);
 
 /* Grid access (full fields only; otherwise zero sizes / NULL). Layout of the velocity array:
@@ -98,8 +98,8 @@ double owt_wind_hub_height_m(const struct owt_wind *w);
 struct owt_wind_grid {
     size_t nt, ny, nz;
     double dt_s, dy_m, dz_m;
-    double y0_m, z0_m;      /* first grid point */
-    const float *vel_mps;   /* borrowed */
+    double y0_m, z0_m;    /* first grid point */
+    const float *vel_mps; /* borrowed */
 };
 int owt_wind_grid(const struct owt_wind *w, struct owt_wind_grid *g);
 

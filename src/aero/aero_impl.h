@@ -32,26 +32,27 @@ struct owt_wind;
 /* The rotor (owt/aero.h): parameters set by owt_aero_create() (bem_build.c), the state
  * carried between calls and the scratch of owt_aero_loads() (bem.c). */
 struct owt_aero {
-    size_t n;            /* elements per blade */
-    double *r_m;         /* along the coned pitch axis, from the rotor centre */
-    double *w_m;         /* quadrature weights */
+    size_t n;    /* elements per blade */
+    double *r_m; /* along the coned pitch axis, from the rotor centre */
+    double *w_m; /* quadrature weights */
     double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
     double *cos_cone, *sin_cone, *x_m; /* x_m: element offset along x (downwind) from the hub */
     /* arm_frac: chordwise arm (fraction of chord, + toward the TE) from where lift and drag
      * act to the torsion axis (the shear centre); gj_Nm2: torsional rigidity about it */
     double *arm_frac, *gj_Nm2;
-    int ac_on_axis; /* aero_centre: 1 reference_axis (AeroDyn), 0 quarter_chord */
-    double *tors_rad[AERO_NB];       /* static elastic twist per element, nose-up positive */
-    double *mom_Nmpm;           /* scratch (2n): pitching moment per length, section torque */
-    double *vx_scr;             /* scratch (2n): inflow of one blade */
-    double *cone_c_scr;         /* scratch (n): cos of the deflected local cone of one blade */
-    int torsion_passes;         /* 0: rigid blade */
-    int exact;                  /* owt_aero_set_exact: history-free solves */
-    struct aero_polar *pol; /* one blended polar per element */
+    int ac_on_axis;            /* aero_centre: 1 reference_axis (AeroDyn), 0 quarter_chord */
+    double *tors_rad[AERO_NB]; /* static elastic twist per element, nose-up positive */
+    double *mom_Nmpm;          /* scratch (2n): pitching moment per length, section torque */
+    double *vx_scr;            /* scratch (2n): inflow of one blade */
+    double *cone_c_scr;        /* scratch (n): cos of the deflected local cone of one blade */
+    int torsion_passes;        /* 0: rigid blade */
+    int exact;                 /* owt_aero_set_exact: history-free solves */
+    struct aero_polar *pol;    /* one blended polar per element */
     double *pol_pool;
     uint16_t *bucket_pool;
-    double *c_tip, *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
-    double phi_prev[AERO_NB][AERO_MAX_ELEM]; /* warm start */
+    double *c_tip,
+        *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
+    double phi_prev[AERO_NB][AERO_MAX_ELEM];   /* warm start */
     double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
     double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
     int have_prev;
@@ -60,13 +61,13 @@ struct owt_aero {
      * flow round the tower, radius at the element's height, docs/model-aero.md) */
     double cos_tilt, sin_tilt;
     int twr_shadow;
-    int defl_geom;                    /* use owt_aero_in.flap_disp_m / flap_slope_rad */
-    double hub_x_m;                   /* apex from the tower axis, + downwind */
-    double twr_z0_m, twr_dz_m;        /* uniform radius table: z0 + k dz, k < twr_n */
+    int defl_geom;             /* use owt_aero_in.flap_disp_m / flap_slope_rad */
+    double hub_x_m;            /* apex from the tower axis, + downwind */
+    double twr_z0_m, twr_dz_m; /* uniform radius table: z0 + k dz, k < twr_n */
     size_t twr_n;
     double twr_R_m[AERO_TWR_MAX];
     int tip_loss, hub_loss;
-    int bem_polar;  /* bem_model: 1 polar (AeroDyn BEM_Mod 2, the IEA-22 deck), 0 legacy (CCBlade) */
+    int bem_polar; /* bem_model: 1 polar (AeroDyn BEM_Mod 2, the IEA-22 deck), 0 legacy (CCBlade) */
     double ind_tsr_off, ind_tsr_full; /* induction weight vs tip-speed ratio (owt_aero_loads) */
     /* schedule */
     size_t ns;

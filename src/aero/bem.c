@@ -102,12 +102,12 @@ struct bem_state {
 };
 
 struct bem_ctx {
-    double vx, vy;       /* normal and tangential inflow without induction, > 0 */
-    double vx_vy;        /* vx / vy = 1 / lambda_r */
+    double vx, vy; /* normal and tangential inflow without induction, > 0 */
+    double vx_vy;  /* vx / vy = 1 / lambda_r */
     double theta_rad, sigma_p, c_tip, c_hub;
     int tip_loss, hub_loss;
-    int polar;           /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
-    double cos_cant;     /* polar: cos of the element's local cone (deflected) */
+    int polar;            /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
+    double cos_cant;      /* polar: cos of the element's local cone (deflected) */
     double k_fac, kp_fac; /* polar: k and k' of the legacy form times these */
     const struct aero_polar *pol;
     struct bem_state st; /* at the last evaluation */
@@ -127,12 +127,20 @@ static inline void sincos_q1(double phi, double *s, double *c)
 {
     int swap = phi > M_PI / 4;
     double y = swap ? (M_PI / 2 - phi) + 6.123233995736766e-17 : phi, z = y * y;
-    double sy = y + y * z * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 +
-                z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 +
-                z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-    double r = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
-               z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
-               z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+    double sy =
+        y +
+        y * z *
+            (-1.66666666666666324348e-01 +
+             z * (8.33333333332248946124e-03 +
+                  z * (-1.98412698298579493134e-04 +
+                       z * (2.75573137070700676789e-06 +
+                            z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+    double r =
+        z * (4.16666666666666019037e-02 +
+             z * (-1.38888888888741095749e-03 +
+                  z * (2.48015872894767294178e-05 +
+                       z * (-2.75573143513906633035e-07 +
+                            z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
     double hz = 0.5 * z, w = 1.0 - hz;
     double cy = w + (((1.0 - w) - hz) + z * r);
     *s = swap ? cy : sy;
@@ -148,9 +156,11 @@ static inline double exp_neg(double x)
     double kd = (x * 1.4426950408889634 + 6755399441055744.0) - 6755399441055744.0;
     double hi = x - kd * 6.93147180369123816490e-01, lo = kd * 1.90821492927058770002e-10;
     double r = hi - lo, t = r * r;
-    double c = r - t * (1.66666666666666019037e-01 + t * (-2.77777777770155933842e-03 +
-               t * (6.61375632143793436117e-05 + t * (-1.65339022054652515390e-06 +
-               t * 4.13813679705723846039e-08))));
+    double c =
+        r - t * (1.66666666666666019037e-01 +
+                 t * (-2.77777777770155933842e-03 +
+                      t * (6.61375632143793436117e-05 +
+                           t * (-1.65339022054652515390e-06 + t * 4.13813679705723846039e-08))));
     double e = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
     uint64_t bits = (uint64_t)(int64_t)(kd + 1023.0) << 52;
     double scale;
@@ -170,9 +180,15 @@ static inline double prandtl(double f)
     double x = exp_neg(-f);
     if (x < 0.1) {
         double x2 = x * x;
-        return 1.0 - (2.0 / M_PI) * x *
-               (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0 +
-                x2 * (63.0 / 2816.0 + x2 * (231.0 / 13312.0 + x2 * (143.0 / 10240.0))))))));
+        return 1.0 -
+               (2.0 / M_PI) * x *
+                   (1.0 +
+                    x2 * (1.0 / 6.0 +
+                          x2 * (3.0 / 40.0 +
+                                x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0 +
+                                                          x2 * (63.0 / 2816.0 +
+                                                                x2 * (231.0 / 13312.0 +
+                                                                      x2 * (143.0 / 10240.0))))))));
     }
     return 2.0 / M_PI * acos(x);
 }
@@ -221,7 +237,8 @@ static double bem_residual(struct bem_ctx *c, double phi)
         } else { /* AeroDyn's empirical thrust for a > a0 (no skew), H scales k' */
             const double ct1 = fmax(1.0, 1.99995 * F), den = (1.0 - BEM_A0) * (1.0 - BEM_A0);
             const double c2 = (ct1 - 4.0 * F * den) / den;
-            const double c1 = 2.0 * (2.0 * F * BEM_A0 * BEM_A0 - ct1 * BEM_A0 - 4.0 * F * BEM_A0 + 2.0 * F) / den;
+            const double c1 =
+                2.0 * (2.0 * F * BEM_A0 * BEM_A0 - ct1 * BEM_A0 - 4.0 * F * BEM_A0 + 2.0 * F) / den;
             const double c0 = ct1 * BEM_A0 * BEM_A0 / den;
             const double A = 4.0 * F * k, y1 = 2.0 * A + c1, y3 = 2.0 * (A - c2);
             double y2 = 4.0 * A * (c2 + c1 + c0) + c1 * c1 - 4.0 * c0 * c2;
@@ -415,8 +432,8 @@ static int newton_solve(struct bem_ctx *c, double x0, double *slope, double *d_o
 /* Loads per length of element i for a state: normal, tangential and the pitching moment
  * per length about the torsion axis (nose-up positive: cm about the quarter chord plus the
  * chord-normal force acting arm_frac c ahead of the axis; 0 without torsion). */
-static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy,
-                        double theta, const struct bem_state *st, double L[3])
+static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy, double theta,
+                        const struct bem_state *st, double L[3])
 {
     double wx = vx * (1.0 - st->a), wy = vy * (1.0 + st->ap);
     double q = 0.5 * a->rho_kgpm3 * (wx * wx + wy * wy);
@@ -575,7 +592,9 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     double omega = in->rotor_speed_radps;
     double thrust = 0.0, torque = 0.0;
     unsigned bad = 0;
-    struct bem_ctx c = {.tip_loss = a->tip_loss, .hub_loss = a->hub_loss, .polar = a->bem_polar,
+    struct bem_ctx c = {.tip_loss = a->tip_loss,
+                        .hub_loss = a->hub_loss,
+                        .polar = a->bem_polar,
                         .xtol = a->exact ? 0.0 : 1e-10};
     double uvw[3];
     owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m, 0.0, a->hub_height_m, uvw);
@@ -606,7 +625,8 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
             double rp = a->rplane_m[i];
             /* element: apex + (x_m + flap) n + rp er, from the tower axis (hub_x_m) */
             double xa = a->x_m[i] + (fd ? fd[i] : 0.0);
-            double px = xa * ct + rp * erx, py = rp * ery, pz = a->hub_height_m - xa * st + rp * erz;
+            double px = xa * ct + rp * erx, py = rp * ery,
+                   pz = a->hub_height_m - xa * st + rp * erz;
             owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m + px, py, pz, uvw);
             if (a->twr_shadow) {
                 /* potential flow round the tower at the element's height (undeformed tower
@@ -616,7 +636,8 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
                     size_t k = (size_t)zk;
                     if (k + 1 >= a->twr_n)
                         k = a->twr_n - 2;
-                    double f = zk - (double)k, R = a->twr_R_m[k] + f * (a->twr_R_m[k + 1] - a->twr_R_m[k]);
+                    double f = zk - (double)k,
+                           R = a->twr_R_m[k] + f * (a->twr_R_m[k + 1] - a->twr_R_m[k]);
                     double du, dv;
                     aero_tower_potential(a->hub_x_m + px, py, R, &du, &dv);
                     uvw[1] += dv * uvw[0];
@@ -732,13 +753,34 @@ double owt_aero_gen_torque_Nm(const struct owt_aero *a, double rotor_speed_radps
 
 /* ---- accessors ---------------------------------------------------------------------- */
 
-size_t owt_aero_n_elements(const struct owt_aero *a) { return a->n; }
-const double *owt_aero_element_r_m(const struct owt_aero *a) { return a->r_m; }
-const double *owt_aero_element_w_m(const struct owt_aero *a) { return a->w_m; }
-double owt_aero_tip_radius_m(const struct owt_aero *a) { return a->r_tip_m; }
-double owt_aero_hub_radius_m(const struct owt_aero *a) { return a->r_hub_m; }
-double owt_aero_hub_height_m(const struct owt_aero *a) { return a->hub_height_m; }
-const struct owt_wind *owt_aero_wind(const struct owt_aero *a) { return a->wind; }
+size_t owt_aero_n_elements(const struct owt_aero *a)
+{
+    return a->n;
+}
+const double *owt_aero_element_r_m(const struct owt_aero *a)
+{
+    return a->r_m;
+}
+const double *owt_aero_element_w_m(const struct owt_aero *a)
+{
+    return a->w_m;
+}
+double owt_aero_tip_radius_m(const struct owt_aero *a)
+{
+    return a->r_tip_m;
+}
+double owt_aero_hub_radius_m(const struct owt_aero *a)
+{
+    return a->r_hub_m;
+}
+double owt_aero_hub_height_m(const struct owt_aero *a)
+{
+    return a->hub_height_m;
+}
+const struct owt_wind *owt_aero_wind(const struct owt_aero *a)
+{
+    return a->wind;
+}
 
 void owt_aero_reset(struct owt_aero *a)
 {

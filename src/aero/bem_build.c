@@ -55,8 +55,8 @@ static int load_polar(const char *dir, const char *name, struct raw_polar *p, st
     p->cd = p->cl + n;
     p->cm = p->cd + n;
     if ((rc = owt_csv_column(t, "alpha_deg", p->alpha_rad, n, d)) ||
-        (rc = owt_csv_column(t, "cl", p->cl, n, d)) || (rc = owt_csv_column(t, "cd", p->cd, n, d)) ||
-        (rc = owt_csv_column(t, "cm", p->cm, n, d)))
+        (rc = owt_csv_column(t, "cl", p->cl, n, d)) ||
+        (rc = owt_csv_column(t, "cd", p->cd, n, d)) || (rc = owt_csv_column(t, "cm", p->cm, n, d)))
         goto out;
     for (size_t i = 0; i < n; i++) {
         p->alpha_rad[i] *= M_PI / 180.0;
@@ -74,8 +74,8 @@ out:
 
 static double raw_eval(const struct raw_polar *p, double a, double *cd, double *cm)
 {
-    struct aero_polar q = {.n = p->n, .alpha_rad = p->alpha_rad, .cl = p->cl, .cd = p->cd,
-                           .cm = p->cm};
+    struct aero_polar q = {
+        .n = p->n, .alpha_rad = p->alpha_rad, .cl = p->cl, .cd = p->cd, .cm = p->cm};
     return aero_polar_eval(&q, a, cd, cm);
 }
 
@@ -99,8 +99,8 @@ static size_t blend_count(const struct raw_polar *p0, const struct raw_polar *p1
     return n;
 }
 
-static void blend_fill(const struct raw_polar *p0, const struct raw_polar *p1, double f,
-                       double *al, double *cl, double *cd, double *cm)
+static void blend_fill(const struct raw_polar *p0, const struct raw_polar *p1, double f, double *al,
+                       double *cl, double *cd, double *cm)
 {
     size_t i = 0, j = 0, n = 0;
     while (i < p0->n || j < p1->n) {
@@ -201,10 +201,12 @@ static int load_torsion(struct owt_aero *a, const char *path, double span_m, str
         rc = owt_diag_set(d, OWT_E_CONFIG, path, 0, "need 2..%d rows", MAX_STATIONS);
         goto out;
     }
-    double k11[MAX_STATIONS], k16[MAX_STATIONS], k22[MAX_STATIONS], k26[MAX_STATIONS], ys[MAX_STATIONS];
-    if ((rc = owt_csv_column(t, "arc_length_m", s, n, d)) || (rc = owt_csv_column(t, "K66", gj, n, d)) ||
-        (rc = owt_csv_column(t, "K11", k11, n, d)) || (rc = owt_csv_column(t, "K16", k16, n, d)) ||
-        (rc = owt_csv_column(t, "K22", k22, n, d)) || (rc = owt_csv_column(t, "K26", k26, n, d)))
+    double k11[MAX_STATIONS], k16[MAX_STATIONS], k22[MAX_STATIONS], k26[MAX_STATIONS],
+        ys[MAX_STATIONS];
+    if ((rc = owt_csv_column(t, "arc_length_m", s, n, d)) ||
+        (rc = owt_csv_column(t, "K66", gj, n, d)) || (rc = owt_csv_column(t, "K11", k11, n, d)) ||
+        (rc = owt_csv_column(t, "K16", k16, n, d)) || (rc = owt_csv_column(t, "K22", k22, n, d)) ||
+        (rc = owt_csv_column(t, "K26", k26, n, d)))
         goto out;
     for (size_t i = 0; i < n; i++) {
         if (!(gj[i] > 0.0) || !(k11[i] > 0.0) || !(k22[i] > 0.0) || (i > 0 && !(s[i] > s[i - 1]))) {
@@ -307,31 +309,51 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     int prebend;
     static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
     static const char *const bem_choices[] = {"legacy", "polar", NULL};
-    if ((rc = owt_cfg_get_path(cfg, "blade_file", OWT_CFG_REQUIRED, blade_path, sizeof blade_path, d)) ||
+    if ((rc = owt_cfg_get_path(cfg, "blade_file", OWT_CFG_REQUIRED, blade_path, sizeof blade_path,
+                               d)) ||
         (rc = owt_cfg_get_path(cfg, "airfoil_dir", OWT_CFG_REQUIRED, af_dir, sizeof af_dir, d)) ||
-        (rc = owt_cfg_get_path(cfg, "schedule_file", OWT_CFG_REQUIRED, sched_path, sizeof sched_path, d)) ||
-        (rc = owt_cfg_get_path(cfg, "schedule_extend_file", OWT_CFG_OPTIONAL, ext_path, sizeof ext_path, d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_height_m", OWT_CFG_REQUIRED, 0, 1, 1000, &a->hub_height_m, d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_radius_m", OWT_CFG_REQUIRED, 0, 0.01, 100, &a->r_hub_m, d)) ||
-        (rc = owt_cfg_get_double(cfg, "tip_radius_m", OWT_CFG_REQUIRED, 0, 1, 1000, &a->r_tip_m, d)) ||
-        (rc = owt_cfg_get_double(cfg, "precone_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &precone_deg, d)) ||
+        (rc = owt_cfg_get_path(cfg, "schedule_file", OWT_CFG_REQUIRED, sched_path,
+                               sizeof sched_path, d)) ||
+        (rc = owt_cfg_get_path(cfg, "schedule_extend_file", OWT_CFG_OPTIONAL, ext_path,
+                               sizeof ext_path, d)) ||
+        (rc = owt_cfg_get_double(cfg, "hub_height_m", OWT_CFG_REQUIRED, 0, 1, 1000,
+                                 &a->hub_height_m, d)) ||
+        (rc = owt_cfg_get_double(cfg, "hub_radius_m", OWT_CFG_REQUIRED, 0, 0.01, 100, &a->r_hub_m,
+                                 d)) ||
+        (rc = owt_cfg_get_double(cfg, "tip_radius_m", OWT_CFG_REQUIRED, 0, 1, 1000, &a->r_tip_m,
+                                 d)) ||
+        (rc = owt_cfg_get_double(cfg, "precone_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &precone_deg,
+                                 d)) ||
         (rc = owt_cfg_get_bool(cfg, "prebend", OWT_CFG_OPTIONAL, 0, &prebend, d)) ||
-        (rc = owt_cfg_get_double(cfg, "air_density_kgpm3", OWT_CFG_OPTIONAL, 1.225, 0.1, 2, &a->rho_kgpm3, d)) ||
+        (rc = owt_cfg_get_double(cfg, "air_density_kgpm3", OWT_CFG_OPTIONAL, 1.225, 0.1, 2,
+                                 &a->rho_kgpm3, d)) ||
         (rc = owt_cfg_get_bool(cfg, "tip_loss", OWT_CFG_OPTIONAL, 1, &a->tip_loss, d)) ||
         (rc = owt_cfg_get_bool(cfg, "hub_loss", OWT_CFG_OPTIONAL, 1, &a->hub_loss, d)) ||
-        (rc = owt_cfg_get_double(cfg, "induction_off_tsr_ratio", OWT_CFG_OPTIONAL, 1.0, 0, 20, &a->ind_tsr_off, d)) ||
-        (rc = owt_cfg_get_double(cfg, "induction_full_tsr_ratio", OWT_CFG_OPTIONAL, 2.0, 0, 20, &a->ind_tsr_full, d)) ||
-        (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub, d)) ||
-        (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path, d)) ||
-        (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses, d)) ||
-        (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis, d)) ||
-        (rc = owt_cfg_get_enum(cfg, "bem_model", OWT_CFG_OPTIONAL, 0, bem_choices, &a->bem_polar, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9, &a->gen_rated_Nm, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_efficiency_ratio", OWT_CFG_OPTIONAL, 0.954, 0.01, 1, &a->gen_eff, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12, &a->gen_k_Nms2, d)) ||
-        (rc = owt_cfg_get_double(cfg, "shaft_tilt_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &tilt_deg, d)) ||
+        (rc = owt_cfg_get_double(cfg, "induction_off_tsr_ratio", OWT_CFG_OPTIONAL, 1.0, 0, 20,
+                                 &a->ind_tsr_off, d)) ||
+        (rc = owt_cfg_get_double(cfg, "induction_full_tsr_ratio", OWT_CFG_OPTIONAL, 2.0, 0, 20,
+                                 &a->ind_tsr_full, d)) ||
+        (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub,
+                              d)) ||
+        (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path,
+                               d)) ||
+        (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses,
+                              d)) ||
+        (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis,
+                               d)) ||
+        (rc = owt_cfg_get_enum(cfg, "bem_model", OWT_CFG_OPTIONAL, 0, bem_choices, &a->bem_polar,
+                               d)) ||
+        (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9,
+                                 &a->gen_rated_Nm, d)) ||
+        (rc = owt_cfg_get_double(cfg, "gen_efficiency_ratio", OWT_CFG_OPTIONAL, 0.954, 0.01, 1,
+                                 &a->gen_eff, d)) ||
+        (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12,
+                                 &a->gen_k_Nms2, d)) ||
+        (rc = owt_cfg_get_double(cfg, "shaft_tilt_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &tilt_deg,
+                                 d)) ||
         (rc = owt_cfg_get_bool(cfg, "tower_shadow", OWT_CFG_OPTIONAL, 0, &a->twr_shadow, d)) ||
-        (rc = owt_cfg_get_bool(cfg, "blade_deflection_geometry", OWT_CFG_OPTIONAL, 0, &a->defl_geom, d)) ||
+        (rc = owt_cfg_get_bool(cfg, "blade_deflection_geometry", OWT_CFG_OPTIONAL, 0, &a->defl_geom,
+                               d)) ||
         (rc = owt_cfg_get_double(cfg, "hub_x_m", OWT_CFG_OPTIONAL, 0, -100, 100, &a->hub_x_m, d)))
         goto fail;
     a->cos_tilt = cos(tilt_deg * M_PI / 180.0);
@@ -359,7 +381,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
             nt = AERO_TWR_MAX, a->twr_dz_m = (twr_z[twr_nz - 1] - twr_z[0]) / (double)(nt - 1);
         a->twr_n = nt;
         for (size_t k = 0; k < nt; k++)
-            a->twr_R_m[k] = 0.5 * aero_interp(twr_z, twr_d, twr_nz, a->twr_z0_m + (double)k * a->twr_dz_m);
+            a->twr_R_m[k] =
+                0.5 * aero_interp(twr_z, twr_d, twr_nz, a->twr_z0_m + (double)k * a->twr_dz_m);
     } else {
         if (owt_cfg_child(cfg, "tower_diameter_z_m"))
             owt_cfg_mark_used(owt_cfg_child(cfg, "tower_diameter_z_m"));

@@ -35,7 +35,10 @@ static void putf(unsigned char *b, float f)
     memcpy(&u, &f, 4);
     put32(b, u);
 }
-static int16_t get16(const unsigned char *b) { return (int16_t)(uint16_t)(b[0] | (b[1] << 8)); }
+static int16_t get16(const unsigned char *b)
+{
+    return (int16_t)(uint16_t)(b[0] | (b[1] << 8));
+}
 static uint32_t get32(const unsigned char *b)
 {
     return (uint32_t)b[0] | ((uint32_t)b[1] << 8) | ((uint32_t)b[2] << 16) | ((uint32_t)b[3] << 24);
@@ -140,11 +143,12 @@ int owt_wind_read_bts(const char *path, double hub_height_m_override, struct owt
     }
     uint32_t nch = get32(h + 66);
     if (id != 7 && id != 8) {
-        rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "header ID %d: not a TurbSim full field (7 or 8)", id);
+        rc = owt_diag_set(d, OWT_E_PARSE, path, 0,
+                          "header ID %d: not a TurbSim full field (7 or 8)", id);
         goto done;
     }
-    if (nz < 1 || ny < 1 || nt < 1 || nz > 10000 || ny > 10000 || ntwr > 10000 ||
-        nt > 100000000u || (uint64_t)nz * ny * nt > 400000000u) {
+    if (nz < 1 || ny < 1 || nt < 1 || nz > 10000 || ny > 10000 || ntwr > 10000 || nt > 100000000u ||
+        (uint64_t)nz * ny * nt > 400000000u) {
         rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "implausible sizes nz=%u ny=%u ntwr=%u nt=%u",
                           nz, ny, ntwr, nt);
         goto done;

@@ -28,12 +28,18 @@ int owt_pitch_params_from_cfg(const struct owt_cfg_node *n, struct owt_pitch_par
         return 0;
     double rate_deg, lo_deg, hi_deg;
     int rc;
-    if ((rc = owt_cfg_get_double(n, "natural_freq_Hz", OWT_CFG_OPTIONAL, p->natural_freq_Hz, 1e-3, 100, &p->natural_freq_Hz, d)) ||
-        (rc = owt_cfg_get_double(n, "damping_ratio", OWT_CFG_OPTIONAL, p->damping_ratio, 0, 10, &p->damping_ratio, d)) ||
-        (rc = owt_cfg_get_double(n, "rate_max_degps", OWT_CFG_OPTIONAL, 2.0, 1e-3, 100, &rate_deg, d)) ||
-        (rc = owt_cfg_get_double(n, "pos_min_deg", OWT_CFG_OPTIONAL, p->pos_min_rad / DEG, -90, 90, &lo_deg, d)) ||
-        (rc = owt_cfg_get_double(n, "pos_max_deg", OWT_CFG_OPTIONAL, p->pos_max_rad / DEG, -90, 95, &hi_deg, d)) ||
-        (rc = owt_cfg_get_double(n, "substep_max_s", OWT_CFG_OPTIONAL, p->substep_max_s, 1e-6, 1, &p->substep_max_s, d)))
+    if ((rc = owt_cfg_get_double(n, "natural_freq_Hz", OWT_CFG_OPTIONAL, p->natural_freq_Hz, 1e-3,
+                                 100, &p->natural_freq_Hz, d)) ||
+        (rc = owt_cfg_get_double(n, "damping_ratio", OWT_CFG_OPTIONAL, p->damping_ratio, 0, 10,
+                                 &p->damping_ratio, d)) ||
+        (rc = owt_cfg_get_double(n, "rate_max_degps", OWT_CFG_OPTIONAL, 2.0, 1e-3, 100, &rate_deg,
+                                 d)) ||
+        (rc = owt_cfg_get_double(n, "pos_min_deg", OWT_CFG_OPTIONAL, p->pos_min_rad / DEG, -90, 90,
+                                 &lo_deg, d)) ||
+        (rc = owt_cfg_get_double(n, "pos_max_deg", OWT_CFG_OPTIONAL, p->pos_max_rad / DEG, -90, 95,
+                                 &hi_deg, d)) ||
+        (rc = owt_cfg_get_double(n, "substep_max_s", OWT_CFG_OPTIONAL, p->substep_max_s, 1e-6, 1,
+                                 &p->substep_max_s, d)))
         return rc;
     if (!(hi_deg > lo_deg))
         return owt_cfg_error(n, d, "pos_max_deg must exceed pos_min_deg");
@@ -43,7 +49,10 @@ int owt_pitch_params_from_cfg(const struct owt_cfg_node *n, struct owt_pitch_par
     return 0;
 }
 
-static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : x > hi ? hi : x;
+}
 
 int owt_pitch_init(struct owt_pitch *s, const struct owt_pitch_params *p, double pitch0_rad)
 {
@@ -76,7 +85,8 @@ int owt_pitch_command_collective(struct owt_pitch *s, double cmd_rad)
     return owt_pitch_command(s, c);
 }
 
-static void deriv(double wn, double zeta, double cmd, double th, double om, double *dth, double *dom)
+static void deriv(double wn, double zeta, double cmd, double th, double om, double *dth,
+                  double *dom)
 {
     *dth = om;
     *dom = wn * wn * (cmd - th) - 2.0 * zeta * wn * om;

@@ -3,7 +3,10 @@
  * generator so that fields are bit-identical across C libraries (rand() is not). */
 #include "aero_impl.h"
 
-static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+static uint64_t rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
 
 static uint64_t splitmix64(uint64_t *x)
 {
@@ -34,4 +37,7 @@ uint64_t aero_rng_next(struct aero_rng *r)
     return res;
 }
 
-double aero_rng_uniform(struct aero_rng *r) { return (double)(aero_rng_next(r) >> 11) * 0x1.0p-53; }
+double aero_rng_uniform(struct aero_rng *r)
+{
+    return (double)(aero_rng_next(r) >> 11) * 0x1.0p-53;
+}

@@ -33,8 +33,8 @@ double owt_wind_iec_coherence(double f_Hz, double dist_m, double hub_speed_mps, 
     return exp(-12.0 * sqrt(a * a + b * b));
 }
 
-void owt_wind_turb_defaults(struct owt_wind_turb_params *p, double hub_speed_mps,
-                            double duration_s, uint64_t seed)
+void owt_wind_turb_defaults(struct owt_wind_turb_params *p, double hub_speed_mps, double duration_s,
+                            uint64_t seed)
 {
     memset(p, 0, sizeof *p);
     p->hub_speed_mps = hub_speed_mps;
@@ -50,8 +50,8 @@ void owt_wind_turb_defaults(struct owt_wind_turb_params *p, double hub_speed_mps
     p->lambda1_m = 0.0;
 }
 
-static struct owt_wind *wind_new(enum owt_wind_kind kind, double hub_speed_mps,
-                                 double hub_height_m, double shear_exp)
+static struct owt_wind *wind_new(enum owt_wind_kind kind, double hub_speed_mps, double hub_height_m,
+                                 double shear_exp)
 {
     struct owt_wind *w = calloc(1, sizeof *w);
     if (!w)
@@ -131,9 +131,18 @@ void owt_wind_free(struct owt_wind **pw)
     *pw = NULL;
 }
 
-enum owt_wind_kind owt_wind_kind(const struct owt_wind *w) { return w->kind; }
-double owt_wind_hub_speed_mps(const struct owt_wind *w) { return w->hub_speed_mps; }
-double owt_wind_hub_height_m(const struct owt_wind *w) { return w->hub_height_m; }
+enum owt_wind_kind owt_wind_kind(const struct owt_wind *w)
+{
+    return w->kind;
+}
+double owt_wind_hub_speed_mps(const struct owt_wind *w)
+{
+    return w->hub_speed_mps;
+}
+double owt_wind_hub_height_m(const struct owt_wind *w)
+{
+    return w->hub_height_m;
+}
 
 int owt_wind_grid(const struct owt_wind *w, struct owt_wind_grid *g)
 {
@@ -221,7 +230,7 @@ void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_
     size_t iy1 = w->ny > 1 ? iy + 1 : iy, iz1 = w->nz > 1 ? iz + 1 : iz;
     const float *v = w->vel_mps;
     size_t ny = w->ny, nz = w->nz;
-#define IDX(it, jz, jy) ((((it) * nz + (jz)) * ny + (jy)) * 3)
+#define IDX(it, jz, jy) ((((it)*nz + (jz)) * ny + (jy)) * 3)
     for (int k = 0; k < 3; k++) {
         double c00 = (1 - fy) * v[IDX(i0, iz, iy) + k] + fy * v[IDX(i0, iz, iy1) + k];
         double c01 = (1 - fy) * v[IDX(i0, iz1, iy) + k] + fy * v[IDX(i0, iz1, iy1) + k];
@@ -264,10 +273,11 @@ int owt_wind_create(const struct owt_cfg_node *cfg, struct owt_wind **out, struc
 {
     static const char *const kinds[] = {"steady", "hub", "turbulent", "bts", NULL};
     static const char *const classes[] = {"A", "B", "C", NULL};
-    static const char *const known[] = {"kind", "hub_speed_mps", "hub_height_m", "shear_exp",
-                                        "hub_file", "bts_file", "turb_class", "turb_seed",
-                                        "duration_s", "dt_s", "grid_points_count",
-                                        "grid_width_m", "grid_height_m", "lambda1_m", NULL};
+    static const char *const known[] = {"kind",          "hub_speed_mps",     "hub_height_m",
+                                        "shear_exp",     "hub_file",          "bts_file",
+                                        "turb_class",    "turb_seed",         "duration_s",
+                                        "dt_s",          "grid_points_count", "grid_width_m",
+                                        "grid_height_m", "lambda1_m",         NULL};
     *out = NULL;
     int kind, rc;
     double u, zh, alpha;
@@ -317,7 +327,8 @@ int owt_wind_create(const struct owt_cfg_node *cfg, struct owt_wind **out, struc
     owt_wind_turb_defaults(&p, u, dur, (uint64_t)seed);
     if ((rc = owt_cfg_get_int(cfg, "grid_points_count", OWT_CFG_OPTIONAL, 15, 2, 64, &npts, d)) ||
         (rc = owt_cfg_get_double(cfg, "grid_width_m", OWT_CFG_OPTIONAL, 300, 1, 2000, &width, d)) ||
-        (rc = owt_cfg_get_double(cfg, "grid_height_m", OWT_CFG_OPTIONAL, 300, 1, 2000, &height, d)) ||
+        (rc = owt_cfg_get_double(cfg, "grid_height_m", OWT_CFG_OPTIONAL, 300, 1, 2000, &height,
+                                 d)) ||
         (rc = owt_cfg_get_double(cfg, "dt_s", OWT_CFG_OPTIONAL, 0.1, 1e-3, 10, &dt, d)) ||
         (rc = owt_cfg_get_double(cfg, "lambda1_m", OWT_CFG_OPTIONAL, 0, 0, 1000, &lambda1, d)))
         return rc;

@@ -27,10 +27,9 @@ int owt_wind_generate(const struct owt_wind_turb_params *p, struct owt_wind **ou
 {
     *out = NULL;
     if (!(p->hub_speed_mps > 0.0) || !(p->hub_height_m > 0.0) || p->ny < 2 || p->nz < 2 ||
-        p->ny * p->nz > 4096 || !(p->width_m > 0.0) || !(p->height_m > 0.0) ||
-        !(p->dt_s > 0.0) || p->nt < 4 || (p->nt & 1u) || !isfinite(p->shear_exp) ||
-        (int)p->turb_class < 0 || (int)p->turb_class > 2 ||
-        !(p->hub_height_m - 0.5 * p->height_m > 0.0))
+        p->ny * p->nz > 4096 || !(p->width_m > 0.0) || !(p->height_m > 0.0) || !(p->dt_s > 0.0) ||
+        p->nt < 4 || (p->nt & 1u) || !isfinite(p->shear_exp) || (int)p->turb_class < 0 ||
+        (int)p->turb_class > 2 || !(p->hub_height_m - 0.5 * p->height_m > 0.0))
         return OWT_E_RANGE;
     const size_t ny = p->ny, nz = p->nz, np = ny * nz, nt = p->nt, nf = nt / 2 + 1;
     const double V = p->hub_speed_mps;
@@ -120,8 +119,8 @@ int owt_wind_generate(const struct owt_wind_turb_params *p, struct owt_wind **ou
             for (size_t b = 0; b < np; b++)
                 for (size_t a = b; a < np; a++)
                     cm[b * np + a] = exp(-c * rr[a * np + b]);
-            lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', (lapack_int)np, cm,
-                                             (lapack_int)np);
+            lapack_int info =
+                LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', (lapack_int)np, cm, (lapack_int)np);
             if (info != 0) {
                 rc = OWT_E_LINALG;
                 goto done;

@@ -13,23 +13,43 @@
 #define EXPR_MAX_WINDOW 10000000u
 
 enum op {
-    OP_NUM, OP_SLOT, OP_NEG, OP_NOT, OP_ADD, OP_SUB, OP_MUL, OP_DIV,
-    OP_LT, OP_LE, OP_GT, OP_GE, OP_EQ, OP_NE, OP_AND, OP_OR,
-    OP_ABS, OP_MIN, OP_MAX, OP_MEAN, OP_STD, OP_RMS, OP_RATE,
+    OP_NUM,
+    OP_SLOT,
+    OP_NEG,
+    OP_NOT,
+    OP_ADD,
+    OP_SUB,
+    OP_MUL,
+    OP_DIV,
+    OP_LT,
+    OP_LE,
+    OP_GT,
+    OP_GE,
+    OP_EQ,
+    OP_NE,
+    OP_AND,
+    OP_OR,
+    OP_ABS,
+    OP_MIN,
+    OP_MAX,
+    OP_MEAN,
+    OP_STD,
+    OP_RMS,
+    OP_RATE,
 };
 
 struct node {
     int op;
-    int a, b;           /* operand node indices, -1 none */
-    double num;         /* OP_NUM */
-    size_t slot;        /* OP_SLOT */
+    int a, b;    /* operand node indices, -1 none */
+    double num;  /* OP_NUM */
+    size_t slot; /* OP_SLOT */
     /* aggregates */
-    size_t win;         /* 0: since reset; else ring length (steps) */
-    double *ring;       /* win (+1 for rate) values */
+    size_t win;   /* 0: since reset; else ring length (steps) */
+    double *ring; /* win (+1 for rate) values */
     size_t head, fill;
     uint64_t n;
     double mean, m2, lo, hi, sumsq, prev;
-    double last;        /* the value of the last evaluation */
+    double last; /* the value of the last evaluation */
 };
 
 struct owt_expr {
@@ -80,12 +100,35 @@ static int add_node(struct parser *ps, int op, int a, int b)
     return ps->e->n++;
 }
 
-static const struct { const char *name; double k; } units[] = {
-    {"deg/s", M_PI / 180.0}, {"rad/s", 1.0}, {"m/s^2", 1.0}, {"m/s2", 1.0}, {"m/s", 1.0},
-    {"kN*m", 1e3}, {"MN*m", 1e6}, {"N*m", 1.0}, {"kNm", 1e3}, {"MNm", 1e6}, {"Nm", 1.0},
-    {"deg", M_PI / 180.0}, {"rad", 1.0}, {"rpm", 2.0 * M_PI / 60.0}, {"ms", 1e-3}, {"s", 1.0},
-    {"mm", 1e-3}, {"m", 1.0}, {"kN", 1e3}, {"MN", 1e6}, {"N", 1.0}, {"kW", 1e3}, {"MW", 1e6},
-    {"W", 1.0}, {"%", 0.01},
+static const struct {
+    const char *name;
+    double k;
+} units[] = {
+    {"deg/s", M_PI / 180.0},
+    {"rad/s", 1.0},
+    {"m/s^2", 1.0},
+    {"m/s2", 1.0},
+    {"m/s", 1.0},
+    {"kN*m", 1e3},
+    {"MN*m", 1e6},
+    {"N*m", 1.0},
+    {"kNm", 1e3},
+    {"MNm", 1e6},
+    {"Nm", 1.0},
+    {"deg", M_PI / 180.0},
+    {"rad", 1.0},
+    {"rpm", 2.0 * M_PI / 60.0},
+    {"ms", 1e-3},
+    {"s", 1.0},
+    {"mm", 1e-3},
+    {"m", 1.0},
+    {"kN", 1e3},
+    {"MN", 1e6},
+    {"N", 1.0},
+    {"kW", 1e3},
+    {"MW", 1e6},
+    {"W", 1.0},
+    {"%", 0.01},
 };
 
 int owt_expr_unit(const char *unit, size_t len, double *k)
@@ -98,8 +141,14 @@ int owt_expr_unit(const char *unit, size_t len, double *k)
     return OWT_E_NOTFOUND;
 }
 
-static int is_name0(int c) { return isalpha((unsigned char)c) || c == '_'; }
-static int is_name(int c) { return isalnum((unsigned char)c) || c == '_' || c == '.' || c == '[' || c == ']'; }
+static int is_name0(int c)
+{
+    return isalpha((unsigned char)c) || c == '_';
+}
+static int is_name(int c)
+{
+    return isalnum((unsigned char)c) || c == '_' || c == '.' || c == '[' || c == ']';
+}
 
 /* The longest unit of the table at p that is not followed by a name character. */
 static size_t match_unit(const char *p, double *k)
@@ -129,8 +178,11 @@ static int keyword(struct parser *ps, const char *kw)
 
 static int parse_call(struct parser *ps, const char *name, size_t len, const char *at)
 {
-    static const struct { const char *name; int op; } fn[] = {
-        {"abs", OP_ABS}, {"min", OP_MIN}, {"max", OP_MAX}, {"mean", OP_MEAN},
+    static const struct {
+        const char *name;
+        int op;
+    } fn[] = {
+        {"abs", OP_ABS}, {"min", OP_MIN}, {"max", OP_MAX},   {"mean", OP_MEAN},
         {"std", OP_STD}, {"rms", OP_RMS}, {"rate", OP_RATE},
     };
     int op = -1;
@@ -154,7 +206,8 @@ static int parse_call(struct parser *ps, const char *name, size_t len, const cha
         char *end;
         win_s = strtod(ps->p, &end);
         if (end == ps->p || !(win_s > 0) || !isfinite(win_s))
-            return fail(ps, OWT_E_PARSE, wat, "want a window length in seconds (a positive number)");
+            return fail(ps, OWT_E_PARSE, wat,
+                        "want a window length in seconds (a positive number)");
         ps->p = end;
         skip(ps);
         double k = 1;
@@ -312,12 +365,18 @@ static int parse_cmp(struct parser *ps)
     skip(ps);
     int op = -1;
     const char *p = ps->p;
-    if (p[0] == '<' && p[1] == '=') op = OP_LE, ps->p += 2;
-    else if (p[0] == '>' && p[1] == '=') op = OP_GE, ps->p += 2;
-    else if (p[0] == '=' && p[1] == '=') op = OP_EQ, ps->p += 2;
-    else if (p[0] == '!' && p[1] == '=') op = OP_NE, ps->p += 2;
-    else if (p[0] == '<') op = OP_LT, ps->p += 1;
-    else if (p[0] == '>') op = OP_GT, ps->p += 1;
+    if (p[0] == '<' && p[1] == '=')
+        op = OP_LE, ps->p += 2;
+    else if (p[0] == '>' && p[1] == '=')
+        op = OP_GE, ps->p += 2;
+    else if (p[0] == '=' && p[1] == '=')
+        op = OP_EQ, ps->p += 2;
+    else if (p[0] == '!' && p[1] == '=')
+        op = OP_NE, ps->p += 2;
+    else if (p[0] == '<')
+        op = OP_LT, ps->p += 1;
+    else if (p[0] == '>')
+        op = OP_GT, ps->p += 1;
     if (op < 0)
         return a;
     int b = parse_sum(ps);
@@ -407,8 +466,15 @@ int owt_expr_parse(const char *text, const char *file, int line, int col0, doubl
     if (!e)
         return OWT_E_NOMEM;
     e->dt_s = dt_s;
-    struct parser ps = {.s = text, .p = text, .file = file ? file : "", .line = line,
-                        .col0 = col0, .dt_s = dt_s, .resolve = resolve, .ctx = ctx, .e = e,
+    struct parser ps = {.s = text,
+                        .p = text,
+                        .file = file ? file : "",
+                        .line = line,
+                        .col0 = col0,
+                        .dt_s = dt_s,
+                        .resolve = resolve,
+                        .ctx = ctx,
+                        .e = e,
                         .d = d};
     int root = parse_or(&ps);
     if (root >= 0) {
@@ -450,10 +516,14 @@ static double agg_ring(const struct node *n)
     }
     double m = sum / (double)n->fill;
     switch (n->op) {
-    case OP_MIN: return lo;
-    case OP_MAX: return hi;
-    case OP_MEAN: return m;
-    case OP_RMS: return sqrt(sq / (double)n->fill);
+    case OP_MIN:
+        return lo;
+    case OP_MAX:
+        return hi;
+    case OP_MEAN:
+        return m;
+    case OP_RMS:
+        return sqrt(sq / (double)n->fill);
     default: {
         /* about the first value, so that equal values give exactly 0 */
         double x0 = n->ring[0], sd = 0, ss = 0;
@@ -483,23 +553,40 @@ static double ev1(struct owt_expr *e, int i, const double *slots)
     double a = n->a >= 0 ? ev(e, n->a, slots) : 0;
     double b = n->b >= 0 ? ev(e, n->b, slots) : 0; /* both sides: aggregates see every step */
     switch (n->op) {
-    case OP_NUM: return n->num;
-    case OP_SLOT: return slots[n->slot];
-    case OP_NEG: return -a;
-    case OP_NOT: return a == 0 ? 1 : 0;
-    case OP_ADD: return a + b;
-    case OP_SUB: return a - b;
-    case OP_MUL: return a * b;
-    case OP_DIV: return a / b;
-    case OP_LT: return a < b;
-    case OP_LE: return a <= b;
-    case OP_GT: return a > b;
-    case OP_GE: return a >= b;
-    case OP_EQ: return a == b;
-    case OP_NE: return !(a == b) && !isnan(a) && !isnan(b);
-    case OP_AND: return a != 0 && b != 0 && !isnan(a) && !isnan(b);
-    case OP_OR: return (a != 0 && !isnan(a)) || (b != 0 && !isnan(b));
-    case OP_ABS: return fabs(a);
+    case OP_NUM:
+        return n->num;
+    case OP_SLOT:
+        return slots[n->slot];
+    case OP_NEG:
+        return -a;
+    case OP_NOT:
+        return a == 0 ? 1 : 0;
+    case OP_ADD:
+        return a + b;
+    case OP_SUB:
+        return a - b;
+    case OP_MUL:
+        return a * b;
+    case OP_DIV:
+        return a / b;
+    case OP_LT:
+        return a < b;
+    case OP_LE:
+        return a <= b;
+    case OP_GT:
+        return a > b;
+    case OP_GE:
+        return a >= b;
+    case OP_EQ:
+        return a == b;
+    case OP_NE:
+        return !(a == b) && !isnan(a) && !isnan(b);
+    case OP_AND:
+        return a != 0 && b != 0 && !isnan(a) && !isnan(b);
+    case OP_OR:
+        return (a != 0 && !isnan(a)) || (b != 0 && !isnan(b));
+    case OP_ABS:
+        return fabs(a);
     case OP_RATE: {
         /* ring holds the last win+1 values */
         size_t len = n->win + 1;
@@ -508,11 +595,12 @@ static double ev1(struct owt_expr *e, int i, const double *slots)
         if (n->fill < len)
             n->fill++;
         if (n->fill < len)
-            return 0; /* not yet a full window: no rate */
+            return 0;                  /* not yet a full window: no rate */
         double old = n->ring[n->head]; /* the oldest, win steps before */
         return (a - old) / ((double)n->win * e->dt_s);
     }
-    default: break;
+    default:
+        break;
     }
     /* min, max, mean, std, rms */
     if (n->win) {
@@ -530,11 +618,16 @@ static double ev1(struct owt_expr *e, int i, const double *slots)
     n->lo = a < n->lo ? a : n->lo;
     n->hi = a > n->hi ? a : n->hi;
     switch (n->op) {
-    case OP_MIN: return n->lo;
-    case OP_MAX: return n->hi;
-    case OP_MEAN: return n->mean;
-    case OP_RMS: return sqrt(n->sumsq / (double)n->n);
-    default: return sqrt((n->m2 > 0 ? n->m2 : 0) / (double)n->n);
+    case OP_MIN:
+        return n->lo;
+    case OP_MAX:
+        return n->hi;
+    case OP_MEAN:
+        return n->mean;
+    case OP_RMS:
+        return sqrt(n->sumsq / (double)n->n);
+    default:
+        return sqrt((n->m2 > 0 ? n->m2 : 0) / (double)n->n);
     }
 }
 

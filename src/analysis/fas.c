@@ -12,10 +12,10 @@
 
 struct owt_fas {
     size_t n;
-    double *in;           /* fftw_malloc'd, n */
-    fftw_complex *out;    /* fftw_malloc'd, n/2+1 */
-    double *hann;         /* n window weights */
-    double hann_sum;      /* sum of the weights (coherent gain x n) */
+    double *in;        /* fftw_malloc'd, n */
+    fftw_complex *out; /* fftw_malloc'd, n/2+1 */
+    double *hann;      /* n window weights */
+    double hann_sum;   /* sum of the weights (coherent gain x n) */
     fftw_plan plan;
 };
 
@@ -69,8 +69,14 @@ void owt_fas_free(struct owt_fas **pp)
     *pp = NULL;
 }
 
-size_t owt_fas_len(const struct owt_fas *p) { return p ? p->n : 0; }
-size_t owt_fas_bins(const struct owt_fas *p) { return p ? p->n / 2 + 1 : 0; }
+size_t owt_fas_len(const struct owt_fas *p)
+{
+    return p ? p->n : 0;
+}
+size_t owt_fas_bins(const struct owt_fas *p)
+{
+    return p ? p->n / 2 + 1 : 0;
+}
 
 int owt_fas_compute(struct owt_fas *p, const double *x, double dt_s,
                     const struct owt_fas_opts *opts, double *amp, double *freq_Hz)
@@ -105,8 +111,8 @@ int owt_fas_compute(struct owt_fas *p, const double *x, double dt_s,
     return 0;
 }
 
-int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_Hz,
-                     double f_hi_Hz, int interp, struct owt_peak *out)
+int owt_fas_dominant(const double *amp, size_t nbins, double df_Hz, double f_lo_Hz, double f_hi_Hz,
+                     int interp, struct owt_peak *out)
 {
     if (!amp || !out || nbins < 2 || !(df_Hz > 0.0) || !isfinite(df_Hz))
         return OWT_E_RANGE;

@@ -49,10 +49,12 @@ int owt_rf_turning_points(const double *x, size_t n, size_t *tp_idx, size_t *n_t
     return 0;
 }
 
-size_t owt_rainflow_max_cycles(size_t n) { return n > 1 ? n - 1 : 0; }
+size_t owt_rainflow_max_cycles(size_t n)
+{
+    return n > 1 ? n - 1 : 0;
+}
 
-static void rf_emit(const double *x, size_t ia, size_t ib, double count,
-                    struct owt_rf_cycle *c)
+static void rf_emit(const double *x, size_t ia, size_t ib, double count, struct owt_rf_cycle *c)
 {
     c->range = fabs(x[ib] - x[ia]);
     c->mean = 0.5 * (x[ia] + x[ib]);
@@ -61,8 +63,8 @@ static void rf_emit(const double *x, size_t ia, size_t ib, double count,
     c->i_to = ib;
 }
 
-int owt_rainflow_count(const double *x, size_t n, struct owt_rf_cycle *cycles,
-                       size_t max_cycles, size_t *n_cycles)
+int owt_rainflow_count(const double *x, size_t n, struct owt_rf_cycle *cycles, size_t max_cycles,
+                       size_t *n_cycles)
 {
     if (!x || !n_cycles || (!cycles && max_cycles))
         return OWT_E_RANGE;
@@ -146,7 +148,10 @@ int owt_rainflow_histogram(const struct owt_rf_cycle *cycles, size_t n_cycles, d
     return 0;
 }
 
-double owt_del_neq_1hz(double duration_s) { return duration_s; }
+double owt_del_neq_1hz(double duration_s)
+{
+    return duration_s;
+}
 
 int owt_del_cycles(const struct owt_rf_cycle *cycles, size_t n_cycles, double m, double n_eq,
                    double *del)

@@ -30,7 +30,7 @@ struct dec {
     const struct owt_dbc *db;
     enum mode mode;
     int raw, lenient;
-    const char *name;      /* input name for messages */
+    const char *name; /* input name for messages */
     size_t n_bad;
     /* --wide */
     size_t n_cols;
@@ -67,8 +67,6 @@ static void print_value(FILE *f, const struct owt_dbc_signal *s, uint64_t raw)
     if (s->unit[0])
         fprintf(f, " %s", s->unit);
 }
-
-
 
 static void csv_field(const char *s)
 {
@@ -160,8 +158,8 @@ static size_t col_index(const struct dec *c, const struct owt_dbc_signal *s)
 static void decode_frame(struct dec *c, const struct owt_canlog_rec *r, int has_time,
                          const char *line, size_t n, int classic_overlong)
 {
-    const struct owt_dbc_message *m = (r->f.id & (FRAME_ERR | FRAME_RTR)) ? NULL
-                                                                           : owt_dbc_find_id(c->db, r->f.id);
+    const struct owt_dbc_message *m =
+        (r->f.id & (FRAME_ERR | FRAME_RTR)) ? NULL : owt_dbc_find_id(c->db, r->f.id);
     if (c->mode == MODE_TEXT)
         fwrite(line, 1, n, stdout);
     if (!m) {
@@ -296,7 +294,8 @@ int cmd_dbc_decode(int argc, char **argv)
         }
     }
     if (!dbc) {
-        fprintf(stderr, "owt-hil dbc decode: usage: dbc decode DBC [LOG|-] [--csv|--wide] [--raw] [--lenient]\n");
+        fprintf(stderr, "owt-hil dbc decode: usage: dbc decode DBC [LOG|-] [--csv|--wide] [--raw] "
+                        "[--lenient]\n");
         return 2;
     }
     struct owt_dbc *db = NULL;
@@ -381,7 +380,8 @@ int cmd_dbc_decode(int argc, char **argv)
                 k = owt_candump_console_parse_line(buf, n, &r, why2, sizeof why2);
                 if (k < 0)
                     snprintf(why, sizeof why, "%s", why2);
-                has_time = k == 1 && strchr(buf, '(') != NULL && strchr(buf, '(') < strchr(buf, ')');
+                has_time =
+                    k == 1 && strchr(buf, '(') != NULL && strchr(buf, '(') < strchr(buf, ')');
             }
         }
         if (k < 0) {

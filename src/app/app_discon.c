@@ -46,8 +46,8 @@ int app_discon_parse(struct app_discon_opts *o, int argc, char **argv, int *i)
         o->individual_pitch = 0;
         return 1;
     }
-    const char *const with_value[] = {"--discon", "--discon-infile", "--discon-dt", "--dbc", "--map",
-                                      "--discon-log"};
+    const char *const with_value[] = {"--discon", "--discon-infile", "--discon-dt",
+                                      "--dbc",    "--map",           "--discon-log"};
     int which = -1;
     for (int k = 0; k < 6; k++)
         if (!strcmp(a, with_value[k]))
@@ -60,15 +60,25 @@ int app_discon_parse(struct app_discon_opts *o, int argc, char **argv, int *i)
     }
     const char *v = argv[++*i];
     switch (which) {
-    case 0: o->lib = v; break;
-    case 1: o->infile = v; break;
+    case 0:
+        o->lib = v;
+        break;
+    case 1:
+        o->infile = v;
+        break;
     case 2:
         if (app_parse_num(o->prog, a, v, APP_MIN_DT_S, APP_MAX_DT_S, "s", &o->dt_s))
             return -1;
         break;
-    case 3: o->dbc = v; break;
-    case 4: o->map = v; break;
-    case 5: o->log = v; break;
+    case 3:
+        o->dbc = v;
+        break;
+    case 4:
+        o->map = v;
+        break;
+    case 5:
+        o->log = v;
+        break;
     }
     return 1;
 }
@@ -138,8 +148,11 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
         goto fail;
     }
     owt_sim_plant(sim, &a->plant);
-    struct owt_emu_setup es = {.dbc = a->dbc, .busmap = owt_cfg_root(a->map), .bus = a->emu_bus,
-                               .plant = &a->plant, .params = ep};
+    struct owt_emu_setup es = {.dbc = a->dbc,
+                               .busmap = owt_cfg_root(a->map),
+                               .bus = a->emu_bus,
+                               .plant = &a->plant,
+                               .params = ep};
     if ((rc = owt_emu_create(&es, &a->emu, &d))) {
         diag_fail(prog, "mapping", rc, &d);
         goto fail;
@@ -150,8 +163,9 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
         goto fail;
     }
     if (owt_discon_link_n_required(a->link) == 0) {
-        fprintf(stderr, "%s: the mapping sends none of the controller's inputs every step (%.6g s)\n",
-                prog, dt);
+        fprintf(stderr,
+                "%s: the mapping sends none of the controller's inputs every step (%.6g s)\n", prog,
+                dt);
         goto fail;
     }
     owt_discon_params_default(&a->hp);
@@ -162,7 +176,8 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
         goto fail;
     }
     if (o->log) {
-        if ((rc = owt_out_open(&a->log_out, o->log, OWT_OUT_DIRECT | (o->force ? OWT_OUT_FORCE : 0), &d))) {
+        if ((rc = owt_out_open(&a->log_out, o->log, OWT_OUT_DIRECT | (o->force ? OWT_OUT_FORCE : 0),
+                               &d))) {
             char buf[1200];
             fprintf(stderr, "%s: --discon-log: %s\n", prog, owt_diag_format(&d, buf, sizeof buf));
             goto fail;
@@ -281,8 +296,9 @@ void app_discon_close(struct app_discon **ap, int quiet)
     }
     if (!quiet && a->emu) {
         const struct owt_emu_counters *c = owt_emu_counters(a->emu);
-        fprintf(stderr, "%s: discon: %llu controller calls every %llu plant steps, %llu warnings%s; "
-                        "emulator %llu steps, %llu commands applied, %llu clamped\n",
+        fprintf(stderr,
+                "%s: discon: %llu controller calls every %llu plant steps, %llu warnings%s; "
+                "emulator %llu steps, %llu commands applied, %llu clamped\n",
                 a->o.prog, (unsigned long long)owt_discon_calls(a->host), a->every, a->warnings,
                 a->failed ? ", failed" : "", (unsigned long long)c->steps,
                 (unsigned long long)c->cmd_applied, (unsigned long long)c->rx_range_clamped);

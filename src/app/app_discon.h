@@ -11,13 +11,13 @@
 struct owt_sim;
 
 struct app_discon_opts {
-    const char *lib, *infile;   /* --discon, --discon-infile */
-    const char *dbc, *map;      /* NULL: can/owt.dbc, config/busmap_discon.yaml */
-    double dt_s;                /* controller period; <= 0: the plant step */
-    int individual_pitch;       /* record 28 */
-    const char *log;            /* --discon-log: frames received (R) and sent (T) */
-    int force;                  /* replace an existing --discon-log */
-    const char *prog;           /* for messages */
+    const char *lib, *infile; /* --discon, --discon-infile */
+    const char *dbc, *map;    /* NULL: can/owt.dbc, config/busmap_discon.yaml */
+    double dt_s;              /* controller period; <= 0: the plant step */
+    int individual_pitch;     /* record 28 */
+    const char *log;          /* --discon-log: frames received (R) and sent (T) */
+    int force;                /* replace an existing --discon-log */
+    const char *prog;         /* for messages */
 };
 
 struct app_discon;

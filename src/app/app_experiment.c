@@ -154,8 +154,8 @@ static int is_path_key(const char *k)
     return 0;
 }
 
-int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET],
-                            size_t n, struct owt_diag *d)
+int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET], size_t n,
+                            struct owt_diag *d)
 {
     FILE *in = fopen(src, "r");
     if (!in)
@@ -248,7 +248,8 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
         struct owt_cfg *bc = NULL;
         rc = owt_cfg_load(s->bus_config, &bc, d);
         if (!rc)
-            rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, s->dbc, sizeof s->dbc, d);
+            rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, s->dbc, sizeof s->dbc,
+                                  d);
         if (!rc)
             rc = owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, s->busmap,
                                   sizeof s->busmap, d);
@@ -330,10 +331,11 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
     if (!rc && s->compare_dim < 0)
         rc = owt_cfg_error(owt_cfg_child(e, "compare"), d, "compare: no dimension '%s'", compare);
     if (!rc && s->baseline_opt < 0)
-        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d, "baseline: dimension '%s' has no option '%s'",
-                           compare, baseline);
+        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d,
+                           "baseline: dimension '%s' has no option '%s'", compare, baseline);
     if (!rc && !s->dim[s->compare_dim].opt[s->baseline_opt].quick)
-        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d, "the baseline option must be part of --quick");
+        rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d,
+                           "the baseline option must be part of --quick");
     if (!rc)
         rc = owt_cfg_check_unused(cfg, d);
 out:
@@ -366,7 +368,8 @@ size_t exp_expand(const struct exp_spec *s, int quick, struct exp_case *out, siz
                     c->discon = o->discon;
                     c->discon_infile = o->discon_infile;
                 }
-                int w = snprintf(c->label + len, sizeof c->label - len, "%s%s", k ? "-" : "", o->name);
+                int w =
+                    snprintf(c->label + len, sizeof c->label - len, "%s%s", k ? "-" : "", o->name);
                 if (w > 0 && (size_t)w < sizeof c->label - len)
                     len += (size_t)w;
             }
@@ -522,14 +525,15 @@ int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_c
         fprintf(f, "%s", c[i].label);
         for (size_t k = 0; k < s->n_dim; k++)
             fprintf(f, ",%s", s->dim[k].opt[c[i].opt[k]].name);
-        fprintf(f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f,%.6g\n",
-                owt_ctl_damper_mode_name(c[i].ctl_mode), b ? c[c[i].baseline].label : "",
-                x->n, x->mean_fa_m, x->rms_fa_m, x->peak_fa_m, x->df_Hz, x->rms_ss_m,
-                x->peak_ss_m, x->mb_min_Nm, x->mb_max_Nm, x->del_Nm,
-                b ? exp_reduction_pct(x->rms_fa_m, b->rms_fa_m) : NAN,
-                b ? exp_reduction_pct(x->peak_fa_m, b->peak_fa_m) : NAN,
-                b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
-                b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m);
+        fprintf(
+            f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f,%.6g\n",
+            owt_ctl_damper_mode_name(c[i].ctl_mode), b ? c[c[i].baseline].label : "", x->n,
+            x->mean_fa_m, x->rms_fa_m, x->peak_fa_m, x->df_Hz, x->rms_ss_m, x->peak_ss_m,
+            x->mb_min_Nm, x->mb_max_Nm, x->del_Nm,
+            b ? exp_reduction_pct(x->rms_fa_m, b->rms_fa_m) : NAN,
+            b ? exp_reduction_pct(x->peak_fa_m, b->peak_fa_m) : NAN,
+            b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
+            b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m);
     }
     return owt_out_commit(&o, NULL);
 }
@@ -542,12 +546,13 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
     if (!f)
         return -errno_or_eio();
     fprintf(f, "# %s\n\n", s->title);
-    fprintf(f, "Experiment file `%s`%s: %zu cases, lock-step closed loop (emulator `owt-hil run "
-               "--lockstep` and `owt-ctl` over the bus), %.6g s simulated at dt %.6g s each; metrics "
-               "from t = %.6g s on. RMS and peak are about the mean (the static thrust offset "
-               "removed); DEL: rainflow, Woehler m = 4, 1 Hz equivalent. Reductions are against "
-               "the case with `%s = %s` and the same other settings (wind and wave seeds are part "
-               "of the emulator configuration, so they are the same).\n\n",
+    fprintf(f,
+            "Experiment file `%s`%s: %zu cases, lock-step closed loop (emulator `owt-hil run "
+            "--lockstep` and `owt-ctl` over the bus), %.6g s simulated at dt %.6g s each; metrics "
+            "from t = %.6g s on. RMS and peak are about the mean (the static thrust offset "
+            "removed); DEL: rainflow, Woehler m = 4, 1 Hz equivalent. Reductions are against "
+            "the case with `%s = %s` and the same other settings (wind and wave seeds are part "
+            "of the emulator configuration, so they are the same).\n\n",
             s->path, quick ? " (--quick)" : "", n, quick ? s->quick_duration_s : s->duration_s,
             s->dt_s, s->settle_s, s->dim[s->compare_dim].name,
             s->dim[s->compare_dim].opt[s->baseline_opt].name);
@@ -555,12 +560,13 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
                "Mb fa max (MNm) | DEL fa (MNm) | max stroke fa (m) |\n"
                "|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < n; i++)
-        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.3g |\n", c[i].label,
-                owt_ctl_damper_mode_name(c[i].ctl_mode), m[i].rms_fa_m, m[i].peak_fa_m, m[i].df_Hz,
-                m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6, m[i].del_Nm / 1e6,
-                m[i].stroke_fa_max_m);
-    fprintf(f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | DEL fa | "
-               "RMS ss | plot |\n|---|---|---|---|---|---|---|\n");
+        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.3g |\n",
+                c[i].label, owt_ctl_damper_mode_name(c[i].ctl_mode), m[i].rms_fa_m, m[i].peak_fa_m,
+                m[i].df_Hz, m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6,
+                m[i].del_Nm / 1e6, m[i].stroke_fa_max_m);
+    fprintf(
+        f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | DEL fa | "
+           "RMS ss | plot |\n|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < n; i++) {
         int b = c[i].baseline;
         if (b < 0)
@@ -569,9 +575,8 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
                 c[b].label, exp_reduction_pct(m[i].rms_fa_m, m[b].rms_fa_m),
                 exp_reduction_pct(m[i].peak_fa_m, m[b].peak_fa_m),
                 exp_reduction_pct(m[i].del_Nm, m[b].del_Nm),
-                exp_reduction_pct(m[i].rms_ss_m, m[b].rms_ss_m),
-                plots && plots[i][0] ? "![](" : "", plots && plots[i][0] ? plots[i] : "",
-                plots && plots[i][0] ? ")" : "");
+                exp_reduction_pct(m[i].rms_ss_m, m[b].rms_ss_m), plots && plots[i][0] ? "![](" : "",
+                plots && plots[i][0] ? plots[i] : "", plots && plots[i][0] ? ")" : "");
     }
     return owt_out_commit(&o, NULL);
 }
@@ -610,7 +615,8 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
         const struct owt_dbc_message *m = mname ? owt_dbc_find_message(db, mname) : NULL;
         const struct owt_cfg_node *pn = owt_cfg_child(it, "period_ms");
         double period_ms = pn && owt_cfg_scalar(pn) ? strtod(owt_cfg_scalar(pn), NULL)
-                           : m ? m->cycle_time_ms : 0;
+                           : m                      ? m->cycle_time_ms
+                                                    : 0;
         if (!m || !(period_ms > 0 && period_ms <= dt_s * 1e3 * (1 + 1e-9)))
             continue;
         for (size_t j = 0; sigs && j < owt_cfg_len(sigs) && nc < LG_MAX_COL; j++) {
@@ -626,12 +632,14 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
             c->v = NAN;
             /* the column is the quantity's name in owt/quantities.h ("pitch_rad[0]" in a
              * mapping is "pitch1_rad"), as in `owt-hil sim`'s time series */
-            const struct owt_quantity *oq = owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
+            const struct owt_quantity *oq =
+                owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, q);
             snprintf(c->name, sizeof c->name, "%s", oq ? oq->name : q);
         }
     }
     if (!nc) {
-        rc = owt_diag_set(d, OWT_E_CONFIG, busmap, 0, "no quantity is sent every %.6g s step", dt_s);
+        rc =
+            owt_diag_set(d, OWT_E_CONFIG, busmap, 0, "no quantity is sent every %.6g s step", dt_s);
         goto out;
     }
     rc = owt_canlog_open(log, OWT_CANLOG_CANDUMP, 0, &r, d);

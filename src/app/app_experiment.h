@@ -19,11 +19,11 @@
 
 struct exp_option {
     char name[EXP_NAME];
-    int ctl_mode;                     /* enum owt_ctl_damper_mode, -1 when not given */
-    int quick;                        /* 1: part of a --quick run */
-    char ctl_config[EXP_PATH];        /* owt-ctl --config for this option ("" = the experiment's) */
+    int ctl_mode;              /* enum owt_ctl_damper_mode, -1 when not given */
+    int quick;                 /* 1: part of a --quick run */
+    char ctl_config[EXP_PATH]; /* owt-ctl --config for this option ("" = the experiment's) */
     size_t n_set;
-    char set[EXP_MAX_SETS][EXP_SET];  /* emulator overrides "dotted.key=value" */
+    char set[EXP_MAX_SETS][EXP_SET]; /* emulator overrides "dotted.key=value" */
     size_t n_ctl_set;
     char ctl_set[EXP_MAX_SETS][EXP_SET]; /* owt-ctl --set overrides "ctl.dotted.key=value" */
     /* a Bladed-interface controller instead of owt-ctl (docs/controllers.md): `discon` the
@@ -44,43 +44,43 @@ struct exp_dim {
 struct exp_spec {
     char path[EXP_PATH];
     char title[EXP_SET];
-    char emu_config[EXP_PATH];        /* absolute or cwd-relative */
+    char emu_config[EXP_PATH]; /* absolute or cwd-relative */
     char ctl_config[EXP_PATH];
-    char bus_config[EXP_PATH];        /* owt-hil run --bus-config; names the DBC and mapping */
+    char bus_config[EXP_PATH];            /* owt-hil run --bus-config; names the DBC and mapping */
     char dbc[EXP_PATH], busmap[EXP_PATH]; /* from bus_config */
     double duration_s, quick_duration_s, settle_s, dt_s;
-    int compare_dim, baseline_opt;    /* the compared dimension and its baseline option */
+    int compare_dim, baseline_opt; /* the compared dimension and its baseline option */
     char col_fa[EXP_NAME], col_ss[EXP_NAME], col_moment[EXP_NAME];
-    struct exp_option common;         /* `set:` of the experiment: overrides for every case */
+    struct exp_option common; /* `set:` of the experiment: overrides for every case */
     size_t n_dim;
     struct exp_dim dim[EXP_MAX_DIMS];
 };
 
 struct exp_case {
-    char label[EXP_SET];              /* option names joined by '-' */
+    char label[EXP_SET]; /* option names joined by '-' */
     size_t opt[EXP_MAX_DIMS];
     int ctl_mode;
-    const char *ctl_config;           /* borrowed from the spec: the last option that names one */
+    const char *ctl_config;             /* borrowed from the spec: the last option that names one */
     const char *discon, *discon_infile; /* borrowed: the last option naming a library, or NULL */
-    int baseline;                     /* index of the baseline case in the list, or -1 */
+    int baseline;                       /* index of the baseline case in the list, or -1 */
 };
 
 struct exp_metrics {
-    size_t n;                         /* samples used (after settle_s) */
+    size_t n; /* samples used (after settle_s) */
     double dt_s;
     double mean_fa_m, rms_fa_m, peak_fa_m; /* rms and peak about the mean */
-    double df_Hz;                     /* dominant frequency of the fa displacement */
-    double rms_ss_m, peak_ss_m;       /* NaN when the column is absent */
-    double mb_min_Nm, mb_max_Nm, del_Nm; /* tower-base fa moment extremes, DEL (m 4, 1 Hz) */
-    double stroke_fa_max_m;           /* max |damper stroke fa| (NaN when not logged) */
+    double df_Hz;                          /* dominant frequency of the fa displacement */
+    double rms_ss_m, peak_ss_m;            /* NaN when the column is absent */
+    double mb_min_Nm, mb_max_Nm, del_Nm;   /* tower-base fa moment extremes, DEL (m 4, 1 Hz) */
+    double stroke_fa_max_m;                /* max |damper stroke fa| (NaN when not logged) */
 };
 
 /* Copy a DISCON parameter file (ROSCO's DISCON.IN layout: "value ! KEY - comment") from src
  * to dst with the value of each KEY of sets ("KEY=value") replaced; quoted relative file
  * names (PerfFileName, OL_Filename, DLL_FileName, DLL_InFile) are made absolute against src's
  * folder, so the copy reads the same tables. A KEY not in the file is an error. */
-int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET],
-                            size_t n, struct owt_diag *d);
+int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)[EXP_SET], size_t n,
+                            struct owt_diag *d);
 /* Load and validate the `experiment` mapping of path; errors name file and line. */
 int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d);
 /* Expand the matrix (first dimension varies slowest). quick: only options marked quick.

@@ -9,13 +9,13 @@ struct owt_cfg;
 #define APP_STRUCT_MAX_SETS 64
 
 struct app_struct_args {
-    const char *config;          /* NULL: $OWT_CONFIG, ./config/default.yaml, <exe>/../config */
+    const char *config; /* NULL: $OWT_CONFIG, ./config/default.yaml, <exe>/../config */
     const char *sets[APP_STRUCT_MAX_SETS];
     int n_sets;
     struct owt_sim_opts opts;
-    double duration_s;           /* <= 0: config */
+    double duration_s; /* <= 0: config */
     const char *out_dir;
-    int force;                   /* --force: replace existing outputs */
+    int force; /* --force: replace existing outputs */
 };
 
 /* Bounds of the numeric options, those of the configuration keys they override. */

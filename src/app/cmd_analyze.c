@@ -13,7 +13,8 @@
 #include "owt/err.h"
 #include "owt/out.h"
 
-const char cmd_analyze_summary[] = "statistics, spectra, dominant frequency and DEL of a CSV time series";
+const char cmd_analyze_summary[] =
+    "statistics, spectra, dominant frequency and DEL of a CSV time series";
 
 #define AN_MAX_COLS 64
 
@@ -30,17 +31,18 @@ struct an_args {
 
 static void an_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-hil analyze FILE.csv [--column NAME]... [--json] [--t-start S] [--t-end S]\n"
-            "                       [--m M] [--neq N] [--hann] [--interp none|parabolic|log]\n"
-            "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv] [--force]\n"
-            "  The first CSV column is time in s (uniform step). Without --column every other\n"
-            "  column is analysed. Per column: mean, rms, rms_ac, std, min, max, peak (max|x|),\n"
-            "  p2p (max-min), df_Hz (dominant frequency, mean removed, parabolic interpolation),\n"
-            "  fas_peak (FAS amplitude at df), del (rainflow DEL, Woehler m = 4, N_eq = 1 Hz x\n"
-            "  duration unless --m/--neq). --t-start/--t-end cut the record (e.g. skip a transient).\n"
-            "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column;\n"
-            "  an existing OUT.csv is replaced only with --force (never through a symbolic link).\n");
+    fprintf(
+        f,
+        "usage: owt-hil analyze FILE.csv [--column NAME]... [--json] [--t-start S] [--t-end S]\n"
+        "                       [--m M] [--neq N] [--hann] [--interp none|parabolic|log]\n"
+        "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv] [--force]\n"
+        "  The first CSV column is time in s (uniform step). Without --column every other\n"
+        "  column is analysed. Per column: mean, rms, rms_ac, std, min, max, peak (max|x|),\n"
+        "  p2p (max-min), df_Hz (dominant frequency, mean removed, parabolic interpolation),\n"
+        "  fas_peak (FAS amplitude at df), del (rainflow DEL, Woehler m = 4, N_eq = 1 Hz x\n"
+        "  duration unless --m/--neq). --t-start/--t-end cut the record (e.g. skip a transient).\n"
+        "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column;\n"
+        "  an existing OUT.csv is replaced only with --force (never through a symbolic link).\n");
 }
 
 static int an_num(const char *s, double *out)
@@ -178,7 +180,8 @@ static int an_window(const struct owt_csv *t, const struct an_args *a, size_t *r
     for (size_t r = i0 + 1; r < i1; r++) {
         double step = owt_csv_num(t, r, 0) - owt_csv_num(t, r - 1, 0);
         if (fabs(step - dt) > 1e-3 * dt) {
-            fprintf(stderr, "analyze: %s: data row %zu: time step %.9g s, expected uniform %.9g s\n",
+            fprintf(stderr,
+                    "analyze: %s: data row %zu: time step %.9g s, expected uniform %.9g s\n",
                     a->path, r + 1, step, dt);
             return 2;
         }
@@ -204,16 +207,17 @@ static void an_json_str(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void an_print(FILE *f, const struct an_args *a, const char *name, const struct owt_summary *s,
-                     int first)
+static void an_print(FILE *f, const struct an_args *a, const char *name,
+                     const struct owt_summary *s, int first)
 {
     const struct owt_stats *st = &s->stats;
     if (a->json) {
         fprintf(f, "%s\n    ", first ? "" : ",");
         an_json_str(f, name);
-        fprintf(f, ": {\"mean\": %.12g, \"rms\": %.12g, \"rms_ac\": %.12g, \"std\": %.12g, "
-                   "\"min\": %.12g, \"max\": %.12g, \"peak\": %.12g, \"p2p\": %.12g, "
-                   "\"df_Hz\": %.12g, \"fas_peak\": %.12g, \"del\": %.12g}",
+        fprintf(f,
+                ": {\"mean\": %.12g, \"rms\": %.12g, \"rms_ac\": %.12g, \"std\": %.12g, "
+                "\"min\": %.12g, \"max\": %.12g, \"peak\": %.12g, \"p2p\": %.12g, "
+                "\"df_Hz\": %.12g, \"fas_peak\": %.12g, \"del\": %.12g}",
                 st->mean, st->rms, st->rms_ac, st->std, st->min, st->max, st->peak_abs,
                 st->peak_to_peak, s->dominant.freq_Hz, s->dominant.amp, s->del);
         return;
@@ -304,8 +308,8 @@ static int an_columns(const struct owt_csv *t, struct an_args *a, size_t r0, siz
         for (size_t r = 0; r < n; r++) {
             double v = owt_csv_num(t, r0 + r, (size_t)col);
             if (!isfinite(v)) {
-                fprintf(stderr, "analyze: %s: column '%s', data row %zu: not a number\n",
-                        a->path, a->cols[c], r0 + r + 1);
+                fprintf(stderr, "analyze: %s: column '%s', data row %zu: not a number\n", a->path,
+                        a->cols[c], r0 + r + 1);
                 free(data);
                 return 2;
             }
@@ -334,8 +338,8 @@ int cmd_analyze(int argc, char **argv)
         return 2;
     }
     if ((rc = owt_csv_load(a.path, &t, &d)) != 0) {
-        fprintf(stderr, "analyze: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg)
-                                                   : owt_strerror(rc));
+        fprintf(stderr, "analyze: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return 2;
     }
     size_t r0 = 0, r1 = 0;

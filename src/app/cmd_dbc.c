@@ -116,10 +116,12 @@ static int show(const char *path)
                 snprintf(mux, sizeof mux, " [mux]");
             else if (s->is_muxed && s->n_mux_ranges)
                 snprintf(mux, sizeof mux, " [m%" PRIu64 "%s]", s->mux_ranges[0].lo,
-                         s->n_mux_ranges > 1 || s->mux_ranges[0].hi != s->mux_ranges[0].lo ? "+" : "");
-            const char *sign = s->valtype == OWT_DBC_FLOAT32 ? "f32"
-                             : s->valtype == OWT_DBC_FLOAT64 ? "f64"
-                             : s->is_signed ? "s" : "u";
+                         s->n_mux_ranges > 1 || s->mux_ranges[0].hi != s->mux_ranges[0].lo ? "+"
+                                                                                           : "");
+            const char *sign = s->valtype == OWT_DBC_FLOAT32   ? "f32"
+                               : s->valtype == OWT_DBC_FLOAT64 ? "f64"
+                               : s->is_signed                  ? "s"
+                                                               : "u";
             printf("    %-28s %5u %3u %-8s %-4s %12.6g %12.6g %14.6g %14.6g%s%s%s\n", s->name,
                    s->start_bit, s->length_bit, s->order == OWT_DBC_INTEL ? "intel" : "motorola",
                    sign, s->factor, s->offset, s->min, s->max, s->unit[0] || mux[0] ? "  " : "",
@@ -170,8 +172,9 @@ static int show_json(const char *path)
         const struct owt_dbc_message *m = owt_dbc_message_at(db, i);
         fprintf(f, "%s\n {\"name\": ", i ? "," : "");
         json_str(f, m->name);
-        fprintf(f, ", \"id\": %" PRIu32 ", \"extended\": %s, \"size_B\": %u, \"fd\": %s, "
-                   "\"brs\": %s, \"cycle_time_ms\": %d, \"transmitter\": ",
+        fprintf(f,
+                ", \"id\": %" PRIu32 ", \"extended\": %s, \"size_B\": %u, \"fd\": %s, "
+                "\"brs\": %s, \"cycle_time_ms\": %d, \"transmitter\": ",
                 m->id & FRAME_EFF_MASK, (m->id & FRAME_EFF) ? "true" : "false", m->size_B,
                 m->is_fd ? "true" : "false", m->brs ? "true" : "false", m->cycle_time_ms);
         json_str(f, m->transmitter);
@@ -182,11 +185,15 @@ static int show_json(const char *path)
             const struct owt_dbc_signal *s = &m->signals[k];
             fprintf(f, "%s\n  {\"name\": ", k ? "," : "");
             json_str(f, s->name);
-            fprintf(f, ", \"start_bit\": %u, \"length_bit\": %u, \"byte_order\": \"%s\", "
-                       "\"signed\": %s, \"type\": \"%s\", \"factor\": ",
-                    s->start_bit, s->length_bit, s->order == OWT_DBC_INTEL ? "little_endian" : "big_endian",
+            fprintf(f,
+                    ", \"start_bit\": %u, \"length_bit\": %u, \"byte_order\": \"%s\", "
+                    "\"signed\": %s, \"type\": \"%s\", \"factor\": ",
+                    s->start_bit, s->length_bit,
+                    s->order == OWT_DBC_INTEL ? "little_endian" : "big_endian",
                     s->is_signed ? "true" : "false",
-                    s->valtype == OWT_DBC_FLOAT32 ? "float32" : s->valtype == OWT_DBC_FLOAT64 ? "float64" : "integer");
+                    s->valtype == OWT_DBC_FLOAT32   ? "float32"
+                    : s->valtype == OWT_DBC_FLOAT64 ? "float64"
+                                                    : "integer");
             json_num(f, s->factor);
             fputs(", \"offset\": ", f);
             json_num(f, s->offset);
@@ -200,7 +207,8 @@ static int show_json(const char *path)
             json_str(f, s->comment);
             fputs(", \"receivers\": ", f);
             json_str(f, s->receivers);
-            fprintf(f, ", \"is_multiplexer\": %s, \"multiplexer\": ", s->is_mux_switch ? "true" : "false");
+            fprintf(f, ", \"is_multiplexer\": %s, \"multiplexer\": ",
+                    s->is_mux_switch ? "true" : "false");
             if (s->mux_parent >= 0 && (size_t)s->mux_parent < m->n_signals)
                 json_str(f, m->signals[s->mux_parent].name);
             else
@@ -265,7 +273,8 @@ static int encode(int argc, char **argv)
             name[nl] = 0;
             const struct owt_dbc_signal *s = owt_dbc_find_signal(m, name);
             if (!s) {
-                fprintf(stderr, "owt-hil dbc encode: message %s has no signal '%s'\n", m->name, name);
+                fprintf(stderr, "owt-hil dbc encode: message %s has no signal '%s'\n", m->name,
+                        name);
                 goto out;
             }
             if ((pass == 0) != (s->is_mux_switch != 0))
@@ -282,13 +291,16 @@ static int encode(int argc, char **argv)
                             is_label = 1;
                     }
                 if (!is_label) {
-                    fprintf(stderr, "owt-hil dbc encode: %s=%s: not a number nor a value of its table\n",
+                    fprintf(stderr,
+                            "owt-hil dbc encode: %s=%s: not a number nor a value of its table\n",
                             name, val);
                     goto out;
                 }
             }
             if (pass == 1 && !owt_dbc_signal_active(m, s, fr.data, fr.len)) {
-                fprintf(stderr, "owt-hil dbc encode: %s is not selected by its multiplexer's value\n", name);
+                fprintf(stderr,
+                        "owt-hil dbc encode: %s is not selected by its multiplexer's value\n",
+                        name);
                 goto out;
             }
             if (e2e && s == lo.counter) {
@@ -296,20 +308,25 @@ static int encode(int argc, char **argv)
                 continue;
             }
             if (e2e && s == lo.crc) {
-                fprintf(stderr, "owt-hil dbc encode: warning: %s is computed, the value given is ignored\n", name);
+                fprintf(stderr,
+                        "owt-hil dbc encode: warning: %s is computed, the value given is ignored\n",
+                        name);
                 continue;
             }
             if (is_label)
                 continue;
             int sat = 0;
             if (!isfinite(phys) || owt_dbc_encode(s, fr.data, fr.len, phys, &sat)) {
-                fprintf(stderr, "owt-hil dbc encode: %s=%s does not encode (not finite, or outside the message)\n",
+                fprintf(stderr,
+                        "owt-hil dbc encode: %s=%s does not encode (not finite, or outside the "
+                        "message)\n",
                         name, val);
                 goto out;
             }
             if (sat)
-                fprintf(stderr, "owt-hil dbc encode: warning: %s=%s saturated to its range [%g|%g]\n",
-                        name, val, s->min, s->max);
+                fprintf(stderr,
+                        "owt-hil dbc encode: warning: %s=%s saturated to its range [%g|%g]\n", name,
+                        val, s->min, s->max);
         }
     }
     if (e2e)

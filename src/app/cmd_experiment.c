@@ -24,7 +24,8 @@
 #include "owt/ctl.h"
 #include "owt/out.h"
 
-const char cmd_experiment_summary[] = "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
+const char cmd_experiment_summary[] =
+    "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
 
 #define EX_ARGV 192
 
@@ -39,7 +40,8 @@ static void ex_usage(FILE *f)
             "usage: owt-hil experiment FILE [--bus IFACE] [--out DIR] [--quick] [--force]\n"
             "                          [--progress]\n"
             "  Runs every case of the experiment FILE (docs/experiments.md) as `owt-hil run\n"
-            "  --lockstep` + `owt-ctl --lockstep` on IFACE (default vcan0), then writes DIR/metrics.csv,\n"
+            "  --lockstep` + `owt-ctl --lockstep` on IFACE (default vcan0), then writes "
+            "DIR/metrics.csv,\n"
             "  DIR/plots/*.png and DIR/report.md (default DIR: out/experiment). --quick runs the\n"
             "  options marked quick for quick_duration_s. DIR is created, or must be empty;\n"
             "  --force writes into a non-empty DIR, replacing the files of an earlier run (never\n"
@@ -169,9 +171,10 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
 
     char *ev[EX_ARGV];
     size_t k = 0;
-    const char *fixed[] = {hil, "run", "--bus", x->a.bus, "--lockstep", "--config", s->emu_config,
-                           "--bus-config", s->bus_config, "--period-ms", per, "--duration", dur,
-                           "--log", log, "--force", "--set", dtset};
+    const char *fixed[] = {
+        hil,           "run",          "--bus",       x->a.bus,      "--lockstep", "--config",
+        s->emu_config, "--bus-config", s->bus_config, "--period-ms", per,          "--duration",
+        dur,           "--log",        log,           "--force",     "--set",      dtset};
     for (size_t j = 0; j < sizeof fixed / sizeof fixed[0]; j++)
         ev[k++] = (char *)fixed[j];
     for (size_t d = 0; d <= s->n_dim; d++) {
@@ -187,9 +190,15 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         return 1;
     }
     char *cv[EX_ARGV];
-    const char *cfixed[] = {ctl, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
-                            "--mode", owt_ctl_damper_mode_name(c->ctl_mode), "--config",
-                            c->ctl_config, "--dbc", s->dbc, "--map", s->busmap, "--csv", ccsv,
+    const char *cfixed[] = {ctl,        "--bus",
+                            x->a.bus,   "--lockstep",
+                            "--steps",  steps,
+                            "--dt",     dt,
+                            "--mode",   owt_ctl_damper_mode_name(c->ctl_mode),
+                            "--config", c->ctl_config,
+                            "--dbc",    s->dbc,
+                            "--map",    s->busmap,
+                            "--csv",    ccsv,
                             "--force"}; /* inside the checked output directory, as the log */
     size_t kc = 0;
     for (size_t j = 0; j < sizeof cfixed / sizeof cfixed[0]; j++)
@@ -219,8 +228,10 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
             struct owt_diag dd = {0};
             char m2[1200];
             snprintf(dinf, sizeof dinf, "%s/DISCON.IN", cdir);
-            if (exp_discon_infile_write(c->discon_infile, dinf, (const char(*)[EXP_SET])all, ns, &dd)) {
-                fprintf(stderr, "experiment: case %s: %s\n", c->label, owt_diag_format(&dd, m2, sizeof m2));
+            if (exp_discon_infile_write(c->discon_infile, dinf, (const char(*)[EXP_SET])all, ns,
+                                        &dd)) {
+                fprintf(stderr, "experiment: case %s: %s\n", c->label,
+                        owt_diag_format(&dd, m2, sizeof m2));
                 free(all);
                 return 1;
             }
@@ -234,8 +245,9 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         }
         snprintf(dexe, sizeof dexe, "%s/owt-discon", x->dir);
         kc = 0;
-        const char *dfixed[] = {dexe, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
-                                "--lib", alib, "--infile", ainf, "--dbc", adbc, "--map", amap};
+        const char *dfixed[] = {dexe,    "--bus", x->a.bus, "--lockstep", "--steps",  steps,
+                                "--dt",  dt,      "--lib",  alib,         "--infile", ainf,
+                                "--dbc", adbc,    "--map",  amap};
         for (size_t j = 0; j < sizeof dfixed / sizeof dfixed[0]; j++)
             cv[kc++] = (char *)dfixed[j];
         cv[kc] = NULL;
@@ -266,7 +278,8 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
     if (!rc)
         rc = exp_metrics_from_csv(x->csv[i], s, &x->m[i], &d);
     if (rc) {
-        fprintf(stderr, "experiment: case %s: %s\n", c->label, owt_diag_format(&d, msg, sizeof msg));
+        fprintf(stderr, "experiment: case %s: %s\n", c->label,
+                owt_diag_format(&d, msg, sizeof msg));
         return 1;
     }
     return 0;
@@ -294,9 +307,10 @@ static void plot_case(struct ex_ctx *x, size_t i)
              x->c[b].label);
     char plog[EXP_PATH + 64];
     snprintf(plog, sizeof plog, "%s/plots/%s.out", x->a.out, x->c[i].label);
-    char *argv[] = {"/bin/bash", tool, "-c", x->s.col_fa, "-o", out, "--t-start", t0,
-                    "--title", title, "--ylabel", "nacelle fa displacement (m)", "--owt-hil", hil,
-                    a1, a2, NULL};
+    char *argv[] = {
+        "/bin/bash", tool, "-c",      x->s.col_fa, "-o",       out,
+        "--t-start", t0,   "--title", title,       "--ylabel", "nacelle fa displacement (m)",
+        "--owt-hil", hil,  a1,        a2,          NULL};
     pid_t p = spawn(argv, plog, NULL);
     if (p > 0 && reap(p, 0) == 0)
         snprintf(x->plots[i], sizeof x->plots[i], "plots/%s.png", x->c[i].label);
@@ -397,8 +411,8 @@ int cmd_experiment(int argc, char **argv)
         }
         int b = x->c[i].baseline;
         printf("[%zu/%zu] %-32s ctl %-7s rms fa %.4g m, peak fa %.4g m, DF %.4g Hz, DEL %.4g MNm",
-               i + 1, n, x->c[i].label, owt_ctl_damper_mode_name(x->c[i].ctl_mode), x->m[i].rms_fa_m,
-               x->m[i].peak_fa_m, x->m[i].df_Hz, x->m[i].del_Nm / 1e6);
+               i + 1, n, x->c[i].label, owt_ctl_damper_mode_name(x->c[i].ctl_mode),
+               x->m[i].rms_fa_m, x->m[i].peak_fa_m, x->m[i].df_Hz, x->m[i].del_Nm / 1e6);
         if (b >= 0 && (size_t)b < i)
             printf(" (rms %+.1f %% vs %s)", -exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
                    x->c[b].label);
@@ -423,8 +437,8 @@ int cmd_experiment(int argc, char **argv)
         if (b < 0)
             continue;
         printf("%s vs %s: RMS fa reduction %.1f %%, peak fa reduction %.1f %%, DEL fa reduction "
-               "%.1f %%, RMS ss reduction %.1f %%\n", x->c[i].label, x->c[b].label,
-               exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
+               "%.1f %%, RMS ss reduction %.1f %%\n",
+               x->c[i].label, x->c[b].label, exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
                exp_reduction_pct(x->m[i].peak_fa_m, x->m[b].peak_fa_m),
                exp_reduction_pct(x->m[i].del_Nm, x->m[b].del_Nm),
                exp_reduction_pct(x->m[i].rms_ss_m, x->m[b].rms_ss_m));

@@ -16,15 +16,16 @@ int cmd_modal(int argc, char **argv);
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil modal [--config FILE] [--fixed-base] [--soil-damping RATIO]\n"
-               "                     [--set key=value]... [--mbc [N]] [--json]\n"
-               "Linearizes the model at rest (rotor speed from the configuration) and prints the\n"
-               "modes: name, natural frequency [Hz], damping ratio. With simulation.use_aero the\n"
-               "rotor's loads enter the linearization (aerodynamic stiffness and damping; the BEM\n"
-               "solved history-free, docs/model.md section 7).\n"
-               "--mbc [N]: a turning rotor in multi-blade coordinates (Coleman/MBC3), averaged over\n"
-               "N azimuths of a revolution (default 12): blade modes as collective (coll), forward\n"
-               "(fw) and backward (bw) whirl in the fixed frame.\n");
+    fprintf(f,
+            "usage: owt-hil modal [--config FILE] [--fixed-base] [--soil-damping RATIO]\n"
+            "                     [--set key=value]... [--mbc [N]] [--json]\n"
+            "Linearizes the model at rest (rotor speed from the configuration) and prints the\n"
+            "modes: name, natural frequency [Hz], damping ratio. With simulation.use_aero the\n"
+            "rotor's loads enter the linearization (aerodynamic stiffness and damping; the BEM\n"
+            "solved history-free, docs/model.md section 7).\n"
+            "--mbc [N]: a turning rotor in multi-blade coordinates (Coleman/MBC3), averaged over\n"
+            "N azimuths of a revolution (default 12): blade modes as collective (coll), forward\n"
+            "(fw) and backward (bw) whirl in the fixed frame.\n");
 }
 
 int cmd_modal(int argc, char **argv)
@@ -52,8 +53,7 @@ int cmd_modal(int argc, char **argv)
                 mbc = (int)v;
                 i++;
             }
-        }
-        else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+        } else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
             usage(stdout);
             return 0;
         } else {
@@ -83,10 +83,11 @@ int cmd_modal(int argc, char **argv)
         goto out;
     }
     if (json) {
-        printf("{\n  \"fixed_base\": %s,\n  \"flex_base_m\": %.3f,\n  \"rotor_speed_radps\": %.6g,\n"
-               "  \"soil_omega1_radps\": %.6g,\n  \"mbc_azimuths\": %d,\n  \"modes\": [\n",
-               p->fixed_base ? "true" : "false", p->z_flex_base_m, p->rotor_speed_radps,
-               owt_sim_omega1_radps(sim), mbc);
+        printf(
+            "{\n  \"fixed_base\": %s,\n  \"flex_base_m\": %.3f,\n  \"rotor_speed_radps\": %.6g,\n"
+            "  \"soil_omega1_radps\": %.6g,\n  \"mbc_azimuths\": %d,\n  \"modes\": [\n",
+            p->fixed_base ? "true" : "false", p->z_flex_base_m, p->rotor_speed_radps,
+            owt_sim_omega1_radps(sim), mbc);
         for (size_t k = 0; k < r->n_modes; k++)
             printf("    {\"name\": \"%s\", \"freq_Hz\": %.6f, \"damped_freq_Hz\": %.6f, "
                    "\"damping_ratio\": %.6f}%s\n",

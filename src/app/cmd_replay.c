@@ -55,26 +55,26 @@ struct rp_args {
 
 struct rp_frame {
     struct frame f;
-    int target; /* index in the map, RP_MAX_MAP = the default bus */
+    int target;                      /* index in the map, RP_MAX_MAP = the default bus */
     char iface[OWT_CANLOG_IFNAMSIZ]; /* as logged (for --out) */
     char dir;
 };
 
 static void rp_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-hil replay LOG [--bus IFACE] [--speed X] [--loop N] [--ids ID,ID...]\n"
-            "                      [--map LOGIFACE=IFACE]... [--backend socketcan|loop] [-v]\n"
-            "       owt-hil replay LOG --out FILE [--ids ID,ID...] [--force]\n"
-            "  Plays LOG (candump -l; Vector ASC when the name ends in .asc) with its original\n"
-            "  timing on absolute CLOCK_MONOTONIC deadlines. --bus is the interface for every\n"
-            "  logged interface not named by a --map; --speed 2 plays twice as fast, 0 as fast as\n"
-            "  possible; --loop N plays N times (0: until interrupted); --ids keeps only these hex\n"
-            "  ids (e.g. 123,18FEF100). Every frame already due goes out at once (no sleep per\n"
-            "  frame when late); the lateness (max, mean, frames > 1 ms late) is reported at the\n"
-            "  end; -v adds one line per pass. --out FILE converts instead of sending: Vector ASC\n"
-            "  when FILE ends in .asc, else candump -l (an existing FILE only with --force).\n"
-            "  Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
+    fprintf(
+        f, "usage: owt-hil replay LOG [--bus IFACE] [--speed X] [--loop N] [--ids ID,ID...]\n"
+           "                      [--map LOGIFACE=IFACE]... [--backend socketcan|loop] [-v]\n"
+           "       owt-hil replay LOG --out FILE [--ids ID,ID...] [--force]\n"
+           "  Plays LOG (candump -l; Vector ASC when the name ends in .asc) with its original\n"
+           "  timing on absolute CLOCK_MONOTONIC deadlines. --bus is the interface for every\n"
+           "  logged interface not named by a --map; --speed 2 plays twice as fast, 0 as fast as\n"
+           "  possible; --loop N plays N times (0: until interrupted); --ids keeps only these hex\n"
+           "  ids (e.g. 123,18FEF100). Every frame already due goes out at once (no sleep per\n"
+           "  frame when late); the lateness (max, mean, frames > 1 ms late) is reported at the\n"
+           "  end; -v adds one line per pass. --out FILE converts instead of sending: Vector ASC\n"
+           "  when FILE ends in .asc, else candump -l (an existing FILE only with --force).\n"
+           "  Exit 0 ok, 1 bus failure, 2 bad usage or bad log.\n");
 }
 
 static int rp_parse_ids(const char *s, struct rp_args *a)
@@ -148,7 +148,8 @@ static int rp_parse(int argc, char **argv, struct rp_args *a)
             }
         } else if (!strcmp(o, "--ids")) {
             if (rp_parse_ids(v, a)) {
-                fprintf(stderr, "replay: --ids wants hex ids separated by ',' (at most %d), not '%s'\n",
+                fprintf(stderr,
+                        "replay: --ids wants hex ids separated by ',' (at most %d), not '%s'\n",
                         RP_MAX_IDS, v);
                 return 2;
             }
@@ -157,8 +158,10 @@ static int rp_parse(int argc, char **argv, struct rp_args *a)
             struct rp_map *m = &a->map[a->n_map];
             if (!eq || eq == v || !eq[1] || a->n_map >= RP_MAX_MAP ||
                 (size_t)(eq - v) >= sizeof m->from || strlen(eq + 1) >= sizeof m->to) {
-                fprintf(stderr, "replay: --map wants LOGIFACE=IFACE (names < 16 chars, at most %d), "
-                                "not '%s'\n", RP_MAX_MAP, v);
+                fprintf(stderr,
+                        "replay: --map wants LOGIFACE=IFACE (names < 16 chars, at most %d), "
+                        "not '%s'\n",
+                        RP_MAX_MAP, v);
                 return 2;
             }
             memcpy(m->from, v, (size_t)(eq - v));
@@ -200,7 +203,8 @@ static int rp_load(const struct rp_args *a, struct rp_frame **out, size_t *n, si
     *n = *n_err = 0;
     *need_fd = 0;
     if (rc) {
-        fprintf(stderr, "replay: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "replay: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return 2;
     }
     struct owt_canlog_rec rec;
@@ -237,7 +241,8 @@ static int rp_load(const struct rp_args *a, struct rp_frame **out, size_t *n, si
     }
     owt_canlog_close(&r);
     if (rc < 0) {
-        fprintf(stderr, "replay: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "replay: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return 2;
     }
     return 0;
@@ -245,7 +250,8 @@ static int rp_load(const struct rp_args *a, struct rp_frame **out, size_t *n, si
 
 static void rp_sleep_until(int64_t t_ns)
 {
-    struct timespec ts = {.tv_sec = (time_t)(t_ns / 1000000000), .tv_nsec = (long)(t_ns % 1000000000)};
+    struct timespec ts = {.tv_sec = (time_t)(t_ns / 1000000000),
+                          .tv_nsec = (long)(t_ns % 1000000000)};
     while (!rp_stop && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
         ;
 }
@@ -313,8 +319,8 @@ static int rp_convert(const struct rp_args *a, const struct rp_frame *fr, size_t
         fprintf(stderr, "replay: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 1;
     }
-    fprintf(stderr, "replay: %zu frames written to %s (%s), %zu error frames not written\n", n, a->out,
-            asc ? "Vector ASC" : "candump -l", n_err);
+    fprintf(stderr, "replay: %zu frames written to %s (%s), %zu error frames not written\n", n,
+            a->out, asc ? "Vector ASC" : "candump -l", n_err);
     return 0;
 }
 
@@ -354,7 +360,8 @@ int cmd_replay(int argc, char **argv)
     for (size_t i = 0; !rc && i < a.n_map; i++)
         rc = owt_bus_open(a.backend, a.map[i].to, &opts, &a.map[i].bus, &d);
     if (rc) {
-        fprintf(stderr, "replay: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "replay: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         st = rc == OWT_E_NOTFOUND ? 2 : 1;
         goto close;
     }
@@ -415,12 +422,14 @@ int cmd_replay(int argc, char **argv)
         start_ns += a.speed > 0 ? (int64_t)llround((double)(span_ns + gap_ns) / a.speed) : 0;
     }
 report:
-    fprintf(stderr, "replay: %" PRIu64 " frames sent, %" PRIu64 " dropped (TX queue full), %" PRIu64
-                    " invalid, %zu error frames not sent%s\n",
+    fprintf(stderr,
+            "replay: %" PRIu64 " frames sent, %" PRIu64 " dropped (TX queue full), %" PRIu64
+            " invalid, %zu error frames not sent%s\n",
             sent, dropped, invalid, n_err, rp_stop ? " (interrupted)" : "");
     if (timed)
-        fprintf(stderr, "replay: lateness max %.3f ms, mean %.3f ms, %" PRIu64 " frames more than "
-                        "1 ms late\n",
+        fprintf(stderr,
+                "replay: lateness max %.3f ms, mean %.3f ms, %" PRIu64 " frames more than "
+                "1 ms late\n",
                 (double)late_max_ns * 1e-6, (double)late_sum_ns / (double)timed * 1e-6, late_n);
     if (rp_stop && !st)
         st = 128 + (int)rp_stop;

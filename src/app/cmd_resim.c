@@ -38,7 +38,8 @@
 #include "owt/emu.h"
 #include "owt/frame.h"
 
-const char cmd_resim_summary[] = "re-simulate a logged lock-step run and compare outputs bit for bit";
+const char cmd_resim_summary[] =
+    "re-simulate a logged lock-step run and compare outputs bit for bit";
 
 #define RS_QUEUE 8192
 
@@ -53,7 +54,7 @@ struct rs_args {
 /* The log's header (see top). */
 #define RS_HDR_VAL 1100
 struct rs_hdr {
-    int have;                          /* a header was found */
+    int have; /* a header was found */
     char config[RS_HDR_VAL], bus_config[RS_HDR_VAL], dbc[RS_HDR_VAL], busmap[RS_HDR_VAL];
     char sets[APP_STRUCT_MAX_SETS][RS_HDR_VAL];
     int n_sets;
@@ -84,8 +85,11 @@ static int rs_read_header(const char *path, struct rs_hdr *h)
             continue;
         *colon = 0;
         const char *k = line + 2, *v = colon + 2;
-        char *dst = !strcmp(k, "config") ? h->config : !strcmp(k, "bus_config") ? h->bus_config
-                  : !strcmp(k, "dbc") ? h->dbc : !strcmp(k, "busmap") ? h->busmap : NULL;
+        char *dst = !strcmp(k, "config")       ? h->config
+                    : !strcmp(k, "bus_config") ? h->bus_config
+                    : !strcmp(k, "dbc")        ? h->dbc
+                    : !strcmp(k, "busmap")     ? h->busmap
+                                               : NULL;
         if (dst) {
             snprintf(dst, RS_HDR_VAL, "%s", v);
             h->have = 1;
@@ -119,12 +123,12 @@ static int rs_read_header(const char *path, struct rs_hdr *h)
 
 static void rs_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-hil resim LOG [--config FILE] [--set key=value]... [--dbc FILE]\n"
-            "                     [--map FILE] [--bus-config FILE]\n"
-            "  Feeds the logged inputs (commands, SYNC, heartbeat) of a lock-step run to an\n"
-            "  in-process emulator built from the same configuration and compares every logged\n"
-            "  output frame bit for bit. Exit 0 match, 1 divergence (first one printed), 2 bad input.\n");
+    fprintf(f, "usage: owt-hil resim LOG [--config FILE] [--set key=value]... [--dbc FILE]\n"
+               "                     [--map FILE] [--bus-config FILE]\n"
+               "  Feeds the logged inputs (commands, SYNC, heartbeat) of a lock-step run to an\n"
+               "  in-process emulator built from the same configuration and compares every logged\n"
+               "  output frame bit for bit. Exit 0 match, 1 divergence (first one printed), 2 bad "
+               "input.\n");
 }
 
 struct rs_queue {
@@ -251,8 +255,8 @@ struct rs {
 
 static int is_kernel_figure(const char *q)
 {
-    return q && (!strcmp(q, "status.rx_kernel_dropped_count") || !strcmp(q, "status.rx_read_count") ||
-                 !strcmp(q, "status.rx_repeats_count"));
+    return q && (!strcmp(q, "status.rx_kernel_dropped_count") ||
+                 !strcmp(q, "status.rx_read_count") || !strcmp(q, "status.rx_repeats_count"));
 }
 
 static void kernel_figures(struct rs *r)
@@ -325,11 +329,13 @@ static int rs_setup(struct rs *r, struct rs_args *a)
         }
         /* the bus configuration names its DBC and mapping (an FD run's are FD ones) */
         if (!rc && !a->dbc_given &&
-            owt_cfg_get_path(root, "dbc", OWT_CFG_OPTIONAL, a->bus_dbc, sizeof a->bus_dbc, &d) == 0 &&
+            owt_cfg_get_path(root, "dbc", OWT_CFG_OPTIONAL, a->bus_dbc, sizeof a->bus_dbc, &d) ==
+                0 &&
             a->bus_dbc[0])
             a->dbc = a->bus_dbc;
         if (!rc && !a->map_given &&
-            owt_cfg_get_path(root, "busmap", OWT_CFG_OPTIONAL, a->bus_map, sizeof a->bus_map, &d) == 0 &&
+            owt_cfg_get_path(root, "busmap", OWT_CFG_OPTIONAL, a->bus_map, sizeof a->bus_map, &d) ==
+                0 &&
             a->bus_map[0])
             a->map = a->bus_map;
     }
@@ -361,8 +367,11 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     struct owt_bus_opts o = {.fd = 1, .queue_len = RS_QUEUE};
     if (!rc)
         rc = owt_bus_loop_pair(&o, &r->emu_bus, &r->peer);
-    struct owt_emu_setup s = {.dbc = r->db, .busmap = r->map ? owt_cfg_root(r->map) : NULL,
-                              .bus = r->emu_bus, .plant = &r->plant, .params = p};
+    struct owt_emu_setup s = {.dbc = r->db,
+                              .busmap = r->map ? owt_cfg_root(r->map) : NULL,
+                              .bus = r->emu_bus,
+                              .plant = &r->plant,
+                              .params = p};
     if (!rc)
         rc = owt_emu_create(&s, &r->e, &d);
     if (!rc)
@@ -372,7 +381,8 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     if (!rc)
         rc = owt_canlog_open(a->log, OWT_CANLOG_AUTO, 0, &r->log, &d);
     if (rc) {
-        fprintf(stderr, "resim: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "resim: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return rc == OWT_E_NOMEM ? 1 : 2;
     }
     return 0;
@@ -420,7 +430,8 @@ static int rs_run(struct rs *r)
             if ((rc = owt_bus_send(r->peer, &rec.f)) == 0)
                 rc = rs_pump(r);
             if (rc) {
-                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line, owt_strerror(rc));
+                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line,
+                        owt_strerror(rc));
                 return 1;
             }
             continue;
@@ -431,35 +442,41 @@ static int rs_run(struct rs *r)
         fmt(&rec.f, e_txt, sizeof e_txt);
         if (rs_pop(&r->got, &g)) {
             printf("resim: diverged at step %" PRIu64 " (log line %d): id %03X: expected %s, got "
-                   "nothing\n", step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt);
+                   "nothing\n",
+                   step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt);
             return 1;
         }
         if (!same_output(r, &rec.f, &g)) {
             fmt(&g, g_txt, sizeof g_txt);
-            printf("resim: diverged at step %" PRIu64 " (log line %d): id %03X: expected %s, got %s\n",
+            printf("resim: diverged at step %" PRIu64
+                   " (log line %d): id %03X: expected %s, got %s\n",
                    step, rec.line, (unsigned)(rec.f.id & FRAME_EFF_MASK), e_txt, g_txt);
             return 1;
         }
         compared++;
     }
     if (rc < 0) {
-        fprintf(stderr, "resim: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "resim: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return 2;
     }
     struct frame g;
     if (!rs_pop(&r->got, &g)) {
         fmt(&g, g_txt, sizeof g_txt);
         printf("resim: diverged after the log's end (step %" PRIu64 "): the emulator also sent %s "
-               "(+%zu more)\n", owt_emu_step_index(r->e), g_txt, r->got.n);
+               "(+%zu more)\n",
+               owt_emu_step_index(r->e), g_txt, r->got.n);
         return 1;
     }
     if (!owt_emu_step_index(r->e) || !compared) {
-        fprintf(stderr, "resim: the log holds no lock-step run (%" PRIu64 " steps, %" PRIu64
-                        " outputs)\n", owt_emu_step_index(r->e), compared);
+        fprintf(stderr,
+                "resim: the log holds no lock-step run (%" PRIu64 " steps, %" PRIu64 " outputs)\n",
+                owt_emu_step_index(r->e), compared);
         return 2;
     }
     printf("resim: match: %" PRIu64 " steps, %" PRIu64 " output frames identical, %" PRIu64
-           " inputs replayed\n", owt_emu_step_index(r->e), compared, inputs);
+           " inputs replayed\n",
+           owt_emu_step_index(r->e), compared, inputs);
     return 0;
 }
 

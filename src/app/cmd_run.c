@@ -26,7 +26,8 @@
 #include "owt/out.h"
 #include "owt/simulator.h"
 
-const char cmd_run_summary[] = "run the emulator on a CAN bus (real time, lock-step, as fast as possible)";
+const char cmd_run_summary[] =
+    "run the emulator on a CAN bus (real time, lock-step, as fast as possible)";
 
 int cmd_run(int argc, char **argv);
 
@@ -39,38 +40,39 @@ static void on_signal(int signo)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-hil run --bus IFACE [--fd] [--lockstep | --realtime | --afap]\n"
-            "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
-            "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
-            "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
-            "                   [--lockstep-retries N] [--lockstep-timeout-s S] [-q]\n"
-            "       owt-hil run --check-map [--config FILE] [--bus-config FILE] [--period-ms P]\n"
-            "  --config      turbine configuration (default config/default.yaml)\n"
-            "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
-            "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
-            "                with their step index go to FILE.cmd.csv (both refused if they exist)\n"
-            "  --force       replace an existing --log FILE and FILE.cmd.csv (never through a\n"
-            "                symbolic link)\n"
-            "  --fault SPEC  KIND:TARGET[,key=value]..., KIND = drop delay repeat corrupt (TX\n"
-            "                message by name or id) | freeze noise bias (model output quantity);\n"
-            "                keys p= every= ticks= sigma= value= from= until= (docs/bus.md)\n"
-            "  --duration S  simulated seconds, at least one step (default: until SIGINT/SIGTERM;\n"
-            "                --afap: simulation.duration_s, which must then be > 0)\n"
-            "  --lockstep-retries N    stop when one step is re-requested more than N times\n"
-            "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n"
-            "  --check-map   check the bus configuration, DBC and mapping against the tick (no\n"
-            "                bus, no model) and exit: 0 ok, 2 with file:line: reason\n"
-            "  -q            no status line (on a terminal, stderr shows one, updated every second)\n"
-            "Exit status: 0 done, 1 runtime failure, 2 bad usage or input, 3 done but a model\n"
-            "output was sent clamped to its DBC range (warned at its first time, counted per\n"
-            "signal in the summary), 128 + N after signal N.\n");
+    fprintf(
+        f,
+        "usage: owt-hil run --bus IFACE [--fd] [--lockstep | --realtime | --afap]\n"
+        "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
+        "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
+        "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
+        "                   [--lockstep-retries N] [--lockstep-timeout-s S] [-q]\n"
+        "       owt-hil run --check-map [--config FILE] [--bus-config FILE] [--period-ms P]\n"
+        "  --config      turbine configuration (default config/default.yaml)\n"
+        "  --bus-config  bus settings (default: bus.yaml beside the turbine configuration)\n"
+        "  --log FILE    candump -l log of every frame sent and received; applied commands\n"
+        "                with their step index go to FILE.cmd.csv (both refused if they exist)\n"
+        "  --force       replace an existing --log FILE and FILE.cmd.csv (never through a\n"
+        "                symbolic link)\n"
+        "  --fault SPEC  KIND:TARGET[,key=value]..., KIND = drop delay repeat corrupt (TX\n"
+        "                message by name or id) | freeze noise bias (model output quantity);\n"
+        "                keys p= every= ticks= sigma= value= from= until= (docs/bus.md)\n"
+        "  --duration S  simulated seconds, at least one step (default: until SIGINT/SIGTERM;\n"
+        "                --afap: simulation.duration_s, which must then be > 0)\n"
+        "  --lockstep-retries N    stop when one step is re-requested more than N times\n"
+        "  --lockstep-timeout-s S  stop when no SYNC came for S seconds (after the first)\n"
+        "  --check-map   check the bus configuration, DBC and mapping against the tick (no\n"
+        "                bus, no model) and exit: 0 ok, 2 with file:line: reason\n"
+        "  -q            no status line (on a terminal, stderr shows one, updated every second)\n"
+        "Exit status: 0 done, 1 runtime failure, 2 bad usage or input, 3 done but a model\n"
+        "output was sent clamped to its DBC range (warned at its first time, counted per\n"
+        "signal in the summary), 128 + N after signal N.\n");
 }
 
 struct run_args {
     struct app_struct_args s;
     const char *bus, *bus_config, *log;
-    int fd, mode, fifo;   /* mode -1: from bus.yaml */
+    int fd, mode, fifo; /* mode -1: from bus.yaml */
     int quiet, check_map;
     double period_ms, watchdog_s, ls_timeout_s, ls_retries;
     size_t n_faults;
@@ -141,8 +143,9 @@ static int parse(struct run_args *a, int argc, char **argv)
                 return -1;
             } else
                 a->faults[a->n_faults++] = val;
-        } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") || !strcmp(o, "--fifo") ||
-                   !strcmp(o, "--lockstep-retries") || !strcmp(o, "--lockstep-timeout-s")) {
+        } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") ||
+                   !strcmp(o, "--fifo") || !strcmp(o, "--lockstep-retries") ||
+                   !strcmp(o, "--lockstep-timeout-s")) {
             if (need(argc, argv, i) < 0)
                 return -1;
             if (!strcmp(o, "--lockstep-retries")) {
@@ -176,7 +179,8 @@ static int parse(struct run_args *a, int argc, char **argv)
 
 static void resolve_paths(struct run_args *a)
 {
-    const char *t = a->s.config ? a->s.config : app_default_config(a->turbine_path, sizeof a->turbine_path);
+    const char *t =
+        a->s.config ? a->s.config : app_default_config(a->turbine_path, sizeof a->turbine_path);
     if (t != a->turbine_path)
         snprintf(a->turbine_path, sizeof a->turbine_path, "%s", t);
     a->s.config = a->turbine_path;
@@ -185,7 +189,8 @@ static void resolve_paths(struct run_args *a)
     } else {
         const char *slash = strrchr(a->turbine_path, '/');
         int dir = slash ? (int)(slash - a->turbine_path) : 1;
-        snprintf(a->bus_path, sizeof a->bus_path, "%.*s/bus.yaml", dir, slash ? a->turbine_path : ".");
+        snprintf(a->bus_path, sizeof a->bus_path, "%.*s/bus.yaml", dir,
+                 slash ? a->turbine_path : ".");
     }
 }
 
@@ -232,8 +237,9 @@ static int steps_for(const struct run_args *a, const struct run_ctx *c,
         return 0;
     double dur = a->s.duration_s > 0 ? a->s.duration_s : owt_sim_duration_s(c->sim);
     if (!(dur > 0)) {
-        fprintf(stderr, "owt-hil run: --afap needs a duration > 0: give --duration S or "
-                        "simulation.duration_s (it is %g, and as fast as possible would never end)\n",
+        fprintf(stderr,
+                "owt-hil run: --afap needs a duration > 0: give --duration S or "
+                "simulation.duration_s (it is %g, and as fast as possible would never end)\n",
                 dur);
         return 2;
     }
@@ -303,7 +309,8 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         return rc;
     if (a->log) {
         snprintf(cmd_path, sizeof cmd_path, "%s.cmd.csv", a->log);
-        if ((rc = owt_out_check(a->log, oflags, &d)) < 0 || (rc = owt_out_check(cmd_path, oflags, &d)) < 0)
+        if ((rc = owt_out_check(a->log, oflags, &d)) < 0 ||
+            (rc = owt_out_check(cmd_path, oflags, &d)) < 0)
             return report("--log", &d, rc), 2;
     }
     rc = owt_cfg_load(a->bus_path, &c->buscfg, &d);
@@ -370,8 +377,11 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
     struct owt_bus_opts bo = {.fd = a->fd, .err_frames = 1};
     if ((rc = owt_bus_open("socketcan", a->bus, &bo, &c->bus, &d)) < 0)
         return report("bus", &d, rc), rc == OWT_E_CONFIG ? 2 : 1;
-    struct owt_emu_setup s = {.dbc = c->dbc, .busmap = owt_cfg_root(c->map), .bus = c->bus,
-                              .plant = &c->plant, .params = *p};
+    struct owt_emu_setup s = {.dbc = c->dbc,
+                              .busmap = owt_cfg_root(c->map),
+                              .bus = c->bus,
+                              .plant = &c->plant,
+                              .params = *p};
     if ((rc = owt_emu_create(&s, &c->emu, &d)) == 0)
         rc = owt_cfg_check_unused(c->map, &d);
     if (rc < 0)
@@ -406,23 +416,52 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
             p->period_s, k->steps, (double)k->steps * p->period_s);
     int why = owt_emu_stop_reason(c->emu, NULL);
     size_t nsat = owt_emu_saturated_count(c->emu);
-    fprintf(f, "status: %s\n", rc == 0 && nsat ? "saturated (model outputs sent clamped to their DBC range)"
-                               : rc == 0 ? "ok"
-                               : why == OWT_EMU_STOP_DIVERGED || model_diverged(why, rc) ? "model diverged"
-                               : why == OWT_EMU_STOP_RETRIES ? "lock-step: step re-requested too often"
-                               : why == OWT_EMU_STOP_SILENT ? "lock-step: no SYNC (master gone)"
-                               : owt_strerror(rc));
+    fprintf(f, "status: %s\n",
+            rc == 0 && nsat ? "saturated (model outputs sent clamped to their DBC range)"
+            : rc == 0       ? "ok"
+            : why == OWT_EMU_STOP_DIVERGED || model_diverged(why, rc) ? "model diverged"
+            : why == OWT_EMU_STOP_RETRIES ? "lock-step: step re-requested too often"
+            : why == OWT_EMU_STOP_SILENT  ? "lock-step: no SYNC (master gone)"
+                                          : owt_strerror(rc));
 #define P(name) fprintf(f, #name ": %" PRIu64 "\n", k->name)
-    P(tx_frames); P(tx_full); P(tx_errors); P(tx_resent); P(tx_withheld); P(tx_saturated);
-    P(rx_frames); P(rx_commands); P(cmd_applied); P(rx_sync); P(rx_heartbeat);
-    P(rx_duplicates); P(rx_sync_dup); P(rx_sync_deferred); P(rx_sync_late); P(rx_budget_stops);
+    P(tx_frames);
+    P(tx_full);
+    P(tx_errors);
+    P(tx_resent);
+    P(tx_withheld);
+    P(tx_saturated);
+    P(rx_frames);
+    P(rx_commands);
+    P(cmd_applied);
+    P(rx_sync);
+    P(rx_heartbeat);
+    P(rx_duplicates);
+    P(rx_sync_dup);
+    P(rx_sync_deferred);
+    P(rx_sync_late);
+    P(rx_budget_stops);
     P(lockstep_stops);
-    P(rx_unknown); P(rx_bad_len); P(rx_bad_crc); P(rx_bad_counter);
-    P(rx_range_clamped); P(rx_range_rejected); P(rx_nonfinite); P(rx_bad_mode); P(rx_err_frames);
+    P(rx_unknown);
+    P(rx_bad_len);
+    P(rx_bad_crc);
+    P(rx_bad_counter);
+    P(rx_range_clamped);
+    P(rx_range_rejected);
+    P(rx_nonfinite);
+    P(rx_bad_mode);
+    P(rx_err_frames);
     P(rx_bus_errors);
-    P(watchdog_trips); P(watchdog_clears); P(hb_trips); P(cmd_ignored);
-    P(overruns); P(skipped_deadlines);
-    P(fault_dropped); P(fault_delayed); P(fault_repeated); P(fault_corrupted); P(fault_delay_overflow);
+    P(watchdog_trips);
+    P(watchdog_clears);
+    P(hb_trips);
+    P(cmd_ignored);
+    P(overruns);
+    P(skipped_deadlines);
+    P(fault_dropped);
+    P(fault_delayed);
+    P(fault_repeated);
+    P(fault_corrupted);
+    P(fault_delay_overflow);
     P(log_dropped);
 #undef P
     /* one line per saturated signal, in the order of their first saturation */
@@ -430,11 +469,13 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     for (size_t i = 0; i < nsat; i++) {
         struct owt_emu_saturation s;
         if (owt_emu_saturated(c->emu, i, &s) == 0)
-            fprintf(f, "saturated: %s.%s %s frames %" PRIu64 " first_t_s %.6f lowest %.9g highest %.9g "
-                       "range [%.9g|%.9g] unit %s\n",
-                    s.message, s.signal, s.quantity, s.count, (double)(s.first_step + 1) * p->period_s,
-                    s.lowest_dbc, s.highest_dbc, s.range_min_dbc, s.range_max_dbc,
-                    s.unit[0] ? s.unit : "-");
+            fprintf(f,
+                    "saturated: %s.%s %s frames %" PRIu64
+                    " first_t_s %.6f lowest %.9g highest %.9g "
+                    "range [%.9g|%.9g] unit %s\n",
+                    s.message, s.signal, s.quantity, s.count,
+                    (double)(s.first_step + 1) * p->period_s, s.lowest_dbc, s.highest_dbc,
+                    s.range_min_dbc, s.range_max_dbc, s.unit[0] ? s.unit : "-");
     }
     fprintf(f, "bus_tx_invalid: %" PRIu64 "\nbus_rx_bad: %" PRIu64 "\n", b->tx_invalid, b->rx_bad);
     /* the flood figure: every frame offered to the socket is read or dropped by the kernel,
@@ -444,23 +485,26 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     uint64_t lockstep = k->rx_duplicates + k->rx_sync_dup + k->rx_sync_deferred + k->rx_sync_late;
     uint64_t rejected = k->rx_bad_len + k->rx_bad_crc + k->rx_bad_counter + k->rx_range_rejected +
                         k->rx_nonfinite + k->rx_bad_mode;
-    fprintf(f, "rx_kernel_dropped: %" PRIu64 "\nrx_offered: %" PRIu64 "\nrx_accepted: %" PRIu64
-               "\nrx_rejected: %" PRIu64 "\n",
+    fprintf(f,
+            "rx_kernel_dropped: %" PRIu64 "\nrx_offered: %" PRIu64 "\nrx_accepted: %" PRIu64
+            "\nrx_rejected: %" PRIu64 "\n",
             b->rx_dropped, k->rx_frames + b->rx_dropped, accepted, rejected);
-    fprintf(f, "flood: offered %" PRIu64 " = read %" PRIu64 " + dropped by the kernel %" PRIu64
-               "; read = accepted %" PRIu64 " (commands %" PRIu64 ", sync %" PRIu64
-               ", heartbeat %" PRIu64 ") + lock-step repeats %" PRIu64 " (duplicates %" PRIu64
-               ", sync again %" PRIu64 ", sync deferred %" PRIu64 ", sync after the end %" PRIu64
-               ") + rejected %" PRIu64 " (length %" PRIu64 ", crc %" PRIu64 ", counter %" PRIu64
-               ", range %" PRIu64 ", non-finite %" PRIu64 ", mode %" PRIu64 ") + unknown id %" PRIu64
-               " + error frames %" PRIu64 "%s\n",
+    fprintf(f,
+            "flood: offered %" PRIu64 " = read %" PRIu64 " + dropped by the kernel %" PRIu64
+            "; read = accepted %" PRIu64 " (commands %" PRIu64 ", sync %" PRIu64
+            ", heartbeat %" PRIu64 ") + lock-step repeats %" PRIu64 " (duplicates %" PRIu64
+            ", sync again %" PRIu64 ", sync deferred %" PRIu64 ", sync after the end %" PRIu64
+            ") + rejected %" PRIu64 " (length %" PRIu64 ", crc %" PRIu64 ", counter %" PRIu64
+            ", range %" PRIu64 ", non-finite %" PRIu64 ", mode %" PRIu64 ") + unknown id %" PRIu64
+            " + error frames %" PRIu64 "%s\n",
             k->rx_frames + b->rx_dropped, k->rx_frames, b->rx_dropped, accepted, k->rx_commands,
             k->rx_sync, k->rx_heartbeat, lockstep, k->rx_duplicates, k->rx_sync_dup,
             k->rx_sync_deferred, k->rx_sync_late, rejected, k->rx_bad_len, k->rx_bad_crc,
             k->rx_bad_counter, k->rx_range_rejected, k->rx_nonfinite, k->rx_bad_mode, k->rx_unknown,
             k->rx_err_frames,
             accepted + lockstep + rejected + k->rx_unknown + k->rx_err_frames == k->rx_frames
-                ? "" : " (MISMATCH)");
+                ? ""
+                : " (MISMATCH)");
     fprintf(f, "safe_state: %s\n", (owt_emu_flags(c->emu) & OWT_EMU_F_WATCHDOG) ? "yes" : "no");
     if (p->mode != OWT_EMU_REALTIME)
         return;
@@ -469,7 +513,8 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
             h->count, (double)h->max_ns * 1e-3,
             h->count ? (double)h->sum_ns / (double)h->count * 1e-3 : 0.0);
     fprintf(f, "lateness_p50_us: %.0f\nlateness_p99_us: %.0f\nlateness_p999_us: %.0f\n",
-            (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3, (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3,
+            (double)owt_rt_hist_quantile_ns(h, 0.5) * 1e-3,
+            (double)owt_rt_hist_quantile_ns(h, 0.99) * 1e-3,
             (double)owt_rt_hist_quantile_ns(h, 0.999) * 1e-3);
     fprintf(f, "lateness_overflow_ge_%dus: %" PRIu64 "\n", OWT_RT_HIST_BINS, h->overflow);
     fprintf(f, "lateness_hist_us:"); /* bin:count of the non-empty 1-us bins */
@@ -525,18 +570,23 @@ int cmd_run(int argc, char **argv)
         owt_rt_setup(&ro, &rep);
     }
     if (rep.mlock_errno)
-        fprintf(stderr, "owt-hil run: warning: mlockall failed (%s): memory is not locked, page "
-                        "faults may delay ticks\n", strerror(rep.mlock_errno));
+        fprintf(stderr,
+                "owt-hil run: warning: mlockall failed (%s): memory is not locked, page "
+                "faults may delay ticks\n",
+                strerror(rep.mlock_errno));
     if (rep.fifo_errno)
-        fprintf(stderr, "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
-                        "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
+        fprintf(stderr,
+                "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
+                "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
                 p.fifo_priority, strerror(rep.fifo_errno));
     fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
-            p.mode == OWT_EMU_REALTIME ? "real time" : p.mode == OWT_EMU_LOCKSTEP ? "lock-step" : "as fast as possible",
+            p.mode == OWT_EMU_REALTIME   ? "real time"
+            : p.mode == OWT_EMU_LOCKSTEP ? "lock-step"
+                                         : "as fast as possible",
             a.bus, p.period_s, max_steps ? "until the duration" : "until SIGINT/SIGTERM");
     struct app_watch *watch = NULL;
-    struct app_watch_opts wo = {.period_s = p.period_s, .mode = p.mode,
-                                .status_line = !a.quiet && isatty(STDERR_FILENO)};
+    struct app_watch_opts wo = {
+        .period_s = p.period_s, .mode = p.mode, .status_line = !a.quiet && isatty(STDERR_FILENO)};
     int watching = app_watch_start(c.emu, &wo, &watch) == 0;
     int rc = run_stop ? 0 : owt_emu_run(c.emu, &run_stop, max_steps, NULL);
     app_watch_stop(&watch); /* prints the warnings still due */
@@ -556,22 +606,27 @@ int cmd_run(int argc, char **argv)
     uint64_t at;
     int why = owt_emu_stop_reason(c.emu, &at);
     if (rc < 0 && why == OWT_EMU_STOP_DIVERGED)
-        fprintf(stderr, "owt-hil run: model diverged at t = %.6f s (step %" PRIu64 "): a model "
-                        "output is not finite; nothing of that step was sent but the status, the "
-                        "logs end with the last finite state\n",
+        fprintf(stderr,
+                "owt-hil run: model diverged at t = %.6f s (step %" PRIu64 "): a model "
+                "output is not finite; nothing of that step was sent but the status, the "
+                "logs end with the last finite state\n",
                 (double)(at + 1) * p.period_s, at);
     else if (rc < 0 && why == OWT_EMU_STOP_MODEL)
-        fprintf(stderr, "owt-hil run: model %s at t = %.6f s (step %" PRIu64 "): %s; nothing of "
-                        "that step was sent but the status, the logs end with the last finite "
-                        "state\n", model_diverged(why, rc) ? "diverged" : "failed",
-                (double)(at + 1) * p.period_s, at, owt_strerror(rc));
+        fprintf(stderr,
+                "owt-hil run: model %s at t = %.6f s (step %" PRIu64 "): %s; nothing of "
+                "that step was sent but the status, the logs end with the last finite "
+                "state\n",
+                model_diverged(why, rc) ? "diverged" : "failed", (double)(at + 1) * p.period_s, at,
+                owt_strerror(rc));
     else if (rc < 0 && why == OWT_EMU_STOP_RETRIES)
-        fprintf(stderr, "owt-hil run: lock-step: step %" PRIu64 " was re-requested more than %u "
-                        "times without completing: stopped in the safe state\n", at,
-                p.lockstep_retries);
+        fprintf(stderr,
+                "owt-hil run: lock-step: step %" PRIu64 " was re-requested more than %u "
+                "times without completing: stopped in the safe state\n",
+                at, p.lockstep_retries);
     else if (rc < 0 && why == OWT_EMU_STOP_SILENT)
-        fprintf(stderr, "owt-hil run: lock-step: no SYNC for %g s while waiting for step %" PRIu64
-                        ": the master is gone; stopped in the safe state\n",
+        fprintf(stderr,
+                "owt-hil run: lock-step: no SYNC for %g s while waiting for step %" PRIu64
+                ": the master is gone; stopped in the safe state\n",
                 p.lockstep_timeout_s, at);
     else if (rc < 0)
         fprintf(stderr, "owt-hil run: stopped: %s\n", owt_strerror(rc));

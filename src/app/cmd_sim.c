@@ -33,38 +33,40 @@ static void sim_on_signal(int signo)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil sim [--config FILE] [--duration S] [--fixed-base]\n"
-               "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
-               "                   [--set key=value]... [--force] [--progress] --out DIR\n"
-               "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
-               "                    [--discon-collective] [--dbc FILE] [--map FILE]\n"
-               "                    [--discon-log FILE]]\n"
-               "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
-               "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
-               "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
-               "  --out DIR     writes DIR/timeseries.csv and DIR/summary.json; DIR is created, or\n"
-               "                must be empty\n"
-               "  --force       write into a non-empty DIR, replacing its timeseries.csv and\n"
-               "                summary.json (never through a symbolic link)\n"
-               "  --progress    show progress and ETA on stderr even when it is not a terminal\n"
-               "                (on a terminal it is shown anyway)\n"
-               "  --discon LIB  close the loop with a Bladed-interface controller library (DISCON),\n"
-               "                called every --discon-dt seconds (a whole multiple of the plant\n"
-               "                step; default the plant step) with the parameter file\n"
-               "                --discon-infile, through the DBC and mapping of the bus (default\n"
-               "                can/owt.dbc, config/busmap_discon.yaml) as owt-discon\n"
-               "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
-               "                the run in the emulator's safe state, exit status 1.\n"
-               "  --discon-log FILE  the frames the controller received (R) and sent (T), as\n"
-               "                owt-discon --log writes them\n"
-               "SIGINT/SIGTERM stop at the next step: the rows so far are kept in timeseries.csv,\n"
-               "no summary.json is written and the exit status is 128 + the signal.\n"
-               "If the model diverges, the rows up to the last finite state are kept in\n"
-               "timeseries.csv, no summary.json is written and the exit status is 1.\n");
+    fprintf(f,
+            "usage: owt-hil sim [--config FILE] [--duration S] [--fixed-base]\n"
+            "                   [--soil-damping RATIO] [--integrator NAME] [--dt S]\n"
+            "                   [--set key=value]... [--force] [--progress] --out DIR\n"
+            "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
+            "                    [--discon-collective] [--dbc FILE] [--map FILE]\n"
+            "                    [--discon-log FILE]]\n"
+            "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
+            "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
+            "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
+            "  --out DIR     writes DIR/timeseries.csv and DIR/summary.json; DIR is created, or\n"
+            "                must be empty\n"
+            "  --force       write into a non-empty DIR, replacing its timeseries.csv and\n"
+            "                summary.json (never through a symbolic link)\n"
+            "  --progress    show progress and ETA on stderr even when it is not a terminal\n"
+            "                (on a terminal it is shown anyway)\n"
+            "  --discon LIB  close the loop with a Bladed-interface controller library (DISCON),\n"
+            "                called every --discon-dt seconds (a whole multiple of the plant\n"
+            "                step; default the plant step) with the parameter file\n"
+            "                --discon-infile, through the DBC and mapping of the bus (default\n"
+            "                can/owt.dbc, config/busmap_discon.yaml) as owt-discon\n"
+            "                (docs/controllers.md). A controller failure (aviFAIL < 0) stops\n"
+            "                the run in the emulator's safe state, exit status 1.\n"
+            "  --discon-log FILE  the frames the controller received (R) and sent (T), as\n"
+            "                owt-discon --log writes them\n"
+            "SIGINT/SIGTERM stop at the next step: the rows so far are kept in timeseries.csv,\n"
+            "no summary.json is written and the exit status is 128 + the signal.\n"
+            "If the model diverges, the rows up to the last finite state are kept in\n"
+            "timeseries.csv, no summary.json is written and the exit status is 1.\n");
 }
 
 /* CSV columns: every output of owt/quantities.h after t_s (written first, %.6f), then q, qd. */
-static const char *const q_units[12] = {"m", "m", "m", "m", "m", "m", "m", "m", "m", "m", "rad", "rad"};
+static const char *const q_units[12] = {"m", "m", "m", "m", "m",   "m",
+                                        "m", "m", "m", "m", "rad", "rad"};
 
 static double field(const struct owt_sim_out *o, size_t off)
 {
@@ -109,8 +111,9 @@ static void json_stats(FILE *f, const char *name, const double *x, size_t n, int
         fprintf(f, "  \"%s\": null%s\n", name, last ? "" : ",");
         return;
     }
-    fprintf(f, "  \"%s\": {\"mean\": %.9g, \"rms\": %.9g, \"rms_ac\": %.9g, \"min\": %.9g, "
-               "\"max\": %.9g, \"peak_abs\": %.9g}%s\n",
+    fprintf(f,
+            "  \"%s\": {\"mean\": %.9g, \"rms\": %.9g, \"rms_ac\": %.9g, \"min\": %.9g, "
+            "\"max\": %.9g, \"peak_abs\": %.9g}%s\n",
             name, st.mean, st.rms, st.rms_ac, st.min, st.max, st.peak_abs, last ? "" : ",");
 }
 
@@ -232,14 +235,18 @@ int cmd_sim(int argc, char **argv)
             app_progress_update(&pg, (double)k * dt, NULL);
         if (k == nsteps)
             app_progress_end(&pg);
-        rc = k == 0 ? owt_sim_output(sim, &o) : ad ? app_discon_step(ad, &o) : owt_sim_step(sim, NULL, &o);
+        rc = k == 0 ? owt_sim_output(sim, &o)
+             : ad   ? app_discon_step(ad, &o)
+                    : owt_sim_step(sim, NULL, &o);
         if (rc)
             app_progress_end(&pg); /* before any message */
         if (rc == 1 && ad) {
             /* the controller failed: the emulator is now in its safe state */
             write_row(ts.f, &o);
-            fprintf(stderr, "owt-hil sim: safe state (emulator watchdog: damper off, pitch held) "
-                            "at t = %.6g s; the rows up to it are in %s\n", o.t_s, path);
+            fprintf(stderr,
+                    "owt-hil sim: safe state (emulator watchdog: damper off, pitch held) "
+                    "at t = %.6g s; the rows up to it are in %s\n",
+                    o.t_s, path);
             if (owt_out_commit(&ts, &d))
                 fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
             goto out;
@@ -247,8 +254,9 @@ int cmd_sim(int argc, char **argv)
         if (rc) {
             const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
             if (diverged)
-                fprintf(stderr, "owt-hil sim: model diverged at t = %.6g s (in step %zu of %zu, "
-                                "from t = %.6g s: %s)",
+                fprintf(stderr,
+                        "owt-hil sim: model diverged at t = %.6g s (in step %zu of %zu, "
+                        "from t = %.6g s: %s)",
                         t0 + dt, k, nsteps, t0, owt_strerror(rc));
             else
                 fprintf(stderr, "owt-hil sim: step %zu (t = %.6g s): %s", k, t0, owt_strerror(rc));
@@ -265,7 +273,8 @@ int cmd_sim(int argc, char **argv)
             app_progress_end(&pg);
             int cr = owt_out_commit(&ts, &d);
             fflush(stderr);
-            fprintf(stderr, "owt-hil sim: stopped by signal %d at t = %.6g s; ", (int)sim_stop, o.t_s);
+            fprintf(stderr, "owt-hil sim: stopped by signal %d at t = %.6g s; ", (int)sim_stop,
+                    o.t_s);
             if (cr == 0)
                 fprintf(stderr, "the rows up to it are in %s (no summary.json)\n", path);
             else
@@ -294,13 +303,16 @@ int cmd_sim(int argc, char **argv)
     }
     FILE *f = sj.f;
     const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
-    fprintf(f, "{\n  \"duration_s\": %.6g,\n  \"dt_s\": %.6g,\n  \"integrator\": \"%s\",\n"
-               "  \"fixed_base\": %s,\n  \"flex_base_m\": %.6g,\n  \"soil_omega1_radps\": %.6g,\n",
-            (double)nsteps * dt, dt, owt_sim_integrator_name(sim), mp->fixed_base ? "true" : "false",
-            mp->z_flex_base_m, owt_sim_omega1_radps(sim));
+    fprintf(f,
+            "{\n  \"duration_s\": %.6g,\n  \"dt_s\": %.6g,\n  \"integrator\": \"%s\",\n"
+            "  \"fixed_base\": %s,\n  \"flex_base_m\": %.6g,\n  \"soil_omega1_radps\": %.6g,\n",
+            (double)nsteps * dt, dt, owt_sim_integrator_name(sim),
+            mp->fixed_base ? "true" : "false", mp->z_flex_base_m, owt_sim_omega1_radps(sim));
     if (dfrc == 0)
-        fprintf(f, "  \"nacelle_disp_fa_dominant_freq_Hz\": %.6g,\n"
-                   "  \"nacelle_disp_fa_fas_peak_m\": %.6g,\n", pk.freq_Hz, pk.amp);
+        fprintf(f,
+                "  \"nacelle_disp_fa_dominant_freq_Hz\": %.6g,\n"
+                "  \"nacelle_disp_fa_fas_peak_m\": %.6g,\n",
+                pk.freq_Hz, pk.amp);
     else
         fprintf(f, "  \"nacelle_disp_fa_dominant_freq_Hz\": null,\n");
     json_stats(f, "nacelle_disp_fa_m", s.fa, s.n, 0);

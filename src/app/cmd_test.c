@@ -40,12 +40,12 @@ enum { V_PENDING = 0, V_PASS, V_FAIL };
 enum { A_FAULT = 1, A_STOP_CMD, A_RESUME_CMD, A_STOP_HB, A_RESUME_HB };
 
 struct t_expect {
-    char text[T_TEXT];   /* as written */
-    char cond[T_TEXT];   /* the condition alone */
+    char text[T_TEXT]; /* as written */
+    char cond[T_TEXT]; /* the condition alone */
     int kind;
-    double t1_s, t2_s;   /* within: deadline t2; over: window t1..t2 after the trigger */
+    double t1_s, t2_s; /* within: deadline t2; over: window t1..t2 after the trigger */
     struct owt_expr *e;
-    int step;            /* owning step index */
+    int step; /* owning step index */
     int verdict, started;
     double t_s, value_si; /* deciding time and value */
     char why[128];
@@ -58,7 +58,7 @@ struct t_action {
 };
 
 struct t_step {
-    double at_s;             /* < 0: when */
+    double at_s; /* < 0: when */
     struct owt_expr *when;
     char when_text[T_TEXT];
     struct t_action act[T_MAX_ACTIONS];
@@ -77,7 +77,7 @@ struct t_proc {
     size_t n_steps;
     struct t_expect ex[T_MAX_EXPECT];
     size_t n_ex;
-    int status; /* V_PASS, V_FAIL, or 3 = error */
+    int status;      /* V_PASS, V_FAIL, or 3 = error */
     int input_error; /* the procedure or the configuration was rejected before the run */
     char error[1200];
 };
@@ -91,7 +91,7 @@ struct t_names {
     size_t n_out, n_dbc;
     size_t sig_base[512]; /* first slot of message i */
     double *slots;
-    double *sig_k;         /* per DBC signal: DBC unit -> SI */
+    double *sig_k; /* per DBC signal: DBC unit -> SI */
 };
 
 #define SLOT_FLAGS(nm) ((nm)->n_out)
@@ -270,17 +270,23 @@ static int load_action(const struct owt_cfg_node *n, struct t_action *a, struct 
 {
     const char *s = owt_cfg_scalar(n);
     if (s) {
-        static const struct { const char *name; int kind; } simple[] = {
-            {"stop_commands", A_STOP_CMD}, {"resume_commands", A_RESUME_CMD},
-            {"stop_heartbeat", A_STOP_HB}, {"resume_heartbeat", A_RESUME_HB},
+        static const struct {
+            const char *name;
+            int kind;
+        } simple[] = {
+            {"stop_commands", A_STOP_CMD},
+            {"resume_commands", A_RESUME_CMD},
+            {"stop_heartbeat", A_STOP_HB},
+            {"resume_heartbeat", A_RESUME_HB},
         };
         for (size_t i = 0; i < sizeof simple / sizeof simple[0]; i++)
             if (!strcmp(s, simple[i].name)) {
                 a->kind = simple[i].kind;
                 return 0;
             }
-        return owt_cfg_error(n, d, "unknown action (stop_commands, resume_commands, "
-                                   "stop_heartbeat, resume_heartbeat, or fault: SPEC)");
+        return owt_cfg_error(n, d,
+                             "unknown action (stop_commands, resume_commands, "
+                             "stop_heartbeat, resume_heartbeat, or fault: SPEC)");
     }
     const struct owt_cfg_node *f = owt_cfg_child(n, "fault");
     if (!f || owt_cfg_len(n) != 1)
@@ -289,8 +295,7 @@ static int load_action(const struct owt_cfg_node *n, struct t_action *a, struct 
     return copy_text(f, a->fault, sizeof a->fault, d);
 }
 
-static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep,
-                     struct owt_diag *d)
+static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep, struct owt_diag *d)
 {
     struct owt_cfg *cfg = NULL;
     int rc = owt_cfg_load(path, &cfg, d);
@@ -305,9 +310,11 @@ static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep,
     if (!rc)
         snprintf(p->name, sizeof p->name, "%s", name);
     if (!rc)
-        rc = owt_cfg_get_double(pr, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &p->duration_s, d);
+        rc =
+            owt_cfg_get_double(pr, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &p->duration_s, d);
     if (!rc && owt_cfg_child(pr, "emulator_config"))
-        rc = owt_cfg_get_path(pr, "emulator_config", OWT_CFG_REQUIRED, p->config, sizeof p->config, d);
+        rc = owt_cfg_get_path(pr, "emulator_config", OWT_CFG_REQUIRED, p->config, sizeof p->config,
+                              d);
     if (!rc && owt_cfg_child(pr, "bus_config"))
         rc = owt_cfg_get_path(pr, "bus_config", OWT_CFG_REQUIRED, p->bus, sizeof p->bus, d);
     if (!rc && owt_cfg_child(pr, "controller_config"))
@@ -335,7 +342,8 @@ static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep,
             if ((rc = copy_text(when, s->when_text, sizeof s->when_text, d)))
                 return rc;
             s->at_s = -1;
-        } else if ((rc = owt_cfg_get_double(sn, "at_s", OWT_CFG_OPTIONAL, 0, 0, 1e6, &s->at_s, d))) {
+        } else if ((rc =
+                        owt_cfg_get_double(sn, "at_s", OWT_CFG_OPTIONAL, 0, 0, 1e6, &s->at_s, d))) {
             return rc;
         }
         const struct owt_cfg_node *al = owt_cfg_child(sn, "actions");
@@ -357,7 +365,8 @@ static int load_proc(const char *path, struct t_proc *p, struct owt_cfg **keep,
                 struct t_expect *x = &p->ex[p->n_ex++];
                 x->step = (int)i;
                 x->line = owt_cfg_line(en);
-                if ((rc = copy_text(en, x->text, sizeof x->text, d)) || (rc = split_expect(en, x, d)))
+                if ((rc = copy_text(en, x->text, sizeof x->text, d)) ||
+                    (rc = split_expect(en, x, d)))
                     return rc;
             }
         }
@@ -464,11 +473,20 @@ static void fire(struct t_step *s, double t_s, struct owt_ctl_loop *loop, int *c
     s->t_fired_s = t_s;
     for (size_t j = 0; j < s->n_act; j++) {
         switch (s->act[j].kind) {
-        case A_STOP_CMD: *cmd_on = 0; break;
-        case A_RESUME_CMD: *cmd_on = 1; break;
-        case A_STOP_HB: *hb_on = 0; break;
-        case A_RESUME_HB: *hb_on = 1; break;
-        default: break; /* faults were planned at create */
+        case A_STOP_CMD:
+            *cmd_on = 0;
+            break;
+        case A_RESUME_CMD:
+            *cmd_on = 1;
+            break;
+        case A_STOP_HB:
+            *hb_on = 0;
+            break;
+        case A_RESUME_HB:
+            *hb_on = 1;
+            break;
+        default:
+            break; /* faults were planned at create */
         }
     }
     owt_ctl_loop_set_tx(loop, *cmd_on, *hb_on);
@@ -544,7 +562,8 @@ static int run_proc(struct t_proc *p, struct owt_cfg *pcfg)
     if (!rc)
         rc = owt_emu_params_from_cfg(owt_cfg_root(bus), &ls.params, &d);
     if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(bus), "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path, &d);
+        rc = owt_cfg_get_path(owt_cfg_root(bus), "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path,
+                              &d);
     if (!rc)
         rc = owt_cfg_get_path(owt_cfg_root(bus), "busmap", OWT_CFG_REQUIRED, map_path,
                               sizeof map_path, &d);
@@ -593,8 +612,8 @@ static int run_proc(struct t_proc *p, struct owt_cfg *pcfg)
             d.column = file_column(p->path, d.line, p->ex[i].cond, d.column);
     for (size_t i = 0; !rc && i < p->n_steps; i++)
         if (p->steps[i].at_s < 0 &&
-            (rc = owt_expr_parse(p->steps[i].when_text, p->path, p->steps[i].line, 1, dt_s,
-                                 resolve, &nm, &p->steps[i].when, &d)))
+            (rc = owt_expr_parse(p->steps[i].when_text, p->path, p->steps[i].line, 1, dt_s, resolve,
+                                 &nm, &p->steps[i].when, &d)))
             d.column = file_column(p->path, d.line, p->steps[i].when_text, d.column);
     if (rc) {
         diag_msg(p, &d, rc);
@@ -683,10 +702,18 @@ static void xml_text(FILE *f, const char *s)
 {
     for (; *s; s++) {
         switch (*s) {
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '&': fputs("&amp;", f); break;
-        case '"': fputs("&quot;", f); break;
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '&':
+            fputs("&amp;", f);
+            break;
+        case '"':
+            fputs("&quot;", f);
+            break;
         default:
             if ((unsigned char)*s >= 0x20 || *s == '\t')
                 fputc(*s, f);
@@ -750,8 +777,8 @@ static int write_report(const char *path, const struct t_proc *p, unsigned flags
     fprintf(o.f, "|---|-------------|---------|------:|-----------:|-----|\n");
     for (size_t i = 0; i < p->n_ex; i++) {
         const struct t_expect *x = &p->ex[i];
-        fprintf(o.f, "| %zu | `%s` | %s | %.6g | %.9g | %s |\n", i + 1, x->text,
-                vname(x->verdict), x->t_s, x->value_si, x->why);
+        fprintf(o.f, "| %zu | `%s` | %s | %.6g | %.9g | %s |\n", i + 1, x->text, vname(x->verdict),
+                x->t_s, x->value_si, x->why);
     }
     return owt_out_commit(&o, &d);
 }

@@ -64,12 +64,18 @@ static void wind_on_signal(int signo)
 int cmd_wind(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"speed", required_argument, NULL, 'V'},    {"seed", required_argument, NULL, 's'},
-        {"duration", required_argument, NULL, 'T'}, {"out", required_argument, NULL, 'o'},
-        {"class", required_argument, NULL, 'c'},    {"dt", required_argument, NULL, 'd'},
-        {"grid", required_argument, NULL, 'g'},     {"size", required_argument, NULL, 'w'},
-        {"hub-height", required_argument, NULL, 'z'}, {"shear", required_argument, NULL, 'a'},
-        {"help", no_argument, NULL, 'h'},           {"force", no_argument, NULL, 'f'},
+        {"speed", required_argument, NULL, 'V'},
+        {"seed", required_argument, NULL, 's'},
+        {"duration", required_argument, NULL, 'T'},
+        {"out", required_argument, NULL, 'o'},
+        {"class", required_argument, NULL, 'c'},
+        {"dt", required_argument, NULL, 'd'},
+        {"grid", required_argument, NULL, 'g'},
+        {"size", required_argument, NULL, 'w'},
+        {"hub-height", required_argument, NULL, 'z'},
+        {"shear", required_argument, NULL, 'a'},
+        {"help", no_argument, NULL, 'h'},
+        {"force", no_argument, NULL, 'f'},
         {NULL, 0, NULL, 0},
     };
     double speed = NAN, dur = NAN, dt = 0.1, grid = 15, size = 300, zh = 170, shear = 0.14;
@@ -80,21 +86,40 @@ int cmd_wind(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         int bad = 0;
         switch (c) {
-        case 'V': bad = num_arg("--speed", optarg, 0.5, 100, &speed); break;
-        case 'T': bad = num_arg("--duration", optarg, 1, 1e5, &dur); break;
-        case 'd': bad = num_arg("--dt", optarg, 1e-3, 10, &dt); break;
-        case 'g': bad = num_arg("--grid", optarg, 2, 64, &grid); break;
-        case 'w': bad = num_arg("--size", optarg, 1, 2000, &size); break;
-        case 'z': bad = num_arg("--hub-height", optarg, 1, 1000, &zh); break;
-        case 'a': bad = num_arg("--shear", optarg, 0, 1, &shear); break;
-        case 'o': out = optarg; break;
-        case 'f': force = 1; break;
+        case 'V':
+            bad = num_arg("--speed", optarg, 0.5, 100, &speed);
+            break;
+        case 'T':
+            bad = num_arg("--duration", optarg, 1, 1e5, &dur);
+            break;
+        case 'd':
+            bad = num_arg("--dt", optarg, 1e-3, 10, &dt);
+            break;
+        case 'g':
+            bad = num_arg("--grid", optarg, 2, 64, &grid);
+            break;
+        case 'w':
+            bad = num_arg("--size", optarg, 1, 2000, &size);
+            break;
+        case 'z':
+            bad = num_arg("--hub-height", optarg, 1, 1000, &zh);
+            break;
+        case 'a':
+            bad = num_arg("--shear", optarg, 0, 1, &shear);
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'f':
+            force = 1;
+            break;
         case 's': {
             char *end;
             errno = 0;
             seed = strtoull(optarg, &end, 0);
             if (end == optarg || *end || errno || optarg[0] == '-') {
-                fprintf(stderr, "owt-hil wind: --seed: '%s' is not a non-negative integer\n", optarg);
+                fprintf(stderr, "owt-hil wind: --seed: '%s' is not a non-negative integer\n",
+                        optarg);
                 bad = 1;
             }
             have_seed = 1;
@@ -108,8 +133,12 @@ int cmd_wind(int argc, char **argv)
                 bad = 1;
             }
             break;
-        case 'h': wind_usage(stdout); return 0;
-        default: wind_usage(stderr); return 2;
+        case 'h':
+            wind_usage(stdout);
+            return 0;
+        default:
+            wind_usage(stderr);
+            return 2;
         }
         if (bad)
             return 2;
@@ -129,8 +158,10 @@ int cmd_wind(int argc, char **argv)
     p.hub_height_m = zh;
     p.shear_exp = shear;
     if (zh - 0.5 * size <= 0.0) {
-        fprintf(stderr, "owt-hil wind: the grid (%.1f m) reaches below the sea surface at hub height %.1f m\n",
-                size, zh);
+        fprintf(
+            stderr,
+            "owt-hil wind: the grid (%.1f m) reaches below the sea surface at hub height %.1f m\n",
+            size, zh);
         return 2;
     }
     /* the output's temporary is created (O_EXCL|O_NOFOLLOW) before the work; the field is
@@ -157,10 +188,11 @@ int cmd_wind(int argc, char **argv)
         return 1;
     }
     char desc[256];
-    snprintf(desc, sizeof desc,
-             "owt-hil wind: IEC 61400-1 NTM class %c, Kaimal, exp. coherence, Veers; V_hub %.3f m/s, "
-             "seed %llu, alpha %.3f",
-             'A' + cls, speed, seed, shear);
+    snprintf(
+        desc, sizeof desc,
+        "owt-hil wind: IEC 61400-1 NTM class %c, Kaimal, exp. coherence, Veers; V_hub %.3f m/s, "
+        "seed %llu, alpha %.3f",
+        'A' + cls, speed, seed, shear);
     rc = owt_wind_write_bts(w, of.tmp[0] ? of.tmp : out, desc);
     owt_wind_free(&w);
     if (rc) {

@@ -3,7 +3,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#define X(name) int cmd_##name(int argc, char **argv); extern const char cmd_##name##_summary[];
+#define X(name)                                                                                    \
+    int cmd_##name(int argc, char **argv);                                                         \
+    extern const char cmd_##name##_summary[];
 #include "cmd_table.h"
 #undef X
 
@@ -22,10 +24,12 @@ static const struct command commands[] = {
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil COMMAND [ARGS...]   (owt-hil help COMMAND, or COMMAND --help)\n"
-               "       owt-hil --version\n\n"
-               "A hardware-in-the-loop CAN emulator of the IEA 22-MW monopile offshore wind turbine.\n\n"
-               "commands:\n");
+    fprintf(
+        f,
+        "usage: owt-hil COMMAND [ARGS...]   (owt-hil help COMMAND, or COMMAND --help)\n"
+        "       owt-hil --version\n\n"
+        "A hardware-in-the-loop CAN emulator of the IEA 22-MW monopile offshore wind turbine.\n\n"
+        "commands:\n");
     for (const struct command *c = commands; c->name; c++)
         fprintf(f, "  %-12s %s\n", c->name, c->summary);
 }

@@ -70,7 +70,7 @@ struct timed_plant {
     const struct owt_plant *inner; /* NULL: the null plant */
     double dt_s;
     uint64_t step;
-    int64_t *plant_ns;             /* per step, preallocated */
+    int64_t *plant_ns; /* per step, preallocated */
     size_t cap;
 };
 
@@ -120,12 +120,13 @@ static int lockstep_loop(struct owt_emu *emu, struct owt_bus *bus, long steps, i
 
 static void usage(void)
 {
-    fprintf(stderr,
-            "usage: owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan]\n"
-            "                    [--iface IFACE] [--period-us US] [-n STEPS] [--set PATH=VALUE]...\n"
-            "                    [--fixed-base 0|1] [--fifo PRIO] [--no-mlock] [--label NAME]\n"
-            "                    [--mode realtime|lockstep] [--plant sim|null] [--timer-slack-ns NS]\n"
-            "       owt-bench-rt --timer-only [--period-us US] [-n STEPS]\n");
+    fprintf(
+        stderr,
+        "usage: owt-bench-rt -c CONFIG --dbc DBC --busmap MAP [--bus loop|socketcan]\n"
+        "                    [--iface IFACE] [--period-us US] [-n STEPS] [--set PATH=VALUE]...\n"
+        "                    [--fixed-base 0|1] [--fifo PRIO] [--no-mlock] [--label NAME]\n"
+        "                    [--mode realtime|lockstep] [--plant sim|null] [--timer-slack-ns NS]\n"
+        "       owt-bench-rt --timer-only [--period-us US] [-n STEPS]\n");
 }
 
 static void print_diag(const char *what, int rc, const struct owt_diag *d)
@@ -246,8 +247,8 @@ int main(int argc, char **argv)
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     if (only_timer)
-        return timer_only(strcmp(label, "rt") ? label : "timer-only", period_us, steps,
-                          lock_memory, (int)fifo);
+        return timer_only(strcmp(label, "rt") ? label : "timer-only", period_us, steps, lock_memory,
+                          (int)fifo);
     int lockstep = !strcmp(mode, "lockstep"), null_plant = !strcmp(plant_kind, "null");
     if ((!lockstep && strcmp(mode, "realtime")) || (!null_plant && strcmp(plant_kind, "sim")) ||
         (!cfg_path && !null_plant) || !dbc_path || !map_path) {
@@ -398,8 +399,8 @@ int main(int argc, char **argv)
            label, busname, period_us, ticks, ql.median_us, ql.p99_us, ql.max_us,
            (unsigned long long)clk.overruns, (unsigned long long)clk.skipped,
            (unsigned long long)hist.overflow, (unsigned long long)c->tx_frames,
-           (unsigned long long)c->tx_full, rep.mlock_errno, rep.fifo_errno, qp.median_us,
-           qp.p99_us, bench_maxrss_kB());
+           (unsigned long long)c->tx_full, rep.mlock_errno, rep.fifo_errno, qp.median_us, qp.p99_us,
+           bench_maxrss_kB());
     ret = 0;
 out:
     owt_emu_free(&emu);

@@ -12,10 +12,12 @@
 #include "owt/err.h"
 #include "owt/simulator.h"
 
-static inline void bench_print_diag(const char *prog, const char *what, int rc, const struct owt_diag *d)
+static inline void bench_print_diag(const char *prog, const char *what, int rc,
+                                    const struct owt_diag *d)
 {
     char buf[1200];
-    fprintf(stderr, "%s: %s: %s: %s\n", prog, what, owt_strerror(rc), owt_diag_format(d, buf, sizeof buf));
+    fprintf(stderr, "%s: %s: %s: %s\n", prog, what, owt_strerror(rc),
+            owt_diag_format(d, buf, sizeof buf));
 }
 
 /* Loads cfg_path, applies the n_sets overrides and creates the simulator with so. 0, or the

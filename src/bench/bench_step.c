@@ -31,11 +31,10 @@
 
 static void usage(void)
 {
-    fprintf(stderr,
-            "usage: owt-bench-step -c CONFIG [--set PATH=VALUE]... [--integrator NAME]\n"
-            "                      [--fixed-base 0|1] [--dt S] [-n STEPS] [-w WARMUP] [--label NAME]\n");
+    fprintf(stderr, "usage: owt-bench-step -c CONFIG [--set PATH=VALUE]... [--integrator NAME]\n"
+                    "                      [--fixed-base 0|1] [--dt S] [-n STEPS] [-w WARMUP] "
+                    "[--label NAME]\n");
 }
-
 
 int main(int argc, char **argv)
 {
@@ -119,8 +118,8 @@ int main(int argc, char **argv)
         }
         int64_t t1 = bench_now_ns();
         if (rc) {
-            fprintf(stderr, "owt-bench-step: step failed at t = %.4f s: %s\n",
-                    owt_sim_time_s(sim), owt_strerror(rc));
+            fprintf(stderr, "owt-bench-step: step failed at t = %.4f s: %s\n", owt_sim_time_s(sim),
+                    owt_strerror(rc));
         } else {
             struct bench_quant q;
             bench_quantiles(dt_ns, (size_t)steps, &q);
@@ -137,8 +136,8 @@ int main(int argc, char **argv)
         }
     } else {
         printf("bench step label=%s integrator=%s dt_s=%g steps=0 init_s=%.3f maxrss_kB=%ld\n",
-               label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim),
-               (double)init_ns * 1e-9, bench_maxrss_kB());
+               label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim), (double)init_ns * 1e-9,
+               bench_maxrss_kB());
     }
     free(dt_ns);
     owt_sim_free(&sim);

@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-int64_t bench_now_ns(void);              /* CLOCK_MONOTONIC */
+int64_t bench_now_ns(void); /* CLOCK_MONOTONIC */
 
 struct bench_quant {
     double median_us, p99_us, max_us, mean_us;
@@ -17,7 +17,7 @@ struct bench_quant {
 /* Sorts v (n samples, ns) in place and fills q. */
 void bench_quantiles(int64_t *v, size_t n, struct bench_quant *q);
 
-long bench_maxrss_kB(void);              /* getrusage(RUSAGE_SELF) ru_maxrss */
+long bench_maxrss_kB(void); /* getrusage(RUSAGE_SELF) ru_maxrss */
 
 /* Parse a positive count ("1000", "1e6"); 0 on success, -1 with a message otherwise. */
 int bench_parse_count(const char *s, const char *what, long *out);

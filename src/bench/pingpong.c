@@ -46,7 +46,8 @@ static int open_raw(const char *iface, canid_t accept_id)
         fprintf(stderr, "pingpong: socket(PF_CAN): %s\n", strerror(errno));
         return -1;
     }
-    struct can_filter flt = {.can_id = accept_id, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
+    struct can_filter flt = {.can_id = accept_id,
+                             .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
     if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, &flt, sizeof flt) != 0) {
         fprintf(stderr, "pingpong: CAN_RAW_FILTER: %s\n", strerror(errno));
         close(s);
@@ -245,8 +246,8 @@ int main(int argc, char **argv)
     double el_s = (double)(t1 - t0) * 1e-9;
     printf("bench pingpong iface=%s rounds=%ld sync_frames=%ld answer_frames=%ld elapsed_s=%.4f "
            "rt_per_s=%.1f rtt_median_us=%.2f rtt_p99_us=%.2f rtt_max_us=%.2f maxrss_kB=%ld\n",
-           iface, rounds, g_sync_frames, g_answer_frames, el_s, (double)rounds / el_s,
-           q.median_us, q.p99_us, q.max_us, bench_maxrss_kB());
+           iface, rounds, g_sync_frames, g_answer_frames, el_s, (double)rounds / el_s, q.median_us,
+           q.p99_us, q.max_us, bench_maxrss_kB());
     rc = 0;
 out:
     if (s >= 0)

@@ -15,10 +15,10 @@ struct bus_loop {
     int recv_own;
     size_t cap, head, count;
     struct frame *q;
-    uint64_t *mark;      /* per slot: drops counted before that frame was queued */
+    uint64_t *mark; /* per slot: drops counted before that frame was queued */
     int (*drop)(void *ctx, const struct frame *f, uint64_t index);
     void *drop_ctx;
-    uint64_t arrived;    /* frames offered to this endpoint (drop hook index) */
+    uint64_t arrived; /* frames offered to this endpoint (drop hook index) */
 };
 
 static int loop_open(struct owt_bus *b, const char *spec, const struct owt_bus_opts *o,
@@ -93,8 +93,8 @@ static void loop_close(struct owt_bus *b)
     l->mark = NULL;
 }
 
-int owt_bus_loop_set_drop(struct owt_bus *b, int (*drop)(void *ctx, const struct frame *f,
-                                                          uint64_t index), void *ctx)
+int owt_bus_loop_set_drop(struct owt_bus *b,
+                          int (*drop)(void *ctx, const struct frame *f, uint64_t index), void *ctx)
 {
     if (b->ops != &owt_bus_loop_ops)
         return OWT_E_UNSUPPORTED;

@@ -98,7 +98,8 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
         if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
             return owt_diag_set(d, OWT_E_BUSDOWN, spec, 0,
                                 "this kernel has no SocketCAN (modprobe can-raw vcan, or run "
-                                "under tools/vcan-run): %s", strerror(e));
+                                "under tools/vcan-run): %s",
+                                strerror(e));
         return owt_diag_set(d, -e, spec, 0, "socket(PF_CAN): %s", strerror(e));
     }
     struct ifreq ifr;
@@ -109,7 +110,8 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
         if (e == ENODEV)
             return owt_diag_set(d, OWT_E_BUSDOWN, spec, 0,
                                 "no CAN interface '%s' (for a virtual one: ip link add dev %s "
-                                "type vcan && ip link set up %s)", spec, spec, spec);
+                                "type vcan && ip link set up %s)",
+                                spec, spec, spec);
         return owt_diag_set(d, -e, spec, 0, "ioctl(SIOCGIFINDEX): %s", strerror(e));
     }
     int ifindex = ifr.ifr_ifindex;
@@ -127,8 +129,8 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
         }
         if (ifr.ifr_mtu != (int)CANFD_MTU)
             return owt_diag_set(d, OWT_E_UNSUPPORTED, spec, 0,
-                                "'%s' is not CAN FD capable (MTU %d; ip link set %s mtu 72)",
-                                spec, ifr.ifr_mtu, spec);
+                                "'%s' is not CAN FD capable (MTU %d; ip link set %s mtu 72)", spec,
+                                ifr.ifr_mtu, spec);
         int rc = opt_on(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1, "CAN_RAW_FD_FRAMES", d);
         if (rc < 0)
             return rc;
@@ -156,8 +158,8 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
     addr.can_ifindex = ifindex;
     if (s->sys->bind(s->sock, (struct sockaddr *)&addr, sizeof addr) < 0) {
         int e = errno;
-        return owt_diag_set(d, e == ENETDOWN ? OWT_E_BUSDOWN : -e, spec, 0, "bind(%s): %s",
-                            spec, strerror(e));
+        return owt_diag_set(d, e == ENETDOWN ? OWT_E_BUSDOWN : -e, spec, 0, "bind(%s): %s", spec,
+                            strerror(e));
     }
     struct timespec rt, mono;
     clock_gettime(CLOCK_REALTIME, &rt);

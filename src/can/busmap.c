@@ -64,7 +64,8 @@ int owt_busmap_quantity(const char *name, enum owt_busmap_dir dir, struct owt_bu
     if (e) {
         q->kind = dir == OWT_BUSMAP_TX ? OWT_BUSMAP_OUTPUT : OWT_BUSMAP_COMMAND;
         q->index = (int)(e - l);
-    } else if (dir == OWT_BUSMAP_TX && (i = name_in(status_names, OWT_BUSMAP_ST_COUNT, name)) >= 0) {
+    } else if (dir == OWT_BUSMAP_TX &&
+               (i = name_in(status_names, OWT_BUSMAP_ST_COUNT, name)) >= 0) {
         q->kind = OWT_BUSMAP_STATUS;
         q->index = i;
     } else if (dir == OWT_BUSMAP_RX &&
@@ -95,8 +96,8 @@ const char *owt_busmap_quantity_name(const struct owt_busmap_quantity *q)
     return "?";
 }
 
-static int message_init(struct owt_busmap_message *bm, const struct owt_dbc *dbc,
-                        const char *name, const struct owt_cfg_node *where, struct owt_diag *d)
+static int message_init(struct owt_busmap_message *bm, const struct owt_dbc *dbc, const char *name,
+                        const struct owt_cfg_node *where, struct owt_diag *d)
 {
     memset(bm, 0, sizeof *bm);
     bm->node = where;
@@ -129,16 +130,20 @@ static int bind_signal(struct owt_busmap_message *bm, const struct owt_cfg_node 
             errno = 0;
             factor = ft ? strtod(ft, &end) : 0;
             if (!ft || errno || end == ft || *end || !(factor != 0 && isfinite(factor)))
-                return owt_cfg_error(fn, d, "signal '%s': factor must be a finite number other "
-                                     "than 0 (DBC units per SI unit)", sname);
+                return owt_cfg_error(fn, d,
+                                     "signal '%s': factor must be a finite number other "
+                                     "than 0 (DBC units per SI unit)",
+                                     sname);
         }
     }
     if (o->strict)
         owt_cfg_mark_used(v);
     if (!qname) {
         if (o->strict)
-            return owt_cfg_error(v, d, "signal '%s': expected a quantity name or {quantity: Q, "
-                                 "factor: K}", sname);
+            return owt_cfg_error(v, d,
+                                 "signal '%s': expected a quantity name or {quantity: Q, "
+                                 "factor: K}",
+                                 sname);
         return 0;
     }
     struct owt_busmap_signal s = {.slot = -1};
@@ -169,9 +174,9 @@ static int bind_signal(struct owt_busmap_message *bm, const struct owt_cfg_node 
     if (factor != 0)
         s.k = factor;
     else if (owt_unit_factor(qname, s.sig->unit, &s.k) < 0)
-        return owt_cfg_error(v, d,
-                             "signal '%s' is in '%s', which does not convert to the SI unit of '%s'",
-                             sname, s.sig->unit, qname);
+        return owt_cfg_error(
+            v, d, "signal '%s' is in '%s', which does not convert to the SI unit of '%s'", sname,
+            s.sig->unit, qname);
     if (bm->nsig >= OWT_BUSMAP_MAX_SIG)
         return owt_cfg_error(v, d, "more than %d signals", OWT_BUSMAP_MAX_SIG);
     if (!o->strict)
@@ -225,7 +230,8 @@ static int bind_list(struct owt_busmap *bm, const struct owt_dbc *dbc,
             return owt_cfg_error(l, d, "more than %d TX messages", OWT_BUSMAP_MAX_MSG);
     } else if (!l) {
         return 0;
-    } else if (owt_cfg_kind(l) != OWT_CFG_SEQ || (o->strict && owt_cfg_len(l) > OWT_BUSMAP_MAX_MSG - 2)) {
+    } else if (owt_cfg_kind(l) != OWT_CFG_SEQ ||
+               (o->strict && owt_cfg_len(l) > OWT_BUSMAP_MAX_MSG - 2)) {
         return owt_cfg_error(l, d, "rx: expected a list of at most %d messages",
                              OWT_BUSMAP_MAX_MSG - 2);
     }

@@ -39,7 +39,8 @@ static size_t split(const char *line, size_t n, struct span *t, size_t max)
     return k;
 }
 
-static int why_set(char *why, size_t whysz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int why_set(char *why, size_t whysz, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static int why_set(char *why, size_t whysz, const char *fmt, ...)
 {
     if (why && whysz) {
@@ -141,7 +142,8 @@ static int span_time_ns(struct span t, int64_t *ns, size_t *frac_digits)
         return OWT_E_PARSE;
     struct span a = {t.s, (size_t)(dot - t.s)}, b = {dot + 1, t.n - a.n - 1};
     uint64_t sec, frac;
-    if (b.n < 1 || b.n > 9 || span_udec(a, 9000000000ull, &sec) || span_udec(b, 999999999ull, &frac))
+    if (b.n < 1 || b.n > 9 || span_udec(a, 9000000000ull, &sec) ||
+        span_udec(b, 999999999ull, &frac))
         return OWT_E_PARSE;
     for (size_t i = b.n; i < 9; i++)
         frac *= 10;
@@ -189,11 +191,13 @@ int owt_candump_parse_line(const char *line, size_t n, struct owt_canlog_rec *re
     int64_t ns;
     size_t digits;
     if (span_time_ns(ts, &ns, &digits))
-        return why_set(why, whysz, "bad timestamp '%.*s'", (int)(t[0].n > 40 ? 40 : t[0].n), t[0].s);
+        return why_set(why, whysz, "bad timestamp '%.*s'", (int)(t[0].n > 40 ? 40 : t[0].n),
+                       t[0].s);
     if (digits != 6 && digits != 9)
         return why_set(why, whysz, "timestamp needs 6 or 9 decimal places (as canplayer)");
     if (t[1].n >= OWT_CANLOG_IFNAMSIZ)
-        return why_set(why, whysz, "interface name longer than %d characters", OWT_CANLOG_IFNAMSIZ - 1);
+        return why_set(why, whysz, "interface name longer than %d characters",
+                       OWT_CANLOG_IFNAMSIZ - 1);
     for (size_t c = 0; c < t[1].n; c++)
         if ((unsigned char)t[1].s[c] < 0x21 || t[1].s[c] == 0x7F || t[1].s[c] == '/')
             return why_set(why, whysz, "interface name with a control character or '/'");
@@ -257,9 +261,9 @@ static int month_of(struct span t)
 {
     /* English and German names or abbreviations (asc2log reads de_DE when no am/pm) */
     static const char *const m3[12][3] = {
-        {"jan", "jän", NULL}, {"feb", NULL, NULL}, {"mar", "mär", "mrz"}, {"apr", NULL, NULL},
-        {"may", "mai", NULL}, {"jun", NULL, NULL}, {"jul", NULL, NULL}, {"aug", NULL, NULL},
-        {"sep", NULL, NULL}, {"oct", "okt", NULL}, {"nov", NULL, NULL}, {"dec", "dez", NULL},
+        {"jan", "jän", NULL}, {"feb", NULL, NULL},  {"mar", "mär", "mrz"}, {"apr", NULL, NULL},
+        {"may", "mai", NULL}, {"jun", NULL, NULL},  {"jul", NULL, NULL},   {"aug", NULL, NULL},
+        {"sep", NULL, NULL},  {"oct", "okt", NULL}, {"nov", NULL, NULL},   {"dec", "dez", NULL},
     };
     char low[8] = {0};
     size_t n = t.n < 4 ? t.n : 4; /* "mär" is 4 bytes in UTF-8 */
@@ -398,7 +402,8 @@ static int asc_canfd(struct owt_asc_state *st, const struct span *t, size_t k,
         /* the DLC and the length are both written: a file where they disagree is not read
          * by picking one of them */
         if (frame_dlc2len((uint8_t)dlc) != len)
-            return why_set(why, whysz, "CANFD: DLC %u does not give length %u", (unsigned)dlc, (unsigned)len);
+            return why_set(why, whysz, "CANFD: DLC %u does not give length %u", (unsigned)dlc,
+                           (unsigned)len);
         rec->f.flags = FRAME_FD;
         if (flags & 0x2000u)
             rec->f.flags |= FRAME_BRS;
@@ -459,7 +464,8 @@ int owt_asc_parse_line(struct owt_asc_state *st, const char *line, size_t n,
         return asc_canfd(st, t, k, rec, why, whysz);
     uint64_t ch;
     if (k >= 3 && span_digits(t[1]) && span_udec(t[1], 1000000, &ch))
-        return why_set(why, whysz, "channel %.*s out of range 0..1000000", (int)(t[1].n > 20 ? 20 : t[1].n), t[1].s);
+        return why_set(why, whysz, "channel %.*s out of range 0..1000000",
+                       (int)(t[1].n > 20 ? 20 : t[1].n), t[1].s);
     if (k < 3 || span_udec(t[1], 1000000, &ch))
         return 2; /* an event without a channel (Start of measurement, statistics, ...) */
     if (span_is(t[2], "ErrorFrame")) {
@@ -607,7 +613,8 @@ int owt_canlog_next(struct owt_canlog_reader *r, struct owt_canlog_rec *rec, str
             return 0;
         }
         if (r->line == INT_MAX)
-            return owt_diag_set(d, OWT_E_PARSE, r->name, r->line, "more than %d lines", INT_MAX - 1);
+            return owt_diag_set(d, OWT_E_PARSE, r->name, r->line, "more than %d lines",
+                                INT_MAX - 1);
         r->line++;
         int rc;
         if (n == LINE_TOO_LONG) {
@@ -668,7 +675,8 @@ void owt_canlog_writer_init(struct owt_canlog_writer *w, FILE *f)
     w->err = 0;
 }
 
-int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const char *iface, char dir)
+int owt_canlog_write(struct owt_canlog_writer *w, const struct frame *fr, const char *iface,
+                     char dir)
 {
     char line[OWT_CANLOG_TEXT_MAX];
     int n = owt_candump_format_line(line, sizeof line - 1, fr, iface, dir);
@@ -716,12 +724,13 @@ static int asc_header(struct owt_asc_writer *w, int64_t t_ns)
     int64_t y = yoe + era * 400 + (m <= 2);
     int sod = (int)(s % 86400), h = sod / 3600, h12 = h % 12 ? h % 12 : 12;
     w->started = 1;
-    return asc_put(w, fprintf(w->f, "date %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
-                                    "base hex  timestamps absolute\n"
-                                    "internal events logged\n"
-                                    "// version 9.0.0\n"
-                                    "Begin Triggerblock %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
-                                    "   0.000000 Start of measurement\n",
+    return asc_put(w, fprintf(w->f,
+                              "date %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
+                              "base hex  timestamps absolute\n"
+                              "internal events logged\n"
+                              "// version 9.0.0\n"
+                              "Begin Triggerblock %s %s %d %02d:%02d:%02d.000 %s %" PRId64 "\n"
+                              "   0.000000 Start of measurement\n",
                               wd[(s / 86400) % 7], mo[m - 1], d, h12, sod / 60 % 60, sod % 60,
                               h < 12 ? "am" : "pm", y, wd[(s / 86400) % 7], mo[m - 1], d, h12,
                               sod / 60 % 60, sod % 60, h < 12 ? "am" : "pm", y));
@@ -742,7 +751,8 @@ int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned cha
         off = 0;
     char id[16], data[3 * FRAME_MAX_LEN + 1];
     int ext = (fr->id & FRAME_EFF) != 0;
-    snprintf(id, sizeof id, ext ? "%" PRIX32 "x" : "%" PRIX32, fr->id & (ext ? FRAME_EFF_MASK : 0x7FFu));
+    snprintf(id, sizeof id, ext ? "%" PRIX32 "x" : "%" PRIX32,
+             fr->id & (ext ? FRAME_EFF_MASK : 0x7FFu));
     size_t k = 0;
     for (unsigned i = 0; i < fr->len && i < FRAME_MAX_LEN; i++)
         k += (size_t)snprintf(data + k, sizeof data - k, " %02X", fr->data[i]);
@@ -750,17 +760,19 @@ int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned cha
     const char *d = dir == 'T' ? "Tx" : "Rx";
     int n;
     if (fr->flags & FRAME_FD) {
-        unsigned flags = 0x1000u | ((fr->flags & FRAME_BRS) ? 0x2000u : 0) | ((fr->flags & FRAME_ESI) ? 0x4000u : 0);
-        n = fprintf(w->f, "%11.6f CANFD %3u %-4s %8s %d %d %x %2u%s %8d %4d %8X %8d %8d %8d %8d %8d\n",
+        unsigned flags = 0x1000u | ((fr->flags & FRAME_BRS) ? 0x2000u : 0) |
+                         ((fr->flags & FRAME_ESI) ? 0x4000u : 0);
+        n = fprintf(w->f,
+                    "%11.6f CANFD %3u %-4s %8s %d %d %x %2u%s %8d %4d %8X %8d %8d %8d %8d %8d\n",
                     (double)(off / 1000) * 1e-6, channel, d, id, (fr->flags & FRAME_BRS) ? 1 : 0,
-                    (fr->flags & FRAME_ESI) ? 1 : 0, frame_len2dlc(fr->len), fr->len, data, 0, 0, flags,
-                    0, 0, 0, 0, 0);
+                    (fr->flags & FRAME_ESI) ? 1 : 0, frame_len2dlc(fr->len), fr->len, data, 0, 0,
+                    flags, 0, 0, 0, 0, 0);
     } else if (fr->id & FRAME_RTR) {
-        n = fprintf(w->f, "%11.6f %u  %-15s %-4s r %x\n", (double)(off / 1000) * 1e-6, channel, id, d,
-                    fr->len8_dlc ? fr->len8_dlc : fr->len);
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s r %x\n", (double)(off / 1000) * 1e-6, channel, id,
+                    d, fr->len8_dlc ? fr->len8_dlc : fr->len);
     } else {
-        n = fprintf(w->f, "%11.6f %u  %-15s %-4s d %x%s\n", (double)(off / 1000) * 1e-6, channel, id, d,
-                    fr->len8_dlc ? fr->len8_dlc : fr->len, data);
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s d %x%s\n", (double)(off / 1000) * 1e-6, channel,
+                    id, d, fr->len8_dlc ? fr->len8_dlc : fr->len, data);
     }
     if (asc_put(w, n) < 0)
         return w->err;

@@ -26,7 +26,8 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         return owt_dbci_fail(lx, t.line, "BO_: bad message id '%.*s'", TOKA(t));
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "BO_: expected a message name, found '%.*s'", TOKA(name));
+        return owt_dbci_fail(lx, name.line, "BO_: expected a message name, found '%.*s'",
+                             TOKA(name));
     /* "Name:" and "Name :" both occur */
     if (owt_dbci_expect(lx, ':', "BO_"))
         return lx->err;
@@ -45,19 +46,22 @@ static int parse_bo(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     uint32_t fid;
     if (id & 0x80000000u) {
         if ((id & 0x7FFFFFFFu) > FRAME_EFF_MASK) {
-            if (id == 0xC0000000u && name.n == 27 && !memcmp(name.s, "VECTOR__INDEPENDENT_SIG_MSG", 27)) {
+            if (id == 0xC0000000u && name.n == 27 &&
+                !memcmp(name.s, "VECTOR__INDEPENDENT_SIG_MSG", 27)) {
                 *cur = &db->orphan; /* pseudo message of unattached signals: parsed, not kept */
                 db->orphan.m.short_name = db->orphan.m.name = "VECTOR__INDEPENDENT_SIG_MSG";
                 db->orphan.m.dbc_id = (uint32_t)id;
                 return 0;
             }
-            return owt_dbci_fail(lx, line, "extended frame id 0x%llx is more than 29 bits in message %.*s",
+            return owt_dbci_fail(lx, line,
+                                 "extended frame id 0x%llx is more than 29 bits in message %.*s",
                                  (unsigned long long)(id & 0x7FFFFFFFu), TOKA(name));
         }
         fid = FRAME_EFF | (uint32_t)(id & FRAME_EFF_MASK);
     } else {
         if (id > FRAME_SFF_MASK) {
-            return owt_dbci_fail(lx, line, "standard frame id 0x%llx is more than 11 bits in message %.*s",
+            return owt_dbci_fail(lx, line,
+                                 "standard frame id 0x%llx is more than 11 bits in message %.*s",
                                  (unsigned long long)id, TOKA(name));
         }
         fid = (uint32_t)id;
@@ -98,7 +102,8 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
 {
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "SG_: expected a signal name, found '%.*s'", TOKA(name));
+        return owt_dbci_fail(lx, name.line, "SG_: expected a signal name, found '%.*s'",
+                             TOKA(name));
     if (!mb)
         return owt_dbci_fail(lx, line, "SG_ %.*s outside a message (no BO_ before it)", TOKA(name));
     if (owt_dbci_in_msgs(db, mb) && !owt_dbci_find_sig(db, mb, &name)) {
@@ -106,8 +111,8 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         if (owt_dbci_index_sig(db, mi, name.s, name.n, mb->m.n_signals))
             return lx->err = OWT_E_NOMEM;
     }
-    struct owt_dbc_signal *s = owt_dbci_grow(&mb->m.signals, &mb->m.n_signals, &mb->cap_signals,
-                                    sizeof *mb->m.signals);
+    struct owt_dbc_signal *s =
+        owt_dbci_grow(&mb->m.signals, &mb->m.n_signals, &mb->cap_signals, sizeof *mb->m.signals);
     if (!s)
         return lx->err = OWT_E_NOMEM;
     s->name = s->short_name = owt_dbci_str(db, name.s, name.n);
@@ -140,7 +145,8 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
         t = owt_dbci_take(lx);
     }
     if (!owt_dbci_punct(&t, ':'))
-        return owt_dbci_fail(lx, t.line, "SG_: expected ':' after the signal name, found '%.*s'", TOKA(t));
+        return owt_dbci_fail(lx, t.line, "SG_: expected ':' after the signal name, found '%.*s'",
+                             TOKA(t));
     double start, len, order;
     if (parse_number(lx, "SG_ start bit", &start) || owt_dbci_expect(lx, '|', "SG_") ||
         parse_number(lx, "SG_ length", &len) || owt_dbci_expect(lx, '@', "SG_"))
@@ -178,11 +184,13 @@ static int parse_sg(struct owt_dbc *db, struct lex *lx, int line, struct msg_bui
     /* a factor of 0 maps every raw value to the offset (nothing can be encoded), NaN or Inf
      * to no number at all: both are errors, as are non-finite offsets and limits */
     if (!isfinite(s->factor) || s->factor == 0.0)
-        return owt_dbci_fail(lx, line, "SG_ %.*s: factor must be a finite number other than 0", TOKA(name));
+        return owt_dbci_fail(lx, line, "SG_ %.*s: factor must be a finite number other than 0",
+                             TOKA(name));
     if (!isfinite(s->offset))
         return owt_dbci_fail(lx, line, "SG_ %.*s: offset must be a finite number", TOKA(name));
     if (!isfinite(s->min) || !isfinite(s->max))
-        return owt_dbci_fail(lx, line, "SG_ %.*s: [minimum|maximum] must be finite numbers", TOKA(name));
+        return owt_dbci_fail(lx, line, "SG_ %.*s: [minimum|maximum] must be finite numbers",
+                             TOKA(name));
     t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
         return owt_dbci_fail(lx, t.line, "SG_ %.*s: expected the unit string", TOKA(name));
@@ -264,7 +272,8 @@ static int parse_ba_def(struct owt_dbc *db, struct lex *lx)
             t = owt_dbci_take(lx);
         }
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
+        return owt_dbci_fail(lx, t.line,
+                             "BA_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
     const char *dname = owt_dbci_strcopy(db, &t);
     if (!dname)
         return lx->err = OWT_E_NOMEM;
@@ -283,7 +292,8 @@ static int parse_ba_def(struct owt_dbc *db, struct lex *lx)
             struct tok e = owt_dbci_take(lx);
             if (e.kind != TK_STR)
                 continue;
-            const char **lab = owt_dbci_grow(&def->labels, &def->n_labels, &def->cap_labels, sizeof *def->labels);
+            const char **lab =
+                owt_dbci_grow(&def->labels, &def->n_labels, &def->cap_labels, sizeof *def->labels);
             if (!lab)
                 return lx->err = OWT_E_NOMEM;
             *lab = owt_dbci_strcopy(db, &e);
@@ -308,7 +318,8 @@ static int parse_ba_def_def(struct owt_dbc *db, struct lex *lx)
 {
     struct tok t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_DEF_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
+        return owt_dbci_fail(
+            lx, t.line, "BA_DEF_DEF_: expected the attribute name string, found '%.*s'", TOKA(t));
     struct tok v = owt_dbci_take(lx);
     if (v.kind != TK_STR && v.kind != TK_WORD)
         return owt_dbci_fail(lx, v.line, "BA_DEF_DEF_: expected a value, found '%.*s'", TOKA(v));
@@ -330,7 +341,8 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
 {
     struct tok t = owt_dbci_take(lx);
     if (t.kind != TK_STR)
-        return owt_dbci_fail(lx, t.line, "BA_: expected the attribute name string, found '%.*s'", TOKA(t));
+        return owt_dbci_fail(lx, t.line, "BA_: expected the attribute name string, found '%.*s'",
+                             TOKA(t));
     const char *name = owt_dbci_strcopy(db, &t);
     if (!name)
         return lx->err = OWT_E_NOMEM;
@@ -358,9 +370,10 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         if (owt_dbci_is(&o, "BU_") && node.kind == TK_WORD && v.kind == TK_STR &&
             !strcmp(name, "SystemNodeLongSymbol")) {
             /* a node's long name (Vector: BU_ names are at most 32 characters) */
-            struct owt_dbc_attr *a = owt_dbci_grow(&db->node_long, &db->n_node_long,
-                                                   &db->cap_node_long, sizeof *a);
-            if (!a || !(a->name = owt_dbci_tokcopy(db, &node)) || !(a->value = owt_dbci_strcopy(db, &v)))
+            struct owt_dbc_attr *a =
+                owt_dbci_grow(&db->node_long, &db->n_node_long, &db->cap_node_long, sizeof *a);
+            if (!a || !(a->name = owt_dbci_tokcopy(db, &node)) ||
+                !(a->value = owt_dbci_strcopy(db, &v)))
                 return lx->err = OWT_E_NOMEM;
         }
     }
@@ -371,14 +384,16 @@ static int parse_ba(struct owt_dbc *db, struct lex *lx)
         return lx->err = OWT_E_NOMEM;
     int rc = 0;
     if (obj == OBJ_NET)
-        rc = owt_dbci_add_attr(db, &db->net_attrs, &db->n_net_attrs, &db->cap_net_attrs, OBJ_NET, 0, 0, name, value);
+        rc = owt_dbci_add_attr(db, &db->net_attrs, &db->n_net_attrs, &db->cap_net_attrs, OBJ_NET, 0,
+                               0, name, value);
     else if (obj == OBJ_BO && mb)
-        rc = owt_dbci_add_attr(db, (struct owt_dbc_attr **)&mb->m.attrs, &mb->m.n_attrs, &mb->cap_attrs, OBJ_BO,
-                      (size_t)(mb - db->msgs), 0, name, value);
+        rc = owt_dbci_add_attr(db, (struct owt_dbc_attr **)&mb->m.attrs, &mb->m.n_attrs,
+                               &mb->cap_attrs, OBJ_BO, (size_t)(mb - db->msgs), 0, name, value);
     else if (obj == OBJ_SG && s) {
         struct sig_extra *x = &mb->extra[s - mb->m.signals];
-        rc = owt_dbci_add_attr(db, (struct owt_dbc_attr **)&s->attrs, &s->n_attrs, &x->cap_attrs, OBJ_SG,
-                      (size_t)(mb - db->msgs), (size_t)(s - mb->m.signals), name, value);
+        rc = owt_dbci_add_attr(db, (struct owt_dbc_attr **)&s->attrs, &s->n_attrs, &x->cap_attrs,
+                               OBJ_SG, (size_t)(mb - db->msgs), (size_t)(s - mb->m.signals), name,
+                               value);
     }
     if (rc)
         return lx->err = rc;
@@ -400,13 +415,15 @@ static int parse_pairs(struct owt_dbc *db, struct lex *lx, const char *ctx,
         double dv;
         if (owt_dbci_i64(&t, &v)) {
             if (owt_dbci_double(&t, &dv) || !(dv > -9.2e18 && dv < 9.2e18)) {
-                return owt_dbci_fail(lx, t.line, "%s: expected a value, found '%.*s'", ctx, TOKA(t));
+                return owt_dbci_fail(lx, t.line, "%s: expected a value, found '%.*s'", ctx,
+                                     TOKA(t));
             }
             v = (int64_t)dv;
         }
         struct tok l = owt_dbci_take(lx);
         if (l.kind != TK_STR)
-            return owt_dbci_fail(lx, l.line, "value table: expected a label string, found '%.*s'", TOKA(l));
+            return owt_dbci_fail(lx, l.line, "value table: expected a label string, found '%.*s'",
+                                 TOKA(l));
         struct owt_dbc_choice *c = owt_dbci_grow(arr, n, &cap, sizeof **arr);
         if (!c)
             return lx->err = OWT_E_NOMEM;
@@ -446,8 +463,10 @@ static int parse_val_table(struct owt_dbc *db, struct lex *lx)
 {
     struct tok name = owt_dbci_take(lx);
     if (name.kind != TK_WORD)
-        return owt_dbci_fail(lx, name.line, "VAL_TABLE_: expected a table name, found '%.*s'", TOKA(name));
-    struct val_table *vt = owt_dbci_grow(&db->tables, &db->n_tables, &db->cap_tables, sizeof *db->tables);
+        return owt_dbci_fail(lx, name.line, "VAL_TABLE_: expected a table name, found '%.*s'",
+                             TOKA(name));
+    struct val_table *vt =
+        owt_dbci_grow(&db->tables, &db->n_tables, &db->cap_tables, sizeof *db->tables);
     if (!vt)
         return lx->err = OWT_E_NOMEM;
     vt->name = owt_dbci_str(db, name.s, name.n);
@@ -470,11 +489,13 @@ static int parse_sig_valtype(struct owt_dbc *db, struct lex *lx)
         owt_dbci_take(lx);
     struct tok v = owt_dbci_take(lx);
     if (owt_dbci_u64(&v, &vt) || vt > 2)
-        return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: value type must be 0, 1 or 2, found '%.*s'", TOKA(v));
+        return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: value type must be 0, 1 or 2, found '%.*s'",
+                             TOKA(v));
     if (s) {
         s->valtype = (uint8_t)vt;
         if ((vt == 1 && s->length_bit != 32) || (vt == 2 && s->length_bit != 64))
-            return owt_dbci_fail(lx, v.line, "SIG_VALTYPE_: signal %.*s: float needs 32 bits, double 64", TOKA(sn));
+            return owt_dbci_fail(
+                lx, v.line, "SIG_VALTYPE_: signal %.*s: float needs 32 bits, double 64", TOKA(sn));
     }
     return owt_dbci_expect(lx, ';', "SIG_VALTYPE_");
 }
@@ -491,7 +512,8 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
     struct owt_dbc_signal *s = mb ? owt_dbci_find_sig(db, mb, &sn) : NULL;
     struct owt_dbc_signal *mux = mb ? owt_dbci_find_sig(db, mb, &mn) : NULL;
     if (mb && s && !mux)
-        return owt_dbci_fail(lx, mn.line, "SG_MUL_VAL_: no multiplexer signal %.*s in the message", TOKA(mn));
+        return owt_dbci_fail(lx, mn.line, "SG_MUL_VAL_: no multiplexer signal %.*s in the message",
+                             TOKA(mn));
     struct sig_extra *x = s ? &mb->extra[s - mb->m.signals] : NULL;
     for (;;) {
         struct tok t = owt_dbci_take(lx);
@@ -502,11 +524,13 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
         if (owt_dbci_punct(&t, ','))
             continue;
         if (t.kind != TK_WORD)
-            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'", TOKA(t));
+            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'",
+                                 TOKA(t));
         /* "3-5" is one word; "3 - 5" / "3 -5" are not written by any tool we know */
         const char *dash = memchr(t.s, '-', t.n);
         if (!dash)
-            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'", TOKA(t));
+            return owt_dbci_fail(lx, t.line, "SG_MUL_VAL_: expected a range lo-hi, found '%.*s'",
+                                 TOKA(t));
         struct tok a = t, b = t;
         a.n = (size_t)(dash - t.s);
         b.s = dash + 1;
@@ -526,8 +550,9 @@ static int parse_sg_mul_val(struct owt_dbc *db, struct lex *lx)
         }
         s->is_muxed = 1;
         s->mux_parent = (int)(mux - mb->m.signals);
-        struct owt_dbc_range *r = owt_dbci_grow((struct owt_dbc_range **)&s->mux_ranges, &s->n_mux_ranges,
-                                       &x->cap_ranges, sizeof *s->mux_ranges);
+        struct owt_dbc_range *r =
+            owt_dbci_grow((struct owt_dbc_range **)&s->mux_ranges, &s->n_mux_ranges, &x->cap_ranges,
+                          sizeof *s->mux_ranges);
         if (!r)
             return lx->err = OWT_E_NOMEM;
         r->lo = lo;
@@ -611,7 +636,8 @@ static int parse_statements(struct owt_dbc *db, struct lex *lx)
         } else if (owt_dbci_is(&t, "SG_MUL_VAL_")) {
             rc = parse_sg_mul_val(db, lx);
         } else {
-            owt_dbci_skip_statement(lx); /* EV_, BO_TX_BU_, SIG_GROUP_, relation attributes, unknown */
+            owt_dbci_skip_statement(
+                lx); /* EV_, BO_TX_BU_, SIG_GROUP_, relation attributes, unknown */
         }
         if (rc && !lx->err)
             lx->err = rc;
@@ -739,13 +765,18 @@ static int finish(struct owt_dbc *db, struct lex *lx)
                 s->name = v;
             if (s->is_muxed && s->mux_parent < 0) {
                 if (top < 0)
-                    return owt_dbci_fail(lx, s->line, "signal %.63s is multiplexed but its message has no multiplexer (M)",
-                                s->short_name);
+                    return owt_dbci_fail(
+                        lx, s->line,
+                        "signal %.63s is multiplexed but its message has no multiplexer (M)",
+                        s->short_name);
                 s->mux_parent = top;
             }
             if (s->mux_parent == (int)k)
-                return owt_dbci_fail(lx, s->line, "signal %.63s is its own multiplexer", s->short_name);
-            unsigned msb = s->order == OWT_DBC_MOTOROLA ? (s->start_bit / 8u) * 8u + (7u - s->start_bit % 8u) : 0;
+                return owt_dbci_fail(lx, s->line, "signal %.63s is its own multiplexer",
+                                     s->short_name);
+            unsigned msb = s->order == OWT_DBC_MOTOROLA
+                               ? (s->start_bit / 8u) * 8u + (7u - s->start_bit % 8u)
+                               : 0;
             unsigned last = s->order == OWT_DBC_MOTOROLA ? msb + s->length_bit - 1u
                                                          : s->start_bit + s->length_bit - 1u;
             if (last > 511)
@@ -754,10 +785,12 @@ static int finish(struct owt_dbc *db, struct lex *lx)
             s->last_byte = (uint16_t)(last / 8u);
             /* every bit inside the message's length (the BO_ size: DLC, or CAN FD length) */
             if (s->last_byte >= m->size_B)
-                return owt_dbci_fail(lx, s->line, "signal %.63s (start bit %u, %u bits, %s) lies outside "
+                return owt_dbci_fail(lx, s->line,
+                                     "signal %.63s (start bit %u, %u bits, %s) lies outside "
                                      "message %.63s of %u bytes",
                                      s->short_name, s->start_bit, s->length_bit,
-                                     s->order == OWT_DBC_MOTOROLA ? "@0" : "@1", m->short_name, m->size_B);
+                                     s->order == OWT_DBC_MOTOROLA ? "@0" : "@1", m->short_name,
+                                     m->size_B);
         }
         /* a multiplexer chain must end: walk at most n_signals steps */
         for (size_t k = 0; k < m->n_signals; k++) {
@@ -769,7 +802,7 @@ static int finish(struct owt_dbc *db, struct lex *lx)
             }
             if (p >= 0)
                 return owt_dbci_fail(lx, m->signals[k].line, "signal %.63s: multiplexer cycle",
-                            m->signals[k].short_name);
+                                     m->signals[k].short_name);
         }
     }
     db->by_id = malloc((db->n_msgs ? db->n_msgs : 1) * sizeof *db->by_id);
@@ -779,11 +812,13 @@ static int finish(struct owt_dbc *db, struct lex *lx)
         db->by_id[i] = i;
     sort_ids(db, db->by_id, db->n_msgs);
     for (size_t i = 1; i < db->n_msgs; i++) {
-        const struct owt_dbc_message *a = &db->msgs[db->by_id[i - 1]].m, *b = &db->msgs[db->by_id[i]].m;
+        const struct owt_dbc_message *a = &db->msgs[db->by_id[i - 1]].m,
+                                     *b = &db->msgs[db->by_id[i]].m;
         if (a->id == b->id) {
             const struct owt_dbc_message *early = a, *late = b;
-            return owt_dbci_fail(lx, late->line, "message %.63s: frame id %lu already used by %.63s (line %d)",
-                                 late->short_name, (unsigned long)late->dbc_id, early->short_name, early->line);
+            return owt_dbci_fail(
+                lx, late->line, "message %.63s: frame id %lu already used by %.63s (line %d)",
+                late->short_name, (unsigned long)late->dbc_id, early->short_name, early->line);
         }
     }
     return 0;
@@ -794,7 +829,8 @@ int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc
 {
     *out = NULL;
     if (len > OWT_DBC_MAX_FILE_B)
-        return owt_diag_set(d, OWT_E_PARSE, name, 0, "file larger than %u bytes", OWT_DBC_MAX_FILE_B);
+        return owt_diag_set(d, OWT_E_PARSE, name, 0, "file larger than %u bytes",
+                            OWT_DBC_MAX_FILE_B);
     /* a NUL byte is not text: never silently the end of a token or of the file */
     const char *nul = memchr(text, '\0', len);
     if (nul) {
@@ -843,7 +879,8 @@ int owt_dbc_load(const char *path, struct owt_dbc **out, struct owt_diag *d)
     while (buf) {
         if (n == cap) {
             if (cap >= OWT_DBC_MAX_FILE_B + 1u) {
-                rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "file larger than %u bytes", OWT_DBC_MAX_FILE_B);
+                rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "file larger than %u bytes",
+                                  OWT_DBC_MAX_FILE_B);
                 break;
             }
             char *p = realloc(buf, cap * 2);
@@ -871,4 +908,3 @@ int owt_dbc_load(const char *path, struct owt_dbc **out, struct owt_diag *d)
     free(buf);
     return rc;
 }
-

@@ -35,8 +35,8 @@ static uint64_t fnv(const char *s, size_t n)
     return h;
 }
 
-static int ht_put(struct owt_dbc *db, uint64_t h, uint32_t kind, uint32_t a, uint32_t b,
-                  uint32_t c, uint32_t v)
+static int ht_put(struct owt_dbc *db, uint64_t h, uint32_t kind, uint32_t a, uint32_t b, uint32_t c,
+                  uint32_t v)
 {
     if ((db->ht_n + 1) * 2 > db->ht_cap) {
         size_t nc = db->ht_cap ? db->ht_cap * 2 : 1024;
@@ -64,24 +64,24 @@ static int ht_put(struct owt_dbc *db, uint64_t h, uint32_t kind, uint32_t a, uin
 }
 
 /* First slot index matching (h, kind, a, b, c) for which eq(v) holds, or -1. */
-#define HT_FIND(db, hh, kk, aa, bb, cc, eq_expr, out)                                       \
-    do {                                                                                   \
-        (out) = -1;                                                                        \
-        if ((db)->ht_cap) {                                                                \
-            size_t j_ = (size_t)(hh) & ((db)->ht_cap - 1);                                 \
-            while ((db)->ht[j_].kind) {                                                    \
-                const struct hslot *e_ = &(db)->ht[j_];                                    \
-                if (e_->h == (hh) && e_->kind == (kk) && e_->a == (aa) && e_->b == (bb) &&  \
-                    e_->c == (cc)) {                                                       \
-                    uint32_t v = e_->v;                                                    \
-                    if (eq_expr) {                                                         \
-                        (out) = (long)v;                                                   \
-                        break;                                                             \
-                    }                                                                      \
-                }                                                                          \
-                j_ = (j_ + 1) & ((db)->ht_cap - 1);                                        \
-            }                                                                              \
-        }                                                                                  \
+#define HT_FIND(db, hh, kk, aa, bb, cc, eq_expr, out)                                              \
+    do {                                                                                           \
+        (out) = -1;                                                                                \
+        if ((db)->ht_cap) {                                                                        \
+            size_t j_ = (size_t)(hh) & ((db)->ht_cap - 1);                                         \
+            while ((db)->ht[j_].kind) {                                                            \
+                const struct hslot *e_ = &(db)->ht[j_];                                            \
+                if (e_->h == (hh) && e_->kind == (kk) && e_->a == (aa) && e_->b == (bb) &&         \
+                    e_->c == (cc)) {                                                               \
+                    uint32_t v = e_->v;                                                            \
+                    if (eq_expr) {                                                                 \
+                        (out) = (long)v;                                                           \
+                        break;                                                                     \
+                    }                                                                              \
+                }                                                                                  \
+                j_ = (j_ + 1) & ((db)->ht_cap - 1);                                                \
+            }                                                                                      \
+        }                                                                                          \
     } while (0)
 
 static uint64_t h_msg(uint64_t dbc_id)
@@ -109,14 +109,16 @@ int owt_dbci_in_msgs(const struct owt_dbc *db, const struct msg_build *mb)
 }
 
 struct owt_dbc_signal *owt_dbci_find_sig(struct owt_dbc *db, struct msg_build *mb,
-                                             const struct tok *t)
+                                         const struct tok *t)
 {
     if (!owt_dbci_in_msgs(db, mb))
         return NULL; /* the dropped orphan message is never referred to */
     size_t mi = (size_t)(mb - db->msgs);
     long k;
     HT_FIND(db, h_sig(mi, t->s, t->n), H_SIG, (uint32_t)mi, 0, 0,
-            strlen(mb->m.signals[v].short_name) == t->n && !memcmp(mb->m.signals[v].short_name, t->s, t->n), k);
+            strlen(mb->m.signals[v].short_name) == t->n &&
+                !memcmp(mb->m.signals[v].short_name, t->s, t->n),
+            k);
     return k < 0 ? NULL : &mb->m.signals[k];
 }
 
@@ -152,11 +154,13 @@ int owt_dbci_index_def(struct owt_dbc *db, const char *name, size_t idx)
 /* Set attribute name = value on object (obj, a, b) whose list is *arr; the last assignment
  * wins. */
 int owt_dbci_add_attr(struct owt_dbc *db, struct owt_dbc_attr **arr, size_t *n, size_t *cap,
-                    int obj, size_t a, size_t b, const char *name, const char *value)
+                      int obj, size_t a, size_t b, const char *name, const char *value)
 {
-    uint64_t h = mix(fnv(name, strlen(name)) ^ mix(((uint64_t)obj << 56) ^ ((uint64_t)a << 24) ^ b));
+    uint64_t h =
+        mix(fnv(name, strlen(name)) ^ mix(((uint64_t)obj << 56) ^ ((uint64_t)a << 24) ^ b));
     long k;
-    HT_FIND(db, h, H_ATTR, (uint32_t)obj, (uint32_t)a, (uint32_t)b, !strcmp((*arr)[v].name, name), k);
+    HT_FIND(db, h, H_ATTR, (uint32_t)obj, (uint32_t)a, (uint32_t)b, !strcmp((*arr)[v].name, name),
+            k);
     if (k >= 0) {
         (*arr)[k].value = value;
         return 0;
@@ -169,9 +173,8 @@ int owt_dbci_add_attr(struct owt_dbc *db, struct owt_dbc_attr **arr, size_t *n, 
     return ht_put(db, h, H_ATTR, (uint32_t)obj, (uint32_t)a, (uint32_t)b, (uint32_t)(*n - 1));
 }
 
-
 const char *owt_dbci_attr_lookup(const struct owt_dbc *db, const struct owt_dbc_attr *a, size_t n,
-                               const char *name)
+                                 const char *name)
 {
     const struct attr_def *def = owt_dbci_find_def(db, name);
     const char *v = NULL;

@@ -13,9 +13,9 @@ enum { ATTR_INT, ATTR_FLOAT, ATTR_STRING, ATTR_ENUM };
 
 struct attr_def {
     const char *name;
-    int obj;               /* OBJ_* the attribute applies to */
-    int type;              /* ATTR_* */
-    const char **labels;   /* ENUM labels */
+    int obj;             /* OBJ_* the attribute applies to */
+    int type;            /* ATTR_* */
+    const char **labels; /* ENUM labels */
     size_t n_labels, cap_labels;
     const char *def_value; /* BA_DEF_DEF_, NULL when none */
 };
@@ -52,8 +52,8 @@ struct owt_dbc {
     struct owt_dbc_attr *node_long; /* BA_ "SystemNodeLongSymbol" BU_: name = BU_ name, value */
     size_t n_node_long, cap_node_long;
     const char *comment;
-    size_t *by_id;           /* message indices sorted by frame id */
-    struct hslot *ht;        /* parse-time name/id hash (dbc.c) */
+    size_t *by_id;    /* message indices sorted by frame id */
+    struct hslot *ht; /* parse-time name/id hash (dbc.c) */
     size_t ht_cap, ht_n;
     struct chunk *arena;
 };
@@ -74,13 +74,12 @@ struct lex {
     const char *s;
     size_t len, pos;
     int line;
-    struct tok cur;   /* the token at hand */
+    struct tok cur; /* the token at hand */
     int have;
     const char *file;
     struct owt_diag *d;
     int err;
 };
-
 
 struct chunk {
     struct chunk *next;
@@ -95,12 +94,13 @@ void *owt_dbci_grow(void *arr_p, size_t *n, size_t *cap, size_t sz);
 void owt_dbci_arena_free(struct owt_dbc *db);
 const struct tok *owt_dbci_peek(struct lex *lx);
 struct tok owt_dbci_take(struct lex *lx);
-int owt_dbci_is(const struct tok *t, const char *w);        /* the word w */
-int owt_dbci_punct(const struct tok *t, char c);            /* the punctuation c */
+int owt_dbci_is(const struct tok *t, const char *w); /* the word w */
+int owt_dbci_punct(const struct tok *t, char c);     /* the punctuation c */
 /* Record the first error (printf-style; control bytes in the result become '?'); returns
  * lx->err. Token text, which is not NUL-terminated, goes in as "%.*s" with TOKA(tok): at
  * most OWT_DBCI_TOK_SHOWN bytes of it. Input text is only ever an argument, never the format. */
-int owt_dbci_fail(struct lex *lx, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int owt_dbci_fail(struct lex *lx, int line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 #define OWT_DBCI_TOK_SHOWN 63
 static inline int owt_dbci_tokw(size_t n)
 {
@@ -108,7 +108,7 @@ static inline int owt_dbci_tokw(size_t n)
 }
 #define TOKA(t) owt_dbci_tokw((t).n), (t).s
 int owt_dbci_expect(struct lex *lx, char c, const char *ctx);
-int owt_dbci_double(const struct tok *t, double *v);        /* 0 or -1 */
+int owt_dbci_double(const struct tok *t, double *v); /* 0 or -1 */
 int owt_dbci_u64(const struct tok *t, uint64_t *v);
 int owt_dbci_i64(const struct tok *t, int64_t *v);
 const char *owt_dbci_strcopy(struct owt_dbc *db, const struct tok *t); /* unescapes \" \\ */
@@ -123,7 +123,8 @@ int owt_dbci_index_sig(struct owt_dbc *db, size_t msg, const char *name, size_t 
 int owt_dbci_index_def(struct owt_dbc *db, const char *name, size_t idx);
 struct msg_build *owt_dbci_find_msg(struct owt_dbc *db, uint64_t dbc_id);
 int owt_dbci_in_msgs(const struct owt_dbc *db, const struct msg_build *mb);
-struct owt_dbc_signal *owt_dbci_find_sig(struct owt_dbc *db, struct msg_build *mb, const struct tok *t);
+struct owt_dbc_signal *owt_dbci_find_sig(struct owt_dbc *db, struct msg_build *mb,
+                                         const struct tok *t);
 struct attr_def *owt_dbci_find_def(const struct owt_dbc *db, const char *name);
 int owt_dbci_add_attr(struct owt_dbc *db, struct owt_dbc_attr **arr, size_t *n, size_t *cap,
                       int obj, size_t a, size_t b, const char *name, const char *value);

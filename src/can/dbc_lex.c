@@ -109,8 +109,8 @@ static void lex_next(struct lex *lx, struct tok *t)
         }
         if (lx->pos >= lx->len) {
             if (!lx->err)
-                lx->err = owt_diag_set(lx->d, OWT_E_PARSE, lx->file, t->line,
-                                       "unterminated string");
+                lx->err =
+                    owt_diag_set(lx->d, OWT_E_PARSE, lx->file, t->line, "unterminated string");
             t->kind = TK_EOF;
             t->s = lx->s + lx->len;
             t->n = 0;
@@ -283,11 +283,41 @@ const char *owt_dbci_tokcopy(struct owt_dbc *db, const struct tok *t)
 }
 
 static const char *const keywords[] = {
-    "VERSION", "NS_", "BS_", "BU_", "BO_", "SG_", "CM_", "BA_DEF_", "BA_DEF_DEF_", "BA_",
-    "VAL_", "VAL_TABLE_", "SIG_VALTYPE_", "SG_MUL_VAL_", "EV_", "BO_TX_BU_", "SIG_GROUP_",
-    "BA_DEF_REL_", "BA_DEF_DEF_REL_", "BA_REL_", "ENVVAR_DATA_", "SGTYPE_", "SIG_TYPE_REF_",
-    "BA_DEF_SGTYPE_", "BA_SGTYPE_", "SGTYPE_VAL_", "CAT_DEF_", "CAT_", "FILTER",
-    "EV_DATA_", "BU_SG_REL_", "BU_EV_REL_", "BU_BO_REL_", "SIGTYPE_VALTYPE_", "NS_DESC_",
+    "VERSION",
+    "NS_",
+    "BS_",
+    "BU_",
+    "BO_",
+    "SG_",
+    "CM_",
+    "BA_DEF_",
+    "BA_DEF_DEF_",
+    "BA_",
+    "VAL_",
+    "VAL_TABLE_",
+    "SIG_VALTYPE_",
+    "SG_MUL_VAL_",
+    "EV_",
+    "BO_TX_BU_",
+    "SIG_GROUP_",
+    "BA_DEF_REL_",
+    "BA_DEF_DEF_REL_",
+    "BA_REL_",
+    "ENVVAR_DATA_",
+    "SGTYPE_",
+    "SIG_TYPE_REF_",
+    "BA_DEF_SGTYPE_",
+    "BA_SGTYPE_",
+    "SGTYPE_VAL_",
+    "CAT_DEF_",
+    "CAT_",
+    "FILTER",
+    "EV_DATA_",
+    "BU_SG_REL_",
+    "BU_EV_REL_",
+    "BU_BO_REL_",
+    "SIGTYPE_VALTYPE_",
+    "NS_DESC_",
     NULL,
 };
 

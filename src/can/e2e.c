@@ -98,7 +98,8 @@ void owt_e2e_protect(const struct owt_e2e_layout *lo, uint8_t *data, uint8_t cou
     data[lo->crc_byte] = owt_e2e_payload_crc(lo->data_id, data, lo->len, lo->crc_byte);
 }
 
-int owt_e2e_verify(const struct owt_e2e_layout *lo, const uint8_t *data, size_t len, uint8_t *counter)
+int owt_e2e_verify(const struct owt_e2e_layout *lo, const uint8_t *data, size_t len,
+                   uint8_t *counter)
 {
     if (len < lo->len)
         return OWT_E_RANGE;
@@ -170,11 +171,16 @@ enum owt_e2e_status owt_e2e_rx_check_gap(struct owt_e2e_rx *st, uint8_t counter,
 const char *owt_e2e_status_name(enum owt_e2e_status s)
 {
     switch (s) {
-    case OWT_E2E_INITIAL: return "initial";
-    case OWT_E2E_OK: return "ok";
-    case OWT_E2E_REPEATED: return "repeated";
-    case OWT_E2E_LOST: return "lost";
-    case OWT_E2E_WRONG: return "wrong";
+    case OWT_E2E_INITIAL:
+        return "initial";
+    case OWT_E2E_OK:
+        return "ok";
+    case OWT_E2E_REPEATED:
+        return "repeated";
+    case OWT_E2E_LOST:
+        return "lost";
+    case OWT_E2E_WRONG:
+        return "wrong";
     }
     return "?";
 }

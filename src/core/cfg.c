@@ -25,14 +25,14 @@
 struct owt_cfg_node {
     enum owt_cfg_kind kind;
     int line;
-    const char *file;           /* borrowed from the document's file list */
-    char *text;                 /* scalar value */
-    char **keys;                /* map keys (kind MAP) */
+    const char *file; /* borrowed from the document's file list */
+    char *text;       /* scalar value */
+    char **keys;      /* map keys (kind MAP) */
     int *key_lines;
     struct owt_cfg_node **kids; /* map values or seq items */
     size_t n, cap;
-    int used;                   /* mutable through const pointers: lookups mark usage */
-    char *origin;               /* set by owt_cfg_set(): "--set key=value", named in errors */
+    int used;     /* mutable through const pointers: lookups mark usage */
+    char *origin; /* set by owt_cfg_set(): "--set key=value", named in errors */
 };
 
 struct owt_cfg {
@@ -116,7 +116,8 @@ static struct owt_cfg_node *node_new(enum owt_cfg_kind kind, const char *file, i
     return n;
 }
 
-static int node_append(struct owt_cfg_node *parent, char *key, int key_line, struct owt_cfg_node *kid)
+static int node_append(struct owt_cfg_node *parent, char *key, int key_line,
+                       struct owt_cfg_node *kid)
 {
     if (parent->n == parent->cap) {
         size_t cap = parent->cap ? 2 * parent->cap : 4;
@@ -377,7 +378,8 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
         case YAML_SCALAR_EVENT: {
             const char *val = (const char *)ev.data.scalar.value;
             const char *tag = (const char *)ev.data.scalar.tag;
-            if (depth > 0 && stack[depth - 1].node->kind == OWT_CFG_MAP && !stack[depth - 1].pending_key) {
+            if (depth > 0 && stack[depth - 1].node->kind == OWT_CFG_MAP &&
+                !stack[depth - 1].pending_key) {
                 /* a key */
                 if (tag) {
                     rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "tagged mapping key");
@@ -438,16 +440,19 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
         }
         case YAML_SEQUENCE_START_EVENT:
         case YAML_MAPPING_START_EVENT:
-            if (depth > 0 && stack[depth - 1].node->kind == OWT_CFG_MAP && !stack[depth - 1].pending_key) {
-                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "complex mapping keys are not supported");
+            if (depth > 0 && stack[depth - 1].node->kind == OWT_CFG_MAP &&
+                !stack[depth - 1].pending_key) {
+                rc = owt_diag_set(d, OWT_E_CONFIG, file, line,
+                                  "complex mapping keys are not supported");
                 break;
             }
             if (depth == CFG_MAX_DEPTH) {
-                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "nesting deeper than %d", CFG_MAX_DEPTH);
+                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "nesting deeper than %d",
+                                  CFG_MAX_DEPTH);
                 break;
             }
-            stack[depth].node = node_new(ev.type == YAML_MAPPING_START_EVENT ? OWT_CFG_MAP : OWT_CFG_SEQ,
-                                         file, line);
+            stack[depth].node = node_new(
+                ev.type == YAML_MAPPING_START_EVENT ? OWT_CFG_MAP : OWT_CFG_SEQ, file, line);
             stack[depth].pending_key = NULL;
             if (!stack[depth].node) {
                 rc = OWT_E_NOMEM;
@@ -567,9 +572,18 @@ const struct owt_cfg_node *owt_cfg_child(const struct owt_cfg_node *map, const c
     return n == map ? NULL : n;
 }
 
-enum owt_cfg_kind owt_cfg_kind(const struct owt_cfg_node *n) { return n ? n->kind : 0; }
-size_t owt_cfg_len(const struct owt_cfg_node *n) { return n && n->kind != OWT_CFG_SCALAR ? n->n : 0; }
-int owt_cfg_line(const struct owt_cfg_node *n) { return n ? (n->origin ? 0 : n->line) : 0; }
+enum owt_cfg_kind owt_cfg_kind(const struct owt_cfg_node *n)
+{
+    return n ? n->kind : 0;
+}
+size_t owt_cfg_len(const struct owt_cfg_node *n)
+{
+    return n && n->kind != OWT_CFG_SCALAR ? n->n : 0;
+}
+int owt_cfg_line(const struct owt_cfg_node *n)
+{
+    return n ? (n->origin ? 0 : n->line) : 0;
+}
 const char *owt_cfg_file(const struct owt_cfg_node *n)
 {
     return n ? (n->origin ? n->origin : n->file) : "<none>";
@@ -614,12 +628,13 @@ int owt_cfg_error(const struct owt_cfg_node *n, struct owt_diag *d, const char *
 
 /* Unit suffixes accepted on numeric keys (STYLE 5.7), longest first where one ends another. */
 static const char *const unit_suffixes[] = {
-    "_m", "_s", "_ms", "_us", "_ns", "_Hz", "_kg", "_N", "_Nm", "_Pa", "_kPa", "_W", "_J",
-    "_rad", "_deg", "_radps", "_degps", "_rpm", "_mps", "_mps2", "_radps2", "_kgpm", "_kgpm3",
-    "_kgm2", "_Npm", "_Npm2", "_Npm3", "_Nspm", "_Nspm2", "_Nsm", "_Nmprad", "_Nm2", "_m2",
-    "_m3", "_m4", "_K", "_V", "_A", "_bit", "_bits", "_bytes", "_ratio", "_frac", "_coef",
-    "_count", "_n", "_seed", "_index", "_id", "_exp", "_pct", "_dB", "_ticks", "_per_s",
-    "_gain", "_kbps", "_prio", NULL,
+    "_m",    "_s",     "_ms",     "_us",     "_ns",    "_Hz",    "_kg",    "_N",     "_Nm",
+    "_Pa",   "_kPa",   "_W",      "_J",      "_rad",   "_deg",   "_radps", "_degps", "_rpm",
+    "_mps",  "_mps2",  "_radps2", "_kgpm",   "_kgpm3", "_kgm2",  "_Npm",   "_Npm2",  "_Npm3",
+    "_Nspm", "_Nspm2", "_Nsm",    "_Nmprad", "_Nm2",   "_m2",    "_m3",    "_m4",    "_K",
+    "_V",    "_A",     "_bit",    "_bits",   "_bytes", "_ratio", "_frac",  "_coef",  "_count",
+    "_n",    "_seed",  "_index",  "_id",     "_exp",   "_pct",   "_dB",    "_ticks", "_per_s",
+    "_gain", "_kbps",  "_prio",   NULL,
 };
 
 int owt_cfg_key_has_unit(const char *key)
@@ -661,7 +676,8 @@ static int get_scalar(const struct owt_cfg_node *map, const char *key, int requi
     return 0;
 }
 
-static int parse_double(const struct owt_cfg_node *n, const char *key, double *v, struct owt_diag *d)
+static int parse_double(const struct owt_cfg_node *n, const char *key, double *v,
+                        struct owt_diag *d)
 {
     char *end;
     errno = 0;
@@ -804,8 +820,8 @@ int owt_cfg_read_fields(const struct owt_cfg_node *map, const struct owt_cfg_fie
             break;
         }
         case OWT_CFG_F_BOOL:
-            rc = owt_cfg_get_bool(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def, v,
-                                  d);
+            rc =
+                owt_cfg_get_bool(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def, v, d);
             break;
         case OWT_CFG_F_STRING:
             rc = owt_cfg_get_string(map, f->key, f->required,
@@ -823,8 +839,8 @@ int owt_cfg_read_fields(const struct owt_cfg_node *map, const struct owt_cfg_fie
     return rc;
 }
 
-int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required,
-                        double *out, size_t max, size_t *count, struct owt_diag *d)
+int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int required, double *out,
+                        size_t max, size_t *count, struct owt_diag *d)
 {
     *count = 0;
     if (!owt_cfg_key_has_unit(last_key(key)))
@@ -850,8 +866,8 @@ int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int req
     return 0;
 }
 
-int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required,
-                     char *buf, size_t size, struct owt_diag *d)
+int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required, char *buf,
+                     size_t size, struct owt_diag *d)
 {
     const char *rel;
     int rc = owt_cfg_get_string(map, key, required, NULL, &rel, d);

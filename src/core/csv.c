@@ -17,9 +17,9 @@ struct owt_csv {
     char *path;
     size_t rows, cols, cap;
     char **names;
-    double *num;   /* rows x cols */
-    char **text;   /* rows x cols */
-    int *line;     /* source line of each row */
+    double *num; /* rows x cols */
+    char **text; /* rows x cols */
+    int *line;   /* source line of each row */
 };
 
 void owt_csv_free(struct owt_csv **pt)
@@ -114,7 +114,8 @@ int owt_csv_load(const char *path, struct owt_csv **out, struct owt_diag *d)
         lineno++;
         size_t l = strlen(line);
         if (l == CSV_MAX_LINE - 1 && line[l - 1] != '\n') {
-            rc = owt_diag_set(d, OWT_E_PARSE, path, lineno, "line longer than %d bytes", CSV_MAX_LINE);
+            rc = owt_diag_set(d, OWT_E_PARSE, path, lineno, "line longer than %d bytes",
+                              CSV_MAX_LINE);
             goto done;
         }
         while (l && (line[l - 1] == '\n' || line[l - 1] == '\r'))
@@ -141,7 +142,8 @@ int owt_csv_load(const char *path, struct owt_csv **out, struct owt_diag *d)
             continue;
         }
         if (n != t->cols) {
-            rc = owt_diag_set(d, OWT_E_PARSE, path, lineno, "%zu cells, header has %zu", n, t->cols);
+            rc =
+                owt_diag_set(d, OWT_E_PARSE, path, lineno, "%zu cells, header has %zu", n, t->cols);
             goto done;
         }
         if (t->rows == t->cap) {
@@ -194,10 +196,22 @@ done:
     return 0;
 }
 
-size_t owt_csv_rows(const struct owt_csv *t) { return t ? t->rows : 0; }
-int owt_csv_line(const struct owt_csv *t, size_t row) { return t && row < t->rows ? t->line[row] : 0; }
-const char *owt_csv_path(const struct owt_csv *t) { return t ? t->path : "<none>"; }
-size_t owt_csv_cols(const struct owt_csv *t) { return t ? t->cols : 0; }
+size_t owt_csv_rows(const struct owt_csv *t)
+{
+    return t ? t->rows : 0;
+}
+int owt_csv_line(const struct owt_csv *t, size_t row)
+{
+    return t && row < t->rows ? t->line[row] : 0;
+}
+const char *owt_csv_path(const struct owt_csv *t)
+{
+    return t ? t->path : "<none>";
+}
+size_t owt_csv_cols(const struct owt_csv *t)
+{
+    return t ? t->cols : 0;
+}
 
 int owt_csv_col(const struct owt_csv *t, const char *name)
 {
@@ -229,8 +243,8 @@ int owt_csv_column(const struct owt_csv *t, const char *name, double *out, size_
     if (c < 0)
         return owt_diag_set(d, OWT_E_CONFIG, t->path, 1, "no column '%s'", name);
     if (t->rows > max)
-        return owt_diag_set(d, OWT_E_CONFIG, t->path, 0, "%zu rows, at most %zu supported",
-                            t->rows, max);
+        return owt_diag_set(d, OWT_E_CONFIG, t->path, 0, "%zu rows, at most %zu supported", t->rows,
+                            max);
     for (size_t r = 0; r < t->rows; r++) {
         double v = t->num[r * t->cols + (size_t)c];
         char q[48];

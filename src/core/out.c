@@ -164,7 +164,8 @@ int owt_out_commit(struct owt_out *o, struct owt_diag *d)
         struct stat st;
         if (lstat(o->path, &st) == 0) {
             owt_out_abort(o);
-            return owt_diag_set(d, -EEXIST, o->path, 0, "appeared while it was written (not replaced)");
+            return owt_diag_set(d, -EEXIST, o->path, 0,
+                                "appeared while it was written (not replaced)");
         }
         if (rename(o->tmp, o->path) != 0) {
             err = errno;
@@ -196,7 +197,8 @@ int owt_out_dir(const char *path, unsigned flags, struct owt_diag *d)
     if (lstat(dir, &st) != 0)
         return fail(d, errno, dir, "cannot use the output directory");
     if (S_ISLNK(st.st_mode))
-        return owt_diag_set(d, -ELOOP, dir, 0, "the output directory is a symbolic link (give its target)");
+        return owt_diag_set(d, -ELOOP, dir, 0,
+                            "the output directory is a symbolic link (give its target)");
     if (!S_ISDIR(st.st_mode))
         return owt_diag_set(d, -ENOTDIR, dir, 0, "exists and is not a directory");
     if (flags & OWT_OUT_FORCE)
@@ -213,7 +215,8 @@ int owt_out_dir(const char *path, unsigned flags, struct owt_diag *d)
         }
     closedir(dp);
     if (!empty)
-        return owt_diag_set(d, -ENOTEMPTY, dir, 0,
-                            "the output directory exists and is not empty (use --force to write into it)");
+        return owt_diag_set(
+            d, -ENOTEMPTY, dir, 0,
+            "the output directory exists and is not empty (use --force to write into it)");
     return 0;
 }

@@ -7,7 +7,8 @@
 #include "owt/sim.h"
 
 #define ROW_(T, name, field, i, unit, desc)                                                        \
-    {name, #field, i, unit, desc, offsetof(struct T, field) + (size_t)((i) < 0 ? 0 : (i)) * sizeof(double)},
+    {name, #field, i,                                                                              \
+     unit, desc,   offsetof(struct T, field) + (size_t)((i) < 0 ? 0 : (i)) * sizeof(double)},
 #define ELEMS_1_(T, field, n0, n1, n2, unit, desc) ROW_(T, n0, field, 0, unit, desc)
 #define ELEMS_2_(T, field, n0, n1, n2, unit, desc)                                                 \
     ELEMS_1_(T, field, n0, n1, n2, unit, desc) ROW_(T, n1, field, 1, unit, desc)
@@ -15,9 +16,11 @@
     ELEMS_2_(T, field, n0, n1, n2, unit, desc) ROW_(T, n2, field, 2, unit, desc)
 
 #define OUT_S_(field, unit, desc) ROW_(owt_sim_out, #field, field, -1, unit, desc)
-#define OUT_V_(field, n, n0, n1, n2, unit, desc) ELEMS_##n##_(owt_sim_out, field, n0, n1, n2, unit, desc)
+#define OUT_V_(field, n, n0, n1, n2, unit, desc)                                                   \
+    ELEMS_##n##_(owt_sim_out, field, n0, n1, n2, unit, desc)
 #define CMD_S_(field, unit, desc) ROW_(owt_sim_cmd, #field, field, -1, unit, desc)
-#define CMD_V_(field, n, n0, n1, n2, unit, desc) ELEMS_##n##_(owt_sim_cmd, field, n0, n1, n2, unit, desc)
+#define CMD_V_(field, n, n0, n1, n2, unit, desc)                                                   \
+    ELEMS_##n##_(owt_sim_cmd, field, n0, n1, n2, unit, desc)
 
 const struct owt_quantity owt_sim_outputs[] = {OWT_SIM_OUT_LIST(OUT_S_, OUT_V_)};
 const size_t owt_sim_outputs_count = sizeof owt_sim_outputs / sizeof owt_sim_outputs[0];

@@ -214,9 +214,11 @@ static int read_schedule(const struct owt_cfg_node *pitch, struct owt_ctl_pitch_
 }
 
 /* The `damper` keys: defaults are owt_ctl_params_default()'s (the value in the struct). */
-#define DF(key, field, lo, hi) \
-    {key, OWT_CFG_F_DOUBLE, offsetof(struct owt_ctl_damper_params, field), lo, hi, 0, NULL, NULL, \
-     OWT_CFG_OPTIONAL, 1}
+#define DF(key, field, lo, hi)                                                                     \
+    {                                                                                              \
+        key, OWT_CFG_F_DOUBLE, offsetof(struct owt_ctl_damper_params, field), lo, hi, 0, NULL,     \
+            NULL, OWT_CFG_OPTIONAL, 1                                                              \
+    }
 #define BIG_ 1e12
 static const struct owt_cfg_field damper_fields[] = {
     {"mode", OWT_CFG_F_ENUM, offsetof(struct owt_ctl_damper_params, mode), 0, 0, 0, NULL,
@@ -255,10 +257,13 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
         rc = owt_cfg_read_fields(dm, damper_fields, sizeof damper_fields / sizeof damper_fields[0],
                                  x, d);
         if (!rc && x->gain_stroke_zero_m > 0 && !(x->gain_stroke_zero_m > x->gain_stroke_start_m))
-            rc = owt_cfg_error(owt_cfg_child(dm, "gain_stroke_zero_m") ? owt_cfg_child(dm, "gain_stroke_zero_m") : dm,
+            rc = owt_cfg_error(owt_cfg_child(dm, "gain_stroke_zero_m")
+                                   ? owt_cfg_child(dm, "gain_stroke_zero_m")
+                                   : dm,
                                d, "gain_stroke_zero_m must exceed gain_stroke_start_m");
         if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
-            rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m") : dm,
+            rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m")
+                                                                 : dm,
                                d, "stroke_max_m must exceed stroke_soft_m");
     }
     const struct owt_cfg_node *pm = owt_cfg_child(ctl, "pitch");
@@ -297,8 +302,9 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
         q->pitch_max_rad = pmax_deg * DEG_;
         q->rate_max_radps = rate_degps * DEG_;
         if (!rc && !(q->pitch_max_rad > q->pitch_min_rad))
-            rc = owt_cfg_error(owt_cfg_child(pm, "pitch_max_deg") ? owt_cfg_child(pm, "pitch_max_deg") : pm,
-                               d, "pitch_max_deg must exceed pitch_min_deg");
+            rc = owt_cfg_error(
+                owt_cfg_child(pm, "pitch_max_deg") ? owt_cfg_child(pm, "pitch_max_deg") : pm, d,
+                "pitch_max_deg must exceed pitch_min_deg");
     }
     return rc;
 }
@@ -315,14 +321,14 @@ int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch
         (d->gain_stroke_zero_m > 0 && !(d->gain_stroke_zero_m > d->gain_stroke_start_m)))
         return OWT_E_RANGE;
     for (int i = 0; i < 2; i++) {
-        int rc = owt_ctl_vel_filter_design(&c->vel[i], d->corner_Hz, d->filter_damping_ratio,
-                                           p->dt_s);
+        int rc =
+            owt_ctl_vel_filter_design(&c->vel[i], d->corner_Hz, d->filter_damping_ratio, p->dt_s);
         if (!rc)
             rc = owt_ctl_vel_filter_design(&c->disp[i], d->corner_Hz, d->filter_damping_ratio,
                                            p->dt_s);
         if (!rc && d->band_Hz > 0)
-            rc = owt_ctl_band_filter_design(&c->band[i], d->band_Hz, d->band_damping_ratio,
-                                            p->dt_s);
+            rc =
+                owt_ctl_band_filter_design(&c->band[i], d->band_Hz, d->band_damping_ratio, p->dt_s);
         else if (!rc) {
             memset(&c->band[i], 0, sizeof c->band[i]);
             c->band[i].b0 = 1.0; /* identity */
@@ -379,7 +385,8 @@ static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
         double e = finite_or_0(in->rotor_speed_radps) - q->rated_speed_radps;
         double th = c->pitch_cmd_rad > 0 ? c->pitch_cmd_rad : 0.0;
         double gk = 1.0 / (1.0 + th / q->theta_k_rad);
-        c->integ_rad = clamp(c->integ_rad + q->ki * gk * e * dt, q->pitch_min_rad, q->pitch_max_rad);
+        c->integ_rad =
+            clamp(c->integ_rad + q->ki * gk * e * dt, q->pitch_min_rad, q->pitch_max_rad);
         return c->integ_rad + q->kp_s * gk * e;
     }
     default:
@@ -404,12 +411,13 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
         out->disp_est_m[i] = x;
         double sc = stroke_gain_scale(c, i, finite_or_0(in->damper_stroke_m[i]));
         out->gain_scale[i] = sc;
-        out->damper_force_N[i] = owt_ctl_damper_force(&c->p.damper, sc * v, sc * x,
-                                                      finite_or_0(in->damper_stroke_m[i]),
-                                                      finite_or_0(in->damper_vel_mps[i]));
+        out->damper_force_N[i] =
+            owt_ctl_damper_force(&c->p.damper, sc * v, sc * x, finite_or_0(in->damper_stroke_m[i]),
+                                 finite_or_0(in->damper_vel_mps[i]));
     }
     out->damper_mode = c->p.damper.mode;
-    out->damper_damp_Nspm = c->p.damper.mode == OWT_CTL_DAMPER_PASSIVE ? c->p.damper.passive_damp_Nspm : 0.0;
+    out->damper_damp_Nspm =
+        c->p.damper.mode == OWT_CTL_DAMPER_PASSIVE ? c->p.damper.passive_damp_Nspm : 0.0;
     double target = clamp(pitch_target(c, in), q->pitch_min_rad, q->pitch_max_rad);
     double step = q->rate_max_radps * c->p.dt_s;
     c->pitch_cmd_rad = clamp(target, c->pitch_cmd_rad - step, c->pitch_cmd_rad + step);

@@ -21,20 +21,40 @@
 
 /* What a received signal feeds (index into struct owt_ctl_in, as doubles) */
 enum {
-    IN_ACC_FA, IN_ACC_SS, IN_STROKE_FA, IN_STROKE_SS, IN_DVEL_FA, IN_DVEL_SS, IN_WIND, IN_SPEED,
-    IN_PITCH0, IN_PITCH1, IN_PITCH2, IN_N
+    IN_ACC_FA,
+    IN_ACC_SS,
+    IN_STROKE_FA,
+    IN_STROKE_SS,
+    IN_DVEL_FA,
+    IN_DVEL_SS,
+    IN_WIND,
+    IN_SPEED,
+    IN_PITCH0,
+    IN_PITCH1,
+    IN_PITCH2,
+    IN_N
 };
 static const char *const in_names[IN_N] = {
     "nacelle_accel_fa_mps2", "nacelle_accel_ss_mps2", "damper_stroke_m[0]", "damper_stroke_m[1]",
-    "damper_vel_mps[0]", "damper_vel_mps[1]", "hub_wind_mps", "rotor_speed_radps",
-    "pitch_rad[0]", "pitch_rad[1]", "pitch_rad[2]",
+    "damper_vel_mps[0]",     "damper_vel_mps[1]",     "hub_wind_mps",       "rotor_speed_radps",
+    "pitch_rad[0]",          "pitch_rad[1]",          "pitch_rad[2]",
 };
-enum { CMD_PITCH_ALL, CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_DAMP_FA, CMD_DAMP_SS,
-       CMD_DAMP_MODE, CMD_DAMP_C, CMD_PITCH_MODE, CMD_N };
+enum {
+    CMD_PITCH_ALL,
+    CMD_PITCH0,
+    CMD_PITCH1,
+    CMD_PITCH2,
+    CMD_DAMP_FA,
+    CMD_DAMP_SS,
+    CMD_DAMP_MODE,
+    CMD_DAMP_C,
+    CMD_PITCH_MODE,
+    CMD_N
+};
 static const char *const cmd_names[CMD_N] = {
-    "pitch_cmd_collective_rad", "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]",
-    "damper_force_N[0]", "damper_force_N[1]", "damper_mode_index", "damper_damp_Nspm",
-    "pitch_mode_index",
+    "pitch_cmd_collective_rad", "pitch_cmd_rad[0]",  "pitch_cmd_rad[1]",
+    "pitch_cmd_rad[2]",         "damper_force_N[0]", "damper_force_N[1]",
+    "damper_mode_index",        "damper_damp_Nspm",  "pitch_mode_index",
 };
 
 struct lk_sig {
@@ -72,7 +92,6 @@ struct owt_ctl_link {
     struct owt_ctl_in input;
     struct owt_ctl_link_stats st;
 };
-
 
 static int is_e2e_sig(const struct lk_msg *m, const struct owt_dbc_signal *s)
 {
@@ -245,7 +264,8 @@ int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
             return 0;
         }
         enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
-        if (s == OWT_E2E_REPEATED && m->last_len == f->len && !memcmp(m->last_data, f->data, f->len)) {
+        if (s == OWT_E2E_REPEATED && m->last_len == f->len &&
+            !memcmp(m->last_data, f->data, f->len)) {
             l->st.rx_duplicates++;
             return 0;
         }
@@ -299,7 +319,8 @@ int owt_ctl_link_sync_frame(struct owt_ctl_link *l, unsigned long long step, int
     }
     frame_start(&l->sync, f);
     if (l->sync_seq) {
-        uint64_t mask = l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
+        uint64_t mask =
+            l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
         owt_dbc_put_raw(l->sync_seq, f->data, f->len, (uint64_t)step & mask);
     }
     frame_finish(&l->sync, f);

@@ -43,8 +43,7 @@ void owt_discon_params_default(struct owt_discon_params *p)
 }
 
 int owt_discon_open(const char *lib_path, const char *infile, const char *outname,
-                    const struct owt_discon_params *p, struct owt_discon **out,
-                    struct owt_diag *d)
+                    const struct owt_discon_params *p, struct owt_discon **out, struct owt_diag *d)
 {
     *out = NULL;
     if (!(p->dt_s > 0) || !isfinite(p->dt_s) || !(p->gen_efficiency > 0))
@@ -137,7 +136,7 @@ static void fill(struct owt_discon *h, int status, const struct owt_discon_in *i
     rec(h, 34, in->pitch_rad[2]);
     rec(h, 37, in->nacelle_yaw_rad);
     rec(h, 49, OWT_DISCON_MSG_LEN);
-    rec(h, 50, (double)h->infile_len);  /* without the NUL: see owt/discon.h */
+    rec(h, 50, (double)h->infile_len); /* without the NUL: see owt/discon.h */
     rec(h, 51, (double)h->outname_len);
     rec(h, 53, in->accel_fa_mps2);
     rec(h, 54, in->accel_ss_mps2);
@@ -183,8 +182,7 @@ int owt_discon_step(struct owt_discon *h, const struct owt_discon_in *in,
     else
         pc[0] = pc[1] = pc[2] = h->swap[45 - 1];
     const double tq = h->swap[47 - 1], yr = h->swap[48 - 1];
-    if (!isfinite(pc[0]) || !isfinite(pc[1]) || !isfinite(pc[2]) || !isfinite(tq) ||
-        !isfinite(yr))
+    if (!isfinite(pc[0]) || !isfinite(pc[1]) || !isfinite(pc[2]) || !isfinite(tq) || !isfinite(yr))
         return OWT_E_RANGE;
     memcpy(out->pitch_cmd_rad, pc, sizeof pc);
     out->gen_torque_Nm = tq;

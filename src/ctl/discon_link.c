@@ -25,17 +25,26 @@
 #define DL_SLOT_FLAGS (DL_MAX_OUT - 1) /* status.flags_bits (no plant output has this index) */
 
 /* Commands the host writes: the struct owt_sim_cmd ones it has, then the runtime's own */
-enum { CMD_PITCH0, CMD_PITCH1, CMD_PITCH2, CMD_PITCH_ALL, CMD_PITCH_MODE, CMD_TORQUE,
-       CMD_TORQUE_EN, CMD_YAW_RATE, CMD_N };
+enum {
+    CMD_PITCH0,
+    CMD_PITCH1,
+    CMD_PITCH2,
+    CMD_PITCH_ALL,
+    CMD_PITCH_MODE,
+    CMD_TORQUE,
+    CMD_TORQUE_EN,
+    CMD_YAW_RATE,
+    CMD_N
+};
 static const char *const cmd_names[CMD_N] = {
-    "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]", "pitch_cmd_collective_rad",
-    "pitch_mode_index", "gen_torque_Nm", "gen_torque_enable_index", "yaw_rate_cmd_radps",
+    "pitch_cmd_rad[0]", "pitch_cmd_rad[1]", "pitch_cmd_rad[2]",        "pitch_cmd_collective_rad",
+    "pitch_mode_index", "gen_torque_Nm",    "gen_torque_enable_index", "yaw_rate_cmd_radps",
 };
 
 struct dl_sig {
     const struct owt_dbc_signal *sig;
-    int slot;     /* index into owt_sim_outputs (rx) or CMD_* (tx) */
-    double k;     /* DBC unit per SI unit */
+    int slot; /* index into owt_sim_outputs (rx) or CMD_* (tx) */
+    double k; /* DBC unit per SI unit */
 };
 
 struct dl_msg {
@@ -206,7 +215,8 @@ int owt_discon_link_rx(struct owt_discon_link *l, const struct frame *f)
             return 0;
         }
         enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
-        if (s == OWT_E2E_REPEATED && m->last_len == f->len && !memcmp(m->last_data, f->data, f->len)) {
+        if (s == OWT_E2E_REPEATED && m->last_len == f->len &&
+            !memcmp(m->last_data, f->data, f->len)) {
             l->st.rx_duplicates++;
             return 0;
         }
@@ -232,8 +242,8 @@ int owt_discon_link_rx(struct owt_discon_link *l, const struct frame *f)
 
 int owt_discon_link_value(const struct owt_discon_link *l, const char *quantity, double *v)
 {
-    const struct owt_quantity *q = owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count,
-                                                     quantity);
+    const struct owt_quantity *q =
+        owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, quantity);
     size_t i = q ? (size_t)(q - owt_sim_outputs) : DL_MAX_OUT;
     if (i >= DL_MAX_OUT || !l->have[i])
         return OWT_E_NOTFOUND;
@@ -285,7 +295,8 @@ int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long ste
     }
     frame_start(&l->sync, f);
     if (l->sync_seq) {
-        uint64_t mask = l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
+        uint64_t mask =
+            l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
         owt_dbc_put_raw(l->sync_seq, f->data, f->len, (uint64_t)step & mask);
     }
     frame_finish(&l->sync, f);

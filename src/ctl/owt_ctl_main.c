@@ -33,7 +33,6 @@
 #include "owt/frame.h"
 #include "owt/rt.h"
 
-
 static volatile sig_atomic_t stop_sig;
 static void on_signal(int sig)
 {
@@ -53,25 +52,28 @@ struct args {
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
-            "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
-            "               [--csv FILE [--force]] [--set ctl.key=value]... [--retry-ms MS] [--retries N]\n"
-            "               [--backend socketcan] [-q]\n"
-            "  The reference controller: active tower damper + pitch law over CAN.\n"
-            "  --config  controller settings (default config/ctl.yaml)\n"
-            "  --dbc     CAN matrix (default can/owt.dbc; can/owt_fd.dbc with busmap_fd.yaml is the\n"
-            "            CAN FD one, opened FD); --map the emulator's mapping file\n"
-            "            (default config/busmap.yaml): signals are decoded through both at run time\n"
-            "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
-            "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
-            "  --mode    damper mode, overrides the config; --dt S the step, overrides the config\n"
-            "  --timeout seconds to wait for the first answer (the emulator starting; default 30)\n"
-            "  --retry-ms lock-step: re-send a step's frames after MS ms without a complete answer\n"
-            "            (default 100); --retries N: give up after N re-sends of one step (default 20)\n"
-            "  --csv     write the controller's inputs and outputs per step (never through a\n"
-            "            symbolic link; an existing FILE is replaced only with --force)\n"
-            "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
+    fprintf(
+        f,
+        "usage: owt-ctl --bus IFACE [--config FILE] [--dbc FILE] [--map FILE] [--lockstep]\n"
+        "               [--steps N] [--mode off|passive|active] [--dt S] [--timeout S]\n"
+        "               [--csv FILE [--force]] [--set ctl.key=value]... [--retry-ms MS] [--retries "
+        "N]\n"
+        "               [--backend socketcan] [-q]\n"
+        "  The reference controller: active tower damper + pitch law over CAN.\n"
+        "  --config  controller settings (default config/ctl.yaml)\n"
+        "  --dbc     CAN matrix (default can/owt.dbc; can/owt_fd.dbc with busmap_fd.yaml is the\n"
+        "            CAN FD one, opened FD); --map the emulator's mapping file\n"
+        "            (default config/busmap.yaml): signals are decoded through both at run time\n"
+        "  --lockstep be the lock-step master (SYNC, wait for the answer, command, next SYNC)\n"
+        "  --steps N stop after N steps (0: until SIGINT/SIGTERM)\n"
+        "  --mode    damper mode, overrides the config; --dt S the step, overrides the config\n"
+        "  --timeout seconds to wait for the first answer (the emulator starting; default 30)\n"
+        "  --retry-ms lock-step: re-send a step's frames after MS ms without a complete answer\n"
+        "            (default 100); --retries N: give up after N re-sends of one step (default "
+        "20)\n"
+        "  --csv     write the controller's inputs and outputs per step (never through a\n"
+        "            symbolic link; an existing FILE is replaced only with --force)\n"
+        "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
 }
 
 static int parse(int argc, char **argv, struct args *a)
@@ -132,8 +134,7 @@ static int parse(int argc, char **argv, struct args *a)
                 return 2;
             }
             a->sets[a->n_sets++] = v;
-        }
-        else if (!strcmp(o, "--mode")) {
+        } else if (!strcmp(o, "--mode")) {
             a->mode = owt_ctl_damper_mode_parse(v);
             if (a->mode < 0) {
                 fprintf(stderr, "owt-ctl: --mode wants off, passive or active, not '%s'\n", v);
@@ -157,7 +158,8 @@ static int parse(int argc, char **argv, struct args *a)
             errno = 0;
             a->retry_ms = strtod(v, &end);
             if (errno || *end || end == v || !(a->retry_ms >= 1 && a->retry_ms <= 1e6)) {
-                fprintf(stderr, "owt-ctl: --retry-ms wants milliseconds in [1, 1e6], not '%s'\n", v);
+                fprintf(stderr, "owt-ctl: --retry-ms wants milliseconds in [1, 1e6], not '%s'\n",
+                        v);
                 return 2;
             }
         } else if (!strcmp(o, "--retries")) {
@@ -207,7 +209,8 @@ struct run {
 static int report_diag(const char *what, int rc, const struct owt_diag *d)
 {
     char buf[1200];
-    fprintf(stderr, "owt-ctl: %s: %s\n", what, d->msg[0] ? owt_diag_format(d, buf, sizeof buf) : owt_strerror(rc));
+    fprintf(stderr, "owt-ctl: %s: %s\n", what,
+            d->msg[0] ? owt_diag_format(d, buf, sizeof buf) : owt_strerror(rc));
     return rc;
 }
 
@@ -246,8 +249,10 @@ static int setup(struct run *r)
     if (rc)
         return report_diag("config", rc, &d), 2;
     if (r->a.lockstep && owt_ctl_link_n_required(r->link) == 0) {
-        fprintf(stderr, "owt-ctl: the mapping sends none of the controller's inputs every step "
-                        "(%.6g s): lock-step would never see a complete answer\n", p.dt_s);
+        fprintf(stderr,
+                "owt-ctl: the mapping sends none of the controller's inputs every step "
+                "(%.6g s): lock-step would never see a complete answer\n",
+                p.dt_s);
         return 2;
     }
     r->hb_every = 1;
@@ -258,8 +263,10 @@ static int setup(struct run *r)
         struct owt_diag od;
         memset(&od, 0, sizeof od);
         /* written as the run goes (survives a crash): the file itself, created O_EXCL|O_NOFOLLOW */
-        r->csv = owt_out_open(&r->csv_out, r->a.csv, OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0), &od)
-                     ? NULL : r->csv_out.f;
+        r->csv = owt_out_open(&r->csv_out, r->a.csv,
+                              OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0), &od)
+                     ? NULL
+                     : r->csv_out.f;
         if (!r->csv) {
             char ob[1200];
             fprintf(stderr, "owt-ctl: --csv: %s\n", owt_diag_format(&od, ob, sizeof ob));
@@ -329,13 +336,17 @@ static int wait_answer(struct run *r, unsigned long long step)
         double t = now_s();
         if (t - attempt >= retry_s) {
             if (step == 0 && t - t0 > r->a.timeout_s) {
-                fprintf(stderr, "owt-ctl: no answer to SYNC of step 0 within %.3g s (is owt-hil run "
-                                "--lockstep on this bus?)\n", r->a.timeout_s);
+                fprintf(stderr,
+                        "owt-ctl: no answer to SYNC of step 0 within %.3g s (is owt-hil run "
+                        "--lockstep on this bus?)\n",
+                        r->a.timeout_s);
                 return 1;
             }
             if (step > 0 && step_retries >= r->a.retries) {
-                fprintf(stderr, "owt-ctl: lock-step: no complete answer to step %llu after %llu "
-                                "re-sends of %.6g ms: giving up\n", step, step_retries, r->a.retry_ms);
+                fprintf(stderr,
+                        "owt-ctl: lock-step: no complete answer to step %llu after %llu "
+                        "re-sends of %.6g ms: giving up\n",
+                        step, step_retries, r->a.retry_ms);
                 return 2;
             }
             if (step == 0) {
@@ -387,7 +398,8 @@ static int control_step(struct run *r, unsigned long long step)
     owt_ctl_step(&r->ctl, in, &out);
     struct frame *fr = r->step_fr;
     size_t n = owt_ctl_link_command_frames(r->link, &out, fr, 8);
-    if (step % r->hb_every == 0 && owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
+    if (step % r->hb_every == 0 &&
+        owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
         n++;
     r->n_step = n;
     int rc = send_step(r);
@@ -417,8 +429,10 @@ static int run_lockstep(struct run *r, unsigned long long *done)
             rc = wait_answer(r, k);
         if (rc == 2) {
             send_safe_state(r);
-            fprintf(stderr, "owt-ctl: lock-step stopped at step %llu: safe state sent (damper off, "
-                            "pitch held, heartbeat fault)\n", k);
+            fprintf(stderr,
+                    "owt-ctl: lock-step stopped at step %llu: safe state sent (damper off, "
+                    "pitch held, heartbeat fault)\n",
+                    k);
             return 1;
         }
         if (!rc)
@@ -476,9 +490,10 @@ int main(int argc, char **argv)
         }
         const struct owt_ctl_link_stats *ls = owt_ctl_link_stats(r.link);
         if (!r.a.quiet)
-            fprintf(stderr, "owt-ctl: %llu steps (%s, damper %s), rx %llu frames (%llu used, %llu bad "
-                            "CRC, %llu bad length, %llu counter errors, %llu duplicates ignored), "
-                            "tx %llu frames, %llu retries, %llu start-up re-sends\n",
+            fprintf(stderr,
+                    "owt-ctl: %llu steps (%s, damper %s), rx %llu frames (%llu used, %llu bad "
+                    "CRC, %llu bad length, %llu counter errors, %llu duplicates ignored), "
+                    "tx %llu frames, %llu retries, %llu start-up re-sends\n",
                     done, r.a.lockstep ? "lock-step" : "periodic",
                     owt_ctl_damper_mode_name(r.ctl.p.damper.mode), ls->rx_frames, ls->rx_used,
                     ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates,

@@ -52,26 +52,27 @@ struct args {
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: owt-discon --bus IFACE --lib PATH --infile FILE [--lockstep] [--dt S]\n"
-            "                  [--plant-dt S] [--dbc FILE] [--map FILE] [--steps N] [--collective]\n"
-            "                  [--outname NAME] [--log FILE [--force]] [--timeout S] [--retry-ms MS]\n"
-            "                  [--retries N] [--safe-timeout S] [--backend socketcan|loop] [-q]\n"
-            "  A Bladed-interface controller library (DISCON) as a controller ECU on CAN.\n"
-            "  --lib      the shared library exporting DISCON (a bare name is in the working\n"
-            "             directory); --infile its parameter file (accINFILE, e.g. ROSCO's\n"
-            "             DISCON.IN); --outname the root name passed in avcOUTNAME (default owt)\n"
-            "  --dt       controller period (default the plant step); --plant-dt the emulator's\n"
-            "             step (default --dt); --dt must be a whole multiple of it\n"
-            "  --dbc      CAN matrix (default can/owt.dbc); --map the emulator's mapping\n"
-            "             (default config/busmap_discon.yaml)\n"
-            "  --lockstep be the lock-step master (SYNC, answer, DISCON, demands, next SYNC)\n"
-            "  --steps N  stop after N plant steps (0: until SIGINT/SIGTERM)\n"
-            "  --collective  record 28 = 0: the collective demand (record 45) for all blades\n"
-            "  --log FILE every frame received (R) and sent (T, re-sends and duplicates left\n"
-            "             out), candump frame text (compare with `owt-hil sim --discon-log`)\n"
-            "  --safe-timeout S  after a controller failure: SYNCs until the emulator reports\n"
-            "             its safe state, at most S simulated seconds (default 5)\n");
+    fprintf(
+        f,
+        "usage: owt-discon --bus IFACE --lib PATH --infile FILE [--lockstep] [--dt S]\n"
+        "                  [--plant-dt S] [--dbc FILE] [--map FILE] [--steps N] [--collective]\n"
+        "                  [--outname NAME] [--log FILE [--force]] [--timeout S] [--retry-ms MS]\n"
+        "                  [--retries N] [--safe-timeout S] [--backend socketcan|loop] [-q]\n"
+        "  A Bladed-interface controller library (DISCON) as a controller ECU on CAN.\n"
+        "  --lib      the shared library exporting DISCON (a bare name is in the working\n"
+        "             directory); --infile its parameter file (accINFILE, e.g. ROSCO's\n"
+        "             DISCON.IN); --outname the root name passed in avcOUTNAME (default owt)\n"
+        "  --dt       controller period (default the plant step); --plant-dt the emulator's\n"
+        "             step (default --dt); --dt must be a whole multiple of it\n"
+        "  --dbc      CAN matrix (default can/owt.dbc); --map the emulator's mapping\n"
+        "             (default config/busmap_discon.yaml)\n"
+        "  --lockstep be the lock-step master (SYNC, answer, DISCON, demands, next SYNC)\n"
+        "  --steps N  stop after N plant steps (0: until SIGINT/SIGTERM)\n"
+        "  --collective  record 28 = 0: the collective demand (record 45) for all blades\n"
+        "  --log FILE every frame received (R) and sent (T, re-sends and duplicates left\n"
+        "             out), candump frame text (compare with `owt-hil sim --discon-log`)\n"
+        "  --safe-timeout S  after a controller failure: SYNCs until the emulator reports\n"
+        "             its safe state, at most S simulated seconds (default 5)\n");
 }
 
 static int num(const char *o, const char *v, double lo, double hi, double *out)
@@ -230,8 +231,9 @@ static int setup(struct run *r)
     const double ratio = cdt / pdt;
     r->every = (unsigned long long)llround(ratio);
     if (r->every < 1 || fabs(ratio - (double)r->every) > 1e-9 * ratio) {
-        fprintf(stderr, "owt-discon: --dt %.9g s is not a whole multiple of the plant step %.9g s\n",
-                cdt, pdt);
+        fprintf(stderr,
+                "owt-discon: --dt %.9g s is not a whole multiple of the plant step %.9g s\n", cdt,
+                pdt);
         return 2;
     }
     int rc = owt_dbc_load(r->a.dbc, &r->dbc, &d);
@@ -242,8 +244,10 @@ static int setup(struct run *r)
     if ((rc = owt_discon_link_create(r->dbc, owt_cfg_root(r->map), pdt, &r->link, &d)))
         return report_diag("mapping", rc, &d), 2;
     if (r->a.lockstep && owt_discon_link_n_required(r->link) == 0) {
-        fprintf(stderr, "owt-discon: the mapping sends none of the controller's inputs every step "
-                        "(%.6g s): lock-step would never see a complete answer\n", pdt);
+        fprintf(stderr,
+                "owt-discon: the mapping sends none of the controller's inputs every step "
+                "(%.6g s): lock-step would never see a complete answer\n",
+                pdt);
         return 2;
     }
     owt_discon_params_default(&r->hp);
@@ -254,7 +258,8 @@ static int setup(struct run *r)
     if (r->a.log) {
         struct owt_diag od;
         memset(&od, 0, sizeof od);
-        if (owt_out_open(&r->log_out, r->a.log, OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0), &od)) {
+        if (owt_out_open(&r->log_out, r->a.log, OWT_OUT_DIRECT | (r->a.force ? OWT_OUT_FORCE : 0),
+                         &od)) {
             char ob[1200];
             fprintf(stderr, "owt-discon: --log: %s\n", owt_diag_format(&od, ob, sizeof ob));
             return 2;
@@ -326,13 +331,17 @@ static int wait_answer(struct run *r, unsigned long long step)
         double t = now_s();
         if (t - attempt >= retry_s) {
             if (step == 0 && t - t0 > r->a.timeout_s) {
-                fprintf(stderr, "owt-discon: no answer to SYNC of step 0 within %.3g s (is owt-hil "
-                                "run --lockstep on this bus?)\n", r->a.timeout_s);
+                fprintf(stderr,
+                        "owt-discon: no answer to SYNC of step 0 within %.3g s (is owt-hil "
+                        "run --lockstep on this bus?)\n",
+                        r->a.timeout_s);
                 return 1;
             }
             if (step > 0 && step_retries >= r->a.retries) {
-                fprintf(stderr, "owt-discon: lock-step: no complete answer to step %llu after %llu "
-                                "re-sends of %.6g ms: giving up\n", step, step_retries, r->a.retry_ms);
+                fprintf(stderr,
+                        "owt-discon: lock-step: no complete answer to step %llu after %llu "
+                        "re-sends of %.6g ms: giving up\n",
+                        step, step_retries, r->a.retry_ms);
                 return 2;
             }
             if (step == 0) {
@@ -423,12 +432,15 @@ static int run_lockstep(struct run *r, unsigned long long *done)
         if (r->failed) {
             unsigned flags = 0;
             if (owt_discon_link_emu_flags(r->link, &flags) == 0 && (flags & OWT_EMU_F_WATCHDOG)) {
-                fprintf(stderr, "owt-discon: the emulator reports its safe state (watchdog) at "
-                                "step %llu\n", k);
+                fprintf(stderr,
+                        "owt-discon: the emulator reports its safe state (watchdog) at "
+                        "step %llu\n",
+                        k);
                 return 3;
             }
             if (++safe_steps > safe_max) {
-                fprintf(stderr, "owt-discon: no safe state reported within %.6g s after the failure\n",
+                fprintf(stderr,
+                        "owt-discon: no safe state reported within %.6g s after the failure\n",
                         r->a.safe_timeout_s);
                 return 3;
             }
@@ -436,7 +448,8 @@ static int run_lockstep(struct run *r, unsigned long long *done)
             continue;
         }
         if (control_step(r, k) == 1)
-            safe_max = (unsigned long long)ceil(r->a.safe_timeout_s / (r->hp.dt_s / (double)r->every));
+            safe_max =
+                (unsigned long long)ceil(r->a.safe_timeout_s / (r->hp.dt_s / (double)r->every));
     }
     /* the demands of the last controller step go out too (as in process): taken by nobody
      * when the emulator stopped, but the frame streams of both paths stay alike */
@@ -510,10 +523,11 @@ int main(int argc, char **argv)
         }
         const struct owt_discon_link_stats *ls = owt_discon_link_stats(r.link);
         if (!r.a.quiet)
-            fprintf(stderr, "owt-discon: %llu plant steps (%s), %llu controller calls every %llu "
-                            "steps, %llu warnings%s; rx %llu frames (%llu used, %llu bad CRC, %llu "
-                            "bad length, %llu counter errors, %llu duplicates ignored), tx %llu "
-                            "frames, %llu retries, %llu start-up re-sends\n",
+            fprintf(stderr,
+                    "owt-discon: %llu plant steps (%s), %llu controller calls every %llu "
+                    "steps, %llu warnings%s; rx %llu frames (%llu used, %llu bad CRC, %llu "
+                    "bad length, %llu counter errors, %llu duplicates ignored), tx %llu "
+                    "frames, %llu retries, %llu start-up re-sends\n",
                     done, r.a.lockstep ? "lock-step" : "periodic",
                     (unsigned long long)owt_discon_calls(r.host), r.every, r.warnings,
                     r.failed ? ", failed" : "", ls->rx_frames, ls->rx_used, ls->rx_bad_crc,

@@ -31,7 +31,8 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
         return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "bad run parameters");
     uint32_t ring = p->log_ring_len ? p->log_ring_len : 8192;
     if (ring & (ring - 1))
-        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "log ring length %u is not a power of two", ring);
+        return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "log ring length %u is not a power of two",
+                            ring);
     struct owt_emu *e = calloc(1, sizeof *e);
     if (!e)
         return owt_diag_set(d, OWT_E_NOMEM, "emu", 0, "out of memory");
@@ -65,7 +66,8 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
     struct timespec rt, mono;
     clock_gettime(CLOCK_REALTIME, &rt);
     clock_gettime(CLOCK_MONOTONIC, &mono);
-    e->real_minus_mono_ns = ((int64_t)rt.tv_sec - mono.tv_sec) * 1000000000 + (rt.tv_nsec - mono.tv_nsec);
+    e->real_minus_mono_ns =
+        ((int64_t)rt.tv_sec - mono.tv_sec) * 1000000000 + (rt.tv_nsec - mono.tv_nsec);
     /* touch everything the loop uses before it runs (page faults now, not in the loop) */
     memset(e->ring, 0, (size_t)ring * sizeof *e->ring);
     *out = e;
@@ -157,30 +159,46 @@ static double qval(const struct owt_emu *e, int q)
     }
     switch (q) {
     /* the state the frames carry is the one after answer_steps steps, at that time */
-    case Q_ST_T_S: return (double)e->answer_steps * e->p.period_s;
-    case Q_ST_STEP: return (double)(e->answer_steps & 0xFFFFFFFFu); /* wraps at 2^32 */
-    case Q_ST_MODE: /* EmuStatus_Mode (owt/wire.h) */
-        return e->safe ? (double)OWT_WIRE_EMU_SAFE
+    case Q_ST_T_S:
+        return (double)e->answer_steps * e->p.period_s;
+    case Q_ST_STEP:
+        return (double)(e->answer_steps & 0xFFFFFFFFu); /* wraps at 2^32 */
+    case Q_ST_MODE:                                     /* EmuStatus_Mode (owt/wire.h) */
+        return e->safe                         ? (double)OWT_WIRE_EMU_SAFE
                : e->p.mode == OWT_EMU_REALTIME ? (double)OWT_WIRE_EMU_REALTIME
                : e->p.mode == OWT_EMU_LOCKSTEP ? (double)OWT_WIRE_EMU_LOCKSTEP
                                                : (double)OWT_WIRE_EMU_AFAP;
-    case Q_ST_DAMPER_MODE: return e->safe ? (double)DAMPER_SAFE : (double)e->damper_mode;
-    case Q_ST_RX_BAD_CRC: return (double)e->c.rx_bad_crc;
-    case Q_ST_RX_BAD_COUNTER: return (double)e->c.rx_bad_counter;
-    case Q_ST_RX_BAD_LEN: return (double)e->c.rx_bad_len;
+    case Q_ST_DAMPER_MODE:
+        return e->safe ? (double)DAMPER_SAFE : (double)e->damper_mode;
+    case Q_ST_RX_BAD_CRC:
+        return (double)e->c.rx_bad_crc;
+    case Q_ST_RX_BAD_COUNTER:
+        return (double)e->c.rx_bad_counter;
+    case Q_ST_RX_BAD_LEN:
+        return (double)e->c.rx_bad_len;
     case Q_ST_RX_CLAMPED:
         return (double)(e->c.rx_range_clamped + e->c.rx_range_rejected + e->c.rx_nonfinite);
-    case Q_ST_FLAGS: return (double)(state_flags(e) | e->events);
-    case Q_ST_OVERRUNS: return (double)e->c.overruns;
-    case Q_ST_RX_REJECTED: return (double)rejected(e);
-    case Q_ST_RX_UNKNOWN: return (double)e->c.rx_unknown;
-    case Q_ST_TX_FULL: return (double)e->c.tx_full;
-    case Q_ST_WATCHDOG: return e->safe ? 1.0 : 0.0;
-    case Q_ST_LATE_MAX_US: return (double)e->hist.max_ns * 1e-3;
-    case Q_ST_CMD_APPLIED: return (double)e->c.cmd_applied;
+    case Q_ST_FLAGS:
+        return (double)(state_flags(e) | e->events);
+    case Q_ST_OVERRUNS:
+        return (double)e->c.overruns;
+    case Q_ST_RX_REJECTED:
+        return (double)rejected(e);
+    case Q_ST_RX_UNKNOWN:
+        return (double)e->c.rx_unknown;
+    case Q_ST_TX_FULL:
+        return (double)e->c.tx_full;
+    case Q_ST_WATCHDOG:
+        return e->safe ? 1.0 : 0.0;
+    case Q_ST_LATE_MAX_US:
+        return (double)e->hist.max_ns * 1e-3;
+    case Q_ST_CMD_APPLIED:
+        return (double)e->c.cmd_applied;
     /* the receive figure (docs/bus.md 4.7): kernel drops as of the last frame read */
-    case Q_ST_RX_KERNEL_DROPPED: return (double)owt_bus_stats(e->bus)->rx_dropped;
-    case Q_ST_RX_READ: return (double)e->c.rx_frames;
+    case Q_ST_RX_KERNEL_DROPPED:
+        return (double)owt_bus_stats(e->bus)->rx_dropped;
+    case Q_ST_RX_READ:
+        return (double)e->c.rx_frames;
     case Q_ST_RX_REPEATS:
         return (double)(e->c.rx_duplicates + e->c.rx_sync_dup + e->c.rx_sync_deferred);
     }
@@ -192,7 +210,9 @@ static double qval(const struct owt_emu *e, int q)
 static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
 {
     switch (which) {
-    case C_PITCH0: case C_PITCH1: case C_PITCH2:
+    case C_PITCH0:
+    case C_PITCH1:
+    case C_PITCH2:
         c->pitch_cmd_rad[which - C_PITCH0] = v;
         *flags |= OWT_CMD_PITCH;
         break;
@@ -200,7 +220,8 @@ static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
         c->pitch_cmd_rad[0] = c->pitch_cmd_rad[1] = c->pitch_cmd_rad[2] = v;
         *flags |= OWT_CMD_PITCH;
         break;
-    case C_DAMPER_FA: case C_DAMPER_SS:
+    case C_DAMPER_FA:
+    case C_DAMPER_SS:
         c->damper_force_N[which - C_DAMPER_FA] = v;
         *flags |= OWT_CMD_DAMPER;
         break;
@@ -601,9 +622,15 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         if (!fault_hits(e, em, i))
             continue;
         switch (e->p.faults[i].kind) {
-        case OWT_EMU_FAULT_DROP: drop = 1; break;
-        case OWT_EMU_FAULT_REPEAT: repeat = 1; break;
-        case OWT_EMU_FAULT_DELAY: delay = e->p.faults[i].delay_ticks; break;
+        case OWT_EMU_FAULT_DROP:
+            drop = 1;
+            break;
+        case OWT_EMU_FAULT_REPEAT:
+            repeat = 1;
+            break;
+        case OWT_EMU_FAULT_DELAY:
+            delay = e->p.faults[i].delay_ticks;
+            break;
         case OWT_EMU_FAULT_CORRUPT: {
             uint64_t r = rng_next(e);
             if (f.len) {
@@ -709,7 +736,8 @@ static int do_step(struct owt_emu *e)
     int hb_stale = e->have_hb && e->step - e->last_hb_step >= e->watchdog_steps;
     /* a controller whose heartbeat says Init or Fault is not in control: safe state, its
      * commands are read and checked but not applied until it says Running or Degraded */
-    int hb_off = e->have_hb && (e->hb_state == OWT_WIRE_HB_INIT || e->hb_state == OWT_WIRE_HB_FAULT);
+    int hb_off =
+        e->have_hb && (e->hb_state == OWT_WIRE_HB_INIT || e->hb_state == OWT_WIRE_HB_FAULT);
     if (hb_off && e->pending_flags) {
         e->c.cmd_ignored++;
         e->pending = e->cmd;
@@ -748,7 +776,8 @@ static int do_step(struct owt_emu *e)
         e->pending = e->cmd;
         e->c.cmd_applied++;
         emu_log_push(e, OWT_EMU_REC_CMD, NULL, &sc);
-    } else if (!e->safe && (e->step - e->last_valid_step >= e->watchdog_steps || hb_stale || hb_off)) {
+    } else if (!e->safe &&
+               (e->step - e->last_valid_step >= e->watchdog_steps || hb_stale || hb_off)) {
         e->safe = 1;
         if (hb_off && !hb_stale && e->step - e->last_valid_step < e->watchdog_steps)
             e->c.hb_trips++;
@@ -828,7 +857,8 @@ int owt_emu_lockstep_poll(struct owt_emu *e, int *steps)
     if (steps)
         *steps = 0;
     uint32_t max = e->p.rx_max_per_tick && e->p.rx_max_per_tick < LOCKSTEP_READS_PER_POLL
-                       ? e->p.rx_max_per_tick : LOCKSTEP_READS_PER_POLL;
+                       ? e->p.rx_max_per_tick
+                       : LOCKSTEP_READS_PER_POLL;
     int rc = drain(e, max, 0, 1);
     if (rc <= 0)
         return rc;
@@ -875,7 +905,8 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
     int rc = 0;
     uint64_t end = max_steps ? e->step + max_steps : UINT64_MAX;
     if (e->p.mode == OWT_EMU_REALTIME) {
-        struct owt_rt_opts o = {.lock_memory = e->p.lock_memory, .fifo_priority = e->p.fifo_priority};
+        struct owt_rt_opts o = {.lock_memory = e->p.lock_memory,
+                                .fifo_priority = e->p.fifo_priority};
         struct owt_rt_setup_report r;
         owt_rt_setup(&o, &r);
         if (rep)
@@ -972,9 +1003,10 @@ static void publish_snapshot(struct owt_emu *e)
         e->snap_late_p99_bits = dbits((double)owt_rt_hist_quantile_ns(&e->hist, 0.99) * 1e-3);
         e->snap_late_max_bits = dbits((double)e->hist.max_ns * 1e-3);
     }
-    uint64_t w[12] = {e->c.steps, e->c.rx_frames, rejected(e), e->c.rx_commands, e->c.tx_frames,
-                      e->c.tx_saturated, e->c.watchdog_trips, e->c.overruns, e->c.rx_sync,
-                      state_flags(e), e->snap_late_p99_bits, e->snap_late_max_bits};
+    uint64_t w[12] = {e->c.steps,          e->c.rx_frames,        rejected(e),
+                      e->c.rx_commands,    e->c.tx_frames,        e->c.tx_saturated,
+                      e->c.watchdog_trips, e->c.overruns,         e->c.rx_sync,
+                      state_flags(e),      e->snap_late_p99_bits, e->snap_late_max_bits};
     uint32_t s = atomic_load_explicit(&e->snap_seq, memory_order_relaxed);
     atomic_store_explicit(&e->snap_seq, s + 1, memory_order_relaxed);
     atomic_thread_fence(memory_order_release);
@@ -1011,9 +1043,27 @@ void owt_emu_snapshot(const struct owt_emu *ce, struct owt_emu_snapshot *out)
     out->late_max_us = bitsd(w[11]);
 }
 
-const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e) { return &e->c; }
-const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e) { return &e->hist; }
-const struct owt_sim_out *owt_emu_output(const struct owt_emu *e) { return &e->out; }
-const struct owt_sim_cmd *owt_emu_command(const struct owt_emu *e) { return &e->applied; }
-uint32_t owt_emu_flags(const struct owt_emu *e) { return state_flags(e); }
-uint64_t owt_emu_step_index(const struct owt_emu *e) { return e->step; }
+const struct owt_emu_counters *owt_emu_counters(const struct owt_emu *e)
+{
+    return &e->c;
+}
+const struct owt_rt_hist *owt_emu_hist(const struct owt_emu *e)
+{
+    return &e->hist;
+}
+const struct owt_sim_out *owt_emu_output(const struct owt_emu *e)
+{
+    return &e->out;
+}
+const struct owt_sim_cmd *owt_emu_command(const struct owt_emu *e)
+{
+    return &e->applied;
+}
+uint32_t owt_emu_flags(const struct owt_emu *e)
+{
+    return state_flags(e);
+}
+uint64_t owt_emu_step_index(const struct owt_emu *e)
+{
+    return e->step;
+}

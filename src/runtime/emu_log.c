@@ -23,7 +23,7 @@ struct owt_emu_logger {
     FILE *log, *cmd;
     struct owt_out log_out, cmd_out; /* created O_EXCL|O_NOFOLLOW, written in place */
     char iface[32];
-    int asc;                       /* the log is Vector ASC (its name ends in .asc) */
+    int asc; /* the log is Vector ASC (its name ends in .asc) */
     struct owt_asc_writer aw;
     pthread_t th;
     atomic_int stop;
@@ -37,18 +37,19 @@ static void write_recs(struct owt_emu_logger *lg, size_t n)
         const struct owt_emu_rec *r = &lg->buf[i];
         int64_t t = r->t_ns < 0 ? 0 : r->t_ns;
         if (r->kind == OWT_EMU_REC_CMD) {
-            if (lg->cmd && fprintf(lg->cmd, "%" PRIu64 ",%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                                   r->step, (unsigned)r->cmd.flags, r->cmd.pitch_cmd_rad[0],
-                                   r->cmd.pitch_cmd_rad[1], r->cmd.pitch_cmd_rad[2],
-                                   r->cmd.damper_force_N[0], r->cmd.damper_force_N[1],
-                                   r->cmd.gen_torque_Nm) < 0)
+            if (lg->cmd &&
+                fprintf(lg->cmd, "%" PRIu64 ",%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r->step,
+                        (unsigned)r->cmd.flags, r->cmd.pitch_cmd_rad[0], r->cmd.pitch_cmd_rad[1],
+                        r->cmd.pitch_cmd_rad[2], r->cmd.damper_force_N[0], r->cmd.damper_force_N[1],
+                        r->cmd.gen_torque_Nm) < 0)
                 lg->err = lg->err ? lg->err : -errno;
             continue;
         }
         if (lg->asc) {
             /* a deferred SYNC: a comment line, as in the candump log */
             if (r->kind == OWT_EMU_REC_RX_DEFERRED) {
-                if (lg->aw.started && fprintf(lg->log, "// SYNC deferred (frames lost before it)\n") < 0)
+                if (lg->aw.started &&
+                    fprintf(lg->log, "// SYNC deferred (frames lost before it)\n") < 0)
                     lg->err = lg->err ? lg->err : -errno;
                 continue;
             }
@@ -61,7 +62,8 @@ static void write_recs(struct owt_emu_logger *lg, size_t n)
         char text[FRAME_TEXT_MAX];
         frame_format(text, sizeof text, &r->f);
         /* a SYNC read but not taken: a comment line, which log readers skip (docs/bus.md 4.5) */
-        const char *note = r->kind == OWT_EMU_REC_RX_DEFERRED ? "# SYNC deferred (frames lost before it): " : "";
+        const char *note =
+            r->kind == OWT_EMU_REC_RX_DEFERRED ? "# SYNC deferred (frames lost before it): " : "";
         if (fprintf(lg->log, "%s(%010" PRId64 ".%06" PRId64 ") %s %s\n", note, t / 1000000000,
                     (t % 1000000000) / 1000, lg->iface, text) < 0)
             lg->err = lg->err ? lg->err : -errno;

@@ -44,11 +44,16 @@ static int find_output(const char *name)
 static int emu_index(const struct owt_busmap_quantity *q)
 {
     switch (q->kind) {
-    case OWT_BUSMAP_OUTPUT: return q->index;
-    case OWT_BUSMAP_STATUS: return Q_ST0 + q->index;
-    case OWT_BUSMAP_COMMAND: return q->index;
-    case OWT_BUSMAP_CONTROL: return C_PITCH_ALL + q->index;
-    case OWT_BUSMAP_NONE: break;
+    case OWT_BUSMAP_OUTPUT:
+        return q->index;
+    case OWT_BUSMAP_STATUS:
+        return Q_ST0 + q->index;
+    case OWT_BUSMAP_COMMAND:
+        return q->index;
+    case OWT_BUSMAP_CONTROL:
+        return C_PITCH_ALL + q->index;
+    case OWT_BUSMAP_NONE:
+        break;
     }
     return -1; /* not a quantity (an index, not an error code) */
 }
@@ -92,8 +97,10 @@ static int msg_from_bound(struct owt_emu *e, const struct owt_busmap_message *bm
         double ticks = bm->period_ms * 1e-3 / e->p.period_s;
         em->period_ticks = (uint32_t)llround(ticks);
         if (em->period_ticks < 1 || fabs(ticks - (double)em->period_ticks) > 1e-6)
-            return owt_cfg_error(bm->node, d, "message '%s': cycle %g ms is not a whole number of "
-                                 "%g ms ticks", bm->m->name, bm->period_ms, e->p.period_s * 1e3);
+            return owt_cfg_error(bm->node, d,
+                                 "message '%s': cycle %g ms is not a whole number of "
+                                 "%g ms ticks",
+                                 bm->m->name, bm->period_ms, e->p.period_s * 1e3);
         em->phase = (uint32_t)bm->phase_ticks % em->period_ticks;
     }
     return 0;
@@ -236,8 +243,8 @@ static int parse_dbl(const char *s, double *v)
 
 int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_diag *d)
 {
-    static const char *const kinds[] = {NULL, "drop", "delay", "repeat", "corrupt",
-                                        "freeze", "noise", "bias"};
+    static const char *const kinds[] = {NULL,      "drop",   "delay", "repeat",
+                                        "corrupt", "freeze", "noise", "bias"};
     memset(f, 0, sizeof *f);
     f->every = 1;
     f->until_step = UINT64_MAX;
@@ -248,14 +255,16 @@ int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_di
     snprintf(f->text, sizeof f->text, "%s", text);
     char *colon = strchr(buf, ':');
     if (!colon)
-        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected KIND:TARGET[,key=value]", text);
+        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': expected KIND:TARGET[,key=value]",
+                            text);
     *colon = 0;
     for (int k = 1; k <= OWT_EMU_FAULT_BIAS; k++)
         if (!strcmp(buf, kinds[k]))
             f->kind = k;
     if (!f->kind)
-        return owt_diag_set(d, OWT_E_CONFIG, "fault", 0,
-                            "'%s': unknown fault kind (drop, delay, repeat, corrupt, freeze, noise, bias)", buf);
+        return owt_diag_set(
+            d, OWT_E_CONFIG, "fault", 0,
+            "'%s': unknown fault kind (drop, delay, repeat, corrupt, freeze, noise, bias)", buf);
     char *save = NULL, *tok = strtok_r(colon + 1, ",", &save);
     if (!tok || strlen(tok) >= sizeof f->target)
         return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': missing or too long target", text);
@@ -287,8 +296,10 @@ int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_di
         } else if (!strcmp(tok, "until")) {
             bad = parse_u64(val, &f->until_step) < 0;
         } else {
-            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s': unknown key (p, every, ticks, "
-                                "sigma, value, from, until)", tok);
+            return owt_diag_set(d, OWT_E_CONFIG, "fault", 0,
+                                "'%s': unknown key (p, every, ticks, "
+                                "sigma, value, from, until)",
+                                tok);
         }
         if (bad)
             return owt_diag_set(d, OWT_E_CONFIG, "fault", 0, "'%s=%s': bad value", tok, val);
@@ -308,7 +319,8 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
     int64_t v;
     int rc = owt_cfg_get_enum(n, "mode", OWT_CFG_OPTIONAL, p->mode, modes, &p->mode, d);
     if (rc == 0)
-        rc = owt_cfg_get_double(n, "period_s", OWT_CFG_OPTIONAL, p->period_s, 1e-5, 10, &p->period_s, d);
+        rc = owt_cfg_get_double(n, "period_s", OWT_CFG_OPTIONAL, p->period_s, 1e-5, 10,
+                                &p->period_s, d);
     if (rc == 0)
         rc = owt_cfg_get_double(n, "watchdog_timeout_s", OWT_CFG_OPTIONAL, p->watchdog_timeout_s,
                                 1e-4, 1e6, &p->watchdog_timeout_s, d);
@@ -316,8 +328,8 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
                                          p->rx_max_per_tick, 0, 1 << 24, &v, d)) == 0)
         p->rx_max_per_tick = (uint32_t)v;
     if (rc == 0)
-        rc = owt_cfg_get_double(n, "rx_budget_ratio", OWT_CFG_OPTIONAL, p->rx_budget_fraction,
-                                0.01, 1, &p->rx_budget_fraction, d);
+        rc = owt_cfg_get_double(n, "rx_budget_ratio", OWT_CFG_OPTIONAL, p->rx_budget_fraction, 0.01,
+                                1, &p->rx_budget_fraction, d);
     if (rc == 0 && (rc = owt_cfg_get_int(n, "lockstep_retries_count", OWT_CFG_OPTIONAL,
                                          p->lockstep_retries, 1, 1000000000, &v, d)) == 0)
         p->lockstep_retries = (uint32_t)v;
@@ -330,16 +342,18 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
     if (rc == 0 && (rc = owt_cfg_get_int(n, "fault_seed", OWT_CFG_OPTIONAL, (int64_t)p->seed, 0,
                                          INT64_MAX, &v, d)) == 0)
         p->seed = (uint64_t)v;
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "fifo_prio", OWT_CFG_OPTIONAL, p->fifo_priority, 0,
-                                         99, &v, d)) == 0)
+    if (rc == 0 && (rc = owt_cfg_get_int(n, "fifo_prio", OWT_CFG_OPTIONAL, p->fifo_priority, 0, 99,
+                                         &v, d)) == 0)
         p->fifo_priority = (int)v;
     if (rc == 0)
-        rc = owt_cfg_get_bool(n, "lock_memory", OWT_CFG_OPTIONAL, p->lock_memory, &p->lock_memory, d);
+        rc = owt_cfg_get_bool(n, "lock_memory", OWT_CFG_OPTIONAL, p->lock_memory, &p->lock_memory,
+                              d);
     if (rc == 0 && (rc = owt_cfg_get_int(n, "log_ring_count", OWT_CFG_OPTIONAL, p->log_ring_len, 0,
                                          1 << 24, &v, d)) == 0) {
         if (v & (v - 1)) /* checked here, with its line, before the bus opens */
             return owt_cfg_error(owt_cfg_child(n, "log_ring_count"), d,
-                                 "log_ring_count %lld is not a power of two (or 0: 8192)", (long long)v);
+                                 "log_ring_count %lld is not a power of two (or 0: 8192)",
+                                 (long long)v);
         p->log_ring_len = (uint32_t)v;
     }
     if (rc < 0)
@@ -352,7 +366,8 @@ int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params 
             const struct owt_cfg_node *it = owt_cfg_item(fl, i);
             const char *s = owt_cfg_scalar(it);
             if (!s || p->n_faults == OWT_EMU_MAX_FAULTS)
-                return owt_cfg_error(it, d, "faults: a string each, at most %d", OWT_EMU_MAX_FAULTS);
+                return owt_cfg_error(it, d, "faults: a string each, at most %d",
+                                     OWT_EMU_MAX_FAULTS);
             struct owt_diag fd;
             if (owt_emu_fault_parse(s, &p->faults[p->n_faults], &fd) < 0)
                 return owt_cfg_error(it, d, "%s", fd.msg);

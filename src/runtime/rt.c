@@ -44,7 +44,8 @@ int owt_rt_clock_start(struct owt_rt_clock *c, int64_t period_ns)
 int owt_rt_wait(struct owt_rt_clock *c, struct owt_rt_hist *h, int64_t *lateness_ns,
                 uint64_t *skipped)
 {
-    struct timespec ts = {.tv_sec = c->deadline_ns / NS_PER_S, .tv_nsec = c->deadline_ns % NS_PER_S};
+    struct timespec ts = {.tv_sec = c->deadline_ns / NS_PER_S,
+                          .tv_nsec = c->deadline_ns % NS_PER_S};
     int rc;
     do {
         rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);

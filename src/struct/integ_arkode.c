@@ -14,7 +14,8 @@ static int erk_map(const struct sun *s, int flag)
     if (s->last_rhs_rc < 0)
         return s->last_rhs_rc;
     return (flag == ARK_CONV_FAILURE || flag == ARK_ERR_FAILURE || flag == ARK_TOO_MUCH_WORK)
-               ? OWT_E_SOLVER_CONV : OWT_E_SOLVER;
+               ? OWT_E_SOLVER_CONV
+               : OWT_E_SOLVER;
 }
 
 static int erk_common(struct owt_integ *in, const double *x0)

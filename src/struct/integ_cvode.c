@@ -13,7 +13,8 @@ static int cv_map(const struct sun *s, int flag)
     if (s->last_rhs_rc < 0)
         return s->last_rhs_rc;
     return (flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE || flag == CV_TOO_MUCH_WORK)
-               ? OWT_E_SOLVER_CONV : OWT_E_SOLVER;
+               ? OWT_E_SOLVER_CONV
+               : OWT_E_SOLVER;
 }
 
 static int cv_create(struct owt_integ *in, const double *x0)

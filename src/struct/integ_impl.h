@@ -13,8 +13,8 @@
 struct owt_integ;
 
 struct owt_integ_ops {
-    const char *name;   /* the configuration's name: integrator: <name> */
-    int fixed_step;     /* 1: constant work per step (real time, lock-step), needs dt_s > 0 */
+    const char *name; /* the configuration's name: integrator: <name> */
+    int fixed_step;   /* 1: constant work per step (real time, lock-step), needs dt_s > 0 */
     /* allocate the backend state (in->impl) with x0 as the initial state; not RT-safe */
     int (*create)(struct owt_integ *in, const double *x0);
     /* integrate from in->t to t_end_s, set in->t and in->st; RT-safe for fixed_step ones */

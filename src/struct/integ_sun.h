@@ -13,12 +13,12 @@
 
 struct sun {
     SUNContext ctx;
-    N_Vector y;        /* the state */
-    void *mem;         /* ERKStep or CVODE memory */
-    void *table;       /* ARKodeButcherTable (fixed-step ERK) */
-    SUNMatrix A;       /* CVODE dense Jacobian */
+    N_Vector y;  /* the state */
+    void *mem;   /* ERKStep or CVODE memory */
+    void *table; /* ARKodeButcherTable (fixed-step ERK) */
+    SUNMatrix A; /* CVODE dense Jacobian */
     SUNLinearSolver LS;
-    int last_rhs_rc;   /* fatal code returned by the user RHS inside SUNDIALS */
+    int last_rhs_rc; /* fatal code returned by the user RHS inside SUNDIALS */
 };
 
 /* Allocate in->impl (struct sun) with its context and state vector set to x0. */

@@ -30,8 +30,12 @@ static void name_modes(struct owt_modal_result *r)
     for (size_t k = 0; k < r->n_modes; k++) {
         struct owt_modal_mode *md = &r->mode[k];
         const double *e = md->energy_frac;
-        double fam[6] = {e[0] + e[1] + e[2], e[3] + e[4] + e[5], e[6] + e[8] + e[10],
-                         e[7] + e[9] + e[11], e[12], e[13]};
+        double fam[6] = {e[0] + e[1] + e[2],
+                         e[3] + e[4] + e[5],
+                         e[6] + e[8] + e[10],
+                         e[7] + e[9] + e[11],
+                         e[12],
+                         e[13]};
         int best = 0;
         for (int i = 1; i < 6; i++)
             if (fam[i] > fam[best])
@@ -110,7 +114,8 @@ static int modes_of(struct owt_model *m, double t_s, const double *x0, double *A
 {
     const size_t n = owt_model_n_dof(m), ns = 2 * n;
     const int *act = owt_model_dof_index(m);
-    double *wr = calloc(ns, sizeof *wr), *wi = calloc(ns, sizeof *wi), *vr = calloc(ns * ns, sizeof *vr);
+    double *wr = calloc(ns, sizeof *wr), *wi = calloc(ns, sizeof *wi),
+           *vr = calloc(ns * ns, sizeof *vr);
     double Mfull[NF * NF];
     int rc = 0;
     if (!wr || !wi || !vr) {
@@ -155,7 +160,8 @@ static int modes_of(struct owt_model *m, double t_s, const double *x0, double *A
             /* collective when q0 carries the blade energy; else the whirl: (qc, qs) =
              * (1, -i) turns the pattern with the rotor (forward), (1, +i) against it */
             double eb = md->energy_frac[b0] + md->energy_frac[b0 + 1] + md->energy_frac[b0 + 2];
-            double cross = vim[b0 + 2] * vre[b0 + 1] - vre[b0 + 2] * vim[b0 + 1]; /* Im(vs conj vc) */
+            double cross =
+                vim[b0 + 2] * vre[b0 + 1] - vre[b0 + 2] * vim[b0 + 1]; /* Im(vs conj vc) */
             md->name[0] = eb > 0 && md->energy_frac[b0] / eb > 0.8 ? 'C' : cross < 0 ? 'F' : 'B';
         } else {
             /* collective blade pattern: |sum v_j|^2 / (3 sum |v_j|^2) near 1 */

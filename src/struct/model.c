@@ -20,9 +20,9 @@
 #include "owt/wave.h"
 
 static const char *const dof_names[NF] = {
-    "q1_edge1", "q2_edge2", "q3_edge3", "q4_flap1", "q5_flap2", "q6_flap3", "q7_tower_fa",
-    "q8_tower_ss", "q9_pile_x", "q10_pile_y", "q11_pile_rot_x", "q12_pile_rot_y",
-    "damper_x", "damper_y"};
+    "q1_edge1",       "q2_edge2",       "q3_edge3",    "q4_flap1",  "q5_flap2",
+    "q6_flap3",       "q7_tower_fa",    "q8_tower_ss", "q9_pile_x", "q10_pile_y",
+    "q11_pile_rot_x", "q12_pile_rot_y", "damper_x",    "damper_y"};
 
 const char *owt_model_dof_name(int i)
 {
@@ -34,9 +34,11 @@ double owt_model_shape(const double c[5], double h, double *d1, double *d2)
     /* Horner form of sum_{k=2..6} c_{k-2} h^k (no pow() in the hot path) */
     const double v = h * h * (c[0] + h * (c[1] + h * (c[2] + h * (c[3] + h * c[4]))));
     if (d1)
-        *d1 = h * (2.0 * c[0] + h * (3.0 * c[1] + h * (4.0 * c[2] + h * (5.0 * c[3] + h * 6.0 * c[4]))));
+        *d1 = h * (2.0 * c[0] +
+                   h * (3.0 * c[1] + h * (4.0 * c[2] + h * (5.0 * c[3] + h * 6.0 * c[4]))));
     if (d2)
-        *d2 = 2.0 * c[0] + h * (6.0 * c[1] + h * (12.0 * c[2] + h * (20.0 * c[3] + h * 30.0 * c[4])));
+        *d2 =
+            2.0 * c[0] + h * (6.0 * c[1] + h * (12.0 * c[2] + h * (20.0 * c[3] + h * 30.0 * c[4])));
     return v;
 }
 
@@ -163,7 +165,8 @@ static int build_column(struct owt_model *m, struct owt_diag *d)
     }
     if (fabs(zprev - p->z_tower_top_m) > 1e-6)
         return owt_diag_set(d, OWT_E_CONFIG, "model", 0,
-                            "column ends at %g m, not at the tower top %g m", zprev, p->z_tower_top_m);
+                            "column ends at %g m, not at the tower top %g m", zprev,
+                            p->z_tower_top_m);
     return 0;
 }
 
@@ -326,8 +329,7 @@ static void build_sections(struct owt_model *m)
     }
 }
 
-int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
-                     struct owt_diag *d)
+int owt_model_create(const struct owt_model_params *p, struct owt_model **out, struct owt_diag *d)
 {
     *out = NULL;
     if (!(p->z_tip_m < p->z_mudline_m) || !(p->z_flex_base_m >= p->z_tip_m) ||
@@ -416,16 +418,20 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out,
             int fd = OWT_DOF_FLAP1 + j, ed = OWT_DOF_EDGE1 + j;
             m->K0[fd * NF + fd] += m->kel_flap;
             m->K0[ed * NF + ed] += m->kel_edge;
-            m->C0[fd * NF + fd] += 2.0 * p->blade_flap_damping_ratio * sqrt(m->kel_flap * m->I[2][2]);
-            m->C0[ed * NF + ed] += 2.0 * p->blade_edge_damping_ratio * sqrt(m->kel_edge * m->I[3][3]);
+            m->C0[fd * NF + fd] +=
+                2.0 * p->blade_flap_damping_ratio * sqrt(m->kel_flap * m->I[2][2]);
+            m->C0[ed * NF + ed] +=
+                2.0 * p->blade_edge_damping_ratio * sqrt(m->kel_edge * m->I[3][3]);
         }
     }
     /* tower damping from the fixed-base generalized mass including the rotor (docs) */
     double bl = p->rotor ? 3.0 * m->I[0][0] * m->phi_tip * m->phi_tip : 0.0;
     m->m77_tot = m->M0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA] + bl;
     m->m88_tot = m->M0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS] + bl;
-    m->C0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA] += 2.0 * p->tower_damping_fa_ratio * sqrt(m->k77_el * m->m77_tot);
-    m->C0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS] += 2.0 * p->tower_damping_ss_ratio * sqrt(m->k88_el * m->m88_tot);
+    m->C0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA] +=
+        2.0 * p->tower_damping_fa_ratio * sqrt(m->k77_el * m->m77_tot);
+    m->C0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS] +=
+        2.0 * p->tower_damping_ss_ratio * sqrt(m->k88_el * m->m88_tot);
     if (p->p_delta)
         build_pdelta(m);
     build_sections(m);
@@ -496,10 +502,22 @@ void owt_model_set_input(struct owt_model *m, const struct owt_model_in *in)
     m->in = *in;
 }
 
-const struct owt_model_params *owt_model_params(const struct owt_model *m) { return &m->p; }
-size_t owt_model_n_state(const struct owt_model *m) { return m->nx; }
-size_t owt_model_n_dof(const struct owt_model *m) { return (size_t)m->n; }
-const int *owt_model_dof_index(const struct owt_model *m) { return m->act; }
+const struct owt_model_params *owt_model_params(const struct owt_model *m)
+{
+    return &m->p;
+}
+size_t owt_model_n_state(const struct owt_model *m)
+{
+    return m->nx;
+}
+size_t owt_model_n_dof(const struct owt_model *m)
+{
+    return (size_t)m->n;
+}
+const int *owt_model_dof_index(const struct owt_model *m)
+{
+    return m->act;
+}
 
 void owt_model_tower_gen(const struct owt_model *m, double *mass_kg, double *stiff_Npm)
 {

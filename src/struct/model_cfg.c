@@ -12,8 +12,8 @@
 /* Physical checks of a table column, each failure naming the file and line. */
 enum col_rule {
     COL_ANY = 0,
-    COL_POS,   /* > 0: mass per length, stiffness, diameter, wall thickness */
-    COL_INCR,  /* strictly increasing: stations */
+    COL_POS,  /* > 0: mass per length, stiffness, diameter, wall thickness */
+    COL_INCR, /* strictly increasing: stations */
 };
 
 static int check_col(const struct owt_csv *t, const char *name, const double *v, size_t rows,
@@ -25,8 +25,8 @@ static int check_col(const struct owt_csv *t, const char *name, const double *v,
                                 "column '%s' = %g: must be > 0", name, v[i]);
         if (rule == COL_INCR && i > 0 && !(v[i] > v[i - 1]))
             return owt_diag_set(d, OWT_E_CONFIG, owt_csv_path(t), owt_csv_line(t, i),
-                                "column '%s' = %g: stations must increase (previous row %g)",
-                                name, v[i], v[i - 1]);
+                                "column '%s' = %g: stations must increase (previous row %g)", name,
+                                v[i], v[i - 1]);
     }
     return 0;
 }
@@ -107,8 +107,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
 {
     owt_model_params_default(p);
     if (!n || owt_cfg_kind(n) != OWT_CFG_MAP)
-        return owt_diag_set(d, OWT_E_CONFIG, n ? owt_cfg_file(n) : "config", n ? owt_cfg_line(n) : 0,
-                            "'turbine' must be a mapping");
+        return owt_diag_set(d, OWT_E_CONFIG, n ? owt_cfg_file(n) : "config",
+                            n ? owt_cfg_line(n) : 0, "'turbine' must be a mapping");
     int rc;
     if ((rc = get_d(n, "pile_tip_m", &p->z_tip_m, -1e3, 0, d)) ||
         (rc = get_d(n, "mudline_m", &p->z_mudline_m, -1e3, 0, d)) ||
@@ -152,13 +152,14 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         for (size_t i = 0; i < sizeof ord / sizeof ord[0]; i++)
             if (!(ord[i].lo < ord[i].hi)) {
                 const struct owt_cfg_node *k = owt_cfg_child(n, ord[i].hi_key);
-                return owt_cfg_error(k ? k : n, d, "%s = %g m must be above %s = %g m", ord[i].hi_key,
-                                     ord[i].hi, ord[i].lo_key, ord[i].lo);
+                return owt_cfg_error(k ? k : n, d, "%s = %g m must be above %s = %g m",
+                                     ord[i].hi_key, ord[i].hi, ord[i].lo_key, ord[i].lo);
             }
     }
     int64_t g1 = p->gauss_per_seg, g2 = p->gauss_per_blade_seg;
     if ((rc = owt_cfg_get_int(n, "gauss_per_segment_count", OWT_CFG_OPTIONAL, g1, 1, 16, &g1, d)) ||
-        (rc = owt_cfg_get_int(n, "gauss_per_blade_interval_count", OWT_CFG_OPTIONAL, g2, 1, 16, &g2, d)))
+        (rc = owt_cfg_get_int(n, "gauss_per_blade_interval_count", OWT_CFG_OPTIONAL, g2, 1, 16, &g2,
+                              d)))
         return rc;
     p->shaft_tilt_rad *= M_PI / 180.0; /* read in degrees */
     p->precone_rad *= M_PI / 180.0;
@@ -169,7 +170,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     size_t rows;
     /* blade */
     if (owt_cfg_child(n, "blade_table")) {
-        const char *bn[] = {"span_from_root_m", "mass_per_length_kg_per_m", "flap_EI_Nm2", "edge_EI_Nm2"};
+        const char *bn[] = {"span_from_root_m", "mass_per_length_kg_per_m", "flap_EI_Nm2",
+                            "edge_EI_Nm2"};
         static const enum col_rule br[] = {COL_INCR, COL_POS, COL_POS, COL_POS};
         if ((rc = load_cols(n, "blade_table", bn, br, 4, cols, &rows, d)))
             return rc;
@@ -205,15 +207,14 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     }
     /* monopile above the mudline: SubDyn members (section-constant) */
     {
-        const char *mn[] = {"z_bottom_m", "z_top_m", "mass_per_length_kg_per_m", "EI_Nm2",
-                            "outer_diameter_m", "wall_thickness_m"};
+        const char *mn[] = {"z_bottom_m", "z_top_m",          "mass_per_length_kg_per_m",
+                            "EI_Nm2",     "outer_diameter_m", "wall_thickness_m"};
         static const enum col_rule mr[] = {COL_INCR, COL_INCR, COL_POS, COL_POS, COL_POS, COL_POS};
         if ((rc = load_cols(n, "monopile_table", mn, mr, 6, cols, &rows, d)))
             return rc;
         for (size_t i = 0; i < rows; i++) {
-            struct owt_model_seg s = {cols[0][i], cols[1][i], cols[2][i], cols[2][i],
-                                      cols[3][i], cols[3][i], cols[3][i], cols[3][i],
-                                      cols[4][i], cols[5][i]};
+            struct owt_model_seg s = {cols[0][i], cols[1][i], cols[2][i], cols[2][i], cols[3][i],
+                                      cols[3][i], cols[3][i], cols[3][i], cols[4][i], cols[5][i]};
             if ((rc = add_seg(p, n, &s, d)))
                 return rc;
         }
@@ -225,9 +226,11 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         if ((rc = load_cols(n, "tower_table", tn, tr, 4, cols, &rows, d)))
             return rc;
         for (size_t i = 0; i + 1 < rows; i++) {
-            struct owt_model_seg s = {cols[0][i], cols[0][i + 1], cols[1][i], cols[1][i + 1],
-                                      cols[2][i], cols[2][i + 1], cols[3][i], cols[3][i + 1],
-                                      0.0, 0.0};
+            struct owt_model_seg s = {cols[0][i], cols[0][i + 1],
+                                      cols[1][i], cols[1][i + 1],
+                                      cols[2][i], cols[2][i + 1],
+                                      cols[3][i], cols[3][i + 1],
+                                      0.0,        0.0};
             if ((rc = add_seg(p, n, &s, d)))
                 return rc;
         }
@@ -245,7 +248,8 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
             const char *nm;
             struct owt_model_point *pt = &p->point[p->n_point++];
             if ((rc = owt_cfg_get_string(it, "name", OWT_CFG_OPTIONAL, "", &nm, d)) ||
-                (rc = owt_cfg_get_double(it, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e9, &pt->mass_kg, d)) ||
+                (rc = owt_cfg_get_double(it, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e9, &pt->mass_kg,
+                                         d)) ||
                 (rc = owt_cfg_get_double(it, "z_m", OWT_CFG_REQUIRED, 0, -1e3, 1e3, &pt->z_m, d)) ||
                 (rc = get_d(it, "x_m", &pt->x_m, -100, 100, d)) ||
                 (rc = get_d(it, "y_m", &pt->y_m, -100, 100, d)) ||
@@ -259,9 +263,12 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
     if (dm) {
         p->damper_z_m = p->z_tower_top_m;
         if ((rc = get_bool_opt(dm, "enabled", &p->damper, d)) ||
-            (rc = owt_cfg_get_double(dm, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e8, &p->damper_mass_kg, d)) ||
-            (rc = owt_cfg_get_double(dm, "stiffness_Npm", OWT_CFG_REQUIRED, 0, 0, 1e12, &p->damper_stiff_Npm, d)) ||
-            (rc = owt_cfg_get_double(dm, "damping_Nspm", OWT_CFG_REQUIRED, 0, 0, 1e12, &p->damper_damp_Nspm, d)) ||
+            (rc = owt_cfg_get_double(dm, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e8, &p->damper_mass_kg,
+                                     d)) ||
+            (rc = owt_cfg_get_double(dm, "stiffness_Npm", OWT_CFG_REQUIRED, 0, 0, 1e12,
+                                     &p->damper_stiff_Npm, d)) ||
+            (rc = owt_cfg_get_double(dm, "damping_Nspm", OWT_CFG_REQUIRED, 0, 0, 1e12,
+                                     &p->damper_damp_Nspm, d)) ||
             (rc = get_d(dm, "stroke_m", &p->damper_stroke_m, 0, 100, d)) ||
             (rc = get_d(dm, "stop_stiffness_Npm", &p->damper_stop_stiff_Npm, 0, 1e13, d)) ||
             (rc = get_d(dm, "z_m", &p->damper_z_m, -1e3, 1e3, d)))

@@ -8,43 +8,43 @@
 #include "owt/sim.h"
 
 #define NF OWT_MODEL_NF
-#define NBC 8 /* non-zero A columns per blade (the paper's kinematics) */
+#define NBC 8      /* non-zero A columns per blade (the paper's kinematics) */
 #define NBC_RNA 12 /* with the RNA rotation: + r cos(psi) e_x (q7, q11), -/+ r e_t (q8, q12) */
 
-struct colpt {          /* one quadrature point of the column */
-    double z_m;         /* above MSL */
-    double wm_kg;       /* weight x total mass per length (steel + water + added mass) */
-    double wsteel_kg;   /* weight x steel (+interior water) mass per length, for gravity */
-    double ax[NF];      /* x-velocity row of A */
+struct colpt {        /* one quadrature point of the column */
+    double z_m;       /* above MSL */
+    double wm_kg;     /* weight x total mass per length (steel + water + added mass) */
+    double wsteel_kg; /* weight x steel (+interior water) mass per length, for gravity */
+    double ax[NF];    /* x-velocity row of A */
     double ay[NF];
 };
 
 /* Column vectors of blade j's A (and dA/dt, B, dB/dt), the dofs and span bases. */
 struct bcols {
-    int n;                /* columns in use: NBC or NBC_RNA */
+    int n; /* columns in use: NBC or NBC_RNA */
     int dof[NBC_RNA];
     int bas[NBC_RNA];
     double a[NBC_RNA][3], ad[NBC_RNA][3], b[NBC_RNA][3], bd[NBC_RNA][3];
-    double c[3], cd[3];   /* basis r */
-    double er[3], et[3];  /* blade axis (e_r, coned and tilted with the rigid RNA), in-plane e_t */
-    double nrm[3];        /* the aerodynamic normal load's direction (flap direction) */
+    double c[3], cd[3];  /* basis r */
+    double er[3], et[3]; /* blade axis (e_r, coned and tilted with the rigid RNA), in-plane e_t */
+    double nrm[3];       /* the aerodynamic normal load's direction (flap direction) */
 };
 
 struct owt_model {
     struct owt_model_params p;
     struct owt_model_loads loads;
     struct owt_model_in in;
-    int n;                      /* active coordinates */
-    int act[NF];                /* full index of active k */
-    int pos[NF];                /* active position of full index, -1 */
+    int n;       /* active coordinates */
+    int act[NF]; /* full index of active k */
+    int pos[NF]; /* active position of full index, -1 */
     size_t nx;
     double M0[NF * NF], C0[NF * NF], K0[NF * NF];
-    double Mc[NF * NF];         /* M0 + the azimuth-independent blade part (blade_const) */
+    double Mc[NF * NF]; /* M0 + the azimuth-independent blade part (blade_const) */
     /* blade span integrals: basis 0 = 1, 1 = r, 2 = phi_flap, 3 = phi_edge */
     double I[4][4];
     double kel_flap, kel_edge, kcf_flap, kcf_edge, kg_flap, kg_edge;
-    double phi_tip;             /* phi1 at the top of the flexible member */
-    double h_hub_m;             /* hub above the pile tip */
+    double phi_tip; /* phi1 at the top of the flexible member */
+    double h_hub_m; /* hub above the pile tip */
     double ax_hub[NF], ay_hub[NF];
     /* rigid RNA (p.rna_rigid): tower-top slope rows (dx/dz, dy/dz at the top), the rotor
      * apex offset from the tower top, the overhang's constant gravity force and section
@@ -61,13 +61,13 @@ struct owt_model {
     struct colpt col[OWT_MODEL_MAX_COLQ];
     /* output sections: 0 tower base, 1 mudline */
     double sec_z[2];
-    double SX[2][NF], SY[2][NF];  /* sum m (z - zs) a_row over everything above (no blades) */
-    double PX[2][NF], PY[2][NF];  /* sum m_grav (a_row(z) - a_row(zs)) for P-delta */
+    double SX[2][NF], SY[2][NF]; /* sum m (z - zs) a_row over everything above (no blades) */
+    double PX[2][NF], PY[2][NF]; /* sum m_grav (a_row(z) - a_row(zs)) for P-delta */
     /* aero elements */
     size_t nel;
     const double *r_el, *w_el;
     double phif_el[OWT_MODEL_MAX_AERO], phie_el[OWT_MODEL_MAX_AERO];
-    double phif_d1_el[OWT_MODEL_MAX_AERO];  /* d phi_flap / dr */
+    double phif_d1_el[OWT_MODEL_MAX_AERO]; /* d phi_flap / dr */
     double flapd[3][OWT_MODEL_MAX_AERO], flaps[3][OWT_MODEL_MAX_AERO];
     double flapv[3][OWT_MODEL_MAX_AERO], edgev[3][OWT_MODEL_MAX_AERO];
     double pn[3][OWT_MODEL_MAX_AERO], pt[3][OWT_MODEL_MAX_AERO];
@@ -79,7 +79,7 @@ struct owt_model {
     /* aero coupling (owt_model_set_aero_per_step): loads held from the last update */
     int aero_per_step, aero_held;
     double hold_t, hold_pitch[3], hold_x[OWT_MODEL_MAX_X];
-    unsigned long aero_gen;     /* bumped whenever the held loads change */
+    unsigned long aero_gen; /* bumped whenever the held loads change */
     /* time-only wave loads (Q7, Q9, Q11, section moments) per distinct stage time */
     struct wave_entry {
         int valid;
@@ -96,7 +96,7 @@ struct owt_model {
     double Mf[NF * NF], Cf[NF * NF], Kf[NF * NF], ff[NF], Qf[NF];
     double Ma[NF * NF], ba[NF];
     double qdd_full[NF], q_full[NF], qd_full[NF];
-    struct bcols bcs[3];        /* blade columns of the last assemble (outputs reuse them) */
+    struct bcols bcs[3]; /* blade columns of the last assemble (outputs reuse them) */
     double last_soil[4];
 };
 
@@ -107,18 +107,17 @@ double mdl_tower_phi(const struct owt_model *m, double z, double *dz1, double *d
 void mdl_col_rows(const struct owt_model *m, double z, double *ax, double *ay);
 void mdl_add_outer(double *M, const double *a, const double *b, double s);
 void mdl_seg_mass(const struct owt_model *m, const struct owt_model_seg *s, double u, double z,
-                     double *m_tot, double *m_grav);
+                  double *m_tot, double *m_grav);
 int mdl_blade_integrals(struct owt_model *m, struct owt_diag *d);
 void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
-                       struct bcols *bc);
+                    struct bcols *bc);
 double mdl_dot3(const double *a, const double *b);
 void mdl_cross3(const double *a, const double *b, double *o);
 void mdl_blade_const(struct owt_model *m, double *M);
 void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, double w, double *M,
-                           double *C, double *K, double *f);
+                        double *C, double *K, double *f);
 /* model_rhs.c (right-hand side) */
-void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1,
-                        double *w);
+void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);
 int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out);
 int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out);
 

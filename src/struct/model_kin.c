@@ -58,7 +58,7 @@ void mdl_add_outer(double *M, const double *a, const double *b, double s)
 
 /* steel (gravity) and total (inertia) mass per length of segment at fraction u, height z */
 void mdl_seg_mass(const struct owt_model *m, const struct owt_model_seg *s, double u, double z,
-                     double *m_tot, double *m_grav)
+                  double *m_tot, double *m_grav)
 {
     double ms = s->m0_kgpm + u * (s->m1_kgpm - s->m0_kgpm);
     double mw = 0, ma = 0;
@@ -67,8 +67,8 @@ void mdl_seg_mass(const struct owt_model *m, const struct owt_model_seg *s, doub
         if (z <= m->p.flooded_to_m)
             mw = m->p.rho_water_kgpm3 * 0.25 * M_PI * di * di;
         if (z <= 0.0)
-            ma = m->p.added_mass_coef * m->p.rho_water_kgpm3 * 0.25 * M_PI *
-                 s->outer_diameter_m * s->outer_diameter_m;
+            ma = m->p.added_mass_coef * m->p.rho_water_kgpm3 * 0.25 * M_PI * s->outer_diameter_m *
+                 s->outer_diameter_m;
     }
     *m_tot = ms + mw + ma;
     *m_grav = ms; /* interior water weight is carried by buoyancy: docs/model.md */
@@ -114,7 +114,8 @@ int mdl_blade_integrals(struct owt_model *m, struct owt_diag *d)
     for (size_t i = 0; i + 1 < nb; i++) {
         double a = s[i], b = s[i + 1];
         if (!(b > a))
-            return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "blade span not increasing at row %zu", i + 2);
+            return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "blade span not increasing at row %zu",
+                                i + 2);
         for (int k = 0; k < ng; k++) {
             double sv = 0.5 * (a + b) + 0.5 * (b - a) * gx[k], wv = 0.5 * (b - a) * gw[k];
             double mv = lin(s, p->blade_m_kgpm, nb, sv, i);
@@ -148,7 +149,6 @@ int mdl_blade_integrals(struct owt_model *m, struct owt_diag *d)
     }
     return 0;
 }
-
 
 /* One column as A + B cos(psi) + C sin(psi) with constant vectors: a, and from psi' = w
  * a' = w da/dpsi (= B, the kinematic rate), B' = w' da/dpsi + w^2 d2a/dpsi2. */
@@ -225,7 +225,7 @@ static void blade_cols_rna(const struct owt_model *m, double psi, double w, doub
 }
 
 void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
-                       struct bcols *bc)
+                    struct bcols *bc)
 {
     memset(bc, 0, sizeof *bc);
     const double sp = sin(psi), cp = cos(psi), h = m->h_hub_m, ph = m->phi_tip;
@@ -233,7 +233,7 @@ void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, doub
     memcpy(bc->er, er, sizeof er);
     memcpy(bc->et, et, sizeof et);
     bc->nrm[0] = 1.0;
-    const int dofs[NBC] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_X, OWT_DOF_PILE_RX, OWT_DOF_TWR_SS,
+    const int dofs[NBC] = {OWT_DOF_TWR_FA, OWT_DOF_PILE_X,  OWT_DOF_PILE_RX,   OWT_DOF_TWR_SS,
                            OWT_DOF_PILE_Y, OWT_DOF_PILE_RY, OWT_DOF_FLAP1 + j, OWT_DOF_EDGE1 + j};
     memcpy(bc->dof, dofs, sizeof dofs);
     bc->n = NBC;
@@ -284,7 +284,8 @@ void mdl_blade_const(struct owt_model *m, double *M)
         for (int k = 0; k < NBC; k++)
             for (int l = 0; l < NBC; l++)
                 if (m->p.rna_rigid ? (k < 6 && l < 6) : ((k < 7 && l < 7) || (k == 7 && l == 7)))
-                    M[bc.dof[k] * NF + bc.dof[l]] += mdl_dot3(bc.a[k], bc.a[l]) * m->I[bc.bas[k]][bc.bas[l]];
+                    M[bc.dof[k] * NF + bc.dof[l]] +=
+                        mdl_dot3(bc.a[k], bc.a[l]) * m->I[bc.bas[k]][bc.bas[l]];
     }
 }
 
@@ -302,15 +303,17 @@ static void blade_assemble_rna(struct owt_model *m, const struct bcols *bc, doub
             const double I = m->I[bc->bas[k]][bc->bas[l]];
             M[dk * NF + dl] += mdl_dot3(bc->a[k], bc->a[l]) * I;
             C[dk * NF + dl] += (mdl_dot3(bc->ad[k], bc->a[l]) + mdl_dot3(bc->a[k], bc->ad[l]) +
-                                mdl_dot3(bc->a[k], bc->b[l]) - mdl_dot3(bc->b[k], bc->a[l])) * I;
+                                mdl_dot3(bc->a[k], bc->b[l]) - mdl_dot3(bc->b[k], bc->a[l])) *
+                               I;
             K[dk * NF + dl] += (mdl_dot3(bc->ad[k], bc->b[l]) + mdl_dot3(bc->a[k], bc->bd[l]) -
-                                mdl_dot3(bc->b[k], bc->b[l])) * I;
+                                mdl_dot3(bc->b[k], bc->b[l])) *
+                               I;
         }
     }
 }
 
 void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, double w, double *M,
-                           double *C, double *K, double *f)
+                        double *C, double *K, double *f)
 {
     if (m->p.rna_rigid) {
         blade_assemble_rna(m, bc, M, C, K);
@@ -331,15 +334,19 @@ void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, doub
     {
         const double I = m->I[3][3];
         C[d7 * NF + d7] += (2.0 * mdl_dot3(bc->ad[7], bc->a[7]) + mdl_dot3(bc->a[7], bc->b[7]) -
-                            mdl_dot3(bc->b[7], bc->a[7])) * I;
+                            mdl_dot3(bc->b[7], bc->a[7])) *
+                           I;
         K[d7 * NF + d7] += (mdl_dot3(bc->ad[7], bc->b[7]) + mdl_dot3(bc->a[7], bc->bd[7]) -
-                            mdl_dot3(bc->b[7], bc->b[7])) * I;
+                            mdl_dot3(bc->b[7], bc->b[7])) *
+                           I;
     }
 forcing:
     for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k], fk = bc->bas[k];
         const double Ir = m->I[fk][1];
-        f[dk] -= (mdl_dot3(bc->ad[k], bc->c) + mdl_dot3(bc->a[k], bc->cd) - mdl_dot3(bc->b[k], bc->c)) * Ir;
+        f[dk] -=
+            (mdl_dot3(bc->ad[k], bc->c) + mdl_dot3(bc->a[k], bc->cd) - mdl_dot3(bc->b[k], bc->c)) *
+            Ir;
         if (m->p.blade_gravity)
             f[dk] -= m->p.g_mps2 * bc->a[k][2] * m->I[fk][0];
     }

@@ -20,7 +20,8 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
     for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k], fk = bc->bas[k];
         for (int c = 0; c < 3; c++) {
-            double v = bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] + bc->bd[k][c] * q[dk];
+            double v = bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] +
+                       bc->bd[k][c] * q[dk];
             S0[c] += v * m->I[fk][0];
             S1[c] += v * m->I[fk][1];
         }
@@ -212,8 +213,11 @@ int owt_model_initial_from_cfg(const struct owt_model *m, const struct owt_cfg_n
         }
         const struct owt_cfg_node *v = owt_cfg_item(node, i);
         if (found < 0)
-            return owt_cfg_error(v, d, "initial: '%s' is not a coordinate with its unit "
-                                 "(q1_edge1_m .. q12_pile_rot_y_rad, damper_x_m; rates _mps / _radps)", key);
+            return owt_cfg_error(
+                v, d,
+                "initial: '%s' is not a coordinate with its unit "
+                "(q1_edge1_m .. q12_pile_rot_y_rad, damper_x_m; rates _mps / _radps)",
+                key);
         double val;
         if ((rc = owt_cfg_get_double(node, key, OWT_CFG_REQUIRED, 0, -1e3, 1e3, &val, d)) < 0)
             return rc;

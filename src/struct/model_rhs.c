@@ -11,8 +11,7 @@
 
 /* ---- evaluation -------------------------------------------------------------------------- */
 
-void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1,
-                        double *w)
+void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w)
 {
     if (m->p.rotor && m->p.rotor_speed_dof) {
         *psi1 = x[2 * m->n];
@@ -61,7 +60,8 @@ int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out)
     struct wave_entry *e = &m->wcache[m->wcache_next];
     m->wcache_next = (m->wcache_next + 1) & 3;
     e->valid = 0;
-    int rc = owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q);
+    int rc =
+        owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q);
     if (rc)
         return rc;
     e->eta_m = owt_wave_elevation(m->loads.wave, t);
@@ -196,7 +196,8 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
                 const double *sn = m->asum_n[j], *st = m->asum_t[j];
                 for (int k = 0; k < bc->n; k++) {
                     const int b = bc->bas[k];
-                    f[bc->dof[k]] += mdl_dot3(bc->a[k], bc->nrm) * sn[b] + mdl_dot3(bc->a[k], bc->et) * st[b];
+                    f[bc->dof[k]] +=
+                        mdl_dot3(bc->a[k], bc->nrm) * sn[b] + mdl_dot3(bc->a[k], bc->et) * st[b];
                 }
             }
         }

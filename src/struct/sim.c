@@ -34,8 +34,8 @@ struct owt_sim {
     struct owt_aero *aero;
     struct owt_pitch pitch;
     int use_aero;
-    int aero_per_step;         /* simulation.aero_coupling: per_step (1) or per_stage (0) */
-    int torque_cmd_seen;       /* a generator torque came from the bus: stop using the law */
+    int aero_per_step;   /* simulation.aero_coupling: per_step (1) or per_stage (0) */
+    int torque_cmd_seen; /* a generator torque came from the bus: stop using the law */
     struct hub_force hf;
     struct owt_model_in in;
     double dt_s, duration_s, t_s, omega1_radps;
@@ -137,8 +137,10 @@ struct sim_cfg {
 
 static const char *const couplings[] = {"per_step", "per_stage", NULL};
 
-#define SF(key, kind, field, lo, hi, def) \
-    {key, kind, offsetof(struct sim_cfg, field), lo, hi, def, NULL, NULL, OWT_CFG_OPTIONAL, 0}
+#define SF(key, kind, field, lo, hi, def)                                                          \
+    {                                                                                              \
+        key, kind, offsetof(struct sim_cfg, field), lo, hi, def, NULL, NULL, OWT_CFG_OPTIONAL, 0   \
+    }
 static const struct owt_cfg_field sim_fields[] = {
     SF("dt_s", OWT_CFG_F_DOUBLE, dt_s, 1e-5, 10, 0.01),
     SF("duration_s", OWT_CFG_F_DOUBLE, duration_s, 0, 1e7, 600),
@@ -198,7 +200,8 @@ static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o,
     if (owt_integ_method_from_name(k->integ, &s->iopts.method)) {
         char q[48];
         const struct owt_cfg_node *in = owt_cfg_child(sn, "integrator");
-        return owt_diag_set(d, OWT_E_CONFIG, o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
+        return owt_diag_set(d, OWT_E_CONFIG,
+                            o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
                             o->integrator ? 0 : owt_cfg_line(in ? in : sn),
                             "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)",
                             owt_cfg_quote(k->integ, q, sizeof q));
@@ -210,7 +213,8 @@ static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o,
             return owt_cfg_error(owt_cfg_child(sn, "integrator_dt_s"), d,
                                  "integrator_dt_s = %g s does not divide the step dt = %g s%s "
                                  "(%.6g sub-steps)",
-                                 idt, s->dt_s, o->dt_s > 0 ? " (from the command line)" : "", ratio);
+                                 idt, s->dt_s, o->dt_s > 0 ? " (from the command line)" : "",
+                                 ratio);
     }
     s->iopts.dt_s = idt > 0 ? idt : s->dt_s;
     s->iopts.rtol_ratio = rtol;
@@ -269,7 +273,8 @@ static int sim_build(const struct owt_cfg_node *root, const struct owt_cfg_node 
     if (soiln) {
         struct owt_soil_params sp;
         double D = diameter_at(mp, mp->z_mudline_m - 1.0);
-        if ((rc = owt_soil_params_from_cfg(soiln, D > 0 ? D : 10.0, mp->z_mudline_m - mp->z_tip_m, &sp, d)))
+        if ((rc = owt_soil_params_from_cfg(soiln, D > 0 ? D : 10.0, mp->z_mudline_m - mp->z_tip_m,
+                                           &sp, d)))
             return rc;
         if (o->soil_damping_ratio >= 0)
             sp.damping_ratio = o->soil_damping_ratio;
@@ -282,7 +287,8 @@ static int sim_build(const struct owt_cfg_node *root, const struct owt_cfg_node 
         }
     }
     if (!k->fixed && !s->soil)
-        return owt_cfg_error(sn, d, "the soil-pile model (fixed_base: false) needs a 'soil' mapping with use_soil");
+        return owt_cfg_error(
+            sn, d, "the soil-pile model (fixed_base: false) needs a 'soil' mapping with use_soil");
     /* waves */
     const struct owt_cfg_node *wn = owt_cfg_child(root, "waves");
     if (wn) {
@@ -368,8 +374,8 @@ static int sim_start(const struct owt_cfg_node *sn, const char *integ, struct ow
     owt_model_set_input(s->model, &s->in);
     int start_static = 0;
     double dx0[OWT_MODEL_MAX_X] = {0};
-    if ((rc = owt_model_initial_from_cfg(s->model, owt_cfg_child(sn, "initial"), dx0,
-                                         &start_static, d)))
+    if ((rc = owt_model_initial_from_cfg(s->model, owt_cfg_child(sn, "initial"), dx0, &start_static,
+                                         d)))
         return rc;
     if (start_static && (rc = owt_model_static_solve(s->model, 0.0, s->x0)))
         return owt_diag_set(d, rc, "model", 0, "no static equilibrium found (start: static)");
@@ -475,7 +481,8 @@ int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_si
         /* without a torque command: the configured generator law, at the rotor-speed DOF or
          * the prescribed speed (there the torque is reported only) */
         const struct owt_model_params *mp = owt_model_params(s->model);
-        double w = mp->rotor_speed_dof ? s->x[owt_model_n_state(s->model) - 1] : mp->rotor_speed_radps;
+        double w =
+            mp->rotor_speed_dof ? s->x[owt_model_n_state(s->model) - 1] : mp->rotor_speed_radps;
         s->in.gen_torque_Nm = owt_aero_gen_torque_Nm(s->aero, w);
     }
     owt_model_set_input(s->model, &s->in);
@@ -562,11 +569,26 @@ void owt_sim_plant(struct owt_sim *s, struct owt_plant *p)
     p->reset = plant_reset;
 }
 
-double owt_sim_dt_s(const struct owt_sim *s) { return s->dt_s; }
-double owt_sim_duration_s(const struct owt_sim *s) { return s->duration_s; }
-double owt_sim_time_s(const struct owt_sim *s) { return s->t_s; }
-double owt_sim_omega1_radps(const struct owt_sim *s) { return s->omega1_radps; }
-struct owt_model *owt_sim_model(struct owt_sim *s) { return s->model; }
+double owt_sim_dt_s(const struct owt_sim *s)
+{
+    return s->dt_s;
+}
+double owt_sim_duration_s(const struct owt_sim *s)
+{
+    return s->duration_s;
+}
+double owt_sim_time_s(const struct owt_sim *s)
+{
+    return s->t_s;
+}
+double owt_sim_omega1_radps(const struct owt_sim *s)
+{
+    return s->omega1_radps;
+}
+struct owt_model *owt_sim_model(struct owt_sim *s)
+{
+    return s->model;
+}
 const char *owt_sim_integrator_name(const struct owt_sim *s)
 {
     return owt_integ_method_name(s->iopts.method);

@@ -39,7 +39,8 @@ static void sand_coefs(double phi_rad, double *c1, double *c2, double *c3)
     const double alpha = 0.5 * phi_rad;
     const double beta = 0.25 * 3.14159265358979323846 + 0.5 * phi_rad;
     const double tb = tan(beta), tbp = tan(beta - phi_rad), tp = tan(phi_rad), ta = tan(alpha);
-    *c1 = tb * tb * ta / tbp + k0 * (tp * sin(beta) / (cos(alpha) * tbp) + tb * (tp * sin(beta) - ta));
+    *c1 = tb * tb * ta / tbp +
+          k0 * (tp * sin(beta) / (cos(alpha) * tbp) + tb * (tp * sin(beta) - ta));
     *c2 = tb / tbp - ka;
     double tb4 = tb * tb * tb * tb;
     *c3 = ka * (tb4 * tb4 - 1.0) + k0 * tp * tb4;
@@ -193,14 +194,15 @@ int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct ow
         if (fabs(ly->top_m - prev) > 1e-9 || !(ly->bottom_m > ly->top_m))
             return owt_diag_set(d, OWT_E_CONFIG, "soil", 0,
                                 "layer %zu: top %.6g m must equal the previous bottom %.6g m "
-                                "and be above its bottom %.6g m", li, ly->top_m, prev, ly->bottom_m);
+                                "and be above its bottom %.6g m",
+                                li, ly->top_m, prev, ly->bottom_m);
         if (ly->cyclic && ly->kind != OWT_SOIL_SAND)
             return owt_diag_set(d, OWT_E_UNSUPPORTED, "soil", 0,
                                 "layer %zu: cyclic curves are implemented for sand only", li);
         struct owt_soil_spring probe;
         if (owt_soil_spring_at(ly, ly->top_m, D, L, &probe) < 0)
-            return owt_diag_set(d, OWT_E_RANGE, "soil", 0,
-                                "layer %zu (%s): parameter out of range", li, kind_names[ly->kind]);
+            return owt_diag_set(d, OWT_E_RANGE, "soil", 0, "layer %zu (%s): parameter out of range",
+                                li, kind_names[ly->kind]);
         prev = ly->bottom_m;
         if (ly->top_m >= L)
             break;
@@ -284,7 +286,8 @@ static void local(const struct owt_soil_spring *sp, double ux, double uy, double
 void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *qdot,
                        double omega1_radps, double *Q)
 {
-    const double cfac = (qdot && omega1_radps > 0.0) ? 2.0 * s->p.damping_ratio / omega1_radps : 0.0;
+    const double cfac =
+        (qdot && omega1_radps > 0.0) ? 2.0 * s->p.damping_ratio / omega1_radps : 0.0;
     if (s->all_clay) {
         int lin = 1;
         for (size_t i = 0; i < s->n_springs && lin; i++) {
@@ -391,7 +394,8 @@ static int layer_from_cfg(const struct owt_cfg_node *n, struct owt_soil_layer *l
         return owt_cfg_error(n, d, "soil layer must be a mapping");
     if ((rc = owt_cfg_get_enum(n, "kind", OWT_CFG_REQUIRED, 0, kind_names, &kind, d)) < 0 ||
         (rc = owt_cfg_get_double(n, "top_m", OWT_CFG_REQUIRED, 0, 0, 1e4, &ly->top_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(n, "bottom_m", OWT_CFG_REQUIRED, 0, 0, 1e4, &ly->bottom_m, d)) < 0 ||
+        (rc = owt_cfg_get_double(n, "bottom_m", OWT_CFG_REQUIRED, 0, 0, 1e4, &ly->bottom_m, d)) <
+            0 ||
         (rc = owt_cfg_get_double(n, "gamma_eff_Npm3", OWT_CFG_REQUIRED, 0, 0, 3e4,
                                  &ly->gamma_eff_Npm3, d)) < 0 ||
         (rc = owt_cfg_get_enum(n, "loading", OWT_CFG_OPTIONAL, 0, loads, &loading, d)) < 0)
@@ -400,8 +404,8 @@ static int layer_from_cfg(const struct owt_cfg_node *n, struct owt_soil_layer *l
     ly->cyclic = loading == 1;
     if (ly->kind == OWT_SOIL_SAND) {
         double phi_deg;
-        if ((rc = owt_cfg_get_double(n, "friction_angle_deg", OWT_CFG_REQUIRED, 0, 1, 60,
-                                     &phi_deg, d)) < 0 ||
+        if ((rc = owt_cfg_get_double(n, "friction_angle_deg", OWT_CFG_REQUIRED, 0, 1, 60, &phi_deg,
+                                     d)) < 0 ||
             (rc = owt_cfg_get_double(n, "k_Npm3", OWT_CFG_REQUIRED, 0, 1, 1e9, &ly->k_Npm3, d)) < 0)
             return rc;
         ly->phi_rad = phi_deg * DEG2RAD;
@@ -409,21 +413,23 @@ static int layer_from_cfg(const struct owt_cfg_node *n, struct owt_soil_layer *l
         if ((rc = owt_cfg_get_double(n, "cu_Pa", OWT_CFG_REQUIRED, 0, 1, 1e7, &ly->cu_Pa, d)) < 0 ||
             (rc = owt_cfg_get_double(n, "eps50_ratio", OWT_CFG_REQUIRED, 0, 1e-5, 0.5,
                                      &ly->eps50_ratio, d)) < 0 ||
-            (rc = owt_cfg_get_double(n, "J_ratio", OWT_CFG_OPTIONAL, 0.5, 0, 10, &ly->J_ratio, d)) < 0 ||
+            (rc = owt_cfg_get_double(n, "J_ratio", OWT_CFG_OPTIONAL, 0.5, 0, 10, &ly->J_ratio, d)) <
+                0 ||
             (rc = owt_cfg_get_double(n, "epy_cu_ratio", OWT_CFG_OPTIONAL,
-                                     OWT_SOIL_EPY_CU_RATIO_DEFAULT, 1, 1e5, &ly->epy_cu_ratio, d)) < 0)
+                                     OWT_SOIL_EPY_CU_RATIO_DEFAULT, 1, 1e5, &ly->epy_cu_ratio, d)) <
+                0)
             return rc;
         if (ly->cyclic)
             return owt_cfg_error(n, d, "cyclic loading is implemented for sand layers only");
     }
     if (!(ly->bottom_m > ly->top_m))
-        return owt_cfg_error(n, d, "bottom_m (%g) must be below top_m (%g)", ly->bottom_m, ly->top_m);
+        return owt_cfg_error(n, d, "bottom_m (%g) must be below top_m (%g)", ly->bottom_m,
+                             ly->top_m);
     return 0;
 }
 
 int owt_soil_params_from_cfg(const struct owt_cfg_node *node, double diameter_m,
-                             double embed_length_m, struct owt_soil_params *p,
-                             struct owt_diag *d)
+                             double embed_length_m, struct owt_soil_params *p, struct owt_diag *d)
 {
     int rc;
     int64_t ne;
@@ -456,7 +462,8 @@ int owt_soil_params_from_cfg(const struct owt_cfg_node *node, double diameter_m,
         prev = p->layers[i].bottom_m;
     }
     if (prev < embed_length_m - 1e-9)
-        return owt_cfg_error(layers, d, "layers end at %g m, above the pile tip (%g m below mudline)",
-                             prev, embed_length_m);
+        return owt_cfg_error(layers, d,
+                             "layers end at %g m, above the pile tip (%g m below mudline)", prev,
+                             embed_length_m);
     return 0;
 }

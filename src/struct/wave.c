@@ -132,7 +132,8 @@ int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct ow
         return 0;
     case OWT_WAVE_REGULAR:
         if (!(p->period_s > 0.0) || !(p->height_m >= 0.0))
-            return owt_diag_set(d, OWT_E_RANGE, "waves", 0, "regular wave: period > 0, height >= 0");
+            return owt_diag_set(d, OWT_E_RANGE, "waves", 0,
+                                "regular wave: period > 0, height >= 0");
         w->n = 1;
         w->amp_m[0] = 0.5 * p->height_m;
         w->omega_radps[0] = 2.0 * PI / p->period_s;
@@ -146,7 +147,8 @@ int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct ow
             p->components_count > OWT_WAVE_MAX_COMPONENTS)
             return owt_diag_set(d, OWT_E_RANGE, "waves", 0,
                                 "JONSWAP: need hs >= 0, tp > 0, gamma >= 1, 0 < f_min < f_max, "
-                                "1..%d components", OWT_WAVE_MAX_COMPONENTS);
+                                "1..%d components",
+                                OWT_WAVE_MAX_COMPONENTS);
         const size_t n = p->components_count;
         const double df = (p->f_max_Hz - p->f_min_Hz) / (double)n;
         uint64_t st = p->seed;
@@ -156,7 +158,8 @@ int owt_wave_init(const struct owt_wave_params *p, struct owt_wave *w, struct ow
             const double f = p->f_min_Hz + ((double)i + uniform01(&st)) * df;
             const double ph = 2.0 * PI * uniform01(&st);
             w->omega_radps[i] = 2.0 * PI * f;
-            w->amp_m[i] = sqrt(2.0 * owt_wave_jonswap_m2pHz(f, p->hs_m, p->tp_s, p->gamma_ratio) * df);
+            w->amp_m[i] =
+                sqrt(2.0 * owt_wave_jonswap_m2pHz(f, p->hs_m, p->tp_s, p->gamma_ratio) * df);
             w->k_radpm[i] = owt_wave_number_radpm(w->omega_radps[i], p->depth_m, p->g_mps2);
             w->phase_rad[i] = w->k_radpm[i] * p->x_m + ph;
         }
@@ -261,11 +264,11 @@ static void depth_consts(struct owt_wave *w)
 static double morison(const struct owt_wave *w, double u, double a, double D)
 {
     /* eq (18): inertia rho C_M pi D^2/4 a + drag rho/2 C_D D u|u| */
-    return w->p.rho_kgpm3 * (w->p.cm_coef * 0.25 * PI * D * D * a + 0.5 * w->p.cd_coef * D * u * fabs(u));
+    return w->p.rho_kgpm3 *
+           (w->p.cm_coef * 0.25 * PI * D * D * a + 0.5 * w->p.cd_coef * D * u * fabs(u));
 }
 
-double owt_wave_morison_Npm(const struct owt_wave *w, double t_s, double z_msl_m,
-                            double diameter_m)
+double owt_wave_morison_Npm(const struct owt_wave *w, double t_s, double z_msl_m, double diameter_m)
 {
     double u, a;
     if (owt_wave_kinematics(w, t_s, z_msl_m, &u, &a))
@@ -337,23 +340,30 @@ int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_pa
     if (!node || owt_cfg_kind(node) != OWT_CFG_MAP)
         return owt_diag_set(d, OWT_E_CONFIG, node ? owt_cfg_file(node) : "waves",
                             node ? owt_cfg_line(node) : 0, "waves section must be a mapping");
-    if ((rc = owt_cfg_get_enum(node, "kind", OWT_CFG_OPTIONAL, (int)p->kind, kinds, &kind, d)) < 0 ||
+    if ((rc = owt_cfg_get_enum(node, "kind", OWT_CFG_OPTIONAL, (int)p->kind, kinds, &kind, d)) <
+            0 ||
         (rc = owt_cfg_get_enum(node, "stretching", OWT_CFG_OPTIONAL, (int)p->stretch, stretches,
                                &st, d)) < 0 ||
         (rc = owt_cfg_get_double(node, "depth_m", OWT_CFG_OPTIONAL, p->depth_m, 0.1, 1e4,
                                  &p->depth_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "g_mps2", OWT_CFG_OPTIONAL, p->g_mps2, 1, 20, &p->g_mps2, d)) < 0 ||
+        (rc = owt_cfg_get_double(node, "g_mps2", OWT_CFG_OPTIONAL, p->g_mps2, 1, 20, &p->g_mps2,
+                                 d)) < 0 ||
         (rc = owt_cfg_get_double(node, "rho_kgpm3", OWT_CFG_OPTIONAL, p->rho_kgpm3, 1, 2000,
                                  &p->rho_kgpm3, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "cm_coef", OWT_CFG_OPTIONAL, p->cm_coef, 0, 10, &p->cm_coef, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "cd_coef", OWT_CFG_OPTIONAL, p->cd_coef, 0, 10, &p->cd_coef, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "x_m", OWT_CFG_OPTIONAL, p->x_m, -1e6, 1e6, &p->x_m, d)) < 0 ||
+        (rc = owt_cfg_get_double(node, "cm_coef", OWT_CFG_OPTIONAL, p->cm_coef, 0, 10, &p->cm_coef,
+                                 d)) < 0 ||
+        (rc = owt_cfg_get_double(node, "cd_coef", OWT_CFG_OPTIONAL, p->cd_coef, 0, 10, &p->cd_coef,
+                                 d)) < 0 ||
+        (rc = owt_cfg_get_double(node, "x_m", OWT_CFG_OPTIONAL, p->x_m, -1e6, 1e6, &p->x_m, d)) <
+            0 ||
         (rc = owt_cfg_get_double(node, "height_m", OWT_CFG_OPTIONAL, p->height_m, 0, 100,
                                  &p->height_m, d)) < 0 ||
         (rc = owt_cfg_get_double(node, "period_s", OWT_CFG_OPTIONAL, p->period_s, 0.1, 1000,
                                  &p->period_s, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "hs_m", OWT_CFG_OPTIONAL, p->hs_m, 0, 100, &p->hs_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "tp_s", OWT_CFG_OPTIONAL, p->tp_s, 0.1, 1000, &p->tp_s, d)) < 0 ||
+        (rc = owt_cfg_get_double(node, "hs_m", OWT_CFG_OPTIONAL, p->hs_m, 0, 100, &p->hs_m, d)) <
+            0 ||
+        (rc = owt_cfg_get_double(node, "tp_s", OWT_CFG_OPTIONAL, p->tp_s, 0.1, 1000, &p->tp_s, d)) <
+            0 ||
         (rc = owt_cfg_get_double(node, "gamma_ratio", OWT_CFG_OPTIONAL, p->gamma_ratio, 1, 10,
                                  &p->gamma_ratio, d)) < 0 ||
         (rc = owt_cfg_get_double(node, "f_min_Hz", OWT_CFG_OPTIONAL, p->f_min_Hz, 1e-4, 10,
@@ -361,7 +371,8 @@ int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_pa
         (rc = owt_cfg_get_double(node, "f_max_Hz", OWT_CFG_OPTIONAL, p->f_max_Hz, 1e-4, 10,
                                  &p->f_max_Hz, d)) < 0 ||
         (rc = owt_cfg_get_int(node, "components_count", OWT_CFG_OPTIONAL,
-                              (int64_t)p->components_count, 1, OWT_WAVE_MAX_COMPONENTS, &nc, d)) < 0 ||
+                              (int64_t)p->components_count, 1, OWT_WAVE_MAX_COMPONENTS, &nc, d)) <
+            0 ||
         (rc = owt_cfg_get_int(node, "phase_seed", OWT_CFG_OPTIONAL, (int64_t)p->seed, 0, INT64_MAX,
                               &seed, d)) < 0 ||
         (rc = owt_cfg_get_int(node, "gauss_count", OWT_CFG_OPTIONAL, (int64_t)p->gauss_count, 2,

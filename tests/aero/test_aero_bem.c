@@ -69,8 +69,10 @@ int main(void)
     char path[1024];
     struct owt_csv *ss = NULL, *h2 = NULL;
     struct owt_diag d = {0};
-    CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state.csv"), &ss, &d));
-    CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state_hawc2.csv"), &h2, &d));
+    CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state.csv"),
+                          &ss, &d));
+    CHECK_OK(owt_csv_load(
+        check_source_path(path, sizeof path, "config/iea22/steady_state_hawc2.csv"), &h2, &d));
     if (!ss || !h2)
         return CHECK_DONE();
     const struct owt_csv *tabs[2] = {ss, h2};
@@ -84,7 +86,8 @@ int main(void)
             double p_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "mech_power_W"));
             double t_ref = owt_csv_num(t, row, (size_t)owt_csv_col(t, "thrust_N"));
             double pitch = owt_csv_num(t, row, (size_t)owt_csv_col(t, "pitch_deg")) * M_PI / 180.0;
-            double omega = owt_csv_num(t, row, (size_t)owt_csv_col(t, "rotor_speed_rpm")) * M_PI / 30.0;
+            double omega =
+                owt_csv_num(t, row, (size_t)owt_csv_col(t, "rotor_speed_rpm")) * M_PI / 30.0;
             int mark = 0;
             for (size_t m = 0; m < sizeof marks / sizeof marks[0]; m++)
                 mark |= fabs(v - marks[m]) < 1e-6 && (marks[m] != 24 || tb == 0) &&
@@ -99,7 +102,8 @@ int main(void)
             struct owt_aero_out o;
             run_point(a, v, pitch, omega, 0.0, &o, pn, pt);
             double ep = o.power_W / p_ref - 1, et = o.thrust_N / t_ref - 1;
-            printf("%-8s V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%8.1f kN (ref %8.1f, %+5.2f %%)%s\n",
+            printf("%-8s V=%4.1f  P=%8.3f MW (ref %8.3f, %+5.2f %%)  T=%8.1f kN (ref %8.1f, %+5.2f "
+                   "%%)%s\n",
                    names[tb], v, o.power_W / 1e6, p_ref / 1e6, 100 * ep, o.thrust_N / 1e3,
                    t_ref / 1e3, 100 * et, mark ? "  *" : "");
             double tol = mark ? 0.05 : 0.06;
@@ -132,8 +136,9 @@ int main(void)
     {
         struct owt_aero_out o;
         run_point(a, 25.0, 21.92 * M_PI / 180.0, 7.061 * M_PI / 30.0, 0.3, &o, pn, pt);
-        printf("V=25.0 DESIGN point, torsion: P=%8.3f MW (OpenFAST/BeamDyn 21.2)  T=%8.1f kN (1067)\n",
-               o.power_W / 1e6, o.thrust_N / 1e3);
+        printf(
+            "V=25.0 DESIGN point, torsion: P=%8.3f MW (OpenFAST/BeamDyn 21.2)  T=%8.1f kN (1067)\n",
+            o.power_W / 1e6, o.thrust_N / 1e3);
         CHECK_EQ_U64(o.unconverged, 0);
         /* the static twist toward feather at the tip is a couple of degrees */
         const double *tw = owt_aero_torsion_rad(a, 0);
@@ -143,8 +148,9 @@ int main(void)
         struct owt_aero *rigid = aero_fixture(&cfg2, "torsion_passes_count=0");
         if (rigid) {
             run_point(rigid, 25.0, 21.92 * M_PI / 180.0, 7.061 * M_PI / 30.0, 0.3, &o, pn, pt);
-            printf("V=25.0 DESIGN point, rigid:   P=%8.3f MW (OpenFAST/ElastoDyn ~39)  T=%8.1f kN\n",
-                   o.power_W / 1e6, o.thrust_N / 1e3);
+            printf(
+                "V=25.0 DESIGN point, rigid:   P=%8.3f MW (OpenFAST/ElastoDyn ~39)  T=%8.1f kN\n",
+                o.power_W / 1e6, o.thrust_N / 1e3);
             /* 5 %: "about 39 MW" is quoted to two digits */
             CHECK_REL(o.power_W, 39e6, 0.05);
             CHECK_EQ_U64(o.unconverged, 0);
@@ -178,7 +184,8 @@ int main(void)
         in.hub_vel_fa_mps = -0.5;
         loads_conv(a, &in, &o0);
         double damp_Nspm = -(t_plus - o0.thrust_N) / 1.0;
-        printf("aero damping at 15 m/s: %.1f kN s/m (dT/dV %.1f kN s/m)\n", damp_Nspm / 1e3, dTdV / 1e3);
+        printf("aero damping at 15 m/s: %.1f kN s/m (dT/dV %.1f kN s/m)\n", damp_Nspm / 1e3,
+               dTdV / 1e3);
         CHECK(damp_Nspm > 0.0);
         /* identical relative inflow, so equal to round-off of the root find (1e-10 rad) */
         CHECK_REL(damp_Nspm, dTdV, 1e-6);
@@ -241,7 +248,8 @@ int main(void)
         for (int k = 0; k < 2; k++) {
             double th[2];
             for (int sgn = 0; sgn < 2; sgn++) {
-                struct owt_aero_in in = {.rotor_speed_radps = (lam[k] + (sgn ? 1e-7 : -1e-7)) * 11.0 / 142.0};
+                struct owt_aero_in in = {.rotor_speed_radps =
+                                             (lam[k] + (sgn ? 1e-7 : -1e-7)) * 11.0 / 142.0};
                 struct owt_aero_out o;
                 for (int j = 0; j < 3; j++) {
                     in.azimuth_rad[j] = 2.0 * M_PI * j / 3.0;
@@ -289,7 +297,8 @@ int main(void)
                     x ^= x << 17;
                     u[q] = (double)(x >> 11) * 0x1.0p-53;
                 }
-                struct owt_aero_in in = {.t_s = 0.2 * k, .rotor_speed_radps = 0.9 * u[0],
+                struct owt_aero_in in = {.t_s = 0.2 * k,
+                                         .rotor_speed_radps = 0.9 * u[0],
                                          .hub_vel_fa_mps = 8.0 * (u[1] - 0.5),
                                          .hub_vel_ss_mps = 8.0 * (u[2] - 0.5)};
                 struct owt_aero_out o;

@@ -99,7 +99,8 @@ static unsigned turb_run(struct owt_aero *a, double v, uint64_t seed, int nsteps
     for (int k = 0; k < nsteps; k++) {
         for (int s = 0; s < 4; s++) {
             double t = (k + stage[s]) * h;
-            struct owt_aero_in in = {.t_s = t, .rotor_speed_radps = omega * (1.0 + 0.02 * sin(0.9 * t)),
+            struct owt_aero_in in = {.t_s = t,
+                                     .rotor_speed_radps = omega * (1.0 + 0.02 * sin(0.9 * t)),
                                      .hub_disp_fa_m = 0.4 * sin(1.3 * t),
                                      .hub_vel_fa_mps = 0.52 * cos(1.3 * t),
                                      .hub_vel_ss_mps = 0.2 * sin(2.1 * t)};
@@ -141,7 +142,8 @@ static double rel_err(double x, double ref, double floor_abs)
 
 static double worst[NQ], worst2[NQ];
 
-static void compare(const char *what, double v, const double q[NQ], const double ref[NQ], double tol)
+static void compare(const char *what, double v, const double q[NQ], const double ref[NQ],
+                    double tol)
 {
     static const double floors[NQ] = {1e4, 1e5, 1e5, 1e5};
     for (int k = 0; k < NQ; k++) {
@@ -196,19 +198,22 @@ int main(void)
         }
     }
     printf("worst relative difference fast vs exact solver: thrust %.2e torque %.2e power %.2e "
-           "flap moment %.2e\n", worst[0], worst[1], worst[2], worst[3]);
+           "flap moment %.2e\n",
+           worst[0], worst[1], worst[2], worst[3]);
     /* the twist's lag: 2 passes per call against a twist converged in every call (each pass
      * removes ~75 % of the remaining error with the reference-axis aerodynamic centre);
      * measured 4.9e-4 in torque and power, 4.3e-3 in the flap moment */
     printf("turbulent, 2 torsion passes vs the converged twist: thrust %.2e torque %.2e power "
-           "%.2e flap moment %.2e\n", worst2[0], worst2[1], worst2[2], worst2[3]);
+           "%.2e flap moment %.2e\n",
+           worst2[0], worst2[1], worst2[2], worst2[3]);
     CHECK(worst2[0] < 1e-3 && worst2[1] < 1e-3 && worst2[2] < 1e-3 && worst2[3] < 1e-2);
     CHECK_EQ_U64(bad, 0);
 
     /* cost of the default rotor: residual evaluations per element and call */
     double per_el_turb = (double)evals / ((double)calls * 3.0 * (double)n);
     double per_el_steady = (double)ev_steady / ((double)c_steady * 3.0 * (double)n);
-    printf("residual evaluations per element and call (2 torsion passes): turbulent %.2f, steady %.2f\n",
+    printf("residual evaluations per element and call (2 torsion passes): turbulent %.2f, steady "
+           "%.2f\n",
            per_el_turb, per_el_steady);
     /* torsion on, 2 passes: two solves per element and call, the floor is 2 evaluations
      * (the original Brent took about 19); bound 4 so a regression to bracketing every

@@ -64,7 +64,8 @@ int main(void)
     struct owt_cfg *cfg = NULL;
     struct owt_aero *a = aero_fixture(&cfg, "torsion_passes_count=0"); /* rigid blades */
     struct owt_csv *wis = NULL, *surf = NULL;
-    CHECK_OK(owt_csv_load(check_data_path(path, sizeof path, "iea22/steady_state_wisdem.csv"), &wis, &d));
+    CHECK_OK(owt_csv_load(check_data_path(path, sizeof path, "iea22/steady_state_wisdem.csv"), &wis,
+                          &d));
     CHECK_OK(owt_csv_load(check_data_path(path, sizeof path, "iea22/cp_ct_cq.csv"), &surf, &d));
     if (!a || !wis || !surf)
         return CHECK_DONE();
@@ -88,8 +89,8 @@ int main(void)
         double ep = p / p_ref - 1.0, et = t / t_ref - 1.0;
         printf("WISDEM V=%6.3f pitch %6.2f rpm %5.3f: P %7.3f MW (ref %7.3f, %+5.2f %%)  "
                "T %7.1f kN (ref %7.1f, %+5.2f %%)  [uniform wind: %+5.2f %%, %+5.2f %%]\n",
-               v, pitch * 180 / M_PI, omega * 30 / M_PI, p / 1e6, p_ref / 1e6, 100 * ep,
-               t / 1e3, t_ref / 1e3, 100 * et, 100 * (pu / p_ref - 1), 100 * (tu / t_ref - 1));
+               v, pitch * 180 / M_PI, omega * 30 / M_PI, p / 1e6, p_ref / 1e6, 100 * ep, t / 1e3,
+               t_ref / 1e3, 100 * et, 100 * (pu / p_ref - 1), 100 * (tu / t_ref - 1));
         CHECK_REL(p, p_ref, 0.05);
         CHECK_REL(t, t_ref, 0.05);
         worst_p = fmax(worst_p, fabs(ep));
@@ -144,7 +145,8 @@ int main(void)
      * a third more power. This is why test_aero_bem needs the torsion model. */
     {
         double p, t;
-        rotor_point(a, 15.0, 0.0, 10.72447207 * M_PI / 180.0, 7.061134385 * M_PI / 30.0, &p, &t, &bad);
+        rotor_point(a, 15.0, 0.0, 10.72447207 * M_PI / 180.0, 7.061134385 * M_PI / 30.0, &p, &t,
+                    &bad);
         printf("rigid rotor at the OpenFAST 15 m/s point: %.2f MW (OpenFAST 23.09 MW, %+.1f %%)\n",
                p / 1e6, 100 * (p / 23085176.53 - 1));
         CHECK(p > 1.25 * 23085176.53);

@@ -113,7 +113,8 @@ int main(void)
     static const char bad_cfg[] = "pitch:\n  pos_min_deg: 10\n  pos_max_deg: 5\n";
     CHECK_OK(owt_cfg_parse(bad_cfg, sizeof bad_cfg - 1, "x.yaml", &c, &d));
     struct owt_pitch_params q2;
-    CHECK(owt_pitch_params_from_cfg(owt_cfg_child(owt_cfg_root(c), "pitch"), &q2, &d) == OWT_E_CONFIG);
+    CHECK(owt_pitch_params_from_cfg(owt_cfg_child(owt_cfg_root(c), "pitch"), &q2, &d) ==
+          OWT_E_CONFIG);
     owt_cfg_free(&c);
     return CHECK_DONE();
 }

@@ -26,8 +26,8 @@ static void test_formula(void)
         aero_tower_potential(x, y, R, &du, &dv);
         double complex z = (x + I * y) / R, w = 1.0 - 1.0 / (z * z);
         double u_ref = creal(w) - 1.0, v_ref = -cimag(w);
-        printf("x/R %+.1f y/R %+.1f: du %.12f (%.12f) dv %.12f (%.12f)\n", pts[k][0], pts[k][1],
-               du, u_ref, dv, v_ref);
+        printf("x/R %+.1f y/R %+.1f: du %.12f (%.12f) dv %.12f (%.12f)\n", pts[k][0], pts[k][1], du,
+               u_ref, dv, v_ref);
         CHECK_NEAR(du, u_ref, 1e-15);
         CHECK_NEAR(dv, v_ref, 1e-15);
         if (k < 3) /* on the axis: -1/xb^2 (a quarter, a ninth, a 25th of the wind) */

@@ -53,8 +53,9 @@ static void test_steady_hub(void)
 
 static void test_config(void)
 {
-    static const char ok[] = "kind: turbulent\nhub_speed_mps: 12\nduration_s: 20\ngrid_points_count: 3\n"
-                             "grid_width_m: 200\ngrid_height_m: 200\nturb_class: C\nbts_file: x.bts\n";
+    static const char ok[] =
+        "kind: turbulent\nhub_speed_mps: 12\nduration_s: 20\ngrid_points_count: 3\n"
+        "grid_width_m: 200\ngrid_height_m: 200\nturb_class: C\nbts_file: x.bts\n";
     struct owt_cfg *c = NULL;
     struct owt_diag d = {0};
     struct owt_wind *w = NULL;
@@ -129,8 +130,8 @@ int main(void)
         }
         s2[k] = sqrt(s2[k] / (double)g.nt);
     }
-    printf("hub: mean u %.4f, std u/v/w %.4f %.4f %.4f (sigma1 %.4f, targets x1, 0.8, 0.5)\n",
-           m[0], s2[0], s2[1], s2[2], sigma1);
+    printf("hub: mean u %.4f, std u/v/w %.4f %.4f %.4f (sigma1 %.4f, targets x1, 0.8, 0.5)\n", m[0],
+           s2[0], s2[1], s2[2], sigma1);
     CHECK_NEAR(m[0], V, 1e-4); /* zero-mean fluctuations (f = 0 term is zero) */
     /* 5 %: the record holds the Kaimal variance between 1/T and Nyquist, which is 97.5 %
      * of sigma1 for T = 3277 s (2.0 % below 1/T, 0.5 % above 5 Hz, in sigma) */
@@ -152,7 +153,11 @@ int main(void)
     const double edges[] = {0.003, 0.01, 0.02, 0.04, 0.08, 0.16, 0.32, 0.64, 1.28, 2.56, 4.9};
     const size_t nb = sizeof edges / sizeof edges[0] - 1;
     /* hub point u, a corner point u, and the hub point's w */
-    struct { size_t iz, iy; int k; double tol_scale; } pts[] = {{hz, hy, 0, 0}, {0, 4, 0, 1}, {hz, hy, 2, 0}};
+    struct {
+        size_t iz, iy;
+        int k;
+        double tol_scale;
+    } pts[] = {{hz, hy, 0, 0}, {0, 4, 0, 1}, {hz, hy, 2, 0}};
     for (size_t q = 0; q < 3; q++) {
         point_fft(&g, pts[q].iz, pts[q].iy, pts[q].k, buf, Xa, plan);
         for (size_t b = 0; b < nb; b++) {
@@ -172,9 +177,11 @@ int main(void)
         }
     }
     /* coherence of u between points 25, 50 and 100 m apart, and none for v */
-    struct { size_t za, ya, zb, yb; int k; } pairs[] = {
-        {hz, hy, hz, 3, 0}, {hz, hy, hz, 4, 0}, {hz, 0, hz, 4, 0}, {hz, hy, 3, hy, 0}, {1, 1, 1, 3, 0},
-        {hz, hy, hz, 3, 1}};
+    struct {
+        size_t za, ya, zb, yb;
+        int k;
+    } pairs[] = {{hz, hy, hz, 3, 0}, {hz, hy, hz, 4, 0}, {hz, 0, hz, 4, 0},
+                 {hz, hy, 3, hy, 0}, {1, 1, 1, 3, 0},    {hz, hy, hz, 3, 1}};
     for (size_t q = 0; q < sizeof pairs / sizeof pairs[0]; q++) {
         double r = hypot(((double)pairs[q].ya - (double)pairs[q].yb) * g.dy_m,
                          ((double)pairs[q].za - (double)pairs[q].zb) * g.dz_m);
@@ -193,8 +200,8 @@ int main(void)
             }
             double coh = cr / sqrt(pa * pb), model = pairs[q].k == 0 ? num / den : 0.0;
             double K = (double)(m1 - m0 + 1);
-            printf("coh k=%d r=%5.1f m band %.3f-%.3f Hz: %.3f (IEC %.3f, %zu bins)\n", pairs[q].k, r,
-                   edges[b], edges[b + 1], coh, model, m1 - m0 + 1);
+            printf("coh k=%d r=%5.1f m band %.3f-%.3f Hz: %.3f (IEC %.3f, %zu bins)\n", pairs[q].k,
+                   r, edges[b], edges[b + 1], coh, model, m1 - m0 + 1);
             /* co-coherence estimate of K bins: scatter about (1 - coh^2)/sqrt(K); 4 of them */
             CHECK_NEAR(coh, model, 4.0 * (1.0 - model * model) / sqrt(K) + 0.02);
         }

@@ -116,7 +116,7 @@ int main(void)
     }
     CHECK_NEAR(r[3], sqrt(ss / 6), 1e-12);
     CHECK_NEAR(r[4], sqrt(sq / 6), 1e-12);
-    CHECK_NEAR(r[5], 4, 0);  /* last three: 2, 0, 4 */
+    CHECK_NEAR(r[5], 4, 0); /* last three: 2, 0, 4 */
     CHECK_NEAR(r[6], 40, 1e-9);
     CHECK_NEAR(r[7], (4 - 2) / 0.2, 1e-9);
     CHECK_NEAR(r[8], 0, 0);

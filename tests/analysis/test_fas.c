@@ -23,7 +23,8 @@ static void test_on_bin(void)
     const double a1 = 3.7, a2 = 0.6, dc = 1.5;
     for (size_t j = 0; j < N; j++) {
         double t = (double)j * dt_s;
-        x[j] = dc + a1 * sin(2 * M_PI * 50 * df_Hz * t) + a2 * cos(2 * M_PI * 123 * df_Hz * t + 0.7);
+        x[j] =
+            dc + a1 * sin(2 * M_PI * 50 * df_Hz * t) + a2 * cos(2 * M_PI * 123 * df_Hz * t + 0.7);
     }
     struct owt_fas *p = NULL;
     CHECK_OK(owt_fas_create(N, &p));
@@ -154,7 +155,8 @@ static void test_damped_mode(void)
     static double x[N], amp[NB], f[NB];
     for (size_t j = 0; j < N; j++) {
         double t = (double)j * dt_s, w0 = 2 * M_PI * f0;
-        x[j] = 0.8 * exp(-z * w0 * t) * sin(w0 * sqrt(1 - z * z) * t) + 0.05 * sin(2 * M_PI * fw * t);
+        x[j] =
+            0.8 * exp(-z * w0 * t) * sin(w0 * sqrt(1 - z * z) * t) + 0.05 * sin(2 * M_PI * fw * t);
     }
     struct owt_peak pk;
     const struct owt_fas_opts o = {.remove_mean = 1, .hann = 0};

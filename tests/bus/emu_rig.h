@@ -36,8 +36,11 @@ static inline int rig_open_files(struct rig *r, const struct owt_emu_params *p, 
         rc = owt_bus_loop_pair(&o, &r->emu_bus, &r->peer);
     toy_plant_init(&r->tp, p->period_s);
     r->pl = toy_plant_iface(&r->tp);
-    struct owt_emu_setup s = {.dbc = r->db, .busmap = owt_cfg_root(r->map), .bus = r->emu_bus,
-                              .plant = &r->pl, .params = *p};
+    struct owt_emu_setup s = {.dbc = r->db,
+                              .busmap = owt_cfg_root(r->map),
+                              .bus = r->emu_bus,
+                              .plant = &r->pl,
+                              .params = *p};
     if (rc == 0)
         rc = owt_emu_create(&s, &r->e, &d);
     if (rc < 0)
@@ -61,8 +64,8 @@ static inline void rig_close(struct rig *r)
 
 /* Build a frame of message mname with up to 4 signal values (NULL name ends the list),
  * E2E-protected with the peer's next counter for that message (slot). */
-static inline struct frame rig_frame4(struct rig *r, const char *mname, int slot, const char *const *sig,
-                                      const double *val)
+static inline struct frame rig_frame4(struct rig *r, const char *mname, int slot,
+                                      const char *const *sig, const double *val)
 {
     const struct owt_dbc_message *m = owt_dbc_find_message(r->db, mname);
     struct frame f;

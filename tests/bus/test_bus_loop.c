@@ -22,7 +22,8 @@ static void test_order_and_fd(void)
     struct owt_bus_opts o = {.fd = 1, .queue_len = 4};
     struct owt_bus *a, *b;
     CHECK_OK(owt_bus_loop_pair(&o, &a, &b));
-    struct frame f1 = mk(0x123, 8, 0, 1), f2 = mk(0x1ABCDE | FRAME_EFF, 64, FRAME_FD | FRAME_BRS, 9);
+    struct frame f1 = mk(0x123, 8, 0, 1),
+                 f2 = mk(0x1ABCDE | FRAME_EFF, 64, FRAME_FD | FRAME_BRS, 9);
     CHECK_OK(owt_bus_send(a, &f1));
     CHECK_OK(owt_bus_send(a, &f2));
     struct frame r;
@@ -71,7 +72,8 @@ static void test_fd_gate_and_filter(void)
         {0x18FF0000u | FRAME_EFF, FRAME_EFF | 0x1FFF0000u},
     };
     CHECK_OK(owt_bus_set_filter(b, flt, 2));
-    uint32_t ids[] = {0x100, 0x10F, 0x110, 0x100 | FRAME_RTR, 0x18FF1234u | FRAME_EFF, 0x100 | FRAME_EFF};
+    uint32_t ids[] = {
+        0x100, 0x10F, 0x110, 0x100 | FRAME_RTR, 0x18FF1234u | FRAME_EFF, 0x100 | FRAME_EFF};
     int pass[] = {1, 1, 0, 0, 1, 0};
     for (size_t i = 0; i < 6; i++) {
         struct frame f = mk(ids[i], (ids[i] & FRAME_RTR) ? 0 : 2, 0, (uint8_t)i);

@@ -19,8 +19,8 @@
 
 static struct {
     int socket_errno, ifindex_errno, up, mtu;
-    int write_errno;          /* 0: succeed */
-    ssize_t write_ret;        /* when write_errno == 0: bytes to report (0 = all) */
+    int write_errno;   /* 0: succeed */
+    ssize_t write_ret; /* when write_errno == 0: bytes to report (0 = all) */
     unsigned char last[MTU_FD];
     size_t last_n;
     unsigned char rx[MTU_FD]; /* next received bytes */
@@ -129,9 +129,14 @@ static int f_close(int fd)
 }
 
 static const struct owt_bus_sys_ops fake = {
-    .socket = f_socket, .setsockopt = f_setsockopt, .getsockopt = f_getsockopt,
-    .ioctl = f_ioctl, .bind = f_bind,
-    .write = f_write, .recvmsg = f_recvmsg, .close = f_close,
+    .socket = f_socket,
+    .setsockopt = f_setsockopt,
+    .getsockopt = f_getsockopt,
+    .ioctl = f_ioctl,
+    .bind = f_bind,
+    .write = f_write,
+    .recvmsg = f_recvmsg,
+    .close = f_close,
 };
 
 static void reset(void)

@@ -18,7 +18,7 @@ static struct owt_emu_params params(int mode)
 }
 
 struct seen {
-    uint64_t n[4];            /* NacAcc, TwrBase, State, Status */
+    uint64_t n[4]; /* NacAcc, TwrBase, State, Status */
     uint64_t bad_e2e;
     uint32_t last_flags;
     struct frame last[4];
@@ -29,10 +29,14 @@ struct seen {
 static int msg_slot(uint32_t id)
 {
     switch (id) {
-    case 0x100: return 0;
-    case 0x101: return 1;
-    case 0x110: return 2;
-    case 0x1F0: return 3;
+    case 0x100:
+        return 0;
+    case 0x101:
+        return 1;
+    case 0x110:
+        return 2;
+    case 0x1F0:
+        return 3;
     }
     return -1;
 }
@@ -203,7 +207,7 @@ static void test_watchdog(void)
     CHECK_OK(owt_emu_step(r.e)); /* step 5: 5 steps without a command -> safe state */
     CHECK(owt_emu_flags(r.e) & OWT_EMU_F_WATCHDOG);
     CHECK_EQ_U64(owt_emu_counters(r.e)->watchdog_trips, 1);
-    CHECK_NEAR(owt_emu_output(r.e)->damper_force_N[0], 0.0, 0);            /* damper off */
+    CHECK_NEAR(owt_emu_output(r.e)->damper_force_N[0], 0.0, 0);             /* damper off */
     CHECK_NEAR(owt_emu_output(r.e)->pitch_rad[0], 5.0 * M_PI / 180, 1e-12); /* pitch held */
     struct seen s;
     memset(&s, 0, sizeof s);
@@ -261,8 +265,8 @@ static void test_lockstep_determinism(void)
 {
     double d1, d2, d3;
     uint64_t a = lockstep_run(1, &d1), b = lockstep_run(1, &d2), c = lockstep_run(0, &d3);
-    CHECK_EQ_U64(a, b);  /* identical inputs: identical frame streams, time stamps included */
-    CHECK(a != c);       /* commands change the response */
+    CHECK_EQ_U64(a, b); /* identical inputs: identical frame streams, time stamps included */
+    CHECK(a != c);      /* commands change the response */
     CHECK(d1 == d2);
     CHECK(fabs(d1 - d3) > 1e-4); /* damper forces up to 49 kN move a 1e6 kg mode by > 0.1 mm */
 }
@@ -272,9 +276,10 @@ static void test_faults(void)
     struct rig r;
     struct owt_emu_params p = params(OWT_EMU_AFAP);
     p.watchdog_timeout_s = 1000;
-    const char *specs[] = {"drop:OWT_NacAcc,every=4", "delay:0x101,ticks=3,from=10,until=10",
-                           "repeat:OWT_Status,every=2", "corrupt:OWT_State,every=1",
-                           "bias:nacelle_disp_fa_m,value=0.25", "freeze:nacelle_accel_ss_mps2,from=0"};
+    const char *specs[] = {
+        "drop:OWT_NacAcc,every=4",           "delay:0x101,ticks=3,from=10,until=10",
+        "repeat:OWT_Status,every=2",         "corrupt:OWT_State,every=1",
+        "bias:nacelle_disp_fa_m,value=0.25", "freeze:nacelle_accel_ss_mps2,from=0"};
     p.n_faults = 6;
     for (int i = 0; i < 6; i++)
         CHECK_OK(owt_emu_fault_parse(specs[i], &p.faults[i], NULL));
@@ -289,18 +294,19 @@ static void test_faults(void)
         if (k == 10)
             for (size_t i = 0; i < s.norder && i < 8; i++)
                 ids_step10[n10++] = s.order[i];
-        if (k == 13) /* the TwrBase frame of step 10 arrives 3 ticks late, before step 13's own... */
+        if (k ==
+            13) /* the TwrBase frame of step 10 arrives 3 ticks late, before step 13's own... */
             CHECK_EQ_U64(s.order[0], 0x101);
     }
     const struct owt_emu_counters *c = owt_emu_counters(r.e);
-    CHECK_EQ_U64(s.n[0], 75);          /* every 4th of 100 dropped */
+    CHECK_EQ_U64(s.n[0], 75); /* every 4th of 100 dropped */
     CHECK_EQ_U64(c->fault_dropped, 25);
-    CHECK_EQ_U64(s.n[1], 50);          /* delayed, not lost */
+    CHECK_EQ_U64(s.n[1], 50); /* delayed, not lost */
     CHECK_EQ_U64(c->fault_delayed, 1);
-    CHECK_EQ_U64(s.n[3], 10 + 5);      /* every 2nd status frame sent twice */
+    CHECK_EQ_U64(s.n[3], 10 + 5); /* every 2nd status frame sent twice */
     CHECK_EQ_U64(c->fault_repeated, 5);
     CHECK_EQ_U64(c->fault_corrupted, 20);
-    CHECK_EQ_U64(s.bad_e2e, 20);       /* every corrupted State frame fails its CRC */
+    CHECK_EQ_U64(s.bad_e2e, 20); /* every corrupted State frame fails its CRC */
     /* step 10: NacAcc, Status twice (2nd status frame repeated), TwrBase held back */
     CHECK_EQ_U64(n10, 3);
     CHECK_EQ_U64(ids_step10[0], 0x100);

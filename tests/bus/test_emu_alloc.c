@@ -50,9 +50,13 @@ static void run_mode(int mode)
     p.period_s = 0.001;
     p.watchdog_timeout_s = 0.02;
     p.lock_memory = 0;
-    const char *specs[] = {"drop:OWT_NacAcc,p=0.2", "delay:OWT_TwrBase,ticks=2", "repeat:OWT_Status",
-                           "corrupt:OWT_State,every=3", "freeze:nacelle_accel_ss_mps2",
-                           "noise:nacelle_accel_fa_mps2,sigma=0.01", "bias:nacelle_disp_fa_m,value=0.1"};
+    const char *specs[] = {"drop:OWT_NacAcc,p=0.2",
+                           "delay:OWT_TwrBase,ticks=2",
+                           "repeat:OWT_Status",
+                           "corrupt:OWT_State,every=3",
+                           "freeze:nacelle_accel_ss_mps2",
+                           "noise:nacelle_accel_fa_mps2,sigma=0.01",
+                           "bias:nacelle_disp_fa_m,value=0.1"};
     p.n_faults = 7;
     for (size_t i = 0; i < p.n_faults; i++)
         CHECK_OK(owt_emu_fault_parse(specs[i], &p.faults[i], NULL));

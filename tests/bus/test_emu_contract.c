@@ -169,7 +169,8 @@ static void crc_recovery_and_mode_bit(void)
     for (int k = 0; k < 9; k++)
         CHECK_OK(owt_emu_step(r.e)); /* the next status frame latches fresh events */
     drain_peer(&r);
-    struct frame bad = rig_frame_raw(&r, "DamperCmd", 1, "DamperCmd_Mode", 3, "DamperCmd_Force_FA", 1000.0);
+    struct frame bad =
+        rig_frame_raw(&r, "DamperCmd", 1, "DamperCmd_Mode", 3, "DamperCmd_Force_FA", 1000.0);
     CHECK_OK(owt_bus_send(r.peer, &bad));
     for (int k = 0; k < 10; k++)
         CHECK_OK(owt_emu_step(r.e));

@@ -79,7 +79,8 @@ int main(void)
     /* a pitch mode outside its table (3) is rejected, never clamped */
     double v3[] = {3, 9.0, 9.0, 9.0};
     f = rig_frame4(&r, "PitchCmd", 0, pc, v3);
-    owt_dbc_put_raw(owt_dbc_find_signal(owt_dbc_find_id(r.db, 0x100), "PitchCmd_Mode"), f.data, 8, 3);
+    owt_dbc_put_raw(owt_dbc_find_signal(owt_dbc_find_id(r.db, 0x100), "PitchCmd_Mode"), f.data, 8,
+                    3);
     {
         struct owt_e2e_layout lo;
         owt_e2e_layout(owt_dbc_find_id(r.db, 0x100), &lo);
@@ -171,7 +172,8 @@ int main(void)
     CHECK_EQ_I64(drain_peer(&r, last, 0x800), 3); /* phase 5 mod a 1-tick period is 0 */
     CHECK_EQ_U64(last[0x200].len, 48);
     CHECK_EQ_U64(last[0x200].flags, FRAME_FD | FRAME_BRS);
-    static const char *const cc[] = {"PitchCmd_Mode", "PitchCmd_B1", "DamperCmd_Mode", "DamperCmd_Force_FA"};
+    static const char *const cc[] = {"PitchCmd_Mode", "PitchCmd_B1", "DamperCmd_Mode",
+                                     "DamperCmd_Force_FA"};
     double c1[] = {0, 7.0, 1, 40000.0};
     f = rig_frame4(&r, "CtlCmd", 4, cc, c1);
     CHECK(f.len == 20 && owt_dbc_find_id(r.db, f.id)->is_fd);

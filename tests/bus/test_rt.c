@@ -7,18 +7,18 @@ int main(void)
 {
     struct owt_rt_hist h;
     owt_rt_hist_reset(&h);
-    owt_rt_hist_add(&h, -5);        /* early counts as 0 */
-    owt_rt_hist_add(&h, 999);       /* bin 0 */
-    owt_rt_hist_add(&h, 1000);      /* bin 1 */
-    owt_rt_hist_add(&h, 2500);      /* bin 2 */
-    owt_rt_hist_add(&h, 5000000);   /* 5 ms: overflow */
+    owt_rt_hist_add(&h, -5);      /* early counts as 0 */
+    owt_rt_hist_add(&h, 999);     /* bin 0 */
+    owt_rt_hist_add(&h, 1000);    /* bin 1 */
+    owt_rt_hist_add(&h, 2500);    /* bin 2 */
+    owt_rt_hist_add(&h, 5000000); /* 5 ms: overflow */
     CHECK_EQ_U64(h.bin[0], 2);
     CHECK_EQ_U64(h.bin[1], 1);
     CHECK_EQ_U64(h.bin[2], 1);
     CHECK_EQ_U64(h.overflow, 1);
     CHECK_EQ_U64(h.count, 5);
     CHECK_EQ_I64(h.max_ns, 5000000);
-    CHECK_EQ_I64(owt_rt_hist_quantile_ns(&h, 0.5), 2000);  /* 3rd of 5 lies in bin 1 */
+    CHECK_EQ_I64(owt_rt_hist_quantile_ns(&h, 0.5), 2000); /* 3rd of 5 lies in bin 1 */
     CHECK_EQ_I64(owt_rt_hist_quantile_ns(&h, 0.99), 5000000);
 
     struct owt_rt_clock c;

@@ -16,8 +16,8 @@
 
 struct toy_plant {
     double mass_kg, omega_radps, damping_ratio, thrust0_N, pitch_zero_rad, rotor_speed_radps;
-    double ad[2][2], bd[2];    /* x_{k+1} = ad x_k + bd * (F / M) */
-    double x[2][2];            /* [axis][pos, vel] */
+    double ad[2][2], bd[2]; /* x_{k+1} = ad x_k + bd * (F / M) */
+    double x[2][2];         /* [axis][pos, vel] */
     double pitch_rad[3], damper_N[2];
     uint64_t step;
     double dt_s;
@@ -53,7 +53,8 @@ static inline int toy_plant_step(void *ctx, const struct owt_sim_cmd *cmd, struc
     if (cmd->flags & OWT_CMD_DAMPER)
         memcpy(p->damper_N, cmd->damper_force_N, sizeof p->damper_N);
     double pitch = (p->pitch_rad[0] + p->pitch_rad[1] + p->pitch_rad[2]) / 3;
-    double f[2] = {p->thrust0_N * (1 - pitch / p->pitch_zero_rad) - p->damper_N[0], -p->damper_N[1]};
+    double f[2] = {p->thrust0_N * (1 - pitch / p->pitch_zero_rad) - p->damper_N[0],
+                   -p->damper_N[1]};
     memset(o, 0, sizeof *o);
     for (int a = 0; a < 2; a++) {
         double u = f[a] / p->mass_kg, x0 = p->x[a][0], v0 = p->x[a][1];

@@ -14,12 +14,12 @@ enum jkind { J_NULL, J_BOOL, J_NUM, J_STR, J_ARR, J_OBJ };
 
 struct jnode {
     enum jkind kind;
-    char *text;   /* J_STR value, J_NUM token, object key for members */
-    char *key;    /* key when the node is an object member */
-    int b;        /* J_BOOL */
-    int first;    /* first child index, -1 */
-    int next;     /* next sibling index, -1 */
-    int n;        /* children */
+    char *text; /* J_STR value, J_NUM token, object key for members */
+    char *key;  /* key when the node is an object member */
+    int b;      /* J_BOOL */
+    int first;  /* first child index, -1 */
+    int next;   /* next sibling index, -1 */
+    int n;      /* children */
 };
 
 struct jdoc {

@@ -80,7 +80,6 @@ static void check_errors(const struct owt_dbc *db, const struct owt_busmap_opts 
                        "      PitchAct1: {quantity: \"pitch_rad[0]\", factor: 0}\n";
     CHECK(bind_text(db, badf, NULL, &d) == OWT_E_CONFIG);
     CHECK(d.line == 4 && strstr(d.msg, "factor must be a finite number") != NULL);
-
 }
 
 int main(void)
@@ -123,9 +122,9 @@ int main(void)
         CHECK(!strcmp(st->m->name, "OWT_State") && st->has_e2e && st->nsig == 3);
         CHECK_EQ_I64(st->phase_ticks, 2);
         CHECK_NEAR(st->period_ms, st->m->cycle_time_ms, 0);
-        CHECK_NEAR(st->sig[1].k, 1 / DEG, 1e-12); /* PitchAct1 in deg */
+        CHECK_NEAR(st->sig[1].k, 1 / DEG, 1e-12);         /* PitchAct1 in deg */
         CHECK_NEAR(st->sig[2].k, 60 / (2 * M_PI), 1e-12); /* RotSpd in rpm */
-        CHECK_NEAR(bm->tx[1].sig[0].k, 1e-3, 1e-15);       /* kNm */
+        CHECK_NEAR(bm->tx[1].sig[0].k, 1e-3, 1e-15);      /* kNm */
         CHECK(bm->tx[3].sig[1].q.kind == OWT_BUSMAP_STATUS);
         CHECK(bm->rx[0].sig[0].q.kind == OWT_BUSMAP_CONTROL && bm->rx[0].sig[0].slot == -1);
         CHECK(owt_busmap_find_tx(bm, st->m->id) == st);

@@ -57,8 +57,8 @@ static void check_rewrite(const char *path, const struct owt_canlog_rec *recs, i
     fclose(mem);
     size_t flen = 0;
     char *orig = slurp(path, &flen);
-    CHECK_(orig && flen == blen && !memcmp(orig, buf, blen), "%s: rewrite differs (%zu vs %zu bytes)",
-           path, blen, flen);
+    CHECK_(orig && flen == blen && !memcmp(orig, buf, blen),
+           "%s: rewrite differs (%zu vs %zu bytes)", path, blen, flen);
     free(orig);
     free(buf);
 }
@@ -107,8 +107,8 @@ static void test_candump_files(void)
     }
 }
 
-static void check_same(const struct owt_canlog_rec *a, const struct owt_canlog_rec *b, const char *what,
-                       int compare_time)
+static void check_same(const struct owt_canlog_rec *a, const struct owt_canlog_rec *b,
+                       const char *what, int compare_time)
 {
     CHECK_(a->f.id == b->f.id && a->f.len == b->f.len && a->f.flags == b->f.flags &&
                a->f.len8_dlc == b->f.len8_dlc && !memcmp(a->f.data, b->f.data, a->f.len),
@@ -121,8 +121,9 @@ static void check_same(const struct owt_canlog_rec *a, const struct owt_canlog_r
 
 static void test_asc_vs_asc2log(void)
 {
-    static const char *const names[] = {"test_CanMessage", "test_CanFdMessage", "test_CanRemoteMessage",
-                                        "test_CanErrorFrames", "issue_1299"};
+    static const char *const names[] = {"test_CanMessage", "test_CanFdMessage",
+                                        "test_CanRemoteMessage", "test_CanErrorFrames",
+                                        "issue_1299"};
     for (size_t i = 0; i < 5; i++) {
         char rel[256], pa[1024], pl[1024];
         struct owt_diag d;
@@ -315,15 +316,18 @@ static void test_asc_synthetic(void)
     CHECK_EQ_I64(r.f.len, 2);
     CHECK_EQ_I64(r.f.data[0], 255);
     CHECK_EQ_I64(r.f.data[1], 16);
-    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1500000000LL);
+    CHECK_EQ_I64(r.f.t_ns,
+                 (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1500000000LL);
     CHECK_EQ_I64(owt_asc_parse_line(&st, lines[3], strlen(lines[3]), &r, why, sizeof why), 1);
     CHECK_EQ_I64(r.f.id, FRAME_EFF | 1000);
     CHECK_STR(r.iface, "can1");
     CHECK_EQ_I64(r.dir, 'T');
-    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1750000000LL);
+    CHECK_EQ_I64(r.f.t_ns,
+                 (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 1750000000LL);
     CHECK_EQ_I64(owt_asc_parse_line(&st, lines[4], strlen(lines[4]), &r, why, sizeof why), 1);
     CHECK_EQ_I64(r.f.id, FRAME_ERR | 0x80);
-    CHECK_EQ_I64(r.f.t_ns, (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 2250000000LL);
+    CHECK_EQ_I64(r.f.t_ns,
+                 (19417LL * 86400 + 12 * 3600) * 1000000000LL + 250000000LL + 2250000000LL);
     static const char bad[] = "   1.0 1 123 Rx d 4 01 02";
     CHECK_EQ_I64(owt_asc_parse_line(&st, bad, sizeof bad - 1, &r, why, sizeof why), OWT_E_PARSE);
     CHECK(strstr(why, "fewer data bytes") != NULL);

@@ -72,7 +72,9 @@ static void test_asc_time_range(void)
     CHECK_EQ_I64(rc, OWT_E_PARSE);
     /* CANFD and error frames take the same path */
     CHECK_EQ_I64(asc(&st, "5000000000.000000 1 ErrorFrame", &r, why), OWT_E_PARSE);
-    CHECK_EQ_I64(asc(&st, "5000000000.000000 CANFD 1 Rx 123 1 0 8 8 00 00 00 00 00 00 00 00 0 0 3000", &r, why),
+    CHECK_EQ_I64(asc(&st,
+                     "5000000000.000000 CANFD 1 Rx 123 1 0 8 8 00 00 00 00 00 00 00 00 0 0 3000",
+                     &r, why),
                  OWT_E_PARSE);
 }
 
@@ -83,13 +85,21 @@ static void test_asc_fd_dlc(void)
     char why[256];
     owt_asc_state_init(&st);
     /* DLC 3 (3 bytes) with a length of 8: which one holds? neither is guessed */
-    CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 1 0 3 8 00 01 02 03 04 05 06 07 0 0 3000", &r, why), OWT_E_PARSE);
+    CHECK_EQ_I64(
+        asc(&st, "1.000000 CANFD 1 Rx 123 1 0 3 8 00 01 02 03 04 05 06 07 0 0 3000", &r, why),
+        OWT_E_PARSE);
     CHECK_(strstr(why, "DLC 3 does not give length 8") != NULL, "%s", why);
-    CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 1 0 f 8 00 01 02 03 04 05 06 07 0 0 3000", &r, why), OWT_E_PARSE);
-    CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 1 0 9 12 00 01 02 03 04 05 06 07 08 09 0a 0b 0 0 3000", &r, why), 1);
+    CHECK_EQ_I64(
+        asc(&st, "1.000000 CANFD 1 Rx 123 1 0 f 8 00 01 02 03 04 05 06 07 0 0 3000", &r, why),
+        OWT_E_PARSE);
+    CHECK_EQ_I64(
+        asc(&st, "1.000000 CANFD 1 Rx 123 1 0 9 12 00 01 02 03 04 05 06 07 08 09 0a 0b 0 0 3000",
+            &r, why),
+        1);
     CHECK_EQ_I64(r.f.len, 12);
     /* without FDF (classic content) a DLC above 8 with 8 bytes is the raw DLC, as before */
-    CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 0 0 f 8 00 01 02 03 04 05 06 07 0 0 0", &r, why), 1);
+    CHECK_EQ_I64(asc(&st, "1.000000 CANFD 1 Rx 123 0 0 f 8 00 01 02 03 04 05 06 07 0 0 0", &r, why),
+                 1);
     CHECK_EQ_I64(r.f.len8_dlc, 15);
     /* a frame line on a channel out of range is an error, not a skipped "event" */
     CHECK_EQ_I64(asc(&st, "1.000000 99999999999999999999 123 Rx d 1 00", &r, why), OWT_E_PARSE);

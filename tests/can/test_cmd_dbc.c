@@ -14,9 +14,11 @@ int cmd_dbc(int argc, char **argv);
 #define OWT_TEST_LONG (OWT_CANLOG_LINE_MAX + 1)
 
 /* Run cmd_dbc with stdin from in_text (may be NULL), stdout/stderr captured in out/err. */
-static int run(char **argv, int argc, const char *in_text, char *out, size_t outsz, char *err, size_t errsz)
+static int run(char **argv, int argc, const char *in_text, char *out, size_t outsz, char *err,
+               size_t errsz)
 {
-    char in_path[] = "/tmp/owt_dbc_in_XXXXXX", out_path[] = "/tmp/owt_dbc_out_XXXXXX", err_path[] = "/tmp/owt_dbc_err_XXXXXX";
+    char in_path[] = "/tmp/owt_dbc_in_XXXXXX", out_path[] = "/tmp/owt_dbc_out_XXXXXX",
+         err_path[] = "/tmp/owt_dbc_err_XXXXXX";
     int fi = mkstemp(in_path), fo = mkstemp(out_path), fe = mkstemp(err_path);
     if (in_text && write(fi, in_text, strlen(in_text)) < 0)
         return -1;
@@ -26,7 +28,8 @@ static int run(char **argv, int argc, const char *in_text, char *out, size_t out
     fflush(stdout);
     fflush(stderr);
     int so = dup(1), se = dup(2), si = dup(0);
-    if (!freopen(in_path, "r", stdin) || !freopen(out_path, "w", stdout) || !freopen(err_path, "w", stderr))
+    if (!freopen(in_path, "r", stdin) || !freopen(out_path, "w", stdout) ||
+        !freopen(err_path, "w", stderr))
         return -1;
     int rc = cmd_dbc(argc, argv);
     fflush(stdout);
@@ -83,7 +86,8 @@ int main(void)
             continue;
         }
         if (!msg) { /* passed through unchanged */
-            CHECK_(!strcmp(out + strlen(line), "\n"), "%s: pass-through got '%s'", jstr(&j, v, "id"), out);
+            CHECK_(!strcmp(out + strlen(line), "\n"), "%s: pass-through got '%s'",
+                   jstr(&j, v, "id"), out);
             continue;
         }
         char want[128];
@@ -139,9 +143,14 @@ int main(void)
     CHECK(fd >= 0 && write(fd, nan_dbc, sizeof nan_dbc - 1) == (ssize_t)(sizeof nan_dbc - 1));
     close(fd);
     char *argv_nan[] = {"dbc", "decode", tmp_dbc, NULL};
-    CHECK_EQ_I64(run(argv_nan, 3, "(1.000000) vcan0 123#0000C07FFFFFFFFF\n(1.000000) vcan0 123#0000807F00000001\n"
-                                  "(1.000000) vcan0 123#0000803F02000000\n", out, sizeof out, err, sizeof err), 0);
-    CHECK_(!strstr(out, "nan") && !strstr(out, "inf") && !strstr(out, "NAN") && !strstr(out, "INF"), "%s", out);
+    CHECK_EQ_I64(
+        run(argv_nan, 3,
+            "(1.000000) vcan0 123#0000C07FFFFFFFFF\n(1.000000) vcan0 123#0000807F00000001\n"
+            "(1.000000) vcan0 123#0000803F02000000\n",
+            out, sizeof out, err, sizeof err),
+        0);
+    CHECK_(!strstr(out, "nan") && !strstr(out, "inf") && !strstr(out, "NAN") && !strstr(out, "INF"),
+           "%s", out);
     CHECK_(strstr(out, "Fl: not finite (raw 0x7FC00000)") != NULL, "%s", out);
     CHECK_(strstr(out, "Fl: not finite (raw 0x7F800000)") != NULL, "%s", out);
     CHECK_(strstr(out, "Big: not finite (raw 0xFFFFFFFF)") != NULL, "%s", out); /* 4.3e9 * 1e300 */

@@ -71,7 +71,8 @@ static void test_load_all(void)
             int rc = owt_dbc_load(fpath, &db, &d);
             files++;
             if (invalid_on_purpose(e->d_name)) {
-                CHECK_(rc == OWT_E_PARSE && d.line > 0 && db == NULL, "%s: rc %d line %d", e->d_name, rc, d.line);
+                CHECK_(rc == OWT_E_PARSE && d.line > 0 && db == NULL, "%s: rc %d line %d",
+                       e->d_name, rc, d.line);
                 continue;
             }
             char buf[1200];
@@ -104,16 +105,23 @@ static void test_invalid_messages(void)
     char path[1024];
     struct owt_dbc *db = NULL;
     struct owt_diag d;
-    int rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199.dbc"), &db, &d);
+    int rc =
+        owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199.dbc"), &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
-    CHECK(strstr(d.msg, "standard frame id 0x10630000 is more than 11 bits in message DriverDoorStatus") != NULL);
-    rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199_extended.dbc"), &db, &d);
+    CHECK(strstr(d.msg,
+                 "standard frame id 0x10630000 is more than 11 bits in message DriverDoorStatus") !=
+          NULL);
+    rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/cantools/issue_199_extended.dbc"),
+                      &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
-    CHECK(strstr(d.msg, "extended frame id 0x7fffffff is more than 29 bits in message DriverDoorStatus") != NULL);
+    CHECK(strstr(d.msg,
+                 "extended frame id 0x7fffffff is more than 29 bits in message DriverDoorStatus") !=
+          NULL);
     rc = owt_dbc_load(check_data_path(path, sizeof path, "can/dbc/opendbc/vw_pq.dbc"), &db, &d);
     CHECK_EQ_I64(rc, OWT_E_PARSE);
     CHECK_EQ_I64(d.line, 553);
-    CHECK(strstr(d.msg, "signal LH1_EPS_Diagmode (start bit 16, 1 bits, @1) lies outside message Lenkhilfe_1 of 2 bytes") != NULL);
+    CHECK(strstr(d.msg, "signal LH1_EPS_Diagmode (start bit 16, 1 bits, @1) lies outside message "
+                        "Lenkhilfe_1 of 2 bytes") != NULL);
     char buf[1200];
     printf("%s\n", owt_diag_format(&d, buf, sizeof buf));
 }
@@ -200,7 +208,8 @@ static void test_vectors(void)
             int present = owt_dbc_get_raw(s, data, (size_t)len, &raw) == 0 &&
                           owt_dbc_signal_active(m, s, data, (size_t)len);
             int e = jget(&j, exp, s->name);
-            CHECK_(present == (e >= 0), "%s: signal %s present %d expected %d", vid, s->name, present, e >= 0);
+            CHECK_(present == (e >= 0), "%s: signal %s present %d expected %d", vid, s->name,
+                   present, e >= 0);
             if (!present || e < 0)
                 continue;
             produced++;
@@ -293,10 +302,12 @@ static void test_parse_vectors(void)
     if (db) {
         const struct owt_dbc_message *m = owt_dbc_message_at(db, 0);
         const struct owt_dbc_signal *ma = sig(m, "MUX_A"), *mb = sig(m, "muxed_A_2_MUX_B");
-        const struct owt_dbc_signal *a1 = sig(m, "muxed_A_1"), *b0 = sig(m, "muxed_B_0"), *b1 = sig(m, "muxed_B_1");
+        const struct owt_dbc_signal *a1 = sig(m, "muxed_A_1"), *b0 = sig(m, "muxed_B_0"),
+                                    *b1 = sig(m, "muxed_B_1");
         if (ma && mb && a1 && b0 && b1) {
             int ia = (int)owt_dbc_signal_index(m, ma), ib = (int)owt_dbc_signal_index(m, mb);
-            CHECK(mb->is_mux_switch && mb->is_muxed && mb->mux_parent == ia && enabled_by(mb, 2) && !enabled_by(mb, 1));
+            CHECK(mb->is_mux_switch && mb->is_muxed && mb->mux_parent == ia && enabled_by(mb, 2) &&
+                  !enabled_by(mb, 1));
             CHECK(a1->mux_parent == ia && enabled_by(a1, 1));
             CHECK(b0->mux_parent == ib && enabled_by(b0, 0) && !enabled_by(b0, 1));
             CHECK(b1->mux_parent == ib && enabled_by(b1, 1));
@@ -317,10 +328,12 @@ static void test_parse_vectors(void)
         CHECK(m != NULL);
         if (m) {
             static const char *const all3[] = {"BIT_J", "BIT_C", "BIT_G", "BIT_L"};
-            static const char *const only24[] = {"BIT_A", "BIT_K", "BIT_E", "BIT_D", "BIT_B", "BIT_H", "BIT_F"};
+            static const char *const only24[] = {"BIT_A", "BIT_K", "BIT_E", "BIT_D",
+                                                 "BIT_B", "BIT_H", "BIT_F"};
             for (int i = 0; i < 4; i++) {
                 const struct owt_dbc_signal *s = sig(m, all3[i]);
-                CHECK(s && enabled_by(s, 8) && enabled_by(s, 16) && enabled_by(s, 24) && !enabled_by(s, 0));
+                CHECK(s && enabled_by(s, 8) && enabled_by(s, 16) && enabled_by(s, 24) &&
+                      !enabled_by(s, 0));
             }
             for (int i = 0; i < 7; i++) {
                 const struct owt_dbc_signal *s = sig(m, only24[i]);
@@ -408,20 +421,19 @@ static void test_attributes(void)
     }
 }
 
-static const char synthetic[] =
-    "VERSION \"x\"\r\n"
-    "BO_ 100 Dbl: 8 ECU // trailing comment\r\n"
-    " SG_ D : 0|64@1- (2,1) [0|0] \"m\" ECU\r\n"
-    "BO_ 101 Sat: 2 ECU\n"
-    "\tSG_ U : 7|12@0+ (0.5,-10) [-10|100] \"N\" A,B\n"
-    "  SG_ S : 8|4@1- (1,0) [0|0] \"\" A\n"
-    "CM_ SG_ 101 U \"say \\\"hi\\\"\n second line; with semicolon\";\n"
-    "CM_ BO_ 101 \"// not a comment\"; // a comment \"with quote\n"
-    "SIG_VALTYPE_ 100 D : 2;\n"
-    "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 10000;\n"
-    "BA_ \"GenMsgCycleTime\" BO_ 101 20;\n"
-    "UNKNOWN_SECTION_ foo bar \"baz;\" ;\n"
-    "VAL_ 101 S -1 \"minus one\" 7 \"seven\" ;\n";
+static const char synthetic[] = "VERSION \"x\"\r\n"
+                                "BO_ 100 Dbl: 8 ECU // trailing comment\r\n"
+                                " SG_ D : 0|64@1- (2,1) [0|0] \"m\" ECU\r\n"
+                                "BO_ 101 Sat: 2 ECU\n"
+                                "\tSG_ U : 7|12@0+ (0.5,-10) [-10|100] \"N\" A,B\n"
+                                "  SG_ S : 8|4@1- (1,0) [0|0] \"\" A\n"
+                                "CM_ SG_ 101 U \"say \\\"hi\\\"\n second line; with semicolon\";\n"
+                                "CM_ BO_ 101 \"// not a comment\"; // a comment \"with quote\n"
+                                "SIG_VALTYPE_ 100 D : 2;\n"
+                                "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 10000;\n"
+                                "BA_ \"GenMsgCycleTime\" BO_ 101 20;\n"
+                                "UNKNOWN_SECTION_ foo bar \"baz;\" ;\n"
+                                "VAL_ 101 S -1 \"minus one\" 7 \"seven\" ;\n";
 
 static void test_synthetic(void)
 {
@@ -488,7 +500,8 @@ static void test_synthetic(void)
     owt_dbc_free(&db);
 
     /* errors name the line */
-    static const char bad1[] = "BO_ 1 A: 8 X\n SG_ a : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ b : 0|8@2+ (1,0) [0|0] \"\" X\n";
+    static const char bad1[] =
+        "BO_ 1 A: 8 X\n SG_ a : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ b : 0|8@2+ (1,0) [0|0] \"\" X\n";
     CHECK_EQ_I64(owt_dbc_parse(bad1, sizeof bad1 - 1, "bad1.dbc", &db, &d), OWT_E_PARSE);
     CHECK_EQ_I64(d.line, 3);
     static const char bad2[] = "\n\nBO_ 2048 A: 8 X\n";
@@ -516,18 +529,23 @@ static void test_many(void)
     enum { N = 5000 };
     size_t cap = (size_t)N * 400 + 256, o = 0; /* ~280 bytes per message below */
     char *t = malloc(cap);
-    o += (size_t)snprintf(t + o, cap - o, "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 100000;\n"
-                                          "BA_DEF_ SG_ \"SigType\" STRING;\n");
+    o += (size_t)snprintf(t + o, cap - o,
+                          "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 100000;\n"
+                          "BA_DEF_ SG_ \"SigType\" STRING;\n");
     for (int i = 0; i < N; i++) {
         unsigned id = i < 2048 ? (unsigned)i : (unsigned)i | 0x80000000u;
-        o += (size_t)snprintf(t + o, cap - o, "BO_ %u M%d: 8 X\n SG_ A%d : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                              " SG_ B%d : 8|8@1+ (1,0) [0|0] \"\" X\n", id, i, i, i);
+        o += (size_t)snprintf(t + o, cap - o,
+                              "BO_ %u M%d: 8 X\n SG_ A%d : 0|8@1+ (1,0) [0|0] \"\" X\n"
+                              " SG_ B%d : 8|8@1+ (1,0) [0|0] \"\" X\n",
+                              id, i, i, i);
     }
     for (int i = N - 1; i >= 0; i--) {
         unsigned id = i < 2048 ? (unsigned)i : (unsigned)i | 0x80000000u;
-        o += (size_t)snprintf(t + o, cap - o, "BA_ \"GenMsgCycleTime\" BO_ %u 1;\nBA_ \"GenMsgCycleTime\" BO_ %u %d;\n"
-                              "CM_ SG_ %u B%d \"b%d\";\nBA_ \"SigType\" SG_ %u A%d \"a%d\";\n",
-                              id, id, i + 1, id, i, i, id, i, i);
+        o += (size_t)snprintf(
+            t + o, cap - o,
+            "BA_ \"GenMsgCycleTime\" BO_ %u 1;\nBA_ \"GenMsgCycleTime\" BO_ %u %d;\n"
+            "CM_ SG_ %u B%d \"b%d\";\nBA_ \"SigType\" SG_ %u A%d \"a%d\";\n",
+            id, id, i + 1, id, i, i, id, i, i);
     }
     struct owt_dbc *db = NULL;
     struct owt_diag d;

@@ -26,8 +26,10 @@ static void test_crc(void)
     /* AUTOSAR SWS_CRCLibrary table of CRC8 results: 00 00 00 00 -> 0x59, F2 01 83 -> 0x37,
      * 0F AA 00 55 -> 0x79, 00 FF 55 11 -> 0xB8, 33 22 55 AA BB CC DD EE FF -> 0xCB,
      * 92 6B 55 -> 0x8C, FF FF FF FF -> 0x74 */
-    static const uint8_t v1[] = {0, 0, 0, 0}, v2[] = {0xF2, 0x01, 0x83}, v3[] = {0x0F, 0xAA, 0x00, 0x55};
-    static const uint8_t v4[] = {0x00, 0xFF, 0x55, 0x11}, v5[] = {0x33, 0x22, 0x55, 0xAA, 0xBB, 0xCC, 0xDD, 0xEE, 0xFF};
+    static const uint8_t v1[] = {0, 0, 0, 0}, v2[] = {0xF2, 0x01, 0x83},
+                         v3[] = {0x0F, 0xAA, 0x00, 0x55};
+    static const uint8_t v4[] = {0x00, 0xFF, 0x55, 0x11},
+                         v5[] = {0x33, 0x22, 0x55, 0xAA, 0xBB, 0xCC, 0xDD, 0xEE, 0xFF};
     static const uint8_t v6[] = {0x92, 0x6B, 0x55}, v7[] = {0xFF, 0xFF, 0xFF, 0xFF};
     CHECK_EQ_I64(owt_e2e_crc8(v1, 4), 0x59);
     CHECK_EQ_I64(owt_e2e_crc8(v2, 3), 0x37);
@@ -47,17 +49,16 @@ static void test_crc(void)
     CHECK_EQ_I64(owt_e2e_payload_crc(0x1234, p, 8, 3), crc_ref(ref, 9));
 }
 
-static const char dbc_text[] =
-    "BO_ 291 Cmd: 8 CTL\n"
-    " SG_ Cmd_CRC : 0|8@1+ (1,0) [0|255] \"\" EMU\n"
-    " SG_ Cmd_Counter : 8|4@1+ (1,0) [0|15] \"\" EMU\n"
-    " SG_ Cmd_Value : 16|16@1- (0.01,0) [-300|300] \"deg\" EMU\n"
-    "BO_ 2147484160 Ext: 8 CTL\n"
-    " SG_ Ext_CRC : 63|8@0+ (1,0) [0|255] \"\" EMU\n"
-    " SG_ Ext_Counter : 0|4@1+ (1,0) [0|15] \"\" EMU\n"
-    "BO_ 292 Bad: 8 CTL\n"
-    " SG_ Bad_CRC : 3|8@1+ (1,0) [0|255] \"\" EMU\n"
-    " SG_ Bad_Counter : 8|4@1+ (1,0) [0|15] \"\" EMU\n";
+static const char dbc_text[] = "BO_ 291 Cmd: 8 CTL\n"
+                               " SG_ Cmd_CRC : 0|8@1+ (1,0) [0|255] \"\" EMU\n"
+                               " SG_ Cmd_Counter : 8|4@1+ (1,0) [0|15] \"\" EMU\n"
+                               " SG_ Cmd_Value : 16|16@1- (0.01,0) [-300|300] \"deg\" EMU\n"
+                               "BO_ 2147484160 Ext: 8 CTL\n"
+                               " SG_ Ext_CRC : 63|8@0+ (1,0) [0|255] \"\" EMU\n"
+                               " SG_ Ext_Counter : 0|4@1+ (1,0) [0|15] \"\" EMU\n"
+                               "BO_ 292 Bad: 8 CTL\n"
+                               " SG_ Bad_CRC : 3|8@1+ (1,0) [0|255] \"\" EMU\n"
+                               " SG_ Bad_Counter : 8|4@1+ (1,0) [0|15] \"\" EMU\n";
 
 static void test_layout(void)
 {
@@ -118,15 +119,17 @@ static void test_counter(void)
     CHECK_EQ_I64(owt_e2e_rx_check(&st, 9, &lost), OWT_E2E_WRONG); /* jump of 4 > 3 */
     CHECK_EQ_I64(lost, 0);
     CHECK_EQ_I64(owt_e2e_rx_check(&st, 10, &lost), OWT_E2E_OK);   /* resynchronised */
-    CHECK_EQ_I64(owt_e2e_rx_check(&st, 9, &lost), OWT_E2E_WRONG);  /* going back is 15 ahead */
+    CHECK_EQ_I64(owt_e2e_rx_check(&st, 9, &lost), OWT_E2E_WRONG); /* going back is 15 ahead */
     /* exhaustive: from every last value, every received value classifies by delta */
     for (unsigned last = 0; last < 16; last++)
         for (unsigned c = 0; c < 16; c++) {
             owt_e2e_rx_init(&st, 3);
             owt_e2e_rx_check(&st, (uint8_t)last, NULL);
             unsigned delta = (c - last) & 15u;
-            enum owt_e2e_status want = delta == 0 ? OWT_E2E_REPEATED : delta == 1 ? OWT_E2E_OK
-                                     : delta <= 3 ? OWT_E2E_LOST : OWT_E2E_WRONG;
+            enum owt_e2e_status want = delta == 0   ? OWT_E2E_REPEATED
+                                       : delta == 1 ? OWT_E2E_OK
+                                       : delta <= 3 ? OWT_E2E_LOST
+                                                    : OWT_E2E_WRONG;
             CHECK_EQ_I64(owt_e2e_rx_check(&st, (uint8_t)c, &lost), want);
         }
     CHECK_STR(owt_e2e_status_name(OWT_E2E_LOST), "lost");

@@ -100,7 +100,8 @@ static void test_vectors(void)
         if (!kind || !want_valid)
             continue;
         valid++;
-        CHECK_(kind == (!strcmp(type, "FD") ? FRAME_KIND_FD : FRAME_KIND_CLASSIC), "%s: kind %d", text, kind);
+        CHECK_(kind == (!strcmp(type, "FD") ? FRAME_KIND_FD : FRAME_KIND_CLASSIC), "%s: kind %d",
+               text, kind);
         uint32_t raw = (uint32_t)strtoul(jstr(&d, h, "can_id_raw"), NULL, 16);
         CHECK_(f.id == raw, "%s: id 0x%08X, expected 0x%08X", text, f.id, raw);
         CHECK_EQ_I64(f.len, strtol(jstr(&d, h, "len"), NULL, 10));

@@ -10,20 +10,65 @@
 #include "owt/frame.h"
 
 static const char *const required[] = {
-    "NacAccel_FA", "NacAccel_SS", "TwrBaseMom_FA", "TwrBaseMom_SS", "MudlineMom_FA",
-    "MudlineMom_SS", "NacDisp_FA", "NacDisp_SS", "NacVel_FA", "NacVel_SS", "Rotor_Speed",
-    "Rotor_Azimuth", "PitchAct_B1", "PitchAct_B2", "PitchAct_B3", "Env_HubWind", "Env_WaveElev",
-    "DamperPos_Stroke_FA", "DamperPos_Stroke_SS", "DamperVel_FA", "DamperVel_SS",
-    "DamperForce_FA", "DamperForce_SS", "DamperState_Mode", "EmuStatus_SimTime",
-    "EmuStep_Count", "EmuStatus_Mode", "EmuStatus_Faults", "EmuStep_Overruns",
-    "EmuRxStat_Unknown", "EmuRxStat_BadCrc", "EmuRxStat_BadCounter", "EmuRxStat2_BadLength",
-    "PitchCmd_Mode", "PitchCmd_B1", "PitchCmd_B2", "PitchCmd_B3", "DamperCmd_Mode",
-    "DamperCmd_Force_FA", "DamperCmd_Force_SS", "DamperCmd_Damping", "GenTorqueCmd_Torque",
-    "GenTorqueCmd_Enable", "CtlHeartbeat_State", "SYNC_Seq",
+    "NacAccel_FA",
+    "NacAccel_SS",
+    "TwrBaseMom_FA",
+    "TwrBaseMom_SS",
+    "MudlineMom_FA",
+    "MudlineMom_SS",
+    "NacDisp_FA",
+    "NacDisp_SS",
+    "NacVel_FA",
+    "NacVel_SS",
+    "Rotor_Speed",
+    "Rotor_Azimuth",
+    "PitchAct_B1",
+    "PitchAct_B2",
+    "PitchAct_B3",
+    "Env_HubWind",
+    "Env_WaveElev",
+    "DamperPos_Stroke_FA",
+    "DamperPos_Stroke_SS",
+    "DamperVel_FA",
+    "DamperVel_SS",
+    "DamperForce_FA",
+    "DamperForce_SS",
+    "DamperState_Mode",
+    "EmuStatus_SimTime",
+    "EmuStep_Count",
+    "EmuStatus_Mode",
+    "EmuStatus_Faults",
+    "EmuStep_Overruns",
+    "EmuRxStat_Unknown",
+    "EmuRxStat_BadCrc",
+    "EmuRxStat_BadCounter",
+    "EmuRxStat2_BadLength",
+    "PitchCmd_Mode",
+    "PitchCmd_B1",
+    "PitchCmd_B2",
+    "PitchCmd_B3",
+    "DamperCmd_Mode",
+    "DamperCmd_Force_FA",
+    "DamperCmd_Force_SS",
+    "DamperCmd_Damping",
+    "GenTorqueCmd_Torque",
+    "GenTorqueCmd_Enable",
+    "CtlHeartbeat_State",
+    "SYNC_Seq",
     /* what a turbine controller (DISCON) reads and demands (docs/controllers.md) */
-    "GenState_Speed", "GenState_PowerMech", "GenState_PowerElec", "BladeRootOOP_B1",
-    "BladeRootOOP_B2", "BladeRootOOP_B3", "BladeRootIP_B1", "BladeRootIP_B2", "BladeRootIP_B3",
-    "NacWind_Speed", "NacWind_Dir", "YawCmd_Rate", NULL,
+    "GenState_Speed",
+    "GenState_PowerMech",
+    "GenState_PowerElec",
+    "BladeRootOOP_B1",
+    "BladeRootOOP_B2",
+    "BladeRootOOP_B3",
+    "BladeRootIP_B1",
+    "BladeRootIP_B2",
+    "BladeRootIP_B3",
+    "NacWind_Speed",
+    "NacWind_Dir",
+    "YawCmd_Rate",
+    NULL,
 };
 
 static const struct owt_dbc_signal *find_any(const struct owt_dbc *db, const char *name)
@@ -78,10 +123,12 @@ static void check_matrix(const char *rel, int fd)
             }
             /* [min|max] inside the raw range: saturating to it can never wrap */
             double lo_raw = s->is_signed ? -ldexp(1, s->length_bit - 1) : 0;
-            double hi_raw = s->is_signed ? ldexp(1, s->length_bit - 1) - 1 : ldexp(1, s->length_bit) - 1;
+            double hi_raw =
+                s->is_signed ? ldexp(1, s->length_bit - 1) - 1 : ldexp(1, s->length_bit) - 1;
             double a = lo_raw * s->factor + s->offset, b = hi_raw * s->factor + s->offset;
-            CHECK_(s->min >= a - 1e-9 && s->max <= b + 1e-9 && s->max > s->min, "%s.%s range [%g|%g] outside raw [%g|%g]",
-                   m->name, s->name, s->min, s->max, a, b);
+            CHECK_(s->min >= a - 1e-9 && s->max <= b + 1e-9 && s->max > s->min,
+                   "%s.%s range [%g|%g] outside raw [%g|%g]", m->name, s->name, s->min, s->max, a,
+                   b);
             CHECK_(s->comment[0] != 0, "%s.%s has no comment", m->name, s->name);
             /* round trip at both range ends and the middle: error within half a bit (the
              * rounding), plus 1e-12 relative for the double arithmetic of scale/offset */

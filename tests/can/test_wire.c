@@ -35,7 +35,8 @@ static void check_table(const struct owt_dbc *db, const char *sig, const struct 
         CHECK_(l && !strcmp(l, c[i].label), "%s: %ld is '%s' in the DBC, '%s' in owt/wire.h", sig,
                c[i].value, l ? l : "(none)", c[i].label);
     }
-    CHECK_(s->n_choices == want, "%s: %zu values in the DBC, %zu in owt/wire.h", sig, s->n_choices, want);
+    CHECK_(s->n_choices == want, "%s: %zu values in the DBC, %zu in owt/wire.h", sig, s->n_choices,
+           want);
 }
 
 int main(void)

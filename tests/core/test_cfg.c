@@ -285,8 +285,8 @@ static void test_fields(void)
     struct owt_cfg *c = parse("n_count: 7\nmode: on\nname: pile\n", &d);
     struct fields_t v = {.b_s = 4.0};
     CHECK_OK(owt_cfg_read_fields(owt_cfg_root(c), f, 6, &v, &d));
-    CHECK_NEAR(v.a_m, 2.5, 0);  /* the table's default */
-    CHECK_NEAR(v.b_s, 4.0, 0);  /* kept */
+    CHECK_NEAR(v.a_m, 2.5, 0); /* the table's default */
+    CHECK_NEAR(v.b_s, 4.0, 0); /* kept */
     CHECK_EQ_I64(v.n_count, 7);
     CHECK_EQ_I64(v.on, 1);
     CHECK_EQ_I64(v.mode, 1);

@@ -56,7 +56,7 @@ static void test_new_file(void)
     struct owt_diag d;
     CHECK_OK(owt_out_open(&o, at("a.csv"), 0, &d));
     fputs("x\n", o.f);
-    CHECK(!exists(at("a.csv")));     /* nothing at the target until committed */
+    CHECK(!exists(at("a.csv"))); /* nothing at the target until committed */
     CHECK(exists(at("a.csv.part")));
     CHECK_OK(owt_out_commit(&o, &d));
     CHECK(has(at("a.csv"), "x\n"));
@@ -134,8 +134,8 @@ static void test_special(void)
 static void test_dirs(void)
 {
     struct owt_diag d;
-    CHECK_OK(owt_out_dir(at("o1"), 0, &d));   /* created */
-    CHECK_OK(owt_out_dir(at("o1"), 0, &d));   /* exists, empty */
+    CHECK_OK(owt_out_dir(at("o1"), 0, &d)); /* created */
+    CHECK_OK(owt_out_dir(at("o1"), 0, &d)); /* exists, empty */
     put(at("o1/f"), "1");
     CHECK_EQ_I64(owt_out_dir(at("o1"), 0, &d), -ENOTEMPTY);
     CHECK(strstr(d.msg, "--force") != NULL);

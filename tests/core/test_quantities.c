@@ -13,7 +13,7 @@ static const char *suffix_of(const char *unit)
 {
     static const struct {
         const char *unit, *suffix;
-    } u[] = {{"s", "_s"}, {"m", "_m"}, {"m/s", "_mps"}, {"m/s^2", "_mps2"}, {"N", "_N"},
+    } u[] = {{"s", "_s"},    {"m", "_m"},     {"m/s", "_mps"},     {"m/s^2", "_mps2"}, {"N", "_N"},
              {"N.m", "_Nm"}, {"rad", "_rad"}, {"rad/s", "_radps"}, {"W", "_W"}};
     for (size_t i = 0; i < sizeof u / sizeof u[0]; i++)
         if (!strcmp(u[i].unit, unit))
@@ -49,8 +49,9 @@ static void check_list(const struct owt_quantity *q, size_t n, size_t struct_siz
 static size_t table(char *buf, size_t size)
 {
     size_t o = 0;
-    o += (size_t)snprintf(buf + o, size - o, "| quantity | C form | unit | direction | meaning |\n"
-                                             "|---|---|---|---|---|\n");
+    o += (size_t)snprintf(buf + o, size - o,
+                          "| quantity | C form | unit | direction | meaning |\n"
+                          "|---|---|---|---|---|\n");
     for (int dir = 0; dir < 2; dir++) {
         const struct owt_quantity *q = dir ? owt_sim_commands : owt_sim_outputs;
         size_t n = dir ? owt_sim_commands_count : owt_sim_outputs_count;
@@ -60,8 +61,9 @@ static size_t table(char *buf, size_t size)
                 snprintf(cform, sizeof cform, "%s[%d]", q[i].field, q[i].index);
             else
                 snprintf(cform, sizeof cform, "%s", q[i].field);
-            o += (size_t)snprintf(buf + o, size - o, "| `%s` | `%s` | %s | %s | %s |\n", q[i].name,
-                                  cform, q[i].unit, dir ? "rx (command)" : "tx (output)", q[i].desc);
+            o +=
+                (size_t)snprintf(buf + o, size - o, "| `%s` | `%s` | %s | %s | %s |\n", q[i].name,
+                                 cform, q[i].unit, dir ? "rx (command)" : "tx (output)", q[i].desc);
         }
     }
     return o;
@@ -92,8 +94,10 @@ int main(int argc, char **argv)
     if (b && e) {
         b = strchr(b, '\n') + 1;
         int same = (size_t)(e - b) == nw && !memcmp(b, want, nw);
-        CHECK_(same, "docs/bus.md: the quantities table differs from owt/quantities.h; the "
-                     "table should be:\n%s", want);
+        CHECK_(same,
+               "docs/bus.md: the quantities table differs from owt/quantities.h; the "
+               "table should be:\n%s",
+               want);
     }
     return CHECK_DONE();
 }

@@ -24,8 +24,7 @@
 #define EXPORT
 #endif
 
-EXPORT void DISCON(float *avrSWAP, int *aviFAIL, char *accINFILE, char *avcOUTNAME,
-                   char *avcMSG);
+EXPORT void DISCON(float *avrSWAP, int *aviFAIL, char *accINFILE, char *avcOUTNAME, char *avcMSG);
 
 static struct {
     int mode; /* 0 normal, 1 warn, 2 fail */
@@ -110,8 +109,7 @@ static double clampd(double x, double lo, double hi)
     return x < lo ? lo : x > hi ? hi : x;
 }
 
-EXPORT void DISCON(float *avrSWAP, int *aviFAIL, char *accINFILE, char *avcOUTNAME,
-                   char *avcMSG)
+EXPORT void DISCON(float *avrSWAP, int *aviFAIL, char *accINFILE, char *avcOUTNAME, char *avcMSG)
 {
     const int status = (int)lrintf(avrSWAP[0]);
     const double t = avrSWAP[1], dt = avrSWAP[2];
@@ -133,8 +131,9 @@ EXPORT void DISCON(float *avrSWAP, int *aviFAIL, char *accINFILE, char *avcOUTNA
         int rc = read_infile(accINFILE);
         if (rc) {
             *aviFAIL = -1;
-            set_msg(avcMSG, msg_cap, rc == -1 ? "discon_test: cannot open the parameter file"
-                                              : "discon_test: unknown key in the parameter file");
+            set_msg(avcMSG, msg_cap,
+                    rc == -1 ? "discon_test: cannot open the parameter file"
+                             : "discon_test: unknown key in the parameter file");
             return;
         }
         S.loaded = 1;

@@ -121,7 +121,8 @@ static void test_force_law(void)
     CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 0.0, 1.5, 0), -1e5 - 5e3, 1e-9);
     /* at and beyond the end: no outward force, only centring */
     CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, 2.0, 0), -1e4, 1e-9);
-    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, -2.5, 0), 1e5 + 1.5e4, 1e-9); /* inward + centring */
+    CHECK_NEAR(owt_ctl_damper_force(&d, 1.0, 0.0, -2.5, 0), 1e5 + 1.5e4,
+               1e-9); /* inward + centring */
     CHECK_NEAR(owt_ctl_damper_force(&d, -1.0, 0.0, -2.5, 0), 1.5e4, 1e-9);
     /* modes */
     d.mode = OWT_CTL_DAMPER_OFF;
@@ -189,7 +190,7 @@ static void test_closed_loop_sign(void)
     double z_off = decay_ratio(0.0, &fpk);
     CHECK_NEAR(fpk, 0.0, 0.0);
     CHECK_NEAR(z_off, 0.01, 2e-4); /* RK4 at 100 steps per period, peak sampling: < 2 % */
-    double c = 2.0e5; /* ideal added damping c/(2 m w) = 0.0497 */
+    double c = 2.0e5;              /* ideal added damping c/(2 m w) = 0.0497 */
     double z_on = decay_ratio(c, &fpk);
     double z_add = c / (2 * m * w);
     /* The estimator's 10 deg lead at the mode scales the damping part by
@@ -257,8 +258,8 @@ static void hmd_rhs(const struct hmd_plant *p, const double z[4], double f, doub
 
 /* integral of x^2 over the free decay from x = x0 (RK4 at dt, F from the law held over a
  * step as on the bus); with_ctl 0: F = 0. Also the largest |stroke|. */
-static double hmd_decay_x2(const struct hmd_plant *p, const struct owt_ctl_params *cp,
-                           int with_ctl, double x0, double t_end_s, double *stroke_max)
+static double hmd_decay_x2(const struct hmd_plant *p, const struct owt_ctl_params *cp, int with_ctl,
+                           double x0, double t_end_s, double *stroke_max)
 {
     struct owt_ctl c;
     CHECK_OK(owt_ctl_init(&c, cp, 0));
@@ -410,7 +411,7 @@ static void test_stroke_aware_gain(void)
     struct owt_ctl_in in = {{0, 0}, {1.0, -1.4}, {0, 0}, 0, 0, 0};
     struct owt_ctl_out out;
     owt_ctl_step(&c, &in, &out);
-    CHECK_NEAR(out.gain_scale[0], 1.0, 0);           /* below the start */
+    CHECK_NEAR(out.gain_scale[0], 1.0, 0);                   /* below the start */
     CHECK_NEAR(out.gain_scale[1], (1.6 - 1.4) / 0.4, 1e-12); /* linear: 0.5 */
     /* the envelope holds the peak and decays as e^{-t/tau}: after n more steps at stroke 0,
      * env = 1.4 e^{-n dt / tau} */

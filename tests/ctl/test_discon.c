@@ -58,7 +58,8 @@ static void test_load_errors(void)
     CHECK(strstr(d.msg, "cannot load") != NULL);
     /* a shared object without DISCON: the C library */
     memset(&d, 0, sizeof d);
-    CHECK(owt_discon_open("libc.so.6", "x.in", NULL, &p, &h, &d) == OWT_E_CONFIG); /* bare name: ./ */
+    CHECK(owt_discon_open("libc.so.6", "x.in", NULL, &p, &h, &d) ==
+          OWT_E_CONFIG); /* bare name: ./ */
     p.dt_s = 0;
     CHECK(owt_discon_open(DISCON_TEST_LIB, "x.in", NULL, &p, &h, &d) == OWT_E_RANGE);
 }
@@ -81,10 +82,10 @@ static void test_normal(void)
     struct owt_discon_out out;
     plant_in(&in, 0, 0.7394 * 1.1, 0.2);
     CHECK_OK(owt_discon_step(h, &in, &out));
-    CHECK_NEAR(owt_discon_record(h, 1), 0, 0);          /* first call: status 0 */
+    CHECK_NEAR(owt_discon_record(h, 1), 0, 0); /* first call: status 0 */
     CHECK_NEAR(owt_discon_record(h, 3), 0.05, 1e-8);
     CHECK_NEAR(owt_discon_record(h, 50), (double)strlen(inf), 0);
-    CHECK_NEAR(owt_discon_record(h, 51), 4, 0);         /* "run1", no NUL */
+    CHECK_NEAR(owt_discon_record(h, 51), 4, 0); /* "run1", no NUL */
     CHECK_NEAR(owt_discon_record(h, 49), OWT_DISCON_MSG_LEN, 0);
     CHECK_NEAR(owt_discon_record(h, 28), 0, 0);
     CHECK_NEAR(owt_discon_record(h, 27), 15, 0);

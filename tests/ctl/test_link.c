@@ -68,7 +68,8 @@ static double run(int mode, int n, int tail, int *bad)
         if (k > 0 && fabs(owt_emu_command(r.e)->damper_force_N[0] - last_cmd) > 5.0 + 1e-9)
             cmd_mismatch++; /* 10 N per bit: rounding to nearest is within 5 N */
         const struct owt_sim_out *o = owt_emu_output(r.e);
-        if (fabs(owt_ctl_link_input(l)->nacelle_accel_mps2[0] - o->nacelle_accel_fa_mps2) > 0.0005 + 1e-12)
+        if (fabs(owt_ctl_link_input(l)->nacelle_accel_mps2[0] - o->nacelle_accel_fa_mps2) >
+            0.0005 + 1e-12)
             val_mismatch++; /* 0.001 m/s^2 per bit */
         struct owt_ctl_out out;
         owt_ctl_step(&c, owt_ctl_link_input(l), &out);
@@ -91,7 +92,7 @@ static double run(int mode, int n, int tail, int *bad)
     CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_crc, 0);
     CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync, (uint64_t)n);
     CHECK_EQ_U64(owt_emu_counters(r.e)->rx_bad_counter, 0);
-    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync_dup, 1); /* the start-up retry: answer re-sent */
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync_dup, 1);   /* the start-up retry: answer re-sent */
     CHECK_EQ_U64(owt_ctl_link_stats(l)->rx_duplicates, 1); /* its NacAcc frame, recognised */
     CHECK_EQ_U64(owt_emu_counters(r.e)->steps, (uint64_t)n);
     CHECK_EQ_U64(owt_ctl_link_stats(l)->rx_bad_crc, 0);
@@ -111,7 +112,8 @@ int main(void)
      * exp(-(0.034 - 0.01) * pi * 25) ~ 0.15 of the undamped one. */
     double off = run(OWT_CTL_DAMPER_OFF, 3000, 1000, &bad);
     double on = run(OWT_CTL_DAMPER_ACTIVE, 3000, 1000, &bad);
-    printf("ring-down rms 20..30 s: damper off %.6g m, active %.6g m (ratio %.3f)\n", off, on, on / off);
+    printf("ring-down rms 20..30 s: damper off %.6g m, active %.6g m (ratio %.3f)\n", off, on,
+           on / off);
     CHECK_EQ_I64(bad, 0);
     CHECK(off > 0.01);
     /* ideal ratio 0.15; allow the window/phase spread up to 0.25 */

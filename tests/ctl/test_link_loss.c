@@ -15,9 +15,9 @@
 #define RETRIES 8
 
 struct dropper {
-    uint64_t every, phase;    /* drop frame i when i % every == phase (every 0: none) */
+    uint64_t every, phase; /* drop frame i when i % every == phase (every 0: none) */
     uint64_t every2, phase2;
-    uint64_t from, until;     /* only frames with from <= i < until */
+    uint64_t from, until; /* only frames with from <= i < until */
     uint64_t dropped;
 };
 
@@ -132,8 +132,8 @@ static void test_loss_is_invisible(void)
     /* emulator queue: every 29th frame from the 20th on, and a burst-like second pattern
      * (every 97th, shifted), so commands, heartbeats and SYNCs are all hit; controller
      * queue: every 13th answer frame. */
-    struct dropper de = {.every = 29, .phase = 19, .every2 = 97, .phase2 = 50, .from = 20,
-                         .until = UINT64_MAX};
+    struct dropper de = {
+        .every = 29, .phase = 19, .every2 = 97, .phase2 = 50, .from = 20, .until = UINT64_MAX};
     struct dropper dc = {.every = 13, .phase = 5, .from = 0, .until = UINT64_MAX};
     run(&de, &dc, &lossy, &rl);
     const struct owt_emu_counters *kl = owt_emu_counters(rl.e);

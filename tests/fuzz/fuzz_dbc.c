@@ -60,7 +60,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 (void)owt_dbc_choice(s, raw);
                 (void)owt_dbc_decode(m, s, p, len, &phys);
                 (void)owt_dbc_signal_active(m, s, p, len);
-                if (owt_dbc_put_raw(s, p, len, raw) || owt_dbc_get_raw(s, p, len, &back) || back != raw)
+                if (owt_dbc_put_raw(s, p, len, raw) || owt_dbc_get_raw(s, p, len, &back) ||
+                    back != raw)
                     abort();
                 phys = owt_dbc_raw_to_phys(s, raw);
                 int sat;

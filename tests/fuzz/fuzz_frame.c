@@ -45,7 +45,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         char small[FRAME_TEXT_MAX];
         size_t sz = data[sizeof f - 1] % (sizeof small + 1);
         int n = frame_format(small, sz, &f);
-        if (n != full || (sz > (size_t)full && strcmp(small, text)) || (sz && sz <= (size_t)full && small[0]))
+        if (n != full || (sz > (size_t)full && strcmp(small, text)) ||
+            (sz && sz <= (size_t)full && small[0]))
             abort();
     }
     return 0;

@@ -63,7 +63,8 @@ int main(void)
              "1                   ! TD_Mode         - Tower damper mode\n"
              "0.005               ! FA_KI\t\t\t\t- Integral gain\n"
              "\"%s/../perf/Cp_Ct_Cq.txt\"    ! PerfFileName      - table\n"
-             "1 2 3               ! PC_GS_angles - list\n", sub);
+             "1 2 3               ! PC_GS_angles - list\n",
+             sub);
     const char *got = slurp(dst);
     CHECK(got != NULL);
     if (got)

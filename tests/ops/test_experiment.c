@@ -105,7 +105,7 @@ int main(void)
     CHECK_NEAR(m[0].dt_s, 0.05, 1e-12);
     CHECK_NEAR(m[0].mean_fa_m, 0.3, 1e-12); /* 13 whole periods: the sine averages out */
     CHECK_REL(m[0].rms_fa_m, 0.2 / sqrt(2.0), 1e-9);
-    CHECK_REL(m[0].peak_fa_m, 0.2, 1e-3);  /* sampled peak: cos(2 pi f dt / 2) > 0.9992 */
+    CHECK_REL(m[0].peak_fa_m, 0.2, 1e-3); /* sampled peak: cos(2 pi f dt / 2) > 0.9992 */
     CHECK_NEAR(m[0].df_Hz, f, 1e-9);
     CHECK_REL(m[0].rms_ss_m, 0.2 / sqrt(2.0), 1e-9);
     CHECK(isnan(m[0].stroke_fa_max_m)); /* no damper_stroke_fa_m column */
@@ -133,10 +133,11 @@ int main(void)
     CHECK(found);
 
     /* bad input: unknown baseline names the line */
-    static const char bad[] = "experiment:\n  emulator_config: a\n  controller_config: b\n"
-                              "  bus_config: bus.yaml\n"
-                              "  duration_s: 10\n  dt_s: 0.05\n  compare: damper\n  baseline: none\n"
-                              "  matrix:\n    - dimension: damper\n      options:\n        - {name: off}\n";
+    static const char bad[] =
+        "experiment:\n  emulator_config: a\n  controller_config: b\n"
+        "  bus_config: bus.yaml\n"
+        "  duration_s: 10\n  dt_s: 0.05\n  compare: damper\n  baseline: none\n"
+        "  matrix:\n    - dimension: damper\n      options:\n        - {name: off}\n";
     write_file(path, bad);
     CHECK(exp_load(path, &s, &d) == OWT_E_CONFIG);
     CHECK_EQ_I64(d.line, 8);

@@ -67,8 +67,10 @@ static void torque_internal(const char *const *sets, int aero)
 
 int main(void)
 {
-    static const char *const no_aero[] = {"simulation.use_aero=false", "simulation.duration_s=10", NULL};
-    static const char *const aero[] = {"simulation.use_aero=true", "simulation.duration_s=10", NULL};
+    static const char *const no_aero[] = {"simulation.use_aero=false", "simulation.duration_s=10",
+                                          NULL};
+    static const char *const aero[] = {"simulation.use_aero=true", "simulation.duration_s=10",
+                                       NULL};
     pitch_rate(no_aero);
     torque_internal(no_aero, 0);
     torque_internal(aero, 1);

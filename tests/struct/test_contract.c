@@ -30,15 +30,21 @@
 #include "owt/simulator.h"
 
 #define NQ 10 /* recorded quantities */
-#define PAPER_SEA "waves.cm_coef=1.0", "waves.cd_coef=0.6", "waves.stretching=wheeler", "turbine.rna_rigid=false"
+#define PAPER_SEA                                                                                  \
+    "waves.cm_coef=1.0", "waves.cd_coef=0.6", "waves.stretching=wheeler", "turbine.rna_rigid=false"
 #define NCASE 3
 #define NSAMP 4
 
-static const char *const qname[NQ] = {"nacelle_disp_fa_m",  "nacelle_vel_fa_mps",
-                                      "nacelle_accel_fa_mps2", "nacelle_disp_ss_m",
-                                      "tower_base_moment_fa_Nm", "tower_base_moment_ss_Nm",
-                                      "mudline_moment_fa_Nm", "soil_reaction_x_N",
-                                      "q1_edge1", "q4_flap1"};
+static const char *const qname[NQ] = {"nacelle_disp_fa_m",
+                                      "nacelle_vel_fa_mps",
+                                      "nacelle_accel_fa_mps2",
+                                      "nacelle_disp_ss_m",
+                                      "tower_base_moment_fa_Nm",
+                                      "tower_base_moment_ss_Nm",
+                                      "mudline_moment_fa_Nm",
+                                      "soil_reaction_x_N",
+                                      "q1_edge1",
+                                      "q4_flap1"};
 
 static void pick(const struct owt_sim_out *o, double *v)
 {

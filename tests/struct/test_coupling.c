@@ -69,10 +69,14 @@ static double rel_diff(int q, int n)
 }
 
 /* the paper's 25 m/s case (config/paper/paper.yaml) on top of config/default.yaml */
-static const char *const turb[] = {"simulation.use_aero=true", "simulation.hub_force.kind=none",
-                                   "wind.kind=turbulent", "wind.hub_speed_mps=25",
-                                   "simulation.schedule_wind_mps=25", "wind.duration_s=20",
-                                   "simulation.integrator_dt_s=0", NULL};
+static const char *const turb[] = {"simulation.use_aero=true",
+                                   "simulation.hub_force.kind=none",
+                                   "wind.kind=turbulent",
+                                   "wind.hub_speed_mps=25",
+                                   "simulation.schedule_wind_mps=25",
+                                   "wind.duration_s=20",
+                                   "simulation.integrator_dt_s=0",
+                                   NULL};
 
 static void test_turbulent(void)
 {
@@ -81,7 +85,8 @@ static void test_turbulent(void)
     CHECK_OK(run(turb, "simulation.aero_coupling=per_stage", "simulation.dt_s=0.01", n, 1));
     double ex = rel_diff(0, n), em = rel_diff(1, n), et = rel_diff(2, n);
     printf("25 m/s turbulent, dt 0.01 s, per step vs per stage (max |diff| / range): nacelle x "
-           "%.2e, tower-base M_fa %.2e, thrust %.2e\n", ex, em, et);
+           "%.2e, tower-base M_fa %.2e, thrust %.2e\n",
+           ex, em, et);
     /* The held loads lag the stage values by at most one step: the difference is first order
      * in dt times the load rate. Measured over 10 s: 1.0e-3 of the range (x, M_fa), thrust
      * 3.6e-3 (the flap DOFs are aero-damped most). Bound: 1 % of the range. */
@@ -105,7 +110,8 @@ static void test_small_dt(void)
     for (int i = 0; i < n1; i++)
         finite &= isfinite(sig[0][0][i]) && fabs(sig[0][0][i]) < 10.0;
     printf("tower-base M_fa per step vs per stage over 2 s: dt 0.01 s %.2e, dt 0.001 s %.2e of "
-           "the range\n", e10, e1);
+           "the range\n",
+           e10, e1);
     CHECK(finite);
     CHECK(e1 < e10);
 }
@@ -135,17 +141,24 @@ static double decay_ratio(const double *x, int n, int i0, double *period_s, doub
 
 static void test_damping(void)
 {
-    const char *const base[] = {"simulation.use_aero=true", "simulation.hub_force.kind=none",
-                                "wind.kind=steady", "wind.hub_speed_mps=15",
-                                "simulation.schedule_wind_mps=15", "simulation.fixed_base=true",
-                                "simulation.use_waves=false", "simulation.integrator_dt_s=0", NULL};
+    const char *const base[] = {"simulation.use_aero=true",
+                                "simulation.hub_force.kind=none",
+                                "wind.kind=steady",
+                                "wind.hub_speed_mps=15",
+                                "simulation.schedule_wind_mps=15",
+                                "simulation.fixed_base=true",
+                                "simulation.use_waves=false",
+                                "simulation.integrator_dt_s=0",
+                                NULL};
     const int n = 1500; /* 30 s at 0.02 s: ~5 periods of the 0.164 Hz mode */
     CHECK_OK(run(base, "simulation.aero_coupling=per_step", "simulation.dt_s=0.02", n, 0));
     CHECK_OK(run(base, "simulation.aero_coupling=per_stage", "simulation.dt_s=0.02", n, 1));
     double T0, T1;
-    double z0 = decay_ratio(sig[0][0], n, 0, &T0, 0.02), z1 = decay_ratio(sig[1][0], n, 0, &T1, 0.02);
+    double z0 = decay_ratio(sig[0][0], n, 0, &T0, 0.02),
+           z1 = decay_ratio(sig[1][0], n, 0, &T1, 0.02);
     printf("15 m/s fore-aft free vibration: damping ratio per step %.4f (period %.2f s), per "
-           "stage %.4f (%.2f s); structural 0.001\n", z0, T0, z1, T1);
+           "stage %.4f (%.2f s); structural 0.001\n",
+           z0, T0, z1, T1);
     /* aerodynamic damping of the fore-aft mode at 15 m/s is several per cent (structural:
      * 0.1 %; measured 9.55 %); holding the loads over 0.02 s (1/300 of the period) changed
      * it by 0.5 % (measured); bound 5 %, the period to 1 % */

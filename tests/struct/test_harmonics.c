@@ -24,10 +24,14 @@ static double acc[NSTEP];
 
 static int run(int shadow, double *omega)
 {
-    const char *sets[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
-                          "simulation.schedule_wind_mps=25", "simulation.use_waves=false",
+    const char *sets[] = {"simulation.use_aero=true",
+                          "wind.kind=steady",
+                          "wind.hub_speed_mps=25",
+                          "simulation.schedule_wind_mps=25",
+                          "simulation.use_waves=false",
                           "simulation.initial.start=static",
-                          shadow ? "aero.tower_shadow=true" : "aero.tower_shadow=false", NULL};
+                          shadow ? "aero.tower_shadow=true" : "aero.tower_shadow=false",
+                          NULL};
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
@@ -79,8 +83,8 @@ static double harmonic(double fh, double df, double median, const char *name)
         if (a > best)
             best = a, kbest = k;
     }
-    printf("  %s %.4f Hz: peak bin %.4f Hz, amplitude %.3g m/s^2 (%.1f x the median)\n", name,
-           fh, kbest * df, best, best / median);
+    printf("  %s %.4f Hz: peak bin %.4f Hz, amplitude %.3g m/s^2 (%.1f x the median)\n", name, fh,
+           kbest * df, best, best / median);
     CHECK(abs(kbest - kh) <= 1 || fabs(kbest * df - fh) <= df);
     CHECK(best > 10.0 * median);
     return best;

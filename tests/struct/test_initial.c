@@ -60,16 +60,17 @@ static double crossing_freq(const double *y, int n, double dt)
 }
 
 static const char *const parked[] = {
-    "simulation.use_waves=false", "simulation.rotor_speed_rpm=0", "simulation.hub_force.kind=none",
-    "simulation.dt_s=0.01", "simulation.initial.start=static", NULL};
+    "simulation.use_waves=false",      "simulation.rotor_speed_rpm=0",
+    "simulation.hub_force.kind=none",  "simulation.dt_s=0.01",
+    "simulation.initial.start=static", NULL};
 
 #define NS 12000
 static double ybuf[NS];
 
 static void free_decay(int fixed, int ss)
 {
-    const char *extra[] = {ss ? "simulation.initial.q8_tower_ss_m=0.5" : "simulation.initial.q7_tower_fa_m=0.5",
-                           NULL};
+    const char *extra[] = {
+        ss ? "simulation.initial.q8_tower_ss_m=0.5" : "simulation.initial.q7_tower_fa_m=0.5", NULL};
     struct owt_sim *s = make(parked, extra, fixed);
     CHECK(s != NULL);
     if (!s)
@@ -108,10 +109,10 @@ static double overhang_fa;
 
 static double max_vel(int start_static, double *moment, double *disp)
 {
-    const char *extra[] = {"simulation.hub_force.kind=constant", "simulation.hub_force.fa_N=1.0e6",
-                           "simulation.hub_force.ramp_s=0",
-                           start_static ? "simulation.initial.start=static" : "simulation.initial.start=rest",
-                           NULL};
+    const char *extra[] = {
+        "simulation.hub_force.kind=constant", "simulation.hub_force.fa_N=1.0e6",
+        "simulation.hub_force.ramp_s=0",
+        start_static ? "simulation.initial.start=static" : "simulation.initial.start=rest", NULL};
     const char *base[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
                           "turbine.p_delta=false", NULL}; /* M = F arm exactly */
     struct owt_sim *s = make(base, extra, 0);
@@ -139,7 +140,8 @@ static void static_start(void)
     double m1, d1, m0, d0;
     double v1 = max_vel(1, &m1, &d1), v0 = max_vel(0, &m0, &d0);
     printf("start static: max |v_fa| %.3g m/s over 10 s (from rest %.3g), nacelle %.4f m, "
-           "M_tb %.6g (F arm %.6g)\n", v1, v0, d1, m1, 1e6 * 155.0);
+           "M_tb %.6g (F arm %.6g)\n",
+           v1, v0, d1, m1, 1e6 * 155.0);
     CHECK(v1 < 1e-6);
     CHECK(v0 > 0.01);
     CHECK(d1 > -0.2); /* 1 MN downwind against the overhang's upwind tilt */
@@ -148,9 +150,13 @@ static void static_start(void)
 
 static double swing(int start_static)
 {
-    const char *base[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
-                          "simulation.schedule_wind_mps=25", "simulation.use_waves=false",
-                          start_static ? "simulation.initial.start=static" : "simulation.initial.start=rest",
+    const char *base[] = {"simulation.use_aero=true",
+                          "wind.kind=steady",
+                          "wind.hub_speed_mps=25",
+                          "simulation.schedule_wind_mps=25",
+                          "simulation.use_waves=false",
+                          start_static ? "simulation.initial.start=static"
+                                       : "simulation.initial.start=rest",
                           NULL};
     struct owt_sim *s = make(base, NULL, 1);
     CHECK(s != NULL);
@@ -172,7 +178,8 @@ static double swing(int start_static)
 static void static_start_aero(void)
 {
     double s1 = swing(1), s0 = swing(0);
-    printf("25 m/s, fixed base: fore-aft swing over 20 s %.4f m from static, %.4f m from rest\n", s1, s0);
+    printf("25 m/s, fixed base: fore-aft swing over 20 s %.4f m from static, %.4f m from rest\n",
+           s1, s0);
     CHECK(s1 < 0.05 * s0);
 }
 

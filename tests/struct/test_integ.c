@@ -71,12 +71,13 @@ int main(void)
     for (int k = 0; k < 200; k++)
         d = fmax(d, fabs(tr[0][k] - tr[1][k]));
     printf("max error vs closed form: rk4 %.3g, arkode-erk %.3g, dopri %.3g, bdf %.3g; "
-           "erk vs rk4 %.3g\n", e_rk4, e_erk, e_dp, e_bdf, d);
+           "erk vs rk4 %.3g\n",
+           e_rk4, e_erk, e_dp, e_bdf, d);
     CHECK(e_rk4 < 1e-6);
     CHECK(e_erk < 1e-6);
-    CHECK(e_dp < 1e-7);   /* rtol 1e-10 per step, ~2000 steps */
-    CHECK(e_bdf < 1e-6);  /* BDF at rtol 1e-10: global error of order 1e-8..1e-7 */
-    CHECK(d < 1e-12);     /* same classical tableau: round-off only */
+    CHECK(e_dp < 1e-7);  /* rtol 1e-10 per step, ~2000 steps */
+    CHECK(e_bdf < 1e-6); /* BDF at rtol 1e-10: global error of order 1e-8..1e-7 */
+    CHECK(d < 1e-12);    /* same classical tableau: round-off only */
     /* halving dt divides the RK4 error by ~16 (4th order) */
     double e_half = run(OWT_INTEG_RK4, 0.005, 0, tr[0], 200);
     printf("rk4 order: error ratio %.2f (16 expected)\n", e_rk4 / e_half);

@@ -94,8 +94,9 @@ static void test_iea22(void)
     double f_fix_ss = mode_f(owt_sim_model(s), "tower_ss_1", &zs);
     int kf = owt_modal_find(&R, "blade_flap_coll"), ke = owt_modal_find(&R, "blade_edge_coll");
     printf("fixed base (mudline): tower_fa_1 %.4f Hz (zeta %.4f), tower_ss_1 %.4f Hz; "
-           "flap coll %.4f, edge coll %.4f Hz\n", f_fix, zf, f_fix_ss,
-           kf >= 0 ? R.mode[kf].freq_Hz : NAN, ke >= 0 ? R.mode[ke].freq_Hz : NAN);
+           "flap coll %.4f, edge coll %.4f Hz\n",
+           f_fix, zf, f_fix_ss, kf >= 0 ? R.mode[kf].freq_Hz : NAN,
+           ke >= 0 ? R.mode[ke].freq_Hz : NAN);
     CHECK_REL(f_fix, 0.1555, 0.02);
     CHECK_REL(f_fix_ss, 0.1564, 0.02);
     CHECK_REL(f_fix, 0.1565, 0.02);    /* FE, rigid RNA, gravity */
@@ -131,7 +132,8 @@ static void test_iea22(void)
         return;
     double f_spi8 = mode_f(owt_sim_model(s), "tower_fa_1", &z8);
     printf("SPI (silty clay): tower_fa_1 %.4f Hz zeta %.4f (xi 0), %.4f Hz zeta %.4f (xi 0.08); "
-           "omega1 %.4f rad/s\n", f_spi, z0, f_spi8, z8, owt_sim_omega1_radps(s));
+           "omega1 %.4f rad/s\n",
+           f_spi, z0, f_spi8, z8, owt_sim_omega1_radps(s));
     CHECK(f_spi < f_fix);
     CHECK(f_spi > 0.10);
     CHECK(z8 > z0 + 0.005);
@@ -159,7 +161,7 @@ static void test_stiff_soil(void)
     owt_soil_params_default(&sp);
     sp.n_layers = 1;
     sp.layers[0] = (struct owt_soil_layer){OWT_SOIL_SOFT_CLAY, 0, 45, 9600, 70000, 0.007, 0.5,
-                                           500.0 * 1e4, 0, 0, 0};
+                                           500.0 * 1e4,        0, 0,  0};
     CHECK_OK(owt_soil_init(&sp, &soil, &d));
     struct owt_model_loads L = {&soil, 1.0, NULL, 0, NULL};
     CHECK_OK(owt_model_set_loads(m, &L));
@@ -208,8 +210,9 @@ static void test_aero_damping(void)
 {
     const char *op[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
                         "simulation.schedule_wind_mps=25", NULL};
-    const char *pk[] = {"simulation.use_aero=true", "wind.kind=steady", "wind.hub_speed_mps=25",
-                        "simulation.rotor_speed_rpm=0", "simulation.pitch_deg=90", NULL};
+    const char *pk[] = {"simulation.use_aero=true", "wind.kind=steady",
+                        "wind.hub_speed_mps=25",    "simulation.rotor_speed_rpm=0",
+                        "simulation.pitch_deg=90",  NULL};
     double zo = NAN, zp = NAN, fo, fp;
     struct owt_sim *s = make_sim(op, 0, 0.008);
     CHECK(s != NULL);
@@ -225,8 +228,9 @@ static void test_aero_damping(void)
         return;
     fp = mode_f(owt_sim_model(s), "tower_fa_1", &zp);
     owt_sim_free(&s);
-    printf("tower_fa_1 at 25 m/s, SPI 0.8 %%: operating %.4f Hz zeta %.4f, parked %.4f Hz zeta %.4f\n",
-           fo, zo, fp, zp);
+    printf(
+        "tower_fa_1 at 25 m/s, SPI 0.8 %%: operating %.4f Hz zeta %.4f, parked %.4f Hz zeta %.4f\n",
+        fo, zo, fp, zp);
     CHECK(zo > 0.05 && zo < 0.20);
     CHECK(zp > 0.0 && zp < 0.01);
     CHECK(fo > 0.12 && fo < 0.16 && fp > 0.12 && fp < 0.16);
@@ -240,7 +244,8 @@ static void test_omega1_damper(void)
 {
     const char *plain[] = {"simulation.rotor_speed_rpm=0", NULL};
     const char *tmd[] = {"simulation.rotor_speed_rpm=0", "turbine.damper.enabled=true",
-                         "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178", NULL};
+                         "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178",
+                         NULL};
     struct owt_sim *s = make_sim(plain, 0, 0.008);
     CHECK(s != NULL);
     if (!s)
@@ -301,7 +306,8 @@ static void test_mbc(void)
         if (ib < 0 || iw < 0 || ic < 0)
             continue;
         double fb = b.mode[ib].freq_Hz, fw = b.mode[iw].freq_Hz, fc = a.mode[ic].freq_Hz;
-        printf("%s at %.4f Hz rotor: bw %.4f, fw %.4f Hz (frozen cyclic %.4f)\n", fam[f], fr, fb, fw, fc);
+        printf("%s at %.4f Hz rotor: bw %.4f, fw %.4f Hz (frozen cyclic %.4f)\n", fam[f], fr, fb,
+               fw, fc);
         CHECK_REL(fw - fb, 2.0 * fr, 0.02);
         CHECK_REL(0.5 * (fw + fb), fc, 0.01);
     }
@@ -315,15 +321,16 @@ static void test_mbc(void)
     CHECK_OK(owt_modal_analyze(owt_sim_model(s), 0.0, NULL, &a));
     CHECK_OK(owt_modal_analyze_mbc(owt_sim_model(s), 12, &b));
     owt_sim_free(&s);
-    const char *nm[5] = {"blade_flap_bw", "blade_flap_coll", "blade_flap_fw", "blade_edge_bw", "blade_edge_fw"};
+    const char *nm[5] = {"blade_flap_bw", "blade_flap_coll", "blade_flap_fw", "blade_edge_bw",
+                         "blade_edge_fw"};
     const double of_zeta[5] = {0.264, 0.251, 0.230, 0.017, 0.016};
     for (int k = 0; k < 5; k++) {
         int i = owt_modal_find(&b, nm[k]);
         CHECK(i >= 0);
         if (i < 0)
             continue;
-        printf("3 m/s %-16s %.4f Hz zeta %.4f (OpenFAST rotor-only %.3f)\n", nm[k], b.mode[i].freq_Hz,
-               b.mode[i].damping_ratio, of_zeta[k]);
+        printf("3 m/s %-16s %.4f Hz zeta %.4f (OpenFAST rotor-only %.3f)\n", nm[k],
+               b.mode[i].freq_Hz, b.mode[i].damping_ratio, of_zeta[k]);
         /* within a third of the reference (a different structural model: one assumed shape
          * per blade direction, a flexible tower; OpenFAST with unsteady aerodynamics) */
         CHECK_REL(b.mode[i].damping_ratio, of_zeta[k], 0.33);

@@ -105,10 +105,10 @@ static void test_energy(int free_pile)
     }
     const size_t nx = owt_model_n_state(m), n = owt_model_n_dof(m);
     double x[OWT_MODEL_MAX_X] = {0};
-    x[6] = 0.5;        /* q7 (active index 6 = full 6) */
-    x[3] = 1.0;        /* flap blade 1 */
-    x[0] = 0.3;        /* edge blade 1 */
-    x[n + 7] = 0.05;   /* q8 rate */
+    x[6] = 0.5;      /* q7 (active index 6 = full 6) */
+    x[3] = 1.0;      /* flap blade 1 */
+    x[0] = 0.3;      /* edge blade 1 */
+    x[n + 7] = 0.05; /* q8 rate */
     if (free_pile)
         x[n + 10] = 1e-4; /* q11 rate */
     struct owt_integ_opts o;
@@ -131,8 +131,8 @@ static void test_energy(int free_pile)
     struct owt_integ_stats st;
     owt_integ_stats(in, &st);
     printf("energy (%s) %.6g J, max drift %.3g (rel %.3g) over 100 s, %ld steps\n",
-           free_pile ? "12 DOF free pile, g = 0" : "fixed base, gravity", e0, emax,
-           emax / fabs(e0), st.steps);
+           free_pile ? "12 DOF free pile, g = 0" : "fixed base, gravity", e0, emax, emax / fabs(e0),
+           st.steps);
     CHECK(e0 > 0);
     CHECK(emax <= 1e-6 * fabs(e0));
     owt_integ_free(&in);
@@ -219,8 +219,8 @@ static void test_cantilever(void)
             double fe = L * L * sqrt(EI / (mpl * pow(len, 4))) / (2 * M_PI);
             double fr = rayleigh_Hz(p.tower_shape_coef, len, mpl, EI, mus[c] * mpl * len);
             printf("cantilever mu %.1f, %s shape: model %.5f Hz, Rayleigh %.5f Hz, "
-                   "Euler-Bernoulli %.5f Hz (%+.3f %%)\n", mus[c], shape ? "paper eq (4)" : "tip-load",
-                   f, fr, fe, 100 * (f - fe) / fe);
+                   "Euler-Bernoulli %.5f Hz (%+.3f %%)\n",
+                   mus[c], shape ? "paper eq (4)" : "tip-load", f, fr, fe, 100 * (f - fe) / fe);
             CHECK_REL(f, fr, 1e-9);
             CHECK(f >= fe * (1 - 1e-9)); /* Rayleigh upper bound */
             if (shape == 0)

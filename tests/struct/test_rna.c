@@ -46,8 +46,8 @@ static void test_cantilever_moment(void)
     p.seg[0] = (struct owt_model_seg){-20, 0, mpl, mpl, EI, EI, EI, EI, 0, 0};
     p.seg[1] = (struct owt_model_seg){0, len, mpl, mpl, EI, EI, EI, EI, 0, 0};
     p.n_point = 1;
-    p.point[0] = (struct owt_model_point){.mass_kg = mt, .z_m = len, .x_m = dx,
-                                          .inertia_yy_kgm2 = 2e7};
+    p.point[0] =
+        (struct owt_model_point){.mass_kg = mt, .z_m = len, .x_m = dx, .inertia_yy_kgm2 = 2e7};
     p.gauss_per_seg = 8;
     struct owt_model *m = NULL;
     struct owt_diag d;
@@ -62,8 +62,9 @@ static void test_cantilever_moment(void)
     const double M = mt * g * dx;
     const double slope = x[0] * 2.0 / len; /* phi1' = 2 h / L at the top */
     printf("cantilever: M_base %.9g (m g d %.9g), top slope %.9g (M L/EI %.9g), top %.9g m "
-           "(M L^2/2EI %.9g)\n", y.tower_base_moment_fa_Nm, M, slope, M * len / EI,
-           y.nacelle_disp_fa_m, M * len * len / (2 * EI));
+           "(M L^2/2EI %.9g)\n",
+           y.tower_base_moment_fa_Nm, M, slope, M * len / EI, y.nacelle_disp_fa_m,
+           M * len * len / (2 * EI));
     CHECK_REL(y.tower_base_moment_fa_Nm, M, 1e-9);
     CHECK_REL(slope, M * len / EI, 1e-9);
     CHECK_REL(x[0], M * len * len / (2 * EI), 1e-9);
@@ -72,8 +73,8 @@ static void test_cantilever_moment(void)
 
 static void test_iea_overhang(void)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
-                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
+    const char *sets[] = {"simulation.use_waves=false",      "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none",  "turbine.p_delta=false",
                           "simulation.initial.start=static", NULL};
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
@@ -92,8 +93,9 @@ static void test_iea_overhang(void)
     CHECK_OK(owt_sim_output(s, &y));
     const double g = p->g_mps2;
     printf("IEA 22-MW overhang: M_fa tower base %.6g N m (g sum m x %.6g), M_ss %.6g (%.6g); "
-           "nacelle fa %.4f m\n", y.tower_base_moment_fa_Nm, g * mx, y.tower_base_moment_ss_Nm,
-           g * my, y.nacelle_disp_fa_m);
+           "nacelle fa %.4f m\n",
+           y.tower_base_moment_fa_Nm, g * mx, y.tower_base_moment_ss_Nm, g * my,
+           y.nacelle_disp_fa_m);
     CHECK_REL(y.tower_base_moment_fa_Nm, g * mx, 1e-6);
     CHECK_REL(y.tower_base_moment_ss_Nm, g * my, 1e-6);
     CHECK_REL(y.mudline_moment_fa_Nm, g * mx, 1e-6);
@@ -109,11 +111,16 @@ static void test_iea_overhang(void)
 
 static void test_gen_torque(void)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
-                          "simulation.rotor_speed_dof=true", "simulation.rotor_speed_rpm=7.061",
-                          "turbine.gravity_mps2=0", "turbine.tower_damping_ss_ratio=0.3",
-                          "turbine.blade_edge_damping_ratio=0.3", "turbine.shaft_tilt_deg=0",
-                          "turbine.precone_deg=0", NULL}; /* the roll is the spin axis untilted */
+    const char *sets[] = {"simulation.use_waves=false",
+                          "simulation.hub_force.kind=none",
+                          "simulation.rotor_speed_dof=true",
+                          "simulation.rotor_speed_rpm=7.061",
+                          "turbine.gravity_mps2=0",
+                          "turbine.tower_damping_ss_ratio=0.3",
+                          "turbine.blade_edge_damping_ratio=0.3",
+                          "turbine.shaft_tilt_deg=0",
+                          "turbine.precone_deg=0",
+                          NULL}; /* the roll is the spin axis untilted */
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
@@ -146,8 +153,8 @@ static void test_gen_torque(void)
     const double a8 = ph + (p->z_hub_m - p->z_tower_top_m) * s8;
     const double uss = -T * s8 * a8 / K[7 * NF + 7];
     printf("generator torque %.3g N m: M_ss tower base %.6g before, %.6g after 24 s (-T %.6g); "
-           "nacelle ss %.5f m (closed form %.5f), rotor %.4f rad/s\n", T, before,
-           y.tower_base_moment_ss_Nm, -T, y.nacelle_disp_ss_m, uss, y.rotor_speed_radps);
+           "nacelle ss %.5f m (closed form %.5f), rotor %.4f rad/s\n",
+           T, before, y.tower_base_moment_ss_Nm, -T, y.nacelle_disp_ss_m, uss, y.rotor_speed_radps);
     CHECK(fabs(before) < 1e-3 * T);
     CHECK_REL(y.tower_base_moment_ss_Nm, -T, 0.01);
     CHECK_REL(y.mudline_moment_ss_Nm, -T, 0.01);
@@ -162,9 +169,13 @@ static void test_gen_torque(void)
  *    about x, and the moment flips with the rate; without the rate it is zero. */
 static void test_gyro(void)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.hub_force.kind=none",
-                          "simulation.rotor_speed_rpm=7.061", "turbine.gravity_mps2=0",
-                          "turbine.shaft_tilt_deg=0", "turbine.precone_deg=0", NULL}; /* I_x Omega theta' is the untilted form */
+    const char *sets[] = {"simulation.use_waves=false",
+                          "simulation.hub_force.kind=none",
+                          "simulation.rotor_speed_rpm=7.061",
+                          "turbine.gravity_mps2=0",
+                          "turbine.shaft_tilt_deg=0",
+                          "turbine.precone_deg=0",
+                          NULL}; /* I_x Omega theta' is the untilted form */
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
@@ -191,14 +202,15 @@ static void test_gyro(void)
         for (int g = 0; g < 3; g++) { /* 3-point Gauss: exact for the cubic m r^2 */
             const double xg[3] = {-sqrt(0.6), 0, sqrt(0.6)}, wg[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
             const double sv = 0.5 * (a + b) + 0.5 * (b - a) * xg[g], r = p->hub_radius_m + sv;
-            const double mv = p->blade_m_kgpm[i] + (sv - a) / (b - a) * (p->blade_m_kgpm[i + 1] - p->blade_m_kgpm[i]);
+            const double mv = p->blade_m_kgpm[i] +
+                              (sv - a) / (b - a) * (p->blade_m_kgpm[i + 1] - p->blade_m_kgpm[i]);
             ix += 3.0 * 0.5 * (b - a) * wg[g] * mv * r * r;
         }
     }
     const double w = p->rotor_speed_radps, want = ix * w * th;
     printf("gyroscopic: I_x %.6g kg m^2, Omega %.4f rad/s, theta' %.3g rad/s: M_z %.6g N m "
-           "(I_x Omega theta' %.6g), M_x %.3g, at rest %.3g\n", ix, w, th, M1[2], want, M1[0],
-           M0[2]);
+           "(I_x Omega theta' %.6g), M_x %.3g, at rest %.3g\n",
+           ix, w, th, M1[2], want, M1[0], M0[2]);
     CHECK_REL(M1[2], want, 1e-9);
     CHECK_REL(M2[2], -want, 1e-9);
     CHECK(fabs(M1[0]) < 1e-9 * want);
@@ -218,9 +230,9 @@ static int rhs_cb(double t, const double *x, double *xd, void *u)
 
 static void test_tilt_cone(void)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
-                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
-                          "turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
+    const char *sets[] = {"simulation.use_waves=false",      "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none",  "turbine.p_delta=false",
+                          "turbine.shaft_tilt_deg=6",        "turbine.precone_deg=4",
                           "simulation.initial.start=static", NULL};
     struct owt_sim_opts o;
     owt_sim_opts_default(&o);
@@ -244,8 +256,8 @@ static void test_tilt_cone(void)
     struct owt_sim_out y;
     CHECK_OK(owt_sim_output(s, &y));
     printf("tilt 6, cone 4: M_fa tower base %.6g N m (closed form %.6g), blade CM %.3f m "
-           "upwind of the apex\n", y.tower_base_moment_fa_Nm, want,
-           sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr / mb);
+           "upwind of the apex\n",
+           y.tower_base_moment_fa_Nm, want, sin(p->precone_rad) * cos(p->shaft_tilt_rad) * mr / mb);
     CHECK_REL(y.tower_base_moment_fa_Nm, want, 1e-6);
     owt_sim_free(&s);
 
@@ -278,11 +290,12 @@ static void test_tilt_cone(void)
     owt_sim_free(&s);
 
     /* energy: fixed base, parked, no damping, gravity and P-delta on */
-    const char *sets3[] = {"turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
-                           "simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
-                           "simulation.hub_force.kind=none", "turbine.tower_damping_fa_ratio=0",
-                           "turbine.tower_damping_ss_ratio=0", "turbine.blade_flap_damping_ratio=0",
-                           "turbine.blade_edge_damping_ratio=0", NULL};
+    const char *sets3[] = {
+        "turbine.shaft_tilt_deg=6",           "turbine.precone_deg=4",
+        "simulation.use_waves=false",         "simulation.rotor_speed_rpm=0",
+        "simulation.hub_force.kind=none",     "turbine.tower_damping_fa_ratio=0",
+        "turbine.tower_damping_ss_ratio=0",   "turbine.blade_flap_damping_ratio=0",
+        "turbine.blade_edge_damping_ratio=0", NULL};
     owt_sim_opts_default(&o);
     o.fixed_base = 1;
     s = sim_fixture(sets3, &o);

@@ -30,12 +30,18 @@ static struct owt_sim *make_sim(const char *const *sets, const char *integrator,
  * 70 %-damped response is far smaller). Both the fixed-base and the SPI models. */
 static void test_static_moment(int fixed)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
-                          "simulation.hub_force.fa_N=1.0e6", "simulation.hub_force.ss_N=4.0e5",
-                          "simulation.hub_force.ramp_s=20", "turbine.p_delta=false",
-                          "turbine.tower_damping_fa_ratio=0.7", "turbine.tower_damping_ss_ratio=0.7",
-                          "turbine.blade_flap_damping_ratio=0.7", "turbine.blade_edge_damping_ratio=0.7",
-                          "soil.damping_ratio=0.08", NULL};
+    const char *sets[] = {"simulation.use_waves=false",
+                          "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.fa_N=1.0e6",
+                          "simulation.hub_force.ss_N=4.0e5",
+                          "simulation.hub_force.ramp_s=20",
+                          "turbine.p_delta=false",
+                          "turbine.tower_damping_fa_ratio=0.7",
+                          "turbine.tower_damping_ss_ratio=0.7",
+                          "turbine.blade_flap_damping_ratio=0.7",
+                          "turbine.blade_edge_damping_ratio=0.7",
+                          "soil.damping_ratio=0.08",
+                          NULL};
     struct owt_sim *s = make_sim(sets, "arkode-erk", fixed);
     CHECK(s != NULL);
     if (!s)
@@ -84,9 +90,12 @@ static double traj[4][NSTEP];
 
 static int run(const char *integ, double *out, const char *rtol)
 {
-    const char *sets[] = {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
-                          "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.14",
-                          rtol, NULL};
+    const char *sets[] = {"simulation.hub_force.kind=sine",
+                          "simulation.hub_force.fa_N=8e5",
+                          "simulation.hub_force.amplitude_N=3e5",
+                          "simulation.hub_force.freq_Hz=0.14",
+                          rtol,
+                          NULL};
     struct owt_sim *s = make_sim(sets, integ, -1);
     if (!s)
         return -1;
@@ -116,7 +125,8 @@ static void test_integrators(void)
     for (int k = 0; k < NSTEP; k++)
         erk_rk4 = fmax(erk_rk4, fabs(traj[1][k] - traj[2][k]));
     printf("peak nacelle fa %.4f m; max |diff| vs dopri: arkode-erk %.3g, rk4 %.3g, cvode-bdf %.3g;"
-           " arkode-erk vs rk4 %.3g\n", peak, e[1], e[2], e[3], erk_rk4);
+           " arkode-erk vs rk4 %.3g\n",
+           peak, e[1], e[2], e[3], erk_rk4);
     CHECK(peak > 0.5);
     CHECK(e[1] <= 2e-5 * peak);
     CHECK(e[2] <= 2e-5 * peak);
@@ -164,14 +174,22 @@ static void test_determinism(void)
  * beyond them. Parked, no wind, no waves, fixed base, heavy damping. */
 static void test_damper(void)
 {
-    const char *sets[] = {"simulation.use_waves=false", "simulation.rotor_speed_rpm=0",
-                          "simulation.hub_force.kind=none", "turbine.p_delta=false",
-                          "turbine.tower_damping_fa_ratio=0.7", "turbine.tower_damping_ss_ratio=0.7",
-                          "turbine.blade_flap_damping_ratio=0.7", "turbine.blade_edge_damping_ratio=0.7",
-                          "turbine.damper.enabled=true", "turbine.damper.mass_kg=20000",
-                          "turbine.damper.stiffness_Npm=20000", "turbine.damper.damping_Nspm=40000",
-                          "turbine.damper.stroke_m=2.0", "turbine.damper.stop_stiffness_Npm=1e6",
-                          "turbine.gravity_mps2=0", NULL};
+    const char *sets[] = {"simulation.use_waves=false",
+                          "simulation.rotor_speed_rpm=0",
+                          "simulation.hub_force.kind=none",
+                          "turbine.p_delta=false",
+                          "turbine.tower_damping_fa_ratio=0.7",
+                          "turbine.tower_damping_ss_ratio=0.7",
+                          "turbine.blade_flap_damping_ratio=0.7",
+                          "turbine.blade_edge_damping_ratio=0.7",
+                          "turbine.damper.enabled=true",
+                          "turbine.damper.mass_kg=20000",
+                          "turbine.damper.stiffness_Npm=20000",
+                          "turbine.damper.damping_Nspm=40000",
+                          "turbine.damper.stroke_m=2.0",
+                          "turbine.damper.stop_stiffness_Npm=1e6",
+                          "turbine.gravity_mps2=0",
+                          NULL};
     const double F[2] = {10000.0, 100000.0};
     for (int c = 0; c < 2; c++) {
         struct owt_sim *s = make_sim(sets, "arkode-erk", 1);
@@ -191,8 +209,9 @@ static void test_damper(void)
         /* inside the stops: s = F/k; beyond: k s + k_stop (s - 2) = F */
         double want = F[c] / 2e4 <= 2.0 ? F[c] / 2e4 : (F[c] + 1e6 * 2.0) / (2e4 + 1e6);
         printf("damper F %.0f N: stroke %.5f / %.5f m (expected %.5f), tower-base M_fa %.3g Nm, "
-               "nacelle %.2e m\n", F[c], o.damper_stroke_m[0], o.damper_stroke_m[1], want,
-               o.tower_base_moment_fa_Nm, o.nacelle_disp_fa_m);
+               "nacelle %.2e m\n",
+               F[c], o.damper_stroke_m[0], o.damper_stroke_m[1], want, o.tower_base_moment_fa_Nm,
+               o.nacelle_disp_fa_m);
         CHECK_REL(o.damper_stroke_m[0], want, 1e-4);
         CHECK_REL(o.damper_stroke_m[1], -want, 1e-4);
         /* internal force: moment at rest ~0 (vs F x 150 m = 1.5e6..1.5e7 N m) */

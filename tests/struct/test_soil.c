@@ -322,8 +322,8 @@ static void test_layers(void)
     CHECK_REL(Q[OWT_SOIL_Q9], -i0, 2e-6);
     CHECK_REL(Q[OWT_SOIL_Q11], -i1, 2e-6);
     /* restoring: Q . q < 0 for any nonzero displacement */
-    double qs[][4] = {{0.01, 0, 0, 0}, {0, 0, 1e-3, 0}, {0.02, -0.01, -5e-4, 3e-4},
-                      {-0.5, 0.3, 0.01, 0.02}};
+    double qs[][4] = {
+        {0.01, 0, 0, 0}, {0, 0, 1e-3, 0}, {0.02, -0.01, -5e-4, 3e-4}, {-0.5, 0.3, 0.01, 0.02}};
     for (size_t k = 0; k < 4; k++) {
         owt_soil_genforce(&soil_, qs[k], NULL, 1.0, Q);
         CHECK(Q[0] * qs[k][0] + Q[1] * qs[k][1] + Q[2] * qs[k][2] + Q[3] * qs[k][3] < 0);
@@ -392,7 +392,8 @@ static void test_config(void)
     struct owt_cfg *c = NULL;
     struct owt_diag d;
     struct owt_soil_params p;
-    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/soil_silty_clay.yaml"), &c, &d));
+    CHECK_OK(
+        owt_cfg_load(check_source_path(path, sizeof path, "config/soil_silty_clay.yaml"), &c, &d));
     if (c) {
         CHECK_OK(owt_soil_params_from_cfg(owt_cfg_root(c), D, L, &p, &d));
         CHECK_EQ_U64(p.n_layers, 1);
@@ -403,7 +404,8 @@ static void test_config(void)
         CHECK_OK(owt_soil_init(&p, &soil_, &d));
         owt_cfg_free(&c);
     }
-    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/soil_silty_clay_weak.yaml"), &c, &d));
+    CHECK_OK(owt_cfg_load(check_source_path(path, sizeof path, "config/soil_silty_clay_weak.yaml"),
+                          &c, &d));
     if (c) {
         CHECK_OK(owt_soil_params_from_cfg(owt_cfg_root(c), D, L, &p, &d));
         CHECK_REL(p.layers[0].gamma_eff_Npm3, 9300, 0);
@@ -431,8 +433,9 @@ static void test_config(void)
         owt_cfg_free(&c);
     }
     /* a gap between layers: the profile must reach the tip */
-    static const char gap[] = "layers:\n  - kind: soft_clay\n    top_m: 0\n    bottom_m: 30\n"
-                              "    gamma_eff_Npm3: 9600\n    cu_Pa: 70000\n    eps50_ratio: 0.007\n";
+    static const char gap[] =
+        "layers:\n  - kind: soft_clay\n    top_m: 0\n    bottom_m: 30\n"
+        "    gamma_eff_Npm3: 9600\n    cu_Pa: 70000\n    eps50_ratio: 0.007\n";
     CHECK_OK(owt_cfg_parse(gap, sizeof gap - 1, "gap.yaml", &c, &d));
     if (c) {
         CHECK(owt_soil_params_from_cfg(owt_cfg_root(c), D, L, &p, &d) == OWT_E_CONFIG);

@@ -130,8 +130,8 @@ static void test_morison_integral(void)
         CHECK_OK(owt_wave_integrate(w, t, DIAM, shape_q9_q11, NULL, 2, out));
         double amp = H / 2 * om * om / sh;
         double q9 = ci * amp * sin(th) * sh / k;
-        double q11 = ci * amp * sin(th) *
-                     (DEPTH * sh / k - (cosh(k * DEPTH) - 1) / (k * k) + 45 * sh / k);
+        double q11 =
+            ci * amp * sin(th) * (DEPTH * sh / k - (cosh(k * DEPTH) - 1) / (k * k) + 45 * sh / k);
         /* drag term from cos(th) ~ 6e-17 is ~1e-30 relative; Gauss 24 points on an entire
          * function of exponent kd = 1.2: exact to rounding */
         CHECK_REL(out[0], q9, 1e-12);
@@ -154,7 +154,8 @@ static void test_morison_integral(void)
                     F1 += eta * cosh(k * DEPTH) / sh;
                 }
             } else {
-                F2 = (DEPTH + eta) / DEPTH * (DEPTH / 2 + sinh(2 * k * DEPTH) / (4 * k)) / (sh * sh);
+                F2 =
+                    (DEPTH + eta) / DEPTH * (DEPTH / 2 + sinh(2 * k * DEPTH) / (4 * k)) / (sh * sh);
                 F1 = (DEPTH + eta) / DEPTH * sh / k / sh;
             }
             double uc = a * om * cos(th);
@@ -237,8 +238,8 @@ static void test_jonswap(void)
         m0pm += owt_wave_jonswap_m2pHz(f, hs, tp, 1.0) * df;
         m0 += owt_wave_jonswap_m2pHz(f, hs, tp, gm) * df;
     }
-    CHECK_REL(m0pm, hs * hs / 16, 1e-4);  /* midpoint rule to 5 Hz: tail ~ (fp/5)^4/4 = 3e-8 */
-    CHECK_REL(m0, hs * hs / 16, 0.02);    /* A_gamma is a fit: ~1 % (DNV-RP-C205 3.5.5.2) */
+    CHECK_REL(m0pm, hs * hs / 16, 1e-4); /* midpoint rule to 5 Hz: tail ~ (fp/5)^4/4 = 3e-8 */
+    CHECK_REL(m0, hs * hs / 16, 0.02);   /* A_gamma is a fit: ~1 % (DNV-RP-C205 3.5.5.2) */
     printf("JONSWAP m0 (continuous) / (Hs^2/16) = %.5f\n", m0 / (hs * hs / 16));
 
     struct owt_wave *a = &w1_, *b = &w2_;

@@ -18,25 +18,34 @@ static const char *const err_name[] = {
 #undef OWT_ERR_NAME_
 };
 
+/* the errno values the library returns, by name */
+#define E_(x)                                                                                      \
+    {                                                                                              \
+        x, #x                                                                                      \
+    }
+static const struct {
+    int code;
+    const char *name;
+} errno_name[] = {
+    E_(EPERM),   E_(ENOENT),        E_(EINTR),    E_(EIO),       E_(ENXIO),    E_(E2BIG),
+    E_(EBADF),   E_(EAGAIN),        E_(ENOMEM),   E_(EACCES),    E_(EFAULT),   E_(EBUSY),
+    E_(EEXIST),  E_(ENODEV),        E_(ENOTDIR),  E_(EISDIR),    E_(EINVAL),   E_(ENFILE),
+    E_(EMFILE),  E_(EFBIG),         E_(ENOSPC),   E_(EPIPE),     E_(ERANGE),   E_(ENAMETOOLONG),
+    E_(ELOOP),   E_(ENOBUFS),       E_(ENETDOWN), E_(ETIMEDOUT), E_(EMSGSIZE), E_(EOVERFLOW),
+    E_(ENOTSUP), E_(EADDRNOTAVAIL),
+};
+#undef E_
+
 const char *owt_err_name(int code)
 {
     if (code == 0)
         return "OK";
     if (code <= -4096 && code > -4096 - OWT_E_COUNT_)
         return err_name[-4096 - code];
-    switch (-code) { /* the errno values the library returns */
-#define E_(x)                                                                                      \
-    case x:                                                                                        \
-        return #x;
-        E_(EPERM)
-        E_(ENOENT) E_(EINTR) E_(EIO) E_(ENXIO) E_(E2BIG) E_(EBADF) E_(EAGAIN) E_(ENOMEM) E_(EACCES)
-            E_(EFAULT) E_(EBUSY) E_(EEXIST) E_(ENODEV) E_(ENOTDIR) E_(EISDIR) E_(EINVAL) E_(ENFILE)
-                E_(EMFILE) E_(EFBIG) E_(ENOSPC) E_(EPIPE) E_(ERANGE) E_(ENAMETOOLONG) E_(ELOOP)
-                    E_(ENOBUFS) E_(ENETDOWN) E_(ETIMEDOUT) E_(EMSGSIZE) E_(EOVERFLOW) E_(ENOTSUP)
-                        E_(EADDRNOTAVAIL)
-#undef E_
-                            default : return "?";
-    }
+    for (size_t i = 0; i < sizeof errno_name / sizeof errno_name[0]; i++)
+        if (errno_name[i].code == -code)
+            return errno_name[i].name;
+    return "?";
 }
 
 const char *owt_strerror(int code)

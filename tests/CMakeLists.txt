@@ -6,3 +6,7 @@ endforeach()
 
 # The repository stands alone: test data listed with source and license, no path outside it.
 add_test(NAME data_manifest COMMAND ${Python3_EXECUTABLE} ${OWT_SOURCE_DIR}/tools/check-data)
+
+# No source file above 800 lines, no function above 120 (issue 14), but those listed with a
+# reason in tools/size-allow.txt.
+add_test(NAME size_check COMMAND ${Python3_EXECUTABLE} ${OWT_SOURCE_DIR}/tools/size-check)

@@ -3,7 +3,7 @@
  * SG_/BO_/BU_ end at the end of their line, the others at `;`. Unknown statements are
  * skipped up to their `;` or to the next line that starts with a known keyword. After the
  * whole file is read, long names, cycle times, frame formats and multiplexer parents are
- * resolved and the id index is sorted. Lexer: dbc_lex.c; indexes and queries: dbc_db.c;
+ * resolved and the id index is sorted (dbc_resolve.c). Lexer: dbc_lex.c; indexes and queries: dbc_db.c;
  * the signal codec: sigcodec.c. */
 #include "owt/dbc.h"
 
@@ -11,10 +11,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <sys/stat.h>
 #include <string.h>
 
 #include "dbc_impl.h"
+#include "owt/file.h"
 #include "owt/frame.h"
 
 /* Parse "BO_ id name: size transmitter". */
@@ -645,185 +645,6 @@ static int parse_statements(struct owt_dbc *db, struct lex *lx)
     return lx->err;
 }
 
-/* Order by frame id, then by line: of messages sharing an id, the first in the file comes
- * first (so a duplicate is always reported against its first definition). */
-static int id_before(const struct owt_dbc *db, size_t x, size_t y)
-{
-    const struct owt_dbc_message *a = &db->msgs[x].m, *b = &db->msgs[y].m;
-    return a->id < b->id || (a->id == b->id && a->line < b->line);
-}
-
-/* Heap sort of the message indices by (frame id, line) (no recursion, no global context). */
-static void sift(const struct owt_dbc *db, size_t *a, size_t root, size_t n)
-{
-    for (;;) {
-        size_t c = 2 * root + 1;
-        if (c >= n)
-            return;
-        if (c + 1 < n && id_before(db, a[c], a[c + 1]))
-            c++;
-        if (!id_before(db, a[root], a[c]))
-            return;
-        size_t t = a[c];
-        a[c] = a[root];
-        a[root] = t;
-        root = c;
-    }
-}
-
-static void sort_ids(const struct owt_dbc *db, size_t *a, size_t n)
-{
-    for (size_t i = n / 2; i-- > 0;)
-        sift(db, a, i, n);
-    for (size_t end = n; end > 1; end--) {
-        size_t t = a[0];
-        a[0] = a[end - 1];
-        a[end - 1] = t;
-        sift(db, a, 0, end - 1);
-    }
-}
-
-/* The long name of node n (n bytes at s), or NULL. */
-static const char *node_long(const struct owt_dbc *db, const char *s, size_t n)
-{
-    for (size_t i = 0; i < db->n_node_long; i++)
-        if (strlen(db->node_long[i].name) == n && !strncmp(db->node_long[i].name, s, n) &&
-            db->node_long[i].value[0])
-            return db->node_long[i].value;
-    return NULL;
-}
-
-/* A comma-separated receiver list with every node that has a long name renamed. */
-static const char *receivers_long(struct owt_dbc *db, const char *r)
-{
-    size_t need = 1;
-    for (const char *p = r; *p;) {
-        size_t n = strcspn(p, ",");
-        const char *l = node_long(db, p, n);
-        need += (l ? strlen(l) : n) + 1;
-        p += n + (p[n] == ',');
-    }
-    char *out = owt_dbci_alloc(db, need), *w = out;
-    if (!out)
-        return NULL;
-    for (const char *p = r; *p;) {
-        size_t n = strcspn(p, ",");
-        const char *l = node_long(db, p, n);
-        size_t ln = l ? strlen(l) : n;
-        memcpy(w, l ? l : p, ln);
-        w += ln;
-        if (p[n] == ',')
-            *w++ = ',';
-        p += n + (p[n] == ',');
-    }
-    *w = 0;
-    return out;
-}
-
-static int finish(struct owt_dbc *db, struct lex *lx)
-{
-    for (size_t i = 0; db->n_node_long && i < db->n_msgs; i++) {
-        struct owt_dbc_message *m = &db->msgs[i].m;
-        const char *l = node_long(db, m->transmitter, strlen(m->transmitter));
-        if (l)
-            m->transmitter = l;
-        for (size_t k = 0; k < m->n_signals; k++)
-            if (!(m->signals[k].receivers = receivers_long(db, m->signals[k].receivers)))
-                return lx->err = OWT_E_NOMEM;
-    }
-    for (size_t i = 0; i < db->n_msgs; i++) {
-        struct msg_build *mb = &db->msgs[i];
-        struct owt_dbc_message *m = &mb->m;
-        const char *v = owt_dbci_attr_lookup(db, m->attrs, m->n_attrs, "SystemMessageLongSymbol");
-        if (v && *v)
-            m->name = v;
-        v = owt_dbci_attr_lookup(db, m->attrs, m->n_attrs, "GenMsgCycleTime");
-        if (v) {
-            char *end;
-            double c = strtod(v, &end);
-            m->cycle_time_ms = (end != v && c > 0 && c < 1e9) ? (int)c : 0;
-        }
-        v = owt_dbci_attr_lookup(db, m->attrs, m->n_attrs, "VFrameFormat");
-        if (v) {
-            size_t n = strlen(v);
-            if ((n >= 3 && !strcmp(v + n - 3, "_FD")) || !strcmp(v, "14") || !strcmp(v, "15"))
-                m->is_fd = 1;
-        }
-        if (m->size_B > 8)
-            m->is_fd = 1;
-        v = owt_dbci_attr_lookup(db, m->attrs, m->n_attrs, "CANFD_BRS");
-        if (v && m->is_fd && (!strcmp(v, "1") || !strcmp(v, "Yes")))
-            m->brs = 1;
-        int top = -1;
-        for (size_t k = 0; k < m->n_signals; k++)
-            if (m->signals[k].is_mux_switch && !m->signals[k].is_muxed && top < 0)
-                top = (int)k;
-        for (size_t k = 0; k < m->n_signals; k++) {
-            struct owt_dbc_signal *s = &m->signals[k];
-            v = owt_dbci_attr_lookup(db, s->attrs, s->n_attrs, "SystemSignalLongSymbol");
-            if (v && *v)
-                s->name = v;
-            if (s->is_muxed && s->mux_parent < 0) {
-                if (top < 0)
-                    return owt_dbci_fail(
-                        lx, s->line,
-                        "signal %.63s is multiplexed but its message has no multiplexer (M)",
-                        s->short_name);
-                s->mux_parent = top;
-            }
-            if (s->mux_parent == (int)k)
-                return owt_dbci_fail(lx, s->line, "signal %.63s is its own multiplexer",
-                                     s->short_name);
-            unsigned msb = s->order == OWT_DBC_MOTOROLA
-                               ? (s->start_bit / 8u) * 8u + (7u - s->start_bit % 8u)
-                               : 0;
-            unsigned last = s->order == OWT_DBC_MOTOROLA ? msb + s->length_bit - 1u
-                                                         : s->start_bit + s->length_bit - 1u;
-            if (last > 511)
-                return owt_dbci_fail(lx, s->line, "signal %.63s runs past byte 63", s->short_name);
-            s->first_byte = (uint16_t)(s->start_bit / 8u);
-            s->last_byte = (uint16_t)(last / 8u);
-            /* every bit inside the message's length (the BO_ size: DLC, or CAN FD length) */
-            if (s->last_byte >= m->size_B)
-                return owt_dbci_fail(lx, s->line,
-                                     "signal %.63s (start bit %u, %u bits, %s) lies outside "
-                                     "message %.63s of %u bytes",
-                                     s->short_name, s->start_bit, s->length_bit,
-                                     s->order == OWT_DBC_MOTOROLA ? "@0" : "@1", m->short_name,
-                                     m->size_B);
-        }
-        /* a multiplexer chain must end: walk at most n_signals steps */
-        for (size_t k = 0; k < m->n_signals; k++) {
-            int p = m->signals[k].mux_parent;
-            size_t steps = 0;
-            while (p >= 0 && steps <= m->n_signals) {
-                p = m->signals[p].mux_parent;
-                steps++;
-            }
-            if (p >= 0)
-                return owt_dbci_fail(lx, m->signals[k].line, "signal %.63s: multiplexer cycle",
-                                     m->signals[k].short_name);
-        }
-    }
-    db->by_id = malloc((db->n_msgs ? db->n_msgs : 1) * sizeof *db->by_id);
-    if (!db->by_id)
-        return OWT_E_NOMEM;
-    for (size_t i = 0; i < db->n_msgs; i++)
-        db->by_id[i] = i;
-    sort_ids(db, db->by_id, db->n_msgs);
-    for (size_t i = 1; i < db->n_msgs; i++) {
-        const struct owt_dbc_message *a = &db->msgs[db->by_id[i - 1]].m,
-                                     *b = &db->msgs[db->by_id[i]].m;
-        if (a->id == b->id) {
-            const struct owt_dbc_message *early = a, *late = b;
-            return owt_dbci_fail(
-                lx, late->line, "message %.63s: frame id %lu already used by %.63s (line %d)",
-                late->short_name, (unsigned long)late->dbc_id, early->short_name, early->line);
-        }
-    }
-    return 0;
-}
-
 int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc **out,
                   struct owt_diag *d)
 {
@@ -847,7 +668,7 @@ int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc
     struct lex lx = {.s = text, .len = len, .line = 1, .file = name, .d = d};
     int rc = parse_statements(db, &lx);
     if (!rc)
-        rc = finish(db, &lx);
+        rc = owt_dbci_resolve(db, &lx);
     if (rc) {
         if (rc == OWT_E_NOMEM)
             owt_diag_set(d, rc, name, lx.line, "out of memory");
@@ -862,49 +683,26 @@ int owt_dbc_parse(const char *text, size_t len, const char *name, struct owt_dbc
 int owt_dbc_load(const char *path, struct owt_dbc **out, struct owt_diag *d)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        int e = -errno;
-        owt_diag_set(d, e, path, 0, "cannot open: %s", strerror(-e));
-        return e;
+    char *buf;
+    size_t n;
+    int rc = owt_file_read(path, OWT_DBC_MAX_FILE_B, &buf, &n);
+    switch (rc) {
+    case 0:
+        break;
+    case -EISDIR: /* not "read error" (issue 13) */
+        return owt_diag_set(d, rc, path, 0, "is a directory");
+    case -EFBIG:
+        return owt_diag_set(d, OWT_E_PARSE, path, 0, "file larger than %u bytes",
+                            OWT_DBC_MAX_FILE_B);
+    case -EIO:
+        return owt_diag_set(d, rc, path, 0, "read error");
+    case OWT_E_NOMEM:
+        return owt_diag_set(d, rc, path, 0, "out of memory");
+    default:
+        owt_diag_set(d, rc, path, 0, "cannot open: %s", strerror(-rc));
+        return rc;
     }
-    struct stat st;
-    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) { /* not "read error" (issue 13) */
-        fclose(f);
-        return owt_diag_set(d, -EISDIR, path, 0, "is a directory");
-    }
-    size_t cap = 65536, n = 0;
-    char *buf = malloc(cap);
-    int rc = 0;
-    while (buf) {
-        if (n == cap) {
-            if (cap >= OWT_DBC_MAX_FILE_B + 1u) {
-                rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "file larger than %u bytes",
-                                  OWT_DBC_MAX_FILE_B);
-                break;
-            }
-            char *p = realloc(buf, cap * 2);
-            if (!p) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = p;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0) {
-            if (ferror(f))
-                rc = owt_diag_set(d, -EIO, path, 0, "read error");
-            break;
-        }
-    }
-    fclose(f);
-    if (!buf)
-        return owt_diag_set(d, OWT_E_NOMEM, path, 0, "out of memory");
-    if (!rc)
-        rc = owt_dbc_parse(buf, n, path, out, d);
+    rc = owt_dbc_parse(buf, n, path, out, d);
     free(buf);
     return rc;
 }

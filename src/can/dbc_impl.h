@@ -132,4 +132,10 @@ int owt_dbci_add_attr(struct owt_dbc *db, struct owt_dbc_attr **arr, size_t *n, 
 const char *owt_dbci_attr_lookup(const struct owt_dbc *db, const struct owt_dbc_attr *a, size_t n,
                                  const char *name);
 
+/* ---- after the last statement (dbc_resolve.c) ---- */
+
+/* Long names, cycle times, frame formats, multiplexer parents, signal spans and the sorted
+ * id index (db->by_id); a problem is reported through lx (0 or a negative code). */
+int owt_dbci_resolve(struct owt_dbc *db, struct lex *lx);
+
 #endif

@@ -10,36 +10,18 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "owt/file.h"
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static int run_file(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        fprintf(stderr, "replay: cannot open %s\n", path);
+    char *buf;
+    size_t n;
+    if (owt_file_read(path, (size_t)1 << 30, &buf, &n)) {
+        fprintf(stderr, "replay: cannot read %s\n", path);
         return 1;
     }
-    size_t cap = 4096, n = 0;
-    uint8_t *buf = malloc(cap);
-    while (buf) {
-        if (n == cap) {
-            uint8_t *p = realloc(buf, cap * 2);
-            if (!p) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = p;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (!got)
-            break;
-    }
-    fclose(f);
-    if (!buf)
-        return 1;
     /* an exact-size copy, so that a read past the input shows under ASan */
     uint8_t *exact = malloc(n ? n : 1);
     if (exact) {

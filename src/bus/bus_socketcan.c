@@ -21,6 +21,8 @@
 _Static_assert(FRAME_EFF == CAN_EFF_FLAG && FRAME_RTR == CAN_RTR_FLAG && FRAME_ERR == CAN_ERR_FLAG,
                "struct frame id flags must equal the kernel's can_id flags");
 _Static_assert(FRAME_MAX_LEN == CANFD_MAX_DLEN, "FD payload size");
+_Static_assert((FRAME_FD_XFLAGS_MASK & (CANFD_FDF | CANFD_BRS | CANFD_ESI)) == 0,
+               "fd_xflags are the canfd_frame.flags bits without a FRAME_* meaning");
 
 static int sys_ioctl(int fd, unsigned long req, void *arg)
 {
@@ -203,7 +205,8 @@ static int sc_send(struct owt_bus *b, const struct frame *f)
         cf.fd.can_id = f->id;
         cf.fd.len = f->len;
         cf.fd.flags = (uint8_t)(CANFD_FDF | ((f->flags & FRAME_BRS) ? CANFD_BRS : 0) |
-                                ((f->flags & FRAME_ESI) ? CANFD_ESI : 0));
+                                ((f->flags & FRAME_ESI) ? CANFD_ESI : 0) |
+                                (f->fd_xflags & FRAME_FD_XFLAGS_MASK));
         memcpy(cf.fd.data, f->data, f->len);
     } else {
         mtu = CAN_MTU;
@@ -276,6 +279,7 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
         f->len = cf->len;
         f->flags = (uint8_t)(FRAME_FD | ((cf->flags & CANFD_BRS) ? FRAME_BRS : 0) |
                              ((cf->flags & CANFD_ESI) ? FRAME_ESI : 0));
+        f->fd_xflags = (uint8_t)(cf->flags & FRAME_FD_XFLAGS_MASK);
     } else {
         b->stats.rx_bad++;
         return OWT_E_BADFRAME;

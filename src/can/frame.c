@@ -57,13 +57,15 @@ int frame_check(const struct frame *f)
     }
     if (f->flags & ~(FRAME_FD | FRAME_BRS | FRAME_ESI))
         return OWT_E_BADFRAME;
+    if (f->fd_xflags & ~FRAME_FD_XFLAGS_MASK)
+        return OWT_E_BADFRAME;
     if (f->flags & FRAME_FD) {
         if ((f->id & FRAME_RTR) || f->len > FRAME_MAX_LEN || frame_fd_len(f->len) != f->len)
             return OWT_E_BADFRAME;
         if (f->len8_dlc)
             return OWT_E_BADFRAME;
     } else {
-        if ((f->flags & (FRAME_BRS | FRAME_ESI)) || f->len > 8)
+        if ((f->flags & (FRAME_BRS | FRAME_ESI)) || f->fd_xflags || f->len > 8)
             return OWT_E_BADFRAME;
         if (f->len8_dlc && (f->len != 8 || f->len8_dlc < 9 || f->len8_dlc > 15))
             return OWT_E_BADFRAME;
@@ -143,6 +145,7 @@ int frame_parse_n(const char *cs, size_t len, struct frame *f)
             f->flags |= FRAME_BRS;
         if (tmp & 0x2)
             f->flags |= FRAME_ESI;
+        f->fd_xflags = (uint8_t)(tmp & FRAME_FD_XFLAGS_TEXT);
         idx += 2;
     }
 
@@ -224,6 +227,7 @@ int frame_format(char *buf, size_t size, const struct frame *f)
                 nib |= 0x1;
             if (f->flags & FRAME_ESI)
                 nib |= 0x2;
+            nib |= f->fd_xflags & FRAME_FD_XFLAGS_TEXT;
             tmp[o++] = '#';
             tmp[o++] = hexu[nib];
         }

@@ -140,7 +140,13 @@ def fd65_and_nul():
 
 
 def replay_fd_flags():
-    return False, "replay keeps FD flag 0x8: not done (needs vcan)"
+    """The flags nibble kept bit for bit by replay's candump writer (on vcan: bus_vcan_canutils
+    replays the same frames and candump -L shows ##F)."""
+    log = write("fdf.log", "(1.000000) vcan0 1F334455##F0011\n(1.000100) vcan0 123##8AA\n")
+    out = os.path.join(tmp, "fdf_out.log")
+    rc, _, err = hil("replay", log, "--out", out)
+    text = open(out).read() if os.path.exists(out) else ""
+    return rc == 0 and "1F334455##F0011" in text and "123##CAA" in text, text + err
 
 
 def long_node_names():
@@ -281,7 +287,7 @@ ROWS = [
     ("ASC with one bad record rejected whole, no way to skip", "ok", asc_lenient),
     ("a log line starting with spaces skipped silently", "ok", replay_leading_spaces),
     ("a 65-byte CAN FD candump frame, a DBC with a NUL byte (file:line, exit 2)", "ok", fd65_and_nul),
-    ("undefined CAN FD flag bit 0x8 dropped on replay", "open", replay_fd_flags),
+    ("undefined CAN FD flag bit 0x8 dropped on replay", "ok", replay_fd_flags),
     ("long node names (SystemNodeLongSymbol) not applied", "ok", long_node_names),
     ("dbc show omits value tables, comments, receivers, mux", "ok", dbc_show_full),
     ("no encode command", "ok", dbc_encode),

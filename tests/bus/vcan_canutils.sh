@@ -48,7 +48,27 @@ wait $rx || bad "probe recv vcan1 exit $?"
 expect_eq "classic socket" "$(cat "$tmp/rx1" | tr '\n' ' ')" "300##5AA 301#BB "
 if "$probe" send vcan1 300##1AA 2>"$tmp/err"; then bad "FD send on classic socket succeeded"; else ok; fi
 
-# 4. error paths name the cause
+# 4. issue 19: the undefined CAN FD flag bit 0x8 is kept bit for bit, as cansend keeps it:
+#    owt-hil replay sends 1F334455##F as flags 0x0F (candump -L prints ##F), and a frame
+#    cansend writes with ##F is received with the bit
+hil=$1/owt-hil
+printf '(1.000000) vcan0 1F334455##F0011\n(1.000100) vcan0 123##8AA\n' >"$tmp/fdf.log"
+candump -L -n 3 -T 20000 vcan0 >"$tmp/fdfdump" &
+dump=$!
+wait_listeners vcan0 1
+"$hil" replay "$tmp/fdf.log" --bus vcan0 --speed 0 2>"$tmp/fdf.err" || bad "replay: $(cat "$tmp/fdf.err")"
+cansend vcan0 321##F11
+wait $dump || bad "candump exit $?"
+expect_eq "candump of replayed FD flags" "$(cut -d' ' -f3 "$tmp/fdfdump" | tr '\n' ' ')" \
+  "1F334455##F0011 123##CAA 321##F11 "
+"$probe" recv vcan0 1 --fd --ready "$tmp/ready3" >"$tmp/rx3" &
+rx=$!
+wait_listeners vcan0 1
+cansend vcan0 322##F22
+wait $rx || bad "probe recv exit $?"
+expect_eq "FD flag 0x8 received" "$(cat "$tmp/rx3")" "322##F22"
+
+# 5. error paths name the cause
 if "$probe" open vcan9 2>"$tmp/err"; then bad "open of a missing interface succeeded"; else ok; fi
 grep -q "no CAN interface 'vcan9'" "$tmp/err" && ok || bad "missing iface message: $(cat "$tmp/err")"
 ip link set vcan1 down
@@ -64,7 +84,7 @@ ip link set vcan1 down
 ip link set vcan1 mtu 72
 ip link set vcan1 up
 
-# 5. the SocketCAN paths under valgrind (ASan cannot run in the guest; valgrind can)
+# 6. the SocketCAN paths under valgrind (ASan cannot run in the guest; valgrind can)
 if command -v valgrind >/dev/null; then
   vg=(valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite)
   "${vg[@]}" "$probe" recv vcan0 2 --fd --timeout-ms 120000 >"$tmp/vgrx" 2>"$tmp/vgrx.err" &

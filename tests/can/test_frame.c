@@ -154,11 +154,42 @@ static void test_roundtrip_fd64(void)
     CHECK_EQ_I64(g.len, 1);
 }
 
+/* issue 19: the undefined FD flag bit 0x8 is kept bit for bit (cansend 1F334455##F... sends
+ * canfd_frame.flags 0x0F and candump prints ##F); it belongs to FD frames only */
+static void test_fd_xflags(void)
+{
+    struct frame f;
+    char out[FRAME_TEXT_MAX];
+    CHECK_EQ_I64(frame_parse("1F334455##F0011", &f), FRAME_KIND_FD);
+    CHECK_EQ_I64(f.flags, FRAME_FD | FRAME_BRS | FRAME_ESI);
+    CHECK_EQ_I64(f.fd_xflags, 0x08);
+    CHECK_OK(frame_check(&f));
+    frame_format(out, sizeof out, &f);
+    CHECK_STR(out, "1F334455##F0011");
+    CHECK_EQ_I64(frame_parse("123##8AA", &f), FRAME_KIND_FD);
+    CHECK_EQ_I64(f.flags, FRAME_FD);
+    CHECK_EQ_I64(f.fd_xflags, 0x08);
+    frame_format(out, sizeof out, &f);
+    CHECK_STR(out, "123##CAA"); /* FDF added as can-utils HEAD writes it, bit 3 kept */
+    CHECK_EQ_I64(frame_parse("123##7AA", &f), FRAME_KIND_FD);
+    CHECK_EQ_I64(f.fd_xflags, 0);
+    /* bits from a socket (0x10..0x80) pass frame_check; on a classic frame, or a bit with a
+     * FRAME_* meaning, they do not */
+    f.fd_xflags = 0xF8;
+    CHECK_OK(frame_check(&f));
+    f.fd_xflags = 0x04;
+    CHECK_EQ_I64(frame_check(&f), OWT_E_BADFRAME);
+    CHECK_EQ_I64(frame_parse("123#AA", &f), FRAME_KIND_CLASSIC);
+    f.fd_xflags = 0x08;
+    CHECK_EQ_I64(frame_check(&f), OWT_E_BADFRAME);
+}
+
 int main(void)
 {
     test_tables();
     test_check();
     test_vectors();
     test_roundtrip_fd64();
+    test_fd_xflags();
     return CHECK_DONE();
 }

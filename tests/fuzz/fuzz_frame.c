@@ -11,7 +11,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static void same_or_die(const struct frame *a, const struct frame *b)
 {
-    if (a->id != b->id || a->len != b->len || a->flags != b->flags || a->len8_dlc != b->len8_dlc)
+    if (a->id != b->id || a->len != b->len || a->flags != b->flags || a->len8_dlc != b->len8_dlc ||
+        a->fd_xflags != b->fd_xflags)
         abort();
     if (!(a->id & FRAME_RTR) && memcmp(a->data, b->data, a->len))
         abort();

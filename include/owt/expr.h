@@ -15,6 +15,7 @@
  *   prod    := unary { ("*" | "/") unary }
  *   unary   := "-" unary | primary
  *   primary := NUMBER [UNIT] | NAME | NAME "(" expr [ "," expr ] ")" | "(" expr ")"
+ *   (after "NAME OP", a LABEL of NAME's value table: owt_expr_parse_labels)
  * Functions: abs(x); min, max, mean, std, rms (x) over every step since the last
  * owt_expr_reset(), or (x, T) over the last T seconds (a sliding window of ceil(T/dt) steps);
  * rate(x) = (x - x one step before) / dt, rate(x, T) = (x - x T seconds before) / T.
@@ -41,6 +42,16 @@ struct owt_expr;
 int owt_expr_parse(const char *text, const char *file, int line, int col0, double dt_s,
                    owt_expr_resolve_fn resolve, void *ctx, struct owt_expr **out,
                    struct owt_diag *d);
+/* Enumeration labels (a DBC's VAL_ tables): in a comparison "NAME OP LABEL" whose left side
+ * is a bare name (resolved to slot) and whose right side is a bare name the resolver does
+ * not know, label(ctx, slot, text, len, &value) gives the label's value in slot's units:
+ * 0, or OWT_E_NOTFOUND (an error naming the label's column). */
+typedef int (*owt_expr_label_fn)(void *ctx, size_t slot, const char *label, size_t len,
+                                 double *value);
+/* owt_expr_parse() with labels (label may be NULL: none). */
+int owt_expr_parse_labels(const char *text, const char *file, int line, int col0, double dt_s,
+                          owt_expr_resolve_fn resolve, owt_expr_label_fn label, void *ctx,
+                          struct owt_expr **out, struct owt_diag *d);
 void owt_expr_free(struct owt_expr **e); /* NULL-safe, clears *e */
 
 /* Forget the aggregate and rate state (a new window starts at the next evaluation). */

@@ -64,6 +64,7 @@ struct parser {
     int line, col0, depth;
     double dt_s;
     owt_expr_resolve_fn resolve;
+    owt_expr_label_fn label;
     void *ctx;
     struct owt_expr *e;
     struct owt_diag *d;
@@ -357,6 +358,37 @@ static int parse_sum(struct parser *ps)
     }
 }
 
+/* After "NAME OP": a label of NAME's value table when the next word is a bare name that is
+ * no signal or quantity. The node, -1 on an error, -2 when it is no label (parse on). */
+static int parse_label(struct parser *ps, size_t slot)
+{
+    skip(ps);
+    const char *at = ps->p, *q = ps->p;
+    if (!ps->label || !is_name0(*q))
+        return -2;
+    while (is_name(*q))
+        q++;
+    size_t len = (size_t)(q - at), s2;
+    const char *r = q;
+    while (*r == ' ' || *r == '\t')
+        r++;
+    if (*r == '(' || (ps->resolve && ps->resolve(ps->ctx, at, len, &s2) == 0))
+        return -2;
+    if ((len == 3 && !strncmp(at, "and", 3)) || (len == 2 && !strncmp(at, "or", 2)) ||
+        (len == 3 && !strncmp(at, "not", 3)))
+        return -2;
+    double v;
+    if (ps->label(ps->ctx, slot, at, len, &v))
+        return fail(ps, OWT_E_NOTFOUND, at,
+                    "unknown name (neither a signal, a quantity nor a label of the left side's "
+                    "value table)");
+    ps->p = q;
+    int i = add_node(ps, OP_NUM, -1, -1);
+    if (i >= 0)
+        ps->e->nodes[i].num = v;
+    return i;
+}
+
 static int parse_cmp(struct parser *ps)
 {
     int a = parse_sum(ps);
@@ -379,7 +411,9 @@ static int parse_cmp(struct parser *ps)
         op = OP_GT, ps->p += 1;
     if (op < 0)
         return a;
-    int b = parse_sum(ps);
+    int b = ps->e->nodes[a].op == OP_SLOT ? parse_label(ps, ps->e->nodes[a].slot) : -2;
+    if (b == -2)
+        b = parse_sum(ps);
     if (b < 0)
         return -1;
     skip(ps);
@@ -459,6 +493,13 @@ int owt_expr_parse(const char *text, const char *file, int line, int col0, doubl
                    owt_expr_resolve_fn resolve, void *ctx, struct owt_expr **out,
                    struct owt_diag *d)
 {
+    return owt_expr_parse_labels(text, file, line, col0, dt_s, resolve, NULL, ctx, out, d);
+}
+
+int owt_expr_parse_labels(const char *text, const char *file, int line, int col0, double dt_s,
+                          owt_expr_resolve_fn resolve, owt_expr_label_fn label, void *ctx,
+                          struct owt_expr **out, struct owt_diag *d)
+{
     *out = NULL;
     if (!text || !(dt_s > 0) || !isfinite(dt_s))
         return owt_diag_set(d, OWT_E_PARSE, file ? file : "", line, "bad expression or step");
@@ -473,6 +514,7 @@ int owt_expr_parse(const char *text, const char *file, int line, int col0, doubl
                         .col0 = col0,
                         .dt_s = dt_s,
                         .resolve = resolve,
+                        .label = label,
                         .ctx = ctx,
                         .e = e,
                         .d = d};

@@ -2,6 +2,7 @@
  * the whole run and over sliding windows, rate, and parse errors with their column. */
 #include <math.h>
 #include <string.h>
+#include <strings.h>
 
 #include "check.h"
 #include "owt/expr.h"
@@ -26,6 +27,37 @@ static double once(const char *text, const double *v)
     CHECK_(rc == 0, "parse '%s': %s", text, d.msg);
     if (rc)
         return NAN;
+    double r;
+    owt_expr_eval(e, v, &r);
+    owt_expr_free(&e);
+    return r;
+}
+
+/* x's value table: Off 0, SafeState 3 (a label is matched in full, case-insensitively) */
+static int label(void *ctx, size_t slot, const char *text, size_t len, double *value)
+{
+    (void)ctx;
+    if (slot != 0)
+        return OWT_E_NOTFOUND;
+    if (len == 3 && !strncasecmp(text, "off", 3))
+        *value = 0;
+    else if (len == 9 && !strncasecmp(text, "SafeState", 9))
+        *value = 3;
+    else
+        return OWT_E_NOTFOUND;
+    return 0;
+}
+
+static double labelled(const char *text, const double *v, int want_rc, int want_col)
+{
+    struct owt_expr *e = NULL;
+    struct owt_diag d = {0};
+    int rc = owt_expr_parse_labels(text, "t.yaml", 3, 10, 0.1, resolve, label, NULL, &e, &d);
+    CHECK_(rc == want_rc, "parse '%s': rc %d want %d (%s)", text, rc, want_rc, d.msg);
+    if (rc) {
+        CHECK_(d.column == want_col, "'%s': column %d want %d", text, d.column, want_col);
+        return NAN;
+    }
     double r;
     owt_expr_eval(e, v, &r);
     owt_expr_free(&e);
@@ -161,5 +193,20 @@ int main(void)
     memset(deep, '(', 200);
     strcpy(deep + 200, "x");
     parse_error(deep, OWT_E_PARSE, 10 + 64);
+    /* enumeration labels on the right of a comparison with a signal */
+    double w[4] = {3, 0, 0, 0};
+    CHECK_NEAR(labelled("x == SafeState", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x == safestate or x == off", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x != Off", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x == y", w, 0, 0), 0, 0);                 /* a name first, not a label */
+    CHECK(isnan(labelled("x == Safe", w, OWT_E_NOTFOUND, 15)));    /* not a label of x */
+    CHECK(isnan(labelled("y == Off", w, OWT_E_NOTFOUND, 15)));     /* y has no table */
+    CHECK(isnan(labelled("x + 0 == Off", w, OWT_E_NOTFOUND, 19))); /* only after a bare name */
+    {
+        struct owt_expr *e = NULL;
+        struct owt_diag d2 = {0};
+        CHECK(owt_expr_parse("x == Off", "t.yaml", 3, 10, 0.1, resolve, NULL, &e, &d2) ==
+              OWT_E_NOTFOUND); /* without labels: an unknown name */
+    }
     return CHECK_DONE();
 }

@@ -2,6 +2,8 @@
 # Control laws and sign conventions: include/owt/ctl.h and docs/experiments.md.
 ctl:
   dt_s: 0.05                 # control step; must equal the emulator's step in lock-step
+  input_freeze_s: 0.0        # > 0: a nacelle acceleration unchanged this long is a frozen sensor:
+                             # damper off, heartbeat Fault until it changes (0: no supervision)
   damper:
     mode: active             # off | passive | active (owt-ctl --mode overrides)
     gain_Nspm: 6.0e4         # velocity feedback: F on the damper mass = gain * v_nacelle

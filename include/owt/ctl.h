@@ -140,6 +140,11 @@ double owt_ctl_schedule_pitch(const struct owt_ctl_pitch_params *p, double wind_
 /* ---- the whole controller ---- */
 struct owt_ctl_params {
     double dt_s;
+    /* Input supervision (ctl.input_freeze_s; 0: off): a nacelle acceleration that reads
+     * exactly the same non-zero value for this long is a frozen sensor: the controller
+     * commands 0 N with the damper off and says Fault in its heartbeat (out.input_fault)
+     * until the value changes again. */
+    double input_freeze_s;
     struct owt_ctl_damper_params damper;
     struct owt_ctl_pitch_params pitch;
 };
@@ -162,6 +167,7 @@ struct owt_ctl_out {
     double gain_scale[2];     /* stroke-aware gain factor applied this step (0..1) */
     int damper_mode;          /* enum owt_ctl_damper_mode, as the bus's damper mode field */
     double damper_damp_Nspm;  /* PASSIVE: the dashpot the emulator applies itself */
+    int input_fault;          /* input supervision tripped: the heartbeat says Fault */
 };
 
 struct owt_ctl {
@@ -176,6 +182,8 @@ struct owt_ctl {
     double pitch_cmd_rad;
     int started;
     unsigned long long steps;
+    double frozen_mps2[2];          /* input supervision: the last value per axis ... */
+    unsigned long long frozen_n[2]; /* ... and for how many steps it has not changed */
 };
 
 /* Defaults (IEA-22 scale; docs/experiments.md): dt 0.05 s, active damper gain 2e5 N s/m,

@@ -65,6 +65,9 @@ int owt_ctl_loop_finish(struct owt_ctl_loop *l);
 /* Test procedures (owt-hil test): from the next step on, send (1) or withhold (0) the
  * command frames and the heartbeat (the SYNC is always sent). Both are sent after create. */
 void owt_ctl_loop_set_tx(struct owt_ctl_loop *l, int commands, int heartbeat);
+/* Test procedures: from the next step on, send the command frames / the heartbeat with a
+ * wrong CRC (1: the emulator rejects them) or intact (0). */
+void owt_ctl_loop_set_corrupt(struct owt_ctl_loop *l, int commands, int heartbeat);
 
 struct owt_emu *owt_ctl_loop_emu(struct owt_ctl_loop *l);
 const struct owt_ctl_link *owt_ctl_loop_link(const struct owt_ctl_loop *l);

@@ -108,6 +108,11 @@ struct owt_emu_fault {
     uint64_t from_step, until_step;
 };
 int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_diag *d);
+/* Change fault i's active steps (from_step..until_step inclusive; from > until: inactive)
+ * while the loop runs, from the loop's thread between steps (test procedures start and end
+ * faults on conditions). RT-safe. OWT_E_RANGE when i is not a configured fault. */
+struct owt_emu;
+int owt_emu_fault_window(struct owt_emu *e, size_t i, uint64_t from_step, uint64_t until_step);
 
 struct owt_emu_params {
     int mode;                  /* enum owt_emu_mode */

@@ -251,6 +251,9 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
     if (!ctl)
         return 0;
     rc = owt_cfg_get_double(ctl, "dt_s", 0, p->dt_s, 1e-4, 10.0, &p->dt_s, d);
+    if (!rc)
+        rc = owt_cfg_get_double(ctl, "input_freeze_s", 0, p->input_freeze_s, 0, 1e5,
+                                &p->input_freeze_s, d);
     const struct owt_cfg_node *dm = owt_cfg_child(ctl, "damper");
     if (!rc && dm) {
         struct owt_ctl_damper_params *x = &p->damper;
@@ -394,6 +397,26 @@ static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
     }
 }
 
+/* Input supervision: an axis whose acceleration has read the same non-zero value for
+ * input_freeze_s (rounded up to steps) is frozen. */
+static int input_frozen(struct owt_ctl *c, const struct owt_ctl_in *in)
+{
+    if (!(c->p.input_freeze_s > 0))
+        return 0;
+    unsigned long long lim = (unsigned long long)ceil(c->p.input_freeze_s / c->p.dt_s - 1e-9);
+    int frozen = 0;
+    for (int i = 0; i < 2; i++) {
+        double a = in->nacelle_accel_mps2[i];
+        if (c->started && a == c->frozen_mps2[i] && a != 0)
+            c->frozen_n[i]++;
+        else
+            c->frozen_n[i] = 0;
+        c->frozen_mps2[i] = a;
+        frozen |= c->frozen_n[i] >= lim;
+    }
+    return frozen;
+}
+
 void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl_out *out)
 {
     const struct owt_ctl_pitch_params *q = &c->p.pitch;
@@ -418,6 +441,12 @@ void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl
     out->damper_mode = c->p.damper.mode;
     out->damper_damp_Nspm =
         c->p.damper.mode == OWT_CTL_DAMPER_PASSIVE ? c->p.damper.passive_damp_Nspm : 0.0;
+    out->input_fault = input_frozen(c, in);
+    if (out->input_fault) {
+        out->damper_force_N[0] = out->damper_force_N[1] = 0;
+        out->damper_mode = OWT_CTL_DAMPER_OFF;
+        out->damper_damp_Nspm = 0;
+    }
     double target = clamp(pitch_target(c, in), q->pitch_min_rad, q->pitch_max_rad);
     double step = q->rate_max_radps * c->p.dt_s;
     c->pitch_cmd_rad = clamp(target, c->pitch_cmd_rad - step, c->pitch_cmd_rad + step);

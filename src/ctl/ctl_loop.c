@@ -11,6 +11,7 @@
 #include "owt/wire.h"
 
 #define LOOP_MAX_CMD_FRAMES 8
+#define LOOP_MAX_RETRIES 3
 
 struct owt_ctl_loop {
     struct owt_bus *emu_bus, *ctl_bus;
@@ -20,7 +21,9 @@ struct owt_ctl_loop {
     struct owt_ctl_out out;
     unsigned hb_every;
     unsigned long long step;
-    int no_commands, no_heartbeat; /* owt_ctl_loop_set_tx */
+    int no_commands, no_heartbeat;           /* owt_ctl_loop_set_tx */
+    int corrupt_commands, corrupt_heartbeat; /* owt_ctl_loop_set_corrupt */
+    unsigned retries;                        /* SYNCs re-sent for incomplete answers */
 };
 
 static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
@@ -99,21 +102,31 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
 {
     struct frame f;
     owt_ctl_link_begin_step(l->link);
-    int rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &f);
-    if (rc == 0)
-        rc = owt_bus_send(l->ctl_bus, &f);
-    if (rc < 0)
-        return rc;
-    int steps = 0, total = 0;
-    do {
-        if ((rc = owt_emu_lockstep_poll(l->emu, &steps)) < 0)
+    struct frame sync;
+    int rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &sync);
+    int total = 0, complete = 0;
+    /* an answer a frame fault left incomplete: the SYNC again, byte for byte (the emulator
+     * re-sends the step's answer without frame faults, as for owt-ctl's --retry-ms) */
+    for (int attempt = 0; rc == 0 && attempt <= LOOP_MAX_RETRIES; attempt++) {
+        if (attempt)
+            l->retries++;
+        if ((rc = owt_bus_send(l->ctl_bus, &sync)) < 0)
             return rc;
-        total += steps;
-    } while (steps);
-    int complete = 0;
-    while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
-        complete |= owt_ctl_link_rx(l->link, &f);
-    if (rc != -EAGAIN)
+        int steps = 0;
+        do {
+            if ((rc = owt_emu_lockstep_poll(l->emu, &steps)) < 0)
+                return rc;
+            total += steps;
+        } while (steps);
+        while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
+            complete |= owt_ctl_link_rx(l->link, &f);
+        if (rc != -EAGAIN)
+            return rc;
+        rc = 0;
+        if (complete || !l->law.step)
+            break;
+    }
+    if (rc < 0)
         return rc;
     if (total != 1 || (l->law.step && !complete))
         return -EPROTO;
@@ -124,12 +137,18 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         size_t n = l->no_commands
                        ? 0
                        : owt_ctl_link_command_frames(l->link, &l->out, fr, LOOP_MAX_CMD_FRAMES);
+        size_t n_cmd = n;
+        int hb = l->out.input_fault ? OWT_WIRE_HB_FAULT : OWT_WIRE_HB_RUNNING;
         if (!l->no_heartbeat && l->step % l->hb_every == 0 &&
-            owt_ctl_link_heartbeat_frame(l->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
+            owt_ctl_link_heartbeat_frame(l->link, hb, &fr[n]) == 0)
             n++;
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = 0; i < n; i++) {
+            /* a corrupted stream: the CRC byte (byte 0 of every frame of the matrix) wrong */
+            if ((i < n_cmd ? l->corrupt_commands : l->corrupt_heartbeat) && fr[i].len)
+                fr[i].data[0] ^= 0xFF;
             if ((rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
                 return rc;
+        }
     }
     l->step++;
     return 0;
@@ -138,6 +157,12 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
 int owt_ctl_loop_finish(struct owt_ctl_loop *l)
 {
     return owt_emu_finish(l->emu);
+}
+
+void owt_ctl_loop_set_corrupt(struct owt_ctl_loop *l, int commands, int heartbeat)
+{
+    l->corrupt_commands = commands;
+    l->corrupt_heartbeat = heartbeat;
 }
 
 void owt_ctl_loop_set_tx(struct owt_ctl_loop *l, int commands, int heartbeat)

@@ -399,7 +399,8 @@ static int control_step(struct run *r, unsigned long long step)
     struct frame *fr = r->step_fr;
     size_t n = owt_ctl_link_command_frames(r->link, &out, fr, 8);
     if (step % r->hb_every == 0 &&
-        owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
+        owt_ctl_link_heartbeat_frame(
+            r->link, out.input_fault ? OWT_WIRE_HB_FAULT : OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
         n++;
     r->n_step = n;
     int rc = send_step(r);

@@ -533,6 +533,16 @@ static int fault_active(const struct owt_emu_fault *f, uint64_t step)
     return step >= f->from_step && step <= f->until_step;
 }
 
+int owt_emu_fault_window(struct owt_emu *e, size_t i, uint64_t from_step, uint64_t until_step)
+{
+    if (!e || i >= e->p.n_faults)
+        return OWT_E_RANGE;
+    e->p.faults[i].from_step = from_step;
+    e->p.faults[i].until_step = until_step;
+    e->frozen_have[i] = 0; /* a freeze started again holds the value of its new start */
+    return 0;
+}
+
 static int fault_hits(struct owt_emu *e, struct emu_msg *em, size_t i)
 {
     const struct owt_emu_fault *f = &e->p.faults[i];

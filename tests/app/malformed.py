@@ -246,7 +246,19 @@ row("sweep_aggregate_missing", ["sweep", "--aggregate", "nodir"], 2, "sweep.yaml
 # owt-hil test (issue 21): procedures (docs/testing-firmware.md)
 PROC = "procedure:\n  name: p\n  duration_s: 0.1\n  steps:\n"
 row("test_nonexistent", ["test", "nope.yaml"], 2, "nope.yaml")
-row("test_no_mapping", ["test", "p.yaml"], 2, "no 'procedure' mapping", files={"p.yaml": "x: 1\n"})
+row("test_no_mapping", ["test", "p.yaml"], 2, "want one of 'procedure:', 'procedures:' or 'suite:'",
+    files={"p.yaml": "x: 1\n"})
+row("test_two_kinds", ["test", "p.yaml"], 2, "want one of 'procedure:', 'procedures:'",
+    files={"p.yaml": PROC + "    - at_s: 0\nsuite: {procedures: [a.yaml]}\n"})
+row("test_procedures_empty", ["test", "p.yaml"], 2, "procedures: want a list of procedures",
+    files={"p.yaml": "procedures: []\n"})
+row("test_duplicate_name", ["test", "p.yaml"], 2, "p.yaml:5: a second procedure named so",
+    files={"p.yaml": "procedures:\n  - {name: a, duration_s: 0.1, steps: [{at_s: 0}]}\n"
+           "  -\n    duration_s: 0.1\n    name: a\n    steps: [{at_s: 0}]\n"})
+row("test_suite_missing_file", ["test", "s.yaml"], 2, "nope.yaml",
+    files={"s.yaml": "suite:\n  procedures: [nope.yaml]\n"})
+row("test_suite_of_suites", ["test", "s.yaml"], 2, "a suite names procedure files, not other suites",
+    files={"s.yaml": "suite:\n  procedures: [s.yaml]\n"})
 row("test_expect_form", ["test", "p.yaml"], 2, "an expectation ends in 'within T'",
     files={"p.yaml": PROC + '    - expect: ["watchdog == 0"]\n'})
 row("test_expect_within_zero", ["test", "p.yaml"], 2, "within: want a positive time",
@@ -261,8 +273,18 @@ row("test_step_key", ["test", "p.yaml"], 2, "unknown key in a step",
     files={"p.yaml": PROC + "    - at_s: 0\n      bogus: 1\n"})
 row("test_action_unknown", ["test", "p.yaml"], 2, "unknown action",
     files={"p.yaml": PROC + "    - actions: [explode]\n"})
-row("test_fault_on_when", ["test", "p.yaml"], 2, "not supported yet",
-    files={"p.yaml": PROC + '    - when: "t_s > 0"\n      actions: [{fault: "drop:NacAccel"}]\n'})
+row("test_fault_when_until", ["test", "p.yaml"], 2, "a fault of a 'when' step ends with clear_fault",
+    files={"p.yaml": PROC + '    - when: "t_s > 0"\n      actions: [{fault: "drop:NacAccel,until=5"}]\n'})
+row("test_clear_fault_unknown", ["test", "p.yaml"], 2, "clear_fault: no earlier step has this fault",
+    files={"p.yaml": PROC + '    - actions: [{clear_fault: "drop:NacAccel"}]\n'})
+row("test_override_quantity", ["test", "p.yaml"], 2, "not a plant output",
+    files={"p.yaml": PROC + '    - actions: [{override: "nacelle_warp=1"}]\n'})
+row("test_override_value", ["test", "p.yaml"], 2, "override: the value is not a finite number",
+    files={"p.yaml": PROC + '    - actions: [{override: "nacelle_accel_fa_mps2=nan"}]\n'})
+row("test_release_value", ["test", "p.yaml"], 2, "release: want a plant output's name",
+    files={"p.yaml": PROC + '    - actions: [{release: "nacelle_accel_fa_mps2=1"}]\n'})
+row("test_label_unknown", ["test", "p.yaml"], 2, "p.yaml:5:37: unknown name",
+    files={"p.yaml": PROC + '    - expect: ["DamperState_Mode == Sleepy always"]\n'})
 
 # ---- configurations -------------------------------------------------------------------------
 simcfg("cfg_dt_text", "simulation:\n  dt_s: abc\n", 2, "x.yaml:7: 'dt_s': 'abc' is not a finite number")

@@ -29,6 +29,8 @@ def run(yaml, *extra):
     return p.returncode, p.stdout, p.stderr
 
 
+ROW_PASS = re.compile(r"^\| \d+ \| .* \| pass \|", re.M)
+ROW_FAIL = re.compile(r"^\| \d+ \| .* \| fail \|", re.M)
 LINE = re.compile(r"^(\S+): (pass|fail): (.*) \((.*) at t=(\S+) s, value (\S+)\)$")
 
 
@@ -76,7 +78,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(len(s.findall("testcase")) == 7 and not s.findall("testcase/failure"),
           "pass.xml: 7 testcases, no failure")
     rep = open(os.path.join(tmp, "pass", "report.md")).read()
-    check("built_to_pass`: pass" in rep and rep.count("| pass |") == 7, "pass report.md")
+    check("built_to_pass`: pass" in rep and len(ROW_PASS.findall(rep)) == 7, "pass report.md")
 
     # built to fail
     junit = os.path.join(tmp, "fail.xml")
@@ -99,7 +101,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(any("at t=1.42 s, value 1" in f.get("message") for f in fails),
           "fail.xml: deciding time and value in the message")
     rep = open(os.path.join(tmp, "fail", "report.md")).read()
-    check(rep.count("| fail |") == 5 and "| 1.42 | 1 |" in rep, "fail report.md")
+    check(len(ROW_FAIL.findall(rep)) == 5 and "| 1.42 | 1 |" in rep, "fail report.md")
 
     # a parse error: file:line:column, exit 2, no JUnit written
     junit = os.path.join(tmp, "bad.xml")
@@ -107,6 +109,43 @@ with tempfile.TemporaryDirectory() as tmp:
     check(rc == 2, "bad_expr.yaml: exit %d, want 2" % rc)
     check("bad_expr.yaml:8:33: unknown unit" in err, "bad_expr.yaml: message %r" % err)
     check(not os.path.exists(junit), "bad_expr.yaml: no JUnit file")
+
+    # every action, in a list of procedures, built to pass and built to fail (broken
+    # controllers: no input supervision, a slow one, the damper's sign flipped)
+    junit = os.path.join(tmp, "actions.xml")
+    rc, out, err = run(os.path.join(procs, "actions.yaml"), "--junit", junit)
+    check(rc == 0, "actions.yaml: exit %d, want 0 (%s)" % (rc, err.strip()))
+    check("suite actions: 6 of 6 procedures passed" in out, "actions.yaml: suite line")
+    v = verdicts(out)
+    expect(v, "DamperState_Mode == Force within 0.2 s", "pass", 0.02, 1)  # a label
+    expect(v, "DamperState_Mode == safe within 0.52 s", "pass", 1.01, 3)  # corrupted commands
+    expect(v, "EmuRxStat_BadCrc > 0 within 0.2 s", "pass", 0.61, 20)
+    expect(v, "DamperState_Mode == Force within 0.05 s", "pass", 1.52, 1)
+    expect(v, "watchdog == 1 within 0.52 s", "pass", 0.92, 1)  # corrupted heartbeat
+    expect(v, "NacAccel_FA == 0.3 within 0.02 s", "pass", 0.51, 0.3)  # override
+    expect(v, "Rotor_GenTorque == 0 within 0.02 s", "pass", 0.51, 0)  # grid loss
+    expect(v, "CtlHeartbeat_State == Fault within 0.25 s", "pass", 0.72, 3)  # when-step fault
+    expect(v, "DamperState_Mode == Force within 0.1 s", "pass", 1.52, 1)  # cleared
+    expect(v, "NacDisp_SS > 0.4 within 0.02 s", "pass", 0.21, 0.4994)  # bias
+    expect(v, "watchdog == 0 always", "pass", 1.5, 0)  # drop/delay/repeat/corrupt: no trip
+    s = ET.parse(junit).getroot()
+    check(s.get("tests") == "18" and s.get("failures") == "0" and len(s.findall("testsuite")) == 6,
+          "actions.xml: counts %s, %d suites" % (s.attrib, len(s.findall("testsuite"))))
+    junit = os.path.join(tmp, "actions_fail.xml")
+    rc, out, err = run(os.path.join(procs, "actions_fail.yaml"), "--junit", junit)
+    check(rc == 1, "actions_fail.yaml: exit %d, want 1" % rc)
+    check("suite actions_fail: 0 of 5 procedures passed" in out, "actions_fail.yaml: suite line")
+    v = verdicts(out)
+    expect(v, "DamperState_Mode == safe within 0.3 s", "fail", 0.8, 1)
+    expect(v, "CtlHeartbeat_State == Fault within 0.25 s", "fail", 0.75, 1)  # no supervision
+    expect(v, "watchdog == 0 always", "fail", 2.02, 1)  # slow supervision: 1.5 s
+    expect(v, "NacAccel_FA != 0.3 within 0.1 s", "fail", 0.6, 0.3)
+    expect(v, "mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3", "fail", 1.0,
+           -48.1611234)  # sign flipped
+    s = ET.parse(junit).getroot()
+    check(s.get("tests") == "6" and s.get("failures") == "6", "actions_fail.xml: %s" % s.attrib)
+    for ts in s.findall("testsuite"):
+        check(ts.get("failures") == ts.get("tests"), "actions_fail.xml: %s" % ts.attrib)
 
     # the shipped procedure
     rc, out, err = run(os.path.join(src, "config", "tests", "watchdog_command_loss.yaml"))

@@ -1,0 +1,113 @@
+/* app_test.h: test procedures for controller firmware (`owt-hil test`,
+ * docs/testing-firmware.md): reading a procedure file (one procedure, a list of them, or a
+ * suite naming procedure files) in app_test_load.c; running one procedure in process
+ * against owt-ctl's law in lock-step (owt/ctl_loop.h) in app_test_run.c; the verdict lines,
+ * JUnit XML and the markdown report in app_test_report.c. */
+#ifndef OWT_APP_TEST_H
+#define OWT_APP_TEST_H
+
+#include <stddef.h>
+
+#include "owt/err.h"
+
+struct owt_expr;
+
+#define T_MAX_PROCS 64
+#define T_MAX_STEPS 32
+#define T_MAX_ACTIONS 8
+#define T_MAX_EXPECT 64
+#define T_MAX_SETS 32
+#define T_TEXT 256
+#define T_PATH 1024
+
+enum { K_WITHIN = 1, K_OVER, K_ALWAYS };
+/* verdicts of an expectation and a procedure */
+enum { V_PENDING = 0, V_PASS, V_FAIL, V_ERROR };
+enum {
+    A_FAULT = 1,   /* an emulator fault from the trigger on (text: its spec) */
+    A_CLEAR_FAULT, /* ends the fault of an earlier step (text: its spec as written) */
+    A_STOP_CMD,
+    A_RESUME_CMD,
+    A_STOP_HB,
+    A_RESUME_HB,
+    A_CORRUPT_CMD, /* command frames sent with a wrong CRC */
+    A_CORRUPT_HB,  /* heartbeat frames sent with a wrong CRC */
+    A_UNCORRUPT,   /* both streams sent intact again */
+    A_OVERRIDE,    /* a plant output forced to a value (text: QUANTITY=VALUE) */
+    A_RELEASE,     /* a plant output no longer forced (text: QUANTITY) */
+    A_GRID_LOSS,   /* generator torque lost (0 N*m) from the trigger on */
+    A_GRID_BACK,   /* the generator torque law again */
+};
+
+struct t_expect {
+    char text[T_TEXT]; /* as written */
+    char cond[T_TEXT]; /* the condition alone */
+    int kind;
+    double t1_s, t2_s; /* within: deadline t2; over: window t1..t2 after the trigger */
+    struct owt_expr *e;
+    int step; /* owning step index */
+    int verdict, started;
+    double t_s, value_si; /* deciding time and value */
+    char why[128];
+    int line;
+};
+
+struct t_action {
+    int kind;
+    char text[T_TEXT];
+    int fault;       /* A_FAULT, A_CLEAR_FAULT: index among the emulator's faults */
+    size_t quantity; /* A_OVERRIDE, A_RELEASE: index in owt_sim_outputs */
+    double value_si; /* A_OVERRIDE */
+};
+
+struct t_step {
+    double at_s; /* < 0: when */
+    struct owt_expr *when;
+    char when_text[T_TEXT];
+    struct t_action act[T_MAX_ACTIONS];
+    size_t n_act;
+    int fired;
+    double t_fired_s;
+    int line;
+};
+
+struct t_proc {
+    char path[T_PATH], name[128], config[T_PATH], bus[T_PATH], ctl[T_PATH];
+    double duration_s;
+    char set[T_MAX_SETS][T_TEXT], ctl_set[T_MAX_SETS][T_TEXT];
+    size_t n_set, n_ctl_set;
+    struct t_step steps[T_MAX_STEPS];
+    size_t n_steps;
+    struct t_expect ex[T_MAX_EXPECT];
+    size_t n_ex;
+    int status;      /* V_PASS, V_FAIL, V_ERROR */
+    int input_error; /* the configuration or an expression was rejected before the run */
+    char error[1200];
+};
+
+struct t_suite {
+    char name[128]; /* the suite's name (JUnit <testsuites name=...>); the file's stem */
+    struct t_proc *procs[T_MAX_PROCS];
+    size_t n;
+};
+
+/* Read path into s (appending): a file with `procedure:` (one), `procedures:` (a list) or
+ * `suite:` {name, procedures: [FILE...]} (files relative to the suite file, each of the
+ * first two kinds). Errors name file and line (OWT_E_CONFIG / OWT_E_PARSE). */
+int app_test_load(const char *path, struct t_suite *s, struct owt_diag *d);
+void app_test_free(struct t_suite *s);
+
+/* Run one procedure (its verdicts and status filled). 0, or an error: with p->input_error
+ * the configuration or an expression was rejected (p->error the message), else the run
+ * stopped (p->error says why). */
+int app_test_run(struct t_proc *p);
+
+const char *app_test_verdict_name(int v);
+/* The verdict lines of one procedure on stdout. */
+void app_test_print(const struct t_proc *p);
+/* JUnit XML (one <testsuite> per procedure, one <testcase> per expectation) and the
+ * markdown report, through owt/out.h with its flags. 0 or an error. */
+int app_test_junit(const char *path, const struct t_suite *s, unsigned flags);
+int app_test_report(const char *path, const struct t_suite *s, unsigned flags);
+
+#endif

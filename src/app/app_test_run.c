@@ -1,0 +1,633 @@
+/* app_test_run.c: one test procedure run in process against owt-ctl's law in lock-step
+ * through the loop backend (owt/ctl_loop.h): the names of the expressions (plant outputs,
+ * decoded bus signals of both directions, enumeration labels), the emulator faults of the
+ * steps, the plant wrapper of the plant-side actions (sensor override, grid loss), the
+ * triggers and the expectations' bookkeeping (docs/testing-firmware.md "Timing"). */
+#include <ctype.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app_struct.h"
+#include "app_test.h"
+#include "owt/cfg.h"
+#include "owt/ctl.h"
+#include "owt/ctl_loop.h"
+#include "owt/dbc.h"
+#include "owt/emu.h"
+#include "owt/expr.h"
+#include "owt/paths.h"
+#include "owt/quantities.h"
+#include "owt/simulator.h"
+
+/* ------------------------------------------------------------------- names ---- */
+
+/* Slots: the plant outputs (owt_sim_outputs order), then "emu_flags", "watchdog", then every
+ * DBC signal (message order), decoded from the frames of both directions. */
+#define T_MAX_MSGS 512
+struct t_names {
+    const struct owt_dbc *dbc;
+    size_t n_out, n_dbc, n_msg;
+    size_t sig_base[T_MAX_MSGS]; /* first slot of message i */
+    double *slots;
+    double *sig_k; /* per DBC signal: DBC unit -> SI */
+};
+
+#define SLOT_FLAGS(nm) ((nm)->n_out)
+#define SLOT_WATCHDOG(nm) ((nm)->n_out + 1)
+#define SLOT_DBC0(nm) ((nm)->n_out + 2)
+
+static int name_is(const char *a, const char *name, size_t len)
+{
+    return a && strlen(a) == len && !memcmp(a, name, len);
+}
+
+static int resolve(void *ctx, const char *name, size_t len, size_t *slot)
+{
+    const struct t_names *nm = ctx;
+    for (size_t c = 0; c < nm->n_out; c++)
+        if (name_is(owt_sim_outputs[c].name, name, len)) {
+            *slot = c;
+            return 0;
+        }
+    if (name_is("emu_flags", name, len)) {
+        *slot = SLOT_FLAGS(nm);
+        return 0;
+    }
+    if (name_is("watchdog", name, len)) {
+        *slot = SLOT_WATCHDOG(nm);
+        return 0;
+    }
+    for (size_t i = 0; i < nm->n_msg; i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(nm->dbc, i);
+        for (size_t j = 0; j < m->n_signals; j++)
+            if (name_is(m->signals[j].name, name, len)) {
+                *slot = SLOT_DBC0(nm) + nm->sig_base[i] + j;
+                return 0;
+            }
+    }
+    return OWT_E_NOTFOUND;
+}
+
+/* A label of a DBC signal's VAL_ table: matched case-insensitively in full, else as the
+ * one label it begins ("safe" for SafeState); its value in the slot's (SI) units. */
+static int label(void *ctx, size_t slot, const char *text, size_t len, double *value)
+{
+    const struct t_names *nm = ctx;
+    if (slot < SLOT_DBC0(nm))
+        return OWT_E_NOTFOUND;
+    size_t k = slot - SLOT_DBC0(nm);
+    for (size_t i = 0; i < nm->n_msg; i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(nm->dbc, i);
+        if (k < nm->sig_base[i] || k >= nm->sig_base[i] + m->n_signals)
+            continue;
+        const struct owt_dbc_signal *s = &m->signals[k - nm->sig_base[i]];
+        const struct owt_dbc_choice *hit = NULL;
+        size_t n_prefix = 0;
+        for (size_t c = 0; c < s->n_choices; c++) {
+            const char *l = s->choices[c].label;
+            if (strlen(l) == len && !strncasecmp(l, text, len)) {
+                hit = &s->choices[c];
+                n_prefix = 1;
+                break;
+            }
+            if (strlen(l) > len && !strncasecmp(l, text, len)) {
+                hit = &s->choices[c];
+                n_prefix++;
+            }
+        }
+        if (!hit || n_prefix != 1)
+            return OWT_E_NOTFOUND;
+        *value = ((double)hit->value * s->factor + s->offset) * nm->sig_k[k];
+        return 0;
+    }
+    return OWT_E_NOTFOUND;
+}
+
+static int names_init(struct t_names *nm, const struct owt_dbc *dbc)
+{
+    memset(nm, 0, sizeof *nm);
+    nm->dbc = dbc;
+    nm->n_out = owt_sim_outputs_count;
+    nm->n_msg = owt_dbc_n_messages(dbc);
+    if (nm->n_msg > T_MAX_MSGS)
+        return OWT_E_RANGE;
+    for (size_t i = 0; i < nm->n_msg; i++) {
+        nm->sig_base[i] = nm->n_dbc;
+        nm->n_dbc += owt_dbc_message_at(dbc, i)->n_signals;
+    }
+    size_t n = SLOT_DBC0(nm) + nm->n_dbc;
+    nm->slots = calloc(n, sizeof *nm->slots);
+    nm->sig_k = calloc(nm->n_dbc + 1, sizeof *nm->sig_k);
+    if (!nm->slots || !nm->sig_k)
+        return OWT_E_NOMEM;
+    for (size_t i = SLOT_DBC0(nm); i < n; i++)
+        nm->slots[i] = NAN; /* not yet seen on the bus */
+    for (size_t i = 0; i < nm->n_msg; i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(dbc, i);
+        for (size_t j = 0; j < m->n_signals; j++) {
+            double k = 1;
+            const char *u = m->signals[j].unit;
+            if (u && u[0] && owt_expr_unit(u, strlen(u), &k))
+                k = 1; /* a unit the expression language does not know: the DBC's value */
+            nm->sig_k[nm->sig_base[i] + j] = k;
+        }
+    }
+    return 0;
+}
+
+static void names_free(struct t_names *nm)
+{
+    free(nm->slots);
+    free(nm->sig_k);
+}
+
+static void names_frame(struct t_names *nm, const struct frame *f)
+{
+    for (size_t i = 0; i < nm->n_msg; i++) {
+        const struct owt_dbc_message *m = owt_dbc_message_at(nm->dbc, i);
+        if (m->id != (f->id & ~(uint32_t)FRAME_RTR))
+            continue;
+        for (size_t j = 0; j < m->n_signals; j++) {
+            double v;
+            if (owt_dbc_decode(m, &m->signals[j], f->data, f->len, &v) == 0)
+                nm->slots[SLOT_DBC0(nm) + nm->sig_base[i] + j] = v * nm->sig_k[nm->sig_base[i] + j];
+        }
+        return;
+    }
+}
+
+/* ------------------------------------------------------------- plant wrapper ---- */
+
+/* The plant as the procedure's actions change it: outputs forced (sensor override, before
+ * the emulator's own sensor faults and its frames), the generator torque lost. */
+struct t_plant {
+    struct owt_plant inner;
+    int grid_lost, grid_back;
+    uint32_t torque_flags; /* the last torque command the emulator gave (restored) */
+    double torque_Nm;
+    unsigned char *forced; /* per plant output */
+    double *forced_si;
+};
+
+static int tplant_step(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
+{
+    struct t_plant *t = ctx;
+    struct owt_sim_cmd c = *cmd;
+    uint32_t tf = c.flags & (OWT_CMD_GEN_TORQUE | OWT_CMD_GEN_TORQUE_INTERNAL);
+    if (tf) {
+        t->torque_flags = tf;
+        t->torque_Nm = c.gen_torque_Nm;
+    }
+    if (t->grid_lost) {
+        c.flags = (c.flags & ~(uint32_t)OWT_CMD_GEN_TORQUE_INTERNAL) | OWT_CMD_GEN_TORQUE;
+        c.gen_torque_Nm = 0;
+    } else if (t->grid_back) {
+        t->grid_back = 0;
+        if (!tf) {
+            c.flags |= t->torque_flags;
+            c.gen_torque_Nm = t->torque_Nm;
+        }
+    }
+    int rc = t->inner.step(t->inner.ctx, &c, out);
+    for (size_t q = 0; q < owt_sim_outputs_count; q++)
+        if (t->forced[q])
+            memcpy((char *)out + owt_sim_outputs[q].offset, &t->forced_si[q], sizeof(double));
+    return rc;
+}
+
+static int tplant_init(struct t_plant *t, const struct owt_plant *inner, struct owt_plant *out)
+{
+    memset(t, 0, sizeof *t);
+    t->inner = *inner;
+    t->torque_flags = OWT_CMD_GEN_TORQUE_INTERNAL;
+    t->forced = calloc(owt_sim_outputs_count, 1);
+    t->forced_si = calloc(owt_sim_outputs_count, sizeof(double));
+    if (!t->forced || !t->forced_si)
+        return OWT_E_NOMEM;
+    *out = *inner;
+    out->ctx = t;
+    out->step = tplant_step;
+    out->reset = NULL;
+    return 0;
+}
+
+static void tplant_free(struct t_plant *t)
+{
+    free(t->forced);
+    free(t->forced_si);
+}
+
+/* ------------------------------------------------------------------- faults ---- */
+
+/* Every fault action becomes one emulator fault, planned at create: an at_s step's from its
+ * trigger's step on (until its SPEC's until= or a clear_fault), a when step's inactive until
+ * its trigger (owt_emu_fault_window). A clear_fault names an earlier fault by its SPEC. */
+static int plan_faults(struct t_proc *p, double dt_s, struct owt_emu_params *ep, struct owt_diag *d)
+{
+    for (size_t i = 0; i < p->n_steps; i++) {
+        struct t_step *s = &p->steps[i];
+        for (size_t j = 0; j < s->n_act; j++) {
+            struct t_action *a = &s->act[j];
+            if (a->kind == A_CLEAR_FAULT) {
+                a->fault = -1;
+                for (size_t k = 0; k < i && a->fault < 0; k++)
+                    for (size_t m = 0; m < p->steps[k].n_act; m++)
+                        if (p->steps[k].act[m].kind == A_FAULT &&
+                            !strcmp(p->steps[k].act[m].text, a->text))
+                            a->fault = p->steps[k].act[m].fault;
+                if (a->fault < 0)
+                    return owt_diag_set(d, OWT_E_CONFIG, p->path, s->line,
+                                        "clear_fault: no earlier step has this fault");
+                continue;
+            }
+            if (a->kind != A_FAULT)
+                continue;
+            if (ep->n_faults == OWT_EMU_MAX_FAULTS)
+                return owt_diag_set(d, OWT_E_CONFIG, p->path, s->line, "more than %d faults",
+                                    OWT_EMU_MAX_FAULTS);
+            if (strstr(a->text, "from="))
+                return owt_diag_set(d, OWT_E_CONFIG, p->path, s->line,
+                                    "a fault starts at its step's trigger (no from=)");
+            if (s->at_s < 0 && strstr(a->text, "until="))
+                return owt_diag_set(d, OWT_E_CONFIG, p->path, s->line,
+                                    "a fault of a 'when' step ends with clear_fault (no until=)");
+            char spec[T_TEXT + 64];
+            unsigned long long from = s->at_s < 0 ? 0 : (unsigned long long)llround(s->at_s / dt_s);
+            snprintf(spec, sizeof spec, "%s,from=%llu", a->text, from);
+            struct owt_diag fd;
+            memset(&fd, 0, sizeof fd);
+            struct owt_emu_fault *f = &ep->faults[ep->n_faults];
+            int rc = owt_emu_fault_parse(spec, f, &fd);
+            if (rc)
+                return owt_diag_set(d, rc, p->path, s->line, "fault: %s", fd.msg);
+            if (s->at_s < 0) {
+                f->from_step = UINT64_MAX; /* inactive until the trigger */
+                f->until_step = 0;
+            }
+            a->fault = (int)ep->n_faults++;
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------- run ---- */
+
+static void decide(struct t_expect *x, int verdict, double t_s, double v, const char *why)
+{
+    x->verdict = verdict;
+    x->t_s = t_s;
+    x->value_si = v;
+    snprintf(x->why, sizeof x->why, "%s", why);
+}
+
+/* One step's expectation bookkeeping; t_s the plant's time after the step. */
+static void check_expect(struct t_proc *p, struct t_expect *x, double t_s, const double *slots,
+                         double dt_s)
+{
+    const struct t_step *s = &p->steps[x->step];
+    double v;
+    if (!s->fired || x->verdict != V_PENDING) {
+        owt_expr_eval(x->e, slots, &v); /* windows see every step */
+        return;
+    }
+    double rel = t_s - s->t_fired_s, eps = 0.5 * dt_s;
+    double start = x->kind == K_OVER ? x->t1_s : 0;
+    if (!x->started && rel + eps >= start) {
+        owt_expr_reset(x->e);
+        x->started = 1;
+    }
+    owt_expr_eval(x->e, slots, &v);
+    if (!x->started)
+        return;
+    double lhs = owt_expr_lhs(x->e);
+    int ok = v != 0 && !isnan(v);
+    switch (x->kind) {
+    case K_WITHIN:
+        if (ok)
+            decide(x, V_PASS, t_s, lhs, "became true");
+        else if (rel + eps >= x->t2_s)
+            decide(x, V_FAIL, t_s, lhs, "not true by the deadline");
+        break;
+    case K_OVER:
+        if (!ok)
+            decide(x, V_FAIL, t_s, lhs, "false inside the window");
+        else if (rel + eps >= x->t2_s)
+            decide(x, V_PASS, t_s, lhs, "held over the window");
+        break;
+    default:
+        if (!ok)
+            decide(x, V_FAIL, t_s, lhs, "false");
+        break;
+    }
+}
+
+/* What the actions switch during a run. */
+struct t_live {
+    struct owt_ctl_loop *loop;
+    struct owt_emu *emu;
+    struct t_plant *plant;
+    int cmd_on, hb_on, bad_cmd, bad_hb;
+};
+
+static void fire(struct t_step *s, double t_s, struct t_live *lv)
+{
+    s->fired = 1;
+    s->t_fired_s = t_s;
+    uint64_t next = owt_emu_step_index(lv->emu); /* the index of the next step */
+    for (size_t j = 0; j < s->n_act; j++) {
+        const struct t_action *a = &s->act[j];
+        switch (a->kind) {
+        case A_FAULT:
+            if (s->at_s < 0)
+                owt_emu_fault_window(lv->emu, (size_t)a->fault, next, UINT64_MAX);
+            break;
+        case A_CLEAR_FAULT:
+            owt_emu_fault_window(lv->emu, (size_t)a->fault, 1, 0); /* inactive from now */
+            break;
+        case A_STOP_CMD:
+        case A_RESUME_CMD:
+            lv->cmd_on = a->kind == A_RESUME_CMD;
+            break;
+        case A_STOP_HB:
+        case A_RESUME_HB:
+            lv->hb_on = a->kind == A_RESUME_HB;
+            break;
+        case A_CORRUPT_CMD:
+            lv->bad_cmd = 1;
+            break;
+        case A_CORRUPT_HB:
+            lv->bad_hb = 1;
+            break;
+        case A_UNCORRUPT:
+            lv->bad_cmd = lv->bad_hb = 0;
+            break;
+        case A_OVERRIDE:
+            lv->plant->forced[a->quantity] = 1;
+            lv->plant->forced_si[a->quantity] = a->value_si;
+            break;
+        case A_RELEASE:
+            lv->plant->forced[a->quantity] = 0;
+            break;
+        case A_GRID_LOSS:
+            lv->plant->grid_lost = 1;
+            break;
+        case A_GRID_BACK:
+            lv->plant->grid_back = lv->plant->grid_lost;
+            lv->plant->grid_lost = 0;
+            break;
+        default:
+            break;
+        }
+    }
+    owt_ctl_loop_set_tx(lv->loop, lv->cmd_on, lv->hb_on);
+    owt_ctl_loop_set_corrupt(lv->loop, lv->bad_cmd, lv->bad_hb);
+}
+
+/* The column in the file of an expression's column: the text is found on its line (a YAML
+ * scalar written plainly or in quotes); else the column within the expression. */
+static int file_column(const char *path, int line, const char *text, int col)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return col;
+    char buf[4096];
+    int l = 0, out = col;
+    while (fgets(buf, sizeof buf, f))
+        if (++l == line) {
+            const char *at = strstr(buf, text);
+            if (at && text[0])
+                out = (int)(at - buf) + col;
+            break;
+        }
+    fclose(f);
+    return out;
+}
+
+static int diag_msg(struct t_proc *p, const struct owt_diag *d, int rc)
+{
+    char msg[1200];
+    if (d->column > 0)
+        snprintf(p->error, sizeof p->error, "%s:%d:%d: %s", d->file, d->line, d->column, d->msg);
+    else
+        snprintf(p->error, sizeof p->error, "%s",
+                 d->msg[0] ? owt_diag_format(d, msg, sizeof msg) : owt_strerror(rc));
+    p->input_error = 1;
+    return rc;
+}
+
+/* Everything one run holds (freed by run_free). */
+struct t_run {
+    struct owt_cfg *cfg, *bus, *map, *ctlc;
+    struct owt_sim *sim;
+    struct owt_dbc *dbc;
+    struct owt_ctl_loop *loop;
+    struct owt_ctl ctl;
+    struct t_plant tp;
+    struct owt_plant plant; /* the wrapper the emulator steps (borrowed by it) */
+    struct t_names nm;
+    double dt_s;
+};
+
+static void run_free(struct t_run *r)
+{
+    names_free(&r->nm);
+    owt_ctl_loop_free(&r->loop);
+    tplant_free(&r->tp);
+    owt_sim_free(&r->sim);
+    owt_dbc_free(&r->dbc);
+    owt_cfg_free(&r->map);
+    owt_cfg_free(&r->ctlc);
+    owt_cfg_free(&r->bus);
+    owt_cfg_free(&r->cfg);
+}
+
+/* The bus configuration (DBC, mapping, emulator parameters with the procedure's faults). */
+static int setup_bus(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setup *ls,
+                     struct owt_diag *d)
+{
+    char dbc_path[T_PATH], map_path[T_PATH];
+    if (!p->bus[0])
+        owt_data_find("config/bus.yaml", p->bus, sizeof p->bus);
+    int rc = owt_cfg_load(p->bus, &r->bus, d);
+    if (!rc)
+        rc = owt_emu_params_from_cfg(owt_cfg_root(r->bus), &ls->params, d);
+    if (!rc)
+        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "dbc", OWT_CFG_REQUIRED, dbc_path,
+                              sizeof dbc_path, d);
+    if (!rc)
+        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "busmap", OWT_CFG_REQUIRED, map_path,
+                              sizeof map_path, d);
+    if (!rc)
+        rc = owt_cfg_check_unused(r->bus, d);
+    if (!rc)
+        rc = owt_dbc_load(dbc_path, &r->dbc, d);
+    if (!rc)
+        rc = owt_cfg_load(map_path, &r->map, d);
+    if (!rc)
+        rc = plan_faults(p, r->dt_s, &ls->params, d);
+    return rc;
+}
+
+/* The controller (owt-ctl's law with the procedure's ctl_set) and the loop. */
+static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setup *ls,
+                      struct owt_diag *d)
+{
+    struct owt_ctl_params cp;
+    const struct owt_cfg_node *cn = NULL;
+    if (!p->ctl[0])
+        owt_data_find("config/ctl.yaml", p->ctl, sizeof p->ctl);
+    int rc = owt_cfg_load(p->ctl, &r->ctlc, d);
+    for (size_t i = 0; !rc && i < p->n_ctl_set; i++)
+        rc = owt_cfg_set(r->ctlc, p->ctl_set[i], d);
+    if (!rc) {
+        cn = owt_cfg_child(owt_cfg_root(r->ctlc), "ctl");
+        rc = owt_ctl_params_from_cfg(cn, &cp, d);
+    }
+    if (!rc) {
+        cp.dt_s = r->dt_s;
+        rc = owt_ctl_init(&r->ctl, &cp, NAN);
+    }
+    struct owt_plant inner;
+    owt_sim_plant(r->sim, &inner);
+    if (!rc)
+        rc = tplant_init(&r->tp, &inner, &r->plant);
+    if (!rc) {
+        ls->dbc = r->dbc;
+        ls->busmap = owt_cfg_root(r->map);
+        ls->constants = cn ? owt_cfg_child(cn, "constants") : NULL;
+        ls->plant = &r->plant;
+        ls->params.period_s = r->dt_s;
+        owt_ctl_loop_law_ref(&r->ctl, &ls->law);
+        rc = owt_ctl_loop_create(ls, &r->loop, d);
+    }
+    if (!rc)
+        rc = owt_cfg_check_unused(r->map, d);
+    if (!rc)
+        rc = owt_cfg_check_unused(r->ctlc, d);
+    return rc;
+}
+
+/* Expressions, parsed once (column: where the text stands on its line). */
+static int parse_exprs(struct t_proc *p, struct t_run *r, struct owt_diag *d)
+{
+    int rc = names_init(&r->nm, r->dbc);
+    for (size_t i = 0; !rc && i < p->n_ex; i++)
+        if ((rc = owt_expr_parse_labels(p->ex[i].cond, p->path, p->ex[i].line, 1, r->dt_s, resolve,
+                                        label, &r->nm, &p->ex[i].e, d)))
+            d->column = file_column(p->path, d->line, p->ex[i].cond, d->column);
+    for (size_t i = 0; !rc && i < p->n_steps; i++)
+        if (p->steps[i].at_s < 0 &&
+            (rc = owt_expr_parse_labels(p->steps[i].when_text, p->path, p->steps[i].line, 1,
+                                        r->dt_s, resolve, label, &r->nm, &p->steps[i].when, d)))
+            d->column = file_column(p->path, d->line, p->steps[i].when_text, d->column);
+    return rc;
+}
+
+/* After step k: decode its frames, take the plant outputs and the emulator's state. */
+static void take_step(struct t_names *nm, struct owt_emu *emu)
+{
+    struct owt_emu_rec recs[64];
+    size_t got;
+    while ((got = owt_emu_log_drain(emu, recs, 64)) > 0)
+        for (size_t i = 0; i < got; i++)
+            if (recs[i].kind == OWT_EMU_REC_TX || recs[i].kind == OWT_EMU_REC_RX)
+                names_frame(nm, &recs[i].f);
+    const struct owt_sim_out *o = owt_emu_output(emu);
+    for (size_t c = 0; c < nm->n_out; c++)
+        memcpy(&nm->slots[c], (const char *)o + owt_sim_outputs[c].offset, sizeof(double));
+    uint32_t fl = owt_emu_flags(emu);
+    nm->slots[SLOT_FLAGS(nm)] = fl;
+    nm->slots[SLOT_WATCHDOG(nm)] = (fl & OWT_EMU_F_WATCHDOG) ? 1 : 0;
+}
+
+/* The closed loop, the expectations and the triggers, step by step; then what the run
+ * left open. */
+static int run_loop(struct t_proc *p, struct t_run *r)
+{
+    double dt_s = r->dt_s;
+    unsigned long long n = (unsigned long long)llround(p->duration_s / dt_s);
+    struct t_live lv = {.loop = r->loop,
+                        .emu = owt_ctl_loop_emu(r->loop),
+                        .plant = &r->tp,
+                        .cmd_on = 1,
+                        .hb_on = 1};
+    int rc = 0;
+    owt_emu_log_enable(lv.emu, 1);
+    for (size_t i = 0; i < p->n_steps; i++) /* steps at 0 fire before the first step */
+        if (p->steps[i].at_s >= 0 && p->steps[i].at_s < 0.5 * dt_s)
+            fire(&p->steps[i], 0, &lv);
+    for (unsigned long long k = 0; k < n; k++) {
+        if ((rc = owt_ctl_loop_step(r->loop)) < 0) {
+            snprintf(p->error, sizeof p->error, "the closed loop stopped at step %llu: %s",
+                     (unsigned long long)owt_emu_step_index(lv.emu), owt_strerror(rc));
+            break;
+        }
+        take_step(&r->nm, lv.emu);
+        double t_s = owt_emu_output(lv.emu)->t_s;
+        for (size_t i = 0; i < p->n_ex; i++)
+            check_expect(p, &p->ex[i], t_s, r->nm.slots, dt_s);
+        for (size_t i = 0; i < p->n_steps; i++) { /* triggers: actions from the next step on */
+            struct t_step *s = &p->steps[i];
+            if (s->at_s < 0) {
+                double v;
+                owt_expr_eval(s->when, r->nm.slots, &v);
+                if (!s->fired && v != 0 && !isnan(v))
+                    fire(s, t_s, &lv);
+            } else if (!s->fired && t_s + 0.5 * dt_s >= s->at_s) {
+                fire(s, t_s, &lv);
+            }
+        }
+    }
+    owt_ctl_loop_finish(r->loop);
+    double t_end = owt_emu_output(lv.emu)->t_s;
+    for (size_t i = 0; i < p->n_ex; i++) {
+        struct t_expect *x = &p->ex[i];
+        if (x->verdict != V_PENDING)
+            continue;
+        if (!p->steps[x->step].fired)
+            decide(x, V_FAIL, t_end, NAN, "its step never triggered");
+        else if (x->kind == K_ALWAYS && !rc)
+            decide(x, V_PASS, t_end, x->started ? owt_expr_lhs(x->e) : NAN, "held to the end");
+        else
+            decide(x, V_FAIL, t_end, x->started ? owt_expr_lhs(x->e) : NAN,
+                   "the run ended before the window closed");
+    }
+    return rc;
+}
+
+int app_test_run(struct t_proc *p)
+{
+    struct app_struct_args a;
+    app_struct_args_init(&a);
+    a.config = p->config[0] ? p->config : NULL;
+    for (size_t i = 0; i < p->n_set; i++)
+        a.sets[a.n_sets++] = p->set[i];
+    a.duration_s = p->duration_s;
+    struct t_run r;
+    memset(&r, 0, sizeof r);
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    if (app_struct_open(&a, "test", &r.cfg, &r.sim)) {
+        snprintf(p->error, sizeof p->error, "the plant configuration was rejected (see above)");
+        p->input_error = 1;
+        return OWT_E_CONFIG;
+    }
+    r.dt_s = owt_sim_dt_s(r.sim);
+    struct owt_ctl_loop_setup ls;
+    memset(&ls, 0, sizeof ls);
+    owt_emu_params_default(&ls.params);
+    int rc = setup_bus(p, &r, &ls, &d);
+    if (!rc)
+        rc = setup_loop(p, &r, &ls, &d);
+    if (!rc)
+        rc = parse_exprs(p, &r, &d);
+    if (rc)
+        diag_msg(p, &d, rc);
+    else
+        rc = run_loop(p, &r);
+    run_free(&r);
+    return rc;
+}

@@ -76,6 +76,25 @@ static void parse_error(const char *text, int code, int column)
     CHECK_STR(d.file, "t.yaml");
 }
 
+static void check_labels(void)
+{
+    /* enumeration labels on the right of a comparison with a signal */
+    double w[4] = {3, 0, 0, 0};
+    CHECK_NEAR(labelled("x == SafeState", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x == safestate or x == off", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x != Off", w, 0, 0), 1, 0);
+    CHECK_NEAR(labelled("x == y", w, 0, 0), 0, 0);                 /* a name first, not a label */
+    CHECK(isnan(labelled("x == Safe", w, OWT_E_NOTFOUND, 15)));    /* not a label of x */
+    CHECK(isnan(labelled("y == Off", w, OWT_E_NOTFOUND, 15)));     /* y has no table */
+    CHECK(isnan(labelled("x + 0 == Off", w, OWT_E_NOTFOUND, 19))); /* only after a bare name */
+    {
+        struct owt_expr *e = NULL;
+        struct owt_diag d2 = {0};
+        CHECK(owt_expr_parse("x == Off", "t.yaml", 3, 10, 0.1, resolve, NULL, &e, &d2) ==
+              OWT_E_NOTFOUND); /* without labels: an unknown name */
+    }
+}
+
 int main(void)
 {
     double v[4] = {2, -3, 0, 0.01};
@@ -193,20 +212,6 @@ int main(void)
     memset(deep, '(', 200);
     strcpy(deep + 200, "x");
     parse_error(deep, OWT_E_PARSE, 10 + 64);
-    /* enumeration labels on the right of a comparison with a signal */
-    double w[4] = {3, 0, 0, 0};
-    CHECK_NEAR(labelled("x == SafeState", w, 0, 0), 1, 0);
-    CHECK_NEAR(labelled("x == safestate or x == off", w, 0, 0), 1, 0);
-    CHECK_NEAR(labelled("x != Off", w, 0, 0), 1, 0);
-    CHECK_NEAR(labelled("x == y", w, 0, 0), 0, 0);                 /* a name first, not a label */
-    CHECK(isnan(labelled("x == Safe", w, OWT_E_NOTFOUND, 15)));    /* not a label of x */
-    CHECK(isnan(labelled("y == Off", w, OWT_E_NOTFOUND, 15)));     /* y has no table */
-    CHECK(isnan(labelled("x + 0 == Off", w, OWT_E_NOTFOUND, 19))); /* only after a bare name */
-    {
-        struct owt_expr *e = NULL;
-        struct owt_diag d2 = {0};
-        CHECK(owt_expr_parse("x == Off", "t.yaml", 3, 10, 0.1, resolve, NULL, &e, &d2) ==
-              OWT_E_NOTFOUND); /* without labels: an unknown name */
-    }
+    check_labels();
     return CHECK_DONE();
 }

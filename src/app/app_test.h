@@ -20,7 +20,7 @@ struct owt_expr;
 #define T_TEXT 256
 #define T_PATH 1024
 
-enum { K_WITHIN = 1, K_OVER, K_ALWAYS };
+enum { K_WITHIN = 1, K_OVER, K_ALWAYS, K_END }; /* K_END: 'at end of T1..T2' */
 /* verdicts of an expectation and a procedure */
 enum { V_PENDING = 0, V_PASS, V_FAIL, V_ERROR };
 enum {

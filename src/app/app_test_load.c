@@ -76,18 +76,21 @@ static int split_expect(const struct owt_cfg_node *n, struct t_expect *x, struct
         x->kind = K_WITHIN;
         if (parse_time(w + 8, &x->t2_s) || !(x->t2_s > 0))
             return owt_cfg_error(n, d, "within: want a positive time (e.g. 0.5 s)");
-    } else if ((w = strstr(s, " over "))) {
-        x->kind = K_OVER;
+    } else if ((w = strstr(s, " over ")) || (w = strstr(s, " at end of "))) {
+        int end = w[1] == 'a';
+        x->kind = end ? K_END : K_OVER;
         char buf[T_TEXT];
-        snprintf(buf, sizeof buf, "%s", w + 6);
+        snprintf(buf, sizeof buf, "%s", w + (end ? 11 : 6));
         char *dots = strstr(buf, "..");
         if (!dots)
-            return owt_cfg_error(n, d, "over: want T1..T2 (seconds after the trigger)");
+            return owt_cfg_error(n, d, "over / at end of: want T1..T2 (seconds after the trigger)");
         *dots = 0;
         if (parse_time(buf, &x->t1_s) || parse_time(dots + 2, &x->t2_s) || !(x->t2_s > x->t1_s))
-            return owt_cfg_error(n, d, "over: want T1..T2 with T2 > T1 >= 0");
+            return owt_cfg_error(n, d, "over / at end of: want T1..T2 with T2 > T1 >= 0");
     } else {
-        return owt_cfg_error(n, d, "an expectation ends in 'within T', 'over T1..T2' or 'always'");
+        return owt_cfg_error(n, d,
+                             "an expectation ends in 'within T', 'over T1..T2', "
+                             "'at end of T1..T2' or 'always'");
     }
     size_t l = (size_t)(w - s);
     memcpy(x->cond, s, l);

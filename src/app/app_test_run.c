@@ -294,7 +294,7 @@ static void check_expect(struct t_proc *p, struct t_expect *x, double t_s, const
         return;
     }
     double rel = t_s - s->t_fired_s, eps = 0.5 * dt_s;
-    double start = x->kind == K_OVER ? x->t1_s : 0;
+    double start = x->kind == K_OVER || x->kind == K_END ? x->t1_s : 0;
     if (!x->started && rel + eps >= start) {
         owt_expr_reset(x->e);
         x->started = 1;
@@ -316,6 +316,11 @@ static void check_expect(struct t_proc *p, struct t_expect *x, double t_s, const
             decide(x, V_FAIL, t_s, lhs, "false inside the window");
         else if (rel + eps >= x->t2_s)
             decide(x, V_PASS, t_s, lhs, "held over the window");
+        break;
+    case K_END:
+        if (rel + eps >= x->t2_s)
+            decide(x, ok ? V_PASS : V_FAIL, t_s, lhs,
+                   ok ? "true at the end of the window" : "false at the end of the window");
         break;
     default:
         if (!ok)

@@ -263,7 +263,7 @@ row("test_expect_form", ["test", "p.yaml"], 2, "an expectation ends in 'within T
     files={"p.yaml": PROC + '    - expect: ["watchdog == 0"]\n'})
 row("test_expect_within_zero", ["test", "p.yaml"], 2, "within: want a positive time",
     files={"p.yaml": PROC + '    - expect: ["watchdog == 0 within 0 s"]\n'})
-row("test_expect_over_reversed", ["test", "p.yaml"], 2, "over: want T1..T2 with T2 > T1",
+row("test_expect_over_reversed", ["test", "p.yaml"], 2, "at end of: want T1..T2 with T2 > T1",
     files={"p.yaml": PROC + '    - expect: ["watchdog == 0 over 2..1"]\n'})
 row("test_expr_unit", ["test", "p.yaml"], 2, "p.yaml:5:30: unknown unit",
     files={"p.yaml": PROC + '    - expect: ["watchdog < 1 furlong always"]\n'})

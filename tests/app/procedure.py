@@ -3,7 +3,10 @@
 fails on one built to fail (a broken controller configuration, a safe state demanded too
 fast), with the deciding time and value; JUnit XML parsed with xml.etree with the right
 counts; the markdown report; a parse error names file:line:column and exits 2; the shipped
-procedure config/tests/watchdog_command_loss.yaml passes against owt-ctl in process.
+procedure config/tests/watchdog_command_loss.yaml and the suite
+config/tests/tower_damper_qualification.yaml pass against owt-ctl in process; every action
+of tests/app/procs/actions.yaml passes and each case of actions_fail.yaml (broken
+controllers) fails with its deciding time and value.
 usage: procedure.py OWT_HIL SOURCE_DIR"""
 import os
 import re
@@ -134,7 +137,7 @@ with tempfile.TemporaryDirectory() as tmp:
     junit = os.path.join(tmp, "actions_fail.xml")
     rc, out, err = run(os.path.join(procs, "actions_fail.yaml"), "--junit", junit)
     check(rc == 1, "actions_fail.yaml: exit %d, want 1" % rc)
-    check("suite actions_fail: 0 of 5 procedures passed" in out, "actions_fail.yaml: suite line")
+    check("suite actions_fail: 0 of 8 procedures passed" in out, "actions_fail.yaml: suite line")
     v = verdicts(out)
     expect(v, "DamperState_Mode == safe within 0.3 s", "fail", 0.8, 1)
     expect(v, "CtlHeartbeat_State == Fault within 0.25 s", "fail", 0.75, 1)  # no supervision
@@ -142,15 +145,35 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "NacAccel_FA != 0.3 within 0.1 s", "fail", 0.6, 0.3)
     expect(v, "mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3", "fail", 1.0,
            -48.1611234)  # sign flipped
+    expect(v, "abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always", "fail", 1.06, 0.0698131701)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 9.93, 2.00359724)
+    expect(v, "rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8", "fail", 0.8,
+           0.257629548)
     s = ET.parse(junit).getroot()
-    check(s.get("tests") == "6" and s.get("failures") == "6", "actions_fail.xml: %s" % s.attrib)
+    check(s.get("tests") == "9" and s.get("failures") == "9", "actions_fail.xml: %s" % s.attrib)
     for ts in s.findall("testsuite"):
         check(ts.get("failures") == ts.get("tests"), "actions_fail.xml: %s" % ts.attrib)
 
-    # the shipped procedure
+    # the shipped procedure, and the shipped suite (a suite file naming procedure files)
     rc, out, err = run(os.path.join(src, "config", "tests", "watchdog_command_loss.yaml"))
     check(rc == 0 and "procedure watchdog_command_loss: pass" in out,
           "config/tests/watchdog_command_loss.yaml: exit %d\n%s%s" % (rc, out, err))
+    junit = os.path.join(tmp, "suite.xml")
+    rc, out, err = run(os.path.join(src, "config", "tests", "tower_damper_qualification.yaml"),
+                       "--junit", junit, "--out", os.path.join(tmp, "suite"))
+    check(rc == 0 and "suite tower_damper_qualification: 8 of 8 procedures passed" in out,
+          "tower_damper_qualification.yaml: exit %d\n%s%s" % (rc, out, err))
+    v = verdicts(out)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 40, 1.73048927)
+    expect(v, "rms(nacelle_accel_fa_mps2) < (1 - 0.25) * 0.0817 at end of 10..60", "pass", 60,
+           0.0592602681)
+    expect(v, "CtlHeartbeat_State == Fault within 0.3 s", "pass", 1.22, 3)
+    s = ET.parse(junit).getroot()
+    check(s.get("name") == "tower_damper_qualification" and len(s.findall("testsuite")) == 8
+          and s.get("failures") == "0" and s.get("errors") == "0",
+          "suite.xml: %s, %d suites" % (s.attrib, len(s.findall("testsuite"))))
+    rep = open(os.path.join(tmp, "suite", "report.md")).read()
+    check("`tower_damper_qualification`: 8 of 8 passed" in rep, "suite report.md")
 
 print("procedure: %d failed checks" % len(bad))
 sys.exit(1 if bad else 0)

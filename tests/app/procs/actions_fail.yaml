@@ -35,3 +35,26 @@ procedures:
     steps:
       - at_s: 0
         expect: ["mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3"]
+  - name: pitch_rate_too_fast
+    duration_s: 3.0
+    set: ["simulation.use_aero=true"]
+    ctl_set: ["ctl.pitch.law=schedule", "ctl.pitch.rate_max_degps=4"]
+    steps:
+      - at_s: 0.05
+        expect: ["abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always"]
+  - name: stroke_unprotected
+    duration_s: 12.0
+    controller_config: ../../../config/experiments/ctl_hmd.yaml
+    set: ["simulation.initial.start=static", "turbine.damper.enabled=true",
+          "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178",
+          "waves.height_m=18", "waves.period_s=14"]
+    ctl_set: ["ctl.damper.stroke_soft_m=50", "ctl.damper.stroke_max_m=60",
+              "ctl.damper.gain_stroke_zero_m=0"]
+    steps:
+      - at_s: 0
+        expect: ["max(abs(damper_stroke_fa_m)) < 2 m always"]
+  - name: at_end_fails
+    duration_s: 1.0
+    steps:
+      - at_s: 0
+        expect: ["rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8"]

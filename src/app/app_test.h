@@ -80,8 +80,10 @@ struct t_proc {
     size_t n_steps;
     struct t_expect ex[T_MAX_EXPECT];
     size_t n_ex;
-    int status;      /* V_PASS, V_FAIL, V_ERROR */
-    int input_error; /* the configuration or an expression was rejected before the run */
+    char log[T_PATH];   /* non-empty: write the run's candump log here (for owt-hil resim) */
+    unsigned log_flags; /* owt/out.h flags of the log */
+    int status;         /* V_PASS, V_FAIL, V_ERROR */
+    int input_error;    /* the configuration or an expression was rejected before the run */
     char error[1200];
 };
 

@@ -4,6 +4,8 @@
  * steps, the plant wrapper of the plant-side actions (sensor override, grid loss), the
  * triggers and the expectations' bookkeeping (docs/testing-firmware.md "Timing"). */
 #include <ctype.h>
+#include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,6 +20,8 @@
 #include "owt/dbc.h"
 #include "owt/emu.h"
 #include "owt/expr.h"
+#include "owt/frame.h"
+#include "owt/out.h"
 #include "owt/paths.h"
 #include "owt/quantities.h"
 #include "owt/simulator.h"
@@ -335,6 +339,7 @@ struct t_live {
     struct owt_emu *emu;
     struct t_plant *plant;
     int cmd_on, hb_on, bad_cmd, bad_hb;
+    uint64_t *from, *until; /* each fault's active steps as the run set them (the log) */
 };
 
 static void fire(struct t_step *s, double t_s, struct t_live *lv)
@@ -346,11 +351,18 @@ static void fire(struct t_step *s, double t_s, struct t_live *lv)
         const struct t_action *a = &s->act[j];
         switch (a->kind) {
         case A_FAULT:
-            if (s->at_s < 0)
-                owt_emu_fault_window(lv->emu, (size_t)a->fault, next, UINT64_MAX);
+            if (s->at_s < 0) {
+                lv->from[a->fault] = next;
+                lv->until[a->fault] = UINT64_MAX;
+            }
+            owt_emu_fault_window(lv->emu, (size_t)a->fault, lv->from[a->fault],
+                                 lv->until[a->fault]);
             break;
-        case A_CLEAR_FAULT:
-            owt_emu_fault_window(lv->emu, (size_t)a->fault, 1, 0); /* inactive from now */
+        case A_CLEAR_FAULT: /* its last active step is the one just run */
+            if (next - 1 < lv->until[a->fault])
+                lv->until[a->fault] = next - 1;
+            owt_emu_fault_window(lv->emu, (size_t)a->fault, lv->from[a->fault],
+                                 lv->until[a->fault]);
             break;
         case A_STOP_CMD:
         case A_RESUME_CMD:
@@ -434,10 +446,17 @@ struct t_run {
     struct owt_plant plant; /* the wrapper the emulator steps (borrowed by it) */
     struct t_names nm;
     double dt_s;
+    char dbc_path[T_PATH], map_path[T_PATH];
+    struct owt_emu_params params; /* as the emulator was created (the log's header) */
+    uint64_t from[OWT_EMU_MAX_FAULTS], until[OWT_EMU_MAX_FAULTS];
+    FILE *body;        /* the log's frames, written after its header at the end */
+    int plant_actions; /* override / grid loss: not in the log, resim cannot repeat them */
 };
 
 static void run_free(struct t_run *r)
 {
+    if (r->body)
+        fclose(r->body);
     names_free(&r->nm);
     owt_ctl_loop_free(&r->loop);
     tplant_free(&r->tp);
@@ -453,18 +472,17 @@ static void run_free(struct t_run *r)
 static int setup_bus(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setup *ls,
                      struct owt_diag *d)
 {
-    char dbc_path[T_PATH], map_path[T_PATH];
+    char *dbc_path = r->dbc_path, *map_path = r->map_path;
     if (!p->bus[0])
         owt_data_find("config/bus.yaml", p->bus, sizeof p->bus);
     int rc = owt_cfg_load(p->bus, &r->bus, d);
     if (!rc)
         rc = owt_emu_params_from_cfg(owt_cfg_root(r->bus), &ls->params, d);
     if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "dbc", OWT_CFG_REQUIRED, dbc_path,
-                              sizeof dbc_path, d);
+        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "dbc", OWT_CFG_REQUIRED, dbc_path, T_PATH, d);
     if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "busmap", OWT_CFG_REQUIRED, map_path,
-                              sizeof map_path, d);
+        rc =
+            owt_cfg_get_path(owt_cfg_root(r->bus), "busmap", OWT_CFG_REQUIRED, map_path, T_PATH, d);
     if (!rc)
         rc = owt_cfg_check_unused(r->bus, d);
     if (!rc)
@@ -506,6 +524,11 @@ static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_set
         ls->plant = &r->plant;
         ls->params.period_s = r->dt_s;
         owt_ctl_loop_law_ref(&r->ctl, &ls->law);
+        r->params = ls->params;
+        for (size_t i = 0; i < ls->params.n_faults; i++) {
+            r->from[i] = ls->params.faults[i].from_step;
+            r->until[i] = ls->params.faults[i].until_step;
+        }
         rc = owt_ctl_loop_create(ls, &r->loop, d);
     }
     if (!rc)
@@ -531,15 +554,88 @@ static int parse_exprs(struct t_proc *p, struct t_run *r, struct owt_diag *d)
     return rc;
 }
 
+/* One record as the emulator's logger writes it (candump -l; the lock-step log time). */
+static void log_line(FILE *f, const struct owt_emu_rec *r)
+{
+    char text[FRAME_TEXT_MAX];
+    frame_format(text, sizeof text, &r->f);
+    int64_t t = r->t_ns < 0 ? 0 : r->t_ns;
+    fprintf(f, "%s(%010" PRId64 ".%06" PRId64 ") test %s\n",
+            r->kind == OWT_EMU_REC_RX_DEFERRED ? "# SYNC deferred (frames lost before it): " : "",
+            t / 1000000000, (t % 1000000000) / 1000, text);
+}
+
+/* The ",until=N" of a fault's text, dropped (the header gives the run's window). */
+static void fault_base(const char *text, char *out, size_t size)
+{
+    snprintf(out, size, "%s", text);
+    for (char *u; (u = strstr(out, ",until=")) || (u = strstr(out, ",from="));) {
+        char *end = strchr(u + 1, ',');
+        memmove(u, end ? end : u + strlen(u), strlen(end ? end : u + strlen(u)) + 1);
+    }
+}
+
+/* The run's log: the header owt-hil resim reads (as `owt-hil run --log` writes it), then the
+ * frames. */
+static int write_log(const struct t_proc *p, struct t_run *r)
+{
+    struct owt_out o;
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    int rc = owt_out_open(&o, p->log, p->log_flags, &d);
+    if (rc)
+        return rc;
+    char rp[PATH_MAX], cfg[T_PATH];
+    const char *c = p->config[0] ? p->config : app_default_config(cfg, sizeof cfg);
+    fprintf(o.f, "# owt-hil run log: the run's configuration, read by owt-hil resim "
+                 "(docs/bus.md 4.7)\n");
+    fprintf(o.f, "# procedure: %s (owt-hil test, in process)\n", p->name);
+    if (r->plant_actions)
+        fprintf(o.f, "# note: override / grid_loss acted on the plant; resim cannot repeat it\n");
+    fprintf(o.f, "# config: %s\n", realpath(c, rp) ? rp : c);
+    for (size_t i = 0; i < p->n_set; i++)
+        fprintf(o.f, "# set: %s\n", p->set[i]);
+    fprintf(o.f, "# bus_config: %s\n", realpath(p->bus, rp) ? rp : p->bus);
+    fprintf(o.f, "# dbc: %s\n", realpath(r->dbc_path, rp) ? rp : r->dbc_path);
+    fprintf(o.f, "# busmap: %s\n", realpath(r->map_path, rp) ? rp : r->map_path);
+    int fd = 0;
+    for (size_t i = 0; i < owt_dbc_n_messages(r->dbc); i++)
+        fd |= owt_dbc_message_at(r->dbc, i)->is_fd;
+    fprintf(o.f, "# fd: %d\n# mode: lockstep\n# period_s: %.17g\n# watchdog_timeout_s: %.17g\n", fd,
+            r->params.period_s, r->params.watchdog_timeout_s);
+    fprintf(o.f, "# out_of_range: %s\n# fault_seed: %" PRIu64 "\n",
+            r->params.range_policy == OWT_EMU_REJECT ? "reject" : "clamp", r->params.seed);
+    for (size_t i = 0; i < r->params.n_faults; i++) {
+        if (r->from[i] > r->until[i])
+            continue; /* never active */
+        char base[OWT_EMU_FAULT_TEXT_MAX];
+        fault_base(r->params.faults[i].text, base, sizeof base);
+        fprintf(o.f, "# fault: %s,from=%" PRIu64, base, r->from[i]);
+        if (r->until[i] != UINT64_MAX)
+            fprintf(o.f, ",until=%" PRIu64, r->until[i]);
+        fputc('\n', o.f);
+    }
+    rewind(r->body);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, r->body)) > 0)
+        fwrite(buf, 1, n, o.f);
+    return owt_out_commit(&o, &d);
+}
+
 /* After step k: decode its frames, take the plant outputs and the emulator's state. */
-static void take_step(struct t_names *nm, struct owt_emu *emu)
+static void take_step(struct t_names *nm, struct owt_emu *emu, FILE *body)
 {
     struct owt_emu_rec recs[64];
     size_t got;
     while ((got = owt_emu_log_drain(emu, recs, 64)) > 0)
-        for (size_t i = 0; i < got; i++)
-            if (recs[i].kind == OWT_EMU_REC_TX || recs[i].kind == OWT_EMU_REC_RX)
-                names_frame(nm, &recs[i].f);
+        for (size_t i = 0; i < got; i++) {
+            const struct owt_emu_rec *rc = &recs[i];
+            if (rc->kind == OWT_EMU_REC_TX || rc->kind == OWT_EMU_REC_RX)
+                names_frame(nm, &rc->f);
+            if (body && rc->kind != OWT_EMU_REC_CMD)
+                log_line(body, rc);
+        }
     const struct owt_sim_out *o = owt_emu_output(emu);
     for (size_t c = 0; c < nm->n_out; c++)
         memcpy(&nm->slots[c], (const char *)o + owt_sim_outputs[c].offset, sizeof(double));
@@ -558,7 +654,9 @@ static int run_loop(struct t_proc *p, struct t_run *r)
                         .emu = owt_ctl_loop_emu(r->loop),
                         .plant = &r->tp,
                         .cmd_on = 1,
-                        .hb_on = 1};
+                        .hb_on = 1,
+                        .from = r->from,
+                        .until = r->until};
     int rc = 0;
     owt_emu_log_enable(lv.emu, 1);
     for (size_t i = 0; i < p->n_steps; i++) /* steps at 0 fire before the first step */
@@ -570,7 +668,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
                      (unsigned long long)owt_emu_step_index(lv.emu), owt_strerror(rc));
             break;
         }
-        take_step(&r->nm, lv.emu);
+        take_step(&r->nm, lv.emu, r->body);
         double t_s = owt_emu_output(lv.emu)->t_s;
         for (size_t i = 0; i < p->n_ex; i++)
             check_expect(p, &p->ex[i], t_s, r->nm.slots, dt_s);
@@ -629,10 +727,21 @@ int app_test_run(struct t_proc *p)
         rc = setup_loop(p, &r, &ls, &d);
     if (!rc)
         rc = parse_exprs(p, &r, &d);
-    if (rc)
+    for (size_t i = 0; i < p->n_steps; i++)
+        for (size_t j = 0; j < p->steps[i].n_act; j++)
+            r.plant_actions |= p->steps[i].act[j].kind >= A_OVERRIDE;
+    if (!rc && p->log[0] && !(r.body = tmpfile()))
+        rc = owt_diag_set(&d, OWT_E_CONFIG, p->log, 0, "cannot create a temporary file");
+    if (rc) {
         diag_msg(p, &d, rc);
-    else
+    } else {
         rc = run_loop(p, &r);
+        int lrc = r.body ? write_log(p, &r) : 0;
+        if (lrc && !p->error[0])
+            snprintf(p->error, sizeof p->error, "%s: cannot write: %s", p->log, owt_strerror(lrc));
+        if (!rc)
+            rc = lrc;
+    }
     run_free(&r);
     return rc;
 }

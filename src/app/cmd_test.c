@@ -5,6 +5,7 @@
  * deciding time and value and a verdict per procedure; JUnit XML and a markdown report
  * (app_test_report.c). Exit 0 all passed, 1 a procedure failed or stopped (error), 2 bad
  * usage or input. */
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,7 +27,9 @@ static void usage(FILE *f)
                "  line per expectation and one per procedure (docs/testing-firmware.md).\n"
                "  --junit FILE  JUnit XML, one testsuite per procedure, one testcase per "
                "expectation\n"
-               "  --out DIR     DIR/report.md (created; must be empty unless --force)\n"
+               "  --out DIR     DIR/report.md and DIR/NAME.log per procedure, the run's log\n"
+               "                that owt-hil resim re-simulates (DIR created; empty unless "
+               "--force)\n"
                "  exit 0: every procedure passed; 1: a failure or an error; 2: bad input\n");
 }
 
@@ -107,6 +110,14 @@ int cmd_test(int argc, char **argv)
     }
     for (size_t k = 0; k < s->n; k++) {
         struct t_proc *p = s->procs[k];
+        if (out) { /* the name as a file name: other than [A-Za-z0-9_.-] becomes '_' */
+            int n = snprintf(p->log, sizeof p->log, "%s/", out);
+            for (const char *c = p->name; *c && n + 5 < (int)sizeof p->log; c++)
+                p->log[n++] =
+                    (isalnum((unsigned char)*c) || strchr("_.-", *c)) && c[0] != '.' ? *c : '_';
+            snprintf(p->log + n, sizeof p->log - (size_t)n, ".log");
+            p->log_flags = flags;
+        }
         int rc = app_test_run(p);
         if (rc && p->input_error) {
             fprintf(stderr, "owt-hil test: %s\n", p->error);

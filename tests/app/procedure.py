@@ -6,7 +6,8 @@ counts; the markdown report; a parse error names file:line:column and exits 2; t
 procedure config/tests/watchdog_command_loss.yaml and the suite
 config/tests/tower_damper_qualification.yaml pass against owt-ctl in process; every action
 of tests/app/procs/actions.yaml passes and each case of actions_fail.yaml (broken
-controllers) fails with its deciding time and value.
+controllers) fails with its deciding time and value, and its log (--out) re-simulates bit
+for bit (owt-hil resim).
 usage: procedure.py OWT_HIL SOURCE_DIR"""
 import os
 import re
@@ -135,7 +136,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check(s.get("tests") == "18" and s.get("failures") == "0" and len(s.findall("testsuite")) == 6,
           "actions.xml: counts %s, %d suites" % (s.attrib, len(s.findall("testsuite"))))
     junit = os.path.join(tmp, "actions_fail.xml")
-    rc, out, err = run(os.path.join(procs, "actions_fail.yaml"), "--junit", junit)
+    logs = os.path.join(tmp, "actions_fail")
+    rc, out, err = run(os.path.join(procs, "actions_fail.yaml"), "--junit", junit, "--out", logs)
     check(rc == 1, "actions_fail.yaml: exit %d, want 1" % rc)
     check("suite actions_fail: 0 of 8 procedures passed" in out, "actions_fail.yaml: suite line")
     v = verdicts(out)
@@ -153,6 +155,24 @@ with tempfile.TemporaryDirectory() as tmp:
     check(s.get("tests") == "9" and s.get("failures") == "9", "actions_fail.xml: %s" % s.attrib)
     for ts in s.findall("testsuite"):
         check(ts.get("failures") == ts.get("tests"), "actions_fail.xml: %s" % ts.attrib)
+    # each failed procedure's log re-simulates bit for bit (owt-hil resim), but for the one
+    # whose plant was overridden (the log says resim cannot repeat it)
+    for name in ("corrupt_commands_fast", "freeze_no_supervision", "freeze_slow_supervision",
+                 "sign_flipped", "pitch_rate_too_fast", "stroke_unprotected", "at_end_fails",
+                 "override_held"):
+        log = os.path.join(logs, name + ".log")
+        check(os.path.exists(log), "no log %s" % log)
+        if not os.path.exists(log):
+            continue
+        p = subprocess.run([hil, "resim", log], cwd=src, capture_output=True, text=True,
+                           timeout=300)
+        if name == "override_held":
+            check(p.returncode == 1 and "override / grid_loss" in open(log).read(),
+                  "override_held.log: resim exit %d, want 1 with the note" % p.returncode)
+        else:
+            check(p.returncode == 0 and "resim: match" in p.stdout,
+                  "%s.log: resim exit %d: %s%s" % (name, p.returncode, p.stdout[-300:],
+                                                  p.stderr[-300:]))
 
     # the shipped procedure, and the shipped suite (a suite file naming procedure files)
     rc, out, err = run(os.path.join(src, "config", "tests", "watchdog_command_loss.yaml"))

@@ -62,6 +62,9 @@ void owt_expr_eval(struct owt_expr *e, const double *slots, double *value);
 /* The deciding value of the last evaluation: the left operand's value when the expression
  * is a comparison, else the expression's value. */
 double owt_expr_lhs(const struct owt_expr *e);
+/* The right operand's value of the last evaluation when the expression is a comparison
+ * (the threshold of a plot), else NaN. */
+double owt_expr_rhs(const struct owt_expr *e);
 
 /* A unit's factor to SI ("deg/s" -> pi/180): 0 and *k, or OWT_E_NOTFOUND. */
 int owt_expr_unit(const char *unit, size_t len, double *k);

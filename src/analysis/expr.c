@@ -685,3 +685,11 @@ double owt_expr_lhs(const struct owt_expr *e)
         return e->nodes[r->a].last;
     return r->last;
 }
+
+double owt_expr_rhs(const struct owt_expr *e)
+{
+    const struct node *r = &e->nodes[e->root];
+    if (r->op >= OP_LT && r->op <= OP_NE)
+        return e->nodes[r->b].last;
+    return NAN;
+}

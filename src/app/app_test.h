@@ -50,6 +50,11 @@ struct t_expect {
     double t_s, value_si; /* deciding time and value */
     char why[128];
     int line;
+    /* the plot around a failure (--out): the last steps' time, left and right operand */
+    double *ring; /* ring_len x 3 */
+    size_t ring_len, ring_head, ring_fill;
+    unsigned long long plot_stop; /* recorded up to this step after a failure */
+    char plot[T_PATH];            /* the PNG (or, without gnuplot, the CSV) beside the report */
 };
 
 struct t_action {
@@ -80,10 +85,11 @@ struct t_proc {
     size_t n_steps;
     struct t_expect ex[T_MAX_EXPECT];
     size_t n_ex;
-    char log[T_PATH];   /* non-empty: write the run's candump log here (for owt-hil resim) */
-    unsigned log_flags; /* owt/out.h flags of the log */
-    int status;         /* V_PASS, V_FAIL, V_ERROR */
-    int input_error;    /* the configuration or an expression was rejected before the run */
+    char out_dir[T_PATH]; /* --out: the log, the plots' data and plots go here */
+    char log[T_PATH];     /* non-empty: write the run's candump log here (for owt-hil resim) */
+    unsigned log_flags;   /* owt/out.h flags of the log */
+    int status;           /* V_PASS, V_FAIL, V_ERROR */
+    int input_error;      /* the configuration or an expression was rejected before the run */
     char error[1200];
 };
 
@@ -103,6 +109,17 @@ void app_test_free(struct t_suite *s);
  * the configuration or an expression was rejected (p->error the message), else the run
  * stopped (p->error says why). */
 int app_test_run(struct t_proc *p);
+
+/* Plots around failed expectations (app_test_plot.c): rings of PLOT_BEFORE_S before and
+ * PLOT_AFTER_S after the deciding step, allocated for every expectation of p when p has an
+ * out_dir; filled each step; written as DIR/NAME.failI.csv and drawn by tools/plot-procedure
+ * (gnuplot; $OWT_PLOT_PROCEDURE overrides) into DIR/NAME.failI.png. */
+#define PLOT_BEFORE_S 5.0
+#define PLOT_AFTER_S 1.0
+int app_test_plot_alloc(struct t_proc *p, double dt_s);
+void app_test_plot_record(struct t_proc *p, unsigned long long k, double t_s, double dt_s);
+void app_test_plot_write(struct t_proc *p);
+void app_test_plot_free(struct t_proc *p);
 
 const char *app_test_verdict_name(int v);
 /* The verdict lines of one procedure on stdout. */

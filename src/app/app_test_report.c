@@ -147,6 +147,20 @@ int app_test_report(const char *path, const struct t_suite *s, unsigned flags)
             fprintf(o.f, "| %zu | `%s` | %s | %.6g | %.9g | %s |\n", i + 1, x->text,
                     app_test_verdict_name(x->verdict), x->t_s, x->value_si, x->why);
         }
+        for (size_t i = 0; i < p->n_ex; i++) { /* the plots around the failures */
+            const struct t_expect *x = &p->ex[i];
+            if (!x->plot[0])
+                continue;
+            size_t l = strlen(x->plot);
+            if (l > 4 && !strcmp(x->plot + l - 4, ".png"))
+                fprintf(o.f, "\n%zu. `%s`, failed at t=%.6g s:\n\n![%s](%s)\n", i + 1, x->text,
+                        x->t_s, x->why, x->plot);
+            else
+                fprintf(o.f,
+                        "\n%zu. `%s`, failed at t=%.6g s: [data](%s) (no plot: "
+                        "tools/plot-procedure needs gnuplot)\n",
+                        i + 1, x->text, x->t_s, x->plot);
+        }
     }
     return owt_out_commit(&o, &d);
 }

@@ -672,6 +672,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
         double t_s = owt_emu_output(lv.emu)->t_s;
         for (size_t i = 0; i < p->n_ex; i++)
             check_expect(p, &p->ex[i], t_s, r->nm.slots, dt_s);
+        app_test_plot_record(p, k, t_s, dt_s);
         for (size_t i = 0; i < p->n_steps; i++) { /* triggers: actions from the next step on */
             struct t_step *s = &p->steps[i];
             if (s->at_s < 0) {
@@ -730,6 +731,8 @@ int app_test_run(struct t_proc *p)
     for (size_t i = 0; i < p->n_steps; i++)
         for (size_t j = 0; j < p->steps[i].n_act; j++)
             r.plant_actions |= p->steps[i].act[j].kind >= A_OVERRIDE;
+    if (!rc)
+        rc = app_test_plot_alloc(p, r.dt_s);
     if (!rc && p->log[0] && !(r.body = tmpfile()))
         rc = owt_diag_set(&d, OWT_E_CONFIG, p->log, 0, "cannot create a temporary file");
     if (rc) {
@@ -741,7 +744,9 @@ int app_test_run(struct t_proc *p)
             snprintf(p->error, sizeof p->error, "%s: cannot write: %s", p->log, owt_strerror(lrc));
         if (!rc)
             rc = lrc;
+        app_test_plot_write(p);
     }
+    app_test_plot_free(p);
     run_free(&r);
     return rc;
 }

@@ -116,6 +116,7 @@ int cmd_test(int argc, char **argv)
                 p->log[n++] =
                     (isalnum((unsigned char)*c) || strchr("_.-", *c)) && c[0] != '.' ? *c : '_';
             snprintf(p->log + n, sizeof p->log - (size_t)n, ".log");
+            snprintf(p->out_dir, sizeof p->out_dir, "%s", out);
             p->log_flags = flags;
         }
         int rc = app_test_run(p);

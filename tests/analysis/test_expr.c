@@ -81,6 +81,20 @@ static void check_labels(void)
     /* enumeration labels on the right of a comparison with a signal */
     double w[4] = {3, 0, 0, 0};
     CHECK_NEAR(labelled("x == SafeState", w, 0, 0), 1, 0);
+    {
+        struct owt_expr *e = NULL;
+        struct owt_diag d3 = {0};
+        double r;
+        CHECK_OK(owt_expr_parse("x * 2 < y + 1", "t.yaml", 3, 10, 0.1, resolve, NULL, &e, &d3));
+        owt_expr_eval(e, w, &r);
+        CHECK_NEAR(owt_expr_lhs(e), 6, 0);
+        CHECK_NEAR(owt_expr_rhs(e), 1, 0); /* the threshold of a plot */
+        owt_expr_free(&e);
+        CHECK_OK(owt_expr_parse("x * 2", "t.yaml", 3, 10, 0.1, resolve, NULL, &e, &d3));
+        owt_expr_eval(e, w, &r);
+        CHECK(isnan(owt_expr_rhs(e)));
+        owt_expr_free(&e);
+    }
     CHECK_NEAR(labelled("x == safestate or x == off", w, 0, 0), 1, 0);
     CHECK_NEAR(labelled("x != Off", w, 0, 0), 1, 0);
     CHECK_NEAR(labelled("x == y", w, 0, 0), 0, 0);                 /* a name first, not a label */

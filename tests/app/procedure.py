@@ -155,6 +155,26 @@ with tempfile.TemporaryDirectory() as tmp:
     check(s.get("tests") == "9" and s.get("failures") == "9", "actions_fail.xml: %s" % s.attrib)
     for ts in s.findall("testsuite"):
         check(ts.get("failures") == ts.get("tests"), "actions_fail.xml: %s" % ts.attrib)
+    # a plot around each failed expectation: its data (CSV) and, with gnuplot, a PNG that
+    # the report shows (tools/plot-procedure)
+    import shutil
+    rep = open(os.path.join(logs, "report.md")).read()
+    for stem in ("sign_flipped.fail1", "stroke_unprotected.fail1", "freeze_slow_supervision.fail2"):
+        csv = os.path.join(logs, stem + ".csv")
+        check(os.path.exists(csv) and open(csv).readline().startswith("t_s,value_si,threshold_si"),
+              "no plot data %s" % csv)
+        if shutil.which("gnuplot"):
+            png = os.path.join(logs, stem + ".png")
+            check(os.path.exists(png) and open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n",
+                  "no PNG %s" % png)
+            check("](%s.png)" % stem in rep, "report.md does not show %s.png" % stem)
+        else:
+            print("note: gnuplot absent: the PNGs are not checked (the CSVs are)")
+            check("](%s.csv)" % stem in rep, "report.md does not link %s.csv" % stem)
+    rows = [l for l in open(os.path.join(logs, "stroke_unprotected.fail1.csv"))][1:]
+    t = [float(l.split(",")[0]) for l in rows]
+    check(abs(t[0] - (9.93 - 5.0)) < 0.015 and abs(t[-1] - (9.93 + 1.0)) < 0.015,
+          "plot window %g..%g, want 4.93..10.93" % (t[0], t[-1]))
     # each failed procedure's log re-simulates bit for bit (owt-hil resim), but for the one
     # whose plant was overridden (the log says resim cannot repeat it)
     for name in ("corrupt_commands_fast", "freeze_no_supervision", "freeze_slow_supervision",

@@ -439,6 +439,45 @@ static void test_stroke_aware_gain(void)
     CHECK(owt_ctl_init(&c, &p, 0) == OWT_E_RANGE);
 }
 
+/* Input supervision (ctl.input_freeze_s): an acceleration that reads the same non-zero value
+ * for input_freeze_s is frozen: damper off, 0 N, input_fault set, until it changes. */
+static void test_input_freeze(void)
+{
+    struct owt_ctl_params p;
+    owt_ctl_params_default(&p);
+    p.dt_s = 0.05;
+    p.pitch.law = OWT_CTL_PITCH_HOLD;
+    p.damper.mode = OWT_CTL_DAMPER_ACTIVE;
+    p.input_freeze_s = 0.2; /* 4 steps unchanged */
+    struct owt_ctl c;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    struct owt_ctl_in in = {{0.1, 0}, {0, 0}, {0, 0}, 0, 0, 0};
+    struct owt_ctl_out out;
+    int tripped_at = -1;
+    for (int k = 0; k < 10; k++) {
+        owt_ctl_step(&c, &in, &out);
+        if (out.input_fault && tripped_at < 0)
+            tripped_at = k;
+    }
+    CHECK_(tripped_at == 4, "tripped at step %d, want 4", tripped_at);
+    CHECK(out.input_fault && out.damper_mode == OWT_CTL_DAMPER_OFF);
+    CHECK_NEAR(out.damper_force_N[0], 0, 0);
+    in.nacelle_accel_mps2[0] = 0.11; /* it moves again: at once */
+    owt_ctl_step(&c, &in, &out);
+    CHECK(!out.input_fault && out.damper_mode == OWT_CTL_DAMPER_ACTIVE);
+    /* exactly 0 is not a freeze (a quiet axis), nor is anything with supervision off */
+    in.nacelle_accel_mps2[0] = 0;
+    for (int k = 0; k < 10; k++)
+        owt_ctl_step(&c, &in, &out);
+    CHECK(!out.input_fault);
+    p.input_freeze_s = 0;
+    CHECK_OK(owt_ctl_init(&c, &p, 0));
+    in.nacelle_accel_mps2[0] = 0.1;
+    for (int k = 0; k < 10; k++)
+        owt_ctl_step(&c, &in, &out);
+    CHECK(!out.input_fault);
+}
+
 static void test_pitch(void)
 {
     struct owt_ctl_params p;
@@ -534,6 +573,7 @@ int main(void)
     test_hybrid_mass_damper();
     test_stroke_aware_gain();
     test_pitch();
+    test_input_freeze();
     test_config();
     return CHECK_DONE();
 }

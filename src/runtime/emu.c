@@ -596,7 +596,7 @@ static int tx_message(struct owt_emu *e, struct emu_msg *em)
         f.flags = (uint8_t)(FRAME_FD | (em->m->brs ? FRAME_BRS : 0));
     f.t_ns = e->log_t_ns;
     int has_flags = 0;
-    int sat[EMU_MAX_SIG];
+    int sat[EMU_MAX_SIG] = {0}; /* each set below; zeroed so no read can be undefined */
     for (size_t i = 0; i < em->nsig; i++) {
         const struct emu_sig *es = &em->sig[i];
         double v = qval(e, es->q) * es->k;
@@ -698,18 +698,23 @@ static void sensor_faults(struct owt_emu *e)
         const struct owt_emu_fault *f = &e->p.faults[i];
         if (e->fault_q[i] < 0 || !fault_active(f, e->step))
             continue;
-        double *v = (double *)((char *)&e->out + emu_output_offset(e->fault_q[i]));
+        /* the output is a double member at that offset: read and written through memcpy,
+         * as qval() reads it, without a char * to double * cast */
+        char *at = (char *)&e->out + emu_output_offset(e->fault_q[i]);
+        double v;
+        memcpy(&v, at, sizeof v);
         if (f->kind == OWT_EMU_FAULT_FREEZE) {
             if (!e->frozen_have[i]) {
-                e->frozen[i] = *v;
+                e->frozen[i] = v;
                 e->frozen_have[i] = 1;
             }
-            *v = e->frozen[i];
+            v = e->frozen[i];
         } else if (f->kind == OWT_EMU_FAULT_NOISE) {
-            *v += f->sigma * rng_gauss(e);
+            v += f->sigma * rng_gauss(e);
         } else if (f->kind == OWT_EMU_FAULT_BIAS) {
-            *v += f->value;
+            v += f->value;
         }
+        memcpy(at, &v, sizeof v);
     }
 }
 

@@ -187,8 +187,8 @@ static void blade_cols_rna(const struct owt_model *m, double psi, double w, doub
         Bt[i] = Rs[i], Ct[i] = -Rc[i];
     }
     /* e_y x v = (v_z, 0, -v_x), e_x x v = (0, -v_z, v_y) */
-#define EYX(v, o) (o[0] = v[2], o[1] = 0.0, o[2] = -v[0])
-#define EXX(v, o) (o[0] = 0.0, o[1] = -v[2], o[2] = v[1])
+#define EYX(v, o) ((o)[0] = (v)[2], (o)[1] = 0.0, (o)[2] = -(v)[0])
+#define EXX(v, o) ((o)[0] = 0.0, (o)[1] = -(v)[2], (o)[2] = (v)[1])
     double yA[3], yB[3], yC[3], xA[3], xB[3], xC[3];
     EYX(Ab, yA), EYX(Bb, yB), EYX(Cb, yC), EXX(Ab, xA), EXX(Bb, xB), EXX(Cb, xC);
 #undef EYX

@@ -254,13 +254,24 @@ static int chol_solve(double *A, double *b, int n)
     return 0;
 }
 
+/* The memos compare bit patterns on purpose (memcmp, not ==): equal bits give equal results,
+ * whereas == would take -0.0 for 0.0. clang-tidy's bugprone-suspicious-memory-comparison is
+ * silenced on those lines for that reason; struct owt_model_in holds doubles only, so it has
+ * no padding bytes to compare: */
+_Static_assert(sizeof(struct owt_model_in) == 8 * sizeof(double),
+               "struct owt_model_in has padding: compare its fields, not its bytes");
+
 /* The RHS is a pure function of (t, x, inputs, held loads): ERKStep's initial setup after
  * each ReInit and the step's first stage ask for the same (t_n, x_n), and so does the output
  * at the end of a step (then the next step's first stage, when the inputs do not change). */
 static int memo_hit(const struct owt_model *m, double t_s, const double *x)
 {
-    return m->memo_valid && m->memo_t == t_s && m->memo_gen == m->aero_gen &&
-           !memcmp(m->memo_x, x, m->nx * sizeof *x) && !memcmp(&m->memo_in, &m->in, sizeof m->in);
+    if (!m->memo_valid || m->memo_t != t_s || m->memo_gen != m->aero_gen)
+        return 0;
+    if (memcmp(m->memo_x, x, m->nx * sizeof *x))
+        return 0;
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose, see above */
+    return !memcmp(&m->memo_in, &m->in, sizeof m->in);
 }
 
 int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot)
@@ -314,9 +325,11 @@ int owt_model_update_aero(struct owt_model *m, double t_s, const double *x)
 {
     if (!m->loads.aero || !m->p.rotor)
         return 0;
-    if (m->aero_held && m->hold_t == t_s && !memcmp(m->hold_x, x, m->nx * sizeof *x) &&
-        !memcmp(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch))
-        return 0;
+    if (m->aero_held && m->hold_t == t_s && !memcmp(m->hold_x, x, m->nx * sizeof *x)) {
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose, as above */
+        if (!memcmp(m->hold_pitch, m->in.pitch_rad, sizeof m->hold_pitch))
+            return 0;
+    }
     double q[NF], qd[NF], psi1, w, psi[3];
     expand(m, x, q, qd);
     mdl_rotor_state(m, t_s, x, &psi1, &w);

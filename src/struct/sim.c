@@ -408,7 +408,7 @@ int owt_sim_create(const struct owt_cfg_node *root, const struct owt_sim_opts *o
     if (!s)
         return OWT_E_NOMEM;
     struct owt_model_params *mp = malloc(sizeof *mp);
-    struct sim_keys k;
+    struct sim_keys k = {0}; /* filled by sim_read() before any use */
     struct owt_model_loads L;
     int rc = mp ? 0 : OWT_E_NOMEM;
     if (rc == 0)

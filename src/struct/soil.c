@@ -288,6 +288,7 @@ void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *
 {
     const double cfac =
         (qdot && omega1_radps > 0.0) ? 2.0 * s->p.damping_ratio / omega1_radps : 0.0;
+    const int damped = qdot && cfac > 0.0; /* cfac is 0 without qdot */
     if (s->all_clay) {
         int lin = 1;
         for (size_t i = 0; i < s->n_springs && lin; i++) {
@@ -298,7 +299,7 @@ void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *
             for (int r = 0; r < 4; r++) {
                 const double *k = &s->klin[r * 4];
                 double v = k[0] * q[0] + k[1] * q[1] + k[2] * q[2] + k[3] * q[3];
-                if (cfac > 0.0)
+                if (damped)
                     v += cfac * (k[0] * qdot[0] + k[1] * qdot[1] + k[2] * qdot[2] + k[3] * qdot[3]);
                 Q[r] = -v;
             }
@@ -311,7 +312,7 @@ void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *
         const double z = sp->z_m;
         double fx, fy, kxx, kxy, kyy;
         local(sp, q[0] + z * q[2], q[1] - z * q[3], &fx, &fy, &kxx, &kxy, &kyy);
-        if (cfac > 0.0) {
+        if (damped) {
             double vx = qdot[0] + z * qdot[2], vy = qdot[1] - z * qdot[3];
             fx -= cfac * (kxx * vx + kxy * vy);
             fy -= cfac * (kxy * vx + kyy * vy);

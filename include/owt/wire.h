@@ -33,7 +33,7 @@
     X(OWT_WIRE_HB_DEGRADED, 2, "Degraded")                                                         \
     X(OWT_WIRE_HB_FAULT, 3, "Fault")
 
-#define OWT_WIRE_ENUM_(name, value, label) name = value,
+#define OWT_WIRE_ENUM_(name, value, label) name = (value),
 enum owt_wire_damper_mode { OWT_WIRE_DAMPER_MODE_LIST(OWT_WIRE_ENUM_) };
 enum owt_wire_pitch_mode { OWT_WIRE_PITCH_MODE_LIST(OWT_WIRE_ENUM_) };
 enum owt_wire_emu_mode { OWT_WIRE_EMU_MODE_LIST(OWT_WIRE_ENUM_) };

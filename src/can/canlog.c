@@ -749,6 +749,8 @@ int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned cha
     int64_t off = fr->t_ns - w->date_ns;
     if (off < 0)
         off = 0;
+    const int64_t off_us = off / 1000; /* whole microseconds, as ASC writes */
+    const double off_s = (double)off_us * 1e-6;
     char id[16], data[3 * FRAME_MAX_LEN + 1];
     int ext = (fr->id & FRAME_EFF) != 0;
     snprintf(id, sizeof id, ext ? "%" PRIX32 "x" : "%" PRIX32,
@@ -762,17 +764,16 @@ int owt_asc_write(struct owt_asc_writer *w, const struct frame *fr, unsigned cha
     if (fr->flags & FRAME_FD) {
         unsigned flags = 0x1000u | ((fr->flags & FRAME_BRS) ? 0x2000u : 0) |
                          ((fr->flags & FRAME_ESI) ? 0x4000u : 0);
-        n = fprintf(w->f,
-                    "%11.6f CANFD %3u %-4s %8s %d %d %x %2u%s %8d %4d %8X %8d %8d %8d %8d %8d\n",
-                    (double)(off / 1000) * 1e-6, channel, d, id, (fr->flags & FRAME_BRS) ? 1 : 0,
-                    (fr->flags & FRAME_ESI) ? 1 : 0, frame_len2dlc(fr->len), fr->len, data, 0, 0,
-                    flags, 0, 0, 0, 0, 0);
+        n = fprintf(
+            w->f, "%11.6f CANFD %3u %-4s %8s %d %d %x %2u%s %8d %4d %8X %8d %8d %8d %8d %8d\n",
+            off_s, channel, d, id, (fr->flags & FRAME_BRS) ? 1 : 0, (fr->flags & FRAME_ESI) ? 1 : 0,
+            frame_len2dlc(fr->len), fr->len, data, 0, 0, flags, 0, 0, 0, 0, 0);
     } else if (fr->id & FRAME_RTR) {
-        n = fprintf(w->f, "%11.6f %u  %-15s %-4s r %x\n", (double)(off / 1000) * 1e-6, channel, id,
-                    d, fr->len8_dlc ? fr->len8_dlc : fr->len);
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s r %x\n", off_s, channel, id, d,
+                    fr->len8_dlc ? fr->len8_dlc : fr->len);
     } else {
-        n = fprintf(w->f, "%11.6f %u  %-15s %-4s d %x%s\n", (double)(off / 1000) * 1e-6, channel,
-                    id, d, fr->len8_dlc ? fr->len8_dlc : fr->len, data);
+        n = fprintf(w->f, "%11.6f %u  %-15s %-4s d %x%s\n", off_s, channel, id, d,
+                    fr->len8_dlc ? fr->len8_dlc : fr->len, data);
     }
     if (asc_put(w, n) < 0)
         return w->err;

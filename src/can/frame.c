@@ -104,9 +104,7 @@ int frame_parse_n(const char *cs, size_t len, struct frame *f)
                 return 0;
             f->id |= (uint32_t)tmp << ((2 - i) * 4);
         }
-    } else if (C(5) == '#') {
-        return 0; /* CAN XL (vcid + priority) is not supported */
-    } else if (C(8) == '#') {
+    } else if (C(8) == '#' && C(5) != '#') { /* '#' at 5: CAN XL, not supported */
         idx = 9;
         for (i = 0; i < 8; i++) {
             if ((tmp = nibble(cs[i])) > 0x0F)

@@ -454,6 +454,7 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
             stack[depth].node = node_new(
                 ev.type == YAML_MAPPING_START_EVENT ? OWT_CFG_MAP : OWT_CFG_SEQ, file, line);
             stack[depth].pending_key = NULL;
+            stack[depth].pending_line = 0;
             if (!stack[depth].node) {
                 rc = OWT_E_NOMEM;
                 break;
@@ -462,6 +463,10 @@ static int parse_text(struct owt_cfg *doc, const char *text, size_t len, const c
             break;
         case YAML_SEQUENCE_END_EVENT:
         case YAML_MAPPING_END_EVENT:
+            if (depth == 0) { /* libyaml balances its events; never read below the stack */
+                rc = owt_diag_set(d, OWT_E_CONFIG, file, line, "unbalanced end of a collection");
+                break;
+            }
             made = stack[--depth].node;
             break;
         default:

@@ -128,12 +128,12 @@ int owt_csv_load(const char *path, struct owt_csv **out, struct owt_diag *d)
             goto done;
         }
         if (!t->names) {
-            t->cols = n;
             t->names = calloc(n, sizeof *t->names);
             if (!t->names) {
                 rc = OWT_E_NOMEM;
                 goto done;
             }
+            t->cols = n; /* only with the names: owt_csv_free() frees cols of them */
             for (size_t c = 0; c < n; c++)
                 if (!(t->names[c] = dup_s(cells[c]))) {
                     rc = OWT_E_NOMEM;

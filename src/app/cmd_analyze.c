@@ -244,6 +244,8 @@ static int an_write_fas(const struct an_args *a, const double *data, size_t n, s
     if (owt_fas_create(n, &p) != 0)
         goto out;
     size_t nb = owt_fas_bins(p);
+    if (nb == 0 || nc == 0) /* never with a spectrum made and a column chosen */
+        goto out;
     amp = malloc(sizeof(double) * nb * nc);
     freq = malloc(sizeof(double) * nb);
     if (!amp || !freq)

@@ -673,14 +673,15 @@ static int sbatch(char *const argv[], char *jobid, size_t size)
         return -errno;
     }
     size_t k = 0;
+    int stop = 0; /* set at the first non-digit after the id (";cluster", newline) */
     ssize_t r;
     char buf[256];
     while ((r = read(fds[0], buf, sizeof buf)) > 0)
         for (ssize_t j = 0; j < r; j++)
-            if (k + 1 < size && buf[j] >= '0' && buf[j] <= '9' && (k == 0 || jobid[k] == 0))
+            if (!stop && k + 1 < size && buf[j] >= '0' && buf[j] <= '9')
                 jobid[k++] = buf[j];
             else if (k > 0)
-                jobid[k] = 1; /* stop at the first non-digit (";cluster", newline) */
+                stop = 1;
     close(fds[0]);
     jobid[k] = 0;
     int st = wait_status(p);

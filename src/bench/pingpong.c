@@ -207,11 +207,13 @@ int main(int argc, char **argv)
     int pfd[2];
     if (!rtt || pipe(pfd) != 0) {
         fprintf(stderr, "pingpong: out of memory or pipe\n");
+        free(rtt);
         return 1;
     }
     pid_t pid = fork();
     if (pid < 0) {
         fprintf(stderr, "pingpong: fork: %s\n", strerror(errno));
+        free(rtt);
         return 1;
     }
     if (pid == 0) {

@@ -275,8 +275,7 @@ int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_param
         double hold_deg = q->hold_rad / DEG_, rated_rpm = q->rated_speed_radps * 30.0 / PI_;
         double thk_deg = q->theta_k_rad / DEG_, pmin_deg = q->pitch_min_rad / DEG_;
         double pmax_deg = q->pitch_max_rad / DEG_, rate_degps = q->rate_max_radps / DEG_;
-        if (!rc)
-            rc = owt_cfg_get_enum(pm, "law", 0, q->law, pitch_laws, &q->law, d);
+        rc = owt_cfg_get_enum(pm, "law", 0, q->law, pitch_laws, &q->law, d);
         if (!rc)
             rc = owt_cfg_get_double(pm, "hold_deg", 0, hold_deg, -90, 90, &hold_deg, d);
         if (!rc)
@@ -375,12 +374,10 @@ static double pitch_target(struct owt_ctl *c, const struct owt_ctl_in *in)
     const struct owt_ctl_pitch_params *q = &c->p.pitch;
     double dt = c->p.dt_s;
     double w = finite_or_0(in->hub_wind_mps);
-    if (!c->started)
-        c->wind_f_mps = w;
-    else if (q->wind_filter_s > 0)
+    if (c->started && q->wind_filter_s > 0)
         c->wind_f_mps += dt / (q->wind_filter_s + dt) * (w - c->wind_f_mps);
     else
-        c->wind_f_mps = w;
+        c->wind_f_mps = w; /* the first step, or no filter */
     switch (q->law) {
     case OWT_CTL_PITCH_SCHEDULE:
         return owt_ctl_schedule_pitch(q, c->wind_f_mps);

@@ -52,6 +52,8 @@ static inline char *jstr_(struct jdoc *d)
 {
     size_t cap = 16, o = 0;
     char *out = (char *)malloc(cap);
+    if (!out)
+        abort();
     d->pos++; /* opening quote */
     while (d->pos < d->len && d->s[d->pos] != '"') {
         char c = d->s[d->pos++];
@@ -59,8 +61,12 @@ static inline char *jstr_(struct jdoc *d)
             char e = d->s[d->pos++];
             c = e == 'n' ? '\n' : e == 't' ? '\t' : e;
         }
-        if (o + 2 > cap)
-            out = (char *)realloc(out, cap *= 2);
+        if (o + 2 > cap) {
+            char *p = (char *)realloc(out, cap *= 2);
+            if (!p)
+                abort(); /* tests only: out of memory ends the test, as jnew_ does */
+            out = p;
+        }
         out[o++] = c;
     }
     d->pos++;

@@ -15,11 +15,9 @@ target_include_directories(owt-hil PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_C
 # Every library area is linked; the linker drops what no command uses.
 target_link_libraries(owt-hil PRIVATE owt_analysis owt_runtime owt_ctl owt_discon owt_bus owt_can owt_aero
                       owt_struct owt_core ${MATH_LIB} Threads::Threads)
-# owt-hil monitor's screen (libncurses-dev); without it monitor prints plain text only
-find_package(Curses QUIET)
-if(CURSES_FOUND)
-  target_compile_definitions(owt-hil PRIVATE OWT_HAVE_CURSES=1)
-  target_include_directories(owt-hil PRIVATE ${CURSES_INCLUDE_DIRS})
-  target_link_libraries(owt-hil PRIVATE ${CURSES_LIBRARIES})
-endif()
+# owt-hil monitor's screen: ncurses is required (libncurses-dev, installed by
+# tools/ensure-deps), so the program is the same on every machine that builds it.
+find_package(Curses REQUIRED)
+target_include_directories(owt-hil PRIVATE ${CURSES_INCLUDE_DIRS})
+target_link_libraries(owt-hil PRIVATE ${CURSES_LIBRARIES})
 set_target_properties(owt-hil PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

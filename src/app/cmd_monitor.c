@@ -26,9 +26,7 @@
 #include "owt/frame.h"
 #include "owt/paths.h"
 
-#ifdef OWT_HAVE_CURSES
 #include <curses.h>
-#endif
 
 const char cmd_monitor_summary[] = "watch the decoded bus live: rates, jitter, values, E2E errors";
 
@@ -249,7 +247,6 @@ static void plain_block(const struct mon *mo, const char *iface)
     fflush(stdout);
 }
 
-#ifdef OWT_HAVE_CURSES
 struct scr {
     int row, rows;
 };
@@ -275,7 +272,6 @@ static void draw(const struct mon *mo, const char *iface, int paused, int editin
     lines(mo, put_curses, &s);
     refresh();
 }
-#endif
 
 static int load_map(struct mon *mo, const char *path)
 {
@@ -391,9 +387,6 @@ int cmd_monitor(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-#ifndef OWT_HAVE_CURSES
-    plain = 1;
-#else
     if (!plain) {
         initscr();
         cbreak();
@@ -403,7 +396,6 @@ int cmd_monitor(int argc, char **argv)
         curs_set(0);
     }
     int paused = 0, editing = 0;
-#endif
     mo->t0_ns = now_ns();
     int64_t end_ns = duration_s > 0 ? mo->t0_ns + (int64_t)(duration_s * 1e9) : 0;
     int64_t next_ns = mo->t0_ns + (int64_t)((plain ? interval_s : 0.25) * 1e9);
@@ -428,15 +420,12 @@ int cmd_monitor(int argc, char **argv)
         if (t >= next_ns) {
             if (owt_bus_update_stats(bus) == 0)
                 mo->dropped = owt_bus_stats(bus)->rx_dropped;
-#ifdef OWT_HAVE_CURSES
             if (!plain && !paused)
                 draw(mo, iface, paused, editing);
-#endif
             if (plain)
                 plain_block(mo, iface);
             next_ns = t + (int64_t)((plain ? interval_s : 0.25) * 1e9);
         }
-#ifdef OWT_HAVE_CURSES
         if (!plain) {
             int ch;
             int quit = 0;
@@ -466,7 +455,6 @@ int cmd_monitor(int argc, char **argv)
             if (quit)
                 break;
         }
-#endif
         int wait_ms = (int)((next_ns - now_ns()) / 1000000);
         if (wait_ms < 1)
             wait_ms = 1;
@@ -477,10 +465,8 @@ int cmd_monitor(int argc, char **argv)
             break;
         }
     }
-#ifdef OWT_HAVE_CURSES
     if (!plain)
         endwin();
-#endif
     if (plain)
         plain_block(mo, iface); /* the final figures */
 out:

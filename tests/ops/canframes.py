@@ -1,6 +1,7 @@
 """canframes.py: helpers of the ops vcan tests: read CAN logs with python-can (the independent
 reader), compare frame sequences, and alter one command frame of a candump log with a valid
 CRC-8 SAE J1850 (so that the emulator accepts it and only its value differs)."""
+import io
 import os
 import sys
 
@@ -14,7 +15,14 @@ from owtbus import crc8_j1850  # noqa: E402
 def read(path, skip_ids=()):
     """Frames of a candump log or Vector ASC file as comparable tuples, error frames left out
     (they cannot be sent onto a bus), ids in skip_ids left out."""
-    reader = can.ASCReader(path) if path.lower().endswith(".asc") else can.CanutilsLogReader(path)
+    if path.lower().endswith(".asc"):
+        reader = can.ASCReader(path)
+    else:
+        # the emulator's log has comment lines ('#' header, "# SYNC deferred" notes when frames
+        # were lost under load, docs/bus.md 4.5) that python-can 4.1's reader does not skip
+        with open(path) as f:
+            text = "".join(line for line in f if not line.lstrip().startswith("#"))
+        reader = can.CanutilsLogReader(io.StringIO(text))
     out = []
     for m in reader:
         if m.is_error_frame or m.arbitration_id in skip_ids:
@@ -28,8 +36,11 @@ def read(path, skip_ids=()):
 def alter(src, dst, frame_id, nth, byte, delta):
     """Copy the candump log src to dst with payload byte `byte` of the nth (0-based) frame of
     frame_id changed by delta, and its CRC (byte 0; over data id lo, hi and the other bytes)
-    recomputed. Prints the line number changed."""
+    recomputed. Prints the line number changed and the sequence number of the first SYNC
+    (0x080) after it: the step that applies the altered command (under load a controller's
+    resent commands shift the count, so the step is read from the log, not assumed)."""
     seen = 0
+    want_sync = False
     with open(src) as f, open(dst, "w") as g:
         for no, line in enumerate(f, 1):
             parts = line.split()
@@ -42,7 +53,12 @@ def alter(src, dst, frame_id, nth, byte, delta):
                         p[0] = crc8_j1850(bytes([frame_id & 0xFF, frame_id >> 8]) + bytes(p[1:]))
                         line = "%s %s %s#%s\n" % (parts[0], parts[1], ident, p.hex().upper())
                         print("altered line", no)
+                        want_sync = True
                     seen += 1
+                elif want_sync and int(ident, 16) == 0x080 and not line.lstrip().startswith("#"):
+                    p = bytes.fromhex(data)
+                    print("applied at step", p[2] | p[3] << 8)
+                    want_sync = False
             g.write(line)
 
 

@@ -109,10 +109,14 @@ echo "$out"
 
 # 3. one altered command: DamperCmd (0x101) number 49 is sent after step 49's answer and
 #    applied at the start of step 50; force FA byte 3 (high byte, 25.6 kN per unit) + 2
-$CF alter "$T/run.log" "$T/altered.log" 101 49 3 2
+#    (the step that applies it is read from the log: 50 unless a loaded machine made owt-ctl
+#    resend commands)
+alt=$($CF alter "$T/run.log" "$T/altered.log" 101 49 3 2); echo "$alt"
+at=$(echo "$alt" | sed -n 's/^applied at step //p')
 out=$("$B/owt-hil" resim "$T/altered.log" "${RESIM[@]}"); rc=$?
 echo "$out"
-[ $rc -eq 1 ] && echo "$out" | grep -q "diverged at step 50 " && ok "resim reports the divergence at step 50" || bad "altered resim (rc $rc)"
+[ -n "$at" ] && [ $rc -eq 1 ] && echo "$out" | grep -q "diverged at step $at " &&
+  ok "resim reports the divergence at step $at" || bad "altered resim (rc $rc, applied at step $at)"
 # the CAN FD closed loop of 1b re-simulates bit for bit too
 out=$("$B/owt-hil" resim "$T/fd.log" --config "$SRC/config/default.yaml" --bus-config "$SRC/config/bus_fd.yaml" \
   --dbc "$SRC/can/owt_fd.dbc" --map "$SRC/config/busmap_fd.yaml" --set simulation.dt_s=0.01 \

@@ -92,6 +92,38 @@ int owt_fas_dominant_of(const double *x, size_t n, double dt_s, const struct owt
                         double f_lo_Hz, double f_hi_Hz, struct owt_peak *out, double *amp,
                         double *freq_Hz);
 
+/* ---- The dominant-frequency rule (one rule: `sim`'s summary.json and `owt-hil analyze`) ----
+ * The largest bin of the single-sided FAS of the mean-removed record (rectangular window)
+ * between OWT_DF_RULE_F_LO_HZ and Nyquist, refined by a parabola through the amplitudes
+ * (OWT_FAS_INTERP_PARABOLIC). The lower limit keeps the record's first bins out: a 600 s
+ * record's start-up transient and the turbulent wind's slow drift put their largest
+ * amplitudes near 1/T..5/T (0.0017..0.0083 Hz), far below the structure's first mode
+ * (>= 0.1 Hz in every case of config/), and a 60 s record's 1/T is 0.017 Hz. Both outputs
+ * state the rule (OWT_DF_RULE_TEXT) beside the frequency. */
+#define OWT_DF_RULE_F_LO_HZ 0.02
+#define OWT_DF_RULE_TEXT                                                                           \
+    "largest FAS peak of the mean-removed record (no window) between 0.02 Hz and Nyquist, "        \
+    "parabolic interpolation"
+
+/* DF and FAS peak of x by the rule (plans, computes, frees). Same errors as
+ * owt_fas_dominant_of. */
+int owt_df_rule(const double *x, size_t n, double dt_s, struct owt_peak *out);
+
+/* ---- Power spectral density (Welch) -------------------------------------------------------
+ * One-sided PSD in (signal unit)^2/Hz by Welch's method: segments of seg_n samples overlapping
+ * by half (the last segment ending at or before n: a tail shorter than a half segment is not
+ * used), each with its mean removed and a periodic Hann window, averaged periodograms
+ *     P[k] = c |X_k|^2 / (fs sum_j w_j^2),   c = 1 for k = 0 and k = seg_n/2, else 2,
+ * at freq_Hz[k] = k / (seg_n dt_s), k = 0..seg_n/2, so that sum_k P[k] df ~ the variance.
+ * owt_psd_welch_seg(n): the default segment, the largest power of two <= n/4 (at least 7
+ * averaged segments), but not below min(n, 16). psd and freq_Hz (may be NULL) hold
+ * seg_n/2 + 1 values; *n_avg (may be NULL) the number of segments averaged. Allocates
+ * scratch and frees it. OWT_E_RANGE for seg_n < 4, seg_n > n, dt_s <= 0 or a sample not
+ * finite; OWT_E_NOMEM. */
+size_t owt_psd_welch_seg(size_t n);
+int owt_psd_welch(const double *x, size_t n, double dt_s, size_t seg_n, double *psd,
+                  double *freq_Hz, size_t *n_avg);
+
 /* ---- Rainflow counting (ASTM E1049-85 (2017) section 5.4.4) -------------------------------
  * The signal is first reduced to turning points (peaks and valleys; plateaus collapse to their
  * first sample, the first and last samples are kept as the ends of the history), then counted

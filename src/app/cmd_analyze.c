@@ -1,13 +1,15 @@
 /* cmd_analyze.c: `owt-hil analyze FILE.csv`: per-column summary of a time-series CSV (first
  * column time in s): mean, RMS, standard deviation, extremes, peak, dominant frequency with
  * its FAS peak, and the damage-equivalent load; optionally the amplitude spectra as CSV
- * (for tools/plot-spectra). Library: owt/analysis.h; CSV: owt_csv_* (owt/cfg.h). */
+ * (for tools/plot-spectra), and with --plot DIR time-series, PSD and FAS PNGs (app_plot.c).
+ * Library: owt/analysis.h; CSV: owt_csv_* (owt/cfg.h). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_plot.h"
 #include "owt/analysis.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
@@ -26,23 +28,33 @@ struct an_args {
     double t_start_s, t_end_s; /* NAN: not given */
     struct owt_summary_opts so;
     const char *fas_out;
+    const char *plot_dir;
+    double plot_f_max_Hz; /* 0: min(2 Hz, Nyquist) */
     int force;
+    int f_lo_given;
 };
 
 static void an_usage(FILE *f)
 {
     fprintf(
-        f,
-        "usage: owt-hil analyze FILE.csv [--column NAME]... [--json] [--t-start S] [--t-end S]\n"
-        "                       [--m M] [--neq N] [--hann] [--interp none|parabolic|log]\n"
-        "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv] [--force]\n"
-        "  The first CSV column is time in s (uniform step). Without --column every other\n"
-        "  column is analysed. Per column: mean, rms, rms_ac, std, min, max, peak (max|x|),\n"
-        "  p2p (max-min), df_Hz (dominant frequency, mean removed, parabolic interpolation),\n"
-        "  fas_peak (FAS amplitude at df), del (rainflow DEL, Woehler m = 4, N_eq = 1 Hz x\n"
-        "  duration unless --m/--neq). --t-start/--t-end cut the record (e.g. skip a transient).\n"
-        "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column;\n"
-        "  an existing OUT.csv is replaced only with --force (never through a symbolic link).\n");
+        f, "usage: owt-hil analyze FILE.csv [--column NAME]... [--json] [--t-start S] [--t-end S]\n"
+           "                       [--m M] [--neq N] [--hann] [--interp none|parabolic|log]\n"
+           "                       [--f-min HZ] [--f-max HZ] [--fas-out OUT.csv] [--plot DIR]\n"
+           "                       [--force]\n"
+           "  The first CSV column is time in s (uniform step). Without --column every other\n"
+           "  column is analysed. Per column: mean, rms, rms_ac, std, min, max, peak (max|x|),\n"
+           "  p2p (max-min), df_Hz (dominant frequency), fas_peak (FAS amplitude at df), del\n"
+           "  (rainflow DEL, Woehler m = 4, N_eq = 1 Hz x duration unless --m/--neq).\n"
+           "  df_Hz follows the rule of sim's summary.json unless --f-min/--f-max/--hann/--interp\n"
+           "  change it: the largest FAS peak of the mean-removed record (no window) between\n"
+           "  0.02 Hz and Nyquist, parabolic interpolation; the output states the rule used.\n"
+           "  --t-start/--t-end cut the record (e.g. skip a transient).\n"
+           "  --fas-out writes freq_Hz and the single-sided amplitude spectrum of each column;\n"
+           "  an existing OUT.csv is replaced only with --force (never through a symbolic link).\n"
+           "  --plot DIR writes per column COLUMN_time.png, COLUMN_psd.png (Welch) and\n"
+           "  COLUMN_fas.png with gnuplot, their data, plot.gp and plots.json (the labels) into\n"
+           "  DIR (created; an existing one must be empty unless --force); the spectra's\n"
+           "  frequency axis ends at --plot-f-max (default 2 Hz, at most Nyquist).\n");
 }
 
 static int an_num(const char *s, double *out)
@@ -105,6 +117,10 @@ static int an_parse(int argc, char **argv, struct an_args *a)
             a->fas_out = v;
             continue;
         }
+        if (!strcmp(o, "--plot")) {
+            a->plot_dir = v;
+            continue;
+        }
         if (!strcmp(o, "--interp")) {
             if (!strcmp(v, "none"))
                 a->so.interp = OWT_FAS_INTERP_NONE;
@@ -130,10 +146,13 @@ static int an_parse(int argc, char **argv, struct an_args *a)
             num = &a->so.f_lo_Hz;
         else if (!strcmp(o, "--f-max"))
             num = &a->so.f_hi_Hz;
+        else if (!strcmp(o, "--plot-f-max"))
+            num = &a->plot_f_max_Hz;
         if (!num) {
             fprintf(stderr, "analyze: unknown option '%s'\n", o);
             return 2;
         }
+        a->f_lo_given |= num == &a->so.f_lo_Hz;
         /* a Woehler exponent past 30 overflows the damage sum; 0: the default */
         const double hi = num == &a->so.del_m ? 30.0 : 1e15;
         if (an_num(v, num) != 0 || (num != &a->t_start_s && num != &a->t_end_s && *num < 0.0) ||
@@ -147,7 +166,28 @@ static int an_parse(int argc, char **argv, struct an_args *a)
         fprintf(stderr, "analyze: no input file\n");
         return 2;
     }
+    if (!a->f_lo_given)
+        a->so.f_lo_Hz = OWT_DF_RULE_F_LO_HZ; /* the rule of summary.json */
     return 0;
+}
+
+/* The dominant-frequency rule this run uses, as text: the shared rule (owt/analysis.h) unless
+ * an option changed it. */
+static void an_df_rule(const struct an_args *a, char *buf, size_t size)
+{
+    if (!a->so.hann && a->so.interp == OWT_FAS_INTERP_PARABOLIC &&
+        a->so.f_lo_Hz == OWT_DF_RULE_F_LO_HZ && a->so.f_hi_Hz <= 0.0) {
+        snprintf(buf, size, "%s", OWT_DF_RULE_TEXT);
+        return;
+    }
+    static const char *const interp[] = {"no", "parabolic", "log-parabolic"};
+    char hi[40] = "Nyquist";
+    if (a->so.f_hi_Hz > 0.0)
+        snprintf(hi, sizeof hi, "%.6g Hz", a->so.f_hi_Hz);
+    snprintf(buf, size,
+             "largest FAS peak of the mean-removed record (%s window) between %.6g Hz and %s, "
+             "%s interpolation (options differ from the summary.json rule)",
+             a->so.hann ? "Hann" : "no", a->so.f_lo_Hz, hi, interp[a->so.interp % 3]);
 }
 
 /* The rows [*r0, *r1) inside the time window, and the uniform step. 0 ok, 2 bad input. */
@@ -339,6 +379,12 @@ int cmd_analyze(int argc, char **argv)
         fprintf(stderr, "analyze: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 2;
     }
+    if (a.plot_dir && owt_out_dir(a.plot_dir, a.force ? OWT_OUT_FORCE : 0, &d)) {
+        fprintf(stderr, "analyze: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        return 2;
+    }
+    char rule[300];
+    an_df_rule(&a, rule, sizeof rule);
     if ((rc = owt_csv_load(a.path, &t, &d)) != 0) {
         fprintf(stderr, "analyze: %s\n",
                 d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
@@ -354,10 +400,15 @@ int cmd_analyze(int argc, char **argv)
         printf("{\"file\": ");
         an_json_str(stdout, a.path);
         printf(", \"t_start_s\": %.12g, \"t_end_s\": %.12g, \"n\": %zu, \"dt_s\": %.12g, "
-               "\"duration_s\": %.12g, \"del_m\": %.12g, \"hann\": %s, \"columns\": {",
+               "\"duration_s\": %.12g, \"del_m\": %.12g, \"hann\": %s, \"df_rule\": ",
                owt_csv_num(t, r0, 0), owt_csv_num(t, r1 - 1, 0), n, dt_s, (double)(n - 1) * dt_s,
                a.so.del_m > 0 ? a.so.del_m : OWT_DEL_M_STEEL, a.so.hann ? "true" : "false");
+        an_json_str(stdout, rule);
+        printf(", \"columns\": {");
     }
+    double *df = ret == 0 ? calloc(a.n_cols ? a.n_cols : 1, sizeof *df) : NULL;
+    if (ret == 0 && !df)
+        ret = 1;
     double neq = 0.0;
     for (size_t c = 0; ret == 0 && c < a.n_cols; c++) {
         struct owt_summary s;
@@ -367,6 +418,7 @@ int cmd_analyze(int argc, char **argv)
             break;
         }
         neq = s.del_neq;
+        df[c] = s.dominant.freq_Hz;
         an_print(stdout, &a, a.cols[c], &s, c == 0);
     }
     if (ret == 0 && a.json)
@@ -377,8 +429,36 @@ int cmd_analyze(int argc, char **argv)
                n, dt_s, owt_csv_num(t, r0, 0), owt_csv_num(t, r1 - 1, 0),
                a.so.del_m > 0 ? a.so.del_m : OWT_DEL_M_STEEL, neq,
                a.so.del_neq > 0 ? "" : " (1 Hz x duration)");
+    if (ret == 0 && !a.json)
+        printf("# df_Hz: %s\n", rule);
     if (ret == 0 && a.fas_out)
         ret = an_write_fas(&a, data, n, a.n_cols, a.cols, dt_s);
+    if (ret == 0 && a.plot_dir) {
+        double *tt = malloc(sizeof(double) * n);
+        if (!tt) {
+            ret = 1;
+        } else {
+            for (size_t r = 0; r < n; r++)
+                tt[r] = owt_csv_num(t, r0 + r, 0);
+            const struct app_plot_in pi = {.dir = a.plot_dir,
+                                           .out_flags = a.force ? OWT_OUT_FORCE : 0,
+                                           .source = a.path,
+                                           .t_s = tt,
+                                           .data = data,
+                                           .n = n,
+                                           .nc = a.n_cols,
+                                           .names = a.cols,
+                                           .df_Hz = df,
+                                           .df_rule = rule,
+                                           .dt_s = dt_s,
+                                           .hann = a.so.hann,
+                                           .f_max_Hz =
+                                               a.plot_f_max_Hz > 0.0 ? a.plot_f_max_Hz : 2.0};
+            ret = app_plot_analyze(&pi);
+            free(tt);
+        }
+    }
+    free(df);
     free(data);
     owt_csv_free(&t);
     return ret;

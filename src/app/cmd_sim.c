@@ -294,9 +294,8 @@ int cmd_sim(int argc, char **argv)
         goto out;
     }
     /* summary */
-    struct owt_fas_opts fo = {1, 0};
     struct owt_peak pk = {0, 0, 0};
-    int dfrc = owt_fas_dominant_of(s.fa, s.n, dt, &fo, 0.02, 0.5 / dt, &pk, NULL, NULL);
+    int dfrc = owt_df_rule(s.fa, s.n, dt, &pk);
     if ((rc = owt_out_open(&sj, spath, oflags, &d))) {
         fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
@@ -315,6 +314,7 @@ int cmd_sim(int argc, char **argv)
                 pk.freq_Hz, pk.amp);
     else
         fprintf(f, "  \"nacelle_disp_fa_dominant_freq_Hz\": null,\n");
+    fprintf(f, "  \"dominant_freq_rule\": \"%s\",\n", OWT_DF_RULE_TEXT);
     json_stats(f, "nacelle_disp_fa_m", s.fa, s.n, 0);
     json_stats(f, "nacelle_disp_ss_m", s.ss, s.n, 0);
     json_stats(f, "tower_base_moment_fa_Nm", s.mfa, s.n, 0);

@@ -11,3 +11,8 @@ add_test(NAME analysis_plot_spectra
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_spectra.sh $<TARGET_FILE:owt-hil>)
 set_tests_properties(analysis_plot_spectra analysis_cmd_analyze PROPERTIES
   ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR}")
+# analyze --plot, tools/plot-spectra and tools/campbell: valid PNGs, plain-text labels, the
+# Campbell plot's 1P/3P/6P told apart (issue 19); skipped (77) without gnuplot.
+add_test(NAME analysis_plot COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py
+  $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(analysis_plot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

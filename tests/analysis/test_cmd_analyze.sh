@@ -53,9 +53,10 @@ rc=0; "$bin" analyze "$dir/ts.csv" --column nope 2>/dev/null || rc=$?
 sed '100d' "$dir/ts.csv" > "$dir/gap.csv"
 rc=0; "$bin" analyze "$dir/gap.csv" 2>/dev/null || rc=$?
 [ "$rc" -eq 2 ] || { echo "gap in time: exit $rc, want 2"; exit 1; }
-# all columns by default: text output is a header, a line per column and the DEL footnote
+# all columns by default: text output is a header, a line per column, the DEL footnote and
+# the dominant-frequency rule
 n=$("$bin" analyze "$dir/ts.csv" | wc -l)
-[ "$n" -eq 4 ] || { echo "text output: $n lines, want 4"; exit 1; }
+[ "$n" -eq 5 ] || { echo "text output: $n lines, want 5"; exit 1; }
 "$bin" analyze "$dir/ts.csv" --m 3 --neq 1e7 | grep -q "m = 3, N_eq = 1e+07$" ||
   { echo "footnote does not give m and N_eq"; exit 1; }
 echo "cmd_analyze ok"

@@ -190,8 +190,64 @@ static void test_determinism(void)
     CHECK(owt_fas_create(1, &p) == OWT_E_RANGE && p == NULL);
 }
 
+/* issue 19: one dominant-frequency rule; a slow drift below OWT_DF_RULE_F_LO_HZ does not win */
+static void test_df_rule(void)
+{
+    enum { N = 12000 };
+    static double x[N];
+    const double dt = 0.05;
+    for (size_t j = 0; j < N; j++) {
+        double t = (double)j * dt;
+        x[j] = 5.0 * sin(2.0 * M_PI * 0.0083 * t) + 0.5 * sin(2.0 * M_PI * 0.15 * t);
+    }
+    struct owt_peak pk, all;
+    CHECK_OK(owt_df_rule(x, N, dt, &pk));
+    CHECK_NEAR(pk.freq_Hz, 0.15, 2e-3);
+    CHECK_OK(
+        owt_fas_dominant_of(x, N, dt, &(struct owt_fas_opts){1, 0}, 0.0, 0.0, &all, NULL, NULL));
+    CHECK_NEAR(all.freq_Hz, 0.0083, 2e-3);
+    /* owt_summarize with the rule's options gives the very same peak */
+    struct owt_summary_opts so = {.interp = OWT_FAS_INTERP_PARABOLIC,
+                                  .f_lo_Hz = OWT_DF_RULE_F_LO_HZ};
+    struct owt_summary sm;
+    CHECK_OK(owt_summarize(x, N, dt, &so, &sm));
+    CHECK(sm.dominant.freq_Hz == pk.freq_Hz && sm.dominant.amp == pk.amp);
+}
+
+/* Welch PSD: an on-bin sine's variance A^2/2 is the PSD's integral, its peak on its bin */
+static void test_welch(void)
+{
+    enum { N = 4096 };
+    static double x[N], p[N], f[N];
+    const double dt = 0.1, A = 2.0;
+    size_t seg = owt_psd_welch_seg(N), navg = 0;
+    CHECK_EQ_I64(seg, 1024);
+    CHECK_EQ_I64(owt_psd_welch_seg(10), 10);
+    CHECK_EQ_I64(owt_psd_welch_seg(100), 16);
+    const size_t k0 = 100; /* on a segment bin */
+    for (size_t j = 0; j < N; j++)
+        x[j] = 3.0 + A * sin(2.0 * M_PI * (double)k0 * (double)j / (double)seg);
+    CHECK_OK(owt_psd_welch(x, N, dt, seg, p, f, &navg));
+    CHECK_EQ_I64(navg, 7);
+    double sum = 0.0;
+    size_t kmax = 0;
+    for (size_t k = 0; k <= seg / 2; k++) {
+        sum += p[k] * f[1];
+        if (p[k] > p[kmax])
+            kmax = k;
+    }
+    CHECK_REL(sum, A * A / 2.0, 1e-9);
+    CHECK_EQ_I64(kmax, k0);
+    CHECK_NEAR(f[k0], (double)k0 / ((double)seg * dt), 1e-12);
+    CHECK_EQ_I64(owt_psd_welch(x, N, dt, 2, p, f, NULL), OWT_E_RANGE);
+    CHECK_EQ_I64(owt_psd_welch(x, N, dt, N + 1, p, f, NULL), OWT_E_RANGE);
+    CHECK_EQ_I64(owt_psd_welch(x, N, 0.0, seg, p, f, NULL), OWT_E_RANGE);
+}
+
 int main(void)
 {
+    test_df_rule();
+    test_welch();
     test_on_bin();
     test_off_bin();
     test_parseval();

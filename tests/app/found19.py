@@ -2,7 +2,8 @@
 """found19.py OWT_HIL SRC: one row per line of issue 19's "found" list, each checking what a
 new user tried, without a bus (rows that need vcan name the vcan test that checks them).
 
-A row is ok (checked here), vcan (checked by that ctest in the guest) or open (not done yet:
+A row is ok (checked here), vcan (checked by that ctest in the guest), test (checked by that
+ctest on the host, e.g. one that skips without gnuplot) or open (not done yet:
 the row still runs and must fail; once it passes, the test fails until its mark is removed,
 so the table says the truth). Exit 1 on a failing row that is not open, or an open row that
 passes. -v prints every row."""
@@ -257,21 +258,24 @@ def quantities_listed():
     return all(n in text for n in need), [n for n in need if n not in text]
 
 
-def analyze_plot():
-    rc, out, err = hil("analyze", "--help")
-    return "--plot" in out, out[:200]
-
-
-def plot_spectra_subscripts():
-    return False, "tools/plot-spectra: labels as text: not done"
-
-
-def campbell_lines():
-    return False, "Campbell 1P/3P/6P line styles: not done"
-
-
 def one_df_rule():
-    return False, "summary.json and analyze: one dominant-frequency rule: not done"
+    """sim's summary.json and analyze give the same DF on the same record, and both state the
+    rule (the issue: 0.117 Hz against 0.0083 Hz, an unstated 0.05 Hz lower limit)."""
+    out = os.path.join(tmp, "df")
+    rc, _, err = hil("sim", "--duration", "20", "--force", "--out", out)
+    if rc:
+        return False, err
+    sj = json.load(open(os.path.join(out, "summary.json")))
+    rc, js, err = hil("analyze", os.path.join(out, "timeseries.csv"), "--column", "nacelle_disp_fa_m",
+                      "--json")
+    if rc:
+        return False, err
+    an = json.loads(js)
+    a, b = sj["nacelle_disp_fa_dominant_freq_Hz"], an["columns"]["nacelle_disp_fa_m"]["df_Hz"]
+    rc, txt, _ = hil("analyze", os.path.join(out, "timeseries.csv"), "--column", "nacelle_disp_fa_m")
+    rule = sj.get("dominant_freq_rule", "")
+    return (abs(a - b) <= 1e-5 * abs(a) and "0.02 Hz" in rule and an.get("df_rule") == rule
+            and ("# df_Hz: " + rule) in txt), "summary %r, analyze %r, rule %r" % (a, b, rule)
 
 
 ROWS = [
@@ -302,10 +306,10 @@ ROWS = [
     ("a mapping cannot be checked without a bus", "ok", check_map),
     ("deg sign and RPM refused as units", "ok", unit_aliases),
     ("the mappable quantities only in src/bus/emu_map.c", "ok", quantities_listed),
-    ("analyze makes no plots", "open", analyze_plot),
-    ("plot-spectra renders underscores as subscripts", "open", plot_spectra_subscripts),
-    ("Campbell plot's 1P/3P/6P lines look alike", "open", campbell_lines),
-    ("summary.json's dominant frequency differs from analyze's", "open", one_df_rule),
+    ("analyze makes no plots", "test analysis_plot", None),
+    ("plot-spectra renders underscores as subscripts", "test analysis_plot", None),
+    ("Campbell plot's 1P/3P/6P lines look alike", "test analysis_plot", None),
+    ("summary.json's dominant frequency differs from analyze's", "ok", one_df_rule),
 ]
 
 bad = 0

@@ -49,3 +49,7 @@ add_test(NAME app_synopses COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/syn
 add_test(NAME app_procedure COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/procedure.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_procedure PROPERTIES TIMEOUT 300)
+# every corpus log (tests/data/can/logs) in every format decodes to python-can's bytes (issue 19)
+add_test(NAME app_decode_corpus COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_corpus.py
+  $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+set_tests_properties(app_decode_corpus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

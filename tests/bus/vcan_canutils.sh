@@ -68,7 +68,29 @@ cansend vcan0 322##F22
 wait $rx || bad "probe recv exit $?"
 expect_eq "FD flag 0x8 received" "$(cat "$tmp/rx3")" "322##F22"
 
-# 5. error paths name the cause
+# 5. issue 19: dbc encode -> cansend -> candump -L -> dbc decode gives the values back
+#    (a classic message of can/owt.dbc and a CAN FD one of can/owt_fd.dbc)
+src=$(cd "$(dirname "$0")/../.." && pwd)
+enc1=$("$hil" dbc encode "$src/can/owt.dbc" PitchCmd PitchCmd_Mode=Individual PitchCmd_B1=21.92 \
+  PitchCmd_B2=10 PitchCmd_B3=-1 PitchCmd_Counter=3) || bad "encode PitchCmd"
+enc2=$("$hil" dbc encode "$src/can/owt_fd.dbc" CtlCmd PitchCmd_B1=12.5 DamperCmd_Force_FA=-15000 \
+  GenTorqueCmd_Torque=21000000 CtlCmd_Counter=9) || bad "encode CtlCmd"
+candump -L -n 2 -T 20000 vcan0 >"$tmp/encdump" &
+dump=$!
+wait_listeners vcan0 1
+cansend vcan0 "$enc1"
+cansend vcan0 "$enc2"
+wait $dump || bad "candump exit $?"
+# (both are id 0x100: each matrix decodes its own frame, the first and the second line)
+head -n 1 "$tmp/encdump" | "$hil" dbc decode "$src/can/owt.dbc" - --csv >"$tmp/dec1.csv" 2>"$tmp/dec.err" || bad "decode: $(cat "$tmp/dec.err")"
+tail -n 1 "$tmp/encdump" | "$hil" dbc decode "$src/can/owt_fd.dbc" - --csv >"$tmp/dec2.csv" 2>"$tmp/dec.err" || bad "decode FD: $(cat "$tmp/dec.err")"
+val() { awk -F, -v s="$2" '$5 == s {print $6}' "$1"; }
+expect_eq "round trip PitchCmd" "$(val "$tmp/dec1.csv" PitchCmd_Mode) $(val "$tmp/dec1.csv" PitchCmd_B1) $(val "$tmp/dec1.csv" PitchCmd_B2) $(val "$tmp/dec1.csv" PitchCmd_B3) $(val "$tmp/dec1.csv" PitchCmd_Counter)" \
+  "1 21.92 10 -1 3"
+expect_eq "round trip CtlCmd (FD)" "$(val "$tmp/dec2.csv" PitchCmd_B1) $(val "$tmp/dec2.csv" DamperCmd_Force_FA) $(val "$tmp/dec2.csv" GenTorqueCmd_Torque) $(val "$tmp/dec2.csv" CtlCmd_Counter)" \
+  "12.5 -15000 21000000 9"
+
+# 6. error paths name the cause
 if "$probe" open vcan9 2>"$tmp/err"; then bad "open of a missing interface succeeded"; else ok; fi
 grep -q "no CAN interface 'vcan9'" "$tmp/err" && ok || bad "missing iface message: $(cat "$tmp/err")"
 ip link set vcan1 down
@@ -84,7 +106,7 @@ ip link set vcan1 down
 ip link set vcan1 mtu 72
 ip link set vcan1 up
 
-# 6. the SocketCAN paths under valgrind (ASan cannot run in the guest; valgrind can)
+# 7. the SocketCAN paths under valgrind (ASan cannot run in the guest; valgrind can)
 if command -v valgrind >/dev/null; then
   vg=(valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite)
   "${vg[@]}" "$probe" recv vcan0 2 --fd --timeout-ms 120000 >"$tmp/vgrx" 2>"$tmp/vgrx.err" &

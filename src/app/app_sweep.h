@@ -51,13 +51,15 @@ struct sw_spec {
  * YAML file) and expand its cases. Errors name file and line. Free with sw_spec_free(). */
 int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d);
 void sw_spec_free(struct sw_spec *s);
+/* 1 when s is a usable case or level name (non-empty; letters, digits, . _ + -). */
+int sw_name_ok(const char *s);
 
 /* Write the tree under n as YAML (block style) to f. Scalars that name an existing file
  * or directory relative to the file they were read from are written as absolute paths, so
  * the document reads the same from any folder. Returns 0 or -errno. */
 int sw_cfg_write(FILE *f, const struct owt_cfg_node *n);
 
-/* ---- metrics ---- */
+/* ---- metrics (app_sweep_agg.c) ---- */
 #define SW_N_CHANNELS 12
 #define SW_N_M 3
 extern const char *const sw_channels[SW_N_CHANNELS]; /* time-series column names */
@@ -101,5 +103,13 @@ int sw_lifetime_del(const double *speed_mps, const double *del, size_t n, double
 /* Read every case's metrics under dir (cases/<label>/metrics.csv, in spec order) and write
  * dir/metrics.csv, dir/lifetime.csv, dir/report.md and (with gnuplot) dir/plots/. */
 int sw_aggregate(const char *dir, struct owt_diag *d);
+
+/* ---- Slurm (app_sweep_slurm.c) ---- */
+/* Write out_dir/slurm/cases.sbatch (an array over the cases of sweep_file, at most array_max
+ * at once when > 0) and aggregate.sbatch, and submit both (sbatch --parsable, or
+ * $OWT_SBATCH), the aggregation afterok the array. partition and time_limit may be NULL.
+ * Prints the job ids; returns the exit status of `owt-hil sweep` (0, 1 failed, 2 bad path). */
+int sw_submit(const struct sw_spec *s, const char *sweep_file, const char *out_dir,
+              const char *partition, const char *time_limit, long array_max);
 
 #endif

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "app_experiment.h"
+#include "app_proc.h"
 #include "app_progress.h"
 #include "owt/ctl.h"
 #include "owt/out.h"
@@ -60,47 +61,6 @@ static void self_dir(char *buf, size_t size)
     char *s = strrchr(buf, '/');
     if (s)
         *s = 0;
-}
-
-static int mkdirs(const char *path)
-{
-    char tmp[EXP_PATH];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = 0;
-            if (mkdir(tmp, 0777) && errno != EEXIST)
-                return -errno;
-            *p = '/';
-        }
-    if (mkdir(tmp, 0777) && errno != EEXIST)
-        return -errno;
-    return 0;
-}
-
-/* fork/exec argv with stdout+stderr to out_path; returns the pid or -1 */
-static pid_t spawn(char *const argv[], const char *out_path, const char *cwd)
-{
-    pid_t pid = fork();
-    if (pid != 0)
-        return pid;
-    if (cwd && chdir(cwd) != 0)
-        _exit(127);
-    /* inside the output directory (empty or --force): replaced, never through a link */
-    int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0666);
-    if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-        close(fd);
-    }
-    int nul = open("/dev/null", O_RDONLY);
-    if (nul >= 0) {
-        dup2(nul, 0);
-        close(nul);
-    }
-    execv(argv[0], argv);
-    fprintf(stderr, "exec %s: %s\n", argv[0], strerror(errno));
-    _exit(127);
 }
 
 /* Wait for pid; after grace_s seconds send SIGTERM, then SIGKILL. Returns the exit status
@@ -148,7 +108,7 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         ccsv[EXP_PATH + 16], hil[PATH_MAX + 16], ctl[PATH_MAX + 16], dur[64], steps[64], dt[64],
         per[64], dtset[96];
     snprintf(cdir, sizeof cdir, "%s/cases/%s", x->a.out, c->label);
-    if (mkdirs(cdir)) {
+    if (app_mkdirs(cdir)) {
         fprintf(stderr, "experiment: cannot create %s\n", cdir);
         return 1;
     }
@@ -252,12 +212,12 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
             cv[kc++] = (char *)dfixed[j];
         cv[kc] = NULL;
     }
-    pid_t pe = spawn(ev, eout, NULL);
+    pid_t pe = app_spawn(ev, eout, NULL);
     if (pe < 0) {
         fprintf(stderr, "experiment: fork: %s\n", strerror(errno));
         return 1;
     }
-    pid_t pc = spawn(cv, cout, c->discon ? cdir : NULL);
+    pid_t pc = app_spawn(cv, cout, c->discon ? cdir : NULL);
     if (pc < 0) {
         kill(pe, SIGTERM);
         reap(pe, 0);
@@ -311,7 +271,7 @@ static void plot_case(struct ex_ctx *x, size_t i)
         "/bin/bash", tool, "-c",      x->s.col_fa, "-o",       out,
         "--t-start", t0,   "--title", title,       "--ylabel", "nacelle fa displacement (m)",
         "--owt-hil", hil,  a1,        a2,          NULL};
-    pid_t p = spawn(argv, plog, NULL);
+    pid_t p = app_spawn(argv, plog, NULL);
     if (p > 0 && reap(p, 0) == 0)
         snprintf(x->plots[i], sizeof x->plots[i], "plots/%s.png", x->c[i].label);
     else
@@ -373,7 +333,7 @@ int cmd_experiment(int argc, char **argv)
     const char *slash = strrchr(x->a.out, '/');
     if (slash && slash != x->a.out) {
         snprintf(path, sizeof path, "%.*s", (int)(slash - x->a.out), x->a.out);
-        if (mkdirs(path)) {
+        if (app_mkdirs(path)) {
             fprintf(stderr, "experiment: cannot create %s\n", path);
             st = 1;
             goto done;
@@ -385,7 +345,7 @@ int cmd_experiment(int argc, char **argv)
         goto done;
     }
     snprintf(path, sizeof path, "%s/plots", x->a.out);
-    if (mkdirs(path)) {
+    if (app_mkdirs(path)) {
         fprintf(stderr, "experiment: cannot create %s\n", path);
         st = 1;
         goto done;

@@ -21,6 +21,8 @@
 #include <unistd.h>
 
 #include "app_experiment.h"
+#include "app_loop.h"
+#include "app_proc.h"
 #include "app_struct.h"
 #include "app_sweep.h"
 #include "owt/cfg.h"
@@ -65,69 +67,12 @@ static void sw_usage(FILE *f)
         "  --aggregate DIR  aggregate the cases of an earlier run\n");
 }
 
-static void self_exe(char *buf, size_t size)
-{
-    ssize_t n = readlink("/proc/self/exe", buf, size - 1);
-    if (n <= 0)
-        n = 0;
-    buf[n] = 0;
-}
-
-static int mkdirs(const char *path)
-{
-    char tmp[SW_PATH * 2];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = 0;
-            if (mkdir(tmp, 0777) && errno != EEXIST)
-                return -errno;
-            *p = '/';
-        }
-    if (mkdir(tmp, 0777) && errno != EEXIST)
-        return -errno;
-    return 0;
-}
-
 static int diag_fail(const char *what, const struct owt_diag *d, int rc, int status)
 {
     char msg[1200];
     fprintf(stderr, "owt-hil sweep: %s: %s\n", what,
             d && d->msg[0] ? owt_diag_format(d, msg, sizeof msg) : owt_strerror(rc));
     return status;
-}
-
-/* fork/exec argv with stdout+stderr to out_path (NULL: inherited) */
-static pid_t spawn(char *const argv[], const char *out_path)
-{
-    pid_t pid = fork();
-    if (pid != 0)
-        return pid;
-    if (out_path) {
-        int fd = open(out_path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0666);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-    }
-    int nul = open("/dev/null", O_RDONLY);
-    if (nul >= 0) {
-        dup2(nul, 0);
-        close(nul);
-    }
-    execvp(argv[0], argv);
-    fprintf(stderr, "exec %s: %s\n", argv[0], strerror(errno));
-    _exit(127);
-}
-
-static int wait_status(pid_t pid)
-{
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0)
-        if (errno != EINTR)
-            return 127;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
 /* ------------------------------------------------------------------- one case ---- */
@@ -194,15 +139,13 @@ static void ts_row(FILE *f, const struct owt_sim_out *o)
 }
 
 /* The reference controller closed through the loop backend (owt/ctl_loop.h). */
-static int run_inproc(const struct sw_case_files *cf, char *dbc_path, char *map_path)
+static int run_inproc(const struct sw_case_files *cf)
 {
     struct app_struct_args a;
     app_struct_args_init(&a);
     a.config = cf->yaml;
-    struct owt_cfg *cfg = NULL, *bus = NULL, *map = NULL, *ctlc = NULL;
+    struct owt_cfg *cfg = NULL;
     struct owt_sim *sim = NULL;
-    struct owt_dbc *dbc = NULL;
-    struct owt_ctl_loop *loop = NULL;
     struct owt_emu_logger *lg = NULL;
     struct owt_diag d;
     memset(&d, 0, sizeof d);
@@ -211,49 +154,13 @@ static int run_inproc(const struct sw_case_files *cf, char *dbc_path, char *map_
         return st;
     struct owt_plant plant;
     owt_sim_plant(sim, &plant);
-    struct owt_ctl_loop_setup ls;
-    memset(&ls, 0, sizeof ls);
-    owt_emu_params_default(&ls.params);
-    int rc = owt_cfg_load(cf->bus, &bus, &d);
+    struct app_loop l;
+    int rc = app_loop_read_bus(&l, cf->bus, &d);
     if (!rc)
-        rc = owt_emu_params_from_cfg(owt_cfg_root(bus), &ls.params, &d);
-    char tmp[SW_PATH];
-    if (!rc) /* the DBC and mapping were read from this file by the caller */
-        rc = owt_cfg_get_path(owt_cfg_root(bus), "dbc", OWT_CFG_REQUIRED, tmp, sizeof tmp, &d);
-    if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(bus), "busmap", OWT_CFG_REQUIRED, tmp, sizeof tmp, &d);
-    if (!rc)
-        rc = owt_cfg_check_unused(bus, &d);
-    if (!rc)
-        rc = owt_dbc_load(dbc_path, &dbc, &d);
-    if (!rc)
-        rc = owt_cfg_load(map_path, &map, &d);
-    struct owt_ctl_params cp;
-    struct owt_ctl ctl;
-    const struct owt_cfg_node *cn = NULL;
-    if (!rc)
-        rc = owt_cfg_load(cf->ctl, &ctlc, &d);
-    if (!rc) {
-        cn = owt_cfg_child(owt_cfg_root(ctlc), "ctl");
-        rc = owt_ctl_params_from_cfg(cn, &cp, &d);
-    }
-    if (!rc) {
-        cp.dt_s = owt_sim_dt_s(sim); /* owt-ctl --dt, as the bus path passes it */
-        rc = owt_ctl_init(&ctl, &cp, NAN);
-    }
-    if (!rc) {
-        ls.dbc = dbc;
-        ls.busmap = owt_cfg_root(map);
-        ls.constants = cn ? owt_cfg_child(cn, "constants") : NULL;
-        ls.plant = &plant;
-        ls.params.period_s = owt_sim_dt_s(sim);
-        owt_ctl_loop_law_ref(&ctl, &ls.law);
-        rc = owt_ctl_loop_create(&ls, &loop, &d);
-    }
-    if (!rc)
-        rc = owt_cfg_check_unused(map, &d);
-    if (!rc)
-        rc = owt_cfg_check_unused(ctlc, &d);
+        rc = app_loop_load_ctl(&l, cf->ctl, &d);
+    if (!rc) /* owt-ctl --dt, as the bus path passes it */
+        rc = app_loop_create(&l, owt_sim_dt_s(sim), &plant, &d);
+    struct owt_ctl_loop *loop = l.loop;
     if (!rc)
         rc = owt_emu_logger_open(owt_ctl_loop_emu(loop), cf->log, NULL, "loop", OWT_OUT_FORCE, &lg,
                                  &d);
@@ -295,12 +202,8 @@ static int run_inproc(const struct sw_case_files *cf, char *dbc_path, char *map_
 out:
     owt_emu_logger_stop(&lg);
     owt_out_abort(&o);
-    owt_ctl_loop_free(&loop);
+    app_loop_free(&l);
     owt_sim_free(&sim);
-    owt_dbc_free(&dbc);
-    owt_cfg_free(&map);
-    owt_cfg_free(&ctlc);
-    owt_cfg_free(&bus);
     owt_cfg_free(&cfg);
     return st;
 }
@@ -311,7 +214,7 @@ static int run_bus(const struct sw_case_files *cf, const char *iface, const char
 {
     char hil[PATH_MAX], ctl[PATH_MAX + 16], dur[64], steps[64], dt[64], eout[SW_PATH + 96],
         cout[SW_PATH + 96];
-    self_exe(hil, sizeof hil);
+    app_self_exe(hil, sizeof hil);
     snprintf(ctl, sizeof ctl, "%s", hil);
     char *sl = strrchr(ctl, '/');
     snprintf(sl ? sl + 1 : ctl, sizeof ctl - (size_t)(sl ? sl + 1 - ctl : 0), "owt-ctl");
@@ -345,19 +248,19 @@ static int run_bus(const struct sw_case_files *cf, const char *iface, const char
                   "--map",       (char *)map_path,
                   "--csv",       (char *)cf->ctl_csv,
                   "--force",     NULL};
-    pid_t pe = spawn(ev, eout);
+    pid_t pe = app_spawn(ev, eout, NULL);
     if (pe < 0)
         return 1;
-    pid_t pc = spawn(cv, cout);
+    pid_t pc = app_spawn(cv, cout, NULL);
     if (pc < 0) {
         kill(pe, SIGTERM);
-        wait_status(pe);
+        app_wait(pe);
         return 1;
     }
-    int sc = wait_status(pc);
+    int sc = app_wait(pc);
     if (sc)
         kill(pe, SIGTERM);
-    int se = wait_status(pe);
+    int se = app_wait(pe);
     if (se == 3) { /* done; some outputs went out clamped to their DBC range (emu.out) */
         fprintf(stderr, "owt-hil sweep: %s: warning: model outputs were sent saturated (see %s)\n",
                 cf->dir, eout);
@@ -385,7 +288,7 @@ static int write_command(const struct sw_case_files *cf, const struct sw_args *x
     if (owt_out_open(&o, cf->cmd, OWT_OUT_FORCE, NULL))
         return 1;
     char exe[PATH_MAX], file[PATH_MAX], out[PATH_MAX];
-    self_exe(exe, sizeof exe);
+    app_self_exe(exe, sizeof exe);
     if (!realpath(x->file, file))
         snprintf(file, sizeof file, "%s", x->file);
     if (!realpath(x->out, out))
@@ -418,6 +321,47 @@ static int write_command(const struct sw_case_files *cf, const struct sw_args *x
     return owt_out_commit(&o, NULL) ? 1 : 0;
 }
 
+/* The case's run as its controller asks: `owt-hil sim` (none, or a DISCON library in process),
+ * the two processes on --bus, or the reference law in process. The exit status. */
+static int run_controller(const struct sw_spec *s, const struct sw_args *x, const struct sw_case *c,
+                          const struct sw_case_files *cf, const char *dbc, const char *map,
+                          double dur, double dt)
+{
+    int st;
+    if (c->controller == SW_CTL_NONE) {
+        char *av[] = {"sim",     "--config", (char *)cf->yaml, "--out", (char *)cf->dir,
+                      "--force", NULL};
+        fflush(stdout);
+        st = cmd_sim(6, av);
+    } else if (c->controller == SW_CTL_DISCON) {
+        /* the DISCON host's own in-process loop (app_discon.c), as `owt-hil sim --discon` */
+        char ddt[64];
+        snprintf(ddt, sizeof ddt, "%.17g", s->discon_dt_s);
+        char *av[] = {"sim",
+                      "--config",
+                      (char *)cf->yaml,
+                      "--out",
+                      (char *)cf->dir,
+                      "--force",
+                      "--discon",
+                      (char *)s->discon_lib,
+                      "--discon-infile",
+                      (char *)s->discon_infile,
+                      "--discon-dt",
+                      ddt,
+                      NULL};
+        if (!(s->discon_dt_s > 0))
+            av[10] = NULL; /* the plant step */
+        fflush(stdout);
+        st = cmd_sim(s->discon_dt_s > 0 ? 12 : 10, av);
+    } else if (x->bus) {
+        st = run_bus(cf, x->bus, dbc, map, dur, dt);
+    } else {
+        st = run_inproc(cf);
+    }
+    return st;
+}
+
 static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
 {
     const struct sw_case *c = &s->cases[i];
@@ -426,7 +370,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     memset(&d, 0, sizeof d);
     char dir[SW_PATH + 16];
     snprintf(dir, sizeof dir, "%s/cases", x->out);
-    if (mkdirs(dir))
+    if (app_mkdirs(dir))
         return fprintf(stderr, "owt-hil sweep: cannot create %s\n", dir), 1;
     if (snprintf(cf.dir, sizeof cf.dir, "%s/%s", dir, c->label) >= (int)sizeof cf.dir)
         return fprintf(stderr, "owt-hil sweep: case path too long\n"), 2;
@@ -496,37 +440,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     }
     if (write_command(&cf, x, i, c->controller, dbc, map, dur, dt))
         return fprintf(stderr, "owt-hil sweep: %s: cannot write\n", cf.cmd), 1;
-    int st;
-    if (c->controller == SW_CTL_NONE) {
-        char *av[] = {"sim", "--config", cf.yaml, "--out", cf.dir, "--force", NULL};
-        fflush(stdout);
-        st = cmd_sim(6, av);
-    } else if (c->controller == SW_CTL_DISCON) {
-        /* the DISCON host's own in-process loop (app_discon.c), as `owt-hil sim --discon` */
-        char ddt[64];
-        snprintf(ddt, sizeof ddt, "%.17g", s->discon_dt_s);
-        char *av[] = {"sim",
-                      "--config",
-                      cf.yaml,
-                      "--out",
-                      cf.dir,
-                      "--force",
-                      "--discon",
-                      (char *)s->discon_lib,
-                      "--discon-infile",
-                      (char *)s->discon_infile,
-                      "--discon-dt",
-                      ddt,
-                      NULL};
-        if (!(s->discon_dt_s > 0))
-            av[10] = NULL; /* the plant step */
-        fflush(stdout);
-        st = cmd_sim(s->discon_dt_s > 0 ? 12 : 10, av);
-    } else if (x->bus) {
-        st = run_bus(&cf, x->bus, dbc, map, dur, dt);
-    } else {
-        st = run_inproc(&cf, dbc, map);
-    }
+    int st = run_controller(s, x, c, &cf, dbc, map, dur, dt);
     if (st)
         return st;
     if (c->controller == SW_CTL_REF) { /* the emulator's frames decoded, in both paths */
@@ -573,9 +487,9 @@ static double now_s(void)
 static int run_all(const struct sw_spec *s, const struct sw_args *x)
 {
     char exe[PATH_MAX], logs[SW_PATH + 16];
-    self_exe(exe, sizeof exe);
+    app_self_exe(exe, sizeof exe);
     snprintf(logs, sizeof logs, "%s/logs", x->out);
-    if (mkdirs(logs))
+    if (app_mkdirs(logs))
         return fprintf(stderr, "owt-hil sweep: cannot create %s\n", logs), 1;
     size_t n = s->n_cases, next = 0, done = 0, failed = 0, running = 0;
     long jobs = x->jobs < 1 ? 1 : x->jobs;
@@ -604,7 +518,7 @@ static int run_all(const struct sw_spec *s, const struct sw_args *x)
             }
             av[ac] = NULL;
             fflush(stderr);
-            if ((pid[next] = spawn(av, lp)) < 0) {
+            if ((pid[next] = app_spawn(av, lp, NULL)) < 0) {
                 fprintf(stderr, "owt-hil sweep: fork: %s\n", strerror(errno));
                 pid[next] = 0;
                 failed++;
@@ -649,107 +563,6 @@ static int run_all(const struct sw_spec *s, const struct sw_args *x)
         fprintf(stderr, "owt-hil sweep: %zu of %zu cases failed; not aggregated\n", failed, n);
         return 1;
     }
-    return 0;
-}
-
-/* Read sbatch --parsable's job id from a pipe. */
-static int sbatch(char *const argv[], char *jobid, size_t size)
-{
-    int fds[2];
-    if (pipe(fds))
-        return -errno;
-    pid_t p = fork();
-    if (p == 0) {
-        close(fds[0]);
-        dup2(fds[1], 1);
-        close(fds[1]);
-        execvp(argv[0], argv);
-        fprintf(stderr, "exec %s: %s\n", argv[0], strerror(errno));
-        _exit(127);
-    }
-    close(fds[1]);
-    if (p < 0) {
-        close(fds[0]);
-        return -errno;
-    }
-    size_t k = 0;
-    int stop = 0; /* set at the first non-digit after the id (";cluster", newline) */
-    ssize_t r;
-    char buf[256];
-    while ((r = read(fds[0], buf, sizeof buf)) > 0)
-        for (ssize_t j = 0; j < r; j++)
-            if (!stop && k + 1 < size && buf[j] >= '0' && buf[j] <= '9')
-                jobid[k++] = buf[j];
-            else if (k > 0)
-                stop = 1;
-    close(fds[0]);
-    jobid[k] = 0;
-    int st = wait_status(p);
-    return st == 0 && k > 0 ? 0 : -EIO;
-}
-
-static int submit(const struct sw_spec *s, const struct sw_args *x)
-{
-    char exe[PATH_MAX], file[PATH_MAX], out[PATH_MAX], dir[PATH_MAX + 16], p1[PATH_MAX + 64],
-        p2[PATH_MAX + 64];
-    self_exe(exe, sizeof exe);
-    if (!realpath(x->file, file) || !realpath(x->out, out))
-        return fprintf(stderr, "owt-hil sweep: cannot resolve %s or %s\n", x->file, x->out), 1;
-    for (const char *c = out; *c; c++) /* the paths go into a shell script unquoted-safe */
-        if (*c == '\'' || *c == '\n')
-            return fprintf(stderr, "owt-hil sweep: --out path holds a quote or newline\n"), 2;
-    if (strchr(file, '\'') || strchr(exe, '\''))
-        return fprintf(stderr, "owt-hil sweep: a path holds a quote\n"), 2;
-    snprintf(dir, sizeof dir, "%s/slurm", out);
-    if (mkdirs(dir))
-        return fprintf(stderr, "owt-hil sweep: cannot create %s\n", dir), 1;
-    snprintf(p1, sizeof p1, "%s/cases.sbatch", dir);
-    snprintf(p2, sizeof p2, "%s/aggregate.sbatch", dir);
-    struct owt_out o;
-    if (owt_out_open(&o, p1, OWT_OUT_FORCE, NULL))
-        return 1;
-    fprintf(o.f, "#!/bin/sh\n#SBATCH --job-name=owt-sweep\n#SBATCH --array=0-%zu", s->n_cases - 1);
-    if (x->array_max > 0)
-        fprintf(o.f, "%%%ld", x->array_max);
-    fprintf(o.f,
-            "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output='%s/case-%%a.out'\n",
-            dir);
-    if (x->partition)
-        fprintf(o.f, "#SBATCH --partition=%s\n", x->partition);
-    if (x->time_limit)
-        fprintf(o.f, "#SBATCH --time=%s\n", x->time_limit);
-    fprintf(o.f,
-            "# one case per array task; the shared folder is the only contract\n"
-            "exec '%s' sweep '%s' --out '%s' --case-index \"$SLURM_ARRAY_TASK_ID\"\n",
-            exe, file, out);
-    if (owt_out_commit(&o, NULL) || owt_out_open(&o, p2, OWT_OUT_FORCE, NULL))
-        return 1;
-    fprintf(o.f,
-            "#!/bin/sh\n#SBATCH --job-name=owt-sweep-aggregate\n#SBATCH --ntasks=1\n"
-            "#SBATCH --output='%s/aggregate.out'\n",
-            dir);
-    if (x->partition)
-        fprintf(o.f, "#SBATCH --partition=%s\n", x->partition);
-    if (x->time_limit)
-        fprintf(o.f, "#SBATCH --time=%s\n", x->time_limit);
-    fprintf(o.f, "exec '%s' sweep --aggregate '%s'\n", exe, out);
-    if (owt_out_commit(&o, NULL))
-        return 1;
-    const char *sb = getenv("OWT_SBATCH");
-    if (!sb || !*sb)
-        sb = "sbatch";
-    char id1[64], id2[64], dep[96];
-    char *a1[] = {(char *)sb, "--parsable", p1, NULL};
-    if (sbatch(a1, id1, sizeof id1))
-        return fprintf(stderr, "owt-hil sweep: %s %s failed\n", sb, p1), 1;
-    snprintf(dep, sizeof dep, "--dependency=afterok:%s", id1);
-    char *a2[] = {(char *)sb, "--parsable", dep, p2, NULL};
-    if (sbatch(a2, id2, sizeof id2))
-        return fprintf(stderr, "owt-hil sweep: %s %s failed (array job %s is queued)\n", sb, p2,
-                       id1),
-               1;
-    printf("cases: job %s (array 0-%zu)\naggregate: job %s (afterok:%s)\nresults: %s/metrics.csv\n",
-           id1, s->n_cases - 1, id2, id1, out);
     return 0;
 }
 
@@ -853,7 +666,7 @@ int cmd_sweep(int argc, char **argv)
             fprintf(stderr, "owt-hil sweep: --case-index %ld: the sweep has %zu cases (0-%zu)\n",
                     x.case_index, s.n_cases, s.n_cases - 1);
             st = 2;
-        } else if (mkdirs(x.out)) {
+        } else if (app_mkdirs(x.out)) {
             fprintf(stderr, "owt-hil sweep: cannot create %s\n", x.out);
             st = 1;
         } else {
@@ -865,14 +678,14 @@ int cmd_sweep(int argc, char **argv)
         char parent[SW_PATH];
         if (sl && sl != x.out) {
             snprintf(parent, sizeof parent, "%.*s", (int)(sl - x.out), x.out);
-            mkdirs(parent);
+            app_mkdirs(parent);
         }
         if ((rc = owt_out_dir(x.out, x.force ? OWT_OUT_FORCE : 0, &d))) {
             st = diag_fail("--out", &d, rc, 2);
         } else if ((rc = write_run(&s, x.out, OWT_OUT_FORCE))) {
             st = diag_fail("sweep.yaml", NULL, rc, 1);
         } else if (x.slurm) {
-            st = submit(&s, &x);
+            st = sw_submit(&s, x.file, x.out, x.partition, x.time_limit, x.array_max);
         } else if ((st = run_all(&s, &x)) == 0) {
             if ((rc = sw_aggregate(x.out, &d)))
                 st = diag_fail("aggregate", &d, rc, 1);

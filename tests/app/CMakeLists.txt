@@ -20,7 +20,8 @@ set_tests_properties(app_found19 PROPERTIES TIMEOUT 300)
 # ASTM E1049 example, Rayleigh weights, a lifetime DEL by hand), and the 12-case table with
 # --jobs 1 / --jobs 2 / case by case, bit for bit (tests/app/sweep.sh)
 owt_test(app_sweep_agg test_sweep_agg.c LIBS owt_analysis owt_core)
-target_sources(test_app_sweep_agg PRIVATE ${OWT_SOURCE_DIR}/src/app/app_sweep.c)
+target_sources(test_app_sweep_agg PRIVATE ${OWT_SOURCE_DIR}/src/app/app_sweep.c
+               ${OWT_SOURCE_DIR}/src/app/app_sweep_agg.c)
 add_test(NAME app_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:owt-hil>
          ${OWT_SOURCE_DIR})
 set_tests_properties(app_sweep PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

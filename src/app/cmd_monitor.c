@@ -316,20 +316,24 @@ static int num_arg(const char *opt, const char *s, double lo, double hi, double 
     return 0;
 }
 
-int cmd_monitor(int argc, char **argv)
+struct mon_args {
+    const char *dbc, *map, *iface;
+    int fd, plain;
+    double interval_s, duration_s;
+};
+
+/* The command line into a: -1 to go on, else the exit status. */
+static int parse_args(int argc, char **argv, struct mon_args *a)
 {
-    const char *dbc = NULL, *map = NULL, *iface = NULL;
-    int fd = 0, plain = !isatty(STDOUT_FILENO);
-    double interval_s = 1, duration_s = 0;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
             usage(stdout);
             return 0;
         } else if (!strcmp(o, "--fd")) {
-            fd = 1;
+            a->fd = 1;
         } else if (!strcmp(o, "--plain")) {
-            plain = 1;
+            a->plain = 1;
         } else if (!strcmp(o, "--dbc") || !strcmp(o, "--map") || !strcmp(o, "--interval") ||
                    !strcmp(o, "--duration")) {
             if (i + 1 >= argc) {
@@ -338,55 +342,64 @@ int cmd_monitor(int argc, char **argv)
             }
             const char *v = argv[++i];
             if (!strcmp(o, "--dbc"))
-                dbc = v;
+                a->dbc = v;
             else if (!strcmp(o, "--map"))
-                map = v;
+                a->map = v;
             else if (num_arg(o, v, !strcmp(o, "--interval") ? 0.05 : 0.001, 1e7,
-                             !strcmp(o, "--interval") ? &interval_s : &duration_s) < 0)
+                             !strcmp(o, "--interval") ? &a->interval_s : &a->duration_s) < 0)
                 return 2;
-        } else if (o[0] == '-' || iface) {
+        } else if (o[0] == '-' || a->iface) {
             fprintf(stderr, "owt-hil monitor: bad argument '%s'\n", o);
             usage(stderr);
             return 2;
         } else {
-            iface = o;
+            a->iface = o;
         }
     }
-    if (!iface) {
+    if (!a->iface) {
         fprintf(stderr, "owt-hil monitor: no interface given\n");
         usage(stderr);
         return 2;
     }
-    char dbc_buf[4096];
-    if (!dbc) {
-        owt_data_find("can/owt.dbc", dbc_buf, sizeof dbc_buf);
-        dbc = dbc_buf;
+    return -1;
+}
+
+/* The keys typed since the last call (q quit, p pause, r reset, / filter); 1 to quit. */
+static int keys(struct mon *mo, const char *iface, int *paused, int *editing)
+{
+    int ch;
+    int quit = 0;
+    while ((ch = getch()) != ERR) {
+        size_t fl = strlen(mo->filter);
+        if (*editing) {
+            if (ch == '\n' || ch == '\r' || ch == KEY_ENTER || ch == 27)
+                *editing = 0;
+            else if ((ch == KEY_BACKSPACE || ch == 127 || ch == 8) && fl)
+                mo->filter[fl - 1] = 0;
+            else if (ch >= 32 && ch < 127 && fl + 1 < sizeof mo->filter) {
+                mo->filter[fl] = (char)ch;
+                mo->filter[fl + 1] = 0;
+            }
+        } else if (ch == 'q') {
+            quit = 1;
+        } else if (ch == 'p') {
+            *paused = !*paused;
+        } else if (ch == 'r') {
+            reset(mo);
+        } else if (ch == '/') {
+            *editing = 1;
+            mo->filter[0] = 0;
+        }
+        draw(mo, iface, *paused, *editing);
     }
-    struct mon *mo = calloc(1, sizeof *mo);
-    if (!mo)
-        return 1;
-    struct owt_diag d = {0};
-    char msg[1200];
-    int rc, status = 2;
-    struct owt_bus *bus = NULL;
-    if ((rc = owt_dbc_load(dbc, &mo->db, &d)) < 0) {
-        fprintf(stderr, "owt-hil monitor: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        goto out;
-    }
-    if (map && (status = load_map(mo, map)) != 0)
-        goto out;
-    struct owt_bus_opts bo = {.fd = fd};
-    if ((rc = owt_bus_open("socketcan", iface, &bo, &bus, &d)) < 0) {
-        fprintf(stderr, "owt-hil monitor: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        status = rc == OWT_E_CONFIG ? 2 : 1;
-        goto out;
-    }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    return quit;
+}
+
+/* Watch the bus until a signal, the duration, q, or a bus error: the exit status. */
+static int watch(struct mon *mo, struct owt_bus *bus, const struct mon_args *a)
+{
+    const char *iface = a->iface;
+    const int plain = a->plain;
     if (!plain) {
         initscr();
         cbreak();
@@ -397,9 +410,9 @@ int cmd_monitor(int argc, char **argv)
     }
     int paused = 0, editing = 0;
     mo->t0_ns = now_ns();
-    int64_t end_ns = duration_s > 0 ? mo->t0_ns + (int64_t)(duration_s * 1e9) : 0;
-    int64_t next_ns = mo->t0_ns + (int64_t)((plain ? interval_s : 0.25) * 1e9);
-    status = 0;
+    int64_t end_ns = a->duration_s > 0 ? mo->t0_ns + (int64_t)(a->duration_s * 1e9) : 0;
+    int64_t next_ns = mo->t0_ns + (int64_t)((plain ? a->interval_s : 0.25) * 1e9);
+    int rc, status = 0;
     struct pollfd pfd = {.fd = owt_bus_pollfd(bus), .events = POLLIN};
     while (!mon_stop) {
         struct frame f;
@@ -424,37 +437,10 @@ int cmd_monitor(int argc, char **argv)
                 draw(mo, iface, paused, editing);
             if (plain)
                 plain_block(mo, iface);
-            next_ns = t + (int64_t)((plain ? interval_s : 0.25) * 1e9);
+            next_ns = t + (int64_t)((plain ? a->interval_s : 0.25) * 1e9);
         }
-        if (!plain) {
-            int ch;
-            int quit = 0;
-            while ((ch = getch()) != ERR) {
-                size_t fl = strlen(mo->filter);
-                if (editing) {
-                    if (ch == '\n' || ch == '\r' || ch == KEY_ENTER || ch == 27)
-                        editing = 0;
-                    else if ((ch == KEY_BACKSPACE || ch == 127 || ch == 8) && fl)
-                        mo->filter[fl - 1] = 0;
-                    else if (ch >= 32 && ch < 127 && fl + 1 < sizeof mo->filter) {
-                        mo->filter[fl] = (char)ch;
-                        mo->filter[fl + 1] = 0;
-                    }
-                } else if (ch == 'q') {
-                    quit = 1;
-                } else if (ch == 'p') {
-                    paused = !paused;
-                } else if (ch == 'r') {
-                    reset(mo);
-                } else if (ch == '/') {
-                    editing = 1;
-                    mo->filter[0] = 0;
-                }
-                draw(mo, iface, paused, editing);
-            }
-            if (quit)
-                break;
-        }
+        if (!plain && keys(mo, iface, &paused, &editing))
+            break;
         int wait_ms = (int)((next_ns - now_ns()) / 1000000);
         if (wait_ms < 1)
             wait_ms = 1;
@@ -469,6 +455,47 @@ int cmd_monitor(int argc, char **argv)
         endwin();
     if (plain)
         plain_block(mo, iface); /* the final figures */
+    return status;
+}
+
+int cmd_monitor(int argc, char **argv)
+{
+    struct mon_args a = {.plain = !isatty(STDOUT_FILENO), .interval_s = 1};
+    int status = parse_args(argc, argv, &a);
+    if (status >= 0)
+        return status;
+    char dbc_buf[4096];
+    if (!a.dbc) {
+        owt_data_find("can/owt.dbc", dbc_buf, sizeof dbc_buf);
+        a.dbc = dbc_buf;
+    }
+    struct mon *mo = calloc(1, sizeof *mo);
+    if (!mo)
+        return 1;
+    struct owt_diag d = {0};
+    char msg[1200];
+    int rc;
+    status = 2;
+    struct owt_bus *bus = NULL;
+    if ((rc = owt_dbc_load(a.dbc, &mo->db, &d)) < 0) {
+        fprintf(stderr, "owt-hil monitor: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        goto out;
+    }
+    if (a.map && (status = load_map(mo, a.map)) != 0)
+        goto out;
+    struct owt_bus_opts bo = {.fd = a.fd};
+    if ((rc = owt_bus_open("socketcan", a.iface, &bo, &bus, &d)) < 0) {
+        fprintf(stderr, "owt-hil monitor: %s\n", owt_diag_format(&d, msg, sizeof msg));
+        status = rc == OWT_E_CONFIG ? 2 : 1;
+        goto out;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    status = watch(mo, bus, &a);
 out:
     owt_bus_close(&bus);
     for (size_t i = 0; i < mo->nmsg; i++)

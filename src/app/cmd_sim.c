@@ -117,24 +117,40 @@ static void json_stats(FILE *f, const char *name, const double *x, size_t n, int
             name, st.mean, st.rms, st.rms_ac, st.min, st.max, st.peak_abs, last ? "" : ",");
 }
 
-int cmd_sim(int argc, char **argv)
+static int series_alloc(struct series *s, size_t n)
 {
-    struct app_struct_args a;
-    app_struct_args_init(&a);
-    struct app_discon_opts dopt = {.prog = "owt-hil sim", .individual_pitch = 1};
-    struct app_discon *ad = NULL;
-    int progress = 0;
+    s->fa = malloc(n * sizeof *s->fa);
+    s->ss = malloc(n * sizeof *s->ss);
+    s->mfa = malloc(n * sizeof *s->mfa);
+    s->mss = malloc(n * sizeof *s->mss);
+    s->mlfa = malloc(n * sizeof *s->mlfa);
+    return s->fa && s->ss && s->mfa && s->mss && s->mlfa ? 0 : OWT_E_NOMEM;
+}
+
+static void series_free(struct series *s)
+{
+    free(s->fa);
+    free(s->ss);
+    free(s->mfa);
+    free(s->mss);
+    free(s->mlfa);
+}
+
+/* The command line into a, dopt and progress: -1 to go on, else the exit status. */
+static int parse_args(int argc, char **argv, struct app_struct_args *a,
+                      struct app_discon_opts *dopt, int *progress)
+{
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--progress")) {
-            progress = 1;
+            *progress = 1;
             continue;
         }
-        int used = app_discon_parse(&dopt, argc, argv, &i);
+        int used = app_discon_parse(dopt, argc, argv, &i);
         if (used < 0)
             return 2;
         if (used)
             continue;
-        used = app_struct_parse_common(&a, argc, argv, &i);
+        used = app_struct_parse_common(a, argc, argv, &i);
         if (used < 0)
             return 2;
         if (used)
@@ -147,17 +163,148 @@ int cmd_sim(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    if ((dopt.lib || dopt.infile || dopt.dt_s > 0 || dopt.dbc || dopt.map || dopt.log) &&
-        !(dopt.lib && dopt.infile)) {
+    if ((dopt->lib || dopt->infile || dopt->dt_s > 0 || dopt->dbc || dopt->map || dopt->log) &&
+        !(dopt->lib && dopt->infile)) {
         fprintf(stderr, "owt-hil sim: --discon LIB and --discon-infile FILE go together (and "
                         "--discon-dt, --dbc, --map need them)\n");
         return 2;
     }
-    if (!a.out_dir) {
+    if (!a->out_dir) {
         fprintf(stderr, "owt-hil sim: --out DIR is required\n");
         usage(stderr);
         return 2;
     }
+    return -1;
+}
+
+/* One run's steps 0..nsteps (the controller ad, or none), each row into ts (open, header
+ * written) and the summary's series into s. 0 when all ran (ts not committed yet); else the
+ * exit status, with ts committed as far as its rows are whole and the reason on stderr. */
+static int run_steps(struct owt_sim *sim, struct app_discon *ad, size_t nsteps, int progress,
+                     struct owt_out *ts, const char *path, struct series *s)
+{
+    const double dt = owt_sim_dt_s(sim);
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    char msg[1200];
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = sim_on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    struct owt_sim_out o;
+    struct app_progress pg;
+    app_progress_init(&pg, "owt-hil sim", "s", (double)nsteps * dt, progress);
+    for (size_t k = 0; k <= nsteps; k++) {
+        const double t0 = owt_sim_time_s(sim);
+        if (k % 64 == 0)
+            app_progress_update(&pg, (double)k * dt, NULL);
+        if (k == nsteps)
+            app_progress_end(&pg);
+        int rc = k == 0 ? owt_sim_output(sim, &o)
+                 : ad   ? app_discon_step(ad, &o)
+                        : owt_sim_step(sim, NULL, &o);
+        if (rc)
+            app_progress_end(&pg); /* before any message */
+        if (rc == 1 && ad) {
+            /* the controller failed: the emulator is now in its safe state */
+            write_row(ts->f, &o);
+            fprintf(stderr,
+                    "owt-hil sim: safe state (emulator watchdog: damper off, pitch held) "
+                    "at t = %.6g s; the rows up to it are in %s\n",
+                    o.t_s, path);
+            if (owt_out_commit(ts, &d))
+                fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+            return 1;
+        }
+        if (rc) {
+            const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
+            if (diverged)
+                fprintf(stderr,
+                        "owt-hil sim: model diverged at t = %.6g s (in step %zu of %zu, "
+                        "from t = %.6g s: %s)",
+                        t0 + dt, k, nsteps, t0, owt_strerror(rc));
+            else
+                fprintf(stderr, "owt-hil sim: step %zu (t = %.6g s): %s", k, t0, owt_strerror(rc));
+            /* the rows up to the last finite state are a complete file */
+            if (k > 0 && owt_out_commit(ts, &d) == 0)
+                fprintf(stderr, "; the rows up to the last finite state (t = %.6g s) are in %s\n",
+                        t0, path);
+            else
+                fputc('\n', stderr);
+            return 1;
+        }
+        write_row(ts->f, &o);
+        if (sim_stop) {
+            app_progress_end(&pg);
+            int cr = owt_out_commit(ts, &d);
+            fflush(stderr);
+            fprintf(stderr, "owt-hil sim: stopped by signal %d at t = %.6g s; ", (int)sim_stop,
+                    o.t_s);
+            if (cr == 0)
+                fprintf(stderr, "the rows up to it are in %s (no summary.json)\n", path);
+            else
+                fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
+            return 128 + (int)sim_stop;
+        }
+        s->fa[s->n] = o.nacelle_disp_fa_m;
+        s->ss[s->n] = o.nacelle_disp_ss_m;
+        s->mfa[s->n] = o.tower_base_moment_fa_Nm;
+        s->mss[s->n] = o.tower_base_moment_ss_Nm;
+        s->mlfa[s->n] = o.mudline_moment_fa_Nm;
+        s->n++;
+    }
+    return 0;
+}
+
+/* DIR/summary.json of a run of nsteps; 0 or a code with d filled. */
+static int write_summary(const char *spath, unsigned oflags, struct owt_sim *sim, size_t nsteps,
+                         const struct series *s, struct owt_diag *d)
+{
+    const double dt = owt_sim_dt_s(sim);
+    struct owt_peak pk = {0, 0, 0};
+    int dfrc = owt_df_rule(s->fa, s->n, dt, &pk);
+    struct owt_out sj = {0};
+    int rc = owt_out_open(&sj, spath, oflags, d);
+    if (rc)
+        return rc;
+    FILE *f = sj.f;
+    const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
+    fprintf(f,
+            "{\n  \"duration_s\": %.6g,\n  \"dt_s\": %.6g,\n  \"integrator\": \"%s\",\n"
+            "  \"fixed_base\": %s,\n  \"flex_base_m\": %.6g,\n  \"soil_omega1_radps\": %.6g,\n",
+            (double)nsteps * dt, dt, owt_sim_integrator_name(sim),
+            mp->fixed_base ? "true" : "false", mp->z_flex_base_m, owt_sim_omega1_radps(sim));
+    if (dfrc == 0)
+        fprintf(f,
+                "  \"nacelle_disp_fa_dominant_freq_Hz\": %.6g,\n"
+                "  \"nacelle_disp_fa_fas_peak_m\": %.6g,\n",
+                pk.freq_Hz, pk.amp);
+    else
+        fprintf(f, "  \"nacelle_disp_fa_dominant_freq_Hz\": null,\n");
+    fprintf(f, "  \"dominant_freq_rule\": \"%s\",\n", OWT_DF_RULE_TEXT);
+    json_stats(f, "nacelle_disp_fa_m", s->fa, s->n, 0);
+    json_stats(f, "nacelle_disp_ss_m", s->ss, s->n, 0);
+    json_stats(f, "tower_base_moment_fa_Nm", s->mfa, s->n, 0);
+    json_stats(f, "tower_base_moment_ss_Nm", s->mss, s->n, 0);
+    json_stats(f, "mudline_moment_fa_Nm", s->mlfa, s->n, 1);
+    fprintf(f, "}\n");
+    rc = owt_out_commit(&sj, d);
+    owt_out_abort(&sj);
+    return rc;
+}
+
+int cmd_sim(int argc, char **argv)
+{
+    struct app_struct_args a;
+    app_struct_args_init(&a);
+    struct app_discon_opts dopt = {.prog = "owt-hil sim", .individual_pitch = 1};
+    struct app_discon *ad = NULL;
+    int progress = 0;
+    int st = parse_args(argc, argv, &a, &dopt, &progress);
+    if (st >= 0)
+        return st;
     const unsigned oflags = a.force ? OWT_OUT_FORCE : 0;
     char path[4096], spath[4096], msg[1200];
     struct owt_diag d;
@@ -173,7 +320,7 @@ int cmd_sim(int argc, char **argv)
     if (rc)
         return rc;
     int status = 2;
-    struct owt_out ts = {0}, sj = {0};
+    struct owt_out ts = {0};
     struct series s = {0};
     const double dt = owt_sim_dt_s(sim);
     const double dur = a.duration_s > 0 ? a.duration_s : owt_sim_duration_s(sim);
@@ -203,12 +350,7 @@ int cmd_sim(int argc, char **argv)
         goto out;
     }
     status = 1;
-    s.fa = malloc((nsteps + 1) * sizeof *s.fa);
-    s.ss = malloc((nsteps + 1) * sizeof *s.ss);
-    s.mfa = malloc((nsteps + 1) * sizeof *s.mfa);
-    s.mss = malloc((nsteps + 1) * sizeof *s.mss);
-    s.mlfa = malloc((nsteps + 1) * sizeof *s.mlfa);
-    if (!s.fa || !s.ss || !s.mfa || !s.mss || !s.mlfa) {
+    if (series_alloc(&s, nsteps + 1)) {
         fprintf(stderr, "owt-hil sim: out of memory\n");
         goto out;
     }
@@ -218,110 +360,11 @@ int cmd_sim(int argc, char **argv)
         goto out;
     }
     write_header(ts.f);
-    {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = sim_on_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
-    }
-    struct owt_sim_out o;
-    struct app_progress pg;
-    app_progress_init(&pg, "owt-hil sim", "s", (double)nsteps * dt, progress);
-    for (size_t k = 0; k <= nsteps; k++) {
-        const double t0 = owt_sim_time_s(sim);
-        if (k % 64 == 0)
-            app_progress_update(&pg, (double)k * dt, NULL);
-        if (k == nsteps)
-            app_progress_end(&pg);
-        rc = k == 0 ? owt_sim_output(sim, &o)
-             : ad   ? app_discon_step(ad, &o)
-                    : owt_sim_step(sim, NULL, &o);
-        if (rc)
-            app_progress_end(&pg); /* before any message */
-        if (rc == 1 && ad) {
-            /* the controller failed: the emulator is now in its safe state */
-            write_row(ts.f, &o);
-            fprintf(stderr,
-                    "owt-hil sim: safe state (emulator watchdog: damper off, pitch held) "
-                    "at t = %.6g s; the rows up to it are in %s\n",
-                    o.t_s, path);
-            if (owt_out_commit(&ts, &d))
-                fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-            goto out;
-        }
-        if (rc) {
-            const int diverged = rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV;
-            if (diverged)
-                fprintf(stderr,
-                        "owt-hil sim: model diverged at t = %.6g s (in step %zu of %zu, "
-                        "from t = %.6g s: %s)",
-                        t0 + dt, k, nsteps, t0, owt_strerror(rc));
-            else
-                fprintf(stderr, "owt-hil sim: step %zu (t = %.6g s): %s", k, t0, owt_strerror(rc));
-            /* the rows up to the last finite state are a complete file */
-            if (k > 0 && owt_out_commit(&ts, &d) == 0)
-                fprintf(stderr, "; the rows up to the last finite state (t = %.6g s) are in %s\n",
-                        t0, path);
-            else
-                fputc('\n', stderr);
-            goto out;
-        }
-        write_row(ts.f, &o);
-        if (sim_stop) {
-            app_progress_end(&pg);
-            int cr = owt_out_commit(&ts, &d);
-            fflush(stderr);
-            fprintf(stderr, "owt-hil sim: stopped by signal %d at t = %.6g s; ", (int)sim_stop,
-                    o.t_s);
-            if (cr == 0)
-                fprintf(stderr, "the rows up to it are in %s (no summary.json)\n", path);
-            else
-                fprintf(stderr, "%s\n", owt_diag_format(&d, msg, sizeof msg));
-            status = 128 + (int)sim_stop;
-            goto out;
-        }
-        s.fa[s.n] = o.nacelle_disp_fa_m;
-        s.ss[s.n] = o.nacelle_disp_ss_m;
-        s.mfa[s.n] = o.tower_base_moment_fa_Nm;
-        s.mss[s.n] = o.tower_base_moment_ss_Nm;
-        s.mlfa[s.n] = o.mudline_moment_fa_Nm;
-        s.n++;
-    }
-    if ((rc = owt_out_commit(&ts, &d))) {
-        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
+    if ((status = run_steps(sim, ad, nsteps, progress, &ts, path, &s)))
         goto out;
-    }
-    /* summary */
-    struct owt_peak pk = {0, 0, 0};
-    int dfrc = owt_df_rule(s.fa, s.n, dt, &pk);
-    if ((rc = owt_out_open(&sj, spath, oflags, &d))) {
-        fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        goto out;
-    }
-    FILE *f = sj.f;
-    const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
-    fprintf(f,
-            "{\n  \"duration_s\": %.6g,\n  \"dt_s\": %.6g,\n  \"integrator\": \"%s\",\n"
-            "  \"fixed_base\": %s,\n  \"flex_base_m\": %.6g,\n  \"soil_omega1_radps\": %.6g,\n",
-            (double)nsteps * dt, dt, owt_sim_integrator_name(sim),
-            mp->fixed_base ? "true" : "false", mp->z_flex_base_m, owt_sim_omega1_radps(sim));
-    if (dfrc == 0)
-        fprintf(f,
-                "  \"nacelle_disp_fa_dominant_freq_Hz\": %.6g,\n"
-                "  \"nacelle_disp_fa_fas_peak_m\": %.6g,\n",
-                pk.freq_Hz, pk.amp);
-    else
-        fprintf(f, "  \"nacelle_disp_fa_dominant_freq_Hz\": null,\n");
-    fprintf(f, "  \"dominant_freq_rule\": \"%s\",\n", OWT_DF_RULE_TEXT);
-    json_stats(f, "nacelle_disp_fa_m", s.fa, s.n, 0);
-    json_stats(f, "nacelle_disp_ss_m", s.ss, s.n, 0);
-    json_stats(f, "tower_base_moment_fa_Nm", s.mfa, s.n, 0);
-    json_stats(f, "tower_base_moment_ss_Nm", s.mss, s.n, 0);
-    json_stats(f, "mudline_moment_fa_Nm", s.mlfa, s.n, 1);
-    fprintf(f, "}\n");
-    if ((rc = owt_out_commit(&sj, &d))) {
+    status = 1;
+    if ((rc = owt_out_commit(&ts, &d)) ||
+        (rc = write_summary(spath, oflags, sim, nsteps, &s, &d))) {
         fprintf(stderr, "owt-hil sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
         goto out;
     }
@@ -329,12 +372,7 @@ int cmd_sim(int argc, char **argv)
 out:
     app_discon_close(&ad, 0);
     owt_out_abort(&ts);
-    owt_out_abort(&sj);
-    free(s.fa);
-    free(s.ss);
-    free(s.mfa);
-    free(s.mss);
-    free(s.mlfa);
+    series_free(&s);
     owt_sim_free(&sim);
     owt_cfg_free(&cfg);
     return status;

@@ -21,8 +21,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stddef.h>
 #include <time.h>
 
+#include "ecu_args.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
@@ -76,6 +78,48 @@ static void usage(FILE *f)
         "  --set     override a key of the config (e.g. ctl.damper.band_Hz=0.164)\n");
 }
 
+/* --set and --mode, beside the table */
+static int parse_hook(void *args, const char *o, const char *v)
+{
+    struct args *a = args;
+    if (!strcmp(o, "--set")) {
+        if (a->n_sets >= (int)(sizeof a->sets / sizeof a->sets[0])) {
+            fprintf(stderr, "owt-ctl: too many --set\n");
+            return 2;
+        }
+        a->sets[a->n_sets++] = v;
+        return 0;
+    }
+    if (!strcmp(o, "--mode")) {
+        a->mode = owt_ctl_damper_mode_parse(v);
+        if (a->mode < 0) {
+            fprintf(stderr, "owt-ctl: --mode wants off, passive or active, not '%s'\n", v);
+            return 2;
+        }
+        return 0;
+    }
+    return -1;
+}
+
+#define A_(field) offsetof(struct args, field)
+static const struct ecu_opt ctl_opts[] = {
+    {"--lockstep", ECU_FLAG, A_(lockstep), 1, 0, 0, 0, 0, NULL},
+    {"--force", ECU_FLAG, A_(force), 1, 0, 0, 0, 0, NULL},
+    {"-q", ECU_FLAG, A_(quiet), 1, 0, 0, 0, 0, NULL},
+    {"--bus", ECU_STR, A_(bus), 0, 0, 0, 0, 0, NULL},
+    {"--backend", ECU_STR, A_(backend), 0, 0, 0, 0, 0, NULL},
+    {"--config", ECU_STR, A_(config), 0, 0, 0, 0, 0, NULL},
+    {"--dbc", ECU_STR, A_(dbc), 0, 0, 0, 0, 0, NULL},
+    {"--map", ECU_STR, A_(map), 0, 0, 0, 0, 0, NULL},
+    {"--csv", ECU_STR, A_(csv), 0, 0, 0, 0, 0, NULL},
+    {"--steps", ECU_COUNT, A_(steps), 0, 0, 0, 0, 0, NULL},
+    {"--dt", ECU_NUM, A_(dt_s), 0, 0, INFINITY, 1, 1, "seconds > 0"},
+    {"--retry-ms", ECU_NUM, A_(retry_ms), 0, 1, 1e6, 0, 0, "milliseconds in [1, 1e6]"},
+    {"--retries", ECU_COUNT, A_(retries), 0, 0, 0, 0, 0, NULL},
+    {"--timeout", ECU_NUM, A_(timeout_s), 0, 0, INFINITY, 1, 1, "seconds > 0"},
+};
+#undef A_
+
 static int parse(int argc, char **argv, struct args *a)
 {
     memset(a, 0, sizeof *a);
@@ -90,97 +134,11 @@ static int parse(int argc, char **argv, struct args *a)
     a->timeout_s = 30;
     a->retry_ms = 100;
     a->retries = 20;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--version") || !strcmp(o, "-V")) {
-            printf("owt-ctl %s\n", OWT_VERSION);
-            exit(0);
-        }
-        if (!strcmp(o, "-h") || !strcmp(o, "--help"))
-            return 1;
-        if (!strcmp(o, "--lockstep")) {
-            a->lockstep = 1;
-            continue;
-        }
-        if (!strcmp(o, "--force")) {
-            a->force = 1;
-            continue;
-        }
-        if (!strcmp(o, "-q")) {
-            a->quiet = 1;
-            continue;
-        }
-        if (!v) {
-            fprintf(stderr, "owt-ctl: %s needs a value (or is unknown)\n", o);
-            return 2;
-        }
-        i++;
-        char *end;
-        if (!strcmp(o, "--bus"))
-            a->bus = v;
-        else if (!strcmp(o, "--backend"))
-            a->backend = v;
-        else if (!strcmp(o, "--config"))
-            a->config = v;
-        else if (!strcmp(o, "--dbc"))
-            a->dbc = v;
-        else if (!strcmp(o, "--map"))
-            a->map = v;
-        else if (!strcmp(o, "--csv"))
-            a->csv = v;
-        else if (!strcmp(o, "--set")) {
-            if (a->n_sets >= (int)(sizeof a->sets / sizeof a->sets[0])) {
-                fprintf(stderr, "owt-ctl: too many --set\n");
-                return 2;
-            }
-            a->sets[a->n_sets++] = v;
-        } else if (!strcmp(o, "--mode")) {
-            a->mode = owt_ctl_damper_mode_parse(v);
-            if (a->mode < 0) {
-                fprintf(stderr, "owt-ctl: --mode wants off, passive or active, not '%s'\n", v);
-                return 2;
-            }
-        } else if (!strcmp(o, "--steps")) {
-            errno = 0;
-            a->steps = strtoull(v, &end, 10);
-            if (errno || *end || end == v || v[0] == '-') {
-                fprintf(stderr, "owt-ctl: --steps wants a count, not '%s'\n", v);
-                return 2;
-            }
-        } else if (!strcmp(o, "--dt")) {
-            errno = 0;
-            a->dt_s = strtod(v, &end);
-            if (errno || *end || end == v || !(a->dt_s > 0)) {
-                fprintf(stderr, "owt-ctl: --dt wants seconds > 0, not '%s'\n", v);
-                return 2;
-            }
-        } else if (!strcmp(o, "--retry-ms")) {
-            errno = 0;
-            a->retry_ms = strtod(v, &end);
-            if (errno || *end || end == v || !(a->retry_ms >= 1 && a->retry_ms <= 1e6)) {
-                fprintf(stderr, "owt-ctl: --retry-ms wants milliseconds in [1, 1e6], not '%s'\n",
-                        v);
-                return 2;
-            }
-        } else if (!strcmp(o, "--retries")) {
-            errno = 0;
-            a->retries = strtoull(v, &end, 10);
-            if (errno || *end || end == v || v[0] == '-') {
-                fprintf(stderr, "owt-ctl: --retries wants a count, not '%s'\n", v);
-                return 2;
-            }
-        } else if (!strcmp(o, "--timeout")) {
-            errno = 0;
-            a->timeout_s = strtod(v, &end);
-            if (errno || *end || end == v || !(a->timeout_s > 0)) {
-                fprintf(stderr, "owt-ctl: --timeout wants seconds > 0, not '%s'\n", v);
-                return 2;
-            }
-        } else {
-            fprintf(stderr, "owt-ctl: unknown option '%s'\n", o);
-            return 2;
-        }
-    }
+    const struct ecu_parser p = {"owt-ctl", ctl_opts, sizeof ctl_opts / sizeof ctl_opts[0],
+                                 parse_hook};
+    int st = ecu_args_parse(&p, argc, argv, a);
+    if (st)
+        return st;
     if (!a->bus) {
         fprintf(stderr, "owt-ctl: --bus IFACE is required\n");
         return 2;

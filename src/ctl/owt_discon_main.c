@@ -23,8 +23,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stddef.h>
 #include <time.h>
 
+#include "ecu_args.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
 #include "owt/dbc.h"
@@ -75,31 +77,29 @@ static void usage(FILE *f)
         "             its safe state, at most S simulated seconds (default 5)\n");
 }
 
-static int num(const char *o, const char *v, double lo, double hi, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(v, &end);
-    if (errno || *end || end == v || !isfinite(x) || x < lo || x > hi) {
-        fprintf(stderr, "owt-discon: %s wants a number in [%g, %g], not '%s'\n", o, lo, hi, v);
-        return -1;
-    }
-    *out = x;
-    return 0;
-}
-
-static int count(const char *o, const char *v, unsigned long long *out)
-{
-    char *end;
-    errno = 0;
-    unsigned long long x = strtoull(v, &end, 10);
-    if (errno || *end || end == v || v[0] == '-') {
-        fprintf(stderr, "owt-discon: %s wants a count, not '%s'\n", o, v);
-        return -1;
-    }
-    *out = x;
-    return 0;
-}
+#define A_(field) offsetof(struct args, field)
+static const struct ecu_opt discon_opts[] = {
+    {"--lockstep", ECU_FLAG, A_(lockstep), 1, 0, 0, 0, 0, NULL},
+    {"--force", ECU_FLAG, A_(force), 1, 0, 0, 0, 0, NULL},
+    {"--collective", ECU_FLAG, A_(individual), 0, 0, 0, 0, 0, NULL},
+    {"-q", ECU_FLAG, A_(quiet), 1, 0, 0, 0, 0, NULL},
+    {"--bus", ECU_STR, A_(bus), 0, 0, 0, 0, 0, NULL},
+    {"--backend", ECU_STR, A_(backend), 0, 0, 0, 0, 0, NULL},
+    {"--lib", ECU_STR, A_(lib), 0, 0, 0, 0, 0, NULL},
+    {"--infile", ECU_STR, A_(infile), 0, 0, 0, 0, 0, NULL},
+    {"--outname", ECU_STR, A_(outname), 0, 0, 0, 0, 0, NULL},
+    {"--dbc", ECU_STR, A_(dbc), 0, 0, 0, 0, 0, NULL},
+    {"--map", ECU_STR, A_(map), 0, 0, 0, 0, 0, NULL},
+    {"--log", ECU_STR, A_(log), 0, 0, 0, 0, 0, NULL},
+    {"--dt", ECU_NUM, A_(dt_s), 0, 1e-5, 10, 0, 0, NULL},
+    {"--plant-dt", ECU_NUM, A_(plant_dt_s), 0, 1e-5, 10, 0, 0, NULL},
+    {"--timeout", ECU_NUM, A_(timeout_s), 0, 1e-3, 1e6, 0, 0, NULL},
+    {"--retry-ms", ECU_NUM, A_(retry_ms), 0, 1, 1e6, 0, 0, NULL},
+    {"--safe-timeout", ECU_NUM, A_(safe_timeout_s), 0, 0, 1e6, 0, 0, NULL},
+    {"--steps", ECU_COUNT, A_(steps), 0, 0, 0, 0, 0, NULL},
+    {"--retries", ECU_COUNT, A_(retries), 0, 0, 0, 0, 0, NULL},
+};
+#undef A_
 
 static int parse(int argc, char **argv, struct args *a)
 {
@@ -114,73 +114,11 @@ static int parse(int argc, char **argv, struct args *a)
     a->retry_ms = 100;
     a->retries = 20;
     a->safe_timeout_s = 5;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--version") || !strcmp(o, "-V")) {
-            printf("owt-discon %s\n", OWT_VERSION);
-            exit(0);
-        }
-        if (!strcmp(o, "-h") || !strcmp(o, "--help"))
-            return 1;
-        if (!strcmp(o, "--lockstep")) {
-            a->lockstep = 1;
-            continue;
-        }
-        if (!strcmp(o, "--force")) {
-            a->force = 1;
-            continue;
-        }
-        if (!strcmp(o, "--collective")) {
-            a->individual = 0;
-            continue;
-        }
-        if (!strcmp(o, "-q")) {
-            a->quiet = 1;
-            continue;
-        }
-        if (!v) {
-            fprintf(stderr, "owt-discon: %s needs a value (or is unknown)\n", o);
-            return 2;
-        }
-        i++;
-        int bad = 0;
-        if (!strcmp(o, "--bus"))
-            a->bus = v;
-        else if (!strcmp(o, "--backend"))
-            a->backend = v;
-        else if (!strcmp(o, "--lib"))
-            a->lib = v;
-        else if (!strcmp(o, "--infile"))
-            a->infile = v;
-        else if (!strcmp(o, "--outname"))
-            a->outname = v;
-        else if (!strcmp(o, "--dbc"))
-            a->dbc = v;
-        else if (!strcmp(o, "--map"))
-            a->map = v;
-        else if (!strcmp(o, "--log"))
-            a->log = v;
-        else if (!strcmp(o, "--dt"))
-            bad = num(o, v, 1e-5, 10, &a->dt_s);
-        else if (!strcmp(o, "--plant-dt"))
-            bad = num(o, v, 1e-5, 10, &a->plant_dt_s);
-        else if (!strcmp(o, "--timeout"))
-            bad = num(o, v, 1e-3, 1e6, &a->timeout_s);
-        else if (!strcmp(o, "--retry-ms"))
-            bad = num(o, v, 1, 1e6, &a->retry_ms);
-        else if (!strcmp(o, "--safe-timeout"))
-            bad = num(o, v, 0, 1e6, &a->safe_timeout_s);
-        else if (!strcmp(o, "--steps"))
-            bad = count(o, v, &a->steps);
-        else if (!strcmp(o, "--retries"))
-            bad = count(o, v, &a->retries);
-        else {
-            fprintf(stderr, "owt-discon: unknown option '%s'\n", o);
-            return 2;
-        }
-        if (bad)
-            return 2;
-    }
+    const struct ecu_parser p = {"owt-discon", discon_opts,
+                                 sizeof discon_opts / sizeof discon_opts[0], NULL};
+    int st = ecu_args_parse(&p, argc, argv, a);
+    if (st)
+        return st;
     if (!a->bus || !a->lib || !a->infile) {
         fprintf(stderr, "owt-discon: --bus IFACE, --lib PATH and --infile FILE are required\n");
         return 2;

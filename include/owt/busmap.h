@@ -23,12 +23,12 @@
 
 #include "owt/e2e.h"
 #include "owt/err.h"
+#include "owt/frame.h"
 
 struct owt_cfg_node;
 struct owt_dbc;
 struct owt_dbc_message;
 struct owt_dbc_signal;
-struct frame;
 
 #define OWT_BUSMAP_MAX_MSG 32 /* tx or rx messages of a mapping */
 #define OWT_BUSMAP_MAX_SIG 32 /* mapped signals per message */
@@ -151,5 +151,38 @@ int owt_busmap_put(const struct owt_busmap_signal *s, uint8_t *data, size_t len,
                    int *clamped);
 /* A frame of message m with its id, length and FD flags set and a zero payload. */
 void owt_busmap_frame_init(const struct owt_dbc_message *m, struct frame *f);
+
+/* ---- a controller's sending side (owt-ctl's link, the DISCON host's link) ----
+ * One message it sends (commands, heartbeat, SYNC): a frame is started from the DBC and
+ * finished with the E2E counter and CRC, the alive counter counting 0..15 over the frames
+ * of the message. Per step, no allocation. */
+struct owt_busmap_tx {
+    const struct owt_dbc_message *m;
+    int has_e2e;
+    struct owt_e2e_layout e2e;
+    uint8_t alive; /* the counter of the next frame */
+};
+
+/* A bound message (its E2E layout as bound), or a DBC message alone (the SYNC, the heartbeat:
+ * E2E when it has <Msg>_Counter and <Msg>_CRC). */
+void owt_busmap_tx_init(struct owt_busmap_tx *t, const struct owt_busmap_message *bm);
+void owt_busmap_tx_init_dbc(struct owt_busmap_tx *t, const struct owt_dbc_message *m);
+void owt_busmap_tx_start(const struct owt_busmap_tx *t, struct frame *f);
+void owt_busmap_tx_finish(struct owt_busmap_tx *t, struct frame *f);
+/* The message's first signal that is neither its E2E counter nor its CRC, or NULL. */
+const struct owt_dbc_signal *owt_busmap_tx_payload(const struct owt_busmap_tx *t);
+
+/* The lock-step SYNC a controller sends: the step number in the first payload signal
+ * (modulo its width); a re-send repeats the last frame byte for byte (same counter). */
+struct owt_busmap_sync {
+    struct owt_busmap_tx tx;
+    const struct owt_dbc_signal *seq; /* NULL: a SYNC without a sequence signal */
+    struct frame last;                /* the last frame sent */
+    int have_last;
+};
+
+void owt_busmap_sync_init(struct owt_busmap_sync *s, const struct owt_dbc_message *m);
+void owt_busmap_sync_frame(struct owt_busmap_sync *s, unsigned long long step, int resend,
+                           struct frame *f);
 
 #endif

@@ -338,3 +338,68 @@ void owt_busmap_frame_init(const struct owt_dbc_message *m, struct frame *f)
         f->len = frame_fd_len(f->len);
     }
 }
+
+/* ---- a controller's sending side ---- */
+
+void owt_busmap_tx_init(struct owt_busmap_tx *t, const struct owt_busmap_message *bm)
+{
+    memset(t, 0, sizeof *t);
+    t->m = bm->m;
+    t->has_e2e = bm->has_e2e;
+    t->e2e = bm->e2e;
+}
+
+void owt_busmap_tx_init_dbc(struct owt_busmap_tx *t, const struct owt_dbc_message *m)
+{
+    memset(t, 0, sizeof *t);
+    t->m = m;
+    if (owt_e2e_layout(m, &t->e2e) == 0)
+        t->has_e2e = 1;
+}
+
+void owt_busmap_tx_start(const struct owt_busmap_tx *t, struct frame *f)
+{
+    owt_busmap_frame_init(t->m, f);
+}
+
+void owt_busmap_tx_finish(struct owt_busmap_tx *t, struct frame *f)
+{
+    if (t->has_e2e) {
+        owt_e2e_protect(&t->e2e, f->data, t->alive);
+        t->alive = (uint8_t)((t->alive + 1) & 15);
+    }
+}
+
+const struct owt_dbc_signal *owt_busmap_tx_payload(const struct owt_busmap_tx *t)
+{
+    for (size_t i = 0; i < t->m->n_signals; i++) {
+        const struct owt_dbc_signal *s = &t->m->signals[i];
+        if (!(t->has_e2e && (s == t->e2e.counter || s == t->e2e.crc)))
+            return s;
+    }
+    return NULL;
+}
+
+void owt_busmap_sync_init(struct owt_busmap_sync *s, const struct owt_dbc_message *m)
+{
+    memset(s, 0, sizeof *s);
+    owt_busmap_tx_init_dbc(&s->tx, m);
+    s->seq = owt_busmap_tx_payload(&s->tx);
+}
+
+void owt_busmap_sync_frame(struct owt_busmap_sync *s, unsigned long long step, int resend,
+                           struct frame *f)
+{
+    if (resend && s->have_last) {
+        *f = s->last;
+        return;
+    }
+    owt_busmap_tx_start(&s->tx, f);
+    if (s->seq) {
+        uint64_t mask = s->seq->length_bit >= 64 ? ~0ull : (1ull << s->seq->length_bit) - 1;
+        owt_dbc_put_raw(s->seq, f->data, f->len, (uint64_t)step & mask);
+    }
+    owt_busmap_tx_finish(&s->tx, f);
+    s->last = *f;
+    s->have_last = 1;
+}

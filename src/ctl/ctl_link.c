@@ -65,12 +65,9 @@ struct lk_sig {
 };
 
 struct lk_msg {
-    const struct owt_dbc_message *m;
+    struct owt_busmap_tx msg; /* the message, its E2E layout (and, sent, its alive counter) */
     size_t nsig;
     struct lk_sig sig[LK_MAX_SIG];
-    int has_e2e;
-    struct owt_e2e_layout e2e;
-    uint8_t alive;
     struct owt_e2e_rx rx;
     int required;
     int seen;
@@ -83,20 +80,14 @@ struct owt_ctl_link {
     struct lk_msg in[LK_MAX_MSG];
     struct lk_msg cmd[LK_MAX_MSG];
     int has_sync, has_hb;
-    struct lk_msg sync, hb;
-    const struct owt_dbc_signal *sync_seq, *hb_state;
-    struct frame last_sync;
-    int have_last_sync;
+    struct owt_busmap_sync sync;
+    struct owt_busmap_tx hb;
+    const struct owt_dbc_signal *hb_state;
     double vals[IN_N];
     int have[IN_N];
     struct owt_ctl_in input;
     struct owt_ctl_link_stats st;
 };
-
-static int is_e2e_sig(const struct lk_msg *m, const struct owt_dbc_signal *s)
-{
-    return m->has_e2e && (s == m->e2e.counter || s == m->e2e.crc);
-}
 
 /* The binder's slot of a quantity: the controller's input (IN_*) or command (CMD_*). */
 static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_busmap_quantity *q,
@@ -115,22 +106,10 @@ static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_bu
 static void msg_from_bound(struct lk_msg *lm, const struct owt_busmap_message *bm)
 {
     memset(lm, 0, sizeof *lm);
-    lm->m = bm->m;
-    lm->has_e2e = bm->has_e2e;
-    lm->e2e = bm->e2e;
+    owt_busmap_tx_init(&lm->msg, bm);
     owt_e2e_rx_init(&lm->rx, 3);
     for (size_t i = 0; i < bm->nsig && lm->nsig < LK_MAX_SIG; i++)
         lm->sig[lm->nsig++] = (struct lk_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k, 0};
-}
-
-static int role_init(struct lk_msg *lm, const struct owt_dbc_message *m)
-{
-    memset(lm, 0, sizeof *lm);
-    lm->m = m;
-    if (owt_e2e_layout(m, &lm->e2e) == 0)
-        lm->has_e2e = 1;
-    owt_e2e_rx_init(&lm->rx, 3);
-    return m != NULL;
 }
 
 static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants,
@@ -138,7 +117,7 @@ static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants
 {
     for (size_t i = 0; constants && i < owt_cfg_len(constants); i++) {
         const char *sname = owt_cfg_key_at(constants, i);
-        const struct owt_dbc_signal *s = sname ? owt_dbc_find_signal(lm->m, sname) : NULL;
+        const struct owt_dbc_signal *s = sname ? owt_dbc_find_signal(lm->msg.m, sname) : NULL;
         if (!s || lm->nsig >= LK_MAX_SIG)
             continue;
         const char *v = owt_cfg_scalar(owt_cfg_item(constants, i));
@@ -151,14 +130,6 @@ static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants
         lm->sig[lm->nsig++] = (struct lk_sig){s, -1, 1, x};
     }
     return 0;
-}
-
-static const struct owt_dbc_signal *first_payload_sig(const struct lk_msg *m)
-{
-    for (size_t i = 0; i < m->m->n_signals; i++)
-        if (!is_e2e_sig(m, &m->m->signals[i]))
-            return &m->m->signals[i];
-    return NULL;
 }
 
 int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
@@ -187,10 +158,15 @@ int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *bu
         msg_from_bound(m, &bm->rx[i]);
         rc = add_constants(m, constants, d);
     }
-    if (rc == 0 && bm->sync && (l->has_sync = role_init(&l->sync, bm->sync)))
-        l->sync_seq = first_payload_sig(&l->sync);
-    if (rc == 0 && bm->heartbeat && (l->has_hb = role_init(&l->hb, bm->heartbeat)))
-        l->hb_state = first_payload_sig(&l->hb);
+    if (rc == 0 && bm->sync) {
+        l->has_sync = 1;
+        owt_busmap_sync_init(&l->sync, bm->sync);
+    }
+    if (rc == 0 && bm->heartbeat) {
+        l->has_hb = 1;
+        owt_busmap_tx_init_dbc(&l->hb, bm->heartbeat);
+        l->hb_state = owt_busmap_tx_payload(&l->hb);
+    }
     owt_busmap_free(&bm);
     if (rc) {
         free(l);
@@ -247,19 +223,19 @@ int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
     struct lk_msg *m = NULL;
     if (!(f->id & (FRAME_ERR | FRAME_RTR)))
         for (size_t i = 0; i < l->nin; i++)
-            if (l->in[i].m->id == f->id)
+            if (l->in[i].msg.m->id == f->id)
                 m = &l->in[i];
     if (!m) {
         l->st.rx_unknown++;
         return 0;
     }
-    if (f->len < m->m->size_B) {
+    if (f->len < m->msg.m->size_B) {
         l->st.rx_bad_len++;
         return 0;
     }
-    if (m->has_e2e) {
+    if (m->msg.has_e2e) {
         uint8_t ctr;
-        if (owt_e2e_verify(&m->e2e, f->data, f->len, &ctr)) {
+        if (owt_e2e_verify(&m->msg.e2e, f->data, f->len, &ctr)) {
             l->st.rx_bad_crc++;
             return 0;
         }
@@ -276,7 +252,8 @@ int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
     }
     for (size_t i = 0; i < m->nsig; i++) {
         double phys;
-        if (owt_dbc_decode(m->m, m->sig[i].sig, f->data, f->len, &phys) == 0 && isfinite(phys)) {
+        if (owt_dbc_decode(m->msg.m, m->sig[i].sig, f->data, f->len, &phys) == 0 &&
+            isfinite(phys)) {
             l->vals[m->sig[i].slot] = phys / m->sig[i].k;
             l->have[m->sig[i].slot] = 1;
         }
@@ -295,37 +272,12 @@ const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l)
     return &l->input;
 }
 
-static void frame_start(const struct lk_msg *m, struct frame *f)
-{
-    owt_busmap_frame_init(m->m, f);
-}
-
-static void frame_finish(struct lk_msg *m, struct frame *f)
-{
-    if (m->has_e2e) {
-        owt_e2e_protect(&m->e2e, f->data, m->alive);
-        m->alive = (uint8_t)((m->alive + 1) & 15);
-    }
-}
-
 int owt_ctl_link_sync_frame(struct owt_ctl_link *l, unsigned long long step, int resend,
                             struct frame *f)
 {
     if (!l->has_sync)
         return OWT_E_NOTFOUND;
-    if (resend && l->have_last_sync) {
-        *f = l->last_sync;
-        return 0;
-    }
-    frame_start(&l->sync, f);
-    if (l->sync_seq) {
-        uint64_t mask =
-            l->sync_seq->length_bit >= 64 ? ~0ull : (1ull << l->sync_seq->length_bit) - 1;
-        owt_dbc_put_raw(l->sync_seq, f->data, f->len, (uint64_t)step & mask);
-    }
-    frame_finish(&l->sync, f);
-    l->last_sync = *f;
-    l->have_last_sync = 1;
+    owt_busmap_sync_frame(&l->sync, step, resend, f);
     return 0;
 }
 
@@ -346,13 +298,13 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
     for (size_t i = 0; i < l->ncmd && n < max; i++) {
         struct lk_msg *m = &l->cmd[i];
         struct frame *f = &fr[n++];
-        frame_start(m, f);
+        owt_busmap_tx_start(&m->msg, f);
         for (size_t k = 0; k < m->nsig; k++) {
             const struct lk_sig *s = &m->sig[k];
             double phys = s->slot < 0 ? s->value : v[s->slot] * s->k;
             owt_dbc_encode(s->sig, f->data, f->len, phys, NULL);
         }
-        frame_finish(m, f);
+        owt_busmap_tx_finish(&m->msg, f);
     }
     return n;
 }
@@ -361,10 +313,10 @@ int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct 
 {
     if (!l->has_hb)
         return OWT_E_NOTFOUND;
-    frame_start(&l->hb, f);
+    owt_busmap_tx_start(&l->hb, f);
     if (l->hb_state)
         owt_dbc_put_raw(l->hb_state, f->data, f->len, state);
-    frame_finish(&l->hb, f);
+    owt_busmap_tx_finish(&l->hb, f);
     return 0;
 }
 

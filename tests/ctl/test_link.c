@@ -4,40 +4,20 @@
  * emulator's outputs to the DBC resolution, commands arrive E2E-valid and are applied at the
  * next step, and the damper law closes the loop with the right sign (the toy tower's ring-down
  * is damped, reaction -F on the nacelle). */
-#include "check.h"
-#include "../bus/emu_rig.h"
-#include "owt/ctl.h"
+#include "ctl_rig.h"
 
 /* Run n lock-step steps with the damper in mode; returns the RMS of the fore-aft
  * displacement about its mean over the last `tail` steps. */
 static double run(int mode, int n, int tail, int *bad)
 {
-    struct owt_emu_params p;
-    owt_emu_params_default(&p);
-    p.mode = OWT_EMU_LOCKSTEP;
-    p.period_s = 0.01;
-    p.watchdog_timeout_s = 10;
     struct rig r;
-    if (rig_open(&r, &p)) {
-        (*bad)++;
-        return NAN;
-    }
-    struct owt_ctl_params cp;
-    owt_ctl_params_default(&cp);
-    cp.dt_s = 0.01;
-    cp.damper.mode = mode;
-    cp.damper.gain_Nspm = 1.5e5;
-    cp.damper.force_max_N = 2e5;
-    cp.pitch.law = OWT_CTL_PITCH_HOLD;
     struct owt_ctl c;
-    CHECK_OK(owt_ctl_init(&c, &cp, 0));
     struct owt_ctl_link *l = NULL;
-    struct owt_diag d = {0};
-    CHECK_OK(owt_ctl_link_create(r.db, owt_cfg_root(r.map), NULL, cp.dt_s, &l, &d));
-    if (!l) {
-        fprintf(stderr, "%s\n", d.msg);
+    int rc = ctl_rig_open(&r, mode, &c, &l);
+    if (rc) {
         (*bad)++;
-        rig_close(&r);
+        if (rc == -2)
+            rig_close(&r);
         return NAN;
     }
     CHECK_EQ_U64(owt_ctl_link_n_required(l), 1); /* OWT_NacAcc, 10 ms; OWT_State is 20 ms+ */

@@ -7,9 +7,7 @@
  * the safe state. */
 #include <errno.h>
 
-#include "check.h"
-#include "../bus/emu_rig.h"
-#include "owt/ctl.h"
+#include "ctl_rig.h"
 
 #define STEPS 600
 #define RETRIES 8
@@ -54,31 +52,17 @@ static int emu_serve(struct rig *r, int *steps_run)
 static void run(struct dropper *emu_drop, struct dropper *ctl_drop, struct result *res,
                 struct rig *r)
 {
-    struct owt_emu_params p;
-    owt_emu_params_default(&p);
-    p.mode = OWT_EMU_LOCKSTEP;
-    p.period_s = 0.01;
-    p.watchdog_timeout_s = 10;
-    if (rig_open(r, &p)) {
+    struct owt_ctl c;
+    struct owt_ctl_link *l = NULL;
+    int rc = ctl_rig_open(r, OWT_CTL_DAMPER_ACTIVE, &c, &l);
+    if (rc == -1) {
         res->bad++;
         return;
     }
-    if (emu_drop)
+    if (emu_drop) /* no frame has crossed yet: the drop counts start here */
         CHECK_OK(owt_bus_loop_set_drop(r->emu_bus, drop_fn, emu_drop));
     if (ctl_drop)
         CHECK_OK(owt_bus_loop_set_drop(r->peer, drop_fn, ctl_drop));
-    struct owt_ctl_params cp;
-    owt_ctl_params_default(&cp);
-    cp.dt_s = 0.01;
-    cp.damper.mode = OWT_CTL_DAMPER_ACTIVE;
-    cp.damper.gain_Nspm = 1.5e5;
-    cp.damper.force_max_N = 2e5;
-    cp.pitch.law = OWT_CTL_PITCH_HOLD;
-    struct owt_ctl c;
-    CHECK_OK(owt_ctl_init(&c, &cp, 0));
-    struct owt_ctl_link *l = NULL;
-    struct owt_diag d = {0};
-    CHECK_OK(owt_ctl_link_create(r->db, owt_cfg_root(r->map), NULL, cp.dt_s, &l, &d));
     if (!l) {
         res->bad++;
         return;

@@ -10,6 +10,7 @@
 #include "check.h"
 #include "owt/cfg.h"
 #include "owt/err.h"
+#include "owt/integ.h"
 #include "owt/model.h"
 #include "owt/simulator.h"
 
@@ -36,6 +37,52 @@ static inline struct owt_sim *sim_fixture(const char *const *sets, const struct 
         fprintf(stderr, "sim: %s\n", owt_diag_format(&d, msg, sizeof msg));
     owt_cfg_free(&c);
     return s;
+}
+
+/* sim_fixture() with the default options on a fixed base (no soil springs). */
+static inline struct owt_sim *sim_fixture_fixed(const char *const *sets)
+{
+    struct owt_sim_opts o;
+    owt_sim_opts_default(&o);
+    o.fixed_base = 1;
+    return sim_fixture(sets, &o);
+}
+
+static inline int sim_fixture_rhs(double t, const double *x, double *xd, void *model)
+{
+    return owt_model_rhs(model, t, x, xd);
+}
+
+/* The energy check of a model without damping or loads: from the state x (overwritten) over
+ * 100 s with adaptive Dormand-Prince (rtol 1e-11, atol 1e-13), E(0) into *e0_J and the
+ * largest |E(t) - E(0)| at the whole seconds into *emax_J, the integrator's steps into
+ * *steps (may be NULL). 0, or the integrator's error. */
+static inline int sim_fixture_energy_drift(struct owt_model *m, double *x, double *e0_J,
+                                           double *emax_J, long *steps)
+{
+    struct owt_integ_opts o;
+    owt_integ_opts_default(&o);
+    o.method = OWT_INTEG_ARKODE_DOPRI;
+    o.rtol_ratio = 1e-11;
+    o.atol = 1e-13;
+    o.dt_s = 1e-3;
+    o.max_steps = 1000000;
+    struct owt_integ *in = NULL;
+    int rc = owt_integ_create(&o, owt_model_n_state(m), sim_fixture_rhs, m, 0.0, x, &in);
+    *e0_J = owt_model_energy_J(m, 0.0, x);
+    *emax_J = 0;
+    for (int k = 1; k <= 100 && !rc; k++) {
+        rc = owt_integ_advance(in, (double)k, x);
+        if (!rc)
+            *emax_J = fmax(*emax_J, fabs(owt_model_energy_J(m, (double)k, x) - *e0_J));
+    }
+    if (steps && in) {
+        struct owt_integ_stats st;
+        owt_integ_stats(in, &st);
+        *steps = st.steps;
+    }
+    owt_integ_free(&in);
+    return rc;
 }
 
 /* The static moment of the overhanging RNA's weight about a section below the tower top

@@ -32,10 +32,7 @@ static int run(int shadow, double *omega)
                           "simulation.initial.start=static",
                           shadow ? "aero.tower_shadow=true" : "aero.tower_shadow=false",
                           NULL};
-    struct owt_sim_opts o;
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    struct owt_sim *s = sim_fixture(sets, &o);
+    struct owt_sim *s = sim_fixture_fixed(sets);
     CHECK(s != NULL);
     if (!s)
         return -1;

@@ -12,13 +12,9 @@
 #include "owt/integ.h"
 #include "owt/model.h"
 #include "owt/sim.h"
+#include "sim_fixture.h"
 
 #define NF OWT_MODEL_NF
-
-static int rhs_cb(double t, const double *x, double *xd, void *u)
-{
-    return owt_model_rhs(u, t, x, xd);
-}
 
 static struct owt_model *load_iea(int fixed_base, double w_radps, int damping)
 {
@@ -103,7 +99,7 @@ static void test_energy(int free_pile)
         if (!m)
             return;
     }
-    const size_t nx = owt_model_n_state(m), n = owt_model_n_dof(m);
+    const size_t n = owt_model_n_dof(m);
     double x[OWT_MODEL_MAX_X] = {0};
     x[6] = 0.5;      /* q7 (active index 6 = full 6) */
     x[3] = 1.0;      /* flap blade 1 */
@@ -111,31 +107,14 @@ static void test_energy(int free_pile)
     x[n + 7] = 0.05; /* q8 rate */
     if (free_pile)
         x[n + 10] = 1e-4; /* q11 rate */
-    struct owt_integ_opts o;
-    owt_integ_opts_default(&o);
-    o.method = OWT_INTEG_ARKODE_DOPRI;
-    o.rtol_ratio = 1e-11;
-    o.atol = 1e-13;
-    o.dt_s = 1e-3;
-    o.max_steps = 1000000;
-    struct owt_integ *in = NULL;
-    CHECK_OK(owt_integ_create(&o, nx, rhs_cb, m, 0.0, x, &in));
-    double e0 = owt_model_energy_J(m, 0.0, x), emax = 0;
-    for (int k = 1; k <= 100 && in; k++) {
-        int rc = owt_integ_advance(in, (double)k, x);
-        CHECK_OK(rc);
-        if (rc)
-            break;
-        emax = fmax(emax, fabs(owt_model_energy_J(m, (double)k, x) - e0));
-    }
-    struct owt_integ_stats st;
-    owt_integ_stats(in, &st);
+    double e0, emax;
+    long steps = 0;
+    CHECK_OK(sim_fixture_energy_drift(m, x, &e0, &emax, &steps));
     printf("energy (%s) %.6g J, max drift %.3g (rel %.3g) over 100 s, %ld steps\n",
            free_pile ? "12 DOF free pile, g = 0" : "fixed base, gravity", e0, emax, emax / fabs(e0),
-           st.steps);
+           steps);
     CHECK(e0 > 0);
     CHECK(emax <= 1e-6 * fabs(e0));
-    owt_integ_free(&in);
     owt_model_free(&m);
 }
 

@@ -76,10 +76,7 @@ static void test_iea_overhang(void)
     const char *sets[] = {"simulation.use_waves=false",      "simulation.rotor_speed_rpm=0",
                           "simulation.hub_force.kind=none",  "turbine.p_delta=false",
                           "simulation.initial.start=static", NULL};
-    struct owt_sim_opts o;
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    struct owt_sim *s = sim_fixture(sets, &o);
+    struct owt_sim *s = sim_fixture_fixed(sets);
     CHECK(s != NULL);
     if (!s)
         return;
@@ -121,10 +118,7 @@ static void test_gen_torque(void)
                           "turbine.shaft_tilt_deg=0",
                           "turbine.precone_deg=0",
                           NULL}; /* the roll is the spin axis untilted */
-    struct owt_sim_opts o;
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    struct owt_sim *s = sim_fixture(sets, &o);
+    struct owt_sim *s = sim_fixture_fixed(sets);
     CHECK(s != NULL);
     if (!s)
         return;
@@ -176,10 +170,7 @@ static void test_gyro(void)
                           "turbine.shaft_tilt_deg=0",
                           "turbine.precone_deg=0",
                           NULL}; /* I_x Omega theta' is the untilted form */
-    struct owt_sim_opts o;
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    struct owt_sim *s = sim_fixture(sets, &o);
+    struct owt_sim *s = sim_fixture_fixed(sets);
     CHECK(s != NULL);
     if (!s)
         return;
@@ -223,21 +214,13 @@ static void test_gyro(void)
  *    so the static tower-base moment is g (sum m x + 3 (m_b x_apex - sin b cos t int m r))
  *    (1e-6); M symmetric positive definite at 8 azimuths with the rotor turning; without
  *    rotation, damping and loads the energy is conserved over 100 s (Dormand-Prince, 1e-9). */
-static int rhs_cb(double t, const double *x, double *xd, void *u)
-{
-    return owt_model_rhs(u, t, x, xd);
-}
-
 static void test_tilt_cone(void)
 {
     const char *sets[] = {"simulation.use_waves=false",      "simulation.rotor_speed_rpm=0",
                           "simulation.hub_force.kind=none",  "turbine.p_delta=false",
                           "turbine.shaft_tilt_deg=6",        "turbine.precone_deg=4",
                           "simulation.initial.start=static", NULL};
-    struct owt_sim_opts o;
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    struct owt_sim *s = sim_fixture(sets, &o);
+    struct owt_sim *s = sim_fixture_fixed(sets);
     CHECK(s != NULL);
     if (!s)
         return;
@@ -264,8 +247,7 @@ static void test_tilt_cone(void)
     /* M SPD at 8 azimuths, rotor turning, SPI with the damper */
     const char *sets2[] = {"turbine.shaft_tilt_deg=6", "turbine.precone_deg=4",
                            "turbine.damper.enabled=true", "simulation.use_waves=false", NULL};
-    owt_sim_opts_default(&o);
-    s = sim_fixture(sets2, &o);
+    s = sim_fixture(sets2, NULL);
     CHECK(s != NULL);
     if (!s)
         return;
@@ -296,37 +278,19 @@ static void test_tilt_cone(void)
         "simulation.hub_force.kind=none",     "turbine.tower_damping_fa_ratio=0",
         "turbine.tower_damping_ss_ratio=0",   "turbine.blade_flap_damping_ratio=0",
         "turbine.blade_edge_damping_ratio=0", NULL};
-    owt_sim_opts_default(&o);
-    o.fixed_base = 1;
-    s = sim_fixture(sets3, &o);
+    s = sim_fixture_fixed(sets3);
     CHECK(s != NULL);
     if (!s)
         return;
     m = owt_sim_model(s);
-    const size_t n3 = owt_model_n_dof(m), nx = owt_model_n_state(m);
+    const size_t n3 = owt_model_n_dof(m);
     double x3[OWT_MODEL_MAX_X] = {0};
     x3[6] = 0.5, x3[3] = 1.0, x3[0] = 0.3, x3[n3 + 7] = 0.05;
-    struct owt_integ_opts io;
-    owt_integ_opts_default(&io);
-    io.method = OWT_INTEG_ARKODE_DOPRI;
-    io.rtol_ratio = 1e-11;
-    io.atol = 1e-13;
-    io.dt_s = 1e-3;
-    io.max_steps = 1000000;
-    struct owt_integ *in = NULL;
-    CHECK_OK(owt_integ_create(&io, nx, rhs_cb, m, 0.0, x3, &in));
-    double e0 = owt_model_energy_J(m, 0.0, x3), emax = 0;
-    for (int k = 1; k <= 100 && in; k++) {
-        if (owt_integ_advance(in, (double)k, x3)) {
-            CHECK(0);
-            break;
-        }
-        emax = fmax(emax, fabs(owt_model_energy_J(m, (double)k, x3) - e0));
-    }
+    double e0, emax;
+    CHECK_OK(sim_fixture_energy_drift(m, x3, &e0, &emax, NULL));
     printf("tilt 6, cone 4: energy %.6g J, max drift %.3g (rel %.3g) over 100 s\n", e0, emax,
            emax / fabs(e0));
     CHECK(emax <= 1e-9 * fabs(e0));
-    owt_integ_free(&in);
     owt_sim_free(&s);
 }
 

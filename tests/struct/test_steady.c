@@ -59,10 +59,7 @@ int main(void)
                                   "aero.blade_deflection_geometry=true",
                                   models[mdl],
                                   NULL};
-            struct owt_sim_opts o;
-            owt_sim_opts_default(&o);
-            o.fixed_base = 1;
-            struct owt_sim *s = sim_fixture(sets, &o);
+            struct owt_sim *s = sim_fixture_fixed(sets);
             CHECK(s != NULL);
             if (!s)
                 break;

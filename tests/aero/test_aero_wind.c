@@ -83,41 +83,25 @@ static void test_config(void)
     owt_cfg_free(&c);
 }
 
-int main(void)
-{
-    test_steady_hub();
-    test_config();
+/* The field the statistical checks read: 5 x 5 points 25 m apart, IEC class A at 10 m/s,
+ * one long periodic record (NT steps of 0.1 s), seed 42. */
+static const double V = 10.0, L1 = 42.0;
+static const size_t hz = 2, hy = 2; /* hub grid point */
+#define DF (1.0 / (NT * 0.1))       /* the record's frequency step */
 
+static void test_iec_closed_forms(void)
+{
     /* IEC closed forms */
     CHECK_NEAR(owt_wind_sigma1_mps(OWT_WIND_CLASS_A, 10.0), 0.16 * 13.1, 1e-12);
     CHECK_NEAR(owt_wind_sigma1_mps(OWT_WIND_CLASS_C, 10.0), 0.12 * 13.1, 1e-12);
     CHECK_NEAR(owt_wind_iec_coherence(0.0, 340.2, 10.0, 42.0), exp(-12.0 * 0.12), 1e-12);
+}
 
-    const double V = 10.0, L1 = 42.0;
-    struct owt_wind_turb_params p;
-    owt_wind_turb_defaults(&p, V, NT * 0.1, 42);
-    CHECK_EQ_U64(p.nt, NT);
-    p.ny = p.nz = 5;
-    p.width_m = p.height_m = 100.0; /* 25 m spacing */
-    struct owt_wind *w = NULL, *w2 = NULL;
-    CHECK_OK(owt_wind_generate(&p, &w));
-    CHECK_OK(owt_wind_generate(&p, &w2));
-    if (!w || !w2)
-        return CHECK_DONE();
-    struct owt_wind_grid g, g2;
-    CHECK_OK(owt_wind_grid(w, &g));
-    CHECK_OK(owt_wind_grid(w2, &g2));
-    /* same seed: bit-identical */
-    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) == 0);
-    owt_wind_free(&w2);
-    p.seed = 43;
-    CHECK_OK(owt_wind_generate(&p, &w2));
-    CHECK_OK(owt_wind_grid(w2, &g2));
-    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) != 0);
-    owt_wind_free(&w2);
-
-    const double sigma1 = owt_wind_sigma1_mps(OWT_WIND_CLASS_A, V);
-    const size_t hz = 2, hy = 2; /* hub grid point */
+/* Hub-point mean and standard deviations against sigma1 and the discrete Kaimal variance. */
+static void test_hub_stats(const struct owt_wind_grid *gp)
+{
+    const struct owt_wind_grid g = *gp;
+    const double sigma1 = owt_wind_sigma1_mps(OWT_WIND_CLASS_A, V), df = DF;
     CHECK_NEAR(g.z0_m + 2 * g.dz_m, 170.0, 1e-9);
     double m[3] = {0}, s2[3] = {0};
     for (int k = 0; k < 3; k++) {
@@ -139,12 +123,16 @@ int main(void)
     CHECK_REL(s2[1], 0.8 * sigma1, 0.05);
     CHECK_REL(s2[2], 0.5 * sigma1, 0.05);
     /* the discrete variance is exactly the sum of the discrete spectrum at the hub point */
-    const double df = 1.0 / (NT * 0.1);
     double var_d = 0.0;
     for (size_t mm = 1; mm < NT / 2; mm++)
         var_d += owt_wind_kaimal_psd(0, mm * df, sigma1, V, L1) * df;
     CHECK_REL(s2[0], sqrt(var_d), 1e-4); /* float storage of the field: 1e-7 */
+}
 
+static void test_spectra_coherence(const struct owt_wind_grid *gp)
+{
+    const struct owt_wind_grid g = *gp;
+    const double sigma1 = owt_wind_sigma1_mps(OWT_WIND_CLASS_A, V), df = DF;
     /* spectra and coherence, band-averaged over log-spaced bands */
     double *buf = fftw_malloc(NT * sizeof(double));
     fftw_complex *Xa = fftw_malloc((NT / 2 + 1) * sizeof(fftw_complex));
@@ -210,98 +198,135 @@ int main(void)
     fftw_free(Xb);
     fftw_free(Xa);
     fftw_free(buf);
+}
 
+static void test_sampling(const struct owt_wind *w, const struct owt_wind_grid *gp)
+{
+    const struct owt_wind_grid g = *gp;
     /* sampling: grid nodes exactly, Taylor's frozen turbulence, periodic wrap */
-    {
-        double uvw[3], uvw2[3];
-        double y = g.y0_m + 3 * g.dy_m, z = g.z0_m + 1 * g.dz_m;
-        owt_wind_sample(w, 7 * g.dt_s, 0.0, y, z, uvw);
-        for (int k = 0; k < 3; k++)
-            CHECK_NEAR(uvw[k], grid_val(&g, 7, 1, 3, k), 1e-6);
-        owt_wind_sample(w, 7 * g.dt_s + 0.25, V * 0.25, y, z, uvw2); /* 2.5 m downwind */
-        for (int k = 0; k < 3; k++)
-            CHECK_NEAR(uvw2[k], uvw[k], 1e-5);
-        owt_wind_sample(w, 7 * g.dt_s + NT * g.dt_s, 0.0, y, z, uvw2);
-        for (int k = 0; k < 3; k++)
-            CHECK_NEAR(uvw2[k], uvw[k], 1e-5);
-        /* bilinear midway between two nodes in y at a node time */
-        owt_wind_sample(w, 7 * g.dt_s, 0.0, y + 0.5 * g.dy_m, z, uvw2);
-        CHECK_NEAR(uvw2[0], 0.5 * (grid_val(&g, 7, 1, 3, 0) + grid_val(&g, 7, 1, 4, 0)), 1e-5);
-    }
+    double uvw[3], uvw2[3];
+    double y = g.y0_m + 3 * g.dy_m, z = g.z0_m + 1 * g.dz_m;
+    owt_wind_sample(w, 7 * g.dt_s, 0.0, y, z, uvw);
+    for (int k = 0; k < 3; k++)
+        CHECK_NEAR(uvw[k], grid_val(&g, 7, 1, 3, k), 1e-6);
+    owt_wind_sample(w, 7 * g.dt_s + 0.25, V * 0.25, y, z, uvw2); /* 2.5 m downwind */
+    for (int k = 0; k < 3; k++)
+        CHECK_NEAR(uvw2[k], uvw[k], 1e-5);
+    owt_wind_sample(w, 7 * g.dt_s + NT * g.dt_s, 0.0, y, z, uvw2);
+    for (int k = 0; k < 3; k++)
+        CHECK_NEAR(uvw2[k], uvw[k], 1e-5);
+    /* bilinear midway between two nodes in y at a node time */
+    owt_wind_sample(w, 7 * g.dt_s, 0.0, y + 0.5 * g.dy_m, z, uvw2);
+    CHECK_NEAR(uvw2[0], 0.5 * (grid_val(&g, 7, 1, 3, 0) + grid_val(&g, 7, 1, 4, 0)), 1e-5);
+}
 
+static void test_bts(const struct owt_wind *w, const struct owt_wind_grid *gp)
+{
+    const struct owt_wind_grid g = *gp;
     /* .bts: write -> read exact to the int16 resolution (range / 65535 per component) */
+    char path[] = "/tmp/owt_test_wind_XXXXXX";
+    int fd = mkstemp(path);
+    CHECK(fd >= 0);
+    close(fd);
+    CHECK_OK(owt_wind_write_bts(w, path, "owt-hil test field"));
     {
-        char path[] = "/tmp/owt_test_wind_XXXXXX";
-        int fd = mkstemp(path);
-        CHECK(fd >= 0);
-        close(fd);
-        CHECK_OK(owt_wind_write_bts(w, path, "owt-hil test field"));
-        {
-            /* header: ID 8 (periodic, as TurbSim writes for a periodic record), nz, ny */
-            unsigned char h[10] = {0};
-            FILE *f = fopen(path, "rb");
-            CHECK(f && fread(h, 1, sizeof h, f) == sizeof h);
-            if (f)
-                fclose(f);
-            CHECK_EQ_I64(h[0] | h[1] << 8, 8);
-            CHECK_EQ_I64(h[2] | h[3] << 8, 5);
-        }
-        struct owt_wind *r = NULL;
-        struct owt_diag d = {0};
-        CHECK_OK(owt_wind_read_bts(path, 0.0, &r, &d));
-        if (r) {
-            struct owt_wind_grid gr;
-            CHECK_OK(owt_wind_grid(r, &gr));
-            CHECK_EQ_U64(gr.nt, g.nt);
-            CHECK_EQ_U64(gr.ny, g.ny);
-            CHECK_EQ_U64(gr.nz, g.nz);
-            CHECK_NEAR(gr.dt_s, g.dt_s, 1e-7 * g.dt_s); /* float32 header */
-            CHECK_NEAR(gr.y0_m, g.y0_m, 1e-5);
-            CHECK_NEAR(gr.z0_m, g.z0_m, 1e-5);
-            CHECK_NEAR(owt_wind_hub_speed_mps(r), V, 1e-6);
-            CHECK_NEAR(owt_wind_hub_height_m(r), 170.0, 1e-5);
-            for (int k = 0; k < 3; k++) {
-                double lo = INFINITY, hi = -INFINITY, err = 0.0;
-                size_t nv = g.nt * g.ny * g.nz;
-                for (size_t i = 0; i < nv; i++) {
-                    lo = fmin(lo, g.vel_mps[i * 3 + k]);
-                    hi = fmax(hi, g.vel_mps[i * 3 + k]);
-                }
-                for (size_t i = 0; i < nv; i++)
-                    err = fmax(err, fabs((double)gr.vel_mps[i * 3 + k] - g.vel_mps[i * 3 + k]));
-                double res = (hi - lo) / 65535.0;
-                printf("bts component %d: max error %.3g m/s, resolution %.3g m/s\n", k, err, res);
-                /* half a quantisation step, plus float32 slope/offset rounding */
-                CHECK(err <= 0.5 * res * 1.001 + 1e-5);
-                CHECK(err > 0.0); /* it really went through int16 */
-            }
-            /* a second write of the read field reproduces the file byte for byte */
-            char path2[] = "/tmp/owt_test_wind_XXXXXX";
-            fd = mkstemp(path2);
-            close(fd);
-            CHECK_OK(owt_wind_write_bts(r, path2, "owt-hil test field"));
-            FILE *f1 = fopen(path, "rb"), *f2 = fopen(path2, "rb");
-            int same = f1 && f2;
-            for (int c1 = 0, c2 = 0; same && c1 != EOF;) {
-                c1 = fgetc(f1);
-                c2 = fgetc(f2);
-                same = c1 == c2;
-            }
-            CHECK(same);
-            if (f1)
-                fclose(f1);
-            if (f2)
-                fclose(f2);
-            unlink(path2);
-        }
-        owt_wind_free(&r);
-        /* truncated file: a parse error naming the file, no field */
-        CHECK(truncate(path, 200) == 0);
-        CHECK(owt_wind_read_bts(path, 0.0, &r, &d) == OWT_E_PARSE);
-        CHECK(r == NULL);
-        CHECK(strstr(d.msg, "truncated") != NULL);
-        unlink(path);
+        /* header: ID 8 (periodic, as TurbSim writes for a periodic record), nz, ny */
+        unsigned char h[10] = {0};
+        FILE *f = fopen(path, "rb");
+        CHECK(f && fread(h, 1, sizeof h, f) == sizeof h);
+        if (f)
+            fclose(f);
+        CHECK_EQ_I64(h[0] | h[1] << 8, 8);
+        CHECK_EQ_I64(h[2] | h[3] << 8, 5);
     }
+    struct owt_wind *r = NULL;
+    struct owt_diag d = {0};
+    CHECK_OK(owt_wind_read_bts(path, 0.0, &r, &d));
+    if (r) {
+        struct owt_wind_grid gr;
+        CHECK_OK(owt_wind_grid(r, &gr));
+        CHECK_EQ_U64(gr.nt, g.nt);
+        CHECK_EQ_U64(gr.ny, g.ny);
+        CHECK_EQ_U64(gr.nz, g.nz);
+        CHECK_NEAR(gr.dt_s, g.dt_s, 1e-7 * g.dt_s); /* float32 header */
+        CHECK_NEAR(gr.y0_m, g.y0_m, 1e-5);
+        CHECK_NEAR(gr.z0_m, g.z0_m, 1e-5);
+        CHECK_NEAR(owt_wind_hub_speed_mps(r), V, 1e-6);
+        CHECK_NEAR(owt_wind_hub_height_m(r), 170.0, 1e-5);
+        for (int k = 0; k < 3; k++) {
+            double lo = INFINITY, hi = -INFINITY, err = 0.0;
+            size_t nv = g.nt * g.ny * g.nz;
+            for (size_t i = 0; i < nv; i++) {
+                lo = fmin(lo, g.vel_mps[i * 3 + k]);
+                hi = fmax(hi, g.vel_mps[i * 3 + k]);
+            }
+            for (size_t i = 0; i < nv; i++)
+                err = fmax(err, fabs((double)gr.vel_mps[i * 3 + k] - g.vel_mps[i * 3 + k]));
+            double res = (hi - lo) / 65535.0;
+            printf("bts component %d: max error %.3g m/s, resolution %.3g m/s\n", k, err, res);
+            /* half a quantisation step, plus float32 slope/offset rounding */
+            CHECK(err <= 0.5 * res * 1.001 + 1e-5);
+            CHECK(err > 0.0); /* it really went through int16 */
+        }
+        /* a second write of the read field reproduces the file byte for byte */
+        char path2[] = "/tmp/owt_test_wind_XXXXXX";
+        fd = mkstemp(path2);
+        close(fd);
+        CHECK_OK(owt_wind_write_bts(r, path2, "owt-hil test field"));
+        FILE *f1 = fopen(path, "rb"), *f2 = fopen(path2, "rb");
+        int same = f1 && f2;
+        for (int c1 = 0, c2 = 0; same && c1 != EOF;) {
+            c1 = fgetc(f1);
+            c2 = fgetc(f2);
+            same = c1 == c2;
+        }
+        CHECK(same);
+        if (f1)
+            fclose(f1);
+        if (f2)
+            fclose(f2);
+        unlink(path2);
+    }
+    owt_wind_free(&r);
+    /* truncated file: a parse error naming the file, no field */
+    CHECK(truncate(path, 200) == 0);
+    CHECK(owt_wind_read_bts(path, 0.0, &r, &d) == OWT_E_PARSE);
+    CHECK(r == NULL);
+    CHECK(strstr(d.msg, "truncated") != NULL);
+    unlink(path);
+}
+
+int main(void)
+{
+    test_steady_hub();
+    test_config();
+    test_iec_closed_forms();
+
+    struct owt_wind_turb_params p;
+    owt_wind_turb_defaults(&p, V, NT * 0.1, 42);
+    CHECK_EQ_U64(p.nt, NT);
+    p.ny = p.nz = 5;
+    p.width_m = p.height_m = 100.0; /* 25 m spacing */
+    struct owt_wind *w = NULL, *w2 = NULL;
+    CHECK_OK(owt_wind_generate(&p, &w));
+    CHECK_OK(owt_wind_generate(&p, &w2));
+    if (!w || !w2)
+        return CHECK_DONE();
+    struct owt_wind_grid g, g2;
+    CHECK_OK(owt_wind_grid(w, &g));
+    CHECK_OK(owt_wind_grid(w2, &g2));
+    /* same seed: bit-identical */
+    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) == 0);
+    owt_wind_free(&w2);
+    p.seed = 43;
+    CHECK_OK(owt_wind_generate(&p, &w2));
+    CHECK_OK(owt_wind_grid(w2, &g2));
+    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) != 0);
+    owt_wind_free(&w2);
+    test_hub_stats(&g);
+    test_spectra_coherence(&g);
+    test_sampling(w, &g);
+    test_bts(w, &g);
     owt_wind_free(&w);
     return CHECK_DONE();
 }

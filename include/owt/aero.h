@@ -100,6 +100,20 @@ struct owt_aero_out {
  * owt_aero_reset() returns to the initial state, for bit-identical re-simulation. */
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
 
+/* Spread solve (aero.bem_spread_steps_count = k > 1; docs/model-aero.md "Spread solve"):
+ * owt_aero_loads_spread() solves only the elements i of blade j with (i + j) mod k =
+ * phase mod k, keeping for each its loads, its inflow (vx, vy), its section pitch and
+ * d(pn, pt, moment)/d(vx, vy, pitch) of the solution (implicit function theorem on Ning's
+ * residual); every other element is its last solve moved linearly to this call's inflow
+ * (wind, tower, hub and blade velocities, rotor speed) and section pitch (pitch, elastic
+ * twist), so the aerodynamic damping and the turbulence stay in every call and the work is
+ * ~1/k of owt_aero_loads(), the same in every call. The torsion passes are as configured
+ * (after the first, every element is linear). The first call after a reset, and exact
+ * mode, solve every element. With k = 1 it is owt_aero_loads(). RT-safe. */
+int owt_aero_spread_steps(const struct owt_aero *a);
+int owt_aero_loads_spread(struct owt_aero *a, const struct owt_aero_in *in, unsigned phase,
+                          struct owt_aero_out *out);
+
 /* Forget the warm start and the carried twist (as after create). RT-safe. */
 void owt_aero_reset(struct owt_aero *a);
 

@@ -56,6 +56,17 @@ struct owt_aero {
     double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
     double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
     int have_prev;
+    /* spread solve (aero.bem_spread_steps_count, bem.c): k > 1 solves 1/k of the elements
+     * per call; every other element takes its last solve moved linearly by the change of
+     * its inflow and section pitch since (the linearized induction: wind, structural
+     * velocities, rotor speed, pitch and twist) */
+    int spread_k;
+    struct aero_hold { /* element i of blade j at its last solve */
+        double L[3];   /* loads per length: pn, pt, moment */
+        double vx, vy; /* inflow */
+        double th;     /* section pitch (twist + pitch - elastic twist) */
+        double jac[9]; /* d(pn, pt, moment)/d(vx, vy, theta): jac[3 load + variable] */
+    } hold[AERO_NB][AERO_MAX_ELEM];
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
     /* shaft tilt (nose up > 0) and the tower influence (AeroDyn TwrPotent = 1: potential
      * flow round the tower, radius at the element's height, docs/model-aero.md) */

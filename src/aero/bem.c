@@ -470,8 +470,80 @@ static void bare_loads(const struct owt_aero *a, const struct bem_ctx *c, size_t
     state_loads(a, i, vx, vy, theta, &st, L);
 }
 
+/* d(pn, pt, moment)/d(vx, vy, theta) of the bare airfoil (no induction) by central
+ * differences of 1e-4 m/s and 1e-6 rad (the spread solve's hold: parked and idling rotors,
+ * reversed inflow). jac[3 k + m]: load k, variable m. */
+static void bare_jac(const struct owt_aero *a, const struct bem_ctx *c, size_t i, double vx,
+                     double vy, double theta, double jac[9])
+{
+    const double h[3] = {1e-4, 1e-4, 1e-6};
+    for (int m = 0; m < 3; m++) {
+        double lp[3], lm[3];
+        bare_loads(a, c, i, vx + (m == 0 ? h[0] : 0.0), vy + (m == 1 ? h[1] : 0.0),
+                   theta + (m == 2 ? h[2] : 0.0), lp);
+        bare_loads(a, c, i, vx - (m == 0 ? h[0] : 0.0), vy - (m == 1 ? h[1] : 0.0),
+                   theta - (m == 2 ? h[2] : 0.0), lm);
+        for (int k = 0; k < 3; k++)
+            jac[3 * k + m] = (lp[k] - lm[k]) / (2.0 * h[m]);
+    }
+}
+
+/* d(pn, pt, moment)/d(vx, vy, theta) at a BEM root, by the implicit function theorem. The
+ * residual depends on the inflow only through lambda = vx / vy (dR/dlambda = -cos(phi)
+ * (1 - k') = -cos(phi) / (1 + a')) and on theta through the polar (dRth: dR/dtheta at fixed
+ * phi), so d phi / d lambda = cos(phi) / ((1 + a') dR/dphi) and d phi / d theta = -dRth /
+ * (dR/dphi); the loads depend on phi (dl: their slope at fixed inflow and theta), on theta
+ * at fixed phi (dlth) and on (vx, vy) through q = rho/2 ((vx (1 - a))^2 + (vy (1 + a'))^2),
+ * to which all three are proportional. slope = dR/dphi (0: unknown, then only the explicit
+ * parts). */
+static void bem_jac(const struct bem_state *st, double vx, double vy, double slope,
+                    const double dl[3], const double L[3], double dRth, const double dlth[3],
+                    double jac[9])
+{
+    const double wx = vx * (1.0 - st->a), wy = vy * (1.0 + st->ap), w2 = wx * wx + wy * wy;
+    const double ex = w2 > 0.0 ? 2.0 * wx * (1.0 - st->a) / w2 : 0.0,
+                 ey = w2 > 0.0 ? 2.0 * wy * (1.0 + st->ap) / w2 : 0.0;
+    double dphi_dl = 0.0, dphi_dth = 0.0;
+    if (slope != 0.0 && isfinite(slope)) {
+        dphi_dl = st->cos_phi / ((1.0 + st->ap) * slope);
+        dphi_dth = -dRth / slope;
+    }
+    const double gx = dphi_dl / vy, gy = -dphi_dl * vx / (vy * vy);
+    for (int k = 0; k < 3; k++) {
+        jac[3 * k] = dl[k] * gx + L[k] * ex;
+        jac[3 * k + 1] = dl[k] * gy + L[k] * ey;
+        jac[3 * k + 2] = dlth[k] + dl[k] * dphi_dth;
+    }
+    for (int k = 0; k < 9; k++)
+        if (!isfinite(jac[k]))
+            jac[k] = 0.0;
+}
+
+/* The theta parts of bem_jac at phi (its residual f0 and state st0 known): one residual
+ * evaluation at theta + 1e-6 rad; c->st is left as it was. */
+static void theta_slopes(const struct owt_aero *a, struct bem_ctx *c, size_t i, double vx,
+                         double vy, double theta, double phi, double f0, double *dRth,
+                         double dlth[3])
+{
+    const double h = 1e-6;
+    const struct bem_state st0 = c->st;
+    const double cn0 = c->cn, ct0 = c->ct;
+    c->theta_rad = theta + h;
+    const double f1 = bem_residual(c, phi);
+    double l0[3], l1[3];
+    state_loads(a, i, vx, vy, theta + h, &c->st, l1);
+    state_loads(a, i, vx, vy, theta, &st0, l0);
+    c->theta_rad = theta;
+    c->st = st0;
+    c->cn = cn0;
+    c->ct = ct0;
+    *dRth = (f1 - f0) / h;
+    for (int k = 0; k < 3; k++)
+        dlth[k] = (l1[k] - l0[k]) / h;
+}
+
 static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
-                             double vy, double theta, double L[3])
+                             double vy, double theta, double L[3], double *jac)
 {
     int bad = 0;
     c->theta_rad = theta;
@@ -512,11 +584,30 @@ static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_
             /* the next call starts from the root estimate, so repeated calls with the same
              * input keep converging */
             a->phi_prev[j][i] = c->st.phi + d;
+            if (jac) { /* at the last point x, whose residual is -d * slope */
+                double dRth, dlth[3];
+                theta_slopes(a, c, i, vx, vy, theta, c->st.phi, -d * *slope, &dRth, dlth);
+                bem_jac(&c->st, vx, vy, *slope, dl, L, dRth, dlth, jac);
+            }
             return 0;
         }
         double phi;
         if (bem_solve(c, guess, &phi) == 0) {
-            (void)bem_residual(c, phi); /* the state at the root */
+            if (jac) { /* the slopes at the root by a step of 1e-7 rad (the spread's hold) */
+                const double h = 1e-7;
+                double f1 = bem_residual(c, phi + h), l1[3], l0[3], dl0[3];
+                struct bem_state s1 = c->st;
+                double f0 = bem_residual(c, phi);
+                state_loads(a, i, vx, vy, theta, &s1, l1);
+                state_loads(a, i, vx, vy, theta, &c->st, l0);
+                for (int k = 0; k < 3; k++)
+                    dl0[k] = (l1[k] - l0[k]) / h;
+                double dRth, dlth[3];
+                theta_slopes(a, c, i, vx, vy, theta, phi, f0, &dRth, dlth);
+                bem_jac(&c->st, vx, vy, (f1 - f0) / h, dl0, l0, dRth, dlth, jac);
+            } else {
+                (void)bem_residual(c, phi); /* the state at the root */
+            }
         } else {
             bad = 1; /* counted and reported; loads without induction */
             phi = atan2(vx, vy);
@@ -527,35 +618,46 @@ static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_
         dl[0] = dl[1] = dl[2] = 0.0;
         a->phi_prev[j][i] = phi;
         state_loads(a, i, vx, vy, theta, &c->st, L);
+        if (jac && bad)
+            bare_jac(a, c, i, vx, vy, theta, jac);
         return bad;
     }
     /* no meaningful momentum balance (inflow reversed): the bare airfoil in the geometric
      * inflow, no induction */
     a->phi_prev[j][i] = -1.0;
     bare_loads(a, c, i, vx, vy, theta, L);
+    if (jac)
+        bare_jac(a, c, i, vx, vy, theta, jac);
     return 0;
 }
 
 /* One element with the rotor's induction weight s_ind in [0, 1] (owt_aero_loads: 0 for a
  * parked or idling rotor, 1 in operation, a smooth blend of the two load sets between). */
 static int solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
-                         double vy, double theta, double s_ind, double L[3])
+                         double vy, double theta, double s_ind, double L[3], double *jac)
 {
     if (s_ind >= 1.0)
-        return solve_element_bem(a, c, j, i, vx, vy, theta, L);
+        return solve_element_bem(a, c, j, i, vx, vy, theta, L, jac);
     c->pol = &a->pol[i];
-    double Lb[3];
+    double Lb[3], jb[9];
     bare_loads(a, c, i, vx, vy, theta, Lb);
+    if (jac)
+        bare_jac(a, c, i, vx, vy, theta, jb);
     if (s_ind <= 0.0) {
         a->phi_prev[j][i] = -1.0;
         L[0] = Lb[0];
         L[1] = Lb[1];
         L[2] = Lb[2];
+        if (jac)
+            memcpy(jac, jb, sizeof jb);
         return 0;
     }
-    int bad = solve_element_bem(a, c, j, i, vx, vy, theta, L);
+    int bad = solve_element_bem(a, c, j, i, vx, vy, theta, L, jac);
     for (int k = 0; k < 3; k++)
         L[k] = s_ind * L[k] + (1.0 - s_ind) * Lb[k];
+    if (jac)
+        for (int k = 0; k < 9; k++)
+            jac[k] = s_ind * jac[k] + (1.0 - s_ind) * jb[k];
     return bad;
 }
 
@@ -581,7 +683,19 @@ static void update_torsion(struct owt_aero *a, int j)
     }
 }
 
-int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out)
+/* A held element's loads moved from its solve by (dvx, dvy, dtheta). */
+static inline void hold_apply(const double L0[3], const double jac[9], double dx, double dy,
+                              double dth, double L[3])
+{
+    for (int k = 0; k < 3; k++)
+        L[k] = L0[k] + jac[3 * k] * dx + jac[3 * k + 1] * dy + jac[3 * k + 2] * dth;
+}
+
+/* phase < 0: every element solved (owt_aero_loads); else the spread solve
+ * (owt_aero_loads_spread): element i of blade j is solved when (i + j) mod k = phase, the
+ * others are their hold moved linearly to this call's inflow and section pitch. */
+static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
+                           struct owt_aero_out *out, int phase)
 {
     if (!isfinite(in->t_s) || !isfinite(in->rotor_speed_radps) || !isfinite(in->hub_disp_fa_m) ||
         !isfinite(in->hub_vel_fa_mps) || !isfinite(in->hub_vel_ss_mps))
@@ -612,6 +726,8 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     }
     double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr;
     const double ct = a->cos_tilt, st = a->sin_tilt;
+    /* spread: the first call after a reset (and exact mode) solves every element */
+    const int spread = phase >= 0, k_sp = a->spread_k, all = !spread || !a->have_prev || a->exact;
     for (int j = 0; j < NB; j++) {
         double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
         /* rotor axis n = (ct, 0, -st) (tilt nose up), radial er and tangential et (rotation)
@@ -671,12 +787,28 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
         int passes = a->torsion_passes > 0
                          ? (a->exact == 1 || !a->have_prev ? AERO_EXACT_PASSES : a->torsion_passes)
                          : 1;
+        /* spread: the share of the elements due is solved in the first pass, every other
+         * load is its hold moved linearly (also by the twist of the passes) */
         for (int ps = 0; ps < passes; ps++) {
             int last = ps + 1 == passes;
             for (size_t i = 0; i < a->n; i++) {
                 double L[3];
-                double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
-                int b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, s_ind, L);
+                struct aero_hold *ho = &a->hold[j][i];
+                int b = 0;
+                const double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
+                if (!all && (ps > 0 || (int)((i + (size_t)j) % (size_t)k_sp) != phase)) {
+                    hold_apply(ho->L, ho->jac, vxs[i] - ho->vx, vys[i] - ho->vy, theta - ho->th, L);
+                } else {
+                    const int keep = spread && (all ? last : 1);
+                    b = solve_element(a, &c, j, i, vxs[i], vys[i], theta, s_ind, L,
+                                      keep ? ho->jac : NULL);
+                    if (keep) {
+                        memcpy(ho->L, L, sizeof ho->L);
+                        ho->vx = vxs[i];
+                        ho->vy = vys[i];
+                        ho->th = theta;
+                    }
+                }
                 double pn = L[0], pt = L[1];
                 a->mom_Nmpm[i] = L[2];
                 if (!last)
@@ -700,6 +832,24 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     out->unconverged = bad;
     out->iterations = c.evals;
     return 0;
+}
+
+int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out)
+{
+    return aero_loads_core(a, in, out, -1);
+}
+
+int owt_aero_spread_steps(const struct owt_aero *a)
+{
+    return a->spread_k;
+}
+
+int owt_aero_loads_spread(struct owt_aero *a, const struct owt_aero_in *in, unsigned phase,
+                          struct owt_aero_out *out)
+{
+    if (a->spread_k <= 1)
+        return aero_loads_core(a, in, out, -1);
+    return aero_loads_core(a, in, out, (int)(phase % (unsigned)a->spread_k));
 }
 
 void owt_aero_set_exact(struct owt_aero *a, int exact)

@@ -301,7 +301,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     size_t ns = 0;
     int rc;
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
-    int64_t tpasses;
+    int64_t tpasses, spread;
     double precone_deg, sub_d, tilt_deg = 0.0;
     double twr_z[AERO_TWR_MAX], twr_d[AERO_TWR_MAX];
     size_t twr_nz = 0, twr_nd = 0;
@@ -338,6 +338,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path,
                                d)) ||
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses,
+                              d)) ||
+        (rc = owt_cfg_get_int(cfg, "bem_spread_steps_count", OWT_CFG_OPTIONAL, 1, 1, 64, &spread,
                               d)) ||
         (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis,
                                d)) ||
@@ -528,6 +530,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         goto fail;
 
     a->torsion_passes = tors_path[0] ? (int)tpasses : 0;
+    a->spread_k = (int)spread;
     if (tors_path[0] && (rc = load_torsion(a, tors_path, sr[ns - 1] - sr[0], d)))
         goto fail;
 

@@ -80,6 +80,10 @@ struct owt_model {
     int aero_per_step, aero_held;
     double hold_t, hold_pitch[3], hold_x[OWT_MODEL_MAX_X];
     unsigned long aero_gen; /* bumped whenever the held loads change */
+    /* spread solve (aero.bem_spread_steps_count > 1, per step only, not in exact mode): each
+     * update solves a share of the elements (phase: updates since the coupling was set) */
+    int aero_exact;
+    unsigned aero_phase;
     /* time-only wave loads (Q7, Q9, Q11, section moments) per distinct stage time */
     struct wave_entry {
         int valid;

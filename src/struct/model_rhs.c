@@ -89,9 +89,18 @@ static void aero_sums(struct owt_model *m)
     }
 }
 
-/* Aero loads for the current state (fills m->pn/pt, m->aout). */
+/* Spread solve in use (see model_impl.h). */
+static int aero_spread(const struct owt_model *m)
+{
+    return m->aero_per_step && !m->aero_exact && owt_aero_spread_steps(m->loads.aero) > 1;
+}
+
+enum { AERO_SOLVE, AERO_SPREAD };
+
+/* Aero loads for the current state (fills m->pn/pt, m->aout): the whole rotor solved or
+ * the spread solve (owt/aero.h). */
 static int aero_eval(struct owt_model *m, double t, const double *q, const double *qd,
-                     const double *psi, double w)
+                     const double *psi, double w, int mode)
 {
     struct owt_aero_in ai;
     memset(&ai, 0, sizeof ai);
@@ -125,7 +134,9 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
         m->aout.pn_Npm[j] = m->pn[j];
         m->aout.pt_Npm[j] = m->pt[j];
     }
-    int rc = owt_aero_loads(m->loads.aero, &ai, &m->aout);
+    int rc = mode == AERO_SPREAD
+                 ? owt_aero_loads_spread(m->loads.aero, &ai, m->aero_phase++, &m->aout)
+                 : owt_aero_loads(m->loads.aero, &ai, &m->aout);
     m->aero_valid = rc == 0;
     if (rc == 0)
         aero_sums(m);
@@ -157,7 +168,7 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
             if (!m->aero_held && (rc = owt_model_update_aero(m, t, x)))
                 return rc;
             m->aero_valid = 1;
-        } else if ((rc = aero_eval(m, t, q, qd, psi, w))) {
+        } else if ((rc = aero_eval(m, t, q, qd, psi, w, AERO_SOLVE))) {
             return rc;
         }
     }
@@ -337,7 +348,7 @@ int owt_model_update_aero(struct owt_model *m, double t_s, const double *x)
         psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
     m->aero_held = 0;
     m->aero_gen++;
-    int rc = aero_eval(m, t_s, q, qd, psi, w);
+    int rc = aero_eval(m, t_s, q, qd, psi, w, aero_spread(m) ? AERO_SPREAD : AERO_SOLVE);
     if (rc)
         return rc;
     m->aero_held = 1;
@@ -352,6 +363,7 @@ void owt_model_set_aero_per_step(struct owt_model *m, int per_step)
     m->aero_per_step = per_step ? 1 : 0;
     m->aero_held = 0;
     m->aero_gen++;
+    m->aero_phase = 0;
 }
 
 int owt_model_aero_per_step(const struct owt_model *m)
@@ -363,6 +375,7 @@ void owt_model_set_aero_exact(struct owt_model *m, int exact)
 {
     if (m->loads.aero)
         owt_aero_set_exact(m->loads.aero, exact);
+    m->aero_exact = exact != 0;
     m->aero_held = 0;
     m->aero_gen++; /* the memo and the held loads are of the other mode */
 }

@@ -32,3 +32,5 @@ set_tests_properties(aero_parked_sim PROPERTIES FIXTURES_REQUIRED aero_parked_di
 add_test(NAME aero_sim_25mps_600s COMMAND sh -c "rm -rf \"$1\" && \"$0\" sim --config \"$2/config/paper/paper.yaml\" --duration 600 --soil-damping 0.008 --set wind.hub_speed_mps=25 --set simulation.schedule_wind_mps=25 --set wind.duration_s=600 --out \"$1\" && grep -q '\"duration_s\": 600,' \"$1/summary.json\" && tail -n 1 \"$1/timeseries.csv\" | grep -q '^600[,.]'"
          $<TARGET_FILE:owt-hil> ${CMAKE_BINARY_DIR}/aero_sim_25mps_600s ${OWT_SOURCE_DIR})
 set_tests_properties(aero_sim_25mps_600s PROPERTIES TIMEOUT 300 LABELS slow)
+# the spread solve's held loads against re-solves at moved structural velocities (issue 18)
+owt_test(aero_spread test_aero_spread.c LIBS owt_aero TIMEOUT 60)

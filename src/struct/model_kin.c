@@ -294,20 +294,40 @@ void mdl_blade_const(struct owt_model *m, double *M)
 static void blade_assemble_rna(struct owt_model *m, const struct bcols *bc, double *M, double *C,
                                double *K)
 {
-    for (int k = 0; k < bc->n; k++) {
+    /* The dot products of a pair serve both orders: a.b = b.a bit for bit (the same
+     * products summed in the same order), so each unordered pair is computed once (10 dot
+     * products instead of 18) and the entries are added in the loop order of the plain
+     * double loop (same sums, same bits). */
+    const int n = bc->n;
+    double vm[NBC_RNA][NBC_RNA], vc[NBC_RNA][NBC_RNA], vk[NBC_RNA][NBC_RNA];
+    for (int k = 0; k < n; k++)
+        for (int l = k; l < n; l++) {
+            if (k < 6 && l < 6)
+                continue;
+            const double *ak = bc->a[k], *al = bc->a[l], *adk = bc->ad[k], *adl = bc->ad[l];
+            const double *bk = bc->b[k], *bl = bc->b[l];
+            const double aa = mdl_dot3(ak, al), bb = mdl_dot3(bk, bl);
+            const double adk_al = mdl_dot3(adk, al), ak_adl = mdl_dot3(ak, adl);
+            const double ak_bl = mdl_dot3(ak, bl), bk_al = mdl_dot3(bk, al);
+            const double Ikl = m->I[bc->bas[k]][bc->bas[l]], Ilk = m->I[bc->bas[l]][bc->bas[k]];
+            vm[k][l] = aa * Ikl;
+            vc[k][l] = (adk_al + ak_adl + ak_bl - bk_al) * Ikl;
+            vk[k][l] = (mdl_dot3(adk, bl) + mdl_dot3(ak, bc->bd[l]) - bb) * Ikl;
+            if (l != k) {
+                vm[l][k] = aa * Ilk;
+                vc[l][k] = (ak_adl + adk_al + bk_al - ak_bl) * Ilk;
+                vk[l][k] = (mdl_dot3(adl, bk) + mdl_dot3(al, bc->bd[k]) - bb) * Ilk;
+            }
+        }
+    for (int k = 0; k < n; k++) {
         const int dk = bc->dof[k];
-        for (int l = 0; l < bc->n; l++) {
+        for (int l = 0; l < n; l++) {
             if (k < 6 && l < 6)
                 continue; /* constant pair (translations): M in Mc, no C, K */
             const int dl = bc->dof[l];
-            const double I = m->I[bc->bas[k]][bc->bas[l]];
-            M[dk * NF + dl] += mdl_dot3(bc->a[k], bc->a[l]) * I;
-            C[dk * NF + dl] += (mdl_dot3(bc->ad[k], bc->a[l]) + mdl_dot3(bc->a[k], bc->ad[l]) +
-                                mdl_dot3(bc->a[k], bc->b[l]) - mdl_dot3(bc->b[k], bc->a[l])) *
-                               I;
-            K[dk * NF + dl] += (mdl_dot3(bc->ad[k], bc->b[l]) + mdl_dot3(bc->a[k], bc->bd[l]) -
-                                mdl_dot3(bc->b[k], bc->b[l])) *
-                               I;
+            M[dk * NF + dl] += vm[k][l];
+            C[dk * NF + dl] += vc[k][l];
+            K[dk * NF + dl] += vk[k][l];
         }
     }
 }

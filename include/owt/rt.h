@@ -37,16 +37,22 @@ struct owt_rt_clock {
 struct owt_rt_opts {
     int lock_memory;   /* 1: mlockall(MCL_CURRENT | MCL_FUTURE) */
     int fifo_priority; /* 0: keep SCHED_OTHER; 1..99: SCHED_FIFO at this priority */
+    int pin_cpu;       /* 0: no affinity; n > 0: the calling thread on CPU n - 1 alone */
 };
 
 /* What owt_rt_setup() achieved; failures of the optional tunings are reported here (the
  * program prints them as warnings), not as errors. */
 struct owt_rt_setup_report {
-    int mlock_errno; /* 0 when memory is locked (or not asked) */
-    int fifo_errno;  /* 0 when SCHED_FIFO is set (or not asked) */
+    int mlock_errno;    /* 0 when memory is locked (or not asked) */
+    int fifo_errno;     /* 0 when SCHED_FIFO is set (or not asked) */
+    int slack_errno;    /* 0 when the timer slack is 1 ns */
+    int affinity_errno; /* 0 when pinned (or not asked) */
 };
 
-/* Apply opts to the calling thread/process. Always returns 0; see report. Start-up only. */
+/* Apply opts to the calling thread/process, and always set the thread's timer slack to 1 ns
+ * (prctl PR_SET_TIMERSLACK: a SCHED_OTHER thread's absolute sleeps otherwise end up to
+ * 50 us late by default; SCHED_FIFO ignores the slack). Always returns 0; see report.
+ * Start-up only. */
 int owt_rt_setup(const struct owt_rt_opts *opts, struct owt_rt_setup_report *report);
 
 int64_t owt_rt_now_ns(void); /* CLOCK_MONOTONIC */

@@ -579,6 +579,11 @@ int cmd_run(int argc, char **argv)
                 "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
                 "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
                 p.fifo_priority, strerror(rep.fifo_errno));
+    if (rep.slack_errno)
+        fprintf(stderr,
+                "owt-hil run: warning: timer slack of 1 ns not set (%s): wake-ups may be up "
+                "to 50 us late\n",
+                strerror(rep.slack_errno));
     fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
             p.mode == OWT_EMU_REALTIME   ? "real time"
             : p.mode == OWT_EMU_LOCKSTEP ? "lock-step"

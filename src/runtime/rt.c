@@ -1,10 +1,12 @@
 /* rt.c: process setup for the periodic loop, absolute-deadline waits and the lateness
  * histogram (rt.h). The wait follows cyclictest: clock_nanosleep(TIMER_ABSTIME) on
  * CLOCK_MONOTONIC, whose return value is the error (errno is not set). */
+#define _GNU_SOURCE /* CPU_SET, sched_setaffinity */
 #include <errno.h>
 #include <sched.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <time.h>
 
 #include "owt/rt.h"
@@ -20,6 +22,15 @@ int owt_rt_setup(const struct owt_rt_opts *o, struct owt_rt_setup_report *r)
         struct sched_param sp = {.sched_priority = o->fifo_priority};
         if (sched_setscheduler(0, SCHED_FIFO, &sp) < 0)
             r->fifo_errno = errno;
+    }
+    if (prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) != 0)
+        r->slack_errno = errno;
+    if (o->pin_cpu > 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(o->pin_cpu - 1, &set);
+        if (sched_setaffinity(0, sizeof set, &set) < 0)
+            r->affinity_errno = errno;
     }
     return 0;
 }

@@ -130,6 +130,8 @@ row("sim_set_integrator", SIMO + ["--set", "simulation.integrator=foo"], 2,
     "--set simulation.integrator=foo: unknown integrator")
 row("sim_set_bem_model", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_model=foo"], 2,
     "'bem_model': 'foo' is not one of: legacy, polar")
+row("sim_set_bem_spread_zero", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_spread_steps_count=0"], 2,
+    "'bem_spread_steps_count' = 0 is outside [1, 64]")
 row("sim_config_nonexistent", ["sim", "--config", "/nonexistent/x.yaml", "--out", "o"], 2,
     "/nonexistent/x.yaml: cannot read: No such file or directory")
 row("sim_config_directory", ["sim", "--config", "{C}", "--out", "o"], 2, "Is a directory")

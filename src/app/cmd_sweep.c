@@ -607,7 +607,7 @@ int cmd_sweep(int argc, char **argv)
             fprintf(stderr, "owt-hil sweep: %s needs a value\n", o);
             return 2;
         }
-        const char *v = takes ? argv[++i] : NULL;
+        const char *v = takes ? argv[++i] : ""; /* "" (never read) keeps the analyzer sure */
         if (!strcmp(o, "--jobs")) {
             if (parse_long(o, v, 1, 1024, &x.jobs))
                 return 2;

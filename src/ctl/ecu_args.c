@@ -21,7 +21,7 @@ static int take(const struct ecu_parser *p, const struct ecu_opt *o, const char 
     char *end;
     errno = 0;
     if (o->kind == ECU_STR) {
-        *(const char **)(args + o->off) = v;
+        memcpy(args + o->off, &v, sizeof v);
     } else if (o->kind == ECU_NUM) {
         double x = strtod(v, &end);
         if (errno || *end || end == v || (!o->inf_ok && !isfinite(x)) ||
@@ -33,14 +33,14 @@ static int take(const struct ecu_parser *p, const struct ecu_opt *o, const char 
                         o->lo, o->hi, v);
             return 2;
         }
-        *(double *)(args + o->off) = x;
+        memcpy(args + o->off, &x, sizeof x);
     } else {
         unsigned long long x = strtoull(v, &end, 10);
         if (errno || *end || end == v || v[0] == '-') {
             fprintf(stderr, "%s: %s wants a count, not '%s'\n", p->prog, o->name, v);
             return 2;
         }
-        *(unsigned long long *)(args + o->off) = x;
+        memcpy(args + o->off, &x, sizeof x);
     }
     return 0;
 }
@@ -57,7 +57,7 @@ int ecu_args_parse(const struct ecu_parser *p, int argc, char **argv, void *args
             return 1;
         const struct ecu_opt *opt = find(p, o);
         if (opt && opt->kind == ECU_FLAG) {
-            *(int *)((char *)args + opt->off) = opt->flag_value;
+            memcpy((char *)args + opt->off, &opt->flag_value, sizeof opt->flag_value);
             continue;
         }
         if (!v) {

@@ -19,12 +19,12 @@ enum ecu_opt_kind {
 
 struct ecu_opt {
     const char *name;
-    enum ecu_opt_kind kind;
     size_t off;
-    int flag_value;
     double lo, hi;
-    int lo_open, inf_ok;
     const char *wants; /* ECU_NUM message "wants WANTS, not 'V'"; NULL: "a number in [lo, hi]" */
+    enum ecu_opt_kind kind;
+    int flag_value;
+    int lo_open, inf_ok;
 };
 
 struct ecu_parser {

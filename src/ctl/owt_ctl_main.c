@@ -103,20 +103,20 @@ static int parse_hook(void *args, const char *o, const char *v)
 
 #define A_(field) offsetof(struct args, field)
 static const struct ecu_opt ctl_opts[] = {
-    {"--lockstep", ECU_FLAG, A_(lockstep), 1, 0, 0, 0, 0, NULL},
-    {"--force", ECU_FLAG, A_(force), 1, 0, 0, 0, 0, NULL},
-    {"-q", ECU_FLAG, A_(quiet), 1, 0, 0, 0, 0, NULL},
-    {"--bus", ECU_STR, A_(bus), 0, 0, 0, 0, 0, NULL},
-    {"--backend", ECU_STR, A_(backend), 0, 0, 0, 0, 0, NULL},
-    {"--config", ECU_STR, A_(config), 0, 0, 0, 0, 0, NULL},
-    {"--dbc", ECU_STR, A_(dbc), 0, 0, 0, 0, 0, NULL},
-    {"--map", ECU_STR, A_(map), 0, 0, 0, 0, 0, NULL},
-    {"--csv", ECU_STR, A_(csv), 0, 0, 0, 0, 0, NULL},
-    {"--steps", ECU_COUNT, A_(steps), 0, 0, 0, 0, 0, NULL},
-    {"--dt", ECU_NUM, A_(dt_s), 0, 0, INFINITY, 1, 1, "seconds > 0"},
-    {"--retry-ms", ECU_NUM, A_(retry_ms), 0, 1, 1e6, 0, 0, "milliseconds in [1, 1e6]"},
-    {"--retries", ECU_COUNT, A_(retries), 0, 0, 0, 0, 0, NULL},
-    {"--timeout", ECU_NUM, A_(timeout_s), 0, 0, INFINITY, 1, 1, "seconds > 0"},
+    {"--lockstep", A_(lockstep), 0, 0, NULL, ECU_FLAG, 1, 0, 0},
+    {"--force", A_(force), 0, 0, NULL, ECU_FLAG, 1, 0, 0},
+    {"-q", A_(quiet), 0, 0, NULL, ECU_FLAG, 1, 0, 0},
+    {"--bus", A_(bus), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--backend", A_(backend), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--config", A_(config), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--dbc", A_(dbc), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--map", A_(map), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--csv", A_(csv), 0, 0, NULL, ECU_STR, 0, 0, 0},
+    {"--steps", A_(steps), 0, 0, NULL, ECU_COUNT, 0, 0, 0},
+    {"--dt", A_(dt_s), 0, INFINITY, "seconds > 0", ECU_NUM, 0, 1, 1},
+    {"--retry-ms", A_(retry_ms), 1, 1e6, "milliseconds in [1, 1e6]", ECU_NUM, 0, 0, 0},
+    {"--retries", A_(retries), 0, 0, NULL, ECU_COUNT, 0, 0, 0},
+    {"--timeout", A_(timeout_s), 0, INFINITY, "seconds > 0", ECU_NUM, 0, 1, 1},
 };
 #undef A_
 

@@ -117,11 +117,10 @@ for dbc, busmap in MAPS:
             ncases = 0
             for case, cols in ext.items():
                 if col not in cols:
-                    # the primary matrices' quantities are in every case; an output added to
-                    # the plant later (blade roots, generator, nacelle wind) only in the cases
-                    # simulated since: checked against those
-                    if busmap in ("config/busmap.yaml", "config/busmap_fd.yaml"):
-                        fail("%s: case %s has no column %s" % (table, case, col))
+                    # every case of the table is simulated by today's model: a case without
+                    # a mapped output is a stale row (regenerate with tools/signal-extremes)
+                    fail("%s: case %s has no column %s (stale: rerun tools/signal-extremes)"
+                         % (table, case, col))
                     continue
                 ncases += 1
                 vlo, vhi = cols[col][0] * k, cols[col][1] * k

@@ -29,6 +29,7 @@ endfunction()
 
 # owt_vcan_test(NAME SCRIPT [COUNT n]): a bus test run through tools/vcan-run on real vcan
 # interfaces (native where the kernel has CAN, else a User-Mode Linux guest). Label "vcan".
+# TIMEOUT (default 600 s) is ctest's and the guest's (vcan-run --timeout).
 function(owt_vcan_test name script)
   cmake_parse_arguments(A "" "COUNT;TIMEOUT" "" ${ARGN})
   if(NOT A_COUNT)
@@ -38,7 +39,8 @@ function(owt_vcan_test name script)
     set(A_TIMEOUT 600)
   endif()
   add_test(NAME ${name}
-    COMMAND ${OWT_SOURCE_DIR}/tools/vcan-run -n ${A_COUNT} -- bash ${script} ${CMAKE_BINARY_DIR})
+    COMMAND ${OWT_SOURCE_DIR}/tools/vcan-run -n ${A_COUNT} --timeout ${A_TIMEOUT} --
+    bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT ${A_TIMEOUT} SKIP_RETURN_CODE 77
     ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_DATA_ROOT=${OWT_SOURCE_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endfunction()

@@ -150,16 +150,12 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         return 1;
     }
     char *cv[EX_ARGV];
-    const char *cfixed[] = {ctl,        "--bus",
-                            x->a.bus,   "--lockstep",
-                            "--steps",  steps,
-                            "--dt",     dt,
-                            "--mode",   owt_ctl_damper_mode_name(c->ctl_mode),
-                            "--config", c->ctl_config,
-                            "--dbc",    s->dbc,
-                            "--map",    s->busmap,
-                            "--csv",    ccsv,
-                            "--force"}; /* inside the checked output directory, as the log */
+    const char *cfixed[] = {ctl, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
+                            /* the first answer waits for the emulator's start-up (wind
+                             * field, start: static), which a loaded machine slows */
+                            "--timeout", "600", "--mode", owt_ctl_damper_mode_name(c->ctl_mode),
+                            "--config", c->ctl_config, "--dbc", s->dbc, "--map", s->busmap, "--csv",
+                            ccsv, "--force"}; /* inside the checked output directory, as the log */
     size_t kc = 0;
     for (size_t j = 0; j < sizeof cfixed / sizeof cfixed[0]; j++)
         cv[kc++] = (char *)cfixed[j];

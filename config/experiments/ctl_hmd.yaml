@@ -2,16 +2,17 @@
 # damper_matrix.yaml): a hybrid mass damper (docs/experiments.md). The hardware is the
 # turbine's 20 t tuned mass damper, retuned by the experiment to Den Hartog's optimum for the
 # configuration's first fore-aft mode; owt-ctl adds a force band-limited around that mode.
-# The values here are for the soil-pile case (0.1378 Hz); the fixed-base options of the
-# matrix override band_Hz and disp_gain_Npm with owt-ctl --set (ctl_set).
+# The values here are for the soil-pile case (issue 15's plant, parked: 0.1328 Hz); the
+# fixed-base options of the matrix override band_Hz and disp_gain_Npm with owt-ctl --set
+# (ctl_set).
 ctl:
   dt_s: 0.05
   damper:
     mode: active
-    band_Hz: 0.1378            # band-pass centre: the first fore-aft mode (owt-hil modal)
+    band_Hz: 0.1328            # band-pass centre: the first fore-aft mode (owt-hil modal)
     band_damping_ratio: 0.5    # half-power band 0.069..0.207 Hz
-    disp_gain_Npm: 2.0e4       # F on the mass = disp_gain * x_bp + gain * v_bp: in phase with
-    gain_Nspm: -2.0e4          # the nacelle displacement, 41 deg late at the mode (see docs)
+    disp_gain_Npm: 1.0e4       # F on the mass = disp_gain * x_bp + gain * v_bp: in phase with
+    gain_Nspm: -1.0e4          # the nacelle displacement, 45 deg late at the mode (see docs)
     cancel_stiff_Npm: 0.0
     cancel_damp_Nspm: 0.0
     force_max_N: 3.0e4         # about 10 x the largest force the law asks in the demo

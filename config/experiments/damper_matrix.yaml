@@ -15,11 +15,9 @@ experiment:
   quick_duration_s: 120
   settle_s: 30
   dt_s: 0.05
-  # pinned to the plant the dampers below were tuned on (point-mass RNA, the paper's sea,
-  # untilted rotor without tower shadow); issue 15's full plant (SPI tower_fa_1 0.1329 Hz,
-  # not 0.1378) needs a retune before these pins go (docs/model.md 2a)
-  set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
-        aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
+  # issue 15's full plant (rigid RNA, C_M 2.0, tilt, shadow, deflected blades), started
+  # settled (start: static: from rest the overhanging RNA's weight rings the tower by 0.6 m)
+  set: [simulation.initial.start=static,
         simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
         wind.duration_s=310, wind.dt_s=0.1, wind.turb_seed=1]
   compare: damper
@@ -31,26 +29,29 @@ experiment:
         - {name: passive, ctl_mode: off, set: [turbine.damper.enabled=true]}
         - {name: active, ctl_mode: active, set: [turbine.damper.enabled=true]}
     # Den Hartog tuning of the 20 t mass per foundation from `owt-hil modal` (mu from the
-    # split of the two modes of an exactly tuned undamped absorber, docs/experiments.md):
-    #   fixed: f1 0.1642 Hz, mu 0.0121 -> f_d 0.1622 Hz, k 20775 N/m, zeta_d 6.62 %, c 2697 N s/m
-    #   SPI:   f1 0.1378 Hz, mu 0.0112 -> f_d 0.1363 Hz, k 14664 N/m, zeta_d 6.36 %, c 2178 N s/m
+    # split of the two modes of an exactly tuned undamped absorber, docs/experiments.md;
+    # issue 15's plant, parked):
+    #   fixed: f1 0.155809 Hz, mu 0.0108 -> f_d 0.1541 Hz, k 18762 N/m, zeta_d 6.25 %, c 2423 N s/m
+    #   SPI:   f1 0.132777 Hz, mu 0.0103 -> f_d 0.1314 Hz, k 13636 N/m, zeta_d 6.13 %, c 2026 N s/m
+    # and the active law's displacement gain with the same ratio to k (0.733)
     # (the SPI soil dashpots get omega1 explicitly: the start-up modal analysis cannot name
     # the tower mode once a tuned absorber splits it)
     - dimension: foundation
       options:
         - {name: fixed, quick: false,
-           set: [simulation.fixed_base=true, turbine.damper.stiffness_Npm=20775,
-                 turbine.damper.damping_Nspm=2697],
-           ctl_set: [ctl.damper.band_Hz=0.1642, ctl.damper.disp_gain_Npm=2.8e4]}
+           set: [simulation.fixed_base=true, turbine.damper.stiffness_Npm=18762,
+                 turbine.damper.damping_Nspm=2423],
+           ctl_set: [ctl.damper.band_Hz=0.1558, ctl.damper.disp_gain_Npm=1.38e4,
+                     ctl.damper.gain_Nspm=-1.38e4]}
         - {name: spi0, quick: false,
-           set: [soil.damping_ratio=0.0, simulation.soil_omega1_radps=0.86582,
-                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
+           set: [soil.damping_ratio=0.0, simulation.soil_omega1_radps=0.83427,
+                 turbine.damper.stiffness_Npm=13636, turbine.damper.damping_Nspm=2026]}
         - {name: spi0.8,
-           set: [soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582,
-                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
+           set: [soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.83427,
+                 turbine.damper.stiffness_Npm=13636, turbine.damper.damping_Nspm=2026]}
         - {name: spi8, quick: false,
-           set: [soil.damping_ratio=0.08, simulation.soil_omega1_radps=0.86582,
-                 turbine.damper.stiffness_Npm=14664, turbine.damper.damping_Nspm=2178]}
+           set: [soil.damping_ratio=0.08, simulation.soil_omega1_radps=0.83427,
+                 turbine.damper.stiffness_Npm=13636, turbine.damper.damping_Nspm=2026]}
     - dimension: wind
       options:
         - {name: parked30, set: [wind.hub_speed_mps=30, simulation.rotor_speed_rpm=0,

@@ -14,15 +14,13 @@ experiment:
   quick_duration_s: 120
   settle_s: 5
   dt_s: 0.05
-  # pinned to the plant the dampers below were tuned on (point-mass RNA, the paper's sea,
-  # untilted rotor without tower shadow); issue 15's full plant (SPI tower_fa_1 0.1329 Hz,
-  # not 0.1378) needs a retune before these pins go (docs/model.md 2a)
-  set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
-        aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
-        simulation.integrator_dt_s=0.01, simulation.use_aero=false, simulation.use_waves=false,
+  # issue 15's full plant, started settled under the RNA's weight (start: static), so the
+  # ring-down is the step's alone
+  set: [simulation.initial.start=static, simulation.integrator_dt_s=0.01,
+        simulation.use_aero=false, simulation.use_waves=false,
         simulation.hub_force.kind=step, simulation.hub_force.fa_N=1.0e5,
         simulation.hub_force.t_step_s=5, simulation.rotor_speed_rpm=0,
-        soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582]
+        soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.83427]
   compare: damper
   baseline: off
   matrix:
@@ -30,12 +28,12 @@ experiment:
       options:
         - {name: off, ctl_mode: off, set: [turbine.damper.enabled=false]}
         - {name: passive, ctl_mode: off,
-           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-                 turbine.damper.damping_Nspm=2178]}
+           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=13636,
+                 turbine.damper.damping_Nspm=2026]}
         - {name: active, ctl_mode: active,
-           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-                 turbine.damper.damping_Nspm=2178]}
+           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=13636,
+                 turbine.damper.damping_Nspm=2026]}
         - {name: flipped, ctl_mode: active,
-           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-                 turbine.damper.damping_Nspm=2178],
-           ctl_set: [ctl.damper.disp_gain_Npm=-2.0e4, ctl.damper.gain_Nspm=2.0e4]}
+           set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=13636,
+                 turbine.damper.damping_Nspm=2026],
+           ctl_set: [ctl.damper.disp_gain_Npm=-1.0e4, ctl.damper.gain_Nspm=1.0e4]}

@@ -47,9 +47,12 @@ experiment:
            set: [turbine.damper.enabled=false, simulation.rotor_speed_dof=true,
                  wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
                  simulation.soil_omega1_radps=0.86582]}
+        # owt-ctl's law as tuned to this file's pinned point-mass plant (ctl_hmd.yaml now
+        # holds issue 15's plant's: 0.1328 Hz, 1e4 / -1e4)
         - {name: owtctl_hmd, ctl_mode: active,
            set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
                  turbine.damper.damping_Nspm=2178, simulation.rotor_speed_dof=false,
                  wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
                  simulation.soil_omega1_radps=0.86582],
-           ctl_set: [ctl.pitch.law=schedule]}
+           ctl_set: [ctl.pitch.law=schedule, ctl.damper.band_Hz=0.1378,
+                     ctl.damper.disp_gain_Npm=2.0e4, ctl.damper.gain_Nspm=-2.0e4]}

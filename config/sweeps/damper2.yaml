@@ -13,8 +13,8 @@ sweep:
   set: [simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
         wind.duration_s=40, wind.dt_s=0.1, wind.turb_seed=1, wind.hub_speed_mps=30,
         wind.grid_points_count=7, simulation.rotor_speed_rpm=0, simulation.pitch_deg=90,
-        soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.86582,
-        turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-        turbine.damper.damping_Nspm=2178]
+        soil.damping_ratio=0.008, simulation.soil_omega1_radps=0.83427,
+        turbine.damper.enabled=true, turbine.damper.stiffness_Npm=13636,
+        turbine.damper.damping_Nspm=2026]
   factors:
     - {name: ctl, key: ctl.damper.mode, values: [off, active]}

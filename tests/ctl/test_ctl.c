@@ -348,23 +348,24 @@ static double zeta_from_x2(double x2, double x0, double w)
 
 static void test_hybrid_mass_damper(void)
 {
-    /* The SPI tower of the demo: f1 0.1378 Hz, modal mass 1.79e6 kg (mu of 20 t = 0.0112,
-     * from the modal split, docs/experiments.md), zeta 0.3 %; 20 t at Den Hartog's optimum
-     * (f_d = f1/(1+mu), zeta_d = sqrt(3 mu / (8 (1+mu)^3))), the law of ctl_hmd.yaml. */
-    const double w1 = 2 * PI_ * 0.1378, M = 1.79e6, md = 2.0e4, mu = md / M;
+    /* The SPI tower of the experiments (issue 15's plant, parked): f1 0.132777 Hz, modal mass
+     * 1.93e6 kg (mu of 20 t = 0.0103, from the modal split, docs/experiments.md), zeta 0.3 %;
+     * 20 t at Den Hartog's optimum (f_d = f1/(1+mu), zeta_d = sqrt(3 mu / (8 (1+mu)^3))), the
+     * law of ctl_hmd.yaml. */
+    const double w1 = 2 * PI_ * 0.132777, M = 1.93e6, md = 2.0e4, mu = md / M;
     const double wd = w1 / (1 + mu), zd = sqrt(3 * mu / (8 * pow(1 + mu, 3)));
     struct hmd_plant none = {M, M * w1 * w1, 2 * 0.003 * M * w1, 1e-6, 0, 0};
     struct hmd_plant tmd = {M, M * w1 * w1, 2 * 0.003 * M * w1, md, md * wd * wd, 2 * zd * md * wd};
-    CHECK_REL(tmd.k, 14664, 2e-3); /* the values written in damper_matrix.yaml */
-    CHECK_REL(tmd.c, 2178, 2e-3);
+    CHECK_REL(tmd.k, 13636, 2e-3); /* the values written in damper_matrix.yaml */
+    CHECK_REL(tmd.c, 2026, 2e-3);
     struct owt_ctl_params p;
     owt_ctl_params_default(&p);
     p.dt_s = 0.05;
     p.pitch.law = OWT_CTL_PITCH_HOLD;
-    p.damper.band_Hz = 0.1378;
+    p.damper.band_Hz = 0.1328;
     p.damper.band_damping_ratio = 0.5;
-    p.damper.disp_gain_Npm = 2.0e4;
-    p.damper.gain_Nspm = -2.0e4;
+    p.damper.disp_gain_Npm = 1.0e4;
+    p.damper.gain_Nspm = -1.0e4;
     p.damper.force_max_N = 3.0e4;
     p.damper.stroke_soft_m = 1.4;
     p.damper.stroke_max_m = 1.8;
@@ -382,15 +383,15 @@ static void test_hybrid_mass_damper(void)
     double x2_act = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &smax);
     double z_act = zeta_from_x2(x2_act, x0, w1);
     /* ... and with both gains of the wrong sign it takes damping away */
-    p.damper.disp_gain_Npm = -2.0e4;
-    p.damper.gain_Nspm = 2.0e4;
+    p.damper.disp_gain_Npm = -1.0e4;
+    p.damper.gain_Nspm = 1.0e4;
     double s_neg, x2_neg = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &s_neg);
     double z_neg = zeta_from_x2(x2_neg, x0, w1);
     printf("hybrid mass damper free decay: zeta_eq off %.5f, passive %.5f, active %.5f "
            "(stroke max %.3f m for x0 %.3g m), wrong sign %.5f\n",
            zeta_from_x2(x2_off, x0, w1), z_pas, z_act, smax, x0, z_neg);
     CHECK(z_pas > 5 * 0.003);
-    CHECK(z_act > 1.05 * z_pas); /* measured 1.12: the law adds about 0.35 % of damping */
+    CHECK(z_act > 1.05 * z_pas); /* measured 1.18: the law adds about 0.5 % of damping */
     CHECK(z_neg < z_pas);
     CHECK(smax < 1.4); /* within the soft stroke limit: the law stayed linear */
 }

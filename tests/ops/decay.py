@@ -12,13 +12,15 @@ import sys
 
 path = sys.argv[1]
 t0 = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0  # the step time
-t, x = [], []
+t, x, pre = [], [], []
 with open(path) as f:
     for row in csv.DictReader(f):
         ti = float(row["t_s"])
         if ti >= t0:
             t.append(ti)
             x.append(float(row["nacelle_disp_fa_m"]))
+        else:
+            pre.append(float(row["nacelle_disp_fa_m"]))
 mean = sum(x) / len(x)
 y = [v - mean for v in x]
 # one peak per cycle: the largest value between successive upward zero crossings (small
@@ -53,6 +55,7 @@ zeta = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
 w1 = float(sys.argv[3]) if len(sys.argv) > 3 else 2 * math.pi / period
 dt = t[1] - t[0]
 x2 = sum(v * v for v in y) * dt
-r = mean * mean / (4 * w1 * x2)
+x0 = mean - (sum(pre) / len(pre) if pre else 0.0)
+r = x0 * x0 / (4 * w1 * x2)
 zeta_eq = (1 - math.sqrt(max(0.0, 1 - 16 * r * r))) / (8 * r)
 print("%.5f %.4f %d %.5f" % (zeta, 1.0 / period, n, zeta_eq))

@@ -38,14 +38,16 @@ if [ -r "$M" ]; then
   red_p=$(col "$M" passive-spi0.8-parked30 rms_fa_reduction_pct)
   stroke=$(col "$M" active-spi0.8-parked30 stroke_fa_max_m)
   echo "rms fa: off $off, passive $pas (-$red_p %), active $act (-$red %), active stroke max $stroke m"
-  # Measured 48.2 % (passive 40.5 %; blades at 90 deg): the tower mode of the parked rotor
-  # carries most of the response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active
-  # path removes the damping instead (free decay below) and raises the RMS.
+  # Measured 17.7 % (passive 16.4 %; blades at 90 deg, issue 15's plant started static;
+  # point-mass plant 48.2 %: C_M 2.0 doubles the wave's load): the tower mode of the parked
+  # rotor carries most of the response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active path removes the damping instead (free decay below) and
+  # raises the RMS.
   cond "$red" "" 'a > 15 && a < 80' && ok "active reduces RMS fa vs off by $red %" || bad "active RMS fa reduction $red %"
   cond "$red_p" "" 'a > 10' && ok "passive reduces RMS fa vs off by $red_p %" || bad "passive RMS fa reduction $red_p %"
-  # measured 0.0706 vs 0.0811 m: the active force adds to the tuned absorber
+  # measured 0.1574 vs 0.1598 m: the active force adds to the tuned absorber
   cond "$act" "$pas" 'a < b' && ok "active RMS fa $act < passive $pas" || bad "active $act >= passive $pas"
   # inside the stroke protection (1.4 m soft, end-stops at 2 m): the law stayed linear
+  # (measured 1.382 m; the third session's gains 1.86e4 reached 1.50 m)
   cond "$stroke" "" 'a > 0.1 && a < 1.4' && ok "active stroke max $stroke m" || bad "active stroke max $stroke m"
 else
   bad "no metrics.csv"
@@ -59,7 +61,7 @@ rc=$?
 [ $rc -eq 0 ] && ok "free decay exit 0" || bad "free decay exit $rc"
 D=$T/d
 if [ -r "$D/metrics.csv" ]; then
-  w1=0.86582  # 2 pi 0.1378 Hz, owt-hil modal
+  w1=0.83427  # 2 pi 0.132777 Hz, owt-hil modal (issue 15's plant, parked)
   # (no process substitution: the guest has no /dev/fd)
   decay() { python3 "$SRC/tests/ops/decay.py" "$D/cases/$1/timeseries.csv" 5 $w1; }
   set -- $(decay off); z_off=${1:-nan} f_off=${2:-nan}
@@ -68,13 +70,13 @@ if [ -r "$D/metrics.csv" ]; then
   r_pas=$(col "$D/metrics.csv" passive rms_fa_m)
   r_flip=$(col "$D/metrics.csv" flipped rms_fa_m)
   echo "free decay: off zeta $z_off at $f_off Hz; zeta_eq passive $ze_pas, active $ze_act; rms passive $r_pas, flipped $r_flip"
-  # owt-hil modal (SPI, soil 0.8 %): 0.1378 Hz, zeta 0.3128 %; measured 0.314 %. 10 %: the
+  # owt-hil modal (SPI, soil 0.8 %): 0.1328 Hz, zeta 0.2965 %; measured 0.295 %. 10 %: the
   # regression over ~15 peaks of a signal resolved to 1e-4 m, and the soil dashpot's
   # stiffness-proportional damping is exact only for the first mode.
-  cond "$z_off" "" 'a > 0.9 * 0.003128 && a < 1.1 * 0.003128' && ok "off: log decrement zeta $z_off = modal 0.3128 %" || bad "off zeta $z_off"
-  cond "$f_off" "" 'a > 0.1358 && a < 0.1398' && ok "off: ring-down at $f_off Hz" || bad "off frequency $f_off"
-  # Den Hartog for mu 0.0112: ~3 % (the 2-DOF closed form of tests/ctl gives 2.82 %);
-  # measured 3.02 %, active 3.24 %
+  cond "$z_off" "" 'a > 0.9 * 0.002965 && a < 1.1 * 0.002965' && ok "off: log decrement zeta $z_off = modal 0.2965 %" || bad "off zeta $z_off"
+  cond "$f_off" "" 'a > 0.1308 && a < 0.1348' && ok "off: ring-down at $f_off Hz" || bad "off frequency $f_off"
+  # Den Hartog for mu 0.0103: ~3 % (the 2-DOF model of tests/ctl gives 2.72 %);
+  # measured 2.92 %, active 3.41 % (issue 15's plant; ZETA_EQ from the step's own deflection)
   cond "$ze_pas" "" 'a > 0.02' && ok "passive: zeta_eq $ze_pas" || bad "passive zeta_eq $ze_pas"
   cond "$ze_act" "$ze_pas" 'a > b' && ok "active adds damping: $ze_act > $ze_pas" || bad "active zeta_eq $ze_act <= passive $ze_pas"
   cond "$r_flip" "$r_pas" 'a > b' && ok "negated gains remove damping: rms $r_flip > $r_pas" || bad "flipped rms $r_flip <= passive $r_pas"

@@ -20,7 +20,7 @@ procedures:
     duration_s: 60.0
     controller_config: ../experiments/ctl_hmd.yaml
     set: ["simulation.initial.start=static", "turbine.damper.enabled=true",
-          "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178"]
+          "turbine.damper.stiffness_Npm=13636", "turbine.damper.damping_Nspm=2026"]
     steps:
       - at_s: 0
         expect:

@@ -53,11 +53,11 @@ def expect(v, text, verdict, t_s, value):
     if got is None:
         return
     check(got[0] == verdict, "%r: verdict %s, want %s" % (text, got[0], verdict))
-    check(abs(got[1] - t_s) < 1e-9, "%r: deciding time %g, want %g" % (text, got[1], t_s))
+    check(abs(got[1] - t_s) < 1e-9, "%r: deciding time %.9g, want %g" % (text, got[1], t_s))
     if value != value:  # NaN
         check(got[2] != got[2], "%r: value %g, want nan" % (text, got[2]))
     else:
-        check(abs(got[2] - value) < 1e-9, "%r: value %g, want %g" % (text, got[2], value))
+        check(abs(got[2] - value) < 1e-9, "%r: value %.9g, want %.9g" % (text, got[2], value))
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -148,7 +148,7 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3", "fail", 1.0,
            -48.1611234)  # sign flipped
     expect(v, "abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always", "fail", 1.06, 0.0698131701)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 9.93, 2.00359724)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 10.49, 2.00932771)
     expect(v, "rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8", "fail", 0.8,
            0.257629548)
     s = ET.parse(junit).getroot()
@@ -173,8 +173,8 @@ with tempfile.TemporaryDirectory() as tmp:
             check("](%s.csv)" % stem in rep, "report.md does not link %s.csv" % stem)
     rows = [l for l in open(os.path.join(logs, "stroke_unprotected.fail1.csv"))][1:]
     t = [float(l.split(",")[0]) for l in rows]
-    check(abs(t[0] - (9.93 - 5.0)) < 0.015 and abs(t[-1] - (9.93 + 1.0)) < 0.015,
-          "plot window %g..%g, want 4.93..10.93" % (t[0], t[-1]))
+    check(abs(t[0] - (10.49 - 5.0)) < 0.015 and abs(t[-1] - (10.49 + 1.0)) < 0.015,
+          "plot window %g..%g, want 5.49..11.49" % (t[0], t[-1]))
     # each failed procedure's log re-simulates bit for bit (owt-hil resim), but for the one
     # whose plant was overridden (the log says resim cannot repeat it)
     for name in ("corrupt_commands_fast", "freeze_no_supervision", "freeze_slow_supervision",
@@ -204,9 +204,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check(rc == 0 and "suite tower_damper_qualification: 8 of 8 procedures passed" in out,
           "tower_damper_qualification.yaml: exit %d\n%s%s" % (rc, out, err))
     v = verdicts(out)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 40, 1.73048927)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 40, 1.55814691)
     expect(v, "rms(nacelle_accel_fa_mps2) < (1 - 0.25) * 0.0817 at end of 10..60", "pass", 60,
-           0.0592602681)
+           0.0563657634)
     expect(v, "CtlHeartbeat_State == Fault within 0.3 s", "pass", 1.22, 3)
     s = ET.parse(junit).getroot()
     check(s.get("name") == "tower_damper_qualification" and len(s.findall("testsuite")) == 8

@@ -46,7 +46,7 @@ procedures:
     duration_s: 12.0
     controller_config: ../../../config/experiments/ctl_hmd.yaml
     set: ["simulation.initial.start=static", "turbine.damper.enabled=true",
-          "turbine.damper.stiffness_Npm=14664", "turbine.damper.damping_Nspm=2178",
+          "turbine.damper.stiffness_Npm=13636", "turbine.damper.damping_Nspm=2026",
           "waves.height_m=18", "waves.period_s=14"]
     ctl_set: ["ctl.damper.stroke_soft_m=50", "ctl.damper.stroke_max_m=60",
               "ctl.damper.gain_stroke_zero_m=0"]

@@ -28,7 +28,7 @@ induction_full_tsr_ratio: 2.0                   # full BEM from 2 (operation: 4.
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
 torsion_file: iea22/blade_beamdyn_6x6.csv # GJ = K66: quasi-static blade torsion (see docs)
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)
-bem_spread_steps_count: 1                 # > 1: the BEM spread over k steps (1/k of the elements each), the rest held linearly
+bem_spread_steps_count: 10                # the BEM spread over k steps (1/k of the elements each), the rest moved linearly; 1: every element every step (BENCHMARKS.md "Speed choices": k = 10 within 0.13 % / 0.35 % of k = 1)
 aero_centre: reference_axis               # lift/drag act on the pitch axis, as AeroDyn's AC line in
                                           # the IEA-22 deck (quarter_chord: 1/4 c; docs/model-aero.md)
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2

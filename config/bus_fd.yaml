@@ -12,3 +12,8 @@ fifo_prio: 0                  # real time: SCHED_FIFO priority 1..99, 0 = SCHED_
 fault_seed: 1                 # PRNG seed of probabilistic faults
 log_ring_count: 8192          # log ring records (power of two)
 faults: []                    # e.g. ["drop:NacAccel,p=0.05", "bias:nacelle_accel_fa_mps2,value=0.01"]
+# The turbine `owt-hil run` emulates (docs/bus.md, top): these overrides are applied to the
+# turbine configuration before the command line's --set (which wins): an operating turbine,
+# the BEM rotor in the steady 11 m/s of wind.yaml with pitch and speed from its schedule, the
+# tower-top damper present and commandable. [] runs the turbine configuration as it is.
+turbine_set: [simulation.use_aero=true, simulation.schedule_wind_mps=11, turbine.damper.enabled=true]

@@ -9,7 +9,7 @@
 #        when the step is shorter than 10 ms (at a 10 ms step they all go every tick); the
 #        100 ms status frames keep phase 0.
 #   rx:  command messages. signals: DBC signal -> command input.
-#   sync, heartbeat: message names of the lock-step SYNC and of the controller heartbeat.
+#   sync, heartbeat, boot: the lock-step SYNC, the controller's heartbeat, the emulator's.
 # Units convert by the DBC's unit string (deg <-> rad, rpm <-> rad/s, kN.m <-> N.m, ...).
 # <Msg>_Counter and <Msg>_CRC are filled and checked by the runtime (owt/e2e.h); they are
 # not mapped here.
@@ -63,6 +63,9 @@ tx:
   - message: EmuRxStat3
     signals: {EmuRxStat3_KernelDropped: status.rx_kernel_dropped_count,
               EmuRxStat3_Read: status.rx_read_count, EmuRxStat3_Repeats: status.rx_repeats_count}
+  - message: EmuHeartbeat    # boot-up/heartbeat (docs/bus.md 4.5): also sent at start and end
+    signals: {EmuHeartbeat_State: status.emu_state_code,
+              EmuHeartbeat_Version: status.matrix_version_code}
 rx:
   - message: PitchCmd
     signals: {PitchCmd_Mode: pitch_mode_index, PitchCmd_B1: "pitch_cmd_rad[0]",
@@ -74,3 +77,4 @@ rx:
     signals: {GenTorqueCmd_Enable: gen_torque_enable_index, GenTorqueCmd_Torque: gen_torque_Nm}
 sync: SYNC
 heartbeat: CtlHeartbeat
+boot: EmuHeartbeat

@@ -27,6 +27,9 @@ tx:
               EmuRxStat2_TxDropped: status.tx_full_count,
               EmuRxStat3_KernelDropped: status.rx_kernel_dropped_count,
               EmuRxStat3_Read: status.rx_read_count, EmuRxStat3_Repeats: status.rx_repeats_count}
+  - message: EmuHeartbeat    # boot-up/heartbeat (docs/bus.md 4.5): also sent at start and end
+    signals: {EmuHeartbeat_State: status.emu_state_code,
+              EmuHeartbeat_Version: status.matrix_version_code}
 rx:
   - message: CtlCmd
     signals: {PitchCmd_Mode: pitch_mode_index, PitchCmd_B1: "pitch_cmd_rad[0]",
@@ -37,3 +40,4 @@ rx:
               YawCmd_Rate: yaw_rate_cmd_radps}
 sync: SYNC
 heartbeat: CtlHeartbeat
+boot: EmuHeartbeat

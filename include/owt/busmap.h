@@ -4,7 +4,7 @@
  *
  * The mapping lists the messages the plant sends (`tx`: SIGNAL: plant output or status
  * quantity), the messages it takes (`rx`: SIGNAL: command), and optionally the lock-step
- * `sync` and the controller's `heartbeat` message (docs/bus.md). owt_busmap_bind() resolves
+ * `sync`, the controller's `heartbeat` and the emulator's `boot` message (docs/bus.md). owt_busmap_bind() resolves
  * it once, at start-up: each message against the DBC (with its E2E layout when it has
  * <Msg>_Counter and <Msg>_CRC), each signal against the message, its quantity against the
  * lists of owt/quantities.h (or the status and control names below), and the factor from the
@@ -67,6 +67,8 @@ enum owt_busmap_status {
     OWT_BUSMAP_ST_RX_KERNEL_DROPPED,
     OWT_BUSMAP_ST_RX_READ,
     OWT_BUSMAP_ST_RX_REPEATS,
+    OWT_BUSMAP_ST_EMU_STATE,      /* the emulator's state (owt/wire.h OWT_WIRE_EMU_*) */
+    OWT_BUSMAP_ST_MATRIX_VERSION, /* the matrix version: the signal's VAL_ entry */
     OWT_BUSMAP_ST_COUNT
 };
 
@@ -117,6 +119,8 @@ struct owt_busmap {
     struct owt_busmap_message rx[OWT_BUSMAP_MAX_MSG];
     const struct owt_dbc_message *sync;      /* `sync`, NULL when the mapping has none */
     const struct owt_dbc_message *heartbeat; /* `heartbeat`, NULL when none */
+    /* `boot`: the emulator's boot-up/heartbeat message (a tx message), NULL when none */
+    const struct owt_dbc_message *boot;
 };
 
 struct owt_busmap_opts {

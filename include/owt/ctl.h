@@ -268,6 +268,11 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
                                    struct frame *fr, size_t max);
 /* Heartbeat frame (first non-E2E signal = state). OWT_E_NOTFOUND when none is mapped. */
 int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f);
+/* The emulator's boot-up/heartbeat (EmuHeartbeat: the mapping's status.emu_state_code and
+ * status.matrix_version_code): 1 once one was received, with its state (owt/wire.h
+ * OWT_WIRE_EMU_*), the matrix version it sent and the version of this controller's DBC
+ * (the VAL_ entry of that signal); 0 before. */
+int owt_ctl_link_emu(const struct owt_ctl_link *l, int *state, int *version, int *want);
 const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l);
 
 #endif

@@ -77,6 +77,9 @@ enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
 #define OWT_EMU_F_FAULT_INJ (1u << 6) /* fault injection configured */
 #define OWT_EMU_F_MODEL (1u << 7)     /* the plant reported an error (the run stops) */
 #define OWT_EMU_F_SATURATED (1u << 8) /* a model output sent was clamped to its signal's range */
+/* States of the configuration (owt_emu_params.status_bits): a command that acts on nothing */
+#define OWT_EMU_F_DAMPER_INERT (1u << 9)  /* no damper in the model: DamperCmd changes nothing */
+#define OWT_EMU_F_TORQUE_INERT (1u << 10) /* prescribed rotor speed: GenTorqueCmd is reported only */
 
 enum owt_emu_fault_kind {
     OWT_EMU_FAULT_DROP = 1,
@@ -129,7 +132,9 @@ struct owt_emu_params {
     int lock_memory;           /* real time: mlockall */
     size_t n_faults;
     struct owt_emu_fault faults[OWT_EMU_MAX_FAULTS];
-    uint32_t log_ring_len; /* power of two; 0 = 8192 */
+    uint32_t log_ring_len;     /* power of two; 0 = 8192 */
+    uint32_t status_bits;      /* configuration states ORed into the status flags
+                                * (OWT_EMU_F_DAMPER_INERT, OWT_EMU_F_TORQUE_INERT) */
 };
 
 /* Read bus.yaml's keys (mode, period_s, watchdog_timeout_s, rx_max_per_tick, out_of_range,
@@ -199,9 +204,15 @@ int owt_emu_lockstep_poll(struct owt_emu *e, int *steps);
 int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
                 struct owt_rt_setup_report *rt_report);
 
-/* After the loop (not RT): read and classify every frame still queued (no step runs; a SYNC
- * is counted as rx_sync_late) and bring the bus's kernel counters up to date, so that the
- * counters cover every frame offered. Returns 0 or a bus error. */
+/* The boot-up/heartbeat message of the mapping (`boot:`, EmuHeartbeat) now, out of its
+ * cycle: owt_emu_run() sends it first (state Ready: socket bound, model built), a SYNC the
+ * emulator will not step for gets it at once, owt_emu_finish() sends it last (Stopped).
+ * A test driving owt_emu_step() itself may call it. 0 when the mapping has none. RT-safe. */
+int owt_emu_announce(struct owt_emu *e);
+/* After the loop (not RT): announce Stopped, then read and classify every frame still queued
+ * (no step runs; a SYNC is counted as rx_sync_late and answered by the boot-up message in
+ * state Stopped) and bring the bus's kernel counters up to date, so that the counters cover
+ * every frame offered. Returns 0 or a bus error. */
 int owt_emu_finish(struct owt_emu *e);
 
 /* Why the run stopped, for the message (valid after owt_emu_run returned an error):

@@ -33,11 +33,25 @@
     X(OWT_WIRE_HB_DEGRADED, 2, "Degraded")                                                         \
     X(OWT_WIRE_HB_FAULT, 3, "Fault")
 
+/* EmuHeartbeat_State */
+#define OWT_WIRE_EMU_STATE_LIST(X)                                                                 \
+    X(OWT_WIRE_EMU_INIT, 0, "Init")                                                                \
+    X(OWT_WIRE_EMU_READY, 1, "Ready")                                                              \
+    X(OWT_WIRE_EMU_RUNNING, 2, "Running")                                                          \
+    X(OWT_WIRE_EMU_SAFESTATE, 3, "Safe")                                                           \
+    X(OWT_WIRE_EMU_STOPPED, 4, "Stopped")
+
+/* EmuHeartbeat_Version: the version of the CAN matrix (the one entry of its VAL_ table, also
+ * the DBC's VERSION "owt-hil N"); raised with every change of the matrix's contract */
+#define OWT_WIRE_MATRIX_VERSION 2
+#define OWT_WIRE_MATRIX_VERSION_LIST(X) X(OWT_WIRE_MATRIX_V, OWT_WIRE_MATRIX_VERSION, "owt-hil 2")
+
 #define OWT_WIRE_ENUM_(name, value, label) name = (value),
 enum owt_wire_damper_mode { OWT_WIRE_DAMPER_MODE_LIST(OWT_WIRE_ENUM_) };
 enum owt_wire_pitch_mode { OWT_WIRE_PITCH_MODE_LIST(OWT_WIRE_ENUM_) };
 enum owt_wire_emu_mode { OWT_WIRE_EMU_MODE_LIST(OWT_WIRE_ENUM_) };
 enum owt_wire_heartbeat { OWT_WIRE_HEARTBEAT_LIST(OWT_WIRE_ENUM_) };
+enum owt_wire_emu_state { OWT_WIRE_EMU_STATE_LIST(OWT_WIRE_ENUM_) };
 #undef OWT_WIRE_ENUM_
 
 #endif

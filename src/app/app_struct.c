@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "owt/cfg.h"
+#include "owt/emu.h"
 #include "owt/err.h"
 #include "owt/paths.h"
 
@@ -159,4 +160,21 @@ int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg *
 {
     int rc = app_struct_load(a, cmd, cfg);
     return rc ? rc : app_struct_build(a, cmd, cfg, sim);
+}
+
+unsigned app_inert_bits(const struct owt_cfg *cfg, int *damper_off, int *torque_off)
+{
+    const struct owt_cfg_node *tr = owt_cfg_root(cfg);
+    const struct owt_cfg_node *dn = owt_cfg_child(owt_cfg_child(tr, "turbine"), "damper");
+    const struct owt_cfg_node *sn = owt_cfg_child(tr, "simulation");
+    int damper = 0, rdof = 0;
+    struct owt_diag d;
+    memset(&d, 0, sizeof d);
+    if (!dn || owt_cfg_get_bool(dn, "enabled", OWT_CFG_OPTIONAL, 0, &damper, &d) < 0)
+        damper = 0;
+    if (!sn || owt_cfg_get_bool(sn, "rotor_speed_dof", OWT_CFG_OPTIONAL, 0, &rdof, &d) < 0)
+        rdof = 0;
+    *damper_off = !damper;
+    *torque_off = !rdof;
+    return (damper ? 0u : OWT_EMU_F_DAMPER_INERT) | (rdof ? 0u : OWT_EMU_F_TORQUE_INERT);
 }

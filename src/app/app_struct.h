@@ -50,5 +50,9 @@ int app_struct_build(struct app_struct_args *a, const char *cmd, struct owt_cfg 
  * bad input, 1 on other failures. */
 int app_struct_open(struct app_struct_args *a, const char *cmd, struct owt_cfg **cfg,
                     struct owt_sim **sim);
+/* The commands a loaded turbine configuration makes inert (owt-hil run, resim):
+ * *damper_off: turbine.damper.enabled false; *torque_off: simulation.rotor_speed_dof false.
+ * Returns the status bits of owt/emu.h (OWT_EMU_F_DAMPER_INERT, OWT_EMU_F_TORQUE_INERT). */
+unsigned app_inert_bits(const struct owt_cfg *cfg, int *damper_off, int *torque_off);
 
 #endif

@@ -243,6 +243,8 @@ struct rs {
     struct rs_queue got;
     uint32_t out_ids[64];
     size_t n_out;
+    uint32_t boot_id;              /* the emulator's boot-up/heartbeat message (mapping `boot`) */
+    int have_boot, finished;
     /* signals a re-simulation cannot reproduce: the kernel's receive figures (drops, and
      * read and repeats, which count the SYNCs deferred after drops); compared as zero, with
      * the CRC byte of their message */
@@ -303,26 +305,46 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     int st = rs_read_header(a->log, &rs_hdr);
     if (st)
         return st;
-    /* the run's own configuration, unless an option says otherwise */
-    if (!a->s.config && h->config[0]) {
-        a->s.config = h->config;
-        for (int i = 0; i < h->n_sets && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
-            a->s.sets[a->s.n_sets++] = h->sets[i];
-    }
     if (!(a->s.opts.dt_s > 0) && h->period_s > 0)
         a->s.opts.dt_s = h->period_s;
     if (!a->bus_config && h->bus_config[0])
         a->bus_config = h->bus_config;
-    st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim);
-    if (st)
-        return st;
-    owt_sim_plant(r->sim, &r->plant);
     struct owt_emu_params p;
     owt_emu_params_default(&p);
     int rc = 0;
+    const struct owt_cfg_node *root = NULL;
+    unsigned inert = 0;
     if (a->bus_config) {
         rc = owt_cfg_load(a->bus_config, &r->buscfg, &d);
-        const struct owt_cfg_node *root = rc ? NULL : owt_cfg_root(r->buscfg);
+        root = rc ? NULL : owt_cfg_root(r->buscfg);
+    }
+    /* the turbine: the run's own configuration and overrides from the header (they include
+     * the bus configuration's turbine_set), unless --config is given; then, as owt-hil run
+     * does, the bus configuration's turbine_set before the command line's --set */
+    const char *cli_sets[APP_STRUCT_MAX_SETS];
+    int n_cli = a->s.n_sets;
+    memcpy(cli_sets, a->s.sets, sizeof cli_sets);
+    a->s.n_sets = 0;
+    if (!a->s.config && h->config[0]) {
+        a->s.config = h->config;
+        for (int i = 0; i < h->n_sets && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+            a->s.sets[a->s.n_sets++] = h->sets[i];
+    } else {
+        const struct owt_cfg_node *ts = root ? owt_cfg_child(root, "turbine_set") : NULL;
+        for (size_t i = 0; ts && i < owt_cfg_len(ts) && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+            if (owt_cfg_scalar(owt_cfg_item(ts, i)))
+                a->s.sets[a->s.n_sets++] = owt_cfg_scalar(owt_cfg_item(ts, i));
+    }
+    for (int i = 0; i < n_cli && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+        a->s.sets[a->s.n_sets++] = cli_sets[i];
+    if (rc == 0 && (st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim)) != 0)
+        return st;
+    if (rc == 0) {
+        owt_sim_plant(r->sim, &r->plant);
+        int damper_off, torque_off;
+        inert = app_inert_bits(r->cfg, &damper_off, &torque_off); /* as the run had */
+    }
+    if (root) {
         if (!rc) {
             const struct owt_cfg_node *b = owt_cfg_child(root, "bus");
             rc = owt_emu_params_from_cfg(b ? b : root, &p, &d);
@@ -361,6 +383,7 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     if (!rc)
         rc = owt_cfg_load(a->map, &r->map, &d);
     p.mode = OWT_EMU_LOCKSTEP;
+    p.status_bits = inert;
     p.period_s = r->plant.dt_s;
     p.lock_memory = 0;
     p.fifo_priority = 0;
@@ -378,6 +401,18 @@ static int rs_setup(struct rs *r, struct rs_args *a)
         rc = tx_ids(r->db, owt_cfg_root(r->map), r->out_ids, 64, &r->n_out, &d);
     if (!rc)
         kernel_figures(r);
+    if (!rc) {
+        const char *bn = owt_cfg_scalar(owt_cfg_child(owt_cfg_root(r->map), "boot"));
+        const struct owt_dbc_message *bm = bn ? owt_dbc_find_message(r->db, bn) : NULL;
+        r->have_boot = bm != NULL;
+        r->boot_id = bm ? bm->id : 0;
+        /* the run's first frame: the boot-up (Ready), before any input */
+        struct frame f;
+        rc = owt_emu_announce(r->e);
+        while (!rc && owt_bus_recv(r->peer, &f) == 0)
+            if (rs_push(&r->got, &f))
+                rc = OWT_E_OVERRUN;
+    }
     if (!rc)
         rc = owt_canlog_open(a->log, OWT_CANLOG_AUTO, 0, &r->log, &d);
     if (rc) {
@@ -425,6 +460,20 @@ static int rs_run(struct rs *r)
         /* a frame of an output id with no answer pending is a foreign frame the emulator
          * received (a flood, another node): the logger writes a step's answer right after the
          * SYNC that caused it, with no received frame in between */
+        if (r->have_boot && rec.f.id == r->boot_id && r->got.n == 0 && !r->finished &&
+            owt_emu_step_index(r->e) > 0) {
+            /* the run's end (Stopped): the emulator's own owt_emu_finish() */
+            r->finished = 1;
+            struct frame f;
+            if ((rc = owt_emu_finish(r->e)) == 0)
+                while (owt_bus_recv(r->peer, &f) == 0)
+                    if (rs_push(&r->got, &f))
+                        rc = OWT_E_OVERRUN;
+            if (rc) {
+                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line, owt_strerror(rc));
+                return 1;
+            }
+        }
         if (!is_output(r, rec.f.id) || r->got.n == 0) {
             inputs++;
             if ((rc = owt_bus_send(r->peer, &rec.f)) == 0)

@@ -78,6 +78,8 @@ struct run_args {
     size_t n_faults;
     const char *faults[OWT_EMU_MAX_FAULTS];
     char turbine_path[PATH_MAX], bus_path[PATH_MAX + 16];
+    int n_bus_sets;                      /* bus.yaml turbine_set, applied before --set */
+    char bus_sets[APP_STRUCT_MAX_SETS][256];
 };
 
 static int need(int argc, char **argv, int i)
@@ -261,7 +263,7 @@ static char *log_header(const struct run_args *a, const struct owt_emu_params *p
                         const char *dbc_path, const char *map_path)
 {
     static const char *const modes[] = {"realtime", "lockstep", "afap"};
-    size_t cap = 4096 + (size_t)a->s.n_sets * 1100 + p->n_faults * (OWT_EMU_FAULT_TEXT_MAX + 16);
+    size_t cap = 4096 + (size_t)(a->s.n_sets + a->n_bus_sets) * 1100 + p->n_faults * (OWT_EMU_FAULT_TEXT_MAX + 16);
     char *h = malloc(cap);
     if (!h)
         return NULL;
@@ -270,6 +272,8 @@ static char *log_header(const struct run_args *a, const struct owt_emu_params *p
 #define ADD(...) (n += (size_t)snprintf(h + n, n < cap ? cap - n : 0, __VA_ARGS__))
     ADD("# owt-hil run log: the run's configuration, read by owt-hil resim (docs/bus.md 4.7)\n");
     ADD("# config: %s\n", realpath(a->s.config, rp) ? rp : a->s.config);
+    for (int i = 0; i < a->n_bus_sets; i++)
+        ADD("# set: %.255s\n", a->bus_sets[i]);
     for (int i = 0; i < a->s.n_sets; i++)
         ADD("# set: %.1024s\n", a->s.sets[i]);
     ADD("# bus_config: %s\n", realpath(a->bus_path, rp) ? rp : a->bus_path);
@@ -321,6 +325,24 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         rc = owt_cfg_get_path(root, "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path, &d);
     if (rc == 0)
         rc = owt_cfg_get_path(root, "busmap", OWT_CFG_REQUIRED, map_path, sizeof map_path, &d);
+    /* the bus configuration's turbine overrides, then the command line's --set again (it
+     * wins); they go into the log header as set lines, in this order */
+    const struct owt_cfg_node *ts = rc == 0 ? owt_cfg_child(root, "turbine_set") : NULL;
+    if (ts && owt_cfg_kind(ts) != OWT_CFG_SEQ)
+        rc = owt_cfg_error(ts, &d, "turbine_set: expected a list of key=value");
+    for (size_t i = 0; rc == 0 && ts && i < owt_cfg_len(ts); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(ts, i);
+        const char *kv = owt_cfg_scalar(it);
+        owt_cfg_mark_used(it);
+        if (!kv)
+            rc = owt_cfg_error(it, &d, "turbine_set: expected key=value");
+        else if (a->n_bus_sets == APP_STRUCT_MAX_SETS)
+            rc = owt_cfg_error(it, &d, "turbine_set: more than %d entries", APP_STRUCT_MAX_SETS);
+        else if ((rc = owt_cfg_set(c->turbine, kv, &d)) == 0)
+            snprintf(a->bus_sets[a->n_bus_sets++], sizeof a->bus_sets[0], "%s", kv);
+    }
+    for (int i = 0; rc == 0 && i < a->s.n_sets; i++)
+        rc = owt_cfg_set(c->turbine, a->s.sets[i], &d);
     if (rc == 0)
         rc = owt_cfg_check_unused(c->buscfg, &d);
     if (rc < 0)
@@ -367,6 +389,18 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
                    owt_cfg_len(owt_cfg_child(mr, "rx")));
             return RUN_CHECKED;
         }
+    }
+    /* commands the configuration makes inert: said at start-up and in EmuStatus_Faults */
+    {
+        int damper_off, torque_off;
+        p->status_bits |= app_inert_bits(c->turbine, &damper_off, &torque_off);
+        if (damper_off)
+            fprintf(stderr, "owt-hil run: note: turbine.damper.enabled is false: DamperCmd is "
+                            "accepted and echoed but moves nothing (EmuStatus_Faults bit 9)\n");
+        if (torque_off)
+            fprintf(stderr, "owt-hil run: note: simulation.rotor_speed_dof is false: the rotor "
+                            "speed is prescribed, GenTorqueCmd is applied and reported but "
+                            "changes no motion (EmuStatus_Faults bit 10)\n");
     }
     if ((rc = app_struct_build(&a->s, "run", &c->turbine, &c->sim)) != 0)
         return rc;

@@ -33,6 +33,8 @@ static const char *const status_names[OWT_BUSMAP_ST_COUNT] = {
     [OWT_BUSMAP_ST_RX_KERNEL_DROPPED] = "status.rx_kernel_dropped_count",
     [OWT_BUSMAP_ST_RX_READ] = "status.rx_read_count",
     [OWT_BUSMAP_ST_RX_REPEATS] = "status.rx_repeats_count",
+    [OWT_BUSMAP_ST_EMU_STATE] = "status.emu_state_code",
+    [OWT_BUSMAP_ST_MATRIX_VERSION] = "status.matrix_version_code",
 };
 
 static const char *const control_names[OWT_BUSMAP_CTL_COUNT] = {
@@ -281,6 +283,8 @@ int owt_busmap_bind(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
         rc = bind_role(dbc, map, "sync", &bm->sync, d);
     if (rc == 0)
         rc = bind_role(dbc, map, "heartbeat", &bm->heartbeat, d);
+    if (rc == 0)
+        rc = bind_role(dbc, map, "boot", &bm->boot, d);
     if (rc < 0) {
         free(bm);
         return rc;

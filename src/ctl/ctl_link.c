@@ -32,12 +32,15 @@ enum {
     IN_PITCH0,
     IN_PITCH1,
     IN_PITCH2,
+    IN_EMU_STATE,      /* the emulator's boot-up/heartbeat: its state */
+    IN_MATRIX_VERSION, /* and the matrix version it was built with */
     IN_N
 };
 static const char *const in_names[IN_N] = {
     "nacelle_accel_fa_mps2", "nacelle_accel_ss_mps2", "damper_stroke_m[0]", "damper_stroke_m[1]",
     "damper_vel_mps[0]",     "damper_vel_mps[1]",     "hub_wind_mps",       "rotor_speed_radps",
     "pitch_rad[0]",          "pitch_rad[1]",          "pitch_rad[2]",
+    "status.emu_state_code", "status.matrix_version_code",
 };
 enum {
     CMD_PITCH_ALL,
@@ -87,6 +90,9 @@ struct owt_ctl_link {
     int have[IN_N];
     struct owt_ctl_in input;
     struct owt_ctl_link_stats st;
+    /* the matrix version this controller expects: the VAL_ entry of the signal mapped to
+     * status.matrix_version_code in its own DBC (0 when none) */
+    int version_want;
 };
 
 /* The binder's slot of a quantity: the controller's input (IN_*) or command (CMD_*). */
@@ -158,6 +164,10 @@ int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *bu
         msg_from_bound(m, &bm->rx[i]);
         rc = add_constants(m, constants, d);
     }
+    for (size_t i = 0; i < l->nin; i++)
+        for (size_t k = 0; k < l->in[i].nsig; k++)
+            if (l->in[i].sig[k].slot == IN_MATRIX_VERSION && l->in[i].sig[k].sig->n_choices)
+                l->version_want = (int)l->in[i].sig[k].sig->choices[0].value;
     if (rc == 0 && bm->sync) {
         l->has_sync = 1;
         owt_busmap_sync_init(&l->sync, bm->sync);
@@ -215,6 +225,14 @@ static void update_input(struct owt_ctl_link *l)
             n++;
         }
     in->pitch_rad = n ? sum / n : NAN;
+}
+
+int owt_ctl_link_emu(const struct owt_ctl_link *l, int *state, int *version, int *want)
+{
+    *state = (int)l->vals[IN_EMU_STATE];
+    *version = (int)l->vals[IN_MATRIX_VERSION];
+    *want = l->version_want;
+    return l->have[IN_EMU_STATE] || l->have[IN_MATRIX_VERSION];
 }
 
 int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)

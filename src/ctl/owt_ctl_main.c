@@ -273,6 +273,17 @@ static double now_s(void)
     return (double)owt_rt_now_ns() * 1e-9;
 }
 
+/* The emulator announced a CAN matrix of another version: said once, the run stops. */
+static int version_mismatch(struct run *r)
+{
+    int st, got, want;
+    if (!owt_ctl_link_emu(r->link, &st, &got, &want) || got == want)
+        return 0;
+    fprintf(stderr, "owt-ctl: the emulator's CAN matrix is version %d (EmuHeartbeat_Version), "
+                    "this controller's DBC is version %d: stopping\n", got, want);
+    return 1;
+}
+
 /* Receive until the step's answer is complete, re-sending the step's frames after each
  * --retry-ms without it. 0 ok, 1 stop or no answer to step 0, 2 retries exhausted, <0 bus
  * error. */
@@ -284,9 +295,12 @@ static int wait_answer(struct run *r, unsigned long long step)
     for (;;) {
         struct frame f;
         int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME)
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
             if (rc == 0 && owt_ctl_link_rx(r->link, &f))
                 return 0;
+            if (version_mismatch(r))
+                return 2;
+        }
         if (rc != -EAGAIN)
             return rc;
         if (stop_sig)
@@ -413,6 +427,8 @@ static int run_periodic(struct run *r, unsigned long long *done)
         int rx;
         while (!rc && (rx = owt_bus_recv(r->bus, &f)) == 0)
             owt_ctl_link_rx(r->link, &f);
+        if (!rc && version_mismatch(r))
+            rc = OWT_E_CONFIG;
         if (!rc)
             rc = control_step(r, k);
         if (!rc)

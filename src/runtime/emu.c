@@ -147,7 +147,8 @@ static uint64_t rejected(const struct owt_emu *e)
 
 static uint32_t state_flags(const struct owt_emu *e)
 {
-    return (e->safe ? OWT_EMU_F_WATCHDOG : 0) | (e->p.n_faults ? OWT_EMU_F_FAULT_INJ : 0);
+    return (e->safe ? OWT_EMU_F_WATCHDOG : 0) | (e->p.n_faults ? OWT_EMU_F_FAULT_INJ : 0) |
+           (e->p.status_bits & (OWT_EMU_F_DAMPER_INERT | OWT_EMU_F_TORQUE_INERT));
 }
 
 static double qval(const struct owt_emu *e, int q)
@@ -201,6 +202,12 @@ static double qval(const struct owt_emu *e, int q)
         return (double)e->c.rx_frames;
     case Q_ST_RX_REPEATS:
         return (double)(e->c.rx_duplicates + e->c.rx_sync_dup + e->c.rx_sync_deferred);
+    case Q_ST_EMU_STATE: /* EmuHeartbeat_State (owt/wire.h) */
+        return e->stopped || e->closing ? (double)OWT_WIRE_EMU_STOPPED
+               : e->safe               ? (double)OWT_WIRE_EMU_SAFESTATE
+               : e->answer_steps == 0  ? (double)OWT_WIRE_EMU_READY
+                                       : (double)OWT_WIRE_EMU_RUNNING;
+    case Q_ST_MATRIX_VERSION: return e->matrix_version;
     }
     return 0;
 }
@@ -238,7 +245,7 @@ static void set_cmd(struct owt_sim_cmd *c, uint32_t *flags, int which, double v)
 
 /* ---- lock-step: SYNC requests, duplicates and the stored answer (docs/bus.md 4.5) ---- */
 
-enum { RX_NONE = 0, RX_STEP = 1, RX_RESEND = 2, RX_DEFER = 3 };
+enum { RX_NONE = 0, RX_STEP = 1, RX_RESEND = 2, RX_DEFER = 3, RX_NOT_READY = 4 };
 
 /* A SYNC that asks for a new step (or repeats one that was deferred): step, unless the
  * receive queue dropped frames since the previous SYNC -- one of them may have been a command
@@ -251,7 +258,7 @@ static int sync_request(struct owt_emu *e)
     e->sync_drop_mark = mark;
     if (e->closing) {
         e->c.rx_sync_late++;
-        return RX_NONE;
+        return RX_NOT_READY;
     }
     e->last_sync_ns = owt_rt_now_ns();
     if (e->p.mode == OWT_EMU_LOCKSTEP && lost) {
@@ -469,6 +476,8 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
     emu_log_push(e, act == RX_DEFER ? OWT_EMU_REC_RX_DEFERRED : OWT_EMU_REC_RX, f, NULL);
     if (act == RX_RESEND)
         return resend_answer(e);
+    if (act == RX_NOT_READY) /* a SYNC it will not step for: its state at once, not silence */
+        return owt_emu_announce(e);
     return act == RX_STEP;
 }
 
@@ -690,6 +699,21 @@ static int tx_delayed(struct owt_emu *e)
     return rc;
 }
 
+int owt_emu_announce(struct owt_emu *e)
+{
+    if (e->boot_idx < 0)
+        return 0;
+    if (e->p.mode == OWT_EMU_REALTIME)
+        e->log_t_ns = owt_rt_now_ns() + e->real_minus_mono_ns;
+    else
+        e->log_t_ns = (int64_t)e->step * e->period_ns;
+    size_t keep = e->nanswer; /* not part of a step's answer */
+    int rc = tx_message(e, &e->tx[e->boot_idx]);
+    e->nanswer = keep;
+    e->booted = 1;
+    return rc;
+}
+
 /* ---- the step ---- */
 
 static void sensor_faults(struct owt_emu *e)
@@ -902,7 +926,10 @@ static int lockstep_give_up(struct owt_emu *e, int why)
 int owt_emu_finish(struct owt_emu *e)
 {
     e->closing = 1;
-    int rc = drain(e, 1u << 24, 0, 0); /* bounded: nobody should still be sending */
+    int rc = e->stopped ? 0 : owt_emu_announce(e); /* Stopped: no more steps */
+    e->stopped = 1;
+    if (rc == 0)
+        rc = drain(e, 1u << 24, 0, 0); /* bounded: nobody should still be sending */
     int urc = owt_bus_update_stats(e->bus);
     return rc < 0 ? rc : urc;
 }
@@ -917,7 +944,10 @@ int owt_emu_stop_reason(const struct owt_emu *e, uint64_t *step)
 int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t max_steps,
                 struct owt_rt_setup_report *rep)
 {
-    int rc = 0;
+    /* the boot-up: socket bound, model built, no step run yet (Ready) */
+    int rc = e->booted ? 0 : owt_emu_announce(e);
+    if (rc < 0)
+        return rc;
     uint64_t end = max_steps ? e->step + max_steps : UINT64_MAX;
     if (e->p.mode == OWT_EMU_REALTIME) {
         struct owt_rt_opts o = {.lock_memory = e->p.lock_memory,

@@ -41,6 +41,8 @@ enum {
     Q_ST_RX_KERNEL_DROPPED = Q_ST0 + OWT_BUSMAP_ST_RX_KERNEL_DROPPED,
     Q_ST_RX_READ = Q_ST0 + OWT_BUSMAP_ST_RX_READ,
     Q_ST_RX_REPEATS = Q_ST0 + OWT_BUSMAP_ST_RX_REPEATS,
+    Q_ST_EMU_STATE = Q_ST0 + OWT_BUSMAP_ST_EMU_STATE,
+    Q_ST_MATRIX_VERSION = Q_ST0 + OWT_BUSMAP_ST_MATRIX_VERSION,
 };
 /* Command indices: first the rows of owt_sim_commands (owt/quantities.h) in the list's order
  * (a command's index is its row), then the runtime's controls in the order of enum
@@ -118,7 +120,10 @@ struct owt_emu {
     size_t ntx, nrx;
     struct emu_msg tx[EMU_MAX_MSG];
     struct emu_msg rx[EMU_MAX_MSG];
-    int sync_idx, hb_idx;            /* rx indices or -1 */
+    int sync_idx, hb_idx;          /* rx indices or -1 */
+    int boot_idx;                  /* tx index of the boot-up/heartbeat message or -1 */
+    double matrix_version;         /* the VAL_ entry of the signal mapped to it (else 0) */
+    int booted, stopped;           /* boot-up sent; the end announced */
     int fault_q[OWT_EMU_MAX_FAULTS]; /* sensor faults: quantity index */
     double frozen[OWT_EMU_MAX_FAULTS];
     int frozen_have[OWT_EMU_MAX_FAULTS];

@@ -161,7 +161,7 @@ static int resolve_faults(struct owt_emu *e, struct owt_diag *d)
 
 int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct owt_diag *d)
 {
-    e->sync_idx = e->hb_idx = -1;
+    e->sync_idx = e->hb_idx = e->boot_idx = -1;
     if (owt_sim_commands_count != C_PITCH_ALL) /* the command rows come first (emu_impl.h) */
         return owt_diag_set(d, OWT_E_CONFIG, "emu", 0, "command list and runtime disagree");
     struct owt_busmap *bm;
@@ -179,6 +179,17 @@ int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct o
     if (rc == 0) {
         rx_role(e, bm->sync, ROLE_SYNC, &e->sync_idx);
         rx_role(e, bm->heartbeat, ROLE_HEARTBEAT, &e->hb_idx);
+        /* the boot-up/heartbeat message: a tx message also sent at start and end */
+        for (size_t i = 0; bm->boot && i < e->ntx; i++)
+            if (e->tx[i].m == bm->boot)
+                e->boot_idx = (int)i;
+        if (bm->boot && e->boot_idx < 0)
+            rc = owt_cfg_error(owt_cfg_child(map, "boot"), d, "boot: '%s' is not a tx message",
+                               bm->boot->name);
+        for (size_t i = 0; i < e->ntx; i++)
+            for (size_t k = 0; k < e->tx[i].nsig; k++)
+                if (e->tx[i].sig[k].q == Q_ST_MATRIX_VERSION && e->tx[i].sig[k].sig->n_choices)
+                    e->matrix_version = (double)e->tx[i].sig[k].sig->choices[0].value;
     }
     owt_busmap_free(&bm);
     if (rc < 0)

@@ -6,7 +6,9 @@
  *  - CtlHeartbeat_State Init and Fault: safe state, commands not applied; Running clears;
  *  - after a run of bad CRCs the first good frame is accepted (counter resynchronisation);
  *  - a mode outside its table sets status bit 2 (frame rejected), not bit 3;
- *  - a CAN FD frame on a classic message is rejected and counted (rx_bad_len). */
+ *  - a CAN FD frame on a classic message is rejected and counted (rx_bad_len);
+ *  - the boot-up handshake: EmuHeartbeat Ready before the first step, Running, Stopped at
+ *    the end, a SYNC after the end answered by it (not silence), the matrix version. */
 #include "emu_rig.h"
 #include "owt/wire.h"
 
@@ -197,8 +199,47 @@ static void fd_on_classic(void)
     rig_close(&r);
 }
 
+static void boot_up(void)
+{
+    struct rig r;
+    struct owt_emu_params p;
+    owt_emu_params_default(&p);
+    p.mode = OWT_EMU_LOCKSTEP;
+    p.period_s = 0.01;
+    CHECK_OK(rig_open_files(&r, &p, "can/owt.dbc", "config/busmap.yaml"));
+    CHECK_OK(owt_emu_announce(r.e));
+    memset(last, 0, sizeof last);
+    drain_peer(&r);
+    CHECK_EQ_U64(last[0x702].len, 4);
+    CHECK_NEAR(sig_of(&r, 0x702, "EmuHeartbeat_State"), OWT_WIRE_EMU_READY, 0);
+    CHECK_NEAR(sig_of(&r, 0x702, "EmuHeartbeat_Version"), OWT_WIRE_MATRIX_VERSION, 0);
+    static const char *const sy[] = {"SYNC_Seq", NULL, NULL, NULL};
+    int n = 0;
+    send4(&r, "SYNC", 5, sy, 0, 0);
+    CHECK_OK(owt_emu_lockstep_poll(r.e, &n));
+    CHECK_EQ_I64(n, 1);
+    drain_peer(&r);
+    CHECK_NEAR(sig_of(&r, 0x702, "EmuHeartbeat_State"), OWT_WIRE_EMU_RUNNING, 0);
+    CHECK_OK(owt_emu_finish(r.e));
+    memset(last, 0, sizeof last);
+    drain_peer(&r);
+    CHECK_NEAR(sig_of(&r, 0x702, "EmuHeartbeat_State"), OWT_WIRE_EMU_STOPPED, 0);
+    /* a SYNC after the end: no step, the state at once */
+    memset(last, 0, sizeof last);
+    send4(&r, "SYNC", 5, sy, 1, 0);
+    CHECK_OK(owt_emu_finish(r.e));
+    drain_peer(&r);
+    CHECK_EQ_U64(owt_emu_counters(r.e)->rx_sync_late, 1);
+    CHECK_EQ_U64(last[0x702].len, 4);
+    CHECK_NEAR(sig_of(&r, 0x702, "EmuHeartbeat_State"), OWT_WIRE_EMU_STOPPED, 0);
+    CHECK_EQ_U64(last[0x200].len, 0); /* no sensor frames: no step */
+    CHECK_EQ_U64(owt_emu_counters(r.e)->steps, 1);
+    rig_close(&r);
+}
+
 int main(void)
 {
+    boot_up();
     torque_enable();
     step_count();
     heartbeat_states();

@@ -49,9 +49,10 @@ static const double v2[] = {1, 1.0, 2.0, 3.0};
 
 static void test_cycles(struct rig *r)
 {
-    /* step 0: 11 sensor frames (10 ms) + 5 status frames (100 ms); step 1: the 11 only */
+    /* step 0: 11 sensor frames (10 ms) + 6 status frames (100 ms, EmuHeartbeat included);
+     * step 1: the 11 only */
     CHECK_OK(owt_emu_step(r->e));
-    CHECK_EQ_I64(drain_peer(r, last, 0x800), 16);
+    CHECK_EQ_I64(drain_peer(r, last, 0x800), 17);
     CHECK_NEAR(sig_of(r, &last[0x304], "EmuRxStat3_KernelDropped"), 0, 0);
     CHECK_OK(owt_emu_step(r->e));
     CHECK_EQ_I64(drain_peer(r, last, 0x800), 11);
@@ -188,7 +189,7 @@ static void test_fd(const struct owt_emu_params *p)
      * frame carries pitch and damper together */
     CHECK_OK(rig_open_files(r, p, "can/owt_fd.dbc", "config/busmap_fd.yaml"));
     CHECK_OK(owt_emu_step(r->e));
-    CHECK_EQ_I64(drain_peer(r, last, 0x800), 3); /* phase 5 mod a 1-tick period is 0 */
+    CHECK_EQ_I64(drain_peer(r, last, 0x800), 4); /* phase 5 mod a 1-tick period is 0 */
     CHECK_EQ_U64(last[0x200].len, 48);
     CHECK_EQ_U64(last[0x200].flags, FRAME_FD | FRAME_BRS);
     static const char *const cc[] = {"PitchCmd_Mode", "PitchCmd_B1", "DamperCmd_Mode",

@@ -57,4 +57,31 @@ rc=0; wait $emu || rc=$?
 expect_eq "FD frames on classic: exit (SIGTERM)" $rc 143
 expect_eq "FD frames on classic: rx_bad_len" "$(sumval "$tmp/x.sum" rx_bad_len)" 1
 expect_eq "FD frames on classic: rx_unknown" "$(sumval "$tmp/x.sum" rx_unknown)" 1
+
+# ---- 4. boot-up handshake and matrix version ----
+# the emulator's first frame is EmuHeartbeat Ready; owt-ctl refuses another matrix version
+sed 's/^VAL_ 1794 EmuHeartbeat_Version 2 "owt-hil 2" ;/VAL_ 1794 EmuHeartbeat_Version 3 "owt-hil 3" ;/' \
+  can/owt.dbc >"$tmp/v3.dbc"
+grep -q 'EmuHeartbeat_Version 3' "$tmp/v3.dbc" && ok || bad "v3 DBC not made"
+candump -L -n 1 -T 30000 vcan0 >"$tmp/first" &
+dump=$!
+wait_listeners vcan0 1
+"$b/owt-hil" run --bus vcan0 --lockstep --duration 1 >"$tmp/v.sum" 2>"$tmp/v.err" &
+emu=$!
+wait $dump || bad "candump (boot-up) exit $?"
+expect_eq "first frame: EmuHeartbeat Ready, version 2" "$(cut -d' ' -f3 "$tmp/first" | cut -c1-4,9-12)" "702#0102"
+rc=0; "$b/owt-ctl" --bus vcan0 --dbc "$tmp/v3.dbc" --lockstep --steps 50 --dt 0.01 -q 2>"$tmp/v.ctl" || rc=$?
+expect_eq "owt-ctl with another matrix version: exit" $rc 1
+grep -q "CAN matrix is version 2 (EmuHeartbeat_Version), this controller's DBC is version 3" "$tmp/v.ctl" && ok ||
+  bad "owt-ctl version message: $(cat "$tmp/v.ctl")"
+kill -TERM $emu 2>/dev/null || true
+wait $emu || true
+grep -q "note: simulation.rotor_speed_dof is false" "$tmp/v.err" && ok || bad "no inert-torque note: $(cat "$tmp/v.err")"
+"$b/owt-hil" run --bus vcan0 --lockstep --duration 0.01 --set turbine.damper.enabled=false \
+  --lockstep-timeout-s 0.5 >/dev/null 2>"$tmp/d.err" &
+emu=$!
+sleep 0.3
+kill -TERM $emu 2>/dev/null || true
+wait $emu || true
+grep -q "note: turbine.damper.enabled is false" "$tmp/d.err" && ok || bad "no inert-damper note: $(cat "$tmp/d.err")"
 finish

@@ -21,7 +21,8 @@ py() { python3 "$src/tests/bus/owtbus.py" "$@"; }
 sumval() { sed -n "s/^$2: //p" "$1"; }
 
 # ---- 1. periodic frames at the DBC's cycle times ----
-n_expect=$((200 * 11 + 20 * 5))
+# 11 frames of 10 ms, 6 of 100 ms (EmuHeartbeat included), EmuHeartbeat at start and end
+n_expect=$((200 * 11 + 20 * 6 + 2))
 # -r: a large receive buffer, so that a descheduled candump loses nothing
 candump -L -r 8000000 -n $n_expect -T 30000 vcan0 >"$tmp/dump" &
 dump=$!
@@ -35,11 +36,17 @@ expect_eq "DamperForce frames" "$(grep -c ' 20A#' "$tmp/dump")" 200
 expect_eq "EmuStatus frames" "$(grep -c ' 300#' "$tmp/dump")" 20
 expect_eq "EmuRxStat2 frames" "$(grep -c ' 303#' "$tmp/dump")" 20
 expect_eq "EmuRxStat3 frames" "$(grep -c ' 304#' "$tmp/dump")" 20
+expect_eq "EmuHeartbeat frames (boot-up, 20 periodic, stopped)" "$(grep -c ' 702#' "$tmp/dump")" 22
 cut -d' ' -f3 "$tmp/dump" >"$tmp/wire"
 grep -v '^#' "$tmp/run.log" | cut -d' ' -f3 >"$tmp/logged"
 expect_file_eq "on the wire == logged" "$tmp/wire" "$tmp/logged"
 grep -q "lateness_hist_us:" "$tmp/sum1" && ok || bad "no lateness histogram in the summary"
-"$hil" sim --duration 2 --out "$tmp/sim" >/dev/null 2>&1 || bad "owt-hil sim failed"
+# the offline model of the same turbine: the default run applies config/bus.yaml's turbine_set
+tset=()
+for kv in $(sed -n 's/^turbine_set: \[\(.*\)\]$/\1/p' config/bus.yaml | tr -d ' ' | tr ',' ' '); do
+  tset+=(--set "$kv")
+done
+"$hil" sim --duration 2 "${tset[@]}" --out "$tmp/sim" >/dev/null 2>&1 || bad "owt-hil sim failed"
 python3 - "$tmp/dump" "$tmp/sim/timeseries.csv" <<'PY' && ok || bad "decoded fields differ from the model"
 import csv, sys
 sys.path.insert(0, "tests/bus")
@@ -65,7 +72,7 @@ PY
 
 # ---- 1b. the CAN FD matrix: 48/20-byte FD frames on an MTU-72 interface ----
 # with faults from the command line: every 2nd EmuRotor dropped, EmuStatus repeated
-candump -L -r 8000000 -n 85 -T 30000 vcan0 >"$tmp/dumpfd" &
+candump -L -r 8000000 -n 92 -T 30000 vcan0 >"$tmp/dumpfd" &
 dump=$!
 wait_listeners vcan0 1
 "$hil" run --bus vcan0 --fd --bus-config config/bus_fd.yaml --realtime --duration 0.5 \
@@ -75,6 +82,7 @@ wait $dump || bad "candump (FD) exit $?"
 expect_eq "EmuStruct FD frames" "$(grep -Ec ' 200##[0-9A-F]{97}$' "$tmp/dumpfd")" 50
 expect_eq "EmuRotor FD frames (half dropped)" "$(grep -Ec ' 201##[0-9A-F]{41}$' "$tmp/dumpfd")" 25
 expect_eq "EmuStatus FD frames (repeated)" "$(grep -c ' 300##' "$tmp/dumpfd")" 10
+expect_eq "EmuHeartbeat FD frames (boot-up, 5 periodic, stopped)" "$(grep -c ' 702##' "$tmp/dumpfd")" 7
 expect_eq "fault_dropped" "$(sumval "$tmp/sumfd" fault_dropped)" 25
 expect_eq "fault_repeated" "$(sumval "$tmp/sumfd" fault_repeated)" 5
 

@@ -74,9 +74,13 @@ def run(tag, damper_on, pause, tmp):
             if m is None:
                 raise SystemExit("no answer at step %d" % k)
             d = bytes(m.data)
+            if m.arbitration_id == 0x702:
+                # EmuHeartbeat: its boot-up frame may come before this socket was opened
+                continue
             stream.append("%03X#%s" % (m.arbitration_id, d.hex().upper()))
             if m.arbitration_id == 0x300:
-                status[k] = (d[1] >> 4, owtbus.u16(d, 6))       # mode, faults
+                # mode, faults (bits 8, 9: configuration states, docs/bus.md top)
+                status[k] = (d[1] >> 4, owtbus.u16(d, 6) & 0xFF)
             if m.arbitration_id == 0x208:
                 status.setdefault(("damper", k), d[1] >> 4)
             if m.arbitration_id == last:

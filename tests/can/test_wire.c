@@ -14,6 +14,8 @@ static const struct code damper[] = {OWT_WIRE_DAMPER_MODE_LIST(ROW_)};
 static const struct code pitch[] = {OWT_WIRE_PITCH_MODE_LIST(ROW_)};
 static const struct code emu[] = {OWT_WIRE_EMU_MODE_LIST(ROW_)};
 static const struct code hb[] = {OWT_WIRE_HEARTBEAT_LIST(ROW_)};
+static const struct code est[] = {OWT_WIRE_EMU_STATE_LIST(ROW_)};
+static const struct code ver[] = {OWT_WIRE_MATRIX_VERSION_LIST(ROW_)};
 #undef ROW_
 
 /* the signal by name in whichever message carries it (the FD matrix groups them differently) */
@@ -54,6 +56,8 @@ int main(void)
         check_table(db, "PitchCmd_Mode", pitch, 2, -1);
         check_table(db, "EmuStatus_Mode", emu, 5, -1);
         check_table(db, "CtlHeartbeat_State", hb, 4, -1);
+        check_table(db, "EmuHeartbeat_State", est, 5, -1);
+        check_table(db, "EmuHeartbeat_Version", ver, 1, -1);
         owt_dbc_free(&db);
     }
     return CHECK_DONE();

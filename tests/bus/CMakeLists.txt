@@ -16,6 +16,8 @@ owt_test(emu test_emu.c LIBS owt_runtime)
 owt_test(emu_sat test_emu_sat.c LIBS owt_runtime)
 owt_test(emu_owt test_emu_owt.c LIBS owt_runtime)
 owt_test(emu_contract test_emu_contract.c LIBS owt_runtime)
+# the default run's turbine is live: damper and pitch commands act (issue 20)
+owt_test(emu_live test_emu_live.c LIBS owt_runtime owt_struct TIMEOUT 300)
 owt_test(rt test_rt.c LIBS owt_runtime)
 owt_test(emu_alloc test_emu_alloc.c LIBS owt_runtime)
 target_link_options(test_emu_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
@@ -41,6 +43,12 @@ owt_vcan_test(bus_vcan_hostile ${CMAKE_CURRENT_SOURCE_DIR}/vcan_hostile.sh COUNT
 # the bus contract (issue 20): resim of faulted and FD runs from the log header, FD frames
 # on a classic run counted
 owt_vcan_test(bus_vcan_contract ${CMAKE_CURRENT_SOURCE_DIR}/vcan_contract.sh COUNT 1 TIMEOUT 600)
+# an independent python-can controller written from docs/icd.md and the DBC only
+owt_vcan_test(bus_vcan_icd ${CMAKE_CURRENT_SOURCE_DIR}/vcan_icd.sh COUNT 1 TIMEOUT 600)
+# docs/icd.md is what tools/gen-icd writes from the DBCs, mappings and configuration
+# (issue 20): stale -> fails (skips without PyYAML)
+add_test(NAME docs_icd COMMAND ${OWT_PYTHON} ${OWT_SOURCE_DIR}/tools/gen-icd $<TARGET_FILE:owt-hil> --check)
+set_tests_properties(docs_icd PROPERTIES SKIP_RETURN_CODE 77)
 
 # 60 s of real time at 1 kHz in the guest (reports the histogram): opt-in, not in the
 # default suite (-DOWT_RT_LONG=ON; label slow, so the sanitizer pass skips it too).

@@ -80,7 +80,7 @@ grep -q "note: simulation.rotor_speed_dof is false" "$tmp/v.err" && ok || bad "n
 "$b/owt-hil" run --bus vcan0 --lockstep --duration 0.01 --set turbine.damper.enabled=false \
   --lockstep-timeout-s 0.5 >/dev/null 2>"$tmp/d.err" &
 emu=$!
-sleep 0.3
+wait_listeners vcan0 1 # the notes come before the socket is opened
 kill -TERM $emu 2>/dev/null || true
 wait $emu || true
 grep -q "note: turbine.damper.enabled is false" "$tmp/d.err" && ok || bad "no inert-damper note: $(cat "$tmp/d.err")"

@@ -63,9 +63,10 @@ t=$(sed -n 's/.*model diverged at t = \([0-9.]*\) s (step \([0-9]*\)).*/\1 \2/p'
 [[ -n $t ]] && ok || bad "divergence message: $(cat "$tmp/m.err")"
 k=${t#* }
 if [[ -n $k ]]; then
-  # frames of step k carry the time stamp k * 10 ms (afap): only status frames (0x300..0x304) there
+  # frames of step k carry the time stamp k * 10 ms (afap): only status frames (0x300..0x304,
+  # and EmuHeartbeat 0x702 with the status and at the end) there
   stamp=$(printf "(%010d.%06d)" $((k / 100)) $(((k % 100) * 10000)))
-  expect_eq "no sensor frame of the diverged step" "$(grep -F "$stamp" "$tmp/m.log" | grep -vc ' 30[0-4]#')" 0
+  expect_eq "no sensor frame of the diverged step" "$(grep -F "$stamp" "$tmp/m.log" | grep -vcE ' (30[0-4]|702)#')" 0
   st=$(grep -F "$stamp" "$tmp/m.log" | grep ' 300#' | tail -n 1 | sed 's/.*#//')
   # EmuStatus_Faults (bits 48..55 in the shipped DBC): bit 7 = model error
   [[ -n $st ]] && (( (16#${st:12:2} & 0x80) != 0 )) && ok || bad "EmuStatus of step $k: '$st' (model flag)"

@@ -79,8 +79,8 @@ def run(tag, damper_on, pause, tmp):
                 continue
             stream.append("%03X#%s" % (m.arbitration_id, d.hex().upper()))
             if m.arbitration_id == 0x300:
-                # mode, faults (bits 8, 9: configuration states, docs/bus.md top)
-                status[k] = (d[1] >> 4, owtbus.u16(d, 6) & 0xFF)
+                # mode, faults (bits 9, 10: configuration states, docs/bus.md top)
+                status[k] = (d[1] >> 4, owtbus.u16(d, 6) & 0x1FF)
             if m.arbitration_id == 0x208:
                 status.setdefault(("damper", k), d[1] >> 4)
             if m.arbitration_id == last:

@@ -15,6 +15,7 @@
 #include "owt/dbc.h"
 #include "owt/discon.h"
 #include "owt/emu.h"
+#include "owt/model.h"
 #include "owt/frame.h"
 #include "owt/out.h"
 #include "owt/paths.h"
@@ -134,6 +135,11 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
     struct owt_emu_params ep;
     owt_emu_params_default(&ep);
     ep.mode = OWT_EMU_LOCKSTEP;
+    {   /* the inert-command status bits, as owt-hil run sets them for this turbine */
+        const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
+        ep.status_bits = (mp->damper ? 0u : OWT_EMU_F_DAMPER_INERT) |
+                         (mp->rotor_speed_dof ? 0u : OWT_EMU_F_TORQUE_INERT);
+    }
     ep.period_s = dt;
     ep.lock_memory = 0;
     /* the safe state after a controller failure: two controller periods, at least 0.5 s */

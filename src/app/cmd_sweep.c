@@ -156,6 +156,10 @@ static int run_inproc(const struct sw_case_files *cf)
     owt_sim_plant(sim, &plant);
     struct app_loop l;
     int rc = app_loop_read_bus(&l, cf->bus, &d);
+    if (!rc) { /* the inert-command status bits, as owt-hil run sets them for this turbine */
+        int damper_off, torque_off;
+        l.ls.params.status_bits = app_inert_bits(cfg, &damper_off, &torque_off);
+    }
     if (!rc)
         rc = app_loop_load_ctl(&l, cf->ctl, &d);
     if (!rc) /* owt-ctl --dt, as the bus path passes it */

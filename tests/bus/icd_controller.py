@@ -150,7 +150,7 @@ def lockstep():
     m = rx_ok(first)
     check(get(m, first.data, "EmuHeartbeat_State") == ST["Ready"], "boot-up state Ready")
     check(get(m, first.data, "EmuHeartbeat_Version") == VERSION, "matrix version %d" % VERSION)
-    state = {}
+    state, status_of = {}, {}
     for k in range(steps):
         force = 20e3 if k % 50 < 25 else -20e3
         hb_state = 3 if k == 100 else 1  # Fault once at step 100
@@ -172,14 +172,13 @@ def lockstep():
             for s in mm["sigs"]:
                 state[s] = get(mm, f.data, s)
             if mm["name"] == "EmuStep":
-                check(state["EmuStep_Count"] == k + 1, "EmuStep_Count %d after SYNC %d" % (state["EmuStep_Count"], k))
-            if mm["name"] == "EmuStatus":
-                check(abs(state["EmuStatus_SimTime"] - (k + 1) * 0.01) < 5e-4, "SimTime after SYNC %d" % k)
-                faults = int(state["EmuStatus_Faults"])
-                if k == 200:
-                    check(faults & 4, "bit 2 after a bad CRC")
-                if k == 100:
-                    check(faults & 1 and state["EmuStatus_Mode"] == 4, "safe state on heartbeat Fault")
+                # the status frames follow the step's answer (they are not part of it, ICD 4):
+                # this one may be read while waiting for the next step; EmuStatus came just before
+                n = int(state["EmuStep_Count"])
+                check(n in (k, k + 1), "EmuStep_Count %d while at SYNC %d" % (n, k))
+                check(abs(state["EmuStatus_SimTime"] - n * 0.01) < 5e-4, "SimTime %.3f with Count %d" %
+                      (state["EmuStatus_SimTime"], n))
+                status_of[n - 1] = (int(state["EmuStatus_Mode"]), int(state["EmuStatus_Faults"]))
         check(not need, "answer to SYNC %d complete (missing %s)" % (k, sorted(need)))
         if k == 100:
             check(state["DamperState_Mode"] == 3, "DamperState_Mode 3 after heartbeat Fault")
@@ -187,6 +186,10 @@ def lockstep():
             check(state["DamperState_Mode"] == 1, "cleared by Running + a command")
         if k == 201:
             check(state["DamperForce_FA"] == force, "the first good command after a bad CRC is taken")
+    check(status_of.get(100, (0, 0))[0] == 4 and status_of.get(100, (0, 0))[1] & 1,
+          "safe state on heartbeat Fault (step 100: %s)" % (status_of.get(100),))
+    check(status_of.get(200, (0, 0))[1] & 4, "bit 2 after a bad CRC (step 200: %s)" % (status_of.get(200),))
+    check(status_of.get(110, (0, 1))[0] == 2 and not status_of.get(110, (0, 1))[1] & 1, "cleared at step 110")
     rc = emu.wait(60)
     check(rc == 0, "emulator exit %d" % rc)
     stopped = None

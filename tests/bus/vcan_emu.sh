@@ -94,7 +94,10 @@ f_ok=$(py pitch 5 --ctr 0)
 f_clamp=$(py damper_raw 32767 --ctr 0)
 f_mode=$(py pitch 5 --ctr 1 --mode 3)
 f_jump=$(py pitch 5 --ctr 9)
-"$hil" run --bus vcan0 --realtime --duration 5 --watchdog-s 100 >"$tmp/sum2" 2>"$tmp/err2" &
+# the damper off, as before the default run had it: a clamped 3 MN force on the 20-t damper
+# mass would drive it into its end stops and saturate DamperVel (this part counts frames)
+"$hil" run --bus vcan0 --realtime --duration 5 --watchdog-s 100 --set turbine.damper.enabled=false \
+  >"$tmp/sum2" 2>"$tmp/err2" &
 run=$!
 wait_listeners vcan0 1
 cansend vcan0 555#1122      # unknown id

@@ -35,7 +35,7 @@ js = json.load(open(sys.argv[1]))
 cyc = {m["name"]: m["cycle_time_ms"] for m in js["messages"]}
 for m in yaml.safe_load(open("config/busmap.yaml"))["tx"]:
     print(m["message"], cyc[m["message"]])' "$tmp/dbc.json" >"$tmp/cycles"
-expect_eq "mapped TX messages" "$(wc -l <"$tmp/cycles")" 16
+expect_eq "mapped TX messages" "$(wc -l <"$tmp/cycles")" 17 # EmuHeartbeat included
 
 "$hil" run --bus vcan0 --realtime --period-ms 10 --duration 900 -q >"$tmp/emu.sum" 2>"$tmp/emu.err" &
 emu=$!

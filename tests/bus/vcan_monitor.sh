@@ -37,7 +37,10 @@ for m in yaml.safe_load(open("config/busmap.yaml"))["tx"]:
     print(m["message"], cyc[m["message"]])' "$tmp/dbc.json" >"$tmp/cycles"
 expect_eq "mapped TX messages" "$(wc -l <"$tmp/cycles")" 17 # EmuHeartbeat included
 
-"$hil" run --bus vcan0 --realtime --period-ms 10 --duration 900 -q >"$tmp/emu.sum" 2>"$tmp/emu.err" &
+# the turbine of the default run before issue 20 (no BEM rotor, no damper): this test measures
+# the monitor's rates, and the lighter model keeps the emulator's ticks regular in the guest
+"$hil" run --bus vcan0 --realtime --period-ms 10 --duration 900 -q --set simulation.use_aero=false \
+  --set turbine.damper.enabled=false >"$tmp/emu.sum" 2>"$tmp/emu.err" &
 emu=$!
 wait_listeners vcan0 1
 

@@ -78,8 +78,9 @@ enum owt_emu_range_policy { OWT_EMU_CLAMP = 0, OWT_EMU_REJECT = 1 };
 #define OWT_EMU_F_MODEL (1u << 7)     /* the plant reported an error (the run stops) */
 #define OWT_EMU_F_SATURATED (1u << 8) /* a model output sent was clamped to its signal's range */
 /* States of the configuration (owt_emu_params.status_bits): a command that acts on nothing */
-#define OWT_EMU_F_DAMPER_INERT (1u << 9)  /* no damper in the model: DamperCmd changes nothing */
-#define OWT_EMU_F_TORQUE_INERT (1u << 10) /* prescribed rotor speed: GenTorqueCmd is reported only */
+#define OWT_EMU_F_DAMPER_INERT (1u << 9) /* no damper in the model: DamperCmd changes nothing */
+#define OWT_EMU_F_TORQUE_INERT                                                                     \
+    (1u << 10) /* prescribed rotor speed: GenTorqueCmd is reported only */
 
 enum owt_emu_fault_kind {
     OWT_EMU_FAULT_DROP = 1,
@@ -132,8 +133,8 @@ struct owt_emu_params {
     int lock_memory;           /* real time: mlockall */
     size_t n_faults;
     struct owt_emu_fault faults[OWT_EMU_MAX_FAULTS];
-    uint32_t log_ring_len;     /* power of two; 0 = 8192 */
-    uint32_t status_bits;      /* configuration states ORed into the status flags
+    uint32_t log_ring_len; /* power of two; 0 = 8192 */
+    uint32_t status_bits;  /* configuration states ORed into the status flags
                                 * (OWT_EMU_F_DAMPER_INERT, OWT_EMU_F_TORQUE_INERT) */
 };
 

@@ -243,7 +243,7 @@ struct rs {
     struct rs_queue got;
     uint32_t out_ids[64];
     size_t n_out;
-    uint32_t boot_id;              /* the emulator's boot-up/heartbeat message (mapping `boot`) */
+    uint32_t boot_id; /* the emulator's boot-up/heartbeat message (mapping `boot`) */
     int have_boot, finished;
     /* signals a re-simulation cannot reproduce: the kernel's receive figures (drops, and
      * read and repeats, which count the SYNCs deferred after drops); compared as zero, with
@@ -470,7 +470,8 @@ static int rs_run(struct rs *r)
                     if (rs_push(&r->got, &f))
                         rc = OWT_E_OVERRUN;
             if (rc) {
-                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line, owt_strerror(rc));
+                fprintf(stderr, "resim: emulator failed at log line %d: %s\n", rec.line,
+                        owt_strerror(rc));
                 return 1;
             }
         }

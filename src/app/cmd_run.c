@@ -78,7 +78,7 @@ struct run_args {
     size_t n_faults;
     const char *faults[OWT_EMU_MAX_FAULTS];
     char turbine_path[PATH_MAX], bus_path[PATH_MAX + 16];
-    int n_bus_sets;                      /* bus.yaml turbine_set, applied before --set */
+    int n_bus_sets; /* bus.yaml turbine_set, applied before --set */
     char bus_sets[APP_STRUCT_MAX_SETS][256];
 };
 
@@ -263,7 +263,8 @@ static char *log_header(const struct run_args *a, const struct owt_emu_params *p
                         const char *dbc_path, const char *map_path)
 {
     static const char *const modes[] = {"realtime", "lockstep", "afap"};
-    size_t cap = 4096 + (size_t)(a->s.n_sets + a->n_bus_sets) * 1100 + p->n_faults * (OWT_EMU_FAULT_TEXT_MAX + 16);
+    size_t cap = 4096 + (size_t)(a->s.n_sets + a->n_bus_sets) * 1100 +
+                 p->n_faults * (OWT_EMU_FAULT_TEXT_MAX + 16);
     char *h = malloc(cap);
     if (!h)
         return NULL;

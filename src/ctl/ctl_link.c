@@ -37,10 +37,19 @@ enum {
     IN_N
 };
 static const char *const in_names[IN_N] = {
-    "nacelle_accel_fa_mps2", "nacelle_accel_ss_mps2", "damper_stroke_m[0]", "damper_stroke_m[1]",
-    "damper_vel_mps[0]",     "damper_vel_mps[1]",     "hub_wind_mps",       "rotor_speed_radps",
-    "pitch_rad[0]",          "pitch_rad[1]",          "pitch_rad[2]",
-    "status.emu_state_code", "status.matrix_version_code",
+    "nacelle_accel_fa_mps2",
+    "nacelle_accel_ss_mps2",
+    "damper_stroke_m[0]",
+    "damper_stroke_m[1]",
+    "damper_vel_mps[0]",
+    "damper_vel_mps[1]",
+    "hub_wind_mps",
+    "rotor_speed_radps",
+    "pitch_rad[0]",
+    "pitch_rad[1]",
+    "pitch_rad[2]",
+    "status.emu_state_code",
+    "status.matrix_version_code",
 };
 enum {
     CMD_PITCH_ALL,

@@ -204,10 +204,11 @@ static double qval(const struct owt_emu *e, int q)
         return (double)(e->c.rx_duplicates + e->c.rx_sync_dup + e->c.rx_sync_deferred);
     case Q_ST_EMU_STATE: /* EmuHeartbeat_State (owt/wire.h) */
         return e->stopped || e->closing ? (double)OWT_WIRE_EMU_STOPPED
-               : e->safe               ? (double)OWT_WIRE_EMU_SAFESTATE
-               : e->answer_steps == 0  ? (double)OWT_WIRE_EMU_READY
-                                       : (double)OWT_WIRE_EMU_RUNNING;
-    case Q_ST_MATRIX_VERSION: return e->matrix_version;
+               : e->safe                ? (double)OWT_WIRE_EMU_SAFESTATE
+               : e->answer_steps == 0   ? (double)OWT_WIRE_EMU_READY
+                                        : (double)OWT_WIRE_EMU_RUNNING;
+    case Q_ST_MATRIX_VERSION:
+        return e->matrix_version;
     }
     return 0;
 }

@@ -120,10 +120,10 @@ struct owt_emu {
     size_t ntx, nrx;
     struct emu_msg tx[EMU_MAX_MSG];
     struct emu_msg rx[EMU_MAX_MSG];
-    int sync_idx, hb_idx;          /* rx indices or -1 */
-    int boot_idx;                  /* tx index of the boot-up/heartbeat message or -1 */
-    double matrix_version;         /* the VAL_ entry of the signal mapped to it (else 0) */
-    int booted, stopped;           /* boot-up sent; the end announced */
+    int sync_idx, hb_idx;            /* rx indices or -1 */
+    int boot_idx;                    /* tx index of the boot-up/heartbeat message or -1 */
+    double matrix_version;           /* the VAL_ entry of the signal mapped to it (else 0) */
+    int booted, stopped;             /* boot-up sent; the end announced */
     int fault_q[OWT_EMU_MAX_FAULTS]; /* sensor faults: quantity index */
     double frozen[OWT_EMU_MAX_FAULTS];
     int frozen_have[OWT_EMU_MAX_FAULTS];

@@ -32,7 +32,8 @@ static int live_open(struct live *L)
     char path[1024], msg[1200];
     struct owt_diag d;
     memset(&d, 0, sizeof d);
-    int rc = owt_cfg_load(check_source_path(path, sizeof path, "config/default.yaml"), &L->turbine, &d);
+    int rc =
+        owt_cfg_load(check_source_path(path, sizeof path, "config/default.yaml"), &L->turbine, &d);
     if (!rc)
         rc = owt_cfg_load(check_source_path(path, sizeof path, "config/bus.yaml"), &L->bus, &d);
     const struct owt_cfg_node *ts = rc ? NULL : owt_cfg_child(owt_cfg_root(L->bus), "turbine_set");
@@ -49,12 +50,13 @@ static int live_open(struct live *L)
     if (!rc)
         rc = owt_bus_loop_pair(&o, &L->emu_bus, &L->peer);
     if (rc) {
-        fprintf(stderr, "live_open: %s\n", d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
+        fprintf(stderr, "live_open: %s\n",
+                d.msg[0] ? owt_diag_format(&d, msg, sizeof msg) : owt_strerror(rc));
         return rc;
     }
     owt_sim_plant(L->sim, &L->pl);
-    struct owt_emu_setup s = {.dbc = L->db, .busmap = owt_cfg_root(L->map), .bus = L->emu_bus,
-                              .plant = &L->pl};
+    struct owt_emu_setup s = {
+        .dbc = L->db, .busmap = owt_cfg_root(L->map), .bus = L->emu_bus, .plant = &L->pl};
     owt_emu_params_default(&s.params);
     s.params.mode = OWT_EMU_LOCKSTEP;
     s.params.period_s = L->pl.dt_s;
@@ -185,7 +187,8 @@ int main(void)
     pitch_rate();
     double off = damper_run(0), on = damper_run(20e3);
     printf("nacelle FA acceleration RMS 20..120 s: without damper command %.6g m/s^2, with "
-           "20 kN %.6g m/s^2 (%+.2f %%)\n", off, on, 100 * (on - off) / off);
+           "20 kN %.6g m/s^2 (%+.2f %%)\n",
+           off, on, 100 * (on - off) / off);
     CHECK(isfinite(off) && isfinite(on) && off > 0);
     CHECK(fabs(on - off) > 0.01 * off);
     return CHECK_DONE();

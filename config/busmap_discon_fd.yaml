@@ -22,6 +22,9 @@ tx:
     period_ms: 1000
     signals: {EmuStatus_Mode: status.mode_code, EmuStatus_SimTime: status.t_s,
               EmuStatus_Faults: status.flags_bits}
+  - message: EmuHeartbeat    # boot-up/heartbeat (docs/bus.md 4.5): also sent at start and end
+    signals: {EmuHeartbeat_State: status.emu_state_code,
+              EmuHeartbeat_Version: status.matrix_version_code}
 rx:
   - message: CtlCmd
     signals: {PitchCmd_Mode: pitch_mode_index, PitchCmd_B1: "pitch_cmd_rad[0]",
@@ -30,3 +33,4 @@ rx:
               YawCmd_Rate: yaw_rate_cmd_radps}
 sync: SYNC
 heartbeat: CtlHeartbeat
+boot: EmuHeartbeat

@@ -154,6 +154,10 @@ size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct ow
 /* The emulator's status flags (status.flags_bits, owt/emu.h OWT_EMU_F_*) of the last status
  * frame; OWT_E_NOTFOUND when none arrived or the mapping has none. */
 int owt_discon_link_emu_flags(const struct owt_discon_link *l, unsigned *flags);
+/* The emulator's boot-up/heartbeat (owt_ctl_link_emu's twin, owt/ctl.h): 1 once an
+ * EmuHeartbeat was received, with its state (OWT_WIRE_EMU_*), the matrix version it sent and
+ * the version of this host's DBC (the VAL_ entry of that signal); 0 before. */
+int owt_discon_link_emu(const struct owt_discon_link *l, int *state, int *version, int *want);
 int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f);
 const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l);
 

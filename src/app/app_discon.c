@@ -135,7 +135,7 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
     struct owt_emu_params ep;
     owt_emu_params_default(&ep);
     ep.mode = OWT_EMU_LOCKSTEP;
-    {   /* the inert-command status bits, as owt-hil run sets them for this turbine */
+    { /* the inert-command status bits, as owt-hil run sets them for this turbine */
         const struct owt_model_params *mp = owt_model_params(owt_sim_model(sim));
         ep.status_bits = (mp->damper ? 0u : OWT_EMU_F_DAMPER_INERT) |
                          (mp->rotor_speed_dof ? 0u : OWT_EMU_F_TORQUE_INERT);
@@ -189,6 +189,13 @@ int app_discon_open(const struct app_discon_opts *o, struct owt_sim *sim, struct
             goto fail;
         }
         a->log = a->log_out.f;
+    }
+    /* the boot-up frame (Ready), as owt-hil run's first frame: the E2E counters of the
+     * emulator's heartbeat then run as on the bus */
+    if ((rc = owt_emu_announce(a->emu)) < 0) {
+        fprintf(stderr, "%s: emulator boot-up: %s\n", prog, owt_strerror(rc));
+        st = 1;
+        goto fail;
     }
     *out = a;
     return 0;

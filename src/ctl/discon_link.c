@@ -22,7 +22,11 @@
 #define DL_MAX_MSG OWT_BUSMAP_MAX_MSG
 #define DL_MAX_SIG OWT_BUSMAP_MAX_SIG
 #define DL_MAX_OUT 96
-#define DL_SLOT_FLAGS (DL_MAX_OUT - 1) /* status.flags_bits (no plant output has this index) */
+/* status quantities the host reads, at indices no plant output has */
+#define DL_SLOT_FLAGS (DL_MAX_OUT - 1)     /* status.flags_bits */
+#define DL_SLOT_EMU_STATE (DL_MAX_OUT - 2) /* status.emu_state_code (EmuHeartbeat) */
+#define DL_SLOT_VERSION (DL_MAX_OUT - 3)   /* status.matrix_version_code */
+#define DL_SLOT_FIRST_STATUS DL_SLOT_VERSION
 
 /* Commands the host writes: the struct owt_sim_cmd ones it has, then the runtime's own */
 enum {
@@ -68,6 +72,7 @@ struct owt_discon_link {
     double vals[DL_MAX_OUT];
     int have[DL_MAX_OUT];
     struct owt_discon_link_stats st;
+    int version_want; /* the VAL_ entry of status.matrix_version_code's signal (0: none) */
 };
 
 static int is_cmd_name(const char *q)
@@ -96,7 +101,11 @@ static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_bu
     if (dir == OWT_BUSMAP_TX) {
         if (q->kind == OWT_BUSMAP_STATUS && q->index == OWT_BUSMAP_ST_FLAGS)
             return DL_SLOT_FLAGS; /* the emulator's state (watchdog) */
-        return q->kind == OWT_BUSMAP_OUTPUT && q->index < DL_SLOT_FLAGS ? q->index : -1;
+        if (q->kind == OWT_BUSMAP_STATUS && q->index == OWT_BUSMAP_ST_EMU_STATE)
+            return DL_SLOT_EMU_STATE; /* boot-up/heartbeat: Ready ... Stopped */
+        if (q->kind == OWT_BUSMAP_STATUS && q->index == OWT_BUSMAP_ST_MATRIX_VERSION)
+            return DL_SLOT_VERSION;
+        return q->kind == OWT_BUSMAP_OUTPUT && q->index < DL_SLOT_FIRST_STATUS ? q->index : -1;
     }
     return is_cmd_name(name);
 }
@@ -114,7 +123,7 @@ int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node 
                            double dt_s, struct owt_discon_link **out, struct owt_diag *d)
 {
     *out = NULL;
-    if (owt_sim_outputs_count >= DL_SLOT_FLAGS)
+    if (owt_sim_outputs_count >= DL_SLOT_FIRST_STATUS)
         return owt_diag_set(d, OWT_E_RANGE, "discon_link", 0, "too many plant outputs");
     const struct owt_busmap_opts opts = {.take = take_quantity, .drop_empty = 1};
     struct owt_busmap *bm;
@@ -134,6 +143,10 @@ int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node 
     }
     for (size_t i = 0; i < bm->nrx && l->ncmd < DL_MAX_MSG; i++)
         msg_from_bound(&l->cmd[l->ncmd++], &bm->rx[i]);
+    for (size_t i = 0; i < l->nin; i++)
+        for (size_t k = 0; k < l->in[i].nsig; k++)
+            if (l->in[i].sig[k].slot == DL_SLOT_VERSION && l->in[i].sig[k].sig->n_choices)
+                l->version_want = (int)l->in[i].sig[k].sig->choices[0].value;
     if (bm->sync) {
         l->has_sync = 1;
         owt_busmap_sync_init(&l->sync, bm->sync);
@@ -232,8 +245,9 @@ int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity)
 {
     for (size_t i = 0; i < l->nin; i++)
         for (size_t k = 0; k < l->in[i].nsig; k++)
-            if (owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, quantity) ==
-                &owt_sim_outputs[l->in[i].sig[k].slot])
+            if (l->in[i].sig[k].slot < (int)owt_sim_outputs_count &&
+                owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, quantity) ==
+                    &owt_sim_outputs[l->in[i].sig[k].slot])
                 return 1;
     return 0;
 }
@@ -280,6 +294,14 @@ size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct ow
         owt_busmap_tx_finish(&m->msg, f);
     }
     return n;
+}
+
+int owt_discon_link_emu(const struct owt_discon_link *l, int *state, int *version, int *want)
+{
+    *state = (int)l->vals[DL_SLOT_EMU_STATE];
+    *version = (int)l->vals[DL_SLOT_VERSION];
+    *want = l->version_want;
+    return l->have[DL_SLOT_EMU_STATE] || l->have[DL_SLOT_VERSION];
 }
 
 int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f)

@@ -273,15 +273,29 @@ static double now_s(void)
     return (double)owt_rt_now_ns() * 1e-9;
 }
 
-/* The emulator announced a CAN matrix of another version: said once, the run stops. */
-static int version_mismatch(struct run *r)
+/* The emulator's boot-up/heartbeat (docs/bus.md 4.5): 2 when it announced a CAN matrix of
+ * another version (said once, the run stops), 1 when it said Stopped (no more steps:
+ * lock-step only), else 0. */
+static int emu_handshake(struct run *r, unsigned long long step)
 {
     int st, got, want;
-    if (!owt_ctl_link_emu(r->link, &st, &got, &want) || got == want)
+    if (!owt_ctl_link_emu(r->link, &st, &got, &want))
         return 0;
-    fprintf(stderr, "owt-ctl: the emulator's CAN matrix is version %d (EmuHeartbeat_Version), "
-                    "this controller's DBC is version %d: stopping\n", got, want);
-    return 1;
+    if (got != want) {
+        fprintf(stderr,
+                "owt-ctl: the emulator's CAN matrix is version %d (EmuHeartbeat_Version), "
+                "this controller's DBC is version %d: stopping\n",
+                got, want);
+        return 2;
+    }
+    if (r->a.lockstep && st == OWT_WIRE_EMU_STOPPED) {
+        fprintf(stderr,
+                "owt-ctl: the emulator stopped (EmuHeartbeat_State Stopped) before answering "
+                "step %llu\n",
+                step);
+        return 1;
+    }
+    return 0;
 }
 
 /* Receive until the step's answer is complete, re-sending the step's frames after each
@@ -298,8 +312,9 @@ static int wait_answer(struct run *r, unsigned long long step)
         while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
             if (rc == 0 && owt_ctl_link_rx(r->link, &f))
                 return 0;
-            if (version_mismatch(r))
-                return 2;
+            int hs = emu_handshake(r, step);
+            if (hs)
+                return hs;
         }
         if (rc != -EAGAIN)
             return rc;
@@ -427,7 +442,7 @@ static int run_periodic(struct run *r, unsigned long long *done)
         int rx;
         while (!rc && (rx = owt_bus_recv(r->bus, &f)) == 0)
             owt_ctl_link_rx(r->link, &f);
-        if (!rc && version_mismatch(r))
+        if (!rc && emu_handshake(r, k) == 2)
             rc = OWT_E_CONFIG;
         if (!rc)
             rc = control_step(r, k);

@@ -242,6 +242,31 @@ static double now_s(void)
     return (double)owt_rt_now_ns() * 1e-9;
 }
 
+/* The emulator's boot-up/heartbeat (docs/bus.md 4.5, as owt-ctl): 2 when it announced a
+ * CAN matrix of another version (said once, the run stops), 1 when it said Stopped (no more
+ * steps: lock-step only), else 0. */
+static int emu_handshake(struct run *r, unsigned long long step)
+{
+    int st, got, want;
+    if (!owt_discon_link_emu(r->link, &st, &got, &want))
+        return 0;
+    if (got != want) {
+        fprintf(stderr,
+                "owt-discon: the emulator's CAN matrix is version %d (EmuHeartbeat_Version), "
+                "this host's DBC is version %d: stopping\n",
+                got, want);
+        return 2;
+    }
+    if (r->a.lockstep && st == OWT_WIRE_EMU_STOPPED) {
+        fprintf(stderr,
+                "owt-discon: the emulator stopped (EmuHeartbeat_State Stopped) before "
+                "answering step %llu\n",
+                step);
+        return 1;
+    }
+    return 0;
+}
+
 /* As owt-ctl: receive until the step's answer is complete, re-sending the step's frames
  * after each --retry-ms. 0 ok, 1 stop / no answer to step 0, 2 retries exhausted, <0 bus. */
 static int wait_answer(struct run *r, unsigned long long step)
@@ -261,6 +286,9 @@ static int wait_answer(struct run *r, unsigned long long step)
                 log_frame(r, 'R', &f); /* a re-sent answer frame is not logged */
             if (done)
                 return 0;
+            int hs = emu_handshake(r, step);
+            if (hs)
+                return hs;
         }
         if (rc != -EAGAIN)
             return rc;
@@ -409,6 +437,8 @@ static int run_periodic(struct run *r, unsigned long long *done)
             owt_discon_link_rx(r->link, &f);
             log_frame(r, 'R', &f);
         }
+        if (!rc && emu_handshake(r, k) == 2)
+            rc = OWT_E_CONFIG;
         if (rc)
             break;
         if (control_step(r, k) == 1) {

@@ -5,7 +5,10 @@
 #     matches bit for bit;
 #  2. the same for a CAN FD run (--fd --bus-config config/bus_fd.yaml): resim finds the FD
 #     matrix, its mapping and bus configuration in the header;
-#  3. a CAN FD frame on a classic run is read and counted (rx_bad_len), not filtered unseen.
+#  3. a CAN FD frame on a classic run is read and counted (rx_bad_len), not filtered unseen;
+#  4. the boot-up handshake: the first frame is EmuHeartbeat Ready with the matrix version,
+#     owt-ctl refuses another version, a SYNC after the last step is answered Stopped and
+#     owt-ctl stops on it; the inert-command notes.
 # Nothing here asserts timing.
 source "$(dirname "$0")/vcan_common.sh"
 b=$1
@@ -84,4 +87,13 @@ wait_listeners vcan0 1 # the notes come before the socket is opened
 kill -TERM $emu 2>/dev/null || true
 wait $emu || true
 grep -q "note: turbine.damper.enabled is false" "$tmp/d.err" && ok || bad "no inert-damper note: $(cat "$tmp/d.err")"
+# a SYNC after the emulator's last step: EmuHeartbeat Stopped at once, owt-ctl stops on it
+"$b/owt-hil" run --bus vcan0 --lockstep --duration 0.5 >"$tmp/s.sum" 2>"$tmp/s.err" &
+emu=$!
+wait_listeners vcan0 1
+rc=0; "$b/owt-ctl" --bus vcan0 --lockstep --steps 80 --dt 0.01 -q 2>"$tmp/s.ctl" || rc=$?
+erc=0; wait $emu || erc=$?
+expect_eq "owt-ctl after the emulator's 50 steps: owt-ctl and owt-hil exit" "$rc $erc" "1 0"
+grep -q "the emulator stopped (EmuHeartbeat_State Stopped) before answering step 50" "$tmp/s.ctl" && ok ||
+  bad "owt-ctl Stopped message: $(cat "$tmp/s.ctl")"
 finish

@@ -9,7 +9,10 @@
 #  3. the rotor speed of the (identical) 30 s in-process run stays within 2 % of 0.7394 rad/s
 #     after 20 s;
 #  4. the failure mode (aviFAIL < 0 at 2 s): owt-discon prints the message, the emulator
-#     reports its watchdog safe state, exit 1.
+#     reports its watchdog safe state, exit 1;
+#  5. the boot-up handshake (docs/bus.md 4.5) as owt-ctl follows it: an emulator with another
+#     CAN matrix version (EmuHeartbeat_Version) stops owt-discon, exit 1; a SYNC after the
+#     emulator's last step is answered by EmuHeartbeat Stopped and owt-discon stops, exit 1.
 # Never asserts on timing.
 set -u
 B=$1
@@ -48,11 +51,15 @@ bus() {
   rc_emu=$?
 }
 
+# the boot-up frame (EmuHeartbeat 0x702, state 1 Ready, docs/bus.md 4.5) reaches the bus
+# controller only when its socket opened before the emulator announced itself: left out
+noboot() { awk '$2 ~ /^702#/ { d = substr($2, 5); if (d ~ /^#/) d = substr(d, 3)
+  if (substr(d, 5, 2) == "01") next } { print }'; }
 compare() { # TAG: the controller's frames, bus vs in process, R and T streams apart
   local tag=$1
   for d in R T; do
-    grep "^$d " "$T/$tag-ctl.frames" > "$T/$tag-bus.$d"
-    grep "^$d " "$T/$tag-in.frames" > "$T/$tag-in.$d"
+    grep "^$d " "$T/$tag-ctl.frames" | noboot > "$T/$tag-bus.$d"
+    grep "^$d " "$T/$tag-in.frames" | noboot > "$T/$tag-in.$d"
     if cmp -s "$T/$tag-bus.$d" "$T/$tag-in.$d" && [ -s "$T/$tag-in.$d" ]; then
       ok "$tag: $(wc -l < "$T/$tag-in.$d") $d frames identical on the bus and in process"
     else
@@ -97,6 +104,21 @@ grep -q "controller failed at t = 2 s: discon_test: deliberate failure at t = 2.
   ok "failure: the controller's message" || { bad "failure message"; cat "$T/failrun-ctl.err"; }
 grep -q "the emulator reports its safe state (watchdog)" "$T/failrun-ctl.err" &&
   ok "failure: the emulator's safe state" || { bad "failure: no safe state"; cat "$T/failrun-ctl.err"; }
+
+# 5. the handshake
+sed 's/^VAL_ 1794 EmuHeartbeat_Version 2 "owt-hil 2" ;/VAL_ 1794 EmuHeartbeat_Version 3 "owt-hil 3" ;/' \
+  "$SRC/can/owt.dbc" > "$T/v3.dbc"
+grep -q 'EmuHeartbeat_Version 3' "$T/v3.dbc" || bad "v3 DBC not made"
+STEPS=200 DUR=2
+bus v3 "$SRC/config/bus_discon.yaml" "$T/v3.dbc" "$SRC/config/busmap_discon.yaml" "" "$T/normal.in"
+[ $rc_ctl -eq 1 ] && grep -q "the emulator's CAN matrix is version 2 (EmuHeartbeat_Version), this host's DBC is version 3: stopping" "$T/v3-ctl.err" &&
+  ok "handshake: owt-discon stops on another matrix version" || { bad "version check: exit $rc_ctl"; cat "$T/v3-ctl.err"; }
+STEPS=300 DUR=1
+bus stopped "$SRC/config/bus_discon.yaml" "$SRC/can/owt.dbc" "$SRC/config/busmap_discon.yaml" "" "$T/normal.in"
+[ $rc_ctl -eq 1 ] && [ $rc_emu -eq 0 ] &&
+  grep -q "the emulator stopped (EmuHeartbeat_State Stopped) before answering step 100" "$T/stopped-ctl.err" &&
+  ok "handshake: owt-discon stops on EmuHeartbeat Stopped after the emulator's 100 steps" ||
+  { bad "Stopped: owt-discon $rc_ctl, owt-hil run $rc_emu"; cat "$T/stopped-ctl.err"; }
 
 [ $fail -eq 0 ] && echo "vcan_discon: all checks passed"
 exit $fail

@@ -53,9 +53,13 @@ fi
 (cd "$T/in" && "$B/owt-hil" sim --duration "$DUR" "${PLANT[@]}" --discon "$lib" --discon-infile "$IN" \
    --dbc "$DBC" --map "$MAP" --discon-log "$T/in.frames" --out "$T/in/out" > rosco.out 2> sim.err) ||
   { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
+# the boot-up frame (EmuHeartbeat 0x702, state 1 Ready, docs/bus.md 4.5) reaches the bus
+# controller only when its socket opened before the emulator announced itself: left out
+noboot() { awk '$2 ~ /^702#/ { d = substr($2, 5); if (d ~ /^#/) d = substr(d, 3)
+  if (substr(d, 5, 2) == "01") next } { print }'; }
 for d in R T; do
-  grep "^$d " "$T/bus.frames" > "$T/bus.$d"
-  grep "^$d " "$T/in.frames" > "$T/in.$d"
+  grep "^$d " "$T/bus.frames" | noboot > "$T/bus.$d"
+  grep "^$d " "$T/in.frames" | noboot > "$T/in.$d"
   if [ -s "$T/in.$d" ] && cmp -s "$T/bus.$d" "$T/in.$d"; then
     ok "$(wc -l < "$T/in.$d") $d frames identical on the bus and in process"
   else

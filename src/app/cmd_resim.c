@@ -296,6 +296,47 @@ static int same_output(const struct rs *r, const struct frame *a, const struct f
     return same_frame(&x, &y);
 }
 
+/* The turbine: the run's own configuration and overrides from the header (they include the
+ * bus configuration's turbine_set), unless --config is given; then, as owt-hil run does, the
+ * bus configuration's turbine_set before the command line's --set. */
+static void rs_turbine_sets(struct rs_args *a, const struct rs_hdr *h,
+                            const struct owt_cfg_node *root)
+{
+    const char *cli_sets[APP_STRUCT_MAX_SETS];
+    int n_cli = a->s.n_sets;
+    memcpy(cli_sets, a->s.sets, sizeof cli_sets);
+    a->s.n_sets = 0;
+    if (!a->s.config && h->config[0]) {
+        a->s.config = h->config;
+        for (int i = 0; i < h->n_sets && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+            a->s.sets[a->s.n_sets++] = h->sets[i];
+    } else {
+        const struct owt_cfg_node *ts = root ? owt_cfg_child(root, "turbine_set") : NULL;
+        for (size_t i = 0; ts && i < owt_cfg_len(ts) && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+            if (owt_cfg_scalar(owt_cfg_item(ts, i)))
+                a->s.sets[a->s.n_sets++] = owt_cfg_scalar(owt_cfg_item(ts, i));
+    }
+    for (int i = 0; i < n_cli && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
+        a->s.sets[a->s.n_sets++] = cli_sets[i];
+}
+
+/* The faults the run had (the header lists them all, bus.yaml's included), seeded as they
+ * were, and its watchdog and range policy. */
+static int rs_header_params(const struct rs_hdr *h, struct owt_emu_params *p, struct owt_diag *d)
+{
+    int rc = 0;
+    p->n_faults = 0;
+    for (size_t i = 0; !rc && i < h->n_faults; i++)
+        rc = owt_emu_fault_parse(h->faults[i], &p->faults[p->n_faults++], d);
+    if (h->have_seed)
+        p->seed = h->seed;
+    if (h->watchdog_s > 0)
+        p->watchdog_timeout_s = h->watchdog_s;
+    if (h->have_policy)
+        p->range_policy = h->reject ? OWT_EMU_REJECT : OWT_EMU_CLAMP;
+    return rc;
+}
+
 static int rs_setup(struct rs *r, struct rs_args *a)
 {
     struct owt_diag d;
@@ -318,25 +359,7 @@ static int rs_setup(struct rs *r, struct rs_args *a)
         rc = owt_cfg_load(a->bus_config, &r->buscfg, &d);
         root = rc ? NULL : owt_cfg_root(r->buscfg);
     }
-    /* the turbine: the run's own configuration and overrides from the header (they include
-     * the bus configuration's turbine_set), unless --config is given; then, as owt-hil run
-     * does, the bus configuration's turbine_set before the command line's --set */
-    const char *cli_sets[APP_STRUCT_MAX_SETS];
-    int n_cli = a->s.n_sets;
-    memcpy(cli_sets, a->s.sets, sizeof cli_sets);
-    a->s.n_sets = 0;
-    if (!a->s.config && h->config[0]) {
-        a->s.config = h->config;
-        for (int i = 0; i < h->n_sets && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
-            a->s.sets[a->s.n_sets++] = h->sets[i];
-    } else {
-        const struct owt_cfg_node *ts = root ? owt_cfg_child(root, "turbine_set") : NULL;
-        for (size_t i = 0; ts && i < owt_cfg_len(ts) && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
-            if (owt_cfg_scalar(owt_cfg_item(ts, i)))
-                a->s.sets[a->s.n_sets++] = owt_cfg_scalar(owt_cfg_item(ts, i));
-    }
-    for (int i = 0; i < n_cli && a->s.n_sets < APP_STRUCT_MAX_SETS; i++)
-        a->s.sets[a->s.n_sets++] = cli_sets[i];
+    rs_turbine_sets(a, h, root);
     if (rc == 0 && (st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim)) != 0)
         return st;
     if (rc == 0) {
@@ -365,19 +388,8 @@ static int rs_setup(struct rs *r, struct rs_args *a)
         a->dbc = h->dbc;
     if (!a->map_given && h->busmap[0])
         a->map = h->busmap;
-    if (!rc && h->have) {
-        /* the faults the run had (the header lists them all, bus.yaml's included), seeded as
-         * they were */
-        p.n_faults = 0;
-        for (size_t i = 0; !rc && i < h->n_faults; i++)
-            rc = owt_emu_fault_parse(h->faults[i], &p.faults[p.n_faults++], &d);
-        if (h->have_seed)
-            p.seed = h->seed;
-        if (h->watchdog_s > 0)
-            p.watchdog_timeout_s = h->watchdog_s;
-        if (h->have_policy)
-            p.range_policy = h->reject ? OWT_EMU_REJECT : OWT_EMU_CLAMP;
-    }
+    if (!rc && h->have)
+        rc = rs_header_params(h, &p, &d);
     if (!rc)
         rc = owt_dbc_load(a->dbc, &r->db, &d);
     if (!rc)

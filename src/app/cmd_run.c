@@ -294,6 +294,46 @@ static char *log_header(const struct run_args *a, const struct owt_emu_params *p
     return h;
 }
 
+/* The bus configuration's turbine overrides (`turbine_set`), then the command line's --set
+ * again (it wins); they go into the log header as set lines, in this order. */
+static int turbine_sets(struct run_args *a, struct run_ctx *c, const struct owt_cfg_node *root,
+                        struct owt_diag *d)
+{
+    int rc = 0;
+    const struct owt_cfg_node *ts = owt_cfg_child(root, "turbine_set");
+    if (ts && owt_cfg_kind(ts) != OWT_CFG_SEQ)
+        rc = owt_cfg_error(ts, d, "turbine_set: expected a list of key=value");
+    for (size_t i = 0; rc == 0 && ts && i < owt_cfg_len(ts); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(ts, i);
+        const char *kv = owt_cfg_scalar(it);
+        owt_cfg_mark_used(it);
+        if (!kv)
+            rc = owt_cfg_error(it, d, "turbine_set: expected key=value");
+        else if (a->n_bus_sets == APP_STRUCT_MAX_SETS)
+            rc = owt_cfg_error(it, d, "turbine_set: more than %d entries", APP_STRUCT_MAX_SETS);
+        else if ((rc = owt_cfg_set(c->turbine, kv, d)) == 0)
+            snprintf(a->bus_sets[a->n_bus_sets++], sizeof a->bus_sets[0], "%s", kv);
+    }
+    for (int i = 0; rc == 0 && i < a->s.n_sets; i++)
+        rc = owt_cfg_set(c->turbine, a->s.sets[i], d);
+    return rc;
+}
+
+/* Commands the configuration makes inert: said at start-up; the EmuStatus_Faults bits. */
+static uint32_t inert_commands(const struct run_ctx *c)
+{
+    int damper_off, torque_off;
+    uint32_t bits = app_inert_bits(c->turbine, &damper_off, &torque_off);
+    if (damper_off)
+        fprintf(stderr, "owt-hil run: note: turbine.damper.enabled is false: DamperCmd is "
+                        "accepted and echoed but moves nothing (EmuStatus_Faults bit 9)\n");
+    if (torque_off)
+        fprintf(stderr, "owt-hil run: note: simulation.rotor_speed_dof is false: the rotor "
+                        "speed is prescribed, GenTorqueCmd is applied and reported but "
+                        "changes no motion (EmuStatus_Faults bit 10)\n");
+    return bits;
+}
+
 enum { RUN_CHECKED = 10 }; /* --check-map: the checks passed, nothing was built */
 
 /* Everything before the loop. Returns 0, 1 (runtime failure), 2 (bad input) or
@@ -326,24 +366,8 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         rc = owt_cfg_get_path(root, "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path, &d);
     if (rc == 0)
         rc = owt_cfg_get_path(root, "busmap", OWT_CFG_REQUIRED, map_path, sizeof map_path, &d);
-    /* the bus configuration's turbine overrides, then the command line's --set again (it
-     * wins); they go into the log header as set lines, in this order */
-    const struct owt_cfg_node *ts = rc == 0 ? owt_cfg_child(root, "turbine_set") : NULL;
-    if (ts && owt_cfg_kind(ts) != OWT_CFG_SEQ)
-        rc = owt_cfg_error(ts, &d, "turbine_set: expected a list of key=value");
-    for (size_t i = 0; rc == 0 && ts && i < owt_cfg_len(ts); i++) {
-        const struct owt_cfg_node *it = owt_cfg_item(ts, i);
-        const char *kv = owt_cfg_scalar(it);
-        owt_cfg_mark_used(it);
-        if (!kv)
-            rc = owt_cfg_error(it, &d, "turbine_set: expected key=value");
-        else if (a->n_bus_sets == APP_STRUCT_MAX_SETS)
-            rc = owt_cfg_error(it, &d, "turbine_set: more than %d entries", APP_STRUCT_MAX_SETS);
-        else if ((rc = owt_cfg_set(c->turbine, kv, &d)) == 0)
-            snprintf(a->bus_sets[a->n_bus_sets++], sizeof a->bus_sets[0], "%s", kv);
-    }
-    for (int i = 0; rc == 0 && i < a->s.n_sets; i++)
-        rc = owt_cfg_set(c->turbine, a->s.sets[i], &d);
+    if (rc == 0)
+        rc = turbine_sets(a, c, root, &d);
     if (rc == 0)
         rc = owt_cfg_check_unused(c->buscfg, &d);
     if (rc < 0)
@@ -391,18 +415,7 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
             return RUN_CHECKED;
         }
     }
-    /* commands the configuration makes inert: said at start-up and in EmuStatus_Faults */
-    {
-        int damper_off, torque_off;
-        p->status_bits |= app_inert_bits(c->turbine, &damper_off, &torque_off);
-        if (damper_off)
-            fprintf(stderr, "owt-hil run: note: turbine.damper.enabled is false: DamperCmd is "
-                            "accepted and echoed but moves nothing (EmuStatus_Faults bit 9)\n");
-        if (torque_off)
-            fprintf(stderr, "owt-hil run: note: simulation.rotor_speed_dof is false: the rotor "
-                            "speed is prescribed, GenTorqueCmd is applied and reported but "
-                            "changes no motion (EmuStatus_Faults bit 10)\n");
-    }
+    p->status_bits |= inert_commands(c);
     if ((rc = app_struct_build(&a->s, "run", &c->turbine, &c->sim)) != 0)
         return rc;
     owt_sim_plant(c->sim, &c->plant);

@@ -29,14 +29,16 @@ grep -c . "$T/bus/cases/$c/emu.log" >/dev/null || bad "no vcan log"
 n_in=$(wc -l <"$T/in/cases/$c/emu.log") n_bus=$(wc -l <"$T/bus/cases/$c/emu.log")
 echo "frames logged: in process $n_in, vcan0 $n_bus"
 # same frames step for step, the interface name aside. Two differences are the protocol's,
-# not the loop's: owt-ctl re-sends the first SYNC every 0.5 s until the (slowly starting)
-# emulator answers, and the emulator answers each copy again without stepping (docs/bus.md
-# 4.5), so step 0's lines are compared without repeats; the last step's commands may reach
-# the bus emulator after it stopped, so the comparison ends with the last SYNC's answer.
+# not the loop's: owt-ctl re-sends a step's frames when the answer is late (the first SYNC
+# every 0.5 s until the slowly starting emulator answers, any later one after --retry-ms on
+# a loaded machine), and the emulator answers each copy again without stepping (docs/bus.md
+# 4.5), so a frame with the bytes of the last frame of its id (a copy: E2E counters make
+# consecutive frames of one id differ) is left out; the last step's commands may reach the
+# bus emulator after it stopped, so the comparison ends with the last SYNC's answer.
 last=$(awk '{print $1}' "$T/in/cases/$c/emu.log" | tail -1)
 # (owt-hil run's log starts with its configuration as comment lines, docs/bus.md 4.7: not frames)
 norm() { sed "s/ $1 / IF /" "$2" | grep -v '^#' | awk -v l="$last" '$1 == l { next }
-  $1 == "(0000000000.000000)" { if (seen[$0]++) next } { print }'; }
+  { split($3, f, "#"); if (prev[f[1]] == $3) next; prev[f[1]] = $3; print }'; }
 norm loop "$T/in/cases/$c/emu.log" >"$T/a.log"
 norm vcan0 "$T/bus/cases/$c/emu.log" >"$T/b.log"
 if cmp -s "$T/a.log" "$T/b.log"; then

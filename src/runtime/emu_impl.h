@@ -189,7 +189,21 @@ struct owt_emu {
 
 /* emu_map.c */
 int emu_build_tables(struct owt_emu *e, const struct owt_cfg_node *map, struct owt_diag *d);
+size_t emu_output_offset(int q); /* byte offset of model output q in struct owt_sim_out */
 /* emu.c */
 void emu_log_push(struct owt_emu *e, int kind, const struct frame *f, const struct owt_sim_cmd *c);
+/* emu_rx.c: read frames until the queue is empty, max frames were read, the clock passed
+ * end_ns (0: no time bound) or -- with stop_at_sync -- a SYNC runs a step. Returns 1 for
+ * that SYNC, 0 otherwise, or a fatal bus error. */
+int emu_drain(struct owt_emu *e, uint32_t max, int64_t end_ns, int stop_at_sync);
+/* emu_tx.c */
+int emu_send_frame(struct owt_emu *e, const struct frame *f); /* counted and logged */
+int emu_tx_message(struct owt_emu *e, struct emu_msg *em);    /* one message, faults applied */
+int emu_tx_delayed(struct owt_emu *e);                        /* delayed frames now due */
+void emu_sensor_faults(struct owt_emu *e);                    /* freeze, noise, bias on out */
+int emu_outputs_finite(const struct owt_emu *e);
+void emu_send_status(struct owt_emu *e);           /* the status messages now, due or not */
+uint64_t emu_rejected(const struct owt_emu *e);    /* frames rejected, all reasons */
+uint32_t emu_state_flags(const struct owt_emu *e); /* the state bits of the status flags */
 
 #endif

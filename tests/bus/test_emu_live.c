@@ -4,8 +4,13 @@
  *  - a damper force command of 20 kN (F = +20 kN sign(nacelle FA velocity) on the damper
  *    mass, its reaction -F on the nacelle opposing the motion) changes the nacelle fore-aft
  *    acceleration RMS over 120 s against the same run without it;
- *  - a 100-deg pitch command moves PitchAct at 2 deg/s. */
+ *  - a 100-deg pitch command moves PitchAct at the rate docs/icd.md states (section 6:
+ *    "rate limit R °/s");
+ *  - GenTorqueCmd Enable = 1 applies its torque (Rotor_GenTorque) at the next answer, and
+ *    Enable = 0 returns to the internal law within one step: the answer to that SYNC carries
+ *    the torque of the same run without any torque command. */
 #include <math.h>
+#include <stdlib.h>
 
 #include "check.h"
 #include "owt/bus.h"
@@ -23,7 +28,7 @@ struct live {
     struct owt_bus *emu_bus, *peer;
     struct owt_emu *e;
     uint8_t ctr[4];
-    double nac_vel_fa_mps, nac_acc_fa_mps2, pitch_deg;
+    double nac_vel_fa_mps, nac_acc_fa_mps2, pitch_deg, gen_torque_Nm;
 };
 
 static int live_open(struct live *L)
@@ -120,6 +125,8 @@ static void step(struct live *L, uint32_t k)
             L->nac_acc_fa_mps2 = get(L, &f, "NacAccel_FA");
         else if (f.id == 0x206)
             L->pitch_deg = get(L, &f, "PitchAct_B1");
+        else if (f.id == 0x205)
+            L->gen_torque_Nm = get(L, &f, "Rotor_GenTorque");
     }
 }
 
@@ -156,8 +163,27 @@ static double damper_run(double force_N)
     return sqrt(sum2 / (double)n - mean * mean);
 }
 
+/* The number after `key` in docs/icd.md (the generated interface control document). */
+static double icd_number(const char *key)
+{
+    char path[1024];
+    FILE *f = fopen(check_source_path(path, sizeof path, "docs/icd.md"), "r");
+    CHECK(f != NULL);
+    if (!f)
+        return NAN;
+    static char text[1 << 16];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = 0;
+    const char *p = strstr(text, key);
+    CHECK(p != NULL);
+    return p ? strtod(p + strlen(key), NULL) : NAN;
+}
+
 static void pitch_rate(void)
 {
+    const double rate_degps = icd_number("rate limit "); /* section 6, the pitch actuator */
+    CHECK(rate_degps > 0);
     struct live L;
     CHECK_OK(live_open(&L));
     if (!L.e) {
@@ -166,7 +192,7 @@ static void pitch_rate(void)
     }
     static const char *const pc[] = {"PitchCmd_Mode", "PitchCmd_B1"};
     step(&L, 0);
-    double p0 = L.pitch_deg, prev = p0, max_rate = 0;
+    double p0 = L.pitch_deg, prev = p0, max_rate = 0, p1 = NAN;
     for (uint32_t k = 1; k <= 500; k++) { /* 5 s */
         double v[2] = {0, 100.0};
         send_msg(&L, "PitchCmd", 1, pc, v, 2);
@@ -174,17 +200,61 @@ static void pitch_rate(void)
         double r = (L.pitch_deg - prev) / 0.01;
         max_rate = r > max_rate ? r : max_rate;
         prev = L.pitch_deg;
+        if (k == 100)
+            p1 = L.pitch_deg;
     }
-    printf("pitch: %.3f -> %.3f deg in 5 s, max rate %.4f deg/s\n", p0, L.pitch_deg, max_rate);
-    CHECK(max_rate <= 2.0 + 0.2 + 1e-9); /* 2 deg/s, plus one LSB (0.002 deg) per 10 ms */
-    CHECK(L.pitch_deg - p0 <= 10.0 + 0.01);
-    CHECK(L.pitch_deg - p0 >= 9.5);
+    double mean_rate = (L.pitch_deg - p1) / 4.0;
+    printf("pitch: %.3f -> %.3f deg in 5 s, %.4f deg/s over 1..5 s, max %.4f deg/s (ICD: %g)\n", p0,
+           L.pitch_deg, mean_rate, max_rate, rate_degps);
+    CHECK(max_rate <= rate_degps + 0.2 + 1e-9); /* plus one LSB (0.002 deg) per 10 ms */
+    CHECK_REL(mean_rate, rate_degps, 0.01);
+    CHECK(L.pitch_deg - p0 <= 5 * rate_degps + 0.01);
     live_close(&L);
+}
+
+/* 20 steps; torque_from/until: Enable = 1 with 40 MN.m on those steps, Enable = 0 on the one
+ * after (none: no torque command). The Rotor_GenTorque of every answer into out[]. */
+static void torque_run(uint32_t torque_from, uint32_t torque_until, double *out)
+{
+    struct live L;
+    CHECK_OK(live_open(&L));
+    if (!L.e) {
+        live_close(&L);
+        return;
+    }
+    static const char *const gc[] = {"GenTorqueCmd_Enable", "GenTorqueCmd_Torque"};
+    for (uint32_t k = 0; k < 20; k++) {
+        if (k >= torque_from && k <= torque_until + 1) {
+            double v[2] = {k <= torque_until ? 1 : 0, 40e6};
+            send_msg(&L, "GenTorqueCmd", 1, gc, v, 2);
+        }
+        step(&L, k);
+        out[k] = L.gen_torque_Nm;
+    }
+    live_close(&L);
+}
+
+static void torque_internal(void)
+{
+    double law[20], cmd[20];
+    torque_run(100, 0, law); /* no torque command: the internal law throughout */
+    torque_run(5, 9, cmd);   /* 40 MN.m on steps 5..9, Enable = 0 at step 10 */
+    printf("Rotor_GenTorque: internal law %.0f N.m at step 10; commanded run: %.0f at step 9, "
+           "%.0f at step 10\n",
+           law[10], cmd[9], cmd[10]);
+    CHECK(fabs(law[9] - 40e6) > 1e6); /* the command is distinguishable from the law */
+    for (int k = 5; k <= 9; k++)
+        CHECK_NEAR(cmd[k], 40e6, 500); /* applied from the answer to its own SYNC */
+    for (int k = 10; k < 20; k++)      /* Enable = 0: the law again at once */
+        CHECK_NEAR(cmd[k], law[k], 1e-9);
+    for (int k = 0; k < 5; k++)
+        CHECK_NEAR(cmd[k], law[k], 1e-9);
 }
 
 int main(void)
 {
     pitch_rate();
+    torque_internal();
     double off = damper_run(0), on = damper_run(20e3);
     printf("nacelle FA acceleration RMS 20..120 s: without damper command %.6g m/s^2, with "
            "20 kN %.6g m/s^2 (%+.2f %%)\n",

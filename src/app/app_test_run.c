@@ -483,14 +483,20 @@ static int setup_bus(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setu
     if (!rc)
         rc =
             owt_cfg_get_path(owt_cfg_root(r->bus), "busmap", OWT_CFG_REQUIRED, map_path, T_PATH, d);
-    if (!rc)
+    if (!rc) { /* the procedure's plant is its own: owt-hil run's turbine_set does not apply */
+        owt_cfg_mark_used(owt_cfg_child(owt_cfg_root(r->bus), "turbine_set"));
         rc = owt_cfg_check_unused(r->bus, d);
+    }
     if (!rc)
         rc = owt_dbc_load(dbc_path, &r->dbc, d);
     if (!rc)
         rc = owt_cfg_load(map_path, &r->map, d);
     if (!rc)
         rc = plan_faults(p, r->dt_s, &ls->params, d);
+    if (!rc) { /* the inert-command status bits, as owt-hil run sets them for this turbine */
+        int damper_off, torque_off;
+        ls->params.status_bits = app_inert_bits(r->cfg, &damper_off, &torque_off);
+    }
     return rc;
 }
 

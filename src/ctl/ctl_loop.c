@@ -24,6 +24,7 @@ struct owt_ctl_loop {
     int no_commands, no_heartbeat;           /* owt_ctl_loop_set_tx */
     int corrupt_commands, corrupt_heartbeat; /* owt_ctl_loop_set_corrupt */
     unsigned retries;                        /* SYNCs re-sent for incomplete answers */
+    int announced;                           /* the emulator's boot-up frame was sent */
 };
 
 static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
@@ -101,6 +102,16 @@ fail:
 int owt_ctl_loop_step(struct owt_ctl_loop *l)
 {
     struct frame f;
+    if (!l->announced) {
+        /* the emulator's first frame, as owt-hil run's: the boot-up (EmuHeartbeat Ready) of
+         * a mapping with `boot:`, so that a logged loop re-simulates as a bus run does */
+        l->announced = 1;
+        int arc = owt_emu_announce(l->emu);
+        if (arc < 0)
+            return arc;
+        while (owt_bus_recv(l->ctl_bus, &f) == 0)
+            owt_ctl_link_rx(l->link, &f);
+    }
     owt_ctl_link_begin_step(l->link);
     struct frame sync;
     int rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &sync);

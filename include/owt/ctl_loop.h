@@ -45,6 +45,14 @@ struct owt_ctl_loop_setup {
     const struct owt_plant *plant;        /* borrowed */
     struct owt_emu_params params;         /* mode is forced to OWT_EMU_LOCKSTEP */
     struct owt_ctl_law law;               /* law.step NULL: no controller (no frames sent) */
+    /* NULL or "": the loop backend's pair. Else a SocketCAN interface (e.g. "vcan0"): the
+     * emulator and the controller on two CAN_RAW endpoints of it, in the same order and
+     * with the same frames (owt-hil test --bus). Each step then waits (poll, at most
+     * wait_s, 0: 5 s) until every frame one side sent has reached the other: the frames
+     * are counted, so the result does not depend on timing; nothing else may send on the
+     * interface. A wait that runs out returns -ETIMEDOUT. */
+    const char *iface;
+    double wait_s;
 };
 
 struct owt_ctl_loop;

@@ -85,6 +85,7 @@ struct t_proc {
     size_t n_steps;
     struct t_expect ex[T_MAX_EXPECT];
     size_t n_ex;
+    char iface[64];       /* --bus IFACE: over this SocketCAN interface; "": loop backend */
     char out_dir[T_PATH]; /* --out: the log, the plots' data and plots go here */
     char log[T_PATH];     /* non-empty: write the run's candump log here (for owt-hil resim) */
     unsigned log_flags;   /* owt/out.h flags of the log */

@@ -530,6 +530,7 @@ static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_set
         ls->plant = &r->plant;
         ls->params.period_s = r->dt_s;
         owt_ctl_loop_law_ref(&r->ctl, &ls->law);
+        ls->iface = p->iface;
         r->params = ls->params;
         for (size_t i = 0; i < ls->params.n_faults; i++) {
             r->from[i] = ls->params.faults[i].from_step;
@@ -595,7 +596,8 @@ static int write_log(const struct t_proc *p, struct t_run *r)
     const char *c = p->config[0] ? p->config : app_default_config(cfg, sizeof cfg);
     fprintf(o.f, "# owt-hil run log: the run's configuration, read by owt-hil resim "
                  "(docs/bus.md 4.7)\n");
-    fprintf(o.f, "# procedure: %s (owt-hil test, in process)\n", p->name);
+    fprintf(o.f, "# procedure: %s (owt-hil test, %s%s)\n", p->name,
+            p->iface[0] ? "over " : "in process", p->iface);
     if (r->plant_actions)
         fprintf(o.f, "# note: override / grid_loss acted on the plant; resim cannot repeat it\n");
     fprintf(o.f, "# config: %s\n", realpath(c, rp) ? rp : c);

@@ -14,17 +14,20 @@
 #include "owt/out.h"
 
 const char cmd_test_summary[] =
-    "run test procedures (stimuli, expectations, verdicts, JUnit) against owt-ctl in process";
+    "run test procedures (stimuli, expectations, verdicts, JUnit) against owt-ctl";
 
 int cmd_test(int argc, char **argv);
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil test PROCEDURE.yaml [--in-process] [--junit FILE] [--out DIR] "
-               "[--force]\n"
+    fprintf(f, "usage: owt-hil test PROCEDURE.yaml [--in-process | --bus IFACE] [--junit FILE] "
+               "[--out DIR] [--force]\n"
                "  runs the file's procedures (one, a list, or a suite of files) against\n"
                "  owt-ctl's law in process (lock-step, loop backend) and prints one verdict\n"
                "  line per expectation and one per procedure (docs/testing-firmware.md).\n"
+               "  --bus IFACE   the same lock-step run with the emulator and owt-ctl's law on\n"
+               "                two SocketCAN endpoints of IFACE (nothing else sending on it):\n"
+               "                the same frames, verdicts and deciding values\n"
                "  --junit FILE  JUnit XML, one testsuite per procedure, one testcase per "
                "expectation\n"
                "  --out DIR     DIR/report.md and DIR/NAME.log per procedure, the run's log\n"
@@ -65,12 +68,18 @@ static int write_outputs(const struct t_suite *s, const char *junit, const char 
 
 int cmd_test(int argc, char **argv)
 {
-    const char *file = NULL, *junit = NULL, *out = NULL;
+    const char *file = NULL, *junit = NULL, *out = NULL, *iface = NULL;
     int force = 0;
     for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--in-process"))
-            continue;
-        if (!strcmp(argv[i], "--force")) {
+        if (!strcmp(argv[i], "--in-process")) {
+            iface = NULL;
+        } else if (!strcmp(argv[i], "--bus") && i + 1 < argc) {
+            iface = argv[++i];
+            if (!iface[0] || strlen(iface) >= 16) { /* IFNAMSIZ */
+                fprintf(stderr, "owt-hil test: --bus: not an interface name\n");
+                return 2;
+            }
+        } else if (!strcmp(argv[i], "--force")) {
             force = 1;
         } else if (!strcmp(argv[i], "--junit") && i + 1 < argc) {
             junit = argv[++i];
@@ -119,6 +128,8 @@ int cmd_test(int argc, char **argv)
             snprintf(p->out_dir, sizeof p->out_dir, "%s", out);
             p->log_flags = flags;
         }
+        if (iface)
+            snprintf(p->iface, sizeof p->iface, "%s", iface);
         int rc = app_test_run(p);
         if (rc && p->input_error) {
             fprintf(stderr, "owt-hil test: %s\n", p->error);

@@ -2,6 +2,7 @@
  * the two endpoints of a loop-backend pair, stepped in owt-ctl's lock-step order. */
 #include <errno.h>
 #include <math.h>
+#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -25,7 +26,29 @@ struct owt_ctl_loop {
     int corrupt_commands, corrupt_heartbeat; /* owt_ctl_loop_set_corrupt */
     unsigned retries;                        /* SYNCs re-sent for incomplete answers */
     int announced;                           /* the emulator's boot-up frame was sent */
+    int on_bus;                              /* two SocketCAN endpoints (setup iface) */
+    int wait_ms;                             /* on_bus: the longest wait for frames */
 };
+
+/* Frames offered to an endpoint so far: read, bad, filtered or dropped by its queue. */
+static uint64_t offered(const struct owt_bus *b)
+{
+    const struct owt_bus_stats *st = owt_bus_stats(b);
+    return st->rx_frames + st->rx_bad + st->rx_filtered + st->rx_dropped;
+}
+
+/* On a bus: wait until b may have a frame pending. 0, or -ETIMEDOUT after wait_ms. */
+static int wait_readable(const struct owt_ctl_loop *l, const struct owt_bus *b)
+{
+    struct pollfd pf = {.fd = owt_bus_pollfd(b), .events = POLLIN};
+    int n;
+    do
+        n = poll(&pf, 1, l->wait_ms);
+    while (n < 0 && errno == EINTR);
+    if (n < 0)
+        return -errno;
+    return n == 0 ? -ETIMEDOUT : 0;
+}
 
 static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
 {
@@ -64,8 +87,14 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
     for (size_t i = 0; i < owt_dbc_n_messages(s->dbc); i++)
         bo.fd |= owt_dbc_message_at(s->dbc, i)->is_fd;
     bo.queue_len = 1024;
-    int rc = owt_bus_loop_pair(&bo, &l->emu_bus, &l->ctl_bus);
-    if (rc < 0) {
+    int rc;
+    if (s->iface && s->iface[0]) {
+        l->on_bus = 1;
+        l->wait_ms = (int)llround(1e3 * (s->wait_s > 0 && s->wait_s < 3600 ? s->wait_s : 5.0));
+        if ((rc = owt_bus_open("socketcan", s->iface, &bo, &l->emu_bus, d)) < 0 ||
+            (rc = owt_bus_open("socketcan", s->iface, &bo, &l->ctl_bus, d)) < 0)
+            goto fail;
+    } else if ((rc = owt_bus_loop_pair(&bo, &l->emu_bus, &l->ctl_bus)) < 0) {
         free(l);
         return owt_diag_set(d, rc, "loop", 0, "loop bus: cannot open");
     }
@@ -128,11 +157,24 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
             if ((rc = owt_emu_lockstep_poll(l->emu, &steps)) < 0)
                 return rc;
             total += steps;
-        } while (steps);
-        while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
-            complete |= owt_ctl_link_rx(l->link, &f);
-        if (rc != -EAGAIN)
-            return rc;
+            /* on a bus: until the emulator has read every frame we sent (the SYNC last) */
+            if (!steps && l->on_bus && offered(l->emu_bus) < owt_bus_stats(l->ctl_bus)->tx_frames &&
+                (rc = wait_readable(l, l->emu_bus)) < 0)
+                return rc;
+        } while (steps ||
+                 (l->on_bus && offered(l->emu_bus) < owt_bus_stats(l->ctl_bus)->tx_frames));
+        /* on a bus: read until every frame the emulator sent has reached us */
+        uint64_t sent = owt_bus_stats(l->emu_bus)->tx_frames;
+        for (;;) {
+            while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
+                complete |= owt_ctl_link_rx(l->link, &f);
+            if (rc != -EAGAIN && rc != OWT_E_BADFRAME)
+                return rc;
+            if (!l->on_bus || offered(l->ctl_bus) >= sent)
+                break;
+            if ((rc = wait_readable(l, l->ctl_bus)) < 0)
+                return rc;
+        }
         rc = 0;
         if (complete || !l->law.step)
             break;
@@ -167,7 +209,13 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
 
 int owt_ctl_loop_finish(struct owt_ctl_loop *l)
 {
-    return owt_emu_finish(l->emu);
+    int rc = owt_emu_finish(l->emu);
+    /* on a bus: until the last commands have reached the emulator, as in the loop's queue */
+    uint64_t sent = owt_bus_stats(l->ctl_bus)->tx_frames;
+    while (rc >= 0 && l->on_bus && offered(l->emu_bus) < sent)
+        if ((rc = wait_readable(l, l->emu_bus)) == 0)
+            rc = owt_emu_finish(l->emu);
+    return rc;
 }
 
 void owt_ctl_loop_set_corrupt(struct owt_ctl_loop *l, int commands, int heartbeat)

@@ -1,6 +1,6 @@
 # The qualification suite of a tower-damper controller (docs/testing-firmware.md): the
-# procedures a firmware team runs against its controller, in process against owt-ctl or
-# (not yet) over a bus. Each file holds one or more procedures; `owt-hil test` on this file
+# procedures a firmware team runs against its controller, against owt-ctl in process or
+# over a bus (--bus IFACE). Each file holds one or more procedures; `owt-hil test` on this file
 # runs them all, one JUnit <testsuite> per procedure, exit 0 only when every one passed.
 suite:
   name: tower_damper_qualification

@@ -1,7 +1,7 @@
 # ROSCO's own tower damper against the nacelle hybrid mass damper (issue 16,
 # docs/experiments.md): the IEA 22-MW turbine on the soil-pile model (SPI, 0.8 % soil
-# damping) in 18 m/s IEC class A turbulence (seed 1) with the paper's regular wave, BEM rotor,
-# lock-step over the bus at 20 ms:
+# damping) in 18 m/s IEC class A turbulence (seed 1) with the paper's regular wave, BEM rotor
+# with the rotor-speed DOF in every case, lock-step over the bus at 50 ms (10 ms RK4 sub-steps):
 #   rosco     ROSCO 2.10.1 with the IEA-22 DISCON.IN (pitch and torque, rotor-speed DOF), no
 #             damper hardware (the baseline);
 #   rosco_td  the same with TD_Mode = 1 (ROSCO's tower damper: pitch feedback of the nacelle
@@ -11,8 +11,11 @@
 #             2 * 0.02 * 1.5e6 kg * 0.86 rad/s = 5e4 N s/m over dT/dpitch ~ -1e7 N/rad at
 #             18 m/s, FA_KI 0.005 rad s/m; HPF corner 0.1 rad/s (below the 0.86 rad/s mode),
 #             saturation 5 deg;
-#   owtctl_hmd owt-ctl: the scheduled pitch on the prescribed rated rotor speed and the
-#             hybrid mass damper (ctl_hmd.yaml, the 20 t mass tuned as in damper_matrix.yaml).
+#   owtctl_hmd owt-ctl: its own gain-scheduled PI pitch law on the rotor speed
+#             (ctl.pitch.law=pi; generator torque: the plant's k w^2 law, capped at the
+#             rated 31.2 MN.m) and the hybrid mass damper (ctl_hmd.yaml, the 20 t mass tuned
+#             as in damper_matrix.yaml). One lock-step master per bus: ROSCO's pitch and
+#             torque with owt-ctl's damper law beside it is not possible (docs/experiments.md).
 # The ROSCO library and its DISCON.IN are not part of the repository: the environment
 # variables OWT_ROSCO_LIB (the built libdiscon.so) and OWT_ROSCO_DISCON_IN name them
 # (docs/controllers.md). LoggingLevel 0 in every ROSCO case: its debug files would be ~130 MB
@@ -23,9 +26,9 @@ experiment:
   controller_config: ctl_hmd.yaml
   bus_config: bus_discon_hmd.yaml
   duration_s: 600
-  quick_duration_s: 120
+  quick_duration_s: 60
   settle_s: 30
-  dt_s: 0.02
+  dt_s: 0.05
   set: [turbine.rna_rigid=false, waves.cm_coef=1.0, waves.cd_coef=0.6, waves.stretching=wheeler,
         aero.shaft_tilt_deg=0.0, aero.tower_shadow=false, aero.blade_deflection_geometry=false,
         simulation.integrator_dt_s=0.01, simulation.use_aero=true, wind.kind=turbulent,
@@ -51,8 +54,8 @@ experiment:
         # holds issue 15's plant's: 0.1328 Hz, 1e4 / -1e4)
         - {name: owtctl_hmd, ctl_mode: active,
            set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=14664,
-                 turbine.damper.damping_Nspm=2178, simulation.rotor_speed_dof=false,
+                 turbine.damper.damping_Nspm=2178, simulation.rotor_speed_dof=true,
                  wind.hub_speed_mps=18, simulation.schedule_wind_mps=18, soil.damping_ratio=0.008,
                  simulation.soil_omega1_radps=0.86582],
-           ctl_set: [ctl.pitch.law=schedule, ctl.damper.band_Hz=0.1378,
+           ctl_set: [ctl.pitch.law=pi, ctl.damper.band_Hz=0.1378,
                      ctl.damper.disp_gain_Npm=2.0e4, ctl.damper.gain_Nspm=-2.0e4]}

@@ -404,6 +404,41 @@ done:
     return n;
 }
 
+/* append ", " (or " (" first) and item to buf of size, truncating */
+static void add_item(char *buf, size_t size, size_t *len, int *first, const char *item)
+{
+    if (*len >= size)
+        return;
+    int w = snprintf(buf + *len, size - *len, "%s%s", *first ? " (" : ", ", item);
+    *first = 0;
+    *len = w < 0 ? size : *len + (size_t)w;
+}
+
+void exp_case_controller(const struct exp_spec *s, const struct exp_case *c, char *buf, size_t size)
+{
+    if (!size)
+        return;
+    size_t len;
+    int first = 1;
+    if (c->discon) {
+        const char *b = strrchr(c->discon, '/');
+        snprintf(buf, size, "%s", b ? b + 1 : c->discon);
+    } else {
+        snprintf(buf, size, "owt-ctl %s", owt_ctl_damper_mode_name(c->ctl_mode));
+    }
+    len = strlen(buf);
+    for (size_t d = 0; d <= s->n_dim; d++) {
+        const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+        size_t k = c->discon ? o->n_discon_set : o->n_ctl_set;
+        for (size_t j = 0; j < k; j++)
+            add_item(buf, size, &len, &first, c->discon ? o->discon_set[j] : o->ctl_set[j]);
+    }
+    if (!first && len + 1 < size) {
+        buf[len] = ')';
+        buf[len + 1] = 0;
+    }
+}
+
 double exp_reduction_pct(double x, double base)
 {
     if (!isfinite(x) || !isfinite(base) || base == 0.0)
@@ -495,6 +530,7 @@ int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_
     }
     struct owt_stats st;
     rc = owt_stats_compute(x, n, &st);
+    m->rms_mb_fa_Nm = rc ? NAN : st.rms_ac;
     if (!rc)
         rc = owt_del_signal(x, n, OWT_DEL_M_STEEL, owt_del_neq_1hz((double)(n - 1) * m->dt_s),
                             &m->del_Nm);
@@ -518,22 +554,31 @@ int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_c
         fprintf(f, ",%s", s->dim[k].name);
     fprintf(f, ",ctl_mode,baseline,samples,mean_fa_m,rms_fa_m,peak_fa_m,df_Hz,rms_ss_m,peak_ss_m,"
                "mb_fa_min_Nm,mb_fa_max_Nm,del_fa_Nm,rms_fa_reduction_pct,peak_fa_reduction_pct,"
-               "del_fa_reduction_pct,rms_ss_reduction_pct,stroke_fa_max_m\n");
+               "del_fa_reduction_pct,rms_ss_reduction_pct,stroke_fa_max_m,rms_mb_fa_Nm,"
+               "rms_mb_fa_reduction_pct,ctl_name\n");
     for (size_t i = 0; i < n; i++) {
         const struct exp_metrics *x = &m[i];
         const struct exp_metrics *b = c[i].baseline >= 0 ? &m[c[i].baseline] : NULL;
+        char ctl[EXP_SET];
+        exp_case_controller(s, &c[i], ctl, sizeof ctl);
+        for (char *p = ctl; *p; p++)
+            if (*p == ',' || *p == '"')
+                *p = ';'; /* one CSV field without quoting */
         fprintf(f, "%s", c[i].label);
         for (size_t k = 0; k < s->n_dim; k++)
             fprintf(f, ",%s", s->dim[k].opt[c[i].opt[k]].name);
         fprintf(
-            f, ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f,%.6g\n",
+            f,
+            ",%s,%s,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%.4f,%.4f,%.4f,%.6g,%.9g,"
+            "%.4f,%s\n",
             owt_ctl_damper_mode_name(c[i].ctl_mode), b ? c[c[i].baseline].label : "", x->n,
             x->mean_fa_m, x->rms_fa_m, x->peak_fa_m, x->df_Hz, x->rms_ss_m, x->peak_ss_m,
             x->mb_min_Nm, x->mb_max_Nm, x->del_Nm,
             b ? exp_reduction_pct(x->rms_fa_m, b->rms_fa_m) : NAN,
             b ? exp_reduction_pct(x->peak_fa_m, b->peak_fa_m) : NAN,
             b ? exp_reduction_pct(x->del_Nm, b->del_Nm) : NAN,
-            b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m);
+            b ? exp_reduction_pct(x->rms_ss_m, b->rms_ss_m) : NAN, x->stroke_fa_max_m,
+            x->rms_mb_fa_Nm, b ? exp_reduction_pct(x->rms_mb_fa_Nm, b->rms_mb_fa_Nm) : NAN, ctl);
     }
     return owt_out_commit(&o, NULL);
 }
@@ -548,7 +593,8 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
     fprintf(f, "# %s\n\n", s->title);
     fprintf(f,
             "Experiment file `%s`%s: %zu cases, lock-step closed loop (emulator `owt-hil run "
-            "--lockstep` and `owt-ctl` over the bus), %.6g s simulated at dt %.6g s each; metrics "
+            "--lockstep` and the case's controller, `owt-ctl` or `owt-discon`, over the bus), %.6g "
+            "s simulated at dt %.6g s each; metrics "
             "from t = %.6g s on. RMS and peak are about the mean (the static thrust offset "
             "removed); DEL: rainflow, Woehler m = 4, 1 Hz equivalent. Reductions are against "
             "the case with `%s = %s` and the same other settings (wind and wave seeds are part "
@@ -556,24 +602,31 @@ int exp_write_report(const char *path, const struct exp_spec *s, const struct ex
             s->path, quick ? " (--quick)" : "", n, quick ? s->quick_duration_s : s->duration_s,
             s->dt_s, s->settle_s, s->dim[s->compare_dim].name,
             s->dim[s->compare_dim].opt[s->baseline_opt].name);
-    fprintf(f, "| case | ctl | RMS fa (m) | peak fa (m) | DF (Hz) | RMS ss (m) | Mb fa min (MNm) | "
-               "Mb fa max (MNm) | DEL fa (MNm) | max stroke fa (m) |\n"
-               "|---|---|---|---|---|---|---|---|---|---|\n");
-    for (size_t i = 0; i < n; i++)
-        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.3g |\n",
-                c[i].label, owt_ctl_damper_mode_name(c[i].ctl_mode), m[i].rms_fa_m, m[i].peak_fa_m,
-                m[i].df_Hz, m[i].rms_ss_m, m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6,
+    fprintf(f, "| case | controller | RMS fa (m) | peak fa (m) | DF (Hz) | RMS ss (m) | "
+               "Mb fa min (MNm) | Mb fa max (MNm) | RMS Mb fa (MNm) | DEL fa (MNm) | "
+               "max stroke fa (m) |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < n; i++) {
+        char ctl[EXP_SET];
+        exp_case_controller(s, &c[i], ctl, sizeof ctl);
+        for (char *p = ctl; *p; p++)
+            if (*p == '|')
+                *p = '/'; /* no cell break inside the name */
+        fprintf(f, "| %s | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %.3g |\n",
+                c[i].label, ctl, m[i].rms_fa_m, m[i].peak_fa_m, m[i].df_Hz, m[i].rms_ss_m,
+                m[i].mb_min_Nm / 1e6, m[i].mb_max_Nm / 1e6, m[i].rms_mb_fa_Nm / 1e6,
                 m[i].del_Nm / 1e6, m[i].stroke_fa_max_m);
-    fprintf(
-        f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | DEL fa | "
-           "RMS ss | plot |\n|---|---|---|---|---|---|---|\n");
+    }
+    fprintf(f, "\n## Reduction against the baseline\n\n| case | baseline | RMS fa | peak fa | "
+               "RMS Mb fa | DEL fa | RMS ss | plot |\n|---|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < n; i++) {
         int b = c[i].baseline;
         if (b < 0)
             continue;
-        fprintf(f, "| %s | %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %s%s%s |\n", c[i].label,
-                c[b].label, exp_reduction_pct(m[i].rms_fa_m, m[b].rms_fa_m),
+        fprintf(f, "| %s | %s | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %s%s%s |\n",
+                c[i].label, c[b].label, exp_reduction_pct(m[i].rms_fa_m, m[b].rms_fa_m),
                 exp_reduction_pct(m[i].peak_fa_m, m[b].peak_fa_m),
+                exp_reduction_pct(m[i].rms_mb_fa_Nm, m[b].rms_mb_fa_Nm),
                 exp_reduction_pct(m[i].del_Nm, m[b].del_Nm),
                 exp_reduction_pct(m[i].rms_ss_m, m[b].rms_ss_m), plots && plots[i][0] ? "![](" : "",
                 plots && plots[i][0] ? plots[i] : "", plots && plots[i][0] ? ")" : "");

@@ -72,6 +72,7 @@ struct exp_metrics {
     double df_Hz;                          /* dominant frequency of the fa displacement */
     double rms_ss_m, peak_ss_m;            /* NaN when the column is absent */
     double mb_min_Nm, mb_max_Nm, del_Nm;   /* tower-base fa moment extremes, DEL (m 4, 1 Hz) */
+    double rms_mb_fa_Nm;                   /* tower-base fa moment RMS about its mean */
     double stroke_fa_max_m;                /* max |damper stroke fa| (NaN when not logged) */
 };
 
@@ -95,6 +96,11 @@ int exp_log_to_csv(const char *log, const char *dbc, const char *busmap, double 
 /* Metrics of one case's time series (first column time in s, uniform step). */
 int exp_metrics_from_csv(const char *path, const struct exp_spec *s, struct exp_metrics *m,
                          struct owt_diag *d);
+/* The controller of case c, as the report names it: "owt-ctl MODE" (with the case's ctl_set
+ * overrides in parentheses), or the DISCON library's file name with its discon_set
+ * overrides ("libdiscon.so (TD_Mode=1, FA_KI=0.005)"). Truncated to size. */
+void exp_case_controller(const struct exp_spec *s, const struct exp_case *c, char *buf,
+                         size_t size);
 /* 100 (1 - x / base): the reduction in percent (NaN when base is 0 or either is NaN). */
 double exp_reduction_pct(double x, double base);
 int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_case *c,

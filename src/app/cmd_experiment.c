@@ -26,7 +26,7 @@
 #include "owt/out.h"
 
 const char cmd_experiment_summary[] =
-    "run a matrix of closed-loop damper cases (emulator + owt-ctl, lock-step)";
+    "run a matrix of closed-loop damper cases (emulator + owt-ctl or a DISCON library, lock-step)";
 
 #define EX_ARGV 192
 
@@ -366,9 +366,12 @@ int cmd_experiment(int argc, char **argv)
             goto done;
         }
         int b = x->c[i].baseline;
-        printf("[%zu/%zu] %-32s ctl %-7s rms fa %.4g m, peak fa %.4g m, DF %.4g Hz, DEL %.4g MNm",
-               i + 1, n, x->c[i].label, owt_ctl_damper_mode_name(x->c[i].ctl_mode),
-               x->m[i].rms_fa_m, x->m[i].peak_fa_m, x->m[i].df_Hz, x->m[i].del_Nm / 1e6);
+        char ctl[EXP_SET];
+        exp_case_controller(&x->s, &x->c[i], ctl, sizeof ctl);
+        printf("[%zu/%zu] %-32s ctl %s: rms fa %.4g m, peak fa %.4g m, DF %.4g Hz, RMS Mb fa "
+               "%.4g MNm, DEL %.4g MNm",
+               i + 1, n, x->c[i].label, ctl, x->m[i].rms_fa_m, x->m[i].peak_fa_m, x->m[i].df_Hz,
+               x->m[i].rms_mb_fa_Nm / 1e6, x->m[i].del_Nm / 1e6);
         if (b >= 0 && (size_t)b < i)
             printf(" (rms %+.1f %% vs %s)", -exp_reduction_pct(x->m[i].rms_fa_m, x->m[b].rms_fa_m),
                    x->c[b].label);

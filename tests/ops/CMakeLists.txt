@@ -16,3 +16,12 @@ add_test(NAME ops_replay_bad_log
 # discon_set: the case folder's DISCON.IN copy, DISCON options of an experiment (issue 16)
 owt_test(ops_discon_infile test_discon_infile.c LIBS owt_ctl owt_analysis owt_core)
 target_sources(test_ops_discon_infile PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experiment.c)
+# vcan, ROSCO (OWT_ROSCO_DIR, skipped when unset): rosco_td.yaml --quick, ROSCO baseline vs
+# ROSCO TD_Mode = 1 vs owt-ctl's hybrid mass damper, 60 s each: three rows, finite RMS/DEL,
+# the cases labelled by their controller (issue 16)
+owt_vcan_test(ops_vcan_rosco_experiment ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco_experiment.sh
+              COUNT 1 TIMEOUT 900)
+if(OWT_ROSCO_DIR)
+  set_property(TEST ops_vcan_rosco_experiment APPEND PROPERTY ENVIRONMENT
+               "OWT_ROSCO_DIR=${OWT_ROSCO_DIR}")
+endif()

@@ -104,6 +104,16 @@ int main(void)
         struct exp_case c[2];
         CHECK_EQ_U64(exp_expand(s, 0, c, 2), 1);
         CHECK(c[0].discon && !strcmp(c[0].discon, "/lib/libdiscon.so"));
+        /* labelled by the library's file name and its overrides, not "owt-ctl" */
+        s->dim[0].opt[0].n_discon_set = 2;
+        snprintf(s->dim[0].opt[0].discon_set[0], EXP_SET, "TD_Mode=1");
+        snprintf(s->dim[0].opt[0].discon_set[1], EXP_SET, "FA_KI=0.005");
+        char ctl[EXP_SET];
+        exp_case_controller(s, &c[0], ctl, sizeof ctl);
+        CHECK_STR(ctl, "libdiscon.so (TD_Mode=1, FA_KI=0.005)");
+        s->dim[0].opt[0].n_discon_set = 0;
+        exp_case_controller(s, &c[0], ctl, sizeof ctl);
+        CHECK_STR(ctl, "libdiscon.so");
     }
     free(s);
     char cmd[128];

@@ -111,6 +111,7 @@ int main(void)
     CHECK(isnan(m[0].stroke_fa_max_m)); /* no damper_stroke_fa_m column */
     CHECK_REL(m[0].mb_max_Nm, mm, 1e-3);
     CHECK_REL(m[0].mb_min_Nm, -mm, 1e-3);
+    CHECK_REL(m[0].rms_mb_fa_Nm, mm / sqrt(2.0), 1e-9); /* RMS about the mean: M / sqrt 2 */
     double dur = 1599 * 0.05;
     /* half cycles at the record's ends add at most one range; sampling 1e-3 */
     CHECK_REL(m[0].del_Nm, 2 * mm * pow(13.0 / dur, 0.25), 0.02);
@@ -131,6 +132,22 @@ int main(void)
     if (fp)
         fclose(fp);
     CHECK(found);
+    /* the report names each case's controller (owt-ctl and its mode, ctl_set overrides) and
+     * carries the tower-base moment RMS */
+    char ctl[EXP_SET];
+    exp_case_controller(&s, &c[1], ctl, sizeof ctl);
+    CHECK_STR(ctl, "owt-ctl active (ctl.damper.force_max_N=3e4)");
+    fp = fopen(path, "r");
+    int has_ctl = 0, has_rms_mb = 0;
+    while (fp && fgets(line, sizeof line, fp)) {
+        has_ctl |=
+            strstr(line, "| active-8mps | owt-ctl active (ctl.damper.force_max_N=3e4) |") != NULL;
+        has_rms_mb |= strstr(line, "| RMS Mb fa (MNm) |") != NULL;
+    }
+    if (fp)
+        fclose(fp);
+    CHECK(has_ctl);
+    CHECK(has_rms_mb);
 
     /* bad input: unknown baseline names the line */
     static const char bad[] =

@@ -23,14 +23,12 @@ set_tests_properties(discon_sim PROPERTIES TIMEOUT 600
 # vcan: owt-discon in lock-step, bit-identical with sim --discon (classic and FD), resim,
 # the failure mode's safe state (tests/ctl/vcan_discon.sh), one guest boot
 owt_vcan_test(ctl_vcan_discon ${CMAKE_CURRENT_SOURCE_DIR}/vcan_discon.sh COUNT 1 TIMEOUT 900)
-# ROSCO 2.10.1 (built from OWT_ROSCO_DIR, which only .ci/run sets; skipped when unset):
-# the IEA-22 cases in process (label slow: not under the sanitizers) and over vcan
+# ROSCO 2.10.1 (built from OWT_ROSCO_DIR, which only .ci/run sets; skipped when unset): the
+# IEA-22 cases over vcan in lock-step, all six at once on vcan0..vcan5 in one guest boot,
+# ROSCO_CASE_S simulated seconds each (default 60 in ctest; 600 for issue 16's full check:
+# docs/controllers.md 6), with the in-process identity check and resim of one case
 set(OWT_ROSCO_DIR "" CACHE PATH "ROSCO source tree for the optional ROSCO tests (empty: $ENV{OWT_ROSCO_DIR})")
-add_test(NAME ctl_rosco COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rosco.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(ctl_rosco PROPERTIES LABELS slow TIMEOUT 900 SKIP_RETURN_CODE 77
-  ENVIRONMENT "OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_DATA_ROOT=${OWT_SOURCE_DIR}")
-owt_vcan_test(ctl_vcan_rosco ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco.sh COUNT 1 TIMEOUT 900)
+owt_vcan_test(ctl_vcan_rosco ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco.sh COUNT 6 TIMEOUT 1200)
 if(OWT_ROSCO_DIR)
-  set_property(TEST ctl_rosco APPEND PROPERTY ENVIRONMENT "OWT_ROSCO_DIR=${OWT_ROSCO_DIR}")
   set_property(TEST ctl_vcan_rosco APPEND PROPERTY ENVIRONMENT "OWT_ROSCO_DIR=${OWT_ROSCO_DIR}")
 endif()

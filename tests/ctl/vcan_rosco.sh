@@ -1,75 +1,135 @@
 #!/bin/bash
-# vcan_rosco.sh BUILD_DIR: ROSCO 2.10.1 (unchanged, IEA 22-MW DISCON.IN; built from
-# OWT_ROSCO_DIR by tests/ctl/rosco_build.sh, skipped with the reason when unset) as the
-# controller ECU: owt-discon --lockstep on vcan0 against `owt-hil run --lockstep`, 25 m/s
-# steady wind + the regular wave, SPI, BEM rotor with the rotor-speed DOF, ROSCO_BUS_S
-# (default 20 s) of simulated time:
-#  1. the frames ROSCO's host received and sent equal those of `owt-hil sim --discon` of
-#     the same case (the in-process path of tests/ctl/rosco.sh): bit-identical plant;
-#  2. `owt-hil resim` of the bus run's log matches bit for bit;
-#  3. no runaway, rotor speed and power within the bounds of rosco.sh (from 5 s).
-# Never asserts on timing.
+# vcan_rosco.sh BUILD_DIR: the ROSCO check of issue 16 over the bus (docs/controllers.md 6).
+# ROSCO 2.10.1, unchanged, with the IEA 22-MW DISCON.IN (built from OWT_ROSCO_DIR by
+# tests/ctl/rosco_build.sh; skipped with the reason when unset) is the controller ECU:
+# owt-discon --lockstep against `owt-hil run --lockstep` on the CAN FD matrix, BEM rotor with
+# the rotor-speed DOF, a 50 ms step (tests/ctl/bus_rosco_fd.yaml; the plant integrates in
+# 10 ms sub-steps), ROSCO_CASE_S simulated seconds per case (default 60, the ctest budget;
+# 600 is issue 16's full check, docs/controllers.md 6):
+#   25 m/s steady wind + the 4 m / 12 s regular wave (config/default.yaml), SPI and fixed base;
+#   18 m/s and 11 m/s IEC class A turbulence (seed 1), SPI and fixed base.
+# ROSCO_PAR cases (default 6: all) run at once, each on its own interface vcan0..vcanN-1 (the
+# guest is latency-bound, not CPU-bound: docs/controllers.md 6).
+#  1. every case: owt-discon and owt-hil run exit 0 after all steps; from the emulator's log
+#     (decoded through the DBC) from t = 30 s: no runaway (< 1.15 x 0.7394 rad/s), above
+#     rated mean rotor speed within 3 % of rated and mean electrical power within 5 % of
+#     22 MW; pitch mean and standard deviation printed (tests/ctl/rosco_stats.py);
+#  2. the 25 m/s SPI case: the frames ROSCO's host received and sent equal those of
+#     `owt-hil sim --discon` of the same case (the in-process path: bit-identical plant);
+#  3. the 25 m/s SPI case: `owt-hil resim` of the bus run's log matches bit for bit.
+# Never asserts on timing (the wall time of each case is printed).
 set -u
-B=$1
+B=$(cd "$1" && pwd)
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 lib=$(bash "$SRC/tests/ctl/rosco_build.sh" "$B")
 rc=$?
 [ $rc -eq 0 ] || exit $rc
 IN=${OWT_ROSCO_DISCON_IN:-$OWT_ROSCO_DIR/iea22/IEA-22-280-RWT-Monopile/IEA-22-280-RWT_DISCON.IN}
 [ -r "$IN" ] || { echo "SKIP: no DISCON.IN at $IN"; exit 77; }
-DUR=${ROSCO_BUS_S:-20}
-STEPS=$((DUR * 100))
+DUR=${ROSCO_CASE_S:-60}
+PAR=${ROSCO_PAR:-6}
+DT=0.05
+STEPS=$((DUR * 20))
 T=$(mktemp -d)
 fail=0
 ok() { echo "ok: $*"; }
 bad() { fail=1; echo "FAIL: $*"; }
 cleanup() { for p in $(jobs -p); do kill "$p" 2>/dev/null; done; rm -rf "$T"; }
 trap cleanup EXIT
-PLANT=(--config "$SRC/config/default.yaml" --set simulation.use_aero=true
-       --set simulation.rotor_speed_dof=true --set wind.kind=steady --set wind.hub_speed_mps=25
-       --set simulation.schedule_wind_mps=25 --set simulation.dt_s=0.01)
-CFG=$SRC/config/bus_discon.yaml DBC=$SRC/can/owt.dbc MAP=$SRC/config/busmap_discon.yaml
-mkdir -p "$T/bus" "$T/in"
-# ROSCO's debug files (LoggingLevel 2: ~130 MB per 100 s) into /dev/null by links
-for d in bus in; do ln -s /dev/null "$T/$d/owt.RO.dbg"; ln -s /dev/null "$T/$d/owt.RO.dbg2"; done
-"$B/owt-hil" run --bus vcan0 --lockstep --duration "$DUR" --lockstep-timeout-s 3 --bus-config "$CFG" \
-  "${PLANT[@]}" --log "$T/bus.log" > "$T/emu.out" 2>&1 &
-emu=$!
-for _ in $(seq 1 600); do
-  grep -q "lock-step on vcan0" "$T/emu.out" && break
-  kill -0 $emu 2>/dev/null || break
-  sleep 0.1
+for ((i = 0; i < PAR; i++)); do
+  ip link show dev "vcan$i" > /dev/null 2>&1 || { echo "SKIP: vcan$i missing (ROSCO_PAR=$PAR)"; exit 77; }
 done
-(cd "$T/bus" && "$B/owt-discon" --bus vcan0 --lockstep --steps $STEPS --lib "$lib" --infile "$IN" \
-   --dbc "$DBC" --map "$MAP" --log "$T/bus.frames" > rosco.out 2> ctl.err)
-rc_ctl=$?
-wait $emu
-rc_emu=$?
-if [ $rc_ctl -eq 0 ] && [ $rc_emu -eq 0 ]; then
-  ok "ROSCO over vcan0: owt-discon and owt-hil run exit 0, $STEPS lock-step steps"
-else
-  bad "owt-discon $rc_ctl, owt-hil run $rc_emu"; tail -n 3 "$T/bus/ctl.err" "$T/emu.out"
-fi
-(cd "$T/in" && "$B/owt-hil" sim --duration "$DUR" "${PLANT[@]}" --discon "$lib" --discon-infile "$IN" \
-   --dbc "$DBC" --map "$MAP" --discon-log "$T/in.frames" --out "$T/in/out" > rosco.out 2> sim.err) ||
-  { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
+CFG=$SRC/tests/ctl/bus_rosco_fd.yaml DBC=$SRC/can/owt_fd.dbc MAP=$SRC/tests/ctl/busmap_rosco_fd.yaml
+BASE=(--config "$SRC/config/default.yaml" --set simulation.use_aero=true
+      --set simulation.rotor_speed_dof=true --set simulation.dt_s=$DT
+      --set simulation.integrator_dt_s=0.01)
+steady() { echo --set wind.kind=steady --set wind.hub_speed_mps=$1 --set simulation.schedule_wind_mps=$1; }
+turb() { echo --set wind.kind=turbulent --set wind.hub_speed_mps=$1 --set wind.turb_class=A \
+              --set wind.turb_seed=1 --set simulation.schedule_wind_mps=$1; }
+# name, above rated, plant arguments
+NAMES=(spi_25_steady_wave fixed_25_steady_wave spi_18_turb_A fixed_18_turb_A spi_11_turb_A fixed_11_turb_A)
+ABOVE=(1 1 1 1 0 0)
+ARGS=("$(steady 25)" "$(steady 25) --fixed-base" "$(turb 18)" "$(turb 18) --fixed-base"
+      "$(turb 11)" "$(turb 11) --fixed-base")
+ID=spi_25_steady_wave # the case checked against the in-process path and resim
+
+# buscase IFACE I: case I on IFACE in $T/NAME (ROSCO writes its files into the working
+# directory: its LoggingLevel-2 debug files, ~130 MB per 100 s, linked to /dev/null)
+buscase() {
+  local ifc=$1 i=$2 name=${NAMES[$2]}
+  local d=$T/$name
+  mkdir -p "$d"
+  ln -s /dev/null "$d/owt.RO.dbg"; ln -s /dev/null "$d/owt.RO.dbg2"
+  local t0 extra=()
+  t0=$(date +%s)
+  [ "$name" = $ID ] && extra=(--log "$d/ctl.frames")
+  # shellcheck disable=SC2086
+  "$B/owt-hil" run --bus "$ifc" --fd --lockstep --duration "$DUR" --lockstep-timeout-s 30 -q \
+    --bus-config "$CFG" "${BASE[@]}" ${ARGS[$i]} --log "$d/bus.log" > "$d/emu.out" 2>&1 &
+  local emu=$!
+  for _ in $(seq 1 1200); do
+    grep -q "lock-step on $ifc" "$d/emu.out" && break
+    kill -0 $emu 2>/dev/null || break
+    sleep 0.1
+  done
+  (cd "$d" && "$B/owt-discon" --bus "$ifc" --lockstep --steps $STEPS --dt $DT --lib "$lib" \
+     --infile "$IN" --dbc "$DBC" --map "$MAP" "${extra[@]}" > rosco.out 2> ctl.err)
+  local rc_ctl=$?
+  [ $rc_ctl -eq 0 ] || kill $emu 2>/dev/null # no SYNC will come: do not leave it waiting
+  wait $emu
+  local rc_emu=$?
+  echo "$rc_ctl $rc_emu $(($(date +%s) - t0))" > "$d/result"
+}
+lane() { # LANE: cases LANE, LANE + PAR, ... one after the other on vcanLANE
+  local i
+  for ((i = $1; i < ${#NAMES[@]}; i += PAR)); do buscase "vcan$1" $i; done
+}
+t_all=$(date +%s)
+for ((l = 0; l < PAR; l++)); do lane $l & done
+# the in-process path of the identity case, meanwhile (compute only)
+mkdir -p "$T/in"
+ln -s /dev/null "$T/in/owt.RO.dbg"; ln -s /dev/null "$T/in/owt.RO.dbg2"
+# shellcheck disable=SC2086
+(cd "$T/in" && "$B/owt-hil" sim --duration "$DUR" "${BASE[@]}" ${ARGS[0]} --discon "$lib" \
+   --discon-infile "$IN" --dbc "$DBC" --map "$MAP" --discon-log "$T/in.frames" \
+   --out "$T/in/out" > rosco.out 2> sim.err) || { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
+wait
+echo "six bus cases of $DUR s, $PAR at a time: $(($(date +%s) - t_all)) s wall"
+STATS=()
+for ((i = 0; i < ${#NAMES[@]}; i++)); do
+  name=${NAMES[$i]} d=$T/${NAMES[$i]}
+  read -r rc_ctl rc_emu wall < "$d/result" || { bad "$name: no result"; continue; }
+  if [ "$rc_ctl" = 0 ] && [ "$rc_emu" = 0 ]; then
+    ok "$name: owt-discon and owt-hil run exit 0 after $STEPS lock-step steps ($wall s wall)"
+  else
+    bad "$name: owt-discon $rc_ctl, owt-hil run $rc_emu"; tail -n 3 "$d/ctl.err" "$d/emu.out"
+  fi
+  "$B/owt-hil" dbc decode "$DBC" "$d/bus.log" --wide > "$d/wide.csv" 2> "$d/decode.err" ||
+    { bad "$name: decoding the bus log"; head -n 3 "$d/decode.err"; }
+  STATS+=("$name ($DUR s, $wall s wall)" "$d/wide.csv" "${ABOVE[$i]}")
+done
 # the boot-up frame (EmuHeartbeat 0x702, state 1 Ready, docs/bus.md 4.5) reaches the bus
 # controller only when its socket opened before the emulator announced itself: left out
 noboot() { awk '$2 ~ /^702#/ { d = substr($2, 5); if (d ~ /^#/) d = substr(d, 3)
   if (substr(d, 5, 2) == "01") next } { print }'; }
-for d in R T; do
-  grep "^$d " "$T/bus.frames" | noboot > "$T/bus.$d"
-  grep "^$d " "$T/in.frames" | noboot > "$T/in.$d"
-  if [ -s "$T/in.$d" ] && cmp -s "$T/bus.$d" "$T/in.$d"; then
-    ok "$(wc -l < "$T/in.$d") $d frames identical on the bus and in process"
+for dir in R T; do
+  grep "^$dir " "$T/$ID/ctl.frames" | noboot > "$T/bus.$dir"
+  grep "^$dir " "$T/in.frames" | noboot > "$T/in.$dir"
+  if [ -s "$T/in.$dir" ] && cmp -s "$T/bus.$dir" "$T/in.$dir"; then
+    ok "$ID: $(wc -l < "$T/in.$dir") $dir frames identical on the bus and in process"
   else
-    bad "$d frames differ"; diff "$T/bus.$d" "$T/in.$d" | head -4
+    bad "$ID: $dir frames differ"; diff "$T/bus.$dir" "$T/in.$dir" | head -4
   fi
 done
-out=$("$B/owt-hil" resim "$T/bus.log" "${PLANT[@]}" --bus-config "$CFG" --dbc "$DBC" --map "$MAP" 2>&1)
+# shellcheck disable=SC2086
+out=$("$B/owt-hil" resim "$T/$ID/bus.log" "${BASE[@]}" ${ARGS[0]} --bus-config "$CFG" --dbc "$DBC" \
+      --map "$MAP" 2>&1)
 rc=$?
-[ $rc -eq 0 ] && echo "$out" | grep -q "match: $STEPS steps" && ok "resim of the ROSCO bus run matches bit for bit" ||
-  { bad "resim (rc $rc)"; echo "$out" | tail -n 3; }
-python3 "$SRC/tests/ctl/rosco_stats.py" "ROSCO bus run 25 m/s" "$T/in/out/timeseries.csv" 5 1 || fail=1
+if [ $rc -eq 0 ] && echo "$out" | grep -q "match: $STEPS steps"; then
+  ok "$ID: resim of the ROSCO bus run matches bit for bit"
+else
+  bad "$ID: resim (rc $rc)"; echo "$out" | tail -n 3
+fi
+python3 "$SRC/tests/ctl/rosco_stats.py" 30 "${STATS[@]}" || fail=1
 [ $fail -eq 0 ] && echo "vcan_rosco: all checks passed"
 exit $fail

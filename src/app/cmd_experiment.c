@@ -29,6 +29,10 @@ const char cmd_experiment_summary[] =
     "run a matrix of closed-loop damper cases (emulator + owt-ctl or a DISCON library, lock-step)";
 
 #define EX_ARGV 192
+/* seconds the controller waits for the answer to its first SYNC: the emulator builds the
+ * model and the turbulent wind field first (a 610 s field took over 30 s, the controllers'
+ * default, with three experiments at once in the guest on a loaded host) */
+#define EX_START_TIMEOUT "600"
 
 struct ex_args {
     const char *file, *bus, *out;
@@ -201,9 +205,10 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         }
         snprintf(dexe, sizeof dexe, "%s/owt-discon", x->dir);
         kc = 0;
-        const char *dfixed[] = {dexe,    "--bus", x->a.bus, "--lockstep", "--steps",  steps,
-                                "--dt",  dt,      "--lib",  alib,         "--infile", ainf,
-                                "--dbc", adbc,    "--map",  amap};
+        const char *dfixed[] = {
+            dexe,    "--bus", x->a.bus, "--lockstep", "--steps",   steps,
+            "--dt",  dt,      "--lib",  alib,         "--infile",  ainf,
+            "--dbc", adbc,    "--map",  amap,         "--timeout", EX_START_TIMEOUT};
         for (size_t j = 0; j < sizeof dfixed / sizeof dfixed[0]; j++)
             cv[kc++] = (char *)dfixed[j];
         cv[kc] = NULL;

@@ -20,14 +20,24 @@ if ! command -v gfortran > /dev/null; then
   exit 77
 fi
 out=$B/rosco
-mkdir -p "$out"
 exec 9> "$out.lock"
-flock 9
+flock 9 # one build per guest; tests in two guests (ctest -j) do not see each other's lock
 if [ ! -f "$out/libdiscon.so" ]; then
-  if ! { cmake -S "$R/rosco/controller" -B "$out" -DCMAKE_BUILD_TYPE=Release &&
-         cmake --build "$out" -j2; } > "$out.log" 2>&1; then
-    tail -n 20 "$out.log" >&2
-    echo "FAIL: building ROSCO from $R (log $out.log)" >&2
+  # so each builds in its own folder and renames it into place: the first wins, the other's
+  # copy is dropped (a rename onto a folder that holds files fails)
+  tmp=$(mktemp -d "$B/rosco.build.XXXXXX")
+  if ! { cmake -S "$R/rosco/controller" -B "$tmp" -DCMAKE_BUILD_TYPE=Release &&
+         cmake --build "$tmp" -j2; } > "$tmp.log" 2>&1; then
+    tail -n 20 "$tmp.log" >&2
+    echo "FAIL: building ROSCO from $R (log $tmp.log)" >&2
+    rm -rf "$tmp"
+    exit 1
+  fi
+  rm -f "$tmp.log"
+  [ -d "$out" ] && rmdir "$out" 2> /dev/null
+  mv -T "$tmp" "$out" 2> /dev/null || rm -rf "$tmp"
+  if [ ! -f "$out/libdiscon.so" ]; then
+    echo "FAIL: no $out/libdiscon.so after building ROSCO" >&2
     exit 1
   fi
 fi

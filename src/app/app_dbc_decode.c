@@ -125,7 +125,7 @@ static int wide_setup(struct dec *c)
     for (size_t i = 0; i < owt_dbc_n_messages(c->db); i++)
         n += owt_dbc_message_at(c->db, i)->n_signals;
     c->n_cols = n;
-    c->col_sig = calloc(n ? n : 1, sizeof *c->col_sig);
+    c->col_sig = calloc(n ? n : 1, sizeof(const struct owt_dbc_signal *));
     c->col_val = calloc(n ? n : 1, sizeof *c->col_val);
     c->col_set = calloc(n ? n : 1, 1);
     if (!c->col_sig || !c->col_val || !c->col_set)

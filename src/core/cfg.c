@@ -121,7 +121,7 @@ static int node_append(struct owt_cfg_node *parent, char *key, int key_line,
 {
     if (parent->n == parent->cap) {
         size_t cap = parent->cap ? 2 * parent->cap : 4;
-        struct owt_cfg_node **k = realloc(parent->kids, cap * sizeof *k);
+        struct owt_cfg_node **k = realloc(parent->kids, cap * sizeof(struct owt_cfg_node *));
         if (!k)
             return OWT_E_NOMEM;
         parent->kids = k;
@@ -665,18 +665,25 @@ static const char *last_key(const char *key)
 static int get_scalar(const struct owt_cfg_node *map, const char *key, int required, int numeric,
                       const struct owt_cfg_node **node, struct owt_diag *d)
 {
+    /* the error codes are returned as constants, not through owt_diag_set(), so that a
+     * caller's analysis (clang-tidy, one file at a time) sees *node set whenever 0 is returned */
     *node = NULL;
-    if (numeric && !owt_cfg_key_has_unit(last_key(key)))
-        return owt_diag_set(d, OWT_E_UNIT, owt_cfg_file(map), owt_cfg_line(map),
-                            "key '%s' has no unit suffix (e.g. _m, _s, _Hz, _ratio)", key);
+    if (numeric && !owt_cfg_key_has_unit(last_key(key))) {
+        owt_diag_set(d, OWT_E_UNIT, owt_cfg_file(map), owt_cfg_line(map),
+                     "key '%s' has no unit suffix (e.g. _m, _s, _Hz, _ratio)", key);
+        return OWT_E_UNIT;
+    }
     const struct owt_cfg_node *n = owt_cfg_child(map, key);
     if (!n) {
-        if (required)
-            return owt_cfg_error(map, d, "missing key '%s'", key);
-        return 1;
+        if (!required)
+            return 1;
+        owt_cfg_error(map, d, "missing key '%s'", key);
+        return OWT_E_CONFIG;
     }
-    if (n->kind != OWT_CFG_SCALAR)
-        return owt_cfg_error(n, d, "'%s' must be a single value", key);
+    if (n->kind != OWT_CFG_SCALAR) {
+        owt_cfg_error(n, d, "'%s' must be a single value", key);
+        return OWT_E_CONFIG;
+    }
     *node = n;
     return 0;
 }

@@ -251,6 +251,8 @@ static int build_buckets(struct owt_aero *a)
     double h[AERO_MAX_ELEM];
     for (size_t e = 0; e < a->n; e++) {
         const struct aero_polar *p = &a->pol[e];
+        if (p->n < 2 || !p->alpha_rad) /* never: each element has a blend of >= 2-row polars */
+            return OWT_E_CONFIG;
         double span = p->alpha_rad[p->n - 1] - p->alpha_rad[0], dmin = span;
         for (size_t i = 0; i + 1 < p->n; i++)
             if (p->alpha_rad[i + 1] - p->alpha_rad[i] < dmin)

@@ -545,6 +545,8 @@ out:
 int exp_write_csv(const char *path, const struct exp_spec *s, const struct exp_case *c,
                   const struct exp_metrics *m, size_t n)
 {
+    if (n > 0 && (!m || !c)) /* never from the callers */
+        return -EINVAL;
     struct owt_out o;
     FILE *f = out_open(&o, path);
     if (!f)

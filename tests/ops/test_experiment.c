@@ -42,6 +42,27 @@ static void write_file(const char *path, const char *text)
     fclose(f);
 }
 
+/* the report names each case's controller and carries the tower-base moment RMS */
+static void check_report_labels(const char *path, const struct exp_spec *s,
+                                const struct exp_case *c1)
+{
+    char ctl[EXP_SET];
+    exp_case_controller(s, c1, ctl, sizeof ctl);
+    CHECK_STR(ctl, "owt-ctl active (ctl.damper.force_max_N=3e4)");
+    FILE *fp = fopen(path, "r");
+    char line[2048];
+    int has_ctl = 0, has_rms_mb = 0;
+    while (fp && fgets(line, sizeof line, fp)) {
+        has_ctl |=
+            strstr(line, "| active-8mps | owt-ctl active (ctl.damper.force_max_N=3e4) |") != NULL;
+        has_rms_mb |= strstr(line, "| RMS Mb fa (MNm) |") != NULL;
+    }
+    if (fp)
+        fclose(fp);
+    CHECK(has_ctl);
+    CHECK(has_rms_mb);
+}
+
 int main(void)
 {
     char dir[] = "/tmp/owt_exp_testXXXXXX", path[512], csv[512];
@@ -132,22 +153,7 @@ int main(void)
     if (fp)
         fclose(fp);
     CHECK(found);
-    /* the report names each case's controller (owt-ctl and its mode, ctl_set overrides) and
-     * carries the tower-base moment RMS */
-    char ctl[EXP_SET];
-    exp_case_controller(&s, &c[1], ctl, sizeof ctl);
-    CHECK_STR(ctl, "owt-ctl active (ctl.damper.force_max_N=3e4)");
-    fp = fopen(path, "r");
-    int has_ctl = 0, has_rms_mb = 0;
-    while (fp && fgets(line, sizeof line, fp)) {
-        has_ctl |=
-            strstr(line, "| active-8mps | owt-ctl active (ctl.damper.force_max_N=3e4) |") != NULL;
-        has_rms_mb |= strstr(line, "| RMS Mb fa (MNm) |") != NULL;
-    }
-    if (fp)
-        fclose(fp);
-    CHECK(has_ctl);
-    CHECK(has_rms_mb);
+    check_report_labels(path, &s, &c[1]);
 
     /* bad input: unknown baseline names the line */
     static const char bad[] =

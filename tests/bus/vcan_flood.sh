@@ -6,8 +6,8 @@
 #     the kernel exactly, offered = the frames cangen and owt-ctl sent, every frame read is in
 #     exactly one class of the summary, the closed loop (owt-ctl's per-step CSV, the applied
 #     commands) is identical to the clean run, and `owt-hil resim` of the flooded log matches;
-#  3. the master's give-up: owt-ctl asks for more steps than the emulator runs and stops after
-#     --retries re-sends with the safe state.
+#  3. the emulator's end: announced (Stopped), owt-ctl stops at once; silent (SIGSTOP),
+#     owt-ctl gives up after --retries re-sends with the safe state.
 # The flood: 80 000 random extended-id frames (random length and data), 10 000 PitchCmd ids
 # of a wrong length and 10 000 DamperCmd ids with a bad CRC. Random standard ids are left out
 # on purpose: one random frame in 256 on a command or sensor id carries a valid CRC and would
@@ -93,14 +93,36 @@ echo "flood: $(grep '^flood:' "$S")"
 echo "flood: owt-ctl: $(cat "$tmp/flood.ctl")"
 echo "flood: emulator: SYNC again $(sumval "$S" rx_sync_dup), deferred $(sumval "$S" rx_sync_deferred), answer frames re-sent $(sumval "$S" tx_resent); owt-ctl retries $ctl_retries"
 
-# ---- 3. the master gives up: the emulator stops after 50 steps, owt-ctl wants 60 ----
+# ---- 3a. the emulator stops after 50 steps and says so (EmuHeartbeat Stopped, issue 20);
+#          owt-ctl, wanting 60, stops at once with the reason instead of re-sending ----
 "$b/owt-hil" run --bus vcan0 --lockstep --duration 0.5 >"$tmp/g.sum" 2>"$tmp/g.err" &
 emu=$!
 wait_listeners vcan0 1
 rc=0; "$b/owt-ctl" --bus vcan0 --lockstep --steps 60 --dt 0.01 --retries 3 --retry-ms 200 2>"$tmp/g.ctl" || rc=$?
-wait $emu || bad "give-up: emulator exit $?"
+wait $emu || bad "stopped: emulator exit $?"
+expect_eq "stopped: owt-ctl exit" $rc 1
+grep -q "the emulator stopped (EmuHeartbeat_State Stopped) before answering step 50" "$tmp/g.ctl" && ok ||
+  bad "stopped message: $(cat "$tmp/g.ctl")"
+# ---- 3b. the master gives up: the emulator falls silent mid-run (SIGSTOP: no Stopped state
+#          announced); owt-ctl re-sends --retries times, then sends the safe state ----
+"$b/owt-hil" run --bus vcan0 --lockstep --duration 600 >"$tmp/s.sum" 2>"$tmp/s.err" &
+emu=$!
+wait_listeners vcan0 1
+rc=0; "$b/owt-ctl" --bus vcan0 --lockstep --steps 60000 --dt 0.01 --retries 3 --retry-ms 200 \
+  --csv "$tmp/s.csv" 2>"$tmp/g.ctl" &
+ctl=$!
+# stop the emulator once the loop runs (owt-ctl's per-step CSV has been written to), not
+# after a guessed time
+for _ in $(seq 600); do
+  [ -s "$tmp/s.csv" ] && break
+  sleep 0.1
+done
+kill -STOP $emu
+wait $ctl || rc=$?
+kill -KILL $emu; wait $emu 2>/dev/null || true  # 137: killed, as meant
 expect_eq "give-up: owt-ctl exit" $rc 1
-grep -q "no complete answer to step 50 after 3 re-sends of 200 ms: giving up" "$tmp/g.ctl" && ok || bad "give-up message: $(cat "$tmp/g.ctl")"
+grep -qE "no complete answer to step [0-9]+ after 3 re-sends of 200 ms: giving up" "$tmp/g.ctl" && ok ||
+  bad "give-up message: $(cat "$tmp/g.ctl")"
 grep -q "safe state sent" "$tmp/g.ctl" && ok || bad "give-up: safe state: $(cat "$tmp/g.ctl")"
 n=$(sed -n 's/.*, \([0-9]*\) retries,.*/\1/p' "$tmp/g.ctl")
 [[ -n $n ]] && ((n >= 3)) && ok || bad "give-up: retries counted: $(cat "$tmp/g.ctl")"

@@ -9,7 +9,7 @@ add_test(NAME aero_cmd_wind COMMAND $<TARGET_FILE:owt-hil> wind --speed 11 --see
          --grid 5 --size 100 --force --out ${CMAKE_BINARY_DIR}/aero_cmd_wind.bts)
 add_test(NAME aero_cmd_wind_bad COMMAND sh -c "\"$0\" wind --speed 11 --seed -3 --duration 60 --out /dev/null; test $? -eq 2"
          $<TARGET_FILE:owt-hil>)
-owt_test(aero_bem_ref test_aero_bem_ref.c LIBS owt_aero TIMEOUT 600)
+owt_test(aero_bem_ref test_aero_bem_ref.c LIBS owt_aero TIMEOUT 600 LABELS accuracy)
 # parked rotor, blades at 84 deg, 30 m/s class A turbulence, 60 s: the run completes (before
 # the tip-speed-ratio induction weight it diverged at 23.3 s: docs/model-aero.md)
 add_test(NAME aero_parked_sim COMMAND $<TARGET_FILE:owt-hil> sim --config ${OWT_SOURCE_DIR}/config/default.yaml

@@ -4,6 +4,10 @@ foreach(t model integ modal sim contract initial rna harmonics actuators spread)
 endforeach()
 # the coupled plant's steady states against the OpenFAST table (44 simulators, ~30 s alone)
 owt_test(steady test_steady.c LIBS owt_struct TIMEOUT 600)
+# accuracy: long numeric checks whose code paths other tests run too (steady: start: static in
+# initial, both bem_models in modal; spread: the default spread solve in sim and harmonics);
+# tools/test's sanitizer pass skips the label (docs/dev.md "Test labels")
+set_tests_properties(steady spread PROPERTIES LABELS accuracy)
 # aero coupling per step vs per stage
 owt_test(coupling test_coupling.c LIBS owt_struct TIMEOUT 600)
 foreach(t soil wave)

@@ -107,45 +107,66 @@ struct ex_ctx {
     char dir[PATH_MAX];
 };
 
-static int run_case(struct ex_ctx *x, size_t i, double duration_s)
-{
-    const struct exp_spec *s = &x->s;
-    const struct exp_case *c = &x->c[i];
+/* the paths and argument vectors of one case: the emulator's (ev) and the controller's (cv) */
+struct ex_run {
     char cdir[EXP_PATH], log[EXP_PATH + 16], eout[EXP_PATH + 16], cout[EXP_PATH + 16],
         ccsv[EXP_PATH + 16], hil[PATH_MAX + 16], ctl[PATH_MAX + 16], dur[64], steps[64], dt[64],
         per[64], dtset[96];
-    snprintf(cdir, sizeof cdir, "%s/cases/%s", x->a.out, c->label);
-    if (app_mkdirs(cdir)) {
-        fprintf(stderr, "experiment: cannot create %s\n", cdir);
+    char dexe[PATH_MAX + 16], dinf[EXP_PATH + 16], ainf[PATH_MAX], alib[PATH_MAX], adbc[PATH_MAX],
+        amap[PATH_MAX];
+    char *ev[EX_ARGV], *cv[EX_ARGV];
+};
+
+/* the case folder and the file names in it, the step count and the period as text */
+static int case_paths(struct ex_ctx *x, size_t i, double duration_s, struct ex_run *r)
+{
+    const struct exp_spec *s = &x->s;
+    snprintf(r->cdir, sizeof r->cdir, "%s/cases/%s", x->a.out, x->c[i].label);
+    if (app_mkdirs(r->cdir)) {
+        fprintf(stderr, "experiment: cannot create %s\n", r->cdir);
         return 1;
     }
-    snprintf(log, sizeof log, "%s/emu.log", cdir);
-    snprintf(eout, sizeof eout, "%s/emu.out", cdir);
-    snprintf(cout, sizeof cout, "%s/ctl.out", cdir);
-    snprintf(ccsv, sizeof ccsv, "%s/ctl.csv", cdir);
-    if (snprintf(x->csv[i], sizeof x->csv[i], "%s/timeseries.csv", cdir) >= (int)sizeof x->csv[i]) {
+    snprintf(r->log, sizeof r->log, "%s/emu.log", r->cdir);
+    snprintf(r->eout, sizeof r->eout, "%s/emu.out", r->cdir);
+    snprintf(r->cout, sizeof r->cout, "%s/ctl.out", r->cdir);
+    snprintf(r->ccsv, sizeof r->ccsv, "%s/ctl.csv", r->cdir);
+    if (snprintf(x->csv[i], sizeof x->csv[i], "%s/timeseries.csv", r->cdir) >=
+        (int)sizeof x->csv[i]) {
         fprintf(stderr, "experiment: output path too long\n");
         return 1;
     }
-    snprintf(hil, sizeof hil, "%s/owt-hil", x->dir);
-    snprintf(ctl, sizeof ctl, "%s/owt-ctl", x->dir);
+    snprintf(r->hil, sizeof r->hil, "%s/owt-hil", x->dir);
+    snprintf(r->ctl, sizeof r->ctl, "%s/owt-ctl", x->dir);
     unsigned long long n = (unsigned long long)llround(duration_s / s->dt_s);
-    snprintf(dur, sizeof dur, "%.9g", (double)n * s->dt_s);
-    snprintf(steps, sizeof steps, "%llu", n);
-    snprintf(dt, sizeof dt, "%.9g", s->dt_s);
-    snprintf(per, sizeof per, "%.9g", s->dt_s * 1e3);
-    snprintf(dtset, sizeof dtset, "simulation.dt_s=%.9g", s->dt_s);
+    snprintf(r->dur, sizeof r->dur, "%.9g", (double)n * s->dt_s);
+    snprintf(r->steps, sizeof r->steps, "%llu", n);
+    snprintf(r->dt, sizeof r->dt, "%.9g", s->dt_s);
+    snprintf(r->per, sizeof r->per, "%.9g", s->dt_s * 1e3);
+    snprintf(r->dtset, sizeof r->dtset, "simulation.dt_s=%.9g", s->dt_s);
+    return 0;
+}
 
-    char *ev[EX_ARGV];
+/* option d of case c: 0 the common one, else the case's choice in dimension d - 1 */
+static const struct exp_option *case_option(const struct exp_spec *s, const struct exp_case *c,
+                                            size_t d)
+{
+    return d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+}
+
+/* `owt-hil run --lockstep` with the case's --set overrides */
+static int emu_argv(const struct ex_ctx *x, const struct exp_case *c, struct ex_run *r)
+{
+    const struct exp_spec *s = &x->s;
+    char **ev = r->ev;
     size_t k = 0;
-    const char *fixed[] = {
-        hil,           "run",          "--bus",       x->a.bus,      "--lockstep", "--config",
-        s->emu_config, "--bus-config", s->bus_config, "--period-ms", per,          "--duration",
-        dur,           "--log",        log,           "--force",     "--set",      dtset};
+    const char *fixed[] = {r->hil,     "run",         "--bus",        x->a.bus,      "--lockstep",
+                           "--config", s->emu_config, "--bus-config", s->bus_config, "--period-ms",
+                           r->per,     "--duration",  r->dur,         "--log",       r->log,
+                           "--force",  "--set",       r->dtset};
     for (size_t j = 0; j < sizeof fixed / sizeof fixed[0]; j++)
         ev[k++] = (char *)fixed[j];
     for (size_t d = 0; d <= s->n_dim; d++) {
-        const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+        const struct exp_option *o = case_option(s, c, d);
         for (size_t j = 0; j < o->n_set && k + 3 < EX_ARGV; j++) {
             ev[k++] = "--set";
             ev[k++] = (char *)o->set[j];
@@ -156,97 +177,126 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         fprintf(stderr, "experiment: too many --set for case %s\n", c->label);
         return 1;
     }
-    char *cv[EX_ARGV];
-    const char *cfixed[] = {ctl, "--bus", x->a.bus, "--lockstep", "--steps", steps, "--dt", dt,
-                            /* the first answer waits for the emulator's start-up (wind
+    return 0;
+}
+
+/* `owt-ctl --lockstep` with the case's damper mode, configuration and --set overrides */
+static void ctl_argv(const struct ex_ctx *x, const struct exp_case *c, struct ex_run *r)
+{
+    const struct exp_spec *s = &x->s;
+    char **cv = r->cv;
+    const char *cfixed[] = {
+        r->ctl, "--bus", x->a.bus, "--lockstep", "--steps", r->steps, "--dt", r->dt,
+        /* the first answer waits for the emulator's start-up (wind
                              * field, start: static), which a loaded machine slows */
-                            "--timeout", "600", "--mode", owt_ctl_damper_mode_name(c->ctl_mode),
-                            "--config", c->ctl_config, "--dbc", s->dbc, "--map", s->busmap, "--csv",
-                            ccsv, "--force"}; /* inside the checked output directory, as the log */
+        "--timeout", "600", "--mode", owt_ctl_damper_mode_name(c->ctl_mode), "--config",
+        c->ctl_config, "--dbc", s->dbc, "--map", s->busmap, "--csv", r->ccsv,
+        "--force"}; /* inside the checked output directory, as the log */
     size_t kc = 0;
     for (size_t j = 0; j < sizeof cfixed / sizeof cfixed[0]; j++)
         cv[kc++] = (char *)cfixed[j];
     for (size_t d = 0; d <= s->n_dim; d++) {
-        const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
+        const struct exp_option *o = case_option(s, c, d);
         for (size_t j = 0; j < o->n_ctl_set && kc + 3 < EX_ARGV; j++) {
             cv[kc++] = "--set";
             cv[kc++] = (char *)o->ctl_set[j];
         }
     }
     cv[kc] = NULL;
-    /* a DISCON library instead of owt-ctl: owt-discon in the case folder (the library's own
-     * files go there), with the parameter file's discon_set copy when there is one */
-    char dexe[PATH_MAX + 16], dinf[EXP_PATH + 16], ainf[PATH_MAX], alib[PATH_MAX], adbc[PATH_MAX],
-        amap[PATH_MAX];
-    if (c->discon) {
-        char(*all)[EXP_SET] = calloc(EXP_MAX_SETS * (EXP_MAX_DIMS + 1), EXP_SET);
-        size_t ns = 0;
-        for (size_t d = 0; all && d <= s->n_dim; d++) {
-            const struct exp_option *o = d == 0 ? &s->common : &s->dim[d - 1].opt[c->opt[d - 1]];
-            for (size_t j = 0; j < o->n_discon_set; j++)
-                memcpy(all[ns++], o->discon_set[j], EXP_SET);
-        }
-        snprintf(dinf, sizeof dinf, "%s", c->discon_infile);
-        if (all && ns) {
-            struct owt_diag dd = {0};
-            char m2[1200];
-            snprintf(dinf, sizeof dinf, "%s/DISCON.IN", cdir);
-            if (exp_discon_infile_write(c->discon_infile, dinf, (const char(*)[EXP_SET])all, ns,
-                                        &dd)) {
-                fprintf(stderr, "experiment: case %s: %s\n", c->label,
-                        owt_diag_format(&dd, m2, sizeof m2));
-                free(all);
-                return 1;
-            }
-        }
-        free(all);
-        /* owt-discon runs in the case folder: every path absolute */
-        if (!realpath(dinf, ainf) || !realpath(c->discon, alib) || !realpath(s->dbc, adbc) ||
-            !realpath(s->busmap, amap)) {
-            fprintf(stderr, "experiment: case %s: %s: %s\n", c->label, c->discon, strerror(errno));
+}
+
+/* a DISCON library instead of owt-ctl: owt-discon in the case folder (the library's own
+ * files go there), with the parameter file's discon_set copy when there is one */
+static int discon_argv(const struct ex_ctx *x, const struct exp_case *c, struct ex_run *r)
+{
+    const struct exp_spec *s = &x->s;
+    char(*all)[EXP_SET] = calloc(EXP_MAX_SETS * (EXP_MAX_DIMS + 1), EXP_SET);
+    size_t ns = 0;
+    for (size_t d = 0; all && d <= s->n_dim; d++) {
+        const struct exp_option *o = case_option(s, c, d);
+        for (size_t j = 0; j < o->n_discon_set; j++)
+            memcpy(all[ns++], o->discon_set[j], EXP_SET);
+    }
+    snprintf(r->dinf, sizeof r->dinf, "%s", c->discon_infile);
+    if (all && ns) {
+        struct owt_diag dd = {0};
+        char m2[1200];
+        snprintf(r->dinf, sizeof r->dinf, "%s/DISCON.IN", r->cdir);
+        if (exp_discon_infile_write(c->discon_infile, r->dinf, (const char(*)[EXP_SET])all, ns,
+                                    &dd)) {
+            fprintf(stderr, "experiment: case %s: %s\n", c->label,
+                    owt_diag_format(&dd, m2, sizeof m2));
+            free(all);
             return 1;
         }
-        snprintf(dexe, sizeof dexe, "%s/owt-discon", x->dir);
-        kc = 0;
-        const char *dfixed[] = {
-            dexe,    "--bus", x->a.bus, "--lockstep", "--steps",   steps,
-            "--dt",  dt,      "--lib",  alib,         "--infile",  ainf,
-            "--dbc", adbc,    "--map",  amap,         "--timeout", EX_START_TIMEOUT};
-        for (size_t j = 0; j < sizeof dfixed / sizeof dfixed[0]; j++)
-            cv[kc++] = (char *)dfixed[j];
-        cv[kc] = NULL;
     }
-    pid_t pe = app_spawn(ev, eout, NULL);
-    if (pe < 0) {
-        fprintf(stderr, "experiment: fork: %s\n", strerror(errno));
+    free(all);
+    /* owt-discon runs in the case folder: every path absolute */
+    if (!realpath(r->dinf, r->ainf) || !realpath(c->discon, r->alib) ||
+        !realpath(s->dbc, r->adbc) || !realpath(s->busmap, r->amap)) {
+        fprintf(stderr, "experiment: case %s: %s: %s\n", c->label, c->discon, strerror(errno));
         return 1;
     }
-    pid_t pc = app_spawn(cv, cout, c->discon ? cdir : NULL);
+    snprintf(r->dexe, sizeof r->dexe, "%s/owt-discon", x->dir);
+    size_t kc = 0;
+    const char *dfixed[] = {r->dexe,    "--bus",     x->a.bus,        "--lockstep", "--steps",
+                            r->steps,   "--dt",      r->dt,           "--lib",      r->alib,
+                            "--infile", r->ainf,     "--dbc",         r->adbc,      "--map",
+                            r->amap,    "--timeout", EX_START_TIMEOUT};
+    for (size_t j = 0; j < sizeof dfixed / sizeof dfixed[0]; j++)
+        r->cv[kc++] = (char *)dfixed[j];
+    r->cv[kc] = NULL;
+    return 0;
+}
+
+/* both processes of a case, then its log decoded into timeseries.csv and its metrics */
+static int run_case(struct ex_ctx *x, size_t i, double duration_s)
+{
+    const struct exp_spec *s = &x->s;
+    const struct exp_case *c = &x->c[i];
+    struct ex_run *r = calloc(1, sizeof *r);
+    if (!r)
+        return 1;
+    int st = 1;
+    if (case_paths(x, i, duration_s, r) || emu_argv(x, c, r))
+        goto done;
+    ctl_argv(x, c, r);
+    if (c->discon && discon_argv(x, c, r))
+        goto done;
+    pid_t pe = app_spawn(r->ev, r->eout, NULL);
+    if (pe < 0) {
+        fprintf(stderr, "experiment: fork: %s\n", strerror(errno));
+        goto done;
+    }
+    pid_t pc = app_spawn(r->cv, r->cout, c->discon ? r->cdir : NULL);
     if (pc < 0) {
         kill(pe, SIGTERM);
         reap(pe, 0);
-        return 1;
+        goto done;
     }
     int sc = reap(pc, 0);
     /* the emulator stops by itself after its last step; a stuck one is terminated */
     int se = reap(pe, sc == 0 ? 60 : 5);
     if (sc || se) {
         fprintf(stderr, "experiment: case %s failed: %s exit %d (%s), owt-hil run exit %d (%s)\n",
-                c->label, c->discon ? "owt-discon" : "owt-ctl", sc, cout, se, eout);
-        return 1;
+                c->label, c->discon ? "owt-discon" : "owt-ctl", sc, r->cout, se, r->eout);
+        goto done;
     }
     struct owt_diag d = {0};
     char msg[1200];
     size_t rows;
-    int rc = exp_log_to_csv(log, s->dbc, s->busmap, s->dt_s, x->csv[i], &rows, &d);
+    int rc = exp_log_to_csv(r->log, s->dbc, s->busmap, s->dt_s, x->csv[i], &rows, &d);
     if (!rc)
         rc = exp_metrics_from_csv(x->csv[i], s, &x->m[i], &d);
     if (rc) {
         fprintf(stderr, "experiment: case %s: %s\n", c->label,
                 owt_diag_format(&d, msg, sizeof msg));
-        return 1;
+        goto done;
     }
-    return 0;
+    st = 0;
+done:
+    free(r);
+    return st;
 }
 
 static void plot_case(struct ex_ctx *x, size_t i)
@@ -276,38 +326,37 @@ static void plot_case(struct ex_ctx *x, size_t i)
         "--t-start", t0,   "--title", title,       "--ylabel", "nacelle fa displacement (m)",
         "--owt-hil", hil,  a1,        a2,          NULL};
     pid_t p = app_spawn(argv, plog, NULL);
-    if (p > 0 && reap(p, 0) == 0)
-        snprintf(x->plots[i], sizeof x->plots[i], "plots/%s.png", x->c[i].label);
-    else
+    if (p > 0 && reap(p, 0) == 0) {
+        /* through a local: x->plots and x->c[i].label are both in *x (gcc -Wrestrict) */
+        char rel[sizeof x->plots[i]];
+        snprintf(rel, sizeof rel, "plots/%s.png", x->c[i].label);
+        memcpy(x->plots[i], rel, sizeof rel);
+    } else
         fprintf(stderr, "experiment: plot of %s failed (see %s)\n", x->c[i].label, plog);
 }
 
-int cmd_experiment(int argc, char **argv);
-int cmd_experiment(int argc, char **argv)
+/* the command line into x->a and *progress: -1 to go on, else the exit status (0 after
+ * --help) */
+static int ex_parse(struct ex_ctx *x, int argc, char **argv, int *progress)
 {
-    struct ex_ctx *x = calloc(1, sizeof *x);
-    if (!x)
-        return 1;
-    int st = 0, progress = 0;
     x->a.bus = "vcan0";
     x->a.out = "out/experiment";
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
             ex_usage(stdout);
-            goto done;
+            return 0;
         }
         if (!strcmp(o, "--quick"))
             x->a.quick = 1;
         else if (!strcmp(o, "--progress"))
-            progress = 1;
+            *progress = 1;
         else if (!strcmp(o, "--force"))
             x->a.force = 1;
         else if ((!strcmp(o, "--bus") || !strcmp(o, "--out")) &&
                  (i + 1 >= argc || !argv[i + 1][0] || !strncmp(argv[i + 1], "--", 2))) {
             fprintf(stderr, "experiment: %s needs a value\n", o);
-            st = 2;
-            goto done;
+            return 2;
         } else if (!strcmp(o, "--bus") || !strcmp(o, "--out"))
             *(!strcmp(o, "--bus") ? &x->a.bus : &x->a.out) = argv[++i];
         else if (o[0] != '-' && !x->a.file)
@@ -315,21 +364,25 @@ int cmd_experiment(int argc, char **argv)
         else {
             fprintf(stderr, "experiment: bad argument '%s'\n", o);
             ex_usage(stderr);
-            st = 2;
-            goto done;
+            return 2;
         }
     }
     if (!x->a.file) {
         ex_usage(stderr);
-        st = 2;
-        goto done;
+        return 2;
     }
+    return -1;
+}
+
+/* the experiment file read, this program's folder found, the output folders made: 0 or the
+ * exit status */
+static int ex_prepare(struct ex_ctx *x)
+{
     struct owt_diag d = {0};
     char msg[1200];
     if (exp_load(x->a.file, &x->s, &d)) {
         fprintf(stderr, "experiment: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        st = 2;
-        goto done;
+        return 2;
     }
     self_dir(x->dir, sizeof x->dir);
     char path[EXP_PATH + 32];
@@ -339,26 +392,24 @@ int cmd_experiment(int argc, char **argv)
         snprintf(path, sizeof path, "%.*s", (int)(slash - x->a.out), x->a.out);
         if (app_mkdirs(path)) {
             fprintf(stderr, "experiment: cannot create %s\n", path);
-            st = 1;
-            goto done;
+            return 1;
         }
     }
     if (owt_out_dir(x->a.out, x->a.force ? OWT_OUT_FORCE : 0, &d)) {
         fprintf(stderr, "experiment: %s\n", owt_diag_format(&d, msg, sizeof msg));
-        st = 2;
-        goto done;
+        return 2;
     }
     snprintf(path, sizeof path, "%s/plots", x->a.out);
     if (app_mkdirs(path)) {
         fprintf(stderr, "experiment: cannot create %s\n", path);
-        st = 1;
-        goto done;
+        return 1;
     }
-    size_t n = exp_expand(&x->s, x->a.quick, x->c, EXP_MAX_CASES);
-    double dur = x->a.quick ? x->s.quick_duration_s : x->s.duration_s;
-    printf("experiment: %s: %zu cases, %.6g s each at dt %.6g s, lock-step on %s\n", x->s.title, n,
-           dur, x->s.dt_s, x->a.bus);
-    fflush(stdout);
+    return 0;
+}
+
+/* the n cases in matrix order, a line each on stdout: 0, or 1 at the first that fails */
+static int ex_run_cases(struct ex_ctx *x, size_t n, double dur, int progress)
+{
     struct app_progress pg; /* stderr: on a terminal or with --progress (ETA from cases done) */
     app_progress_init(&pg, "owt-hil experiment", "cases", (double)n, progress);
     for (size_t i = 0; i < n; i++) {
@@ -369,10 +420,8 @@ int cmd_experiment(int argc, char **argv)
         app_progress_clear(&pg); /* the case's line on stdout follows */
         if (crc || i + 1 == n)
             app_progress_end(&pg);
-        if (crc) {
-            st = 1;
-            goto done;
-        }
+        if (crc)
+            return 1;
         int b = x->c[i].baseline;
         char ctl[EXP_SET];
         exp_case_controller(&x->s, &x->c[i], ctl, sizeof ctl);
@@ -386,6 +435,13 @@ int cmd_experiment(int argc, char **argv)
         printf(" [%lds]\n", (long)(time(NULL) - t0));
         fflush(stdout);
     }
+    return 0;
+}
+
+/* plots, metrics.csv and report.md, and the reductions against the baselines on stdout */
+static int ex_results(struct ex_ctx *x, size_t n)
+{
+    char path[EXP_PATH + 32];
     /* a baseline may come after its cases in matrix order: plots once all are done */
     for (size_t i = 0; i < n; i++)
         plot_case(x, i);
@@ -396,8 +452,7 @@ int cmd_experiment(int argc, char **argv)
         rc = exp_write_report(path, &x->s, x->c, x->m, n, x->a.quick, x->plots);
     if (rc) {
         fprintf(stderr, "experiment: writing results: %s\n", owt_strerror(rc));
-        st = 1;
-        goto done;
+        return 1;
     }
     for (size_t i = 0; i < n; i++) {
         int b = x->c[i].baseline;
@@ -413,7 +468,27 @@ int cmd_experiment(int argc, char **argv)
             printf("  plot: %s/%s\n", x->a.out, x->plots[i]);
     }
     printf("metrics: %s/metrics.csv\nreport:  %s/report.md\n", x->a.out, x->a.out);
-done:
+    return 0;
+}
+
+int cmd_experiment(int argc, char **argv);
+int cmd_experiment(int argc, char **argv)
+{
+    struct ex_ctx *x = calloc(1, sizeof *x);
+    if (!x)
+        return 1;
+    int progress = 0;
+    int st = ex_parse(x, argc, argv, &progress); /* -1: go on */
+    if (st < 0 && (st = ex_prepare(x)) == 0) {
+        size_t n = exp_expand(&x->s, x->a.quick, x->c, EXP_MAX_CASES);
+        double dur = x->a.quick ? x->s.quick_duration_s : x->s.duration_s;
+        printf("experiment: %s: %zu cases, %.6g s each at dt %.6g s, lock-step on %s\n", x->s.title,
+               n, dur, x->s.dt_s, x->a.bus);
+        fflush(stdout);
+        st = ex_run_cases(x, n, dur, progress);
+        if (!st)
+            st = ex_results(x, n);
+    }
     free(x);
     return st;
 }

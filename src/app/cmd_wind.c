@@ -61,7 +61,29 @@ static void wind_on_signal(int signo)
         unlink(wind_part);
     _exit(128 + signo);
 }
-int cmd_wind(int argc, char **argv)
+/* the command line: the field's options (SI units; grid a count) */
+struct wind_opts {
+    double speed_mps, dur_s, dt_s, grid, size_m, zh_m, shear;
+    const char *out;
+    unsigned long long seed;
+    int have_seed, cls, force;
+};
+
+/* --seed N: a non-negative integer */
+static int seed_arg(const char *s, unsigned long long *seed)
+{
+    char *end;
+    errno = 0;
+    *seed = strtoull(s, &end, 0);
+    if (end == s || *end || errno || s[0] == '-') {
+        fprintf(stderr, "owt-hil wind: --seed: '%s' is not a non-negative integer\n", s);
+        return 1;
+    }
+    return 0;
+}
+
+/* the options into o: -1 to go on, else the exit status (0 after --help) */
+static int wind_parse(int argc, char **argv, struct wind_opts *o)
 {
     static const struct option opts[] = {
         {"speed", required_argument, NULL, 'V'},
@@ -78,56 +100,45 @@ int cmd_wind(int argc, char **argv)
         {"force", no_argument, NULL, 'f'},
         {NULL, 0, NULL, 0},
     };
-    double speed = NAN, dur = NAN, dt = 0.1, grid = 15, size = 300, zh = 170, shear = 0.14;
-    const char *out = NULL;
-    unsigned long long seed = 0;
-    int have_seed = 0, cls = 0, c, force = 0;
+    int c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         int bad = 0;
         switch (c) {
         case 'V':
-            bad = num_arg("--speed", optarg, 0.5, 100, &speed);
+            bad = num_arg("--speed", optarg, 0.5, 100, &o->speed_mps);
             break;
         case 'T':
-            bad = num_arg("--duration", optarg, 1, 1e5, &dur);
+            bad = num_arg("--duration", optarg, 1, 1e5, &o->dur_s);
             break;
         case 'd':
-            bad = num_arg("--dt", optarg, 1e-3, 10, &dt);
+            bad = num_arg("--dt", optarg, 1e-3, 10, &o->dt_s);
             break;
         case 'g':
-            bad = num_arg("--grid", optarg, 2, 64, &grid);
+            bad = num_arg("--grid", optarg, 2, 64, &o->grid);
             break;
         case 'w':
-            bad = num_arg("--size", optarg, 1, 2000, &size);
+            bad = num_arg("--size", optarg, 1, 2000, &o->size_m);
             break;
         case 'z':
-            bad = num_arg("--hub-height", optarg, 1, 1000, &zh);
+            bad = num_arg("--hub-height", optarg, 1, 1000, &o->zh_m);
             break;
         case 'a':
-            bad = num_arg("--shear", optarg, 0, 1, &shear);
+            bad = num_arg("--shear", optarg, 0, 1, &o->shear);
             break;
         case 'o':
-            out = optarg;
+            o->out = optarg;
             break;
         case 'f':
-            force = 1;
+            o->force = 1;
             break;
-        case 's': {
-            char *end;
-            errno = 0;
-            seed = strtoull(optarg, &end, 0);
-            if (end == optarg || *end || errno || optarg[0] == '-') {
-                fprintf(stderr, "owt-hil wind: --seed: '%s' is not a non-negative integer\n",
-                        optarg);
-                bad = 1;
-            }
-            have_seed = 1;
+        case 's':
+            bad = seed_arg(optarg, &o->seed);
+            o->have_seed = 1;
             break;
-        }
         case 'c':
             if (strlen(optarg) == 1 && optarg[0] >= 'A' && optarg[0] <= 'C') {
-                cls = optarg[0] - 'A';
+                o->cls = optarg[0] - 'A';
             } else {
                 fprintf(stderr, "owt-hil wind: --class: '%s' is not A, B or C\n", optarg);
                 bad = 1;
@@ -143,33 +154,23 @@ int cmd_wind(int argc, char **argv)
         if (bad)
             return 2;
     }
-    if (optind < argc || isnan(speed) || isnan(dur) || !out || !have_seed || grid != floor(grid)) {
+    if (optind < argc || isnan(o->speed_mps) || isnan(o->dur_s) || !o->out || !o->have_seed ||
+        o->grid != floor(o->grid)) {
         wind_usage(stderr);
         return 2;
     }
-    struct owt_wind_turb_params p;
-    owt_wind_turb_defaults(&p, speed, dur, (uint64_t)seed);
-    p.turb_class = (enum owt_wind_class)cls;
-    p.dt_s = dt;
-    size_t nt = (size_t)ceil(dur / dt);
-    p.nt = nt + (nt & 1u);
-    p.ny = p.nz = (size_t)grid;
-    p.width_m = p.height_m = size;
-    p.hub_height_m = zh;
-    p.shear_exp = shear;
-    if (zh - 0.5 * size <= 0.0) {
-        fprintf(
-            stderr,
-            "owt-hil wind: the grid (%.1f m) reaches below the sea surface at hub height %.1f m\n",
-            size, zh);
-        return 2;
-    }
+    return -1;
+}
+
+/* the field of p generated and written to --out through its temporary: the exit status */
+static int wind_produce(const struct owt_wind_turb_params *p, const struct wind_opts *o)
+{
     /* the output's temporary is created (O_EXCL|O_NOFOLLOW) before the work; the field is
      * written to it and moved onto --out at the end */
     struct owt_out of;
     struct owt_diag d;
     char msg[1200];
-    if (owt_out_open(&of, out, force ? OWT_OUT_FORCE : 0, &d)) {
+    if (owt_out_open(&of, o->out, o->force ? OWT_OUT_FORCE : 0, &d)) {
         fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 2;
     }
@@ -181,7 +182,7 @@ int cmd_wind(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     struct owt_wind *w = NULL;
-    int rc = owt_wind_generate(&p, &w);
+    int rc = owt_wind_generate(p, &w);
     if (rc) {
         fprintf(stderr, "owt-hil wind: generation failed: %s\n", owt_strerror(rc));
         owt_out_abort(&of);
@@ -192,11 +193,11 @@ int cmd_wind(int argc, char **argv)
         desc, sizeof desc,
         "owt-hil wind: IEC 61400-1 NTM class %c, Kaimal, exp. coherence, Veers; V_hub %.3f m/s, "
         "seed %llu, alpha %.3f",
-        'A' + cls, speed, seed, shear);
-    rc = owt_wind_write_bts(w, of.tmp[0] ? of.tmp : out, desc);
+        'A' + o->cls, o->speed_mps, o->seed, o->shear);
+    rc = owt_wind_write_bts(w, of.tmp[0] ? of.tmp : o->out, desc);
     owt_wind_free(&w);
     if (rc) {
-        fprintf(stderr, "owt-hil wind: %s: %s\n", out, owt_strerror(rc));
+        fprintf(stderr, "owt-hil wind: %s: %s\n", o->out, owt_strerror(rc));
         owt_out_abort(&of);
         return 1;
     }
@@ -212,9 +213,44 @@ int cmd_wind(int argc, char **argv)
         fprintf(stderr, "owt-hil wind: %s\n", owt_diag_format(&d, msg, sizeof msg));
         return 1;
     }
+    return 0;
+}
+
+int cmd_wind(int argc, char **argv)
+{
+    struct wind_opts o = {.speed_mps = NAN,
+                          .dur_s = NAN,
+                          .dt_s = 0.1,
+                          .grid = 15,
+                          .size_m = 300,
+                          .zh_m = 170,
+                          .shear = 0.14};
+    int st = wind_parse(argc, argv, &o);
+    if (st >= 0)
+        return st;
+    struct owt_wind_turb_params p;
+    owt_wind_turb_defaults(&p, o.speed_mps, o.dur_s, (uint64_t)o.seed);
+    p.turb_class = (enum owt_wind_class)o.cls;
+    p.dt_s = o.dt_s;
+    size_t nt = (size_t)ceil(o.dur_s / o.dt_s);
+    p.nt = nt + (nt & 1u);
+    p.ny = p.nz = (size_t)o.grid;
+    p.width_m = p.height_m = o.size_m;
+    p.hub_height_m = o.zh_m;
+    p.shear_exp = o.shear;
+    if (o.zh_m - 0.5 * o.size_m <= 0.0) {
+        fprintf(
+            stderr,
+            "owt-hil wind: the grid (%.1f m) reaches below the sea surface at hub height %.1f m\n",
+            o.size_m, o.zh_m);
+        return 2;
+    }
+    st = wind_produce(&p, &o);
+    if (st)
+        return st;
     printf("wrote %s: %zu x %zu points over %.0f m, %zu steps of %.3f s, V_hub %.2f m/s, class %c, "
            "sigma1 %.3f m/s\n",
-           out, p.ny, p.nz, size, p.nt, dt, speed, 'A' + cls,
-           owt_wind_sigma1_mps(p.turb_class, speed));
+           o.out, p.ny, p.nz, o.size_m, p.nt, o.dt_s, o.speed_mps, 'A' + o.cls,
+           owt_wind_sigma1_mps(p.turb_class, o.speed_mps));
     return 0;
 }

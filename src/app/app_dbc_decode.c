@@ -265,39 +265,137 @@ static int bad_line(struct dec *c, int lineno, const char *why, const char *line
     return 2;
 }
 
+/* text mode passes a line that is no frame through */
+static void echo_line(const struct dec *c, const char *line, size_t n)
+{
+    if (c->mode == MODE_TEXT) {
+        fwrite(line, 1, n, stdout);
+        putchar('\n');
+    }
+}
+
+/* One line of an ASC (asc) or candump log into r: 1 a frame (has_time: it carries a
+ * timestamp), 0 not a frame, negative malformed (why). */
+static int parse_log_line(struct owt_asc_state *st, int asc, const char *buf, size_t n,
+                          struct owt_canlog_rec *r, int *has_time, char *why, size_t why_size)
+{
+    int k;
+    *has_time = 1;
+    if (asc) {
+        k = owt_asc_parse_line(st, buf, n, r, why, why_size);
+        return k == 2 ? 0 : k;
+    }
+    k = owt_candump_parse_line(buf, n, r, why, why_size);
+    if (k < 0 && !memchr(buf, '#', n))
+        k = 0; /* "(t) vcan0 ERROR": no frame text at all; passed through (as cantools) */
+    if (k == 0) {
+        char why2[160];
+        k = owt_candump_console_parse_line(buf, n, r, why2, sizeof why2);
+        if (k < 0)
+            snprintf(why, why_size, "%s", why2);
+        *has_time = k == 1 && strchr(buf, '(') != NULL && strchr(buf, '(') < strchr(buf, ')');
+    }
+    return k;
+}
+
+/* every line of f decoded (asc: an ASC log, else candump until the first non-empty line
+ * says otherwise, asc_known 0): 0, 1 a read error, or bad_line's status */
+static int decode_stream(struct dec *c, FILE *f, int asc, int asc_known)
+{
+    struct owt_asc_state st;
+    owt_asc_state_init(&st);
+    static char buf[OWT_CANLOG_LINE_MAX + 2];
+    int in_long = 0, lineno = 0, rc;
+    while (fgets(buf, sizeof buf, f)) {
+        size_t n = strlen(buf);
+        int nl = n && buf[n - 1] == '\n';
+        if (nl)
+            buf[--n] = 0;
+        if (n && buf[n - 1] == '\r')
+            buf[--n] = 0;
+        if (!in_long)
+            lineno++;
+        if (!nl && n == sizeof buf - 1) { /* over-long line: no frame line; echoed in pieces */
+            if (c->mode == MODE_TEXT)
+                fwrite(buf, 1, n, stdout);
+            in_long = 1;
+            continue;
+        }
+        if (in_long) {
+            echo_line(c, buf, n);
+            in_long = 0;
+            continue;
+        }
+        if (!asc_known) { /* the first non-empty line tells ASC from candump */
+            const char *p = buf;
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (*p) {
+                asc = !strncmp(p, "date ", 5) || !strncmp(p, "base ", 5);
+                asc_known = 1;
+            }
+        }
+        struct owt_canlog_rec r;
+        char why[160];
+        int has_time;
+        int k = parse_log_line(&st, asc, buf, n, &r, &has_time, why, sizeof why);
+        if (k < 0) {
+            if ((rc = bad_line(c, lineno, why, buf, n)))
+                return rc;
+            continue;
+        }
+        if (k == 0 || (r.f.id & FRAME_ERR)) { /* not a frame: text mode passes it through */
+            echo_line(c, buf, n);
+            continue;
+        }
+        decode_frame(c, &r, has_time, buf, n, !asc && classic_overlong(&r, buf, n));
+    }
+    if (c->mode == MODE_WIDE)
+        wide_flush(c);
+    return ferror(f) ? 1 : 0;
+}
+
+/* the options into c, *dbc and *log: 0, or the exit status 2 */
+static int decode_args(int argc, char **argv, struct dec *c, const char **dbc, const char **log)
+{
+    for (int i = 2; i < argc; i++) {
+        const char *o = argv[i];
+        if (!strcmp(o, "--csv"))
+            c->mode = MODE_CSV;
+        else if (!strcmp(o, "--wide"))
+            c->mode = MODE_WIDE;
+        else if (!strcmp(o, "--raw"))
+            c->raw = 1;
+        else if (!strcmp(o, "--lenient"))
+            c->lenient = 1;
+        else if (o[0] == '-' && o[1]) {
+            fprintf(stderr, "owt-hil dbc decode: unknown option %s\n", o);
+            return 2;
+        } else if (!*dbc)
+            *dbc = o;
+        else if (!*log)
+            *log = o;
+        else {
+            fprintf(stderr, "owt-hil dbc decode: more than one LOG\n");
+            return 2;
+        }
+    }
+    if (!*dbc) {
+        fprintf(stderr, "owt-hil dbc decode: usage: dbc decode DBC [LOG|-] [--csv|--wide] [--raw] "
+                        "[--lenient]\n");
+        return 2;
+    }
+    return 0;
+}
+
 int cmd_dbc_decode(int argc, char **argv);
 int cmd_dbc_decode(int argc, char **argv)
 {
     struct dec c;
     memset(&c, 0, sizeof c);
     const char *dbc = NULL, *log = NULL;
-    for (int i = 2; i < argc; i++) {
-        const char *o = argv[i];
-        if (!strcmp(o, "--csv"))
-            c.mode = MODE_CSV;
-        else if (!strcmp(o, "--wide"))
-            c.mode = MODE_WIDE;
-        else if (!strcmp(o, "--raw"))
-            c.raw = 1;
-        else if (!strcmp(o, "--lenient"))
-            c.lenient = 1;
-        else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "owt-hil dbc decode: unknown option %s\n", o);
-            return 2;
-        } else if (!dbc)
-            dbc = o;
-        else if (!log)
-            log = o;
-        else {
-            fprintf(stderr, "owt-hil dbc decode: more than one LOG\n");
-            return 2;
-        }
-    }
-    if (!dbc) {
-        fprintf(stderr, "owt-hil dbc decode: usage: dbc decode DBC [LOG|-] [--csv|--wide] [--raw] "
-                        "[--lenient]\n");
+    if (decode_args(argc, argv, &c, &dbc, &log))
         return 2;
-    }
     struct owt_dbc *db = NULL;
     struct owt_diag d;
     memset(&d, 0, sizeof d);
@@ -324,92 +422,12 @@ int cmd_dbc_decode(int argc, char **argv)
     else if (c.mode == MODE_WIDE && (rc = wide_setup(&c)) < 0) {
         fprintf(stderr, "owt-hil dbc decode: out of memory\n");
         rc = 1;
-        goto out;
     }
-    size_t ln = log ? strlen(log) : 0;
-    int asc = ln > 4 && !strcasecmp(log + ln - 4, ".asc"), asc_known = asc;
-    struct owt_asc_state st;
-    owt_asc_state_init(&st);
-    static char buf[OWT_CANLOG_LINE_MAX + 2];
-    int in_long = 0, lineno = 0;
-    while (fgets(buf, sizeof buf, f)) {
-        size_t n = strlen(buf);
-        int nl = n && buf[n - 1] == '\n';
-        if (nl)
-            buf[--n] = 0;
-        if (n && buf[n - 1] == '\r')
-            buf[--n] = 0;
-        if (!in_long)
-            lineno++;
-        if (!nl && n == sizeof buf - 1) { /* over-long line: no frame line; echoed in pieces */
-            if (c.mode == MODE_TEXT)
-                fwrite(buf, 1, n, stdout);
-            in_long = 1;
-            continue;
-        }
-        if (in_long) {
-            if (c.mode == MODE_TEXT) {
-                fwrite(buf, 1, n, stdout);
-                putchar('\n');
-            }
-            in_long = 0;
-            continue;
-        }
-        if (!asc_known) { /* the first non-empty line tells ASC from candump */
-            const char *p = buf;
-            while (*p == ' ' || *p == '\t')
-                p++;
-            if (*p) {
-                asc = !strncmp(p, "date ", 5) || !strncmp(p, "base ", 5);
-                asc_known = 1;
-            }
-        }
-        struct owt_canlog_rec r;
-        char why[160];
-        int k, has_time = 1;
-        if (asc) {
-            k = owt_asc_parse_line(&st, buf, n, &r, why, sizeof why);
-            if (k == 2)
-                k = 0;
-        } else {
-            k = owt_candump_parse_line(buf, n, &r, why, sizeof why);
-            if (k < 0 && !memchr(buf, '#', n))
-                k = 0; /* "(t) vcan0 ERROR": no frame text at all; passed through (as cantools) */
-            if (k == 0) {
-                char why2[160];
-                k = owt_candump_console_parse_line(buf, n, &r, why2, sizeof why2);
-                if (k < 0)
-                    snprintf(why, sizeof why, "%s", why2);
-                has_time =
-                    k == 1 && strchr(buf, '(') != NULL && strchr(buf, '(') < strchr(buf, ')');
-            }
-        }
-        if (k < 0) {
-            if ((rc = bad_line(&c, lineno, why, buf, n)))
-                goto out;
-            continue;
-        }
-        if (k == 0) { /* not a frame: text mode passes it through */
-            if (c.mode == MODE_TEXT) {
-                fwrite(buf, 1, n, stdout);
-                putchar('\n');
-            }
-            continue;
-        }
-        if (r.f.id & FRAME_ERR) {
-            if (c.mode == MODE_TEXT) {
-                fwrite(buf, 1, n, stdout);
-                putchar('\n');
-            }
-            continue;
-        }
-        decode_frame(&c, &r, has_time, buf, n, !asc && classic_overlong(&r, buf, n));
+    if (!rc) {
+        size_t ln = log ? strlen(log) : 0;
+        int asc = ln > 4 && !strcasecmp(log + ln - 4, ".asc");
+        rc = decode_stream(&c, f, asc, asc);
     }
-    if (c.mode == MODE_WIDE)
-        wide_flush(&c);
-    if (ferror(f))
-        rc = 1;
-out:
     if (f != stdin)
         fclose(f);
     if (c.n_bad)

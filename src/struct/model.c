@@ -329,46 +329,27 @@ static void build_sections(struct owt_model *m)
     }
 }
 
-int owt_model_create(const struct owt_model_params *p, struct owt_model **out, struct owt_diag *d)
+/* with a rigid RNA: the top's rotation rows s_x, s_y and the hub (apex) point's rows */
+static void build_rigid_top(struct owt_model *m)
 {
-    *out = NULL;
-    if (!(p->z_tip_m < p->z_mudline_m) || !(p->z_flex_base_m >= p->z_tip_m) ||
-        !(p->z_tower_top_m > p->z_flex_base_m) || !(p->z_hub_m >= p->z_tower_top_m))
-        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "inconsistent column geometry");
-    if (p->gauss_per_seg < 1 || p->gauss_per_seg > 16 || p->gauss_per_blade_seg < 1 ||
-        p->gauss_per_blade_seg > 16)
-        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "Gauss counts must be 1..16");
-    if (p->n_seg > OWT_MODEL_MAX_SEG || p->n_blade > OWT_MODEL_MAX_BLADE ||
-        p->n_point > OWT_MODEL_MAX_POINTS)
-        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "table too long");
-    struct owt_model *m = calloc(1, sizeof *m);
-    if (!m)
-        return OWT_E_NOMEM;
-    m->p = *p;
-    m->L_flex_m = p->z_tower_top_m - p->z_flex_base_m;
-    m->h_hub_m = p->z_hub_m - p->z_tip_m;
-    m->phi_tip = owt_model_shape(p->tower_shape_coef, 1.0, NULL, NULL);
-    point_rows(m, p->z_hub_m, m->ax_hub, m->ay_hub);
-    if (p->rna_rigid) {
-        double d1;
-        owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL);
-        m->sx[OWT_DOF_TWR_FA] = d1 / m->L_flex_m;
-        m->sx[OWT_DOF_PILE_RX] = 1.0;
-        m->sy[OWT_DOF_TWR_SS] = d1 / m->L_flex_m;
-        m->sy[OWT_DOF_PILE_RY] = -1.0;
-        m->hub_dx_m = p->hub_x_m;
-        m->hub_dz_m = p->z_hub_m - p->z_tower_top_m;
-        /* the hub (apex) point: outputs, hub force, aero hub velocity */
-        m->ax_hub[OWT_DOF_TWR_FA] += m->hub_dz_m * m->sx[OWT_DOF_TWR_FA];
-        m->ay_hub[OWT_DOF_TWR_SS] += m->hub_dz_m * m->sy[OWT_DOF_TWR_SS];
-    }
-    int rc;
-    if (p->rotor && (rc = mdl_blade_integrals(m, d)))
-        goto fail;
-    if ((rc = build_column(m, d)))
-        goto fail;
-    m->k77_el = m->K0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA];
-    m->k88_el = m->K0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS];
+    const struct owt_model_params *p = &m->p;
+    double d1;
+    owt_model_shape(p->tower_shape_coef, 1.0, &d1, NULL);
+    m->sx[OWT_DOF_TWR_FA] = d1 / m->L_flex_m;
+    m->sx[OWT_DOF_PILE_RX] = 1.0;
+    m->sy[OWT_DOF_TWR_SS] = d1 / m->L_flex_m;
+    m->sy[OWT_DOF_PILE_RY] = -1.0;
+    m->hub_dx_m = p->hub_x_m;
+    m->hub_dz_m = p->z_hub_m - p->z_tower_top_m;
+    /* the hub (apex) point: outputs, hub force, aero hub velocity */
+    m->ax_hub[OWT_DOF_TWR_FA] += m->hub_dz_m * m->sx[OWT_DOF_TWR_FA];
+    m->ay_hub[OWT_DOF_TWR_SS] += m->hub_dz_m * m->sy[OWT_DOF_TWR_SS];
+}
+
+/* the point masses into M0 (and, on the rigid top, f_grav0 and the P-delta of K0) */
+static void build_points(struct owt_model *m)
+{
+    const struct owt_model_params *p = &m->p;
     double ax[NF], ay[NF], az[NF];
     for (size_t i = 0; i < p->n_point; i++) {
         const struct owt_model_point *pt = &p->point[i];
@@ -391,6 +372,13 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
             mdl_add_outer(m->K0, m->sy, m->sy, -w);
         }
     }
+}
+
+/* the rotor's spin inertia and pendulum, the damper, the blades' own stiffness and damping,
+ * and the tower damping from the fixed-base generalized mass including the rotor (docs) */
+static void build_rotor_damper(struct owt_model *m)
+{
+    const struct owt_model_params *p = &m->p;
     if (p->rna_rigid && p->rotor) {
         /* the spin inertia besides the blades' own (hub, generator: the drivetrain total
          * minus 3 int m r^2) rides the roll like the blades; the blades' pendulum */
@@ -403,6 +391,7 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
         }
     }
     if (p->damper) {
+        double ax[NF], ay[NF];
         point_rows(m, p->damper_z_m, ax, ay);
         ax[OWT_DOF_DAMPER_X] = 1.0;
         ay[OWT_DOF_DAMPER_Y] = 1.0;
@@ -424,7 +413,6 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
                 2.0 * p->blade_edge_damping_ratio * sqrt(m->kel_edge * m->I[3][3]);
         }
     }
-    /* tower damping from the fixed-base generalized mass including the rotor (docs) */
     double bl = p->rotor ? 3.0 * m->I[0][0] * m->phi_tip * m->phi_tip : 0.0;
     m->m77_tot = m->M0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA] + bl;
     m->m88_tot = m->M0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS] + bl;
@@ -432,13 +420,12 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
         2.0 * p->tower_damping_fa_ratio * sqrt(m->k77_el * m->m77_tot);
     m->C0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS] +=
         2.0 * p->tower_damping_ss_ratio * sqrt(m->k88_el * m->m88_tot);
-    if (p->p_delta)
-        build_pdelta(m);
-    build_sections(m);
-    memcpy(m->Mc, m->M0, sizeof m->Mc);
-    if (p->rotor)
-        mdl_blade_const(m, m->Mc);
-    /* active coordinates */
+}
+
+/* the active coordinates (pos, act, n) and the state size nx */
+static void build_active(struct owt_model *m)
+{
+    const struct owt_model_params *p = &m->p;
     m->n = 0;
     for (int i = 0; i < NF; i++) {
         int on = 1;
@@ -453,11 +440,48 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
             m->act[m->n++] = i;
     }
     m->nx = 2 * (size_t)m->n + ((p->rotor && p->rotor_speed_dof) ? 2 : 0);
+}
+
+int owt_model_create(const struct owt_model_params *p, struct owt_model **out, struct owt_diag *d)
+{
+    *out = NULL;
+    if (!(p->z_tip_m < p->z_mudline_m) || !(p->z_flex_base_m >= p->z_tip_m) ||
+        !(p->z_tower_top_m > p->z_flex_base_m) || !(p->z_hub_m >= p->z_tower_top_m))
+        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "inconsistent column geometry");
+    if (p->gauss_per_seg < 1 || p->gauss_per_seg > 16 || p->gauss_per_blade_seg < 1 ||
+        p->gauss_per_blade_seg > 16)
+        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "Gauss counts must be 1..16");
+    if (p->n_seg > OWT_MODEL_MAX_SEG || p->n_blade > OWT_MODEL_MAX_BLADE ||
+        p->n_point > OWT_MODEL_MAX_POINTS)
+        return owt_diag_set(d, OWT_E_CONFIG, "model", 0, "table too long");
+    struct owt_model *m = calloc(1, sizeof *m);
+    if (!m)
+        return OWT_E_NOMEM;
+    m->p = *p;
+    m->L_flex_m = p->z_tower_top_m - p->z_flex_base_m;
+    m->h_hub_m = p->z_hub_m - p->z_tip_m;
+    m->phi_tip = owt_model_shape(p->tower_shape_coef, 1.0, NULL, NULL);
+    point_rows(m, p->z_hub_m, m->ax_hub, m->ay_hub);
+    if (p->rna_rigid)
+        build_rigid_top(m);
+    int rc;
+    if ((p->rotor && (rc = mdl_blade_integrals(m, d))) || (rc = build_column(m, d))) {
+        free(m);
+        return rc;
+    }
+    m->k77_el = m->K0[OWT_DOF_TWR_FA * NF + OWT_DOF_TWR_FA];
+    m->k88_el = m->K0[OWT_DOF_TWR_SS * NF + OWT_DOF_TWR_SS];
+    build_points(m);
+    build_rotor_damper(m);
+    if (p->p_delta)
+        build_pdelta(m);
+    build_sections(m);
+    memcpy(m->Mc, m->M0, sizeof m->Mc);
+    if (p->rotor)
+        mdl_blade_const(m, m->Mc);
+    build_active(m);
     *out = m;
     return 0;
-fail:
-    free(m);
-    return rc;
 }
 
 void owt_model_free(struct owt_model **m)

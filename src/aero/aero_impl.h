@@ -99,6 +99,40 @@ double aero_interp(const double *x, const double *y, size_t n, double v);
  * yb^2)^2, u (-2 xb yb)/(xb^2 + yb^2)^2 with xb = x/R, yb = y/R; 0 inside the cylinder. */
 void aero_tower_potential(double x_m, double y_m, double r_m, double *du, double *dv);
 
+/* ---- one element's solve (bem_solve.c) ---------------------------------------------- */
+
+/* What the loads of an element need from one evaluation of Ning's residual at inflow angle
+ * phi. */
+struct bem_state {
+    double phi, a, ap, cl, cd, cm, sin_phi, cos_phi;
+};
+
+/* The residual's context: set per element by aero_solve_element, except the rotor-wide
+ * switches and counters the caller sets once per call. */
+struct bem_ctx {
+    double vx, vy; /* normal and tangential inflow without induction, > 0 */
+    double vx_vy;  /* vx / vy = 1 / lambda_r */
+    double theta_rad, sigma_p, c_tip, c_hub;
+    int tip_loss, hub_loss;
+    int polar;            /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
+    double cos_cant;      /* polar: cos of the element's local cone (deflected) */
+    double k_fac, kp_fac; /* polar: k and k' of the legacy form times these */
+    const struct aero_polar *pol;
+    struct bem_state st; /* at the last evaluation */
+    double cn, ct;       /* of the last evaluation */
+    unsigned evals;      /* residual evaluations (the cost counter of owt_aero_out) */
+    double xtol;         /* Brent's angle tolerance: 1e-10 rad, 0 (to rounding) when exact */
+};
+
+/* Element i of blade j at inflow (vx, vy) (normal, tangential; a->cone_c_scr[i] holds the
+ * element's deflected cone cosine) and section pitch theta, with the rotor's induction
+ * weight s_ind in [0, 1] (0 for a parked or idling rotor, 1 in operation, a smooth blend of
+ * the two load sets between): the loads per length L = {pn, pt, moment}; jac (may be NULL)
+ * d(L)/d(vx, vy, theta), jac[3 load + variable]. Updates the element's warm start. Returns
+ * 1 when the root find failed (loads without induction), else 0. */
+int aero_solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx, double vy,
+                       double theta, double s_ind, double L[3], double *jac);
+
 /* xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64. */
 struct aero_rng {
     uint64_t s[4];

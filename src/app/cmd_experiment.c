@@ -97,6 +97,38 @@ static int reap(pid_t pid, double grace_s)
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+/* Wait for a case's two processes. The controller normally ends first (after its last
+ * step); the emulator then stops by itself, and a stuck one is terminated after 60 s (5 s when
+ * the controller failed). An emulator that exits with an error first (a bad mapping, a bus
+ * that cannot be opened) ends the case at once: the controller, which would wait for its
+ * start-up answer for minutes, is terminated. */
+static void reap_case(pid_t pe, pid_t pc, int *se, int *sc)
+{
+    int status = 0;
+    struct timespec ts = {0, 20000000};
+    for (;;) {
+        pid_t r = waitpid(pc, &status, WNOHANG);
+        if (r == pc) {
+            *sc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            *se = reap(pe, *sc == 0 ? 60 : 5);
+            return;
+        }
+        if (r < 0 && errno != EINTR) {
+            *sc = 127;
+            *se = reap(pe, 5);
+            return;
+        }
+        r = waitpid(pe, &status, WNOHANG);
+        if (r == pe) {
+            *se = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            /* a finished emulator leaves the controller its last answers; a failed one not */
+            *sc = reap(pc, *se == 0 ? 60 : 0.1);
+            return;
+        }
+        nanosleep(&ts, NULL);
+    }
+}
+
 struct ex_ctx {
     struct ex_args a;
     struct exp_spec s;
@@ -274,9 +306,8 @@ static int run_case(struct ex_ctx *x, size_t i, double duration_s)
         reap(pe, 0);
         goto done;
     }
-    int sc = reap(pc, 0);
-    /* the emulator stops by itself after its last step; a stuck one is terminated */
-    int se = reap(pe, sc == 0 ? 60 : 5);
+    int sc, se;
+    reap_case(pe, pc, &se, &sc);
     if (sc || se) {
         fprintf(stderr, "experiment: case %s failed: %s exit %d (%s), owt-hil run exit %d (%s)\n",
                 c->label, c->discon ? "owt-discon" : "owt-ctl", sc, r->cout, se, r->eout);

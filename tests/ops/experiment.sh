@@ -9,7 +9,7 @@
 #  2. `config/experiments/free_decay.yaml`: ring-down after a 100 kN hub force step, the sign
 #     convention end to end: log decrement off = the modal damping, passive and active add
 #     damping, the active law with its gains negated removes it.
-# Never asserts on timing.
+# Never asserts on timing (section 0's 120 s bound only turns a hang into a failure).
 set -u
 B=$1
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -23,6 +23,25 @@ col() { awk -F, -v k="$2" -v n="$3" 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i;
                                       $c["case"] == k {print $c[n]}' "$1"; }
 # awk condition on the values a, b
 cond() { awk -v a="$1" -v b="${2:-0}" "BEGIN {exit !($3)}"; }
+
+# 0. an emulator that cannot start (its mapping does not fit the 50 ms step: the FD matrix's
+#    10 ms cycles) ends the case at once, with both exit statuses; before, owt-ctl waited its
+#    600 s for the start-up answer and the experiment with it
+mkdir -p "$T/bad"
+sed 's#^dbc:.*#dbc: '"$SRC"'/can/owt_fd.dbc#; s#^busmap:.*#busmap: '"$SRC"'/config/busmap_fd.yaml#' \
+  "$SRC/config/experiments/bus_lockstep50.yaml" > "$T/bad/bus.yaml"
+sed 's#^\( *emulator_config:\).*#\1 '"$SRC"'/config/default.yaml#;
+     s#^\( *controller_config:\).*#\1 '"$SRC"'/config/experiments/ctl_hmd.yaml#;
+     s#^\( *bus_config:\).*#\1 bus.yaml#' "$SRC/config/experiments/free_decay.yaml" > "$T/bad/exp.yaml"
+timeout 120 "$B/owt-hil" experiment "$T/bad/exp.yaml" --bus vcan0 --out "$T/bad/out" > "$T/bad/out.txt" 2>&1
+rc=$?
+cat "$T/bad/out.txt" | tr '\r' '\n' | grep -v '^.\[K$' | tail -n 3
+if [ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q "case off failed: owt-ctl exit .*owt-hil run exit [1-9]" "$T/bad/out.txt" &&
+   grep -q "not a whole number" "$T/bad/out/cases/off/emu.out"; then
+  ok "a failing emulator ends its case at once (exit $rc)"
+else
+  bad "failing emulator: exit $rc (124: the experiment waited for the controller)"
+fi
 
 # 1. the quick matrix
 "$B/owt-hil" experiment "$SRC/config/experiments/damper_matrix.yaml" --quick --bus vcan0 --out "$T/m"

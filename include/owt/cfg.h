@@ -83,32 +83,121 @@ int owt_cfg_get_doubles(const struct owt_cfg_node *map, const char *key, int req
 int owt_cfg_get_path(const struct owt_cfg_node *map, const char *key, int required, char *buf,
                      size_t size, struct owt_diag *d);
 
-/* Field tables: one reader for the keys of a mapping. Each row names a key, its kind, the
- * offset of its value in the struct read into (double; int64_t for INT; int for BOOL and
- * ENUM, the choice's index; const char * for STRING, borrowed from the document), the
- * bounds (DOUBLE, INT) and the default (def, or def_s for STRING; with keep, the value
- * already in the struct). Rows are read in order with the typed getters above, so the
- * messages are theirs; the first error stops the reading. */
+/* Field tables: the one reader of a mapping's keys, used by every module. Each row names a
+ * key, its kind, the offset of its value in the struct read into, the bounds (numbers), the
+ * default (def, or def_s for STRING and TEXT; with keep, the value already in the struct)
+ * and whether the key is required. Rows are read in order with the typed getters above, so
+ * the messages are theirs (file, line, reason); the first error stops the reading. Rows are
+ * written with the OWT_CFG_* row macros below, which check the member's type at compile
+ * time. */
 enum owt_cfg_field_kind {
-    OWT_CFG_F_DOUBLE = 1,
-    OWT_CFG_F_INT,
-    OWT_CFG_F_BOOL,
-    OWT_CFG_F_STRING,
-    OWT_CFG_F_ENUM
+    OWT_CFG_F_DOUBLE = 1, /* double; times scale when scale != 0 */
+    OWT_CFG_F_INT,        /* int64_t */
+    OWT_CFG_F_BOOL,       /* int: 0 or 1 */
+    OWT_CFG_F_STRING,     /* const char *, borrowed from the document */
+    OWT_CFG_F_ENUM,       /* int (or an enum of its size): the index of the choice */
+    OWT_CFG_F_INT32,      /* int */
+    OWT_CFG_F_UINT64,     /* uint64_t */
+    OWT_CFG_F_PATH,       /* char[size]: owt_cfg_get_path(); "" when optional and absent */
+    OWT_CFG_F_TEXT,       /* char[size]: the string copied (an error when it does not fit) */
 };
 struct owt_cfg_field {
     const char *key;
     enum owt_cfg_field_kind kind;
     size_t offset;
-    double lo, hi;
+    double lo, hi; /* numbers: the accepted range, in the key's unit */
     double def;
     const char *def_s;
     const char *const *choices; /* ENUM: NULL-terminated */
     int required;               /* OWT_CFG_REQUIRED or OWT_CFG_OPTIONAL */
     int keep;                   /* 1: the default is the struct's current value */
+    double scale; /* DOUBLE: the struct holds value * scale (a key in degrees read into radians);
+                     with keep the default is the struct's value / scale. 0: as read */
+    size_t size;  /* PATH, TEXT: the size of the char array */
 };
+/* The rows of a table t (an array) as the arguments (fields, n). */
+#define OWT_CFG_TABLE(t) (t), (sizeof(t) / sizeof((t)[0]))
 int owt_cfg_read_fields(const struct owt_cfg_node *map, const struct owt_cfg_field *fields,
                         size_t n, void *base, struct owt_diag *d);
+/* The row of key in a table, NULL when it has none. */
+const struct owt_cfg_field *owt_cfg_field_find(const struct owt_cfg_field *fields, size_t n,
+                                               const char *key);
+/* OWT_E_CONFIG naming the first key of map that is in none of the n_tables tables
+ * (tables[i], lens[i]), "unknown key 'k' in what"; 0 when all are known. For a mapping
+ * whose keys are read depending on one of them (wind: by kind). */
+int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_field *const *tables,
+                       const size_t *lens, size_t n_tables, const char *what, struct owt_diag *d);
+
+/* Row macros. T is the struct type read into, m its member. A number's kind follows the
+ * member's type (double, int64_t, uint64_t or size_t as wide, int); another type does not
+ * compile. _KEEP: the default is the member's value; _REQ: the key is required. */
+// clang-format off
+#define OWT_CFG_NUM_KIND_(x)                                                                       \
+    _Generic((x),                                                                                  \
+        double: OWT_CFG_F_DOUBLE,                                                                  \
+        int64_t: OWT_CFG_F_INT,                                                                    \
+        uint64_t: OWT_CFG_F_UINT64,                                                                \
+        int: OWT_CFG_F_INT32)
+// clang-format on
+/* offsetof(T, m), and a compile error when m is not of type C */
+#define OWT_CFG_AT_(T, m, C) (offsetof(T, m) + 0 * sizeof(&((T *)0)->m == (C *)0))
+#define OWT_CFG_ROW_(k, knd, off, lo_, hi_, def_, defs_, ch_, req_, keep_, sc_, sz_)               \
+    {                                                                                              \
+        .key = (k), .kind = (knd), .offset = (off), .lo = (lo_), .hi = (hi_), .def = (def_),       \
+        .def_s = (defs_), .choices = (ch_), .required = (req_), .keep = (keep_), .scale = (sc_),   \
+        .size = (sz_)                                                                              \
+    }
+#define OWT_CFG_NUM(T, k, m, lo, hi, def)                                                          \
+    OWT_CFG_ROW_(k, OWT_CFG_NUM_KIND_(((T *)0)->m), offsetof(T, m), lo, hi, def, NULL, NULL,       \
+                 OWT_CFG_OPTIONAL, 0, 0, 0)
+#define OWT_CFG_NUM_KEEP(T, k, m, lo, hi)                                                          \
+    OWT_CFG_ROW_(k, OWT_CFG_NUM_KIND_(((T *)0)->m), offsetof(T, m), lo, hi, 0, NULL, NULL,         \
+                 OWT_CFG_OPTIONAL, 1, 0, 0)
+#define OWT_CFG_NUM_REQ(T, k, m, lo, hi)                                                           \
+    OWT_CFG_ROW_(k, OWT_CFG_NUM_KIND_(((T *)0)->m), offsetof(T, m), lo, hi, 0, NULL, NULL,         \
+                 OWT_CFG_REQUIRED, 0, 0, 0)
+/* a double read in the key's unit (bounds, default) and held as value * scale */
+#define OWT_CFG_SCALED(T, k, m, lo, hi, def, sc)                                                   \
+    OWT_CFG_ROW_(k, OWT_CFG_F_DOUBLE, OWT_CFG_AT_(T, m, double), lo, hi, def, NULL, NULL,          \
+                 OWT_CFG_OPTIONAL, 0, sc, 0)
+#define OWT_CFG_SCALED_KEEP(T, k, m, lo, hi, sc)                                                   \
+    OWT_CFG_ROW_(k, OWT_CFG_F_DOUBLE, OWT_CFG_AT_(T, m, double), lo, hi, 0, NULL, NULL,            \
+                 OWT_CFG_OPTIONAL, 1, sc, 0)
+#define OWT_CFG_BOOL(T, k, m, def)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_BOOL, OWT_CFG_AT_(T, m, int), 0, 0, def, NULL, NULL,                 \
+                 OWT_CFG_OPTIONAL, 0, 0, 0)
+#define OWT_CFG_BOOL_KEEP(T, k, m)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_BOOL, OWT_CFG_AT_(T, m, int), 0, 0, 0, NULL, NULL, OWT_CFG_OPTIONAL, \
+                 1, 0, 0)
+#define OWT_CFG_STR(T, k, m, def)                                                                  \
+    OWT_CFG_ROW_(k, OWT_CFG_F_STRING, OWT_CFG_AT_(T, m, const char *), 0, 0, 0, def, NULL,         \
+                 OWT_CFG_OPTIONAL, 0, 0, 0)
+#define OWT_CFG_STR_REQ(T, k, m)                                                                   \
+    OWT_CFG_ROW_(k, OWT_CFG_F_STRING, OWT_CFG_AT_(T, m, const char *), 0, 0, 0, NULL, NULL,        \
+                 OWT_CFG_REQUIRED, 0, 0, 0)
+/* ENUM members: int or an enum type as wide (checked) */
+#define OWT_CFG_ENUM_AT_(T, m)                                                                     \
+    (offsetof(T, m) + 0 * sizeof(char[sizeof(((T *)0)->m) == sizeof(int) ? 1 : -1]))
+#define OWT_CFG_ENUM(T, k, m, choices, def)                                                        \
+    OWT_CFG_ROW_(k, OWT_CFG_F_ENUM, OWT_CFG_ENUM_AT_(T, m), 0, 0, def, NULL, choices,              \
+                 OWT_CFG_OPTIONAL, 0, 0, 0)
+#define OWT_CFG_ENUM_KEEP(T, k, m, choices)                                                        \
+    OWT_CFG_ROW_(k, OWT_CFG_F_ENUM, OWT_CFG_ENUM_AT_(T, m), 0, 0, 0, NULL, choices,                \
+                 OWT_CFG_OPTIONAL, 1, 0, 0)
+#define OWT_CFG_ENUM_REQ(T, k, m, choices)                                                         \
+    OWT_CFG_ROW_(k, OWT_CFG_F_ENUM, OWT_CFG_ENUM_AT_(T, m), 0, 0, 0, NULL, choices,                \
+                 OWT_CFG_REQUIRED, 0, 0, 0)
+/* PATH, TEXT: m is a char array (compared as char *: another element type does not compile) */
+#define OWT_CFG_CHARS_AT_(T, m) (offsetof(T, m) + 0 * sizeof(((T *)0)->m == (char *)0))
+#define OWT_CFG_PATH(T, k, m, req)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_PATH, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL, req, 0, 0,       \
+                 sizeof(((T *)0)->m))
+#define OWT_CFG_TEXT(T, k, m, def)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_TEXT, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, def, NULL, OWT_CFG_OPTIONAL, \
+                 0, 0, sizeof(((T *)0)->m))
+#define OWT_CFG_TEXT_REQ(T, k, m)                                                                  \
+    OWT_CFG_ROW_(k, OWT_CFG_F_TEXT, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL,                  \
+                 OWT_CFG_REQUIRED, 0, 0, sizeof(((T *)0)->m))
 
 /* Override a scalar by dotted path ("soil.damping_ratio=0.08"), as from --set. Creates no
  * new keys: an unknown path is OWT_E_NOTFOUND. Errors about the new value then name

@@ -214,33 +214,28 @@ static int read_schedule(const struct owt_cfg_node *pitch, struct owt_ctl_pitch_
 }
 
 /* The `damper` keys: defaults are owt_ctl_params_default()'s (the value in the struct). */
-#define DF(key, field, lo, hi)                                                                     \
-    {                                                                                              \
-        key, OWT_CFG_F_DOUBLE, offsetof(struct owt_ctl_damper_params, field), lo, hi, 0, NULL,     \
-            NULL, OWT_CFG_OPTIONAL, 1                                                              \
-    }
+#define T_ struct owt_ctl_damper_params
 #define BIG_ 1e12
 static const struct owt_cfg_field damper_fields[] = {
-    {"mode", OWT_CFG_F_ENUM, offsetof(struct owt_ctl_damper_params, mode), 0, 0, 0, NULL,
-     damper_modes, OWT_CFG_OPTIONAL, 1},
-    DF("gain_Nspm", gain_Nspm, -BIG_, BIG_),
-    DF("passive_damp_Nspm", passive_damp_Nspm, 0, BIG_),
-    DF("force_max_N", force_max_N, 0, BIG_),
-    DF("corner_Hz", corner_Hz, 1e-6, 100),
-    DF("filter_damping_ratio", filter_damping_ratio, 1e-3, 10),
-    DF("stroke_soft_m", stroke_soft_m, 0, 100),
-    DF("stroke_max_m", stroke_max_m, 0, 100),
-    DF("center_stiff_Npm", center_stiff_Npm, 0, BIG_),
-    DF("band_Hz", band_Hz, 0, 100),
-    DF("band_damping_ratio", band_damping_ratio, 1e-3, 10),
-    DF("disp_gain_Npm", disp_gain_Npm, -BIG_, BIG_),
-    DF("cancel_stiff_Npm", cancel_stiff_Npm, -BIG_, BIG_),
-    DF("cancel_damp_Nspm", cancel_damp_Nspm, -BIG_, BIG_),
-    DF("gain_stroke_start_m", gain_stroke_start_m, 0, 100),
-    DF("gain_stroke_zero_m", gain_stroke_zero_m, 0, 100),
-    DF("stroke_env_s", stroke_env_s, 1e-3, 1e5),
+    OWT_CFG_ENUM_KEEP(T_, "mode", mode, damper_modes),
+    OWT_CFG_NUM_KEEP(T_, "gain_Nspm", gain_Nspm, -BIG_, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "passive_damp_Nspm", passive_damp_Nspm, 0, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "force_max_N", force_max_N, 0, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "corner_Hz", corner_Hz, 1e-6, 100),
+    OWT_CFG_NUM_KEEP(T_, "filter_damping_ratio", filter_damping_ratio, 1e-3, 10),
+    OWT_CFG_NUM_KEEP(T_, "stroke_soft_m", stroke_soft_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "stroke_max_m", stroke_max_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "center_stiff_Npm", center_stiff_Npm, 0, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "band_Hz", band_Hz, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "band_damping_ratio", band_damping_ratio, 1e-3, 10),
+    OWT_CFG_NUM_KEEP(T_, "disp_gain_Npm", disp_gain_Npm, -BIG_, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "cancel_stiff_Npm", cancel_stiff_Npm, -BIG_, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "cancel_damp_Nspm", cancel_damp_Nspm, -BIG_, BIG_),
+    OWT_CFG_NUM_KEEP(T_, "gain_stroke_start_m", gain_stroke_start_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "gain_stroke_zero_m", gain_stroke_zero_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "stroke_env_s", stroke_env_s, 1e-3, 1e5),
 };
-#undef DF
+#undef T_
 #undef BIG_
 
 int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_params *p,

@@ -87,22 +87,23 @@ void owt_sim_free(struct owt_sim **ps)
     *ps = NULL;
 }
 
+static const char *const hub_force_kinds[] = {"none", "constant", "step", "sine", NULL};
+#define T_ struct hub_force
+static const struct owt_cfg_field hub_force_fields[] = {
+    OWT_CFG_ENUM(T_, "kind", kind, hub_force_kinds, F_NONE),
+    OWT_CFG_NUM(T_, "fa_N", fa_N, -1e9, 1e9, 0),
+    OWT_CFG_NUM(T_, "ss_N", ss_N, -1e9, 1e9, 0),
+    OWT_CFG_NUM(T_, "amplitude_N", amp_N, -1e9, 1e9, 0),
+    OWT_CFG_NUM(T_, "freq_Hz", freq_Hz, 0, 100, 0),
+    OWT_CFG_NUM(T_, "t_step_s", t_step_s, 0, 1e7, 0),
+    OWT_CFG_NUM(T_, "ramp_s", ramp_s, 0, 1e7, 0),
+};
+#undef T_
+
 static int read_hub_force(const struct owt_cfg_node *n, struct hub_force *h, struct owt_diag *d)
 {
-    static const char *const kinds[] = {"none", "constant", "step", "sine", NULL};
     memset(h, 0, sizeof *h);
-    if (!n)
-        return 0;
-    int rc;
-    if ((rc = owt_cfg_get_enum(n, "kind", OWT_CFG_OPTIONAL, F_NONE, kinds, &h->kind, d)) ||
-        (rc = owt_cfg_get_double(n, "fa_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->fa_N, d)) ||
-        (rc = owt_cfg_get_double(n, "ss_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->ss_N, d)) ||
-        (rc = owt_cfg_get_double(n, "amplitude_N", OWT_CFG_OPTIONAL, 0, -1e9, 1e9, &h->amp_N, d)) ||
-        (rc = owt_cfg_get_double(n, "freq_Hz", OWT_CFG_OPTIONAL, 0, 0, 100, &h->freq_Hz, d)) ||
-        (rc = owt_cfg_get_double(n, "t_step_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &h->t_step_s, d)) ||
-        (rc = owt_cfg_get_double(n, "ramp_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &h->ramp_s, d)))
-        return rc;
-    return 0;
+    return n ? owt_cfg_read_fields(n, OWT_CFG_TABLE(hub_force_fields), h, d) : 0;
 }
 
 /* Seg outer diameter at height z (waves). */
@@ -137,32 +138,27 @@ struct sim_cfg {
 
 static const char *const couplings[] = {"per_step", "per_stage", NULL};
 
-#define SF(key, kind, field, lo, hi, def)                                                          \
-    {                                                                                              \
-        key, kind, offsetof(struct sim_cfg, field), lo, hi, def, NULL, NULL, OWT_CFG_OPTIONAL, 0   \
-    }
+#define T_ struct sim_cfg
 static const struct owt_cfg_field sim_fields[] = {
-    SF("dt_s", OWT_CFG_F_DOUBLE, dt_s, 1e-5, 10, 0.01),
-    SF("duration_s", OWT_CFG_F_DOUBLE, duration_s, 0, 1e7, 600),
-    {"integrator", OWT_CFG_F_STRING, offsetof(struct sim_cfg, integ), 0, 0, 0, "arkode-erk", NULL,
-     OWT_CFG_OPTIONAL, 0},
-    SF("integrator_dt_s", OWT_CFG_F_DOUBLE, idt_s, 0, 10, 0),
-    SF("rtol_ratio", OWT_CFG_F_DOUBLE, rtol, 1e-14, 1e-1, 1e-6),
-    SF("atol_m", OWT_CFG_F_DOUBLE, atol, 1e-16, 1, 1e-8),
-    SF("fixed_base", OWT_CFG_F_BOOL, fixed, 0, 0, 0),
-    SF("rotor_speed_rpm", OWT_CFG_F_DOUBLE, rpm, 0, 20, 0),
-    SF("azimuth0_deg", OWT_CFG_F_DOUBLE, az_deg, -360, 360, 0),
-    SF("rotor_speed_dof", OWT_CFG_F_BOOL, rdof, 0, 0, 0),
-    SF("pitch_deg", OWT_CFG_F_DOUBLE, pitch_deg, -10, 90, 0),
-    SF("schedule_wind_mps", OWT_CFG_F_DOUBLE, sched_wind, 0, 50, 0),
-    SF("use_aero", OWT_CFG_F_BOOL, use_aero, 0, 0, 0),
-    SF("use_waves", OWT_CFG_F_BOOL, use_waves, 0, 0, 1),
-    SF("use_soil", OWT_CFG_F_BOOL, use_soil, 0, 0, 1),
-    SF("soil_omega1_radps", OWT_CFG_F_DOUBLE, omega1, 0, 100, 0),
-    {"aero_coupling", OWT_CFG_F_ENUM, offsetof(struct sim_cfg, coupling), 0, 0, 0, NULL, couplings,
-     OWT_CFG_OPTIONAL, 0},
+    OWT_CFG_NUM(T_, "dt_s", dt_s, 1e-5, 10, 0.01),
+    OWT_CFG_NUM(T_, "duration_s", duration_s, 0, 1e7, 600),
+    OWT_CFG_STR(T_, "integrator", integ, "arkode-erk"),
+    OWT_CFG_NUM(T_, "integrator_dt_s", idt_s, 0, 10, 0),
+    OWT_CFG_NUM(T_, "rtol_ratio", rtol, 1e-14, 1e-1, 1e-6),
+    OWT_CFG_NUM(T_, "atol_m", atol, 1e-16, 1, 1e-8),
+    OWT_CFG_BOOL(T_, "fixed_base", fixed, 0),
+    OWT_CFG_NUM(T_, "rotor_speed_rpm", rpm, 0, 20, 0),
+    OWT_CFG_NUM(T_, "azimuth0_deg", az_deg, -360, 360, 0),
+    OWT_CFG_BOOL(T_, "rotor_speed_dof", rdof, 0),
+    OWT_CFG_NUM(T_, "pitch_deg", pitch_deg, -10, 90, 0),
+    OWT_CFG_NUM(T_, "schedule_wind_mps", sched_wind, 0, 50, 0),
+    OWT_CFG_BOOL(T_, "use_aero", use_aero, 0),
+    OWT_CFG_BOOL(T_, "use_waves", use_waves, 1),
+    OWT_CFG_BOOL(T_, "use_soil", use_soil, 1),
+    OWT_CFG_NUM(T_, "soil_omega1_radps", omega1, 0, 100, 0),
+    OWT_CFG_ENUM(T_, "aero_coupling", coupling, couplings, 0),
 };
-#undef SF
+#undef T_
 
 /* Reading: the `simulation` keys (sim_fields) and the command-line options into s, mp and
  * k. */
@@ -172,7 +168,7 @@ static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o,
     struct sim_cfg c;
     memset(&c, 0, sizeof c);
     memset(k, 0, sizeof *k);
-    int rc = owt_cfg_read_fields(sn, sim_fields, sizeof sim_fields / sizeof sim_fields[0], &c, d);
+    int rc = owt_cfg_read_fields(sn, OWT_CFG_TABLE(sim_fields), &c, d);
     if (rc == 0)
         rc = read_hub_force(owt_cfg_child(sn, "hub_force"), &s->hf, d);
     if (rc)

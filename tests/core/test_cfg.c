@@ -274,12 +274,12 @@ static void test_fields(void)
 {
     static const char *const modes[] = {"off", "on", NULL};
     static const struct owt_cfg_field f[] = {
-        {"a_m", OWT_CFG_F_DOUBLE, offsetof(struct fields_t, a_m), 0, 10, 2.5, NULL, NULL, 0, 0},
-        {"b_s", OWT_CFG_F_DOUBLE, offsetof(struct fields_t, b_s), 0, 10, 0, NULL, NULL, 0, 1},
-        {"n_count", OWT_CFG_F_INT, offsetof(struct fields_t, n_count), 1, 9, 3, NULL, NULL, 0, 0},
-        {"on", OWT_CFG_F_BOOL, offsetof(struct fields_t, on), 0, 0, 1, NULL, NULL, 0, 0},
-        {"mode", OWT_CFG_F_ENUM, offsetof(struct fields_t, mode), 0, 0, 0, NULL, modes, 0, 0},
-        {"name", OWT_CFG_F_STRING, offsetof(struct fields_t, name), 0, 0, 0, "x", NULL, 1, 0},
+        OWT_CFG_NUM(struct fields_t, "a_m", a_m, 0, 10, 2.5),
+        OWT_CFG_NUM_KEEP(struct fields_t, "b_s", b_s, 0, 10),
+        OWT_CFG_NUM(struct fields_t, "n_count", n_count, 1, 9, 3),
+        OWT_CFG_BOOL(struct fields_t, "on", on, 1),
+        OWT_CFG_ENUM(struct fields_t, "mode", mode, modes, 0),
+        OWT_CFG_STR_REQ(struct fields_t, "name", name),
     };
     struct owt_diag d;
     struct owt_cfg *c = parse("n_count: 7\nmode: on\nname: pile\n", &d);

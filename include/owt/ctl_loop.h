@@ -19,6 +19,7 @@
 #ifndef OWT_CTL_LOOP_H
 #define OWT_CTL_LOOP_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "owt/ctl.h"
@@ -27,6 +28,7 @@
 
 struct owt_dbc;
 struct owt_cfg_node;
+struct frame;
 
 /* A controller: one step from the decoded inputs to the commands. Returns 0, or a negative
  * code that stops the loop (returned by owt_ctl_loop_step). */
@@ -37,6 +39,18 @@ struct owt_ctl_law {
 
 /* The reference law (owt_ctl_step) on an initialised struct owt_ctl (borrowed). */
 void owt_ctl_loop_law_ref(struct owt_ctl *c, struct owt_ctl_law *law);
+
+/* A controller with its own view of the matrix (a DISCON host, owt/discon.h) in place of
+ * owt_ctl_link and a law: per step the loop sends the SYNC sync() gives, hands every answer
+ * frame to rx() (1: the answer is complete), then sends the frames step() gives: the
+ * commands first (*n_cmd of them), then the heartbeat. step() returns their count (<= max)
+ * or a negative code that stops the loop. */
+struct owt_ctl_peer {
+    void *ctx;
+    int (*sync)(void *ctx, unsigned long long step, struct frame *f);
+    int (*rx)(void *ctx, const struct frame *f);
+    int (*step)(void *ctx, struct frame *fr, size_t max, size_t *n_cmd);
+};
 
 struct owt_ctl_loop_setup {
     const struct owt_dbc *dbc;            /* borrowed; outlives the loop */
@@ -53,6 +67,17 @@ struct owt_ctl_loop_setup {
      * interface. A wait that runs out returns -ETIMEDOUT. */
     const char *iface;
     double wait_s;
+    /* peer.sync non-NULL: this controller instead of law (the loop's own link decodes
+     * nothing for it) */
+    struct owt_ctl_peer peer;
+    /* 1 (with iface): the controller is another program on iface, the lock-step master
+     * (owt-ctl --lockstep, a firmware): the emulator sits on the loop backend behind a
+     * gateway to iface that forwards both directions, frame by frame in arrival order, and
+     * applies owt_ctl_loop_set_tx/_set_corrupt to the controller's command and heartbeat
+     * frames. A step waits (poll) for the controller's SYNC: first_wait_s (0: 60 s) for the
+     * first, wait_s after; -ETIMEDOUT when it does not come. law and peer are unused. */
+    int external;
+    double first_wait_s;
 };
 
 struct owt_ctl_loop;
@@ -70,8 +95,11 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l);
 /* After the last step: the emulator reads what is still queued (owt_emu_finish). */
 int owt_ctl_loop_finish(struct owt_ctl_loop *l);
 
-/* Test procedures (owt-hil test): from the next step on, send (1) or withhold (0) the
- * command frames and the heartbeat (the SYNC is always sent). Both are sent after create. */
+/* Test procedures (owt-hil test): from the next step on, deliver (1) or withhold (0) the
+ * command frames and the heartbeat (the SYNC is always delivered). Both are delivered after
+ * create. They are withheld between the controller and the emulator, as a gateway would:
+ * the controller builds them (its E2E alive counters advance) and they never arrive, so an
+ * in-process controller and an external one (setup external) behave the same. */
 void owt_ctl_loop_set_tx(struct owt_ctl_loop *l, int commands, int heartbeat);
 /* Test procedures: from the next step on, send the command frames / the heartbeat with a
  * wrong CRC (1: the emulator rejects them) or intact (0). */

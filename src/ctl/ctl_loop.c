@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "owt/bus.h"
+#include "owt/cfg.h"
 #include "owt/ctl_loop.h"
 #include "owt/dbc.h"
 #include "owt/wire.h"
@@ -28,6 +29,13 @@ struct owt_ctl_loop {
     int announced;                           /* the emulator's boot-up frame was sent */
     int on_bus;                              /* two SocketCAN endpoints (setup iface) */
     int wait_ms;                             /* on_bus: the longest wait for frames */
+    struct owt_ctl_peer peer;                /* peer.sync: this controller (setup peer) */
+    /* setup external: the gateway between the emulator's loop endpoint and ext_bus */
+    struct owt_bus *ext_bus;
+    int first_wait_ms;
+    int gw_cmd, gw_hb, gw_bad_cmd, gw_bad_hb; /* in force (set from the flags above at a step) */
+    uint32_t sync_id, hb_id, cmd_id[LOOP_MAX_CMD_FRAMES];
+    size_t n_cmd_id;
 };
 
 /* Frames offered to an endpoint so far: read, bad, filtered or dropped by its queue. */
@@ -37,17 +45,44 @@ static uint64_t offered(const struct owt_bus *b)
     return st->rx_frames + st->rx_bad + st->rx_filtered + st->rx_dropped;
 }
 
-/* On a bus: wait until b may have a frame pending. 0, or -ETIMEDOUT after wait_ms. */
-static int wait_readable(const struct owt_ctl_loop *l, const struct owt_bus *b)
+/* On a bus: wait until b may have a frame pending. 0, or -ETIMEDOUT after ms. */
+static int wait_ms(const struct owt_bus *b, int ms)
 {
     struct pollfd pf = {.fd = owt_bus_pollfd(b), .events = POLLIN};
     int n;
     do
-        n = poll(&pf, 1, l->wait_ms);
+        n = poll(&pf, 1, ms);
     while (n < 0 && errno == EINTR);
     if (n < 0)
         return -errno;
     return n == 0 ? -ETIMEDOUT : 0;
+}
+
+static int wait_readable(const struct owt_ctl_loop *l, const struct owt_bus *b)
+{
+    return wait_ms(b, l->wait_ms);
+}
+
+/* The id of the message the mapping names under key (a scalar), 0 when none. */
+static uint32_t map_id(const struct owt_ctl_loop_setup *s, const char *key)
+{
+    const char *name = owt_cfg_scalar(owt_cfg_child(s->busmap, key));
+    const struct owt_dbc_message *m = name ? owt_dbc_find_message(s->dbc, name) : NULL;
+    return m ? m->id : 0;
+}
+
+/* The gateway's classes of the controller's frames: SYNC, heartbeat, commands (rx). */
+static void gateway_ids(struct owt_ctl_loop *l, const struct owt_ctl_loop_setup *s)
+{
+    l->sync_id = map_id(s, "sync");
+    l->hb_id = map_id(s, "heartbeat");
+    const struct owt_cfg_node *rx = owt_cfg_child(s->busmap, "rx");
+    for (size_t i = 0; rx && i < owt_cfg_len(rx) && l->n_cmd_id < LOOP_MAX_CMD_FRAMES; i++) {
+        const char *name = owt_cfg_scalar(owt_cfg_child(owt_cfg_item(rx, i), "message"));
+        const struct owt_dbc_message *m = name ? owt_dbc_find_message(s->dbc, name) : NULL;
+        if (m)
+            l->cmd_id[l->n_cmd_id++] = m->id;
+    }
 }
 
 static int law_ref_step(void *ctx, const struct owt_ctl_in *in, struct owt_ctl_out *out)
@@ -71,6 +106,7 @@ void owt_ctl_loop_free(struct owt_ctl_loop **lp)
     owt_emu_free(&l->emu);
     owt_bus_close(&l->emu_bus);
     owt_bus_close(&l->ctl_bus);
+    owt_bus_close(&l->ext_bus);
     free(l);
     *lp = NULL;
 }
@@ -88,7 +124,22 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
         bo.fd |= owt_dbc_message_at(s->dbc, i)->is_fd;
     bo.queue_len = 1024;
     int rc;
-    if (s->iface && s->iface[0]) {
+    if (s->external) { /* the emulator behind a gateway to the controller's bus */
+        if (!s->iface || !s->iface[0]) {
+            free(l);
+            return owt_diag_set(d, OWT_E_CONFIG, "loop", 0, "an external controller needs a bus");
+        }
+        l->wait_ms = (int)llround(1e3 * (s->wait_s > 0 && s->wait_s < 3600 ? s->wait_s : 5.0));
+        l->first_wait_ms = (int)llround(
+            1e3 * (s->first_wait_s > 0 && s->first_wait_s < 3600 ? s->first_wait_s : 60.0));
+        if ((rc = owt_bus_open("socketcan", s->iface, &bo, &l->ext_bus, d)) < 0)
+            goto fail;
+        if ((rc = owt_bus_loop_pair(&bo, &l->emu_bus, &l->ctl_bus)) < 0) {
+            rc = owt_diag_set(d, rc, "loop", 0, "loop bus: cannot open");
+            goto fail;
+        }
+        gateway_ids(l, s);
+    } else if (s->iface && s->iface[0]) {
         l->on_bus = 1;
         l->wait_ms = (int)llround(1e3 * (s->wait_s > 0 && s->wait_s < 3600 ? s->wait_s : 5.0));
         if ((rc = owt_bus_open("socketcan", s->iface, &bo, &l->emu_bus, d)) < 0 ||
@@ -109,12 +160,16 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
     if ((rc = owt_ctl_link_create(s->dbc, s->busmap, s->constants, s->params.period_s, &l->link,
                                   d)) < 0)
         goto fail;
-    if (s->law.step && owt_ctl_link_n_required(l->link) == 0) {
+    if (s->law.step && !s->peer.sync && !s->external && owt_ctl_link_n_required(l->link) == 0) {
         rc = owt_diag_set(d, OWT_E_CONFIG, "mapping", 0,
                           "the mapping sends none of the controller's inputs every step");
         goto fail;
     }
-    l->law = s->law;
+    l->law = s->external ? (struct owt_ctl_law){0} : s->law;
+    l->peer = s->external ? (struct owt_ctl_peer){0} : s->peer;
+    if (l->peer.sync)
+        l->law.step = NULL;
+    l->gw_cmd = l->gw_hb = 1;
     /* the heartbeat at its DBC cycle, as owt-ctl computes it */
     l->hb_every = 1;
     const struct owt_dbc_message *hb = owt_dbc_find_message(s->dbc, "CtlHeartbeat");
@@ -128,9 +183,111 @@ fail:
     return rc;
 }
 
-int owt_ctl_loop_step(struct owt_ctl_loop *l)
+/* An answer frame to the controller's side: 1 when the step's answer is complete. */
+static int ctl_rx(struct owt_ctl_loop *l, const struct frame *f)
+{
+    return l->peer.sync ? l->peer.rx(l->peer.ctx, f) > 0 : owt_ctl_link_rx(l->link, f);
+}
+
+/* The controller's frames of the step after its answer: the commands (*n_cmd), then the
+ * heartbeat when due. The count or a negative code. */
+static int ctl_frames(struct owt_ctl_loop *l, struct frame *fr, size_t max, size_t *n_cmd)
+{
+    if (l->peer.sync)
+        return l->peer.step(l->peer.ctx, fr, max, n_cmd);
+    int rc = l->law.step(l->law.ctx, owt_ctl_link_input(l->link), &l->out);
+    if (rc < 0)
+        return rc;
+    size_t n = owt_ctl_link_command_frames(l->link, &l->out, fr, max - 1);
+    *n_cmd = n;
+    int hb = l->out.input_fault ? OWT_WIRE_HB_FAULT : OWT_WIRE_HB_RUNNING;
+    if (l->step % l->hb_every == 0 && owt_ctl_link_heartbeat_frame(l->link, hb, &fr[n]) == 0)
+        n++;
+    return (int)n;
+}
+
+/* The gateway's treatment of a controller frame (in force flags): 0 drop it, else deliver
+ * it (corrupted when its stream is: the CRC byte, byte 0 of every frame of the matrix). */
+static int gateway_pass(const struct owt_ctl_loop *l, int is_cmd, struct frame *f)
+{
+    if (is_cmd ? !l->gw_cmd : !l->gw_hb)
+        return 0;
+    if ((is_cmd ? l->gw_bad_cmd : l->gw_bad_hb) && f->len)
+        f->data[0] ^= 0xFF;
+    return 1;
+}
+
+/* The flags set since the last step take force for the frames after this step's SYNC. */
+static void gateway_latch(struct owt_ctl_loop *l)
+{
+    l->gw_cmd = !l->no_commands;
+    l->gw_hb = !l->no_heartbeat;
+    l->gw_bad_cmd = l->corrupt_commands;
+    l->gw_bad_hb = l->corrupt_heartbeat;
+}
+
+/* Everything the emulator sent, onto the controller's bus. */
+static int gateway_out(struct owt_ctl_loop *l)
 {
     struct frame f;
+    int rc;
+    while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
+        if ((rc = owt_bus_send(l->ext_bus, &f)) < 0)
+            return rc;
+    return rc == -EAGAIN ? 0 : rc;
+}
+
+/* One frame of the controller's bus through the gateway to the emulator. */
+static void gateway_in(struct owt_ctl_loop *l, struct frame *f)
+{
+    uint32_t id = f->id & ~(uint32_t)FRAME_RTR;
+    int is_cmd = 0;
+    for (size_t i = 0; i < l->n_cmd_id; i++)
+        is_cmd |= l->cmd_id[i] == id;
+    if ((is_cmd || (l->hb_id && id == l->hb_id)) && !gateway_pass(l, is_cmd, f))
+        return;
+    owt_bus_send(l->ctl_bus, f);
+}
+
+/* External controller: forward its frames one by one until one of them (its SYNC) has run
+ * exactly one emulator step, forwarding the emulator's frames back as they come. */
+static int gateway_step(struct owt_ctl_loop *l)
+{
+    int rc;
+    if (!l->announced) {
+        l->announced = 1;
+        if ((rc = owt_emu_announce(l->emu)) < 0 || (rc = gateway_out(l)) < 0)
+            return rc;
+    }
+    for (;;) {
+        int steps = 0;
+        if ((rc = owt_emu_lockstep_poll(l->emu, &steps)) < 0 || (rc = gateway_out(l)) < 0)
+            return rc;
+        if (steps)
+            break;
+        struct frame f;
+        while ((rc = owt_bus_recv(l->ext_bus, &f)) == OWT_E_BADFRAME)
+            ;
+        if (rc == -EAGAIN) {
+            if ((rc = wait_ms(l->ext_bus, l->step ? l->wait_ms : l->first_wait_ms)) < 0)
+                return rc;
+            continue;
+        }
+        if (rc < 0)
+            return rc;
+        gateway_in(l, &f);
+    }
+    gateway_latch(l);
+    l->step++;
+    return 0;
+}
+
+int owt_ctl_loop_step(struct owt_ctl_loop *l)
+{
+    if (l->ext_bus)
+        return gateway_step(l);
+    struct frame f;
+    int has_ctl = l->law.step || l->peer.sync;
     if (!l->announced) {
         /* the emulator's first frame, as owt-hil run's: the boot-up (EmuHeartbeat Ready) of
          * a mapping with `boot:`, so that a logged loop re-simulates as a bus run does */
@@ -139,11 +296,16 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         if (arc < 0)
             return arc;
         while (owt_bus_recv(l->ctl_bus, &f) == 0)
-            owt_ctl_link_rx(l->link, &f);
+            ctl_rx(l, &f);
     }
-    owt_ctl_link_begin_step(l->link);
     struct frame sync;
-    int rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &sync);
+    int rc;
+    if (l->peer.sync) {
+        rc = l->peer.sync(l->peer.ctx, l->step, &sync);
+    } else {
+        owt_ctl_link_begin_step(l->link);
+        rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &sync);
+    }
     int total = 0, complete = 0;
     /* an answer a frame fault left incomplete: the SYNC again, byte for byte (the emulator
      * re-sends the step's answer without frame faults, as for owt-ctl's --retry-ms) */
@@ -167,7 +329,7 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         uint64_t sent = owt_bus_stats(l->emu_bus)->tx_frames;
         for (;;) {
             while ((rc = owt_bus_recv(l->ctl_bus, &f)) == 0)
-                complete |= owt_ctl_link_rx(l->link, &f);
+                complete |= ctl_rx(l, &f);
             if (rc != -EAGAIN && rc != OWT_E_BADFRAME)
                 return rc;
             if (!l->on_bus || offered(l->ctl_bus) >= sent)
@@ -176,32 +338,25 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
                 return rc;
         }
         rc = 0;
-        if (complete || !l->law.step)
+        if (complete || !has_ctl)
             break;
     }
     if (rc < 0)
         return rc;
-    if (total != 1 || (l->law.step && !complete))
+    if (total != 1 || (has_ctl && !complete))
         return -EPROTO;
-    if (l->law.step) {
-        if ((rc = l->law.step(l->law.ctx, owt_ctl_link_input(l->link), &l->out)) < 0)
-            return rc;
+    if (has_ctl) {
+        /* the controller's frames of this step, built whatever the gateway then does with
+         * them (a withheld stream's alive counters advance, as behind a real gateway) */
+        gateway_latch(l);
         struct frame fr[LOOP_MAX_CMD_FRAMES + 1];
-        size_t n = l->no_commands
-                       ? 0
-                       : owt_ctl_link_command_frames(l->link, &l->out, fr, LOOP_MAX_CMD_FRAMES);
-        size_t n_cmd = n;
-        int hb = l->out.input_fault ? OWT_WIRE_HB_FAULT : OWT_WIRE_HB_RUNNING;
-        if (!l->no_heartbeat && l->step % l->hb_every == 0 &&
-            owt_ctl_link_heartbeat_frame(l->link, hb, &fr[n]) == 0)
-            n++;
-        for (size_t i = 0; i < n; i++) {
-            /* a corrupted stream: the CRC byte (byte 0 of every frame of the matrix) wrong */
-            if ((i < n_cmd ? l->corrupt_commands : l->corrupt_heartbeat) && fr[i].len)
-                fr[i].data[0] ^= 0xFF;
-            if ((rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
+        size_t n_cmd = 0;
+        int n = ctl_frames(l, fr, LOOP_MAX_CMD_FRAMES + 1, &n_cmd);
+        if (n < 0)
+            return n;
+        for (size_t i = 0; i < (size_t)n; i++)
+            if (gateway_pass(l, i < n_cmd, &fr[i]) && (rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
                 return rc;
-        }
     }
     l->step++;
     return 0;
@@ -209,6 +364,16 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
 
 int owt_ctl_loop_finish(struct owt_ctl_loop *l)
 {
+    if (l->ext_bus) { /* what the controller sent after the last SYNC, then Stopped */
+        struct frame f;
+        int rc;
+        while ((rc = owt_bus_recv(l->ext_bus, &f)) == 0 || rc == OWT_E_BADFRAME)
+            if (rc == 0)
+                gateway_in(l, &f);
+        if ((rc = owt_emu_finish(l->emu)) < 0)
+            return rc;
+        return gateway_out(l);
+    }
     int rc = owt_emu_finish(l->emu);
     /* on a bus: until the last commands have reached the emulator, as in the loop's queue */
     uint64_t sent = owt_bus_stats(l->ctl_bus)->tx_frames;

@@ -39,11 +39,17 @@ int app_loop_create(struct app_loop *l, double dt_s, const struct owt_plant *pla
                     struct owt_diag *d)
 {
     struct owt_ctl_params cp;
-    const struct owt_cfg_node *cn = owt_cfg_child(owt_cfg_root(l->ctlc), "ctl");
-    int rc = owt_ctl_params_from_cfg(cn, &cp, d);
-    if (!rc) {
-        cp.dt_s = dt_s;
-        rc = owt_ctl_init(&l->ctl, &cp, NAN);
+    const struct owt_cfg_node *cn = NULL;
+    int rc = 0;
+    if (l->ctlc) { /* else the caller's l->ls.peer or l->ls.external is the controller */
+        cn = owt_cfg_child(owt_cfg_root(l->ctlc), "ctl");
+        rc = owt_ctl_params_from_cfg(cn, &cp, d);
+        if (!rc) {
+            cp.dt_s = dt_s;
+            rc = owt_ctl_init(&l->ctl, &cp, NAN);
+        }
+        if (!rc)
+            owt_ctl_loop_law_ref(&l->ctl, &l->ls.law);
     }
     if (!rc) {
         l->ls.dbc = l->dbc;
@@ -51,7 +57,6 @@ int app_loop_create(struct app_loop *l, double dt_s, const struct owt_plant *pla
         l->ls.constants = cn ? owt_cfg_child(cn, "constants") : NULL;
         l->ls.plant = plant;
         l->ls.params.period_s = dt_s;
-        owt_ctl_loop_law_ref(&l->ctl, &l->ls.law);
         rc = owt_ctl_loop_create(&l->ls, &l->loop, d);
     }
     if (!rc)

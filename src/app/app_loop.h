@@ -33,7 +33,9 @@ int app_loop_read_bus(struct app_loop *l, const char *bus_path, struct owt_diag 
 /* Load the controller's configuration file into l->ctlc. */
 int app_loop_load_ctl(struct app_loop *l, const char *ctl_path, struct owt_diag *d);
 /* The reference law at step dt_s (owt-ctl --dt) from l->ctlc's ctl:, and the loop on plant
- * (borrowed: it outlives the loop); then every key of the mapping and of l->ctlc used. */
+ * (borrowed: it outlives the loop); then every key of the mapping and of l->ctlc used.
+ * Without app_loop_load_ctl (l->ctlc NULL) no law: the controller is what the caller set in
+ * l->ls (peer, external with iface). */
 int app_loop_create(struct app_loop *l, double dt_s, const struct owt_plant *plant,
                     struct owt_diag *d);
 void app_loop_free(struct app_loop *l); /* after any of the above, or none (zeroed) */

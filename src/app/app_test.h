@@ -20,6 +20,9 @@ struct owt_expr;
 #define T_TEXT 256
 #define T_PATH 1024
 
+/* the controller (--controller): owt-ctl's law in this process, a DISCON library hosted in
+ * this process, or another program on the bus (--bus IFACE) */
+enum { T_CTL_OWT = 0, T_CTL_DISCON, T_CTL_EXTERNAL };
 enum { K_WITHIN = 1, K_OVER, K_ALWAYS, K_END }; /* K_END: 'at end of T1..T2' */
 /* verdicts of an expectation and a procedure */
 enum { V_PENDING = 0, V_PASS, V_FAIL, V_ERROR };
@@ -85,7 +88,9 @@ struct t_proc {
     size_t n_steps;
     struct t_expect ex[T_MAX_EXPECT];
     size_t n_ex;
-    char iface[64];       /* --bus IFACE: over this SocketCAN interface; "": loop backend */
+    char iface[64]; /* --bus IFACE: over this SocketCAN interface; "": loop backend */
+    int controller; /* --controller: T_CTL_* */
+    char discon_lib[T_PATH], discon_infile[T_PATH]; /* T_CTL_DISCON */
     char out_dir[T_PATH]; /* --out: the log, the plots' data and plots go here */
     char log[T_PATH];     /* non-empty: write the run's candump log here (for owt-hil resim) */
     unsigned log_flags;   /* owt/out.h flags of the log */
@@ -105,6 +110,18 @@ struct t_suite {
  * first two kinds). Errors name file and line (OWT_E_CONFIG / OWT_E_PARSE). */
 int app_test_load(const char *path, struct t_suite *s, struct owt_diag *d);
 void app_test_free(struct t_suite *s);
+
+/* The DISCON host as the loop's controller (app_test_discon.c): lib and infile loaded, the
+ * link on dbc and map (borrowed) at step dt_s; peer filled. 0 or an error with d filled. */
+struct t_discon;
+struct owt_ctl_peer;
+struct owt_dbc;
+struct owt_cfg_node;
+int app_test_discon_open(const char *lib, const char *infile, const struct owt_dbc *dbc,
+                         const struct owt_cfg_node *map, double dt_s, struct owt_ctl_peer *peer,
+                         struct t_discon **out, struct owt_diag *d);
+/* The last call (status -1) unless the controller failed; unloads. NULL-safe. */
+void app_test_discon_close(struct t_discon **h);
 
 /* Run one procedure (its verdicts and status filled). 0, or an error: with p->input_error
  * the configuration or an expression was rejected (p->error the message), else the run

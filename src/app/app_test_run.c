@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_loop.h"
 #include "app_struct.h"
 #include "app_test.h"
 #include "owt/cfg.h"
@@ -437,16 +438,14 @@ static int diag_msg(struct t_proc *p, const struct owt_diag *d, int rc)
 
 /* Everything one run holds (freed by run_free). */
 struct t_run {
-    struct owt_cfg *cfg, *bus, *map, *ctlc;
+    struct owt_cfg *cfg;
     struct owt_sim *sim;
-    struct owt_dbc *dbc;
-    struct owt_ctl_loop *loop;
-    struct owt_ctl ctl;
+    struct app_loop l; /* bus file, DBC, mapping, controller, loop (app_loop.h) */
+    struct t_discon *discon;
     struct t_plant tp;
     struct owt_plant plant; /* the wrapper the emulator steps (borrowed by it) */
     struct t_names nm;
     double dt_s;
-    char dbc_path[T_PATH], map_path[T_PATH];
     struct owt_emu_params params; /* as the emulator was created (the log's header) */
     uint64_t from[OWT_EMU_MAX_FAULTS], until[OWT_EMU_MAX_FAULTS];
     FILE *body;        /* the log's frames, written after its header at the end */
@@ -458,97 +457,60 @@ static void run_free(struct t_run *r)
     if (r->body)
         fclose(r->body);
     names_free(&r->nm);
-    owt_ctl_loop_free(&r->loop);
+    app_loop_free(&r->l);
+    app_test_discon_close(&r->discon);
     tplant_free(&r->tp);
     owt_sim_free(&r->sim);
-    owt_dbc_free(&r->dbc);
-    owt_cfg_free(&r->map);
-    owt_cfg_free(&r->ctlc);
-    owt_cfg_free(&r->bus);
     owt_cfg_free(&r->cfg);
 }
 
-/* The bus configuration (DBC, mapping, emulator parameters with the procedure's faults). */
-static int setup_bus(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setup *ls,
-                     struct owt_diag *d)
+/* The bus configuration (DBC, mapping, emulator parameters with the procedure's faults),
+ * the controller, the plant wrapper and the loop (app_loop.h, as sweep sets it up). */
+static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_diag *d)
 {
-    char *dbc_path = r->dbc_path, *map_path = r->map_path;
-    if (!p->bus[0])
-        owt_data_find("config/bus.yaml", p->bus, sizeof p->bus);
-    int rc = owt_cfg_load(p->bus, &r->bus, d);
+    struct app_loop *l = &r->l;
+    if (!p->bus[0]) /* a DISCON controller reads the DISCON mapping */
+        owt_data_find(p->controller == T_CTL_DISCON ? "config/bus_discon.yaml" : "config/bus.yaml",
+                      p->bus, sizeof p->bus);
+    int rc = app_loop_read_bus(l, p->bus, d);
     if (!rc)
-        rc = owt_emu_params_from_cfg(owt_cfg_root(r->bus), &ls->params, d);
-    if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(r->bus), "dbc", OWT_CFG_REQUIRED, dbc_path, T_PATH, d);
-    if (!rc)
-        rc =
-            owt_cfg_get_path(owt_cfg_root(r->bus), "busmap", OWT_CFG_REQUIRED, map_path, T_PATH, d);
-    if (!rc) { /* the procedure's plant is its own: owt-hil run's turbine_set does not apply */
-        owt_cfg_mark_used(owt_cfg_child(owt_cfg_root(r->bus), "turbine_set"));
-        rc = owt_cfg_check_unused(r->bus, d);
-    }
-    if (!rc)
-        rc = owt_dbc_load(dbc_path, &r->dbc, d);
-    if (!rc)
-        rc = owt_cfg_load(map_path, &r->map, d);
-    if (!rc)
-        rc = plan_faults(p, r->dt_s, &ls->params, d);
+        rc = plan_faults(p, r->dt_s, &l->ls.params, d);
     if (!rc) { /* the inert-command status bits, as owt-hil run sets them for this turbine */
         int damper_off, torque_off;
-        ls->params.status_bits = app_inert_bits(r->cfg, &damper_off, &torque_off);
+        l->ls.params.status_bits = app_inert_bits(r->cfg, &damper_off, &torque_off);
     }
-    return rc;
-}
-
-/* The controller (owt-ctl's law with the procedure's ctl_set) and the loop. */
-static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_ctl_loop_setup *ls,
-                      struct owt_diag *d)
-{
-    struct owt_ctl_params cp;
-    const struct owt_cfg_node *cn = NULL;
-    if (!p->ctl[0])
-        owt_data_find("config/ctl.yaml", p->ctl, sizeof p->ctl);
-    int rc = owt_cfg_load(p->ctl, &r->ctlc, d);
-    for (size_t i = 0; !rc && i < p->n_ctl_set; i++)
-        rc = owt_cfg_set(r->ctlc, p->ctl_set[i], d);
-    if (!rc) {
-        cn = owt_cfg_child(owt_cfg_root(r->ctlc), "ctl");
-        rc = owt_ctl_params_from_cfg(cn, &cp, d);
-    }
-    if (!rc) {
-        cp.dt_s = r->dt_s;
-        rc = owt_ctl_init(&r->ctl, &cp, NAN);
+    if (!rc && p->controller == T_CTL_OWT) { /* owt-ctl's law with the procedure's ctl_set */
+        if (!p->ctl[0])
+            owt_data_find("config/ctl.yaml", p->ctl, sizeof p->ctl);
+        rc = app_loop_load_ctl(l, p->ctl, d);
+        for (size_t i = 0; !rc && i < p->n_ctl_set; i++)
+            rc = owt_cfg_set(l->ctlc, p->ctl_set[i], d);
+    } else if (!rc && p->controller == T_CTL_DISCON) {
+        rc = app_test_discon_open(p->discon_lib, p->discon_infile, l->dbc, owt_cfg_root(l->map),
+                                  r->dt_s, &l->ls.peer, &r->discon, d);
+    } else if (!rc) {
+        l->ls.external = 1;
     }
     struct owt_plant inner;
     owt_sim_plant(r->sim, &inner);
     if (!rc)
         rc = tplant_init(&r->tp, &inner, &r->plant);
     if (!rc) {
-        ls->dbc = r->dbc;
-        ls->busmap = owt_cfg_root(r->map);
-        ls->constants = cn ? owt_cfg_child(cn, "constants") : NULL;
-        ls->plant = &r->plant;
-        ls->params.period_s = r->dt_s;
-        owt_ctl_loop_law_ref(&r->ctl, &ls->law);
-        ls->iface = p->iface;
-        r->params = ls->params;
-        for (size_t i = 0; i < ls->params.n_faults; i++) {
-            r->from[i] = ls->params.faults[i].from_step;
-            r->until[i] = ls->params.faults[i].until_step;
+        l->ls.iface = p->iface;
+        for (size_t i = 0; i < l->ls.params.n_faults; i++) {
+            r->from[i] = l->ls.params.faults[i].from_step;
+            r->until[i] = l->ls.params.faults[i].until_step;
         }
-        rc = owt_ctl_loop_create(ls, &r->loop, d);
+        rc = app_loop_create(l, r->dt_s, &r->plant, d);
+        r->params = l->ls.params;
     }
-    if (!rc)
-        rc = owt_cfg_check_unused(r->map, d);
-    if (!rc)
-        rc = owt_cfg_check_unused(r->ctlc, d);
     return rc;
 }
 
 /* Expressions, parsed once (column: where the text stands on its line). */
 static int parse_exprs(struct t_proc *p, struct t_run *r, struct owt_diag *d)
 {
-    int rc = names_init(&r->nm, r->dbc);
+    int rc = names_init(&r->nm, r->l.dbc);
     for (size_t i = 0; !rc && i < p->n_ex; i++)
         if ((rc = owt_expr_parse_labels(p->ex[i].cond, p->path, p->ex[i].line, 1, r->dt_s, resolve,
                                         label, &r->nm, &p->ex[i].e, d)))
@@ -596,19 +558,23 @@ static int write_log(const struct t_proc *p, struct t_run *r)
     const char *c = p->config[0] ? p->config : app_default_config(cfg, sizeof cfg);
     fprintf(o.f, "# owt-hil run log: the run's configuration, read by owt-hil resim "
                  "(docs/bus.md 4.7)\n");
-    fprintf(o.f, "# procedure: %s (owt-hil test, %s%s)\n", p->name,
-            p->iface[0] ? "over " : "in process", p->iface);
+    fprintf(o.f, "# procedure: %s (owt-hil test, %s%s%s%s)\n", p->name,
+            p->iface[0] ? "over " : "in process", p->iface,
+            p->controller == T_CTL_OWT ? "" : ", controller ",
+            p->controller == T_CTL_DISCON     ? "discon"
+            : p->controller == T_CTL_EXTERNAL ? "external"
+                                              : "");
     if (r->plant_actions)
         fprintf(o.f, "# note: override / grid_loss acted on the plant; resim cannot repeat it\n");
     fprintf(o.f, "# config: %s\n", realpath(c, rp) ? rp : c);
     for (size_t i = 0; i < p->n_set; i++)
         fprintf(o.f, "# set: %s\n", p->set[i]);
     fprintf(o.f, "# bus_config: %s\n", realpath(p->bus, rp) ? rp : p->bus);
-    fprintf(o.f, "# dbc: %s\n", realpath(r->dbc_path, rp) ? rp : r->dbc_path);
-    fprintf(o.f, "# busmap: %s\n", realpath(r->map_path, rp) ? rp : r->map_path);
+    fprintf(o.f, "# dbc: %s\n", realpath(r->l.dbc_path, rp) ? rp : r->l.dbc_path);
+    fprintf(o.f, "# busmap: %s\n", realpath(r->l.map_path, rp) ? rp : r->l.map_path);
     int fd = 0;
-    for (size_t i = 0; i < owt_dbc_n_messages(r->dbc); i++)
-        fd |= owt_dbc_message_at(r->dbc, i)->is_fd;
+    for (size_t i = 0; i < owt_dbc_n_messages(r->l.dbc); i++)
+        fd |= owt_dbc_message_at(r->l.dbc, i)->is_fd;
     fprintf(o.f, "# fd: %d\n# mode: lockstep\n# period_s: %.17g\n# watchdog_timeout_s: %.17g\n", fd,
             r->params.period_s, r->params.watchdog_timeout_s);
     fprintf(o.f, "# out_of_range: %s\n# fault_seed: %" PRIu64 "\n",
@@ -658,8 +624,8 @@ static int run_loop(struct t_proc *p, struct t_run *r)
 {
     double dt_s = r->dt_s;
     unsigned long long n = (unsigned long long)llround(p->duration_s / dt_s);
-    struct t_live lv = {.loop = r->loop,
-                        .emu = owt_ctl_loop_emu(r->loop),
+    struct t_live lv = {.loop = r->l.loop,
+                        .emu = owt_ctl_loop_emu(r->l.loop),
                         .plant = &r->tp,
                         .cmd_on = 1,
                         .hb_on = 1,
@@ -671,7 +637,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
         if (p->steps[i].at_s >= 0 && p->steps[i].at_s < 0.5 * dt_s)
             fire(&p->steps[i], 0, &lv);
     for (unsigned long long k = 0; k < n; k++) {
-        if ((rc = owt_ctl_loop_step(r->loop)) < 0) {
+        if ((rc = owt_ctl_loop_step(r->l.loop)) < 0) {
             snprintf(p->error, sizeof p->error, "the closed loop stopped at step %llu: %s",
                      (unsigned long long)owt_emu_step_index(lv.emu), owt_strerror(rc));
             break;
@@ -693,7 +659,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
             }
         }
     }
-    owt_ctl_loop_finish(r->loop);
+    owt_ctl_loop_finish(r->l.loop);
     double t_end = owt_emu_output(lv.emu)->t_s;
     for (size_t i = 0; i < p->n_ex; i++) {
         struct t_expect *x = &p->ex[i];
@@ -728,12 +694,7 @@ int app_test_run(struct t_proc *p)
         return OWT_E_CONFIG;
     }
     r.dt_s = owt_sim_dt_s(r.sim);
-    struct owt_ctl_loop_setup ls;
-    memset(&ls, 0, sizeof ls);
-    owt_emu_params_default(&ls.params);
-    int rc = setup_bus(p, &r, &ls, &d);
-    if (!rc)
-        rc = setup_loop(p, &r, &ls, &d);
+    int rc = setup_loop(p, &r, &d);
     if (!rc)
         rc = parse_exprs(p, &r, &d);
     for (size_t i = 0; i < p->n_steps; i++)

@@ -14,20 +14,26 @@
 #include "owt/out.h"
 
 const char cmd_test_summary[] =
-    "run test procedures (stimuli, expectations, verdicts, JUnit) against owt-ctl";
+    "run test procedures (stimuli, expectations, verdicts, JUnit) against a controller";
 
 int cmd_test(int argc, char **argv);
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: owt-hil test PROCEDURE.yaml [--in-process | --bus IFACE] [--junit FILE] "
-               "[--out DIR] [--force]\n"
+    fprintf(f, "usage: owt-hil test PROCEDURE.yaml [--in-process | --bus IFACE]\n"
+               "                    [--controller owt-ctl | discon:LIB,INFILE | external]\n"
+               "                    [--junit FILE] [--out DIR] [--force]\n"
                "  runs the file's procedures (one, a list, or a suite of files) against\n"
                "  owt-ctl's law in process (lock-step, loop backend) and prints one verdict\n"
                "  line per expectation and one per procedure (docs/testing-firmware.md).\n"
-               "  --bus IFACE   the same lock-step run with the emulator and owt-ctl's law on\n"
+               "  --bus IFACE   the same lock-step run with the emulator and the controller on\n"
                "                two SocketCAN endpoints of IFACE (nothing else sending on it):\n"
                "                the same frames, verdicts and deciding values\n"
+               "  --controller  owt-ctl: owt-ctl's law (default); discon:LIB,INFILE: the DISCON\n"
+               "                library LIB with its parameter file INFILE, hosted here (default\n"
+               "                bus configuration config/bus_discon.yaml); external (with --bus):\n"
+               "                the lock-step master already on IFACE (owt-ctl --lockstep, a\n"
+               "                firmware), one run of it per procedure; ctl_set is not applied\n"
                "  --junit FILE  JUnit XML, one testsuite per procedure, one testcase per "
                "expectation\n"
                "  --out DIR     DIR/report.md and DIR/NAME.log per procedure, the run's log\n"
@@ -69,7 +75,8 @@ static int write_outputs(const struct t_suite *s, const char *junit, const char 
 int cmd_test(int argc, char **argv)
 {
     const char *file = NULL, *junit = NULL, *out = NULL, *iface = NULL;
-    int force = 0;
+    int force = 0, controller = T_CTL_OWT;
+    char lib[T_PATH] = "", infile[T_PATH] = "";
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--in-process")) {
             iface = NULL;
@@ -77,6 +84,22 @@ int cmd_test(int argc, char **argv)
             iface = argv[++i];
             if (!iface[0] || strlen(iface) >= 16) { /* IFNAMSIZ */
                 fprintf(stderr, "owt-hil test: --bus: not an interface name\n");
+                return 2;
+            }
+        } else if (!strcmp(argv[i], "--controller") && i + 1 < argc) {
+            const char *c = argv[++i], *comma = strchr(c, ',');
+            if (!strcmp(c, "owt-ctl")) {
+                controller = T_CTL_OWT;
+            } else if (!strcmp(c, "external")) {
+                controller = T_CTL_EXTERNAL;
+            } else if (!strncmp(c, "discon:", 7) && comma && comma > c + 7 && comma[1] &&
+                       comma - (c + 7) < T_PATH && strlen(comma + 1) < T_PATH) {
+                controller = T_CTL_DISCON;
+                snprintf(lib, sizeof lib, "%.*s", (int)(comma - (c + 7)), c + 7);
+                snprintf(infile, sizeof infile, "%s", comma + 1);
+            } else {
+                fprintf(stderr, "owt-hil test: --controller: want owt-ctl, discon:LIB,INFILE or "
+                                "external\n");
                 return 2;
             }
         } else if (!strcmp(argv[i], "--force")) {
@@ -98,6 +121,10 @@ int cmd_test(int argc, char **argv)
     }
     if (!file) {
         usage(stderr);
+        return 2;
+    }
+    if (controller == T_CTL_EXTERNAL && !iface) {
+        fprintf(stderr, "owt-hil test: --controller external needs --bus IFACE\n");
         return 2;
     }
     unsigned flags = force ? OWT_OUT_FORCE : 0;
@@ -130,6 +157,14 @@ int cmd_test(int argc, char **argv)
         }
         if (iface)
             snprintf(p->iface, sizeof p->iface, "%s", iface);
+        p->controller = controller;
+        snprintf(p->discon_lib, sizeof p->discon_lib, "%s", lib);
+        snprintf(p->discon_infile, sizeof p->discon_infile, "%s", infile);
+        if (controller != T_CTL_OWT && (p->n_ctl_set || p->ctl[0]))
+            fprintf(stderr,
+                    "owt-hil test: note: %s: ctl_set and controller_config are owt-ctl's, not "
+                    "applied to this controller\n",
+                    p->name);
         int rc = app_test_run(p);
         if (rc && p->input_error) {
             fprintf(stderr, "owt-hil test: %s\n", p->error);

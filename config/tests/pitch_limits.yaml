@@ -4,10 +4,11 @@
 # asks for a large pitch change at once. The pitch command and the blade pitch must move at
 # no more than the 2 deg/s rate limit (measured over 1 s: one step of the 0.002 deg CAN
 # resolution would read as 0.2 deg/s over 10 ms) and stay inside [-4.01, 89.95] deg, and
-# the command must reach the schedule's pitch.
+# the command must reach the schedule's pitch (at 6 s; 8 s of simulated time keep the
+# ctest over vcan short).
 procedure:
   name: pitch_limits
-  duration_s: 15.0
+  duration_s: 8.0
   set: ["simulation.use_aero=true"]
   ctl_set: ["ctl.pitch.law=schedule"]
   steps:
@@ -18,5 +19,5 @@ procedure:
         - "PitchCmd_B1 >= -4.02 deg and PitchCmd_B1 <= 89.96 deg always"
         - "pitch1_rad >= -4.02 deg and pitch1_rad <= 89.96 deg always"
         - "abs(rate(PitchCmd_B1, 1 s)) > 1.9 deg/s within 1.5 s"
-        - "PitchCmd_B1 < 10 deg within 10 s"
-        - "pitch1_rad < 10 deg within 10 s"
+        - "PitchCmd_B1 < 10 deg within 7 s"
+        - "pitch1_rad < 10 deg within 7 s"

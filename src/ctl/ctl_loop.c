@@ -36,6 +36,16 @@ struct owt_ctl_loop {
     int gw_cmd, gw_hb, gw_bad_cmd, gw_bad_hb; /* in force (set from the flags above at a step) */
     uint32_t sync_id, hb_id, cmd_id[LOOP_MAX_CMD_FRAMES];
     size_t n_cmd_id;
+    /* the frames of the last step as they were delivered, re-sent before the SYNC of a
+     * retry as owt-ctl re-sends a step's frames (so the emulator sees the same copies) */
+    struct frame last[LOOP_MAX_CMD_FRAMES + 1];
+    size_t n_last;
+    /* external: the controller's frames of this step and of the last, as received, with
+     * what the gateway did to them: a copy (its retry, read after the step) is treated as
+     * its original was */
+    struct frame gw_seen[2][LOOP_MAX_CMD_FRAMES + 1];
+    int gw_did[2][LOOP_MAX_CMD_FRAMES + 1];
+    size_t gw_n[2];
 };
 
 /* Frames offered to an endpoint so far: read, bad, filtered or dropped by its queue. */
@@ -237,6 +247,11 @@ static int gateway_out(struct owt_ctl_loop *l)
     return rc == -EAGAIN ? 0 : rc;
 }
 
+static int same_bytes(const struct frame *a, const struct frame *b)
+{
+    return a->id == b->id && a->len == b->len && !memcmp(a->data, b->data, a->len);
+}
+
 /* One frame of the controller's bus through the gateway to the emulator. */
 static void gateway_in(struct owt_ctl_loop *l, struct frame *f)
 {
@@ -244,8 +259,25 @@ static void gateway_in(struct owt_ctl_loop *l, struct frame *f)
     int is_cmd = 0;
     for (size_t i = 0; i < l->n_cmd_id; i++)
         is_cmd |= l->cmd_id[i] == id;
-    if ((is_cmd || (l->hb_id && id == l->hb_id)) && !gateway_pass(l, is_cmd, f))
-        return;
+    if (is_cmd || (l->hb_id && id == l->hb_id)) {
+        int did = -1; /* 0 dropped, 1 passed, 2 corrupted */
+        for (int g = 0; g < 2 && did < 0; g++)
+            for (size_t i = 0; i < l->gw_n[g] && did < 0; i++)
+                if (same_bytes(&l->gw_seen[g][i], f))
+                    did = l->gw_did[g][i];
+        if (did < 0) {
+            struct frame orig = *f;
+            did = gateway_pass(l, is_cmd, f) ? (same_bytes(&orig, f) ? 1 : 2) : 0;
+            if (l->gw_n[0] <= LOOP_MAX_CMD_FRAMES) {
+                l->gw_seen[0][l->gw_n[0]] = orig;
+                l->gw_did[0][l->gw_n[0]++] = did;
+            }
+        } else if (did == 2 && f->len) {
+            f->data[0] ^= 0xFF;
+        }
+        if (!did)
+            return;
+    }
     owt_bus_send(l->ctl_bus, f);
 }
 
@@ -254,8 +286,11 @@ static void gateway_in(struct owt_ctl_loop *l, struct frame *f)
 static int gateway_step(struct owt_ctl_loop *l)
 {
     int rc;
-    if (!l->announced) {
+    if (!l->announced) { /* what was sent before the emulator's boot-up was for no one */
         l->announced = 1;
+        struct frame f;
+        while ((rc = owt_bus_recv(l->ext_bus, &f)) == 0 || rc == OWT_E_BADFRAME)
+            ;
         if ((rc = owt_emu_announce(l->emu)) < 0 || (rc = gateway_out(l)) < 0)
             return rc;
     }
@@ -278,6 +313,10 @@ static int gateway_step(struct owt_ctl_loop *l)
         gateway_in(l, &f);
     }
     gateway_latch(l);
+    memcpy(l->gw_seen[1], l->gw_seen[0], sizeof l->gw_seen[0]);
+    memcpy(l->gw_did[1], l->gw_did[0], sizeof l->gw_did[0]);
+    l->gw_n[1] = l->gw_n[0];
+    l->gw_n[0] = 0;
     l->step++;
     return 0;
 }
@@ -307,11 +346,15 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         rc = owt_ctl_link_sync_frame(l->link, l->step, 0, &sync);
     }
     int total = 0, complete = 0;
-    /* an answer a frame fault left incomplete: the SYNC again, byte for byte (the emulator
-     * re-sends the step's answer without frame faults, as for owt-ctl's --retry-ms) */
+    /* an answer a frame fault left incomplete: the last step's frames and the SYNC again,
+     * byte for byte, as owt-ctl re-sends them after --retry-ms (the emulator recognises the
+     * copies and re-sends the step's answer without frame faults) */
     for (int attempt = 0; rc == 0 && attempt <= LOOP_MAX_RETRIES; attempt++) {
         if (attempt)
             l->retries++;
+        for (size_t i = 0; attempt && i < l->n_last; i++)
+            if ((rc = owt_bus_send(l->ctl_bus, &l->last[i])) < 0)
+                return rc;
         if ((rc = owt_bus_send(l->ctl_bus, &sync)) < 0)
             return rc;
         int steps = 0;
@@ -354,9 +397,14 @@ int owt_ctl_loop_step(struct owt_ctl_loop *l)
         int n = ctl_frames(l, fr, LOOP_MAX_CMD_FRAMES + 1, &n_cmd);
         if (n < 0)
             return n;
-        for (size_t i = 0; i < (size_t)n; i++)
-            if (gateway_pass(l, i < n_cmd, &fr[i]) && (rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
+        l->n_last = 0;
+        for (size_t i = 0; i < (size_t)n; i++) {
+            if (!gateway_pass(l, i < n_cmd, &fr[i]))
+                continue;
+            if ((rc = owt_bus_send(l->ctl_bus, &fr[i])) < 0)
                 return rc;
+            l->last[l->n_last++] = fr[i];
+        }
     }
     l->step++;
     return 0;

@@ -48,11 +48,13 @@ add_test(NAME app_synopses COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/syn
 # owt-hil test (issue 21): procedures built to pass and to fail, deciding times and values,
 # JUnit through xml.etree, a parse error's file:line:column, the shipped config/tests/ procedure
 add_test(NAME app_procedure COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/procedure.py
-         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
+         $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR} $<TARGET_FILE:discon_test>)
 set_tests_properties(app_procedure PROPERTIES TIMEOUT 300)
-# owt-hil test --bus vcan0: the shipped suite and the procedures built to fail give the same
-# verdicts, deciding values, JUnit and logs as in process (tests/app/procedure_vcan.sh)
-owt_vcan_test(app_procedure_vcan ${CMAKE_CURRENT_SOURCE_DIR}/procedure_vcan.sh COUNT 1 TIMEOUT 300)
+# owt-hil test --bus vcan0 (one guest boot): the whole shipped suite gives the same verdicts,
+# deciding values, JUnit and logs as in process; --controller external with owt-ctl started
+# by the script, and --controller discon: the same verdicts and logs; failed logs resim
+# (tests/app/procedure_vcan.sh)
+owt_vcan_test(app_procedure_vcan ${CMAKE_CURRENT_SOURCE_DIR}/procedure_vcan.sh COUNT 1 TIMEOUT 600)
 # every corpus log (tests/data/can/logs) in every format decodes to python-can's bytes (issue 19)
 add_test(NAME app_decode_corpus COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_corpus.py
   $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})

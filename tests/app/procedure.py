@@ -8,7 +8,11 @@ config/tests/tower_damper_qualification.yaml pass against owt-ctl in process; ev
 of tests/app/procs/actions.yaml passes and each case of actions_fail.yaml (broken
 controllers) fails with its deciding time and value, and its log (--out) re-simulates bit
 for bit (owt-hil resim).
-usage: procedure.py OWT_HIL SOURCE_DIR"""
+With the test DISCON library (tests/ctl/discon_test_lib.c), --controller discon:LIB,INFILE:
+tests/app/procs/discon.yaml's grid loss and restore with a torque-commanding controller pass,
+its failure procedure fails with the normal parameter file and passes with the failing one,
+and the failed procedure's log re-simulates bit for bit.
+usage: procedure.py OWT_HIL SOURCE_DIR [LIBDISCON_TEST]"""
 import os
 import re
 import subprocess
@@ -17,6 +21,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 hil, src = sys.argv[1], sys.argv[2]
+discon_lib = sys.argv[3] if len(sys.argv) > 3 else None
 procs = os.path.join(src, "tests", "app", "procs")
 bad = []
 
@@ -204,7 +209,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(rc == 0 and "suite tower_damper_qualification: 8 of 8 procedures passed" in out,
           "tower_damper_qualification.yaml: exit %d\n%s%s" % (rc, out, err))
     v = verdicts(out)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 40, 1.55814691)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 20, 1.55814691)
     expect(v, "rms(nacelle_accel_fa_mps2) < (1 - 0.25) * 0.0817 at end of 10..60", "pass", 60,
            0.0563657634)
     expect(v, "CtlHeartbeat_State == Fault within 0.3 s", "pass", 1.22, 3)
@@ -214,6 +219,37 @@ with tempfile.TemporaryDirectory() as tmp:
           "suite.xml: %s, %d suites" % (s.attrib, len(s.findall("testsuite"))))
     rep = open(os.path.join(tmp, "suite", "report.md")).read()
     check("`tower_damper_qualification`: 8 of 8 passed" in rep, "suite report.md")
+
+    # a DISCON library as the controller (in process)
+    if discon_lib is None or not os.path.exists(discon_lib):
+        check(False, "no DISCON test library %r" % discon_lib)
+    else:
+        normal = os.path.join(tmp, "normal.in")
+        failing = os.path.join(tmp, "fail.in")
+        open(normal, "w").write("mode normal\nspeed_ref_radps 0.7394\n")
+        open(failing, "w").write("mode fail\nfail_at_s 1\n")
+        dy = os.path.join(procs, "discon.yaml")
+        dout = os.path.join(tmp, "discon")
+        rc, out, err = run(dy, "--controller", "discon:%s,%s" % (discon_lib, normal), "--out", dout)
+        check(rc == 1 and "procedure discon_grid_loss: pass" in out
+              and "procedure discon_failure: fail" in out, "discon.yaml: exit %d\n%s%s" % (rc, out, err))
+        v = verdicts(out)
+        expect(v, "Rotor_GenTorque == 0 within 0.02 s", "pass", 1.51, 0)  # grid loss
+        expect(v, "Rotor_Speed > 0.75 within 1 s", "pass", 2.29, 0.7502)  # the rotor speeds up
+        expect(v, "Rotor_GenTorque > 20 MN*m within 0.02 s", "pass", 3.01, 31187000)  # restored
+        expect(v, "CtlHeartbeat_State == Fault within 0.6 s", "fail", 1.1, 1)
+        p = subprocess.run([hil, "resim", os.path.join(dout, "discon_failure.log")], cwd=src,
+                           capture_output=True, text=True, timeout=300)
+        check(p.returncode == 0 and "resim: match" in p.stdout,
+              "discon_failure.log: resim exit %d: %s" % (p.returncode, p.stdout[-300:]))
+        rc, out, err = run(dy, "--controller", "discon:%s,%s" % (discon_lib, failing))
+        v = verdicts(out)
+        expect(v, "CtlHeartbeat_State == Fault within 0.6 s", "pass", 1.02, 3)
+        expect(v, "watchdog == 1 within 1.2 s", "pass", 1.02, 1)
+        rc, out, err = run(dy, "--controller", "discon:nolib")
+        check(rc == 2 and "--controller" in err, "discon:nolib: exit %d, %r" % (rc, err))
+        rc, out, err = run(dy, "--controller", "external")
+        check(rc == 2 and "--bus" in err, "external without --bus: exit %d, %r" % (rc, err))
 
 print("procedure: %d failed checks" % len(bad))
 sys.exit(1 if bad else 0)

@@ -1,11 +1,19 @@
 #!/bin/bash
-# procedure_vcan.sh BUILD_DIR (inside tools/vcan-run): `owt-hil test` over a real SocketCAN
-# interface (--bus vcan0: the emulator and owt-ctl's law on two CAN_RAW endpoints, lock-step)
-# against the same run in process (the loop backend), for the fastest procedures of the
-# shipped suite config/tests/ (watchdog, heartbeat loss, corrupted frames, sensor freeze,
-# which between them stop, corrupt and resume both command streams): the same exit status, the
-# same verdict lines (each with its deciding time and value), the same JUnit XML and the same
-# run logs (--out; the frames of every step) apart from the header line naming the transport.
+# procedure_vcan.sh BUILD_DIR (inside tools/vcan-run, one guest boot, vcan0): `owt-hil test`
+# over a real SocketCAN interface against the same runs in process (the loop backend):
+#  1. the whole shipped suite config/tests/ (8 procedures, owt-ctl's law on a second CAN_RAW
+#     endpoint of vcan0): the same exit status, verdict lines (each with its deciding time and
+#     value), JUnit XML and run logs (--out; every frame of every step) apart from the header
+#     line naming the transport;
+#  2. --controller external: this script starts owt-ctl --lockstep on vcan0 itself (the
+#     procedure's ctl_set as --set, --dt the plant's step, one run per procedure) for the four
+#     procedures that stop, corrupt and resume both streams and freeze a sensor: the same
+#     verdict lines and run logs as the in-process law (owt-ctl's default --retry-ms 100: a
+#     retry the machine's load alone caused would add copies to a log); owt-ctl without input supervision (a
+#     broken firmware) fails sensor_freeze_recovery, and that log re-simulates bit for bit;
+#  3. --controller discon:LIB,INFILE over vcan0 (the DISCON host on the second endpoint,
+#     tests/ctl/discon_test_lib.c): the same verdicts and logs as in process, the failed
+#     procedure's log re-simulates bit for bit.
 # The frames are counted across the bus, never timed: nothing here depends on timing.
 set -u
 B=$1
@@ -15,49 +23,92 @@ trap 'rm -rf "$T"' EXIT
 fail=0
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 ip link show vcan0 >/dev/null 2>&1 || { echo "SKIP: no vcan0"; exit 77; }
+LIB=$B/libdiscon_test.so
+[[ -e $LIB ]] || { echo "FAIL: no $LIB"; exit 1; }
 
-# one FILE TAG WANT: run FILE both ways, compare
-one() {
-  local file=$1 tag=$2 want=$3 rc_in rc_bus
-  "$B/owt-hil" test "$file" --in-process --junit "$T/$tag-in.xml" --out "$T/$tag-in" \
-    >"$T/$tag-in.txt" 2>"$T/$tag-in.err"
-  rc_in=$?
-  local t0=$SECONDS
-  "$B/owt-hil" test "$file" --bus vcan0 --junit "$T/$tag-bus.xml" --out "$T/$tag-bus" \
-    >"$T/$tag-bus.txt" 2>"$T/$tag-bus.err"
-  rc_bus=$?
-  echo "$tag: over vcan0 in $((SECONDS - t0)) s"
-  [[ $rc_in == "$want" ]] || { bad "$tag in process: exit $rc_in, want $want"; cat "$T/$tag-in.err"; }
-  [[ $rc_bus == "$want" ]] || { bad "$tag over vcan0: exit $rc_bus, want $want"; cat "$T/$tag-bus.err"; }
-  local n
-  n=$(grep -c ': \(pass\|fail\): ' "$T/$tag-in.txt")
-  [[ $n -gt 0 ]] || bad "$tag: no verdict lines"
-  if cmp -s "$T/$tag-in.txt" "$T/$tag-bus.txt"; then
-    echo "ok: $tag: $n verdict lines identical (deciding times and values)"
-  else
-    bad "$tag: verdicts differ"; diff "$T/$tag-in.txt" "$T/$tag-bus.txt" | head -20
-  fi
-  cmp -s "$T/$tag-in.xml" "$T/$tag-bus.xml" && echo "ok: $tag: JUnit identical" ||
-    bad "$tag: JUnit differs"
-  local logs=0 f
-  for f in "$T/$tag-in"/*.log; do
+# logs DIR_A DIR_B TAG: every run log of A equals B's but for the header line naming the run
+logs() {
+  local n=0 f g
+  for f in "$1"/*.log; do
     [[ -e $f ]] || continue
-    logs=$((logs + 1))
-    local g="$T/$tag-bus/$(basename "$f")"
-    grep -q "^# procedure: .*(owt-hil test, over vcan0)" "$g" || bad "$g: not over vcan0"
+    n=$((n + 1))
+    g="$2/$(basename "$f")"
     grep -v '^# procedure: ' "$f" >"$T/a.log"
-    grep -v '^# procedure: ' "$g" >"$T/b.log"
-    cmp -s "$T/a.log" "$T/b.log" || { bad "$tag: $(basename "$f") differs"; diff "$T/a.log" "$T/b.log" | head -6; }
+    grep -v '^# procedure: ' "$g" >"$T/b.log" 2>/dev/null
+    cmp -s "$T/a.log" "$T/b.log" || { bad "$3: $(basename "$f") differs"; diff "$T/a.log" "$T/b.log" | head -6; }
   done
-  [[ $logs -gt 0 ]] || bad "$tag: no logs"
-  echo "ok: $tag: $logs run logs compared, frame for frame"
+  [[ $n -gt 0 ]] && echo "ok: $3: $n run logs identical, frame for frame" || bad "$3: no logs"
 }
-# the four fastest procedures of the suite (the others and tests/app/procs/fail.yaml give
-# the same result but take minutes in the guest)
-for p in watchdog_command_loss heartbeat_loss corrupted_frames sensor_freeze_recovery; do
-  one "$SRC/config/tests/$p.yaml" "$p" 0
+
+# 1. the whole suite, in process and over vcan0
+suite=$SRC/config/tests/tower_damper_qualification.yaml
+"$B/owt-hil" test "$suite" --in-process --junit "$T/in.xml" --out "$T/in" >"$T/in.txt" 2>"$T/in.err"
+rc_in=$?
+t0=$SECONDS
+"$B/owt-hil" test "$suite" --bus vcan0 --junit "$T/bus.xml" --out "$T/bus" >"$T/bus.txt" 2>"$T/bus.err"
+rc_bus=$?
+echo "suite over vcan0: $((SECONDS - t0)) s"
+[[ $rc_in == 0 && $rc_bus == 0 ]] || { bad "suite: exit $rc_in in process, $rc_bus over vcan0"; cat "$T/in.err" "$T/bus.err"; }
+grep -q "suite tower_damper_qualification: 8 of 8 procedures passed" "$T/bus.txt" || bad "suite line"
+n=$(grep -c ': \(pass\|fail\): ' "$T/in.txt")
+cmp -s "$T/in.txt" "$T/bus.txt" && echo "ok: suite: $n verdict lines identical (deciding times and values)" ||
+  { bad "suite: verdicts differ"; diff "$T/in.txt" "$T/bus.txt" | head -20; }
+cmp -s "$T/in.xml" "$T/bus.xml" && echo "ok: suite: JUnit identical" || bad "suite: JUnit differs"
+grep -q "^# procedure: .*(owt-hil test, over vcan0)" "$T/bus/heartbeat_loss.log" || bad "not over vcan0"
+logs "$T/in" "$T/bus" suite
+
+# 2. an external controller: owt-ctl started here, one run per procedure
+ext() { # TAG NAME STEPS [owt-ctl --set ...]: stdout of the external run in $T/ext-TAG.txt
+  local tag=$1 name=$2 steps=$3
+  shift 3
+  "$B/owt-ctl" --bus vcan0 --lockstep --dt 0.01 --steps "$steps" -q "$@" 2>"$T/ctl-$tag.err" &
+  local pid=$!
+  "$B/owt-hil" test "$SRC/config/tests/$name.yaml" --bus vcan0 --controller external \
+    --out "$T/ext-$tag" >"$T/ext-$tag.txt" 2>"$T/ext-$tag.err"
+  local rc=$?
+  wait $pid || { bad "$name: owt-ctl exit $?"; cat "$T/ctl-$tag.err"; }
+  return $rc
+}
+t0=$SECONDS
+for p in watchdog_command_loss:300 heartbeat_loss:300 corrupted_frames:300 \
+         sensor_freeze_recovery:400:--set:ctl.input_freeze_s=0.2; do
+  IFS=: read -r name steps o v <<<"$p"
+  ext "$name" "$name" "$steps" ${o:+$o $v} || bad "$name external: exit $?"
+  grep -E "^(procedure )?$name:? " "$T/in.txt" >"$T/want.txt"
+  cmp -s "$T/want.txt" "$T/ext-$name.txt" &&
+    echo "ok: $name: external owt-ctl: $(grep -c ': pass: ' "$T/want.txt") verdict lines identical" ||
+    { bad "$name: external verdicts differ"; diff "$T/want.txt" "$T/ext-$name.txt" | head; cat "$T/ext-$name.err"; }
+  mkdir -p "$T/want-$name" && cp "$T/in/$name.log" "$T/want-$name/"
+  logs "$T/want-$name" "$T/ext-$name" "$name external"
 done
-# the bus carried the runs
+# a broken firmware: owt-ctl without input supervision fails the sensor freeze procedure
+ext broken sensor_freeze_recovery 400 --set ctl.input_freeze_s=0
+rc=$?
+[[ $rc == 1 ]] && grep -q "^sensor_freeze_recovery: fail: CtlHeartbeat_State == Fault within 0.3 s" \
+  "$T/ext-broken.txt" && echo "ok: no input supervision: the procedure fails" ||
+  { bad "unsupervised external: exit $rc"; cat "$T/ext-broken.txt" "$T/ext-broken.err"; }
+"$B/owt-hil" resim "$T/ext-broken/sensor_freeze_recovery.log" >"$T/r.txt" 2>&1 &&
+  grep -q "resim: match" "$T/r.txt" && echo "ok: the failed external run's log: $(cat "$T/r.txt")" ||
+  { bad "external resim"; cat "$T/r.txt"; }
+echo "external runs: $((SECONDS - t0)) s"
+
+# 3. a DISCON library, in process and over vcan0
+printf 'mode normal\nspeed_ref_radps 0.7394\n' >"$T/normal.in"
+dy=$SRC/tests/app/procs/discon.yaml
+t0=$SECONDS
+"$B/owt-hil" test "$dy" --controller "discon:$LIB,$T/normal.in" --out "$T/d-in" >"$T/d-in.txt" 2>&1
+"$B/owt-hil" test "$dy" --bus vcan0 --controller "discon:$LIB,$T/normal.in" --out "$T/d-bus" \
+  >"$T/d-bus.txt" 2>&1
+rc=$?
+echo "discon over vcan0: $((SECONDS - t0)) s"
+[[ $rc == 1 ]] && grep -q "procedure discon_grid_loss: pass" "$T/d-bus.txt" &&
+  grep -q "procedure discon_failure: fail" "$T/d-bus.txt" || { bad "discon over vcan0: exit $rc"; cat "$T/d-bus.txt"; }
+cmp -s "$T/d-in.txt" "$T/d-bus.txt" && echo "ok: discon: verdict lines identical" ||
+  { bad "discon: verdicts differ"; diff "$T/d-in.txt" "$T/d-bus.txt" | head; }
+logs "$T/d-in" "$T/d-bus" discon
+"$B/owt-hil" resim "$T/d-bus/discon_failure.log" >"$T/r.txt" 2>&1 && grep -q "resim: match" "$T/r.txt" &&
+  echo "ok: the failed DISCON procedure's log (over vcan0): $(cat "$T/r.txt")" || { bad "discon resim"; cat "$T/r.txt"; }
+
 rx=$(cat /sys/class/net/vcan0/statistics/rx_packets 2>/dev/null || echo 0)
 echo "vcan0: $rx frames"
 [[ $rx -gt 1000 ]] || bad "vcan0 carried $rx frames"

@@ -55,6 +55,15 @@ int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out);
 void owt_sim_plant(struct owt_sim *s, struct owt_plant *p);
 
 double owt_sim_dt_s(const struct owt_sim *s);
+/* Test procedures (owt-hil test's case change): the sea state from the next step on, copied
+ * from w into the simulator's own waves (its elevation and kinematics are w's record at
+ * the simulator's time, not blended); the wind field from the next step on (the rotor takes
+ * ownership of w and restarts its BEM warm start, owt_aero_set_wind). OWT_E_RANGE when the
+ * run has no waves (use_waves false, kind none) / no rotor (use_aero false). */
+struct owt_wave;
+struct owt_wind;
+int owt_sim_set_waves(struct owt_sim *s, const struct owt_wave *w);
+int owt_sim_set_wind(struct owt_sim *s, struct owt_wind *w);
 double owt_sim_duration_s(const struct owt_sim *s);
 double owt_sim_time_s(const struct owt_sim *s);
 double owt_sim_omega1_radps(const struct owt_sim *s); /* used for the soil dashpots */

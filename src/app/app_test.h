@@ -11,6 +11,8 @@
 #include "owt/err.h"
 
 struct owt_expr;
+struct owt_wave;
+struct owt_wind;
 
 #define T_MAX_PROCS 64
 #define T_MAX_STEPS 32
@@ -40,6 +42,7 @@ enum {
     A_RELEASE,     /* a plant output no longer forced (text: QUANTITY) */
     A_GRID_LOSS,   /* generator torque lost (0 N*m) from the trigger on */
     A_GRID_BACK,   /* the generator torque law again */
+    A_CASE,        /* the wind or wave case changed (text: its waves.* / wind.* sets, '\n') */
 };
 
 struct t_expect {
@@ -63,9 +66,11 @@ struct t_expect {
 struct t_action {
     int kind;
     char text[T_TEXT];
-    int fault;       /* A_FAULT, A_CLEAR_FAULT: index among the emulator's faults */
-    size_t quantity; /* A_OVERRIDE, A_RELEASE: index in owt_sim_outputs */
-    double value_si; /* A_OVERRIDE */
+    int fault;             /* A_FAULT, A_CLEAR_FAULT: index among the emulator's faults */
+    size_t quantity;       /* A_OVERRIDE, A_RELEASE: index in owt_sim_outputs */
+    double value_si;       /* A_OVERRIDE */
+    struct owt_wave *wave; /* A_CASE: the new sea state, built before the run */
+    struct owt_wind *wind; /* A_CASE: the new wind field (the rotor owns it once fired) */
 };
 
 struct t_step {

@@ -147,7 +147,7 @@ static int load_action(const struct owt_cfg_node *n, struct t_action *a, struct 
                              "unknown action (stop_commands, resume_commands, stop_heartbeat, "
                              "resume_heartbeat, corrupt_commands, corrupt_heartbeat, "
                              "clear_corruption, grid_loss, grid_restore; or fault:, "
-                             "clear_fault:, override:, release:)");
+                             "clear_fault:, override:, release:, case:)");
     }
     static const struct {
         const char *key;
@@ -158,6 +158,25 @@ static int load_action(const struct owt_cfg_node *n, struct t_action *a, struct 
         {"override", A_OVERRIDE},
         {"release", A_RELEASE},
     };
+    const struct owt_cfg_node *cs = owt_cfg_len(n) == 1 ? owt_cfg_child(n, "case") : NULL;
+    if (cs) { /* case: [waves.KEY=VALUE | wind.KEY=VALUE, ...] */
+        a->kind = A_CASE;
+        if (owt_cfg_kind(cs) != OWT_CFG_SEQ || owt_cfg_len(cs) == 0)
+            return owt_cfg_error(cs, d,
+                                 "case: want a list of 'waves.key=value' or 'wind.key=value'");
+        size_t used = 0;
+        for (size_t i = 0; i < owt_cfg_len(cs); i++) {
+            const char *t = owt_cfg_scalar(owt_cfg_item(cs, i));
+            if (!t || !strchr(t, '=') || (strncmp(t, "waves.", 6) && strncmp(t, "wind.", 5)))
+                return owt_cfg_error(owt_cfg_item(cs, i), d,
+                                     "case: want 'waves.key=value' or 'wind.key=value'");
+            if (used + strlen(t) + 2 > sizeof a->text)
+                return owt_cfg_error(cs, d, "case: too long (max %zu)", sizeof a->text - 1);
+            used += (size_t)snprintf(a->text + used, sizeof a->text - used, "%s%s",
+                                     used ? "\n" : "", t);
+        }
+        return 0;
+    }
     for (size_t i = 0; owt_cfg_len(n) == 1 && i < sizeof keyed / sizeof keyed[0]; i++) {
         const struct owt_cfg_node *v = owt_cfg_child(n, keyed[i].key);
         if (!v)
@@ -170,7 +189,8 @@ static int load_action(const struct owt_cfg_node *n, struct t_action *a, struct 
     }
     return owt_cfg_error(n, d,
                          "an action is a name or one of 'fault: KIND:TARGET[,key=value]', "
-                         "'clear_fault: SPEC', 'override: QUANTITY=VALUE', 'release: QUANTITY'");
+                         "'clear_fault: SPEC', 'override: QUANTITY=VALUE', 'release: QUANTITY', "
+                         "'case: [waves.key=value, wind.key=value]'");
 }
 
 static int load_expects(const struct owt_cfg_node *el, struct t_proc *p, int step,

@@ -26,6 +26,8 @@
 #include "owt/paths.h"
 #include "owt/quantities.h"
 #include "owt/simulator.h"
+#include "owt/wave.h"
+#include "owt/wind.h"
 
 /* ------------------------------------------------------------------- names ---- */
 
@@ -339,6 +341,7 @@ struct t_live {
     struct owt_ctl_loop *loop;
     struct owt_emu *emu;
     struct t_plant *plant;
+    struct owt_sim *sim;
     int cmd_on, hb_on, bad_cmd, bad_hb;
     uint64_t *from, *until; /* each fault's active steps as the run set them (the log) */
 };
@@ -349,7 +352,7 @@ static void fire(struct t_step *s, double t_s, struct t_live *lv)
     s->t_fired_s = t_s;
     uint64_t next = owt_emu_step_index(lv->emu); /* the index of the next step */
     for (size_t j = 0; j < s->n_act; j++) {
-        const struct t_action *a = &s->act[j];
+        struct t_action *a = &s->act[j];
         switch (a->kind) {
         case A_FAULT:
             if (s->at_s < 0) {
@@ -396,6 +399,12 @@ static void fire(struct t_step *s, double t_s, struct t_live *lv)
             lv->plant->grid_back = lv->plant->grid_lost;
             lv->plant->grid_lost = 0;
             break;
+        case A_CASE: /* checked when built: the run has waves / a rotor */
+            if (a->wave)
+                owt_sim_set_waves(lv->sim, a->wave);
+            if (a->wind && owt_sim_set_wind(lv->sim, a->wind) == 0)
+                a->wind = NULL; /* the rotor's now */
+            break;
         default:
             break;
         }
@@ -434,6 +443,81 @@ static int diag_msg(struct t_proc *p, const struct owt_diag *d, int rc)
                  d->msg[0] ? owt_diag_format(d, msg, sizeof msg) : owt_strerror(rc));
     p->input_error = 1;
     return rc;
+}
+
+/* One case action's sea state and wind field, built from the plant's configuration with
+ * the procedure's set: and the action's keys on top (cfg loaded afresh by the caller). */
+static int build_case(struct owt_cfg *cfg, struct t_action *a, struct owt_diag *d)
+{
+    char keys[T_TEXT];
+    snprintf(keys, sizeof keys, "%s", a->text);
+    int waves = 0, wind = 0, rc = 0;
+    const struct owt_cfg_node *root = owt_cfg_root(cfg), *sn = owt_cfg_child(root, "simulation");
+    int use_waves = 1, use_aero = 0;
+    rc = owt_cfg_get_bool(sn, "use_waves", 0, 1, &use_waves, d);
+    if (!rc)
+        rc = owt_cfg_get_bool(sn, "use_aero", 0, 0, &use_aero, d);
+    struct owt_wave_params wp;
+    if (!rc)
+        rc = owt_wave_params_from_cfg(owt_cfg_child(root, "waves"), &wp, d);
+    if (!rc && (!use_waves || wp.kind == OWT_WAVE_NONE))
+        use_waves = 0;
+    for (char *k = strtok(keys, "\n"); !rc && k; k = strtok(NULL, "\n")) {
+        waves |= !strncmp(k, "waves.", 6);
+        wind |= !strncmp(k, "wind.", 5);
+        rc = owt_cfg_set(cfg, k, d);
+    }
+    if (!rc && waves && !use_waves)
+        return owt_diag_set(d, OWT_E_CONFIG, "case", 0,
+                            "a wave case change needs waves from the start (simulation.use_waves, "
+                            "waves.kind regular or jonswap)");
+    if (!rc && wind && !use_aero)
+        return owt_diag_set(d, OWT_E_CONFIG, "case", 0,
+                            "a wind case change needs the rotor (simulation.use_aero=true)");
+    if (!rc && waves)
+        rc = owt_wave_params_from_cfg(owt_cfg_child(root, "waves"), &wp, d);
+    if (!rc && waves && !(a->wave = malloc(sizeof *a->wave)))
+        rc = OWT_E_NOMEM;
+    if (!rc && waves)
+        rc = owt_wave_init(&wp, a->wave, d);
+    if (!rc && wind)
+        rc = owt_wind_create(owt_cfg_child(root, "wind"), &a->wind, d);
+    return rc;
+}
+
+static int prepare_cases(struct t_proc *p, struct owt_diag *d)
+{
+    char buf[T_PATH];
+    const char *c = p->config[0] ? p->config : app_default_config(buf, sizeof buf);
+    for (size_t i = 0; i < p->n_steps; i++)
+        for (size_t j = 0; j < p->steps[i].n_act; j++) {
+            struct t_action *a = &p->steps[i].act[j];
+            if (a->kind != A_CASE)
+                continue;
+            struct owt_cfg *cfg = NULL;
+            struct owt_diag cd;
+            memset(&cd, 0, sizeof cd);
+            int rc = owt_cfg_load(c, &cfg, &cd);
+            for (size_t k = 0; !rc && k < p->n_set; k++)
+                rc = owt_cfg_set(cfg, p->set[k], &cd);
+            if (!rc)
+                rc = build_case(cfg, a, &cd);
+            owt_cfg_free(&cfg);
+            if (rc)
+                return owt_diag_set(d, rc, p->path, p->steps[i].line, "case: %s",
+                                    cd.msg[0] ? cd.msg : owt_strerror(rc));
+        }
+    return 0;
+}
+
+static void free_cases(struct t_proc *p)
+{
+    for (size_t i = 0; i < p->n_steps; i++)
+        for (size_t j = 0; j < p->steps[i].n_act; j++) {
+            free(p->steps[i].act[j].wave);
+            p->steps[i].act[j].wave = NULL;
+            owt_wind_free(&p->steps[i].act[j].wind);
+        }
 }
 
 /* Everything one run holds (freed by run_free). */
@@ -565,7 +649,8 @@ static int write_log(const struct t_proc *p, struct t_run *r)
             : p->controller == T_CTL_EXTERNAL ? "external"
                                               : "");
     if (r->plant_actions)
-        fprintf(o.f, "# note: override / grid_loss acted on the plant; resim cannot repeat it\n");
+        fprintf(o.f,
+                "# note: override / grid_loss / case acted on the plant; resim cannot repeat it\n");
     fprintf(o.f, "# config: %s\n", realpath(c, rp) ? rp : c);
     for (size_t i = 0; i < p->n_set; i++)
         fprintf(o.f, "# set: %s\n", p->set[i]);
@@ -627,6 +712,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
     struct t_live lv = {.loop = r->l.loop,
                         .emu = owt_ctl_loop_emu(r->l.loop),
                         .plant = &r->tp,
+                        .sim = r->sim,
                         .cmd_on = 1,
                         .hb_on = 1,
                         .from = r->from,
@@ -696,6 +782,8 @@ int app_test_run(struct t_proc *p)
     r.dt_s = owt_sim_dt_s(r.sim);
     int rc = setup_loop(p, &r, &d);
     if (!rc)
+        rc = prepare_cases(p, &d);
+    if (!rc)
         rc = parse_exprs(p, &r, &d);
     for (size_t i = 0; i < p->n_steps; i++)
         for (size_t j = 0; j < p->steps[i].n_act; j++)
@@ -716,6 +804,7 @@ int app_test_run(struct t_proc *p)
         app_test_plot_write(p);
     }
     app_test_plot_free(p);
+    free_cases(p);
     run_free(&r);
     return rc;
 }

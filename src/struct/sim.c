@@ -449,6 +449,22 @@ int owt_sim_output(struct owt_sim *s, struct owt_sim_out *out)
     return rc;
 }
 
+int owt_sim_set_waves(struct owt_sim *s, const struct owt_wave *w)
+{
+    if (!s->wave)
+        return OWT_E_RANGE;
+    memcpy(s->wave, w, sizeof *w);
+    return 0;
+}
+
+int owt_sim_set_wind(struct owt_sim *s, struct owt_wind *w)
+{
+    if (!s->aero)
+        return OWT_E_RANGE;
+    owt_aero_set_wind(s->aero, w);
+    return 0;
+}
+
 int owt_sim_step(struct owt_sim *s, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
 {
     if (cmd) {

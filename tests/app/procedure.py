@@ -124,7 +124,7 @@ with tempfile.TemporaryDirectory() as tmp:
     junit = os.path.join(tmp, "actions.xml")
     rc, out, err = run(os.path.join(procs, "actions.yaml"), "--junit", junit)
     check(rc == 0, "actions.yaml: exit %d, want 0 (%s)" % (rc, err.strip()))
-    check("suite actions: 6 of 6 procedures passed" in out, "actions.yaml: suite line")
+    check("suite actions: 8 of 8 procedures passed" in out, "actions.yaml: suite line")
     v = verdicts(out)
     expect(v, "DamperState_Mode == Force within 0.2 s", "pass", 0.02, 1)  # a label
     expect(v, "DamperState_Mode == safe within 0.52 s", "pass", 1.01, 3)  # corrupted commands
@@ -137,14 +137,18 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "DamperState_Mode == Force within 0.1 s", "pass", 1.52, 1)  # cleared
     expect(v, "NacDisp_SS > 0.4 within 0.02 s", "pass", 0.21, 0.4994)  # bias
     expect(v, "watchdog == 0 always", "pass", 1.5, 0)  # drop/delay/repeat/corrupt: no trip
+    expect(v, "abs(wave_elev_m) > 3.9 m within 6 s", "pass", 2.79, 3.90366705)  # wave case
+    expect(v, "max(abs(wave_elev_m)) <= 4.001 m always", "pass", 6, 4)
+    expect(v, "abs(hub_wind_mps - 18) < 0.01 within 0.02 s", "pass", 1.01, 0)  # wind case
+    expect(v, "Env_HubWind > 17.9 within 0.05 s", "pass", 1.01, 18)
     s = ET.parse(junit).getroot()
-    check(s.get("tests") == "18" and s.get("failures") == "0" and len(s.findall("testsuite")) == 6,
+    check(s.get("tests") == "24" and s.get("failures") == "0" and len(s.findall("testsuite")) == 8,
           "actions.xml: counts %s, %d suites" % (s.attrib, len(s.findall("testsuite"))))
     junit = os.path.join(tmp, "actions_fail.xml")
     logs = os.path.join(tmp, "actions_fail")
     rc, out, err = run(os.path.join(procs, "actions_fail.yaml"), "--junit", junit, "--out", logs)
     check(rc == 1, "actions_fail.yaml: exit %d, want 1" % rc)
-    check("suite actions_fail: 0 of 8 procedures passed" in out, "actions_fail.yaml: suite line")
+    check("suite actions_fail: 0 of 11 procedures passed" in out, "actions_fail.yaml: suite line")
     v = verdicts(out)
     expect(v, "DamperState_Mode == safe within 0.3 s", "fail", 0.8, 1)
     expect(v, "CtlHeartbeat_State == Fault within 0.25 s", "fail", 0.75, 1)  # no supervision
@@ -156,8 +160,12 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 10.49, 2.00932771)
     expect(v, "rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8", "fail", 0.8,
            0.257629548)
+    expect(v, "abs(wave_elev_m) > 4.5 m within 4 s", "fail", 5, 2)  # wave case: 4 m crest
+    expect(v, "Env_HubWind > 20 within 0.1 s", "fail", 1.1, 18)  # wind case: 18 m/s
+    expect(v, "Rotor_GenTorque > 1 MN*m over 0..0.2", "fail", 0.51, 0)  # grid loss
+    expect(v, "Rotor_GenTorque == 0 within 0.1 s", "fail", 0.9, 31219000)  # restored
     s = ET.parse(junit).getroot()
-    check(s.get("tests") == "9" and s.get("failures") == "9", "actions_fail.xml: %s" % s.attrib)
+    check(s.get("tests") == "13" and s.get("failures") == "13", "actions_fail.xml: %s" % s.attrib)
     for ts in s.findall("testsuite"):
         check(ts.get("failures") == ts.get("tests"), "actions_fail.xml: %s" % ts.attrib)
     # a plot around each failed expectation: its data (CSV) and, with gnuplot, a PNG that

@@ -58,3 +58,20 @@ procedures:
     steps:
       - at_s: 0
         expect: ["mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3"]
+  - name: wave_case_change       # the paper's H 4 m T 12 s sea, then H 8 m T 6 s from 1 s
+    duration_s: 6.0
+    steps:
+      - at_s: 0
+        expect: ["max(abs(wave_elev_m)) <= 2.001 m over 0..1"]
+      - at_s: 1.0
+        actions: [{case: [waves.height_m=8, waves.period_s=6]}]
+        expect: ["abs(wave_elev_m) > 3.9 m within 6 s", "max(abs(wave_elev_m)) <= 4.001 m always"]
+  - name: wind_case_change       # steady 11 m/s, then 18 m/s from 1 s (BEM rotor)
+    duration_s: 1.5
+    set: ["simulation.use_aero=true"]
+    steps:
+      - at_s: 0.05
+        expect: ["abs(hub_wind_mps - 11) < 0.01 over 0..0.9"]
+      - at_s: 1.0
+        actions: [{case: [wind.hub_speed_mps=18]}]
+        expect: ["abs(hub_wind_mps - 18) < 0.01 within 0.02 s", "Env_HubWind > 17.9 within 0.05 s"]

@@ -58,3 +58,26 @@ procedures:
     steps:
       - at_s: 0
         expect: ["rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8"]
+  - name: wave_case_too_small    # H 8 m from 1 s: the crest is 4 m, never 4.5 m
+    duration_s: 5.5
+    steps:
+      - at_s: 1.0
+        actions: [{case: [waves.height_m=8, waves.period_s=6]}]
+        expect: ["abs(wave_elev_m) > 4.5 m within 4 s"]
+  - name: wind_case_too_slow     # 18 m/s from 1 s: never above 20 m/s
+    duration_s: 1.5
+    set: ["simulation.use_aero=true"]
+    steps:
+      - at_s: 1.0
+        actions: [{case: [wind.hub_speed_mps=18]}]
+        expect: ["Env_HubWind > 20 within 0.1 s"]
+  - name: grid_loss_torque_kept  # a grid loss takes the torque: it cannot stay above 1 MN*m
+    duration_s: 1.0
+    set: ["simulation.use_aero=true"]
+    steps:
+      - at_s: 0.5
+        actions: [grid_loss]
+        expect: ["Rotor_GenTorque > 1 MN*m over 0..0.2"]
+      - at_s: 0.8
+        actions: [grid_restore]
+        expect: ["Rotor_GenTorque == 0 within 0.1 s"]

@@ -26,9 +26,13 @@ owt_vcan_test(ctl_vcan_discon ${CMAKE_CURRENT_SOURCE_DIR}/vcan_discon.sh COUNT 1
 # ROSCO 2.10.1 (built from OWT_ROSCO_DIR, which only .ci/run sets; skipped when unset): the
 # IEA-22 cases over vcan in lock-step, all six at once on vcan0..vcan5 in one guest boot,
 # ROSCO_CASE_S simulated seconds each (default 60 in ctest; 600 for issue 16's full check:
-# docs/controllers.md 6), with the in-process identity check and resim of one case
+# docs/controllers.md 6), with the in-process identity check and resim of one case. Label
+# vcan, but not through owt_vcan_test: the script runs on the host and starts the guest
+# (tools/vcan-run) for the bus runs alone (docs/controllers.md 6, where the time goes).
 set(OWT_ROSCO_DIR "" CACHE PATH "ROSCO source tree for the optional ROSCO tests (empty: $ENV{OWT_ROSCO_DIR})")
-owt_vcan_test(ctl_vcan_rosco ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco.sh COUNT 6 TIMEOUT 1200)
+add_test(NAME ctl_vcan_rosco COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ctl_vcan_rosco PROPERTIES LABELS vcan TIMEOUT 1800 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_DATA_ROOT=${OWT_SOURCE_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
 if(OWT_ROSCO_DIR)
   set_property(TEST ctl_vcan_rosco APPEND PROPERTY ENVIRONMENT "OWT_ROSCO_DIR=${OWT_ROSCO_DIR}")
 endif()

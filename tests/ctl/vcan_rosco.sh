@@ -8,8 +8,11 @@
 # 600 is issue 16's full check, docs/controllers.md 6):
 #   25 m/s steady wind + the 4 m / 12 s regular wave (config/default.yaml), SPI and fixed base;
 #   18 m/s and 11 m/s IEC class A turbulence (seed 1), SPI and fixed base.
-# ROSCO_PAR cases (default 6: all) run at once, each on its own interface vcan0..vcanN-1 (the
-# guest is latency-bound, not CPU-bound: docs/controllers.md 6).
+# Only the bus runs go into the vcan guest (tools/vcan-run -n ROSCO_PAR: the guest has one
+# CPU and every process start or system call there costs many times the host's, see
+# docs/controllers.md 6); ROSCO's build, the in-process run, the decoding, resim and the
+# statistics run on the host, the in-process run meanwhile. ROSCO_PAR cases (default 6:
+# all) run at once in the guest, each on its own interface vcan0..vcanN-1.
 #  1. every case: owt-discon and owt-hil run exit 0 after all steps; from the emulator's log
 #     (decoded through the DBC) from t = 30 s: no runaway (< 1.15 x 0.7394 rad/s), above
 #     rated mean rotor speed within 3 % of rated and mean electrical power within 5 % of
@@ -18,27 +21,13 @@
 #     `owt-hil sim --discon` of the same case (the in-process path: bit-identical plant);
 #  3. the 25 m/s SPI case: `owt-hil resim` of the bus run's log matches bit for bit.
 # Never asserts on timing (the wall time of each case is printed).
+# (vcan_rosco.sh --bus BUILD_DIR LIB IN DIR is the guest's part: the bus cases into DIR.)
 set -u
-B=$(cd "$1" && pwd)
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-lib=$(bash "$SRC/tests/ctl/rosco_build.sh" "$B")
-rc=$?
-[ $rc -eq 0 ] || exit $rc
-IN=${OWT_ROSCO_DISCON_IN:-$OWT_ROSCO_DIR/iea22/IEA-22-280-RWT-Monopile/IEA-22-280-RWT_DISCON.IN}
-[ -r "$IN" ] || { echo "SKIP: no DISCON.IN at $IN"; exit 77; }
 DUR=${ROSCO_CASE_S:-60}
 PAR=${ROSCO_PAR:-6}
 DT=0.05
 STEPS=$((DUR * 20))
-T=$(mktemp -d)
-fail=0
-ok() { echo "ok: $*"; }
-bad() { fail=1; echo "FAIL: $*"; }
-cleanup() { for p in $(jobs -p); do kill "$p" 2>/dev/null; done; rm -rf "$T"; }
-trap cleanup EXIT
-for ((i = 0; i < PAR; i++)); do
-  ip link show dev "vcan$i" > /dev/null 2>&1 || { echo "SKIP: vcan$i missing (ROSCO_PAR=$PAR)"; exit 77; }
-done
 CFG=$SRC/tests/ctl/bus_rosco_fd.yaml DBC=$SRC/can/owt_fd.dbc MAP=$SRC/tests/ctl/busmap_rosco_fd.yaml
 BASE=(--config "$SRC/config/default.yaml" --set simulation.use_aero=true
       --set simulation.rotor_speed_dof=true --set simulation.dt_s=$DT
@@ -53,52 +42,85 @@ ARGS=("$(steady 25)" "$(steady 25) --fixed-base" "$(turb 18)" "$(turb 18) --fixe
       "$(turb 11)" "$(turb 11) --fixed-base")
 ID=spi_25_steady_wave # the case checked against the in-process path and resim
 
-# buscase IFACE I: case I on IFACE in $T/NAME (ROSCO writes its files into the working
-# directory: its LoggingLevel-2 debug files, ~130 MB per 100 s, linked to /dev/null)
-buscase() {
-  local ifc=$1 i=$2 name=${NAMES[$2]}
-  local d=$T/$name
-  mkdir -p "$d"
-  ln -s /dev/null "$d/owt.RO.dbg"; ln -s /dev/null "$d/owt.RO.dbg2"
-  local t0 extra=()
-  t0=$(date +%s)
-  [ "$name" = $ID ] && extra=(--log "$d/ctl.frames")
-  # shellcheck disable=SC2086
-  "$B/owt-hil" run --bus "$ifc" --fd --lockstep --duration "$DUR" --lockstep-timeout-s 30 -q \
-    --bus-config "$CFG" "${BASE[@]}" ${ARGS[$i]} --log "$d/bus.log" > "$d/emu.out" 2>&1 &
-  local emu=$!
-  for _ in $(seq 1 1200); do
-    grep -q "lock-step on $ifc" "$d/emu.out" && break
-    kill -0 $emu 2>/dev/null || break
-    sleep 0.1
+# ---- in the guest: the bus cases only (bash builtins between the programs: every process
+# started in the guest costs about 0.4 s there) ----
+if [ "${1:-}" = --bus ]; then
+  B=$2 lib=$3 IN=$4 T=$5
+  for ((i = 0; i < PAR; i++)); do
+    ip link show dev "vcan$i" > /dev/null 2>&1 || { echo "SKIP: vcan$i missing (ROSCO_PAR=$PAR)"; exit 77; }
   done
-  (cd "$d" && "$B/owt-discon" --bus "$ifc" --lockstep --steps $STEPS --dt $DT --lib "$lib" \
-     --infile "$IN" --dbc "$DBC" --map "$MAP" "${extra[@]}" > rosco.out 2> ctl.err)
-  local rc_ctl=$?
-  [ $rc_ctl -eq 0 ] || kill $emu 2>/dev/null # no SYNC will come: do not leave it waiting
-  wait $emu
-  local rc_emu=$?
-  echo "$rc_ctl $rc_emu $(($(date +%s) - t0))" > "$d/result"
-}
-lane() { # LANE: cases LANE, LANE + PAR, ... one after the other on vcanLANE
-  local i
-  for ((i = $1; i < ${#NAMES[@]}; i += PAR)); do buscase "vcan$1" $i; done
-}
-t_all=$(date +%s)
-for ((l = 0; l < PAR; l++)); do lane $l & done
-# the in-process path of the identity case, meanwhile (compute only)
+  # buscase IFACE I: case I on IFACE in $T/NAME (ROSCO writes its files into the working
+  # directory: its LoggingLevel-2 debug files, ~130 MB per 100 s, linked to /dev/null). The
+  # controller starts with the emulator: until the emulator listens, owt-discon re-sends
+  # its first SYNC with a back-off (docs/bus.md 4.5) instead of the script polling for it.
+  buscase() {
+    local ifc=$1 i=$2 name=${NAMES[$2]}
+    local d=$T/$name t0=$EPOCHREALTIME extra=()
+    [ "$name" = $ID ] && extra=(--log "$d/ctl.frames")
+    # shellcheck disable=SC2086
+    "$B/owt-hil" run --bus "$ifc" --fd --lockstep --duration "$DUR" --lockstep-timeout-s 30 -q \
+      --bus-config "$CFG" "${BASE[@]}" ${ARGS[$i]} --log "$d/bus.log" > "$d/emu.out" 2>&1 &
+    local emu=$!
+    (cd "$d" && "$B/owt-discon" --bus "$ifc" --lockstep --steps $STEPS --dt $DT --lib "$lib" \
+       --infile "$IN" --dbc "$DBC" --map "$MAP" --timeout 600 "${extra[@]}" > rosco.out 2> ctl.err)
+    local rc_ctl=$?
+    [ $rc_ctl -eq 0 ] || kill $emu 2>/dev/null # no SYNC will come: do not leave it waiting
+    wait $emu
+    local rc_emu=$?
+    echo "$rc_ctl $rc_emu $t0 $EPOCHREALTIME" > "$d/result"
+  }
+  lane() { # LANE: cases LANE, LANE + PAR, ... one after the other on vcanLANE
+    local i
+    for ((i = $1; i < ${#NAMES[@]}; i += PAR)); do buscase "vcan$1" $i; done
+  }
+  for ((l = 0; l < PAR; l++)); do lane $l & done
+  wait
+  exit 0
+fi
+
+# ---- on the host ----
+B=$(cd "$1" && pwd)
+lib=$(bash "$SRC/tests/ctl/rosco_build.sh" "$B")
+rc=$?
+[ $rc -eq 0 ] || exit $rc
+IN=${OWT_ROSCO_DISCON_IN:-$OWT_ROSCO_DIR/iea22/IEA-22-280-RWT-Monopile/IEA-22-280-RWT_DISCON.IN}
+[ -r "$IN" ] || { echo "SKIP: no DISCON.IN at $IN"; exit 77; }
+T=$(mktemp -d)
+fail=0
+ok() { echo "ok: $*"; }
+bad() { fail=1; echo "FAIL: $*"; }
+cleanup() { for p in $(jobs -p); do kill "$p" 2>/dev/null; done; rm -rf "$T"; }
+trap cleanup EXIT
+for name in "${NAMES[@]}"; do
+  mkdir -p "$T/$name"
+  ln -s /dev/null "$T/$name/owt.RO.dbg"; ln -s /dev/null "$T/$name/owt.RO.dbg2"
+done
+# the in-process path of the identity case, meanwhile, on the host (compute only)
 mkdir -p "$T/in"
 ln -s /dev/null "$T/in/owt.RO.dbg"; ln -s /dev/null "$T/in/owt.RO.dbg2"
 # shellcheck disable=SC2086
 (cd "$T/in" && "$B/owt-hil" sim --duration "$DUR" "${BASE[@]}" ${ARGS[0]} --discon "$lib" \
    --discon-infile "$IN" --dbc "$DBC" --map "$MAP" --discon-log "$T/in.frames" \
-   --out "$T/in/out" > rosco.out 2> sim.err) || { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
-wait
-echo "six bus cases of $DUR s, $PAR at a time: $(($(date +%s) - t_all)) s wall"
+   --out "$T/in/out" > rosco.out 2> sim.err; echo $? > "$T/in/rc") &
+sim=$!
+t_all=$EPOCHREALTIME
+# the guest's time limit: 20 min for the ctest cases (their ctest TIMEOUT is 30 min), and as
+# much per simulated second beyond
+"$SRC/tools/vcan-run" -n "$PAR" --timeout $((1200 + 2 * (DUR - 60) * 6 / PAR)) -- \
+  bash "$SRC/tests/ctl/vcan_rosco.sh" --bus "$B" "$lib" "$IN" "$T"
+rc=$?
+[ $rc -eq 77 ] && exit 77
+[ $rc -eq 0 ] || bad "tools/vcan-run exit $rc"
+t_bus=$EPOCHREALTIME
+wait $sim
+[ "$(cat "$T/in/rc" 2> /dev/null)" = 0 ] || { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
+awk -v a="$t_all" -v b="$t_bus" -v n="$DUR" -v p="$PAR" \
+  'BEGIN {printf "six bus cases of %d s, %d at a time: %.1f s wall (guest boot included)\n", n, p, b - a}'
 STATS=()
 for ((i = 0; i < ${#NAMES[@]}; i++)); do
   name=${NAMES[$i]} d=$T/${NAMES[$i]}
-  read -r rc_ctl rc_emu wall < "$d/result" || { bad "$name: no result"; continue; }
+  read -r rc_ctl rc_emu w0 w1 < "$d/result" 2> /dev/null || { bad "$name: no result"; continue; }
+  wall=$(awk -v a="$w0" -v b="$w1" 'BEGIN {printf "%.1f", b - a}')
   if [ "$rc_ctl" = 0 ] && [ "$rc_emu" = 0 ]; then
     ok "$name: owt-discon and owt-hil run exit 0 after $STEPS lock-step steps ($wall s wall)"
   else

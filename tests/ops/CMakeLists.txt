@@ -19,8 +19,12 @@ target_sources(test_ops_discon_infile PRIVATE ${OWT_SOURCE_DIR}/src/app/app_expe
 # vcan, ROSCO (OWT_ROSCO_DIR, skipped when unset): rosco_td.yaml --quick, ROSCO baseline vs
 # ROSCO TD_Mode = 1 vs owt-ctl's hybrid mass damper, 60 s each: three rows, finite RMS/DEL,
 # the cases labelled by their controller (issue 16)
-owt_vcan_test(ops_vcan_rosco_experiment ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco_experiment.sh
-              COUNT 1 TIMEOUT 900)
+# (label vcan; the script builds ROSCO and checks on the host, tools/vcan-run the experiment)
+add_test(NAME ops_vcan_rosco_experiment
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_rosco_experiment.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ops_vcan_rosco_experiment PROPERTIES LABELS vcan TIMEOUT 1200
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "OWT_DATA_DIR=${OWT_DATA_DIR};OWT_DATA_ROOT=${OWT_SOURCE_DIR};OWT_SOURCE_DIR=${OWT_SOURCE_DIR};OWT_BUILD_DIR=${CMAKE_BINARY_DIR}")
 if(OWT_ROSCO_DIR)
   set_property(TEST ops_vcan_rosco_experiment APPEND PROPERTY ENVIRONMENT
                "OWT_ROSCO_DIR=${OWT_ROSCO_DIR}")

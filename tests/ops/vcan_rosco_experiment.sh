@@ -3,7 +3,9 @@
 # --quick` on vcan0 (docs/experiments.md): ROSCO 2.10.1 baseline, ROSCO with TD_Mode = 1
 # (discon_set) and owt-ctl's hybrid mass damper with its PI pitch law, SPI, 18 m/s class A
 # turbulence (the same seed), 60 s each at a 50 ms lock-step step. ROSCO is built from
-# OWT_ROSCO_DIR (tests/ctl/rosco_build.sh; skipped with the reason when unset).
+# OWT_ROSCO_DIR (tests/ctl/rosco_build.sh; skipped with the reason when unset) on the host,
+# which also checks the results: only the experiment runs in the vcan guest (tools/vcan-run;
+# building ROSCO in the guest took 260 s against 64 s on the host, docs/controllers.md 6).
 #  1. the experiment exits 0; metrics.csv has the three rows with finite RMS and DEL of the
 #     tower-base fore-aft moment and RMS of the nacelle fore-aft displacement;
 #  2. report.md labels each case by its controller (the library's file name with its
@@ -26,7 +28,8 @@ ok() { echo "ok: $*"; }
 bad() { fail=1; echo "FAIL: $*"; }
 col() { awk -F, -v k="$2" -v n="$3" 'NR==1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
                                       $c["case"] == k {print $c[n]}' "$1"; }
-"$B/owt-hil" experiment "$SRC/config/experiments/rosco_td.yaml" --quick --bus vcan0 --out "$T/x"
+"$SRC/tools/vcan-run" -n 1 --timeout 900 -- \
+  "$B/owt-hil" experiment "$SRC/config/experiments/rosco_td.yaml" --quick --bus vcan0 --out "$T/x"
 rc=$?
 [ $rc -eq 0 ] && ok "experiment --quick exit 0" || bad "experiment --quick exit $rc"
 M=$T/x/metrics.csv R=$T/x/report.md

@@ -16,7 +16,9 @@
  * rotation this replaced, 3.92 % (thrust at 12 m/s). Asserted: every row within 3.75 %. The
  * issue's 3 % is not yet reached (causes in the doc: the paper's flap mode shape is twice as
  * stiff as the IEA-22 blade's, the quasi-static twist falls 0.4 deg short of BeamDyn's above
- * 18 m/s and exceeds it by 0.3-0.5 deg at 11-13 m/s). */
+ * 18 m/s and exceeds it by 0.3-0.5 deg at 11-13 m/s; with a quasi-static beam deflection or
+ * OpenFAST's own deflection in the geometry the worst row is still 3.36-3.43 %, so the twist
+ * is what is left). */
 #include <math.h>
 #include <stdio.h>
 

@@ -163,6 +163,9 @@ int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_fiel
 #define OWT_CFG_SCALED_KEEP(T, k, m, lo, hi, sc)                                                   \
     OWT_CFG_ROW_(k, OWT_CFG_F_DOUBLE, OWT_CFG_AT_(T, m, double), lo, hi, 0, NULL, NULL,            \
                  OWT_CFG_OPTIONAL, 1, sc, 0)
+#define OWT_CFG_SCALED_REQ(T, k, m, lo, hi, sc)                                                    \
+    OWT_CFG_ROW_(k, OWT_CFG_F_DOUBLE, OWT_CFG_AT_(T, m, double), lo, hi, 0, NULL, NULL,            \
+                 OWT_CFG_REQUIRED, 0, sc, 0)
 #define OWT_CFG_BOOL(T, k, m, def)                                                                 \
     OWT_CFG_ROW_(k, OWT_CFG_F_BOOL, OWT_CFG_AT_(T, m, int), 0, 0, def, NULL, NULL,                 \
                  OWT_CFG_OPTIONAL, 0, 0, 0)

@@ -20,33 +20,27 @@ void owt_pitch_defaults(struct owt_pitch_params *p)
     p->substep_max_s = 1e-3;
 }
 
+#define T_ struct owt_pitch_params
+static const struct owt_cfg_field pitch_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "natural_freq_Hz", natural_freq_Hz, 1e-3, 100),
+    OWT_CFG_NUM_KEEP(T_, "damping_ratio", damping_ratio, 0, 10),
+    OWT_CFG_SCALED(T_, "rate_max_degps", rate_max_radps, 1e-3, 100, 2.0, DEG),
+    OWT_CFG_SCALED_KEEP(T_, "pos_min_deg", pos_min_rad, -90, 90, DEG),
+    OWT_CFG_SCALED_KEEP(T_, "pos_max_deg", pos_max_rad, -90, 95, DEG),
+    OWT_CFG_NUM_KEEP(T_, "substep_max_s", substep_max_s, 1e-6, 1),
+};
+#undef T_
+
 int owt_pitch_params_from_cfg(const struct owt_cfg_node *n, struct owt_pitch_params *p,
                               struct owt_diag *d)
 {
     owt_pitch_defaults(p);
     if (!n)
         return 0;
-    double rate_deg, lo_deg, hi_deg;
-    int rc;
-    if ((rc = owt_cfg_get_double(n, "natural_freq_Hz", OWT_CFG_OPTIONAL, p->natural_freq_Hz, 1e-3,
-                                 100, &p->natural_freq_Hz, d)) ||
-        (rc = owt_cfg_get_double(n, "damping_ratio", OWT_CFG_OPTIONAL, p->damping_ratio, 0, 10,
-                                 &p->damping_ratio, d)) ||
-        (rc = owt_cfg_get_double(n, "rate_max_degps", OWT_CFG_OPTIONAL, 2.0, 1e-3, 100, &rate_deg,
-                                 d)) ||
-        (rc = owt_cfg_get_double(n, "pos_min_deg", OWT_CFG_OPTIONAL, p->pos_min_rad / DEG, -90, 90,
-                                 &lo_deg, d)) ||
-        (rc = owt_cfg_get_double(n, "pos_max_deg", OWT_CFG_OPTIONAL, p->pos_max_rad / DEG, -90, 95,
-                                 &hi_deg, d)) ||
-        (rc = owt_cfg_get_double(n, "substep_max_s", OWT_CFG_OPTIONAL, p->substep_max_s, 1e-6, 1,
-                                 &p->substep_max_s, d)))
-        return rc;
-    if (!(hi_deg > lo_deg))
+    int rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(pitch_fields), p, d);
+    if (!rc && !(p->pos_max_rad > p->pos_min_rad))
         return owt_cfg_error(n, d, "pos_max_deg must exceed pos_min_deg");
-    p->rate_max_radps = rate_deg * DEG;
-    p->pos_min_rad = lo_deg * DEG;
-    p->pos_max_rad = hi_deg * DEG;
-    return 0;
+    return rc;
 }
 
 static double clamp(double x, double lo, double hi)

@@ -78,17 +78,6 @@ static int add_seg(struct owt_model_params *p, const struct owt_cfg_node *n,
     return 0;
 }
 
-static int get_bool_opt(const struct owt_cfg_node *n, const char *k, int *v, struct owt_diag *d)
-{
-    return owt_cfg_get_bool(n, k, OWT_CFG_OPTIONAL, *v, v, d);
-}
-
-static int get_d(const struct owt_cfg_node *n, const char *k, double *v, double lo, double hi,
-                 struct owt_diag *d)
-{
-    return owt_cfg_get_double(n, k, OWT_CFG_OPTIONAL, *v, lo, hi, v, d);
-}
-
 static int get_shape(const struct owt_cfg_node *n, const char *k, double *c, struct owt_diag *d)
 {
     if (!owt_cfg_child(n, k))
@@ -102,6 +91,120 @@ static int get_shape(const struct owt_cfg_node *n, const char *k, double *c, str
     return 0;
 }
 
+#define T_ struct owt_model_params
+static const struct owt_cfg_field turbine_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "pile_tip_m", z_tip_m, -1e3, 0),
+    OWT_CFG_NUM_KEEP(T_, "mudline_m", z_mudline_m, -1e3, 0),
+    OWT_CFG_NUM_KEEP(T_, "flex_base_m", z_flex_base_m, -1e3, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "tower_top_m", z_tower_top_m, 0, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "hub_height_m", z_hub_m, 0, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "tower_base_m", z_tower_base_m, -1e3, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "hub_radius_m", hub_radius_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "water_density_kgpm3", rho_water_kgpm3, 0, 2000),
+    OWT_CFG_NUM_KEEP(T_, "added_mass_coef", added_mass_coef, 0, 10),
+    OWT_CFG_NUM_KEEP(T_, "flooded_to_m", flooded_to_m, -1e3, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "drivetrain_inertia_kgm2", drivetrain_inertia_kgm2, 1, 1e12),
+    OWT_CFG_NUM_KEEP(T_, "tower_damping_fa_ratio", tower_damping_fa_ratio, 0, 1),
+    OWT_CFG_NUM_KEEP(T_, "tower_damping_ss_ratio", tower_damping_ss_ratio, 0, 1),
+    OWT_CFG_NUM_KEEP(T_, "blade_flap_damping_ratio", blade_flap_damping_ratio, 0, 1),
+    OWT_CFG_NUM_KEEP(T_, "blade_edge_damping_ratio", blade_edge_damping_ratio, 0, 1),
+    OWT_CFG_NUM_KEEP(T_, "gravity_mps2", g_mps2, 0, 100),
+    OWT_CFG_BOOL_KEEP(T_, "blade_gravity", blade_gravity),
+    OWT_CFG_BOOL_KEEP(T_, "p_delta", p_delta),
+    OWT_CFG_BOOL_KEEP(T_, "rotor", rotor),
+    OWT_CFG_BOOL_KEEP(T_, "rna_rigid", rna_rigid),
+    OWT_CFG_NUM_KEEP(T_, "hub_x_m", hub_x_m, -100, 100),
+    OWT_CFG_SCALED_KEEP(T_, "shaft_tilt_deg", shaft_tilt_rad, -20, 20, M_PI / 180.0),
+    OWT_CFG_SCALED_KEEP(T_, "precone_deg", precone_rad, -20, 20, M_PI / 180.0),
+};
+/* read after the heights are checked */
+static const struct owt_cfg_field gauss_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "gauss_per_segment_count", gauss_per_seg, 1, 16),
+    OWT_CFG_NUM_KEEP(T_, "gauss_per_blade_interval_count", gauss_per_blade_seg, 1, 16),
+};
+static const struct owt_cfg_field damper_fields[] = {
+    OWT_CFG_BOOL_KEEP(T_, "enabled", damper),
+    OWT_CFG_NUM_REQ(T_, "mass_kg", damper_mass_kg, 0, 1e8),
+    OWT_CFG_NUM_REQ(T_, "stiffness_Npm", damper_stiff_Npm, 0, 1e12),
+    OWT_CFG_NUM_REQ(T_, "damping_Nspm", damper_damp_Nspm, 0, 1e12),
+    OWT_CFG_NUM_KEEP(T_, "stroke_m", damper_stroke_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "stop_stiffness_Npm", damper_stop_stiff_Npm, 0, 1e13),
+    OWT_CFG_NUM_KEEP(T_, "z_m", damper_z_m, -1e3, 1e3),
+};
+#undef T_
+/* a lumped mass as read: its name is for the reader of the file only */
+struct point_cfg {
+    struct owt_model_point pt;
+    const char *name;
+};
+#define T_ struct point_cfg
+static const struct owt_cfg_field point_fields[] = {
+    OWT_CFG_STR(T_, "name", name, ""),
+    OWT_CFG_NUM_REQ(T_, "mass_kg", pt.mass_kg, 0, 1e9),
+    OWT_CFG_NUM_REQ(T_, "z_m", pt.z_m, -1e3, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "x_m", pt.x_m, -100, 100),
+    OWT_CFG_NUM_KEEP(T_, "y_m", pt.y_m, -100, 100),
+    OWT_CFG_NUM_KEEP(T_, "inertia_xx_kgm2", pt.inertia_xx_kgm2, 0, 1e12),
+    OWT_CFG_NUM_KEEP(T_, "inertia_yy_kgm2", pt.inertia_yy_kgm2, 0, 1e12),
+};
+#undef T_
+
+/* The heights in order: the pile's tip below the mudline, the tower's base below its top,
+ * the flexible member starting inside the structure. */
+static int check_heights(const struct owt_cfg_node *n, const struct owt_model_params *p,
+                         struct owt_diag *d)
+{
+    const struct {
+        const char *lo_key, *hi_key;
+        double lo, hi;
+    } ord[] = {
+        {"pile_tip_m", "mudline_m", p->z_tip_m, p->z_mudline_m},
+        {"tower_base_m", "tower_top_m", p->z_tower_base_m, p->z_tower_top_m},
+        {"flex_base_m", "tower_top_m", p->z_flex_base_m, p->z_tower_top_m},
+        {"pile_tip_m", "flex_base_m", p->z_tip_m, p->z_flex_base_m + 1e-9},
+    };
+    for (size_t i = 0; i < sizeof ord / sizeof ord[0]; i++)
+        if (!(ord[i].lo < ord[i].hi)) {
+            const struct owt_cfg_node *k = owt_cfg_child(n, ord[i].hi_key);
+            return owt_cfg_error(k ? k : n, d, "%s = %g m must be above %s = %g m", ord[i].hi_key,
+                                 ord[i].hi, ord[i].lo_key, ord[i].lo);
+        }
+    return 0;
+}
+
+static int read_points(const struct owt_cfg_node *lm, struct owt_model_params *p,
+                       struct owt_diag *d)
+{
+    p->n_point = 0;
+    if (!lm)
+        return 0;
+    if (owt_cfg_kind(lm) != OWT_CFG_SEQ)
+        return owt_cfg_error(lm, d, "'lumped_masses' must be a sequence");
+    for (size_t i = 0; i < owt_cfg_len(lm); i++) {
+        const struct owt_cfg_node *it = owt_cfg_item(lm, i);
+        if (p->n_point >= OWT_MODEL_MAX_POINTS)
+            return owt_cfg_error(it, d, "at most %d lumped masses", OWT_MODEL_MAX_POINTS);
+        struct point_cfg pc = {.pt = p->point[p->n_point], .name = NULL};
+        int rc = owt_cfg_read_fields(it, OWT_CFG_TABLE(point_fields), &pc, d);
+        p->point[p->n_point++] = pc.pt;
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+static int read_damper(const struct owt_cfg_node *dm, struct owt_model_params *p,
+                       struct owt_diag *d)
+{
+    if (!dm)
+        return 0;
+    p->damper_z_m = p->z_tower_top_m;
+    int rc = owt_cfg_read_fields(dm, OWT_CFG_TABLE(damper_fields), p, d);
+    if (!rc && p->damper && !(p->damper_mass_kg > 0))
+        return owt_cfg_error(dm, d, "damper mass_kg must be > 0 when enabled");
+    return rc;
+}
+
 int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_params *p,
                               struct owt_diag *d)
 {
@@ -110,61 +213,13 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
         return owt_diag_set(d, OWT_E_CONFIG, n ? owt_cfg_file(n) : "config",
                             n ? owt_cfg_line(n) : 0, "'turbine' must be a mapping");
     int rc;
-    if ((rc = get_d(n, "pile_tip_m", &p->z_tip_m, -1e3, 0, d)) ||
-        (rc = get_d(n, "mudline_m", &p->z_mudline_m, -1e3, 0, d)) ||
-        (rc = get_d(n, "flex_base_m", &p->z_flex_base_m, -1e3, 1e3, d)) ||
-        (rc = get_d(n, "tower_top_m", &p->z_tower_top_m, 0, 1e3, d)) ||
-        (rc = get_d(n, "hub_height_m", &p->z_hub_m, 0, 1e3, d)) ||
-        (rc = get_d(n, "tower_base_m", &p->z_tower_base_m, -1e3, 1e3, d)) ||
-        (rc = get_d(n, "hub_radius_m", &p->hub_radius_m, 0, 100, d)) ||
-        (rc = get_d(n, "water_density_kgpm3", &p->rho_water_kgpm3, 0, 2000, d)) ||
-        (rc = get_d(n, "added_mass_coef", &p->added_mass_coef, 0, 10, d)) ||
-        (rc = get_d(n, "flooded_to_m", &p->flooded_to_m, -1e3, 1e3, d)) ||
-        (rc = get_d(n, "drivetrain_inertia_kgm2", &p->drivetrain_inertia_kgm2, 1, 1e12, d)) ||
-        (rc = get_d(n, "tower_damping_fa_ratio", &p->tower_damping_fa_ratio, 0, 1, d)) ||
-        (rc = get_d(n, "tower_damping_ss_ratio", &p->tower_damping_ss_ratio, 0, 1, d)) ||
-        (rc = get_d(n, "blade_flap_damping_ratio", &p->blade_flap_damping_ratio, 0, 1, d)) ||
-        (rc = get_d(n, "blade_edge_damping_ratio", &p->blade_edge_damping_ratio, 0, 1, d)) ||
-        (rc = get_d(n, "gravity_mps2", &p->g_mps2, 0, 100, d)) ||
-        (rc = get_bool_opt(n, "blade_gravity", &p->blade_gravity, d)) ||
-        (rc = get_bool_opt(n, "p_delta", &p->p_delta, d)) ||
-        (rc = get_bool_opt(n, "rotor", &p->rotor, d)) ||
-        (rc = get_bool_opt(n, "rna_rigid", &p->rna_rigid, d)) ||
-        (rc = get_d(n, "hub_x_m", &p->hub_x_m, -100, 100, d)) ||
-        (rc = get_d(n, "shaft_tilt_deg", &p->shaft_tilt_rad, -20, 20, d)) ||
-        (rc = get_d(n, "precone_deg", &p->precone_rad, -20, 20, d)) ||
+    if ((rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(turbine_fields), p, d)) ||
         (rc = get_shape(n, "tower_shape_coef", p->tower_shape_coef, d)) ||
         (rc = get_shape(n, "flap_shape_coef", p->flap_shape_coef, d)) ||
-        (rc = get_shape(n, "edge_shape_coef", p->edge_shape_coef, d)))
+        (rc = get_shape(n, "edge_shape_coef", p->edge_shape_coef, d)) ||
+        (rc = check_heights(n, p, d)) ||
+        (rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(gauss_fields), p, d)))
         return rc;
-    /* the heights in order: the pile's tip below the mudline, the tower's base below its top,
-     * the flexible member starting inside the structure */
-    {
-        const struct {
-            const char *lo_key, *hi_key;
-            double lo, hi;
-        } ord[] = {
-            {"pile_tip_m", "mudline_m", p->z_tip_m, p->z_mudline_m},
-            {"tower_base_m", "tower_top_m", p->z_tower_base_m, p->z_tower_top_m},
-            {"flex_base_m", "tower_top_m", p->z_flex_base_m, p->z_tower_top_m},
-            {"pile_tip_m", "flex_base_m", p->z_tip_m, p->z_flex_base_m + 1e-9},
-        };
-        for (size_t i = 0; i < sizeof ord / sizeof ord[0]; i++)
-            if (!(ord[i].lo < ord[i].hi)) {
-                const struct owt_cfg_node *k = owt_cfg_child(n, ord[i].hi_key);
-                return owt_cfg_error(k ? k : n, d, "%s = %g m must be above %s = %g m",
-                                     ord[i].hi_key, ord[i].hi, ord[i].lo_key, ord[i].lo);
-            }
-    }
-    int64_t g1 = p->gauss_per_seg, g2 = p->gauss_per_blade_seg;
-    if ((rc = owt_cfg_get_int(n, "gauss_per_segment_count", OWT_CFG_OPTIONAL, g1, 1, 16, &g1, d)) ||
-        (rc = owt_cfg_get_int(n, "gauss_per_blade_interval_count", OWT_CFG_OPTIONAL, g2, 1, 16, &g2,
-                              d)))
-        return rc;
-    p->shaft_tilt_rad *= M_PI / 180.0; /* read in degrees */
-    p->precone_rad *= M_PI / 180.0;
-    p->gauss_per_seg = (int)g1;
-    p->gauss_per_blade_seg = (int)g2;
 
     static double cols[6][MAXROWS];
     size_t rows;
@@ -235,46 +290,7 @@ int owt_model_params_from_cfg(const struct owt_cfg_node *n, struct owt_model_par
                 return rc;
         }
     }
-    /* lumped masses */
-    const struct owt_cfg_node *lm = owt_cfg_child(n, "lumped_masses");
-    p->n_point = 0;
-    if (lm) {
-        if (owt_cfg_kind(lm) != OWT_CFG_SEQ)
-            return owt_cfg_error(lm, d, "'lumped_masses' must be a sequence");
-        for (size_t i = 0; i < owt_cfg_len(lm); i++) {
-            const struct owt_cfg_node *it = owt_cfg_item(lm, i);
-            if (p->n_point >= OWT_MODEL_MAX_POINTS)
-                return owt_cfg_error(it, d, "at most %d lumped masses", OWT_MODEL_MAX_POINTS);
-            const char *nm;
-            struct owt_model_point *pt = &p->point[p->n_point++];
-            if ((rc = owt_cfg_get_string(it, "name", OWT_CFG_OPTIONAL, "", &nm, d)) ||
-                (rc = owt_cfg_get_double(it, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e9, &pt->mass_kg,
-                                         d)) ||
-                (rc = owt_cfg_get_double(it, "z_m", OWT_CFG_REQUIRED, 0, -1e3, 1e3, &pt->z_m, d)) ||
-                (rc = get_d(it, "x_m", &pt->x_m, -100, 100, d)) ||
-                (rc = get_d(it, "y_m", &pt->y_m, -100, 100, d)) ||
-                (rc = get_d(it, "inertia_xx_kgm2", &pt->inertia_xx_kgm2, 0, 1e12, d)) ||
-                (rc = get_d(it, "inertia_yy_kgm2", &pt->inertia_yy_kgm2, 0, 1e12, d)))
-                return rc;
-        }
-    }
-    /* damper */
-    const struct owt_cfg_node *dm = owt_cfg_child(n, "damper");
-    if (dm) {
-        p->damper_z_m = p->z_tower_top_m;
-        if ((rc = get_bool_opt(dm, "enabled", &p->damper, d)) ||
-            (rc = owt_cfg_get_double(dm, "mass_kg", OWT_CFG_REQUIRED, 0, 0, 1e8, &p->damper_mass_kg,
-                                     d)) ||
-            (rc = owt_cfg_get_double(dm, "stiffness_Npm", OWT_CFG_REQUIRED, 0, 0, 1e12,
-                                     &p->damper_stiff_Npm, d)) ||
-            (rc = owt_cfg_get_double(dm, "damping_Nspm", OWT_CFG_REQUIRED, 0, 0, 1e12,
-                                     &p->damper_damp_Nspm, d)) ||
-            (rc = get_d(dm, "stroke_m", &p->damper_stroke_m, 0, 100, d)) ||
-            (rc = get_d(dm, "stop_stiffness_Npm", &p->damper_stop_stiff_Npm, 0, 1e13, d)) ||
-            (rc = get_d(dm, "z_m", &p->damper_z_m, -1e3, 1e3, d)))
-            return rc;
-        if (p->damper && !(p->damper_mass_kg > 0))
-            return owt_cfg_error(dm, d, "damper mass_kg must be > 0 when enabled");
-    }
-    return 0;
+    if ((rc = read_points(owt_cfg_child(n, "lumped_masses"), p, d)))
+        return rc;
+    return read_damper(owt_cfg_child(n, "damper"), p, d);
 }

@@ -385,40 +385,41 @@ void owt_soil_output(const struct owt_soil *s, const double *q, const double *qd
 
 /* ---- configuration ---- */
 
+static const char *const soil_loads[] = {"static", "cyclic", NULL};
+#define T_ struct owt_soil_layer
+static const struct owt_cfg_field layer_fields[] = {
+    OWT_CFG_ENUM_REQ(T_, "kind", kind, kind_names),
+    OWT_CFG_NUM_REQ(T_, "top_m", top_m, 0, 1e4),
+    OWT_CFG_NUM_REQ(T_, "bottom_m", bottom_m, 0, 1e4),
+    OWT_CFG_NUM_REQ(T_, "gamma_eff_Npm3", gamma_eff_Npm3, 0, 3e4),
+    OWT_CFG_ENUM(T_, "loading", cyclic, soil_loads, 0), /* cyclic: index 1 */
+};
+static const struct owt_cfg_field sand_fields[] = {
+    OWT_CFG_SCALED_REQ(T_, "friction_angle_deg", phi_rad, 1, 60, DEG2RAD),
+    OWT_CFG_NUM_REQ(T_, "k_Npm3", k_Npm3, 1, 1e9),
+};
+static const struct owt_cfg_field clay_fields[] = {
+    OWT_CFG_NUM_REQ(T_, "cu_Pa", cu_Pa, 1, 1e7),
+    OWT_CFG_NUM_REQ(T_, "eps50_ratio", eps50_ratio, 1e-5, 0.5),
+    OWT_CFG_NUM(T_, "J_ratio", J_ratio, 0, 10, 0.5),
+    OWT_CFG_NUM(T_, "epy_cu_ratio", epy_cu_ratio, 1, 1e5, OWT_SOIL_EPY_CU_RATIO_DEFAULT),
+};
+#undef T_
+
 static int layer_from_cfg(const struct owt_cfg_node *n, struct owt_soil_layer *ly,
                           struct owt_diag *d)
 {
-    int rc, kind, loading;
-    static const char *const loads[] = {"static", "cyclic", NULL};
     memset(ly, 0, sizeof *ly);
     if (owt_cfg_kind(n) != OWT_CFG_MAP)
         return owt_cfg_error(n, d, "soil layer must be a mapping");
-    if ((rc = owt_cfg_get_enum(n, "kind", OWT_CFG_REQUIRED, 0, kind_names, &kind, d)) < 0 ||
-        (rc = owt_cfg_get_double(n, "top_m", OWT_CFG_REQUIRED, 0, 0, 1e4, &ly->top_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(n, "bottom_m", OWT_CFG_REQUIRED, 0, 0, 1e4, &ly->bottom_m, d)) <
-            0 ||
-        (rc = owt_cfg_get_double(n, "gamma_eff_Npm3", OWT_CFG_REQUIRED, 0, 0, 3e4,
-                                 &ly->gamma_eff_Npm3, d)) < 0 ||
-        (rc = owt_cfg_get_enum(n, "loading", OWT_CFG_OPTIONAL, 0, loads, &loading, d)) < 0)
+    int rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(layer_fields), ly, d);
+    if (rc)
         return rc;
-    ly->kind = (enum owt_soil_kind)kind;
-    ly->cyclic = loading == 1;
     if (ly->kind == OWT_SOIL_SAND) {
-        double phi_deg;
-        if ((rc = owt_cfg_get_double(n, "friction_angle_deg", OWT_CFG_REQUIRED, 0, 1, 60, &phi_deg,
-                                     d)) < 0 ||
-            (rc = owt_cfg_get_double(n, "k_Npm3", OWT_CFG_REQUIRED, 0, 1, 1e9, &ly->k_Npm3, d)) < 0)
+        if ((rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(sand_fields), ly, d)))
             return rc;
-        ly->phi_rad = phi_deg * DEG2RAD;
     } else {
-        if ((rc = owt_cfg_get_double(n, "cu_Pa", OWT_CFG_REQUIRED, 0, 1, 1e7, &ly->cu_Pa, d)) < 0 ||
-            (rc = owt_cfg_get_double(n, "eps50_ratio", OWT_CFG_REQUIRED, 0, 1e-5, 0.5,
-                                     &ly->eps50_ratio, d)) < 0 ||
-            (rc = owt_cfg_get_double(n, "J_ratio", OWT_CFG_OPTIONAL, 0.5, 0, 10, &ly->J_ratio, d)) <
-                0 ||
-            (rc = owt_cfg_get_double(n, "epy_cu_ratio", OWT_CFG_OPTIONAL,
-                                     OWT_SOIL_EPY_CU_RATIO_DEFAULT, 1, 1e5, &ly->epy_cu_ratio, d)) <
-                0)
+        if ((rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(clay_fields), ly, d)))
             return rc;
         if (ly->cyclic)
             return owt_cfg_error(n, d, "cyclic loading is implemented for sand layers only");
@@ -429,23 +430,29 @@ static int layer_from_cfg(const struct owt_cfg_node *n, struct owt_soil_layer *l
     return 0;
 }
 
+#define T_ struct owt_soil_params
+/* at most OWT_SOIL_MAX_SPRINGS springs, OWT_SOIL_GAUSS_PER_ELEMENT each */
+#define MAX_ELEMENTS_ 64
+_Static_assert(MAX_ELEMENTS_ *OWT_SOIL_GAUSS_PER_ELEMENT == OWT_SOIL_MAX_SPRINGS, "soil elements");
+static const struct owt_cfg_field soil_fields[] = {
+    OWT_CFG_NUM(T_, "damping_ratio", damping_ratio, 0.0, 1.0, 0.0),
+    OWT_CFG_NUM(T_, "elements_count", elements_count, 1, MAX_ELEMENTS_, 12),
+};
+#undef MAX_ELEMENTS_
+#undef T_
+
 int owt_soil_params_from_cfg(const struct owt_cfg_node *node, double diameter_m,
                              double embed_length_m, struct owt_soil_params *p, struct owt_diag *d)
 {
     int rc;
-    int64_t ne;
     owt_soil_params_default(p);
     p->diameter_m = diameter_m;
     p->embed_length_m = embed_length_m;
     if (!node || owt_cfg_kind(node) != OWT_CFG_MAP)
         return owt_diag_set(d, OWT_E_CONFIG, node ? owt_cfg_file(node) : "soil",
                             node ? owt_cfg_line(node) : 0, "soil section must be a mapping");
-    if ((rc = owt_cfg_get_double(node, "damping_ratio", OWT_CFG_OPTIONAL, 0.0, 0.0, 1.0,
-                                 &p->damping_ratio, d)) < 0 ||
-        (rc = owt_cfg_get_int(node, "elements_count", OWT_CFG_OPTIONAL, 12, 1,
-                              OWT_SOIL_MAX_SPRINGS / OWT_SOIL_GAUSS_PER_ELEMENT, &ne, d)) < 0)
+    if ((rc = owt_cfg_read_fields(node, OWT_CFG_TABLE(soil_fields), p, d)) < 0)
         return rc;
-    p->elements_count = (size_t)ne;
     const struct owt_cfg_node *layers = owt_cfg_child(node, "layers");
     if (!layers || owt_cfg_kind(layers) != OWT_CFG_SEQ || owt_cfg_len(layers) == 0)
         return owt_cfg_error(layers ? layers : node, d, "'layers' must be a non-empty sequence");

@@ -329,60 +329,41 @@ int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
 
 /* ---- configuration ---- */
 
+static const char *const wave_kinds[] = {"none", "regular", "jonswap", NULL};
+static const char *const wave_stretches[] = {"wheeler", "constant", "mean", NULL};
+#define T_ struct owt_wave_params
+static const struct owt_cfg_field wave_fields[] = {
+    OWT_CFG_ENUM_KEEP(T_, "kind", kind, wave_kinds),
+    OWT_CFG_ENUM_KEEP(T_, "stretching", stretch, wave_stretches),
+    OWT_CFG_NUM_KEEP(T_, "depth_m", depth_m, 0.1, 1e4),
+    OWT_CFG_NUM_KEEP(T_, "g_mps2", g_mps2, 1, 20),
+    OWT_CFG_NUM_KEEP(T_, "rho_kgpm3", rho_kgpm3, 1, 2000),
+    OWT_CFG_NUM_KEEP(T_, "cm_coef", cm_coef, 0, 10),
+    OWT_CFG_NUM_KEEP(T_, "cd_coef", cd_coef, 0, 10),
+    OWT_CFG_NUM_KEEP(T_, "x_m", x_m, -1e6, 1e6),
+    OWT_CFG_NUM_KEEP(T_, "height_m", height_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "period_s", period_s, 0.1, 1000),
+    OWT_CFG_NUM_KEEP(T_, "hs_m", hs_m, 0, 100),
+    OWT_CFG_NUM_KEEP(T_, "tp_s", tp_s, 0.1, 1000),
+    OWT_CFG_NUM_KEEP(T_, "gamma_ratio", gamma_ratio, 1, 10),
+    OWT_CFG_NUM_KEEP(T_, "f_min_Hz", f_min_Hz, 1e-4, 10),
+    OWT_CFG_NUM_KEEP(T_, "f_max_Hz", f_max_Hz, 1e-4, 10),
+    OWT_CFG_NUM_KEEP(T_, "components_count", components_count, 1, OWT_WAVE_MAX_COMPONENTS),
+    OWT_CFG_NUM_KEEP(T_, "phase_seed", seed, 0, INT64_MAX),
+    OWT_CFG_NUM_KEEP(T_, "gauss_count", gauss_count, 2, OWT_WAVE_MAX_GAUSS),
+};
+#undef T_
+
 int owt_wave_params_from_cfg(const struct owt_cfg_node *node, struct owt_wave_params *p,
                              struct owt_diag *d)
 {
-    static const char *const kinds[] = {"none", "regular", "jonswap", NULL};
-    static const char *const stretches[] = {"wheeler", "constant", "mean", NULL};
-    int rc, kind, st;
-    int64_t nc, seed, ng;
     owt_wave_params_default(p);
     if (!node || owt_cfg_kind(node) != OWT_CFG_MAP)
         return owt_diag_set(d, OWT_E_CONFIG, node ? owt_cfg_file(node) : "waves",
                             node ? owt_cfg_line(node) : 0, "waves section must be a mapping");
-    if ((rc = owt_cfg_get_enum(node, "kind", OWT_CFG_OPTIONAL, (int)p->kind, kinds, &kind, d)) <
-            0 ||
-        (rc = owt_cfg_get_enum(node, "stretching", OWT_CFG_OPTIONAL, (int)p->stretch, stretches,
-                               &st, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "depth_m", OWT_CFG_OPTIONAL, p->depth_m, 0.1, 1e4,
-                                 &p->depth_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "g_mps2", OWT_CFG_OPTIONAL, p->g_mps2, 1, 20, &p->g_mps2,
-                                 d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "rho_kgpm3", OWT_CFG_OPTIONAL, p->rho_kgpm3, 1, 2000,
-                                 &p->rho_kgpm3, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "cm_coef", OWT_CFG_OPTIONAL, p->cm_coef, 0, 10, &p->cm_coef,
-                                 d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "cd_coef", OWT_CFG_OPTIONAL, p->cd_coef, 0, 10, &p->cd_coef,
-                                 d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "x_m", OWT_CFG_OPTIONAL, p->x_m, -1e6, 1e6, &p->x_m, d)) <
-            0 ||
-        (rc = owt_cfg_get_double(node, "height_m", OWT_CFG_OPTIONAL, p->height_m, 0, 100,
-                                 &p->height_m, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "period_s", OWT_CFG_OPTIONAL, p->period_s, 0.1, 1000,
-                                 &p->period_s, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "hs_m", OWT_CFG_OPTIONAL, p->hs_m, 0, 100, &p->hs_m, d)) <
-            0 ||
-        (rc = owt_cfg_get_double(node, "tp_s", OWT_CFG_OPTIONAL, p->tp_s, 0.1, 1000, &p->tp_s, d)) <
-            0 ||
-        (rc = owt_cfg_get_double(node, "gamma_ratio", OWT_CFG_OPTIONAL, p->gamma_ratio, 1, 10,
-                                 &p->gamma_ratio, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "f_min_Hz", OWT_CFG_OPTIONAL, p->f_min_Hz, 1e-4, 10,
-                                 &p->f_min_Hz, d)) < 0 ||
-        (rc = owt_cfg_get_double(node, "f_max_Hz", OWT_CFG_OPTIONAL, p->f_max_Hz, 1e-4, 10,
-                                 &p->f_max_Hz, d)) < 0 ||
-        (rc = owt_cfg_get_int(node, "components_count", OWT_CFG_OPTIONAL,
-                              (int64_t)p->components_count, 1, OWT_WAVE_MAX_COMPONENTS, &nc, d)) <
-            0 ||
-        (rc = owt_cfg_get_int(node, "phase_seed", OWT_CFG_OPTIONAL, (int64_t)p->seed, 0, INT64_MAX,
-                              &seed, d)) < 0 ||
-        (rc = owt_cfg_get_int(node, "gauss_count", OWT_CFG_OPTIONAL, (int64_t)p->gauss_count, 2,
-                              OWT_WAVE_MAX_GAUSS, &ng, d)) < 0)
+    int rc = owt_cfg_read_fields(node, OWT_CFG_TABLE(wave_fields), p, d);
+    if (rc)
         return rc;
-    p->kind = (enum owt_wave_kind)kind;
-    p->stretch = (enum owt_wave_stretch)st;
-    p->components_count = (size_t)nc;
-    p->seed = (uint64_t)seed;
-    p->gauss_count = (size_t)ng;
     if (p->kind == OWT_WAVE_JONSWAP && !(p->f_max_Hz > p->f_min_Hz))
         return owt_cfg_error(node, d, "f_max_Hz (%g) must exceed f_min_Hz (%g)", p->f_max_Hz,
                              p->f_min_Hz);

@@ -126,11 +126,7 @@ struct owt_dbc;
 struct owt_cfg_node;
 struct frame;
 struct owt_discon_link;
-
-struct owt_discon_link_stats {
-    unsigned long long rx_frames, rx_used, rx_bad_crc, rx_bad_len, rx_counter_errors, rx_unknown,
-        rx_duplicates;
-};
+struct owt_ctl_link_stats; /* owt/ctl.h: one receive path for both controllers' links */
 
 int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
                            double dt_s, struct owt_discon_link **out, struct owt_diag *d);
@@ -159,6 +155,6 @@ int owt_discon_link_emu_flags(const struct owt_discon_link *l, unsigned *flags);
  * the version of this host's DBC (the VAL_ entry of that signal); 0 before. */
 int owt_discon_link_emu(const struct owt_discon_link *l, int *state, int *version, int *want);
 int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f);
-const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l);
+const struct owt_ctl_link_stats *owt_discon_link_stats(const struct owt_discon_link *l);
 
 #endif

@@ -10,7 +10,7 @@ set_target_properties(owt-ctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 # and owt-discon (owt/discon.h).
 add_library(owt_discon STATIC discon.c discon_link.c)
 target_include_directories(owt_discon PUBLIC ${OWT_SOURCE_DIR}/include)
-target_link_libraries(owt_discon PUBLIC owt_can owt_core ${CMAKE_DL_LIBS} ${MATH_LIB})
+target_link_libraries(owt_discon PUBLIC owt_ctl owt_can owt_core ${CMAKE_DL_LIBS} ${MATH_LIB})
 # owt-discon: a DISCON library as a virtual controller ECU on CAN (docs/controllers.md)
 add_executable(owt-discon owt_discon_main.c ecu_args.c)
 target_link_libraries(owt-discon PRIVATE owt_discon owt_runtime owt_can owt_bus owt_core ${MATH_LIB})

@@ -15,8 +15,8 @@
 #include "owt/wire.h"
 #include "owt/e2e.h"
 #include "owt/frame.h"
+#include "link_rx.h"
 
-#define LK_MAX_MSG OWT_BUSMAP_MAX_MSG
 #define LK_MAX_SIG OWT_BUSMAP_MAX_SIG
 
 /* What a received signal feeds (index into struct owt_ctl_in, as doubles) */
@@ -69,36 +69,11 @@ static const char *const cmd_names[CMD_N] = {
     "damper_mode_index",        "damper_damp_Nspm",  "pitch_mode_index",
 };
 
-struct lk_sig {
-    const struct owt_dbc_signal *sig;
-    int slot;     /* IN_* or CMD_*, -1 for a constant */
-    double k;     /* DBC unit per SI unit */
-    double value; /* constant (physical, DBC unit) */
-};
-
-struct lk_msg {
-    struct owt_busmap_tx msg; /* the message, its E2E layout (and, sent, its alive counter) */
-    size_t nsig;
-    struct lk_sig sig[LK_MAX_SIG];
-    struct owt_e2e_rx rx;
-    int required;
-    int seen;
-    uint8_t last_len;
-    uint8_t last_data[FRAME_MAX_LEN];
-};
-
 struct owt_ctl_link {
-    size_t nin, ncmd, n_required, n_seen;
-    struct lk_msg in[LK_MAX_MSG];
-    struct lk_msg cmd[LK_MAX_MSG];
-    int has_sync, has_hb;
-    struct owt_busmap_sync sync;
-    struct owt_busmap_tx hb;
-    const struct owt_dbc_signal *hb_state;
+    struct link k; /* the messages, SYNC, heartbeat, the receive path (link_rx.h) */
     double vals[IN_N];
     int have[IN_N];
     struct owt_ctl_in input;
-    struct owt_ctl_link_stats st;
     /* the matrix version this controller expects: the VAL_ entry of the signal mapped to
      * status.matrix_version_code in its own DBC (0 when none) */
     int version_want;
@@ -118,16 +93,156 @@ static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_bu
     return -1; /* a quantity the controller does not use */
 }
 
-static void msg_from_bound(struct lk_msg *lm, const struct owt_busmap_message *bm)
+void link_msg_from_bound(struct link_msg *lm, const struct owt_busmap_message *bm)
 {
     memset(lm, 0, sizeof *lm);
     owt_busmap_tx_init(&lm->msg, bm);
     owt_e2e_rx_init(&lm->rx, 3);
-    for (size_t i = 0; i < bm->nsig && lm->nsig < LK_MAX_SIG; i++)
-        lm->sig[lm->nsig++] = (struct lk_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k, 0};
+    for (size_t i = 0; i < bm->nsig && lm->nsig < OWT_BUSMAP_MAX_SIG; i++)
+        lm->sig[lm->nsig++] = (struct link_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k, 0};
 }
 
-static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants,
+int link_map(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
+             int (*take)(void *, enum owt_busmap_dir, const struct owt_busmap_quantity *,
+                         const char *),
+             size_t size, void **obj, struct owt_busmap **bm, struct owt_diag *d)
+{
+    const struct owt_busmap_opts opts = {.take = take, .drop_empty = 1};
+    int rc = owt_busmap_bind(dbc, busmap, &opts, bm, d);
+    if (rc < 0)
+        return rc;
+    *obj = calloc(1, size);
+    if (!*obj) {
+        owt_busmap_free(bm);
+        return OWT_E_NOMEM;
+    }
+    return 0;
+}
+
+void link_bind(struct link *k, const struct owt_busmap *bm, double dt_s, double *vals, int *have)
+{
+    k->rx = (struct link_rx){.in = k->in, .vals = vals, .have = have, .st = &k->st};
+    for (size_t i = 0; i < bm->ntx && k->rx.nin < OWT_BUSMAP_MAX_MSG; i++) {
+        struct link_msg *m = &k->in[k->rx.nin++];
+        link_msg_from_bound(m, &bm->tx[i]);
+        m->required = bm->tx[i].period_ms > 0 && bm->tx[i].period_ms <= dt_s * 1e3 * (1 + 1e-9);
+        k->rx.n_required += (size_t)m->required;
+    }
+    for (size_t i = 0; i < bm->nrx && k->ncmd < OWT_BUSMAP_MAX_MSG; i++)
+        link_msg_from_bound(&k->cmd[k->ncmd++], &bm->rx[i]);
+    if (bm->sync) {
+        k->has_sync = 1;
+        owt_busmap_sync_init(&k->sync, bm->sync);
+    }
+    if (bm->heartbeat) {
+        k->has_hb = 1;
+        owt_busmap_tx_init_dbc(&k->hb, bm->heartbeat);
+        k->hb_state = owt_busmap_tx_payload(&k->hb);
+    }
+}
+
+int link_sync_frame(struct link *k, unsigned long long step, int resend, struct frame *f)
+{
+    if (!k->has_sync)
+        return OWT_E_NOTFOUND;
+    owt_busmap_sync_frame(&k->sync, step, resend, f);
+    return 0;
+}
+
+void link_rx_begin_step(struct link_rx *r)
+{
+    for (size_t i = 0; i < r->nin; i++)
+        r->in[i].seen = 0;
+    r->n_seen = 0;
+}
+
+int link_rx_choice(const struct link_rx *r, int slot)
+{
+    for (size_t i = 0; i < r->nin; i++)
+        for (size_t k = 0; k < r->in[i].nsig; k++)
+            if (r->in[i].sig[k].slot == slot && r->in[i].sig[k].sig->n_choices)
+                return (int)r->in[i].sig[k].sig->choices[0].value;
+    return 0;
+}
+
+int link_rx_frame(struct link_rx *r, const struct frame *f)
+{
+    r->st->rx_frames++;
+    struct link_msg *m = NULL;
+    if (!(f->id & (FRAME_ERR | FRAME_RTR)))
+        for (size_t i = 0; i < r->nin; i++)
+            if (r->in[i].msg.m->id == f->id)
+                m = &r->in[i];
+    if (!m) {
+        r->st->rx_unknown++;
+        return -1;
+    }
+    if (f->len < m->msg.m->size_B) {
+        r->st->rx_bad_len++;
+        return -1;
+    }
+    if (m->msg.has_e2e) {
+        uint8_t ctr;
+        if (owt_e2e_verify(&m->msg.e2e, f->data, f->len, &ctr)) {
+            r->st->rx_bad_crc++;
+            return -1;
+        }
+        enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
+        if (s == OWT_E2E_REPEATED && m->last_len == f->len &&
+            !memcmp(m->last_data, f->data, f->len)) {
+            r->st->rx_duplicates++;
+            return -1;
+        }
+        if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
+            r->st->rx_counter_errors++; /* counted; the values are still the newest we have */
+        m->last_len = f->len;
+        memcpy(m->last_data, f->data, f->len);
+    }
+    for (size_t i = 0; i < m->nsig; i++) {
+        double phys;
+        if (owt_dbc_decode(m->msg.m, m->sig[i].sig, f->data, f->len, &phys) == 0 &&
+            isfinite(phys)) {
+            r->vals[m->sig[i].slot] = phys / m->sig[i].k;
+            r->have[m->sig[i].slot] = 1;
+        }
+    }
+    r->st->rx_used++;
+    if (m->required && !m->seen) {
+        m->seen = 1;
+        r->n_seen++;
+    }
+    return r->n_required > 0 && r->n_seen == r->n_required;
+}
+
+size_t link_command_frames(struct link *k, const double *v, struct frame *fr, size_t max)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < k->ncmd && n < max; i++) {
+        struct link_msg *m = &k->cmd[i];
+        struct frame *f = &fr[n++];
+        owt_busmap_tx_start(&m->msg, f);
+        for (size_t j = 0; j < m->nsig; j++) {
+            const struct link_sig *s = &m->sig[j];
+            double phys = s->slot < 0 ? s->value : v[s->slot] * s->k;
+            owt_dbc_encode(s->sig, f->data, f->len, phys, NULL);
+        }
+        owt_busmap_tx_finish(&m->msg, f);
+    }
+    return n;
+}
+
+int link_heartbeat_frame(struct link *k, unsigned state, struct frame *f)
+{
+    if (!k->has_hb)
+        return OWT_E_NOTFOUND;
+    owt_busmap_tx_start(&k->hb, f);
+    if (k->hb_state)
+        owt_dbc_put_raw(k->hb_state, f->data, f->len, state);
+    owt_busmap_tx_finish(&k->hb, f);
+    return 0;
+}
+
+static int add_constants(struct link_msg *lm, const struct owt_cfg_node *constants,
                          struct owt_diag *d)
 {
     for (size_t i = 0; constants && i < owt_cfg_len(constants); i++) {
@@ -142,7 +257,7 @@ static int add_constants(struct lk_msg *lm, const struct owt_cfg_node *constants
             return owt_cfg_error(owt_cfg_item(constants, i), d, "constant '%s': want a number",
                                  sname);
         owt_cfg_mark_used(owt_cfg_item(constants, i));
-        lm->sig[lm->nsig++] = (struct lk_sig){s, -1, 1, x};
+        lm->sig[lm->nsig++] = (struct link_sig){s, -1, 1, x};
     }
     return 0;
 }
@@ -152,40 +267,16 @@ int owt_ctl_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *bu
                         struct owt_ctl_link **out, struct owt_diag *d)
 {
     *out = NULL;
-    const struct owt_busmap_opts opts = {.take = take_quantity, .drop_empty = 1};
     struct owt_busmap *bm;
-    int rc = owt_busmap_bind(dbc, busmap, &opts, &bm, d);
+    void *obj;
+    int rc = link_map(dbc, busmap, take_quantity, sizeof(struct owt_ctl_link), &obj, &bm, d);
     if (rc < 0)
         return rc;
-    struct owt_ctl_link *l = calloc(1, sizeof *l);
-    if (!l) {
-        owt_busmap_free(&bm);
-        return OWT_E_NOMEM;
-    }
-    for (size_t i = 0; i < bm->ntx && l->nin < LK_MAX_MSG; i++) {
-        struct lk_msg *m = &l->in[l->nin++];
-        msg_from_bound(m, &bm->tx[i]);
-        m->required = bm->tx[i].period_ms > 0 && bm->tx[i].period_ms <= dt_s * 1e3 * (1 + 1e-9);
-        l->n_required += (size_t)m->required;
-    }
-    for (size_t i = 0; rc == 0 && i < bm->nrx && l->ncmd < LK_MAX_MSG; i++) {
-        struct lk_msg *m = &l->cmd[l->ncmd++];
-        msg_from_bound(m, &bm->rx[i]);
-        rc = add_constants(m, constants, d);
-    }
-    for (size_t i = 0; i < l->nin; i++)
-        for (size_t k = 0; k < l->in[i].nsig; k++)
-            if (l->in[i].sig[k].slot == IN_MATRIX_VERSION && l->in[i].sig[k].sig->n_choices)
-                l->version_want = (int)l->in[i].sig[k].sig->choices[0].value;
-    if (rc == 0 && bm->sync) {
-        l->has_sync = 1;
-        owt_busmap_sync_init(&l->sync, bm->sync);
-    }
-    if (rc == 0 && bm->heartbeat) {
-        l->has_hb = 1;
-        owt_busmap_tx_init_dbc(&l->hb, bm->heartbeat);
-        l->hb_state = owt_busmap_tx_payload(&l->hb);
-    }
+    struct owt_ctl_link *l = obj;
+    link_bind(&l->k, bm, dt_s, l->vals, l->have);
+    for (size_t i = 0; rc == 0 && i < l->k.ncmd; i++)
+        rc = add_constants(&l->k.cmd[i], constants, d);
+    l->version_want = link_rx_choice(&l->k.rx, IN_MATRIX_VERSION);
     owt_busmap_free(&bm);
     if (rc) {
         free(l);
@@ -205,14 +296,12 @@ void owt_ctl_link_free(struct owt_ctl_link **l)
 
 void owt_ctl_link_begin_step(struct owt_ctl_link *l)
 {
-    for (size_t i = 0; i < l->nin; i++)
-        l->in[i].seen = 0;
-    l->n_seen = 0;
+    link_rx_begin_step(&l->k.rx);
 }
 
 size_t owt_ctl_link_n_required(const struct owt_ctl_link *l)
 {
-    return l->n_required;
+    return l->k.rx.n_required;
 }
 
 static void update_input(struct owt_ctl_link *l)
@@ -246,52 +335,10 @@ int owt_ctl_link_emu(const struct owt_ctl_link *l, int *state, int *version, int
 
 int owt_ctl_link_rx(struct owt_ctl_link *l, const struct frame *f)
 {
-    l->st.rx_frames++;
-    struct lk_msg *m = NULL;
-    if (!(f->id & (FRAME_ERR | FRAME_RTR)))
-        for (size_t i = 0; i < l->nin; i++)
-            if (l->in[i].msg.m->id == f->id)
-                m = &l->in[i];
-    if (!m) {
-        l->st.rx_unknown++;
-        return 0;
-    }
-    if (f->len < m->msg.m->size_B) {
-        l->st.rx_bad_len++;
-        return 0;
-    }
-    if (m->msg.has_e2e) {
-        uint8_t ctr;
-        if (owt_e2e_verify(&m->msg.e2e, f->data, f->len, &ctr)) {
-            l->st.rx_bad_crc++;
-            return 0;
-        }
-        enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
-        if (s == OWT_E2E_REPEATED && m->last_len == f->len &&
-            !memcmp(m->last_data, f->data, f->len)) {
-            l->st.rx_duplicates++;
-            return 0;
-        }
-        if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
-            l->st.rx_counter_errors++; /* counted; the values are still the newest we have */
-        m->last_len = f->len;
-        memcpy(m->last_data, f->data, f->len);
-    }
-    for (size_t i = 0; i < m->nsig; i++) {
-        double phys;
-        if (owt_dbc_decode(m->msg.m, m->sig[i].sig, f->data, f->len, &phys) == 0 &&
-            isfinite(phys)) {
-            l->vals[m->sig[i].slot] = phys / m->sig[i].k;
-            l->have[m->sig[i].slot] = 1;
-        }
-    }
-    update_input(l);
-    l->st.rx_used++;
-    if (m->required && !m->seen) {
-        m->seen = 1;
-        l->n_seen++;
-    }
-    return l->n_required > 0 && l->n_seen == l->n_required;
+    int rc = link_rx_frame(&l->k.rx, f);
+    if (rc >= 0)
+        update_input(l);
+    return rc > 0;
 }
 
 const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l)
@@ -302,10 +349,7 @@ const struct owt_ctl_in *owt_ctl_link_input(const struct owt_ctl_link *l)
 int owt_ctl_link_sync_frame(struct owt_ctl_link *l, unsigned long long step, int resend,
                             struct frame *f)
 {
-    if (!l->has_sync)
-        return OWT_E_NOTFOUND;
-    owt_busmap_sync_frame(&l->sync, step, resend, f);
-    return 0;
+    return link_sync_frame(&l->k, step, resend, f);
 }
 
 size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_out *out,
@@ -321,33 +365,15 @@ size_t owt_ctl_link_command_frames(struct owt_ctl_link *l, const struct owt_ctl_
                                                                     : OWT_WIRE_DAMPER_OFF;
     v[CMD_DAMP_C] = out->damper_damp_Nspm;
     v[CMD_PITCH_MODE] = OWT_WIRE_PITCH_COLLECTIVE;
-    size_t n = 0;
-    for (size_t i = 0; i < l->ncmd && n < max; i++) {
-        struct lk_msg *m = &l->cmd[i];
-        struct frame *f = &fr[n++];
-        owt_busmap_tx_start(&m->msg, f);
-        for (size_t k = 0; k < m->nsig; k++) {
-            const struct lk_sig *s = &m->sig[k];
-            double phys = s->slot < 0 ? s->value : v[s->slot] * s->k;
-            owt_dbc_encode(s->sig, f->data, f->len, phys, NULL);
-        }
-        owt_busmap_tx_finish(&m->msg, f);
-    }
-    return n;
+    return link_command_frames(&l->k, v, fr, max);
 }
 
 int owt_ctl_link_heartbeat_frame(struct owt_ctl_link *l, unsigned state, struct frame *f)
 {
-    if (!l->has_hb)
-        return OWT_E_NOTFOUND;
-    owt_busmap_tx_start(&l->hb, f);
-    if (l->hb_state)
-        owt_dbc_put_raw(l->hb_state, f->data, f->len, state);
-    owt_busmap_tx_finish(&l->hb, f);
-    return 0;
+    return link_heartbeat_frame(&l->k, state, f);
 }
 
 const struct owt_ctl_link_stats *owt_ctl_link_stats(const struct owt_ctl_link *l)
 {
-    return &l->st;
+    return &l->k.st;
 }

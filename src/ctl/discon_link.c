@@ -11,6 +11,7 @@
 
 #include "owt/busmap.h"
 #include "owt/cfg.h"
+#include "owt/ctl.h"
 #include "owt/dbc.h"
 #include "owt/discon.h"
 #include "owt/e2e.h"
@@ -18,9 +19,8 @@
 #include "owt/quantities.h"
 #include "owt/units.h"
 #include "owt/wire.h"
+#include "link_rx.h"
 
-#define DL_MAX_MSG OWT_BUSMAP_MAX_MSG
-#define DL_MAX_SIG OWT_BUSMAP_MAX_SIG
 #define DL_MAX_OUT 96
 /* status quantities the host reads, at indices no plant output has */
 #define DL_SLOT_FLAGS (DL_MAX_OUT - 1)     /* status.flags_bits */
@@ -45,33 +45,10 @@ static const char *const cmd_names[CMD_N] = {
     "pitch_mode_index", "gen_torque_Nm",    "gen_torque_enable_index", "yaw_rate_cmd_radps",
 };
 
-struct dl_sig {
-    const struct owt_dbc_signal *sig;
-    int slot; /* index into owt_sim_outputs (rx) or CMD_* (tx) */
-    double k; /* DBC unit per SI unit */
-};
-
-struct dl_msg {
-    struct owt_busmap_tx msg; /* the message, its E2E layout (and, sent, its alive counter) */
-    size_t nsig;
-    struct dl_sig sig[DL_MAX_SIG];
-    struct owt_e2e_rx rx;
-    int required, seen;
-    uint8_t last_len;
-    uint8_t last_data[FRAME_MAX_LEN];
-};
-
 struct owt_discon_link {
-    size_t nin, ncmd, n_required, n_seen;
-    struct dl_msg in[DL_MAX_MSG];
-    struct dl_msg cmd[DL_MAX_MSG];
-    int has_sync, has_hb;
-    struct owt_busmap_sync sync;
-    struct owt_busmap_tx hb;
-    const struct owt_dbc_signal *hb_state;
+    struct link k; /* the messages, SYNC, heartbeat, the receive path (link_rx.h) */
     double vals[DL_MAX_OUT];
     int have[DL_MAX_OUT];
-    struct owt_discon_link_stats st;
     int version_want; /* the VAL_ entry of status.matrix_version_code's signal (0: none) */
 };
 
@@ -110,55 +87,33 @@ static int take_quantity(void *ctx, enum owt_busmap_dir dir, const struct owt_bu
     return is_cmd_name(name);
 }
 
-static void msg_from_bound(struct dl_msg *lm, const struct owt_busmap_message *bm)
-{
-    memset(lm, 0, sizeof *lm);
-    owt_busmap_tx_init(&lm->msg, bm);
-    owt_e2e_rx_init(&lm->rx, 3);
-    for (size_t i = 0; i < bm->nsig && lm->nsig < DL_MAX_SIG; i++)
-        lm->sig[lm->nsig++] = (struct dl_sig){bm->sig[i].sig, bm->sig[i].slot, bm->sig[i].k};
-}
-
 int owt_discon_link_create(const struct owt_dbc *dbc, const struct owt_cfg_node *busmap,
                            double dt_s, struct owt_discon_link **out, struct owt_diag *d)
 {
     *out = NULL;
     if (owt_sim_outputs_count >= DL_SLOT_FIRST_STATUS)
         return owt_diag_set(d, OWT_E_RANGE, "discon_link", 0, "too many plant outputs");
-    const struct owt_busmap_opts opts = {.take = take_quantity, .drop_empty = 1};
+    void *obj; /* the link, zeroed */
     struct owt_busmap *bm;
-    int rc = owt_busmap_bind(dbc, busmap, &opts, &bm, d);
+    int rc = link_map(dbc, busmap, take_quantity, sizeof(struct owt_discon_link), &obj, &bm, d);
     if (rc < 0)
         return rc;
-    struct owt_discon_link *l = calloc(1, sizeof *l);
-    if (!l) {
-        owt_busmap_free(&bm);
-        return OWT_E_NOMEM;
-    }
-    for (size_t i = 0; i < bm->ntx && l->nin < DL_MAX_MSG; i++) {
-        struct dl_msg *m = &l->in[l->nin++];
-        msg_from_bound(m, &bm->tx[i]);
-        m->required = bm->tx[i].period_ms > 0 && bm->tx[i].period_ms <= dt_s * 1e3 * (1 + 1e-9);
-        l->n_required += (size_t)m->required;
-    }
-    for (size_t i = 0; i < bm->nrx && l->ncmd < DL_MAX_MSG; i++)
-        msg_from_bound(&l->cmd[l->ncmd++], &bm->rx[i]);
-    for (size_t i = 0; i < l->nin; i++)
-        for (size_t k = 0; k < l->in[i].nsig; k++)
-            if (l->in[i].sig[k].slot == DL_SLOT_VERSION && l->in[i].sig[k].sig->n_choices)
-                l->version_want = (int)l->in[i].sig[k].sig->choices[0].value;
-    if (bm->sync) {
-        l->has_sync = 1;
-        owt_busmap_sync_init(&l->sync, bm->sync);
-    }
-    if (bm->heartbeat) {
-        l->has_hb = 1;
-        owt_busmap_tx_init_dbc(&l->hb, bm->heartbeat);
-        l->hb_state = owt_busmap_tx_payload(&l->hb);
-    }
+    struct owt_discon_link *l = obj;
+    link_bind(&l->k, bm, dt_s, l->vals, l->have);
+    l->version_want = link_rx_choice(&l->k.rx, DL_SLOT_VERSION);
     owt_busmap_free(&bm);
     *out = l;
     return 0;
+}
+
+size_t owt_discon_link_n_required(const struct owt_discon_link *l)
+{
+    return l->k.rx.n_required;
+}
+
+void owt_discon_link_begin_step(struct owt_discon_link *l)
+{
+    link_rx_begin_step(&l->k.rx);
 }
 
 void owt_discon_link_free(struct owt_discon_link **l)
@@ -169,65 +124,9 @@ void owt_discon_link_free(struct owt_discon_link **l)
     }
 }
 
-void owt_discon_link_begin_step(struct owt_discon_link *l)
-{
-    for (size_t i = 0; i < l->nin; i++)
-        l->in[i].seen = 0;
-    l->n_seen = 0;
-}
-
-size_t owt_discon_link_n_required(const struct owt_discon_link *l)
-{
-    return l->n_required;
-}
-
 int owt_discon_link_rx(struct owt_discon_link *l, const struct frame *f)
 {
-    l->st.rx_frames++;
-    struct dl_msg *m = NULL;
-    if (!(f->id & (FRAME_ERR | FRAME_RTR)))
-        for (size_t i = 0; i < l->nin; i++)
-            if (l->in[i].msg.m->id == f->id)
-                m = &l->in[i];
-    if (!m) {
-        l->st.rx_unknown++;
-        return 0;
-    }
-    if (f->len < m->msg.m->size_B) {
-        l->st.rx_bad_len++;
-        return 0;
-    }
-    if (m->msg.has_e2e) {
-        uint8_t ctr;
-        if (owt_e2e_verify(&m->msg.e2e, f->data, f->len, &ctr)) {
-            l->st.rx_bad_crc++;
-            return 0;
-        }
-        enum owt_e2e_status s = owt_e2e_rx_check(&m->rx, ctr, NULL);
-        if (s == OWT_E2E_REPEATED && m->last_len == f->len &&
-            !memcmp(m->last_data, f->data, f->len)) {
-            l->st.rx_duplicates++;
-            return 0;
-        }
-        if (s != OWT_E2E_OK && s != OWT_E2E_INITIAL)
-            l->st.rx_counter_errors++;
-        m->last_len = f->len;
-        memcpy(m->last_data, f->data, f->len);
-    }
-    for (size_t i = 0; i < m->nsig; i++) {
-        double phys;
-        if (owt_dbc_decode(m->msg.m, m->sig[i].sig, f->data, f->len, &phys) == 0 &&
-            isfinite(phys)) {
-            l->vals[m->sig[i].slot] = phys / m->sig[i].k;
-            l->have[m->sig[i].slot] = 1;
-        }
-    }
-    l->st.rx_used++;
-    if (m->required && !m->seen) {
-        m->seen = 1;
-        l->n_seen++;
-    }
-    return l->n_required > 0 && l->n_seen == l->n_required;
+    return link_rx_frame(&l->k.rx, f) > 0;
 }
 
 int owt_discon_link_value(const struct owt_discon_link *l, const char *quantity, double *v)
@@ -243,11 +142,11 @@ int owt_discon_link_value(const struct owt_discon_link *l, const char *quantity,
 
 int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity)
 {
-    for (size_t i = 0; i < l->nin; i++)
-        for (size_t k = 0; k < l->in[i].nsig; k++)
-            if (l->in[i].sig[k].slot < (int)owt_sim_outputs_count &&
+    for (size_t i = 0; i < l->k.rx.nin; i++)
+        for (size_t k = 0; k < l->k.in[i].nsig; k++)
+            if (l->k.in[i].sig[k].slot < (int)owt_sim_outputs_count &&
                 owt_quantity_find(owt_sim_outputs, owt_sim_outputs_count, quantity) ==
-                    &owt_sim_outputs[l->in[i].sig[k].slot])
+                    &owt_sim_outputs[l->k.in[i].sig[k].slot])
                 return 1;
     return 0;
 }
@@ -255,9 +154,9 @@ int owt_discon_link_has(const struct owt_discon_link *l, const char *quantity)
 int owt_discon_link_can_command(const struct owt_discon_link *l, const char *command)
 {
     int c = is_cmd_name(command);
-    for (size_t i = 0; c >= 0 && i < l->ncmd; i++)
-        for (size_t k = 0; k < l->cmd[i].nsig; k++)
-            if (l->cmd[i].sig[k].slot == c)
+    for (size_t i = 0; c >= 0 && i < l->k.ncmd; i++)
+        for (size_t k = 0; k < l->k.cmd[i].nsig; k++)
+            if (l->k.cmd[i].sig[k].slot == c)
                 return 1;
     return 0;
 }
@@ -265,10 +164,7 @@ int owt_discon_link_can_command(const struct owt_discon_link *l, const char *com
 int owt_discon_link_sync_frame(struct owt_discon_link *l, unsigned long long step, int resend,
                                struct frame *f)
 {
-    if (!l->has_sync)
-        return OWT_E_NOTFOUND;
-    owt_busmap_sync_frame(&l->sync, step, resend, f);
-    return 0;
+    return link_sync_frame(&l->k, step, resend, f);
 }
 
 size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct owt_discon_out *o,
@@ -282,18 +178,7 @@ size_t owt_discon_link_command_frames(struct owt_discon_link *l, const struct ow
     v[CMD_TORQUE] = o->gen_torque_Nm;
     v[CMD_TORQUE_EN] = 1;
     v[CMD_YAW_RATE] = o->yaw_rate_radps;
-    size_t n = 0;
-    for (size_t i = 0; i < l->ncmd && n < max; i++) {
-        struct dl_msg *m = &l->cmd[i];
-        struct frame *f = &fr[n++];
-        owt_busmap_tx_start(&m->msg, f);
-        for (size_t k = 0; k < m->nsig; k++) {
-            const struct dl_sig *s = &m->sig[k];
-            owt_dbc_encode(s->sig, f->data, f->len, v[s->slot] * s->k, NULL);
-        }
-        owt_busmap_tx_finish(&m->msg, f);
-    }
-    return n;
+    return link_command_frames(&l->k, v, fr, max);
 }
 
 int owt_discon_link_emu(const struct owt_discon_link *l, int *state, int *version, int *want)
@@ -306,18 +191,12 @@ int owt_discon_link_emu(const struct owt_discon_link *l, int *state, int *versio
 
 int owt_discon_link_heartbeat_frame(struct owt_discon_link *l, unsigned state, struct frame *f)
 {
-    if (!l->has_hb)
-        return OWT_E_NOTFOUND;
-    owt_busmap_tx_start(&l->hb, f);
-    if (l->hb_state)
-        owt_dbc_put_raw(l->hb_state, f->data, f->len, state);
-    owt_busmap_tx_finish(&l->hb, f);
-    return 0;
+    return link_heartbeat_frame(&l->k, state, f);
 }
 
-const struct owt_discon_link_stats *owt_discon_link_stats(const struct owt_discon_link *l)
+const struct owt_ctl_link_stats *owt_discon_link_stats(const struct owt_discon_link *l)
 {
-    return &l->st;
+    return &l->k.st;
 }
 
 static double val_or(const struct owt_discon_link *l, const char *q, double dflt)

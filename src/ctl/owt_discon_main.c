@@ -29,6 +29,7 @@
 #include "ecu_args.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
+#include "owt/ctl.h"
 #include "owt/dbc.h"
 #include "owt/discon.h"
 #include "owt/emu.h"
@@ -489,7 +490,7 @@ int main(int argc, char **argv)
                 st = st ? st : 1;
             }
         }
-        const struct owt_discon_link_stats *ls = owt_discon_link_stats(r.link);
+        const struct owt_ctl_link_stats *ls = owt_discon_link_stats(r.link);
         if (!r.a.quiet)
             fprintf(stderr,
                     "owt-discon: %llu plant steps (%s), %llu controller calls every %llu "

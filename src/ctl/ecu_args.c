@@ -75,3 +75,10 @@ int ecu_args_parse(const struct ecu_parser *p, int argc, char **argv, void *args
     }
     return 0;
 }
+
+double ecu_backoff_next(double wait_s, double retry_s)
+{
+    double cap_s = retry_s > ECU_BACKOFF_MAX_S ? retry_s : ECU_BACKOFF_MAX_S;
+    double next_s = 2 * wait_s;
+    return next_s < cap_s ? next_s : cap_s;
+}

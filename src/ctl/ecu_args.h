@@ -40,4 +40,12 @@ struct ecu_parser {
  * (bad usage, message on stderr). */
 int ecu_args_parse(const struct ecu_parser *p, int argc, char **argv, void *args);
 
+/* The lock-step master's re-sends of step 0 while the emulator is silent (it may still be
+ * starting; docs/bus.md 4.5): the wait after a sending, first the --retry-ms wait_s, doubles
+ * after each re-send up to ECU_BACKOFF_MAX_S (or retry_s itself when that is longer), so a
+ * silent emulator gets about one copy a second instead of one every --retry-ms. Returns the
+ * wait after the next re-send. */
+#define ECU_BACKOFF_MAX_S 1.0
+double ecu_backoff_next(double wait_s, double retry_s);
+
 #endif

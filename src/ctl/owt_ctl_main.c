@@ -337,7 +337,10 @@ static int wait_answer(struct run *r, unsigned long long step)
                 return 2;
             }
             if (step == 0) {
-                r->startup_resends++; /* the emulator may still be starting */
+                /* the emulator may still be starting: back off, not one copy per --retry-ms
+                 * (docs/bus.md 4.5) */
+                r->startup_resends++;
+                retry_s = ecu_backoff_next(retry_s, r->a.retry_ms * 1e-3);
             } else {
                 step_retries++;
                 r->retries++;

@@ -312,10 +312,10 @@ static int wait_answer(struct run *r, unsigned long long step)
                 return 2;
             }
             if (step == 0) {
-                /* the emulator may still be starting: back off to 1 s, so that copies queued
-                 * before it reads do not count as retries of its first step */
+                /* the emulator may still be starting: back off (ecu_backoff_next), so that
+                 * copies queued before it reads do not count as retries of its first step */
                 r->startup_resends++;
-                retry_s = fmin(2 * retry_s, fmax(1.0, r->a.retry_ms * 1e-3));
+                retry_s = ecu_backoff_next(retry_s, r->a.retry_ms * 1e-3);
             } else {
                 step_retries++;
                 r->retries++;

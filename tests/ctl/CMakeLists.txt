@@ -6,6 +6,11 @@ owt_test(ctl_link test_link.c LIBS owt_ctl owt_runtime owt_bus owt_can owt_core)
 # lock-step over a lossy loopback bus: retries, duplicates, bit-identical outputs
 owt_test(ctl_link_loss test_link_loss.c LIBS owt_ctl owt_runtime owt_bus owt_can owt_core)
 
+# the first-SYNC re-send back-off of owt-ctl and owt-discon (src/ctl/ecu_args.c), counted
+owt_test(ctl_backoff test_backoff.c LIBS owt_core)
+target_sources(test_ctl_backoff PRIVATE ${OWT_SOURCE_DIR}/src/ctl/ecu_args.c)
+target_include_directories(test_ctl_backoff PRIVATE ${OWT_SOURCE_DIR}/src/ctl)
+
 # The DISCON host (owt/discon.h) with the test controller library it is tested with.
 add_library(discon_test SHARED discon_test_lib.c)
 target_link_libraries(discon_test PRIVATE ${MATH_LIB})

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "app_loop.h"
+#include "app_plant_act.h"
 #include "app_struct.h"
 #include "app_test.h"
 #include "owt/cfg.h"
@@ -166,67 +167,6 @@ static void names_frame(struct t_names *nm, const struct frame *f)
     }
 }
 
-/* ------------------------------------------------------------- plant wrapper ---- */
-
-/* The plant as the procedure's actions change it: outputs forced (sensor override, before
- * the emulator's own sensor faults and its frames), the generator torque lost. */
-struct t_plant {
-    struct owt_plant inner;
-    int grid_lost, grid_back;
-    uint32_t torque_flags; /* the last torque command the emulator gave (restored) */
-    double torque_Nm;
-    unsigned char *forced; /* per plant output */
-    double *forced_si;
-};
-
-static int tplant_step(void *ctx, const struct owt_sim_cmd *cmd, struct owt_sim_out *out)
-{
-    struct t_plant *t = ctx;
-    struct owt_sim_cmd c = *cmd;
-    uint32_t tf = c.flags & (OWT_CMD_GEN_TORQUE | OWT_CMD_GEN_TORQUE_INTERNAL);
-    if (tf) {
-        t->torque_flags = tf;
-        t->torque_Nm = c.gen_torque_Nm;
-    }
-    if (t->grid_lost) {
-        c.flags = (c.flags & ~(uint32_t)OWT_CMD_GEN_TORQUE_INTERNAL) | OWT_CMD_GEN_TORQUE;
-        c.gen_torque_Nm = 0;
-    } else if (t->grid_back) {
-        t->grid_back = 0;
-        if (!tf) {
-            c.flags |= t->torque_flags;
-            c.gen_torque_Nm = t->torque_Nm;
-        }
-    }
-    int rc = t->inner.step(t->inner.ctx, &c, out);
-    for (size_t q = 0; q < owt_sim_outputs_count; q++)
-        if (t->forced[q])
-            memcpy((char *)out + owt_sim_outputs[q].offset, &t->forced_si[q], sizeof(double));
-    return rc;
-}
-
-static int tplant_init(struct t_plant *t, const struct owt_plant *inner, struct owt_plant *out)
-{
-    memset(t, 0, sizeof *t);
-    t->inner = *inner;
-    t->torque_flags = OWT_CMD_GEN_TORQUE_INTERNAL;
-    t->forced = calloc(owt_sim_outputs_count, 1);
-    t->forced_si = calloc(owt_sim_outputs_count, sizeof(double));
-    if (!t->forced || !t->forced_si)
-        return OWT_E_NOMEM;
-    *out = *inner;
-    out->ctx = t;
-    out->step = tplant_step;
-    out->reset = NULL;
-    return 0;
-}
-
-static void tplant_free(struct t_plant *t)
-{
-    free(t->forced);
-    free(t->forced_si);
-}
-
 /* ------------------------------------------------------------------- faults ---- */
 
 /* Every fault action becomes one emulator fault, planned at create: an at_s step's from its
@@ -340,8 +280,7 @@ static void check_expect(struct t_proc *p, struct t_expect *x, double t_s, const
 struct t_live {
     struct owt_ctl_loop *loop;
     struct owt_emu *emu;
-    struct t_plant *plant;
-    struct owt_sim *sim;
+    struct app_plant_act *plant;
     int cmd_on, hb_on, bad_cmd, bad_hb;
     uint64_t *from, *until; /* each fault's active steps as the run set them (the log) */
 };
@@ -386,25 +325,26 @@ static void fire(struct t_step *s, double t_s, struct t_live *lv)
             lv->bad_cmd = lv->bad_hb = 0;
             break;
         case A_OVERRIDE:
-            lv->plant->forced[a->quantity] = 1;
-            lv->plant->forced_si[a->quantity] = a->value_si;
-            break;
         case A_RELEASE:
-            lv->plant->forced[a->quantity] = 0;
-            break;
         case A_GRID_LOSS:
-            lv->plant->grid_lost = 1;
-            break;
         case A_GRID_BACK:
-            lv->plant->grid_back = lv->plant->grid_lost;
-            lv->plant->grid_lost = 0;
+        case A_CASE: { /* on the plant from the next step on (and in the log's header) */
+            struct app_pa_item it = {.step = next,
+                                     .quantity = a->quantity,
+                                     .value_si = a->value_si,
+                                     .wave = a->wave,
+                                     .wind = a->wind};
+            it.kind = a->kind == A_OVERRIDE    ? APP_PA_OVERRIDE
+                      : a->kind == A_RELEASE   ? APP_PA_RELEASE
+                      : a->kind == A_GRID_LOSS ? APP_PA_GRID_LOSS
+                      : a->kind == A_GRID_BACK ? APP_PA_GRID_BACK
+                                               : APP_PA_CASE;
+            for (size_t c = 0; a->text[c] && c + 1 < sizeof it.keys; c++)
+                it.keys[c] = a->text[c] == '\n' ? ' ' : a->text[c];
+            if (app_pa_add(lv->plant, &it) == 0)
+                a->wave = NULL, a->wind = NULL; /* the schedule's now */
             break;
-        case A_CASE: /* checked when built: the run has waves / a rotor */
-            if (a->wave)
-                owt_sim_set_waves(lv->sim, a->wave);
-            if (a->wind && owt_sim_set_wind(lv->sim, a->wind) == 0)
-                a->wind = NULL; /* the rotor's now */
-            break;
+        }
         default:
             break;
         }
@@ -445,64 +385,23 @@ static int diag_msg(struct t_proc *p, const struct owt_diag *d, int rc)
     return rc;
 }
 
-/* One case action's sea state and wind field, built from the plant's configuration with
- * the procedure's set: and the action's keys on top (cfg loaded afresh by the caller). */
-static int build_case(struct owt_cfg *cfg, struct t_action *a, struct owt_diag *d)
-{
-    char keys[T_TEXT];
-    snprintf(keys, sizeof keys, "%s", a->text);
-    int waves = 0, wind = 0, rc = 0;
-    const struct owt_cfg_node *root = owt_cfg_root(cfg), *sn = owt_cfg_child(root, "simulation");
-    int use_waves = 1, use_aero = 0;
-    rc = owt_cfg_get_bool(sn, "use_waves", 0, 1, &use_waves, d);
-    if (!rc)
-        rc = owt_cfg_get_bool(sn, "use_aero", 0, 0, &use_aero, d);
-    struct owt_wave_params wp;
-    if (!rc)
-        rc = owt_wave_params_from_cfg(owt_cfg_child(root, "waves"), &wp, d);
-    if (!rc && (!use_waves || wp.kind == OWT_WAVE_NONE))
-        use_waves = 0;
-    for (char *k = strtok(keys, "\n"); !rc && k; k = strtok(NULL, "\n")) {
-        waves |= !strncmp(k, "waves.", 6);
-        wind |= !strncmp(k, "wind.", 5);
-        rc = owt_cfg_set(cfg, k, d);
-    }
-    if (!rc && waves && !use_waves)
-        return owt_diag_set(d, OWT_E_CONFIG, "case", 0,
-                            "a wave case change needs waves from the start (simulation.use_waves, "
-                            "waves.kind regular or jonswap)");
-    if (!rc && wind && !use_aero)
-        return owt_diag_set(d, OWT_E_CONFIG, "case", 0,
-                            "a wind case change needs the rotor (simulation.use_aero=true)");
-    if (!rc && waves)
-        rc = owt_wave_params_from_cfg(owt_cfg_child(root, "waves"), &wp, d);
-    if (!rc && waves && !(a->wave = malloc(sizeof *a->wave)))
-        rc = OWT_E_NOMEM;
-    if (!rc && waves)
-        rc = owt_wave_init(&wp, a->wave, d);
-    if (!rc && wind)
-        rc = owt_wind_create(owt_cfg_child(root, "wind"), &a->wind, d);
-    return rc;
-}
-
+/* The sea state and wind field of every case action, built before the run (an error in
+ * them is an input error naming the step's line). */
 static int prepare_cases(struct t_proc *p, struct owt_diag *d)
 {
     char buf[T_PATH];
     const char *c = p->config[0] ? p->config : app_default_config(buf, sizeof buf);
+    const char *sets[T_MAX_SETS];
+    for (size_t k = 0; k < p->n_set; k++)
+        sets[k] = p->set[k];
     for (size_t i = 0; i < p->n_steps; i++)
         for (size_t j = 0; j < p->steps[i].n_act; j++) {
             struct t_action *a = &p->steps[i].act[j];
             if (a->kind != A_CASE)
                 continue;
-            struct owt_cfg *cfg = NULL;
             struct owt_diag cd;
             memset(&cd, 0, sizeof cd);
-            int rc = owt_cfg_load(c, &cfg, &cd);
-            for (size_t k = 0; !rc && k < p->n_set; k++)
-                rc = owt_cfg_set(cfg, p->set[k], &cd);
-            if (!rc)
-                rc = build_case(cfg, a, &cd);
-            owt_cfg_free(&cfg);
+            int rc = app_pa_case_build(c, sets, p->n_set, a->text, &a->wave, &a->wind, &cd);
             if (rc)
                 return owt_diag_set(d, rc, p->path, p->steps[i].line, "case: %s",
                                     cd.msg[0] ? cd.msg : owt_strerror(rc));
@@ -526,14 +425,13 @@ struct t_run {
     struct owt_sim *sim;
     struct app_loop l; /* bus file, DBC, mapping, controller, loop (app_loop.h) */
     struct t_discon *discon;
-    struct t_plant tp;
-    struct owt_plant plant; /* the wrapper the emulator steps (borrowed by it) */
+    struct app_plant_act pa; /* the plant-side actions (app_plant_act.h) */
+    struct owt_plant plant;  /* the wrapper the emulator steps (borrowed by it) */
     struct t_names nm;
     double dt_s;
     struct owt_emu_params params; /* as the emulator was created (the log's header) */
     uint64_t from[OWT_EMU_MAX_FAULTS], until[OWT_EMU_MAX_FAULTS];
-    FILE *body;        /* the log's frames, written after its header at the end */
-    int plant_actions; /* override / grid loss: not in the log, resim cannot repeat them */
+    FILE *body; /* the log's frames, written after its header at the end */
 };
 
 static void run_free(struct t_run *r)
@@ -543,7 +441,7 @@ static void run_free(struct t_run *r)
     names_free(&r->nm);
     app_loop_free(&r->l);
     app_test_discon_close(&r->discon);
-    tplant_free(&r->tp);
+    app_pa_free(&r->pa);
     owt_sim_free(&r->sim);
     owt_cfg_free(&r->cfg);
 }
@@ -575,10 +473,8 @@ static int setup_loop(struct t_proc *p, struct t_run *r, struct owt_diag *d)
     } else if (!rc) {
         l->ls.external = 1;
     }
-    struct owt_plant inner;
-    owt_sim_plant(r->sim, &inner);
     if (!rc)
-        rc = tplant_init(&r->tp, &inner, &r->plant);
+        rc = app_pa_init(&r->pa, r->sim, &r->plant);
     if (!rc) {
         l->ls.iface = p->iface;
         for (size_t i = 0; i < l->ls.params.n_faults; i++) {
@@ -648,9 +544,6 @@ static int write_log(const struct t_proc *p, struct t_run *r)
             p->controller == T_CTL_DISCON     ? "discon"
             : p->controller == T_CTL_EXTERNAL ? "external"
                                               : "");
-    if (r->plant_actions)
-        fprintf(o.f,
-                "# note: override / grid_loss / case acted on the plant; resim cannot repeat it\n");
     fprintf(o.f, "# config: %s\n", realpath(c, rp) ? rp : c);
     for (size_t i = 0; i < p->n_set; i++)
         fprintf(o.f, "# set: %s\n", p->set[i]);
@@ -674,6 +567,7 @@ static int write_log(const struct t_proc *p, struct t_run *r)
             fprintf(o.f, ",until=%" PRIu64, r->until[i]);
         fputc('\n', o.f);
     }
+    app_pa_header(&r->pa, o.f);
     rewind(r->body);
     char buf[4096];
     size_t n;
@@ -711,8 +605,7 @@ static int run_loop(struct t_proc *p, struct t_run *r)
     unsigned long long n = (unsigned long long)llround(p->duration_s / dt_s);
     struct t_live lv = {.loop = r->l.loop,
                         .emu = owt_ctl_loop_emu(r->l.loop),
-                        .plant = &r->tp,
-                        .sim = r->sim,
+                        .plant = &r->pa,
                         .cmd_on = 1,
                         .hb_on = 1,
                         .from = r->from,
@@ -785,9 +678,6 @@ int app_test_run(struct t_proc *p)
         rc = prepare_cases(p, &d);
     if (!rc)
         rc = parse_exprs(p, &r, &d);
-    for (size_t i = 0; i < p->n_steps; i++)
-        for (size_t j = 0; j < p->steps[i].n_act; j++)
-            r.plant_actions |= p->steps[i].act[j].kind >= A_OVERRIDE;
     if (!rc)
         rc = app_test_plot_alloc(p, r.dt_s);
     if (!rc && p->log[0] && !(r.body = tmpfile()))

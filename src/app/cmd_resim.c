@@ -20,7 +20,9 @@
  * names the run's turbine configuration and --set overrides, bus configuration, DBC,
  * mapping, step, watchdog, range policy, fault seed and faults; resim takes each from there
  * unless its own option gives it (--config/--set, --bus-config, --dbc, --map, --dt), and
- * replays the faults (frame and sensor faults are seeded, so they recur bit for bit). A log
+ * replays the faults (frame and sensor faults are seeded, so they recur bit for bit) and
+ * the plant-side actions of an owt-hil test procedure (`# plant:` lines: a sensor override,
+ * a grid loss, a wind or wave case change, each at its plant step; app_plant_act.h). A log
  * without a header (older runs) uses the defaults and the options as before. */
 #include <errno.h>
 #include <inttypes.h>
@@ -28,6 +30,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_plant_act.h"
 #include "app_struct.h"
 #include "owt/bus.h"
 #include "owt/canlog.h"
@@ -63,6 +66,8 @@ struct rs_hdr {
     uint64_t seed;
     char faults[OWT_EMU_MAX_FAULTS][OWT_EMU_FAULT_TEXT_MAX];
     size_t n_faults;
+    char plant[APP_PA_MAX][APP_PA_TEXT + 32]; /* owt-hil test's plant-side actions */
+    size_t n_plant;
 };
 static struct rs_hdr rs_hdr;
 
@@ -103,6 +108,11 @@ static int rs_read_header(const char *path, struct rs_hdr *h)
                 rc = 2;
             else
                 snprintf(h->faults[h->n_faults++], OWT_EMU_FAULT_TEXT_MAX, "%s", v);
+        } else if (!strcmp(k, "plant")) {
+            if (h->n_plant == APP_PA_MAX)
+                rc = 2;
+            else
+                snprintf(h->plant[h->n_plant++], sizeof h->plant[0], "%s", v);
         } else if (!strcmp(k, "period_s")) {
             h->period_s = strtod(v, NULL);
         } else if (!strcmp(k, "watchdog_timeout_s")) {
@@ -117,7 +127,7 @@ static int rs_read_header(const char *path, struct rs_hdr *h)
     }
     fclose(f);
     if (rc)
-        fprintf(stderr, "resim: %s: the header has too many set or fault lines\n", path);
+        fprintf(stderr, "resim: %s: the header has too many set, fault or plant lines\n", path);
     return rc;
 }
 
@@ -240,6 +250,7 @@ struct rs {
     struct owt_emu *e;
     struct owt_canlog_reader *log;
     struct owt_plant plant;
+    struct app_plant_act pa; /* owt-hil test's plant-side actions, from the header */
     struct rs_queue got;
     uint32_t out_ids[64];
     size_t n_out;
@@ -362,8 +373,11 @@ static int rs_setup(struct rs *r, struct rs_args *a)
     rs_turbine_sets(a, h, root);
     if (rc == 0 && (st = app_struct_open(&a->s, "resim", &r->cfg, &r->sim)) != 0)
         return st;
-    if (rc == 0) {
-        owt_sim_plant(r->sim, &r->plant);
+    if (rc == 0) { /* the plant, with the test procedure's plant-side actions at their steps */
+        rc = app_pa_init(&r->pa, r->sim, &r->plant);
+        for (size_t i = 0; !rc && i < h->n_plant; i++)
+            rc = app_pa_parse(&r->pa, h->plant[i], a->s.config ? a->s.config : h->config, a->s.sets,
+                              (size_t)a->s.n_sets, &d);
         int damper_off, torque_off;
         inert = app_inert_bits(r->cfg, &damper_off, &torque_off); /* as the run had */
     }
@@ -565,6 +579,7 @@ int cmd_resim(int argc, char **argv)
     owt_emu_free(&r->e);
     owt_bus_close(&r->emu_bus);
     owt_bus_close(&r->peer);
+    app_pa_free(&r->pa);
     owt_sim_free(&r->sim);
     owt_dbc_free(&r->db);
     owt_cfg_free(&r->map);

@@ -6,8 +6,9 @@ counts; the markdown report; a parse error names file:line:column and exits 2; t
 procedure config/tests/watchdog_command_loss.yaml and the suite
 config/tests/tower_damper_qualification.yaml pass against owt-ctl in process; every action
 of tests/app/procs/actions.yaml passes and each case of actions_fail.yaml (broken
-controllers) fails with its deciding time and value, and its log (--out) re-simulates bit
-for bit (owt-hil resim).
+controllers, a wave or wind case and a grid loss built to fail) fails with its deciding
+time and value, and its log (--out) re-simulates bit for bit (owt-hil resim), the plant-side
+actions (override, case change, grid loss) included.
 With the test DISCON library (tests/ctl/discon_test_lib.c), --controller discon:LIB,INFILE:
 tests/app/procs/discon.yaml's grid loss and restore with a torque-commanding controller pass,
 its failure procedure fails with the normal parameter file and passes with the failing one,
@@ -188,24 +189,23 @@ with tempfile.TemporaryDirectory() as tmp:
     t = [float(l.split(",")[0]) for l in rows]
     check(abs(t[0] - (10.49 - 5.0)) < 0.015 and abs(t[-1] - (10.49 + 1.0)) < 0.015,
           "plot window %g..%g, want 5.49..11.49" % (t[0], t[-1]))
-    # each failed procedure's log re-simulates bit for bit (owt-hil resim), but for the one
-    # whose plant was overridden (the log says resim cannot repeat it)
+    # each failed procedure's log re-simulates bit for bit (owt-hil resim), those whose plant
+    # was acted on too (override, case change, grid loss: the header's `# plant:` lines)
     for name in ("corrupt_commands_fast", "freeze_no_supervision", "freeze_slow_supervision",
                  "sign_flipped", "pitch_rate_too_fast", "stroke_unprotected", "at_end_fails",
-                 "override_held"):
+                 "override_held", "wave_case_too_small", "wind_case_too_slow",
+                 "grid_loss_torque_kept"):
         log = os.path.join(logs, name + ".log")
         check(os.path.exists(log), "no log %s" % log)
         if not os.path.exists(log):
             continue
         p = subprocess.run([hil, "resim", log], cwd=src, capture_output=True, text=True,
                            timeout=300)
-        if name == "override_held":
-            check(p.returncode == 1 and "override / grid_loss" in open(log).read(),
-                  "override_held.log: resim exit %d, want 1 with the note" % p.returncode)
-        else:
-            check(p.returncode == 0 and "resim: match" in p.stdout,
-                  "%s.log: resim exit %d: %s%s" % (name, p.returncode, p.stdout[-300:],
-                                                  p.stderr[-300:]))
+        check(p.returncode == 0 and "resim: match" in p.stdout,
+              "%s.log: resim exit %d: %s%s" % (name, p.returncode, p.stdout[-300:],
+                                              p.stderr[-300:]))
+    hdr = open(os.path.join(logs, "wave_case_too_small.log")).read()
+    check("# plant: 100 case waves.height_m=8 waves.period_s=6" in hdr, "case line in the header")
 
     # the shipped procedure, and the shipped suite (a suite file naming procedure files)
     rc, out, err = run(os.path.join(src, "config", "tests", "watchdog_command_loss.yaml"))
@@ -246,10 +246,11 @@ with tempfile.TemporaryDirectory() as tmp:
         expect(v, "Rotor_Speed > 0.75 within 1 s", "pass", 2.29, 0.7502)  # the rotor speeds up
         expect(v, "Rotor_GenTorque > 20 MN*m within 0.02 s", "pass", 3.01, 31187000)  # restored
         expect(v, "CtlHeartbeat_State == Fault within 0.6 s", "fail", 1.1, 1)
-        p = subprocess.run([hil, "resim", os.path.join(dout, "discon_failure.log")], cwd=src,
-                           capture_output=True, text=True, timeout=300)
-        check(p.returncode == 0 and "resim: match" in p.stdout,
-              "discon_failure.log: resim exit %d: %s" % (p.returncode, p.stdout[-300:]))
+        for name in ("discon_failure", "discon_grid_loss"):
+            p = subprocess.run([hil, "resim", os.path.join(dout, name + ".log")], cwd=src,
+                               capture_output=True, text=True, timeout=300)
+            check(p.returncode == 0 and "resim: match" in p.stdout,
+                  "%s.log: resim exit %d: %s" % (name, p.returncode, p.stdout[-300:]))
         rc, out, err = run(dy, "--controller", "discon:%s,%s" % (discon_lib, failing))
         v = verdicts(out)
         expect(v, "CtlHeartbeat_State == Fault within 0.6 s", "pass", 1.02, 3)

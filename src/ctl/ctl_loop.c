@@ -175,8 +175,12 @@ int owt_ctl_loop_create(const struct owt_ctl_loop_setup *s, struct owt_ctl_loop 
                           "the mapping sends none of the controller's inputs every step");
         goto fail;
     }
-    l->law = s->external ? (struct owt_ctl_law){0} : s->law;
-    l->peer = s->external ? (struct owt_ctl_peer){0} : s->peer;
+    l->law = s->law;
+    l->peer = s->peer;
+    if (s->external) { /* the controller is on the bus, not here */
+        memset(&l->law, 0, sizeof l->law);
+        memset(&l->peer, 0, sizeof l->peer);
+    }
     if (l->peer.sync)
         l->law.step = NULL;
     l->gw_cmd = l->gw_hb = 1;

@@ -50,11 +50,15 @@ add_test(NAME app_synopses COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/syn
 add_test(NAME app_procedure COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/procedure.py
          $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR} $<TARGET_FILE:discon_test>)
 set_tests_properties(app_procedure PROPERTIES TIMEOUT 300)
-# owt-hil test --bus vcan0 (one guest boot): the whole shipped suite gives the same verdicts,
-# deciding values, JUnit and logs as in process; --controller external with owt-ctl started
-# by the script, and --controller discon: the same verdicts and logs; failed logs resim
-# (tests/app/procedure_vcan.sh)
-owt_vcan_test(app_procedure_vcan ${CMAKE_CURRENT_SOURCE_DIR}/procedure_vcan.sh COUNT 1 TIMEOUT 600)
+# owt-hil test over vcan0 (one guest boot): --controller external with owt-ctl started by the
+# script, and --controller discon: the same verdicts and logs as in process; failed logs
+# resim (tests/app/procedure_vcan.sh)
+owt_vcan_test(app_procedure_vcan ${CMAKE_CURRENT_SOURCE_DIR}/procedure_vcan.sh COUNT 1 TIMEOUT 300)
+# the whole shipped suite config/tests/ over vcan0 against in process: verdicts, deciding
+# values, JUnit and logs identical (tests/app/procedure_vcan_suite.sh; 2.5-3 min in the UML
+# guest: label "long" besides "vcan", ctest -LE long leaves it out)
+owt_vcan_test(app_procedure_vcan_suite ${CMAKE_CURRENT_SOURCE_DIR}/procedure_vcan_suite.sh COUNT 1 TIMEOUT 900)
+set_property(TEST app_procedure_vcan_suite APPEND PROPERTY LABELS long)
 # every corpus log (tests/data/can/logs) in every format decodes to python-can's bytes (issue 19)
 add_test(NAME app_decode_corpus COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_corpus.py
   $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})

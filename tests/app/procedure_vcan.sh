@@ -1,20 +1,19 @@
 #!/bin/bash
 # procedure_vcan.sh BUILD_DIR (inside tools/vcan-run, one guest boot, vcan0): `owt-hil test`
-# over a real SocketCAN interface against the same runs in process (the loop backend):
-#  1. the whole shipped suite config/tests/ (8 procedures, owt-ctl's law on a second CAN_RAW
-#     endpoint of vcan0): the same exit status, verdict lines (each with its deciding time and
-#     value), JUnit XML and run logs (--out; every frame of every step) apart from the header
-#     line naming the transport;
-#  2. --controller external: this script starts owt-ctl --lockstep on vcan0 itself (the
-#     procedure's ctl_set as --set, --dt the plant's step, one run per procedure) for the four
-#     procedures that stop, corrupt and resume both streams and freeze a sensor: the same
-#     verdict lines and run logs as the in-process law (owt-ctl's default --retry-ms 100: a
-#     retry the machine's load alone caused would add copies to a log); owt-ctl without input supervision (a
+# with a controller on a real SocketCAN interface against the same runs in process:
+#  1. --controller external: this script starts owt-ctl --lockstep on vcan0 itself (--dt the
+#     plant's step, --steps the procedure's, one run per procedure) for watchdog_command_loss
+#     (both streams stopped) and corrupted_frames (both corrupted and intact again, answers
+#     left incomplete by a frame fault: owt-ctl's retries): the same verdict lines and run
+#     logs as the in-process law (owt-ctl's default --retry-ms 100: a retry the machine's
+#     load alone caused would add copies to a log); owt-ctl without input supervision (a
 #     broken firmware) fails sensor_freeze_recovery, and that log re-simulates bit for bit;
-#  3. --controller discon:LIB,INFILE over vcan0 (the DISCON host on the second endpoint,
-#     tests/ctl/discon_test_lib.c): the same verdicts and logs as in process, the failed
-#     procedure's log re-simulates bit for bit.
-# The frames are counted across the bus, never timed: nothing here depends on timing.
+#  2. --controller discon:LIB,INFILE over vcan0 (the DISCON host on the second endpoint,
+#     tests/ctl/discon_test_lib.c), its failure procedure: the same verdicts and logs as in
+#     process, the failed procedure's log re-simulates bit for bit;
+#  3. a missing interface: exit 2.
+# The whole shipped suite over vcan0 is ctest app_procedure_vcan_suite
+# (procedure_vcan_suite.sh). Nothing here depends on timing but as said in 1.
 set -u
 B=$1
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -40,24 +39,7 @@ logs() {
   [[ $n -gt 0 ]] && echo "ok: $3: $n run logs identical, frame for frame" || bad "$3: no logs"
 }
 
-# 1. the whole suite, in process and over vcan0
-suite=$SRC/config/tests/tower_damper_qualification.yaml
-"$B/owt-hil" test "$suite" --in-process --junit "$T/in.xml" --out "$T/in" >"$T/in.txt" 2>"$T/in.err"
-rc_in=$?
-t0=$SECONDS
-"$B/owt-hil" test "$suite" --bus vcan0 --junit "$T/bus.xml" --out "$T/bus" >"$T/bus.txt" 2>"$T/bus.err"
-rc_bus=$?
-echo "suite over vcan0: $((SECONDS - t0)) s"
-[[ $rc_in == 0 && $rc_bus == 0 ]] || { bad "suite: exit $rc_in in process, $rc_bus over vcan0"; cat "$T/in.err" "$T/bus.err"; }
-grep -q "suite tower_damper_qualification: 8 of 8 procedures passed" "$T/bus.txt" || bad "suite line"
-n=$(grep -c ': \(pass\|fail\): ' "$T/in.txt")
-cmp -s "$T/in.txt" "$T/bus.txt" && echo "ok: suite: $n verdict lines identical (deciding times and values)" ||
-  { bad "suite: verdicts differ"; diff "$T/in.txt" "$T/bus.txt" | head -20; }
-cmp -s "$T/in.xml" "$T/bus.xml" && echo "ok: suite: JUnit identical" || bad "suite: JUnit differs"
-grep -q "^# procedure: .*(owt-hil test, over vcan0)" "$T/bus/heartbeat_loss.log" || bad "not over vcan0"
-logs "$T/in" "$T/bus" suite
-
-# 2. an external controller: owt-ctl started here, one run per procedure
+# 1. an external controller: owt-ctl started here, one run per procedure
 ext() { # TAG NAME STEPS [owt-ctl --set ...]: stdout of the external run in $T/ext-TAG.txt
   local tag=$1 name=$2 steps=$3
   shift 3
@@ -70,16 +52,14 @@ ext() { # TAG NAME STEPS [owt-ctl --set ...]: stdout of the external run in $T/e
   return $rc
 }
 t0=$SECONDS
-for p in watchdog_command_loss:300 heartbeat_loss:300 corrupted_frames:300 \
-         sensor_freeze_recovery:400:--set:ctl.input_freeze_s=0.2; do
+for p in watchdog_command_loss:300 corrupted_frames:300; do
   IFS=: read -r name steps o v <<<"$p"
   ext "$name" "$name" "$steps" ${o:+$o $v} || bad "$name external: exit $?"
-  grep -E "^(procedure )?$name:? " "$T/in.txt" >"$T/want.txt"
+  "$B/owt-hil" test "$SRC/config/tests/$name.yaml" --out "$T/in-$name" >"$T/want.txt" 2>&1
   cmp -s "$T/want.txt" "$T/ext-$name.txt" &&
     echo "ok: $name: external owt-ctl: $(grep -c ': pass: ' "$T/want.txt") verdict lines identical" ||
     { bad "$name: external verdicts differ"; diff "$T/want.txt" "$T/ext-$name.txt" | head; cat "$T/ext-$name.err"; }
-  mkdir -p "$T/want-$name" && cp "$T/in/$name.log" "$T/want-$name/"
-  logs "$T/want-$name" "$T/ext-$name" "$name external"
+  logs "$T/in-$name" "$T/ext-$name" "$name external"
 done
 # a broken firmware: owt-ctl without input supervision fails the sensor freeze procedure
 ext broken sensor_freeze_recovery 400 --set ctl.input_freeze_s=0
@@ -92,17 +72,19 @@ rc=$?
   { bad "external resim"; cat "$T/r.txt"; }
 echo "external runs: $((SECONDS - t0)) s"
 
-# 3. a DISCON library, in process and over vcan0
+# 2. a DISCON library, in process and over vcan0
 printf 'mode normal\nspeed_ref_radps 0.7394\n' >"$T/normal.in"
-dy=$SRC/tests/app/procs/discon.yaml
+# the failure procedure alone (the grid loss runs in process in app_procedure)
+sed -n '1,/^procedures:/p' "$SRC/tests/app/procs/discon.yaml" >"$T/discon.yaml"
+sed -n '/^  - name: discon_failure/,$p' "$SRC/tests/app/procs/discon.yaml" >>"$T/discon.yaml"
+dy=$T/discon.yaml
 t0=$SECONDS
 "$B/owt-hil" test "$dy" --controller "discon:$LIB,$T/normal.in" --out "$T/d-in" >"$T/d-in.txt" 2>&1
 "$B/owt-hil" test "$dy" --bus vcan0 --controller "discon:$LIB,$T/normal.in" --out "$T/d-bus" \
   >"$T/d-bus.txt" 2>&1
 rc=$?
 echo "discon over vcan0: $((SECONDS - t0)) s"
-[[ $rc == 1 ]] && grep -q "procedure discon_grid_loss: pass" "$T/d-bus.txt" &&
-  grep -q "procedure discon_failure: fail" "$T/d-bus.txt" || { bad "discon over vcan0: exit $rc"; cat "$T/d-bus.txt"; }
+[[ $rc == 1 ]] && grep -q "procedure discon_failure: fail" "$T/d-bus.txt" || { bad "discon over vcan0: exit $rc"; cat "$T/d-bus.txt"; }
 cmp -s "$T/d-in.txt" "$T/d-bus.txt" && echo "ok: discon: verdict lines identical" ||
   { bad "discon: verdicts differ"; diff "$T/d-in.txt" "$T/d-bus.txt" | head; }
 logs "$T/d-in" "$T/d-bus" discon

@@ -477,8 +477,10 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
         build_pdelta(m);
     build_sections(m);
     memcpy(m->Mc, m->M0, sizeof m->Mc);
-    if (p->rotor)
+    if (p->rotor) {
         mdl_blade_const(m, m->Mc);
+        mdl_rotor_const(m, m->Mc);
+    }
     build_active(m);
     *out = m;
     return 0;

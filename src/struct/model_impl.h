@@ -39,7 +39,14 @@ struct owt_model {
     int pos[NF]; /* active position of full index, -1 */
     size_t nx;
     double M0[NF * NF], C0[NF * NF], K0[NF * NF];
-    double Mc[NF * NF]; /* M0 + the azimuth-independent blade part (blade_const) */
+    double Mc[NF * NF]; /* M0 + the azimuth-independent blade part (blade_const, rotor_const) */
+    /* the rigid RNA's rotor on the tower and pile DOFs, summed over the blades
+     * (mdl_rotor_const): C = w C_w, K = w^2 K_w2 + wd K_wd, f += w^2 f_w2 + wd f_wd + f_0 */
+    struct owt_rotor_tower {
+        int on;
+        double C_w[NF * NF], K_w2[NF * NF], K_wd[NF * NF];
+        double f_w2[NF], f_wd[NF], f_0[NF];
+    } rot;
     /* blade span integrals: basis 0 = 1, 1 = r, 2 = phi_flap, 3 = phi_edge */
     double I[4][4];
     double kel_flap, kel_edge, kcf_flap, kcf_edge, kg_flap, kg_edge;
@@ -120,6 +127,9 @@ void mdl_cross3(const double *a, const double *b, double *o);
 void mdl_blade_const(struct owt_model *m, double *M);
 void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, double w, double *M,
                         double *C, double *K, double *f);
+void mdl_rotor_const(struct owt_model *m, double *Mc);
+void mdl_rotor_assemble(const struct owt_model *m, double w, double wd, double *C, double *K,
+                        double *f);
 /* model_rhs.c (right-hand side) */
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);
 int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out);

@@ -289,41 +289,158 @@ void mdl_blade_const(struct owt_model *m, double *M)
     }
 }
 
+/* With the RNA rotation, columns 6 and 7 are the blade's own DOFs (flap, edge); every other
+ * column (0..5 constant, 8..11 the roll of the blade with the tower-top slope and the pile
+ * rotation, A + B cos psi + C sin psi) moves a tower or pile DOF. */
+static int blade_col(int k)
+{
+    return k == 6 || k == 7;
+}
+
+/* The M, C, K entries of the column pair (k, l) and (l, k) (k <= l) of one blade. The dot
+ * products of a pair serve both orders: a.b = b.a bit for bit (the same products summed in
+ * the same order), so each unordered pair is computed once (10 dot products instead of 18). */
+static void pair_mck(const struct owt_model *m, const struct bcols *bc, int k, int l,
+                     double v_kl[3], double v_lk[3])
+{
+    const double *ak = bc->a[k], *al = bc->a[l], *adk = bc->ad[k], *adl = bc->ad[l];
+    const double *bk = bc->b[k], *bl = bc->b[l];
+    const double aa = mdl_dot3(ak, al), bb = mdl_dot3(bk, bl);
+    const double adk_al = mdl_dot3(adk, al), ak_adl = mdl_dot3(ak, adl);
+    const double ak_bl = mdl_dot3(ak, bl), bk_al = mdl_dot3(bk, al);
+    const double Ikl = m->I[bc->bas[k]][bc->bas[l]], Ilk = m->I[bc->bas[l]][bc->bas[k]];
+    v_kl[0] = aa * Ikl;
+    v_kl[1] = (adk_al + ak_adl + ak_bl - bk_al) * Ikl;
+    v_kl[2] = (mdl_dot3(adk, bl) + mdl_dot3(ak, bc->bd[l]) - bb) * Ikl;
+    if (l != k) {
+        v_lk[0] = aa * Ilk;
+        v_lk[1] = (ak_adl + adk_al + bk_al - ak_bl) * Ilk;
+        v_lk[2] = (mdl_dot3(adl, bk) + mdl_dot3(al, bc->bd[k]) - bb) * Ilk;
+    }
+}
+
+/* The forcing of column k (rotation, and gravity when grav): subtracted from f. */
+static double col_force(const struct owt_model *m, const struct bcols *bc, int k, int grav)
+{
+    const int fk = bc->bas[k];
+    double v =
+        (mdl_dot3(bc->ad[k], bc->c) + mdl_dot3(bc->a[k], bc->cd) - mdl_dot3(bc->b[k], bc->c)) *
+        m->I[fk][1];
+    if (grav)
+        v += m->p.g_mps2 * bc->a[k][2] * m->I[fk][0];
+    return v;
+}
+
+/* The pairs of tower and pile columns of one blade (rigid RNA; not both constant: those are
+ * in Mc) added to M, C, K, and the forcing of those columns to f (gravity when grav). */
+static void tower_pairs(const struct owt_model *m, const struct bcols *bc, int grav, double *M,
+                        double *C, double *K, double *f)
+{
+    for (int k = 0; k < bc->n; k++) {
+        if (blade_col(k))
+            continue;
+        for (int l = k; l < bc->n; l++) {
+            if (blade_col(l) || (k < 6 && l < 6))
+                continue;
+            double v_kl[3], v_lk[3];
+            pair_mck(m, bc, k, l, v_kl, v_lk);
+            const int dk = bc->dof[k], dl = bc->dof[l];
+            M[dk * NF + dl] += v_kl[0];
+            C[dk * NF + dl] += v_kl[1];
+            K[dk * NF + dl] += v_kl[2];
+            if (l != k) {
+                M[dl * NF + dk] += v_lk[0];
+                C[dl * NF + dk] += v_lk[1];
+                K[dl * NF + dk] += v_lk[2];
+            }
+        }
+        f[bc->dof[k]] -= col_force(m, bc, k, grav);
+    }
+}
+
+/* The rigid RNA's rotor on the tower and pile DOFs, summed over the three blades: each
+ * entry is a trigonometric polynomial of degree <= 2 in a blade's azimuth (products of
+ * columns A + B cos psi + C sin psi), and over three blades 120 deg apart the first and
+ * second harmonics cancel, so the sum does not depend on the azimuth. It is linear in the
+ * rotor's speed w (C), its square and its acceleration wd (K, f): M into Mc, and
+ * C = w C_w, K = w^2 K_w2 + wd K_wd, f = w^2 f_w2 + wd f_wd + f_0 (the forcing as added
+ * to f), formed once here from
+ * the blades at azimuths 0, 120, 240 deg with (w, wd) = (0, 0), (1, 0), (0, 1). */
+void mdl_rotor_const(struct owt_model *m, double *Mc)
+{
+    struct owt_rotor_tower *rt = &m->rot;
+    memset(rt, 0, sizeof *rt);
+    if (!m->p.rotor || !m->p.rna_rigid)
+        return;
+    double *Ms = m->Mf, *Cs = m->Cf, *Ks = m->Kf, *fs = m->ff; /* scratch */
+    struct bcols bc;
+    for (int c = 0; c < 3; c++) {
+        const double w = c == 1 ? 1.0 : 0.0, wd = c == 2 ? 1.0 : 0.0;
+        memset(m->Mf, 0, sizeof m->Mf);
+        memset(m->Cf, 0, sizeof m->Cf);
+        memset(m->Kf, 0, sizeof m->Kf);
+        memset(m->ff, 0, sizeof m->ff);
+        for (int j = 0; j < 3; j++) {
+            mdl_blade_cols(m, j, 2.0 * M_PI * j / 3.0, w, wd, &bc);
+            tower_pairs(m, &bc, c == 0 && m->p.blade_gravity, Ms, Cs, Ks, fs);
+        }
+        for (int i = 0; i < NF * NF; i++) {
+            if (c == 0)
+                Mc[i] += Ms[i];
+            else if (c == 1)
+                rt->C_w[i] = Cs[i], rt->K_w2[i] = Ks[i];
+            else
+                rt->K_wd[i] = Ks[i];
+        }
+        for (int i = 0; i < NF; i++)
+            (c == 0 ? rt->f_0 : c == 1 ? rt->f_w2 : rt->f_wd)[i] = fs[i];
+    }
+    rt->on = 1;
+}
+
+/* Add the rotor's tower and pile part (mdl_rotor_const) at rotor speed w and acceleration
+ * wd to C, K and f: the 6 x 6 block of DOFs 6..11. */
+void mdl_rotor_assemble(const struct owt_model *m, double w, double wd, double *C, double *K,
+                        double *f)
+{
+    const struct owt_rotor_tower *rt = &m->rot;
+    if (!rt->on)
+        return;
+    const double w2 = w * w;
+    for (int i = OWT_DOF_TWR_FA; i <= OWT_DOF_PILE_RY; i++) {
+        for (int k = OWT_DOF_TWR_FA; k <= OWT_DOF_PILE_RY; k++) {
+            const int e = i * NF + k;
+            C[e] += w * rt->C_w[e];
+            K[e] += w2 * rt->K_w2[e] + wd * rt->K_wd[e];
+        }
+        f[i] += w2 * rt->f_w2[i] + wd * rt->f_wd[i] + rt->f_0[i];
+    }
+}
+
 /* Add blade j's azimuth-dependent contributions to the full M, C, K and forcing f. */
-/* With the RNA rotation: every pair with a turning column (7..11), in full. */
+/* With the RNA rotation: the pairs with a blade column (6, 7), in full; the tower and pile
+ * pairs are the rotor's (mdl_rotor_assemble). Entries are added in the loop order of the
+ * plain double loop. */
 static void blade_assemble_rna(struct owt_model *m, const struct bcols *bc, double *M, double *C,
                                double *K)
 {
-    /* The dot products of a pair serve both orders: a.b = b.a bit for bit (the same
-     * products summed in the same order), so each unordered pair is computed once (10 dot
-     * products instead of 18) and the entries are added in the loop order of the plain
-     * double loop (same sums, same bits). */
     const int n = bc->n;
     double vm[NBC_RNA][NBC_RNA], vc[NBC_RNA][NBC_RNA], vk[NBC_RNA][NBC_RNA];
     for (int k = 0; k < n; k++)
         for (int l = k; l < n; l++) {
-            if (k < 6 && l < 6)
+            if (!blade_col(k) && !blade_col(l))
                 continue;
-            const double *ak = bc->a[k], *al = bc->a[l], *adk = bc->ad[k], *adl = bc->ad[l];
-            const double *bk = bc->b[k], *bl = bc->b[l];
-            const double aa = mdl_dot3(ak, al), bb = mdl_dot3(bk, bl);
-            const double adk_al = mdl_dot3(adk, al), ak_adl = mdl_dot3(ak, adl);
-            const double ak_bl = mdl_dot3(ak, bl), bk_al = mdl_dot3(bk, al);
-            const double Ikl = m->I[bc->bas[k]][bc->bas[l]], Ilk = m->I[bc->bas[l]][bc->bas[k]];
-            vm[k][l] = aa * Ikl;
-            vc[k][l] = (adk_al + ak_adl + ak_bl - bk_al) * Ikl;
-            vk[k][l] = (mdl_dot3(adk, bl) + mdl_dot3(ak, bc->bd[l]) - bb) * Ikl;
-            if (l != k) {
-                vm[l][k] = aa * Ilk;
-                vc[l][k] = (ak_adl + adk_al + bk_al - ak_bl) * Ilk;
-                vk[l][k] = (mdl_dot3(adl, bk) + mdl_dot3(al, bc->bd[k]) - bb) * Ilk;
-            }
+            double v_kl[3], v_lk[3];
+            pair_mck(m, bc, k, l, v_kl, v_lk);
+            vm[k][l] = v_kl[0], vc[k][l] = v_kl[1], vk[k][l] = v_kl[2];
+            if (l != k)
+                vm[l][k] = v_lk[0], vc[l][k] = v_lk[1], vk[l][k] = v_lk[2];
         }
     for (int k = 0; k < n; k++) {
         const int dk = bc->dof[k];
         for (int l = 0; l < n; l++) {
-            if (k < 6 && l < 6)
-                continue; /* constant pair (translations): M in Mc, no C, K */
+            if (!blade_col(k) && !blade_col(l))
+                continue; /* the rotor's tower and pile part */
             const int dl = bc->dof[l];
             M[dk * NF + dl] += vm[k][l];
             C[dk * NF + dl] += vc[k][l];
@@ -362,6 +479,8 @@ void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, doub
     }
 forcing:
     for (int k = 0; k < bc->n; k++) {
+        if (m->rot.on && !blade_col(k))
+            continue; /* the rotor's tower and pile part */
         const int dk = bc->dof[k], fk = bc->bas[k];
         const double Ir = m->I[fk][1];
         f[dk] -=

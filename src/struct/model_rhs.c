@@ -181,11 +181,13 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
                                        * generator inertia reacting on the roll */
             m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
     struct bcols *bcs = m->bcs;
-    if (m->p.rotor)
+    if (m->p.rotor) {
         for (int j = 0; j < 3; j++) {
             mdl_blade_cols(m, j, psi[j], w, wd, &bcs[j]);
             mdl_blade_assemble(m, j, &bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
         }
+        mdl_rotor_assemble(m, w, wd, m->Cf, m->Kf, m->ff);
+    }
     if (with_loads) {
         double *f = m->ff;
         for (int k = 0; k < NF; k++)

@@ -294,8 +294,49 @@ static void test_tilt_cone(void)
     owt_sim_free(&s);
 }
 
+/* 6. The rotor's part of M, C, K on the tower and pile DOFs (q7..q12) is the same at every
+ *    azimuth (three blades 120 deg apart: the first and second harmonics of each blade's
+ *    terms cancel in the sum, so the model forms that block once, model_kin.c
+ *    mdl_rotor_const): bit for bit at 8 azimuths, rotor turning at 7.06 rpm, tilt and
+ *    precone on; the blade rows (q1..q6) do change with the azimuth. */
+static void test_rotor_isotropic(void)
+{
+    const char *sets[] = {"turbine.damper.enabled=true", "simulation.use_waves=false",
+                          "simulation.rotor_speed_rpm=7.061", NULL};
+    struct owt_sim *s = sim_fixture(sets, NULL);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    static double M[3][NF * NF], C[3][NF * NF], K[3][NF * NF];
+    double x[OWT_MODEL_MAX_X] = {0};
+    x[6] = 0.3, x[7] = -0.1; /* some tower deflection (the slope terms) */
+    int same = 1, blade_moves = 0;
+    for (int k = 0; k < 8; k++) {
+        const int c = k == 0 ? 0 : 1;
+        CHECK_OK(owt_model_matrices(m, 0.1 + k * 1.06, x, M[c], C[c], K[c], NULL));
+        if (k == 0)
+            continue;
+        for (int i = 0; i < NF; i++)
+            for (int jj = 0; jj < NF; jj++) {
+                const int e = i * NF + jj, tw = i >= OWT_DOF_TWR_FA && jj >= OWT_DOF_TWR_FA;
+                const int eq = M[0][e] == M[1][e] && C[0][e] == C[1][e] && K[0][e] == K[1][e];
+                if (tw && !eq)
+                    same = 0;
+                if (!tw && !eq)
+                    blade_moves = 1;
+            }
+    }
+    printf("rotor on the tower and pile DOFs: %s at 8 azimuths; blade rows %s\n",
+           same ? "the same" : "DIFFERENT", blade_moves ? "vary" : "DO NOT VARY");
+    CHECK(same);
+    CHECK(blade_moves);
+    owt_sim_free(&s);
+}
+
 int main(void)
 {
+    test_rotor_isotropic();
     test_tilt_cone();
     test_gyro();
     test_cantilever_moment();

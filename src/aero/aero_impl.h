@@ -7,7 +7,8 @@
 
 /* Upper bound on blade elements (warm-start storage lives inside struct owt_aero). */
 #define AERO_MAX_ELEM 1024
-#define AERO_TWR_MAX 512 /* tower radius table (0.5 m steps over 150 m: 300) */
+#define AERO_GAUSS_MAX 16 /* Gauss points per panel (aero.gauss_points_count) */
+#define AERO_TWR_MAX 512  /* tower radius table (0.5 m steps over 150 m: 300) */
 
 /* Airfoil polar, piecewise linear in the angle of attack (radians, increasing). The look-up
  * index: bucket[b] is the segment holding alpha = bucket_a0_rad + b / bucket_inv_rad, on a

@@ -291,6 +291,64 @@ static int build_buckets(struct owt_aero *a)
     return 0;
 }
 
+/* Gauss-Legendre nodes x (ascending, in (-1, 1)) and weights w of order n (Newton on the
+ * three-term recurrence of the Legendre polynomials from Chebyshev-like guesses). */
+static void gauss_legendre(int n, double *x, double *w)
+{
+    for (int i = 0; i < n; i++) {
+        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+        for (int it = 0; it < 100; it++) {
+            double p1 = 1.0, p0 = 0.0;
+            for (int k = 1; k <= n; k++) {
+                const double pm = p0;
+                p0 = p1;
+                p1 = ((2.0 * k - 1.0) * z * p0 - (k - 1.0) * pm) / k;
+            }
+            dp = n * (z * p1 - p0) / (z * z - 1.0);
+            const double dz = p1 / dp;
+            z -= dz;
+            if (fabs(dz) < 1e-16)
+                break;
+        }
+        x[n - 1 - i] = z;
+        w[n - 1 - i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+}
+
+/* Where the elements sit: element e in station interval es[e] at fraction ef[e] with
+ * quadrature weight ew[e] (m). panels = 0: sub midpoints per interval, each of the
+ * interval's length over sub; else panels equal spans from the first to the last station
+ * with points Gauss-Legendre points each (aero.gauss_panels_count, gauss_points_count). */
+static void place_elements(const double *sr, size_t ns, int sub, int panels, int points, size_t *es,
+                           double *ef, double *ew)
+{
+    size_t e = 0;
+    if (panels <= 0) {
+        for (size_t s = 0; s + 1 < ns; s++)
+            for (int k = 0; k < sub; k++, e++) {
+                es[e] = s;
+                ef[e] = ((double)k + 0.5) / (double)sub;
+                ew[e] = (sr[s + 1] - sr[s]) / (double)sub;
+            }
+        return;
+    }
+    double gx[AERO_GAUSS_MAX], gw[AERO_GAUSS_MAX];
+    gauss_legendre(points, gx, gw);
+    const double span = sr[ns - 1] - sr[0], hp = 0.5 * span / panels;
+    size_t s = 0;
+    for (int p = 0; p < panels; p++) {
+        const double mid = sr[0] + (2.0 * p + 1.0) * hp;
+        for (int g = 0; g < points; g++, e++) {
+            const double r = mid + hp * gx[g];
+            while (s + 2 < ns && sr[s + 1] <= r)
+                s++;
+            es[e] = s;
+            ef[e] = (r - sr[s]) / (sr[s + 1] - sr[s]);
+            ew[e] = hp * gw[g];
+        }
+    }
+}
+
 int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *wind,
                     struct owt_aero **out, struct owt_diag *d)
 {
@@ -300,14 +358,16 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         return OWT_E_NOMEM;
     struct raw_polar *rp = NULL;
     struct owt_csv *bt = NULL;
+    size_t *el_s = NULL;
+    double *el_f = NULL;
     size_t ns = 0;
     int rc;
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
     int64_t tpasses, spread;
-    double precone_deg, sub_d, tilt_deg = 0.0;
+    double precone_deg, tilt_deg = 0.0;
     double twr_z[AERO_TWR_MAX], twr_d[AERO_TWR_MAX];
     size_t twr_nz = 0, twr_nd = 0;
-    int64_t sub;
+    int64_t sub, gpanels, gpoints;
     int prebend;
     static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
     static const char *const bem_choices[] = {"legacy", "polar", NULL};
@@ -337,6 +397,10 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
                                  &a->ind_tsr_full, d)) ||
         (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub,
                               d)) ||
+        (rc =
+             owt_cfg_get_int(cfg, "gauss_panels_count", OWT_CFG_OPTIONAL, 0, 0, 32, &gpanels, d)) ||
+        (rc = owt_cfg_get_int(cfg, "gauss_points_count", OWT_CFG_OPTIONAL, 4, 1, AERO_GAUSS_MAX,
+                              &gpoints, d)) ||
         (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path,
                                d)) ||
         (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses,
@@ -393,7 +457,6 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         if (owt_cfg_child(cfg, "tower_diameter_m"))
             owt_cfg_mark_used(owt_cfg_child(cfg, "tower_diameter_m"));
     }
-    sub_d = (double)sub;
     if (owt_cfg_child(cfg, "pitch"))
         owt_cfg_mark_used(owt_cfg_child(cfg, "pitch")); /* read by owt_pitch_params_from_cfg */
     if (!(a->ind_tsr_full > a->ind_tsr_off)) {
@@ -416,7 +479,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     if ((rc = owt_csv_load(blade_path, &bt, d)))
         goto fail;
     ns = owt_csv_rows(bt);
-    if (ns < 2 || ns > MAX_STATIONS || (ns - 1) * (size_t)sub > AERO_MAX_ELEM) {
+    const size_t n = gpanels > 0 ? (size_t)(gpanels * gpoints) : (ns - 1) * (size_t)sub;
+    if (ns < 2 || ns > MAX_STATIONS || n > AERO_MAX_ELEM) {
         rc = owt_diag_set(d, OWT_E_CONFIG, blade_path, 0, "%zu stations: need 2..%d", ns,
                           MAX_STATIONS);
         goto fail;
@@ -453,11 +517,12 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         }
     }
 
-    size_t n = (ns - 1) * (size_t)sub;
     a->n = n;
     a->r_m = calloc((14 + NB + 5) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
-    if (!a->r_m || !a->pol) {
+    el_s = malloc(n * sizeof *el_s);
+    el_f = malloc(2 * n * sizeof *el_f);
+    if (!a->r_m || !a->pol || !el_s || !el_f) {
         rc = OWT_E_NOMEM;
         goto fail;
     }
@@ -479,53 +544,53 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->c_tip = a->x_m + n;
     a->c_hub = a->c_tip + n;
     a->cone_c_scr = a->c_hub + n;
+    double *el_w = el_f + n;
+    place_elements(sr, ns, (int)sub, (int)gpanels, (int)gpoints, el_s, el_f, el_w);
     size_t pool = 0;
-    for (size_t s = 0; s + 1 < ns; s++)
-        pool += (size_t)sub * blend_count(&rp[s], &rp[s + 1]);
+    for (size_t e = 0; e < n; e++)
+        pool += blend_count(&rp[el_s[e]], &rp[el_s[e] + 1]);
     a->pol_pool = malloc(4 * pool * sizeof(double));
     if (!a->pol_pool) {
         rc = OWT_E_NOMEM;
         goto fail;
     }
     double pc = precone_deg * M_PI / 180.0;
-    size_t off = 0, e = 0;
-    for (size_t s = 0; s + 1 < ns; s++) {
-        size_t m = blend_count(&rp[s], &rp[s + 1]);
-        for (int64_t k = 0; k < sub; k++, e++) {
-            double f = ((double)k + 0.5) / sub_d;
-            double r = sr[s] + f * (sr[s + 1] - sr[s]);
-            a->r_m[e] = r;
-            a->w_m[e] = (sr[s + 1] - sr[s]) / sub_d;
-            a->chord_m[e] = sc[s] + f * (sc[s + 1] - sc[s]);
-            a->twist_rad[e] = (stw[s] + f * (stw[s + 1] - stw[s])) * M_PI / 180.0;
-            double pb = 0.0, crv = 0.0;
-            if (prebend) {
-                /* prebend: BlCrvAC < 0 toward upwind; its slope angle adds to the upwind cone */
-                pb = spb[s] + f * (spb[s + 1] - spb[s]);
-                crv = -atan((spb[s + 1] - spb[s]) / (sr[s + 1] - sr[s]));
-            }
-            a->cone_rad[e] = pc + crv;
-            a->cos_cone[e] = cos(a->cone_rad[e]);
-            a->sin_cone[e] = sin(a->cone_rad[e]);
-            /* upwind (negative) offset of the element: precone and prebend (Taylor shift) */
-            a->x_m[e] = -r * sin(pc) + pb * cos(pc);
-            /* in-plane radius of the point r along the coned axis, offset pb normal to it */
-            a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
-            a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);
-            a->c_tip[e] = 0.5 * NB * (a->r_tip_m - r) / r;
-            a->c_hub[e] = 0.5 * NB * (r - a->r_hub_m) / a->r_hub_m;
-            struct aero_polar *p = &a->pol[e];
-            p->n = m;
-            double *al = a->pol_pool + off;
-            double *cl = al + m, *cd = cl + m, *cm = cd + m;
-            off += 4 * m;
-            blend_fill(&rp[s], &rp[s + 1], f, al, cl, cd, cm);
-            p->alpha_rad = al;
-            p->cl = cl;
-            p->cd = cd;
-            p->cm = cm;
-            a->arm_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]); /* pitch axis; load_torsion */
+    size_t off = 0;
+    for (size_t e = 0; e < n; e++) {
+        const size_t s = el_s[e], m = blend_count(&rp[s], &rp[s + 1]);
+        const double f = el_f[e];
+        double r = sr[s] + f * (sr[s + 1] - sr[s]);
+        a->r_m[e] = r;
+        a->w_m[e] = el_w[e];
+        a->chord_m[e] = sc[s] + f * (sc[s + 1] - sc[s]);
+        a->twist_rad[e] = (stw[s] + f * (stw[s + 1] - stw[s])) * M_PI / 180.0;
+        double pb = 0.0, crv = 0.0;
+        if (prebend) {
+            /* prebend: BlCrvAC < 0 toward upwind; its slope angle adds to the upwind cone */
+            pb = spb[s] + f * (spb[s + 1] - spb[s]);
+            crv = -atan((spb[s + 1] - spb[s]) / (sr[s + 1] - sr[s]));
         }
+        a->cone_rad[e] = pc + crv;
+        a->cos_cone[e] = cos(a->cone_rad[e]);
+        a->sin_cone[e] = sin(a->cone_rad[e]);
+        /* upwind (negative) offset of the element: precone and prebend (Taylor shift) */
+        a->x_m[e] = -r * sin(pc) + pb * cos(pc);
+        /* in-plane radius of the point r along the coned axis, offset pb normal to it */
+        a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
+        a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);
+        a->c_tip[e] = 0.5 * NB * (a->r_tip_m - r) / r;
+        a->c_hub[e] = 0.5 * NB * (r - a->r_hub_m) / a->r_hub_m;
+        struct aero_polar *p = &a->pol[e];
+        p->n = m;
+        double *al = a->pol_pool + off;
+        double *cl = al + m, *cd = cl + m, *cm = cd + m;
+        off += 4 * m;
+        blend_fill(&rp[s], &rp[s + 1], f, al, cl, cd, cm);
+        p->alpha_rad = al;
+        p->cl = cl;
+        p->cd = cd;
+        p->cm = cm;
+        a->arm_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]); /* pitch axis; load_torsion */
     }
 
     if ((rc = build_buckets(a)))
@@ -545,6 +610,8 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     for (size_t s = 0; s < ns; s++)
         free(rp[s].alpha_rad);
     free(rp);
+    free(el_s);
+    free(el_f);
     owt_csv_free(&bt);
     *out = a;
     return 0;
@@ -553,6 +620,8 @@ fail:
         for (size_t s = 0; s < ns; s++)
             free(rp[s].alpha_rad);
     free(rp);
+    free(el_s);
+    free(el_f);
     owt_csv_free(&bt);
     owt_aero_free(&a);
     return rc;

@@ -34,3 +34,4 @@ add_test(NAME aero_sim_25mps_600s COMMAND sh -c "rm -rf \"$1\" && \"$0\" sim --c
 set_tests_properties(aero_sim_25mps_600s PROPERTIES TIMEOUT 300 LABELS slow)
 # the spread solve's held loads against re-solves at moved structural velocities (issue 18)
 owt_test(aero_spread test_aero_spread.c LIBS owt_aero TIMEOUT 60)
+owt_test(aero_gauss test_aero_gauss.c LIBS owt_aero TIMEOUT 60)

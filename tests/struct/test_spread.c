@@ -4,7 +4,9 @@
  * regular wave, the damper on, 100 Hz, RK4, BEM per step). The RMS difference of the
  * tower-base moment and the nacelle acceleration (fore-aft) in % of the signal's standard
  * deviation stays within the bound measured for each k (BENCHMARKS.md "Speed choices"; the
- * default k of config/aero.yaml only if <= 1 %). */
+ * default k of config/aero.yaml only if <= 1 %). Also the 24 Gauss-weighted elements of
+ * aero.gauss_panels_count = 6 (4 points each) with k = 5 against the same exact run (58
+ * station midpoints, k = 1): BENCHMARKS.md "Structure and elements". */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,8 +20,14 @@
 
 static double mom_Nm[3][NSTEP], acc_mps2[3][NSTEP];
 
+/* k_set: one "key=value", or two separated by a space (at most 2) */
 static int run(const char *k_set, int slot)
 {
+    char s1[96] = "", s2[96] = "simulation.use_aero=true";
+    const char *sp = strchr(k_set, ' ');
+    snprintf(s1, sizeof s1, "%.*s", sp ? (int)(sp - k_set) : (int)strlen(k_set), k_set);
+    if (sp)
+        snprintf(s2, sizeof s2, "%s", sp + 1);
     const char *sets[] = {"simulation.use_aero=true",
                           "simulation.schedule_wind_mps=25",
                           "simulation.integrator_dt_s=0",
@@ -29,7 +37,8 @@ static int run(const char *k_set, int slot)
                           "wind.hub_speed_mps=25",
                           "wind.duration_s=130",
                           "wind.turb_seed=1",
-                          k_set,
+                          s1,
+                          s2,
                           NULL};
     struct owt_sim *s = sim_fixture(sets, NULL);
     CHECK(s != NULL);
@@ -72,6 +81,8 @@ int main(void)
     } cases[] = {
         {"aero.bem_spread_steps_count=5", 0.2, 0.4},
         {"aero.bem_spread_steps_count=10", 0.5, 1.0},
+        /* 24 Gauss elements (6 panels of 4) instead of the 58 station midpoints, k = 5 */
+        {"aero.bem_spread_steps_count=5 aero.gauss_panels_count=6", 0.6, 0.9},
     };
     if (run("aero.bem_spread_steps_count=1", 0))
         return CHECK_DONE();

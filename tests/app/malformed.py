@@ -289,6 +289,18 @@ row("test_release_value", ["test", "p.yaml"], 2, "release: want a plant output's
     files={"p.yaml": PROC + '    - actions: [{release: "nacelle_accel_fa_mps2=1"}]\n'})
 row("test_label_unknown", ["test", "p.yaml"], 2, "p.yaml:5:37: unknown name",
     files={"p.yaml": PROC + '    - expect: ["DamperState_Mode == Sleepy always"]\n'})
+row("test_case_key", ["test", "p.yaml"], 2, "case: want 'waves.key=value' or 'wind.key=value'",
+    files={"p.yaml": PROC + '    - actions: [{case: [turbine.damper.enabled=true]}]\n'})
+row("test_case_wind_no_rotor", ["test", "p.yaml"], 2, "a wind case change needs the rotor",
+    files={"p.yaml": PROC + '    - actions: [{case: [wind.hub_speed_mps=18]}]\n'})
+row("test_case_value", ["test", "p.yaml"], 2, "p.yaml:5: case: 'height_m'",
+    files={"p.yaml": PROC + '    - actions: [{case: [waves.height_m=abc]}]\n'})
+row("test_controller_kind", ["test", "p.yaml", "--controller", "discon:lib.so"], 2,
+    "--controller: want owt-ctl, discon:LIB,INFILE or external", files={"p.yaml": PROC})
+row("test_controller_external_no_bus", ["test", "p.yaml", "--controller", "external"], 2,
+    "--controller external needs --bus IFACE", files={"p.yaml": PROC})
+row("test_controller_discon_nolib", ["test", "p.yaml", "--controller", "discon:./nolib.so,x.in"],
+    2, "nolib.so", files={"p.yaml": PROC + "    - at_s: 0\n", "x.in": "mode normal\n"})
 
 # ---- configurations -------------------------------------------------------------------------
 simcfg("cfg_dt_text", "simulation:\n  dt_s: abc\n", 2, "x.yaml:7: 'dt_s': 'abc' is not a finite number")

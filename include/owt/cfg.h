@@ -98,6 +98,7 @@ enum owt_cfg_field_kind {
     OWT_CFG_F_ENUM,       /* int (or an enum of its size): the index of the choice */
     OWT_CFG_F_INT32,      /* int */
     OWT_CFG_F_UINT64,     /* uint64_t */
+    OWT_CFG_F_UINT32,     /* uint32_t */
     OWT_CFG_F_PATH,       /* char[size]: owt_cfg_get_path(); "" when optional and absent */
     OWT_CFG_F_TEXT,       /* char[size]: the string copied (an error when it does not fit) */
 };
@@ -129,7 +130,7 @@ int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_fiel
                        const size_t *lens, size_t n_tables, const char *what, struct owt_diag *d);
 
 /* Row macros. T is the struct type read into, m its member. A number's kind follows the
- * member's type (double, int64_t, uint64_t or size_t as wide, int); another type does not
+ * member's type (double, int64_t, uint64_t or size_t as wide, uint32_t, int); another type does not
  * compile. _KEEP: the default is the member's value; _REQ: the key is required. */
 // clang-format off
 #define OWT_CFG_NUM_KIND_(x)                                                                       \
@@ -137,6 +138,7 @@ int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_fiel
         double: OWT_CFG_F_DOUBLE,                                                                  \
         int64_t: OWT_CFG_F_INT,                                                                    \
         uint64_t: OWT_CFG_F_UINT64,                                                                \
+        uint32_t: OWT_CFG_F_UINT32,                                                                \
         int: OWT_CFG_F_INT32)
 // clang-format on
 /* offsetof(T, m), and a compile error when m is not of type C */
@@ -190,8 +192,9 @@ int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_fiel
 #define OWT_CFG_ENUM_REQ(T, k, m, choices)                                                         \
     OWT_CFG_ROW_(k, OWT_CFG_F_ENUM, OWT_CFG_ENUM_AT_(T, m), 0, 0, 0, NULL, choices,                \
                  OWT_CFG_REQUIRED, 0, 0, 0)
-/* PATH, TEXT: m is a char array (compared as char *: another element type does not compile) */
-#define OWT_CFG_CHARS_AT_(T, m) (offsetof(T, m) + 0 * sizeof(((T *)0)->m == (char *)0))
+/* PATH, TEXT: m is a char array (another element type does not compile) */
+#define OWT_CFG_CHARS_AT_(T, m)                                                                    \
+    (offsetof(T, m) + 0 * sizeof(char[_Generic(((T *)0)->m, char * : 1)]))
 #define OWT_CFG_PATH(T, k, m, req)                                                                 \
     OWT_CFG_ROW_(k, OWT_CFG_F_PATH, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL, req, 0, 0,       \
                  sizeof(((T *)0)->m))

@@ -269,69 +269,87 @@ static int hub_from_csv(const char *path, double zh, double alpha, struct owt_wi
     return rc;
 }
 
+/* The `wind` keys as read; which are read depends on kind. */
+struct wind_cfg {
+    int kind, cls;
+    double u, zh, alpha, dur, width, height, dt, lambda1;
+    int64_t seed, npts;
+    char path[1024];
+};
+static const char *const wind_kinds[] = {"steady", "hub", "turbulent", "bts", NULL};
+static const char *const wind_classes[] = {"A", "B", "C", NULL};
+#define T_ struct wind_cfg
+static const struct owt_cfg_field wind_fields[] = {
+    OWT_CFG_ENUM_REQ(T_, "kind", kind, wind_kinds),
+    OWT_CFG_NUM(T_, "hub_height_m", zh, 1, 1000, 170.0),
+    OWT_CFG_NUM(T_, "shear_exp", alpha, 0, 1, 0.14),
+};
+static const struct owt_cfg_field steady_fields[] = {
+    OWT_CFG_NUM_REQ(T_, "hub_speed_mps", u, 0, 100),
+};
+static const struct owt_cfg_field hub_fields[] = {
+    OWT_CFG_PATH(T_, "hub_file", path, OWT_CFG_REQUIRED),
+};
+static const struct owt_cfg_field bts_fields[] = {
+    OWT_CFG_PATH(T_, "bts_file", path, OWT_CFG_REQUIRED),
+};
+static const struct owt_cfg_field turb_fields[] = {
+    OWT_CFG_NUM_REQ(T_, "hub_speed_mps", u, 0.5, 100),
+    OWT_CFG_NUM(T_, "duration_s", dur, 1, 1e5, 600),
+    OWT_CFG_NUM(T_, "turb_seed", seed, 0, INT64_MAX, 1),
+    OWT_CFG_ENUM(T_, "turb_class", cls, wind_classes, 0),
+    OWT_CFG_NUM(T_, "grid_points_count", npts, 2, 64, 15),
+    OWT_CFG_NUM(T_, "grid_width_m", width, 1, 2000, 300),
+    OWT_CFG_NUM(T_, "grid_height_m", height, 1, 2000, 300),
+    OWT_CFG_NUM(T_, "dt_s", dt, 1e-3, 10, 0.1),
+    OWT_CFG_NUM(T_, "lambda1_m", lambda1, 0, 1000, 0),
+};
+#undef T_
+
 int owt_wind_create(const struct owt_cfg_node *cfg, struct owt_wind **out, struct owt_diag *d)
 {
-    static const char *const kinds[] = {"steady", "hub", "turbulent", "bts", NULL};
-    static const char *const classes[] = {"A", "B", "C", NULL};
-    static const char *const known[] = {"kind",          "hub_speed_mps",     "hub_height_m",
-                                        "shear_exp",     "hub_file",          "bts_file",
-                                        "turb_class",    "turb_seed",         "duration_s",
-                                        "dt_s",          "grid_points_count", "grid_width_m",
-                                        "grid_height_m", "lambda1_m",         NULL};
+    static const struct owt_cfg_field *const tables[] = {wind_fields, steady_fields, hub_fields,
+                                                         bts_fields, turb_fields};
+    static const size_t lens[] = {
+        sizeof wind_fields / sizeof wind_fields[0], sizeof steady_fields / sizeof steady_fields[0],
+        sizeof hub_fields / sizeof hub_fields[0], sizeof bts_fields / sizeof bts_fields[0],
+        sizeof turb_fields / sizeof turb_fields[0]};
     *out = NULL;
-    int kind, rc;
-    double u, zh, alpha;
+    struct wind_cfg c;
+    memset(&c, 0, sizeof c);
     /* Keys of the kinds not chosen stay in the file (one file serves every kind): check
-     * them by name here, then mark the whole mapping used. */
+     * them against all the tables, then mark the whole mapping used. */
     if (owt_cfg_kind(cfg) != OWT_CFG_MAP)
         return owt_cfg_error(cfg, d, "wind must be a mapping");
-    for (size_t i = 0; i < owt_cfg_len(cfg); i++) {
-        const char *key = owt_cfg_key_at(cfg, i);
-        size_t j = 0;
-        while (known[j] && strcmp(known[j], key))
-            j++;
-        if (!known[j])
-            return owt_cfg_error(owt_cfg_item(cfg, i), d, "unknown key '%s' in wind", key);
-    }
-    owt_cfg_mark_used(cfg);
-    if ((rc = owt_cfg_get_enum(cfg, "kind", OWT_CFG_REQUIRED, 0, kinds, &kind, d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_height_m", OWT_CFG_OPTIONAL, 170.0, 1, 1000, &zh, d)) ||
-        (rc = owt_cfg_get_double(cfg, "shear_exp", OWT_CFG_OPTIONAL, 0.14, 0, 1, &alpha, d)))
+    int rc = owt_cfg_check_keys(cfg, tables, lens, sizeof lens / sizeof lens[0], "wind", d);
+    if (rc)
         return rc;
-    if (kind == 0) {
-        if ((rc = owt_cfg_get_double(cfg, "hub_speed_mps", OWT_CFG_REQUIRED, 0, 0, 100, &u, d)))
+    owt_cfg_mark_used(cfg);
+    if ((rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(wind_fields), &c, d)))
+        return rc;
+    if (c.kind == 0) {
+        if ((rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(steady_fields), &c, d)))
             return rc;
-        return owt_wind_steady(u, zh, alpha, out);
+        return owt_wind_steady(c.u, c.zh, c.alpha, out);
     }
-    if (kind == 1) {
-        char path[1024];
-        if ((rc = owt_cfg_get_path(cfg, "hub_file", OWT_CFG_REQUIRED, path, sizeof path, d)))
+    if (c.kind == 1) {
+        if ((rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(hub_fields), &c, d)))
             return rc;
-        return hub_from_csv(path, zh, alpha, out, d);
+        return hub_from_csv(c.path, c.zh, c.alpha, out, d);
     }
-    if (kind == 3) {
-        char path[1024];
-        if ((rc = owt_cfg_get_path(cfg, "bts_file", OWT_CFG_REQUIRED, path, sizeof path, d)))
+    if (c.kind == 3) {
+        if ((rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(bts_fields), &c, d)))
             return rc;
-        return owt_wind_read_bts(path, 0.0, out, d);
+        return owt_wind_read_bts(c.path, 0.0, out, d);
     }
     struct owt_wind_turb_params p;
-    double dur, width, height, dt, lambda1;
-    int64_t seed, npts;
-    int cls;
-    if ((rc = owt_cfg_get_double(cfg, "hub_speed_mps", OWT_CFG_REQUIRED, 0, 0.5, 100, &u, d)) ||
-        (rc = owt_cfg_get_double(cfg, "duration_s", OWT_CFG_OPTIONAL, 600, 1, 1e5, &dur, d)) ||
-        (rc = owt_cfg_get_int(cfg, "turb_seed", OWT_CFG_OPTIONAL, 1, 0, INT64_MAX, &seed, d)) ||
-        (rc = owt_cfg_get_enum(cfg, "turb_class", OWT_CFG_OPTIONAL, 0, classes, &cls, d)))
+    if ((rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(turb_fields), &c, d)))
         return rc;
-    owt_wind_turb_defaults(&p, u, dur, (uint64_t)seed);
-    if ((rc = owt_cfg_get_int(cfg, "grid_points_count", OWT_CFG_OPTIONAL, 15, 2, 64, &npts, d)) ||
-        (rc = owt_cfg_get_double(cfg, "grid_width_m", OWT_CFG_OPTIONAL, 300, 1, 2000, &width, d)) ||
-        (rc = owt_cfg_get_double(cfg, "grid_height_m", OWT_CFG_OPTIONAL, 300, 1, 2000, &height,
-                                 d)) ||
-        (rc = owt_cfg_get_double(cfg, "dt_s", OWT_CFG_OPTIONAL, 0.1, 1e-3, 10, &dt, d)) ||
-        (rc = owt_cfg_get_double(cfg, "lambda1_m", OWT_CFG_OPTIONAL, 0, 0, 1000, &lambda1, d)))
-        return rc;
+    owt_wind_turb_defaults(&p, c.u, c.dur, (uint64_t)c.seed);
+    const double zh = c.zh, alpha = c.alpha, width = c.width, height = c.height, dt = c.dt;
+    const double dur = c.dur, lambda1 = c.lambda1;
+    const int cls = c.cls;
+    const int64_t npts = c.npts;
     p.hub_height_m = zh;
     p.shear_exp = alpha;
     p.turb_class = (enum owt_wind_class)cls;

@@ -187,6 +187,14 @@ static int bind_signal(struct owt_busmap_message *bm, const struct owt_cfg_node 
     return 1;
 }
 
+/* The keys of a TX message besides `message` and `signals`. */
+#define T_ struct owt_busmap_message
+static const struct owt_cfg_field tx_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "period_ms", period_ms, 0, 1e7),
+    OWT_CFG_NUM(T_, "phase_ticks", phase_ticks, 0, 1000000, 0),
+};
+#undef T_
+
 static int bind_message(struct owt_busmap_message *bm, const struct owt_dbc *dbc,
                         const struct owt_cfg_node *item, enum owt_busmap_dir dir,
                         const struct owt_busmap_opts *o, struct owt_diag *d)
@@ -207,11 +215,8 @@ static int bind_message(struct owt_busmap_message *bm, const struct owt_dbc *dbc
         if ((rc = bind_signal(bm, owt_cfg_item(sigs, i), owt_cfg_key_at(sigs, i), dir, o, d)) < 0)
             return rc;
     if (dir == OWT_BUSMAP_TX) {
-        rc = owt_cfg_get_double(item, "period_ms", OWT_CFG_OPTIONAL, bm->m->cycle_time_ms, 0, 1e7,
-                                &bm->period_ms, d);
-        if (rc == 0)
-            rc = owt_cfg_get_int(item, "phase_ticks", OWT_CFG_OPTIONAL, 0, 0, 1000000,
-                                 &bm->phase_ticks, d);
+        bm->period_ms = bm->m->cycle_time_ms; /* the default: the DBC's cycle time */
+        rc = owt_cfg_read_fields(item, OWT_CFG_TABLE(tx_fields), bm, d);
         if (rc < 0)
             return rc;
     }

@@ -211,6 +211,10 @@ static int read_int(const struct owt_cfg_node *map, const struct owt_cfg_field *
         cur = *(int *)v;
         lo = lo < INT_MIN ? INT_MIN : lo;
         hi = hi > INT_MAX ? INT_MAX : hi;
+    } else if (f->kind == OWT_CFG_F_UINT32) {
+        cur = *(uint32_t *)v;
+        lo = lo < 0 ? 0 : lo;
+        hi = hi > UINT32_MAX ? UINT32_MAX : hi;
     } else if (f->kind == OWT_CFG_F_UINT64) {
         cur = *(uint64_t *)v > INT64_MAX ? INT64_MAX : (int64_t) * (uint64_t *)v;
         lo = lo < 0 ? 0 : lo;
@@ -224,6 +228,8 @@ static int read_int(const struct owt_cfg_node *map, const struct owt_cfg_field *
         return rc;
     if (f->kind == OWT_CFG_F_INT32)
         *(int *)v = (int)x;
+    else if (f->kind == OWT_CFG_F_UINT32)
+        *(uint32_t *)v = (uint32_t)x;
     else if (f->kind == OWT_CFG_F_UINT64)
         *(uint64_t *)v = (uint64_t)x;
     else
@@ -271,6 +277,7 @@ static int read_field(const struct owt_cfg_node *map, const struct owt_cfg_field
     case OWT_CFG_F_INT:
     case OWT_CFG_F_INT32:
     case OWT_CFG_F_UINT64:
+    case OWT_CFG_F_UINT32:
         return read_int(map, f, v, d);
     case OWT_CFG_F_BOOL:
         return owt_cfg_get_bool(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def, v, d);

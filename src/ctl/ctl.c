@@ -238,71 +238,80 @@ static const struct owt_cfg_field damper_fields[] = {
 #undef T_
 #undef BIG_
 
+#define T_ struct owt_ctl_params
+static const struct owt_cfg_field ctl_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "dt_s", dt_s, 1e-4, 10.0),
+    OWT_CFG_NUM_KEEP(T_, "input_freeze_s", input_freeze_s, 0, 1e5),
+};
+#undef T_
+#define T_ struct owt_ctl_pitch_params
+static const struct owt_cfg_field pitch_fields[] = {
+    OWT_CFG_ENUM_KEEP(T_, "law", law, pitch_laws),
+    OWT_CFG_SCALED_KEEP(T_, "hold_deg", hold_rad, -90, 90, DEG_),
+    OWT_CFG_NUM_KEEP(T_, "wind_filter_s", wind_filter_s, 0, 1e4),
+    OWT_CFG_NUM_KEEP(T_, "kp_s", kp_s, 0, 1e3),
+    OWT_CFG_NUM_KEEP(T_, "ki_gain", ki, 0, 1e3),
+    OWT_CFG_SCALED_KEEP(T_, "theta_k_deg", theta_k_rad, 1e-3, 90, DEG_),
+    OWT_CFG_SCALED_KEEP(T_, "pitch_min_deg", pitch_min_rad, -90, 90, DEG_),
+    OWT_CFG_SCALED_KEEP(T_, "pitch_max_deg", pitch_max_rad, -90, 90, DEG_),
+    OWT_CFG_SCALED_KEEP(T_, "rate_max_degps", rate_max_radps, 1e-3, 100, DEG_),
+};
+#undef T_
+/* rpm converted as rpm * pi / 30 (not by a scale: the same rounding as before the tables) */
+struct rpm_cfg {
+    double rated_rpm;
+};
+static const struct owt_cfg_field rpm_fields[] = {
+    OWT_CFG_NUM_KEEP(struct rpm_cfg, "rated_speed_rpm", rated_rpm, 0, 100),
+};
+
+static int read_damper(const struct owt_cfg_node *dm, struct owt_ctl_damper_params *x,
+                       struct owt_diag *d)
+{
+    int rc = owt_cfg_read_fields(dm, OWT_CFG_TABLE(damper_fields), x, d);
+    if (!rc && x->gain_stroke_zero_m > 0 && !(x->gain_stroke_zero_m > x->gain_stroke_start_m))
+        rc = owt_cfg_error(
+            owt_cfg_child(dm, "gain_stroke_zero_m") ? owt_cfg_child(dm, "gain_stroke_zero_m") : dm,
+            d, "gain_stroke_zero_m must exceed gain_stroke_start_m");
+    if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
+        rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m")
+                                                             : dm,
+                           d, "stroke_max_m must exceed stroke_soft_m");
+    return rc;
+}
+
+static int read_pitch(const struct owt_cfg_node *pm, struct owt_ctl_pitch_params *q,
+                      struct owt_diag *d)
+{
+    struct rpm_cfg r = {.rated_rpm = q->rated_speed_radps * 30.0 / PI_};
+    int rc = owt_cfg_read_fields(pm, OWT_CFG_TABLE(pitch_fields), q, d);
+    if (!rc)
+        rc = owt_cfg_read_fields(pm, OWT_CFG_TABLE(rpm_fields), &r, d);
+    if (!rc)
+        rc = read_schedule(pm, q, d);
+    if (rc)
+        return rc;
+    q->rated_speed_radps = r.rated_rpm * PI_ / 30.0;
+    if (!(q->pitch_max_rad > q->pitch_min_rad))
+        rc = owt_cfg_error(owt_cfg_child(pm, "pitch_max_deg") ? owt_cfg_child(pm, "pitch_max_deg")
+                                                              : pm,
+                           d, "pitch_max_deg must exceed pitch_min_deg");
+    return rc;
+}
+
 int owt_ctl_params_from_cfg(const struct owt_cfg_node *ctl, struct owt_ctl_params *p,
                             struct owt_diag *d)
 {
-    int rc = 0;
     owt_ctl_params_default(p);
     if (!ctl)
         return 0;
-    rc = owt_cfg_get_double(ctl, "dt_s", 0, p->dt_s, 1e-4, 10.0, &p->dt_s, d);
-    if (!rc)
-        rc = owt_cfg_get_double(ctl, "input_freeze_s", 0, p->input_freeze_s, 0, 1e5,
-                                &p->input_freeze_s, d);
+    int rc = owt_cfg_read_fields(ctl, OWT_CFG_TABLE(ctl_fields), p, d);
     const struct owt_cfg_node *dm = owt_cfg_child(ctl, "damper");
-    if (!rc && dm) {
-        struct owt_ctl_damper_params *x = &p->damper;
-        rc = owt_cfg_read_fields(dm, damper_fields, sizeof damper_fields / sizeof damper_fields[0],
-                                 x, d);
-        if (!rc && x->gain_stroke_zero_m > 0 && !(x->gain_stroke_zero_m > x->gain_stroke_start_m))
-            rc = owt_cfg_error(owt_cfg_child(dm, "gain_stroke_zero_m")
-                                   ? owt_cfg_child(dm, "gain_stroke_zero_m")
-                                   : dm,
-                               d, "gain_stroke_zero_m must exceed gain_stroke_start_m");
-        if (!rc && !(x->stroke_max_m > x->stroke_soft_m))
-            rc = owt_cfg_error(owt_cfg_child(dm, "stroke_max_m") ? owt_cfg_child(dm, "stroke_max_m")
-                                                                 : dm,
-                               d, "stroke_max_m must exceed stroke_soft_m");
-    }
+    if (!rc && dm)
+        rc = read_damper(dm, &p->damper, d);
     const struct owt_cfg_node *pm = owt_cfg_child(ctl, "pitch");
-    if (!rc && pm) {
-        struct owt_ctl_pitch_params *q = &p->pitch;
-        double hold_deg = q->hold_rad / DEG_, rated_rpm = q->rated_speed_radps * 30.0 / PI_;
-        double thk_deg = q->theta_k_rad / DEG_, pmin_deg = q->pitch_min_rad / DEG_;
-        double pmax_deg = q->pitch_max_rad / DEG_, rate_degps = q->rate_max_radps / DEG_;
-        rc = owt_cfg_get_enum(pm, "law", 0, q->law, pitch_laws, &q->law, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "hold_deg", 0, hold_deg, -90, 90, &hold_deg, d);
-        if (!rc)
-            rc = read_schedule(pm, q, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "wind_filter_s", 0, q->wind_filter_s, 0, 1e4,
-                                    &q->wind_filter_s, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "rated_speed_rpm", 0, rated_rpm, 0, 100, &rated_rpm, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "kp_s", 0, q->kp_s, 0, 1e3, &q->kp_s, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "ki_gain", 0, q->ki, 0, 1e3, &q->ki, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "theta_k_deg", 0, thk_deg, 1e-3, 90, &thk_deg, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "pitch_min_deg", 0, pmin_deg, -90, 90, &pmin_deg, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "pitch_max_deg", 0, pmax_deg, -90, 90, &pmax_deg, d);
-        if (!rc)
-            rc = owt_cfg_get_double(pm, "rate_max_degps", 0, rate_degps, 1e-3, 100, &rate_degps, d);
-        q->hold_rad = hold_deg * DEG_;
-        q->rated_speed_radps = rated_rpm * PI_ / 30.0;
-        q->theta_k_rad = thk_deg * DEG_;
-        q->pitch_min_rad = pmin_deg * DEG_;
-        q->pitch_max_rad = pmax_deg * DEG_;
-        q->rate_max_radps = rate_degps * DEG_;
-        if (!rc && !(q->pitch_max_rad > q->pitch_min_rad))
-            rc = owt_cfg_error(
-                owt_cfg_child(pm, "pitch_max_deg") ? owt_cfg_child(pm, "pitch_max_deg") : pm, d,
-                "pitch_max_deg must exceed pitch_min_deg");
-    }
+    if (!rc && pm)
+        rc = read_pitch(pm, &p->pitch, d);
     return rc;
 }
 

@@ -322,53 +322,36 @@ int owt_emu_fault_parse(const char *text, struct owt_emu_fault *f, struct owt_di
     return 0;
 }
 
+static const char *const emu_modes[] = {"realtime", "lockstep", "afap", NULL};
+static const char *const emu_policies[] = {"clamp", "reject", NULL};
+#define T_ struct owt_emu_params
+static const struct owt_cfg_field emu_fields[] = {
+    OWT_CFG_ENUM_KEEP(T_, "mode", mode, emu_modes),
+    OWT_CFG_NUM_KEEP(T_, "period_s", period_s, 1e-5, 10),
+    OWT_CFG_NUM_KEEP(T_, "watchdog_timeout_s", watchdog_timeout_s, 1e-4, 1e6),
+    OWT_CFG_NUM_KEEP(T_, "rx_frames_per_tick_count", rx_max_per_tick, 0, 1 << 24),
+    OWT_CFG_NUM_KEEP(T_, "rx_budget_ratio", rx_budget_fraction, 0.01, 1),
+    OWT_CFG_NUM_KEEP(T_, "lockstep_retries_count", lockstep_retries, 1, 1000000000),
+    OWT_CFG_NUM_KEEP(T_, "lockstep_timeout_s", lockstep_timeout_s, 0.01, 1e6),
+    OWT_CFG_ENUM_KEEP(T_, "out_of_range", range_policy, emu_policies),
+    OWT_CFG_NUM_KEEP(T_, "fault_seed", seed, 0, INT64_MAX),
+    OWT_CFG_NUM_KEEP(T_, "fifo_prio", fifo_priority, 0, 99),
+    OWT_CFG_BOOL_KEEP(T_, "lock_memory", lock_memory),
+    OWT_CFG_NUM_KEEP(T_, "log_ring_count", log_ring_len, 0, 1 << 24),
+};
+#undef T_
+
 int owt_emu_params_from_cfg(const struct owt_cfg_node *n, struct owt_emu_params *p,
                             struct owt_diag *d)
 {
-    static const char *const modes[] = {"realtime", "lockstep", "afap", NULL};
-    static const char *const policies[] = {"clamp", "reject", NULL};
-    int64_t v;
-    int rc = owt_cfg_get_enum(n, "mode", OWT_CFG_OPTIONAL, p->mode, modes, &p->mode, d);
-    if (rc == 0)
-        rc = owt_cfg_get_double(n, "period_s", OWT_CFG_OPTIONAL, p->period_s, 1e-5, 10,
-                                &p->period_s, d);
-    if (rc == 0)
-        rc = owt_cfg_get_double(n, "watchdog_timeout_s", OWT_CFG_OPTIONAL, p->watchdog_timeout_s,
-                                1e-4, 1e6, &p->watchdog_timeout_s, d);
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "rx_frames_per_tick_count", OWT_CFG_OPTIONAL,
-                                         p->rx_max_per_tick, 0, 1 << 24, &v, d)) == 0)
-        p->rx_max_per_tick = (uint32_t)v;
-    if (rc == 0)
-        rc = owt_cfg_get_double(n, "rx_budget_ratio", OWT_CFG_OPTIONAL, p->rx_budget_fraction, 0.01,
-                                1, &p->rx_budget_fraction, d);
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "lockstep_retries_count", OWT_CFG_OPTIONAL,
-                                         p->lockstep_retries, 1, 1000000000, &v, d)) == 0)
-        p->lockstep_retries = (uint32_t)v;
-    if (rc == 0)
-        rc = owt_cfg_get_double(n, "lockstep_timeout_s", OWT_CFG_OPTIONAL, p->lockstep_timeout_s,
-                                0.01, 1e6, &p->lockstep_timeout_s, d);
-    if (rc == 0)
-        rc = owt_cfg_get_enum(n, "out_of_range", OWT_CFG_OPTIONAL, p->range_policy, policies,
-                              &p->range_policy, d);
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "fault_seed", OWT_CFG_OPTIONAL, (int64_t)p->seed, 0,
-                                         INT64_MAX, &v, d)) == 0)
-        p->seed = (uint64_t)v;
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "fifo_prio", OWT_CFG_OPTIONAL, p->fifo_priority, 0, 99,
-                                         &v, d)) == 0)
-        p->fifo_priority = (int)v;
-    if (rc == 0)
-        rc = owt_cfg_get_bool(n, "lock_memory", OWT_CFG_OPTIONAL, p->lock_memory, &p->lock_memory,
-                              d);
-    if (rc == 0 && (rc = owt_cfg_get_int(n, "log_ring_count", OWT_CFG_OPTIONAL, p->log_ring_len, 0,
-                                         1 << 24, &v, d)) == 0) {
-        if (v & (v - 1)) /* checked here, with its line, before the bus opens */
-            return owt_cfg_error(owt_cfg_child(n, "log_ring_count"), d,
-                                 "log_ring_count %lld is not a power of two (or 0: 8192)",
-                                 (long long)v);
-        p->log_ring_len = (uint32_t)v;
-    }
+    int rc = owt_cfg_read_fields(n, OWT_CFG_TABLE(emu_fields), p, d);
     if (rc < 0)
         return rc;
+    if (p->log_ring_len & (p->log_ring_len - 1)) /* checked here, with its line, before the bus
+                                                    opens */
+        return owt_cfg_error(owt_cfg_child(n, "log_ring_count"), d,
+                             "log_ring_count %lld is not a power of two (or 0: 8192)",
+                             (long long)p->log_ring_len);
     const struct owt_cfg_node *fl = owt_cfg_child(n, "faults");
     if (fl) {
         if (owt_cfg_kind(fl) != OWT_CFG_SEQ)

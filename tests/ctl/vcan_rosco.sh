@@ -8,11 +8,14 @@
 # 600 is issue 16's full check, docs/controllers.md 6):
 #   25 m/s steady wind + the 4 m / 12 s regular wave (config/default.yaml), SPI and fixed base;
 #   18 m/s and 11 m/s IEC class A turbulence (seed 1), SPI and fixed base.
-# Only the bus runs go into the vcan guest (tools/vcan-run -n ROSCO_PAR: the guest has one
-# CPU and every process start or system call there costs many times the host's, see
-# docs/controllers.md 6); ROSCO's build, the in-process run, the decoding, resim and the
-# statistics run on the host, the in-process run meanwhile. ROSCO_PAR cases (default 6:
-# all) run at once in the guest, each on its own interface vcan0..vcanN-1.
+# Only the bus runs go into vcan guests (tools/vcan-run: a guest has one CPU and every
+# process start or system call there costs many times the host's, docs/controllers.md 6);
+# ROSCO's build, the in-process run, the decoding, resim and the statistics run on the host,
+# the in-process run meanwhile. ROSCO_GUESTS guests (default 2, one per host core) boot at
+# once, guest g running cases g, g + ROSCO_GUESTS, ... all at once, each on its own
+# interface vcan0, vcan1, ... The turbulent fields are ROSCO_CASE_S + 10 s long (periodic in
+# that; generating the default 600 s field cost 15 s of the guest's CPU per case), 600 s
+# for the full check.
 #  1. every case: owt-discon and owt-hil run exit 0 after all steps; from the emulator's log
 #     (decoded through the DBC) from t = 30 s: no runaway (< 1.15 x 0.7394 rad/s), above
 #     rated mean rotor speed within 3 % of rated and mean electrical power within 5 % of
@@ -21,11 +24,12 @@
 #     `owt-hil sim --discon` of the same case (the in-process path: bit-identical plant);
 #  3. the 25 m/s SPI case: `owt-hil resim` of the bus run's log matches bit for bit.
 # Never asserts on timing (the wall time of each case is printed).
-# (vcan_rosco.sh --bus BUILD_DIR LIB IN DIR is the guest's part: the bus cases into DIR.)
+# (vcan_rosco.sh --bus BUILD_DIR LIB IN DIR CASE... is a guest's part: those bus cases.)
 set -u
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 DUR=${ROSCO_CASE_S:-60}
-PAR=${ROSCO_PAR:-6}
+GUESTS=${ROSCO_GUESTS:-2}
+WIND=$((DUR < 590 ? DUR + 10 : 600)) # the turbulent field's length, s
 DT=0.05
 STEPS=$((DUR * 20))
 CFG=$SRC/tests/ctl/bus_rosco_fd.yaml DBC=$SRC/can/owt_fd.dbc MAP=$SRC/tests/ctl/busmap_rosco_fd.yaml
@@ -34,7 +38,7 @@ BASE=(--config "$SRC/config/default.yaml" --set simulation.use_aero=true
       --set simulation.integrator_dt_s=0.01)
 steady() { echo --set wind.kind=steady --set wind.hub_speed_mps=$1 --set simulation.schedule_wind_mps=$1; }
 turb() { echo --set wind.kind=turbulent --set wind.hub_speed_mps=$1 --set wind.turb_class=A \
-              --set wind.turb_seed=1 --set simulation.schedule_wind_mps=$1; }
+              --set wind.turb_seed=1 --set wind.duration_s=$WIND --set simulation.schedule_wind_mps=$1; }
 # name, above rated, plant arguments
 NAMES=(spi_25_steady_wave fixed_25_steady_wave spi_18_turb_A fixed_18_turb_A spi_11_turb_A fixed_11_turb_A)
 ABOVE=(1 1 1 1 0 0)
@@ -46,21 +50,33 @@ ID=spi_25_steady_wave # the case checked against the in-process path and resim
 # started in the guest costs about 0.4 s there) ----
 if [ "${1:-}" = --bus ]; then
   B=$2 lib=$3 IN=$4 T=$5
-  for ((i = 0; i < PAR; i++)); do
-    ip link show dev "vcan$i" > /dev/null 2>&1 || { echo "SKIP: vcan$i missing (ROSCO_PAR=$PAR)"; exit 77; }
+  shift 5
+  for ((i = 0; i < $#; i++)); do
+    ip link show dev "vcan$i" > /dev/null 2>&1 || { echo "SKIP: vcan$i missing"; exit 77; }
   done
+  # a 0.1 s sleep without a process: a read with a timeout from a FIFO nobody writes to (in
+  # the guest's tmpfs: no /dev/fd there for a process substitution)
+  fifo=$(mktemp -u /dev/shm/vcan_rosco.XXXXXX)
+  mkfifo "$fifo" && exec {never}<> "$fifo" && rm -f "$fifo" || exit 1
   # buscase IFACE I: case I on IFACE in $T/NAME (ROSCO writes its files into the working
   # directory: its LoggingLevel-2 debug files, ~130 MB per 100 s, linked to /dev/null). The
-  # controller starts with the emulator: until the emulator listens, owt-discon re-sends
-  # its first SYNC with a back-off (docs/bus.md 4.5) instead of the script polling for it.
+  # controller starts once the emulator says it listens (model built): started earlier, its
+  # first-SYNC copies queue up in the emulator's socket while the model is built, and one
+  # run in five of resim then diverged (not investigated further).
   buscase() {
     local ifc=$1 i=$2 name=${NAMES[$2]}
     local d=$T/$name t0=$EPOCHREALTIME extra=()
     [ "$name" = $ID ] && extra=(--log "$d/ctl.frames")
+    : > "$d/emu.out"
     # shellcheck disable=SC2086
     "$B/owt-hil" run --bus "$ifc" --fd --lockstep --duration "$DUR" --lockstep-timeout-s 30 -q \
       --bus-config "$CFG" "${BASE[@]}" ${ARGS[$i]} --log "$d/bus.log" > "$d/emu.out" 2>&1 &
-    local emu=$!
+    local emu=$! line w
+    for ((w = 0; w < 3000; w++)); do
+      while IFS= read -r line; do [[ $line == *"lock-step on $ifc"* ]] && break 2; done < "$d/emu.out"
+      kill -0 $emu 2> /dev/null || break
+      read -r -t 0.1 -u $never
+    done
     (cd "$d" && "$B/owt-discon" --bus "$ifc" --lockstep --steps $STEPS --dt $DT --lib "$lib" \
        --infile "$IN" --dbc "$DBC" --map "$MAP" --timeout 600 "${extra[@]}" > rosco.out 2> ctl.err)
     local rc_ctl=$?
@@ -69,12 +85,13 @@ if [ "${1:-}" = --bus ]; then
     local rc_emu=$?
     echo "$rc_ctl $rc_emu $t0 $EPOCHREALTIME" > "$d/result"
   }
-  lane() { # LANE: cases LANE, LANE + PAR, ... one after the other on vcanLANE
-    local i
-    for ((i = $1; i < ${#NAMES[@]}; i += PAR)); do buscase "vcan$1" $i; done
-  }
-  for ((l = 0; l < PAR; l++)); do lane $l & done
-  wait
+  n=0 pids=()
+  for i in "$@"; do
+    buscase "vcan$n" "$i" &
+    pids+=($!)
+    n=$((n + 1))
+  done
+  wait "${pids[@]}"
   exit 0
 fi
 
@@ -89,7 +106,7 @@ T=$(mktemp -d)
 fail=0
 ok() { echo "ok: $*"; }
 bad() { fail=1; echo "FAIL: $*"; }
-cleanup() { for p in $(jobs -p); do kill "$p" 2>/dev/null; done; rm -rf "$T"; }
+cleanup() { for p in $(jobs -p); do kill "$p" 2>/dev/null; done; [ -n "${ROSCO_KEEP:-}" ] || rm -rf "$T"; }
 trap cleanup EXIT
 for name in "${NAMES[@]}"; do
   mkdir -p "$T/$name"
@@ -104,18 +121,30 @@ ln -s /dev/null "$T/in/owt.RO.dbg"; ln -s /dev/null "$T/in/owt.RO.dbg2"
    --out "$T/in/out" > rosco.out 2> sim.err; echo $? > "$T/in/rc") &
 sim=$!
 t_all=$EPOCHREALTIME
-# the guest's time limit: 20 min for the ctest cases (their ctest TIMEOUT is 30 min), and as
-# much per simulated second beyond
-"$SRC/tools/vcan-run" -n "$PAR" --timeout $((1200 + 2 * (DUR - 60) * 6 / PAR)) -- \
-  bash "$SRC/tests/ctl/vcan_rosco.sh" --bus "$B" "$lib" "$IN" "$T"
-rc=$?
-[ $rc -eq 77 ] && exit 77
-[ $rc -eq 0 ] || bad "tools/vcan-run exit $rc"
+# the guests' time limit: 20 min for the ctest cases (their ctest TIMEOUT is 30 min), and
+# as much per simulated second beyond
+guests=()
+for ((g = 0; g < GUESTS; g++)); do
+  cases=()
+  for ((i = g; i < ${#NAMES[@]}; i += GUESTS)); do cases+=("$i"); done
+  "$SRC/tools/vcan-run" -n "${#cases[@]}" --timeout $((1200 + 2 * (DUR - 60) * ${#cases[@]})) -- \
+    bash "$SRC/tests/ctl/vcan_rosco.sh" --bus "$B" "$lib" "$IN" "$T" "${cases[@]}" > "$T/guest$g.out" 2>&1 &
+  guests+=($!)
+done
+skip=0
+for ((g = 0; g < GUESTS; g++)); do
+  wait "${guests[$g]}"
+  rc=$?
+  cat "$T/guest$g.out"
+  [ $rc -eq 77 ] && skip=1
+  [ $rc -eq 0 ] || [ $rc -eq 77 ] || bad "tools/vcan-run (guest $g) exit $rc"
+done
+[ $skip -eq 1 ] && exit 77
 t_bus=$EPOCHREALTIME
 wait $sim
 [ "$(cat "$T/in/rc" 2> /dev/null)" = 0 ] || { bad "sim --discon"; tail -n 3 "$T/in/sim.err"; }
-awk -v a="$t_all" -v b="$t_bus" -v n="$DUR" -v p="$PAR" \
-  'BEGIN {printf "six bus cases of %d s, %d at a time: %.1f s wall (guest boot included)\n", n, p, b - a}'
+awk -v a="$t_all" -v b="$t_bus" -v n="$DUR" -v p="$GUESTS" \
+  'BEGIN {printf "six bus cases of %d s in %d guests: %.1f s wall (guest boot included)\n", n, p, b - a}'
 STATS=()
 for ((i = 0; i < ${#NAMES[@]}; i++)); do
   name=${NAMES[$i]} d=$T/${NAMES[$i]}

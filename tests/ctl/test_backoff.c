@@ -39,8 +39,8 @@ int main(void)
     /* the experiment's 600 s start-up wait: 4 + 598 copies, not 6000 */
     CHECK_EQ_U64(silent_resends(0.1, 600.05, 1, &w), 602);
     /* bounded: at most log2(cap / retry) doublings, then one copy per cap */
-    for (double r = 0.001; r < 5; r *= 3) {
-        double cap = fmax(r, ECU_BACKOFF_MAX_S);
+    for (int j = 0; j < 8; j++) {
+        double r = 0.001 * pow(3, j), cap = fmax(r, ECU_BACKOFF_MAX_S);
         unsigned long long n = silent_resends(r, 60, 1, &w);
         CHECK(w <= cap);
         CHECK(n <= (unsigned long long)(ceil(log2(cap / r)) + ceil(60 / cap) + 1));

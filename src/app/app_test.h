@@ -1,8 +1,10 @@
 /* app_test.h: test procedures for controller firmware (`owt-hil test`,
  * docs/testing-firmware.md): reading a procedure file (one procedure, a list of them, or a
- * suite naming procedure files) in app_test_load.c; running one procedure in process
- * against owt-ctl's law in lock-step (owt/ctl_loop.h) in app_test_run.c; the verdict lines,
- * JUnit XML and the markdown report in app_test_report.c. */
+ * suite naming procedure files) in app_test_load.c; running one procedure in lock-step
+ * (owt/ctl_loop.h, set up through app_loop.h) against owt-ctl's law, a DISCON library
+ * (app_test_discon.c) or an external controller on the bus, in app_test_run.c, its
+ * plant-side actions in app_plant_act.c; the verdict lines, JUnit XML and the markdown
+ * report in app_test_report.c. */
 #ifndef OWT_APP_TEST_H
 #define OWT_APP_TEST_H
 

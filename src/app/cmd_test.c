@@ -1,6 +1,7 @@
 /* cmd_test.c: `owt-hil test FILE.yaml`: test procedures for controller firmware
- * (docs/testing-firmware.md) run in process against owt-ctl's law, in lock-step through the
- * loop backend (owt/ctl_loop.h): one procedure, several, or a suite of procedure files
+ * (docs/testing-firmware.md) run in lock-step (owt/ctl_loop.h), in process or over a
+ * SocketCAN interface, against owt-ctl's law, a DISCON library or an external controller
+ * on the bus (--controller): one procedure, several, or a suite of procedure files
  * (app_test_load.c), each run (app_test_run.c) to a verdict per expectation with its
  * deciding time and value and a verdict per procedure; JUnit XML and a markdown report
  * (app_test_report.c). Exit 0 all passed, 1 a procedure failed or stopped (error), 2 bad

@@ -29,8 +29,8 @@ set_tests_properties(discon_sim PROPERTIES TIMEOUT 600
 # the failure mode's safe state (tests/ctl/vcan_discon.sh), one guest boot
 owt_vcan_test(ctl_vcan_discon ${CMAKE_CURRENT_SOURCE_DIR}/vcan_discon.sh COUNT 1 TIMEOUT 900)
 # ROSCO 2.10.1 (built from OWT_ROSCO_DIR, which only .ci/run sets; skipped when unset): the
-# IEA-22 cases over vcan in lock-step, all six at once on vcan0..vcan5 in one guest boot,
-# ROSCO_CASE_S simulated seconds each (default 60 in ctest; 600 for issue 16's full check:
+# IEA-22 cases over vcan in lock-step, three at once in each of two guests,
+# ROSCO_CASE_S simulated seconds each (default 180 in ctest; 600 for issue 16's full check:
 # docs/controllers.md 6), with the in-process identity check and resim of one case. Label
 # vcan, but not through owt_vcan_test: the script runs on the host and starts the guest
 # (tools/vcan-run) for the bus runs alone (docs/controllers.md 6, where the time goes).

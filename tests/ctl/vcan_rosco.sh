@@ -4,7 +4,7 @@
 # tests/ctl/rosco_build.sh; skipped with the reason when unset) is the controller ECU:
 # owt-discon --lockstep against `owt-hil run --lockstep` on the CAN FD matrix, BEM rotor with
 # the rotor-speed DOF, a 50 ms step (tests/ctl/bus_rosco_fd.yaml; the plant integrates in
-# 10 ms sub-steps), ROSCO_CASE_S simulated seconds per case (default 60, the ctest budget;
+# 10 ms sub-steps), ROSCO_CASE_S simulated seconds per case (default 180, the ctest budget;
 # 600 is issue 16's full check, docs/controllers.md 6):
 #   25 m/s steady wind + the 4 m / 12 s regular wave (config/default.yaml), SPI and fixed base;
 #   18 m/s and 11 m/s IEC class A turbulence (seed 1), SPI and fixed base.
@@ -27,7 +27,7 @@
 # (vcan_rosco.sh --bus BUILD_DIR LIB IN DIR CASE... is a guest's part: those bus cases.)
 set -u
 SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-DUR=${ROSCO_CASE_S:-60}
+DUR=${ROSCO_CASE_S:-180}
 GUESTS=${ROSCO_GUESTS:-2}
 WIND=$((DUR < 590 ? DUR + 10 : 600)) # the turbulent field's length, s
 DT=0.05
@@ -121,13 +121,13 @@ ln -s /dev/null "$T/in/owt.RO.dbg"; ln -s /dev/null "$T/in/owt.RO.dbg2"
    --out "$T/in/out" > rosco.out 2> sim.err; echo $? > "$T/in/rc") &
 sim=$!
 t_all=$EPOCHREALTIME
-# the guests' time limit: 20 min for the ctest cases (their ctest TIMEOUT is 30 min), and
-# as much per simulated second beyond
+# the guests' time limit: 28 min for the ctest cases (their ctest TIMEOUT is 30 min), more
+# for longer ones
 guests=()
 for ((g = 0; g < GUESTS; g++)); do
   cases=()
   for ((i = g; i < ${#NAMES[@]}; i += GUESTS)); do cases+=("$i"); done
-  "$SRC/tools/vcan-run" -n "${#cases[@]}" --timeout $((1200 + 2 * (DUR - 60) * ${#cases[@]})) -- \
+  "$SRC/tools/vcan-run" -n "${#cases[@]}" --timeout $((600 + 2 * DUR * ${#cases[@]})) -- \
     bash "$SRC/tests/ctl/vcan_rosco.sh" --bus "$B" "$lib" "$IN" "$T" "${cases[@]}" > "$T/guest$g.out" 2>&1 &
   guests+=($!)
 done

@@ -11,8 +11,9 @@ ctl:
     mode: active
     band_Hz: 0.1328            # band-pass centre: the first fore-aft mode (owt-hil modal)
     band_damping_ratio: 0.5    # half-power band 0.069..0.207 Hz
-    disp_gain_Npm: 1.0e4       # F on the mass = disp_gain * x_bp + gain * v_bp: in phase with
-    gain_Nspm: -1.0e4          # the nacelle displacement, 45 deg late at the mode (see docs)
+    disp_gain_Npm: 0.5e4       # F on the mass = disp_gain * x_bp + gain * v_bp: in phase with
+    gain_Nspm: -0.5e4          # the nacelle displacement, 40 deg late at the mode (see docs;
+                               # 1e4 used 1.38 m of stroke for nothing in the 300 s demo)
     cancel_stiff_Npm: 0.0
     cancel_damp_Nspm: 0.0
     force_max_N: 3.0e4         # about 10 x the largest force the law asks in the demo

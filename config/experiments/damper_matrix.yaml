@@ -33,7 +33,7 @@ experiment:
     # issue 15's plant, parked):
     #   fixed: f1 0.155809 Hz, mu 0.0108 -> f_d 0.1541 Hz, k 18762 N/m, zeta_d 6.25 %, c 2423 N s/m
     #   SPI:   f1 0.132777 Hz, mu 0.0103 -> f_d 0.1314 Hz, k 13636 N/m, zeta_d 6.13 %, c 2026 N s/m
-    # and the active law's displacement gain with the same ratio to k (0.733)
+    # and the active law's displacement gain with the same ratio to k (0.367)
     # (the SPI soil dashpots get omega1 explicitly: the start-up modal analysis cannot name
     # the tower mode once a tuned absorber splits it)
     - dimension: foundation
@@ -41,8 +41,8 @@ experiment:
         - {name: fixed, quick: false,
            set: [simulation.fixed_base=true, turbine.damper.stiffness_Npm=18762,
                  turbine.damper.damping_Nspm=2423],
-           ctl_set: [ctl.damper.band_Hz=0.1558, ctl.damper.disp_gain_Npm=1.38e4,
-                     ctl.damper.gain_Nspm=-1.38e4]}
+           ctl_set: [ctl.damper.band_Hz=0.1558, ctl.damper.disp_gain_Npm=6.88e3,
+                     ctl.damper.gain_Nspm=-6.88e3]}
         - {name: spi0, quick: false,
            set: [soil.damping_ratio=0.0, simulation.soil_omega1_radps=0.83427,
                  turbine.damper.stiffness_Npm=13636, turbine.damper.damping_Nspm=2026]}

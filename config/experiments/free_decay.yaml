@@ -36,4 +36,4 @@ experiment:
         - {name: flipped, ctl_mode: active,
            set: [turbine.damper.enabled=true, turbine.damper.stiffness_Npm=13636,
                  turbine.damper.damping_Nspm=2026],
-           ctl_set: [ctl.damper.disp_gain_Npm=-1.0e4, ctl.damper.gain_Nspm=1.0e4]}
+           ctl_set: [ctl.damper.disp_gain_Npm=-0.5e4, ctl.damper.gain_Nspm=0.5e4]}

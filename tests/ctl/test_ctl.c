@@ -364,8 +364,8 @@ static void test_hybrid_mass_damper(void)
     p.pitch.law = OWT_CTL_PITCH_HOLD;
     p.damper.band_Hz = 0.1328;
     p.damper.band_damping_ratio = 0.5;
-    p.damper.disp_gain_Npm = 1.0e4;
-    p.damper.gain_Nspm = -1.0e4;
+    p.damper.disp_gain_Npm = 0.5e4;
+    p.damper.gain_Nspm = -0.5e4;
     p.damper.force_max_N = 3.0e4;
     p.damper.stroke_soft_m = 1.4;
     p.damper.stroke_max_m = 1.8;
@@ -383,15 +383,15 @@ static void test_hybrid_mass_damper(void)
     double x2_act = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &smax);
     double z_act = zeta_from_x2(x2_act, x0, w1);
     /* ... and with both gains of the wrong sign it takes damping away */
-    p.damper.disp_gain_Npm = -1.0e4;
-    p.damper.gain_Nspm = 1.0e4;
+    p.damper.disp_gain_Npm = -0.5e4;
+    p.damper.gain_Nspm = 0.5e4;
     double s_neg, x2_neg = hmd_decay_x2(&tmd, &p, 1, x0, t_end, &s_neg);
     double z_neg = zeta_from_x2(x2_neg, x0, w1);
     printf("hybrid mass damper free decay: zeta_eq off %.5f, passive %.5f, active %.5f "
            "(stroke max %.3f m for x0 %.3g m), wrong sign %.5f\n",
            zeta_from_x2(x2_off, x0, w1), z_pas, z_act, smax, x0, z_neg);
     CHECK(z_pas > 5 * 0.003);
-    CHECK(z_act > 1.05 * z_pas); /* measured 1.18: the law adds about 0.5 % of damping */
+    CHECK(z_act > 1.05 * z_pas); /* measured 1.13: the law adds about 0.35 % of damping */
     CHECK(z_neg < z_pas);
     CHECK(smax < 1.4); /* within the soft stroke limit: the law stayed linear */
 }

@@ -11,7 +11,9 @@
  *    zeta_d = sqrt(3 mu / (8 (1 + mu)^3)), k = m (2 pi f_d)^2, c = 2 m zeta_d 2 pi f_d. The
  *    files' k and c within 0.5 % of it (they are rounded to 1 N/m, 1 N s/m), owt-ctl's band
  *    centre and the SPI cases' soil_omega1_radps within 0.1 % of f1, the active law's
- *    displacement gain in the same ratio to k on both foundations (1 %), gain = -disp_gain.
+ *    displacement gain in the same ratio to k on both foundations (1 %), gain = -disp_gain,
+ *    the ratio the one chosen on this plant (0.367, 1 %), the free decay's flipped case the
+ *    law negated.
  * 2. Damping, modal: with the files' k and c both fore-aft modes get about half of zeta_d
  *    (Den Hartog's equal split: each > 0.4 zeta_d, within 20 % of each other); the bare
  *    tower has its structural (+ soil) damping only (< 0.5 %).
@@ -326,6 +328,14 @@ int main(void)
     CHECK_REL(band, sp.f1_Hz, 1e-3);
     CHECK_REL(gv, -gd, 1e-9);
     CHECK_REL(fx_gd / fx.k_Npm, gd / sp.k_Npm, 0.01);
+    /* the gains chosen on issue 15's plant (docs/experiments.md, the demo): disp_gain / k
+     * 0.367 (0.5e4 N/m on the SPI absorber; 1e4 spent 1.38 m of stroke on the wave for
+     * nothing), and the free decay's flipped case is exactly that law negated */
+    CHECK_REL(gd / sp.k_Npm, 0.3667, 0.01);
+    const struct owt_cfg_node *flip = owt_cfg_child(option(fdc, "damper", "flipped"), "ctl_set");
+    CHECK(flip != NULL);
+    CHECK_REL(seq_value(flip, "ctl.damper.disp_gain_Npm"), -gd, 1e-9);
+    CHECK_REL(seq_value(flip, "ctl.damper.gain_Nspm"), -gv, 1e-9);
 
     /* 2. modal damping with the files' tunings */
     const double kk[2] = {fk, seq_value(owt_cfg_child(option(mtx, "foundation", "spi0.8"), "set"),

@@ -103,9 +103,15 @@ struct owt_model {
     double memo_t;
     struct owt_model_in memo_in;
     double memo_x[OWT_MODEL_MAX_X], memo_xdot[OWT_MODEL_MAX_X];
+    /* Cholesky factor of the active M at the azimuth psi1 it was formed for: M depends on
+     * the azimuth alone (Mc + the blades' columns), so the RK stages at the same azimuth
+     * (2 and 3 with the prescribed rotor speed) share it */
+    int chol_valid;
+    double chol_psi1;
+    double chol_L[NF * NF];
     /* scratch */
     double Mf[NF * NF], Cf[NF * NF], Kf[NF * NF], ff[NF], Qf[NF];
-    double Ma[NF * NF], ba[NF];
+    double ba[NF];
     double qdd_full[NF], q_full[NF], qd_full[NF];
     struct bcols bcs[3]; /* blade columns of the last assemble (outputs reuse them) */
     double last_soil[4];

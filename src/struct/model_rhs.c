@@ -234,8 +234,8 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     return 0;
 }
 
-/* Solve the active system in place: Ma (n x n) SPD, ba rhs -> solution. */
-static int chol_solve(double *A, double *b, int n)
+/* Cholesky factor of the active system in place: A (n x n) SPD -> L (lower part). */
+static int chol_factor(double *A, int n)
 {
     for (int j = 0; j < n; j++) {
         double s = A[j * n + j];
@@ -252,6 +252,12 @@ static int chol_solve(double *A, double *b, int n)
             A[i * n + j] = t / l;
         }
     }
+    return 0;
+}
+
+/* b -> A^-1 b with the factor L of chol_factor. */
+static void chol_solve(const double *A, double *b, int n)
+{
     for (int i = 0; i < n; i++) {
         double t = b[i];
         for (int k = 0; k < i; k++)
@@ -264,7 +270,6 @@ static int chol_solve(double *A, double *b, int n)
             t -= A[k * n + i] * b[k];
         b[i] = t / A[i * n + i];
     }
-    return 0;
 }
 
 /* The memos compare bit patterns on purpose (memcmp, not ==): equal bits give equal results,
@@ -299,20 +304,31 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         return rc;
     const int n = m->n;
     const double *q = m->q_full, *qd = m->qd_full;
+    double psi1, w;
+    mdl_rotor_state(m, t_s, x, &psi1, &w);
+    /* M is a function of the azimuth alone: its factor is reused at the same azimuth (bits) */
+    const int refactor = !m->chol_valid || memcmp(&m->chol_psi1, &psi1, sizeof psi1) != 0;
     /* active rows and columns only (inactive q, qd are zero) */
     for (int a = 0; a < n; a++) {
         const int i = m->act[a];
         const double *Ci = &m->Cf[i * NF], *Ki = &m->Kf[i * NF], *Mi = &m->Mf[i * NF];
-        double r = m->ff[i], *Ma = &m->Ma[a * n];
+        double r = m->ff[i], *La = &m->chol_L[a * n];
         for (int b = 0; b < n; b++) {
             const int k = m->act[b];
             r -= Ci[k] * qd[k] + Ki[k] * q[k];
-            Ma[b] = Mi[k];
+            if (refactor)
+                La[b] = Mi[k];
         }
         m->ba[a] = r;
     }
-    if ((rc = chol_solve(m->Ma, m->ba, n)))
-        return rc;
+    if (refactor) {
+        m->chol_valid = 0;
+        if ((rc = chol_factor(m->chol_L, n)))
+            return rc;
+        m->chol_valid = 1;
+        m->chol_psi1 = psi1;
+    }
+    chol_solve(m->chol_L, m->ba, n);
     memset(m->qdd_full, 0, sizeof m->qdd_full);
     for (int a = 0; a < n; a++) {
         xdot[a] = x[n + a];

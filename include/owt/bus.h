@@ -8,8 +8,15 @@
  * before send, statistics, and a software receive filter for backends without one.
  *
  * RT safety: owt_bus_open/owt_bus_close allocate and are start-up only. owt_bus_send,
- * owt_bus_recv and owt_bus_set_filter are RT-safe (no allocation, never block: a full
- * TX queue is counted and reported, never waited for). */
+ * owt_bus_send_many, owt_bus_recv and owt_bus_set_filter are RT-safe (no allocation, never
+ * block: a full TX queue is counted and reported, never waited for); owt_bus_wait blocks up to
+ * its timeout, by request.
+ *
+ * System calls (socketcan): frames are read in batches (recvmmsg, up to OWT_BUS_RX_BATCH a
+ * call) and handed out one by one by owt_bus_recv; a batch that came back short means the
+ * kernel's queue was empty then, so the next owt_bus_recv after its last frame returns -EAGAIN
+ * without asking the kernel again (a burst costs one system call, not one plus a failing
+ * one). owt_bus_send_many sends a tick's frames with one sendmmsg. */
 #ifndef OWT_BUS_H
 #define OWT_BUS_H
 
@@ -79,6 +86,12 @@ struct owt_bus_ops {
     int (*set_filter)(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n); /* optional */
     void (*close)(struct owt_bus *b);                                                 /* required */
     int (*update_stats)(struct owt_bus *b);                                           /* optional */
+    /* optional: send f[0..n-1] (all valid) in order in as few system calls as possible, as
+     * send() each, stopping at the first frame not sent: returns how many were sent, *err
+     * that frame's error (counted as send() counts it). Without it the generic layer calls
+     * send() per frame. */
+    size_t (*send_many)(struct owt_bus *b, const struct frame *f, size_t n, int *err);
+    size_t (*rx_pending)(const struct owt_bus *b); /* optional: frames read ahead, not returned */
 };
 
 /* The base of every backend object (first member). Read stats through owt_bus_stats(). */
@@ -89,7 +102,11 @@ struct owt_bus {
     size_t nfilter; /* software filters (used when ops->set_filter is NULL) */
     struct owt_bus_filter filter[OWT_BUS_MAX_FILTERS];
     uint64_t rx_drop_mark; /* receive-queue drops counted before the last frame read was queued */
+    int rx_empty;          /* backend: the last read found the queue empty (owt_bus_recv's -EAGAIN
+                   * without a system call); cleared by owt_bus_wait when the fd is readable */
 };
+
+#define OWT_BUS_RX_BATCH 32 /* frames per receive system call (socketcan: recvmmsg) */
 
 /* Open backend ("socketcan", "loop") on spec. opts may be NULL (classic CAN, no own
  * frames, no error frames). On failure *out is NULL, d (may be NULL) says why, and the
@@ -105,8 +122,27 @@ int owt_bus_loop_pair(const struct owt_bus_opts *opts, struct owt_bus **a, struc
 
 /* Validate f (frame_check; FD only when enabled) and send it. RT-safe, never blocks. */
 int owt_bus_send(struct owt_bus *b, const struct frame *f);
-/* Next frame passing the filters: 0, -EAGAIN when none is pending, or a negative code. */
+/* Send f[0..n-1] in this order, each as owt_bus_send() would (validated, counted), in as few
+ * system calls as the backend allows (socketcan: one sendmmsg for up to 64 frames). Stops at
+ * the first frame not sent: returns how many were sent (a prefix: n when all were) and *err
+ * (may be NULL) that frame's error, 0 when all were sent. A caller that wants every frame
+ * tried goes on after the failed one; one that keeps frames in order retries it. RT-safe. */
+size_t owt_bus_send_many(struct owt_bus *b, const struct frame *f, size_t n, int *err);
+/* Next frame passing the filters: 0, -EAGAIN when none is pending, or a negative code.
+ * -EAGAIN may come without a system call, right after the last frame of a batch that emptied
+ * the kernel's queue: a caller then waits (owt_bus_wait) before it reads again. */
 int owt_bus_recv(struct owt_bus *b, struct frame *f);
+/* Frames the backend has read ahead and owt_bus_recv has not returned yet (socketcan: the
+ * rest of the last batch). A caller that polls the fd itself must not poll while this is
+ * non-zero: the frames are no longer in the kernel's queue. RT-safe, no system call. */
+size_t owt_bus_rx_pending(const struct owt_bus *b);
+/* 1 when the next owt_bus_recv() returns -EAGAIN without a system call (every frame of a batch
+ * that emptied the kernel's queue has been returned). RT-safe. */
+int owt_bus_rx_drained(const struct owt_bus *b);
+/* Wait until a frame may be pending: 1 at once when frames were read ahead, else poll() on
+ * the fd up to timeout_ms (-1: no limit): 1 readable, 0 timed out, -EINTR on a signal, -errno,
+ * OWT_E_UNSUPPORTED for a backend without a fd (loop). */
+int owt_bus_wait(struct owt_bus *b, int timeout_ms);
 /* Replace the receive filters (n = 0: receive everything). OWT_E_RANGE when n is above
  * OWT_BUS_MAX_FILTERS. */
 int owt_bus_set_filter(struct owt_bus *b, const struct owt_bus_filter *flt, size_t n);

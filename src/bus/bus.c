@@ -2,6 +2,7 @@
  * backend object (obj_size), frame validation before send, statistics, and the software
  * receive filter used when a backend has no set_filter op. Backends hold only what differs. */
 #include <errno.h>
+#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -71,6 +72,65 @@ int owt_bus_send(struct owt_bus *b, const struct frame *f)
     if (rc == 0)
         b->stats.tx_frames++;
     return rc;
+}
+
+static int frame_ok(const struct owt_bus *b, const struct frame *f)
+{
+    return frame_check(f) == 0 && (!(f->flags & FRAME_FD) || b->fd_enabled);
+}
+
+size_t owt_bus_send_many(struct owt_bus *b, const struct frame *f, size_t n, int *err)
+{
+    int e = 0;
+    size_t sent = 0;
+    while (sent < n && e == 0) {
+        size_t valid = 0; /* the valid frames from here: one backend call */
+        while (sent + valid < n && frame_ok(b, &f[sent + valid]))
+            valid++;
+        if (valid == 0) {
+            b->stats.tx_invalid++;
+            e = OWT_E_BADFRAME;
+            break;
+        }
+        size_t k = 0;
+        if (b->ops->send_many) {
+            k = b->ops->send_many(b, f + sent, valid, &e);
+        } else {
+            while (k < valid && (e = b->ops->send(b, &f[sent + k])) == 0)
+                k++;
+        }
+        b->stats.tx_frames += k;
+        sent += k;
+    }
+    if (err)
+        *err = e;
+    return sent;
+}
+
+size_t owt_bus_rx_pending(const struct owt_bus *b)
+{
+    return b->ops->rx_pending ? b->ops->rx_pending(b) : 0;
+}
+
+int owt_bus_rx_drained(const struct owt_bus *b)
+{
+    return b->rx_empty && owt_bus_rx_pending(b) == 0;
+}
+
+int owt_bus_wait(struct owt_bus *b, int timeout_ms)
+{
+    if (owt_bus_rx_pending(b))
+        return 1;
+    int fd = owt_bus_pollfd(b);
+    if (fd < 0)
+        return OWT_E_UNSUPPORTED;
+    struct pollfd p = {.fd = fd, .events = POLLIN};
+    int n = poll(&p, 1, timeout_ms);
+    if (n < 0)
+        return -errno;
+    if (n > 0)
+        b->rx_empty = 0; /* something came since the last read found the queue empty */
+    return n > 0;
 }
 
 int owt_bus_recv(struct owt_bus *b, struct frame *f)

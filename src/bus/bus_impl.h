@@ -10,6 +10,9 @@
 
 #include "owt/bus.h"
 
+struct mmsghdr; /* <sys/socket.h> with _GNU_SOURCE (bus_socketcan.c) */
+struct timespec;
+
 extern const struct owt_bus_ops owt_bus_socketcan_ops;
 extern const struct owt_bus_ops owt_bus_loop_ops;
 
@@ -24,6 +27,9 @@ struct owt_bus_sys_ops {
     ssize_t (*write)(int fd, const void *buf, size_t n);
     ssize_t (*recvmsg)(int fd, struct msghdr *msg, int flags);
     int (*close)(int fd);
+    /* may be NULL: then one write per frame sent and one recvmsg per frame read */
+    int (*sendmmsg)(int fd, struct mmsghdr *v, unsigned int n, int flags);
+    int (*recvmmsg)(int fd, struct mmsghdr *v, unsigned int n, int flags, struct timespec *t);
 };
 extern const struct owt_bus_sys_ops owt_bus_sys_real;
 

@@ -2,7 +2,9 @@
  * the project that includes <linux/can.h>: struct frame <-> can_frame/canfd_frame
  * conversion lives here. Every system call goes through struct owt_bus_sys_ops so tests
  * can make it fail. The socket is non-blocking: a full TX queue (ENOBUFS from the qdisc,
- * EAGAIN from the socket buffer) is counted and returned, never waited for. */
+ * EAGAIN from the socket buffer) is counted and returned, never waited for. Frames are read
+ * in batches (recvmmsg into slots set up at open) and sent in batches (sendmmsg), owt/bus.h. */
+#define _GNU_SOURCE /* sendmmsg, recvmmsg, struct mmsghdr */
 #include <errno.h>
 #include <net/if.h>
 #include <stdio.h>
@@ -47,10 +49,24 @@ const struct owt_bus_sys_ops owt_bus_sys_real = {
     .write = write,
     .recvmsg = recvmsg,
     .close = close,
+    .sendmmsg = sendmmsg,
+    .recvmmsg = recvmmsg,
 };
 
 /* Control buffer for one SCM_TIMESTAMPNS and one SO_RXQ_OVFL message. */
 #define CTRL_SIZE (CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t)))
+#define TX_BATCH 32 /* frames per sendmmsg */
+
+union sc_cf {
+    struct can_frame cc;
+    struct canfd_frame fd;
+};
+
+/* One frame's receive buffers (a recvmmsg slot). */
+struct sc_rxslot {
+    union sc_cf buf;
+    _Alignas(size_t) char ctrl[CTRL_SIZE]; /* cmsghdr alignment is that of size_t */
+};
 
 struct bus_socketcan {
     struct owt_bus base; /* first */
@@ -59,14 +75,12 @@ struct bus_socketcan {
     char ifname[IFNAMSIZ];
     int64_t real_minus_mono_ns; /* kernel stamps are CLOCK_REALTIME; measured at open */
     uint32_t drops_raw;         /* the kernel's 32-bit drop count as last seen (wraps) */
-    /* recvmsg state: constant fields set once at open, out of the hot path (candump does so) */
-    union {
-        struct can_frame cc;
-        struct canfd_frame fd;
-    } rxbuf;
-    struct iovec iov;
-    struct msghdr msg;
-    _Alignas(size_t) char ctrl[CTRL_SIZE]; /* cmsghdr alignment is that of size_t */
+    /* the receive batch: constant fields set once at open, out of the hot path (candump does
+     * so); slots rx_next..rx_n-1 were read and are not returned yet */
+    struct sc_rxslot rx[OWT_BUS_RX_BATCH];
+    struct iovec riov[OWT_BUS_RX_BATCH];
+    struct mmsghdr rmsg[OWT_BUS_RX_BATCH];
+    unsigned rx_n, rx_next;
 };
 
 static int64_t ts_ns(const struct timespec *t)
@@ -168,10 +182,12 @@ static int sc_open(struct owt_bus *b, const char *spec, const struct owt_bus_opt
     clock_gettime(CLOCK_MONOTONIC, &mono);
     s->real_minus_mono_ns = ts_ns(&rt) - ts_ns(&mono);
 
-    s->iov.iov_base = &s->rxbuf;
-    s->iov.iov_len = sizeof s->rxbuf;
-    s->msg.msg_iov = &s->iov;
-    s->msg.msg_iovlen = 1;
+    for (size_t i = 0; i < OWT_BUS_RX_BATCH; i++) {
+        s->riov[i].iov_base = &s->rx[i].buf;
+        s->riov[i].iov_len = sizeof s->rx[i].buf;
+        s->rmsg[i].msg_hdr.msg_iov = &s->riov[i];
+        s->rmsg[i].msg_hdr.msg_iovlen = 1;
+    }
     return 0;
 }
 
@@ -191,41 +207,46 @@ static int is_down(int e)
     return e == ENETDOWN || e == ENODEV || e == ENXIO;
 }
 
+/* f as the kernel's can_frame / canfd_frame in cf; returns the bytes to write (the MTU). */
+static size_t to_wire(const struct frame *f, union sc_cf *cf)
+{
+    memset(cf, 0, sizeof *cf);
+    if (f->flags & FRAME_FD) {
+        cf->fd.can_id = f->id;
+        cf->fd.len = f->len;
+        cf->fd.flags = (uint8_t)(CANFD_FDF | ((f->flags & FRAME_BRS) ? CANFD_BRS : 0) |
+                                 ((f->flags & FRAME_ESI) ? CANFD_ESI : 0) |
+                                 (f->fd_xflags & FRAME_FD_XFLAGS_MASK));
+        memcpy(cf->fd.data, f->data, f->len);
+        return CANFD_MTU;
+    }
+    cf->cc.can_id = f->id;
+    cf->cc.len = f->len;
+    if (f->len == CAN_MAX_DLEN && f->len8_dlc > CAN_MAX_DLEN && f->len8_dlc <= CAN_MAX_RAW_DLC)
+        cf->cc.len8_dlc = f->len8_dlc;
+    memcpy(cf->cc.data, f->data, f->len);
+    return CAN_MTU;
+}
+
+/* A failed send's errno, counted: the send's return code. */
+static int tx_error(struct owt_bus *b, int e)
+{
+    if (e == ENOBUFS || e == EAGAIN || e == EWOULDBLOCK) {
+        b->stats.tx_full++;
+        return -e;
+    }
+    b->stats.tx_errors++;
+    return is_down(e) ? OWT_E_BUSDOWN : -e;
+}
+
 static int sc_send(struct owt_bus *b, const struct frame *f)
 {
     struct bus_socketcan *s = (struct bus_socketcan *)b;
-    union {
-        struct can_frame cc;
-        struct canfd_frame fd;
-    } cf;
-    size_t mtu;
-    memset(&cf, 0, sizeof cf);
-    if (f->flags & FRAME_FD) {
-        mtu = CANFD_MTU;
-        cf.fd.can_id = f->id;
-        cf.fd.len = f->len;
-        cf.fd.flags = (uint8_t)(CANFD_FDF | ((f->flags & FRAME_BRS) ? CANFD_BRS : 0) |
-                                ((f->flags & FRAME_ESI) ? CANFD_ESI : 0) |
-                                (f->fd_xflags & FRAME_FD_XFLAGS_MASK));
-        memcpy(cf.fd.data, f->data, f->len);
-    } else {
-        mtu = CAN_MTU;
-        cf.cc.can_id = f->id;
-        cf.cc.len = f->len;
-        if (f->len == CAN_MAX_DLEN && f->len8_dlc > CAN_MAX_DLEN && f->len8_dlc <= CAN_MAX_RAW_DLC)
-            cf.cc.len8_dlc = f->len8_dlc;
-        memcpy(cf.cc.data, f->data, f->len);
-    }
+    union sc_cf cf;
+    size_t mtu = to_wire(f, &cf);
     ssize_t n = s->sys->write(s->sock, &cf, mtu);
-    if (n < 0) {
-        int e = errno;
-        if (e == ENOBUFS || e == EAGAIN || e == EWOULDBLOCK) {
-            b->stats.tx_full++;
-            return -e;
-        }
-        b->stats.tx_errors++;
-        return is_down(e) ? OWT_E_BUSDOWN : -e;
-    }
+    if (n < 0)
+        return tx_error(b, errno);
     if ((size_t)n != mtu) {
         b->stats.tx_errors++;
         return -EIO;
@@ -233,27 +254,96 @@ static int sc_send(struct owt_bus *b, const struct frame *f)
     return 0;
 }
 
-static int sc_recv(struct owt_bus *b, struct frame *f)
+/* Up to TX_BATCH frames a sendmmsg. The kernel stops at a frame it refuses and returns the
+ * count before it (the error is then lost): the next call starts at that frame and reports
+ * its error, so each frame is tried once and counted as sc_send counts it. */
+static size_t sc_send_many(struct owt_bus *b, const struct frame *f, size_t n, int *err)
 {
     struct bus_socketcan *s = (struct bus_socketcan *)b;
-    /* recvmsg changes these; everything else was set once at open */
-    s->msg.msg_control = s->ctrl;
-    s->msg.msg_controllen = sizeof s->ctrl;
-    s->msg.msg_flags = 0;
-    ssize_t n = s->sys->recvmsg(s->sock, &s->msg, MSG_DONTWAIT);
+    size_t done = 0;
+    *err = 0;
+    if (!s->sys->sendmmsg) {
+        while (done < n && (*err = sc_send(b, &f[done])) == 0)
+            done++;
+        return done;
+    }
+    union sc_cf cf[TX_BATCH];
+    struct iovec iov[TX_BATCH];
+    struct mmsghdr mm[TX_BATCH];
+    while (done < n) {
+        unsigned m = n - done > TX_BATCH ? TX_BATCH : (unsigned)(n - done);
+        memset(mm, 0, m * sizeof mm[0]);
+        for (unsigned i = 0; i < m; i++) {
+            iov[i].iov_base = &cf[i];
+            iov[i].iov_len = to_wire(&f[done + i], &cf[i]);
+            mm[i].msg_hdr.msg_iov = &iov[i];
+            mm[i].msg_hdr.msg_iovlen = 1;
+        }
+        int r = s->sys->sendmmsg(s->sock, mm, m, MSG_DONTWAIT);
+        if (r < 0) {
+            *err = tx_error(b, errno);
+            return done;
+        }
+        int ok = 0; /* the leading frames sent whole (a short write is an error) */
+        while (ok < r && mm[ok].msg_len == iov[ok].iov_len)
+            ok++;
+        if (ok == 0 || ok < r) {
+            b->stats.tx_errors++;
+            *err = -EIO;
+            return done + (size_t)ok;
+        }
+        done += (size_t)r;
+    }
+    return done;
+}
+
+/* The next batch from the kernel into the slots (one recvmsg into slot 0 without recvmmsg):
+ * 0, -EAGAIN when nothing is queued, or the error. */
+static int read_batch(struct bus_socketcan *s)
+{
+    unsigned want = s->sys->recvmmsg ? OWT_BUS_RX_BATCH : 1;
+    for (unsigned i = 0; i < want; i++) { /* recvmsg changes these */
+        struct msghdr *m = &s->rmsg[i].msg_hdr;
+        m->msg_control = s->rx[i].ctrl;
+        m->msg_controllen = sizeof s->rx[i].ctrl;
+        m->msg_flags = 0;
+    }
+    int n;
+    if (s->sys->recvmmsg) {
+        n = s->sys->recvmmsg(s->sock, s->rmsg, want, MSG_DONTWAIT, NULL);
+    } else {
+        ssize_t r = s->sys->recvmsg(s->sock, &s->rmsg[0].msg_hdr, MSG_DONTWAIT);
+        if (r >= 0)
+            s->rmsg[0].msg_len = (unsigned)r;
+        n = r < 0 ? -1 : 1;
+    }
     if (n < 0) {
         int e = errno;
         if (e == EAGAIN || e == EWOULDBLOCK)
             return -EAGAIN;
-        b->stats.rx_errors++;
+        s->base.stats.rx_errors++;
         return is_down(e) ? OWT_E_BUSDOWN : -e;
     }
+    if (n == 0)
+        return -EAGAIN;
+    s->rx_n = (unsigned)n;
+    s->rx_next = 0;
+    /* a short batch: the queue was empty when it was read */
+    s->base.rx_empty = s->sys->recvmmsg && (unsigned)n < want;
+    return 0;
+}
+
+/* One read frame (n bytes in slot's buffer, its control messages in msg) into f. */
+static int take_frame(struct bus_socketcan *s, struct msghdr *msg, size_t n, const union sc_cf *buf,
+                      struct frame *f)
+{
+    struct owt_bus *b = &s->base;
     /* the drop count first: it also covers a frame that turns out malformed below. The
      * kernel attaches it only when non-zero (sock_recv_drops). */
     uint32_t raw_drops = 0;
     struct timespec stamp = {0, 0};
     int stamped = 0, have_drops = 0;
-    for (struct cmsghdr *c = CMSG_FIRSTHDR(&s->msg); c; c = CMSG_NXTHDR(&s->msg, c)) {
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(msg); c; c = CMSG_NXTHDR(msg, c)) {
         if (c->cmsg_level != SOL_SOCKET)
             continue;
         if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof raw_drops)) {
@@ -267,15 +357,14 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
     if (have_drops)
         take_drops(s, raw_drops);
     b->rx_drop_mark = b->stats.rx_dropped;
-    const struct canfd_frame *cf = &s->rxbuf.fd;
+    const struct canfd_frame *cf = &buf->fd;
     memset(f, 0, sizeof *f);
-    if ((size_t)n == CAN_MTU && !(s->msg.msg_flags & MSG_TRUNC) && cf->len <= CAN_MAX_DLEN) {
+    if (n == CAN_MTU && !(msg->msg_flags & MSG_TRUNC) && cf->len <= CAN_MAX_DLEN) {
         f->len = cf->len;
-        uint8_t raw_dlc = s->rxbuf.cc.len8_dlc;
+        uint8_t raw_dlc = buf->cc.len8_dlc;
         if (f->len == CAN_MAX_DLEN && raw_dlc > CAN_MAX_DLEN && raw_dlc <= CAN_MAX_RAW_DLC)
             f->len8_dlc = raw_dlc;
-    } else if ((size_t)n == CANFD_MTU && cf->len <= CANFD_MAX_DLEN &&
-               frame_fd_len(cf->len) == cf->len) {
+    } else if (n == CANFD_MTU && cf->len <= CANFD_MAX_DLEN && frame_fd_len(cf->len) == cf->len) {
         f->len = cf->len;
         f->flags = (uint8_t)(FRAME_FD | ((cf->flags & CANFD_BRS) ? FRAME_BRS : 0) |
                              ((cf->flags & CANFD_ESI) ? FRAME_ESI : 0));
@@ -294,6 +383,28 @@ static int sc_recv(struct owt_bus *b, struct frame *f)
         f->t_ns = ts_ns(&t);
     }
     return 0;
+}
+
+static int sc_recv(struct owt_bus *b, struct frame *f)
+{
+    struct bus_socketcan *s = (struct bus_socketcan *)b;
+    if (s->rx_next == s->rx_n) {
+        if (b->rx_empty) { /* the last batch emptied the queue: no failing system call */
+            b->rx_empty = 0;
+            return -EAGAIN;
+        }
+        int rc = read_batch(s);
+        if (rc < 0)
+            return rc;
+    }
+    unsigned i = s->rx_next++;
+    return take_frame(s, &s->rmsg[i].msg_hdr, s->rmsg[i].msg_len, &s->rx[i].buf, f);
+}
+
+static size_t sc_rx_pending(const struct owt_bus *b)
+{
+    const struct bus_socketcan *s = (const struct bus_socketcan *)b;
+    return s->rx_n - s->rx_next;
 }
 
 static int sc_pollfd(const struct owt_bus *b)
@@ -355,4 +466,6 @@ const struct owt_bus_ops owt_bus_socketcan_ops = {
     .set_filter = sc_set_filter,
     .close = sc_close,
     .update_stats = sc_update_stats,
+    .send_many = sc_send_many,
+    .rx_pending = sc_rx_pending,
 };

@@ -196,6 +196,10 @@ void owt_emu_free(struct owt_emu **e); /* NULL-safe, clears *e */
 /* One tick (see top). RT-safe. Returns 0, or the plant's / bus's fatal error
  * (OWT_E_BUSDOWN, ...). */
 int owt_emu_step(struct owt_emu *e);
+/* The same for a loop turn that began at now_ns (CLOCK_MONOTONIC, e.g. owt_rt_clock.now_ns
+ * after owt_rt_wait): the receive budget counts from it and, in real time, the step's log
+ * records carry it; owt_emu_step() reads the clock for it. RT-safe. */
+int owt_emu_step_at(struct owt_emu *e, int64_t now_ns);
 /* Lock-step service: read frames until a SYNC (then step and answer) or until none is
  * pending. *steps (may be NULL) = steps run (0 or 1). RT-safe. */
 int owt_emu_lockstep_poll(struct owt_emu *e, int *steps);

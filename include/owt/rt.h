@@ -30,6 +30,8 @@ struct owt_rt_hist {
 struct owt_rt_clock {
     int64_t period_ns;
     int64_t deadline_ns; /* next absolute deadline, CLOCK_MONOTONIC */
+    int64_t now_ns;      /* CLOCK_MONOTONIC when the last owt_rt_wait() woke (the loop turn's
+                          * clock: a loop reads it here instead of asking again) */
     uint64_t overruns;   /* wake-ups that were >= one period late */
     uint64_t skipped;    /* deadlines skipped in total */
 };

@@ -1,11 +1,11 @@
 /* emu.c: the emulator loop (emu.h): start-up, the watchdog and the plant step, the run
  * modes, snapshots. Received frames are validated and latched in emu_rx.c, frames, faults
  * and status sent in emu_tx.c. After owt_emu_create() nothing here allocates, prints or
- * blocks (the lock-step poll() is the only wait, and it is the mode's purpose: waiting for
- * SYNC). */
+ * blocks (the lock-step owt_bus_wait() is the only wait, and it is the mode's purpose:
+ * waiting for SYNC). A step's frames go to the bus in one system call (emu_tx_flush); the
+ * clock is read once per loop turn (the real-time wake-up, the lock-step wait's return). */
 #include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -61,8 +61,11 @@ int owt_emu_create(const struct owt_emu_setup *s, struct owt_emu **out, struct o
     }
     for (size_t i = 0; i < e->ntx; i++) {
         e->tx[i].status_only = 1;
-        for (size_t k = 0; k < e->tx[i].nsig; k++)
-            e->tx[i].status_only &= e->tx[i].sig[k].q >= Q_ST_T_S;
+        for (size_t k = 0; k < e->tx[i].nsig; k++) {
+            int q = e->tx[i].sig[k].q;
+            e->tx[i].status_only &= q >= Q_ST_T_S;
+            e->tx[i].reads_tx |= q == Q_ST_FLAGS || q == Q_ST_TX_FULL;
+        }
     }
     struct timespec rt, mono;
     clock_gettime(CLOCK_REALTIME, &rt);
@@ -121,7 +124,7 @@ size_t owt_emu_log_drain(struct owt_emu *e, struct owt_emu_rec *out, size_t max)
 static int do_step(struct owt_emu *e)
 {
     if (e->p.mode == OWT_EMU_REALTIME)
-        e->log_t_ns = owt_rt_now_ns() + e->real_minus_mono_ns;
+        e->log_t_ns = e->turn_ns + e->real_minus_mono_ns; /* the tick's wake-up */
     else
         e->log_t_ns = (int64_t)e->step * e->period_ns;
 
@@ -229,22 +232,30 @@ static int do_step(struct owt_emu *e)
         if (e->step >= em->phase && (e->step - em->phase) % em->period_ticks == 0)
             rc = emu_tx_message(e, em);
     }
+    int frc = emu_tx_flush(e); /* the step's frames: one system call */
+    if (rc == 0)
+        rc = frc;
     e->step++;
     e->c.steps++;
     publish_snapshot(e);
     return rc;
 }
 
-int owt_emu_step(struct owt_emu *e)
+int owt_emu_step_at(struct owt_emu *e, int64_t now_ns)
 {
     /* reads are bounded by time, not by a count a flood exceeds: up to the budget of the
      * tick, the rest waits in the queue (counted as dropped there if it overflows) */
+    e->turn_ns = now_ns;
     int64_t budget_ns = (int64_t)((double)e->period_ns * e->p.rx_budget_fraction);
-    int rc =
-        emu_drain(e, e->p.rx_max_per_tick, owt_rt_now_ns() + (budget_ns > 0 ? budget_ns : 1), 0);
+    int rc = emu_drain(e, e->p.rx_max_per_tick, now_ns + (budget_ns > 0 ? budget_ns : 1), 0);
     if (rc < 0)
         return rc;
     return do_step(e);
+}
+
+int owt_emu_step(struct owt_emu *e)
+{
+    return owt_emu_step_at(e, owt_rt_now_ns());
 }
 
 #define LOCKSTEP_READS_PER_POLL 256u /* then the caller looks at its stop flag and timeouts */
@@ -286,6 +297,11 @@ int owt_emu_finish(struct owt_emu *e)
     e->closing = 1;
     int rc = e->stopped ? 0 : owt_emu_announce(e); /* Stopped: no more steps */
     e->stopped = 1;
+    /* the last read may have found the queue empty long ago: look again (owt/bus.h) */
+    if (rc == 0 && owt_bus_pollfd(e->bus) >= 0) {
+        int w = owt_bus_wait(e->bus, 0);
+        rc = w < 0 && w != -EINTR ? w : 0;
+    }
     if (rc == 0)
         rc = emu_drain(e, 1u << 24, 0, 0); /* bounded: nobody should still be sending */
     int urc = owt_bus_update_stats(e->bus);
@@ -326,11 +342,12 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
                 e->c.skipped_deadlines += skipped;
                 e->events |= OWT_EMU_F_OVERRUN;
             }
-            rc = owt_emu_step(e);
+            rc = owt_emu_step_at(e, e->clock.now_ns); /* the clock as the wake-up read it */
         }
     } else if (e->p.mode == OWT_EMU_LOCKSTEP) {
-        struct pollfd pfd = {.fd = owt_bus_pollfd(e->bus), .events = POLLIN};
+        int has_fd = owt_bus_pollfd(e->bus) >= 0;
         int64_t silent_ns = llround(e->p.lockstep_timeout_s * 1e9);
+        e->turn_ns = owt_rt_now_ns(); /* one clock read per turn: after each wait */
         while (rc == 0 && !*stop && e->step < end) {
             int n;
             rc = owt_emu_lockstep_poll(e, &n);
@@ -340,13 +357,15 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
                 rc = lockstep_give_up(e, OWT_EMU_STOP_RETRIES);
                 break;
             }
-            if (e->sync_seen && owt_rt_now_ns() - e->last_sync_ns > silent_ns) {
+            if (e->sync_seen && e->turn_ns - e->last_sync_ns > silent_ns) {
                 rc = lockstep_give_up(e, OWT_EMU_STOP_SILENT);
                 break;
             }
             /* nothing pending: wait for the bus (100 ms, so that a stop request is seen) */
-            if (pfd.fd >= 0 && poll(&pfd, 1, 100) < 0 && errno != EINTR)
-                rc = -errno;
+            int w = has_fd ? owt_bus_wait(e->bus, 100) : 0;
+            if (w < 0 && w != -EINTR)
+                rc = w;
+            e->turn_ns = owt_rt_now_ns();
         }
     } else {
         while (rc == 0 && !*stop && e->step < end)

@@ -15,6 +15,7 @@
 #define EMU_MAX_SIG OWT_BUSMAP_MAX_SIG /* mapped signals per message */
 #define EMU_MAX_DELAYED 256
 #define EMU_MAX_ANSWER 64 /* frames of one step's answer kept for a re-send */
+#define EMU_TXQ 64        /* frames queued for one send system call (emu_tx_flush) */
 #define EMU_MAX_SAT (EMU_MAX_MSG * EMU_MAX_SIG)
 
 /* Quantity indices: [0, N_OUT) model outputs (doubles of struct owt_sim_out),
@@ -98,6 +99,8 @@ struct emu_msg {
     struct owt_e2e_rx rx; /* RX: counter supervision */
     uint32_t fault_mask;  /* TX: frame faults that target this message */
     int status_only;      /* TX: every signal is a status quantity */
+    int reads_tx;         /* TX: carries a figure the send results change (flags, TX full):
+                           * the frames queued before it are sent first */
     uint32_t crc_run;     /* RX: frames with a bad CRC since the last accepted one */
     const struct owt_dbc_signal *state_sig; /* RX heartbeat: <Msg>_State (NULL: none) */
     uint8_t last_len;                       /* RX: last accepted frame (duplicate recognition) */
@@ -144,7 +147,10 @@ struct owt_emu {
     int torque_internal;   /* generator torque from the plant's own law (no Enable=1) */
     uint64_t answer_steps; /* steps completed as the frames being sent report them */
     uint64_t last_hb_step;
-    int64_t log_t_ns;         /* time stamp of this step's records and frames */
+    int64_t log_t_ns; /* time stamp of this step's records and frames */
+    int64_t turn_ns;  /* CLOCK_MONOTONIC of this loop turn, read once per turn */
+    size_t ntxq;      /* frames queued for the bus (emu_tx_flush) */
+    struct frame txq[EMU_TXQ];
     uint64_t last_valid_step; /* step index of the last valid command (or start) */
     int safe;
     uint32_t events; /* latched since the last status frame */
@@ -197,10 +203,16 @@ void emu_log_push(struct owt_emu *e, int kind, const struct frame *f, const stru
  * that SYNC, 0 otherwise, or a fatal bus error. */
 int emu_drain(struct owt_emu *e, uint32_t max, int64_t end_ns, int stop_at_sync);
 /* emu_tx.c */
-int emu_send_frame(struct owt_emu *e, const struct frame *f); /* counted and logged */
-int emu_tx_message(struct owt_emu *e, struct emu_msg *em);    /* one message, faults applied */
-int emu_tx_delayed(struct owt_emu *e);                        /* delayed frames now due */
-void emu_sensor_faults(struct owt_emu *e);                    /* freeze, noise, bias on out */
+/* f queued for the bus; counted and logged when emu_tx_flush() sends it. 0 or OWT_E_BUSDOWN
+ * (a full queue is flushed first). */
+int emu_send_frame(struct owt_emu *e, const struct frame *f);
+/* The queued frames onto the bus in one system call (owt_bus_send_many), in queue order,
+ * each counted and logged as emu_send_frame() did before frames were queued: sent, refused by
+ * a full queue (tx_full) or failed (tx_errors). 0, or OWT_E_BUSDOWN (the rest is not sent). */
+int emu_tx_flush(struct owt_emu *e);
+int emu_tx_message(struct owt_emu *e, struct emu_msg *em); /* one message, faults applied */
+int emu_tx_delayed(struct owt_emu *e);                     /* delayed frames now due */
+void emu_sensor_faults(struct owt_emu *e);                 /* freeze, noise, bias on out */
 int emu_outputs_finite(const struct owt_emu *e);
 void emu_send_status(struct owt_emu *e);           /* the status messages now, due or not */
 uint64_t emu_rejected(const struct owt_emu *e);    /* frames rejected, all reasons */

@@ -56,7 +56,7 @@ static int sync_request(struct owt_emu *e)
         e->c.rx_sync_late++;
         return RX_NOT_READY;
     }
-    e->last_sync_ns = owt_rt_now_ns();
+    e->last_sync_ns = e->turn_ns;
     if (e->p.mode == OWT_EMU_LOCKSTEP && lost) {
         e->c.rx_sync_deferred++;
         e->sync_stepped = 0;
@@ -75,7 +75,7 @@ static int sync_duplicate(struct owt_emu *e)
     if (!e->sync_stepped || e->closing)
         return sync_request(e);
     e->sync_drop_mark = owt_bus_rx_drop_mark(e->bus);
-    e->last_sync_ns = owt_rt_now_ns();
+    e->last_sync_ns = e->turn_ns;
     e->c.rx_sync_dup++;
     e->step_retries++;
     return RX_RESEND;
@@ -90,7 +90,8 @@ static int resend_answer(struct owt_emu *e)
         rc = emu_send_frame(e, &e->answer[i]);
         e->c.tx_resent++;
     }
-    return rc;
+    int frc = emu_tx_flush(e);
+    return rc < 0 ? rc : frc;
 }
 
 static int same_as_last(const struct emu_msg *em, const struct frame *f)
@@ -312,11 +313,14 @@ static int handle_rx(struct owt_emu *e, const struct frame *f)
 
 /* Read frames until the queue is empty, max frames were read, the clock passed end_ns
  * (0: no time bound) or -- with stop_at_sync -- a SYNC runs a step. Returns 1 for that SYNC,
- * 0 otherwise, or a fatal bus error. */
+ * 0 otherwise, or a fatal bus error. The clock is read only before a read that asks the
+ * kernel again (the bus's read-ahead used up, its queue not known to be empty), never before
+ * the first: the caller's turn began before end_ns. */
 int emu_drain(struct owt_emu *e, uint32_t max, int64_t end_ns, int stop_at_sync)
 {
     for (uint32_t i = 0; max == 0 || i < max; i++) {
-        if (end_ns && owt_rt_now_ns() >= end_ns) {
+        if (end_ns && i > 0 && owt_bus_rx_pending(e->bus) == 0 && !owt_bus_rx_drained(e->bus) &&
+            owt_rt_now_ns() >= end_ns) {
             e->c.rx_budget_stops++; /* the rest waits for the next tick (or is dropped) */
             return 0;
         }

@@ -109,20 +109,39 @@ static double qval(const struct owt_emu *e, int q)
 
 int emu_send_frame(struct owt_emu *e, const struct frame *f)
 {
-    int rc = owt_bus_send(e->bus, f);
-    if (rc == 0) {
-        e->c.tx_frames++;
-        emu_log_push(e, OWT_EMU_REC_TX, f, NULL);
-        return 0;
+    if (e->ntxq == EMU_TXQ) {
+        int rc = emu_tx_flush(e);
+        if (rc < 0)
+            return rc;
     }
-    if (rc == -ENOBUFS || rc == -EAGAIN) {
-        e->c.tx_full++;
-        e->events |= OWT_EMU_F_TXFULL;
-        return 0;
+    e->txq[e->ntxq++] = *f;
+    return 0;
+}
+
+int emu_tx_flush(struct owt_emu *e)
+{
+    size_t n = e->ntxq, i = 0;
+    e->ntxq = 0;
+    while (i < n) {
+        int err = 0;
+        size_t k = owt_bus_send_many(e->bus, &e->txq[i], n - i, &err);
+        for (size_t j = i; j < i + k; j++) {
+            e->c.tx_frames++;
+            emu_log_push(e, OWT_EMU_REC_TX, &e->txq[j], NULL);
+        }
+        i += k;
+        if (i == n)
+            break;
+        if (err == -ENOBUFS || err == -EAGAIN) { /* frame i refused: counted, the rest go on */
+            e->c.tx_full++;
+            e->events |= OWT_EMU_F_TXFULL;
+        } else if (err == OWT_E_BUSDOWN) {
+            return err;
+        } else {
+            e->c.tx_errors++;
+        }
+        i++;
     }
-    if (rc == OWT_E_BUSDOWN)
-        return rc;
-    e->c.tx_errors++;
     return 0;
 }
 
@@ -186,6 +205,11 @@ static void count_saturation(struct owt_emu *e, struct emu_msg *em, size_t i)
 
 int emu_tx_message(struct owt_emu *e, struct emu_msg *em)
 {
+    if (em->reads_tx && e->ntxq) { /* its flags and counters include the frames before it */
+        int frc = emu_tx_flush(e);
+        if (frc < 0)
+            return frc;
+    }
     struct frame f;
     memset(&f, 0, sizeof f);
     f.id = em->m->id;
@@ -298,6 +322,9 @@ int owt_emu_announce(struct owt_emu *e)
         e->log_t_ns = (int64_t)e->step * e->period_ns;
     size_t keep = e->nanswer; /* not part of a step's answer */
     int rc = emu_tx_message(e, &e->tx[e->boot_idx]);
+    int frc = emu_tx_flush(e);
+    if (rc == 0)
+        rc = frc;
     e->nanswer = keep;
     e->booted = 1;
     return rc;
@@ -346,4 +373,5 @@ void emu_send_status(struct owt_emu *e)
     for (size_t i = 0; i < e->ntx; i++)
         if (e->tx[i].status_only && emu_tx_message(e, &e->tx[i]) < 0)
             break;
+    (void)emu_tx_flush(e);
 }

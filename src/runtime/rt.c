@@ -64,6 +64,7 @@ int owt_rt_wait(struct owt_rt_clock *c, struct owt_rt_hist *h, int64_t *lateness
     if (rc != 0)
         return -rc;
     int64_t now = owt_rt_now_ns();
+    c->now_ns = now;
     int64_t late = now - c->deadline_ns;
     if (h)
         owt_rt_hist_add(h, late);

@@ -5,6 +5,10 @@
 owt_test(bus_loop test_bus_loop.c LIBS owt_bus)
 owt_test(bus_sys test_bus_sys.c LIBS owt_bus)
 target_include_directories(test_bus_sys PRIVATE ${OWT_SOURCE_DIR}/src/bus)
+# batched reads and sends (recvmmsg/sendmmsg) counted on a fake kernel, the emulator's
+# lock-step turn among them (issue 18)
+owt_test(bus_batch test_bus_batch.c LIBS owt_runtime)
+target_include_directories(test_bus_batch PRIVATE ${OWT_SOURCE_DIR}/src/bus)
 
 # Real vcan through tools/vcan-run: the project's SocketCAN code against can-utils.
 add_executable(owt_bus_probe bus_probe.c)

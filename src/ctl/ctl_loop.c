@@ -2,7 +2,6 @@
  * the two endpoints of a loop-backend pair, stepped in owt-ctl's lock-step order. */
 #include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -55,20 +54,20 @@ static uint64_t offered(const struct owt_bus *b)
     return st->rx_frames + st->rx_bad + st->rx_filtered + st->rx_dropped;
 }
 
-/* On a bus: wait until b may have a frame pending. 0, or -ETIMEDOUT after ms. */
-static int wait_ms(const struct owt_bus *b, int ms)
+/* On a bus: wait until b may have a frame pending (frames it read ahead count: the kernel's
+ * queue no longer has them). 0, or -ETIMEDOUT after ms. */
+static int wait_ms(struct owt_bus *b, int ms)
 {
-    struct pollfd pf = {.fd = owt_bus_pollfd(b), .events = POLLIN};
     int n;
     do
-        n = poll(&pf, 1, ms);
-    while (n < 0 && errno == EINTR);
+        n = owt_bus_wait(b, ms);
+    while (n == -EINTR);
     if (n < 0)
-        return -errno;
+        return n;
     return n == 0 ? -ETIMEDOUT : 0;
 }
 
-static int wait_readable(const struct owt_ctl_loop *l, const struct owt_bus *b)
+static int wait_readable(const struct owt_ctl_loop *l, struct owt_bus *b)
 {
     return wait_ms(b, l->wait_ms);
 }
@@ -418,7 +417,9 @@ int owt_ctl_loop_finish(struct owt_ctl_loop *l)
 {
     if (l->ext_bus) { /* what the controller sent after the last SYNC, then Stopped */
         struct frame f;
-        int rc;
+        int rc = owt_bus_wait(l->ext_bus, 0); /* the last read may have found it empty */
+        if (rc < 0 && rc != -EINTR)
+            return rc;
         while ((rc = owt_bus_recv(l->ext_bus, &f)) == 0 || rc == OWT_E_BADFRAME)
             if (rc == 0)
                 gateway_in(l, &f);

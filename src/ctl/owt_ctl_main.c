@@ -16,15 +16,14 @@
  * Exit: 0 done, 1 bus failure or no answer, 2 bad usage or configuration. */
 #include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <stddef.h>
-#include <time.h>
 
 #include "ecu_args.h"
+#include "ecu_bus.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
@@ -245,27 +244,18 @@ static int setup(struct run *r)
     return 0;
 }
 
-static int send_frame(struct run *r, const struct frame *f)
+static int send_frames(struct run *r, const struct frame *f, size_t n)
 {
-    int rc = owt_bus_send(r->bus, f);
-    for (int i = 0; (rc == -ENOBUFS || rc == -EAGAIN) && i < 1000 && !stop_sig; i++) {
-        struct timespec ts = {0, 200000};
-        nanosleep(&ts, NULL);
-        rc = owt_bus_send(r->bus, f);
-    }
-    if (rc == 0)
-        r->tx_frames++;
+    size_t k = 0;
+    int rc = ecu_send(r->bus, f, n, &stop_sig, &k);
+    r->tx_frames += k;
     return rc;
 }
 
+/* The step's frames (commands, heartbeat, SYNC) in one system call. */
 static int send_step(struct run *r)
 {
-    for (size_t i = 0; i < r->n_step; i++) {
-        int rc = send_frame(r, &r->step_fr[i]);
-        if (rc)
-            return rc;
-    }
-    return 0;
+    return send_frames(r, r->step_fr, r->n_step);
 }
 
 static double now_s(void)
@@ -299,28 +289,14 @@ static int emu_handshake(struct run *r, unsigned long long step)
 }
 
 /* Receive until the step's answer is complete, re-sending the step's frames after each
- * --retry-ms without it. 0 ok, 1 stop or no answer to step 0, 2 retries exhausted, <0 bus
- * error. */
+ * --retry-ms without it. Waits before it reads (the answer cannot be there yet: no failing
+ * read), reads the clock once per wake-up. 0 ok, 1 stop or no answer to step 0, 2 retries
+ * exhausted, <0 bus error. */
 static int wait_answer(struct run *r, unsigned long long step)
 {
-    double t0 = now_s(), attempt = t0, retry_s = r->a.retry_ms * 1e-3;
+    double t0 = now_s(), t = t0, attempt = t0, retry_s = r->a.retry_ms * 1e-3;
     unsigned long long step_retries = 0;
-    int fd = owt_bus_pollfd(r->bus);
     for (;;) {
-        struct frame f;
-        int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
-            if (rc == 0 && owt_ctl_link_rx(r->link, &f))
-                return 0;
-            int hs = emu_handshake(r, step);
-            if (hs)
-                return hs;
-        }
-        if (rc != -EAGAIN)
-            return rc;
-        if (stop_sig)
-            return 1;
-        double t = now_s();
         if (t - attempt >= retry_s) {
             if (step == 0 && t - t0 > r->a.timeout_s) {
                 fprintf(stderr,
@@ -345,21 +321,26 @@ static int wait_answer(struct run *r, unsigned long long step)
                 step_retries++;
                 r->retries++;
             }
-            rc = send_step(r); /* the same bytes: recognised as copies, never applied twice */
+            int rc = send_step(r); /* the same bytes: recognised as copies, never applied twice */
             if (rc)
                 return rc;
             attempt = t;
         }
-        int wait_ms = (int)ceil((attempt + retry_s - t) * 1e3);
-        if (wait_ms < 1)
-            wait_ms = 1;
-        if (fd >= 0) {
-            struct pollfd p = {.fd = fd, .events = POLLIN};
-            poll(&p, 1, wait_ms > 50 ? 50 : wait_ms);
-        } else {
-            struct timespec ts = {0, 1000000};
-            nanosleep(&ts, NULL);
+        ecu_wait(r->bus, (int)ceil((attempt + retry_s - t) * 1e3));
+        struct frame f;
+        int rc;
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
+            if (rc == 0 && owt_ctl_link_rx(r->link, &f))
+                return 0;
+            int hs = emu_handshake(r, step);
+            if (hs)
+                return hs;
         }
+        if (rc != -EAGAIN)
+            return rc;
+        if (stop_sig)
+            return 1;
+        t = now_s();
     }
 }
 
@@ -372,15 +353,15 @@ static void send_safe_state(struct run *r)
     safe.damper_mode = OWT_CTL_DAMPER_OFF;
     safe.pitch_cmd_rad = r->ctl.pitch_cmd_rad;
     struct frame fr[8];
-    size_t n = owt_ctl_link_command_frames(r->link, &safe, fr, 8);
-    for (size_t i = 0; i < n; i++)
-        send_frame(r, &fr[i]);
-    if (owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_FAULT, &fr[0]) == 0)
-        send_frame(r, &fr[0]);
+    size_t n = owt_ctl_link_command_frames(r->link, &safe, fr, 7);
+    if (owt_ctl_link_heartbeat_frame(r->link, OWT_WIRE_HB_FAULT, &fr[n]) == 0)
+        n++;
+    (void)send_frames(r, fr, n);
 }
 
-/* Compute and send the commands (and the heartbeat when due). Lock-step: they are also
- * kept as the first frames of the next step (re-sent with its SYNC on a retry). */
+/* Compute the commands (and the heartbeat when due) into step_fr and, periodic, send them.
+ * Lock-step sends them with the next SYNC, in one system call (the first frames of the next
+ * step, re-sent with its SYNC on a retry). */
 static int control_step(struct run *r, unsigned long long step)
 {
     struct owt_ctl_out out;
@@ -393,7 +374,7 @@ static int control_step(struct run *r, unsigned long long step)
             r->link, out.input_fault ? OWT_WIRE_HB_FAULT : OWT_WIRE_HB_RUNNING, &fr[n]) == 0)
         n++;
     r->n_step = n;
-    int rc = send_step(r);
+    int rc = r->a.lockstep ? 0 : send_step(r);
     if (rc)
         return rc;
     if (r->csv)
@@ -411,11 +392,10 @@ static int run_lockstep(struct run *r, unsigned long long *done)
     r->n_step = 0;
     for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
         owt_ctl_link_begin_step(r->link);
-        /* the commands of control_step() went out already; the SYNC completes the step's frames */
-        struct frame *s = &r->step_fr[r->n_step];
-        owt_ctl_link_sync_frame(r->link, k, 0, s);
-        int rc = send_frame(r, s);
+        /* the commands of control_step(), then the SYNC: the step's frames in one go */
+        owt_ctl_link_sync_frame(r->link, k, 0, &r->step_fr[r->n_step]);
         r->n_step++;
+        int rc = send_step(r);
         if (!rc)
             rc = wait_answer(r, k);
         if (rc == 2) {
@@ -432,7 +412,8 @@ static int run_lockstep(struct run *r, unsigned long long *done)
             return rc;
         *done = k + 1;
     }
-    return 0;
+    /* the last step's commands go out too, as they did when each step sent its own */
+    return r->n_step ? send_step(r) : 0;
 }
 
 static int run_periodic(struct run *r, unsigned long long *done)

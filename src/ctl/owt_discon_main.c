@@ -18,15 +18,14 @@
  * Exit: 0 done, 1 controller failure, bus failure or no answer, 2 bad usage/configuration. */
 #include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <stddef.h>
-#include <time.h>
 
 #include "ecu_args.h"
+#include "ecu_bus.h"
 #include "owt/bus.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
@@ -213,29 +212,15 @@ static int setup(struct run *r)
     return 0;
 }
 
-static int send_frame(struct run *r, const struct frame *f)
-{
-    int rc = owt_bus_send(r->bus, f);
-    for (int i = 0; (rc == -ENOBUFS || rc == -EAGAIN) && i < 1000 && !stop_sig; i++) {
-        struct timespec ts = {0, 200000};
-        nanosleep(&ts, NULL);
-        rc = owt_bus_send(r->bus, f);
-    }
-    if (rc == 0)
-        r->tx_frames++;
-    return rc;
-}
-
+/* The step's frames in one system call (logged the first time). */
 static int send_step(struct run *r, int first)
 {
-    for (size_t i = 0; i < r->n_step; i++) {
-        int rc = send_frame(r, &r->step_fr[i]);
-        if (rc)
-            return rc;
-        if (first)
-            log_frame(r, 'T', &r->step_fr[i]);
-    }
-    return 0;
+    size_t k = 0;
+    int rc = ecu_send(r->bus, r->step_fr, r->n_step, &stop_sig, &k);
+    r->tx_frames += k;
+    for (size_t i = 0; first && i < k; i++)
+        log_frame(r, 'T', &r->step_fr[i]);
+    return rc;
 }
 
 static double now_s(void)
@@ -269,33 +254,13 @@ static int emu_handshake(struct run *r, unsigned long long step)
 }
 
 /* As owt-ctl: receive until the step's answer is complete, re-sending the step's frames
- * after each --retry-ms. 0 ok, 1 stop / no answer to step 0, 2 retries exhausted, <0 bus. */
+ * after each --retry-ms; waits before it reads, one clock read per wake-up. 0 ok, 1 stop /
+ * no answer to step 0, 2 retries exhausted, <0 bus. */
 static int wait_answer(struct run *r, unsigned long long step)
 {
-    double t0 = now_s(), attempt = t0, retry_s = r->a.retry_ms * 1e-3;
+    double t0 = now_s(), t = t0, attempt = t0, retry_s = r->a.retry_ms * 1e-3;
     unsigned long long step_retries = 0;
-    int fd = owt_bus_pollfd(r->bus);
     for (;;) {
-        struct frame f;
-        int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
-            if (rc != 0)
-                continue;
-            unsigned long long dup = owt_discon_link_stats(r->link)->rx_duplicates;
-            int done = owt_discon_link_rx(r->link, &f);
-            if (owt_discon_link_stats(r->link)->rx_duplicates == dup)
-                log_frame(r, 'R', &f); /* a re-sent answer frame is not logged */
-            if (done)
-                return 0;
-            int hs = emu_handshake(r, step);
-            if (hs)
-                return hs;
-        }
-        if (rc != -EAGAIN)
-            return rc;
-        if (stop_sig)
-            return 1;
-        double t = now_s();
         if (t - attempt >= retry_s) {
             if (step == 0 && t - t0 > r->a.timeout_s) {
                 fprintf(stderr,
@@ -320,20 +285,32 @@ static int wait_answer(struct run *r, unsigned long long step)
                 step_retries++;
                 r->retries++;
             }
-            if ((rc = send_step(r, 0)))
+            int rc = send_step(r, 0);
+            if (rc)
                 return rc;
             attempt = t;
         }
-        int wait_ms = (int)ceil((attempt + retry_s - t) * 1e3);
-        if (wait_ms < 1)
-            wait_ms = 1;
-        if (fd >= 0) {
-            struct pollfd p = {.fd = fd, .events = POLLIN};
-            poll(&p, 1, wait_ms > 50 ? 50 : wait_ms);
-        } else {
-            struct timespec ts = {0, 1000000};
-            nanosleep(&ts, NULL);
+        ecu_wait(r->bus, (int)ceil((attempt + retry_s - t) * 1e3));
+        struct frame f;
+        int rc;
+        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
+            if (rc != 0)
+                continue;
+            unsigned long long dup = owt_discon_link_stats(r->link)->rx_duplicates;
+            int done = owt_discon_link_rx(r->link, &f);
+            if (owt_discon_link_stats(r->link)->rx_duplicates == dup)
+                log_frame(r, 'R', &f); /* a re-sent answer frame is not logged */
+            if (done)
+                return 0;
+            int hs = emu_handshake(r, step);
+            if (hs)
+                return hs;
         }
+        if (rc != -EAGAIN)
+            return rc;
+        if (stop_sig)
+            return 1;
+        t = now_s();
     }
 }
 

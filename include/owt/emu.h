@@ -131,6 +131,7 @@ struct owt_emu_params {
     uint64_t seed;             /* fault PRNG */
     int fifo_priority;         /* real time: 0 = SCHED_OTHER */
     int lock_memory;           /* real time: mlockall */
+    int pin_cpu;               /* real time: 0 = any CPU; n > 0: the loop's thread on CPU n - 1 */
     size_t n_faults;
     struct owt_emu_fault faults[OWT_EMU_MAX_FAULTS];
     uint32_t log_ring_len; /* power of two; 0 = 8192 */

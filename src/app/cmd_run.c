@@ -44,7 +44,7 @@ static void usage(FILE *f)
         f,
         "usage: owt-hil run --bus IFACE [--fd] [--lockstep | --realtime | --afap]\n"
         "                   [--config FILE] [--bus-config FILE] [--period-ms P] [--duration S]\n"
-        "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo PRIO]\n"
+        "                   [--log FILE] [--fault SPEC]... [--watchdog-s S] [--fifo P] [--cpu N]\n"
         "                   [--set key=value]... [--integrator NAME] [--fixed-base] [--force]\n"
         "                   [--lockstep-retries N] [--lockstep-timeout-s S] [-q]\n"
         "       owt-hil run --check-map [--config FILE] [--bus-config FILE] [--period-ms P]\n"
@@ -73,6 +73,7 @@ struct run_args {
     struct app_struct_args s;
     const char *bus, *bus_config, *log;
     int fd, mode, fifo; /* mode -1: from bus.yaml */
+    int cpu;            /* --cpu N: N + 1 (0: not given) */
     int quiet, check_map;
     double period_ms, watchdog_s, ls_timeout_s, ls_retries;
     size_t n_faults;
@@ -146,8 +147,8 @@ static int parse(struct run_args *a, int argc, char **argv)
             } else
                 a->faults[a->n_faults++] = val;
         } else if (!strcmp(o, "--period-ms") || !strcmp(o, "--watchdog-s") ||
-                   !strcmp(o, "--fifo") || !strcmp(o, "--lockstep-retries") ||
-                   !strcmp(o, "--lockstep-timeout-s")) {
+                   !strcmp(o, "--fifo") || !strcmp(o, "--cpu") ||
+                   !strcmp(o, "--lockstep-retries") || !strcmp(o, "--lockstep-timeout-s")) {
             if (need(argc, argv, i) < 0)
                 return -1;
             if (!strcmp(o, "--lockstep-retries")) {
@@ -162,6 +163,14 @@ static int parse(struct run_args *a, int argc, char **argv)
             } else if (!strcmp(o, "--watchdog-s")) {
                 if (num(o, argv[++i], 1e-4, 1e6, &a->watchdog_s) < 0)
                     return -1;
+            } else if (!strcmp(o, "--cpu")) {
+                if (num(o, argv[++i], 0, 1023, &v) < 0)
+                    return -1;
+                if (v != floor(v)) {
+                    fprintf(stderr, "owt-hil run: --cpu wants a CPU number 0..1023\n");
+                    return -1;
+                }
+                a->cpu = (int)v + 1;
             } else {
                 if (num(o, argv[++i], 1, 99, &v) < 0)
                     return -1;
@@ -214,6 +223,7 @@ struct run_ctx {
     struct owt_emu *emu;
     struct owt_emu_logger *log;
     struct owt_plant plant;
+    struct owt_rt_setup_report rt; /* real time: what owt_rt_setup achieved */
 };
 
 static void ctx_free(struct run_ctx *c)
@@ -386,6 +396,8 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
         p->watchdog_timeout_s = a->watchdog_s;
     if (a->fifo > 0)
         p->fifo_priority = a->fifo;
+    if (a->cpu > 0)
+        p->pin_cpu = a->cpu;
     if (a->ls_retries > 0)
         p->lockstep_retries = (uint32_t)a->ls_retries;
     if (a->ls_timeout_s > 0)
@@ -452,6 +464,33 @@ static int model_diverged(int why, int rc)
 {
     return why == OWT_EMU_STOP_MODEL &&
            (rc == OWT_E_RANGE || rc == OWT_E_SOLVER || rc == OWT_E_SOLVER_CONV);
+}
+
+/* Real time: the process set-up asked for and what of it was permitted (owt/rt.h). */
+static void print_rt_setup(FILE *f, const struct owt_rt_setup_report *r,
+                           const struct owt_emu_params *p)
+{
+    fprintf(f, "rt_memory_locked: %s%s\n",
+            !p->lock_memory  ? "no (not asked)"
+            : r->mlock_errno ? "no, not permitted: "
+                             : "yes",
+            p->lock_memory && r->mlock_errno ? strerror(r->mlock_errno) : "");
+    if (p->fifo_priority <= 0)
+        fprintf(f, "rt_scheduler: SCHED_OTHER (not asked)\n");
+    else if (r->fifo_errno)
+        fprintf(f, "rt_scheduler: SCHED_OTHER (SCHED_FIFO %d not permitted: %s)\n",
+                p->fifo_priority, strerror(r->fifo_errno));
+    else
+        fprintf(f, "rt_scheduler: SCHED_FIFO %d\n", p->fifo_priority);
+    if (p->pin_cpu <= 0)
+        fprintf(f, "rt_cpu: any (not asked)\n");
+    else if (r->affinity_errno)
+        fprintf(f, "rt_cpu: any (CPU %d not permitted: %s)\n", p->pin_cpu - 1,
+                strerror(r->affinity_errno));
+    else
+        fprintf(f, "rt_cpu: %d\n", p->pin_cpu - 1);
+    fprintf(f, "rt_timer_slack_ns: %s%s\n", r->slack_errno ? "default, not set: " : "1",
+            r->slack_errno ? strerror(r->slack_errno) : "");
 }
 
 static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu_params *p, int rc)
@@ -556,6 +595,7 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
     fprintf(f, "safe_state: %s\n", (owt_emu_flags(c->emu) & OWT_EMU_F_WATCHDOG) ? "yes" : "no");
     if (p->mode != OWT_EMU_REALTIME)
         return;
+    print_rt_setup(f, &c->rt, p);
     const struct owt_rt_hist *h = owt_emu_hist(c->emu);
     fprintf(f, "lateness_samples: %" PRIu64 "\nlateness_max_us: %.3f\nlateness_mean_us: %.3f\n",
             h->count, (double)h->max_ns * 1e-3,
@@ -570,6 +610,34 @@ static void print_summary(FILE *f, const struct run_ctx *c, const struct owt_emu
         if (h->bin[i])
             fprintf(f, " %d:%" PRIu64, i, h->bin[i]);
     fprintf(f, "\n");
+}
+
+/* Real time: memory lock, SCHED_FIFO, CPU and timer slack for the loop's thread (owt_emu_run
+ * applies the same again), each failure a warning: the run goes on. */
+static void rt_prepare(const struct owt_emu_params *p, struct owt_rt_setup_report *rep)
+{
+    struct owt_rt_opts ro = {
+        .lock_memory = p->lock_memory, .fifo_priority = p->fifo_priority, .pin_cpu = p->pin_cpu};
+    owt_rt_setup(&ro, rep);
+    if (rep->mlock_errno)
+        fprintf(stderr,
+                "owt-hil run: warning: mlockall failed (%s): memory is not locked, page "
+                "faults may delay ticks\n",
+                strerror(rep->mlock_errno));
+    if (rep->fifo_errno)
+        fprintf(stderr,
+                "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
+                "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
+                p->fifo_priority, strerror(rep->fifo_errno));
+    if (rep->affinity_errno)
+        fprintf(stderr,
+                "owt-hil run: warning: CPU %d not permitted (%s): the loop runs on any CPU\n",
+                p->pin_cpu - 1, strerror(rep->affinity_errno));
+    if (rep->slack_errno)
+        fprintf(stderr,
+                "owt-hil run: warning: timer slack of 1 ns not set (%s): wake-ups may be up "
+                "to 50 us late\n",
+                strerror(rep->slack_errno));
 }
 
 int cmd_run(int argc, char **argv)
@@ -611,36 +679,18 @@ int cmd_run(int argc, char **argv)
             fprintf(stderr, "owt-hil run: stopped by signal %d during start-up\n", (int)run_stop);
         return status;
     }
-    struct owt_rt_setup_report rep;
-    memset(&rep, 0, sizeof rep);
-    if (p.mode == OWT_EMU_REALTIME) { /* before the loop, so the warnings come first */
-        struct owt_rt_opts ro = {.lock_memory = p.lock_memory, .fifo_priority = p.fifo_priority};
-        owt_rt_setup(&ro, &rep);
-    }
-    if (rep.mlock_errno)
-        fprintf(stderr,
-                "owt-hil run: warning: mlockall failed (%s): memory is not locked, page "
-                "faults may delay ticks\n",
-                strerror(rep.mlock_errno));
-    if (rep.fifo_errno)
-        fprintf(stderr,
-                "owt-hil run: warning: SCHED_FIFO priority %d not permitted (%s): running "
-                "as SCHED_OTHER (needs CAP_SYS_NICE or an rtprio limit)\n",
-                p.fifo_priority, strerror(rep.fifo_errno));
-    if (rep.slack_errno)
-        fprintf(stderr,
-                "owt-hil run: warning: timer slack of 1 ns not set (%s): wake-ups may be up "
-                "to 50 us late\n",
-                strerror(rep.slack_errno));
+    /* the watcher thread first: it keeps SCHED_OTHER and every CPU (a thread inherits them) */
+    struct app_watch *watch = NULL;
+    struct app_watch_opts wo = {
+        .period_s = p.period_s, .mode = p.mode, .status_line = !a.quiet && isatty(STDERR_FILENO)};
+    int watching = app_watch_start(c.emu, &wo, &watch) == 0;
+    if (p.mode == OWT_EMU_REALTIME) /* before the loop, so the warnings come first */
+        rt_prepare(&p, &c.rt);
     fprintf(stderr, "owt-hil run: %s on %s, step %g s, %s\n",
             p.mode == OWT_EMU_REALTIME   ? "real time"
             : p.mode == OWT_EMU_LOCKSTEP ? "lock-step"
                                          : "as fast as possible",
             a.bus, p.period_s, max_steps ? "until the duration" : "until SIGINT/SIGTERM");
-    struct app_watch *watch = NULL;
-    struct app_watch_opts wo = {
-        .period_s = p.period_s, .mode = p.mode, .status_line = !a.quiet && isatty(STDERR_FILENO)};
-    int watching = app_watch_start(c.emu, &wo, &watch) == 0;
     int rc = run_stop ? 0 : owt_emu_run(c.emu, &run_stop, max_steps, NULL);
     app_watch_stop(&watch); /* prints the warnings still due */
     for (size_t i = 0; !watching && i < owt_emu_saturated_count(c.emu); i++) {

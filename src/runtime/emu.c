@@ -325,7 +325,8 @@ int owt_emu_run(struct owt_emu *e, const volatile sig_atomic_t *stop, uint64_t m
     uint64_t end = max_steps ? e->step + max_steps : UINT64_MAX;
     if (e->p.mode == OWT_EMU_REALTIME) {
         struct owt_rt_opts o = {.lock_memory = e->p.lock_memory,
-                                .fifo_priority = e->p.fifo_priority};
+                                .fifo_priority = e->p.fifo_priority,
+                                .pin_cpu = e->p.pin_cpu};
         struct owt_rt_setup_report r;
         owt_rt_setup(&o, &r);
         if (rep)

@@ -25,7 +25,9 @@ int owt_rt_setup(const struct owt_rt_opts *o, struct owt_rt_setup_report *r)
     }
     if (prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) != 0)
         r->slack_errno = errno;
-    if (o->pin_cpu > 0) {
+    if (o->pin_cpu > CPU_SETSIZE) {
+        r->affinity_errno = EINVAL; /* beyond any CPU set */
+    } else if (o->pin_cpu > 0) {
         cpu_set_t set;
         CPU_ZERO(&set);
         CPU_SET(o->pin_cpu - 1, &set);

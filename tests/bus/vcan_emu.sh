@@ -9,7 +9,9 @@
 #     the emulator survives, counts each in its summary and in EmuRxStat frames;
 #  3. SIGTERM: exit 143, summary printed, log flushed; a missing interface: exit 1;
 #  1b. the same with the CAN FD matrix (owt_fd.dbc, --fd): FD frames of the DBC sizes;
-#  4. real time at 1 kHz for 3 s: the lateness histogram is reported (no jitter assertion).
+#      --cpu 63 (a CPU the guest lacks): a warning and an rt_cpu summary line, not fatal;
+#  4. real time at 1 kHz for 3 s: the lateness histogram is reported (no jitter assertion);
+#     --fifo 10 --cpu 0: the summary says whether SCHED_FIFO and the CPU were set.
 source "$(dirname "$0")/vcan_common.sh"
 b=$1
 hil=$b/owt-hil
@@ -76,8 +78,11 @@ candump -L -r 8000000 -n 92 -T 30000 vcan0 >"$tmp/dumpfd" &
 dump=$!
 wait_listeners vcan0 1
 "$hil" run --bus vcan0 --fd --bus-config config/bus_fd.yaml --realtime --duration 0.5 \
-  --fault drop:EmuRotor,every=2 --fault repeat:0x300 >"$tmp/sumfd" 2>"$tmp/errfd" ||
+  --fault drop:EmuRotor,every=2 --fault repeat:0x300 --cpu 63 >"$tmp/sumfd" 2>"$tmp/errfd" ||
   bad "FD run exit $?: $(cat "$tmp/errfd")"
+# a CPU the guest does not have (one CPU): a warning and a summary line, the run goes on
+grep -q "warning: CPU 63 not permitted" "$tmp/errfd" && ok || bad "no --cpu warning: $(cat "$tmp/errfd")"
+grep -q "^rt_cpu: any (CPU 63 not permitted" "$tmp/sumfd" && ok || bad "rt_cpu: $(grep '^rt_' "$tmp/sumfd")"
 wait $dump || bad "candump (FD) exit $?"
 expect_eq "EmuStruct FD frames" "$(grep -Ec ' 200##[0-9A-F]{97}$' "$tmp/dumpfd")" 50
 expect_eq "EmuRotor FD frames (half dropped)" "$(grep -Ec ' 201##[0-9A-F]{41}$' "$tmp/dumpfd")" 25
@@ -137,7 +142,13 @@ grep -q "no CAN interface 'vcan7'" "$tmp/err4" && ok || bad "message: $(cat "$tm
 
 # ---- 4. real time at 1 kHz (report only) ----
 "$hil" run --bus vcan0 --realtime --period-ms 1 --set simulation.integrator_dt_s=0.001 \
-  --duration 3 >"$tmp/sum5" 2>"$tmp/err5" || bad "1 kHz run exit $?: $(cat "$tmp/err5")"
+  --duration 3 --fifo 10 --cpu 0 >"$tmp/sum5" 2>"$tmp/err5" ||
+  bad "1 kHz run exit $?: $(cat "$tmp/err5")"
 expect_eq "1 kHz steps" "$(sumval "$tmp/sum5" steps)" 3000
+# SCHED_FIFO and the CPU when permitted (root in the guest), named either way
+grep -Eq "^rt_scheduler: (SCHED_FIFO 10|SCHED_OTHER \(SCHED_FIFO 10 not permitted)" "$tmp/sum5" && ok ||
+  bad "rt_scheduler: $(grep '^rt_' "$tmp/sum5")"
+grep -Eq "^rt_cpu: (0|any \(CPU 0 not permitted)" "$tmp/sum5" && ok || bad "rt_cpu: $(grep '^rt_' "$tmp/sum5")"
+grep -E "^rt_" "$tmp/sum5" | sed 's/^/  1 kHz: /'
 grep -E "^(overruns|skipped_deadlines|lateness_[a-z0-9_]+):" "$tmp/sum5" | sed 's/^/  1 kHz: /' | cut -c1-300
 finish

@@ -114,19 +114,35 @@ def main():
         for r in pps:
             frames = f"{r.get('sync_frames', '1')} tx + {r.get('answer_frames', '1')} rx"
             body.append([f"bare ping-pong ({r.get('label', '')})", frames, fmt(num(r, "rt_per_s")),
-                         fmt(num(r, "rtt_median_us")), fmt(num(r, "rtt_p99_us")), fmt(num(r, "rtt_max_us")), "-", "-"])
+                         fmt(num(r, "rtt_median_us")), fmt(num(r, "rtt_p99_us")), fmt(num(r, "rtt_max_us")), "-", "-", "-"])
         rates = [num(r, "rt_per_s") for r in pps if num(r, "rt_per_s") and r.get("label") not in ("matched", "fd-matched")]
         ref = sum(rates) / len(rates) if rates else None
+        pp_rate = {r.get("label"): num(r, "rt_per_s") for r in pps}
+
+        def same_frames(r):  # the ping-pong with the lock-step's frames per step, same boot
+            return pp_rate.get("fd-matched" if r["label"].startswith("lockstep-fd") else "matched")
         for r in lss:
             sps = num(r, "steps_per_s")
             share = f"{100 * sps / ref:.0f}%" if ref and sps else "-"
+            sf = same_frames(r)
+            share_sf = f"{100 * sps / sf:.0f}%" if sf and sps else "-"
             body.append([r["label"], f"{fmt(num(r, 'rx_per_step'), '.1f')} tx + {fmt(num(r, 'tx_per_step'), '.1f')} rx",
                          fmt(sps), fmt(num(r, "rtt_median_us")), fmt(num(r, "rtt_p99_us")), fmt(num(r, "rtt_max_us")),
-                         fmt(num(r, "plant_median_us")), share])
+                         fmt(num(r, "plant_median_us")), share, share_sf])
         print("(frames per step as the peer sees them: SYNC + commands out, the emulator's frames back;"
-              " 'of ping-pong' = steps/s over the mean 1+1-frame ping-pong rate of the same boot)")
+              " 'of ping-pong' = steps/s over the mean 1+1-frame ping-pong rate of the same boot;"
+              " 'of same-frames' = over the ping-pong with the lock-step's frame counts, 'matched' for the"
+              " classic matrix, 'fd-matched' for the CAN FD one)")
         table(["run", "frames per step", "steps_per_s", "rtt_med_us", "rtt_p99_us", "rtt_max_us", "plant_med_us",
-               "of ping-pong"], body)
+               "of ping-pong", "of same-frames"], body)
+        for lab, what in (("lockstep-fd-full", "CAN FD matrix, full model"),
+                          ("lockstep-fd-null", "CAN FD matrix, null plant")):
+            ln = next((r for r in lss if r["label"] == lab), None)
+            sf = same_frames(ln) if ln else None
+            if ln and sf and num(ln, "steps_per_s"):
+                s = num(ln, "steps_per_s") / sf
+                print(f"target: lock-step with owt-ctl >= {100 * TARGET_LOCKSTEP_SHARE:.0f}% of the same-frames ping-pong "
+                      f"({what}): {100 * s:.0f}% -> {'met' if s >= TARGET_LOCKSTEP_SHARE else 'MISSED'}")
         for lab, what in (("lockstep-null", "classic matrix"), ("lockstep-fd-null", "CAN FD matrix")):
             ln = next((r for r in lss if r["label"] == lab), None)
             if ln and ref and num(ln, "steps_per_s"):

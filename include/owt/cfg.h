@@ -198,6 +198,13 @@ int owt_cfg_check_keys(const struct owt_cfg_node *map, const struct owt_cfg_fiel
 #define OWT_CFG_PATH(T, k, m, req)                                                                 \
     OWT_CFG_ROW_(k, OWT_CFG_F_PATH, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL, req, 0, 0,       \
                  sizeof(((T *)0)->m))
+/* the member's path when the key is absent */
+#define OWT_CFG_PATH_KEEP(T, k, m)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_PATH, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL,                  \
+                 OWT_CFG_OPTIONAL, 1, 0, sizeof(((T *)0)->m))
+#define OWT_CFG_TEXT_KEEP(T, k, m)                                                                 \
+    OWT_CFG_ROW_(k, OWT_CFG_F_TEXT, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, NULL, NULL,                  \
+                 OWT_CFG_OPTIONAL, 1, 0, sizeof(((T *)0)->m))
 #define OWT_CFG_TEXT(T, k, m, def)                                                                 \
     OWT_CFG_ROW_(k, OWT_CFG_F_TEXT, OWT_CFG_CHARS_AT_(T, m), 0, 0, 0, def, NULL, OWT_CFG_OPTIONAL, \
                  0, 0, sizeof(((T *)0)->m))

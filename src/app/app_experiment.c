@@ -215,90 +215,85 @@ int exp_discon_infile_write(const char *src, const char *dst, const char (*sets)
     return owt_out_commit(&out, d);
 }
 
-int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
+#define T_ struct exp_spec
+static const struct owt_cfg_field exp_file_fields[] = {
+    OWT_CFG_TEXT(T_, "title", title, "owt-hil experiment"),
+    OWT_CFG_PATH(T_, "emulator_config", emu_config, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "controller_config", ctl_config, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "bus_config", bus_config, OWT_CFG_REQUIRED),
+};
+/* in the bus settings: the DBC and mapping the emulator will use */
+static const struct owt_cfg_field exp_bus_fields[] = {
+    OWT_CFG_PATH(T_, "dbc", dbc, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "busmap", busmap, OWT_CFG_REQUIRED),
+};
+static const struct owt_cfg_field exp_duration_fields[] = {
+    OWT_CFG_NUM_REQ(T_, "duration_s", duration_s, 1e-3, 1e6),
+};
+/* quick_duration_s defaults to duration_s */
+static const struct owt_cfg_field exp_time_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "quick_duration_s", quick_duration_s, 1e-3, 1e6),
+    OWT_CFG_NUM(T_, "settle_s", settle_s, 0, 1e6, 0),
+    OWT_CFG_NUM_REQ(T_, "dt_s", dt_s, 1e-4, 10),
+};
+static const struct owt_cfg_field exp_column_fields[] = {
+    OWT_CFG_TEXT(T_, "column_fa", col_fa, "nacelle_disp_fa_m"),
+    OWT_CFG_TEXT(T_, "column_ss", col_ss, "nacelle_disp_ss_m"),
+    OWT_CFG_TEXT(T_, "column_moment", col_moment, "tower_base_moment_fa_Nm"),
+};
+#undef T_
+struct exp_compare {
+    const char *compare, *baseline;
+};
+static const struct owt_cfg_field exp_compare_fields[] = {
+    OWT_CFG_STR_REQ(struct exp_compare, "compare", compare),
+    OWT_CFG_STR_REQ(struct exp_compare, "baseline", baseline),
+};
+
+/* The experiment's top-level keys (not the matrix) into s. */
+static int exp_read_keys(const struct owt_cfg_node *e, struct exp_spec *s, struct exp_compare *k,
+                         struct owt_diag *d)
 {
-    struct owt_cfg *cfg = NULL;
-    memset(s, 0, sizeof *s);
-    int rc = owt_cfg_load(path, &cfg, d);
-    if (rc)
-        return rc;
-    snprintf(s->path, sizeof s->path, "%s", path);
-    const struct owt_cfg_node *root = owt_cfg_root(cfg);
-    const struct owt_cfg_node *e = owt_cfg_child(root, "experiment");
-    const char *title = NULL, *compare = NULL, *baseline = NULL, *cfa = NULL, *css = NULL,
-               *cmb = NULL;
-    if (!e) {
-        rc = owt_cfg_error(root, d, "no 'experiment' mapping");
-        goto out;
-    }
-    rc = owt_cfg_get_string(e, "title", OWT_CFG_OPTIONAL, "owt-hil experiment", &title, d);
-    if (!rc)
-        rc = copy_str(e, s->title, sizeof s->title, title, d);
-    if (!rc)
-        rc = owt_cfg_get_path(e, "emulator_config", OWT_CFG_REQUIRED, s->emu_config,
-                              sizeof s->emu_config, d);
-    if (!rc)
-        rc = owt_cfg_get_path(e, "controller_config", OWT_CFG_REQUIRED, s->ctl_config,
-                              sizeof s->ctl_config, d);
-    if (!rc)
-        rc = owt_cfg_get_path(e, "bus_config", OWT_CFG_REQUIRED, s->bus_config,
-                              sizeof s->bus_config, d);
+    int rc = owt_cfg_read_fields(e, OWT_CFG_TABLE(exp_file_fields), s, d);
     if (!rc) {
-        /* the DBC and mapping the emulator will use: read from its bus settings */
         struct owt_cfg *bc = NULL;
         rc = owt_cfg_load(s->bus_config, &bc, d);
         if (!rc)
-            rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, s->dbc, sizeof s->dbc,
-                                  d);
-        if (!rc)
-            rc = owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, s->busmap,
-                                  sizeof s->busmap, d);
+            rc = owt_cfg_read_fields(owt_cfg_root(bc), OWT_CFG_TABLE(exp_bus_fields), s, d);
         owt_cfg_free(&bc);
     }
     if (!rc)
-        rc = owt_cfg_get_double(e, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &s->duration_s, d);
+        rc = owt_cfg_read_fields(e, OWT_CFG_TABLE(exp_duration_fields), s, d);
+    s->quick_duration_s = s->duration_s;
     if (!rc)
-        rc = owt_cfg_get_double(e, "quick_duration_s", OWT_CFG_OPTIONAL, s->duration_s, 1e-3, 1e6,
-                                &s->quick_duration_s, d);
+        rc = owt_cfg_read_fields(e, OWT_CFG_TABLE(exp_time_fields), s, d);
     if (!rc)
-        rc = owt_cfg_get_double(e, "settle_s", OWT_CFG_OPTIONAL, 0, 0, 1e6, &s->settle_s, d);
+        rc = owt_cfg_read_fields(e, OWT_CFG_TABLE(exp_compare_fields), k, d);
     if (!rc)
-        rc = owt_cfg_get_double(e, "dt_s", OWT_CFG_REQUIRED, 0, 1e-4, 10, &s->dt_s, d);
-    if (!rc)
-        rc = owt_cfg_get_string(e, "compare", OWT_CFG_REQUIRED, NULL, &compare, d);
-    if (!rc)
-        rc = owt_cfg_get_string(e, "baseline", OWT_CFG_REQUIRED, NULL, &baseline, d);
-    if (!rc)
-        rc = owt_cfg_get_string(e, "column_fa", OWT_CFG_OPTIONAL, "nacelle_disp_fa_m", &cfa, d);
-    if (!rc)
-        rc = owt_cfg_get_string(e, "column_ss", OWT_CFG_OPTIONAL, "nacelle_disp_ss_m", &css, d);
-    if (!rc)
-        rc = owt_cfg_get_string(e, "column_moment", OWT_CFG_OPTIONAL, "tower_base_moment_fa_Nm",
-                                &cmb, d);
-    if (!rc)
-        rc = copy_str(e, s->col_fa, sizeof s->col_fa, cfa, d);
-    if (!rc)
-        rc = copy_str(e, s->col_ss, sizeof s->col_ss, css, d);
-    if (!rc)
-        rc = copy_str(e, s->col_moment, sizeof s->col_moment, cmb, d);
+        rc = owt_cfg_read_fields(e, OWT_CFG_TABLE(exp_column_fields), s, d);
     if (rc)
-        goto out;
-    if (s->settle_s >= s->quick_duration_s || s->settle_s >= s->duration_s) {
-        rc = owt_cfg_error(owt_cfg_child(e, "settle_s"), d,
-                           "settle_s must be shorter than duration_s and quick_duration_s");
-        goto out;
-    }
+        return rc;
+    if (s->settle_s >= s->quick_duration_s || s->settle_s >= s->duration_s)
+        return owt_cfg_error(owt_cfg_child(e, "settle_s"), d,
+                             "settle_s must be shorter than duration_s and quick_duration_s");
     if (owt_cfg_child(e, "ctl_set") &&
         (rc = load_list(owt_cfg_child(e, "ctl_set"), s->common.ctl_set, &s->common.n_ctl_set, d)))
-        goto out;
+        return rc;
     if (owt_cfg_child(e, "set") && (rc = load_sets(owt_cfg_child(e, "set"), &s->common, d)))
-        goto out;
+        return rc;
+    return 0;
+}
+
+/* The matrix: its dimensions and their options; the compared dimension and baseline. */
+static int exp_read_matrix(const struct owt_cfg_node *e, struct exp_spec *s,
+                           const struct exp_compare *k, struct owt_diag *d)
+{
+    int rc = 0;
     const struct owt_cfg_node *mx = owt_cfg_child(e, "matrix");
     if (!mx || owt_cfg_kind(mx) != OWT_CFG_SEQ || owt_cfg_len(mx) < 1 ||
-        owt_cfg_len(mx) > EXP_MAX_DIMS) {
-        rc = owt_cfg_error(mx ? mx : e, d, "matrix: want a list of 1..%d dimensions", EXP_MAX_DIMS);
-        goto out;
-    }
+        owt_cfg_len(mx) > EXP_MAX_DIMS)
+        return owt_cfg_error(mx ? mx : e, d, "matrix: want a list of 1..%d dimensions",
+                             EXP_MAX_DIMS);
     s->compare_dim = s->baseline_opt = -1;
     for (size_t i = 0; !rc && i < owt_cfg_len(mx); i++) {
         const struct owt_cfg_node *dn = owt_cfg_item(mx, i), *opts;
@@ -320,25 +315,45 @@ int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
             rc = load_option(owt_cfg_item(opts, j), &x->opt[j], d);
             x->n_opt = j + 1;
         }
-        if (!rc && !strcmp(x->name, compare)) {
+        if (!rc && !strcmp(x->name, k->compare)) {
             s->compare_dim = (int)i;
             for (size_t j = 0; j < x->n_opt; j++)
-                if (!strcmp(x->opt[j].name, baseline))
+                if (!strcmp(x->opt[j].name, k->baseline))
                     s->baseline_opt = (int)j;
         }
         s->n_dim = i + 1;
     }
     if (!rc && s->compare_dim < 0)
-        rc = owt_cfg_error(owt_cfg_child(e, "compare"), d, "compare: no dimension '%s'", compare);
+        rc =
+            owt_cfg_error(owt_cfg_child(e, "compare"), d, "compare: no dimension '%s'", k->compare);
     if (!rc && s->baseline_opt < 0)
         rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d,
-                           "baseline: dimension '%s' has no option '%s'", compare, baseline);
+                           "baseline: dimension '%s' has no option '%s'", k->compare, k->baseline);
     if (!rc && !s->dim[s->compare_dim].opt[s->baseline_opt].quick)
         rc = owt_cfg_error(owt_cfg_child(e, "baseline"), d,
                            "the baseline option must be part of --quick");
+    return rc;
+}
+
+int exp_load(const char *path, struct exp_spec *s, struct owt_diag *d)
+{
+    struct owt_cfg *cfg = NULL;
+    memset(s, 0, sizeof *s);
+    int rc = owt_cfg_load(path, &cfg, d);
+    if (rc)
+        return rc;
+    snprintf(s->path, sizeof s->path, "%s", path);
+    const struct owt_cfg_node *root = owt_cfg_root(cfg);
+    const struct owt_cfg_node *e = owt_cfg_child(root, "experiment");
+    struct exp_compare k = {NULL, NULL};
+    if (!e)
+        rc = owt_cfg_error(root, d, "no 'experiment' mapping");
+    if (!rc)
+        rc = exp_read_keys(e, s, &k, d);
+    if (!rc)
+        rc = exp_read_matrix(e, s, &k, d);
     if (!rc)
         rc = owt_cfg_check_unused(cfg, d);
-out:
     owt_cfg_free(&cfg);
     return rc;
 }

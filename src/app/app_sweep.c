@@ -395,6 +395,67 @@ static int ends_with(const char *s, const char *tail)
     return a >= b && !strcmp(s + a - b, tail);
 }
 
+#define T_ struct sw_spec
+static const struct owt_cfg_field sw_file_fields[] = {
+    OWT_CFG_TEXT(T_, "title", title, "owt-hil sweep"),
+    OWT_CFG_PATH_KEEP(T_, "emulator_config", emu_config),
+    OWT_CFG_PATH_KEEP(T_, "controller_config", ctl_config),
+    OWT_CFG_PATH_KEEP(T_, "bus_config", bus_config),
+    OWT_CFG_PATH_KEEP(T_, "discon_library", discon_lib),
+    OWT_CFG_PATH_KEEP(T_, "discon_infile", discon_infile),
+    OWT_CFG_NUM(T_, "discon_dt_s", discon_dt_s, 0, 10, 0),
+};
+static const struct owt_cfg_field sw_time_fields[] = {
+    OWT_CFG_NUM(T_, "duration_s", duration_s, 0, 1e7, 0),
+    OWT_CFG_NUM(T_, "dt_s", dt_s, 0, 10, 0),
+    OWT_CFG_NUM(T_, "settle_s", settle_s, 0, 1e7, 0),
+};
+/* mean_speed_mps defaults to iec_class's */
+static const struct owt_cfg_field sw_wind_fields[] = {
+    OWT_CFG_NUM_KEEP(T_, "mean_speed_mps", mean_speed_mps, 0.1, 100),
+    OWT_CFG_TEXT_KEEP(T_, "speed_key", speed_key),
+    OWT_CFG_TEXT_KEEP(T_, "seed_key", seed_key),
+};
+#undef T_
+struct sw_names {
+    const char *controller, *iec_class;
+};
+static const struct owt_cfg_field sw_ctl_fields[] = {
+    OWT_CFG_STR(struct sw_names, "controller", controller, "none"),
+};
+static const struct owt_cfg_field sw_class_fields[] = {
+    OWT_CFG_STR(struct sw_names, "iec_class", iec_class, NULL),
+};
+
+/* The sweep's keys besides the cases, factors and set lists. */
+static int sw_read_keys(const struct owt_cfg_node *w, struct sw_spec *s, struct owt_diag *d)
+{
+    struct sw_names k = {NULL, NULL};
+    int rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_file_fields), s, d);
+    if (!rc)
+        rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_ctl_fields), &k, d);
+    if (!rc && (s->controller = ctl_parse(k.controller)) < 0)
+        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d,
+                           "controller: want none, owt-ctl or discon");
+    if (!rc)
+        rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_time_fields), s, d);
+    if (!rc)
+        rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_class_fields), &k, d);
+    if (!rc &&
+        k.iec_class) { /* IEC 61400-1 table 1: V_ave = 0.2 V_ref, V_ref 50 / 42.5 / 37.5 m/s */
+        const char *cls = k.iec_class;
+        s->mean_speed_mps = !strcmp(cls, "I")     ? 10.0
+                            : !strcmp(cls, "II")  ? 8.5
+                            : !strcmp(cls, "III") ? 7.5
+                                                  : -1;
+        if (s->mean_speed_mps < 0)
+            rc = owt_cfg_error(owt_cfg_child(w, "iec_class"), d, "iec_class: want I, II or III");
+    }
+    if (!rc)
+        rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_wind_fields), s, d);
+    return rc;
+}
+
 int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
 {
     memset(s, 0, sizeof *s);
@@ -422,59 +483,7 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         rc = owt_cfg_error(root, d, "no 'sweep' mapping");
         goto out;
     }
-    const char *title = NULL, *ctl = NULL, *sk = NULL, *dk = NULL, *cls = NULL;
-    rc = owt_cfg_get_string(w, "title", OWT_CFG_OPTIONAL, "owt-hil sweep", &title, d);
-    if (!rc)
-        rc = copy_s(w, s->title, sizeof s->title, title, d);
-    if (!rc && owt_cfg_child(w, "emulator_config"))
-        rc = owt_cfg_get_path(w, "emulator_config", OWT_CFG_REQUIRED, s->emu_config,
-                              sizeof s->emu_config, d);
-    if (!rc && owt_cfg_child(w, "controller_config"))
-        rc = owt_cfg_get_path(w, "controller_config", OWT_CFG_REQUIRED, s->ctl_config,
-                              sizeof s->ctl_config, d);
-    if (!rc && owt_cfg_child(w, "bus_config"))
-        rc = owt_cfg_get_path(w, "bus_config", OWT_CFG_REQUIRED, s->bus_config,
-                              sizeof s->bus_config, d);
-    if (!rc && owt_cfg_child(w, "discon_library"))
-        rc = owt_cfg_get_path(w, "discon_library", OWT_CFG_REQUIRED, s->discon_lib,
-                              sizeof s->discon_lib, d);
-    if (!rc && owt_cfg_child(w, "discon_infile"))
-        rc = owt_cfg_get_path(w, "discon_infile", OWT_CFG_REQUIRED, s->discon_infile,
-                              sizeof s->discon_infile, d);
-    if (!rc)
-        rc = owt_cfg_get_double(w, "discon_dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &s->discon_dt_s, d);
-    if (!rc)
-        rc = owt_cfg_get_string(w, "controller", OWT_CFG_OPTIONAL, "none", &ctl, d);
-    if (!rc && (s->controller = ctl_parse(ctl)) < 0)
-        rc = owt_cfg_error(owt_cfg_child(w, "controller"), d,
-                           "controller: want none, owt-ctl or discon");
-    if (!rc)
-        rc = owt_cfg_get_double(w, "duration_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->duration_s, d);
-    if (!rc)
-        rc = owt_cfg_get_double(w, "dt_s", OWT_CFG_OPTIONAL, 0, 0, 10, &s->dt_s, d);
-    if (!rc)
-        rc = owt_cfg_get_double(w, "settle_s", OWT_CFG_OPTIONAL, 0, 0, 1e7, &s->settle_s, d);
-    if (!rc)
-        rc = owt_cfg_get_string(w, "iec_class", OWT_CFG_OPTIONAL, NULL, &cls, d);
-    if (!rc && cls) { /* IEC 61400-1 table 1: V_ave = 0.2 V_ref, V_ref 50 / 42.5 / 37.5 m/s */
-        s->mean_speed_mps = !strcmp(cls, "I")     ? 10.0
-                            : !strcmp(cls, "II")  ? 8.5
-                            : !strcmp(cls, "III") ? 7.5
-                                                  : -1;
-        if (s->mean_speed_mps < 0)
-            rc = owt_cfg_error(owt_cfg_child(w, "iec_class"), d, "iec_class: want I, II or III");
-    }
-    if (!rc)
-        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_OPTIONAL, s->mean_speed_mps, 0.1, 100,
-                                &s->mean_speed_mps, d);
-    if (!rc)
-        rc = owt_cfg_get_string(w, "speed_key", OWT_CFG_OPTIONAL, s->speed_key, &sk, d);
-    if (!rc)
-        rc = copy_s(w, s->speed_key, sizeof s->speed_key, sk, d);
-    if (!rc)
-        rc = owt_cfg_get_string(w, "seed_key", OWT_CFG_OPTIONAL, s->seed_key, &dk, d);
-    if (!rc)
-        rc = copy_s(w, s->seed_key, sizeof s->seed_key, dk, d);
+    rc = sw_read_keys(w, s, d);
     if (!rc)
         rc = load_list(owt_cfg_child(w, "set"), common->set, &common->n_set, d);
     if (!rc)

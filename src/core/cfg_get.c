@@ -288,6 +288,8 @@ static int read_field(const struct owt_cfg_node *map, const struct owt_cfg_field
         return owt_cfg_get_enum(map, f->key, f->required, f->keep ? *(int *)v : (int)f->def,
                                 f->choices, v, d);
     case OWT_CFG_F_PATH:
+        if (f->keep && !f->required && !owt_cfg_child(map, f->key))
+            return 0;
         return owt_cfg_get_path(map, f->key, f->required, v, f->size, d);
     case OWT_CFG_F_TEXT:
         return read_text(map, f, v, d);

@@ -232,6 +232,7 @@ static void test_watchdog(void)
 /* Lock-step with a scripted controller; returns the concatenated frame bytes' checksum. */
 static uint64_t lockstep_run(int with_commands, double *disp_end)
 {
+    *disp_end = NAN; /* when the rig does not open */
     struct rig r;
     struct owt_emu_params p = params(OWT_EMU_LOCKSTEP);
     p.watchdog_timeout_s = 1000;

@@ -216,6 +216,8 @@ static void pitch_rate(void)
  * after (none: no torque command). The Rotor_GenTorque of every answer into out[]. */
 static void torque_run(uint32_t torque_from, uint32_t torque_until, double *out)
 {
+    for (int k = 0; k < 20; k++) /* NaN when the emulator does not start */
+        out[k] = NAN;
     struct live L;
     CHECK_OK(live_open(&L));
     if (!L.e) {

@@ -109,6 +109,7 @@ static double overhang_fa;
 
 static double max_vel(int start_static, double *moment, double *disp)
 {
+    *moment = *disp = NAN; /* when the simulator is not built */
     const char *extra[] = {
         "simulation.hub_force.kind=constant", "simulation.hub_force.fa_N=1.0e6",
         "simulation.hub_force.ramp_s=0",

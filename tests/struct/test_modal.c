@@ -28,6 +28,8 @@ static struct owt_sim *make_sim(const char *const *sets, int fixed, double xi)
 
 static double mode_f(struct owt_model *m, const char *name, double *zeta)
 {
+    if (zeta) /* NaN, so that a failed analysis fails the checks of zeta too */
+        *zeta = NAN;
     if (owt_modal_analyze(m, 0.0, NULL, &R))
         return NAN;
     int k = owt_modal_find(&R, name);

@@ -168,7 +168,7 @@ static inline void jfree(struct jdoc *d)
 /* Member of object node i named key, or -1. */
 static inline int jget(const struct jdoc *d, int i, const char *key)
 {
-    if (i < 0 || d->v[i].kind != J_OBJ)
+    if (i < 0 || i >= d->n || d->v[i].kind != J_OBJ) /* a failed jload has no node 0 */
         return -1;
     for (int c = d->v[i].first; c >= 0; c = d->v[c].next)
         if (d->v[c].key && !strcmp(d->v[c].key, key))

@@ -234,7 +234,8 @@ static void test_jonswap(void)
               (1 - 0.287 * log(gm)) * 5.0 / 16 * hs * hs / fp * exp(-1.25) * gm, 1e-14);
     /* gamma = 1 is Pierson-Moskowitz, whose m0 is exactly Hs^2/16 */
     double m0pm = 0, m0 = 0, df = 1e-5;
-    for (double f = df / 2; f < 5.0; f += df) {
+    for (int i = 0; i < 500000; i++) { /* midpoints f = (i + 1/2) df below 5 Hz */
+        const double f = (i + 0.5) * df;
         m0pm += owt_wave_jonswap_m2pHz(f, hs, tp, 1.0) * df;
         m0 += owt_wave_jonswap_m2pHz(f, hs, tp, gm) * df;
     }
@@ -253,7 +254,8 @@ static void test_jonswap(void)
     /* time-series variance over 3 h sampled at 1 s: cross terms average out to O(1/(T df)) */
     double s2 = 0, s1 = 0;
     int n = 0;
-    for (double t = 0; t < 10800; t += 1.0, n++) {
+    for (; n < 10800; n++) {
+        const double t = n; /* whole seconds */
         double e = owt_wave_elevation(a, t);
         s1 += e;
         s2 += e * e;

@@ -130,7 +130,8 @@ static void test_auto_format(void)
     struct owt_diag d;
     memset(&d, 0, sizeof d);
     CHECK_OK(owt_canlog_open(path, OWT_CANLOG_AUTO, 0, &rd, &d));
-    struct owt_canlog_rec r;
+    /* zero when the reader did not open */
+    struct owt_canlog_rec r = {0};
     CHECK_EQ_I64(rd ? owt_canlog_next(rd, &r, &d) : -1, 1); /* read as candump: 0 frames */
     CHECK_EQ_U64(r.f.id, 0x123);
     owt_canlog_close(&rd);
@@ -148,7 +149,7 @@ static void test_endless_line(void)
         return;
     }
     CHECK_OK(owt_canlog_open("/dev/zero", OWT_CANLOG_CANDUMP, 0, &rd, &d));
-    struct owt_canlog_rec r;
+    struct owt_canlog_rec r = {0}; /* zero when a reader did not open */
     CHECK_EQ_I64(rd ? owt_canlog_next(rd, &r, &d) : -1, OWT_E_PARSE);
     CHECK_(d.line == 1 && strstr(d.msg, "line longer than"), "%d: %s", d.line, d.msg);
     owt_canlog_close(&rd);

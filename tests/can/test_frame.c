@@ -78,8 +78,10 @@ static void test_vectors(void)
     char path[1024];
     struct jdoc d;
     CHECK(jload(&d, check_data_path(path, sizeof path, "can/logs/candump-line-vectors.json")) == 0);
-    if (!d.n)
+    if (!d.n) {
+        jfree(&d);
         return;
+    }
     int fs = jget(&d, 0, "frame_strings");
     CHECK(fs >= 0);
     int count = 0, valid = 0;
@@ -100,8 +102,8 @@ static void test_vectors(void)
         if (!kind || !want_valid)
             continue;
         valid++;
-        CHECK_(kind == (!strcmp(type, "FD") ? FRAME_KIND_FD : FRAME_KIND_CLASSIC), "%s: kind %d",
-               text, kind);
+        CHECK_(kind == (type && !strcmp(type, "FD") ? FRAME_KIND_FD : FRAME_KIND_CLASSIC),
+               "%s: kind %d", text, kind);
         uint32_t raw = (uint32_t)strtoul(jstr(&d, h, "can_id_raw"), NULL, 16);
         CHECK_(f.id == raw, "%s: id 0x%08X, expected 0x%08X", text, f.id, raw);
         CHECK_EQ_I64(f.len, strtol(jstr(&d, h, "len"), NULL, 10));

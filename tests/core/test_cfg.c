@@ -242,7 +242,8 @@ static void test_include_rules(void)
     /* a long value is quoted short, printable */
     char big[3000];
     memset(big, 'A', sizeof big);
-    memcpy(big, "v_m: \"\\x01", 10); /* a YAML escape: the value starts with byte 1 */
+    /* a YAML escape: the value starts with byte 1 (a prefix: the buffer ends below) */
+    memcpy(big, "v_m: \"\\x01", 10); /* NOLINT(bugprone-not-null-terminated-result) */
     memcpy(big + sizeof big - 3, "\"\n", 3);
     struct owt_cfg *pc = NULL;
     CHECK_OK(owt_cfg_parse(big, sizeof big - 1, "big.yaml", &pc, &d));

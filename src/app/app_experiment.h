@@ -59,10 +59,10 @@ struct exp_spec {
 struct exp_case {
     char label[EXP_SET]; /* option names joined by '-' */
     size_t opt[EXP_MAX_DIMS];
-    int ctl_mode;
     const char *ctl_config;             /* borrowed from the spec: the last option that names one */
     const char *discon, *discon_infile; /* borrowed: the last option naming a library, or NULL */
-    int baseline;                       /* index of the baseline case in the list, or -1 */
+    int ctl_mode;
+    int baseline; /* index of the baseline case in the list, or -1 */
 };
 
 struct exp_metrics {

@@ -227,8 +227,7 @@ int main(void)
         unsigned long e1 = 0, c1 = 0, e2 = 0, c2 = 0;
         turb_run(a, 15.0, 5u, 100, TEVERY, t1, &e1, &c1);
         turb_run(a, 15.0, 5u, 100, TEVERY, t2, &e2, &c2); /* set_wind resets the rotor */
-        /* bit for bit: memcmp of the doubles is the point */
-        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison) */
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         CHECK(memcmp(t1, t2, sizeof(double) * 4 * NQ) == 0);
         CHECK_EQ_U64(e1, e2);
     }

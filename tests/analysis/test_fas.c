@@ -182,9 +182,11 @@ static void test_determinism(void)
     CHECK_OK(owt_fas_compute(p, x, 0.01, &o, a1, NULL));
     CHECK_OK(owt_fas_compute(p, x, 0.01, &o, a2, NULL));
     CHECK_OK(owt_fas_compute(q, x, 0.01, &o, a3, NULL));
-    /* bit for bit (the same plan, a second plan): memcmp of the doubles is the point */
-    CHECK(memcmp(a1, a2, sizeof a1) == 0); /* NOLINT(bugprone-suspicious-memory-comparison) */
-    CHECK(memcmp(a1, a3, sizeof a1) == 0); /* NOLINT(bugprone-suspicious-memory-comparison) */
+    /* bit for bit (the same plan, a second plan) */
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
+    CHECK(memcmp(a1, a2, sizeof a1) == 0);
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
+    CHECK(memcmp(a1, a3, sizeof a1) == 0);
     owt_fas_free(&p);
     owt_fas_free(&q);
     owt_fas_free(&q); /* NULL-safe */

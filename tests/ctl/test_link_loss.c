@@ -145,7 +145,9 @@ static void test_loss_is_invisible(void)
     /* the bus carries the same run: bit-identical plant outputs and applied commands */
     int diff_out = 0, diff_cmd = 0;
     for (int k = 0; k < STEPS; k++) {
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         diff_out += memcmp(&clean.out[k], &lossy.out[k], sizeof clean.out[k]) != 0;
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         diff_cmd += memcmp(&clean.cmd[k], &lossy.cmd[k], sizeof clean.cmd[k]) != 0;
     }
     CHECK_EQ_I64(diff_out, 0);

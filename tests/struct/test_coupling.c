@@ -223,6 +223,7 @@ static void test_replay(void)
     int same = 1;
     for (int i = 0; i < 200; i++) {
         owt_sim_step(s, NULL, &b);
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         same &= memcmp(&b, &a[i], sizeof b) == 0;
     }
     CHECK(same);

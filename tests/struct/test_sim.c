@@ -153,6 +153,7 @@ static void test_determinism(void)
     for (int k = 0; k < 500; k++) {
         owt_sim_step(a, NULL, &oa);
         owt_sim_step(b, NULL, &ob);
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         same &= memcmp(&oa, &ob, sizeof oa) == 0;
     }
     struct mallinfo2 m1 = mallinfo2();
@@ -163,6 +164,7 @@ static void test_determinism(void)
     CHECK_OK(owt_sim_reset(a));
     for (int k = 0; k < 501; k++)
         owt_sim_step(a, NULL, &r);
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
     CHECK(memcmp(&r.q, &oa.q, sizeof r.q) == 0);
     owt_sim_free(&a);
     owt_sim_free(&b);

@@ -265,7 +265,9 @@ static void test_jonswap(void)
     printf("JONSWAP eta variance (3 h) / m0 = %.5f\n", var / m0c);
     /* same seed, bit-identical; another seed, another sea */
     jonswap(b, 42);
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
     CHECK(memcmp(a->phase_rad, b->phase_rad, sizeof a->phase_rad) == 0);
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
     CHECK(memcmp(a->omega_radps, b->omega_radps, sizeof a->omega_radps) == 0);
     int same = 1;
     for (int i = 0; i < 500; i++) {
@@ -273,6 +275,7 @@ static void test_jonswap(void)
         double f1[2], f2[2];
         owt_wave_integrate(a, 0.1 * i, DIAM, shape_q9_q11, NULL, 2, f1);
         owt_wave_integrate(b, 0.1 * i, DIAM, shape_q9_q11, NULL, 2, f2);
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit is the assertion */
         same &= memcmp(&ea, &eb, sizeof ea) == 0 && memcmp(f1, f2, sizeof f1) == 0;
     }
     CHECK(same);

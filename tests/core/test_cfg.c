@@ -305,9 +305,56 @@ static void test_fields(void)
     owt_cfg_free(&c);
 }
 
+/* the row kinds beyond the first five: a scaled double, int, uint32_t, uint64_t up to INT64_MAX,
+ * a path kept when absent, a copied text that must fit, and the unknown-key check */
+struct kinds_t {
+    double tilt_rad;
+    int n_count;
+    uint32_t ring_count;
+    uint64_t seed;
+    char path[64], name[8];
+};
+
+static void test_field_kinds(void)
+{
+    static const struct owt_cfg_field f[] = {
+        OWT_CFG_SCALED(struct kinds_t, "tilt_deg", tilt_rad, -20, 20, 0, 0.5),
+        OWT_CFG_NUM(struct kinds_t, "n_count", n_count, 1, 9, 3),
+        OWT_CFG_NUM_KEEP(struct kinds_t, "ring_count", ring_count, 0, 1 << 24),
+        OWT_CFG_NUM(struct kinds_t, "seed_n", seed, 0, INT64_MAX, 1),
+        OWT_CFG_PATH_KEEP(struct kinds_t, "file_path", path),
+        OWT_CFG_TEXT(struct kinds_t, "name", name, "x"),
+    };
+    const struct owt_cfg_field *const tables[] = {f};
+    const size_t lens[] = {sizeof f / sizeof f[0]};
+    struct owt_diag d;
+    struct owt_cfg *c = parse("tilt_deg: 6\nseed_n: 9223372036854775807\nname: pile\n", &d);
+    struct kinds_t v = {.ring_count = 8, .path = "kept"};
+    CHECK_OK(owt_cfg_read_fields(owt_cfg_root(c), OWT_CFG_TABLE(f), &v, &d));
+    CHECK_NEAR(v.tilt_rad, 3.0, 0);
+    CHECK_EQ_I64(v.n_count, 3);
+    CHECK_EQ_I64(v.ring_count, 8);
+    CHECK(v.seed == (uint64_t)INT64_MAX);
+    CHECK_STR(v.path, "kept");
+    CHECK_STR(v.name, "pile");
+    CHECK_OK(owt_cfg_check_keys(owt_cfg_root(c), tables, lens, 1, "t", &d));
+    owt_cfg_free(&c);
+    c = parse("n_count: 2\nname: too_long_name\n", &d);
+    CHECK_EQ_I64(owt_cfg_read_fields(owt_cfg_root(c), OWT_CFG_TABLE(f), &v, &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 2);
+    CHECK(strstr(d.msg, "too long") != NULL);
+    owt_cfg_free(&c);
+    c = parse("n_count: 2\nnmae: p\n", &d);
+    CHECK_EQ_I64(owt_cfg_check_keys(owt_cfg_root(c), tables, lens, 1, "t", &d), OWT_E_CONFIG);
+    CHECK_EQ_I64(d.line, 2);
+    CHECK(strstr(d.msg, "nmae") != NULL);
+    owt_cfg_free(&c);
+}
+
 int main(void)
 {
     test_getters();
+    test_field_kinds();
     test_errors();
     test_include_set_csv();
     test_include_rules();

@@ -57,17 +57,17 @@ if [ -r "$M" ]; then
   red_p=$(col "$M" passive-spi0.8-parked30 rms_fa_reduction_pct)
   stroke=$(col "$M" active-spi0.8-parked30 stroke_fa_max_m)
   echo "rms fa: off $off, passive $pas (-$red_p %), active $act (-$red %), active stroke max $stroke m"
-  # Measured 17.3 % in process (passive 16.5 %; blades at 90 deg, issue 15's plant started static;
+  # Measured 17.3 % on vcan (passive 16.5 %; blades at 90 deg, issue 15's plant started static;
   # point-mass plant 48.2 %: C_M 2.0 doubles the wave's load): the tower mode of the parked
   # rotor carries most of the response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active path removes the damping instead (free decay below) and
   # raises the RMS.
   cond "$red" "" 'a > 15 && a < 80' && ok "active reduces RMS fa vs off by $red %" || bad "active RMS fa reduction $red %"
   cond "$red_p" "" 'a > 10' && ok "passive reduces RMS fa vs off by $red_p %" || bad "passive RMS fa reduction $red_p %"
-  # measured 0.1581 vs 0.1597 m (in process): the active force adds to the tuned absorber (little: the
+  # measured 0.1582 vs 0.1597 m on vcan: the active force adds to the tuned absorber (little: the
   # wave's quasi-static response at 0.083 Hz, 0.15 m of the RMS, is out of any damper's reach)
   cond "$act" "$pas" 'a < b' && ok "active RMS fa $act < passive $pas" || bad "active $act >= passive $pas"
   # well inside the stroke protection (1.4 m soft, end-stops at 2 m): the law stays linear
-  # (measured 1.137 m in process with the gains 0.5e4; the fourth session's 1e4 reached 1.382 m, the
+  # (measured 1.137 m on vcan with the gains 0.5e4; the fourth session's 1e4 reached 1.382 m, the
   # third session's 1.86e4 1.50 m)
   cond "$stroke" "" 'a > 0.1 && a < 1.3' && ok "active stroke max $stroke m" || bad "active stroke max $stroke m"
 else
@@ -97,7 +97,7 @@ if [ -r "$D/metrics.csv" ]; then
   cond "$z_off" "" 'a > 0.9 * 0.002965 && a < 1.1 * 0.002965' && ok "off: log decrement zeta $z_off = modal 0.2965 %" || bad "off zeta $z_off"
   cond "$f_off" "" 'a > 0.1308 && a < 0.1348' && ok "off: ring-down at $f_off Hz" || bad "off frequency $f_off"
   # Den Hartog for mu 0.0103: ~3 % (the 2-DOF model of tests/ctl gives 2.72 %);
-  # measured 2.92 %, active 3.41 % with 1e4; in process 2.91 %, 3.27 % with 0.5e4 (issue 15's plant; ZETA_EQ
+  # measured 2.92 %, active 3.29 % on vcan with 0.5e4 (1e4: 3.41 %) (issue 15's plant; ZETA_EQ
   # from the step's own deflection)
   cond "$ze_pas" "" 'a > 0.02' && ok "passive: zeta_eq $ze_pas" || bad "passive zeta_eq $ze_pas"
   cond "$ze_act" "$ze_pas" 'a > b' && ok "active adds damping: $ze_act > $ze_pas" || bad "active zeta_eq $ze_act <= passive $ze_pas"

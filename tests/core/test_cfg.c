@@ -275,8 +275,13 @@ static void test_fields(void)
 {
     static const char *const modes[] = {"off", "on", NULL};
     static const struct owt_cfg_field f[] = {
+        /* cppcheck takes the unevaluated ((T *)0)->m of the row macros' _Generic and
+         * sizeof for a dereference (not in the file-scope tables of src/) */
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM(struct fields_t, "a_m", a_m, 0, 10, 2.5),
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM_KEEP(struct fields_t, "b_s", b_s, 0, 10),
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM(struct fields_t, "n_count", n_count, 1, 9, 3),
         OWT_CFG_BOOL(struct fields_t, "on", on, 1),
         OWT_CFG_ENUM(struct fields_t, "mode", mode, modes, 0),
@@ -319,8 +324,11 @@ static void test_field_kinds(void)
 {
     static const struct owt_cfg_field f[] = {
         OWT_CFG_SCALED(struct kinds_t, "tilt_deg", tilt_rad, -20, 20, 0, 0.5),
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM(struct kinds_t, "n_count", n_count, 1, 9, 3),
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM_KEEP(struct kinds_t, "ring_count", ring_count, 0, 1 << 24),
+        // cppcheck-suppress nullPointer
         OWT_CFG_NUM(struct kinds_t, "seed_n", seed, 0, INT64_MAX, 1),
         OWT_CFG_PATH_KEEP(struct kinds_t, "file_path", path),
         OWT_CFG_TEXT(struct kinds_t, "name", name, "x"),

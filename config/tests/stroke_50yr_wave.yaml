@@ -7,8 +7,10 @@
 # IEA 22-MW reference documents), with the constant thrust of config/default.yaml, from
 # the static equilibrium. The controller, with its stroke protection set for the extreme
 # sea (ctl_set below: protection from 1.0 m, no outward force beyond 1.5 m, the feedback
-# backing off from 0.8 m), must keep the stroke off the stops (20 s, more than a wave period: 1.56 m at most, reached before 20 s and not exceeded in 40 s; 1.73 m with the
-# absorber and law tuned to the point-mass plant before issue 15's retune). With the
+# backing off from 0.8 m), must keep the stroke off the stops (20 s, more than a wave period: 1.42 m at most with the
+# halved gains of ctl_hmd.yaml, 1.56 m with the 1e4 gains, reached before 20 s and not
+# exceeded in 40 s; 1.73 m with the absorber and law tuned to the point-mass plant before
+# issue 15's retune). With the
 # protection of ctl_hmd.yaml as it is (1.4 / 1.8 m) the mass reached 1.98 m, with none it
 # hit the stops at 9.9 s (before the retune; with none, now at 10.5 s: actions_fail.yaml). At T 12 s and H 15 m or more the stops are reached with
 # either setting (the 3e4 N actuator cannot hold the 20 t mass): a limit of this damper.

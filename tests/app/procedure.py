@@ -158,7 +158,7 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3", "fail", 1.0,
            -48.1611234)  # sign flipped
     expect(v, "abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always", "fail", 1.06, 0.0698131701)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 10.49, 2.00932771)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 11.12, 2.00150238)
     expect(v, "rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8", "fail", 0.8,
            0.257629548)
     expect(v, "abs(wave_elev_m) > 4.5 m within 4 s", "fail", 5, 2)  # wave case: 4 m crest
@@ -187,8 +187,8 @@ with tempfile.TemporaryDirectory() as tmp:
             check("](%s.csv)" % stem in rep, "report.md does not link %s.csv" % stem)
     rows = [l for l in open(os.path.join(logs, "stroke_unprotected.fail1.csv"))][1:]
     t = [float(l.split(",")[0]) for l in rows]
-    check(abs(t[0] - (10.49 - 5.0)) < 0.015 and abs(t[-1] - (10.49 + 1.0)) < 0.015,
-          "plot window %g..%g, want 5.49..11.49" % (t[0], t[-1]))
+    check(abs(t[0] - (11.12 - 5.0)) < 0.015 and abs(t[-1] - (11.12 + 1.0)) < 0.015,
+          "plot window %g..%g, want 6.12..12.12" % (t[0], t[-1]))
     # each failed procedure's log re-simulates bit for bit (owt-hil resim), those whose plant
     # was acted on too (override, case change, grid loss: the header's `# plant:` lines)
     for name in ("corrupt_commands_fast", "freeze_no_supervision", "freeze_slow_supervision",
@@ -217,9 +217,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check(rc == 0 and "suite tower_damper_qualification: 8 of 8 procedures passed" in out,
           "tower_damper_qualification.yaml: exit %d\n%s%s" % (rc, out, err))
     v = verdicts(out)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 20, 1.55814691)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 20, 1.41788855)
     expect(v, "rms(nacelle_accel_fa_mps2) < (1 - 0.25) * 0.0817 at end of 10..60", "pass", 60,
-           0.0563657634)
+           0.0577164691)
     expect(v, "CtlHeartbeat_State == Fault within 0.3 s", "pass", 1.22, 3)
     s = ET.parse(junit).getroot()
     check(s.get("name") == "tower_damper_qualification" and len(s.findall("testsuite")) == 8

@@ -43,7 +43,7 @@ procedures:
       - at_s: 0.05
         expect: ["abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always"]
   - name: stroke_unprotected
-    duration_s: 12.0
+    duration_s: 13.0
     controller_config: ../../../config/experiments/ctl_hmd.yaml
     set: ["simulation.initial.start=static", "turbine.damper.enabled=true",
           "turbine.damper.stiffness_Npm=13636", "turbine.damper.damping_Nspm=2026",

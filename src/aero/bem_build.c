@@ -520,8 +520,9 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->n = n;
     a->r_m = calloc((14 + NB + 5) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
-    el_s = malloc(n * sizeof *el_s);
-    el_f = malloc(2 * n * sizeof *el_f);
+    /* zeroed: place_elements fills every entry, which the analyzer cannot follow */
+    el_s = calloc(n, sizeof *el_s);
+    el_f = calloc(2 * n, sizeof *el_f);
     if (!a->r_m || !a->pol || !el_s || !el_f) {
         rc = OWT_E_NOMEM;
         goto fail;
@@ -549,7 +550,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     size_t pool = 0;
     for (size_t e = 0; e < n; e++)
         pool += blend_count(&rp[el_s[e]], &rp[el_s[e] + 1]);
-    a->pol_pool = malloc(4 * pool * sizeof(double));
+    a->pol_pool = calloc(pool ? 4 * pool : 1, sizeof(double)); /* every row is written below */
     if (!a->pol_pool) {
         rc = OWT_E_NOMEM;
         goto fail;

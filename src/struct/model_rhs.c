@@ -1,6 +1,7 @@
 /* model_rhs.c: the right-hand side of the structural model (model.c): rotor state, wave and
  * aerodynamic loads, assembly of M, C, K and f, the solve and its memo. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -307,7 +308,10 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
     double psi1, w;
     mdl_rotor_state(m, t_s, x, &psi1, &w);
     /* M is a function of the azimuth alone: its factor is reused at the same azimuth (bits) */
-    const int refactor = !m->chol_valid || memcmp(&m->chol_psi1, &psi1, sizeof psi1) != 0;
+    uint64_t psi_bits, chol_bits;
+    memcpy(&psi_bits, &psi1, sizeof psi_bits);
+    memcpy(&chol_bits, &m->chol_psi1, sizeof chol_bits);
+    const int refactor = !m->chol_valid || psi_bits != chol_bits;
     /* active rows and columns only (inactive q, qd are zero) */
     for (int a = 0; a < n; a++) {
         const int i = m->act[a];

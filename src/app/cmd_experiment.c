@@ -29,12 +29,12 @@ const char cmd_experiment_summary[] =
     "run a matrix of closed-loop damper cases (emulator + owt-ctl or a DISCON library, lock-step)";
 
 #define EX_ARGV 192
-/* seconds owt-discon waits for the answer to its first SYNC: the emulator builds the model
- * and the turbulent wind field first (a 610 s field took over 30 s, the default, with three
- * experiments at once in the guest on a loaded host); owt-discon backs its re-sends off to
- * 1 s meanwhile. (owt-ctl gets 600 s too, below, but re-sends every --retry-ms: with three
- * experiments at once in one guest its hundreds of queued copies made step 1 miss its
- * retry limit.) */
+/* seconds owt-ctl and owt-discon wait for the answer to their first SYNC: the emulator
+ * builds the model and the turbulent wind field first (a 610 s field took over 30 s, the
+ * default, with three experiments at once in the guest on a loaded host). Both back their
+ * first-SYNC re-sends off from --retry-ms to 1 s meanwhile (ecu_backoff_next, docs/bus.md
+ * 4.5), so a long wait queues a few dozen copies, not hundreds; and a case ends at once
+ * when the emulator fails to start (run_case), not after this timeout. */
 #define EX_START_TIMEOUT "600"
 
 struct ex_args {

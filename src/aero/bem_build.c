@@ -349,108 +349,113 @@ static void place_elements(const double *sr, size_t ns, int sub, int panels, int
     }
 }
 
-int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *wind,
-                    struct owt_aero **out, struct owt_diag *d)
-{
-    *out = NULL;
-    struct owt_aero *a = calloc(1, sizeof *a);
-    if (!a)
-        return OWT_E_NOMEM;
-    struct raw_polar *rp = NULL;
-    struct owt_csv *bt = NULL;
-    size_t *el_s = NULL;
-    double *el_f = NULL;
-    size_t ns = 0;
-    int rc;
+/* ---- the aero: mapping (config/aero.yaml) --------------------------------------------- */
+
+/* The keys of the aero: mapping, read by one table (aero_fields) and then built from. */
+struct aero_cfg {
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
-    int64_t tpasses, spread;
-    double precone_deg, tilt_deg = 0.0;
+    double hub_height_m, r_hub_m, r_tip_m, precone_deg, rho_kgpm3, ind_tsr_off, ind_tsr_full;
+    double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m;
+    int prebend, tip_loss, hub_loss, ac_on_axis, bem_polar, twr_shadow, defl_geom;
+    int sub, gpanels, gpoints, tpasses, spread;
+};
+
+static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
+static const char *const bem_choices[] = {"legacy", "polar", NULL};
+
+#define T_ struct aero_cfg
+static const struct owt_cfg_field aero_fields[] = {
+    OWT_CFG_PATH(T_, "blade_file", blade_path, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "airfoil_dir", af_dir, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "schedule_file", sched_path, OWT_CFG_REQUIRED),
+    OWT_CFG_PATH(T_, "schedule_extend_file", ext_path, OWT_CFG_OPTIONAL),
+    OWT_CFG_NUM_REQ(T_, "hub_height_m", hub_height_m, 1, 1000),
+    OWT_CFG_NUM_REQ(T_, "hub_radius_m", r_hub_m, 0.01, 100),
+    OWT_CFG_NUM_REQ(T_, "tip_radius_m", r_tip_m, 1, 1000),
+    OWT_CFG_NUM(T_, "precone_deg", precone_deg, -20, 20, 0),
+    OWT_CFG_BOOL(T_, "prebend", prebend, 0),
+    OWT_CFG_NUM(T_, "air_density_kgpm3", rho_kgpm3, 0.1, 2, 1.225),
+    OWT_CFG_BOOL(T_, "tip_loss", tip_loss, 1),
+    OWT_CFG_BOOL(T_, "hub_loss", hub_loss, 1),
+    OWT_CFG_NUM(T_, "induction_off_tsr_ratio", ind_tsr_off, 0, 20, 1.0),
+    OWT_CFG_NUM(T_, "induction_full_tsr_ratio", ind_tsr_full, 0, 20, 2.0),
+    OWT_CFG_NUM(T_, "elements_per_interval_count", sub, 1, 8, 1),
+    OWT_CFG_NUM(T_, "gauss_panels_count", gpanels, 0, 32, 0),
+    OWT_CFG_NUM(T_, "gauss_points_count", gpoints, 1, AERO_GAUSS_MAX, 4),
+    OWT_CFG_PATH(T_, "torsion_file", tors_path, OWT_CFG_OPTIONAL),
+    OWT_CFG_NUM(T_, "torsion_passes_count", tpasses, 0, 20, 3),
+    OWT_CFG_NUM(T_, "bem_spread_steps_count", spread, 1, 64, 1),
+    OWT_CFG_ENUM(T_, "aero_centre", ac_on_axis, ac_choices, 1),
+    OWT_CFG_ENUM(T_, "bem_model", bem_polar, bem_choices, 0),
+    OWT_CFG_NUM(T_, "gen_torque_rated_Nm", gen_rated_Nm, 0, 1e9, 31.2197e6),
+    OWT_CFG_NUM(T_, "gen_efficiency_ratio", gen_eff, 0.01, 1, 0.954),
+    OWT_CFG_NUM(T_, "gen_rgn2_gain_coef", gen_k_Nms2, 0, 1e12, 0),
+    OWT_CFG_NUM(T_, "shaft_tilt_deg", tilt_deg, -20, 20, 0),
+    OWT_CFG_BOOL(T_, "tower_shadow", twr_shadow, 0),
+    OWT_CFG_BOOL(T_, "blade_deflection_geometry", defl_geom, 0),
+    OWT_CFG_NUM(T_, "hub_x_m", hub_x_m, -100, 100, 0),
+};
+#undef T_
+
+/* Tower outer diameter against height (tower_diameter_z_m, tower_diameter_m: piecewise
+ * linear), resampled at 0.5 m into a->twr_R_m. */
+static int read_tower(const struct owt_cfg_node *cfg, struct owt_aero *a, struct owt_diag *d)
+{
     double twr_z[AERO_TWR_MAX], twr_d[AERO_TWR_MAX];
     size_t twr_nz = 0, twr_nd = 0;
-    int64_t sub, gpanels, gpoints;
-    int prebend;
-    static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
-    static const char *const bem_choices[] = {"legacy", "polar", NULL};
-    if ((rc = owt_cfg_get_path(cfg, "blade_file", OWT_CFG_REQUIRED, blade_path, sizeof blade_path,
-                               d)) ||
-        (rc = owt_cfg_get_path(cfg, "airfoil_dir", OWT_CFG_REQUIRED, af_dir, sizeof af_dir, d)) ||
-        (rc = owt_cfg_get_path(cfg, "schedule_file", OWT_CFG_REQUIRED, sched_path,
-                               sizeof sched_path, d)) ||
-        (rc = owt_cfg_get_path(cfg, "schedule_extend_file", OWT_CFG_OPTIONAL, ext_path,
-                               sizeof ext_path, d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_height_m", OWT_CFG_REQUIRED, 0, 1, 1000,
-                                 &a->hub_height_m, d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_radius_m", OWT_CFG_REQUIRED, 0, 0.01, 100, &a->r_hub_m,
-                                 d)) ||
-        (rc = owt_cfg_get_double(cfg, "tip_radius_m", OWT_CFG_REQUIRED, 0, 1, 1000, &a->r_tip_m,
-                                 d)) ||
-        (rc = owt_cfg_get_double(cfg, "precone_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &precone_deg,
-                                 d)) ||
-        (rc = owt_cfg_get_bool(cfg, "prebend", OWT_CFG_OPTIONAL, 0, &prebend, d)) ||
-        (rc = owt_cfg_get_double(cfg, "air_density_kgpm3", OWT_CFG_OPTIONAL, 1.225, 0.1, 2,
-                                 &a->rho_kgpm3, d)) ||
-        (rc = owt_cfg_get_bool(cfg, "tip_loss", OWT_CFG_OPTIONAL, 1, &a->tip_loss, d)) ||
-        (rc = owt_cfg_get_bool(cfg, "hub_loss", OWT_CFG_OPTIONAL, 1, &a->hub_loss, d)) ||
-        (rc = owt_cfg_get_double(cfg, "induction_off_tsr_ratio", OWT_CFG_OPTIONAL, 1.0, 0, 20,
-                                 &a->ind_tsr_off, d)) ||
-        (rc = owt_cfg_get_double(cfg, "induction_full_tsr_ratio", OWT_CFG_OPTIONAL, 2.0, 0, 20,
-                                 &a->ind_tsr_full, d)) ||
-        (rc = owt_cfg_get_int(cfg, "elements_per_interval_count", OWT_CFG_OPTIONAL, 1, 1, 8, &sub,
-                              d)) ||
-        (rc =
-             owt_cfg_get_int(cfg, "gauss_panels_count", OWT_CFG_OPTIONAL, 0, 0, 32, &gpanels, d)) ||
-        (rc = owt_cfg_get_int(cfg, "gauss_points_count", OWT_CFG_OPTIONAL, 4, 1, AERO_GAUSS_MAX,
-                              &gpoints, d)) ||
-        (rc = owt_cfg_get_path(cfg, "torsion_file", OWT_CFG_OPTIONAL, tors_path, sizeof tors_path,
-                               d)) ||
-        (rc = owt_cfg_get_int(cfg, "torsion_passes_count", OWT_CFG_OPTIONAL, 3, 0, 20, &tpasses,
-                              d)) ||
-        (rc = owt_cfg_get_int(cfg, "bem_spread_steps_count", OWT_CFG_OPTIONAL, 1, 1, 64, &spread,
-                              d)) ||
-        (rc = owt_cfg_get_enum(cfg, "aero_centre", OWT_CFG_OPTIONAL, 1, ac_choices, &a->ac_on_axis,
-                               d)) ||
-        (rc = owt_cfg_get_enum(cfg, "bem_model", OWT_CFG_OPTIONAL, 0, bem_choices, &a->bem_polar,
-                               d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_torque_rated_Nm", OWT_CFG_OPTIONAL, 31.2197e6, 0, 1e9,
-                                 &a->gen_rated_Nm, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_efficiency_ratio", OWT_CFG_OPTIONAL, 0.954, 0.01, 1,
-                                 &a->gen_eff, d)) ||
-        (rc = owt_cfg_get_double(cfg, "gen_rgn2_gain_coef", OWT_CFG_OPTIONAL, 0, 0, 1e12,
-                                 &a->gen_k_Nms2, d)) ||
-        (rc = owt_cfg_get_double(cfg, "shaft_tilt_deg", OWT_CFG_OPTIONAL, 0, -20, 20, &tilt_deg,
-                                 d)) ||
-        (rc = owt_cfg_get_bool(cfg, "tower_shadow", OWT_CFG_OPTIONAL, 0, &a->twr_shadow, d)) ||
-        (rc = owt_cfg_get_bool(cfg, "blade_deflection_geometry", OWT_CFG_OPTIONAL, 0, &a->defl_geom,
-                               d)) ||
-        (rc = owt_cfg_get_double(cfg, "hub_x_m", OWT_CFG_OPTIONAL, 0, -100, 100, &a->hub_x_m, d)))
-        goto fail;
-    a->cos_tilt = cos(tilt_deg * M_PI / 180.0);
-    a->sin_tilt = sin(tilt_deg * M_PI / 180.0);
+    int rc;
+    if ((rc = owt_cfg_get_doubles(cfg, "tower_diameter_z_m", OWT_CFG_REQUIRED, twr_z, AERO_TWR_MAX,
+                                  &twr_nz, d)) ||
+        (rc = owt_cfg_get_doubles(cfg, "tower_diameter_m", OWT_CFG_REQUIRED, twr_d, AERO_TWR_MAX,
+                                  &twr_nd, d)))
+        return rc;
+    int ok = twr_nz >= 2 && twr_nz == twr_nd;
+    for (size_t k = 1; ok && k < twr_nz; k++)
+        ok = twr_z[k] > twr_z[k - 1] && twr_d[k] > 0 && twr_d[0] > 0;
+    if (!ok)
+        return owt_cfg_error(owt_cfg_child(cfg, "tower_diameter_m"), d,
+                             "tower_diameter_z_m / tower_diameter_m: equal lengths >= 2, heights "
+                             "increasing, diameters > 0");
+    a->twr_z0_m = twr_z[0];
+    a->twr_dz_m = 0.5;
+    size_t nt = (size_t)floor((twr_z[twr_nz - 1] - twr_z[0]) / a->twr_dz_m) + 1;
+    if (nt > AERO_TWR_MAX)
+        nt = AERO_TWR_MAX, a->twr_dz_m = (twr_z[twr_nz - 1] - twr_z[0]) / (double)(nt - 1);
+    a->twr_n = nt;
+    for (size_t k = 0; k < nt; k++)
+        a->twr_R_m[k] =
+            0.5 * aero_interp(twr_z, twr_d, twr_nz, a->twr_z0_m + (double)k * a->twr_dz_m);
+    return 0;
+}
+
+/* The aero: mapping into p and the rotor's scalar parameters in a. */
+static int read_cfg(const struct owt_cfg_node *cfg, struct aero_cfg *p, struct owt_aero *a,
+                    struct owt_diag *d)
+{
+    int rc = owt_cfg_read_fields(cfg, OWT_CFG_TABLE(aero_fields), p, d);
+    if (rc)
+        return rc;
+    a->hub_height_m = p->hub_height_m;
+    a->r_hub_m = p->r_hub_m;
+    a->r_tip_m = p->r_tip_m;
+    a->rho_kgpm3 = p->rho_kgpm3;
+    a->tip_loss = p->tip_loss;
+    a->hub_loss = p->hub_loss;
+    a->ind_tsr_off = p->ind_tsr_off;
+    a->ind_tsr_full = p->ind_tsr_full;
+    a->ac_on_axis = p->ac_on_axis;
+    a->bem_polar = p->bem_polar;
+    a->gen_rated_Nm = p->gen_rated_Nm;
+    a->gen_eff = p->gen_eff;
+    a->gen_k_Nms2 = p->gen_k_Nms2;
+    a->twr_shadow = p->twr_shadow;
+    a->defl_geom = p->defl_geom;
+    a->hub_x_m = p->hub_x_m;
+    a->cos_tilt = cos(p->tilt_deg * M_PI / 180.0);
+    a->sin_tilt = sin(p->tilt_deg * M_PI / 180.0);
     if (a->twr_shadow) {
-        /* tower outer diameter against height (piecewise linear), resampled at 0.5 m */
-        if ((rc = owt_cfg_get_doubles(cfg, "tower_diameter_z_m", OWT_CFG_REQUIRED, twr_z,
-                                      AERO_TWR_MAX, &twr_nz, d)) ||
-            (rc = owt_cfg_get_doubles(cfg, "tower_diameter_m", OWT_CFG_REQUIRED, twr_d,
-                                      AERO_TWR_MAX, &twr_nd, d)))
-            goto fail;
-        int ok = twr_nz >= 2 && twr_nz == twr_nd;
-        for (size_t k = 1; ok && k < twr_nz; k++)
-            ok = twr_z[k] > twr_z[k - 1] && twr_d[k] > 0 && twr_d[0] > 0;
-        if (!ok) {
-            rc = owt_cfg_error(owt_cfg_child(cfg, "tower_diameter_m"), d,
-                               "tower_diameter_z_m / tower_diameter_m: equal lengths >= 2, heights "
-                               "increasing, diameters > 0");
-            goto fail;
-        }
-        a->twr_z0_m = twr_z[0];
-        a->twr_dz_m = 0.5;
-        size_t nt = (size_t)floor((twr_z[twr_nz - 1] - twr_z[0]) / a->twr_dz_m) + 1;
-        if (nt > AERO_TWR_MAX)
-            nt = AERO_TWR_MAX, a->twr_dz_m = (twr_z[twr_nz - 1] - twr_z[0]) / (double)(nt - 1);
-        a->twr_n = nt;
-        for (size_t k = 0; k < nt; k++)
-            a->twr_R_m[k] =
-                0.5 * aero_interp(twr_z, twr_d, twr_nz, a->twr_z0_m + (double)k * a->twr_dz_m);
+        if ((rc = read_tower(cfg, a, d)))
+            return rc;
     } else {
         if (owt_cfg_child(cfg, "tower_diameter_z_m"))
             owt_cfg_mark_used(owt_cfg_child(cfg, "tower_diameter_z_m"));
@@ -459,74 +464,90 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     }
     if (owt_cfg_child(cfg, "pitch"))
         owt_cfg_mark_used(owt_cfg_child(cfg, "pitch")); /* read by owt_pitch_params_from_cfg */
-    if (!(a->ind_tsr_full > a->ind_tsr_off)) {
-        rc = owt_cfg_error(cfg, d, "induction_full_tsr_ratio must exceed induction_off_tsr_ratio");
-        goto fail;
-    }
-    if (a->r_tip_m <= a->r_hub_m) {
-        rc = owt_cfg_error(cfg, d, "tip_radius_m must exceed hub_radius_m");
-        goto fail;
-    }
-    /* The region-2 gain defaults to rated torque at rated speed over the schedule's rated
-     * speed squared, computed after the schedule is read. */
-    if ((rc = load_schedule(a, sched_path, ext_path, d)))
-        goto fail;
-    if (a->gen_k_Nms2 <= 0.0) {
-        double wr = a->s_omega_radps[a->ns - 1];
-        a->gen_k_Nms2 = a->gen_rated_Nm / (wr * wr);
-    }
+    if (!(a->ind_tsr_full > a->ind_tsr_off))
+        return owt_cfg_error(cfg, d,
+                             "induction_full_tsr_ratio must exceed induction_off_tsr_ratio");
+    if (a->r_tip_m <= a->r_hub_m)
+        return owt_cfg_error(cfg, d, "tip_radius_m must exceed hub_radius_m");
+    return 0;
+}
 
-    if ((rc = owt_csv_load(blade_path, &bt, d)))
-        goto fail;
-    ns = owt_csv_rows(bt);
-    const size_t n = gpanels > 0 ? (size_t)(gpanels * gpoints) : (ns - 1) * (size_t)sub;
-    if (ns < 2 || ns > MAX_STATIONS || n > AERO_MAX_ELEM) {
-        rc = owt_diag_set(d, OWT_E_CONFIG, blade_path, 0, "%zu stations: need 2..%d", ns,
-                          MAX_STATIONS);
-        goto fail;
-    }
+/* ---- the blade table and the elements ------------------------------------------------- */
+
+/* The stations of the blade table and their polars. */
+struct blade_tab {
+    size_t ns;
     double sr[MAX_STATIONS], sc[MAX_STATIONS], stw[MAX_STATIONS], spb[MAX_STATIONS],
         spa[MAX_STATIONS];
-    if ((rc = owt_csv_column(bt, "r_from_rotor_centre_m", sr, ns, d)) ||
-        (rc = owt_csv_column(bt, "chord_m", sc, ns, d)) ||
-        (rc = owt_csv_column(bt, "twist_deg", stw, ns, d)) ||
-        (rc = owt_csv_column(bt, "prebend_BlCrvAC_m", spb, ns, d)) ||
-        (rc = owt_csv_column(bt, "pitch_axis_frac_chord", spa, ns, d)))
-        goto fail;
+    struct raw_polar *rp; /* ns of them, each alpha_rad allocated */
+};
+
+static void blade_free(struct blade_tab *b)
+{
+    if (b->rp)
+        for (size_t s = 0; s < b->ns; s++)
+            free(b->rp[s].alpha_rad);
+    free(b->rp);
+    b->rp = NULL;
+}
+
+/* The blade table (p->blade_path) into b, with its element count *n checked. */
+static int load_blade(const struct aero_cfg *p, struct blade_tab *b, size_t *n, struct owt_diag *d)
+{
+    struct owt_csv *bt = NULL;
+    int rc = owt_csv_load(p->blade_path, &bt, d);
+    if (rc)
+        return rc;
+    const size_t ns = owt_csv_rows(bt);
+    b->ns = ns;
+    *n = p->gpanels > 0 ? (size_t)p->gpanels * (size_t)p->gpoints : (ns - 1) * (size_t)p->sub;
+    if (ns < 2 || ns > MAX_STATIONS || *n > AERO_MAX_ELEM) {
+        rc = owt_diag_set(d, OWT_E_CONFIG, p->blade_path, 0, "%zu stations: need 2..%d", ns,
+                          MAX_STATIONS);
+        goto out;
+    }
+    if ((rc = owt_csv_column(bt, "r_from_rotor_centre_m", b->sr, ns, d)) ||
+        (rc = owt_csv_column(bt, "chord_m", b->sc, ns, d)) ||
+        (rc = owt_csv_column(bt, "twist_deg", b->stw, ns, d)) ||
+        (rc = owt_csv_column(bt, "prebend_BlCrvAC_m", b->spb, ns, d)) ||
+        (rc = owt_csv_column(bt, "pitch_axis_frac_chord", b->spa, ns, d)))
+        goto out;
     int af_col = owt_csv_col(bt, "airfoil");
     if (af_col < 0) {
-        rc = owt_diag_set(d, OWT_E_CONFIG, blade_path, 1, "no 'airfoil' column");
-        goto fail;
+        rc = owt_diag_set(d, OWT_E_CONFIG, p->blade_path, 1, "no 'airfoil' column");
+        goto out;
     }
-    rp = calloc(ns, sizeof *rp);
-    if (!rp) {
+    b->rp = calloc(ns, sizeof *b->rp);
+    if (!b->rp) {
         rc = OWT_E_NOMEM;
-        goto fail;
+        goto out;
     }
     for (size_t s = 0; s < ns; s++) {
         const char *nm = owt_csv_text(bt, s, (size_t)af_col);
         if (!nm || !nm[0] || strchr(nm, '/')) {
-            rc = owt_diag_set(d, OWT_E_CONFIG, blade_path, (int)s + 2, "bad airfoil name");
-            goto fail;
+            rc = owt_diag_set(d, OWT_E_CONFIG, p->blade_path, (int)s + 2, "bad airfoil name");
+            goto out;
         }
-        if ((rc = load_polar(af_dir, nm, &rp[s], d)))
-            goto fail;
-        if (s > 0 && !(sr[s] > sr[s - 1])) {
-            rc = owt_diag_set(d, OWT_E_CONFIG, blade_path, (int)s + 2, "r not increasing");
-            goto fail;
+        if ((rc = load_polar(p->af_dir, nm, &b->rp[s], d)))
+            goto out;
+        if (s > 0 && !(b->sr[s] > b->sr[s - 1])) {
+            rc = owt_diag_set(d, OWT_E_CONFIG, p->blade_path, (int)s + 2, "r not increasing");
+            goto out;
         }
     }
+out:
+    owt_csv_free(&bt);
+    return rc;
+}
 
+/* The per-element arrays of a (n elements), carved from one allocation. */
+static int alloc_elements(struct owt_aero *a, size_t n)
+{
     a->n = n;
     a->r_m = calloc((14 + NB + 5) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
-    /* zeroed: place_elements fills every entry, which the analyzer cannot follow */
-    el_s = calloc(n, sizeof *el_s);
-    el_f = calloc(2 * n, sizeof *el_f);
-    if (!a->r_m || !a->pol || !el_s || !el_f) {
-        rc = OWT_E_NOMEM;
-        goto fail;
-    }
+    if (!a->r_m || !a->pol)
+        return OWT_E_NOMEM;
     a->w_m = a->r_m + n;
     a->chord_m = a->w_m + n;
     a->twist_rad = a->chord_m + n;
@@ -545,85 +566,126 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     a->c_tip = a->x_m + n;
     a->c_hub = a->c_tip + n;
     a->cone_c_scr = a->c_hub + n;
+    return 0;
+}
+
+/* Element e at fraction f of station interval s, quadrature weight w_m: geometry, cone
+ * (precone pc and, with prebend, the curve's slope) and its blended polar in al[4m]. */
+static void fill_element(struct owt_aero *a, const struct blade_tab *b, int prebend, double pc,
+                         size_t e, size_t s, double f, double w_m, double *al)
+{
+    const double *sr = b->sr, *sc = b->sc, *stw = b->stw, *spb = b->spb, *spa = b->spa;
+    const size_t m = blend_count(&b->rp[s], &b->rp[s + 1]);
+    double r = sr[s] + f * (sr[s + 1] - sr[s]);
+    a->r_m[e] = r;
+    a->w_m[e] = w_m;
+    a->chord_m[e] = sc[s] + f * (sc[s + 1] - sc[s]);
+    a->twist_rad[e] = (stw[s] + f * (stw[s + 1] - stw[s])) * M_PI / 180.0;
+    double pb = 0.0, crv = 0.0;
+    if (prebend) {
+        /* prebend: BlCrvAC < 0 toward upwind; its slope angle adds to the upwind cone */
+        pb = spb[s] + f * (spb[s + 1] - spb[s]);
+        crv = -atan((spb[s + 1] - spb[s]) / (sr[s + 1] - sr[s]));
+    }
+    a->cone_rad[e] = pc + crv;
+    a->cos_cone[e] = cos(a->cone_rad[e]);
+    a->sin_cone[e] = sin(a->cone_rad[e]);
+    /* upwind (negative) offset of the element: precone and prebend (Taylor shift) */
+    a->x_m[e] = -r * sin(pc) + pb * cos(pc);
+    /* in-plane radius of the point r along the coned axis, offset pb normal to it */
+    a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
+    a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);
+    a->c_tip[e] = 0.5 * NB * (a->r_tip_m - r) / r;
+    a->c_hub[e] = 0.5 * NB * (r - a->r_hub_m) / a->r_hub_m;
+    struct aero_polar *p = &a->pol[e];
+    p->n = m;
+    double *cl = al + m, *cd = cl + m, *cm = cd + m;
+    blend_fill(&b->rp[s], &b->rp[s + 1], f, al, cl, cd, cm);
+    p->alpha_rad = al;
+    p->cl = cl;
+    p->cd = cd;
+    p->cm = cm;
+    a->arm_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]); /* pitch axis; load_torsion */
+}
+
+/* The n elements of a placed on the blade b (p: their layout, precone and prebend). */
+static int build_elements(struct owt_aero *a, const struct blade_tab *b, const struct aero_cfg *p,
+                          size_t n)
+{
+    int rc = alloc_elements(a, n);
+    /* zeroed: place_elements fills every entry, which the analyzer cannot follow */
+    size_t *el_s = calloc(n, sizeof *el_s);
+    double *el_f = calloc(2 * n, sizeof *el_f);
+    if (rc || !el_s || !el_f) {
+        rc = OWT_E_NOMEM;
+        goto out;
+    }
     double *el_w = el_f + n;
-    place_elements(sr, ns, (int)sub, (int)gpanels, (int)gpoints, el_s, el_f, el_w);
+    place_elements(b->sr, b->ns, p->sub, p->gpanels, p->gpoints, el_s, el_f, el_w);
     size_t pool = 0;
     for (size_t e = 0; e < n; e++)
-        pool += blend_count(&rp[el_s[e]], &rp[el_s[e] + 1]);
+        pool += blend_count(&b->rp[el_s[e]], &b->rp[el_s[e] + 1]);
     a->pol_pool = calloc(pool ? 4 * pool : 1, sizeof(double)); /* every row is written below */
     if (!a->pol_pool) {
         rc = OWT_E_NOMEM;
-        goto fail;
+        goto out;
     }
-    double pc = precone_deg * M_PI / 180.0;
+    double pc = p->precone_deg * M_PI / 180.0;
     size_t off = 0;
     for (size_t e = 0; e < n; e++) {
-        const size_t s = el_s[e], m = blend_count(&rp[s], &rp[s + 1]);
-        const double f = el_f[e];
-        double r = sr[s] + f * (sr[s + 1] - sr[s]);
-        a->r_m[e] = r;
-        a->w_m[e] = el_w[e];
-        a->chord_m[e] = sc[s] + f * (sc[s + 1] - sc[s]);
-        a->twist_rad[e] = (stw[s] + f * (stw[s + 1] - stw[s])) * M_PI / 180.0;
-        double pb = 0.0, crv = 0.0;
-        if (prebend) {
-            /* prebend: BlCrvAC < 0 toward upwind; its slope angle adds to the upwind cone */
-            pb = spb[s] + f * (spb[s + 1] - spb[s]);
-            crv = -atan((spb[s + 1] - spb[s]) / (sr[s + 1] - sr[s]));
-        }
-        a->cone_rad[e] = pc + crv;
-        a->cos_cone[e] = cos(a->cone_rad[e]);
-        a->sin_cone[e] = sin(a->cone_rad[e]);
-        /* upwind (negative) offset of the element: precone and prebend (Taylor shift) */
-        a->x_m[e] = -r * sin(pc) + pb * cos(pc);
-        /* in-plane radius of the point r along the coned axis, offset pb normal to it */
-        a->rplane_m[e] = r * cos(pc) + pb * sin(pc);
-        a->sigma_p[e] = NB * a->chord_m[e] / (2.0 * M_PI * r);
-        a->c_tip[e] = 0.5 * NB * (a->r_tip_m - r) / r;
-        a->c_hub[e] = 0.5 * NB * (r - a->r_hub_m) / a->r_hub_m;
-        struct aero_polar *p = &a->pol[e];
-        p->n = m;
-        double *al = a->pol_pool + off;
-        double *cl = al + m, *cd = cl + m, *cm = cd + m;
-        off += 4 * m;
-        blend_fill(&rp[s], &rp[s + 1], f, al, cl, cd, cm);
-        p->alpha_rad = al;
-        p->cl = cl;
-        p->cd = cd;
-        p->cm = cm;
-        a->arm_frac[e] = spa[s] + f * (spa[s + 1] - spa[s]); /* pitch axis; load_torsion */
+        fill_element(a, b, p->prebend, pc, e, el_s[e], el_f[e], el_w[e], a->pol_pool + off);
+        off += 4 * a->pol[e].n;
     }
+out:
+    free(el_s);
+    free(el_f);
+    return rc;
+}
 
-    if ((rc = build_buckets(a)))
+int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *wind,
+                    struct owt_aero **out, struct owt_diag *d)
+{
+    *out = NULL;
+    struct owt_aero *a = calloc(1, sizeof *a);
+    struct aero_cfg *p = calloc(1, sizeof *p);
+    struct blade_tab *b = calloc(1, sizeof *b);
+    size_t n = 0;
+    int rc = OWT_E_NOMEM;
+    if (!a || !p || !b)
         goto fail;
-
-    a->torsion_passes = tors_path[0] ? (int)tpasses : 0;
-    a->spread_k = (int)spread;
-    if (tors_path[0] && (rc = load_torsion(a, tors_path, sr[ns - 1] - sr[0], d)))
+    if ((rc = read_cfg(cfg, p, a, d)))
         goto fail;
-
+    /* The region-2 gain defaults to rated torque at rated speed over the schedule's rated
+     * speed squared, computed after the schedule is read. */
+    if ((rc = load_schedule(a, p->sched_path, p->ext_path, d)))
+        goto fail;
+    if (a->gen_k_Nms2 <= 0.0) {
+        double wr = a->s_omega_radps[a->ns - 1];
+        a->gen_k_Nms2 = a->gen_rated_Nm / (wr * wr);
+    }
+    if ((rc = load_blade(p, b, &n, d)) || (rc = build_elements(a, b, p, n)) ||
+        (rc = build_buckets(a)))
+        goto fail;
+    a->torsion_passes = p->tors_path[0] ? p->tpasses : 0;
+    a->spread_k = p->spread;
+    if (p->tors_path[0] && (rc = load_torsion(a, p->tors_path, b->sr[b->ns - 1] - b->sr[0], d)))
+        goto fail;
     if (wind) {
         if ((rc = owt_wind_create(wind, &a->wind, d)))
             goto fail;
     } else if ((rc = owt_wind_steady(10.0, a->hub_height_m, 0.0, &a->wind))) {
         goto fail;
     }
-    for (size_t s = 0; s < ns; s++)
-        free(rp[s].alpha_rad);
-    free(rp);
-    free(el_s);
-    free(el_f);
-    owt_csv_free(&bt);
+    blade_free(b);
+    free(b);
+    free(p);
     *out = a;
     return 0;
 fail:
-    if (rp)
-        for (size_t s = 0; s < ns; s++)
-            free(rp[s].alpha_rad);
-    free(rp);
-    free(el_s);
-    free(el_f);
-    owt_csv_free(&bt);
+    if (b)
+        blade_free(b);
+    free(b);
+    free(p);
     owt_aero_free(&a);
     return rc;
 }

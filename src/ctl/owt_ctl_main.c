@@ -14,7 +14,6 @@
  * --timeout seconds instead (the emulator may still be starting). Without --lockstep it runs
  * periodically on absolute CLOCK_MONOTONIC deadlines, using the newest frames.
  * Exit: 0 done, 1 bus failure or no answer, 2 bad usage or configuration. */
-#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -160,7 +159,8 @@ struct run {
      * as they are when the answer does not complete */
     size_t n_step;
     struct frame step_fr[16];
-    unsigned long long tx_frames, retries, startup_resends;
+    unsigned long long tx_frames;
+    struct ecu_answer ans; /* lock-step: the wait for an answer, its re-send counts */
 };
 
 static int report_diag(const char *what, int rc, const struct owt_diag *d)
@@ -258,11 +258,6 @@ static int send_step(struct run *r)
     return send_frames(r, r->step_fr, r->n_step);
 }
 
-static double now_s(void)
-{
-    return (double)owt_rt_now_ns() * 1e-9;
-}
-
 /* The emulator's boot-up/heartbeat (docs/bus.md 4.5): 2 when it announced a CAN matrix of
  * another version (said once, the run stops), 1 when it said Stopped (no more steps:
  * lock-step only), else 0. */
@@ -288,60 +283,21 @@ static int emu_handshake(struct run *r, unsigned long long step)
     return 0;
 }
 
-/* Receive until the step's answer is complete, re-sending the step's frames after each
- * --retry-ms without it. Waits before it reads (the answer cannot be there yet: no failing
- * read), reads the clock once per wake-up. 0 ok, 1 stop or no answer to step 0, 2 retries
- * exhausted, <0 bus error. */
-static int wait_answer(struct run *r, unsigned long long step)
+/* ecu_wait_answer's hooks: the step's frames again; a frame into the link, then the
+ * emulator's handshake */
+static int resend_step(void *ctx)
 {
-    double t0 = now_s(), t = t0, attempt = t0, retry_s = r->a.retry_ms * 1e-3;
-    unsigned long long step_retries = 0;
-    for (;;) {
-        if (t - attempt >= retry_s) {
-            if (step == 0 && t - t0 > r->a.timeout_s) {
-                fprintf(stderr,
-                        "owt-ctl: no answer to SYNC of step 0 within %.3g s (is owt-hil run "
-                        "--lockstep on this bus?)\n",
-                        r->a.timeout_s);
-                return 1;
-            }
-            if (step > 0 && step_retries >= r->a.retries) {
-                fprintf(stderr,
-                        "owt-ctl: lock-step: no complete answer to step %llu after %llu "
-                        "re-sends of %.6g ms: giving up\n",
-                        step, step_retries, r->a.retry_ms);
-                return 2;
-            }
-            if (step == 0) {
-                /* the emulator may still be starting: back off, not one copy per --retry-ms
-                 * (docs/bus.md 4.5) */
-                r->startup_resends++;
-                retry_s = ecu_backoff_next(retry_s, r->a.retry_ms * 1e-3);
-            } else {
-                step_retries++;
-                r->retries++;
-            }
-            int rc = send_step(r); /* the same bytes: recognised as copies, never applied twice */
-            if (rc)
-                return rc;
-            attempt = t;
-        }
-        ecu_wait(r->bus, (int)ceil((attempt + retry_s - t) * 1e3));
-        struct frame f;
-        int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
-            if (rc == 0 && owt_ctl_link_rx(r->link, &f))
-                return 0;
-            int hs = emu_handshake(r, step);
-            if (hs)
-                return hs;
-        }
-        if (rc != -EAGAIN)
-            return rc;
-        if (stop_sig)
-            return 1;
-        t = now_s();
+    return send_step(ctx);
+}
+
+static int answer_frame(void *ctx, const struct frame *f, unsigned long long step, int *complete)
+{
+    struct run *r = ctx;
+    if (f && owt_ctl_link_rx(r->link, f)) {
+        *complete = 1;
+        return 0;
     }
+    return emu_handshake(r, step);
 }
 
 /* The safe state, sent once when lock-step gives up: damper off (0 N), pitch held at the
@@ -389,6 +345,15 @@ static int control_step(struct run *r, unsigned long long step)
 
 static int run_lockstep(struct run *r, unsigned long long *done)
 {
+    r->ans = (struct ecu_answer){.prog = "owt-ctl",
+                                 .bus = r->bus,
+                                 .stop = &stop_sig,
+                                 .retry_ms = r->a.retry_ms,
+                                 .timeout_s = r->a.timeout_s,
+                                 .max_retries = r->a.retries,
+                                 .ctx = r,
+                                 .resend = resend_step,
+                                 .on_frame = answer_frame};
     r->n_step = 0;
     for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
         owt_ctl_link_begin_step(r->link);
@@ -397,7 +362,7 @@ static int run_lockstep(struct run *r, unsigned long long *done)
         r->n_step++;
         int rc = send_step(r);
         if (!rc)
-            rc = wait_answer(r, k);
+            rc = ecu_wait_answer(&r->ans, k);
         if (rc == 2) {
             send_safe_state(r);
             fprintf(stderr,
@@ -471,7 +436,7 @@ int main(int argc, char **argv)
                     done, r.a.lockstep ? "lock-step" : "periodic",
                     owt_ctl_damper_mode_name(r.ctl.p.damper.mode), ls->rx_frames, ls->rx_used,
                     ls->rx_bad_crc, ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates,
-                    r.tx_frames, r.retries, r.startup_resends);
+                    r.tx_frames, r.ans.n_retries, r.ans.n_startup_resends);
     }
     if (r.csv && owt_out_commit(&r.csv_out, NULL) && !st) {
         fprintf(stderr, "owt-ctl: writing %s failed\n", r.a.csv);

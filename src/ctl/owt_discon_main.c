@@ -16,7 +16,6 @@
  * "fault"; in lock-step the SYNCs go on until the emulator reports its watchdog safe state
  * (EmuStatus_Faults bit 0) or --safe-timeout simulated seconds passed; exit 1.
  * Exit: 0 done, 1 controller failure, bus failure or no answer, 2 bad usage/configuration. */
-#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -140,7 +139,8 @@ struct run {
     int failed;
     size_t n_step;
     struct frame step_fr[20];
-    unsigned long long tx_frames, retries, startup_resends;
+    unsigned long long tx_frames;
+    struct ecu_answer ans; /* lock-step: the wait for an answer, its re-send counts */
 };
 
 static void log_frame(struct run *r, char dir, const struct frame *f)
@@ -223,11 +223,6 @@ static int send_step(struct run *r, int first)
     return rc;
 }
 
-static double now_s(void)
-{
-    return (double)owt_rt_now_ns() * 1e-9;
-}
-
 /* The emulator's boot-up/heartbeat (docs/bus.md 4.5, as owt-ctl): 2 when it announced a
  * CAN matrix of another version (said once, the run stops), 1 when it said Stopped (no more
  * steps: lock-step only), else 0. */
@@ -253,65 +248,27 @@ static int emu_handshake(struct run *r, unsigned long long step)
     return 0;
 }
 
-/* As owt-ctl: receive until the step's answer is complete, re-sending the step's frames
- * after each --retry-ms; waits before it reads, one clock read per wake-up. 0 ok, 1 stop /
- * no answer to step 0, 2 retries exhausted, <0 bus. */
-static int wait_answer(struct run *r, unsigned long long step)
+/* ecu_wait_answer's hooks: the step's frames again (not logged); a frame into the link,
+ * logged unless it is a re-sent copy of one already received, then the emulator's handshake */
+static int resend_step(void *ctx)
 {
-    double t0 = now_s(), t = t0, attempt = t0, retry_s = r->a.retry_ms * 1e-3;
-    unsigned long long step_retries = 0;
-    for (;;) {
-        if (t - attempt >= retry_s) {
-            if (step == 0 && t - t0 > r->a.timeout_s) {
-                fprintf(stderr,
-                        "owt-discon: no answer to SYNC of step 0 within %.3g s (is owt-hil "
-                        "run --lockstep on this bus?)\n",
-                        r->a.timeout_s);
-                return 1;
-            }
-            if (step > 0 && step_retries >= r->a.retries) {
-                fprintf(stderr,
-                        "owt-discon: lock-step: no complete answer to step %llu after %llu "
-                        "re-sends of %.6g ms: giving up\n",
-                        step, step_retries, r->a.retry_ms);
-                return 2;
-            }
-            if (step == 0) {
-                /* the emulator may still be starting: back off (ecu_backoff_next), so that
-                 * copies queued before it reads do not count as retries of its first step */
-                r->startup_resends++;
-                retry_s = ecu_backoff_next(retry_s, r->a.retry_ms * 1e-3);
-            } else {
-                step_retries++;
-                r->retries++;
-            }
-            int rc = send_step(r, 0);
-            if (rc)
-                return rc;
-            attempt = t;
-        }
-        ecu_wait(r->bus, (int)ceil((attempt + retry_s - t) * 1e3));
-        struct frame f;
-        int rc;
-        while ((rc = owt_bus_recv(r->bus, &f)) == 0 || rc == OWT_E_BADFRAME) {
-            if (rc != 0)
-                continue;
-            unsigned long long dup = owt_discon_link_stats(r->link)->rx_duplicates;
-            int done = owt_discon_link_rx(r->link, &f);
-            if (owt_discon_link_stats(r->link)->rx_duplicates == dup)
-                log_frame(r, 'R', &f); /* a re-sent answer frame is not logged */
-            if (done)
-                return 0;
-            int hs = emu_handshake(r, step);
-            if (hs)
-                return hs;
-        }
-        if (rc != -EAGAIN)
-            return rc;
-        if (stop_sig)
-            return 1;
-        t = now_s();
+    return send_step(ctx, 0);
+}
+
+static int answer_frame(void *ctx, const struct frame *f, unsigned long long step, int *complete)
+{
+    struct run *r = ctx;
+    if (!f)
+        return 0;
+    unsigned long long dup = owt_discon_link_stats(r->link)->rx_duplicates;
+    int done = owt_discon_link_rx(r->link, f);
+    if (owt_discon_link_stats(r->link)->rx_duplicates == dup)
+        log_frame(r, 'R', f); /* a re-sent answer frame is not logged */
+    if (done) {
+        *complete = 1;
+        return 0;
     }
+    return emu_handshake(r, step);
 }
 
 /* A controller step when due: DISCON, the demands and the heartbeat into step_fr (sent by
@@ -354,6 +311,15 @@ static int control_step(struct run *r, unsigned long long k)
 
 static int run_lockstep(struct run *r, unsigned long long *done)
 {
+    r->ans = (struct ecu_answer){.prog = "owt-discon",
+                                 .bus = r->bus,
+                                 .stop = &stop_sig,
+                                 .retry_ms = r->a.retry_ms,
+                                 .timeout_s = r->a.timeout_s,
+                                 .max_retries = r->a.retries,
+                                 .ctx = r,
+                                 .resend = resend_step,
+                                 .on_frame = answer_frame};
     r->n_step = 0;
     unsigned long long safe_steps = 0, safe_max = 0;
     for (unsigned long long k = 0; !stop_sig && (r->a.steps == 0 || k < r->a.steps); k++) {
@@ -365,7 +331,7 @@ static int run_lockstep(struct run *r, unsigned long long *done)
         r->n_step++;
         int rc = send_step(r, 1);
         if (!rc)
-            rc = wait_answer(r, k);
+            rc = ecu_wait_answer(&r->ans, k);
         if (rc == 2) {
             fprintf(stderr, "owt-discon: lock-step stopped at step %llu\n", k);
             return 1;
@@ -478,7 +444,7 @@ int main(int argc, char **argv)
                     (unsigned long long)owt_discon_calls(r.host), r.every, r.warnings,
                     r.failed ? ", failed" : "", ls->rx_frames, ls->rx_used, ls->rx_bad_crc,
                     ls->rx_bad_len, ls->rx_counter_errors, ls->rx_duplicates, r.tx_frames,
-                    r.retries, r.startup_resends);
+                    r.ans.n_retries, r.ans.n_startup_resends);
     }
     if (r.log && owt_out_commit(&r.log_out, NULL) && !st) {
         fprintf(stderr, "owt-discon: writing %s failed\n", r.a.log);

@@ -10,6 +10,12 @@ owt_test(ctl_link_loss test_link_loss.c LIBS owt_ctl owt_runtime owt_bus owt_can
 owt_test(ctl_backoff test_backoff.c LIBS owt_core)
 target_sources(test_ctl_backoff PRIVATE ${OWT_SOURCE_DIR}/src/ctl/ecu_args.c)
 target_include_directories(test_ctl_backoff PRIVATE ${OWT_SOURCE_DIR}/src/ctl)
+# the lock-step master's wait for an answer of owt-ctl and owt-discon (src/ctl/ecu_bus.c) on
+# the loop backend: re-sends counted, given up after --retries, the hook's and bus's codes
+owt_test(ctl_answer test_answer.c LIBS owt_runtime owt_bus owt_core)
+target_sources(test_ctl_answer PRIVATE ${OWT_SOURCE_DIR}/src/ctl/ecu_bus.c
+               ${OWT_SOURCE_DIR}/src/ctl/ecu_args.c)
+target_include_directories(test_ctl_answer PRIVATE ${OWT_SOURCE_DIR}/src/ctl)
 
 # The DISCON host (owt/discon.h) with the test controller library it is tested with.
 add_library(discon_test SHARED discon_test_lib.c)

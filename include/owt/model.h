@@ -209,6 +209,10 @@ void owt_model_set_aero_per_step(struct owt_model *m, int per_step);
 int owt_model_aero_per_step(const struct owt_model *m);
 /* The rotor in exact mode (owt_aero_set_exact), for linearization; a no-op without one. */
 void owt_model_set_aero_exact(struct owt_model *m, int exact);
+/* The reference assembly of the blades' entries (1): every column pair formed at each
+ * evaluation, as docs/model.md 3 writes it, instead of their harmonics in the azimuth
+ * fitted at creation (0, the default; the same to rounding). For tests and accuracy runs. */
+void owt_model_set_reference(struct owt_model *m, int reference);
 /* Evaluate the rotor at (t, x) with the current inputs and hold the loads (a no-op when
  * t, x and the pitch equal those of the held loads, or without a rotor). RT-safe. */
 int owt_model_update_aero(struct owt_model *m, double t_s, const double *x);

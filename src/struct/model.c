@@ -480,6 +480,10 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
     if (p->rotor) {
         mdl_blade_const(m, m->Mc);
         mdl_rotor_const(m, m->Mc);
+        if ((rc = mdl_tab_build(m))) {
+            free(m);
+            return rc;
+        }
     }
     build_active(m);
     *out = m;

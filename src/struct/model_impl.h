@@ -30,6 +30,27 @@ struct bcols {
     double nrm[3];       /* the aerodynamic normal load's direction (flap direction) */
 };
 
+/* The blades' own entries of M, C, K, f and their aerodynamic coefficients as harmonics of
+ * the blade's azimuth (model_tab.c): per entry c[0] + c[1] cos psi + c[2] sin psi +
+ * c[3] cos 2psi + c[4] sin 2psi, idx[j] the entry (row * NF + col, or the DOF for f) of
+ * blade j. Kinds: M, C / w, K at rest, K / w^2, K / wd, f at rest, f / w^2, f / wd. */
+enum { TAB_M, TAB_C, TAB_K0, TAB_K2, TAB_KD, TAB_F0, TAB_F2, TAB_FD, TAB_KINDS };
+#define TAB_MAX 64
+struct tab_ent {
+    int idx[3];
+    double c[5];
+};
+struct tab_aero { /* (a_k . n) Sn[bas] + (a_k . e_t) St[bas] summed over the columns k */
+    int dof[3], bas;
+    double cn[5], ct[5];
+};
+struct blade_tab {
+    int on; /* fitted and checked (else the column-pair assembly is used) */
+    int n[TAB_KINDS], na;
+    struct tab_ent e[TAB_KINDS][TAB_MAX];
+    struct tab_aero a[NF * 4];
+};
+
 struct owt_model {
     struct owt_model_params p;
     struct owt_model_loads loads;
@@ -113,7 +134,12 @@ struct owt_model {
     double Mf[NF * NF], Cf[NF * NF], Kf[NF * NF], ff[NF], Qf[NF];
     double ba[NF];
     double qdd_full[NF], q_full[NF], qd_full[NF];
-    struct bcols bcs[3]; /* blade columns of the last assemble (outputs reuse them) */
+    struct bcols bcs[3];              /* blade columns of the last assemble (outputs reuse them) */
+    int bcs_valid;                    /* 0 when the tables assembled: mdl_last_bcs forms them */
+    double asm_psi[3], asm_w, asm_wd; /* the rotor state of the last assemble */
+    double asm_T[3][5];               /* its blades' harmonics */
+    struct blade_tab tab;
+    int reference; /* owt_model_set_reference: the column-pair assembly */
     double last_soil[4];
 };
 
@@ -136,7 +162,14 @@ void mdl_blade_assemble(struct owt_model *m, int j, const struct bcols *bc, doub
 void mdl_rotor_const(struct owt_model *m, double *Mc);
 void mdl_rotor_assemble(const struct owt_model *m, double w, double wd, double *C, double *K,
                         double *f);
+/* model_tab.c (the blades' entries as harmonics of the azimuth) */
+int mdl_tab_build(struct owt_model *m);
+void mdl_tab_harmonics(double psi, double T[5]);
+void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w, double wd,
+                   double *M, double *C, double *K, double *f);
+void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f);
 /* model_rhs.c (right-hand side) */
+void mdl_last_bcs(struct owt_model *m);
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);
 int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out);
 int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out);

@@ -112,6 +112,7 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         y->wave_elev_m = we->eta_m;
     }
     double mfa[2], mss[2], Mv[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    mdl_last_bcs(m);
     if (m->p.rotor)
         for (int j = 0; j < 3; j++)
             blade_moment(m, j, Mv);
@@ -341,6 +342,7 @@ int owt_model_rotor_inertial_moment(struct owt_model *m, double t_s, const doubl
     int rc = mdl_assemble(m, t_s, x, 0, NULL);
     if (rc)
         return rc;
+    mdl_last_bcs(m);
     const double *q = m->q_full, *qd = m->qd_full;
     const double dx = m->p.rna_rigid ? m->hub_dx_m : 0.0;
     const double ph[3] = {dx, 0.0, m->p.z_hub_m - m->p.z_tower_top_m};

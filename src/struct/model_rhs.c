@@ -182,8 +182,18 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
                                        * generator inertia reacting on the roll */
             m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
     struct bcols *bcs = m->bcs;
+    const int tab = m->tab.on && !m->reference;
+    memcpy(m->asm_psi, psi, sizeof psi);
+    m->asm_w = w;
+    m->asm_wd = wd;
+    m->bcs_valid = !tab;
     if (m->p.rotor) {
         for (int j = 0; j < 3; j++) {
+            if (tab) {
+                mdl_tab_harmonics(psi[j], m->asm_T[j]);
+                mdl_tab_blade(m, j, m->asm_T[j], w, wd, m->Mf, m->Cf, m->Kf, m->ff);
+                continue;
+            }
             mdl_blade_cols(m, j, psi[j], w, wd, &bcs[j]);
             mdl_blade_assemble(m, j, &bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
         }
@@ -206,6 +216,10 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
             /* Q_k = sum_e w_e (a_k f_k(r_e)) . (pn e_x + pt e_t) = (a_k . e_x) Sn[f_k] +
              * (a_k . e_t) St[f_k] with the per-blade sums of aero_sums() */
             for (int j = 0; j < 3; j++) {
+                if (tab) {
+                    mdl_tab_aero(m, j, m->asm_T[j], f);
+                    continue;
+                }
                 const struct bcols *bc = &bcs[j];
                 const double *sn = m->asum_n[j], *st = m->asum_t[j];
                 for (int k = 0; k < bc->n; k++) {
@@ -233,6 +247,23 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     if (wd_out)
         *wd_out = wd;
     return 0;
+}
+
+/* The blade columns of the last assemble (the outputs' blade moments use them). */
+void mdl_last_bcs(struct owt_model *m)
+{
+    if (m->bcs_valid || !m->p.rotor)
+        return;
+    for (int j = 0; j < 3; j++)
+        mdl_blade_cols(m, j, m->asm_psi[j], m->asm_w, m->asm_wd, &m->bcs[j]);
+    m->bcs_valid = 1;
+}
+
+void owt_model_set_reference(struct owt_model *m, int reference)
+{
+    m->reference = reference != 0;
+    m->memo_valid = 0;
+    m->chol_valid = 0;
 }
 
 /* Cholesky factor of the active system in place: A (n x n) SPD -> L (lower part). */

@@ -1,0 +1,249 @@
+/* model_tab.c: the blades' own rows and columns of M, C, K and f as tabulated functions of
+ * the blade's azimuth (docs/model.md 3, "Blade rows as harmonics").
+ *
+ * Every column of a blade's A is A + B cos psi + C sin psi with constant vectors (model_kin.c
+ * col_abc), its rate and B follow from psi' = w, so each entry the blade adds is a
+ * trigonometric polynomial of degree <= 2 in its azimuth: M(psi), C = w C1(psi),
+ * K = K0(psi) + w^2 K2(psi) + wd Kd(psi), f likewise, and the aerodynamic coefficients
+ * a_k . n and a_k . e_t of each column. The five harmonics (1, cos, sin, cos 2psi, sin 2psi)
+ * of every entry are fitted once at creation from the column-pair assembly
+ * (mdl_blade_assemble) at five azimuths and three (w, wd), which is exact for that degree, and
+ * checked at another azimuth and speed; per RHS a blade then costs five products an entry. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_impl.h"
+
+#define NH 5 /* harmonics 1, cos, sin, cos 2, sin 2 */
+
+enum { CASE_REST, CASE_W, CASE_WD, NCASE };
+
+/* blade 0's contribution at (psi, w, wd): what mdl_blade_assemble adds, and the aerodynamic
+ * coefficients summed per (DOF, span basis) */
+struct b0 {
+    double M[NF * NF], C[NF * NF], K[NF * NF], f[NF];
+    double an[NF][4], at[NF][4];
+};
+
+static void blade0_eval(struct owt_model *m, double psi, double w, double wd, struct b0 *o)
+{
+    struct bcols bc;
+    memset(o, 0, sizeof *o);
+    mdl_blade_cols(m, 0, psi, w, wd, &bc);
+    mdl_blade_assemble(m, 0, &bc, w, o->M, o->C, o->K, o->f);
+    for (int k = 0; k < bc.n; k++) {
+        o->an[bc.dof[k]][bc.bas[k]] += mdl_dot3(bc.a[k], bc.nrm);
+        o->at[bc.dof[k]][bc.bas[k]] += mdl_dot3(bc.a[k], bc.et);
+    }
+}
+
+static void harmonics(double psi, double T[NH])
+{
+    const double c = cos(psi), s = sin(psi);
+    T[0] = 1.0;
+    T[1] = c;
+    T[2] = s;
+    T[3] = (c - s) * (c + s);
+    T[4] = 2.0 * s * c;
+}
+
+static double dot5(const double *c, const double *T)
+{
+    return c[0] + c[1] * T[1] + c[2] * T[2] + c[3] * T[3] + c[4] * T[4];
+}
+
+/* DOF of blade j for blade 0's DOF d (edge 0, flap 3; the tower and pile DOFs stay) */
+static int dof_j(int d, int j)
+{
+    return d < 6 ? d + j : d;
+}
+
+/* the five harmonics of samples v[k] at psi_k = 2 pi k / 5 (T[k]: their harmonics) */
+static void fit5(const double v[NH], double T[NH][NH], double c[NH])
+{
+    for (int h = 0; h < NH; h++) {
+        double s = 0.0;
+        for (int k = 0; k < NH; k++)
+            s += v[k] * T[k][h];
+        c[h] = (h == 0 ? 1.0 : 2.0) * s / NH;
+    }
+}
+
+static int add_ent(struct blade_tab *t, int kind, int row, int col, const double c[NH])
+{
+    int nz = 0;
+    for (int h = 0; h < NH; h++)
+        nz |= c[h] != 0.0;
+    if (!nz)
+        return 0;
+    if (t->n[kind] >= TAB_MAX)
+        return -1;
+    struct tab_ent *e = &t->e[kind][t->n[kind]++];
+    for (int j = 0; j < 3; j++)
+        e->idx[j] = col < 0 ? dof_j(row, j) : dof_j(row, j) * NF + dof_j(col, j);
+    memcpy(e->c, c, sizeof e->c);
+    return 0;
+}
+
+/* samples of one entry of the three cases: kind's value at azimuth k (the w and wd parts as
+ * differences from the case at rest) */
+static double sample(struct b0 s[NCASE][NH], int kind, int k, int i)
+{
+    switch (kind) {
+    case TAB_M:
+        return s[CASE_REST][k].M[i];
+    case TAB_C:
+        return s[CASE_W][k].C[i];
+    case TAB_K0:
+        return s[CASE_REST][k].K[i];
+    case TAB_K2:
+        return s[CASE_W][k].K[i] - s[CASE_REST][k].K[i];
+    case TAB_KD:
+        return s[CASE_WD][k].K[i] - s[CASE_REST][k].K[i];
+    case TAB_F0:
+        return s[CASE_REST][k].f[i];
+    case TAB_F2:
+        return s[CASE_W][k].f[i] - s[CASE_REST][k].f[i];
+    default:
+        return s[CASE_WD][k].f[i] - s[CASE_REST][k].f[i];
+    }
+}
+
+static void tab_eval0(const struct owt_model *m, double psi, double w, double wd, struct b0 *o)
+{
+    memset(o, 0, sizeof *o);
+    double T[NH];
+    harmonics(psi, T);
+    mdl_tab_blade(m, 0, T, w, wd, o->M, o->C, o->K, o->f);
+    const struct blade_tab *t = &m->tab;
+    for (int a = 0; a < t->na; a++) {
+        o->an[t->a[a].dof[0]][t->a[a].bas] += dot5(t->a[a].cn, T);
+        o->at[t->a[a].dof[0]][t->a[a].bas] += dot5(t->a[a].ct, T);
+    }
+}
+
+/* largest |difference| against the largest |value| of n numbers */
+static int close_all(const double *a, const double *b, size_t n)
+{
+    double dmax = 0.0, vmax = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        dmax = fmax(dmax, fabs(a[i] - b[i]));
+        vmax = fmax(vmax, fabs(a[i]));
+    }
+    return dmax <= 1e-11 * vmax;
+}
+
+/* the check at an azimuth and speed the fit did not use (d, t: scratch) */
+static int tab_check(struct owt_model *m, struct b0 *d, struct b0 *t)
+{
+    const double psi = 1.2345, w = 0.81, wd = 0.07;
+    blade0_eval(m, psi, w, wd, d);
+    tab_eval0(m, psi, w, wd, t);
+    return close_all(d->M, t->M, NF * NF) && close_all(d->C, t->C, NF * NF) &&
+           close_all(d->K, t->K, NF * NF) && close_all(d->f, t->f, NF) &&
+           close_all(&d->an[0][0], &t->an[0][0], NF * 4) &&
+           close_all(&d->at[0][0], &t->at[0][0], NF * 4);
+}
+
+static void fit_tables(struct owt_model *m, struct b0 s[NCASE][NH]);
+
+int mdl_tab_build(struct owt_model *m)
+{
+    struct blade_tab *t = &m->tab;
+    memset(t, 0, sizeof *t);
+    if (!m->p.rotor)
+        return 0;
+    struct b0(*s)[NH] = malloc(NCASE * sizeof *s); /* scratch at creation only (about 25 kB) */
+    if (!s)
+        return OWT_E_NOMEM;
+    fit_tables(m, s);
+    free(s);
+    return 0;
+}
+
+static void fit_tables(struct owt_model *m, struct b0 s[NCASE][NH])
+{
+    struct blade_tab *t = &m->tab;
+    double T[NH][NH];
+    for (int k = 0; k < NH; k++) {
+        const double psi = 2.0 * M_PI * k / NH;
+        harmonics(psi, T[k]);
+        blade0_eval(m, psi, 0.0, 0.0, &s[CASE_REST][k]);
+        blade0_eval(m, psi, 1.0, 0.0, &s[CASE_W][k]);
+        blade0_eval(m, psi, 0.0, 1.0, &s[CASE_WD][k]);
+    }
+    int rc = 0;
+    for (int kind = 0; kind < TAB_KINDS && rc == 0; kind++) {
+        const int nent = kind >= TAB_F0 ? NF : NF * NF;
+        for (int i = 0; i < nent && rc == 0; i++) {
+            double v[NH], c[NH];
+            for (int k = 0; k < NH; k++)
+                v[k] = sample(s, kind, k, i);
+            fit5(v, T, c);
+            rc = add_ent(t, kind, kind >= TAB_F0 ? i : i / NF, kind >= TAB_F0 ? -1 : i % NF, c);
+        }
+    }
+    for (int d = 0; d < NF && rc == 0; d++)
+        for (int b = 0; b < 4; b++) {
+            double cn[NH], ct[NH], vn[NH], vt[NH];
+            for (int k = 0; k < NH; k++) {
+                vn[k] = s[CASE_REST][k].an[d][b];
+                vt[k] = s[CASE_REST][k].at[d][b];
+            }
+            fit5(vn, T, cn);
+            fit5(vt, T, ct);
+            int nz = 0;
+            for (int h = 0; h < NH; h++)
+                nz |= cn[h] != 0.0 || ct[h] != 0.0;
+            if (!nz)
+                continue;
+            struct tab_aero *a = &t->a[t->na++];
+            for (int j = 0; j < 3; j++)
+                a->dof[j] = dof_j(d, j);
+            a->bas = b;
+            memcpy(a->cn, cn, sizeof cn);
+            memcpy(a->ct, ct, sizeof ct);
+        }
+    t->on = rc == 0 && tab_check(m, &s[CASE_REST][0], &s[CASE_W][0]);
+}
+
+void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w, double wd,
+                   double *M, double *C, double *K, double *f)
+{
+    const struct blade_tab *t = &m->tab;
+    const double w2 = w * w;
+    for (int e = 0; e < t->n[TAB_M]; e++)
+        M[t->e[TAB_M][e].idx[j]] += dot5(t->e[TAB_M][e].c, T);
+    for (int e = 0; e < t->n[TAB_C]; e++)
+        C[t->e[TAB_C][e].idx[j]] += w * dot5(t->e[TAB_C][e].c, T);
+    for (int e = 0; e < t->n[TAB_K0]; e++)
+        K[t->e[TAB_K0][e].idx[j]] += dot5(t->e[TAB_K0][e].c, T);
+    for (int e = 0; e < t->n[TAB_K2]; e++)
+        K[t->e[TAB_K2][e].idx[j]] += w2 * dot5(t->e[TAB_K2][e].c, T);
+    for (int e = 0; e < t->n[TAB_F0]; e++)
+        f[t->e[TAB_F0][e].idx[j]] += dot5(t->e[TAB_F0][e].c, T);
+    for (int e = 0; e < t->n[TAB_F2]; e++)
+        f[t->e[TAB_F2][e].idx[j]] += w2 * dot5(t->e[TAB_F2][e].c, T);
+    if (wd != 0.0) { /* the rotor's acceleration: only with the rotor-speed DOF */
+        for (int e = 0; e < t->n[TAB_KD]; e++)
+            K[t->e[TAB_KD][e].idx[j]] += wd * dot5(t->e[TAB_KD][e].c, T);
+        for (int e = 0; e < t->n[TAB_FD]; e++)
+            f[t->e[TAB_FD][e].idx[j]] += wd * dot5(t->e[TAB_FD][e].c, T);
+    }
+}
+
+void mdl_tab_harmonics(double psi, double T[5])
+{
+    harmonics(psi, T);
+}
+
+void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f)
+{
+    const struct blade_tab *t = &m->tab;
+    const double *sn = m->asum_n[j], *st = m->asum_t[j];
+    for (int a = 0; a < t->na; a++) {
+        const struct tab_aero *e = &t->a[a];
+        f[e->dof[j]] += dot5(e->cn, T) * sn[e->bas] + dot5(e->ct, T) * st[e->bas];
+    }
+}

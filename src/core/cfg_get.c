@@ -68,6 +68,27 @@ static int get_scalar(const struct owt_cfg_node *map, const char *key, int requi
     return 0;
 }
 
+/* The value of an optional key that is absent is its default: get_scalar, then either the
+ * default (size bytes at def) copied to out and 0, or 1 with *node the scalar to parse
+ * (< 0: the error). The preamble of every typed getter. */
+static int get_or_default(const struct owt_cfg_node *map, const char *key, int required,
+                          int numeric, const void *def, void *out, size_t size,
+                          const struct owt_cfg_node **node, struct owt_diag *d)
+{
+    int rc = get_scalar(map, key, required, numeric, node, d);
+    if (rc < 0)
+        return rc;
+    if (rc > 0) {
+        memcpy(out, def, size);
+        return 0;
+    }
+    return 1;
+}
+/* get_or_default for a default def of out's type (another type does not compile) */
+#define GET_OR_DEFAULT(map, key, req, numeric, def, out, node, d)                                  \
+    get_or_default(map, key, req, numeric, &(def), out,                                            \
+                   sizeof *(out) + 0 * sizeof(&(def) == (out)), node, d)
+
 static int parse_double(const struct owt_cfg_node *n, const char *key, double *v,
                         struct owt_diag *d)
 {
@@ -87,13 +108,9 @@ int owt_cfg_get_double(const struct owt_cfg_node *map, const char *key, int requ
                        double lo, double hi, double *out, struct owt_diag *d)
 {
     const struct owt_cfg_node *n;
-    int rc = get_scalar(map, key, required, 1, &n, d);
-    if (rc < 0)
+    int rc = GET_OR_DEFAULT(map, key, required, 1, def, out, &n, d);
+    if (rc <= 0)
         return rc;
-    if (rc > 0) {
-        *out = def;
-        return 0;
-    }
     double v;
     if ((rc = parse_double(n, key, &v, d)))
         return rc;
@@ -107,13 +124,9 @@ int owt_cfg_get_int(const struct owt_cfg_node *map, const char *key, int require
                     int64_t lo, int64_t hi, int64_t *out, struct owt_diag *d)
 {
     const struct owt_cfg_node *n;
-    int rc = get_scalar(map, key, required, 1, &n, d);
-    if (rc < 0)
+    int rc = GET_OR_DEFAULT(map, key, required, 1, def, out, &n, d);
+    if (rc <= 0)
         return rc;
-    if (rc > 0) {
-        *out = def;
-        return 0;
-    }
     char *end;
     errno = 0;
     long long v = strtoll(n->text, &end, 0);
@@ -132,13 +145,9 @@ int owt_cfg_get_bool(const struct owt_cfg_node *map, const char *key, int requir
                      int *out, struct owt_diag *d)
 {
     const struct owt_cfg_node *n;
-    int rc = get_scalar(map, key, required, 0, &n, d);
-    if (rc < 0)
+    int rc = GET_OR_DEFAULT(map, key, required, 0, def, out, &n, d);
+    if (rc <= 0)
         return rc;
-    if (rc > 0) {
-        *out = def;
-        return 0;
-    }
     static const char *const yes[] = {"true", "yes", "on", "1", NULL};
     static const char *const no[] = {"false", "no", "off", "0", NULL};
     for (int i = 0; yes[i]; i++) {
@@ -160,10 +169,10 @@ int owt_cfg_get_string(const struct owt_cfg_node *map, const char *key, int requ
                        const char *def, const char **out, struct owt_diag *d)
 {
     const struct owt_cfg_node *n;
-    int rc = get_scalar(map, key, required, 0, &n, d);
-    if (rc < 0)
+    int rc = GET_OR_DEFAULT(map, key, required, 0, def, out, &n, d);
+    if (rc <= 0)
         return rc;
-    *out = rc > 0 ? def : n->text;
+    *out = n->text;
     return 0;
 }
 
@@ -171,13 +180,9 @@ int owt_cfg_get_enum(const struct owt_cfg_node *map, const char *key, int requir
                      const char *const *choices, int *out, struct owt_diag *d)
 {
     const struct owt_cfg_node *n;
-    int rc = get_scalar(map, key, required, 0, &n, d);
-    if (rc < 0)
+    int rc = GET_OR_DEFAULT(map, key, required, 0, def, out, &n, d);
+    if (rc <= 0)
         return rc;
-    if (rc > 0) {
-        *out = def;
-        return 0;
-    }
     char list[256] = "";
     for (int i = 0; choices[i]; i++) {
         if (!strcmp(n->text, choices[i])) {

@@ -111,16 +111,31 @@ static int load_discon(const struct owt_cfg_node *o, struct exp_option *x, struc
     return rc;
 }
 
+/* The keys of an option besides its lists and its DISCON keys; a dimension's name. */
+struct exp_option_keys {
+    const char *name, *ctl_mode;
+};
+static const struct owt_cfg_field exp_option_names[] = {
+    OWT_CFG_STR_REQ(struct exp_option_keys, "name", name),
+    OWT_CFG_STR(struct exp_option_keys, "ctl_mode", ctl_mode, NULL),
+};
+static const struct owt_cfg_field exp_option_fields[] = {
+    OWT_CFG_BOOL(struct exp_option, "quick", quick, 1),
+    OWT_CFG_PATH(struct exp_option, "ctl_config", ctl_config, OWT_CFG_OPTIONAL),
+};
+static const struct owt_cfg_field exp_dimension_fields[] = {
+    OWT_CFG_STR_REQ(struct exp_option_keys, "dimension", name),
+};
+
 static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struct owt_diag *d)
 {
-    const char *name = NULL, *mode = NULL;
-    int rc = owt_cfg_get_string(o, "name", OWT_CFG_REQUIRED, NULL, &name, d);
+    struct exp_option_keys k = {NULL, NULL};
+    int rc = owt_cfg_read_fields(o, OWT_CFG_TABLE(exp_option_names), &k, d);
+    const char *name = k.name, *mode = k.ctl_mode;
     if (!rc)
         rc = copy_str(o, x->name, sizeof x->name, name, d);
     if (!rc && strpbrk(x->name, " /,\t"))
         rc = owt_cfg_error(o, d, "option name '%s' must not hold spaces, '/' or ','", x->name);
-    if (!rc)
-        rc = owt_cfg_get_string(o, "ctl_mode", OWT_CFG_OPTIONAL, NULL, &mode, d);
     x->ctl_mode = -1;
     if (!rc && mode) {
         x->ctl_mode = owt_ctl_damper_mode_parse(mode);
@@ -128,12 +143,9 @@ static int load_option(const struct owt_cfg_node *o, struct exp_option *x, struc
             rc = owt_cfg_error(owt_cfg_child(o, "ctl_mode"), d,
                                "ctl_mode '%s': want off, passive or active", mode);
     }
-    if (!rc)
-        rc = owt_cfg_get_bool(o, "quick", OWT_CFG_OPTIONAL, 1, &x->quick, d);
     x->ctl_config[0] = 0;
-    if (!rc && owt_cfg_child(o, "ctl_config"))
-        rc = owt_cfg_get_path(o, "ctl_config", OWT_CFG_REQUIRED, x->ctl_config,
-                              sizeof x->ctl_config, d);
+    if (!rc)
+        rc = owt_cfg_read_fields(o, OWT_CFG_TABLE(exp_option_fields), x, d);
     const struct owt_cfg_node *set = owt_cfg_child(o, "set");
     if (!rc && set)
         rc = load_sets(set, x, d);
@@ -298,10 +310,10 @@ static int exp_read_matrix(const struct owt_cfg_node *e, struct exp_spec *s,
     for (size_t i = 0; !rc && i < owt_cfg_len(mx); i++) {
         const struct owt_cfg_node *dn = owt_cfg_item(mx, i), *opts;
         struct exp_dim *x = &s->dim[i];
-        const char *name = NULL;
-        rc = owt_cfg_get_string(dn, "dimension", OWT_CFG_REQUIRED, NULL, &name, d);
+        struct exp_option_keys dk = {NULL, NULL};
+        rc = owt_cfg_read_fields(dn, OWT_CFG_TABLE(exp_dimension_fields), &dk, d);
         if (!rc)
-            rc = copy_str(dn, x->name, sizeof x->name, name, d);
+            rc = copy_str(dn, x->name, sizeof x->name, dk.name, d);
         if (rc)
             break;
         opts = owt_cfg_child(dn, "options");

@@ -14,19 +14,15 @@ int app_loop_read_bus(struct app_loop *l, const char *bus_path, struct owt_diag 
     if (!rc)
         rc = owt_emu_params_from_cfg(owt_cfg_root(l->bus), &l->ls.params, d);
     if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(l->bus), "dbc", OWT_CFG_REQUIRED, l->dbc_path,
-                              sizeof l->dbc_path, d);
-    if (!rc)
-        rc = owt_cfg_get_path(owt_cfg_root(l->bus), "busmap", OWT_CFG_REQUIRED, l->map_path,
-                              sizeof l->map_path, d);
+        rc = app_bus_files_read(owt_cfg_root(l->bus), OWT_CFG_REQUIRED, &l->files, d);
     if (!rc) { /* the caller's plant is its own: owt-hil run's turbine_set does not apply */
         owt_cfg_mark_used(owt_cfg_child(owt_cfg_root(l->bus), "turbine_set"));
         rc = owt_cfg_check_unused(l->bus, d);
     }
     if (!rc)
-        rc = owt_dbc_load(l->dbc_path, &l->dbc, d);
+        rc = owt_dbc_load(l->files.dbc, &l->dbc, d);
     if (!rc)
-        rc = owt_cfg_load(l->map_path, &l->map, d);
+        rc = owt_cfg_load(l->files.busmap, &l->map, d);
     return rc;
 }
 

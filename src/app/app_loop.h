@@ -14,6 +14,7 @@
 
 #include <limits.h>
 
+#include "app_bus_files.h"
 #include "owt/cfg.h"
 #include "owt/ctl.h"
 #include "owt/ctl_loop.h"
@@ -25,7 +26,7 @@ struct app_loop {
     struct owt_dbc *dbc;
     struct owt_ctl ctl;
     struct owt_ctl_loop *loop;
-    char dbc_path[PATH_MAX], map_path[PATH_MAX]; /* as the bus file names them */
+    struct app_bus_files files; /* as the bus file names them */
 };
 
 /* Zero l, read the bus file (every key used), load its DBC and mapping. */

@@ -230,29 +230,44 @@ static int load_table(struct sw_spec *s, const char *csv_path, const struct sw_l
     return rc ? rc : unique_labels(s, NULL, d);
 }
 
+/* The keys of a level (an option of a factor) besides its set lists; and of a factor. */
+struct sw_keys {
+    const char *name, *controller, *ctl_mode, *key;
+};
+#define T_ struct sw_keys
+static const struct owt_cfg_field sw_level_fields[] = {
+    OWT_CFG_STR_REQ(T_, "name", name),
+    OWT_CFG_STR(T_, "controller", controller, NULL),
+    OWT_CFG_STR(T_, "ctl_mode", ctl_mode, NULL),
+};
+static const struct owt_cfg_field sw_factor_fields[] = {
+    OWT_CFG_STR_REQ(T_, "name", name),
+    OWT_CFG_STR(T_, "key", key, NULL),
+};
+#undef T_
+static const struct owt_cfg_field sw_level_path_fields[] = {
+    OWT_CFG_PATH_KEEP(struct sw_level, "emulator_config", emu_config),
+};
+
 static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct owt_diag *d)
 {
-    const char *name = NULL, *ctl = NULL, *mode = NULL;
-    int rc = owt_cfg_get_string(o, "name", OWT_CFG_REQUIRED, NULL, &name, d);
-    if (!rc && (!sw_name_ok(name) || strlen(name) >= SW_NAME))
+    struct sw_keys k = {NULL, NULL, NULL, NULL};
+    int rc = owt_cfg_read_fields(o, OWT_CFG_TABLE(sw_level_fields), &k, d);
+    if (!rc && (!sw_name_ok(k.name) || strlen(k.name) >= SW_NAME))
         rc = owt_cfg_error(o, d, "name: want letters, digits, '.', '_', '+', '-'");
     if (!rc)
-        snprintf(x->name, sizeof x->name, "%s", name);
+        snprintf(x->name, sizeof x->name, "%s", k.name);
     x->controller = -1;
-    if (!rc)
-        rc = owt_cfg_get_string(o, "controller", OWT_CFG_OPTIONAL, NULL, &ctl, d);
-    if (!rc && ctl && (x->controller = ctl_parse(ctl)) < 0)
+    if (!rc && k.controller && (x->controller = ctl_parse(k.controller)) < 0)
         rc = owt_cfg_error(owt_cfg_child(o, "controller"), d,
                            "controller: want none, owt-ctl or discon");
-    if (!rc && owt_cfg_child(o, "emulator_config"))
-        rc = owt_cfg_get_path(o, "emulator_config", OWT_CFG_REQUIRED, x->emu_config,
-                              sizeof x->emu_config, d);
+    if (!rc)
+        rc = owt_cfg_read_fields(o, OWT_CFG_TABLE(sw_level_path_fields), x, d);
     if (!rc)
         rc = load_list(owt_cfg_child(o, "set"), x->set, &x->n_set, d);
     if (!rc)
         rc = load_list(owt_cfg_child(o, "ctl_set"), x->ctl_set, &x->n_ctl_set, d);
-    if (!rc)
-        rc = owt_cfg_get_string(o, "ctl_mode", OWT_CFG_OPTIONAL, NULL, &mode, d);
+    const char *mode = k.ctl_mode;
     if (!rc && mode) {
         if (x->n_ctl_set == SW_MAX_SETS)
             return owt_cfg_error(o, d, "too many ctl_set");
@@ -264,15 +279,14 @@ static int load_level(const struct owt_cfg_node *o, struct sw_level *x, struct o
 static int load_factor(const struct owt_cfg_node *f, const struct sw_spec *s, struct sw_factor *x,
                        struct owt_diag *d)
 {
-    const char *name = NULL, *key = NULL;
-    int rc = owt_cfg_get_string(f, "name", OWT_CFG_REQUIRED, NULL, &name, d);
-    if (!rc && (!sw_name_ok(name) || strlen(name) >= SW_NAME / 4))
+    struct sw_keys k = {NULL, NULL, NULL, NULL};
+    int rc = owt_cfg_read_fields(f, OWT_CFG_TABLE(sw_factor_fields), &k, d);
+    if (!rc && (!sw_name_ok(k.name) || strlen(k.name) >= SW_NAME / 4))
         rc = owt_cfg_error(f, d, "name: want a short name of letters, digits, '.', '_', '-'");
     if (rc)
         return rc;
+    const char *name = k.name, *key = k.key;
     snprintf(x->name, sizeof x->name, "%s", name);
-    if ((rc = owt_cfg_get_string(f, "key", OWT_CFG_OPTIONAL, NULL, &key, d)))
-        return rc;
     const struct owt_cfg_node *vals = owt_cfg_child(f, "values"),
                               *opts = owt_cfg_child(f, "options");
     if (!!key != !!vals || !!vals == !!opts)
@@ -427,6 +441,13 @@ static const struct owt_cfg_field sw_class_fields[] = {
     OWT_CFG_STR(struct sw_names, "iec_class", iec_class, NULL),
 };
 
+struct sw_cases_file {
+    char path[SW_PATH];
+};
+static const struct owt_cfg_field sw_cases_fields[] = {
+    OWT_CFG_PATH(struct sw_cases_file, "cases", path, OWT_CFG_REQUIRED),
+};
+
 /* The sweep's keys besides the cases, factors and set lists. */
 static int sw_read_keys(const struct owt_cfg_node *w, struct sw_spec *s, struct owt_diag *d)
 {
@@ -497,10 +518,10 @@ int sw_load(const char *path, struct sw_spec *s, struct owt_diag *d)
         goto out;
     }
     if (cases) {
-        char tp[SW_PATH];
-        if ((rc = owt_cfg_get_path(w, "cases", OWT_CFG_REQUIRED, tp, sizeof tp, d)))
+        struct sw_cases_file tp;
+        if ((rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_cases_fields), &tp, d)))
             goto out;
-        rc = load_table(s, tp, common, d);
+        rc = load_table(s, tp.path, common, d);
         goto out;
     }
     if (owt_cfg_kind(fac) != OWT_CFG_SEQ || owt_cfg_len(fac) > SW_MAX_FACTORS) {

@@ -226,6 +226,16 @@ struct sw_run {
     char (*label)[SW_NAME];
 };
 
+/* The keys of sweep_run: besides its cases (the file owt-hil sweep writes). */
+struct sw_run_keys {
+    const char *title;
+    double mean_speed_mps;
+};
+static const struct owt_cfg_field sw_run_fields[] = {
+    OWT_CFG_STR(struct sw_run_keys, "title", title, ""),
+    OWT_CFG_NUM_REQ(struct sw_run_keys, "mean_speed_mps", mean_speed_mps, 0.1, 100),
+};
+
 static int read_run(const char *dir, struct sw_run *r, struct owt_diag *d)
 {
     char p[SW_PATH + 32];
@@ -235,17 +245,16 @@ static int read_run(const char *dir, struct sw_run *r, struct owt_diag *d)
     if (rc)
         return rc;
     const struct owt_cfg_node *w = owt_cfg_child(owt_cfg_root(cfg), "sweep_run"), *l;
-    const char *title = NULL;
+    struct sw_run_keys k = {"", 0};
     if (!w || !(l = owt_cfg_child(w, "cases")) || owt_cfg_kind(l) != OWT_CFG_SEQ) {
         owt_cfg_free(&cfg);
         return owt_diag_set(d, OWT_E_CONFIG, p, 0, "not a sweep run file (sweep_run: cases:)");
     }
-    rc = owt_cfg_get_string(w, "title", OWT_CFG_OPTIONAL, "", &title, d);
-    if (!rc)
-        snprintf(r->title, sizeof r->title, "%s", title);
-    if (!rc)
-        rc = owt_cfg_get_double(w, "mean_speed_mps", OWT_CFG_REQUIRED, 0, 0.1, 100,
-                                &r->mean_speed_mps, d);
+    rc = owt_cfg_read_fields(w, OWT_CFG_TABLE(sw_run_fields), &k, d);
+    if (!rc) {
+        snprintf(r->title, sizeof r->title, "%s", k.title);
+        r->mean_speed_mps = k.mean_speed_mps;
+    }
     r->n = owt_cfg_len(l);
     r->label = calloc(r->n ? r->n : 1, sizeof *r->label);
     if (!rc && !r->label)

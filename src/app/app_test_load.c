@@ -212,6 +212,29 @@ static int load_expects(const struct owt_cfg_node *el, struct t_proc *p, int ste
     return 0;
 }
 
+/* The keys of a procedure besides its lists (set, ctl_set, steps), of a step besides when,
+ * actions and expect, and of a suite besides procedures. */
+struct t_names {
+    const char *name;
+};
+static const struct owt_cfg_field t_proc_names[] = {
+    OWT_CFG_STR_REQ(struct t_names, "name", name),
+};
+#define T_ struct t_proc
+static const struct owt_cfg_field t_proc_fields[] = {
+    OWT_CFG_NUM_REQ(T_, "duration_s", duration_s, 1e-3, 1e6),
+    OWT_CFG_PATH_KEEP(T_, "emulator_config", config),
+    OWT_CFG_PATH_KEEP(T_, "bus_config", bus),
+    OWT_CFG_PATH_KEEP(T_, "controller_config", ctl),
+};
+#undef T_
+static const struct owt_cfg_field t_step_fields[] = {
+    OWT_CFG_NUM(struct t_step, "at_s", at_s, 0, 1e6, 0),
+};
+static const struct owt_cfg_field t_suite_fields[] = {
+    OWT_CFG_STR(struct t_names, "name", name, NULL),
+};
+
 static int load_step(const struct owt_cfg_node *sn, struct t_proc *p, struct owt_diag *d)
 {
     int i = (int)p->n_steps;
@@ -229,7 +252,7 @@ static int load_step(const struct owt_cfg_node *sn, struct t_proc *p, struct owt
         if ((rc = copy_text(when, s->when_text, sizeof s->when_text, d)))
             return rc;
         s->at_s = -1;
-    } else if ((rc = owt_cfg_get_double(sn, "at_s", OWT_CFG_OPTIONAL, 0, 0, 1e6, &s->at_s, d))) {
+    } else if ((rc = owt_cfg_read_fields(sn, OWT_CFG_TABLE(t_step_fields), s, d))) {
         return rc;
     }
     const struct owt_cfg_node *al = owt_cfg_child(sn, "actions");
@@ -245,9 +268,12 @@ static int load_step(const struct owt_cfg_node *sn, struct t_proc *p, struct owt
         return rc;
     for (size_t j = 0; j < owt_cfg_len(sn); j++) {
         const char *k = owt_cfg_key_at(sn, j);
+        char q[48];
         if (k && strcmp(k, "at_s") && strcmp(k, "when") && strcmp(k, "actions") &&
             strcmp(k, "expect"))
-            return owt_cfg_error(owt_cfg_item(sn, j), d, "unknown key in a step");
+            return owt_cfg_error(owt_cfg_item(sn, j), d,
+                                 "unknown key '%s' in a step (at_s or when, actions, expect)",
+                                 owt_cfg_quote(k, q, sizeof q));
     }
     return 0;
 }
@@ -259,25 +285,12 @@ static int load_proc(const struct owt_cfg_node *pr, const char *path, struct t_p
     snprintf(p->path, sizeof p->path, "%s", path);
     if (owt_cfg_kind(pr) != OWT_CFG_MAP)
         return owt_cfg_error(pr, d, "a procedure is a mapping (name, duration_s, steps, ...)");
-    const char *name = NULL;
-    int rc = owt_cfg_get_string(pr, "name", OWT_CFG_REQUIRED, NULL, &name, d);
+    struct t_names k = {NULL};
+    int rc = owt_cfg_read_fields(pr, OWT_CFG_TABLE(t_proc_names), &k, d);
     if (!rc)
-        snprintf(p->name, sizeof p->name, "%s", name);
+        snprintf(p->name, sizeof p->name, "%s", k.name);
     if (!rc)
-        rc =
-            owt_cfg_get_double(pr, "duration_s", OWT_CFG_REQUIRED, 0, 1e-3, 1e6, &p->duration_s, d);
-    static const struct {
-        const char *key;
-        size_t off;
-    } paths[] = {
-        {"emulator_config", offsetof(struct t_proc, config)},
-        {"bus_config", offsetof(struct t_proc, bus)},
-        {"controller_config", offsetof(struct t_proc, ctl)},
-    };
-    for (size_t i = 0; !rc && i < sizeof paths / sizeof paths[0]; i++)
-        if (owt_cfg_child(pr, paths[i].key))
-            rc = owt_cfg_get_path(pr, paths[i].key, OWT_CFG_REQUIRED, (char *)p + paths[i].off,
-                                  T_PATH, d);
+        rc = owt_cfg_read_fields(pr, OWT_CFG_TABLE(t_proc_fields), p, d);
     if (!rc)
         rc = load_sets(owt_cfg_child(pr, "set"), p->set, &p->n_set, d);
     if (!rc)
@@ -329,12 +342,12 @@ static int load_suite(const struct owt_cfg_node *su, const char *path, struct t_
 {
     if (depth > 0)
         return owt_cfg_error(su, d, "a suite names procedure files, not other suites");
-    const char *name = NULL;
-    int rc = owt_cfg_get_string(su, "name", OWT_CFG_OPTIONAL, NULL, &name, d);
+    struct t_names k = {NULL};
+    int rc = owt_cfg_read_fields(su, OWT_CFG_TABLE(t_suite_fields), &k, d);
     if (rc)
         return rc;
-    if (name)
-        snprintf(s->name, sizeof s->name, "%s", name);
+    if (k.name)
+        snprintf(s->name, sizeof s->name, "%s", k.name);
     const struct owt_cfg_node *l = owt_cfg_child(su, "procedures");
     if (!l || owt_cfg_kind(l) != OWT_CFG_SEQ || owt_cfg_len(l) == 0)
         return owt_cfg_error(l ? l : su, d, "suite: want 'procedures: [FILE, ...]'");

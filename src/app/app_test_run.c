@@ -548,8 +548,8 @@ static int write_log(const struct t_proc *p, struct t_run *r)
     for (size_t i = 0; i < p->n_set; i++)
         fprintf(o.f, "# set: %s\n", p->set[i]);
     fprintf(o.f, "# bus_config: %s\n", realpath(p->bus, rp) ? rp : p->bus);
-    fprintf(o.f, "# dbc: %s\n", realpath(r->l.dbc_path, rp) ? rp : r->l.dbc_path);
-    fprintf(o.f, "# busmap: %s\n", realpath(r->l.map_path, rp) ? rp : r->l.map_path);
+    fprintf(o.f, "# dbc: %s\n", realpath(r->l.files.dbc, rp) ? rp : r->l.files.dbc);
+    fprintf(o.f, "# busmap: %s\n", realpath(r->l.files.busmap, rp) ? rp : r->l.files.busmap);
     int fd = 0;
     for (size_t i = 0; i < owt_dbc_n_messages(r->l.dbc); i++)
         fd |= owt_dbc_message_at(r->l.dbc, i)->is_fd;

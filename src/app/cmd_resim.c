@@ -30,6 +30,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_bus_files.h"
 #include "app_plant_act.h"
 #include "app_struct.h"
 #include "owt/bus.h"
@@ -51,7 +52,7 @@ struct rs_args {
     const char *log, *dbc, *map, *bus_config;
     int dbc_given, map_given;
     char dbc_buf[4096], map_buf[4096]; /* defaults found by owt_data_find() */
-    char bus_dbc[4096], bus_map[4096]; /* named by the bus configuration */
+    struct app_bus_files bus;          /* the DBC and mapping the bus configuration names */
 };
 
 /* The log's header (see top). */
@@ -387,16 +388,12 @@ static int rs_setup(struct rs *r, struct rs_args *a)
             rc = owt_emu_params_from_cfg(b ? b : root, &p, &d);
         }
         /* the bus configuration names its DBC and mapping (an FD run's are FD ones) */
-        if (!rc && !a->dbc_given &&
-            owt_cfg_get_path(root, "dbc", OWT_CFG_OPTIONAL, a->bus_dbc, sizeof a->bus_dbc, &d) ==
-                0 &&
-            a->bus_dbc[0])
-            a->dbc = a->bus_dbc;
-        if (!rc && !a->map_given &&
-            owt_cfg_get_path(root, "busmap", OWT_CFG_OPTIONAL, a->bus_map, sizeof a->bus_map, &d) ==
-                0 &&
-            a->bus_map[0])
-            a->map = a->bus_map;
+        if (!rc && app_bus_files_read(root, OWT_CFG_OPTIONAL, &a->bus, &d) == 0) {
+            if (!a->dbc_given && a->bus.dbc[0])
+                a->dbc = a->bus.dbc;
+            if (!a->map_given && a->bus.busmap[0])
+                a->map = a->bus.busmap;
+        }
     }
     if (!a->dbc_given && h->dbc[0])
         a->dbc = h->dbc;

@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "app_bus_files.h"
 #include "app_run_watch.h"
 #include "app_struct.h"
 #include "owt/bus.h"
@@ -353,7 +354,9 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
 {
     struct owt_diag d;
     memset(&d, 0, sizeof d);
-    char dbc_path[PATH_MAX], map_path[PATH_MAX], cmd_path[PATH_MAX + 16];
+    struct app_bus_files bf;
+    const char *dbc_path = bf.dbc, *map_path = bf.busmap;
+    char cmd_path[PATH_MAX + 16];
     owt_emu_params_default(p);
     const unsigned oflags = OWT_OUT_DIRECT | (a->s.force ? OWT_OUT_FORCE : 0);
     int rc;
@@ -373,9 +376,7 @@ static int setup(struct run_args *a, struct run_ctx *c, struct owt_emu_params *p
     if (rc == 0)
         rc = owt_emu_params_from_cfg(root, p, &d);
     if (rc == 0)
-        rc = owt_cfg_get_path(root, "dbc", OWT_CFG_REQUIRED, dbc_path, sizeof dbc_path, &d);
-    if (rc == 0)
-        rc = owt_cfg_get_path(root, "busmap", OWT_CFG_REQUIRED, map_path, sizeof map_path, &d);
+        rc = app_bus_files_read(root, OWT_CFG_REQUIRED, &bf, &d);
     if (rc == 0)
         rc = turbine_sets(a, c, root, &d);
     if (rc == 0)

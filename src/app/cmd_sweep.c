@@ -420,7 +420,8 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
     m.seed = cfg_num(eff, s->seed_key);
     double dur = cfg_num(eff, "simulation.duration_s"), dt = cfg_num(eff, "simulation.dt_s");
     owt_cfg_free(&eff);
-    char dbc[SW_PATH] = "", map[SW_PATH] = "";
+    struct app_bus_files bf = {.dbc = "", .busmap = ""};
+    const char *dbc = bf.dbc, *map = bf.busmap;
     x_discon_lib = s->discon_lib;
     x_discon_in = s->discon_infile;
     x_discon_dt = s->discon_dt_s;
@@ -434,10 +435,7 @@ static int run_case(const struct sw_spec *s, const struct sw_args *x, size_t i)
         struct owt_cfg *bc = NULL;
         if ((rc = effective(s->bus_config, NULL, 0, cf.bus, comment, &bc, &d)))
             return diag_fail(c->label, &d, rc, 2);
-        rc = owt_cfg_get_path(owt_cfg_root(bc), "dbc", OWT_CFG_REQUIRED, dbc, sizeof dbc, &d);
-        if (!rc)
-            rc =
-                owt_cfg_get_path(owt_cfg_root(bc), "busmap", OWT_CFG_REQUIRED, map, sizeof map, &d);
+        rc = app_bus_files_read(owt_cfg_root(bc), OWT_CFG_REQUIRED, &bf, &d);
         owt_cfg_free(&bc);
         if (rc)
             return diag_fail(cf.bus, &d, rc, 2);

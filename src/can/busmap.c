@@ -111,6 +111,27 @@ static int message_init(struct owt_busmap_message *bm, const struct owt_dbc *dbc
     return 0;
 }
 
+/* The fixed keys of the mapping: a signal's quantity ({quantity: Q, factor: K}; factor is
+ * parsed in bind_signal), an entry's message, the roles. The keys of `signals` are the
+ * DBC's signal names, looked up in the DBC. */
+struct busmap_names {
+    const char *name;
+};
+static const struct owt_cfg_field signal_fields[] = {
+    OWT_CFG_STR_REQ(struct busmap_names, "quantity", name),
+};
+static const struct owt_cfg_field message_fields[] = {
+    OWT_CFG_STR_REQ(struct busmap_names, "message", name),
+};
+struct busmap_roles {
+    const char *sync, *heartbeat, *boot;
+};
+static const struct owt_cfg_field role_fields[] = {
+    OWT_CFG_STR(struct busmap_roles, "sync", sync, NULL),
+    OWT_CFG_STR(struct busmap_roles, "heartbeat", heartbeat, NULL),
+    OWT_CFG_STR(struct busmap_roles, "boot", boot, NULL),
+};
+
 /* One signal of an entry's `signals`: 1 bound, 0 left out, negative an error. */
 static int bind_signal(struct owt_busmap_message *bm, const struct owt_cfg_node *v,
                        const char *sname, enum owt_busmap_dir dir, const struct owt_busmap_opts *o,
@@ -120,9 +141,11 @@ static int bind_signal(struct owt_busmap_message *bm, const struct owt_cfg_node 
     const char *qname = owt_cfg_scalar(v);
     double factor = 0; /* {quantity: Q, factor: K}: K DBC units per SI unit, given */
     if (!qname && owt_cfg_kind(v) == OWT_CFG_MAP) {
-        int rc = owt_cfg_get_string(v, "quantity", OWT_CFG_REQUIRED, NULL, &qname, d);
+        struct busmap_names q = {NULL};
+        int rc = owt_cfg_read_fields(v, OWT_CFG_TABLE(signal_fields), &q, d);
         if (rc < 0)
             return rc;
+        qname = q.name;
         /* `factor` is the DBC's word (physical per raw), so it has no unit suffix: read here,
          * not through owt_cfg_get_double's suffix rule */
         const struct owt_cfg_node *fn = owt_cfg_child(v, "factor");
@@ -199,11 +222,11 @@ static int bind_message(struct owt_busmap_message *bm, const struct owt_dbc *dbc
                         const struct owt_cfg_node *item, enum owt_busmap_dir dir,
                         const struct owt_busmap_opts *o, struct owt_diag *d)
 {
-    const char *mname;
-    int rc = owt_cfg_get_string(item, "message", OWT_CFG_REQUIRED, NULL, &mname, d);
+    struct busmap_names mn = {NULL};
+    int rc = owt_cfg_read_fields(item, OWT_CFG_TABLE(message_fields), &mn, d);
     if (rc < 0)
         return rc;
-    if ((rc = message_init(bm, dbc, mname, item, d)) < 0)
+    if ((rc = message_init(bm, dbc, mn.name, item, d)) < 0)
         return rc;
     const struct owt_cfg_node *sigs = owt_cfg_child(item, "signals");
     if (sigs && owt_cfg_kind(sigs) != OWT_CFG_MAP)
@@ -255,18 +278,24 @@ static int bind_list(struct owt_busmap *bm, const struct owt_dbc *dbc,
     return 0;
 }
 
-static int bind_role(const struct owt_dbc *dbc, const struct owt_cfg_node *map, const char *key,
-                     const struct owt_dbc_message **out, struct owt_diag *d)
+/* The sync, heartbeat and boot messages, each optional. */
+static int bind_roles(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
+                      struct owt_busmap *bm, struct owt_diag *d)
 {
-    *out = NULL;
-    const char *name;
-    int rc = owt_cfg_get_string(map, key, OWT_CFG_OPTIONAL, NULL, &name, d);
-    if (rc < 0 || !name)
-        return rc;
-    *out = owt_dbc_find_message(dbc, name);
-    if (!*out)
-        return owt_cfg_error(owt_cfg_child(map, key), d, "message '%s' is not in the DBC", name);
-    return 0;
+    struct busmap_roles r = {NULL, NULL, NULL};
+    int rc = owt_cfg_read_fields(map, OWT_CFG_TABLE(role_fields), &r, d);
+    const char *names[] = {r.sync, r.heartbeat, r.boot};
+    const struct owt_dbc_message **outs[] = {&bm->sync, &bm->heartbeat, &bm->boot};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        *outs[i] = NULL;
+        if (rc < 0 || !names[i])
+            continue;
+        *outs[i] = owt_dbc_find_message(dbc, names[i]);
+        if (!*outs[i])
+            rc = owt_cfg_error(owt_cfg_child(map, role_fields[i].key), d,
+                               "message '%s' is not in the DBC", names[i]);
+    }
+    return rc;
 }
 
 int owt_busmap_bind(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
@@ -285,11 +314,7 @@ int owt_busmap_bind(const struct owt_dbc *dbc, const struct owt_cfg_node *map,
     if (rc == 0)
         rc = bind_list(bm, dbc, map, OWT_BUSMAP_RX, o, d);
     if (rc == 0)
-        rc = bind_role(dbc, map, "sync", &bm->sync, d);
-    if (rc == 0)
-        rc = bind_role(dbc, map, "heartbeat", &bm->heartbeat, d);
-    if (rc == 0)
-        rc = bind_role(dbc, map, "boot", &bm->boot, d);
+        rc = bind_roles(dbc, map, bm, d);
     if (rc < 0) {
         free(bm);
         return rc;

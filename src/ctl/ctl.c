@@ -179,16 +179,24 @@ const char *owt_ctl_damper_mode_name(int mode)
     return mode >= 0 && mode <= 2 ? damper_modes[mode] : "?";
 }
 
+struct sched_file {
+    char path[1024];
+};
+static const struct owt_cfg_field sched_fields[] = {
+    OWT_CFG_PATH(struct sched_file, "schedule_file", path, OWT_CFG_REQUIRED),
+};
+
 static int read_schedule(const struct owt_cfg_node *pitch, struct owt_ctl_pitch_params *q,
                          struct owt_diag *d)
 {
-    char path[1024];
+    struct sched_file sf;
     const struct owt_cfg_node *f = owt_cfg_child(pitch, "schedule_file");
     if (!f)
         return 0;
-    int rc = owt_cfg_get_path(pitch, "schedule_file", OWT_CFG_REQUIRED, path, sizeof path, d);
+    int rc = owt_cfg_read_fields(pitch, OWT_CFG_TABLE(sched_fields), &sf, d);
     if (rc)
         return rc;
+    const char *path = sf.path;
     struct owt_csv *t = NULL;
     rc = owt_csv_load(path, &t, d);
     if (rc)

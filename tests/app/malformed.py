@@ -277,7 +277,7 @@ row("test_expr_unit", ["test", "p.yaml"], 2, "p.yaml:5:30: unknown unit",
     files={"p.yaml": PROC + '    - expect: ["watchdog < 1 furlong always"]\n'})
 row("test_expr_name", ["test", "p.yaml"], 2, "p.yaml:5:17: unknown signal or quantity name",
     files={"p.yaml": PROC + '    - expect: ["nosuch < 1 always"]\n'})
-row("test_step_key", ["test", "p.yaml"], 2, "unknown key in a step",
+row("test_step_key", ["test", "p.yaml"], 2, "unknown key 'bogus' in a step",
     files={"p.yaml": PROC + "    - at_s: 0\n      bogus: 1\n"})
 row("test_action_unknown", ["test", "p.yaml"], 2, "unknown action",
     files={"p.yaml": PROC + "    - actions: [explode]\n"})

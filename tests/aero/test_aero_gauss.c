@@ -1,12 +1,12 @@
 /* test_aero_gauss.c: the rotor on fewer, Gauss-weighted blade elements
  * (aero.gauss_panels_count, gauss_points_count, owt/aero.h) against the 58 station
- * midpoints of config/aero.yaml: the full rotor of the simulator (shaft tilt, precone and
+ * midpoints (gauss_panels_count = 0) of config/aero.yaml's rotor: the full rotor of the simulator (shaft tilt, precone and
  * prebend, tower shadow, torsion, Prandtl tip and hub loss), rigid, in steady uniform wind
  * on the OpenFAST schedule (pitch, rotor speed) at 5, 8, 11, 15, 20 and 25 m/s, exact
  * solves, each quantity the mean over one revolution (36 azimuths): thrust, torque and the
  * blade-1 root moments out of plane and in plane (from pn and pt, arm from the root).
- * The layout of docs/model-aero.md "Gauss elements" (6 panels of 4 points: 24 elements)
- * stays within the bound measured for it (% of the 58-station value, worst speed and
+ * The layout of docs/model-aero.md "Gauss elements" (6 panels of 4 points: 24 elements, the
+ * default) stays within the bound measured for it (% of the 58-station value, worst speed and
  * quantity; the issue's rule is 1 %). With arguments ("key=value key=value" each) it prints
  * the same table for those layouts and asserts nothing. */
 #include <math.h>
@@ -95,7 +95,7 @@ int main(int argc, char **argv)
 {
     static const char *const names[4] = {"thrust", "torque", "root oop", "root ip"};
     struct owt_cfg *c0 = NULL;
-    struct owt_aero *a0 = rotor(&c0, NULL);
+    struct owt_aero *a0 = rotor(&c0, "gauss_panels_count=0");
     double ref[NSPEED][4], q[NSPEED][4];
     if (!a0 || loads(a0, ref))
         return CHECK_DONE();

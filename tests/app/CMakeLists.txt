@@ -63,3 +63,11 @@ set_property(TEST app_procedure_vcan_suite APPEND PROPERTY LABELS long)
 add_test(NAME app_decode_corpus COMMAND ${OWT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_corpus.py
   $<TARGET_FILE:owt-hil> ${OWT_SOURCE_DIR})
 set_tests_properties(app_decode_corpus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# Every shipped configuration (config/, src/bench/) read by its command's reader with no
+# unknown key; a key planted in a copy of each kind: file, line and key, owt-hil exit 2.
+owt_test(app_config_keys test_config_keys.c LABELS unit
+         LIBS owt_ctl owt_runtime owt_struct owt_aero owt_can owt_bus owt_analysis owt_core)
+target_sources(test_app_config_keys PRIVATE ${OWT_SOURCE_DIR}/src/app/app_experiment.c
+               ${OWT_SOURCE_DIR}/src/app/app_sweep.c ${OWT_SOURCE_DIR}/src/app/app_test_load.c
+               ${OWT_SOURCE_DIR}/src/app/app_loop.c ${OWT_SOURCE_DIR}/src/app/app_bus_files.c)
+add_dependencies(test_app_config_keys owt-hil)

@@ -486,6 +486,8 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
         }
     }
     build_active(m);
+    if (p->rotor)
+        mdl_tab_schur(m);
     *out = m;
     return 0;
 }

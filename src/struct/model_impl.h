@@ -139,6 +139,12 @@ struct owt_model {
     double asm_psi[3], asm_w, asm_wd; /* the rotor state of the last assemble */
     double asm_T[3][5];               /* its blades' harmonics */
     struct blade_tab tab;
+    /* the block solve (model_tab.c mdl_tab_schur): the blades' 6 x 6 block of M is constant
+     * and diagonal (Dinv: its inverse), only the blade-tower coupling B turns; the factor is
+     * that of the Schur complement S = M_tt - B D^-1 B^T (chol_L, n - 6 rows) and BD = B D^-1 */
+    int schur_on;
+    double Dinv[6];
+    double schur_BD[NF][6];
     int reference; /* owt_model_set_reference: the column-pair assembly */
     double last_soil[4];
 };
@@ -168,6 +174,7 @@ void mdl_tab_harmonics(double psi, double T[5]);
 void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w, double wd,
                    double *M, double *C, double *K, double *f);
 void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f);
+void mdl_tab_schur(struct owt_model *m);
 /* model_rhs.c (right-hand side) */
 void mdl_last_bcs(struct owt_model *m);
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);

@@ -304,6 +304,54 @@ static void chol_solve(const double *A, double *b, int n)
     }
 }
 
+/* The block solve (model_impl.h schur_on): the blades are the active coordinates 0..5, the
+ * tower, pile and damper the n - 6 after them. With D the blades' constant diagonal block and
+ * B = M_tb the coupling at this azimuth: S = M_tt - B D^-1 B^T factored (chol_L, n - 6 rows),
+ * BD = B D^-1 kept for the solves at the same azimuth. */
+static int schur_factor(struct owt_model *m)
+{
+    const int nt = m->n - 6;
+    const double *M = m->Mf;
+    for (int a = 0; a < nt; a++) {
+        const int i = m->act[6 + a];
+        for (int d = 0; d < 6; d++)
+            m->schur_BD[a][d] = M[i * NF + d] * m->Dinv[d];
+    }
+    for (int a = 0; a < nt; a++) {
+        const int i = m->act[6 + a];
+        for (int b = 0; b <= a; b++) {
+            const int k = m->act[6 + b];
+            double s = M[i * NF + k];
+            for (int d = 0; d < 6; d++)
+                s -= m->schur_BD[a][d] * M[k * NF + d];
+            m->chol_L[a * nt + b] = s;
+            m->chol_L[b * nt + a] = s;
+        }
+    }
+    return chol_factor(m->chol_L, nt);
+}
+
+/* b -> M^-1 b with the factor of schur_factor: y_t = b_t - BD b_b, S q_t = y_t,
+ * q_b = D^-1 b_b - BD^T q_t */
+static void schur_solve(const struct owt_model *m, double *b)
+{
+    const int nt = m->n - 6;
+    double *bt = b + 6;
+    for (int a = 0; a < nt; a++) {
+        double y = bt[a];
+        for (int d = 0; d < 6; d++)
+            y -= m->schur_BD[a][d] * b[d];
+        bt[a] = y;
+    }
+    chol_solve(m->chol_L, bt, nt);
+    for (int d = 0; d < 6; d++) {
+        double y = b[d] * m->Dinv[d];
+        for (int a = 0; a < nt; a++)
+            y -= m->schur_BD[a][d] * bt[a];
+        b[d] = y;
+    }
+}
+
 /* The memos compare bit patterns on purpose (memcmp, not ==): equal bits give equal results,
  * whereas == would take -0.0 for 0.0. clang-tidy's bugprone-suspicious-memory-comparison is
  * silenced on those lines for that reason; struct owt_model_in holds doubles only, so it has
@@ -343,6 +391,7 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
     memcpy(&psi_bits, &psi1, sizeof psi_bits);
     memcpy(&chol_bits, &m->chol_psi1, sizeof chol_bits);
     const int refactor = !m->chol_valid || psi_bits != chol_bits;
+    const int schur = m->schur_on && !m->reference;
     /* active rows and columns only (inactive q, qd are zero) */
     for (int a = 0; a < n; a++) {
         const int i = m->act[a];
@@ -351,19 +400,22 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         for (int b = 0; b < n; b++) {
             const int k = m->act[b];
             r -= Ci[k] * qd[k] + Ki[k] * q[k];
-            if (refactor)
+            if (refactor && !schur)
                 La[b] = Mi[k];
         }
         m->ba[a] = r;
     }
     if (refactor) {
         m->chol_valid = 0;
-        if ((rc = chol_factor(m->chol_L, n)))
+        if ((rc = schur ? schur_factor(m) : chol_factor(m->chol_L, n)))
             return rc;
         m->chol_valid = 1;
         m->chol_psi1 = psi1;
     }
-    chol_solve(m->chol_L, m->ba, n);
+    if (schur)
+        schur_solve(m, m->ba);
+    else
+        chol_solve(m->chol_L, m->ba, n);
     memset(m->qdd_full, 0, sizeof m->qdd_full);
     for (int a = 0; a < n; a++) {
         xdot[a] = x[n + a];

@@ -247,3 +247,41 @@ void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f
         f[e->dof[j]] += dot5(e->cn, T) * sn[e->bas] + dot5(e->ct, T) * st[e->bas];
     }
 }
+
+/* The blades' block of M (DOFs 0..5): Mc's part and the tables' M entries between blade
+ * DOFs. It is constant and diagonal (|f| = |e_t| = 1, f . e_t = 0, no blade-blade coupling)
+ * to rounding; mdl_tab_schur checks that (1e-13 of the diagonal) and keeps its inverse,
+ * else the solve stays the full Cholesky factor. */
+void mdl_tab_schur(struct owt_model *m)
+{
+    m->schur_on = 0;
+    if (!m->tab.on)
+        return;
+    double Db[6 * 6];
+    for (int i = 0; i < 6; i++)
+        for (int k = 0; k < 6; k++)
+            Db[i * 6 + k] = m->Mc[i * NF + k];
+    double hmax[6 * 6] = {0};
+    const struct blade_tab *t = &m->tab;
+    for (int j = 0; j < 3; j++)
+        for (int e = 0; e < t->n[TAB_M]; e++) {
+            const int idx = t->e[TAB_M][e].idx[j], r = idx / NF, c = idx % NF;
+            if (r >= 6 || c >= 6)
+                continue;
+            Db[r * 6 + c] += t->e[TAB_M][e].c[0];
+            for (int h = 1; h < NH; h++)
+                hmax[r * 6 + c] = fmax(hmax[r * 6 + c], fabs(t->e[TAB_M][e].c[h]));
+        }
+    for (int i = 0; i < 6; i++) {
+        if (!(Db[i * 6 + i] > 0.0))
+            return;
+        for (int k = 0; k < 6; k++) {
+            const double tol = 1e-13 * sqrt(Db[i * 6 + i] * Db[k * 6 + k]);
+            if (hmax[i * 6 + k] > tol || (i != k && fabs(Db[i * 6 + k]) > tol))
+                return;
+        }
+    }
+    for (int i = 0; i < 6; i++)
+        m->Dinv[i] = 1.0 / Db[i * 6 + i];
+    m->schur_on = 1;
+}

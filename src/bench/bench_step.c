@@ -33,7 +33,8 @@ static void usage(void)
 {
     fprintf(stderr, "usage: owt-bench-step -c CONFIG [--set PATH=VALUE]... [--integrator NAME]\n"
                     "                      [--fixed-base 0|1] [--dt S] [-n STEPS] [-w WARMUP] "
-                    "[--label NAME]\n");
+                    "[--label NAME]\n"
+                    "                      [--damper-loop GAIN_Nspm]\n");
 }
 
 int main(int argc, char **argv)
@@ -42,6 +43,7 @@ int main(int argc, char **argv)
     const char *sets[MAX_SETS];
     size_t n_sets = 0;
     long steps = 1000, warmup = 10;
+    double damper_gain_Nspm = 0.0; /* > 0: a closed loop, damper force -G v_nacelle each step */
     struct owt_sim_opts so;
     owt_sim_opts_default(&so);
     for (int i = 1; i < argc; i++) {
@@ -81,7 +83,13 @@ int main(int argc, char **argv)
                 return 2;
         } else if (!strcmp(a, "--label"))
             label = v;
-        else {
+        else if (!strcmp(a, "--damper-loop")) {
+            damper_gain_Nspm = strtod(v, NULL);
+            if (!(damper_gain_Nspm >= 0.0)) {
+                fprintf(stderr, "owt-bench-step: bad --damper-loop '%s'\n", v);
+                return 2;
+            }
+        } else {
             usage();
             return 2;
         }
@@ -106,14 +114,25 @@ int main(int argc, char **argv)
     }
     struct owt_sim_out out;
     memset(&out, 0, sizeof out);
+    /* --damper-loop: the command of a controller between two steps (velocity feedback on the
+     * damper's actuator), so the inputs change between the outputs and the next step */
+    struct owt_sim_cmd cmd;
+    memset(&cmd, 0, sizeof cmd);
+    const struct owt_sim_cmd *cp = damper_gain_Nspm > 0.0 ? &cmd : NULL;
+    cmd.flags = OWT_CMD_DAMPER;
     rc = 0;
     if (steps > 0) {
-        for (long k = 0; k < warmup && rc == 0; k++)
-            rc = owt_sim_step(sim, NULL, &out);
+        for (long k = 0; k < warmup && rc == 0; k++) {
+            cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
+            cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
+            rc = owt_sim_step(sim, cp, &out);
+        }
         int64_t t0 = bench_now_ns();
         for (long k = 0; k < steps && rc == 0; k++) {
+            cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
+            cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
             int64_t a = bench_now_ns();
-            rc = owt_sim_step(sim, NULL, &out);
+            rc = owt_sim_step(sim, cp, &out);
             dt_ns[k] = bench_now_ns() - a;
         }
         int64_t t1 = bench_now_ns();

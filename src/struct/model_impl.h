@@ -124,6 +124,7 @@ struct owt_model {
     double memo_t;
     struct owt_model_in memo_in;
     double memo_x[OWT_MODEL_MAX_X], memo_xdot[OWT_MODEL_MAX_X];
+    double memo_r0[NF], memo_wd; /* its residual without the damper's actuator force */
     /* Cholesky factor of the active M at the azimuth psi1 it was formed for: M depends on
      * the azimuth alone (Mc + the blades' columns), so the RK stages at the same azimuth
      * (2 and 3 with the prescribed rotor speed) share it */

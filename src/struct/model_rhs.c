@@ -204,8 +204,7 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
         for (int k = 0; k < NF; k++)
             f[k] += m->ax_hub[k] * m->in.hub_force_N[0] + m->ay_hub[k] * m->in.hub_force_N[1];
         if (m->p.damper) {
-            f[OWT_DOF_DAMPER_X] += m->in.damper_force_N[0];
-            f[OWT_DOF_DAMPER_Y] += m->in.damper_force_N[1];
+            /* the actuator force is added to the residual (owt_model_rhs), after the rest */
             for (int k = 0; k < 2; k++) {
                 double s = q[OWT_DOF_DAMPER_X + k], ex = fabs(s) - m->p.damper_stroke_m;
                 if (m->p.damper_stroke_m > 0 && ex > 0)
@@ -359,24 +358,47 @@ static void schur_solve(const struct owt_model *m, double *b)
 _Static_assert(sizeof(struct owt_model_in) == 8 * sizeof(double),
                "struct owt_model_in has padding: compare its fields, not its bytes");
 
+enum { MEMO_MISS, MEMO_HIT, MEMO_FORCE };
+
 /* The RHS is a pure function of (t, x, inputs, held loads): ERKStep's initial setup after
  * each ReInit and the step's first stage ask for the same (t_n, x_n), and so does the output
- * at the end of a step (then the next step's first stage, when the inputs do not change). */
+ * at the end of a step (then the next step's first stage, when the inputs do not change).
+ * The generator torque enters only with the rotor-speed DOF. When only the damper's actuator
+ * force changed (a controller's command between the output and the next step) the memo's
+ * residual without that force and the factor at its azimuth give the new RHS bit for bit
+ * (MEMO_FORCE). */
 static int memo_hit(const struct owt_model *m, double t_s, const double *x)
 {
     if (!m->memo_valid || m->memo_t != t_s || m->memo_gen != m->aero_gen)
-        return 0;
+        return MEMO_MISS;
     if (memcmp(m->memo_x, x, m->nx * sizeof *x))
-        return 0;
+        return MEMO_MISS;
+    struct owt_model_in a = m->memo_in, b = m->in;
+    if (!(m->p.rotor && m->p.rotor_speed_dof))
+        a.gen_torque_Nm = b.gen_torque_Nm = 0.0;
     /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose, see above */
-    return !memcmp(&m->memo_in, &m->in, sizeof m->in);
+    if (!memcmp(&a, &b, sizeof a))
+        return MEMO_HIT;
+    if (m->reference || !m->p.damper)
+        return MEMO_MISS;
+    memcpy(a.damper_force_N, b.damper_force_N, sizeof a.damper_force_N);
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose, see above */
+    return !memcmp(&a, &b, sizeof a) ? MEMO_FORCE : MEMO_MISS;
 }
+
+static int rhs_solve(struct owt_model *m, double t_s, const double *x, double *xdot, double wd);
 
 int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot)
 {
-    if (memo_hit(m, t_s, x)) {
+    const int memo = memo_hit(m, t_s, x);
+    if (memo == MEMO_HIT) {
         memcpy(xdot, m->memo_xdot, m->nx * sizeof *xdot);
         return 0;
+    }
+    if (memo == MEMO_FORCE) {
+        memcpy(m->ba, m->memo_r0, (size_t)m->n * sizeof *m->ba);
+        m->memo_valid = 0;
+        return rhs_solve(m, t_s, x, xdot, m->memo_wd);
     }
     double wd;
     int rc = mdl_assemble(m, t_s, x, 1, &wd);
@@ -412,6 +434,19 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         m->chol_valid = 1;
         m->chol_psi1 = psi1;
     }
+    memcpy(m->memo_r0, m->ba, (size_t)n * sizeof *m->ba);
+    return rhs_solve(m, t_s, x, xdot, wd);
+}
+
+/* The actuator force into the residual m->ba (memo_r0 without it), the solve with the factor
+ * at this azimuth, xdot, and the memo. */
+static int rhs_solve(struct owt_model *m, double t_s, const double *x, double *xdot, double wd)
+{
+    const int n = m->n, schur = m->schur_on && !m->reference;
+    if (m->p.damper) {
+        m->ba[m->pos[OWT_DOF_DAMPER_X]] += m->in.damper_force_N[0];
+        m->ba[m->pos[OWT_DOF_DAMPER_Y]] += m->in.damper_force_N[1];
+    }
     if (schur)
         schur_solve(m, m->ba);
     else
@@ -429,6 +464,7 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         xdot[2 * n + 1] = wd;
     }
     m->memo_valid = 1;
+    m->memo_wd = wd;
     m->memo_t = t_s;
     m->memo_gen = m->aero_gen;
     m->memo_in = m->in;

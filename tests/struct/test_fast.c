@@ -6,7 +6,7 @@
  *    the rigid RNA with tilt and cone (SPI, damper; prescribed speed and the rotor-speed DOF,
  *    the BEM rotor's loads in f), the paper's point-mass RNA, a fixed base: every entry of M,
  *    C, K within 1e-12 of its matrix's largest, f and the accelerations within 1e-10.
- * 2. The 120 s turbulent case of test_spread (25 m/s, IEC A, SPI, damper, 100 Hz): RMS
+ * 2. (below, 3.) The 120 s turbulent case of test_spread (25 m/s, IEC A, SPI, damper, 100 Hz): RMS
  *    difference of the tower-base fore-aft moment and the nacelle fore-aft acceleration in % of
  *    their std (BENCHMARKS.md "Structure, fourth session"): rounding only, asserted < 1e-6 %. */
 #include <math.h>
@@ -101,6 +101,47 @@ static void check_case(const char *name, const char *const *sets, int fixed_base
     owt_sim_free(&s);
 }
 
+/* 3. A new damper force after the outputs (a controller's command) reuses the memo's residual
+ *    and factor: the RHS equals the full evaluation bit for bit. The generator torque (no
+ *    rotor-speed DOF) does not enter it. */
+static void check_force_memo(void)
+{
+    const char *sets[] = {"simulation.use_aero=true", "turbine.damper.enabled=true",
+                          "wind.kind=steady", NULL};
+    struct owt_sim *s = sim_fixture(sets, NULL);
+    CHECK(s != NULL);
+    if (!s)
+        return;
+    struct owt_model *m = owt_sim_model(s);
+    const size_t nx = owt_model_n_state(m);
+    struct owt_sim_out o;
+    CHECK_OK(owt_sim_step(s, NULL, &o));
+    int same = 1;
+    for (int c = 0; c < 20; c++) {
+        double x[OWT_MODEL_MAX_X], xa[OWT_MODEL_MAX_X], xb[OWT_MODEL_MAX_X];
+        random_state(m, x);
+        const double t = urand(0.0, 30.0);
+        struct owt_model_in in;
+        memset(&in, 0, sizeof in);
+        in.damper_force_N[0] = urand(-1e5, 1e5);
+        owt_model_set_input(m, &in);
+        CHECK_OK(owt_model_rhs(m, t, x, xa));
+        in.damper_force_N[0] = urand(-1e5, 1e5);
+        in.damper_force_N[1] = urand(-1e5, 1e5);
+        in.gen_torque_Nm = urand(0.0, 2e7);
+        owt_model_set_input(m, &in);
+        CHECK_OK(owt_model_rhs(m, t, x, xa));                          /* from the memo */
+        CHECK_OK(owt_model_matrices(m, t, x, NULL, NULL, NULL, NULL)); /* drops the memo */
+        CHECK_OK(owt_model_rhs(m, t, x, xb));
+        /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit for bit on purpose */
+        same &= !memcmp(xa, xb, nx * sizeof *xa);
+    }
+    printf("damper force after the output: the memo's RHS %s the full one\n",
+           same ? "equals" : "DIFFERS FROM");
+    CHECK(same);
+    owt_sim_free(&s);
+}
+
 #define NSTEP 12000 /* 120 s at 100 Hz */
 static double mom_Nm[2][NSTEP], acc_mps2[2][NSTEP];
 
@@ -164,6 +205,7 @@ int main(void)
     check_case("point-mass RNA", paper, 0);
     const char *nograv[] = {"turbine.blade_gravity=false", "turbine.p_delta=false", NULL};
     check_case("rigid RNA, no gravity, hub force", nograv, 0);
+    check_force_memo();
     if (run(1, 0) || run(0, 1))
         return CHECK_DONE();
     const double em = rms_pct(mom_Nm[0], mom_Nm[1]), ea = rms_pct(acc_mps2[0], acc_mps2[1]);

@@ -133,6 +133,16 @@ void app_pa_header(const struct app_plant_act *t, FILE *f)
     }
 }
 
+/* simulation.use_waves and use_aero, as the simulator reads them (src/struct/sim.c): a
+ * case change needs the part it changes from the start */
+struct pa_uses {
+    int waves, aero;
+};
+static const struct owt_cfg_field pa_use_fields[] = {
+    OWT_CFG_BOOL(struct pa_uses, "use_waves", waves, 1),
+    OWT_CFG_BOOL(struct pa_uses, "use_aero", aero, 0),
+};
+
 int app_pa_case_build(const char *config, const char *const *sets, size_t n_sets, const char *keys,
                       struct owt_wave **wave, struct owt_wind **wind, struct owt_diag *d)
 {
@@ -144,11 +154,11 @@ int app_pa_case_build(const char *config, const char *const *sets, size_t n_sets
         rc = owt_cfg_set(cfg, sets[k], d);
     const struct owt_cfg_node *root = rc ? NULL : owt_cfg_root(cfg);
     const struct owt_cfg_node *sn = root ? owt_cfg_child(root, "simulation") : NULL;
-    int use_waves = 1, use_aero = 0, has_waves = 0, has_wind = 0;
+    struct pa_uses u = {1, 0};
+    int has_waves = 0, has_wind = 0;
     if (!rc)
-        rc = owt_cfg_get_bool(sn, "use_waves", 0, 1, &use_waves, d);
-    if (!rc)
-        rc = owt_cfg_get_bool(sn, "use_aero", 0, 0, &use_aero, d);
+        rc = owt_cfg_read_fields(sn, OWT_CFG_TABLE(pa_use_fields), &u, d);
+    int use_waves = u.waves, use_aero = u.aero;
     struct owt_wave_params wp;
     if (!rc)
         rc = owt_wave_params_from_cfg(owt_cfg_child(root, "waves"), &wp, d);

@@ -28,11 +28,12 @@ induction_full_tsr_ratio: 2.0                   # full BEM from 2 (operation: 4.
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
 gauss_panels_count: 6                     # > 0: that many equal panels of gauss_points_count Gauss-Legendre elements (24 here) instead of the midpoints (0); docs/model-aero.md "Gauss elements"
 gauss_points_count: 4
-torsion_file: iea22/blade_beamdyn_6x6.csv # GJ = K66: quasi-static blade torsion (see docs)
+torsion_file: iea22/blade_beamdyn_6x6.csv # BeamDyn 6x6: quasi-static blade torsion (see docs)
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)
+torsion_model: beam                       # the 6x6's shear coupling with the internal forces, centrifugal loads (section: each element's own arm)
 bem_spread_steps_count: 5                 # the BEM spread over k steps (1/k of the elements each), the rest moved linearly; 1: every element every step (with the 24 Gauss elements within 0.44 % / 0.73 % of the exact 58 midpoints, k = 1: ctest spread)
-aero_centre: reference_axis               # lift/drag act on the pitch axis, as AeroDyn's AC line in
-                                          # the IEA-22 deck (quarter_chord: 1/4 c; docs/model-aero.md)
+aero_centre: quarter_chord                # lift/drag act at 1/4 c: AeroDyn's AC line in the IEA-22
+                                          # deck (BlSwpAC, BlCrvAC); reference_axis: on the pitch axis
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2
 gen_efficiency_ratio: 0.954               # electrical / shaft power (IEA-22 DISCON.IN VS_GenEff)
 pitch:

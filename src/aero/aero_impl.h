@@ -39,9 +39,19 @@ struct owt_aero {
     double *chord_m, *twist_rad, *cone_rad, *rplane_m, *sigma_p;
     double *cos_cone, *sin_cone, *x_m; /* x_m: element offset along x (downwind) from the hub */
     /* arm_frac: chordwise arm (fraction of chord, + toward the TE) from where lift and drag
-     * act to the torsion axis (the shear centre); gj_Nm2: torsional rigidity about it */
+     * act to the torsion axis (section model: the shear centre; beam model: the reference
+     * axis, the shear centre entering through the internal forces); gj_Nm2: torsional
+     * rigidity about the shear centre */
     double *arm_frac, *gj_Nm2;
-    int ac_on_axis;            /* aero_centre: 1 reference_axis (AeroDyn), 0 quarter_chord */
+    int ac_on_axis; /* aero_centre: 1 reference_axis, 0 quarter_chord (AeroDyn's AC line) */
+    int tors_beam;  /* torsion_model: 1 beam, 0 section (docs/model-aero.md) */
+    /* beam: the shear centre from the reference axis (chordwise + toward the TE, flapwise +
+     * toward the suction side), mass per length, the mass centre from the reference axis
+     * (chordwise, flapwise) and M44 - M55 (the propeller moment's inertia) */
+    double *ys_m, *xs_m, *mass_kgpm, *ycm_m, *xcm_m, *dinert_kgm;
+    /* beam scratch (n each, one blade): pn, pt, section pitch, sin of the deflected cone */
+    double *pn_scr, *pt_scr, *th_scr, *cone_s_scr;
+    double omega2_rad2ps2;     /* rotor speed squared of the call */
     double *tors_rad[AERO_NB]; /* static elastic twist per element, nose-up positive */
     double *mom_Nmpm;          /* scratch (2n): pitching moment per length, section torque */
     double *vx_scr;            /* scratch (2n): inflow of one blade */

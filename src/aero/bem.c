@@ -15,17 +15,56 @@
 
 #define NB AERO_NB
 
-/* Static torsion of one blade from the pitching moments: torque carried at element i,
- * T_i = sum of m w outboard (half of its own), twist = integral of T / GJ from the root. */
+/* The beam model's section torque about the shear centre (docs/model-aero.md, "Blade
+ * torsion"): at element k, with the sums over the elements outboard (half of its own),
+ *   T_k = sum w (m_aero + m_inertia) + y_s F1 - x_s F2,
+ * m_aero the pitching moment per length about the reference axis (mom_Nmpm), m_inertia the
+ * moment of the centrifugal force's part normal to the deflected axis, m W^2 r_plane sin(cone),
+ * acting at the mass centre (x_cm f2 - y_cm f1) and the propeller moment W^2 (M44 - M55)
+ * sin(th) cos(th); F1, F2 the internal shear force (the outboard resultant of the aerodynamic
+ * and centrifugal loads) in the section's flapwise and chordwise directions at k. */
+static void beam_torque(const struct owt_aero *a, double *tq)
+{
+    const double w2 = a->omega2_rad2ps2;
+    double s_ax = 0.0, s_rad = 0.0, s_tan = 0.0, s_mom = 0.0; /* outboard sums */
+    for (size_t k = a->n; k-- > 0;) {
+        const double w = a->w_m[k], cc = a->cone_c_scr[k], sc = a->cone_s_scr[k];
+        const double th = a->th_scr[k], c0 = cos(th), s0 = sin(th);
+        const double f_rad = a->mass_kgpm[k] * w2 * a->rplane_m[k]; /* centrifugal, radial */
+        const double f_n = f_rad * sc; /* its part normal to the axis, along the normal of pn */
+        const double mk = w * (a->mom_Nmpm[k] + f_n * (a->xcm_m[k] * s0 - a->ycm_m[k] * c0) +
+                               w2 * a->dinert_kgm[k] * s0 * c0);
+        /* the element's loads in rotor coordinates: axial, radial, tangential (half) */
+        const double h_ax = 0.5 * w * a->pn_scr[k] * cc, h_tan = 0.5 * w * a->pt_scr[k];
+        const double h_rad = 0.5 * w * (a->pn_scr[k] * sc + f_rad);
+        const double ax = s_ax + h_ax, rad = s_rad + h_rad, tan_ = s_tan + h_tan;
+        /* the resultant at k: normal to the deflected axis, then the section's axes */
+        const double f_norm = ax * cc + rad * sc;
+        const double f1 = c0 * f_norm + s0 * tan_, f2 = s0 * f_norm - c0 * tan_;
+        tq[k] = s_mom + 0.5 * mk + a->ys_m[k] * f1 - a->xs_m[k] * f2;
+        s_mom += mk;
+        s_ax += 2.0 * h_ax;
+        s_rad += 2.0 * h_rad;
+        s_tan += 2.0 * h_tan;
+    }
+}
+
+/* Static torsion of one blade from the pitching moments: torque carried at element i (the
+ * section model: T_i = sum of m w outboard, half of its own; the beam model: beam_torque),
+ * twist = integral of T / GJ from the root. */
 static void update_torsion(struct owt_aero *a, int j)
 {
     double outboard = 0.0, tw = 0.0;
     double *tq = a->mom_Nmpm + a->n; /* scratch: section torque */
     size_t n = a->n;
-    for (size_t k = n; k-- > 0;) {
-        double mw = a->mom_Nmpm[k] * a->w_m[k];
-        tq[k] = outboard + 0.5 * mw;
-        outboard += mw;
+    if (a->tors_beam) {
+        beam_torque(a, tq);
+    } else {
+        for (size_t k = n; k-- > 0;) {
+            double mw = a->mom_Nmpm[k] * a->w_m[k];
+            tq[k] = outboard + 0.5 * mw;
+            outboard += mw;
+        }
     }
     /* A stalled or reversed blade far from any operating point can drive the fixed point
      * somewhere unphysical: the twist is bounded to +-0.3 rad (17 deg). */
@@ -126,6 +165,7 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
             cc = c2, sc = s2;
         }
         cone_c[i] = cc;
+        a->cone_s_scr[i] = sc;
         vxs[i] = vax * cc + vrad * sc;
         vys[i] = vtan;
     }
@@ -170,6 +210,11 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
         }
         double pn = L[0], pt = L[1];
         a->mom_Nmpm[i] = L[2];
+        if (a->tors_beam) {
+            a->pn_scr[i] = pn;
+            a->pt_scr[i] = pt;
+            a->th_scr[i] = theta;
+        }
         if (!last)
             continue;
         p->bad += (unsigned)b;
@@ -203,6 +248,7 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
     /* spread: the first call after a reset (and exact mode) solves every element */
     p.spread = phase >= 0;
     p.all = !p.spread || !a->have_prev || a->exact;
+    a->omega2_rad2ps2 = in->rotor_speed_radps * in->rotor_speed_radps;
     for (int j = 0; j < NB; j++) {
         blade_inflow(a, in, j);
         /* Torsion passes: each solves the blade with the twist of the previous pass (the

@@ -187,8 +187,10 @@ out:
     return rc;
 }
 
-/* Torsional stiffness GJ (BeamDyn K66) against arc length, mapped onto the elements by
- * span fraction (the arc runs along the prebent axis, 138.2 m for 137.8 m of span). */
+/* The blade's section properties for the torsion from the BeamDyn 6x6 (torsion_file) against
+ * arc length, mapped onto the elements by span fraction (the arc runs along the prebent
+ * axis, 138.2 m for 137.8 m of span): GJ about the shear centre and the shear centre; for
+ * the beam model also the mass per length, its centre and M44 - M55 (docs/model-aero.md). */
 static int load_torsion(struct owt_aero *a, const char *path, double span_m, struct owt_diag *d)
 {
     struct owt_csv *t = NULL;
@@ -202,11 +204,18 @@ static int load_torsion(struct owt_aero *a, const char *path, double span_m, str
         goto out;
     }
     double k11[MAX_STATIONS], k16[MAX_STATIONS], k22[MAX_STATIONS], k26[MAX_STATIONS],
-        ys[MAX_STATIONS];
+        ys[MAX_STATIONS], xs[MAX_STATIONS];
+    double m11[MAX_STATIONS], m16[MAX_STATIONS], m26[MAX_STATIONS], m44[MAX_STATIONS],
+        m55[MAX_STATIONS];
     if ((rc = owt_csv_column(t, "arc_length_m", s, n, d)) ||
         (rc = owt_csv_column(t, "K66", gj, n, d)) || (rc = owt_csv_column(t, "K11", k11, n, d)) ||
         (rc = owt_csv_column(t, "K16", k16, n, d)) || (rc = owt_csv_column(t, "K22", k22, n, d)) ||
         (rc = owt_csv_column(t, "K26", k26, n, d)))
+        goto out;
+    if (a->tors_beam &&
+        ((rc = owt_csv_column(t, "M11", m11, n, d)) || (rc = owt_csv_column(t, "M16", m16, n, d)) ||
+         (rc = owt_csv_column(t, "M26", m26, n, d)) || (rc = owt_csv_column(t, "M44", m44, n, d)) ||
+         (rc = owt_csv_column(t, "M55", m55, n, d))))
         goto out;
     for (size_t i = 0; i < n; i++) {
         if (!(gj[i] > 0.0) || !(k11[i] > 0.0) || !(k22[i] > 0.0) || (i > 0 && !(s[i] > s[i - 1]))) {
@@ -215,6 +224,7 @@ static int load_torsion(struct owt_aero *a, const char *path, double span_m, str
             goto out;
         }
         ys[i] = -k16[i] / k11[i];
+        xs[i] = k26[i] / k22[i];
         /* torsional rigidity about the shear centre: K66 is about the reference axis, and
          * moving the reference to the shear centre (x_s, y_s) = (K26/K22, -K16/K11) removes
          * K16^2/K11 + K26^2/K22 (2-7 % outboard here) */
@@ -224,17 +234,40 @@ static int load_torsion(struct owt_aero *a, const char *path, double span_m, str
                               "K66 - K16^2/K11 - K26^2/K22 must be positive");
             goto out;
         }
+        if (a->tors_beam) {
+            if (!(m11[i] > 0.0) || !(m44[i] >= 0.0) || !(m55[i] >= 0.0)) {
+                rc = owt_diag_set(d, OWT_E_CONFIG, path, (int)i + 2,
+                                  "M11 must be positive, M44 and M55 not negative");
+                goto out;
+            }
+            /* BeamDyn's mass matrix about the reference axis: M16 = -m y_cm, M26 = m x_cm */
+            m16[i] = -m16[i] / m11[i];
+            m26[i] /= m11[i];
+            m44[i] -= m55[i];
+        }
     }
     for (size_t e = 0; e < a->n; e++) {
         double arc = (a->r_m[e] - a->r_hub_m) / span_m * s[n - 1];
         a->gj_Nm2[e] = aero_interp(s, gj, n, arc);
-        /* torsion axis = shear centre, at y_s = -K16/K11 from the reference (pitch) axis,
-         * BeamDyn y toward the trailing edge (docs/model-aero.md). The arm is from the point
-         * where lift and drag act to that axis: the quarter chord, or the reference axis
-         * itself (AeroDyn's convention: its aerodynamic-centre line BlCrvAC/BlSwpAC, which
-         * the IEA-22 deck puts on the pitch axis) */
-        double ys_frac = aero_interp(s, ys, n, arc) / a->chord_m[e];
-        a->arm_frac[e] = a->ac_on_axis ? ys_frac : a->arm_frac[e] - 0.25 + ys_frac;
+        /* shear centre at y_s = -K16/K11 from the reference (pitch) axis, BeamDyn y toward the
+         * trailing edge (docs/model-aero.md) */
+        a->ys_m[e] = aero_interp(s, ys, n, arc);
+        a->xs_m[e] = aero_interp(s, xs, n, arc);
+        const double pa = a->arm_frac[e], ys_frac = a->ys_m[e] / a->chord_m[e];
+        if (a->tors_beam) {
+            /* the arm from where lift and drag act to the reference axis: AeroDyn's AC line
+             * (BlSwpAC, BlCrvAC: the quarter chord in the IEA-22 deck), or the axis itself;
+             * the shear centre enters through the internal forces (bem.c) */
+            a->arm_frac[e] = a->ac_on_axis ? 0.0 : pa - 0.25;
+            a->mass_kgpm[e] = aero_interp(s, m11, n, arc);
+            a->ycm_m[e] = aero_interp(s, m16, n, arc);
+            a->xcm_m[e] = aero_interp(s, m26, n, arc);
+            a->dinert_kgm[e] = aero_interp(s, m44, n, arc);
+        } else {
+            /* the section model: the arm from where lift and drag act (the quarter chord,
+             * or the reference axis) to the element's own shear centre */
+            a->arm_frac[e] = a->ac_on_axis ? ys_frac : pa - 0.25 + ys_frac;
+        }
     }
 out:
     owt_csv_free(&t);
@@ -356,12 +389,13 @@ struct aero_cfg {
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
     double hub_height_m, r_hub_m, r_tip_m, precone_deg, rho_kgpm3, ind_tsr_off, ind_tsr_full;
     double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m;
-    int prebend, tip_loss, hub_loss, ac_on_axis, bem_polar, twr_shadow, defl_geom;
+    int prebend, tip_loss, hub_loss, ac_on_axis, tors_beam, bem_polar, twr_shadow, defl_geom;
     int sub, gpanels, gpoints, tpasses, spread;
 };
 
 static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
 static const char *const bem_choices[] = {"legacy", "polar", NULL};
+static const char *const tors_choices[] = {"section", "beam", NULL};
 
 #define T_ struct aero_cfg
 static const struct owt_cfg_field aero_fields[] = {
@@ -386,6 +420,7 @@ static const struct owt_cfg_field aero_fields[] = {
     OWT_CFG_NUM(T_, "torsion_passes_count", tpasses, 0, 20, 3),
     OWT_CFG_NUM(T_, "bem_spread_steps_count", spread, 1, 64, 1),
     OWT_CFG_ENUM(T_, "aero_centre", ac_on_axis, ac_choices, 1),
+    OWT_CFG_ENUM(T_, "torsion_model", tors_beam, tors_choices, 0),
     OWT_CFG_ENUM(T_, "bem_model", bem_polar, bem_choices, 0),
     OWT_CFG_NUM(T_, "gen_torque_rated_Nm", gen_rated_Nm, 0, 1e9, 31.2197e6),
     OWT_CFG_NUM(T_, "gen_efficiency_ratio", gen_eff, 0.01, 1, 0.954),
@@ -444,6 +479,7 @@ static int read_cfg(const struct owt_cfg_node *cfg, struct aero_cfg *p, struct o
     a->ind_tsr_off = p->ind_tsr_off;
     a->ind_tsr_full = p->ind_tsr_full;
     a->ac_on_axis = p->ac_on_axis;
+    a->tors_beam = p->tors_beam;
     a->bem_polar = p->bem_polar;
     a->gen_rated_Nm = p->gen_rated_Nm;
     a->gen_eff = p->gen_eff;
@@ -544,7 +580,7 @@ out:
 static int alloc_elements(struct owt_aero *a, size_t n)
 {
     a->n = n;
-    a->r_m = calloc((14 + NB + 5) * n, sizeof(double));
+    a->r_m = calloc((14 + NB + 5 + 10) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol)
         return OWT_E_NOMEM;
@@ -566,6 +602,16 @@ static int alloc_elements(struct owt_aero *a, size_t n)
     a->c_tip = a->x_m + n;
     a->c_hub = a->c_tip + n;
     a->cone_c_scr = a->c_hub + n;
+    a->ys_m = a->cone_c_scr + n;
+    a->xs_m = a->ys_m + n;
+    a->mass_kgpm = a->xs_m + n;
+    a->ycm_m = a->mass_kgpm + n;
+    a->xcm_m = a->ycm_m + n;
+    a->dinert_kgm = a->xcm_m + n;
+    a->pn_scr = a->dinert_kgm + n;
+    a->pt_scr = a->pn_scr + n;
+    a->th_scr = a->pt_scr + n;
+    a->cone_s_scr = a->th_scr + n;
     return 0;
 }
 

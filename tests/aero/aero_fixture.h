@@ -5,13 +5,14 @@
 #define OWT_TEST_AERO_FIXTURE_H
 
 #include <stdio.h>
+#include <string.h>
 
 #include "check.h"
 #include "owt/aero.h"
 #include "owt/cfg.h"
 
-/* *cfg receives the configuration (the caller frees it after the rotor); set: "key=value" or
- * NULL. */
+/* *cfg receives the configuration (the caller frees it after the rotor); set: "key=value"
+ * (several separated by ';') or NULL. */
 static inline struct owt_aero *aero_fixture(struct owt_cfg **cfg, const char *set)
 {
     char path[1024];
@@ -26,8 +27,13 @@ static inline struct owt_aero *aero_fixture(struct owt_cfg **cfg, const char *se
                                       "blade_deflection_geometry=false"};
     for (int k = 0; k < 3 && rc == 0; k++)
         rc = owt_cfg_set(*cfg, ref[k], &d);
-    if (rc == 0 && set)
-        rc = owt_cfg_set(*cfg, set, &d);
+    for (const char *s = set; rc == 0 && s && *s;) {
+        char one[256];
+        size_t len = strcspn(s, ";");
+        snprintf(one, sizeof one, "%.*s", (int)len, s);
+        rc = owt_cfg_set(*cfg, one, &d);
+        s += len + (s[len] == ';');
+    }
     if (rc == 0)
         rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
     if (rc) {

@@ -1,6 +1,8 @@
 /* test_aero_bem: the BEM rotor with the blade-torsion model on a rigid structure in steady
  * uniform wind, against the aeroelastic IEA-22 steady states (OpenFAST 5-24 m/s, HAWC2
- * 25 m/s), plus aerodynamic damping and the schedule. The rigid-blade rotor against the
+ * 25 m/s; the section torsion model: the beam model's centrifugal terms need the deflected
+ * blade, so its check is the coupled plant's test_steady), plus aerodynamic damping and the
+ * schedule. The rigid-blade rotor against the
  * rigid-rotor references (WISDEM table, ROSCO surfaces): test_aero_bem_rigid. */
 #include <math.h>
 
@@ -39,7 +41,7 @@ static void loads_conv(struct owt_aero *a, const struct owt_aero_in *in, struct 
         CHECK_OK(owt_aero_loads(a, in, o));
 }
 
-static void test_references(struct owt_aero *a, size_t n, double *pn[3], double *pt[3])
+static void test_references(size_t n, double *pn[3], double *pt[3])
 {
     /* Reference: the aeroelastic IEA-22 steady states, mechanical power and thrust, at each
      * row's pitch and rotor speed: OpenFAST (steady_state.csv, 3-24 m/s, BeamDyn blades) and
@@ -47,15 +49,31 @@ static void test_references(struct owt_aero *a, size_t n, double *pn[3], double 
      * the last row below 22 MW), 15, 20 and 25 m/s (OpenFAST: its last row, 24) -- within
      * 5 % of both tables; every other row within 6 % (measured: OpenFAST -5.52 % power at
      * 13 m/s, -5.38 % thrust at 12; docs/model-aero.md has the table). */
+    /* the section model (torsion_model: section, aero_centre: reference_axis): each element's
+     * moment about its own shear centre. The beam model (config/aero.yaml) on this rigid
+     * structure keeps the undeflected cone, whose centrifugal part overstates the twist
+     * above rated (OpenFAST -7.4 % power at 13 m/s); with the deflected blades of the coupled
+     * plant it is within 3 % (test_steady). */
+    struct owt_cfg *cfg = NULL;
+    struct owt_aero *a = aero_fixture(&cfg, "torsion_model=section;aero_centre=reference_axis");
     char path[1024];
     struct owt_csv *ss = NULL, *h2 = NULL;
     struct owt_diag d = {0};
+    if (!a || owt_aero_n_elements(a) != n) {
+        CHECK(a != NULL && owt_aero_n_elements(a) == n);
+        owt_aero_free(&a);
+        owt_cfg_free(&cfg);
+        return;
+    }
     CHECK_OK(owt_csv_load(check_source_path(path, sizeof path, "config/iea22/steady_state.csv"),
                           &ss, &d));
     CHECK_OK(owt_csv_load(
         check_source_path(path, sizeof path, "config/iea22/steady_state_hawc2.csv"), &h2, &d));
-    if (!ss || !h2)
+    if (!ss || !h2) {
+        owt_aero_free(&a);
+        owt_cfg_free(&cfg);
         return;
+    }
     const struct owt_csv *tabs[2] = {ss, h2};
     const char *names[2] = {"OpenFAST", "HAWC2"};
     const double marks[] = {5, 8, 11, 15, 20, 24, 25};
@@ -111,6 +129,8 @@ static void test_references(struct owt_aero *a, size_t n, double *pn[3], double 
            100 * worst_mark, 100 * worst_all);
     owt_csv_free(&ss);
     owt_csv_free(&h2);
+    owt_aero_free(&a);
+    owt_cfg_free(&cfg);
 }
 
 /* docs/design.md facts at 25 m/s, 21.92 deg, 7.061 rpm: OpenFAST with flexible (BeamDyn)
@@ -341,7 +361,7 @@ int main(void)
     for (size_t i = 0; i < n; i++)
         wsum += owt_aero_element_w_m(a)[i];
     CHECK_NEAR(wsum, 142.0 - 4.2, 1e-9);
-    test_references(a, n, pn, pt);
+    test_references(n, pn, pt);
     test_design_point(a, n, pn, pt);
     test_aero_damping(a, n, pn, pt);
     test_parked(a, n, pn, pt);

@@ -11,14 +11,12 @@
  * Both BEM formulations (aero.bem_model): legacy (CCBlade, the default) and polar (AeroDyn's
  * BEM_Mod 2, as the IEA-22 deck).
  *
- * Measured (docs/model-aero.md "Aeroelastic steady state"): largest |error| 3.58 % legacy
- * (thrust at 12 m/s; power -3.53 % at 13 m/s), 3.60 % polar; with the first-order slope
- * rotation this replaced, 3.92 % (thrust at 12 m/s). Asserted: every row within 3.75 %. The
- * issue's 3 % is not yet reached (causes in the doc: the paper's flap mode shape is twice as
- * stiff as the IEA-22 blade's, the quasi-static twist falls 0.4 deg short of BeamDyn's above
- * 18 m/s and exceeds it by 0.3-0.5 deg at 11-13 m/s; with a quasi-static beam deflection or
- * OpenFAST's own deflection in the geometry the worst row is still 3.36-3.43 %, so the twist
- * is what is left). */
+ * Measured (docs/model-aero.md "Aeroelastic steady state"), the beam torsion model of
+ * config/aero.yaml (the 6x6's shear coupling with the internal forces, AeroDyn's aerodynamic
+ * centre at the quarter chord, the centrifugal loads): largest |error| 2.95 % legacy (power
+ * at 24 m/s), 2.93 % polar; with 24 Gauss elements and the BEM spread over 5 steps 2.85 %.
+ * The section model this replaced: 3.58 % (thrust at 12 m/s). Asserted: every row within
+ * the issue's 3 %. */
 #include <math.h>
 #include <stdio.h>
 
@@ -72,8 +70,8 @@ int main(void)
                    "flap tip %.2f m\n",
                    v, y.rotor_power_W / 1e6, p_ref / 1e6, 100.0 * ep, y.rotor_thrust_N / 1e3,
                    t_ref / 1e3, 100.0 * et, y.q[3]);
-            CHECK_REL(y.rotor_power_W, p_ref, 0.0375);
-            CHECK_REL(y.rotor_thrust_N, t_ref, 0.0375);
+            CHECK_REL(y.rotor_power_W, p_ref, 0.03);
+            CHECK_REL(y.rotor_thrust_N, t_ref, 0.03);
             /* the blades deflect downwind under the thrust */
             CHECK(y.q[3] > 0.5 && y.q[4] > 0.5 && y.q[5] > 0.5);
             if (fmax(fabs(ep), fabs(et)) > worst) {

@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bench_sim.h"
 #include "bench_util.h"
@@ -127,6 +128,8 @@ int main(int argc, char **argv)
             cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
             rc = owt_sim_step(sim, cp, &out);
         }
+        struct timespec c0, c1;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
         int64_t t0 = bench_now_ns();
         for (long k = 0; k < steps && rc == 0; k++) {
             cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
@@ -136,6 +139,9 @@ int main(int argc, char **argv)
             dt_ns[k] = bench_now_ns() - a;
         }
         int64_t t1 = bench_now_ns();
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+        const double cpu_s =
+            (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
         if (rc) {
             fprintf(stderr, "owt-bench-step: step failed at t = %.4f s: %s\n", owt_sim_time_s(sim),
                     owt_strerror(rc));
@@ -147,11 +153,11 @@ int main(int argc, char **argv)
             printf("bench step label=%s integrator=%s dt_s=%g steps=%ld sim_s=%.3f wall_s=%.4f "
                    "rtf=%.1f step_median_us=%.2f step_p99_us=%.2f step_max_us=%.2f "
                    "step_mean_us=%.2f init_s=%.3f maxrss_kB=%ld hub_wind_mps=%.3f thrust_kN=%.1f "
-                   "nacelle_disp_fa_m=%.4f\n",
+                   "nacelle_disp_fa_m=%.4f cpu_s=%.4f cpu_rtf=%.1f\n",
                    label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim), steps, sim_s, wall_s,
                    sim_s / wall_s, q.median_us, q.p99_us, q.max_us, q.mean_us,
                    (double)init_ns * 1e-9, bench_maxrss_kB(), out.hub_wind_mps,
-                   out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m);
+                   out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m, cpu_s, sim_s / cpu_s);
         }
     } else {
         printf("bench step label=%s integrator=%s dt_s=%g steps=0 init_s=%.3f maxrss_kB=%ld\n",

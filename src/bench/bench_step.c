@@ -38,15 +38,18 @@ static void usage(void)
                     "                      [--damper-loop GAIN_Nspm]\n");
 }
 
-int main(int argc, char **argv)
-{
-    const char *cfg_path = NULL, *label = "step";
+struct args {
+    const char *cfg_path, *label;
     const char *sets[MAX_SETS];
-    size_t n_sets = 0;
-    long steps = 1000, warmup = 10;
-    double damper_gain_Nspm = 0.0; /* > 0: a closed loop, damper force -G v_nacelle each step */
+    size_t n_sets;
+    long steps, warmup;
+    double damper_gain_Nspm; /* > 0: a closed loop, damper force -G v_nacelle each step */
     struct owt_sim_opts so;
-    owt_sim_opts_default(&so);
+};
+
+/* the command line into *o: -1 to go on, else the exit status */
+static int parse_args(int argc, char **argv, struct args *o)
+{
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -59,34 +62,34 @@ int main(int argc, char **argv)
             return 2;
         }
         if (!strcmp(a, "-c"))
-            cfg_path = v;
+            o->cfg_path = v;
         else if (!strcmp(a, "--set")) {
-            if (n_sets == MAX_SETS) {
+            if (o->n_sets == MAX_SETS) {
                 fprintf(stderr, "owt-bench-step: at most %d --set\n", MAX_SETS);
                 return 2;
             }
-            sets[n_sets++] = v;
+            o->sets[o->n_sets++] = v;
         } else if (!strcmp(a, "--integrator"))
-            so.integrator = v;
+            o->so.integrator = v;
         else if (!strcmp(a, "--fixed-base"))
-            so.fixed_base = atoi(v) != 0;
+            o->so.fixed_base = atoi(v) != 0;
         else if (!strcmp(a, "--dt")) {
-            so.dt_s = strtod(v, NULL);
-            if (!(so.dt_s > 0.0)) {
+            o->so.dt_s = strtod(v, NULL);
+            if (!(o->so.dt_s > 0.0)) {
                 fprintf(stderr, "owt-bench-step: bad --dt '%s'\n", v);
                 return 2;
             }
         } else if (!strcmp(a, "-n")) {
-            if (bench_parse_count(v, "step count", &steps))
+            if (bench_parse_count(v, "step count", &o->steps))
                 return 2;
         } else if (!strcmp(a, "-w")) {
-            if (bench_parse_count(v, "warm-up count", &warmup))
+            if (bench_parse_count(v, "warm-up count", &o->warmup))
                 return 2;
         } else if (!strcmp(a, "--label"))
-            label = v;
+            o->label = v;
         else if (!strcmp(a, "--damper-loop")) {
-            damper_gain_Nspm = strtod(v, NULL);
-            if (!(damper_gain_Nspm >= 0.0)) {
+            o->damper_gain_Nspm = strtod(v, NULL);
+            if (!(o->damper_gain_Nspm >= 0.0)) {
                 fprintf(stderr, "owt-bench-step: bad --damper-loop '%s'\n", v);
                 return 2;
             }
@@ -95,6 +98,25 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    return -1;
+}
+
+int main(int argc, char **argv)
+{
+    static struct args A;
+    A.label = "step";
+    A.steps = 1000;
+    A.warmup = 10;
+    owt_sim_opts_default(&A.so);
+    const int prc = parse_args(argc, argv, &A);
+    if (prc >= 0)
+        return prc;
+    const char *cfg_path = A.cfg_path, *label = A.label;
+    const char *const *sets = A.sets;
+    const size_t n_sets = A.n_sets;
+    const long steps = A.steps, warmup = A.warmup;
+    const double damper_gain_Nspm = A.damper_gain_Nspm;
+    struct owt_sim_opts so = A.so;
     if (!cfg_path) {
         usage();
         return 2;

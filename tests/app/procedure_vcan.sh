@@ -14,90 +14,72 @@
 #  3. a missing interface: exit 2.
 # The whole shipped suite over vcan0 is ctest app_procedure_vcan_suite
 # (procedure_vcan_suite.sh). Nothing here depends on timing but as said in 1.
-set -u
-B=$1
-SRC=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-ip link show vcan0 >/dev/null 2>&1 || { echo "SKIP: no vcan0"; exit 77; }
-LIB=$B/libdiscon_test.so
+source "$(dirname "$0")/../bus/vcan_common.sh"
+set +e +o pipefail # each exit status is checked where it matters
+vcan_setup "$1"
+vcan_need vcan0
+LIB=$b/libdiscon_test.so
 [[ -e $LIB ]] || { echo "FAIL: no $LIB"; exit 1; }
 
-# logs DIR_A DIR_B TAG: every run log of A equals B's but for the header line naming the run
-logs() {
-  local n=0 f g
-  for f in "$1"/*.log; do
-    [[ -e $f ]] || continue
-    n=$((n + 1))
-    g="$2/$(basename "$f")"
-    grep -v '^# procedure: ' "$f" >"$T/a.log"
-    grep -v '^# procedure: ' "$g" >"$T/b.log" 2>/dev/null
-    cmp -s "$T/a.log" "$T/b.log" || { bad "$3: $(basename "$f") differs"; diff "$T/a.log" "$T/b.log" | head -6; }
-  done
-  [[ $n -gt 0 ]] && echo "ok: $3: $n run logs identical, frame for frame" || bad "$3: no logs"
-}
-
 # 1. an external controller: owt-ctl started here, one run per procedure
-ext() { # TAG NAME STEPS [owt-ctl --set ...]: stdout of the external run in $T/ext-TAG.txt
+ext() { # TAG NAME STEPS [owt-ctl --set ...]: stdout of the external run in $tmp/ext-TAG.txt
   local tag=$1 name=$2 steps=$3
   shift 3
-  "$B/owt-ctl" --bus vcan0 --lockstep --dt 0.01 --steps "$steps" -q "$@" 2>"$T/ctl-$tag.err" &
+  "$b/owt-ctl" --bus vcan0 --lockstep --dt 0.01 --steps "$steps" -q "$@" 2>"$tmp/ctl-$tag.err" &
   local pid=$!
-  "$B/owt-hil" test "$SRC/config/tests/$name.yaml" --bus vcan0 --controller external \
-    --out "$T/ext-$tag" >"$T/ext-$tag.txt" 2>"$T/ext-$tag.err"
+  "$b/owt-hil" test "$src/config/tests/$name.yaml" --bus vcan0 --controller external \
+    --out "$tmp/ext-$tag" >"$tmp/ext-$tag.txt" 2>"$tmp/ext-$tag.err"
   local rc=$?
-  wait $pid || { bad "$name: owt-ctl exit $?"; cat "$T/ctl-$tag.err"; }
+  wait $pid || { bad "$name: owt-ctl exit $?"; cat "$tmp/ctl-$tag.err"; }
   return $rc
 }
 t0=$SECONDS
 for p in watchdog_command_loss:300 corrupted_frames:300; do
   IFS=: read -r name steps o v <<<"$p"
   ext "$name" "$name" "$steps" ${o:+$o $v} || bad "$name external: exit $?"
-  "$B/owt-hil" test "$SRC/config/tests/$name.yaml" --out "$T/in-$name" >"$T/want.txt" 2>&1
-  cmp -s "$T/want.txt" "$T/ext-$name.txt" &&
-    echo "ok: $name: external owt-ctl: $(grep -c ': pass: ' "$T/want.txt") verdict lines identical" ||
-    { bad "$name: external verdicts differ"; diff "$T/want.txt" "$T/ext-$name.txt" | head; cat "$T/ext-$name.err"; }
-  logs "$T/in-$name" "$T/ext-$name" "$name external"
+  "$b/owt-hil" test "$src/config/tests/$name.yaml" --out "$tmp/in-$name" >"$tmp/want.txt" 2>&1
+  cmp -s "$tmp/want.txt" "$tmp/ext-$name.txt" &&
+    echo "ok: $name: external owt-ctl: $(grep -c ': pass: ' "$tmp/want.txt") verdict lines identical" ||
+    { bad "$name: external verdicts differ"; diff "$tmp/want.txt" "$tmp/ext-$name.txt" | head; cat "$tmp/ext-$name.err"; }
+  same_logs "$tmp/in-$name" "$tmp/ext-$name" "$name external"
 done
 # a broken firmware: owt-ctl without input supervision fails the sensor freeze procedure
 ext broken sensor_freeze_recovery 400 --set ctl.input_freeze_s=0
 rc=$?
 [[ $rc == 1 ]] && grep -q "^sensor_freeze_recovery: fail: CtlHeartbeat_State == Fault within 0.3 s" \
-  "$T/ext-broken.txt" && echo "ok: no input supervision: the procedure fails" ||
-  { bad "unsupervised external: exit $rc"; cat "$T/ext-broken.txt" "$T/ext-broken.err"; }
-"$B/owt-hil" resim "$T/ext-broken/sensor_freeze_recovery.log" >"$T/r.txt" 2>&1 &&
-  grep -q "resim: match" "$T/r.txt" && echo "ok: the failed external run's log: $(cat "$T/r.txt")" ||
-  { bad "external resim"; cat "$T/r.txt"; }
+  "$tmp/ext-broken.txt" && echo "ok: no input supervision: the procedure fails" ||
+  { bad "unsupervised external: exit $rc"; cat "$tmp/ext-broken.txt" "$tmp/ext-broken.err"; }
+"$b/owt-hil" resim "$tmp/ext-broken/sensor_freeze_recovery.log" >"$tmp/r.txt" 2>&1 &&
+  grep -q "resim: match" "$tmp/r.txt" && echo "ok: the failed external run's log: $(cat "$tmp/r.txt")" ||
+  { bad "external resim"; cat "$tmp/r.txt"; }
 echo "external runs: $((SECONDS - t0)) s"
 
 # 2. a DISCON library, in process and over vcan0
-printf 'mode normal\nspeed_ref_radps 0.7394\n' >"$T/normal.in"
+printf 'mode normal\nspeed_ref_radps 0.7394\n' >"$tmp/normal.in"
 # the failure procedure alone (the grid loss runs in process in app_procedure)
-sed -n '1,/^procedures:/p' "$SRC/tests/app/procs/discon.yaml" >"$T/discon.yaml"
-sed -n '/^  - name: discon_failure/,$p' "$SRC/tests/app/procs/discon.yaml" >>"$T/discon.yaml"
-dy=$T/discon.yaml
+sed -n '1,/^procedures:/p' "$src/tests/app/procs/discon.yaml" >"$tmp/discon.yaml"
+sed -n '/^  - name: discon_failure/,$p' "$src/tests/app/procs/discon.yaml" >>"$tmp/discon.yaml"
+dy=$tmp/discon.yaml
 t0=$SECONDS
-"$B/owt-hil" test "$dy" --controller "discon:$LIB,$T/normal.in" --out "$T/d-in" >"$T/d-in.txt" 2>&1
-"$B/owt-hil" test "$dy" --bus vcan0 --controller "discon:$LIB,$T/normal.in" --out "$T/d-bus" \
-  >"$T/d-bus.txt" 2>&1
+"$b/owt-hil" test "$dy" --controller "discon:$LIB,$tmp/normal.in" --out "$tmp/d-in" >"$tmp/d-in.txt" 2>&1
+"$b/owt-hil" test "$dy" --bus vcan0 --controller "discon:$LIB,$tmp/normal.in" --out "$tmp/d-bus" \
+  >"$tmp/d-bus.txt" 2>&1
 rc=$?
 echo "discon over vcan0: $((SECONDS - t0)) s"
-[[ $rc == 1 ]] && grep -q "procedure discon_failure: fail" "$T/d-bus.txt" || { bad "discon over vcan0: exit $rc"; cat "$T/d-bus.txt"; }
-cmp -s "$T/d-in.txt" "$T/d-bus.txt" && echo "ok: discon: verdict lines identical" ||
-  { bad "discon: verdicts differ"; diff "$T/d-in.txt" "$T/d-bus.txt" | head; }
-logs "$T/d-in" "$T/d-bus" discon
-"$B/owt-hil" resim "$T/d-bus/discon_failure.log" >"$T/r.txt" 2>&1 && grep -q "resim: match" "$T/r.txt" &&
-  echo "ok: the failed DISCON procedure's log (over vcan0): $(cat "$T/r.txt")" || { bad "discon resim"; cat "$T/r.txt"; }
+[[ $rc == 1 ]] && grep -q "procedure discon_failure: fail" "$tmp/d-bus.txt" || { bad "discon over vcan0: exit $rc"; cat "$tmp/d-bus.txt"; }
+cmp -s "$tmp/d-in.txt" "$tmp/d-bus.txt" && echo "ok: discon: verdict lines identical" ||
+  { bad "discon: verdicts differ"; diff "$tmp/d-in.txt" "$tmp/d-bus.txt" | head; }
+same_logs "$tmp/d-in" "$tmp/d-bus" discon
+"$b/owt-hil" resim "$tmp/d-bus/discon_failure.log" >"$tmp/r.txt" 2>&1 && grep -q "resim: match" "$tmp/r.txt" &&
+  echo "ok: the failed DISCON procedure's log (over vcan0): $(cat "$tmp/r.txt")" || { bad "discon resim"; cat "$tmp/r.txt"; }
 
 rx=$(cat /sys/class/net/vcan0/statistics/rx_packets 2>/dev/null || echo 0)
 echo "vcan0: $rx frames"
 [[ $rx -gt 1000 ]] || bad "vcan0 carried $rx frames"
 # an interface that does not exist: exit 2, named
-"$B/owt-hil" test "$SRC/tests/app/procs/pass.yaml" --bus nosuchcan0 >/dev/null 2>"$T/no.err"
+"$b/owt-hil" test "$src/tests/app/procs/pass.yaml" --bus nosuchcan0 >/dev/null 2>"$tmp/no.err"
 rc=$?
-[[ $rc == 2 ]] && grep -q . "$T/no.err" && echo "ok: a missing interface: exit 2" ||
-  { bad "missing interface: exit $rc"; cat "$T/no.err"; }
+[[ $rc == 2 ]] && grep -q . "$tmp/no.err" && echo "ok: a missing interface: exit 2" ||
+  { bad "missing interface: exit $rc"; cat "$tmp/no.err"; }
 [[ $fail == 0 ]] && echo "procedure_vcan: ok"
 exit $((fail > 0))

@@ -4,13 +4,12 @@
 # with BRS, remote), frames cansend writes are what we receive, and the error paths
 # (missing interface, interface down, FD on a classic-MTU interface) give clear messages.
 source "$(dirname "$0")/vcan_common.sh"
-probe=$1/tests/bus/owt_bus_probe
-[[ -x $probe ]] || probe=$1/owt_bus_probe
-tmp=$(mktemp -d)
+vcan_setup "$1"
+probe=$b/tests/bus/owt_bus_probe
+[[ -x $probe ]] || probe=$b/owt_bus_probe
 # The FD flags digit after "##" carries CANFD_FDF (4) where the kernel (>= 6.x) and
 # can-utils set it, and not on older ones: compare with that bit cleared.
 fdf() { sed -E 's/##4/##0/; s/##5/##1/; s/##6/##2/; s/##7/##3/'; }
-trap 'rm -rf "$tmp"' EXIT
 
 # 1. we send, candump receives
 sent=(123#DEADBEEF 1ABCDEF0#0102030405060708 7FF#R 321##1112233445566778899AABBCC 0F0##0 555#)
@@ -51,7 +50,6 @@ if "$probe" send vcan1 300##1AA 2>"$tmp/err"; then bad "FD send on classic socke
 # 4. issue 19: the undefined CAN FD flag bit 0x8 is kept bit for bit, as cansend keeps it:
 #    owt-hil replay sends 1F334455##F as flags 0x0F (candump -L prints ##F), and a frame
 #    cansend writes with ##F is received with the bit
-hil=$1/owt-hil
 printf '(1.000000) vcan0 1F334455##F0011\n(1.000100) vcan0 123##8AA\n' >"$tmp/fdf.log"
 candump -L -n 3 -T 20000 vcan0 >"$tmp/fdfdump" &
 dump=$!
@@ -70,7 +68,6 @@ expect_eq "FD flag 0x8 received" "$(cat "$tmp/rx3")" "322##F22"
 
 # 5. issue 19: dbc encode -> cansend -> candump -L -> dbc decode gives the values back
 #    (a classic message of can/owt.dbc and a CAN FD one of can/owt_fd.dbc)
-src=$(cd "$(dirname "$0")/../.." && pwd)
 enc1=$("$hil" dbc encode "$src/can/owt.dbc" PitchCmd PitchCmd_Mode=Individual PitchCmd_B1=21.92 \
   PitchCmd_B2=10 PitchCmd_B3=-1 PitchCmd_Counter=3) || bad "encode PitchCmd"
 enc2=$("$hil" dbc encode "$src/can/owt_fd.dbc" CtlCmd PitchCmd_B1=12.5 DamperCmd_Force_FA=-15000 \

@@ -11,12 +11,7 @@
 #     owt-ctl stops on it; the inert-command notes.
 # Nothing here asserts timing.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$src"
-sumval() { sed -n "s/^$2: //p" "$1"; }
+vcan_setup "$1"
 STEPS=300
 FAULTS=(--fault "bias:nacelle_accel_fa_mps2,value=0.05" --fault "noise:tower_base_moment_fa_Nm,sigma=1e6"
         --fault "drop:EmuRxStat,every=2" --fault "delay:EmuStep,ticks=3,every=2")

@@ -13,14 +13,8 @@
 #  4. real time at 1 kHz for 3 s: the lateness histogram is reported (no jitter assertion);
 #     --fifo 10 --cpu 0: the summary says whether SCHED_FIFO and the CPU were set.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-hil=$b/owt-hil
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$src"
+vcan_setup "$1"
 py() { python3 "$src/tests/bus/owtbus.py" "$@"; }
-sumval() { sed -n "s/^$2: //p" "$1"; }
 
 # ---- 1. periodic frames at the DBC's cycle times ----
 # 11 frames of 10 ms, 6 of 100 ms (EmuHeartbeat included), EmuHeartbeat at start and end

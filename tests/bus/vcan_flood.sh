@@ -14,12 +14,7 @@
 # really be taken (E2E's residual error rate, not the lock-step protocol's), which would make
 # the comparison with the clean run a matter of luck. Nothing here asserts timing.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$src"
-sumval() { sed -n "s/^$2: //p" "$1"; }
+vcan_setup "$1"
 STEPS=3000
 EMU=(--lockstep --lockstep-retries 1000000 --lockstep-timeout-s 600)
 CTL=(--lockstep --steps $STEPS --dt 0.01 --retries 1000000 --retry-ms 50)

@@ -10,15 +10,7 @@
 #     t = ... s", no sensor frame of that step on the bus, the status frame flags it.
 # A `timeout` guards the runs that never ended before the fix (it is a failure, not a measure).
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-hil=$b/owt-hil
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$src"
-sumval() { sed -n "s/^$2: //p" "$1"; }
-PY=/usr/bin/python3
-[[ -x $PY ]] || PY=python3
+vcan_setup "$1"
 
 # ---- 1. durations ----
 rc=0; timeout 120 "$hil" run --bus vcan0 --afap --duration 0.004 >"$tmp/d1" 2>"$tmp/d1e" || rc=$?

@@ -14,17 +14,11 @@
 # Waits poll the screen (no fixed sleep decides a result); rates are the monitor's, from the
 # kernel's receive stamps.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-hil=$b/owt-hil
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
+vcan_setup "$1"
 sock=$tmp/tmux.sock
 cleanup() { tmux -S "$sock" kill-server 2>/dev/null || true; [[ -n ${emu:-} ]] && kill "$emu" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-cd "$src"
 command -v tmux >/dev/null || { echo "SKIP: tmux not installed (tools/ensure-deps)"; exit 77; }
-PY=/usr/bin/python3
-[[ -x $PY ]] || PY=python3
 export TERM=xterm
 
 # the cycle of every mapped TX message, from the DBC

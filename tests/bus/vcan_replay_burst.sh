@@ -5,12 +5,7 @@
 # order), the lateness line is reported (its figures are printed, not asserted: they are
 # the host's), -v gives one line per pass.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-hil=$b/owt-hil
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-PY=/usr/bin/python3
-[[ -x $PY ]] || PY=python3
+vcan_setup "$1"
 "$PY" -c '
 for t in range(8):
     for k in range(1500):

@@ -4,10 +4,8 @@
 # bookkeeping (every tick ran and was sampled, histogram bins + overflow = samples), never
 # jitter: the guest's timing says nothing about a real target.
 source "$(dirname "$0")/vcan_common.sh"
-hil=$1/owt-hil
-cd "${OWT_SOURCE_DIR:-$(dirname "$0")/../..}"
-out=$(mktemp)
-trap 'rm -f "$out"' EXIT
+vcan_setup "$1"
+out=$tmp/run.out
 "$hil" run --bus vcan0 --realtime --period-ms 1 --set simulation.integrator_dt_s=0.001 \
   --duration 60 --watchdog-s 1000 >"$out" || bad "run exit $?"
 grep -E "^(steps|overruns|skipped_deadlines|lateness_[a-z0-9_]+):" "$out" | cut -c1-2000

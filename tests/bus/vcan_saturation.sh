@@ -13,13 +13,7 @@
 #  4. run --log FILE.asc: python-can's ASCReader reads the frames of a candump log of the same
 #     (deterministic, --afap) run: same times, ids and data.
 source "$(dirname "$0")/vcan_common.sh"
-b=$1
-hil=$b/owt-hil
-src=${OWT_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$src"
-sumval() { sed -n "s/^$2: //p" "$1"; }
+vcan_setup "$1"
 
 # ---- 1. a saturating output ----
 rc=0
@@ -57,8 +51,6 @@ grep -q "saturated at" "$tmp/p.err" && bad "paper 11 m/s warned: $(cat "$tmp/p.e
 grep -q $'\r' "$tmp/p.err" && bad "status line written to a file" || ok
 
 # ---- 3. the status line: on a terminal (a pty) once a second, not with -q ----
-PY=/usr/bin/python3
-[[ -x $PY ]] || PY=python3
 onpty() { # onpty OUT ARGS...: owt-hil with stdout and stderr on a pseudo-terminal
   "$PY" -c '
 import os, pty, sys

@@ -1,8 +1,8 @@
 /* test_backoff.c: the lock-step master's first-SYNC re-sends (owt-ctl and owt-discon, both
  * through ecu_backoff_next, src/ctl/ecu_args.h; docs/bus.md 4.5) against an emulator that
- * stays silent, counted on a simulated clock that follows wait_answer()'s rule: a re-send
- * when the wait since the last sending has passed, the run given up once more than the
- * --timeout has passed at a re-send time. No wall clock. */
+ * stays silent, counted on a simulated clock that follows the rule of ecu_wait_answer()
+ * (src/ctl/ecu_bus.c): a re-send when the wait since the last sending has passed, the run
+ * given up once more than the --timeout has passed at a re-send time. No wall clock. */
 #include <math.h>
 
 #include "check.h"

@@ -14,6 +14,15 @@
 
 static int check_pass_, check_fail_;
 
+#ifdef __clang_analyzer__
+/* What clang-tidy's static analyzer (tools/lint) sees: the condition evaluated, no branch. A
+ * check only counts, so neither outcome changes what the test does next, but each branch
+ * doubles the paths the analyzer follows: a test of a hundred checks spent the analyzer's
+ * whole node budget on counter states (most of lint's time) and left later code unexplored.
+ * A defect in the condition itself (a null or uninitialised read) is still seen
+ * (tools/lint-selftest plants one). */
+#define CHECK_(cond, ...) ((void)(cond), (void)check_pass_)
+#else
 #define CHECK_(cond, ...)                                                                          \
     do {                                                                                           \
         if (cond) {                                                                                \
@@ -25,6 +34,7 @@ static int check_pass_, check_fail_;
             fputc('\n', stderr);                                                                   \
         }                                                                                          \
     } while (0)
+#endif
 
 #define CHECK(cond) CHECK_((cond), "%s", #cond)
 #define CHECK_OK(expr)                                                                             \

@@ -161,7 +161,10 @@ static void test_vectors(void)
 {
     char path[1024];
     struct jdoc j;
-    CHECK(jload(&j, check_data_path(path, sizeof path, "can/dbc/cantools/vectors.json")) == 0);
+    if (jload(&j, check_data_path(path, sizeof path, "can/dbc/cantools/vectors.json"))) {
+        CHECK_(0, "vectors.json does not load");
+        return;
+    }
     int vs = jget(&j, 0, "vectors");
     int n_decode = 0, n_err = 0, n_round = 0;
     for (int v = vs >= 0 ? j.v[vs].first : -1; v >= 0; v = j.v[v].next) {

@@ -174,6 +174,7 @@ static double y_m[NSTEP];
  * k < 0: no damper; *x0_m: the step's own static deflection. */
 static double free_decay_zeta(int fixed, double k_Npm, double c_Nspm, double w1_radps, double *x0_m)
 {
+    *x0_m = NAN; /* read by the caller's checks also when no simulator is built */
     char sk[64], sc[64];
     snprintf(sk, sizeof sk, "turbine.damper.stiffness_Npm=%.17g", k_Npm);
     snprintf(sc, sizeof sc, "turbine.damper.damping_Nspm=%.17g", c_Nspm);

@@ -139,6 +139,7 @@ struct owt_model {
     int bcs_valid;                    /* 0 when the tables assembled: mdl_last_bcs forms them */
     double asm_psi[3], asm_w, asm_wd; /* the rotor state of the last assemble */
     double asm_T[3][5];               /* its blades' harmonics */
+    int asm_no_M; /* set by owt_model_rhs when the factor is kept: the tables skip M */
     struct blade_tab tab;
     /* the block solve (model_tab.c mdl_tab_schur): the blades' 6 x 6 block of M is constant
      * and diagonal (Dinv: its inverse), only the blade-tower coupling B turns; the factor is

@@ -152,7 +152,9 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     expand(m, x, q, qd);
     double psi1, w;
     mdl_rotor_state(m, t, x, &psi1, &w);
-    memcpy(m->Mf, m->Mc, sizeof m->Mf);
+    const int tab = m->tab.on && !m->reference, with_M = !(tab && m->asm_no_M);
+    if (with_M)
+        memcpy(m->Mf, m->Mc, sizeof m->Mf);
     memcpy(m->Cf, m->C0, sizeof m->Cf);
     memcpy(m->Kf, m->K0, sizeof m->Kf);
     memset(m->ff, 0, sizeof m->ff);
@@ -182,7 +184,6 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
                                        * generator inertia reacting on the roll */
             m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
     struct bcols *bcs = m->bcs;
-    const int tab = m->tab.on && !m->reference;
     memcpy(m->asm_psi, psi, sizeof psi);
     m->asm_w = w;
     m->asm_wd = wd;
@@ -191,7 +192,7 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
         for (int j = 0; j < 3; j++) {
             if (tab) {
                 mdl_tab_harmonics(psi[j], m->asm_T[j]);
-                mdl_tab_blade(m, j, m->asm_T[j], w, wd, m->Mf, m->Cf, m->Kf, m->ff);
+                mdl_tab_blade(m, j, m->asm_T[j], w, wd, with_M ? m->Mf : NULL, m->Cf, m->Kf, m->ff);
                 continue;
             }
             mdl_blade_cols(m, j, psi[j], w, wd, &bcs[j]);
@@ -400,19 +401,22 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         m->memo_valid = 0;
         return rhs_solve(m, t_s, x, xdot, m->memo_wd);
     }
-    double wd;
-    int rc = mdl_assemble(m, t_s, x, 1, &wd);
-    if (rc)
-        return rc;
-    const int n = m->n;
-    const double *q = m->q_full, *qd = m->qd_full;
     double psi1, w;
     mdl_rotor_state(m, t_s, x, &psi1, &w);
-    /* M is a function of the azimuth alone: its factor is reused at the same azimuth (bits) */
+    /* M is a function of the azimuth alone: its factor is reused at the same azimuth (bits),
+     * and then the tables need not form M at all */
     uint64_t psi_bits, chol_bits;
     memcpy(&psi_bits, &psi1, sizeof psi_bits);
     memcpy(&chol_bits, &m->chol_psi1, sizeof chol_bits);
     const int refactor = !m->chol_valid || psi_bits != chol_bits;
+    double wd;
+    m->asm_no_M = !refactor;
+    int rc = mdl_assemble(m, t_s, x, 1, &wd);
+    m->asm_no_M = 0;
+    if (rc)
+        return rc;
+    const int n = m->n;
+    const double *q = m->q_full, *qd = m->qd_full;
     const int schur = m->schur_on && !m->reference;
     /* active rows and columns only (inactive q, qd are zero) */
     for (int a = 0; a < n; a++) {

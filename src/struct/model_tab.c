@@ -213,7 +213,7 @@ void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w
 {
     const struct blade_tab *t = &m->tab;
     const double w2 = w * w;
-    for (int e = 0; e < t->n[TAB_M]; e++)
+    for (int e = 0; M && e < t->n[TAB_M]; e++) /* M NULL: not needed (the factor is kept) */
         M[t->e[TAB_M][e].idx[j]] += dot5(t->e[TAB_M][e].c, T);
     for (int e = 0; e < t->n[TAB_C]; e++)
         C[t->e[TAB_C][e].idx[j]] += w * dot5(t->e[TAB_C][e].c, T);

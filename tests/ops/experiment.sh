@@ -57,7 +57,7 @@ if [ -r "$M" ]; then
   red_p=$(col "$M" passive-spi0.8-parked30 rms_fa_reduction_pct)
   stroke=$(col "$M" active-spi0.8-parked30 stroke_fa_max_m)
   echo "rms fa: off $off, passive $pas (-$red_p %), active $act (-$red %), active stroke max $stroke m"
-  # Measured 17.3 % on vcan (passive 16.5 %; blades at 90 deg, issue 15's plant started static;
+  # Measured 17.5 % on vcan (passive 16.7 %; 17.3 / 16.5 % before the 24 Gauss elements; blades at 90 deg, issue 15's plant started static;
   # point-mass plant 48.2 %: C_M 2.0 doubles the wave's load): the tower mode of the parked
   # rotor carries most of the response and has 0.45 % damping, the tuned 20 t adds ~3 %. A sign error in the active path removes the damping instead (free decay below) and
   # raises the RMS.
@@ -67,7 +67,7 @@ if [ -r "$M" ]; then
   # wave's quasi-static response at 0.083 Hz, 0.15 m of the RMS, is out of any damper's reach)
   cond "$act" "$pas" 'a < b' && ok "active RMS fa $act < passive $pas" || bad "active $act >= passive $pas"
   # well inside the stroke protection (1.4 m soft, end-stops at 2 m): the law stays linear
-  # (measured 1.137 m on vcan with the gains 0.5e4; the fourth session's 1e4 reached 1.382 m, the
+  # (measured 1.143 m on vcan with the gains 0.5e4 and the 24 Gauss elements, 1.137 m before; the fourth session's 1e4 reached 1.382 m, the
   # third session's 1.86e4 1.50 m)
   cond "$stroke" "" 'a > 0.1 && a < 1.3' && ok "active stroke max $stroke m" || bad "active stroke max $stroke m"
 else

@@ -23,6 +23,7 @@ air_density_kgpm3: 1.225
 bem_model: legacy                         # legacy: CCBlade (AeroDyn BEM_Mod 1); polar: AeroDyn BEM_Mod 2
 tip_loss: true
 hub_loss: true
+prandtl_table_count: 1024                 # tip x hub factor per element at 1025 inflow angles over 0-90 deg, linear between (legacy BEM); 0: evaluated in every residual (docs/model-aero.md)
 induction_off_tsr_ratio: 1.0                    # no induction at tip-speed ratio <= 1 (parked, idling)
 induction_full_tsr_ratio: 2.0                   # full BEM from 2 (operation: 4.2 at 25 m/s), smooth between
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
@@ -31,7 +32,7 @@ gauss_points_count: 4
 torsion_file: iea22/blade_beamdyn_6x6.csv # BeamDyn 6x6: quasi-static blade torsion (see docs)
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)
 torsion_model: beam                       # the 6x6's shear coupling with the internal forces, centrifugal loads (section: each element's own arm)
-bem_spread_steps_count: 5                 # the BEM spread over k steps (1/k of the elements each), the rest moved linearly; 1: every element every step (with the 24 Gauss elements within 0.44 % / 0.73 % of the exact 58 midpoints, k = 1: ctest spread)
+bem_spread_steps_count: 5                 # the BEM spread over k steps (1/k of the elements each), the rest moved linearly; 1: every element every step (with the 24 Gauss elements within 0.50 % / 0.72 % of the exact 58 midpoints, k = 1: ctest spread)
 aero_centre: quarter_chord                # lift/drag act at 1/4 c: AeroDyn's AC line in the IEA-22
                                           # deck (BlSwpAC, BlCrvAC); reference_axis: on the pitch axis
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2

@@ -63,6 +63,12 @@ struct owt_aero {
     uint16_t *bucket_pool;
     double *c_tip,
         *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
+    /* aero.prandtl_table_count = N > 0 (legacy BEM only): Prandtl's tip times hub factor of
+     * element i at phi = k (pi/2) / N, k = 0..N, in f_tab[i (N + 1) + k], linear between
+     * (aero_prandtl_fill); NULL: evaluated in every residual */
+    double *f_tab;
+    size_t f_tab_n;
+    double f_tab_inv_rad;                      /* N / (pi/2) */
     double phi_prev[AERO_NB][AERO_MAX_ELEM];   /* warm start */
     double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
     double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
@@ -125,6 +131,9 @@ struct bem_ctx {
     double vx_vy;  /* vx / vy = 1 / lambda_r */
     double theta_rad, sigma_p, c_tip, c_hub;
     int tip_loss, hub_loss;
+    const double *f_tab; /* the element's Prandtl table (owt_aero f_tab) or NULL */
+    size_t f_tab_n;
+    double f_tab_inv_rad;
     int polar;            /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
     double cos_cant;      /* polar: cos of the element's local cone (deflected) */
     double k_fac, kp_fac; /* polar: k and k' of the legacy form times these */
@@ -143,6 +152,10 @@ struct bem_ctx {
  * 1 when the root find failed (loads without induction), else 0. */
 int aero_solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx, double vy,
                        double theta, double s_ind, double L[3], double *jac);
+
+/* Fills a->f_tab (a->f_tab_n intervals, allocated) from a->c_tip, c_hub and the tip_loss,
+ * hub_loss switches, each entry as bem_residual evaluates the factor. */
+void aero_prandtl_fill(struct owt_aero *a);
 
 /* xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64. */
 struct aero_rng {

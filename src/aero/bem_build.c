@@ -21,6 +21,7 @@ void owt_aero_free(struct owt_aero **pa)
     free(a->pol);
     free(a->pol_pool);
     free(a->bucket_pool);
+    free(a->f_tab);
     free(a->s_wind_mps);
     owt_wind_free(&a->wind);
     free(a);
@@ -390,7 +391,7 @@ struct aero_cfg {
     double hub_height_m, r_hub_m, r_tip_m, precone_deg, rho_kgpm3, ind_tsr_off, ind_tsr_full;
     double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m;
     int prebend, tip_loss, hub_loss, ac_on_axis, tors_beam, bem_polar, twr_shadow, defl_geom;
-    int sub, gpanels, gpoints, tpasses, spread;
+    int sub, gpanels, gpoints, tpasses, spread, ftab;
 };
 
 static const char *const ac_choices[] = {"quarter_chord", "reference_axis", NULL};
@@ -419,6 +420,7 @@ static const struct owt_cfg_field aero_fields[] = {
     OWT_CFG_PATH(T_, "torsion_file", tors_path, OWT_CFG_OPTIONAL),
     OWT_CFG_NUM(T_, "torsion_passes_count", tpasses, 0, 20, 3),
     OWT_CFG_NUM(T_, "bem_spread_steps_count", spread, 1, 64, 1),
+    OWT_CFG_NUM(T_, "prandtl_table_count", ftab, 0, 65536, 0),
     OWT_CFG_ENUM(T_, "aero_centre", ac_on_axis, ac_choices, 1),
     OWT_CFG_ENUM(T_, "torsion_model", tors_beam, tors_choices, 0),
     OWT_CFG_ENUM(T_, "bem_model", bem_polar, bem_choices, 0),
@@ -714,6 +716,16 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         goto fail;
     a->torsion_passes = p->tors_path[0] ? p->tpasses : 0;
     a->spread_k = p->spread;
+    if (p->ftab > 0 && !a->bem_polar) { /* the polar BEM's factor depends on the cone */
+        a->f_tab_n = (size_t)p->ftab;
+        a->f_tab_inv_rad = (double)p->ftab / (M_PI / 2);
+        a->f_tab = malloc(n * (a->f_tab_n + 1) * sizeof(double));
+        if (!a->f_tab) {
+            rc = OWT_E_NOMEM;
+            goto fail;
+        }
+        aero_prandtl_fill(a);
+    }
     if (p->tors_path[0] && (rc = load_torsion(a, p->tors_path, b->sr[b->ns - 1] - b->sr[0], d)))
         goto fail;
     if (wind) {

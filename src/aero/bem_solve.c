@@ -166,6 +166,25 @@ static inline double prandtl(double f)
     return 2.0 / M_PI * acos(x);
 }
 
+void aero_prandtl_fill(struct owt_aero *a)
+{
+    const size_t nt = a->f_tab_n;
+    for (size_t i = 0; i < a->n; i++)
+        for (size_t k = 0; k <= nt; k++) {
+            /* phi = 0: the exponents are infinite, the factor 1 (the limit) */
+            const double as = sin((double)k * (M_PI / 2) / (double)nt);
+            double F = 1.0;
+            if (as > 0.0) {
+                const double ft = a->c_tip[i] / as, fh = a->c_hub[i] / as;
+                if (a->tip_loss && !(ft > 40.0))
+                    F = prandtl(ft);
+                if (a->hub_loss && !(fh > 40.0))
+                    F *= prandtl(fh);
+            }
+            a->f_tab[i * (nt + 1) + k] = F;
+        }
+}
+
 /* AeroDyn's a0 = 0.5 cos 45 deg (no skew) and k0 = a0 / (1 - a0) */
 #define BEM_A0 0.35355339059327373
 #define BEM_K0 (BEM_A0 / (1.0 - BEM_A0))
@@ -189,14 +208,24 @@ static double bem_residual(struct bem_ctx *c, double phi)
     c->st.cm = cm;
     c->cn = cl * co + cd * s;
     c->ct = cl * s - cd * co;
-    double as = fabs(s);
-    if (c->polar) /* Prandtl with the inflow angle to the rotor plane: tan phiN = tan phi / cos(cant) */
-        as = fabs(s) / sqrt(s * s + co * co * c->cos_cant * c->cos_cant);
-    double F = 1.0, ft = c->c_tip / as, fh = c->c_hub / as;
-    if (c->tip_loss && !(ft > 40.0)) /* else the factor is 1.0 (prandtl()) */
-        F = prandtl(ft);
-    if (c->hub_loss && !(fh > 40.0))
-        F *= prandtl(fh);
+    double F = 1.0;
+    if (c->f_tab && phi >= 0.0 && phi <= M_PI / 2) { /* tabulated (legacy BEM only) */
+        const double u = phi * c->f_tab_inv_rad;
+        size_t k = (size_t)u;
+        if (k >= c->f_tab_n)
+            k = c->f_tab_n - 1;
+        const double *t = c->f_tab + k;
+        F = t[0] + (u - (double)k) * (t[1] - t[0]);
+    } else {
+        double as = fabs(s);
+        if (c->polar) /* Prandtl with the inflow angle to the rotor plane: tan phiN = tan phi / cos(cant) */
+            as = fabs(s) / sqrt(s * s + co * co * c->cos_cant * c->cos_cant);
+        const double ft = c->c_tip / as, fh = c->c_hub / as;
+        if (c->tip_loss && !(ft > 40.0)) /* else the factor is 1.0 (prandtl()) */
+            F = prandtl(ft);
+        if (c->hub_loss && !(fh > 40.0))
+            F *= prandtl(fh);
+    }
     if (F < 1e-12)
         F = 1e-12;
     double k = c->sigma_p * c->cn / (4.0 * F * s * s);
@@ -532,6 +561,9 @@ static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_
     }
     c->c_tip = a->c_tip[i];
     c->c_hub = a->c_hub[i];
+    c->f_tab = a->f_tab && !c->polar ? a->f_tab + i * (a->f_tab_n + 1) : NULL;
+    c->f_tab_n = a->f_tab_n;
+    c->f_tab_inv_rad = a->f_tab_inv_rad;
     c->pol = &a->pol[i];
     double *dl = a->dload_prev[j][i];
     if (vx > 1e-3 && vy > 1e-3) {

@@ -134,6 +134,8 @@ row("sim_set_bem_spread_zero", SIMO + ["--set", "simulation.use_aero=true", "--s
     "'bem_spread_steps_count' = 0 is outside [1, 64]")
 row("sim_set_gauss_points", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.gauss_panels_count=2", "--set", "aero.gauss_points_count=17"], 2,
     "'gauss_points_count' = 17 is outside [1, 16]")
+row("sim_set_prandtl_table", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.prandtl_table_count=-1"], 2,
+    "'prandtl_table_count' = -1 is outside [0, 65536]")
 row("sim_config_nonexistent", ["sim", "--config", "/nonexistent/x.yaml", "--out", "o"], 2,
     "/nonexistent/x.yaml: cannot read: No such file or directory")
 row("sim_config_directory", ["sim", "--config", "{C}", "--out", "o"], 2, "Is a directory")

@@ -22,3 +22,6 @@ set_tests_properties(struct_cmd PROPERTIES TIMEOUT 120
 add_test(NAME struct_campbell COMMAND sh -c "rm -rf \"$1\" && OWT_HIL=\"$0\" \"$2/tools/campbell\" --speeds 5:15:5 --out \"$1\" && test $(grep -c ',tower_fa_1,' \"$1/campbell.csv\") -eq 3 && awk -F, '$3==\"tower_fa_1\" && $5 < 0.03 {bad=1} END {exit bad}' \"$1/campbell.csv\" && { ! command -v gnuplot >/dev/null || test $(wc -c < \"$1/campbell.png\") -gt 20000; }"
          $<TARGET_FILE:owt-hil> ${CMAKE_BINARY_DIR}/struct_campbell ${OWT_SOURCE_DIR})
 set_tests_properties(struct_campbell PROPERTIES TIMEOUT 300)
+# spread: three 120 s runs of the full plant (~40 s on an idle core; 120 s was reached on the
+# loaded shared machine)
+set_tests_properties(spread PROPERTIES TIMEOUT 300)

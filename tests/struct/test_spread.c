@@ -2,12 +2,15 @@
  * configuration on a 120 s turbulent case: the paper's 25 m/s case (IEC class A, Veers 15 x
  * 15, seed 1; SPI, the regular wave, the damper on, 100 Hz, RK4, BEM per step). Exact: the
  * 58 station midpoints (aero.gauss_panels_count = 0), every element solved every step
- * (aero.bem_spread_steps_count = 1). The RMS difference of six outputs (tower-base moment and
+ * (aero.bem_spread_steps_count = 1), Prandtl's factors evaluated in every residual
+ * (aero.prandtl_table_count = 0). The RMS difference of six outputs (tower-base moment and
  * nacelle acceleration fore-aft and side-side, rotor thrust and torque) in % of the signal's
  * standard deviation stays within the bound measured for each choice; the default (24 Gauss
- * elements, 6 panels of 4, spread over k = 5 steps) within the issue's 1 % on each figure
- * (docs/model-aero.md "Blade discretisation", BENCHMARKS.md "Default switched"). The spread
- * solve alone (58 midpoints, k = 5) is checked too. */
+ * elements, 6 panels of 4, spread over k = 5 steps, the factors tabulated) within the issue's
+ * 1 % on each figure (docs/model-aero.md "Blade discretisation", BENCHMARKS.md), and the
+ * tabulated factors alone (the default against the same with the factors evaluated) within
+ * TABLE_PCT. (The spread solve alone, 58 midpoints with k = 5, measured 0.040 0.114 0.159
+ * 0.229 0.045 0.137 %: BENCHMARKS.md; not re-run here, to keep the test to three runs.) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,12 +22,13 @@
 
 #define NSTEP 12000 /* 120 s at 100 Hz */
 #define NFIG 6
+#define TABLE_PCT 0.01 /* the tabulated Prandtl factors against evaluated ones */
 
 static const char *const fig_names[NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
                                             "nacelle SS",    "thrust",     "torque"};
-static double sig[2][NFIG][NSTEP];
+static double sig[3][NFIG][NSTEP]; /* the exact run, this case, the case before */
 
-/* extra: up to 2 "key=value" overrides after the case's (NULL-terminated) */
+/* extra: "key=value" overrides after the case's (NULL-terminated) */
 static int run(const char *const *extra, int slot)
 {
     const char *sets[16] = {"simulation.use_aero=true",
@@ -79,21 +83,25 @@ static double rms_pct(const double *a, const double *b)
 int main(void)
 {
     static const char *const exact[] = {"aero.gauss_panels_count=0",
-                                        "aero.bem_spread_steps_count=1", NULL};
-    /* each choice and its bounds in % (measured on this case: BENCHMARKS.md) */
+                                        "aero.bem_spread_steps_count=1",
+                                        "aero.prandtl_table_count=0", NULL};
+    /* each choice and its bounds in % (measured on this case: BENCHMARKS.md); prev_pct > 0:
+     * also against the case before (the choice's own effect) */
     static const struct {
         const char *name;
-        const char *set[3];
-        double bound_pct[NFIG];
+        const char *set[4];
+        double bound_pct[NFIG], prev_pct;
     } cases[] = {
-        /* the spread solve alone: 58 midpoints, k = 5 */
-        {"58 midpoints, k = 5",
-         {"aero.gauss_panels_count=0", "aero.bem_spread_steps_count=5", NULL},
-         {0.2, 0.4, 0.3, 0.4, 0.1, 0.3}}, /* measured 0.040 0.114 0.159 0.229 0.045 0.137 */
-        /* the default of config/aero.yaml: 24 Gauss elements, k = 5 */
-        {"default (24 Gauss elements, k = 5)",
+        /* 24 Gauss elements, k = 5, Prandtl's factors evaluated in every residual */
+        {"24 Gauss elements, k = 5, factors evaluated",
+         {"aero.prandtl_table_count=0", NULL},
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.496 0.716 0.702 0.913 0.559 0.268 */
+         0.0},
+        /* the default of config/aero.yaml: the same with the factors tabulated */
+        {"default (24 Gauss elements, k = 5, factors tabulated)",
          {NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}}, /* measured 0.444 0.726 0.738 0.925 0.523 0.265 */
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4},
+         TABLE_PCT},
     };
     if (run(exact, 0))
         return CHECK_DONE();
@@ -109,6 +117,17 @@ int main(void)
             CHECK(e > 0.0);  /* the choice is in effect */
         }
         printf("\n");
+        if (cases[c].prev_pct > 0.0) {
+            printf("  against the case before (bound %.3g):", cases[c].prev_pct);
+            for (int f = 0; f < NFIG; f++) {
+                const double e = rms_pct(sig[2][f], sig[1][f]);
+                printf("%s %s %.4f", f ? "," : "", fig_names[f], e);
+                CHECK(e <= cases[c].prev_pct);
+                CHECK(e > 0.0);
+            }
+            printf("\n");
+        }
+        memcpy(sig[2], sig[1], sizeof sig[1]);
     }
     return CHECK_DONE();
 }

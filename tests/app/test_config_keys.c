@@ -419,7 +419,10 @@ int main(int argc, char **argv)
     CHECK_(n_files > 40, "only %zu configuration files found", n_files);
     enum kind kinds[MAX_FILES];
     size_t per_kind[K_N] = {0};
-    for (size_t i = 0; i < n_files; i++) {
+    /* the count once: the analyzer cannot tell that the readers called below leave the
+     * global alone, and would see the second loop read kinds[] past what the first set */
+    const size_t n = n_files;
+    for (size_t i = 0; i < n; i++) {
         kinds[i] = classify(files[i]);
         per_kind[kinds[i]]++;
         struct owt_diag d = {0};
@@ -431,7 +434,7 @@ int main(int argc, char **argv)
         CHECK_(rc == 0, "%s (%s): %s", files[i], kind_names[kinds[i]],
                owt_diag_format(&d, msg, sizeof msg));
     }
-    for (size_t i = 0; i < n_files; i++)
+    for (size_t i = 0; i < n; i++)
         if (kinds[i] == K_FRAG || kinds[i] == K_MAP)
             CHECK_(is_reached(files[i]), "%s (%s): no plant or bus settings file reads it",
                    files[i], kind_names[kinds[i]]);

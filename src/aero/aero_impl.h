@@ -49,8 +49,10 @@ struct owt_aero {
      * toward the suction side), mass per length, the mass centre from the reference axis
      * (chordwise, flapwise) and M44 - M55 (the propeller moment's inertia) */
     double *ys_m, *xs_m, *mass_kgpm, *ycm_m, *xcm_m, *dinert_kgm;
-    /* beam scratch (n each, one blade): pn, pt, section pitch, sin of the deflected cone */
-    double *pn_scr, *pt_scr, *th_scr, *cone_s_scr;
+    double *cos_tw, *sin_tw; /* beam: cos, sin of the twist */
+    /* beam scratch (n each, one blade): pn, pt, cos and sin of the section pitch, sin of the
+     * deflected cone */
+    double *pn_scr, *pt_scr, *th_c_scr, *th_s_scr, *cone_s_scr;
     double omega2_rad2ps2;     /* rotor speed squared of the call */
     double *tors_rad[AERO_NB]; /* static elastic twist per element, nose-up positive */
     double *mom_Nmpm;          /* scratch (2n): pitching moment per length, section torque */

@@ -29,7 +29,7 @@ static void beam_torque(const struct owt_aero *a, double *tq)
     double s_ax = 0.0, s_rad = 0.0, s_tan = 0.0, s_mom = 0.0; /* outboard sums */
     for (size_t k = a->n; k-- > 0;) {
         const double w = a->w_m[k], cc = a->cone_c_scr[k], sc = a->cone_s_scr[k];
-        const double th = a->th_scr[k], c0 = cos(th), s0 = sin(th);
+        const double c0 = a->th_c_scr[k], s0 = a->th_s_scr[k];
         const double f_rad = a->mass_kgpm[k] * w2 * a->rplane_m[k]; /* centrifugal, radial */
         const double f_n = f_rad * sc; /* its part normal to the axis, along the normal of pn */
         const double mk = w * (a->mom_Nmpm[k] + f_n * (a->xcm_m[k] * s0 - a->ycm_m[k] * c0) +
@@ -190,6 +190,8 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
 {
     const double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr;
     const int k_sp = a->spread_k;
+    const double cpj = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0,
+                 spj = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
     for (size_t i = 0; i < a->n; i++) {
         double L[3];
         struct aero_hold *ho = &a->hold[j][i];
@@ -213,7 +215,15 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
         if (a->tors_beam) {
             a->pn_scr[i] = pn;
             a->pt_scr[i] = pt;
-            a->th_scr[i] = theta;
+            /* cos, sin of theta: twist + pitch by the angle sum, the elastic twist t
+             * (|t| <= 0.3 rad) by its series (error < 2e-9) */
+            const double cr = a->cos_tw[i] * cpj - a->sin_tw[i] * spj,
+                         sr = a->sin_tw[i] * cpj + a->cos_tw[i] * spj;
+            const double t = a->tors_rad[j][i], t2 = t * t;
+            const double ct = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 - t2 / 720.0)),
+                         st = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 - t2 / 5040.0)));
+            a->th_c_scr[i] = cr * ct + sr * st;
+            a->th_s_scr[i] = sr * ct - cr * st;
         }
         if (!last)
             continue;

@@ -582,7 +582,7 @@ out:
 static int alloc_elements(struct owt_aero *a, size_t n)
 {
     a->n = n;
-    a->r_m = calloc((14 + NB + 5 + 10) * n, sizeof(double));
+    a->r_m = calloc((14 + NB + 5 + 13) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol)
         return OWT_E_NOMEM;
@@ -612,8 +612,11 @@ static int alloc_elements(struct owt_aero *a, size_t n)
     a->dinert_kgm = a->xcm_m + n;
     a->pn_scr = a->dinert_kgm + n;
     a->pt_scr = a->pn_scr + n;
-    a->th_scr = a->pt_scr + n;
-    a->cone_s_scr = a->th_scr + n;
+    a->th_c_scr = a->pt_scr + n;
+    a->th_s_scr = a->th_c_scr + n;
+    a->cone_s_scr = a->th_s_scr + n;
+    a->cos_tw = a->cone_s_scr + n;
+    a->sin_tw = a->cos_tw + n;
     return 0;
 }
 
@@ -629,6 +632,8 @@ static void fill_element(struct owt_aero *a, const struct blade_tab *b, int preb
     a->w_m[e] = w_m;
     a->chord_m[e] = sc[s] + f * (sc[s + 1] - sc[s]);
     a->twist_rad[e] = (stw[s] + f * (stw[s + 1] - stw[s])) * M_PI / 180.0;
+    a->cos_tw[e] = cos(a->twist_rad[e]);
+    a->sin_tw[e] = sin(a->twist_rad[e]);
     double pb = 0.0, crv = 0.0;
     if (prebend) {
         /* prebend: BlCrvAC < 0 toward upwind; its slope angle adds to the upwind cone */

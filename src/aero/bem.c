@@ -192,12 +192,16 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
     const int k_sp = a->spread_k;
     const double cpj = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0,
                  spj = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
+    int res = j % k_sp; /* (i + j) mod k, counted instead of divided for every element */
     for (size_t i = 0; i < a->n; i++) {
         double L[3];
         struct aero_hold *ho = &a->hold[j][i];
         int b = 0;
         const double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
-        if (!p->all && (ps > 0 || (int)((i + (size_t)j) % (size_t)k_sp) != p->phase)) {
+        const int due = res == p->phase;
+        if (++res == k_sp)
+            res = 0;
+        if (!p->all && (ps > 0 || !due)) {
             hold_apply(ho->L, ho->jac, vxs[i] - ho->vx, vys[i] - ho->vy, theta - ho->th, L);
         } else {
             const int keep = p->spread && (p->all ? last : 1);

@@ -229,7 +229,7 @@ size_t owt_csv_rows(const struct owt_csv *t);
 size_t owt_csv_cols(const struct owt_csv *t);
 int owt_csv_line(const struct owt_csv *t, size_t row); /* source line, 0 if none */
 const char *owt_csv_path(const struct owt_csv *t);
-int owt_csv_col(const struct owt_csv *t, const char *name); /* index or -1 */
+int owt_csv_col(const struct owt_csv *t, const char *name); /* index, or OWT_E_NOTFOUND */
 const char *owt_csv_col_name(const struct owt_csv *t, size_t col);
 double owt_csv_num(const struct owt_csv *t, size_t row, size_t col);
 const char *owt_csv_text(const struct owt_csv *t, size_t row, size_t col);

@@ -204,7 +204,8 @@ int owt_ctl_init(struct owt_ctl *c, const struct owt_ctl_params *p, double pitch
  * RT-safe. */
 void owt_ctl_step(struct owt_ctl *c, const struct owt_ctl_in *in, struct owt_ctl_out *out);
 
-/* Name <-> value of the enums, for configuration and command lines. -1 when unknown. */
+/* Name <-> value of the enums, for configuration and command lines; OWT_E_NOTFOUND when
+ * unknown. */
 int owt_ctl_damper_mode_parse(const char *s);
 const char *owt_ctl_damper_mode_name(int mode);
 

@@ -45,7 +45,7 @@ int owt_modal_analyze(struct owt_model *m, double t_s, const double *x, struct o
  * rotor-speed DOF, without blades, or n_azimuth outside 3..360). */
 int owt_modal_analyze_mbc(struct owt_model *m, int n_azimuth, struct owt_modal_result *r);
 
-/* Index of the mode called name, or -1. */
+/* Index of the mode called name, or OWT_E_NOTFOUND. */
 int owt_modal_find(const struct owt_modal_result *r, const char *name);
 
 #endif

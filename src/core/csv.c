@@ -218,7 +218,7 @@ int owt_csv_col(const struct owt_csv *t, const char *name)
     for (size_t c = 0; t && c < t->cols; c++)
         if (!strcmp(t->names[c], name))
             return (int)c;
-    return -1;
+    return OWT_E_NOTFOUND;
 }
 
 const char *owt_csv_col_name(const struct owt_csv *t, size_t col)

@@ -171,7 +171,7 @@ int owt_ctl_damper_mode_parse(const char *s)
     for (int i = 0; damper_modes[i]; i++)
         if (s && !strcmp(s, damper_modes[i]))
             return i;
-    return -1;
+    return OWT_E_NOTFOUND;
 }
 
 const char *owt_ctl_damper_mode_name(int mode)

@@ -21,7 +21,7 @@ int owt_modal_find(const struct owt_modal_result *r, const char *name)
     for (size_t i = 0; i < r->n_modes; i++)
         if (!strcmp(r->mode[i].name, name))
             return (int)i;
-    return -1;
+    return OWT_E_NOTFOUND;
 }
 
 static void name_modes(struct owt_modal_result *r)

@@ -133,7 +133,7 @@ static void test_force_law(void)
     CHECK(owt_ctl_damper_mode_parse("active") == OWT_CTL_DAMPER_ACTIVE);
     CHECK(owt_ctl_damper_mode_parse("passive") == OWT_CTL_DAMPER_PASSIVE);
     CHECK(owt_ctl_damper_mode_parse("off") == OWT_CTL_DAMPER_OFF);
-    CHECK(owt_ctl_damper_mode_parse("on") == -1);
+    CHECK(owt_ctl_damper_mode_parse("on") == OWT_E_NOTFOUND);
 }
 
 /* Free decay of m x'' + c0 x' + k x = -F (the reaction on the nacelle), F from the controller

@@ -111,4 +111,19 @@ static inline void sim_fixture_overhang(const struct owt_model_params *p, double
     *mss_Nm = p->g_mps2 * my;
 }
 
+/* RMS of (b - a) over n samples in % of the standard deviation of a: the accuracy figure of
+ * a speed choice against the exact configuration (BENCHMARKS.md, issue 18). */
+static inline double sim_rms_pct(const double *a, const double *b, int n)
+{
+    double m = 0.0, v = 0.0, e = 0.0;
+    for (int i = 0; i < n; i++)
+        m += a[i];
+    m /= n;
+    for (int i = 0; i < n; i++) {
+        v += (a[i] - m) * (a[i] - m);
+        e += (b[i] - a[i]) * (b[i] - a[i]);
+    }
+    return 100.0 * sqrt(e / v);
+}
+
 #endif

@@ -176,20 +176,6 @@ static int run(int reference, int slot)
     return 0;
 }
 
-/* RMS of (b - a) in % of the standard deviation of a */
-static double rms_pct(const double *a, const double *b)
-{
-    double m = 0.0, v = 0.0, e = 0.0;
-    for (int i = 0; i < NSTEP; i++)
-        m += a[i];
-    m /= NSTEP;
-    for (int i = 0; i < NSTEP; i++) {
-        v += (a[i] - m) * (a[i] - m);
-        e += (b[i] - a[i]) * (b[i] - a[i]);
-    }
-    return 100.0 * sqrt(e / v);
-}
-
 int main(void)
 {
     const char *rigid[] = {"simulation.use_aero=true", "turbine.damper.enabled=true",
@@ -208,7 +194,8 @@ int main(void)
     check_force_memo();
     if (run(1, 0) || run(0, 1))
         return CHECK_DONE();
-    const double em = rms_pct(mom_Nm[0], mom_Nm[1]), ea = rms_pct(acc_mps2[0], acc_mps2[1]);
+    const double em = sim_rms_pct(mom_Nm[0], mom_Nm[1], NSTEP),
+                 ea = sim_rms_pct(acc_mps2[0], acc_mps2[1], NSTEP);
     printf("120 s turbulent case: tower-base FA moment %.3e %% of its std, nacelle FA "
            "acceleration %.3e %%\n",
            em, ea);

@@ -12,8 +12,8 @@
  *    to -T (the reaction T e_x on the nacelle; M_ss = -M_x) within 1 %, and the nacelle's
  *    side-side displacement to the static closed form -T s8 a8 / K88 (s8 the tower-top slope
  *    per q8, a8 the hub row) within 2 %; it moves to -y (clockwise seen from upwind).
- * The frequencies (fixed base 0.1560 / 0.1553 Hz against OpenFAST 0.1555 / 0.1564 Hz, TP
- * clamp 0.2057 against 0.2053 Hz) are asserted in test_modal; M symmetric positive definite
+ * The frequencies (fixed base 0.1558 / 0.1553 Hz with tilt and precone against OpenFAST
+ * 0.1555 / 0.1564 Hz, TP clamp 0.2054 against 0.2053 Hz) are asserted in test_modal; M symmetric positive definite
  * at 8 azimuths and energy conservation with the RNA terms on in test_model. */
 #include <lapacke.h>
 #include <math.h>

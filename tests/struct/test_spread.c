@@ -66,20 +66,6 @@ static int run(const char *const *extra, int slot)
     return 0;
 }
 
-/* RMS of (b - a) in % of the standard deviation of a */
-static double rms_pct(const double *a, const double *b)
-{
-    double m = 0.0, v = 0.0, e = 0.0;
-    for (int i = 0; i < NSTEP; i++)
-        m += a[i];
-    m /= NSTEP;
-    for (int i = 0; i < NSTEP; i++) {
-        v += (a[i] - m) * (a[i] - m);
-        e += (b[i] - a[i]) * (b[i] - a[i]);
-    }
-    return 100.0 * sqrt(e / v);
-}
-
 int main(void)
 {
     static const char *const exact[] = {"aero.gauss_panels_count=0",
@@ -110,7 +96,7 @@ int main(void)
             break;
         printf("%s, RMS difference in %% of the std (bound):", cases[c].name);
         for (int f = 0; f < NFIG; f++) {
-            const double e = rms_pct(sig[0][f], sig[1][f]);
+            const double e = sim_rms_pct(sig[0][f], sig[1][f], NSTEP);
             printf("%s %s %.3f (%.2f)", f ? "," : "", fig_names[f], e, cases[c].bound_pct[f]);
             CHECK(e <= cases[c].bound_pct[f]);
             CHECK(e <= 1.0); /* the rule */
@@ -120,7 +106,7 @@ int main(void)
         if (cases[c].prev_pct > 0.0) {
             printf("  against the case before (bound %.3g):", cases[c].prev_pct);
             for (int f = 0; f < NFIG; f++) {
-                const double e = rms_pct(sig[2][f], sig[1][f]);
+                const double e = sim_rms_pct(sig[2][f], sig[1][f], NSTEP);
                 printf("%s %s %.4f", f ? "," : "", fig_names[f], e);
                 CHECK(e <= cases[c].prev_pct);
                 CHECK(e > 0.0);

@@ -111,6 +111,13 @@ static inline void sim_fixture_overhang(const struct owt_model_params *p, double
     *mss_Nm = p->g_mps2 * my;
 }
 
+/* The 120 s turbulent case of the speed choices' accuracy figures (test_spread, test_fast;
+ * BENCHMARKS.md): 25 m/s, SPI, damper on, 100 Hz, seed 1, as --set overrides. */
+#define SIM_TURB25_CASE                                                                            \
+    "simulation.use_aero=true", "simulation.schedule_wind_mps=25", "simulation.integrator_dt_s=0", \
+        "simulation.soil_omega1_radps=0.86582", "turbine.damper.enabled=true",                     \
+        "wind.kind=turbulent", "wind.hub_speed_mps=25", "wind.duration_s=130", "wind.turb_seed=1"
+
 /* RMS of (b - a) over n samples in % of the standard deviation of a: the accuracy figure of
  * a speed choice against the exact configuration (BENCHMARKS.md, issue 18). */
 static inline double sim_rms_pct(const double *a, const double *b, int n)

@@ -147,16 +147,7 @@ static double mom_Nm[2][NSTEP], acc_mps2[2][NSTEP];
 
 static int run(int reference, int slot)
 {
-    const char *sets[] = {"simulation.use_aero=true",
-                          "simulation.schedule_wind_mps=25",
-                          "simulation.integrator_dt_s=0",
-                          "simulation.soil_omega1_radps=0.86582",
-                          "turbine.damper.enabled=true",
-                          "wind.kind=turbulent",
-                          "wind.hub_speed_mps=25",
-                          "wind.duration_s=130",
-                          "wind.turb_seed=1",
-                          NULL};
+    const char *sets[] = {SIM_TURB25_CASE, NULL};
     struct owt_sim *s = sim_fixture(sets, NULL);
     CHECK(s != NULL);
     if (!s)

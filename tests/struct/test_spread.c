@@ -31,16 +31,10 @@ static double sig[3][NFIG][NSTEP]; /* the exact run, this case, the case before 
 /* extra: "key=value" overrides after the case's (NULL-terminated) */
 static int run(const char *const *extra, int slot)
 {
-    const char *sets[16] = {"simulation.use_aero=true",
-                            "simulation.schedule_wind_mps=25",
-                            "simulation.integrator_dt_s=0",
-                            "simulation.soil_omega1_radps=0.86582",
-                            "turbine.damper.enabled=true",
-                            "wind.kind=turbulent",
-                            "wind.hub_speed_mps=25",
-                            "wind.duration_s=130",
-                            "wind.turb_seed=1"};
-    size_t n = 9;
+    const char *sets[16] = {SIM_TURB25_CASE};
+    size_t n = 0;
+    while (sets[n])
+        n++;
     for (size_t k = 0; extra && extra[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
         sets[n++] = extra[k];
     sets[n] = NULL;

@@ -5,7 +5,7 @@ target_include_directories(owt_bench_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${O
 
 add_executable(owt-bench-pingpong pingpong.c)
 target_link_libraries(owt-bench-pingpong PRIVATE owt_bench_util)
-add_executable(owt-bench-step bench_step.c)
+add_executable(owt-bench-step bench_step.c bench_timed.c)
 target_link_libraries(owt-bench-step PRIVATE owt_bench_util owt_struct owt_core)
 add_executable(owt-bench-rt bench_rt.c)
 target_link_libraries(owt-bench-rt PRIVATE owt_bench_util owt_runtime owt_bus owt_can owt_struct owt_core)

@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """accuracy.py LABEL REF.csv RUN.csv: the accuracy of a speed choice (tools/bench section 5).
 
-Prints "bench accuracy label=LABEL moment_pct=.. accel_pct=.." with the RMS difference of
-the tower-base moment and the nacelle acceleration (fore-aft) of RUN against REF (the exact
-configuration), in % of REF's standard deviation, over the rows both have."""
+Prints "bench accuracy label=LABEL moment_pct=.. accel_pct=.. moment_ss_pct=.. accel_ss_pct=.."
+with the RMS difference of the tower-base moment and the nacelle acceleration (fore-aft, then
+side-side) of RUN against REF (the exact configuration), in % of REF's standard deviation,
+over the rows both have."""
 import csv
 import math
 import sys
 
-COLS = (("moment_pct", "tower_base_moment_fa_Nm"), ("accel_pct", "nacelle_accel_fa_mps2"))
+COLS = (("moment_pct", "tower_base_moment_fa_Nm"), ("accel_pct", "nacelle_accel_fa_mps2"),
+        ("moment_ss_pct", "tower_base_moment_ss_Nm"), ("accel_ss_pct", "nacelle_accel_ss_mps2"))
 
 
 def column(path, name):

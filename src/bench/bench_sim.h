@@ -47,4 +47,8 @@ static inline int bench_sim_open(const char *prog, const char *cfg_path, const c
     return rc;
 }
 
+/* owt_sim_step behind a call the compiler cannot inline (bench_timed.c): the function
+ * tools/bench names to callgrind's --toggle-collect for the profile of the timed steps. */
+int bench_timed_step(struct owt_sim *sim, const struct owt_sim_cmd *cmd, struct owt_sim_out *out);
+
 #endif

@@ -144,12 +144,17 @@ int main(int argc, char **argv)
     const struct owt_sim_cmd *cp = damper_gain_Nspm > 0.0 ? &cmd : NULL;
     cmd.flags = OWT_CMD_DAMPER;
     rc = 0;
-    if (steps > 0) {
-        for (long k = 0; k < warmup && rc == 0; k++) {
-            cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
-            cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
-            rc = owt_sim_step(sim, cp, &out);
-        }
+    /* The warm-up runs with -n 0 too, so that callgrind's (run - start-up) difference counts
+     * the timed steps only (the first call after a reset solves every element). */
+    for (long k = 0; k < warmup && rc == 0; k++) {
+        cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
+        cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
+        rc = owt_sim_step(sim, cp, &out);
+    }
+    if (rc) {
+        fprintf(stderr, "owt-bench-step: warm-up step failed at t = %.4f s: %s\n",
+                owt_sim_time_s(sim), owt_strerror(rc));
+    } else if (steps > 0) {
         struct timespec c0, c1;
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
         int64_t t0 = bench_now_ns();
@@ -157,7 +162,7 @@ int main(int argc, char **argv)
             cmd.damper_force_N[0] = -damper_gain_Nspm * out.nacelle_vel_fa_mps;
             cmd.damper_force_N[1] = -damper_gain_Nspm * out.nacelle_vel_ss_mps;
             int64_t a = bench_now_ns();
-            rc = owt_sim_step(sim, cp, &out);
+            rc = bench_timed_step(sim, cp, &out);
             dt_ns[k] = bench_now_ns() - a;
         }
         int64_t t1 = bench_now_ns();

@@ -6,8 +6,8 @@
 SRC_ROOT holds the src/ the binary was built from (tools/bench keeps a copy); BUILT_ROOT is
 the root named in the debug information (default SRC_ROOT).
 
-The run must have been made with --toggle-collect=owt_sim_step, so that every counted
-instruction belongs to a step. Costs are read from the file itself (no callgrind_annotate):
+The run must have been made with --toggle-collect=bench_timed_step (owt-bench-step's timed
+steps, after its warm-up), so that every counted instruction belongs to a timed step. Costs are read from the file itself (no callgrind_annotate):
 
 * self cost per source line, with inlined code (fi=/fe=) kept on its own file and line, so
   a static function the compiler inlined (chol_solve into owt_model_rhs, ...) still gets its
@@ -22,6 +22,14 @@ import collections
 import os
 import re
 import sys
+
+
+CLONE = re.compile(r"(\.(?:part|isra|constprop|cold|lto_priv)\.\d+)+$")
+
+
+def clean(kind, text):
+    """A function's name without GCC's clone suffixes (aero_loads_core.part.0)."""
+    return CLONE.sub("", text) if kind == "fn" else text
 
 
 def parse(path):
@@ -39,11 +47,11 @@ def parse(path):
     def name(kind, text):
         m = re.match(r"\((\d+)\)(?: (.*))?$", text)
         if not m:
-            return text
+            return clean(kind, text)
         key = m.group(1)
         table = names["fn" if kind == "fn" else ("ob" if kind == "ob" else "fl")]
         if m.group(2) is not None:
-            table[key] = m.group(2)
+            table[key] = clean(kind, m.group(2))
         return table.get(key, "?")
 
     with open(path) as f:
@@ -143,18 +151,20 @@ def by_source_function(self_line, src_root, built_root):
 # (subtract an inclusive cost), "max" (the largest inclusive cost among alternatives: names
 # that changed between versions, or a caller and its callee).
 PARTS = [
-    ("whole step (owt_sim_step)", [("incl", "owt_sim_step")]),
-    ("BEM rotor, all calls (owt_aero_loads)", [("incl", "owt_aero_loads")]),
-    ("  of which inflow-angle root find (bem_solve / brent)", [("max", "bem_solve"), ("max", "brent")]),
-    ("  of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval"), ("src", "polar_lookup")]),
-    ("  of which wind field interpolation (owt_wind_sample)", [("incl", "owt_wind_sample")]),
-    ("Morison waves (owt_wave_integrate, with its wave_shapes callback)", [("incl", "owt_wave_integrate")]),
-    ("soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent"), ("incl", "owt_soil_output")]),
-    ("matrix assembly M, C, K, f (assemble, blade_assemble: own lines)", [("src", "assemble"), ("src", "blade_assemble"), ("src", "blade_cols"), ("src", "add_outer"), ("src", "expand"), ("src", "rotor_state")]),
-    ("linear solve M qdd = f (chol_solve: own lines)", [("src", "chol_solve")]),
+    ("whole step (bench_timed_step: owt_sim_step)", [("max", "bench_timed_step"), ("max", "owt_sim_step")]),
+    ("BEM rotor, the step's call (owt_model_update_aero)", [("incl", "owt_model_update_aero")]),
+    ("  of which element solves (aero_solve_element: root find, loads, hold)", [("incl", "aero_solve_element")]),
+    ("    of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval"), ("src", "polar_lookup")]),
+    ("  of which wind field sampling (owt_wind_sample)", [("incl", "owt_wind_sample")]),
+    ("  of which inflow, held elements, torsion (bem.c: own lines)", [("src", "aero_loads_core"), ("src", "blade_inflow"), ("src", "blade_pass"), ("src", "hold_apply"), ("src", "beam_torque"), ("src", "update_torsion"), ("src", "tower_shadow"), ("src", "induction_weight")]),
+    ("structure RHS, every call (owt_model_rhs)", [("incl", "owt_model_rhs")]),
+    ("  of which blade/rotor tables (mdl_tab_*, mdl_rotor_*, mdl_blade_*)", [("incl", "mdl_tab_blade"), ("incl", "mdl_tab_aero"), ("incl", "mdl_tab_harmonics"), ("incl", "mdl_rotor_assemble"), ("incl", "mdl_blade_cols")]),
+    ("  of which Morison waves (owt_wave_integrate)", [("incl", "owt_wave_integrate")]),
+    ("  of which soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent")]),
+    ("  of which linear solve (rhs_solve, chol_*: own lines)", [("src", "rhs_solve"), ("src", "chol_factor"), ("src", "chol_solve"), ("src", "schur_solve")]),
     ("outputs at the step's end (owt_model_output)", [("incl", "owt_model_output")]),
-    ("  of which a 5th RHS evaluation (owt_model_rhs from owt_model_output)", [("incl", "output->rhs")]),
-    ("SUNDIALS ERKStep overhead (owt_integ_advance - sun_rhs)", [("incl", "owt_integ_advance"), ("neg", "sun_rhs")]),
+    ("  of which an RHS evaluation (owt_model_rhs from owt_model_output)", [("incl", "output->rhs")]),
+    ("integrator overhead (owt_integ_advance - the RHS callback rhs_cb)", [("incl", "owt_integ_advance"), ("neg", "rhs_cb")]),
     ("pitch actuators (owt_pitch_step)", [("incl", "owt_pitch_step")]),
 ]
 
@@ -170,8 +180,8 @@ def main():
         if ("owt_model_output", callee) in edge:
             incl_fn["output->rhs"] += edge[("owt_model_output", callee)]
     src = by_source_function(self_line, src_root, built_root)
-    whole = incl_fn.get("owt_sim_step", total) or 1
-    print(f"instructions per step: {whole / steps:,.0f} (callgrind, {steps} steps, collection on inside owt_sim_step only)")
+    whole = incl_fn.get("bench_timed_step", incl_fn.get("owt_sim_step", total)) or 1
+    print(f"instructions per step: {whole / steps:,.0f} (callgrind, {steps} steps after the warm-up, collection on inside bench_timed_step only)")
     print(f"{'part':66s} {'Ir/step':>12s} {'share':>7s}")
     for label, items in PARTS:
         v, found, vmax = 0, False, None

@@ -160,18 +160,21 @@ def main():
     acc = {r.get("label"): r for r in rows if r["kind"] == "accuracy"}
     if paper:
         print("5. A 600 s case through owt-hil sim, and the speed choices' accuracy")
-        print("(wall and CPU s of the whole run incl. start-up and CSV; RTF = simulated / CPU s; accuracy: RMS")
-        print(" difference against 'exact' in % of the signal's std, tower-base moment and nacelle acceleration fore-aft)")
+        print("(wall and CPU s of the whole run incl. start-up and CSV; RTF = simulated / CPU s; accuracy: RMS difference")
+        print(" against 'exact' (58 midpoints, every element every step, Prandtl evaluated) in % of the exact run's std:")
+        print(" tower-base moment M and nacelle acceleration a, fore-aft and side-side)")
         body = []
+        keys = ("moment_pct", "accel_pct", "moment_ss_pct", "accel_ss_pct")
         for r in paper:
             a = acc.get(r.get("label"), {})
             cpu = num(r, "cpu_s")
             rtf = num(r, "sim_s") / cpu if cpu else None
-            m, ac = num(a, "moment_pct"), num(a, "accel_pct")
-            ok = "-" if m is None else ("yes" if max(m, ac) <= 1.0 else "NO")
+            v = [num(a, k) for k in keys]
+            have = [x for x in v if x is not None]
+            ok = "-" if not have else ("yes" if max(have) <= 1.0 else "NO")
             body.append([r.get("label", "?"), fmt(num(r, "sim_s"), ".0f"), fmt(num(r, "wall_s")),
-                         fmt(cpu), fmt(rtf), fmt(m, ".3f"), fmt(ac, ".3f"), ok])
-        table(["run", "sim_s", "wall_s", "cpu_s", "RTF(cpu)", "moment_%std", "accel_%std", "<=1%"], body)
+                         fmt(cpu), fmt(rtf)] + [fmt(x, ".3f") for x in v] + [ok])
+        table(["run", "sim_s", "wall_s", "cpu_s", "RTF(cpu)", "M_fa_%", "a_fa_%", "M_ss_%", "a_ss_%", "<=1%"], body)
     if len(sys.argv) > 2:
         try:
             with open(sys.argv[2]) as f:

@@ -28,6 +28,10 @@ for p in munged slurmctld slurmd sbatch squeue sinfo; do
 done
 export PATH=$PATH:/usr/sbin
 [[ $(id -u) == 0 ]] || skip "a private slurmd needs root here (it runs the jobs as their user)"
+# slurmd reads its node's cgroup hierarchy at start even with proctrack/linuxproc: without
+# it (a chroot that did not mount /sys) it never registers, and waiting for it costs minutes
+[[ -r /sys/fs/cgroup/cgroup.controllers || -d /sys/fs/cgroup/cpu ]] ||
+  skip "no cgroup hierarchy at /sys/fs/cgroup (slurmd needs it; a chroot without /sys?)"
 
 # MUNGE: a key of our own, socket and state in the folder
 head -c 1024 /dev/urandom >"$t/munge.key"

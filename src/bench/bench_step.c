@@ -7,15 +7,19 @@
  * creates the simulator (timed: start-up), runs WARMUP untimed steps, then STEPS steps, each
  * timed with CLOCK_MONOTONIC into a preallocated array (sorted afterwards: exact median,
  * p99, max). Real-time factor = simulated seconds / wall seconds over the timed steps.
- * With -n 0 it stops after start-up: tools/bench runs it under callgrind twice (-n N and
- * -n 0) and divides the difference by N for instructions per step.
+ * With -n 0 it stops after start-up and the warm-up: tools/bench runs it under callgrind
+ * twice (-n N and -n 0, the same -w) and divides the difference by N for instructions per
+ * step. sched= says the policy it ran under (tools/bench starts it with chrt -f and taskset
+ * where that is permitted, so a p99 is not the other processes' preemption).
  *
  * Prints one line:
  *   bench step label=.. integrator=.. dt_s=.. steps=N sim_s=.. wall_s=.. rtf=..
  *         step_median_us=.. step_p99_us=.. step_max_us=.. step_mean_us=.. init_s=..
- *         maxrss_kB=.. hub_wind_mps=.. thrust_kN=.. nacelle_disp_fa_m=..
- * (the last three are the final outputs: a sanity check that the case is the one asked for).
+ *         maxrss_kB=.. hub_wind_mps=.. thrust_kN=.. nacelle_disp_fa_m=.. cpu_s=.. cpu_rtf=..
+ *         sched=fifo|rr|other cpus=N
+ * (hub_wind_mps, thrust_kN, nacelle_disp_fa_m are the final outputs: a sanity check that the case is the one asked for).
  * Exit 0, 1 on a simulator error, 2 on bad arguments or configuration. */
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +105,13 @@ static int parse_args(int argc, char **argv, struct args *o)
     return -1;
 }
 
+/* The scheduling policy this process runs under. */
+static const char *sched_name(void)
+{
+    int p = sched_getscheduler(0);
+    return p == SCHED_FIFO ? "fifo" : p == SCHED_RR ? "rr" : p < 0 ? "?" : "other";
+}
+
 int main(int argc, char **argv)
 {
     static struct args A;
@@ -180,11 +191,12 @@ int main(int argc, char **argv)
             printf("bench step label=%s integrator=%s dt_s=%g steps=%ld sim_s=%.3f wall_s=%.4f "
                    "rtf=%.1f step_median_us=%.2f step_p99_us=%.2f step_max_us=%.2f "
                    "step_mean_us=%.2f init_s=%.3f maxrss_kB=%ld hub_wind_mps=%.3f thrust_kN=%.1f "
-                   "nacelle_disp_fa_m=%.4f cpu_s=%.4f cpu_rtf=%.1f\n",
+                   "nacelle_disp_fa_m=%.4f cpu_s=%.4f cpu_rtf=%.1f sched=%s\n",
                    label, owt_sim_integrator_name(sim), owt_sim_dt_s(sim), steps, sim_s, wall_s,
                    sim_s / wall_s, q.median_us, q.p99_us, q.max_us, q.mean_us,
                    (double)init_ns * 1e-9, bench_maxrss_kB(), out.hub_wind_mps,
-                   out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m, cpu_s, sim_s / cpu_s);
+                   out.rotor_thrust_N * 1e-3, out.nacelle_disp_fa_m, cpu_s, sim_s / cpu_s,
+                   sched_name());
         }
     } else {
         printf("bench step label=%s integrator=%s dt_s=%g steps=0 init_s=%.3f maxrss_kB=%ld\n",

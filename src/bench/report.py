@@ -77,11 +77,21 @@ def main():
             rtf_med = num(r, "dt_s") / (med * 1e-6) if med else None
             body.append([r["label"], r.get("integrator", "?"), r.get("dt_s", "?"), fmt(num(r, "rtf")), fmt(rtf_med),
                          fmt(num(r, "step_median_us")), fmt(num(r, "step_p99_us")), fmt(num(r, "step_max_us")),
-                         fmt(ir / 1e6 if ir else None, ".2f"), fmt(num(r, "maxrss_kB", 0) / 1024, ".1f"),
-                         r.get("steps", "?")])
+                         fmt(ir / 1e6 if ir else None, ".3f"), fmt(num(r, "maxrss_kB", 0) / 1024, ".1f"),
+                         r.get("steps", "?"), r.get("sched", "?")])
         print("(RTF = simulated s / wall s over all timed steps; RTF@med = dt / median step, the figure"
               " a quiet core gives; Minstr/step from callgrind, independent of the load)")
-        table(["case", "integrator", "dt_s", "RTF", "RTF@med", "median_us", "p99_us", "max_us", "Minstr/step", "maxRSS_MB", "steps"], body)
+        table(["case", "integrator", "dt_s", "RTF", "RTF@med", "median_us", "p99_us", "max_us", "Minstr/step", "maxRSS_MB", "steps", "sched"], body)
+        # the model against the stand-in structure (no BEM: a constant hub force), same run
+        for rate in ("100Hz", "1kHz"):
+            fm = next((r for r in steps if r["label"] == f"full-{rate}"), None)
+            sm = next((r for r in steps if r["label"] == f"standin-{rate}"), None)
+            if fm and sm and num(fm, "step_median_us") and num(sm, "step_median_us"):
+                a, b = cg.get(f"full-{rate}"), cg.get(f"standin-{rate}")
+                ia, ib = (num(a, "ir_per_step") if a else None), (num(b, "ir_per_step") if b else None)
+                ir_ratio = f", {ia / ib:.2f}x its instructions" if ia and ib else ""
+                print(f"full model / stand-in structure at {rate}: {num(fm, 'step_median_us') / num(sm, 'step_median_us'):.2f}x "
+                      f"the median step{ir_ratio}")
         full = next((r for r in steps if r["label"] == "full-100Hz"), None)
         k1 = next((r for r in steps if r["label"] == "full-1kHz"), None)
         if full:

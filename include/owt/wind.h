@@ -17,8 +17,8 @@
  * Generation is deterministic: the same parameters and seed give a bit-identical field
  * (own xoshiro256** generator, FFTW in ESTIMATE mode).
  *
- * Create/generate/read/write allocate or do I/O and are not RT-safe; owt_wind_sample() is
- * RT-safe (no allocation, bounded work). */
+ * Create/generate/read/write allocate or do I/O and are not RT-safe; owt_wind_sample() and
+ * owt_wind_sample_n() are RT-safe (no allocation, bounded work). */
 #ifndef OWT_WIND_H
 #define OWT_WIND_H
 
@@ -87,6 +87,11 @@ int owt_wind_read_bts(const char *path, double hub_height_m_override, struct owt
 /* Velocity (u, v, w) at time t and point (x, y, z); RT-safe. */
 void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_m, double z_m,
                      double uvw_mps[3]);
+/* The same at n points (x_m[p], y_m[p], z_m[p]) at time t: uvw_mps[3 p + k], each bit for
+ * bit what owt_wind_sample() gives for that point, the field's constants read once for the
+ * batch; RT-safe. */
+void owt_wind_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
+                       const double *y_m, const double *z_m, double *uvw_mps);
 
 enum owt_wind_kind owt_wind_kind(const struct owt_wind *w);
 double owt_wind_hub_speed_mps(const struct owt_wind *w); /* mean u at the hub */

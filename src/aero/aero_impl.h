@@ -106,6 +106,10 @@ struct owt_aero {
     double gen_rated_Nm, gen_k_Nms2;
     double gen_eff; /* electrical / shaft power */
     struct owt_wind *wind;
+    /* scratch of one blade's inflow (bem.c): pos_scr (4n) the elements' x where the wind is
+     * sampled (with the hub's displacement), then x, y, z from the apex; uvw_scr (3n) the
+     * wind there */
+    double *pos_scr, *uvw_scr;
 };
 
 /* Polar look-up, linear in alpha (wrapped into [-pi, pi)); cl returned, cd and cm through

@@ -127,10 +127,13 @@ static void tower_shadow(const struct owt_aero *a, double px, double py, double 
 }
 
 /* The inflow of blade j's elements without induction into the scratch: normal vx_scr[i],
- * tangential vx_scr[n + i], and the cosine of the deflected local cone cone_c_scr[i]. */
+ * tangential vx_scr[n + i], and the cosine of the deflected local cone cone_c_scr[i]. The
+ * elements' positions first, then the wind at all of them in one batch. */
 static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j)
 {
-    double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr, uvw[3];
+    const size_t n = a->n;
+    double *vxs = a->vx_scr, *vys = a->vx_scr + n, *cone_c = a->cone_c_scr;
+    double *xw = a->pos_scr, *pxs = xw + n, *pys = pxs + n, *pzs = pys + n;
     const double ct = a->cos_tilt, st = a->sin_tilt, omega = in->rotor_speed_radps;
     double sp = sin(in->azimuth_rad[j]), cp = cos(in->azimuth_rad[j]);
     /* rotor axis n = (ct, 0, -st) (tilt nose up), radial er and tangential et (rotation) in
@@ -140,14 +143,21 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
     const double *fv = in->flap_vel_mps[j], *ev = in->edge_vel_mps[j];
     const double *fd = a->defl_geom ? in->flap_disp_m[j] : NULL;
     const double *fs = a->defl_geom ? in->flap_slope_rad[j] : NULL;
-    for (size_t i = 0; i < a->n; i++) {
+    for (size_t i = 0; i < n; i++) {
         double rp = a->rplane_m[i];
         /* element: apex + (x_m + flap) n + rp er, from the tower axis (hub_x_m) */
         double xa = a->x_m[i] + (fd ? fd[i] : 0.0);
-        double px = xa * ct + rp * erx, py = rp * ery, pz = a->hub_height_m - xa * st + rp * erz;
-        owt_wind_sample(a->wind, in->t_s, in->hub_disp_fa_m + px, py, pz, uvw);
+        double px = xa * ct + rp * erx;
+        pxs[i] = px;
+        pys[i] = rp * ery;
+        pzs[i] = a->hub_height_m - xa * st + rp * erz;
+        xw[i] = in->hub_disp_fa_m + px;
+    }
+    owt_wind_sample_n(a->wind, in->t_s, n, xw, pys, pzs, a->uvw_scr);
+    for (size_t i = 0; i < n; i++) {
+        double rp = a->rplane_m[i], *uvw = a->uvw_scr + 3 * i;
         if (a->twr_shadow)
-            tower_shadow(a, px, py, pz, uvw);
+            tower_shadow(a, pxs[i], pys[i], pzs[i], uvw);
         /* air velocity relative to the moving blade: axial (along n), radial, tangential */
         double vax = uvw[0] * ct - uvw[2] * st - in->hub_vel_fa_mps * ct - (fv ? fv[i] : 0.0);
         double vrad = uvw[0] * erx + uvw[1] * ery + uvw[2] * erz - in->hub_vel_fa_mps * erx -

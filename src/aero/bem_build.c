@@ -582,7 +582,7 @@ out:
 static int alloc_elements(struct owt_aero *a, size_t n)
 {
     a->n = n;
-    a->r_m = calloc((14 + NB + 5 + 13) * n, sizeof(double));
+    a->r_m = calloc((14 + NB + 5 + 13 + 7) * n, sizeof(double));
     a->pol = calloc(n, sizeof *a->pol);
     if (!a->r_m || !a->pol)
         return OWT_E_NOMEM;
@@ -617,6 +617,8 @@ static int alloc_elements(struct owt_aero *a, size_t n)
     a->cone_s_scr = a->th_s_scr + n;
     a->cos_tw = a->cone_s_scr + n;
     a->sin_tw = a->cos_tw + n;
+    a->pos_scr = a->sin_tw + n;
+    a->uvw_scr = a->pos_scr + 4 * n;
     return 0;
 }
 

@@ -5,6 +5,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "owt/cfg.h"
 #include "owt/interp.h"
@@ -168,20 +171,33 @@ static double shear_factor(const struct owt_wind *w, double z_m)
     return w->shear_exp == 0.0 ? 1.0 : pow(z_m / w->hub_height_m, w->shear_exp);
 }
 
-/* Cell index and fraction of coordinate x on a grid of n points from x0 step dx, clamped. */
-static void locate(size_t n, double x0, double dx, double x, size_t *i, double *f)
+/* One axis of the grid: points x0 + i dx, i < n. */
+struct grid_axis {
+    double x0, dx, n1; /* dx: +inf for a degenerate axis (one point, or no positive step) */
+    size_t i_max;      /* the last cell, n - 2 */
+    ptrdiff_t next;    /* floats from a point to the next along the axis (0 with one point) */
+};
+
+static struct grid_axis grid_axis(size_t n, double x0, double dx, size_t stride)
 {
-    if (n < 2 || !(dx > 0.0)) {
-        *i = 0;
-        *f = 0.0;
-        return;
-    }
-    double s = (x - x0) / dx;
+    /* a degenerate axis is its first point, weight 0: with dx = +inf every x (NaN and the
+     * infinities too) gives s = (x - x0)/dx that is not > 0, as locate() does for one */
+    const int flat = n < 2 || !(dx > 0.0);
+    struct grid_axis g = {.x0 = x0, .dx = flat ? INFINITY : dx, .n1 = (double)(n - 1)};
+    g.i_max = n >= 2 ? n - 2 : 0;
+    g.next = n > 1 ? (ptrdiff_t)stride : 0;
+    return g;
+}
+
+/* Cell index and fraction of coordinate x on the axis, clamped (NaN: the first cell). */
+static inline void locate(const struct grid_axis *g, double x, size_t *i, double *f)
+{
+    const double s = (x - g->x0) / g->dx;
     if (!(s > 0.0)) { /* also NaN */
         *i = 0;
         *f = 0.0;
-    } else if (s >= (double)(n - 1)) {
-        *i = n - 2;
+    } else if (s >= g->n1) {
+        *i = g->i_max;
         *f = 1.0;
     } else {
         *i = (size_t)(long)s; /* 0 <= s < n - 1: the signed conversion is one instruction */
@@ -189,57 +205,118 @@ static void locate(size_t n, double x0, double dx, double x, size_t *i, double *
     }
 }
 
+#ifdef __SSE2__
+/* u and v of the point at p (two floats) as two doubles */
+static inline __m128d load_uv(const float *p)
+{
+    return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64((const __m128i *)(const void *)p)));
+}
+/* the floats at p and q as two doubles */
+static inline __m128d load_pair(const float *p, const float *q)
+{
+    return _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(p), _mm_load_ss(q)));
+}
+/* (1 - f) a + f b in each lane, for m = 1 - f and f broadcast */
+static inline __m128d lerp2(__m128d m, __m128d f, __m128d a, __m128d b)
+{
+    return _mm_add_pd(_mm_mul_pd(m, a), _mm_mul_pd(f, b));
+}
+#endif
+
+/* The full field at n points. Every sample does the same arithmetic in the same order
+ * (bilinear in y then z on each of the two time planes, then linear in time, products
+ * and sums of doubles, the SSE2 lanes as the scalar code), so any batch gives each point's
+ * values bit for bit. */
+static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
+                          const double *y_m, const double *z_m, double *uvw_mps)
+{
+    const size_t ny = w->ny, nz = w->nz, nt = w->nt;
+    const ptrdiff_t plane = (ptrdiff_t)(ny * nz * 3), row = (ptrdiff_t)(ny * 3);
+    const struct grid_axis gy = grid_axis(ny, w->y0_m, w->dy_m, 3);
+    const struct grid_axis gz = grid_axis(nz, w->z0_m, w->dz_m, (size_t)row);
+    const struct grid_axis gt = grid_axis(nt, 0.0, w->dt_s, (size_t)plane);
+    const double u_hub = w->hub_speed_mps, dt = w->dt_s, per = (double)nt;
+    const int taylor = u_hub > 0.0, periodic = w->periodic;
+    const ptrdiff_t oy = gy.next, oz = gz.next;
+    const float *v = w->vel_mps;
+    for (size_t p = 0; p < n; p++) {
+        /* Taylor's frozen turbulence: a point x downwind sees the plane at t - x/U */
+        const double te = taylor ? t_s - x_m[p] / u_hub : t_s;
+        size_t i0;
+        double ft;
+        ptrdiff_t ot; /* floats from plane i0 to the plane after it */
+        if (periodic) {
+            double s = te / dt;
+            if (!(s >= 0.0 && s < per)) { /* inside one period the wrap is the identity */
+                s -= per * floor(s / per);
+                if (!(s >= 0.0 && s < per)) /* NaN, or rounding onto per */
+                    s = 0.0;
+            }
+            i0 = (size_t)(long)s; /* s < nt: i0 <= nt - 1 */
+            ft = s - (double)i0;
+            ot = i0 + 1 == nt ? -(ptrdiff_t)i0 * plane : plane;
+        } else {
+            locate(&gt, te, &i0, &ft);
+            ot = gt.next;
+        }
+        size_t iy, iz;
+        double fy, fz;
+        locate(&gy, y_m[p], &iy, &fy);
+        locate(&gz, z_m[p], &iz, &fz);
+        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
+        const double ey = 1 - fy, ez = 1 - fz, et = 1 - ft;
+        double *out = uvw_mps + 3 * p;
+#ifdef __SSE2__
+        const __m128d my = _mm_set1_pd(ey), py = _mm_set1_pd(fy);
+        const __m128d mz = _mm_set1_pd(ez), pz = _mm_set1_pd(fz);
+        /* u and v in one register, each of the four corners' rows and both planes */
+        const __m128d q00 = lerp2(my, py, load_uv(c), load_uv(c + oy));
+        const __m128d q01 = lerp2(my, py, load_uv(c + oz), load_uv(c + oz + oy));
+        const __m128d q10 = lerp2(my, py, load_uv(c + ot), load_uv(c + ot + oy));
+        const __m128d q11 = lerp2(my, py, load_uv(c + ot + oz), load_uv(c + ot + oz + oy));
+        _mm_storeu_pd(out, lerp2(_mm_set1_pd(et), _mm_set1_pd(ft), lerp2(mz, pz, q00, q01),
+                                 lerp2(mz, pz, q10, q11)));
+        /* w of the two planes in one register */
+        const float *cw = c + 2;
+        const __m128d w0 = lerp2(my, py, load_pair(cw, cw + ot), load_pair(cw + oy, cw + ot + oy));
+        const __m128d w1 = lerp2(my, py, load_pair(cw + oz, cw + ot + oz),
+                                 load_pair(cw + oz + oy, cw + ot + oz + oy));
+        const __m128d wt = _mm_mul_pd(lerp2(mz, pz, w0, w1), _mm_set_pd(ft, et));
+        out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
+#else
+        for (int k = 0; k < 3; k++) {
+            const double c00 = ey * c[k] + fy * c[oy + k];
+            const double c01 = ey * c[oz + k] + fy * c[oz + oy + k];
+            const double c10 = ey * c[ot + k] + fy * c[ot + oy + k];
+            const double c11 = ey * c[ot + oz + k] + fy * c[ot + oz + oy + k];
+            const double a0 = ez * c00 + fz * c01, a1 = ez * c10 + fz * c11;
+            out[k] = et * a0 + ft * a1;
+        }
+#endif
+    }
+}
+
+void owt_wind_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
+                       const double *y_m, const double *z_m, double *uvw_mps)
+{
+    if (w->kind == OWT_WIND_GRID) {
+        grid_sample_n(w, t_s, n, x_m, y_m, z_m, uvw_mps);
+        return;
+    }
+    /* steady, hub series: u at the hub (the same for every point), times the shear */
+    const double uh = w->kind == OWT_WIND_STEADY
+                          ? w->hub_speed_mps
+                          : owt_interp_linear(w->h_t_s, w->h_u_mps, w->nh, t_s);
+    for (size_t p = 0; p < n; p++) {
+        uvw_mps[3 * p] = uh * shear_factor(w, z_m[p]);
+        uvw_mps[3 * p + 1] = uvw_mps[3 * p + 2] = 0.0;
+    }
+}
+
 void owt_wind_sample(const struct owt_wind *w, double t_s, double x_m, double y_m, double z_m,
                      double uvw_mps[3])
 {
-    uvw_mps[1] = uvw_mps[2] = 0.0;
-    if (w->kind == OWT_WIND_STEADY) {
-        uvw_mps[0] = w->hub_speed_mps * shear_factor(w, z_m);
-        return;
-    }
-    if (w->kind == OWT_WIND_HUB) {
-        const double *t = w->h_t_s, *u = w->h_u_mps;
-        double uh = owt_interp_linear(t, u, w->nh, t_s);
-        uvw_mps[0] = uh * shear_factor(w, z_m);
-        return;
-    }
-    /* full field, Taylor's frozen turbulence: a point x downwind sees the plane at t - x/U */
-    double te = t_s - (w->hub_speed_mps > 0.0 ? x_m / w->hub_speed_mps : 0.0);
-    double s = te / w->dt_s;
-    size_t i0, i1;
-    double ft;
-    if (w->periodic) {
-        double per = (double)w->nt;
-        if (s < 0.0 || s >= per) /* inside one period the wrap is the identity: no floor() */
-            s -= per * floor(s / per);
-        if (!(s >= 0.0 && s < per))
-            s = 0.0;
-        i0 = (size_t)(long)s;
-        if (i0 >= w->nt)
-            i0 = w->nt - 1;
-        ft = s - (double)i0;
-        i1 = i0 + 1 == w->nt ? 0 : i0 + 1;
-    } else {
-        locate(w->nt, 0.0, w->dt_s, te, &i0, &ft);
-        i1 = w->nt > 1 ? i0 + 1 : i0;
-    }
-    size_t iy, iz;
-    double fy, fz;
-    locate(w->ny, w->y0_m, w->dy_m, y_m, &iy, &fy);
-    locate(w->nz, w->z0_m, w->dz_m, z_m, &iz, &fz);
-    size_t iy1 = w->ny > 1 ? iy + 1 : iy, iz1 = w->nz > 1 ? iz + 1 : iz;
-    const float *v = w->vel_mps;
-    size_t ny = w->ny, nz = w->nz;
-#define IDX(it, jz, jy) ((((it)*nz + (jz)) * ny + (jy)) * 3)
-    for (int k = 0; k < 3; k++) {
-        double c00 = (1 - fy) * v[IDX(i0, iz, iy) + k] + fy * v[IDX(i0, iz, iy1) + k];
-        double c01 = (1 - fy) * v[IDX(i0, iz1, iy) + k] + fy * v[IDX(i0, iz1, iy1) + k];
-        double c10 = (1 - fy) * v[IDX(i1, iz, iy) + k] + fy * v[IDX(i1, iz, iy1) + k];
-        double c11 = (1 - fy) * v[IDX(i1, iz1, iy) + k] + fy * v[IDX(i1, iz1, iy1) + k];
-        double a0 = (1 - fz) * c00 + fz * c01, a1 = (1 - fz) * c10 + fz * c11;
-        uvw_mps[k] = (1 - ft) * a0 + ft * a1;
-    }
-#undef IDX
+    owt_wind_sample_n(w, t_s, 1, &x_m, &y_m, &z_m, uvw_mps);
 }
 
 /* ---- configuration ------------------------------------------------------------------ */

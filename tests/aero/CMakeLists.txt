@@ -2,6 +2,8 @@
 owt_test(aero_bem test_aero_bem.c LIBS owt_aero TIMEOUT 60)
 owt_test(aero_bem_rigid test_aero_bem_rigid.c LIBS owt_aero TIMEOUT 120)
 owt_test(aero_wind test_aero_wind.c LIBS owt_aero TIMEOUT 60)
+# the batch wind sampler (owt_wind_sample_n) against the per-point one, bit for bit (issue 18)
+owt_test(aero_wind_sample test_aero_wind_sample.c LIBS owt_aero)
 owt_test(aero_pitch test_aero_pitch.c LIBS owt_aero)
 owt_test(aero_shadow test_aero_shadow.c LIBS owt_aero TIMEOUT 60)
 # the `owt-hil wind` command: a small field is written; bad arguments exit with status 2

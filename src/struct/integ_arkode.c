@@ -24,6 +24,9 @@ static int erk_common(struct owt_integ *in, const double *x0)
     if (rc)
         return rc;
     struct sun *s = in->impl;
+    /* the vector kernels built with the project (integ_sun.c); ARKODE's vectors are clones
+     * of y and inherit them */
+    owt_integ_sun_fast_ops(s->y);
     s->mem = ERKStepCreate(owt_integ_sun_rhs, in->t, s->y, s->ctx);
     if (!s->mem)
         return OWT_E_SOLVER;
@@ -58,15 +61,24 @@ static int erk_fixed_create(struct owt_integ *in, const double *x0)
     int f = 0;
     f |= ERKStepSetTable(s->mem, tab);
     f |= ERKStepSetFixedStep(s->mem, in->o.dt_s);
-    /* SUNDIALS 6.4.1 with the default Hermite interpolant reuses the last stage
-     * f(t+h, y + h k3) of the classical RK4 table as the first stage of the next step
-     * (observed: 3 RHS calls per step and a wrong second step; valid only for FSAL
-     * tables), and neither ERKStepReset nor ERKStepReInit alone cured it. With the
-     * Lagrange interpolant and an ERKStepReInit before every step, each step starts
-     * from f(t_n, y_n) with the inputs of that step: the textbook method
-     * (tests/struct/test_integ.c compares it with the in-house RK4 to round-off, and
-     * tests/struct/test_sim.c checks that the step allocates nothing). */
+    /* SUNDIALS 6.4.1 ends every ERK step with erkStep_FullRHS(ARK_FULLRHS_END), which
+     * copies the last stage f(t+h, y + h k3) into F[0] as the next step's first stage
+     * whenever the table's last c is 1 (it tests c, not the first-same-as-last property):
+     * wrong for the classical RK4 table (observed: 3 RHS calls per step and a wrong second
+     * step), and wrong for any table here, since the inputs jump at every step boundary
+     * (held loads, pitch, commands) and a stage computed inside the step saw the old ones.
+     * So every step starts with ERKStepReset (erk_fixed_advance): ARKODE's cheap restart
+     * (no counters cleared, no table re-checked, no step-size estimate), whose setup
+     * evaluates F[0] = f(t_n, y_n) with the step's inputs (ARK_FULLRHS_START; in the
+     * simulator a memo hit of the previous step's output evaluation). The step is one
+     * ERKStepEvolve in ARK_ONE_STEP mode, without a stop time, so ARKODE neither shortens
+     * the step nor interpolates. The interpolant is not used; the cheapest one is kept
+     * (Lagrange of degree 0: one stored state). The result equals the in-house RK4 to
+     * round-off (tests/struct/test_integ.c) and allocates nothing (tests/struct/test_sim.c).
+     * Before issue 18 every step was an ERKStepReInit with a stop time (19 k instructions
+     * of bookkeeping per step; the same bits). */
     f |= ERKStepSetInterpolantType(s->mem, ARK_INTERP_LAGRANGE);
+    f |= ERKStepSetInterpolantDegree(s->mem, 0);
     return f ? OWT_E_SOLVER : 0;
 }
 
@@ -86,7 +98,8 @@ static int dopri_create(struct owt_integ *in, const double *x0)
     return f ? OWT_E_SOLVER : 0;
 }
 
-/* Fixed step: one ERKStepReInit + Evolve per step (see erk_fixed_create). */
+/* Fixed step: per step an ERKStepReset at (t_n, y_n) and one ERKStepEvolve in
+ * ARK_ONE_STEP mode (see erk_fixed_create). */
 static int erk_fixed_advance(struct owt_integ *in, double t_end_s)
 {
     struct sun *s = in->impl;
@@ -98,20 +111,18 @@ static int erk_fixed_advance(struct owt_integ *in, double t_end_s)
     int flag = 0;
     for (long k = 0; k < ns && flag >= 0; k++) {
         double ta = t0 + (double)k * h, tb = k + 1 == ns ? t_end_s : t0 + (double)(k + 1) * h;
-        flag = ERKStepReInit(s->mem, owt_integ_sun_rhs, ta, s->y);
+        flag = ERKStepReset(s->mem, ta, s->y);
         if (flag >= 0)
             flag = ERKStepSetFixedStep(s->mem, tb - ta);
         if (flag >= 0)
-            flag = ERKStepSetStopTime(s->mem, tb);
-        if (flag >= 0)
-            flag = ERKStepEvolve(s->mem, tb, s->y, &tret, ARK_NORMAL);
+            flag = ERKStepEvolve(s->mem, tb, s->y, &tret, ARK_ONE_STEP);
         in->st.steps++;
     }
     int rc = erk_map(s, flag);
     if (rc)
         return rc;
-    /* the stop time was reached; keep the grid time exactly (tret can differ in the last
-     * bit), so the next step starts at the same t the outputs are sampled at */
+    /* keep the grid time exactly (tret = t_n + h can differ from t_end in the last bit), so
+     * the next step starts at the same t the outputs are sampled at */
     in->t = t_end_s;
     sunrealtype hl = 0;
     ERKStepGetLastStep(s->mem, &hl);
@@ -143,14 +154,24 @@ static int dopri_advance(struct owt_integ *in, double t_end_s)
     return 0;
 }
 
-/* ReInit rather than ERKStepReset: it also drops the stored f(t, y) (see erk_fixed_create),
- * so a first-same-as-last table (Dormand-Prince) does not reuse a stage computed with the
- * previous inputs. Options and tables are kept; nothing is allocated. */
+/* Adaptive: ReInit rather than ERKStepReset: it also drops the stored f(t, y) (see
+ * erk_fixed_create) and the step size, so a first-same-as-last table (Dormand-Prince) does
+ * not reuse a stage computed with the previous inputs and each restart begins with the
+ * configured initial step. Options and tables are kept; nothing is allocated. */
 static int erk_reset(struct owt_integ *in, double t_s, const double *x)
 {
     struct sun *s = in->impl;
     memcpy(N_VGetArrayPointer(s->y), x, in->n * sizeof *x);
     return ERKStepReInit(s->mem, owt_integ_sun_rhs, t_s, s->y) < 0 ? OWT_E_SOLVER : 0;
+}
+
+/* Fixed step: every step restarts from (in->t, y) anyway (erk_fixed_advance). */
+static int erk_fixed_reset(struct owt_integ *in, double t_s, const double *x)
+{
+    (void)t_s;
+    struct sun *s = in->impl;
+    memcpy(N_VGetArrayPointer(s->y), x, in->n * sizeof *x);
+    return 0;
 }
 
 static void erk_free(struct owt_integ *in)
@@ -168,7 +189,7 @@ const struct owt_integ_ops owt_integ_arkode_erk_ops = {
     .fixed_step = 1,
     .create = erk_fixed_create,
     .advance = erk_fixed_advance,
-    .reset = erk_reset,
+    .reset = erk_fixed_reset,
     .state = owt_integ_sun_state,
     .free = erk_free,
 };

@@ -23,6 +23,10 @@ struct sun {
 
 /* Allocate in->impl (struct sun) with its context and state vector set to x0. */
 int owt_integ_sun_new(struct owt_integ *in, const double *x0);
+/* Replace the serial vector v's hot operations (scale, const, linear sum and combination,
+ * WRMS norm) by kernels built with the project that give the same bits; clones of v
+ * inherit them. */
+void owt_integ_sun_fast_ops(N_Vector v);
 /* The RHS SUNDIALS calls (user data = the struct owt_integ): counts evaluations, maps the
  * user's codes (> 0 recoverable -> 1, < 0 fatal -> -1, the code kept in last_rhs_rc). */
 int owt_integ_sun_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user);

@@ -239,6 +239,14 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
 int owt_model_rotor_inertial_moment(struct owt_model *m, double t_s, const double *x,
                                     double moment_Nm[3]);
 
+/* Work done since creation, for tests and benchmarks: RHS calls (memo hits included), the
+ * structural part's assemblies (M, C, K and the forces of rotation and gravity; kept while the
+ * rotor state repeats), wave-load integrals (kept per stage time) and mass-matrix factors. */
+struct owt_model_counts {
+    unsigned long rhs_calls, struct_assembles, wave_integrals, factors;
+};
+void owt_model_get_counts(const struct owt_model *m, struct owt_model_counts *c);
+
 /* Name of full coordinate i ("q7_tower_fa", ...). */
 const char *owt_model_dof_name(int full_index);
 

@@ -125,6 +125,19 @@ typedef void (*owt_wave_shape_fn)(double z_msl_m, void *ctx, double *psi);
 int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
                        owt_wave_shape_fn psi, void *ctx, size_t n_shapes, double *out);
 
+/* With OWT_WAVE_MEAN the Gauss nodes of owt_wave_integrate sit at fixed heights: fills
+ * z_msl_m[0..gauss_count-1] with them and returns gauss_count; 0 (nothing filled that counts)
+ * for the other stretching rules or no components. Lets a caller tabulate its shape
+ * functions at the nodes once. RT-safe. */
+size_t owt_wave_fixed_nodes(const struct owt_wave *w, double *z_msl_m);
+
+/* owt_wave_integrate with OWT_WAVE_MEAN and the shapes tabulated at the nodes of
+ * owt_wave_fixed_nodes, psi_nodes[g * n_shapes + j] = psi_j(z_g): the same sums bit for bit,
+ * without the shape calls; *eta_m = owt_wave_elevation(w, t_s) (the same bits). Returns 0,
+ * or OWT_E_RANGE (n_shapes, or another stretching rule). RT-safe. */
+int owt_wave_integrate_fixed(const struct owt_wave *w, double t_s, double diameter_m,
+                             const double *psi_nodes, size_t n_shapes, double *out, double *eta_m);
+
 /* splitmix64 step (public so tests can reproduce draws): advances *state, returns 64 bits. */
 uint64_t owt_wave_splitmix64(uint64_t *state);
 

@@ -505,6 +505,7 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
     m->loads = *l;
     m->nel = 0;
     memset(m->wcache, 0, sizeof m->wcache);
+    mdl_wave_nodes(m);
     m->memo_valid = 0;
     m->aero_held = 0;
     m->aero_gen++;

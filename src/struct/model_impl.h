@@ -6,6 +6,7 @@
 #include "owt/aero.h"
 #include "owt/model.h"
 #include "owt/sim.h"
+#include "owt/wave.h"
 
 #define NF OWT_MODEL_NF
 #define NBC 8      /* non-zero A columns per blade (the paper's kinematics) */
@@ -117,6 +118,11 @@ struct owt_model {
         int valid;
         double t_s, Q[5], eta_m;
     } wcache[4];
+    /* the wave integral's shapes at its fixed nodes (owt_wave_fixed_nodes: stretching mean),
+     * [g * 5 + j], for the wave of that depth and node count (wnode_n 0: none) */
+    size_t wnode_n;
+    double wnode_depth_m;
+    double wnode_psi[OWT_WAVE_MAX_GAUSS * 5];
     int wcache_next;
     /* memo of the last RHS: (t, x, inputs, held loads) -> xdot and the scratch below */
     int memo_valid;
@@ -140,6 +146,13 @@ struct owt_model {
     double asm_psi[3], asm_w, asm_wd; /* the rotor state of the last assemble */
     double asm_T[3][5];               /* its blades' harmonics */
     int asm_no_M; /* set by owt_model_rhs when the factor is kept: the tables skip M */
+    /* the structural part of the last tabulated assemble (mdl_assemble): Mf (when sasm_M),
+     * Cf, Kf and f without the loads (sasm_f) at the rotor state sasm_key = (psi1, w, wd),
+     * and the blades' aerodynamic coefficients at that azimuth (when sasm_aero) */
+    int sasm_valid, sasm_M, sasm_aero;
+    double sasm_key[3];
+    double sasm_f[NF];
+    double sasm_cn[3][NF * 4], sasm_ct[3][NF * 4];
     struct blade_tab tab;
     /* the block solve (model_tab.c mdl_tab_schur): the blades' 6 x 6 block of M is constant
      * and diagonal (Dinv: its inverse), only the blade-tower coupling B turns; the factor is
@@ -148,6 +161,7 @@ struct owt_model {
     double Dinv[6];
     double schur_BD[NF][6];
     int reference; /* owt_model_set_reference: the column-pair assembly */
+    struct owt_model_counts cnt;
     double last_soil[4];
 };
 
@@ -175,12 +189,14 @@ int mdl_tab_build(struct owt_model *m);
 void mdl_tab_harmonics(double psi, double T[5]);
 void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w, double wd,
                    double *M, double *C, double *K, double *f);
-void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f);
+void mdl_tab_aero_coef(const struct owt_model *m, const double T[5], double *cn, double *ct);
+void mdl_tab_aero(const struct owt_model *m, int j, const double *cn, const double *ct, double *f);
 void mdl_tab_schur(struct owt_model *m);
 /* model_rhs.c (right-hand side) */
 void mdl_last_bcs(struct owt_model *m);
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);
 int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out);
+void mdl_wave_nodes(struct owt_model *m);
 int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out);
 
 #endif

@@ -61,15 +61,35 @@ int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out)
     struct wave_entry *e = &m->wcache[m->wcache_next];
     m->wcache_next = (m->wcache_next + 1) & 3;
     e->valid = 0;
-    int rc =
-        owt_wave_integrate(m->loads.wave, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q);
-    if (rc)
-        return rc;
-    e->eta_m = owt_wave_elevation(m->loads.wave, t);
+    m->cnt.wave_integrals++;
+    const struct owt_wave *w = m->loads.wave;
+    int rc;
+    if (m->wnode_n && m->wnode_n == w->p.gauss_count && w->p.stretch == OWT_WAVE_MEAN &&
+        m->wnode_depth_m == w->p.depth_m) {
+        /* the same sums with the shapes tabulated at the fixed nodes (mdl_wave_nodes) */
+        if ((rc = owt_wave_integrate_fixed(w, t, m->loads.wave_diameter_m, m->wnode_psi, 5, e->Q,
+                                           &e->eta_m)))
+            return rc;
+    } else {
+        if ((rc = owt_wave_integrate(w, t, m->loads.wave_diameter_m, wave_shapes, m, 5, e->Q)))
+            return rc;
+        e->eta_m = owt_wave_elevation(w, t);
+    }
     e->t_s = t;
     e->valid = 1;
     *out = e;
     return 0;
+}
+
+/* The shapes at the wave integral's fixed nodes, when it has them (owt_model_set_loads; a
+ * wave of another depth, node count or stretching later falls back to the shape calls). */
+void mdl_wave_nodes(struct owt_model *m)
+{
+    double z[OWT_WAVE_MAX_GAUSS];
+    m->wnode_n = m->loads.wave ? owt_wave_fixed_nodes(m->loads.wave, z) : 0;
+    m->wnode_depth_m = m->wnode_n ? m->loads.wave->p.depth_m : 0.0;
+    for (size_t g = 0; g < m->wnode_n; g++)
+        wave_shapes(z[g], m, &m->wnode_psi[g * 5]);
 }
 
 /* Per-blade load sums of the last aero evaluation (see asum_n). */
@@ -144,6 +164,55 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
     return rc;
 }
 
+/* The structural part of mdl_assemble: M (with_M), C, K and the forces of rotation and
+ * gravity into m->Mf, Cf, Kf, ff. It depends on the rotor state (psi1, w, wd) alone, so the
+ * tabulated assembly keeps it from the last call at the same state (bits; RK4's stages 2 and
+ * 3 share a time, and so do stage 4 and the outputs): Mf, Cf, Kf stay, ff is copied. */
+static void assemble_struct(struct owt_model *m, const double psi[3], double w, double wd, int tab,
+                            int with_M)
+{
+    const double key[3] = {psi[0], w, wd};
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose (memo_hit) */
+    if (tab && m->sasm_valid && (m->sasm_M || !with_M) && !memcmp(key, m->sasm_key, sizeof key)) {
+        memcpy(m->ff, m->sasm_f, sizeof m->ff);
+        return;
+    }
+    m->sasm_valid = 0;
+    m->sasm_aero = 0;
+    m->cnt.struct_assembles++;
+    if (with_M)
+        memcpy(m->Mf, m->Mc, sizeof m->Mf);
+    memcpy(m->Cf, m->C0, sizeof m->Cf);
+    memcpy(m->Kf, m->K0, sizeof m->Kf);
+    memset(m->ff, 0, sizeof m->ff);
+    if (m->p.rna_rigid)
+        for (int k = 0; k < NF; k++) /* the overhang's weight; the spin-up of the hub and
+                                      * generator inertia reacting on the roll */
+            m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
+    memcpy(m->asm_psi, psi, sizeof m->asm_psi);
+    m->asm_w = w;
+    m->asm_wd = wd;
+    m->bcs_valid = !tab;
+    if (m->p.rotor) {
+        for (int j = 0; j < 3; j++) {
+            if (tab) {
+                mdl_tab_harmonics(psi[j], m->asm_T[j]);
+                mdl_tab_blade(m, j, m->asm_T[j], w, wd, with_M ? m->Mf : NULL, m->Cf, m->Kf, m->ff);
+                continue;
+            }
+            mdl_blade_cols(m, j, psi[j], w, wd, &m->bcs[j]);
+            mdl_blade_assemble(m, j, &m->bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
+        }
+        mdl_rotor_assemble(m, w, wd, m->Cf, m->Kf, m->ff);
+    }
+    if (tab) {
+        memcpy(m->sasm_key, key, sizeof key);
+        memcpy(m->sasm_f, m->ff, sizeof m->ff);
+        m->sasm_M = with_M;
+        m->sasm_valid = 1;
+    }
+}
+
 /* Assemble full M, C, K, f (f: every force not proportional to q, qd: rotation, gravity,
  * external loads, soil). Also returns the rotor acceleration. */
 int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out)
@@ -153,11 +222,6 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     double psi1, w;
     mdl_rotor_state(m, t, x, &psi1, &w);
     const int tab = m->tab.on && !m->reference, with_M = !(tab && m->asm_no_M);
-    if (with_M)
-        memcpy(m->Mf, m->Mc, sizeof m->Mf);
-    memcpy(m->Cf, m->C0, sizeof m->Cf);
-    memcpy(m->Kf, m->K0, sizeof m->Kf);
-    memset(m->ff, 0, sizeof m->ff);
     double psi[3];
     for (int j = 0; j < 3; j++)
         psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
@@ -179,27 +243,8 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
         double ta = m->aero_valid ? m->aout.torque_Nm : 0.0;
         wd = (ta - m->in.gen_torque_Nm) / m->p.drivetrain_inertia_kgm2;
     }
-    if (m->p.rna_rigid)
-        for (int k = 0; k < NF; k++) /* the overhang's weight; the spin-up of the hub and
-                                       * generator inertia reacting on the roll */
-            m->ff[k] += m->f_grav0[k] + m->j_spin_extra_kgm2 * wd * m->sy[k];
     struct bcols *bcs = m->bcs;
-    memcpy(m->asm_psi, psi, sizeof psi);
-    m->asm_w = w;
-    m->asm_wd = wd;
-    m->bcs_valid = !tab;
-    if (m->p.rotor) {
-        for (int j = 0; j < 3; j++) {
-            if (tab) {
-                mdl_tab_harmonics(psi[j], m->asm_T[j]);
-                mdl_tab_blade(m, j, m->asm_T[j], w, wd, with_M ? m->Mf : NULL, m->Cf, m->Kf, m->ff);
-                continue;
-            }
-            mdl_blade_cols(m, j, psi[j], w, wd, &bcs[j]);
-            mdl_blade_assemble(m, j, &bcs[j], w, m->Mf, m->Cf, m->Kf, m->ff);
-        }
-        mdl_rotor_assemble(m, w, wd, m->Cf, m->Kf, m->ff);
-    }
+    assemble_struct(m, psi, w, wd, tab, with_M);
     if (with_loads) {
         double *f = m->ff;
         for (int k = 0; k < NF; k++)
@@ -215,9 +260,14 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
         if (m->aero_valid) {
             /* Q_k = sum_e w_e (a_k f_k(r_e)) . (pn e_x + pt e_t) = (a_k . e_x) Sn[f_k] +
              * (a_k . e_t) St[f_k] with the per-blade sums of aero_sums() */
+            if (tab && !m->sasm_aero) { /* the coefficients at this azimuth, kept with it */
+                for (int j = 0; j < 3; j++)
+                    mdl_tab_aero_coef(m, m->asm_T[j], m->sasm_cn[j], m->sasm_ct[j]);
+                m->sasm_aero = 1;
+            }
             for (int j = 0; j < 3; j++) {
                 if (tab) {
-                    mdl_tab_aero(m, j, m->asm_T[j], f);
+                    mdl_tab_aero(m, j, m->sasm_cn[j], m->sasm_ct[j], f);
                     continue;
                 }
                 const struct bcols *bc = &bcs[j];
@@ -259,10 +309,16 @@ void mdl_last_bcs(struct owt_model *m)
     m->bcs_valid = 1;
 }
 
+void owt_model_get_counts(const struct owt_model *m, struct owt_model_counts *c)
+{
+    *c = m->cnt;
+}
+
 void owt_model_set_reference(struct owt_model *m, int reference)
 {
     m->reference = reference != 0;
     m->memo_valid = 0;
+    m->sasm_valid = 0;
     m->chol_valid = 0;
 }
 
@@ -391,6 +447,7 @@ static int rhs_solve(struct owt_model *m, double t_s, const double *x, double *x
 
 int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot)
 {
+    m->cnt.rhs_calls++;
     const int memo = memo_hit(m, t_s, x);
     if (memo == MEMO_HIT) {
         memcpy(xdot, m->memo_xdot, m->nx * sizeof *xdot);
@@ -432,6 +489,7 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
         m->ba[a] = r;
     }
     if (refactor) {
+        m->cnt.factors++;
         m->chol_valid = 0;
         if ((rc = schur ? schur_factor(m) : chol_factor(m->chol_L, n)))
             return rc;

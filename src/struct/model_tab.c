@@ -238,13 +238,22 @@ void mdl_tab_harmonics(double psi, double T[5])
     harmonics(psi, T);
 }
 
-void mdl_tab_aero(const struct owt_model *m, int j, const double T[5], double *f)
+void mdl_tab_aero_coef(const struct owt_model *m, const double T[5], double *cn, double *ct)
+{
+    const struct blade_tab *t = &m->tab;
+    for (int a = 0; a < t->na; a++) {
+        cn[a] = dot5(t->a[a].cn, T);
+        ct[a] = dot5(t->a[a].ct, T);
+    }
+}
+
+void mdl_tab_aero(const struct owt_model *m, int j, const double *cn, const double *ct, double *f)
 {
     const struct blade_tab *t = &m->tab;
     const double *sn = m->asum_n[j], *st = m->asum_t[j];
     for (int a = 0; a < t->na; a++) {
         const struct tab_aero *e = &t->a[a];
-        f[e->dof[j]] += dot5(e->cn, T) * sn[e->bas] + dot5(e->ct, T) * st[e->bas];
+        f[e->dof[j]] += cn[a] * sn[e->bas] + ct[a] * st[e->bas];
     }
 }
 

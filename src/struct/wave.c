@@ -327,6 +327,53 @@ int owt_wave_integrate(const struct owt_wave *w, double t_s, double diameter_m,
     return 0;
 }
 
+size_t owt_wave_fixed_nodes(const struct owt_wave *w, double *z_msl_m)
+{
+    if (w->n == 0 || w->p.stretch != OWT_WAVE_MEAN)
+        return 0;
+    /* the nodes of integrate_span over [-d, 0], computed as it does */
+    const double d = w->p.depth_m, z0 = -d, z1 = 0.0;
+    const double half = 0.5 * (z1 - z0), mid = 0.5 * (z1 + z0);
+    for (size_t g = 0; g < w->p.gauss_count; g++) {
+        z_msl_m[g] = mid + half * w->gauss_x[g];
+        if (!(z_msl_m[g] > -d && z_msl_m[g] < 0.0))
+            return 0;
+    }
+    return w->p.gauss_count;
+}
+
+int owt_wave_integrate_fixed(const struct owt_wave *w, double t_s, double diameter_m,
+                             const double *psi_nodes, size_t n_shapes, double *out, double *eta_m)
+{
+    if (n_shapes == 0 || n_shapes > OWT_WAVE_MAX_SHAPES || !psi_nodes ||
+        w->p.stretch != OWT_WAVE_MEAN)
+        return OWT_E_RANGE;
+    for (size_t j = 0; j < n_shapes; j++)
+        out[j] = 0.0;
+    *eta_m = 0.0;
+    if (w->n == 0)
+        return 0;
+    double c[OWT_WAVE_MAX_COMPONENTS], s[OWT_WAVE_MAX_COMPONENTS];
+    *eta_m = phases(w, t_s, c, s);
+    /* integrate_span over [-d, 0] with the tabulated depth factors, term for term (the
+     * nodes are inside the water column: kin's Ftab branch) */
+    const double d = w->p.depth_m, z0 = -d, z1 = 0.0, half = 0.5 * (z1 - z0);
+    for (size_t g = 0; g < w->p.gauss_count; g++) {
+        const double *Ftab = &w->wheeler_F[g * w->n];
+        double uu = 0.0, aa = 0.0;
+        for (size_t i = 0; i < w->n; i++) {
+            const double om = w->omega_radps[i], v = w->amp_m[i] * om * Ftab[i];
+            uu += v * c[i];
+            aa += v * om * s[i];
+        }
+        const double f = morison(w, uu, aa, diameter_m) * half * w->gauss_w[g];
+        const double *ps = &psi_nodes[g * n_shapes];
+        for (size_t j = 0; j < n_shapes; j++)
+            out[j] += f * ps[j];
+    }
+    return 0;
+}
+
 /* ---- configuration ---- */
 
 static const char *const wave_kinds[] = {"none", "regular", "jonswap", NULL};

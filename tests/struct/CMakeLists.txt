@@ -1,5 +1,6 @@
 # struct: model, integrators, modal analysis, simulator, soil, waves (src/struct).
-foreach(t model integ modal sim contract initial rna harmonics actuators spread damper_tuning fast)
+foreach(t model integ modal sim contract initial rna harmonics actuators spread damper_tuning fast
+    rhs_cost)
   owt_test(${t} test_${t}.c LIBS owt_struct TIMEOUT 120)
 endforeach()
 # the coupled plant's steady states against the OpenFAST table (44 simulators, ~30 s alone)

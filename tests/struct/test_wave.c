@@ -328,6 +328,58 @@ static void test_config(void)
     }
 }
 
+/* bit for bit (memcmp, not ==) */
+static int bits_equal(const void *a, const void *b, size_t n)
+{
+    return !memcmp(a, b, n);
+}
+
+/* The load integral with the shapes tabulated at the fixed nodes of the mean-surface rule
+ * (owt_wave_fixed_nodes, owt_wave_integrate_fixed; the model's wave loads, docs/model.md 9)
+ * gives the shape-call integral's sums bit for bit, and the elevation's bits; the other
+ * stretching rules have no fixed nodes. */
+static void test_fixed_nodes(void)
+{
+    static double psi[OWT_WAVE_MAX_GAUSS * 2];
+    double z[OWT_WAVE_MAX_GAUSS];
+    int same = 1, tested = 0;
+    for (int kind = 0; kind < 2; kind++) {
+        struct owt_wave *w = &w1_;
+        if (kind == 0) {
+            regular(w, OWT_WAVE_MEAN);
+        } else {
+            struct owt_wave_params p;
+            owt_wave_params_default(&p);
+            p.kind = OWT_WAVE_JONSWAP;
+            p.stretch = OWT_WAVE_MEAN;
+            p.components_count = 50;
+            CHECK_OK(owt_wave_init(&p, w, NULL));
+        }
+        const size_t ng = owt_wave_fixed_nodes(w, z);
+        CHECK(ng == w->p.gauss_count);
+        for (size_t g = 0; g < ng; g++)
+            shape_q9_q11(z[g], NULL, &psi[2 * g]);
+        for (int i = 0; i < 200; i++) {
+            const double t = 0.137 * i;
+            double a[2], b[2], eta;
+            CHECK_OK(owt_wave_integrate(w, t, DIAM, shape_q9_q11, NULL, 2, a));
+            CHECK_OK(owt_wave_integrate_fixed(w, t, DIAM, psi, 2, b, &eta));
+            const double e0 = owt_wave_elevation(w, t);
+            same &= bits_equal(a, b, sizeof a) && bits_equal(&eta, &e0, sizeof eta);
+            tested++;
+        }
+    }
+    printf("fixed nodes: %d integrals %s the shape calls' bit for bit\n", tested,
+           same ? "equal" : "DIFFER FROM");
+    CHECK(same);
+    double out[2], eta;
+    regular(&w2_, OWT_WAVE_WHEELER);
+    CHECK(owt_wave_fixed_nodes(&w2_, z) == 0);
+    CHECK(owt_wave_integrate_fixed(&w2_, 0.0, DIAM, psi, 2, out, &eta) == OWT_E_RANGE);
+    regular(&w2_, OWT_WAVE_CONSTANT);
+    CHECK(owt_wave_fixed_nodes(&w2_, z) == 0);
+}
+
 int main(void)
 {
     test_dispersion();
@@ -336,5 +388,6 @@ int main(void)
     test_mean_surface();
     test_jonswap();
     test_config();
+    test_fixed_nodes();
     return CHECK_DONE();
 }

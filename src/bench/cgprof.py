@@ -155,7 +155,7 @@ PARTS = [
     ("BEM rotor, the step's call (owt_model_update_aero)", [("incl", "owt_model_update_aero")]),
     ("  of which element solves (aero_solve_element: root find, loads, hold)", [("incl", "aero_solve_element")]),
     ("    of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval"), ("src", "polar_lookup")]),
-    ("  of which wind field sampling (owt_wind_sample)", [("incl", "owt_wind_sample")]),
+    ("  of which wind field sampling (owt_wind_sample, _n)", [("incl", "owt_wind_sample"), ("incl", "owt_wind_sample_n")]),
     ("  of which inflow, held elements, torsion (bem.c: own lines)", [("src", "aero_loads_core"), ("src", "blade_inflow"), ("src", "blade_pass"), ("src", "hold_apply"), ("src", "beam_torque"), ("src", "update_torsion"), ("src", "tower_shadow"), ("src", "induction_weight")]),
     ("structure RHS, every call (owt_model_rhs)", [("incl", "owt_model_rhs")]),
     ("  of which blade/rotor tables (mdl_tab_*, mdl_rotor_*, mdl_blade_*)", [("incl", "mdl_tab_blade"), ("incl", "mdl_tab_aero"), ("incl", "mdl_tab_harmonics"), ("incl", "mdl_rotor_assemble"), ("incl", "mdl_blade_cols")]),

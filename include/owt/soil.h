@@ -96,6 +96,9 @@ struct owt_soil {
     int all_clay;
     double ycap2_m2[OWT_SOIL_MAX_SPRINGS];
     double klin[16];
+    /* the springs' lowest and highest z and the smallest ycap^2: the pile's displacement
+     * |u(z)|^2 is convex in z, so its values at the two ends bound every spring's */
+    double lin_z_m[2], lin_ycap2_min_m2;
 };
 
 /* Reaction of the soil, for outputs ("soil reaction at the mudline", docs/design.md 1.4). */

@@ -488,6 +488,7 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
     build_active(m);
     if (p->rotor)
         mdl_tab_schur(m);
+    mdl_tab_pattern(m);
     *out = m;
     return 0;
 }

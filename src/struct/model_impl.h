@@ -160,6 +160,12 @@ struct owt_model {
     int schur_on;
     double Dinv[6];
     double schur_BD[NF][6];
+    /* the residual's pattern (mdl_tab_pattern): per active row a the full columns k whose C or
+     * K entry can be non-zero in the tabulated assembly, rpat_col[rpat_start[a] ..
+     * rpat_start[a + 1] - 1], increasing (rpat_on 0: every active column) */
+    int rpat_on;
+    int rpat_start[NF + 1];
+    int rpat_col[NF * NF];
     int reference; /* owt_model_set_reference: the column-pair assembly */
     struct owt_model_counts cnt;
     double last_soil[4];
@@ -192,6 +198,7 @@ void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w
 void mdl_tab_aero_coef(const struct owt_model *m, const double T[5], double *cn, double *ct);
 void mdl_tab_aero(const struct owt_model *m, int j, const double *cn, const double *ct, double *f);
 void mdl_tab_schur(struct owt_model *m);
+void mdl_tab_pattern(struct owt_model *m);
 /* model_rhs.c (right-hand side) */
 void mdl_last_bcs(struct owt_model *m);
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);

@@ -213,6 +213,12 @@ static void assemble_struct(struct owt_model *m, const double psi[3], double w, 
     }
 }
 
+/* The tabulated blade entries in use (else the column pairs: reference mode, or no fit). */
+static int tab_on(const struct owt_model *m)
+{
+    return m->tab.on && !m->reference;
+}
+
 /* Assemble full M, C, K, f (f: every force not proportional to q, qd: rotation, gravity,
  * external loads, soil). Also returns the rotor acceleration. */
 int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads, double *wd_out)
@@ -475,18 +481,28 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
     const int n = m->n;
     const double *q = m->q_full, *qd = m->qd_full;
     const int schur = m->schur_on && !m->reference;
-    /* active rows and columns only (inactive q, qd are zero) */
+    /* active rows and columns only (inactive q, qd are zero); with the tables only the
+     * entries of C and K that can be non-zero (mdl_tab_pattern: the others add exact zeros) */
+    const int sparse = m->rpat_on && (tab_on(m) || !m->p.rotor);
     for (int a = 0; a < n; a++) {
         const int i = m->act[a];
-        const double *Ci = &m->Cf[i * NF], *Ki = &m->Kf[i * NF], *Mi = &m->Mf[i * NF];
-        double r = m->ff[i], *La = &m->chol_L[a * n];
-        for (int b = 0; b < n; b++) {
-            const int k = m->act[b];
-            r -= Ci[k] * qd[k] + Ki[k] * q[k];
-            if (refactor && !schur)
-                La[b] = Mi[k];
+        const double *Ci = &m->Cf[i * NF], *Ki = &m->Kf[i * NF];
+        double r = m->ff[i];
+        if (sparse) {
+            for (int p = m->rpat_start[a]; p < m->rpat_start[a + 1]; p++) {
+                const int k = m->rpat_col[p];
+                r -= Ci[k] * qd[k] + Ki[k] * q[k];
+            }
+        } else {
+            for (int b = 0; b < n; b++) {
+                const int k = m->act[b];
+                r -= Ci[k] * qd[k] + Ki[k] * q[k];
+            }
         }
         m->ba[a] = r;
+        if (refactor && !schur)
+            for (int b = 0; b < n; b++)
+                m->chol_L[a * n + b] = m->Mf[i * NF + m->act[b]];
     }
     if (refactor) {
         m->cnt.factors++;

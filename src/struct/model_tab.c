@@ -294,3 +294,35 @@ void mdl_tab_schur(struct owt_model *m)
         m->Dinv[i] = 1.0 / Db[i * 6 + i];
     m->schur_on = 1;
 }
+
+/* The residual's pattern (model_impl.h rpat_*): the entries of C and K the tabulated assembly
+ * can make non-zero (C0, K0, the tables' C and K entries of the three blades, the rotor's
+ * tower terms). The residual r = f - C qd - K q then skips the rest, in the same order: the
+ * terms skipped are exact zeros. Without a rotor C and K are C0 and K0. */
+void mdl_tab_pattern(struct owt_model *m)
+{
+    m->rpat_on = 0;
+    if (m->p.rotor && !m->tab.on)
+        return;
+    unsigned char nz[NF * NF];
+    for (int e = 0; e < NF * NF; e++)
+        nz[e] =
+            m->C0[e] != 0.0 || m->K0[e] != 0.0 ||
+            (m->rot.on && (m->rot.C_w[e] != 0.0 || m->rot.K_w2[e] != 0.0 || m->rot.K_wd[e] != 0.0));
+    if (m->p.rotor) {
+        static const int kinds[] = {TAB_C, TAB_K0, TAB_K2, TAB_KD};
+        for (int q = 0; q < 4; q++)
+            for (int e = 0; e < m->tab.n[kinds[q]]; e++)
+                for (int j = 0; j < 3; j++)
+                    nz[m->tab.e[kinds[q]][e].idx[j]] = 1;
+    }
+    int np = 0;
+    for (int a = 0; a < m->n; a++) {
+        m->rpat_start[a] = np;
+        for (int b = 0; b < m->n; b++)
+            if (nz[m->act[a] * NF + m->act[b]])
+                m->rpat_col[np++] = m->act[b];
+    }
+    m->rpat_start[m->n] = np;
+    m->rpat_on = 1;
+}

@@ -6,6 +6,7 @@
  * eq 24) are in docs/model-soil-waves.md. */
 #include "owt/soil.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -250,6 +251,15 @@ int owt_soil_init(const struct owt_soil_params *p, struct owt_soil *s, struct ow
         s->klin[1 * 4 + 1] += k, s->klin[1 * 4 + 3] -= k * z;
         s->klin[3 * 4 + 1] -= k * z, s->klin[3 * 4 + 3] += k * z * z;
     }
+    for (size_t i = 0; i < s->n_springs; i++) {
+        const double z = s->spring[i].z_m;
+        if (i == 0 || z < s->lin_z_m[0])
+            s->lin_z_m[0] = z;
+        if (i == 0 || z > s->lin_z_m[1])
+            s->lin_z_m[1] = z;
+        if (i == 0 || s->ycap2_m2[i] < s->lin_ycap2_min_m2)
+            s->lin_ycap2_min_m2 = s->ycap2_m2[i];
+    }
     return 0;
 }
 
@@ -283,6 +293,21 @@ static void local(const struct owt_soil_spring *sp, double ux, double uy, double
     }
 }
 
+/* Every clay spring on its initial line, decided from the pile's two ends: 1 when the
+ * displacement there, with a bound on the rounding of every spring's |u|^2 (64 eps of the
+ * largest term), stays below the smallest ycap^2 (the loop over the springs would find each
+ * on its line); -1: undecided (the loop decides). */
+static int all_linear(const struct owt_soil *s, const double *q)
+{
+    const double z0 = s->lin_z_m[0], z1 = s->lin_z_m[1];
+    const double zm = fmax(fabs(z0), fabs(z1));
+    const double x0 = q[0] + z0 * q[2], y0 = q[1] - z0 * q[3];
+    const double x1 = q[0] + z1 * q[2], y1 = q[1] - z1 * q[3];
+    const double bx = fabs(q[0]) + zm * fabs(q[2]), by = fabs(q[1]) + zm * fabs(q[3]);
+    const double r2 = fmax(x0 * x0 + y0 * y0, x1 * x1 + y1 * y1);
+    return r2 + 64.0 * DBL_EPSILON * (bx * bx + by * by) <= s->lin_ycap2_min_m2 ? 1 : -1;
+}
+
 void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *qdot,
                        double omega1_radps, double *Q)
 {
@@ -290,10 +315,10 @@ void owt_soil_genforce(const struct owt_soil *s, const double *q, const double *
         (qdot && omega1_radps > 0.0) ? 2.0 * s->p.damping_ratio / omega1_radps : 0.0;
     const int damped = qdot && cfac > 0.0; /* cfac is 0 without qdot */
     if (s->all_clay) {
-        int lin = 1;
-        for (size_t i = 0; i < s->n_springs && lin; i++) {
+        int lin = all_linear(s, q);
+        for (size_t i = 0; i < s->n_springs && lin < 0; i++) {
             const double z = s->spring[i].z_m, ux = q[0] + z * q[2], uy = q[1] - z * q[3];
-            lin = ux * ux + uy * uy <= s->ycap2_m2[i];
+            lin = ux * ux + uy * uy <= s->ycap2_m2[i] ? -1 : 0;
         }
         if (lin) {
             for (int r = 0; r < 4; r++) {

@@ -470,6 +470,56 @@ static void test_linear_fast_path(void)
         CHECK(Qf[k] == Qg[k]);
 }
 
+/* bit for bit (memcmp, not ==) */
+static int bits_equal(const void *a, const void *b, size_t n)
+{
+    return !memcmp(a, b, n);
+}
+
+/* The all-clay decision from the pile's two ends (all_linear in soil.c: |u(z)|^2 is convex in
+ * z, so the ends bound every spring) against the spring-by-spring decision it short-cuts
+ * (forced by a negative smallest ycap^2): bit-identical forces for displacements around the
+ * smallest cap, translations against rotations of either sign. */
+static void test_linear_decision(void)
+{
+    struct owt_soil *s = &soil_;
+    uniform_clay(s, 0.08);
+    const double cap = sqrt(s->lin_ycap2_min_m2), zl = s->lin_z_m[1];
+    CHECK(cap > 0.0 && zl > s->lin_z_m[0]);
+    unsigned long st = 99;
+    int same = 1, lin_seen = 0, nonlin_seen = 0;
+    for (int c = 0; c < 4000; c++) {
+        double u[4];
+        for (int k = 0; k < 4; k++) {
+            st = st * 6364136223846793005UL + 1442695040888963407UL;
+            u[k] = (double)(st >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+        }
+        /* the top's displacement around the smallest cap, the pile turning about any point */
+        const double sc = cap * (0.8 + 0.6 * fabs(u[3]));
+        const double q[4] = {sc * u[0], sc * u[1], -sc * u[0] * (1.0 + u[2]) / zl,
+                             sc * u[1] * (1.0 - u[2]) / zl};
+        const double v[4] = {1e-2, -5e-3, 2e-4, 1e-4};
+        double Qa[4], Qb[4];
+        owt_soil_genforce(s, q, v, 0.8, Qa);
+        const double keep = s->lin_ycap2_min_m2;
+        s->lin_ycap2_min_m2 = -1.0;
+        owt_soil_genforce(s, q, v, 0.8, Qb);
+        s->lin_ycap2_min_m2 = keep;
+        same &= bits_equal(Qa, Qb, sizeof Qa);
+        int lin = 1;
+        for (size_t i = 0; i < s->n_springs; i++) {
+            const double z = s->spring[i].z_m, ux = q[0] + z * q[2], uy = q[1] - z * q[3];
+            lin &= ux * ux + uy * uy <= s->ycap2_m2[i];
+        }
+        lin_seen += lin;
+        nonlin_seen += !lin;
+    }
+    printf("ends decision: %d linear, %d past a cap, forces %s the spring loop's\n", lin_seen,
+           nonlin_seen, same ? "equal" : "DIFFER FROM");
+    CHECK(same);
+    CHECK(lin_seen > 100 && nonlin_seen > 100);
+}
+
 int main(void)
 {
     test_soft_clay();
@@ -480,6 +530,7 @@ int main(void)
     test_layers();
     test_tangent_and_damping();
     test_linear_fast_path();
+    test_linear_decision();
     test_config();
     return CHECK_DONE();
 }

@@ -4,6 +4,9 @@
  *   "arkode-erk"   ARKODE ERKStep, fixed step, classical RK4 Butcher table by default
  *                  (opts.table selects another ARKODE explicit table by name); constant work
  *                  per step and bit-identical results: the real-time integrator
+ *   "arkode-erk3"  ARKODE ERKStep, fixed step, Kutta's third-order 3-stage table: one RHS
+ *                  evaluation per step fewer than RK4 (the speed choice of issue 18; its
+ *                  accuracy and numerical damping: docs/model.md section 6)
  *   "arkode-dopri" ARKODE ERKStep, Dormand-Prince 5(4) with adaptive steps (MATLAB's ode45)
  *   "cvode-bdf"    CVODE variable-order BDF with a dense direct linear solver and a
  *                  difference-quotient Jacobian (stiff soil settings)
@@ -29,7 +32,8 @@ enum owt_integ_method {
     OWT_INTEG_RK4 = 0,
     OWT_INTEG_ARKODE_ERK = 1,
     OWT_INTEG_ARKODE_DOPRI = 2,
-    OWT_INTEG_CVODE_BDF = 3
+    OWT_INTEG_CVODE_BDF = 3,
+    OWT_INTEG_ARKODE_ERK3 = 4
 };
 
 struct owt_integ_opts {
@@ -54,7 +58,8 @@ struct owt_integ;
 
 /* Defaults: rk4-free fields as documented above, method arkode-erk, dt 0.01 s. */
 void owt_integ_opts_default(struct owt_integ_opts *o);
-/* Method by name ("rk4", "arkode-erk", "arkode-dopri", "cvode-bdf"); OWT_E_NOTFOUND. */
+/* Method by name ("rk4", "arkode-erk", "arkode-dopri", "cvode-bdf", "arkode-erk3");
+ * OWT_E_NOTFOUND. */
 int owt_integ_method_from_name(const char *name, enum owt_integ_method *m);
 const char *owt_integ_method_name(enum owt_integ_method m);
 /* 1 when the method takes fixed steps (constant work per step: real time, lock-step). */

@@ -40,7 +40,7 @@ static void usage(FILE *f)
             "                   [--discon LIB --discon-infile FILE [--discon-dt S]\n"
             "                    [--discon-collective] [--dbc FILE] [--map FILE]\n"
             "                    [--discon-log FILE]]\n"
-            "integrators: rk4, arkode-erk (fixed RK4), arkode-dopri (adaptive), cvode-bdf\n"
+            "integrators: rk4, arkode-erk (RK4), arkode-erk3 (3rd order), arkode-dopri, cvode-bdf\n"
             "  --duration S  simulated seconds, (0, 1e7] (default: simulation.duration_s)\n"
             "  --dt S        output and coupling step, [1e-5, 10] s (default: simulation.dt_s)\n"
             "  --out DIR     writes DIR/timeseries.csv and DIR/summary.json; DIR is created, or\n"

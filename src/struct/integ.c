@@ -15,6 +15,7 @@ static const struct owt_integ_ops *const backends[] = {
     [OWT_INTEG_ARKODE_ERK] = &owt_integ_arkode_erk_ops,
     [OWT_INTEG_ARKODE_DOPRI] = &owt_integ_arkode_dopri_ops,
     [OWT_INTEG_CVODE_BDF] = &owt_integ_cvode_bdf_ops,
+    [OWT_INTEG_ARKODE_ERK3] = &owt_integ_arkode_erk3_ops,
 };
 #define N_BACKENDS (sizeof backends / sizeof backends[0])
 

@@ -1,6 +1,7 @@
 /* integ_arkode.c: the ARKODE ERKStep backends: "arkode-erk" (fixed step, classical RK4
  * Butcher table unless opts.table names another ARKODE explicit table; the real-time
- * integrator) and "arkode-dopri" (Dormand-Prince 5(4), adaptive: MATLAB's ode45). */
+ * integrator), "arkode-erk3" (fixed step, Kutta's third-order table) and "arkode-dopri"
+ * (Dormand-Prince 5(4), adaptive: MATLAB's ode45). */
 #include <string.h>
 
 #include <arkode/arkode_erkstep.h>
@@ -37,14 +38,33 @@ static int erk_common(struct owt_integ *in, const double *x0)
     return f ? OWT_E_SOLVER : 0;
 }
 
-static int erk_fixed_create(struct owt_integ *in, const double *x0)
+/* Kutta's third-order method (c = 0, 1/2, 1): the three-stage explicit RK of order 3.
+ * Every 3-stage third-order method has the same stability function 1 + z + z^2/2 + z^3/6
+ * (imaginary-axis interval sqrt(3)); this one has its last node at 1, so SUNDIALS 6.4.1's
+ * ARK_FULLRHS_END copies the last stage instead of evaluating f once more (ARKODE's own
+ * 3-stage table, ARKODE_KNOTH_WOLKE_3_3, ends at c = 3/4 and would cost that extra
+ * evaluation), and its stage times are RK4's (the wave loads cached per stage time). */
+static ARKodeButcherTable kutta3_table(void)
+{
+    const sunrealtype c[3] = {0.0, 0.5, 1.0};
+    const sunrealtype A[9] = {0, 0, 0, 0.5, 0, 0, -1.0, 2.0, 0};
+    const sunrealtype b[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0};
+    return ARKodeButcherTable_Create(3, 3, 0, (sunrealtype *)c, (sunrealtype *)A, (sunrealtype *)b,
+                                     NULL);
+}
+
+static int erk_fixed_setup(struct owt_integ *in, const double *x0, int kutta3)
 {
     int rc = erk_common(in, x0);
     if (rc)
         return rc;
     struct sun *s = in->impl;
     ARKodeButcherTable tab;
-    if (in->o.table) {
+    if (kutta3) {
+        tab = kutta3_table();
+        if (!tab)
+            return OWT_E_NOMEM;
+    } else if (in->o.table) {
         tab = ARKodeButcherTable_LoadERKByName(in->o.table);
         if (!tab)
             return OWT_E_NOTFOUND;
@@ -80,6 +100,16 @@ static int erk_fixed_create(struct owt_integ *in, const double *x0)
     f |= ERKStepSetInterpolantType(s->mem, ARK_INTERP_LAGRANGE);
     f |= ERKStepSetInterpolantDegree(s->mem, 0);
     return f ? OWT_E_SOLVER : 0;
+}
+
+static int erk_fixed_create(struct owt_integ *in, const double *x0)
+{
+    return erk_fixed_setup(in, x0, 0);
+}
+
+static int erk3_create(struct owt_integ *in, const double *x0)
+{
+    return erk_fixed_setup(in, x0, 1);
 }
 
 static int dopri_create(struct owt_integ *in, const double *x0)
@@ -188,6 +218,16 @@ const struct owt_integ_ops owt_integ_arkode_erk_ops = {
     .name = "arkode-erk",
     .fixed_step = 1,
     .create = erk_fixed_create,
+    .advance = erk_fixed_advance,
+    .reset = erk_fixed_reset,
+    .state = owt_integ_sun_state,
+    .free = erk_free,
+};
+
+const struct owt_integ_ops owt_integ_arkode_erk3_ops = {
+    .name = "arkode-erk3",
+    .fixed_step = 1,
+    .create = erk3_create,
     .advance = erk_fixed_advance,
     .reset = erk_fixed_reset,
     .state = owt_integ_sun_state,

@@ -44,6 +44,7 @@ long owt_integ_fixed_count(double span_s, double dt_s);
 
 extern const struct owt_integ_ops owt_integ_rk4_ops;
 extern const struct owt_integ_ops owt_integ_arkode_erk_ops;
+extern const struct owt_integ_ops owt_integ_arkode_erk3_ops;
 extern const struct owt_integ_ops owt_integ_arkode_dopri_ops;
 extern const struct owt_integ_ops owt_integ_cvode_bdf_ops;
 

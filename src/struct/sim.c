@@ -199,7 +199,8 @@ static int sim_read(const struct owt_cfg_node *sn, const struct owt_sim_opts *o,
         return owt_diag_set(d, OWT_E_CONFIG,
                             o->integrator ? "--integrator" : owt_cfg_file(in ? in : sn),
                             o->integrator ? 0 : owt_cfg_line(in ? in : sn),
-                            "unknown integrator '%s' (rk4, arkode-erk, arkode-dopri, cvode-bdf)",
+                            "unknown integrator '%s' (rk4, arkode-erk, arkode-erk3, arkode-dopri, "
+                            "cvode-bdf)",
                             owt_cfg_quote(k->integ, q, sizeof q));
     }
     if (idt > 0) {

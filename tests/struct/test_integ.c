@@ -116,7 +116,7 @@ static void test_input_jumps(void)
 /* A restart (owt_integ_reset) mid-run gives the bits of a fresh integrator from that state. */
 static void test_reset(void)
 {
-    for (int mm = 0; mm <= 3; mm++) {
+    for (int mm = 0; mm <= 4; mm++) {
         struct owt_integ_opts o;
         owt_integ_opts_default(&o);
         o.method = (enum owt_integ_method)mm;
@@ -236,8 +236,65 @@ static void test_fast_ops(void)
     SUNContext_Free(&ctx);
 }
 
+/* arkode-erk3 (Kutta's third-order table): order 3, three RHS evaluations per step counted
+ * (the setup's f(t_n, y_n), in the simulator the memo of the previous output, and two
+ * stages), and on the undamped oscillator the amplitude after N steps is |R(i w dt)|^N with
+ * R(z) = 1 + z + z^2/2 + z^3/6, i.e. |R(iy)|^2 = 1 - y^4/12 + y^6/36: the numerical
+ * damping docs/model.md section 6 quotes per mode. */
+static double w_undamped;
+
+static int osc_undamped(double t, const double *x, double *xd, void *u)
+{
+    (void)t, (void)u;
+    xd[0] = x[1];
+    xd[1] = -w_undamped * w_undamped * x[0];
+    return 0;
+}
+
+static void test_erk3(void)
+{
+    double tr[200];
+    const double e1 = run(OWT_INTEG_ARKODE_ERK3, 0.01, 0, tr, 200);
+    const double e2 = run(OWT_INTEG_ARKODE_ERK3, 0.005, 0, tr, 200);
+    printf("arkode-erk3: error vs closed form %.3g, order ratio %.2f (8 expected)\n", e1, e1 / e2);
+    CHECK(e1 < 2e-4);
+    CHECK(e1 / e2 > 7 && e1 / e2 < 9);
+    /* the stability function on the imaginary axis, y = w dt = 0.29 (the 4.6 Hz pile modes
+     * at 100 Hz) and 0.9 */
+    static const double ys[] = {0.2896, 0.9};
+    for (int k = 0; k < 2; k++) {
+        const double dt = 0.01, y = ys[k];
+        w_undamped = y / dt;
+        struct owt_integ_opts o;
+        owt_integ_opts_default(&o);
+        o.method = OWT_INTEG_ARKODE_ERK3;
+        o.dt_s = dt;
+        double x[2] = {1, 0};
+        struct owt_integ *in = NULL;
+        CHECK_OK(owt_integ_create(&o, 2, osc_undamped, NULL, 0.0, x, &in));
+        if (!in)
+            return;
+        const int nstep = 100;
+        CHECK_OK(owt_integ_advance(in, nstep * dt, x));
+        struct owt_integ_stats st;
+        owt_integ_stats(in, &st);
+        CHECK_EQ_I64(st.steps, nstep);
+        CHECK_EQ_I64(st.rhs_evals, 3 * nstep);
+        owt_integ_free(&in);
+        /* the energy norm x^2 + (x'/w)^2 shrinks by |R|^2 per step */
+        const double amp = sqrt(x[0] * x[0] + x[1] * x[1] / (w_undamped * w_undamped));
+        const double y2 = y * y, r2 = 1.0 - y2 * y2 / 12.0 + y2 * y2 * y2 / 36.0;
+        const double expect = pow(r2, 0.5 * nstep);
+        printf("arkode-erk3: w dt %.4g, amplitude after %d steps %.12g (|R|^N %.12g), numerical "
+               "damping ratio %.3e\n",
+               y, nstep, amp, expect, -0.5 * log(r2) / y);
+        CHECK_REL(amp, expect, 1e-12);
+    }
+}
+
 int main(void)
 {
+    test_erk3();
     test_input_jumps();
     test_reset();
     test_fast_ops();
@@ -268,7 +325,7 @@ int main(void)
     CHECK_EQ_I64(m, OWT_INTEG_CVODE_BDF);
     CHECK_EQ_I64(owt_integ_method_from_name("euler", &m), OWT_E_NOTFOUND);
     /* a fatal RHS code comes back as is, through SUNDIALS too */
-    for (int mm = 0; mm <= 3; mm++) {
+    for (int mm = 0; mm <= 4; mm++) {
         struct owt_integ_opts o;
         owt_integ_opts_default(&o);
         o.method = (enum owt_integ_method)mm;

@@ -9,8 +9,10 @@
  * elements, 6 panels of 4, spread over k = 5 steps, the factors tabulated) within the issue's
  * 1 % on each figure (docs/model-aero.md "Blade discretisation", BENCHMARKS.md), and the
  * tabulated factors alone (the default against the same with the factors evaluated) within
- * TABLE_PCT. (The spread solve alone, 58 midpoints with k = 5, measured 0.040 0.114 0.159
- * 0.229 0.045 0.137 %: BENCHMARKS.md; not re-run here, to keep the test to three runs.) */
+ * TABLE_PCT; the default rotor integrated with arkode-erk3 (Kutta's third-order table, one
+ * RHS evaluation per step fewer: docs/model.md section 6) against it within INTEG_PCT. (The
+ * spread solve alone, 58 midpoints with k = 5, measured 0.040 0.114 0.159
+ * 0.229 0.045 0.137 %: BENCHMARKS.md; not re-run here, to keep the test to four runs.) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +25,8 @@
 #define NSTEP 12000 /* 120 s at 100 Hz */
 #define NFIG 6
 #define TABLE_PCT 0.01 /* the tabulated Prandtl factors against evaluated ones */
+#define INTEG_PCT 0.02 /* arkode-erk3 against RK4 (measured 0.0005 0.0040 0.0018 0.0063 */
+                       /* 0.0001 0.0002 %; with the exact rotor 0.0065 % at most) */
 
 static const char *const fig_names[NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
                                             "nacelle SS",    "thrust",     "torque"};
@@ -82,6 +86,11 @@ int main(void)
          {NULL},
          {0.6, 0.9, 0.9, 1.0, 0.7, 0.4},
          TABLE_PCT},
+        /* the same integrated with Kutta's third-order table */
+        {"default rotor, arkode-erk3",
+         {"simulation.integrator=arkode-erk3", NULL},
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.496 0.716 0.703 0.914 0.559 0.268 */
+         INTEG_PCT},
     };
     if (run(exact, 0))
         return CHECK_DONE();

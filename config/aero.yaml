@@ -30,7 +30,7 @@ elements_per_interval_count: 1            # BEM elements per station interval (m
 gauss_panels_count: 6                     # > 0: that many equal panels of gauss_points_count Gauss-Legendre elements (24 here) instead of the midpoints (0); docs/model-aero.md "Gauss elements"
 gauss_points_count: 4
 torsion_file: iea22/blade_beamdyn_6x6.csv # BeamDyn 6x6: quasi-static blade torsion (see docs)
-torsion_passes_count: 2                   # twist updates per call (the twist carries over calls)
+torsion_passes_count: 2                   # twist updates per call (the twist carries over calls; with the spread the last pass gives the loads only)
 torsion_model: beam                       # the 6x6's shear coupling with the internal forces, centrifugal loads (section: each element's own arm)
 bem_spread_steps_count: 5                 # the BEM spread over k steps (1/k of the elements each), the rest moved linearly; 1: every element every step (with the 24 Gauss elements within 0.50 % / 0.72 % of the exact 58 midpoints, k = 1: ctest spread)
 aero_centre: quarter_chord                # lift/drag act at 1/4 c: AeroDyn's AC line in the IEA-22

@@ -107,8 +107,9 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
  * residual); every other element is its last solve moved linearly to this call's inflow
  * (wind, tower, hub and blade velocities, rotor speed) and section pitch (pitch, elastic
  * twist), so the aerodynamic damping and the turbulence stay in every call and the work is
- * ~1/k of owt_aero_loads(), the same in every call. The torsion passes are as configured
- * (after the first, every element is linear). The first call after a reset, and exact
+ * ~1/k of owt_aero_loads(), the same in every call. After the first torsion pass every
+ * element is linear: the last pass gives the loads at the twist of the one before, without
+ * a twist update of its own. The first call after a reset, and exact
  * mode, solve every element. With k = 1 it is owt_aero_loads(). RT-safe. */
 int owt_aero_spread_steps(const struct owt_aero *a);
 int owt_aero_loads_spread(struct owt_aero *a, const struct owt_aero_in *in, unsigned phase,

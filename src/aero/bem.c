@@ -188,26 +188,29 @@ struct loads_pass {
     int phase;  /* < 0: every element solved; else the spread's share due this call */
     int spread; /* the spread solve: keep the holds */
     int all;    /* solve every element (first call after a reset, exact mode, phase < 0) */
+    double cos_pitch, sin_pitch; /* of the blade (beam torsion) */
     double thrust_N, torque_Nm;
     unsigned bad;
 };
 
 /* One torsion pass over blade j (the inflow of blade_inflow): the share of the elements due
  * is solved in the first pass, every other load is its hold moved linearly (also by the
- * twist of the passes). The last pass adds the blade's loads to the rotor's and to out. */
-static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out,
-                       struct loads_pass *p, int j, int ps, int last)
+ * twist of the passes). tors: a torsion update follows (the pitching moments and the beam
+ * model's scratch filled); last: the blade's loads are added to the rotor's and to out. */
+static void blade_pass(struct owt_aero *a, struct owt_aero_out *out, struct loads_pass *p, int j,
+                       double pitch_rad, int ps, int last, int tors)
 {
     const double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr;
-    const int k_sp = a->spread_k;
-    const double cpj = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0,
-                 spj = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
+    const int k_sp = a->spread_k, beam = tors && a->tors_beam;
+    const double cpj = p->cos_pitch, spj = p->sin_pitch;
+    const double *tors_rad = a->tors_rad[j];
+    double *pn_out = last ? out->pn_Npm[j] : NULL, *pt_out = last ? out->pt_Npm[j] : NULL;
     int res = j % k_sp; /* (i + j) mod k, counted instead of divided for every element */
     for (size_t i = 0; i < a->n; i++) {
         double L[3];
         struct aero_hold *ho = &a->hold[j][i];
         int b = 0;
-        const double theta = a->twist_rad[i] + in->pitch_rad[j] - a->tors_rad[j][i];
+        const double theta = a->twist_rad[i] + pitch_rad - tors_rad[i];
         const int due = res == p->phase;
         if (++res == k_sp)
             res = 0;
@@ -224,16 +227,17 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
                 ho->th = theta;
             }
         }
-        double pn = L[0], pt = L[1];
-        a->mom_Nmpm[i] = L[2];
-        if (a->tors_beam) {
+        const double pn = L[0], pt = L[1];
+        if (tors)
+            a->mom_Nmpm[i] = L[2];
+        if (beam) {
             a->pn_scr[i] = pn;
             a->pt_scr[i] = pt;
             /* cos, sin of theta: twist + pitch by the angle sum, the elastic twist t
              * (|t| <= 0.3 rad) by its series (error < 2e-9) */
             const double cr = a->cos_tw[i] * cpj - a->sin_tw[i] * spj,
                          sr = a->sin_tw[i] * cpj + a->cos_tw[i] * spj;
-            const double t = a->tors_rad[j][i], t2 = t * t;
+            const double t = tors_rad[i], t2 = t * t;
             const double ct = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 - t2 / 720.0)),
                          st = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 - t2 / 5040.0)));
             a->th_c_scr[i] = cr * ct + sr * st;
@@ -242,10 +246,10 @@ static void blade_pass(struct owt_aero *a, const struct owt_aero_in *in, struct 
         if (!last)
             continue;
         p->bad += (unsigned)b;
-        if (out->pn_Npm[j])
-            out->pn_Npm[j][i] = pn;
-        if (out->pt_Npm[j])
-            out->pt_Npm[j][i] = pt;
+        if (pn_out)
+            pn_out[i] = pn;
+        if (pt_out)
+            pt_out[i] = pt;
         p->thrust_N += a->w_m[i] * pn * cone_c[i]; /* along n, from the deflected normal */
         p->torque_Nm += a->w_m[i] * pt * a->rplane_m[i];
     }
@@ -279,12 +283,21 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
          * first with the previous call's), then updates the twist from the moments. Exact
          * mode 1, and the first call after a reset (the twist starts from zero, not from the
          * previous call's), converge the twist; otherwise the configured passes. */
-        int passes = a->torsion_passes > 0
-                         ? (a->exact == 1 || !a->have_prev ? AERO_EXACT_PASSES : a->torsion_passes)
-                         : 1;
+        const int passes =
+            a->torsion_passes > 0
+                ? (a->exact == 1 || !a->have_prev ? AERO_EXACT_PASSES : a->torsion_passes)
+                : 1;
+        /* With the spread every load of a pass after the first is its hold moved linearly:
+         * the last pass gives the loads at the twist of the pass before, and the update
+         * after it is not made (the next call starts from that twist; docs/model-aero.md
+         * "Spread solve") */
+        const int lin_last = p.spread && !p.all && passes > 1;
+        p.cos_pitch = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0;
+        p.sin_pitch = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
         for (int ps = 0; ps < passes; ps++) {
-            blade_pass(a, in, out, &p, j, ps, ps + 1 == passes);
-            if (a->torsion_passes > 0)
+            const int last = ps + 1 == passes, tors = a->torsion_passes > 0 && !(last && lin_last);
+            blade_pass(a, out, &p, j, in->pitch_rad[j], ps, last, tors);
+            if (tors)
                 update_torsion(a, j);
         }
     }

@@ -79,7 +79,7 @@ int main(void)
         /* 24 Gauss elements, k = 5, Prandtl's factors evaluated in every residual */
         {"24 Gauss elements, k = 5, factors evaluated",
          {"aero.prandtl_table_count=0", NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.496 0.716 0.702 0.913 0.559 0.268 */
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.498 0.715 0.703 0.919 0.559 0.268 */
          0.0},
         /* the default of config/aero.yaml: the same with the factors tabulated */
         {"default (24 Gauss elements, k = 5, factors tabulated)",

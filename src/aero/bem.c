@@ -15,65 +15,98 @@
 
 #define NB AERO_NB
 
+/* The outboard sums of the section torque, from the tip. */
+struct tq_sums {
+    double ax, rad, tan, mom;
+};
+
 /* The beam model's section torque about the shear centre (docs/model-aero.md, "Blade
  * torsion"): at element k, with the sums over the elements outboard (half of its own),
  *   T_k = sum w (m_aero + m_inertia) + y_s F1 - x_s F2,
- * m_aero the pitching moment per length about the reference axis (mom_Nmpm), m_inertia the
+ * m_aero the pitching moment per length about the reference axis (mom), m_inertia the
  * moment of the centrifugal force's part normal to the deflected axis, m W^2 r_plane sin(cone),
  * acting at the mass centre (x_cm f2 - y_cm f1) and the propeller moment W^2 (M44 - M55)
  * sin(th) cos(th); F1, F2 the internal shear force (the outboard resultant of the aerodynamic
- * and centrifugal loads) in the section's flapwise and chordwise directions at k. */
-static void beam_torque(const struct owt_aero *a, double *tq)
+ * and centrifugal loads) in the section's flapwise and chordwise directions at k. Element k
+ * with its loads pn, pt, mom and the cos, sin of its section pitch c0, s0; the elements are
+ * taken from the tip (s: the sums so far). */
+static inline double beam_step(const struct owt_aero *a, size_t k, double pn, double pt, double mom,
+                               double c0, double s0, struct tq_sums *s)
 {
     const double w2 = a->omega2_rad2ps2;
-    double s_ax = 0.0, s_rad = 0.0, s_tan = 0.0, s_mom = 0.0; /* outboard sums */
-    for (size_t k = a->n; k-- > 0;) {
-        const double w = a->w_m[k], cc = a->cone_c_scr[k], sc = a->cone_s_scr[k];
-        const double c0 = a->th_c_scr[k], s0 = a->th_s_scr[k];
-        const double f_rad = a->mass_kgpm[k] * w2 * a->rplane_m[k]; /* centrifugal, radial */
-        const double f_n = f_rad * sc; /* its part normal to the axis, along the normal of pn */
-        const double mk = w * (a->mom_Nmpm[k] + f_n * (a->xcm_m[k] * s0 - a->ycm_m[k] * c0) +
-                               w2 * a->dinert_kgm[k] * s0 * c0);
-        /* the element's loads in rotor coordinates: axial, radial, tangential (half) */
-        const double h_ax = 0.5 * w * a->pn_scr[k] * cc, h_tan = 0.5 * w * a->pt_scr[k];
-        const double h_rad = 0.5 * w * (a->pn_scr[k] * sc + f_rad);
-        const double ax = s_ax + h_ax, rad = s_rad + h_rad, tan_ = s_tan + h_tan;
-        /* the resultant at k: normal to the deflected axis, then the section's axes */
-        const double f_norm = ax * cc + rad * sc;
-        const double f1 = c0 * f_norm + s0 * tan_, f2 = s0 * f_norm - c0 * tan_;
-        tq[k] = s_mom + 0.5 * mk + a->ys_m[k] * f1 - a->xs_m[k] * f2;
-        s_mom += mk;
-        s_ax += 2.0 * h_ax;
-        s_rad += 2.0 * h_rad;
-        s_tan += 2.0 * h_tan;
-    }
+    const double w = a->w_m[k], cc = a->cone_c_scr[k], sc = a->cone_s_scr[k];
+    const double f_rad = a->mass_kgpm[k] * w2 * a->rplane_m[k]; /* centrifugal, radial */
+    const double f_n = f_rad * sc; /* its part normal to the axis, along the normal of pn */
+    const double mk =
+        w * (mom + f_n * (a->xcm_m[k] * s0 - a->ycm_m[k] * c0) + w2 * a->dinert_kgm[k] * s0 * c0);
+    /* the element's loads in rotor coordinates: axial, radial, tangential (half) */
+    const double h_ax = 0.5 * w * pn * cc, h_tan = 0.5 * w * pt;
+    const double h_rad = 0.5 * w * (pn * sc + f_rad);
+    const double ax = s->ax + h_ax, rad = s->rad + h_rad, tan_ = s->tan + h_tan;
+    /* the resultant at k: normal to the deflected axis, then the section's axes */
+    const double f_norm = ax * cc + rad * sc;
+    const double f1 = c0 * f_norm + s0 * tan_, f2 = s0 * f_norm - c0 * tan_;
+    const double tq = s->mom + 0.5 * mk + a->ys_m[k] * f1 - a->xs_m[k] * f2;
+    s->mom += mk;
+    s->ax += 2.0 * h_ax;
+    s->rad += 2.0 * h_rad;
+    s->tan += 2.0 * h_tan;
+    return tq;
 }
 
-/* Static torsion of one blade from the pitching moments: torque carried at element i (the
- * section model: T_i = sum of m w outboard, half of its own; the beam model: beam_torque),
- * twist = integral of T / GJ from the root. */
+/* The section model's torque at element k: the pitching moments outboard, half of its own. */
+static inline double section_step(const struct owt_aero *a, size_t k, double mom, struct tq_sums *s)
+{
+    const double mw = mom * a->w_m[k], tq = s->mom + 0.5 * mw;
+    s->mom += mw;
+    return tq;
+}
+
+/* cos, sin of element i's section pitch twist + pitch - t (cpj, spj: of the pitch): twist +
+ * pitch by the angle sum, the elastic twist t (|t| <= 0.3 rad) by its series (error < 2e-9) */
+static inline void section_angle(const struct owt_aero *a, size_t i, double cpj, double spj,
+                                 double t, double *c0, double *s0)
+{
+    const double cr = a->cos_tw[i] * cpj - a->sin_tw[i] * spj,
+                 sr = a->sin_tw[i] * cpj + a->cos_tw[i] * spj;
+    const double t2 = t * t;
+    const double ct = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 - t2 / 720.0)),
+                 st = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 - t2 / 5040.0)));
+    *c0 = cr * ct + sr * st;
+    *s0 = sr * ct - cr * st;
+}
+
+/* The twist at element k from the section torque tq_k, integrating T / GJ from the root (tw:
+ * the integral to k's inner edge, advanced). A stalled or reversed blade far from any
+ * operating point can drive the fixed point somewhere unphysical: the twist is bounded to
+ * +-0.3 rad (17 deg). */
+static inline double twist_step(const struct owt_aero *a, size_t k, double tq_k, double *tw)
+{
+    const double inc = a->w_m[k] * tq_k / a->gj_Nm2[k], t = *tw + 0.5 * inc;
+    *tw += inc;
+    return t > 0.3 ? 0.3 : t < -0.3 ? -0.3 : t;
+}
+
+/* Blade j's twist from the section torque tq. */
+static void twist_integral(struct owt_aero *a, int j, const double *tq)
+{
+    double tw = 0.0;
+    for (size_t k = 0; k < a->n; k++)
+        a->tors_rad[j][k] = twist_step(a, k, tq[k], &tw);
+}
+
+/* Static torsion of one blade from the loads of a pass in the scratch (pitching moments;
+ * the beam model also pn, pt and the section angles): the torque carried at each element,
+ * then the twist. */
 static void update_torsion(struct owt_aero *a, int j)
 {
-    double outboard = 0.0, tw = 0.0;
     double *tq = a->mom_Nmpm + a->n; /* scratch: section torque */
-    size_t n = a->n;
-    if (a->tors_beam) {
-        beam_torque(a, tq);
-    } else {
-        for (size_t k = n; k-- > 0;) {
-            double mw = a->mom_Nmpm[k] * a->w_m[k];
-            tq[k] = outboard + 0.5 * mw;
-            outboard += mw;
-        }
-    }
-    /* A stalled or reversed blade far from any operating point can drive the fixed point
-     * somewhere unphysical: the twist is bounded to +-0.3 rad (17 deg). */
-    for (size_t k = 0; k < a->n; k++) {
-        double inc = a->w_m[k] * tq[k] / a->gj_Nm2[k];
-        double t = tw + 0.5 * inc;
-        a->tors_rad[j][k] = t > 0.3 ? 0.3 : t < -0.3 ? -0.3 : t;
-        tw += inc;
-    }
+    struct tq_sums s = {0};
+    for (size_t k = a->n; k-- > 0;)
+        tq[k] = a->tors_beam ? beam_step(a, k, a->pn_scr[k], a->pt_scr[k], a->mom_Nmpm[k],
+                                         a->th_c_scr[k], a->th_s_scr[k], &s)
+                             : section_step(a, k, a->mom_Nmpm[k], &s);
+    twist_integral(a, j, tq);
 }
 
 /* A held element's loads moved from its solve by (dvx, dvy, dtheta). */
@@ -193,18 +226,28 @@ struct loads_pass {
     unsigned bad;
 };
 
+/* Element i's loads to the rotor's and to out (pn_out, pt_out may be NULL). */
+static inline void loads_out(const struct owt_aero *a, struct loads_pass *p, size_t i, double pn,
+                             double pt, double *pn_out, double *pt_out)
+{
+    if (pn_out)
+        pn_out[i] = pn;
+    if (pt_out)
+        pt_out[i] = pt;
+    p->thrust_N += a->w_m[i] * pn * a->cone_c_scr[i]; /* along n, from the deflected normal */
+    p->torque_Nm += a->w_m[i] * pt * a->rplane_m[i];
+}
+
 /* One torsion pass over blade j (the inflow of blade_inflow): the share of the elements due
  * is solved in the first pass, every other load is its hold moved linearly (also by the
- * twist of the passes). tors: a torsion update follows (the pitching moments and the beam
- * model's scratch filled); last: the blade's loads are added to the rotor's and to out. */
+ * twist of the passes); the loads go to the torsion's scratch. The last pass adds the
+ * blade's loads to the rotor's and to out. */
 static void blade_pass(struct owt_aero *a, struct owt_aero_out *out, struct loads_pass *p, int j,
-                       double pitch_rad, int ps, int last, int tors)
+                       double pitch_rad, int ps, int last)
 {
-    const double *vxs = a->vx_scr, *vys = a->vx_scr + a->n, *cone_c = a->cone_c_scr;
-    const int k_sp = a->spread_k, beam = tors && a->tors_beam;
-    const double cpj = p->cos_pitch, spj = p->sin_pitch;
+    const double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
+    const int k_sp = a->spread_k;
     const double *tors_rad = a->tors_rad[j];
-    double *pn_out = last ? out->pn_Npm[j] : NULL, *pt_out = last ? out->pt_Npm[j] : NULL;
     int res = j % k_sp; /* (i + j) mod k, counted instead of divided for every element */
     for (size_t i = 0; i < a->n; i++) {
         double L[3];
@@ -227,31 +270,79 @@ static void blade_pass(struct owt_aero *a, struct owt_aero_out *out, struct load
                 ho->th = theta;
             }
         }
-        const double pn = L[0], pt = L[1];
-        if (tors)
-            a->mom_Nmpm[i] = L[2];
-        if (beam) {
-            a->pn_scr[i] = pn;
-            a->pt_scr[i] = pt;
-            /* cos, sin of theta: twist + pitch by the angle sum, the elastic twist t
-             * (|t| <= 0.3 rad) by its series (error < 2e-9) */
-            const double cr = a->cos_tw[i] * cpj - a->sin_tw[i] * spj,
-                         sr = a->sin_tw[i] * cpj + a->cos_tw[i] * spj;
-            const double t = tors_rad[i], t2 = t * t;
-            const double ct = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 - t2 / 720.0)),
-                         st = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 - t2 / 5040.0)));
-            a->th_c_scr[i] = cr * ct + sr * st;
-            a->th_s_scr[i] = sr * ct - cr * st;
+        a->mom_Nmpm[i] = L[2];
+        if (a->tors_beam) {
+            a->pn_scr[i] = L[0];
+            a->pt_scr[i] = L[1];
+            section_angle(a, i, p->cos_pitch, p->sin_pitch, tors_rad[i], &a->th_c_scr[i],
+                          &a->th_s_scr[i]);
         }
-        if (!last)
+        if (last) {
+            p->bad += (unsigned)b;
+            loads_out(a, p, i, L[0], L[1], out->pn_Npm[j], out->pt_Npm[j]);
+        }
+    }
+}
+
+/* The spread's passes of blade j when its last pass gives the loads only (aero_loads_core):
+ * the elements due this call solved (in the order of the elements), then each torsion pass
+ * from the tip with the torque (every load but the fresh solves' in the first pass its hold
+ * moved linearly: the pass, beam_torque and the hold loop in one), the twist integral from
+ * the root and, after the last update, the loads at that twist from their holds, in the
+ * same loop. The arithmetic of blade_pass and update_torsion, element by element. */
+static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct loads_pass *p, int j,
+                          double pitch_rad, int updates)
+{
+    const size_t n = a->n;
+    const double *vxs = a->vx_scr, *vys = a->vx_scr + n;
+    const int k_sp = a->spread_k, beam = a->tors_beam;
+    double *tors_rad = a->tors_rad[j], *tq = a->mom_Nmpm + n;
+    const int first = ((p->phase - j) % k_sp + k_sp) % k_sp; /* (i + j) mod k = phase */
+    for (size_t i = (size_t)first; i < n; i += (size_t)k_sp) {
+        struct aero_hold *ho = &a->hold[j][i];
+        const double theta = a->twist_rad[i] + pitch_rad - tors_rad[i];
+        double L[3];
+        p->bad += (unsigned)aero_solve_element(a, &p->c, j, i, vxs[i], vys[i], theta, p->s_ind, L,
+                                               ho->jac);
+        memcpy(ho->L, L, sizeof ho->L);
+        ho->vx = vxs[i];
+        ho->vy = vys[i];
+        ho->th = theta;
+    }
+    for (int u = 0; u < updates; u++) {
+        struct tq_sums s = {0};
+        int res = (int)((n - 1 + (size_t)j) % (size_t)k_sp); /* of element k, counted down */
+        for (size_t k = n; k-- > 0;) {
+            const struct aero_hold *ho = &a->hold[j][k];
+            const double theta = a->twist_rad[k] + pitch_rad - tors_rad[k];
+            double L[3];
+            if (u == 0 && res == p->phase)
+                memcpy(L, ho->L, sizeof L);
+            else
+                hold_apply(ho->L, ho->jac, vxs[k] - ho->vx, vys[k] - ho->vy, theta - ho->th, L);
+            res = res == 0 ? k_sp - 1 : res - 1;
+            if (beam) {
+                double c0, s0;
+                section_angle(a, k, p->cos_pitch, p->sin_pitch, tors_rad[k], &c0, &s0);
+                tq[k] = beam_step(a, k, L[0], L[1], L[2], c0, s0, &s);
+            } else {
+                tq[k] = section_step(a, k, L[2], &s);
+            }
+        }
+        if (u + 1 < updates) {
+            twist_integral(a, j, tq);
             continue;
-        p->bad += (unsigned)b;
-        if (pn_out)
-            pn_out[i] = pn;
-        if (pt_out)
-            pt_out[i] = pt;
-        p->thrust_N += a->w_m[i] * pn * cone_c[i]; /* along n, from the deflected normal */
-        p->torque_Nm += a->w_m[i] * pt * a->rplane_m[i];
+        }
+        double tw = 0.0, *pn_out = out->pn_Npm[j], *pt_out = out->pt_Npm[j];
+        for (size_t k = 0; k < n; k++) {
+            const struct aero_hold *ho = &a->hold[j][k];
+            const double t = twist_step(a, k, tq[k], &tw);
+            const double theta = a->twist_rad[k] + pitch_rad - t;
+            double L[3];
+            tors_rad[k] = t;
+            hold_apply(ho->L, ho->jac, vxs[k] - ho->vx, vys[k] - ho->vy, theta - ho->th, L);
+            loads_out(a, p, k, L[0], L[1], pn_out, pt_out);
+        }
     }
 }
 
@@ -287,17 +378,19 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
             a->torsion_passes > 0
                 ? (a->exact == 1 || !a->have_prev ? AERO_EXACT_PASSES : a->torsion_passes)
                 : 1;
+        p.cos_pitch = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0;
+        p.sin_pitch = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
         /* With the spread every load of a pass after the first is its hold moved linearly:
          * the last pass gives the loads at the twist of the pass before, and the update
          * after it is not made (the next call starts from that twist; docs/model-aero.md
          * "Spread solve") */
-        const int lin_last = p.spread && !p.all && passes > 1;
-        p.cos_pitch = a->tors_beam ? cos(in->pitch_rad[j]) : 1.0;
-        p.sin_pitch = a->tors_beam ? sin(in->pitch_rad[j]) : 0.0;
+        if (p.spread && !p.all && a->torsion_passes > 0 && passes > 1) {
+            spread_passes(a, out, &p, j, in->pitch_rad[j], passes - 1);
+            continue;
+        }
         for (int ps = 0; ps < passes; ps++) {
-            const int last = ps + 1 == passes, tors = a->torsion_passes > 0 && !(last && lin_last);
-            blade_pass(a, out, &p, j, in->pitch_rad[j], ps, last, tors);
-            if (tors)
+            blade_pass(a, out, &p, j, in->pitch_rad[j], ps, ps + 1 == passes);
+            if (a->torsion_passes > 0)
                 update_torsion(a, j);
         }
     }

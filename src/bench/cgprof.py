@@ -127,6 +127,19 @@ def function_ranges(src_root):
     return ranges
 
 
+def by_source_file(self_line, built_root):
+    """Self cost per source file of src/ ("src/aero/bem.c"), inlined copies included."""
+    cost = collections.Counter()
+    built_src = os.path.join(os.path.realpath(built_root), "src") + os.sep
+    for (path, _), ir in self_line.items():
+        rp = os.path.realpath(path) if path and path.startswith("/") else path or ""
+        if rp.startswith(built_src):
+            cost["src/" + rp[len(built_src):]] += ir
+        elif "src/" in rp:
+            cost[rp[rp.rindex("src/"):]] += ir
+    return cost
+
+
 def by_source_function(self_line, src_root, built_root):
     ranges = function_ranges(src_root)
     cost = collections.Counter()
@@ -147,7 +160,8 @@ def by_source_function(self_line, src_root, built_root):
 
 
 # Parts of a step: (label, [(kind, name)]) with kind "incl" (inclusive cost of a function)
-# or "src" (self cost of the source lines of a C function, inlined copies included), "neg"
+# or "src" (self cost of the source lines of a C function, inlined copies included), "file"
+# (self cost of every line of a source file: robust to functions renamed or split), "neg"
 # (subtract an inclusive cost), "max" (the largest inclusive cost among alternatives: names
 # that changed between versions, or a caller and its callee).
 PARTS = [
@@ -156,12 +170,12 @@ PARTS = [
     ("  of which element solves (aero_solve_element: root find, loads, hold)", [("incl", "aero_solve_element")]),
     ("    of which airfoil polar lookup (polar_*: own lines)", [("src", "polar_eval3"), ("src", "polar_segment"), ("src", "aero_polar_eval"), ("src", "polar_eval"), ("src", "polar_lookup")]),
     ("  of which wind field sampling (owt_wind_sample, _n)", [("incl", "owt_wind_sample"), ("incl", "owt_wind_sample_n")]),
-    ("  of which inflow, held elements, torsion (bem.c: own lines)", [("src", "aero_loads_core"), ("src", "blade_inflow"), ("src", "blade_pass"), ("src", "hold_apply"), ("src", "beam_torque"), ("src", "update_torsion"), ("src", "tower_shadow"), ("src", "induction_weight")]),
+    ("  of which inflow, held elements, torsion (src/aero/bem.c: own lines)", [("file", "src/aero/bem.c")]),
     ("structure RHS, every call (owt_model_rhs)", [("incl", "owt_model_rhs")]),
-    ("  of which blade/rotor tables (mdl_tab_*, mdl_rotor_*, mdl_blade_*)", [("incl", "mdl_tab_blade"), ("incl", "mdl_tab_aero"), ("incl", "mdl_tab_harmonics"), ("incl", "mdl_rotor_assemble"), ("incl", "mdl_blade_cols")]),
-    ("  of which Morison waves (owt_wave_integrate)", [("incl", "owt_wave_integrate")]),
-    ("  of which soil p-y springs (owt_soil_*)", [("incl", "owt_soil_genforce"), ("incl", "owt_soil_tangent")]),
-    ("  of which linear solve (rhs_solve, chol_*: own lines)", [("src", "rhs_solve"), ("src", "chol_factor"), ("src", "chol_solve"), ("src", "schur_solve")]),
+    ("  of which blade/rotor tables and kinematics (model_tab.c, model_kin.c)", [("file", "src/struct/model_tab.c"), ("file", "src/struct/model_kin.c")]),
+    ("  of which Morison waves (src/struct/wave.c)", [("file", "src/struct/wave.c")]),
+    ("  of which soil p-y springs (src/struct/soil.c)", [("file", "src/struct/soil.c")]),
+    ("  of which linear solve (rhs_solve, chol_*, schur_*: own lines)", [("src", "rhs_solve"), ("src", "chol_factor"), ("src", "chol_solve"), ("src", "schur_factor"), ("src", "schur_solve")]),
     ("outputs at the step's end (owt_model_output)", [("incl", "owt_model_output")]),
     ("  of which an RHS evaluation (owt_model_rhs from owt_model_output)", [("incl", "output->rhs")]),
     ("integrator overhead (owt_integ_advance - the RHS callback rhs_cb)", [("incl", "owt_integ_advance"), ("neg", "rhs_cb")]),
@@ -180,13 +194,14 @@ def main():
         if ("owt_model_output", callee) in edge:
             incl_fn["output->rhs"] += edge[("owt_model_output", callee)]
     src = by_source_function(self_line, src_root, built_root)
+    files = by_source_file(self_line, built_root)
     whole = incl_fn.get("bench_timed_step", incl_fn.get("owt_sim_step", total)) or 1
     print(f"instructions per step: {whole / steps:,.0f} (callgrind, {steps} steps after the warm-up, collection on inside bench_timed_step only)")
     print(f"{'part':66s} {'Ir/step':>12s} {'share':>7s}")
     for label, items in PARTS:
         v, found, vmax = 0, False, None
         for kind, nm in items:
-            table = src if kind == "src" else incl_fn
+            table = src if kind == "src" else files if kind == "file" else incl_fn
             if nm in table:
                 found = found or kind != "neg"
                 if kind == "max":

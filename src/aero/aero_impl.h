@@ -14,10 +14,13 @@
  * index: bucket[b] is the segment holding alpha = bucket_a0_rad + b / bucket_inv_rad, on a
  * uniform grid no coarser than the table's finest spacing, so a look-up is one index and at
  * most a step or two (bucket NULL: binary search). Either way the segment is the same, so
- * the values are identical. */
+ * the values are identical. slope (built with the index; NULL: none) holds the segments'
+ * dcl, dcd, dcm per rad of alpha, three per segment lo in [0, n-2]: the residual evaluates
+ * cl[lo] + (a - alpha[lo]) slope[3 lo], and its derivatives take the same slopes. */
 struct aero_polar {
     size_t n;
     const double *alpha_rad, *cl, *cd, *cm;
+    const double *slope;
     const uint16_t *bucket;
     size_t nbucket;
     double bucket_a0_rad, bucket_inv_rad;
@@ -63,6 +66,7 @@ struct owt_aero {
     struct aero_polar *pol;    /* one blended polar per element */
     double *pol_pool;
     uint16_t *bucket_pool;
+    double *slope_pool;
     double *c_tip,
         *c_hub; /* Prandtl exponents times |sin phi|: B/2 (R - r)/r, B/2 (r - R_hub)/R_hub */
     /* aero.prandtl_table_count = N > 0 (legacy BEM only): Prandtl's tip times hub factor of
@@ -70,10 +74,13 @@ struct owt_aero {
      * (aero_prandtl_fill); NULL: evaluated in every residual */
     double *f_tab;
     size_t f_tab_n;
-    double f_tab_inv_rad;                      /* N / (pi/2) */
-    double phi_prev[AERO_NB][AERO_MAX_ELEM];   /* warm start */
-    double slope_prev[AERO_NB][AERO_MAX_ELEM]; /* residual slope df/dphi at phi_prev, 0 = unknown */
-    double dload_prev[AERO_NB][AERO_MAX_ELEM][3]; /* d(pn, pt, moment)/dphi of the last solve */
+    double f_tab_inv_rad; /* N / (pi/2) */
+    /* warm start of element i of blade j (bem_solve.c): the root phi_rad of its last solve
+     * (<= 0: none) and the linear prediction of the root from there, dphi/dlambda and
+     * dphi/dtheta at lambda = vx / vy and section pitch theta of that solve */
+    struct aero_warm {
+        double phi_rad, lam, th_rad, dphi_dlam, dphi_dth;
+    } warm[AERO_NB][AERO_MAX_ELEM];
     int have_prev;
     /* spread solve (aero.bem_spread_steps_count, bem.c): k > 1 solves 1/k of the elements
      * per call; every other element takes its last solve moved linearly by the change of
@@ -142,13 +149,37 @@ struct bem_ctx {
     double f_tab_inv_rad;
     int polar;            /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
     double cos_cant;      /* polar: cos of the element's local cone (deflected) */
-    double k_fac, kp_fac; /* polar: k and k' of the legacy form times these */
+    double k_fac, kp_fac; /* k and k' of the legacy form times these (legacy: 1) */
     const struct aero_polar *pol;
     struct bem_state st; /* at the last evaluation */
     double cn, ct;       /* of the last evaluation */
-    unsigned evals;      /* residual evaluations (the cost counter of owt_aero_out) */
-    double xtol;         /* Brent's angle tolerance: 1e-10 rad, 0 (to rounding) when exact */
+    /* the last evaluation's intermediates, for its derivatives (bem_solve.c residual_slopes):
+     * the polar's slopes per rad of alpha; the loss factor F; k = Ak cn, k' = Bk ct before
+     * the high-induction scaling; the loss factor's slope dF/dphi (f_mode 1: F_phi; 2: from
+     * the evaluated factors P = 2/pi acos(x), x = exp(-f), f = c / |sin phi_N| and
+     * r_as = d ln|sin phi_N| / dphi; 0: F constant) */
+    double dcl, dcd, dcm;
+    double lin_lo_rad, lin_hi_rad; /* steps of phi within the polar's and the table's segments */
+    double F, k, kp0, Ak, Bk;
+    int f_mode;
+    double F_phi, Pt, Ph, xt, xh, ft, fh, r_as;
+    unsigned evals; /* residual evaluations (the cost counter of owt_aero_out) */
+    double xtol;    /* Brent's angle tolerance: 1e-10 rad, 0 (to rounding) when exact */
 };
+
+/* Ning's residual of the context's element at inflow angle phi (bem_residual.c): its value,
+ * the state and the intermediates in c; each call counts in c->evals. */
+double aero_bem_residual(struct bem_ctx *c, double phi);
+
+/* The derivatives of the last evaluation (c->st) in the windmill branch phi in (0, pi/2), by
+ * forward differentiation of aero_bem_residual: of the residual R and the inductions a, a'
+ * with respect to phi at fixed inflow and section pitch (R_phi: the Newton slope), and with
+ * respect to theta at fixed phi. Returns -1 outside the branch, on a non-finite slope or
+ * R_phi = 0. */
+struct bem_slopes {
+    double R_phi, R_th, a_phi, a_th, ap_phi, ap_th;
+};
+int aero_residual_slopes(const struct bem_ctx *c, struct bem_slopes *o);
 
 /* Element i of blade j at inflow (vx, vy) (normal, tangential; a->cone_c_scr[i] holds the
  * element's deflected cone cosine) and section pitch theta, with the rotor's induction
@@ -158,6 +189,18 @@ struct bem_ctx {
  * 1 when the root find failed (loads without induction), else 0. */
 int aero_solve_element(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx, double vy,
                        double theta, double s_ind, double L[3], double *jac);
+
+/* For tests/aero/test_aero_slopes.c: Ning's residual R of element i (a->cone_c_scr[i] its
+ * cone cosine) at inflow (vx, vy) > 0, section pitch theta and inflow angle phi, with its
+ * k, a, a' and loads L per length, and the analytic derivatives the solver uses: d = dR/dphi,
+ * dR/dtheta, da/dphi, da/dtheta, da'/dphi, da'/dtheta; dl = dL/dphi, dlth = dL/dtheta (phi at
+ * fixed inflow and theta, theta at fixed phi). Returns -1 (derivatives not set) outside the
+ * windmill branch phi in (0, pi/2) or where they are not finite. */
+struct aero_slope_probe {
+    double R, k, a, ap, d[6], L[3], dl[3], dlth[3];
+};
+int aero_element_slopes(struct owt_aero *a, size_t i, double vx, double vy, double theta,
+                        double phi, struct aero_slope_probe *o);
 
 /* Fills a->f_tab (a->f_tab_n intervals, allocated) from a->c_tip, c_hub and the tip_loss,
  * hub_loss switches, each entry as bem_residual evaluates the factor. */

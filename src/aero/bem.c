@@ -507,9 +507,7 @@ void owt_aero_reset(struct owt_aero *a)
     for (int j = 0; j < NB; j++)
         for (size_t i = 0; i < a->n; i++) {
             a->tors_rad[j][i] = 0.0;
-            a->phi_prev[j][i] = -1.0;
-            a->slope_prev[j][i] = 0.0;
-            a->dload_prev[j][i][0] = a->dload_prev[j][i][1] = a->dload_prev[j][i][2] = 0.0;
+            a->warm[j][i].phi_rad = -1.0;
         }
 }
 

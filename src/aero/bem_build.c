@@ -21,6 +21,7 @@ void owt_aero_free(struct owt_aero **pa)
     free(a->pol);
     free(a->pol_pool);
     free(a->bucket_pool);
+    free(a->slope_pool);
     free(a->f_tab);
     free(a->s_wind_mps);
     owt_wind_free(&a->wind);
@@ -277,11 +278,29 @@ out:
 
 /* Look-up index of every element polar (struct aero_polar): a uniform grid with the spacing
  * of the table's finest interval, at most BUCKET_MAX entries (a coarser grid only means a
- * few more steps per look-up; the result is the same). */
+ * few more steps per look-up; the result is the same); and the segments' slopes. */
 #define BUCKET_MAX 8192
 static int build_buckets(struct owt_aero *a)
 {
-    size_t total = 0;
+    size_t total = 0, rows = 0;
+    for (size_t e = 0; e < a->n; e++)
+        rows += a->pol[e].n;
+    a->slope_pool = calloc(rows ? 3 * rows : 1, sizeof *a->slope_pool);
+    if (!a->slope_pool)
+        return OWT_E_NOMEM;
+    rows = 0;
+    for (size_t e = 0; e < a->n; e++) {
+        struct aero_polar *p = &a->pol[e];
+        double *sl = a->slope_pool + 3 * rows;
+        for (size_t i = 0; i + 1 < p->n; i++) {
+            const double inv = 1.0 / (p->alpha_rad[i + 1] - p->alpha_rad[i]);
+            sl[3 * i] = (p->cl[i + 1] - p->cl[i]) * inv;
+            sl[3 * i + 1] = (p->cd[i + 1] - p->cd[i]) * inv;
+            sl[3 * i + 2] = (p->cm[i + 1] - p->cm[i]) * inv;
+        }
+        p->slope = sl;
+        rows += p->n;
+    }
     double h[AERO_MAX_ELEM];
     for (size_t e = 0; e < a->n; e++) {
         const struct aero_polar *p = &a->pol[e];

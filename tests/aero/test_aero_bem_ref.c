@@ -1,6 +1,6 @@
-/* test_aero_bem_ref: the fast BEM solver (warm-started safeguarded secant with second-order
- * load correction, bucket-indexed polars, inlined sin/cos/exp and tip/hub loss; Brent as the
- * fallback) against the same rotor in exact mode (owt_aero_set_exact: Brent on the full
+/* test_aero_bem_ref: the fast BEM solver (Newton with the residual's analytic slope from the
+ * element's last root moved by its linear prediction, second-order load correction,
+ * bucket-indexed polars, inlined sin/cos/exp and tip/hub loss; Brent as the fallback) against the same rotor in exact mode (owt_aero_set_exact: Brent on the full
  * bracket to rounding, no warm start; mode 2: with the same 2 torsion passes per call), for
  * the same sequence of calls: the IEA-22 steady-state points (torsion and rigid) and two
  * turbulent runs that call the rotor as RK4 does (4 calls per 10 ms step, stages t, t+h/2,
@@ -216,10 +216,10 @@ int main(void)
            "%.2f\n",
            per_el_turb, per_el_steady);
     /* torsion on, 2 passes: two solves per element and call, the floor is 2 evaluations
-     * (the original Brent took about 19); bound 4 so a regression to bracketing every
-     * element fails */
-    CHECK(per_el_turb > 1.0 && per_el_turb < 4.0);
-    CHECK(per_el_steady > 0.5 && per_el_steady < 4.0);
+     * (the original Brent took about 19, the secant with its carried slope 2.66 turbulent
+     * and 2.10 steady; Newton from the predicted root measured 2.02 and 2.00) */
+    CHECK(per_el_turb > 1.0 && per_el_turb < 2.2);
+    CHECK(per_el_steady > 0.5 && per_el_steady < 2.05);
 
     /* determinism: the same calls after owt_aero_reset() give the same bits */
     {

@@ -486,9 +486,12 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
         }
     }
     build_active(m);
-    if (p->rotor)
+    if (p->rotor) {
         mdl_tab_schur(m);
+        mdl_tab_schur_harm(m);
+    }
     mdl_tab_pattern(m);
+    m->asm_M_level = MDL_M_FULL;
     *out = m;
     return 0;
 }

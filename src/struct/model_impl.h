@@ -11,6 +11,9 @@
 #define NF OWT_MODEL_NF
 #define NBC 8      /* non-zero A columns per blade (the paper's kinematics) */
 #define NBC_RNA 12 /* with the RNA rotation: + r cos(psi) e_x (q7, q11), -/+ r e_t (q8, q12) */
+/* how much of M an assembly forms (asm_M_level, sasm_M): nothing, the blade-tower coupling
+ * (tower rows, blade columns: what the Schur solve reads), all of it */
+enum { MDL_M_NONE, MDL_M_COUPLING, MDL_M_FULL };
 
 struct colpt {        /* one quadrature point of the column */
     double z_m;       /* above MSL */
@@ -48,6 +51,8 @@ struct tab_aero { /* (a_k . n) Sn[bas] + (a_k . e_t) St[bas] summed over the col
 struct blade_tab {
     int on; /* fitted and checked (else the column-pair assembly is used) */
     int n[TAB_KINDS], na;
+    int n_cpl, cpl[TAB_MAX]; /* the M entries of the blade-tower coupling (tower row, blade
+                              * column), by index into e[TAB_M] */
     struct tab_ent e[TAB_KINDS][TAB_MAX];
     struct tab_aero a[NF * 4];
 };
@@ -145,8 +150,10 @@ struct owt_model {
     int bcs_valid;                    /* 0 when the tables assembled: mdl_last_bcs forms them */
     double asm_psi[3], asm_w, asm_wd; /* the rotor state of the last assemble */
     double asm_T[3][5];               /* its blades' harmonics */
-    int asm_no_M; /* set by owt_model_rhs when the factor is kept: the tables skip M */
-    /* the structural part of the last tabulated assemble (mdl_assemble): Mf (when sasm_M),
+    /* how much of M the tables form (owt_model_rhs: none when the factor is kept, only the
+     * blade-tower coupling when the Schur complement comes from its harmonics) */
+    int asm_M_level;
+    /* the structural part of the last tabulated assemble (mdl_assemble): Mf (to sasm_M),
      * Cf, Kf and f without the loads (sasm_f) at the rotor state sasm_key = (psi1, w, wd),
      * and the blades' aerodynamic coefficients at that azimuth (when sasm_aero) */
     int sasm_valid, sasm_M, sasm_aero;
@@ -160,6 +167,11 @@ struct owt_model {
     int schur_on;
     double Dinv[6];
     double schur_BD[NF][6];
+    /* S as harmonics of the first blade's azimuth (mdl_tab_schur_harm): the blades' terms
+     * B D^-1 B^T are degree-2 trigonometric polynomials squared, summed over three blades
+     * 120 deg apart, so S = S0 + S3c cos 3psi + S3s sin 3psi (lower triangle, [a * nt + b]) */
+    int schur_harm;
+    double schur_S[3][(NF - 6) * (NF - 6)];
     /* the residual's pattern (mdl_tab_pattern): per active row a the full columns k whose C or
      * K entry can be non-zero in the tabulated assembly, rpat_col[rpat_start[a] ..
      * rpat_start[a + 1] - 1], increasing (rpat_on 0: every active column) */
@@ -199,6 +211,9 @@ void mdl_tab_aero_coef(const struct owt_model *m, const double T[5], double *cn,
 void mdl_tab_aero(const struct owt_model *m, int j, const double *cn, const double *ct, double *f);
 void mdl_tab_schur(struct owt_model *m);
 void mdl_tab_pattern(struct owt_model *m);
+void mdl_tab_blade_coupling(const struct owt_model *m, int j, const double T[5], double *M);
+void mdl_tab_schur_harm(struct owt_model *m);
+void mdl_schur_direct(const struct owt_model *m, const double *M, double *S);
 /* model_rhs.c (right-hand side) */
 void mdl_last_bcs(struct owt_model *m);
 void mdl_rotor_state(const struct owt_model *m, double t, const double *x, double *psi1, double *w);

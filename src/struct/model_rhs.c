@@ -164,7 +164,7 @@ static int aero_eval(struct owt_model *m, double t, const double *q, const doubl
     return rc;
 }
 
-/* The structural part of mdl_assemble: M (with_M), C, K and the forces of rotation and
+/* The structural part of mdl_assemble: M (to the level with_M), C, K and the forces of rotation and
  * gravity into m->Mf, Cf, Kf, ff. It depends on the rotor state (psi1, w, wd) alone, so the
  * tabulated assembly keeps it from the last call at the same state (bits; RK4's stages 2 and
  * 3 share a time, and so do stage 4 and the outputs): Mf, Cf, Kf stay, ff is copied. */
@@ -173,7 +173,7 @@ static void assemble_struct(struct owt_model *m, const double psi[3], double w, 
 {
     const double key[3] = {psi[0], w, wd};
     /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose (memo_hit) */
-    if (tab && m->sasm_valid && (m->sasm_M || !with_M) && !memcmp(key, m->sasm_key, sizeof key)) {
+    if (tab && m->sasm_valid && m->sasm_M >= with_M && !memcmp(key, m->sasm_key, sizeof key)) {
         memcpy(m->ff, m->sasm_f, sizeof m->ff);
         return;
     }
@@ -197,7 +197,10 @@ static void assemble_struct(struct owt_model *m, const double psi[3], double w, 
         for (int j = 0; j < 3; j++) {
             if (tab) {
                 mdl_tab_harmonics(psi[j], m->asm_T[j]);
-                mdl_tab_blade(m, j, m->asm_T[j], w, wd, with_M ? m->Mf : NULL, m->Cf, m->Kf, m->ff);
+                mdl_tab_blade(m, j, m->asm_T[j], w, wd, with_M == MDL_M_FULL ? m->Mf : NULL, m->Cf,
+                              m->Kf, m->ff);
+                if (with_M == MDL_M_COUPLING)
+                    mdl_tab_blade_coupling(m, j, m->asm_T[j], m->Mf);
                 continue;
             }
             mdl_blade_cols(m, j, psi[j], w, wd, &m->bcs[j]);
@@ -227,7 +230,7 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     expand(m, x, q, qd);
     double psi1, w;
     mdl_rotor_state(m, t, x, &psi1, &w);
-    const int tab = m->tab.on && !m->reference, with_M = !(tab && m->asm_no_M);
+    const int tab = m->tab.on && !m->reference, with_M = tab ? m->asm_M_level : MDL_M_FULL;
     double psi[3];
     for (int j = 0; j < 3; j++)
         psi[j] = psi1 + 2.0 * M_PI * j / 3.0;
@@ -370,6 +373,23 @@ static void chol_solve(const double *A, double *b, int n)
  * tower, pile and damper the n - 6 after them. With D the blades' constant diagonal block and
  * B = M_tb the coupling at this azimuth: S = M_tt - B D^-1 B^T factored (chol_L, n - 6 rows),
  * BD = B D^-1 kept for the solves at the same azimuth. */
+/* S = M_tt - B D^-1 B^T from the assembled M and schur_BD, both triangles ([a * nt + b]). */
+void mdl_schur_direct(const struct owt_model *m, const double *M, double *S)
+{
+    const int nt = m->n - 6;
+    for (int a = 0; a < nt; a++) {
+        const int i = m->act[6 + a];
+        for (int b = 0; b <= a; b++) {
+            const int k = m->act[6 + b];
+            double s = M[i * NF + k];
+            for (int d = 0; d < 6; d++)
+                s -= m->schur_BD[a][d] * M[k * NF + d];
+            S[a * nt + b] = s;
+            S[b * nt + a] = s;
+        }
+    }
+}
+
 static int schur_factor(struct owt_model *m)
 {
     const int nt = m->n - 6;
@@ -379,17 +399,21 @@ static int schur_factor(struct owt_model *m)
         for (int d = 0; d < 6; d++)
             m->schur_BD[a][d] = M[i * NF + d] * m->Dinv[d];
     }
-    for (int a = 0; a < nt; a++) {
-        const int i = m->act[6 + a];
-        for (int b = 0; b <= a; b++) {
-            const int k = m->act[6 + b];
-            double s = M[i * NF + k];
-            for (int d = 0; d < 6; d++)
-                s -= m->schur_BD[a][d] * M[k * NF + d];
-            m->chol_L[a * nt + b] = s;
-            m->chol_L[b * nt + a] = s;
-        }
+    if (m->schur_harm) {
+        /* S at the first blade's azimuth from its harmonics (cos 3psi, sin 3psi from the
+         * assembly's cos psi, sin psi, cos 2psi, sin 2psi) */
+        const double *T = m->asm_T[0];
+        const double c3 = T[3] * T[1] - T[4] * T[2], s3 = T[4] * T[1] + T[3] * T[2];
+        for (int a = 0; a < nt; a++)
+            for (int b = 0; b <= a; b++) {
+                const int e = a * nt + b;
+                const double s = m->schur_S[0][e] + m->schur_S[1][e] * c3 + m->schur_S[2][e] * s3;
+                m->chol_L[a * nt + b] = s;
+                m->chol_L[b * nt + a] = s;
+            }
+        return chol_factor(m->chol_L, nt);
     }
+    mdl_schur_direct(m, M, m->chol_L);
     return chol_factor(m->chol_L, nt);
 }
 
@@ -473,14 +497,14 @@ int owt_model_rhs(struct owt_model *m, double t_s, const double *x, double *xdot
     memcpy(&chol_bits, &m->chol_psi1, sizeof chol_bits);
     const int refactor = !m->chol_valid || psi_bits != chol_bits;
     double wd;
-    m->asm_no_M = !refactor;
+    const int schur = m->schur_on && !m->reference;
+    m->asm_M_level = !refactor ? MDL_M_NONE : schur && m->schur_harm ? MDL_M_COUPLING : MDL_M_FULL;
     int rc = mdl_assemble(m, t_s, x, 1, &wd);
-    m->asm_no_M = 0;
+    m->asm_M_level = MDL_M_FULL;
     if (rc)
         return rc;
     const int n = m->n;
     const double *q = m->q_full, *qd = m->qd_full;
-    const int schur = m->schur_on && !m->reference;
     /* active rows and columns only (inactive q, qd are zero); with the tables only the
      * entries of C and K that can be non-zero (mdl_tab_pattern: the others add exact zeros) */
     const int sparse = m->rpat_on && (tab_on(m) || !m->p.rotor);

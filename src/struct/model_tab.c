@@ -326,3 +326,78 @@ void mdl_tab_pattern(struct owt_model *m)
     m->rpat_start[m->n] = np;
     m->rpat_on = 1;
 }
+
+/* The M entries of the blade-tower coupling alone (MDL_M_COUPLING: what schur_factor reads). */
+void mdl_tab_blade_coupling(const struct owt_model *m, int j, const double T[5], double *M)
+{
+    const struct blade_tab *t = &m->tab;
+    for (int c = 0; c < t->n_cpl; c++) {
+        const struct tab_ent *e = &t->e[TAB_M][t->cpl[c]];
+        M[e->idx[j]] += dot5(e->c, T);
+    }
+}
+
+/* M from the tables at the first blade's azimuth psi1 (scratch C, K, f) and its S. */
+static void schur_at(struct owt_model *m, double psi1, double *M, double *C, double *K, double *f,
+                     double *S)
+{
+    memcpy(M, m->Mc, NF * NF * sizeof *M);
+    for (int j = 0; j < 3; j++) {
+        double T[NH];
+        harmonics(psi1 + 2.0 * M_PI * j / 3.0, T);
+        mdl_tab_blade(m, j, T, 0.0, 0.0, M, C, K, f);
+    }
+    const int nt = m->n - 6;
+    for (int a = 0; a < nt; a++)
+        for (int d = 0; d < 6; d++)
+            m->schur_BD[a][d] = M[m->act[6 + a] * NF + d] * m->Dinv[d];
+    mdl_schur_direct(m, M, S);
+}
+
+/* The Schur complement's harmonics (model_impl.h schur_S): fitted from S at three azimuths
+ * 40 deg apart (3 psi a third of a turn apart) and checked at two others (1e-12 of its
+ * largest entry; otherwise S is formed from M at each factor as before). Also lists the
+ * coupling entries of M (tab.cpl). */
+void mdl_tab_schur_harm(struct owt_model *m)
+{
+    struct blade_tab *t = &m->tab;
+    m->schur_harm = 0;
+    t->n_cpl = 0;
+    if (!m->schur_on)
+        return;
+    for (int e = 0; e < t->n[TAB_M]; e++) {
+        const int idx = t->e[TAB_M][e].idx[0], r = idx / NF, c = idx % NF;
+        if (r >= 6 && c < 6)
+            t->cpl[t->n_cpl++] = e;
+    }
+    const int nt = m->n - 6, ns = nt * nt;
+    double M[NF * NF], C[NF * NF], K[NF * NF], f[NF], S[3][(NF - 6) * (NF - 6)];
+    for (int k = 0; k < 3; k++)
+        schur_at(m, 2.0 * M_PI * k / 9.0, M, C, K, f, S[k]);
+    for (int e = 0; e < ns; e++) {
+        double s0 = 0.0, sc = 0.0, ss = 0.0;
+        for (int k = 0; k < 3; k++) {
+            const double a = 2.0 * M_PI * k / 3.0;
+            s0 += S[k][e];
+            sc += S[k][e] * cos(a);
+            ss += S[k][e] * sin(a);
+        }
+        m->schur_S[0][e] = s0 / 3.0;
+        m->schur_S[1][e] = 2.0 * sc / 3.0;
+        m->schur_S[2][e] = 2.0 * ss / 3.0;
+    }
+    const double check[2] = {1.2345, 4.321};
+    double dmax = 0.0, vmax = 0.0;
+    for (int c = 0; c < 2; c++) {
+        double T[NH];
+        harmonics(check[c], T);
+        const double c3 = T[3] * T[1] - T[4] * T[2], s3 = T[4] * T[1] + T[3] * T[2];
+        schur_at(m, check[c], M, C, K, f, S[0]);
+        for (int e = 0; e < ns; e++) {
+            const double v = m->schur_S[0][e] + m->schur_S[1][e] * c3 + m->schur_S[2][e] * s3;
+            dmax = fmax(dmax, fabs(v - S[0][e]));
+            vmax = fmax(vmax, fabs(S[0][e]));
+        }
+    }
+    m->schur_harm = dmax <= 1e-12 * vmax;
+}

@@ -138,6 +138,19 @@ size_t owt_wave_fixed_nodes(const struct owt_wave *w, double *z_msl_m);
 int owt_wave_integrate_fixed(const struct owt_wave *w, double t_s, double diameter_m,
                              const double *psi_nodes, size_t n_shapes, double *out, double *eta_m);
 
+/* A single component on the mean surface in closed form: at every fixed node u = v F_g cos,
+ * a = v omega F_g sin (v = a_1 omega), so the integral of owt_wave_integrate is
+ * rho (C_M pi D^2/4 v omega sin P1_j + C_D D/2 v^2 cos |cos| P2_j) with the node sums
+ * P1_j = sum_g (d/2) w_g F_g psi_j(z_g), P2_j = the same with F_g^2 (the depth factors are
+ * positive). owt_wave_regular_moments fills P[0..n_shapes-1] = P1, P[n_shapes..] = P2 from
+ * the shapes at the nodes of owt_wave_fixed_nodes (they depend on the nodes, the depth and
+ * the wave number); owt_wave_integrate_regular gives the integral (the same to rounding) and
+ * *eta_m. OWT_E_RANGE for another stretching rule or more than one component. RT-safe. */
+int owt_wave_regular_moments(const struct owt_wave *w, const double *psi_nodes, size_t n_shapes,
+                             double *P);
+int owt_wave_integrate_regular(const struct owt_wave *w, double t_s, double diameter_m,
+                               const double *P, size_t n_shapes, double *out, double *eta_m);
+
 /* splitmix64 step (public so tests can reproduce draws): advances *state, returns 64 bits. */
 uint64_t owt_wave_splitmix64(uint64_t *state);
 

@@ -458,6 +458,10 @@ int owt_model_create(const struct owt_model_params *p, struct owt_model **out, s
     if (!m)
         return OWT_E_NOMEM;
     m->p = *p;
+    m->cos_tilt = cos(p->shaft_tilt_rad);
+    m->sin_tilt = sin(p->shaft_tilt_rad);
+    m->cos_cone = cos(p->precone_rad);
+    m->sin_cone = sin(p->precone_rad);
     m->L_flex_m = p->z_tower_top_m - p->z_flex_base_m;
     m->h_hub_m = p->z_hub_m - p->z_tip_m;
     m->phi_tip = owt_model_shape(p->tower_shape_coef, 1.0, NULL, NULL);

@@ -85,6 +85,7 @@ struct owt_model {
      * moments, the spin inertia besides the blades (hub, generator) riding the roll */
     double sx[NF], sy[NF];
     double hub_dx_m, hub_dz_m;
+    double cos_tilt, sin_tilt, cos_cone, sin_cone; /* of p.shaft_tilt_rad, p.precone_rad */
     double f_grav0[NF];
     double sec_M0[2][2];
     double j_spin_extra_kgm2;
@@ -128,6 +129,10 @@ struct owt_model {
     size_t wnode_n;
     double wnode_depth_m;
     double wnode_psi[OWT_WAVE_MAX_GAUSS * 5];
+    /* a single component: its node sums (owt_wave_regular_moments) for the wave number
+     * wnode_k_radpm (0: none) */
+    double wnode_k_radpm;
+    double wnode_P[10];
     int wcache_next;
     /* memo of the last RHS: (t, x, inputs, held loads) -> xdot and the scratch below */
     int memo_valid;
@@ -194,6 +199,9 @@ void mdl_seg_mass(const struct owt_model *m, const struct owt_model_seg *s, doub
 int mdl_blade_integrals(struct owt_model *m, struct owt_diag *d);
 void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
                     struct bcols *bc);
+/* the same with cos psi, sin psi given */
+void mdl_blade_cols_cs(const struct owt_model *m, int j, double cp, double sp, double w, double wd,
+                       struct bcols *bc);
 double mdl_dot3(const double *a, const double *b);
 void mdl_cross3(const double *a, const double *b, double *o);
 void mdl_blade_const(struct owt_model *m, double *M);

@@ -171,12 +171,11 @@ static void col_abc(struct bcols *bc, int k, int dof, int bas, const double *A, 
  * flap direction f = cos b n + sin b e_r, edge e_t. A blade point apex + r e_b moves with the
  * tower top, the pile, the slope (s_x e_y x (ph + r e_b), -s_y e_x x (ph + r e_b)), flap and
  * edge; its spin velocity is w r de_b/dpsi. */
-static void blade_cols_rna(const struct owt_model *m, double psi, double w, double wd,
-                           struct bcols *bc)
+static void blade_cols_rna(const struct owt_model *m, int j, double cp, double sp, double w,
+                           double wd, struct bcols *bc)
 {
-    const double ct = cos(m->p.shaft_tilt_rad), st = sin(m->p.shaft_tilt_rad);
-    const double cb = cos(m->p.precone_rad), sb = sin(m->p.precone_rad);
-    const double cp = cos(psi), sp = sin(psi), ph = m->phi_tip, h = m->h_hub_m;
+    const double ct = m->cos_tilt, st = m->sin_tilt, cb = m->cos_cone, sb = m->sin_cone;
+    const double ph = m->phi_tip, h = m->h_hub_m;
     const double s7 = m->sx[OWT_DOF_TWR_FA], s8 = m->sy[OWT_DOF_TWR_SS];
     const double dx = m->hub_dx_m, dz = m->hub_dz_m;
     const double N[3] = {ct, 0, -st}, Rc[3] = {st, 0, ct}, Rs[3] = {0, -1, 0}, Z[3] = {0, 0, 0};
@@ -193,7 +192,6 @@ static void blade_cols_rna(const struct owt_model *m, double psi, double w, doub
     EYX(Ab, yA), EYX(Bb, yB), EYX(Cb, yC), EXX(Ab, xA), EXX(Bb, xB), EXX(Cb, xC);
 #undef EYX
 #undef EXX
-    const int j = bc->dof[6] - OWT_DOF_FLAP1;
     const double c0[3] = {ph + s7 * dz, 0, -s7 * dx}, c1[3] = {1, 0, 0}, c2[3] = {h, 0, -dx};
     const double c3[3] = {0, ph + s8 * dz, 0}, c4[3] = {0, 1, 0}, c5[3] = {0, -h, 0};
     col_abc(bc, 0, OWT_DOF_TWR_FA, 0, c0, Z, Z, cp, sp, w, wd);
@@ -227,8 +225,19 @@ static void blade_cols_rna(const struct owt_model *m, double psi, double w, doub
 void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, double wd,
                     struct bcols *bc)
 {
+    const double sp = sin(psi), cp = cos(psi);
+    mdl_blade_cols_cs(m, j, cp, sp, w, wd, bc);
+}
+
+void mdl_blade_cols_cs(const struct owt_model *m, int j, double cp, double sp, double w, double wd,
+                       struct bcols *bc)
+{
+    if (m->p.rna_rigid) { /* every field of bc is written */
+        blade_cols_rna(m, j, cp, sp, w, wd, bc);
+        return;
+    }
     memset(bc, 0, sizeof *bc);
-    const double sp = sin(psi), cp = cos(psi), h = m->h_hub_m, ph = m->phi_tip;
+    const double h = m->h_hub_m, ph = m->phi_tip;
     double er[3] = {0, -sp, cp}, et[3] = {0, -cp, -sp};
     memcpy(bc->er, er, sizeof er);
     memcpy(bc->et, et, sizeof et);
@@ -254,9 +263,6 @@ void mdl_blade_cols(const struct owt_model *m, int j, double psi, double w, doub
         bc->c[k] = w * et[k];
         bc->cd[k] = wd * et[k] - w * w * er[k];
     }
-    if (!m->p.rna_rigid)
-        return;
-    blade_cols_rna(m, psi, w, wd, bc);
 }
 
 double mdl_dot3(const double *a, const double *b)

@@ -64,8 +64,14 @@ int mdl_wave_loads(struct owt_model *m, double t, const struct wave_entry **out)
     m->cnt.wave_integrals++;
     const struct owt_wave *w = m->loads.wave;
     int rc;
-    if (m->wnode_n && m->wnode_n == w->p.gauss_count && w->p.stretch == OWT_WAVE_MEAN &&
-        m->wnode_depth_m == w->p.depth_m) {
+    const int fixed = m->wnode_n && m->wnode_n == w->p.gauss_count &&
+                      w->p.stretch == OWT_WAVE_MEAN && m->wnode_depth_m == w->p.depth_m;
+    if (fixed && m->wnode_k_radpm > 0.0 && w->n == 1 && w->k_radpm[0] == m->wnode_k_radpm) {
+        /* one component: the closed form over the nodes' sums (mdl_wave_nodes) */
+        if ((rc = owt_wave_integrate_regular(w, t, m->loads.wave_diameter_m, m->wnode_P, 5, e->Q,
+                                             &e->eta_m)))
+            return rc;
+    } else if (fixed) {
         /* the same sums with the shapes tabulated at the fixed nodes (mdl_wave_nodes) */
         if ((rc = owt_wave_integrate_fixed(w, t, m->loads.wave_diameter_m, m->wnode_psi, 5, e->Q,
                                            &e->eta_m)))
@@ -90,6 +96,9 @@ void mdl_wave_nodes(struct owt_model *m)
     m->wnode_depth_m = m->wnode_n ? m->loads.wave->p.depth_m : 0.0;
     for (size_t g = 0; g < m->wnode_n; g++)
         wave_shapes(z[g], m, &m->wnode_psi[g * 5]);
+    const int reg = m->wnode_n && m->loads.wave->n == 1 &&
+                    owt_wave_regular_moments(m->loads.wave, m->wnode_psi, 5, m->wnode_P) == 0;
+    m->wnode_k_radpm = reg ? m->loads.wave->k_radpm[0] : 0.0;
 }
 
 /* Per-blade load sums of the last aero evaluation (see asum_n). */
@@ -313,8 +322,9 @@ void mdl_last_bcs(struct owt_model *m)
 {
     if (m->bcs_valid || !m->p.rotor)
         return;
+    /* (bcs_valid is 0 after a tabulated assembly only: cos psi, sin psi are its harmonics') */
     for (int j = 0; j < 3; j++)
-        mdl_blade_cols(m, j, m->asm_psi[j], m->asm_w, m->asm_wd, &m->bcs[j]);
+        mdl_blade_cols_cs(m, j, m->asm_T[j][1], m->asm_T[j][2], m->asm_w, m->asm_wd, &m->bcs[j]);
     m->bcs_valid = 1;
 }
 

@@ -374,6 +374,42 @@ int owt_wave_integrate_fixed(const struct owt_wave *w, double t_s, double diamet
     return 0;
 }
 
+int owt_wave_regular_moments(const struct owt_wave *w, const double *psi_nodes, size_t n_shapes,
+                             double *P)
+{
+    if (w->n != 1 || w->p.stretch != OWT_WAVE_MEAN || n_shapes == 0 ||
+        n_shapes > OWT_WAVE_MAX_SHAPES)
+        return OWT_E_RANGE;
+    const double d = w->p.depth_m, half = 0.5 * d;
+    for (size_t j = 0; j < 2 * n_shapes; j++)
+        P[j] = 0.0;
+    for (size_t g = 0; g < w->p.gauss_count; g++) {
+        const double F = w->wheeler_F[g], hw = half * w->gauss_w[g];
+        for (size_t j = 0; j < n_shapes; j++) {
+            P[j] += hw * F * psi_nodes[g * n_shapes + j];
+            P[n_shapes + j] += hw * F * F * psi_nodes[g * n_shapes + j];
+        }
+    }
+    return 0;
+}
+
+int owt_wave_integrate_regular(const struct owt_wave *w, double t_s, double diameter_m,
+                               const double *P, size_t n_shapes, double *out, double *eta_m)
+{
+    if (w->n != 1 || w->p.stretch != OWT_WAVE_MEAN || n_shapes == 0 ||
+        n_shapes > OWT_WAVE_MAX_SHAPES)
+        return OWT_E_RANGE;
+    double c, s;
+    *eta_m = phases(w, t_s, &c, &s);
+    /* u = v F c, a = v omega F s at every node (v = a_1 omega): Morison's two terms factor */
+    const double D = diameter_m, om = w->omega_radps[0], v = w->amp_m[0] * om;
+    const double fi = w->p.rho_kgpm3 * w->p.cm_coef * 0.25 * PI * D * D * v * om * s;
+    const double fd = w->p.rho_kgpm3 * 0.5 * w->p.cd_coef * D * v * v * c * fabs(c);
+    for (size_t j = 0; j < n_shapes; j++)
+        out[j] = fi * P[j] + fd * P[n_shapes + j];
+    return 0;
+}
+
 /* ---- configuration ---- */
 
 static const char *const wave_kinds[] = {"none", "regular", "jonswap", NULL};

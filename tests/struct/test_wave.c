@@ -341,7 +341,7 @@ static int bits_equal(const void *a, const void *b, size_t n)
 static void test_fixed_nodes(void)
 {
     static double psi[OWT_WAVE_MAX_GAUSS * 2];
-    double z[OWT_WAVE_MAX_GAUSS];
+    double z[OWT_WAVE_MAX_GAUSS], a_unused[2], eta_unused;
     int same = 1, tested = 0;
     for (int kind = 0; kind < 2; kind++) {
         struct owt_wave *w = &w1_;
@@ -372,6 +372,39 @@ static void test_fixed_nodes(void)
     printf("fixed nodes: %d integrals %s the shape calls' bit for bit\n", tested,
            same ? "equal" : "DIFFER FROM");
     CHECK(same);
+    /* a regular wave in closed form over the nodes' sums: the same to rounding */
+    struct owt_wave *w = &w1_;
+    regular(w, OWT_WAVE_MEAN);
+    const size_t ng = owt_wave_fixed_nodes(w, z);
+    for (size_t g = 0; g < ng; g++)
+        shape_q9_q11(z[g], NULL, &psi[2 * g]);
+    double P[4], dmax[2] = {0, 0}, vmax[2] = {0, 0};
+    CHECK_OK(owt_wave_regular_moments(w, psi, 2, P));
+    int eta_same = 1;
+    for (int i = 0; i < 400; i++) {
+        const double t = 0.0731 * i;
+        double a[2], b[2], eta;
+        CHECK_OK(owt_wave_integrate(w, t, DIAM, shape_q9_q11, NULL, 2, a));
+        CHECK_OK(owt_wave_integrate_regular(w, t, DIAM, P, 2, b, &eta));
+        const double e0 = owt_wave_elevation(w, t);
+        eta_same &= bits_equal(&eta, &e0, sizeof eta);
+        for (int j = 0; j < 2; j++) {
+            dmax[j] = fmax(dmax[j], fabs(a[j] - b[j]));
+            vmax[j] = fmax(vmax[j], fabs(a[j]));
+        }
+    }
+    printf("regular wave, closed form: largest difference %.1e / %.1e of the peak force / "
+           "moment\n",
+           dmax[0] / vmax[0], dmax[1] / vmax[1]);
+    CHECK(dmax[0] <= 1e-13 * vmax[0] && dmax[1] <= 1e-13 * vmax[1]);
+    CHECK(eta_same);
+    struct owt_wave_params jp; /* more than one component: no closed form */
+    owt_wave_params_default(&jp);
+    jp.kind = OWT_WAVE_JONSWAP;
+    jp.stretch = OWT_WAVE_MEAN;
+    CHECK_OK(owt_wave_init(&jp, &w2_, NULL));
+    CHECK(owt_wave_regular_moments(&w2_, psi, 2, P) == OWT_E_RANGE);
+    CHECK(owt_wave_integrate_regular(&w2_, 0.0, DIAM, P, 2, a_unused, &eta_unused) == OWT_E_RANGE);
     double out[2], eta;
     regular(&w2_, OWT_WAVE_WHEELER);
     CHECK(owt_wave_fixed_nodes(&w2_, z) == 0);

@@ -9,8 +9,8 @@ wind: !include wind.yaml
 simulation:
   dt_s: 0.01                 # plant step (bus period)
   duration_s: 600.0
-  integrator: arkode-erk     # rk4 | arkode-erk (fixed RK4) | arkode-erk3 (fixed, 3rd order) |
-                             # arkode-dopri (adaptive) | cvode-bdf
+  integrator: arkode-erk3    # arkode-erk3 (fixed, 3rd order; docs/model.md 6) | arkode-erk
+                             # (fixed RK4) | rk4 | arkode-dopri (adaptive) | cvode-bdf
   integrator_dt_s: 0.01      # fixed-step size (a divisor of dt_s)
   rtol_ratio: 1.0e-6         # adaptive methods
   atol_m: 1.0e-8

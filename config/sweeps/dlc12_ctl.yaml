@@ -12,8 +12,11 @@ sweep:
   dt_s: 0.05
   settle_s: 10
   iec_class: I
-  set: [simulation.use_aero=true, simulation.integrator_dt_s=0.05, wind.kind=turbulent,
-        wind.duration_s=70, wind.dt_s=0.1, wind.grid_points_count=7, turbine.damper.enabled=true]
+  # RK4 at 50 ms, as dlc12.yaml (the 3-stage default damps the 4.6 Hz pile modes at this
+  # step: docs/model.md section 6)
+  set: [simulation.use_aero=true, simulation.integrator=arkode-erk,
+        simulation.integrator_dt_s=0.05, wind.kind=turbulent, wind.duration_s=70, wind.dt_s=0.1,
+        wind.grid_points_count=7, turbine.damper.enabled=true]
   factors:
     - name: wind
       options:

@@ -13,7 +13,7 @@ wind: !include wind_25mps.yaml
 simulation:
   dt_s: 0.01
   duration_s: 600.0
-  integrator: arkode-erk     # fixed-step RK4 (the real-time integrator)
+  integrator: arkode-erk3    # fixed-step, Kutta's 3rd order (the default, docs/model.md 6)
   integrator_dt_s: 0.0        # 0: one integrator step per plant step (dt_s)
   rtol_ratio: 1.0e-6         # arkode-dopri runs
   atol_m: 1.0e-8

@@ -142,7 +142,7 @@ static const char *const couplings[] = {"per_step", "per_stage", NULL};
 static const struct owt_cfg_field sim_fields[] = {
     OWT_CFG_NUM(T_, "dt_s", dt_s, 1e-5, 10, 0.01),
     OWT_CFG_NUM(T_, "duration_s", duration_s, 0, 1e7, 600),
-    OWT_CFG_STR(T_, "integrator", integ, "arkode-erk"),
+    OWT_CFG_STR(T_, "integrator", integ, "arkode-erk3"), /* docs/model.md section 6 */
     OWT_CFG_NUM(T_, "integrator_dt_s", idt_s, 0, 10, 0),
     OWT_CFG_NUM(T_, "rtol_ratio", rtol, 1e-14, 1e-1, 1e-6),
     OWT_CFG_NUM(T_, "atol_m", atol, 1e-16, 1, 1e-8),

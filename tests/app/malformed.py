@@ -158,7 +158,7 @@ row("sim_force_symlink_target", SIMO + ["--duration", "0.05", "--force"], 0, "",
     new_ok=("o/timeseries.csv", "o/summary.json"), replaced=("o/summary.json",))
 row("sim_diverged", SIMO + ["--duration", "2", "--set", "turbine.damper.enabled=true", "--set",
                              "turbine.damper.mass_kg=1", "--set", "turbine.damper.stiffness_Npm=1e12"], 1,
-    "model diverged at t = 0.22 s (in step 22 of 200, from t = 0.21 s", new_ok=("o/timeseries.csv",))
+    "model diverged at t = 0.28 s (in step 28 of 200, from t = 0.27 s", new_ok=("o/timeseries.csv",))
 row("sim_ok", SIMO + ["--duration", "0.05"], 0, "", new_ok=("o/timeseries.csv", "o/summary.json"))
 
 # ---- command lines: run (all rejected before a bus is opened) -----------------------------

@@ -156,11 +156,11 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(v, "watchdog == 0 always", "fail", 2.02, 1)  # slow supervision: 1.5 s
     expect(v, "NacAccel_FA != 0.3 within 0.1 s", "fail", 0.6, 0.3)
     expect(v, "mean(damper_force_fa_N * nacelle_vel_fa_mps) > 0 over 1..3", "fail", 1.0,
-           -48.1611234)  # sign flipped
+           -48.1536849)  # sign flipped
     expect(v, "abs(rate(PitchCmd_B1, 1 s)) <= 2.01 deg/s always", "fail", 1.06, 0.0698131701)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 11.12, 2.00150238)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "fail", 11.12, 2.00150202)
     expect(v, "rms(nacelle_accel_fa_mps2) > 1 m/s^2 at end of 0.2..0.8", "fail", 0.8,
-           0.257629548)
+           0.257625912)
     expect(v, "abs(wave_elev_m) > 4.5 m within 4 s", "fail", 5, 2)  # wave case: 4 m crest
     expect(v, "Env_HubWind > 20 within 0.1 s", "fail", 1.1, 18)  # wind case: 18 m/s
     expect(v, "Rotor_GenTorque > 1 MN*m over 0..0.2", "fail", 0.51, 0)  # grid loss
@@ -217,9 +217,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check(rc == 0 and "suite tower_damper_qualification: 8 of 8 procedures passed" in out,
           "tower_damper_qualification.yaml: exit %d\n%s%s" % (rc, out, err))
     v = verdicts(out)
-    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 20, 1.41788855)
+    expect(v, "max(abs(damper_stroke_fa_m)) < 2 m always", "pass", 20, 1.41788843)
     expect(v, "rms(nacelle_accel_fa_mps2) < (1 - 0.25) * 0.0817 at end of 10..60", "pass", 60,
-           0.0577164691)
+           0.0577161913)
     expect(v, "CtlHeartbeat_State == Fault within 0.3 s", "pass", 1.22, 3)
     s = ET.parse(junit).getroot()
     check(s.get("name") == "tower_damper_qualification" and len(s.findall("testsuite")) == 8

@@ -9,6 +9,8 @@
  * P-delta, the soil springs and dashpots and the nacelle damper:
  *   0 fixed base, sine hub force near the tower frequency, 300 steps of 0.01 s
  *   1 SPI (silty clay), same forcing, 300 steps
+ *   (both with arkode-erk, RK4, on which they were recorded; the simulator's default is now
+ *   arkode-erk3, docs/model.md section 6)
  *   2 SPI with the damper, JONSWAP sea, in-house rk4, 200 steps (re-recorded in the second
  *     session: the soil dashpots' omega1 now comes from the model with the damper locked,
  *     a physical change; cases 0 and 1 are still the c395c37 recordings)
@@ -63,10 +65,11 @@ static void pick(const struct owt_sim_out *o, double *v)
 static const char *const case_sets[NCASE][16] = {
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
-     "simulation.hub_force.ss_N=2e5", "simulation.fixed_base=true", PAPER_SEA, NULL},
+     "simulation.hub_force.ss_N=2e5", "simulation.fixed_base=true",
+     "simulation.integrator=arkode-erk", PAPER_SEA, NULL},
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
-     "simulation.hub_force.ss_N=2e5", PAPER_SEA, NULL},
+     "simulation.hub_force.ss_N=2e5", "simulation.integrator=arkode-erk", PAPER_SEA, NULL},
     {"simulation.hub_force.kind=sine", "simulation.hub_force.fa_N=8e5",
      "simulation.hub_force.amplitude_N=3e5", "simulation.hub_force.freq_Hz=0.3",
      "turbine.damper.enabled=true", "waves.kind=jonswap", "waves.components_count=50",

@@ -1,16 +1,17 @@
-/* test_spread.c: the speed choices of the default rotor (config/aero.yaml) against the exact
- * configuration on a 120 s turbulent case: the paper's 25 m/s case (IEC class A, Veers 15 x
- * 15, seed 1; SPI, the regular wave, the damper on, 100 Hz, RK4, BEM per step). Exact: the
- * 58 station midpoints (aero.gauss_panels_count = 0), every element solved every step
- * (aero.bem_spread_steps_count = 1), Prandtl's factors evaluated in every residual
- * (aero.prandtl_table_count = 0). The RMS difference of six outputs (tower-base moment and
+/* test_spread.c: the speed choices of the default rotor (config/aero.yaml) and integrator
+ * against the exact configuration on a 120 s turbulent case: the paper's 25 m/s case (IEC
+ * class A, Veers 15 x 15, seed 1; SPI, the regular wave, the damper on, 100 Hz, BEM per
+ * step). Exact: the 58 station midpoints (aero.gauss_panels_count = 0), every element solved
+ * every step (aero.bem_spread_steps_count = 1), Prandtl's factors evaluated in every residual
+ * (aero.prandtl_table_count = 0), RK4 (arkode-erk). The RMS difference of six outputs (tower-base moment and
  * nacelle acceleration fore-aft and side-side, rotor thrust and torque) in % of the signal's
  * standard deviation stays within the bound measured for each choice; the default (24 Gauss
- * elements, 6 panels of 4, spread over k = 5 steps, the factors tabulated) within the issue's
- * 1 % on each figure (docs/model-aero.md "Blade discretisation", BENCHMARKS.md), and the
- * tabulated factors alone (the default against the same with the factors evaluated) within
- * TABLE_PCT; the default rotor integrated with arkode-erk3 (Kutta's third-order table, one
- * RHS evaluation per step fewer: docs/model.md section 6) against it within INTEG_PCT. (The
+ * elements, 6 panels of 4, spread over k = 5 steps, the factors tabulated, integrated with
+ * arkode-erk3) within the issue's 1 % on each figure (docs/model-aero.md "Blade
+ * discretisation", BENCHMARKS.md), the tabulated factors alone (the default rotor against the
+ * same with the factors evaluated, both RK4) within TABLE_PCT, and the integrator alone
+ * (arkode-erk3, Kutta's third-order table, one RHS evaluation per step fewer: docs/model.md
+ * section 6, against RK4, both the default rotor) within INTEG_PCT. (The
  * spread solve alone, 58 midpoints with k = 5, measured 0.040 0.114 0.159
  * 0.229 0.045 0.137 %: BENCHMARKS.md; not re-run here, to keep the test to four runs.) */
 #include <math.h>
@@ -25,8 +26,8 @@
 #define NSTEP 12000 /* 120 s at 100 Hz */
 #define NFIG 6
 #define TABLE_PCT 0.01 /* the tabulated Prandtl factors against evaluated ones */
-#define INTEG_PCT 0.02 /* arkode-erk3 against RK4 (measured 0.0005 0.0040 0.0018 0.0063 */
-                       /* 0.0001 0.0002 %; with the exact rotor 0.0065 % at most) */
+#define INTEG_PCT 0.02 /* arkode-erk3 against RK4 (measured 0.0005 0.0040 0.0018 0.0062 */
+                       /* 0.0001 0.0001 %; with the exact rotor 0.0065 % at most) */
 
 static const char *const fig_names[NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
                                             "nacelle SS",    "thrust",     "torque"};
@@ -66,9 +67,9 @@ static int run(const char *const *extra, int slot)
 
 int main(void)
 {
-    static const char *const exact[] = {"aero.gauss_panels_count=0",
-                                        "aero.bem_spread_steps_count=1",
-                                        "aero.prandtl_table_count=0", NULL};
+    static const char *const exact[] = {
+        "aero.gauss_panels_count=0", "aero.bem_spread_steps_count=1", "aero.prandtl_table_count=0",
+        "simulation.integrator=arkode-erk", NULL};
     /* each choice and its bounds in % (measured on this case: BENCHMARKS.md); prev_pct > 0:
      * also against the case before (the choice's own effect) */
     static const struct {
@@ -76,20 +77,20 @@ int main(void)
         const char *set[4];
         double bound_pct[NFIG], prev_pct;
     } cases[] = {
-        /* 24 Gauss elements, k = 5, Prandtl's factors evaluated in every residual */
-        {"24 Gauss elements, k = 5, factors evaluated",
-         {"aero.prandtl_table_count=0", NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.498 0.715 0.703 0.919 0.559 0.268 */
+        /* 24 Gauss elements, k = 5, Prandtl's factors evaluated in every residual; RK4 */
+        {"24 Gauss elements, k = 5, factors evaluated, RK4",
+         {"aero.prandtl_table_count=0", "simulation.integrator=arkode-erk", NULL},
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.495 0.712 0.715 0.920 0.556 0.278 */
          0.0},
-        /* the default of config/aero.yaml: the same with the factors tabulated */
-        {"default (24 Gauss elements, k = 5, factors tabulated)",
-         {NULL},
+        /* the default rotor of config/aero.yaml: the same with the factors tabulated */
+        {"default rotor (24 Gauss elements, k = 5, factors tabulated), RK4",
+         {"simulation.integrator=arkode-erk", NULL},
          {0.6, 0.9, 0.9, 1.0, 0.7, 0.4},
          TABLE_PCT},
-        /* the same integrated with Kutta's third-order table */
-        {"default rotor, arkode-erk3",
-         {"simulation.integrator=arkode-erk3", NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.496 0.716 0.703 0.914 0.559 0.268 */
+        /* the default: the same integrated with Kutta's third-order table */
+        {"default (the default rotor, arkode-erk3)",
+         {NULL},
+         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.495 0.711 0.715 0.921 0.556 0.278 */
          INTEG_PCT},
     };
     if (run(exact, 0))

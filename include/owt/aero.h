@@ -100,9 +100,11 @@ struct owt_aero_out {
  * owt_aero_reset() returns to the initial state, for bit-identical re-simulation. */
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out);
 
-/* Spread solve (aero.bem_spread_steps_count = k > 1; docs/model-aero.md "Spread solve"):
- * owt_aero_loads_spread() solves only the elements i of blade j with (i + j) mod k =
- * phase mod k, keeping for each its loads, its inflow (vx, vy), its section pitch and
+/* Spread solve (docs/model-aero.md "Spread solve"): the rotor's elements solved over k =
+ * 1 + round(aero.bem_spread_hold_s / step) calls of the rotor step_s apart, each solve held
+ * at most bem_spread_hold_s (owt_aero_set_call_step(): the simulator sets the interval of
+ * its calls; k is 1 until it is set). With k > 1 owt_aero_loads_spread() solves only the elements i of blade j with (i + j) mod k =
+ * phase mod k (blade j shifted by j slots, j k/3 for k >= 6), keeping for each its loads, its inflow (vx, vy), its section pitch and
  * d(pn, pt, moment)/d(vx, vy, pitch) of the solution (implicit function theorem on Ning's
  * residual); every other element is its last solve moved linearly to this call's inflow
  * (wind, tower, hub and blade velocities, rotor speed) and section pitch (pitch, elastic
@@ -110,7 +112,10 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
  * ~1/k of owt_aero_loads(), the same in every call. After the first torsion pass every
  * element is linear: the last pass gives the loads at the twist of the one before, without
  * a twist update of its own. The first call after a reset, and exact
- * mode, solve every element. With k = 1 it is owt_aero_loads(). RT-safe. */
+ * mode, solve every element. With k = 1 it is owt_aero_loads(). RT-safe.
+ * owt_aero_set_call_step() returns the new k, or OWT_E_RANGE (k unchanged) for a step_s
+ * that is not finite and positive; owt_aero_spread_steps() returns k. */
+int owt_aero_set_call_step(struct owt_aero *a, double step_s);
 int owt_aero_spread_steps(const struct owt_aero *a);
 int owt_aero_loads_spread(struct owt_aero *a, const struct owt_aero_in *in, unsigned phase,
                           struct owt_aero_out *out);

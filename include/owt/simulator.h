@@ -68,6 +68,8 @@ double owt_sim_duration_s(const struct owt_sim *s);
 double owt_sim_time_s(const struct owt_sim *s);
 double owt_sim_omega1_radps(const struct owt_sim *s); /* used for the soil dashpots */
 struct owt_model *owt_sim_model(struct owt_sim *s);   /* borrowed */
+struct owt_aero;
+const struct owt_aero *owt_sim_aero(const struct owt_sim *s); /* borrowed; NULL: no rotor */
 const char *owt_sim_integrator_name(const struct owt_sim *s);
 
 #endif

@@ -82,10 +82,12 @@ struct owt_aero {
         double phi_rad, lam, th_rad, dphi_dlam, dphi_dth;
     } warm[AERO_NB][AERO_MAX_ELEM];
     int have_prev;
-    /* spread solve (aero.bem_spread_steps_count, bem.c): k > 1 solves 1/k of the elements
+    /* spread solve (aero.bem_spread_hold_s, bem.c): k > 1 solves 1/k of the elements
      * per call; every other element takes its last solve moved linearly by the change of
      * its inflow and section pitch since (the linearized induction: wind, structural
-     * velocities, rotor speed, pitch and twist) */
+     * velocities, rotor speed, pitch and twist), at most spread_hold_s: k = 1 + the hold
+     * over the interval between the calls (owt_aero_set_call_step), 1 until that is set */
+    double spread_hold_s;
     int spread_k;
     struct aero_hold { /* element i of blade j at its last solve */
         double L[3];   /* loads per length: pn, pt, moment */

@@ -214,6 +214,17 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
     }
 }
 
+/* The spread's slot of blade j's element 0: element i of blade j is solved in the calls whose
+ * phase is (i + spread_slot0(k, j)) mod k. The blades are shifted by one element for k up
+ * to 5 (every phase takes about n/k elements of each blade) and by a third of k beyond, so
+ * that with k above the n elements of a blade the 3n elements still cover the k phases
+ * evenly (at most ceil(3n/k) solves in a call; shifted by one, the phases past n + 2
+ * would solve none and the others three). */
+static inline int spread_slot0(int k_sp, int j)
+{
+    return j * (k_sp / NB > 1 ? k_sp / NB : 1);
+}
+
 /* What the passes of one call share. */
 struct loads_pass {
     struct bem_ctx c;
@@ -248,7 +259,7 @@ static void blade_pass(struct owt_aero *a, struct owt_aero_out *out, struct load
     const double *vxs = a->vx_scr, *vys = a->vx_scr + a->n;
     const int k_sp = a->spread_k;
     const double *tors_rad = a->tors_rad[j];
-    int res = j % k_sp; /* (i + j) mod k, counted instead of divided for every element */
+    int res = spread_slot0(k_sp, j) % k_sp; /* element i's slot, counted (not divided) */
     for (size_t i = 0; i < a->n; i++) {
         double L[3];
         struct aero_hold *ho = &a->hold[j][i];
@@ -297,7 +308,7 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
     const double *vxs = a->vx_scr, *vys = a->vx_scr + n;
     const int k_sp = a->spread_k, beam = a->tors_beam;
     double *tors_rad = a->tors_rad[j], *tq = a->mom_Nmpm + n;
-    const int first = ((p->phase - j) % k_sp + k_sp) % k_sp; /* (i + j) mod k = phase */
+    const int first = ((p->phase - spread_slot0(k_sp, j)) % k_sp + k_sp) % k_sp; /* slot = phase */
     for (size_t i = (size_t)first; i < n; i += (size_t)k_sp) {
         struct aero_hold *ho = &a->hold[j][i];
         const double theta = a->twist_rad[i] + pitch_rad - tors_rad[i];
@@ -311,7 +322,7 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
     }
     for (int u = 0; u < updates; u++) {
         struct tq_sums s = {0};
-        int res = (int)((n - 1 + (size_t)j) % (size_t)k_sp); /* of element k, counted down */
+        int res = (int)((n - 1 + (size_t)spread_slot0(k_sp, j)) % (size_t)k_sp); /* counted down */
         for (size_t k = n; k-- > 0;) {
             const struct aero_hold *ho = &a->hold[j][k];
             const double theta = a->twist_rad[k] + pitch_rad - tors_rad[k];
@@ -347,7 +358,7 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
 }
 
 /* phase < 0: every element solved (owt_aero_loads); else the spread solve
- * (owt_aero_loads_spread): element i of blade j is solved when (i + j) mod k = phase, the
+ * (owt_aero_loads_spread): element i of blade j is solved when its slot is the phase, the
  * others are their hold moved linearly to this call's inflow and section pitch. */
 static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
                            struct owt_aero_out *out, int phase)
@@ -406,6 +417,18 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
 int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_aero_out *out)
 {
     return aero_loads_core(a, in, out, -1);
+}
+
+int owt_aero_set_call_step(struct owt_aero *a, double step_s)
+{
+    if (!(step_s > 0.0) || !isfinite(step_s))
+        return OWT_E_RANGE;
+    /* an element solved every k calls is held k - 1 steps: the largest age of a solve, not
+     * k steps, is what sets the spread's accuracy (docs/model-aero.md "Spread solve"); hold
+     * <= 1 s (the key's bound), k capped for a step far below 1 us */
+    const double k = 1.0 + floor(a->spread_hold_s / step_s + 0.5);
+    a->spread_k = k < 1.0 ? 1 : k > 1e6 ? 1000000 : (int)k;
+    return a->spread_k;
 }
 
 int owt_aero_spread_steps(const struct owt_aero *a)

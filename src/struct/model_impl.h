@@ -115,7 +115,7 @@ struct owt_model {
     int aero_per_step, aero_held;
     double hold_t, hold_pitch[3], hold_x[OWT_MODEL_MAX_X];
     unsigned long aero_gen; /* bumped whenever the held loads change */
-    /* spread solve (aero.bem_spread_steps_count > 1, per step only, not in exact mode): each
+    /* spread solve (k > 1 from aero.bem_spread_hold_s, per step only, not in exact mode): each
      * update solves a share of the elements (phase: updates since the coupling was set) */
     int aero_exact;
     unsigned aero_phase;

@@ -240,6 +240,10 @@ static int sim_build(const struct owt_cfg_node *root, const struct owt_cfg_node 
             return owt_cfg_error(sn, d, "use_aero needs an 'aero' mapping");
         if ((rc = owt_aero_create(an, owt_cfg_child(root, "wind"), &s->aero, d)))
             return rc;
+        /* the spread's k from its period and the interval of the rotor's calls: each
+         * integrator step of a fixed-step method, else each plant step (owt_sim_step) */
+        owt_aero_set_call_step(s->aero, owt_integ_method_fixed_step(s->iopts.method) ? s->iopts.dt_s
+                                                                                     : s->dt_s);
         if (k->sched_wind > 0) {
             double pr, w;
             owt_aero_schedule(s->aero, k->sched_wind, &pr, &w);
@@ -601,6 +605,10 @@ double owt_sim_omega1_radps(const struct owt_sim *s)
 struct owt_model *owt_sim_model(struct owt_sim *s)
 {
     return s->model;
+}
+const struct owt_aero *owt_sim_aero(const struct owt_sim *s)
+{
+    return s->aero;
 }
 const char *owt_sim_integrator_name(const struct owt_sim *s)
 {

@@ -1,4 +1,4 @@
-/* test_aero_spread: the spread solve (aero.bem_spread_steps_count, owt_aero_loads_spread)
+/* test_aero_spread: the spread solve (aero.bem_spread_hold_s, owt_aero_loads_spread)
  * against fresh solves. An element that is not due is its last solve moved linearly to the
  * call's inflow and section pitch: after a change of the hub, flap or edge velocity, the
  * rotor speed, the azimuth (moving the elements through the shear) or the pitch, its loads
@@ -36,13 +36,15 @@ static struct owt_aero *rotor(struct owt_cfg **cfg, int spread)
     check_source_path(path, sizeof path, "config/aero.yaml");
     struct owt_aero *a = NULL;
     int rc = owt_cfg_load(path, cfg, &d);
-    snprintf(set, sizeof set, "bem_spread_steps_count=%d", spread);
+    snprintf(set, sizeof set, "bem_spread_hold_s=%g", 0.01 * (spread - 1)); /* k 10 ms steps */
     if (rc == 0)
         rc = owt_cfg_set(*cfg, "torsion_passes_count=0", &d);
     if (rc == 0)
         rc = owt_cfg_set(*cfg, set, &d);
     if (rc == 0)
         rc = owt_aero_create(owt_cfg_root(*cfg), NULL, &a, &d);
+    if (rc == 0)
+        CHECK(owt_aero_set_call_step(a, 0.01) == spread);
     if (rc) {
         char buf[1200];
         fprintf(stderr, "%s\n", owt_diag_format(&d, buf, sizeof buf));

@@ -130,8 +130,8 @@ row("sim_set_integrator", SIMO + ["--set", "simulation.integrator=foo"], 2,
     "--set simulation.integrator=foo: unknown integrator")
 row("sim_set_bem_model", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_model=foo"], 2,
     "'bem_model': 'foo' is not one of: legacy, polar")
-row("sim_set_bem_spread_zero", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_spread_steps_count=0"], 2,
-    "'bem_spread_steps_count' = 0 is outside [1, 64]")
+row("sim_set_bem_spread_negative", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.bem_spread_hold_s=-0.01"], 2,
+    "'bem_spread_hold_s' = -0.01 is outside [0, 1]")
 row("sim_set_gauss_points", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.gauss_panels_count=2", "--set", "aero.gauss_points_count=17"], 2,
     "'gauss_points_count' = 17 is outside [1, 16]")
 row("sim_set_prandtl_table", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.prandtl_table_count=-1"], 2,

@@ -26,3 +26,5 @@ set_tests_properties(struct_campbell PROPERTIES TIMEOUT 300)
 # spread: three 120 s runs of the full plant (~40 s on an idle core; 120 s was reached on the
 # loaded shared machine)
 set_tests_properties(spread PROPERTIES TIMEOUT 300)
+# the spread solve's k from aero.bem_spread_hold_s at 100 Hz, 1 kHz, sub-steps (issue 18)
+owt_test(spread_hold test_spread_hold.c LIBS owt_struct TIMEOUT 60)

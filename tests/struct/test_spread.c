@@ -2,7 +2,7 @@
  * against the exact configuration on a 120 s turbulent case: the paper's 25 m/s case (IEC
  * class A, Veers 15 x 15, seed 1; SPI, the regular wave, the damper on, 100 Hz, BEM per
  * step). Exact: the 58 station midpoints (aero.gauss_panels_count = 0), every element solved
- * every step (aero.bem_spread_steps_count = 1), Prandtl's factors evaluated in every residual
+ * every step (aero.bem_spread_hold_s = 0), Prandtl's factors evaluated in every residual
  * (aero.prandtl_table_count = 0), RK4 (arkode-erk). The RMS difference of six outputs (tower-base moment and
  * nacelle acceleration fore-aft and side-side, rotor thrust and torque) in % of the signal's
  * standard deviation stays within the bound measured for each choice; the default (24 Gauss
@@ -33,8 +33,9 @@ static const char *const fig_names[NFIG] = {"tower-base FA", "nacelle FA", "towe
                                             "nacelle SS",    "thrust",     "torque"};
 static double sig[3][NFIG][NSTEP]; /* the exact run, this case, the case before */
 
-/* extra: "key=value" overrides after the case's (NULL-terminated) */
-static int run(const char *const *extra, int slot)
+/* The case with extra "key=value" overrides after its own (NULL-terminated), nstep steps:
+ * the six signals into dst[f * nstep + i]. */
+static int run_to(const char *const *extra, int nstep, double *dst)
 {
     const char *sets[16] = {SIM_TURB25_CASE};
     size_t n = 0;
@@ -48,28 +49,65 @@ static int run(const char *const *extra, int slot)
     if (!s)
         return -1;
     struct owt_sim_out o;
-    for (int i = 0; i < NSTEP; i++) {
+    for (int i = 0; i < nstep; i++) {
         if (owt_sim_step(s, NULL, &o)) {
             CHECK(0);
             owt_sim_free(&s);
             return -1;
         }
-        sig[slot][0][i] = o.tower_base_moment_fa_Nm;
-        sig[slot][1][i] = o.nacelle_accel_fa_mps2;
-        sig[slot][2][i] = o.tower_base_moment_ss_Nm;
-        sig[slot][3][i] = o.nacelle_accel_ss_mps2;
-        sig[slot][4][i] = o.rotor_thrust_N;
-        sig[slot][5][i] = o.rotor_torque_Nm;
+        dst[0 * nstep + i] = o.tower_base_moment_fa_Nm;
+        dst[1 * nstep + i] = o.nacelle_accel_fa_mps2;
+        dst[2 * nstep + i] = o.tower_base_moment_ss_Nm;
+        dst[3 * nstep + i] = o.nacelle_accel_ss_mps2;
+        dst[4 * nstep + i] = o.rotor_thrust_N;
+        dst[5 * nstep + i] = o.rotor_torque_Nm;
     }
     owt_sim_free(&s);
     return 0;
 }
 
+static int run(const char *const *extra, int slot)
+{
+    return run_to(extra, NSTEP, &sig[slot][0][0]);
+}
+
+/* The spread at 1 kHz against 100 Hz (aero.bem_spread_hold_s): the default rotor against
+ * the same with every element solved every step, 20 s of the case at each rate; with the
+ * same largest age of a held solve (40 ms: k = 5 and 41) the 1 kHz figures are within 10 %
+ * of the 100 Hz ones (measured 0.053 0.090 0.061 0.109 0.090 0.186 % against 0.062 0.093
+ * 0.061 0.113 0.093 0.198 %; k = 50, the same 50 ms between solves, gave 1.2-1.3 times
+ * the 100 Hz figures before the Newton element solve, f0b90d2). */
+#define RATE_S 20
+static double rate_sig[2][NFIG * RATE_S * 1000];
+static void rate_check(void)
+{
+    static const char *const every[] = {"aero.bem_spread_hold_s=0", NULL};
+    double fig[2][NFIG];
+    for (int r = 0; r < 2; r++) {
+        const int nstep = RATE_S * (r ? 1000 : 100);
+        const char *const dt[] = {r ? "simulation.dt_s=0.001" : "simulation.dt_s=0.01", NULL};
+        const char *const dt_every[] = {dt[0], every[0], NULL};
+        if (run_to(dt_every, nstep, rate_sig[0]) || run_to(dt, nstep, rate_sig[1]))
+            return;
+        for (int f = 0; f < NFIG; f++)
+            fig[r][f] = sim_rms_pct(rate_sig[0] + f * nstep, rate_sig[1] + f * nstep, nstep);
+    }
+    printf("the spread at 1 kHz (k = 41) and 100 Hz (k = 5), %d s, against every element every "
+           "step:",
+           RATE_S);
+    for (int f = 0; f < NFIG; f++) {
+        printf("%s %s %.4f (%.4f)", f ? "," : "", fig_names[f], fig[1][f], fig[0][f]);
+        CHECK(fig[1][f] <= 1.1 * fig[0][f]);
+        CHECK(fig[1][f] > 0.0);
+    }
+    printf("\n");
+}
+
 int main(void)
 {
-    static const char *const exact[] = {
-        "aero.gauss_panels_count=0", "aero.bem_spread_steps_count=1", "aero.prandtl_table_count=0",
-        "simulation.integrator=arkode-erk", NULL};
+    static const char *const exact[] = {"aero.gauss_panels_count=0", "aero.bem_spread_hold_s=0",
+                                        "aero.prandtl_table_count=0",
+                                        "simulation.integrator=arkode-erk", NULL};
     /* each choice and its bounds in % (measured on this case: BENCHMARKS.md); prev_pct > 0:
      * also against the case before (the choice's own effect) */
     static const struct {
@@ -119,5 +157,6 @@ int main(void)
         }
         memcpy(sig[2], sig[1], sizeof sig[1]);
     }
+    rate_check();
     return CHECK_DONE();
 }

@@ -74,7 +74,7 @@ struct owt_aero {
      * (aero_prandtl_fill); NULL: evaluated in every residual */
     double *f_tab;
     size_t f_tab_n;
-    double f_tab_inv_rad; /* N / (pi/2) */
+    double f_tab_inv_rad, f_tab_step_rad; /* N / (pi/2), (pi/2) / N */
     /* warm start of element i of blade j (bem_solve.c): the root phi_rad of its last solve
      * (<= 0: none) and the linear prediction of the root from there, dphi/dlambda and
      * dphi/dtheta at lambda = vx / vy and section pitch theta of that solve */
@@ -148,7 +148,7 @@ struct bem_ctx {
     int tip_loss, hub_loss;
     const double *f_tab; /* the element's Prandtl table (owt_aero f_tab) or NULL */
     size_t f_tab_n;
-    double f_tab_inv_rad;
+    double f_tab_inv_rad, f_tab_step_rad;
     int polar;            /* AeroDyn's polar BEM (BEM_Mod 2): see bem_residual */
     double cos_cant;      /* polar: cos of the element's local cone (deflected) */
     double k_fac, kp_fac; /* k and k' of the legacy form times these (legacy: 1) */
@@ -162,7 +162,7 @@ struct bem_ctx {
      * r_as = d ln|sin phi_N| / dphi; 0: F constant) */
     double dcl, dcd, dcm;
     double lin_lo_rad, lin_hi_rad; /* steps of phi within the polar's and the table's segments */
-    double F, k, kp0, Ak, Bk;
+    double F, k, kp0, Ak, Bk, iom; /* iom = 1 / (1 - a) */
     int f_mode;
     double F_phi, Pt, Ph, xt, xh, ft, fh, r_as;
     unsigned evals; /* residual evaluations (the cost counter of owt_aero_out) */

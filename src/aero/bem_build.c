@@ -746,6 +746,7 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
     if (p->ftab > 0 && !a->bem_polar) { /* the polar BEM's factor depends on the cone */
         a->f_tab_n = (size_t)p->ftab;
         a->f_tab_inv_rad = (double)p->ftab / (M_PI / 2);
+        a->f_tab_step_rad = (M_PI / 2) / (double)p->ftab;
         a->f_tab = malloc(n * (a->f_tab_n + 1) * sizeof(double));
         if (!a->f_tab) {
             rc = OWT_E_NOMEM;

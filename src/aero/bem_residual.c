@@ -206,12 +206,11 @@ double aero_bem_residual(struct bem_ctx *c, double phi)
         size_t k = (size_t)u;
         if (k >= c->f_tab_n)
             k = c->f_tab_n - 1;
-        const double *t = c->f_tab + k, dt = t[1] - t[0];
-        F = t[0] + (u - (double)k) * dt;
+        const double *t = c->f_tab + k, dt = t[1] - t[0], fr = u - (double)k;
+        F = t[0] + fr * dt;
         c->F_phi = dt * c->f_tab_inv_rad;
         c->f_mode = 1;
-        const double lo = (double)k / c->f_tab_inv_rad - phi,
-                     hi = (double)(k + 1) / c->f_tab_inv_rad - phi;
+        const double lo = -fr * c->f_tab_step_rad, hi = (1.0 - fr) * c->f_tab_step_rad;
         c->lin_lo_rad = lo > c->lin_lo_rad ? lo : c->lin_lo_rad;
         c->lin_hi_rad = hi < c->lin_hi_rad ? hi : c->lin_hi_rad;
     } else {
@@ -240,16 +239,17 @@ double aero_bem_residual(struct bem_ctx *c, double phi)
     c->F = F;
     /* k = sigma' cn / (4 F sin^2 phi), k' = sigma' ct / (4 F sin phi cos phi), times the
      * polar BEM's factors in the windmill branch */
-    const double g = c->sigma_p / (4.0 * F * s);
-    c->Ak = phi > 0.0 ? g / s * c->k_fac : g / s;
-    c->Bk = phi > 0.0 ? g / co * c->kp_fac : g / co;
+    const double g = c->sigma_p / (4.0 * F * s * s * co), gs = g * co, gc = g * s;
+    c->Ak = phi > 0.0 ? gs * c->k_fac : gs;
+    c->Bk = phi > 0.0 ? gc * c->kp_fac : gc;
     double k = c->Ak * c->cn, kp = c->Bk * c->ct;
     c->k = k;
     c->kp0 = kp;
-    double a;
+    double a, iom; /* iom = 1 / (1 - a), windmill branch */
     if (c->polar && phi > 0.0) {
         if (k <= BEM_K0) {
             a = k / (1.0 + k);
+            iom = 1.0 + k;
         } else { /* AeroDyn's empirical thrust for a > a0 (no skew), H scales k' */
             const double ct1 = fmax(1.0, 1.99995 * F), den = (1.0 - BEM_A0) * (1.0 - BEM_A0);
             const double c2 = (ct1 - 4.0 * F * den) / den;
@@ -263,10 +263,12 @@ double aero_bem_residual(struct bem_ctx *c, double phi)
             a = fabs(y3) < 1e-12 ? 1.0 - 1.0 / (2.0 * sqrt(y2)) : (y1 - sqrt(y2)) / y3;
             if (a > BEM_A0 && a <= 1.0)
                 kp *= 4.0 * a * (1.0 - a) * F / (c0 + c1 * a + c2 * a * a);
+            iom = 1.0 / (1.0 - a);
         }
     } else if (phi > 0.0) {
         if (k <= 2.0 / 3.0) {
             a = k / (1.0 + k);
+            iom = 1.0 + k;
         } else { /* Buhl (2005) high-induction correction, Ning's form */
             double g1 = 2.0 * F * k - (10.0 / 9.0 - F);
             double g2 = 2.0 * F * k - F * (4.0 / 3.0 - F);
@@ -277,14 +279,17 @@ double aero_bem_residual(struct bem_ctx *c, double phi)
                 a = 1.0 - 1.0 / (2.0 * sqrt(g2));
             else
                 a = (g1 - sqrt(g2)) / g3;
+            iom = 1.0 / (1.0 - a);
         }
     } else {
         a = k > 1.0 ? k / (k - 1.0) : 0.0;
+        iom = 0.0; /* unused */
     }
     c->st.a = a;
     c->st.ap = kp / (1.0 - kp);
+    c->iom = iom;
     if (phi > 0.0)
-        return s / (1.0 - a) - co * c->vx_vy * (1.0 - kp);
+        return s * iom - co * c->vx_vy * (1.0 - kp);
     return s * (1.0 - k) - co * c->vx_vy * (1.0 - kp);
 }
 
@@ -316,8 +321,9 @@ int aero_residual_slopes(const struct bem_ctx *c, struct bem_slopes *o)
         F_p = dt * c->Ph + c->Pt * dh;
     }
     const double F = c->F, gF = F_p / F, k = c->k, kp0 = c->kp0, a = c->st.a;
-    const double k_p = c->Ak * cn_p - k * (gF + 2.0 * co / s), k_t = -c->Ak * un;
-    const double kp0_p = c->Bk * ct_p - kp0 * (gF + co / s - s / co), kp0_t = -c->Bk * ut;
+    const double cot = co / s, tn = s / co;
+    const double k_p = c->Ak * cn_p - k * (gF + 2.0 * cot), k_t = -c->Ak * un;
+    const double kp0_p = c->Bk * ct_p - kp0 * (gF + cot - tn), kp0_t = -c->Bk * ut;
     double a_k, a_F = 0.0, H = 1.0, H_a = 0.0, H_F = 0.0;
     if (k <= (c->polar ? BEM_K0 : 2.0 / 3.0)) {
         a_k = 1.0 / ((1.0 + k) * (1.0 + k));
@@ -369,15 +375,15 @@ int aero_residual_slopes(const struct bem_ctx *c, struct bem_slopes *o)
     const double a_p = a_k * k_p + a_F * F_p, a_t = a_k * k_t;
     const double kp = kp0 * H, kp_p = kp0_p * H + kp0 * (H_a * a_p + H_F * F_p),
                  kp_t = kp0_t * H + kp0 * H_a * a_t;
-    const double om = 1.0 - a, okp = 1.0 - kp, lam = c->vx_vy;
-    o->R_phi = co / om + s * a_p / (om * om) + s * lam * okp + co * lam * kp_p;
-    o->R_th = s * a_t / (om * om) + co * lam * kp_t;
+    const double iom = c->iom, okp = 1.0 - kp, iokp2 = 1.0 / (okp * okp), lam = c->vx_vy,
+                 s_om2 = s * iom * iom, co_lam = co * lam;
+    o->R_phi = co * iom + s_om2 * a_p + s * lam * okp + co_lam * kp_p;
+    o->R_th = s_om2 * a_t + co_lam * kp_t;
     o->a_phi = a_p;
     o->a_th = a_t;
-    o->ap_phi = kp_p / (okp * okp);
-    o->ap_th = kp_t / (okp * okp);
-    return isfinite(o->R_phi) && isfinite(o->R_th) && isfinite(o->a_phi) && isfinite(o->a_th) &&
-                   isfinite(o->ap_phi) && isfinite(o->ap_th) && o->R_phi != 0.0
-               ? 0
-               : -1;
+    o->ap_phi = kp_p * iokp2;
+    o->ap_th = kp_t * iokp2;
+    /* one test for all six: a sum of finite values is finite (they are far from overflow) */
+    return isfinite(o->R_phi + o->R_th + a_p + a_t + o->ap_phi + o->ap_th) && o->R_phi != 0.0 ? 0
+                                                                                              : -1;
 }

@@ -282,9 +282,13 @@ static void bem_jac(const struct bem_state *st, double vx, double vy, double slo
         jac[3 * k + 1] = dl[k] * gy + L[k] * ey;
         jac[3 * k + 2] = dlth[k] + dl[k] * dphi_dth;
     }
+    double sum = 0.0;
     for (int k = 0; k < 9; k++)
-        if (!isfinite(jac[k]))
-            jac[k] = 0.0;
+        sum += jac[k];
+    if (!isfinite(sum)) /* rare: one test for the nine in the common case */
+        for (int k = 0; k < 9; k++)
+            if (!isfinite(jac[k]))
+                jac[k] = 0.0;
 }
 
 /* The theta parts of bem_jac at phi (its residual f0 and state st0 known): one residual
@@ -323,11 +327,49 @@ static void warm_store(struct aero_warm *w, const struct bem_ctx *c, const struc
     w->dphi_dth = -sl->R_th / sl->R_phi;
 }
 
-/* One element: loads L = {pn, pt, moment} per length. Returns 1 when the root find failed.
- * Newton starts from the element's last root moved by its linear prediction to this call's
- * lambda and theta (struct aero_warm); at convergence the loads at the last point x are
- * moved to the root estimate x + d along their analytic slope: second order in the angle
- * tolerance. Exact mode: Brent on the full bracket, no warm start. */
+/* The fallback of solve_element_bem: Brent on Ning's brackets (from guess, or the full
+ * bracket). Returns 0 with the state at a root in the windmill branch and its slopes *sl
+ * (the caller's common path); else 1 with L (and jac) set: a root outside the windmill
+ * branch (the slopes by central differences, no warm start), or no root (*bad = 1: loads
+ * without induction). */
+static int solve_bracketed(struct owt_aero *a, struct bem_ctx *c, struct aero_warm *w, size_t i,
+                           double vx, double vy, double theta, double guess, struct bem_slopes *sl,
+                           double L[3], double *jac, int *bad)
+{
+    double phi;
+    *bad = 0;
+    if (bem_solve(c, guess, &phi) == 0) {
+        (void)aero_bem_residual(c, phi); /* the state at the root */
+        if (aero_residual_slopes(c, sl) == 0)
+            return 0;
+        /* outside the windmill branch: the slopes at the root by a step of 1e-7 rad */
+        if (jac) {
+            const double h = 1e-7;
+            double f1 = aero_bem_residual(c, phi + h), l1[3], l0[3], dl0[3], dlth[3];
+            struct bem_state s1 = c->st;
+            double f0 = aero_bem_residual(c, phi);
+            state_loads(a, i, vx, vy, theta, &s1, l1);
+            state_loads(a, i, vx, vy, theta, &c->st, l0);
+            for (int k = 0; k < 3; k++)
+                dl0[k] = (l1[k] - l0[k]) / h;
+            double dRth;
+            theta_slopes(a, c, i, vx, vy, theta, phi, f0, &dRth, dlth);
+            bem_jac(&c->st, vx, vy, (f1 - f0) / h, dl0, l0, dRth, dlth, jac);
+        }
+    } else {
+        *bad = 1; /* counted and reported; loads without induction */
+        phi = atan2(vx, vy);
+        (void)aero_bem_residual(c, phi);
+        c->st.a = c->st.ap = 0.0;
+    }
+    w->phi_rad = phi; /* a warm start only from the windmill branch */
+    w->dphi_dlam = w->dphi_dth = 0.0;
+    state_loads(a, i, vx, vy, theta, &c->st, L);
+    if (jac && *bad)
+        bare_jac(a, c, i, vx, vy, theta, jac);
+    return 1;
+}
+
 /* The residual's context for element i at section pitch theta. */
 static void ctx_element(const struct owt_aero *a, struct bem_ctx *c, size_t i, double theta)
 {
@@ -347,6 +389,7 @@ static void ctx_element(const struct owt_aero *a, struct bem_ctx *c, size_t i, d
     c->f_tab = a->f_tab && !c->polar ? a->f_tab + i * (a->f_tab_n + 1) : NULL;
     c->f_tab_n = a->f_tab_n;
     c->f_tab_inv_rad = a->f_tab_inv_rad;
+    c->f_tab_step_rad = a->f_tab_step_rad;
     c->pol = &a->pol[i];
 }
 
@@ -375,81 +418,52 @@ int aero_element_slopes(struct owt_aero *a, size_t i, double vx, double vy, doub
     return 0;
 }
 
+/* One element: loads L = {pn, pt, moment} per length. Returns 1 when the root find failed.
+ * Newton starts from the element's last root moved by its linear prediction to this call's
+ * lambda and theta (struct aero_warm); at convergence the loads at the last point x are
+ * moved to the root estimate x + d along their analytic slope: second order in the angle
+ * tolerance. Exact mode: Brent on the full bracket, no warm start. */
 static int solve_element_bem(struct owt_aero *a, struct bem_ctx *c, int j, size_t i, double vx,
                              double vy, double theta, double L[3], double *jac)
 {
-    int bad = 0;
     ctx_element(a, c, i, theta);
     struct aero_warm *w = &a->warm[j][i];
-    if (vx > 1e-3 && vy > 1e-3) {
-        c->vx = vx;
-        c->vy = vy;
-        c->vx_vy = vx / vy;
-        /* exact (owt_aero_set_exact): no warm start, the full bracket, Brent to rounding, so
-         * the loads are a function of this call's inputs alone */
-        double guess = -1.0, d;
-        if (!a->exact && w->phi_rad > BEM_PHI_EPS && w->phi_rad < M_PI / 2) {
-            guess =
-                w->phi_rad + w->dphi_dlam * (c->vx_vy - w->lam) + w->dphi_dth * (theta - w->th_rad);
-            if (!(guess > BEM_PHI_EPS && guess < M_PI / 2))
-                guess = w->phi_rad;
-        }
-        struct bem_slopes sl;
-        double dl[3], dlth[3];
-        if (guess > 0.0 && newton_solve(c, guess, &d, &sl) == 0) {
-            state_load_slopes(a, i, vx, vy, theta, c, &sl, L, dl, dlth);
-            for (int k = 0; k < 3; k++)
-                L[k] += d * dl[k];
-            /* the next call starts from the root estimate, so repeated calls with the same
-             * input keep converging */
-            warm_store(w, c, &sl, c->st.phi + d, theta);
-            if (jac) /* at the last point x */
-                bem_jac(&c->st, vx, vy, sl.R_phi, dl, L, sl.R_th, dlth, jac);
-            return 0;
-        }
-        double phi;
-        if (bem_solve(c, guess, &phi) == 0) {
-            (void)aero_bem_residual(c, phi); /* the state at the root */
-            if (aero_residual_slopes(c, &sl) == 0) {
-                state_load_slopes(a, i, vx, vy, theta, c, &sl, L, dl, dlth);
-                warm_store(w, c, &sl, phi, theta);
-                if (jac)
-                    bem_jac(&c->st, vx, vy, sl.R_phi, dl, L, sl.R_th, dlth, jac);
-                return 0;
-            }
-            /* outside the windmill branch: the slopes at the root by a step of 1e-7 rad */
-            if (jac) {
-                const double h = 1e-7;
-                double f1 = aero_bem_residual(c, phi + h), l1[3], l0[3], dl0[3];
-                struct bem_state s1 = c->st;
-                double f0 = aero_bem_residual(c, phi);
-                state_loads(a, i, vx, vy, theta, &s1, l1);
-                state_loads(a, i, vx, vy, theta, &c->st, l0);
-                for (int k = 0; k < 3; k++)
-                    dl0[k] = (l1[k] - l0[k]) / h;
-                double dRth;
-                theta_slopes(a, c, i, vx, vy, theta, phi, f0, &dRth, dlth);
-                bem_jac(&c->st, vx, vy, (f1 - f0) / h, dl0, l0, dRth, dlth, jac);
-            }
-        } else {
-            bad = 1; /* counted and reported; loads without induction */
-            phi = atan2(vx, vy);
-            (void)aero_bem_residual(c, phi);
-            c->st.a = c->st.ap = 0.0;
-        }
-        w->phi_rad = phi; /* a warm start only from the windmill branch */
-        w->dphi_dlam = w->dphi_dth = 0.0;
-        state_loads(a, i, vx, vy, theta, &c->st, L);
-        if (jac && bad)
+    if (!(vx > 1e-3 && vy > 1e-3)) {
+        /* no meaningful momentum balance (inflow reversed): the bare airfoil in the
+         * geometric inflow, no induction */
+        w->phi_rad = -1.0;
+        bare_loads(a, c, i, vx, vy, theta, L);
+        if (jac)
             bare_jac(a, c, i, vx, vy, theta, jac);
-        return bad;
+        return 0;
     }
-    /* no meaningful momentum balance (inflow reversed): the bare airfoil in the geometric
-     * inflow, no induction */
-    w->phi_rad = -1.0;
-    bare_loads(a, c, i, vx, vy, theta, L);
-    if (jac)
-        bare_jac(a, c, i, vx, vy, theta, jac);
+    c->vx = vx;
+    c->vy = vy;
+    c->vx_vy = vx / vy;
+    /* exact (owt_aero_set_exact): no warm start, the full bracket, Brent to rounding, so the
+     * loads are a function of this call's inputs alone */
+    double guess = -1.0, d = 0.0;
+    if (!a->exact && w->phi_rad > BEM_PHI_EPS && w->phi_rad < M_PI / 2) {
+        guess = w->phi_rad + w->dphi_dlam * (c->vx_vy - w->lam) + w->dphi_dth * (theta - w->th_rad);
+        if (!(guess > BEM_PHI_EPS && guess < M_PI / 2))
+            guess = w->phi_rad;
+    }
+    struct bem_slopes sl;
+    if (!(guess > 0.0 && newton_solve(c, guess, &d, &sl) == 0)) {
+        int bad;
+        d = 0.0; /* Brent: the state is at the root */
+        if (solve_bracketed(a, c, w, i, vx, vy, theta, guess, &sl, L, jac, &bad))
+            return bad;
+    }
+    double dl[3], dlth[3];
+    state_load_slopes(a, i, vx, vy, theta, c, &sl, L, dl, dlth);
+    for (int k = 0; k < 3; k++)
+        L[k] += d * dl[k];
+    /* the next call starts from the root estimate, so repeated calls with the same input keep
+     * converging */
+    warm_store(w, c, &sl, c->st.phi + d, theta);
+    if (jac) /* at the last point x */
+        bem_jac(&c->st, vx, vy, sl.R_phi, dl, L, sl.R_th, dlth, jac);
     return 0;
 }
 

@@ -3,10 +3,10 @@
  * The rotor owns its blade elements (chord, twist, blended airfoil polar per element), the
  * wind field (owt/wind.h) and the steady-state operating schedule. Each call of
  * owt_aero_loads() solves Ning's single-equation BEM residual in the inflow angle on every
- * element of every blade (Prandtl tip/hub loss, Buhl high-induction correction) by a
- * secant/Newton iteration warm-started from the previous call (tolerance 1e-5 rad, loads
- * corrected to second order), falling back to Ning's bracketed Brent root find, which
- * always converges. The relative velocity includes the
+ * element of every blade (Prandtl tip/hub loss, Buhl high-induction correction) by Newton
+ * with the residual's analytic slope, started from the element's previous root moved by its
+ * linear prediction (tolerance 1e-5 rad, loads corrected to second order), falling back to
+ * Ning's bracketed Brent root find, which always converges. The relative velocity includes the
  * structure's own motion (hub fore-aft/side-side, blade flap and edge) so aerodynamic
  * damping appears. Model choices and measured accuracy: docs/model-aero.md.
  *

@@ -265,8 +265,9 @@ int mdl_assemble(struct owt_model *m, double t, const double *x, int with_loads,
     assemble_struct(m, psi, w, wd, tab, with_M);
     if (with_loads) {
         double *f = m->ff;
-        for (int k = 0; k < NF; k++)
-            f[k] += m->ax_hub[k] * m->in.hub_force_N[0] + m->ay_hub[k] * m->in.hub_force_N[1];
+        if (m->in.hub_force_N[0] != 0.0 || m->in.hub_force_N[1] != 0.0) /* (none with the rotor) */
+            for (int k = 0; k < NF; k++)
+                f[k] += m->ax_hub[k] * m->in.hub_force_N[0] + m->ay_hub[k] * m->in.hub_force_N[1];
         if (m->p.damper) {
             /* the actuator force is added to the residual (owt_model_rhs), after the rest */
             for (int k = 0; k < 2; k++) {
@@ -342,7 +343,7 @@ void owt_model_set_reference(struct owt_model *m, int reference)
 }
 
 /* Cholesky factor of the active system in place: A (n x n) SPD -> L (lower part). */
-static int chol_factor(double *A, int n)
+static inline int chol_factor_n(double *A, int n)
 {
     for (int j = 0; j < n; j++) {
         double s = A[j * n + j];
@@ -363,7 +364,7 @@ static int chol_factor(double *A, int n)
 }
 
 /* b -> A^-1 b with the factor L of chol_factor. */
-static void chol_solve(const double *A, double *b, int n)
+static inline void chol_solve_n(const double *A, double *b, int n)
 {
     for (int i = 0; i < n; i++) {
         double t = b[i];
@@ -376,6 +377,40 @@ static void chol_solve(const double *A, double *b, int n)
         for (int k = i + 1; k < n; k++)
             t -= A[k * n + i] * b[k];
         b[i] = t / A[i * n + i];
+    }
+}
+
+/* The Schur complement is 8 x 8 for the SPI model with the damper, 6 without, 4 or 2 on a
+ * fixed base: with the size a constant the compiler unrolls the loops (the same operations in
+ * the same order). */
+static int chol_factor(double *A, int n)
+{
+    switch (n) {
+    case 8:
+        return chol_factor_n(A, 8);
+    case 6:
+        return chol_factor_n(A, 6);
+    case 4:
+        return chol_factor_n(A, 4);
+    default:
+        return chol_factor_n(A, n);
+    }
+}
+
+static void chol_solve(const double *A, double *b, int n)
+{
+    switch (n) {
+    case 8:
+        chol_solve_n(A, b, 8);
+        break;
+    case 6:
+        chol_solve_n(A, b, 6);
+        break;
+    case 4:
+        chol_solve_n(A, b, 4);
+        break;
+    default:
+        chol_solve_n(A, b, n);
     }
 }
 
@@ -429,9 +464,8 @@ static int schur_factor(struct owt_model *m)
 
 /* b -> M^-1 b with the factor of schur_factor: y_t = b_t - BD b_b, S q_t = y_t,
  * q_b = D^-1 b_b - BD^T q_t */
-static void schur_solve(const struct owt_model *m, double *b)
+static inline void schur_solve_n(const struct owt_model *m, double *b, int nt)
 {
-    const int nt = m->n - 6;
     double *bt = b + 6;
     for (int a = 0; a < nt; a++) {
         double y = bt[a];
@@ -446,6 +480,14 @@ static void schur_solve(const struct owt_model *m, double *b)
             y -= m->schur_BD[a][d] * bt[a];
         b[d] = y;
     }
+}
+
+static void schur_solve(const struct owt_model *m, double *b)
+{
+    if (m->n - 6 == 8)
+        schur_solve_n(m, b, 8); /* SPI and the damper: unrolled, as chol_solve */
+    else
+        schur_solve_n(m, b, m->n - 6);
 }
 
 /* The memos compare bit patterns on purpose (memcmp, not ==): equal bits give equal results,

@@ -144,10 +144,11 @@ static double induction_weight(const struct owt_aero *a, double omega_radps, dou
 /* Potential flow round the tower at the element's height (undeformed tower axis; the
  * free-stream u there scales the change) added to the sampled wind uvw at the element's
  * position (px, py, pz) from the apex. */
-static void tower_shadow(const struct owt_aero *a, double px, double py, double pz, double uvw[3])
+static void tower_shadow(const struct owt_aero *a, double px, double py, double pz, double uvw[3],
+                         double zk_max)
 {
     double zk = (pz - a->twr_z0_m) / a->twr_dz_m;
-    if (zk >= 0.0 && zk <= (double)(a->twr_n - 1)) {
+    if (zk >= 0.0 && zk <= zk_max) { /* zk_max: twr_n - 1 */
         size_t k = (size_t)zk;
         if (k + 1 >= a->twr_n)
             k = a->twr_n - 2;
@@ -176,6 +177,7 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
     const double *fv = in->flap_vel_mps[j], *ev = in->edge_vel_mps[j];
     const double *fd = a->defl_geom ? in->flap_disp_m[j] : NULL;
     const double *fs = a->defl_geom ? in->flap_slope_rad[j] : NULL;
+    const double hub_z = a->hub_height_m, hub_x = in->hub_disp_fa_m;
     for (size_t i = 0; i < n; i++) {
         double rp = a->rplane_m[i];
         /* element: apex + (x_m + flap) n + rp er, from the tower axis (hub_x_m) */
@@ -183,20 +185,26 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
         double px = xa * ct + rp * erx;
         pxs[i] = px;
         pys[i] = rp * ery;
-        pzs[i] = a->hub_height_m - xa * st + rp * erz;
-        xw[i] = in->hub_disp_fa_m + px;
+        pzs[i] = hub_z - xa * st + rp * erz;
+        xw[i] = hub_x + px;
     }
     owt_wind_sample_n(a->wind, in->t_s, n, xw, pys, pzs, a->uvw_scr);
+    /* the hub's share of each relative velocity, the same for every element (the products
+     * the expressions below had per element, so the same bits) */
+    const double hax = in->hub_vel_fa_mps * ct, hrx = in->hub_vel_fa_mps * erx,
+                 hry = in->hub_vel_ss_mps * ery, hty = in->hub_vel_ss_mps * ety,
+                 htx = in->hub_vel_fa_mps * etx;
+    const int shadow = a->twr_shadow;
+    const double zk_max = (double)(a->twr_n - 1);
     for (size_t i = 0; i < n; i++) {
         double rp = a->rplane_m[i], *uvw = a->uvw_scr + 3 * i;
-        if (a->twr_shadow)
-            tower_shadow(a, pxs[i], pys[i], pzs[i], uvw);
+        if (shadow)
+            tower_shadow(a, pxs[i], pys[i], pzs[i], uvw, zk_max);
         /* air velocity relative to the moving blade: axial (along n), radial, tangential */
-        double vax = uvw[0] * ct - uvw[2] * st - in->hub_vel_fa_mps * ct - (fv ? fv[i] : 0.0);
-        double vrad = uvw[0] * erx + uvw[1] * ery + uvw[2] * erz - in->hub_vel_fa_mps * erx -
-                      in->hub_vel_ss_mps * ery;
-        double vtan = omega * rp + (ev ? ev[i] : 0.0) + in->hub_vel_ss_mps * ety +
-                      in->hub_vel_fa_mps * etx - (uvw[0] * etx + uvw[1] * ety + uvw[2] * etz);
+        double vax = uvw[0] * ct - uvw[2] * st - hax - (fv ? fv[i] : 0.0);
+        double vrad = uvw[0] * erx + uvw[1] * ery + uvw[2] * erz - hrx - hry;
+        double vtan = omega * rp + (ev ? ev[i] : 0.0) + hty + htx -
+                      (uvw[0] * etx + uvw[1] * ety + uvw[2] * etz);
         /* normal to the coned blade (downwind-ish) and tangential inflow; the flap slope s
          * turns the element and its normal back toward n by atan(s): the local cone becomes
          * cone - atan(s), exactly (the blade straightens under load: at rated the IEA-22 tip

@@ -1,9 +1,10 @@
 /* test_rhs_cost.c: the structure's work per step (docs/model.md 9) and the reuse it rests on.
  *
  * 1. Per step of the full plant (BEM rotor held per step, SPI, damper, regular wave on the
- *    mean surface; fixed-step RK4 through ARKODE and in-house): the structural part (M, C, K,
- *    the forces of rotation and gravity) is assembled twice, at t + h/2 and t + h (stage 3 and
- *    the outputs reuse it), the wave loads are integrated twice and M is factored twice.
+ *    mean surface; fixed-step RK4 through ARKODE and in-house, Kutta's third order): the
+ *    structural part (M, C, K, the forces of rotation and gravity) is assembled twice, at
+ *    t + h/2 and t + h (RK4's stage 3 and the outputs reuse it), the wave loads are integrated
+ *    twice and M is factored twice.
  * 2. The reuse is exact: an RHS or matrices at a rotor state met before (with another x)
  *    equal a fresh model's bit for bit, also when the factor was kept at that azimuth while
  *    the rotor speed changed (the rotor-speed DOF: the tables then skipped M). */
@@ -131,6 +132,7 @@ int main(void)
 {
     check_counts("arkode-erk");
     check_counts("rk4");
+    check_counts("arkode-erk3"); /* Kutta's 3 stages: t, t + h/2, t + h */
     const char *spi[] = {"simulation.use_aero=true", "turbine.damper.enabled=true",
                          "wind.kind=steady", NULL};
     check_exact("prescribed speed, SPI, damper", spi);

@@ -239,6 +239,12 @@ static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const 
     const int taylor = u_hub > 0.0, periodic = w->periodic;
     const ptrdiff_t oy = gy.next, oz = gz.next;
     const float *v = w->vel_mps;
+#ifdef __SSE2__
+    /* y in the low lane, z in the high one */
+    const __m128d yz0 = _mm_set_pd(gz.x0, gy.x0), dyz = _mm_set_pd(gz.dx, gy.dx);
+    const __m128d n1yz = _mm_set_pd(gz.n1, gy.n1);
+    const __m128d imaxyz = _mm_set_pd((double)gz.i_max, (double)gy.i_max);
+#endif
     for (size_t p = 0; p < n; p++) {
         /* Taylor's frozen turbulence: a point x downwind sees the plane at t - x/U */
         const double te = taylor ? t_s - x_m[p] / u_hub : t_s;
@@ -259,16 +265,21 @@ static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const 
             locate(&gt, te, &i0, &ft);
             ot = gt.next;
         }
-        size_t iy, iz;
-        double fy, fz;
-        locate(&gy, y_m[p], &iy, &fy);
-        locate(&gz, z_m[p], &iz, &fz);
-        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
-        const double ey = 1 - fy, ez = 1 - fz, et = 1 - ft;
+        const double et = 1 - ft;
         double *out = uvw_mps + 3 * p;
 #ifdef __SSE2__
-        const __m128d my = _mm_set1_pd(ey), py = _mm_set1_pd(fy);
-        const __m128d mz = _mm_set1_pd(ez), pz = _mm_set1_pd(fz);
+        /* y and z located together, locate()'s cell and fraction bit for bit: s below 0
+         * and NaN to 0 (maxpd gives its second operand for a NaN), s from n - 1 on to n - 1
+         * with the cell n - 2 and the fraction exactly 1 */
+        const __m128d s = _mm_div_pd(_mm_sub_pd(_mm_set_pd(z_m[p], y_m[p]), yz0), dyz);
+        const __m128d sc = _mm_min_pd(_mm_max_pd(s, _mm_setzero_pd()), n1yz);
+        const __m128d id = _mm_min_pd(_mm_cvtepi32_pd(_mm_cvttpd_epi32(sc)), imaxyz);
+        const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(_mm_set1_pd(1.0), f);
+        const size_t iy = (size_t)_mm_cvttsd_si32(id);
+        const size_t iz = (size_t)_mm_cvttsd_si32(_mm_unpackhi_pd(id, id));
+        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
+        const __m128d my = _mm_unpacklo_pd(e, e), py = _mm_unpacklo_pd(f, f);
+        const __m128d mz = _mm_unpackhi_pd(e, e), pz = _mm_unpackhi_pd(f, f);
         /* u and v in one register, each of the four corners' rows and both planes */
         const __m128d q00 = lerp2(my, py, load_uv(c), load_uv(c + oy));
         const __m128d q01 = lerp2(my, py, load_uv(c + oz), load_uv(c + oz + oy));
@@ -284,6 +295,12 @@ static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const 
         const __m128d wt = _mm_mul_pd(lerp2(mz, pz, w0, w1), _mm_set_pd(ft, et));
         out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
 #else
+        size_t iy, iz;
+        double fy, fz;
+        locate(&gy, y_m[p], &iy, &fy);
+        locate(&gz, z_m[p], &iz, &fz);
+        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
+        const double ey = 1 - fy, ez = 1 - fz;
         for (int k = 0; k < 3; k++) {
             const double c00 = ey * c[k] + fy * c[oy + k];
             const double c01 = ey * c[oz + k] + fy * c[oz + oy + k];

@@ -34,4 +34,17 @@ static inline void aero_sincos_q1(double phi, double *s, double *c)
     *c = swap ? sy : cy;
 }
 
+/* sin and cos of an angle of attack: aero_sincos_q1 on |x| <= pi/2 (sin's sign restored),
+ * libm beyond (a stalled or reversed section). */
+static inline void aero_sincos_signed(double x, double *s, double *c)
+{
+    if (fabs(x) <= M_PI / 2) {
+        aero_sincos_q1(fabs(x), s, c);
+        *s = x < 0.0 ? -*s : *s;
+    } else {
+        *s = sin(x);
+        *c = cos(x);
+    }
+}
+
 #endif

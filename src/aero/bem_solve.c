@@ -173,14 +173,8 @@ static void state_loads(const struct owt_aero *a, size_t i, double vx, double vy
     L[1] = (cl * st->sin_phi - cd * st->cos_phi) * q * ch;
     L[2] = 0.0;
     if (a->torsion_passes > 0) {
-        double alpha = st->phi - theta, sa, ca;
-        if (fabs(alpha) <= M_PI / 2) {
-            aero_sincos_q1(fabs(alpha), &sa, &ca);
-            sa = alpha < 0.0 ? -sa : sa;
-        } else {
-            sa = sin(alpha);
-            ca = cos(alpha);
-        }
+        double sa, ca;
+        aero_sincos_signed(st->phi - theta, &sa, &ca);
         double cnc = cl * ca + cd * sa;
         L[2] = q * ch * ch * (st->cm + cnc * a->arm_frac[i]);
     }
@@ -210,14 +204,8 @@ static void state_load_slopes(const struct owt_aero *a, size_t i, double vx, dou
     dlth[1] = ch * (ct * q_t - ut * q);
     L[2] = dl[2] = dlth[2] = 0.0;
     if (a->torsion_passes > 0) {
-        double alpha = st->phi - theta, sa, ca;
-        if (fabs(alpha) <= M_PI / 2) {
-            aero_sincos_q1(fabs(alpha), &sa, &ca);
-            sa = alpha < 0.0 ? -sa : sa;
-        } else {
-            sa = sin(alpha);
-            ca = cos(alpha);
-        }
+        double sa, ca;
+        aero_sincos_signed(st->phi - theta, &sa, &ca);
         const double cnc = cl * ca + cd * sa, cnc_a = c->dcl * ca - cl * sa + c->dcd * sa + cd * ca;
         const double m = st->cm + cnc * a->arm_frac[i], m_a = c->dcm + cnc_a * a->arm_frac[i];
         const double ch2 = ch * ch;

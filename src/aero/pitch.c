@@ -5,6 +5,7 @@
 #include "owt/pitch.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "owt/cfg.h"
 
@@ -86,49 +87,77 @@ static void deriv(double wn, double zeta, double cmd, double th, double om, doub
     *dom = wn * wn * (cmd - th) - 2.0 * zeta * wn * om;
 }
 
+/* One actuator over dt = nsub sub-steps of h: RK4 on the linear part, then the limits. */
+static void actuator_step(const struct owt_pitch_params *p, double wn, double z, int nsub, double h,
+                          double c, double *pos_rad, double *rate_radps)
+{
+    const double rmax = p->rate_max_radps;
+    double th = *pos_rad, om = *rate_radps;
+    for (int i = 0; i < nsub; i++) {
+        double k1t, k1o, k2t, k2o, k3t, k3o, k4t, k4o;
+        deriv(wn, z, c, th, om, &k1t, &k1o);
+        deriv(wn, z, c, th + 0.5 * h * k1t, om + 0.5 * h * k1o, &k2t, &k2o);
+        deriv(wn, z, c, th + 0.5 * h * k2t, om + 0.5 * h * k2o, &k3t, &k3o);
+        deriv(wn, z, c, th + h * k3t, om + h * k3o, &k4t, &k4o);
+        double th1 = th + h / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t);
+        double om1 = om + h / 6.0 * (k1o + 2 * k2o + 2 * k3o + k4o);
+        /* rate limit: never move further than rmax*h in one sub-step */
+        if (om1 > rmax)
+            om1 = rmax;
+        else if (om1 < -rmax)
+            om1 = -rmax;
+        if (th1 - th > rmax * h)
+            th1 = th + rmax * h;
+        else if (th - th1 > rmax * h)
+            th1 = th - rmax * h;
+        if (th1 <= p->pos_min_rad) {
+            th1 = p->pos_min_rad;
+            if (om1 < 0.0)
+                om1 = 0.0;
+        } else if (th1 >= p->pos_max_rad) {
+            th1 = p->pos_max_rad;
+            if (om1 > 0.0)
+                om1 = 0.0;
+        }
+        th = th1;
+        om = om1;
+    }
+    *pos_rad = th;
+    *rate_radps = om;
+}
+
+/* The same state and command as blade j's, before the step: the same step, so its result is
+ * copied (a collective command keeps the three actuators identical; bit for bit, the
+ * arithmetic being that of one blade). Bitwise equality of the doubles, not ==, so that -0.0
+ * and 0.0 never alias. */
+static int same_bits(const double *a, const double *b)
+{
+    return memcmp(a, b, sizeof *a) == 0;
+}
+
 int owt_pitch_step(struct owt_pitch *s, double dt_s)
 {
     if (!(dt_s > 0.0) || !isfinite(dt_s))
         return OWT_E_RANGE;
     const double wn = 2.0 * M_PI * s->p.natural_freq_Hz, z = s->p.damping_ratio;
-    const double rmax = s->p.rate_max_radps;
     int nsub = (int)ceil(dt_s / s->p.substep_max_s - 1e-9);
     if (nsub < 1)
         nsub = 1;
     const double h = dt_s / nsub;
+    const double pos0[3] = {s->pos_rad[0], s->pos_rad[1], s->pos_rad[2]};
+    const double rate0[3] = {s->rate_radps[0], s->rate_radps[1], s->rate_radps[2]};
     for (int j = 0; j < 3; j++) {
-        double th = s->pos_rad[j], om = s->rate_radps[j], c = s->cmd_rad[j];
-        for (int i = 0; i < nsub; i++) {
-            double k1t, k1o, k2t, k2o, k3t, k3o, k4t, k4o;
-            deriv(wn, z, c, th, om, &k1t, &k1o);
-            deriv(wn, z, c, th + 0.5 * h * k1t, om + 0.5 * h * k1o, &k2t, &k2o);
-            deriv(wn, z, c, th + 0.5 * h * k2t, om + 0.5 * h * k2o, &k3t, &k3o);
-            deriv(wn, z, c, th + h * k3t, om + h * k3o, &k4t, &k4o);
-            double th1 = th + h / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t);
-            double om1 = om + h / 6.0 * (k1o + 2 * k2o + 2 * k3o + k4o);
-            /* rate limit: never move further than rmax*h in one sub-step */
-            if (om1 > rmax)
-                om1 = rmax;
-            else if (om1 < -rmax)
-                om1 = -rmax;
-            if (th1 - th > rmax * h)
-                th1 = th + rmax * h;
-            else if (th - th1 > rmax * h)
-                th1 = th - rmax * h;
-            if (th1 <= s->p.pos_min_rad) {
-                th1 = s->p.pos_min_rad;
-                if (om1 < 0.0)
-                    om1 = 0.0;
-            } else if (th1 >= s->p.pos_max_rad) {
-                th1 = s->p.pos_max_rad;
-                if (om1 > 0.0)
-                    om1 = 0.0;
-            }
-            th = th1;
-            om = om1;
+        int same = -1;
+        for (int i = 0; i < j && same < 0; i++)
+            if (same_bits(&pos0[i], &pos0[j]) && same_bits(&rate0[i], &rate0[j]) &&
+                same_bits(&s->cmd_rad[i], &s->cmd_rad[j]))
+                same = i;
+        if (same >= 0) { /* blade `same` started from this state: its result is blade j's */
+            s->pos_rad[j] = s->pos_rad[same];
+            s->rate_radps[j] = s->rate_radps[same];
+            continue;
         }
-        s->pos_rad[j] = th;
-        s->rate_radps[j] = om;
+        actuator_step(&s->p, wn, z, nsub, h, s->cmd_rad[j], &s->pos_rad[j], &s->rate_radps[j]);
     }
     return 0;
 }

@@ -1,6 +1,7 @@
 /* test_aero_pitch: the pitch actuator against the closed-form 2nd-order step response,
  * its rate and position limits, the ramp lag and the command hold. */
 #include <math.h>
+#include <string.h>
 
 #include "check.h"
 #include "owt/cfg.h"
@@ -86,6 +87,34 @@ int main(void)
     for (int j = 0; j < 3; j++)
         CHECK_NEAR(a.pos_rad[j], b.pos_rad[j], 1e-12);
     CHECK(a.pos_rad[1] < 0.0 && a.pos_rad[0] > 0.0); /* independent blades */
+
+    /* blades with the same state and command are stepped once and copied: bit for bit the
+     * result of stepping each (blade 0 of a pitch whose other blades differ) */
+    {
+        struct owt_pitch c, r, m;
+        CHECK_OK(owt_pitch_init(&c, &pp, 0.0));
+        CHECK_OK(owt_pitch_init(&r, &pp, 0.0));
+        CHECK_OK(owt_pitch_init(&m, &pp, 0.0));
+        for (int i = 0; i < 300; i++) {
+            const double th = (i < 150 ? 5.0 : -2.0) * DEG; /* rate-limited both ways */
+            const double call[3] = {th, th, th}, cref[3] = {th, th + DEG, th - DEG},
+                         cmix[3] = {th, th + DEG, th};
+            CHECK_OK(owt_pitch_command(&c, call));
+            CHECK_OK(owt_pitch_command(&r, cref));
+            CHECK_OK(owt_pitch_command(&m, cmix));
+            CHECK_OK(owt_pitch_step(&c, 0.01));
+            CHECK_OK(owt_pitch_step(&r, 0.01));
+            CHECK_OK(owt_pitch_step(&m, 0.01));
+            for (int j = 0; j < 3; j++) {
+                CHECK(memcmp(&c.pos_rad[j], &r.pos_rad[0], sizeof(double)) == 0);
+                CHECK(memcmp(&c.rate_radps[j], &r.rate_radps[0], sizeof(double)) == 0);
+            }
+            CHECK(memcmp(&m.pos_rad[2], &r.pos_rad[0], sizeof(double)) == 0);
+            CHECK(memcmp(&m.pos_rad[1], &r.pos_rad[1], sizeof(double)) == 0);
+            CHECK(memcmp(&m.rate_radps[1], &r.rate_radps[1], sizeof(double)) == 0);
+        }
+        CHECK(r.pos_rad[1] != r.pos_rad[0]);
+    }
 
     /* bad input: non-finite command rejected, previous command kept */
     const double bad[3] = {NAN, 0.0, 0.0};

@@ -5,6 +5,7 @@
 #include "owt/pitch.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "owt/cfg.h"
@@ -132,7 +133,10 @@ static void actuator_step(const struct owt_pitch_params *p, double wn, double z,
  * and 0.0 never alias. */
 static int same_bits(const double *a, const double *b)
 {
-    return memcmp(a, b, sizeof *a) == 0;
+    uint64_t ua, ub;
+    memcpy(&ua, a, sizeof ua);
+    memcpy(&ub, b, sizeof ub);
+    return ua == ub;
 }
 
 int owt_pitch_step(struct owt_pitch *s, double dt_s)

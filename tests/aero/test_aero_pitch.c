@@ -1,6 +1,7 @@
 /* test_aero_pitch: the pitch actuator against the closed-form 2nd-order step response,
  * its rate and position limits, the ramp lag and the command hold. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "check.h"
@@ -8,6 +9,15 @@
 #include "owt/pitch.h"
 
 #define DEG (M_PI / 180.0)
+
+/* the same bits (not ==: -0.0 and 0.0 differ) */
+static int same_bits(const double *a, const double *b)
+{
+    uint64_t ua, ub;
+    memcpy(&ua, a, sizeof ua);
+    memcpy(&ub, b, sizeof ub);
+    return ua == ub;
+}
 
 int main(void)
 {
@@ -106,12 +116,12 @@ int main(void)
             CHECK_OK(owt_pitch_step(&r, 0.01));
             CHECK_OK(owt_pitch_step(&m, 0.01));
             for (int j = 0; j < 3; j++) {
-                CHECK(memcmp(&c.pos_rad[j], &r.pos_rad[0], sizeof(double)) == 0);
-                CHECK(memcmp(&c.rate_radps[j], &r.rate_radps[0], sizeof(double)) == 0);
+                CHECK(same_bits(&c.pos_rad[j], &r.pos_rad[0]));
+                CHECK(same_bits(&c.rate_radps[j], &r.rate_radps[0]));
             }
-            CHECK(memcmp(&m.pos_rad[2], &r.pos_rad[0], sizeof(double)) == 0);
-            CHECK(memcmp(&m.pos_rad[1], &r.pos_rad[1], sizeof(double)) == 0);
-            CHECK(memcmp(&m.rate_radps[1], &r.rate_radps[1], sizeof(double)) == 0);
+            CHECK(same_bits(&m.pos_rad[2], &r.pos_rad[0]));
+            CHECK(same_bits(&m.pos_rad[1], &r.pos_rad[1]));
+            CHECK(same_bits(&m.rate_radps[1], &r.rate_radps[1]));
         }
         CHECK(r.pos_rad[1] != r.pos_rad[0]);
     }

@@ -98,12 +98,15 @@ double owt_wind_hub_speed_mps(const struct owt_wind *w); /* mean u at the hub */
 double owt_wind_hub_height_m(const struct owt_wind *w);
 
 /* Grid access (full fields only; otherwise zero sizes / NULL). Layout of the velocity array:
- * index ((it * nz + iz) * ny + iy) * 3 + k, k = 0, 1, 2 for u, v, w; z from bottom up,
- * y from -width/2 to +width/2. u includes the mean (with shear). */
+ * index ((it * nz + iz) * ny + iy) * stride + k, k = 0, 1, 2 for u, v, w; z from bottom up,
+ * y from -width/2 to +width/2. u includes the mean (with shear). The floats k = 3, 4, 5 of
+ * each point are the sampler's copy of w, u, v at the next time step (step 0 after the last
+ * of a periodic record). */
 struct owt_wind_grid {
     size_t nt, ny, nz;
     double dt_s, dy_m, dz_m;
     double y0_m, z0_m;    /* first grid point */
+    size_t stride;        /* floats from one point to the next: 6 */
     const float *vel_mps; /* borrowed */
 };
 int owt_wind_grid(const struct owt_wind *w, struct owt_wind_grid *g);

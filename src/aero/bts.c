@@ -60,7 +60,7 @@ int owt_wind_write_bts(const struct owt_wind *w, const char *path, const char *d
     for (int k = 0; k < 3; k++) {
         double lo = INFINITY, hi = -INFINITY;
         for (size_t i = 0; i < nv; i++) {
-            double v = w->vel_mps[i * 3 + (size_t)k];
+            double v = w->vel_mps[i * WIND_POINT_FLOATS + (size_t)k];
             lo = fmin(lo, v);
             hi = fmax(hi, v);
         }
@@ -101,7 +101,8 @@ int owt_wind_write_bts(const struct owt_wind *w, const char *path, const char *d
     size_t nb = 0;
     for (size_t i = 0; i < nv && !rc; i++) {
         for (int k = 0; k < 3; k++) {
-            double q = nearbyint((double)w->vel_mps[i * 3 + (size_t)k] * slope[k] + off[k]);
+            double q = nearbyint((double)w->vel_mps[i * WIND_POINT_FLOATS + (size_t)k] * slope[k] +
+                                 off[k]);
             q = fmin(fmax(q, -32768.0), 32767.0);
             put16(buf + nb, (int16_t)q);
             nb += 2;
@@ -190,10 +191,12 @@ int owt_wind_read_bts(const char *path, double hub_height_m_override, struct owt
             rc = owt_diag_set(d, OWT_E_PARSE, path, 0, "truncated at time step %zu of %u", it, nt);
             goto done;
         }
-        float *dst = w->vel_mps + it * (size_t)ny * nz * 3;
+        float *dst = w->vel_mps + it * (size_t)ny * nz * WIND_POINT_FLOATS;
         for (size_t i = 0; i < (size_t)ny * nz * 3; i++)
-            dst[i] = (float)(((double)get16(buf + 2 * i) - off[i % 3]) / slope[i % 3]);
+            dst[i / 3 * WIND_POINT_FLOATS + i % 3] =
+                (float)(((double)get16(buf + 2 * i) - off[i % 3]) / slope[i % 3]);
     }
+    wind_grid_finish(w);
 done:
     free(buf);
     fclose(f);

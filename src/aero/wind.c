@@ -69,12 +69,12 @@ static struct owt_wind *wind_new(enum owt_wind_kind kind, double hub_speed_mps, 
 int wind_grid_alloc(size_t nt, size_t ny, size_t nz, struct owt_wind **out)
 {
     *out = NULL;
-    if (nt == 0 || ny == 0 || nz == 0 || nt > ((size_t)1 << 40) / (ny * nz * 3))
+    if (nt == 0 || ny == 0 || nz == 0 || nt > ((size_t)1 << 40) / (ny * nz * WIND_POINT_FLOATS))
         return OWT_E_RANGE;
     struct owt_wind *w = wind_new(OWT_WIND_GRID, 0.0, 0.0, 0.0);
     if (!w)
         return OWT_E_NOMEM;
-    w->vel_mps = calloc(nt * ny * nz * 3, sizeof(float));
+    w->vel_mps = calloc(nt * ny * nz * WIND_POINT_FLOATS, sizeof(float));
     if (!w->vel_mps) {
         free(w);
         return OWT_E_NOMEM;
@@ -160,6 +160,7 @@ int owt_wind_grid(const struct owt_wind *w, struct owt_wind_grid *g)
     g->dz_m = w->dz_m;
     g->y0_m = w->y0_m;
     g->z0_m = w->z0_m;
+    g->stride = WIND_POINT_FLOATS;
     g->vel_mps = w->vel_mps;
     return 0;
 }
@@ -189,83 +190,130 @@ static struct grid_axis grid_axis(size_t n, double x0, double dx, size_t stride)
     return g;
 }
 
-/* Cell index and fraction of coordinate x on the axis, clamped (NaN: the first cell). */
-static inline void locate(const struct grid_axis *g, double x, size_t *i, double *f)
+void wind_grid_finish(struct owt_wind *w)
 {
-    const double s = (x - g->x0) / g->dx;
+    const size_t nt = w->nt, np = w->ny * w->nz;
+    /* the next step's w, u, v after each point's u, v, w */
+    for (size_t it = 0; it < nt; it++) {
+        const size_t in = it + 1 < nt ? it + 1 : (w->periodic ? 0 : it);
+        float *d = w->vel_mps + it * np * WIND_POINT_FLOATS;
+        const float *s = w->vel_mps + in * np * WIND_POINT_FLOATS;
+        for (size_t i = 0; i < np; i++, d += WIND_POINT_FLOATS, s += WIND_POINT_FLOATS) {
+            d[3] = s[2];
+            d[4] = s[0];
+            d[5] = s[1];
+        }
+    }
+    struct wind_sampler *m = &w->smp;
+    const size_t row = w->ny * WIND_POINT_FLOATS;
+    const struct grid_axis gy = grid_axis(w->ny, w->y0_m, w->dy_m, WIND_POINT_FLOATS);
+    const struct grid_axis gz = grid_axis(w->nz, w->z0_m, w->dz_m, row);
+    const struct grid_axis gt = grid_axis(nt, 0.0, w->dt_s, 0);
+    m->yz0_m[0] = gy.x0;
+    m->yz0_m[1] = gz.x0;
+    m->dyz_m[0] = gy.dx;
+    m->dyz_m[1] = gz.dx;
+    m->n1yz[0] = gy.n1;
+    m->n1yz[1] = gz.n1;
+    m->imaxyz[0] = (double)gy.i_max;
+    m->imaxyz[1] = (double)gz.i_max;
+    m->oy = gy.next;
+    m->oz = gz.next;
+    m->t_dx_s = gt.dx;
+    m->t_n1 = gt.n1;
+    m->t_imax = gt.i_max;
+    m->per = (double)nt;
+    m->plane = (ptrdiff_t)(np * WIND_POINT_FLOATS);
+    m->row = (ptrdiff_t)row;
+    m->taylor = w->hub_speed_mps > 0.0;
+}
+
+/* Cell index and fraction of coordinate x on the axis, clamped (NaN: the first cell). */
+static inline void locate(double x0, double dx, double n1, size_t i_max, double x, size_t *i,
+                          double *f)
+{
+    const double s = (x - x0) / dx;
     if (!(s > 0.0)) { /* also NaN */
         *i = 0;
         *f = 0.0;
-    } else if (s >= g->n1) {
-        *i = g->i_max;
+    } else if (s >= n1) {
+        *i = i_max;
         *f = 1.0;
     } else {
         *i = (size_t)(long)s; /* 0 <= s < n - 1: the signed conversion is one instruction */
-        *f = s - (double)*i;
+        *f = s - (double)(long)*i;
     }
 }
 
+/* The time step i0 (the first of the two a sample interpolates between) and the fraction
+ * ft of time te: periodic records wrap, others are clamped to their ends. */
+static inline size_t time_locate(const struct owt_wind *w, int periodic, double te, double *ft)
+{
+    const struct wind_sampler *m = &w->smp;
+    size_t i0;
+    if (periodic) {
+        const double per = m->per;
+        double s = te / w->dt_s;
+        if (!(s >= 0.0 && s < per)) { /* inside one period the wrap is the identity */
+            s -= per * floor(s / per);
+            if (!(s >= 0.0 && s < per)) /* NaN, or rounding onto per */
+                s = 0.0;
+        }
+        i0 = (size_t)(long)s; /* s < nt: i0 <= nt - 1 */
+        *ft = s - (double)(long)i0;
+    } else {
+        locate(0.0, m->t_dx_s, m->t_n1, m->t_imax, te, &i0, ft);
+    }
+    return i0;
+}
+
 #ifdef __SSE2__
-/* u and v of the point at p (two floats) as two doubles */
-static inline __m128d load_uv(const float *p)
+/* the two floats at p as two doubles: cvtps2pd from memory, one instruction (GCC does not
+ * fold the load into it by itself) */
+struct float2 {
+    float v[2];
+};
+static inline __m128d load_2(const float *p)
 {
+#if defined(__GNUC__) && defined(__x86_64__)
+    __m128d r;
+    __asm__("cvtps2pd %1, %0" : "=x"(r) : "m"(*(const struct float2 *)(const void *)p));
+    return r;
+#else
     return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64((const __m128i *)(const void *)p)));
+#endif
 }
-/* the floats at p and q as two doubles */
-static inline __m128d load_pair(const float *p, const float *q)
-{
-    return _mm_cvtps_pd(_mm_unpacklo_ps(_mm_load_ss(p), _mm_load_ss(q)));
-}
-/* (1 - f) a + f b in each lane, for m = 1 - f and f broadcast */
+/* (1 - f) a + f b in each lane, for m = 1 - f and f */
 static inline __m128d lerp2(__m128d m, __m128d f, __m128d a, __m128d b)
 {
     return _mm_add_pd(_mm_mul_pd(m, a), _mm_mul_pd(f, b));
 }
 #endif
 
-/* The full field at n points. Every sample does the same arithmetic in the same order
- * (bilinear in y then z on each of the two time planes, then linear in time, products
- * and sums of doubles, the SSE2 lanes as the scalar code), so any batch gives each point's
- * values bit for bit. */
-static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
-                          const double *y_m, const double *z_m, double *uvw_mps)
+/* The full field at n points, periodic or not, with or without Taylor's frozen turbulence
+ * (constants here, so each of the four loops is compiled without the tests). Every sample
+ * does the same arithmetic in the same order (bilinear in y then z on each of the two
+ * time planes, then linear in time, products and sums of doubles, the SSE2 lanes as the
+ * scalar code), so any batch gives each point's values bit for bit. */
+static inline void grid_loop(const struct owt_wind *w, const int periodic, const int taylor,
+                             double t_s, size_t n, const double *x_m, const double *y_m,
+                             const double *z_m, double *uvw_mps)
 {
-    const size_t ny = w->ny, nz = w->nz, nt = w->nt;
-    const ptrdiff_t plane = (ptrdiff_t)(ny * nz * 3), row = (ptrdiff_t)(ny * 3);
-    const struct grid_axis gy = grid_axis(ny, w->y0_m, w->dy_m, 3);
-    const struct grid_axis gz = grid_axis(nz, w->z0_m, w->dz_m, (size_t)row);
-    const struct grid_axis gt = grid_axis(nt, 0.0, w->dt_s, (size_t)plane);
-    const double u_hub = w->hub_speed_mps, dt = w->dt_s, per = (double)nt;
-    const int taylor = u_hub > 0.0, periodic = w->periodic;
-    const ptrdiff_t oy = gy.next, oz = gz.next;
+    const struct wind_sampler *m = &w->smp;
+    const double u_hub = w->hub_speed_mps;
+    const ptrdiff_t plane = m->plane, row = m->row, oy = m->oy, oz = m->oz;
     const float *v = w->vel_mps;
 #ifdef __SSE2__
     /* y in the low lane, z in the high one */
-    const __m128d yz0 = _mm_set_pd(gz.x0, gy.x0), dyz = _mm_set_pd(gz.dx, gy.dx);
-    const __m128d n1yz = _mm_set_pd(gz.n1, gy.n1);
-    const __m128d imaxyz = _mm_set_pd((double)gz.i_max, (double)gy.i_max);
+    const __m128d yz0 = _mm_loadu_pd(m->yz0_m), dyz = _mm_loadu_pd(m->dyz_m);
+    const __m128d n1yz = _mm_loadu_pd(m->n1yz), imaxyz = _mm_loadu_pd(m->imaxyz);
+    const __m128d one = _mm_set1_pd(1.0);
 #endif
     for (size_t p = 0; p < n; p++) {
         /* Taylor's frozen turbulence: a point x downwind sees the plane at t - x/U */
         const double te = taylor ? t_s - x_m[p] / u_hub : t_s;
-        size_t i0;
         double ft;
-        ptrdiff_t ot; /* floats from plane i0 to the plane after it */
-        if (periodic) {
-            double s = te / dt;
-            if (!(s >= 0.0 && s < per)) { /* inside one period the wrap is the identity */
-                s -= per * floor(s / per);
-                if (!(s >= 0.0 && s < per)) /* NaN, or rounding onto per */
-                    s = 0.0;
-            }
-            i0 = (size_t)(long)s; /* s < nt: i0 <= nt - 1 */
-            ft = s - (double)i0;
-            ot = i0 + 1 == nt ? -(ptrdiff_t)i0 * plane : plane;
-        } else {
-            locate(&gt, te, &i0, &ft);
-            ot = gt.next;
-        }
-        const double et = 1 - ft;
+        const size_t i0 = time_locate(w, periodic, te, &ft);
         double *out = uvw_mps + 3 * p;
 #ifdef __SSE2__
         /* y and z located together, locate()'s cell and fraction bit for bit: s below 0
@@ -274,42 +322,61 @@ static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const 
         const __m128d s = _mm_div_pd(_mm_sub_pd(_mm_set_pd(z_m[p], y_m[p]), yz0), dyz);
         const __m128d sc = _mm_min_pd(_mm_max_pd(s, _mm_setzero_pd()), n1yz);
         const __m128d id = _mm_min_pd(_mm_cvtepi32_pd(_mm_cvttpd_epi32(sc)), imaxyz);
-        const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(_mm_set1_pd(1.0), f);
-        const size_t iy = (size_t)_mm_cvttsd_si32(id);
-        const size_t iz = (size_t)_mm_cvttsd_si32(_mm_unpackhi_pd(id, id));
-        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
+        const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(one, f);
+        const ptrdiff_t iy = (ptrdiff_t)_mm_cvttsd_si64(id);
+        const ptrdiff_t iz = (ptrdiff_t)_mm_cvttsd_si64(_mm_unpackhi_pd(id, id));
+        /* the cell's four points (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1) */
+        const float *c0 = v + (ptrdiff_t)i0 * plane + iz * row + iy * WIND_POINT_FLOATS;
+        const float *c1 = c0 + oy, *c2 = c0 + oz, *c3 = c2 + oy;
         const __m128d my = _mm_unpacklo_pd(e, e), py = _mm_unpacklo_pd(f, f);
         const __m128d mz = _mm_unpackhi_pd(e, e), pz = _mm_unpackhi_pd(f, f);
-        /* u and v in one register, each of the four corners' rows and both planes */
-        const __m128d q00 = lerp2(my, py, load_uv(c), load_uv(c + oy));
-        const __m128d q01 = lerp2(my, py, load_uv(c + oz), load_uv(c + oz + oy));
-        const __m128d q10 = lerp2(my, py, load_uv(c + ot), load_uv(c + ot + oy));
-        const __m128d q11 = lerp2(my, py, load_uv(c + ot + oz), load_uv(c + ot + oz + oy));
-        _mm_storeu_pd(out, lerp2(_mm_set1_pd(et), _mm_set1_pd(ft), lerp2(mz, pz, q00, q01),
-                                 lerp2(mz, pz, q10, q11)));
-        /* w of the two planes in one register */
-        const float *cw = c + 2;
-        const __m128d w0 = lerp2(my, py, load_pair(cw, cw + ot), load_pair(cw + oy, cw + ot + oy));
-        const __m128d w1 = lerp2(my, py, load_pair(cw + oz, cw + ot + oz),
-                                 load_pair(cw + oz + oy, cw + ot + oz + oy));
-        const __m128d wt = _mm_mul_pd(lerp2(mz, pz, w0, w1), _mm_set_pd(ft, et));
+        const __m128d ftv = _mm_set1_pd(ft), etv = _mm_sub_pd(one, ftv);
+        /* u and v in one register: each of the cell's two rows on both time planes (the
+         * second at +4) */
+        const __m128d q00 = lerp2(my, py, load_2(c0), load_2(c1));
+        const __m128d q01 = lerp2(my, py, load_2(c2), load_2(c3));
+        const __m128d q10 = lerp2(my, py, load_2(c0 + 4), load_2(c1 + 4));
+        const __m128d q11 = lerp2(my, py, load_2(c2 + 4), load_2(c3 + 4));
+        _mm_storeu_pd(out, lerp2(etv, ftv, lerp2(mz, pz, q00, q01), lerp2(mz, pz, q10, q11)));
+        /* w of the two time planes in one register (at +2, +3) */
+        const __m128d w0 = lerp2(my, py, load_2(c0 + 2), load_2(c1 + 2));
+        const __m128d w1 = lerp2(my, py, load_2(c2 + 2), load_2(c3 + 2));
+        const __m128d wt = _mm_mul_pd(lerp2(mz, pz, w0, w1), _mm_move_sd(ftv, etv));
         out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
 #else
+        static const int next[3] = {4, 4, 1}; /* from u, v, w at i0 to the same at i0 + 1 */
         size_t iy, iz;
         double fy, fz;
-        locate(&gy, y_m[p], &iy, &fy);
-        locate(&gz, z_m[p], &iz, &fz);
-        const float *c = v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * 3;
-        const double ey = 1 - fy, ez = 1 - fz;
+        locate(w->y0_m, m->dyz_m[0], m->n1yz[0], (size_t)m->imaxyz[0], y_m[p], &iy, &fy);
+        locate(w->z0_m, m->dyz_m[1], m->n1yz[1], (size_t)m->imaxyz[1], z_m[p], &iz, &fz);
+        const float *c =
+            v + (ptrdiff_t)i0 * plane + (ptrdiff_t)iz * row + (ptrdiff_t)iy * WIND_POINT_FLOATS;
+        const double ey = 1 - fy, ez = 1 - fz, et = 1 - ft;
         for (int k = 0; k < 3; k++) {
+            const float *d = c + next[k];
             const double c00 = ey * c[k] + fy * c[oy + k];
             const double c01 = ey * c[oz + k] + fy * c[oz + oy + k];
-            const double c10 = ey * c[ot + k] + fy * c[ot + oy + k];
-            const double c11 = ey * c[ot + oz + k] + fy * c[ot + oz + oy + k];
+            const double c10 = ey * d[k] + fy * d[oy + k];
+            const double c11 = ey * d[oz + k] + fy * d[oz + oy + k];
             const double a0 = ez * c00 + fz * c01, a1 = ez * c10 + fz * c11;
             out[k] = et * a0 + ft * a1;
         }
 #endif
+    }
+}
+
+static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
+                          const double *y_m, const double *z_m, double *uvw_mps)
+{
+    if (w->periodic) {
+        if (w->smp.taylor)
+            grid_loop(w, 1, 1, t_s, n, x_m, y_m, z_m, uvw_mps);
+        else
+            grid_loop(w, 1, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
+    } else if (w->smp.taylor) {
+        grid_loop(w, 0, 1, t_s, n, x_m, y_m, z_m, uvw_mps);
+    } else {
+        grid_loop(w, 0, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
     }
 }
 

@@ -166,7 +166,8 @@ static void work_series(struct wind_work *k, struct owt_wind *w, int comp, size_
             mean = k->pz[g] > 0.0 ? p->hub_speed_mps * pow(k->pz[g] / p->hub_height_m, p->shear_exp)
                                   : 0.0;
         for (size_t it = 0; it < nt; it++)
-            w->vel_mps[((it * nz + iz) * ny + iy) * 3 + (size_t)comp] = (float)(mean + k->ts[it]);
+            w->vel_mps[((it * nz + iz) * ny + iy) * WIND_POINT_FLOATS + (size_t)comp] =
+                (float)(mean + k->ts[it]);
     }
 }
 
@@ -212,6 +213,8 @@ int owt_wind_generate(const struct owt_wind_turb_params *p, struct owt_wind **ou
     work_free(&k);
     if (rc)
         owt_wind_free(&w);
+    else
+        wind_grid_finish(w);
     *out = w;
     return rc;
 }

@@ -16,7 +16,7 @@
 
 static double grid_val(const struct owt_wind_grid *g, size_t it, size_t iz, size_t iy, int k)
 {
-    return g->vel_mps[((it * g->nz + iz) * g->ny + iy) * 3 + (size_t)k];
+    return g->vel_mps[((it * g->nz + iz) * g->ny + iy) * g->stride + (size_t)k];
 }
 
 /* Fourier coefficients of a point's component (forward FFT, unnormalised). */
@@ -257,11 +257,12 @@ static void test_bts(const struct owt_wind *w, const struct owt_wind_grid *gp)
             double lo = INFINITY, hi = -INFINITY, err = 0.0;
             size_t nv = g.nt * g.ny * g.nz;
             for (size_t i = 0; i < nv; i++) {
-                lo = fmin(lo, g.vel_mps[i * 3 + k]);
-                hi = fmax(hi, g.vel_mps[i * 3 + k]);
+                lo = fmin(lo, g.vel_mps[i * g.stride + k]);
+                hi = fmax(hi, g.vel_mps[i * g.stride + k]);
             }
             for (size_t i = 0; i < nv; i++)
-                err = fmax(err, fabs((double)gr.vel_mps[i * 3 + k] - g.vel_mps[i * 3 + k]));
+                err = fmax(
+                    err, fabs((double)gr.vel_mps[i * gr.stride + k] - g.vel_mps[i * g.stride + k]));
             double res = (hi - lo) / 65535.0;
             printf("bts component %d: max error %.3g m/s, resolution %.3g m/s\n", k, err, res);
             /* half a quantisation step, plus float32 slope/offset rounding */
@@ -316,12 +317,12 @@ int main(void)
     CHECK_OK(owt_wind_grid(w, &g));
     CHECK_OK(owt_wind_grid(w2, &g2));
     /* same seed: bit-identical */
-    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) == 0);
+    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * g.stride * sizeof(float)) == 0);
     owt_wind_free(&w2);
     p.seed = 43;
     CHECK_OK(owt_wind_generate(&p, &w2));
     CHECK_OK(owt_wind_grid(w2, &g2));
-    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * 3 * sizeof(float)) != 0);
+    CHECK(memcmp(g.vel_mps, g2.vel_mps, g.nt * g.ny * g.nz * g.stride * sizeof(float)) != 0);
     owt_wind_free(&w2);
     test_hub_stats(&g);
     test_spectra_coherence(&g);

@@ -5,7 +5,7 @@
  * by point: a generated periodic field, the same read back from a .bts as not periodic,
  * a .bts with one point in y and one time step (degenerate axes), steady and hub-series
  * winds; random points inside and outside the grid and the record, and NaN and infinite
- * coordinates. */
+ * coordinates. The grid's layout: each point's next time step beside it (check_pairs). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -68,7 +68,7 @@ static void reference_sample(const struct owt_wind_grid *g, double u_hub, int pe
     size_t iy1 = g->ny > 1 ? iy + 1 : iy, iz1 = g->nz > 1 ? iz + 1 : iz;
     const float *v = g->vel_mps;
     size_t ny = g->ny, nz = g->nz;
-#define IDX(it, jz, jy) ((((it)*nz + (jz)) * ny + (jy)) * 3)
+#define IDX(it, jz, jy) ((((it)*nz + (jz)) * ny + (jy)) * g->stride)
     for (int k = 0; k < 3; k++) {
         double c00 = (1 - fy) * v[IDX(i0, iz, iy) + k] + fy * v[IDX(i0, iz, iy1) + k];
         double c01 = (1 - fy) * v[IDX(i0, iz1, iy) + k] + fy * v[IDX(i0, iz1, iy1) + k];
@@ -146,6 +146,25 @@ static int batch(const struct owt_wind *w, int periodic, double t_s, double lo_y
     return bad;
 }
 
+/* The grid view's layout: six floats a point, u, v, w of the step, then w, u, v of the next
+ * step (step 0 after the last of a periodic record, the last again otherwise), the same
+ * floats bit for bit. Returns the count of points whose copy differs. */
+static int check_pairs(const struct owt_wind_grid *g, int periodic)
+{
+    int bad = g->stride != 6;
+    const size_t np = g->ny * g->nz;
+    for (size_t it = 0; it < g->nt && !bad; it++) {
+        const size_t in = it + 1 < g->nt ? it + 1 : (periodic ? 0 : it);
+        for (size_t i = 0; i < np; i++) {
+            const float *a = g->vel_mps + (it * np + i) * g->stride;
+            const float *b = g->vel_mps + (in * np + i) * g->stride;
+            bad += memcmp(a + 3, b + 2, sizeof(float)) != 0 ||
+                   memcmp(a + 4, b, 2 * sizeof(float)) != 0;
+        }
+    }
+    return bad;
+}
+
 /* the field through the grid view: t over four record lengths either way, and the times
  * at the record's ends */
 static void check_field(const char *what, const struct owt_wind *w, int periodic)
@@ -164,6 +183,9 @@ static void check_field(const char *what, const struct owt_wind *w, int periodic
     printf("%-40s nt %zu ny %zu nz %zu: %d points of %d batches of %d differ\n", what, g.nt, g.ny,
            g.nz, bad, calls, NP);
     CHECK(bad == 0);
+    const int bad_pairs = check_pairs(&g, periodic);
+    printf("%-40s %d points' next-step copies differ\n", what, bad_pairs);
+    CHECK(bad_pairs == 0);
 }
 
 /* A .bts of one point in y, three in z, one time step (ID 7: not periodic). */

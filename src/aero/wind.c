@@ -8,6 +8,10 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define WIND_AVX 1 /* an AVX sampler beside the SSE2 one, chosen when the field is built */
+#endif
 
 #include "owt/cfg.h"
 #include "owt/interp.h"
@@ -226,6 +230,22 @@ void wind_grid_finish(struct owt_wind *w)
     m->plane = (ptrdiff_t)(np * WIND_POINT_FLOATS);
     m->row = (ptrdiff_t)row;
     m->taylor = w->hub_speed_mps > 0.0;
+    m->full = gy.next != 0 && gz.next != 0;
+#ifdef WIND_AVX
+    m->avx = __builtin_cpu_supports("avx");
+#else
+    m->avx = 0;
+#endif
+}
+
+void wind_sampler_avx(struct owt_wind *w, int on)
+{
+#ifdef WIND_AVX
+    w->smp.avx = on && __builtin_cpu_supports("avx");
+#else
+    (void)on;
+    w->smp.avx = 0;
+#endif
 }
 
 /* Cell index and fraction of coordinate x on the axis, clamped (NaN: the first cell). */
@@ -283,6 +303,15 @@ static inline __m128d load_2(const float *p)
     return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64((const __m128i *)(const void *)p)));
 #endif
 }
+/* lane 0 or lane 1 of a in both: pshufd, one instruction that keeps a */
+static inline __m128d lane0(__m128d a)
+{
+    return _mm_castsi128_pd(_mm_shuffle_epi32(_mm_castpd_si128(a), 0x44));
+}
+static inline __m128d lane1(__m128d a)
+{
+    return _mm_castsi128_pd(_mm_shuffle_epi32(_mm_castpd_si128(a), 0xee));
+}
 /* (1 - f) a + f b in each lane, for m = 1 - f and f */
 static inline __m128d lerp2(__m128d m, __m128d f, __m128d a, __m128d b)
 {
@@ -296,12 +325,14 @@ static inline __m128d lerp2(__m128d m, __m128d f, __m128d a, __m128d b)
  * time planes, then linear in time, products and sums of doubles, the SSE2 lanes as the
  * scalar code), so any batch gives each point's values bit for bit. */
 static inline void grid_loop(const struct owt_wind *w, const int periodic, const int taylor,
-                             double t_s, size_t n, const double *x_m, const double *y_m,
-                             const double *z_m, double *uvw_mps)
+                             const int full, double t_s, size_t n, const double *x_m,
+                             const double *y_m, const double *z_m, double *uvw_mps)
 {
     const struct wind_sampler *m = &w->smp;
     const double u_hub = w->hub_speed_mps;
-    const ptrdiff_t plane = m->plane, row = m->row, oy = m->oy, oz = m->oz;
+    const ptrdiff_t plane = m->plane, row = m->row;
+    /* a grid of two points or more each way: the next point in y is a constant offset */
+    const ptrdiff_t oy = full ? WIND_POINT_FLOATS : m->oy, oz = full ? row : m->oz;
     const float *v = w->vel_mps;
 #ifdef __SSE2__
     /* y in the low lane, z in the high one */
@@ -328,8 +359,7 @@ static inline void grid_loop(const struct owt_wind *w, const int periodic, const
         /* the cell's four points (y, z), (y + 1, z), (y, z + 1), (y + 1, z + 1) */
         const float *c0 = v + (ptrdiff_t)i0 * plane + iz * row + iy * WIND_POINT_FLOATS;
         const float *c1 = c0 + oy, *c2 = c0 + oz, *c3 = c2 + oy;
-        const __m128d my = _mm_unpacklo_pd(e, e), py = _mm_unpacklo_pd(f, f);
-        const __m128d mz = _mm_unpackhi_pd(e, e), pz = _mm_unpackhi_pd(f, f);
+        const __m128d my = lane0(e), py = lane0(f), mz = lane1(e), pz = lane1(f);
         const __m128d ftv = _mm_set1_pd(ft), etv = _mm_sub_pd(one, ftv);
         /* u and v in one register: each of the cell's two rows on both time planes (the
          * second at +4) */
@@ -365,19 +395,87 @@ static inline void grid_loop(const struct owt_wind *w, const int periodic, const
     }
 }
 
+#ifdef WIND_AVX
+/* load_2() VEX-encoded (no switch between SSE and AVX code inside the loop) */
+__attribute__((target("avx"))) static inline __m128d load_2v(const float *p)
+{
+    __m128d r;
+    __asm__("vcvtps2pd %1, %0" : "=x"(r) : "m"(*(const struct float2 *)(const void *)p));
+    return r;
+}
+/* The rotor's case (periodic, Taylor, two points or more each way) in AVX: the same
+ * products and sums as grid_loop() in the same order, four lanes u, v of the first time
+ * plane and w of both (the u, v, w, w at a point's +0), two lanes u, v of the second (at
+ * +4); VEX-encoded, so no register copies. */
+__attribute__((target("avx"))) static void grid_loop_avx(const struct owt_wind *w, double t_s,
+                                                         size_t n, const double *x_m,
+                                                         const double *y_m, const double *z_m,
+                                                         double *uvw_mps)
+{
+    const struct wind_sampler *m = &w->smp;
+    const double u_hub = w->hub_speed_mps;
+    const ptrdiff_t plane = m->plane, row = m->row;
+    const float *v = w->vel_mps;
+    const __m128d yz0 = _mm_loadu_pd(m->yz0_m), dyz = _mm_loadu_pd(m->dyz_m);
+    const __m128d n1yz = _mm_loadu_pd(m->n1yz), imaxyz = _mm_loadu_pd(m->imaxyz);
+    const __m128d one = _mm_set1_pd(1.0);
+    for (size_t p = 0; p < n; p++) {
+        const double te = t_s - x_m[p] / u_hub;
+        double ft;
+        const size_t i0 = time_locate(w, 1, te, &ft);
+        double *out = uvw_mps + 3 * p;
+        const __m128d s = _mm_div_pd(_mm_sub_pd(_mm_set_pd(z_m[p], y_m[p]), yz0), dyz);
+        const __m128d sc = _mm_min_pd(_mm_max_pd(s, _mm_setzero_pd()), n1yz);
+        const __m128d id = _mm_min_pd(_mm_cvtepi32_pd(_mm_cvttpd_epi32(sc)), imaxyz);
+        const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(one, f);
+        const ptrdiff_t iy = (ptrdiff_t)_mm_cvttsd_si64(id);
+        const ptrdiff_t iz = (ptrdiff_t)_mm_cvttsd_si64(_mm_unpackhi_pd(id, id));
+        const float *c0 = v + (ptrdiff_t)i0 * plane + iz * row + iy * WIND_POINT_FLOATS;
+        const float *c1 = c0 + WIND_POINT_FLOATS, *c2 = c0 + row, *c3 = c2 + WIND_POINT_FLOATS;
+        /* (ey, ez, ey, ez) and (fy, fz, fy, fz), then each weight in all four lanes */
+        const __m256d e4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(e), e, 1);
+        const __m256d f4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(f), f, 1);
+        const __m256d my = _mm256_permute_pd(e4, 0x0), mz = _mm256_permute_pd(e4, 0xf);
+        const __m256d py = _mm256_permute_pd(f4, 0x0), pz = _mm256_permute_pd(f4, 0xf);
+        /* u, v of the first plane and w of both: rows z and z + 1, then in z */
+        const __m256d a0 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c0))),
+                                         _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c1))));
+        const __m256d a1 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c2))),
+                                         _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c3))));
+        const __m256d az = _mm256_add_pd(_mm256_mul_pd(mz, a0), _mm256_mul_pd(pz, a1));
+        /* u, v of the second plane */
+        const __m128d my2 = _mm256_castpd256_pd128(my), py2 = _mm256_castpd256_pd128(py);
+        const __m128d mz2 = _mm256_castpd256_pd128(mz), pz2 = _mm256_castpd256_pd128(pz);
+        const __m128d b0 = lerp2(my2, py2, load_2v(c0 + 4), load_2v(c1 + 4));
+        const __m128d b1 = lerp2(my2, py2, load_2v(c2 + 4), load_2v(c3 + 4));
+        const __m128d ftv = _mm_set1_pd(ft), etv = _mm_sub_pd(one, ftv);
+        _mm_storeu_pd(out, lerp2(etv, ftv, _mm256_castpd256_pd128(az), lerp2(mz2, pz2, b0, b1)));
+        const __m128d wt = _mm_mul_pd(_mm256_extractf128_pd(az, 1), _mm_move_sd(ftv, etv));
+        out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
+    }
+}
+#endif
+
 static void grid_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,
                           const double *y_m, const double *z_m, double *uvw_mps)
 {
-    if (w->periodic) {
-        if (w->smp.taylor)
-            grid_loop(w, 1, 1, t_s, n, x_m, y_m, z_m, uvw_mps);
-        else
-            grid_loop(w, 1, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
-    } else if (w->smp.taylor) {
-        grid_loop(w, 0, 1, t_s, n, x_m, y_m, z_m, uvw_mps);
-    } else {
-        grid_loop(w, 0, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
-    }
+    const int periodic = w->periodic, taylor = w->smp.taylor;
+#ifdef WIND_AVX
+    if (periodic && taylor && w->smp.full && w->smp.avx)
+        grid_loop_avx(w, t_s, n, x_m, y_m, z_m, uvw_mps);
+    else
+#endif
+        if (periodic && taylor &&
+            w->smp.full) /* the rotor's inflow: generated, or a TurbSim file */
+        grid_loop(w, 1, 1, 1, t_s, n, x_m, y_m, z_m, uvw_mps);
+    else if (periodic && taylor)
+        grid_loop(w, 1, 1, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
+    else if (periodic)
+        grid_loop(w, 1, 0, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
+    else if (taylor)
+        grid_loop(w, 0, 1, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
+    else
+        grid_loop(w, 0, 0, 0, t_s, n, x_m, y_m, z_m, uvw_mps);
 }
 
 void owt_wind_sample_n(const struct owt_wind *w, double t_s, size_t n, const double *x_m,

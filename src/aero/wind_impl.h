@@ -18,7 +18,8 @@ struct wind_sampler {
     double t_dx_s, t_n1, per;                      /* time axis as one of grid_axis; nt */
     size_t t_imax;
     ptrdiff_t plane, row, oy, oz; /* floats: time step, z row; next point in y, in z */
-    int taylor;
+    int taylor, full;             /* full: two points or more in y and in z */
+    int avx;                      /* the AVX loop for the full, periodic, Taylor case (same bits) */
 };
 
 struct owt_wind {
@@ -41,5 +42,7 @@ struct owt_wind {
 int wind_grid_alloc(size_t nt, size_t ny, size_t nz, struct owt_wind **out);
 /* The next step's values of every point and the sampler's constants. */
 void wind_grid_finish(struct owt_wind *w);
+/* The AVX loop on (if the CPU has AVX) or off, for the test of both against the reference. */
+void wind_sampler_avx(struct owt_wind *w, int on);
 
 #endif

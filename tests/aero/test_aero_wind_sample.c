@@ -14,6 +14,7 @@
 
 #include "check.h"
 #include "owt/wind.h"
+#include "../../src/aero/wind_impl.h" /* wind_sampler_avx: both loops on an AVX CPU */
 
 #define NP 4000
 
@@ -146,6 +147,14 @@ static int batch(const struct owt_wind *w, int periodic, double t_s, double lo_y
     return bad;
 }
 
+static int same_float(float a, float b)
+{
+    uint32_t ua, ub;
+    memcpy(&ua, &a, sizeof ua);
+    memcpy(&ub, &b, sizeof ub);
+    return ua == ub;
+}
+
 /* The grid view's layout: six floats a point, u, v, w of the step, then w, u, v of the next
  * step (step 0 after the last of a periodic record, the last again otherwise), the same
  * floats bit for bit. Returns the count of points whose copy differs. */
@@ -158,8 +167,7 @@ static int check_pairs(const struct owt_wind_grid *g, int periodic)
         for (size_t i = 0; i < np; i++) {
             const float *a = g->vel_mps + (it * np + i) * g->stride;
             const float *b = g->vel_mps + (in * np + i) * g->stride;
-            bad += memcmp(a + 3, b + 2, sizeof(float)) != 0 ||
-                   memcmp(a + 4, b, 2 * sizeof(float)) != 0;
+            bad += !same_float(a[3], b[2]) || !same_float(a[4], b[0]) || !same_float(a[5], b[1]);
         }
     }
     return bad;
@@ -231,6 +239,13 @@ int main(void)
     if (!w)
         return CHECK_DONE();
     check_field("generated, periodic", w, 1);
+    /* the rotor's case has an AVX loop beside the SSE2 one: the other of the two as well */
+    const int avx = w->smp.avx;
+    printf("the CPU %s AVX: the %s loop above\n", avx ? "has" : "has no", avx ? "AVX" : "SSE2");
+    wind_sampler_avx(w, !avx);
+    if (w->smp.avx != avx)
+        check_field(avx ? "generated, periodic, SSE2 loop" : "generated, periodic, AVX loop", w, 1);
+    wind_sampler_avx(w, avx);
 
     /* the same through a .bts with ID 7 (not periodic: clamped at the record's ends) */
     char path[] = "/tmp/owt_test_wind_sample_XXXXXX";

@@ -48,6 +48,12 @@ struct tab_aero { /* (a_k . n) Sn[bas] + (a_k . e_t) St[bas] summed over the col
     int dof[3], bas;
     double cn[5], ct[5];
 };
+/* the packed lists (model_tab.c tab_pack): every entry's five coefficients by harmonic
+ * (h[k][v]) and its index per blade (ix[j][v]): M, then C, K0, K2, F0, F2 (one block for the
+ * assembly at a constant rotor speed), KD, FD, the aerodynamic coefficients' cn and ct, and
+ * copies of the coupling's M entries; a pass evaluates a run of entries two at a time */
+#define TAB_NV (TAB_KINDS * TAB_MAX + 2 * NF * 4 + TAB_MAX)
+enum { TAB_B_CN = TAB_KINDS, TAB_B_CT, TAB_B_CPL, TAB_BLOCKS };
 struct blade_tab {
     int on; /* fitted and checked (else the column-pair assembly is used) */
     int n[TAB_KINDS], na;
@@ -55,6 +61,9 @@ struct blade_tab {
                               * column), by index into e[TAB_M] */
     struct tab_ent e[TAB_KINDS][TAB_MAX];
     struct tab_aero a[NF * 4];
+    int lo[TAB_BLOCKS], hi[TAB_BLOCKS]; /* block b's packed entries: lo[b] .. hi[b] - 1 */
+    double h[5][TAB_NV];
+    int ix[3][TAB_NV];
 };
 
 struct owt_model {

@@ -12,6 +12,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "model_impl.h"
 
@@ -51,6 +54,65 @@ static void harmonics(double psi, double T[NH])
 static double dot5(const double *c, const double *T)
 {
     return c[0] + c[1] * T[1] + c[2] * T[2] + c[3] * T[3] + c[4] * T[4];
+}
+
+/* One packed entry (model_impl.h blade_tab h, ix) at position v. */
+static void pack_put(struct blade_tab *t, int v, const double c[NH], const int idx[3])
+{
+    for (int h = 0; h < NH; h++)
+        t->h[h][v] = c[h];
+    for (int j = 0; j < 3; j++)
+        t->ix[j][v] = idx[j];
+}
+
+/* The packed lists of the kinds and the aerodynamic coefficients (the coupling's block is
+ * filled by mdl_tab_schur_harm): C, K0, K2, F0, F2 follow each other, the assembly at a
+ * constant rotor speed evaluates them in one run. */
+static void tab_pack(struct blade_tab *t)
+{
+    static const int order[TAB_KINDS] = {TAB_M,  TAB_C,  TAB_K0, TAB_K2,
+                                         TAB_F0, TAB_F2, TAB_KD, TAB_FD};
+    int v = 0;
+    for (int o = 0; o < TAB_KINDS; o++) {
+        const int kind = order[o];
+        t->lo[kind] = v;
+        for (int e = 0; e < t->n[kind]; e++)
+            pack_put(t, v++, t->e[kind][e].c, t->e[kind][e].idx);
+        t->hi[kind] = v;
+    }
+    t->lo[TAB_B_CN] = v;
+    for (int a = 0; a < t->na; a++)
+        pack_put(t, v++, t->a[a].cn, t->a[a].dof);
+    t->hi[TAB_B_CN] = v;
+    t->lo[TAB_B_CT] = v;
+    for (int a = 0; a < t->na; a++)
+        pack_put(t, v++, t->a[a].ct, t->a[a].dof);
+    t->hi[TAB_B_CT] = v;
+    t->lo[TAB_B_CPL] = t->hi[TAB_B_CPL] = v;
+}
+
+/* out[e - lo] = dot5 of the packed entries lo .. hi - 1: the same products and sums in the
+ * same order as dot5 (bit for bit), two entries per SSE2 operation. */
+static void eval_run(const struct blade_tab *t, const double T[NH], int lo, int hi,
+                     double *restrict out)
+{
+    const double *restrict h0 = t->h[0], *restrict h1 = t->h[1], *restrict h2 = t->h[2],
+                           *restrict h3 = t->h[3], *restrict h4 = t->h[4];
+    int e = lo;
+#ifdef __SSE2__
+    const __m128d t1 = _mm_set1_pd(T[1]), t2 = _mm_set1_pd(T[2]), t3 = _mm_set1_pd(T[3]),
+                  t4 = _mm_set1_pd(T[4]);
+    for (; e + 1 < hi; e += 2) {
+        __m128d s = _mm_loadu_pd(h0 + e);
+        s = _mm_add_pd(s, _mm_mul_pd(_mm_loadu_pd(h1 + e), t1));
+        s = _mm_add_pd(s, _mm_mul_pd(_mm_loadu_pd(h2 + e), t2));
+        s = _mm_add_pd(s, _mm_mul_pd(_mm_loadu_pd(h3 + e), t3));
+        s = _mm_add_pd(s, _mm_mul_pd(_mm_loadu_pd(h4 + e), t4));
+        _mm_storeu_pd(out + (e - lo), s);
+    }
+#endif
+    for (; e < hi; e++)
+        out[e - lo] = h0[e] + h1[e] * T[1] + h2[e] * T[2] + h3[e] * T[3] + h4[e] * T[4];
 }
 
 /* DOF of blade j for blade 0's DOF d (edge 0, flap 3; the tower and pile DOFs stay) */
@@ -205,31 +267,42 @@ static void fit_tables(struct owt_model *m, struct b0 s[NCASE][NH])
             memcpy(a->cn, cn, sizeof cn);
             memcpy(a->ct, ct, sizeof ct);
         }
+    if (rc == 0)
+        tab_pack(t);
     t->on = rc == 0 && tab_check(m, &s[CASE_REST][0], &s[CASE_W][0]);
 }
 
+/* Blade j's entries at its harmonics T into M (NULL: not needed, the factor is kept), C, K
+ * and f: kind by kind in the order of the entries, as dot5 one entry after the other did. */
 void mdl_tab_blade(const struct owt_model *m, int j, const double T[5], double w, double wd,
                    double *M, double *C, double *K, double *f)
 {
     const struct blade_tab *t = &m->tab;
+    const int *ix = t->ix[j];
     const double w2 = w * w;
-    for (int e = 0; M && e < t->n[TAB_M]; e++) /* M NULL: not needed (the factor is kept) */
-        M[t->e[TAB_M][e].idx[j]] += dot5(t->e[TAB_M][e].c, T);
-    for (int e = 0; e < t->n[TAB_C]; e++)
-        C[t->e[TAB_C][e].idx[j]] += w * dot5(t->e[TAB_C][e].c, T);
-    for (int e = 0; e < t->n[TAB_K0]; e++)
-        K[t->e[TAB_K0][e].idx[j]] += dot5(t->e[TAB_K0][e].c, T);
-    for (int e = 0; e < t->n[TAB_K2]; e++)
-        K[t->e[TAB_K2][e].idx[j]] += w2 * dot5(t->e[TAB_K2][e].c, T);
-    for (int e = 0; e < t->n[TAB_F0]; e++)
-        f[t->e[TAB_F0][e].idx[j]] += dot5(t->e[TAB_F0][e].c, T);
-    for (int e = 0; e < t->n[TAB_F2]; e++)
-        f[t->e[TAB_F2][e].idx[j]] += w2 * dot5(t->e[TAB_F2][e].c, T);
+    double v[TAB_NV];
+    if (M) {
+        eval_run(t, T, t->lo[TAB_M], t->hi[TAB_M], v + t->lo[TAB_M]);
+        for (int e = t->lo[TAB_M]; e < t->hi[TAB_M]; e++)
+            M[ix[e]] += v[e];
+    }
+    eval_run(t, T, t->lo[TAB_C], t->hi[TAB_F2], v + t->lo[TAB_C]);
+    for (int e = t->lo[TAB_C]; e < t->hi[TAB_C]; e++)
+        C[ix[e]] += w * v[e];
+    for (int e = t->lo[TAB_K0]; e < t->hi[TAB_K0]; e++)
+        K[ix[e]] += v[e];
+    for (int e = t->lo[TAB_K2]; e < t->hi[TAB_K2]; e++)
+        K[ix[e]] += w2 * v[e];
+    for (int e = t->lo[TAB_F0]; e < t->hi[TAB_F0]; e++)
+        f[ix[e]] += v[e];
+    for (int e = t->lo[TAB_F2]; e < t->hi[TAB_F2]; e++)
+        f[ix[e]] += w2 * v[e];
     if (wd != 0.0) { /* the rotor's acceleration: only with the rotor-speed DOF */
-        for (int e = 0; e < t->n[TAB_KD]; e++)
-            K[t->e[TAB_KD][e].idx[j]] += wd * dot5(t->e[TAB_KD][e].c, T);
-        for (int e = 0; e < t->n[TAB_FD]; e++)
-            f[t->e[TAB_FD][e].idx[j]] += wd * dot5(t->e[TAB_FD][e].c, T);
+        eval_run(t, T, t->lo[TAB_KD], t->hi[TAB_FD], v + t->lo[TAB_KD]);
+        for (int e = t->lo[TAB_KD]; e < t->hi[TAB_KD]; e++)
+            K[ix[e]] += wd * v[e];
+        for (int e = t->lo[TAB_FD]; e < t->hi[TAB_FD]; e++)
+            f[ix[e]] += wd * v[e];
     }
 }
 
@@ -241,10 +314,8 @@ void mdl_tab_harmonics(double psi, double T[5])
 void mdl_tab_aero_coef(const struct owt_model *m, const double T[5], double *cn, double *ct)
 {
     const struct blade_tab *t = &m->tab;
-    for (int a = 0; a < t->na; a++) {
-        cn[a] = dot5(t->a[a].cn, T);
-        ct[a] = dot5(t->a[a].ct, T);
-    }
+    eval_run(t, T, t->lo[TAB_B_CN], t->hi[TAB_B_CN], cn);
+    eval_run(t, T, t->lo[TAB_B_CT], t->hi[TAB_B_CT], ct);
 }
 
 void mdl_tab_aero(const struct owt_model *m, int j, const double *cn, const double *ct, double *f)
@@ -331,10 +402,11 @@ void mdl_tab_pattern(struct owt_model *m)
 void mdl_tab_blade_coupling(const struct owt_model *m, int j, const double T[5], double *M)
 {
     const struct blade_tab *t = &m->tab;
-    for (int c = 0; c < t->n_cpl; c++) {
-        const struct tab_ent *e = &t->e[TAB_M][t->cpl[c]];
-        M[e->idx[j]] += dot5(e->c, T);
-    }
+    const int lo = t->lo[TAB_B_CPL], hi = t->hi[TAB_B_CPL], *ix = t->ix[j];
+    double v[TAB_MAX];
+    eval_run(t, T, lo, hi, v);
+    for (int e = lo; e < hi; e++)
+        M[ix[e]] += v[e - lo];
 }
 
 /* M from the tables at the first blade's azimuth psi1 (scratch C, K, f) and its S. */
@@ -363,12 +435,15 @@ void mdl_tab_schur_harm(struct owt_model *m)
     struct blade_tab *t = &m->tab;
     m->schur_harm = 0;
     t->n_cpl = 0;
+    t->hi[TAB_B_CPL] = t->lo[TAB_B_CPL];
     if (!m->schur_on)
         return;
     for (int e = 0; e < t->n[TAB_M]; e++) {
         const int idx = t->e[TAB_M][e].idx[0], r = idx / NF, c = idx % NF;
-        if (r >= 6 && c < 6)
+        if (r >= 6 && c < 6) {
+            pack_put(t, t->hi[TAB_B_CPL]++, t->e[TAB_M][e].c, t->e[TAB_M][e].idx);
             t->cpl[t->n_cpl++] = e;
+        }
     }
     const int nt = m->n - 6, ns = nt * nt;
     double M[NF * NF], C[NF * NF], K[NF * NF], f[NF], S[3][(NF - 6) * (NF - 6)];

@@ -1,5 +1,5 @@
 /* integ.c: the front of owt/integ.h: the table of backends (one file each: integ_rk4.c,
- * integ_arkode.c, integ_cvode.c; SUNDIALS glue in integ_sun.c), option defaults and checks,
+ * integ_erk3.c, integ_arkode.c, integ_cvode.c; SUNDIALS glue in integ_sun.c), option defaults and checks,
  * and calls through struct owt_integ_ops (integ_impl.h). */
 #include "owt/integ.h"
 
@@ -15,7 +15,7 @@ static const struct owt_integ_ops *const backends[] = {
     [OWT_INTEG_ARKODE_ERK] = &owt_integ_arkode_erk_ops,
     [OWT_INTEG_ARKODE_DOPRI] = &owt_integ_arkode_dopri_ops,
     [OWT_INTEG_CVODE_BDF] = &owt_integ_cvode_bdf_ops,
-    [OWT_INTEG_ARKODE_ERK3] = &owt_integ_arkode_erk3_ops,
+    [OWT_INTEG_ARKODE_ERK3] = &owt_integ_erk3_ops, /* in-house, ERKStep's bits (integ_erk3.c) */
 };
 #define N_BACKENDS (sizeof backends / sizeof backends[0])
 
@@ -65,8 +65,14 @@ long owt_integ_fixed_count(double span_s, double dt_s)
 int owt_integ_create(const struct owt_integ_opts *o, size_t n, owt_integ_rhs_fn f, void *user,
                      double t0_s, const double *x0, struct owt_integ **out)
 {
+    return owt_integ_create_ops(backend(o->method), o, n, f, user, t0_s, x0, out);
+}
+
+int owt_integ_create_ops(const struct owt_integ_ops *ops, const struct owt_integ_opts *o, size_t n,
+                         owt_integ_rhs_fn f, void *user, double t0_s, const double *x0,
+                         struct owt_integ **out)
+{
     *out = NULL;
-    const struct owt_integ_ops *ops = backend(o->method);
     if (!n || !f || !(o->dt_s >= 0) || (ops && ops->fixed_step && !(o->dt_s > 0)))
         return OWT_E_RANGE;
     if (!ops)

@@ -42,9 +42,15 @@ struct owt_integ {
  * (t0, t_end] with steps no longer than dt (ceil with a 1e-9 slack, at least one). */
 long owt_integ_fixed_count(double span_s, double dt_s);
 
+/* owt_integ_create with a given backend (tests: ARKODE's Kutta table against integ_erk3.c) */
+int owt_integ_create_ops(const struct owt_integ_ops *ops, const struct owt_integ_opts *o, size_t n,
+                         owt_integ_rhs_fn f, void *user, double t0_s, const double *x0,
+                         struct owt_integ **out);
+
 extern const struct owt_integ_ops owt_integ_rk4_ops;
 extern const struct owt_integ_ops owt_integ_arkode_erk_ops;
-extern const struct owt_integ_ops owt_integ_arkode_erk3_ops;
+extern const struct owt_integ_ops owt_integ_arkode_erk3_ops; /* ERKStep (the reference) */
+extern const struct owt_integ_ops owt_integ_erk3_ops;        /* in-house: "arkode-erk3" */
 extern const struct owt_integ_ops owt_integ_arkode_dopri_ops;
 extern const struct owt_integ_ops owt_integ_cvode_bdf_ops;
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "../../src/struct/integ_impl.h"
 #include "../../src/struct/integ_sun.h"
 #include "check.h"
 #include "owt/err.h"
@@ -292,9 +293,50 @@ static void test_erk3(void)
     }
 }
 
+/* arkode-erk3 runs in-house (integ_erk3.c) with ERKStep's arithmetic: against ERKStep with
+ * the same table (integ_arkode.c, the backend it replaced) the same bits, step after step,
+ * with an input jumping at every call, one step per call (dt 0.05), five (dt 0.01), and a
+ * grid that does not divide the call interval (dt 0.013: four unequal last steps). */
+static void test_erk3_bits(void)
+{
+    static const double dts[] = {0.05, 0.01, 0.013};
+    for (int p = 0; p < 3; p++) {
+        struct owt_integ_opts o;
+        owt_integ_opts_default(&o);
+        o.method = OWT_INTEG_ARKODE_ERK3;
+        o.dt_s = dts[p];
+        double xa[2] = {0.3, -0.2}, xb[2] = {0.3, -0.2};
+        struct owt_integ *a = NULL, *b = NULL;
+        CHECK_OK(owt_integ_create(&o, 2, osc_forced, NULL, 0.0, xa, &a));
+        CHECK_OK(
+            owt_integ_create_ops(&owt_integ_arkode_erk3_ops, &o, 2, osc_forced, NULL, 0.0, xb, &b));
+        int same = a && b;
+        for (int k = 1; same && k <= 200; k++) {
+            g_force = 5.0 * sin(0.7 * k) + (k % 3 == 0 ? 4.0 : -1.0);
+            CHECK_OK(owt_integ_advance(a, 0.05 * k, xa));
+            CHECK_OK(owt_integ_advance(b, 0.05 * k, xb));
+            /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the bits, on purpose */
+            same = !memcmp(xa, xb, sizeof xa) && owt_integ_time(a) == owt_integ_time(b);
+        }
+        struct owt_integ_stats sa, sb;
+        if (a && b) {
+            owt_integ_stats(a, &sa);
+            owt_integ_stats(b, &sb);
+            CHECK_EQ_I64(sa.steps, sb.steps);
+            CHECK_EQ_I64(sa.rhs_evals, sb.rhs_evals);
+        }
+        printf("arkode-erk3 in-house vs ERKStep, dt %g: %s after 200 calls (x %.6g)\n", dts[p],
+               same ? "the same bits" : "DIFFERENT", xa[0]);
+        CHECK(same);
+        owt_integ_free(&a);
+        owt_integ_free(&b);
+    }
+}
+
 int main(void)
 {
     test_erk3();
+    test_erk3_bits();
     test_input_jumps();
     test_reset();
     test_fast_ops();

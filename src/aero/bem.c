@@ -308,7 +308,10 @@ static void blade_pass(struct owt_aero *a, struct owt_aero_out *out, struct load
  * from the tip with the torque (every load but the fresh solves' in the first pass its hold
  * moved linearly: the pass, beam_torque and the hold loop in one), the twist integral from
  * the root and, after the last update, the loads at that twist from their holds, in the
- * same loop. The arithmetic of blade_pass and update_torsion, element by element. */
+ * same loop. The arithmetic of blade_pass and update_torsion, element by element. A hold
+ * moved linearly is (L0 + jac_x dvx + jac_y dvy) + jac_th dtheta, evaluated left to right:
+ * the part in brackets, the same in every pass of the call, is made once (in the first
+ * pass, into the scratch hb) and each pass adds its own twist's term, the same bits. */
 static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct loads_pass *p, int j,
                           double pitch_rad, int updates)
 {
@@ -316,6 +319,8 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
     const double *vxs = a->vx_scr, *vys = a->vx_scr + n;
     const int k_sp = a->spread_k, beam = a->tors_beam;
     double *tors_rad = a->tors_rad[j], *tq = a->mom_Nmpm + n;
+    /* the holds moved to this call's inflow: pn, pt, moment (scratch of blade_pass) */
+    double *hb0 = a->pn_scr, *hb1 = a->pt_scr, *hb2 = a->mom_Nmpm;
     const int first = ((p->phase - spread_slot0(k_sp, j)) % k_sp + k_sp) % k_sp; /* slot = phase */
     for (size_t i = (size_t)first; i < n; i += (size_t)k_sp) {
         struct aero_hold *ho = &a->hold[j][i];
@@ -333,12 +338,22 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
         int res = (int)((n - 1 + (size_t)spread_slot0(k_sp, j)) % (size_t)k_sp); /* counted down */
         for (size_t k = n; k-- > 0;) {
             const struct aero_hold *ho = &a->hold[j][k];
-            const double theta = a->twist_rad[k] + pitch_rad - tors_rad[k];
+            const double *jac = ho->jac;
+            const double dth = a->twist_rad[k] + pitch_rad - tors_rad[k] - ho->th;
             double L[3];
-            if (u == 0 && res == p->phase)
+            if (u == 0) {
+                const double dx = vxs[k] - ho->vx, dy = vys[k] - ho->vy;
+                hb0[k] = ho->L[0] + jac[0] * dx + jac[1] * dy;
+                hb1[k] = ho->L[1] + jac[3] * dx + jac[4] * dy;
+                hb2[k] = ho->L[2] + jac[6] * dx + jac[7] * dy;
+            }
+            if (u == 0 && res == p->phase) {
                 memcpy(L, ho->L, sizeof L);
-            else
-                hold_apply(ho->L, ho->jac, vxs[k] - ho->vx, vys[k] - ho->vy, theta - ho->th, L);
+            } else {
+                L[0] = hb0[k] + jac[2] * dth;
+                L[1] = hb1[k] + jac[5] * dth;
+                L[2] = hb2[k] + jac[8] * dth;
+            }
             res = res == 0 ? k_sp - 1 : res - 1;
             if (beam) {
                 double c0, s0;
@@ -356,11 +371,10 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
         for (size_t k = 0; k < n; k++) {
             const struct aero_hold *ho = &a->hold[j][k];
             const double t = twist_step(a, k, tq[k], &tw);
-            const double theta = a->twist_rad[k] + pitch_rad - t;
-            double L[3];
+            const double dth = a->twist_rad[k] + pitch_rad - t - ho->th;
             tors_rad[k] = t;
-            hold_apply(ho->L, ho->jac, vxs[k] - ho->vx, vys[k] - ho->vy, theta - ho->th, L);
-            loads_out(a, p, k, L[0], L[1], pn_out, pt_out);
+            loads_out(a, p, k, hb0[k] + ho->jac[2] * dth, hb1[k] + ho->jac[5] * dth, pn_out,
+                      pt_out);
         }
     }
 }

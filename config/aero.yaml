@@ -33,6 +33,7 @@ torsion_file: iea22/blade_beamdyn_6x6.csv # BeamDyn 6x6: quasi-static blade tors
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls; with the spread the last pass gives the loads only)
 torsion_model: beam                       # the 6x6's shear coupling with the internal forces, centrifugal loads (section: each element's own arm)
 bem_spread_hold_s: 0.04                  # the BEM spread over k = 1 + hold / the rotor's step steps (5 at 100 Hz, 41 at 1 kHz): 1/k of the elements solved each step, the others' last solve held at most this long, moved linearly; 0: every element every step (ctest spread, spread_hold)
+torsion_angle_hold_s: 0.1               # beam torsion with the spread: the section angle's products in the torque refreshed every 1 + hold / step calls per blade (11 at 100 Hz), held between; 0: every call (docs/model-aero.md "Blade torsion")
 aero_centre: quarter_chord                # lift/drag act at 1/4 c: AeroDyn's AC line in the IEA-22
                                           # deck (BlSwpAC, BlCrvAC); reference_axis: on the pitch axis
 gen_torque_rated_Nm: 31.2197e6            # ServoDyn VS_RtTq; region 2 gain: rated / rated speed^2

@@ -94,7 +94,18 @@ struct owt_aero {
         double vx, vy; /* inflow */
         double th;     /* section pitch (twist + pitch - elastic twist) */
         double jac[9]; /* d(pn, pt, moment)/d(vx, vy, theta): jac[3 load + variable] */
+        /* beam torsion with the section angle held (tors_angle_k > 1, bem.c beam_step_held):
+         * ys c0 - xs s0, ys s0 + xs c0, xcm s0 - ycm c0, (M44 - M55) s0 c0 at the section
+         * pitch's cos c0 and sin s0 of the last refresh */
+        double tc[4];
     } hold[AERO_NB][AERO_MAX_ELEM];
+    /* aero.torsion_angle_hold_s: with the spread and the beam torsion, the section angle's
+     * products in the torque refreshed every tors_angle_k calls per blade (1: every call);
+     * tors_call counts the calls since the reset, tc_ok[j]: blade j's tc are set */
+    double tors_angle_hold_s;
+    int tors_angle_k;
+    unsigned tors_call;
+    int tc_ok[AERO_NB];
     double rho_kgpm3, r_tip_m, r_hub_m, hub_height_m;
     /* shaft tilt (nose up > 0) and the tower influence (AeroDyn TwrPotent = 1: potential
      * flow round the tower, radius at the element's height, docs/model-aero.md) */

@@ -62,6 +62,29 @@ static inline double section_step(const struct owt_aero *a, size_t k, double mom
     return tq;
 }
 
+/* beam_step with the section angle's products held (aero.torsion_angle_hold_s,
+ * docs/model-aero.md "Blade torsion"): tc of the element's hold, refreshed by
+ * beam_angle_refresh; ys f1 - xs f2 = tc0 f_norm + tc1 tan. */
+static inline double beam_step_held(const struct owt_aero *a, size_t k, double pn, double pt,
+                                    double mom, const double tc[4], struct tq_sums *s)
+{
+    const double w2 = a->omega2_rad2ps2;
+    const double w = a->w_m[k], cc = a->cone_c_scr[k], sc = a->cone_s_scr[k];
+    const double f_rad = a->mass_kgpm[k] * w2 * a->rplane_m[k]; /* centrifugal, radial */
+    const double f_n = f_rad * sc;
+    const double mk = w * (mom + f_n * tc[2] + w2 * tc[3]);
+    const double h_ax = 0.5 * w * pn * cc, h_tan = 0.5 * w * pt;
+    const double h_rad = 0.5 * w * (pn * sc + f_rad);
+    const double ax = s->ax + h_ax, rad = s->rad + h_rad, tan_ = s->tan + h_tan;
+    const double f_norm = ax * cc + rad * sc;
+    const double tq = s->mom + 0.5 * mk + tc[0] * f_norm + tc[1] * tan_;
+    s->mom += mk;
+    s->ax += 2.0 * h_ax;
+    s->rad += 2.0 * h_rad;
+    s->tan += 2.0 * h_tan;
+    return tq;
+}
+
 /* cos, sin of element i's section pitch twist + pitch - t (cpj, spj: of the pitch): twist +
  * pitch by the angle sum, the elastic twist t (|t| <= 0.3 rad) by its series (error < 2e-9) */
 static inline void section_angle(const struct owt_aero *a, size_t i, double cpj, double spj,
@@ -74,6 +97,16 @@ static inline void section_angle(const struct owt_aero *a, size_t i, double cpj,
                  st = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 - t2 / 5040.0)));
     *c0 = cr * ct + sr * st;
     *s0 = sr * ct - cr * st;
+}
+
+/* The held products of beam_step_held at element i's section angle (c0, s0). */
+static inline void beam_angle_refresh(const struct owt_aero *a, size_t i, double c0, double s0,
+                                      double tc[4])
+{
+    tc[0] = a->ys_m[i] * c0 - a->xs_m[i] * s0;
+    tc[1] = a->ys_m[i] * s0 + a->xs_m[i] * c0;
+    tc[2] = a->xcm_m[i] * s0 - a->ycm_m[i] * c0;
+    tc[3] = a->dinert_kgm[i] * s0 * c0;
 }
 
 /* The twist at element k from the section torque tq_k, integrating T / GJ from the root (tw:
@@ -333,7 +366,17 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
         ho->vy = vys[i];
         ho->th = theta;
     }
-    for (int u = 0; u < updates; u++) {
+    /* the section angle's products held (torsion_angle_hold_s): blade j refreshes them in
+     * the calls (tors_call + slot) mod k = 0, the blades a third of k apart, and in its first
+     * call of the spread after a reset; in a refresh the passes after the first keep them */
+    const int k_ang = a->tors_angle_k, held = beam && k_ang > 1;
+    int refresh = 0;
+    if (held) {
+        refresh = !a->tc_ok[j] ||
+                  (a->tors_call + (unsigned)spread_slot0(k_ang, j)) % (unsigned)k_ang == 0;
+        a->tc_ok[j] = 1;
+    }
+    for (int u = 0; u < updates; u++, refresh = 0) {
         struct tq_sums s = {0};
         int res = (int)((n - 1 + (size_t)spread_slot0(k_sp, j)) % (size_t)k_sp); /* counted down */
         for (size_t k = n; k-- > 0;) {
@@ -355,7 +398,15 @@ static void spread_passes(struct owt_aero *a, struct owt_aero_out *out, struct l
                 L[2] = hb2[k] + jac[8] * dth;
             }
             res = res == 0 ? k_sp - 1 : res - 1;
-            if (beam) {
+            if (held) {
+                double *tc = a->hold[j][k].tc;
+                if (refresh) {
+                    double c0, s0;
+                    section_angle(a, k, p->cos_pitch, p->sin_pitch, tors_rad[k], &c0, &s0);
+                    beam_angle_refresh(a, k, c0, s0, tc);
+                }
+                tq[k] = beam_step_held(a, k, L[0], L[1], L[2], tc, &s);
+            } else if (beam) {
                 double c0, s0;
                 section_angle(a, k, p->cos_pitch, p->sin_pitch, tors_rad[k], &c0, &s0);
                 tq[k] = beam_step(a, k, L[0], L[1], L[2], c0, s0, &s);
@@ -421,6 +472,7 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
             spread_passes(a, out, &p, j, in->pitch_rad[j], passes - 1);
             continue;
         }
+        a->tc_ok[j] = 0; /* the held section angle is refreshed in the next spread call */
         for (int ps = 0; ps < passes; ps++) {
             blade_pass(a, out, &p, j, in->pitch_rad[j], ps, ps + 1 == passes);
             if (a->torsion_passes > 0)
@@ -428,6 +480,7 @@ static int aero_loads_core(struct owt_aero *a, const struct owt_aero_in *in,
         }
     }
     a->have_prev = 1;
+    a->tors_call++;
     out->thrust_N = p.thrust_N;
     out->torque_Nm = p.torque_Nm;
     out->power_W = p.torque_Nm * in->rotor_speed_radps;
@@ -450,6 +503,9 @@ int owt_aero_set_call_step(struct owt_aero *a, double step_s)
      * <= 1 s (the key's bound), k capped for a step far below 1 us */
     const double k = 1.0 + floor(a->spread_hold_s / step_s + 0.5);
     a->spread_k = k < 1.0 ? 1 : k > 1e6 ? 1000000 : (int)k;
+    /* the same rule for the torsion's held section angle (torsion_angle_hold_s) */
+    const double ka = 1.0 + floor(a->tors_angle_hold_s / step_s + 0.5);
+    a->tors_angle_k = ka < 1.0 ? 1 : ka > 1e6 ? 1000000 : (int)ka;
     return a->spread_k;
 }
 
@@ -549,6 +605,9 @@ const struct owt_wind *owt_aero_wind(const struct owt_aero *a)
 void owt_aero_reset(struct owt_aero *a)
 {
     a->have_prev = 0;
+    a->tors_call = 0;
+    for (int j = 0; j < NB; j++)
+        a->tc_ok[j] = 0;
     for (int j = 0; j < NB; j++)
         for (size_t i = 0; i < a->n; i++) {
             a->tors_rad[j][i] = 0.0;

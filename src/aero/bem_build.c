@@ -408,7 +408,7 @@ static void place_elements(const double *sr, size_t ns, int sub, int panels, int
 struct aero_cfg {
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
     double hub_height_m, r_hub_m, r_tip_m, precone_deg, rho_kgpm3, ind_tsr_off, ind_tsr_full;
-    double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m, spread_hold_s;
+    double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m, spread_hold_s, tangle_hold_s;
     int prebend, tip_loss, hub_loss, ac_on_axis, tors_beam, bem_polar, twr_shadow, defl_geom;
     int sub, gpanels, gpoints, tpasses, ftab;
 };
@@ -439,6 +439,7 @@ static const struct owt_cfg_field aero_fields[] = {
     OWT_CFG_PATH(T_, "torsion_file", tors_path, OWT_CFG_OPTIONAL),
     OWT_CFG_NUM(T_, "torsion_passes_count", tpasses, 0, 20, 3),
     OWT_CFG_NUM(T_, "bem_spread_hold_s", spread_hold_s, 0, 1, 0),
+    OWT_CFG_NUM(T_, "torsion_angle_hold_s", tangle_hold_s, 0, 1, 0),
     OWT_CFG_NUM(T_, "prandtl_table_count", ftab, 0, 65536, 0),
     OWT_CFG_ENUM(T_, "aero_centre", ac_on_axis, ac_choices, 1),
     OWT_CFG_ENUM(T_, "torsion_model", tors_beam, tors_choices, 0),
@@ -742,7 +743,9 @@ int owt_aero_create(const struct owt_cfg_node *cfg, const struct owt_cfg_node *w
         goto fail;
     a->torsion_passes = p->tors_path[0] ? p->tpasses : 0;
     a->spread_hold_s = p->spread_hold_s;
-    a->spread_k = 1;                    /* until owt_aero_set_call_step() */
+    a->spread_k = 1; /* until owt_aero_set_call_step() */
+    a->tors_angle_hold_s = p->tangle_hold_s;
+    a->tors_angle_k = 1;
     if (p->ftab > 0 && !a->bem_polar) { /* the polar BEM's factor depends on the cone */
         a->f_tab_n = (size_t)p->ftab;
         a->f_tab_inv_rad = (double)p->ftab / (M_PI / 2);

@@ -36,6 +36,8 @@ add_test(NAME aero_sim_25mps_600s COMMAND sh -c "rm -rf \"$1\" && \"$0\" sim --c
 set_tests_properties(aero_sim_25mps_600s PROPERTIES TIMEOUT 300 LABELS slow)
 # the spread solve's held loads against re-solves at moved structural velocities (issue 18)
 owt_test(aero_spread test_aero_spread.c LIBS owt_aero TIMEOUT 60)
+# the beam torsion's held section angle against a refresh in every call, 120 s (issue 18)
+owt_test(aero_tors_hold test_aero_tors_hold.c LIBS owt_struct owt_aero TIMEOUT 120 LABELS accuracy)
 owt_test(aero_gauss test_aero_gauss.c LIBS owt_aero TIMEOUT 60)
 # the element solve's analytic slopes against differences of its residual (issue 18)
 owt_test(aero_slopes test_aero_slopes.c LIBS owt_aero TIMEOUT 60)

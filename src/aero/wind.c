@@ -403,55 +403,101 @@ __attribute__((target("avx"))) static inline __m128d load_2v(const float *p)
     __asm__("vcvtps2pd %1, %0" : "=x"(r) : "m"(*(const struct float2 *)(const void *)p));
     return r;
 }
-/* The rotor's case (periodic, Taylor, two points or more each way) in AVX: the same
- * products and sums as grid_loop() in the same order, four lanes u, v of the first time
- * plane and w of both (the u, v, w, w at a point's +0), two lanes u, v of the second (at
- * +4); VEX-encoded, so no register copies. */
+/* The field's constants of the AVX loop */
+struct avx_consts {
+    const float *v;
+    ptrdiff_t plane, row;
+    __m128d yz0, dyz, n1yz, imaxyz, one;
+};
+
+/* One sample of the rotor's case (periodic, Taylor, two points or more each way) in AVX,
+ * its time step i0 and fraction (both lanes of ftv) found: the same products and sums as
+ * grid_loop() in the same order, four lanes u, v of the first time plane and w of both
+ * (the u, v, w, w at a point's +0), two lanes u, v of the second (at +4); VEX-encoded, so
+ * no register copies. */
+__attribute__((target("avx"), always_inline)) static inline void
+avx_point(const struct avx_consts *k, size_t i0, __m128d ftv, double y_m, double z_m, double *out)
+{
+    const __m128d s = _mm_div_pd(_mm_sub_pd(_mm_set_pd(z_m, y_m), k->yz0), k->dyz);
+    const __m128d sc = _mm_min_pd(_mm_max_pd(s, _mm_setzero_pd()), k->n1yz);
+    const __m128d id = _mm_min_pd(_mm_round_pd(sc, _MM_FROUND_TO_ZERO), k->imaxyz);
+    const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(k->one, f);
+    const ptrdiff_t iy = (ptrdiff_t)_mm_cvttsd_si64(id);
+    const ptrdiff_t iz = (ptrdiff_t)_mm_cvttsd_si64(_mm_unpackhi_pd(id, id));
+    const float *c0 = k->v + (ptrdiff_t)i0 * k->plane + iz * k->row + iy * WIND_POINT_FLOATS;
+    const float *c1 = c0 + WIND_POINT_FLOATS, *c2 = c0 + k->row, *c3 = c2 + WIND_POINT_FLOATS;
+    /* (ey, ez, ey, ez) and (fy, fz, fy, fz), then each weight in all four lanes */
+    const __m256d e4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(e), e, 1);
+    const __m256d f4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(f), f, 1);
+    const __m256d my = _mm256_permute_pd(e4, 0x0), mz = _mm256_permute_pd(e4, 0xf);
+    const __m256d py = _mm256_permute_pd(f4, 0x0), pz = _mm256_permute_pd(f4, 0xf);
+    /* u, v of the first plane and w of both: rows z and z + 1, then in z */
+    const __m256d a0 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c0))),
+                                     _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c1))));
+    const __m256d a1 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c2))),
+                                     _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c3))));
+    const __m256d az = _mm256_add_pd(_mm256_mul_pd(mz, a0), _mm256_mul_pd(pz, a1));
+    /* u, v of the second plane */
+    const __m128d my2 = _mm256_castpd256_pd128(my), py2 = _mm256_castpd256_pd128(py);
+    const __m128d mz2 = _mm256_castpd256_pd128(mz), pz2 = _mm256_castpd256_pd128(pz);
+    const __m128d b0 = lerp2(my2, py2, load_2v(c0 + 4), load_2v(c1 + 4));
+    const __m128d b1 = lerp2(my2, py2, load_2v(c2 + 4), load_2v(c3 + 4));
+    const __m128d etv = _mm_sub_pd(k->one, ftv);
+    _mm_storeu_pd(out, lerp2(etv, ftv, _mm256_castpd256_pd128(az), lerp2(mz2, pz2, b0, b1)));
+    const __m128d wt = _mm_mul_pd(_mm256_extractf128_pd(az, 1), _mm_move_sd(ftv, etv));
+    out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
+}
+
+/* time_locate()'s wrap into one period of both lanes of s (the identity inside it) */
+static __m128d wrap2(__m128d s, double per)
+{
+    double a[2];
+    _mm_storeu_pd(a, s);
+    for (int k = 0; k < 2; k++)
+        if (!(a[k] >= 0.0 && a[k] < per)) {
+            a[k] -= per * floor(a[k] / per);
+            if (!(a[k] >= 0.0 && a[k] < per))
+                a[k] = 0.0;
+        }
+    return _mm_loadu_pd(a);
+}
+
+/* The rotor's case in AVX, two samples at a time: Taylor's shift, the time step and its
+ * fraction of both in the two lanes of one register (time_locate()'s values bit for bit:
+ * the integer part of s in [0, nt) by roundpd is exact), then avx_point() for each. */
 __attribute__((target("avx"))) static void grid_loop_avx(const struct owt_wind *w, double t_s,
                                                          size_t n, const double *x_m,
                                                          const double *y_m, const double *z_m,
                                                          double *uvw_mps)
 {
     const struct wind_sampler *m = &w->smp;
-    const double u_hub = w->hub_speed_mps;
-    const ptrdiff_t plane = m->plane, row = m->row;
-    const float *v = w->vel_mps;
-    const __m128d yz0 = _mm_loadu_pd(m->yz0_m), dyz = _mm_loadu_pd(m->dyz_m);
-    const __m128d n1yz = _mm_loadu_pd(m->n1yz), imaxyz = _mm_loadu_pd(m->imaxyz);
-    const __m128d one = _mm_set1_pd(1.0);
-    for (size_t p = 0; p < n; p++) {
-        const double te = t_s - x_m[p] / u_hub;
+    const struct avx_consts k = {.v = w->vel_mps,
+                                 .plane = m->plane,
+                                 .row = m->row,
+                                 .yz0 = _mm_loadu_pd(m->yz0_m),
+                                 .dyz = _mm_loadu_pd(m->dyz_m),
+                                 .n1yz = _mm_loadu_pd(m->n1yz),
+                                 .imaxyz = _mm_loadu_pd(m->imaxyz),
+                                 .one = _mm_set1_pd(1.0)};
+    const double per = m->per;
+    const __m128d tv = _mm_set1_pd(t_s), uv = _mm_set1_pd(w->hub_speed_mps);
+    const __m128d dtv = _mm_set1_pd(w->dt_s), perv = _mm_set1_pd(per);
+    size_t p = 0;
+    for (; p + 2 <= n; p += 2) {
+        __m128d s = _mm_div_pd(_mm_sub_pd(tv, _mm_div_pd(_mm_loadu_pd(x_m + p), uv)), dtv);
+        const __m128d in = _mm_and_pd(_mm_cmpge_pd(s, _mm_setzero_pd()), _mm_cmplt_pd(s, perv));
+        if (_mm_movemask_pd(in) != 3)
+            s = wrap2(s, per);
+        const __m128d ft = _mm_sub_pd(s, _mm_round_pd(s, _MM_FROUND_TO_ZERO));
+        const size_t i0 = (size_t)_mm_cvttsd_si64(s);
+        const size_t i1 = (size_t)_mm_cvttsd_si64(_mm_unpackhi_pd(s, s));
+        avx_point(&k, i0, _mm_unpacklo_pd(ft, ft), y_m[p], z_m[p], uvw_mps + 3 * p);
+        avx_point(&k, i1, _mm_unpackhi_pd(ft, ft), y_m[p + 1], z_m[p + 1], uvw_mps + 3 * p + 3);
+    }
+    if (p < n) {
         double ft;
-        const size_t i0 = time_locate(w, 1, te, &ft);
-        double *out = uvw_mps + 3 * p;
-        const __m128d s = _mm_div_pd(_mm_sub_pd(_mm_set_pd(z_m[p], y_m[p]), yz0), dyz);
-        const __m128d sc = _mm_min_pd(_mm_max_pd(s, _mm_setzero_pd()), n1yz);
-        const __m128d id = _mm_min_pd(_mm_cvtepi32_pd(_mm_cvttpd_epi32(sc)), imaxyz);
-        const __m128d f = _mm_sub_pd(sc, id), e = _mm_sub_pd(one, f);
-        const ptrdiff_t iy = (ptrdiff_t)_mm_cvttsd_si64(id);
-        const ptrdiff_t iz = (ptrdiff_t)_mm_cvttsd_si64(_mm_unpackhi_pd(id, id));
-        const float *c0 = v + (ptrdiff_t)i0 * plane + iz * row + iy * WIND_POINT_FLOATS;
-        const float *c1 = c0 + WIND_POINT_FLOATS, *c2 = c0 + row, *c3 = c2 + WIND_POINT_FLOATS;
-        /* (ey, ez, ey, ez) and (fy, fz, fy, fz), then each weight in all four lanes */
-        const __m256d e4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(e), e, 1);
-        const __m256d f4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(f), f, 1);
-        const __m256d my = _mm256_permute_pd(e4, 0x0), mz = _mm256_permute_pd(e4, 0xf);
-        const __m256d py = _mm256_permute_pd(f4, 0x0), pz = _mm256_permute_pd(f4, 0xf);
-        /* u, v of the first plane and w of both: rows z and z + 1, then in z */
-        const __m256d a0 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c0))),
-                                         _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c1))));
-        const __m256d a1 = _mm256_add_pd(_mm256_mul_pd(my, _mm256_cvtps_pd(_mm_loadu_ps(c2))),
-                                         _mm256_mul_pd(py, _mm256_cvtps_pd(_mm_loadu_ps(c3))));
-        const __m256d az = _mm256_add_pd(_mm256_mul_pd(mz, a0), _mm256_mul_pd(pz, a1));
-        /* u, v of the second plane */
-        const __m128d my2 = _mm256_castpd256_pd128(my), py2 = _mm256_castpd256_pd128(py);
-        const __m128d mz2 = _mm256_castpd256_pd128(mz), pz2 = _mm256_castpd256_pd128(pz);
-        const __m128d b0 = lerp2(my2, py2, load_2v(c0 + 4), load_2v(c1 + 4));
-        const __m128d b1 = lerp2(my2, py2, load_2v(c2 + 4), load_2v(c3 + 4));
-        const __m128d ftv = _mm_set1_pd(ft), etv = _mm_sub_pd(one, ftv);
-        _mm_storeu_pd(out, lerp2(etv, ftv, _mm256_castpd256_pd128(az), lerp2(mz2, pz2, b0, b1)));
-        const __m128d wt = _mm_mul_pd(_mm256_extractf128_pd(az, 1), _mm_move_sd(ftv, etv));
-        out[2] = _mm_cvtsd_f64(_mm_add_sd(wt, _mm_unpackhi_pd(wt, wt)));
+        const size_t i0 = time_locate(w, 1, t_s - x_m[p] / w->hub_speed_mps, &ft);
+        avx_point(&k, i0, _mm_set1_pd(ft), y_m[p], z_m[p], uvw_mps + 3 * p);
     }
 }
 #endif

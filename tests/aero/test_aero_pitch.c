@@ -19,6 +19,35 @@ static int same_bits(const double *a, const double *b)
     return ua == ub;
 }
 
+/* blades with the same state and command are stepped once and copied: bit for bit the
+ * result of stepping each (blade 0 of a pitch whose other blades differ) */
+static void check_copied(const struct owt_pitch_params *pp)
+{
+    struct owt_pitch c, r, m;
+    CHECK_OK(owt_pitch_init(&c, pp, 0.0));
+    CHECK_OK(owt_pitch_init(&r, pp, 0.0));
+    CHECK_OK(owt_pitch_init(&m, pp, 0.0));
+    for (int i = 0; i < 300; i++) {
+        const double th = (i < 150 ? 5.0 : -2.0) * DEG; /* rate-limited both ways */
+        const double call[3] = {th, th, th}, cref[3] = {th, th + DEG, th - DEG},
+                     cmix[3] = {th, th + DEG, th};
+        CHECK_OK(owt_pitch_command(&c, call));
+        CHECK_OK(owt_pitch_command(&r, cref));
+        CHECK_OK(owt_pitch_command(&m, cmix));
+        CHECK_OK(owt_pitch_step(&c, 0.01));
+        CHECK_OK(owt_pitch_step(&r, 0.01));
+        CHECK_OK(owt_pitch_step(&m, 0.01));
+        for (int j = 0; j < 3; j++) {
+            CHECK(same_bits(&c.pos_rad[j], &r.pos_rad[0]));
+            CHECK(same_bits(&c.rate_radps[j], &r.rate_radps[0]));
+        }
+        CHECK(same_bits(&m.pos_rad[2], &r.pos_rad[0]));
+        CHECK(same_bits(&m.pos_rad[1], &r.pos_rad[1]));
+        CHECK(same_bits(&m.rate_radps[1], &r.rate_radps[1]));
+    }
+    CHECK(r.pos_rad[1] != r.pos_rad[0]);
+}
+
 int main(void)
 {
     struct owt_pitch_params pp;
@@ -98,33 +127,7 @@ int main(void)
         CHECK_NEAR(a.pos_rad[j], b.pos_rad[j], 1e-12);
     CHECK(a.pos_rad[1] < 0.0 && a.pos_rad[0] > 0.0); /* independent blades */
 
-    /* blades with the same state and command are stepped once and copied: bit for bit the
-     * result of stepping each (blade 0 of a pitch whose other blades differ) */
-    {
-        struct owt_pitch c, r, m;
-        CHECK_OK(owt_pitch_init(&c, &pp, 0.0));
-        CHECK_OK(owt_pitch_init(&r, &pp, 0.0));
-        CHECK_OK(owt_pitch_init(&m, &pp, 0.0));
-        for (int i = 0; i < 300; i++) {
-            const double th = (i < 150 ? 5.0 : -2.0) * DEG; /* rate-limited both ways */
-            const double call[3] = {th, th, th}, cref[3] = {th, th + DEG, th - DEG},
-                         cmix[3] = {th, th + DEG, th};
-            CHECK_OK(owt_pitch_command(&c, call));
-            CHECK_OK(owt_pitch_command(&r, cref));
-            CHECK_OK(owt_pitch_command(&m, cmix));
-            CHECK_OK(owt_pitch_step(&c, 0.01));
-            CHECK_OK(owt_pitch_step(&r, 0.01));
-            CHECK_OK(owt_pitch_step(&m, 0.01));
-            for (int j = 0; j < 3; j++) {
-                CHECK(same_bits(&c.pos_rad[j], &r.pos_rad[0]));
-                CHECK(same_bits(&c.rate_radps[j], &r.rate_radps[0]));
-            }
-            CHECK(same_bits(&m.pos_rad[2], &r.pos_rad[0]));
-            CHECK(same_bits(&m.pos_rad[1], &r.pos_rad[1]));
-            CHECK(same_bits(&m.rate_radps[1], &r.rate_radps[1]));
-        }
-        CHECK(r.pos_rad[1] != r.pos_rad[0]);
-    }
+    check_copied(&pp);
 
     /* bad input: non-finite command rejected, previous command kept */
     const double bad[3] = {NAN, 0.0, 0.0};

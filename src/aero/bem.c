@@ -9,6 +9,9 @@
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "aero_impl.h"
 #include "owt/wind.h"
@@ -227,12 +230,54 @@ static void blade_inflow(struct owt_aero *a, const struct owt_aero_in *in, int j
     const double hax = in->hub_vel_fa_mps * ct, hrx = in->hub_vel_fa_mps * erx,
                  hry = in->hub_vel_ss_mps * ery, hty = in->hub_vel_ss_mps * ety,
                  htx = in->hub_vel_fa_mps * etx;
-    const int shadow = a->twr_shadow;
     const double zk_max = (double)(a->twr_n - 1);
-    for (size_t i = 0; i < n; i++) {
+    if (a->twr_shadow)
+        for (size_t i = 0; i < n; i++)
+            tower_shadow(a, pxs[i], pys[i], pzs[i], a->uvw_scr + 3 * i, zk_max);
+    size_t i = 0;
+#ifdef __SSE2__
+    /* two elements a time, each lane the arithmetic of the loop below (the same bits) */
+    const __m128d v_ct = _mm_set1_pd(ct), v_st = _mm_set1_pd(st), v_erx = _mm_set1_pd(erx),
+                  v_ery = _mm_set1_pd(ery), v_erz = _mm_set1_pd(erz), v_etx = _mm_set1_pd(etx),
+                  v_ety = _mm_set1_pd(ety), v_etz = _mm_set1_pd(etz), v_om = _mm_set1_pd(omega),
+                  v_hax = _mm_set1_pd(hax), v_hrx = _mm_set1_pd(hrx), v_hry = _mm_set1_pd(hry),
+                  v_hty = _mm_set1_pd(hty), v_htx = _mm_set1_pd(htx), one = _mm_set1_pd(1.0),
+                  zero = _mm_setzero_pd();
+    for (; i + 2 <= n; i += 2) {
+        const double *w0 = a->uvw_scr + 3 * i;
+        const __m128d u = _mm_set_pd(w0[3], w0[0]), v = _mm_set_pd(w0[4], w0[1]),
+                      w = _mm_set_pd(w0[5], w0[2]);
+        const __m128d fvi = fv ? _mm_loadu_pd(fv + i) : zero,
+                      evi = ev ? _mm_loadu_pd(ev + i) : zero;
+        const __m128d vax = _mm_sub_pd(
+            _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(u, v_ct), _mm_mul_pd(w, v_st)), v_hax), fvi);
+        const __m128d vrad =
+            _mm_sub_pd(_mm_sub_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(u, v_erx), _mm_mul_pd(v, v_ery)),
+                                             _mm_mul_pd(w, v_erz)),
+                                  v_hrx),
+                       v_hry);
+        const __m128d vtan = _mm_sub_pd(
+            _mm_add_pd(
+                _mm_add_pd(_mm_add_pd(_mm_mul_pd(v_om, _mm_loadu_pd(a->rplane_m + i)), evi), v_hty),
+                v_htx),
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(u, v_etx), _mm_mul_pd(v, v_ety)),
+                       _mm_mul_pd(w, v_etz)));
+        __m128d cc = _mm_loadu_pd(a->cos_cone + i), sc = _mm_loadu_pd(a->sin_cone + i);
+        if (fs) {
+            const __m128d f = _mm_loadu_pd(fs + i);
+            const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(_mm_add_pd(one, _mm_mul_pd(f, f))));
+            const __m128d c2 = _mm_mul_pd(_mm_add_pd(cc, _mm_mul_pd(f, sc)), inv);
+            sc = _mm_mul_pd(_mm_sub_pd(sc, _mm_mul_pd(f, cc)), inv);
+            cc = c2;
+        }
+        _mm_storeu_pd(cone_c + i, cc);
+        _mm_storeu_pd(a->cone_s_scr + i, sc);
+        _mm_storeu_pd(vxs + i, _mm_add_pd(_mm_mul_pd(vax, cc), _mm_mul_pd(vrad, sc)));
+        _mm_storeu_pd(vys + i, vtan);
+    }
+#endif
+    for (; i < n; i++) {
         double rp = a->rplane_m[i], *uvw = a->uvw_scr + 3 * i;
-        if (shadow)
-            tower_shadow(a, pxs[i], pys[i], pzs[i], uvw, zk_max);
         /* air velocity relative to the moving blade: axial (along n), radial, tangential */
         double vax = uvw[0] * ct - uvw[2] * st - hax - (fv ? fv[i] : 0.0);
         double vrad = uvw[0] * erx + uvw[1] * ery + uvw[2] * erz - hrx - hry;

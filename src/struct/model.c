@@ -533,6 +533,7 @@ int owt_model_set_loads(struct owt_model *m, const struct owt_model_loads *l)
             m->phif_el[e] = owt_model_shape(m->p.flap_shape_coef, h, &d1, NULL);
             m->phif_d1_el[e] = d1 / m->L_blade_m;
             m->phie_el[e] = owt_model_shape(m->p.edge_shape_coef, h, NULL, NULL);
+            m->arm_el[e] = (m->r_el[e] - m->p.hub_radius_m) * m->w_el[e];
         }
     }
     return 0;

@@ -112,6 +112,7 @@ struct owt_model {
     const double *r_el, *w_el;
     double phif_el[OWT_MODEL_MAX_AERO], phie_el[OWT_MODEL_MAX_AERO];
     double phif_d1_el[OWT_MODEL_MAX_AERO]; /* d phi_flap / dr */
+    double arm_el[OWT_MODEL_MAX_AERO];     /* (r - hub radius) x weight: blade-root moments */
     double flapd[3][OWT_MODEL_MAX_AERO], flaps[3][OWT_MODEL_MAX_AERO];
     double flapv[3][OWT_MODEL_MAX_AERO], edgev[3][OWT_MODEL_MAX_AERO];
     double pn[3][OWT_MODEL_MAX_AERO], pt[3][OWT_MODEL_MAX_AERO];

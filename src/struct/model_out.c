@@ -164,7 +164,7 @@ int owt_model_output(struct owt_model *m, double t_s, const double *x, struct ow
         for (int j = 0; j < 3; j++) {
             double moop = 0, mip = 0;
             for (size_t e = 0; e < m->nel; e++) {
-                const double arm = (m->r_el[e] - m->p.hub_radius_m) * m->w_el[e];
+                const double arm = m->arm_el[e];
                 moop += m->pn[j][e] * arm;
                 mip += m->pt[j][e] * arm;
             }

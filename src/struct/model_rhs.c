@@ -189,8 +189,11 @@ static void assemble_struct(struct owt_model *m, const double psi[3], double w, 
     m->sasm_valid = 0;
     m->sasm_aero = 0;
     m->cnt.struct_assembles++;
-    if (with_M)
+    if (with_M == MDL_M_FULL)
         memcpy(m->Mf, m->Mc, sizeof m->Mf);
+    else if (with_M == MDL_M_COUPLING) /* what schur_factor reads: tower rows, blade columns */
+        for (int a = 6; a < m->n; a++)
+            memcpy(&m->Mf[m->act[a] * NF], &m->Mc[m->act[a] * NF], 6 * sizeof *m->Mf);
     memcpy(m->Cf, m->C0, sizeof m->Cf);
     memcpy(m->Kf, m->K0, sizeof m->Kf);
     memset(m->ff, 0, sizeof m->ff);
@@ -446,15 +449,15 @@ static int schur_factor(struct owt_model *m)
     }
     if (m->schur_harm) {
         /* S at the first blade's azimuth from its harmonics (cos 3psi, sin 3psi from the
-         * assembly's cos psi, sin psi, cos 2psi, sin 2psi) */
+         * assembly's cos psi, sin psi, cos 2psi, sin 2psi); its lower triangle, all that
+         * chol_factor reads */
         const double *T = m->asm_T[0];
         const double c3 = T[3] * T[1] - T[4] * T[2], s3 = T[4] * T[1] + T[3] * T[2];
         for (int a = 0; a < nt; a++)
             for (int b = 0; b <= a; b++) {
                 const int e = a * nt + b;
-                const double s = m->schur_S[0][e] + m->schur_S[1][e] * c3 + m->schur_S[2][e] * s3;
-                m->chol_L[a * nt + b] = s;
-                m->chol_L[b * nt + a] = s;
+                m->chol_L[a * nt + b] =
+                    m->schur_S[0][e] + m->schur_S[1][e] * c3 + m->schur_S[2][e] * s3;
             }
         return chol_factor(m->chol_L, nt);
     }

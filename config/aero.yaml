@@ -27,8 +27,9 @@ prandtl_table_count: 1024                 # tip x hub factor per element at 1025
 induction_off_tsr_ratio: 1.0                    # no induction at tip-speed ratio <= 1 (parked, idling)
 induction_full_tsr_ratio: 2.0                   # full BEM from 2 (operation: 4.2 at 25 m/s), smooth between
 elements_per_interval_count: 1            # BEM elements per station interval (midpoints)
-gauss_panels_count: 6                     # > 0: that many equal panels of gauss_points_count Gauss-Legendre elements (24 here) instead of the midpoints (0); docs/model-aero.md "Gauss elements"
-gauss_points_count: 4
+gauss_panels_count: 6                     # > 0: that many panels of gauss_points_count Gauss-Legendre elements (30 here) instead of the midpoints (0); docs/model-aero.md "Blade discretisation"
+gauss_points_count: 5                     # 6 x 4 = 24 was 1.0 % of the std off the exact rotor in nacelle side-side acceleration over 600 s
+gauss_panel_width_ratio: 1                # each panel this times as wide as the one before (1: equal; 0.8-0.95 and 1.05-1.1 measured worse than 6 x 5 equal: docs)
 torsion_file: iea22/blade_beamdyn_6x6.csv # BeamDyn 6x6: quasi-static blade torsion (see docs)
 torsion_passes_count: 2                   # twist updates per call (the twist carries over calls; with the spread the last pass gives the loads only)
 torsion_model: beam                       # the 6x6's shear coupling with the internal forces, centrifugal loads (section: each element's own arm)

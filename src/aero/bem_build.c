@@ -370,10 +370,11 @@ static void gauss_legendre(int n, double *x, double *w)
 
 /* Where the elements sit: element e in station interval es[e] at fraction ef[e] with
  * quadrature weight ew[e] (m). panels = 0: sub midpoints per interval, each of the
- * interval's length over sub; else panels equal spans from the first to the last station
- * with points Gauss-Legendre points each (aero.gauss_panels_count, gauss_points_count). */
-static void place_elements(const double *sr, size_t ns, int sub, int panels, int points, size_t *es,
-                           double *ef, double *ew)
+ * interval's length over sub; else panels spans from the first to the last station with
+ * points Gauss-Legendre points each (aero.gauss_panels_count, gauss_points_count), each
+ * panel's width ratio times the one before (aero.gauss_panel_width_ratio; 1: equal). */
+static void place_elements(const double *sr, size_t ns, int sub, int panels, int points,
+                           double ratio, size_t *es, double *ef, double *ew)
 {
     size_t e = 0;
     if (panels <= 0) {
@@ -387,10 +388,17 @@ static void place_elements(const double *sr, size_t ns, int sub, int panels, int
     }
     double gx[AERO_GAUSS_MAX], gw[AERO_GAUSS_MAX];
     gauss_legendre(points, gx, gw);
-    const double span = sr[ns - 1] - sr[0], hp = 0.5 * span / panels;
+    const double span = sr[ns - 1] - sr[0];
+    double wsum = 0.0, wp = 1.0;
+    for (int p = 0; p < panels; p++, wp *= ratio)
+        wsum += wp;
     size_t s = 0;
-    for (int p = 0; p < panels; p++) {
-        const double mid = sr[0] + (2.0 * p + 1.0) * hp;
+    double r0 = sr[0];
+    wp = span / wsum;
+    for (int p = 0; p < panels; p++, wp *= ratio) {
+        /* equal panels: each midpoint from the first station (the layout before the ratio) */
+        const double hp = ratio == 1.0 ? 0.5 * span / panels : 0.5 * wp;
+        const double mid = ratio == 1.0 ? sr[0] + (2.0 * p + 1.0) * hp : r0 + hp;
         for (int g = 0; g < points; g++, e++) {
             const double r = mid + hp * gx[g];
             while (s + 2 < ns && sr[s + 1] <= r)
@@ -399,6 +407,7 @@ static void place_elements(const double *sr, size_t ns, int sub, int panels, int
             ef[e] = (r - sr[s]) / (sr[s + 1] - sr[s]);
             ew[e] = hp * gw[g];
         }
+        r0 += wp;
     }
 }
 
@@ -409,6 +418,7 @@ struct aero_cfg {
     char blade_path[1024], af_dir[1024], sched_path[1024], ext_path[1024], tors_path[1024];
     double hub_height_m, r_hub_m, r_tip_m, precone_deg, rho_kgpm3, ind_tsr_off, ind_tsr_full;
     double gen_rated_Nm, gen_eff, gen_k_Nms2, tilt_deg, hub_x_m, spread_hold_s, tangle_hold_s;
+    double gratio;
     int prebend, tip_loss, hub_loss, ac_on_axis, tors_beam, bem_polar, twr_shadow, defl_geom;
     int sub, gpanels, gpoints, tpasses, ftab;
 };
@@ -436,6 +446,7 @@ static const struct owt_cfg_field aero_fields[] = {
     OWT_CFG_NUM(T_, "elements_per_interval_count", sub, 1, 8, 1),
     OWT_CFG_NUM(T_, "gauss_panels_count", gpanels, 0, 32, 0),
     OWT_CFG_NUM(T_, "gauss_points_count", gpoints, 1, AERO_GAUSS_MAX, 4),
+    OWT_CFG_NUM(T_, "gauss_panel_width_ratio", gratio, 0.5, 2, 1),
     OWT_CFG_PATH(T_, "torsion_file", tors_path, OWT_CFG_OPTIONAL),
     OWT_CFG_NUM(T_, "torsion_passes_count", tpasses, 0, 20, 3),
     OWT_CFG_NUM(T_, "bem_spread_hold_s", spread_hold_s, 0, 1, 0),
@@ -696,7 +707,7 @@ static int build_elements(struct owt_aero *a, const struct blade_tab *b, const s
         goto out;
     }
     double *el_w = el_f + n;
-    place_elements(b->sr, b->ns, p->sub, p->gpanels, p->gpoints, el_s, el_f, el_w);
+    place_elements(b->sr, b->ns, p->sub, p->gpanels, p->gpoints, p->gratio, el_s, el_f, el_w);
     size_t pool = 0;
     for (size_t e = 0; e < n; e++)
         pool += blend_count(&b->rp[el_s[e]], &b->rp[el_s[e] + 1]);

@@ -348,7 +348,7 @@ int main(void)
     if (!a)
         return CHECK_DONE();
     size_t n = owt_aero_n_elements(a);
-    CHECK(n == 24); /* the default: 6 Gauss panels of 4 points (gauss_panels_count) */
+    CHECK(n == 30); /* the default: 6 Gauss panels of 5 points (gauss_panels_count) */
     {
         struct owt_diag d0 = {0};
         CHECK_OK(owt_cfg_check_unused(cfg, &d0)); /* every key of config/aero.yaml is read */

@@ -5,9 +5,10 @@
  * on the OpenFAST schedule (pitch, rotor speed) at 5, 8, 11, 15, 20 and 25 m/s, exact
  * solves, each quantity the mean over one revolution (36 azimuths): thrust, torque and the
  * blade-1 root moments out of plane and in plane (from pn and pt, arm from the root).
- * The layout of docs/model-aero.md "Gauss elements" (6 panels of 4 points: 24 elements, the
+ * The layout of docs/model-aero.md "Gauss elements" (6 panels of 5 points: 30 elements, the
  * default) stays within the bound measured for it (% of the 58-station value, worst speed and
- * quantity; the issue's rule is 1 %). With arguments ("key=value key=value" each) it prints
+ * quantity; the issue's rule is 1 %). (The coupled turbulent case decides the layout:
+ * 6 x 4, 0.29 % here, is 1.0 % in nacelle side-side acceleration over 600 s; test_spread.) With arguments ("key=value key=value" each) it prints
  * the same table for those layouts and asserts nothing. */
 #include <math.h>
 #include <stdio.h>
@@ -104,7 +105,7 @@ int main(int argc, char **argv)
         const char *set;
         double bound_pct;
     } layouts[] = {
-        {"gauss_panels_count=6 gauss_points_count=4", 0.3}, /* measured 0.241 % */
+        {"gauss_panels_count=6 gauss_points_count=5", 0.15}, /* measured 0.090 % */
     };
     for (size_t l = 0; l < sizeof layouts / sizeof layouts[0] || argc > 1; l++) {
         char set[128];

@@ -243,7 +243,7 @@ with tempfile.TemporaryDirectory() as tmp:
               and "procedure discon_failure: fail" in out, "discon.yaml: exit %d\n%s%s" % (rc, out, err))
         v = verdicts(out)
         expect(v, "Rotor_GenTorque == 0 within 0.02 s", "pass", 1.51, 0)  # grid loss
-        expect(v, "Rotor_Speed > 0.75 within 1 s", "pass", 2.31, 0.7504)  # the rotor speeds up
+        expect(v, "Rotor_Speed > 0.75 within 1 s", "pass", 2.31, 0.7503)  # the rotor speeds up
         expect(v, "Rotor_GenTorque > 20 MN*m within 0.02 s", "pass", 3.01, 31187000)  # restored
         expect(v, "CtlHeartbeat_State == Fault within 0.6 s", "fail", 1.1, 1)
         for name in ("discon_failure", "discon_grid_loss"):

@@ -5,10 +5,10 @@
  * every step (aero.bem_spread_hold_s = 0), Prandtl's factors evaluated in every residual
  * (aero.prandtl_table_count = 0), RK4 (arkode-erk). The RMS difference of six outputs (tower-base moment and
  * nacelle acceleration fore-aft and side-side, rotor thrust and torque) in % of the signal's
- * standard deviation stays within the bound measured for each choice; the default (24 Gauss
- * elements, 6 panels of 4, spread over k = 5 steps, the factors tabulated, integrated with
- * arkode-erk3) within the issue's 1 % on each figure (docs/model-aero.md "Blade
- * discretisation", BENCHMARKS.md), the tabulated factors alone (the default rotor against the
+ * standard deviation stays within the bound measured for each choice; the default (30 Gauss
+ * elements, 6 panels of 5, spread over k = 5 steps, the factors tabulated, integrated with
+ * arkode-erk3) within default_pct, bounds that keep the 600 s figures of tools/bench within
+ * the issue's 1 % (docs/model-aero.md "Blade discretisation"), the tabulated factors alone (the default rotor against the
  * same with the factors evaluated, both RK4) within TABLE_PCT, and the integrator alone
  * (arkode-erk3, Kutta's third-order table, one RHS evaluation per step fewer: docs/model.md
  * section 6, against RK4, both the default rotor) within INTEG_PCT. (The
@@ -25,6 +25,16 @@
 
 #define NSTEP 12000 /* 120 s at 100 Hz */
 #define NFIG 6
+/* The default's bounds on this 120 s case, in the order of fig_names. The issue's rule is on
+ * the 600 s case of tools/bench (section 5), where the side-side figures grow: the default of
+ * 6 x 4 = 24 elements measured here 0.495 0.711 0.715 0.921 0.556 0.278 % (within the old
+ * bounds 0.6 0.9 0.9 1.0 0.7 0.4) but 1.049 % in nacelle side-side acceleration over 600 s
+ * (0.456 0.714 0.803 1.049; its layout alone 1.001), 1.14 times its 120 s figure. The
+ * default's 120 s figures times 1.15 stay within 1 % with these bounds, and the 6 x 4 layout
+ * fails every one of them (`test_spread aero.gauss_panels_count=6 aero.gauss_points_count=4`).
+ * 6 x 5 measured 0.124 0.474 0.480 0.643 0.186 0.180 % here, 0.118 0.432 0.537 0.695 over
+ * 600 s (layout alone 0.123 0.413 0.534 0.677). */
+static const double default_pct[] = {0.30, 0.62, 0.62, 0.80, 0.35, 0.25};
 #define TABLE_PCT 0.01 /* the tabulated Prandtl factors against evaluated ones */
 #define INTEG_PCT 0.02 /* arkode-erk3 against RK4 (measured 0.0005 0.0040 0.0018 0.0062 */
                        /* 0.0001 0.0001 %; with the exact rotor 0.0065 % at most) */
@@ -35,14 +45,18 @@ static double sig[3][NFIG][NSTEP]; /* the exact run, this case, the case before 
 
 /* The case with extra "key=value" overrides after its own (NULL-terminated), nstep steps:
  * the six signals into dst[f * nstep + i]. */
+static const char *const *arg_sets; /* the command line's overrides (main) */
+
 static int run_to(const char *const *extra, int nstep, double *dst)
 {
-    const char *sets[16] = {SIM_TURB25_CASE};
+    const char *sets[24] = {SIM_TURB25_CASE};
     size_t n = 0;
     while (sets[n])
         n++;
     for (size_t k = 0; extra && extra[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
         sets[n++] = extra[k];
+    for (size_t k = 0; arg_sets && arg_sets[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
+        sets[n++] = arg_sets[k];
     sets[n] = NULL;
     struct owt_sim *s = sim_fixture(sets, NULL);
     CHECK(s != NULL);
@@ -103,7 +117,7 @@ static void rate_check(void)
     printf("\n");
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     static const char *const exact[] = {"aero.gauss_panels_count=0", "aero.bem_spread_hold_s=0",
                                         "aero.prandtl_table_count=0",
@@ -113,26 +127,32 @@ int main(void)
     static const struct {
         const char *name;
         const char *set[4];
-        double bound_pct[NFIG], prev_pct;
+        const double *bound_pct; /* NFIG */
+        double prev_pct;
     } cases[] = {
-        /* 24 Gauss elements, k = 5, Prandtl's factors evaluated in every residual; RK4 */
-        {"24 Gauss elements, k = 5, factors evaluated, RK4",
+        /* 30 Gauss elements, k = 5, Prandtl's factors evaluated in every residual; RK4 */
+        {"30 Gauss elements, k = 5, factors evaluated, RK4",
          {"aero.prandtl_table_count=0", "simulation.integrator=arkode-erk", NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.495 0.712 0.715 0.920 0.556 0.278 */
+         default_pct, /* measured 0.124 0.474 0.480 0.643 0.186 0.180 */
          0.0},
         /* the default rotor of config/aero.yaml: the same with the factors tabulated */
-        {"default rotor (24 Gauss elements, k = 5, factors tabulated), RK4",
+        {"default rotor (30 Gauss elements, k = 5, factors tabulated), RK4",
          {"simulation.integrator=arkode-erk", NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4},
+         default_pct,
          TABLE_PCT},
         /* the default: the same integrated with Kutta's third-order table */
         {"default (the default rotor, arkode-erk3)",
          {NULL},
-         {0.6, 0.9, 0.9, 1.0, 0.7, 0.4}, /* measured 0.495 0.711 0.715 0.921 0.556 0.278 */
+         default_pct, /* measured 0.124 0.474 0.480 0.643 0.186 0.180 */
          INTEG_PCT},
     };
     if (run(exact, 0))
         return CHECK_DONE();
+    /* "key=value" arguments: applied to every case after the exact one (after the case's own
+     * overrides), the same bounds asserted: e.g. aero.gauss_panels_count=6
+     * aero.gauss_points_count=4, the layout before, fails them */
+    if (argc > 1)
+        arg_sets = (const char *const *)(argv + 1);
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         if (run(cases[c].set, 1))
             break;
@@ -157,6 +177,7 @@ int main(void)
         }
         memcpy(sig[2], sig[1], sizeof sig[1]);
     }
-    rate_check();
+    if (argc <= 1) /* the rates' check is of the default alone */
+        rate_check();
     return CHECK_DONE();
 }

@@ -88,7 +88,7 @@ static void test_rotor(void)
            nbelow, 100 * worst);
     CHECK(same23);
     CHECK(above_same);
-    CHECK(nbelow > (int)(2 * n / 3)); /* 51 of the 58 midpoints, 21 of the 24 Gauss elements */
+    CHECK(nbelow > (int)(2 * n / 3)); /* 51 of the 58 midpoints, 27 of the 30 Gauss elements */
     CHECK(below_less);
     owt_aero_free(&a0);
     owt_aero_free(&a1);

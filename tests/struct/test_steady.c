@@ -13,9 +13,9 @@
  *
  * Measured (docs/model-aero.md "Aeroelastic steady state"), the beam torsion model of
  * config/aero.yaml (the 6x6's shear coupling with the internal forces, AeroDyn's aerodynamic
- * centre at the quarter chord, the centrifugal loads), on its 24 Gauss elements with the BEM
- * spread over 5 steps: largest |error| 2.85 % legacy (power at 24 m/s), 2.84 % polar (on
- * the 58 midpoints, k = 1: 2.95 / 2.93 %).
+ * centre at the quarter chord, the centrifugal loads), on its 30 Gauss elements with the BEM
+ * spread over 5 steps: largest |error| 2.98 % legacy (power at 24 m/s), 2.97 % polar (on
+ * the 58 midpoints, k = 1: 2.95 / 2.93 %; on the 24 elements of 6 x 4 before: 2.85 / 2.84 %).
  * The section model this replaced: 3.58 % (thrust at 12 m/s). Asserted: every row within
  * the issue's 3 %. */
 #include <math.h>

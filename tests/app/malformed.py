@@ -134,6 +134,8 @@ row("sim_set_bem_spread_negative", SIMO + ["--set", "simulation.use_aero=true", 
     "'bem_spread_hold_s' = -0.01 is outside [0, 1]")
 row("sim_set_gauss_points", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.gauss_panels_count=2", "--set", "aero.gauss_points_count=17"], 2,
     "'gauss_points_count' = 17 is outside [1, 16]")
+row("sim_set_gauss_width_ratio", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.gauss_panel_width_ratio=0.4"], 2,
+    "'gauss_panel_width_ratio' = 0.4 is outside [0.5, 2]")
 row("sim_set_prandtl_table", SIMO + ["--set", "simulation.use_aero=true", "--set", "aero.prandtl_table_count=-1"], 2,
     "'prandtl_table_count' = -1 is outside [0, 65536]")
 row("sim_config_nonexistent", ["sim", "--config", "/nonexistent/x.yaml", "--out", "o"], 2,

@@ -25,7 +25,8 @@ struct colpt {        /* one quadrature point of the column */
 
 /* Column vectors of blade j's A (and dA/dt, B, dB/dt), the dofs and span bases. */
 struct bcols {
-    int n; /* columns in use: NBC or NBC_RNA */
+    int n;       /* columns in use: NBC or NBC_RNA */
+    int n_const; /* the first n_const columns do not turn: their ad, b, bd are (signed) zeros */
     int dof[NBC_RNA];
     int bas[NBC_RNA];
     double a[NBC_RNA][3], ad[NBC_RNA][3], b[NBC_RNA][3], bd[NBC_RNA][3];

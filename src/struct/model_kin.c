@@ -212,6 +212,7 @@ static void blade_cols_rna(const struct owt_model *m, int j, double cp, double s
     col_abc(bc, 10, OWT_DOF_TWR_SS, 1, sA, sB, sC, cp, sp, w, wd);
     col_abc(bc, 11, OWT_DOF_PILE_RY, 1, xA, xB, xC, cp, sp, w, wd); /* s_y = -q12 */
     bc->n = NBC_RNA;
+    bc->n_const = 6; /* the tower and pile columns (B = C = 0) */
     for (int i = 0; i < 3; i++) {
         const double d1 = -Bb[i] * sp + Cb[i] * cp, d2 = -Bb[i] * cp - Cb[i] * sp;
         bc->er[i] = Ab[i] + Bb[i] * cp + Cb[i] * sp;
@@ -246,6 +247,7 @@ void mdl_blade_cols_cs(const struct owt_model *m, int j, double cp, double sp, d
                            OWT_DOF_PILE_Y, OWT_DOF_PILE_RY, OWT_DOF_FLAP1 + j, OWT_DOF_EDGE1 + j};
     memcpy(bc->dof, dofs, sizeof dofs);
     bc->n = NBC;
+    bc->n_const = 7; /* all but the edge column (the memset's zeros) */
     bc->a[0][0] = ph;
     bc->a[1][0] = 1.0;
     bc->a[2][0] = h;

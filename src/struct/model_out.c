@@ -20,8 +20,11 @@ static void blade_moment(struct owt_model *m, int j, double Mv[2][3])
     for (int k = 0; k < bc->n; k++) {
         const int dk = bc->dof[k], fk = bc->bas[k];
         for (int c = 0; c < 3; c++) {
-            double v = bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] +
-                       bc->bd[k][c] * q[dk];
+            /* a column that does not turn adds only its a qdd (its other terms are zeros) */
+            double v = k < bc->n_const
+                           ? bc->a[k][c] * qdd[dk]
+                           : bc->a[k][c] * qdd[dk] + (bc->ad[k][c] + bc->b[k][c]) * qd[dk] +
+                                 bc->bd[k][c] * q[dk];
             S0[c] += v * m->I[fk][0];
             S1[c] += v * m->I[fk][1];
         }

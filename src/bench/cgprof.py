@@ -13,6 +13,9 @@ steps, after its warm-up), so that every counted instruction belongs to a timed 
   a static function the compiler inlined (chol_solve into owt_model_rhs, ...) still gets its
   own cost: each line of src/ is attributed to the C function whose body contains it (a
   scan of the source for top-level definitions);
+* SIMD intrinsics inlined from the compiler's headers (emmintrin.h, immintrin.h: their
+  fi= is the header) go to the source line executed last before them in the same function
+  (the line they were inlined into, as a rule), so to that line's file and function;
 * inclusive cost per function name (self + calls), for the entry points of each part.
 
 Prints the parts of a step (instructions per step and share), then the top functions by
@@ -24,6 +27,7 @@ import re
 import sys
 
 
+INTRIN = re.compile(r"intrin\.h$")  # emmintrin.h, immintrin.h, avxintrin.h, ...
 CLONE = re.compile(r"(\.(?:part|isra|constprop|cold|lto_priv)\.\d+)+$")
 
 
@@ -41,6 +45,7 @@ def parse(path):
     names = {"fl": {}, "fn": {}, "ob": {}}
     fl = fi = fn = None
     pending_call = False
+    last_src = None
     last_line = 0
     total = 0
 
@@ -75,8 +80,17 @@ def parse(path):
                     incl_fn[fn] += cost
                     edge[(fn, cfn)] += cost
                     pending_call = False
+                elif fi and INTRIN.search(fi):
+                    # an SIMD intrinsic inlined from the compiler's header: the source line
+                    # last executed before it in this function (the line it was inlined
+                    # into), or the function itself when there is none
+                    self_line[last_src if last_src else (fl, "fn:" + fn)] += cost
+                    self_fn[fn] += cost
+                    incl_fn[fn] += cost
+                    total += cost
                 else:
                     self_line[(fi or fl, ln)] += cost
+                    last_src = (fi or fl, ln)
                     self_fn[fn] += cost
                     incl_fn[fn] += cost
                     total += cost
@@ -90,6 +104,7 @@ def parse(path):
             elif key == "fn":
                 fn = name("fn", val)
                 fi = None
+                last_src = None
             elif key in ("cfi", "cfl"):
                 name("fl", val)
             elif key == "cfn":
@@ -101,7 +116,8 @@ def parse(path):
     return self_line, self_fn, incl_fn, edge, total
 
 
-DEF = re.compile(r"^(?:static\s+)?(?:inline\s+)?(?:const\s+)?[A-Za-z_][\w\s\*]*?\b([A-Za-z_]\w*)\s*\(")
+ATTR = re.compile(r"__attribute__\(\(.*?\)\)")
+DEF = re.compile(r"^(?:__attribute__\(\(.*?\)\)\s+)?(?:static\s+)?(?:inline\s+)?(?:const\s+)?[A-Za-z_][\w\s\*]*?\b([A-Za-z_]\w*)\s*\(")
 
 
 def function_ranges(src_root):
@@ -114,12 +130,19 @@ def function_ranges(src_root):
             path = os.path.join(dirpath, fname)
             out = []
             cur = None
+            head = ""  # a definition's head split over lines (attributes, return type)
             with open(path, errors="replace") as f:
                 for i, text in enumerate(f, 1):
                     if cur is None:
-                        m = DEF.match(text)
+                        line = (head + " " + text.strip()) if head else text
+                        m = DEF.match(line)
                         if m and not text.rstrip().endswith(";") and m.group(1) not in ("if", "for", "while", "switch", "return"):
                             cur = (i, m.group(1))
+                            head = ""
+                        elif re.match(r"[A-Za-z_]", text) and "(" not in ATTR.sub("", text) and not text.rstrip().endswith(";"):
+                            head = line.strip()  # attributes and a return type, the name next
+                        else:
+                            head = ""
                     elif text.startswith("}"):
                         out.append((cur[0], i, cur[1]))
                         cur = None
@@ -149,7 +172,9 @@ def by_source_function(self_line, src_root, built_root):
         rp = os.path.realpath(path) if path and path.startswith("/") else None
         if rp and rp.startswith(built_src):
             rp = copy_src + rp[len(built_src):]
-        if rp in ranges:
+        if isinstance(ln, str):  # an intrinsic's cost, filed under its function's name
+            cost[ln[3:]] += ir
+        elif rp in ranges:
             for a, b, nm in ranges[rp]:
                 if a <= ln <= b:
                     cost[nm] += ir

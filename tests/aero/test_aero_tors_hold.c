@@ -13,51 +13,25 @@
 #include "owt/simulator.h"
 
 #define NSTEP 12000 /* 120 s at 100 Hz */
-#define NFIG 6
+#define NFIG SIM_NFIG
 #define HOLD_PCT 0.02
 
 static double sig[2][NFIG][NSTEP];
 
 static int run(const char *extra, int slot)
 {
-    const char *sets[16] = {SIM_TURB25_CASE};
-    size_t n = 0;
-    while (sets[n])
-        n++;
-    sets[n++] = extra;
-    sets[n] = NULL;
-    struct owt_sim *s = sim_fixture(sets, NULL);
-    CHECK(s != NULL);
-    if (!s)
-        return -1;
-    struct owt_sim_out o;
-    for (int i = 0; i < NSTEP; i++) {
-        if (owt_sim_step(s, NULL, &o)) {
-            CHECK(0);
-            owt_sim_free(&s);
-            return -1;
-        }
-        sig[slot][0][i] = o.tower_base_moment_fa_Nm;
-        sig[slot][1][i] = o.nacelle_accel_fa_mps2;
-        sig[slot][2][i] = o.tower_base_moment_ss_Nm;
-        sig[slot][3][i] = o.nacelle_accel_ss_mps2;
-        sig[slot][4][i] = o.rotor_thrust_N;
-        sig[slot][5][i] = o.rotor_torque_Nm;
-    }
-    owt_sim_free(&s);
-    return 0;
+    const char *const sets[] = {extra, NULL};
+    return sim_fixture_figures(sets, NSTEP, &sig[slot][0][0]);
 }
 
 int main(void)
 {
-    static const char *const names[NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
-                                            "nacelle SS",    "thrust",     "torque"};
     if (run("aero.torsion_angle_hold_s=0", 0) || run("aero.torsion_angle_hold_s=0.1", 1))
         return CHECK_DONE();
     printf("held section angle (0.1 s) against every call, %% of the std:");
     for (int f = 0; f < NFIG; f++) {
         const double pct = sim_rms_pct(sig[0][f], sig[1][f], NSTEP);
-        printf("%s %s %.4f", f ? "," : "", names[f], pct);
+        printf("%s %s %.4f", f ? "," : "", sim_fig_name(f), pct);
         CHECK(pct <= HOLD_PCT);
         CHECK(pct > 0.0);
     }

@@ -118,6 +118,49 @@ static inline void sim_fixture_overhang(const struct owt_model_params *p, double
         "simulation.soil_omega1_radps=0.86582", "turbine.damper.enabled=true",                     \
         "wind.kind=turbulent", "wind.hub_speed_mps=25", "wind.duration_s=130", "wind.turb_seed=1"
 
+/* The six figures of the accuracy tests (test_spread, test_aero_tors_hold): tower-base moment
+ * and nacelle acceleration fore-aft and side-side, rotor thrust and torque. */
+#define SIM_NFIG 6
+static inline const char *sim_fig_name(int f)
+{
+    static const char *const names[SIM_NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
+                                                "nacelle SS",    "thrust",     "torque"};
+    return f >= 0 && f < SIM_NFIG ? names[f] : "?";
+}
+
+/* SIM_TURB25_CASE with the "key=value" overrides extra (NULL-terminated, may be NULL; at most
+ * 31 in all) over nstep steps: the six figures into dst[f * nstep + i]. 0, or -1 after a
+ * failed CHECK. */
+static inline int sim_fixture_figures(const char *const *extra, int nstep, double *dst)
+{
+    const char *sets[32] = {SIM_TURB25_CASE};
+    size_t n = 0;
+    while (sets[n])
+        n++;
+    for (size_t k = 0; extra && extra[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
+        sets[n++] = extra[k];
+    sets[n] = NULL;
+    struct owt_sim *s = sim_fixture(sets, NULL);
+    CHECK(s != NULL);
+    if (!s)
+        return -1;
+    struct owt_sim_out o;
+    for (int i = 0; i < nstep; i++) {
+        if (owt_sim_step(s, NULL, &o)) {
+            CHECK(0);
+            owt_sim_free(&s);
+            return -1;
+        }
+        dst[0 * nstep + i] = o.tower_base_moment_fa_Nm;
+        dst[1 * nstep + i] = o.nacelle_accel_fa_mps2;
+        dst[2 * nstep + i] = o.tower_base_moment_ss_Nm;
+        dst[3 * nstep + i] = o.nacelle_accel_ss_mps2;
+        dst[4 * nstep + i] = o.rotor_thrust_N;
+        dst[5 * nstep + i] = o.rotor_torque_Nm;
+    }
+    owt_sim_free(&s);
+    return 0;
+}
 /* RMS of (b - a) over n samples in % of the standard deviation of a: the accuracy figure of
  * a speed choice against the exact configuration (BENCHMARKS.md, issue 18). */
 static inline double sim_rms_pct(const double *a, const double *b, int n)

@@ -24,8 +24,8 @@
 #include "owt/simulator.h"
 
 #define NSTEP 12000 /* 120 s at 100 Hz */
-#define NFIG 6
-/* The default's bounds on this 120 s case, in the order of fig_names. The issue's rule is on
+#define NFIG SIM_NFIG
+/* The default's bounds on this 120 s case, in the order of sim_fig_name(). The issue's rule is on
  * the 600 s case of tools/bench (section 5), where the side-side figures grow: the default of
  * 6 x 4 = 24 elements measured here 0.495 0.711 0.715 0.921 0.556 0.278 % (within the old
  * bounds 0.6 0.9 0.9 1.0 0.7 0.4) but 1.049 % in nacelle side-side acceleration over 600 s
@@ -39,45 +39,22 @@ static const double default_pct[] = {0.30, 0.62, 0.62, 0.80, 0.35, 0.25};
 #define INTEG_PCT 0.02 /* arkode-erk3 against RK4 (measured 0.0005 0.0040 0.0018 0.0062 */
                        /* 0.0001 0.0001 %; with the exact rotor 0.0065 % at most) */
 
-static const char *const fig_names[NFIG] = {"tower-base FA", "nacelle FA", "tower-base SS",
-                                            "nacelle SS",    "thrust",     "torque"};
 static double sig[3][NFIG][NSTEP]; /* the exact run, this case, the case before */
 
-/* The case with extra "key=value" overrides after its own (NULL-terminated), nstep steps:
- * the six signals into dst[f * nstep + i]. */
+/* The case with extra "key=value" overrides after its own (NULL-terminated), then the
+ * command line's, nstep steps: the six signals into dst[f * nstep + i]. */
 static const char *const *arg_sets; /* the command line's overrides (main) */
 
 static int run_to(const char *const *extra, int nstep, double *dst)
 {
-    const char *sets[24] = {SIM_TURB25_CASE};
+    const char *sets[24];
     size_t n = 0;
-    while (sets[n])
-        n++;
     for (size_t k = 0; extra && extra[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
         sets[n++] = extra[k];
     for (size_t k = 0; arg_sets && arg_sets[k] && n + 1 < sizeof sets / sizeof sets[0]; k++)
         sets[n++] = arg_sets[k];
     sets[n] = NULL;
-    struct owt_sim *s = sim_fixture(sets, NULL);
-    CHECK(s != NULL);
-    if (!s)
-        return -1;
-    struct owt_sim_out o;
-    for (int i = 0; i < nstep; i++) {
-        if (owt_sim_step(s, NULL, &o)) {
-            CHECK(0);
-            owt_sim_free(&s);
-            return -1;
-        }
-        dst[0 * nstep + i] = o.tower_base_moment_fa_Nm;
-        dst[1 * nstep + i] = o.nacelle_accel_fa_mps2;
-        dst[2 * nstep + i] = o.tower_base_moment_ss_Nm;
-        dst[3 * nstep + i] = o.nacelle_accel_ss_mps2;
-        dst[4 * nstep + i] = o.rotor_thrust_N;
-        dst[5 * nstep + i] = o.rotor_torque_Nm;
-    }
-    owt_sim_free(&s);
-    return 0;
+    return sim_fixture_figures(sets, nstep, dst);
 }
 
 static int run(const char *const *extra, int slot)
@@ -110,7 +87,7 @@ static void rate_check(void)
            "step:",
            RATE_S);
     for (int f = 0; f < NFIG; f++) {
-        printf("%s %s %.4f (%.4f)", f ? "," : "", fig_names[f], fig[1][f], fig[0][f]);
+        printf("%s %s %.4f (%.4f)", f ? "," : "", sim_fig_name(f), fig[1][f], fig[0][f]);
         CHECK(fig[1][f] <= 1.1 * fig[0][f]);
         CHECK(fig[1][f] > 0.0);
     }
@@ -159,7 +136,7 @@ int main(int argc, char **argv)
         printf("%s, RMS difference in %% of the std (bound):", cases[c].name);
         for (int f = 0; f < NFIG; f++) {
             const double e = sim_rms_pct(sig[0][f], sig[1][f], NSTEP);
-            printf("%s %s %.3f (%.2f)", f ? "," : "", fig_names[f], e, cases[c].bound_pct[f]);
+            printf("%s %s %.3f (%.2f)", f ? "," : "", sim_fig_name(f), e, cases[c].bound_pct[f]);
             CHECK(e <= cases[c].bound_pct[f]);
             CHECK(e <= 1.0); /* the rule */
             CHECK(e > 0.0);  /* the choice is in effect */
@@ -169,7 +146,7 @@ int main(int argc, char **argv)
             printf("  against the case before (bound %.3g):", cases[c].prev_pct);
             for (int f = 0; f < NFIG; f++) {
                 const double e = sim_rms_pct(sig[2][f], sig[1][f], NSTEP);
-                printf("%s %s %.4f", f ? "," : "", fig_names[f], e);
+                printf("%s %s %.4f", f ? "," : "", sim_fig_name(f), e);
                 CHECK(e <= cases[c].prev_pct);
                 CHECK(e > 0.0);
             }

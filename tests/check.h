@@ -96,6 +96,20 @@ static inline const char *check_data_path(char *buf, size_t size, const char *re
         putchar('\n');                                                                             \
         exit(77);                                                                                  \
     } while (0)
+/* n doubles with the same bits (NaN payloads and the sign of zero too: not ==; through
+ * integers, not memcmp, which clang-tidy rejects for doubles). */
+static inline int check_same_bits(const double *a, const double *b, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t ua, ub;
+        memcpy(&ua, a + i, sizeof ua);
+        memcpy(&ub, b + i, sizeof ub);
+        if (ua != ub)
+            return 0;
+    }
+    return 1;
+}
+
 /* Path of a file in the source tree (OWT_SOURCE_DIR set by ctest). */
 static inline const char *check_source_path(char *buf, size_t size, const char *rel)
 {

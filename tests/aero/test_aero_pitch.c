@@ -1,23 +1,12 @@
 /* test_aero_pitch: the pitch actuator against the closed-form 2nd-order step response,
  * its rate and position limits, the ramp lag and the command hold. */
 #include <math.h>
-#include <stdint.h>
-#include <string.h>
 
 #include "check.h"
 #include "owt/cfg.h"
 #include "owt/pitch.h"
 
 #define DEG (M_PI / 180.0)
-
-/* the same bits (not ==: -0.0 and 0.0 differ) */
-static int same_bits(const double *a, const double *b)
-{
-    uint64_t ua, ub;
-    memcpy(&ua, a, sizeof ua);
-    memcpy(&ub, b, sizeof ub);
-    return ua == ub;
-}
 
 /* blades with the same state and command are stepped once and copied: bit for bit the
  * result of stepping each (blade 0 of a pitch whose other blades differ) */
@@ -38,12 +27,12 @@ static void check_copied(const struct owt_pitch_params *pp)
         CHECK_OK(owt_pitch_step(&r, 0.01));
         CHECK_OK(owt_pitch_step(&m, 0.01));
         for (int j = 0; j < 3; j++) {
-            CHECK(same_bits(&c.pos_rad[j], &r.pos_rad[0]));
-            CHECK(same_bits(&c.rate_radps[j], &r.rate_radps[0]));
+            CHECK(check_same_bits(&c.pos_rad[j], &r.pos_rad[0], 1));
+            CHECK(check_same_bits(&c.rate_radps[j], &r.rate_radps[0], 1));
         }
-        CHECK(same_bits(&m.pos_rad[2], &r.pos_rad[0]));
-        CHECK(same_bits(&m.pos_rad[1], &r.pos_rad[1]));
-        CHECK(same_bits(&m.rate_radps[1], &r.rate_radps[1]));
+        CHECK(check_same_bits(&m.pos_rad[2], &r.pos_rad[0], 1));
+        CHECK(check_same_bits(&m.pos_rad[1], &r.pos_rad[1], 1));
+        CHECK(check_same_bits(&m.rate_radps[1], &r.rate_radps[1], 1));
     }
     CHECK(r.pos_rad[1] != r.pos_rad[0]);
 }

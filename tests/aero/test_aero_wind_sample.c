@@ -91,19 +91,6 @@ static double uniform(double lo, double hi) /* splitmix64: reproducible points *
     return lo + (hi - lo) * (double)(z >> 11) * 0x1p-53;
 }
 
-/* the same bits (NaN payloads and the sign of zero too) */
-static int same_bits(const double *a, const double *b, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        uint64_t ua, ub;
-        memcpy(&ua, a + i, sizeof ua);
-        memcpy(&ub, b + i, sizeof ub);
-        if (ua != ub)
-            return 0;
-    }
-    return 1;
-}
-
 static double px[NP], py[NP], pz[NP], out_n[3 * NP], out_1[3 * NP], out_r[3 * NP];
 
 /* A batch at time t: random points over the grid's extent and half of it again on each
@@ -137,13 +124,13 @@ static int batch(const struct owt_wind *w, int periodic, double t_s, double lo_y
                              out_r + 3 * p);
         else
             memcpy(out_r + 3 * p, out_1 + 3 * p, 3 * sizeof(double));
-        bad += !same_bits(out_n + 3 * p, out_1 + 3 * p, 3) ||
-               !same_bits(out_n + 3 * p, out_r + 3 * p, 3);
+        bad += !check_same_bits(out_n + 3 * p, out_1 + 3 * p, 3) ||
+               !check_same_bits(out_n + 3 * p, out_r + 3 * p, 3);
     }
     /* a batch of one and of a few is the same as the large one */
     double one[3 * 5];
     owt_wind_sample_n(w, t_s, 5, px + 11, py + 11, pz + 11, one);
-    bad += !same_bits(one, out_n + 33, 15);
+    bad += !check_same_bits(one, out_n + 33, 15);
     return bad;
 }
 

@@ -539,18 +539,23 @@ int owt_aero_loads(struct owt_aero *a, const struct owt_aero_in *in, struct owt_
     return aero_loads_core(a, in, out, -1);
 }
 
+/* The calls a quantity is held for at most hold_s: k = 1 + round(hold / step). An element
+ * solved every k calls is held k - 1 steps: the largest age of a solve, not k steps, is what
+ * sets the spread's accuracy (docs/model-aero.md "Spread solve"); hold <= 1 s (the keys'
+ * bound), k capped for a step far below 1 us. */
+static int hold_calls(double hold_s, double step_s)
+{
+    const double k = 1.0 + floor(hold_s / step_s + 0.5);
+    return k < 1.0 ? 1 : k > 1e6 ? 1000000 : (int)k;
+}
+
 int owt_aero_set_call_step(struct owt_aero *a, double step_s)
 {
     if (!(step_s > 0.0) || !isfinite(step_s))
         return OWT_E_RANGE;
-    /* an element solved every k calls is held k - 1 steps: the largest age of a solve, not
-     * k steps, is what sets the spread's accuracy (docs/model-aero.md "Spread solve"); hold
-     * <= 1 s (the key's bound), k capped for a step far below 1 us */
-    const double k = 1.0 + floor(a->spread_hold_s / step_s + 0.5);
-    a->spread_k = k < 1.0 ? 1 : k > 1e6 ? 1000000 : (int)k;
+    a->spread_k = hold_calls(a->spread_hold_s, step_s);
     /* the same rule for the torsion's held section angle (torsion_angle_hold_s) */
-    const double ka = 1.0 + floor(a->tors_angle_hold_s / step_s + 0.5);
-    a->tors_angle_k = ka < 1.0 ? 1 : ka > 1e6 ? 1000000 : (int)ka;
+    a->tors_angle_k = hold_calls(a->tors_angle_hold_s, step_s);
     return a->spread_k;
 }
 
@@ -651,13 +656,13 @@ void owt_aero_reset(struct owt_aero *a)
 {
     a->have_prev = 0;
     a->tors_call = 0;
-    for (int j = 0; j < NB; j++)
+    for (int j = 0; j < NB; j++) {
         a->tc_ok[j] = 0;
-    for (int j = 0; j < NB; j++)
         for (size_t i = 0; i < a->n; i++) {
             a->tors_rad[j][i] = 0.0;
             a->warm[j][i].phi_rad = -1.0;
         }
+    }
 }
 
 void owt_aero_set_wind(struct owt_aero *a, struct owt_wind *w)
